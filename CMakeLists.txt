@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(rmdp VERSION 0.1.0 DESCRIPTION "Reinforcement learning over relational MDPs with abstraction and transfer" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RMDP_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(RMDP_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+option(RMDP_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(RMDP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(RMDP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(RmdpTargets)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+
+add_subdirectory(src)
+
+if(RMDP_BUILD_TESTS)
+  enable_testing()  # before examples and bench, which register smoke tests
+endif()
+if(RMDP_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(RMDP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(RMDP_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+
+# Package: find_package(rmdp CONFIG REQUIRED) after cmake --install.
+set(RMDP_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/rmdp")
+install(DIRECTORY include/rmdp DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+install(EXPORT rmdpTargets NAMESPACE rmdp:: DESTINATION "${RMDP_CMAKE_INSTALL_DIR}")
+configure_package_config_file(cmake/rmdpConfig.cmake.in "${PROJECT_BINARY_DIR}/rmdpConfig.cmake"
+  INSTALL_DESTINATION "${RMDP_CMAKE_INSTALL_DIR}")
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/rmdpConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/rmdpConfig.cmake" "${PROJECT_BINARY_DIR}/rmdpConfigVersion.cmake"
+  DESTINATION "${RMDP_CMAKE_INSTALL_DIR}")

@@ -1,0 +1,31 @@
+#pragma once
+// Library exceptions. Every error raised for bad input or an invalid model derives from rmdp::Error,
+// so that a command line or an embedding program can catch one type and print what() verbatim.
+
+#include <stdexcept>
+#include <string>
+
+namespace rmdp {
+
+/// Base of every exception thrown by rmdp for bad input or an inconsistent model.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace core {
+
+/// A relational vocabulary that is ill-formed (duplicate name, unknown type, ill-typed atom).
+class VocabularyError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A compiled RMDP that violates the definition of Section 2 (probabilities, goal, b0, gamma).
+class ModelError : public Error {
+ public:
+  using Error::Error;
+};
+
+}  // namespace core
+}  // namespace rmdp

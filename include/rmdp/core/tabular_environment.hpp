@@ -1,0 +1,50 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "rmdp/core/environment.hpp"
+#include "rmdp/core/random.hpp"
+#include "rmdp/core/tabular_rmdp.hpp"
+
+namespace rmdp::core {
+
+/// The Environment (Gymnasium reset/step) of a compiled TabularRmdp: samples b0 and T, pays
+/// r_t = R(s_{t+1}) + R(s_t, a_t, s_{t+1}), terminates on entering G and truncates after H steps.
+///
+/// The model is shared read-only; each environment owns its generator and current state, so one
+/// model can serve many concurrent runs.
+class TabularEnvironment {
+ public:
+  explicit TabularEnvironment(const TabularRmdp& model, std::uint64_t seed = 0);
+
+  std::size_t num_states() const { return model_->num_states(); }
+  std::size_t num_actions() const { return model_->num_actions(); }
+  /// A^s; empty for goal states (the episode has ended there).
+  std::span<const ActionId> allowed_actions(StateId s) const {
+    if (model_->is_goal(s)) return {};
+    return model_->allowed_actions(s);
+  }
+
+  StateId reset(std::uint64_t seed);
+  StateId reset();
+  /// Applies a in the current state; throws std::invalid_argument when a is not in A^s.
+  StepResult step(ActionId a);
+
+  StateId state() const { return state_; }
+  std::size_t steps() const { return steps_; }
+  const TabularRmdp& model() const { return *model_; }
+
+ private:
+  const TabularRmdp* model_;
+  Rng rng_;
+  std::vector<double> initial_cdf_;
+  StateId state_ = 0;
+  std::size_t steps_ = 0;
+};
+
+static_assert(Environment<TabularEnvironment>);
+
+}  // namespace rmdp::core

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <span>
+
+#include "rmdp/core/ids.hpp"
+#include "rmdp/core/random.hpp"
+#include "rmdp/learn/greedy_policy.hpp"
+#include "rmdp/learn/q_function.hpp"
+
+namespace rmdp::learn {
+
+/// The epsilon-greedy strategy of Algorithms 1-4: with probability epsilon a uniformly random
+/// allowed action (the greedy one included), otherwise the greedy action.
+///
+/// Draws: one uniform_real u; if u < epsilon one uniform_index over `allowed`, else GreedyPolicy's.
+class EpsilonGreedyPolicy {
+ public:
+  /// Throws std::invalid_argument unless 0 <= epsilon <= 1.
+  EpsilonGreedyPolicy(const QFunction& q, double epsilon);
+
+  core::ActionId sample(core::StateId s, std::span<const core::ActionId> allowed, Rng& rng) const;
+  void distribution(core::StateId s, std::span<const core::ActionId> allowed,
+                    std::span<double> out) const;
+
+  double epsilon() const { return epsilon_; }
+  void set_epsilon(double epsilon);
+
+ private:
+  GreedyPolicy greedy_;
+  double epsilon_;
+};
+
+static_assert(Policy<EpsilonGreedyPolicy>);
+
+}  // namespace rmdp::learn

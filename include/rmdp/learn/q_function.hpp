@@ -1,0 +1,55 @@
+#pragma once
+
+#include <cstddef>
+
+#include <Eigen/Core>
+
+#include "rmdp/core/ids.hpp"
+
+namespace rmdp::learn {
+
+/// A Q table as an Eigen matrix: one row per state, one column per action.
+using QTable = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// The action-value function Q(s, a) of a tabular learner (Algorithm 1), owned by the learner and
+/// read by policies through a const reference.
+///
+/// Stored flat, row-major, with one extra "sink" cell after the last entry: eligibility traces
+/// (ReplacingTraces) send the updates of superseded trace slots there, which keeps their update
+/// loop free of branches. The sink is never part of matrix().
+class QFunction {
+ public:
+  QFunction(std::size_t num_states, std::size_t num_actions, double initial_value = 0.0);
+
+  std::size_t num_states() const { return num_states_; }
+  std::size_t num_actions() const { return num_actions_; }
+  std::size_t num_entries() const { return num_states_ * num_actions_; }
+  std::size_t index(core::StateId s, core::ActionId a) const { return s * num_actions_ + a; }
+
+  double operator()(core::StateId s, core::ActionId a) const { return values_[index(s, a)]; }
+  double& operator()(core::StateId s, core::ActionId a) { return values_[index(s, a)]; }
+  /// Q(s, ·) as a contiguous array of num_actions() values.
+  const double* row(core::StateId s) const { return values_.data() + s * num_actions_; }
+
+  /// The table as a |S| x |A| matrix (view; valid while this object lives).
+  Eigen::Map<const QTable> matrix() const {
+    return {values_.data(), static_cast<Eigen::Index>(num_states_),
+            static_cast<Eigen::Index>(num_actions_)};
+  }
+  Eigen::Map<QTable> matrix() {
+    return {values_.data(), static_cast<Eigen::Index>(num_states_),
+            static_cast<Eigen::Index>(num_actions_)};
+  }
+  /// Flat storage of num_entries() + 1 doubles; the last one is the sink.
+  double* data() { return values_.data(); }
+  const double* data() const { return values_.data(); }
+
+  void fill(double value);
+
+ private:
+  std::size_t num_states_;
+  std::size_t num_actions_;
+  Eigen::VectorXd values_;
+};
+
+}  // namespace rmdp::learn

@@ -1,0 +1,57 @@
+#include "rmdp/core/tabular_environment.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace rmdp::core {
+
+TabularEnvironment::TabularEnvironment(const TabularRmdp& model, std::uint64_t seed)
+    : model_(&model), rng_(seed) {
+  const auto b0 = model.initial_distribution();
+  initial_cdf_.resize(b0.size());
+  double sum = 0.0;
+  for (std::size_t s = 0; s < b0.size(); ++s) initial_cdf_[s] = (sum += b0[s]);
+}
+
+StateId TabularEnvironment::reset(std::uint64_t seed) {
+  rng_.seed(seed);
+  return reset();
+}
+
+StateId TabularEnvironment::reset() {
+  // Scale the draw by the CDF's total so that rounding in b0 can never select past the last state.
+  const double u = uniform_real(rng_) * initial_cdf_.back();
+  auto it = std::upper_bound(initial_cdf_.begin(), initial_cdf_.end(), u);
+  if (it == initial_cdf_.end()) --it;
+  // Skip states of zero initial probability that share the CDF value of their predecessor.
+  state_ = static_cast<StateId>(it - initial_cdf_.begin());
+  steps_ = 0;
+  return state_;
+}
+
+StepResult TabularEnvironment::step(ActionId a) {
+  const std::size_t pair = model_->pair_index(state_, a);
+  if (pair == model_->num_pairs() || model_->is_goal(state_))
+    throw std::invalid_argument("action " + std::to_string(a) + " is not allowed in state " +
+                                std::to_string(state_));
+  const auto outcomes = model_->outcomes(pair);
+  const Outcome* chosen = &outcomes.back();
+  if (outcomes.size() > 1) {
+    double u = uniform_real(rng_);
+    for (const Outcome& o : outcomes) {
+      if (u < o.probability) {
+        chosen = &o;
+        break;
+      }
+      u -= o.probability;
+    }
+  }
+  state_ = chosen->state;
+  ++steps_;
+  StepResult result{state_, chosen->reward, model_->is_goal(state_), false};
+  result.truncated = !result.terminated && steps_ >= model_->horizon();
+  return result;
+}
+
+}  // namespace rmdp::core

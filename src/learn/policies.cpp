@@ -1,0 +1,106 @@
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "rmdp/learn/epsilon_greedy_policy.hpp"
+#include "rmdp/learn/greedy_policy.hpp"
+#include "rmdp/learn/softmax_policy.hpp"
+
+namespace rmdp::learn {
+
+using core::ActionId;
+using core::StateId;
+
+ActionId sample_argmax(const double* values, std::span<const ActionId> allowed, Rng& rng) {
+  double best = values[allowed[0]];
+  std::size_t ties = 1;
+  ActionId best_action = allowed[0];
+  for (std::size_t i = 1; i < allowed.size(); ++i) {
+    const double v = values[allowed[i]];
+    if (v > best) {
+      best = v;
+      ties = 1;
+      best_action = allowed[i];
+    } else if (v == best) {
+      ++ties;
+    }
+  }
+  if (ties == 1) return best_action;
+  std::size_t pick = uniform_index(rng, ties);
+  for (ActionId a : allowed)
+    if (values[a] == best && pick-- == 0) return a;
+  return best_action;  // unreachable
+}
+
+ActionId GreedyPolicy::sample(StateId s, std::span<const ActionId> allowed, Rng& rng) const {
+  return sample_argmax(q_->row(s), allowed, rng);
+}
+
+void GreedyPolicy::distribution(StateId s, std::span<const ActionId> allowed, std::span<double> out) const {
+  const double* values = q_->row(s);
+  double best = values[allowed[0]];
+  for (ActionId a : allowed) best = std::max(best, values[a]);
+  std::size_t ties = 0;
+  for (std::size_t i = 0; i < allowed.size(); ++i) ties += values[allowed[i]] == best;
+  for (std::size_t i = 0; i < allowed.size(); ++i)
+    out[i] = values[allowed[i]] == best ? 1.0 / static_cast<double>(ties) : 0.0;
+}
+
+EpsilonGreedyPolicy::EpsilonGreedyPolicy(const QFunction& q, double epsilon) : greedy_(q), epsilon_(0.0) {
+  set_epsilon(epsilon);
+}
+
+void EpsilonGreedyPolicy::set_epsilon(double epsilon) {
+  if (!(epsilon >= 0.0 && epsilon <= 1.0))
+    throw std::invalid_argument("epsilon must be in [0, 1], got " + std::to_string(epsilon));
+  epsilon_ = epsilon;
+}
+
+ActionId EpsilonGreedyPolicy::sample(StateId s, std::span<const ActionId> allowed, Rng& rng) const {
+  if (uniform_real(rng) < epsilon_) return allowed[uniform_index(rng, allowed.size())];
+  return greedy_.sample(s, allowed, rng);
+}
+
+void EpsilonGreedyPolicy::distribution(StateId s, std::span<const ActionId> allowed,
+                                       std::span<double> out) const {
+  greedy_.distribution(s, allowed, out);
+  const double uniform = epsilon_ / static_cast<double>(allowed.size());
+  for (std::size_t i = 0; i < allowed.size(); ++i) out[i] = (1.0 - epsilon_) * out[i] + uniform;
+}
+
+SoftmaxPolicy::SoftmaxPolicy(const QFunction& q, double temperature) : q_(&q), temperature_(1.0) {
+  set_temperature(temperature);
+}
+
+void SoftmaxPolicy::set_temperature(double temperature) {
+  if (!(temperature > 0.0) || !std::isfinite(temperature))
+    throw std::invalid_argument("softmax temperature must be positive and finite, got " +
+                                std::to_string(temperature));
+  temperature_ = temperature;
+}
+
+void SoftmaxPolicy::distribution(StateId s, std::span<const ActionId> allowed, std::span<double> out) const {
+  const double* values = q_->row(s);
+  double best = values[allowed[0]];
+  for (ActionId a : allowed) best = std::max(best, values[a]);
+  double total = 0.0;
+  for (std::size_t i = 0; i < allowed.size(); ++i)
+    total += out[i] = std::exp((values[allowed[i]] - best) / temperature_);
+  for (std::size_t i = 0; i < allowed.size(); ++i) out[i] /= total;
+}
+
+ActionId SoftmaxPolicy::sample(StateId s, std::span<const ActionId> allowed, Rng& rng) const {
+  thread_local std::vector<double> p;
+  p.resize(allowed.size());
+  distribution(s, allowed, p);
+  double u = uniform_real(rng);
+  for (std::size_t i = 0; i + 1 < allowed.size(); ++i) {
+    if (u < p[i]) return allowed[i];
+    u -= p[i];
+  }
+  return allowed.back();
+}
+
+}  // namespace rmdp::learn

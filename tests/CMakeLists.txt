@@ -1,0 +1,20 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# One Catch2 main shared by every test program (compiled once).
+add_library(rmdp_test_main OBJECT catch_main.cpp)
+target_link_libraries(rmdp_test_main PUBLIC Catch2::Catch2 rmdp_sanitizers)
+
+# rmdp_add_test(<name> SOURCES ... DEPENDS ...): a Catch2 program whose test cases CTest discovers.
+function(rmdp_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:rmdp_test_main>)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARG_DEPENDS} rmdp_warnings rmdp_sanitizers)
+  target_compile_definitions(${name} PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catch_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(learn)
+add_subdirectory(eval)
+add_subdirectory(package)

@@ -1,0 +1,47 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "../support/small_models.hpp"
+#include "rmdp/eval/policy_evaluation.hpp"
+#include "rmdp/eval/value_iteration.hpp"
+#include "rmdp/gridworld/gridworld.hpp"
+
+using namespace rmdp;
+
+TEST_CASE("V* of the chain is the value of always moving right", "[value-iteration]") {
+  const core::TabularRmdp chain = test::make_chain(5, 0.6, 0.95);
+  const eval::ValueIterationResult vi = eval::value_iteration(chain, 1e-13);
+  const double x = 0.6 / (1.0 - 0.95 * 0.4);
+  CHECK(vi.values[0] == Approx(std::pow(x, 4) * std::pow(0.95, 3)).epsilon(1e-11));
+  for (core::StateId s = 0; s < 4; ++s) CHECK(vi.policy[s] == 0);
+  CHECK(vi.error_bound <= 1e-13);
+}
+
+TEST_CASE("V* satisfies the Bellman optimality equation to 1e-9", "[value-iteration]") {
+  const core::TabularRmdp model = gridworld::make_default_gridworld(0.2);
+  const eval::ValueIterationResult vi = eval::value_iteration(model);
+  CHECK(eval::bellman_optimality_residual(model, vi.values) < 1e-9);
+  CHECK(vi.error_bound <= 1e-12);
+  CHECK(vi.error_bound == Approx(0.95 / 0.05 * vi.residual));
+  // The greedy policy of V* has value V* (policy evaluation agrees with value iteration).
+  const Eigen::VectorXd v = eval::evaluate_policy(model, eval::deterministic_distribution(model, vi.policy));
+  CHECK((v - vi.values).lpNorm<Eigen::Infinity>() < 1e-9);
+  // Q*(s, pi*(s)) = V*(s).
+  for (core::StateId s = 0; s < model.num_states(); ++s) {
+    if (model.is_goal(s)) continue;
+    CHECK(vi.pair_values[model.pair_index(s, vi.policy[s])] == Approx(vi.values[s]).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("deterministic gridworld: V*(s) = gamma^(d(s) - 1) for d(s) moves to the goal", "[value-iteration]") {
+  rmdp::gridworld::GridworldSpec spec;
+  spec.map = "...\n.#G\n";
+  spec.moves = rmdp::gridworld::compass_moves();
+  const core::TabularRmdp m = rmdp::gridworld::make_gridworld(spec);
+  const eval::ValueIterationResult vi = eval::value_iteration(m);
+  // Cells: c1 c2 c3 / c4 # G(c5); distances to G: c3 = 1, c2 = 2, c1 = 3, c4 = 4.
+  CHECK(vi.values[2] == Approx(1.0));
+  CHECK(vi.values[1] == Approx(0.95));
+  CHECK(vi.values[0] == Approx(0.95 * 0.95));
+  CHECK(vi.values[3] == Approx(0.95 * 0.95 * 0.95));
+}

@@ -2,8 +2,10 @@
 # privately so that they do not leak into the exported package.
 
 add_library(rmdp_warnings INTERFACE)
+# -Wno-restrict: GCC 12 reports false -Wrestrict positives inside libstdc++ for
+# `"literal" + std::string` at -O2/-O3 (GCC bug 105651).
 target_compile_options(rmdp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-  -Wno-sign-conversion $<$<BOOL:${RMDP_WARNINGS_AS_ERRORS}>:-Werror>)
+  -Wno-sign-conversion $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${RMDP_WARNINGS_AS_ERRORS}>:-Werror>)
 
 add_library(rmdp_sanitizers INTERFACE)
 if(RMDP_SANITIZE)

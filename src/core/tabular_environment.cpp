@@ -22,9 +22,10 @@ StateId TabularEnvironment::reset(std::uint64_t seed) {
 StateId TabularEnvironment::reset() {
   // Scale the draw by the CDF's total so that rounding in b0 can never select past the last state.
   const double u = uniform_real(rng_) * initial_cdf_.back();
+  // The first state whose CDF exceeds u has b0 > 0. Should rounding put u at the total, take the
+  // last state of positive probability instead.
   auto it = std::upper_bound(initial_cdf_.begin(), initial_cdf_.end(), u);
-  if (it == initial_cdf_.end()) --it;
-  // Skip states of zero initial probability that share the CDF value of their predecessor.
+  if (it == initial_cdf_.end()) it = std::lower_bound(initial_cdf_.begin(), initial_cdf_.end(), initial_cdf_.back());
   state_ = static_cast<StateId>(it - initial_cdf_.begin());
   steps_ = 0;
   return state_;

@@ -87,7 +87,7 @@ core::TabularRmdp make_gridworld(const GridworldSpec& spec) {
   auto vocabulary = std::make_shared<core::Vocabulary>();
   const core::TypeId cell = vocabulary->add_type("cell");
   const core::TypeId direction = vocabulary->add_type("direction");
-  for (std::size_t i = 0; i < layout.cells; ++i) vocabulary->add_constant("c" + std::to_string(i + 1), cell);
+  for (std::size_t i = 0; i < layout.cells; ++i) vocabulary->add_constant(std::string("c").append(std::to_string(i + 1)), cell);
   std::vector<core::ConstantId> move_constant;
   for (const Move& m : spec.moves) move_constant.push_back(vocabulary->add_constant(m.name, direction));
   const core::PredicateId at = vocabulary->add_predicate("at", core::PredicateKind::state, {cell});
@@ -99,7 +99,7 @@ core::TabularRmdp make_gridworld(const GridworldSpec& spec) {
   std::vector<core::StateId> start;
   for (std::size_t i = 0; i < layout.cells; ++i) {
     const bool goal = static_cast<int>(i) == layout.goal;
-    const core::AtomId atom = states->id({at, {vocabulary->find_constant("c" + std::to_string(i + 1)).value()}});
+    const core::AtomId atom = states->id({at, {vocabulary->find_constant(std::string("c").append(std::to_string(i + 1))).value()}});
     builder.add_state(core::StateDescription{atom}, goal ? spec.goal_reward : 0.0, goal);
     if (!goal) start.push_back(static_cast<core::StateId>(i));
   }
@@ -123,13 +123,15 @@ core::TabularRmdp make_gridworld(const GridworldSpec& spec) {
   return builder.build();
 }
 
-core::TabularRmdp make_default_gridworld(double slip) {
+GridworldSpec default_gridworld_spec(double slip) {
   GridworldSpec spec;
   spec.map = std::string(default_map());
   spec.moves = ten_moves();
   spec.slip = slip;
-  return make_gridworld(spec);
+  return spec;
 }
+
+core::TabularRmdp make_default_gridworld(double slip) { return make_gridworld(default_gridworld_spec(slip)); }
 
 std::string render(const GridworldSpec& spec, const std::vector<std::string>& cell_glyphs) {
   const Layout layout = parse(spec.map);

@@ -21,6 +21,8 @@ struct StepResult {
 /// What a tabular learner needs from an environment (Gymnasium's reset/step, plus the finite state
 /// and action sets of an RMDP and the allowed actions A^s of Section 2).
 ///
+/// `allowed_actions` returns a view into storage the environment owns (it must stay valid until the
+/// next step or reset), so learners can keep it without copying.
 /// `reset(seed)` reseeds the environment's own generator and starts an episode from b0; `reset()`
 /// continues the current stream. A state with no allowed action ends the episode (goal states
 /// expose none). Implemented by TabularEnvironment over a compiled TabularRmdp, and by any
@@ -29,7 +31,7 @@ template <class E>
 concept Environment = requires(E& env, const E& cenv, StateId s, ActionId a, std::uint64_t seed) {
   { cenv.num_states() } -> std::convertible_to<std::size_t>;
   { cenv.num_actions() } -> std::convertible_to<std::size_t>;
-  { cenv.allowed_actions(s) } -> std::convertible_to<std::span<const ActionId>>;
+  { cenv.allowed_actions(s) } -> std::same_as<std::span<const ActionId>>;
   { env.reset(seed) } -> std::same_as<StateId>;
   { env.reset() } -> std::same_as<StateId>;
   { env.step(a) } -> std::same_as<StepResult>;

@@ -1,6 +1,8 @@
 #pragma once
-// Library exceptions. Every error raised for bad input or an invalid model derives from rmdp::Error,
-// so that a command line or an embedding program can catch one type and print what() verbatim.
+// Library exceptions. Every error raised for bad input (a domain file, a model, a policy file)
+// derives from rmdp::Error, so that a command line or an embedding program can catch one type and
+// print what() verbatim. Programming errors (a parameter out of range given to a setter, an action
+// outside A^s) throw std::invalid_argument, as the standard library does.
 
 #include <stdexcept>
 #include <string>

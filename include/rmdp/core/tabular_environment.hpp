@@ -19,6 +19,8 @@ namespace rmdp::core {
 class TabularEnvironment {
  public:
   explicit TabularEnvironment(const TabularRmdp& model, std::uint64_t seed = 0);
+  /// The environment keeps a reference to the model: a temporary would dangle.
+  TabularEnvironment(TabularRmdp&&, std::uint64_t = 0) = delete;
 
   std::size_t num_states() const { return model_->num_states(); }
   std::size_t num_actions() const { return model_->num_actions(); }

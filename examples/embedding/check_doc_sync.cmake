@@ -1,0 +1,40 @@
+# cmake -DDOC=<docs/embedding.md> -DSOURCE=<embedding_example.cpp> -P check_doc_sync.cmake
+#
+# Run by the test example.embedding_doc: every code block of DOC that follows the marker
+# "<!-- verbatim: examples/embedding/embedding_example.cpp -->" must occur verbatim in SOURCE.
+cmake_minimum_required(VERSION 3.25)
+
+foreach(var DOC SOURCE)
+  if(NOT DEFINED ${var} OR NOT EXISTS "${${var}}")
+    message(FATAL_ERROR "check_doc_sync.cmake: ${var} ('${${var}}') is not an existing file")
+  endif()
+endforeach()
+
+file(READ "${DOC}" rest)
+file(READ "${SOURCE}" source)
+set(marker "<!-- verbatim: examples/embedding/embedding_example.cpp -->\n```cpp\n")
+string(LENGTH "${marker}" marker_length)
+set(blocks 0)
+while(TRUE)
+  string(FIND "${rest}" "${marker}" begin)
+  if(begin EQUAL -1)
+    break()
+  endif()
+  math(EXPR begin "${begin} + ${marker_length}")
+  string(SUBSTRING "${rest}" ${begin} -1 rest)
+  string(FIND "${rest}" "\n```" end)
+  if(end EQUAL -1)
+    message(FATAL_ERROR "${DOC}: unterminated code block after verbatim marker ${blocks}")
+  endif()
+  string(SUBSTRING "${rest}" 0 ${end} block)
+  math(EXPR blocks "${blocks} + 1")
+  string(FIND "${source}" "${block}" found)
+  if(found EQUAL -1)
+    message(FATAL_ERROR "${DOC}: verbatim block ${blocks} is not in ${SOURCE}; copy it again:\n${block}")
+  endif()
+endwhile()
+
+if(blocks EQUAL 0)
+  message(FATAL_ERROR "${DOC}: no verbatim block found")
+endif()
+message(STATUS "${blocks} verbatim blocks of ${DOC} match ${SOURCE}")

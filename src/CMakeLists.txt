@@ -14,3 +14,7 @@ rmdp_add_library(eval
 rmdp_add_library(gridworld
   SOURCES gridworld/gridworld.cpp
   DEPENDS rmdp::core)
+
+rmdp_add_library(dsl
+  SOURCES dsl/parser.cpp dsl/source.cpp dsl/ast.cpp dsl/files.cpp
+  DEPENDS rmdp::core)

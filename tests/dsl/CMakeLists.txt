@@ -1,0 +1,3 @@
+rmdp_add_test(test_dsl
+  SOURCES test_parser.cpp
+  DEPENDS rmdp::dsl)

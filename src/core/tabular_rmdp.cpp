@@ -23,6 +23,7 @@ std::string number(double x) {
 
 TabularRmdp::TabularRmdp(TabularRmdpData data) : data_(std::move(data)) {
   validate();
+  goal_.assign(data_.goal.begin(), data_.goal.end());
   const bool per_transition = !data_.outcome_reward.empty();
   outcomes_.reserve(data_.outcome_state.size());
   for (std::size_t p = 0; p < num_pairs(); ++p)
@@ -39,13 +40,6 @@ std::string TabularRmdp::state_name(StateId s) const {
 
 std::string TabularRmdp::action_name(ActionId a) const {
   return data_.action_atoms->to_string(data_.action_descriptions.at(a));
-}
-
-std::size_t TabularRmdp::pair_index(StateId s, ActionId a) const {
-  const auto allowed = allowed_actions(s);
-  auto it = std::lower_bound(allowed.begin(), allowed.end(), a);
-  if (it == allowed.end() || *it != a) return num_pairs();
-  return pair_begin(s) + static_cast<std::size_t>(it - allowed.begin());
 }
 
 void TabularRmdp::validate() const {

@@ -13,31 +13,6 @@ namespace rmdp::learn {
 using core::ActionId;
 using core::StateId;
 
-ActionId sample_argmax(const double* values, std::span<const ActionId> allowed, Rng& rng) {
-  double best = values[allowed[0]];
-  std::size_t ties = 1;
-  ActionId best_action = allowed[0];
-  for (std::size_t i = 1; i < allowed.size(); ++i) {
-    const double v = values[allowed[i]];
-    if (v > best) {
-      best = v;
-      ties = 1;
-      best_action = allowed[i];
-    } else if (v == best) {
-      ++ties;
-    }
-  }
-  if (ties == 1) return best_action;
-  std::size_t pick = uniform_index(rng, ties);
-  for (ActionId a : allowed)
-    if (values[a] == best && pick-- == 0) return a;
-  return best_action;  // unreachable
-}
-
-ActionId GreedyPolicy::sample(StateId s, std::span<const ActionId> allowed, Rng& rng) const {
-  return sample_argmax(q_->row(s), allowed, rng);
-}
-
 void GreedyPolicy::distribution(StateId s, std::span<const ActionId> allowed, std::span<double> out) const {
   const double* values = q_->row(s);
   double best = values[allowed[0]];
@@ -48,7 +23,8 @@ void GreedyPolicy::distribution(StateId s, std::span<const ActionId> allowed, st
     out[i] = values[allowed[i]] == best ? 1.0 / static_cast<double>(ties) : 0.0;
 }
 
-EpsilonGreedyPolicy::EpsilonGreedyPolicy(const QFunction& q, double epsilon) : greedy_(q), epsilon_(0.0) {
+EpsilonGreedyPolicy::EpsilonGreedyPolicy(const QFunction& q, double epsilon)
+    : greedy_(q), epsilon_(0.0), explore_below_(0) {
   set_epsilon(epsilon);
 }
 
@@ -56,11 +32,7 @@ void EpsilonGreedyPolicy::set_epsilon(double epsilon) {
   if (!(epsilon >= 0.0 && epsilon <= 1.0))
     throw std::invalid_argument("epsilon must be in [0, 1], got " + std::to_string(epsilon));
   epsilon_ = epsilon;
-}
-
-ActionId EpsilonGreedyPolicy::sample(StateId s, std::span<const ActionId> allowed, Rng& rng) const {
-  if (uniform_real(rng) < epsilon_) return allowed[uniform_index(rng, allowed.size())];
-  return greedy_.sample(s, allowed, rng);
+  explore_below_ = static_cast<std::uint64_t>(std::ceil(epsilon * 0x1.0p53));
 }
 
 void EpsilonGreedyPolicy::distribution(StateId s, std::span<const ActionId> allowed,

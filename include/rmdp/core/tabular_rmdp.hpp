@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -73,8 +74,15 @@ class TabularRmdp {
   }
   /// Index of the first pair of state s; pair (s, k-th allowed action) is pair_begin(s) + k.
   std::size_t pair_begin(StateId s) const { return data_.pair_offset[s]; }
-  /// Pair index of (s, a), or num_pairs() when a is not allowed in s.
-  std::size_t pair_index(StateId s, ActionId a) const;
+  /// Pair index of (s, a), or num_pairs() when a is not allowed in s. Branch-free count of the
+  /// allowed actions below a (A^s is increasing and short), inline for the environment's step.
+  std::size_t pair_index(StateId s, ActionId a) const {
+    const auto allowed = allowed_actions(s);
+    std::size_t k = 0;
+    for (const ActionId b : allowed) k += b < a;
+    if (k == allowed.size() || allowed[k] != a) return num_pairs();
+    return pair_begin(s) + k;
+  }
   /// Outcomes of pair p, next states in increasing order.
   std::span<const Outcome> outcomes(std::size_t pair) const {
     return {outcomes_.data() + data_.outcome_offset[pair],
@@ -83,7 +91,7 @@ class TabularRmdp {
 
   double state_reward(StateId s) const { return data_.state_reward[s]; }
   bool has_transition_rewards() const { return !data_.outcome_reward.empty(); }
-  bool is_goal(StateId s) const { return data_.goal[s]; }
+  bool is_goal(StateId s) const { return goal_[s] != 0; }
   std::span<const double> initial_distribution() const { return data_.initial; }
   double discount() const { return data_.discount; }
   std::size_t horizon() const { return data_.horizon; }
@@ -105,6 +113,7 @@ class TabularRmdp {
 
   TabularRmdpData data_;
   std::vector<Outcome> outcomes_;  // outcome_* interleaved, with the total reward of each transition
+  std::vector<std::uint8_t> goal_;  // data_.goal as bytes: tested on every environment step
 };
 
 /// Builds a TabularRmdp incrementally: states, actions, then transitions in any order. A^s is the

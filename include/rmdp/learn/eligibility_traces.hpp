@@ -30,39 +30,55 @@ class ReplacingTraces {
   /// eta <- 0 (new episode). O(1).
   void clear();
   /// Advances one step: eta(entry) <- 1, every other trace multiplied by the decay.
-  void visit(std::size_t entry);
+  void visit(std::size_t entry) {
+    // The earlier visit of this pair, if still active, no longer carries a trace. Times start at 1
+    // and last_visit_ at 0, so one comparison with the oldest active time decides.
+    const std::uint64_t previous = last_visit_[entry];
+    if (previous >= active_from_) buffer_[previous - buffer_start_] = sink_;
+    if (buffer_.size() >= buffer_limit_) [[unlikely]]
+      drop_expired();
+    buffer_.push_back(static_cast<std::uint32_t>(entry));
+    last_visit_[entry] = time_++;
+    if (active_ < window_) {
+      ++active_;
+      if (powers_.size() < active_) [[unlikely]]
+        powers_.push_back(powers_.back() * decay_);  // exact mode: the table grows with the episode
+    } else {
+      ++active_from_;
+    }
+  }
   /// values[x] += scale * eta(x) for every active pair x; `values` has num_entries + 1 slots.
   void add_to(double* values, double scale) const {
     const std::uint32_t* slot = buffer_.data() + buffer_.size();
     const double* power = powers_.data();
-    for (std::size_t k = 0, n = active_slots(); k < n; ++k) values[*--slot] += scale * power[k];
+    for (std::size_t k = 0; k < active_; ++k) values[*--slot] += scale * power[k];
   }
   /// eta(entry) now (for tests and inspection).
   double trace(std::size_t entry) const;
 
   /// Number of steps whose visits are still active (window length, including superseded slots).
-  std::size_t active_slots() const {
-    const std::uint64_t age = time_ - episode_start_;
-    return window_ == unbounded || age < window_ ? static_cast<std::size_t>(age) : window_;
-  }
+  std::size_t active_slots() const { return active_; }
   std::size_t window() const { return window_; }
   double decay() const { return decay_; }
   double cutoff() const { return cutoff_; }
   std::size_t num_entries() const { return last_visit_.size(); }
 
  private:
-  static constexpr std::uint64_t never = std::numeric_limits<std::uint64_t>::max();
+  /// Keeps only the last window_-1 slots of the buffer; amortised O(1) per visit.
+  void drop_expired();
 
   double decay_;
   double cutoff_;
   std::size_t window_;
+  std::size_t buffer_limit_;        // compact the buffer when it reaches this size
   std::uint32_t sink_;
-  std::uint64_t time_ = 0;           // number of visits so far, over all episodes
-  std::uint64_t episode_start_ = 0;  // time_ at the last clear()
-  std::uint64_t buffer_start_ = 0;   // time of buffer_[0]
-  std::vector<std::uint64_t> last_visit_;
-  std::vector<std::uint32_t> buffer_;  // entry visited at time buffer_start_ + i (or the sink)
-  std::vector<double> powers_;        // powers_[k] = decay^k by repeated multiplication
+  std::uint64_t time_ = 1;          // time of the next visit; times count visits over all episodes
+  std::uint64_t active_from_ = 1;   // time of the oldest visit that still carries a trace
+  std::size_t active_ = 0;          // time_ - active_from_ (superseded slots included)
+  std::uint64_t buffer_start_ = 1;  // time of buffer_[0]
+  std::vector<std::uint64_t> last_visit_;  // per pair, time of its last visit; 0 = never
+  std::vector<std::uint32_t> buffer_;      // entry visited at time buffer_start_ + i (or the sink)
+  std::vector<double> powers_;             // powers_[k] = decay^k by repeated multiplication
 };
 
 }  // namespace rmdp::learn

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <span>
 
 #include "rmdp/core/ids.hpp"
@@ -28,7 +29,15 @@ class EpsilonGreedyPolicy {
  private:
   GreedyPolicy greedy_;
   double epsilon_;
+  std::uint64_t explore_below_;  // ceil(epsilon * 2^53), exact
 };
+
+inline core::ActionId EpsilonGreedyPolicy::sample(core::StateId s, std::span<const core::ActionId> allowed,
+                                                  Rng& rng) const {
+  // uniform_real(rng) < epsilon, compared on the integer draw: (x >> 11) * 2^-53 < epsilon.
+  if ((rng() >> 11) < explore_below_) return allowed[uniform_index(rng, allowed.size())];
+  return greedy_.sample(s, allowed, rng);
+}
 
 static_assert(Policy<EpsilonGreedyPolicy>);
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <span>
 
 #include "rmdp/core/ids.hpp"
@@ -29,7 +31,29 @@ class GreedyPolicy {
 };
 
 /// argmax over `allowed` of values[a], ties uniformly at random with the draw protocol above.
-core::ActionId sample_argmax(const double* values, std::span<const core::ActionId> allowed, Rng& rng);
+/// Inline and branch-free up to the (rare) tie break: the maximum by maxsd, then the number of
+/// tied actions and the first of them. Same result and draws as a compare-and-branch scan.
+inline core::ActionId sample_argmax(const double* values, std::span<const core::ActionId> allowed, Rng& rng) {
+  const core::ActionId* a = allowed.data();
+  const std::size_t n = allowed.size();
+  double best = values[a[0]];
+  for (std::size_t i = 1; i < n; ++i) best = std::max(best, values[a[i]]);
+  std::size_t ties = 0, first = 0;
+  for (std::size_t i = n; i-- > 0;) {
+    const bool tie = values[a[i]] == best;
+    ties += tie;
+    first = tie ? i : first;
+  }
+  if (ties <= 1) return a[first];  // ties == 0 only if values[a[0]] is NaN: a[0], as a scan would
+  std::size_t pick = uniform_index(rng, ties);
+  for (std::size_t i = first;; ++i)
+    if (values[a[i]] == best && pick-- == 0) return a[i];
+}
+
+inline core::ActionId GreedyPolicy::sample(core::StateId s, std::span<const core::ActionId> allowed,
+                                           Rng& rng) const {
+  return sample_argmax(q_->row(s), allowed, rng);
+}
 
 static_assert(Policy<GreedyPolicy>);
 

@@ -18,3 +18,24 @@ rmdp_add_library(gridworld
 rmdp_add_library(dsl
   SOURCES dsl/parser.cpp dsl/source.cpp dsl/ast.cpp dsl/files.cpp
   DEPENDS rmdp::core)
+
+# The embedded SWI-Prolog engine. Its Prolog half (kb/kb_runtime.pl) is compiled in as a string.
+find_package(SWIPL 9 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+set(RMDP_KB_RUNTIME_PL "${CMAKE_CURRENT_SOURCE_DIR}/kb/kb_runtime.pl")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${RMDP_KB_RUNTIME_PL}")
+file(READ "${RMDP_KB_RUNTIME_PL}" _rmdp_kb_runtime)
+string(FIND "${_rmdp_kb_runtime}" ")__rmdp_pl__" _rmdp_kb_bad)
+if(NOT _rmdp_kb_bad EQUAL -1)
+  message(FATAL_ERROR "kb_runtime.pl must not contain the raw-string delimiter )__rmdp_pl__")
+endif()
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/generated/kb_runtime_pl.inc.tmp"
+     "R\"__rmdp_pl__(${_rmdp_kb_runtime})__rmdp_pl__\"\n")
+file(COPY_FILE "${CMAKE_CURRENT_BINARY_DIR}/generated/kb_runtime_pl.inc.tmp"
+     "${CMAKE_CURRENT_BINARY_DIR}/generated/kb_runtime_pl.inc" ONLY_IF_DIFFERENT)
+rmdp_add_library(kb
+  SOURCES kb/engine.cpp
+  DEPENDS rmdp::core
+  PRIVATE_DEPENDS swipl::libswipl Threads::Threads)
+target_include_directories(rmdp_kb PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+target_compile_definitions(rmdp_kb PRIVATE RMDP_SWIPL_EXECUTABLE="${SWIPL_EXECUTABLE}")

@@ -39,3 +39,7 @@ rmdp_add_library(kb
   PRIVATE_DEPENDS swipl::libswipl Threads::Threads)
 target_include_directories(rmdp_kb PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_compile_definitions(rmdp_kb PRIVATE RMDP_SWIPL_EXECUTABLE="${SWIPL_EXECUTABLE}")
+
+rmdp_add_library(domain
+  SOURCES domain/checker.cpp domain/compiler.cpp
+  DEPENDS rmdp::core rmdp::dsl rmdp::kb)

@@ -183,6 +183,19 @@ Diagnostic diag_of(term_t d) {
 
 constexpr int kMaxValueDepth = 10000;  // guard the C++ stack against s(s(s(...)))
 
+// An atom, or a compound whose arguments are all atoms or integers.
+bool is_flat_ground(term_t t) {
+  atom_t name = 0;
+  size_t arity = 0;
+  if (!PL_get_name_arity(t, &name, &arity)) return false;
+  term_t x = PL_new_term_ref();
+  for (size_t i = 1; i <= arity; ++i) {
+    if (!PL_get_arg(i, t, x)) return false;
+    if (!PL_is_atom(x) && !PL_is_integer(x)) return false;
+  }
+  return true;
+}
+
 Value value_of(term_t t, int depth) {
   if (depth > kMaxValueDepth) throw_internal("term nested too deeply to convert");
   switch (PL_term_type(t)) {
@@ -928,6 +941,17 @@ std::vector<GroundAtom> StateQuery::evaluate(std::span<const GroundAtom> state, 
 
 void StateQuery::evaluate(std::span<const GroundAtom> state, std::vector<GroundAtom>& out,
                           const QueryOptions& opts) {
+  evaluate_into(state, out, nullptr, opts);
+}
+
+void StateQuery::evaluate(std::span<const GroundAtom> state, std::vector<GroundAtom>& atoms,
+                          std::vector<Value>& terms, const QueryOptions& opts) {
+  evaluate_into(state, atoms, &terms, opts);
+}
+
+void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<GroundAtom>& out,
+                               std::vector<Value>* terms, const QueryOptions& opts) {
+  if (terms) terms->clear();
   if (record_ == nullptr) throw std::logic_error("rmdp::kb::StateQuery: moved-from object");
   Engine::Impl& I = *engine_->impl_;
   I.check_thread();
@@ -976,6 +1000,10 @@ void StateQuery::evaluate(std::span<const GroundAtom> state, std::vector<GroundA
   detail::for_each_element(atoms, [&](term_t t) {
     atom_t name = 0;
     size_t arity = 0;
+    if (terms && !detail::is_flat_ground(t)) {
+      terms->push_back(detail::value_of(t, 0));
+      return;
+    }
     if (!PL_get_name_arity(t, &name, &arity))
       throw QueryError(ErrorKind::runtime,
                        detail::one_diag(ErrorKind::runtime, "derived result is not an atom: " + detail::writeq_of(t)));

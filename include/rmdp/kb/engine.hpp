@@ -325,6 +325,10 @@ class StateQuery {
   std::vector<GroundAtom> evaluate(std::span<const GroundAtom> state, const QueryOptions& opts = {});
   void evaluate(std::span<const GroundAtom> state, std::vector<GroundAtom>& out,
                 const QueryOptions& opts = {});
+  // As above, but results that are not flat ground atoms (terms carrying numbers or lists, e.g.
+  // computed outcomes) are returned as Values in `terms` instead of raising an error.
+  void evaluate(std::span<const GroundAtom> state, std::vector<GroundAtom>& atoms,
+                std::vector<Value>& terms, const QueryOptions& opts = {});
 
  private:
   friend class Engine;
@@ -334,6 +338,8 @@ class StateQuery {
     std::uintptr_t functor;  // functor_t
   };
   StateQuery(Engine& engine, std::uintptr_t module, void* record, std::vector<Fluent> fluents);
+  void evaluate_into(std::span<const GroundAtom> state, std::vector<GroundAtom>& out,
+                     std::vector<Value>* terms, const QueryOptions& opts);
   Engine* engine_ = nullptr;
   std::uintptr_t module_ = 0;  // atom_t, registered
   void* record_ = nullptr;     // record_t of s(FluentHeads, DerivedGoals)

@@ -372,6 +372,12 @@ class Compiler {
     double reward = 0.0;
     // Listed outcomes: per ground action the bound variables of its (unique) solution.
     std::map<std::pair<std::size_t, std::vector<ConstantId>>, std::vector<ConstantId>> listed;
+    // Violations first: a state that breaks B is reported before anything else about it.
+    for (const kb::GroundAtom& g : atoms_)
+      if (g.predicate.handle() == violated_symbol_) {
+        const Constraint& c = d_.constraints[static_cast<std::size_t>(g.args[0].as_integer())];
+        throw DomainError(c.location, "integrity constraint '" + c.name + "' is violated in the reachable state " + describe(fluents));
+      }
     for (const kb::GroundAtom& g : atoms_) {
       const std::uintptr_t h = g.predicate.handle();
       auto constants = [&] {
@@ -387,9 +393,6 @@ class Compiler {
       };
       if (h == goal_symbol_) {
         goal = true;
-      } else if (h == violated_symbol_) {
-        const Constraint& c = d_.constraints[static_cast<std::size_t>(g.args[0].as_integer())];
-        throw DomainError(c.location, "integrity constraint '" + c.name + "' is violated in the reachable state " + describe(fluents));
       } else if (h == reward_symbol_) {
         reward += d_.state_rewards[static_cast<std::size_t>(g.args[0].as_integer())].value;
       } else if (auto a = action_symbol_.find(h); a != action_symbol_.end()) {
@@ -431,7 +434,18 @@ class Compiler {
     // Computed outcomes, grouped by ground action.
     std::map<std::pair<std::size_t, std::vector<ConstantId>>, std::vector<const kb::Value*>> generated;
     for (const kb::Value& t : terms_) {
-      auto it = generator_symbol_.find(engine_.symbol(t.name()).handle());
+      const kb::Symbol functor = engine_.symbol(t.name());
+      if (auto listed_action = action_symbol_.find(functor.handle()); listed_action != action_symbol_.end()) {
+        // An effect variable left unbound by the precondition.
+        const std::size_t k = listed_action->second, m = d_.actions[k].parameters.size();
+        for (std::size_t i = m; i < t.args().size(); ++i)
+          if (t.args()[i].is_variable())
+            throw DomainError(d_.actions[k].location, "variable " + bound_[k][i - m] + " of " + v_.predicate(d_.actions[k].predicate).name +
+                                                          " is not bound by the precondition (in state " + describe(fluents) + ")");
+        throw DomainError(d_.actions[k].location, "the precondition of " + v_.predicate(d_.actions[k].predicate).name +
+                                                      " binds a parameter or effect variable to " + t.to_string() + ", not to constants");
+      }
+      auto it = generator_symbol_.find(functor.handle());
       if (it == generator_symbol_.end()) throw Error("domain '" + d_.name + "': derived result " + t.to_string() + " is not a flat ground atom");
       const std::size_t k = it->second, m = d_.actions[k].parameters.size();
       std::vector<ConstantId> params;

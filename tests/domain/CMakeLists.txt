@@ -1,0 +1,3 @@
+rmdp_add_test(test_domain
+  SOURCES test_checker.cpp test_compiler.cpp
+  DEPENDS rmdp::domain)

@@ -6,3 +6,15 @@ find_package(CLI11 CONFIG REQUIRED)
 rmdp_add_executable(rmdp_sarsa_bench
   SOURCES sarsa_bench.cpp
   DEPENDS rmdp::learn rmdp::gridworld CLI11::CLI11)
+
+# States compiled per second at ~1e4 and ~1e5 states (docs/performance.md).
+rmdp_add_executable(rmdp_compile_bench
+  SOURCES compile_bench.cpp
+  DEPENDS rmdp::domain CLI11::CLI11)
+
+# Smoke runs: the benchmarks keep working (these assert nothing about speed).
+if(RMDP_BUILD_TESTS)
+  add_test(NAME bench.sarsa_smoke COMMAND rmdp_sarsa_bench --episodes 5 --runs 1 --warmup 0)
+  add_test(NAME bench.compile_smoke COMMAND rmdp_compile_bench --small 5 --large 10 --repetitions 1)
+  set_tests_properties(bench.sarsa_smoke bench.compile_smoke PROPERTIES TIMEOUT 120 LABELS bench)
+endif()

@@ -2,6 +2,7 @@
 
 #include "domain_text.hpp"
 #include "rmdp/domain/compiler.hpp"
+#include "rmdp/domain/reachability.hpp"
 #include "rmdp/dsl/parser.hpp"
 #include "rmdp/kb/engine.hpp"
 
@@ -137,4 +138,19 @@ TEST_CASE("computed outcomes come from a knowledge-base rule", "[compiler]") {
   const std::size_t pair = m.pair_index(s, left);
   REQUIRE(m.outcomes(pair).size() == 2);
   CHECK(m.outcomes(pair)[0].probability == Approx(0.5));
+}
+
+TEST_CASE("the reachability report finds dead ends", "[compiler][reachability]") {
+  const domain::ReachabilityReport ok = domain::analyse_reachability(compile_text(test::corridor_domain()).model);
+  CHECK(ok.states == 5);
+  CHECK(ok.goal_states == 1);
+  CHECK(ok.reach_goal == 5);
+  CHECK(ok.dead_ends.empty());
+  // Without `right`'s success the goal is never reached: it is not even a reachable state.
+  const std::string stuck = corridor_with("outcome 0.8 { add at(N); del at(C); }\n  outcome 0.2 { }", "outcome 1 { }");
+  const domain::ReachabilityReport bad = domain::analyse_reachability(compile_text(stuck).model);
+  CHECK(bad.states == 4);
+  CHECK(bad.goal_states == 0);
+  CHECK(bad.reach_goal == 0);
+  CHECK(bad.dead_ends.size() == 4);
 }

@@ -129,6 +129,9 @@ class Checker {
         const core::TypeId type = type_of(g.type);
         for (const ast::ConstantItem& item : g.items)
           for (const std::string& name : ast::expand(item)) {
+            if (name.size() > 1 && name[0] == '0' && name.find_first_not_of("0123456789") == std::string::npos)
+              fail(item.location, "integer constant '" + name + "' has a leading zero (Prolog would read it as " +
+                                      std::to_string(std::stoll(name)) + ")");
             claim_name({name, item.location}, "constant");
             d_.vocabulary->add_constant(name, type);
           }

@@ -187,10 +187,13 @@ class Compiler {
       const SourceText pre = a.precondition ? *a.precondition : SourceText{"true", a.location};
       std::string head_args = join(a.parameters, ", ");
       if (a.outcome_generator) {
-        SourceText body{"(" + pre.text + "\n), (" + a.outcome_generator->text + "\n)", pre.start};
-        add_clause("'$rmdp_gen_" + std::to_string(k) + "'(" + head_args + (head_args.empty() ? "" : ", ") + "Prob, Add, Del)",
+        // findall keeps repeated solutions (the state query's results are a set): each solution is
+        // one outcome, and equal outcomes are merged by adding their probabilities.
+        SourceText body{"(" + pre.text + "\n), findall(o(Prob, Add, Del), (" + a.outcome_generator->text + "\n), Outcomes)",
+                        pre.start};
+        add_clause("'$rmdp_gen_" + std::to_string(k) + "'(" + head_args + (head_args.empty() ? "" : ", ") + "Outcomes)",
                    join(guards, ", "), body);
-        derived_goals_.push_back("$rmdp_gen_" + std::to_string(k) + "/" + std::to_string(a.parameters.size() + 3));
+        derived_goals_.push_back("$rmdp_gen_" + std::to_string(k) + "/" + std::to_string(a.parameters.size() + 1));
       } else {
         std::vector<const AtomTemplate*> effects;
         for (const OutcomeSchema& o : a.outcomes) {
@@ -214,8 +217,9 @@ class Compiler {
     }
 
     const std::string facts = facts_text();
-    std::vector<kb::Source> sources;
-    sources.push_back({facts, "<" + d_.name + ": types, facts and parameters>", 1});
+    const std::string facts_name = "<" + d_.name + ": types, facts and parameters>";
+    std::vector<kb::Source> sources;  // views: the texts and names above and in d_ outlive the consult
+    sources.push_back({facts, facts_name, 1});
     for (const SourceText& s : d_.knowledge_base) sources.push_back({s.text, s.start.file, static_cast<int>(s.start.line)});
     for (const auto& [text, start] : generated_) sources.push_back({text, start.file, static_cast<int>(start.line)});
     engine_.consult(module_, sources, limits_);
@@ -461,10 +465,17 @@ class Compiler {
       const ActionSchema& a = d_.actions[k];
       const std::size_t m = a.parameters.size();
       const std::string name = action_name(k, params);
+      if (rows.size() > 1)
+        throw DomainError(a.location, "the precondition of " + name + " has several solutions that compute different outcomes in state " +
+                                          describe(fluents) + ": the outcomes must be determined by the action");
       const AtomId action = actions_->id({a.predicate, params});
+      const kb::Value& outcomes = rows.front()->args()[m];
+      if (outcomes.kind() != kb::Value::Kind::list || outcomes.args().empty())
+        throw DomainError(a.outcome_generator->start, "the outcomes of " + name + " have no solution in state " + describe(fluents) +
+                                                          " although its precondition holds");
       double total = 0.0;
-      for (const kb::Value* row : rows) {
-        const kb::Value& prob = row->args()[m];
+      for (const kb::Value& o : outcomes.args()) {
+        const kb::Value& prob = o.args()[0];
         double p = 0.0;
         if (prob.kind() == kb::Value::Kind::integer) p = static_cast<double>(prob.as_integer());
         else if (prob.kind() == kb::Value::Kind::floating) p = prob.as_floating();
@@ -472,7 +483,7 @@ class Compiler {
         if (!(p >= 0.0 && p <= 1.0))
           throw DomainError(a.outcome_generator->start, "the outcomes of " + name + " have probability " + prob.to_string() + ", not in [0, 1]");
         total += p;
-        add_transition(s, action, apply(fluents, effect_atoms(row->args()[m + 1], a, name), effect_atoms(row->args()[m + 2], a, name)), p);
+        add_transition(s, action, apply(fluents, effect_atoms(o.args()[1], a, name), effect_atoms(o.args()[2], a, name)), p);
       }
       if (std::abs(total - 1.0) > 1e-9)
         throw DomainError(a.outcome_generator->start, "the outcome probabilities of " + name + " sum to " + std::to_string(total) +

@@ -154,3 +154,14 @@ TEST_CASE("the reachability report finds dead ends", "[compiler][reachability]")
   CHECK(bad.reach_goal == 0);
   CHECK(bad.dead_ends.size() == 4);
 }
+
+TEST_CASE("repeated computed outcomes add up", "[compiler]") {
+  const std::string repeated = corridor_with(
+      "action left {\n  pre {| at(C), next(N, C) |}\n  outcome 1 { add at(N); del at(C); }\n}",
+      "action left {\n  pre {| at(C), next(N, C) |}\n  outcomes {| member(Prob, [0.5, 0.5]), Add = [], Del = [] |}\n}");
+  const core::TabularRmdp m = compile_text(repeated).model;
+  const core::ActionId left = m.action_name(0) == "left" ? 0 : 1;
+  const auto out = m.outcomes(m.pair_index(1, left));
+  REQUIRE(out.size() == 1);  // two solutions, one self-loop of probability 1
+  CHECK(out[0].probability == Approx(1.0));
+}

@@ -46,7 +46,8 @@ struct CompiledTask {
 /// b0 through the embedded Prolog engine: each state's fluents are asserted, its derived atoms,
 /// allowed actions, outcomes, reward, goal test and constraint violations are read back in one
 /// query, and identical outcomes are merged. Prolog is used only here, never while learning.
-/// Throws DomainError (unknown task parameter, outcome probabilities not summing to 1, a violated
+/// Throws rmdp::Error naming the flag for a bad task assignment (unknown parameter, a value that is
+/// not a constant of its type); DomainError (outcome probabilities not summing to 1, a violated
 /// constraint with the state, an ill-typed computed atom, an empty state space) or kb::Error
 /// (Prolog syntax, sandbox, time or stack limit), each naming file and line.
 CompiledTask compile(const Domain& domain, const TaskAssignment& task = {}, const CompileOptions& options = {});

@@ -1,0 +1,4 @@
+# The shipped domains (domains/*.rmdp with kb/*.pl) compiled and checked against C++ references.
+rmdp_add_test(test_domains
+  SOURCES test_domains.cpp
+  DEPENDS rmdp::domain rmdp::eval rmdp::learn)

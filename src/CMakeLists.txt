@@ -43,3 +43,5 @@ target_compile_definitions(rmdp_kb PRIVATE RMDP_SWIPL_EXECUTABLE="${SWIPL_EXECUT
 rmdp_add_library(domain
   SOURCES domain/checker.cpp domain/compiler.cpp domain/reachability.cpp
   DEPENDS rmdp::core rmdp::dsl rmdp::kb)
+
+add_subdirectory(cli)

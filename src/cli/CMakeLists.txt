@@ -1,0 +1,16 @@
+# The `rmdp` command line. Included from src/CMakeLists.txt with add_subdirectory(cli).
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# The parts of the program that need neither the DSL nor Prolog (JSON export, atomic file writes),
+# as an internal library so that tests/cli can unit-test them. Not installed, not exported.
+add_library(rmdp_cli_support STATIC model_json.cpp atomic_file.cpp)
+target_include_directories(rmdp_cli_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(rmdp_cli_support PUBLIC rmdp::core nlohmann_json::nlohmann_json
+  PRIVATE rmdp_warnings rmdp_sanitizers)
+
+rmdp_add_executable(rmdp
+  SOURCES main.cpp task_options.cpp report_error.cpp check_command.cpp compile_command.cpp
+  DEPENDS rmdp_cli_support rmdp::domain CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(rmdp PRIVATE RMDP_VERSION="${PROJECT_VERSION}")
+install(TARGETS rmdp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,43 @@
+// The `rmdp` program: one CLI11 subcommand per task, each in its own <name>_command.cpp.
+
+#include <iostream>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "report_error.hpp"
+
+#ifndef RMDP_VERSION
+#error "RMDP_VERSION must be defined (the project version, from CMake)"
+#endif
+
+int main(int argc, char** argv) {
+  using namespace rmdp::cli;
+  try {
+    CLI::App app{"rmdp: reinforcement learning over relational MDPs", "rmdp"};
+    app.set_version_flag("--version", "rmdp " RMDP_VERSION, "Print the version and exit");
+    app.require_subcommand(1);
+    app.footer("Run `rmdp COMMAND --help` for the options of a command. See docs/cli.md.");
+
+    const std::vector<Command> commands{
+        add_check_command(app),
+        add_compile_command(app),
+    };
+
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      // --help and --version exit 0 (printed to stdout); usage errors exit 2 (stderr).
+      return app.exit(e) == 0 ? exit_ok : exit_usage;
+    }
+    for (const Command& command : commands) {
+      if (command.app->parsed()) return command.run();
+    }
+    std::cerr << "rmdp: error: no command given\n";  // unreachable: require_subcommand(1)
+    return exit_usage;
+  } catch (...) {
+    report_current_exception(std::cerr);
+    return exit_error;
+  }
+}

@@ -1,0 +1,45 @@
+#include "report_error.hpp"
+
+#include <ostream>
+#include <string>
+#include <string_view>
+
+#include "rmdp/core/error.hpp"
+#include "rmdp/domain/domain.hpp"
+#include "rmdp/dsl/parser.hpp"
+#include "rmdp/kb/engine.hpp"
+
+namespace rmdp::cli {
+namespace {
+
+void print(std::ostream& err, std::string_view prefix, std::string_view message) {
+  err << prefix << message;
+  if (message.empty() || message.back() != '\n') err << '\n';
+  err.flush();
+}
+
+bool starts_with_severity(std::string_view message) {
+  return message.starts_with("error: ") || message.starts_with("warning: ");
+}
+
+}  // namespace
+
+void report_current_exception(std::ostream& err) {
+  try {
+    throw;
+  } catch (const domain::DomainError& e) {
+    print(err, "", e.what());  // FILE:LINE:COL: error: ... with the source line and a caret
+  } catch (const dsl::SyntaxError& e) {
+    print(err, "", e.what());
+  } catch (const kb::Error& e) {
+    // One diagnostic per line, located when Prolog knew where; "error: ..." otherwise.
+    const std::string_view message = e.what();
+    print(err, starts_with_severity(message) ? "rmdp: " : "", message);
+  } catch (const std::exception& e) {
+    print(err, "rmdp: error: ", e.what());
+  } catch (...) {
+    print(err, "rmdp: error: ", "unknown exception");
+  }
+}
+
+}  // namespace rmdp::cli

@@ -1,0 +1,12 @@
+#pragma once
+
+#include <exception>
+#include <iosfwd>
+
+namespace rmdp::cli {
+
+/// Prints the exception in flight (call inside a catch block) to `err`: library errors that carry
+/// their location (`FILE:LINE:COL: error: ...`) verbatim, anything else as `rmdp: error: WHAT`.
+void report_current_exception(std::ostream& err);
+
+}  // namespace rmdp::cli

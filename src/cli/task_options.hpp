@@ -1,0 +1,37 @@
+#pragma once
+// Options shared by the subcommands that compile a task: FILE, --task name=value (repeatable),
+// --time-limit SECONDS; and the load + compile step they all start with.
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "rmdp/domain/compiler.hpp"
+#include "rmdp/domain/domain.hpp"
+
+namespace rmdp::cli {
+
+struct TaskOptions {
+  std::string file;
+  std::vector<std::string> task;  ///< "name=value", in command-line order
+  double time_limit_seconds = 5.0;
+};
+
+/// Adds FILE (positional, required), --task and --time-limit to `command`, bound to `options`.
+/// A --task value without '=' is a usage error (exit 2), reported by CLI11.
+void add_task_options(CLI::App& command, TaskOptions& options);
+
+/// A checked domain and its compiled task, with the time each step took.
+struct LoadedTask {
+  domain::Domain domain;
+  domain::CompiledTask task;
+  double load_seconds = 0.0;     ///< parse + check
+  double compile_seconds = 0.0;  ///< compile (breadth-first search through Prolog)
+};
+
+/// load_domain(options.file) then compile(domain, --task assignments, --time-limit).
+/// Throws whatever the library throws (rmdp::Error and subclasses).
+LoadedTask load_and_compile(const TaskOptions& options);
+
+}  // namespace rmdp::cli

@@ -1,0 +1,85 @@
+# Tests of the `rmdp` program. Included from tests/CMakeLists.txt with add_subdirectory(cli).
+
+find_package(nlohmann_json 3 REQUIRED)
+
+# Unit tests of the parts of the program that need no domain library: JSON export, atomic writes.
+rmdp_add_test(test_cli
+  SOURCES test_model_json.cpp test_atomic_file.cpp
+  DEPENDS rmdp_cli_support nlohmann_json::nlohmann_json)
+
+# End-to-end tests: run_cli.cmake runs the program once in a fresh folder and checks exit code,
+# output and files. rmdp_cli_test(<name> EXIT <code> ARGS <arg>... [CHECKS <-Dvar=value>...])
+set(RMDP_CLI_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
+function(rmdp_cli_test name)
+  cmake_parse_arguments(ARG "" "EXIT" "ARGS;CHECKS" ${ARGN})
+  list(JOIN ARG_ARGS "|" joined)
+  add_test(NAME cli.${name}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/${name}"
+      "-DARGS=${joined}" "-DEXPECT_EXIT=${ARG_EXIT}" ${ARG_CHECKS}
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake")
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 120 LABELS cli)
+endfunction()
+
+# --help and --version.
+rmdp_cli_test(help EXIT 0 ARGS --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp" "-DSTDOUT_1=\n  check +Load" "-DSTDOUT_2=\n  compile +Compile")
+rmdp_cli_test(version EXIT 0 ARGS --version CHECKS "-DSTDOUT_0=^rmdp ${PROJECT_VERSION}\n$")
+rmdp_cli_test(check_help EXIT 0 ARGS check --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp check" "-DSTDOUT_1=FILE" "-DSTDOUT_2=--task NAME=VALUE"
+         "-DSTDOUT_3=--time-limit SECONDS")
+rmdp_cli_test(compile_help EXIT 0 ARGS compile --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp compile" "-DSTDOUT_1=--export MODEL.json" "-DSTDOUT_2=--task NAME=VALUE")
+
+# Usage errors exit 2 with CLI11's message.
+rmdp_cli_test(no_command EXIT 2 ARGS "" CHECKS "-DSTDERR_0=subcommand")
+rmdp_cli_test(unknown_command EXIT 2 ARGS frobnicate)
+rmdp_cli_test(bad_flag EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --no-such-flag
+  CHECKS "-DSTDERR_0=--no-such-flag")
+rmdp_cli_test(bad_time_limit EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --time-limit -1
+  CHECKS "-DSTDERR_0=--time-limit")
+rmdp_cli_test(task_without_equals EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target
+  CHECKS "-DSTDERR_0=--task" "-DSTDERR_1=target")
+rmdp_cli_test(check_without_file EXIT 2 ARGS check CHECKS "-DSTDERR_0=FILE")
+rmdp_cli_test(compile_without_export EXIT 2 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp
+  CHECKS "-DSTDERR_0=--export")
+
+# rmdp check.
+rmdp_cli_test(check EXIT 0 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp
+  CHECKS "-DSTDOUT_0=^domain +corridor " "-DSTDOUT_1=\ntask parameters +target=c3 \\(default\\)\n"
+         "-DSTDOUT_2=\ntypes +1\n" "-DSTDOUT_3=\nconstants +3\n"
+         "-DSTDOUT_4=\nstate predicates +1 \\(1 fluent, 0 derived; 1 observed\\)\n"
+         "-DSTDOUT_5=\nstatic predicates +1 \\(4 facts\\)\n" "-DSTDOUT_6=\naction predicates +1 \\(1 schema\\)\n"
+         "-DSTDOUT_7=\nreachable states +3\nground actions +3\n\\(s,a\\) pairs +3\ntransitions +6\ngoal states +1\n"
+         "-DSTDOUT_8=\nconstraints +1 constraint, 3 checks \\(states x constraints\\): ok\ntime +[0-9.]+ s"
+         "-DSTDOUT_9=\nok\n$")
+rmdp_cli_test(check_task EXIT 0
+  ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target=c1 --task target=c2 --time-limit 2.5
+  CHECKS "-DSTDOUT_0=\ntask parameters +target=c2 \\(--task\\)\n" "-DSTDOUT_1=\nreachable states +2\n"
+         "-DSTDOUT_2=\ngoal states +1\n")
+
+# Errors exit 1 with the library's message.
+rmdp_cli_test(missing_file EXIT 1 ARGS check no-such-domain.rmdp
+  CHECKS "-DSTDERR_0=^rmdp: error: .*no-such-domain\\.rmdp")
+rmdp_cli_test(unknown_parameter EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task no_such_parameter=c1
+  CHECKS "-DSTDERR_0=no_such_parameter" "-DSTDERR_1=error: ")
+rmdp_cli_test(syntax_error EXIT 1 ARGS check ${RMDP_CLI_DATA}/syntax_error.rmdp
+  CHECKS "-DSTDERR_0=^[^\n]*syntax_error\\.rmdp:3:[0-9]+: error: expected ")
+rmdp_cli_test(unknown_type EXIT 1 ARGS check ${RMDP_CLI_DATA}/unknown_type.rmdp
+  CHECKS "-DSTDERR_0=^[^\n]*unknown_type\\.rmdp:[0-9]+:[0-9]+: error: [^\n]*room")
+
+# rmdp compile --export.
+rmdp_cli_test(compile EXIT 0 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --export model.json
+  CHECKS -DJSON_FILE=model.json -DJSON_STATES=3 -DJSON_ACTIONS=3 -DJSON_PAIRS=3 -DJSON_OUTCOMES=6
+         -DJSON_GOALS=1 -DJSON_INITIAL=1 "-DSTDOUT_0=^wrote model\\.json: ")
+rmdp_cli_test(compile_task EXIT 0
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --task target=c2 --export model.json
+  CHECKS -DJSON_FILE=model.json -DJSON_STATES=2 -DJSON_PAIRS=1 -DJSON_OUTCOMES=2 -DJSON_GOALS=1)
+rmdp_cli_test(export_into_missing_directory EXIT 1
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --export no-such-dir/model.json
+  CHECKS -DNO_FILE=no-such-dir/model.json "-DSTDERR_0=^rmdp: error: cannot write \"no-such-dir/model\\.json\": ")
+rmdp_cli_test(export_onto_directory EXIT 1
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --export existing-dir
+  CHECKS -DMKDIR=existing-dir "-DSTDERR_0=^rmdp: error: cannot write \"existing-dir\": ")
+rmdp_cli_test(compile_error_writes_nothing EXIT 1
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --task no_such_parameter=c1 --export model.json
+  CHECKS -DNO_FILE=model.json)

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# The full test run (the README's test command, and what CI runs through .ci/run).
+#
+#   1. installs the Debian packages of scripts/packages.txt that are missing (apt-get, as root or via sudo);
+#   2. build/test: RelWithDebInfo with -DRMDP_WARNINGS_AS_ERRORS=ON, then ctest (includes the
+#      package consumer test: cmake --install + find_package(rmdp) from a separate project);
+#   3. build/asan: RelWithDebInfo with -DRMDP_SANITIZE=ON (AddressSanitizer + UBSan; warnings are not
+#      errors there), then ctest with halt_on_error, detect_leaks (when LSan works) and stack traces.
+#
+# Idempotent: existing build folders are reused (incremental builds). Exits non-zero on any failure.
+# Environment: RMDP_BUILD_ROOT (default <repo>/build) moves both build folders elsewhere;
+# CTEST_PARALLEL (default 2) sets ctest -j.
+set -euo pipefail
+
+# shellcheck source=scripts/lib.sh
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lib.sh"
+cd "${RMDP_ROOT}"
+
+build_root="${RMDP_BUILD_ROOT:-${RMDP_ROOT}/build}"
+test_dir="${build_root}/test"
+asan_dir="${build_root}/asan"
+ctest_jobs="${CTEST_PARALLEL:-2}"
+
+start_all=${SECONDS}
+step="start"
+summary=()
+on_exit() {
+  local rc=$?
+  if ((rc == 0)); then
+    printf 'test.sh: PASSED in %ss: %s\n' "$((SECONDS - start_all))" "${summary[*]}"
+  else
+    printf 'test.sh: FAILED (exit %s) during: %s [done before: %s]\n' "${rc}" "${step}" "${summary[*]:-nothing}"
+  fi
+}
+trap on_exit EXIT
+
+# run_ctest <build dir> <label>: runs the folder's tests; records "<label>: N tests passed".
+run_ctest() {
+  local dir="$1" label="$2" log
+  log="${dir}/ctest-output.log"
+  (cd "${dir}" && ctest --output-on-failure --no-tests=error -j"${ctest_jobs}") 2>&1 | tee "${log}"
+  local count
+  count="$(sed -n 's/.*tests passed, 0 tests failed out of \([0-9]*\).*/\1/p' "${log}" | tail -n1)"
+  summary+=("${label} ${count:-?} tests passed;")
+}
+
+# Does LeakSanitizer work here? It cannot run under ptrace (gdb, strace, some sandboxes): then
+# detect_leaks=1 would make every test fail, so it is switched off with a warning.
+lsan_works() {
+  local dir="$1/lsan-probe"
+  mkdir -p "${dir}"
+  printf '#include <cstdio>\nint main() { volatile int* p = new int[4]; p[0] = 1; p = nullptr; std::puts("x"); return 0; }\n' \
+    >"${dir}/leak.cpp"
+  "${CXX:-c++}" -fsanitize=address -g "${dir}/leak.cpp" -o "${dir}/leak" >/dev/null 2>&1 || return 1
+  local out
+  out="$(ASAN_OPTIONS=detect_leaks=1 "${dir}/leak" 2>&1 || true)"
+  [[ "${out}" == *"LeakSanitizer: detected memory leaks"* ]]
+}
+
+step="installing missing packages"
+rmdp_ensure_packages
+
+step="building ${test_dir} (RelWithDebInfo, warnings as errors)"
+t0=${SECONDS}
+rmdp_configure_build "${test_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRMDP_WARNINGS_AS_ERRORS=ON \
+  -DRMDP_SANITIZE=OFF -DRMDP_BUILD_TESTS=ON -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=ON
+summary+=("${test_dir#"${RMDP_ROOT}/"} built in $((SECONDS - t0))s,")
+step="ctest in ${test_dir}"
+run_ctest "${test_dir}" "${test_dir#"${RMDP_ROOT}/"}"
+
+step="building ${asan_dir} (RelWithDebInfo, ASan+UBSan)"
+t0=${SECONDS}
+# No -Werror here: sanitizer instrumentation makes GCC report false positives (notably
+# -Wmaybe-uninitialized inside std::regex/std::function), and GCC's manual advises against combining
+# -Werror with sanitizers. build/test is the warnings gate.
+rmdp_configure_build "${asan_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRMDP_WARNINGS_AS_ERRORS=OFF \
+  -DRMDP_SANITIZE=ON -DRMDP_BUILD_TESTS=ON -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=ON
+summary+=("${asan_dir#"${RMDP_ROOT}/"} built in $((SECONDS - t0))s,")
+
+step="ctest in ${asan_dir}"
+detect_leaks=0
+if lsan_works "${asan_dir}"; then
+  detect_leaks=1
+else
+  rmdp_log "warning: LeakSanitizer does not work here (ptrace?): running with detect_leaks=0"
+fi
+export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=${detect_leaks}:print_stacktrace=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+run_ctest "${asan_dir}" "${asan_dir#"${RMDP_ROOT}/"} (detect_leaks=${detect_leaks})"
+step="done"

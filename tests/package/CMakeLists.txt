@@ -1,0 +1,17 @@
+# Package consumer test: installs this build into a prefix inside the build folder, then builds and
+# runs a separate project (consumer/) that uses it through find_package(rmdp 0.1 CONFIG REQUIRED).
+# Skipped in sanitizer builds (the installed libraries would need the sanitizer runtime).
+if(NOT RMDP_SANITIZE)
+  add_test(NAME package.consumer
+    COMMAND "${CMAKE_COMMAND}"
+      "-DRMDP_BUILD_DIR=${PROJECT_BINARY_DIR}"
+      "-DRMDP_CONFIG=$<CONFIG>"
+      "-DRMDP_VERSION=${PROJECT_VERSION}"
+      "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-test"
+      "-DCONSUMER_GENERATOR=${CMAKE_GENERATOR}"
+      "-DCONSUMER_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_consumer_test.cmake")
+  # Judged by the exit code: the script stops with FATAL_ERROR (exit 1) on any failure.
+  set_tests_properties(package.consumer PROPERTIES TIMEOUT 600 LABELS package)
+endif()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <unordered_map>
 
@@ -24,6 +25,13 @@ std::string number(double x) {
 TabularRmdp::TabularRmdp(TabularRmdpData data) : data_(std::move(data)) {
   validate();
   goal_.assign(data_.goal.begin(), data_.goal.end());
+  constexpr std::size_t max_table = std::size_t{1} << 22;  // 16 MiB of uint32
+  if (num_states() * num_actions() <= max_table && num_pairs() < std::numeric_limits<std::uint32_t>::max()) {
+    pair_table_.assign(num_states() * num_actions(), static_cast<std::uint32_t>(num_pairs()));
+    for (StateId s = 0; s < num_states(); ++s)
+      for (std::size_t p = data_.pair_offset[s]; p < data_.pair_offset[s + 1]; ++p)
+        pair_table_[s * num_actions() + data_.pair_action[p]] = static_cast<std::uint32_t>(p);
+  }
   const bool per_transition = !data_.outcome_reward.empty();
   outcomes_.reserve(data_.outcome_state.size());
   for (std::size_t p = 0; p < num_pairs(); ++p)

@@ -77,6 +77,7 @@ class TabularRmdp {
   /// Pair index of (s, a), or num_pairs() when a is not allowed in s. Branch-free count of the
   /// allowed actions below a (A^s is increasing and short), inline for the environment's step.
   std::size_t pair_index(StateId s, ActionId a) const {
+    if (!pair_table_.empty()) return a < num_actions() ? pair_table_[s * num_actions() + a] : num_pairs();
     const auto allowed = allowed_actions(s);
     std::size_t k = 0;
     for (const ActionId b : allowed) k += b < a;
@@ -114,6 +115,9 @@ class TabularRmdp {
   TabularRmdpData data_;
   std::vector<Outcome> outcomes_;  // outcome_* interleaved, with the total reward of each transition
   std::vector<std::uint8_t> goal_;  // data_.goal as bytes: tested on every environment step
+  // Dense (s, a) -> pair index (num_pairs() when not allowed) when |S| x |A| is small enough, so
+  // that an environment step finds its row in O(1); empty otherwise (then: search A^s).
+  std::vector<std::uint32_t> pair_table_;
 };
 
 /// Builds a TabularRmdp incrementally: states, actions, then transitions in any order. A^s is the

@@ -12,9 +12,18 @@ rmdp_add_executable(rmdp_compile_bench
   SOURCES compile_bench.cpp
   DEPENDS rmdp::domain CLI11::CLI11)
 
+# Abstraction speed: 10^5 states abstracted under 2 s; verification of the shipped domains under 5 s.
+rmdp_add_executable(rmdp_abstraction_bench
+  SOURCES abstraction_bench.cpp
+  DEPENDS rmdp::abstraction rmdp::domain CLI11::CLI11)
+target_compile_definitions(rmdp_abstraction_bench PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # Smoke runs: the benchmarks keep working (these assert nothing about speed).
 if(RMDP_BUILD_TESTS)
   add_test(NAME bench.sarsa_smoke COMMAND rmdp_sarsa_bench --episodes 5 --runs 1 --warmup 0)
   add_test(NAME bench.compile_smoke COMMAND rmdp_compile_bench --small 5 --large 10 --repetitions 1)
-  set_tests_properties(bench.sarsa_smoke bench.compile_smoke PROPERTIES TIMEOUT 120 LABELS bench)
+  add_test(NAME bench.abstraction_smoke
+    COMMAND rmdp_abstraction_bench --grid 10 --synthetic 200 --synthetic-plain 100 --repetitions 1)
+  set_tests_properties(bench.sarsa_smoke bench.compile_smoke bench.abstraction_smoke
+    PROPERTIES TIMEOUT 120 LABELS bench)
 endif()

@@ -13,29 +13,10 @@
 
 #include "rmdp/domain/compiler.hpp"
 #include "rmdp/dsl/parser.hpp"
+#include "generated_domain.hpp"
 
 namespace {
 
-std::string generated_domain(int width) {
-  std::ostringstream d;
-  d << "domain grid" << width << ";\n"
-    << "type coord;\nconstants { 1.." << width << " : coord; }\n"
-    << "fluent x(coord), y(coord);\nderived diagonal;\nstatic succ(coord, coord);\n"
-    << "facts {";
-  for (int i = 1; i < width; ++i) d << " succ(" << i << ", " << i + 1 << ");";
-  d << " }\n"
-    << "kb {|\ndiagonal :- x(I), y(I).\n|}\n"
-    << "constraint one_x {| x(A), x(B), A \\== B |}\n"
-    << "action east { pre {| x(I), succ(I, J) |} outcome 0.9 { add x(J); del x(I); } outcome 0.1 { } }\n"
-    << "action west { pre {| x(I), succ(J, I) |} outcome 0.9 { add x(J); del x(I); } outcome 0.1 { } }\n"
-    << "action north { pre {| y(I), succ(I, J) |} outcome 0.9 { add y(J); del y(I); } outcome 0.1 { } }\n"
-    << "action south { pre {| y(I), succ(J, I) |} outcome 0.9 { add y(J); del y(I); } outcome 0.1 { } }\n"
-    << "reward 1 when {| x(" << width << "), y(" << width << ") |};\n"
-    << "goal {| x(" << width << "), y(" << width << ") |};\n"
-    << "initial uniform { x(1), y(J) } where {| coord(J) |};\n"
-    << "discount 0.95;\nhorizon 500;\n";
-  return d.str();
-}
 
 struct Figure {
   std::size_t states;
@@ -43,7 +24,7 @@ struct Figure {
 };
 
 Figure measure(int width, int repetitions) {
-  const std::string text = generated_domain(width);
+  const std::string text = rmdp::bench::generated_domain(width);
   const rmdp::domain::Domain domain = rmdp::domain::check(rmdp::dsl::parse_text(text, "generated.rmdp"));
   Figure best{0, 1e300};
   for (int r = 0; r < repetitions; ++r) {

@@ -45,3 +45,8 @@ rmdp_add_library(domain
   DEPENDS rmdp::core rmdp::dsl rmdp::kb)
 
 add_subdirectory(cli)
+
+rmdp_add_library(abstraction
+  SOURCES abstraction/settings.cpp abstraction/abstract_state.cpp abstraction/canonical.cpp
+          abstraction/abstraction.cpp abstraction/verification.cpp
+  DEPENDS rmdp::core)

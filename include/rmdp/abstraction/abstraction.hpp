@@ -1,0 +1,153 @@
+#pragma once
+// The compiled abstraction of a task (issue 4, sections 1, 2, 4, 5): S_ab, A_ab, the maps
+// s -> sigma and a -> alpha as flat arrays, A_alpha ∩ A^s in CSR form, and grounding().
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rmdp/abstraction/abstract_state.hpp"
+#include "rmdp/abstraction/settings.hpp"
+#include "rmdp/core/ids.hpp"
+#include "rmdp/core/random.hpp"
+#include "rmdp/core/tabular_rmdp.hpp"
+
+namespace rmdp::abstraction {
+
+/// Which case of the grounding rule of Sections 3.2 and 5.1 produced a ground action.
+enum class GroundingCase {
+  instantiated,  ///< drawn uniformly from A_alpha ∩ A^s
+  fallback,      ///< A_alpha ∩ A^s was empty: drawn uniformly from A^s
+};
+
+/// a = grounding(alpha, s) and how it was obtained.
+struct Grounding {
+  core::ActionId action = 0;
+  GroundingCase kind = GroundingCase::instantiated;
+  bool fallback() const { return kind == GroundingCase::fallback; }
+};
+
+/// What building the abstraction did.
+struct AbstractionStatistics {
+  double seconds = 0.0;             ///< wall time of the constructor
+  std::size_t distinct_patterns = 0;  ///< abstracted descriptions canonicalised (the rest hit a cache)
+  std::size_t max_search_leaves = 0;  ///< largest symmetry search of one canonical labelling
+};
+
+/// The abstraction of a compiled RMDP (Section 3): every ground state s is mapped to its abstract
+/// state sigma (the canonical form of its abstracted observed description, or of that
+/// description's core under Semantics::core), every ground action a to its abstract action alpha
+/// (its predicate with fresh variables for the arguments of abstracted types).
+///
+/// Ids: abstract states and actions are numbered in the (bytewise) order of their printed names, so
+/// that two tasks with the same S_ab (A_ab) number them alike; transfer should still match them by
+/// name. Everything a learner touches is a flat array or a CSR slice.
+///
+/// The abstraction keeps a reference to the model, which must outlive it.
+class Abstraction {
+ public:
+  /// `observed`: per PredicateId, the compiled task's mask (CompiledTask::observed); empty means
+  /// every state predicate is observed. Throws AbstractionError on bad settings (see resolve()).
+  explicit Abstraction(const core::TabularRmdp& model, const std::vector<bool>& observed = {},
+                       const AbstractionSettings& settings = {});
+  Abstraction(core::TabularRmdp&&, const std::vector<bool>& = {}, const AbstractionSettings& = {}) = delete;
+
+  const core::TabularRmdp& model() const { return *model_; }
+  const core::Vocabulary& vocabulary() const { return model_->vocabulary(); }
+  const AbstractionSettings& settings() const { return settings_; }
+  const DescriptionView& view() const { return view_; }
+  const AbstractionStatistics& statistics() const { return statistics_; }
+
+  std::size_t num_states() const { return sigma_of_.size(); }          ///< |S|
+  std::size_t num_actions() const { return alpha_of_.size(); }         ///< |A|
+  std::size_t num_abstract_states() const { return sigmas_.size(); }   ///< |S_ab|
+  std::size_t num_abstract_actions() const { return alphas_.size(); }  ///< |A_ab|
+
+  /// sigma with s in S_sigma.
+  AbstractStateId sigma_of(core::StateId s) const { return sigma_of_[s]; }
+  std::span<const AbstractStateId> state_map() const { return sigma_of_; }
+  /// alpha with a in A_alpha.
+  AbstractActionId alpha_of(core::ActionId a) const { return alpha_of_[a]; }
+  std::span<const AbstractActionId> action_map() const { return alpha_of_; }
+
+  /// S_sigma, increasing.
+  std::span<const core::StateId> members(AbstractStateId sigma) const {
+    return {member_.data() + member_offset_[sigma], member_offset_[sigma + 1] - member_offset_[sigma]};
+  }
+  /// A_alpha, increasing.
+  std::span<const core::ActionId> ground_actions(AbstractActionId alpha) const {
+    return {alpha_member_.data() + alpha_member_offset_[alpha], alpha_member_offset_[alpha + 1] - alpha_member_offset_[alpha]};
+  }
+  const AbstractState& state(AbstractStateId sigma) const { return sigmas_.at(sigma); }
+  const AbstractAction& action(AbstractActionId alpha) const { return alphas_.at(alpha); }
+  /// `inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ nearGoal`
+  const std::string& state_name(AbstractStateId sigma) const { return sigma_names_.at(sigma); }
+  /// `goToDoorAppGoal(X)`
+  const std::string& action_name(AbstractActionId alpha) const { return alpha_names_.at(alpha); }
+  /// The sigma printed as `name` (exactly), if any.
+  std::optional<AbstractStateId> find_state(std::string_view name) const;
+  std::optional<AbstractActionId> find_action(std::string_view name) const;
+
+  /// {alpha : A_alpha ∩ A^s non-empty}, increasing, with A^s as the model stores it.
+  std::span<const AbstractActionId> instantiable_actions(core::StateId s) const {
+    return {entry_alpha_.data() + entry_offset_[s], entry_offset_[s + 1] - entry_offset_[s]};
+  }
+  /// A_alpha ∩ A^s, increasing; empty when alpha cannot be instantiated in s.
+  std::span<const core::ActionId> allowed_ground_actions(core::StateId s, AbstractActionId alpha) const {
+    for (std::size_t e = entry_offset_[s]; e < entry_offset_[s + 1]; ++e)
+      if (entry_alpha_[e] == alpha)
+        return {grouped_action_.data() + entry_begin_[e], entry_begin_[e + 1] - entry_begin_[e]};
+    return {};
+  }
+  /// The abstract actions of sigma: those instantiable in at least one non-goal member of S_sigma
+  /// (the paper's per-sigma action set, Section 5.1), increasing. Empty when every member is a goal.
+  std::span<const AbstractActionId> abstract_actions(AbstractStateId sigma) const {
+    return {sigma_alpha_.data() + sigma_alpha_offset_[sigma], sigma_alpha_offset_[sigma + 1] - sigma_alpha_offset_[sigma]};
+  }
+  /// Mean of |abstract_actions(sigma)| over S_ab.
+  double mean_abstract_actions() const;
+
+  /// The description of s that is abstracted: its atoms of described predicates, increasing.
+  std::span<const core::AtomId> description(core::StateId s) const {
+    return {view_atom_.data() + view_offset_[s], view_offset_[s + 1] - view_offset_[s]};
+  }
+
+  /// grounding(alpha, s) of Section 3.2 with the rule of Section 5.1: uniform over A_alpha ∩ A^s,
+  /// or, when that is empty, uniform over A^s (reported as GroundingCase::fallback).
+  /// Draws: exactly one uniform_index over the chosen set. Throws std::invalid_argument when alpha
+  /// or s is out of range or A^s is empty.
+  Grounding grounding(AbstractActionId alpha, core::StateId s, Rng& rng) const;
+
+ private:
+  const core::TabularRmdp* model_;
+  AbstractionSettings settings_;
+  DescriptionView view_;
+  AbstractionStatistics statistics_;
+
+  std::vector<AbstractStateId> sigma_of_;
+  std::vector<AbstractActionId> alpha_of_;
+  std::vector<AbstractState> sigmas_;
+  std::vector<std::string> sigma_names_;
+  std::vector<AbstractAction> alphas_;
+  std::vector<std::string> alpha_names_;
+  std::vector<std::size_t> member_offset_;
+  std::vector<core::StateId> member_;
+  std::vector<std::size_t> alpha_member_offset_;
+  std::vector<core::ActionId> alpha_member_;
+  // Per state s: entries entry_offset_[s] .. entry_offset_[s+1], one per instantiable alpha, whose
+  // ground actions are grouped_action_[entry_begin_[e] .. entry_begin_[e+1]).
+  std::vector<std::size_t> entry_offset_;
+  std::vector<AbstractActionId> entry_alpha_;
+  std::vector<std::size_t> entry_begin_;
+  std::vector<core::ActionId> grouped_action_;
+  std::vector<std::size_t> sigma_alpha_offset_;
+  std::vector<AbstractActionId> sigma_alpha_;
+  std::vector<std::size_t> view_offset_;
+  std::vector<core::AtomId> view_atom_;
+};
+
+}  // namespace rmdp::abstraction

@@ -88,20 +88,7 @@ void normalise(Pattern& p) {
   for (std::size_t j = 0; j < n; ++j) {
     const std::uint32_t a = idx[j];
     if (j > 0 && p.predicate[a] == p.predicate[idx[j - 1]] && span_equal(p.atom(a), p.atom(idx[j - 1]))) continue;
-    args.clear();
-    for (std::uint32_t t : p.atom(a)) {
-      if (!is_var(t)) {
-        args.push_back(t);
-        continue;
-      }
-      std::uint32_t& r = remap[var_index(t)];
-      if (r == none) {
-        r = static_cast<std::uint32_t>(q.var_type.size());
-        q.var_type.push_back(p.var_type[var_index(t)]);
-      }
-      args.push_back(var_bit | r);
-    }
-    q.add_atom(p.predicate[a], args);
+    append_renamed(q, p, a, remap, none, args);
   }
   p = std::move(q);
 }
@@ -190,20 +177,7 @@ void Canonicalizer::canonicalize(const Pattern& in, Pattern& out, std::vector<st
   std::vector<std::uint32_t> name(k, none);
   std::vector<std::uint32_t> args;
   for (std::uint32_t a : order) {
-    args.clear();
-    for (std::uint32_t t : p_.atom(a)) {
-      if (!is_var(t)) {
-        args.push_back(t);
-        continue;
-      }
-      std::uint32_t& x = name[var_index(t)];
-      if (x == none) {
-        x = static_cast<std::uint32_t>(out.var_type.size());
-        out.var_type.push_back(p_.var_type[var_index(t)]);
-      }
-      args.push_back(var_bit | x);
-    }
-    out.add_atom(p_.predicate[a], args);
+    append_renamed(out, p_, a, name, none, args);
   }
   key = best_key_;
 }

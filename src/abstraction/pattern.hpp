@@ -20,6 +20,19 @@ inline bool is_var(std::uint32_t code) { return (code & var_bit) != 0; }
 inline std::uint32_t var_index(std::uint32_t code) { return code & ~var_bit; }
 
 /// A conjunction as flat arrays: atom i is predicate[i] applied to terms[begin[i] .. begin[i+1]).
+/// Hash of a canonical key (FNV-1a with a final mix per word).
+struct KeyHash {
+  std::size_t operator()(const std::vector<std::uint32_t>& key) const noexcept {
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (std::uint32_t x : key) {
+      h ^= x;
+      h *= 0x100000001b3ULL;
+      h ^= h >> 29;
+    }
+    return static_cast<std::size_t>(h);
+  }
+};
+
 struct Pattern {
   std::vector<core::PredicateId> predicate;
   std::vector<std::uint32_t> begin{0};
@@ -125,5 +138,25 @@ class Canonicalizer {
 /// true}; mask empty = all atoms. map[x] is a term code.
 bool find_homomorphism(const Pattern& from, const Pattern& to, const std::vector<bool>& to_mask,
                        std::vector<std::uint32_t>& map, const core::Vocabulary& vocabulary);
+
+/// Appends atom `atom` of `from` to `to`, renaming its variables in order of first appearance:
+/// `rename[v]` is v's new index (`unset` until seen; then a variable of `to` with v's type).
+inline void append_renamed(Pattern& to, const Pattern& from, std::uint32_t atom, std::vector<std::uint32_t>& rename,
+                           std::uint32_t unset, std::vector<std::uint32_t>& scratch) {
+  scratch.clear();
+  for (std::uint32_t t : from.atom(atom)) {
+    if (!is_var(t)) {
+      scratch.push_back(t);
+      continue;
+    }
+    std::uint32_t& r = rename[var_index(t)];
+    if (r == unset) {
+      r = static_cast<std::uint32_t>(to.var_type.size());
+      to.var_type.push_back(from.var_type[var_index(t)]);
+    }
+    scratch.push_back(var_bit | r);
+  }
+  to.add_atom(from.predicate[atom], scratch);
+}
 
 }  // namespace rmdp::abstraction::detail

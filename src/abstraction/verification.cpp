@@ -24,17 +24,7 @@ using detail::Pattern;
 using detail::var_bit;
 using detail::var_index;
 
-struct KeyHash {
-  std::size_t operator()(const std::vector<std::uint32_t>& key) const noexcept {
-    std::uint64_t h = 0xcbf29ce484222325ULL;
-    for (std::uint32_t x : key) {
-      h ^= x;
-      h *= 0x100000001b3ULL;
-      h ^= h >> 29;
-    }
-    return static_cast<std::size_t>(h);
-  }
-};
+using detail::KeyHash;
 template <class V>
 using KeyMap = std::unordered_map<std::vector<std::uint32_t>, V, KeyHash>;
 

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     const std::vector<Command> commands{
         add_check_command(app),
         add_compile_command(app),
+        add_abstract_command(app),
     };
 
     try {

@@ -83,3 +83,25 @@ rmdp_cli_test(export_onto_directory EXIT 1
 rmdp_cli_test(compile_error_writes_nothing EXIT 1
   ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --task no_such_parameter=c1 --export model.json
   CHECKS -DNO_FILE=model.json)
+
+# rmdp abstract (issue 4, section 6): on the shipped domains.
+set(RMDP_DOMAINS "${PROJECT_SOURCE_DIR}/domains")
+rmdp_cli_test(abstract_help EXIT 0 ARGS abstract --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp abstract" "-DSTDOUT_1=--semantics" "-DSTDOUT_2=--verify" "-DSTDOUT_3=--format")
+rmdp_cli_test(abstract_verify EXIT 0 ARGS abstract ${RMDP_DOMAINS}/blocksworld.rmdp --verify
+  CHECKS "-DSTDOUT_0=σ1 = " "-DSTDOUT_1=\\|S\\| = 73, \\|S_ab\\| = " "-DSTDOUT_2=partition: yes")
+rmdp_cli_test(abstract_injective EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --verify --substitution injective
+  CHECKS "-DSTDOUT_0=partition: yes")
+rmdp_cli_test(abstract_plain_overlap EXIT 1 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --verify
+  CHECKS "-DSTDERR_0=do not partition S")
+rmdp_cli_test(abstract_json EXIT 0 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --format json
+  CHECKS "-DSTDOUT_0=\"format\": \"rmdp-abstraction\"" "-DSTDOUT_1=\"state_map\"")
+rmdp_cli_test(abstract_dot EXIT 0 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --format dot
+  CHECKS "-DSTDOUT_0=^digraph G" "-DSTDOUT_1=label=\"σ1: ")
+rmdp_cli_test(abstract_unknown_type EXIT 1 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --abstract-types nosuch
+  CHECKS "-DSTDERR_0=--abstract-types: unknown type 'nosuch'")
+rmdp_cli_test(abstract_unknown_predicate EXIT 1 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --leave-out nope
+  CHECKS "-DSTDERR_0=--leave-out: unknown predicate 'nope'")
+rmdp_cli_test(abstract_bad_semantics EXIT 2 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --semantics foo
+  CHECKS "-DSTDERR_0=--semantics")

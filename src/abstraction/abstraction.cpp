@@ -37,6 +37,17 @@ void permute(std::vector<T>& items, const std::vector<std::uint32_t>& rank) {
 }
 
 // CSR of `of` (item -> group): members of each group in increasing item order.
+// Renumbers items in name order (so ids do not depend on discovery order), remapping `map` to the
+// new ids; returns the sorted names.
+template <class T, class Id>
+std::vector<std::string> renumber_by_name(std::vector<T>& items, std::vector<std::string> names, std::vector<Id>& map) {
+  const auto rank = order_by_name(names);
+  permute(items, rank);
+  permute(names, rank);
+  for (auto& id : map) id = rank[id];
+  return names;
+}
+
 template <class Id>
 void group(const std::vector<Id>& of, std::size_t groups, std::vector<std::size_t>& offset, std::vector<Id>& member) {
   offset.assign(groups + 1, 0);
@@ -149,13 +160,7 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
     raw_cache.emplace(key, at->second);
     sigma_of_[s] = at->second;
   }
-  {
-    const auto rank = order_by_name(names);
-    permute(sigmas_, rank);
-    permute(names, rank);
-    for (auto& sigma : sigma_of_) sigma = rank[sigma];
-    sigma_names_ = std::move(names);
-  }
+  sigma_names_ = renumber_by_name(sigmas_, std::move(names), sigma_of_);
   group(sigma_of_, sigmas_.size(), member_offset_, member_);
 
   // --- abstract actions ------------------------------------------------------------------------
@@ -180,13 +185,7 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
     }
     alpha_of_[a] = at->second;
   }
-  {
-    const auto rank = order_by_name(anames);
-    permute(alphas_, rank);
-    permute(anames, rank);
-    for (auto& alpha : alpha_of_) alpha = rank[alpha];
-    alpha_names_ = std::move(anames);
-  }
+  alpha_names_ = renumber_by_name(alphas_, std::move(anames), alpha_of_);
   group(alpha_of_, alphas_.size(), alpha_member_offset_, alpha_member_);
 
   // --- A_alpha ∩ A^s per state, and the abstract actions of each sigma --------------------------

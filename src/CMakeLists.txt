@@ -1,6 +1,6 @@
 rmdp_add_library(core
   SOURCES core/vocabulary.cpp core/herbrand_base.cpp core/state_description.cpp
-          core/tabular_rmdp.cpp core/tabular_environment.cpp
+          core/tabular_rmdp.cpp core/tabular_environment.cpp core/atomic_file.cpp
   DEPENDS Boost::headers)
 
 rmdp_add_library(learn

@@ -11,7 +11,10 @@ function(rmdp_add_test name)
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:rmdp_test_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARG_DEPENDS} rmdp_warnings rmdp_sanitizers)
   target_compile_definitions(${name} PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES TIMEOUT 300)
+  # A test name that CMake's list syntax splits wrongly (a "[" or ";" in it) would match no test
+  # case and pass silently: make that a failure.
+  catch_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "No test cases matched|No tests ran")
 endfunction()
 
 add_subdirectory(core)

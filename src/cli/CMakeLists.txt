@@ -4,7 +4,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # The parts of the program that need neither the DSL nor Prolog (JSON export, atomic file writes),
 # as an internal library so that tests/cli can unit-test them. Not installed, not exported.
-add_library(rmdp_cli_support STATIC model_json.cpp atomic_file.cpp)
+add_library(rmdp_cli_support STATIC model_json.cpp)
 target_include_directories(rmdp_cli_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(rmdp_cli_support PUBLIC rmdp::core nlohmann_json::nlohmann_json
   PRIVATE rmdp_warnings rmdp_sanitizers)

@@ -14,7 +14,7 @@
 #include <boost/graph/graphviz.hpp>
 #include <nlohmann/json.hpp>
 
-#include "atomic_file.hpp"
+#include "rmdp/core/atomic_file.hpp"
 #include "commands.hpp"
 #include "report_error.hpp"
 #include "rmdp/abstraction/abstraction.hpp"
@@ -146,7 +146,7 @@ int run_abstract(const AbstractCommandOptions& options) {
       write(std::cout);
       std::cout.flush();
     } else {
-      write_file_atomically(options.output, write);
+      core::write_file_atomically(options.output, write);
     }
     if (report && !report->is_partition()) {
       std::cerr << "rmdp abstract: the abstract states do not partition S: " << report->counterexample << "\n";

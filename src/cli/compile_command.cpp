@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "atomic_file.hpp"
+#include "rmdp/core/atomic_file.hpp"
 #include "commands.hpp"
 #include "model_json.hpp"
 #include "report_error.hpp"
@@ -22,7 +22,7 @@ struct CompileCommandOptions {
 int run_compile(const CompileCommandOptions& options) {
   try {
     const LoadedTask loaded = load_and_compile(options.task);
-    write_file_atomically(options.export_path,
+    core::write_file_atomically(options.export_path,
                           [&](std::ostream& out) { write_model_json(out, loaded.task); });
     const core::TabularRmdp& model = loaded.task.model;
     std::cout << "wrote " << options.export_path << ": " << model.num_states() << " states, "

@@ -4,7 +4,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # Unit tests of the parts of the program that need no domain library: JSON export, atomic writes.
 rmdp_add_test(test_cli
-  SOURCES test_model_json.cpp test_atomic_file.cpp
+  SOURCES test_model_json.cpp
   DEPENDS rmdp_cli_support nlohmann_json::nlohmann_json)
 
 # End-to-end tests: run_cli.cmake runs the program once in a fresh folder and checks exit code,

@@ -18,7 +18,7 @@ TEST_CASE("uniform_index is in range and close to uniform", "[random]") {
   CHECK(rmdp::uniform_index(rng, 1) == 0);
 }
 
-TEST_CASE("uniform_real is in [0, 1) with mean one half", "[random]") {
+TEST_CASE("uniform_real lies in the half-open unit interval with mean one half", "[random]") {
   rmdp::Rng rng(7);
   double sum = 0.0;
   for (int i = 0; i < 100000; ++i) {

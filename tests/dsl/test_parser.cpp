@@ -313,7 +313,7 @@ TEST_CASE("parse_text leaves includes unresolved", "[dsl][parser]") {
   CHECK(kb.code.text.empty());
 }
 
-TEST_CASE("ranges: integer, prefixed and zero-padded; bounds may be equal", "[dsl][parser]") {
+TEST_CASE("ranges: integer, prefixed and zero-padded, and bounds may be equal", "[dsl][parser]") {
   const ast::File file = parse_text("constants { 7..7 x8..x11 p08..p10 : t; }", "r.rmdp");
   const auto& items = item<ast::Constants>(file, 0).groups.at(0).items;
   REQUIRE(items.size() == 3);

@@ -282,7 +282,7 @@ single(X, Y) :- at(X).
   CHECK(e.succeeds("kb_dir", "reach(c, d)"));
 }
 
-TEST_CASE("time limit stops looping rules; engine stays usable", "[limits][time]") {
+TEST_CASE("time limit stops looping rules and the engine stays usable", "[limits][time]") {
   Engine& e = engine();
   e.consult("kb_loop",
             "p :- p.\n"                        // 1
@@ -323,7 +323,7 @@ TEST_CASE("time limit stops looping rules; engine stays usable", "[limits][time]
   CHECK(e.query_all("kb_loop", "ok(X)").size() == 1);
 }
 
-TEST_CASE("stack limit stops exploding rules; engine stays usable", "[limits][stack]") {
+TEST_CASE("stack limit stops exploding rules and the engine stays usable", "[limits][stack]") {
   Engine& e = engine();
   e.consult("kb_explode",
             "grow(L) :- grow([x|L]).\n"                  // 1

@@ -10,11 +10,11 @@
 
 #include <catch2/catch.hpp>
 
-#include "atomic_file.hpp"
+#include "rmdp/core/atomic_file.hpp"
 #include "rmdp/core/error.hpp"
 
 namespace fs = std::filesystem;
-using rmdp::cli::write_file_atomically;
+using rmdp::core::write_file_atomically;
 
 namespace {
 
@@ -43,7 +43,7 @@ std::string read(const fs::path& p) {
 
 }  // namespace
 
-TEST_CASE("write_file_atomically writes and replaces a file", "[cli][file]") {
+TEST_CASE("write_file_atomically writes and replaces a file", "[core][file]") {
   TemporaryFolder dir;
   const fs::path target = dir.path / "model.json";
   write_file_atomically(target, [](std::ostream& out) { out << "first"; });
@@ -53,7 +53,7 @@ TEST_CASE("write_file_atomically writes and replaces a file", "[cli][file]") {
   CHECK(dir.entries() == 1);
 }
 
-TEST_CASE("write_file_atomically leaves the target untouched when writing fails", "[cli][file]") {
+TEST_CASE("write_file_atomically leaves the target untouched when writing fails", "[core][file]") {
   TemporaryFolder dir;
   const fs::path target = dir.path / "model.json";
   write_file_atomically(target, [](std::ostream& out) { out << "old"; });
@@ -78,7 +78,7 @@ TEST_CASE("write_file_atomically leaves the target untouched when writing fails"
   CHECK(dir.entries() == 1);  // no temporary left
 }
 
-TEST_CASE("write_file_atomically fails cleanly in a missing folder or onto a folder", "[cli][file]") {
+TEST_CASE("write_file_atomically fails cleanly in a missing folder or onto a folder", "[core][file]") {
   TemporaryFolder dir;
   const fs::path missing = dir.path / "no-such-dir" / "model.json";
   try {

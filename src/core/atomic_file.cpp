@@ -1,5 +1,6 @@
-#include "atomic_file.hpp"
+#include "rmdp/core/atomic_file.hpp"
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -10,7 +11,7 @@
 
 #include "rmdp/core/error.hpp"
 
-namespace rmdp::cli {
+namespace rmdp::core {
 namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& target, const std::string& reason) {
@@ -23,7 +24,10 @@ std::string errno_text(int error) { return error != 0 ? std::strerror(error) : "
 
 void write_file_atomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write) {
   std::filesystem::path temporary = target;
-  temporary += ".tmp-" + std::to_string(::getpid());
+  // pid and a per-process counter: two threads (or processes) writing one target never share a
+  // temporary, and the last rename wins whole.
+  static std::atomic<unsigned long> counter{0};
+  temporary += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
 
   errno = 0;
   std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
@@ -48,4 +52,4 @@ void write_file_atomically(const std::filesystem::path& target, const std::funct
   }
 }
 
-}  // namespace rmdp::cli
+}  // namespace rmdp::core

@@ -73,6 +73,9 @@ class Abstraction {
   /// alpha with a in A_alpha.
   AbstractActionId alpha_of(core::ActionId a) const { return alpha_of_[a]; }
   std::span<const AbstractActionId> action_map() const { return alpha_of_; }
+  /// alpha of the ground action a taken in s: what learners translate experience with (Algorithms 2
+  /// to 4). With fresh-variable abstract actions (the default) it does not depend on s.
+  AbstractActionId alpha_of(core::StateId /*s*/, core::ActionId a) const { return alpha_of_[a]; }
 
   /// S_sigma, increasing.
   std::span<const core::StateId> members(AbstractStateId sigma) const {

@@ -50,3 +50,16 @@ rmdp_add_library(abstraction
   SOURCES abstraction/settings.cpp abstraction/abstract_state.cpp abstraction/canonical.cpp
           abstraction/abstraction.cpp abstraction/verification.cpp
   DEPENDS rmdp::core)
+
+# The learners over an abstraction: active and passive abstraction, S2L-RL (Algorithms 2-4).
+rmdp_add_library(agents
+  SOURCES agents/episode_statistics.cpp agents/policy_selector.cpp agents/past_policy.cpp agents/passive_abstraction.cpp
+          agents/active_abstraction.cpp agents/s2l_rl.cpp agents/evaluation.cpp
+  DEPENDS rmdp::core rmdp::learn rmdp::eval rmdp::abstraction)
+
+# Repeated runs of one agent on one task, on J threads (issue 5).
+find_package(nlohmann_json 3 REQUIRED)
+rmdp_add_library(experiment
+  SOURCES experiment/experiment.cpp experiment/output.cpp
+  DEPENDS rmdp::agents
+  PRIVATE_DEPENDS Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

@@ -21,5 +21,6 @@ struct Command {
 Command add_check_command(CLI::App& parent);
 Command add_compile_command(CLI::App& parent);
 Command add_abstract_command(CLI::App& parent);
+Command add_learn_command(CLI::App& parent);
 
 }  // namespace rmdp::cli

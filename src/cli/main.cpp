@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
         add_check_command(app),
         add_compile_command(app),
         add_abstract_command(app),
+        add_learn_command(app),
     };
 
     try {

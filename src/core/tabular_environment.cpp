@@ -7,11 +7,16 @@
 namespace rmdp::core {
 
 TabularEnvironment::TabularEnvironment(const TabularRmdp& model, std::uint64_t seed)
-    : model_(&model), rng_(seed) {
+    : model_(&model), rng_(seed), horizon_(model.horizon()) {
   const auto b0 = model.initial_distribution();
   initial_cdf_.resize(b0.size());
   double sum = 0.0;
   for (std::size_t s = 0; s < b0.size(); ++s) initial_cdf_[s] = (sum += b0[s]);
+}
+
+void TabularEnvironment::set_horizon(std::size_t horizon) {
+  if (horizon == 0) throw std::invalid_argument("the horizon (maximum steps per episode) must be at least 1");
+  horizon_ = horizon;
 }
 
 StateId TabularEnvironment::reset(std::uint64_t seed) {
@@ -51,7 +56,7 @@ StepResult TabularEnvironment::step(ActionId a) {
   state_ = chosen->state;
   ++steps_;
   StepResult result{state_, chosen->reward, model_->is_goal(state_), false};
-  result.truncated = !result.terminated && steps_ >= model_->horizon();
+  result.truncated = !result.terminated && steps_ >= horizon_;
   return result;
 }
 

@@ -35,6 +35,10 @@ class TabularEnvironment {
   /// Applies a in the current state; throws std::invalid_argument when a is not in A^s.
   StepResult step(ActionId a);
 
+  /// Truncates episodes after `horizon` steps instead of the model's H (e.g. `--max-steps`).
+  /// Throws std::invalid_argument when horizon is 0.
+  void set_horizon(std::size_t horizon);
+  std::size_t horizon() const { return horizon_; }
   StateId state() const { return state_; }
   std::size_t steps() const { return steps_; }
   const TabularRmdp& model() const { return *model_; }
@@ -45,6 +49,7 @@ class TabularEnvironment {
   std::vector<double> initial_cdf_;
   StateId state_ = 0;
   std::size_t steps_ = 0;
+  std::size_t horizon_ = 0;
 };
 
 static_assert(Environment<TabularEnvironment>);

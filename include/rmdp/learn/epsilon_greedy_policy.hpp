@@ -24,6 +24,12 @@ class EpsilonGreedyPolicy {
                     std::span<double> out) const;
 
   double epsilon() const { return epsilon_; }
+  /// The exploration coin alone (one draw): true with probability epsilon. What sample() flips
+  /// first; S2L-RL flips it too before following any of its policies greedily.
+  bool explores(Rng& rng) const {
+    // uniform_real(rng) < epsilon, compared on the integer draw: (x >> 11) * 2^-53 < epsilon.
+    return (rng() >> 11) < explore_below_;
+  }
   void set_epsilon(double epsilon);
 
  private:
@@ -34,8 +40,7 @@ class EpsilonGreedyPolicy {
 
 inline core::ActionId EpsilonGreedyPolicy::sample(core::StateId s, std::span<const core::ActionId> allowed,
                                                   Rng& rng) const {
-  // uniform_real(rng) < epsilon, compared on the integer draw: (x >> 11) * 2^-53 < epsilon.
-  if ((rng() >> 11) < explore_below_) return allowed[uniform_index(rng, allowed.size())];
+  if (explores(rng)) return allowed[uniform_index(rng, allowed.size())];
   return greedy_.sample(s, allowed, rng);
 }
 

@@ -1,0 +1,162 @@
+#pragma once
+// Algorithm 4 (S2L-RL): simultaneous concrete and abstract Sarsa(lambda), with the policy of each
+// episode chosen by softmax among pi_c, pi_ab and the past abstract policies.
+
+#include <cstddef>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "rmdp/abstraction/abstraction.hpp"
+#include "rmdp/agents/episode_statistics.hpp"
+#include "rmdp/agents/passive_abstraction.hpp"
+#include "rmdp/agents/past_policy.hpp"
+#include "rmdp/agents/policy_selector.hpp"
+#include "rmdp/core/environment.hpp"
+#include "rmdp/core/random.hpp"
+#include "rmdp/learn/epsilon_greedy_policy.hpp"
+#include "rmdp/learn/greedy_policy.hpp"
+#include "rmdp/learn/sarsa_lambda.hpp"
+
+namespace rmdp::agents {
+
+/// Parameters of S2L-RL; the defaults are the paper's (Section 5.2) without reuse (tau0 = 0; the
+/// paper uses tau0 = 10 with reuse).
+struct S2lParameters {
+  /// mu, gamma, lambda, epsilon, trace cut-off and Q_0 of both levels.
+  learn::SarsaLambdaParameters sarsa;
+  double initial_temperature = 0.0;  ///< tau0
+  double temperature_step = 0.05;    ///< delta_tau
+};
+
+/// S2L-RL, Algorithm 4. Policies are numbered as the paper's W_j: 0 = pi_c (greedy in Q), 1 = pi_ab
+/// (greedy in Q_ab, grounded), 2.. = the past abstract policies in the order given. Each episode:
+/// select j with probability e^{tau W_j} / sum_p e^{tau W_p}; follow it for the whole episode
+/// epsilon-greedily (with probability epsilon a uniformly random allowed concrete action, else
+/// policy j's greedy action — ties uniform, abstract actions grounded by grounding(alpha, s) of
+/// Section 3.2, a past policy's unknown sigma answered by a uniformly random allowed action);
+/// update Q by Sarsa(lambda) on every step, and Q_ab by passive abstraction (Algorithm 3) only
+/// when j = 0; then W_j <- the mean discounted return of j's episodes and tau <- tau + delta_tau.
+/// docs/algorithms.md records how each ambiguous sentence of the paper is read.
+///
+/// Draws per episode: one uniform_real (the selection), then per step the exploration coin and
+/// the chosen policy's draws (EpsilonGreedyPolicy's protocol for j = 0, so that following pi_c
+/// alone reproduces SarsaLambda::run_episode bit for bit).
+///
+/// Keeps a reference to the abstraction (and through it to the model), which must outlive it.
+class S2lRl {
+ public:
+  /// Throws std::invalid_argument on bad parameters or a past policy over another number of sigma.
+  S2lRl(const abstraction::Abstraction& abstraction, const S2lParameters& parameters,
+        std::vector<PastPolicy> past_policies = {});
+  S2lRl(abstraction::Abstraction&&, const S2lParameters&, std::vector<PastPolicy> = {}) = delete;
+
+  std::size_t num_policies() const { return 2 + past_.size(); }
+  /// One episode of Algorithm 4 in `env`, a concrete environment over the abstraction's model.
+  template <core::Environment Env>
+  EpisodeStatistics run_episode(Env& env, Rng& rng) {
+    const std::size_t j = selector_.select(rng);
+    EpisodeStatistics statistics = run_episode_following(env, j, rng);
+    selector_.record(j, statistics.discounted_return);
+    return statistics;
+  }
+  /// One episode following policy j without selecting it and without touching W or tau. With
+  /// j = 0 this is Sarsa(lambda) (Algorithm 1) observed by passive abstraction (Algorithm 3): the
+  /// Abs-passive learner of the paper's Figure 1.
+  template <core::Environment Env>
+  EpisodeStatistics run_episode_following(Env& env, std::size_t j, Rng& rng);
+
+  const learn::SarsaLambda& concrete() const { return concrete_; }
+  const PassiveAbstraction& abstract_level() const { return passive_; }
+  const PolicySelector& selector() const { return selector_; }
+  std::span<const PastPolicy> past_policies() const { return past_; }
+  const abstraction::Abstraction& abstraction() const { return *abstraction_; }
+  static PolicyKind kind(std::size_t j) { return j == 0 ? PolicyKind::concrete : j == 1 ? PolicyKind::abstract : PolicyKind::past; }
+
+ private:
+  core::ActionId act(const learn::EpsilonGreedyPolicy& behaviour, std::size_t j, core::StateId s,
+                     std::span<const core::ActionId> allowed, Rng& rng, EpisodeStatistics& statistics) const;
+  core::ActionId ground(abstraction::AbstractActionId alpha, core::StateId s, Rng& rng,
+                        EpisodeStatistics& statistics) const;
+
+  const abstraction::Abstraction* abstraction_;
+  learn::SarsaLambda concrete_;
+  PassiveAbstraction passive_;
+  std::vector<PastPolicy> past_;
+  PolicySelector selector_;
+};
+
+inline core::ActionId S2lRl::ground(abstraction::AbstractActionId alpha, core::StateId s, Rng& rng,
+                                    EpisodeStatistics& statistics) const {
+  const abstraction::Grounding g = abstraction_->grounding(alpha, s, rng);
+  ++(g.fallback() ? statistics.grounding_fallbacks : statistics.groundings);
+  return g.action;
+}
+
+inline core::ActionId S2lRl::act(const learn::EpsilonGreedyPolicy& behaviour, std::size_t j, core::StateId s,
+                                 std::span<const core::ActionId> allowed, Rng& rng, EpisodeStatistics& statistics) const {
+  if (j == 0) return behaviour.sample(s, allowed, rng);
+  if (behaviour.explores(rng)) return allowed[uniform_index(rng, allowed.size())];
+  const abstraction::AbstractStateId sigma = abstraction_->sigma_of(s);
+  if (j == 1) {
+    const std::span<const abstraction::AbstractActionId> alphas = abstraction_->abstract_actions(sigma);
+    return ground(learn::sample_argmax(passive_.q().row(sigma), alphas, rng), s, rng, statistics);
+  }
+  const PastPolicy& past = past_[j - 2];
+  if (!past.knows(sigma)) {
+    ++statistics.absent_fallbacks;
+    return allowed[uniform_index(rng, allowed.size())];
+  }
+  const std::span<const abstraction::AbstractActionId> best = past.greedy(sigma);
+  return ground(best.size() == 1 ? best[0] : best[uniform_index(rng, best.size())], s, rng, statistics);
+}
+
+template <core::Environment Env>
+EpisodeStatistics S2lRl::run_episode_following(Env& env, std::size_t j, Rng& rng) {
+  if (j >= num_policies())
+    throw std::invalid_argument("S2lRl: policy " + std::to_string(j) + " does not exist (" +
+                                std::to_string(num_policies()) + " policies)");
+  EpisodeStatistics statistics;
+  statistics.policy = kind(j);
+  statistics.past_index = j >= 2 ? j - 2 : 0;
+  const bool update_abstract = j == 0;
+  concrete_.begin_episode();
+  if (update_abstract) passive_.begin_episode();
+
+  core::StateId s = env.reset();
+  std::span<const core::ActionId> allowed = env.allowed_actions(s);
+  if (allowed.empty()) {
+    statistics.goal_reached = true;
+    return statistics;
+  }
+  const learn::EpsilonGreedyPolicy behaviour = concrete_.behaviour_policy();
+  core::ActionId a = act(behaviour, j, s, allowed, rng, statistics);
+  const double gamma = concrete_.parameters().discount;
+  double discount_power = 1.0;
+  for (;;) {
+    const core::StepResult step = env.step(a);
+    ++statistics.steps;
+    statistics.total_reward += step.reward;
+    statistics.discounted_return += discount_power * step.reward;
+    discount_power *= gamma;
+    const std::span<const core::ActionId> next_allowed = env.allowed_actions(step.state);
+    if (step.terminated || next_allowed.empty()) {
+      concrete_.update(s, a, step.reward, step.state, 0, true);
+      if (update_abstract) passive_.observe(s, a, step.reward, step.state, 0, true);
+      statistics.goal_reached = step.terminated;
+      return statistics;
+    }
+    const core::ActionId next_action = act(behaviour, j, step.state, next_allowed, rng, statistics);
+    concrete_.update(s, a, step.reward, step.state, next_action, false);
+    if (update_abstract) passive_.observe(s, a, step.reward, step.state, next_action, false);
+    if (step.truncated) {
+      statistics.truncated = true;
+      return statistics;
+    }
+    s = step.state;
+    a = next_action;
+  }
+}
+
+}  // namespace rmdp::agents

@@ -1,0 +1,39 @@
+#include "abstraction_options.hpp"
+
+#include <ostream>
+
+namespace rmdp::cli {
+
+void add_abstraction_options(CLI::App& command, AbstractionOptions& options) {
+  command.add_option("--abstract-types", options.abstract_types,
+                     "Types whose constants become variables (default: every type); comma separated")
+      ->delimiter(',')
+      ->each([&options](const std::string&) { options.abstract_types_given = true; });
+  command.add_option("--leave-out", options.leave_out, "State predicates left out of the description; comma separated")
+      ->delimiter(',');
+  command.add_option("--semantics", options.semantics, "variant (the paper's) or core (θ-subsumption core)")
+      ->check(CLI::IsMember({"variant", "core"}));
+  command.add_option("--substitution", options.substitution,
+                     "S_σ semantics for verification: plain (the paper's) or injective")
+      ->check(CLI::IsMember({"plain", "injective"}));
+}
+
+abstraction::AbstractionSettings settings_of(const AbstractionOptions& options) {
+  abstraction::AbstractionSettings s;
+  if (options.abstract_types_given) s.abstracted_types = options.abstract_types;
+  s.left_out_predicates = options.leave_out;
+  s.semantics = abstraction::parse_semantics(options.semantics);
+  s.substitution = abstraction::parse_substitution(options.substitution);
+  return s;
+}
+
+void report_abstraction_error(const abstraction::AbstractionError& error, std::ostream& err) {
+  const std::string message = error.what();
+  const char* flag = message.find("abstracted types") != std::string::npos ? "--abstract-types: "
+                     : message.find("left out") != std::string::npos || message.find("left-out") != std::string::npos
+                         ? "--leave-out: "
+                         : "";
+  err << "rmdp: error: " << flag << message << "\n";
+}
+
+}  // namespace rmdp::cli

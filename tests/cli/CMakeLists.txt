@@ -105,3 +105,32 @@ rmdp_cli_test(abstract_unknown_predicate EXIT 1 ARGS abstract ${RMDP_DOMAINS}/ke
   CHECKS "-DSTDERR_0=--leave-out: unknown predicate 'nope'")
 rmdp_cli_test(abstract_bad_semantics EXIT 2 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --semantics foo
   CHECKS "-DSTDERR_0=--semantics")
+
+# rmdp learn.
+set(RMDP_KEYS_DOORS "${PROJECT_SOURCE_DIR}/domains/keys_doors.rmdp")
+rmdp_cli_test(learn_help EXIT 0 ARGS learn --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp learn" "-DSTDOUT_1=--algo" "-DSTDOUT_2=--eval-every" "-DSTDOUT_3=--jobs")
+rmdp_cli_test(learn_s2l EXIT 0
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 50 --runs 2 --eval-every 10 --out out
+  CHECKS "-DSTDOUT_0=^s2l: 2 run\\(s\\) x 50 episodes on \\|S\\| = 42" "-DSTDOUT_1=policy usage: concrete"
+         "-DSTDOUT_2=V\\* = 0\\.3998" "-DSTDOUT_3=wrote out/episodes\\.csv and out/summary\\.json"
+         "-DSTDERR_NOT_0=runs")
+rmdp_cli_test(learn_without_algo EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} CHECKS "-DSTDERR_0=--algo")
+rmdp_cli_test(learn_bad_algo EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo q-learning
+  CHECKS "-DSTDERR_0=--algo" "-DSTDERR_1=q-learning")
+rmdp_cli_test(learn_bad_epsilon EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --epsilon 1.5
+  CHECKS "-DSTDERR_0=--epsilon")
+rmdp_cli_test(learn_bad_discount EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --discount 1
+  CHECKS "-DSTDERR_0=--discount: expected a number in \\[0, 1\\)")
+rmdp_cli_test(learn_zero_episodes EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 0
+  CHECKS "-DSTDERR_0=--episodes")
+rmdp_cli_test(learn_bad_abstract_type EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo active --abstract-types room
+  CHECKS "-DSTDERR_0=--abstract-types: " "-DSTDERR_1=room")
+rmdp_cli_test(learn_out_unwritable EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 --out /proc/rmdp-no
+  CHECKS "-DSTDERR_0=/proc/rmdp-no")
+foreach(algo sarsa active passive s2l)
+  add_test(NAME cli.learn_jobs_${algo}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/learn_jobs_${algo}"
+      "-DDOMAIN=${RMDP_KEYS_DOORS}" "-DALGO=${algo}" -P "${CMAKE_CURRENT_SOURCE_DIR}/learn_jobs.cmake")
+  set_tests_properties(cli.learn_jobs_${algo} PROPERTIES TIMEOUT 120 LABELS cli)
+endforeach()

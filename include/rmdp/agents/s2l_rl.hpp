@@ -3,6 +3,7 @@
 // episode chosen by softmax among pi_c, pi_ab and the past abstract policies.
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -75,10 +76,24 @@ class S2lRl {
   static PolicyKind kind(std::size_t j) { return j == 0 ? PolicyKind::concrete : j == 1 ? PolicyKind::abstract : PolicyKind::past; }
 
  private:
-  core::ActionId act(const learn::EpsilonGreedyPolicy& behaviour, std::size_t j, core::StateId s,
-                     std::span<const core::ActionId> allowed, Rng& rng, EpisodeStatistics& statistics) const;
-  core::ActionId ground(abstraction::AbstractActionId alpha, core::StateId s, Rng& rng,
-                        EpisodeStatistics& statistics) const;
+  /// How an action was chosen, counted in the statistics once the action is applied (the
+  /// a_{t+1} chosen at truncation never is).
+  enum class Choice : std::uint8_t { direct, grounded, grounding_fallback, absent_fallback };
+  struct Decision {
+    core::ActionId action;
+    Choice choice;
+  };
+  Decision act(const learn::EpsilonGreedyPolicy& behaviour, std::size_t j, core::StateId s,
+               std::span<const core::ActionId> allowed, Rng& rng) const;
+  Decision ground(abstraction::AbstractActionId alpha, core::StateId s, Rng& rng) const;
+  static void count(Choice choice, EpisodeStatistics& statistics) {
+    switch (choice) {
+      case Choice::direct: break;
+      case Choice::grounded: ++statistics.groundings; break;
+      case Choice::grounding_fallback: ++statistics.grounding_fallbacks; break;
+      case Choice::absent_fallback: ++statistics.absent_fallbacks; break;
+    }
+  }
 
   const abstraction::Abstraction* abstraction_;
   learn::SarsaLambda concrete_;
@@ -87,29 +102,24 @@ class S2lRl {
   PolicySelector selector_;
 };
 
-inline core::ActionId S2lRl::ground(abstraction::AbstractActionId alpha, core::StateId s, Rng& rng,
-                                    EpisodeStatistics& statistics) const {
+inline S2lRl::Decision S2lRl::ground(abstraction::AbstractActionId alpha, core::StateId s, Rng& rng) const {
   const abstraction::Grounding g = abstraction_->grounding(alpha, s, rng);
-  ++(g.fallback() ? statistics.grounding_fallbacks : statistics.groundings);
-  return g.action;
+  return {g.action, g.fallback() ? Choice::grounding_fallback : Choice::grounded};
 }
 
-inline core::ActionId S2lRl::act(const learn::EpsilonGreedyPolicy& behaviour, std::size_t j, core::StateId s,
-                                 std::span<const core::ActionId> allowed, Rng& rng, EpisodeStatistics& statistics) const {
-  if (j == 0) return behaviour.sample(s, allowed, rng);
-  if (behaviour.explores(rng)) return allowed[uniform_index(rng, allowed.size())];
+inline S2lRl::Decision S2lRl::act(const learn::EpsilonGreedyPolicy& behaviour, std::size_t j, core::StateId s,
+                                   std::span<const core::ActionId> allowed, Rng& rng) const {
+  if (j == 0) return {behaviour.sample(s, allowed, rng), Choice::direct};
+  if (behaviour.explores(rng)) return {allowed[uniform_index(rng, allowed.size())], Choice::direct};
   const abstraction::AbstractStateId sigma = abstraction_->sigma_of(s);
   if (j == 1) {
     const std::span<const abstraction::AbstractActionId> alphas = abstraction_->abstract_actions(sigma);
-    return ground(learn::sample_argmax(passive_.q().row(sigma), alphas, rng), s, rng, statistics);
+    return ground(learn::sample_argmax(passive_.q().row(sigma), alphas, rng), s, rng);
   }
   const PastPolicy& past = past_[j - 2];
-  if (!past.knows(sigma)) {
-    ++statistics.absent_fallbacks;
-    return allowed[uniform_index(rng, allowed.size())];
-  }
+  if (!past.knows(sigma)) return {allowed[uniform_index(rng, allowed.size())], Choice::absent_fallback};
   const std::span<const abstraction::AbstractActionId> best = past.greedy(sigma);
-  return ground(best.size() == 1 ? best[0] : best[uniform_index(rng, best.size())], s, rng, statistics);
+  return ground(best.size() == 1 ? best[0] : best[uniform_index(rng, best.size())], s, rng);
 }
 
 template <core::Environment Env>
@@ -131,31 +141,32 @@ EpisodeStatistics S2lRl::run_episode_following(Env& env, std::size_t j, Rng& rng
     return statistics;
   }
   const learn::EpsilonGreedyPolicy behaviour = concrete_.behaviour_policy();
-  core::ActionId a = act(behaviour, j, s, allowed, rng, statistics);
+  Decision a = act(behaviour, j, s, allowed, rng);
   const double gamma = concrete_.parameters().discount;
   double discount_power = 1.0;
   for (;;) {
-    const core::StepResult step = env.step(a);
+    const core::StepResult step = env.step(a.action);
+    count(a.choice, statistics);
     ++statistics.steps;
     statistics.total_reward += step.reward;
     statistics.discounted_return += discount_power * step.reward;
     discount_power *= gamma;
     const std::span<const core::ActionId> next_allowed = env.allowed_actions(step.state);
     if (step.terminated || next_allowed.empty()) {
-      concrete_.update(s, a, step.reward, step.state, 0, true);
-      if (update_abstract) passive_.observe(s, a, step.reward, step.state, 0, true);
+      concrete_.update(s, a.action, step.reward, step.state, 0, true);
+      if (update_abstract) passive_.observe(s, a.action, step.reward, step.state, 0, true);
       statistics.goal_reached = step.terminated;
       return statistics;
     }
-    const core::ActionId next_action = act(behaviour, j, step.state, next_allowed, rng, statistics);
-    concrete_.update(s, a, step.reward, step.state, next_action, false);
-    if (update_abstract) passive_.observe(s, a, step.reward, step.state, next_action, false);
+    const Decision next = act(behaviour, j, step.state, next_allowed, rng);
+    concrete_.update(s, a.action, step.reward, step.state, next.action, false);
+    if (update_abstract) passive_.observe(s, a.action, step.reward, step.state, next.action, false);
     if (step.truncated) {
       statistics.truncated = true;
       return statistics;
     }
     s = step.state;
-    a = next_action;
+    a = next;
   }
 }
 

@@ -1,0 +1,23 @@
+# cmake -P script behind cli.learn_jobs: `rmdp learn` with --jobs 1 and --jobs 2 (same seed)
+# must write byte-identical episodes.csv files. Variables: RMDP, WORK_DIR, DOMAIN, ALGO.
+cmake_minimum_required(VERSION 3.25)
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+foreach(jobs 1 2)
+  execute_process(COMMAND "${RMDP}" learn "${DOMAIN}" --algo ${ALGO} --runs 6 --episodes 80 --eval-every 20
+                          --seed 123 --jobs ${jobs} --out out${jobs} --no-progress
+    WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "rmdp learn --jobs ${jobs} failed (${rc}):\n${out}\n${err}")
+  endif()
+endforeach()
+file(SHA256 "${WORK_DIR}/out1/episodes.csv" one)
+file(SHA256 "${WORK_DIR}/out2/episodes.csv" two)
+if(NOT one STREQUAL two)
+  message(FATAL_ERROR "episodes.csv differs between --jobs 1 and --jobs 2")
+endif()
+file(STRINGS "${WORK_DIR}/out1/episodes.csv" lines)
+list(LENGTH lines n)
+if(NOT n EQUAL 481)
+  message(FATAL_ERROR "expected 1 header + 6 x 80 rows, got ${n} lines")
+endif()

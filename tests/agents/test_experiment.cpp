@@ -75,7 +75,7 @@ TEST_CASE("evaluation after the first, every k-th and the last episode, and V* o
   CHECK_FALSE(experiment::run_experiment(a, s).optimal_value);
 }
 
-TEST_CASE("--max-steps truncates episodes", "[experiment]") {
+TEST_CASE("a max-steps setting truncates episodes", "[experiment]") {
   const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
   experiment::ExperimentSettings s;
   s.algorithm = experiment::Algorithm::sarsa;

@@ -345,8 +345,11 @@ TEST_CASE("stack limit stops exploding rules and the engine stays usable", "[lim
   CHECK_THAT(err.what(), Contains("grow/1") && Contains("explode.pl:1"));
   err = expect_throw<LimitExceeded>([&] { (void)e.query_all("kb_explode", "deep(0)", lim); });
   CHECK_THAT(err.what(), Contains("deep/1") && Contains("explode.pl:2"));
-  // after the per-query limit, the default limit is back: this needs > 64 MB
-  Solutions s = e.query_all("kb_explode", "numlist(1, 3000000, L), length(L, N)");
+  // after the per-query limit, the default stack limit is back: this needs > 64 MB (a generous
+  // time limit: on a loaded machine, or under sanitizers, building the list can take seconds)
+  QueryOptions slow;
+  slow.time_limit = 120s;
+  Solutions s = e.query_all("kb_explode", "numlist(1, 3000000, L), length(L, N)", slow);
   CHECK(s.at(0, "N").as_integer() == 3000000);
 }
 

@@ -18,12 +18,18 @@ rmdp_add_executable(rmdp_abstraction_bench
   DEPENDS rmdp::abstraction rmdp::domain CLI11::CLI11)
 target_compile_definitions(rmdp_abstraction_bench PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# S2L-RL steps per second against Sarsa(lambda) on the benchmark gridworld (at least 0.6x).
+rmdp_add_executable(rmdp_s2l_bench
+  SOURCES s2l_bench.cpp
+  DEPENDS rmdp::agents rmdp::gridworld CLI11::CLI11)
+
 # Smoke runs: the benchmarks keep working (these assert nothing about speed).
 if(RMDP_BUILD_TESTS)
   add_test(NAME bench.sarsa_smoke COMMAND rmdp_sarsa_bench --episodes 5 --runs 1 --warmup 0)
   add_test(NAME bench.compile_smoke COMMAND rmdp_compile_bench --small 5 --large 10 --repetitions 1)
   add_test(NAME bench.abstraction_smoke
     COMMAND rmdp_abstraction_bench --grid 10 --synthetic 200 --synthetic-plain 100 --repetitions 1)
-  set_tests_properties(bench.sarsa_smoke bench.compile_smoke bench.abstraction_smoke
+  add_test(NAME bench.s2l_smoke COMMAND rmdp_s2l_bench --episodes 5 --runs 1)
+  set_tests_properties(bench.sarsa_smoke bench.compile_smoke bench.abstraction_smoke bench.s2l_smoke
     PROPERTIES TIMEOUT 120 LABELS bench)
 endif()

@@ -34,6 +34,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench_clock.hpp"
 #include "rmdp/core/ids.hpp"
 #include "rmdp/core/random.hpp"
 #include "rmdp/core/tabular_environment.hpp"
@@ -60,13 +61,7 @@ constexpr double reference_cutoff = 1e-3;
 /// processes on a shared machine is not counted) or the wall clock (std::chrono::steady_clock).
 bool use_wall_clock = false;
 
-double now_seconds() {
-  if (use_wall_clock)
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+double now_seconds() { return rmdp::bench::now_seconds(use_wall_clock); }
 
 /// What one timed run of `episodes` episodes did.
 struct RunResult {

@@ -14,6 +14,16 @@ void require_unit(const char* name, double value, bool open_top = false) {
 
 }  // namespace
 
+void validate(const SarsaLambdaParameters& p) {
+  require_unit("mu", p.learning_rate);
+  require_unit("epsilon", p.epsilon);
+  require_unit("gamma", p.discount, true);
+  require_unit("lambda", p.trace_decay);
+  if (!(p.trace_cutoff >= 0.0 && p.trace_cutoff <= SarsaLambda::max_trace_cutoff))
+    throw std::invalid_argument("Sarsa(lambda): the trace cut-off must be in [0, 1e-4], got " +
+                                std::to_string(p.trace_cutoff));
+}
+
 SarsaLambda::SarsaLambda(std::size_t num_states, std::size_t num_actions,
                          const SarsaLambdaParameters& parameters)
     : parameters_(parameters), q_(num_states, num_actions, parameters.initial_q), traces_(num_states * num_actions, 0.0, 0.0) {

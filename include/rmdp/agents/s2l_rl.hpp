@@ -86,6 +86,8 @@ class S2lRl {
   Decision act(const learn::EpsilonGreedyPolicy& behaviour, std::size_t j, core::StateId s,
                std::span<const core::ActionId> allowed, Rng& rng) const;
   Decision ground(abstraction::AbstractActionId alpha, core::StateId s, Rng& rng) const;
+  template <bool FollowsConcrete, core::Environment Env>
+  EpisodeStatistics run_loop(Env& env, std::size_t j, Rng& rng);
   static void count(Choice choice, EpisodeStatistics& statistics) {
     switch (choice) {
       case Choice::direct: break;
@@ -103,8 +105,12 @@ class S2lRl {
 };
 
 inline S2lRl::Decision S2lRl::ground(abstraction::AbstractActionId alpha, core::StateId s, Rng& rng) const {
-  const abstraction::Grounding g = abstraction_->grounding(alpha, s, rng);
-  return {g.action, g.fallback() ? Choice::grounding_fallback : Choice::grounded};
+  // Abstraction::grounding's rule and draws, inline and without its range checks (alpha comes
+  // from this task's abstraction, s is a non-goal state with allowed actions).
+  const std::span<const core::ActionId> candidates = abstraction_->allowed_ground_actions(s, alpha);
+  if (!candidates.empty()) return {candidates[uniform_index(rng, candidates.size())], Choice::grounded};
+  const std::span<const core::ActionId> allowed = abstraction_->model().allowed_actions(s);
+  return {allowed[uniform_index(rng, allowed.size())], Choice::grounding_fallback};
 }
 
 inline S2lRl::Decision S2lRl::act(const learn::EpsilonGreedyPolicy& behaviour, std::size_t j, core::StateId s,
@@ -127,12 +133,19 @@ EpisodeStatistics S2lRl::run_episode_following(Env& env, std::size_t j, Rng& rng
   if (j >= num_policies())
     throw std::invalid_argument("S2lRl: policy " + std::to_string(j) + " does not exist (" +
                                 std::to_string(num_policies()) + " policies)");
+  return j == 0 ? run_loop<true>(env, 0, rng) : run_loop<false>(env, j, rng);
+}
+
+template <bool FollowsConcrete, core::Environment Env>
+EpisodeStatistics S2lRl::run_loop(Env& env, std::size_t j, Rng& rng) {
+  // Two instantiations: following pi_c (epsilon-greedy in Q, Q_ab updated passively — the common
+  // case once W_0 dominates) and following an abstract policy (Q only), each without the other's
+  // branches in its inner loop.
   EpisodeStatistics statistics;
   statistics.policy = kind(j);
   statistics.past_index = j >= 2 ? j - 2 : 0;
-  const bool update_abstract = j == 0;
   concrete_.begin_episode();
-  if (update_abstract) passive_.begin_episode();
+  if constexpr (FollowsConcrete) passive_.begin_episode();
 
   core::StateId s = env.reset();
   std::span<const core::ActionId> allowed = env.allowed_actions(s);
@@ -141,12 +154,15 @@ EpisodeStatistics S2lRl::run_episode_following(Env& env, std::size_t j, Rng& rng
     return statistics;
   }
   const learn::EpsilonGreedyPolicy behaviour = concrete_.behaviour_policy();
-  Decision a = act(behaviour, j, s, allowed, rng);
+  Decision a = FollowsConcrete ? Decision{behaviour.sample(s, allowed, rng), Choice::direct}
+                               : act(behaviour, j, s, allowed, rng);
+  [[maybe_unused]] abstraction::AbstractStateId sigma = abstraction_->sigma_of(s);
+  [[maybe_unused]] abstraction::AbstractActionId alpha = FollowsConcrete ? abstraction_->alpha_of(s, a.action) : 0;
   const double gamma = concrete_.parameters().discount;
   double discount_power = 1.0;
   for (;;) {
     const core::StepResult step = env.step(a.action);
-    count(a.choice, statistics);
+    if constexpr (!FollowsConcrete) count(a.choice, statistics);
     ++statistics.steps;
     statistics.total_reward += step.reward;
     statistics.discounted_return += discount_power * step.reward;
@@ -154,13 +170,21 @@ EpisodeStatistics S2lRl::run_episode_following(Env& env, std::size_t j, Rng& rng
     const std::span<const core::ActionId> next_allowed = env.allowed_actions(step.state);
     if (step.terminated || next_allowed.empty()) {
       concrete_.update(s, a.action, step.reward, step.state, 0, true);
-      if (update_abstract) passive_.observe(s, a.action, step.reward, step.state, 0, true);
+      if constexpr (FollowsConcrete)
+        passive_.observe_abstract(sigma, alpha, step.reward, abstraction_->sigma_of(step.state), 0, true);
       statistics.goal_reached = step.terminated;
       return statistics;
     }
-    const Decision next = act(behaviour, j, step.state, next_allowed, rng);
+    const Decision next = FollowsConcrete ? Decision{behaviour.sample(step.state, next_allowed, rng), Choice::direct}
+                                          : act(behaviour, j, step.state, next_allowed, rng);
     concrete_.update(s, a.action, step.reward, step.state, next.action, false);
-    if (update_abstract) passive_.observe(s, a.action, step.reward, step.state, next.action, false);
+    if constexpr (FollowsConcrete) {
+      const abstraction::AbstractStateId next_sigma = abstraction_->sigma_of(step.state);
+      const abstraction::AbstractActionId next_alpha = abstraction_->alpha_of(step.state, next.action);
+      passive_.observe_abstract(sigma, alpha, step.reward, next_sigma, next_alpha, false);
+      sigma = next_sigma;
+      alpha = next_alpha;
+    }
     if (step.truncated) {
       statistics.truncated = true;
       return statistics;

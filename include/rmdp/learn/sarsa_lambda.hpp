@@ -26,6 +26,10 @@ struct SarsaLambdaParameters {
   double initial_q = 0.0;
 };
 
+/// Throws std::invalid_argument naming the first parameter out of range (mu, epsilon, lambda in
+/// [0, 1], gamma in [0, 1), cut-off in [0, 1e-4]).
+void validate(const SarsaLambdaParameters& parameters);
+
 /// Sarsa(lambda) exactly as Algorithm 1: replacing traces reset every episode, epsilon-greedy
 /// behaviour over A^s with ties broken uniformly, on-policy TD error
 /// delta_t = r_t + gamma Q(s_{t+1}, a_{t+1}) - Q(s_t, a_t) (without the bootstrap term when

@@ -105,3 +105,6 @@ rmdp_cli_test(abstract_unknown_predicate EXIT 1 ARGS abstract ${RMDP_DOMAINS}/ke
   CHECKS "-DSTDERR_0=--leave-out: unknown predicate 'nope'")
 rmdp_cli_test(abstract_bad_semantics EXIT 2 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --semantics foo
   CHECKS "-DSTDERR_0=--semantics")
+rmdp_cli_test(abstract_navigation EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --verify
+  CHECKS "-DSTDOUT_0=inRoom\\(X\\) ∧ seeDoor\\(Y\\) ∧ appGoal\\(Y\\) ∧ nearGoal" "-DSTDOUT_1=\\|S\\| = 184, " "-DSTDOUT_2=partition: yes")

@@ -2,3 +2,8 @@
 rmdp_add_test(test_domains
   SOURCES test_domains.cpp
   DEPENDS rmdp::domain rmdp::eval rmdp::learn)
+
+# The robot-navigation domain (domains/navigation.rmdp, .map, kb/navigation.pl).
+rmdp_add_test(test_navigation
+  SOURCES test_navigation.cpp
+  DEPENDS rmdp::domain rmdp::abstraction rmdp::eval)

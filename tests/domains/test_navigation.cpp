@@ -1,0 +1,339 @@
+// The robot-navigation domain (domains/navigation.rmdp, domains/navigation.map, kb/navigation.pl;
+// docs/navigation.md): the map read here independently of Prolog and compared with what the KB
+// derives from it, the state predicates on hand-checked cells, the abstraction of the five tasks of
+// the paper (23..32 abstract states, the paper's sigma_1 and sigma_2, the room/corridor action
+// restriction behind "8 abstract actions") and the partition verification for goal 4.
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstddef>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "rmdp/abstraction/task.hpp"
+#include "rmdp/abstraction/verification.hpp"
+#include "rmdp/domain/compiler.hpp"
+#include "rmdp/domain/domain.hpp"
+#include "rmdp/eval/value_iteration.hpp"
+
+using namespace rmdp;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path source_dir{RMDP_SOURCE_DIR};
+const fs::path navigation_path = source_dir / "domains" / "navigation.rmdp";
+const fs::path map_path = source_dir / "domains" / "navigation.map";
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  REQUIRE(in.good());
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The map as docs/navigation.md tells a C++ reader to parse it: every line that starts with '"'
+/// is a row, the characters between the quotes.
+std::vector<std::string> read_map(const std::string& text) {
+  std::vector<std::string> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] != '"') continue;
+    rows.push_back(line.substr(1, line.find('"', 1) - 1));
+  }
+  return rows;
+}
+
+struct Square {
+  int x = 0, y = 0;
+  char ch = '#';
+};
+
+/// The free cells in the documented order (row-major), cell n at index n - 1, and the region name
+/// of each (r<k> for room letter k, c<k> for corridor letter or marker digit k, doors their room).
+struct Map {
+  std::vector<std::string> rows;
+  std::vector<Square> cells;
+  std::map<std::pair<int, int>, int> number;  // (x, y) -> cell
+  std::vector<std::string> region;           // per cell (index n - 1)
+
+  explicit Map(std::vector<std::string> r) : rows(std::move(r)) {
+    for (int y = 0; y < static_cast<int>(rows.size()); ++y)
+      for (int x = 0; x < static_cast<int>(rows[y].size()); ++x)
+        if (rows[y][x] != '#') {
+          cells.push_back({x, y, rows[y][x]});
+          number[{x, y}] = static_cast<int>(cells.size());
+        }
+    for (const Square& s : cells) region.push_back(letter_region(s.ch));
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (cells[i].ch == '+')
+        for (const int n : neighbours(static_cast<int>(i) + 1))
+          if (is_room(cells[n - 1].ch)) region[i] = letter_region(cells[n - 1].ch);
+  }
+  static bool is_room(char c) { return c >= 'A' && c <= 'Z'; }
+  static bool is_corridor(char c) { return (c >= 'a' && c <= 'z') || (c >= '1' && c <= '9'); }
+  static std::string letter_region(char c) {
+    if (c >= 'A' && c <= 'Z') return "r" + std::to_string(c - 'A' + 1);
+    if (c >= 'a' && c <= 'z') return "c" + std::to_string(c - 'a' + 1);
+    if (c >= '1' && c <= '9') return "c" + std::to_string(c - '0');
+    return "";
+  }
+  std::vector<int> neighbours(int n) const {
+    std::vector<int> out;
+    const Square& s = cells[n - 1];
+    for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+      const auto it = number.find({s.x + dx, s.y + dy});
+      if (it != number.end()) out.push_back(it->second);
+    }
+    return out;
+  }
+};
+
+std::string atom_text(const core::Vocabulary& vocabulary, const core::Atom& atom) {
+  std::string out = vocabulary.predicate(atom.predicate).name;
+  if (!atom.arguments.empty()) {
+    out += '(';
+    for (std::size_t i = 0; i < atom.arguments.size(); ++i) {
+      if (i > 0) out += ',';
+      out += vocabulary.constant(atom.arguments[i]).name;
+    }
+    out += ')';
+  }
+  return out;
+}
+
+/// For each cell, the set of true atoms of its state (at(n) included).
+std::map<int, std::set<std::string>> atoms_by_cell(const core::TabularRmdp& model) {
+  std::map<int, std::set<std::string>> out;
+  for (core::StateId s = 0; s < model.num_states(); ++s) {
+    std::set<std::string> atoms;
+    int cell = 0;
+    for (const core::AtomId id : model.state_description(s).atoms()) {
+      const core::Atom atom = model.state_atoms().atom(id);
+      const std::string text = atom_text(model.vocabulary(), atom);
+      if (text.rfind("at(", 0) == 0) cell = std::stoi(text.substr(3));
+      atoms.insert(text);
+    }
+    out[cell] = atoms;
+  }
+  return out;
+}
+
+/// The observed description of a cell: its atoms without at/1, sorted, joined by " ".
+std::string description(const std::set<std::string>& atoms) {
+  std::string out;
+  for (const std::string& a : atoms) {
+    if (a.rfind("at(", 0) == 0) continue;
+    if (!out.empty()) out += ' ';
+    out += a;
+  }
+  return out;
+}
+
+domain::CompiledTask compile_goal(int goal) {
+  return domain::compile(domain::load_domain(navigation_path.string()), {{"goal", std::to_string(goal)}});
+}
+
+const int paper_goals[] = {4, 12, 81, 95, 181};
+
+}  // namespace
+
+TEST_CASE("the navigation map: 184 free cells, goals in rooms, doors between a room and a corridor, connected",
+          "[domains][navigation]") {
+  const Map map(read_map(read_text(map_path)));
+  REQUIRE(map.cells.size() == 184);
+  for (const int g : paper_goals) {
+    INFO("goal " << g);
+    CHECK(Map::is_room(map.cells[g - 1].ch));  // a room cell, not a door
+  }
+  int doors = 0;
+  std::set<char> markers;
+  for (std::size_t i = 0; i < map.cells.size(); ++i) {
+    const char ch = map.cells[i].ch;
+    if (ch >= '1' && ch <= '9') markers.insert(ch);
+    if (ch != '+') continue;
+    ++doors;
+    std::set<std::string> rooms;
+    int corridor_cells = 0;
+    for (const int n : map.neighbours(static_cast<int>(i) + 1)) {
+      if (Map::is_room(map.cells[n - 1].ch)) rooms.insert(map.letter_region(map.cells[n - 1].ch));
+      if (Map::is_corridor(map.cells[n - 1].ch)) ++corridor_cells;
+    }
+    INFO("door cell " << i + 1);
+    CHECK(rooms.size() == 1);
+    CHECK(corridor_cells == 1);
+  }
+  CHECK(doors == 11);
+  CHECK(markers.size() == 3);  // markers in each of the three corridors
+
+  std::vector<bool> seen(map.cells.size() + 1, false);
+  std::deque<int> queue{1};
+  seen[1] = true;
+  std::size_t reached = 1;
+  while (!queue.empty()) {
+    const int n = queue.front();
+    queue.pop_front();
+    for (const int m : map.neighbours(n))
+      if (!seen[m]) {
+        seen[m] = true;
+        ++reached;
+        queue.push_back(m);
+      }
+  }
+  CHECK(reached == 184);
+}
+
+TEST_CASE("the navigation KB reads the same map: one state per cell, each in the region the map gives it",
+          "[domains][navigation]") {
+  const Map map(read_map(read_text(map_path)));
+  const domain::CompiledTask task = compile_goal(4);
+  std::cout << "navigation goal=4: compiled " << task.statistics.states << " states, " << task.statistics.pairs
+            << " pairs in " << task.statistics.seconds << " s\n";
+  const core::TabularRmdp& model = task.model;
+  REQUIRE(model.num_states() == 184);
+  CHECK(model.discount() == Approx(0.95));
+  CHECK(model.horizon() == 500);
+  const auto by_cell = atoms_by_cell(model);
+  REQUIRE(by_cell.size() == 184);
+  const auto b0 = model.initial_distribution();
+  for (core::StateId s = 0; s < model.num_states(); ++s) {
+    int cell = 0;
+    for (const core::AtomId id : model.state_description(s).atoms()) {
+      const std::string text = atom_text(model.vocabulary(), model.state_atoms().atom(id));
+      if (text.rfind("at(", 0) == 0) cell = std::stoi(text.substr(3));
+    }
+    REQUIRE(cell >= 1);
+    INFO("cell " << cell);
+    const std::set<std::string>& atoms = by_cell.at(cell);
+    const std::string region = map.region[cell - 1];
+    const bool room = region[0] == 'r';
+    CHECK(atoms.count((room ? "inRoom(" : "inCorridor(") + region + ")") == 1);
+    // Markers are seen only outside rooms, empty space only inside.
+    const bool marker = std::any_of(atoms.begin(), atoms.end(), [](const std::string& a) { return a.rfind("seeMarker", 0) == 0; });
+    CHECK((room && marker) == false);
+    CHECK((!room && atoms.count("seeEmptySpace") == 1) == false);
+    CHECK(model.is_goal(s) == (cell == 4));
+    CHECK(b0[s] == Approx(cell == 4 ? 0.0 : 1.0 / 183));
+    if (!model.is_goal(s)) CHECK(!model.allowed_actions(s).empty());
+  }
+}
+
+TEST_CASE("the navigation state predicates on hand-checked cells (goal 4)", "[domains][navigation]") {
+  // Read off the map (docs/navigation.md): the goal 4 is the top-right cell of room A (r1); A's
+  // door d1 is cell 49 below A's third column; corridor a (c1) runs below the top rooms with a
+  // marker on every odd column (m1 = cell 53 at its west end, m2 = 55, m3 = 57, ...); room E's
+  // door d5 (cell 72) opens from the corridor cell 57 (m3) down into E (r5).
+  const domain::CompiledTask task = compile_goal(4);
+  const auto by_cell = atoms_by_cell(task.model);
+  const std::map<int, std::string> expected{
+      // room interior near the goal: only empty floor in sight
+      {1, "inRoom(r1) nearGoal seeEmptySpace"},
+      {4, "inRoom(r1) nearGoal seeEmptySpace"},
+      // next to A's door, inside the goal room: door and corridor farther from the goal
+      {35, "awayGoal(c1) awayGoal(d1) inRoom(r1) nearGoal seeAdjCorridor(c1) seeDoor(d1)"},
+      // two steps from room C's door d3, Manhattan 10 from the goal: the paper's sigma_2
+      {27, "appGoal(d3) inRoom(r3) seeDoor(d3)"},
+      // two steps from room B's door d2, Manhattan 1 + 4 = 5: the paper's sigma_1
+      {23, "appGoal(d2) inRoom(r2) nearGoal seeDoor(d2)"},
+      // on E's door cell: the door (half-way to the corridor) and the corridor are nearer
+      {72, "appGoal(c1) appGoal(d5) inRoom(r5) seeAdjCorridor(c1) seeDoor(d5)"},
+      // the west end of corridor a, on marker m1; m2 two cells east, nearer to the goal
+      {53, "appGoal(m2) inCorridor(c1) seeMarkerFar(m2) seeMarkerNext(m1)"},
+      // on m3, next to E's door d5: room E and its door are farther, m2 nearer, m4 farther
+      {57, "appGoal(m2) awayGoal(d5) awayGoal(m4) awayGoal(r5) inCorridor(c1) nearGoal seeAdjRoom(r5) seeDoor(d5) "
+           "seeMarkerFar(m2) seeMarkerFar(m4) seeMarkerNext(m3)"},
+      // the east connector b (c2), between markers m12 (cell 122, north) and m22 (cell 144, south)
+      {125, "appGoal(m12) awayGoal(m22) inCorridor(c2) seeMarkerNear(m12) seeMarkerNear(m22)"},
+  };
+  for (const auto& [cell, text] : expected) {
+    INFO("cell " << cell);
+    CHECK(description(by_cell.at(cell)) == text);
+  }
+}
+
+TEST_CASE("the navigation goal is reachable from every cell and V* is positive everywhere", "[domains][navigation]") {
+  for (const int g : paper_goals) {
+    const domain::CompiledTask task = compile_goal(g);
+    const auto v = eval::value_iteration(task.model).values;
+    for (core::StateId s = 0; s < task.model.num_states(); ++s) {
+      INFO("goal " << g << ", state " << task.model.state_name(s));
+      if (!task.model.is_goal(s)) CHECK(v[s] > 0.0);  // R = 1 only at the goal: V*(s) > 0 iff reachable
+    }
+  }
+}
+
+TEST_CASE("the five navigation tasks have 23..32 abstract states (variant semantics)", "[domains][navigation]") {
+  for (const int g : paper_goals) {
+    const domain::CompiledTask task = compile_goal(g);
+    const abstraction::Abstraction abs = abstraction::abstract_task(task);
+    std::cout << "navigation goal=" << g << ": |S_ab| = " << abs.num_abstract_states()
+              << ", mean abstract actions per sigma = " << abs.mean_abstract_actions()
+              << ", compile " << task.statistics.seconds << " s\n";
+    INFO("goal " << g);
+    CHECK(abs.num_abstract_states() >= 23);
+    CHECK(abs.num_abstract_states() <= 32);
+    // The restriction behind "8 abstract actions for each abstract state": in a room no marker
+    // action, in a corridor no empty-space action, so each sigma draws on at most 8 of the 10.
+    for (abstraction::AbstractStateId sigma = 0; sigma < abs.num_abstract_states(); ++sigma) {
+      const std::string name = abs.state_name(sigma);
+      const bool room = name.find("inRoom(") != std::string::npos;
+      INFO(name);
+      CHECK(room != (name.find("inCorridor(") != std::string::npos));
+      for (const abstraction::AbstractActionId alpha : abs.abstract_actions(sigma)) {
+        const std::string action = abs.action_name(alpha);
+        CHECK(action.find(room ? "Marker" : "Empty") == std::string::npos);
+      }
+    }
+  }
+}
+
+TEST_CASE("navigation goal 4: the paper's sigma_1 and sigma_2, and the partition verifies", "[domains][navigation]") {
+  const domain::CompiledTask task = compile_goal(4);
+  const abstraction::Abstraction abs = abstraction::abstract_task(task);
+  const auto sigma1 = abs.find_state("inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ nearGoal");
+  const auto sigma2 = abs.find_state("inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y)");
+  REQUIRE(sigma1.has_value());
+  REQUIRE(sigma2.has_value());
+  CHECK(abs.members(*sigma1).size() >= 1);
+  CHECK(abs.members(*sigma2).size() >= 10);
+  const abstraction::PartitionReport report = abstraction::verify_partition(abs);
+  INFO(abstraction::describe(report, abs));
+  CHECK(report.is_partition());
+}
+
+TEST_CASE("a navigation map that disagrees with the declared constants is rejected with a message",
+          "[domains][navigation]") {
+  const fs::path root = fs::temp_directory_path() / ("rmdp-test-navigation-" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "domains");
+  fs::create_directories(root / "kb");
+  fs::copy_file(source_dir / "kb" / "navigation.pl", root / "kb" / "navigation.pl");
+  fs::copy_file(navigation_path, root / "domains" / "navigation.rmdp");
+  std::string map = read_text(map_path);
+  // Marker m13 at the west end of corridor c replaced by a plain corridor cell: 21 markers, 22
+  // declared.
+  const auto at = map.find("#3c3c");
+  REQUIRE(at != std::string::npos);
+  map.replace(at, 5, "#cc3c");
+  std::ofstream(root / "domains" / "navigation.map", std::ios::binary) << map;
+  std::string message;
+  try {
+    domain::compile(domain::load_domain((root / "domains" / "navigation.rmdp").string()), {{"goal", "4"}});
+  } catch (const std::exception& e) {
+    message = e.what();
+  }
+  fs::remove_all(root);
+  INFO(message);
+  CHECK_THAT(message, Catch::Matchers::Contains("the map defines the markers"));
+}

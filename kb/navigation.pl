@@ -318,7 +318,7 @@ step_towards(O, Next) :-
 go_object(Side, Kind, O) :-
     object_of_kind(Kind, O),
     (   Side == app -> appGoal(O) ; awayGoal(O) ),
-    step_towards(O, _), !.
+    once(step_towards(O, _)).
 
 object_of_kind(door, O) :- seeDoor(O).
 object_of_kind(room, O) :- seeAdjRoom(O).

@@ -141,8 +141,30 @@ std::string description(const std::set<std::string>& atoms) {
   return out;
 }
 
-domain::CompiledTask compile_goal(int goal) {
-  return domain::compile(domain::load_domain(navigation_path.string()), {{"goal", std::to_string(goal)}});
+/// The allowed actions of a cell's state with their successors: action -> (cell -> probability).
+std::map<std::string, std::map<int, double>> moves_of(const core::TabularRmdp& model, int cell) {
+  const auto cell_of = [&](core::StateId s) {
+    for (const core::AtomId id : model.state_description(s).atoms()) {
+      const std::string text = atom_text(model.vocabulary(), model.state_atoms().atom(id));
+      if (text.rfind("at(", 0) == 0) return std::stoi(text.substr(3));
+    }
+    return 0;
+  };
+  std::map<std::string, std::map<int, double>> out;
+  for (core::StateId s = 0; s < model.num_states(); ++s) {
+    if (cell_of(s) != cell) continue;
+    const auto allowed = model.allowed_actions(s);
+    for (std::size_t k = 0; k < allowed.size(); ++k) {
+      auto& next = out[atom_text(model.vocabulary(), model.action_atoms().atom(model.action_description(allowed[k])))];
+      for (const core::Outcome& o : model.outcomes(model.pair_begin(s) + k)) next[cell_of(o.state)] += o.probability;
+    }
+  }
+  return out;
+}
+
+domain::CompiledTask compile_goal(int goal, const std::string& slip = "p0") {
+  return domain::compile(domain::load_domain(navigation_path.string()),
+                         {{"goal", std::to_string(goal)}, {"slip", slip}});
 }
 
 const int paper_goals[] = {4, 12, 81, 95, 181};
@@ -260,6 +282,82 @@ TEST_CASE("the navigation state predicates on hand-checked cells (goal 4)", "[do
     INFO("cell " << cell);
     CHECK(description(by_cell.at(cell)) == text);
   }
+}
+
+TEST_CASE("the navigation KB numbers doors and markers in cell order, as the map format says", "[domains][navigation]") {
+  const Map map(read_map(read_text(map_path)));
+  const auto by_cell = atoms_by_cell(compile_goal(81).model);
+  int door = 0, marker = 0;
+  for (std::size_t i = 0; i < map.cells.size(); ++i) {
+    const int cell = static_cast<int>(i) + 1;
+    const char ch = map.cells[i].ch;
+    INFO("cell " << cell);
+    if (ch == '+') CHECK(by_cell.at(cell).count("seeDoor(d" + std::to_string(++door) + ")") == 1);
+    if (ch >= '1' && ch <= '9') CHECK(by_cell.at(cell).count("seeMarkerNext(m" + std::to_string(++marker) + ")") == 1);
+  }
+  CHECK(door == 11);
+  CHECK(marker == 22);
+}
+
+TEST_CASE("the navigation state predicates on hand-checked cells (goal 81)", "[domains][navigation]") {
+  // Goal 81: room F (r6), row 7, third column of F; F's only door d8 (cell 124) opens down onto
+  // corridor c (c3) at cell 134, which carries marker m17.
+  const auto by_cell = atoms_by_cell(compile_goal(81).model);
+  const std::map<int, std::string> expected{
+      // inside F next to its door, Manhattan 2: door and corridor farther than the agent
+      {114, "awayGoal(c3) awayGoal(d8) inRoom(r6) nearGoal seeAdjCorridor(c3) seeDoor(d8)"},
+      // corridor c in front of F's door (cell 134, marker m17): room F (distance 0) and the door
+      // are nearer; the markers m16 (132) and m18 (136) on either side are farther, since the way
+      // to the goal turns up here
+      {134, "appGoal(d8) appGoal(r6) awayGoal(m16) awayGoal(m18) inCorridor(c3) nearGoal seeAdjRoom(r6) seeDoor(d8) "
+            "seeMarkerFar(m16) seeMarkerFar(m18) seeMarkerNext(m17)"},
+      // one cell east: the door two steps away, m17 nearer, m18 farther; Manhattan 4 + 1 = 5
+      {135, "appGoal(d8) appGoal(m17) awayGoal(m18) inCorridor(c3) nearGoal seeDoor(d8) seeMarkerNear(m17) "
+            "seeMarkerNear(m18)"},
+      // inside E, below its top door d5: for goal 81 the way out is the bottom door d7, so d5 and
+      // corridor a are farther (E has two doors; a region's distance is that of its nearest cell)
+      // (Manhattan 4 from the goal)
+      {78, "awayGoal(c1) awayGoal(d5) inRoom(r5) nearGoal seeAdjCorridor(c1) seeDoor(d5)"},
+      // room G, two steps from its east door d6 (105), Manhattan 8: the paper's sigma_2 again
+      {88, "appGoal(d6) inRoom(r7) seeDoor(d6)"},
+      // room A, only floor in view, Manhattan 6 + 8 from the goal
+      {1, "inRoom(r1) seeEmptySpace"},
+  };
+  for (const auto& [cell, text] : expected) {
+    INFO("cell " << cell);
+    CHECK(description(by_cell.at(cell)) == text);
+  }
+}
+
+TEST_CASE("the navigation actions: one step towards the object seen, slip as a task parameter", "[domains][navigation]") {
+  const domain::CompiledTask task = compile_goal(4);
+  using Moves = std::map<std::string, std::map<int, double>>;
+  // On marker m3 (cell 57), next to E's door d5 (72) below: the door and room E are one step
+  // down, m2 (55) two steps west, m4 (59) two steps east.
+  CHECK(moves_of(task.model, 57) == Moves{{"goToDoorAwayGoal(d5)", {{72, 1.0}}},
+                                          {"goToRoomAwayGoal(r5)", {{72, 1.0}}},
+                                          {"goToMarkerAppGoal(m2)", {{56, 1.0}}},
+                                          {"goToMarkerAwayGoal(m4)", {{58, 1.0}}}});
+  // Cell 35, inside A next to its door d1 (49), goal 4 two rows up and one column right: out
+  // through the door, or over the floor of A: 19 (up) and 36 (right) are nearer the goal, 34
+  // (left) farther; the door cell is not floor.
+  const Moves at35 = moves_of(task.model, 35);
+  CHECK(at35.at("goToDoorAwayGoal(d1)") == std::map<int, double>{{49, 1.0}});
+  CHECK(at35.at("goToCorridorAwayGoal(c1)") == std::map<int, double>{{49, 1.0}});
+  CHECK(at35.at("goToEmptyAppGoal") == std::map<int, double>{{19, 0.5}, {36, 0.5}});
+  CHECK(at35.at("goToEmptyAwayGoal") == std::map<int, double>{{34, 1.0}});
+  CHECK(at35.size() == 4);
+  // On E's door cell (72): the door itself cannot be gone to; the corridor cell 57 is one step up.
+  CHECK(moves_of(task.model, 72).count("goToDoorAppGoal(d5)") == 0);
+  CHECK(moves_of(task.model, 72).at("goToCorridorAppGoal(c1)") == std::map<int, double>{{57, 1.0}});
+  // slip=p10: every move fails with probability 0.1 and the robot stays.
+  const domain::CompiledTask noisy = compile_goal(4, "p10");
+  CHECK(noisy.model.num_states() == 184);
+  const Moves noisy57 = moves_of(noisy.model, 57);
+  REQUIRE(noisy57.count("goToMarkerAppGoal(m2)") == 1);
+  CHECK(noisy57.at("goToMarkerAppGoal(m2)").at(56) == Approx(0.9));
+  CHECK(noisy57.at("goToMarkerAppGoal(m2)").at(57) == Approx(0.1));
+  CHECK(abstraction::abstract_task(noisy).num_abstract_states() == abstraction::abstract_task(task).num_abstract_states());
 }
 
 TEST_CASE("the navigation goal is reachable from every cell and V* is positive everywhere", "[domains][navigation]") {

@@ -134,3 +134,7 @@ foreach(algo sarsa active passive s2l)
       "-DDOMAIN=${RMDP_KEYS_DOORS}" "-DALGO=${algo}" -P "${CMAKE_CURRENT_SOURCE_DIR}/learn_jobs.cmake")
   set_tests_properties(cli.learn_jobs_${algo} PROPERTIES TIMEOUT 120 LABELS cli)
 endforeach()
+
+rmdp_cli_test(abstract_navigation EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --verify
+  CHECKS "-DSTDOUT_0=inRoom\\(X\\) ∧ seeDoor\\(Y\\) ∧ appGoal\\(Y\\) ∧ nearGoal" "-DSTDOUT_1=\\|S\\| = 184, " "-DSTDOUT_2=partition: yes")

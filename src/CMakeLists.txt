@@ -50,3 +50,11 @@ rmdp_add_library(abstraction
   SOURCES abstraction/settings.cpp abstraction/abstract_state.cpp abstraction/canonical.cpp
           abstraction/abstraction.cpp abstraction/verification.cpp
   DEPENDS rmdp::core)
+
+# Abstract policy files (S2L-RL transfer). nlohmann_json is found here again: the find_package of
+# src/cli is local to that directory.
+find_package(nlohmann_json 3 REQUIRED)
+rmdp_add_library(transfer
+  SOURCES transfer/policy_file.cpp
+  DEPENDS rmdp::abstraction rmdp::learn
+  PRIVATE_DEPENDS nlohmann_json::nlohmann_json)

@@ -205,6 +205,31 @@ TEST_CASE("hard doubles and ties survive a round trip", "[transfer]") {
   }
 }
 
+TEST_CASE("the empty conjunction: saved, bound, and accepted as a foreign name", "[transfer]") {
+  const domain::CompiledTask task = compile_corridor();
+  AbstractionSettings s;
+  s.left_out_predicates = {"at"};  // leaves nearGoal or nothing
+  const Abstraction abs = abstraction::abstract_task(task, s);
+  REQUIRE(abs.find_state("⊤"));
+  learn::QFunction q(abs.num_abstract_states(), abs.num_abstract_actions());
+  q(*abs.find_state("⊤"), *abs.find_action("right")) = 0.5;
+  const fs::path file = fresh_dir("empty") / "top.json";
+  save_policy_file(make_policy_record(abs, q, "corridor", task.parameters), file);
+  REQUIRE(read_text(file).find("\"state\": \"⊤\"") != std::string::npos);
+  const PastPolicy past = PastPolicy::load(file, abs, "corridor");
+  CHECK(to_vector(past.greedy(*abs.find_state("⊤"))) == std::vector<AbstractActionId>{*abs.find_action("right")});
+
+  // A target (default settings) without ⊤: the name parses over the vocabulary, so it is absent.
+  const Abstraction full = abstraction::abstract_task(task);
+  REQUIRE_FALSE(full.find_state("⊤"));
+  AbstractPolicyRecord r = make_policy_record(full, learn::QFunction(full.num_abstract_states(), full.num_abstract_actions()),
+                                              "corridor", {});
+  r.states.insert(r.states.begin(), StateEntry{"⊤", {{"right", 1.0}}, {"right"}});
+  const PastPolicy bound = PastPolicy::bind(r, full, "corridor", file);
+  CHECK(bound.statistics().file_states == full.num_abstract_states() + 1);
+  CHECK(bound.statistics().matched_states == full.num_abstract_states());
+}
+
 TEST_CASE("a policy bound to another goal of the domain: matched and absent sigmas", "[transfer]") {
   // c14 -> c24: the same S_ab (no predicate says where the goal is), every sigma matched. c31 -> c14:
   // goal c31 is next to the start, so its few sigmas leave most of those of c14 absent.

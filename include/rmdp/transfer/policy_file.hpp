@@ -61,7 +61,9 @@ struct AbstractPolicyRecord {
   std::string domain;
   std::vector<std::pair<std::string, std::string>> task;  ///< the source task's parameters
   abstraction::AbstractionSettings settings;
-  std::vector<StateEntry> states;  ///< one per sigma of the source task, in id (name) order
+  /// One per sigma of the source task; make_policy_record lists them in the source's id order
+  /// (bytewise name order), a loaded record keeps the file's order.
+  std::vector<StateEntry> states;
 };
 
 /// The record of the abstract policy greedy in `q_ab` over `abstraction` (Q_ab is
@@ -117,9 +119,10 @@ class PastPolicy {
 
   /// Number of target sigmas (the size of the CSR index).
   std::size_t num_states() const { return offset_.size() - 1; }
-  /// True when the policy names at least one target alpha for sigma.
+  /// True when the policy names at least one target alpha for sigma (sigma < num_states()).
   bool knows(abstraction::AbstractStateId sigma) const { return offset_[sigma + 1] != offset_[sigma]; }
   /// pi_past(sigma) as the set of tied greedy alphas, increasing; empty when !knows(sigma).
+  /// sigma < num_states(), unchecked: this is the learner's inner loop.
   std::span<const abstraction::AbstractActionId> greedy(abstraction::AbstractStateId sigma) const {
     return {action_.data() + offset_[sigma], offset_[sigma + 1] - offset_[sigma]};
   }

@@ -51,6 +51,14 @@ rmdp_add_library(abstraction
           abstraction/abstraction.cpp abstraction/verification.cpp
   DEPENDS rmdp::core)
 
+# Abstract policy files (S2L-RL transfer). nlohmann_json is found here again: the find_package of
+# src/cli is local to that directory.
+find_package(nlohmann_json 3 REQUIRED)
+rmdp_add_library(transfer
+  SOURCES transfer/policy_file.cpp
+  DEPENDS rmdp::abstraction rmdp::learn
+  PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
+
 # The learners over an abstraction: active and passive abstraction, S2L-RL (Algorithms 2-4).
 rmdp_add_library(agents
   SOURCES agents/episode_statistics.cpp agents/policy_selector.cpp agents/past_policy.cpp agents/passive_abstraction.cpp
@@ -58,8 +66,7 @@ rmdp_add_library(agents
   DEPENDS rmdp::core rmdp::learn rmdp::eval rmdp::abstraction)
 
 # Repeated runs of one agent on one task, on J threads (issue 5).
-find_package(nlohmann_json 3 REQUIRED)
 rmdp_add_library(experiment
   SOURCES experiment/experiment.cpp experiment/output.cpp
-  DEPENDS rmdp::agents
+  DEPENDS rmdp::agents rmdp::transfer
   PRIVATE_DEPENDS Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

@@ -167,6 +167,21 @@ class Run {
 
 }  // namespace
 
+std::vector<agents::PastPolicy> learner_policies(const std::vector<transfer::PastPolicy>& bound,
+                                                 std::size_t num_abstract_actions) {
+  std::vector<agents::PastPolicy> policies;
+  policies.reserve(bound.size());
+  for (const transfer::PastPolicy& p : bound) {
+    std::vector<std::vector<abstraction::AbstractActionId>> greedy(p.num_states());
+    for (std::size_t sigma = 0; sigma < greedy.size(); ++sigma) {
+      const auto best = p.greedy(static_cast<abstraction::AbstractStateId>(sigma));
+      greedy[sigma].assign(best.begin(), best.end());
+    }
+    policies.emplace_back(p.label(), greedy, num_abstract_actions);
+  }
+  return policies;
+}
+
 ExperimentResult run_experiment(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
                                 const std::vector<agents::PastPolicy>& past, const ProgressCallback& progress) {
   validate(abstraction, settings, past);

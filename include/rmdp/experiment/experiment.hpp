@@ -15,6 +15,7 @@
 #include "rmdp/agents/past_policy.hpp"
 #include "rmdp/agents/s2l_rl.hpp"
 #include "rmdp/learn/q_function.hpp"
+#include "rmdp/transfer/policy_file.hpp"
 
 namespace rmdp::experiment {
 
@@ -76,6 +77,10 @@ struct Progress {
   double elapsed_seconds = 0.0;
 };
 using ProgressCallback = std::function<void(const Progress&)>;
+
+/// The learner's view of policies bound from files (transfer::PastPolicy), in the same order.
+std::vector<agents::PastPolicy> learner_policies(const std::vector<transfer::PastPolicy>& bound,
+                                                 std::size_t num_abstract_actions);
 
 /// Runs settings.runs independent runs of the chosen agent on the abstraction's model, on
 /// settings.jobs threads; run r is seeded from derive_seed(settings.seed, r) only, so the result

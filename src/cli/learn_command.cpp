@@ -14,6 +14,8 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <filesystem>
+#include <vector>
 
 #include "abstraction_options.hpp"
 #include "commands.hpp"
@@ -21,6 +23,7 @@
 #include "rmdp/abstraction/task.hpp"
 #include "rmdp/experiment/experiment.hpp"
 #include "rmdp/experiment/output.hpp"
+#include "rmdp/transfer/policy_file.hpp"
 #include "task_options.hpp"
 
 namespace rmdp::cli {
@@ -37,6 +40,8 @@ struct LearnCommandOptions {
   std::size_t jobs = 1;
   std::size_t eval_every = 0;
   std::string out;
+  std::vector<std::string> reuse;
+  std::string save_abstract_policy;
   double epsilon = 0.2;
   double learning_rate = 0.05;
   std::optional<double> discount;
@@ -127,7 +132,9 @@ int run_learn(const LearnCommandOptions& o) {
     p.trace_decay = o.trace_decay;
     p.trace_cutoff = o.trace_cutoff;
     p.initial_q = o.initial_q;
-    settings.parameters.initial_temperature = o.initial_temperature.value_or(0.0);
+    // The paper's tau0: 0 without reuse (pi_c and pi_ab start equally likely), 10 with reuse (the
+    // past policies, already built, are preferred at first).
+    settings.parameters.initial_temperature = o.initial_temperature.value_or(o.reuse.empty() ? 0.0 : 10.0);
     settings.parameters.temperature_step = o.temperature_step;
     settings.episodes = o.episodes;
     settings.max_steps = o.max_steps;
@@ -136,10 +143,19 @@ int run_learn(const LearnCommandOptions& o) {
     settings.jobs = o.jobs;
     settings.eval_every = o.eval_every;
 
+    if (!o.reuse.empty() && settings.algorithm != experiment::Algorithm::s2l)
+      throw Error("--reuse needs --algo s2l (past policies are S2L-RL's, Algorithm 4)");
+    if (!o.save_abstract_policy.empty() && settings.algorithm == experiment::Algorithm::sarsa)
+      throw Error("--save-abstract-policy needs an abstract level: --algo active, passive or s2l");
+    const std::vector<std::filesystem::path> reuse_files(o.reuse.begin(), o.reuse.end());
+    const std::vector<transfer::PastPolicy> bound =
+        transfer::load_past_policies(reuse_files, a, loaded.task.domain_name);
+    const std::vector<agents::PastPolicy> past = experiment::learner_policies(bound, a.num_abstract_actions());
+
     const bool show_progress = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
     ProgressLine line(show_progress);
     const experiment::ExperimentResult result =
-        experiment::run_experiment(a, settings, {}, [&line](const experiment::Progress& pr) { line(pr); });
+        experiment::run_experiment(a, settings, past, [&line](const experiment::Progress& pr) { line(pr); });
 
     if (!o.out.empty()) {
       experiment::ExperimentContext context;
@@ -151,9 +167,26 @@ int run_learn(const LearnCommandOptions& o) {
       context.num_states = a.num_states();
       context.num_abstract_states = a.num_abstract_states();
       context.num_abstract_actions = a.num_abstract_actions();
+      for (const transfer::PastPolicy& past_policy : bound) context.past_policies.push_back(past_policy.label());
       experiment::write_results(o.out, result, settings, context);
     }
+    if (!o.save_abstract_policy.empty()) {
+      // One file per run when the name holds {run}; otherwise the first run's policy.
+      const std::string& pattern = o.save_abstract_policy;
+      const std::size_t at = pattern.find("{run}");
+      for (const experiment::RunResult& run : result.runs) {
+        if (at == std::string::npos && run.run != 0) break;
+        const std::string file =
+            at == std::string::npos ? pattern : pattern.substr(0, at) + std::to_string(run.run) + pattern.substr(at + 5);
+        transfer::save_policy_file(
+            transfer::make_policy_record(a, run.abstract_q, loaded.task.domain_name, loaded.task.parameters), file);
+        std::cout << "wrote abstract policy " << file << "\n";
+      }
+    }
     print_summary(std::cout, result, settings, a);
+    for (const transfer::PastPolicy& past_policy : bound)
+      std::cout << "  past policy " << past_policy.label() << ": knows " << past_policy.known_states() << " of " << a.num_abstract_states()
+                << " abstract states\n";
     if (!o.out.empty()) std::cout << "  wrote " << o.out << "/episodes.csv and " << o.out << "/summary.json\n";
     return exit_ok;
   } catch (const abstraction::AbstractionError& e) {
@@ -184,6 +217,10 @@ Command add_learn_command(CLI::App& parent) {
   app->add_option("--eval-every", o->eval_every,
                   "Exact V^π of the greedy policies after the first and every k-th episode (default 0 = never)");
   app->add_option("--out", o->out, "Write DIR/episodes.csv and DIR/summary.json (atomically)");
+  app->add_option("--reuse", o->reuse, "Abstract policy files of other tasks of the domain, reused as S2L-RL's past policies")
+      ->check(CLI::ExistingFile);
+  app->add_option("--save-abstract-policy", o->save_abstract_policy,
+                  "Save the learned abstract policy and Q_ab (docs/policy-files.md); {run} in the name saves every run");
   app->add_option("--epsilon", o->epsilon, "Exploration ε (default 0.2)")->check(CLI::Range(0.0, 1.0));
   app->add_option("--learning-rate", o->learning_rate, "Learning rate μ (default 0.05)")->check(CLI::Range(0.0, 1.0));
   app->add_option("--discount", o->discount, "Discount γ in [0, 1) (default: the task's, 0.95 in the paper)")

@@ -16,9 +16,18 @@ Substitution parse_substitution(std::string_view text) {
   throw AbstractionError("unknown substitution '" + std::string(text) + "' (expected 'plain' or 'injective')");
 }
 
+ActionVariables parse_action_variables(std::string_view text) {
+  if (text == "fresh") return ActionVariables::fresh;
+  if (text == "linked") return ActionVariables::linked;
+  throw AbstractionError("unknown action variables '" + std::string(text) + "' (expected 'fresh' or 'linked')");
+}
+
 const char* to_string(Semantics semantics) { return semantics == Semantics::variant ? "variant" : "core"; }
 const char* to_string(Substitution substitution) {
   return substitution == Substitution::plain ? "plain" : "injective";
+}
+const char* to_string(ActionVariables action_variables) {
+  return action_variables == ActionVariables::fresh ? "fresh" : "linked";
 }
 
 DescriptionView resolve(const AbstractionSettings& settings, const core::Vocabulary& v,

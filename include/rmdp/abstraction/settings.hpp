@@ -40,6 +40,19 @@ enum class Substitution {
   injective,
 };
 
+/// What the arguments of an abstract action are (Sections 3.1 and 5.1; docs/abstraction.md,
+/// "Linked abstract actions").
+enum class ActionVariables {
+  /// The default: alpha names an action predicate, each argument of an abstracted type a fresh
+  /// variable. alpha depends on the ground action alone: goToDoor(d5) -> goToDoor(X) in every state.
+  fresh,
+  /// alpha of a ground action a taken in s: each abstracted constant of a that occurs in s's
+  /// abstracted description becomes the variable sigma uses for it, every other one a fresh
+  /// variable named after sigma's. Depends on (s, a): goToDoor(d5) -> goToDoor(Y) where d5 is
+  /// sigma's Y, goToDoor(Z) where d5 is not seen.
+  linked,
+};
+
 /// The amount of abstraction of a run. The defaults are the paper's abstraction.
 struct AbstractionSettings {
   /// Types whose constants are replaced by variables (a listed type covers its subtypes); the
@@ -52,14 +65,19 @@ struct AbstractionSettings {
   Semantics semantics = Semantics::variant;
   /// Used by verification and ground_states(); the abstraction map itself does not depend on it.
   Substitution substitution = Substitution::plain;
+  /// Fresh (default) or linked abstract actions.
+  ActionVariables action_variables = ActionVariables::fresh;
 };
 
 /// "variant" | "core"; throws AbstractionError naming the value otherwise.
 Semantics parse_semantics(std::string_view text);
 /// "plain" | "injective"; throws AbstractionError naming the value otherwise.
 Substitution parse_substitution(std::string_view text);
+/// "fresh" | "linked"; throws AbstractionError naming the value otherwise.
+ActionVariables parse_action_variables(std::string_view text);
 const char* to_string(Semantics semantics);
 const char* to_string(Substitution substitution);
+const char* to_string(ActionVariables action_variables);
 
 /// The settings resolved against a vocabulary and an observed-predicate mask: what the
 /// abstraction of a ground description keeps and what it replaces.

@@ -160,6 +160,7 @@ void Canonicalizer::canonicalize(const Pattern& in, Pattern& out, std::vector<st
     }
   }
   have_best_ = false;
+  branched_ = false;
   leaves_ = 0;
   twin_.assign(k * k, -1);
   identity_set_.clear();
@@ -174,10 +175,10 @@ void Canonicalizer::canonicalize(const Pattern& in, Pattern& out, std::vector<st
   // Variables are then named in order of first appearance in that atom order (X, Y, Z, ... as
   // one reads the conjunction): still a function of the variant class alone.
   out.clear();
-  std::vector<std::uint32_t> name(k, none);
+  renaming_.assign(k, none);
   std::vector<std::uint32_t> args;
   for (std::uint32_t a : order) {
-    append_renamed(out, p_, a, name, none, args);
+    append_renamed(out, p_, a, renaming_, none, args);
   }
   key = best_key_;
 }
@@ -279,6 +280,7 @@ void Canonicalizer::search(std::vector<std::uint32_t> colour) {
     evaluate_leaf(colour);
     return;
   }
+  branched_ = true;
   std::vector<std::uint32_t> members;
   for (std::uint32_t v = 0; v < k; ++v)
     if (colour[v] == cell) members.push_back(v);
@@ -391,12 +393,26 @@ void HomSearch::prepare(const Pattern& from, const Pattern& to, const core::Voca
   }
 }
 
-bool HomSearch::solve(const std::vector<bool>& to_mask, std::vector<std::uint32_t>& map, bool injective) {
+bool HomSearch::solve(const std::vector<bool>& to_mask, std::vector<std::uint32_t>& map, bool injective,
+                      const std::vector<std::uint32_t>* preset, const std::vector<std::uint8_t>* blocked) {
   const Pattern& from = *from_;
   const Pattern& to = *to_;
   const std::size_t nf = from.num_atoms();
   map.assign(from.num_vars(), none);
   used_.assign(injective ? to.num_vars() : 0, 0);
+  if (blocked && injective) std::copy(blocked->begin(), blocked->end(), used_.begin());
+  if (preset) {
+    // Preset variables are bound before the search and never on the trail, so backtracking keeps them.
+    for (std::size_t x = 0; x < from.num_vars(); ++x) {
+      const std::uint32_t t = (*preset)[x];
+      if (t == none) continue;
+      if (injective) {
+        if (!is_var(t) || used_[var_index(t)]) return false;
+        used_[var_index(t)] = 1;
+      }
+      map[x] = t;
+    }
+  }
   cand_.clear();
   cand_begin_.assign(1, 0);
   for (std::size_t a = 0; a < nf; ++a) {
@@ -410,6 +426,7 @@ bool HomSearch::solve(const std::vector<bool>& to_mask, std::vector<std::uint32_
   order_.clear();
   placed_.assign(nf, 0);
   bound_.assign(from.num_vars(), 0);
+  for (std::size_t x = 0; x < from.num_vars(); ++x) bound_[x] = map[x] != none;
   for (std::size_t step = 0; step < nf; ++step) {
     std::size_t best = nf;
     long best_score = 0;

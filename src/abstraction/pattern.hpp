@@ -80,7 +80,14 @@ class HomSearch {
   void prepare(const Pattern& from, const Pattern& to, const core::Vocabulary& vocabulary);
   /// theta with from·theta ⊆ {atoms b of `to` with to_mask[b]} (mask empty = all); map[x] is a term
   /// code. `injective`: distinct variables of `from` map to distinct variables of `to`.
-  bool solve(const std::vector<bool>& to_mask, std::vector<std::uint32_t>& map, bool injective = false);
+  /// `preset` (size from.num_vars(), or null): preset[x] != unbound fixes theta(x) to that term code
+  /// in advance. `blocked` (size to.num_vars(), or null; injective only): variables of `to` that no
+  /// variable of `from` may map to. Linked abstract actions use both to ask "is there an embedding
+  /// of sigma that sends this variable there, and that one nowhere?".
+  bool solve(const std::vector<bool>& to_mask, std::vector<std::uint32_t>& map, bool injective = false,
+             const std::vector<std::uint32_t>* preset = nullptr, const std::vector<std::uint8_t>* blocked = nullptr);
+  /// The "no term yet" code of `preset` and of map entries.
+  static constexpr std::uint32_t unbound = 0xFFFFFFFFu;
 
  private:
   const Pattern* from_ = nullptr;
@@ -108,6 +115,14 @@ class Canonicalizer {
   const NameOrder& names() const { return names_; }
   /// Leaves visited by the last canonicalize() (1 when refinement alone discretises).
   std::size_t last_leaves() const { return leaves_; }
+  /// Of the last canonicalize(): variable i of the (normalised) input is variable renaming()[i] of
+  /// the output. With `normal` that is the caller's numbering: one isomorphism input -> canonical form.
+  const std::vector<std::uint32_t>& last_renaming() const { return renaming_; }
+  /// Of the last canonicalize(): refinement alone made every colour class a singleton. Refinement is
+  /// invariant under automorphisms, so then the input has no automorphism but the identity and
+  /// last_renaming() is the only isomorphism onto the canonical form. (false does not imply a
+  /// non-trivial automorphism: the search may still find a single best leaf.)
+  bool last_rigid() const { return !branched_; }
 
  private:
   void initial_colours();
@@ -126,7 +141,9 @@ class Canonicalizer {
   std::vector<std::uint32_t> colour0_;
   std::vector<std::uint32_t> best_key_, best_label_, best_order_, key_;
   bool have_best_ = false;
+  bool branched_ = false;
   std::size_t leaves_ = 0;
+  std::vector<std::uint32_t> renaming_;
   std::vector<std::int8_t> twin_;  // k x k: -1 unknown, 0 no, 1 yes
   std::vector<std::uint32_t> identity_set_, scratch_set_;
   // refinement scratch

@@ -58,11 +58,83 @@ void group(const std::vector<Id>& of, std::size_t groups, std::vector<std::size_
   for (std::size_t i = 0; i < of.size(); ++i) member[fill[of[i]]++] = static_cast<Id>(i);
 }
 
+// --- linked abstract actions ------------------------------------------------------------------
+//
+// The ground action's atom is abstracted with the description's numbering: an abstracted constant
+// that occurs in the description is raw variable var_of[c]; one that does not gets a raw variable
+// past the description's (the same constant, the same one). link_* turn those raw terms into
+// alpha's terms: variable v < k of sigma (linked), k + j for the j-th distinct unlinked variable
+// (fresh, named after sigma's k variables), constants unchanged.
+
+constexpr std::uint32_t unlinked = detail::HomSearch::unbound;
+
+// sigma's variable of raw variable x is link[x] (unlinked: not in the description's image of
+// sigma); raw variables past link.size() are constants outside the description.
+void link_by_map(std::span<const std::uint32_t> raw_args, std::span<const std::uint32_t> link, std::uint32_t k,
+                 std::vector<std::uint32_t>& out) {
+  out.clear();
+  std::uint32_t fresh = k;
+  for (std::size_t i = 0; i < raw_args.size(); ++i) {
+    const std::uint32_t t = raw_args[i];
+    if (!detail::is_var(t)) {
+      out.push_back(t);
+      continue;
+    }
+    const std::uint32_t x = detail::var_index(t);
+    if (x < link.size() && link[x] != unlinked) {
+      out.push_back(detail::var_bit | link[x]);
+      continue;
+    }
+    // Unlinked: the fresh variable of its first position (action atoms are short).
+    std::size_t first = 0;
+    while (raw_args[first] != t) ++first;
+    out.push_back(first < i ? out[first] : (detail::var_bit | fresh++));
+  }
+}
+
+// The canonical link when sigma has several embeddings into the raw description (automorphisms of
+// sigma, or several copies of a core): over all injective, type-respecting homomorphisms e of sigma
+// into the raw description, the raw action atom with e^-1 applied to the variables in e's image and
+// fresh variables elsewhere, taking the lexicographically smallest result (variables compared by
+// index, every linked variable before every fresh one). Greedy by position, which is exact for a
+// lexicographic minimum: the raw variables of the action in order of first appearance each take the
+// smallest sigma variable some embedding compatible with the earlier choices sends onto them, or
+// stay unlinked (then every compatible embedding misses them, and they are blocked).
+void link_by_search(const detail::Pattern& sigma, const detail::Pattern& raw, std::span<const std::uint32_t> raw_args,
+                    const core::Vocabulary& vocabulary, detail::HomSearch& search, std::vector<std::uint32_t>& out) {
+  const std::size_t k = sigma.num_vars(), nraw = raw.num_vars();
+  search.prepare(sigma, raw, vocabulary);
+  std::vector<std::uint32_t> preset(k, unlinked), map;
+  std::vector<std::uint8_t> blocked(nraw, 0);
+  std::vector<std::uint32_t> link(nraw, unlinked);
+  std::vector<std::uint8_t> decided(nraw, 0);
+  for (const std::uint32_t t : raw_args) {
+    if (!detail::is_var(t)) continue;
+    const std::uint32_t x = detail::var_index(t);
+    if (x >= nraw || decided[x]) continue;  // outside the description, or already linked
+    decided[x] = 1;
+    for (std::uint32_t v = 0; v < k; ++v) {
+      if (preset[v] != unlinked || sigma.var_type[v] != raw.var_type[x]) continue;
+      preset[v] = detail::var_bit | x;
+      if (search.solve({}, map, true, &preset, &blocked)) {
+        link[x] = v;
+        break;
+      }
+      preset[v] = unlinked;
+    }
+    if (link[x] == unlinked) blocked[x] = 1;
+  }
+  link_by_map(raw_args, link, static_cast<std::uint32_t>(k), out);
+}
+
 }  // namespace
 
 Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>& observed,
                          const AbstractionSettings& settings)
-    : model_(&model), settings_(settings), view_(resolve(settings, model.vocabulary(), observed)) {
+    : model_(&model),
+      settings_(settings),
+      view_(resolve(settings, model.vocabulary(), observed)),
+      linked_(settings.action_variables == ActionVariables::linked) {
   const auto started = std::chrono::steady_clock::now();
   const core::Vocabulary& v = model.vocabulary();
   const core::HerbrandBase& base = model.state_atoms();
@@ -73,6 +145,7 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
   // The index is a dense table when the Herbrand base is small next to the model, else a hash map.
   constexpr std::uint32_t unknown = 0xFFFFFFFFu;
   const std::size_t n = model.num_states();
+  const bool linked = linked_;
   const bool dense = base.size() <= std::min(std::size_t{1} << 22, std::max(std::size_t{1} << 16, 16 * n));
   std::vector<std::uint32_t> dense_at(dense ? base.size() : 0, unknown);
   std::unordered_map<core::AtomId, std::uint32_t> decoded_at;
@@ -94,12 +167,65 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
   };
   sigma_of_.resize(n);
   view_offset_.assign(1, 0);
+  // Raw patterns (key -> index into raw_sigma); per raw pattern its sigma and, in linked mode, how
+  // its variables are linked: raw_link[raw_link_offset[r] ..] is raw variable -> sigma variable when
+  // sigma has exactly one embedding into the raw pattern, and raw_link_offset[r] == unique_link_none
+  // when the link needs a search (link_by_search).
+  constexpr std::size_t unique_link_none = ~std::size_t{0};
   KeyMap raw_cache, canonical_index;
+  std::vector<std::uint32_t> raw_sigma;
+  std::vector<std::size_t> raw_link_offset;
+  std::vector<std::uint32_t> raw_link;
+  std::vector<detail::Pattern> sigma_pattern;  // linked mode: the canonical patterns, by discovery id
   std::vector<std::uint32_t> key, canonical_key;
   std::vector<std::uint32_t> var_of(v.num_constants(), 0), stamp(v.num_constants(), 0);
   std::vector<core::TypeId> var_types;
   detail::Pattern raw, reduced, canonical;
   std::vector<std::string> names;
+
+  // Linked mode: the ground actions' atoms decoded once, alpha interned by its terms, and
+  // alpha_of_pair_ filled state by state (discovery ids, renumbered by name below).
+  const core::HerbrandBase& actions = model.action_atoms();
+  std::vector<std::uint32_t> action_offset, action_terms;
+  KeyMap alpha_index, searched;
+  std::vector<std::string> anames;
+  std::vector<std::uint32_t> raw_args, alpha_terms, alpha_key, search_key;
+  detail::HomSearch search;
+  if (linked) {
+    action_offset.assign(1, 0);
+    for (core::ActionId a = 0; a < model.num_actions(); ++a) {
+      const core::Atom atom = actions.atom(model.action_description(a));
+      action_terms.push_back(atom.predicate);
+      action_terms.insert(action_terms.end(), atom.arguments.begin(), atom.arguments.end());
+      action_offset.push_back(static_cast<std::uint32_t>(action_terms.size()));
+    }
+    alpha_of_pair_.resize(model.num_pairs());
+  }
+  // alpha of the given terms ([predicate, terms...]) in linked mode: interned by the terms.
+  auto intern_alpha = [&](std::span<const std::uint32_t> terms) -> std::uint32_t {
+    alpha_key.assign(terms.begin(), terms.end());
+    const auto [at, fresh] = alpha_index.emplace(alpha_key, static_cast<std::uint32_t>(alphas_.size()));
+    if (fresh) {
+      AbstractAction alpha{terms[0], {}};
+      for (std::size_t i = 1; i < terms.size(); ++i)
+        alpha.arguments.push_back(detail::is_var(terms[i]) ? Term::variable(detail::var_index(terms[i])) : Term::constant(terms[i]));
+      anames.push_back(to_string(alpha, v));
+      alphas_.push_back(std::move(alpha));
+    }
+    return at->second;
+  };
+  auto raw_pattern_of_key = [&](detail::Pattern& out) {
+    out.clear();
+    std::size_t i = 0;
+    while (key[i] != separator) {
+      const core::PredicateId p = key[i];
+      const std::size_t arity = v.predicate(p).arity();
+      out.add_atom(p, std::span<const std::uint32_t>(key.data() + i + 1, arity));
+      i += 1 + arity;
+    }
+    out.var_type = var_types;
+  };
+
   for (core::StateId s = 0; s < n; ++s) {
     const std::uint32_t epoch = s + 1;
     key.clear();
@@ -129,64 +255,147 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
     view_offset_.push_back(view_atom_.size());
     key.push_back(separator);
     key.insert(key.end(), var_types.begin(), var_types.end());
+    std::uint32_t r = 0;
     if (const auto hit = raw_cache.find(key); hit != raw_cache.end()) {
-      sigma_of_[s] = hit->second;
-      continue;
-    }
-    raw.clear();
-    std::size_t i = 0;
-    while (key[i] != separator) {
-      const core::PredicateId p = key[i];
-      const std::size_t arity = v.predicate(p).arity();
-      raw.add_atom(p, std::span<const std::uint32_t>(key.data() + i + 1, arity));
-      i += 1 + arity;
-    }
-    raw.var_type = var_types;
-    // The raw pattern has distinct atoms (a description is a set and the renaming is injective)
-    // and only variables that occur; so has a core.
-    if (settings_.semantics == Semantics::core) {
-      canon.reduce_to_core(raw, reduced);
-      canon.canonicalize(reduced, canonical, canonical_key, true);
+      r = hit->second;
     } else {
-      canon.canonicalize(raw, canonical, canonical_key, true);
+      raw_pattern_of_key(raw);
+      // The raw pattern has distinct atoms (a description is a set and the renaming is injective)
+      // and only variables that occur; so has a core. A raw pattern that is its own core is
+      // canonicalised itself rather than its (renumbered) core: the same canonical form, and the
+      // labelling then speaks of the raw variables, which linked actions need.
+      bool folded = false;
+      if (settings_.semantics == Semantics::core) {
+        canon.reduce_to_core(raw, reduced);
+        folded = reduced.num_atoms() < raw.num_atoms();
+      }
+      canon.canonicalize(folded ? reduced : raw, canonical, canonical_key, true);
+      ++statistics_.distinct_patterns;
+      statistics_.max_search_leaves = std::max(statistics_.max_search_leaves, canon.last_leaves());
+      const auto [at, fresh] = canonical_index.emplace(canonical_key, static_cast<std::uint32_t>(sigmas_.size()));
+      if (fresh) {
+        sigmas_.push_back(detail::to_state(canonical));
+        names.push_back(to_string(sigmas_.back(), v));
+        if (linked) sigma_pattern.push_back(canonical);
+      }
+      r = static_cast<std::uint32_t>(raw_sigma.size());
+      raw_sigma.push_back(at->second);
+      if (linked) {
+        // One embedding of sigma exactly when the raw pattern is sigma up to renaming and has no
+        // non-trivial automorphism; it is then the inverse of the canonical labelling.
+        if (!folded && canon.last_rigid()) {
+          raw_link_offset.push_back(raw_link.size());
+          raw_link.insert(raw_link.end(), canon.last_renaming().begin(), canon.last_renaming().end());
+        } else {
+          raw_link_offset.push_back(unique_link_none);
+        }
+      }
+      raw_cache.emplace(key, r);
     }
-    ++statistics_.distinct_patterns;
-    statistics_.max_search_leaves = std::max(statistics_.max_search_leaves, canon.last_leaves());
-    const auto [at, fresh] = canonical_index.emplace(canonical_key, static_cast<std::uint32_t>(sigmas_.size()));
-    if (fresh) {
-      sigmas_.push_back(detail::to_state(canonical));
-      names.push_back(to_string(sigmas_.back(), v));
+    sigma_of_[s] = raw_sigma[r];
+    if (!linked) continue;
+
+    // --- the linked alpha of each (s, a), a in A^s ---
+    const std::uint32_t nraw = static_cast<std::uint32_t>(var_types.size());
+    const auto allowed = model.allowed_actions(s);
+    for (std::size_t j = 0; j < allowed.size(); ++j) {
+      const std::span<const std::uint32_t> atom(action_terms.data() + action_offset[allowed[j]],
+                                                action_offset[allowed[j] + 1] - action_offset[allowed[j]]);
+      raw_args.clear();
+      std::uint32_t outside = nraw;  // raw variables of constants outside the description
+      for (std::size_t i = 1; i < atom.size(); ++i) {
+        const core::ConstantId c = atom[i];
+        if (!view_.abstracted_constant[c]) {
+          raw_args.push_back(c);
+          continue;
+        }
+        if (stamp[c] != epoch) {
+          // Outside the description: stamped too, so that a repeated constant keeps its variable.
+          stamp[c] = epoch;
+          var_of[c] = outside++;
+        }
+        raw_args.push_back(detail::var_bit | var_of[c]);
+      }
+      // Undo the stamps of the constants outside the description, so that the next action of s
+      // does not see them as part of it.
+      for (std::size_t i = 1; i < atom.size(); ++i)
+        if (view_.abstracted_constant[atom[i]] && var_of[atom[i]] >= nraw) stamp[atom[i]] = 0;
+      const std::uint32_t k = static_cast<std::uint32_t>(sigma_pattern[raw_sigma[r]].num_vars());
+      std::uint32_t alpha = 0;
+      if (raw_link_offset[r] != unique_link_none) {
+        link_by_map(raw_args, std::span<const std::uint32_t>(raw_link.data() + raw_link_offset[r], nraw), k, alpha_terms);
+        alpha_terms.insert(alpha_terms.begin(), atom[0]);
+        alpha = intern_alpha(alpha_terms);
+      } else {
+        // The result depends on the raw pattern and the raw action atom only: searched once per pair of them.
+        search_key.assign(1, r);
+        search_key.push_back(atom[0]);
+        search_key.insert(search_key.end(), raw_args.begin(), raw_args.end());
+        if (const auto hit = searched.find(search_key); hit != searched.end()) {
+          alpha = hit->second;
+        } else {
+          raw_pattern_of_key(raw);
+          link_by_search(sigma_pattern[raw_sigma[r]], raw, raw_args, v, search, alpha_terms);
+          alpha_terms.insert(alpha_terms.begin(), atom[0]);
+          alpha = intern_alpha(alpha_terms);
+          searched.emplace(search_key, alpha);
+          ++statistics_.link_searches;
+        }
+      }
+      alpha_of_pair_[model.pair_begin(s) + j] = alpha;
     }
-    raw_cache.emplace(key, at->second);
-    sigma_of_[s] = at->second;
   }
   sigma_names_ = renumber_by_name(sigmas_, std::move(names), sigma_of_);
   group(sigma_of_, sigmas_.size(), member_offset_, member_);
 
   // --- abstract actions ------------------------------------------------------------------------
-  const core::HerbrandBase& actions = model.action_atoms();
-  alpha_of_.resize(model.num_actions());
-  KeyMap alpha_index;
-  std::vector<std::string> anames;
-  for (core::ActionId a = 0; a < model.num_actions(); ++a) {
-    const core::Atom atom = actions.atom(model.action_description(a));
-    AbstractAction alpha{atom.predicate, {}};
-    key.assign(1, atom.predicate);
-    std::uint32_t next = 0;
-    for (const core::ConstantId c : atom.arguments) {
-      const bool abstracted = view_.abstracted_constant[c];
-      alpha.arguments.push_back(abstracted ? Term::variable(next++) : Term::constant(c));
-      key.push_back(abstracted ? separator : c);
+  if (linked) {
+    alpha_names_ = renumber_by_name(alphas_, std::move(anames), alpha_of_pair_);
+    // A_alpha: the ground actions that are alpha's image in at least one state (they may be in
+    // several A_alpha). alpha_of_ stays empty: a per-action alpha does not exist.
+    std::vector<std::pair<AbstractActionId, core::ActionId>> images;
+    images.reserve(model.num_pairs());
+    for (core::StateId s = 0; s < n; ++s) {
+      const auto allowed = model.allowed_actions(s);
+      for (std::size_t j = 0; j < allowed.size(); ++j) images.emplace_back(alpha_of_pair_[model.pair_begin(s) + j], allowed[j]);
     }
-    const auto [at, fresh] = alpha_index.emplace(key, static_cast<std::uint32_t>(alphas_.size()));
-    if (fresh) {
-      anames.push_back(to_string(alpha, v));
-      alphas_.push_back(std::move(alpha));
+    std::sort(images.begin(), images.end());
+    images.erase(std::unique(images.begin(), images.end()), images.end());
+    alpha_member_offset_.assign(alphas_.size() + 1, 0);
+    alpha_member_.clear();
+    for (const auto& [alpha, a] : images) {
+      ++alpha_member_offset_[alpha + 1];
+      alpha_member_.push_back(a);
     }
-    alpha_of_[a] = at->second;
+    for (std::size_t i = 0; i < alphas_.size(); ++i) alpha_member_offset_[i + 1] += alpha_member_offset_[i];
+  } else {
+    alpha_of_.resize(model.num_actions());
+    for (core::ActionId a = 0; a < model.num_actions(); ++a) {
+      const core::Atom atom = actions.atom(model.action_description(a));
+      AbstractAction alpha{atom.predicate, {}};
+      key.assign(1, atom.predicate);
+      std::uint32_t next = 0;
+      for (const core::ConstantId c : atom.arguments) {
+        const bool abstracted = view_.abstracted_constant[c];
+        alpha.arguments.push_back(abstracted ? Term::variable(next++) : Term::constant(c));
+        key.push_back(abstracted ? separator : c);
+      }
+      const auto [at, fresh] = alpha_index.emplace(key, static_cast<std::uint32_t>(alphas_.size()));
+      if (fresh) {
+        anames.push_back(to_string(alpha, v));
+        alphas_.push_back(std::move(alpha));
+      }
+      alpha_of_[a] = at->second;
+    }
+    alpha_names_ = renumber_by_name(alphas_, std::move(anames), alpha_of_);
+    group(alpha_of_, alphas_.size(), alpha_member_offset_, alpha_member_);
+    // The per-pair view of the same map, so that alpha_of_pair() serves both modes.
+    alpha_of_pair_.resize(model.num_pairs());
+    for (core::StateId s = 0; s < n; ++s) {
+      const auto allowed = model.allowed_actions(s);
+      for (std::size_t j = 0; j < allowed.size(); ++j) alpha_of_pair_[model.pair_begin(s) + j] = alpha_of_[allowed[j]];
+    }
   }
-  alpha_names_ = renumber_by_name(alphas_, std::move(anames), alpha_of_);
-  group(alpha_of_, alphas_.size(), alpha_member_offset_, alpha_member_);
 
   // --- A_alpha ∩ A^s per state, and the abstract actions of each sigma --------------------------
   entry_offset_.assign(1, 0);
@@ -194,7 +403,8 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
   std::vector<std::pair<AbstractActionId, core::ActionId>> pairs;
   for (core::StateId s = 0; s < n; ++s) {
     pairs.clear();
-    for (const core::ActionId a : model.allowed_actions(s)) pairs.emplace_back(alpha_of_[a], a);
+    const auto allowed = model.allowed_actions(s);
+    for (std::size_t j = 0; j < allowed.size(); ++j) pairs.emplace_back(alpha_of_pair_[model.pair_begin(s) + j], allowed[j]);
     std::sort(pairs.begin(), pairs.end());
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       if (i == 0 || pairs[i].first != pairs[i - 1].first) {
@@ -235,6 +445,19 @@ std::optional<std::uint32_t> find_name(const std::vector<std::string>& names, st
 std::optional<AbstractStateId> Abstraction::find_state(std::string_view name) const { return find_name(sigma_names_, name); }
 
 std::optional<AbstractActionId> Abstraction::find_action(std::string_view name) const { return find_name(alpha_names_, name); }
+
+void Abstraction::throw_per_action(const char* what) {
+  throw std::logic_error(std::string("Abstraction::") + what +
+                         ": with linked action variables alpha depends on the state; use alpha_of(s, a) or alpha_of_pair(p)");
+}
+
+void Abstraction::throw_not_allowed(core::StateId s, core::ActionId a) const {
+  if (s >= num_states() || a >= num_actions())
+    throw std::invalid_argument("Abstraction::alpha_of(s, a): state " + std::to_string(s) + " or action " + std::to_string(a) +
+                                " out of range");
+  throw std::invalid_argument("Abstraction::alpha_of(s, a): " + model_->action_name(a) + " is not allowed in state " +
+                              std::to_string(s) + " (" + model_->state_name(s) + "); linked abstract actions exist for (s, a) pairs only");
+}
 
 double Abstraction::mean_abstract_actions() const {
   if (sigmas_.empty()) return 0.0;

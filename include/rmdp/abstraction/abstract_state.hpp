@@ -54,10 +54,14 @@ struct AbstractState {
 };
 
 /// An abstract action alpha (Section 3.1, 5.1): one action predicate whose arguments of abstracted
-/// types are fresh variables (one per position), the others ground. `goToDoorAppGoal(X)`.
+/// types are variables, the others ground. `goToDoorAppGoal(X)`. With fresh action variables (the
+/// default) every such argument is its own variable, numbered 0, 1, ... by position. With linked
+/// ones (ActionVariables::linked) a variable index below the number k of variables of the sigma it
+/// is taken in is that sigma's variable (`goToDoor(Y)`), indices k, k+1, ... are fresh, and a
+/// repeated constant repeats its variable.
 struct AbstractAction {
   core::PredicateId predicate = 0;
-  std::vector<Term> arguments;  ///< variables are numbered 0, 1, ... by position
+  std::vector<Term> arguments;
   friend bool operator==(const AbstractAction&, const AbstractAction&) = default;
 };
 
@@ -78,7 +82,8 @@ std::string to_string(const AbstractAction& action, const core::Vocabulary& voca
 /// written (not canonical). Throws AbstractionError naming the unknown predicate, constant or
 /// type, the wrong arity, the ill-typed argument or the syntax error.
 AbstractState parse_abstract_state(std::string_view text, const core::Vocabulary& vocabulary);
-/// The same for an action predicate: `move(X, table)`. Variables are renumbered by position.
+/// The same for an action predicate: `move(X, table)`. Variables are renumbered by position (fresh
+/// action variables: a linked alpha's link to its sigma is not in its text).
 AbstractAction parse_abstract_action(std::string_view text, const core::Vocabulary& vocabulary);
 
 /// The canonical form of a conjunction: the same conjunction up to a bijective, type-respecting

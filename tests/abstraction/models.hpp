@@ -152,7 +152,11 @@ struct Navigation {
 /// n distinct random states over rooms r1..r{rooms}, doors d1..d{doors}: inRoom, seen doors each
 /// approaching or moving away from the goal, a binary `between` relation among seen doors, nearGoal.
 /// Every state has one self-loop action. For cross-checks of the verification methods.
-inline core::TabularRmdp random_navigation(const Bases& b, std::size_t n, std::uint64_t seed, std::size_t max_doors) {
+/// `door_actions`: the states also allow (as self-loops) goTo(d) for each seen door and one random
+/// door, and pass(d, e) for some ordered pairs of seen and random doors, so that linked abstract
+/// actions meet seen, unseen, symmetric and repeated doors.
+inline core::TabularRmdp random_navigation(const Bases& b, std::size_t n, std::uint64_t seed, std::size_t max_doors,
+                                           bool door_actions = false) {
   const core::Vocabulary& v = *b.vocabulary;
   std::mt19937_64 gen(seed);
   core::TabularRmdpBuilder builder(b.states, b.actions);
@@ -160,6 +164,12 @@ inline core::TabularRmdp random_navigation(const Bases& b, std::size_t n, std::u
   const auto rooms = v.constants_of(*v.find_type("room"));
   const auto doors = v.constants_of(*v.find_type("door"));
   auto p = [&](const char* name) { return *v.find_predicate(name); };
+  std::vector<core::ActionId> go_to(v.num_constants(), 0), pass(v.num_constants() * v.num_constants(), 0);
+  if (door_actions)
+    for (const auto d : doors) {
+      go_to[d] = builder.add_action(b.actions->id({*v.find_predicate("goTo"), {d}}));
+      for (const auto e : doors) pass[d * v.num_constants() + e] = builder.add_action(b.actions->id({*v.find_predicate("pass"), {d, e}}));
+    }
   std::set<std::vector<core::AtomId>> seen;
   std::vector<core::StateId> all;
   for (std::size_t attempts = 0; seen.size() < n && attempts < 100 * n; ++attempts) {
@@ -186,6 +196,15 @@ inline core::TabularRmdp random_navigation(const Bases& b, std::size_t n, std::u
     if (!seen.insert(atoms).second) continue;
     const auto s = builder.add_state(core::StateDescription(atoms));
     builder.add_transition(s, stay, s, 1.0);
+    if (door_actions) {
+      std::vector<core::ConstantId> targets = ds;
+      const core::ConstantId extra = doors[gen() % doors.size()];  // often unseen
+      if (std::find(targets.begin(), targets.end(), extra) == targets.end()) targets.push_back(extra);
+      for (const auto d : targets) builder.add_transition(s, go_to[d], s, 1.0);
+      for (const auto d : targets)
+        for (const auto e : targets)
+          if (gen() % 3 == 0) builder.add_transition(s, pass[d * v.num_constants() + e], s, 1.0);  // d == e too
+    }
     all.push_back(s);
   }
   builder.set_initial_uniform(all);
@@ -205,6 +224,8 @@ inline std::shared_ptr<core::Vocabulary> random_navigation_vocabulary(std::size_
   v->add_predicate("between", core::PredicateKind::state, {door, door});
   v->add_predicate("nearGoal", core::PredicateKind::state, {});
   v->add_predicate("stay", core::PredicateKind::action, {});
+  v->add_predicate("goTo", core::PredicateKind::action, {door});
+  v->add_predicate("pass", core::PredicateKind::action, {door, door});
   return v;
 }
 

@@ -1,7 +1,7 @@
 // `rmdp abstract FILE [--task NAME=VALUE ...] [--abstract-types T,...] [--leave-out P,...]
-// [--semantics variant|core] [--substitution plain|injective] [--verify] [--format text|json|dot]
-// [--output PATH]`: the abstract states and actions of a task (Section 3), optionally with the
-// partition verdict; `dot` is the abstract transition graph.
+// [--semantics variant|core] [--substitution plain|injective] [--action-variables fresh|linked]
+// [--verify] [--format text|json|dot] [--output PATH]`: the abstract states and actions of a task
+// (Section 3), optionally with the partition verdict; `dot` is the abstract transition graph.
 
 #include <iostream>
 #include <map>
@@ -32,6 +32,7 @@ struct AbstractCommandOptions {
   std::vector<std::string> leave_out;
   std::string semantics = "variant";
   std::string substitution = "plain";
+  std::string action_variables = "fresh";
   bool verify = false;
   std::string format = "text";
   std::string output;
@@ -43,6 +44,7 @@ abstraction::AbstractionSettings settings_of(const AbstractCommandOptions& o) {
   s.left_out_predicates = o.leave_out;
   s.semantics = abstraction::parse_semantics(o.semantics);
   s.substitution = abstraction::parse_substitution(o.substitution);
+  s.action_variables = abstraction::parse_action_variables(o.action_variables);
   return s;
 }
 
@@ -56,12 +58,15 @@ void write_text(std::ostream& out, const abstraction::Abstraction& a, const abst
     for (abstraction::AbstractActionId alpha : a.abstract_actions(sigma)) out << " " << a.action_name(alpha);
     out << "\n";
   }
+  // Linked α are σ-relative: the per-σ lists above are their meaning, A_ab only collects the names.
+  if (a.linked()) out << "action variables linked: an α's variables are those of the σ it is listed under\n";
   out << "A_ab:";
   for (abstraction::AbstractActionId alpha = 0; alpha < a.num_abstract_actions(); ++alpha)
     out << " " << a.action_name(alpha) << " (|A_α| = " << a.ground_actions(alpha).size() << ")";
   out << "\n|S| = " << m.num_states() << ", |S_ab| = " << a.num_abstract_states() << ", |A| = " << m.num_actions()
       << ", |A_ab| = " << a.num_abstract_actions() << ", mean abstract actions per σ = " << a.mean_abstract_actions()
-      << "\nsemantics " << abstraction::to_string(a.settings().semantics) << "\n";
+      << "\nsemantics " << abstraction::to_string(a.settings().semantics) << ", action variables "
+      << abstraction::to_string(a.settings().action_variables) << "\n";
   if (report) out << "verification (" << abstraction::to_string(report->substitution) << " substitution): " << describe(*report, a) << "\n";
 }
 
@@ -71,6 +76,7 @@ void write_json(std::ostream& out, const abstraction::Abstraction& a, const abst
   j["version"] = 1;
   j["semantics"] = abstraction::to_string(a.settings().semantics);
   j["substitution"] = abstraction::to_string(a.settings().substitution);
+  j["action_variables"] = abstraction::to_string(a.settings().action_variables);
   j["states"] = a.num_states();
   j["abstract_states"] = nlohmann::ordered_json::array();
   for (abstraction::AbstractStateId sigma = 0; sigma < a.num_abstract_states(); ++sigma) {
@@ -109,9 +115,10 @@ void write_dot(std::ostream& out, const abstraction::Abstraction& a) {
   std::map<std::pair<std::size_t, std::size_t>, std::set<std::string>> labels;
   for (core::StateId s = 0; s < m.num_states(); ++s) {
     if (m.is_goal(s)) continue;
-    for (core::ActionId act : m.allowed_actions(s))
-      for (const core::Outcome& o : m.outcomes(m.pair_index(s, act)))
-        labels[{a.sigma_of(s), a.sigma_of(o.state)}].insert(a.action_name(a.alpha_of(act)));
+    // By pair, so that linked α (which depend on s) label the edges of their own σ.
+    for (std::size_t pair = m.pair_begin(s); pair < m.pair_begin(s) + m.allowed_actions(s).size(); ++pair)
+      for (const core::Outcome& o : m.outcomes(pair))
+        labels[{a.sigma_of(s), a.sigma_of(o.state)}].insert(a.action_name(a.alpha_of_pair(pair)));
   }
   using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property,
                                       boost::property<boost::edge_name_t, std::string>>;
@@ -159,7 +166,8 @@ int run_abstract(const AbstractCommandOptions& options) {
     const char* flag = message.find("abstracted types") != std::string::npos ? "--abstract-types: "
                        : message.find("left out") != std::string::npos || message.find("left-out") != std::string::npos
                            ? "--leave-out: "
-                           : "";
+                       : message.find("action variables") != std::string::npos ? "--action-variables: "
+                                                                                 : "";
     std::cerr << "rmdp: error: " << flag << message << "\n";
     return exit_error;
   } catch (...) {
@@ -185,6 +193,9 @@ Command add_abstract_command(CLI::App& parent) {
       ->check(CLI::IsMember({"variant", "core"}));
   app->add_option("--substitution", options->substitution, "S_σ semantics for --verify: plain (the paper's) or injective")
       ->check(CLI::IsMember({"plain", "injective"}));
+  app->add_option("--action-variables", options->action_variables,
+                  "Arguments of abstract actions: fresh variables (default) or linked to the abstract state's variables")
+      ->check(CLI::IsMember({"fresh", "linked"}));
   app->add_flag("--verify", options->verify, "Check that the S_σ, computed from the semantics, partition S");
   app->add_option("--format", options->format, "text, json (rmdp-abstraction) or dot (abstract transition graph)")
       ->check(CLI::IsMember({"text", "json", "dot"}));

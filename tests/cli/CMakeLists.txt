@@ -87,7 +87,8 @@ rmdp_cli_test(compile_error_writes_nothing EXIT 1
 # rmdp abstract (issue 4, section 6): on the shipped domains.
 set(RMDP_DOMAINS "${PROJECT_SOURCE_DIR}/domains")
 rmdp_cli_test(abstract_help EXIT 0 ARGS abstract --help
-  CHECKS "-DSTDOUT_0=Usage: rmdp abstract" "-DSTDOUT_1=--semantics" "-DSTDOUT_2=--verify" "-DSTDOUT_3=--format")
+  CHECKS "-DSTDOUT_0=Usage: rmdp abstract" "-DSTDOUT_1=--semantics" "-DSTDOUT_2=--verify" "-DSTDOUT_3=--format"
+         "-DSTDOUT_4=--action-variables")
 rmdp_cli_test(abstract_verify EXIT 0 ARGS abstract ${RMDP_DOMAINS}/blocksworld.rmdp --verify
   CHECKS "-DSTDOUT_0=σ1 = " "-DSTDOUT_1=\\|S\\| = 73, \\|S_ab\\| = " "-DSTDOUT_2=partition: yes")
 rmdp_cli_test(abstract_injective EXIT 0
@@ -96,7 +97,8 @@ rmdp_cli_test(abstract_injective EXIT 0
 rmdp_cli_test(abstract_plain_overlap EXIT 1 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --verify
   CHECKS "-DSTDERR_0=do not partition S")
 rmdp_cli_test(abstract_json EXIT 0 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --format json
-  CHECKS "-DSTDOUT_0=\"format\": \"rmdp-abstraction\"" "-DSTDOUT_1=\"state_map\"")
+  CHECKS "-DSTDOUT_0=\"format\": \"rmdp-abstraction\"" "-DSTDOUT_1=\"state_map\""
+         "-DSTDOUT_2=\"action_variables\": \"fresh\"")
 rmdp_cli_test(abstract_dot EXIT 0 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --format dot
   CHECKS "-DSTDOUT_0=^digraph G" "-DSTDOUT_1=label=\"σ1: ")
 rmdp_cli_test(abstract_unknown_type EXIT 1 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --abstract-types nosuch
@@ -105,3 +107,21 @@ rmdp_cli_test(abstract_unknown_predicate EXIT 1 ARGS abstract ${RMDP_DOMAINS}/ke
   CHECKS "-DSTDERR_0=--leave-out: unknown predicate 'nope'")
 rmdp_cli_test(abstract_bad_semantics EXIT 2 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --semantics foo
   CHECKS "-DSTDERR_0=--semantics")
+# Linked abstract actions: pickup(k1) takes the variable of key_here(...) in its sigma, move stays
+# fresh (named after sigma's variables); the default stays fresh.
+rmdp_cli_test(abstract_linked EXIT 0 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --action-variables linked
+  CHECKS "-DSTDOUT_0=\nσ[0-9]+ = at\\(X\\) ∧ key_here\\(Y\\)\n[^\n]*\n  abstract actions: move\\(Z\\) pickup\\(Y\\)\n"
+         "-DSTDOUT_1=\naction variables linked: "
+         "-DSTDOUT_2=\nsemantics variant, action variables linked\n$")
+rmdp_cli_test(abstract_fresh_default EXIT 0 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp
+  CHECKS "-DSTDOUT_0=\nσ[0-9]+ = at\\(X\\) ∧ key_here\\(Y\\)\n[^\n]*\n  abstract actions: move\\(X\\) pickup\\(X\\)\n"
+         "-DSTDOUT_1=\nsemantics variant, action variables fresh\n$" "-DSTDOUT_NOT_0=action variables linked")
+rmdp_cli_test(abstract_linked_json EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --action-variables linked --format json
+  CHECKS "-DSTDOUT_0=\"action_variables\": \"linked\"" "-DSTDOUT_1=\"name\": \"pickup\\(Y\\)\"")
+rmdp_cli_test(abstract_linked_dot EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --action-variables linked --format dot
+  CHECKS "-DSTDOUT_0=^digraph G" "-DSTDOUT_1=label=\"unlock\\([YZW]\\)\"")
+rmdp_cli_test(abstract_bad_action_variables EXIT 2
+  ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --action-variables loose
+  CHECKS "-DSTDERR_0=--action-variables: loose not in")

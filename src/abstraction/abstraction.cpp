@@ -100,14 +100,31 @@ void link_by_map(std::span<const std::uint32_t> raw_args, std::span<const std::u
 // lexicographic minimum: the raw variables of the action in order of first appearance each take the
 // smallest sigma variable some embedding compatible with the earlier choices sends onto them, or
 // stay unlinked (then every compatible embedding misses them, and they are blocked).
-void link_by_search(const detail::Pattern& sigma, const detail::Pattern& raw, std::span<const std::uint32_t> raw_args,
-                    const core::Vocabulary& vocabulary, detail::HomSearch& search, std::vector<std::uint32_t>& out) {
+// Buffers of link_by_search, reused across calls (it runs once per symmetric (s, a) pair).
+struct LinkScratch {
+  std::vector<std::uint32_t> preset, map, link;
+  std::vector<std::uint8_t> blocked, decided;
+};
+
+// Returns whether it searched (false: every argument was ground or outside the description).
+// `prepared`: `search` already holds the candidates of (sigma, raw), shared by the actions of a state.
+bool link_by_search(const detail::Pattern& sigma, const detail::Pattern& raw, std::span<const std::uint32_t> raw_args,
+                    const core::Vocabulary& vocabulary, detail::HomSearch& search, bool& prepared,
+                    LinkScratch& scratch, std::vector<std::uint32_t>& out) {
   const std::size_t k = sigma.num_vars(), nraw = raw.num_vars();
-  search.prepare(sigma, raw, vocabulary);
-  std::vector<std::uint32_t> preset(k, unlinked), map;
-  std::vector<std::uint8_t> blocked(nraw, 0);
-  std::vector<std::uint32_t> link(nraw, unlinked);
-  std::vector<std::uint8_t> decided(nraw, 0);
+  // Only constants outside the description (an unseen door): all fresh, nothing to search.
+  const auto in_description = [&](std::uint32_t t) { return detail::is_var(t) && detail::var_index(t) < nraw; };
+  if (std::none_of(raw_args.begin(), raw_args.end(), in_description)) {
+    link_by_map(raw_args, {}, static_cast<std::uint32_t>(k), out);
+    return false;
+  }
+  if (!prepared) search.prepare(sigma, raw, vocabulary);
+  prepared = true;
+  auto& [preset, map, link, blocked, decided] = scratch;
+  preset.assign(k, unlinked);
+  link.assign(nraw, unlinked);
+  blocked.assign(nraw, 0);
+  decided.assign(nraw, 0);
   for (const std::uint32_t t : raw_args) {
     if (!detail::is_var(t)) continue;
     const std::uint32_t x = detail::var_index(t);
@@ -125,6 +142,7 @@ void link_by_search(const detail::Pattern& sigma, const detail::Pattern& raw, st
     if (link[x] == unlinked) blocked[x] = 1;
   }
   link_by_map(raw_args, link, static_cast<std::uint32_t>(k), out);
+  return true;
 }
 
 }  // namespace
@@ -191,6 +209,7 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
   std::vector<std::string> anames;
   std::vector<std::uint32_t> raw_args, alpha_terms, alpha_key, search_key;
   detail::HomSearch search;
+  LinkScratch scratch;
   if (linked) {
     action_offset.assign(1, 0);
     for (core::ActionId a = 0; a < model.num_actions(); ++a) {
@@ -256,8 +275,10 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
     key.push_back(separator);
     key.insert(key.end(), var_types.begin(), var_types.end());
     std::uint32_t r = 0;
+    bool seen_before = false;
     if (const auto hit = raw_cache.find(key); hit != raw_cache.end()) {
       r = hit->second;
+      seen_before = true;
     } else {
       raw_pattern_of_key(raw);
       // The raw pattern has distinct atoms (a description is a set and the renaming is injective)
@@ -298,6 +319,7 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
     // --- the linked alpha of each (s, a), a in A^s ---
     const std::uint32_t nraw = static_cast<std::uint32_t>(var_types.size());
     const auto allowed = model.allowed_actions(s);
+    bool raw_built = false, prepared = false;  // for the searches of this state's actions
     for (std::size_t j = 0; j < allowed.size(); ++j) {
       const std::span<const std::uint32_t> atom(action_terms.data() + action_offset[allowed[j]],
                                                 action_offset[allowed[j] + 1] - action_offset[allowed[j]]);
@@ -327,19 +349,26 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
         alpha_terms.insert(alpha_terms.begin(), atom[0]);
         alpha = intern_alpha(alpha_terms);
       } else {
-        // The result depends on the raw pattern and the raw action atom only: searched once per pair of them.
-        search_key.assign(1, r);
-        search_key.push_back(atom[0]);
-        search_key.insert(search_key.end(), raw_args.begin(), raw_args.end());
-        if (const auto hit = searched.find(search_key); hit != searched.end()) {
-          alpha = hit->second;
+        // The result depends on the raw pattern and the raw action atom only, so it is cached by
+        // both; but only from a raw pattern's second state on: most raw patterns of a large
+        // varied task occur once, and caching them would cost more than it saves.
+        std::unordered_map<std::vector<std::uint32_t>, std::uint32_t, KeyHash>::iterator cached = searched.end();
+        if (seen_before) {
+          search_key.assign(1, r);
+          search_key.push_back(atom[0]);
+          search_key.insert(search_key.end(), raw_args.begin(), raw_args.end());
+          cached = searched.find(search_key);
+        }
+        if (cached != searched.end()) {
+          alpha = cached->second;
         } else {
-          raw_pattern_of_key(raw);
-          link_by_search(sigma_pattern[raw_sigma[r]], raw, raw_args, v, search, alpha_terms);
+          if (!raw_built) raw_pattern_of_key(raw);
+          raw_built = true;
+          statistics_.link_searches +=
+              link_by_search(sigma_pattern[raw_sigma[r]], raw, raw_args, v, search, prepared, scratch, alpha_terms);
           alpha_terms.insert(alpha_terms.begin(), atom[0]);
           alpha = intern_alpha(alpha_terms);
-          searched.emplace(search_key, alpha);
-          ++statistics_.link_searches;
+          if (seen_before) searched.emplace(search_key, alpha);
         }
       }
       alpha_of_pair_[model.pair_begin(s) + j] = alpha;

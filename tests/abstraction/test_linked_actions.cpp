@@ -277,30 +277,35 @@ TEST_CASE("linked actions: the per-pair map, and the per-action map only in fres
 }
 
 TEST_CASE("linked actions agree with the brute-force definition on random navigation states", "[linked][random]") {
-  const test::Bases b(test::random_navigation_vocabulary(2, 8));
-  for (const Semantics semantics : {Semantics::variant, Semantics::core}) {
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      INFO("semantics " << to_string(semantics) << ", seed " << seed);
-      const core::TabularRmdp m = test::random_navigation(b, 300, seed, 5, true);
-      const Abstraction abs(m, {}, linked(semantics));
-      std::size_t linked_args = 0, fresh_args = 0;
-      for (core::StateId s = 0; s < m.num_states(); ++s) {
-        for (const core::ActionId a : m.allowed_actions(s)) {
-          const AbstractAction expected = oracle(abs, s, a);
-          const AbstractAction& got = abs.action(abs.alpha_of(s, a));
-          INFO("state " << m.state_name(s) << ", action " << m.action_name(a) << ": " << to_string(got, *b.vocabulary) << " vs "
-                        << to_string(expected, *b.vocabulary));
-          CHECK(got == expected);
-          for (const Term& t : got.arguments)
-            (t.index < abs.state(abs.sigma_of(s)).num_variables() ? linked_args : fresh_args) += t.is_variable;
+  // Many doors: mostly distinct descriptions. Few doors: the same raw patterns recur, so the cached
+  // results of the search are used too.
+  const auto check = [](const test::Bases& b, std::size_t n, std::size_t max_doors) {
+    for (const Semantics semantics : {Semantics::variant, Semantics::core}) {
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        INFO("up to " << max_doors << " doors, semantics " << to_string(semantics) << ", seed " << seed);
+        const core::TabularRmdp m = test::random_navigation(b, n, seed, max_doors, true);
+        const Abstraction abs(m, {}, linked(semantics));
+        std::size_t linked_args = 0, fresh_args = 0;
+        for (core::StateId s = 0; s < m.num_states(); ++s) {
+          for (const core::ActionId a : m.allowed_actions(s)) {
+            const AbstractAction expected = oracle(abs, s, a);
+            const AbstractAction& got = abs.action(abs.alpha_of(s, a));
+            INFO("state " << m.state_name(s) << ", action " << m.action_name(a) << ": " << to_string(got, *b.vocabulary)
+                          << " vs " << to_string(expected, *b.vocabulary));
+            CHECK(got == expected);
+            for (const Term& t : got.arguments)
+              (t.index < abs.state(abs.sigma_of(s)).num_variables() ? linked_args : fresh_args) += t.is_variable;
+          }
         }
+        // The sample meets both cases, and symmetric descriptions that need the search.
+        CHECK(linked_args > 0);
+        CHECK(fresh_args > 0);
+        CHECK(abs.statistics().link_searches > 0);
       }
-      // The sample meets both cases, and symmetric descriptions that need the search.
-      CHECK(linked_args > 0);
-      CHECK(fresh_args > 0);
-      CHECK(abs.statistics().link_searches > 0);
     }
-  }
+  };
+  check(test::Bases(test::random_navigation_vocabulary(2, 8)), 300, 5);
+  check(test::Bases(test::random_navigation_vocabulary(1, 3)), 150, 3);
 }
 
 TEST_CASE("linked actions: the abstract environment grounds linked alpha", "[linked][environment]") {

@@ -10,6 +10,8 @@
 //    seen doors related to each other and to the goal, so that almost every state has its own raw
 //    pattern and needs a canonical labelling of its own. Their verification under plain
 //    substitution (every quotient of every sigma) runs on --synthetic-plain states (default 2*10^4).
+//    The same states with goToDoor(d) actions (each seen door and one random door per state) are
+//    abstracted with fresh and with linked action variables (not verified again: same states).
 // 3. The shipped domains (blocksworld, keys_doors): abstraction and verification.
 // Speed goals are checked here, never in unit tests (docs/performance.md).
 
@@ -52,15 +54,17 @@ struct Timing {
 };
 
 void report(const char* what, const Abstraction& abs, double abstract_s, double wall_s, const PartitionReport* r, double verify_s) {
-  std::printf("%-28s |S| = %7zu  |S_ab| = %6zu  |A_ab| = %3zu  patterns %7zu  max leaves %3zu  abstract %.3f s CPU (%.2f us/state, wall %.3f s)",
-              what, abs.num_states(), abs.num_abstract_states(), abs.num_abstract_actions(), abs.statistics().distinct_patterns,
-              abs.statistics().max_search_leaves, abstract_s, 1e6 * abstract_s / static_cast<double>(abs.num_states()), wall_s);
+  std::printf("%-28s |S| = %7zu  |S_ab| = %6zu  |A_ab| = %3zu  pairs %7zu  patterns %7zu  max leaves %3zu  link searches %6zu  "
+              "abstract %.3f s CPU (%.2f us/state, wall %.3f s)",
+              what, abs.num_states(), abs.num_abstract_states(), abs.num_abstract_actions(), abs.model().num_pairs(),
+              abs.statistics().distinct_patterns, abs.statistics().max_search_leaves, abs.statistics().link_searches, abstract_s,
+              1e6 * abstract_s / static_cast<double>(abs.num_states()), wall_s);
   if (r) std::printf("  verify %.3f s CPU: %s", verify_s, r->is_partition() ? "partition" : "NOT a partition");
   std::printf("\n");
 }
 
 void measure(const char* what, const core::TabularRmdp& model, const std::vector<bool>& observed, const AbstractionSettings& settings,
-             int repetitions) {
+             int repetitions, bool verify_this = true) {
   Timing a, wall;
   for (int i = 0; i + 1 < repetitions; ++i) {
     const double c = cpu_seconds();
@@ -74,7 +78,7 @@ void measure(const char* what, const core::TabularRmdp& model, const std::vector
   const Abstraction abs(model, observed, settings);
   a.add(cpu_seconds() - c);
   wall.add(seconds_since(t));
-  if (!verify) {
+  if (!verify || !verify_this) {
     report(what, abs, a.best, wall.best, nullptr, 0.0);
     return;
   }
@@ -83,7 +87,9 @@ void measure(const char* what, const core::TabularRmdp& model, const std::vector
   report(what, abs, a.best, wall.best, &r, cpu_seconds() - v);
 }
 
-core::TabularRmdp synthetic(std::size_t n, std::uint64_t seed) {
+// `door_actions`: every state also allows goToDoor(d) for its seen doors and one random door (drawn
+// from a generator of its own, so that the states are those without door actions).
+core::TabularRmdp synthetic(std::size_t n, std::uint64_t seed, bool door_actions = false) {
   auto v = std::make_shared<core::Vocabulary>();
   const auto object = v->add_type("object");
   const auto room = v->add_type("room", object), door = v->add_type("door", object);
@@ -96,11 +102,15 @@ core::TabularRmdp synthetic(std::size_t n, std::uint64_t seed) {
   const auto between = v->add_predicate("between", core::PredicateKind::state, {door, door});
   const auto near = v->add_predicate("nearGoal", core::PredicateKind::state, {});
   v->add_predicate("stay", core::PredicateKind::action, {});
+  const auto go_to_door = v->add_predicate("goToDoor", core::PredicateKind::action, {door});
   auto states = std::make_shared<core::HerbrandBase>(v, core::PredicateKind::state);
   auto actions = std::make_shared<core::HerbrandBase>(v, core::PredicateKind::action);
   core::TabularRmdpBuilder b(states, actions);
   const auto stay = b.add_action(actions->id({*v->find_predicate("stay"), {}}));
-  Rng rng(seed);
+  std::vector<core::ActionId> go_to(12 + 40, 0);
+  if (door_actions)
+    for (core::ConstantId d = 12; d < 52; ++d) go_to[d] = b.add_action(actions->id({go_to_door, {d}}));
+  Rng rng(seed), action_rng(derive_seed(seed, 7));
   std::set<std::vector<core::AtomId>> seen;
   std::vector<core::StateId> all;
   while (seen.size() < n) {
@@ -128,6 +138,11 @@ core::TabularRmdp synthetic(std::size_t n, std::uint64_t seed) {
     if (!seen.insert(atoms).second) continue;
     const auto s = b.add_state(core::StateDescription(atoms));
     b.add_transition(s, stay, s, 1.0);
+    if (door_actions) {
+      const auto extra = static_cast<core::ConstantId>(12 + uniform_index(action_rng, 40));
+      if (std::find(doors.begin(), doors.end(), extra) == doors.end()) doors.push_back(extra);
+      for (const auto d : doors) b.add_transition(s, go_to[d], s, 1.0);
+    }
     all.push_back(s);
   }
   b.set_initial_uniform(all);
@@ -162,6 +177,9 @@ int main(int argc, char** argv) {
       std::printf("grid %d compiled in %.1f s (not part of the figures)\n", grid, seconds_since(t));
       measure("grid, variant/plain", task.model, task.observed, variant, repetitions);
       measure("grid, core", task.model, task.observed, core, repetitions);
+      AbstractionSettings grid_linked;
+      grid_linked.action_variables = ActionVariables::linked;
+      measure("grid, linked", task.model, task.observed, grid_linked, repetitions, false);
     }
     if (n_synthetic > 0) {
       const core::TabularRmdp m = synthetic(n_synthetic, 1);
@@ -172,6 +190,14 @@ int main(int argc, char** argv) {
         measure("synthetic, variant/plain", small, {}, variant, 1);
       }
       measure("synthetic, core", m, {}, core, repetitions);
+      // Abstract actions: the same states with goToDoor actions, fresh and linked.
+      const core::TabularRmdp md = synthetic(n_synthetic, 1, true);
+      AbstractionSettings linked = injective, core_linked = core;
+      linked.action_variables = core_linked.action_variables = ActionVariables::linked;
+      measure("synth.+goTo, variant fresh", md, {}, injective, repetitions, false);
+      measure("synth.+goTo, variant linked", md, {}, linked, repetitions, false);
+      measure("synth.+goTo, core fresh", md, {}, core, repetitions, false);
+      measure("synth.+goTo, core linked", md, {}, core_linked, repetitions, false);
     }
     if (shipped) {
       for (const char* name : {"blocksworld.rmdp", "keys_doors.rmdp"}) {
@@ -180,6 +206,9 @@ int main(int argc, char** argv) {
         measure((std::string(name) + ", variant/plain").c_str(), task.model, task.observed, variant, repetitions);
         measure((std::string(name) + ", variant/inj.").c_str(), task.model, task.observed, injective, repetitions);
         measure((std::string(name) + ", core").c_str(), task.model, task.observed, core, repetitions);
+        AbstractionSettings linked;
+        linked.action_variables = ActionVariables::linked;
+        measure((std::string(name) + ", linked").c_str(), task.model, task.observed, linked, repetitions, false);
       }
     }
     return 0;

@@ -41,6 +41,9 @@ struct GroundingStatistics {
 /// termination and truncation. The wrapped environment's state ids must be the abstraction's
 /// model's (a TabularEnvironment over that model, or a simulator numbering states alike).
 ///
+/// With linked abstract actions (ActionVariables::linked) nothing changes here: the alpha offered
+/// are sigma-relative names, and grounding draws from the a of A^s whose linked alpha in s is alpha.
+///
 /// When the ground state has no allowed action (a goal: the episode is over), allowed_actions of
 /// its sigma is empty whatever the set mode, as the Environment concept requires.
 /// Keeps references to the abstraction and the concrete environment, which must outlive it.

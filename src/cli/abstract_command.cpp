@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rmdp/core/atomic_file.hpp"
+#include "abstraction_options.hpp"
 #include "commands.hpp"
 #include "report_error.hpp"
 #include "rmdp/abstraction/abstraction.hpp"
@@ -27,26 +28,11 @@ namespace {
 
 struct AbstractCommandOptions {
   TaskOptions task;
-  std::vector<std::string> abstract_types;
-  bool abstract_types_given = false;
-  std::vector<std::string> leave_out;
-  std::string semantics = "variant";
-  std::string substitution = "plain";
-  std::string action_variables = "fresh";
+  AbstractionOptions abstraction;
   bool verify = false;
   std::string format = "text";
   std::string output;
 };
-
-abstraction::AbstractionSettings settings_of(const AbstractCommandOptions& o) {
-  abstraction::AbstractionSettings s;
-  if (o.abstract_types_given) s.abstracted_types = o.abstract_types;
-  s.left_out_predicates = o.leave_out;
-  s.semantics = abstraction::parse_semantics(o.semantics);
-  s.substitution = abstraction::parse_substitution(o.substitution);
-  s.action_variables = abstraction::parse_action_variables(o.action_variables);
-  return s;
-}
 
 void write_text(std::ostream& out, const abstraction::Abstraction& a, const abstraction::PartitionReport* report) {
   const core::TabularRmdp& m = a.model();
@@ -139,7 +125,7 @@ void write_dot(std::ostream& out, const abstraction::Abstraction& a) {
 
 int run_abstract(const AbstractCommandOptions& options) {
   try {
-    const abstraction::AbstractionSettings settings = settings_of(options);
+    const abstraction::AbstractionSettings settings = settings_of(options.abstraction);
     const LoadedTask loaded = load_and_compile(options.task);
     const abstraction::Abstraction a = abstraction::abstract_task(loaded.task, settings);
     std::optional<abstraction::PartitionReport> report;
@@ -161,14 +147,7 @@ int run_abstract(const AbstractCommandOptions& options) {
     }
     return exit_ok;
   } catch (const abstraction::AbstractionError& e) {
-    // Name the flag the bad value came from.
-    const std::string message = e.what();
-    const char* flag = message.find("abstracted types") != std::string::npos ? "--abstract-types: "
-                       : message.find("left out") != std::string::npos || message.find("left-out") != std::string::npos
-                           ? "--leave-out: "
-                       : message.find("action variables") != std::string::npos ? "--action-variables: "
-                                                                                 : "";
-    std::cerr << "rmdp: error: " << flag << message << "\n";
+    report_abstraction_error(e, std::cerr);
     return exit_error;
   } catch (...) {
     report_current_exception(std::cerr);
@@ -183,19 +162,7 @@ Command add_abstract_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "abstract", "Compute the abstract states and actions of a task (Section 3) and optionally verify the partition");
   add_task_options(*app, options->task);
-  app->add_option("--abstract-types", options->abstract_types,
-                  "Types whose constants become variables (default: every type); comma separated")
-      ->delimiter(',')
-      ->each([options](const std::string&) { options->abstract_types_given = true; });
-  app->add_option("--leave-out", options->leave_out, "State predicates left out of the description; comma separated")
-      ->delimiter(',');
-  app->add_option("--semantics", options->semantics, "variant (the paper's) or core (θ-subsumption core)")
-      ->check(CLI::IsMember({"variant", "core"}));
-  app->add_option("--substitution", options->substitution, "S_σ semantics for --verify: plain (the paper's) or injective")
-      ->check(CLI::IsMember({"plain", "injective"}));
-  app->add_option("--action-variables", options->action_variables,
-                  "Arguments of abstract actions: fresh variables (default) or linked to the abstract state's variables")
-      ->check(CLI::IsMember({"fresh", "linked"}));
+  add_abstraction_options(*app, options->abstraction);
   app->add_flag("--verify", options->verify, "Check that the S_σ, computed from the semantics, partition S");
   app->add_option("--format", options->format, "text, json (rmdp-abstraction) or dot (abstract transition graph)")
       ->check(CLI::IsMember({"text", "json", "dot"}));

@@ -16,6 +16,10 @@ void add_abstraction_options(CLI::App& command, AbstractionOptions& options) {
   command.add_option("--substitution", options.substitution,
                      "S_σ semantics for verification: plain (the paper's) or injective")
       ->check(CLI::IsMember({"plain", "injective"}));
+  command.add_option("--action-variables", options.action_variables,
+                     "fresh (abstract actions name their predicate, the paper's) or linked (arguments seen in the "
+                     "state take sigma's variables)")
+      ->check(CLI::IsMember({"fresh", "linked"}));
 }
 
 abstraction::AbstractionSettings settings_of(const AbstractionOptions& options) {
@@ -24,6 +28,7 @@ abstraction::AbstractionSettings settings_of(const AbstractionOptions& options) 
   s.left_out_predicates = options.leave_out;
   s.semantics = abstraction::parse_semantics(options.semantics);
   s.substitution = abstraction::parse_substitution(options.substitution);
+  s.action_variables = abstraction::parse_action_variables(options.action_variables);
   return s;
 }
 
@@ -32,7 +37,8 @@ void report_abstraction_error(const abstraction::AbstractionError& error, std::o
   const char* flag = message.find("abstracted types") != std::string::npos ? "--abstract-types: "
                      : message.find("left out") != std::string::npos || message.find("left-out") != std::string::npos
                          ? "--leave-out: "
-                         : "";
+                     : message.find("action variables") != std::string::npos ? "--action-variables: "
+                                                                             : "";
   err << "rmdp: error: " << flag << message << "\n";
 }
 

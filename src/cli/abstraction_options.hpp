@@ -1,6 +1,6 @@
 #pragma once
 // The abstraction flags shared by the subcommands that abstract a task (abstract, learn):
-// --abstract-types, --leave-out, --semantics, --substitution.
+// --abstract-types, --leave-out, --semantics, --substitution, --action-variables.
 
 #include <string>
 #include <vector>
@@ -17,6 +17,7 @@ struct AbstractionOptions {
   std::vector<std::string> leave_out;
   std::string semantics = "variant";
   std::string substitution = "plain";
+  std::string action_variables = "fresh";
 };
 
 /// Adds the flags to `command`, bound to `options`.

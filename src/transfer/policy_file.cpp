@@ -303,6 +303,11 @@ AbstractPolicyRecord make_policy_record(const abstraction::Abstraction& abstract
                                 std::to_string(q_ab.num_actions()) + ", the abstraction has " +
                                 std::to_string(abstraction.num_abstract_states()) + " abstract states and " +
                                 std::to_string(abstraction.num_abstract_actions()) + " abstract actions");
+  // Linked abstract actions are named relative to their sigma's variables: format 1 keys actions by
+  // name alone and cannot tell goToDoor(Y) of one sigma from goToDoor(Y) of another.
+  if (abstraction.linked())
+    throw std::invalid_argument(
+        "make_policy_record: policy files (format version 1) hold fresh-variable abstract actions only, not linked ones");
   AbstractPolicyRecord r;
   r.domain = std::move(domain);
   r.task = std::move(task);
@@ -385,6 +390,9 @@ PastPolicy PastPolicy::bind(const AbstractPolicyRecord& record, const abstractio
                             std::string_view target_domain, const std::filesystem::path& source) {
   const Reader in(source);
   validate_policy_record(record, source);
+  if (target.linked())
+    in.fail("the target task uses linked abstract actions (--action-variables linked); policy files of format "
+            "version 1 hold fresh-variable abstract actions only");
   if (record.domain != target_domain)
     in.fail("written for domain " + in_quotes(record.domain) + ", the target task is of domain " + in_quotes(target_domain));
   const ComparedSettings file_settings = compared(record.settings), target_settings = compared(target.settings());

@@ -576,3 +576,14 @@ TEST_CASE("the example of docs/policy-files.md is a loadable file of the corrido
   // For the record: the file a run writes (copy it into the doc when the format changes).
   UNSCOPED_INFO("produced " << produced);
 }
+
+TEST_CASE("linked abstract actions are refused by policy files of format 1, both ways", "[transfer][linked]") {
+  const KeysDoorsSource& src = keys_doors_source();
+  abstraction::AbstractionSettings linked;
+  linked.action_variables = abstraction::ActionVariables::linked;
+  const abstraction::Abstraction target(src.task.model, src.task.observed, linked);
+  const learn::QFunction q_ab(target.num_abstract_states(), target.num_abstract_actions());
+  CHECK_THROWS_WITH(transfer::make_policy_record(target, q_ab, "keys_doors", {}), Catch::Contains("linked"));
+  CHECK_THROWS_WITH(transfer::PastPolicy::bind(src.record, target, "keys_doors", "fresh.json"),
+                    Catch::Contains("fresh.json") && Catch::Contains("linked"));
+}

@@ -1,6 +1,7 @@
 #include "rmdp/abstraction/abstraction.hpp"
 
 #include <algorithm>
+#include <map>
 #include <chrono>
 #include <numeric>
 #include <stdexcept>
@@ -445,15 +446,43 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
     if (!pairs.empty()) entry_begin_.push_back(grouped_action_.size());
     entry_offset_.push_back(entry_alpha_.size());
   }
+  // The abstract actions each sigma explores: the union of instantiable_actions over the non-goal
+  // states of its group — its own members, or with explore_by every sigma of the same context.
+  std::vector<std::size_t> group(sigmas_.size());
+  std::size_t groups = 0;
+  if (settings_.explore_by.empty()) {
+    for (AbstractStateId sigma = 0; sigma < sigmas_.size(); ++sigma) group[sigma] = groups++;
+  } else {
+    std::map<std::vector<std::pair<core::PredicateId, std::vector<core::ConstantId>>>, std::size_t> context_group;
+    for (AbstractStateId sigma = 0; sigma < sigmas_.size(); ++sigma) {
+      std::vector<std::pair<core::PredicateId, std::vector<core::ConstantId>>> context;
+      for (const AbstractAtom& atom : sigmas_[sigma].atoms) {
+        if (!view_.explore_context[atom.predicate]) continue;
+        std::vector<core::ConstantId> ground;  // the ground arguments; variables are ignored
+        for (const Term& t : atom.arguments)
+          if (!t.is_variable) ground.push_back(t.index);
+        context.emplace_back(atom.predicate, std::move(ground));
+      }
+      std::sort(context.begin(), context.end());
+      group[sigma] = context_group.emplace(std::move(context), context_group.size()).first->second;
+    }
+    groups = context_group.size();
+  }
+  std::vector<std::vector<AbstractActionId>> group_alphas(groups);
+  for (core::StateId s = 0; s < model.num_states(); ++s) {
+    if (model.is_goal(s)) continue;
+    const auto alphas = instantiable_actions(s);
+    std::vector<AbstractActionId>& into = group_alphas[group[sigma_of_[s]]];
+    into.insert(into.end(), alphas.begin(), alphas.end());
+  }
   sigma_alpha_offset_.assign(1, 0);
   std::vector<AbstractActionId> union_of;
   for (AbstractStateId sigma = 0; sigma < sigmas_.size(); ++sigma) {
+    bool has_non_goal = false;
+    for (const core::StateId s : members(sigma)) has_non_goal = has_non_goal || !model.is_goal(s);
     union_of.clear();
-    for (const core::StateId s : members(sigma)) {
-      if (model.is_goal(s)) continue;
-      const auto alphas = instantiable_actions(s);
-      union_of.insert(union_of.end(), alphas.begin(), alphas.end());
-    }
+    // A sigma whose members are all goals explores nothing: the episode has ended there.
+    if (has_non_goal) union_of = group_alphas[group[sigma]];
     std::sort(union_of.begin(), union_of.end());
     union_of.erase(std::unique(union_of.begin(), union_of.end()), union_of.end());
     sigma_alpha_.insert(sigma_alpha_.end(), union_of.begin(), union_of.end());

@@ -72,6 +72,15 @@ DescriptionView resolve(const AbstractionSettings& settings, const core::Vocabul
       throw AbstractionError("'" + name + "' is an action predicate; only state predicates can be left out of the description");
     view.described[*p] = false;
   }
+  view.explore_context.assign(np, false);
+  for (const std::string& name : settings.explore_by) {
+    const auto p = v.find_predicate(name);
+    if (!p) throw AbstractionError("unknown predicate '" + name + "' among the explore-by predicates");
+    if (!view.described[*p])
+      throw AbstractionError("'" + name + "' among the explore-by predicates is not part of the description (an action "
+                             "predicate, unobserved or left out)");
+    view.explore_context[*p] = true;
+  }
   return view;
 }
 

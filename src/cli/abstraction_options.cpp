@@ -11,6 +11,10 @@ void add_abstraction_options(CLI::App& command, AbstractionOptions& options) {
       ->each([&options](const std::string&) { options.abstract_types_given = true; });
   command.add_option("--leave-out", options.leave_out, "State predicates left out of the description; comma separated")
       ->delimiter(',');
+  command.add_option("--explore-by", options.explore_by,
+                     "State predicates that group abstract states for the abstract actions they explore (default: "
+                     "each sigma explores what its members allow); comma separated")
+      ->delimiter(',');
   command.add_option("--semantics", options.semantics, "variant (the paper's) or core (θ-subsumption core)")
       ->check(CLI::IsMember({"variant", "core"}));
   command.add_option("--substitution", options.substitution,
@@ -26,6 +30,7 @@ abstraction::AbstractionSettings settings_of(const AbstractionOptions& options) 
   abstraction::AbstractionSettings s;
   if (options.abstract_types_given) s.abstracted_types = options.abstract_types;
   s.left_out_predicates = options.leave_out;
+  s.explore_by = options.explore_by;
   s.semantics = abstraction::parse_semantics(options.semantics);
   s.substitution = abstraction::parse_substitution(options.substitution);
   s.action_variables = abstraction::parse_action_variables(options.action_variables);
@@ -37,6 +42,7 @@ void report_abstraction_error(const abstraction::AbstractionError& error, std::o
   const char* flag = message.find("abstracted types") != std::string::npos ? "--abstract-types: "
                      : message.find("left out") != std::string::npos || message.find("left-out") != std::string::npos
                          ? "--leave-out: "
+                     : message.find("explore-by") != std::string::npos ? "--explore-by: "
                      : message.find("action variables") != std::string::npos ? "--action-variables: "
                                                                              : "";
   err << "rmdp: error: " << flag << message << "\n";

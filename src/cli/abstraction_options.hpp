@@ -1,6 +1,6 @@
 #pragma once
 // The abstraction flags shared by the subcommands that abstract a task (abstract, learn):
-// --abstract-types, --leave-out, --semantics, --substitution, --action-variables.
+// --abstract-types, --leave-out, --semantics, --substitution, --action-variables, --explore-by.
 
 #include <string>
 #include <vector>
@@ -15,6 +15,7 @@ struct AbstractionOptions {
   std::vector<std::string> abstract_types;
   bool abstract_types_given = false;
   std::vector<std::string> leave_out;
+  std::vector<std::string> explore_by;
   std::string semantics = "variant";
   std::string substitution = "plain";
   std::string action_variables = "fresh";

@@ -34,6 +34,8 @@ nlohmann::ordered_json settings_json(const abstraction::AbstractionSettings& set
   nlohmann::ordered_json j;
   j["abstracted_types"] = settings.abstracted_types ? nlohmann::ordered_json(*settings.abstracted_types) : nlohmann::ordered_json(nullptr);
   j["left_out_predicates"] = settings.left_out_predicates;
+  j["explore_by"] = settings.explore_by;
+  j["action_variables"] = abstraction::to_string(settings.action_variables);
   j["semantics"] = abstraction::to_string(settings.semantics);
   j["substitution"] = abstraction::to_string(settings.substitution);
   return j;

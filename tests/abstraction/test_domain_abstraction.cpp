@@ -2,7 +2,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <set>
 
 #include "../domain/domain_text.hpp"
 #include "rmdp/abstraction/abstract_environment.hpp"
@@ -105,4 +107,55 @@ TEST_CASE("the shipped domains: abstraction and partition verification", "[domai
     CHECK(p.agrees_with_map() == true);
     CHECK(p.is_partition() == p.counterexample.empty());
   }
+}
+
+TEST_CASE("explore_by: navigation abstract states explore the abstract actions of their region kind", "[domain][explore]") {
+  const domain::CompiledTask task = compile_shipped("navigation.rmdp", {{"goal", "4"}});
+  const Abstraction members_only = abstract_task(task);
+  AbstractionSettings by_region;
+  by_region.explore_by = {"inRoom", "inCorridor"};
+  const Abstraction grouped = abstract_task(task, by_region);
+  REQUIRE(grouped.num_abstract_states() == members_only.num_abstract_states());
+  const auto names = [&](const Abstraction& a, AbstractStateId sigma) {
+    std::set<std::string> out;
+    for (const AbstractActionId alpha : a.abstract_actions(sigma)) out.insert(a.action_name(alpha));
+    return out;
+  };
+  std::set<std::set<std::string>> room_sets, corridor_sets;
+  for (AbstractStateId sigma = 0; sigma < grouped.num_abstract_states(); ++sigma) {
+    const std::string& name = grouped.state_name(sigma);
+    INFO(name);
+    const std::set<std::string> explored = names(grouped, sigma), own = names(members_only, sigma);
+    // Grouping only adds actions: what the members allow is still explored.
+    CHECK(std::includes(explored.begin(), explored.end(), own.begin(), own.end()));
+    if (name.find("inRoom(") != std::string::npos) {
+      room_sets.insert(explored);
+      for (const std::string& a : explored) CHECK(a.find("Marker") == std::string::npos);
+    } else if (name.find("inCorridor(") != std::string::npos) {
+      corridor_sets.insert(explored);
+      for (const std::string& a : explored) CHECK(a.find("Empty") == std::string::npos);
+    }
+  }
+  // One action set per region kind.
+  CHECK(room_sets.size() == 1);
+  CHECK(corridor_sets.size() == 1);
+  CHECK(grouped.mean_abstract_actions() > members_only.mean_abstract_actions());
+  // Grounding an explored alpha that s cannot instantiate falls back to A^s.
+  Rng rng(3);
+  std::size_t fallbacks = 0;
+  for (core::StateId s = 0; s < task.model.num_states(); ++s) {
+    if (task.model.is_goal(s)) continue;
+    for (const AbstractActionId alpha : grouped.abstract_actions(grouped.sigma_of(s)))
+      fallbacks += grouped.grounding(alpha, s, rng).fallback();
+  }
+  CHECK(fallbacks > 0);
+}
+
+TEST_CASE("explore_by names state predicates of the description", "[domain][explore]") {
+  const domain::CompiledTask task = compile_shipped("navigation.rmdp", {{"goal", "4"}});
+  AbstractionSettings bad;
+  bad.explore_by = {"inKitchen"};
+  CHECK_THROWS_WITH(abstract_task(task, bad), Catch::Contains("inKitchen") && Catch::Contains("explore-by"));
+  bad.explore_by = {"goToEmptyAppGoal"};
+  CHECK_THROWS_AS(abstract_task(task, bad), AbstractionError);
 }

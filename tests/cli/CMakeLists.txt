@@ -164,3 +164,9 @@ rmdp_cli_test(abstract_linked_dot EXIT 0
 rmdp_cli_test(abstract_bad_action_variables EXIT 2
   ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --action-variables loose
   CHECKS "-DSTDERR_0=--action-variables: loose not in")
+rmdp_cli_test(abstract_explore_by EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --explore-by inRoom,inCorridor
+  CHECKS "-DSTDOUT_0=mean abstract actions per σ = 6\n")
+rmdp_cli_test(abstract_bad_explore_by EXIT 1
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --explore-by inKitchen
+  CHECKS "-DSTDERR_0=--explore-by: unknown predicate 'inKitchen'")

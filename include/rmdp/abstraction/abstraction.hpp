@@ -146,8 +146,10 @@ class Abstraction {
         return {grouped_action_.data() + entry_begin_[e], entry_begin_[e + 1] - entry_begin_[e]};
     return {};
   }
-  /// The abstract actions of sigma: those instantiable in at least one non-goal member of S_sigma
-  /// (the paper's per-sigma action set, Section 5.1), increasing. Empty when every member is a goal.
+  /// The abstract actions sigma explores (the paper's per-sigma action set, Section 5.1),
+  /// increasing: those instantiable in at least one non-goal member of S_sigma, or, with
+  /// AbstractionSettings::explore_by, in a non-goal state of any sigma of the same context. Empty
+  /// when every member is a goal. Grounding one that is not instantiable in s falls back to A^s.
   std::span<const AbstractActionId> abstract_actions(AbstractStateId sigma) const {
     return {sigma_alpha_.data() + sigma_alpha_offset_[sigma], sigma_alpha_offset_[sigma + 1] - sigma_alpha_offset_[sigma]};
   }

@@ -62,6 +62,14 @@ struct AbstractionSettings {
   /// State predicates dropped from the description before abstracting (default: none). Only
   /// observed predicates are ever described, so leaving out an unobserved one changes nothing.
   std::vector<std::string> left_out_predicates;
+  /// Which abstract actions an abstract state explores (Section 5.1: "the agent takes into
+  /// consideration such restrictions and explore just 8 abstract actions for each abstract
+  /// state"). Empty (the default): the abstract actions instantiable in some non-goal member of
+  /// S_sigma. Otherwise these state predicates form sigma's context — the atoms of sigma with one
+  /// of them, variables ignored — and sigma explores every abstract action instantiable in some
+  /// non-goal state whose sigma has the same context: on the navigation domain,
+  /// {inRoom, inCorridor} gives the 8 actions possible in rooms / in corridors.
+  std::vector<std::string> explore_by;
   Semantics semantics = Semantics::variant;
   /// Used by verification and ground_states(); the abstraction map itself does not depend on it.
   Substitution substitution = Substitution::plain;
@@ -88,6 +96,8 @@ struct DescriptionView {
   std::vector<bool> abstracted_type;
   /// Per PredicateId: a state predicate that is observed and not left out (part of the description).
   std::vector<bool> described;
+  /// Per PredicateId: one of AbstractionSettings::explore_by.
+  std::vector<bool> explore_context;
 
   bool is_described(core::PredicateId p) const { return p < described.size() && described[p]; }
 };

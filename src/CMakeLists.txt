@@ -59,6 +59,11 @@ rmdp_add_library(transfer
   DEPENDS rmdp::abstraction rmdp::learn
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
 
+# The navigation map read in C++.
+rmdp_add_library(navigation
+  SOURCES navigation/grid_map.cpp
+  DEPENDS rmdp::core)
+
 # The learners over an abstraction: active and passive abstraction, S2L-RL (Algorithms 2-4).
 rmdp_add_library(agents
   SOURCES agents/episode_statistics.cpp agents/policy_selector.cpp agents/past_policy.cpp agents/passive_abstraction.cpp

@@ -6,4 +6,4 @@ rmdp_add_test(test_domains
 # The robot-navigation domain (domains/navigation.rmdp, .map, kb/navigation.pl).
 rmdp_add_test(test_navigation
   SOURCES test_navigation.cpp
-  DEPENDS rmdp::domain rmdp::abstraction rmdp::eval)
+  DEPENDS rmdp::domain rmdp::abstraction rmdp::eval rmdp::navigation)

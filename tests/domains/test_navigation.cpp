@@ -1,5 +1,5 @@
 // The robot-navigation domain (domains/navigation.rmdp, domains/navigation.map, kb/navigation.pl;
-// docs/navigation.md): the map read here independently of Prolog and compared with what the KB
+// docs/navigation.md): the map read by rmdp::navigation independently of Prolog and compared with what the KB
 // derives from it, the state predicates on hand-checked cells, the abstraction of the five tasks of
 // the paper (23..32 abstract states, the paper's sigma_1 and sigma_2, the room/corridor action
 // restriction behind "8 abstract actions") and the partition verification for goal 4.
@@ -25,6 +25,7 @@
 #include "rmdp/domain/compiler.hpp"
 #include "rmdp/domain/domain.hpp"
 #include "rmdp/eval/value_iteration.hpp"
+#include "rmdp/navigation/grid_map.hpp"
 
 using namespace rmdp;
 namespace fs = std::filesystem;
@@ -42,63 +43,6 @@ std::string read_text(const fs::path& path) {
   text << in.rdbuf();
   return text.str();
 }
-
-/// The map as docs/navigation.md tells a C++ reader to parse it: every line that starts with '"'
-/// is a row, the characters between the quotes.
-std::vector<std::string> read_map(const std::string& text) {
-  std::vector<std::string> rows;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] != '"') continue;
-    rows.push_back(line.substr(1, line.find('"', 1) - 1));
-  }
-  return rows;
-}
-
-struct Square {
-  int x = 0, y = 0;
-  char ch = '#';
-};
-
-/// The free cells in the documented order (row-major), cell n at index n - 1, and the region name
-/// of each (r<k> for room letter k, c<k> for corridor letter or marker digit k, doors their room).
-struct Map {
-  std::vector<std::string> rows;
-  std::vector<Square> cells;
-  std::map<std::pair<int, int>, int> number;  // (x, y) -> cell
-  std::vector<std::string> region;           // per cell (index n - 1)
-
-  explicit Map(std::vector<std::string> r) : rows(std::move(r)) {
-    for (int y = 0; y < static_cast<int>(rows.size()); ++y)
-      for (int x = 0; x < static_cast<int>(rows[y].size()); ++x)
-        if (rows[y][x] != '#') {
-          cells.push_back({x, y, rows[y][x]});
-          number[{x, y}] = static_cast<int>(cells.size());
-        }
-    for (const Square& s : cells) region.push_back(letter_region(s.ch));
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      if (cells[i].ch == '+')
-        for (const int n : neighbours(static_cast<int>(i) + 1))
-          if (is_room(cells[n - 1].ch)) region[i] = letter_region(cells[n - 1].ch);
-  }
-  static bool is_room(char c) { return c >= 'A' && c <= 'Z'; }
-  static bool is_corridor(char c) { return (c >= 'a' && c <= 'z') || (c >= '1' && c <= '9'); }
-  static std::string letter_region(char c) {
-    if (c >= 'A' && c <= 'Z') return "r" + std::to_string(c - 'A' + 1);
-    if (c >= 'a' && c <= 'z') return "c" + std::to_string(c - 'a' + 1);
-    if (c >= '1' && c <= '9') return "c" + std::to_string(c - '0');
-    return "";
-  }
-  std::vector<int> neighbours(int n) const {
-    std::vector<int> out;
-    const Square& s = cells[n - 1];
-    for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-      const auto it = number.find({s.x + dx, s.y + dy});
-      if (it != number.end()) out.push_back(it->second);
-    }
-    return out;
-  }
-};
 
 std::string atom_text(const core::Vocabulary& vocabulary, const core::Atom& atom) {
   std::string out = vocabulary.predicate(atom.predicate).name;
@@ -162,6 +106,11 @@ std::map<std::string, std::map<int, double>> moves_of(const core::TabularRmdp& m
   return out;
 }
 
+/// The KB's name of the region a cell belongs to: r<k> (rooms and their doors) or c<k>.
+std::string region_name(const navigation::Cell& cell) {
+  return (cell.kind == navigation::RegionKind::corridor ? "c" : "r") + std::to_string(cell.region);
+}
+
 domain::CompiledTask compile_goal(int goal, const std::string& slip = "p0") {
   return domain::compile(domain::load_domain(navigation_path.string()),
                          {{"goal", std::to_string(goal)}, {"slip", slip}});
@@ -173,33 +122,32 @@ const int paper_goals[] = {4, 12, 81, 95, 181};
 
 TEST_CASE("the navigation map: 184 free cells, goals in rooms, doors between a room and a corridor, connected",
           "[domains][navigation]") {
-  const Map map(read_map(read_text(map_path)));
-  REQUIRE(map.cells.size() == 184);
+  const navigation::GridMap map = navigation::load_map(map_path);
+  REQUIRE(map.num_cells() == 184);
   for (const int g : paper_goals) {
     INFO("goal " << g);
-    CHECK(Map::is_room(map.cells[g - 1].ch));  // a room cell, not a door
+    CHECK(map.cell(g).kind == navigation::RegionKind::room);  // a room cell, not a door
   }
   int doors = 0;
-  std::set<char> markers;
-  for (std::size_t i = 0; i < map.cells.size(); ++i) {
-    const char ch = map.cells[i].ch;
-    if (ch >= '1' && ch <= '9') markers.insert(ch);
-    if (ch != '+') continue;
+  std::set<int> markers;  // the corridors that carry markers
+  for (const navigation::Cell& cell : map.cells()) {
+    if (cell.marker != 0) markers.insert(cell.region);
+    if (cell.kind != navigation::RegionKind::door) continue;
     ++doors;
-    std::set<std::string> rooms;
+    std::set<int> rooms;
     int corridor_cells = 0;
-    for (const int n : map.neighbours(static_cast<int>(i) + 1)) {
-      if (Map::is_room(map.cells[n - 1].ch)) rooms.insert(map.letter_region(map.cells[n - 1].ch));
-      if (Map::is_corridor(map.cells[n - 1].ch)) ++corridor_cells;
+    for (const int n : map.neighbours(cell.number)) {
+      if (map.cell(n).kind == navigation::RegionKind::room) rooms.insert(map.cell(n).region);
+      if (map.cell(n).kind == navigation::RegionKind::corridor) ++corridor_cells;
     }
-    INFO("door cell " << i + 1);
+    INFO("door cell " << cell.number);
     CHECK(rooms.size() == 1);
     CHECK(corridor_cells == 1);
   }
   CHECK(doors == 11);
   CHECK(markers.size() == 3);  // markers in each of the three corridors
 
-  std::vector<bool> seen(map.cells.size() + 1, false);
+  std::vector<bool> seen(map.num_cells() + 1, false);
   std::deque<int> queue{1};
   seen[1] = true;
   std::size_t reached = 1;
@@ -218,7 +166,7 @@ TEST_CASE("the navigation map: 184 free cells, goals in rooms, doors between a r
 
 TEST_CASE("the navigation KB reads the same map: one state per cell, each in the region the map gives it",
           "[domains][navigation]") {
-  const Map map(read_map(read_text(map_path)));
+  const navigation::GridMap map = navigation::load_map(map_path);
   const domain::CompiledTask task = compile_goal(4);
   std::cout << "navigation goal=4: compiled " << task.statistics.states << " states, " << task.statistics.pairs
             << " pairs in " << task.statistics.seconds << " s\n";
@@ -238,7 +186,7 @@ TEST_CASE("the navigation KB reads the same map: one state per cell, each in the
     REQUIRE(cell >= 1);
     INFO("cell " << cell);
     const std::set<std::string>& atoms = by_cell.at(cell);
-    const std::string region = map.region[cell - 1];
+    const std::string region = region_name(map.cell(cell));
     const bool room = region[0] == 'r';
     CHECK(atoms.count((room ? "inRoom(" : "inCorridor(") + region + ")") == 1);
     // Markers are seen only outside rooms, empty space only inside.
@@ -285,15 +233,21 @@ TEST_CASE("the navigation state predicates on hand-checked cells (goal 4)", "[do
 }
 
 TEST_CASE("the navigation KB numbers doors and markers in cell order, as the map format says", "[domains][navigation]") {
-  const Map map(read_map(read_text(map_path)));
+  const navigation::GridMap map = navigation::load_map(map_path);
   const auto by_cell = atoms_by_cell(compile_goal(81).model);
   int door = 0, marker = 0;
-  for (std::size_t i = 0; i < map.cells.size(); ++i) {
-    const int cell = static_cast<int>(i) + 1;
-    const char ch = map.cells[i].ch;
+  for (const navigation::Cell& c : map.cells()) {
+    const int cell = c.number;
     INFO("cell " << cell);
-    if (ch == '+') CHECK(by_cell.at(cell).count("seeDoor(d" + std::to_string(++door) + ")") == 1);
-    if (ch >= '1' && ch <= '9') CHECK(by_cell.at(cell).count("seeMarkerNext(m" + std::to_string(++marker) + ")") == 1);
+    // The KB's numbering, counted here from the map's characters, and the reader's must agree.
+    if (c.symbol == '+') {
+      CHECK(c.door == ++door);
+      CHECK(by_cell.at(cell).count("seeDoor(d" + std::to_string(door) + ")") == 1);
+    }
+    if (c.symbol >= '1' && c.symbol <= '9') {
+      CHECK(c.marker == ++marker);
+      CHECK(by_cell.at(cell).count("seeMarkerNext(m" + std::to_string(marker) + ")") == 1);
+    }
   }
   CHECK(door == 11);
   CHECK(marker == 22);

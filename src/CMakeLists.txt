@@ -59,10 +59,11 @@ rmdp_add_library(transfer
   DEPENDS rmdp::abstraction rmdp::learn
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
 
-# The navigation map read in C++.
+# The navigation map read in C++, policies as arrows on it, and its pictures (ASCII; PNG/SVG drawn
+# by the gnuplot program at run time, so no image library is linked).
 rmdp_add_library(navigation
-  SOURCES navigation/grid_map.cpp
-  DEPENDS rmdp::core)
+  SOURCES navigation/grid_map.cpp navigation/arrows.cpp navigation/render.cpp
+  DEPENDS rmdp::core rmdp::abstraction rmdp::eval rmdp::transfer)
 
 # The learners over an abstraction: active and passive abstraction, S2L-RL (Algorithms 2-4).
 rmdp_add_library(agents

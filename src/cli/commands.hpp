@@ -22,5 +22,6 @@ Command add_check_command(CLI::App& parent);
 Command add_compile_command(CLI::App& parent);
 Command add_abstract_command(CLI::App& parent);
 Command add_learn_command(CLI::App& parent);
+Command add_show_command(CLI::App& parent);
 
 }  // namespace rmdp::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
         add_compile_command(app),
         add_abstract_command(app),
         add_learn_command(app),
+        add_show_command(app),
     };
 
     try {

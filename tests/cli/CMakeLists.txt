@@ -138,3 +138,45 @@ endforeach()
 rmdp_cli_test(abstract_navigation EXIT 0
   ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --verify
   CHECKS "-DSTDOUT_0=inRoom\\(X\\) ∧ seeDoor\\(Y\\) ∧ appGoal\\(Y\\) ∧ nearGoal" "-DSTDOUT_1=\\|S\\| = 184, " "-DSTDOUT_2=partition: yes")
+
+# rmdp show: the navigation map and policies as text and pictures.
+set(RMDP_NAVIGATION "${PROJECT_SOURCE_DIR}/domains/navigation.rmdp")
+rmdp_cli_test(show_help EXIT 0 ARGS show --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp show" "-DSTDOUT_1=--policy POLICY\\.json" "-DSTDOUT_2=--optimal"
+         "-DSTDOUT_3=--png OUT\\.png" "-DSTDOUT_4=--numbers")
+rmdp_cli_test(show_map EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=4
+  CHECKS "-DSTDOUT_0=^map [^\n]*navigation\\.map, task goal=4 slip=p0: 184 cells, goal 4\n#####################\n#AAAG#BBBB#CCCC#DDDD#\n"
+         "-DSTDOUT_1=\n#HHH#################\n#####################\n$")
+rmdp_cli_test(show_numbers EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=12 --numbers
+  CHECKS "-DSTDOUT_0=\n ####   1    2    3    4  ####   5    6    7    8  ####   9   10   11   12G ####  13 ")
+rmdp_cli_test(show_optimal EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=4 --optimal
+  CHECKS "-DSTDOUT_0=\n\noptimal policy \\(value iteration\\):\n#####################\n#>>>G#>>vv#>>vv#>>vv#\n"
+         "-DSTDOUT_1=\n###\\^####v####v####v##\n")
+rmdp_cli_test(show_policy EXIT 0
+  ARGS show ${RMDP_NAVIGATION} --policy ${RMDP_CLI_DATA}/navigation-rooms.policy.json
+  CHECKS "-DSTDOUT_0=\nabstract policy navigation-rooms\\.policy\\.json \\(goal=4, slip=p0\\), grounded; 3 of 24 abstract states known:\n#####################\n#>>>G#"
+         "-DSTDOUT_1=\n#######\\^#####\\^####\\^##\n")
+rmdp_cli_test(show_policy_of_another_domain EXIT 1
+  ARGS show ${RMDP_NAVIGATION} --policy ${RMDP_CLI_DATA}/corridor.policy.json
+  CHECKS "-DSTDERR_0=^rmdp: error: policy file \"[^\"]*corridor\\.policy\\.json\": written for domain \"corridor\", the target task is of domain \"navigation\"")
+rmdp_cli_test(show_missing_policy EXIT 1 ARGS show ${RMDP_NAVIGATION} --policy no-such.policy.json
+  CHECKS "-DSTDERR_0=^rmdp: error: policy file \"no-such\\.policy\\.json\": ")
+rmdp_cli_test(show_policy_and_optimal EXIT 2 ARGS show ${RMDP_NAVIGATION} --optimal --policy x.json
+  CHECKS "-DSTDERR_0=--policy excludes --optimal")
+rmdp_cli_test(show_missing_map EXIT 1 ARGS show ${RMDP_NAVIGATION} --map no-such.map
+  CHECKS "-DSTDERR_0=^no-such\\.map: error: cannot read the map file\n$")
+rmdp_cli_test(show_default_map_missing EXIT 1 ARGS show ${RMDP_CLI_DATA}/corridor.rmdp
+  CHECKS "-DSTDERR_0=^[^\n]*data/corridor\\.map: error: cannot read the map file\n$")
+rmdp_cli_test(show_not_a_navigation_task EXIT 1
+  ARGS show ${RMDP_CLI_DATA}/corridor.rmdp --map ${PROJECT_SOURCE_DIR}/domains/navigation.map
+  CHECKS "-DSTDERR_0=^rmdp: error: state 0 is at\\(c1\\), which is not a cell of the map \\(1 \\.\\. 184\\)")
+rmdp_cli_test(show_without_file EXIT 2 ARGS show CHECKS "-DSTDERR_0=FILE")
+rmdp_cli_test(show_bad_flag EXIT 2 ARGS show ${RMDP_NAVIGATION} --arrows CHECKS "-DSTDERR_0=--arrows")
+find_program(RMDP_GNUPLOT gnuplot)
+foreach(mode pictures no_gnuplot)
+  add_test(NAME cli.show_${mode}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/show_${mode}"
+      "-DDOMAIN=${RMDP_NAVIGATION}" "-DGNUPLOT=${RMDP_GNUPLOT}" "-DMODE=${mode}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/show_pictures.cmake")
+  set_tests_properties(cli.show_${mode} PROPERTIES TIMEOUT 120 LABELS cli)
+endforeach()

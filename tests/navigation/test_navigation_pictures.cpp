@@ -227,7 +227,7 @@ TEST_CASE("the optimal policy's arrows point to free neighbours and lead to the 
     }
 }
 
-TEST_CASE("an arrow is the most probable next cell; staying put draws none", "[navigation]") {
+TEST_CASE("an arrow is the most probable next cell, and staying put draws none", "[navigation]") {
   const navigation::GridMap map = navigation::load_map(map_path);
   const domain::CompiledTask task = compile_goal(4, "p50");
   const core::TabularRmdp& model = task.model;

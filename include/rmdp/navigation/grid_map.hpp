@@ -47,7 +47,7 @@ class GridMap {
   /// Parses the text of a map file; `source` names it in error messages. The rows are the lines
   /// that start with '"' (the characters up to the next '"'); every row must have the same length,
   /// the border must be wall, every character must be one of `#`, `A`..`Z`, `a`..`z`, `+`, `1`..`9`,
-  /// and a door must touch exactly one room cell. Throws MapError.
+  /// and a door must touch exactly one room cell and one corridor cell. Throws MapError.
   static GridMap parse(std::string_view text, const std::string& source);
 
   std::size_t num_rows() const { return rows_.size(); }

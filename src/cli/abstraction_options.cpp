@@ -18,7 +18,7 @@ void add_abstraction_options(CLI::App& command, AbstractionOptions& options) {
   command.add_option("--semantics", options.semantics, "variant (the paper's) or core (θ-subsumption core)")
       ->check(CLI::IsMember({"variant", "core"}));
   command.add_option("--substitution", options.substitution,
-                     "S_σ semantics for verification: plain (the paper's) or injective")
+                     "S_σ semantics for --verify and verification: plain (the paper's) or injective; the abstraction map does not depend on it")
       ->check(CLI::IsMember({"plain", "injective"}));
   command.add_option("--action-variables", options.action_variables,
                      "fresh (abstract actions name their predicate, the paper's) or linked (arguments seen in the "

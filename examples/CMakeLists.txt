@@ -1,6 +1,7 @@
-# Example programs: the README quick start (gridworld) and the program docs/embedding.md walks
-# through (embedding). Each one is also a smoke test.
+# Example programs: the README quick start (navigation: the paper's experiments), the grid world,
+# and the program docs/embedding.md walks through (embedding). Each one is also a test.
 
+add_subdirectory(navigation)
 add_subdirectory(gridworld)
 add_subdirectory(embedding)
 

@@ -1,0 +1,13 @@
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# The reproduction of the paper's Figures 1, 3 and 4 (docs/reproduction.md), the quick start's
+# main example. The domain and the gnuplot scripts are found in the source tree by default.
+rmdp_add_executable(rmdp_navigation_reproduction
+  SOURCES navigation_reproduction.cpp
+  DEPENDS rmdp::experiment rmdp::transfer rmdp::domain rmdp::abstraction CLI11::CLI11
+          nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(rmdp_navigation_reproduction PRIVATE
+  RMDP_NAVIGATION_DOMAIN="${PROJECT_SOURCE_DIR}/domains/navigation.rmdp"
+  RMDP_NAVIGATION_PLOT_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}")

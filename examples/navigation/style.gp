@@ -1,0 +1,25 @@
+# Shared set-up of the figure*.gp scripts, loaded by each. The program passes, with gnuplot -e:
+#   data     the tidy CSV (agent,quantity,window,episode,n,mean,ci95)
+#   output   the file to write (a temporary name, renamed into place by the program)
+#   format   'svg' or 'png'
+#   window   the smoothing window of the smoothed curves
+#   subtitle e.g. "5 tasks × 30 runs, seed 1"
+if (format eq 'svg') {
+  set terminal svg size 760,440 dynamic enhanced font 'Helvetica,13' background '#ffffff'
+} else {
+  set terminal pngcairo size 760,440 enhanced font 'Helvetica,10' background '#ffffff'
+}
+set output output
+set datafile separator ','
+set grid lc rgb '#dddddd'
+set border lc rgb '#444444'
+set key bottom right box opaque
+set xlabel 'episode'
+# Okabe-Ito colours, distinguishable with colour-blindness.
+colors = "#0072B2 #D55E00 #009E73 #CC79A7 #E69F00"
+# The column `col` of the rows of agent a, quantity q, window w; NaN (no point) on other rows.
+# Each (agent, quantity, window) block is contiguous in the file, so no line crosses blocks.
+sel(a, q, w, col) = (strcol(1) eq a && strcol(2) eq q && column(3) == w) ? column(col) : NaN
+mean(a, q, w) = sel(a, q, w, 6)
+low(a, q, w) = sel(a, q, w, 6) - column(7)
+high(a, q, w) = sel(a, q, w, 6) + column(7)

@@ -1,7 +1,7 @@
 # Figure 1 of the paper: V^π of the greedy policy learned so far, for Sarsa(λ) (Concrete),
 # active and passive abstraction, with V* (averaged over the tasks) for reference.
 load 'style.gp'
-set title sprintf("V^π of the greedy policy (mean and 95%% CI over %s)", subtitle)
+set title sprintf("V^π of the greedy policy, mean and 95%% CI (%s)", subtitle)
 set ylabel 'V^π'
 set yrange [0:*]
 agents = "concrete abs_active abs_passive"

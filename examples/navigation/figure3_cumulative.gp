@@ -1,6 +1,6 @@
 # Figure 3, second panel: the running sum of the discounted returns (reward accumulated so far).
 load 'style.gp'
-set title sprintf("Accumulated discounted return (mean and 95%% CI over %s)", subtitle)
+set title sprintf("Accumulated discounted return, mean and 95%% CI (%s)", subtitle)
 set ylabel 'sum of discounted returns so far'
 set key top left
 agents = "sarsa s2l s2l_reuse"

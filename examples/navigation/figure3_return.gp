@@ -1,7 +1,7 @@
 # Figure 3 of the paper: discounted return per episode of Sarsa(λ), S2L-RL without and with reuse,
 # each run's series smoothed over `window` episodes (centred) before the mean and CI over runs.
 load 'style.gp'
-set title sprintf("Discounted return per episode, %d-episode moving average (mean and 95%% CI over %s)", window, subtitle)
+set title sprintf("Discounted return, %d-episode moving average, mean and 95%% CI (%s)", window, subtitle)
 set ylabel 'discounted return'
 set yrange [0:*]
 agents = "sarsa s2l s2l_reuse"

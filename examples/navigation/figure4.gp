@@ -1,7 +1,7 @@
 # Figure 4 of the paper: which policy S2L-RL with reuse follows in episode k (fraction of the runs),
 # each run's indicator smoothed over `window` episodes (centred) before the mean and CI over runs.
 load 'style.gp'
-set title sprintf("Policy usage of S2L-RL with reuse, %d-episode moving average (%s)", window, subtitle)
+set title sprintf("Policy followed by S2L-RL with reuse, %d-episode moving average (%s)", window, subtitle)
 set ylabel 'fraction of runs'
 set yrange [0:1]
 set key center right

@@ -19,6 +19,7 @@
 // CLI11's codes for bad flags.
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -57,10 +58,12 @@
 
 #include "rmdp/abstraction/settings.hpp"
 #include "rmdp/abstraction/task.hpp"
+#include "rmdp/agents/evaluation.hpp"
 #include "rmdp/core/atomic_file.hpp"
 #include "rmdp/core/random.hpp"
 #include "rmdp/domain/compiler.hpp"
 #include "rmdp/domain/domain.hpp"
+#include "rmdp/eval/policy_evaluation.hpp"
 #include "rmdp/experiment/experiment.hpp"
 #include "rmdp/transfer/policy_file.hpp"
 
@@ -92,6 +95,8 @@ constexpr double tau0_with_reuse = 10.0;
 // The "first episodes" over which early performance is compared (the paper's claims are about
 // "the initial portion of the learning process" and "the first 200 episodes").
 constexpr std::size_t early_episodes = 100;
+// "The very beginning of the learning process", where past policies are said to guide the agent.
+constexpr std::size_t very_early_episodes = 10;
 constexpr std::size_t usage_split = 200;
 
 struct Options {
@@ -137,6 +142,13 @@ struct BindSummary {
   double known_states = 0.0;    // target sigmas with advice
   double dropped_actions = 0.0;
   std::size_t target_states = 0;
+  double value = 0.0;  // V^pi on the target of the past policy followed greedily (no epsilon)
+};
+
+// What reuse can at best offer a target task t, mean over runs: V* and V^pi of its own S2L-RL
+// abstract policy at the end, for comparison with the past policies' values above.
+struct TargetSummary {
+  double own_abstract_value = 0.0;
 };
 
 struct Results {
@@ -144,6 +156,7 @@ struct Results {
   std::array<std::vector<ExperimentResult>, num_agents> by_task;
   std::vector<double> optimal_value;  // V* per task
   std::vector<BindSummary> binds;
+  std::vector<TargetSummary> targets;
   std::array<double, num_agents> seconds{};
   double compile_seconds = 0.0;
   double total_seconds = 0.0;
@@ -385,6 +398,41 @@ bool same_concrete_learner(const ExperimentResult& a, const ExperimentResult& b)
   return true;
 }
 
+// The distribution of a past policy followed greedily, as S2L-RL follows it without exploration:
+// in s, alpha uniform over the policy's greedy set for sigma(s), then uniform over
+// A_alpha ∩ A^s (uniform over A^s when that is empty); uniform over A^s when the policy does not
+// know sigma(s). The exact value of this tells how good the advice transferred to a task is.
+rmdp::eval::PairDistribution past_distribution(const rmdp::abstraction::Abstraction& a, const rmdp::agents::PastPolicy& past) {
+  const rmdp::core::TabularRmdp& model = a.model();
+  rmdp::eval::PairDistribution pi(model.num_pairs(), 0.0);
+  for (rmdp::core::StateId s = 0; s < model.num_states(); ++s) {
+    const std::span<const rmdp::core::ActionId> allowed = model.allowed_actions(s);
+    if (model.is_goal(s) || allowed.empty()) continue;
+    double* out = pi.data() + model.pair_begin(s);
+    const auto uniform = [&](double weight) {
+      for (std::size_t k = 0; k < allowed.size(); ++k) out[k] += weight / static_cast<double>(allowed.size());
+    };
+    const rmdp::abstraction::AbstractStateId sigma = a.sigma_of(s);
+    if (!past.knows(sigma)) {
+      uniform(1.0);
+      continue;
+    }
+    const std::span<const rmdp::abstraction::AbstractActionId> best = past.greedy(sigma);
+    const double share = 1.0 / static_cast<double>(best.size());
+    for (const rmdp::abstraction::AbstractActionId alpha : best) {
+      const std::span<const rmdp::core::ActionId> ground = a.allowed_ground_actions(s, alpha);
+      if (ground.empty()) {
+        uniform(share);
+        continue;
+      }
+      for (const rmdp::core::ActionId action : ground)
+        out[static_cast<std::size_t>(std::find(allowed.begin(), allowed.end(), action) - allowed.begin())] +=
+            share / static_cast<double>(ground.size());
+    }
+  }
+  return pi;
+}
+
 Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& tasks, const fs::path& out_dir) {
   Results res;
   const std::size_t n = tasks.size();
@@ -436,6 +484,8 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
 
   std::vector<RunResult> reuse_runs(n * o.runs);
   std::vector<std::vector<rmdp::transfer::BindStatistics>> bind_stats(n * o.runs);
+  std::vector<std::vector<double>> past_values(n * o.runs);
+  std::vector<double> own_values(n * o.runs);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr failure;
@@ -458,6 +508,14 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
                                                              "goal" + tasks[u]->goal + ".run" + std::to_string(r)));
           bind_stats[i].push_back(bound.back().statistics());
         }
+        const std::vector<rmdp::agents::PastPolicy> learner_view =
+            rmdp::experiment::learner_policies(bound, target.abstraction.num_abstract_actions());
+        for (const rmdp::agents::PastPolicy& p : learner_view)
+          past_values[i].push_back(
+              rmdp::agents::policy_value(target.compiled.model, past_distribution(target.abstraction, p)));
+        own_values[i] = rmdp::agents::policy_value(
+            target.compiled.model,
+            rmdp::agents::grounded_abstract_distribution(target.abstraction, res.by_task[s2l][t].runs[r].abstract_q));
         ExperimentSettings s = base_settings(o, target, t);
         s.algorithm = rmdp::experiment::Algorithm::s2l;
         s.parameters.initial_temperature = tau0_with_reuse;
@@ -465,9 +523,7 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
         s.jobs = 1;
         s.seed = reuse_seed(o, t, r);
         s.eval_every = 0;
-        ExperimentResult one = rmdp::experiment::run_experiment(
-            target.abstraction, s,
-            rmdp::experiment::learner_policies(bound, target.abstraction.num_abstract_actions()));
+        ExperimentResult one = rmdp::experiment::run_experiment(target.abstraction, s, learner_view);
         reuse_runs[i] = std::move(one.runs.front());
         reuse_runs[i].run = r;
       }
@@ -494,6 +550,7 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
       b.target_states = tasks[t]->abstraction.num_abstract_states();
       for (std::size_t r = 0; r < o.runs; ++r) {
         const rmdp::transfer::BindStatistics& st = bind_stats[t * o.runs + r][k];
+        b.value += past_values[t * o.runs + r][k];
         b.matched_states += static_cast<double>(st.matched_states);
         b.known_states += static_cast<double>(st.known_states);
         b.dropped_actions += static_cast<double>(st.dropped_actions);
@@ -501,9 +558,15 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
       b.matched_states /= static_cast<double>(o.runs);
       b.known_states /= static_cast<double>(o.runs);
       b.dropped_actions /= static_cast<double>(o.runs);
+      b.value /= static_cast<double>(o.runs);
       res.binds.push_back(b);
       ++k;
     }
+  }
+  for (std::size_t t = 0; t < n; ++t) {
+    TargetSummary ts;
+    for (std::size_t r = 0; r < o.runs; ++r) ts.own_abstract_value += own_values[t * o.runs + r] / static_cast<double>(o.runs);
+    res.targets.push_back(ts);
   }
   res.seconds[reuse] = seconds_since(start);
   note("%-12s %zu tasks x %zu runs x %zu episodes: %.2f s (policy records and binding included)", agent_id[reuse], n,
@@ -689,21 +752,26 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
   js["sarsa_equals_passive_concrete"] = res.sarsa_equals_passive_concrete;
 
   rep << "Figure 3: discounted return per episode (mean ± 95% CI over runs of the per-run means)\n";
-  rep << "  agent              ep. 1-" << early << "          ep. 1-" << K << "          last 100        cumulative at " << K << "\n";
+  const std::size_t very_early = std::min(very_early_episodes, K);
+  rep << "  agent              ep. 1-" << very_early << "           ep. 1-" << early << "          ep. 1-" << K
+      << "         last 100         cumulative at " << K << "\n";
   js["figure3"] = nlohmann::json::object();
-  std::array<Estimate, 3> g_early, g_all, g_cum;
+  std::array<Estimate, 3> g_very_early, g_early, g_all, g_cum;
   for (std::size_t i = 0; i < returns.size(); ++i) {
     const ReturnCurve& r = returns[i];
+    g_very_early[i] = mean_over(r.per_run, 0, very_early);
     g_early[i] = mean_over(r.per_run, 0, early);
     g_all[i] = mean_over(r.per_run, 0, K);
     const Estimate last = mean_over(r.per_run, K > 100 ? K - 100 : 0, K);
     const std::vector<std::vector<double>> cum = cumulative(r.per_run);
     g_cum[i] = mean_over(cum, K - 1, K);
     char line[240];
-    std::snprintf(line, sizeof line, "  %-18s %-17s %-17s %-17s %s\n", agent_id[r.agent], pm(g_early[i], 4).c_str(),
-                  pm(g_all[i], 4).c_str(), pm(last, 4).c_str(), pm(g_cum[i], 2).c_str());
+    std::snprintf(line, sizeof line, "  %-18s %-17s %-17s %-17s %-17s %s\n", agent_id[r.agent],
+                  pm(g_very_early[i], 4).c_str(), pm(g_early[i], 4).c_str(), pm(g_all[i], 4).c_str(),
+                  pm(last, 4).c_str(), pm(g_cum[i], 2).c_str());
     rep << line;
-    js["figure3"][agent_id[r.agent]] = {{"mean_first_episodes", estimate_json(g_early[i])},
+    js["figure3"][agent_id[r.agent]] = {{"mean_very_first_episodes", estimate_json(g_very_early[i])},
+                                        {"mean_first_episodes", estimate_json(g_early[i])},
                                         {"mean_all_episodes", estimate_json(g_all[i])},
                                         {"mean_last_100", estimate_json(last)},
                                         {"cumulative_final", estimate_json(g_cum[i])}};
@@ -733,20 +801,25 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
   }
   rep << "  (paper, S2L-RL with reuse over 1000 episodes: concrete 86%, abstract 4%, past 10%)\n\n";
 
-  rep << "Leave-one-out transfer: how the four past policies matched each target task (mean over runs)\n";
-  rep << "  target  source  target sigmas  file entries matched  target sigmas with advice\n";
+  rep << "Leave-one-out transfer: how the past policies matched each target task, and V^pi of each followed\n"
+         "greedily on the target (mean over runs); own = the target's own S2L-RL abstract policy at the end\n";
+  rep << "  target  source  target sigmas  file entries matched  sigmas with advice  V^pi(past)  V^pi(own)      V*\n";
   js["transfer"] = nlohmann::json::array();
   for (const BindSummary& b : res.binds) {
     char line[200];
-    std::snprintf(line, sizeof line, "  %6s  %6s  %13zu  %20.1f  %25.1f\n", tasks[b.target]->goal.c_str(),
-                  tasks[b.source]->goal.c_str(), b.target_states, b.matched_states, b.known_states);
+    std::snprintf(line, sizeof line, "  %6s  %6s  %13zu  %20.1f  %18.1f  %10.4f  %9.4f  %6.4f\n",
+                  tasks[b.target]->goal.c_str(), tasks[b.source]->goal.c_str(), b.target_states, b.matched_states,
+                  b.known_states, b.value, res.targets[b.target].own_abstract_value, res.optimal_value[b.target]);
     rep << line;
     js["transfer"].push_back({{"target", tasks[b.target]->goal},
                               {"source", tasks[b.source]->goal},
                               {"target_abstract_states", b.target_states},
                               {"matched_states", b.matched_states},
                               {"known_states", b.known_states},
-                              {"dropped_actions", b.dropped_actions}});
+                              {"dropped_actions", b.dropped_actions},
+                              {"past_policy_value", b.value},
+                              {"own_abstract_policy_value", res.targets[b.target].own_abstract_value},
+                              {"optimal_value", res.optimal_value[b.target]}});
   }
   rep << "\n";
 
@@ -787,9 +860,14 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
                        above(g_early[RE], g_early[SA]),
                        "mean discounted return over episodes 1-" + std::to_string(early) + ": with reuse " +
                            pm(g_early[RE], 4) + ", Sarsa(λ) " + pm(g_early[SA], 4)});
-  an.claims.push_back({"reuse-above-s2l-early", "reuse makes S2L-RL better still (Fig. 3)", above(g_early[RE], g_early[S2]),
-                       "mean discounted return over episodes 1-" + std::to_string(early) + ": with reuse " +
-                           pm(g_early[RE], 4) + ", without " + pm(g_early[S2], 4)});
+  an.claims.push_back({"reuse-above-s2l-early",
+                       "with reuse the performance is even better: past policies guide the agent in the very "
+                       "beginning (Fig. 3)",
+                       above(g_very_early[RE], g_very_early[S2]),
+                       "mean discounted return with / without reuse: episodes 1-" + std::to_string(very_early) + " " +
+                           pm(g_very_early[RE], 4) + " / " + pm(g_very_early[S2], 4) + "; episodes 1-" +
+                           std::to_string(early) + " " + pm(g_early[RE], 4) + " / " + pm(g_early[S2], 4) +
+                           "; all episodes " + pm(g_all[RE], 4) + " / " + pm(g_all[S2], 4)});
   {
     // "The contribution of past and abstract policies is concentrated in the first 200 episodes
     // and thereafter the concrete policy assumes the actions": read as more than half of the
@@ -807,6 +885,58 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
                              fixed(100.0 * late_concrete, 1) + "%; share of the abstract+past episodes that fall in "
                              "episodes 1-" + std::to_string(usage_split) + ": " + fixed(100.0 * fraction_early, 1) + "%"});
   }
+  rep << "Behaviour (mean over all episodes of all runs)\n";
+  rep << "  agent        steps/episode  goal reached  grounding fallbacks/step  final W_j (S2L-RL: concrete, abstract, past...)\n";
+  std::array<std::array<double, 3>, num_agents> dominant{};  // runs whose last 100 episodes mostly follow a kind
+  js["behaviour"] = nlohmann::json::object();
+  for (std::size_t a = 0; a < num_agents; ++a) {
+    double steps = 0.0, goals = 0.0, fallbacks = 0.0, episodes_n = 0.0;
+    std::vector<double> w, w_runs;
+    std::size_t runs_n = 0;
+    for (const RunResult* run : res.runs(static_cast<Agent>(a))) {
+      std::array<std::size_t, 3> late{};
+      for (std::size_t k = run->episodes.size() > 100 ? run->episodes.size() - 100 : 0; k < run->episodes.size(); ++k)
+        ++late[static_cast<std::size_t>(run->episodes[k].policy)];
+      const std::size_t late_n = std::min<std::size_t>(100, run->episodes.size());
+      for (std::size_t k = 0; k < 3; ++k) dominant[a][k] += 2 * late[k] > late_n ? 1.0 : 0.0;
+      for (const EpisodeStatistics& e : run->episodes) {
+        steps += static_cast<double>(e.steps);
+        goals += e.goal_reached ? 1.0 : 0.0;
+        fallbacks += static_cast<double>(e.grounding_fallbacks);
+        episodes_n += 1.0;
+      }
+      // W_j is 0 until j is first followed; average it over the runs that followed j.
+      if (w.size() < run->policy_values.size()) w.resize(run->policy_values.size(), 0.0), w_runs.resize(w.size(), 0.0);
+      for (std::size_t j = 0; j < run->policy_values.size(); ++j)
+        if (run->policy_counts[j] > 0) w[j] += run->policy_values[j], w_runs[j] += 1.0;
+      ++runs_n;
+    }
+    for (std::size_t k = 0; k < 3; ++k) dominant[a][k] /= static_cast<double>(runs_n);
+    std::string ws;
+    for (std::size_t j = 0; j < w.size(); ++j) {
+      w[j] = w_runs[j] > 0.0 ? w[j] / w_runs[j] : nan;
+      ws += (ws.empty() ? "" : ", ") + fixed(w[j], 4);
+    }
+    char line[240];
+    std::snprintf(line, sizeof line, "  %-12s %13.1f  %11.1f%%  %24.3f  %s\n", agent_id[a], steps / episodes_n,
+                  100.0 * goals / episodes_n, fallbacks / std::max(1.0, steps), ws.empty() ? "-" : ws.c_str());
+    rep << line;
+    js["behaviour"][agent_id[a]] = {{"steps_per_episode", steps / episodes_n},
+                                    {"goal_reached", goals / episodes_n},
+                                    {"grounding_fallbacks_per_step", fallbacks / std::max(1.0, steps)},
+                                    {"final_policy_values", w}};
+  }
+  rep << "  (W_j: the mean discounted return of the episodes that followed policy j, Algorithm 4, averaged over\n"
+         "  the runs that followed j at least once)\n";
+  for (Agent a : {s2l, reuse}) {
+    rep << "  " << agent_id[a] << ": runs whose last 100 episodes mostly (> 50%) follow concrete "
+        << fixed(100.0 * dominant[a][0], 1) << "%, abstract " << fixed(100.0 * dominant[a][1], 1) << "%, past "
+        << fixed(100.0 * dominant[a][2], 1) << "%\n";
+    js["behaviour"][agent_id[a]]["runs_dominated_at_end"] = {
+        {"concrete", dominant[a][0]}, {"abstract", dominant[a][1]}, {"past", dominant[a][2]}};
+  }
+  rep << "\n";
+
   rep << "The paper's claims on our runs (a difference counts only when the 95% CIs do not overlap)\n";
   js["claims"] = nlohmann::json::array();
   for (const Claim& c : an.claims) {
@@ -976,6 +1106,13 @@ const std::vector<std::string> claim_ids{"abstract-faster",        "abstract-bet
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Each exact evaluation (Eigen's SparseLU, tens of thousands per run) allocates and frees
+  // large work arrays. With glibc's defaults these are mmap-ed or trimmed back with madvise on
+  // every free, and in a multi-threaded process each madvise is a TLB shoot-down on all cores:
+  // measured on the 2-core VM of docs/performance.md, 8 s of system time out of 33 s of wall
+  // time. Keeping freed memory in the process removes it (0.3 s); the peak stays tens of MB.
+  ::mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  ::mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
   CLI::App app{"Reproduces Figures 1, 3 and 4 of the S2L-RL paper on the robot-navigation domain (docs/reproduction.md)."};
   Options o;
   const auto count = CLI::Range(std::size_t{1}, std::size_t{100'000'000});

@@ -19,5 +19,20 @@ if(RMDP_BUILD_TESTS)
   # (uniformly tied) greedy policy is at 0.10.
   add_test(NAME example.gridworld
     COMMAND rmdp_gridworld_example --episodes 300 --eval-every 100 --require-ratio 0.4)
-  set_tests_properties(example.embedding example.embedding_doc example.gridworld PROPERTIES TIMEOUT 120 LABELS example)
+  # A reduced-scale reproduction (5 tasks x 8 runs x 100 episodes, figures drawn): fails on any
+  # error, or unless S2L-RL is above Sarsa(lambda) over episodes 1-100 and reuse above S2L-RL over
+  # episodes 1-10 with non-overlapping 95% confidence intervals. Gaps between the intervals with
+  # seed 7: 0.030 and 0.058 (the differences are 0.062 and 0.120); both claims hold for seeds 1-8
+  # at this scale. About 2 s in Release.
+  add_test(NAME example.navigation_reproduction
+    COMMAND rmdp_navigation_reproduction --runs 8 --episodes 100 --eval-every 20 --jobs 2 --seed 7
+      --out "${CMAKE_CURRENT_BINARY_DIR}/navigation-reproduction-test"
+      --require s2l-above-sarsa-early --require reuse-above-s2l-early)
+  # Without gnuplot the CSVs are still written and the program fails with a message that says so.
+  add_test(NAME example.navigation_reproduction_without_gnuplot
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_reproduction>"
+      "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/navigation-reproduction-no-gnuplot"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_missing_gnuplot.cmake")
+  set_tests_properties(example.embedding example.embedding_doc example.gridworld example.navigation_reproduction
+    example.navigation_reproduction_without_gnuplot PROPERTIES TIMEOUT 120 LABELS example)
 endif()

@@ -6,7 +6,7 @@
 set -euo pipefail
 
 # The main example: <folder under examples/>/<CMake target>. Switching it is this one line.
-MAIN_EXAMPLE="gridworld/rmdp_gridworld_example"
+MAIN_EXAMPLE="navigation/rmdp_navigation_reproduction"
 
 # shellcheck source=scripts/lib.sh
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/lib.sh"

@@ -461,9 +461,14 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
   res.sarsa_equals_passive_concrete = true;
   for (std::size_t t = 0; t < n; ++t)
     res.sarsa_equals_passive_concrete &= same_concrete_learner(res.by_task[sarsa][t], res.by_task[passive][t]);
+  // Figure 1's Concrete curve is the evaluated concrete level of the Abs-passive runs; it stands
+  // for Sarsa(lambda) only while S2lRl following pi_c reproduces SarsaLambda::run_episode bit for
+  // bit (s2l_rl.hpp promises it). If that ever breaks, say so instead of plotting the wrong curve.
   if (!res.sarsa_equals_passive_concrete)
-    note("WARNING: the Sarsa(lambda) runs and the concrete level of the Abs-passive runs differ although they have "
-        "the same seeds; the Concrete curve of Figure 1 is the latter's");
+    throw std::runtime_error(
+        "the Sarsa(lambda) runs and the concrete level of the Abs-passive runs differ although they have the same "
+        "seeds (S2lRl following pi_c no longer reproduces SarsaLambda::run_episode): Figure 1's Concrete curve "
+        "would not be Sarsa(lambda)'s; evaluate the Sarsa(lambda) runs instead");
 
   // S2L-RL with reuse, leave-one-out: for task t, run r, the past policies are the final Q_ab of
   // run r of S2L-RL without reuse on every other task, as policy records bound to task t.

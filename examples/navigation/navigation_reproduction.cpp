@@ -83,7 +83,9 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 // The abstraction of every task of the reproduction, in this one place (the report prints it):
 // the paper's, i.e. every type abstracted, variant semantics (Section 3.1). A setting that changes
-// which abstract actions are explored per abstract state belongs here.
+// which abstract actions are explored per abstract state belongs here: on main (after this branch
+// forked) that is `settings.explore_by = {"inRoom", "inCorridor"};`, the paper's 8 abstract actions
+// per abstract state (Section 5.1).
 rmdp::abstraction::AbstractionSettings reproduction_abstraction() {
   rmdp::abstraction::AbstractionSettings settings;
   return settings;

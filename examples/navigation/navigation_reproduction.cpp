@@ -65,6 +65,9 @@
 #include "rmdp/domain/domain.hpp"
 #include "rmdp/eval/policy_evaluation.hpp"
 #include "rmdp/experiment/experiment.hpp"
+#include "rmdp/navigation/arrows.hpp"
+#include "rmdp/navigation/grid_map.hpp"
+#include "rmdp/navigation/render.hpp"
 #include "rmdp/transfer/policy_file.hpp"
 
 extern char** environ;
@@ -86,8 +89,9 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 // which abstract actions are explored per abstract state belongs here: on main (after this branch
 // forked) that is `settings.explore_by = {"inRoom", "inCorridor"};`, the paper's 8 abstract actions
 // per abstract state (Section 5.1).
-rmdp::abstraction::AbstractionSettings reproduction_abstraction() {
+rmdp::abstraction::AbstractionSettings reproduction_abstraction(const std::vector<std::string>& explore_by) {
   rmdp::abstraction::AbstractionSettings settings;
+  settings.explore_by = explore_by;  // --explore-by (default: none, each sigma explores what its members allow)
   return settings;
 }
 
@@ -116,6 +120,7 @@ struct Options {
   std::string gnuplot = "gnuplot";
   bool no_plots = false;
   std::vector<std::string> require;
+  std::vector<std::string> explore_by;
   std::string command_line;
 };
 
@@ -132,9 +137,9 @@ struct Task {
   std::string goal;
   rmdp::domain::CompiledTask compiled;
   rmdp::abstraction::Abstraction abstraction;
-  Task(std::string g, rmdp::domain::CompiledTask c)
+  Task(std::string g, rmdp::domain::CompiledTask c, const std::vector<std::string>& explore_by)
       : goal(std::move(g)), compiled(std::move(c)),
-        abstraction(rmdp::abstraction::abstract_task(compiled, reproduction_abstraction())) {}
+        abstraction(rmdp::abstraction::abstract_task(compiled, reproduction_abstraction(explore_by))) {}
 };
 
 // How one target task's past policies matched it, averaged over runs.
@@ -691,11 +696,12 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
                     {"delta_tau", 0.05},
                     {"tau0_without_reuse", tau0_without_reuse},
                     {"tau0_with_reuse", tau0_with_reuse}};
-  const rmdp::abstraction::AbstractionSettings abs = reproduction_abstraction();
+  const rmdp::abstraction::AbstractionSettings abs = reproduction_abstraction(o.explore_by);
   js["abstraction"] = {
       {"abstracted_types", abs.abstracted_types ? nlohmann::json(*abs.abstracted_types) : nlohmann::json("all")},
       {"left_out_predicates", abs.left_out_predicates},
-      {"semantics", rmdp::abstraction::to_string(abs.semantics)}};
+      {"semantics", rmdp::abstraction::to_string(abs.semantics)},
+      {"explore_by", abs.explore_by}};
 
   rep << "Reproduction of Figures 1, 3, 4 on domains/navigation.rmdp\n";
   rep << "command: " << o.command_line << "\n";
@@ -1043,6 +1049,44 @@ std::vector<std::string> draw_figures(const Options& o, const fs::path& out_dir,
 
 // ---------------------------------------------------------------------------------------------
 
+// The map of the first task with the greedy concrete policy learned by S2L-RL with reuse in its
+// first run, as arrows: ASCII always, PNG and SVG unless --no-plots (a gnuplot failure here is
+// reported like the figures'). Returns the pictures written.
+std::vector<std::string> draw_learned_policy(const Options& o, const Task& task, const Results& res,
+                                             const fs::path& out_dir) {
+  const rmdp::core::TabularRmdp& model = task.compiled.model;
+  const rmdp::learn::QFunction& q = res.by_task[reuse].front().runs.front().concrete_q;
+  const rmdp::eval::PairDistribution pi = rmdp::agents::greedy_distribution(model, q);
+  rmdp::navigation::GroundPolicy policy;
+  policy.probabilities.resize(model.num_states());
+  for (rmdp::core::StateId s = 0; s < model.num_states(); ++s) {
+    if (model.is_goal(s)) continue;
+    const std::size_t begin = model.pair_begin(s);
+    policy.probabilities[s].assign(pi.begin() + static_cast<std::ptrdiff_t>(begin),
+                                   pi.begin() + static_cast<std::ptrdiff_t>(begin + model.allowed_actions(s).size()));
+  }
+  const rmdp::navigation::GridMap map = rmdp::navigation::load_map(fs::path(o.domain).replace_extension(".map"));
+  const std::vector<int> cells = rmdp::navigation::cells_of_states(model, map);
+  const rmdp::navigation::CellArrows arrows = rmdp::navigation::arrows_of(map, model, cells, policy);
+  const std::vector<int> goals{std::stoi(task.goal)};
+  const std::string stem = "map_policy_goal" + task.goal;
+  write_text(out_dir / (stem + ".txt"), "greedy concrete policy of S2L-RL with reuse, goal " + task.goal +
+                                            ", run 1, after " + std::to_string(o.episodes) + " episodes\n" +
+                                            rmdp::navigation::render_ascii(map, goals, &arrows));
+  std::vector<std::string> written{stem + ".txt"};
+  if (o.no_plots) return written;
+  const std::string title = "goal " + task.goal + ": greedy policy learned by S2L-RL with reuse";
+  try {
+    rmdp::navigation::write_gnuplot_png(map, goals, &arrows, out_dir / (stem + ".png"), title);
+    rmdp::navigation::write_gnuplot_svg(map, goals, &arrows, out_dir / (stem + ".svg"), title);
+    written.push_back(stem + ".png");
+    written.push_back(stem + ".svg");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "warning: the policy map was not drawn: %s\n", e.what());
+  }
+  return written;
+}
+
 int run(Options o) {
   const Clock::time_point start = Clock::now();
   const fs::path out_dir(o.out);
@@ -1052,7 +1096,7 @@ int run(Options o) {
   const rmdp::domain::Domain domain = rmdp::domain::load_domain(o.domain);
   std::vector<std::unique_ptr<Task>> tasks;
   for (const std::string& goal : o.goals)
-    tasks.push_back(std::make_unique<Task>(goal, rmdp::domain::compile(domain, {{"goal", goal}})));
+    tasks.push_back(std::make_unique<Task>(goal, rmdp::domain::compile(domain, {{"goal", goal}}), o.explore_by));
   const double compile_seconds = seconds_since(start);
   note("compiled and abstracted %zu tasks in %.2f s; %zu runs x %zu episodes per task and agent, %zu threads",
       tasks.size(), compile_seconds, o.runs, o.episodes, o.jobs);
@@ -1064,6 +1108,7 @@ int run(Options o) {
   write_text(out_dir / "figure1.csv", an.figure1.text.str());
   write_text(out_dir / "figure3.csv", an.figure3.text.str());
   write_text(out_dir / "figure4.csv", an.figure4.text.str());
+  const std::vector<std::string> policy_maps = draw_learned_policy(o, *tasks.front(), res, out_dir);
 
   // Figures of an earlier run in this folder go first: figures never disagree with the CSVs.
   for (const char* name : {"figure1", "figure3_return", "figure3_cumulative", "figure4"})
@@ -1081,6 +1126,7 @@ int run(Options o) {
   }
   res.total_seconds = seconds_since(start);
   an.summary["seconds"]["total"] = res.total_seconds;
+  figures.insert(figures.end(), policy_maps.begin(), policy_maps.end());
   an.summary["figures"] = figures;
   an.summary["policy_files"] = res.policy_files;
   an.report += "Total wall time " + fixed(res.total_seconds, 2) + " s (compilation, learning, analysis, figures)\n";
@@ -1154,6 +1200,10 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "the navigation domain file")->capture_default_str();
   app.add_option("--plot-scripts", o.plot_scripts, "folder of the gnuplot scripts figure*.gp")->capture_default_str();
   app.add_option("--gnuplot", o.gnuplot, "the gnuplot program")->capture_default_str();
+  app.add_option("--explore-by", o.explore_by,
+                 "state predicates grouping abstract states for the abstract actions they explore, e.g. "
+                 "inRoom,inCorridor (docs/abstraction.md; default: none)")
+      ->delimiter(',');
   app.add_flag("--no-plots", o.no_plots, "write the CSVs and the report, but draw no figures");
   app.add_option("--require", o.require, "exit with status 2 unless this claim holds (repeatable)")
       ->check(CLI::IsMember(claim_ids));

@@ -146,9 +146,6 @@ int run_abstract(const AbstractCommandOptions& options) {
       return exit_error;
     }
     return exit_ok;
-  } catch (const abstraction::AbstractionError& e) {
-    report_abstraction_error(e, std::cerr);
-    return exit_error;
   } catch (...) {
     report_current_exception(std::cerr);
     return exit_error;

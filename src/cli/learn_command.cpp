@@ -189,9 +189,6 @@ int run_learn(const LearnCommandOptions& o) {
                 << " abstract states\n";
     if (!o.out.empty()) std::cout << "  wrote " << o.out << "/episodes.csv and " << o.out << "/summary.json\n";
     return exit_ok;
-  } catch (const abstraction::AbstractionError& e) {
-    report_abstraction_error(e, std::cerr);
-    return exit_error;
   } catch (...) {
     report_current_exception(std::cerr);
     return exit_error;

@@ -4,6 +4,7 @@
 #include <string>
 #include <string_view>
 
+#include "abstraction_options.hpp"
 #include "rmdp/core/error.hpp"
 #include "rmdp/domain/domain.hpp"
 #include "rmdp/dsl/parser.hpp"
@@ -31,6 +32,8 @@ void report_current_exception(std::ostream& err) {
     print(err, "", e.what());  // FILE:LINE:COL: error: ... with the source line and a caret
   } catch (const dsl::SyntaxError& e) {
     print(err, "", e.what());
+  } catch (const abstraction::AbstractionError& e) {
+    report_abstraction_error(e, err);  // names the flag the bad value came from
   } catch (const kb::Error& e) {
     // One diagnostic per line, located when Prolog knew where; "error: ..." otherwise.
     const std::string_view message = e.what();

@@ -94,9 +94,6 @@ int run_show(const ShowCommandOptions& o) {
     const std::string message = e.what();
     std::cerr << (message.find(": error: ") != std::string::npos ? "" : "rmdp: error: ") << message << "\n";
     return exit_error;
-  } catch (const abstraction::AbstractionError& e) {
-    report_abstraction_error(e, std::cerr);
-    return exit_error;
   } catch (...) {
     report_current_exception(std::cerr);
     return exit_error;

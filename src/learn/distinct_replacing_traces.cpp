@@ -1,5 +1,7 @@
 #include "rmdp/learn/distinct_replacing_traces.hpp"
 
+#include "rmdp/learn/eligibility_traces.hpp"
+
 #include <stdexcept>
 #include <string>
 
@@ -8,19 +10,7 @@ namespace rmdp::learn {
 DistinctReplacingTraces::DistinctReplacingTraces(std::size_t num_entries, double decay, double cutoff)
     : decay_(decay), last_visit_(num_entries, 0), position_(num_entries, absent) {
   if (num_entries >= absent) throw std::invalid_argument("DistinctReplacingTraces: too many (state, action) pairs");
-  if (!(decay >= 0.0 && decay <= 1.0))
-    throw std::invalid_argument("DistinctReplacingTraces: decay gamma*lambda = " + std::to_string(decay) +
-                                " is not in [0, 1]");
-  if (!(cutoff >= 0.0 && cutoff < 1.0))
-    throw std::invalid_argument("DistinctReplacingTraces: cut-off " + std::to_string(cutoff) + " is not in [0, 1)");
-  powers_.push_back(1.0);
-  if (cutoff == 0.0 || decay == 1.0) {
-    window_ = unbounded;
-  } else {
-    // The ages k with decay^k >= cutoff, exactly as ReplacingTraces computes them.
-    for (double next = decay; next >= cutoff; next *= decay) powers_.push_back(next);
-    window_ = powers_.size();
-  }
+  window_ = detail::trace_window("DistinctReplacingTraces", decay, cutoff, powers_, unbounded);
 }
 
 void DistinctReplacingTraces::clear() {

@@ -62,8 +62,10 @@ rmdp_ensure_packages
 
 step="building ${test_dir} (RelWithDebInfo, warnings as errors)"
 t0=${SECONDS}
-rmdp_configure_build "${test_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRMDP_WARNINGS_AS_ERRORS=ON \
-  -DRMDP_SANITIZE=OFF -DRMDP_BUILD_TESTS=ON -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=ON
+# -g1 (line tables: enough for failure backtraces) instead of -g: the Spirit and nlohmann TUs
+# compile markedly faster, which keeps the whole CI within its time budget on 2 cores.
+rmdp_configure_build "${test_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+  -DRMDP_WARNINGS_AS_ERRORS=ON -DRMDP_SANITIZE=OFF -DRMDP_BUILD_TESTS=ON -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=ON
 summary+=("${test_dir#"${RMDP_ROOT}/"} built in $((SECONDS - t0))s,")
 step="ctest in ${test_dir}"
 run_ctest "${test_dir}" "${test_dir#"${RMDP_ROOT}/"}"
@@ -73,8 +75,10 @@ t0=${SECONDS}
 # No -Werror here: sanitizer instrumentation makes GCC report false positives (notably
 # -Wmaybe-uninitialized inside std::regex/std::function), and GCC's manual advises against combining
 # -Werror with sanitizers. build/test is the warnings gate.
-rmdp_configure_build "${asan_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRMDP_WARNINGS_AS_ERRORS=OFF \
-  -DRMDP_SANITIZE=ON -DRMDP_BUILD_TESTS=ON -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=ON
+# -O1 -g1: sanitizer builds need little optimisation and line tables only; the benchmarks are not
+# built here (their smoke tests run in build/test; they time code, they test nothing ASan adds).
+rmdp_configure_build "${asan_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DRMDP_WARNINGS_AS_ERRORS=OFF -DRMDP_SANITIZE=ON -DRMDP_BUILD_TESTS=ON -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=OFF
 summary+=("${asan_dir#"${RMDP_ROOT}/"} built in $((SECONDS - t0))s,")
 
 step="ctest in ${asan_dir}"

@@ -81,7 +81,8 @@ TEST_CASE("a max-steps setting truncates episodes", "[experiment]") {
   s.algorithm = experiment::Algorithm::sarsa;
   s.episodes = 30;
   s.max_steps = 3;
-  for (const agents::EpisodeStatistics& e : experiment::run_experiment(a, s).runs[0].episodes) {
+  const experiment::ExperimentResult result = experiment::run_experiment(a, s);
+  for (const agents::EpisodeStatistics& e : result.runs[0].episodes) {
     CHECK(e.steps <= 3);
     CHECK((e.goal_reached || e.truncated));
   }

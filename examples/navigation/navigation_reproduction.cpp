@@ -1050,8 +1050,8 @@ std::vector<std::string> draw_figures(const Options& o, const fs::path& out_dir,
 // ---------------------------------------------------------------------------------------------
 
 // The map of the first task with the greedy concrete policy learned by S2L-RL with reuse in its
-// first run, as arrows: ASCII always, PNG and SVG unless --no-plots (a gnuplot failure here is
-// reported like the figures'). Returns the pictures written.
+// first run, as arrows: ASCII always, PNG and SVG (drawn by --gnuplot) unless --no-plots; a gnuplot
+// failure throws, as the figures' do. Returns the files written.
 std::vector<std::string> draw_learned_policy(const Options& o, const Task& task, const Results& res,
                                              const fs::path& out_dir) {
   const rmdp::core::TabularRmdp& model = task.compiled.model;
@@ -1076,13 +1076,13 @@ std::vector<std::string> draw_learned_policy(const Options& o, const Task& task,
   std::vector<std::string> written{stem + ".txt"};
   if (o.no_plots) return written;
   const std::string title = "goal " + task.goal + ": greedy policy learned by S2L-RL with reuse";
-  try {
-    rmdp::navigation::write_gnuplot_png(map, goals, &arrows, out_dir / (stem + ".png"), title);
-    rmdp::navigation::write_gnuplot_svg(map, goals, &arrows, out_dir / (stem + ".svg"), title);
-    written.push_back(stem + ".png");
-    written.push_back(stem + ".svg");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "warning: the policy map was not drawn: %s\n", e.what());
+  rmdp::navigation::PictureOptions picture;
+  picture.gnuplot = o.gnuplot;
+  for (const auto& [format, extension] : {std::pair{rmdp::navigation::ImageFormat::png, ".png"},
+                                          std::pair{rmdp::navigation::ImageFormat::svg, ".svg"}}) {
+    picture.format = format;
+    rmdp::navigation::write_gnuplot_image(map, goals, &arrows, out_dir / (stem + extension), title, picture);
+    written.push_back(stem + extension);
   }
   return written;
 }
@@ -1108,25 +1108,27 @@ int run(Options o) {
   write_text(out_dir / "figure1.csv", an.figure1.text.str());
   write_text(out_dir / "figure3.csv", an.figure3.text.str());
   write_text(out_dir / "figure4.csv", an.figure4.text.str());
-  const std::vector<std::string> policy_maps = draw_learned_policy(o, *tasks.front(), res, out_dir);
 
   // Figures of an earlier run in this folder go first: figures never disagree with the CSVs.
   for (const char* name : {"figure1", "figure3_return", "figure3_cumulative", "figure4"})
     for (const char* format : {".svg", ".png"}) fs::remove(out_dir / (std::string(name) + format));
+  for (const char* format : {".svg", ".png"}) fs::remove(out_dir / ("map_policy_goal" + tasks.front()->goal + format));
   std::vector<std::string> figures;
   std::optional<std::string> plot_error;
+  if (o.no_plots) figures = draw_learned_policy(o, *tasks.front(), res, out_dir);  // the ASCII map only
   if (!o.no_plots) {
     const std::string subtitle = std::to_string(tasks.size()) + " tasks × " + std::to_string(o.runs) + " runs, seed " +
                                  std::to_string(o.seed);
     try {
       figures = draw_figures(o, out_dir, subtitle);
+      const std::vector<std::string> policy_maps = draw_learned_policy(o, *tasks.front(), res, out_dir);
+      figures.insert(figures.end(), policy_maps.begin(), policy_maps.end());
     } catch (const std::exception& e) {
       plot_error = e.what();
     }
   }
   res.total_seconds = seconds_since(start);
   an.summary["seconds"]["total"] = res.total_seconds;
-  figures.insert(figures.end(), policy_maps.begin(), policy_maps.end());
   an.summary["figures"] = figures;
   an.summary["policy_files"] = res.policy_files;
   an.report += "Total wall time " + fixed(res.total_seconds, 2) + " s (compilation, learning, analysis, figures)\n";

@@ -43,7 +43,8 @@ struct S2lParameters {
 ///
 /// Draws per episode: one uniform_real (the selection), then per step the exploration coin and
 /// the chosen policy's draws (EpsilonGreedyPolicy's protocol for j = 0, so that following pi_c
-/// alone reproduces SarsaLambda::run_episode bit for bit).
+/// alone reproduces SarsaLambda::run_episode bit for bit; for an abstract policy the greedy tie
+/// break, then one uniform_index over A_alpha ∩ A^s — none when it holds one action — or over A^s).
 ///
 /// Keeps a reference to the abstraction (and through it to the model), which must outlive it.
 class S2lRl {
@@ -105,9 +106,11 @@ class S2lRl {
 };
 
 inline S2lRl::Decision S2lRl::ground(abstraction::AbstractActionId alpha, core::StateId s, Rng& rng) const {
-  // Abstraction::grounding's rule and draws, inline and without its range checks (alpha comes
-  // from this task's abstraction, s is a non-goal state with allowed actions).
+  // Abstraction::grounding's rule, inline and without its range checks (alpha comes from this
+  // task's abstraction, s is a non-goal state with allowed actions); a single candidate is taken
+  // without a draw (common: an alpha usually has one instance in s).
   const std::span<const core::ActionId> candidates = abstraction_->allowed_ground_actions(s, alpha);
+  if (candidates.size() == 1) return {candidates[0], Choice::grounded};
   if (!candidates.empty()) return {candidates[uniform_index(rng, candidates.size())], Choice::grounded};
   const std::span<const core::ActionId> allowed = abstraction_->model().allowed_actions(s);
   return {allowed[uniform_index(rng, allowed.size())], Choice::grounding_fallback};

@@ -22,6 +22,7 @@
 
 #include <unistd.h>
 
+#include "../test_support.hpp"
 #include "rmdp/core/tabular_environment.hpp"
 #include "rmdp/domain/compiler.hpp"
 #include "rmdp/domain/domain.hpp"
@@ -32,18 +33,13 @@
 
 using namespace rmdp;
 namespace fs = std::filesystem;
+using rmdp::test::read_text;
+using rmdp::test::atom_text;
 
 namespace {
 
 const fs::path source_dir{RMDP_SOURCE_DIR};
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  REQUIRE(in.good());
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 void write_text(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());
@@ -91,20 +87,6 @@ class ScratchTree {
   fs::path root_;
 };
 
-/// `p(c1,c2)` from the vocabulary's names (not through Vocabulary::to_string, whose format is not
-/// what this test is about).
-std::string atom_text(const core::Vocabulary& vocabulary, const core::Atom& atom) {
-  std::string out = vocabulary.predicate(atom.predicate).name;
-  if (!atom.arguments.empty()) {
-    out += '(';
-    for (std::size_t i = 0; i < atom.arguments.size(); ++i) {
-      if (i > 0) out += ',';
-      out += vocabulary.constant(atom.arguments[i]).name;
-    }
-    out += ')';
-  }
-  return out;
-}
 
 /// A state as the sorted, space-separated list of its fluent atoms (derived atoms left out).
 using StateKey = std::string;

@@ -20,6 +20,7 @@
 
 #include <unistd.h>
 
+#include "../test_support.hpp"
 #include "rmdp/abstraction/task.hpp"
 #include "rmdp/abstraction/verification.hpp"
 #include "rmdp/domain/compiler.hpp"
@@ -29,6 +30,8 @@
 
 using namespace rmdp;
 namespace fs = std::filesystem;
+using rmdp::test::read_text;
+using rmdp::test::atom_text;
 
 namespace {
 
@@ -36,26 +39,7 @@ const fs::path source_dir{RMDP_SOURCE_DIR};
 const fs::path navigation_path = source_dir / "domains" / "navigation.rmdp";
 const fs::path map_path = source_dir / "domains" / "navigation.map";
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  REQUIRE(in.good());
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
-std::string atom_text(const core::Vocabulary& vocabulary, const core::Atom& atom) {
-  std::string out = vocabulary.predicate(atom.predicate).name;
-  if (!atom.arguments.empty()) {
-    out += '(';
-    for (std::size_t i = 0; i < atom.arguments.size(); ++i) {
-      if (i > 0) out += ',';
-      out += vocabulary.constant(atom.arguments[i]).name;
-    }
-    out += ')';
-  }
-  return out;
-}
 
 /// For each cell, the set of true atoms of its state (at(n) included).
 std::map<int, std::set<std::string>> atoms_by_cell(const core::TabularRmdp& model) {

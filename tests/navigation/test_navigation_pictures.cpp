@@ -18,6 +18,7 @@
 
 #include <unistd.h>
 
+#include "../test_support.hpp"
 #include "rmdp/abstraction/task.hpp"
 #include "rmdp/domain/compiler.hpp"
 #include "rmdp/domain/domain.hpp"
@@ -30,6 +31,7 @@
 using namespace rmdp;
 using navigation::Direction;
 namespace fs = std::filesystem;
+using rmdp::test::read_text;
 
 namespace {
 
@@ -37,13 +39,6 @@ const fs::path source_dir{RMDP_SOURCE_DIR};
 const fs::path navigation_path = source_dir / "domains" / "navigation.rmdp";
 const fs::path map_path = source_dir / "domains" / "navigation.map";
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  REQUIRE(in.good());
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 domain::CompiledTask compile_goal(int goal, const std::string& slip = "p0") {
   return domain::compile(domain::load_domain(navigation_path.string()),

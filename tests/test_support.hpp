@@ -1,0 +1,39 @@
+#pragma once
+// Small helpers shared by test programs (header only; every test gets RMDP_SOURCE_DIR).
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "rmdp/core/vocabulary.hpp"
+
+namespace rmdp::test {
+
+/// The whole file; the test fails (REQUIRE) when it cannot be opened.
+inline std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  REQUIRE(in.good());
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// `p(c1,c2)` from the vocabulary's names (not through Vocabulary::to_string, whose format is not
+/// what the tests are about).
+inline std::string atom_text(const core::Vocabulary& vocabulary, const core::Atom& atom) {
+  std::string out = vocabulary.predicate(atom.predicate).name;
+  if (!atom.arguments.empty()) {
+    out += '(';
+    for (std::size_t i = 0; i < atom.arguments.size(); ++i) {
+      if (i > 0) out += ',';
+      out += vocabulary.constant(atom.arguments[i]).name;
+    }
+    out += ')';
+  }
+  return out;
+}
+
+}  // namespace rmdp::test

@@ -63,13 +63,14 @@ rmdp_add_library(transfer
 # by the gnuplot program at run time, so no image library is linked).
 rmdp_add_library(navigation
   SOURCES navigation/grid_map.cpp navigation/arrows.cpp navigation/render.cpp
-  DEPENDS rmdp::core rmdp::abstraction rmdp::eval rmdp::transfer)
+  DEPENDS rmdp::core rmdp::abstraction rmdp::eval rmdp::transfer
+  PRIVATE_DEPENDS rmdp::agents)
 
 # The learners over an abstraction: active and passive abstraction, S2L-RL (Algorithms 2-4).
 rmdp_add_library(agents
-  SOURCES agents/episode_statistics.cpp agents/policy_selector.cpp agents/past_policy.cpp agents/passive_abstraction.cpp
+  SOURCES agents/episode_statistics.cpp agents/policy_selector.cpp agents/passive_abstraction.cpp
           agents/active_abstraction.cpp agents/s2l_rl.cpp agents/evaluation.cpp
-  DEPENDS rmdp::core rmdp::learn rmdp::eval rmdp::abstraction)
+  DEPENDS rmdp::core rmdp::learn rmdp::eval rmdp::abstraction rmdp::transfer)
 
 # Repeated runs of one agent on one task, on J threads (issue 5).
 rmdp_add_library(experiment

@@ -405,40 +405,6 @@ bool same_concrete_learner(const ExperimentResult& a, const ExperimentResult& b)
   return true;
 }
 
-// The distribution of a past policy followed greedily, as S2L-RL follows it without exploration:
-// in s, alpha uniform over the policy's greedy set for sigma(s), then uniform over
-// A_alpha ∩ A^s (uniform over A^s when that is empty); uniform over A^s when the policy does not
-// know sigma(s). The exact value of this tells how good the advice transferred to a task is.
-rmdp::eval::PairDistribution past_distribution(const rmdp::abstraction::Abstraction& a, const rmdp::agents::PastPolicy& past) {
-  const rmdp::core::TabularRmdp& model = a.model();
-  rmdp::eval::PairDistribution pi(model.num_pairs(), 0.0);
-  for (rmdp::core::StateId s = 0; s < model.num_states(); ++s) {
-    const std::span<const rmdp::core::ActionId> allowed = model.allowed_actions(s);
-    if (model.is_goal(s) || allowed.empty()) continue;
-    double* out = pi.data() + model.pair_begin(s);
-    const auto uniform = [&](double weight) {
-      for (std::size_t k = 0; k < allowed.size(); ++k) out[k] += weight / static_cast<double>(allowed.size());
-    };
-    const rmdp::abstraction::AbstractStateId sigma = a.sigma_of(s);
-    if (!past.knows(sigma)) {
-      uniform(1.0);
-      continue;
-    }
-    const std::span<const rmdp::abstraction::AbstractActionId> best = past.greedy(sigma);
-    const double share = 1.0 / static_cast<double>(best.size());
-    for (const rmdp::abstraction::AbstractActionId alpha : best) {
-      const std::span<const rmdp::core::ActionId> ground = a.allowed_ground_actions(s, alpha);
-      if (ground.empty()) {
-        uniform(share);
-        continue;
-      }
-      for (const rmdp::core::ActionId action : ground)
-        out[static_cast<std::size_t>(std::find(allowed.begin(), allowed.end(), action) - allowed.begin())] +=
-            share / static_cast<double>(ground.size());
-    }
-  }
-  return pi;
-}
 
 Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& tasks, const fs::path& out_dir) {
   Results res;
@@ -520,11 +486,10 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
                                                              "goal" + tasks[u]->goal + ".run" + std::to_string(r)));
           bind_stats[i].push_back(bound.back().statistics());
         }
-        const std::vector<rmdp::agents::PastPolicy> learner_view =
-            rmdp::experiment::learner_policies(bound, target.abstraction.num_abstract_actions());
-        for (const rmdp::agents::PastPolicy& p : learner_view)
-          past_values[i].push_back(
-              rmdp::agents::policy_value(target.compiled.model, past_distribution(target.abstraction, p)));
+        // The exact value of each transferred policy followed greedily on its target.
+        for (const rmdp::transfer::PastPolicy& p : bound)
+          past_values[i].push_back(rmdp::agents::policy_value(
+              target.compiled.model, rmdp::agents::past_policy_distribution(target.abstraction, p)));
         own_values[i] = rmdp::agents::policy_value(
             target.compiled.model,
             rmdp::agents::grounded_abstract_distribution(target.abstraction, res.by_task[s2l][t].runs[r].abstract_q));
@@ -535,7 +500,7 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
         s.jobs = 1;
         s.seed = reuse_seed(o, t, r);
         s.eval_every = 0;
-        ExperimentResult one = rmdp::experiment::run_experiment(target.abstraction, s, learner_view);
+        ExperimentResult one = rmdp::experiment::run_experiment(target.abstraction, s, bound);
         reuse_runs[i] = std::move(one.runs.front());
         reuse_runs[i].run = r;
       }
@@ -1056,15 +1021,8 @@ std::vector<std::string> draw_learned_policy(const Options& o, const Task& task,
                                              const fs::path& out_dir) {
   const rmdp::core::TabularRmdp& model = task.compiled.model;
   const rmdp::learn::QFunction& q = res.by_task[reuse].front().runs.front().concrete_q;
-  const rmdp::eval::PairDistribution pi = rmdp::agents::greedy_distribution(model, q);
-  rmdp::navigation::GroundPolicy policy;
-  policy.probabilities.resize(model.num_states());
-  for (rmdp::core::StateId s = 0; s < model.num_states(); ++s) {
-    if (model.is_goal(s)) continue;
-    const std::size_t begin = model.pair_begin(s);
-    policy.probabilities[s].assign(pi.begin() + static_cast<std::ptrdiff_t>(begin),
-                                   pi.begin() + static_cast<std::ptrdiff_t>(begin + model.allowed_actions(s).size()));
-  }
+  const rmdp::navigation::GroundPolicy policy =
+      rmdp::navigation::ground_policy(model, rmdp::agents::greedy_distribution(model, q));
   const rmdp::navigation::GridMap map = rmdp::navigation::load_map(fs::path(o.domain).replace_extension(".map"));
   const std::vector<int> cells = rmdp::navigation::cells_of_states(model, map);
   const rmdp::navigation::CellArrows arrows = rmdp::navigation::arrows_of(map, model, cells, policy);

@@ -150,12 +150,11 @@ int run_learn(const LearnCommandOptions& o) {
     const std::vector<std::filesystem::path> reuse_files(o.reuse.begin(), o.reuse.end());
     const std::vector<transfer::PastPolicy> bound =
         transfer::load_past_policies(reuse_files, a, loaded.task.domain_name);
-    const std::vector<agents::PastPolicy> past = experiment::learner_policies(bound, a.num_abstract_actions());
 
     const bool show_progress = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
     ProgressLine line(show_progress);
     const experiment::ExperimentResult result =
-        experiment::run_experiment(a, settings, past, [&line](const experiment::Progress& pr) { line(pr); });
+        experiment::run_experiment(a, settings, bound, [&line](const experiment::Progress& pr) { line(pr); });
 
     if (!o.out.empty()) {
       experiment::ExperimentContext context;

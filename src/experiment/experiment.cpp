@@ -56,7 +56,7 @@ bool evaluated(std::size_t episode, const ExperimentSettings& settings) {
 }
 
 void validate(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
-              const std::vector<agents::PastPolicy>& past) {
+              const std::vector<transfer::PastPolicy>& past) {
   if (settings.episodes == 0) throw std::invalid_argument("--episodes must be at least 1");
   if (settings.runs == 0) throw std::invalid_argument("--runs must be at least 1");
   if (settings.jobs == 0) throw std::invalid_argument("--jobs must be at least 1");
@@ -75,7 +75,7 @@ void validate(const abstraction::Abstraction& abstraction, const ExperimentSetti
 class Run {
  public:
   Run(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
-      const std::vector<agents::PastPolicy>& past, std::size_t index)
+      const std::vector<transfer::PastPolicy>& past, std::size_t index)
       : abstraction_(abstraction), settings_(settings), past_(past) {
     result_.run = index;
     result_.seed = derive_seed(settings.seed, index);
@@ -125,7 +125,7 @@ class Run {
       case Algorithm::passive:
       case Algorithm::s2l: {
         const bool select = settings_.algorithm == Algorithm::s2l;
-        agents::S2lRl learner(abstraction_, settings_.parameters, select ? past_ : std::vector<agents::PastPolicy>{});
+        agents::S2lRl learner(abstraction_, settings_.parameters, select ? past_ : std::vector<transfer::PastPolicy>{});
         for (std::size_t e = 0; e < settings_.episodes; ++e) {
           agents::EpisodeStatistics statistics =
               select ? learner.run_episode(env, rng) : learner.run_episode_following(env, 0, rng);
@@ -161,29 +161,14 @@ class Run {
 
   const abstraction::Abstraction& abstraction_;
   const ExperimentSettings& settings_;
-  const std::vector<agents::PastPolicy>& past_;
+  const std::vector<transfer::PastPolicy>& past_;
   RunResult result_;
 };
 
 }  // namespace
 
-std::vector<agents::PastPolicy> learner_policies(const std::vector<transfer::PastPolicy>& bound,
-                                                 std::size_t num_abstract_actions) {
-  std::vector<agents::PastPolicy> policies;
-  policies.reserve(bound.size());
-  for (const transfer::PastPolicy& p : bound) {
-    std::vector<std::vector<abstraction::AbstractActionId>> greedy(p.num_states());
-    for (std::size_t sigma = 0; sigma < greedy.size(); ++sigma) {
-      const auto best = p.greedy(static_cast<abstraction::AbstractStateId>(sigma));
-      greedy[sigma].assign(best.begin(), best.end());
-    }
-    policies.emplace_back(p.label(), greedy, num_abstract_actions);
-  }
-  return policies;
-}
-
 ExperimentResult run_experiment(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
-                                const std::vector<agents::PastPolicy>& past, const ProgressCallback& progress) {
+                                const std::vector<transfer::PastPolicy>& past, const ProgressCallback& progress) {
   validate(abstraction, settings, past);
   const Clock::time_point start = Clock::now();
   ExperimentResult result;

@@ -1,5 +1,7 @@
 #include "rmdp/navigation/arrows.hpp"
 
+#include "rmdp/agents/evaluation.hpp"
+
 #include <algorithm>
 #include <map>
 #include <stdexcept>
@@ -26,41 +28,24 @@ GroundPolicy optimal_policy(const core::TabularRmdp& model, const eval::ValueIte
   return policy;
 }
 
-GroundPolicy grounded_abstract_policy(const abstraction::Abstraction& abstraction, const transfer::PastPolicy& past) {
-  const core::TabularRmdp& model = abstraction.model();
-  if (past.num_states() != abstraction.num_abstract_states())
-    throw std::invalid_argument("grounded_abstract_policy: the policy is bound to another abstraction");
+GroundPolicy ground_policy(const core::TabularRmdp& model, const eval::PairDistribution& pi) {
+  if (pi.size() != model.num_pairs())
+    throw std::invalid_argument("ground_policy: the distribution has " + std::to_string(pi.size()) +
+                                " entries, the model " + std::to_string(model.num_pairs()) + " pairs");
   GroundPolicy policy;
   policy.probabilities.resize(model.num_states());
   for (core::StateId s = 0; s < model.num_states(); ++s) {
     if (model.is_goal(s)) continue;
-    const auto allowed = model.allowed_actions(s);
-    std::vector<double>& p = policy.probabilities[s];
-    p.assign(allowed.size(), 0.0);
-    if (allowed.empty()) continue;
-    const auto index_of = [&](core::ActionId a) {
-      return static_cast<std::size_t>(std::lower_bound(allowed.begin(), allowed.end(), a) - allowed.begin());
-    };
-    const auto uniform_over_allowed = [&](double mass) {
-      for (double& x : p) x += mass / static_cast<double>(allowed.size());
-    };
-    const abstraction::AbstractStateId sigma = abstraction.sigma_of(s);
-    if (!past.knows(sigma)) {
-      uniform_over_allowed(1.0);
-      continue;
-    }
-    const auto greedy = past.greedy(sigma);
-    const double per_alpha = 1.0 / static_cast<double>(greedy.size());
-    for (const abstraction::AbstractActionId alpha : greedy) {
-      const auto ground = abstraction.allowed_ground_actions(s, alpha);
-      if (ground.empty()) {
-        uniform_over_allowed(per_alpha);  // the fallback of Section 5.1
-        continue;
-      }
-      for (const core::ActionId a : ground) p[index_of(a)] += per_alpha / static_cast<double>(ground.size());
-    }
+    const auto begin = pi.begin() + static_cast<std::ptrdiff_t>(model.pair_begin(s));
+    policy.probabilities[s].assign(begin, begin + static_cast<std::ptrdiff_t>(model.allowed_actions(s).size()));
   }
   return policy;
+}
+
+GroundPolicy grounded_abstract_policy(const abstraction::Abstraction& abstraction, const transfer::PastPolicy& past) {
+  if (past.num_states() != abstraction.num_abstract_states())
+    throw std::invalid_argument("grounded_abstract_policy: the policy is bound to another abstraction");
+  return ground_policy(abstraction.model(), agents::past_policy_distribution(abstraction, past));
 }
 
 std::optional<int> neighbour_in(const GridMap& map, int number, Direction direction) {

@@ -386,6 +386,26 @@ AbstractPolicyRecord load_policy_file(const std::filesystem::path& file) {
   return r;
 }
 
+PastPolicy::PastPolicy(std::string label, const std::vector<std::vector<abstraction::AbstractActionId>>& greedy,
+                       std::size_t num_abstract_actions)
+    : label_(std::move(label)) {
+  offset_.assign(1, 0);
+  for (const auto& actions : greedy) {
+    const std::size_t begin = action_.size();
+    for (const abstraction::AbstractActionId alpha : actions) {
+      if (alpha >= num_abstract_actions)
+        throw std::invalid_argument("PastPolicy " + label_ + ": abstract action id " + std::to_string(alpha) +
+                                    " out of range (the task has " + std::to_string(num_abstract_actions) + ")");
+      action_.push_back(alpha);
+    }
+    std::sort(action_.begin() + static_cast<std::ptrdiff_t>(begin), action_.end());
+    offset_.push_back(action_.size());
+    if (action_.size() > begin) ++statistics_.known_states;
+  }
+  statistics_.file_states = statistics_.matched_states = greedy.size();
+  statistics_.absent_states = greedy.size() - statistics_.known_states;
+}
+
 PastPolicy PastPolicy::bind(const AbstractPolicyRecord& record, const abstraction::Abstraction& target,
                             std::string_view target_domain, const std::filesystem::path& source) {
   const Reader in(source);

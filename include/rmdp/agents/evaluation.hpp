@@ -6,6 +6,7 @@
 #include "rmdp/core/tabular_rmdp.hpp"
 #include "rmdp/eval/policy_evaluation.hpp"
 #include "rmdp/learn/q_function.hpp"
+#include "rmdp/transfer/policy_file.hpp"
 
 namespace rmdp::agents {
 
@@ -17,6 +18,13 @@ eval::PairDistribution greedy_distribution(const core::TabularRmdp& model, const
 /// A_alpha ∩ A^s, or uniform over A^s when that is empty (Section 5.1).
 eval::PairDistribution grounded_abstract_distribution(const abstraction::Abstraction& abstraction,
                                                       const learn::QFunction& q_ab);
+
+/// A past abstract policy followed greedily, as S2L-RL follows it without exploration: in s, alpha
+/// uniform over the policy's greedy set for sigma(s), then grounded as above; uniform over A^s when
+/// the policy does not know sigma(s). Throws std::invalid_argument when it is bound to another
+/// abstraction.
+eval::PairDistribution past_policy_distribution(const abstraction::Abstraction& abstraction,
+                                                const transfer::PastPolicy& past);
 
 /// V^pi = sum_s b0(s) V^pi(s) of Equation (1), by the exact linear solve.
 double policy_value(const core::TabularRmdp& model, const eval::PairDistribution& pi);

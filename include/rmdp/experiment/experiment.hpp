@@ -12,7 +12,6 @@
 
 #include "rmdp/abstraction/abstraction.hpp"
 #include "rmdp/agents/episode_statistics.hpp"
-#include "rmdp/agents/past_policy.hpp"
 #include "rmdp/agents/s2l_rl.hpp"
 #include "rmdp/learn/q_function.hpp"
 #include "rmdp/transfer/policy_file.hpp"
@@ -78,17 +77,13 @@ struct Progress {
 };
 using ProgressCallback = std::function<void(const Progress&)>;
 
-/// The learner's view of policies bound from files (transfer::PastPolicy), in the same order.
-std::vector<agents::PastPolicy> learner_policies(const std::vector<transfer::PastPolicy>& bound,
-                                                 std::size_t num_abstract_actions);
-
 /// Runs settings.runs independent runs of the chosen agent on the abstraction's model, on
 /// settings.jobs threads; run r is seeded from derive_seed(settings.seed, r) only, so the result
 /// is bit-identical for every J. `past` (S2L-RL only) are the past abstract policies, bound to
 /// this abstraction. `progress` is called (serialised, from worker threads) every few episodes.
 /// Throws std::invalid_argument on bad settings (naming the setting), before any run starts.
 ExperimentResult run_experiment(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
-                                const std::vector<agents::PastPolicy>& past = {},
+                                const std::vector<transfer::PastPolicy>& past = {},
                                 const ProgressCallback& progress = {});
 
 }  // namespace rmdp::experiment

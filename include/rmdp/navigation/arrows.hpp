@@ -9,6 +9,7 @@
 
 #include "rmdp/abstraction/abstraction.hpp"
 #include "rmdp/core/tabular_rmdp.hpp"
+#include "rmdp/eval/policy_evaluation.hpp"
 #include "rmdp/eval/value_iteration.hpp"
 #include "rmdp/navigation/grid_map.hpp"
 #include "rmdp/transfer/policy_file.hpp"
@@ -24,6 +25,10 @@ struct GroundPolicy {
 /// The deterministic policy that takes result.policy[s] (value iteration's greedy optimal action)
 /// in every non-goal state. Throws std::invalid_argument when result does not fit the model.
 GroundPolicy optimal_policy(const core::TabularRmdp& model, const eval::ValueIterationResult& result);
+
+/// Any policy given as a distribution over the model's pairs (eval::PairDistribution, e.g.
+/// agents::greedy_distribution of a learned Q).
+GroundPolicy ground_policy(const core::TabularRmdp& model, const eval::PairDistribution& pi);
 
 /// The greedy abstract policy of `past` grounded in every non-goal state s (Sections 3.2 and 5.1):
 /// alpha uniform over past.greedy(sigma(s)), then a uniform over A_alpha ∩ A^s, or over A^s when

@@ -117,6 +117,12 @@ class PastPolicy {
   static PastPolicy load(const std::filesystem::path& file, const abstraction::Abstraction& target,
                          std::string_view target_domain);
 
+  /// A policy given directly by its greedy sets: `greedy[sigma]` for every sigma of the task (empty
+  /// = unknown), e.g. one learned in the same process. Throws std::invalid_argument when an id is
+  /// not below num_abstract_actions.
+  PastPolicy(std::string label, const std::vector<std::vector<abstraction::AbstractActionId>>& greedy,
+             std::size_t num_abstract_actions);
+
   /// Number of target sigmas (the size of the CSR index).
   std::size_t num_states() const { return offset_.size() - 1; }
   /// True when the policy names at least one target alpha for sigma (sigma < num_states()).

@@ -36,28 +36,20 @@ StateId TabularEnvironment::reset() {
   return state_;
 }
 
-StepResult TabularEnvironment::step(ActionId a) {
-  const std::size_t pair = model_->pair_index(state_, a);
-  if (pair == model_->num_pairs() || model_->is_goal(state_))
+StepResult TabularEnvironment::sample_step(ActionId a, std::span<const Outcome> outcomes) {
+  if (outcomes.empty())
     throw std::invalid_argument("action " + std::to_string(a) + " is not allowed in state " +
                                 std::to_string(state_));
-  const auto outcomes = model_->outcomes(pair);
   const Outcome* chosen = &outcomes.back();
-  if (outcomes.size() > 1) {
-    double u = uniform_real(rng_);
-    for (const Outcome& o : outcomes) {
-      if (u < o.probability) {
-        chosen = &o;
-        break;
-      }
-      u -= o.probability;
+  double u = uniform_real(rng_);
+  for (const Outcome& o : outcomes) {
+    if (u < o.probability) {
+      chosen = &o;
+      break;
     }
+    u -= o.probability;
   }
-  state_ = chosen->state;
-  ++steps_;
-  StepResult result{state_, chosen->reward, model_->is_goal(state_), false};
-  result.truncated = !result.terminated && steps_ >= horizon_;
-  return result;
+  return enter(*chosen);
 }
 
 }  // namespace rmdp::core

@@ -32,6 +32,16 @@ TabularRmdp::TabularRmdp(TabularRmdpData data) : data_(std::move(data)) {
       for (std::size_t p = data_.pair_offset[s]; p < data_.pair_offset[s + 1]; ++p)
         pair_table_[s * num_actions() + data_.pair_action[p]] = static_cast<std::uint32_t>(p);
   }
+  if (!pair_table_.empty() && num_transitions() < std::numeric_limits<std::uint32_t>::max()) {
+    step_table_.assign(num_states() * num_actions(), OutcomeRange{0, 0});
+    for (StateId s = 0; s < num_states(); ++s) {
+      if (goal_[s] != 0) continue;
+      for (std::size_t p = data_.pair_offset[s]; p < data_.pair_offset[s + 1]; ++p)
+        step_table_[s * num_actions() + data_.pair_action[p]] = {
+            static_cast<std::uint32_t>(data_.outcome_offset[p]),
+            static_cast<std::uint32_t>(data_.outcome_offset[p + 1] - data_.outcome_offset[p])};
+    }
+  }
   const bool per_transition = !data_.outcome_reward.empty();
   outcomes_.reserve(data_.outcome_state.size());
   for (std::size_t p = 0; p < num_pairs(); ++p)

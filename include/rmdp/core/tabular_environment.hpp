@@ -33,7 +33,13 @@ class TabularEnvironment {
   StateId reset(std::uint64_t seed);
   StateId reset();
   /// Applies a in the current state; throws std::invalid_argument when a is not in A^s.
-  StepResult step(ActionId a);
+  StepResult step(ActionId a) {
+    const std::span<const Outcome> outcomes = model_->step_outcomes(state_, a);
+    // A deterministic step is inline and draws nothing; a stochastic one draws one uniform_real.
+    if (outcomes.size() != 1) [[unlikely]]
+      return sample_step(a, outcomes);
+    return enter(outcomes[0]);
+  }
 
   /// Truncates episodes after `horizon` steps instead of the model's H (e.g. `--max-steps`).
   /// Throws std::invalid_argument when horizon is 0.
@@ -44,6 +50,15 @@ class TabularEnvironment {
   const TabularRmdp& model() const { return *model_; }
 
  private:
+  /// step() with several outcomes (one draw), or none (throws: a is not allowed).
+  StepResult sample_step(ActionId a, std::span<const Outcome> outcomes);
+  StepResult enter(const Outcome& o) {
+    state_ = o.state;
+    ++steps_;
+    const bool terminated = model_->is_goal(state_);
+    return {state_, o.reward, terminated, !terminated && steps_ >= horizon_};
+  }
+
   const TabularRmdp* model_;
   Rng rng_;
   std::vector<double> initial_cdf_;

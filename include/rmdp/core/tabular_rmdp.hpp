@@ -84,6 +84,20 @@ class TabularRmdp {
     if (k == allowed.size() || allowed[k] != a) return num_pairs();
     return pair_begin(s) + k;
   }
+  /// The outcomes an environment step from s with a can have: outcomes(pair_index(s, a)), and
+  /// empty when a is not in A^s or s is a goal (the episode has ended there). One load from a
+  /// dense (s, a) table when the model has one (see pair_index), so that a deterministic step is
+  /// two dependent loads.
+  std::span<const Outcome> step_outcomes(StateId s, ActionId a) const {
+    if (!step_table_.empty()) {
+      if (a >= num_actions()) return {};
+      const OutcomeRange r = step_table_[s * num_actions() + a];
+      return {outcomes_.data() + r.first, r.count};
+    }
+    const std::size_t pair = pair_index(s, a);
+    if (pair == num_pairs() || is_goal(s)) return {};
+    return outcomes(pair);
+  }
   /// Outcomes of pair p, next states in increasing order.
   std::span<const Outcome> outcomes(std::size_t pair) const {
     return {outcomes_.data() + data_.outcome_offset[pair],
@@ -118,6 +132,12 @@ class TabularRmdp {
   // Dense (s, a) -> pair index (num_pairs() when not allowed) when |S| x |A| is small enough, so
   // that an environment step finds its row in O(1); empty otherwise (then: search A^s).
   std::vector<std::uint32_t> pair_table_;
+  struct OutcomeRange {
+    std::uint32_t first;
+    std::uint32_t count;  // 0: a not in A^s, or s a goal
+  };
+  // Dense (s, a) -> the outcomes of an environment step, built with pair_table_ (empty with it).
+  std::vector<OutcomeRange> step_table_;
 };
 
 /// Builds a TabularRmdp incrementally: states, actions, then transitions in any order. A^s is the

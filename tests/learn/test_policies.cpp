@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -86,4 +87,56 @@ TEST_CASE("softmax follows exp(Q / temperature)", "[policy]") {
 
 TEST_CASE("uniform is uniform over A^s", "[policy]") {
   check_sampling_matches_distribution(UniformPolicy{}, {2, 5, 7}, 14);
+}
+
+namespace {
+
+// The greedy draw protocol written as a plain compare-and-branch scan: the maximum (a value is
+// taken when it is greater than the best so far, so NaN after a[0] is skipped), then one
+// uniform_index over the tied actions when there are several; a[0] when nothing ties (NaN).
+ActionId scan_argmax(const double* values, const std::vector<ActionId>& allowed, rmdp::Rng& rng) {
+  double best = values[allowed[0]];
+  for (const ActionId a : allowed)
+    if (values[a] > best) best = values[a];
+  std::vector<ActionId> tied;
+  for (const ActionId a : allowed)
+    if (values[a] == best) tied.push_back(a);
+  if (tied.empty()) return allowed[0];
+  if (tied.size() == 1) return tied[0];
+  return tied[rmdp::uniform_index(rng, tied.size())];
+}
+
+}  // namespace
+
+TEST_CASE("sample_argmax returns the scan's action and makes the scan's draws", "[policy]") {
+  // Random rows over a few values (ties are frequent), with -0.0 next to 0.0 and the odd NaN,
+  // also at a[0]; A^s of every size 1..70 (above 64 the vector path is not used), in random
+  // subsets.
+  const std::uint64_t seed = 20261213;
+  INFO("seed " << seed);
+  rmdp::Rng data(seed);
+  const double levels[] = {-1.0, -0.0, 0.0, 0.25, 0.5, 0.5, 1.0, std::nan("")};
+  std::size_t ties_seen = 0, nan_first_seen = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const std::size_t num_actions = 1 + rmdp::uniform_index(data, 70);
+    QFunction q(1, num_actions);
+    const bool with_nan = rmdp::uniform_index(data, 4) == 0;
+    for (std::size_t a = 0; a < num_actions; ++a)
+      q(0, static_cast<ActionId>(a)) = levels[rmdp::uniform_index(data, with_nan ? 8 : 7)];
+    std::vector<ActionId> allowed;
+    for (std::size_t a = 0; a < num_actions; ++a)
+      if (rmdp::uniform_index(data, 3) != 0) allowed.push_back(static_cast<ActionId>(a));
+    if (allowed.empty()) allowed.push_back(static_cast<ActionId>(num_actions - 1));
+    const std::uint64_t draw_seed = data();
+    rmdp::Rng library_rng(draw_seed), scan_rng(draw_seed);
+    const ActionId got = sample_argmax(q.row(0), allowed, library_rng);
+    const ActionId expected = scan_argmax(q.row(0), allowed, scan_rng);
+    INFO("trial " << trial << ", |A^s| = " << allowed.size());
+    REQUIRE(got == expected);
+    REQUIRE(library_rng == scan_rng);
+    ties_seen += library_rng != rmdp::Rng(draw_seed);
+    nan_first_seen += std::isnan(q(0, allowed[0]));
+  }
+  CHECK(ties_seen > 1000);
+  CHECK(nan_first_seen > 100);
 }

@@ -21,7 +21,7 @@ std::size_t detail::trace_window(const char* owner, double decay, double cutoff,
 
 ReplacingTraces::ReplacingTraces(std::size_t num_entries, double decay, double cutoff)
     : decay_(decay), cutoff_(cutoff), last_visit_(num_entries, 0) {
-  if (num_entries >= std::numeric_limits<std::uint32_t>::max())
+  if (num_entries >= std::numeric_limits<std::uint32_t>::max() - sink_slots)
     throw std::invalid_argument("ReplacingTraces: too many (state, action) pairs");
   window_ = detail::trace_window("ReplacingTraces", decay, cutoff, powers_, unbounded);
   sink_ = static_cast<std::uint32_t>(num_entries);

@@ -20,7 +20,7 @@ TEST_CASE("distinct-pair traces update a table exactly as the sliding window doe
     const std::size_t entries = 12;  // few pairs that recur, as on the abstract level
     rmdp::learn::ReplacingTraces window(entries, 0.95 * 0.9, cutoff);
     rmdp::learn::DistinctReplacingTraces distinct(entries, 0.95 * 0.9, cutoff);
-    std::vector<double> a(entries + 1, 0.0), b(entries, 0.0);
+    std::vector<double> a(entries + rmdp::learn::ReplacingTraces::sink_slots, 0.0), b(entries, 0.0);
     Rng rng(seed);
     for (int episode = 0; episode < 30; ++episode) {
       window.clear();

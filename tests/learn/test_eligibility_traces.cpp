@@ -30,8 +30,8 @@ TEST_CASE("exact traces equal the full table bit for bit", "[traces]") {
     sparse.visit(x);
     full.visit(x);
     for (std::size_t i = 0; i < 6; ++i) REQUIRE(sparse.trace(i) == full.eta[i]);
-    // add_to applies exactly scale * eta to every pair (and garbage only to the sink).
-    std::vector<double> q(7, 0.0), expected(6, 0.0);
+    // add_to applies exactly scale * eta to every pair (and garbage only to the sinks).
+    std::vector<double> q(6 + ReplacingTraces::sink_slots, 0.0), expected(6, 0.0);
     sparse.add_to(q.data(), 0.5);
     for (std::size_t i = 0; i < 6; ++i) expected[i] = 0.5 * full.eta[i];
     for (std::size_t i = 0; i < 6; ++i) REQUIRE(q[i] == expected[i]);
@@ -65,7 +65,7 @@ TEST_CASE("a cut-off drops exactly the traces below it", "[traces]") {
     const double expected = full.eta[i] >= cutoff ? full.eta[i] : 0.0;
     REQUIRE(t.trace(i) == expected);
   }
-  std::vector<double> q(1001, 0.0);
+  std::vector<double> q(1000 + ReplacingTraces::sink_slots, 0.0);
   t.add_to(q.data(), 1.0);
   for (std::size_t i = 0; i < 1000; ++i) REQUIRE(q[i] == (full.eta[i] >= cutoff ? full.eta[i] : 0.0));
 }

@@ -5,6 +5,10 @@
 #include <limits>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace rmdp::learn {
 
 namespace detail {
@@ -24,7 +28,10 @@ std::size_t trace_window(const char* owner, double decay, double cutoff, std::ve
 /// active pairs are exactly the visits of the last W steps, kept in visit order in a sliding
 /// buffer. Nothing is decayed in place; an update walks the window once and multiplies by a
 /// precomputed power table (built by repeated multiplication, so values equal a full-table
-/// implementation bit for bit). A revisited pair's older slot is redirected to a sink entry.
+/// implementation bit for bit). A revisited pair's older slot is redirected to one of
+/// `sink_slots` scratch entries after the table, chosen by the slot's time: a pair revisited step
+/// after step (an agent pushing against a wall) would otherwise chain every update through one
+/// memory cell, each addition waiting for the previous store.
 ///
 /// Cut-off c > 0: W is the number of ages k with (gamma*lambda)^k >= c, i.e. every trace below c is
 /// treated as 0 (so each update differs from the exact one by less than |scale| * c per dropped
@@ -33,7 +40,10 @@ class ReplacingTraces {
  public:
   static constexpr std::size_t unbounded = std::numeric_limits<std::size_t>::max();
 
-  /// `num_entries` pairs (indices 0..num_entries-1; index num_entries is the sink).
+  /// Scratch entries add_to writes after the table: `values` needs num_entries + sink_slots slots.
+  static constexpr std::size_t sink_slots = 8;
+
+  /// `num_entries` pairs (indices 0..num_entries-1; num_entries.. are the sinks).
   ReplacingTraces(std::size_t num_entries, double decay, double cutoff);
 
   /// eta <- 0 (new episode). O(1).
@@ -43,7 +53,8 @@ class ReplacingTraces {
     // The earlier visit of this pair, if still active, no longer carries a trace. Times start at 1
     // and last_visit_ at 0, so one comparison with the oldest active time decides.
     const std::uint64_t previous = last_visit_[entry];
-    if (previous >= active_from_) buffer_[previous - buffer_start_] = sink_;
+    if (previous >= active_from_)
+      buffer_[previous - buffer_start_] = sink_ + static_cast<std::uint32_t>(previous % sink_slots);
     if (buffer_.size() >= buffer_limit_) [[unlikely]]
       drop_expired();
     buffer_.push_back(static_cast<std::uint32_t>(entry));
@@ -56,11 +67,25 @@ class ReplacingTraces {
       ++active_from_;
     }
   }
-  /// values[x] += scale * eta(x) for every active pair x; `values` has num_entries + 1 slots.
+  /// values[x] += scale * eta(x) for every active pair x; `values` has num_entries + sink_slots
+  /// slots (the sinks receive garbage).
   void add_to(double* values, double scale) const {
-    const std::uint32_t* slot = buffer_.data() + buffer_.size();
+    const std::uint32_t* end = buffer_.data() + buffer_.size();  // one past the newest visit
     const double* power = powers_.data();
-    for (std::size_t k = 0; k < active_; ++k) values[*--slot] += scale * power[k];
+    std::size_t k = 0;
+#if defined(__SSE2__)
+    // Two ages per iteration: one mulpd gives both increments (each lane rounds as mulsd would),
+    // then two scalar additions in slot order, so every value is the same bit for bit (a sink may
+    // appear in both slots only with sink_slots < 2).
+    const __m128d scale2 = _mm_set1_pd(scale);
+    for (; k + 2 <= active_; k += 2) {
+      const __m128d increment = _mm_mul_pd(_mm_loadu_pd(power + k), scale2);
+      const std::uint32_t* at = end - k;
+      values[at[-1]] += _mm_cvtsd_f64(increment);
+      values[at[-2]] += _mm_cvtsd_f64(_mm_unpackhi_pd(increment, increment));
+    }
+#endif
+    for (; k < active_; ++k) values[end[-1 - static_cast<std::ptrdiff_t>(k)]] += scale * power[k];
   }
   /// eta(entry) now (for tests and inspection).
   double trace(std::size_t entry) const;
@@ -80,13 +105,13 @@ class ReplacingTraces {
   double cutoff_;
   std::size_t window_;
   std::size_t buffer_limit_;        // compact the buffer when it reaches this size
-  std::uint32_t sink_;
+  std::uint32_t sink_;              // the first sink entry
   std::uint64_t time_ = 1;          // time of the next visit; times count visits over all episodes
   std::uint64_t active_from_ = 1;   // time of the oldest visit that still carries a trace
   std::size_t active_ = 0;          // time_ - active_from_ (superseded slots included)
   std::uint64_t buffer_start_ = 1;  // time of buffer_[0]
   std::vector<std::uint64_t> last_visit_;  // per pair, time of its last visit; 0 = never
-  std::vector<std::uint32_t> buffer_;      // entry visited at time buffer_start_ + i (or the sink)
+  std::vector<std::uint32_t> buffer_;      // entry visited at time buffer_start_ + i (or a sink)
   std::vector<double> powers_;             // powers_[k] = decay^k by repeated multiplication
 };
 

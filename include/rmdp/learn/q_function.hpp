@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "rmdp/core/ids.hpp"
+#include "rmdp/learn/eligibility_traces.hpp"
 
 namespace rmdp::learn {
 
@@ -14,9 +15,9 @@ using QTable = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowM
 /// The action-value function Q(s, a) of a tabular learner (Algorithm 1), owned by the learner and
 /// read by policies through a const reference.
 ///
-/// Stored flat, row-major, with one extra "sink" cell after the last entry: eligibility traces
-/// (ReplacingTraces) send the updates of superseded trace slots there, which keeps their update
-/// loop free of branches. The sink is never part of matrix().
+/// Stored flat, row-major, with ReplacingTraces::sink_slots extra "sink" cells after the last
+/// entry: eligibility traces send the updates of superseded trace slots there, which keeps their
+/// update loop free of branches. The sinks are never part of matrix().
 class QFunction {
  public:
   QFunction(std::size_t num_states, std::size_t num_actions, double initial_value = 0.0);
@@ -40,7 +41,8 @@ class QFunction {
     return {values_.data(), static_cast<Eigen::Index>(num_states_),
             static_cast<Eigen::Index>(num_actions_)};
   }
-  /// Flat storage of num_entries() + 1 doubles; the last one is the sink.
+  /// Flat storage of num_entries() + ReplacingTraces::sink_slots doubles; the last ones are the
+  /// sinks.
   double* data() { return values_.data(); }
   const double* data() const { return values_.data(); }
 

@@ -4,7 +4,7 @@ rmdp_add_library(core
   DEPENDS Boost::headers)
 
 rmdp_add_library(learn
-  SOURCES learn/q_function.cpp learn/eligibility_traces.cpp learn/distinct_replacing_traces.cpp learn/policies.cpp learn/sarsa_lambda.cpp
+  SOURCES learn/q_function.cpp learn/eligibility_traces.cpp learn/policies.cpp learn/sarsa_lambda.cpp
   DEPENDS rmdp::core Eigen3::Eigen)
 
 rmdp_add_library(eval

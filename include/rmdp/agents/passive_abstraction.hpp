@@ -3,7 +3,7 @@
 
 #include "rmdp/abstraction/abstraction.hpp"
 #include "rmdp/core/ids.hpp"
-#include "rmdp/learn/distinct_replacing_traces.hpp"
+#include "rmdp/learn/eligibility_traces.hpp"
 #include "rmdp/learn/q_function.hpp"
 #include "rmdp/learn/sarsa_lambda.hpp"
 
@@ -14,8 +14,8 @@ namespace rmdp::agents {
 /// abstraction and runs one Sarsa(lambda) step (Algorithm 1's update) on Q_ab with its own traces
 /// eta_ab. It never acts.
 ///
-/// Its traces are DistinctReplacingTraces: the abstract table is small and the same (sigma, alpha)
-/// recur, so an update walks the few live pairs (the values equal ReplacingTraces' bit for bit).
+/// Its traces are Sarsa(lambda)'s ReplacingTraces over the (sigma, alpha) pairs, with the same
+/// cut-off.
 /// Keeps a reference to the abstraction, which must outlive it.
 class PassiveAbstraction {
  public:
@@ -53,7 +53,7 @@ class PassiveAbstraction {
   const abstraction::Abstraction* abstraction_;
   learn::SarsaLambdaParameters parameters_;
   learn::QFunction q_;
-  learn::DistinctReplacingTraces traces_;
+  learn::ReplacingTraces traces_;
 };
 
 }  // namespace rmdp::agents

@@ -25,22 +25,20 @@ std::string number(double x) {
 TabularRmdp::TabularRmdp(TabularRmdpData data) : data_(std::move(data)) {
   validate();
   goal_.assign(data_.goal.begin(), data_.goal.end());
-  constexpr std::size_t max_table = std::size_t{1} << 22;  // 16 MiB of uint32
-  if (num_states() * num_actions() <= max_table && num_pairs() < std::numeric_limits<std::uint32_t>::max()) {
+  // The dense (s, a) tables: 12 bytes per cell, at most 48 MiB.
+  constexpr std::size_t max_table = std::size_t{1} << 22;
+  constexpr std::size_t max_index = std::numeric_limits<std::uint32_t>::max();
+  if (num_states() * num_actions() <= max_table && num_pairs() < max_index && num_transitions() < max_index) {
     pair_table_.assign(num_states() * num_actions(), static_cast<std::uint32_t>(num_pairs()));
-    for (StateId s = 0; s < num_states(); ++s)
-      for (std::size_t p = data_.pair_offset[s]; p < data_.pair_offset[s + 1]; ++p)
-        pair_table_[s * num_actions() + data_.pair_action[p]] = static_cast<std::uint32_t>(p);
-  }
-  if (!pair_table_.empty() && num_transitions() < std::numeric_limits<std::uint32_t>::max()) {
     step_table_.assign(num_states() * num_actions(), OutcomeRange{0, 0});
-    for (StateId s = 0; s < num_states(); ++s) {
-      if (goal_[s] != 0) continue;
-      for (std::size_t p = data_.pair_offset[s]; p < data_.pair_offset[s + 1]; ++p)
-        step_table_[s * num_actions() + data_.pair_action[p]] = {
-            static_cast<std::uint32_t>(data_.outcome_offset[p]),
-            static_cast<std::uint32_t>(data_.outcome_offset[p + 1] - data_.outcome_offset[p])};
-    }
+    for (StateId s = 0; s < num_states(); ++s)
+      for (std::size_t p = data_.pair_offset[s]; p < data_.pair_offset[s + 1]; ++p) {
+        const std::size_t cell = s * num_actions() + data_.pair_action[p];
+        pair_table_[cell] = static_cast<std::uint32_t>(p);
+        if (goal_[s] == 0)
+          step_table_[cell] = {static_cast<std::uint32_t>(data_.outcome_offset[p]),
+                               static_cast<std::uint32_t>(data_.outcome_offset[p + 1] - data_.outcome_offset[p])};
+      }
   }
   const bool per_transition = !data_.outcome_reward.empty();
   outcomes_.reserve(data_.outcome_state.size());

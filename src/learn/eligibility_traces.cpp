@@ -5,25 +5,23 @@
 
 namespace rmdp::learn {
 
-std::size_t detail::trace_window(const char* owner, double decay, double cutoff, std::vector<double>& powers,
-                                 std::size_t unbounded) {
-  if (!(decay >= 0.0 && decay <= 1.0))
-    throw std::invalid_argument(std::string(owner) + ": decay gamma*lambda = " + std::to_string(decay) +
-                                " is not in [0, 1]");
-  if (!(cutoff >= 0.0 && cutoff < 1.0))
-    throw std::invalid_argument(std::string(owner) + ": cut-off " + std::to_string(cutoff) + " is not in [0, 1)");
-  powers.assign(1, 1.0);
-  if (cutoff == 0.0 || decay == 1.0) return unbounded;
-  // Ages k with decay^k >= cutoff, the powers computed exactly as a full table would decay them.
-  for (double next = decay; next >= cutoff; next *= decay) powers.push_back(next);
-  return powers.size();
-}
-
 ReplacingTraces::ReplacingTraces(std::size_t num_entries, double decay, double cutoff)
     : decay_(decay), cutoff_(cutoff), last_visit_(num_entries, 0) {
   if (num_entries >= std::numeric_limits<std::uint32_t>::max() - sink_slots)
     throw std::invalid_argument("ReplacingTraces: too many (state, action) pairs");
-  window_ = detail::trace_window("ReplacingTraces", decay, cutoff, powers_, unbounded);
+  if (!(decay >= 0.0 && decay <= 1.0))
+    throw std::invalid_argument("ReplacingTraces: decay gamma*lambda = " + std::to_string(decay) + " is not in [0, 1]");
+  if (!(cutoff >= 0.0 && cutoff < 1.0))
+    throw std::invalid_argument("ReplacingTraces: cut-off " + std::to_string(cutoff) + " is not in [0, 1)");
+  // powers_[k] = decay^k by repeated multiplication (as a full table would decay them), for the
+  // ages k with decay^k >= cutoff; exact traces (cut-off 0 or decay 1) grow the table on demand.
+  powers_.assign(1, 1.0);
+  if (cutoff == 0.0 || decay == 1.0) {
+    window_ = unbounded;
+  } else {
+    for (double next = decay; next >= cutoff; next *= decay) powers_.push_back(next);
+    window_ = powers_.size();
+  }
   sink_ = static_cast<std::uint32_t>(num_entries);
   buffer_limit_ = window_ == unbounded ? unbounded : 2 * window_;
   buffer_.reserve(window_ == unbounded ? 1024 : 2 * window_);

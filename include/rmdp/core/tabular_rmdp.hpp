@@ -136,7 +136,7 @@ class TabularRmdp {
     std::uint32_t first;
     std::uint32_t count;  // 0: a not in A^s, or s a goal
   };
-  // Dense (s, a) -> the outcomes of an environment step, built with pair_table_ (empty with it).
+  // Dense (s, a) -> the outcomes of an environment step; built (and empty) together with pair_table_.
   std::vector<OutcomeRange> step_table_;
 };
 

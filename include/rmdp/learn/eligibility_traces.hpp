@@ -11,15 +11,6 @@
 
 namespace rmdp::learn {
 
-namespace detail {
-/// The cut-off window shared by the replacing-trace layouts: checks decay in [0, 1] and cutoff in
-/// [0, 1) (std::invalid_argument naming `owner`), fills `powers` with decay^k, k = 0, 1, ..., by
-/// repeated multiplication while decay^k >= cutoff, and returns the window (the number of ages with
-/// a trace), or `unbounded` (powers = {1}) when cutoff is 0 or decay is 1: exact traces.
-std::size_t trace_window(const char* owner, double decay, double cutoff, std::vector<double>& powers,
-                         std::size_t unbounded);
-}  // namespace detail
-
 /// Replacing eligibility traces of Algorithm 1 (and of Algorithms 2-3 over (sigma, alpha)):
 /// eta_{t+1}(x) = 1 for the pair visited at t, gamma*lambda*eta_t(x) for every other pair,
 /// reset to 0 at the start of each episode.

@@ -38,8 +38,8 @@ class EpsilonGreedyPolicy {
   std::uint64_t explore_below_;  // ceil(epsilon * 2^53), exact
 };
 
-[[gnu::always_inline]] inline core::ActionId EpsilonGreedyPolicy::sample(core::StateId s, std::span<const core::ActionId> allowed,
-                                                  Rng& rng) const {
+[[gnu::always_inline]] inline core::ActionId EpsilonGreedyPolicy::sample(
+    core::StateId s, std::span<const core::ActionId> allowed, Rng& rng) const {
   if (explores(rng)) return allowed[uniform_index(rng, allowed.size())];
   return greedy_.sample(s, allowed, rng);
 }

@@ -1,7 +1,8 @@
 // Abstraction speed (issue 4, section 8): abstracting ~10^5 ground states (target: under 2 s) and
 // verifying the partition of each shipped domain (target: under 5 s).
 //
-//   rmdp_abstraction_bench [--grid W] [--synthetic N] [--synthetic-plain N] [--no-shipped] [--no-verify]
+//   rmdp_abstraction_bench [--grid W] [--synthetic N] [--synthetic-plain N] [--no-shipped]
+//   [--no-verify]
 //                          [--repetitions R]
 //
 // 1. The generated domain of the compile benchmark (a W x W grid, W = 317: 100489 states),
@@ -9,9 +10,10 @@
 // 2. N synthetic navigation-like states built directly as descriptions (no Prolog), with up to six
 //    seen doors related to each other and to the goal, so that almost every state has its own raw
 //    pattern and needs a canonical labelling of its own. Their verification under plain
-//    substitution (every quotient of every sigma) runs on --synthetic-plain states (default 2*10^4).
-//    The same states with goToDoor(d) actions (each seen door and one random door per state) are
-//    abstracted with fresh and with linked action variables (not verified again: same states).
+//    substitution (every quotient of every sigma) runs on --synthetic-plain states (default
+//    2*10^4). The same states with goToDoor(d) actions (each seen door and one random door per
+//    state) are abstracted with fresh and with linked action variables (not verified again: same
+//    states).
 // 3. The shipped domains (blocksworld, keys_doors): abstraction and verification.
 // Speed goals are checked here, never in unit tests (docs/performance.md).
 
@@ -42,9 +44,11 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// Process CPU time: the figures are CPU seconds, robust on a shared machine (wall time is printed too).
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-
+// Process CPU time: the figures are CPU seconds, robust on a shared machine (wall time is printed
+// too).
+double cpu_seconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
 
 bool verify = true;
 
@@ -53,18 +57,24 @@ struct Timing {
   void add(double s) { best = std::min(best, s); }
 };
 
-void report(const char* what, const Abstraction& abs, double abstract_s, double wall_s, const PartitionReport* r, double verify_s) {
-  std::printf("%-28s |S| = %7zu  |S_ab| = %6zu  |A_ab| = %3zu  pairs %7zu  patterns %7zu  max leaves %3zu  link searches %6zu  "
-              "abstract %.3f s CPU (%.2f us/state, wall %.3f s)",
-              what, abs.num_states(), abs.num_abstract_states(), abs.num_abstract_actions(), abs.model().num_pairs(),
-              abs.statistics().distinct_patterns, abs.statistics().max_search_leaves, abs.statistics().link_searches, abstract_s,
-              1e6 * abstract_s / static_cast<double>(abs.num_states()), wall_s);
-  if (r) std::printf("  verify %.3f s CPU: %s", verify_s, r->is_partition() ? "partition" : "NOT a partition");
+void report(const char* what, const Abstraction& abs, double abstract_s, double wall_s,
+            const PartitionReport* r, double verify_s) {
+  std::printf(
+      "%-28s |S| = %7zu  |S_ab| = %6zu  |A_ab| = %3zu  pairs %7zu  patterns %7zu  max leaves %3zu  "
+      "link searches %6zu  "
+      "abstract %.3f s CPU (%.2f us/state, wall %.3f s)",
+      what, abs.num_states(), abs.num_abstract_states(), abs.num_abstract_actions(),
+      abs.model().num_pairs(), abs.statistics().distinct_patterns,
+      abs.statistics().max_search_leaves, abs.statistics().link_searches, abstract_s,
+      1e6 * abstract_s / static_cast<double>(abs.num_states()), wall_s);
+  if (r)
+    std::printf("  verify %.3f s CPU: %s", verify_s,
+                r->is_partition() ? "partition" : "NOT a partition");
   std::printf("\n");
 }
 
-void measure(const char* what, const core::TabularRmdp& model, const std::vector<bool>& observed, const AbstractionSettings& settings,
-             int repetitions, bool verify_this = true) {
+void measure(const char* what, const core::TabularRmdp& model, const std::vector<bool>& observed,
+             const AbstractionSettings& settings, int repetitions, bool verify_this = true) {
   Timing a, wall;
   for (int i = 0; i + 1 < repetitions; ++i) {
     const double c = cpu_seconds();
@@ -109,7 +119,8 @@ core::TabularRmdp synthetic(std::size_t n, std::uint64_t seed, bool door_actions
   const auto stay = b.add_action(actions->id({*v->find_predicate("stay"), {}}));
   std::vector<core::ActionId> go_to(12 + 40, 0);
   if (door_actions)
-    for (core::ConstantId d = 12; d < 52; ++d) go_to[d] = b.add_action(actions->id({go_to_door, {d}}));
+    for (core::ConstantId d = 12; d < 52; ++d)
+      go_to[d] = b.add_action(actions->id({go_to_door, {d}}));
   Rng rng(seed), action_rng(derive_seed(seed, 7));
   std::set<std::vector<core::AtomId>> seen;
   std::vector<core::StateId> all;
@@ -132,7 +143,8 @@ core::TabularRmdp synthetic(std::size_t n, std::uint64_t seed, bool door_actions
     }
     for (std::size_t i = 0; i < k; ++i)
       for (std::size_t j = 0; j < k; ++j)
-        if (i != j && uniform_index(rng, 4) == 0) atoms.push_back(states->id({between, {doors[i], doors[j]}}));
+        if (i != j && uniform_index(rng, 4) == 0)
+          atoms.push_back(states->id({between, {doors[i], doors[j]}}));
     if (uniform_index(rng, 3) == 0) atoms.push_back(states->id({near, {}}));
     std::sort(atoms.begin(), atoms.end());
     if (!seen.insert(atoms).second) continue;
@@ -160,8 +172,10 @@ int main(int argc, char** argv) {
   CLI::App app{"rmdp abstraction benchmark: abstracting and verifying 10^5 ground states"};
   app.add_option("--grid", grid, "width of the generated grid domain (width^2 states; 0: skip)");
   app.add_option("--synthetic", n_synthetic, "states of the hard synthetic set (0: skip)");
-  app.add_option("--synthetic-plain", n_plain, "states of the synthetic set verified under plain substitution");
-  app.add_option("--repetitions", repetitions, "repetitions; the fastest counts")->check(CLI::PositiveNumber);
+  app.add_option("--synthetic-plain", n_plain,
+                 "states of the synthetic set verified under plain substitution");
+  app.add_option("--repetitions", repetitions, "repetitions; the fastest counts")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--no-shipped", no_shipped, "skip the shipped domains");
   app.add_flag("--no-verify", no_verify, "skip verification");
   CLI11_PARSE(app, argc, argv);
@@ -173,7 +187,8 @@ int main(int argc, char** argv) {
     injective.substitution = Substitution::injective;
     if (grid > 0) {
       const auto t = std::chrono::steady_clock::now();
-      const auto task = domain::compile(domain::check(dsl::parse_text(rmdp::bench::generated_domain(grid), "generated.rmdp")));
+      const auto task = domain::compile(
+          domain::check(dsl::parse_text(rmdp::bench::generated_domain(grid), "generated.rmdp")));
       std::printf("grid %d compiled in %.1f s (not part of the figures)\n", grid, seconds_since(t));
       measure("grid, variant/plain", task.model, task.observed, variant, repetitions);
       measure("grid, core", task.model, task.observed, core, repetitions);
@@ -186,7 +201,8 @@ int main(int argc, char** argv) {
       measure("synthetic, variant/inj.", m, {}, injective, repetitions);
       if (n_plain > 0) {
         // Plain substitution: verification tests every quotient of every sigma (slower).
-        const core::TabularRmdp small = n_plain == n_synthetic ? core::TabularRmdp(m) : synthetic(n_plain, 1);
+        const core::TabularRmdp small =
+            n_plain == n_synthetic ? core::TabularRmdp(m) : synthetic(n_plain, 1);
         measure("synthetic, variant/plain", small, {}, variant, 1);
       }
       measure("synthetic, core", m, {}, core, repetitions);
@@ -203,12 +219,16 @@ int main(int argc, char** argv) {
       for (const char* name : {"blocksworld.rmdp", "keys_doors.rmdp"}) {
         const auto path = std::filesystem::path(RMDP_SOURCE_DIR) / "domains" / name;
         const auto task = domain::compile(domain::check(dsl::parse_file(path)));
-        measure((std::string(name) + ", variant/plain").c_str(), task.model, task.observed, variant, repetitions);
-        measure((std::string(name) + ", variant/inj.").c_str(), task.model, task.observed, injective, repetitions);
-        measure((std::string(name) + ", core").c_str(), task.model, task.observed, core, repetitions);
+        measure((std::string(name) + ", variant/plain").c_str(), task.model, task.observed, variant,
+                repetitions);
+        measure((std::string(name) + ", variant/inj.").c_str(), task.model, task.observed,
+                injective, repetitions);
+        measure((std::string(name) + ", core").c_str(), task.model, task.observed, core,
+                repetitions);
         AbstractionSettings linked;
         linked.action_variables = ActionVariables::linked;
-        measure((std::string(name) + ", linked").c_str(), task.model, task.observed, linked, repetitions, false);
+        measure((std::string(name) + ", linked").c_str(), task.model, task.observed, linked,
+                repetitions, false);
       }
     }
     return 0;

@@ -11,12 +11,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include "generated_domain.hpp"
 #include "rmdp/domain/compiler.hpp"
 #include "rmdp/dsl/parser.hpp"
-#include "generated_domain.hpp"
 
 namespace {
-
 
 struct Figure {
   std::size_t states;
@@ -25,11 +24,13 @@ struct Figure {
 
 Figure measure(int width, int repetitions) {
   const std::string text = rmdp::bench::generated_domain(width);
-  const rmdp::domain::Domain domain = rmdp::domain::check(rmdp::dsl::parse_text(text, "generated.rmdp"));
+  const rmdp::domain::Domain domain =
+      rmdp::domain::check(rmdp::dsl::parse_text(text, "generated.rmdp"));
   Figure best{0, 1e300};
   for (int r = 0; r < repetitions; ++r) {
     const auto task = rmdp::domain::compile(domain);
-    if (task.statistics.seconds < best.seconds) best = {task.statistics.states, task.statistics.seconds};
+    if (task.statistics.seconds < best.seconds)
+      best = {task.statistics.states, task.statistics.seconds};
   }
   return best;
 }
@@ -41,16 +42,20 @@ int main(int argc, char** argv) {
   int small = 100, large = 317, repetitions = 3;
   app.add_option("--small", small, "grid width of the small domain (width^2 states)");
   app.add_option("--large", large, "grid width of the large domain");
-  app.add_option("--repetitions", repetitions, "compilations per size; the fastest counts")->check(CLI::PositiveNumber);
+  app.add_option("--repetitions", repetitions, "compilations per size; the fastest counts")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   try {
     const Figure a = measure(small, repetitions);
-    std::printf("small: %zu states in %.3f s: %.0f states/s (%.2f us/state)\n", a.states, a.seconds, static_cast<double>(a.states) / a.seconds,
+    std::printf("small: %zu states in %.3f s: %.0f states/s (%.2f us/state)\n", a.states, a.seconds,
+                static_cast<double>(a.states) / a.seconds,
                 1e6 * a.seconds / static_cast<double>(a.states));
     const Figure b = measure(large, repetitions);
-    std::printf("large: %zu states in %.3f s: %.0f states/s (%.2f us/state)\n", b.states, b.seconds, static_cast<double>(b.states) / b.seconds,
+    std::printf("large: %zu states in %.3f s: %.0f states/s (%.2f us/state)\n", b.states, b.seconds,
+                static_cast<double>(b.states) / b.seconds,
                 1e6 * b.seconds / static_cast<double>(b.states));
-    const double growth = (b.seconds / static_cast<double>(b.states)) / (a.seconds / static_cast<double>(a.states));
+    const double growth =
+        (b.seconds / static_cast<double>(b.states)) / (a.seconds / static_cast<double>(a.states));
     std::printf("cost per state, large/small: %.2f (target <= 1.5)\n", growth);
     return 0;
   } catch (const std::exception& e) {

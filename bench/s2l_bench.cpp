@@ -51,11 +51,13 @@ int main(int argc, char** argv) {
   app.add_option("--runs", runs, "Timed runs per side (interleaved)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "Master seed");
   app.add_option("--follow", follow,
-                 "select (Algorithm 4, default), concrete (pi_c in every episode: Sarsa(lambda) observed by "
+                 "select (Algorithm 4, default), concrete (pi_c in every episode: Sarsa(lambda) "
+                 "observed by "
                  "passive abstraction) or abstract (pi_ab in every episode)")
       ->check(CLI::IsMember({"select", "concrete", "abstract"}));
   app.add_option("--abstraction", abstracted,
-                 "cells (the cells abstracted, the moves ground: sigma = at(X), default) or identity (nothing "
+                 "cells (the cells abstracted, the moves ground: sigma = at(X), default) or "
+                 "identity (nothing "
                  "abstracted: one sigma per cell)")
       ->check(CLI::IsMember({"cells", "identity"}));
   app.add_flag("--wall-clock", wall, "Time with the wall clock instead of the thread's CPU time");
@@ -63,13 +65,15 @@ int main(int argc, char** argv) {
 
   const rmdp::core::TabularRmdp model = rmdp::gridworld::make_default_gridworld();
   rmdp::abstraction::AbstractionSettings cells;
-  cells.abstracted_types = abstracted == "identity" ? std::vector<std::string>{} : std::vector<std::string>{"cell"};
+  cells.abstracted_types =
+      abstracted == "identity" ? std::vector<std::string>{} : std::vector<std::string>{"cell"};
   const rmdp::abstraction::Abstraction abstraction(model, {}, cells);
 
   std::vector<double> sarsa_rates, s2l_rates;
   std::uint64_t s2l_abstract_episodes = 0, s2l_episodes = 0;
   for (std::size_t run = 0; run < runs; ++run) {
-    const std::uint64_t env_seed = rmdp::derive_seed(seed, 2 * run), agent_seed = rmdp::derive_seed(seed, 2 * run + 1);
+    const std::uint64_t env_seed = rmdp::derive_seed(seed, 2 * run),
+                        agent_seed = rmdp::derive_seed(seed, 2 * run + 1);
     {
       rmdp::core::TabularEnvironment env(model, env_seed);
       rmdp::Rng rng(agent_seed);
@@ -88,8 +92,9 @@ int main(int argc, char** argv) {
       const double start = rmdp::bench::now_seconds(wall);
       for (std::size_t e = 0; e < episodes; ++e) {
         const rmdp::agents::EpisodeStatistics statistics =
-            follow == "select" ? learner.run_episode(env, rng)
-                               : learner.run_episode_following(env, follow == "concrete" ? 0 : 1, rng);
+            follow == "select"
+                ? learner.run_episode(env, rng)
+                : learner.run_episode_following(env, follow == "concrete" ? 0 : 1, rng);
         t.steps += statistics.steps;
         s2l_abstract_episodes += statistics.policy != rmdp::agents::PolicyKind::concrete;
       }
@@ -99,14 +104,17 @@ int main(int argc, char** argv) {
     }
   }
   const double sarsa = median(sarsa_rates), s2l = median(s2l_rates);
-  std::printf("gridworld: %zu states, %zu actions; abstraction: %zu abstract states, %zu abstract actions\n",
-              model.num_states(), model.num_actions(), abstraction.num_abstract_states(),
-              abstraction.num_abstract_actions());
-  std::printf("%zu runs x %zu episodes, %s clock, S2L-RL follows: %s\n", runs, episodes, wall ? "wall" : "thread CPU",
-              follow.c_str());
+  std::printf(
+      "gridworld: %zu states, %zu actions; abstraction: %zu abstract states, %zu abstract "
+      "actions\n",
+      model.num_states(), model.num_actions(), abstraction.num_abstract_states(),
+      abstraction.num_abstract_actions());
+  std::printf("%zu runs x %zu episodes, %s clock, S2L-RL follows: %s\n", runs, episodes,
+              wall ? "wall" : "thread CPU", follow.c_str());
   std::printf("Sarsa(lambda): %.2f Msteps/s (median)\n", sarsa / 1e6);
-  std::printf("S2L-RL:        %.2f Msteps/s (median), %.1f%% of its episodes followed pi_ab\n", s2l / 1e6,
-              100.0 * static_cast<double>(s2l_abstract_episodes) / static_cast<double>(s2l_episodes));
+  std::printf(
+      "S2L-RL:        %.2f Msteps/s (median), %.1f%% of its episodes followed pi_ab\n", s2l / 1e6,
+      100.0 * static_cast<double>(s2l_abstract_episodes) / static_cast<double>(s2l_episodes));
   std::printf("ratio S2L-RL / Sarsa(lambda): %.2f\n", sarsa > 0 ? s2l / sarsa : 0.0);
   return 0;
 }

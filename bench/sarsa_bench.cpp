@@ -61,7 +61,9 @@ constexpr double reference_cutoff = 1e-3;
 /// processes on a shared machine is not counted) or the wall clock (std::chrono::steady_clock).
 bool use_wall_clock = false;
 
-double now_seconds() { return rmdp::bench::now_seconds(use_wall_clock); }
+double now_seconds() {
+  return rmdp::bench::now_seconds(use_wall_clock);
+}
 
 /// What one timed run of `episodes` episodes did.
 struct RunResult {
@@ -69,12 +71,18 @@ struct RunResult {
   std::uint64_t steps = 0;
   std::uint64_t last_steps = 0;  // steps of the last min(100, episodes) episodes
   std::uint64_t trace_sum = 0;   // sum over steps of the list length after the update (reference)
-  double steps_per_second() const { return seconds > 0.0 ? static_cast<double>(steps) / seconds : 0.0; }
+  double steps_per_second() const {
+    return seconds > 0.0 ? static_cast<double>(steps) / seconds : 0.0;
+  }
 };
 
 // Run r of both sides uses the same environment and agent seeds.
-std::uint64_t env_seed(std::uint64_t master, std::size_t run) { return rmdp::derive_seed(master, 2 * run); }
-std::uint64_t agent_seed(std::uint64_t master, std::size_t run) { return rmdp::derive_seed(master, 2 * run + 1); }
+std::uint64_t env_seed(std::uint64_t master, std::size_t run) {
+  return rmdp::derive_seed(master, 2 * run);
+}
+std::uint64_t agent_seed(std::uint64_t master, std::size_t run) {
+  return rmdp::derive_seed(master, 2 * run + 1);
+}
 
 template <class Learner, class Episode>
 RunResult timed_run(std::size_t episodes, Learner& learner, Episode&& episode) {
@@ -93,14 +101,13 @@ RunResult timed_run(std::size_t episodes, Learner& learner, Episode&& episode) {
 // ---------------------------------------------------------------------------------------------
 // Library side: SarsaLambda::run_episode with the default (paper) parameters, trace cut-off 1e-4.
 
-RunResult run_library(const TabularRmdp& model, std::size_t episodes, std::uint64_t master, std::size_t run,
-                      QFunction* q_out = nullptr) {
+RunResult run_library(const TabularRmdp& model, std::size_t episodes, std::uint64_t master,
+                      std::size_t run, QFunction* q_out = nullptr) {
   TabularEnvironment env(model, env_seed(master, run));
   Rng rng(agent_seed(master, run));
   SarsaLambda learner(env.num_states(), env.num_actions());
-  const RunResult result = timed_run(episodes, learner, [&](SarsaLambda& l, RunResult&) {
-    return l.run_episode(env, rng).steps;
-  });
+  const RunResult result = timed_run(
+      episodes, learner, [&](SarsaLambda& l, RunResult&) { return l.run_episode(env, rng).steps; });
   if (q_out != nullptr) *q_out = learner.q();
   return result;
 }
@@ -114,7 +121,8 @@ struct LibraryTraceCounts {
   bool matches_run_episode = false;
 };
 
-LibraryTraceCounts count_library_traces(const TabularRmdp& model, std::size_t episodes, std::uint64_t master) {
+LibraryTraceCounts count_library_traces(const TabularRmdp& model, std::size_t episodes,
+                                        std::uint64_t master) {
   TabularEnvironment env(model, env_seed(master, 0));
   Rng rng(agent_seed(master, 0));
   SarsaLambda learner(env.num_states(), env.num_actions());
@@ -178,7 +186,8 @@ class PlainEpsilonGreedy {
   PlainEpsilonGreedy(const QFunction& q, double epsilon) : q_(&q), epsilon_(epsilon) {}
 
   ActionId sample(StateId s, std::span<const ActionId> allowed, Rng& rng) const {
-    if (rmdp::uniform_real(rng) < epsilon_) return allowed[rmdp::uniform_index(rng, allowed.size())];
+    if (rmdp::uniform_real(rng) < epsilon_)
+      return allowed[rmdp::uniform_index(rng, allowed.size())];
     const double* values = q_->row(s);
     double best = values[allowed[0]];
     ActionId best_action = allowed[0];
@@ -216,8 +225,8 @@ struct Trace {
 /// others by gamma*lambda, drops those below the cut-off by swap-and-pop, and updates Q.
 class ReferenceSarsaLambda {
  public:
-  ReferenceSarsaLambda(std::size_t num_states, std::size_t num_actions, const SarsaLambdaParameters& p,
-                       double cutoff)
+  ReferenceSarsaLambda(std::size_t num_states, std::size_t num_actions,
+                       const SarsaLambdaParameters& p, double cutoff)
       : q_(num_states, num_actions),
         alpha_(p.learning_rate),
         gamma_(p.discount),
@@ -288,16 +297,19 @@ class ReferenceSarsaLambda {
 
 enum class ReferencePolicy { plain, library };
 
-RunResult run_reference(const TabularRmdp& model, std::size_t episodes, std::uint64_t master, std::size_t run,
-                        ReferencePolicy policy, QFunction* q_out = nullptr, double cutoff = reference_cutoff) {
+RunResult run_reference(const TabularRmdp& model, std::size_t episodes, std::uint64_t master,
+                        std::size_t run, ReferencePolicy policy, QFunction* q_out = nullptr,
+                        double cutoff = reference_cutoff) {
   TabularEnvironment env(model, env_seed(master, run));
   Rng rng(agent_seed(master, run));
-  ReferenceSarsaLambda learner(env.num_states(), env.num_actions(), SarsaLambdaParameters{}, cutoff);
+  ReferenceSarsaLambda learner(env.num_states(), env.num_actions(), SarsaLambdaParameters{},
+                               cutoff);
   const RunResult result =
       policy == ReferencePolicy::plain
-          ? timed_run(episodes, learner, [&](ReferenceSarsaLambda& l, RunResult& r) {
-              return l.run_episode<PlainEpsilonGreedy>(env, rng, r.trace_sum);
-            })
+          ? timed_run(episodes, learner,
+                      [&](ReferenceSarsaLambda& l, RunResult& r) {
+                        return l.run_episode<PlainEpsilonGreedy>(env, rng, r.trace_sum);
+                      })
           : timed_run(episodes, learner, [&](ReferenceSarsaLambda& l, RunResult& r) {
               return l.run_episode<EpsilonGreedyPolicy>(env, rng, r.trace_sum);
             });
@@ -314,11 +326,13 @@ struct ReferenceChecks {
   bool policies_agree = false;
 };
 
-ReferenceChecks check_reference(const TabularRmdp& model, std::size_t episodes, std::uint64_t master) {
+ReferenceChecks check_reference(const TabularRmdp& model, std::size_t episodes,
+                                std::uint64_t master) {
   const std::size_t S = model.num_states(), A = model.num_actions();
   QFunction library(S, A), same_cutoff(S, A), plain(S, A), library_policy(S, A);
   run_library(model, episodes, master, 0, &library);
-  run_reference(model, episodes, master, 0, ReferencePolicy::plain, &same_cutoff, SarsaLambdaParameters{}.trace_cutoff);
+  run_reference(model, episodes, master, 0, ReferencePolicy::plain, &same_cutoff,
+                SarsaLambdaParameters{}.trace_cutoff);
   run_reference(model, episodes, master, 0, ReferencePolicy::plain, &plain);
   run_reference(model, episodes, master, 0, ReferencePolicy::library, &library_policy);
   return {same_cutoff.matrix() == library.matrix(), plain.matrix() == library_policy.matrix()};
@@ -339,7 +353,8 @@ double sum_of(const std::vector<RunResult>& runs, std::uint64_t RunResult::*fiel
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Sarsa(lambda) steps per second: rmdp::learn::SarsaLambda vs a swap-and-pop trace list"};
+  CLI::App app{
+      "Sarsa(lambda) steps per second: rmdp::learn::SarsaLambda vs a swap-and-pop trace list"};
   std::size_t runs = 21;
   std::size_t episodes = 1000;
   std::size_t warmup = 1;
@@ -348,9 +363,11 @@ int main(int argc, char** argv) {
   std::string reference_policy = "plain";
   app.add_option("--runs", runs, "timed runs per side, interleaved; the median is reported")
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
-  app.add_option("--episodes", episodes, "episodes per run")->check(CLI::Range(std::size_t{1}, std::size_t{10000000}));
+  app.add_option("--episodes", episodes, "episodes per run")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}));
   app.add_option("--warmup", warmup, "untimed warm-up runs per side");
-  app.add_option("--seed", seed, "master seed (run r: environment derive_seed(seed, 2r), agent 2r+1)");
+  app.add_option("--seed", seed,
+                 "master seed (run r: environment derive_seed(seed, 2r), agent 2r+1)");
   app.add_option("--clock", clock, "timer: cpu (thread CPU time) or wall (steady_clock)")
       ->check(CLI::IsMember({"cpu", "wall"}));
   app.add_option("--reference-policy", reference_policy,
@@ -359,18 +376,20 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"plain", "library"}));
   CLI11_PARSE(app, argc, argv);
   use_wall_clock = clock == "wall";
-  const ReferencePolicy policy = reference_policy == "plain" ? ReferencePolicy::plain : ReferencePolicy::library;
+  const ReferencePolicy policy =
+      reference_policy == "plain" ? ReferencePolicy::plain : ReferencePolicy::library;
 
   try {
     const TabularRmdp model = rmdp::gridworld::make_default_gridworld();
     const SarsaLambdaParameters p;
     std::printf("Sarsa(lambda) on the default gridworld: %zu states, %zu actions, horizon %zu\n",
                 model.num_states(), model.num_actions(), model.horizon());
-    std::printf("epsilon %.2f, mu %.2f, gamma %.2f, lambda %.2f; %zu episodes x %zu runs, seed %llu, "
-                "%s clock, reference policy %s\n",
-                p.epsilon, p.learning_rate, p.discount, p.trace_decay, episodes, runs,
-                static_cast<unsigned long long>(seed), use_wall_clock ? "wall" : "thread CPU",
-                reference_policy.c_str());
+    std::printf(
+        "epsilon %.2f, mu %.2f, gamma %.2f, lambda %.2f; %zu episodes x %zu runs, seed %llu, "
+        "%s clock, reference policy %s\n",
+        p.epsilon, p.learning_rate, p.discount, p.trace_decay, episodes, runs,
+        static_cast<unsigned long long>(seed), use_wall_clock ? "wall" : "thread CPU",
+        reference_policy.c_str());
 
     // Untimed: the library's trace counts and the two consistency checks; then warm-up runs.
     const LibraryTraceCounts counts = count_library_traces(model, episodes, seed);
@@ -387,29 +406,38 @@ int main(int argc, char** argv) {
       reference.push_back(run_reference(model, episodes, seed, r, policy));
       library_rate.push_back(library.back().steps_per_second());
       reference_rate.push_back(reference.back().steps_per_second());
-      std::printf("run %2zu: library %7.3f Msteps/s (%6llu steps) | reference %7.3f Msteps/s (%6llu steps)\n",
-                  r + 1, library_rate.back() * 1e-6, static_cast<unsigned long long>(library.back().steps),
-                  reference_rate.back() * 1e-6, static_cast<unsigned long long>(reference.back().steps));
+      std::printf(
+          "run %2zu: library %7.3f Msteps/s (%6llu steps) | reference %7.3f Msteps/s (%6llu "
+          "steps)\n",
+          r + 1, library_rate.back() * 1e-6, static_cast<unsigned long long>(library.back().steps),
+          reference_rate.back() * 1e-6, static_cast<unsigned long long>(reference.back().steps));
     }
 
     if (!counts.matches_run_episode)
       std::printf("WARNING: the counting replica of run_episode does not reproduce its Q\n");
     if (!checks.matches_library)
-      std::printf("WARNING: the reference with cut-off %.0e does not reproduce the library's Q\n", p.trace_cutoff);
-    if (!checks.policies_agree) std::printf("WARNING: the plain and library reference policies do not agree\n");
+      std::printf("WARNING: the reference with cut-off %.0e does not reproduce the library's Q\n",
+                  p.trace_cutoff);
+    if (!checks.policies_agree)
+      std::printf("WARNING: the plain and library reference policies do not agree\n");
     const double tail = static_cast<double>(runs * std::min<std::size_t>(100, episodes));
     const double all = static_cast<double>(runs * episodes);
     const double lib_median = median(library_rate), ref_median = median(reference_rate);
-    std::printf("library   (SarsaLambda::run_episode, ReplacingTraces, cut-off %.0e): median %.3f Msteps/s; "
-                "%.1f steps/episode (last 100: %.1f); per step %.1f trace slots walked, %.1f live traces\n",
-                p.trace_cutoff, lib_median * 1e-6, sum_of(library, &RunResult::steps) / all,
-                sum_of(library, &RunResult::last_steps) / tail, counts.slots_per_step, counts.live_per_step);
-    std::printf("reference (swap-and-pop (s, a, e) list, cut-off %.0e):             median %.3f Msteps/s; "
-                "%.1f steps/episode (last 100: %.1f); per step %.1f traces\n",
-                reference_cutoff, ref_median * 1e-6, sum_of(reference, &RunResult::steps) / all,
-                sum_of(reference, &RunResult::last_steps) / tail,
-                sum_of(reference, &RunResult::trace_sum) / sum_of(reference, &RunResult::steps));
-    std::printf("ratio library/reference: %.2f\n", ref_median > 0.0 ? lib_median / ref_median : 0.0);
+    std::printf(
+        "library   (SarsaLambda::run_episode, ReplacingTraces, cut-off %.0e): median %.3f "
+        "Msteps/s; "
+        "%.1f steps/episode (last 100: %.1f); per step %.1f trace slots walked, %.1f live traces\n",
+        p.trace_cutoff, lib_median * 1e-6, sum_of(library, &RunResult::steps) / all,
+        sum_of(library, &RunResult::last_steps) / tail, counts.slots_per_step,
+        counts.live_per_step);
+    std::printf(
+        "reference (swap-and-pop (s, a, e) list, cut-off %.0e):             median %.3f Msteps/s; "
+        "%.1f steps/episode (last 100: %.1f); per step %.1f traces\n",
+        reference_cutoff, ref_median * 1e-6, sum_of(reference, &RunResult::steps) / all,
+        sum_of(reference, &RunResult::last_steps) / tail,
+        sum_of(reference, &RunResult::trace_sum) / sum_of(reference, &RunResult::steps));
+    std::printf("ratio library/reference: %.2f\n",
+                ref_median > 0.0 ? lib_median / ref_median : 0.0);
     return counts.matches_run_episode && checks.matches_library && checks.policies_agree ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rmdp_sarsa_bench: %s\n", e.what());

@@ -2,7 +2,8 @@
 // shipped robot-navigation domain (domains/navigation.rmdp, docs/navigation.md), in one command:
 //
 //   rmdp_navigation_reproduction [--runs 30] [--episodes 1000] [--max-steps 500] [--jobs N]
-//                                [--seed 1] [--eval-every 5] [--window 10] [--out results/navigation]
+//                                [--seed 1] [--eval-every 5] [--window 10] [--out
+//                                results/navigation]
 //                                [--goals 4,12,81,95,181] [--no-plots] [--require CLAIM ...]
 //
 // For every goal (task) and every run: Sarsa(lambda) (the paper's "Concrete"), active abstraction
@@ -89,9 +90,11 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 // which abstract actions are explored per abstract state belongs here: on main (after this branch
 // forked) that is `settings.explore_by = {"inRoom", "inCorridor"};`, the paper's 8 abstract actions
 // per abstract state (Section 5.1).
-rmdp::abstraction::AbstractionSettings reproduction_abstraction(const std::vector<std::string>& explore_by) {
+rmdp::abstraction::AbstractionSettings reproduction_abstraction(
+    const std::vector<std::string>& explore_by) {
   rmdp::abstraction::AbstractionSettings settings;
-  settings.explore_by = explore_by;  // --explore-by (default: none, each sigma explores what its members allow)
+  settings.explore_by =
+      explore_by;  // --explore-by (default: none, each sigma explores what its members allow)
   return settings;
 }
 
@@ -128,9 +131,10 @@ struct Options {
 // Agents and their results.
 
 enum Agent : std::size_t { sarsa, active, passive, s2l, reuse, num_agents };
-constexpr std::array<const char*, num_agents> agent_id{"sarsa", "abs_active", "abs_passive", "s2l", "s2l_reuse"};
-constexpr std::array<const char*, num_agents> agent_title{"Sarsa(λ) (Concrete)", "Abs-active", "Abs-passive",
-                                                          "S2L-RL", "S2L-RL with reuse"};
+constexpr std::array<const char*, num_agents> agent_id{"sarsa", "abs_active", "abs_passive", "s2l",
+                                                       "s2l_reuse"};
+constexpr std::array<const char*, num_agents> agent_title{
+    "Sarsa(λ) (Concrete)", "Abs-active", "Abs-passive", "S2L-RL", "S2L-RL with reuse"};
 
 // One task: the compiled goal and its abstraction (which refers to the model, so neither moves).
 struct Task {
@@ -138,8 +142,10 @@ struct Task {
   rmdp::domain::CompiledTask compiled;
   rmdp::abstraction::Abstraction abstraction;
   Task(std::string g, rmdp::domain::CompiledTask c, const std::vector<std::string>& explore_by)
-      : goal(std::move(g)), compiled(std::move(c)),
-        abstraction(rmdp::abstraction::abstract_task(compiled, reproduction_abstraction(explore_by))) {}
+      : goal(std::move(g)),
+        compiled(std::move(c)),
+        abstraction(
+            rmdp::abstraction::abstract_task(compiled, reproduction_abstraction(explore_by))) {}
 };
 
 // How one target task's past policies matched it, averaged over runs.
@@ -227,12 +233,14 @@ std::vector<Estimate> curve(const std::vector<std::vector<double>>& series, std:
 }
 
 // The per-run mean of series[i][from, to) (clipped), as an estimate over runs.
-Estimate mean_over(const std::vector<std::vector<double>>& series, std::size_t from, std::size_t to) {
+Estimate mean_over(const std::vector<std::vector<double>>& series, std::size_t from,
+                   std::size_t to) {
   std::vector<double> means;
   for (const std::vector<double>& s : series) {
     const std::size_t hi = std::min(to, s.size());
     if (from >= hi) continue;
-    means.push_back(std::accumulate(s.begin() + static_cast<std::ptrdiff_t>(from), s.begin() + static_cast<std::ptrdiff_t>(hi), 0.0) /
+    means.push_back(std::accumulate(s.begin() + static_cast<std::ptrdiff_t>(from),
+                                    s.begin() + static_cast<std::ptrdiff_t>(hi), 0.0) /
                     static_cast<double>(hi - from));
   }
   return estimate(means);
@@ -285,8 +293,8 @@ std::vector<std::vector<double>> cumulative(std::vector<std::vector<double>> ser
 
 // The first point (1-based episode) from which the mean curve stays at or above `fraction` of its
 // final value: how fast a learner settles, independent of where it settles.
-std::optional<std::size_t> settling_episode(const std::vector<std::size_t>& episodes, const std::vector<Estimate>& c,
-                                            double fraction) {
+std::optional<std::size_t> settling_episode(const std::vector<std::size_t>& episodes,
+                                            const std::vector<Estimate>& c, double fraction) {
   if (c.empty()) return std::nullopt;
   const double target = fraction * c.back().mean;
   std::optional<std::size_t> first;
@@ -319,7 +327,9 @@ std::string fixed(double v, int digits) {
   return buffer;
 }
 
-std::string pm(const Estimate& e, int digits) { return fixed(e.mean, digits) + " ± " + fixed(e.ci95, digits); }
+std::string pm(const Estimate& e, int digits) {
+  return fixed(e.mean, digits) + " ± " + fixed(e.ci95, digits);
+}
 
 nlohmann::json estimate_json(const Estimate& e) {
   auto finite = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
@@ -335,8 +345,8 @@ struct CurveRows {
   void add(const std::string& agent, const std::string& quantity, std::size_t window,
            const std::vector<std::size_t>& episodes, const std::vector<Estimate>& c) {
     for (std::size_t k = 0; k < c.size(); ++k)
-      text << agent << ',' << quantity << ',' << window << ',' << episodes[k] << ',' << c[k].n << ',' << num(c[k].mean)
-           << ',' << num(c[k].ci95) << '\n';
+      text << agent << ',' << quantity << ',' << window << ',' << episodes[k] << ',' << c[k].n
+           << ',' << num(c[k].mean) << ',' << num(c[k].ci95) << '\n';
   }
 };
 
@@ -377,7 +387,9 @@ std::uint64_t reuse_seed(const Options& o, std::size_t t, std::size_t r) {
   return rmdp::derive_seed(rmdp::derive_seed(o.seed, 1000 + t), r);
 }
 
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
 
 // Progress on stderr (stdout carries the report).
 __attribute__((format(printf, 1, 2))) void note(const char* format, ...) {
@@ -396,17 +408,19 @@ bool same_concrete_learner(const ExperimentResult& a, const ExperimentResult& b)
     const auto& y = b.runs[r].episodes;
     if (x.size() != y.size()) return false;
     for (std::size_t k = 0; k < x.size(); ++k)
-      if (x[k].steps != y[k].steps || x[k].discounted_return != y[k].discounted_return) return false;
+      if (x[k].steps != y[k].steps || x[k].discounted_return != y[k].discounted_return)
+        return false;
     if (a.runs[r].concrete_q.num_entries() != b.runs[r].concrete_q.num_entries() ||
-        !std::equal(a.runs[r].concrete_q.data(), a.runs[r].concrete_q.data() + a.runs[r].concrete_q.num_entries(),
+        !std::equal(a.runs[r].concrete_q.data(),
+                    a.runs[r].concrete_q.data() + a.runs[r].concrete_q.num_entries(),
                     b.runs[r].concrete_q.data()))
       return false;
   }
   return true;
 }
 
-
-Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& tasks, const fs::path& out_dir) {
+Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& tasks,
+                const fs::path& out_dir) {
   Results res;
   const std::size_t n = tasks.size();
   for (auto& v : res.by_task) v.resize(n);
@@ -416,8 +430,8 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
     const Clock::time_point start = Clock::now();
     for (std::size_t t = 0; t < n; ++t) {
       ExperimentSettings s = base_settings(o, *tasks[t], t);
-      s.algorithm = a == sarsa ? rmdp::experiment::Algorithm::sarsa
-                    : a == active ? rmdp::experiment::Algorithm::active
+      s.algorithm = a == sarsa     ? rmdp::experiment::Algorithm::sarsa
+                    : a == active  ? rmdp::experiment::Algorithm::active
                     : a == passive ? rmdp::experiment::Algorithm::passive
                                    : rmdp::experiment::Algorithm::s2l;
       // Figure 1 needs V^pi of Abs-active and Abs-passive; the Concrete curve is the concrete
@@ -429,18 +443,22 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
       if (a == passive) res.optimal_value.push_back(res.by_task[a][t].optimal_value.value_or(nan));
     }
     res.seconds[a] = seconds_since(start);
-    note("%-12s %zu tasks x %zu runs x %zu episodes: %.2f s", agent_id[a], n, o.runs, o.episodes, res.seconds[a]);
+    note("%-12s %zu tasks x %zu runs x %zu episodes: %.2f s", agent_id[a], n, o.runs, o.episodes,
+         res.seconds[a]);
   }
   res.sarsa_equals_passive_concrete = true;
   for (std::size_t t = 0; t < n; ++t)
-    res.sarsa_equals_passive_concrete &= same_concrete_learner(res.by_task[sarsa][t], res.by_task[passive][t]);
+    res.sarsa_equals_passive_concrete &=
+        same_concrete_learner(res.by_task[sarsa][t], res.by_task[passive][t]);
   // Figure 1's Concrete curve is the evaluated concrete level of the Abs-passive runs; it stands
   // for Sarsa(lambda) only while S2lRl following pi_c reproduces SarsaLambda::run_episode bit for
   // bit (s2l_rl.hpp promises it). If that ever breaks, say so instead of plotting the wrong curve.
   if (!res.sarsa_equals_passive_concrete)
     throw std::runtime_error(
-        "the Sarsa(lambda) runs and the concrete level of the Abs-passive runs differ although they have the same "
-        "seeds (S2lRl following pi_c no longer reproduces SarsaLambda::run_episode): Figure 1's Concrete curve "
+        "the Sarsa(lambda) runs and the concrete level of the Abs-passive runs differ although "
+        "they have the same "
+        "seeds (S2lRl following pi_c no longer reproduces SarsaLambda::run_episode): Figure 1's "
+        "Concrete curve "
         "would not be Sarsa(lambda)'s; evaluate the Sarsa(lambda) runs instead");
 
   // S2L-RL with reuse, leave-one-out: for task t, run r, the past policies are the final Q_ab of
@@ -478,21 +496,22 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
           if (u == t) continue;
           // Run 0 is read back from its file, the others are bound from the records in memory.
           if (r == 0)
-            bound.push_back(rmdp::transfer::PastPolicy::load(res.policy_files[u], target.abstraction,
-                                                             target.compiled.domain_name));
+            bound.push_back(rmdp::transfer::PastPolicy::load(
+                res.policy_files[u], target.abstraction, target.compiled.domain_name));
           else
-            bound.push_back(rmdp::transfer::PastPolicy::bind(records[u][r], target.abstraction,
-                                                             target.compiled.domain_name,
-                                                             "goal" + tasks[u]->goal + ".run" + std::to_string(r)));
+            bound.push_back(rmdp::transfer::PastPolicy::bind(
+                records[u][r], target.abstraction, target.compiled.domain_name,
+                "goal" + tasks[u]->goal + ".run" + std::to_string(r)));
           bind_stats[i].push_back(bound.back().statistics());
         }
         // The exact value of each transferred policy followed greedily on its target.
         for (const rmdp::transfer::PastPolicy& p : bound)
           past_values[i].push_back(rmdp::agents::policy_value(
-              target.compiled.model, rmdp::agents::past_policy_distribution(target.abstraction, p)));
+              target.compiled.model,
+              rmdp::agents::past_policy_distribution(target.abstraction, p)));
         own_values[i] = rmdp::agents::policy_value(
-            target.compiled.model,
-            rmdp::agents::grounded_abstract_distribution(target.abstraction, res.by_task[s2l][t].runs[r].abstract_q));
+            target.compiled.model, rmdp::agents::grounded_abstract_distribution(
+                                       target.abstraction, res.by_task[s2l][t].runs[r].abstract_q));
         ExperimentSettings s = base_settings(o, target, t);
         s.algorithm = rmdp::experiment::Algorithm::s2l;
         s.parameters.initial_temperature = tau0_with_reuse;
@@ -516,7 +535,8 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
   }
   if (failure) std::rethrow_exception(failure);
   for (std::size_t t = 0; t < n; ++t)
-    for (std::size_t r = 0; r < o.runs; ++r) res.by_task[reuse][t].runs.push_back(std::move(reuse_runs[t * o.runs + r]));
+    for (std::size_t r = 0; r < o.runs; ++r)
+      res.by_task[reuse][t].runs.push_back(std::move(reuse_runs[t * o.runs + r]));
   for (std::size_t t = 0; t < n; ++t) {
     std::size_t k = 0;
     for (std::size_t u = 0; u < n; ++u) {
@@ -542,12 +562,13 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
   }
   for (std::size_t t = 0; t < n; ++t) {
     TargetSummary ts;
-    for (std::size_t r = 0; r < o.runs; ++r) ts.own_abstract_value += own_values[t * o.runs + r] / static_cast<double>(o.runs);
+    for (std::size_t r = 0; r < o.runs; ++r)
+      ts.own_abstract_value += own_values[t * o.runs + r] / static_cast<double>(o.runs);
     res.targets.push_back(ts);
   }
   res.seconds[reuse] = seconds_since(start);
-  note("%-12s %zu tasks x %zu runs x %zu episodes: %.2f s (policy records and binding included)", agent_id[reuse], n,
-      o.runs, o.episodes, res.seconds[reuse]);
+  note("%-12s %zu tasks x %zu runs x %zu episodes: %.2f s (policy records and binding included)",
+       agent_id[reuse], n, o.runs, o.episodes, res.seconds[reuse]);
   return res;
 }
 
@@ -568,9 +589,12 @@ struct Analysis {
   std::string report;
 };
 
-bool above(const Estimate& a, const Estimate& b) { return a.mean - a.ci95 > b.mean + b.ci95; }
+bool above(const Estimate& a, const Estimate& b) {
+  return a.mean - a.ci95 > b.mean + b.ci95;
+}
 
-Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tasks, const Results& res) {
+Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tasks,
+                 const Results& res) {
   Analysis an;
   std::ostringstream rep;
   const std::size_t K = o.episodes;
@@ -586,8 +610,10 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
   };
   std::vector<ValueCurve> values;
   values.push_back({"concrete", evaluated(passive_runs, &EpisodeStatistics::concrete_value), {}});
-  values.push_back({"abs_active", evaluated(res.runs(active), &EpisodeStatistics::abstract_value), {}});
-  values.push_back({"abs_passive", evaluated(passive_runs, &EpisodeStatistics::abstract_value), {}});
+  values.push_back(
+      {"abs_active", evaluated(res.runs(active), &EpisodeStatistics::abstract_value), {}});
+  values.push_back(
+      {"abs_passive", evaluated(passive_runs, &EpisodeStatistics::abstract_value), {}});
   double v_star = 0.0;
   for (double v : res.optimal_value) v_star += v / static_cast<double>(res.optimal_value.size());
   for (ValueCurve& v : values) {
@@ -617,15 +643,21 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
   };
   std::vector<ReturnCurve> returns;
   for (Agent a : {sarsa, s2l, reuse})
-    returns.push_back({a, per_episode(res.runs(a), [](const EpisodeStatistics& e) { return e.discounted_return; })});
+    returns.push_back({a, per_episode(res.runs(a), [](const EpisodeStatistics& e) {
+                         return e.discounted_return;
+                       })});
   for (const ReturnCurve& r : returns) {
     an.figure3.add(agent_id[r.agent], "discounted_return", 1, episodes, curve(r.per_run, 1));
-    if (o.window > 1) an.figure3.add(agent_id[r.agent], "discounted_return", o.window, episodes, curve(r.per_run, o.window));
-    an.figure3.add(agent_id[r.agent], "cumulative_discounted_return", 1, episodes, curve(cumulative(r.per_run), 1));
+    if (o.window > 1)
+      an.figure3.add(agent_id[r.agent], "discounted_return", o.window, episodes,
+                     curve(r.per_run, o.window));
+    an.figure3.add(agent_id[r.agent], "cumulative_discounted_return", 1, episodes,
+                   curve(cumulative(r.per_run), 1));
   }
 
   // ---- Figure 4: policy usage of S2L-RL (with and without reuse).
-  constexpr std::array<PolicyKind, 3> kinds{PolicyKind::concrete, PolicyKind::abstract, PolicyKind::past};
+  constexpr std::array<PolicyKind, 3> kinds{PolicyKind::concrete, PolicyKind::abstract,
+                                            PolicyKind::past};
   struct Usage {
     Agent agent;
     std::array<std::vector<std::vector<double>>, 3> per_run;
@@ -634,11 +666,15 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
   for (Agent a : {reuse, s2l}) {
     Usage u{a, {}};
     for (std::size_t k = 0; k < kinds.size(); ++k)
-      u.per_run[k] = per_episode(res.runs(a), [&](const EpisodeStatistics& e) { return e.policy == kinds[k] ? 1.0 : 0.0; });
+      u.per_run[k] = per_episode(res.runs(a), [&](const EpisodeStatistics& e) {
+        return e.policy == kinds[k] ? 1.0 : 0.0;
+      });
     for (std::size_t k = 0; k < kinds.size(); ++k) {
-      an.figure4.add(agent_id[a], rmdp::agents::to_string(kinds[k]), 1, episodes, curve(u.per_run[k], 1));
+      an.figure4.add(agent_id[a], rmdp::agents::to_string(kinds[k]), 1, episodes,
+                     curve(u.per_run[k], 1));
       if (o.window > 1)
-        an.figure4.add(agent_id[a], rmdp::agents::to_string(kinds[k]), o.window, episodes, curve(u.per_run[k], o.window));
+        an.figure4.add(agent_id[a], rmdp::agents::to_string(kinds[k]), o.window, episodes,
+                       curve(u.per_run[k], o.window));
     }
     usage.push_back(std::move(u));
   }
@@ -663,21 +699,24 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
                     {"tau0_with_reuse", tau0_with_reuse}};
   const rmdp::abstraction::AbstractionSettings abs = reproduction_abstraction(o.explore_by);
   js["abstraction"] = {
-      {"abstracted_types", abs.abstracted_types ? nlohmann::json(*abs.abstracted_types) : nlohmann::json("all")},
+      {"abstracted_types",
+       abs.abstracted_types ? nlohmann::json(*abs.abstracted_types) : nlohmann::json("all")},
       {"left_out_predicates", abs.left_out_predicates},
       {"semantics", rmdp::abstraction::to_string(abs.semantics)},
       {"explore_by", abs.explore_by}};
 
   rep << "Reproduction of Figures 1, 3, 4 on domains/navigation.rmdp\n";
   rep << "command: " << o.command_line << "\n";
-  rep << "settings: " << tasks.size() << " tasks x " << o.runs << " runs = " << tasks.size() * o.runs
-      << " runs per agent, " << K << " episodes of at most " << o.max_steps << " steps, seed " << o.seed
-      << ", V^pi after episode 1 and every " << o.eval_every << " episodes, smoothing window " << o.window << "\n";
+  rep << "settings: " << tasks.size() << " tasks x " << o.runs
+      << " runs = " << tasks.size() * o.runs << " runs per agent, " << K << " episodes of at most "
+      << o.max_steps << " steps, seed " << o.seed << ", V^pi after episode 1 and every "
+      << o.eval_every << " episodes, smoothing window " << o.window << "\n";
   rep << "parameters: epsilon 0.2, mu 0.05, gamma " << tasks.front()->compiled.model.discount()
-      << ", lambda 0.9, delta_tau 0.05, tau0 " << tau0_without_reuse << " (no reuse) / " << tau0_with_reuse
-      << " (reuse); trace cut-off 1e-4, Q_0 = 0\n";
+      << ", lambda 0.9, delta_tau 0.05, tau0 " << tau0_without_reuse << " (no reuse) / "
+      << tau0_with_reuse << " (reuse); trace cut-off 1e-4, Q_0 = 0\n";
   rep << "abstraction: abstracted types "
-      << (abs.abstracted_types ? std::to_string(abs.abstracted_types->size()) + " listed" : std::string("all"))
+      << (abs.abstracted_types ? std::to_string(abs.abstracted_types->size()) + " listed"
+                               : std::string("all"))
       << ", left-out predicates " << abs.left_out_predicates.size() << ", semantics "
       << rmdp::abstraction::to_string(abs.semantics) << "\n\n";
 
@@ -687,8 +726,9 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
   for (std::size_t t = 0; t < tasks.size(); ++t) {
     const rmdp::abstraction::Abstraction& a = tasks[t]->abstraction;
     char line[160];
-    std::snprintf(line, sizeof line, "  %4s  %3zu  %6zu  %6zu  %17.2f  %8.5f\n", tasks[t]->goal.c_str(), a.num_states(),
-                  a.num_abstract_states(), a.num_abstract_actions(), a.mean_abstract_actions(), res.optimal_value[t]);
+    std::snprintf(line, sizeof line, "  %4s  %3zu  %6zu  %6zu  %17.2f  %8.5f\n",
+                  tasks[t]->goal.c_str(), a.num_states(), a.num_abstract_states(),
+                  a.num_abstract_actions(), a.mean_abstract_actions(), res.optimal_value[t]);
     rep << line;
     js["tasks"].push_back({{"goal", tasks[t]->goal},
                            {"states", a.num_states()},
@@ -701,7 +741,8 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
   js["optimal_value_average"] = v_star;
 
   rep << "Figure 1: V^pi of the greedy policy (mean ± 95% CI over runs)\n";
-  rep << "  agent          after ep. 1        mean ep. 1-" << early << "     mean all          final        final/V*  settles(90%)\n";
+  rep << "  agent          after ep. 1        mean ep. 1-" << early
+      << "     mean all          final        final/V*  settles(90%)\n";
   js["figure1"] = nlohmann::json::object();
   std::array<Estimate, 3> v_early, v_all, v_final;
   std::array<std::optional<std::size_t>, 3> settles;
@@ -712,27 +753,33 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
     v_final[i] = final_value(v);
     settles[i] = settling_episode(v.data.episodes, v.c, 0.9);
     char line[240];
-    std::snprintf(line, sizeof line, "  %-12s %-17s %-17s %-17s %-17s %6.3f  %s\n", v.agent.c_str(), pm(v.c.front(), 4).c_str(),
-                  pm(v_early[i], 4).c_str(), pm(v_all[i], 4).c_str(), pm(v_final[i], 4).c_str(), v_final[i].mean / v_star,
+    std::snprintf(line, sizeof line, "  %-12s %-17s %-17s %-17s %-17s %6.3f  %s\n", v.agent.c_str(),
+                  pm(v.c.front(), 4).c_str(), pm(v_early[i], 4).c_str(), pm(v_all[i], 4).c_str(),
+                  pm(v_final[i], 4).c_str(), v_final[i].mean / v_star,
                   settles[i] ? std::to_string(*settles[i]).c_str() : "never");
     rep << line;
-    js["figure1"][v.agent] = {{"first", estimate_json(v.c.front())},
-                              {"mean_first_episodes", estimate_json(v_early[i])},
-                              {"mean_all_episodes", estimate_json(v_all[i])},
-                              {"final", estimate_json(v_final[i])},
-                              {"final_over_optimal", v_final[i].mean / v_star},
-                              {"settling_episode_90", settles[i] ? nlohmann::json(*settles[i]) : nlohmann::json()}};
+    js["figure1"][v.agent] = {
+        {"first", estimate_json(v.c.front())},
+        {"mean_first_episodes", estimate_json(v_early[i])},
+        {"mean_all_episodes", estimate_json(v_all[i])},
+        {"final", estimate_json(v_final[i])},
+        {"final_over_optimal", v_final[i].mean / v_star},
+        {"settling_episode_90", settles[i] ? nlohmann::json(*settles[i]) : nlohmann::json()}};
   }
-  rep << "  (settles: first evaluated episode from which the mean curve stays >= 90% of its final value)\n";
-  rep << "  Concrete = the concrete level of the Abs-passive runs; identical to the Sarsa(lambda) runs: "
-      << (res.sarsa_equals_passive_concrete ? "yes (every episode's steps and return, and the final Q, bit for bit)" : "NO")
+  rep << "  (settles: first evaluated episode from which the mean curve stays >= 90% of its final "
+         "value)\n";
+  rep << "  Concrete = the concrete level of the Abs-passive runs; identical to the Sarsa(lambda) "
+         "runs: "
+      << (res.sarsa_equals_passive_concrete
+              ? "yes (every episode's steps and return, and the final Q, bit for bit)"
+              : "NO")
       << "\n\n";
   js["sarsa_equals_passive_concrete"] = res.sarsa_equals_passive_concrete;
 
   rep << "Figure 3: discounted return per episode (mean ± 95% CI over runs of the per-run means)\n";
   const std::size_t very_early = std::min(very_early_episodes, K);
-  rep << "  agent              ep. 1-" << very_early << "           ep. 1-" << early << "          ep. 1-" << K
-      << "         last 100         cumulative at " << K << "\n";
+  rep << "  agent              ep. 1-" << very_early << "           ep. 1-" << early
+      << "          ep. 1-" << K << "         last 100         cumulative at " << K << "\n";
   js["figure3"] = nlohmann::json::object();
   std::array<Estimate, 3> g_very_early, g_early, g_all, g_cum;
   for (std::size_t i = 0; i < returns.size(); ++i) {
@@ -745,19 +792,21 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
     g_cum[i] = mean_over(cum, K - 1, K);
     char line[240];
     std::snprintf(line, sizeof line, "  %-18s %-17s %-17s %-17s %-17s %s\n", agent_id[r.agent],
-                  pm(g_very_early[i], 4).c_str(), pm(g_early[i], 4).c_str(), pm(g_all[i], 4).c_str(),
-                  pm(last, 4).c_str(), pm(g_cum[i], 2).c_str());
+                  pm(g_very_early[i], 4).c_str(), pm(g_early[i], 4).c_str(),
+                  pm(g_all[i], 4).c_str(), pm(last, 4).c_str(), pm(g_cum[i], 2).c_str());
     rep << line;
-    js["figure3"][agent_id[r.agent]] = {{"mean_very_first_episodes", estimate_json(g_very_early[i])},
-                                        {"mean_first_episodes", estimate_json(g_early[i])},
-                                        {"mean_all_episodes", estimate_json(g_all[i])},
-                                        {"mean_last_100", estimate_json(last)},
-                                        {"cumulative_final", estimate_json(g_cum[i])}};
+    js["figure3"][agent_id[r.agent]] = {
+        {"mean_very_first_episodes", estimate_json(g_very_early[i])},
+        {"mean_first_episodes", estimate_json(g_early[i])},
+        {"mean_all_episodes", estimate_json(g_all[i])},
+        {"mean_last_100", estimate_json(last)},
+        {"cumulative_final", estimate_json(g_cum[i])}};
   }
   rep << "\n";
 
   rep << "Figure 4: policy usage (share of all episodes of all runs)\n";
-  rep << "  agent        policy     all episodes   ep. 1-" << usage_split << "   ep. " << usage_split + 1 << "-" << K << "\n";
+  rep << "  agent        policy     all episodes   ep. 1-" << usage_split << "   ep. "
+      << usage_split + 1 << "-" << K << "\n";
   js["figure4"] = nlohmann::json::object();
   std::array<std::array<double, 3>, 2> share_all{}, share_early{}, share_late{};
   for (std::size_t i = 0; i < usage.size(); ++i) {
@@ -767,85 +816,104 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
       share_early[i][k] = mean_over(u.per_run[k], 0, std::min(usage_split, K)).mean;
       share_late[i][k] = K > usage_split ? mean_over(u.per_run[k], usage_split, K).mean : nan;
       char line[200];
-      std::snprintf(line, sizeof line, "  %-12s %-9s  %11.1f%%  %10.1f%%  %10s%%\n", agent_id[u.agent],
-                    rmdp::agents::to_string(kinds[k]), 100.0 * share_all[i][k], 100.0 * share_early[i][k],
-                    fixed(100.0 * share_late[i][k], 1).c_str());
+      std::snprintf(line, sizeof line, "  %-12s %-9s  %11.1f%%  %10.1f%%  %10s%%\n",
+                    agent_id[u.agent], rmdp::agents::to_string(kinds[k]), 100.0 * share_all[i][k],
+                    100.0 * share_early[i][k], fixed(100.0 * share_late[i][k], 1).c_str());
       rep << line;
       js["figure4"][agent_id[u.agent]][rmdp::agents::to_string(kinds[k])] = {
           {"all", share_all[i][k]},
           {"first_episodes", share_early[i][k]},
-          {"later_episodes", std::isnan(share_late[i][k]) ? nlohmann::json() : nlohmann::json(share_late[i][k])}};
+          {"later_episodes",
+           std::isnan(share_late[i][k]) ? nlohmann::json() : nlohmann::json(share_late[i][k])}};
     }
   }
   rep << "  (paper, S2L-RL with reuse over 1000 episodes: concrete 86%, abstract 4%, past 10%)\n\n";
 
-  rep << "Leave-one-out transfer: how the past policies matched each target task, and V^pi of each followed\n"
-         "greedily on the target (mean over runs); own = the target's own S2L-RL abstract policy at the end\n";
-  rep << "  target  source  target sigmas  file entries matched  sigmas with advice  V^pi(past)  V^pi(own)      V*\n";
+  rep << "Leave-one-out transfer: how the past policies matched each target task, and V^pi of each "
+         "followed\n"
+         "greedily on the target (mean over runs); own = the target's own S2L-RL abstract policy "
+         "at the end\n";
+  rep << "  target  source  target sigmas  file entries matched  sigmas with advice  V^pi(past)  "
+         "V^pi(own)      V*\n";
   js["transfer"] = nlohmann::json::array();
   for (const BindSummary& b : res.binds) {
     char line[200];
     std::snprintf(line, sizeof line, "  %6s  %6s  %13zu  %20.1f  %18.1f  %10.4f  %9.4f  %6.4f\n",
-                  tasks[b.target]->goal.c_str(), tasks[b.source]->goal.c_str(), b.target_states, b.matched_states,
-                  b.known_states, b.value, res.targets[b.target].own_abstract_value, res.optimal_value[b.target]);
+                  tasks[b.target]->goal.c_str(), tasks[b.source]->goal.c_str(), b.target_states,
+                  b.matched_states, b.known_states, b.value,
+                  res.targets[b.target].own_abstract_value, res.optimal_value[b.target]);
     rep << line;
-    js["transfer"].push_back({{"target", tasks[b.target]->goal},
-                              {"source", tasks[b.source]->goal},
-                              {"target_abstract_states", b.target_states},
-                              {"matched_states", b.matched_states},
-                              {"known_states", b.known_states},
-                              {"dropped_actions", b.dropped_actions},
-                              {"past_policy_value", b.value},
-                              {"own_abstract_policy_value", res.targets[b.target].own_abstract_value},
-                              {"optimal_value", res.optimal_value[b.target]}});
+    js["transfer"].push_back(
+        {{"target", tasks[b.target]->goal},
+         {"source", tasks[b.source]->goal},
+         {"target_abstract_states", b.target_states},
+         {"matched_states", b.matched_states},
+         {"known_states", b.known_states},
+         {"dropped_actions", b.dropped_actions},
+         {"past_policy_value", b.value},
+         {"own_abstract_policy_value", res.targets[b.target].own_abstract_value},
+         {"optimal_value", res.optimal_value[b.target]}});
   }
   rep << "\n";
 
   // ---- The paper's claims, each decided on our numbers (CI = 95% confidence half-width).
-  enum { C = 0, A = 1, P = 2 };        // values[]: concrete, abs_active, abs_passive
-  enum { SA = 0, S2 = 1, RE = 2 };     // returns[]: sarsa, s2l, s2l_reuse
+  enum { C = 0, A = 1, P = 2 };     // values[]: concrete, abs_active, abs_passive
+  enum { SA = 0, S2 = 1, RE = 2 };  // returns[]: sarsa, s2l, s2l_reuse
   auto settles_before = [&](std::size_t a, std::size_t b) {
     return settles[a] && (!settles[b] || *settles[a] < *settles[b]);
   };
-  auto ep = [&](std::size_t i) { return settles[i] ? std::to_string(*settles[i]) : std::string("never"); };
-  an.claims.push_back({"abstract-faster", "both abstract learners converge faster than the concrete one (Fig. 1)",
+  auto ep = [&](std::size_t i) {
+    return settles[i] ? std::to_string(*settles[i]) : std::string("never");
+  };
+  an.claims.push_back({"abstract-faster",
+                       "both abstract learners converge faster than the concrete one (Fig. 1)",
                        settles_before(A, C) && settles_before(P, C),
-                       "episode from which V^pi stays >= 90% of its final value: concrete " + ep(C) + ", active " +
-                           ep(A) + ", passive " + ep(P)});
+                       "episode from which V^pi stays >= 90% of its final value: concrete " +
+                           ep(C) + ", active " + ep(A) + ", passive " + ep(P)});
   an.claims.push_back({"abstract-better-early",
-                       "both abstract learners perform better than the concrete one in the initial episodes (Fig. 1)",
+                       "both abstract learners perform better than the concrete one in the initial "
+                       "episodes (Fig. 1)",
                        above(v_early[A], v_early[C]) && above(v_early[P], v_early[C]),
-                       "mean V^pi over episodes 1-" + std::to_string(early) + ": concrete " + pm(v_early[C], 4) +
-                           ", active " + pm(v_early[A], 4) + ", passive " + pm(v_early[P], 4)});
-  an.claims.push_back({"passive-beats-active", "active abstraction is significantly worse than passive (Fig. 1)",
-                       above(v_all[P], v_all[A]) && above(v_final[P], v_final[A]),
-                       "mean V^pi over all episodes: passive " + pm(v_all[P], 4) + ", active " + pm(v_all[A], 4) +
-                           "; final: passive " + pm(v_final[P], 4) + ", active " + pm(v_final[A], 4)});
-  an.claims.push_back({"abstract-below-optimum",
-                       "neither abstract learner reaches the optimal concrete policy (Fig. 1)",
-                       v_final[A].mean + v_final[A].ci95 < v_star && v_final[P].mean + v_final[P].ci95 < v_star,
-                       "final V^pi: active " + pm(v_final[A], 4) + ", passive " + pm(v_final[P], 4) + "; average V* " +
-                           fixed(v_star, 4) + "; concrete " + pm(v_final[C], 4)});
-  an.claims.push_back({"s2l-above-sarsa-early", "S2L-RL improves over Sarsa(λ) in the initial episodes (Fig. 3)",
+                       "mean V^pi over episodes 1-" + std::to_string(early) + ": concrete " +
+                           pm(v_early[C], 4) + ", active " + pm(v_early[A], 4) + ", passive " +
+                           pm(v_early[P], 4)});
+  an.claims.push_back(
+      {"passive-beats-active", "active abstraction is significantly worse than passive (Fig. 1)",
+       above(v_all[P], v_all[A]) && above(v_final[P], v_final[A]),
+       "mean V^pi over all episodes: passive " + pm(v_all[P], 4) + ", active " + pm(v_all[A], 4) +
+           "; final: passive " + pm(v_final[P], 4) + ", active " + pm(v_final[A], 4)});
+  an.claims.push_back(
+      {"abstract-below-optimum",
+       "neither abstract learner reaches the optimal concrete policy (Fig. 1)",
+       v_final[A].mean + v_final[A].ci95 < v_star && v_final[P].mean + v_final[P].ci95 < v_star,
+       "final V^pi: active " + pm(v_final[A], 4) + ", passive " + pm(v_final[P], 4) +
+           "; average V* " + fixed(v_star, 4) + "; concrete " + pm(v_final[C], 4)});
+  an.claims.push_back({"s2l-above-sarsa-early",
+                       "S2L-RL improves over Sarsa(λ) in the initial episodes (Fig. 3)",
                        above(g_early[S2], g_early[SA]),
-                       "mean discounted return over episodes 1-" + std::to_string(early) + ": S2L-RL " +
-                           pm(g_early[S2], 4) + ", Sarsa(λ) " + pm(g_early[SA], 4)});
-  an.claims.push_back({"s2l-accumulates-more", "S2L-RL accumulates more reward during the whole learning (Sec. 5.2)",
+                       "mean discounted return over episodes 1-" + std::to_string(early) +
+                           ": S2L-RL " + pm(g_early[S2], 4) + ", Sarsa(λ) " + pm(g_early[SA], 4)});
+  an.claims.push_back({"s2l-accumulates-more",
+                       "S2L-RL accumulates more reward during the whole learning (Sec. 5.2)",
                        above(g_cum[S2], g_cum[SA]),
-                       "cumulative discounted return after " + std::to_string(K) + " episodes: S2L-RL " +
-                           pm(g_cum[S2], 2) + ", Sarsa(λ) " + pm(g_cum[SA], 2)});
-  an.claims.push_back({"reuse-above-sarsa-early", "S2L-RL with reuse is above Sarsa(λ) in the initial episodes (Fig. 3)",
+                       "cumulative discounted return after " + std::to_string(K) +
+                           " episodes: S2L-RL " + pm(g_cum[S2], 2) + ", Sarsa(λ) " +
+                           pm(g_cum[SA], 2)});
+  an.claims.push_back({"reuse-above-sarsa-early",
+                       "S2L-RL with reuse is above Sarsa(λ) in the initial episodes (Fig. 3)",
                        above(g_early[RE], g_early[SA]),
-                       "mean discounted return over episodes 1-" + std::to_string(early) + ": with reuse " +
-                           pm(g_early[RE], 4) + ", Sarsa(λ) " + pm(g_early[SA], 4)});
-  an.claims.push_back({"reuse-above-s2l-early",
-                       "with reuse the performance is even better: past policies guide the agent in the very "
-                       "beginning (Fig. 3)",
-                       above(g_very_early[RE], g_very_early[S2]),
-                       "mean discounted return with / without reuse: episodes 1-" + std::to_string(very_early) + " " +
-                           pm(g_very_early[RE], 4) + " / " + pm(g_very_early[S2], 4) + "; episodes 1-" +
-                           std::to_string(early) + " " + pm(g_early[RE], 4) + " / " + pm(g_early[S2], 4) +
-                           "; all episodes " + pm(g_all[RE], 4) + " / " + pm(g_all[S2], 4)});
+                       "mean discounted return over episodes 1-" + std::to_string(early) +
+                           ": with reuse " + pm(g_early[RE], 4) + ", Sarsa(λ) " +
+                           pm(g_early[SA], 4)});
+  an.claims.push_back(
+      {"reuse-above-s2l-early",
+       "with reuse the performance is even better: past policies guide the agent in the very "
+       "beginning (Fig. 3)",
+       above(g_very_early[RE], g_very_early[S2]),
+       "mean discounted return with / without reuse: episodes 1-" + std::to_string(very_early) +
+           " " + pm(g_very_early[RE], 4) + " / " + pm(g_very_early[S2], 4) + "; episodes 1-" +
+           std::to_string(early) + " " + pm(g_early[RE], 4) + " / " + pm(g_early[S2], 4) +
+           "; all episodes " + pm(g_all[RE], 4) + " / " + pm(g_all[S2], 4)});
   {
     // "The contribution of past and abstract policies is concentrated in the first 200 episodes
     // and thereafter the concrete policy assumes the actions": read as more than half of the
@@ -854,18 +922,26 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
     const double other_all = 1.0 - share_all[0][0];
     const double other_early = 1.0 - share_early[0][0];
     const double fraction_early =
-        other_all > 0.0 ? other_early * static_cast<double>(std::min(usage_split, K)) / (other_all * static_cast<double>(K)) : 1.0;
+        other_all > 0.0 ? other_early * static_cast<double>(std::min(usage_split, K)) /
+                              (other_all * static_cast<double>(K))
+                        : 1.0;
     an.claims.push_back({"concrete-dominates-late",
-                         "past and abstract policies are used mostly in the first 200 episodes, then the concrete one "
+                         "past and abstract policies are used mostly in the first 200 episodes, "
+                         "then the concrete one "
                          "(Fig. 4)",
                          !std::isnan(late_concrete) && late_concrete >= 0.9 && fraction_early > 0.5,
-                         "S2L-RL with reuse: concrete share after episode " + std::to_string(usage_split) + " " +
-                             fixed(100.0 * late_concrete, 1) + "%; share of the abstract+past episodes that fall in "
-                             "episodes 1-" + std::to_string(usage_split) + ": " + fixed(100.0 * fraction_early, 1) + "%"});
+                         "S2L-RL with reuse: concrete share after episode " +
+                             std::to_string(usage_split) + " " + fixed(100.0 * late_concrete, 1) +
+                             "%; share of the abstract+past episodes that fall in "
+                             "episodes 1-" +
+                             std::to_string(usage_split) + ": " + fixed(100.0 * fraction_early, 1) +
+                             "%"});
   }
   rep << "Behaviour (mean over all episodes of all runs)\n";
-  rep << "  agent        steps/episode  goal reached  grounding fallbacks/step  final W_j (S2L-RL: concrete, abstract, past...)\n";
-  std::array<std::array<double, 3>, num_agents> dominant{};  // runs whose last 100 episodes mostly follow a kind
+  rep << "  agent        steps/episode  goal reached  grounding fallbacks/step  final W_j (S2L-RL: "
+         "concrete, abstract, past...)\n";
+  std::array<std::array<double, 3>, num_agents>
+      dominant{};  // runs whose last 100 episodes mostly follow a kind
   js["behaviour"] = nlohmann::json::object();
   for (std::size_t a = 0; a < num_agents; ++a) {
     double steps = 0.0, goals = 0.0, fallbacks = 0.0, episodes_n = 0.0;
@@ -873,7 +949,8 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
     std::size_t runs_n = 0;
     for (const RunResult* run : res.runs(static_cast<Agent>(a))) {
       std::array<std::size_t, 3> late{};
-      for (std::size_t k = run->episodes.size() > 100 ? run->episodes.size() - 100 : 0; k < run->episodes.size(); ++k)
+      for (std::size_t k = run->episodes.size() > 100 ? run->episodes.size() - 100 : 0;
+           k < run->episodes.size(); ++k)
         ++late[static_cast<std::size_t>(run->episodes[k].policy)];
       const std::size_t late_n = std::min<std::size_t>(100, run->episodes.size());
       for (std::size_t k = 0; k < 3; ++k) dominant[a][k] += 2 * late[k] > late_n ? 1.0 : 0.0;
@@ -884,7 +961,8 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
         episodes_n += 1.0;
       }
       // W_j is 0 until j is first followed; average it over the runs that followed j.
-      if (w.size() < run->policy_values.size()) w.resize(run->policy_values.size(), 0.0), w_runs.resize(w.size(), 0.0);
+      if (w.size() < run->policy_values.size())
+        w.resize(run->policy_values.size(), 0.0), w_runs.resize(w.size(), 0.0);
       for (std::size_t j = 0; j < run->policy_values.size(); ++j)
         if (run->policy_counts[j] > 0) w[j] += run->policy_values[j], w_runs[j] += 1.0;
       ++runs_n;
@@ -896,30 +974,36 @@ Analysis analyse(const Options& o, const std::vector<std::unique_ptr<Task>>& tas
       ws += (ws.empty() ? "" : ", ") + fixed(w[j], 4);
     }
     char line[240];
-    std::snprintf(line, sizeof line, "  %-12s %13.1f  %11.1f%%  %24.3f  %s\n", agent_id[a], steps / episodes_n,
-                  100.0 * goals / episodes_n, fallbacks / std::max(1.0, steps), ws.empty() ? "-" : ws.c_str());
+    std::snprintf(line, sizeof line, "  %-12s %13.1f  %11.1f%%  %24.3f  %s\n", agent_id[a],
+                  steps / episodes_n, 100.0 * goals / episodes_n, fallbacks / std::max(1.0, steps),
+                  ws.empty() ? "-" : ws.c_str());
     rep << line;
-    js["behaviour"][agent_id[a]] = {{"steps_per_episode", steps / episodes_n},
-                                    {"goal_reached", goals / episodes_n},
-                                    {"grounding_fallbacks_per_step", fallbacks / std::max(1.0, steps)},
-                                    {"final_policy_values", w}};
+    js["behaviour"][agent_id[a]] = {
+        {"steps_per_episode", steps / episodes_n},
+        {"goal_reached", goals / episodes_n},
+        {"grounding_fallbacks_per_step", fallbacks / std::max(1.0, steps)},
+        {"final_policy_values", w}};
   }
-  rep << "  (W_j: the mean discounted return of the episodes that followed policy j, Algorithm 4, averaged over\n"
+  rep << "  (W_j: the mean discounted return of the episodes that followed policy j, Algorithm 4, "
+         "averaged over\n"
          "  the runs that followed j at least once)\n";
   for (Agent a : {s2l, reuse}) {
     rep << "  " << agent_id[a] << ": runs whose last 100 episodes mostly (> 50%) follow concrete "
-        << fixed(100.0 * dominant[a][0], 1) << "%, abstract " << fixed(100.0 * dominant[a][1], 1) << "%, past "
-        << fixed(100.0 * dominant[a][2], 1) << "%\n";
+        << fixed(100.0 * dominant[a][0], 1) << "%, abstract " << fixed(100.0 * dominant[a][1], 1)
+        << "%, past " << fixed(100.0 * dominant[a][2], 1) << "%\n";
     js["behaviour"][agent_id[a]]["runs_dominated_at_end"] = {
         {"concrete", dominant[a][0]}, {"abstract", dominant[a][1]}, {"past", dominant[a][2]}};
   }
   rep << "\n";
 
-  rep << "The paper's claims on our runs (a difference counts only when the 95% CIs do not overlap)\n";
+  rep << "The paper's claims on our runs (a difference counts only when the 95% CIs do not "
+         "overlap)\n";
   js["claims"] = nlohmann::json::array();
   for (const Claim& c : an.claims) {
-    rep << "  [" << (c.holds ? "holds" : "FAILS") << "] " << c.id << ": " << c.paper << "\n          " << c.evidence << "\n";
-    js["claims"].push_back({{"id", c.id}, {"paper", c.paper}, {"holds", c.holds}, {"evidence", c.evidence}});
+    rep << "  [" << (c.holds ? "holds" : "FAILS") << "] " << c.id << ": " << c.paper
+        << "\n          " << c.evidence << "\n";
+    js["claims"].push_back(
+        {{"id", c.id}, {"paper", c.paper}, {"holds", c.holds}, {"evidence", c.evidence}});
   }
   rep << "\n";
 
@@ -975,9 +1059,11 @@ class MissingGnuplot : public std::runtime_error {
 
 // figure<name>.gp draws DATA into OUTPUT in FORMAT (svg | png); each output file is written to a
 // temporary name and renamed into place, so a figure is never half-written.
-std::vector<std::string> draw_figures(const Options& o, const fs::path& out_dir, const std::string& subtitle) {
+std::vector<std::string> draw_figures(const Options& o, const fs::path& out_dir,
+                                      const std::string& subtitle) {
   if (!run_program({o.gnuplot, "--version"}, true))
-    throw MissingGnuplot("gnuplot (\"" + o.gnuplot + "\") cannot be run; install it (Debian: apt-get install gnuplot-nox, "
+    throw MissingGnuplot("gnuplot (\"" + o.gnuplot +
+                         "\") cannot be run; install it (Debian: apt-get install gnuplot-nox, "
                          "see scripts/packages.txt) or pass --no-plots");
   struct Figure {
     const char* script;
@@ -992,11 +1078,13 @@ std::vector<std::string> draw_figures(const Options& o, const fs::path& out_dir,
   for (const Figure& f : figures) {
     for (const char* format : {"svg", "png"}) {
       const fs::path target = out_dir / (std::string(f.name) + "." + format);
-      const fs::path temporary = out_dir / (std::string(f.name) + ".tmp-" + std::to_string(::getpid()) + "." + format);
-      const std::string variables = "data=" + gnuplot_string((out_dir / f.data).string()) +
-                                    "; output=" + gnuplot_string(temporary.string()) + "; format='" + format +
-                                    "'; window=" + std::to_string(o.window) + "; subtitle=" + gnuplot_string(subtitle) +
-                                    "; set loadpath " + gnuplot_string(o.plot_scripts);
+      const fs::path temporary =
+          out_dir / (std::string(f.name) + ".tmp-" + std::to_string(::getpid()) + "." + format);
+      const std::string variables =
+          "data=" + gnuplot_string((out_dir / f.data).string()) +
+          "; output=" + gnuplot_string(temporary.string()) + "; format='" + format +
+          "'; window=" + std::to_string(o.window) + "; subtitle=" + gnuplot_string(subtitle) +
+          "; set loadpath " + gnuplot_string(o.plot_scripts);
       const std::optional<int> status =
           run_program({o.gnuplot, "-e", variables, (fs::path(o.plot_scripts) / f.script).string()});
       std::error_code ignored;
@@ -1023,13 +1111,16 @@ std::vector<std::string> draw_learned_policy(const Options& o, const Task& task,
   const rmdp::learn::QFunction& q = res.by_task[reuse].front().runs.front().concrete_q;
   const rmdp::navigation::GroundPolicy policy =
       rmdp::navigation::ground_policy(model, rmdp::agents::greedy_distribution(model, q));
-  const rmdp::navigation::GridMap map = rmdp::navigation::load_map(fs::path(o.domain).replace_extension(".map"));
+  const rmdp::navigation::GridMap map =
+      rmdp::navigation::load_map(fs::path(o.domain).replace_extension(".map"));
   const std::vector<int> cells = rmdp::navigation::cells_of_states(model, map);
-  const rmdp::navigation::CellArrows arrows = rmdp::navigation::arrows_of(map, model, cells, policy);
+  const rmdp::navigation::CellArrows arrows =
+      rmdp::navigation::arrows_of(map, model, cells, policy);
   const std::vector<int> goals{std::stoi(task.goal)};
   const std::string stem = "map_policy_goal" + task.goal;
-  write_text(out_dir / (stem + ".txt"), "greedy concrete policy of S2L-RL with reuse, goal " + task.goal +
-                                            ", run 1, after " + std::to_string(o.episodes) + " episodes\n" +
+  write_text(out_dir / (stem + ".txt"), "greedy concrete policy of S2L-RL with reuse, goal " +
+                                            task.goal + ", run 1, after " +
+                                            std::to_string(o.episodes) + " episodes\n" +
                                             rmdp::navigation::render_ascii(map, goals, &arrows));
   std::vector<std::string> written{stem + ".txt"};
   if (o.no_plots) return written;
@@ -1039,7 +1130,8 @@ std::vector<std::string> draw_learned_policy(const Options& o, const Task& task,
   for (const auto& [format, extension] : {std::pair{rmdp::navigation::ImageFormat::png, ".png"},
                                           std::pair{rmdp::navigation::ImageFormat::svg, ".svg"}}) {
     picture.format = format;
-    rmdp::navigation::write_gnuplot_image(map, goals, &arrows, out_dir / (stem + extension), title, picture);
+    rmdp::navigation::write_gnuplot_image(map, goals, &arrows, out_dir / (stem + extension), title,
+                                          picture);
     written.push_back(stem + extension);
   }
   return written;
@@ -1054,9 +1146,12 @@ int run(Options o) {
   const rmdp::domain::Domain domain = rmdp::domain::load_domain(o.domain);
   std::vector<std::unique_ptr<Task>> tasks;
   for (const std::string& goal : o.goals)
-    tasks.push_back(std::make_unique<Task>(goal, rmdp::domain::compile(domain, {{"goal", goal}}), o.explore_by));
+    tasks.push_back(std::make_unique<Task>(goal, rmdp::domain::compile(domain, {{"goal", goal}}),
+                                           o.explore_by));
   const double compile_seconds = seconds_since(start);
-  note("compiled and abstracted %zu tasks in %.2f s; %zu runs x %zu episodes per task and agent, %zu threads",
+  note(
+      "compiled and abstracted %zu tasks in %.2f s; %zu runs x %zu episodes per task and agent, "
+      "%zu threads",
       tasks.size(), compile_seconds, o.runs, o.episodes, o.jobs);
 
   Results res = run_all(o, tasks, out_dir);
@@ -1070,16 +1165,19 @@ int run(Options o) {
   // Figures of an earlier run in this folder go first: figures never disagree with the CSVs.
   for (const char* name : {"figure1", "figure3_return", "figure3_cumulative", "figure4"})
     for (const char* format : {".svg", ".png"}) fs::remove(out_dir / (std::string(name) + format));
-  for (const char* format : {".svg", ".png"}) fs::remove(out_dir / ("map_policy_goal" + tasks.front()->goal + format));
+  for (const char* format : {".svg", ".png"})
+    fs::remove(out_dir / ("map_policy_goal" + tasks.front()->goal + format));
   std::vector<std::string> figures;
   std::optional<std::string> plot_error;
-  if (o.no_plots) figures = draw_learned_policy(o, *tasks.front(), res, out_dir);  // the ASCII map only
+  if (o.no_plots)
+    figures = draw_learned_policy(o, *tasks.front(), res, out_dir);  // the ASCII map only
   if (!o.no_plots) {
-    const std::string subtitle = std::to_string(tasks.size()) + " tasks × " + std::to_string(o.runs) + " runs, seed " +
-                                 std::to_string(o.seed);
+    const std::string subtitle = std::to_string(tasks.size()) + " tasks × " +
+                                 std::to_string(o.runs) + " runs, seed " + std::to_string(o.seed);
     try {
       figures = draw_figures(o, out_dir, subtitle);
-      const std::vector<std::string> policy_maps = draw_learned_policy(o, *tasks.front(), res, out_dir);
+      const std::vector<std::string> policy_maps =
+          draw_learned_policy(o, *tasks.front(), res, out_dir);
       figures.insert(figures.end(), policy_maps.begin(), policy_maps.end());
     } catch (const std::exception& e) {
       plot_error = e.what();
@@ -1089,7 +1187,8 @@ int run(Options o) {
   an.summary["seconds"]["total"] = res.total_seconds;
   an.summary["figures"] = figures;
   an.summary["policy_files"] = res.policy_files;
-  an.report += "Total wall time " + fixed(res.total_seconds, 2) + " s (compilation, learning, analysis, figures)\n";
+  an.report += "Total wall time " + fixed(res.total_seconds, 2) +
+               " s (compilation, learning, analysis, figures)\n";
   write_text(out_dir / "report.txt", an.report);
   // The summary last: a summary.json is only ever next to the complete outputs of its run.
   write_text(out_dir / "summary.json", an.summary.dump(2) + "\n");
@@ -1098,23 +1197,26 @@ int run(Options o) {
   std::printf("wrote %s/{figure1,figure3,figure4}.csv, summary.json, report.txt%s\n", o.out.c_str(),
               figures.empty() ? "" : " and the figures (SVG, PNG)");
   if (plot_error) {
-    std::fprintf(stderr, "error: %s (the CSVs, report.txt and summary.json are written)\n", plot_error->c_str());
+    std::fprintf(stderr, "error: %s (the CSVs, report.txt and summary.json are written)\n",
+                 plot_error->c_str());
     return 1;
   }
   bool failed = false;
   for (const std::string& id : o.require) {
     for (const Claim& c : an.claims)
       if (c.id == id && !c.holds) {
-        std::fprintf(stderr, "error: required claim %s does not hold: %s\n", id.c_str(), c.evidence.c_str());
+        std::fprintf(stderr, "error: required claim %s does not hold: %s\n", id.c_str(),
+                     c.evidence.c_str());
         failed = true;
       }
   }
   return failed ? 2 : 0;
 }
 
-const std::vector<std::string> claim_ids{"abstract-faster",        "abstract-better-early", "passive-beats-active",
-                                         "abstract-below-optimum", "s2l-above-sarsa-early", "s2l-accumulates-more",
-                                         "reuse-above-sarsa-early", "reuse-above-s2l-early", "concrete-dominates-late"};
+const std::vector<std::string> claim_ids{
+    "abstract-faster",         "abstract-better-early", "passive-beats-active",
+    "abstract-below-optimum",  "s2l-above-sarsa-early", "s2l-accumulates-more",
+    "reuse-above-sarsa-early", "reuse-above-s2l-early", "concrete-dominates-late"};
 
 }  // namespace
 
@@ -1126,13 +1228,22 @@ int main(int argc, char** argv) {
   // time. Keeping freed memory in the process removes it (0.3 s); the peak stays tens of MB.
   ::mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
   ::mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
-  CLI::App app{"Reproduces Figures 1, 3 and 4 of the S2L-RL paper on the robot-navigation domain (docs/reproduction.md)."};
+  CLI::App app{
+      "Reproduces Figures 1, 3 and 4 of the S2L-RL paper on the robot-navigation domain "
+      "(docs/reproduction.md)."};
   Options o;
   const auto count = CLI::Range(std::size_t{1}, std::size_t{100'000'000});
-  app.add_option("--runs", o.runs, "repetitions per task (the paper: 30)")->capture_default_str()->check(count);
-  app.add_option("--episodes", o.episodes, "episodes per run, K")->capture_default_str()->check(count);
-  app.add_option("--max-steps", o.max_steps, "steps per episode at most, H")->capture_default_str()->check(count);
-  app.add_option("--jobs", o.jobs, "threads (results do not depend on it; default: hardware threads)")
+  app.add_option("--runs", o.runs, "repetitions per task (the paper: 30)")
+      ->capture_default_str()
+      ->check(count);
+  app.add_option("--episodes", o.episodes, "episodes per run, K")
+      ->capture_default_str()
+      ->check(count);
+  app.add_option("--max-steps", o.max_steps, "steps per episode at most, H")
+      ->capture_default_str()
+      ->check(count);
+  app.add_option("--jobs", o.jobs,
+                 "threads (results do not depend on it; default: hardware threads)")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{1024}));
   app.add_option("--seed", o.seed, "master seed")
@@ -1140,16 +1251,19 @@ int main(int argc, char** argv) {
       ->check(CLI::Validator(
           [](const std::string& text) {
             std::uint64_t value = 0;
-            const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+            const auto [end, error] =
+                std::from_chars(text.data(), text.data() + text.size(), value);
             return error == std::errc() && end == text.data() + text.size()
                        ? std::string()
                        : "Value " + text + " is not an integer in [0, 2^64)";
           },
           "64-BIT"));
-  app.add_option("--eval-every", o.eval_every, "exact V^pi of Figure 1 after episode 1 and every k-th episode")
+  app.add_option("--eval-every", o.eval_every,
+                 "exact V^pi of Figure 1 after episode 1 and every k-th episode")
       ->capture_default_str()
       ->check(count);
-  app.add_option("--window", o.window, "centred moving-average window of the smoothed curves (Figures 3 and 4)")
+  app.add_option("--window", o.window,
+                 "centred moving-average window of the smoothed curves (Figures 3 and 4)")
       ->capture_default_str()
       ->check(count);
   app.add_option("--out", o.out, "output folder")->capture_default_str();
@@ -1158,20 +1272,26 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->expected(2, 1000);
   app.add_option("--domain", o.domain, "the navigation domain file")->capture_default_str();
-  app.add_option("--plot-scripts", o.plot_scripts, "folder of the gnuplot scripts figure*.gp")->capture_default_str();
+  app.add_option("--plot-scripts", o.plot_scripts, "folder of the gnuplot scripts figure*.gp")
+      ->capture_default_str();
   app.add_option("--gnuplot", o.gnuplot, "the gnuplot program")->capture_default_str();
-  app.add_option("--explore-by", o.explore_by,
-                 "state predicates grouping abstract states for the abstract actions they explore, e.g. "
-                 "inRoom,inCorridor (docs/abstraction.md; default: none)")
+  app.add_option(
+         "--explore-by", o.explore_by,
+         "state predicates grouping abstract states for the abstract actions they explore, e.g. "
+         "inRoom,inCorridor (docs/abstraction.md; default: none)")
       ->delimiter(',');
   app.add_flag("--no-plots", o.no_plots, "write the CSVs and the report, but draw no figures");
   app.add_option("--require", o.require, "exit with status 2 unless this claim holds (repeatable)")
       ->check(CLI::IsMember(claim_ids));
-  app.footer("Claims: abstract-faster, abstract-better-early, passive-beats-active, abstract-below-optimum, "
-             "s2l-above-sarsa-early, s2l-accumulates-more, reuse-above-sarsa-early, reuse-above-s2l-early, "
-             "concrete-dominates-late.");
+  app.footer(
+      "Claims: abstract-faster, abstract-better-early, passive-beats-active, "
+      "abstract-below-optimum, "
+      "s2l-above-sarsa-early, s2l-accumulates-more, reuse-above-sarsa-early, "
+      "reuse-above-s2l-early, "
+      "concrete-dominates-late.");
   CLI11_PARSE(app, argc, argv);
-  for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(i ? argv[i] : "rmdp_navigation_reproduction");
+  for (int i = 0; i < argc; ++i)
+    o.command_line += (i ? " " : "") + std::string(i ? argv[i] : "rmdp_navigation_reproduction");
 
   try {
     return run(std::move(o));

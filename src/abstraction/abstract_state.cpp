@@ -9,32 +9,41 @@
 namespace rmdp::abstraction {
 namespace {
 
-// The most specific of `types` when they form a chain (they do for well-typed atoms); nullopt otherwise.
-std::optional<core::TypeId> most_specific(const std::vector<core::TypeId>& types, const core::Vocabulary& v) {
+// The most specific of `types` when they form a chain (they do for well-typed atoms); nullopt
+// otherwise.
+std::optional<core::TypeId> most_specific(const std::vector<core::TypeId>& types,
+                                          const core::Vocabulary& v) {
   if (types.empty()) return std::nullopt;
   core::TypeId best = types.front();
   for (core::TypeId t : types) {
-    if (v.is_subtype(t, best)) best = t;
-    else if (!v.is_subtype(best, t)) return std::nullopt;
+    if (v.is_subtype(t, best))
+      best = t;
+    else if (!v.is_subtype(best, t))
+      return std::nullopt;
   }
   return best;
 }
 
 void check_well_formed(const AbstractState& s, const core::Vocabulary& v) {
   for (const AbstractAtom& a : s.atoms) {
-    if (a.predicate >= v.num_predicates()) throw std::invalid_argument("abstract atom with unknown predicate id " + std::to_string(a.predicate));
+    if (a.predicate >= v.num_predicates())
+      throw std::invalid_argument("abstract atom with unknown predicate id " +
+                                  std::to_string(a.predicate));
     if (a.arguments.size() != v.predicate(a.predicate).arity())
       throw std::invalid_argument("abstract atom of '" + v.predicate(a.predicate).name + "' with " +
                                   std::to_string(a.arguments.size()) + " arguments");
     for (const Term& t : a.arguments) {
-      if (t.is_variable && t.index >= s.variable_types.size()) throw std::invalid_argument("abstract atom with an unknown variable");
-      if (!t.is_variable && t.index >= v.num_constants()) throw std::invalid_argument("abstract atom with unknown constant id");
+      if (t.is_variable && t.index >= s.variable_types.size())
+        throw std::invalid_argument("abstract atom with an unknown variable");
+      if (!t.is_variable && t.index >= v.num_constants())
+        throw std::invalid_argument("abstract atom with unknown constant id");
     }
   }
 }
 
-std::string print_atom(core::PredicateId p, const std::vector<Term>& args, const core::Vocabulary& v,
-                       const std::vector<core::TypeId>* annotate, std::vector<bool>* printed) {
+std::string print_atom(core::PredicateId p, const std::vector<Term>& args,
+                       const core::Vocabulary& v, const std::vector<core::TypeId>* annotate,
+                       std::vector<bool>* printed) {
   std::string out = v.predicate(p).name;
   if (args.empty()) return out;
   out += '(';
@@ -65,11 +74,15 @@ struct Lexer {
   [[noreturn]] void fail(const std::string& message) const {
     // Columns count characters (UTF-8 code points), not bytes: `∧` is one column.
     std::size_t column = 1;
-    for (std::size_t i = 0; i < at && i < text.size(); ++i) column += (static_cast<unsigned char>(text[i]) & 0xC0) != 0x80;
-    throw AbstractionError(std::string(what) + " '" + std::string(text) + "': " + message + " at column " + std::to_string(column));
+    for (std::size_t i = 0; i < at && i < text.size(); ++i)
+      column += (static_cast<unsigned char>(text[i]) & 0xC0) != 0x80;
+    throw AbstractionError(std::string(what) + " '" + std::string(text) + "': " + message +
+                           " at column " + std::to_string(column));
   }
   void skip() {
-    while (at < text.size() && (text[at] == ' ' || text[at] == '\t' || text[at] == '\n' || text[at] == '\r')) ++at;
+    while (at < text.size() &&
+           (text[at] == ' ' || text[at] == '\t' || text[at] == '\n' || text[at] == '\r'))
+      ++at;
   }
   bool done() {
     skip();
@@ -87,7 +100,8 @@ struct Lexer {
     skip();
     const std::size_t start = at;
     auto ok = [](char c) {
-      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '\'' || c == '.';
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+             c == '_' || c == '-' || c == '\'' || c == '.';
     };
     while (at < text.size() && ok(text[at])) ++at;
     if (at == start) fail("expected a name");
@@ -95,7 +109,9 @@ struct Lexer {
   }
 };
 
-bool is_variable_name(const std::string& name) { return (name[0] >= 'A' && name[0] <= 'Z') || name[0] == '_'; }
+bool is_variable_name(const std::string& name) {
+  return (name[0] >= 'A' && name[0] <= 'Z') || name[0] == '_';
+}
 
 struct ParsedAtom {
   core::PredicateId predicate;
@@ -103,7 +119,8 @@ struct ParsedAtom {
   std::vector<std::string> annotations;  // per term, "" when none
 };
 
-std::vector<ParsedAtom> parse_atoms(Lexer& lx, const core::Vocabulary& v, core::PredicateKind kind, bool allow_many) {
+std::vector<ParsedAtom> parse_atoms(Lexer& lx, const core::Vocabulary& v, core::PredicateKind kind,
+                                    bool allow_many) {
   std::vector<ParsedAtom> atoms;
   if (lx.eat("⊤")) {
     if (!lx.done()) lx.fail("unexpected text after the empty conjunction");
@@ -120,7 +137,10 @@ std::vector<ParsedAtom> parse_atoms(Lexer& lx, const core::Vocabulary& v, core::
     }
     if (v.predicate(*p).kind != kind) {
       lx.at = name_at;
-      lx.fail("'" + name + "' is " + (kind == core::PredicateKind::state ? "an action predicate, expected a state predicate" : "a state predicate, expected an action predicate"));
+      lx.fail("'" + name + "' is " +
+              (kind == core::PredicateKind::state
+                   ? "an action predicate, expected a state predicate"
+                   : "a state predicate, expected an action predicate"));
     }
     a.predicate = *p;
     if (lx.eat("(")) {
@@ -132,7 +152,8 @@ std::vector<ParsedAtom> parse_atoms(Lexer& lx, const core::Vocabulary& v, core::
     }
     if (a.terms.size() != v.predicate(*p).arity()) {
       lx.at = name_at;
-      lx.fail("'" + name + "' has arity " + std::to_string(v.predicate(*p).arity()) + ", given " + std::to_string(a.terms.size()) + " arguments");
+      lx.fail("'" + name + "' has arity " + std::to_string(v.predicate(*p).arity()) + ", given " +
+              std::to_string(a.terms.size()) + " arguments");
     }
     atoms.push_back(std::move(a));
     if (lx.done()) break;
@@ -158,7 +179,8 @@ std::string to_string(const AbstractState& s, const core::Vocabulary& v) {
   std::vector<std::vector<core::TypeId>> declared(k);
   for (const AbstractAtom& a : s.atoms)
     for (std::size_t i = 0; i < a.arguments.size(); ++i)
-      if (a.arguments[i].is_variable) declared[a.arguments[i].index].push_back(v.predicate(a.predicate).argument_types[i]);
+      if (a.arguments[i].is_variable)
+        declared[a.arguments[i].index].push_back(v.predicate(a.predicate).argument_types[i]);
   std::vector<core::TypeId> annotate(k, core::TypeId(-1));
   for (std::size_t x = 0; x < k; ++x) {
     const auto implied = most_specific(declared[x], v);
@@ -202,7 +224,8 @@ AbstractState parse_abstract_state(std::string_view text, const core::Vocabulary
         declared[it->second].push_back(pred.argument_types[i]);
         if (!pa.annotations[i].empty()) {
           if (!annotation[it->second].empty() && annotation[it->second] != pa.annotations[i])
-            lx.fail("variable " + name + " is given two types, '" + annotation[it->second] + "' and '" + pa.annotations[i] + "'");
+            lx.fail("variable " + name + " is given two types, '" + annotation[it->second] +
+                    "' and '" + pa.annotations[i] + "'");
           annotation[it->second] = pa.annotations[i];
         }
         a.arguments.push_back(Term::variable(it->second));
@@ -211,8 +234,9 @@ AbstractState parse_abstract_state(std::string_view text, const core::Vocabulary
         const auto c = v.find_constant(name);
         if (!c) lx.fail("unknown constant '" + name + "'");
         if (!v.is_subtype(v.constant(*c).type, pred.argument_types[i]))
-          lx.fail("argument " + std::to_string(i + 1) + " of '" + pred.name + "' must be of type '" +
-                  v.type(pred.argument_types[i]).name + "', but '" + name + "' is of type '" + v.type(v.constant(*c).type).name + "'");
+          lx.fail("argument " + std::to_string(i + 1) + " of '" + pred.name +
+                  "' must be of type '" + v.type(pred.argument_types[i]).name + "', but '" + name +
+                  "' is of type '" + v.type(v.constant(*c).type).name + "'");
         a.arguments.push_back(Term::constant(*c));
       }
     }
@@ -226,7 +250,9 @@ AbstractState parse_abstract_state(std::string_view text, const core::Vocabulary
       const auto t = v.find_type(annotation[x]);
       if (!t) lx.fail("unknown type '" + annotation[x] + "' of variable " + names[x]);
       for (core::TypeId d : declared[x])
-        if (!v.is_subtype(*t, d)) lx.fail("variable " + names[x] + " of type '" + annotation[x] + "' stands where a '" + v.type(d).name + "' is expected");
+        if (!v.is_subtype(*t, d))
+          lx.fail("variable " + names[x] + " of type '" + annotation[x] + "' stands where a '" +
+                  v.type(d).name + "' is expected");
       type = *t;
     } else {
       const auto implied = most_specific(declared[x], v);
@@ -253,13 +279,15 @@ AbstractAction parse_abstract_action(std::string_view text, const core::Vocabula
     const std::string& name = pa.terms[i];
     if (!pa.annotations[i].empty()) lx.fail("the arguments of an abstract action carry no types");
     if (is_variable_name(name)) {
-      if (seen[name]++) lx.fail("variable " + name + " is repeated; abstract actions have fresh variables");
+      if (seen[name]++)
+        lx.fail("variable " + name + " is repeated; abstract actions have fresh variables");
       a.arguments.push_back(Term::variable(next++));
     } else {
       const auto c = v.find_constant(name);
       if (!c) lx.fail("unknown constant '" + name + "'");
       if (!v.is_subtype(v.constant(*c).type, pred.argument_types[i]))
-        lx.fail("argument " + std::to_string(i + 1) + " of '" + pred.name + "' must be of type '" + v.type(pred.argument_types[i]).name + "'");
+        lx.fail("argument " + std::to_string(i + 1) + " of '" + pred.name + "' must be of type '" +
+                v.type(pred.argument_types[i]).name + "'");
       a.arguments.push_back(Term::constant(*c));
     }
   }
@@ -285,18 +313,23 @@ AbstractState core_of(const AbstractState& state, const core::Vocabulary& vocabu
   return detail::to_state(out);
 }
 
-bool are_variants(const AbstractState& a, const AbstractState& b, const core::Vocabulary& vocabulary) {
+bool are_variants(const AbstractState& a, const AbstractState& b,
+                  const core::Vocabulary& vocabulary) {
   return canonical_form(a, vocabulary) == canonical_form(b, vocabulary);
 }
 
-std::optional<std::vector<Term>> find_homomorphism(const AbstractState& from, const AbstractState& to,
+std::optional<std::vector<Term>> find_homomorphism(const AbstractState& from,
+                                                   const AbstractState& to,
                                                    const core::Vocabulary& vocabulary) {
   check_well_formed(from, vocabulary);
   check_well_formed(to, vocabulary);
   std::vector<std::uint32_t> map;
-  if (!detail::find_homomorphism(detail::to_pattern(from), detail::to_pattern(to), {}, map, vocabulary)) return std::nullopt;
+  if (!detail::find_homomorphism(detail::to_pattern(from), detail::to_pattern(to), {}, map,
+                                 vocabulary))
+    return std::nullopt;
   std::vector<Term> out;
-  for (std::uint32_t t : map) out.push_back(detail::is_var(t) ? Term::variable(detail::var_index(t)) : Term::constant(t));
+  for (std::uint32_t t : map)
+    out.push_back(detail::is_var(t) ? Term::variable(detail::var_index(t)) : Term::constant(t));
   return out;
 }
 

@@ -1,8 +1,8 @@
 #include "rmdp/abstraction/abstraction.hpp"
 
 #include <algorithm>
-#include <map>
 #include <chrono>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
@@ -21,10 +21,12 @@ constexpr std::uint32_t separator = 0xFFFFFFFFu;
 std::vector<std::uint32_t> order_by_name(const std::vector<std::string>& names) {
   std::vector<std::uint32_t> order(names.size()), rank(names.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return names[a] < names[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return names[a] < names[b]; });
   for (std::size_t i = 0; i < order.size(); ++i) {
     if (i > 0 && names[order[i]] == names[order[i - 1]])
-      throw std::logic_error("abstraction: two abstract states or actions print as '" + names[order[i]] + "'");
+      throw std::logic_error("abstraction: two abstract states or actions print as '" +
+                             names[order[i]] + "'");
     rank[order[i]] = static_cast<std::uint32_t>(i);
   }
   return rank;
@@ -41,7 +43,8 @@ void permute(std::vector<T>& items, const std::vector<std::uint32_t>& rank) {
 // Renumbers items in name order (so ids do not depend on discovery order), remapping `map` to the
 // new ids; returns the sorted names.
 template <class T, class Id>
-std::vector<std::string> renumber_by_name(std::vector<T>& items, std::vector<std::string> names, std::vector<Id>& map) {
+std::vector<std::string> renumber_by_name(std::vector<T>& items, std::vector<std::string> names,
+                                          std::vector<Id>& map) {
   const auto rank = order_by_name(names);
   permute(items, rank);
   permute(names, rank);
@@ -50,7 +53,8 @@ std::vector<std::string> renumber_by_name(std::vector<T>& items, std::vector<std
 }
 
 template <class Id>
-void group(const std::vector<Id>& of, std::size_t groups, std::vector<std::size_t>& offset, std::vector<Id>& member) {
+void group(const std::vector<Id>& of, std::size_t groups, std::vector<std::size_t>& offset,
+           std::vector<Id>& member) {
   offset.assign(groups + 1, 0);
   for (Id g : of) ++offset[g + 1];
   for (std::size_t g = 0; g < groups; ++g) offset[g + 1] += offset[g];
@@ -71,8 +75,8 @@ constexpr std::uint32_t unlinked = detail::HomSearch::unbound;
 
 // sigma's variable of raw variable x is link[x] (unlinked: not in the description's image of
 // sigma); raw variables past link.size() are constants outside the description.
-void link_by_map(std::span<const std::uint32_t> raw_args, std::span<const std::uint32_t> link, std::uint32_t k,
-                 std::vector<std::uint32_t>& out) {
+void link_by_map(std::span<const std::uint32_t> raw_args, std::span<const std::uint32_t> link,
+                 std::uint32_t k, std::vector<std::uint32_t>& out) {
   out.clear();
   std::uint32_t fresh = k;
   for (std::size_t i = 0; i < raw_args.size(); ++i) {
@@ -108,13 +112,17 @@ struct LinkScratch {
 };
 
 // Returns whether it searched (false: every argument was ground or outside the description).
-// `prepared`: `search` already holds the candidates of (sigma, raw), shared by the actions of a state.
-bool link_by_search(const detail::Pattern& sigma, const detail::Pattern& raw, std::span<const std::uint32_t> raw_args,
-                    const core::Vocabulary& vocabulary, detail::HomSearch& search, bool& prepared,
-                    LinkScratch& scratch, std::vector<std::uint32_t>& out) {
+// `prepared`: `search` already holds the candidates of (sigma, raw), shared by the actions of a
+// state.
+bool link_by_search(const detail::Pattern& sigma, const detail::Pattern& raw,
+                    std::span<const std::uint32_t> raw_args, const core::Vocabulary& vocabulary,
+                    detail::HomSearch& search, bool& prepared, LinkScratch& scratch,
+                    std::vector<std::uint32_t>& out) {
   const std::size_t k = sigma.num_vars(), nraw = raw.num_vars();
   // Only constants outside the description (an unseen door): all fresh, nothing to search.
-  const auto in_description = [&](std::uint32_t t) { return detail::is_var(t) && detail::var_index(t) < nraw; };
+  const auto in_description = [&](std::uint32_t t) {
+    return detail::is_var(t) && detail::var_index(t) < nraw;
+  };
   if (std::none_of(raw_args.begin(), raw_args.end(), in_description)) {
     link_by_map(raw_args, {}, static_cast<std::uint32_t>(k), out);
     return false;
@@ -165,7 +173,8 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
   constexpr std::uint32_t unknown = 0xFFFFFFFFu;
   const std::size_t n = model.num_states();
   const bool linked = linked_;
-  const bool dense = base.size() <= std::min(std::size_t{1} << 22, std::max(std::size_t{1} << 16, 16 * n));
+  const bool dense =
+      base.size() <= std::min(std::size_t{1} << 22, std::max(std::size_t{1} << 16, 16 * n));
   std::vector<std::uint32_t> dense_at(dense ? base.size() : 0, unknown);
   std::unordered_map<core::AtomId, std::uint32_t> decoded_at;
   std::vector<std::uint32_t> decoded;
@@ -187,15 +196,16 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
   sigma_of_.resize(n);
   view_offset_.assign(1, 0);
   // Raw patterns (key -> index into raw_sigma); per raw pattern its sigma and, in linked mode, how
-  // its variables are linked: raw_link[raw_link_offset[r] ..] is raw variable -> sigma variable when
-  // sigma has exactly one embedding into the raw pattern, and raw_link_offset[r] == unique_link_none
-  // when the link needs a search (link_by_search).
+  // its variables are linked: raw_link[raw_link_offset[r] ..] is raw variable -> sigma variable
+  // when sigma has exactly one embedding into the raw pattern, and raw_link_offset[r] ==
+  // unique_link_none when the link needs a search (link_by_search).
   constexpr std::size_t unique_link_none = ~std::size_t{0};
   KeyMap raw_cache, canonical_index;
   std::vector<std::uint32_t> raw_sigma;
   std::vector<std::size_t> raw_link_offset;
   std::vector<std::uint32_t> raw_link;
-  std::vector<detail::Pattern> sigma_pattern;  // linked mode: the canonical patterns, by discovery id
+  std::vector<detail::Pattern>
+      sigma_pattern;  // linked mode: the canonical patterns, by discovery id
   std::vector<std::uint32_t> key, canonical_key;
   std::vector<std::uint32_t> var_of(v.num_constants(), 0), stamp(v.num_constants(), 0);
   std::vector<core::TypeId> var_types;
@@ -224,11 +234,14 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
   // alpha of the given terms ([predicate, terms...]) in linked mode: interned by the terms.
   auto intern_alpha = [&](std::span<const std::uint32_t> terms) -> std::uint32_t {
     alpha_key.assign(terms.begin(), terms.end());
-    const auto [at, fresh] = alpha_index.emplace(alpha_key, static_cast<std::uint32_t>(alphas_.size()));
+    const auto [at, fresh] =
+        alpha_index.emplace(alpha_key, static_cast<std::uint32_t>(alphas_.size()));
     if (fresh) {
       AbstractAction alpha{terms[0], {}};
       for (std::size_t i = 1; i < terms.size(); ++i)
-        alpha.arguments.push_back(detail::is_var(terms[i]) ? Term::variable(detail::var_index(terms[i])) : Term::constant(terms[i]));
+        alpha.arguments.push_back(detail::is_var(terms[i])
+                                      ? Term::variable(detail::var_index(terms[i]))
+                                      : Term::constant(terms[i]));
       anames.push_back(to_string(alpha, v));
       alphas_.push_back(std::move(alpha));
     }
@@ -294,7 +307,8 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
       canon.canonicalize(folded ? reduced : raw, canonical, canonical_key, true);
       ++statistics_.distinct_patterns;
       statistics_.max_search_leaves = std::max(statistics_.max_search_leaves, canon.last_leaves());
-      const auto [at, fresh] = canonical_index.emplace(canonical_key, static_cast<std::uint32_t>(sigmas_.size()));
+      const auto [at, fresh] =
+          canonical_index.emplace(canonical_key, static_cast<std::uint32_t>(sigmas_.size()));
       if (fresh) {
         sigmas_.push_back(detail::to_state(canonical));
         names.push_back(to_string(sigmas_.back(), v));
@@ -307,7 +321,8 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
         // non-trivial automorphism; it is then the inverse of the canonical labelling.
         if (!folded && canon.last_rigid()) {
           raw_link_offset.push_back(raw_link.size());
-          raw_link.insert(raw_link.end(), canon.last_renaming().begin(), canon.last_renaming().end());
+          raw_link.insert(raw_link.end(), canon.last_renaming().begin(),
+                          canon.last_renaming().end());
         } else {
           raw_link_offset.push_back(unique_link_none);
         }
@@ -322,8 +337,9 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
     const auto allowed = model.allowed_actions(s);
     bool raw_built = false, prepared = false;  // for the searches of this state's actions
     for (std::size_t j = 0; j < allowed.size(); ++j) {
-      const std::span<const std::uint32_t> atom(action_terms.data() + action_offset[allowed[j]],
-                                                action_offset[allowed[j] + 1] - action_offset[allowed[j]]);
+      const std::span<const std::uint32_t> atom(
+          action_terms.data() + action_offset[allowed[j]],
+          action_offset[allowed[j] + 1] - action_offset[allowed[j]]);
       raw_args.clear();
       std::uint32_t outside = nraw;  // raw variables of constants outside the description
       for (std::size_t i = 1; i < atom.size(); ++i) {
@@ -346,14 +362,17 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
       const std::uint32_t k = static_cast<std::uint32_t>(sigma_pattern[raw_sigma[r]].num_vars());
       std::uint32_t alpha = 0;
       if (raw_link_offset[r] != unique_link_none) {
-        link_by_map(raw_args, std::span<const std::uint32_t>(raw_link.data() + raw_link_offset[r], nraw), k, alpha_terms);
+        link_by_map(raw_args,
+                    std::span<const std::uint32_t>(raw_link.data() + raw_link_offset[r], nraw), k,
+                    alpha_terms);
         alpha_terms.insert(alpha_terms.begin(), atom[0]);
         alpha = intern_alpha(alpha_terms);
       } else {
         // The result depends on the raw pattern and the raw action atom only, so it is cached by
         // both; but only from a raw pattern's second state on: most raw patterns of a large
         // varied task occur once, and caching them would cost more than it saves.
-        std::unordered_map<std::vector<std::uint32_t>, std::uint32_t, KeyHash>::iterator cached = searched.end();
+        std::unordered_map<std::vector<std::uint32_t>, std::uint32_t, KeyHash>::iterator cached =
+            searched.end();
         if (seen_before) {
           search_key.assign(1, r);
           search_key.push_back(atom[0]);
@@ -365,8 +384,8 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
         } else {
           if (!raw_built) raw_pattern_of_key(raw);
           raw_built = true;
-          statistics_.link_searches +=
-              link_by_search(sigma_pattern[raw_sigma[r]], raw, raw_args, v, search, prepared, scratch, alpha_terms);
+          statistics_.link_searches += link_by_search(sigma_pattern[raw_sigma[r]], raw, raw_args, v,
+                                                      search, prepared, scratch, alpha_terms);
           alpha_terms.insert(alpha_terms.begin(), atom[0]);
           alpha = intern_alpha(alpha_terms);
           if (seen_before) searched.emplace(search_key, alpha);
@@ -387,7 +406,8 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
     images.reserve(model.num_pairs());
     for (core::StateId s = 0; s < n; ++s) {
       const auto allowed = model.allowed_actions(s);
-      for (std::size_t j = 0; j < allowed.size(); ++j) images.emplace_back(alpha_of_pair_[model.pair_begin(s) + j], allowed[j]);
+      for (std::size_t j = 0; j < allowed.size(); ++j)
+        images.emplace_back(alpha_of_pair_[model.pair_begin(s) + j], allowed[j]);
     }
     std::sort(images.begin(), images.end());
     images.erase(std::unique(images.begin(), images.end()), images.end());
@@ -397,7 +417,8 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
       ++alpha_member_offset_[alpha + 1];
       alpha_member_.push_back(a);
     }
-    for (std::size_t i = 0; i < alphas_.size(); ++i) alpha_member_offset_[i + 1] += alpha_member_offset_[i];
+    for (std::size_t i = 0; i < alphas_.size(); ++i)
+      alpha_member_offset_[i + 1] += alpha_member_offset_[i];
   } else {
     alpha_of_.resize(model.num_actions());
     for (core::ActionId a = 0; a < model.num_actions(); ++a) {
@@ -423,7 +444,8 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
     alpha_of_pair_.resize(model.num_pairs());
     for (core::StateId s = 0; s < n; ++s) {
       const auto allowed = model.allowed_actions(s);
-      for (std::size_t j = 0; j < allowed.size(); ++j) alpha_of_pair_[model.pair_begin(s) + j] = alpha_of_[allowed[j]];
+      for (std::size_t j = 0; j < allowed.size(); ++j)
+        alpha_of_pair_[model.pair_begin(s) + j] = alpha_of_[allowed[j]];
     }
   }
 
@@ -434,7 +456,8 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
   for (core::StateId s = 0; s < n; ++s) {
     pairs.clear();
     const auto allowed = model.allowed_actions(s);
-    for (std::size_t j = 0; j < allowed.size(); ++j) pairs.emplace_back(alpha_of_pair_[model.pair_begin(s) + j], allowed[j]);
+    for (std::size_t j = 0; j < allowed.size(); ++j)
+      pairs.emplace_back(alpha_of_pair_[model.pair_begin(s) + j], allowed[j]);
     std::sort(pairs.begin(), pairs.end());
     for (std::size_t i = 0; i < pairs.size(); ++i) {
       if (i == 0 || pairs[i].first != pairs[i - 1].first) {
@@ -453,7 +476,8 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
   if (settings_.explore_by.empty()) {
     for (AbstractStateId sigma = 0; sigma < sigmas_.size(); ++sigma) group[sigma] = groups++;
   } else {
-    std::map<std::vector<std::pair<core::PredicateId, std::vector<core::ConstantId>>>, std::size_t> context_group;
+    std::map<std::vector<std::pair<core::PredicateId, std::vector<core::ConstantId>>>, std::size_t>
+        context_group;
     for (AbstractStateId sigma = 0; sigma < sigmas_.size(); ++sigma) {
       std::vector<std::pair<core::PredicateId, std::vector<core::ConstantId>>> context;
       for (const AbstractAtom& atom : sigmas_[sigma].atoms) {
@@ -488,33 +512,43 @@ Abstraction::Abstraction(const core::TabularRmdp& model, const std::vector<bool>
     sigma_alpha_.insert(sigma_alpha_.end(), union_of.begin(), union_of.end());
     sigma_alpha_offset_.push_back(sigma_alpha_.size());
   }
-  statistics_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  statistics_.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
 
 namespace {
 // Names are sorted (order_by_name), so a lookup is a binary search.
-std::optional<std::uint32_t> find_name(const std::vector<std::string>& names, std::string_view name) {
-  auto it = std::lower_bound(names.begin(), names.end(), name, [](const std::string& a, std::string_view b) { return a < b; });
+std::optional<std::uint32_t> find_name(const std::vector<std::string>& names,
+                                       std::string_view name) {
+  auto it = std::lower_bound(names.begin(), names.end(), name,
+                             [](const std::string& a, std::string_view b) { return a < b; });
   if (it == names.end() || *it != name) return std::nullopt;
   return static_cast<std::uint32_t>(it - names.begin());
 }
 }  // namespace
 
-std::optional<AbstractStateId> Abstraction::find_state(std::string_view name) const { return find_name(sigma_names_, name); }
+std::optional<AbstractStateId> Abstraction::find_state(std::string_view name) const {
+  return find_name(sigma_names_, name);
+}
 
-std::optional<AbstractActionId> Abstraction::find_action(std::string_view name) const { return find_name(alpha_names_, name); }
+std::optional<AbstractActionId> Abstraction::find_action(std::string_view name) const {
+  return find_name(alpha_names_, name);
+}
 
 void Abstraction::throw_per_action(const char* what) {
   throw std::logic_error(std::string("Abstraction::") + what +
-                         ": with linked action variables alpha depends on the state; use alpha_of(s, a) or alpha_of_pair(p)");
+                         ": with linked action variables alpha depends on the state; use "
+                         "alpha_of(s, a) or alpha_of_pair(p)");
 }
 
 void Abstraction::throw_not_allowed(core::StateId s, core::ActionId a) const {
   if (s >= num_states() || a >= num_actions())
-    throw std::invalid_argument("Abstraction::alpha_of(s, a): state " + std::to_string(s) + " or action " + std::to_string(a) +
-                                " out of range");
-  throw std::invalid_argument("Abstraction::alpha_of(s, a): " + model_->action_name(a) + " is not allowed in state " +
-                              std::to_string(s) + " (" + model_->state_name(s) + "); linked abstract actions exist for (s, a) pairs only");
+    throw std::invalid_argument("Abstraction::alpha_of(s, a): state " + std::to_string(s) +
+                                " or action " + std::to_string(a) + " out of range");
+  throw std::invalid_argument("Abstraction::alpha_of(s, a): " + model_->action_name(a) +
+                              " is not allowed in state " + std::to_string(s) + " (" +
+                              model_->state_name(s) +
+                              "); linked abstract actions exist for (s, a) pairs only");
 }
 
 double Abstraction::mean_abstract_actions() const {
@@ -523,14 +557,18 @@ double Abstraction::mean_abstract_actions() const {
 }
 
 Grounding Abstraction::grounding(AbstractActionId alpha, core::StateId s, Rng& rng) const {
-  if (s >= num_states()) throw std::invalid_argument("grounding: state " + std::to_string(s) + " out of range");
+  if (s >= num_states())
+    throw std::invalid_argument("grounding: state " + std::to_string(s) + " out of range");
   if (alpha >= num_abstract_actions())
-    throw std::invalid_argument("grounding: abstract action " + std::to_string(alpha) + " out of range");
+    throw std::invalid_argument("grounding: abstract action " + std::to_string(alpha) +
+                                " out of range");
   const auto candidates = allowed_ground_actions(s, alpha);
-  if (!candidates.empty()) return {candidates[uniform_index(rng, candidates.size())], GroundingCase::instantiated};
+  if (!candidates.empty())
+    return {candidates[uniform_index(rng, candidates.size())], GroundingCase::instantiated};
   const auto allowed = model_->allowed_actions(s);
   if (allowed.empty())
-    throw std::invalid_argument("grounding: state " + std::to_string(s) + " (" + model_->state_name(s) + ") has no allowed action");
+    throw std::invalid_argument("grounding: state " + std::to_string(s) + " (" +
+                                model_->state_name(s) + ") has no allowed action");
   return {allowed[uniform_index(rng, allowed.size())], GroundingCase::fallback};
 }
 

@@ -34,7 +34,8 @@ void sorted_concat(const std::vector<std::uint32_t>& data, const std::vector<std
   auto piece = [&](std::uint32_t i) {
     return std::span<const std::uint32_t>(data.data() + begin[i], begin[i + 1] - begin[i]);
   };
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return span_less(piece(a), piece(b)); });
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return span_less(piece(a), piece(b)); });
   for (std::uint32_t i : order) {
     const auto s = piece(i);
     out.insert(out.end(), s.begin(), s.end());
@@ -52,7 +53,8 @@ Pattern to_pattern(const AbstractState& state) {
     for (const Term& t : a.arguments) {
       if (t.is_variable && t.index >= state.variable_types.size())
         throw std::invalid_argument("abstract state: variable index " + std::to_string(t.index) +
-                                    " but only " + std::to_string(state.variable_types.size()) + " variable types");
+                                    " but only " + std::to_string(state.variable_types.size()) +
+                                    " variable types");
       args.push_back(t.is_variable ? (var_bit | t.index) : t.index);
     }
     p.add_atom(a.predicate, args);
@@ -67,7 +69,8 @@ AbstractState to_state(const Pattern& p) {
   for (std::size_t i = 0; i < p.num_atoms(); ++i) {
     AbstractAtom a;
     a.predicate = p.predicate[i];
-    for (std::uint32_t t : p.atom(i)) a.arguments.push_back(is_var(t) ? Term::variable(var_index(t)) : Term::constant(t));
+    for (std::uint32_t t : p.atom(i))
+      a.arguments.push_back(is_var(t) ? Term::variable(var_index(t)) : Term::constant(t));
     s.atoms.push_back(std::move(a));
   }
   return s;
@@ -87,7 +90,9 @@ void normalise(Pattern& p) {
   std::vector<std::uint32_t> args;
   for (std::size_t j = 0; j < n; ++j) {
     const std::uint32_t a = idx[j];
-    if (j > 0 && p.predicate[a] == p.predicate[idx[j - 1]] && span_equal(p.atom(a), p.atom(idx[j - 1]))) continue;
+    if (j > 0 && p.predicate[a] == p.predicate[idx[j - 1]] &&
+        span_equal(p.atom(a), p.atom(idx[j - 1])))
+      continue;
     append_renamed(q, p, a, remap, none, args);
   }
   p = std::move(q);
@@ -122,22 +127,30 @@ NameOrder::NameOrder(const core::Vocabulary& v) {
   auto ranks = [](std::size_t n, auto name_of) {
     std::vector<std::uint32_t> order(n), rank(n);
     std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return natural_less(name_of(a), name_of(b)); });
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return natural_less(name_of(a), name_of(b));
+    });
     for (std::size_t i = 0; i < n; ++i) rank[order[i]] = static_cast<std::uint32_t>(i);
     return rank;
   };
-  predicate_rank = ranks(v.num_predicates(), [&](std::uint32_t i) -> std::string_view { return v.predicate(i).name; });
-  constant_rank = ranks(v.num_constants(), [&](std::uint32_t i) -> std::string_view { return v.constant(i).name; });
-  type_rank = ranks(v.num_types(), [&](std::uint32_t i) -> std::string_view { return v.type(i).name; });
+  predicate_rank = ranks(v.num_predicates(),
+                         [&](std::uint32_t i) -> std::string_view { return v.predicate(i).name; });
+  constant_rank = ranks(v.num_constants(),
+                        [&](std::uint32_t i) -> std::string_view { return v.constant(i).name; });
+  type_rank =
+      ranks(v.num_types(), [&](std::uint32_t i) -> std::string_view { return v.type(i).name; });
 }
 
-Canonicalizer::Canonicalizer(const core::Vocabulary& vocabulary) : vocabulary_(&vocabulary), names_(vocabulary) {}
+Canonicalizer::Canonicalizer(const core::Vocabulary& vocabulary)
+    : vocabulary_(&vocabulary), names_(vocabulary) {}
 
-std::uint32_t Canonicalizer::code(std::uint32_t term, const std::vector<std::uint32_t>& colour) const {
+std::uint32_t Canonicalizer::code(std::uint32_t term,
+                                  const std::vector<std::uint32_t>& colour) const {
   return is_var(term) ? colour[var_index(term)] : (var_bit | names_.constant_rank[term]);
 }
 
-void Canonicalizer::canonicalize(const Pattern& in, Pattern& out, std::vector<std::uint32_t>& key, bool normal) {
+void Canonicalizer::canonicalize(const Pattern& in, Pattern& out, std::vector<std::uint32_t>& key,
+                                 bool normal) {
   p_ = in;
   if (!normal) normalise(p_);
   const std::size_t k = p_.num_vars();
@@ -192,7 +205,8 @@ void Canonicalizer::initial_colours() {
     tuple_begin_.assign(1, 0);
     for (std::uint32_t o = occ_begin_[v]; o < occ_begin_[v + 1]; ++o) {
       const std::uint32_t a = occ_atom_[o], pos = occ_pos_[o];
-      const bool intro = vocabulary_->predicate(p_.predicate[a]).argument_types[pos] == p_.var_type[v];
+      const bool intro =
+          vocabulary_->predicate(p_.predicate[a]).argument_types[pos] == p_.var_type[v];
       tuples_.push_back(intro ? 0 : 1);
       tuples_.push_back(names_.predicate_rank[p_.predicate[a]]);
       tuples_.push_back(pos);
@@ -207,12 +221,17 @@ void Canonicalizer::initial_colours() {
   }
   order_.resize(k);
   std::iota(order_.begin(), order_.end(), 0u);
-  auto sig = [&](std::uint32_t v) { return std::span<const std::uint32_t>(sig_.data() + sig_begin_[v], sig_begin_[v + 1] - sig_begin_[v]); };
-  std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) { return span_less(sig(a), sig(b)); });
+  auto sig = [&](std::uint32_t v) {
+    return std::span<const std::uint32_t>(sig_.data() + sig_begin_[v],
+                                          sig_begin_[v + 1] - sig_begin_[v]);
+  };
+  std::sort(order_.begin(), order_.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return span_less(sig(a), sig(b)); });
   colour0_.assign(k, 0);
   std::uint32_t start = 0;
   for (std::size_t i = 0; i < k; ++i) {
-    if (i > 0 && !span_equal(sig(order_[i]), sig(order_[i - 1]))) start = static_cast<std::uint32_t>(i);
+    if (i > 0 && !span_equal(sig(order_[i]), sig(order_[i - 1])))
+      start = static_cast<std::uint32_t>(i);
     colour0_[order_[i]] = start;
   }
 }
@@ -227,7 +246,10 @@ void Canonicalizer::refine(std::vector<std::uint32_t>& colour) {
     return cells;
   };
   std::size_t cells = count_cells(colour);
-  auto sig = [&](std::uint32_t v) { return std::span<const std::uint32_t>(sig_.data() + sig_begin_[v], sig_begin_[v + 1] - sig_begin_[v]); };
+  auto sig = [&](std::uint32_t v) {
+    return std::span<const std::uint32_t>(sig_.data() + sig_begin_[v],
+                                          sig_begin_[v + 1] - sig_begin_[v]);
+  };
   while (cells < k) {
     sig_.clear();
     sig_begin_.assign(1, 0);
@@ -247,7 +269,8 @@ void Canonicalizer::refine(std::vector<std::uint32_t>& colour) {
     }
     order_.resize(k);
     std::iota(order_.begin(), order_.end(), 0u);
-    std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) { return span_less(sig(a), sig(b)); });
+    std::sort(order_.begin(), order_.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return span_less(sig(a), sig(b)); });
     std::vector<std::uint32_t>& next = next_colour_;
     next.resize(k);
     std::uint32_t start = 0;
@@ -288,7 +311,8 @@ void Canonicalizer::search(std::vector<std::uint32_t> colour) {
   for (std::uint32_t v : members) {
     // A transposition of two variables of one cell that maps the conjunction onto itself is an
     // automorphism fixing the ordered partition: both subtrees give the same minimum.
-    if (std::any_of(tried.begin(), tried.end(), [&](std::uint32_t u) { return twins(u, v); })) continue;
+    if (std::any_of(tried.begin(), tried.end(), [&](std::uint32_t u) { return twins(u, v); }))
+      continue;
     std::vector<std::uint32_t> next = colour;
     for (std::uint32_t w : members) next[w] = w == v ? cell : cell + 1;
     search(std::move(next));
@@ -315,7 +339,10 @@ void Canonicalizer::evaluate_leaf(const std::vector<std::uint32_t>& label) {
     if (minvar != none)
       for (std::size_t i = 0; i < args.size(); ++i)
         if (is_var(args[i]) && label[var_index(args[i])] == minvar) {
-          intro = vocabulary_->predicate(p_.predicate[a]).argument_types[i] == p_.var_type[var_index(args[i])] ? 0 : 1;
+          intro = vocabulary_->predicate(p_.predicate[a]).argument_types[i] ==
+                          p_.var_type[var_index(args[i])]
+                      ? 0
+                      : 1;
           break;
         }
     akeys.push_back(minvar);
@@ -339,11 +366,13 @@ void Canonicalizer::evaluate_leaf(const std::vector<std::uint32_t>& label) {
   }
 }
 
-void Canonicalizer::atom_set(const std::vector<std::uint32_t>& perm, std::vector<std::uint32_t>& out) {
+void Canonicalizer::atom_set(const std::vector<std::uint32_t>& perm,
+                             std::vector<std::uint32_t>& out) {
   std::vector<std::uint32_t> data, begin{0}, order;
   for (std::size_t a = 0; a < p_.num_atoms(); ++a) {
     data.push_back(p_.predicate[a]);
-    for (std::uint32_t t : p_.atom(a)) data.push_back(is_var(t) ? (var_bit | perm[var_index(t)]) : t);
+    for (std::uint32_t t : p_.atom(a))
+      data.push_back(is_var(t) ? (var_bit | perm[var_index(t)]) : t);
     begin.push_back(static_cast<std::uint32_t>(data.size()));
   }
   out.clear();
@@ -382,7 +411,8 @@ void HomSearch::prepare(const Pattern& from, const Pattern& to, const core::Voca
         } else {
           // A variable maps to a variable or a constant of exactly its type.
           const core::TypeId type = from.var_type[var_index(fa[i])];
-          ok = is_var(tb[i]) ? to.var_type[var_index(tb[i])] == type : v.constant(tb[i]).type == type;
+          ok = is_var(tb[i]) ? to.var_type[var_index(tb[i])] == type
+                             : v.constant(tb[i]).type == type;
           for (std::size_t j = 0; ok && j < i; ++j)
             if (fa[j] == fa[i]) ok = tb[j] == tb[i];
         }
@@ -393,8 +423,9 @@ void HomSearch::prepare(const Pattern& from, const Pattern& to, const core::Voca
   }
 }
 
-bool HomSearch::solve(const std::vector<bool>& to_mask, std::vector<std::uint32_t>& map, bool injective,
-                      const std::vector<std::uint32_t>* preset, const std::vector<std::uint8_t>* blocked) {
+bool HomSearch::solve(const std::vector<bool>& to_mask, std::vector<std::uint32_t>& map,
+                      bool injective, const std::vector<std::uint32_t>* preset,
+                      const std::vector<std::uint8_t>* blocked) {
   const Pattern& from = *from_;
   const Pattern& to = *to_;
   const std::size_t nf = from.num_atoms();
@@ -402,7 +433,8 @@ bool HomSearch::solve(const std::vector<bool>& to_mask, std::vector<std::uint32_
   used_.assign(injective ? to.num_vars() : 0, 0);
   if (blocked && injective) std::copy(blocked->begin(), blocked->end(), used_.begin());
   if (preset) {
-    // Preset variables are bound before the search and never on the trail, so backtracking keeps them.
+    // Preset variables are bound before the search and never on the trail, so backtracking keeps
+    // them.
     for (std::size_t x = 0; x < from.num_vars(); ++x) {
       const std::uint32_t t = (*preset)[x];
       if (t == none) continue;
@@ -434,7 +466,8 @@ bool HomSearch::solve(const std::vector<bool>& to_mask, std::vector<std::uint32_
       if (placed_[a]) continue;
       long shared = 0;
       for (std::uint32_t t : from.atom(a)) shared += is_var(t) && bound_[var_index(t)];
-      const long score = shared * 1'000'000 - static_cast<long>(cand_begin_[a + 1] - cand_begin_[a]);
+      const long score =
+          shared * 1'000'000 - static_cast<long>(cand_begin_[a + 1] - cand_begin_[a]);
       if (best == nf || score > best_score) {
         best = a;
         best_score = score;
@@ -515,7 +548,8 @@ void Canonicalizer::reduce_to_core(const Pattern& in, Pattern& out) {
       for (std::size_t a = 0; possible && a < c.num_atoms(); ++a) {
         if (mask[a]) continue;
         possible = false;
-        for (std::size_t b = 0; !possible && b < c.num_atoms(); ++b) possible = mask[b] && c.predicate[b] == c.predicate[a];
+        for (std::size_t b = 0; !possible && b < c.num_atoms(); ++b)
+          possible = mask[b] && c.predicate[b] == c.predicate[a];
       }
       if (!possible) continue;
       if (!prepared) {

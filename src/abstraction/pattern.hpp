@@ -16,8 +16,12 @@ namespace rmdp::abstraction::detail {
 
 /// A term code: var_bit | variable index, or a ConstantId.
 inline constexpr std::uint32_t var_bit = 0x80000000u;
-inline bool is_var(std::uint32_t code) { return (code & var_bit) != 0; }
-inline std::uint32_t var_index(std::uint32_t code) { return code & ~var_bit; }
+inline bool is_var(std::uint32_t code) {
+  return (code & var_bit) != 0;
+}
+inline std::uint32_t var_index(std::uint32_t code) {
+  return code & ~var_bit;
+}
 
 /// A conjunction as flat arrays: atom i is predicate[i] applied to terms[begin[i] .. begin[i+1]).
 /// Hash of a canonical key (FNV-1a with a final mix per word).
@@ -80,12 +84,13 @@ class HomSearch {
   void prepare(const Pattern& from, const Pattern& to, const core::Vocabulary& vocabulary);
   /// theta with from·theta ⊆ {atoms b of `to` with to_mask[b]} (mask empty = all); map[x] is a term
   /// code. `injective`: distinct variables of `from` map to distinct variables of `to`.
-  /// `preset` (size from.num_vars(), or null): preset[x] != unbound fixes theta(x) to that term code
-  /// in advance. `blocked` (size to.num_vars(), or null; injective only): variables of `to` that no
-  /// variable of `from` may map to. Linked abstract actions use both to ask "is there an embedding
-  /// of sigma that sends this variable there, and that one nowhere?".
-  bool solve(const std::vector<bool>& to_mask, std::vector<std::uint32_t>& map, bool injective = false,
-             const std::vector<std::uint32_t>* preset = nullptr, const std::vector<std::uint8_t>* blocked = nullptr);
+  /// `preset` (size from.num_vars(), or null): preset[x] != unbound fixes theta(x) to that term
+  /// code in advance. `blocked` (size to.num_vars(), or null; injective only): variables of `to`
+  /// that no variable of `from` may map to. Linked abstract actions use both to ask "is there an
+  /// embedding of sigma that sends this variable there, and that one nowhere?".
+  bool solve(const std::vector<bool>& to_mask, std::vector<std::uint32_t>& map,
+             bool injective = false, const std::vector<std::uint32_t>* preset = nullptr,
+             const std::vector<std::uint8_t>* blocked = nullptr);
   /// The "no term yet" code of `preset` and of map entries.
   static constexpr std::uint32_t unbound = 0xFFFFFFFFu;
 
@@ -108,7 +113,8 @@ class Canonicalizer {
   /// out = the canonical form of `in`; key = its encoding (equal keys <=> variants), comparable
   /// only between patterns of this vocabulary. `normal`: `in` has no duplicate atoms and every
   /// variable occurs (skips normalise()).
-  void canonicalize(const Pattern& in, Pattern& out, std::vector<std::uint32_t>& key, bool normal = false);
+  void canonicalize(const Pattern& in, Pattern& out, std::vector<std::uint32_t>& key,
+                    bool normal = false);
   /// out = the core of `in` under theta-subsumption (not canonical).
   void reduce_to_core(const Pattern& in, Pattern& out);
 
@@ -116,10 +122,11 @@ class Canonicalizer {
   /// Leaves visited by the last canonicalize() (1 when refinement alone discretises).
   std::size_t last_leaves() const { return leaves_; }
   /// Of the last canonicalize(): variable i of the (normalised) input is variable renaming()[i] of
-  /// the output. With `normal` that is the caller's numbering: one isomorphism input -> canonical form.
+  /// the output. With `normal` that is the caller's numbering: one isomorphism input -> canonical
+  /// form.
   const std::vector<std::uint32_t>& last_renaming() const { return renaming_; }
-  /// Of the last canonicalize(): refinement alone made every colour class a singleton. Refinement is
-  /// invariant under automorphisms, so then the input has no automorphism but the identity and
+  /// Of the last canonicalize(): refinement alone made every colour class a singleton. Refinement
+  /// is invariant under automorphisms, so then the input has no automorphism but the identity and
   /// last_renaming() is the only isomorphism onto the canonical form. (false does not imply a
   /// non-trivial automorphism: the search may still find a single best leaf.)
   bool last_rigid() const { return !branched_; }
@@ -147,7 +154,8 @@ class Canonicalizer {
   std::vector<std::int8_t> twin_;  // k x k: -1 unknown, 0 no, 1 yes
   std::vector<std::uint32_t> identity_set_, scratch_set_;
   // refinement scratch
-  std::vector<std::uint32_t> sig_, sig_begin_, order_, tuples_, tuple_begin_, tuple_order_, new_colour_, next_colour_;
+  std::vector<std::uint32_t> sig_, sig_begin_, order_, tuples_, tuple_begin_, tuple_order_,
+      new_colour_, next_colour_;
 };
 
 /// Finds theta: variables of `from` -> terms of `to` (variables of the same type, or constants of
@@ -158,8 +166,9 @@ bool find_homomorphism(const Pattern& from, const Pattern& to, const std::vector
 
 /// Appends atom `atom` of `from` to `to`, renaming its variables in order of first appearance:
 /// `rename[v]` is v's new index (`unset` until seen; then a variable of `to` with v's type).
-inline void append_renamed(Pattern& to, const Pattern& from, std::uint32_t atom, std::vector<std::uint32_t>& rename,
-                           std::uint32_t unset, std::vector<std::uint32_t>& scratch) {
+inline void append_renamed(Pattern& to, const Pattern& from, std::uint32_t atom,
+                           std::vector<std::uint32_t>& rename, std::uint32_t unset,
+                           std::vector<std::uint32_t>& scratch) {
   scratch.clear();
   for (std::uint32_t t : from.atom(atom)) {
     if (!is_var(t)) {

@@ -40,8 +40,8 @@ std::vector<std::vector<core::ConstantId>> exact_domains(const core::Vocabulary&
 /// Enumerates the substitutions of one sigma and produces sigma·theta as sorted atom ids.
 class Grounder {
  public:
-  Grounder(const Pattern& sigma, const core::HerbrandBase& base, const std::vector<std::vector<core::ConstantId>>& exact,
-           Substitution substitution)
+  Grounder(const Pattern& sigma, const core::HerbrandBase& base,
+           const std::vector<std::vector<core::ConstantId>>& exact, Substitution substitution)
       : sigma_(sigma), substitution_(substitution) {
     const core::Vocabulary& v = base.vocabulary();
     const std::size_t k = sigma.num_vars();
@@ -51,7 +51,8 @@ class Grounder {
       const core::Predicate& p = v.predicate(sigma.predicate[a]);
       const auto args = sigma.atom(a);
       std::vector<std::size_t> stride(args.size(), 1);
-      for (std::size_t i = args.size(); i-- > 1;) stride[i - 1] = stride[i] * v.constants_of(p.argument_types[i]).size();
+      for (std::size_t i = args.size(); i-- > 1;)
+        stride[i - 1] = stride[i] * v.constants_of(p.argument_types[i]).size();
       std::size_t fixed = base.offset(sigma.predicate[a]);
       Atom atom{fixed, {}};
       for (std::size_t i = 0; i < args.size(); ++i) {
@@ -62,7 +63,8 @@ class Grounder {
         }
         const std::uint32_t x = var_index(args[i]);
         Occurrence o{x, contribution_.size()};
-        for (const core::ConstantId c : *domain_[x]) contribution_.push_back(*v.position_in(declared, c) * stride[i]);
+        for (const core::ConstantId c : *domain_[x])
+          contribution_.push_back(*v.position_in(declared, c) * stride[i]);
         atom.occurrences.push_back(o);
       }
       atoms_.push_back(std::move(atom));
@@ -95,11 +97,13 @@ class Grounder {
       bool ok = true;
       if (substitution_ == Substitution::injective)
         for (std::size_t x = 1; ok && x < k; ++x)
-          for (std::size_t y = 0; ok && y < x; ++y) ok = !(index[x] == index[y] && sigma_.var_type[x] == sigma_.var_type[y]);
+          for (std::size_t y = 0; ok && y < x; ++y)
+            ok = !(index[x] == index[y] && sigma_.var_type[x] == sigma_.var_type[y]);
       if (ok) {
         for (std::size_t a = 0; a < atoms_.size(); ++a) {
           std::size_t id = atoms_[a].fixed;
-          for (const Occurrence& o : atoms_[a].occurrences) id += contribution_[o.at + index[o.variable]];
+          for (const Occurrence& o : atoms_[a].occurrences)
+            id += contribution_[o.at + index[o.variable]];
           ids[a] = static_cast<core::AtomId>(id);
         }
         sorted_ = ids;
@@ -146,10 +150,13 @@ std::vector<core::Atom> decode(std::span<const core::AtomId> ids, const core::He
 }
 
 /// theta with sigma·theta = atoms exactly (variant semantics); theta[x] = constant.
-bool match_exactly(const Pattern& sigma, const std::vector<core::Atom>& atoms, const core::Vocabulary& v,
-                   Substitution substitution, std::vector<core::ConstantId>& theta) {
+bool match_exactly(const Pattern& sigma, const std::vector<core::Atom>& atoms,
+                   const core::Vocabulary& v, Substitution substitution,
+                   std::vector<core::ConstantId>& theta) {
   constexpr core::ConstantId unset = std::numeric_limits<core::ConstantId>::max();
-  if (substitution == Substitution::injective ? sigma.num_atoms() != atoms.size() : sigma.num_atoms() < atoms.size()) return false;
+  if (substitution == Substitution::injective ? sigma.num_atoms() != atoms.size()
+                                              : sigma.num_atoms() < atoms.size())
+    return false;
   theta.assign(sigma.num_vars(), unset);
   std::vector<std::size_t> hits(atoms.size(), 0);
   std::size_t covered = 0;
@@ -196,8 +203,8 @@ bool match_exactly(const Pattern& sigma, const std::vector<core::Atom>& atoms, c
 }
 
 /// The abstraction of a ground description as a pattern, with the constant of each variable.
-Pattern abstract_atoms(const std::vector<core::Atom>& atoms, const DescriptionView& view, const core::Vocabulary& v,
-                       std::vector<core::ConstantId>& constant_of) {
+Pattern abstract_atoms(const std::vector<core::Atom>& atoms, const DescriptionView& view,
+                       const core::Vocabulary& v, std::vector<core::ConstantId>& constant_of) {
   Pattern p;
   constant_of.clear();
   std::unordered_map<core::ConstantId, std::uint32_t> var;
@@ -222,21 +229,24 @@ Pattern abstract_atoms(const std::vector<core::Atom>& atoms, const DescriptionVi
 }
 
 /// Hom-equivalence (core semantics): theta with sigma·theta ⊆ atoms, and a map back.
-bool match_core(const Pattern& sigma, const std::vector<core::Atom>& atoms, const DescriptionView& view,
-                const core::Vocabulary& v, std::vector<core::ConstantId>& theta) {
+bool match_core(const Pattern& sigma, const std::vector<core::Atom>& atoms,
+                const DescriptionView& view, const core::Vocabulary& v,
+                std::vector<core::ConstantId>& theta) {
   std::vector<core::ConstantId> constant_of;
   const Pattern a = abstract_atoms(atoms, view, v, constant_of);
   std::vector<std::uint32_t> forward, backward;
   if (!detail::find_homomorphism(sigma, a, {}, forward, v)) return false;
   if (!detail::find_homomorphism(a, sigma, {}, backward, v)) return false;
   theta.resize(sigma.num_vars());
-  for (std::size_t x = 0; x < sigma.num_vars(); ++x) theta[x] = is_var(forward[x]) ? constant_of[var_index(forward[x])] : forward[x];
+  for (std::size_t x = 0; x < sigma.num_vars(); ++x)
+    theta[x] = is_var(forward[x]) ? constant_of[var_index(forward[x])] : forward[x];
   return true;
 }
 
 /// Bucket key of a description: its predicates and its atoms without abstracted constants. Every
 /// grounding of sigma (and, under core semantics, every theta-equivalent description) shares it.
-std::vector<std::uint32_t> bucket_key(const std::vector<core::PredicateId>& predicates, std::vector<core::AtomId> ground) {
+std::vector<std::uint32_t> bucket_key(const std::vector<core::PredicateId>& predicates,
+                                      std::vector<core::AtomId> ground) {
   std::vector<std::uint32_t> key(predicates.begin(), predicates.end());
   std::sort(key.begin(), key.end());
   key.erase(std::unique(key.begin(), key.end()), key.end());
@@ -252,7 +262,8 @@ std::vector<std::uint32_t> sigma_bucket(const Pattern& sigma, const core::Herbra
   for (std::size_t a = 0; a < sigma.num_atoms(); ++a) {
     const auto args = sigma.atom(a);
     if (std::any_of(args.begin(), args.end(), is_var)) continue;
-    ground.push_back(base.id(core::Atom{sigma.predicate[a], std::vector<core::ConstantId>(args.begin(), args.end())}));
+    ground.push_back(base.id(
+        core::Atom{sigma.predicate[a], std::vector<core::ConstantId>(args.begin(), args.end())}));
   }
   return bucket_key(sigma.predicate, std::move(ground));
 }
@@ -284,7 +295,8 @@ class StateIndex {
         for (const core::AtomId id : abs_.description(s)) {
           const core::Atom a = base_.atom(id);
           predicates.push_back(a.predicate);
-          if (std::none_of(a.arguments.begin(), a.arguments.end(), [&](core::ConstantId c) { return abs_.view().abstracted_constant[c]; }))
+          if (std::none_of(a.arguments.begin(), a.arguments.end(),
+                           [&](core::ConstantId c) { return abs_.view().abstracted_constant[c]; }))
             ground.push_back(id);
         }
         buckets_[bucket_key(predicates, ground)].push_back(s);
@@ -312,9 +324,11 @@ class StateIndex {
 
 /// S_sigma of one sigma, by the semantics: enumeration of substitutions (variant) when there are
 /// at most `max_enumerated`, else matching against the candidate states of its bucket.
-std::vector<core::StateId> ground_one(const Pattern& sigma, const Abstraction& abs, Substitution substitution, StateIndex& index,
-                                      const std::vector<std::vector<core::ConstantId>>& exact, std::size_t max_enumerated,
-                                      std::vector<std::uint32_t>& mark, std::uint32_t stamp, std::size_t* substitutions,
+std::vector<core::StateId> ground_one(const Pattern& sigma, const Abstraction& abs,
+                                      Substitution substitution, StateIndex& index,
+                                      const std::vector<std::vector<core::ConstantId>>& exact,
+                                      std::size_t max_enumerated, std::vector<std::uint32_t>& mark,
+                                      std::uint32_t stamp, std::size_t* substitutions,
                                       std::size_t* outside) {
   std::vector<core::StateId> members;
   const core::HerbrandBase& base = abs.model().state_atoms();
@@ -355,7 +369,8 @@ std::vector<core::StateId> ground_one(const Pattern& sigma, const Abstraction& a
 /// Invariants of a pattern that isomorphism preserves: predicate counts, variable counts per type,
 /// the atoms without variables.
 std::vector<std::uint32_t> strong_key(const Pattern& p) {
-  std::vector<std::uint32_t> preds(p.predicate.begin(), p.predicate.end()), types(p.var_type.begin(), p.var_type.end());
+  std::vector<std::uint32_t> preds(p.predicate.begin(), p.predicate.end()),
+      types(p.var_type.begin(), p.var_type.end());
   std::sort(preds.begin(), preds.end());
   std::sort(types.begin(), types.end());
   std::vector<std::uint32_t> key(preds);
@@ -372,7 +387,9 @@ std::vector<std::uint32_t> strong_key(const Pattern& p) {
   }
   order.resize(begin.size() - 1);
   std::iota(order.begin(), order.end(), 0u);
-  auto piece = [&](std::uint32_t i) { return std::span<const std::uint32_t>(ground.data() + begin[i], begin[i + 1] - begin[i]); };
+  auto piece = [&](std::uint32_t i) {
+    return std::span<const std::uint32_t>(ground.data() + begin[i], begin[i + 1] - begin[i]);
+  };
   std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
     const auto x = piece(a), y = piece(b);
     return std::lexicographical_compare(x.begin(), x.end(), y.begin(), y.end());
@@ -384,7 +401,8 @@ std::vector<std::uint32_t> strong_key(const Pattern& p) {
   return key;
 }
 
-/// Invariants that theta-equivalence preserves: the set of predicates and the atoms without variables.
+/// Invariants that theta-equivalence preserves: the set of predicates and the atoms without
+/// variables.
 std::vector<std::uint32_t> weak_key(const Pattern& p) {
   std::vector<std::uint32_t> key = strong_key(p);
   // Keep the predicate set (deduplicated) and the ground atoms; drop the counts.
@@ -429,7 +447,8 @@ class Structural {
     return true;
   }
 
-  std::vector<std::vector<core::StateId>> run(const std::vector<Pattern>& sigmas, const VerifyOptions& options) {
+  std::vector<std::vector<core::StateId>> run(const std::vector<Pattern>& sigmas,
+                                              const VerifyOptions& options) {
     const bool core = abs_.settings().semantics == Semantics::core;
     const std::size_t k = sigmas.size(), n = abs_.num_states();
     std::vector<std::vector<std::uint32_t>> skey(k);
@@ -446,7 +465,9 @@ class Structural {
       const Pattern a = abstract_atoms(index_.atoms(s), abs_.view(), v_, constant_of);
       const std::vector<std::uint32_t> key = core ? weak_key(a) : strong_key(a);
       const AbstractStateId mapped = abs_.sigma_of(s);
-      auto test = [&](AbstractStateId sigma) { return core ? equivalent(a, sigmas[sigma]) : isomorphic(a, sigmas[sigma]); };
+      auto test = [&](AbstractStateId sigma) {
+        return core ? equivalent(a, sigmas[sigma]) : isomorphic(a, sigmas[sigma]);
+      };
       if (key == skey[mapped] && test(mapped)) {
         direct[mapped].push_back(s);
         continue;
@@ -480,7 +501,8 @@ class Structural {
     std::vector<std::vector<core::StateId>> members(k);
     for (AbstractStateId sigma = 0; sigma < k; ++sigma) {
       members[sigma] = direct[sigma];
-      for (const AbstractStateId other : same[sigma]) members[sigma].insert(members[sigma].end(), direct[other].begin(), direct[other].end());
+      for (const AbstractStateId other : same[sigma])
+        members[sigma].insert(members[sigma].end(), direct[other].begin(), direct[other].end());
     }
     // 3. Plain substitution, variant semantics: sigma·theta for a theta that merges variables is
     // an injective grounding of a quotient of sigma.
@@ -491,7 +513,8 @@ class Structural {
       for (AbstractStateId sigma = 0; sigma < k; ++sigma) {
         if (quotient_count(sigmas[sigma]) > options.max_quotients) {
           ++r_.matched_sigmas;
-          members[sigma] = ground_one(sigmas[sigma], abs_, Substitution::plain, index_, exact, 0, mark, sigma + 1, nullptr, nullptr);
+          members[sigma] = ground_one(sigmas[sigma], abs_, Substitution::plain, index_, exact, 0,
+                                      mark, sigma + 1, nullptr, nullptr);
           continue;
         }
         for_each_quotient(sigmas[sigma], [&](const Pattern& q) {
@@ -500,7 +523,8 @@ class Structural {
           if (it == strong.end()) return;
           for (const AbstractStateId other : it->second)
             if (other != sigma && isomorphic(q, sigmas[other]))
-              members[sigma].insert(members[sigma].end(), injective[other].begin(), injective[other].end());
+              members[sigma].insert(members[sigma].end(), injective[other].begin(),
+                                    injective[other].end());
         });
       }
     }
@@ -555,7 +579,8 @@ class Structural {
       std::vector<std::uint32_t> args;
       for (std::size_t a = 0; a < p.num_atoms(); ++a) {
         args.clear();
-        for (const std::uint32_t t : p.atom(a)) args.push_back(is_var(t) ? (var_bit | block[var_index(t)]) : t);
+        for (const std::uint32_t t : p.atom(a))
+          args.push_back(is_var(t) ? (var_bit | block[var_index(t)]) : t);
         q.add_atom(p.predicate[a], args);
       }
       normalise(q);
@@ -587,7 +612,8 @@ class Structural {
   std::vector<std::uint32_t> map_;
 };
 
-std::string print_theta(const AbstractState& sigma, const std::vector<core::ConstantId>& theta, const core::Vocabulary& v) {
+std::string print_theta(const AbstractState& sigma, const std::vector<core::ConstantId>& theta,
+                        const core::Vocabulary& v) {
   std::string out = "{";
   for (std::size_t x = 0; x < theta.size() && x < sigma.num_variables(); ++x) {
     if (x) out += ", ";
@@ -598,24 +624,29 @@ std::string print_theta(const AbstractState& sigma, const std::vector<core::Cons
 
 }  // namespace
 
-std::vector<core::StateDescription> ground_descriptions(const AbstractState& sigma, const core::HerbrandBase& base,
-                                                        Substitution substitution, std::size_t limit) {
+std::vector<core::StateDescription> ground_descriptions(const AbstractState& sigma,
+                                                        const core::HerbrandBase& base,
+                                                        Substitution substitution,
+                                                        std::size_t limit) {
   const Pattern p = detail::to_pattern(sigma);
   const auto exact = exact_domains(base.vocabulary());
   Grounder g(p, base, exact, substitution);
   const std::size_t n = g.count();
   if (n > limit)
     throw AbstractionError("abstract state '" + to_string(sigma, base.vocabulary()) + "' has " +
-                           (n == saturated ? std::string("too many") : std::to_string(n)) + " substitutions (limit " + std::to_string(limit) + ")");
+                           (n == saturated ? std::string("too many") : std::to_string(n)) +
+                           " substitutions (limit " + std::to_string(limit) + ")");
   std::vector<core::StateDescription> out;
-  g.enumerate([&](const std::vector<core::AtomId>& ids, const std::vector<std::size_t>&) { out.emplace_back(std::span<const core::AtomId>(ids)); });
+  g.enumerate([&](const std::vector<core::AtomId>& ids, const std::vector<std::size_t>&) {
+    out.emplace_back(std::span<const core::AtomId>(ids));
+  });
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
-std::string dnf(const AbstractState& sigma, const core::HerbrandBase& base, Substitution substitution,
-                const std::vector<bool>& described) {
+std::string dnf(const AbstractState& sigma, const core::HerbrandBase& base,
+                Substitution substitution, const std::vector<bool>& described) {
   const core::Vocabulary& v = base.vocabulary();
   const auto clauses = ground_descriptions(sigma, base, substitution);
   if (clauses.empty()) return "⊥";
@@ -624,7 +655,8 @@ std::string dnf(const AbstractState& sigma, const core::HerbrandBase& base, Subs
   for (core::PredicateId p = 0; p < v.num_predicates(); ++p) {
     if (v.predicate(p).kind != core::PredicateKind::state) continue;
     if (!described.empty() && (p >= described.size() || !described[p])) continue;
-    for (std::size_t i = 0; i < base.count(p); ++i) literals.push_back(static_cast<core::AtomId>(base.offset(p) + i));
+    for (std::size_t i = 0; i < base.count(p); ++i)
+      literals.push_back(static_cast<core::AtomId>(base.offset(p) + i));
   }
   std::vector<core::Atom> atoms;
   for (const core::AtomId id : literals) atoms.push_back(base.atom(id));
@@ -636,7 +668,8 @@ std::string dnf(const AbstractState& sigma, const core::HerbrandBase& base, Subs
     for (std::size_t i = 0; i < x.size() && i < y.size(); ++i)
       if (x[i] != y[i]) return detail::natural_less(v.constant(x[i]).name, v.constant(y[i]).name);
     if (x.size() != y.size()) return x.size() < y.size();
-    return detail::natural_less(v.predicate(atoms[a].predicate).name, v.predicate(atoms[b].predicate).name);
+    return detail::natural_less(v.predicate(atoms[a].predicate).name,
+                                v.predicate(atoms[b].predicate).name);
   });
   std::string out;
   for (const core::StateDescription& clause : clauses) {
@@ -654,18 +687,23 @@ std::string dnf(const AbstractState& sigma, const core::HerbrandBase& base, Subs
   return out;
 }
 
-std::vector<core::StateId> ground_states(const Abstraction& abstraction, const AbstractState& sigma, Substitution substitution) {
+std::vector<core::StateId> ground_states(const Abstraction& abstraction, const AbstractState& sigma,
+                                         Substitution substitution) {
   const auto exact = exact_domains(abstraction.vocabulary());
   StateIndex index(abstraction);
   std::vector<std::uint32_t> mark(abstraction.num_states(), 0);
-  return ground_one(detail::to_pattern(sigma), abstraction, substitution, index, exact, 1'000'000, mark, 1, nullptr, nullptr);
+  return ground_one(detail::to_pattern(sigma), abstraction, substitution, index, exact, 1'000'000,
+                    mark, 1, nullptr, nullptr);
 }
 
 const char* to_string(VerifyMethod method) {
   switch (method) {
-    case VerifyMethod::automatic: return "automatic";
-    case VerifyMethod::enumerate: return "enumerate";
-    case VerifyMethod::structural: return "structural";
+    case VerifyMethod::automatic:
+      return "automatic";
+    case VerifyMethod::enumerate:
+      return "enumerate";
+    case VerifyMethod::structural:
+      return "structural";
   }
   return "?";
 }
@@ -680,11 +718,13 @@ PartitionReport verify_partition(const Abstraction& abs, const VerifyOptions& op
   StateIndex index(abs);
   const std::size_t n = abs.num_states(), k = abs.num_abstract_states();
   std::vector<Pattern> patterns(k);
-  for (AbstractStateId sigma = 0; sigma < k; ++sigma) patterns[sigma] = detail::to_pattern(abs.state(sigma));
+  for (AbstractStateId sigma = 0; sigma < k; ++sigma)
+    patterns[sigma] = detail::to_pattern(abs.state(sigma));
   bool enumerate = r.semantics == Semantics::variant && options.method != VerifyMethod::structural;
   if (enumerate && options.method == VerifyMethod::automatic) {
     std::size_t total = 0;
-    for (AbstractStateId sigma = 0; sigma < k && total <= options.max_enumerated_substitutions; ++sigma) {
+    for (AbstractStateId sigma = 0; sigma < k && total <= options.max_enumerated_substitutions;
+         ++sigma) {
       const std::size_t c = Grounder(patterns[sigma], base, exact, r.substitution).count();
       total = c > saturated - total ? saturated : total + c;
     }
@@ -695,8 +735,8 @@ PartitionReport verify_partition(const Abstraction& abs, const VerifyOptions& op
     std::vector<std::uint32_t> mark(n, 0);
     r.members.resize(k);
     for (AbstractStateId sigma = 0; sigma < k; ++sigma)
-      r.members[sigma] = ground_one(patterns[sigma], abs, r.substitution, index, exact, saturated, mark, sigma + 1, &r.substitutions,
-                                    &r.groundings_outside);
+      r.members[sigma] = ground_one(patterns[sigma], abs, r.substitution, index, exact, saturated,
+                                    mark, sigma + 1, &r.substitutions, &r.groundings_outside);
   } else {
     r.method = VerifyMethod::structural;
     r.members = Structural(abs, index, r).run(patterns, options);
@@ -712,8 +752,10 @@ PartitionReport verify_partition(const Abstraction& abs, const VerifyOptions& op
     }
   std::vector<std::size_t> overlap_at(n, 0);
   for (core::StateId s = 0; s < n; ++s) {
-    if (count[s] == 0) r.uncovered.push_back(s);
-    else if (count[s] == 1 && only[s] != abs.sigma_of(s)) r.misassigned.push_back(s);
+    if (count[s] == 0)
+      r.uncovered.push_back(s);
+    else if (count[s] == 1 && only[s] != abs.sigma_of(s))
+      r.misassigned.push_back(s);
     else if (count[s] > 1) {
       overlap_at[s] = r.overlaps.size();
       r.overlaps.push_back({s, {}});
@@ -726,17 +768,23 @@ PartitionReport verify_partition(const Abstraction& abs, const VerifyOptions& op
 
   // The smallest counterexample.
   auto smaller = [&](core::StateId a, core::StateId b) {
-    return abs.description(a).size() != abs.description(b).size() ? abs.description(a).size() < abs.description(b).size() : a < b;
+    return abs.description(a).size() != abs.description(b).size()
+               ? abs.description(a).size() < abs.description(b).size()
+               : a < b;
   };
   auto state_text = [&](core::StateId s) {
     const auto d = abs.description(s);
-    return "state " + std::to_string(s) + " `" + core::to_string(core::StateDescription(d), base) + "`";
+    return "state " + std::to_string(s) + " `" + core::to_string(core::StateDescription(d), base) +
+           "`";
   };
-  auto sigma_text = [&](AbstractStateId sigma) { return "σ" + std::to_string(sigma) + " = `" + abs.state_name(sigma) + "`"; };
+  auto sigma_text = [&](AbstractStateId sigma) {
+    return "σ" + std::to_string(sigma) + " = `" + abs.state_name(sigma) + "`";
+  };
   auto witness = [&](AbstractStateId sigma, core::StateId s) {
     std::vector<core::ConstantId> theta;
-    const bool ok = r.semantics == Semantics::core ? match_core(patterns[sigma], index.atoms(s), abs.view(), v, theta)
-                                                   : match_exactly(patterns[sigma], index.atoms(s), v, r.substitution, theta);
+    const bool ok = r.semantics == Semantics::core
+                        ? match_core(patterns[sigma], index.atoms(s), abs.view(), v, theta)
+                        : match_exactly(patterns[sigma], index.atoms(s), v, r.substitution, theta);
     return ok ? " by " + print_theta(abs.state(sigma), theta, v) : std::string();
   };
   std::optional<core::StateId> worst;
@@ -747,11 +795,16 @@ PartitionReport verify_partition(const Abstraction& abs, const VerifyOptions& op
     if (!worst || smaller(s, *worst)) worst = s, is_overlap = false;
   if (worst && is_overlap) {
     const Overlap& o = r.overlaps[overlap_at[*worst]];
-    r.counterexample = state_text(*worst) + " is in " + std::to_string(o.sigmas.size()) + " abstract states:";
-    for (const AbstractStateId sigma : o.sigmas) r.counterexample += "\n  " + sigma_text(sigma) + witness(sigma, *worst);
-    r.counterexample += "\n  (the abstraction map puts it in σ" + std::to_string(abs.sigma_of(*worst)) + ")";
+    r.counterexample =
+        state_text(*worst) + " is in " + std::to_string(o.sigmas.size()) + " abstract states:";
+    for (const AbstractStateId sigma : o.sigmas)
+      r.counterexample += "\n  " + sigma_text(sigma) + witness(sigma, *worst);
+    r.counterexample +=
+        "\n  (the abstraction map puts it in σ" + std::to_string(abs.sigma_of(*worst)) + ")";
   } else if (worst) {
-    r.counterexample = state_text(*worst) + " is in no abstract state (the abstraction map puts it in " + sigma_text(abs.sigma_of(*worst)) + ")";
+    r.counterexample = state_text(*worst) +
+                       " is in no abstract state (the abstraction map puts it in " +
+                       sigma_text(abs.sigma_of(*worst)) + ")";
   } else if (!r.misassigned.empty()) {
     const core::StateId s = *std::min_element(r.misassigned.begin(), r.misassigned.end(), smaller);
     r.counterexample = state_text(s) + " is only in " + sigma_text(only[s]) + witness(only[s], s) +
@@ -759,26 +812,34 @@ PartitionReport verify_partition(const Abstraction& abs, const VerifyOptions& op
   } else if (!r.empty.empty()) {
     r.counterexample = sigma_text(r.empty.front()) + " grounds to no state of S";
   } else if (!r.not_cores.empty()) {
-    r.counterexample = sigma_text(r.not_cores.front()) + " is not a core: it theta-subsumes a proper part of itself";
+    r.counterexample = sigma_text(r.not_cores.front()) +
+                       " is not a core: it theta-subsumes a proper part of itself";
   }
   return r;
 }
 
 std::string describe(const PartitionReport& r, const Abstraction& abs) {
-  std::string out = "semantics: " + std::string(to_string(r.semantics)) + ", substitution: " + to_string(r.substitution) + "\n";
-  out += "|S| = " + std::to_string(abs.num_states()) + ", |S_ab| = " + std::to_string(abs.num_abstract_states()) +
-         ", |A| = " + std::to_string(abs.num_actions()) + ", |A_ab| = " + std::to_string(abs.num_abstract_actions()) + "\n";
+  std::string out = "semantics: " + std::string(to_string(r.semantics)) +
+                    ", substitution: " + to_string(r.substitution) + "\n";
+  out += "|S| = " + std::to_string(abs.num_states()) +
+         ", |S_ab| = " + std::to_string(abs.num_abstract_states()) +
+         ", |A| = " + std::to_string(abs.num_actions()) +
+         ", |A_ab| = " + std::to_string(abs.num_abstract_actions()) + "\n";
   if (r.method == VerifyMethod::enumerate)
-    out += "method: enumerate; substitutions: " + std::to_string(r.substitutions) + " (groundings outside S: " +
-           std::to_string(r.groundings_outside) + ")\n";
+    out += "method: enumerate; substitutions: " + std::to_string(r.substitutions) +
+           " (groundings outside S: " + std::to_string(r.groundings_outside) + ")\n";
   else
-    out += "method: structural; tests: " + std::to_string(r.tests) + ", quotients: " + std::to_string(r.quotients) +
+    out += "method: structural; tests: " + std::to_string(r.tests) +
+           ", quotients: " + std::to_string(r.quotients) +
            ", abstract states matched against states: " + std::to_string(r.matched_sigmas) + "\n";
   if (r.is_partition()) return out + "partition: yes\n";
-  out += "partition: NO (" + std::to_string(r.overlaps.size()) + " states in several abstract states, " +
-         std::to_string(r.uncovered.size()) + " in none, " + std::to_string(r.misassigned.size()) + " in another than the map's, " +
+  out += "partition: NO (" + std::to_string(r.overlaps.size()) +
+         " states in several abstract states, " + std::to_string(r.uncovered.size()) +
+         " in none, " + std::to_string(r.misassigned.size()) + " in another than the map's, " +
          std::to_string(r.empty.size()) + " empty abstract states" +
-         (r.not_cores.empty() ? std::string() : ", " + std::to_string(r.not_cores.size()) + " not cores") + ")\n";
+         (r.not_cores.empty() ? std::string()
+                              : ", " + std::to_string(r.not_cores.size()) + " not cores") +
+         ")\n";
   return out + "smallest counterexample: " + r.counterexample + "\n";
 }
 

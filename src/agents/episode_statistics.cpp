@@ -4,9 +4,12 @@ namespace rmdp::agents {
 
 const char* to_string(PolicyKind kind) {
   switch (kind) {
-    case PolicyKind::concrete: return "concrete";
-    case PolicyKind::abstract: return "abstract";
-    case PolicyKind::past: return "past";
+    case PolicyKind::concrete:
+      return "concrete";
+    case PolicyKind::abstract:
+      return "abstract";
+    case PolicyKind::past:
+      return "past";
   }
   return "?";
 }

@@ -10,7 +10,8 @@
 
 namespace rmdp::agents {
 
-eval::PairDistribution greedy_distribution(const core::TabularRmdp& model, const learn::QFunction& q) {
+eval::PairDistribution greedy_distribution(const core::TabularRmdp& model,
+                                           const learn::QFunction& q) {
   return eval::pair_distribution(model, learn::GreedyPolicy(q));
 }
 
@@ -20,7 +21,8 @@ namespace {
 /// greedy_of(sigma(s)), a uniform over A_alpha ∩ A^s, or over A^s when that is empty; uniform
 /// over A^s when greedy_of gives no alpha.
 template <typename GreedyOf>
-eval::PairDistribution grounded_greedy(const abstraction::Abstraction& abstraction, GreedyOf&& greedy_of) {
+eval::PairDistribution grounded_greedy(const abstraction::Abstraction& abstraction,
+                                       GreedyOf&& greedy_of) {
   const core::TabularRmdp& model = abstraction.model();
   eval::PairDistribution pi(model.num_pairs(), 0.0);
   for (core::StateId s = 0; s < model.num_states(); ++s) {
@@ -29,7 +31,8 @@ eval::PairDistribution grounded_greedy(const abstraction::Abstraction& abstracti
     if (allowed.empty()) continue;
     double* out = pi.data() + model.pair_begin(s);
     const auto uniform = [&](double mass) {
-      for (std::size_t k = 0; k < allowed.size(); ++k) out[k] += mass / static_cast<double>(allowed.size());
+      for (std::size_t k = 0; k < allowed.size(); ++k)
+        out[k] += mass / static_cast<double>(allowed.size());
     };
     const std::span<const abstraction::AbstractActionId> best = greedy_of(abstraction.sigma_of(s));
     if (best.empty()) {
@@ -44,7 +47,8 @@ eval::PairDistribution grounded_greedy(const abstraction::Abstraction& abstracti
         continue;
       }
       for (const core::ActionId a : ground) {
-        const std::size_t k = static_cast<std::size_t>(std::find(allowed.begin(), allowed.end(), a) - allowed.begin());
+        const std::size_t k = static_cast<std::size_t>(
+            std::find(allowed.begin(), allowed.end(), a) - allowed.begin());
         out[k] += share / static_cast<double>(ground.size());
       }
     }
@@ -80,7 +84,8 @@ eval::PairDistribution past_policy_distribution(const abstraction::Abstraction& 
   if (past.num_states() != abstraction.num_abstract_states())
     throw std::invalid_argument("past_policy_distribution: policy " + past.label() +
                                 " is bound to another abstraction");
-  return grounded_greedy(abstraction, [&](abstraction::AbstractStateId sigma) { return past.greedy(sigma); });
+  return grounded_greedy(abstraction,
+                         [&](abstraction::AbstractStateId sigma) { return past.greedy(sigma); });
 }
 
 double policy_value(const core::TabularRmdp& model, const eval::PairDistribution& pi) {

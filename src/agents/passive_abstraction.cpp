@@ -15,7 +15,9 @@ PassiveAbstraction::PassiveAbstraction(const abstraction::Abstraction& abstracti
                                        const learn::SarsaLambdaParameters& parameters)
     : abstraction_(&abstraction),
       parameters_(validated(parameters)),
-      q_(abstraction.num_abstract_states(), abstraction.num_abstract_actions(), parameters.initial_q),
-      traces_(q_.num_entries(), parameters.discount * parameters.trace_decay, parameters.trace_cutoff) {}
+      q_(abstraction.num_abstract_states(), abstraction.num_abstract_actions(),
+         parameters.initial_q),
+      traces_(q_.num_entries(), parameters.discount * parameters.trace_decay,
+              parameters.trace_cutoff) {}
 
 }  // namespace rmdp::agents

@@ -7,13 +7,17 @@
 
 namespace rmdp::agents {
 
-PolicySelector::PolicySelector(std::size_t num_policies, double initial_temperature, double temperature_step)
-    : temperature_(initial_temperature), temperature_step_(temperature_step), sums_(num_policies, 0.0),
+PolicySelector::PolicySelector(std::size_t num_policies, double initial_temperature,
+                               double temperature_step)
+    : temperature_(initial_temperature),
+      temperature_step_(temperature_step),
+      sums_(num_policies, 0.0),
       counts_(num_policies, 0) {
   if (num_policies == 0) throw std::invalid_argument("PolicySelector: no policy to select from");
   if (!std::isfinite(initial_temperature) || !std::isfinite(temperature_step))
-    throw std::invalid_argument("PolicySelector: the temperature tau0 = " + std::to_string(initial_temperature) +
-                                " and its step delta_tau = " + std::to_string(temperature_step) + " must be finite");
+    throw std::invalid_argument(
+        "PolicySelector: the temperature tau0 = " + std::to_string(initial_temperature) +
+        " and its step delta_tau = " + std::to_string(temperature_step) + " must be finite");
 }
 
 double PolicySelector::value(std::size_t j) const {

@@ -14,7 +14,8 @@ S2lRl::S2lRl(const abstraction::Abstraction& abstraction, const S2lParameters& p
   for (const transfer::PastPolicy& past : past_)
     if (past.num_states() != abstraction.num_abstract_states())
       throw std::invalid_argument("S2lRl: past policy " + past.label() + " is bound to " +
-                                  std::to_string(past.num_states()) + " abstract states, the task has " +
+                                  std::to_string(past.num_states()) +
+                                  " abstract states, the task has " +
                                   std::to_string(abstraction.num_abstract_states()));
 }
 

@@ -14,13 +14,13 @@
 #include <boost/graph/graphviz.hpp>
 #include <nlohmann/json.hpp>
 
-#include "rmdp/core/atomic_file.hpp"
 #include "abstraction_options.hpp"
 #include "commands.hpp"
 #include "report_error.hpp"
 #include "rmdp/abstraction/abstraction.hpp"
 #include "rmdp/abstraction/task.hpp"
 #include "rmdp/abstraction/verification.hpp"
+#include "rmdp/core/atomic_file.hpp"
 #include "task_options.hpp"
 
 namespace rmdp::cli {
@@ -34,29 +34,37 @@ struct AbstractCommandOptions {
   std::string output;
 };
 
-void write_text(std::ostream& out, const abstraction::Abstraction& a, const abstraction::PartitionReport* report) {
+void write_text(std::ostream& out, const abstraction::Abstraction& a,
+                const abstraction::PartitionReport* report) {
   const core::TabularRmdp& m = a.model();
   for (abstraction::AbstractStateId sigma = 0; sigma < a.num_abstract_states(); ++sigma) {
     const auto members = a.members(sigma);
-    out << "σ" << sigma + 1 << " = " << a.state_name(sigma) << "\n  |S_σ| = " << members.size() << ":";
+    out << "σ" << sigma + 1 << " = " << a.state_name(sigma) << "\n  |S_σ| = " << members.size()
+        << ":";
     for (core::StateId s : members) out << " " << s;
     out << "\n  abstract actions:";
-    for (abstraction::AbstractActionId alpha : a.abstract_actions(sigma)) out << " " << a.action_name(alpha);
+    for (abstraction::AbstractActionId alpha : a.abstract_actions(sigma))
+      out << " " << a.action_name(alpha);
     out << "\n";
   }
   // Linked α are σ-relative: the per-σ lists above are their meaning, A_ab only collects the names.
-  if (a.linked()) out << "action variables linked: an α's variables are those of the σ it is listed under\n";
+  if (a.linked())
+    out << "action variables linked: an α's variables are those of the σ it is listed under\n";
   out << "A_ab:";
   for (abstraction::AbstractActionId alpha = 0; alpha < a.num_abstract_actions(); ++alpha)
     out << " " << a.action_name(alpha) << " (|A_α| = " << a.ground_actions(alpha).size() << ")";
-  out << "\n|S| = " << m.num_states() << ", |S_ab| = " << a.num_abstract_states() << ", |A| = " << m.num_actions()
-      << ", |A_ab| = " << a.num_abstract_actions() << ", mean abstract actions per σ = " << a.mean_abstract_actions()
-      << "\nsemantics " << abstraction::to_string(a.settings().semantics) << ", action variables "
+  out << "\n|S| = " << m.num_states() << ", |S_ab| = " << a.num_abstract_states()
+      << ", |A| = " << m.num_actions() << ", |A_ab| = " << a.num_abstract_actions()
+      << ", mean abstract actions per σ = " << a.mean_abstract_actions() << "\nsemantics "
+      << abstraction::to_string(a.settings().semantics) << ", action variables "
       << abstraction::to_string(a.settings().action_variables) << "\n";
-  if (report) out << "verification (" << abstraction::to_string(report->substitution) << " substitution): " << describe(*report, a) << "\n";
+  if (report)
+    out << "verification (" << abstraction::to_string(report->substitution)
+        << " substitution): " << describe(*report, a) << "\n";
 }
 
-void write_json(std::ostream& out, const abstraction::Abstraction& a, const abstraction::PartitionReport* report) {
+void write_json(std::ostream& out, const abstraction::Abstraction& a,
+                const abstraction::PartitionReport* report) {
   nlohmann::ordered_json j;
   j["format"] = "rmdp-abstraction";
   j["version"] = 1;
@@ -72,20 +80,28 @@ void write_json(std::ostream& out, const abstraction::Abstraction& a, const abst
     const auto members = a.members(sigma);
     x["members"] = std::vector<core::StateId>(members.begin(), members.end());
     nlohmann::ordered_json actions = nlohmann::ordered_json::array();
-    for (abstraction::AbstractActionId alpha : a.abstract_actions(sigma)) actions.push_back(a.action_name(alpha));
+    for (abstraction::AbstractActionId alpha : a.abstract_actions(sigma))
+      actions.push_back(a.action_name(alpha));
     x["abstract_actions"] = actions;
     j["abstract_states"].push_back(x);
   }
   j["abstract_actions"] = nlohmann::ordered_json::array();
   for (abstraction::AbstractActionId alpha = 0; alpha < a.num_abstract_actions(); ++alpha) {
     const auto ground = a.ground_actions(alpha);
-    j["abstract_actions"].push_back({{"id", alpha}, {"name", a.action_name(alpha)}, {"ground_actions", std::vector<core::ActionId>(ground.begin(), ground.end())}});
+    j["abstract_actions"].push_back(
+        {{"id", alpha},
+         {"name", a.action_name(alpha)},
+         {"ground_actions", std::vector<core::ActionId>(ground.begin(), ground.end())}});
   }
-  j["state_map"] = std::vector<abstraction::AbstractStateId>(a.state_map().begin(), a.state_map().end());
+  j["state_map"] =
+      std::vector<abstraction::AbstractStateId>(a.state_map().begin(), a.state_map().end());
   j["mean_abstract_actions"] = a.mean_abstract_actions();
   if (report) {
-    j["verification"] = {{"partition", report->is_partition()}, {"covers", report->covers()}, {"disjoint", report->disjoint()},
-                         {"non_empty", report->non_empty()}, {"counterexample", report->counterexample}};
+    j["verification"] = {{"partition", report->is_partition()},
+                         {"covers", report->covers()},
+                         {"disjoint", report->disjoint()},
+                         {"non_empty", report->non_empty()},
+                         {"counterexample", report->counterexample}};
   }
   out << j.dump(2) << "\n";
 }
@@ -102,12 +118,14 @@ void write_dot(std::ostream& out, const abstraction::Abstraction& a) {
   for (core::StateId s = 0; s < m.num_states(); ++s) {
     if (m.is_goal(s)) continue;
     // By pair, so that linked α (which depend on s) label the edges of their own σ.
-    for (std::size_t pair = m.pair_begin(s); pair < m.pair_begin(s) + m.allowed_actions(s).size(); ++pair)
+    for (std::size_t pair = m.pair_begin(s); pair < m.pair_begin(s) + m.allowed_actions(s).size();
+         ++pair)
       for (const core::Outcome& o : m.outcomes(pair))
         labels[{a.sigma_of(s), a.sigma_of(o.state)}].insert(a.action_name(a.alpha_of_pair(pair)));
   }
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property,
-                                      boost::property<boost::edge_name_t, std::string>>;
+  using Graph =
+      boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property,
+                            boost::property<boost::edge_name_t, std::string>>;
   Graph g(a.num_abstract_states());
   for (const auto& [edge, names] : labels) {
     std::string label;
@@ -116,8 +134,10 @@ void write_dot(std::ostream& out, const abstraction::Abstraction& a) {
   }
   std::vector<std::string> vertex(a.num_abstract_states());
   for (std::size_t i = 0; i < vertex.size(); ++i)
-    vertex[i] = "σ" + std::to_string(i + 1) + ": " + a.state_name(static_cast<abstraction::AbstractStateId>(i)) + " (" +
-                std::to_string(a.members(static_cast<abstraction::AbstractStateId>(i)).size()) + ")";
+    vertex[i] = "σ" + std::to_string(i + 1) + ": " +
+                a.state_name(static_cast<abstraction::AbstractStateId>(i)) + " (" +
+                std::to_string(a.members(static_cast<abstraction::AbstractStateId>(i)).size()) +
+                ")";
   boost::write_graphviz(out, g, boost::make_label_writer(vertex.data()),
                         boost::make_label_writer(boost::get(boost::edge_name, g)));
 }
@@ -131,9 +151,12 @@ int run_abstract(const AbstractCommandOptions& options) {
     std::optional<abstraction::PartitionReport> report;
     if (options.verify) report = abstraction::verify_partition(a);
     auto write = [&](std::ostream& out) {
-      if (options.format == "json") write_json(out, a, report ? &*report : nullptr);
-      else if (options.format == "dot") write_dot(out, a);
-      else write_text(out, a, report ? &*report : nullptr);
+      if (options.format == "json")
+        write_json(out, a, report ? &*report : nullptr);
+      else if (options.format == "dot")
+        write_dot(out, a);
+      else
+        write_text(out, a, report ? &*report : nullptr);
     };
     if (options.output.empty()) {
       write(std::cout);
@@ -142,7 +165,8 @@ int run_abstract(const AbstractCommandOptions& options) {
       core::write_file_atomically(options.output, write);
     }
     if (report && !report->is_partition()) {
-      std::cerr << "rmdp abstract: the abstract states do not partition S: " << report->counterexample << "\n";
+      std::cerr << "rmdp abstract: the abstract states do not partition S: "
+                << report->counterexample << "\n";
       return exit_error;
     }
     return exit_ok;
@@ -156,15 +180,21 @@ int run_abstract(const AbstractCommandOptions& options) {
 
 Command add_abstract_command(CLI::App& parent) {
   auto options = std::make_shared<AbstractCommandOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "abstract", "Compute the abstract states and actions of a task (Section 3) and optionally verify the partition");
+  CLI::App* app = parent.add_subcommand("abstract",
+                                        "Compute the abstract states and actions of a task "
+                                        "(Section 3) and optionally verify the partition");
   add_task_options(*app, options->task);
   add_abstraction_options(*app, options->abstraction);
-  app->add_flag("--verify", options->verify, "Check that the S_σ, computed from the semantics, partition S");
-  app->add_option("--format", options->format, "text, json (rmdp-abstraction) or dot (abstract transition graph)")
+  app->add_flag("--verify", options->verify,
+                "Check that the S_σ, computed from the semantics, partition S");
+  app->add_option("--format", options->format,
+                  "text, json (rmdp-abstraction) or dot (abstract transition graph)")
       ->check(CLI::IsMember({"text", "json", "dot"}));
-  app->add_option("--output", options->output, "Write to this file (atomically) instead of standard output");
-  app->footer("Exit status: 0 on success (and, with --verify, a partition), 1 on an error or a failed verification, 2 on a bad command line.");
+  app->add_option("--output", options->output,
+                  "Write to this file (atomically) instead of standard output");
+  app->footer(
+      "Exit status: 0 on success (and, with --verify, a partition), 1 on an error or a failed "
+      "verification, 2 on a bad command line.");
   return {app, [options] { return run_abstract(*options); }};
 }
 

@@ -10,8 +10,8 @@
 #include <string>
 
 #include "commands.hpp"
-#include "rmdp/domain/reachability.hpp"
 #include "report_error.hpp"
+#include "rmdp/domain/reachability.hpp"
 #include "task_options.hpp"
 
 namespace rmdp::cli {
@@ -30,9 +30,9 @@ std::string describe_parameters(const LoadedTask& loaded, const TaskOptions& opt
   if (loaded.task.parameters.empty()) return "(none)";
   std::string out;
   for (const auto& [name, value] : loaded.task.parameters) {
-    const bool given = std::any_of(options.task.begin(), options.task.end(), [&](const std::string& flag) {
-      return domain::parse_task_flag(flag).first == name;
-    });
+    const bool given = std::any_of(
+        options.task.begin(), options.task.end(),
+        [&](const std::string& flag) { return domain::parse_task_flag(flag).first == name; });
     if (!out.empty()) out += ", ";
     out += name + "=" + value + (given ? " (--task)" : " (default)");
   }
@@ -73,24 +73,28 @@ void print_summary(std::ostream& out, const LoadedTask& loaded, const TaskOption
   row("task parameters", describe_parameters(loaded, options));
   row("types", count(vocabulary.num_types()));
   row("constants", count(vocabulary.num_constants()));
-  row("state predicates", count(fluents + derived) + " (" + count(fluents) + " fluent, " + count(derived) +
-                              " derived; " + count(observed) + " observed)");
+  row("state predicates", count(fluents + derived) + " (" + count(fluents) + " fluent, " +
+                              count(derived) + " derived; " + count(observed) + " observed)");
   row("static predicates", count(d.statics.size()) + " (" + plural(d.facts.size(), "fact") + ")");
-  row("action predicates", count(action_predicates) + " (" + plural(d.actions.size(), "schema") + ")");
+  row("action predicates",
+      count(action_predicates) + " (" + plural(d.actions.size(), "schema") + ")");
   row("reachable states", count(model.num_states()));
   row("ground actions", count(model.num_actions()));
   row("(s,a) pairs", count(model.num_pairs()));
   row("transitions", count(model.num_transitions()));
   row("goal states", count(goals));
   const rmdp::domain::ReachabilityReport reach = rmdp::domain::analyse_reachability(model);
-  std::string reach_row = count(reach.reach_goal) + " of " + count(reach.states) + " states can reach a goal";
+  std::string reach_row =
+      count(reach.reach_goal) + " of " + count(reach.states) + " states can reach a goal";
   if (!reach.dead_ends.empty())
-    reach_row += "; dead ends: " + plural(reach.dead_ends.size(), "state") + ", e.g. " + model.state_name(reach.dead_ends.front());
+    reach_row += "; dead ends: " + plural(reach.dead_ends.size(), "state") + ", e.g. " +
+                 model.state_name(reach.dead_ends.front());
   row("goal reachable", reach_row);
   row("constraints", plural(d.constraints.size(), "constraint") + ", " +
                          plural(stats.constraint_checks, "check") + " (states x constraints): ok");
-  row("time", seconds(loaded.load_seconds + loaded.compile_seconds) + " (load " + seconds(loaded.load_seconds) +
-                  ", compile " + seconds(loaded.compile_seconds) + ")");
+  row("time", seconds(loaded.load_seconds + loaded.compile_seconds) + " (load " +
+                  seconds(loaded.load_seconds) + ", compile " + seconds(loaded.compile_seconds) +
+                  ")");
   out << "ok\n";
 }
 

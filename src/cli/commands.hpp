@@ -14,8 +14,8 @@ namespace rmdp::cli {
 enum ExitCode : int { exit_ok = 0, exit_error = 1, exit_usage = 2 };
 
 struct Command {
-  CLI::App* app = nullptr;    ///< the subcommand, owned by the parent CLI::App
-  std::function<int()> run;   ///< runs it after a successful parse; returns the exit code
+  CLI::App* app = nullptr;   ///< the subcommand, owned by the parent CLI::App
+  std::function<int()> run;  ///< runs it after a successful parse; returns the exit code
 };
 
 Command add_check_command(CLI::App& parent);

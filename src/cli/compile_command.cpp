@@ -5,10 +5,10 @@
 #include <memory>
 #include <string>
 
-#include "rmdp/core/atomic_file.hpp"
 #include "commands.hpp"
 #include "model_json.hpp"
 #include "report_error.hpp"
+#include "rmdp/core/atomic_file.hpp"
 #include "task_options.hpp"
 
 namespace rmdp::cli {
@@ -23,7 +23,7 @@ int run_compile(const CompileCommandOptions& options) {
   try {
     const LoadedTask loaded = load_and_compile(options.task);
     core::write_file_atomically(options.export_path,
-                          [&](std::ostream& out) { write_model_json(out, loaded.task); });
+                                [&](std::ostream& out) { write_model_json(out, loaded.task); });
     const core::TabularRmdp& model = loaded.task.model;
     std::cout << "wrote " << options.export_path << ": " << model.num_states() << " states, "
               << model.num_actions() << " ground actions, " << model.num_pairs() << " (s,a) pairs, "
@@ -42,9 +42,10 @@ Command add_compile_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "compile", "Compile a domain for one task and export the tabular model as JSON");
   add_task_options(*app, options->task);
-  app->add_option("--export", options->export_path,
-                  "Write the model to this JSON file (format rmdp-model, docs/model-json.md); written "
-                  "atomically: an existing file is replaced only on success")
+  app->add_option(
+         "--export", options->export_path,
+         "Write the model to this JSON file (format rmdp-model, docs/model-json.md); written "
+         "atomically: an existing file is replaced only on success")
       ->type_name("MODEL.json")
       ->required();
   app->footer(

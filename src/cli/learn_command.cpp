@@ -8,13 +8,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
-#include <filesystem>
 #include <vector>
 
 #include "abstraction_options.hpp"
@@ -64,9 +64,12 @@ class ProgressLine {
     const auto now = std::chrono::steady_clock::now();
     if (p.runs_done != p.runs_total && now - last_ < std::chrono::milliseconds(100)) return;
     last_ = now;
-    const double rate = p.elapsed_seconds > 0 ? static_cast<double>(p.episodes_done) / p.elapsed_seconds : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(p.episodes_total - p.episodes_done) / rate : 0.0;
-    std::fprintf(stderr, "\rrmdp learn: runs %zu/%zu, %.0f episodes/s, ETA %.0f s   ", p.runs_done, p.runs_total, rate, eta);
+    const double rate =
+        p.elapsed_seconds > 0 ? static_cast<double>(p.episodes_done) / p.elapsed_seconds : 0.0;
+    const double eta =
+        rate > 0 ? static_cast<double>(p.episodes_total - p.episodes_done) / rate : 0.0;
+    std::fprintf(stderr, "\rrmdp learn: runs %zu/%zu, %.0f episodes/s, ETA %.0f s   ", p.runs_done,
+                 p.runs_total, rate, eta);
     if (p.runs_done == p.runs_total) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   }
@@ -77,7 +80,8 @@ class ProgressLine {
 };
 
 void print_summary(std::ostream& out, const experiment::ExperimentResult& result,
-                   const experiment::ExperimentSettings& settings, const abstraction::Abstraction& a) {
+                   const experiment::ExperimentSettings& settings,
+                   const abstraction::Abstraction& a) {
   std::size_t episodes = 0, goals = 0, fallbacks = 0, absent = 0;
   double discounted = 0.0;
   std::size_t usage[3] = {0, 0, 0};
@@ -91,16 +95,19 @@ void print_summary(std::ostream& out, const experiment::ExperimentResult& result
       ++usage[static_cast<int>(e.policy)];
     }
   const double n = static_cast<double>(episodes);
-  out << experiment::to_string(settings.algorithm) << ": " << settings.runs << " run(s) x " << settings.episodes
-      << " episodes on |S| = " << a.num_states() << ", |S_ab| = " << a.num_abstract_states()
-      << ", |A_ab| = " << a.num_abstract_actions() << "\n";
+  out << experiment::to_string(settings.algorithm) << ": " << settings.runs << " run(s) x "
+      << settings.episodes << " episodes on |S| = " << a.num_states()
+      << ", |S_ab| = " << a.num_abstract_states() << ", |A_ab| = " << a.num_abstract_actions()
+      << "\n";
   out << "  mean discounted return per episode " << discounted / n << ", goal reached in "
       << 100.0 * static_cast<double>(goals) / n << "% of the episodes\n";
   if (settings.algorithm == experiment::Algorithm::s2l)
-    out << "  policy usage: concrete " << 100.0 * static_cast<double>(usage[0]) / n << "%, abstract "
-        << 100.0 * static_cast<double>(usage[1]) / n << "%, past " << 100.0 * static_cast<double>(usage[2]) / n << "%\n";
+    out << "  policy usage: concrete " << 100.0 * static_cast<double>(usage[0]) / n
+        << "%, abstract " << 100.0 * static_cast<double>(usage[1]) / n << "%, past "
+        << 100.0 * static_cast<double>(usage[2]) / n << "%\n";
   if (settings.algorithm != experiment::Algorithm::sarsa)
-    out << "  grounding fallbacks " << fallbacks << (absent ? ", unknown-σ fallbacks " + std::to_string(absent) : "") << "\n";
+    out << "  grounding fallbacks " << fallbacks
+        << (absent ? ", unknown-σ fallbacks " + std::to_string(absent) : "") << "\n";
   if (result.optimal_value) {
     double concrete = 0.0, abstract = 0.0;
     std::size_t cn = 0, an = 0;
@@ -121,7 +128,8 @@ int run_learn(const LearnCommandOptions& o) {
   try {
     const abstraction::AbstractionSettings abstraction_settings = settings_of(o.abstraction);
     const LoadedTask loaded = load_and_compile(o.task);
-    const abstraction::Abstraction a = abstraction::abstract_task(loaded.task, abstraction_settings);
+    const abstraction::Abstraction a =
+        abstraction::abstract_task(loaded.task, abstraction_settings);
 
     experiment::ExperimentSettings settings;
     settings.algorithm = experiment::parse_algorithm(o.algorithm);
@@ -134,7 +142,8 @@ int run_learn(const LearnCommandOptions& o) {
     p.initial_q = o.initial_q;
     // The paper's tau0: 0 without reuse (pi_c and pi_ab start equally likely), 10 with reuse (the
     // past policies, already built, are preferred at first).
-    settings.parameters.initial_temperature = o.initial_temperature.value_or(o.reuse.empty() ? 0.0 : 10.0);
+    settings.parameters.initial_temperature =
+        o.initial_temperature.value_or(o.reuse.empty() ? 0.0 : 10.0);
     settings.parameters.temperature_step = o.temperature_step;
     settings.episodes = o.episodes;
     settings.max_steps = o.max_steps;
@@ -153,8 +162,8 @@ int run_learn(const LearnCommandOptions& o) {
 
     const bool show_progress = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
     ProgressLine line(show_progress);
-    const experiment::ExperimentResult result =
-        experiment::run_experiment(a, settings, bound, [&line](const experiment::Progress& pr) { line(pr); });
+    const experiment::ExperimentResult result = experiment::run_experiment(
+        a, settings, bound, [&line](const experiment::Progress& pr) { line(pr); });
 
     if (!o.out.empty()) {
       experiment::ExperimentContext context;
@@ -166,7 +175,8 @@ int run_learn(const LearnCommandOptions& o) {
       context.num_states = a.num_states();
       context.num_abstract_states = a.num_abstract_states();
       context.num_abstract_actions = a.num_abstract_actions();
-      for (const transfer::PastPolicy& past_policy : bound) context.past_policies.push_back(past_policy.label());
+      for (const transfer::PastPolicy& past_policy : bound)
+        context.past_policies.push_back(past_policy.label());
       experiment::write_results(o.out, result, settings, context);
     }
     if (!o.save_abstract_policy.empty()) {
@@ -176,17 +186,23 @@ int run_learn(const LearnCommandOptions& o) {
       for (const experiment::RunResult& run : result.runs) {
         if (at == std::string::npos && run.run != 0) break;
         const std::string file =
-            at == std::string::npos ? pattern : pattern.substr(0, at) + std::to_string(run.run) + pattern.substr(at + 5);
+            at == std::string::npos
+                ? pattern
+                : pattern.substr(0, at) + std::to_string(run.run) + pattern.substr(at + 5);
         transfer::save_policy_file(
-            transfer::make_policy_record(a, run.abstract_q, loaded.task.domain_name, loaded.task.parameters), file);
+            transfer::make_policy_record(a, run.abstract_q, loaded.task.domain_name,
+                                         loaded.task.parameters),
+            file);
         std::cout << "wrote abstract policy " << file << "\n";
       }
     }
     print_summary(std::cout, result, settings, a);
     for (const transfer::PastPolicy& past_policy : bound)
-      std::cout << "  past policy " << past_policy.label() << ": knows " << past_policy.known_states() << " of " << a.num_abstract_states()
+      std::cout << "  past policy " << past_policy.label() << ": knows "
+                << past_policy.known_states() << " of " << a.num_abstract_states()
                 << " abstract states\n";
-    if (!o.out.empty()) std::cout << "  wrote " << o.out << "/episodes.csv and " << o.out << "/summary.json\n";
+    if (!o.out.empty())
+      std::cout << "  wrote " << o.out << "/episodes.csv and " << o.out << "/summary.json\n";
     return exit_ok;
   } catch (...) {
     report_current_exception(std::cerr);
@@ -199,45 +215,63 @@ int run_learn(const LearnCommandOptions& o) {
 Command add_learn_command(CLI::App& parent) {
   auto o = std::make_shared<LearnCommandOptions>();
   CLI::App* app = parent.add_subcommand(
-      "learn", "Learn on a task with Sarsa(λ), active or passive abstraction, or S2L-RL (Algorithms 1-4)");
+      "learn",
+      "Learn on a task with Sarsa(λ), active or passive abstraction, or S2L-RL (Algorithms 1-4)");
   add_task_options(*app, o->task);
   app->add_option("--algo", o->algorithm, "sarsa (Algorithm 1), active (2), passive (3) or s2l (4)")
       ->required()
       ->check(CLI::IsMember({"sarsa", "active", "passive", "s2l"}));
-  app->add_option("--episodes", o->episodes, "Episodes per run, K (default 1000)")->check(CLI::PositiveNumber);
-  app->add_option("--max-steps", o->max_steps, "Steps per episode at most, H (default: the task's horizon)")
+  app->add_option("--episodes", o->episodes, "Episodes per run, K (default 1000)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--max-steps", o->max_steps,
+                  "Steps per episode at most, H (default: the task's horizon)")
       ->check(CLI::PositiveNumber);
   app->add_option("--runs", o->runs, "Independent runs, R (default 1)")->check(CLI::PositiveNumber);
   app->add_option("--seed", o->seed, "Master seed; run r uses a seed derived from it (default 1)");
-  app->add_option("--jobs", o->jobs, "Threads; results do not depend on it (default 1)")->check(CLI::PositiveNumber);
+  app->add_option("--jobs", o->jobs, "Threads; results do not depend on it (default 1)")
+      ->check(CLI::PositiveNumber);
   app->add_option("--eval-every", o->eval_every,
-                  "Exact V^π of the greedy policies after the first and every k-th episode (default 0 = never)");
+                  "Exact V^π of the greedy policies after the first and every k-th episode "
+                  "(default 0 = never)");
   app->add_option("--out", o->out, "Write DIR/episodes.csv and DIR/summary.json (atomically)");
-  app->add_option("--reuse", o->reuse, "Abstract policy files of other tasks of the domain, reused as S2L-RL's past policies")
+  app->add_option(
+         "--reuse", o->reuse,
+         "Abstract policy files of other tasks of the domain, reused as S2L-RL's past policies")
       ->check(CLI::ExistingFile);
   app->add_option("--save-abstract-policy", o->save_abstract_policy,
-                  "Save the learned abstract policy and Q_ab (docs/policy-files.md); {run} in the name saves every run");
-  app->add_option("--epsilon", o->epsilon, "Exploration ε (default 0.2)")->check(CLI::Range(0.0, 1.0));
-  app->add_option("--learning-rate", o->learning_rate, "Learning rate μ (default 0.05)")->check(CLI::Range(0.0, 1.0));
-  app->add_option("--discount", o->discount, "Discount γ in [0, 1) (default: the task's, 0.95 in the paper)")
+                  "Save the learned abstract policy and Q_ab (docs/policy-files.md); {run} in the "
+                  "name saves every run");
+  app->add_option("--epsilon", o->epsilon, "Exploration ε (default 0.2)")
+      ->check(CLI::Range(0.0, 1.0));
+  app->add_option("--learning-rate", o->learning_rate, "Learning rate μ (default 0.05)")
+      ->check(CLI::Range(0.0, 1.0));
+  app->add_option("--discount", o->discount,
+                  "Discount γ in [0, 1) (default: the task's, 0.95 in the paper)")
       ->check(CLI::Validator(
           [](std::string& v) {
             char* end = nullptr;
             const double g = std::strtod(v.c_str(), &end);
-            return end != v.c_str() && *end == '\0' && g >= 0.0 && g < 1.0 ? std::string()
-                                                                           : "expected a number in [0, 1), got " + v;
+            return end != v.c_str() && *end == '\0' && g >= 0.0 && g < 1.0
+                       ? std::string()
+                       : "expected a number in [0, 1), got " + v;
           },
           "[0, 1)"));
-  app->add_option("--lambda", o->trace_decay, "Trace decay λ (default 0.9)")->check(CLI::Range(0.0, 1.0));
-  app->add_option("--trace-cutoff", o->trace_cutoff, "Traces below this are dropped, at most 1e-4 (default 1e-4)")
+  app->add_option("--lambda", o->trace_decay, "Trace decay λ (default 0.9)")
+      ->check(CLI::Range(0.0, 1.0));
+  app->add_option("--trace-cutoff", o->trace_cutoff,
+                  "Traces below this are dropped, at most 1e-4 (default 1e-4)")
       ->check(CLI::Range(0.0, 1e-4));
   app->add_option("--initial-q", o->initial_q, "Q_0 of every pair (default 0, the paper's)");
-  app->add_option("--tau0", o->initial_temperature, "S2L-RL's initial temperature τ (default 0; the paper uses 10 with reuse)");
-  app->add_option("--delta-tau", o->temperature_step, "S2L-RL's temperature step Δτ (default 0.05)");
+  app->add_option("--tau0", o->initial_temperature,
+                  "S2L-RL's initial temperature τ (default 0; the paper uses 10 with reuse)");
+  app->add_option("--delta-tau", o->temperature_step,
+                  "S2L-RL's temperature step Δτ (default 0.05)");
   add_abstraction_options(*app, o->abstraction);
-  app->add_flag("--progress", o->progress, "Show progress on stderr even when it is not a terminal");
+  app->add_flag("--progress", o->progress,
+                "Show progress on stderr even when it is not a terminal");
   app->add_flag("--no-progress", o->no_progress, "Never show progress");
-  app->footer("Exit status: 0 on success, 1 on an error, 2 on a bad command line. See docs/cli.md.");
+  app->footer(
+      "Exit status: 0 on success, 1 on an error, 2 on a bad command line. See docs/cli.md.");
   return {app, [o] { return run_learn(*o); }};
 }
 

@@ -66,7 +66,8 @@ void write_model_json(std::ostream& out, const domain::CompiledTask& task) {
     const core::Predicate& predicate = vocabulary.predicate(static_cast<core::PredicateId>(i));
     const bool is_state = predicate.kind == core::PredicateKind::state;
     Json arguments = Json::array();
-    for (const core::TypeId t : predicate.argument_types) arguments.push_back(vocabulary.type(t).name);
+    for (const core::TypeId t : predicate.argument_types)
+      arguments.push_back(vocabulary.type(t).name);
     Json j;
     j["name"] = predicate.name;
     j["kind"] = is_state ? "state" : "action";
@@ -79,7 +80,8 @@ void write_model_json(std::ostream& out, const domain::CompiledTask& task) {
   write_array(out, "  ", "states", model.num_states(), [&](std::size_t i) {
     const auto s = static_cast<core::StateId>(i);
     Json atoms = Json::array();
-    for (const core::AtomId atom : model.state_description(s).atoms()) atoms.push_back(state_atoms.to_string(atom));
+    for (const core::AtomId atom : model.state_description(s).atoms())
+      atoms.push_back(state_atoms.to_string(atom));
     Json j;
     j["id"] = s;
     j["atoms"] = std::move(atoms);

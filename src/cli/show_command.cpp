@@ -36,7 +36,8 @@ struct ShowCommandOptions {
 
 std::string task_text(const domain::CompiledTask& task) {
   std::string out;
-  for (const auto& [name, value] : task.parameters) out += (out.empty() ? "" : " ") + name + "=" + value;
+  for (const auto& [name, value] : task.parameters)
+    out += (out.empty() ? "" : " ") + name + "=" + value;
   return out;
 }
 
@@ -44,7 +45,8 @@ int run_show(const ShowCommandOptions& o) {
   try {
     // The map first: a missing or malformed map fails before the (slower) compilation.
     const std::filesystem::path map_path =
-        o.map.empty() ? std::filesystem::path(o.task.file).replace_extension(".map") : std::filesystem::path(o.map);
+        o.map.empty() ? std::filesystem::path(o.task.file).replace_extension(".map")
+                      : std::filesystem::path(o.map);
     const navigation::GridMap map = navigation::load_map(map_path);
 
     const LoadedTask loaded = load_and_compile(o.task);
@@ -57,10 +59,14 @@ int run_show(const ShowCommandOptions& o) {
     std::optional<navigation::CellArrows> arrows;
     std::string policy_label;
     if (!o.policy.empty()) {
-      const abstraction::Abstraction a = abstraction::abstract_task(loaded.task, settings_of(o.abstraction));
-      const transfer::PastPolicy past = transfer::PastPolicy::load(o.policy, a, loaded.task.domain_name);
-      arrows = navigation::arrows_of(map, model, cells, navigation::grounded_abstract_policy(a, past));
-      policy_label = "abstract policy " + past.label() + ", grounded; " + std::to_string(past.known_states()) + " of " +
+      const abstraction::Abstraction a =
+          abstraction::abstract_task(loaded.task, settings_of(o.abstraction));
+      const transfer::PastPolicy past =
+          transfer::PastPolicy::load(o.policy, a, loaded.task.domain_name);
+      arrows =
+          navigation::arrows_of(map, model, cells, navigation::grounded_abstract_policy(a, past));
+      policy_label = "abstract policy " + past.label() + ", grounded; " +
+                     std::to_string(past.known_states()) + " of " +
                      std::to_string(a.num_abstract_states()) + " abstract states known";
     } else if (o.optimal) {
       const eval::ValueIterationResult vi = eval::value_iteration(model);
@@ -69,17 +75,22 @@ int run_show(const ShowCommandOptions& o) {
     }
     const navigation::CellArrows* drawn = arrows ? &*arrows : nullptr;
 
-    std::cout << "map " << map_path.string() << ", task " << task_text(loaded.task) << ": " << map.num_cells()
-              << " cells, goal";
+    std::cout << "map " << map_path.string() << ", task " << task_text(loaded.task) << ": "
+              << map.num_cells() << " cells, goal";
     for (const int g : goals) std::cout << " " << g;
     std::cout << "\n" << navigation::render_ascii(map, goals, nullptr, o.numbers);
-    if (drawn) std::cout << "\n" << policy_label << ":\n" << navigation::render_ascii(map, goals, drawn, o.numbers);
+    if (drawn)
+      std::cout << "\n"
+                << policy_label << ":\n"
+                << navigation::render_ascii(map, goals, drawn, o.numbers);
     std::cout.flush();
 
-    const std::string title = loaded.task.domain_name + " " + task_text(loaded.task) +
-                              (drawn ? ": " + (o.policy.empty() ? std::string("optimal policy")
-                                                                : "policy " + std::filesystem::path(o.policy).filename().string())
-                                     : std::string());
+    const std::string title =
+        loaded.task.domain_name + " " + task_text(loaded.task) +
+        (drawn ? ": " + (o.policy.empty()
+                             ? std::string("optimal policy")
+                             : "policy " + std::filesystem::path(o.policy).filename().string())
+               : std::string());
     if (!o.png.empty()) {
       navigation::write_gnuplot_png(map, goals, drawn, o.png, title);
       std::cout << "wrote " << o.png << "\n";
@@ -92,7 +103,8 @@ int run_show(const ShowCommandOptions& o) {
   } catch (const navigation::MapError& e) {
     // A located message (`FILE:LINE: error: ...`) is printed as it is, like the domain's errors.
     const std::string message = e.what();
-    std::cerr << (message.find(": error: ") != std::string::npos ? "" : "rmdp: error: ") << message << "\n";
+    std::cerr << (message.find(": error: ") != std::string::npos ? "" : "rmdp: error: ") << message
+              << "\n";
     return exit_error;
   } catch (...) {
     report_current_exception(std::cerr);
@@ -104,21 +116,28 @@ int run_show(const ShowCommandOptions& o) {
 
 Command add_show_command(CLI::App& parent) {
   auto o = std::make_shared<ShowCommandOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "show", "Draw the map of a navigation task with its goal and optionally a policy as arrows (text, PNG, SVG)");
+  CLI::App* app = parent.add_subcommand("show",
+                                        "Draw the map of a navigation task with its goal and "
+                                        "optionally a policy as arrows (text, PNG, SVG)");
   add_task_options(*app, o->task);
-  app->add_option("--map", o->map, "The map file (default: FILE with the extension .map)")->type_name("PATH");
+  app->add_option("--map", o->map, "The map file (default: FILE with the extension .map)")
+      ->type_name("PATH");
   auto* policy = app->add_option("--policy", o->policy,
-                                 "Draw this abstract policy file (rmdp-abstract-policy), grounded as the learners ground it")
+                                 "Draw this abstract policy file (rmdp-abstract-policy), grounded "
+                                 "as the learners ground it")
                      ->type_name("POLICY.json");
-  auto* optimal = app->add_flag("--optimal", o->optimal, "Draw the optimal policy (value iteration)");
+  auto* optimal =
+      app->add_flag("--optimal", o->optimal, "Draw the optimal policy (value iteration)");
   policy->excludes(optimal);
   optimal->excludes(policy);
   app->add_flag("--numbers", o->numbers, "Show cell numbers instead of the map's characters");
-  app->add_option("--png", o->png, "Also write a PNG picture (drawn by gnuplot)")->type_name("OUT.png");
-  app->add_option("--svg", o->svg, "Also write an SVG picture (drawn by gnuplot)")->type_name("OUT.svg");
+  app->add_option("--png", o->png, "Also write a PNG picture (drawn by gnuplot)")
+      ->type_name("OUT.png");
+  app->add_option("--svg", o->svg, "Also write an SVG picture (drawn by gnuplot)")
+      ->type_name("OUT.svg");
   add_abstraction_options(*app, o->abstraction);
-  app->footer("Exit status: 0 on success, 1 on an error, 2 on a bad command line. See docs/cli.md.");
+  app->footer(
+      "Exit status: 0 on success, 1 on an error, 2 on a bad command line. See docs/cli.md.");
   return {app, [o] { return run_show(*o); }};
 }
 

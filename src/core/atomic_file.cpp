@@ -18,11 +18,14 @@ namespace {
   throw rmdp::Error("cannot write \"" + target.string() + "\": " + reason);
 }
 
-std::string errno_text(int error) { return error != 0 ? std::strerror(error) : "I/O error"; }
+std::string errno_text(int error) {
+  return error != 0 ? std::strerror(error) : "I/O error";
+}
 
 }  // namespace
 
-void write_file_atomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write) {
+void write_file_atomically(const std::filesystem::path& target,
+                           const std::function<void(std::ostream&)>& write) {
   std::filesystem::path temporary = target;
   // pid and a per-process counter: two threads (or processes) writing one target never share a
   // temporary, and the last rename wins whole.
@@ -40,7 +43,8 @@ void write_file_atomically(const std::filesystem::path& target, const std::funct
     if (!out) fail(target, "write error on \"" + temporary.string() + "\": " + errno_text(errno));
     errno = 0;
     out.close();
-    if (out.fail()) fail(target, "cannot close \"" + temporary.string() + "\": " + errno_text(errno));
+    if (out.fail())
+      fail(target, "cannot close \"" + temporary.string() + "\": " + errno_text(errno));
     std::error_code ec;
     std::filesystem::rename(temporary, target, ec);
     if (ec) fail(target, "cannot rename \"" + temporary.string() + "\" to it: " + ec.message());

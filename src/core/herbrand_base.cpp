@@ -59,7 +59,8 @@ AtomId HerbrandBase::id(const Atom& atom) const {
 }
 
 PredicateId HerbrandBase::predicate_of(AtomId id) const {
-  if (id >= size_) throw std::out_of_range("atom id " + std::to_string(id) + " outside the Herbrand base");
+  if (id >= size_)
+    throw std::out_of_range("atom id " + std::to_string(id) + " outside the Herbrand base");
   auto it = std::upper_bound(by_offset_.begin(), by_offset_.end(), id,
                              [&](AtomId x, PredicateId p) { return x < offsets_[p]; });
   return *(it - 1);
@@ -78,6 +79,8 @@ Atom HerbrandBase::atom(AtomId id) const {
   return a;
 }
 
-std::string HerbrandBase::to_string(AtomId id) const { return vocabulary_->to_string(atom(id)); }
+std::string HerbrandBase::to_string(AtomId id) const {
+  return vocabulary_->to_string(atom(id));
+}
 
 }  // namespace rmdp::core

@@ -15,7 +15,8 @@ TabularEnvironment::TabularEnvironment(const TabularRmdp& model, std::uint64_t s
 }
 
 void TabularEnvironment::set_horizon(std::size_t horizon) {
-  if (horizon == 0) throw std::invalid_argument("the horizon (maximum steps per episode) must be at least 1");
+  if (horizon == 0)
+    throw std::invalid_argument("the horizon (maximum steps per episode) must be at least 1");
   horizon_ = horizon;
 }
 
@@ -30,7 +31,8 @@ StateId TabularEnvironment::reset() {
   // The first state whose CDF exceeds u has b0 > 0. Should rounding put u at the total, take the
   // last state of positive probability instead.
   auto it = std::upper_bound(initial_cdf_.begin(), initial_cdf_.end(), u);
-  if (it == initial_cdf_.end()) it = std::lower_bound(initial_cdf_.begin(), initial_cdf_.end(), initial_cdf_.back());
+  if (it == initial_cdf_.end())
+    it = std::lower_bound(initial_cdf_.begin(), initial_cdf_.end(), initial_cdf_.back());
   state_ = static_cast<StateId>(it - initial_cdf_.begin());
   steps_ = 0;
   return state_;

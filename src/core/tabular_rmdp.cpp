@@ -18,7 +18,9 @@ std::string number(double x) {
   return out.str();
 }
 
-[[noreturn]] void fail(const std::string& message) { throw ModelError("invalid RMDP: " + message); }
+[[noreturn]] void fail(const std::string& message) {
+  throw ModelError("invalid RMDP: " + message);
+}
 
 }  // namespace
 
@@ -28,7 +30,8 @@ TabularRmdp::TabularRmdp(TabularRmdpData data) : data_(std::move(data)) {
   // The dense (s, a) tables: 12 bytes per cell, at most 48 MiB.
   constexpr std::size_t max_table = std::size_t{1} << 22;
   constexpr std::size_t max_index = std::numeric_limits<std::uint32_t>::max();
-  if (num_states() * num_actions() <= max_table && num_pairs() < max_index && num_transitions() < max_index) {
+  if (num_states() * num_actions() <= max_table && num_pairs() < max_index &&
+      num_transitions() < max_index) {
     pair_table_.assign(num_states() * num_actions(), static_cast<std::uint32_t>(num_pairs()));
     step_table_.assign(num_states() * num_actions(), OutcomeRange{0, 0});
     for (StateId s = 0; s < num_states(); ++s)
@@ -36,8 +39,9 @@ TabularRmdp::TabularRmdp(TabularRmdpData data) : data_(std::move(data)) {
         const std::size_t cell = s * num_actions() + data_.pair_action[p];
         pair_table_[cell] = static_cast<std::uint32_t>(p);
         if (goal_[s] == 0)
-          step_table_[cell] = {static_cast<std::uint32_t>(data_.outcome_offset[p]),
-                               static_cast<std::uint32_t>(data_.outcome_offset[p + 1] - data_.outcome_offset[p])};
+          step_table_[cell] = {
+              static_cast<std::uint32_t>(data_.outcome_offset[p]),
+              static_cast<std::uint32_t>(data_.outcome_offset[p + 1] - data_.outcome_offset[p])};
       }
   }
   const bool per_transition = !data_.outcome_reward.empty();
@@ -61,7 +65,8 @@ std::string TabularRmdp::action_name(ActionId a) const {
 void TabularRmdp::validate() const {
   const TabularRmdpData& d = data_;
   if (!d.state_atoms || !d.action_atoms) fail("the state and action Herbrand bases are required");
-  if (d.state_atoms->kind() != PredicateKind::state || d.action_atoms->kind() != PredicateKind::action)
+  if (d.state_atoms->kind() != PredicateKind::state ||
+      d.action_atoms->kind() != PredicateKind::action)
     fail("state_atoms must be HB over P_S and action_atoms HB over P_A");
   if (d.state_atoms->vocabulary_ptr() != d.action_atoms->vocabulary_ptr())
     fail("the state and action Herbrand bases must share one vocabulary");
@@ -85,7 +90,8 @@ void TabularRmdp::validate() const {
   require_size("outcome_probability", d.outcome_probability.size(), d.outcome_state.size());
   if (!d.outcome_reward.empty())
     require_size("outcome_reward", d.outcome_reward.size(), d.outcome_state.size());
-  if (!(d.discount >= 0.0 && d.discount < 1.0)) fail("discount gamma = " + number(d.discount) + " is not in [0, 1)");
+  if (!(d.discount >= 0.0 && d.discount < 1.0))
+    fail("discount gamma = " + number(d.discount) + " is not in [0, 1)");
   if (d.horizon == 0) fail("horizon H must be at least 1");
 
   // Descriptions: atoms in range, states pairwise distinct.
@@ -93,12 +99,14 @@ void TabularRmdp::validate() const {
   seen.reserve(n);
   for (StateId s = 0; s < n; ++s) {
     for (AtomId a : d.state_descriptions[s].atoms())
-      if (a >= d.state_atoms->size()) fail("state " + std::to_string(s) + " holds atom id " + std::to_string(a) + " outside HB");
+      if (a >= d.state_atoms->size())
+        fail("state " + std::to_string(s) + " holds atom id " + std::to_string(a) + " outside HB");
     auto [it, fresh] = seen.emplace(d.state_descriptions[s], s);
     if (!fresh)
       fail("states " + std::to_string(it->second) + " and " + std::to_string(s) +
            " have the same description " + to_string(d.state_descriptions[s], *d.state_atoms));
-    if (!std::isfinite(d.state_reward[s])) fail("state " + std::to_string(s) + ": R(s) is not finite");
+    if (!std::isfinite(d.state_reward[s]))
+      fail("state " + std::to_string(s) + ": R(s) is not finite");
   }
   std::vector<AtomId> sorted_actions(d.action_descriptions);
   std::sort(sorted_actions.begin(), sorted_actions.end());
@@ -108,10 +116,12 @@ void TabularRmdp::validate() const {
     if (a >= d.action_atoms->size()) fail("action atom id " + std::to_string(a) + " outside HB_A");
 
   auto state_label = [&](StateId s) {
-    return "state " + std::to_string(s) + " (" + to_string(d.state_descriptions[s], *d.state_atoms) + ")";
+    return "state " + std::to_string(s) + " (" +
+           to_string(d.state_descriptions[s], *d.state_atoms) + ")";
   };
   auto action_label = [&](ActionId a) {
-    return "action " + std::to_string(a) + " (" + d.action_atoms->to_string(d.action_descriptions[a]) + ")";
+    return "action " + std::to_string(a) + " (" +
+           d.action_atoms->to_string(d.action_descriptions[a]) + ")";
   };
 
   for (StateId s = 0; s < n; ++s) {
@@ -132,28 +142,34 @@ void TabularRmdp::validate() const {
       for (std::size_t k = begin; k < end; ++k) {
         const double prob = d.outcome_probability[k];
         const StateId next = d.outcome_state[k];
-        if (next >= n) fail(where + " leads to state id " + std::to_string(next) + " (only " + std::to_string(n) + " states)");
+        if (next >= n)
+          fail(where + " leads to state id " + std::to_string(next) + " (only " +
+               std::to_string(n) + " states)");
         if (k > begin && d.outcome_state[k - 1] >= next)
           fail(where + ": outcomes must list distinct next states in increasing order");
         if (!(prob >= 0.0 && prob <= 1.0))
-          fail(where + ": T(s, a, s') = " + number(prob) + " for next state " + std::to_string(next) + " is not in [0, 1]");
+          fail(where + ": T(s, a, s') = " + number(prob) + " for next state " +
+               std::to_string(next) + " is not in [0, 1]");
         if (!d.outcome_reward.empty() && !std::isfinite(d.outcome_reward[k]))
           fail(where + ": R(s, a, s') is not finite");
         sum += prob;
       }
       if (std::abs(sum - 1.0) > probability_tolerance)
-        fail(where + ": outcome probabilities sum to " + number(sum) + ", expected 1 (tolerance 1e-9)");
+        fail(where + ": outcome probabilities sum to " + number(sum) +
+             ", expected 1 (tolerance 1e-9)");
       if (d.goal[s] && (end - begin != 1 || d.outcome_state[begin] != s))
         fail(where + ": a goal state must be absorbing (T(s, a, s) = 1), but it leads to state " +
-             std::to_string(d.outcome_state[begin] == s && end - begin > 1 ? d.outcome_state[begin + 1]
-                                                                            : d.outcome_state[begin]));
+             std::to_string(d.outcome_state[begin] == s && end - begin > 1
+                                ? d.outcome_state[begin + 1]
+                                : d.outcome_state[begin]));
     }
   }
 
   double total = 0.0;
   for (StateId s = 0; s < n; ++s) {
     const double b = d.initial[s];
-    if (!(b >= 0.0 && b <= 1.0)) fail("b0(" + std::to_string(s) + ") = " + number(b) + " is not in [0, 1]");
+    if (!(b >= 0.0 && b <= 1.0))
+      fail("b0(" + std::to_string(s) + ") = " + number(b) + " is not in [0, 1]");
     total += b;
   }
   if (std::abs(total - 1.0) > probability_tolerance)
@@ -197,8 +213,9 @@ TabularRmdp TabularRmdpBuilder::build() const {
   const std::size_t n = descriptions_.size();
   for (const Entry& e : entries_)
     if (e.s >= n || e.next >= n || e.a >= actions_.size())
-      throw ModelError("invalid RMDP: transition (" + std::to_string(e.s) + ", " + std::to_string(e.a) +
-                       ", " + std::to_string(e.next) + ") names an unknown state or action");
+      throw ModelError("invalid RMDP: transition (" + std::to_string(e.s) + ", " +
+                       std::to_string(e.a) + ", " + std::to_string(e.next) +
+                       ") names an unknown state or action");
   std::vector<Entry> entries(entries_);
   std::stable_sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) {
     return std::tie(x.s, x.a, x.next) < std::tie(y.s, y.a, y.next);
@@ -228,8 +245,9 @@ TabularRmdp TabularRmdpBuilder::build() const {
       const std::size_t row_begin = d.outcome_offset.back();
       if (d.outcome_state.size() > row_begin && d.outcome_state.back() == e.next) {
         if (per_transition && d.outcome_reward.back() != e.reward)
-          throw ModelError("invalid RMDP: state " + std::to_string(e.s) + ", action " + std::to_string(e.a) +
-                           " reaches state " + std::to_string(e.next) + " with two different rewards");
+          throw ModelError("invalid RMDP: state " + std::to_string(e.s) + ", action " +
+                           std::to_string(e.a) + " reaches state " + std::to_string(e.next) +
+                           " with two different rewards");
         d.outcome_probability.back() += e.probability;
         continue;
       }

@@ -90,9 +90,10 @@ void Vocabulary::check_atom(const Atom& atom) const {
     if (c >= constants_.size())
       throw VocabularyError("unknown constant id " + std::to_string(c) + " in '" + p.name + "'");
     if (!is_subtype(constants_[c].type, p.argument_types[i]))
-      throw VocabularyError("argument " + std::to_string(i + 1) + " of '" + p.name + "' must be of type '" +
-                            types_[p.argument_types[i]].name + "', but '" + constants_[c].name +
-                            "' is of type '" + types_[constants_[c].type].name + "'");
+      throw VocabularyError("argument " + std::to_string(i + 1) + " of '" + p.name +
+                            "' must be of type '" + types_[p.argument_types[i]].name + "', but '" +
+                            constants_[c].name + "' is of type '" +
+                            types_[constants_[c].type].name + "'");
   }
 }
 

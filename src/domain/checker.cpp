@@ -27,13 +27,16 @@ std::string render(const SourceLocation& location, const std::string& message) {
   if (in && location.line > 0 && location.column > 0) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::string caret;
-    for (std::size_t i = 0; i + 1 < location.column && i < line.size(); ++i) caret += line[i] == '\t' ? '\t' : ' ';
+    for (std::size_t i = 0; i + 1 < location.column && i < line.size(); ++i)
+      caret += line[i] == '\t' ? '\t' : ' ';
     out += "\n  " + line + "\n  " + caret + "^";
   }
   return out;
 }
 
-[[noreturn]] void fail(const SourceLocation& at, const std::string& message) { throw DomainError(at, message); }
+[[noreturn]] void fail(const SourceLocation& at, const std::string& message) {
+  throw DomainError(at, message);
+}
 
 std::string number(double x) {
   std::ostringstream out;
@@ -66,7 +69,8 @@ class Checker {
   void declare_domain() {
     std::optional<SourceLocation> first;
     each<ast::Domain>([&](const ast::Domain& x) {
-      if (first) fail(x.location, "a second 'domain' declaration (the first is at " + where(*first) + ")");
+      if (first)
+        fail(x.location, "a second 'domain' declaration (the first is at " + where(*first) + ")");
       first = x.location;
       d_.name = x.name.name;
       d_.location = x.location;
@@ -77,8 +81,8 @@ class Checker {
   void claim_name(const ast::Identifier& id, const char* what) {
     auto [it, fresh] = names_.emplace(id.name, std::make_pair(std::string(what), id.location));
     if (!fresh)
-      fail(id.location, "duplicate name '" + id.name + "': already declared as a " + it->second.first + " at " +
-                            where(it->second.second));
+      fail(id.location, "duplicate name '" + id.name + "': already declared as a " +
+                            it->second.first + " at " + where(it->second.second));
   }
 
   core::TypeId type_of(const ast::Identifier& id) const {
@@ -114,11 +118,12 @@ class Checker {
       });
       if (pending.size() == before) {
         const ast::TypeDecl* t = pending.front();
-        const bool declared = std::any_of(pending.begin(), pending.end(), [&](const ast::TypeDecl* u) {
-          return u->name.name == t->supertype->name;
-        });
-        fail(t->supertype->location, declared ? "the supertypes of '" + t->name.name + "' form a cycle"
-                                              : "unknown type '" + t->supertype->name + "'");
+        const bool declared =
+            std::any_of(pending.begin(), pending.end(),
+                        [&](const ast::TypeDecl* u) { return u->name.name == t->supertype->name; });
+        fail(t->supertype->location, declared
+                                         ? "the supertypes of '" + t->name.name + "' form a cycle"
+                                         : "unknown type '" + t->supertype->name + "'");
       }
     }
   }
@@ -129,8 +134,10 @@ class Checker {
         const core::TypeId type = type_of(g.type);
         for (const ast::ConstantItem& item : g.items)
           for (const std::string& name : ast::expand(item)) {
-            if (name.size() > 1 && name[0] == '0' && name.find_first_not_of("0123456789") == std::string::npos)
-              fail(item.location, "integer constant '" + name + "' has a leading zero (Prolog would read it as " +
+            if (name.size() > 1 && name[0] == '0' &&
+                name.find_first_not_of("0123456789") == std::string::npos)
+              fail(item.location, "integer constant '" + name +
+                                      "' has a leading zero (Prolog would read it as " +
                                       std::to_string(std::stoll(name)) + ")");
             claim_name({name, item.location}, "constant");
             d_.vocabulary->add_constant(name, type);
@@ -145,7 +152,8 @@ class Checker {
     return types;
   }
 
-  core::PredicateId add_predicate(const ast::Signature& s, core::PredicateKind kind, StateRole role) {
+  core::PredicateId add_predicate(const ast::Signature& s, core::PredicateKind kind,
+                                  StateRole role) {
     claim_name(s.name, kind == core::PredicateKind::action ? "action predicate" : "predicate");
     const core::PredicateId p = d_.vocabulary->add_predicate(s.name.name, kind, types_of(s));
     d_.role.push_back(role);
@@ -157,9 +165,15 @@ class Checker {
     each<ast::PredicateDecl>([&](const ast::PredicateDecl& decl) {
       for (const ast::Signature& s : decl.signatures) {
         switch (decl.kind) {
-          case ast::PredicateKind::fluent: add_predicate(s, core::PredicateKind::state, StateRole::fluent); break;
-          case ast::PredicateKind::derived: add_predicate(s, core::PredicateKind::state, StateRole::derived); break;
-          case ast::PredicateKind::action: add_predicate(s, core::PredicateKind::action, StateRole::fluent); break;
+          case ast::PredicateKind::fluent:
+            add_predicate(s, core::PredicateKind::state, StateRole::fluent);
+            break;
+          case ast::PredicateKind::derived:
+            add_predicate(s, core::PredicateKind::state, StateRole::derived);
+            break;
+          case ast::PredicateKind::action:
+            add_predicate(s, core::PredicateKind::action, StateRole::fluent);
+            break;
           case ast::PredicateKind::static_:
             claim_name(s.name, "static predicate");
             d_.statics.push_back({s.name.name, types_of(s), s.location});
@@ -182,7 +196,9 @@ class Checker {
       for (const ast::Identifier& id : o.predicates) {
         auto p = v.find_predicate(id.name);
         if (!p || v.predicate(*p).kind != core::PredicateKind::state)
-          fail(id.location, "'" + id.name + "' is not a state predicate (only fluents and derived predicates can be observed)");
+          fail(id.location, "'" + id.name +
+                                "' is not a state predicate (only fluents and derived predicates "
+                                "can be observed)");
         d_.observed[*p] = true;
       }
     });
@@ -196,35 +212,42 @@ class Checker {
     const auto& v = *d_.vocabulary;
     auto p = v.find_predicate(id.name);
     if (!p) {
-      const bool is_static = std::any_of(d_.statics.begin(), d_.statics.end(), [&](const StaticPredicate& s) { return s.name == id.name; });
-      fail(id.location, is_static ? "'" + id.name + "' is a static predicate; " + use + " only fluents"
-                                  : "unknown predicate '" + id.name + "'");
+      const bool is_static =
+          std::any_of(d_.statics.begin(), d_.statics.end(),
+                      [&](const StaticPredicate& s) { return s.name == id.name; });
+      fail(id.location, is_static
+                            ? "'" + id.name + "' is a static predicate; " + use + " only fluents"
+                            : "unknown predicate '" + id.name + "'");
     }
     if (v.predicate(*p).kind != core::PredicateKind::state || d_.role[*p] != StateRole::fluent)
-      fail(id.location, "'" + id.name + "' is " +
-                            (v.predicate(*p).kind == core::PredicateKind::action ? "an action predicate" : "a derived predicate") +
-                            "; " + use + " only fluents");
+      fail(id.location,
+           "'" + id.name + "' is " +
+               (v.predicate(*p).kind == core::PredicateKind::action ? "an action predicate"
+                                                                    : "a derived predicate") +
+               "; " + use + " only fluents");
     check_arity(id, v.predicate(*p).arity(), arity);
     return *p;
   }
 
   static void check_arity(const ast::Identifier& id, std::size_t expected, std::size_t given) {
     if (expected != given)
-      fail(id.location, "wrong arity: '" + id.name + "' takes " + std::to_string(expected) + " argument" +
-                            (expected == 1 ? "" : "s") + ", given " + std::to_string(given));
+      fail(id.location, "wrong arity: '" + id.name + "' takes " + std::to_string(expected) +
+                            " argument" + (expected == 1 ? "" : "s") + ", given " +
+                            std::to_string(given));
   }
 
-  void check_constant_type(const ast::Identifier& c, core::ConstantId id, core::TypeId expected, const std::string& pred,
-                           std::size_t position) const {
+  void check_constant_type(const ast::Identifier& c, core::ConstantId id, core::TypeId expected,
+                           const std::string& pred, std::size_t position) const {
     const auto& v = *d_.vocabulary;
     if (!v.is_subtype(v.constant(id).type, expected))
-      fail(c.location, "type mismatch: argument " + std::to_string(position + 1) + " of '" + pred + "' must be of type '" +
-                           v.type(expected).name + "', but '" + c.name + "' is of type '" +
-                           v.type(v.constant(id).type).name + "'");
+      fail(c.location, "type mismatch: argument " + std::to_string(position + 1) + " of '" + pred +
+                           "' must be of type '" + v.type(expected).name + "', but '" + c.name +
+                           "' is of type '" + v.type(v.constant(id).type).name + "'");
   }
 
   // `params` maps a variable to its declared type (action parameters); other variables are free.
-  AtomTemplate make_template(const ast::Atom& atom, const std::map<std::string, core::TypeId>& params, const char* use,
+  AtomTemplate make_template(const ast::Atom& atom,
+                             const std::map<std::string, core::TypeId>& params, const char* use,
                              bool allow_variables = true) const {
     const core::PredicateId p = fluent_of(atom.predicate, atom.arguments.size(), use);
     const auto& v = *d_.vocabulary;
@@ -233,13 +256,16 @@ class Checker {
     for (std::size_t i = 0; i < atom.arguments.size(); ++i) {
       const ast::Term& term = atom.arguments[i];
       if (term.is_variable()) {
-        if (!allow_variables) fail(term.location, "a listed initial state must be ground, but '" + term.text + "' is a variable");
+        if (!allow_variables)
+          fail(term.location,
+               "a listed initial state must be ground, but '" + term.text + "' is a variable");
         auto it = params.find(term.text);
         if (it != params.end() && !v.is_subtype(it->second, pred.argument_types[i]) &&
             !v.is_subtype(pred.argument_types[i], it->second))
-          fail(term.location, "type mismatch: argument " + std::to_string(i + 1) + " of '" + pred.name + "' must be of type '" +
-                                  v.type(pred.argument_types[i]).name + "', but parameter " + term.text + " is of type '" +
-                                  v.type(it->second).name + "'");
+          fail(term.location, "type mismatch: argument " + std::to_string(i + 1) + " of '" +
+                                  pred.name + "' must be of type '" +
+                                  v.type(pred.argument_types[i]).name + "', but parameter " +
+                                  term.text + " is of type '" + v.type(it->second).name + "'");
         t.arguments.push_back({true, term.text, 0});
       } else {
         const ast::Identifier id{term.text, term.location};
@@ -258,18 +284,22 @@ class Checker {
       const core::TypeId type = type_of(p.type);
       const core::ConstantId value = constant_of(p.default_value);
       if (!v.is_subtype(v.constant(value).type, type))
-        fail(p.default_value.location, "type mismatch: parameter '" + p.name.name + "' is of type '" + v.type(type).name +
-                                           "', but '" + p.default_value.name + "' is of type '" + v.type(v.constant(value).type).name + "'");
+        fail(p.default_value.location, "type mismatch: parameter '" + p.name.name +
+                                           "' is of type '" + v.type(type).name + "', but '" +
+                                           p.default_value.name + "' is of type '" +
+                                           v.type(v.constant(value).type).name + "'");
       d_.parameters.push_back({p.name.name, type, value, p.location});
     });
 
     each<ast::Facts>([&](const ast::Facts& f) {
       for (const ast::GroundAtom& atom : f.atoms) {
-        auto it = std::find_if(d_.statics.begin(), d_.statics.end(),
-                               [&](const StaticPredicate& s) { return s.name == atom.predicate.name; });
+        auto it = std::find_if(d_.statics.begin(), d_.statics.end(), [&](const StaticPredicate& s) {
+          return s.name == atom.predicate.name;
+        });
         if (it == d_.statics.end())
           fail(atom.predicate.location, v.find_predicate(atom.predicate.name)
-                                            ? "facts may only use static predicates, but '" + atom.predicate.name + "' is not static"
+                                            ? "facts may only use static predicates, but '" +
+                                                  atom.predicate.name + "' is not static"
                                             : "unknown predicate '" + atom.predicate.name + "'");
         check_arity(atom.predicate, it->argument_types.size(), atom.arguments.size());
         StaticFact fact{static_cast<std::size_t>(it - d_.statics.begin()), {}, atom.location};
@@ -282,12 +312,14 @@ class Checker {
       }
     });
 
-    each<ast::KnowledgeBase>([&](const ast::KnowledgeBase& kb) { d_.knowledge_base.push_back(kb.code); });
+    each<ast::KnowledgeBase>(
+        [&](const ast::KnowledgeBase& kb) { d_.knowledge_base.push_back(kb.code); });
 
     each<ast::Constraint>([&](const ast::Constraint& c) {
       for (const Constraint& other : d_.constraints)
         if (other.name == c.name.name)
-          fail(c.name.location, "duplicate constraint '" + c.name.name + "' (the first is at " + where(other.location) + ")");
+          fail(c.name.location, "duplicate constraint '" + c.name.name + "' (the first is at " +
+                                    where(other.location) + ")");
       d_.constraints.push_back({c.name.name, c.goal, c.location});
     });
 
@@ -296,8 +328,10 @@ class Checker {
       const core::PredicateId p = *v.find_predicate(a.name.name);
       const core::Predicate& pred = v.predicate(p);
       if (pred.kind != core::PredicateKind::action)
-        fail(a.name.location, "'" + a.name.name + "' is a state predicate, not an action predicate");
-      if (!defined.insert(p).second) fail(a.name.location, "a second definition of action '" + a.name.name + "'");
+        fail(a.name.location,
+             "'" + a.name.name + "' is a state predicate, not an action predicate");
+      if (!defined.insert(p).second)
+        fail(a.name.location, "a second definition of action '" + a.name.name + "'");
       check_arity(a.name, pred.arity(), a.parameters.size());
       ActionSchema schema{p, {}, a.precondition, {}, a.outcome_generator, a.location};
       std::map<std::string, core::TypeId> params;
@@ -305,29 +339,36 @@ class Checker {
         const ast::ActionParam& ap = a.parameters[i];
         const core::TypeId t = type_of(ap.type);
         if (t != pred.argument_types[i])
-          fail(ap.type.location, "type mismatch: parameter " + ap.variable.name + " of '" + pred.name + "' is declared of type '" +
+          fail(ap.type.location, "type mismatch: parameter " + ap.variable.name + " of '" +
+                                     pred.name + "' is declared of type '" +
                                      v.type(pred.argument_types[i]).name + "'");
         if (!params.emplace(ap.variable.name, t).second)
-          fail(ap.variable.location, "duplicate parameter " + ap.variable.name + " of action '" + pred.name + "'");
+          fail(ap.variable.location,
+               "duplicate parameter " + ap.variable.name + " of action '" + pred.name + "'");
         schema.parameters.push_back(ap.variable.name);
       }
       double total = 0.0;
       for (const ast::Outcome& o : a.outcomes) {
         if (!(o.probability.value >= 0.0 && o.probability.value <= 1.0))
-          fail(o.probability.location, "outcome probability " + o.probability.spelling + " is not in [0, 1]");
+          fail(o.probability.location,
+               "outcome probability " + o.probability.spelling + " is not in [0, 1]");
         total += o.probability.value;
         OutcomeSchema out{o.probability.value, {}, {}, o.location};
-        for (const ast::Atom& atom : o.add) out.add.push_back(make_template(atom, params, "effects may add"));
-        for (const ast::Atom& atom : o.del) out.del.push_back(make_template(atom, params, "effects may delete"));
+        for (const ast::Atom& atom : o.add)
+          out.add.push_back(make_template(atom, params, "effects may add"));
+        for (const ast::Atom& atom : o.del)
+          out.del.push_back(make_template(atom, params, "effects may delete"));
         schema.outcomes.push_back(std::move(out));
       }
       if (!a.outcomes.empty() && std::abs(total - 1.0) > 1e-9)
-        fail(a.location, "outcome probabilities of action '" + pred.name + "' sum to " + number(total) + ", expected 1");
+        fail(a.location, "outcome probabilities of action '" + pred.name + "' sum to " +
+                             number(total) + ", expected 1");
       d_.actions.push_back(std::move(schema));
     });
     for (core::PredicateId p = 0; p < v.num_predicates(); ++p)
       if (v.predicate(p).kind == core::PredicateKind::action && !defined.contains(p))
-        fail(d_.declared_at[p], "action '" + v.predicate(p).name + "' is declared but has no definition");
+        fail(d_.declared_at[p],
+             "action '" + v.predicate(p).name + "' is declared but has no definition");
 
     each<ast::Reward>([&](const ast::Reward& r) {
       if (r.condition) {
@@ -350,36 +391,44 @@ class Checker {
 
     std::optional<SourceLocation> initial_at;
     each<ast::Initial>([&](const ast::Initial& init) {
-      if (initial_at) fail(init.location, "a second initial distribution (the first is at " + where(*initial_at) + ")");
+      if (initial_at)
+        fail(init.location,
+             "a second initial distribution (the first is at " + where(*initial_at) + ")");
       initial_at = init.location;
       d_.initial.uniform = init.uniform;
       d_.initial.location = init.location;
       d_.initial.where = init.where;
-      for (const ast::Atom& atom : init.templates) d_.initial.templates.push_back(make_template(atom, {}, "initial states hold"));
+      for (const ast::Atom& atom : init.templates)
+        d_.initial.templates.push_back(make_template(atom, {}, "initial states hold"));
       double total = 0.0;
       for (const ast::WeightedState& s : init.states) {
         if (!(s.probability.value >= 0.0 && s.probability.value <= 1.0))
-          fail(s.probability.location, "initial probability " + s.probability.spelling + " is not in [0, 1]");
+          fail(s.probability.location,
+               "initial probability " + s.probability.spelling + " is not in [0, 1]");
         total += s.probability.value;
         std::vector<AtomTemplate> atoms;
-        for (const ast::Atom& atom : s.atoms) atoms.push_back(make_template(atom, {}, "initial states hold", false));
+        for (const ast::Atom& atom : s.atoms)
+          atoms.push_back(make_template(atom, {}, "initial states hold", false));
         d_.initial.states.emplace_back(s.probability.value, std::move(atoms));
       }
       if (!init.uniform && std::abs(total - 1.0) > 1e-9)
         fail(init.location, "initial probabilities sum to " + number(total) + ", expected 1");
     });
-    if (!initial_at) fail(d_.location, "the domain has no initial distribution: add `initial ...;`");
+    if (!initial_at)
+      fail(d_.location, "the domain has no initial distribution: add `initial ...;`");
 
     std::optional<SourceLocation> discount_at, horizon_at;
     each<ast::Discount>([&](const ast::Discount& x) {
-      if (discount_at) fail(x.location, "a second discount (the first is at " + where(*discount_at) + ")");
+      if (discount_at)
+        fail(x.location, "a second discount (the first is at " + where(*discount_at) + ")");
       discount_at = x.location;
       if (!(x.value.value >= 0.0 && x.value.value < 1.0))
         fail(x.value.location, "discount " + x.value.spelling + " is not in [0, 1)");
       d_.discount = x.value.value;
     });
     each<ast::Horizon>([&](const ast::Horizon& x) {
-      if (horizon_at) fail(x.location, "a second horizon (the first is at " + where(*horizon_at) + ")");
+      if (horizon_at)
+        fail(x.location, "a second horizon (the first is at " + where(*horizon_at) + ")");
       horizon_at = x.location;
       if (x.value < 1) fail(x.location, "horizon " + x.spelling + " must be at least 1");
       d_.horizon = static_cast<std::size_t>(x.value);
@@ -394,24 +443,33 @@ class Checker {
 }  // namespace
 
 DomainError::DomainError(SourceLocation location, std::string message)
-    : Error(render(location, message)), location_(std::move(location)), message_(std::move(message)) {}
+    : Error(render(location, message)),
+      location_(std::move(location)),
+      message_(std::move(message)) {}
 
 std::vector<core::PredicateId> Domain::fluents() const {
   std::vector<core::PredicateId> out;
   for (core::PredicateId p = 0; p < vocabulary->num_predicates(); ++p)
-    if (vocabulary->predicate(p).kind == core::PredicateKind::state && role[p] == StateRole::fluent) out.push_back(p);
+    if (vocabulary->predicate(p).kind == core::PredicateKind::state && role[p] == StateRole::fluent)
+      out.push_back(p);
   return out;
 }
 
 std::vector<core::PredicateId> Domain::derived() const {
   std::vector<core::PredicateId> out;
   for (core::PredicateId p = 0; p < vocabulary->num_predicates(); ++p)
-    if (vocabulary->predicate(p).kind == core::PredicateKind::state && role[p] == StateRole::derived) out.push_back(p);
+    if (vocabulary->predicate(p).kind == core::PredicateKind::state &&
+        role[p] == StateRole::derived)
+      out.push_back(p);
   return out;
 }
 
-Domain check(const ast::File& file) { return Checker(file).run(); }
+Domain check(const ast::File& file) {
+  return Checker(file).run();
+}
 
-Domain load_domain(const std::string& path) { return check(dsl::parse_file(path)); }
+Domain load_domain(const std::string& path) {
+  return check(dsl::parse_file(path));
+}
 
 }  // namespace rmdp::domain

@@ -79,7 +79,8 @@ class Compiler {
     load_program();
     explore();
     CompiledTask out{d_.name, parameter_values_, build(), d_.observed, statistics_};
-    out.statistics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.statistics.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
   }
 
@@ -89,16 +90,21 @@ class Compiler {
     std::vector<ConstantId> value;
     for (const Parameter& p : d_.parameters) value.push_back(p.default_value);
     for (const auto& [name, text] : task) {
-      auto it = std::find_if(d_.parameters.begin(), d_.parameters.end(), [&](const Parameter& p) { return p.name == name; });
+      auto it = std::find_if(d_.parameters.begin(), d_.parameters.end(),
+                             [&](const Parameter& p) { return p.name == name; });
       if (it == d_.parameters.end()) {
         std::vector<std::string> names;
         for (const Parameter& p : d_.parameters) names.push_back(p.name);
-        throw Error("--task " + name + "=" + text + ": the domain '" + d_.name + "' has no task parameter '" + name + "' (" +
-                    (names.empty() ? std::string("it has no parameters") : "its parameters: " + join(names, ", ")) + ")");
+        throw Error("--task " + name + "=" + text + ": the domain '" + d_.name +
+                    "' has no task parameter '" + name + "' (" +
+                    (names.empty() ? std::string("it has no parameters")
+                                   : "its parameters: " + join(names, ", ")) +
+                    ")");
       }
       auto c = v_.find_constant(text);
       if (!c || !v_.is_subtype(v_.constant(*c).type, it->type))
-        throw Error("--task " + name + "=" + text + ": '" + text + "' is not a constant of type '" + v_.type(it->type).name + "'");
+        throw Error("--task " + name + "=" + text + ": '" + text + "' is not a constant of type '" +
+                    v_.type(it->type).name + "'");
       value[static_cast<std::size_t>(it - d_.parameters.begin())] = *c;
     }
     for (std::size_t i = 0; i < d_.parameters.size(); ++i)
@@ -111,7 +117,9 @@ class Compiler {
     return is_integer_name(name) ? std::to_string(std::stoll(name)) : quote(name);
   }
 
-  std::string prolog_term(const TemplateTerm& t) const { return t.is_variable ? t.variable : prolog_constant(t.constant); }
+  std::string prolog_term(const TemplateTerm& t) const {
+    return t.is_variable ? t.variable : prolog_constant(t.constant);
+  }
 
   std::string prolog_atom(PredicateId p, const std::vector<std::string>& args) const {
     const std::string name = quote(v_.predicate(p).name);
@@ -133,14 +141,16 @@ class Compiler {
     std::ostringstream out;
     for (core::TypeId t = 0; t < v_.num_types(); ++t) {
       out << ":- dynamic(" << quote(v_.type(t).name) << "/1).\n";
-      for (ConstantId c : v_.constants_of(t)) out << quote(v_.type(t).name) << "(" << prolog_constant(c) << ").\n";
+      for (ConstantId c : v_.constants_of(t))
+        out << quote(v_.type(t).name) << "(" << prolog_constant(c) << ").\n";
     }
     for (const StaticPredicate& s : d_.statics)
       out << ":- dynamic(" << quote(s.name) << "/" << s.argument_types.size() << ").\n";
     for (const StaticFact& f : d_.facts) {
       std::vector<std::string> args;
       for (ConstantId c : f.arguments) args.push_back(prolog_constant(c));
-      out << quote(d_.statics[f.predicate].name) << (args.empty() ? "" : "(" + join(args, ", ") + ")") << ".\n";
+      out << quote(d_.statics[f.predicate].name)
+          << (args.empty() ? "" : "(" + join(args, ", ") + ")") << ".\n";
     }
     out << ":- dynamic(param/2).\n";
     for (std::size_t i = 0; i < d_.parameters.size(); ++i)
@@ -152,7 +162,8 @@ class Compiler {
   // A clause whose body is user text: the head and any guards go on the text's first line so that
   // Prolog reports the lines of the .rmdp file.
   void add_clause(const std::string& head, const std::string& guards, const SourceText& body) {
-    std::string text = head + " :- " + guards + (guards.empty() ? "" : ", ") + "(" + body.text + "\n).\n";
+    std::string text =
+        head + " :- " + guards + (guards.empty() ? "" : ", ") + "(" + body.text + "\n).\n";
     generated_.push_back({std::move(text), body.start});
   }
 
@@ -161,7 +172,8 @@ class Compiler {
     std::vector<std::string> out;
     for (const AtomTemplate* a : atoms)
       for (const TemplateTerm& t : a->arguments)
-        if (t.is_variable && std::find(exclude.begin(), exclude.end(), t.variable) == exclude.end() &&
+        if (t.is_variable &&
+            std::find(exclude.begin(), exclude.end(), t.variable) == exclude.end() &&
             std::find(out.begin(), out.end(), t.variable) == out.end())
           out.push_back(t.variable);
     return out;
@@ -169,7 +181,9 @@ class Compiler {
 
   void load_program() {
     std::vector<std::string> fluent_indicators;
-    for (PredicateId p : d_.fluents()) fluent_indicators.push_back(v_.predicate(p).name + "/" + std::to_string(v_.predicate(p).arity()));
+    for (PredicateId p : d_.fluents())
+      fluent_indicators.push_back(v_.predicate(p).name + "/" +
+                                  std::to_string(v_.predicate(p).arity()));
     engine_.declare_dynamic(module_, fluent_indicators);
 
     const SourceText always{"true", d_.location};
@@ -189,11 +203,14 @@ class Compiler {
       if (a.outcome_generator) {
         // findall keeps repeated solutions (the state query's results are a set): each solution is
         // one outcome, and equal outcomes are merged by adding their probabilities.
-        SourceText body{"(" + pre.text + "\n), findall(o(Prob, Add, Del), (" + a.outcome_generator->text + "\n), Outcomes)",
+        SourceText body{"(" + pre.text + "\n), findall(o(Prob, Add, Del), (" +
+                            a.outcome_generator->text + "\n), Outcomes)",
                         pre.start};
-        add_clause("'$rmdp_gen_" + std::to_string(k) + "'(" + head_args + (head_args.empty() ? "" : ", ") + "Outcomes)",
+        add_clause("'$rmdp_gen_" + std::to_string(k) + "'(" + head_args +
+                       (head_args.empty() ? "" : ", ") + "Outcomes)",
                    join(guards, ", "), body);
-        derived_goals_.push_back("$rmdp_gen_" + std::to_string(k) + "/" + std::to_string(a.parameters.size() + 1));
+        derived_goals_.push_back("$rmdp_gen_" + std::to_string(k) + "/" +
+                                 std::to_string(a.parameters.size() + 1));
       } else {
         std::vector<const AtomTemplate*> effects;
         for (const OutcomeSchema& o : a.outcomes) {
@@ -203,29 +220,38 @@ class Compiler {
         bound_[k] = variables_of(effects, a.parameters);
         std::vector<std::string> all = a.parameters;
         all.insert(all.end(), bound_[k].begin(), bound_[k].end());
-        const std::string head = "'$rmdp_act_" + std::to_string(k) + "'" + (all.empty() ? "" : "(" + join(all, ", ") + ")");
+        const std::string head = "'$rmdp_act_" + std::to_string(k) + "'" +
+                                 (all.empty() ? "" : "(" + join(all, ", ") + ")");
         add_clause(head, join(guards, ", "), pre);
-        derived_goals_.push_back("$rmdp_act_" + std::to_string(k) + "/" + std::to_string(all.size()));
+        derived_goals_.push_back("$rmdp_act_" + std::to_string(k) + "/" +
+                                 std::to_string(all.size()));
       }
     }
     if (d_.initial.uniform) {
-      const SourceText where = d_.initial.where ? *d_.initial.where : SourceText{"true", d_.initial.location};
+      const SourceText where =
+          d_.initial.where ? *d_.initial.where : SourceText{"true", d_.initial.location};
       std::vector<const AtomTemplate*> atoms;
       for (const AtomTemplate& t : d_.initial.templates) atoms.push_back(&t);
       initial_variables_ = variables_of(atoms, {});
-      add_clause("'$rmdp_initial'(" + join(initial_variables_, ", ") + (initial_variables_.empty() ? "ok" : "") + ")", "", where);
+      add_clause("'$rmdp_initial'(" + join(initial_variables_, ", ") +
+                     (initial_variables_.empty() ? "ok" : "") + ")",
+                 "", where);
     }
 
     const std::string facts = facts_text();
     const std::string facts_name = "<" + d_.name + ": types, facts and parameters>";
-    std::vector<kb::Source> sources;  // views: the texts and names above and in d_ outlive the consult
+    std::vector<kb::Source>
+        sources;  // views: the texts and names above and in d_ outlive the consult
     sources.push_back({facts, facts_name, 1});
-    for (const SourceText& s : d_.knowledge_base) sources.push_back({s.text, s.start.file, static_cast<int>(s.start.line)});
-    for (const auto& [text, start] : generated_) sources.push_back({text, start.file, static_cast<int>(start.line)});
+    for (const SourceText& s : d_.knowledge_base)
+      sources.push_back({s.text, s.start.file, static_cast<int>(s.start.line)});
+    for (const auto& [text, start] : generated_)
+      sources.push_back({text, start.file, static_cast<int>(start.line)});
     engine_.consult(module_, sources, limits_);
 
     std::vector<std::string> derived;
-    for (PredicateId p : d_.derived()) derived.push_back(v_.predicate(p).name + "/" + std::to_string(v_.predicate(p).arity()));
+    for (PredicateId p : d_.derived())
+      derived.push_back(v_.predicate(p).name + "/" + std::to_string(v_.predicate(p).arity()));
     derived.push_back("$rmdp_goal/0");
     if (!d_.constraints.empty()) derived.push_back("$rmdp_violated/1");
     if (!d_.state_rewards.empty()) derived.push_back("$rmdp_reward/1");
@@ -283,10 +309,13 @@ class Compiler {
   }
 
   // ---- state expansion -------------------------------------------------------------------------
-  std::string describe(const FluentSet& fluents) const { return to_string(core::StateDescription(fluents), *states_); }
+  std::string describe(const FluentSet& fluents) const {
+    return to_string(core::StateDescription(fluents), *states_);
+  }
 
   // Id of a computed state atom; `what` says where it came from for the error.
-  AtomId atom_id(PredicateId p, const std::vector<ConstantId>& args, const SourceLocation& at, const std::string& what) const {
+  AtomId atom_id(PredicateId p, const std::vector<ConstantId>& args, const SourceLocation& at,
+                 const std::string& what) const {
     try {
       return states_->id({p, args});
     } catch (const core::VocabularyError& e) {
@@ -294,7 +323,8 @@ class Compiler {
     }
   }
 
-  AtomId instantiate(const AtomTemplate& t, const std::map<std::string, ConstantId>& binding, const std::string& action) const {
+  AtomId instantiate(const AtomTemplate& t, const std::map<std::string, ConstantId>& binding,
+                     const std::string& action) const {
     std::vector<ConstantId> args;
     for (const TemplateTerm& a : t.arguments) {
       if (!a.is_variable) {
@@ -303,29 +333,41 @@ class Compiler {
       }
       auto it = binding.find(a.variable);
       if (it == binding.end())
-        throw DomainError(t.location, "variable " + a.variable + " of " + action + " is not bound by the precondition");
+        throw DomainError(t.location, "variable " + a.variable + " of " + action +
+                                          " is not bound by the precondition");
       args.push_back(it->second);
     }
     return atom_id(t.predicate, args, t.location, "effect atom of " + action);
   }
 
   // The fluent set of a computed effect list (kb::Value list of atoms).
-  std::vector<AtomId> effect_atoms(const kb::Value& list, const ActionSchema& a, const std::string& action) const {
+  std::vector<AtomId> effect_atoms(const kb::Value& list, const ActionSchema& a,
+                                   const std::string& action) const {
     if (list.kind() != kb::Value::Kind::list)
-      throw DomainError(a.outcome_generator->start, "the outcomes of " + action + " must bind Add and Del to lists, got " + list.to_string());
+      throw DomainError(
+          a.outcome_generator->start,
+          "the outcomes of " + action + " must bind Add and Del to lists, got " + list.to_string());
     std::vector<AtomId> out;
     for (const kb::Value& atom : list.args()) {
-      auto p = (atom.kind() == kb::Value::Kind::atom || atom.kind() == kb::Value::Kind::compound) ? v_.find_predicate(atom.name())
-                                                                                                   : std::nullopt;
-      if (!p || v_.predicate(*p).kind != core::PredicateKind::state || d_.role[*p] != StateRole::fluent)
-        throw DomainError(a.outcome_generator->start, "the outcomes of " + action + " name " + atom.to_string() + ", which is not a fluent atom");
+      auto p = (atom.kind() == kb::Value::Kind::atom || atom.kind() == kb::Value::Kind::compound)
+                   ? v_.find_predicate(atom.name())
+                   : std::nullopt;
+      if (!p || v_.predicate(*p).kind != core::PredicateKind::state ||
+          d_.role[*p] != StateRole::fluent)
+        throw DomainError(a.outcome_generator->start, "the outcomes of " + action + " name " +
+                                                          atom.to_string() +
+                                                          ", which is not a fluent atom");
       std::vector<ConstantId> args;
       for (const kb::Value& x : atom.args()) {
         auto c = constant_of(x);
-        if (!c) throw DomainError(a.outcome_generator->start, "the outcomes of " + action + " hold " + atom.to_string() + ": '" + x.to_string() + "' is not a constant");
+        if (!c)
+          throw DomainError(a.outcome_generator->start, "the outcomes of " + action + " hold " +
+                                                            atom.to_string() + ": '" +
+                                                            x.to_string() + "' is not a constant");
         args.push_back(*c);
       }
-      out.push_back(atom_id(*p, args, a.outcome_generator->start, "outcome atom " + atom.to_string() + " of " + action));
+      out.push_back(atom_id(*p, args, a.outcome_generator->start,
+                            "outcome atom " + atom.to_string() + " of " + action));
     }
     return out;
   }
@@ -334,7 +376,8 @@ class Compiler {
     auto [it, fresh] = index_.emplace(std::move(fluents), fluent_sets_.size());
     if (fresh) {
       if (fluent_sets_.size() >= options_.max_states)
-        throw Error("domain '" + d_.name + "': more than " + std::to_string(options_.max_states) + " reachable states");
+        throw Error("domain '" + d_.name + "': more than " + std::to_string(options_.max_states) +
+                    " reachable states");
       fluent_sets_.push_back(it->first);
       queue_.push_back(it->second);
       descriptions_.emplace_back();
@@ -345,7 +388,8 @@ class Compiler {
     return it->second;
   }
 
-  FluentSet apply(const FluentSet& fluents, std::vector<AtomId> add, std::vector<AtomId> del) const {
+  FluentSet apply(const FluentSet& fluents, std::vector<AtomId> add,
+                  std::vector<AtomId> del) const {
     std::sort(del.begin(), del.end());
     FluentSet next;
     for (AtomId a : fluents)
@@ -380,7 +424,9 @@ class Compiler {
     for (const kb::GroundAtom& g : atoms_)
       if (g.predicate.handle() == violated_symbol_) {
         const Constraint& c = d_.constraints[static_cast<std::size_t>(g.args[0].as_integer())];
-        throw DomainError(c.location, "integrity constraint '" + c.name + "' is violated in the reachable state " + describe(fluents));
+        throw DomainError(c.location, "integrity constraint '" + c.name +
+                                          "' is violated in the reachable state " +
+                                          describe(fluents));
       }
     for (const kb::GroundAtom& g : atoms_) {
       const std::uintptr_t h = g.predicate.handle();
@@ -390,7 +436,8 @@ class Compiler {
           auto id = constant_of(c);
           if (!id)
             throw Error("domain '" + d_.name + "': " + engine_.to_string(g) +
-                        " holds a term that is not a constant of the domain (in state " + describe(fluents) + ")");
+                        " holds a term that is not a constant of the domain (in state " +
+                        describe(fluents) + ")");
           args.push_back(*id);
         }
         return args;
@@ -406,11 +453,14 @@ class Compiler {
         std::vector<ConstantId> bound(args.begin() + static_cast<std::ptrdiff_t>(m), args.end());
         auto [it, fresh] = listed.emplace(std::make_pair(k, params), bound);
         if (!fresh && it->second != bound)
-          throw DomainError(d_.actions[k].location, "the precondition of " + action_name(k, params) +
-                                                        " binds its effect variables in two ways in state " + describe(fluents) +
-                                                        ": the effects must be determined by the action");
+          throw DomainError(d_.actions[k].location,
+                            "the precondition of " + action_name(k, params) +
+                                " binds its effect variables in two ways in state " +
+                                describe(fluents) +
+                                ": the effects must be determined by the action");
       } else if (auto p = symbol_predicate_.find(h); p != symbol_predicate_.end()) {
-        description.push_back(atom_id(p->second, constants(), d_.declared_at[p->second], "derived atom " + engine_.to_string(g)));
+        description.push_back(atom_id(p->second, constants(), d_.declared_at[p->second],
+                                      "derived atom " + engine_.to_string(g)));
       }
     }
     std::sort(description.begin(), description.end());
@@ -436,26 +486,37 @@ class Compiler {
       }
     }
     // Computed outcomes, grouped by ground action.
-    std::map<std::pair<std::size_t, std::vector<ConstantId>>, std::vector<const kb::Value*>> generated;
+    std::map<std::pair<std::size_t, std::vector<ConstantId>>, std::vector<const kb::Value*>>
+        generated;
     for (const kb::Value& t : terms_) {
       const kb::Symbol functor = engine_.symbol(t.name());
-      if (auto listed_action = action_symbol_.find(functor.handle()); listed_action != action_symbol_.end()) {
+      if (auto listed_action = action_symbol_.find(functor.handle());
+          listed_action != action_symbol_.end()) {
         // An effect variable left unbound by the precondition.
         const std::size_t k = listed_action->second, m = d_.actions[k].parameters.size();
         for (std::size_t i = m; i < t.args().size(); ++i)
           if (t.args()[i].is_variable())
-            throw DomainError(d_.actions[k].location, "variable " + bound_[k][i - m] + " of " + v_.predicate(d_.actions[k].predicate).name +
-                                                          " is not bound by the precondition (in state " + describe(fluents) + ")");
-        throw DomainError(d_.actions[k].location, "the precondition of " + v_.predicate(d_.actions[k].predicate).name +
-                                                      " binds a parameter or effect variable to " + t.to_string() + ", not to constants");
+            throw DomainError(d_.actions[k].location,
+                              "variable " + bound_[k][i - m] + " of " +
+                                  v_.predicate(d_.actions[k].predicate).name +
+                                  " is not bound by the precondition (in state " +
+                                  describe(fluents) + ")");
+        throw DomainError(d_.actions[k].location, "the precondition of " +
+                                                      v_.predicate(d_.actions[k].predicate).name +
+                                                      " binds a parameter or effect variable to " +
+                                                      t.to_string() + ", not to constants");
       }
       auto it = generator_symbol_.find(functor.handle());
-      if (it == generator_symbol_.end()) throw Error("domain '" + d_.name + "': derived result " + t.to_string() + " is not a flat ground atom");
+      if (it == generator_symbol_.end())
+        throw Error("domain '" + d_.name + "': derived result " + t.to_string() +
+                    " is not a flat ground atom");
       const std::size_t k = it->second, m = d_.actions[k].parameters.size();
       std::vector<ConstantId> params;
       for (std::size_t i = 0; i < m; ++i) {
         auto c = constant_of(t.args()[i]);
-        if (!c) throw Error("domain '" + d_.name + "': " + t.to_string() + ": not a constant of the domain");
+        if (!c)
+          throw Error("domain '" + d_.name + "': " + t.to_string() +
+                      ": not a constant of the domain");
         params.push_back(*c);
       }
       generated[{k, params}].push_back(&t);
@@ -466,28 +527,43 @@ class Compiler {
       const std::size_t m = a.parameters.size();
       const std::string name = action_name(k, params);
       if (rows.size() > 1)
-        throw DomainError(a.location, "the precondition of " + name + " has several solutions that compute different outcomes in state " +
-                                          describe(fluents) + ": the outcomes must be determined by the action");
+        throw DomainError(
+            a.location, "the precondition of " + name +
+                            " has several solutions that compute different outcomes in state " +
+                            describe(fluents) + ": the outcomes must be determined by the action");
       const AtomId action = actions_->id({a.predicate, params});
       const kb::Value& outcomes = rows.front()->args()[m];
       if (outcomes.kind() != kb::Value::Kind::list || outcomes.args().empty())
-        throw DomainError(a.outcome_generator->start, "the outcomes of " + name + " have no solution in state " + describe(fluents) +
-                                                          " although its precondition holds");
+        throw DomainError(a.outcome_generator->start,
+                          "the outcomes of " + name + " have no solution in state " +
+                              describe(fluents) + " although its precondition holds");
       double total = 0.0;
       for (const kb::Value& o : outcomes.args()) {
         const kb::Value& prob = o.args()[0];
         double p = 0.0;
-        if (prob.kind() == kb::Value::Kind::integer) p = static_cast<double>(prob.as_integer());
-        else if (prob.kind() == kb::Value::Kind::floating) p = prob.as_floating();
-        else throw DomainError(a.outcome_generator->start, "the outcomes of " + name + " bind Prob to " + prob.to_string() + ", not a number");
+        if (prob.kind() == kb::Value::Kind::integer)
+          p = static_cast<double>(prob.as_integer());
+        else if (prob.kind() == kb::Value::Kind::floating)
+          p = prob.as_floating();
+        else
+          throw DomainError(
+              a.outcome_generator->start,
+              "the outcomes of " + name + " bind Prob to " + prob.to_string() + ", not a number");
         if (!(p >= 0.0 && p <= 1.0))
-          throw DomainError(a.outcome_generator->start, "the outcomes of " + name + " have probability " + prob.to_string() + ", not in [0, 1]");
+          throw DomainError(a.outcome_generator->start, "the outcomes of " + name +
+                                                            " have probability " +
+                                                            prob.to_string() + ", not in [0, 1]");
         total += p;
-        add_transition(s, action, apply(fluents, effect_atoms(o.args()[1], a, name), effect_atoms(o.args()[2], a, name)), p);
+        add_transition(
+            s, action,
+            apply(fluents, effect_atoms(o.args()[1], a, name), effect_atoms(o.args()[2], a, name)),
+            p);
       }
       if (std::abs(total - 1.0) > 1e-9)
-        throw DomainError(a.outcome_generator->start, "the outcome probabilities of " + name + " sum to " + std::to_string(total) +
-                                                          ", expected 1, in state " + describe(fluents));
+        throw DomainError(a.outcome_generator->start, "the outcome probabilities of " + name +
+                                                          " sum to " + std::to_string(total) +
+                                                          ", expected 1, in state " +
+                                                          describe(fluents));
     }
   }
 
@@ -503,7 +579,8 @@ class Compiler {
   void initial_states() {
     std::vector<std::pair<FluentSet, double>> initial;
     if (d_.initial.uniform) {
-      const std::string goal = "'$rmdp_initial'(" + join(initial_variables_, ", ") + (initial_variables_.empty() ? "ok" : "") + ")";
+      const std::string goal = "'$rmdp_initial'(" + join(initial_variables_, ", ") +
+                               (initial_variables_.empty() ? "ok" : "") + ")";
       const kb::Solutions rows = engine_.query_all(module_, goal, limits_);
       std::set<FluentSet> distinct;
       for (std::size_t r = 0; r < rows.size(); ++r) {
@@ -511,27 +588,34 @@ class Compiler {
         for (const std::string& var : initial_variables_) {
           const kb::Value& x = rows.at(r, var);
           auto c = constant_of(x);
-          if (!c) throw DomainError(d_.initial.location, "the initial condition binds " + var + " to " + x.to_string() + ", which is not a constant");
+          if (!c)
+            throw DomainError(d_.initial.location, "the initial condition binds " + var + " to " +
+                                                       x.to_string() + ", which is not a constant");
           binding[var] = *c;
         }
         FluentSet set;
-        for (const AtomTemplate& t : d_.initial.templates) set.push_back(instantiate(t, binding, "the initial distribution"));
+        for (const AtomTemplate& t : d_.initial.templates)
+          set.push_back(instantiate(t, binding, "the initial distribution"));
         std::sort(set.begin(), set.end());
         set.erase(std::unique(set.begin(), set.end()), set.end());
         distinct.insert(std::move(set));
       }
-      for (const FluentSet& set : distinct) initial.emplace_back(set, 1.0 / static_cast<double>(distinct.size()));
+      for (const FluentSet& set : distinct)
+        initial.emplace_back(set, 1.0 / static_cast<double>(distinct.size()));
     } else {
       for (const auto& [p, atoms] : d_.initial.states) {
         FluentSet set;
-        for (const AtomTemplate& t : atoms) set.push_back(instantiate(t, {}, "the initial distribution"));
+        for (const AtomTemplate& t : atoms)
+          set.push_back(instantiate(t, {}, "the initial distribution"));
         std::sort(set.begin(), set.end());
         set.erase(std::unique(set.begin(), set.end()), set.end());
         initial.emplace_back(std::move(set), p);
       }
     }
     if (initial.empty())
-      throw DomainError(d_.initial.location, "the reachable state space is empty: no state satisfies the initial condition");
+      throw DomainError(
+          d_.initial.location,
+          "the reachable state space is empty: no state satisfies the initial condition");
     for (auto& [set, p] : initial) {
       const std::size_t s = intern_state(set);
       if (initial_.size() <= s) initial_.resize(s + 1, 0.0);
@@ -557,13 +641,17 @@ class Compiler {
     action_atoms.erase(std::unique(action_atoms.begin(), action_atoms.end()), action_atoms.end());
 
     core::TabularRmdpBuilder builder(states_, actions_);
-    for (std::size_t s = 0; s < fluent_sets_.size(); ++s) builder.add_state(descriptions_[s], rewards_[s], goals_[s]);
+    for (std::size_t s = 0; s < fluent_sets_.size(); ++s)
+      builder.add_state(descriptions_[s], rewards_[s], goals_[s]);
     for (AtomId a : action_atoms) builder.add_action(a);
     std::set<std::pair<std::size_t, AtomId>> pairs;
     for (std::size_t s = 0; s < transitions_.size(); ++s)
       for (const Transition& t : transitions_[s]) {
-        const auto a = static_cast<core::ActionId>(std::lower_bound(action_atoms.begin(), action_atoms.end(), t.action) - action_atoms.begin());
-        builder.add_transition(static_cast<core::StateId>(s), a, static_cast<core::StateId>(t.next), t.probability, t.reward);
+        const auto a = static_cast<core::ActionId>(
+            std::lower_bound(action_atoms.begin(), action_atoms.end(), t.action) -
+            action_atoms.begin());
+        builder.add_transition(static_cast<core::StateId>(s), a, static_cast<core::StateId>(t.next),
+                               t.probability, t.reward);
         pairs.emplace(s, t.action);
         ++statistics_.transitions;
       }
@@ -624,7 +712,8 @@ std::pair<std::string, std::string> parse_task_flag(const std::string& flag) {
   return {flag.substr(0, eq), flag.substr(eq + 1)};
 }
 
-CompiledTask compile(const Domain& domain, const TaskAssignment& task, const CompileOptions& options) {
+CompiledTask compile(const Domain& domain, const TaskAssignment& task,
+                     const CompileOptions& options) {
   return Compiler(domain, task, options).run();
 }
 

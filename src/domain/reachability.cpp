@@ -14,7 +14,8 @@ ReachabilityReport analyse_reachability(const core::TabularRmdp& model) {
   std::vector<std::pair<std::size_t, std::size_t>> edges;
   for (core::StateId s = 0; s < n; ++s) {
     if (model.is_goal(s)) continue;
-    for (std::size_t p = model.pair_begin(s); p < model.pair_begin(s) + model.allowed_actions(s).size(); ++p)
+    for (std::size_t p = model.pair_begin(s);
+         p < model.pair_begin(s) + model.allowed_actions(s).size(); ++p)
       for (const core::Outcome& o : model.outcomes(p))
         if (o.state != s) edges.emplace_back(o.state, s);
   }
@@ -26,12 +27,14 @@ ReachabilityReport analyse_reachability(const core::TabularRmdp& model) {
   report.states = n;
   report.edges = edges.size();
   std::vector<boost::default_color_type> colour(n, boost::white_color);
-  auto colours = boost::make_iterator_property_map(colour.begin(), boost::get(boost::vertex_index, reversed));
+  auto colours =
+      boost::make_iterator_property_map(colour.begin(), boost::get(boost::vertex_index, reversed));
   for (core::StateId s = 0; s < n; ++s) {
     if (!model.is_goal(s)) continue;
     ++report.goal_states;
     if (colour[s] == boost::white_color)
-      boost::breadth_first_visit(reversed, s, boost::visitor(boost::default_bfs_visitor()).color_map(colours));
+      boost::breadth_first_visit(reversed, s,
+                                 boost::visitor(boost::default_bfs_visitor()).color_map(colours));
   }
   for (core::StateId s = 0; s < n; ++s) {
     if (colour[s] != boost::white_color)

@@ -25,12 +25,16 @@ Bound split(const std::string& constant) {
   return {constant.substr(0, i), constant.substr(i)};
 }
 
-bool zero_padded(const std::string& digits) { return digits.size() > 1 && digits.front() == '0'; }
+bool zero_padded(const std::string& digits) {
+  return digits.size() > 1 && digits.front() == '0';
+}
 
 // Ranges over more than 18 digits would overflow; no model needs them.
 constexpr std::size_t max_digits = 18;
 
-std::uint64_t value_of(const std::string& digits) { return std::stoull(digits); }
+std::uint64_t value_of(const std::string& digits) {
+  return std::stoull(digits);
+}
 
 }  // namespace
 
@@ -79,9 +83,9 @@ std::vector<std::string> expand(const ConstantItem& item) {
   if (!item.last) return {item.first.name};
   const std::string problem = detail::range_problem(item.first.name, item.last->name);
   if (!problem.empty()) {
-    throw SyntaxError(item.location,
-                      "invalid range '" + item.first.name + ".." + item.last->name + "': " + problem,
-                      {});
+    throw SyntaxError(
+        item.location,
+        "invalid range '" + item.first.name + ".." + item.last->name + "': " + problem, {});
   }
   const Bound lo = split(item.first.name);
   const Bound hi = split(item.last->name);

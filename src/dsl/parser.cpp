@@ -1,9 +1,10 @@
 // The grammar's translation unit (the only one that includes the X3 grammar): runs the parser on
-// one source text and converts the X3 tree (detail/ast.hpp) into the public tree (rmdp/dsl/ast.hpp).
+// one source text and converts the X3 tree (detail/ast.hpp) into the public tree
+// (rmdp/dsl/ast.hpp).
 
-#include <cstdint>
 #include <charconv>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <sstream>
 #include <string>
@@ -133,7 +134,8 @@ class Converter {
 
   ast::Item operator()(const x3ast::Observe& node) const {
     ast::Observe result{location(node), {}};
-    for (const auto& predicate : node.predicates) result.predicates.push_back(identifier(predicate));
+    for (const auto& predicate : node.predicates)
+      result.predicates.push_back(identifier(predicate));
     return result;
   }
 
@@ -263,8 +265,8 @@ void run(const Source& source, const Rule& rule, Attribute& attribute,
          parser::error_handler_type& handler) {
   const std::string& text = source.text();
   parser::Failure failure;
-  auto const grammar = x3::with<x3::error_handler_tag>(std::ref(handler))
-      [x3::with<parser::failure_tag>(std::ref(failure))[rule]];
+  auto const grammar = x3::with<x3::error_handler_tag>(
+      std::ref(handler))[x3::with<parser::failure_tag>(std::ref(failure))[rule]];
   iterator_type first = text.begin();
   bool ok = false;
   try {

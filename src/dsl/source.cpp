@@ -42,7 +42,8 @@ SyntaxError::SyntaxError(ast::SourceLocation location, std::string message,
 
 namespace detail {
 
-Source::Source(std::string name, std::string text) : name_(std::move(name)), text_(std::move(text)) {
+Source::Source(std::string name, std::string text)
+    : name_(std::move(name)), text_(std::move(text)) {
   line_starts_.push_back(0);
   for (std::size_t i = 0; i < text_.size(); ++i) {
     if (text_[i] == '\n') line_starts_.push_back(i + 1);
@@ -68,7 +69,8 @@ void Source::fail(std::size_t offset, const std::string& message) const {
   fail_at(*this, location(offset), message);
 }
 
-void fail_at(const Source& source, const ast::SourceLocation& location, const std::string& message) {
+void fail_at(const Source& source, const ast::SourceLocation& location,
+             const std::string& message) {
   throw SyntaxError(location, message, source.line_text(location.line));
 }
 

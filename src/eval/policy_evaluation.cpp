@@ -18,13 +18,16 @@ void check_distribution(const core::TabularRmdp& model, const PairDistribution& 
   for (core::StateId s = 0; s < model.num_states(); ++s) {
     if (model.is_goal(s)) continue;
     double sum = 0.0;
-    for (std::size_t p = model.pair_begin(s); p < model.pair_begin(s) + model.allowed_actions(s).size(); ++p) {
+    for (std::size_t p = model.pair_begin(s);
+         p < model.pair_begin(s) + model.allowed_actions(s).size(); ++p) {
       if (!(pi[p] >= 0.0 && pi[p] <= 1.0))
-        throw Error("policy: pi(a|s) = " + std::to_string(pi[p]) + " in state " + std::to_string(s) + " is not a probability");
+        throw Error("policy: pi(a|s) = " + std::to_string(pi[p]) + " in state " +
+                    std::to_string(s) + " is not a probability");
       sum += pi[p];
     }
     if (std::abs(sum - 1.0) > 1e-9)
-      throw Error("policy: pi(.|s) sums to " + std::to_string(sum) + " in state " + std::to_string(s));
+      throw Error("policy: pi(.|s) sums to " + std::to_string(sum) + " in state " +
+                  std::to_string(s));
   }
 }
 
@@ -37,21 +40,23 @@ void for_each_weighted_outcome(const core::TabularRmdp& model, const PairDistrib
     for (std::size_t k = 0; k < model.allowed_actions(s).size(); ++k) {
       const double w = pi[begin + k];
       if (w == 0.0) continue;
-      for (const core::Outcome& o : model.outcomes(begin + k)) f(s, o.state, w * o.probability, o.reward);
+      for (const core::Outcome& o : model.outcomes(begin + k))
+        f(s, o.state, w * o.probability, o.reward);
     }
   }
 }
 
 Eigen::VectorXd expected_reward(const core::TabularRmdp& model, const PairDistribution& pi) {
   Eigen::VectorXd r = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.num_states()));
-  for_each_weighted_outcome(model, pi, [&](core::StateId s, core::StateId, double w, double reward) {
-    r[s] += w * reward;
-  });
+  for_each_weighted_outcome(
+      model, pi,
+      [&](core::StateId s, core::StateId, double w, double reward) { r[s] += w * reward; });
   return r;
 }
 
 // (P_pi V)(s), with goal states contributing V = 0.
-Eigen::VectorXd expected_next(const core::TabularRmdp& model, const PairDistribution& pi, const Eigen::VectorXd& v) {
+Eigen::VectorXd expected_next(const core::TabularRmdp& model, const PairDistribution& pi,
+                              const Eigen::VectorXd& v) {
   Eigen::VectorXd out = Eigen::VectorXd::Zero(v.size());
   for_each_weighted_outcome(model, pi, [&](core::StateId s, core::StateId next, double w, double) {
     if (!model.is_goal(next)) out[s] += w * v[next];
@@ -61,7 +66,8 @@ Eigen::VectorXd expected_next(const core::TabularRmdp& model, const PairDistribu
 
 }  // namespace
 
-PairDistribution deterministic_distribution(const core::TabularRmdp& model, std::span<const core::ActionId> action) {
+PairDistribution deterministic_distribution(const core::TabularRmdp& model,
+                                            std::span<const core::ActionId> action) {
   if (action.size() != model.num_states())
     throw Error("deterministic policy: " + std::to_string(action.size()) + " actions for " +
                 std::to_string(model.num_states()) + " states");
@@ -70,8 +76,8 @@ PairDistribution deterministic_distribution(const core::TabularRmdp& model, std:
     if (model.is_goal(s)) continue;
     const std::size_t p = model.pair_index(s, action[s]);
     if (p == model.num_pairs())
-      throw Error("deterministic policy: action " + std::to_string(action[s]) + " is not allowed in state " +
-                  std::to_string(s));
+      throw Error("deterministic policy: action " + std::to_string(action[s]) +
+                  " is not allowed in state " + std::to_string(s));
     pi[p] = 1.0;
   }
   return pi;
@@ -92,7 +98,8 @@ Eigen::VectorXd evaluate_policy(const core::TabularRmdp& model, const PairDistri
   a.makeCompressed();
   Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
   solver.compute(a);
-  if (solver.info() != Eigen::Success) throw Error("policy evaluation: factorisation of I - gamma P_pi failed");
+  if (solver.info() != Eigen::Success)
+    throw Error("policy evaluation: factorisation of I - gamma P_pi failed");
   Eigen::VectorXd v = solver.solve(expected_reward(model, pi));
   if (solver.info() != Eigen::Success) throw Error("policy evaluation: the linear solve failed");
   for (Eigen::Index s = 0; s < n; ++s)
@@ -100,8 +107,9 @@ Eigen::VectorXd evaluate_policy(const core::TabularRmdp& model, const PairDistri
   return v;
 }
 
-Eigen::VectorXd evaluate_policy_iteratively(const core::TabularRmdp& model, const PairDistribution& pi,
-                                            double tolerance, std::size_t max_iterations) {
+Eigen::VectorXd evaluate_policy_iteratively(const core::TabularRmdp& model,
+                                            const PairDistribution& pi, double tolerance,
+                                            std::size_t max_iterations) {
   check_distribution(model, pi);
   const Eigen::VectorXd r = expected_reward(model, pi);
   Eigen::VectorXd v = Eigen::VectorXd::Zero(r.size());
@@ -111,7 +119,8 @@ Eigen::VectorXd evaluate_policy_iteratively(const core::TabularRmdp& model, cons
     v.swap(next);
     if (change <= tolerance) return v;
   }
-  throw Error("iterative policy evaluation did not converge in " + std::to_string(max_iterations) + " iterations");
+  throw Error("iterative policy evaluation did not converge in " + std::to_string(max_iterations) +
+              " iterations");
 }
 
 double initial_value(const core::TabularRmdp& model, const Eigen::VectorXd& values) {
@@ -121,9 +130,11 @@ double initial_value(const core::TabularRmdp& model, const Eigen::VectorXd& valu
   return v;
 }
 
-double bellman_residual(const core::TabularRmdp& model, const PairDistribution& pi, const Eigen::VectorXd& values) {
+double bellman_residual(const core::TabularRmdp& model, const PairDistribution& pi,
+                        const Eigen::VectorXd& values) {
   check_distribution(model, pi);
-  Eigen::VectorXd lhs = expected_reward(model, pi) + model.discount() * expected_next(model, pi, values);
+  Eigen::VectorXd lhs =
+      expected_reward(model, pi) + model.discount() * expected_next(model, pi, values);
   for (core::StateId s = 0; s < model.num_states(); ++s)
     if (model.is_goal(s)) lhs[s] = 0.0;
   return (lhs - values).lpNorm<Eigen::Infinity>();

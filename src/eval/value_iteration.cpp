@@ -11,7 +11,8 @@ namespace rmdp::eval {
 namespace {
 
 // One Bellman optimality backup of every state; fills Q per pair when `q` is given.
-Eigen::VectorXd backup(const core::TabularRmdp& model, const Eigen::VectorXd& v, std::vector<double>* q) {
+Eigen::VectorXd backup(const core::TabularRmdp& model, const Eigen::VectorXd& v,
+                       std::vector<double>* q) {
   Eigen::VectorXd next = Eigen::VectorXd::Zero(v.size());
   const double gamma = model.discount();
   for (core::StateId s = 0; s < model.num_states(); ++s) {
@@ -32,7 +33,8 @@ Eigen::VectorXd backup(const core::TabularRmdp& model, const Eigen::VectorXd& v,
 
 }  // namespace
 
-ValueIterationResult value_iteration(const core::TabularRmdp& model, double tolerance, std::size_t max_iterations) {
+ValueIterationResult value_iteration(const core::TabularRmdp& model, double tolerance,
+                                     std::size_t max_iterations) {
   const double gamma = model.discount();
   ValueIterationResult result;
   result.values = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.num_states()));
@@ -44,14 +46,16 @@ ValueIterationResult value_iteration(const core::TabularRmdp& model, double tole
     if (result.error_bound <= tolerance) break;
   }
   if (result.iterations > max_iterations)
-    throw Error("value iteration did not reach the tolerance in " + std::to_string(max_iterations) + " iterations");
+    throw Error("value iteration did not reach the tolerance in " + std::to_string(max_iterations) +
+                " iterations");
   result.pair_values.assign(model.num_pairs(), 0.0);
   backup(model, result.values, &result.pair_values);
   result.policy.assign(model.num_states(), 0);
   for (core::StateId s = 0; s < model.num_states(); ++s) {
     const auto allowed = model.allowed_actions(s);
     if (model.is_goal(s) || allowed.empty()) continue;
-    const auto first = result.pair_values.begin() + static_cast<std::ptrdiff_t>(model.pair_begin(s));
+    const auto first =
+        result.pair_values.begin() + static_cast<std::ptrdiff_t>(model.pair_begin(s));
     const auto best = std::max_element(first, first + static_cast<std::ptrdiff_t>(allowed.size()));
     result.policy[s] = allowed[static_cast<std::size_t>(best - first)];
   }

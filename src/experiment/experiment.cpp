@@ -26,15 +26,20 @@ Algorithm parse_algorithm(std::string_view text) {
   if (text == "active") return Algorithm::active;
   if (text == "passive") return Algorithm::passive;
   if (text == "s2l") return Algorithm::s2l;
-  throw Error("unknown algorithm \"" + std::string(text) + "\": expected sarsa, active, passive or s2l");
+  throw Error("unknown algorithm \"" + std::string(text) +
+              "\": expected sarsa, active, passive or s2l");
 }
 
 const char* to_string(Algorithm algorithm) {
   switch (algorithm) {
-    case Algorithm::sarsa: return "sarsa";
-    case Algorithm::active: return "active";
-    case Algorithm::passive: return "passive";
-    case Algorithm::s2l: return "s2l";
+    case Algorithm::sarsa:
+      return "sarsa";
+    case Algorithm::active:
+      return "active";
+    case Algorithm::passive:
+      return "passive";
+    case Algorithm::s2l:
+      return "s2l";
   }
   return "?";
 }
@@ -60,9 +65,11 @@ void validate(const abstraction::Abstraction& abstraction, const ExperimentSetti
   if (settings.episodes == 0) throw std::invalid_argument("--episodes must be at least 1");
   if (settings.runs == 0) throw std::invalid_argument("--runs must be at least 1");
   if (settings.jobs == 0) throw std::invalid_argument("--jobs must be at least 1");
-  if (settings.max_steps && *settings.max_steps == 0) throw std::invalid_argument("--max-steps must be at least 1");
+  if (settings.max_steps && *settings.max_steps == 0)
+    throw std::invalid_argument("--max-steps must be at least 1");
   if (!past.empty() && settings.algorithm != Algorithm::s2l)
-    throw std::invalid_argument(std::string("past policies (--reuse) need --algo s2l, not ") + to_string(settings.algorithm));
+    throw std::invalid_argument(std::string("past policies (--reuse) need --algo s2l, not ") +
+                                to_string(settings.algorithm));
   // Parameter ranges are checked by constructing the learners once, before any thread starts.
   if (settings.algorithm == Algorithm::s2l || settings.algorithm == Algorithm::passive) {
     const agents::S2lRl probe(abstraction, settings.parameters, past);
@@ -91,7 +98,8 @@ class Run {
 
     switch (settings_.algorithm) {
       case Algorithm::sarsa: {
-        learn::SarsaLambda learner(model.num_states(), model.num_actions(), settings_.parameters.sarsa);
+        learn::SarsaLambda learner(model.num_states(), model.num_actions(),
+                                   settings_.parameters.sarsa);
         for (std::size_t e = 0; e < settings_.episodes; ++e) {
           const learn::EpisodeRecord record = learner.run_episode(env, rng);
           agents::EpisodeStatistics statistics;
@@ -101,22 +109,23 @@ class Run {
           statistics.goal_reached = record.goal_reached;
           statistics.truncated = record.truncated;
           if (evaluated(e, settings_))
-            statistics.concrete_value = agents::policy_value(model, agents::greedy_distribution(model, learner.q()));
+            statistics.concrete_value =
+                agents::policy_value(model, agents::greedy_distribution(model, learner.q()));
           finish(e, statistics, after_episode);
         }
         result_.concrete_q = learner.q();
         break;
       }
       case Algorithm::active: {
-        abstraction::AbstractEnvironment<core::TabularEnvironment> abstract_env(abstraction_, env,
-                                                                                 derive_seed(result_.seed, 2));
+        abstraction::AbstractEnvironment<core::TabularEnvironment> abstract_env(
+            abstraction_, env, derive_seed(result_.seed, 2));
         abstract_env.reset(derive_seed(result_.seed, 0));
         agents::ActiveAbstraction learner(abstraction_, settings_.parameters.sarsa);
         for (std::size_t e = 0; e < settings_.episodes; ++e) {
           agents::EpisodeStatistics statistics = learner.run_episode(abstract_env, rng);
           if (evaluated(e, settings_))
-            statistics.abstract_value =
-                agents::policy_value(model, agents::grounded_abstract_distribution(abstraction_, learner.q()));
+            statistics.abstract_value = agents::policy_value(
+                model, agents::grounded_abstract_distribution(abstraction_, learner.q()));
           finish(e, statistics, after_episode);
         }
         result_.abstract_q = learner.q();
@@ -125,15 +134,17 @@ class Run {
       case Algorithm::passive:
       case Algorithm::s2l: {
         const bool select = settings_.algorithm == Algorithm::s2l;
-        agents::S2lRl learner(abstraction_, settings_.parameters, select ? past_ : std::vector<transfer::PastPolicy>{});
+        agents::S2lRl learner(abstraction_, settings_.parameters,
+                              select ? past_ : std::vector<transfer::PastPolicy>{});
         for (std::size_t e = 0; e < settings_.episodes; ++e) {
           agents::EpisodeStatistics statistics =
               select ? learner.run_episode(env, rng) : learner.run_episode_following(env, 0, rng);
           if (evaluated(e, settings_)) {
-            statistics.concrete_value =
-                agents::policy_value(model, agents::greedy_distribution(model, learner.concrete().q()));
+            statistics.concrete_value = agents::policy_value(
+                model, agents::greedy_distribution(model, learner.concrete().q()));
             statistics.abstract_value = agents::policy_value(
-                model, agents::grounded_abstract_distribution(abstraction_, learner.abstract_level().q()));
+                model,
+                agents::grounded_abstract_distribution(abstraction_, learner.abstract_level().q()));
           }
           finish(e, statistics, after_episode);
         }
@@ -167,8 +178,10 @@ class Run {
 
 }  // namespace
 
-ExperimentResult run_experiment(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
-                                const std::vector<transfer::PastPolicy>& past, const ProgressCallback& progress) {
+ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
+                                const ExperimentSettings& settings,
+                                const std::vector<transfer::PastPolicy>& past,
+                                const ProgressCallback& progress) {
   validate(abstraction, settings, past);
   const Clock::time_point start = Clock::now();
   ExperimentResult result;
@@ -224,7 +237,9 @@ ExperimentResult run_experiment(const abstraction::Abstraction& abstraction, con
   }
   if (failure) std::rethrow_exception(failure);
 
-  if (settings.eval_every != 0) result.optimal_value = eval::initial_value(abstraction.model(), eval::value_iteration(abstraction.model()).values);
+  if (settings.eval_every != 0)
+    result.optimal_value =
+        eval::initial_value(abstraction.model(), eval::value_iteration(abstraction.model()).values);
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }

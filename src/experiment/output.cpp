@@ -32,7 +32,9 @@ std::string policy_name(const agents::EpisodeStatistics& e) {
 
 nlohmann::ordered_json settings_json(const abstraction::AbstractionSettings& settings) {
   nlohmann::ordered_json j;
-  j["abstracted_types"] = settings.abstracted_types ? nlohmann::ordered_json(*settings.abstracted_types) : nlohmann::ordered_json(nullptr);
+  j["abstracted_types"] = settings.abstracted_types
+                              ? nlohmann::ordered_json(*settings.abstracted_types)
+                              : nlohmann::ordered_json(nullptr);
   j["left_out_predicates"] = settings.left_out_predicates;
   j["explore_by"] = settings.explore_by;
   j["action_variables"] = abstraction::to_string(settings.action_variables);
@@ -53,8 +55,8 @@ void write_episodes_csv(std::ostream& out, const ExperimentResult& result) {
       put_real(out, e.total_reward);
       out << ',';
       put_real(out, e.discounted_return);
-      out << ',' << (e.goal_reached ? 1 : 0) << ',' << (e.truncated ? 1 : 0) << ',' << e.groundings << ','
-          << e.grounding_fallbacks << ',' << e.absent_fallbacks << ',';
+      out << ',' << (e.goal_reached ? 1 : 0) << ',' << (e.truncated ? 1 : 0) << ',' << e.groundings
+          << ',' << e.grounding_fallbacks << ',' << e.absent_fallbacks << ',';
       put_real(out, e.concrete_value);
       out << ',';
       put_real(out, e.abstract_value);
@@ -85,7 +87,8 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
                      {"initial_temperature", settings.parameters.initial_temperature},
                      {"temperature_step", settings.parameters.temperature_step},
                      {"episodes", settings.episodes},
-                     {"max_steps", settings.max_steps ? nlohmann::ordered_json(*settings.max_steps) : nlohmann::ordered_json(nullptr)},
+                     {"max_steps", settings.max_steps ? nlohmann::ordered_json(*settings.max_steps)
+                                                      : nlohmann::ordered_json(nullptr)},
                      {"runs", settings.runs},
                      {"jobs", settings.jobs},
                      {"eval_every", settings.eval_every}};
@@ -109,9 +112,9 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
       absent += e.absent_fallbacks;
       total_return += e.total_reward;
       discounted += e.discounted_return;
-      const std::size_t j_index = e.policy == agents::PolicyKind::concrete ? 0
+      const std::size_t j_index = e.policy == agents::PolicyKind::concrete   ? 0
                                   : e.policy == agents::PolicyKind::abstract ? 1
-                                                                              : 2 + e.past_index;
+                                                                             : 2 + e.past_index;
       if (j_index < usage.size()) ++usage[j_index];
     }
   }
@@ -144,12 +147,18 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
     }
   }
   nlohmann::ordered_json values = nlohmann::ordered_json::object();
-  values["optimal"] = result.optimal_value ? nlohmann::ordered_json(*result.optimal_value) : nlohmann::ordered_json(nullptr);
-  values["final_concrete"] = concrete_n ? nlohmann::ordered_json(concrete / static_cast<double>(concrete_n)) : nlohmann::ordered_json(nullptr);
-  values["final_abstract"] = abstract_n ? nlohmann::ordered_json(abstract / static_cast<double>(abstract_n)) : nlohmann::ordered_json(nullptr);
+  values["optimal"] = result.optimal_value ? nlohmann::ordered_json(*result.optimal_value)
+                                           : nlohmann::ordered_json(nullptr);
+  values["final_concrete"] =
+      concrete_n ? nlohmann::ordered_json(concrete / static_cast<double>(concrete_n))
+                 : nlohmann::ordered_json(nullptr);
+  values["final_abstract"] =
+      abstract_n ? nlohmann::ordered_json(abstract / static_cast<double>(abstract_n))
+                 : nlohmann::ordered_json(nullptr);
   j["values"] = values;
   j["wall_seconds"] = result.wall_seconds;
-  j["steps_per_second"] = result.wall_seconds > 0 ? static_cast<double>(steps) / result.wall_seconds : 0.0;
+  j["steps_per_second"] =
+      result.wall_seconds > 0 ? static_cast<double>(steps) / result.wall_seconds : 0.0;
   return j.dump(2) + "\n";
 }
 
@@ -157,8 +166,10 @@ void write_results(const std::filesystem::path& dir, const ExperimentResult& res
                    const ExperimentSettings& settings, const ExperimentContext& context) {
   std::error_code error;
   std::filesystem::create_directories(dir, error);
-  if (error) throw Error("cannot create the output folder \"" + dir.string() + "\": " + error.message());
-  core::write_file_atomically(dir / "episodes.csv", [&](std::ostream& out) { write_episodes_csv(out, result); });
+  if (error)
+    throw Error("cannot create the output folder \"" + dir.string() + "\": " + error.message());
+  core::write_file_atomically(dir / "episodes.csv",
+                              [&](std::ostream& out) { write_episodes_csv(out, result); });
   const std::string summary = summary_json(result, settings, context);
   core::write_file_atomically(dir / "summary.json", [&](std::ostream& out) { out << summary; });
 }

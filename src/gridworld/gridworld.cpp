@@ -16,7 +16,8 @@ struct Layout {
   int goal = -1;
 
   int at(long r, long c) const {
-    if (r < 0 || c < 0 || r >= static_cast<long>(rows.size()) || c >= static_cast<long>(width)) return -1;
+    if (r < 0 || c < 0 || r >= static_cast<long>(rows.size()) || c >= static_cast<long>(width))
+      return -1;
     return cell_of[static_cast<std::size_t>(r) * width + static_cast<std::size_t>(c)];
   }
 };
@@ -31,8 +32,9 @@ Layout parse(std::string_view map) {
   for (std::size_t r = 0; r < layout.rows.size(); ++r) {
     const std::string& row = layout.rows[r];
     if (row.size() != layout.width)
-      throw Error("gridworld map: row " + std::to_string(r + 1) + " has " + std::to_string(row.size()) +
-                  " characters, expected " + std::to_string(layout.width));
+      throw Error("gridworld map: row " + std::to_string(r + 1) + " has " +
+                  std::to_string(row.size()) + " characters, expected " +
+                  std::to_string(layout.width));
     for (std::size_t c = 0; c < row.size(); ++c) {
       const char ch = row[c];
       if (ch == '#') {
@@ -40,8 +42,9 @@ Layout parse(std::string_view map) {
         continue;
       }
       if (ch != '.' && ch != 'G')
-        throw Error("gridworld map: row " + std::to_string(r + 1) + ", column " + std::to_string(c + 1) +
-                    ": unexpected '" + std::string(1, ch) + "' (expected '#', '.' or 'G')");
+        throw Error("gridworld map: row " + std::to_string(r + 1) + ", column " +
+                    std::to_string(c + 1) + ": unexpected '" + std::string(1, ch) +
+                    "' (expected '#', '.' or 'G')");
       if (ch == 'G') {
         if (layout.goal >= 0) throw Error("gridworld map: more than one goal 'G'");
         layout.goal = static_cast<int>(layout.cells);
@@ -87,11 +90,14 @@ core::TabularRmdp make_gridworld(const GridworldSpec& spec) {
   auto vocabulary = std::make_shared<core::Vocabulary>();
   const core::TypeId cell = vocabulary->add_type("cell");
   const core::TypeId direction = vocabulary->add_type("direction");
-  for (std::size_t i = 0; i < layout.cells; ++i) vocabulary->add_constant(std::string("c").append(std::to_string(i + 1)), cell);
+  for (std::size_t i = 0; i < layout.cells; ++i)
+    vocabulary->add_constant(std::string("c").append(std::to_string(i + 1)), cell);
   std::vector<core::ConstantId> move_constant;
-  for (const Move& m : spec.moves) move_constant.push_back(vocabulary->add_constant(m.name, direction));
+  for (const Move& m : spec.moves)
+    move_constant.push_back(vocabulary->add_constant(m.name, direction));
   const core::PredicateId at = vocabulary->add_predicate("at", core::PredicateKind::state, {cell});
-  const core::PredicateId move = vocabulary->add_predicate("move", core::PredicateKind::action, {direction});
+  const core::PredicateId move =
+      vocabulary->add_predicate("move", core::PredicateKind::action, {direction});
   auto states = std::make_shared<core::HerbrandBase>(vocabulary, core::PredicateKind::state);
   auto actions = std::make_shared<core::HerbrandBase>(vocabulary, core::PredicateKind::action);
 
@@ -99,17 +105,20 @@ core::TabularRmdp make_gridworld(const GridworldSpec& spec) {
   std::vector<core::StateId> start;
   for (std::size_t i = 0; i < layout.cells; ++i) {
     const bool goal = static_cast<int>(i) == layout.goal;
-    const core::AtomId atom = states->id({at, {vocabulary->find_constant(std::string("c").append(std::to_string(i + 1))).value()}});
+    const core::AtomId atom = states->id(
+        {at, {vocabulary->find_constant(std::string("c").append(std::to_string(i + 1))).value()}});
     builder.add_state(core::StateDescription{atom}, goal ? spec.goal_reward : 0.0, goal);
     if (!goal) start.push_back(static_cast<core::StateId>(i));
   }
-  for (std::size_t m = 0; m < spec.moves.size(); ++m) builder.add_action(actions->id({move, {move_constant[m]}}));
+  for (std::size_t m = 0; m < spec.moves.size(); ++m)
+    builder.add_action(actions->id({move, {move_constant[m]}}));
   for (std::size_t r = 0; r < layout.rows.size(); ++r)
     for (std::size_t c = 0; c < layout.width; ++c) {
       const int from = layout.at(static_cast<long>(r), static_cast<long>(c));
       if (from < 0 || from == layout.goal) continue;
       for (std::size_t m = 0; m < spec.moves.size(); ++m) {
-        const int to = layout.at(static_cast<long>(r) + spec.moves[m].dy, static_cast<long>(c) + spec.moves[m].dx);
+        const int to = layout.at(static_cast<long>(r) + spec.moves[m].dy,
+                                 static_cast<long>(c) + spec.moves[m].dx);
         if (to < 0) continue;
         const auto s = static_cast<core::StateId>(from);
         const auto a = static_cast<core::ActionId>(m);
@@ -131,7 +140,9 @@ GridworldSpec default_gridworld_spec(double slip) {
   return spec;
 }
 
-core::TabularRmdp make_default_gridworld(double slip) { return make_gridworld(default_gridworld_spec(slip)); }
+core::TabularRmdp make_default_gridworld(double slip) {
+  return make_gridworld(default_gridworld_spec(slip));
+}
 
 std::string render(const GridworldSpec& spec, const std::vector<std::string>& cell_glyphs) {
   const Layout layout = parse(spec.map);

@@ -10,9 +10,11 @@ ReplacingTraces::ReplacingTraces(std::size_t num_entries, double decay, double c
   if (num_entries >= std::numeric_limits<std::uint32_t>::max() - sink_slots)
     throw std::invalid_argument("ReplacingTraces: too many (state, action) pairs");
   if (!(decay >= 0.0 && decay <= 1.0))
-    throw std::invalid_argument("ReplacingTraces: decay gamma*lambda = " + std::to_string(decay) + " is not in [0, 1]");
+    throw std::invalid_argument("ReplacingTraces: decay gamma*lambda = " + std::to_string(decay) +
+                                " is not in [0, 1]");
   if (!(cutoff >= 0.0 && cutoff < 1.0))
-    throw std::invalid_argument("ReplacingTraces: cut-off " + std::to_string(cutoff) + " is not in [0, 1)");
+    throw std::invalid_argument("ReplacingTraces: cut-off " + std::to_string(cutoff) +
+                                " is not in [0, 1)");
   // powers_[k] = decay^k by repeated multiplication (as a full table would decay them), for the
   // ages k with decay^k >= cutoff; exact traces (cut-off 0 or decay 1) grow the table on demand.
   powers_.assign(1, 1.0);

@@ -13,7 +13,8 @@ namespace rmdp::learn {
 using core::ActionId;
 using core::StateId;
 
-void GreedyPolicy::distribution(StateId s, std::span<const ActionId> allowed, std::span<double> out) const {
+void GreedyPolicy::distribution(StateId s, std::span<const ActionId> allowed,
+                                std::span<double> out) const {
   const double* values = q_->row(s);
   double best = values[allowed[0]];
   for (ActionId a : allowed) best = std::max(best, values[a]);
@@ -53,7 +54,8 @@ void SoftmaxPolicy::set_temperature(double temperature) {
   temperature_ = temperature;
 }
 
-void SoftmaxPolicy::distribution(StateId s, std::span<const ActionId> allowed, std::span<double> out) const {
+void SoftmaxPolicy::distribution(StateId s, std::span<const ActionId> allowed,
+                                 std::span<double> out) const {
   const double* values = q_->row(s);
   double best = values[allowed[0]];
   for (ActionId a : allowed) best = std::max(best, values[a]);

@@ -9,6 +9,8 @@ QFunction::QFunction(std::size_t num_states, std::size_t num_actions, double ini
           static_cast<Eigen::Index>(num_states * num_actions + ReplacingTraces::sink_slots),
           initial_value)) {}
 
-void QFunction::fill(double value) { values_.setConstant(value); }
+void QFunction::fill(double value) {
+  values_.setConstant(value);
+}
 
 }  // namespace rmdp::learn

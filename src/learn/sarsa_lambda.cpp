@@ -26,7 +26,9 @@ void validate(const SarsaLambdaParameters& p) {
 
 SarsaLambda::SarsaLambda(std::size_t num_states, std::size_t num_actions,
                          const SarsaLambdaParameters& parameters)
-    : parameters_(parameters), q_(num_states, num_actions, parameters.initial_q), traces_(num_states * num_actions, 0.0, 0.0) {
+    : parameters_(parameters),
+      q_(num_states, num_actions, parameters.initial_q),
+      traces_(num_states * num_actions, 0.0, 0.0) {
   set_learning_rate(parameters.learning_rate);
   set_epsilon(parameters.epsilon);
   require_unit("gamma", parameters.discount, true);

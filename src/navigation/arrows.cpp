@@ -9,7 +9,8 @@
 
 namespace rmdp::navigation {
 
-GroundPolicy optimal_policy(const core::TabularRmdp& model, const eval::ValueIterationResult& result) {
+GroundPolicy optimal_policy(const core::TabularRmdp& model,
+                            const eval::ValueIterationResult& result) {
   if (result.policy.size() != model.num_states())
     throw std::invalid_argument("optimal_policy: the value-iteration result has " +
                                 std::to_string(result.policy.size()) + " states, the model " +
@@ -21,7 +22,8 @@ GroundPolicy optimal_policy(const core::TabularRmdp& model, const eval::ValueIte
     const auto allowed = model.allowed_actions(s);
     const auto it = std::find(allowed.begin(), allowed.end(), result.policy[s]);
     if (it == allowed.end())
-      throw std::invalid_argument("optimal_policy: the action of state " + std::to_string(s) + " is not allowed in it");
+      throw std::invalid_argument("optimal_policy: the action of state " + std::to_string(s) +
+                                  " is not allowed in it");
     policy.probabilities[s].assign(allowed.size(), 0.0);
     policy.probabilities[s][static_cast<std::size_t>(it - allowed.begin())] = 1.0;
   }
@@ -31,32 +33,41 @@ GroundPolicy optimal_policy(const core::TabularRmdp& model, const eval::ValueIte
 GroundPolicy ground_policy(const core::TabularRmdp& model, const eval::PairDistribution& pi) {
   if (pi.size() != model.num_pairs())
     throw std::invalid_argument("ground_policy: the distribution has " + std::to_string(pi.size()) +
-                                " entries, the model " + std::to_string(model.num_pairs()) + " pairs");
+                                " entries, the model " + std::to_string(model.num_pairs()) +
+                                " pairs");
   GroundPolicy policy;
   policy.probabilities.resize(model.num_states());
   for (core::StateId s = 0; s < model.num_states(); ++s) {
     if (model.is_goal(s)) continue;
     const auto begin = pi.begin() + static_cast<std::ptrdiff_t>(model.pair_begin(s));
-    policy.probabilities[s].assign(begin, begin + static_cast<std::ptrdiff_t>(model.allowed_actions(s).size()));
+    policy.probabilities[s].assign(
+        begin, begin + static_cast<std::ptrdiff_t>(model.allowed_actions(s).size()));
   }
   return policy;
 }
 
-GroundPolicy grounded_abstract_policy(const abstraction::Abstraction& abstraction, const transfer::PastPolicy& past) {
+GroundPolicy grounded_abstract_policy(const abstraction::Abstraction& abstraction,
+                                      const transfer::PastPolicy& past) {
   if (past.num_states() != abstraction.num_abstract_states())
-    throw std::invalid_argument("grounded_abstract_policy: the policy is bound to another abstraction");
+    throw std::invalid_argument(
+        "grounded_abstract_policy: the policy is bound to another abstraction");
   return ground_policy(abstraction.model(), agents::past_policy_distribution(abstraction, past));
 }
 
 std::optional<int> neighbour_in(const GridMap& map, int number, Direction direction) {
   const Cell& c = map.cell(number);
   switch (direction) {
-    case Direction::north: return map.number_at(c.row - 1, c.col);
-    case Direction::east: return map.number_at(c.row, c.col + 1);
-    case Direction::south: return map.number_at(c.row + 1, c.col);
-    case Direction::west: return map.number_at(c.row, c.col - 1);
+    case Direction::north:
+      return map.number_at(c.row - 1, c.col);
+    case Direction::east:
+      return map.number_at(c.row, c.col + 1);
+    case Direction::south:
+      return map.number_at(c.row + 1, c.col);
+    case Direction::west:
+      return map.number_at(c.row, c.col - 1);
     case Direction::none:
-    case Direction::goal: return std::nullopt;
+    case Direction::goal:
+      return std::nullopt;
   }
   return std::nullopt;
 }
@@ -64,10 +75,12 @@ std::optional<int> neighbour_in(const GridMap& map, int number, Direction direct
 CellArrows arrows_of(const GridMap& map, const core::TabularRmdp& model, std::span<const int> cells,
                      const GroundPolicy& policy) {
   if (cells.size() != model.num_states() || policy.probabilities.size() != model.num_states())
-    throw std::invalid_argument("arrows_of: cells and policy must have one entry per state of the model");
+    throw std::invalid_argument(
+        "arrows_of: cells and policy must have one entry per state of the model");
   CellArrows arrows;
   arrows.direction.assign(map.num_cells(), Direction::none);
-  static constexpr Direction order[] = {Direction::north, Direction::east, Direction::south, Direction::west};
+  static constexpr Direction order[] = {Direction::north, Direction::east, Direction::south,
+                                        Direction::west};
   for (core::StateId s = 0; s < model.num_states(); ++s) {
     const int cell = cells[s];
     if (model.is_goal(s)) {
@@ -78,13 +91,14 @@ CellArrows arrows_of(const GridMap& map, const core::TabularRmdp& model, std::sp
     const std::vector<double>& p = policy.probabilities[s];
     if (p.size() != allowed.size())
       throw std::invalid_argument("arrows_of: the policy of state " + std::to_string(s) + " has " +
-                                  std::to_string(p.size()) + " probabilities for " + std::to_string(allowed.size()) +
-                                  " allowed actions");
+                                  std::to_string(p.size()) + " probabilities for " +
+                                  std::to_string(allowed.size()) + " allowed actions");
     // P(next cell | s): the cells, not the states, since only they are drawn.
     std::map<int, double> next;
     for (std::size_t k = 0; k < allowed.size(); ++k) {
       if (p[k] <= 0.0) continue;
-      for (const core::Outcome& o : model.outcomes(model.pair_begin(s) + k)) next[cells[o.state]] += p[k] * o.probability;
+      for (const core::Outcome& o : model.outcomes(model.pair_begin(s) + k))
+        next[cells[o.state]] += p[k] * o.probability;
     }
     if (next.empty()) continue;
     // The neighbours first in N, E, S, W order, so that a tie goes to the earlier one and a move
@@ -98,7 +112,8 @@ CellArrows arrows_of(const GridMap& map, const core::TabularRmdp& model, std::sp
       if (it != next.end() && it->second > best_p + 1e-12) best = d, best_p = it->second;
     }
     for (const auto& [n, q] : next)
-      if (q > best_p + 1e-12) best = Direction::none, best_p = q;  // staying, or a jump the map cannot draw
+      if (q > best_p + 1e-12)
+        best = Direction::none, best_p = q;  // staying, or a jump the map cannot draw
     arrows.direction.at(static_cast<std::size_t>(cell - 1)) = best;
   }
   return arrows;

@@ -9,10 +9,18 @@
 namespace rmdp::navigation {
 namespace {
 
-bool is_room(char c) { return c >= 'A' && c <= 'Z'; }
-bool is_corridor_letter(char c) { return c >= 'a' && c <= 'z'; }
-bool is_marker(char c) { return c >= '1' && c <= '9'; }
-bool is_free(char c) { return c == '+' || is_room(c) || is_corridor_letter(c) || is_marker(c); }
+bool is_room(char c) {
+  return c >= 'A' && c <= 'Z';
+}
+bool is_corridor_letter(char c) {
+  return c >= 'a' && c <= 'z';
+}
+bool is_marker(char c) {
+  return c >= '1' && c <= '9';
+}
+bool is_free(char c) {
+  return c == '+' || is_room(c) || is_corridor_letter(c) || is_marker(c);
+}
 
 [[noreturn]] void fail_at(const std::string& source, std::size_t line, const std::string& reason) {
   throw MapError(source + ":" + std::to_string(line) + ": error: " + reason);
@@ -32,7 +40,8 @@ GridMap GridMap::parse(std::string_view text, const std::string& source) {
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (!line.empty() && line.front() == '"') {
       const std::size_t close = line.find('"', 1);
-      if (close == std::string_view::npos) fail_at(source, line_number, "a map row without its closing '\"'");
+      if (close == std::string_view::npos)
+        fail_at(source, line_number, "a map row without its closing '\"'");
       map.rows_.emplace_back(line.substr(1, close - 1));
       line_of.push_back(line_number);
     }
@@ -46,16 +55,19 @@ GridMap GridMap::parse(std::string_view text, const std::string& source) {
   for (std::size_t r = 0; r < height; ++r) {
     const std::string& row = map.rows_[r];
     if (row.size() != width)
-      fail_at(source, line_of[r], "row " + std::to_string(r) + " has " + std::to_string(row.size()) +
-                                      " characters, the first row " + std::to_string(width));
+      fail_at(source, line_of[r],
+              "row " + std::to_string(r) + " has " + std::to_string(row.size()) +
+                  " characters, the first row " + std::to_string(width));
     for (std::size_t c = 0; c < width; ++c) {
       const char ch = row[c];
       if (ch != '#' && !is_free(ch))
-        fail_at(source, line_of[r], std::string("unknown character '") + ch + "' in column " + std::to_string(c));
+        fail_at(source, line_of[r],
+                std::string("unknown character '") + ch + "' in column " + std::to_string(c));
       const bool border = r == 0 || c == 0 || r + 1 == height || c + 1 == width;
       if (border && ch != '#')
-        fail_at(source, line_of[r], "the border must be wall, found '" + std::string(1, ch) + "' in column " +
-                                        std::to_string(c));
+        fail_at(source, line_of[r],
+                "the border must be wall, found '" + std::string(1, ch) + "' in column " +
+                    std::to_string(c));
     }
   }
 
@@ -100,8 +112,9 @@ GridMap GridMap::parse(std::string_view text, const std::string& source) {
     }
     if (rooms.size() != 1 || corridor_cells != 1)
       fail_at(source, line_of[static_cast<std::size_t>(cell.row)],
-              "the door in column " + std::to_string(cell.col) + " (cell " + std::to_string(cell.number) +
-                  ") touches " + std::to_string(rooms.size()) + " rooms and " + std::to_string(corridor_cells) +
+              "the door in column " + std::to_string(cell.col) + " (cell " +
+                  std::to_string(cell.number) + ") touches " + std::to_string(rooms.size()) +
+                  " rooms and " + std::to_string(corridor_cells) +
                   " corridor cells, expected one of each");
     cell.region = *rooms.begin();
   }
@@ -110,13 +123,14 @@ GridMap GridMap::parse(std::string_view text, const std::string& source) {
 
 const Cell& GridMap::cell(int number) const {
   if (number < 1 || static_cast<std::size_t>(number) > cells_.size())
-    throw std::out_of_range("no cell " + std::to_string(number) + " in a map of " + std::to_string(cells_.size()) +
-                            " cells");
+    throw std::out_of_range("no cell " + std::to_string(number) + " in a map of " +
+                            std::to_string(cells_.size()) + " cells");
   return cells_[static_cast<std::size_t>(number - 1)];
 }
 
 std::optional<int> GridMap::number_at(int row, int col) const {
-  if (row < 0 || col < 0 || static_cast<std::size_t>(row) >= num_rows() || static_cast<std::size_t>(col) >= num_cols())
+  if (row < 0 || col < 0 || static_cast<std::size_t>(row) >= num_rows() ||
+      static_cast<std::size_t>(col) >= num_cols())
     return std::nullopt;
   const int n = number_[static_cast<std::size_t>(row) * num_cols() + static_cast<std::size_t>(col)];
   if (n == 0) return std::nullopt;
@@ -150,12 +164,15 @@ std::vector<int> cells_of_states(const core::TabularRmdp& model, const GridMap& 
       const core::Atom atom = model.state_atoms().atom(id);
       if (!at || atom.predicate != *at || atom.arguments.size() != 1) continue;
       if (found != 0)
-        throw MapError("state " + std::to_string(s) + " (" + model.state_name(s) + ") has more than one at/1 atom");
+        throw MapError("state " + std::to_string(s) + " (" + model.state_name(s) +
+                       ") has more than one at/1 atom");
       const std::string& name = vocabulary.constant(atom.arguments[0]).name;
       int n = 0;
       const auto [end, ec] = std::from_chars(name.data(), name.data() + name.size(), n);
-      if (ec != std::errc() || end != name.data() + name.size() || n < 1 || static_cast<std::size_t>(n) > map.num_cells())
-        throw MapError("state " + std::to_string(s) + " is at(" + name + "), which is not a cell of the map (1 .. " +
+      if (ec != std::errc() || end != name.data() + name.size() || n < 1 ||
+          static_cast<std::size_t>(n) > map.num_cells())
+        throw MapError("state " + std::to_string(s) + " is at(" + name +
+                       "), which is not a cell of the map (1 .. " +
                        std::to_string(map.num_cells()) + ")");
       found = n;
     }

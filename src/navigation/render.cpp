@@ -22,17 +22,24 @@ namespace {
 
 char arrow_char(Direction d) {
   switch (d) {
-    case Direction::north: return '^';
-    case Direction::east: return '>';
-    case Direction::south: return 'v';
-    case Direction::west: return '<';
-    case Direction::goal: return 'G';
-    case Direction::none: return ' ';
+    case Direction::north:
+      return '^';
+    case Direction::east:
+      return '>';
+    case Direction::south:
+      return 'v';
+    case Direction::west:
+      return '<';
+    case Direction::goal:
+      return 'G';
+    case Direction::none:
+      return ' ';
   }
   return ' ';
 }
 
-std::set<int> checked_goals(const GridMap& map, std::span<const int> goals, const CellArrows* arrows) {
+std::set<int> checked_goals(const GridMap& map, std::span<const int> goals,
+                            const CellArrows* arrows) {
   std::set<int> out;
   for (const int g : goals) {
     if (g < 1 || static_cast<std::size_t>(g) > map.num_cells())
@@ -93,7 +100,8 @@ std::string read_all(const std::string& path) {
 
 }  // namespace
 
-std::string render_ascii(const GridMap& map, std::span<const int> goals, const CellArrows* arrows, bool numbers) {
+std::string render_ascii(const GridMap& map, std::span<const int> goals, const CellArrows* arrows,
+                         bool numbers) {
   const std::set<int> goal = checked_goals(map, goals, arrows);
   const bool suffix = numbers && (arrows != nullptr || !goal.empty());
   std::string out;
@@ -110,8 +118,10 @@ std::string render_ascii(const GridMap& map, std::span<const int> goals, const C
         continue;
       }
       char field[8];
-      if (n) std::snprintf(field, sizeof field, "%4d", *n);
-      else std::snprintf(field, sizeof field, " ###");
+      if (n)
+        std::snprintf(field, sizeof field, "%4d", *n);
+      else
+        std::snprintf(field, sizeof field, " ###");
       out += field;
       if (suffix) out += n ? mark : '#';
     }
@@ -124,7 +134,8 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
                            const std::filesystem::path& output, const std::string& title,
                            const PictureOptions& options) {
   const std::set<int> goal = checked_goals(map, goals, arrows);
-  if (options.pixels_per_cell < 8) throw std::invalid_argument("pixels_per_cell must be at least 8");
+  if (options.pixels_per_cell < 8)
+    throw std::invalid_argument("pixels_per_cell must be at least 8");
   const int cols = static_cast<int>(map.num_cols());
   const int rows = static_cast<int>(map.num_rows());
   const int title_px = title.empty() ? 0 : 3 * options.pixels_per_cell / 2;
@@ -133,10 +144,12 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
   const int font = std::max(5, options.pixels_per_cell / 5);
 
   std::ostringstream g;
-  g << "# Drawn by rmdp::navigation::gnuplot_script: one square per map cell, x = column, y = row (downwards).\n";
+  g << "# Drawn by rmdp::navigation::gnuplot_script: one square per map cell, x = column, y = row "
+       "(downwards).\n";
   if (options.format == ImageFormat::png) {
     g << "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-      << "  set terminal pngcairo size " << width << "," << height << " font 'sans," << font + 2 << "'\n"
+      << "  set terminal pngcairo size " << width << "," << height << " font 'sans," << font + 2
+      << "'\n"
       << "} else {\n"
       << "  set terminal png size " << width << "," << height << "\n"
       << "}\n";
@@ -160,12 +173,14 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
       std::string colour = "#d0d0d0";
       if (n) {
         const Cell& cell = map.cell(*n);
-        colour = goal.count(*n) ? "#2e8b57" : cell.kind == RegionKind::room ? "#4a4a4a"
-                                          : cell.kind == RegionKind::door   ? "#a0522d"
-                                                                            : "#ffffff";
+        colour = goal.count(*n)                  ? "#2e8b57"
+                 : cell.kind == RegionKind::room ? "#4a4a4a"
+                 : cell.kind == RegionKind::door ? "#a0522d"
+                                                 : "#ffffff";
       }
-      g << "set object " << ++object << " rect from " << c << "," << r << " to " << c + 1 << "," << r + 1
-        << " fc rgb '" << colour << "' fs solid 1.0 "
+      g << "set object " << ++object << " rect from " << c << "," << r << " to " << c + 1 << ","
+        << r + 1 << " fc rgb '" << colour
+        << "' fs solid 1.0 "
         // Thin lines between free squares only: walls are one flat area (and compress well).
         << (n ? "border lc rgb '#909090' lw 0.5" : "noborder") << " back\n";
     }
@@ -187,7 +202,9 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
   g << "EOD\n";
 
   // Text and arrows come in a light and a dark variant: light on the dark squares.
-  const auto dark = [&](const Cell& cell) { return cell.kind != RegionKind::corridor || goal.count(cell.number) > 0; };
+  const auto dark = [&](const Cell& cell) {
+    return cell.kind != RegionKind::corridor || goal.count(cell.number) > 0;
+  };
   struct Layer {
     std::string name, style;
     std::ostringstream rows;
@@ -197,9 +214,16 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
   for (const bool on_dark : {false, true}) {
     const std::string suffix = on_dark ? "_light" : "_dark";
     const std::string colour = on_dark ? "white" : "black";
-    Layer numbers{"$numbers" + suffix, "using 1:2:3 with labels left font '," + std::to_string(font) + "' tc rgb '" + colour + "'", {}, true};
+    Layer numbers{
+        "$numbers" + suffix,
+        "using 1:2:3 with labels left font '," + std::to_string(font) + "' tc rgb '" + colour + "'",
+        {},
+        true};
     Layer names{"$names" + suffix, numbers.style, {}, true};
-    Layer heads{"$arrows" + suffix, "using 1:2:3:4 with vectors head filled size 0.18,25 lw 2 lc rgb '" + colour + "'", {}, true};
+    Layer heads{"$arrows" + suffix,
+                "using 1:2:3:4 with vectors head filled size 0.18,25 lw 2 lc rgb '" + colour + "'",
+                {},
+                true};
     for (const Cell& cell : map.cells()) {
       if (dark(cell) != on_dark) continue;
       if (options.numbers) {
@@ -216,16 +240,25 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
       }
       double dx = 0, dy = 0;
       switch (arrows ? arrows->at(cell.number) : Direction::none) {
-        case Direction::north: dy = -1; break;
-        case Direction::east: dx = 1; break;
-        case Direction::south: dy = 1; break;
-        case Direction::west: dx = -1; break;
+        case Direction::north:
+          dy = -1;
+          break;
+        case Direction::east:
+          dx = 1;
+          break;
+        case Direction::south:
+          dy = 1;
+          break;
+        case Direction::west:
+          dx = -1;
+          break;
         case Direction::none:
-        case Direction::goal: continue;
+        case Direction::goal:
+          continue;
       }
       const double half = 0.3;
-      heads.rows << cell.col + 0.5 - dx * half << " " << cell.row + 0.5 - dy * half << " " << 2 * dx * half << " "
-                 << 2 * dy * half << "\n";
+      heads.rows << cell.col + 0.5 - dx * half << " " << cell.row + 0.5 - dy * half << " "
+                 << 2 * dx * half << " " << 2 * dy * half << "\n";
       heads.empty = false;
     }
     layers.push_back(std::move(numbers));
@@ -235,9 +268,10 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
   for (const Layer& layer : layers)
     if (!layer.empty) g << layer.name << " << EOD\n" << layer.rows.str() << "EOD\n";
 
-  // An empty data block would only make gnuplot warn; leaving it out of the plot keeps its log clean.
-  g << "plot $walls using 1:2:3:4 with vectors nohead lw " << std::max(2, options.pixels_per_cell / 10)
-    << " lc rgb 'black'";
+  // An empty data block would only make gnuplot warn; leaving it out of the plot keeps its log
+  // clean.
+  g << "plot $walls using 1:2:3:4 with vectors nohead lw "
+    << std::max(2, options.pixels_per_cell / 10) << " lc rgb 'black'";
   for (const Layer& layer : layers)
     if (!layer.empty) g << ", \\\n  " << layer.name << " " << layer.style;
   g << "\nunset output\n";
@@ -245,7 +279,8 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
 }
 
 void write_gnuplot_image(const GridMap& map, std::span<const int> goals, const CellArrows* arrows,
-                         const std::filesystem::path& path, const std::string& title, const PictureOptions& options) {
+                         const std::filesystem::path& path, const std::string& title,
+                         const PictureOptions& options) {
   const auto fail = [&](const std::string& reason) -> void {
     throw Error("cannot write \"" + path.string() + "\": " + reason);
   };
@@ -268,29 +303,34 @@ void write_gnuplot_image(const GridMap& map, std::span<const int> goals, const C
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   std::vector<std::string> args{options.gnuplot, script_path};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  const int spawned = posix_spawnp(&pid, options.gnuplot.c_str(), &actions, nullptr, argv.data(), environ);
+  const int spawned =
+      posix_spawnp(&pid, options.gnuplot.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (spawned == ENOENT)
-    fail("the program '" + options.gnuplot + "' was not found in PATH; pictures need gnuplot (Debian: apt-get install gnuplot-nox)");
+    fail("the program '" + options.gnuplot +
+         "' was not found in PATH; pictures need gnuplot (Debian: apt-get install gnuplot-nox)");
   if (spawned != 0) fail("cannot run '" + options.gnuplot + "': " + std::strerror(spawned));
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) fail("waiting for gnuplot: " + std::string(std::strerror(errno)));
   const std::string log = read_all(log_path);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string how = WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status)) : "a signal";
+    const std::string how =
+        WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status)) : "a signal";
     fail("gnuplot failed (" + how + ")" + (log.empty() ? std::string() : ": " + log));
   }
   std::error_code ec;
   const auto size = std::filesystem::file_size(image, ec);
-  if (ec || size == 0) fail("gnuplot wrote no picture" + (log.empty() ? std::string() : ": " + log));
+  if (ec || size == 0)
+    fail("gnuplot wrote no picture" + (log.empty() ? std::string() : ": " + log));
   std::filesystem::rename(image, path, ec);
   if (ec) fail("cannot rename \"" + image + "\" to it: " + ec.message());
 }

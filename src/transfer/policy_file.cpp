@@ -25,7 +25,9 @@ namespace {
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
-std::string in_quotes(std::string_view s) { return "\"" + std::string(s) + "\""; }
+std::string in_quotes(std::string_view s) {
+  return "\"" + std::string(s) + "\"";
+}
 
 std::string join_quoted(const std::vector<std::string>& items) {
   std::string out = "[";
@@ -72,7 +74,8 @@ ComparedSettings compared(const abstraction::AbstractionSettings& s) {
 }
 
 std::string describe(const ComparedSettings& c) {
-  return std::string("abstracted types ") + (c.abstracted_types ? join_quoted(*c.abstracted_types) : "all") +
+  return std::string("abstracted types ") +
+         (c.abstracted_types ? join_quoted(*c.abstracted_types) : "all") +
          ", left-out predicates " + join_quoted(c.left_out_predicates) + ", semantics " +
          abstraction::to_string(c.semantics);
 }
@@ -81,7 +84,9 @@ std::string describe(const ComparedSettings& c) {
 // Writing. A hand-made layout (one action per line) around nlohmann's dump of each scalar, which
 // escapes strings and prints doubles in their shortest round-trip form.
 
-std::string dump(const Json& j) { return j.dump(-1, ' ', false, Json::error_handler_t::strict); }
+std::string dump(const Json& j) {
+  return j.dump(-1, ' ', false, Json::error_handler_t::strict);
+}
 
 void write_record(std::ostream& out, const AbstractPolicyRecord& r) {
   out << "{\n";
@@ -94,7 +99,8 @@ void write_record(std::ostream& out, const AbstractPolicyRecord& r) {
   out << "},\n";
   const abstraction::AbstractionSettings& s = r.settings;
   out << "  \"abstraction\": {\n";
-  out << "    \"abstracted_types\": " << (s.abstracted_types ? dump(*s.abstracted_types) : "null") << ",\n";
+  out << "    \"abstracted_types\": " << (s.abstracted_types ? dump(*s.abstracted_types) : "null")
+      << ",\n";
   out << "    \"left_out_predicates\": " << dump(s.left_out_predicates) << ",\n";
   out << "    \"semantics\": " << dump(abstraction::to_string(s.semantics)) << ",\n";
   out << "    \"substitution\": " << dump(abstraction::to_string(s.substitution)) << "\n";
@@ -131,7 +137,8 @@ class Reader {
     if (it == object.end()) fail("missing field \"" + std::string(key) + "\" in " + where);
     return *it;
   }
-  void only_fields(const Json& object, std::initializer_list<const char*> keys, const std::string& where) const {
+  void only_fields(const Json& object, std::initializer_list<const char*> keys,
+                   const std::string& where) const {
     for (auto it = object.begin(); it != object.end(); ++it)
       if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return it.key() == k; }))
         fail("unknown field \"" + it.key() + "\" in " + where);
@@ -151,7 +158,8 @@ class Reader {
   std::vector<std::string> strings(const Json& j, const std::string& what) const {
     array(j, what);
     std::vector<std::string> out;
-    for (std::size_t i = 0; i < j.size(); ++i) out.push_back(string(j[i], what + "[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < j.size(); ++i)
+      out.push_back(string(j[i], what + "[" + std::to_string(i) + "]"));
     return out;
   }
   double number(const Json& j, const std::string& what) const {
@@ -165,7 +173,9 @@ class Reader {
   const fs::path& file_;
 };
 
-std::string state_where(std::size_t i) { return "states[" + std::to_string(i) + "]"; }
+std::string state_where(std::size_t i) {
+  return "states[" + std::to_string(i) + "]";
+}
 
 AbstractPolicyRecord read_record(const Json& root, const Reader& in) {
   in.object(root, "the file");
@@ -176,15 +186,18 @@ AbstractPolicyRecord read_record(const Json& root, const Reader& in) {
             in_quotes(policy_file_format));
   const Json& version = in.field(root, "version", "the top level");
   if (!version.is_number_integer()) in.fail("\"version\" is not an integer");
-  if (version.is_number_unsigned() ? version.get<std::uint64_t>() > static_cast<std::uint64_t>(policy_file_version)
-                                   : version.get<std::int64_t>() > policy_file_version)
+  if (version.is_number_unsigned()
+          ? version.get<std::uint64_t>() > static_cast<std::uint64_t>(policy_file_version)
+          : version.get<std::int64_t>() > policy_file_version)
     in.fail("format version " + version.dump() + " is newer than this build reads (up to " +
             std::to_string(policy_file_version) + ")");
-  if (version.get<std::int64_t>() < 1) in.fail("format version " + version.dump() + " is not a valid version");
+  if (version.get<std::int64_t>() < 1)
+    in.fail("format version " + version.dump() + " is not a valid version");
 
   AbstractPolicyRecord r;
   r.format_version = version.get<int>();
-  in.only_fields(root, {"format", "version", "domain", "task", "abstraction", "states"}, "the top level");
+  in.only_fields(root, {"format", "version", "domain", "task", "abstraction", "states"},
+                 "the top level");
   r.domain = in.string(in.field(root, "domain", "the top level"), "\"domain\"");
 
   const Json& task = in.object(in.field(root, "task", "the top level"), "\"task\"");
@@ -192,14 +205,15 @@ AbstractPolicyRecord read_record(const Json& root, const Reader& in) {
     r.task.emplace_back(it.key(), in.string(it.value(), "task parameter " + in_quotes(it.key())));
 
   const Json& abs = in.object(in.field(root, "abstraction", "the top level"), "\"abstraction\"");
-  in.only_fields(abs, {"abstracted_types", "left_out_predicates", "semantics", "substitution"}, "\"abstraction\"");
+  in.only_fields(abs, {"abstracted_types", "left_out_predicates", "semantics", "substitution"},
+                 "\"abstraction\"");
   const Json& types = in.field(abs, "abstracted_types", "\"abstraction\"");
   if (!types.is_null()) r.settings.abstracted_types = in.strings(types, "\"abstracted_types\"");
-  r.settings.left_out_predicates =
-      in.strings(in.field(abs, "left_out_predicates", "\"abstraction\""), "\"left_out_predicates\"");
+  r.settings.left_out_predicates = in.strings(
+      in.field(abs, "left_out_predicates", "\"abstraction\""), "\"left_out_predicates\"");
   try {
-    r.settings.semantics =
-        abstraction::parse_semantics(in.string(in.field(abs, "semantics", "\"abstraction\""), "\"semantics\""));
+    r.settings.semantics = abstraction::parse_semantics(
+        in.string(in.field(abs, "semantics", "\"abstraction\""), "\"semantics\""));
     r.settings.substitution = abstraction::parse_substitution(
         in.string(in.field(abs, "substitution", "\"abstraction\""), "\"substitution\""));
   } catch (const abstraction::AbstractionError& e) {
@@ -221,7 +235,8 @@ AbstractPolicyRecord read_record(const Json& root, const Reader& in) {
       in.only_fields(a, {"action", "q"}, aw);
       ActionValue v;
       v.action = in.string(in.field(a, "action", aw), aw + ".action");
-      v.q = in.number(in.field(a, "q", aw), aw + ".q (state " + in_quotes(e.state) + ", action " + in_quotes(v.action) + ")");
+      v.q = in.number(in.field(a, "q", aw), aw + ".q (state " + in_quotes(e.state) + ", action " +
+                                                in_quotes(v.action) + ")");
       e.actions.push_back(std::move(v));
     }
     e.greedy = in.strings(in.field(s, "greedy", where), where + ".greedy");
@@ -236,20 +251,27 @@ Json parse_strict(const std::string& text, const fs::path& file) {
   std::vector<std::unordered_set<std::string>> open_objects;
   const Json::parser_callback_t check = [&](int, Json::parse_event_t event, Json& parsed) {
     switch (event) {
-      case Json::parse_event_t::object_start: open_objects.emplace_back(); break;
-      case Json::parse_event_t::object_end: open_objects.pop_back(); break;
+      case Json::parse_event_t::object_start:
+        open_objects.emplace_back();
+        break;
+      case Json::parse_event_t::object_end:
+        open_objects.pop_back();
+        break;
       case Json::parse_event_t::key:
         if (!open_objects.back().insert(parsed.get<std::string>()).second)
-          throw PolicyFileError(file, "duplicate key " + in_quotes(parsed.get<std::string>()) + " in one object");
+          throw PolicyFileError(
+              file, "duplicate key " + in_quotes(parsed.get<std::string>()) + " in one object");
         break;
-      default: break;
+      default:
+        break;
     }
     return true;
   };
   try {
     return Json::parse(text, check);
   } catch (const Json::parse_error& e) {
-    throw PolicyFileError(file, std::string("not valid JSON (truncated or corrupted?): ") + e.what());
+    throw PolicyFileError(file,
+                          std::string("not valid JSON (truncated or corrupted?): ") + e.what());
   } catch (const Json::out_of_range& e) {
     throw PolicyFileError(file, std::string("a number out of range: ") + e.what());
   }
@@ -260,54 +282,69 @@ Json parse_strict(const std::string& text, const fs::path& file) {
 // vocabulary, in the canonical printed form the abstraction uses. A name the target has is valid
 // by construction (it is the target's own), so only the others are parsed.
 
-void check_foreign_state(const std::string& name, const core::Vocabulary& vocabulary, const Reader& in) {
+void check_foreign_state(const std::string& name, const core::Vocabulary& vocabulary,
+                         const Reader& in) {
   std::string canonical;
   try {
-    canonical = abstraction::to_string(
-        abstraction::canonical_form(abstraction::parse_abstract_state(name, vocabulary), vocabulary), vocabulary);
+    canonical =
+        abstraction::to_string(abstraction::canonical_form(
+                                   abstraction::parse_abstract_state(name, vocabulary), vocabulary),
+                               vocabulary);
   } catch (const abstraction::AbstractionError& e) {
     in.fail("state " + in_quotes(name) + " does not fit the target task: " + e.what());
   }
   if (canonical != name)
-    in.fail("state " + in_quotes(name) + " is not in canonical form (the abstraction prints it " + in_quotes(canonical) + ")");
+    in.fail("state " + in_quotes(name) + " is not in canonical form (the abstraction prints it " +
+            in_quotes(canonical) + ")");
 }
 
-void check_foreign_action(const std::string& name, const core::Vocabulary& vocabulary, const Reader& in) {
+void check_foreign_action(const std::string& name, const core::Vocabulary& vocabulary,
+                          const Reader& in) {
   std::string canonical;
   try {
-    canonical = abstraction::to_string(abstraction::parse_abstract_action(name, vocabulary), vocabulary);
+    canonical =
+        abstraction::to_string(abstraction::parse_abstract_action(name, vocabulary), vocabulary);
   } catch (const abstraction::AbstractionError& e) {
     in.fail("action " + in_quotes(name) + " does not fit the target task: " + e.what());
   }
   if (canonical != name)
-    in.fail("action " + in_quotes(name) + " is not in canonical form (the abstraction prints it " + in_quotes(canonical) + ")");
+    in.fail("action " + in_quotes(name) + " is not in canonical form (the abstraction prints it " +
+            in_quotes(canonical) + ")");
 }
 
-std::string make_label(const fs::path& source, const std::vector<std::pair<std::string, std::string>>& task) {
+std::string make_label(const fs::path& source,
+                       const std::vector<std::pair<std::string, std::string>>& task) {
   std::string label = source.filename().string();
   if (task.empty()) return label;
   label += " (";
-  for (std::size_t i = 0; i < task.size(); ++i) label += (i ? ", " : "") + task[i].first + "=" + task[i].second;
+  for (std::size_t i = 0; i < task.size(); ++i)
+    label += (i ? ", " : "") + task[i].first + "=" + task[i].second;
   return label + ")";
 }
 
 }  // namespace
 
 PolicyFileError::PolicyFileError(std::filesystem::path file, std::string reason)
-    : Error("policy file \"" + file.string() + "\": " + reason), file_(std::move(file)), reason_(std::move(reason)) {}
+    : Error("policy file \"" + file.string() + "\": " + reason),
+      file_(std::move(file)),
+      reason_(std::move(reason)) {}
 
-AbstractPolicyRecord make_policy_record(const abstraction::Abstraction& abstraction, const learn::QFunction& q_ab,
-                                        std::string domain, std::vector<std::pair<std::string, std::string>> task) {
-  if (q_ab.num_states() != abstraction.num_abstract_states() || q_ab.num_actions() != abstraction.num_abstract_actions())
-    throw std::invalid_argument("make_policy_record: Q_ab is " + std::to_string(q_ab.num_states()) + " x " +
-                                std::to_string(q_ab.num_actions()) + ", the abstraction has " +
-                                std::to_string(abstraction.num_abstract_states()) + " abstract states and " +
-                                std::to_string(abstraction.num_abstract_actions()) + " abstract actions");
+AbstractPolicyRecord make_policy_record(const abstraction::Abstraction& abstraction,
+                                        const learn::QFunction& q_ab, std::string domain,
+                                        std::vector<std::pair<std::string, std::string>> task) {
+  if (q_ab.num_states() != abstraction.num_abstract_states() ||
+      q_ab.num_actions() != abstraction.num_abstract_actions())
+    throw std::invalid_argument(
+        "make_policy_record: Q_ab is " + std::to_string(q_ab.num_states()) + " x " +
+        std::to_string(q_ab.num_actions()) + ", the abstraction has " +
+        std::to_string(abstraction.num_abstract_states()) + " abstract states and " +
+        std::to_string(abstraction.num_abstract_actions()) + " abstract actions");
   // Linked abstract actions are named relative to their sigma's variables: format 1 keys actions by
   // name alone and cannot tell goToDoor(Y) of one sigma from goToDoor(Y) of another.
   if (abstraction.linked())
     throw std::invalid_argument(
-        "make_policy_record: policy files (format version 1) hold fresh-variable abstract actions only, not linked ones");
+        "make_policy_record: policy files (format version 1) hold fresh-variable abstract actions "
+        "only, not linked ones");
   AbstractPolicyRecord r;
   r.domain = std::move(domain);
   r.task = std::move(task);
@@ -327,8 +364,9 @@ AbstractPolicyRecord make_policy_record(const abstraction::Abstraction& abstract
 void validate_policy_record(const AbstractPolicyRecord& r, const std::filesystem::path& file) {
   const Reader in(file);
   if (r.format_version < 1 || r.format_version > policy_file_version)
-    in.fail("format version " + std::to_string(r.format_version) + " is not supported (this build reads 1 to " +
-            std::to_string(policy_file_version) + ")");
+    in.fail("format version " + std::to_string(r.format_version) +
+            " is not supported (this build reads 1 to " + std::to_string(policy_file_version) +
+            ")");
   if (r.domain.empty()) in.fail("the domain name is empty");
   std::set<std::string_view> parameters;
   for (const auto& [name, value] : r.task)
@@ -339,17 +377,22 @@ void validate_policy_record(const AbstractPolicyRecord& r, const std::filesystem
     const StateEntry& e = r.states[i];
     const std::string where = state_where(i) + " (state " + in_quotes(e.state) + ")";
     if (e.state.empty()) in.fail(state_where(i) + " has an empty state name");
-    if (!states.insert(e.state).second) in.fail("duplicate state " + in_quotes(e.state) + " at " + state_where(i));
+    if (!states.insert(e.state).second)
+      in.fail("duplicate state " + in_quotes(e.state) + " at " + state_where(i));
     std::unordered_set<std::string_view> actions;
     for (const ActionValue& a : e.actions) {
       if (a.action.empty()) in.fail(where + " has an action with an empty name");
-      if (!actions.insert(a.action).second) in.fail(where + " lists action " + in_quotes(a.action) + " twice");
-      if (!std::isfinite(a.q)) in.fail(where + ": the q of action " + in_quotes(a.action) + " is not finite");
+      if (!actions.insert(a.action).second)
+        in.fail(where + " lists action " + in_quotes(a.action) + " twice");
+      if (!std::isfinite(a.q))
+        in.fail(where + ": the q of action " + in_quotes(a.action) + " is not finite");
     }
     std::set<std::string> greedy;
     for (const std::string& g : e.greedy) {
-      if (!actions.contains(g)) in.fail(where + ": greedy action " + in_quotes(g) + " is not among its actions");
-      if (!greedy.insert(g).second) in.fail(where + ": greedy action " + in_quotes(g) + " is given twice");
+      if (!actions.contains(g))
+        in.fail(where + ": greedy action " + in_quotes(g) + " is not among its actions");
+      if (!greedy.insert(g).second)
+        in.fail(where + ": greedy action " + in_quotes(g) + " is given twice");
     }
     const std::vector<std::string> expected = argmax_set(e.actions);
     if (greedy != std::set<std::string>(expected.begin(), expected.end()))
@@ -386,7 +429,8 @@ AbstractPolicyRecord load_policy_file(const std::filesystem::path& file) {
   return r;
 }
 
-PastPolicy::PastPolicy(std::string label, const std::vector<std::vector<abstraction::AbstractActionId>>& greedy,
+PastPolicy::PastPolicy(std::string label,
+                       const std::vector<std::vector<abstraction::AbstractActionId>>& greedy,
                        std::size_t num_abstract_actions)
     : label_(std::move(label)) {
   offset_.assign(1, 0);
@@ -394,8 +438,9 @@ PastPolicy::PastPolicy(std::string label, const std::vector<std::vector<abstract
     const std::size_t begin = action_.size();
     for (const abstraction::AbstractActionId alpha : actions) {
       if (alpha >= num_abstract_actions)
-        throw std::invalid_argument("PastPolicy " + label_ + ": abstract action id " + std::to_string(alpha) +
-                                    " out of range (the task has " + std::to_string(num_abstract_actions) + ")");
+        throw std::invalid_argument("PastPolicy " + label_ + ": abstract action id " +
+                                    std::to_string(alpha) + " out of range (the task has " +
+                                    std::to_string(num_abstract_actions) + ")");
       action_.push_back(alpha);
     }
     std::sort(action_.begin() + static_cast<std::ptrdiff_t>(begin), action_.end());
@@ -406,19 +451,24 @@ PastPolicy::PastPolicy(std::string label, const std::vector<std::vector<abstract
   statistics_.absent_states = greedy.size() - statistics_.known_states;
 }
 
-PastPolicy PastPolicy::bind(const AbstractPolicyRecord& record, const abstraction::Abstraction& target,
-                            std::string_view target_domain, const std::filesystem::path& source) {
+PastPolicy PastPolicy::bind(const AbstractPolicyRecord& record,
+                            const abstraction::Abstraction& target, std::string_view target_domain,
+                            const std::filesystem::path& source) {
   const Reader in(source);
   validate_policy_record(record, source);
   if (target.linked())
-    in.fail("the target task uses linked abstract actions (--action-variables linked); policy files of format "
-            "version 1 hold fresh-variable abstract actions only");
+    in.fail(
+        "the target task uses linked abstract actions (--action-variables linked); policy files of "
+        "format "
+        "version 1 hold fresh-variable abstract actions only");
   if (record.domain != target_domain)
-    in.fail("written for domain " + in_quotes(record.domain) + ", the target task is of domain " + in_quotes(target_domain));
-  const ComparedSettings file_settings = compared(record.settings), target_settings = compared(target.settings());
+    in.fail("written for domain " + in_quotes(record.domain) + ", the target task is of domain " +
+            in_quotes(target_domain));
+  const ComparedSettings file_settings = compared(record.settings),
+                         target_settings = compared(target.settings());
   if (file_settings != target_settings)
-    in.fail("written with other abstraction settings (" + describe(file_settings) + ") than the target's (" +
-            describe(target_settings) + ")");
+    in.fail("written with other abstraction settings (" + describe(file_settings) +
+            ") than the target's (" + describe(target_settings) + ")");
 
   const core::Vocabulary& vocabulary = target.vocabulary();
   const std::size_t n = target.num_abstract_states();
@@ -467,16 +517,19 @@ PastPolicy PastPolicy::bind(const AbstractPolicyRecord& record, const abstractio
   return p;
 }
 
-PastPolicy PastPolicy::load(const std::filesystem::path& file, const abstraction::Abstraction& target,
+PastPolicy PastPolicy::load(const std::filesystem::path& file,
+                            const abstraction::Abstraction& target,
                             std::string_view target_domain) {
   return bind(load_policy_file(file), target, target_domain, file);
 }
 
 std::vector<PastPolicy> load_past_policies(std::span<const std::filesystem::path> files,
-                                           const abstraction::Abstraction& target, std::string_view target_domain) {
+                                           const abstraction::Abstraction& target,
+                                           std::string_view target_domain) {
   std::vector<PastPolicy> out;
   out.reserve(files.size());
-  for (const std::filesystem::path& f : files) out.push_back(PastPolicy::load(f, target, target_domain));
+  for (const std::filesystem::path& f : files)
+    out.push_back(PastPolicy::load(f, target, target_domain));
   return out;
 }
 

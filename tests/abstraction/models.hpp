@@ -60,7 +60,8 @@ struct ListedState {
 inline core::TabularRmdp make_listed(const Bases& b, const std::vector<ListedState>& states,
                                      const std::vector<std::string>& actions) {
   core::TabularRmdpBuilder builder(b.states, b.actions);
-  for (const ListedState& s : states) builder.add_state(b.state(s.description), s.goal ? 1.0 : 0.0, s.goal);
+  for (const ListedState& s : states)
+    builder.add_state(b.state(s.description), s.goal ? 1.0 : 0.0, s.goal);
   std::vector<core::AtomId> action_atoms;
   for (const std::string& a : actions) {
     action_atoms.push_back(b.action(a));
@@ -73,7 +74,8 @@ inline core::TabularRmdp make_listed(const Bases& b, const std::vector<ListedSta
     for (const std::string& a : states[s].actions) {
       core::ActionId id = 0;
       while (actions[id] != a) ++id;
-      builder.add_transition(s, id, states[s].next < 0 ? s : static_cast<core::StateId>(states[s].next), 1.0);
+      builder.add_transition(
+          s, id, states[s].next < 0 ? s : static_cast<core::StateId>(states[s].next), 1.0);
     }
   }
   builder.set_initial_uniform(initial);
@@ -82,7 +84,8 @@ inline core::TabularRmdp make_listed(const Bases& b, const std::vector<ListedSta
 }
 
 /// The robot navigation vocabulary of Section 5.1 (a fragment), declared in `order` 0 or 1: the
-/// second declares types, constants and predicates in reverse, to check that nothing depends on ids.
+/// second declares types, constants and predicates in reverse, to check that nothing depends on
+/// ids.
 inline std::shared_ptr<core::Vocabulary> navigation_vocabulary(int order = 0) {
   auto v = std::make_shared<core::Vocabulary>();
   const core::TypeId object = v->add_type("object");
@@ -118,26 +121,43 @@ inline std::shared_ptr<core::Vocabulary> navigation_vocabulary(int order = 0) {
 }
 
 inline const std::vector<std::string>& navigation_actions() {
-  static const std::vector<std::string> a = {"goToDoorAppGoal(d1)", "goToDoorAppGoal(d2)", "goToDoorAppGoal(d3)",
-                                             "goToDoorAwayGoal(d1)", "goToDoorAwayGoal(d2)", "goToDoorAwayGoal(d3)",
-                                             "goToEmptyAppGoal"};
+  static const std::vector<std::string> a = {
+      "goToDoorAppGoal(d1)",  "goToDoorAppGoal(d2)",  "goToDoorAppGoal(d3)", "goToDoorAwayGoal(d1)",
+      "goToDoorAwayGoal(d2)", "goToDoorAwayGoal(d3)", "goToEmptyAppGoal"};
   return a;
 }
 
 /// Eleven states of a navigation task; state 4 is the goal.
 inline const std::vector<ListedState>& navigation_states() {
   static const std::vector<ListedState> s = {
-      /* 0 */ {"inRoom(r2) ∧ seeDoor(d1) ∧ appGoal(d1) ∧ nearGoal", {"goToDoorAppGoal(d1)", "goToEmptyAppGoal"}, 4},
+      /* 0 */ {"inRoom(r2) ∧ seeDoor(d1) ∧ appGoal(d1) ∧ nearGoal",
+               {"goToDoorAppGoal(d1)", "goToEmptyAppGoal"},
+               4},
       /* 1 */ {"inRoom(r1) ∧ seeDoor(d2) ∧ appGoal(d2)", {"goToDoorAppGoal(d2)"}, 6},
-      /* 2 */ {"inRoom(r1) ∧ seeDoor(d1) ∧ seeDoor(d2) ∧ appGoal(d1) ∧ awayGoal(d2)", {"goToDoorAppGoal(d1)", "goToDoorAwayGoal(d2)"}, 0},
-      /* 3 */ {"inRoom(r1) ∧ seeDoor(d2) ∧ seeDoor(d3) ∧ appGoal(d2) ∧ awayGoal(d3)", {"goToDoorAppGoal(d2)", "goToDoorAwayGoal(d3)"}, 0},
+      /* 2 */
+      {"inRoom(r1) ∧ seeDoor(d1) ∧ seeDoor(d2) ∧ appGoal(d1) ∧ awayGoal(d2)",
+       {"goToDoorAppGoal(d1)", "goToDoorAwayGoal(d2)"},
+       0},
+      /* 3 */
+      {"inRoom(r1) ∧ seeDoor(d2) ∧ seeDoor(d3) ∧ appGoal(d2) ∧ awayGoal(d3)",
+       {"goToDoorAppGoal(d2)", "goToDoorAwayGoal(d3)"},
+       0},
       /* 4 */ {"inRoom(r2) ∧ nearGoal", {}, -1, true},
-      /* 5 */ {"inCorridor(c1) ∧ seeDoor(d1) ∧ seeDoor(d3) ∧ appGoal(d1)", {"goToDoorAppGoal(d1)", "goToDoorAwayGoal(d3)"}, 0},
+      /* 5 */
+      {"inCorridor(c1) ∧ seeDoor(d1) ∧ seeDoor(d3) ∧ appGoal(d1)",
+       {"goToDoorAppGoal(d1)", "goToDoorAwayGoal(d3)"},
+       0},
       /* 6 */ {"inCorridor(c1) ∧ seeDoor(d3) ∧ appGoal(d3)", {"goToDoorAppGoal(d3)"}, 2},
       /* 7 */ {"inCorridor(c1) ∧ seeDoor(d1)", {"goToDoorAwayGoal(d1)"}, 6},
-      /* 8 */ {"inCorridor(c1) ∧ seeDoor(d1) ∧ seeDoor(d2)", {"goToDoorAwayGoal(d1)", "goToDoorAwayGoal(d2)"}, 7},
+      /* 8 */
+      {"inCorridor(c1) ∧ seeDoor(d1) ∧ seeDoor(d2)",
+       {"goToDoorAwayGoal(d1)", "goToDoorAwayGoal(d2)"},
+       7},
       /* 9 */ {"inRoom(r2) ∧ seeDoor(d3) ∧ appGoal(d3)", {"goToEmptyAppGoal"}, 1},
-      /* 10 */ {"inCorridor(c1) ∧ seeDoor(d1) ∧ seeDoor(d2) ∧ seeDoor(d3)", {"goToDoorAwayGoal(d1)", "goToDoorAwayGoal(d2)", "goToDoorAwayGoal(d3)"}, 8},
+      /* 10 */
+      {"inCorridor(c1) ∧ seeDoor(d1) ∧ seeDoor(d2) ∧ seeDoor(d3)",
+       {"goToDoorAwayGoal(d1)", "goToDoorAwayGoal(d2)", "goToDoorAwayGoal(d3)"},
+       8},
   };
   return s;
 }
@@ -146,17 +166,18 @@ struct Navigation {
   Bases bases;
   core::TabularRmdp model;
   explicit Navigation(int order = 0)
-      : bases(navigation_vocabulary(order)), model(make_listed(bases, navigation_states(), navigation_actions())) {}
+      : bases(navigation_vocabulary(order)),
+        model(make_listed(bases, navigation_states(), navigation_actions())) {}
 };
 
 /// n distinct random states over rooms r1..r{rooms}, doors d1..d{doors}: inRoom, seen doors each
-/// approaching or moving away from the goal, a binary `between` relation among seen doors, nearGoal.
-/// Every state has one self-loop action. For cross-checks of the verification methods.
+/// approaching or moving away from the goal, a binary `between` relation among seen doors,
+/// nearGoal. Every state has one self-loop action. For cross-checks of the verification methods.
 /// `door_actions`: the states also allow (as self-loops) goTo(d) for each seen door and one random
 /// door, and pass(d, e) for some ordered pairs of seen and random doors, so that linked abstract
 /// actions meet seen, unseen, symmetric and repeated doors.
-inline core::TabularRmdp random_navigation(const Bases& b, std::size_t n, std::uint64_t seed, std::size_t max_doors,
-                                           bool door_actions = false) {
+inline core::TabularRmdp random_navigation(const Bases& b, std::size_t n, std::uint64_t seed,
+                                           std::size_t max_doors, bool door_actions = false) {
   const core::Vocabulary& v = *b.vocabulary;
   std::mt19937_64 gen(seed);
   core::TabularRmdpBuilder builder(b.states, b.actions);
@@ -164,11 +185,14 @@ inline core::TabularRmdp random_navigation(const Bases& b, std::size_t n, std::u
   const auto rooms = v.constants_of(*v.find_type("room"));
   const auto doors = v.constants_of(*v.find_type("door"));
   auto p = [&](const char* name) { return *v.find_predicate(name); };
-  std::vector<core::ActionId> go_to(v.num_constants(), 0), pass(v.num_constants() * v.num_constants(), 0);
+  std::vector<core::ActionId> go_to(v.num_constants(), 0),
+      pass(v.num_constants() * v.num_constants(), 0);
   if (door_actions)
     for (const auto d : doors) {
       go_to[d] = builder.add_action(b.actions->id({*v.find_predicate("goTo"), {d}}));
-      for (const auto e : doors) pass[d * v.num_constants() + e] = builder.add_action(b.actions->id({*v.find_predicate("pass"), {d, e}}));
+      for (const auto e : doors)
+        pass[d * v.num_constants() + e] =
+            builder.add_action(b.actions->id({*v.find_predicate("pass"), {d, e}}));
     }
   std::set<std::vector<core::AtomId>> seen;
   std::vector<core::StateId> all;
@@ -199,11 +223,13 @@ inline core::TabularRmdp random_navigation(const Bases& b, std::size_t n, std::u
     if (door_actions) {
       std::vector<core::ConstantId> targets = ds;
       const core::ConstantId extra = doors[gen() % doors.size()];  // often unseen
-      if (std::find(targets.begin(), targets.end(), extra) == targets.end()) targets.push_back(extra);
+      if (std::find(targets.begin(), targets.end(), extra) == targets.end())
+        targets.push_back(extra);
       for (const auto d : targets) builder.add_transition(s, go_to[d], s, 1.0);
       for (const auto d : targets)
         for (const auto e : targets)
-          if (gen() % 3 == 0) builder.add_transition(s, pass[d * v.num_constants() + e], s, 1.0);  // d == e too
+          if (gen() % 3 == 0)
+            builder.add_transition(s, pass[d * v.num_constants() + e], s, 1.0);  // d == e too
     }
     all.push_back(s);
   }
@@ -211,7 +237,8 @@ inline core::TabularRmdp random_navigation(const Bases& b, std::size_t n, std::u
   return builder.build();
 }
 
-inline std::shared_ptr<core::Vocabulary> random_navigation_vocabulary(std::size_t rooms, std::size_t doors) {
+inline std::shared_ptr<core::Vocabulary> random_navigation_vocabulary(std::size_t rooms,
+                                                                      std::size_t doors) {
   auto v = std::make_shared<core::Vocabulary>();
   const auto object = v->add_type("object");
   const auto room = v->add_type("room", object), door = v->add_type("door", object);

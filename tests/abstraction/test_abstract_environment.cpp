@@ -10,7 +10,8 @@ using namespace rmdp::abstraction;
 
 static_assert(core::Environment<AbstractEnvironment<core::TabularEnvironment>>);
 
-TEST_CASE("the abstract environment maps reset and step to sigma and grounds alpha", "[environment]") {
+TEST_CASE("the abstract environment maps reset and step to sigma and grounds alpha",
+          "[environment]") {
   const test::Navigation nav;
   const Abstraction abs(nav.model);
   core::TabularEnvironment concrete(nav.model);
@@ -47,7 +48,8 @@ TEST_CASE("the abstract environment maps reset and step to sigma and grounds alp
   CHECK(env.statistics().total() == 0);
 }
 
-TEST_CASE("Sarsa(lambda) runs unchanged over (sigma, alpha) and the fallbacks are counted", "[environment][sarsa]") {
+TEST_CASE("Sarsa(lambda) runs unchanged over (sigma, alpha) and the fallbacks are counted",
+          "[environment][sarsa]") {
   const test::Navigation nav;
   const Abstraction abs(nav.model);
   auto run = [&](AbstractActionSet mode, std::uint64_t seed) {
@@ -62,12 +64,14 @@ TEST_CASE("Sarsa(lambda) runs unchanged over (sigma, alpha) and the fallbacks ar
       goals += rec.goal_reached;
       steps += rec.steps;
     }
-    return std::tuple{goals, steps, env.statistics(), learn::QTable(sarsa.q().matrix())};  // a copy: the learner dies here
+    return std::tuple{goals, steps, env.statistics(),
+                      learn::QTable(sarsa.q().matrix())};  // a copy: the learner dies here
   };
   const auto [goals, steps, stats, q] = run(AbstractActionSet::sigma_members, 3);
   CHECK(goals == 400);  // every state of this task leads to the goal
   CHECK(stats.total() == steps);
-  CHECK(stats.fallbacks > 0);  // goToDoorAppGoal(X) chosen in state 9, where only goToEmptyAppGoal is allowed
+  CHECK(stats.fallbacks >
+        0);  // goToDoorAppGoal(X) chosen in state 9, where only goToEmptyAppGoal is allowed
   CHECK(stats.instantiated > stats.fallbacks);
   // Same seeds, same run.
   const auto [goals2, steps2, stats2, q2] = run(AbstractActionSet::sigma_members, 3);

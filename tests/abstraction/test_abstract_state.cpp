@@ -55,14 +55,17 @@ TEST_CASE("the paper's sigma_1 of Section 5.1 prints exactly as in the paper", "
     // Written with other variable names and in another order: the canonical form is the paper's.
     CHECK(canonical("nearGoal ∧ appGoal(D) ∧ seeDoor(D) ∧ inRoom(R)", *v) ==
           "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ nearGoal");
-    CHECK(canonical("appGoal(A) ∧ inRoom(B) ∧ seeDoor(A)", *v) == "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y)");
+    CHECK(canonical("appGoal(A) ∧ inRoom(B) ∧ seeDoor(A)", *v) ==
+          "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y)");
     CHECK(canonical("⊤", *v) == "⊤");
     CHECK(canonical("nearGoal", *v) == "nearGoal");
-    CHECK(canonical("seeDoor(Q) ∧ inCorridor(P) ∧ seeDoor(d2)", *v) == "inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(d2)");
+    CHECK(canonical("seeDoor(Q) ∧ inCorridor(P) ∧ seeDoor(d2)", *v) ==
+          "inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(d2)");
   }
 }
 
-TEST_CASE("printing and parsing round-trip, with types where positions do not imply them", "[abstract_state]") {
+TEST_CASE("printing and parsing round-trip, with types where positions do not imply them",
+          "[abstract_state]") {
   const auto v = test::navigation_vocabulary();
   // appGoal takes an object: a room variable that only occurs there is annotated.
   const std::string annotated = canonical("appGoal(Z:room) ∧ seeDoor(Y)", *v);
@@ -73,12 +76,14 @@ TEST_CASE("printing and parsing round-trip, with types where positions do not im
   // Distinct types give distinct abstract states, even where they would print alike untyped.
   CHECK(canonical("appGoal(X:room)", *v) != canonical("appGoal(X:door)", *v));
   CHECK(canonical("appGoal(X:door) ∧ seeDoor(X)", *v) == "seeDoor(X) ∧ appGoal(X)");
-  CHECK(canonical("inRoom(X) & seeDoor(Y) /\\ appGoal(Y)", *v) == "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y)");
+  CHECK(canonical("inRoom(X) & seeDoor(Y) /\\ appGoal(Y)", *v) ==
+        "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y)");
 }
 
 TEST_CASE("parse errors name the offending item", "[abstract_state][errors]") {
   const auto v = test::navigation_vocabulary();
-  CHECK_THAT(parse_error("inRoom(X) ∧ flies(Y)", *v), Contains("unknown predicate 'flies' at column 13"));
+  CHECK_THAT(parse_error("inRoom(X) ∧ flies(Y)", *v),
+             Contains("unknown predicate 'flies' at column 13"));
   CHECK_THAT(parse_error("inRoom(r9)", *v), Contains("unknown constant 'r9'"));
   CHECK_THAT(parse_error("inRoom(d1)", *v), Contains("must be of type 'room'"));
   CHECK_THAT(parse_error("inRoom(X, Y)", *v), Contains("has arity 1"));
@@ -114,13 +119,16 @@ TEST_CASE("canonical forms identify exactly the variants", "[abstract_state][can
   // Constants are kept and anchor the labelling.
   CHECK(canonical("p(A, a) ∧ q(A)", *v) == "p(X, a) ∧ q(X)");
   CHECK(canonical("p(A, a) ∧ q(B)", *v) != canonical("p(A, a) ∧ q(A)", *v));
-  CHECK(are_variants(parse_abstract_state("r(A, B, C) ∧ q(A)", *v), parse_abstract_state("q(Z) ∧ r(Z, Y, X)", *v), *v));
-  CHECK_FALSE(are_variants(parse_abstract_state("r(A, B, C) ∧ q(A)", *v), parse_abstract_state("q(Z) ∧ r(Y, Z, X)", *v), *v));
+  CHECK(are_variants(parse_abstract_state("r(A, B, C) ∧ q(A)", *v),
+                     parse_abstract_state("q(Z) ∧ r(Z, Y, X)", *v), *v));
+  CHECK_FALSE(are_variants(parse_abstract_state("r(A, B, C) ∧ q(A)", *v),
+                           parse_abstract_state("q(Z) ∧ r(Y, Z, X)", *v), *v));
   // Duplicate atoms are merged.
   CHECK(canonical("q(A) ∧ q(A)", *v) == "q(X)");
 }
 
-TEST_CASE("random relabellings of random conjunctions have one canonical form", "[abstract_state][canonical]") {
+TEST_CASE("random relabellings of random conjunctions have one canonical form",
+          "[abstract_state][canonical]") {
   const auto v = graph_vocabulary();
   std::mt19937_64 gen(7);
   for (int trial = 0; trial < 300; ++trial) {
@@ -132,18 +140,22 @@ TEST_CASE("random relabellings of random conjunctions have one canonical form", 
       const core::PredicateId p = static_cast<core::PredicateId>(gen() % 3);
       AbstractAtom a{p, {}};
       for (std::size_t j = 0; j < v->predicate(p).arity(); ++j)
-        a.arguments.push_back(gen() % 5 == 0 ? Term::constant(static_cast<core::ConstantId>(gen() % 2))
-                                             : Term::variable(static_cast<std::uint32_t>(gen() % k)));
+        a.arguments.push_back(gen() % 5 == 0
+                                  ? Term::constant(static_cast<core::ConstantId>(gen() % 2))
+                                  : Term::variable(static_cast<std::uint32_t>(gen() % k)));
       s.atoms.push_back(a);
     }
     // Keep only variables that occur (renumbered), as a state abstraction would produce.
     std::vector<std::uint32_t> used;
     for (const auto& a : s.atoms)
       for (const auto& t : a.arguments)
-        if (t.is_variable && std::find(used.begin(), used.end(), t.index) == used.end()) used.push_back(t.index);
+        if (t.is_variable && std::find(used.begin(), used.end(), t.index) == used.end())
+          used.push_back(t.index);
     for (auto& a : s.atoms)
       for (auto& t : a.arguments)
-        if (t.is_variable) t.index = static_cast<std::uint32_t>(std::find(used.begin(), used.end(), t.index) - used.begin());
+        if (t.is_variable)
+          t.index = static_cast<std::uint32_t>(std::find(used.begin(), used.end(), t.index) -
+                                               used.begin());
     s.variable_types.assign(used.size(), 0);
     const AbstractState c = canonical_form(s, *v);
     // A random renaming and shuffling of atoms.
@@ -158,7 +170,8 @@ TEST_CASE("random relabellings of random conjunctions have one canonical form", 
     INFO(to_string(s, *v));
     CHECK(canonical_form(r, *v) == c);
     CHECK(canonical_form(c, *v) == c);
-    CHECK(to_string(canonical_form(parse_abstract_state(to_string(c, *v), *v), *v), *v) == to_string(c, *v));
+    CHECK(to_string(canonical_form(parse_abstract_state(to_string(c, *v), *v), *v), *v) ==
+          to_string(c, *v));
   }
 }
 
@@ -172,20 +185,26 @@ TEST_CASE("the core under theta-subsumption", "[abstract_state][core]") {
   // A variable may fold onto a constant of its type (only in hand-written conjunctions: an
   // abstraction never keeps a constant of an abstracted type).
   CHECK(core_text("seeDoor(d1) ∧ seeDoor(Y)", *v) == "seeDoor(d1)");
-  CHECK(core_text("seeDoor(d1) ∧ seeDoor(Y) ∧ appGoal(Y)", *v) == "seeDoor(X) ∧ appGoal(X) ∧ seeDoor(d1)");
-  CHECK(core_text("inRoom(r1) ∧ seeDoor(Y)", *v) == "seeDoor(X) ∧ inRoom(r1)");  // ground atoms last
+  CHECK(core_text("seeDoor(d1) ∧ seeDoor(Y) ∧ appGoal(Y)", *v) ==
+        "seeDoor(X) ∧ appGoal(X) ∧ seeDoor(d1)");
+  CHECK(core_text("inRoom(r1) ∧ seeDoor(Y)", *v) ==
+        "seeDoor(X) ∧ inRoom(r1)");  // ground atoms last
   const auto g = graph_vocabulary();
   // A path retracts onto an edge; a directed cycle is its own core; two cycles of length 3 fold.
   CHECK(core_text("p(A, B) ∧ p(B, C)", *g) == "p(X, Y) ∧ p(Z, X)");  // directed paths do not fold
   CHECK(core_text("p(A, B) ∧ p(C, B)", *g) == "p(X, Y)");
-  CHECK(core_text("p(A,B) ∧ p(B,C) ∧ p(C,A) ∧ p(D,E) ∧ p(E,F) ∧ p(F,D)", *g) == core_text("p(A,B) ∧ p(B,C) ∧ p(C,A)", *g));
+  CHECK(core_text("p(A,B) ∧ p(B,C) ∧ p(C,A) ∧ p(D,E) ∧ p(E,F) ∧ p(F,D)", *g) ==
+        core_text("p(A,B) ∧ p(B,C) ∧ p(C,A)", *g));
   // Types are respected: a room variable does not fold onto a door variable.
-  CHECK(core_text("appGoal(X:room) ∧ appGoal(Y:door)", *v) == canonical("appGoal(X:room) ∧ appGoal(Y:door)", *v));
-  const auto h = find_homomorphism(parse_abstract_state("seeDoor(A) ∧ appGoal(A)", *v),
-                                   parse_abstract_state("seeDoor(B) ∧ seeDoor(C) ∧ appGoal(C)", *v), *v);
+  CHECK(core_text("appGoal(X:room) ∧ appGoal(Y:door)", *v) ==
+        canonical("appGoal(X:room) ∧ appGoal(Y:door)", *v));
+  const auto h =
+      find_homomorphism(parse_abstract_state("seeDoor(A) ∧ appGoal(A)", *v),
+                        parse_abstract_state("seeDoor(B) ∧ seeDoor(C) ∧ appGoal(C)", *v), *v);
   REQUIRE(h);
   CHECK(*h == std::vector<Term>{Term::variable(1)});
-  CHECK_FALSE(find_homomorphism(parse_abstract_state("seeDoor(A) ∧ awayGoal(A)", *v), parse_abstract_state("seeDoor(B) ∧ appGoal(B)", *v), *v));
+  CHECK_FALSE(find_homomorphism(parse_abstract_state("seeDoor(A) ∧ awayGoal(A)", *v),
+                                parse_abstract_state("seeDoor(B) ∧ appGoal(B)", *v), *v));
 }
 
 TEST_CASE("settings: semantics and substitution names", "[settings][errors]") {
@@ -203,7 +222,8 @@ TEST_CASE("settings resolve against the vocabulary and the observed mask", "[set
   const auto v = test::navigation_vocabulary();
   AbstractionSettings s;
   DescriptionView all = resolve(s, *v);
-  CHECK(std::all_of(all.abstracted_constant.begin(), all.abstracted_constant.end(), [](bool b) { return b; }));
+  CHECK(std::all_of(all.abstracted_constant.begin(), all.abstracted_constant.end(),
+                    [](bool b) { return b; }));
   s.abstracted_types = std::vector<std::string>{"door"};
   DescriptionView doors = resolve(s, *v);
   CHECK(doors.abstracted_constant[*v->find_constant("d1")]);
@@ -236,7 +256,8 @@ TEST_CASE("canonical forms agree with a brute-force variant test", "[abstract_st
     for (int i = 0; i < m; ++i) {
       const core::PredicateId p = static_cast<core::PredicateId>(gen() % 2);
       AbstractAtom a{p, {}};
-      for (std::size_t j = 0; j < v->predicate(p).arity(); ++j) a.arguments.push_back(Term::variable(static_cast<std::uint32_t>(gen() % k)));
+      for (std::size_t j = 0; j < v->predicate(p).arity(); ++j)
+        a.arguments.push_back(Term::variable(static_cast<std::uint32_t>(gen() % k)));
       s.atoms.push_back(a);
     }
     s.variable_types.assign(k, 0);

@@ -18,7 +18,8 @@ std::vector<std::string> sigma_names(const Abstraction& abs) {
   return out;
 }
 
-std::vector<std::string> action_names(const Abstraction& abs, std::span<const AbstractActionId> alphas) {
+std::vector<std::string> action_names(const Abstraction& abs,
+                                      std::span<const AbstractActionId> alphas) {
   std::vector<std::string> out;
   for (const auto a : alphas) out.push_back(abs.action_name(a));
   return out;
@@ -49,13 +50,15 @@ TEST_CASE("the abstraction map of the navigation task", "[abstraction]") {
   CHECK(abs.ground_actions(2).size() == 1);
   CHECK(abs.find_action("goToDoorAwayGoal(X)") == 1u);
   // A_alpha ∩ A^s and the instantiable abstract actions of a state.
-  CHECK(action_names(abs, abs.instantiable_actions(2)) == std::vector<std::string>{"goToDoorAppGoal(X)", "goToDoorAwayGoal(X)"});
+  CHECK(action_names(abs, abs.instantiable_actions(2)) ==
+        std::vector<std::string>{"goToDoorAppGoal(X)", "goToDoorAwayGoal(X)"});
   REQUIRE(abs.allowed_ground_actions(10, 1).size() == 3);
   CHECK(abs.allowed_ground_actions(10, 0).empty());
   CHECK(abs.instantiable_actions(4).empty());  // the goal
   // The abstract actions of a sigma are those of its non-goal members: states 1 and 9 differ.
   const AbstractStateId s1 = abs.sigma_of(1);
-  CHECK(action_names(abs, abs.abstract_actions(s1)) == std::vector<std::string>{"goToDoorAppGoal(X)", "goToEmptyAppGoal"});
+  CHECK(action_names(abs, abs.abstract_actions(s1)) ==
+        std::vector<std::string>{"goToDoorAppGoal(X)", "goToEmptyAppGoal"});
   CHECK(abs.abstract_actions(abs.sigma_of(4)).empty());
   CHECK(abs.mean_abstract_actions() > 1.0);
   // The description that was abstracted.
@@ -63,12 +66,14 @@ TEST_CASE("the abstraction map of the navigation task", "[abstraction]") {
   CHECK(abs.statistics().distinct_patterns == 9);  // 2 and 3, 1 and 9 share their raw patterns
 }
 
-TEST_CASE("the names and ids of abstract states do not depend on declaration order", "[abstraction]") {
+TEST_CASE("the names and ids of abstract states do not depend on declaration order",
+          "[abstraction]") {
   const test::Navigation a(0), b(1);
   const Abstraction x(a.model), y(b.model);
   CHECK(sigma_names(x) == sigma_names(y));
   for (core::StateId s = 0; s < x.num_states(); ++s) CHECK(x.sigma_of(s) == y.sigma_of(s));
-  for (core::ActionId act = 0; act < x.num_actions(); ++act) CHECK(x.action_name(x.alpha_of(act)) == y.action_name(y.alpha_of(act)));
+  for (core::ActionId act = 0; act < x.num_actions(); ++act)
+    CHECK(x.action_name(x.alpha_of(act)) == y.action_name(y.alpha_of(act)));
   // Under core semantics as well.
   AbstractionSettings core;
   core.semantics = Semantics::core;
@@ -90,10 +95,12 @@ TEST_CASE("core semantics gives coarser abstract states", "[abstraction][core]")
   CHECK(abs.sigma_of(8) == abs.sigma_of(10));
   CHECK(abs.state_name(abs.sigma_of(7)) == "inCorridor(X) ∧ seeDoor(Y)");
   // Two doors with different relations to the goal do not fold.
-  CHECK(abs.state_name(abs.sigma_of(2)) == "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ seeDoor(Z) ∧ awayGoal(Z)");
+  CHECK(abs.state_name(abs.sigma_of(2)) ==
+        "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ seeDoor(Z) ∧ awayGoal(Z)");
 }
 
-TEST_CASE("the amount of abstraction: abstracted types, left-out and unobserved predicates", "[abstraction][settings]") {
+TEST_CASE("the amount of abstraction: abstracted types, left-out and unobserved predicates",
+          "[abstraction][settings]") {
   const test::Navigation nav;
   const core::Vocabulary& v = *nav.bases.vocabulary;
   AbstractionSettings doors;
@@ -129,7 +136,8 @@ TEST_CASE("the amount of abstraction: abstracted types, left-out and unobserved 
   CHECK_THROWS_WITH(Abstraction(nav.model, {}, bad), Contains("unknown predicate 'flies'"));
 }
 
-TEST_CASE("grounding draws uniformly from A_alpha ∩ A^s, else from A^s", "[abstraction][grounding]") {
+TEST_CASE("grounding draws uniformly from A_alpha ∩ A^s, else from A^s",
+          "[abstraction][grounding]") {
   const test::Navigation nav;
   const Abstraction abs(nav.model);
   const AbstractActionId away = *abs.find_action("goToDoorAwayGoal(X)");
@@ -155,7 +163,7 @@ TEST_CASE("grounding draws uniformly from A_alpha ∩ A^s, else from A^s", "[abs
   CHECK(nav.model.action_name(f.action) == "goToEmptyAppGoal");
   CHECK(uniform_index(replay, 1) == 0);  // the fallback drew once too: streams stay in step
   CHECK(rng() == replay());
-  CHECK_THROWS_AS(abs.grounding(app, 4, rng), std::invalid_argument);   // a goal has no action
+  CHECK_THROWS_AS(abs.grounding(app, 4, rng), std::invalid_argument);  // a goal has no action
   CHECK_THROWS_AS(abs.grounding(99, 0, rng), std::invalid_argument);
   CHECK_THROWS_AS(abs.grounding(app, 99, rng), std::invalid_argument);
 }

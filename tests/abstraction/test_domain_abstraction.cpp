@@ -22,12 +22,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-domain::CompiledTask compile_text(const std::string& text, const domain::TaskAssignment& task = {}) {
+domain::CompiledTask compile_text(const std::string& text,
+                                  const domain::TaskAssignment& task = {}) {
   return domain::compile(domain::check(dsl::parse_text(text, "corridor.rmdp")), task);
 }
 
-domain::CompiledTask compile_shipped(const std::string& name, const domain::TaskAssignment& task = {}) {
-  return domain::compile(domain::check(dsl::parse_file(fs::path(RMDP_SOURCE_DIR) / "domains" / name)), task);
+domain::CompiledTask compile_shipped(const std::string& name,
+                                     const domain::TaskAssignment& task = {}) {
+  return domain::compile(
+      domain::check(dsl::parse_file(fs::path(RMDP_SOURCE_DIR) / "domains" / name)), task);
 }
 
 AbstractionSettings with(Semantics semantics, Substitution substitution) {
@@ -59,7 +62,8 @@ TEST_CASE("the corridor task: at(X) and at(X) ∧ nearGoal", "[domain]") {
   CHECK(abs3.state_name(1) == abs.state_name(1));
 }
 
-TEST_CASE("the corridor task: Sarsa(lambda) over (sigma, alpha) learns to go right", "[domain][sarsa]") {
+TEST_CASE("the corridor task: Sarsa(lambda) over (sigma, alpha) learns to go right",
+          "[domain][sarsa]") {
   const domain::CompiledTask task = compile_text(test::corridor_domain());
   const Abstraction abs = abstract_task(task);
   core::TabularEnvironment concrete(task.model);
@@ -77,7 +81,8 @@ TEST_CASE("the corridor task: Sarsa(lambda) over (sigma, alpha) learns to go rig
 }
 
 TEST_CASE("the observed predicates of the task are the description", "[domain]") {
-  const domain::CompiledTask task = compile_text(test::corridor_with("discount 0.9;", "observe at;\ndiscount 0.9;"));
+  const domain::CompiledTask task =
+      compile_text(test::corridor_with("discount 0.9;", "observe at;\ndiscount 0.9;"));
   const Abstraction abs = abstract_task(task);
   REQUIRE(abs.num_abstract_states() == 1);
   CHECK(abs.state_name(0) == "at(X)");
@@ -92,7 +97,8 @@ TEST_CASE("the shipped domains: abstraction and partition verification", "[domai
   for (const std::string name : {"blocksworld.rmdp", "keys_doors.rmdp"}) {
     const domain::CompiledTask task = compile_shipped(name);
     INFO(name);
-    const Abstraction variant = abstract_task(task, with(Semantics::variant, Substitution::injective));
+    const Abstraction variant =
+        abstract_task(task, with(Semantics::variant, Substitution::injective));
     CHECK(variant.num_abstract_states() > 1);
     CHECK(variant.num_abstract_states() <= variant.num_states());
     const PartitionReport r = verify_partition(variant);
@@ -109,7 +115,9 @@ TEST_CASE("the shipped domains: abstraction and partition verification", "[domai
   }
 }
 
-TEST_CASE("explore_by: navigation abstract states explore the abstract actions of their region kind", "[domain][explore]") {
+TEST_CASE(
+    "explore_by: navigation abstract states explore the abstract actions of their region kind",
+    "[domain][explore]") {
   const domain::CompiledTask task = compile_shipped("navigation.rmdp", {{"goal", "4"}});
   const Abstraction members_only = abstract_task(task);
   AbstractionSettings by_region;
@@ -155,7 +163,8 @@ TEST_CASE("explore_by names state predicates of the description", "[domain][expl
   const domain::CompiledTask task = compile_shipped("navigation.rmdp", {{"goal", "4"}});
   AbstractionSettings bad;
   bad.explore_by = {"inKitchen"};
-  CHECK_THROWS_WITH(abstract_task(task, bad), Catch::Contains("inKitchen") && Catch::Contains("explore-by"));
+  CHECK_THROWS_WITH(abstract_task(task, bad),
+                    Catch::Contains("inKitchen") && Catch::Contains("explore-by"));
   bad.explore_by = {"goToEmptyAppGoal"};
   CHECK_THROWS_AS(abstract_task(task, bad), AbstractionError);
 }

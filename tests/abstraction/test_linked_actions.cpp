@@ -1,5 +1,6 @@
 // Linked abstract actions (ActionVariables::linked): alpha's arguments are the abstract state's
-// variables where the ground action's constants occur in the description, fresh variables elsewhere.
+// variables where the ground action's constants occur in the description, fresh variables
+// elsewhere.
 
 #include <catch2/catch.hpp>
 
@@ -33,23 +34,41 @@ AbstractionSettings linked(Semantics semantics = Semantics::variant) {
 }
 
 const std::vector<std::string>& linked_actions() {
-  static const std::vector<std::string> a = {"goToDoorAppGoal(d1)", "goToDoorAppGoal(d2)", "goToDoorAppGoal(d3)",
-                                             "goToDoorAwayGoal(d1)", "goToDoorAwayGoal(d2)", "goToDoorAwayGoal(d3)",
-                                             "goToEmptyAppGoal"};
+  static const std::vector<std::string> a = {
+      "goToDoorAppGoal(d1)",  "goToDoorAppGoal(d2)",  "goToDoorAppGoal(d3)", "goToDoorAwayGoal(d1)",
+      "goToDoorAwayGoal(d2)", "goToDoorAwayGoal(d3)", "goToEmptyAppGoal"};
   return a;
 }
 
 // The issue's example (d1 plays d5, d3 plays d7), the same sigma with other doors, two symmetric
-// doors, two doors in different roles twice, and a corridor with a folded door (for core semantics).
+// doors, two doors in different roles twice, and a corridor with a folded door (for core
+// semantics).
 const std::vector<test::ListedState>& linked_states() {
   static const std::vector<test::ListedState> s = {
-      /* 0 */ {"inRoom(r2) ∧ seeDoor(d1) ∧ appGoal(d1) ∧ nearGoal", {"goToDoorAppGoal(d1)", "goToDoorAppGoal(d3)", "goToEmptyAppGoal"}, 3},
-      /* 1 */ {"inRoom(r1) ∧ seeDoor(d2) ∧ appGoal(d2) ∧ nearGoal", {"goToDoorAppGoal(d1)", "goToDoorAppGoal(d2)"}, 0},
-      /* 2 */ {"inCorridor(c1) ∧ seeDoor(d1) ∧ seeDoor(d2)", {"goToDoorAwayGoal(d1)", "goToDoorAwayGoal(d2)", "goToDoorAwayGoal(d3)"}, 0},
+      /* 0 */ {"inRoom(r2) ∧ seeDoor(d1) ∧ appGoal(d1) ∧ nearGoal",
+               {"goToDoorAppGoal(d1)", "goToDoorAppGoal(d3)", "goToEmptyAppGoal"},
+               3},
+      /* 1 */
+      {"inRoom(r1) ∧ seeDoor(d2) ∧ appGoal(d2) ∧ nearGoal",
+       {"goToDoorAppGoal(d1)", "goToDoorAppGoal(d2)"},
+       0},
+      /* 2 */
+      {"inCorridor(c1) ∧ seeDoor(d1) ∧ seeDoor(d2)",
+       {"goToDoorAwayGoal(d1)", "goToDoorAwayGoal(d2)", "goToDoorAwayGoal(d3)"},
+       0},
       /* 3 */ {"inRoom(r2) ∧ nearGoal", {}, -1, true},
-      /* 4 */ {"inRoom(r1) ∧ seeDoor(d1) ∧ seeDoor(d2) ∧ appGoal(d1) ∧ awayGoal(d2)", {"goToDoorAppGoal(d1)", "goToDoorAwayGoal(d1)", "goToDoorAwayGoal(d2)"}, 0},
-      /* 5 */ {"inRoom(r2) ∧ seeDoor(d3) ∧ seeDoor(d1) ∧ appGoal(d3) ∧ awayGoal(d1)", {"goToDoorAppGoal(d3)", "goToDoorAwayGoal(d1)"}, 0},
-      /* 6 */ {"inCorridor(c1) ∧ seeDoor(d1) ∧ seeDoor(d3) ∧ appGoal(d1)", {"goToDoorAppGoal(d1)", "goToDoorAwayGoal(d3)"}, 0},
+      /* 4 */
+      {"inRoom(r1) ∧ seeDoor(d1) ∧ seeDoor(d2) ∧ appGoal(d1) ∧ awayGoal(d2)",
+       {"goToDoorAppGoal(d1)", "goToDoorAwayGoal(d1)", "goToDoorAwayGoal(d2)"},
+       0},
+      /* 5 */
+      {"inRoom(r2) ∧ seeDoor(d3) ∧ seeDoor(d1) ∧ appGoal(d3) ∧ awayGoal(d1)",
+       {"goToDoorAppGoal(d3)", "goToDoorAwayGoal(d1)"},
+       0},
+      /* 6 */
+      {"inCorridor(c1) ∧ seeDoor(d1) ∧ seeDoor(d3) ∧ appGoal(d1)",
+       {"goToDoorAppGoal(d1)", "goToDoorAwayGoal(d3)"},
+       0},
   };
   return s;
 }
@@ -58,7 +77,8 @@ struct LinkedModel {
   test::Bases bases;
   core::TabularRmdp model;
   explicit LinkedModel(int order = 0)
-      : bases(test::navigation_vocabulary(order)), model(test::make_listed(bases, linked_states(), linked_actions())) {}
+      : bases(test::navigation_vocabulary(order)),
+        model(test::make_listed(bases, linked_states(), linked_actions())) {}
   core::ActionId action(const std::string& name) const {
     for (core::ActionId a = 0; a < model.num_actions(); ++a)
       if (model.action_name(a) == name) return a;
@@ -76,7 +96,8 @@ std::string linked_name(const Abstraction& abs, core::StateId s, const std::stri
   return {};
 }
 
-std::vector<std::string> names_of(const Abstraction& abs, std::span<const AbstractActionId> alphas) {
+std::vector<std::string> names_of(const Abstraction& abs,
+                                  std::span<const AbstractActionId> alphas) {
   std::vector<std::string> out;
   for (const auto a : alphas) out.push_back(abs.action_name(a));
   return out;
@@ -97,7 +118,8 @@ AbstractAction oracle(const Abstraction& abs, core::StateId s, core::ActionId a)
     const core::Atom atom = m.state_atoms().atom(id);
     description.insert(atom);
     for (const auto c : atom.arguments)
-      if (abs.view().abstracted_constant[c] && std::find(constants.begin(), constants.end(), c) == constants.end())
+      if (abs.view().abstracted_constant[c] &&
+          std::find(constants.begin(), constants.end(), c) == constants.end())
         constants.push_back(c);
   }
   const core::Atom action = m.action_atoms().atom(m.action_description(a));
@@ -108,7 +130,8 @@ AbstractAction oracle(const Abstraction& abs, core::StateId s, core::ActionId a)
   auto consider = [&] {
     for (const AbstractAtom& atom : sigma.atoms) {
       core::Atom g{atom.predicate, {}};
-      for (const Term& t : atom.arguments) g.arguments.push_back(t.is_variable ? theta[t.index] : t.index);
+      for (const Term& t : atom.arguments)
+        g.arguments.push_back(t.is_variable ? theta[t.index] : t.index);
       if (!description.count(g)) return;
     }
     std::vector<Term> args;
@@ -158,8 +181,10 @@ TEST_CASE("linked actions: the issue's example, seen and unseen doors", "[linked
   REQUIRE(abs.sigma_of(1) == abs.sigma_of(0));
   CHECK(linked_name(abs, 1, "goToDoorAppGoal(d2)") == "goToDoorAppGoal(Y)");
   CHECK(linked_name(abs, 1, "goToDoorAppGoal(d1)") == "goToDoorAppGoal(Z)");
-  // Two doors in different roles: the one approaching the goal is Y, the other Z, whatever their names.
-  CHECK(abs.state_name(abs.sigma_of(4)) == "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ seeDoor(Z) ∧ awayGoal(Z)");
+  // Two doors in different roles: the one approaching the goal is Y, the other Z, whatever their
+  // names.
+  CHECK(abs.state_name(abs.sigma_of(4)) ==
+        "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ seeDoor(Z) ∧ awayGoal(Z)");
   REQUIRE(abs.sigma_of(5) == abs.sigma_of(4));
   CHECK(linked_name(abs, 4, "goToDoorAppGoal(d1)") == "goToDoorAppGoal(Y)");
   CHECK(linked_name(abs, 4, "goToDoorAwayGoal(d1)") == "goToDoorAwayGoal(Y)");
@@ -168,18 +193,24 @@ TEST_CASE("linked actions: the issue's example, seen and unseen doors", "[linked
   CHECK(linked_name(abs, 5, "goToDoorAwayGoal(d1)") == "goToDoorAwayGoal(Z)");
   // A_ab: every distinct linked name, ids in name order.
   std::vector<std::string> all;
-  for (AbstractActionId alpha = 0; alpha < abs.num_abstract_actions(); ++alpha) all.push_back(abs.action_name(alpha));
-  CHECK(all == std::vector<std::string>{"goToDoorAppGoal(Y)", "goToDoorAppGoal(Z)", "goToDoorAwayGoal(W)", "goToDoorAwayGoal(Y)",
+  for (AbstractActionId alpha = 0; alpha < abs.num_abstract_actions(); ++alpha)
+    all.push_back(abs.action_name(alpha));
+  CHECK(all == std::vector<std::string>{"goToDoorAppGoal(Y)", "goToDoorAppGoal(Z)",
+                                        "goToDoorAwayGoal(W)", "goToDoorAwayGoal(Y)",
                                         "goToDoorAwayGoal(Z)", "goToEmptyAppGoal"});
   // A_alpha: the images in at least one state; d1 is in two of them (Y in state 0, Z in state 1).
-  const AbstractActionId app_y = *abs.find_action("goToDoorAppGoal(Y)"), app_z = *abs.find_action("goToDoorAppGoal(Z)");
+  const AbstractActionId app_y = *abs.find_action("goToDoorAppGoal(Y)"),
+                         app_z = *abs.find_action("goToDoorAppGoal(Z)");
   const auto ground_names = [&](AbstractActionId alpha) {
     std::vector<std::string> out;
     for (const auto a : abs.ground_actions(alpha)) out.push_back(lm.model.action_name(a));
     return out;
   };
-  CHECK(ground_names(app_y) == std::vector<std::string>{"goToDoorAppGoal(d1)", "goToDoorAppGoal(d2)", "goToDoorAppGoal(d3)"});
-  CHECK(ground_names(app_z) == std::vector<std::string>{"goToDoorAppGoal(d1)", "goToDoorAppGoal(d3)"});
+  CHECK(ground_names(app_y) == std::vector<std::string>{"goToDoorAppGoal(d1)",
+                                                        "goToDoorAppGoal(d2)",
+                                                        "goToDoorAppGoal(d3)"});
+  CHECK(ground_names(app_z) ==
+        std::vector<std::string>{"goToDoorAppGoal(d1)", "goToDoorAppGoal(d3)"});
   // A_alpha ∩ A^s with linking, and the instantiable actions of a state.
   CHECK(names_of(abs, abs.instantiable_actions(0)) ==
         std::vector<std::string>{"goToDoorAppGoal(Y)", "goToDoorAppGoal(Z)", "goToEmptyAppGoal"});
@@ -197,13 +228,15 @@ TEST_CASE("linked actions: two symmetric doors give one linked alpha", "[linked]
     const LinkedModel lm(order);
     const Abstraction abs(lm.model, {}, linked());
     CHECK(abs.state_name(abs.sigma_of(2)) == "inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(Z)");
-    // d1 and d2 are interchangeable: both are Y, the smaller of their images under the automorphism.
+    // d1 and d2 are interchangeable: both are Y, the smaller of their images under the
+    // automorphism.
     CHECK(linked_name(abs, 2, "goToDoorAwayGoal(d1)") == "goToDoorAwayGoal(Y)");
     CHECK(linked_name(abs, 2, "goToDoorAwayGoal(d2)") == "goToDoorAwayGoal(Y)");
     CHECK(linked_name(abs, 2, "goToDoorAwayGoal(d3)") == "goToDoorAwayGoal(W)");
     CHECK(abs.statistics().link_searches > 0);
     // Grounding draws from the matching ground actions only, uniformly.
-    const AbstractActionId away_y = *abs.find_action("goToDoorAwayGoal(Y)"), away_w = *abs.find_action("goToDoorAwayGoal(W)");
+    const AbstractActionId away_y = *abs.find_action("goToDoorAwayGoal(Y)"),
+                           away_w = *abs.find_action("goToDoorAwayGoal(W)");
     Rng rng(5);
     std::map<std::string, int> counts;
     for (int i = 0; i < 2000; ++i) {
@@ -214,10 +247,12 @@ TEST_CASE("linked actions: two symmetric doors give one linked alpha", "[linked]
     REQUIRE(counts.size() == 2);
     CHECK(counts["goToDoorAwayGoal(d1)"] == Approx(1000).margin(120));
     CHECK(counts["goToDoorAwayGoal(d2)"] == Approx(1000).margin(120));
-    for (int i = 0; i < 50; ++i) CHECK(lm.model.action_name(abs.grounding(away_w, 2, rng).action) == "goToDoorAwayGoal(d3)");
+    for (int i = 0; i < 50; ++i)
+      CHECK(lm.model.action_name(abs.grounding(away_w, 2, rng).action) == "goToDoorAwayGoal(d3)");
     // In state 0 the linked goToDoorAppGoal(Y) is d1 only, never the unseen d3.
     const AbstractActionId app_y = *abs.find_action("goToDoorAppGoal(Y)");
-    for (int i = 0; i < 50; ++i) CHECK(lm.model.action_name(abs.grounding(app_y, 0, rng).action) == "goToDoorAppGoal(d1)");
+    for (int i = 0; i < 50; ++i)
+      CHECK(lm.model.action_name(abs.grounding(app_y, 0, rng).action) == "goToDoorAppGoal(d1)");
     // An alpha of another sigma falls back to A^s.
     CHECK(abs.grounding(away_y, 0, rng).fallback());
   }
@@ -234,7 +269,8 @@ TEST_CASE("linked actions do not depend on declaration order or labelling", "[li
   }
 }
 
-TEST_CASE("linked actions under core semantics: a folded constant is not in the description", "[linked][core]") {
+TEST_CASE("linked actions under core semantics: a folded constant is not in the description",
+          "[linked][core]") {
   const LinkedModel lm;
   const Abstraction abs(lm.model, {}, linked(Semantics::core));
   // seeDoor(d3) folds onto seeDoor(d1) ∧ appGoal(d1): d3 has no variable of sigma, so it is fresh.
@@ -248,7 +284,8 @@ TEST_CASE("linked actions under core semantics: a folded constant is not in the 
   CHECK(linked_name(abs, 2, "goToDoorAwayGoal(d3)") == "goToDoorAwayGoal(Z)");
 }
 
-TEST_CASE("linked actions: the per-pair map, and the per-action map only in fresh mode", "[linked][api]") {
+TEST_CASE("linked actions: the per-pair map, and the per-action map only in fresh mode",
+          "[linked][api]") {
   const LinkedModel lm;
   const Abstraction fresh(lm.model), abs(lm.model, {}, linked());
   CHECK_FALSE(fresh.linked());
@@ -257,7 +294,8 @@ TEST_CASE("linked actions: the per-pair map, and the per-action map only in fres
   CHECK_THROWS_AS(abs.alpha_of(core::ActionId{0}), std::logic_error);
   CHECK_THROWS_WITH(abs.action_map(), Contains("alpha_of(s, a)"));
   // Only the model's pairs are abstracted: goToEmptyAppGoal is not allowed in state 1.
-  CHECK_THROWS_WITH(abs.alpha_of(1, lm.action("goToEmptyAppGoal")), Contains("not allowed in state 1"));
+  CHECK_THROWS_WITH(abs.alpha_of(1, lm.action("goToEmptyAppGoal")),
+                    Contains("not allowed in state 1"));
   for (core::StateId s = 0; s < lm.model.num_states(); ++s) {
     const auto allowed = lm.model.allowed_actions(s);
     for (std::size_t j = 0; j < allowed.size(); ++j) {
@@ -267,22 +305,27 @@ TEST_CASE("linked actions: the per-pair map, and the per-action map only in fres
       CHECK(fresh.alpha_of(s, allowed[j]) == fresh.alpha_of(allowed[j]));
       CHECK(fresh.alpha_of_pair(pair) == fresh.alpha_of(allowed[j]));
       // Linked and fresh alpha name the same predicate.
-      CHECK(abs.action(abs.alpha_of_pair(pair)).predicate == fresh.action(fresh.alpha_of(allowed[j])).predicate);
+      CHECK(abs.action(abs.alpha_of_pair(pair)).predicate ==
+            fresh.action(fresh.alpha_of(allowed[j])).predicate);
     }
   }
-  CHECK(fresh.action_name(fresh.alpha_of(lm.action("goToDoorAppGoal(d3)"))) == "goToDoorAppGoal(X)");
+  CHECK(fresh.action_name(fresh.alpha_of(lm.action("goToDoorAppGoal(d3)"))) ==
+        "goToDoorAppGoal(X)");
   // Abstract states are the same in both modes.
   REQUIRE(abs.num_abstract_states() == fresh.num_abstract_states());
-  for (core::StateId s = 0; s < lm.model.num_states(); ++s) CHECK(abs.sigma_of(s) == fresh.sigma_of(s));
+  for (core::StateId s = 0; s < lm.model.num_states(); ++s)
+    CHECK(abs.sigma_of(s) == fresh.sigma_of(s));
 }
 
-TEST_CASE("linked actions agree with the brute-force definition on random navigation states", "[linked][random]") {
+TEST_CASE("linked actions agree with the brute-force definition on random navigation states",
+          "[linked][random]") {
   // Many doors: mostly distinct descriptions. Few doors: the same raw patterns recur, so the cached
   // results of the search are used too.
   const auto check = [](const test::Bases& b, std::size_t n, std::size_t max_doors) {
     for (const Semantics semantics : {Semantics::variant, Semantics::core}) {
       for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-        INFO("up to " << max_doors << " doors, semantics " << to_string(semantics) << ", seed " << seed);
+        INFO("up to " << max_doors << " doors, semantics " << to_string(semantics) << ", seed "
+                      << seed);
         const core::TabularRmdp m = test::random_navigation(b, n, seed, max_doors, true);
         const Abstraction abs(m, {}, linked(semantics));
         std::size_t linked_args = 0, fresh_args = 0;
@@ -290,11 +333,13 @@ TEST_CASE("linked actions agree with the brute-force definition on random naviga
           for (const core::ActionId a : m.allowed_actions(s)) {
             const AbstractAction expected = oracle(abs, s, a);
             const AbstractAction& got = abs.action(abs.alpha_of(s, a));
-            INFO("state " << m.state_name(s) << ", action " << m.action_name(a) << ": " << to_string(got, *b.vocabulary)
-                          << " vs " << to_string(expected, *b.vocabulary));
+            INFO("state " << m.state_name(s) << ", action " << m.action_name(a) << ": "
+                          << to_string(got, *b.vocabulary) << " vs "
+                          << to_string(expected, *b.vocabulary));
             CHECK(got == expected);
             for (const Term& t : got.arguments)
-              (t.index < abs.state(abs.sigma_of(s)).num_variables() ? linked_args : fresh_args) += t.is_variable;
+              (t.index < abs.state(abs.sigma_of(s)).num_variables() ? linked_args : fresh_args) +=
+                  t.is_variable;
           }
         }
         // The sample meets both cases, and symmetric descriptions that need the search.
@@ -308,7 +353,8 @@ TEST_CASE("linked actions agree with the brute-force definition on random naviga
   check(test::Bases(test::random_navigation_vocabulary(1, 3)), 150, 3);
 }
 
-TEST_CASE("linked actions: the abstract environment grounds linked alpha", "[linked][environment]") {
+TEST_CASE("linked actions: the abstract environment grounds linked alpha",
+          "[linked][environment]") {
   const test::Navigation nav;
   const Abstraction abs(nav.model, {}, linked());
   core::TabularEnvironment concrete(nav.model);
@@ -339,9 +385,10 @@ TEST_CASE("linked actions: the abstract environment grounds linked alpha", "[lin
   CHECK(members.statistics().total() == 60);
 }
 
-TEST_CASE("linked actions on the keys-and-doors domain: pickup and unlock link, move stays fresh", "[linked][domain]") {
-  const domain::CompiledTask task =
-      domain::compile(domain::check(dsl::parse_file(std::filesystem::path(RMDP_SOURCE_DIR) / "domains" / "keys_doors.rmdp")));
+TEST_CASE("linked actions on the keys-and-doors domain: pickup and unlock link, move stays fresh",
+          "[linked][domain]") {
+  const domain::CompiledTask task = domain::compile(domain::check(
+      dsl::parse_file(std::filesystem::path(RMDP_SOURCE_DIR) / "domains" / "keys_doors.rmdp")));
   const Abstraction abs = abstract_task(task, linked());
   const core::TabularRmdp& m = task.model;
   std::set<std::string> predicates_linked;
@@ -353,11 +400,14 @@ TEST_CASE("linked actions on the keys-and-doors domain: pickup and unlock link, 
       const AbstractAction& alpha = abs.action(abs.alpha_of_pair(m.pair_begin(s) + j));
       const std::string name = m.vocabulary().predicate(alpha.predicate).name;
       REQUIRE(alpha.arguments.size() == 1);
-      INFO(m.state_name(s) << ": " << m.action_name(allowed[j]) << " -> " << abs.action_name(abs.alpha_of_pair(m.pair_begin(s) + j)));
+      INFO(m.state_name(s) << ": " << m.action_name(allowed[j]) << " -> "
+                           << abs.action_name(abs.alpha_of_pair(m.pair_begin(s) + j)));
       // pickup(K) needs key_here(K), unlock(D) next_to_door(D): both constants are in the
       // description, so alpha names sigma's variable; a direction never is.
-      if (name == "move") CHECK(alpha.arguments[0].index == k);
-      else CHECK(alpha.arguments[0].index < k);
+      if (name == "move")
+        CHECK(alpha.arguments[0].index == k);
+      else
+        CHECK(alpha.arguments[0].index < k);
       pickups += name == "pickup";
       unlocks += name == "unlock";
     }

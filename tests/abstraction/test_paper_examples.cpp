@@ -39,7 +39,8 @@ core::TabularRmdp all_assignments(const test::Bases& b) {
   return builder.build();
 }
 
-std::vector<std::string> names(const std::vector<core::StateId>& states, const core::TabularRmdp& m) {
+std::vector<std::string> names(const std::vector<core::StateId>& states,
+                               const core::TabularRmdp& m) {
   std::vector<std::string> out;
   for (const auto s : states) out.push_back(m.state_name(s));
   return out;
@@ -47,10 +48,12 @@ std::vector<std::string> names(const std::vector<core::StateId>& states, const c
 
 }  // namespace
 
-TEST_CASE("Example 1: p1(a) ∧ p2(b) denotes one complete truth assignment (closed world)", "[paper]") {
+TEST_CASE("Example 1: p1(a) ∧ p2(b) denotes one complete truth assignment (closed world)",
+          "[paper]") {
   const test::Bases b(example1_vocabulary());
   const AbstractState s1 = parse_abstract_state("p1(a) ∧ p2(b)", *b.vocabulary);
-  CHECK(dnf(s1, *b.states, Substitution::plain) == "(p1(a) ∧ ¬p2(a) ∧ ¬p3(a) ∧ ¬p1(b) ∧ p2(b) ∧ ¬p3(b))");
+  CHECK(dnf(s1, *b.states, Substitution::plain) ==
+        "(p1(a) ∧ ¬p2(a) ∧ ¬p3(a) ∧ ¬p1(b) ∧ p2(b) ∧ ¬p3(b))");
 }
 
 TEST_CASE("Example 1 / Section 3: p1(X) grounds to exactly the two states of the DNF", "[paper]") {
@@ -71,18 +74,23 @@ TEST_CASE("Example 1 / Section 3: p1(X) grounds to exactly the two states of the
   const core::TabularRmdp m = all_assignments(b);
   REQUIRE(m.num_states() == 64);
   const Abstraction abs(m);
-  CHECK(names(ground_states(abs, sigma, Substitution::plain), m) == std::vector<std::string>{"p1(a)", "p1(b)"});
-  CHECK(names(ground_states(abs, sigma, Substitution::injective), m) == std::vector<std::string>{"p1(a)", "p1(b)"});
+  CHECK(names(ground_states(abs, sigma, Substitution::plain), m) ==
+        std::vector<std::string>{"p1(a)", "p1(b)"});
+  CHECK(names(ground_states(abs, sigma, Substitution::injective), m) ==
+        std::vector<std::string>{"p1(a)", "p1(b)"});
   // And the abstraction map agrees: the sigma named p1(X) holds those two states.
   const auto id = abs.find_state("p1(X)");
   REQUIRE(id);
-  CHECK(names({abs.members(*id).begin(), abs.members(*id).end()}, m) == std::vector<std::string>{"p1(a)", "p1(b)"});
+  CHECK(names({abs.members(*id).begin(), abs.members(*id).end()}, m) ==
+        std::vector<std::string>{"p1(a)", "p1(b)"});
   // p1(X) ∧ p1(Y) is another abstract state (the state with both atoms).
-  CHECK(names(ground_states(abs, parse_abstract_state("p1(X) ∧ p1(Y)", *b.vocabulary), Substitution::injective), m) ==
-        std::vector<std::string>{"p1(a) ∧ p1(b)"});
+  CHECK(names(ground_states(abs, parse_abstract_state("p1(X) ∧ p1(Y)", *b.vocabulary),
+                            Substitution::injective),
+              m) == std::vector<std::string>{"p1(a) ∧ p1(b)"});
 }
 
-TEST_CASE("Example 1: the 64 states partition under injective substitution, not under plain", "[paper][verification]") {
+TEST_CASE("Example 1: the 64 states partition under injective substitution, not under plain",
+          "[paper][verification]") {
   const test::Bases b(example1_vocabulary());
   const core::TabularRmdp m = all_assignments(b);
   AbstractionSettings settings;
@@ -117,7 +125,8 @@ TEST_CASE("Example 2: inRoom(a) and inRoom(b) are abstracted by inRoom(X)", "[pa
   v->add_predicate("inRoom", core::PredicateKind::state, {room});
   v->add_predicate("stay", core::PredicateKind::action, {});
   const test::Bases b(v);
-  const core::TabularRmdp m = test::make_listed(b, {{"inRoom(a)", {"stay"}}, {"inRoom(b)", {"stay"}}}, {"stay"});
+  const core::TabularRmdp m =
+      test::make_listed(b, {{"inRoom(a)", {"stay"}}, {"inRoom(b)", {"stay"}}}, {"stay"});
   const Abstraction abs(m);
   REQUIRE(abs.num_abstract_states() == 1);
   CHECK(abs.state_name(0) == "inRoom(X)");
@@ -146,7 +155,8 @@ TEST_CASE("Example 3: sigma = {p1(X1), p2(X2, X3)} abstracts s1 and s2", "[paper
   // The abstraction map gives both states the abstract state that links X1 and X2.
   REQUIRE(abs.num_abstract_states() == 1);
   CHECK(abs.state_name(0) == "p1(X) ∧ p2(X, Y)");
-  CHECK(ground_states(abs, abs.state(0), Substitution::injective) == std::vector<core::StateId>{0, 1});
+  CHECK(ground_states(abs, abs.state(0), Substitution::injective) ==
+        std::vector<core::StateId>{0, 1});
 }
 
 TEST_CASE("Section 5.1: sigma_1 and sigma_2 of the navigation task", "[paper]") {
@@ -155,7 +165,8 @@ TEST_CASE("Section 5.1: sigma_1 and sigma_2 of the navigation task", "[paper]") 
   CHECK(abs.state_name(abs.sigma_of(0)) == "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ nearGoal");
   CHECK(abs.state_name(abs.sigma_of(1)) == "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y)");
   CHECK(abs.members(abs.sigma_of(1)).size() == 2);  // states 1 and 9
-  CHECK(abs.state_name(abs.sigma_of(2)) == "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ seeDoor(Z) ∧ awayGoal(Z)");
+  CHECK(abs.state_name(abs.sigma_of(2)) ==
+        "inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ seeDoor(Z) ∧ awayGoal(Z)");
   CHECK(abs.sigma_of(2) == abs.sigma_of(3));
   CHECK(abs.state_name(abs.sigma_of(4)) == "inRoom(X) ∧ nearGoal");
   CHECK(abs.action_name(abs.alpha_of(0)) == "goToDoorAppGoal(X)");

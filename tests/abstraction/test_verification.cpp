@@ -10,7 +10,8 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-Abstraction make(const core::TabularRmdp& m, Semantics semantics, Substitution substitution, std::vector<bool> observed = {}) {
+Abstraction make(const core::TabularRmdp& m, Semantics semantics, Substitution substitution,
+                 std::vector<bool> observed = {}) {
   AbstractionSettings s;
   s.semantics = semantics;
   s.substitution = substitution;
@@ -35,7 +36,9 @@ TEST_CASE("injective substitution: the navigation abstraction is a partition", "
   CHECK_THAT(describe(r, abs), Contains("partition: yes"));
 }
 
-TEST_CASE("plain substitution: two atoms of one predicate make overlaps, and the verifier prints them", "[verification]") {
+TEST_CASE(
+    "plain substitution: two atoms of one predicate make overlaps, and the verifier prints them",
+    "[verification]") {
   const test::Navigation nav;
   const Abstraction abs = make(nav.model, Semantics::variant, Substitution::plain);
   const PartitionReport r = verify_partition(abs);
@@ -46,18 +49,22 @@ TEST_CASE("plain substitution: two atoms of one predicate make overlaps, and the
   REQUIRE_FALSE(r.overlaps.empty());
   // inCorridor(c1) ∧ seeDoor(d1) (state 7) is also inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(Z) with
   // Y = Z = d1, and inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(Z) ∧ seeDoor(W) with Y = Z = W = d1.
-  const auto seven = std::find_if(r.overlaps.begin(), r.overlaps.end(), [](const Overlap& o) { return o.state == 7; });
+  const auto seven = std::find_if(r.overlaps.begin(), r.overlaps.end(),
+                                  [](const Overlap& o) { return o.state == 7; });
   REQUIRE(seven != r.overlaps.end());
   CHECK(seven->sigmas.size() == 3);
   const std::string text = describe(r, abs);
   INFO(text);
   CHECK_THAT(text, Contains("partition: NO"));
-  CHECK_THAT(r.counterexample, Contains("state 7 `inCorridor(c1) ∧ seeDoor(d1)` is in 3 abstract states"));
-  CHECK_THAT(r.counterexample, Contains("`inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(Z)` by {X/c1, Y/d1, Z/d1}"));
+  CHECK_THAT(r.counterexample,
+             Contains("state 7 `inCorridor(c1) ∧ seeDoor(d1)` is in 3 abstract states"));
+  CHECK_THAT(r.counterexample,
+             Contains("`inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(Z)` by {X/c1, Y/d1, Z/d1}"));
   CHECK_THAT(r.counterexample, Contains("`inCorridor(X) ∧ seeDoor(Y)` by {X/c1, Y/d1}"));
 }
 
-TEST_CASE("the structural method and matching give the S_sigma of the enumeration", "[verification]") {
+TEST_CASE("the structural method and matching give the S_sigma of the enumeration",
+          "[verification]") {
   const test::Navigation nav;
   for (const Substitution sub : {Substitution::plain, Substitution::injective}) {
     const Abstraction abs = make(nav.model, Semantics::variant, sub);
@@ -89,21 +96,28 @@ TEST_CASE("core semantics: S_sigma by theta-equivalence is a partition", "[verif
   }
 }
 
-TEST_CASE("ground_states of arbitrary conjunctions, closed world over the described predicates", "[verification]") {
+TEST_CASE("ground_states of arbitrary conjunctions, closed world over the described predicates",
+          "[verification]") {
   const test::Navigation nav;
   const core::Vocabulary& v = *nav.bases.vocabulary;
   const Abstraction abs(nav.model);
-  auto states = [&](const std::string& text, Substitution s) { return ground_states(abs, parse_abstract_state(text, v), s); };
+  auto states = [&](const std::string& text, Substitution s) {
+    return ground_states(abs, parse_abstract_state(text, v), s);
+  };
   CHECK(states("inRoom(X) ∧ nearGoal", Substitution::plain) == std::vector<core::StateId>{4});
-  CHECK(states("inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(Z)", Substitution::plain) == std::vector<core::StateId>{7, 8});
-  CHECK(states("inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(Z)", Substitution::injective) == std::vector<core::StateId>{8});
-  CHECK(states("inCorridor(c1) ∧ seeDoor(d1)", Substitution::plain) == std::vector<core::StateId>{7});
+  CHECK(states("inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(Z)", Substitution::plain) ==
+        std::vector<core::StateId>{7, 8});
+  CHECK(states("inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(Z)", Substitution::injective) ==
+        std::vector<core::StateId>{8});
+  CHECK(states("inCorridor(c1) ∧ seeDoor(d1)", Substitution::plain) ==
+        std::vector<core::StateId>{7});
   CHECK(states("seeDoor(X)", Substitution::plain).empty());  // closed world: every state has more
   // With nearGoal left out, it is unconstrained: inRoom(X) matches state 4 (inRoom(r2) ∧ nearGoal).
   AbstractionSettings left;
   left.left_out_predicates = {"nearGoal"};
   const Abstraction l(nav.model, {}, left);
-  CHECK(ground_states(l, parse_abstract_state("inRoom(X)", v), Substitution::plain) == std::vector<core::StateId>{4});
+  CHECK(ground_states(l, parse_abstract_state("inRoom(X)", v), Substitution::plain) ==
+        std::vector<core::StateId>{4});
   CHECK(verify_partition(make(nav.model, Semantics::variant, Substitution::injective,
                               [&] {
                                 std::vector<bool> o(v.num_predicates(), true);
@@ -117,14 +131,18 @@ TEST_CASE("ground_descriptions and dnf", "[verification]") {
   const test::Navigation nav;
   const core::Vocabulary& v = *nav.bases.vocabulary;
   const auto sigma = parse_abstract_state("seeDoor(X) ∧ seeDoor(Y)", v);
-  CHECK(ground_descriptions(sigma, *nav.bases.states, Substitution::plain).size() == 6);  // 3 singletons + 3 pairs
+  CHECK(ground_descriptions(sigma, *nav.bases.states, Substitution::plain).size() ==
+        6);  // 3 singletons + 3 pairs
   CHECK(ground_descriptions(sigma, *nav.bases.states, Substitution::injective).size() == 3);
-    // Variables range over constants of exactly their type: no constant is just an `object`.
-  CHECK(dnf(parse_abstract_state("inRoom(X) ∧ appGoal(Y)", v), *nav.bases.states, Substitution::plain) == "⊥");
-  CHECK_THROWS_AS(ground_descriptions(sigma, *nav.bases.states, Substitution::plain, 5), AbstractionError);
+  // Variables range over constants of exactly their type: no constant is just an `object`.
+  CHECK(dnf(parse_abstract_state("inRoom(X) ∧ appGoal(Y)", v), *nav.bases.states,
+            Substitution::plain) == "⊥");
+  CHECK_THROWS_AS(ground_descriptions(sigma, *nav.bases.states, Substitution::plain, 5),
+                  AbstractionError);
 }
 
-TEST_CASE("random models: enumeration, structural method and per-sigma grounding agree", "[verification][random]") {
+TEST_CASE("random models: enumeration, structural method and per-sigma grounding agree",
+          "[verification][random]") {
   const test::Bases b(test::random_navigation_vocabulary(2, 4));
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
     const core::TabularRmdp m = test::random_navigation(b, 250, seed, 4);

@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 namespace {
 
 const domain::CompiledTask& keys_doors() {
-  static const domain::CompiledTask task =
-      domain::compile(domain::load_domain(fs::path(RMDP_SOURCE_DIR) / "domains" / "keys_doors.rmdp"));
+  static const domain::CompiledTask task = domain::compile(
+      domain::load_domain(fs::path(RMDP_SOURCE_DIR) / "domains" / "keys_doors.rmdp"));
   return task;
 }
 
@@ -35,7 +35,8 @@ std::string csv_of(const experiment::ExperimentResult& r) {
 
 }  // namespace
 
-TEST_CASE("every algorithm gives the same CSV bytes on 1 and 2 threads", "[experiment][determinism]") {
+TEST_CASE("every algorithm gives the same CSV bytes on 1 and 2 threads",
+          "[experiment][determinism]") {
   const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
   for (const char* name : {"sarsa", "active", "passive", "s2l"}) {
     experiment::ExperimentSettings s;
@@ -55,7 +56,8 @@ TEST_CASE("every algorithm gives the same CSV bytes on 1 and 2 threads", "[exper
   }
 }
 
-TEST_CASE("evaluation after the first, every k-th and the last episode, and V* once", "[experiment][evaluation]") {
+TEST_CASE("evaluation after the first, every k-th and the last episode, and V* once",
+          "[experiment][evaluation]") {
   const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
   experiment::ExperimentSettings s;
   s.algorithm = experiment::Algorithm::passive;
@@ -101,19 +103,23 @@ TEST_CASE("bad experiment settings are rejected before any run", "[experiment]")
   CHECK_THROWS_AS(experiment::run_experiment(a, s), std::invalid_argument);
   s = {};
   s.algorithm = experiment::Algorithm::sarsa;
-  std::vector<transfer::PastPolicy> past{transfer::PastPolicy("p", std::vector<std::vector<abstraction::AbstractActionId>>(a.num_abstract_states()), a.num_abstract_actions())};
+  std::vector<transfer::PastPolicy> past{transfer::PastPolicy(
+      "p", std::vector<std::vector<abstraction::AbstractActionId>>(a.num_abstract_states()),
+      a.num_abstract_actions())};
   CHECK_THROWS_WITH(experiment::run_experiment(a, s, past), Catch::Contains("s2l"));
   CHECK_THROWS_AS(experiment::parse_algorithm("q-learning"), Error);
 }
 
-TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomically", "[experiment][output]") {
+TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomically",
+          "[experiment][output]") {
   const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
   experiment::ExperimentSettings s;
   s.episodes = 10;
   s.runs = 3;
   s.eval_every = 5;
   const experiment::ExperimentResult r = experiment::run_experiment(a, s);
-  const fs::path dir = fs::temp_directory_path() / ("rmdp-experiment-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("rmdp-experiment-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   experiment::ExperimentContext context;
   context.domain = "keys_doors";
@@ -128,7 +134,8 @@ TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomicall
   std::ifstream summary(dir / "summary.json");
   std::stringstream text;
   text << summary.rdbuf();
-  CHECK_THAT(text.str(), Catch::Contains("\"algorithm\": \"s2l\"") && Catch::Contains("\"usage_shares\""));
+  CHECK_THAT(text.str(),
+             Catch::Contains("\"algorithm\": \"s2l\"") && Catch::Contains("\"usage_shares\""));
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     ++files;
@@ -137,5 +144,6 @@ TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomicall
   CHECK(files == 2);
   fs::remove_all(dir);
   // A folder that cannot be created is an error naming it.
-  CHECK_THROWS_WITH(experiment::write_results("/proc/no-such/dir", r, s, context), Catch::Contains("/proc/no-such/dir"));
+  CHECK_THROWS_WITH(experiment::write_results("/proc/no-such/dir", r, s, context),
+                    Catch::Contains("/proc/no-such/dir"));
 }

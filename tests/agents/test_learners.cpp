@@ -69,11 +69,13 @@ TEST_CASE("S2L-RL following pi_c alone is Sarsa(lambda), bit for bit", "[s2l][id
     REQUIRE(a.discounted_return == b.discounted_return);
     CHECK(b.policy == agents::PolicyKind::concrete);
   }
-  for (std::size_t i = 0; i < sarsa.q().num_entries(); ++i) REQUIRE(sarsa.q().data()[i] == s2l.concrete().q().data()[i]);
+  for (std::size_t i = 0; i < sarsa.q().num_entries(); ++i)
+    REQUIRE(sarsa.q().data()[i] == s2l.concrete().q().data()[i]);
   CHECK(s2l.selector().count(0) == 0);  // run_episode_following does not touch W
 }
 
-TEST_CASE("passive abstraction over the identity abstraction learns exactly the concrete Q", "[passive][identity]") {
+TEST_CASE("passive abstraction over the identity abstraction learns exactly the concrete Q",
+          "[passive][identity]") {
   const core::TabularRmdp model = gridworld::make_default_gridworld(0.1);
   const abstraction::Abstraction identity(model, {}, identity_settings());
   REQUIRE(identity.num_abstract_states() == model.num_states());
@@ -95,28 +97,36 @@ TEST_CASE("passive abstraction over the identity abstraction learns exactly the 
   CHECK(largest > 0.0);  // something was learned
 }
 
-TEST_CASE("the grounded greedy abstract policy of the identity abstraction is the greedy concrete policy",
-          "[evaluation][identity]") {
+TEST_CASE(
+    "the grounded greedy abstract policy of the identity abstraction is the greedy concrete policy",
+    "[evaluation][identity]") {
   const core::TabularRmdp model = gridworld::make_default_gridworld(0.0);
   const abstraction::Abstraction identity(model, {}, identity_settings());
   core::TabularEnvironment env(model, 3);
   Rng rng(4);
   agents::S2lRl learner(identity, parameters());
   for (int episode = 0; episode < 20; ++episode) learner.run_episode_following(env, 0, rng);
-  const eval::PairDistribution concrete = agents::greedy_distribution(model, learner.concrete().q());
-  const eval::PairDistribution grounded = agents::grounded_abstract_distribution(identity, learner.abstract_level().q());
+  const eval::PairDistribution concrete =
+      agents::greedy_distribution(model, learner.concrete().q());
+  const eval::PairDistribution grounded =
+      agents::grounded_abstract_distribution(identity, learner.abstract_level().q());
   check_distribution(model, grounded);
-  for (std::size_t k = 0; k < concrete.size(); ++k) CHECK(grounded[k] == Approx(concrete[k]).margin(1e-15));
-  CHECK(agents::policy_value(model, grounded) == Approx(agents::policy_value(model, concrete)).margin(1e-12));
+  for (std::size_t k = 0; k < concrete.size(); ++k)
+    CHECK(grounded[k] == Approx(concrete[k]).margin(1e-15));
+  CHECK(agents::policy_value(model, grounded) ==
+        Approx(agents::policy_value(model, concrete)).margin(1e-12));
 }
 
-TEST_CASE("grounded abstract policies of a coarse abstraction are distributions with a value below V*",
-          "[evaluation]") {
-  const domain::CompiledTask task = domain::compile(domain::load_domain(fs::path(RMDP_SOURCE_DIR) / "domains" / "keys_doors.rmdp"));
+TEST_CASE(
+    "grounded abstract policies of a coarse abstraction are distributions with a value below V*",
+    "[evaluation]") {
+  const domain::CompiledTask task = domain::compile(
+      domain::load_domain(fs::path(RMDP_SOURCE_DIR) / "domains" / "keys_doors.rmdp"));
   const abstraction::Abstraction a = abstraction::abstract_task(task);
   learn::QFunction q_ab(a.num_abstract_states(), a.num_abstract_actions());
   // An arbitrary Q_ab with ties and without.
-  for (std::size_t i = 0; i < q_ab.num_entries(); ++i) q_ab.data()[i] = static_cast<double>((i * 7) % 3);
+  for (std::size_t i = 0; i < q_ab.num_entries(); ++i)
+    q_ab.data()[i] = static_cast<double>((i * 7) % 3);
   const eval::PairDistribution pi = agents::grounded_abstract_distribution(a, q_ab);
   check_distribution(task.model, pi);
   const double v_star = eval::initial_value(task.model, eval::value_iteration(task.model).values);
@@ -147,17 +157,21 @@ TEST_CASE("active abstraction acts only through grounding and counts its cases",
   CHECK(abstract_env.statistics().total() == steps);
 }
 
-TEST_CASE("S2L-RL follows a past policy greedily and falls back where it knows no sigma", "[s2l][past]") {
+TEST_CASE("S2L-RL follows a past policy greedily and falls back where it knows no sigma",
+          "[s2l][past]") {
   const core::TabularRmdp model = gridworld::make_default_gridworld(0.0);
   abstraction::AbstractionSettings cells_only;
   cells_only.abstracted_types = std::vector<std::string>{"cell"};
   const abstraction::Abstraction a(model, {}, cells_only);
-  // Past policy 1 knows every sigma and always says the first abstract action; past policy 2 knows none.
-  std::vector<std::vector<abstraction::AbstractActionId>> all(a.num_abstract_states()), none(a.num_abstract_states());
+  // Past policy 1 knows every sigma and always says the first abstract action; past policy 2 knows
+  // none.
+  std::vector<std::vector<abstraction::AbstractActionId>> all(a.num_abstract_states()),
+      none(a.num_abstract_states());
   for (abstraction::AbstractStateId sigma = 0; sigma < a.num_abstract_states(); ++sigma)
     if (!a.abstract_actions(sigma).empty()) all[sigma] = {a.abstract_actions(sigma)[0]};
-  std::vector<transfer::PastPolicy> past{transfer::PastPolicy("first", all, a.num_abstract_actions()),
-                                       transfer::PastPolicy("empty", none, a.num_abstract_actions())};
+  std::vector<transfer::PastPolicy> past{
+      transfer::PastPolicy("first", all, a.num_abstract_actions()),
+      transfer::PastPolicy("empty", none, a.num_abstract_actions())};
   agents::S2lParameters p = parameters();
   p.sarsa.epsilon = 0.0;  // greedy: every step follows the chosen policy
   agents::S2lRl learner(a, p, past);
@@ -176,12 +190,16 @@ TEST_CASE("S2L-RL follows a past policy greedily and falls back where it knows n
   CHECK(unknown.groundings == 0);
   CHECK_THROWS_AS(learner.run_episode_following(env, 4, rng), std::invalid_argument);
   // A past policy bound to another abstraction is refused.
-  std::vector<transfer::PastPolicy> wrong{transfer::PastPolicy("wrong", {{}}, a.num_abstract_actions())};
-  if (a.num_abstract_states() != 1) CHECK_THROWS_AS(agents::S2lRl(a, p, wrong), std::invalid_argument);
+  std::vector<transfer::PastPolicy> wrong{
+      transfer::PastPolicy("wrong", {{}}, a.num_abstract_actions())};
+  if (a.num_abstract_states() != 1)
+    CHECK_THROWS_AS(agents::S2lRl(a, p, wrong), std::invalid_argument);
 }
 
-TEST_CASE("S2L-RL's greedy concrete policy comes within 2% of V* on keys and doors", "[s2l][learning]") {
-  const domain::CompiledTask task = domain::compile(domain::load_domain(fs::path(RMDP_SOURCE_DIR) / "domains" / "keys_doors.rmdp"));
+TEST_CASE("S2L-RL's greedy concrete policy comes within 2% of V* on keys and doors",
+          "[s2l][learning]") {
+  const domain::CompiledTask task = domain::compile(
+      domain::load_domain(fs::path(RMDP_SOURCE_DIR) / "domains" / "keys_doors.rmdp"));
   const abstraction::Abstraction a = abstraction::abstract_task(task);
   const double v_star = eval::initial_value(task.model, eval::value_iteration(task.model).values);
   const std::uint64_t seed = 2026;
@@ -193,7 +211,8 @@ TEST_CASE("S2L-RL's greedy concrete policy comes within 2% of V* on keys and doo
     Rng rng(derive_seed(seed, 2 * run + 1));
     agents::S2lRl learner(a, agents::S2lParameters{});
     for (int episode = 0; episode < 3000; ++episode) learner.run_episode(env, rng);
-    const double v = agents::policy_value(task.model, agents::greedy_distribution(task.model, learner.concrete().q()));
+    const double v = agents::policy_value(
+        task.model, agents::greedy_distribution(task.model, learner.concrete().q()));
     INFO("run " << run << " V(greedy concrete) " << v);
     CHECK(v <= v_star + 1e-9);
     mean += v / runs;

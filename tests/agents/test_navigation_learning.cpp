@@ -54,19 +54,23 @@ MeanSe mean_se(const std::vector<double>& v) {
 
 }  // namespace
 
-TEST_CASE("navigation: active and passive abstraction are worth more than Sarsa(lambda) in the first episodes",
-          "[learning][navigation]") {
+TEST_CASE(
+    "navigation: active and passive abstraction are worth more than Sarsa(lambda) in the first "
+    "episodes",
+    "[learning][navigation]") {
   const domain::CompiledTask task = domain::compile(
-      domain::load_domain(fs::path(RMDP_SOURCE_DIR) / "domains" / "navigation.rmdp"), {{"goal", "81"}});
+      domain::load_domain(fs::path(RMDP_SOURCE_DIR) / "domains" / "navigation.rmdp"),
+      {{"goal", "81"}});
   const abstraction::Abstraction a = abstraction::abstract_task(task);
   const std::uint64_t seed = 5;
   const std::size_t first = 6, runs = 200;
   const MeanSe sarsa = mean_se(early_values(a, experiment::Algorithm::sarsa, first, runs, seed));
   const MeanSe active = mean_se(early_values(a, experiment::Algorithm::active, first, runs, seed));
-  const MeanSe passive = mean_se(early_values(a, experiment::Algorithm::passive, first, runs, seed));
-  INFO("seed " << seed << "; mean V over the first " << first << " episodes: sarsa " << sarsa.mean << " ± " << sarsa.se
-               << ", active " << active.mean << " ± " << active.se << ", passive " << passive.mean << " ± "
-               << passive.se);
+  const MeanSe passive =
+      mean_se(early_values(a, experiment::Algorithm::passive, first, runs, seed));
+  INFO("seed " << seed << "; mean V over the first " << first << " episodes: sarsa " << sarsa.mean
+               << " ± " << sarsa.se << ", active " << active.mean << " ± " << active.se
+               << ", passive " << passive.mean << " ± " << passive.se);
   // Independent runs: the difference of the means has standard error sqrt(se1^2 + se2^2).
   CHECK(active.mean - sarsa.mean > 3.0 * std::hypot(active.se, sarsa.se));
   CHECK(passive.mean - sarsa.mean > 3.0 * std::hypot(passive.se, sarsa.se));

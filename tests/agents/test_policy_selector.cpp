@@ -11,7 +11,8 @@
 using rmdp::Rng;
 using rmdp::agents::PolicySelector;
 
-TEST_CASE("W is the mean discounted return of each policy and tau rises by delta_tau per episode", "[s2l][selector]") {
+TEST_CASE("W is the mean discounted return of each policy and tau rises by delta_tau per episode",
+          "[s2l][selector]") {
   PolicySelector selector(3, 0.0, 0.5);
   CHECK(selector.value(0) == 0.0);
   const std::vector<double> p0 = selector.probabilities();
@@ -32,14 +33,16 @@ TEST_CASE("W is the mean discounted return of each policy and tau rises by delta
   CHECK(p[2] == Approx(std::exp(1.5 * 0.9) / z));
 }
 
-TEST_CASE("selection frequencies follow the softmax of tau W along a scripted W sequence", "[s2l][selector]") {
+TEST_CASE("selection frequencies follow the softmax of tau W along a scripted W sequence",
+          "[s2l][selector]") {
   const std::uint64_t seed = 20261213;
   INFO("seed " << seed);
   Rng rng(seed);
   // Four policies; after each block of scripted returns the empirical frequencies of 40000 draws
   // must match the softmax within 5 standard errors.
   PolicySelector selector(4, 2.0, 0.0);
-  const std::vector<std::vector<double>> blocks{{0.1, 0.5, 0.2, 0.0}, {0.3, 0.1, 0.9, 0.4}, {0.8, 0.8, 0.1, 0.6}};
+  const std::vector<std::vector<double>> blocks{
+      {0.1, 0.5, 0.2, 0.0}, {0.3, 0.1, 0.9, 0.4}, {0.8, 0.8, 0.1, 0.6}};
   for (const std::vector<double>& returns : blocks) {
     for (std::size_t j = 0; j < returns.size(); ++j) selector.record(j, returns[j]);
     const std::vector<double> p = selector.probabilities();

@@ -18,7 +18,8 @@ rmdp::domain::CompiledTask chain_task(std::size_t n) {
   rmdp::core::TabularRmdp model = rmdp::test::make_chain(n, 0.75, 0.9);
   std::vector<bool> observed(model.vocabulary().num_predicates(), false);
   observed[*model.vocabulary().find_predicate("at")] = true;
-  return rmdp::domain::CompiledTask{"chain", {{"goal", "s2"}, {"size", "3"}}, std::move(model), observed, {}};
+  return rmdp::domain::CompiledTask{
+      "chain", {{"goal", "s2"}, {"size", "3"}}, std::move(model), observed, {}};
 }
 
 json export_json(const rmdp::domain::CompiledTask& task) {
@@ -57,10 +58,13 @@ TEST_CASE("the export has every state, action, initial probability and transitio
 
   const json& states = j.at("states");
   REQUIRE(states.size() == model.num_states());
-  CHECK(states[0] == json::parse(R"j({"id": 0, "atoms": ["at(s0)"], "reward": 0.0, "goal": false})j"));
-  CHECK(states[2] == json::parse(R"j({"id": 2, "atoms": ["at(s2)"], "reward": 1.0, "goal": true})j"));
+  CHECK(states[0] ==
+        json::parse(R"j({"id": 0, "atoms": ["at(s0)"], "reward": 0.0, "goal": false})j"));
+  CHECK(states[2] ==
+        json::parse(R"j({"id": 2, "atoms": ["at(s2)"], "reward": 1.0, "goal": true})j"));
 
-  CHECK(j.at("actions") == json::parse(R"j([{"id": 0, "atom": "right"}, {"id": 1, "atom": "stay"}])j"));
+  CHECK(j.at("actions") ==
+        json::parse(R"j([{"id": 0, "atom": "right"}, {"id": 1, "atom": "stay"}])j"));
   CHECK(j.at("initial") == json::parse(R"j([{"state": 0, "probability": 1.0}])j"));
 
   const json& transitions = j.at("transitions");
@@ -91,7 +95,8 @@ TEST_CASE("the export writes one row per line", "[cli][json]") {
   write_model_json(out, chain_task(4));
   const std::string text = out.str();
   CHECK(text.starts_with("{\n  \"format\": \"rmdp-model\",\n  \"version\": 1,\n"));
-  CHECK(text.find("\n    {\"id\":1,\"atoms\":[\"at(s1)\"],\"reward\":0.0,\"goal\":false},\n") != std::string::npos);
+  CHECK(text.find("\n    {\"id\":1,\"atoms\":[\"at(s1)\"],\"reward\":0.0,\"goal\":false},\n") !=
+        std::string::npos);
   CHECK(text.ends_with("\n  ]\n}\n"));
 }
 
@@ -106,7 +111,8 @@ TEST_CASE("the export of a model with no parameters and a spread b0", "[cli][jso
   auto task = rmdp::domain::CompiledTask{"d", {}, b.build(), {}, {}};
   const json j = export_json(task);
   CHECK(j.at("parameters") == json::object());
-  CHECK(j.at("initial") == json::parse(R"j([{"state": 0, "probability": 0.5}, {"state": 1, "probability": 0.5}])j"));
+  CHECK(j.at("initial") ==
+        json::parse(R"j([{"state": 0, "probability": 0.5}, {"state": 1, "probability": 0.5}])j"));
   CHECK(j.at("vocabulary").at("predicates")[0].at("observed") == false);  // no observed list given
   CHECK(j.at("transitions")[1].at("outcomes")[0].at("reward") == -0.5);   // R(s') + R(s, a, s')
 }

@@ -30,7 +30,8 @@ struct TemporaryFolder {
     fs::remove_all(path, ignored);
   }
   std::size_t entries() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(path), fs::directory_iterator()));
+    return static_cast<std::size_t>(
+        std::distance(fs::directory_iterator(path), fs::directory_iterator()));
   }
 };
 
@@ -78,7 +79,8 @@ TEST_CASE("write_file_atomically leaves the target untouched when writing fails"
   CHECK(dir.entries() == 1);  // no temporary left
 }
 
-TEST_CASE("write_file_atomically fails cleanly in a missing folder or onto a folder", "[core][file]") {
+TEST_CASE("write_file_atomically fails cleanly in a missing folder or onto a folder",
+          "[core][file]") {
   TemporaryFolder dir;
   const fs::path missing = dir.path / "no-such-dir" / "model.json";
   try {
@@ -92,7 +94,8 @@ TEST_CASE("write_file_atomically fails cleanly in a missing folder or onto a fol
   CHECK_FALSE(fs::exists(missing));
 
   fs::create_directory(dir.path / "sub");
-  CHECK_THROWS_AS(write_file_atomically(dir.path / "sub", [](std::ostream& out) { out << "x"; }), rmdp::Error);
+  CHECK_THROWS_AS(write_file_atomically(dir.path / "sub", [](std::ostream& out) { out << "x"; }),
+                  rmdp::Error);
   CHECK(fs::is_directory(dir.path / "sub"));
   CHECK(dir.entries() == 1);
 }

@@ -32,7 +32,8 @@ TEST_CASE("uniform_real lies in the half-open unit interval with mean one half",
 
 TEST_CASE("the generator and draws are reproducible from the seed", "[random]") {
   rmdp::Rng a(42), b(42);
-  for (int i = 0; i < 100; ++i) REQUIRE(rmdp::uniform_index(a, 1000) == rmdp::uniform_index(b, 1000));
+  for (int i = 0; i < 100; ++i)
+    REQUIRE(rmdp::uniform_index(a, 1000) == rmdp::uniform_index(b, 1000));
   // std::mt19937_64's 10000th output is fixed by the standard.
   rmdp::Rng standard;
   standard.discard(9999);

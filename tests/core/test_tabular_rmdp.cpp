@@ -6,8 +6,8 @@
 #include "rmdp/gridworld/gridworld.hpp"
 
 using namespace rmdp::core;
-using rmdp::test::ChainVocabulary;
 using Catch::Matchers::Contains;
+using rmdp::test::ChainVocabulary;
 
 TEST_CASE("a compiled chain exposes states, actions, A^s and CSR transitions", "[tabular]") {
   const TabularRmdp m = rmdp::test::make_chain(4, 0.8, 0.9);
@@ -82,7 +82,9 @@ TabularRmdpData valid_data() {
 
 }  // namespace
 
-TEST_CASE("the valid data builds", "[tabular]") { CHECK_NOTHROW(TabularRmdp(valid_data())); }
+TEST_CASE("the valid data builds", "[tabular]") {
+  CHECK_NOTHROW(TabularRmdp(valid_data()));
+}
 
 TEST_CASE("validation names the state, the action and the numbers", "[tabular]") {
   SECTION("a row that does not sum to 1") {
@@ -118,7 +120,8 @@ TEST_CASE("validation names the state, the action and the numbers", "[tabular]")
   SECTION("a non-goal state without actions") {
     auto d = valid_data();
     d.goal = {false, false};
-    CHECK_THROWS_WITH(TabularRmdp(d), Contains("state 1 (at(s1)) is not a goal state and has no allowed action"));
+    CHECK_THROWS_WITH(TabularRmdp(d),
+                      Contains("state 1 (at(s1)) is not a goal state and has no allowed action"));
   }
   SECTION("b0 that is not a distribution") {
     auto d = valid_data();
@@ -176,9 +179,11 @@ TEST_CASE("malformed gridworld maps are rejected with their position", "[gridwor
   rmdp::gridworld::GridworldSpec spec;
   spec.moves = rmdp::gridworld::compass_moves();
   spec.map = "..\n.x\n";
-  CHECK_THROWS_WITH(rmdp::gridworld::make_gridworld(spec), Contains("row 2, column 2: unexpected 'x'"));
+  CHECK_THROWS_WITH(rmdp::gridworld::make_gridworld(spec),
+                    Contains("row 2, column 2: unexpected 'x'"));
   spec.map = "..\n...G\n";
-  CHECK_THROWS_WITH(rmdp::gridworld::make_gridworld(spec), Contains("row 2 has 4 characters, expected 2"));
+  CHECK_THROWS_WITH(rmdp::gridworld::make_gridworld(spec),
+                    Contains("row 2 has 4 characters, expected 2"));
   spec.map = "..\n..\n";
   CHECK_THROWS_WITH(rmdp::gridworld::make_gridworld(spec), Contains("no goal"));
 }

@@ -44,7 +44,8 @@ TEST_CASE("types, constants and predicates are interned to dense ids", "[vocabul
 TEST_CASE("a type's domain holds its subtypes' constants in id order", "[vocabulary]") {
   Fixture f;
   auto objects = f.v->constants_of(f.object);
-  CHECK(std::vector<ConstantId>(objects.begin(), objects.end()) == std::vector<ConstantId>{f.r1, f.d1, f.r2, f.d2});
+  CHECK(std::vector<ConstantId>(objects.begin(), objects.end()) ==
+        std::vector<ConstantId>{f.r1, f.d1, f.r2, f.d2});
   auto rooms = f.v->constants_of(f.room);
   CHECK(std::vector<ConstantId>(rooms.begin(), rooms.end()) == std::vector<ConstantId>{f.r1, f.r2});
   CHECK(f.v->is_subtype(f.room, f.object));
@@ -57,7 +58,8 @@ TEST_CASE("duplicate names and unknown ids are rejected", "[vocabulary]") {
   Fixture f;
   CHECK_THROWS_WITH(f.v->add_type("room"), "duplicate type 'room'");
   CHECK_THROWS_WITH(f.v->add_constant("r1", f.room), "duplicate constant 'r1'");
-  CHECK_THROWS_WITH(f.v->add_predicate("inRoom", PredicateKind::state, {f.room}), "duplicate predicate 'inRoom'");
+  CHECK_THROWS_WITH(f.v->add_predicate("inRoom", PredicateKind::state, {f.room}),
+                    "duplicate predicate 'inRoom'");
   CHECK_THROWS_AS(f.v->add_constant("x", 99), VocabularyError);
   CHECK_THROWS_AS(f.v->add_type("t", 99), VocabularyError);
 }
@@ -67,7 +69,8 @@ TEST_CASE("atoms are checked for arity and argument types", "[vocabulary]") {
   CHECK_NOTHROW(f.v->check_atom({f.app_goal, {f.d1}}));
   CHECK_THROWS_WITH(f.v->check_atom({f.in_room, {f.d1}}),
                     "argument 1 of 'inRoom' must be of type 'room', but 'd1' is of type 'door'");
-  CHECK_THROWS_WITH(f.v->check_atom({f.in_room, {}}), "predicate 'inRoom' has arity 1, given 0 arguments");
+  CHECK_THROWS_WITH(f.v->check_atom({f.in_room, {}}),
+                    "predicate 'inRoom' has arity 1, given 0 arguments");
   CHECK(f.v->to_string({f.connects, {f.d2, f.r1}}) == "connects(d2,r1)");
   CHECK(f.v->to_string({f.near_goal, {}}) == "nearGoal");
 }

@@ -65,7 +65,7 @@ TEST_CASE("a task parameter selects another member of the family", "[compiler]")
   std::size_t near = 0;
   for (core::StateId s = 0; s < task.model.num_states(); ++s)
     near += task.model.state_description(s).size() == 2;  // at(c) ∧ nearGoal
-  CHECK(near == 3);  // cells 2, 3, 4
+  CHECK(near == 3);                                       // cells 2, 3, 4
   // Goal 3 in the middle: cells 4 and 5 are reachable only from b0, all 5 cells are states.
   CHECK(task.model.num_states() == 5);
 }
@@ -75,39 +75,47 @@ TEST_CASE("an unknown or ill-typed task parameter is an error", "[compiler][erro
         "--task gaol=3: the domain 'corridor' has no task parameter 'gaol' (its parameters: goal)");
   CHECK(compile_error(test::corridor_domain(), {{"goal", "x"}}) ==
         "--task goal=x: 'x' is not a constant of type 'cell'");
-  CHECK_THROWS_WITH(domain::parse_task_flag("goal"), "--task goal: expected name=value (e.g. --task goal=c81)");
+  CHECK_THROWS_WITH(domain::parse_task_flag("goal"),
+                    "--task goal: expected name=value (e.g. --task goal=c81)");
   CHECK(domain::parse_task_flag("goal=81") == std::pair<std::string, std::string>{"goal", "81"});
 }
 
 TEST_CASE("an integrity constraint catches a broken effect with the state", "[compiler][errors]") {
   // `right` forgets to delete at(C): the agent would be in two cells.
-  const std::string broken = corridor_with("outcome 0.8 { add at(N); del at(C); }", "outcome 0.8 { add at(N); }");
+  const std::string broken =
+      corridor_with("outcome 0.8 { add at(N); del at(C); }", "outcome 0.8 { add at(N); }");
   const std::string message = compile_error(broken);
-  CHECK_THAT(message, Contains("corridor.rmdp:12:1: error: integrity constraint 'one_place' is violated in the reachable state at(1) ∧ at(2)"));
+  CHECK_THAT(message, Contains("corridor.rmdp:12:1: error: integrity constraint 'one_place' is "
+                               "violated in the reachable state at(1) ∧ at(2)"));
 }
 
 TEST_CASE("a Prolog syntax error names the .rmdp line", "[compiler][errors]") {
-  const std::string bad = corridor_with("nearGoal :- at(C), param(goal, G), D is abs(C - G), D =< 1.",
-                                        "nearGoal :- at(C), param(goal, G), D is abs(C - G), D =< 1\nfoo(.");
+  const std::string bad =
+      corridor_with("nearGoal :- at(C), param(goal, G), D is abs(C - G), D =< 1.",
+                    "nearGoal :- at(C), param(goal, G), D is abs(C - G), D =< 1\nfoo(.");
   const std::string message = compile_error(bad);
   // The clause starts on line 10 of the .rmdp file and misses its final period there.
   CHECK_THAT(message, Contains("corridor.rmdp:10:60: error: Syntax error: Operator expected"));
 }
 
 TEST_CASE("the sandbox rejects shell, file and consult calls in clauses", "[compiler][errors]") {
-  for (const std::string call : {"shell('ls')", "open('/etc/passwd', read, _S)", "consult('/tmp/x.pl')"}) {
+  for (const std::string call :
+       {"shell('ls')", "open('/etc/passwd', read, _S)", "consult('/tmp/x.pl')"}) {
     INFO(call);
-    const std::string message = compile_error(corridor_with("|}\nconstraint", "evil :- " + call + ".\n|}\nconstraint"));
+    const std::string message =
+        compile_error(corridor_with("|}\nconstraint", "evil :- " + call + ".\n|}\nconstraint"));
     CHECK_THAT(message, Contains("corridor.rmdp:11"));
     CHECK_THAT(message, Contains("not allowed") || Contains("sandbox") || Contains("unsafe"));
   }
 }
 
-TEST_CASE("a non-terminating rule is stopped by the time limit and the engine stays usable", "[compiler][errors]") {
+TEST_CASE("a non-terminating rule is stopped by the time limit and the engine stays usable",
+          "[compiler][errors]") {
   domain::CompileOptions options;
   options.time_limit = std::chrono::milliseconds(300);
-  const std::string looping = corridor_with("nearGoal :- at(C), param(goal, G), D is abs(C - G), D =< 1.",
-                                            "nearGoal :- loop(0).\nloop(X) :- Y is X + 1, loop(Y).");
+  const std::string looping =
+      corridor_with("nearGoal :- at(C), param(goal, G), D is abs(C - G), D =< 1.",
+                    "nearGoal :- loop(0).\nloop(X) :- Y is X + 1, loop(Y).");
   const std::string message = compile_error(looping, {}, options);
   CHECK_THAT(message, Contains("time limit"));
   CHECK_THAT(message, Contains("corridor.rmdp"));
@@ -115,20 +123,24 @@ TEST_CASE("a non-terminating rule is stopped by the time limit and the engine st
 }
 
 TEST_CASE("an empty reachable state space is an error", "[compiler][errors]") {
-  const std::string empty = corridor_with("where {| cell(C), \\+ param(goal, C) |}", "where {| cell(C), C > 9 |}");
-  CHECK_THAT(compile_error(empty),
-             Contains("corridor.rmdp:24:1: error: the reachable state space is empty: no state satisfies the initial condition"));
+  const std::string empty =
+      corridor_with("where {| cell(C), \\+ param(goal, C) |}", "where {| cell(C), C > 9 |}");
+  CHECK_THAT(compile_error(empty), Contains("corridor.rmdp:24:1: error: the reachable state space "
+                                            "is empty: no state satisfies the initial condition"));
 }
 
-TEST_CASE("a precondition that leaves an effect variable unbound is an error", "[compiler][errors]") {
+TEST_CASE("a precondition that leaves an effect variable unbound is an error",
+          "[compiler][errors]") {
   const std::string unbound = corridor_with("pre {| at(C), next(N, C) |}", "pre {| at(C) |}");
-  CHECK_THAT(compile_error(unbound), Contains("variable N of left is not bound by the precondition"));
+  CHECK_THAT(compile_error(unbound),
+             Contains("variable N of left is not bound by the precondition"));
 }
 
 TEST_CASE("computed outcomes come from a knowledge-base rule", "[compiler]") {
   const std::string computed = corridor_with(
       "action left {\n  pre {| at(C), next(N, C) |}\n  outcome 1 { add at(N); del at(C); }\n}",
-      "action left {\n  pre {| at(C), next(N, C) |}\n  outcomes {| member(Prob-Add, [0.5-[at(N)], 0.5-[at(C)]]), Del = [at(C)] |}\n}");
+      "action left {\n  pre {| at(C), next(N, C) |}\n  outcomes {| member(Prob-Add, [0.5-[at(N)], "
+      "0.5-[at(C)]]), Del = [at(C)] |}\n}");
   const core::TabularRmdp m = compile_text(computed).model;
   CHECK(m.num_states() == 5);
   const core::StateId s = 1;  // at(2)
@@ -141,13 +153,15 @@ TEST_CASE("computed outcomes come from a knowledge-base rule", "[compiler]") {
 }
 
 TEST_CASE("the reachability report finds dead ends", "[compiler][reachability]") {
-  const domain::ReachabilityReport ok = domain::analyse_reachability(compile_text(test::corridor_domain()).model);
+  const domain::ReachabilityReport ok =
+      domain::analyse_reachability(compile_text(test::corridor_domain()).model);
   CHECK(ok.states == 5);
   CHECK(ok.goal_states == 1);
   CHECK(ok.reach_goal == 5);
   CHECK(ok.dead_ends.empty());
   // Without `right`'s success the goal is never reached: it is not even a reachable state.
-  const std::string stuck = corridor_with("outcome 0.8 { add at(N); del at(C); }\n  outcome 0.2 { }", "outcome 1 { }");
+  const std::string stuck =
+      corridor_with("outcome 0.8 { add at(N); del at(C); }\n  outcome 0.2 { }", "outcome 1 { }");
   const domain::ReachabilityReport bad = domain::analyse_reachability(compile_text(stuck).model);
   CHECK(bad.states == 4);
   CHECK(bad.goal_states == 0);
@@ -158,7 +172,8 @@ TEST_CASE("the reachability report finds dead ends", "[compiler][reachability]")
 TEST_CASE("repeated computed outcomes add up", "[compiler]") {
   const std::string repeated = corridor_with(
       "action left {\n  pre {| at(C), next(N, C) |}\n  outcome 1 { add at(N); del at(C); }\n}",
-      "action left {\n  pre {| at(C), next(N, C) |}\n  outcomes {| member(Prob, [0.5, 0.5]), Add = [], Del = [] |}\n}");
+      "action left {\n  pre {| at(C), next(N, C) |}\n  outcomes {| member(Prob, [0.5, 0.5]), Add = "
+      "[], Del = [] |}\n}");
   const core::TabularRmdp m = compile_text(repeated).model;
   const core::ActionId left = m.action_name(0) == "left" ? 0 : 1;
   const auto out = m.outcomes(m.pair_index(1, left));

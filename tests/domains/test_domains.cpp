@@ -33,13 +33,12 @@
 
 using namespace rmdp;
 namespace fs = std::filesystem;
-using rmdp::test::read_text;
 using rmdp::test::atom_text;
+using rmdp::test::read_text;
 
 namespace {
 
 const fs::path source_dir{RMDP_SOURCE_DIR};
-
 
 void write_text(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());
@@ -81,12 +80,13 @@ class ScratchTree {
     return root_ / relative;
   }
   /// Copies the repository's file `relative` to the same place in the scratch tree.
-  void copy(const std::string& relative) const { write(relative, read_text(source_dir / relative)); }
+  void copy(const std::string& relative) const {
+    write(relative, read_text(source_dir / relative));
+  }
 
  private:
   fs::path root_;
 };
-
 
 /// A state as the sorted, space-separated list of its fluent atoms (derived atoms left out).
 using StateKey = std::string;
@@ -101,7 +101,8 @@ StateKey make_key(std::vector<std::string> atoms) {
   return key;
 }
 
-StateKey compiled_key(const core::TabularRmdp& model, core::StateId s, const std::set<std::string>& fluents) {
+StateKey compiled_key(const core::TabularRmdp& model, core::StateId s,
+                      const std::set<std::string>& fluents) {
   std::vector<std::string> atoms;
   for (const core::AtomId id : model.state_description(s).atoms()) {
     const core::Atom atom = model.state_atoms().atom(id);
@@ -131,7 +132,8 @@ struct ReferenceModel {
 ///   StateKey key(const S&); bool goal(const S&); double reward(const S&);
 ///   std::vector<std::pair<std::string, std::vector<std::pair<S, double>>>> actions(const S&);
 template <typename S, typename Dynamics>
-ReferenceModel explore(const Dynamics& dynamics, const std::vector<std::pair<S, double>>& initial, double discount) {
+ReferenceModel explore(const Dynamics& dynamics, const std::vector<std::pair<S, double>>& initial,
+                       double discount) {
   ReferenceModel m;
   m.discount = discount;
   std::deque<S> queue;
@@ -236,7 +238,8 @@ void check_against_reference(const core::TabularRmdp& model, const ReferenceMode
         std::ostringstream text;
         for (const auto& [t, p] : got) text << "  " << p << " -> " << ref.states[t] << '\n';
         text << "expected\n";
-        for (const auto& [t, p] : expected->second) text << "  " << p << " -> " << ref.states[t] << '\n';
+        for (const auto& [t, p] : expected->second)
+          text << "  " << p << " -> " << ref.states[t] << '\n';
         INFO("action " << name << " has outcomes\n" << text.str());
         CHECK(same);
       }
@@ -292,7 +295,8 @@ std::vector<std::string> state_in_message(const std::string& message) {
 std::size_t line_of(const std::string& text, const std::string& needle) {
   const auto at = text.find(needle);
   REQUIRE(at != std::string::npos);
-  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  return 1 + static_cast<std::size_t>(
+                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
 }
 
 /// Sarsa(lambda) with GLIE-style schedules (epsilon and mu decay linearly over the run) and an
@@ -357,7 +361,8 @@ struct BlocksDynamics {
       atoms.push_back(std::string("on(") + block_names[b] + "," + block_names[on[b]] + ")");
     return make_key(std::move(atoms));
   }
-  std::vector<std::pair<std::string, std::vector<std::pair<Blocks, double>>>> actions(const Blocks& on) const {
+  std::vector<std::pair<std::string, std::vector<std::pair<Blocks, double>>>> actions(
+      const Blocks& on) const {
     std::vector<std::pair<std::string, std::vector<std::pair<Blocks, double>>>> out;
     for (int b = 0; b < 4; ++b) {
       if (!clear(on, b)) continue;
@@ -387,7 +392,8 @@ ReferenceModel blocks_reference(const BlocksDynamics& dynamics) {
   for (const Blocks& on : all_legal_configurations())
     if (!dynamics.goal(on)) starts.push_back(on);
   std::vector<std::pair<Blocks, double>> initial;
-  for (const Blocks& on : starts) initial.emplace_back(on, 1.0 / static_cast<double>(starts.size()));
+  for (const Blocks& on : starts)
+    initial.emplace_back(on, 1.0 / static_cast<double>(starts.size()));
   return explore<Blocks>(dynamics, initial, 0.95);
 }
 
@@ -410,7 +416,9 @@ struct KeysDoors {
 struct KeysDoorsDynamics {
   int goal_row = 1, goal_column = 4;
 
-  static std::string cell(int row, int column) { return "c" + std::to_string(row) + std::to_string(column); }
+  static std::string cell(int row, int column) {
+    return "c" + std::to_string(row) + std::to_string(column);
+  }
 
   /// The door (0 = d1, 1 = d2) on the passage from (r, c) eastwards, -1 for none, -2 for a wall.
   static int east_passage(int r, int c) {
@@ -442,7 +450,8 @@ struct KeysDoorsDynamics {
     }
     return make_key(std::move(atoms));
   }
-  std::vector<std::pair<std::string, std::vector<std::pair<KeysDoors, double>>>> actions(const KeysDoors& s) const {
+  std::vector<std::pair<std::string, std::vector<std::pair<KeysDoors, double>>>> actions(
+      const KeysDoors& s) const {
     static const char* const directions[] = {"north", "south", "east", "west"};
     std::vector<std::pair<std::string, std::vector<std::pair<KeysDoors, double>>>> out;
     for (int d = 0; d < 4; ++d) {
@@ -450,7 +459,8 @@ struct KeysDoorsDynamics {
       if (!step(s, d, r, c)) continue;
       std::vector<std::pair<KeysDoors, double>> next;
       const int sides[2] = {d < 2 ? 2 : 0, d < 2 ? 3 : 1};
-      for (const auto& [direction, p] : {std::pair{d, 0.8}, std::pair{sides[0], 0.1}, std::pair{sides[1], 0.1}}) {
+      for (const auto& [direction, p] :
+           {std::pair{d, 0.8}, std::pair{sides[0], 0.1}, std::pair{sides[1], 0.1}}) {
         KeysDoors t = s;
         if (step(s, direction, r, c)) {
           t.row = r;
@@ -470,7 +480,8 @@ struct KeysDoorsDynamics {
     // door k is next to the cells (row, column) and (row, column + 1); key k opens door k
     const int door_row[2] = {2, 3}, door_column[2] = {2, 3};
     for (int k = 0; k < 2; ++k) {
-      const bool next_to = s.row == door_row[k] && (s.column == door_column[k] || s.column == door_column[k] + 1);
+      const bool next_to =
+          s.row == door_row[k] && (s.column == door_column[k] || s.column == door_column[k] + 1);
       if (!next_to || s.open[k] || !s.has[k]) continue;
       KeysDoors t = s;
       t.open[k] = true;
@@ -491,7 +502,8 @@ const fs::path keys_doors_path = source_dir / "domains" / "keys_doors.rmdp";
 
 // ============================================================================== blocks world
 
-TEST_CASE("the independent blocks-world enumeration counts the configurations of four blocks", "[domains][blocksworld]") {
+TEST_CASE("the independent blocks-world enumeration counts the configurations of four blocks",
+          "[domains][blocksworld]") {
   // Configurations of n labelled blocks = sets of ordered stacks = sum_k Lah(n, k),
   // Lah(n, k) = C(n-1, k-1) n! / k!: for n = 4, 24 + 36 + 12 + 1 = 73.
   const auto factorial = [](int n) {
@@ -499,7 +511,9 @@ TEST_CASE("the independent blocks-world enumeration counts the configurations of
     for (int i = 2; i <= n; ++i) f *= i;
     return f;
   };
-  const auto choose = [&](int n, int k) { return factorial(n) / (factorial(k) * factorial(n - k)); };
+  const auto choose = [&](int n, int k) {
+    return factorial(n) / (factorial(k) * factorial(n - k));
+  };
   int lah_sum = 0;
   for (int k = 1; k <= 4; ++k) lah_sum += choose(3, k - 1) * factorial(4) / factorial(k);
   CHECK(lah_sum == 73);
@@ -509,11 +523,13 @@ TEST_CASE("the independent blocks-world enumeration counts the configurations of
   CHECK(ref.initial.size() == 72);
 }
 
-TEST_CASE("blocksworld.rmdp compiles to the independently computed model", "[domains][blocksworld]") {
+TEST_CASE("blocksworld.rmdp compiles to the independently computed model",
+          "[domains][blocksworld]") {
   const domain::CompiledTask task = compile_file(blocksworld_path);
   const core::TabularRmdp& model = task.model;
   INFO("compiled " << task.statistics.states << " states, " << task.statistics.pairs << " pairs, "
-                   << task.statistics.transitions << " transitions in " << task.statistics.seconds << " s");
+                   << task.statistics.transitions << " transitions in " << task.statistics.seconds
+                   << " s");
   CHECK(task.domain_name == "blocksworld");
   CHECK(task.statistics.seconds > 0.0);  // reported; not asserted on (machines differ)
   CHECK(task.statistics.states == model.num_states());
@@ -532,29 +548,35 @@ TEST_CASE("blocksworld.rmdp compiles to the independently computed model", "[dom
   CHECK(goals == std::vector<std::string>{"on(a,b) on(b,c) on(c,d) on(d,table)"});
 }
 
-TEST_CASE("blocksworld.rmdp builds the tower named by the task parameters", "[domains][blocksworld]") {
+TEST_CASE("blocksworld.rmdp builds the tower named by the task parameters",
+          "[domains][blocksworld]") {
   // bottom = a, ..., top = d: the reverse tower; by symmetry V* is the same.
-  const domain::TaskAssignment reverse{{"bottom", "a"}, {"lower", "b"}, {"upper", "c"}, {"top", "d"}};
+  const domain::TaskAssignment reverse{
+      {"bottom", "a"}, {"lower", "b"}, {"upper", "c"}, {"top", "d"}};
   const domain::CompiledTask task = compile_file(blocksworld_path, reverse);
   const ReferenceModel ref = blocks_reference(BlocksDynamics{{0, 1, 2, 3}});
   check_against_reference(task.model, ref, blocks_fluents);
   std::map<std::string, std::string> effective(task.parameters.begin(), task.parameters.end());
-  CHECK(effective == std::map<std::string, std::string>{{"bottom", "a"}, {"lower", "b"}, {"upper", "c"}, {"top", "d"}});
+  CHECK(effective == std::map<std::string, std::string>{
+                         {"bottom", "a"}, {"lower", "b"}, {"upper", "c"}, {"top", "d"}});
 
   const domain::CompiledTask default_task = compile_file(blocksworld_path);
-  const auto v = [](const core::TabularRmdp& m) { return eval::initial_value(m, eval::value_iteration(m).values); };
+  const auto v = [](const core::TabularRmdp& m) {
+    return eval::initial_value(m, eval::value_iteration(m).values);
+  };
   CHECK(v(task.model) == Approx(v(default_task.model)).margin(1e-9));
 
   CHECK_THROWS_WITH(compile_file(blocksworld_path, {{"middle", "a"}}),
                     Catch::Matchers::Contains("no task parameter 'middle'"));
 }
 
-TEST_CASE("a blocks-world move that forgets to delete on(B, From) violates a constraint", "[domains][blocksworld]") {
+TEST_CASE("a blocks-world move that forgets to delete on(B, From) violates a constraint",
+          "[domains][blocksworld]") {
   ScratchTree tree;
   tree.copy("kb/blocksworld.pl");
-  const std::string broken = replace_once(read_text(blocksworld_path),
-                                          "outcome 0.9 { add on(B, To); del on(B, From); }",
-                                          "outcome 0.9 { add on(B, To); }");
+  const std::string broken =
+      replace_once(read_text(blocksworld_path), "outcome 0.9 { add on(B, To); del on(B, From); }",
+                   "outcome 0.9 { add on(B, To); }");
   const fs::path path = tree.write("domains/blocksworld.rmdp", broken);
   const CompileFailure failure = compile_error(path);
   INFO(failure.what);
@@ -575,7 +597,8 @@ TEST_CASE("a blocks-world move that forgets to delete on(B, From) violates a con
   CHECK(compile_error(blocksworld_path).what.empty());
 }
 
-TEST_CASE("Sarsa(lambda) learns a blocks-world policy within 2% of V*", "[domains][blocksworld][learning]") {
+TEST_CASE("Sarsa(lambda) learns a blocks-world policy within 2% of V*",
+          "[domains][blocksworld][learning]") {
   const std::uint64_t seed = 20261;
   INFO("seed " << seed);
   const domain::CompiledTask task = compile_file(blocksworld_path);
@@ -590,7 +613,8 @@ TEST_CASE("Sarsa(lambda) learns a blocks-world policy within 2% of V*", "[domain
 
 // ============================================================================== keys and doors
 
-TEST_CASE("the independent keys-and-doors search counts the reachable states", "[domains][keys_doors]") {
+TEST_CASE("the independent keys-and-doors search counts the reachable states",
+          "[domains][keys_doors]") {
   // no key: 6 cells left of d1; k1: 6; k1 + d1 open: 9 (columns 1-3); + k2: 9; + d2 open: 12.
   CHECK(keys_doors_reference(KeysDoorsDynamics{}).states.size() == 6 + 6 + 9 + 9 + 12);
   // with the goal on c24 the episode ends before c14 can be entered
@@ -601,7 +625,8 @@ TEST_CASE("keys_doors.rmdp compiles to the independently computed model", "[doma
   const domain::CompiledTask task = compile_file(keys_doors_path);
   const core::TabularRmdp& model = task.model;
   INFO("compiled " << task.statistics.states << " states, " << task.statistics.pairs << " pairs, "
-                   << task.statistics.transitions << " transitions in " << task.statistics.seconds << " s");
+                   << task.statistics.transitions << " transitions in " << task.statistics.seconds
+                   << " s");
   CHECK(task.domain_name == "keys_doors");
   CHECK(task.statistics.seconds > 0.0);  // reported; not asserted on
   CHECK(model.num_states() == 42);
@@ -617,7 +642,8 @@ TEST_CASE("keys_doors.rmdp compiles to the independently computed model", "[doma
 TEST_CASE("keys_doors.rmdp takes the goal cell from the task", "[domains][keys_doors]") {
   const domain::CompiledTask task = compile_file(keys_doors_path, {{"goal", "c24"}});
   CHECK(task.model.num_states() == 41);
-  check_against_reference(task.model, keys_doors_reference(KeysDoorsDynamics{2, 4}), keys_doors_fluents);
+  check_against_reference(task.model, keys_doors_reference(KeysDoorsDynamics{2, 4}),
+                          keys_doors_fluents);
   CHECK_THROWS_WITH(compile_file(keys_doors_path, {{"goal", "k1"}}),  // not a cell
                     Catch::Matchers::Contains("is not a constant of type 'cell'"));
 }
@@ -626,9 +652,10 @@ TEST_CASE("unlocking a door without its key violates a constraint", "[domains][k
   ScratchTree tree;
   tree.copy("kb/keys_doors.pl");
   tree.copy("domains/keys_doors.facts");
-  const std::string broken = replace_once(read_text(keys_doors_path),
-                                          "pre {| next_to_door(Door), \\+ open(Door), opens(Key, Door), has(Key) |};",
-                                          "pre {| next_to_door(Door), \\+ open(Door) |};");
+  const std::string broken =
+      replace_once(read_text(keys_doors_path),
+                   "pre {| next_to_door(Door), \\+ open(Door), opens(Key, Door), has(Key) |};",
+                   "pre {| next_to_door(Door), \\+ open(Door) |};");
   const fs::path path = tree.write("domains/keys_doors.rmdp", broken);
   const CompileFailure failure = compile_error(path);
   INFO(failure.what);
@@ -645,7 +672,8 @@ TEST_CASE("unlocking a door without its key violates a constraint", "[domains][k
   CHECK(compile_error(keys_doors_path).what.empty());
 }
 
-TEST_CASE("Sarsa(lambda) learns a keys-and-doors policy within 2% of V*", "[domains][keys_doors][learning]") {
+TEST_CASE("Sarsa(lambda) learns a keys-and-doors policy within 2% of V*",
+          "[domains][keys_doors][learning]") {
   const std::uint64_t seed = 20262;
   INFO("seed " << seed);
   const domain::CompiledTask task = compile_file(keys_doors_path);

@@ -1,8 +1,9 @@
 // The robot-navigation domain (domains/navigation.rmdp, domains/navigation.map, kb/navigation.pl;
-// docs/navigation.md): the map read by rmdp::navigation independently of Prolog and compared with what the KB
-// derives from it, the state predicates on hand-checked cells, the abstraction of the five tasks of
-// the paper (23..32 abstract states, the paper's sigma_1 and sigma_2, the room/corridor action
-// restriction behind "8 abstract actions") and the partition verification for goal 4.
+// docs/navigation.md): the map read by rmdp::navigation independently of Prolog and compared with
+// what the KB derives from it, the state predicates on hand-checked cells, the abstraction of the
+// five tasks of the paper (23..32 abstract states, the paper's sigma_1 and sigma_2, the
+// room/corridor action restriction behind "8 abstract actions") and the partition verification for
+// goal 4.
 
 #include <catch2/catch.hpp>
 
@@ -30,16 +31,14 @@
 
 using namespace rmdp;
 namespace fs = std::filesystem;
-using rmdp::test::read_text;
 using rmdp::test::atom_text;
+using rmdp::test::read_text;
 
 namespace {
 
 const fs::path source_dir{RMDP_SOURCE_DIR};
 const fs::path navigation_path = source_dir / "domains" / "navigation.rmdp";
 const fs::path map_path = source_dir / "domains" / "navigation.map";
-
-
 
 /// For each cell, the set of true atoms of its state (at(n) included).
 std::map<int, std::set<std::string>> atoms_by_cell(const core::TabularRmdp& model) {
@@ -83,8 +82,10 @@ std::map<std::string, std::map<int, double>> moves_of(const core::TabularRmdp& m
     if (cell_of(s) != cell) continue;
     const auto allowed = model.allowed_actions(s);
     for (std::size_t k = 0; k < allowed.size(); ++k) {
-      auto& next = out[atom_text(model.vocabulary(), model.action_atoms().atom(model.action_description(allowed[k])))];
-      for (const core::Outcome& o : model.outcomes(model.pair_begin(s) + k)) next[cell_of(o.state)] += o.probability;
+      auto& next = out[atom_text(model.vocabulary(),
+                                 model.action_atoms().atom(model.action_description(allowed[k])))];
+      for (const core::Outcome& o : model.outcomes(model.pair_begin(s) + k))
+        next[cell_of(o.state)] += o.probability;
     }
   }
   return out;
@@ -104,8 +105,10 @@ const int paper_goals[] = {4, 12, 81, 95, 181};
 
 }  // namespace
 
-TEST_CASE("the navigation map: 184 free cells, goals in rooms, doors between a room and a corridor, connected",
-          "[domains][navigation]") {
+TEST_CASE(
+    "the navigation map: 184 free cells, goals in rooms, doors between a room and a corridor, "
+    "connected",
+    "[domains][navigation]") {
   const navigation::GridMap map = navigation::load_map(map_path);
   REQUIRE(map.num_cells() == 184);
   for (const int g : paper_goals) {
@@ -148,12 +151,13 @@ TEST_CASE("the navigation map: 184 free cells, goals in rooms, doors between a r
   CHECK(reached == 184);
 }
 
-TEST_CASE("the navigation KB reads the same map: one state per cell, each in the region the map gives it",
-          "[domains][navigation]") {
+TEST_CASE(
+    "the navigation KB reads the same map: one state per cell, each in the region the map gives it",
+    "[domains][navigation]") {
   const navigation::GridMap map = navigation::load_map(map_path);
   const domain::CompiledTask task = compile_goal(4);
-  std::cout << "navigation goal=4: compiled " << task.statistics.states << " states, " << task.statistics.pairs
-            << " pairs in " << task.statistics.seconds << " s\n";
+  std::cout << "navigation goal=4: compiled " << task.statistics.states << " states, "
+            << task.statistics.pairs << " pairs in " << task.statistics.seconds << " s\n";
   const core::TabularRmdp& model = task.model;
   REQUIRE(model.num_states() == 184);
   CHECK(model.discount() == Approx(0.95));
@@ -174,7 +178,9 @@ TEST_CASE("the navigation KB reads the same map: one state per cell, each in the
     const bool room = region[0] == 'r';
     CHECK(atoms.count((room ? "inRoom(" : "inCorridor(") + region + ")") == 1);
     // Markers are seen only outside rooms, empty space only inside.
-    const bool marker = std::any_of(atoms.begin(), atoms.end(), [](const std::string& a) { return a.rfind("seeMarker", 0) == 0; });
+    const bool marker = std::any_of(atoms.begin(), atoms.end(), [](const std::string& a) {
+      return a.rfind("seeMarker", 0) == 0;
+    });
     CHECK((room && marker) == false);
     CHECK((!room && atoms.count("seeEmptySpace") == 1) == false);
     CHECK(model.is_goal(s) == (cell == 4));
@@ -183,7 +189,8 @@ TEST_CASE("the navigation KB reads the same map: one state per cell, each in the
   }
 }
 
-TEST_CASE("the navigation state predicates on hand-checked cells (goal 4)", "[domains][navigation]") {
+TEST_CASE("the navigation state predicates on hand-checked cells (goal 4)",
+          "[domains][navigation]") {
   // Read off the map (docs/navigation.md): the goal 4 is the top-right cell of room A (r1); A's
   // door d1 is cell 49 below A's third column; corridor a (c1) runs below the top rooms with a
   // marker on every odd column (m1 = cell 53 at its west end, m2 = 55, m3 = 57, ...); room E's
@@ -205,8 +212,10 @@ TEST_CASE("the navigation state predicates on hand-checked cells (goal 4)", "[do
       // the west end of corridor a, on marker m1; m2 two cells east, nearer to the goal
       {53, "appGoal(m2) inCorridor(c1) seeMarkerFar(m2) seeMarkerNext(m1)"},
       // on m3, next to E's door d5: room E and its door are farther, m2 nearer, m4 farther
-      {57, "appGoal(m2) awayGoal(d5) awayGoal(m4) awayGoal(r5) inCorridor(c1) nearGoal seeAdjRoom(r5) seeDoor(d5) "
-           "seeMarkerFar(m2) seeMarkerFar(m4) seeMarkerNext(m3)"},
+      {57,
+       "appGoal(m2) awayGoal(d5) awayGoal(m4) awayGoal(r5) inCorridor(c1) nearGoal seeAdjRoom(r5) "
+       "seeDoor(d5) "
+       "seeMarkerFar(m2) seeMarkerFar(m4) seeMarkerNext(m3)"},
       // the east connector b (c2), between markers m12 (cell 122, north) and m22 (cell 144, south)
       {125, "appGoal(m12) awayGoal(m22) inCorridor(c2) seeMarkerNear(m12) seeMarkerNear(m22)"},
   };
@@ -216,7 +225,8 @@ TEST_CASE("the navigation state predicates on hand-checked cells (goal 4)", "[do
   }
 }
 
-TEST_CASE("the navigation KB numbers doors and markers in cell order, as the map format says", "[domains][navigation]") {
+TEST_CASE("the navigation KB numbers doors and markers in cell order, as the map format says",
+          "[domains][navigation]") {
   const navigation::GridMap map = navigation::load_map(map_path);
   const auto by_cell = atoms_by_cell(compile_goal(81).model);
   int door = 0, marker = 0;
@@ -237,7 +247,8 @@ TEST_CASE("the navigation KB numbers doors and markers in cell order, as the map
   CHECK(marker == 22);
 }
 
-TEST_CASE("the navigation state predicates on hand-checked cells (goal 81)", "[domains][navigation]") {
+TEST_CASE("the navigation state predicates on hand-checked cells (goal 81)",
+          "[domains][navigation]") {
   // Goal 81: room F (r6), row 7, third column of F; F's only door d8 (cell 124) opens down onto
   // corridor c (c3) at cell 134, which carries marker m17.
   const auto by_cell = atoms_by_cell(compile_goal(81).model);
@@ -247,11 +258,15 @@ TEST_CASE("the navigation state predicates on hand-checked cells (goal 81)", "[d
       // corridor c in front of F's door (cell 134, marker m17): room F (distance 0) and the door
       // are nearer; the markers m16 (132) and m18 (136) on either side are farther, since the way
       // to the goal turns up here
-      {134, "appGoal(d8) appGoal(r6) awayGoal(m16) awayGoal(m18) inCorridor(c3) nearGoal seeAdjRoom(r6) seeDoor(d8) "
-            "seeMarkerFar(m16) seeMarkerFar(m18) seeMarkerNext(m17)"},
+      {134,
+       "appGoal(d8) appGoal(r6) awayGoal(m16) awayGoal(m18) inCorridor(c3) nearGoal seeAdjRoom(r6) "
+       "seeDoor(d8) "
+       "seeMarkerFar(m16) seeMarkerFar(m18) seeMarkerNext(m17)"},
       // one cell east: the door two steps away, m17 nearer, m18 farther; Manhattan 4 + 1 = 5
-      {135, "appGoal(d8) appGoal(m17) awayGoal(m18) inCorridor(c3) nearGoal seeDoor(d8) seeMarkerNear(m17) "
-            "seeMarkerNear(m18)"},
+      {135,
+       "appGoal(d8) appGoal(m17) awayGoal(m18) inCorridor(c3) nearGoal seeDoor(d8) "
+       "seeMarkerNear(m17) "
+       "seeMarkerNear(m18)"},
       // inside E, below its top door d5: for goal 81 the way out is the bottom door d7, so d5 and
       // corridor a are farther (E has two doors; a region's distance is that of its nearest cell)
       // (Manhattan 4 from the goal)
@@ -267,7 +282,8 @@ TEST_CASE("the navigation state predicates on hand-checked cells (goal 81)", "[d
   }
 }
 
-TEST_CASE("the navigation actions: one step towards the object seen, slip as a task parameter", "[domains][navigation]") {
+TEST_CASE("the navigation actions: one step towards the object seen, slip as a task parameter",
+          "[domains][navigation]") {
   const domain::CompiledTask task = compile_goal(4);
   using Moves = std::map<std::string, std::map<int, double>>;
   // On marker m3 (cell 57), next to E's door d5 (72) below: the door and room E are one step
@@ -295,21 +311,25 @@ TEST_CASE("the navigation actions: one step towards the object seen, slip as a t
   REQUIRE(noisy57.count("goToMarkerAppGoal(m2)") == 1);
   CHECK(noisy57.at("goToMarkerAppGoal(m2)").at(56) == Approx(0.9));
   CHECK(noisy57.at("goToMarkerAppGoal(m2)").at(57) == Approx(0.1));
-  CHECK(abstraction::abstract_task(noisy).num_abstract_states() == abstraction::abstract_task(task).num_abstract_states());
+  CHECK(abstraction::abstract_task(noisy).num_abstract_states() ==
+        abstraction::abstract_task(task).num_abstract_states());
 }
 
-TEST_CASE("the navigation goal is reachable from every cell and V* is positive everywhere", "[domains][navigation]") {
+TEST_CASE("the navigation goal is reachable from every cell and V* is positive everywhere",
+          "[domains][navigation]") {
   for (const int g : paper_goals) {
     const domain::CompiledTask task = compile_goal(g);
     const auto v = eval::value_iteration(task.model).values;
     for (core::StateId s = 0; s < task.model.num_states(); ++s) {
       INFO("goal " << g << ", state " << task.model.state_name(s));
-      if (!task.model.is_goal(s)) CHECK(v[s] > 0.0);  // R = 1 only at the goal: V*(s) > 0 iff reachable
+      if (!task.model.is_goal(s))
+        CHECK(v[s] > 0.0);  // R = 1 only at the goal: V*(s) > 0 iff reachable
     }
   }
 }
 
-TEST_CASE("the five navigation tasks have 23..32 abstract states (variant semantics)", "[domains][navigation]") {
+TEST_CASE("the five navigation tasks have 23..32 abstract states (variant semantics)",
+          "[domains][navigation]") {
   for (const int g : paper_goals) {
     const domain::CompiledTask task = compile_goal(g);
     const abstraction::Abstraction abs = abstraction::abstract_task(task);
@@ -334,7 +354,8 @@ TEST_CASE("the five navigation tasks have 23..32 abstract states (variant semant
   }
 }
 
-TEST_CASE("navigation goal 4: the paper's sigma_1 and sigma_2, and the partition verifies", "[domains][navigation]") {
+TEST_CASE("navigation goal 4: the paper's sigma_1 and sigma_2, and the partition verifies",
+          "[domains][navigation]") {
   const domain::CompiledTask task = compile_goal(4);
   const abstraction::Abstraction abs = abstraction::abstract_task(task);
   const auto sigma1 = abs.find_state("inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ nearGoal");
@@ -350,7 +371,8 @@ TEST_CASE("navigation goal 4: the paper's sigma_1 and sigma_2, and the partition
 
 TEST_CASE("a navigation map that disagrees with the declared constants is rejected with a message",
           "[domains][navigation]") {
-  const fs::path root = fs::temp_directory_path() / ("rmdp-test-navigation-" + std::to_string(::getpid()));
+  const fs::path root =
+      fs::temp_directory_path() / ("rmdp-test-navigation-" + std::to_string(::getpid()));
   fs::remove_all(root);
   fs::create_directories(root / "domains");
   fs::create_directories(root / "kb");
@@ -365,7 +387,8 @@ TEST_CASE("a navigation map that disagrees with the declared constants is reject
   std::ofstream(root / "domains" / "navigation.map", std::ios::binary) << map;
   std::string message;
   try {
-    domain::compile(domain::load_domain((root / "domains" / "navigation.rmdp").string()), {{"goal", "4"}});
+    domain::compile(domain::load_domain((root / "domains" / "navigation.rmdp").string()),
+                    {{"goal", "4"}});
   } catch (const std::exception& e) {
     message = e.what();
   }

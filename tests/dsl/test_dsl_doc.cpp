@@ -112,7 +112,8 @@ void note_features(const ast::File& file, std::set<std::string>& seen) {
             seen.insert(node.include ? "kb include" : "kb inline");
           if constexpr (std::is_same_v<T, ast::Constraint>) seen.insert("constraint");
           if constexpr (std::is_same_v<T, ast::Action>) {
-            seen.insert(node.outcome_generator ? "action computed outcomes" : "action listed outcomes");
+            seen.insert(node.outcome_generator ? "action computed outcomes"
+                                               : "action listed outcomes");
             if (node.precondition) seen.insert("pre");
           }
           if constexpr (std::is_same_v<T, ast::Reward>)
@@ -147,25 +148,49 @@ TEST_CASE("every ```rmdp block of docs/dsl.md is a syntactically valid domain fi
     } catch (const SyntaxError& e) {
       // The block's text starts on the line after its opening fence.
       FAIL_CHECK("the ```rmdp block at " << name << " does not parse; the error is at line "
-                 << e.location().line << " of the block (" << doc_name << ":"
-                 << block.line + e.location().line << "):\n" << e.what());
+                                         << e.location().line << " of the block (" << doc_name
+                                         << ":" << block.line + e.location().line << "):\n"
+                                         << e.what());
     }
   }
 
   // Every construct of the reference has at least one parsed example.
-  const std::set<std::string> constructs = {
-      "domain", "include", "type", "supertype", "constants", "range", "decl fluent", "decl derived",
-      "decl static", "decl action", "observe", "facts inline", "facts include", "kb inline",
-      "kb include", "constraint", "action listed outcomes", "action computed outcomes", "pre",
-      "reward when", "reward on", "goal", "initial uniform", "where", "initial listed", "discount",
-      "horizon", "parameter"};
+  const std::set<std::string> constructs = {"domain",
+                                            "include",
+                                            "type",
+                                            "supertype",
+                                            "constants",
+                                            "range",
+                                            "decl fluent",
+                                            "decl derived",
+                                            "decl static",
+                                            "decl action",
+                                            "observe",
+                                            "facts inline",
+                                            "facts include",
+                                            "kb inline",
+                                            "kb include",
+                                            "constraint",
+                                            "action listed outcomes",
+                                            "action computed outcomes",
+                                            "pre",
+                                            "reward when",
+                                            "reward on",
+                                            "goal",
+                                            "initial uniform",
+                                            "where",
+                                            "initial listed",
+                                            "discount",
+                                            "horizon",
+                                            "parameter"};
   for (const std::string& construct : constructs) {
     INFO("no ```rmdp block of docs/dsl.md demonstrates: " << construct);
     CHECK(seen.count(construct) == 1);
   }
 }
 
-TEST_CASE("the ```ebnf block of docs/dsl.md defines exactly the rules of the DSL grammar", "[dsl][doc]") {
+TEST_CASE("the ```ebnf block of docs/dsl.md defines exactly the rules of the DSL grammar",
+          "[dsl][doc]") {
   const std::vector<Block> grammars = blocks_tagged(fenced_blocks(read_doc()), "ebnf");
   REQUIRE(grammars.size() == 1);
 
@@ -179,10 +204,12 @@ TEST_CASE("the ```ebnf block of docs/dsl.md defines exactly the rules of the DSL
   }
 
   const std::set<std::string> expected = {
-      "file",     "item",       "domain",   "include",  "type",     "constants", "constant_group",
-      "constant_item", "predicates", "signature", "observe", "facts", "ground_atom", "kb",
-      "constraint", "action",   "param",    "effects",  "outcome",  "atom",      "term",
-      "reward",   "goal",       "initial",  "discount", "horizon",  "parameter"};
+      "file",      "item",           "domain",        "include",    "type",
+      "constants", "constant_group", "constant_item", "predicates", "signature",
+      "observe",   "facts",          "ground_atom",   "kb",         "constraint",
+      "action",    "param",          "effects",       "outcome",    "atom",
+      "term",      "reward",         "goal",          "initial",    "discount",
+      "horizon",   "parameter"};
   std::set<std::string> names;
   for (const auto& [name, count] : defined) {
     names.insert(name);

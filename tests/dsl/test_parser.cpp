@@ -1,5 +1,5 @@
-#include <catch2/catch.hpp>
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -80,7 +80,8 @@ const T& item(const ast::File& file, std::size_t index) {
   return *node;
 }
 
-ast::SourceLocation at(std::size_t line, std::size_t column, const std::string& file = "blocks.rmdp") {
+ast::SourceLocation at(std::size_t line, std::size_t column,
+                       const std::string& file = "blocks.rmdp") {
   return {file, line, column};
 }
 
@@ -163,10 +164,9 @@ TEST_CASE("a blocks world using every construct parses to the expected tree", "[
   const auto& fluents = item<ast::PredicateDecl>(file, 6);
   CHECK(fluents.kind == ast::PredicateKind::fluent);
   REQUIRE(fluents.signatures.size() == 2);
-  CHECK(fluents.signatures[0] ==
-        ast::Signature{at(18, 8),
-                       {"on", at(18, 8)},
-                       {{"block", at(18, 11)}, {"object", at(18, 18)}}});
+  CHECK(fluents.signatures[0] == ast::Signature{at(18, 8),
+                                                {"on", at(18, 8)},
+                                                {{"block", at(18, 11)}, {"object", at(18, 18)}}});
   CHECK(fluents.signatures[1].name.name == "clear");
   const auto& fluents2 = item<ast::PredicateDecl>(file, 7);
   REQUIRE(fluents2.signatures.size() == 2);
@@ -267,20 +267,20 @@ TEST_CASE("a blocks world using every construct parses to the expected tree", "[
 
   CHECK(item<ast::Discount>(file, 22).value == ast::Number{0.9, "0.9", at(52, 10)});
   CHECK(item<ast::Horizon>(file, 23) == ast::Horizon{at(53, 1), 40, "40"});
-  CHECK(item<ast::Parameter>(file, 24) == ast::Parameter{at(54, 1),
-                                                         {"target", at(54, 11)},
-                                                         {"block", at(54, 20)},
-                                                         {"c2", at(54, 28)}});
+  CHECK(
+      item<ast::Parameter>(file, 24) ==
+      ast::Parameter{at(54, 1), {"target", at(54, 11)}, {"block", at(54, 20)}, {"c2", at(54, 28)}});
   CHECK(ast::location_of(file.items[24]) == at(54, 1));
 }
 
 TEST_CASE("comments are blanks everywhere but inside Prolog blocks", "[dsl][parser]") {
-  const ast::File file = parse_text(R"(/* leading */ domain /* inside */ d // trailing {| not a block
+  const ast::File file =
+      parse_text(R"(/* leading */ domain /* inside */ d // trailing {| not a block
 ; fluent on ( /* types: */ block , // more
   block ) ;
 goal {| on(a, b). // kept, /* kept */ % kept
 |} ;)",
-                                    "c.rmdp");
+                 "c.rmdp");
   REQUIRE(file.items.size() == 3);
   CHECK(item<ast::Domain>(file, 0).name == ast::Identifier{"d", {"c.rmdp", 1, 35}});
   const auto& fluent = item<ast::PredicateDecl>(file, 1);
@@ -297,7 +297,8 @@ TEST_CASE("the empty file and a file of comments have no items", "[dsl][parser]"
 
 TEST_CASE("parse_text leaves includes unresolved", "[dsl][parser]") {
   const ast::File file = parse_text(
-      "include \"sub/x.rmdp\";\nfacts include \"f.txt\";\nkb include \"k\\\\\\\".pl\";\n", "u.rmdp");
+      "include \"sub/x.rmdp\";\nfacts include \"f.txt\";\nkb include \"k\\\\\\\".pl\";\n",
+      "u.rmdp");
   REQUIRE(file.items.size() == 3);
   CHECK(item<ast::Include>(file, 0) ==
         ast::Include{{"u.rmdp", 1, 1}, "sub/x.rmdp", {"u.rmdp", 1, 9}});
@@ -380,12 +381,15 @@ TEST_CASE("syntax errors give file:line:column, the source line and a caret", "[
   SECTION("what was expected is named") {
     CHECK(text_error("type 3;") == "t.rmdp:1:6: error: expected a type name\n  type 3;\n       ^");
     CHECK(text_error("goal on(a);") == "t.rmdp:1:6: error: expected '{|'\n  goal on(a);\n       ^");
-    CHECK(text_error("fluent on(block block);") ==
-          "t.rmdp:1:17: error: expected ',' or ')'\n  fluent on(block block);\n                  ^");
+    CHECK(
+        text_error("fluent on(block block);") ==
+        "t.rmdp:1:17: error: expected ',' or ')'\n  fluent on(block block);\n                  ^");
     CHECK(text_error("fluent on(block,);") ==
           "t.rmdp:1:17: error: expected a type name\n  fluent on(block,);\n                  ^");
-    CHECK(text_error("kb foo") == "t.rmdp:1:4: error: expected '{|' or 'include'\n  kb foo\n     ^");
-    CHECK(text_error("facts [") == "t.rmdp:1:7: error: expected '{' or 'include'\n  facts [\n        ^");
+    CHECK(text_error("kb foo") ==
+          "t.rmdp:1:4: error: expected '{|' or 'include'\n  kb foo\n     ^");
+    CHECK(text_error("facts [") ==
+          "t.rmdp:1:7: error: expected '{' or 'include'\n  facts [\n        ^");
     CHECK(text_error("initial foo;") ==
           "t.rmdp:1:9: error: expected 'uniform' or '{'\n  initial foo;\n          ^");
     CHECK(text_error("reward 1 if {| true |};") ==
@@ -424,12 +428,14 @@ TEST_CASE("syntax errors give file:line:column, the source line and a caret", "[
           "          ^");
   }
   SECTION("tabs are kept in the caret line, CR LF line ends are dropped") {
-    CHECK(text_error("\tdomain 3;") == "t.rmdp:1:9: error: expected a name\n  \tdomain 3;\n  \t       ^");
+    CHECK(text_error("\tdomain 3;") ==
+          "t.rmdp:1:9: error: expected a name\n  \tdomain 3;\n  \t       ^");
     CHECK(text_error("domain d;\r\ntype 3;\r\n") ==
           "t.rmdp:2:6: error: expected a type name\n  type 3;\n       ^");
   }
   SECTION("UTF-8 is fine in comments, strings and Prolog; the caret counts characters") {
-    CHECK(parse_text("// \xC3\xA9t\xC3\xA9\ninclude \"d\xC3\xA9.rmdp\"; goal {| \xC3\xA9 |};", "t.rmdp")
+    CHECK(parse_text("// \xC3\xA9t\xC3\xA9\ninclude \"d\xC3\xA9.rmdp\"; goal {| \xC3\xA9 |};",
+                     "t.rmdp")
               .items.size() == 2);
     CHECK(text_error("domain d\xC3\xA9 x;") ==
           "t.rmdp:1:9: error: expected ';'\n  domain d\xC3\xA9 x;\n          ^");
@@ -481,9 +487,9 @@ TEST_CASE("parse_file splices includes and loads facts and kb files", "[dsl][par
   CHECK(facts.include->resolved_path == fs::weakly_canonical(facts_file).string());
   CHECK(facts.include->content == ast::SourceText{facts_text, {facts_file, 1, 1}});
   REQUIRE(facts.atoms.size() == 2);
-  CHECK(facts.atoms[0] ==
-        ast::GroundAtom{{facts_file, 2, 1}, {"on", {facts_file, 2, 1}},
-                        {{"a", {facts_file, 2, 4}}, {"b", {facts_file, 2, 7}}}});
+  CHECK(facts.atoms[0] == ast::GroundAtom{{facts_file, 2, 1},
+                                          {"on", {facts_file, 2, 1}},
+                                          {{"a", {facts_file, 2, 4}}, {"b", {facts_file, 2, 7}}}});
   CHECK(facts.atoms[1].location == ast::SourceLocation{facts_file, 3, 3});
 
   const auto& kb = item<ast::KnowledgeBase>(file, 4);
@@ -504,7 +510,8 @@ TEST_CASE("parse_file reports include problems at the include", "[dsl][parser]")
     const fs::path main = dir.write("main.rmdp", "domain d;\nkb include \"missing.pl\";\n");
     CHECK(error_of([&] { parse_file(main); }) ==
           d + "/main.rmdp:2:12: error: cannot open included file \"missing.pl\" (resolved to " +
-              canonical + "/missing.pl)\n"
+              canonical +
+              "/missing.pl)\n"
               "  kb include \"missing.pl\";\n"
               "             ^");
   }
@@ -512,32 +519,34 @@ TEST_CASE("parse_file reports include problems at the include", "[dsl][parser]")
     const fs::path main = dir.write("main.rmdp", "include \"sub/none.rmdp\";\n");
     CHECK(error_of([&] { parse_file(main); }) ==
           d + "/main.rmdp:1:9: error: cannot open included file \"sub/none.rmdp\" (resolved to " +
-              canonical + "/sub/none.rmdp)\n"
+              canonical +
+              "/sub/none.rmdp)\n"
               "  include \"sub/none.rmdp\";\n"
               "          ^");
     const fs::path facts = dir.write("facts.rmdp", "facts include \"f.txt\";");
     CHECK(error_of([&] { parse_file(facts); }) ==
           d + "/facts.rmdp:1:15: error: cannot open included file \"f.txt\" (resolved to " +
-              canonical + "/f.txt)\n"
+              canonical +
+              "/f.txt)\n"
               "  facts include \"f.txt\";\n"
               "                ^");
   }
   SECTION("include cycle") {
     const fs::path a = dir.write("a.rmdp", "include \"b.rmdp\";\n");
     dir.write("b.rmdp", "domain x;\ninclude \"./a.rmdp\";\n");
-    CHECK(error_of([&] { parse_file(a); }) ==
-          d + "/b.rmdp:2:9: error: include cycle: " + d + "/a.rmdp -> " + d + "/b.rmdp -> " + d +
-              "/a.rmdp\n"
-              "  include \"./a.rmdp\";\n"
-              "          ^");
+    CHECK(error_of([&] { parse_file(a); }) == d + "/b.rmdp:2:9: error: include cycle: " + d +
+                                                  "/a.rmdp -> " + d + "/b.rmdp -> " + d +
+                                                  "/a.rmdp\n"
+                                                  "  include \"./a.rmdp\";\n"
+                                                  "          ^");
   }
   SECTION("a file including itself") {
     const fs::path self = dir.write("self.rmdp", "include \"self.rmdp\";");
-    CHECK(error_of([&] { parse_file(self); }) ==
-          d + "/self.rmdp:1:9: error: include cycle: " + d + "/self.rmdp -> " + d +
-              "/self.rmdp\n"
-              "  include \"self.rmdp\";\n"
-              "          ^");
+    CHECK(error_of([&] { parse_file(self); }) == d + "/self.rmdp:1:9: error: include cycle: " + d +
+                                                     "/self.rmdp -> " + d +
+                                                     "/self.rmdp\n"
+                                                     "  include \"self.rmdp\";\n"
+                                                     "          ^");
   }
   SECTION("a file included twice without a cycle is spliced twice") {
     const fs::path main = dir.write("main.rmdp", "include \"t.rmdp\"; include \"t.rmdp\";");
@@ -545,7 +554,8 @@ TEST_CASE("parse_file reports include problems at the include", "[dsl][parser]")
     CHECK(parse_file(main).items.size() == 2);
   }
   SECTION("syntax errors in included files name those files") {
-    const fs::path main = dir.write("main.rmdp", "include \"sub/bad.rmdp\";\nfacts include \"bad.txt\";");
+    const fs::path main =
+        dir.write("main.rmdp", "include \"sub/bad.rmdp\";\nfacts include \"bad.txt\";");
     dir.write("sub/bad.rmdp", "type t\n");
     CHECK(error_of([&] { parse_file(main); }) ==
           d + "/sub/bad.rmdp:1:7: error: expected '<' or ';'\n  type t\n        ^");
@@ -565,8 +575,8 @@ TEST_CASE("parse_file reports include problems at the include", "[dsl][parser]")
     } catch (const SyntaxError&) {
       FAIL("a SyntaxError");
     } catch (const rmdp::Error& e) {
-      CHECK(std::string(e.what()) == "cannot open file \"" + nothing.string() +
-                                         "\" (resolved to " + (canonical + "/nothing.rmdp") + ")");
+      CHECK(std::string(e.what()) == "cannot open file \"" + nothing.string() + "\" (resolved to " +
+                                         (canonical + "/nothing.rmdp") + ")");
     }
   }
 }

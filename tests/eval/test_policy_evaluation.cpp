@@ -20,7 +20,8 @@ TEST_CASE("V^pi of a stochastic chain has its closed form", "[evaluation]") {
   const Eigen::VectorXd v = eval::evaluate_policy(chain, pi);
   const double x = p / (1.0 - gamma * (1.0 - p));
   for (std::size_t i = 0; i + 1 < n; ++i) {
-    const double expected = std::pow(x, static_cast<double>(n - 1 - i)) * std::pow(gamma, static_cast<double>(n - 2 - i));
+    const double expected = std::pow(x, static_cast<double>(n - 1 - i)) *
+                            std::pow(gamma, static_cast<double>(n - 2 - i));
     CHECK(v[static_cast<Eigen::Index>(i)] == Approx(expected).epsilon(1e-12));
   }
   CHECK(v[n - 1] == 0.0);  // the goal: the episode has ended, R(goal) was paid on entry
@@ -30,7 +31,8 @@ TEST_CASE("V^pi of a stochastic chain has its closed form", "[evaluation]") {
 
 TEST_CASE("a policy that never moves has value zero", "[evaluation]") {
   const core::TabularRmdp chain = test::make_chain(4, 1.0, 0.9);
-  const eval::PairDistribution pi = eval::deterministic_distribution(chain, std::vector<core::ActionId>(4, 1));
+  const eval::PairDistribution pi =
+      eval::deterministic_distribution(chain, std::vector<core::ActionId>(4, 1));
   CHECK(eval::evaluate_policy(chain, pi).cwiseAbs().maxCoeff() == 0.0);
 }
 
@@ -49,5 +51,6 @@ TEST_CASE("a non-distribution is rejected", "[evaluation]") {
   const core::TabularRmdp chain = test::make_chain(3, 1.0, 0.9);
   eval::PairDistribution pi(chain.num_pairs(), 0.0);
   CHECK_THROWS_AS(eval::evaluate_policy(chain, pi), Error);
-  CHECK_THROWS_AS(eval::deterministic_distribution(chain, std::vector<core::ActionId>{0, 0}), Error);
+  CHECK_THROWS_AS(eval::deterministic_distribution(chain, std::vector<core::ActionId>{0, 0}),
+                  Error);
 }

@@ -24,7 +24,8 @@ TEST_CASE("V* satisfies the Bellman optimality equation to 1e-9", "[value-iterat
   CHECK(vi.error_bound <= 1e-12);
   CHECK(vi.error_bound == Approx(0.95 / 0.05 * vi.residual));
   // The greedy policy of V* has value V* (policy evaluation agrees with value iteration).
-  const Eigen::VectorXd v = eval::evaluate_policy(model, eval::deterministic_distribution(model, vi.policy));
+  const Eigen::VectorXd v =
+      eval::evaluate_policy(model, eval::deterministic_distribution(model, vi.policy));
   CHECK((v - vi.values).lpNorm<Eigen::Infinity>() < 1e-9);
   // Q*(s, pi*(s)) = V*(s).
   for (core::StateId s = 0; s < model.num_states(); ++s) {
@@ -33,7 +34,8 @@ TEST_CASE("V* satisfies the Bellman optimality equation to 1e-9", "[value-iterat
   }
 }
 
-TEST_CASE("deterministic gridworld: V*(s) = gamma^(d(s) - 1) for d(s) moves to the goal", "[value-iteration]") {
+TEST_CASE("deterministic gridworld: V*(s) = gamma^(d(s) - 1) for d(s) moves to the goal",
+          "[value-iteration]") {
   rmdp::gridworld::GridworldSpec spec;
   spec.map = "...\n.#G\n";
   spec.moves = rmdp::gridworld::compass_moves();

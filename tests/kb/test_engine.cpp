@@ -17,7 +17,9 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-Engine& engine() { return Engine::instance(); }
+Engine& engine() {
+  return Engine::instance();
+}
 
 // Run `f`, expect it to throw E, return the exception.
 template <class E, class F>
@@ -61,7 +63,9 @@ size(ann, 3). size(pat, 2.5). label(ann, "Ann").
   CHECK_FALSE(e.succeeds("kb_basic", "parent(bob, tom)"));
 
   // conversions: ints, floats, strings, lists, compounds
-  s = e.query_all("kb_basic", "size(ann, N), size(pat, F), label(ann, S), L = [1, a, f(x, \"y\")], _Hidden = 1");
+  s = e.query_all(
+      "kb_basic",
+      "size(ann, N), size(pat, F), label(ann, S), L = [1, a, f(x, \"y\")], _Hidden = 1");
   REQUIRE(s.size() == 1);
   REQUIRE(s.variables == std::vector<std::string>{"N", "F", "S", "L"});
   CHECK(s.at(0, "N").as_integer() == 3);
@@ -70,7 +74,8 @@ size(ann, 3). size(pat, 2.5). label(ann, "Ann").
   CHECK(s.at(0, "L").to_string() == R"([1, a, f(x, "y")])");
 
   // library predicates the sandbox allows
-  s = e.query_all("kb_basic", "findall(X, parent(bob, X), Xs), length(Xs, N), msort(Xs, Ys), last(Ys, Z)");
+  s = e.query_all("kb_basic",
+                  "findall(X, parent(bob, X), Xs), length(Xs, N), msort(Xs, Ys), last(Ys, Z)");
   REQUIRE(s.size() == 1);
   CHECK(s.at(0, "N").as_integer() == 2);
   CHECK(s.at(0, "Z") == Value::atom("pat"));
@@ -83,7 +88,9 @@ size(ann, 3). size(pat, 2.5). label(ann, "Ann").
 
 TEST_CASE("prepared queries with parameters", "[engine]") {
   Engine& e = engine();
-  e.consult("kb_prep", "edge(a,b). edge(b,c). edge(c,d).\npath(X,Y) :- edge(X,Y).\npath(X,Y) :- edge(X,Z), path(Z,Y).\n",
+  e.consult("kb_prep",
+            "edge(a,b). edge(b,c). edge(c,d).\npath(X,Y) :- edge(X,Y).\npath(X,Y) :- edge(X,Z), "
+            "path(Z,Y).\n",
             "prep.pl");
   PreparedQuery q = e.prepare("kb_prep", "path(From, To)", {"From"});
   CHECK(q.variables() == std::vector<std::string>{"To"});
@@ -101,11 +108,11 @@ TEST_CASE("consult reports lines of the enclosing file (line offset)", "[consult
   Engine& e = engine();
   // A Prolog block that starts at line 40 of domain.rmdp
   const char* block =
-      "cell(c1).\n"                       // line 40
-      "cell(c2).\n"                       // line 41
-      "half(X, Y) :- Y is X / 2.\n"       // line 42
-      "bad(X) :- Y is X + 1, Y > 0.\n"    // line 43
-      "worse(X) :- bad(X).\n";            // line 44
+      "cell(c1).\n"                     // line 40
+      "cell(c2).\n"                     // line 41
+      "half(X, Y) :- Y is X / 2.\n"     // line 42
+      "bad(X) :- Y is X + 1, Y > 0.\n"  // line 43
+      "worse(X) :- bad(X).\n";          // line 44
   e.consult("kb_lines", block, "domain.rmdp", 40);
   CHECK(e.query_all("kb_lines", "cell(X)").size() == 2);
 
@@ -124,7 +131,8 @@ TEST_CASE("consult reports lines of the enclosing file (line offset)", "[consult
 
   // clauses are compiled with arithmetic optimisation: unknown functions
   // are reported at consult time, at the clause's line
-  auto cerr = expect_throw<ConsultError>([&] { e.consult("kb_arith", "ok.\np(X) :- X is foo + 1.\n", "a.rmdp", 20); });
+  auto cerr = expect_throw<ConsultError>(
+      [&] { e.consult("kb_arith", "ok.\np(X) :- X is foo + 1.\n", "a.rmdp", 20); });
   INFO(cerr.what());
   CHECK(has_diag(cerr, 21, "clause for p/1"));
   CHECK_THAT(cerr.what(), Contains("a.rmdp:21") && Contains("foo"));
@@ -151,12 +159,12 @@ TEST_CASE("consult reports lines of the enclosing file (line offset)", "[consult
 TEST_CASE("syntax errors are reported with lines of the enclosing file", "[consult][syntax]") {
   Engine& e = engine();
   const char* text =
-      "ok(1).\n"                   // 100
-      "missing_period(a)\n"        // 101
-      "next(b).\n"                 // 102
+      "ok(1).\n"                         // 100
+      "missing_period(a)\n"              // 101
+      "next(b).\n"                       // 102
       "unbalanced(X) :- (a(X), b(X).\n"  // 103
-      "fine(2).\n"                 // 104
-      "arg_error(X) :- foo(,X).\n";  // 105
+      "fine(2).\n"                       // 104
+      "arg_error(X) :- foo(,X).\n";      // 105
   auto err = expect_throw<ConsultError>([&] { e.consult("kb_syntax", text, "dom.rmdp", 100); });
   INFO(err.what());
   CHECK(err.kind() == ErrorKind::syntax);
@@ -180,11 +188,13 @@ TEST_CASE("syntax errors are reported with lines of the enclosing file", "[consu
   REQUIRE(err.diagnostics().size() == 1);
   CHECK(err.diagnostics()[0].where.line == 8);
   CHECK_THAT(err.what(), Contains("end of file"));
-  err = expect_throw<ConsultError>([&] { e.consult("kb_syntax", "a(1).\nb('oops).\nc(3).\n", "q.pl", 1); });
+  err = expect_throw<ConsultError>(
+      [&] { e.consult("kb_syntax", "a(1).\nb('oops).\nc(3).\n", "q.pl", 1); });
   CHECK(err.diagnostics().at(0).where.line == 2);
 }
 
-TEST_CASE("sandbox rejects unsafe clauses and directives, naming file:line and predicate", "[sandbox]") {
+TEST_CASE("sandbox rejects unsafe clauses and directives, naming file:line and predicate",
+          "[sandbox]") {
   Engine& e = engine();
   const char* text =
       "safe(X) :- member(X, [1,2,3]).\n"            // 1
@@ -238,7 +248,8 @@ TEST_CASE("sandbox rejects unsafe clauses and directives, naming file:line and p
   CHECK(has_diag(err, 2, "atom/1"));
 }
 
-TEST_CASE("allowed directives: dynamic, op, use_module(library), safe goals", "[consult][directives]") {
+TEST_CASE("allowed directives: dynamic, op, use_module(library), safe goals",
+          "[consult][directives]") {
   Engine& e = engine();
   auto warnings = e.consult("kb_dir", R"PL(:- dynamic at/1.
 :- op(700, xfx, ===>).
@@ -259,7 +270,8 @@ single(X, Y) :- at(X).
   // the operator is local to the module
   CHECK_THROWS_AS(e.query_all("kb_basic", "X = (a ===> b)"), QueryError);
   // static predicates cannot be extended by a later consult
-  auto err = expect_throw<ConsultError>([&] { e.consult("kb_dir", "reach(c, d).\n", "dir2.pl", 5); });
+  auto err =
+      expect_throw<ConsultError>([&] { e.consult("kb_dir", "reach(c, d).\n", "dir2.pl", 5); });
   CHECK(has_diag(err, 5, "already defined at dir.pl:5"));
   // ... but dynamic ones can
   e.consult("kb_dir", "at(other).\n", "dir2.pl", 1);
@@ -268,8 +280,9 @@ single(X, Y) :- at(X).
   // rejects the whole consult
   QueryOptions quick;
   quick.time_limit = 200ms;
-  err = expect_throw<ConsultError>(
-      [&] { e.consult("kb_dir_loop", "x(1).\n:- x(2).\n:- between(1, inf, _), fail.\n", "d.pl", 1, quick); });
+  err = expect_throw<ConsultError>([&] {
+    e.consult("kb_dir_loop", "x(1).\n:- x(2).\n:- between(1, inf, _), fail.\n", "d.pl", 1, quick);
+  });
   INFO(err.what());
   CHECK(has_diag(err, 2, "directive failed"));
   CHECK(has_diag(err, 3, "time limit of 0.2 s exceeded"));
@@ -285,8 +298,8 @@ single(X, Y) :- at(X).
 TEST_CASE("time limit stops looping rules and the engine stays usable", "[limits][time]") {
   Engine& e = engine();
   e.consult("kb_loop",
-            "p :- p.\n"                        // 1
-            "loop(X) :- loop(s(X)).\n"         // 2
+            "p :- p.\n"                            // 1
+            "loop(X) :- loop(s(X)).\n"             // 2
             "spin :- between(1, inf, _), fail.\n"  // 3
             "ok(yes).\n",
             "loop.pl", 1);
@@ -295,7 +308,8 @@ TEST_CASE("time limit stops looping rules and the engine stays usable", "[limits
   for (const char* goal : {"p", "loop(a)", "spin"}) {
     const auto t0 = std::chrono::steady_clock::now();
     auto err = expect_throw<LimitExceeded>([&] { (void)e.query_all("kb_loop", goal, lim); });
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     INFO(err.what());
     CHECK(err.kind() == ErrorKind::time_limit);
     CHECK_THAT(err.what(), Contains("time limit of 0.3 s exceeded") && Contains(goal));
@@ -384,7 +398,8 @@ std::string grid_domain() {
       "adjacent(c(X,Y), c(X,Y1)) :- cell(X,Y), Y1 is Y+1, cell(X,Y1).\n"
       "adjacent(c(X,Y), c(X,Y1)) :- cell(X,Y), Y1 is Y-1, cell(X,Y1).\n"
       "cell(X, Y) :- between(0, 9, X), between(0, 9, Y).\n"
-      "cell_room(c(X,Y), R) :- ( X < 5 -> ( Y < 5 -> R = r1 ; R = r2 ) ; ( Y < 5 -> R = r3 ; R = r4 ) ).\n"
+      "cell_room(c(X,Y), R) :- ( X < 5 -> ( Y < 5 -> R = r1 ; R = r2 ) ; ( Y < 5 -> R = r3 ; R = "
+      "r4 ) ).\n"
       "wall(c(5,5)).\n"
       "door(d1, r1, r2). door(d2, r1, r3). door(d3, r2, r4). door(d4, r3, r4).\n"
       "locked(d2). locked(d4).\n"
@@ -427,8 +442,9 @@ std::string flat_domain() {
 TEST_CASE("state queries: assert fluents, derive atoms, retract", "[state]") {
   Engine& e = engine();
   e.consult("kb_flat", flat_domain(), "flat.rmdp", 1);
-  StateQuery sq = e.state_query("kb_flat", {"at/1", "holding/1"},
-                                {"in_room/1", "see_door/1", "can_move/1", "can_open/1", "can_pick/1"});
+  StateQuery sq =
+      e.state_query("kb_flat", {"at/1", "holding/1"},
+                    {"in_room/1", "see_door/1", "can_move/1", "can_open/1", "can_pick/1"});
   const Symbol at = e.symbol("at"), holding = e.symbol("holding");
   std::vector<GroundAtom> state{{at, {e.symbol("c_2_1")}}, {holding, {e.symbol("k1")}}};
   std::vector<GroundAtom> derived = sq.evaluate(state);
@@ -439,16 +455,17 @@ TEST_CASE("state queries: assert fluents, derive atoms, retract", "[state]") {
     for (auto& t : text) s += t + " ";
     return s;
   }());
-  CHECK(text == std::vector<std::string>{"can_move(c_1_1)", "can_move(c_2_0)", "can_move(c_2_2)", "can_move(c_3_1)",
-                                         "can_open(d2)", "in_room(r1)", "see_door(d1)", "see_door(d2)"});
+  CHECK(text == std::vector<std::string>{"can_move(c_1_1)", "can_move(c_2_0)", "can_move(c_2_2)",
+                                         "can_move(c_3_1)", "can_open(d2)", "in_room(r1)",
+                                         "see_door(d1)", "see_door(d2)"});
   // fluents were retracted
   CHECK_FALSE(e.succeeds("kb_flat", "at(_)"));
   CHECK_FALSE(e.succeeds("kb_flat", "holding(_)"));
   // not holding the key: can pick it instead of opening
   state.pop_back();
   derived = sq.evaluate(state);
-  CHECK(std::find(derived.begin(), derived.end(), GroundAtom{e.symbol("can_pick"), {e.symbol("k1")}}) !=
-        derived.end());
+  CHECK(std::find(derived.begin(), derived.end(),
+                  GroundAtom{e.symbol("can_pick"), {e.symbol("k1")}}) != derived.end());
   // non-fluent facts are rejected before touching Prolog
   std::vector<GroundAtom> bad{{e.symbol("wall"), {e.symbol("c_0_0")}}};
   CHECK_THROWS_AS(sq.evaluate(bad), std::invalid_argument);
@@ -479,7 +496,9 @@ TEST_CASE("benchmark: 10^4 assert/query/retract cycles", "[bench]") {
     std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
     std::clock_t cpu = std::clock();
     [[nodiscard]] std::pair<double, double> per(int n) const {
-      const double w = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - wall).count();
+      const double w =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - wall)
+              .count();
       const double c = 1e6 * static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
       return {w / n, c / n};
     }
@@ -488,10 +507,12 @@ TEST_CASE("benchmark: 10^4 assert/query/retract cycles", "[bench]") {
   // 1. Fast path: StateQuery over symbols, one Prolog call per state.
   std::vector<Symbol> cells;
   for (int x = 0; x < 10; ++x)
-    for (int y = 0; y < 10; ++y) cells.push_back(e.symbol("c_" + std::to_string(x) + "_" + std::to_string(y)));
+    for (int y = 0; y < 10; ++y)
+      cells.push_back(e.symbol("c_" + std::to_string(x) + "_" + std::to_string(y)));
   const Symbol at = e.symbol("at"), holding = e.symbol("holding"), k1 = e.symbol("k1");
-  StateQuery sq = e.state_query("kb_bench_flat", {"at/1", "holding/1"},
-                                {"in_room/1", "see_door/1", "can_move/1", "can_open/1", "can_pick/1"});
+  StateQuery sq =
+      e.state_query("kb_bench_flat", {"at/1", "holding/1"},
+                    {"in_room/1", "see_door/1", "can_move/1", "can_open/1", "can_pick/1"});
   std::vector<GroundAtom> state(2), out;
   std::size_t total = 0;
   Timer t0;
@@ -524,15 +545,17 @@ TEST_CASE("benchmark: 10^4 assert/query/retract cycles", "[bench]") {
 
   // 2c. Bigger states: at/1 + 20 visited/1 fluents, 6 derived predicates.
   const Symbol visited = e.symbol("visited");
-  StateQuery big = e.state_query("kb_bench_flat", {"at/1", "holding/1", "visited/1"},
-                                 {"in_room/1", "see_door/1", "can_move/1", "can_open/1", "can_pick/1", "frontier/1"});
+  StateQuery big = e.state_query(
+      "kb_bench_flat", {"at/1", "holding/1", "visited/1"},
+      {"in_room/1", "see_door/1", "can_move/1", "can_open/1", "can_pick/1", "frontier/1"});
   std::vector<GroundAtom> bstate;
   std::size_t btotal = 0;
   t0 = Timer{};
   for (int i = 0; i < N; ++i) {
     bstate.clear();
     bstate.push_back(GroundAtom{at, {cells[static_cast<std::size_t>(i % 100)]}});
-    for (int k = 0; k < 20; ++k) bstate.push_back(GroundAtom{visited, {cells[static_cast<std::size_t>((i + 7 * k) % 100)]}});
+    for (int k = 0; k < 20; ++k)
+      bstate.push_back(GroundAtom{visited, {cells[static_cast<std::size_t>((i + 7 * k) % 100)]}});
     big.evaluate(bstate, out);
     btotal += out.size();
   }
@@ -544,32 +567,45 @@ TEST_CASE("benchmark: 10^4 assert/query/retract cycles", "[bench]") {
   const auto text_us = t0.per(N / 10);
 
   // 5. Prepared query with a parameter (no assert): can_move from a given cell.
-  e.consult("kb_bench_p", flat_domain() + "moves(C, C2) :- adj(C, C2), \\+ wall(C2).\n", "p.rmdp", 1);
+  e.consult("kb_bench_p", flat_domain() + "moves(C, C2) :- adj(C, C2), \\+ wall(C2).\n", "p.rmdp",
+            1);
   PreparedQuery pq = e.prepare("kb_bench_p", "moves(C, C2)", {"C"});
   t0 = Timer{};
   std::size_t prows = 0;
   for (int i = 0; i < N; ++i) {
-    const Value arg[] = {Value::atom("c_" + std::to_string((i % 100) / 10) + "_" + std::to_string(i % 10))};
+    const Value arg[] = {
+        Value::atom("c_" + std::to_string((i % 100) / 10) + "_" + std::to_string(i % 10))};
     prows += pq.all(arg).size();
   }
   const auto prepared_us = t0.per(N);
 
-  std::printf("\n[bench] StateQuery (assert 1-2 fluents, derive 5 predicates, retract), %d cycles:\n", N);
-  std::printf("[bench]   with 5 s time limit : wall %6.2f us, cpu %6.2f us per cycle (%.1f derived atoms/cycle)\n",
-              fast_us.first, fast_us.second, static_cast<double>(total) / N);
-  std::printf("[bench]   without time limit  : wall %6.2f us, cpu %6.2f us per cycle\n", nolimit_us.first,
-              nolimit_us.second);
-  std::printf("[bench]   round trip only (1 fluent, no derived predicates): wall %6.2f us, cpu %6.2f us\n",
-              roundtrip_us.first, roundtrip_us.second);
-  std::printf("[bench] StateQuery, 21 fluents + 6 derived predicates: wall %6.2f us, cpu %6.2f us per cycle "
-              "(%.1f derived atoms/cycle)\n",
-              big_us.first, big_us.second, static_cast<double>(btotal) / N);
-  std::printf("[bench] consult of the %zu-byte flat domain (~%zu clauses, sandbox-checked): %.1f ms\n", flat.size(),
-              static_cast<std::size_t>(std::count(flat.begin(), flat.end(), '\n')), consult_ms);
-  std::printf("[bench] Text query_all(\"cell_room(c_1_2, R)\"): wall %6.2f us, cpu %6.2f us (parse+check+run)\n",
-              text_us.first, text_us.second);
-  std::printf("[bench] PreparedQuery moves(C, C2) with C bound: wall %6.2f us, cpu %6.2f us (%.1f rows)\n",
-              prepared_us.first, prepared_us.second, static_cast<double>(prows) / N);
+  std::printf(
+      "\n[bench] StateQuery (assert 1-2 fluents, derive 5 predicates, retract), %d cycles:\n", N);
+  std::printf(
+      "[bench]   with 5 s time limit : wall %6.2f us, cpu %6.2f us per cycle (%.1f derived "
+      "atoms/cycle)\n",
+      fast_us.first, fast_us.second, static_cast<double>(total) / N);
+  std::printf("[bench]   without time limit  : wall %6.2f us, cpu %6.2f us per cycle\n",
+              nolimit_us.first, nolimit_us.second);
+  std::printf(
+      "[bench]   round trip only (1 fluent, no derived predicates): wall %6.2f us, cpu %6.2f us\n",
+      roundtrip_us.first, roundtrip_us.second);
+  std::printf(
+      "[bench] StateQuery, 21 fluents + 6 derived predicates: wall %6.2f us, cpu %6.2f us per "
+      "cycle "
+      "(%.1f derived atoms/cycle)\n",
+      big_us.first, big_us.second, static_cast<double>(btotal) / N);
+  std::printf(
+      "[bench] consult of the %zu-byte flat domain (~%zu clauses, sandbox-checked): %.1f ms\n",
+      flat.size(), static_cast<std::size_t>(std::count(flat.begin(), flat.end(), '\n')),
+      consult_ms);
+  std::printf(
+      "[bench] Text query_all(\"cell_room(c_1_2, R)\"): wall %6.2f us, cpu %6.2f us "
+      "(parse+check+run)\n",
+      text_us.first, text_us.second);
+  std::printf(
+      "[bench] PreparedQuery moves(C, C2) with C bound: wall %6.2f us, cpu %6.2f us (%.1f rows)\n",
+      prepared_us.first, prepared_us.second, static_cast<double>(prows) / N);
   CHECK(total > 0);
   CHECK(fast_us.second < 1000.0);  // generous sanity bound
 
@@ -580,11 +616,14 @@ TEST_CASE("benchmark: 10^4 assert/query/retract cycles", "[bench]") {
   t0 = Timer{};
   std::size_t grows = 0;
   for (int i = 0; i < N / 10; ++i) {
-    const Value cell[] = {Value::compound("c", {Value::integer(i % 10), Value::integer((i / 10) % 10)})};
+    const Value cell[] = {
+        Value::compound("c", {Value::integer(i % 10), Value::integer((i / 10) % 10)})};
     grows += allowed.all(cell).size();
   }
   const auto grid_us = t0.per(N / 10);
-  std::printf("[bench] PreparedQuery over c(X,Y) cells (arithmetic adjacency): wall %6.2f us, cpu %6.2f us (%.1f rows)\n",
-              grid_us.first, grid_us.second, static_cast<double>(grows) / (N / 10));
+  std::printf(
+      "[bench] PreparedQuery over c(X,Y) cells (arithmetic adjacency): wall %6.2f us, cpu %6.2f us "
+      "(%.1f rows)\n",
+      grid_us.first, grid_us.second, static_cast<double>(grows) / (N / 10));
   CHECK(grows > 0);
 }

@@ -67,7 +67,8 @@ TEST_CASE("a cut-off drops exactly the traces below it", "[traces]") {
   }
   std::vector<double> q(1000 + ReplacingTraces::sink_slots, 0.0);
   t.add_to(q.data(), 1.0);
-  for (std::size_t i = 0; i < 1000; ++i) REQUIRE(q[i] == (full.eta[i] >= cutoff ? full.eta[i] : 0.0));
+  for (std::size_t i = 0; i < 1000; ++i)
+    REQUIRE(q[i] == (full.eta[i] >= cutoff ? full.eta[i] : 0.0));
 }
 
 TEST_CASE("decay 0 keeps only the last visit", "[traces]") {

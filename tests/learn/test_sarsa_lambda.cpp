@@ -19,8 +19,14 @@ struct PlainSarsa {
   std::vector<double> q, eta;
 
   PlainSarsa(std::size_t states, std::size_t num_actions, const learn::SarsaLambdaParameters& p)
-      : actions(num_actions), mu(p.learning_rate), gamma(p.discount), lambda(p.trace_decay),
-        epsilon(p.epsilon), cutoff(p.trace_cutoff), q(states * num_actions, 0.0), eta(q.size(), 0.0) {}
+      : actions(num_actions),
+        mu(p.learning_rate),
+        gamma(p.discount),
+        lambda(p.trace_decay),
+        epsilon(p.epsilon),
+        cutoff(p.trace_cutoff),
+        q(states * num_actions, 0.0),
+        eta(q.size(), 0.0) {}
 
   ActionId choose(StateId s, std::span<const ActionId> allowed, Rng& rng) const {
     if (uniform_real(rng) < epsilon) return allowed[uniform_index(rng, allowed.size())];
@@ -94,7 +100,8 @@ TEST_CASE("exact Sarsa(lambda) equals a full-table Algorithm 1 on the same strea
   compare_with_plain(0.0, 31337);
 }
 
-TEST_CASE("cut-off Sarsa(lambda) equals Algorithm 1 with traces below the cut-off zeroed", "[sarsa]") {
+TEST_CASE("cut-off Sarsa(lambda) equals Algorithm 1 with traces below the cut-off zeroed",
+          "[sarsa]") {
   compare_with_plain(1e-4, 4242);
 }
 

@@ -39,7 +39,6 @@ const fs::path source_dir{RMDP_SOURCE_DIR};
 const fs::path navigation_path = source_dir / "domains" / "navigation.rmdp";
 const fs::path map_path = source_dir / "domains" / "navigation.map";
 
-
 domain::CompiledTask compile_goal(int goal, const std::string& slip = "p0") {
   return domain::compile(domain::load_domain(navigation_path.string()),
                          {{"goal", std::to_string(goal)}, {"slip", slip}});
@@ -81,14 +80,17 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
-bool gnuplot_available() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
+bool gnuplot_available() {
+  return std::system("command -v gnuplot > /dev/null 2>&1") == 0;
+}
 
 const int paper_goals[] = {4, 12, 81, 95, 181};
 
 }  // namespace
 
-TEST_CASE("load_map reads the shipped map: 184 cells, rooms, corridors, doors and markers as documented",
-          "[navigation]") {
+TEST_CASE(
+    "load_map reads the shipped map: 184 cells, rooms, corridors, doors and markers as documented",
+    "[navigation]") {
   const navigation::GridMap map = navigation::load_map(map_path);
   CHECK(map.num_rows() == 17);
   CHECK(map.num_cols() == 21);
@@ -112,7 +114,8 @@ TEST_CASE("load_map reads the shipped map: 184 cells, rooms, corridors, doors an
   CHECK(map.cell(72).region == 5);   // d5 belongs to room E
   CHECK(map.cell(123).region == 5);  // and so does d7
   CHECK(map.cell(105).region == 7);  // d6 to room G
-  const std::pair<int, int> markers[] = {{1, 53}, {2, 55}, {11, 89}, {12, 122}, {13, 126}, {22, 144}};
+  const std::pair<int, int> markers[] = {{1, 53},   {2, 55},   {11, 89},
+                                         {12, 122}, {13, 126}, {22, 144}};
   for (const auto& [m, n] : markers) {
     INFO("marker m" << m);
     CHECK(map.cell(n).marker == m);
@@ -122,7 +125,8 @@ TEST_CASE("load_map reads the shipped map: 184 cells, rooms, corridors, doors an
   CHECK(map.cell(54).region == 1);   // 'a'
   CHECK(map.cell(127).region == 3);  // 'c'
   int door_count = 0, marker_count = 0;
-  for (const navigation::Cell& c : map.cells()) door_count += c.door != 0, marker_count += c.marker != 0;
+  for (const navigation::Cell& c : map.cells())
+    door_count += c.door != 0, marker_count += c.marker != 0;
   CHECK(door_count == 11);
   CHECK(marker_count == 22);
 
@@ -139,8 +143,9 @@ TEST_CASE("load_map reads the shipped map: 184 cells, rooms, corridors, doors an
 TEST_CASE("load_map rejects malformed maps with the file and line", "[navigation]") {
   const std::string head = "map_rows([\n";
   // Rows on lines 2..5.
-  CHECK_THAT(parse_error(head + "\"#####\",\n\"#AA#\",\n\"#####\"\n]).\n"),
-             Catch::Matchers::StartsWith("bad.map:3: error: row 1 has 4 characters, the first row 5"));
+  CHECK_THAT(
+      parse_error(head + "\"#####\",\n\"#AA#\",\n\"#####\"\n]).\n"),
+      Catch::Matchers::StartsWith("bad.map:3: error: row 1 has 4 characters, the first row 5"));
   CHECK_THAT(parse_error(head + "\"#####\",\n\"#A?A#\",\n\"#####\"\n]).\n"),
              Catch::Matchers::StartsWith("bad.map:3: error: unknown character '?' in column 2"));
   CHECK_THAT(parse_error(head + "\"#####\",\n\"#AAa\",\n\"#####\"\n]).\n"),
@@ -149,14 +154,17 @@ TEST_CASE("load_map rejects malformed maps with the file and line", "[navigation
              Catch::Matchers::StartsWith("bad.map:3: error: the border must be wall"));
   // A door between two rooms, and one that opens onto no corridor.
   CHECK_THAT(parse_error(head + "\"#######\",\n\"#AA+BB#\",\n\"#######\"\n]).\n"),
-             Catch::Matchers::StartsWith("bad.map:3: error: the door in column 3 (cell 3) touches 2 rooms and 0"));
+             Catch::Matchers::StartsWith(
+                 "bad.map:3: error: the door in column 3 (cell 3) touches 2 rooms and 0"));
   CHECK_THAT(parse_error(head + "\"#####\",\n\"#AA+#\",\n\"#####\"\n]).\n"),
              Catch::Matchers::Contains("touches 1 rooms and 0 corridor cells"));
   CHECK_THAT(parse_error(head + "\"#####\",\n\"#AAA#\n]).\n"),
              Catch::Matchers::StartsWith("bad.map:3: error: a map row without its closing"));
-  CHECK_THAT(parse_error("map_rows([]).\n"), Catch::Matchers::StartsWith("bad.map: error: no map rows"));
+  CHECK_THAT(parse_error("map_rows([]).\n"),
+             Catch::Matchers::StartsWith("bad.map: error: no map rows"));
   // A well-formed tiny map parses (so the errors above come from what they name).
-  CHECK(navigation::GridMap::parse(head + "\"######\",\n\"#AA+a#\",\n\"######\"\n]).\n", "ok.map").num_cells() == 4);
+  CHECK(navigation::GridMap::parse(head + "\"######\",\n\"#AA+a#\",\n\"######\"\n]).\n", "ok.map")
+            .num_cells() == 4);
 
   std::string message;
   try {
@@ -167,7 +175,8 @@ TEST_CASE("load_map rejects malformed maps with the file and line", "[navigation
   CHECK(message == "no-such-dir/none.map: error: cannot read the map file");
 }
 
-TEST_CASE("cells_of_states maps every navigation state to its cell, one state per cell", "[navigation]") {
+TEST_CASE("cells_of_states maps every navigation state to its cell, one state per cell",
+          "[navigation]") {
   const navigation::GridMap map = navigation::load_map(map_path);
   const domain::CompiledTask task = compile_goal(4);
   const std::vector<int> cells = navigation::cells_of_states(task.model, map);
@@ -179,8 +188,8 @@ TEST_CASE("cells_of_states maps every navigation state to its cell, one state pe
   }
 
   // A model whose at/1 names no map cell: the corridor domain of the CLI tests (cells c1 .. c3).
-  const domain::CompiledTask corridor =
-      domain::compile(domain::load_domain((source_dir / "tests" / "cli" / "data" / "corridor.rmdp").string()), {});
+  const domain::CompiledTask corridor = domain::compile(
+      domain::load_domain((source_dir / "tests" / "cli" / "data" / "corridor.rmdp").string()), {});
   std::string message;
   try {
     navigation::cells_of_states(corridor.model, map);
@@ -190,8 +199,9 @@ TEST_CASE("cells_of_states maps every navigation state to its cell, one state pe
   CHECK_THAT(message, Catch::Matchers::Contains("which is not a cell of the map (1 .. 184)"));
 }
 
-TEST_CASE("the optimal policy's arrows point to free neighbours and lead to the goal from every cell",
-          "[navigation]") {
+TEST_CASE(
+    "the optimal policy's arrows point to free neighbours and lead to the goal from every cell",
+    "[navigation]") {
   const navigation::GridMap map = navigation::load_map(map_path);
   for (const int goal : paper_goals)
     for (const char* slip : {"p0", "p10"}) {
@@ -215,7 +225,8 @@ TEST_CASE("the optimal policy's arrows point to free neighbours and lead to the 
       // Following the arrows: at most 183 steps, since a walk that revisits a cell loops forever.
       for (int start = 1; start <= 184; ++start) {
         int n = start, steps = 0;
-        while (n != goal && steps <= 184) n = *navigation::neighbour_in(map, n, arrows.at(n)), ++steps;
+        while (n != goal && steps <= 184)
+          n = *navigation::neighbour_in(map, n, arrows.at(n)), ++steps;
         INFO("from cell " << start);
         CHECK(n == goal);
       }
@@ -228,7 +239,8 @@ TEST_CASE("an arrow is the most probable next cell, and staying put draws none",
   const core::TabularRmdp& model = task.model;
   const std::vector<int> cells = navigation::cells_of_states(model, map);
   const eval::ValueIterationResult vi = eval::value_iteration(model);
-  const navigation::CellArrows optimal = navigation::arrows_of(map, model, cells, navigation::optimal_policy(model, vi));
+  const navigation::CellArrows optimal =
+      navigation::arrows_of(map, model, cells, navigation::optimal_policy(model, vi));
   // With a slip of 50% an optimal action with one target cell moves there or stays with probability
   // 1/2 each: the move is drawn. One with two target cells stays with 1/2 and moves to each with
   // 1/4: staying is the most probable next cell, and none is drawn.
@@ -239,7 +251,8 @@ TEST_CASE("an arrow is the most probable next cell, and staying put draws none",
     INFO("cell " << cells[s] << ", " << outcomes.size() << " outcomes");
     REQUIRE(outcomes.size() >= 2);
     if (outcomes.size() == 2) {
-      const int moved = cells[outcomes[0].state] == cells[s] ? cells[outcomes[1].state] : cells[outcomes[0].state];
+      const int moved = cells[outcomes[0].state] == cells[s] ? cells[outcomes[1].state]
+                                                             : cells[outcomes[0].state];
       CHECK(navigation::neighbour_in(map, cells[s], optimal.at(cells[s])) == moved);
       ++single;
     } else {
@@ -261,8 +274,9 @@ TEST_CASE("an arrow is the most probable next cell, and staying put draws none",
   CHECK_THROWS_AS(navigation::arrows_of(map, model, cells, empty), std::invalid_argument);
 }
 
-TEST_CASE("grounded_abstract_policy: uniform over A_alpha ∩ A^s of the greedy alphas, else over A^s",
-          "[navigation]") {
+TEST_CASE(
+    "grounded_abstract_policy: uniform over A_alpha ∩ A^s of the greedy alphas, else over A^s",
+    "[navigation]") {
   const domain::CompiledTask task = compile_goal(4);
   const core::TabularRmdp& model = task.model;
   const abstraction::Abstraction a = abstraction::abstract_task(task);
@@ -271,7 +285,8 @@ TEST_CASE("grounded_abstract_policy: uniform over A_alpha ∩ A^s of the greedy 
   learn::QFunction q(a.num_abstract_states(), a.num_abstract_actions());
   for (abstraction::AbstractStateId sigma = 0; sigma < a.num_abstract_states(); ++sigma)
     if (!a.abstract_actions(sigma).empty()) q(sigma, a.abstract_actions(sigma).front()) = 1.0;
-  transfer::AbstractPolicyRecord record = transfer::make_policy_record(a, q, task.domain_name, task.parameters);
+  transfer::AbstractPolicyRecord record =
+      transfer::make_policy_record(a, q, task.domain_name, task.parameters);
   // In rooms the policy goes to a marker, which no room cell can see: every room state falls back
   // to A^s. (Every abstract action of a navigation sigma is instantiable in all its members.)
   std::string marker_action;
@@ -283,7 +298,8 @@ TEST_CASE("grounded_abstract_policy: uniform over A_alpha ∩ A^s of the greedy 
       entry.actions = {{marker_action, 1.0}};
       entry.greedy = {marker_action};
     }
-  const transfer::PastPolicy past = transfer::PastPolicy::bind(record, a, task.domain_name, "test.policy.json");
+  const transfer::PastPolicy past =
+      transfer::PastPolicy::bind(record, a, task.domain_name, "test.policy.json");
   const navigation::GroundPolicy policy = navigation::grounded_abstract_policy(a, past);
   REQUIRE(policy.probabilities.size() == model.num_states());
   std::size_t fallbacks = 0, instantiated = 0;
@@ -311,7 +327,8 @@ TEST_CASE("grounded_abstract_policy: uniform over A_alpha ∩ A^s of the greedy 
 
   // A policy that knows no sigma acts uniformly over A^s.
   record.states.clear();
-  const transfer::PastPolicy unknown = transfer::PastPolicy::bind(record, a, task.domain_name, "empty.policy.json");
+  const transfer::PastPolicy unknown =
+      transfer::PastPolicy::bind(record, a, task.domain_name, "empty.policy.json");
   const navigation::GroundPolicy uniform = navigation::grounded_abstract_policy(a, unknown);
   for (core::StateId s = 0; s < model.num_states(); ++s)
     for (const double x : uniform.probabilities[s])
@@ -323,8 +340,9 @@ TEST_CASE("grounded_abstract_policy: uniform over A_alpha ∩ A^s of the greedy 
                   transfer::PolicyFileError);
 }
 
-TEST_CASE("render_ascii: the map, its goal and the arrows, and docs/navigation.md's cell-number table",
-          "[navigation]") {
+TEST_CASE(
+    "render_ascii: the map, its goal and the arrows, and docs/navigation.md's cell-number table",
+    "[navigation]") {
   const navigation::GridMap map = navigation::load_map(map_path);
   const std::vector<int> goal{4};
 
@@ -349,7 +367,8 @@ TEST_CASE("render_ascii: the map, its goal and the arrows, and docs/navigation.m
   const domain::CompiledTask task = compile_goal(4);
   const std::vector<int> cells = navigation::cells_of_states(task.model, map);
   const navigation::CellArrows arrows = navigation::arrows_of(
-      map, task.model, cells, navigation::optimal_policy(task.model, eval::value_iteration(task.model)));
+      map, task.model, cells,
+      navigation::optimal_policy(task.model, eval::value_iteration(task.model)));
   const std::string drawn = navigation::render_ascii(map, goal, &arrows);
   std::cout << drawn;
   const std::vector<std::string> lines = lines_of(drawn);
@@ -369,10 +388,12 @@ TEST_CASE("render_ascii: the map, its goal and the arrows, and docs/navigation.m
   CHECK(lines[4][3] == '^');  // door d1 (cell 49) leads up into room A, the goal's room
   CHECK(lines[1][3] == '>');  // cell 3, west of the goal
 
-  const std::vector<std::string> numbered = lines_of(navigation::render_ascii(map, goal, &arrows, true));
+  const std::vector<std::string> numbered =
+      lines_of(navigation::render_ascii(map, goal, &arrows, true));
   REQUIRE(numbered.size() == 17);
   for (const std::string& line : numbered) CHECK(line.size() == 21 * 5);
-  CHECK(numbered[1].substr(0, 25) == " ####   1>   2>   3>   4G");  // wall, cells 1..3 east, the goal
+  CHECK(numbered[1].substr(0, 25) ==
+        " ####   1>   2>   3>   4G");  // wall, cells 1..3 east, the goal
 
   CHECK_THROWS_AS(navigation::render_ascii(map, std::vector<int>{185}), std::invalid_argument);
   navigation::CellArrows short_arrows;
@@ -380,10 +401,12 @@ TEST_CASE("render_ascii: the map, its goal and the arrows, and docs/navigation.m
   CHECK_THROWS_AS(navigation::render_ascii(map, goal, &short_arrows), std::invalid_argument);
 }
 
-TEST_CASE("gnuplot_script draws every square, quotes its strings and picks a terminal", "[navigation]") {
+TEST_CASE("gnuplot_script draws every square, quotes its strings and picks a terminal",
+          "[navigation]") {
   const navigation::GridMap map = navigation::load_map(map_path);
   const std::vector<int> goal{4};
-  const std::string script = navigation::gnuplot_script(map, goal, nullptr, "out dir/it's.png", "goal 'four'");
+  const std::string script =
+      navigation::gnuplot_script(map, goal, nullptr, "out dir/it's.png", "goal 'four'");
   CHECK_THAT(script, Catch::Matchers::Contains("set output 'out dir/it''s.png'\n"));
   CHECK_THAT(script, Catch::Matchers::Contains("set title 'goal ''four'''\n"));
   CHECK_THAT(script, Catch::Matchers::Contains("strstrt(GPVAL_TERMINALS, 'pngcairo')"));
@@ -395,10 +418,12 @@ TEST_CASE("gnuplot_script draws every square, quotes its strings and picks a ter
   svg.format = navigation::ImageFormat::svg;
   CHECK_THAT(navigation::gnuplot_script(map, goal, nullptr, "x.svg", "", svg),
              Catch::Matchers::Contains("set terminal svg size 672,544"));
-  CHECK_THROWS_AS(navigation::gnuplot_script(map, goal, nullptr, "bad\nname.png", "t"), std::invalid_argument);
+  CHECK_THROWS_AS(navigation::gnuplot_script(map, goal, nullptr, "bad\nname.png", "t"),
+                  std::invalid_argument);
 }
 
-TEST_CASE("write_gnuplot_png and _svg write whole pictures, or nothing with a clear error", "[navigation]") {
+TEST_CASE("write_gnuplot_png and _svg write whole pictures, or nothing with a clear error",
+          "[navigation]") {
   const navigation::GridMap map = navigation::load_map(map_path);
   const std::vector<int> goal{4};
   ScratchDir dir("navigation-pictures");
@@ -412,7 +437,8 @@ TEST_CASE("write_gnuplot_png and _svg write whole pictures, or nothing with a cl
   } catch (const Error& e) {
     message = e.what();
   }
-  CHECK_THAT(message, Catch::Matchers::Contains("map.png\": the program 'rmdp-no-such-gnuplot' was not found in PATH"));
+  CHECK_THAT(message, Catch::Matchers::Contains(
+                          "map.png\": the program 'rmdp-no-such-gnuplot' was not found in PATH"));
   CHECK(dir.entries().empty());
 
   // A "gnuplot" that fails: nothing is left behind either.
@@ -434,7 +460,8 @@ TEST_CASE("write_gnuplot_png and _svg write whole pictures, or nothing with a cl
   const domain::CompiledTask task = compile_goal(4);
   const std::vector<int> cells = navigation::cells_of_states(task.model, map);
   const navigation::CellArrows arrows = navigation::arrows_of(
-      map, task.model, cells, navigation::optimal_policy(task.model, eval::value_iteration(task.model)));
+      map, task.model, cells,
+      navigation::optimal_policy(task.model, eval::value_iteration(task.model)));
   navigation::write_gnuplot_png(map, goal, &arrows, dir.path / "map.png", "navigation goal=4");
   navigation::write_gnuplot_svg(map, goal, &arrows, dir.path / "map.svg", "navigation goal=4");
   CHECK(dir.entries() == std::vector<std::string>{"map.png", "map.svg"});

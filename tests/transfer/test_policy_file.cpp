@@ -1,5 +1,5 @@
-// Abstract policy files: save -> load -> bind round trips, transfer between two tasks of one domain,
-// and every kind of bad file the loader and binder must refuse.
+// Abstract policy files: save -> load -> bind round trips, transfer between two tasks of one
+// domain, and every kind of bad file the loader and binder must refuse.
 
 #include <catch2/catch.hpp>
 
@@ -31,24 +31,29 @@
 using namespace rmdp;
 using namespace rmdp::transfer;
 using abstraction::AbstractActionId;
-using abstraction::AbstractStateId;
 using abstraction::Abstraction;
 using abstraction::AbstractionSettings;
+using abstraction::AbstractStateId;
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 namespace {
 
-domain::CompiledTask compile_shipped(const std::string& name, const domain::TaskAssignment& task = {}) {
-  return domain::compile(domain::check(dsl::parse_file(fs::path(RMDP_SOURCE_DIR) / "domains" / name)), task);
+domain::CompiledTask compile_shipped(const std::string& name,
+                                     const domain::TaskAssignment& task = {}) {
+  return domain::compile(
+      domain::check(dsl::parse_file(fs::path(RMDP_SOURCE_DIR) / "domains" / name)), task);
 }
 
 domain::CompiledTask compile_corridor(const domain::TaskAssignment& task = {}) {
-  return domain::compile(domain::check(dsl::parse_text(test::corridor_domain(), "corridor.rmdp")), task);
+  return domain::compile(domain::check(dsl::parse_text(test::corridor_domain(), "corridor.rmdp")),
+                         task);
 }
 
-/// Q_ab learned by Sarsa(lambda) over the abstract environment (the active abstraction of Algorithm 2).
-learn::QFunction learn_q_ab(const domain::CompiledTask& task, const Abstraction& abs, int episodes, std::uint64_t seed) {
+/// Q_ab learned by Sarsa(lambda) over the abstract environment (the active abstraction of Algorithm
+/// 2).
+learn::QFunction learn_q_ab(const domain::CompiledTask& task, const Abstraction& abs, int episodes,
+                            std::uint64_t seed) {
   core::TabularEnvironment concrete(task.model);
   abstraction::AbstractEnvironment env(abs, concrete, seed);
   env.reset(seed);
@@ -71,19 +76,25 @@ std::string read_text(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-void write_text(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void write_text(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
 
 /// argmax over abstract_actions(sigma) of Q_ab, computed here independently of the library.
-std::vector<AbstractActionId> expected_greedy(const Abstraction& abs, const learn::QFunction& q, AbstractStateId sigma) {
+std::vector<AbstractActionId> expected_greedy(const Abstraction& abs, const learn::QFunction& q,
+                                              AbstractStateId sigma) {
   std::vector<AbstractActionId> out;
   double best = -std::numeric_limits<double>::infinity();
-  for (const AbstractActionId alpha : abs.abstract_actions(sigma)) best = std::max(best, q(sigma, alpha));
+  for (const AbstractActionId alpha : abs.abstract_actions(sigma))
+    best = std::max(best, q(sigma, alpha));
   for (const AbstractActionId alpha : abs.abstract_actions(sigma))
     if (q(sigma, alpha) == best) out.push_back(alpha);
   return out;
 }
 
-std::vector<AbstractActionId> to_vector(std::span<const AbstractActionId> s) { return {s.begin(), s.end()}; }
+std::vector<AbstractActionId> to_vector(std::span<const AbstractActionId> s) {
+  return {s.begin(), s.end()};
+}
 
 /// Expects `f` to throw PolicyFileError whose message names `file` and contains `reason`.
 template <class F>
@@ -122,7 +133,8 @@ const KeysDoorsSource& keys_doors_source() {
 
 }  // namespace
 
-TEST_CASE("save, load and bind on the same task give the greedy sets of Q_ab, values bit-exact", "[transfer]") {
+TEST_CASE("save, load and bind on the same task give the greedy sets of Q_ab, values bit-exact",
+          "[transfer]") {
   const KeysDoorsSource& src = keys_doors_source();
   const fs::path file = fresh_dir("roundtrip") / "goal-c14.policy.json";
   save_policy_file(src.record, file);
@@ -141,7 +153,8 @@ TEST_CASE("save, load and bind on the same task give the greedy sets of Q_ab, va
     REQUIRE(e.actions.size() == alphas.size());
     for (std::size_t k = 0; k < alphas.size(); ++k) {
       CHECK(e.actions[k].action == src.abs.action_name(alphas[k]));
-      CHECK(std::bit_cast<std::uint64_t>(e.actions[k].q) == std::bit_cast<std::uint64_t>(src.q(sigma, alphas[k])));
+      CHECK(std::bit_cast<std::uint64_t>(e.actions[k].q) ==
+            std::bit_cast<std::uint64_t>(src.q(sigma, alphas[k])));
       nonzero += src.q(sigma, alphas[k]) != 0.0;
     }
   }
@@ -217,13 +230,15 @@ TEST_CASE("the empty conjunction: saved, bound, and accepted as a foreign name",
   save_policy_file(make_policy_record(abs, q, "corridor", task.parameters), file);
   REQUIRE(read_text(file).find("\"state\": \"⊤\"") != std::string::npos);
   const PastPolicy past = PastPolicy::load(file, abs, "corridor");
-  CHECK(to_vector(past.greedy(*abs.find_state("⊤"))) == std::vector<AbstractActionId>{*abs.find_action("right")});
+  CHECK(to_vector(past.greedy(*abs.find_state("⊤"))) ==
+        std::vector<AbstractActionId>{*abs.find_action("right")});
 
   // A target (default settings) without ⊤: the name parses over the vocabulary, so it is absent.
   const Abstraction full = abstraction::abstract_task(task);
   REQUIRE_FALSE(full.find_state("⊤"));
-  AbstractPolicyRecord r = make_policy_record(full, learn::QFunction(full.num_abstract_states(), full.num_abstract_actions()),
-                                              "corridor", {});
+  AbstractPolicyRecord r = make_policy_record(
+      full, learn::QFunction(full.num_abstract_states(), full.num_abstract_actions()), "corridor",
+      {});
   r.states.insert(r.states.begin(), StateEntry{"⊤", {{"right", 1.0}}, {"right"}});
   const PastPolicy bound = PastPolicy::bind(r, full, "corridor", file);
   CHECK(bound.statistics().file_states == full.num_abstract_states() + 1);
@@ -231,8 +246,8 @@ TEST_CASE("the empty conjunction: saved, bound, and accepted as a foreign name",
 }
 
 TEST_CASE("a policy bound to another goal of the domain: matched and absent sigmas", "[transfer]") {
-  // c14 -> c24: the same S_ab (no predicate says where the goal is), every sigma matched. c31 -> c14:
-  // goal c31 is next to the start, so its few sigmas leave most of those of c14 absent.
+  // c14 -> c24: the same S_ab (no predicate says where the goal is), every sigma matched. c31 ->
+  // c14: goal c31 is next to the start, so its few sigmas leave most of those of c14 absent.
   const auto [source_goal, target_goal, some_absent] =
       GENERATE(std::make_tuple("c14", "c24", false), std::make_tuple("c31", "c14", true));
   INFO("source goal " << source_goal << ", target goal " << target_goal);
@@ -240,7 +255,8 @@ TEST_CASE("a policy bound to another goal of the domain: matched and absent sigm
   const fs::path file = fresh_dir("other-goal") / (std::string(source_goal) + ".json");
   save_policy_file(source.record, file);
 
-  const domain::CompiledTask target_task = compile_shipped("keys_doors.rmdp", {{"goal", target_goal}});
+  const domain::CompiledTask target_task =
+      compile_shipped("keys_doors.rmdp", {{"goal", target_goal}});
   const Abstraction target = abstraction::abstract_task(target_task);
   const PastPolicy past = PastPolicy::load(file, target, target_task.domain_name);
   REQUIRE(past.num_states() == target.num_abstract_states());
@@ -289,19 +305,25 @@ TEST_CASE("load_past_policies keeps the order of the files", "[transfer]") {
   CHECK(past[0].source_task() == other.task);
 }
 
-TEST_CASE("greedy alphas that the target does not have are dropped, foreign names must be canonical", "[transfer]") {
+TEST_CASE(
+    "greedy alphas that the target does not have are dropped, foreign names must be canonical",
+    "[transfer]") {
   const KeysDoorsSource& src = keys_doors_source();
   const fs::path file = fresh_dir("foreign-alpha") / "p.json";
   const AbstractStateId sigma = *src.abs.find_state(src.record.states.front().state);
   REQUIRE(!src.record.states.front().actions.empty());
-  const std::string known = src.record.states.front().actions.front().action;  // an alpha of the target
+  const std::string known =
+      src.record.states.front().actions.front().action;  // an alpha of the target
 
-  SECTION("a valid alpha over the vocabulary, not an abstract action of the target, tied with a known one") {
+  SECTION(
+      "a valid alpha over the vocabulary, not an abstract action of the target, tied with a known "
+      "one") {
     AbstractPolicyRecord r = src.record;
     r.states.front().actions = {{"move(north)", 1.0}, {known, 1.0}, {"unlock(X)", 0.5}};
     r.states.front().greedy = {"move(north)", known};
     const PastPolicy past = PastPolicy::bind(r, src.abs, "keys_doors", file);
-    CHECK(to_vector(past.greedy(sigma)) == std::vector<AbstractActionId>{*src.abs.find_action(known)});
+    CHECK(to_vector(past.greedy(sigma)) ==
+          std::vector<AbstractActionId>{*src.abs.find_action(known)});
     CHECK(past.statistics().dropped_actions == 1);
   }
   SECTION("a sigma whose only greedy alpha is dropped is absent") {
@@ -310,14 +332,16 @@ TEST_CASE("greedy alphas that the target does not have are dropped, foreign name
     r.states.front().greedy = {"move(north)"};
     const PastPolicy past = PastPolicy::bind(r, src.abs, "keys_doors", file);
     CHECK_FALSE(past.knows(sigma));
-    CHECK(past.statistics().absent_states == PastPolicy::bind(src.record, src.abs, "keys_doors", file).statistics().absent_states + 1);
+    CHECK(past.statistics().absent_states ==
+          PastPolicy::bind(src.record, src.abs, "keys_doors", file).statistics().absent_states + 1);
   }
   SECTION("an alpha not in canonical form") {
     AbstractPolicyRecord r = src.record;
     r.states.front().actions = {{"move(Y)", 1.0}};
     r.states.front().greedy = {"move(Y)"};
-    require_policy_error([&] { PastPolicy::bind(r, src.abs, "keys_doors", file); }, file,
-                         "action \"move(Y)\" is not in canonical form (the abstraction prints it \"move(X)\")");
+    require_policy_error(
+        [&] { PastPolicy::bind(r, src.abs, "keys_doors", file); }, file,
+        "action \"move(Y)\" is not in canonical form (the abstraction prints it \"move(X)\")");
   }
   SECTION("a sigma not in canonical form") {
     AbstractPolicyRecord r = src.record;
@@ -327,7 +351,8 @@ TEST_CASE("greedy alphas that the target does not have are dropped, foreign name
   }
 }
 
-TEST_CASE("bad policy files are refused with the file name and the reason, never loaded in part", "[transfer][errors]") {
+TEST_CASE("bad policy files are refused with the file name and the reason, never loaded in part",
+          "[transfer][errors]") {
   const KeysDoorsSource& src = keys_doors_source();
   const fs::path dir = fresh_dir("bad");
   const fs::path good = dir / "good.json";
@@ -357,26 +382,32 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
   SECTION("another domain") {
     replaced("\"domain\": \"keys_doors\"", "\"domain\": \"blocksworld\"");
     CHECK_NOTHROW(load_bad());
-    require_policy_error(bind_bad, bad, "written for domain \"blocksworld\", the target task is of domain \"keys_doors\"");
+    require_policy_error(
+        bind_bad, bad,
+        "written for domain \"blocksworld\", the target task is of domain \"keys_doors\"");
   }
   SECTION("other abstraction settings") {
     AbstractionSettings s;
     s.abstracted_types = std::vector<std::string>{"cell", "direction"};
     const Abstraction partial = abstraction::abstract_task(src.task, s);
-    require_policy_error([&] { PastPolicy::load(good, partial, "keys_doors"); }, good,
-                         "written with other abstraction settings (abstracted types all, left-out predicates [], "
-                         "semantics variant) than the target's (abstracted types [\"cell\", \"direction\"]");
+    require_policy_error(
+        [&] { PastPolicy::load(good, partial, "keys_doors"); }, good,
+        "written with other abstraction settings (abstracted types all, left-out predicates [], "
+        "semantics variant) than the target's (abstracted types [\"cell\", \"direction\"]");
     s = {};
     s.semantics = abstraction::Semantics::core;
-    require_policy_error([&] { PastPolicy::load(good, abstraction::abstract_task(src.task, s), "keys_doors"); }, good,
-                         "semantics core)");
+    require_policy_error(
+        [&] { PastPolicy::load(good, abstraction::abstract_task(src.task, s), "keys_doors"); },
+        good, "semantics core)");
   }
   SECTION("the order of listed types does not matter, the substitution is not compared") {
     AbstractionSettings s;
     s.abstracted_types = std::vector<std::string>{"cell", "direction"};
     s.substitution = abstraction::Substitution::injective;
     const Abstraction partial = abstraction::abstract_task(src.task, s);
-    const AbstractPolicyRecord r = make_policy_record(partial, learn::QFunction(partial.num_abstract_states(), partial.num_abstract_actions()), "keys_doors", {});
+    const AbstractPolicyRecord r = make_policy_record(
+        partial, learn::QFunction(partial.num_abstract_states(), partial.num_abstract_actions()),
+        "keys_doors", {});
     AbstractPolicyRecord reordered = r;
     reordered.settings.abstracted_types = std::vector<std::string>{"direction", "cell"};
     reordered.settings.substitution = abstraction::Substitution::plain;
@@ -384,7 +415,8 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
   }
   SECTION("a newer format version") {
     replaced("\"version\": 1,", "\"version\": 2,");
-    require_policy_error(load_bad, bad, "format version 2 is newer than this build reads (up to 1)");
+    require_policy_error(load_bad, bad,
+                         "format version 2 is newer than this build reads (up to 1)");
   }
   SECTION("a version that is not a positive integer") {
     replaced("\"version\": 1,", "\"version\": 1.0,");
@@ -394,7 +426,8 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
   }
   SECTION("another format") {
     replaced("\"rmdp-abstract-policy\"", "\"rmdp-model\"");
-    require_policy_error(load_bad, bad, "not an abstract policy file: \"format\" is \"rmdp-model\"");
+    require_policy_error(load_bad, bad,
+                         "not an abstract policy file: \"format\" is \"rmdp-model\"");
   }
   SECTION("an unknown predicate in a sigma") {
     replaced("has(", "holds(");
@@ -416,15 +449,19 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
     s.abstracted_types = std::vector<std::string>{"cell", "direction"};
     const Abstraction partial = abstraction::abstract_task(src.task, s);
     const fs::path file = dir / "partial.json";
-    save_policy_file(make_policy_record(partial, learn::QFunction(partial.num_abstract_states(), partial.num_abstract_actions()),
-                                        "keys_doors", src.task.parameters), file);
+    save_policy_file(make_policy_record(partial,
+                                        learn::QFunction(partial.num_abstract_states(),
+                                                         partial.num_abstract_actions()),
+                                        "keys_doors", src.task.parameters),
+                     file);
     const std::string partial_text = read_text(file);
     REQUIRE(partial_text.find("k2") != std::string::npos);
     CHECK_NOTHROW(PastPolicy::load(file, partial, "keys_doors"));
     std::string t = partial_text;
     for (std::size_t at = 0; (at = t.find("k2", at)) != std::string::npos;) t.replace(at, 2, "k9");
     write_text(bad, t);
-    require_policy_error([&] { PastPolicy::load(bad, partial, "keys_doors"); }, bad, "unknown constant 'k9'");
+    require_policy_error([&] { PastPolicy::load(bad, partial, "keys_doors"); }, bad,
+                         "unknown constant 'k9'");
   }
   SECTION("a truncated file") {
     write_text(bad, text.substr(0, text.size() / 2));
@@ -454,17 +491,20 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
   }
   SECTION("a duplicate sigma") {
     edited([](Json& j) { j["states"].push_back(j["states"][0]); });
-    require_policy_error(load_bad, bad, "duplicate state \"" + src.record.states[0].state + "\" at states[" +
-                                            std::to_string(src.record.states.size()) + "]");
+    require_policy_error(load_bad, bad,
+                         "duplicate state \"" + src.record.states[0].state + "\" at states[" +
+                             std::to_string(src.record.states.size()) + "]");
   }
   SECTION("a duplicate key") {
-    replaced("\"domain\": \"keys_doors\",", "\"domain\": \"keys_doors\",\n  \"domain\": \"keys_doors\",");
+    replaced("\"domain\": \"keys_doors\",",
+             "\"domain\": \"keys_doors\",\n  \"domain\": \"keys_doors\",");
     require_policy_error(load_bad, bad, "duplicate key \"domain\" in one object");
   }
   SECTION("missing fields") {
     for (const char* key : {"domain", "task", "abstraction", "states", "version"}) {
       edited([&](Json& j) { j.erase(key); });
-      require_policy_error(load_bad, bad, std::string("missing field \"") + key + "\" in the top level");
+      require_policy_error(load_bad, bad,
+                           std::string("missing field \"") + key + "\" in the top level");
     }
     edited([](Json& j) { j["states"][0].erase("greedy"); });
     require_policy_error(load_bad, bad, "missing field \"greedy\" in states[0]");
@@ -508,13 +548,15 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
     require_policy_error(load_bad, bad, "twice");
   }
   SECTION("a missing file") {
-    require_policy_error([&] { load_policy_file(dir / "none.json"); }, dir / "none.json", "cannot be opened for reading");
+    require_policy_error([&] { load_policy_file(dir / "none.json"); }, dir / "none.json",
+                         "cannot be opened for reading");
   }
   // In every section the good file is still good.
   CHECK(load_policy_file(good).states == src.record.states);
 }
 
-TEST_CASE("saving fails cleanly: a missing folder, a record that does not validate", "[transfer][errors]") {
+TEST_CASE("saving fails cleanly: a missing folder, a record that does not validate",
+          "[transfer][errors]") {
   const KeysDoorsSource& src = keys_doors_source();
   const fs::path dir = fresh_dir("save");
   const fs::path missing = dir / "no-such-folder" / "p.json";
@@ -531,16 +573,20 @@ TEST_CASE("saving fails cleanly: a missing folder, a record that does not valida
   require_policy_error([&] { save_policy_file(broken, file); }, file, "is not finite");
   broken = src.record;
   broken.format_version = 2;
-  require_policy_error([&] { save_policy_file(broken, file); }, file, "format version 2 is not supported");
+  require_policy_error([&] { save_policy_file(broken, file); }, file,
+                       "format version 2 is not supported");
   CHECK(read_text(file) == before);
   std::size_t entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
   CHECK(entries == 1);  // no temporary left behind
 
-  CHECK_THROWS_AS(make_policy_record(src.abs, learn::QFunction(1, 1), "keys_doors", {}), std::invalid_argument);
+  CHECK_THROWS_AS(make_policy_record(src.abs, learn::QFunction(1, 1), "keys_doors", {}),
+                  std::invalid_argument);
 }
 
-TEST_CASE("the example of docs/policy-files.md is a loadable file of the corridor, as a run produces it", "[transfer][docs]") {
+TEST_CASE(
+    "the example of docs/policy-files.md is a loadable file of the corridor, as a run produces it",
+    "[transfer][docs]") {
   // The example was written by this test's run (see the doc); the learned values may differ from
   // build to build, the names, the layout and the greedy choices must not.
   const domain::CompiledTask task = compile_corridor();
@@ -560,7 +606,8 @@ TEST_CASE("the example of docs/policy-files.md is a loadable file of the corrido
   const fs::path example = dir / "example.json";
   write_text(example, doc.substr(body, end - body));
 
-  const AbstractPolicyRecord from_doc = load_policy_file(example), from_run = load_policy_file(produced);
+  const AbstractPolicyRecord from_doc = load_policy_file(example),
+                             from_run = load_policy_file(produced);
   CHECK(from_doc.domain == from_run.domain);
   CHECK(from_doc.task == from_run.task);
   REQUIRE(from_doc.states.size() == from_run.states.size());
@@ -572,18 +619,21 @@ TEST_CASE("the example of docs/policy-files.md is a loadable file of the corrido
       CHECK(from_doc.states[i].actions[k].action == from_run.states[i].actions[k].action);
   }
   const PastPolicy past = PastPolicy::bind(from_doc, abs, "corridor", example);
-  CHECK(to_vector(past.greedy(*abs.find_state("at(X)"))) == std::vector<AbstractActionId>{*abs.find_action("right")});
+  CHECK(to_vector(past.greedy(*abs.find_state("at(X)"))) ==
+        std::vector<AbstractActionId>{*abs.find_action("right")});
   // For the record: the file a run writes (copy it into the doc when the format changes).
   UNSCOPED_INFO("produced " << produced);
 }
 
-TEST_CASE("linked abstract actions are refused by policy files of format 1, both ways", "[transfer][linked]") {
+TEST_CASE("linked abstract actions are refused by policy files of format 1, both ways",
+          "[transfer][linked]") {
   const KeysDoorsSource& src = keys_doors_source();
   abstraction::AbstractionSettings linked;
   linked.action_variables = abstraction::ActionVariables::linked;
   const abstraction::Abstraction target(src.task.model, src.task.observed, linked);
   const learn::QFunction q_ab(target.num_abstract_states(), target.num_abstract_actions());
-  CHECK_THROWS_WITH(transfer::make_policy_record(target, q_ab, "keys_doors", {}), Catch::Contains("linked"));
+  CHECK_THROWS_WITH(transfer::make_policy_record(target, q_ab, "keys_doors", {}),
+                    Catch::Contains("linked"));
   CHECK_THROWS_WITH(transfer::PastPolicy::bind(src.record, target, "keys_doors", "fresh.json"),
                     Catch::Contains("fresh.json") && Catch::Contains("linked"));
 }

@@ -42,7 +42,8 @@ struct GroundingStatistics {
 /// model's (a TabularEnvironment over that model, or a simulator numbering states alike).
 ///
 /// With linked abstract actions (ActionVariables::linked) nothing changes here: the alpha offered
-/// are sigma-relative names, and grounding draws from the a of A^s whose linked alpha in s is alpha.
+/// are sigma-relative names, and grounding draws from the a of A^s whose linked alpha in s is
+/// alpha.
 ///
 /// When the ground state has no allowed action (a goal: the episode is over), allowed_actions of
 /// its sigma is empty whatever the set mode, as the Environment concept requires.
@@ -53,13 +54,20 @@ class AbstractEnvironment {
   /// Throws std::invalid_argument when the environment's sizes are not the model's.
   AbstractEnvironment(const Abstraction& abstraction, Env& concrete, std::uint64_t seed = 0,
                       AbstractActionSet actions = AbstractActionSet::sigma_members)
-      : abstraction_(&abstraction), concrete_(&concrete), rng_(grounding_seed(seed)), mode_(actions) {
-    if (concrete.num_states() != abstraction.num_states() || concrete.num_actions() != abstraction.num_actions())
-      throw std::invalid_argument("AbstractEnvironment: the environment has " + std::to_string(concrete.num_states()) +
-                                  " states and " + std::to_string(concrete.num_actions()) + " actions, the abstraction's model " +
-                                  std::to_string(abstraction.num_states()) + " and " + std::to_string(abstraction.num_actions()));
+      : abstraction_(&abstraction),
+        concrete_(&concrete),
+        rng_(grounding_seed(seed)),
+        mode_(actions) {
+    if (concrete.num_states() != abstraction.num_states() ||
+        concrete.num_actions() != abstraction.num_actions())
+      throw std::invalid_argument(
+          "AbstractEnvironment: the environment has " + std::to_string(concrete.num_states()) +
+          " states and " + std::to_string(concrete.num_actions()) +
+          " actions, the abstraction's model " + std::to_string(abstraction.num_states()) +
+          " and " + std::to_string(abstraction.num_actions()));
   }
-  AbstractEnvironment(const Abstraction&&, Env&, std::uint64_t = 0, AbstractActionSet = {}) = delete;
+  AbstractEnvironment(const Abstraction&&, Env&, std::uint64_t = 0,
+                      AbstractActionSet = {}) = delete;
 
   std::size_t num_states() const { return abstraction_->num_abstract_states(); }
   std::size_t num_actions() const { return abstraction_->num_abstract_actions(); }
@@ -67,7 +75,8 @@ class AbstractEnvironment {
   std::span<const core::ActionId> allowed_actions(core::StateId sigma) const {
     if (started_ && sigma == abstraction_->sigma_of(ground_)) {
       if (concrete_->allowed_actions(ground_).empty()) return {};
-      if (mode_ == AbstractActionSet::current_state) return abstraction_->instantiable_actions(ground_);
+      if (mode_ == AbstractActionSet::current_state)
+        return abstraction_->instantiable_actions(ground_);
     }
     return abstraction_->abstract_actions(sigma);
   }
@@ -85,7 +94,8 @@ class AbstractEnvironment {
   core::StepResult step(core::ActionId alpha) {
     if (!started_) throw std::invalid_argument("AbstractEnvironment::step before reset");
     if (concrete_->allowed_actions(ground_).empty())
-      throw std::invalid_argument("AbstractEnvironment::step: the episode is over (no allowed action)");
+      throw std::invalid_argument(
+          "AbstractEnvironment::step: the episode is over (no allowed action)");
     last_ = abstraction_->grounding(alpha, ground_, rng_);
     ++(last_.fallback() ? statistics_.fallbacks : statistics_.instantiated);
     core::StepResult r = concrete_->step(last_.action);

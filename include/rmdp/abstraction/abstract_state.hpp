@@ -94,17 +94,20 @@ AbstractAction parse_abstract_action(std::string_view text, const core::Vocabula
 AbstractState canonical_form(const AbstractState& state, const core::Vocabulary& vocabulary);
 
 /// The core of a conjunction under theta-subsumption (constants fixed, variables mapped to
-/// variables of the same type or constants of exactly that type), in canonical form: the smallest sub-conjunction it is
-/// theta-equivalent to. `seeDoor(Y) ∧ seeDoor(Z) ∧ appGoal(Y)` -> `seeDoor(X) ∧ appGoal(X)`.
+/// variables of the same type or constants of exactly that type), in canonical form: the smallest
+/// sub-conjunction it is theta-equivalent to. `seeDoor(Y) ∧ seeDoor(Z) ∧ appGoal(Y)` -> `seeDoor(X)
+/// ∧ appGoal(X)`.
 AbstractState core_of(const AbstractState& state, const core::Vocabulary& vocabulary);
 
 /// True when the two conjunctions are variants (equal canonical forms).
-bool are_variants(const AbstractState& a, const AbstractState& b, const core::Vocabulary& vocabulary);
+bool are_variants(const AbstractState& a, const AbstractState& b,
+                  const core::Vocabulary& vocabulary);
 
 /// A theta-subsumption witness: theta[i] is the term of `to` that variable i of `from` maps to (a
 /// variable of the same type or a constant of exactly that type), with from·theta ⊆ to; nullopt
 /// when `from` does not theta-subsume `to`.
-std::optional<std::vector<Term>> find_homomorphism(const AbstractState& from, const AbstractState& to,
+std::optional<std::vector<Term>> find_homomorphism(const AbstractState& from,
+                                                   const AbstractState& to,
                                                    const core::Vocabulary& vocabulary);
 
 }  // namespace rmdp::abstraction

@@ -33,8 +33,9 @@ struct Grounding {
 
 /// What building the abstraction did.
 struct AbstractionStatistics {
-  double seconds = 0.0;             ///< wall time of the constructor
-  std::size_t distinct_patterns = 0;  ///< abstracted descriptions canonicalised (the rest hit a cache)
+  double seconds = 0.0;  ///< wall time of the constructor
+  std::size_t distinct_patterns =
+      0;  ///< abstracted descriptions canonicalised (the rest hit a cache)
   std::size_t max_search_leaves = 0;  ///< largest symmetry search of one canonical labelling
   /// Linked actions: (description, action atom) combinations whose link needed an embedding search
   /// (sigma with automorphisms, or a folded core); every other pair reads the canonical labelling.
@@ -45,8 +46,8 @@ struct AbstractionStatistics {
 /// state sigma (the canonical form of its abstracted observed description, or of that
 /// description's core under Semantics::core), and every ground action a taken in s to its abstract
 /// action alpha: its predicate with fresh variables for the arguments of abstracted types
-/// (ActionVariables::fresh, the default: alpha depends on a alone), or with the variables sigma uses
-/// for those constants of a that occur in s's description and fresh ones for the others
+/// (ActionVariables::fresh, the default: alpha depends on a alone), or with the variables sigma
+/// uses for those constants of a that occur in s's description and fresh ones for the others
 /// (ActionVariables::linked: alpha depends on (s, a); docs/abstraction.md, "Linked abstract
 /// actions", has the rule for sigma with automorphisms and for cores).
 ///
@@ -66,7 +67,8 @@ class Abstraction {
   /// every state predicate is observed. Throws AbstractionError on bad settings (see resolve()).
   explicit Abstraction(const core::TabularRmdp& model, const std::vector<bool>& observed = {},
                        const AbstractionSettings& settings = {});
-  Abstraction(core::TabularRmdp&&, const std::vector<bool>& = {}, const AbstractionSettings& = {}) = delete;
+  Abstraction(core::TabularRmdp&&, const std::vector<bool>& = {},
+              const AbstractionSettings& = {}) = delete;
 
   const core::TabularRmdp& model() const { return *model_; }
   const core::Vocabulary& vocabulary() const { return model_->vocabulary(); }
@@ -75,7 +77,7 @@ class Abstraction {
   const AbstractionStatistics& statistics() const { return statistics_; }
 
   std::size_t num_states() const { return sigma_of_.size(); }          ///< |S|
-  std::size_t num_actions() const { return model_->num_actions(); }   ///< |A|
+  std::size_t num_actions() const { return model_->num_actions(); }    ///< |A|
   std::size_t num_abstract_states() const { return sigmas_.size(); }   ///< |S_ab|
   std::size_t num_abstract_actions() const { return alphas_.size(); }  ///< |A_ab|
 
@@ -97,30 +99,33 @@ class Abstraction {
   }
   /// alpha of the ground action a taken in s: what learners translate experience with (Algorithms 2
   /// to 4). Fresh mode: alpha_of(a), for any a. Linked mode: the pair's alpha, found through the
-  /// model's pair index (O(1) with its dense table, else O(|A^s|)); throws std::invalid_argument when
-  /// a is not in A^s (only the pairs of the model are abstracted).
+  /// model's pair index (O(1) with its dense table, else O(|A^s|)); throws std::invalid_argument
+  /// when a is not in A^s (only the pairs of the model are abstracted).
   AbstractActionId alpha_of(core::StateId s, core::ActionId a) const {
     if (!linked_) return alpha_of_[a];
     const std::size_t pair = model_->pair_index(s, a);
     if (pair == model_->num_pairs()) throw_not_allowed(s, a);
     return alpha_of_pair_[pair];
   }
-  /// alpha of pair `pair` = (s, k-th action of A^s), pair = model().pair_begin(s) + k: O(1), in both
-  /// modes. The fastest translation for a learner that knows the pair index.
+  /// alpha of pair `pair` = (s, k-th action of A^s), pair = model().pair_begin(s) + k: O(1), in
+  /// both modes. The fastest translation for a learner that knows the pair index.
   AbstractActionId alpha_of_pair(std::size_t pair) const { return alpha_of_pair_[pair]; }
   /// alpha_of_pair(p) for every pair p of the model.
   std::span<const AbstractActionId> pair_map() const { return alpha_of_pair_; }
 
   /// S_sigma, increasing.
   std::span<const core::StateId> members(AbstractStateId sigma) const {
-    return {member_.data() + member_offset_[sigma], member_offset_[sigma + 1] - member_offset_[sigma]};
+    return {member_.data() + member_offset_[sigma],
+            member_offset_[sigma + 1] - member_offset_[sigma]};
   }
   /// A_alpha, increasing. Fresh mode: the ground actions whose alpha is alpha (the A_alpha are
   /// disjoint and cover A). Linked mode: the ground actions that are alpha's image in at least one
   /// state, alpha_of(s, a) == alpha for some s with a in A^s; a ground action may be in several
-  /// A_alpha (`goToDoor(Y)` in one state, `goToDoor(Z)` in another) and one allowed nowhere is in none.
+  /// A_alpha (`goToDoor(Y)` in one state, `goToDoor(Z)` in another) and one allowed nowhere is in
+  /// none.
   std::span<const core::ActionId> ground_actions(AbstractActionId alpha) const {
-    return {alpha_member_.data() + alpha_member_offset_[alpha], alpha_member_offset_[alpha + 1] - alpha_member_offset_[alpha]};
+    return {alpha_member_.data() + alpha_member_offset_[alpha],
+            alpha_member_offset_[alpha + 1] - alpha_member_offset_[alpha]};
   }
   const AbstractState& state(AbstractStateId sigma) const { return sigmas_.at(sigma); }
   const AbstractAction& action(AbstractActionId alpha) const { return alphas_.at(alpha); }
@@ -133,14 +138,16 @@ class Abstraction {
   std::optional<AbstractActionId> find_action(std::string_view name) const;
 
   /// {alpha : A_alpha ∩ A^s non-empty}, increasing, with A^s as the model stores it. In linked mode
-  /// A_alpha ∩ A^s means the a in A^s with alpha_of(s, a) == alpha, so this is {alpha_of(s, a) : a in A^s}.
+  /// A_alpha ∩ A^s means the a in A^s with alpha_of(s, a) == alpha, so this is {alpha_of(s, a) : a
+  /// in A^s}.
   std::span<const AbstractActionId> instantiable_actions(core::StateId s) const {
     return {entry_alpha_.data() + entry_offset_[s], entry_offset_[s + 1] - entry_offset_[s]};
   }
-  /// A_alpha ∩ A^s, increasing; empty when alpha cannot be instantiated in s. In linked mode the a in
-  /// A^s whose linked alpha in s is alpha (not every a of A_alpha ∩ A^s: goToDoor(d7) may be in
+  /// A_alpha ∩ A^s, increasing; empty when alpha cannot be instantiated in s. In linked mode the a
+  /// in A^s whose linked alpha in s is alpha (not every a of A_alpha ∩ A^s: goToDoor(d7) may be in
   /// A_goToDoor(Y) through another state, yet be goToDoor(Z) here).
-  std::span<const core::ActionId> allowed_ground_actions(core::StateId s, AbstractActionId alpha) const {
+  std::span<const core::ActionId> allowed_ground_actions(core::StateId s,
+                                                         AbstractActionId alpha) const {
     for (std::size_t e = entry_offset_[s]; e < entry_offset_[s + 1]; ++e)
       if (entry_alpha_[e] == alpha)
         return {grouped_action_.data() + entry_begin_[e], entry_begin_[e + 1] - entry_begin_[e]};
@@ -151,7 +158,8 @@ class Abstraction {
   /// AbstractionSettings::explore_by, in a non-goal state of any sigma of the same context. Empty
   /// when every member is a goal. Grounding one that is not instantiable in s falls back to A^s.
   std::span<const AbstractActionId> abstract_actions(AbstractStateId sigma) const {
-    return {sigma_alpha_.data() + sigma_alpha_offset_[sigma], sigma_alpha_offset_[sigma + 1] - sigma_alpha_offset_[sigma]};
+    return {sigma_alpha_.data() + sigma_alpha_offset_[sigma],
+            sigma_alpha_offset_[sigma + 1] - sigma_alpha_offset_[sigma]};
   }
   /// Mean of |abstract_actions(sigma)| over S_ab.
   double mean_abstract_actions() const;

@@ -23,7 +23,8 @@ class AbstractionError : public Error {
 /// Which ground states one abstract state stands for.
 enum class Semantics {
   /// The paper's (Section 3.1): two ground states share an abstract state when their abstracted
-  /// descriptions are variants, i.e. equal up to a bijective, type-respecting renaming of variables.
+  /// descriptions are variants, i.e. equal up to a bijective, type-respecting renaming of
+  /// variables.
   variant,
   /// The existential reading: the abstracted description is first reduced to its core under
   /// theta-subsumption, so `seeDoor(Y) ∧ seeDoor(Z) ∧ appGoal(Y)` and `seeDoor(Y) ∧ appGoal(Y)`
@@ -44,7 +45,8 @@ enum class Substitution {
 /// "Linked abstract actions").
 enum class ActionVariables {
   /// The default: alpha names an action predicate, each argument of an abstracted type a fresh
-  /// variable. alpha depends on the ground action alone: goToDoor(d5) -> goToDoor(X) in every state.
+  /// variable. alpha depends on the ground action alone: goToDoor(d5) -> goToDoor(X) in every
+  /// state.
   fresh,
   /// alpha of a ground action a taken in s: each abstracted constant of a that occurs in s's
   /// abstracted description becomes the variable sigma uses for it, every other one a fresh
@@ -90,11 +92,13 @@ const char* to_string(ActionVariables action_variables);
 /// The settings resolved against a vocabulary and an observed-predicate mask: what the
 /// abstraction of a ground description keeps and what it replaces.
 struct DescriptionView {
-  /// Per ConstantId: the constant is replaced by a variable (its type, or a supertype, is abstracted).
+  /// Per ConstantId: the constant is replaced by a variable (its type, or a supertype, is
+  /// abstracted).
   std::vector<bool> abstracted_constant;
   /// Per TypeId: constants of exactly this type are abstracted.
   std::vector<bool> abstracted_type;
-  /// Per PredicateId: a state predicate that is observed and not left out (part of the description).
+  /// Per PredicateId: a state predicate that is observed and not left out (part of the
+  /// description).
   std::vector<bool> described;
   /// Per PredicateId: one of AbstractionSettings::explore_by.
   std::vector<bool> explore_context;

@@ -8,7 +8,8 @@ namespace rmdp::abstraction {
 
 /// Abstracts `task.model` over the task's observed predicates (CompiledTask::observed). The task
 /// must outlive the abstraction.
-inline Abstraction abstract_task(const domain::CompiledTask& task, const AbstractionSettings& settings = {}) {
+inline Abstraction abstract_task(const domain::CompiledTask& task,
+                                 const AbstractionSettings& settings = {}) {
   return Abstraction(task.model, task.observed, settings);
 }
 Abstraction abstract_task(domain::CompiledTask&&, const AbstractionSettings& = {}) = delete;

@@ -19,7 +19,8 @@ namespace rmdp::abstraction {
 /// variables by constants of exactly their types (distinct constants for distinct variables under
 /// Substitution::injective): the positive parts of the clauses of the DNF of Section 3. Sorted,
 /// without duplicates. Throws AbstractionError when there are more than `limit` substitutions.
-std::vector<core::StateDescription> ground_descriptions(const AbstractState& sigma, const core::HerbrandBase& base,
+std::vector<core::StateDescription> ground_descriptions(const AbstractState& sigma,
+                                                        const core::HerbrandBase& base,
                                                         Substitution substitution,
                                                         std::size_t limit = 10'000'000);
 
@@ -27,8 +28,8 @@ std::vector<core::StateDescription> ground_descriptions(const AbstractState& sig
 /// state predicates): one clause per grounding, every other described atom negated, literals
 /// ordered by their arguments' names then predicate name, as in the paper's Example 1:
 /// `(p1(a) ∧ ¬p2(a) ∧ ¬p3(a) ∧ ¬p1(b) ∧ ¬p2(b) ∧ ¬p3(b)) ∨ (...)`. `⊥` when there is no grounding.
-std::string dnf(const AbstractState& sigma, const core::HerbrandBase& base, Substitution substitution,
-                const std::vector<bool>& described = {});
+std::string dnf(const AbstractState& sigma, const core::HerbrandBase& base,
+                Substitution substitution, const std::vector<bool>& described = {});
 
 /// S_sigma over the abstraction's model, from the semantics, for any conjunction sigma (not only
 /// those of the abstraction): the states s whose description (the abstraction's view: atoms of
@@ -84,17 +85,17 @@ struct PartitionReport {
   Substitution substitution = Substitution::plain;
   /// S_sigma per sigma of the abstraction, from the semantics (not from the map), increasing.
   std::vector<std::vector<core::StateId>> members;
-  std::vector<core::StateId> uncovered;         ///< in no S_sigma
-  std::vector<Overlap> overlaps;                ///< in two or more S_sigma
-  std::vector<core::StateId> misassigned;       ///< in exactly one S_sigma, not the map's sigma
-  std::vector<AbstractStateId> empty;           ///< sigmas with S_sigma empty
-  std::vector<AbstractStateId> not_cores;  ///< core semantics: sigmas that are not cores
+  std::vector<core::StateId> uncovered;           ///< in no S_sigma
+  std::vector<Overlap> overlaps;                  ///< in two or more S_sigma
+  std::vector<core::StateId> misassigned;         ///< in exactly one S_sigma, not the map's sigma
+  std::vector<AbstractStateId> empty;             ///< sigmas with S_sigma empty
+  std::vector<AbstractStateId> not_cores;         ///< core semantics: sigmas that are not cores
   VerifyMethod method = VerifyMethod::enumerate;  ///< the method used: enumerate or structural
-  std::size_t substitutions = 0;        ///< enumerate: substitutions enumerated
-  std::size_t groundings_outside = 0;   ///< enumerate: groundings that are not states of S
-  std::size_t tests = 0;                ///< structural: isomorphism / equivalence tests
-  std::size_t quotients = 0;            ///< structural: quotients of sigmas tested
-  std::size_t matched_sigmas = 0;       ///< structural: sigmas matched against candidate states
+  std::size_t substitutions = 0;                  ///< enumerate: substitutions enumerated
+  std::size_t groundings_outside = 0;  ///< enumerate: groundings that are not states of S
+  std::size_t tests = 0;               ///< structural: isomorphism / equivalence tests
+  std::size_t quotients = 0;           ///< structural: quotients of sigmas tested
+  std::size_t matched_sigmas = 0;      ///< structural: sigmas matched against candidate states
   /// The smallest counterexample (fewest atoms, then lowest state id; overlaps and uncovered
   /// states first), printed with its sigmas and substitutions; empty when the partition holds.
   std::string counterexample;

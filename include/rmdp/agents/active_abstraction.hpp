@@ -18,7 +18,8 @@ namespace rmdp::agents {
 /// Keeps a reference to the abstraction, which must outlive it.
 class ActiveAbstraction {
  public:
-  ActiveAbstraction(const abstraction::Abstraction& abstraction, const learn::SarsaLambdaParameters& parameters);
+  ActiveAbstraction(const abstraction::Abstraction& abstraction,
+                    const learn::SarsaLambdaParameters& parameters);
   ActiveAbstraction(abstraction::Abstraction&&, const learn::SarsaLambdaParameters&) = delete;
 
   /// One episode of Algorithm 2 in `env` (its abstraction must be this one's), drawing the

@@ -11,7 +11,8 @@
 namespace rmdp::agents {
 
 /// pi_c(s) = argmax_{a in A^s} Q(s, a), ties uniform, as a distribution over the model's pairs.
-eval::PairDistribution greedy_distribution(const core::TabularRmdp& model, const learn::QFunction& q);
+eval::PairDistribution greedy_distribution(const core::TabularRmdp& model,
+                                           const learn::QFunction& q);
 
 /// The greedy abstract policy of Q_ab grounded as in Section 3.2: in s, alpha uniform over the
 /// maximisers of Q_ab(sigma(s), .) among the abstract actions of sigma, then a uniform over

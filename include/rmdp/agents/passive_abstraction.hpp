@@ -21,24 +21,27 @@ class PassiveAbstraction {
  public:
   /// The abstract level's Sarsa(lambda) parameters (mu, gamma, lambda, trace cut-off, Q_0);
   /// throws std::invalid_argument on one out of range.
-  PassiveAbstraction(const abstraction::Abstraction& abstraction, const learn::SarsaLambdaParameters& parameters);
+  PassiveAbstraction(const abstraction::Abstraction& abstraction,
+                     const learn::SarsaLambdaParameters& parameters);
   PassiveAbstraction(abstraction::Abstraction&&, const learn::SarsaLambdaParameters&) = delete;
 
   /// (Re)initialises eta_ab with 0.
   void begin_episode() { traces_.clear(); }
   /// One step of Algorithm 3; `terminal` means s' ends the episode in a goal (Q_ab(sigma', .) is
   /// taken as 0 and next_action is ignored). Returns delta_t.
-  double observe(core::StateId s, core::ActionId a, double reward, core::StateId next, core::ActionId next_action,
-                 bool terminal) {
-    return observe_abstract(abstraction_->sigma_of(s), abstraction_->alpha_of(s, a), reward, abstraction_->sigma_of(next),
+  double observe(core::StateId s, core::ActionId a, double reward, core::StateId next,
+                 core::ActionId next_action, bool terminal) {
+    return observe_abstract(abstraction_->sigma_of(s), abstraction_->alpha_of(s, a), reward,
+                            abstraction_->sigma_of(next),
                             terminal ? 0 : abstraction_->alpha_of(next, next_action), terminal);
   }
-  /// The same step on the translated experience <sigma, alpha, r, sigma', alpha'> (for a caller that
-  /// carries the translation from one step to the next).
-  double observe_abstract(abstraction::AbstractStateId sigma, abstraction::AbstractActionId alpha, double reward,
-                          abstraction::AbstractStateId next_sigma, abstraction::AbstractActionId next_alpha,
-                          bool terminal) {
-    const double target = terminal ? reward : reward + parameters_.discount * q_(next_sigma, next_alpha);
+  /// The same step on the translated experience <sigma, alpha, r, sigma', alpha'> (for a caller
+  /// that carries the translation from one step to the next).
+  double observe_abstract(abstraction::AbstractStateId sigma, abstraction::AbstractActionId alpha,
+                          double reward, abstraction::AbstractStateId next_sigma,
+                          abstraction::AbstractActionId next_alpha, bool terminal) {
+    const double target =
+        terminal ? reward : reward + parameters_.discount * q_(next_sigma, next_alpha);
     const double delta = target - q_(sigma, alpha);
     traces_.visit(q_.index(sigma, alpha));
     traces_.add_to(q_.data(), parameters_.learning_rate * delta);

@@ -52,7 +52,8 @@ class S2lRl {
   /// Throws std::invalid_argument on bad parameters or a past policy over another number of sigma.
   S2lRl(const abstraction::Abstraction& abstraction, const S2lParameters& parameters,
         std::vector<transfer::PastPolicy> past_policies = {});
-  S2lRl(abstraction::Abstraction&&, const S2lParameters&, std::vector<transfer::PastPolicy> = {}) = delete;
+  S2lRl(abstraction::Abstraction&&, const S2lParameters&,
+        std::vector<transfer::PastPolicy> = {}) = delete;
 
   std::size_t num_policies() const { return 2 + past_.size(); }
   /// One episode of Algorithm 4 in `env`, a concrete environment over the abstraction's model.
@@ -74,7 +75,9 @@ class S2lRl {
   const PolicySelector& selector() const { return selector_; }
   std::span<const transfer::PastPolicy> past_policies() const { return past_; }
   const abstraction::Abstraction& abstraction() const { return *abstraction_; }
-  static PolicyKind kind(std::size_t j) { return j == 0 ? PolicyKind::concrete : j == 1 ? PolicyKind::abstract : PolicyKind::past; }
+  static PolicyKind kind(std::size_t j) {
+    return j == 0 ? PolicyKind::concrete : j == 1 ? PolicyKind::abstract : PolicyKind::past;
+  }
 
  private:
   /// How an action was chosen, counted in the statistics once the action is applied (the
@@ -91,10 +94,17 @@ class S2lRl {
   EpisodeStatistics run_loop(Env& env, std::size_t j, Rng& rng);
   static void count(Choice choice, EpisodeStatistics& statistics) {
     switch (choice) {
-      case Choice::direct: break;
-      case Choice::grounded: ++statistics.groundings; break;
-      case Choice::grounding_fallback: ++statistics.grounding_fallbacks; break;
-      case Choice::absent_fallback: ++statistics.absent_fallbacks; break;
+      case Choice::direct:
+        break;
+      case Choice::grounded:
+        ++statistics.groundings;
+        break;
+      case Choice::grounding_fallback:
+        ++statistics.grounding_fallbacks;
+        break;
+      case Choice::absent_fallback:
+        ++statistics.absent_fallbacks;
+        break;
     }
   }
 
@@ -105,28 +115,33 @@ class S2lRl {
   PolicySelector selector_;
 };
 
-inline S2lRl::Decision S2lRl::ground(abstraction::AbstractActionId alpha, core::StateId s, Rng& rng) const {
+inline S2lRl::Decision S2lRl::ground(abstraction::AbstractActionId alpha, core::StateId s,
+                                     Rng& rng) const {
   // Abstraction::grounding's rule, inline and without its range checks (alpha comes from this
   // task's abstraction, s is a non-goal state with allowed actions); a single candidate is taken
   // without a draw (common: an alpha usually has one instance in s).
   const std::span<const core::ActionId> candidates = abstraction_->allowed_ground_actions(s, alpha);
   if (candidates.size() == 1) return {candidates[0], Choice::grounded};
-  if (!candidates.empty()) return {candidates[uniform_index(rng, candidates.size())], Choice::grounded};
+  if (!candidates.empty())
+    return {candidates[uniform_index(rng, candidates.size())], Choice::grounded};
   const std::span<const core::ActionId> allowed = abstraction_->model().allowed_actions(s);
   return {allowed[uniform_index(rng, allowed.size())], Choice::grounding_fallback};
 }
 
-inline S2lRl::Decision S2lRl::act(const learn::EpsilonGreedyPolicy& behaviour, std::size_t j, core::StateId s,
-                                   std::span<const core::ActionId> allowed, Rng& rng) const {
+inline S2lRl::Decision S2lRl::act(const learn::EpsilonGreedyPolicy& behaviour, std::size_t j,
+                                  core::StateId s, std::span<const core::ActionId> allowed,
+                                  Rng& rng) const {
   if (j == 0) return {behaviour.sample(s, allowed, rng), Choice::direct};
   if (behaviour.explores(rng)) return {allowed[uniform_index(rng, allowed.size())], Choice::direct};
   const abstraction::AbstractStateId sigma = abstraction_->sigma_of(s);
   if (j == 1) {
-    const std::span<const abstraction::AbstractActionId> alphas = abstraction_->abstract_actions(sigma);
+    const std::span<const abstraction::AbstractActionId> alphas =
+        abstraction_->abstract_actions(sigma);
     return ground(learn::sample_argmax(passive_.q().row(sigma), alphas, rng), s, rng);
   }
   const transfer::PastPolicy& past = past_[j - 2];
-  if (!past.knows(sigma)) return {allowed[uniform_index(rng, allowed.size())], Choice::absent_fallback};
+  if (!past.knows(sigma))
+    return {allowed[uniform_index(rng, allowed.size())], Choice::absent_fallback};
   const std::span<const abstraction::AbstractActionId> best = past.greedy(sigma);
   return ground(best.size() == 1 ? best[0] : best[uniform_index(rng, best.size())], s, rng);
 }
@@ -160,7 +175,8 @@ EpisodeStatistics S2lRl::run_loop(Env& env, std::size_t j, Rng& rng) {
   Decision a = FollowsConcrete ? Decision{behaviour.sample(s, allowed, rng), Choice::direct}
                                : act(behaviour, j, s, allowed, rng);
   [[maybe_unused]] abstraction::AbstractStateId sigma = abstraction_->sigma_of(s);
-  [[maybe_unused]] abstraction::AbstractActionId alpha = FollowsConcrete ? abstraction_->alpha_of(s, a.action) : 0;
+  [[maybe_unused]] abstraction::AbstractActionId alpha =
+      FollowsConcrete ? abstraction_->alpha_of(s, a.action) : 0;
   const double gamma = concrete_.parameters().discount;
   double discount_power = 1.0;
   for (;;) {
@@ -174,16 +190,19 @@ EpisodeStatistics S2lRl::run_loop(Env& env, std::size_t j, Rng& rng) {
     if (step.terminated || next_allowed.empty()) {
       concrete_.update(s, a.action, step.reward, step.state, 0, true);
       if constexpr (FollowsConcrete)
-        passive_.observe_abstract(sigma, alpha, step.reward, abstraction_->sigma_of(step.state), 0, true);
+        passive_.observe_abstract(sigma, alpha, step.reward, abstraction_->sigma_of(step.state), 0,
+                                  true);
       statistics.goal_reached = step.terminated;
       return statistics;
     }
-    const Decision next = FollowsConcrete ? Decision{behaviour.sample(step.state, next_allowed, rng), Choice::direct}
-                                          : act(behaviour, j, step.state, next_allowed, rng);
+    const Decision next =
+        FollowsConcrete ? Decision{behaviour.sample(step.state, next_allowed, rng), Choice::direct}
+                        : act(behaviour, j, step.state, next_allowed, rng);
     concrete_.update(s, a.action, step.reward, step.state, next.action, false);
     if constexpr (FollowsConcrete) {
       const abstraction::AbstractStateId next_sigma = abstraction_->sigma_of(step.state);
-      const abstraction::AbstractActionId next_alpha = abstraction_->alpha_of(step.state, next.action);
+      const abstraction::AbstractActionId next_alpha =
+          abstraction_->alpha_of(step.state, next.action);
       passive_.observe_abstract(sigma, alpha, step.reward, next_sigma, next_alpha, false);
       sigma = next_sigma;
       alpha = next_alpha;

@@ -11,6 +11,7 @@ namespace rmdp::core {
 /// temporary cannot be created, `write` throws or leaves the stream failed, the rename fails) the
 /// temporary is removed, `target` is left as it was, and rmdp::Error (or what `write` threw)
 /// propagates; the message names `target` and the reason.
-void write_file_atomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write);
+void write_file_atomically(const std::filesystem::path& target,
+                           const std::function<void(std::ostream&)>& write);
 
 }  // namespace rmdp::core

@@ -15,7 +15,7 @@ struct StepResult {
   StateId state = 0;        ///< s_{t+1}
   double reward = 0.0;      ///< r_t, received on observing s_{t+1}
   bool terminated = false;  ///< s_{t+1} is a goal state: the episode ends, no bootstrapping
-  bool truncated = false;   ///< the horizon H was reached: the episode ends, s_{t+1} is not terminal
+  bool truncated = false;  ///< the horizon H was reached: the episode ends, s_{t+1} is not terminal
 };
 
 /// What a tabular learner needs from an environment (Gymnasium's reset/step, plus the finite state

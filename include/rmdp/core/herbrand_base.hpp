@@ -27,7 +27,8 @@ class HerbrandBase {
   /// Number of ground atoms |HB|.
   std::size_t size() const { return size_; }
 
-  /// Id of a well-typed ground atom; throws VocabularyError when it is ill-typed or of another kind.
+  /// Id of a well-typed ground atom; throws VocabularyError when it is ill-typed or of another
+  /// kind.
   AtomId id(const Atom& atom) const;
   /// The atom with the given id; throws std::out_of_range when id >= size().
   Atom atom(AtomId id) const;
@@ -45,7 +46,7 @@ class HerbrandBase {
   std::size_t size_ = 0;
   std::vector<AtomId> offsets_;  // per predicate; unused for predicates of the other kind
   std::vector<std::size_t> counts_;
-  std::vector<PredicateId> by_offset_;  // predicates of this kind sorted by offset
+  std::vector<PredicateId> by_offset_;            // predicates of this kind sorted by offset
   std::vector<std::vector<ConstantId>> domains_;  // snapshot of constants_of per type
 };
 

@@ -1,10 +1,10 @@
 #pragma once
 // The one random generator of the toolkit and the draws made from it.
 //
-// Why not <random>'s distributions: the standard fixes the output of std::mt19937_64 but not that of
-// uniform_int_distribution or uniform_real_distribution, so results would differ between standard
-// libraries. The two draws below are fully specified, which makes every run bit-reproducible from
-// its seed on any platform.
+// Why not <random>'s distributions: the standard fixes the output of std::mt19937_64 but not that
+// of uniform_int_distribution or uniform_real_distribution, so results would differ between
+// standard libraries. The two draws below are fully specified, which makes every run
+// bit-reproducible from its seed on any platform.
 
 #include <cstddef>
 #include <cstdint>

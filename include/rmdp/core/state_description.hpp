@@ -30,7 +30,9 @@ class StateDescription {
   std::span<const AtomId> atoms() const { return {atoms_.data(), atoms_.size()}; }
   std::size_t size() const { return atoms_.size(); }
   bool empty() const { return atoms_.empty(); }
-  bool contains(AtomId atom) const { return std::binary_search(atoms_.begin(), atoms_.end(), atom); }
+  bool contains(AtomId atom) const {
+    return std::binary_search(atoms_.begin(), atoms_.end(), atom);
+  }
   std::size_t hash() const;
 
   friend bool operator==(const StateDescription& a, const StateDescription& b) {

@@ -25,8 +25,8 @@ struct TabularRmdpData {
   std::vector<StateDescription> state_descriptions;  ///< one per state; distinct
   std::vector<AtomId> action_descriptions;           ///< one atom of action_atoms per ground action
 
-  std::vector<std::size_t> pair_offset;  ///< size |S|+1
-  std::vector<ActionId> pair_action;     ///< A^s, increasing within a state
+  std::vector<std::size_t> pair_offset;     ///< size |S|+1
+  std::vector<ActionId> pair_action;        ///< A^s, increasing within a state
   std::vector<std::size_t> outcome_offset;  ///< size (number of pairs)+1
   std::vector<StateId> outcome_state;
   std::vector<double> outcome_probability;
@@ -54,7 +54,8 @@ struct Outcome {
 /// The constructor validates the definition and throws ModelError naming the state, the action and
 /// the numbers: probabilities in [0, 1], each (s, a) row summing to 1 within 1e-9, goal states
 /// absorbing (no action, or only self-loops of probability 1), every non-goal state with an allowed
-/// action, b0 a distribution, gamma in [0, 1). The model is immutable and safe to share across threads.
+/// action, b0 a distribution, gamma in [0, 1). The model is immutable and safe to share across
+/// threads.
 class TabularRmdp {
  public:
   static constexpr double probability_tolerance = 1e-9;
@@ -77,7 +78,8 @@ class TabularRmdp {
   /// Pair index of (s, a), or num_pairs() when a is not allowed in s. Branch-free count of the
   /// allowed actions below a (A^s is increasing and short), inline for the environment's step.
   std::size_t pair_index(StateId s, ActionId a) const {
-    if (!pair_table_.empty()) return a < num_actions() ? pair_table_[s * num_actions() + a] : num_pairs();
+    if (!pair_table_.empty())
+      return a < num_actions() ? pair_table_[s * num_actions() + a] : num_pairs();
     const auto allowed = allowed_actions(s);
     std::size_t k = 0;
     for (const ActionId b : allowed) k += b < a;
@@ -127,7 +129,8 @@ class TabularRmdp {
   void validate() const;
 
   TabularRmdpData data_;
-  std::vector<Outcome> outcomes_;  // outcome_* interleaved, with the total reward of each transition
+  std::vector<Outcome>
+      outcomes_;  // outcome_* interleaved, with the total reward of each transition
   std::vector<std::uint8_t> goal_;  // data_.goal as bytes: tested on every environment step
   // Dense (s, a) -> pair index (num_pairs() when not allowed) when |S| x |A| is small enough, so
   // that an environment step finds its row in O(1); empty otherwise (then: search A^s).
@@ -136,7 +139,8 @@ class TabularRmdp {
     std::uint32_t first;
     std::uint32_t count;  // 0: a not in A^s, or s a goal
   };
-  // Dense (s, a) -> the outcomes of an environment step; built (and empty) together with pair_table_.
+  // Dense (s, a) -> the outcomes of an environment step; built (and empty) together with
+  // pair_table_.
   std::vector<OutcomeRange> step_table_;
 };
 

@@ -58,7 +58,8 @@ class Vocabulary {
   /// Adds a constant of `type`; throws VocabularyError on a duplicate name or an unknown type.
   ConstantId add_constant(std::string name, TypeId type);
   /// Adds a predicate; throws VocabularyError on a duplicate name or an unknown argument type.
-  PredicateId add_predicate(std::string name, PredicateKind kind, std::vector<TypeId> argument_types);
+  PredicateId add_predicate(std::string name, PredicateKind kind,
+                            std::vector<TypeId> argument_types);
 
   std::size_t num_types() const { return types_.size(); }
   std::size_t num_constants() const { return constants_.size(); }
@@ -79,7 +80,8 @@ class Vocabulary {
   /// Position of `constant` in constants_of(type), or nullopt when it is not of that type.
   std::optional<std::size_t> position_in(TypeId type, ConstantId constant) const;
 
-  /// Throws VocabularyError unless `atom` names a predicate with the right arity and argument types.
+  /// Throws VocabularyError unless `atom` names a predicate with the right arity and argument
+  /// types.
   void check_atom(const Atom& atom) const;
   /// `p(c1,c2)` or `p` for a 0-ary predicate.
   std::string to_string(const Atom& atom) const;

@@ -19,7 +19,7 @@ std::pair<std::string, std::string> parse_task_flag(const std::string& flag);
 
 struct CompileOptions {
   std::chrono::milliseconds time_limit{5000};  ///< per Prolog query
-  std::size_t max_states = 5'000'000;          ///< the breadth-first search stops with an error beyond
+  std::size_t max_states = 5'000'000;  ///< the breadth-first search stops with an error beyond
 };
 
 /// What the compilation did, for `rmdp check` and the benchmark.
@@ -36,7 +36,8 @@ struct CompileStatistics {
 /// observed predicates (the description abstraction uses) and the effective task parameters.
 struct CompiledTask {
   std::string domain_name;
-  std::vector<std::pair<std::string, std::string>> parameters;  ///< every parameter, effective value
+  std::vector<std::pair<std::string, std::string>>
+      parameters;  ///< every parameter, effective value
   core::TabularRmdp model;
   std::vector<bool> observed;  ///< per PredicateId
   CompileStatistics statistics;
@@ -50,6 +51,7 @@ struct CompiledTask {
 /// not a constant of its type); DomainError (outcome probabilities not summing to 1, a violated
 /// constraint with the state, an ill-typed computed atom, an empty state space) or kb::Error
 /// (Prolog syntax, sandbox, time or stack limit), each naming file and line.
-CompiledTask compile(const Domain& domain, const TaskAssignment& task = {}, const CompileOptions& options = {});
+CompiledTask compile(const Domain& domain, const TaskAssignment& task = {},
+                     const CompileOptions& options = {});
 
 }  // namespace rmdp::domain

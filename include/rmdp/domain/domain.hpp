@@ -35,7 +35,7 @@ enum class StateRole { fluent, derived };
 /// An argument of an atom template: a Prolog variable, or a constant of the vocabulary.
 struct TemplateTerm {
   bool is_variable = false;
-  std::string variable;       ///< when is_variable
+  std::string variable;           ///< when is_variable
   core::ConstantId constant = 0;  ///< otherwise
 };
 
@@ -58,9 +58,9 @@ struct OutcomeSchema {
 /// outcomes or a knowledge-base goal that computes them (binding Prob, Add, Del).
 struct ActionSchema {
   core::PredicateId predicate = 0;
-  std::vector<std::string> parameters;        ///< variable names, in argument order
+  std::vector<std::string> parameters;  ///< variable names, in argument order
   std::optional<SourceText> precondition;
-  std::vector<OutcomeSchema> outcomes;        ///< empty when outcome_generator is set
+  std::vector<OutcomeSchema> outcomes;  ///< empty when outcome_generator is set
   std::optional<SourceText> outcome_generator;
   SourceLocation location;
 };
@@ -125,8 +125,8 @@ struct Domain {
   std::string name;
   SourceLocation location;
   std::shared_ptr<core::Vocabulary> vocabulary;
-  std::vector<StateRole> role;        ///< per PredicateId (meaningful for state predicates)
-  std::vector<bool> observed;         ///< per PredicateId: part of the observed description
+  std::vector<StateRole> role;              ///< per PredicateId (meaningful for state predicates)
+  std::vector<bool> observed;               ///< per PredicateId: part of the observed description
   std::vector<SourceLocation> declared_at;  ///< per PredicateId
   std::vector<StaticPredicate> statics;
   std::vector<StaticFact> facts;

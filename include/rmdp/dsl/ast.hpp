@@ -24,7 +24,8 @@
 
 namespace rmdp::dsl::ast {
 
-/// A position in a source file: file name as given to / derived by the parser, 1-based line, column.
+/// A position in a source file: file name as given to / derived by the parser, 1-based line,
+/// column.
 struct SourceLocation {
   std::string file;
   std::size_t line = 0;
@@ -97,11 +98,12 @@ struct Domain {
   friend bool operator==(const Domain&, const Domain&) = default;
 };
 
-/// `include "path";` left unresolved by parse_text() (parse_file() replaces it by the file's items).
+/// `include "path";` left unresolved by parse_text() (parse_file() replaces it by the file's
+/// items).
 struct Include {
   SourceLocation location;
-  std::string path;               ///< the string literal, escapes resolved
-  SourceLocation path_location;   ///< location of the string literal
+  std::string path;              ///< the string literal, escapes resolved
+  SourceLocation path_location;  ///< location of the string literal
 
   friend bool operator==(const Include&, const Include&) = default;
 };
@@ -176,7 +178,7 @@ struct IncludeRef {
   SourceLocation location;    ///< location of the string literal
   std::string path;           ///< as written (escapes resolved), relative to the including file
   std::string resolved_path;  ///< absolute, normalised; empty after parse_text()
-  SourceText content;         ///< the file's text, content.start = {file, 1, 1}; empty after parse_text()
+  SourceText content;  ///< the file's text, content.start = {file, 1, 1}; empty after parse_text()
 
   friend bool operator==(const IncludeRef&, const IncludeRef&) = default;
 };
@@ -308,9 +310,9 @@ struct Parameter {
 };
 
 /// One top-level item, in source order.
-using Item = std::variant<Domain, Include, TypeDecl, Constants, PredicateDecl, Observe, Facts,
-                          KnowledgeBase, Constraint, Action, Reward, Goal, Initial, Discount,
-                          Horizon, Parameter>;
+using Item =
+    std::variant<Domain, Include, TypeDecl, Constants, PredicateDecl, Observe, Facts, KnowledgeBase,
+                 Constraint, Action, Reward, Goal, Initial, Discount, Horizon, Parameter>;
 
 /// A parsed file: its items in source order (with parse_file(): includes spliced in place).
 struct File {

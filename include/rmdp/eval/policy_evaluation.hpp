@@ -22,7 +22,8 @@ PairDistribution pair_distribution(const core::TabularRmdp& model, const P& poli
   for (core::StateId s = 0; s < model.num_states(); ++s) {
     if (model.is_goal(s)) continue;
     const auto allowed = model.allowed_actions(s);
-    policy.distribution(s, allowed, std::span<double>(pi.data() + model.pair_begin(s), allowed.size()));
+    policy.distribution(s, allowed,
+                        std::span<double>(pi.data() + model.pair_begin(s), allowed.size()));
   }
   return pi;
 }
@@ -40,13 +41,15 @@ Eigen::VectorXd evaluate_policy(const core::TabularRmdp& model, const PairDistri
 
 /// The same V^pi by iterating V <- R_pi + gamma P_pi V until the sup-norm change is below
 /// `tolerance` (a cross-check of the linear solve).
-Eigen::VectorXd evaluate_policy_iteratively(const core::TabularRmdp& model, const PairDistribution& pi,
-                                            double tolerance = 1e-13, std::size_t max_iterations = 1000000);
+Eigen::VectorXd evaluate_policy_iteratively(const core::TabularRmdp& model,
+                                            const PairDistribution& pi, double tolerance = 1e-13,
+                                            std::size_t max_iterations = 1000000);
 
 /// The scalar V^pi = sum_s b0(s) V^pi(s) of Equation (1).
 double initial_value(const core::TabularRmdp& model, const Eigen::VectorXd& values);
 
 /// Sup-norm of the Bellman residual of V for policy pi: max_s |R_pi(s) + gamma (P_pi V)(s) - V(s)|.
-double bellman_residual(const core::TabularRmdp& model, const PairDistribution& pi, const Eigen::VectorXd& values);
+double bellman_residual(const core::TabularRmdp& model, const PairDistribution& pi,
+                        const Eigen::VectorXd& values);
 
 }  // namespace rmdp::eval

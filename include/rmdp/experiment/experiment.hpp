@@ -35,7 +35,7 @@ struct ExperimentSettings {
   Algorithm algorithm = Algorithm::s2l;
   /// Both levels' Sarsa(lambda) parameters and S2L-RL's tau0 and delta_tau.
   agents::S2lParameters parameters;
-  std::size_t episodes = 1000;          ///< K
+  std::size_t episodes = 1000;           ///< K
   std::optional<std::size_t> max_steps;  ///< H; nullopt = the model's horizon
   std::size_t runs = 1;                  ///< R independent runs
   std::uint64_t seed = 1;                ///< master seed: run r uses derive_seed(seed, r)
@@ -82,7 +82,8 @@ using ProgressCallback = std::function<void(const Progress&)>;
 /// is bit-identical for every J. `past` (S2L-RL only) are the past abstract policies, bound to
 /// this abstraction. `progress` is called (serialised, from worker threads) every few episodes.
 /// Throws std::invalid_argument on bad settings (naming the setting), before any run starts.
-ExperimentResult run_experiment(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
+ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
+                                const ExperimentSettings& settings,
                                 const std::vector<transfer::PastPolicy>& past = {},
                                 const ProgressCallback& progress = {});
 

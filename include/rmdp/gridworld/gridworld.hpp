@@ -37,10 +37,10 @@ std::string_view default_map();
 /// Compiles a grid world into a relational TabularRmdp.
 ///
 /// Vocabulary: types `cell` and `direction`; constants c1..cN (free cells numbered row by row,
-/// left to right; state id i is cell c(i+1)) and one per move; state predicate at(cell); action predicate move(direction).
-/// A move is allowed when it lands on a free cell inside the map. R = goal_reward on entering the
-/// goal, which is absorbing; b0 uniform over the non-goal cells. Throws rmdp::Error on a malformed
-/// map (no goal, several goals, unknown characters, ragged rows).
+/// left to right; state id i is cell c(i+1)) and one per move; state predicate at(cell); action
+/// predicate move(direction). A move is allowed when it lands on a free cell inside the map. R =
+/// goal_reward on entering the goal, which is absorbing; b0 uniform over the non-goal cells. Throws
+/// rmdp::Error on a malformed map (no goal, several goals, unknown characters, ragged rows).
 core::TabularRmdp make_gridworld(const GridworldSpec& spec);
 
 /// The spec of the shipped grid world: default_map() with the ten moves.

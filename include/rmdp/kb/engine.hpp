@@ -108,7 +108,7 @@ class Value {
 
   [[nodiscard]] Kind kind() const noexcept { return kind_; }
   [[nodiscard]] bool is_variable() const noexcept { return kind_ == Kind::variable; }
-  [[nodiscard]] std::int64_t as_integer() const;   // throws std::logic_error on kind mismatch
+  [[nodiscard]] std::int64_t as_integer() const;  // throws std::logic_error on kind mismatch
   [[nodiscard]] double as_floating() const;
   // Atom name, string text or compound functor name.
   [[nodiscard]] const std::string& name() const;
@@ -165,7 +165,8 @@ class Symbol {
 class Constant {
  public:
   constexpr Constant() = default;
-  constexpr Constant(Symbol s) : kind_(Kind::symbol), bits_(s.handle()) {}  // NOLINT: implicit by design
+  constexpr Constant(Symbol s)
+      : kind_(Kind::symbol), bits_(s.handle()) {}  // NOLINT: implicit by design
   static constexpr Constant integer(std::int64_t v) {
     Constant c;
     c.kind_ = Kind::integer;
@@ -174,8 +175,12 @@ class Constant {
   }
   [[nodiscard]] constexpr bool is_symbol() const noexcept { return kind_ == Kind::symbol; }
   [[nodiscard]] constexpr bool is_integer() const noexcept { return kind_ == Kind::integer; }
-  [[nodiscard]] constexpr Symbol symbol() const noexcept { return is_symbol() ? Symbol(static_cast<std::uintptr_t>(bits_)) : Symbol(); }
-  [[nodiscard]] constexpr std::int64_t as_integer() const noexcept { return static_cast<std::int64_t>(bits_); }
+  [[nodiscard]] constexpr Symbol symbol() const noexcept {
+    return is_symbol() ? Symbol(static_cast<std::uintptr_t>(bits_)) : Symbol();
+  }
+  [[nodiscard]] constexpr std::int64_t as_integer() const noexcept {
+    return static_cast<std::int64_t>(bits_);
+  }
   friend constexpr bool operator==(const Constant& a, const Constant& b) noexcept {
     return a.kind_ == b.kind_ && a.bits_ == b.bits_;
   }
@@ -256,7 +261,8 @@ class Engine {
   void unload(std::string_view module);
 
   // Parse, check and run a goal given as text; all solutions.
-  Solutions query_all(std::string_view module, std::string_view goal, const QueryOptions& opts = {});
+  Solutions query_all(std::string_view module, std::string_view goal,
+                      const QueryOptions& opts = {});
   // True if the goal has at least one solution.
   bool succeeds(std::string_view module, std::string_view goal, const QueryOptions& opts = {});
 
@@ -301,11 +307,11 @@ class PreparedQuery {
 
  private:
   friend class Engine;
-  PreparedQuery(Engine& engine, std::uintptr_t module, void* record, std::vector<std::string> variables,
-                std::size_t n_parameters, std::string text);
+  PreparedQuery(Engine& engine, std::uintptr_t module, void* record,
+                std::vector<std::string> variables, std::size_t n_parameters, std::string text);
   Engine* engine_ = nullptr;
   std::uintptr_t module_ = 0;  // atom_t, registered
-  void* record_ = nullptr;  // record_t of q(Goal, OutVars, ParamVars, Names)
+  void* record_ = nullptr;     // record_t of q(Goal, OutVars, ParamVars, Names)
   std::vector<std::string> variables_;
   std::size_t n_parameters_ = 0;
   std::string text_;
@@ -322,7 +328,8 @@ class StateQuery {
   // Assert `state` (atoms of the declared fluents), collect every solution
   // of the derived predicates (sorted, duplicates removed), retract all
   // fluent clauses.  Results must be flat ground atoms.
-  std::vector<GroundAtom> evaluate(std::span<const GroundAtom> state, const QueryOptions& opts = {});
+  std::vector<GroundAtom> evaluate(std::span<const GroundAtom> state,
+                                   const QueryOptions& opts = {});
   void evaluate(std::span<const GroundAtom> state, std::vector<GroundAtom>& out,
                 const QueryOptions& opts = {});
   // As above, but results that are not flat ground atoms (terms carrying numbers or lists, e.g.
@@ -333,7 +340,7 @@ class StateQuery {
  private:
   friend class Engine;
   struct Fluent {
-    std::uintptr_t name;     // atom_t
+    std::uintptr_t name;  // atom_t
     std::size_t arity;
     std::uintptr_t functor;  // functor_t
   };
@@ -350,5 +357,7 @@ class StateQuery {
 
 template <>
 struct std::hash<rmdp::kb::Symbol> {
-  std::size_t operator()(rmdp::kb::Symbol s) const noexcept { return std::hash<std::uintptr_t>{}(s.handle()); }
+  std::size_t operator()(rmdp::kb::Symbol s) const noexcept {
+    return std::hash<std::uintptr_t>{}(s.handle());
+  }
 };

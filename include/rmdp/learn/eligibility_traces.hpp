@@ -82,11 +82,21 @@ class ReplacingTraces {
   double trace(std::size_t entry) const;
 
   /// Number of steps whose visits are still active (window length, including superseded slots).
-  std::size_t active_slots() const { return active_; }
-  std::size_t window() const { return window_; }
-  double decay() const { return decay_; }
-  double cutoff() const { return cutoff_; }
-  std::size_t num_entries() const { return last_visit_.size(); }
+  std::size_t active_slots() const {
+    return active_;
+  }
+  std::size_t window() const {
+    return window_;
+  }
+  double decay() const {
+    return decay_;
+  }
+  double cutoff() const {
+    return cutoff_;
+  }
+  std::size_t num_entries() const {
+    return last_visit_.size();
+  }
 
  private:
   /// Keeps only the last window_-1 slots of the buffer; amortised O(1) per visit.

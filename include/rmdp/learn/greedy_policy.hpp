@@ -17,7 +17,8 @@
 
 namespace rmdp::learn {
 
-/// The greedy policy pi(s) = argmax_{a in A^s} Q(s, a) of Section 2, ties broken uniformly at random.
+/// The greedy policy pi(s) = argmax_{a in A^s} Q(s, a) of Section 2, ties broken uniformly at
+/// random.
 ///
 /// Draws: none when the maximum is unique; otherwise one uniform_index over the tied actions,
 /// in the order of `allowed`.

@@ -43,7 +43,8 @@ class SarsaLambda {
   static constexpr double max_trace_cutoff = 1e-4;
 
   /// Throws std::invalid_argument on a parameter out of range.
-  SarsaLambda(std::size_t num_states, std::size_t num_actions, const SarsaLambdaParameters& parameters = {});
+  SarsaLambda(std::size_t num_states, std::size_t num_actions,
+              const SarsaLambdaParameters& parameters = {});
 
   const QFunction& q() const { return q_; }
   QFunction& q() { return q_; }

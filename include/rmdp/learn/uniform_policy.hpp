@@ -16,7 +16,8 @@ class UniformPolicy {
   }
   void distribution(core::StateId, std::span<const core::ActionId> allowed,
                     std::span<double> out) const {
-    for (std::size_t i = 0; i < allowed.size(); ++i) out[i] = 1.0 / static_cast<double>(allowed.size());
+    for (std::size_t i = 0; i < allowed.size(); ++i)
+      out[i] = 1.0 / static_cast<double>(allowed.size());
   }
 };
 

@@ -24,7 +24,8 @@ struct GroundPolicy {
 
 /// The deterministic policy that takes result.policy[s] (value iteration's greedy optimal action)
 /// in every non-goal state. Throws std::invalid_argument when result does not fit the model.
-GroundPolicy optimal_policy(const core::TabularRmdp& model, const eval::ValueIterationResult& result);
+GroundPolicy optimal_policy(const core::TabularRmdp& model,
+                            const eval::ValueIterationResult& result);
 
 /// Any policy given as a distribution over the model's pairs (eval::PairDistribution, e.g.
 /// agents::greedy_distribution of a learned Q).
@@ -33,7 +34,8 @@ GroundPolicy ground_policy(const core::TabularRmdp& model, const eval::PairDistr
 /// The greedy abstract policy of `past` grounded in every non-goal state s (Sections 3.2 and 5.1):
 /// alpha uniform over past.greedy(sigma(s)), then a uniform over A_alpha ∩ A^s, or over A^s when
 /// that is empty; uniform over A^s when the policy does not know sigma(s) (the learners' rule).
-GroundPolicy grounded_abstract_policy(const abstraction::Abstraction& abstraction, const transfer::PastPolicy& past);
+GroundPolicy grounded_abstract_policy(const abstraction::Abstraction& abstraction,
+                                      const transfer::PastPolicy& past);
 
 /// What a cell's picture shows.
 enum class Direction { none, north, east, south, west, goal };

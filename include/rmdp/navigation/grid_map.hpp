@@ -29,10 +29,11 @@ enum class RegionKind { room, corridor, door };
 
 /// One free cell of the map.
 struct Cell {
-  int number = 0;   ///< 1 .. number of free cells, row-major (the domain's cell constants)
-  int row = 0;      ///< 0 = top row
-  int col = 0;      ///< 0 = left column
-  char symbol = '#';  ///< the map character: a room letter, a corridor letter, '+' or a marker digit
+  int number = 0;  ///< 1 .. number of free cells, row-major (the domain's cell constants)
+  int row = 0;     ///< 0 = top row
+  int col = 0;     ///< 0 = left column
+  char symbol =
+      '#';  ///< the map character: a room letter, a corridor letter, '+' or a marker digit
   RegionKind kind = RegionKind::room;
   /// k of room r<k> (rooms and doors) or corridor c<k> (corridors, markers included).
   int region = 0;
@@ -46,8 +47,8 @@ class GridMap {
  public:
   /// Parses the text of a map file; `source` names it in error messages. The rows are the lines
   /// that start with '"' (the characters up to the next '"'); every row must have the same length,
-  /// the border must be wall, every character must be one of `#`, `A`..`Z`, `a`..`z`, `+`, `1`..`9`,
-  /// and a door must touch exactly one room cell and one corridor cell. Throws MapError.
+  /// the border must be wall, every character must be one of `#`, `A`..`Z`, `a`..`z`, `+`,
+  /// `1`..`9`, and a door must touch exactly one room cell and one corridor cell. Throws MapError.
   static GridMap parse(std::string_view text, const std::string& source);
 
   std::size_t num_rows() const { return rows_.size(); }
@@ -70,7 +71,8 @@ class GridMap {
   std::vector<int> number_;  // per row * num_cols() + col: the cell number, 0 for a wall
 };
 
-/// Reads and parses a map file (GridMap::parse). Throws MapError, also when the file cannot be read.
+/// Reads and parses a map file (GridMap::parse). Throws MapError, also when the file cannot be
+/// read.
 GridMap load_map(const std::filesystem::path& path);
 
 /// The cell of every state of a compiled navigation task: the number n of its atom at(n), per

@@ -21,8 +21,8 @@ namespace rmdp::navigation {
 /// follows each square: `G`, the arrow, or a space.
 /// `arrows`, when given, has one entry per cell of `map`; goals are cell numbers of `map`.
 /// Throws std::invalid_argument otherwise.
-std::string render_ascii(const GridMap& map, std::span<const int> goals, const CellArrows* arrows = nullptr,
-                         bool numbers = false);
+std::string render_ascii(const GridMap& map, std::span<const int> goals,
+                         const CellArrows* arrows = nullptr, bool numbers = false);
 
 /// The image formats gnuplot writes for us.
 enum class ImageFormat { png, svg };
@@ -30,8 +30,8 @@ enum class ImageFormat { png, svg };
 /// How write_gnuplot_image() draws.
 struct PictureOptions {
   ImageFormat format = ImageFormat::png;
-  int pixels_per_cell = 32;        ///< the image is num_cols x num_rows squares of this size
-  bool numbers = true;             ///< draw the cell numbers (small, in each square's corner)
+  int pixels_per_cell = 32;         ///< the image is num_cols x num_rows squares of this size
+  bool numbers = true;              ///< draw the cell numbers (small, in each square's corner)
   std::string gnuplot = "gnuplot";  ///< the program, looked up in PATH
 };
 
@@ -43,10 +43,10 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
                            const PictureOptions& options = {});
 
 /// Runs gnuplot on gnuplot_script() and puts the picture at `path` whole or not at all: gnuplot
-/// writes a temporary file beside `path` (`PATH.tmp-<pid>-<n>`) that is renamed over it once gnuplot
-/// has exited successfully and left a non-empty file; on any failure every temporary is removed and
-/// `path` is left as it was. Throws rmdp::Error naming `path` when gnuplot cannot be started (not
-/// installed: the message says so) or fails (the message quotes its error output).
+/// writes a temporary file beside `path` (`PATH.tmp-<pid>-<n>`) that is renamed over it once
+/// gnuplot has exited successfully and left a non-empty file; on any failure every temporary is
+/// removed and `path` is left as it was. Throws rmdp::Error naming `path` when gnuplot cannot be
+/// started (not installed: the message says so) or fails (the message quotes its error output).
 void write_gnuplot_image(const GridMap& map, std::span<const int> goals, const CellArrows* arrows,
                          const std::filesystem::path& path, const std::string& title,
                          const PictureOptions& options = {});

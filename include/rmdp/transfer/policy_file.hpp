@@ -48,9 +48,10 @@ struct ActionValue {
 /// What the file says about one abstract state sigma: pi_ab(sigma) as the greedy set
 /// argmax_alpha Q_ab(sigma, alpha) (Section 3.2) together with the values it was taken from.
 struct StateEntry {
-  std::string state;                  ///< printed sigma, `inRoom(X) ∧ seeDoor(Y) ∧ nearGoal`
-  std::vector<ActionValue> actions;   ///< the abstract actions of sigma in the source task
-  std::vector<std::string> greedy;    ///< the actions whose q equals the maximum exactly, in list order
+  std::string state;                 ///< printed sigma, `inRoom(X) ∧ seeDoor(Y) ∧ nearGoal`
+  std::vector<ActionValue> actions;  ///< the abstract actions of sigma in the source task
+  std::vector<std::string>
+      greedy;  ///< the actions whose q equals the maximum exactly, in list order
   friend bool operator==(const StateEntry&, const StateEntry&) = default;
 };
 
@@ -70,13 +71,15 @@ struct AbstractPolicyRecord {
 /// |S_ab| x |A_ab|; only Q_ab(sigma, alpha) with alpha in abstract_actions(sigma) is read). A sigma
 /// without abstract actions (all its members are goals) is listed with no actions and no greedy
 /// set. Throws std::invalid_argument when q_ab's shape is not |S_ab| x |A_ab|.
-AbstractPolicyRecord make_policy_record(const abstraction::Abstraction& abstraction, const learn::QFunction& q_ab,
-                                        std::string domain, std::vector<std::pair<std::string, std::string>> task);
+AbstractPolicyRecord make_policy_record(const abstraction::Abstraction& abstraction,
+                                        const learn::QFunction& q_ab, std::string domain,
+                                        std::vector<std::pair<std::string, std::string>> task);
 
 /// Throws PolicyFileError (naming `file_for_messages`) unless `record` is one that
 /// load_policy_file() would return: a supported version, a non-empty domain, no duplicate sigma or
 /// alpha within a sigma, finite q values, and greedy the exact argmax set of each sigma's actions.
-void validate_policy_record(const AbstractPolicyRecord& record, const std::filesystem::path& file_for_messages);
+void validate_policy_record(const AbstractPolicyRecord& record,
+                            const std::filesystem::path& file_for_messages);
 
 /// Validates `record`, then writes it atomically (core::write_file_atomically): on any failure
 /// `file` is left as it was and no temporary stays behind. Throws PolicyFileError.
@@ -88,11 +91,12 @@ AbstractPolicyRecord load_policy_file(const std::filesystem::path& file);
 
 /// What binding a record to a target task found.
 struct BindStatistics {
-  std::size_t file_states = 0;        ///< entries in the file
-  std::size_t matched_states = 0;     ///< entries whose sigma is a sigma of the target
-  std::size_t known_states = 0;       ///< target sigmas with a non-empty bound greedy set
-  std::size_t absent_states = 0;      ///< target sigmas for which the policy has no advice
-  std::size_t dropped_actions = 0;    ///< greedy alphas of matched entries that are not in the target's A_ab
+  std::size_t file_states = 0;     ///< entries in the file
+  std::size_t matched_states = 0;  ///< entries whose sigma is a sigma of the target
+  std::size_t known_states = 0;    ///< target sigmas with a non-empty bound greedy set
+  std::size_t absent_states = 0;   ///< target sigmas for which the policy has no advice
+  std::size_t dropped_actions =
+      0;  ///< greedy alphas of matched entries that are not in the target's A_ab
 };
 
 /// A past abstract policy pi_past of Algorithm 4 bound to a target task's abstraction: for each
@@ -111,7 +115,8 @@ class PastPolicy {
   /// predicates, semantics; see docs/policy-files.md), or a name that is not one of the target's
   /// names uses an unknown predicate or constant, is ill-formed, or is not in canonical form.
   static PastPolicy bind(const AbstractPolicyRecord& record, const abstraction::Abstraction& target,
-                         std::string_view target_domain, const std::filesystem::path& source_for_messages);
+                         std::string_view target_domain,
+                         const std::filesystem::path& source_for_messages);
 
   /// load_policy_file(file) then bind().
   static PastPolicy load(const std::filesystem::path& file, const abstraction::Abstraction& target,
@@ -120,13 +125,16 @@ class PastPolicy {
   /// A policy given directly by its greedy sets: `greedy[sigma]` for every sigma of the task (empty
   /// = unknown), e.g. one learned in the same process. Throws std::invalid_argument when an id is
   /// not below num_abstract_actions.
-  PastPolicy(std::string label, const std::vector<std::vector<abstraction::AbstractActionId>>& greedy,
+  PastPolicy(std::string label,
+             const std::vector<std::vector<abstraction::AbstractActionId>>& greedy,
              std::size_t num_abstract_actions);
 
   /// Number of target sigmas (the size of the CSR index).
   std::size_t num_states() const { return offset_.size() - 1; }
   /// True when the policy names at least one target alpha for sigma (sigma < num_states()).
-  bool knows(abstraction::AbstractStateId sigma) const { return offset_[sigma + 1] != offset_[sigma]; }
+  bool knows(abstraction::AbstractStateId sigma) const {
+    return offset_[sigma + 1] != offset_[sigma];
+  }
   /// pi_past(sigma) as the set of tied greedy alphas, increasing; empty when !knows(sigma).
   /// sigma < num_states(), unchecked: this is the learner's inner loop.
   std::span<const abstraction::AbstractActionId> greedy(abstraction::AbstractStateId sigma) const {
@@ -137,7 +145,9 @@ class PastPolicy {
 
   /// The file name and the source task, `goalA.policy.json (goal=c14)`, for reports.
   const std::string& label() const { return label_; }
-  const std::vector<std::pair<std::string, std::string>>& source_task() const { return source_task_; }
+  const std::vector<std::pair<std::string, std::string>>& source_task() const {
+    return source_task_;
+  }
 
  private:
   PastPolicy() = default;
@@ -151,6 +161,7 @@ class PastPolicy {
 
 /// PastPolicy::load for each file, in order: the np past policies of Algorithm 4.
 std::vector<PastPolicy> load_past_policies(std::span<const std::filesystem::path> files,
-                                           const abstraction::Abstraction& target, std::string_view target_domain);
+                                           const abstraction::Abstraction& target,
+                                           std::string_view target_domain);
 
 }  // namespace rmdp::transfer

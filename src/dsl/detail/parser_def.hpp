@@ -118,16 +118,16 @@ struct string_parser : x3::parser<string_parser> {
     std::string value;
     for (;;) {
       if (i == last || *i == '\n' || *i == '\r') {
-        boost::throw_exception(x3::expectation_failure<Iterator>(
-            start, "'\"' to close the string opened here"));
+        boost::throw_exception(
+            x3::expectation_failure<Iterator>(start, "'\"' to close the string opened here"));
       }
       if (*i == '"') break;
       if (*i == '\\') {
         Iterator const backslash = i;
         ++i;
         if (i == last || (*i != '"' && *i != '\\')) {
-          boost::throw_exception(x3::expectation_failure<Iterator>(
-              backslash, "an escape sequence \\\" or \\\\"));
+          boost::throw_exception(
+              x3::expectation_failure<Iterator>(backslash, "an escape sequence \\\" or \\\\"));
         }
       }
       value.push_back(*i);
@@ -193,7 +193,8 @@ struct error_handler_base {
 };
 
 // Rule ids: annotate_on_success tags each position_tagged attribute with its source range.
-#define RMDP_DSL_RULE_ID(id) struct id : x3::annotate_on_success {}
+#define RMDP_DSL_RULE_ID(id) \
+  struct id : x3::annotate_on_success {}
 RMDP_DSL_RULE_ID(identifier_class);
 RMDP_DSL_RULE_ID(type_name_class);
 RMDP_DSL_RULE_ID(predicate_name_class);
@@ -394,30 +395,30 @@ BOOST_SPIRIT_DEFINE(type_names, signatures, const_items, constant_list, predicat
 
 auto const domain_def = keyword("domain") > identifier > token(";");
 auto const include_def = keyword("include") > string_literal > token(";");
-auto const type_decl_def =
-    keyword("type") > type_name > -(x3::lit('<') > type_name) > token(";", "'<' or ';'");
+auto const type_decl_def = keyword("type") > type_name > -(x3::lit('<') > type_name) >
+                           token(";", "'<' or ';'");
 
 auto const const_item_def = constant >> -(x3::lit("..") > constant);
 auto const const_group_def = const_items > token(":") > type_name > token(";");
-auto const constants_def =
-    keyword("constants") > token("{") > const_groups > token("}", "a constant or '}'");
+auto const constants_def = keyword("constants") > token("{") > const_groups >
+                           token("}", "a constant or '}'");
 
 auto const pred_kind = (keyword("fluent") >> x3::attr(ast::PredicateKind::fluent)) |
                        (keyword("derived") >> x3::attr(ast::PredicateKind::derived)) |
                        (keyword("static") >> x3::attr(ast::PredicateKind::static_)) |
                        (keyword("action") >> x3::attr(ast::PredicateKind::action));
-auto const signature_def =
-    predicate_name >> -(x3::lit('(') > type_names > token(")", "',' or ')'"));
+auto const signature_def = predicate_name >>
+                           -(x3::lit('(') > type_names > token(")", "',' or ')'"));
 auto const pred_decl_def = pred_kind > signatures > token(";", "',' or ';'");
 
 auto const observe_def = keyword("observe") > predicate_names > token(";", "',' or ';'");
 
-auto const ground_atom_def =
-    predicate_name >> -(x3::lit('(') > constant_list > token(")", "',' or ')'"));
-auto const facts_block_def =
-    keyword("facts") >> x3::lit('{') > fact_lines > token("}", "a ground atom or '}'");
-auto const facts_include_def = keyword("facts") > keyword("include", "'{' or 'include'") >
-                               string_literal > token(";");
+auto const ground_atom_def = predicate_name >>
+                             -(x3::lit('(') > constant_list > token(")", "',' or ')'"));
+auto const facts_block_def = keyword("facts") >> x3::lit('{') > fact_lines >
+                             token("}", "a ground atom or '}'");
+auto const facts_include_def = keyword("facts") >
+                               keyword("include", "'{' or 'include'") > string_literal > token(";");
 
 auto const kb_include_def = keyword("kb") >> keyword("include") > string_literal > token(";");
 auto const kb_block_def = keyword("kb") > kb_code > -x3::lit(';');
@@ -441,8 +442,8 @@ auto const action_def_def = keyword("action") >> action_guard > predicate_name >
                             -(keyword("pre") > prolog > -x3::lit(';')) > effects > token("}");
 
 auto const reward_when_def = keyword("reward") >> number >> keyword("when") > prolog > token(";");
-auto const reward_on_def = keyword("reward") > number > keyword("on", "'when' or 'on'") >
-                           predicate_name > token(";");
+auto const reward_on_def = keyword("reward") > number >
+                           keyword("on", "'when' or 'on'") > predicate_name > token(";");
 
 auto const goal_def = keyword("goal") > prolog > token(";");
 
@@ -450,16 +451,16 @@ auto const init_uniform_def = keyword("initial") >> keyword("uniform") > token("
                               token("}", "',' or '}'") > -(keyword("where") > prolog) >
                               token(";", "'where' or ';'");
 auto const weighted_state_def = number > token(":") > -atoms > token(";", "',' or ';'");
-auto const init_explicit_def = keyword("initial") > token("{", "'uniform' or '{'") >
-                               weighted_states > token("}", "a probability or '}'");
+auto const init_explicit_def = keyword("initial") > token("{", "'uniform' or '{'") > weighted_states
+                               > token("}", "a probability or '}'");
 
 auto const discount_def = keyword("discount") > number > token(";");
 auto const horizon_def = keyword("horizon") > integer > token(";");
 auto const parameter_def = keyword("parameter") > identifier > token(":") > type_name >
                            token("=") > constant > token(";");
 
-auto const item_def = domain | include | type_decl | constants | action_def | pred_decl |
-                      observe | facts_block | facts_include | kb_include | kb_block | constraint |
+auto const item_def = domain | include | type_decl | constants | action_def | pred_decl | observe |
+                      facts_block | facts_include | kb_include | kb_block | constraint |
                       reward_when | reward_on | goal | init_uniform | init_explicit | discount |
                       horizon | parameter;
 
@@ -478,8 +479,14 @@ auto const facts_file_rule_def = *((!x3::eoi) > ground_atom > token(";"));
 
 BOOST_SPIRIT_DEFINE(file_rule, facts_file_rule)
 
-file_type const& file() { return file_rule; }
-facts_file_type const& facts_file() { return facts_file_rule; }
-skipper_type const& skipper() { return skipper_rule; }
+file_type const& file() {
+  return file_rule;
+}
+facts_file_type const& facts_file() {
+  return facts_file_rule;
+}
+skipper_type const& skipper() {
+  return skipper_rule;
+}
 
 }  // namespace rmdp::dsl::detail::parser

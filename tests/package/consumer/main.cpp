@@ -34,12 +34,13 @@ int main() {
     const rmdp::eval::ValueIterationResult vi = rmdp::eval::value_iteration(model, 1e-10);
     const double v_max = vi.values.maxCoeff();
 
-    const bool ok = steps > 0 && std::isfinite(q_max) && vi.values.size() == static_cast<long>(model.num_states()) &&
-                    v_max > 0.0 && v_max <= 1.0 && vi.error_bound <= 1e-10;
+    const bool ok = steps > 0 && std::isfinite(q_max) &&
+                    vi.values.size() == static_cast<long>(model.num_states()) && v_max > 0.0 &&
+                    v_max <= 1.0 && vi.error_bound <= 1e-10;
     std::cout << (ok ? "consumer ok" : "consumer FAILED") << " states=" << model.num_states()
-              << " actions=" << model.num_actions() << " episodes=" << episodes << " goals=" << goals
-              << " steps=" << steps << " max_q=" << q_max << " max_v*=" << v_max
-              << " vi_iterations=" << vi.iterations << '\n';
+              << " actions=" << model.num_actions() << " episodes=" << episodes
+              << " goals=" << goals << " steps=" << steps << " max_q=" << q_max
+              << " max_v*=" << v_max << " vi_iterations=" << vi.iterations << '\n';
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "consumer failed: " << e.what() << '\n';

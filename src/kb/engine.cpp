@@ -11,8 +11,8 @@
 #include <mutex>
 #include <new>
 #include <sstream>
-#include <type_traits>
 #include <thread>
+#include <type_traits>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -35,12 +35,25 @@ constexpr const char kRuntimeSource[] =
 // A foreign frame: every term_t created while it is open is released, and
 // every binding made is undone, when it is discarded.  Without a frame,
 // term refs created by C code called from outside Prolog live forever.
+//
+// The frame also marks the string-buffer stack and releases it on exit.
+// Text conversions such as PL_atom_mbchars and PL_get_nchars with REP_UTF8
+// push a conversion buffer there even with BUF_DISCARDABLE; inside a
+// foreign predicate Prolog pops them when the predicate returns, but C code
+// calling into Prolog from outside must do it itself.  Without the mark,
+// every converted compound term left a buffer behind until libswipl
+// aborted with "Too many stacked strings".
 class ForeignFrame {
  public:
   ForeignFrame() : fid_(PL_open_foreign_frame()) {
-    if (fid_ == 0) throw std::runtime_error("rmdp::kb: PL_open_foreign_frame failed (out of local stack)");
+    if (fid_ == 0)
+      throw std::runtime_error("rmdp::kb: PL_open_foreign_frame failed (out of local stack)");
+    PL_mark_string_buffers(&strings_);
   }
-  ~ForeignFrame() { PL_discard_foreign_frame(fid_); }
+  ~ForeignFrame() {
+    PL_release_string_buffers_from_mark(strings_);
+    PL_discard_foreign_frame(fid_);
+  }
   ForeignFrame(const ForeignFrame&) = delete;
   ForeignFrame& operator=(const ForeignFrame&) = delete;
   // Undo bindings and release term refs made since the frame was opened.
@@ -48,6 +61,7 @@ class ForeignFrame {
 
  private:
   fid_t fid_;
+  buf_mark_t strings_ = 0;
 };
 
 // An open query.  PL_cut_query keeps the bindings (needed to read results);
@@ -82,6 +96,19 @@ class OpenQuery {
   qid_t qid_;
 };
 
+// Releases the string buffers pushed by one text conversion (see
+// ForeignFrame): a single query may convert any number of terms.
+class StringsMark {
+ public:
+  StringsMark() { PL_mark_string_buffers(&mark_); }
+  ~StringsMark() { PL_release_string_buffers_from_mark(mark_); }
+  StringsMark(const StringsMark&) = delete;
+  StringsMark& operator=(const StringsMark&) = delete;
+
+ private:
+  buf_mark_t mark_ = 0;
+};
+
 // A record (a copy of a term outside the stacks), e.g. a prepared goal.
 struct RecordDeleter {
   void operator()(record_t r) const noexcept {
@@ -102,7 +129,8 @@ std::vector<Diagnostic> one_diag(ErrorKind kind, std::string message, SourceLoca
 }
 
 [[noreturn]] void throw_internal(const std::string& what) {
-  throw Error(ErrorKind::runtime, one_diag(ErrorKind::runtime, "internal error in rmdp::kb engine: " + what));
+  throw Error(ErrorKind::runtime,
+              one_diag(ErrorKind::runtime, "internal error in rmdp::kb engine: " + what));
 }
 
 void check(int rc, const char* what) {
@@ -110,17 +138,21 @@ void check(int rc, const char* what) {
 }
 
 std::string text_of(term_t t) {
+  StringsMark mark;
   char* s = nullptr;
   size_t len = 0;
-  if (!PL_get_nchars(t, &len, &s, CVT_ATOM | CVT_STRING | CVT_INTEGER | CVT_FLOAT | REP_UTF8 | BUF_DISCARDABLE))
+  if (!PL_get_nchars(t, &len, &s,
+                     CVT_ATOM | CVT_STRING | CVT_INTEGER | CVT_FLOAT | REP_UTF8 | BUF_DISCARDABLE))
     return {};
   return std::string(s, len);
 }
 
 std::string writeq_of(term_t t) {
+  StringsMark mark;
   char* s = nullptr;
   size_t len = 0;
-  if (!PL_get_nchars(t, &len, &s, CVT_WRITEQ | REP_UTF8 | BUF_DISCARDABLE)) return "<unprintable term>";
+  if (!PL_get_nchars(t, &len, &s, CVT_WRITEQ | REP_UTF8 | BUF_DISCARDABLE))
+    return "<unprintable term>";
   return std::string(s, len);
 }
 
@@ -160,7 +192,8 @@ ErrorKind kind_from_text(const std::string& k) {
 // diag(Severity, Kind, File, Line, Col, Msg)
 Diagnostic diag_of(term_t d) {
   Diagnostic out;
-  out.severity = text_of(arg(d, 1)) == "warning" ? Diagnostic::Severity::warning : Diagnostic::Severity::error;
+  out.severity =
+      text_of(arg(d, 1)) == "warning" ? Diagnostic::Severity::warning : Diagnostic::Severity::error;
   out.kind = kind_from_text(text_of(arg(d, 2)));
   out.where.file = text_of(arg(d, 3));
   out.where.line = int_of(arg(d, 4));
@@ -177,7 +210,8 @@ Diagnostic diag_of(term_t d) {
   where.line = int_of(arg(e, 4));
   where.column = int_of(arg(e, 5));
   auto diags = one_diag(k, text_of(arg(e, 2)), std::move(where));
-  if (k == ErrorKind::time_limit || k == ErrorKind::stack_limit) throw LimitExceeded(k, std::move(diags));
+  if (k == ErrorKind::time_limit || k == ErrorKind::stack_limit)
+    throw LimitExceeded(k, std::move(diags));
   throw QueryError(k, std::move(diags));
 }
 
@@ -204,7 +238,9 @@ Value value_of(term_t t, int depth) {
     case PL_INTEGER: {
       int64_t v = 0;
       if (!PL_get_int64(t, &v))
-        throw QueryError(ErrorKind::runtime, one_diag(ErrorKind::runtime, "integer does not fit in 64 bits: " + writeq_of(t)));
+        throw QueryError(
+            ErrorKind::runtime,
+            one_diag(ErrorKind::runtime, "integer does not fit in 64 bits: " + writeq_of(t)));
       return Value::integer(v);
     }
     case PL_FLOAT: {
@@ -233,10 +269,14 @@ Value value_of(term_t t, int depth) {
       atom_t name = 0;
       size_t arity = 0;
       check(PL_get_compound_name_arity(t, &name, &arity), "PL_get_compound_name_arity");
-      size_t len = 0;
-      char* s = nullptr;
-      check(PL_atom_mbchars(name, &len, &s, REP_UTF8 | BUF_DISCARDABLE), "PL_atom_mbchars");
-      std::string fname(s, len);
+      std::string fname;
+      {
+        StringsMark mark;
+        size_t len = 0;
+        char* s = nullptr;
+        check(PL_atom_mbchars(name, &len, &s, REP_UTF8 | BUF_DISCARDABLE), "PL_atom_mbchars");
+        fname.assign(s, len);
+      }
       std::vector<Value> args;
       args.reserve(arity);
       term_t a = PL_new_term_ref();
@@ -330,7 +370,8 @@ class Watchdog {
   static constexpr auto kIdleAfter = std::chrono::milliseconds(200);
   static constexpr auto kAbortAfter = std::chrono::milliseconds(250);
 
-  Watchdog(int prolog_thread, int signal) : tid_(prolog_thread), sig_(signal), thread_([this] { run(); }) {}
+  Watchdog(int prolog_thread, int signal)
+      : tid_(prolog_thread), sig_(signal), thread_([this] { run(); }) {}
   ~Watchdog() {
     {
       std::lock_guard lock(mu_);
@@ -344,7 +385,8 @@ class Watchdog {
 
   void arm(double seconds) {
     const auto now = clock::now().time_since_epoch();
-    const auto d = now + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(seconds));
+    const auto d =
+        now + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(seconds));
     deadline_.store(d.count(), std::memory_order_relaxed);
     armed_.store(++generation_, std::memory_order_release);
     if (idle_.load(std::memory_order_acquire)) {
@@ -360,7 +402,8 @@ class Watchdog {
   [[nodiscard]] int stage() const noexcept {
     const auto a = armed_.load(std::memory_order_acquire);
     if (a == 0 || fired_.load(std::memory_order_acquire) != a) return 0;
-    const auto since = clock::now().time_since_epoch() - clock::duration(fired_at_.load(std::memory_order_acquire));
+    const auto since = clock::now().time_since_epoch() -
+                       clock::duration(fired_at_.load(std::memory_order_acquire));
     return since > kAbortAfter ? 2 : 1;
   }
 
@@ -442,14 +485,15 @@ struct Engine::Impl {
 
   // cached predicate handles (PL_predicate does a lookup; cache once)
   predicate_t p_consult = nullptr, p_declare = nullptr, p_unload = nullptr, p_text_query = nullptr,
-              p_prepare = nullptr, p_run_goal = nullptr, p_prepare_state = nullptr, p_eval_state = nullptr;
+              p_prepare = nullptr, p_run_goal = nullptr, p_prepare_state = nullptr,
+              p_eval_state = nullptr;
   // cached atoms/functors
   atom_t a_ok = 0, a_error = 0, a_inf = 0, a_aborted = 0;
   functor_t f_src3 = 0, f_ok1 = 0, f_ok2 = 0, f_error1 = 0, f_error5 = 0, f_slash2 = 0;
 
-  std::unordered_map<std::string, atom_t> module_atoms;   // registered
-  std::unordered_set<atom_t> registered;                  // atoms we hold a reference to
-  std::unordered_map<atom_t, std::string> names;          // Symbol -> UTF-8 text
+  std::unordered_map<std::string, atom_t> module_atoms;  // registered
+  std::unordered_set<atom_t> registered;                 // atoms we hold a reference to
+  std::unordered_map<atom_t, std::string> names;         // Symbol -> UTF-8 text
   std::unique_ptr<detail::Watchdog> watchdog;
 
   explicit Impl(const EngineOptions& o) : options(o), owner(std::this_thread::get_id()) {
@@ -460,15 +504,16 @@ struct Engine::Impl {
     if (program.empty()) program = "rmdp";
     // Unknown options make PL_initialise print usage and exit(1): only fixed options here.
     argv_storage = {program,
-                    "-q",               // no informational messages
-                    "--no-packs",       // do not attach ~/.local/share/swi-prolog/pack add-ons
-                    "-f", "none",       // do not load the user's init.pl
-                    "--no-signals",     // leave SIGINT/SIGSEGV/... to the application
-                    "--no-tty"};        // do not touch the terminal
+                    "-q",                    // no informational messages
+                    "--no-packs",            // do not attach ~/.local/share/swi-prolog/pack add-ons
+                    "-f",           "none",  // do not load the user's init.pl
+                    "--no-signals",          // leave SIGINT/SIGSEGV/... to the application
+                    "--no-tty"};             // do not touch the terminal
     for (auto& s : argv_storage) argv.push_back(s.data());
     argv.push_back(nullptr);
     if (!PL_initialise(static_cast<int>(argv.size() - 1), argv.data()))
-      throw std::runtime_error("rmdp::kb: PL_initialise failed (is the SWI-Prolog home installed?)");
+      throw std::runtime_error(
+          "rmdp::kb: PL_initialise failed (is the SWI-Prolog home installed?)");
     load_runtime();
     install_watchdog();
 
@@ -507,14 +552,16 @@ struct Engine::Impl {
 
   void install_watchdog() {
     const char* rt = "rmdp_kb_rt";
-    detail::check(PL_register_foreign_in_module(rt, "rmdp_arm", 1, reinterpret_cast<void*>(&detail::pl_arm),
-                                                PL_FA_VARARGS),
+    detail::check(PL_register_foreign_in_module(
+                      rt, "rmdp_arm", 1, reinterpret_cast<void*>(&detail::pl_arm), PL_FA_VARARGS),
                   "register rmdp_arm/1");
-    detail::check(PL_register_foreign_in_module(rt, "rmdp_disarm", 0, reinterpret_cast<void*>(&detail::pl_disarm),
-                                                PL_FA_VARARGS),
-                  "register rmdp_disarm/0");
+    detail::check(
+        PL_register_foreign_in_module(rt, "rmdp_disarm", 0,
+                                      reinterpret_cast<void*>(&detail::pl_disarm), PL_FA_VARARGS),
+        "register rmdp_disarm/0");
     detail::check(PL_register_foreign_in_module(rt, "rmdp_timeout_stage", 1,
-                                                reinterpret_cast<void*>(&detail::pl_timeout_stage), PL_FA_VARARGS),
+                                                reinterpret_cast<void*>(&detail::pl_timeout_stage),
+                                                PL_FA_VARARGS),
                   "register rmdp_timeout_stage/1");
     // A Prolog-only signal (number > 32, no OS signal involved) handled
     // synchronously by a Prolog predicate.
@@ -530,10 +577,9 @@ struct Engine::Impl {
   void load_runtime() {
     detail::ForeignFrame frame;
     term_t goal = PL_new_term_ref();
-    detail::check(PL_chars_to_term(
-                      "T-setup_call_cleanup(open_string(T, S),"
-                      "  load_files(rmdp_kb_rt, [stream(S), silent(true)]), close(S))",
-                      goal),
+    detail::check(PL_chars_to_term("T-setup_call_cleanup(open_string(T, S),"
+                                   "  load_files(rmdp_kb_rt, [stream(S), silent(true)]), close(S))",
+                                   goal),
                   "PL_chars_to_term");
     term_t text = detail::arg(goal, 1);
     term_t call_goal = detail::arg(goal, 2);
@@ -545,14 +591,16 @@ struct Engine::Impl {
 
   void check_thread() const {
     if (std::this_thread::get_id() != owner)
-      throw std::logic_error("rmdp::kb::Engine used from a thread other than the one that created it");
+      throw std::logic_error(
+          "rmdp::kb::Engine used from a thread other than the one that created it");
   }
 
   // Call a runtime predicate.  The runtime catches everything, so a Prolog
   // exception here is an internal error -- except '$aborted', which the
   // watchdog throws when a goal swallowed time_limit_exceeded (catch/3
   // re-throws '$aborted' after running the recovery goal).
-  bool call(predicate_t pred, term_t args, const char* what, std::string_view goal = {}, double tl = 0) {
+  bool call(predicate_t pred, term_t args, const char* what, std::string_view goal = {},
+            double tl = 0) {
     record_t ex = nullptr;
     bool ok = false;
     {
@@ -570,7 +618,8 @@ struct Engine::Impl {
         std::ostringstream msg;
         msg << "time limit of " << tl << " s exceeded in `" << goal
             << "`; the goal intercepted the time-limit exception and was aborted";
-        throw LimitExceeded(ErrorKind::time_limit, detail::one_diag(ErrorKind::time_limit, msg.str()));
+        throw LimitExceeded(ErrorKind::time_limit,
+                            detail::one_diag(ErrorKind::time_limit, msg.str()));
       }
       detail::throw_internal(std::string(what) + ": " + detail::writeq_of(e));
     }
@@ -627,7 +676,8 @@ struct Engine::Impl {
       }
       if (arity < 0)
         throw Error(ErrorKind::usage,
-                    detail::one_diag(ErrorKind::usage, "not a predicate indicator (name/arity): '" + *it + "'"));
+                    detail::one_diag(ErrorKind::usage,
+                                     "not a predicate indicator (name/arity): '" + *it + "'"));
       term_t n = PL_new_term_ref(), a = PL_new_term_ref();
       detail::put_text(n, std::string_view(*it).substr(0, slash), PL_ATOM);
       detail::check(PL_put_integer(a, arity), "PL_put_integer");
@@ -673,11 +723,17 @@ Engine& Engine::initialise(const EngineOptions& options) {
 
 Engine::Engine(const EngineOptions& options) : impl_(std::make_unique<Impl>(options)) {}
 
-Engine::~Engine() { detail::g_engine_alive = false; }
+Engine::~Engine() {
+  detail::g_engine_alive = false;
+}
 
-const EngineOptions& Engine::options() const noexcept { return impl_->options; }
+const EngineOptions& Engine::options() const noexcept {
+  return impl_->options;
+}
 
-Symbol Engine::make_symbol(std::uintptr_t handle) { return Symbol(handle); }
+Symbol Engine::make_symbol(std::uintptr_t handle) {
+  return Symbol(handle);
+}
 
 std::vector<Diagnostic> Engine::consult(std::string_view module, std::span<const Source> sources,
                                         const QueryOptions& opts) {
@@ -699,14 +755,16 @@ std::vector<Diagnostic> Engine::consult(std::string_view module, std::span<const
   if (!I.call(I.p_consult, a, "consult_sources/5", "directive", I.time_limit_s(opts)))
     detail::throw_internal("consult_sources/5 failed");
   std::vector<Diagnostic> diags;
-  detail::for_each_element(detail::arg(a + 4, 1), [&](term_t d) { diags.push_back(detail::diag_of(d)); });
+  detail::for_each_element(detail::arg(a + 4, 1),
+                           [&](term_t d) { diags.push_back(detail::diag_of(d)); });
   if (PL_is_functor(a + 4, I.f_ok1)) return diags;
   const ErrorKind k = diags.empty() ? ErrorKind::load : diags.front().kind;
   throw ConsultError(k, std::move(diags));
 }
 
 std::vector<Diagnostic> Engine::consult(std::string_view module, std::string_view text,
-                                        std::string_view source_name, int first_line, const QueryOptions& opts) {
+                                        std::string_view source_name, int first_line,
+                                        const QueryOptions& opts) {
   const Source src{text, source_name, first_line};
   return consult(module, std::span<const Source>(&src, 1), opts);
 }
@@ -718,10 +776,12 @@ void Engine::declare_dynamic(std::string_view module, const std::vector<std::str
   term_t a = PL_new_term_refs(3);
   PL_put_atom(a, I.module_atom(module));
   I.put_pi_list(a + 1, indicators);
-  if (!I.call(I.p_declare, a, "declare_dynamic/3")) detail::throw_internal("declare_dynamic/3 failed");
+  if (!I.call(I.p_declare, a, "declare_dynamic/3"))
+    detail::throw_internal("declare_dynamic/3 failed");
   if (PL_is_functor(a + 2, I.f_error1)) {
     std::vector<Diagnostic> diags;
-    detail::for_each_element(detail::arg(a + 2, 1), [&](term_t d) { diags.push_back(detail::diag_of(d)); });
+    detail::for_each_element(detail::arg(a + 2, 1),
+                             [&](term_t d) { diags.push_back(detail::diag_of(d)); });
     throw Error(ErrorKind::usage, std::move(diags));
   }
 }
@@ -735,7 +795,8 @@ void Engine::unload(std::string_view module) {
   I.call(I.p_unload, a, "unload_kb/1");
 }
 
-Solutions Engine::query_all(std::string_view module, std::string_view goal, const QueryOptions& opts) {
+Solutions Engine::query_all(std::string_view module, std::string_view goal,
+                            const QueryOptions& opts) {
   Impl& I = *impl_;
   I.check_thread();
   detail::ForeignFrame frame;
@@ -758,7 +819,8 @@ bool Engine::succeeds(std::string_view module, std::string_view goal, const Quer
   return !query_all(module, goal, o).empty();
 }
 
-PreparedQuery Engine::prepare(std::string_view module, std::string_view goal, std::vector<std::string> parameters) {
+PreparedQuery Engine::prepare(std::string_view module, std::string_view goal,
+                              std::vector<std::string> parameters) {
   Impl& I = *impl_;
   I.check_thread();
   detail::ForeignFrame frame;
@@ -774,9 +836,11 @@ PreparedQuery Engine::prepare(std::string_view module, std::string_view goal, st
   if (!I.call(I.p_prepare, a, "prepare_query/4")) detail::throw_internal("prepare_query/4 failed");
   term_t q = I.expect_ok1(a + 3);  // q(Goal, OutVars, ParamVars, OutNames)
   std::vector<std::string> vars;
-  detail::for_each_element(detail::arg(q, 4), [&](term_t n) { vars.push_back(detail::text_of(n)); });
+  detail::for_each_element(detail::arg(q, 4),
+                           [&](term_t n) { vars.push_back(detail::text_of(n)); });
   record_t rec = PL_record(q);
-  return PreparedQuery(*this, I.module_atom(module), rec, std::move(vars), parameters.size(), std::string(goal));
+  return PreparedQuery(*this, I.module_atom(module), rec, std::move(vars), parameters.size(),
+                       std::string(goal));
 }
 
 StateQuery Engine::state_query(std::string_view module, const std::vector<std::string>& fluents,
@@ -788,9 +852,11 @@ StateQuery Engine::state_query(std::string_view module, const std::vector<std::s
   PL_put_atom(a, I.module_atom(module));
   I.put_pi_list(a + 1, fluents);
   I.put_pi_list(a + 2, derived);
-  if (!I.call(I.p_prepare_state, a, "prepare_state/4")) detail::throw_internal("prepare_state/4 failed");
+  if (!I.call(I.p_prepare_state, a, "prepare_state/4"))
+    detail::throw_internal("prepare_state/4 failed");
   if (PL_is_functor(a + 3, I.f_error5)) detail::throw_query_error(a + 3);
-  if (!PL_is_functor(a + 3, I.f_ok2)) detail::throw_internal("prepare_state/4: " + detail::writeq_of(a + 3));
+  if (!PL_is_functor(a + 3, I.f_ok2))
+    detail::throw_internal("prepare_state/4: " + detail::writeq_of(a + 3));
   std::vector<StateQuery::Fluent> fl;
   detail::for_each_element(detail::arg(a + 3, 1), [&](term_t h) {
     atom_t n = 0;
@@ -800,7 +866,8 @@ StateQuery Engine::state_query(std::string_view module, const std::vector<std::s
     fl.push_back(StateQuery::Fluent{n, ar, PL_new_functor(n, ar)});
   });
   term_t s = PL_new_term_ref();
-  detail::check(PL_cons_functor(s, PL_new_functor(PL_new_atom("s"), 2), detail::arg(a + 3, 1), detail::arg(a + 3, 2)),
+  detail::check(PL_cons_functor(s, PL_new_functor(PL_new_atom("s"), 2), detail::arg(a + 3, 1),
+                                detail::arg(a + 3, 2)),
                 "PL_cons_functor");
   return StateQuery(*this, I.module_atom(module), PL_record(s), std::move(fl));
 }
@@ -809,7 +876,7 @@ Symbol Engine::symbol(std::string_view name) {
   Impl& I = *impl_;
   I.check_thread();
   atom_t a = PL_new_atom_mbchars(REP_UTF8, name.size(), name.data());  // +1 reference
-  if (!I.registered.insert(a).second) PL_unregister_atom(a);          // already held
+  if (!I.registered.insert(a).second) PL_unregister_atom(a);           // already held
   return Symbol(a);
 }
 
@@ -818,6 +885,7 @@ const std::string& Engine::name(Symbol s) {
   I.check_thread();
   auto it = I.names.find(s.handle());
   if (it != I.names.end()) return it->second;
+  detail::StringsMark mark;
   size_t len = 0;
   char* txt = nullptr;
   if (!PL_atom_mbchars(s.handle(), &len, &txt, REP_UTF8 | BUF_DISCARDABLE))
@@ -832,7 +900,8 @@ std::string Engine::to_string(const GroundAtom& atom) {
   for (std::size_t i = 0; i < atom.args.size(); ++i) {
     if (i) out += ", ";
     const Constant& c = atom.args[i];
-    out += c.is_integer() ? std::to_string(c.as_integer()) : Value::atom(name(c.symbol())).to_string();
+    out +=
+        c.is_integer() ? std::to_string(c.as_integer()) : Value::atom(name(c.symbol())).to_string();
   }
   out += ')';
   return out;
@@ -840,8 +909,9 @@ std::string Engine::to_string(const GroundAtom& atom) {
 
 // ============================================================== PreparedQuery
 
-PreparedQuery::PreparedQuery(Engine& engine, std::uintptr_t module, void* record, std::vector<std::string> variables,
-                             std::size_t n_parameters, std::string text)
+PreparedQuery::PreparedQuery(Engine& engine, std::uintptr_t module, void* record,
+                             std::vector<std::string> variables, std::size_t n_parameters,
+                             std::string text)
     : engine_(&engine),
       module_(module),
       record_(record),
@@ -876,8 +946,9 @@ Solutions PreparedQuery::all(std::span<const Value> arguments, const QueryOption
   Engine::Impl& I = *engine_->impl_;
   I.check_thread();
   if (arguments.size() != n_parameters_)
-    throw std::invalid_argument("rmdp::kb::PreparedQuery: expected " + std::to_string(n_parameters_) +
-                                " arguments, got " + std::to_string(arguments.size()));
+    throw std::invalid_argument("rmdp::kb::PreparedQuery: expected " +
+                                std::to_string(n_parameters_) + " arguments, got " +
+                                std::to_string(arguments.size()));
   detail::ForeignFrame frame;
   term_t q = PL_new_term_ref();
   detail::check(PL_recorded(static_cast<record_t>(record_), q), "PL_recorded");
@@ -910,7 +981,8 @@ bool PreparedQuery::succeeds(std::span<const Value> arguments, const QueryOption
 
 // ============================================================== StateQuery
 
-StateQuery::StateQuery(Engine& engine, std::uintptr_t module, void* record, std::vector<Fluent> fluents)
+StateQuery::StateQuery(Engine& engine, std::uintptr_t module, void* record,
+                       std::vector<Fluent> fluents)
     : engine_(&engine), module_(module), record_(record), fluents_(std::move(fluents)) {}
 
 StateQuery::StateQuery(StateQuery&& o) noexcept
@@ -933,7 +1005,8 @@ StateQuery::~StateQuery() {
     PL_erase(static_cast<record_t>(record_));
 }
 
-std::vector<GroundAtom> StateQuery::evaluate(std::span<const GroundAtom> state, const QueryOptions& opts) {
+std::vector<GroundAtom> StateQuery::evaluate(std::span<const GroundAtom> state,
+                                             const QueryOptions& opts) {
   std::vector<GroundAtom> out;
   evaluate(state, out, opts);
   return out;
@@ -1006,7 +1079,8 @@ void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<Gr
     }
     if (!PL_get_name_arity(t, &name, &arity))
       throw QueryError(ErrorKind::runtime,
-                       detail::one_diag(ErrorKind::runtime, "derived result is not an atom: " + detail::writeq_of(t)));
+                       detail::one_diag(ErrorKind::runtime,
+                                        "derived result is not an atom: " + detail::writeq_of(t)));
     GroundAtom g{I.adopt(name), {}};
     g.args.reserve(arity);
     for (size_t i = 1; i <= arity; ++i) {
@@ -1018,8 +1092,10 @@ void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<Gr
       else if (PL_is_integer(x) && PL_get_int64(x, &iv))
         g.args.push_back(Constant::integer(iv));
       else
-        throw QueryError(ErrorKind::runtime, detail::one_diag(ErrorKind::runtime, "derived atom is not flat and ground: " +
-                                                                                  detail::writeq_of(t)));
+        throw QueryError(
+            ErrorKind::runtime,
+            detail::one_diag(ErrorKind::runtime,
+                             "derived atom is not flat and ground: " + detail::writeq_of(t)));
     }
     out.push_back(std::move(g));
   });
@@ -1029,13 +1105,20 @@ void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<Gr
 
 std::string_view to_string(ErrorKind kind) noexcept {
   switch (kind) {
-    case ErrorKind::syntax: return "syntax error";
-    case ErrorKind::sandbox: return "sandbox violation";
-    case ErrorKind::load: return "load error";
-    case ErrorKind::runtime: return "runtime error";
-    case ErrorKind::time_limit: return "time limit exceeded";
-    case ErrorKind::stack_limit: return "stack limit exceeded";
-    case ErrorKind::usage: return "usage error";
+    case ErrorKind::syntax:
+      return "syntax error";
+    case ErrorKind::sandbox:
+      return "sandbox violation";
+    case ErrorKind::load:
+      return "load error";
+    case ErrorKind::runtime:
+      return "runtime error";
+    case ErrorKind::time_limit:
+      return "time limit exceeded";
+    case ErrorKind::stack_limit:
+      return "stack limit exceeded";
+    case ErrorKind::usage:
+      return "usage error";
   }
   return "error";
 }
@@ -1113,11 +1196,13 @@ Value Value::compound(std::string functor, std::vector<Value> args) {
 }
 
 std::int64_t Value::as_integer() const {
-  if (kind_ != Kind::integer) throw std::logic_error("rmdp::kb::Value: not an integer: " + to_string());
+  if (kind_ != Kind::integer)
+    throw std::logic_error("rmdp::kb::Value: not an integer: " + to_string());
   return int_;
 }
 double Value::as_floating() const {
-  if (kind_ != Kind::floating) throw std::logic_error("rmdp::kb::Value: not a float: " + to_string());
+  if (kind_ != Kind::floating)
+    throw std::logic_error("rmdp::kb::Value: not a float: " + to_string());
   return float_;
 }
 const std::string& Value::name() const {
@@ -1136,7 +1221,8 @@ bool plain_atom(const std::string& s) {
   };
   if (lower(s[0])) return std::all_of(s.begin(), s.end(), alnum);
   static const std::string symbol_chars = "+-*/\\^<>=~:.?@#&$";
-  return std::all_of(s.begin(), s.end(), [](char c) { return symbol_chars.find(c) != std::string::npos; });
+  return std::all_of(s.begin(), s.end(),
+                     [](char c) { return symbol_chars.find(c) != std::string::npos; });
 }
 std::string quoted(const std::string& s, char q) {
   std::string out(1, q);
@@ -1155,8 +1241,10 @@ std::string quoted(const std::string& s, char q) {
 
 std::string Value::to_string() const {
   switch (kind_) {
-    case Kind::variable: return "_";
-    case Kind::integer: return std::to_string(int_);
+    case Kind::variable:
+      return "_";
+    case Kind::integer:
+      return std::to_string(int_);
     case Kind::floating: {
       std::ostringstream os;
       os.precision(15);
@@ -1165,11 +1253,14 @@ std::string Value::to_string() const {
       if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
       return s;
     }
-    case Kind::atom: return plain_atom(text_) ? text_ : quoted(text_, '\'');
-    case Kind::string: return quoted(text_, '"');
+    case Kind::atom:
+      return plain_atom(text_) ? text_ : quoted(text_, '\'');
+    case Kind::string:
+      return quoted(text_, '"');
     case Kind::list:
     case Kind::compound: {
-      std::string out = kind_ == Kind::list ? "[" : (plain_atom(text_) ? text_ : quoted(text_, '\'')) + "(";
+      std::string out =
+          kind_ == Kind::list ? "[" : (plain_atom(text_) ? text_ : quoted(text_, '\'')) + "(";
       for (std::size_t i = 0; i < args_.size(); ++i) {
         if (i) out += ", ";
         out += args_[i].to_string();
@@ -1183,7 +1274,8 @@ std::string Value::to_string() const {
 
 const Value& Solutions::at(std::size_t row, std::string_view variable) const {
   const auto it = std::find(variables.begin(), variables.end(), variable);
-  if (it == variables.end()) throw std::out_of_range("rmdp::kb::Solutions: no variable " + std::string(variable));
+  if (it == variables.end())
+    throw std::out_of_range("rmdp::kb::Solutions: no variable " + std::string(variable));
   return rows.at(row).at(static_cast<std::size_t>(it - variables.begin()));
 }
 

@@ -1,3 +1,7 @@
 rmdp_add_test(test_kb
   SOURCES test_engine.cpp
   DEPENDS rmdp::kb)
+
+rmdp_add_test(test_kb_limits
+  SOURCES test_engine_limits.cpp
+  DEPENDS rmdp::kb)

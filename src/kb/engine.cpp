@@ -217,6 +217,149 @@ Diagnostic diag_of(term_t d) {
 
 constexpr int kMaxValueDepth = 10000;  // guard the C++ stack against s(s(s(...)))
 
+// ------------------------------------------------------------ nesting limit
+
+// The engine runs libswipl with --no-signals, which also turns off its
+// C-stack guard (a SIGSEGV handler on an alternate signal stack): reading
+// text nested about 15,000 brackets deep, or compiling a clause with a
+// 75,000-deep operator chain such as 1+1+...+1, overflows the C stack of
+// the calling thread and kills the process.  Both recursions are bounded
+// by refusing deeper terms first: the brackets of the text are counted
+// before Prolog reads it (bracket_excess), and the depth of every term
+// read is measured without recursion (too_deep) before anything else
+// touches it.  1,000 levels need well under 1 MB of C stack.
+constexpr int kMaxNesting = 1000;
+
+struct TextPosition {
+  int line = 0;    // 1-based, in the text
+  int column = 0;  // 1-based
+};
+
+// Position of the first bracket in `text` that opens level kMaxNesting + 1,
+// skipping comments, quoted items and 0'c character codes.  The count is
+// reset at each clause end (". "), so one unbalanced clause cannot make
+// the rest of the text look deep.
+std::optional<TextPosition> bracket_excess(std::string_view text) {
+  int depth = 0, line = 1;
+  std::size_t line_start = 0;
+  const std::size_t n = text.size();
+  const auto alnum = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  };
+  const auto space = [](char c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+  };
+  const auto newline = [&](std::size_t i) {
+    ++line;
+    line_start = i + 1;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      newline(i);
+    } else if (c == '%') {
+      while (i + 1 < n && text[i + 1] != '\n') ++i;
+    } else if (c == '/' && i + 1 < n && text[i + 1] == '*') {
+      for (i += 2; i + 1 < n && !(text[i] == '*' && text[i + 1] == '/'); ++i)
+        if (text[i] == '\n') newline(i);
+      ++i;
+    } else if (c == '0' && i + 1 < n && text[i + 1] == '\'' && (i == 0 || !alnum(text[i - 1]))) {
+      i += 2;  // now at the character of 0'c
+      if (i < n && text[i] == '\\')
+        ++i;  // an escape such as 0'\n: skip the escaped character too
+      else if (i + 1 < n && text[i] == '\'' && text[i + 1] == '\'')
+        ++i;  // the quote written twice
+      if (i < n && text[i] == '\n') newline(i);
+    } else if (c == '\'' || c == '"' || c == '`') {
+      for (++i; i < n; ++i) {
+        if (text[i] == '\\') {
+          ++i;
+          if (i < n && text[i] == '\n') newline(i);
+        } else if (text[i] == c) {
+          if (i + 1 < n && text[i + 1] == c)
+            ++i;  // doubled quote
+          else
+            break;
+        } else if (text[i] == '\n') {
+          newline(i);
+        }
+      }
+    } else if (c == '(' || c == '[' || c == '{') {
+      if (++depth > kMaxNesting) return TextPosition{line, static_cast<int>(i - line_start) + 1};
+    } else if (c == ')' || c == ']' || c == '}') {
+      if (depth > 0) --depth;
+    } else if (c == '.' && (i + 1 == n || space(text[i + 1]) || text[i + 1] == '%') &&
+               (i == 0 || std::strchr("#$&*+-./:<=>?@^~\\", text[i - 1]) == nullptr)) {
+      depth = 0;  // end of a clause
+    }
+  }
+  return std::nullopt;
+}
+
+std::string nesting_message(const char* what) {
+  static_assert(kMaxNesting == 1000, "update the message");
+  return std::string(what) +
+         " is nested more than 1,000 levels deep (the limit for knowledge-base text)";
+}
+
+void check_query_nesting(std::string_view goal) {
+  if (const auto at = bracket_excess(goal))
+    throw QueryError(ErrorKind::syntax, one_diag(ErrorKind::syntax, nesting_message("query"),
+                                                 SourceLocation{"<query>", at->line, at->column}));
+}
+
+// True if term `t` is nested more than `max` levels deep.  List tails do
+// not count (a list of a million elements is one level), every other
+// argument does.  Uses an explicit stack with one term reference per
+// level, never the C stack.  Precondition: `t` is acyclic (read terms are).
+bool too_deep(term_t t, int max) {
+  struct Level {
+    term_t term;
+    std::size_t next;  // next argument to visit, 1-based
+    std::size_t arity;
+  };
+  std::vector<Level> stack;
+  std::vector<term_t> refs;  // refs[d]: the term visited at level d
+  // Push `src` if it is compound; false if that exceeds `max`.
+  const auto enter = [&](term_t src) {
+    atom_t name = 0;
+    std::size_t arity = 0;
+    if (!PL_get_compound_name_arity(src, &name, &arity)) return true;
+    if (static_cast<int>(stack.size()) >= max) return false;
+    if (refs.size() == stack.size()) refs.push_back(PL_new_term_ref());
+    const term_t r = refs[stack.size()];
+    if (!PL_put_term(r, src)) return false;
+    stack.push_back(Level{r, 1, arity});
+    return true;
+  };
+  if (!enter(t)) return true;
+  while (!stack.empty()) {
+    Level& top = stack.back();
+    if (top.next > top.arity) {
+      stack.pop_back();
+      continue;
+    }
+    const std::size_t i = top.next++;
+    if (i == 2 && top.arity == 2 && PL_is_pair(top.term)) {  // a list tail: stay on this level
+      if (!PL_get_arg(2, top.term, top.term)) return false;
+      atom_t name = 0;
+      std::size_t arity = 0;
+      if (PL_get_compound_name_arity(top.term, &name, &arity)) {
+        top.next = 1;
+        top.arity = arity;
+      } else {
+        stack.pop_back();
+      }
+      continue;
+    }
+    const std::size_t level = stack.size();
+    if (refs.size() == level) refs.push_back(PL_new_term_ref());
+    if (!PL_get_arg(i, top.term, refs[level])) return false;
+    if (!enter(refs[level])) return true;
+  }
+  return false;
+}
+
 // An atom, or a compound whose arguments are all atoms or integers.
 bool is_flat_ground(term_t t) {
   atom_t name = 0;
@@ -231,7 +374,11 @@ bool is_flat_ground(term_t t) {
 }
 
 Value value_of(term_t t, int depth) {
-  if (depth > kMaxValueDepth) throw_internal("term nested too deeply to convert");
+  if (depth > kMaxValueDepth)
+    throw QueryError(
+        ErrorKind::runtime,
+        one_diag(ErrorKind::runtime, "a result term is nested more than " +
+                                         std::to_string(kMaxValueDepth) + " levels deep"));
   switch (PL_term_type(t)) {
     case PL_VARIABLE:
       return Value{};
@@ -468,6 +615,10 @@ foreign_t pl_disarm(term_t, int, void*) {
   if (g_watchdog != nullptr) g_watchdog->disarm();
   return TRUE;
 }
+// rmdp_too_deep(+Term, -Max): Term is nested more than Max levels deep.
+foreign_t pl_too_deep(term_t a0, int, void*) {
+  return too_deep(a0, kMaxNesting) && PL_unify_integer(a0 + 1, kMaxNesting);
+}
 foreign_t pl_timeout_stage(term_t a0, int, void*) {
   return PL_unify_integer(a0, g_watchdog != nullptr ? g_watchdog->stage() : 0);
 }
@@ -559,6 +710,10 @@ struct Engine::Impl {
         PL_register_foreign_in_module(rt, "rmdp_disarm", 0,
                                       reinterpret_cast<void*>(&detail::pl_disarm), PL_FA_VARARGS),
         "register rmdp_disarm/0");
+    detail::check(
+        PL_register_foreign_in_module(rt, "rmdp_too_deep", 2,
+                                      reinterpret_cast<void*>(&detail::pl_too_deep), PL_FA_VARARGS),
+        "register rmdp_too_deep/2");
     detail::check(PL_register_foreign_in_module(rt, "rmdp_timeout_stage", 1,
                                                 reinterpret_cast<void*>(&detail::pl_timeout_stage),
                                                 PL_FA_VARARGS),
@@ -739,6 +894,15 @@ std::vector<Diagnostic> Engine::consult(std::string_view module, std::span<const
                                         const QueryOptions& opts) {
   Impl& I = *impl_;
   I.check_thread();
+  std::vector<Diagnostic> too_deep;
+  for (const Source& src : sources)
+    if (const auto at = detail::bracket_excess(src.text)) {
+      SourceLocation where{std::string(src.name), src.first_line - 1 + at->line, at->column};
+      auto d =
+          detail::one_diag(ErrorKind::syntax, detail::nesting_message("text"), std::move(where));
+      too_deep.push_back(std::move(d.front()));
+    }
+  if (!too_deep.empty()) throw ConsultError(ErrorKind::syntax, std::move(too_deep));
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(5);
   PL_put_atom(a, I.module_atom(module));
@@ -799,6 +963,7 @@ Solutions Engine::query_all(std::string_view module, std::string_view goal,
                             const QueryOptions& opts) {
   Impl& I = *impl_;
   I.check_thread();
+  detail::check_query_nesting(goal);
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(6);
   PL_put_atom(a, I.module_atom(module));
@@ -823,6 +988,7 @@ PreparedQuery Engine::prepare(std::string_view module, std::string_view goal,
                               std::vector<std::string> parameters) {
   Impl& I = *impl_;
   I.check_thread();
+  detail::check_query_nesting(goal);
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(4);
   PL_put_atom(a, I.module_atom(module));

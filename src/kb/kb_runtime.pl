@@ -140,6 +140,13 @@ read_terms(S, M, File, Off, NErr, Items, ItemsT, Diags, DiagsT) :-
     ->  Items = ItemsT, Diags = DiagsT
     ;   stream_position_data(line_count, P, L0),
         Line is L0 + Off,
+        rmdp_too_deep(T, Max)               % checked before anything recurses on T
+    ->  format(string(Msg), "term is nested more than ~D levels deep \c
+                             (the limit for knowledge-base text)", [Max]),
+        Diags = [diag(error, syntax, File, Line, 0, Msg)|Diags1],
+        read_terms(S, M, File, Off, NErr, Items, ItemsT, Diags1, DiagsT)
+    ;   stream_position_data(line_count, P, L0),
+        Line is L0 + Off,
         singleton_warnings(T, Ss, File, Line, Diags, Diags1),
         catch(handle_term(T, M, File, Line, Items, Items1, Diags1, Diags2), E2,
               ( message_string(E2, Msg),
@@ -699,7 +706,12 @@ message_to_codes_(E, S) :-
 parse_query(M, Text, Goal, Bindings, Error) :-
     catch(( term_string(Goal, Text, [module(M), variable_names(Bindings),
                                      syntax_errors(error)]),
-            Error = none ),
+            (   rmdp_too_deep(Goal, Max)
+            ->  format(string(Msg), "query is nested more than ~D levels deep \c
+                                     (the limit for knowledge-base text)", [Max]),
+                Error = error(syntax, Msg, "<query>", 1, 0)
+            ;   Error = none
+            ) ),
           E,
           ( query_syntax_error(E, Text, Error) )).
 

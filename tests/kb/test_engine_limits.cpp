@@ -20,6 +20,18 @@ Engine& engine() {
   return Engine::instance();
 }
 
+// Run `f`, expect it to throw E, return the exception.
+template <class E, class F>
+E expect_throw(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e;
+  }
+  FAIL("expected exception was not thrown");
+  throw std::logic_error("unreachable");
+}
+
 // Resident set size of this process in KiB (Linux).
 long resident_kib() {
   std::ifstream statm("/proc/self/statm");
@@ -57,4 +69,82 @@ outcome(p(1.5, "text", g(h(k)))).
   const long growth = resident_kib() - after_warmup;
   INFO("resident set grew by " << growth << " KiB between query 10,000 and " << kQueries);
   CHECK(growth < 32 * 1024);
+}
+
+namespace {
+
+// Prolog text nested `n` levels deep in one of several shapes.
+std::string nested(const std::string& shape, std::size_t n) {
+  std::string s;
+  s.reserve(4 * n + 8);
+  if (shape == "parentheses") {
+    s.append(n, '(').append("a").append(n, ')');
+  } else if (shape == "compound") {
+    for (std::size_t i = 0; i < n; ++i) s += "f(";
+    s.append("a").append(n, ')');
+  } else if (shape == "list") {
+    s.append(n, '[').append(n, ']');
+  } else if (shape == "operator chain") {  // 1+1+...+1 nests to the left
+    s = "1";
+    for (std::size_t i = 0; i < n; ++i) s += "+1";
+  } else {  // prefix operators: - - ... - 1
+    for (std::size_t i = 0; i < n; ++i) s += "- ";
+    s += "1";
+  }
+  return s;
+}
+
+const std::vector<std::string> kShapes{"parentheses", "compound", "list", "operator chain",
+                                       "prefix operators"};
+
+}  // namespace
+
+TEST_CASE("deeply nested text is refused with a location, never a crash", "[limits][nesting]") {
+  Engine& e = engine();
+  e.consult("kb_nesting", "p(_).\n", "nesting.pl");
+  for (const std::size_t n : {std::size_t{10000}, std::size_t{100000}, std::size_t{1000000}}) {
+    for (const std::string& shape : kShapes) {
+      INFO(shape << ", " << n << " levels");
+      const std::string t = nested(shape, n);
+      // Before the limit, each of these overflowed the C stack of libswipl (SIGSEGV) from about
+      // 15,000 levels on (brackets, when read) or 75,000 (operator chains, when compiled).
+      auto err = expect_throw<QueryError>([&] { (void)e.query_all("kb_nesting", "X = " + t); });
+      CHECK(err.kind() == ErrorKind::syntax);
+      CHECK(err.where().file == "<query>");
+      CHECK_THAT(err.what(), Contains("nested more than 1,000 levels deep"));
+
+      err = expect_throw<QueryError>([&] { (void)e.prepare("kb_nesting", "p(" + t + ")"); });
+      CHECK_THAT(err.what(), Contains("nested more than 1,000 levels deep"));
+
+      // a fact after two lines of a block that starts at line 10 of its file
+      auto cerr = expect_throw<ConsultError>(
+          [&] { (void)e.consult("kb_nesting_fact", "a.\nb.\nq(" + t + ").\n", "deep.rmdp", 10); });
+      CHECK(cerr.kind() == ErrorKind::syntax);
+      CHECK(cerr.where().file == "deep.rmdp");
+      CHECK(cerr.where().line == 12);
+      CHECK_THAT(cerr.what(), Contains("nested more than 1,000 levels deep"));
+
+      cerr = expect_throw<ConsultError>([&] {
+        (void)e.consult("kb_nesting_directive", "\n:- X = " + t + ", p(X).\n", "deep.pl");
+      });
+      CHECK(cerr.where().line == 2);
+      CHECK_THAT(cerr.what(), Contains("nested more than 1,000 levels deep"));
+    }
+  }
+  // The engine is still usable, and text within the limit is read.
+  for (const std::string& shape : kShapes) {
+    INFO(shape);
+    CHECK(e.succeeds("kb_nesting", "X = " + nested(shape, 900)));
+  }
+  // Brackets inside quoted text, comments and character codes do not count.
+  const std::string brackets(5000, '(');
+  e.consult("kb_nesting_quoted",
+            "s('" + brackets + "'). t(\"" + brackets + "\").\n% " + brackets + "\n/* " + brackets +
+                " */\nc(0'(). d(0'\\'). e(0''').\n",
+            "quoted.pl");
+  CHECK(e.succeeds("kb_nesting_quoted", "s(A), atom_length(A, 5000), c(0'()"));
+  // A list of 10^5 elements is one level, not 10^5.
+  std::string long_list = "L = [a";
+  for (int i = 0; i < 100000; ++i) long_list += ",a";
+  CHECK(e.succeeds("kb_nesting", long_list + "], length(L, 100001)"));
 }

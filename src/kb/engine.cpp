@@ -3,10 +3,12 @@
 
 #include <SWI-Prolog.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -497,6 +499,88 @@ Solutions rows_of(term_t names, term_t rows) {
 
 std::atomic<bool> g_engine_alive{false};
 
+// ------------------------------------------------------------ limit checks
+
+std::size_t physical_memory() {
+  static const std::size_t bytes = [] {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    return pages > 0 && page > 0 ? static_cast<std::size_t>(pages) * static_cast<std::size_t>(page)
+                                 : std::numeric_limits<std::size_t>::max();
+  }();
+  return bytes;
+}
+
+std::string seconds_text(std::chrono::milliseconds ms) {
+  std::ostringstream os;
+  os << static_cast<double>(ms.count()) / 1000.0 << " s";
+  return os.str();
+}
+
+// `zero_allowed`: 0 turns the limit off (per query only).
+void check_time_limit(const char* setting, std::chrono::milliseconds t, bool zero_allowed) {
+  if ((zero_allowed ? t.count() >= 0 : t.count() > 0) && t <= kMaxTimeLimit) return;
+  throw std::invalid_argument(std::string(setting) + " must be " +
+                              (zero_allowed ? "0 (no limit) or a positive" : "a positive") +
+                              " number of seconds, at most " + seconds_text(kMaxTimeLimit) +
+                              " (got " + seconds_text(t) + ")");
+}
+
+void check_stack_limit(const char* setting, std::size_t bytes) {
+  if (bytes >= kMinStackLimit && bytes <= physical_memory()) return;
+  std::ostringstream os;
+  os << setting << " must be at least " << (kMinStackLimit >> 20)
+     << " MB and at most the physical memory (" << (physical_memory() >> 20) << " MB); got "
+     << bytes << " bytes";
+  throw std::invalid_argument(os.str());
+}
+
+void check_options(const EngineOptions& o) {
+  check_time_limit("time_limit", o.time_limit, false);
+  check_stack_limit("stack_limit", o.stack_limit_bytes);
+  check_time_limit("unresponsive_after", o.unresponsive_after, false);
+}
+
+void check_options(const QueryOptions& o) {
+  if (o.time_limit) check_time_limit("time_limit", *o.time_limit, true);
+  if (o.stack_limit_bytes) check_stack_limit("stack_limit", *o.stack_limit_bytes);
+}
+
+// ------------------------------------------------------------ query contexts
+
+// What is running, for the watchdog's report of a query that does not stop.
+// Descriptions of prepared and state queries are built once, when they are
+// created, and stay at a fixed index; ad-hoc queries and goal directives
+// share slot 0, rewritten per call.  The Prolog thread only selects an
+// index before a query (no allocation on the per-state path); the watchdog
+// thread copies a description under the mutex, and only when it reports.
+class QueryContexts {
+ public:
+  QueryContexts() { slots_.emplace_back(); }
+  // A fixed description; returns its index.
+  std::size_t add(std::string text, SourceLocation where) {
+    std::lock_guard lock(mu_);
+    slots_.push_back(Diagnostic{});
+    slots_.back().message = std::move(text);
+    slots_.back().where = std::move(where);
+    return slots_.size() - 1;
+  }
+  void set_adhoc(std::string_view text, SourceLocation where) {
+    std::lock_guard lock(mu_);
+    slots_.front().message.assign(text);
+    slots_.front().where = std::move(where);
+    current = 0;
+  }
+  [[nodiscard]] Diagnostic copy(std::size_t index) const {
+    std::lock_guard lock(mu_);
+    return index < slots_.size() ? slots_[index] : Diagnostic{};
+  }
+  std::size_t current = 0;  // Prolog thread only: the context of the next arm()
+
+ private:
+  mutable std::mutex mu_;
+  std::deque<Diagnostic> slots_;  // .message: the query text, .where: its location
+};
+
 // ------------------------------------------------------------ watchdog
 
 // Enforces query time limits.  arm() only stores a deadline and a
@@ -510,6 +594,12 @@ std::atomic<bool> g_engine_alive{false};
 // one armed) are ignored because the generation no longer matches.  While
 // expired, the signal is re-raised every tick, so KB code that catches
 // the exception cannot keep running.
+//
+// A single long built-in (a 10^9-character atom, 7^1000000000) handles no
+// signal until it returns, and code that intercepts every exception can
+// outlast the abort.  If a query is still running `grace` after its
+// deadline, the watchdog calls the on_unresponsive handler once, from its
+// own thread, with the context recorded when the query was armed.
 class Watchdog {
  public:
   using clock = std::chrono::steady_clock;
@@ -517,8 +607,14 @@ class Watchdog {
   static constexpr auto kIdleAfter = std::chrono::milliseconds(200);
   static constexpr auto kAbortAfter = std::chrono::milliseconds(250);
 
-  Watchdog(int prolog_thread, int signal)
-      : tid_(prolog_thread), sig_(signal), thread_([this] { run(); }) {}
+  Watchdog(int prolog_thread, int signal, QueryContexts& contexts,
+           std::function<void(const Diagnostic&)> on_unresponsive, clock::duration grace)
+      : tid_(prolog_thread),
+        sig_(signal),
+        contexts_(contexts),
+        on_unresponsive_(std::move(on_unresponsive)),
+        grace_(grace),
+        thread_([this] { run(); }) {}
   ~Watchdog() {
     {
       std::lock_guard lock(mu_);
@@ -535,6 +631,8 @@ class Watchdog {
     const auto d =
         now + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(seconds));
     deadline_.store(d.count(), std::memory_order_relaxed);
+    limit_s_.store(seconds, std::memory_order_relaxed);
+    context_.store(contexts_.current, std::memory_order_relaxed);
     armed_.store(++generation_, std::memory_order_release);
     if (idle_.load(std::memory_order_acquire)) {
       std::lock_guard lock(mu_);
@@ -542,6 +640,7 @@ class Watchdog {
     }
   }
   void disarm() noexcept { armed_.store(0, std::memory_order_release); }
+  [[nodiscard]] QueryContexts& contexts() const noexcept { return contexts_; }
   // 0: not expired; 1: expired (throw time_limit_exceeded); 2: expired for
   // more than kAbortAfter, i.e. the goal caught the exception and went on
   // (throw '$aborted', which catch/3 cannot swallow: it is re-thrown after
@@ -581,6 +680,10 @@ class Watchdog {
           fired_.store(g, std::memory_order_release);
         }
         PL_thread_raise(tid_, sig_);
+        if (on_unresponsive_ && reported_ != g && now.time_since_epoch() >= d + grace_) {
+          reported_ = g;
+          report(g);
+        }
         cv_.wait_for(lock, kTick);
       } else {
         cv_.wait_for(lock, std::min<clock::duration>(kTick, d - now.time_since_epoch()));
@@ -588,9 +691,36 @@ class Watchdog {
     }
   }
 
+  // Watchdog thread, holding mu_ (arm() takes it only to wake an idle watchdog).
+  void report(std::uint64_t g) {
+    const std::size_t ctx = context_.load(std::memory_order_relaxed);
+    const double limit = limit_s_.load(std::memory_order_relaxed);
+    Diagnostic d = contexts_.copy(ctx);
+    if (armed_.load(std::memory_order_acquire) != g) return;  // it stopped meanwhile
+    std::ostringstream msg;
+    msg << "time limit of " << limit << " s exceeded";
+    if (!d.message.empty()) msg << " " << d.message;
+    msg << ", and the query has not stopped "
+        << std::chrono::duration_cast<std::chrono::duration<double>>(grace_).count()
+        << " s later (a long built-in call, or code that intercepts the time-limit exception)";
+    d.severity = Diagnostic::Severity::error;
+    d.kind = ErrorKind::time_limit;
+    d.message = msg.str();
+    try {
+      on_unresponsive_(d);
+    } catch (...) {  // a handler that throws must not end the watchdog thread
+    }
+  }
+
   const int tid_;
   const int sig_;
+  QueryContexts& contexts_;
+  const std::function<void(const Diagnostic&)> on_unresponsive_;
+  const clock::duration grace_;
+  std::uint64_t reported_ = 0;    // watchdog thread only
   std::uint64_t generation_ = 0;  // written by the Prolog thread only
+  std::atomic<std::size_t> context_{0};
+  std::atomic<double> limit_s_{0};
   std::atomic<std::uint64_t> armed_{0};
   std::atomic<std::uint64_t> fired_{0};
   std::atomic<clock::rep> deadline_{0};
@@ -615,6 +745,16 @@ foreign_t pl_disarm(term_t, int, void*) {
   if (g_watchdog != nullptr) g_watchdog->disarm();
   return TRUE;
 }
+// rmdp_note_directive(+File, +Line): the goal directive about to run, for the
+// watchdog's report.
+foreign_t pl_note_directive(term_t a0, int, void*) {
+  if (g_watchdog != nullptr) {
+    SourceLocation where{text_of(a0), int_of(a0 + 1), 0};
+    g_watchdog->contexts().set_adhoc("in a directive", std::move(where));
+  }
+  return TRUE;
+}
+
 // rmdp_too_deep(+Term, -Max): Term is nested more than Max levels deep.
 foreign_t pl_too_deep(term_t a0, int, void*) {
   return too_deep(a0, kMaxNesting) && PL_unify_integer(a0 + 1, kMaxNesting);
@@ -642,12 +782,15 @@ struct Engine::Impl {
   atom_t a_ok = 0, a_error = 0, a_inf = 0, a_aborted = 0;
   functor_t f_src3 = 0, f_ok1 = 0, f_ok2 = 0, f_error1 = 0, f_error5 = 0, f_slash2 = 0;
 
-  std::unordered_map<std::string, atom_t> module_atoms;  // registered
-  std::unordered_set<atom_t> registered;                 // atoms we hold a reference to
-  std::unordered_map<atom_t, std::string> names;         // Symbol -> UTF-8 text
+  std::unordered_map<std::string, atom_t> module_atoms;       // registered
+  std::unordered_set<atom_t> registered;                      // atoms we hold a reference to
+  std::unordered_map<atom_t, std::string> names;              // Symbol -> UTF-8 text
+  std::unordered_map<atom_t, SourceLocation> module_sources;  // first source of each KB
+  detail::QueryContexts contexts;                             // outlives the watchdog
   std::unique_ptr<detail::Watchdog> watchdog;
 
   explicit Impl(const EngineOptions& o) : options(o), owner(std::this_thread::get_id()) {
+    detail::check_options(options);
     if (PL_is_initialised(nullptr, nullptr))
       throw std::logic_error("rmdp::kb: SWI-Prolog is already initialised in this process");
     std::string program = options.program;
@@ -714,6 +857,10 @@ struct Engine::Impl {
         PL_register_foreign_in_module(rt, "rmdp_too_deep", 2,
                                       reinterpret_cast<void*>(&detail::pl_too_deep), PL_FA_VARARGS),
         "register rmdp_too_deep/2");
+    detail::check(PL_register_foreign_in_module(rt, "rmdp_note_directive", 2,
+                                                reinterpret_cast<void*>(&detail::pl_note_directive),
+                                                PL_FA_VARARGS),
+                  "register rmdp_note_directive/2");
     detail::check(PL_register_foreign_in_module(rt, "rmdp_timeout_stage", 1,
                                                 reinterpret_cast<void*>(&detail::pl_timeout_stage),
                                                 PL_FA_VARARGS),
@@ -725,7 +872,8 @@ struct Engine::Impl {
     act.sa_flags = PLSIG_SYNC;
     const int sig = PL_sigaction(0, &act, nullptr);
     if (sig <= 0) throw std::runtime_error("rmdp::kb: PL_sigaction could not allocate a signal");
-    watchdog = std::make_unique<detail::Watchdog>(PL_thread_self(), sig);
+    watchdog = std::make_unique<detail::Watchdog>(
+        PL_thread_self(), sig, contexts, options.on_unresponsive, options.unresponsive_after);
     detail::g_watchdog = watchdog.get();
   }
 
@@ -803,6 +951,7 @@ struct Engine::Impl {
       detail::check(PL_put_int64(t, static_cast<int64_t>(o.max_solutions)), "PL_put_int64");
   }
   void put_limits(term_t tl, term_t sl, const QueryOptions& o) const {
+    detail::check_options(o);
     detail::check(PL_put_float(tl, time_limit_s(o)), "PL_put_float");
     detail::check(PL_put_int64(sl, stack_limit(o)), "PL_put_int64");
   }
@@ -839,6 +988,12 @@ struct Engine::Impl {
       detail::check(PL_cons_functor(h, f_slash2, n, a), "PL_cons_functor");
       detail::check(PL_cons_list(list, h, list), "PL_cons_list");
     }
+  }
+
+  // Where a KB's text came from (its first source), for reports that have no better place.
+  SourceLocation source_of(std::string_view module) {
+    auto it = module_sources.find(module_atom(module));
+    return it == module_sources.end() ? SourceLocation{} : SourceLocation{it->second.file, 0, 0};
   }
 
   Symbol adopt(atom_t a) {  // keep `a` alive for the engine's lifetime
@@ -903,6 +1058,9 @@ std::vector<Diagnostic> Engine::consult(std::string_view module, std::span<const
       too_deep.push_back(std::move(d.front()));
     }
   if (!too_deep.empty()) throw ConsultError(ErrorKind::syntax, std::move(too_deep));
+  if (!sources.empty())
+    I.module_sources.emplace(I.module_atom(module),
+                             SourceLocation{std::string(sources.front().name), 0, 0});
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(5);
   PL_put_atom(a, I.module_atom(module));
@@ -970,6 +1128,7 @@ Solutions Engine::query_all(std::string_view module, std::string_view goal,
   detail::put_text(a + 1, goal);
   I.put_max(a + 2, opts);
   I.put_limits(a + 3, a + 4, opts);
+  I.contexts.set_adhoc("in `" + std::string(goal) + "`", I.source_of(module));
   if (!I.call(I.p_text_query, a, "run_text_query/6", goal, I.time_limit_s(opts)))
     detail::throw_internal("run_text_query/6 failed");
   term_t r = a + 5;
@@ -1005,8 +1164,10 @@ PreparedQuery Engine::prepare(std::string_view module, std::string_view goal,
   detail::for_each_element(detail::arg(q, 4),
                            [&](term_t n) { vars.push_back(detail::text_of(n)); });
   record_t rec = PL_record(q);
-  return PreparedQuery(*this, I.module_atom(module), rec, std::move(vars), parameters.size(),
-                       std::string(goal));
+  PreparedQuery out(*this, I.module_atom(module), rec, std::move(vars), parameters.size(),
+                    std::string(goal));
+  out.context_ = I.contexts.add("in `" + std::string(goal) + "`", I.source_of(module));
+  return out;
 }
 
 StateQuery Engine::state_query(std::string_view module, const std::vector<std::string>& fluents,
@@ -1035,7 +1196,9 @@ StateQuery Engine::state_query(std::string_view module, const std::vector<std::s
   detail::check(PL_cons_functor(s, PL_new_functor(PL_new_atom("s"), 2), detail::arg(a + 3, 1),
                                 detail::arg(a + 3, 2)),
                 "PL_cons_functor");
-  return StateQuery(*this, I.module_atom(module), PL_record(s), std::move(fl));
+  StateQuery out(*this, I.module_atom(module), PL_record(s), std::move(fl));
+  out.context_ = I.contexts.add("while evaluating a state", I.source_of(module));
+  return out;
 }
 
 Symbol Engine::symbol(std::string_view name) {
@@ -1091,7 +1254,8 @@ PreparedQuery::PreparedQuery(PreparedQuery&& o) noexcept
       record_(std::exchange(o.record_, nullptr)),
       variables_(std::move(o.variables_)),
       n_parameters_(o.n_parameters_),
-      text_(std::move(o.text_)) {}
+      text_(std::move(o.text_)),
+      context_(o.context_) {}
 
 PreparedQuery& PreparedQuery::operator=(PreparedQuery&& o) noexcept {
   if (this != &o) {
@@ -1131,6 +1295,7 @@ Solutions PreparedQuery::all(std::span<const Value> arguments, const QueryOption
   });
   I.put_max(a + 4, opts);
   I.put_limits(a + 5, a + 6, opts);
+  I.contexts.current = context_;
   if (!I.call(I.p_run_goal, a, "run_goal/8", text_, I.time_limit_s(opts)))
     detail::throw_internal("run_goal/8 failed");
   term_t rows = I.expect_ok1(a + 7);
@@ -1155,7 +1320,8 @@ StateQuery::StateQuery(StateQuery&& o) noexcept
     : engine_(o.engine_),
       module_(o.module_),
       record_(std::exchange(o.record_, nullptr)),
-      fluents_(std::move(o.fluents_)) {}
+      fluents_(std::move(o.fluents_)),
+      context_(o.context_) {}
 
 StateQuery& StateQuery::operator=(StateQuery&& o) noexcept {
   if (this != &o) {
@@ -1231,6 +1397,7 @@ void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<Gr
   detail::check(PL_get_arg(1, s, a + 2), "PL_get_arg");
   detail::check(PL_get_arg(2, s, a + 3), "PL_get_arg");
   I.put_limits(a + 4, a + 5, opts);
+  I.contexts.current = context_;
   if (!I.call(I.p_eval_state, a, "eval_state/7", "state query", I.time_limit_s(opts)))
     detail::throw_internal("eval_state/7 failed");
   term_t atoms = I.expect_ok1(a + 6);
@@ -1265,6 +1432,15 @@ void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<Gr
     }
     out.push_back(std::move(g));
   });
+}
+
+// ============================================================== limits
+
+void validate(const EngineOptions& options) {
+  detail::check_options(options);
+}
+void validate(const QueryOptions& options) {
+  detail::check_options(options);
 }
 
 // ============================================================== values & errors

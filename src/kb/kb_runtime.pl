@@ -502,6 +502,7 @@ add_clauses_([_|Is], M, Refs, Errors) :-
 
 run_goals([], _, _, []).
 run_goals([goal(G, File, Line)|Is], M, TL-SL, Errors) :- !,
+    rmdp_note_directive(File, Line),    % for the watchdog's report
     guarded(M, q('', G), TL, SL, M:G, R),
     (   R == true
     ->  Errors = Errors1

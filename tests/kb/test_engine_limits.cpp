@@ -3,9 +3,14 @@
 // invalid (Catch2 2.13).
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "rmdp/kb/engine.hpp"
@@ -16,8 +21,31 @@ using Catch::Matchers::Contains;
 
 namespace {
 
+// What the watchdog reported through EngineOptions::on_unresponsive (written by its thread).
+struct Reports {
+  std::mutex mu;
+  std::vector<Diagnostic> diagnostics;
+  std::vector<std::chrono::steady_clock::time_point> times;
+};
+Reports& reports() {
+  static Reports r;
+  return r;
+}
+
+constexpr auto kGrace = std::chrono::milliseconds(300);
+
 Engine& engine() {
-  return Engine::instance();
+  static Engine& e = []() -> Engine& {
+    EngineOptions options;
+    options.unresponsive_after = kGrace;
+    options.on_unresponsive = [](const Diagnostic& d) {
+      std::lock_guard lock(reports().mu);
+      reports().diagnostics.push_back(d);
+      reports().times.push_back(std::chrono::steady_clock::now());
+    };
+    return Engine::initialise(options);
+  }();
+  return e;
 }
 
 // Run `f`, expect it to throw E, return the exception.
@@ -147,4 +175,102 @@ TEST_CASE("deeply nested text is refused with a location, never a crash", "[limi
   std::string long_list = "L = [a";
   for (int i = 0; i < 100000; ++i) long_list += ",a";
   CHECK(e.succeeds("kb_nesting", long_list + "], length(L, 100001)"));
+}
+
+TEST_CASE("a query that does not stop after its time limit is reported to on_unresponsive",
+          "[limits][time]") {
+  using clock = std::chrono::steady_clock;
+  Engine& e = engine();
+  // 7^50000000 is one GMP call of a few seconds: Prolog sees the watchdog's signal only after it.
+  e.consult("kb_unresponsive", "power(N, X) :- X is 7^N.\n", "unresponsive.pl");
+  QueryOptions lim;
+  lim.time_limit = 200ms;
+  const auto reported_before = [] {
+    std::lock_guard lock(reports().mu);
+    return reports().diagnostics.size();
+  };
+  const std::size_t before = reported_before();
+  const auto start = clock::now();
+  auto err = expect_throw<LimitExceeded>(
+      [&] { (void)e.succeeds("kb_unresponsive", "power(50000000, _)", lim); });
+  CHECK(err.kind() == ErrorKind::time_limit);
+  {
+    std::lock_guard lock(reports().mu);
+    REQUIRE(reports().diagnostics.size() == before + 1);  // once per query
+    const Diagnostic& d = reports().diagnostics.back();
+    CHECK(d.kind == ErrorKind::time_limit);
+    CHECK(d.where.file == "unresponsive.pl");
+    CHECK_THAT(d.message, Contains("time limit of 0.2 s exceeded in `power(50000000, _)`"));
+    CHECK_THAT(d.message, Contains("has not stopped 0.3 s later"));
+    // within limit + grace + 1 s of slack
+    CHECK(reports().times.back() - start < 200ms + kGrace + 1s);
+    CHECK(reports().times.back() - start >= 200ms + kGrace);
+  }
+
+  // A goal directive is reported with its line.  (The consult fails with ConsultError, or with
+  // LimitExceeded when the watchdog's abort arrives before the directive's own time-limit error.)
+  const auto cerr = expect_throw<Error>([&] {
+    (void)e.consult("kb_unresponsive_directive", "ok.\n\n:- X is 7^50000000, X > 0.\n",
+                    "directive.pl", 1, lim);
+  });
+  CHECK(cerr.kind() == ErrorKind::time_limit);
+  {
+    std::lock_guard lock(reports().mu);
+    REQUIRE(reports().diagnostics.size() == before + 2);
+    const Diagnostic& d = reports().diagnostics.back();
+    CHECK(d.where.file == "directive.pl");
+    CHECK(d.where.line == 3);
+    CHECK_THAT(d.message, Contains("in a directive"));
+  }
+
+  // A query that stops at its limit, or within it, is not reported.
+  e.consult("kb_unresponsive_loop", "spin :- spin.\n", "loop.pl");
+  (void)expect_throw<LimitExceeded>([&] { (void)e.succeeds("kb_unresponsive_loop", "spin", lim); });
+  CHECK(e.succeeds("kb_unresponsive", "power(10, X), X =:= 282475249", lim));
+  std::this_thread::sleep_for(200ms + kGrace + 100ms);
+  std::lock_guard lock(reports().mu);
+  CHECK(reports().diagnostics.size() == before + 2);
+}
+
+TEST_CASE("invalid limits are refused, naming the setting", "[limits][options]") {
+  EngineOptions good;
+  CHECK_NOTHROW(validate(good));
+  EngineOptions bad = good;
+  bad.time_limit = 0ms;
+  CHECK_THROWS_WITH(validate(bad), Contains("time_limit must be a positive number of seconds"));
+  bad.time_limit = -5ms;
+  CHECK_THROWS_AS(validate(bad), std::invalid_argument);
+  bad.time_limit = kMaxTimeLimit + 1ms;
+  CHECK_THROWS_WITH(validate(bad), Contains("at most 86400 s"));
+  bad = good;
+  bad.stack_limit_bytes = 0;
+  CHECK_THROWS_WITH(validate(bad), Contains("stack_limit must be at least 1 MB"));
+  bad.stack_limit_bytes = std::numeric_limits<std::size_t>::max();
+  CHECK_THROWS_WITH(validate(bad), Contains("at most the physical memory"));
+  bad = good;
+  bad.unresponsive_after = 0ms;
+  CHECK_THROWS_WITH(validate(bad), Contains("unresponsive_after must be"));
+
+  // Per query: 0 turns the time limit off, negative and huge values are refused by every call.
+  Engine& e = engine();
+  e.declare_dynamic("kb_options", {"at/1"});
+  e.consult("kb_options", "p.\n", "options.pl");
+  QueryOptions off;
+  off.time_limit = 0ms;
+  CHECK(e.succeeds("kb_options", "p", off));
+  std::vector<QueryOptions> invalid(4);
+  invalid[0].time_limit = -1ms;
+  invalid[1].time_limit = kMaxTimeLimit * 2;
+  invalid[2].stack_limit_bytes = 0;
+  invalid[3].stack_limit_bytes = std::numeric_limits<std::size_t>::max() / 2;
+  PreparedQuery prepared = e.prepare("kb_options", "p");
+  StateQuery state = e.state_query("kb_options", {"at/1"}, {"p/0"});
+  for (const QueryOptions& o : invalid) {
+    CHECK_THROWS_AS(validate(o), std::invalid_argument);
+    CHECK_THROWS_AS(e.succeeds("kb_options", "p", o), std::invalid_argument);
+    CHECK_THROWS_AS(prepared.succeeds({}, o), std::invalid_argument);
+    CHECK_THROWS_AS(state.evaluate({}, o), std::invalid_argument);
+    CHECK_THROWS_AS(e.consult("kb_options2", "q.\n", "o.pl", 1, o), std::invalid_argument);
+  }
+  CHECK(e.succeeds("kb_options", "p"));
 }

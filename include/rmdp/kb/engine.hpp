@@ -108,7 +108,7 @@ class Value {
 
   [[nodiscard]] Kind kind() const noexcept { return kind_; }
   [[nodiscard]] bool is_variable() const noexcept { return kind_ == Kind::variable; }
-  [[nodiscard]] std::int64_t as_integer() const;   // throws std::logic_error on kind mismatch
+  [[nodiscard]] std::int64_t as_integer() const;  // throws std::logic_error on kind mismatch
   [[nodiscard]] double as_floating() const;
   // Atom name, string text or compound functor name.
   [[nodiscard]] const std::string& name() const;
@@ -165,7 +165,8 @@ class Symbol {
 class Constant {
  public:
   constexpr Constant() = default;
-  constexpr Constant(Symbol s) : kind_(Kind::symbol), bits_(s.handle()) {}  // NOLINT: implicit by design
+  constexpr Constant(Symbol s)
+      : kind_(Kind::symbol), bits_(s.handle()) {}  // NOLINT: implicit by design
   static constexpr Constant integer(std::int64_t v) {
     Constant c;
     c.kind_ = Kind::integer;
@@ -174,8 +175,12 @@ class Constant {
   }
   [[nodiscard]] constexpr bool is_symbol() const noexcept { return kind_ == Kind::symbol; }
   [[nodiscard]] constexpr bool is_integer() const noexcept { return kind_ == Kind::integer; }
-  [[nodiscard]] constexpr Symbol symbol() const noexcept { return is_symbol() ? Symbol(static_cast<std::uintptr_t>(bits_)) : Symbol(); }
-  [[nodiscard]] constexpr std::int64_t as_integer() const noexcept { return static_cast<std::int64_t>(bits_); }
+  [[nodiscard]] constexpr Symbol symbol() const noexcept {
+    return is_symbol() ? Symbol(static_cast<std::uintptr_t>(bits_)) : Symbol();
+  }
+  [[nodiscard]] constexpr std::int64_t as_integer() const noexcept {
+    return static_cast<std::int64_t>(bits_);
+  }
   friend constexpr bool operator==(const Constant& a, const Constant& b) noexcept {
     return a.kind_ == b.kind_ && a.bits_ == b.bits_;
   }
@@ -195,21 +200,50 @@ struct GroundAtom {
 
 // ---------------------------------------------------------------- engine
 
+// Bounds of the limits below; a limit outside them is refused with
+// std::invalid_argument naming the setting.
+inline constexpr std::chrono::milliseconds kMaxTimeLimit{std::chrono::hours(24)};
+inline constexpr std::size_t kMinStackLimit = std::size_t{1} << 20;
+
 struct EngineOptions {
-  // Default wall-clock limit for every query and goal directive.
+  // Default wall-clock limit for every query and goal directive: more than 0
+  // and at most kMaxTimeLimit.  (A QueryOptions::time_limit of 0 turns the
+  // limit off for one query.)
   std::chrono::milliseconds time_limit{5000};
-  // Default Prolog stack limit (all stacks together), bytes.
+  // Default Prolog stack limit (all stacks together), bytes: at least
+  // kMinStackLimit and at most the physical memory of the machine.
   std::size_t stack_limit_bytes = std::size_t{512} << 20;
+  // The time limit is cooperative: Prolog handles the watchdog's signal
+  // between calls, so one long built-in call (X is 7^1000000000, a 10^9-
+  // character atom) runs to its end, and code that intercepts every
+  // exception can keep going.  When a query is still running
+  // `unresponsive_after` past its limit, the watchdog thread calls this
+  // handler once for that query, with an error that names the query and its
+  // file (and line, for a directive).  The handler runs on the watchdog
+  // thread while the query goes on: it must not call the engine, and should
+  // not block.  Empty (the default): nothing happens, because a library must
+  // never end its host program; a process that compiles untrusted domains
+  // on its own (such as a confined child) can report and _exit here.
+  std::function<void(const Diagnostic&)> on_unresponsive;
+  // Grace period before on_unresponsive is called: more than 0, at most kMaxTimeLimit.
+  std::chrono::milliseconds unresponsive_after{1000};
   // argv[0] for PL_initialise (used to find the Prolog home).  Empty: the
   // swipl executable recorded at build time, else "rmdp".
   std::string program;
 };
 
+// Per-query overrides of the EngineOptions limits (checked against the same bounds).
 struct QueryOptions {
-  std::optional<std::chrono::milliseconds> time_limit;  // 0 ms = no limit
+  std::optional<std::chrono::milliseconds> time_limit;  // 0 ms = no limit for this query
   std::optional<std::size_t> stack_limit_bytes;
   std::size_t max_solutions = std::numeric_limits<std::size_t>::max();
 };
+
+// Throw std::invalid_argument, naming the setting, if a limit is out of its
+// bounds.  The engine checks EngineOptions when it starts and QueryOptions
+// on every call; callers can check settings up front.
+void validate(const EngineOptions& options);
+void validate(const QueryOptions& options);
 
 // One chunk of Prolog text with its origin.  For a block that starts at
 // line L of a .rmdp file, pass first_line = L: reported lines are lines of
@@ -256,7 +290,8 @@ class Engine {
   void unload(std::string_view module);
 
   // Parse, check and run a goal given as text; all solutions.
-  Solutions query_all(std::string_view module, std::string_view goal, const QueryOptions& opts = {});
+  Solutions query_all(std::string_view module, std::string_view goal,
+                      const QueryOptions& opts = {});
   // True if the goal has at least one solution.
   bool succeeds(std::string_view module, std::string_view goal, const QueryOptions& opts = {});
 
@@ -301,14 +336,15 @@ class PreparedQuery {
 
  private:
   friend class Engine;
-  PreparedQuery(Engine& engine, std::uintptr_t module, void* record, std::vector<std::string> variables,
-                std::size_t n_parameters, std::string text);
+  PreparedQuery(Engine& engine, std::uintptr_t module, void* record,
+                std::vector<std::string> variables, std::size_t n_parameters, std::string text);
   Engine* engine_ = nullptr;
   std::uintptr_t module_ = 0;  // atom_t, registered
-  void* record_ = nullptr;  // record_t of q(Goal, OutVars, ParamVars, Names)
+  void* record_ = nullptr;     // record_t of q(Goal, OutVars, ParamVars, Names)
   std::vector<std::string> variables_;
   std::size_t n_parameters_ = 0;
   std::string text_;
+  std::size_t context_ = 0;  // its description for the watchdog (engine.cpp)
 };
 
 class StateQuery {
@@ -322,7 +358,8 @@ class StateQuery {
   // Assert `state` (atoms of the declared fluents), collect every solution
   // of the derived predicates (sorted, duplicates removed), retract all
   // fluent clauses.  Results must be flat ground atoms.
-  std::vector<GroundAtom> evaluate(std::span<const GroundAtom> state, const QueryOptions& opts = {});
+  std::vector<GroundAtom> evaluate(std::span<const GroundAtom> state,
+                                   const QueryOptions& opts = {});
   void evaluate(std::span<const GroundAtom> state, std::vector<GroundAtom>& out,
                 const QueryOptions& opts = {});
   // As above, but results that are not flat ground atoms (terms carrying numbers or lists, e.g.
@@ -333,7 +370,7 @@ class StateQuery {
  private:
   friend class Engine;
   struct Fluent {
-    std::uintptr_t name;     // atom_t
+    std::uintptr_t name;  // atom_t
     std::size_t arity;
     std::uintptr_t functor;  // functor_t
   };
@@ -344,11 +381,14 @@ class StateQuery {
   std::uintptr_t module_ = 0;  // atom_t, registered
   void* record_ = nullptr;     // record_t of s(FluentHeads, DerivedGoals)
   std::vector<Fluent> fluents_;
+  std::size_t context_ = 0;  // its description for the watchdog (engine.cpp)
 };
 
 }  // namespace rmdp::kb
 
 template <>
 struct std::hash<rmdp::kb::Symbol> {
-  std::size_t operator()(rmdp::kb::Symbol s) const noexcept { return std::hash<std::uintptr_t>{}(s.handle()); }
+  std::size_t operator()(rmdp::kb::Symbol s) const noexcept {
+    return std::hash<std::uintptr_t>{}(s.handle());
+  }
 };

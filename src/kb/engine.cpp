@@ -641,6 +641,9 @@ class Watchdog {
   }
   void disarm() noexcept { armed_.store(0, std::memory_order_release); }
   [[nodiscard]] QueryContexts& contexts() const noexcept { return contexts_; }
+  // Prolog thread: whether the last '$aborted' came from the watchdog (and not from abort/0).
+  void note_abort() noexcept { aborted_ = true; }
+  bool take_abort() noexcept { return std::exchange(aborted_, false); }
   // 0: not expired; 1: expired (throw time_limit_exceeded); 2: expired for
   // more than kAbortAfter, i.e. the goal caught the exception and went on
   // (throw '$aborted', which catch/3 cannot swallow: it is re-thrown after
@@ -718,6 +721,7 @@ class Watchdog {
   const std::function<void(const Diagnostic&)> on_unresponsive_;
   const clock::duration grace_;
   std::uint64_t reported_ = 0;    // watchdog thread only
+  bool aborted_ = false;          // Prolog thread only
   std::uint64_t generation_ = 0;  // written by the Prolog thread only
   std::atomic<std::size_t> context_{0};
   std::atomic<double> limit_s_{0};
@@ -760,7 +764,9 @@ foreign_t pl_too_deep(term_t a0, int, void*) {
   return too_deep(a0, kMaxNesting) && PL_unify_integer(a0 + 1, kMaxNesting);
 }
 foreign_t pl_timeout_stage(term_t a0, int, void*) {
-  return PL_unify_integer(a0, g_watchdog != nullptr ? g_watchdog->stage() : 0);
+  const int stage = g_watchdog != nullptr ? g_watchdog->stage() : 0;
+  if (stage == 2) g_watchdog->note_abort();  // the handler is about to throw '$aborted'
+  return PL_unify_integer(a0, stage);
 }
 
 }  // namespace
@@ -835,6 +841,12 @@ struct Engine::Impl {
     term_t a = PL_new_term_ref();
     detail::check(PL_put_int64(a, static_cast<int64_t>(options.stack_limit_bytes)), "PL_put_int64");
     call(PL_predicate("rt_init", 1, rt), a, "rt_init/1");
+    // KB code cannot table (table/1 is refused), but tables live outside the
+    // stacks: bound them by the stack limit rather than SWI-Prolog's 1 GB.
+    const auto table_space = static_cast<intptr_t>(options.stack_limit_bytes);
+    detail::check(PL_set_prolog_flag("table_space", PL_INTEGER, table_space), "table_space");
+    detail::check(PL_set_prolog_flag("shared_table_space", PL_INTEGER, table_space),
+                  "shared_table_space");
   }
 
   ~Impl() {
@@ -918,11 +930,18 @@ struct Engine::Impl {
       term_t e = PL_new_term_ref();
       atom_t a = 0;
       if (PL_recorded(ex, e) && PL_get_atom(e, &a) && a == a_aborted) {
+        Diagnostic context = contexts.copy(contexts.current);
+        if (context.message.empty()) context.message = "in `" + std::string(goal) + "`";
         std::ostringstream msg;
-        msg << "time limit of " << tl << " s exceeded in `" << goal
-            << "`; the goal intercepted the time-limit exception and was aborted";
-        throw LimitExceeded(ErrorKind::time_limit,
-                            detail::one_diag(ErrorKind::time_limit, msg.str()));
+        if (watchdog != nullptr && watchdog->take_abort()) {
+          msg << "time limit of " << tl << " s exceeded " << context.message
+              << "; the goal intercepted the time-limit exception and was aborted";
+          throw LimitExceeded(ErrorKind::time_limit,
+                              detail::one_diag(ErrorKind::time_limit, msg.str(), context.where));
+        }
+        msg << "abort/0 was called " << context.message;
+        throw QueryError(ErrorKind::runtime,
+                         detail::one_diag(ErrorKind::runtime, msg.str(), context.where));
       }
       detail::throw_internal(std::string(what) + ": " + detail::writeq_of(e));
     }
@@ -1074,6 +1093,7 @@ std::vector<Diagnostic> Engine::consult(std::string_view module, std::span<const
     detail::check(PL_cons_list(a + 1, s, a + 1), "PL_cons_list");
   }
   I.put_limits(a + 2, a + 3, opts);
+  I.contexts.set_adhoc("while loading the knowledge base", I.source_of(module));
   if (!I.call(I.p_consult, a, "consult_sources/5", "directive", I.time_limit_s(opts)))
     detail::throw_internal("consult_sources/5 failed");
   std::vector<Diagnostic> diags;

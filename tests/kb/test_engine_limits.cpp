@@ -274,3 +274,29 @@ TEST_CASE("invalid limits are refused, naming the setting", "[limits][options]")
   }
   CHECK(e.succeeds("kb_options", "p"));
 }
+
+TEST_CASE("abort/0 in a knowledge base is not reported as a time limit", "[limits][time]") {
+  Engine& e = engine();
+  e.consult("kb_abort", "stop :- abort.\nok.\n", "abort.pl");
+  // abort/0 throws the same exception the watchdog uses to end a goal that intercepts the time
+  // limit; only the watchdog's own abort is a time-limit error.
+  try {
+    (void)e.succeeds("kb_abort", "stop");
+    FAIL("abort/0 did not end the query");
+  } catch (const LimitExceeded& err) {
+    FAIL("reported as a limit: " << err.what());
+  } catch (const QueryError& err) {
+    INFO(err.what());
+    CHECK(err.kind() != ErrorKind::time_limit);
+    CHECK_THAT(err.what(), !Contains("time limit"));
+  }
+  CHECK(e.succeeds("kb_abort", "ok"));
+}
+
+TEST_CASE("table space is bounded by the stack limit", "[limits][memory]") {
+  Engine& e = engine();
+  e.consult("kb_tables", "ok.\n", "tables.pl");
+  const Solutions s = e.query_all("kb_tables", "current_prolog_flag(table_space, T)");
+  REQUIRE(s.size() == 1);
+  CHECK(s.at(0, "T").as_integer() == static_cast<std::int64_t>(e.options().stack_limit_bytes));
+}

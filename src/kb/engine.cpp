@@ -3,10 +3,12 @@
 
 #include <SWI-Prolog.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -35,13 +37,25 @@ constexpr const char kRuntimeSource[] =
 // A foreign frame: every term_t created while it is open is released, and
 // every binding made is undone, when it is discarded.  Without a frame,
 // term refs created by C code called from outside Prolog live forever.
+//
+// The frame also marks the string-buffer stack and releases it on exit.
+// Text conversions such as PL_atom_mbchars and PL_get_nchars with REP_UTF8
+// push a conversion buffer there even with BUF_DISCARDABLE; inside a
+// foreign predicate Prolog pops them when the predicate returns, but C code
+// calling into Prolog from outside must do it itself.  Without the mark,
+// every converted compound term left a buffer behind until libswipl
+// aborted with "Too many stacked strings".
 class ForeignFrame {
  public:
   ForeignFrame() : fid_(PL_open_foreign_frame()) {
     if (fid_ == 0)
       throw std::runtime_error("rmdp::kb: PL_open_foreign_frame failed (out of local stack)");
+    PL_mark_string_buffers(&strings_);
   }
-  ~ForeignFrame() { PL_discard_foreign_frame(fid_); }
+  ~ForeignFrame() {
+    PL_release_string_buffers_from_mark(strings_);
+    PL_discard_foreign_frame(fid_);
+  }
   ForeignFrame(const ForeignFrame&) = delete;
   ForeignFrame& operator=(const ForeignFrame&) = delete;
   // Undo bindings and release term refs made since the frame was opened.
@@ -49,6 +63,7 @@ class ForeignFrame {
 
  private:
   fid_t fid_;
+  buf_mark_t strings_ = 0;
 };
 
 // An open query.  PL_cut_query keeps the bindings (needed to read results);
@@ -83,6 +98,19 @@ class OpenQuery {
   qid_t qid_;
 };
 
+// Releases the string buffers pushed by one text conversion (see
+// ForeignFrame): a single query may convert any number of terms.
+class StringsMark {
+ public:
+  StringsMark() { PL_mark_string_buffers(&mark_); }
+  ~StringsMark() { PL_release_string_buffers_from_mark(mark_); }
+  StringsMark(const StringsMark&) = delete;
+  StringsMark& operator=(const StringsMark&) = delete;
+
+ private:
+  buf_mark_t mark_ = 0;
+};
+
 // A record (a copy of a term outside the stacks), e.g. a prepared goal.
 struct RecordDeleter {
   void operator()(record_t r) const noexcept {
@@ -112,6 +140,7 @@ void check(int rc, const char* what) {
 }
 
 std::string text_of(term_t t) {
+  StringsMark mark;
   char* s = nullptr;
   size_t len = 0;
   if (!PL_get_nchars(t, &len, &s,
@@ -121,6 +150,7 @@ std::string text_of(term_t t) {
 }
 
 std::string writeq_of(term_t t) {
+  StringsMark mark;
   char* s = nullptr;
   size_t len = 0;
   if (!PL_get_nchars(t, &len, &s, CVT_WRITEQ | REP_UTF8 | BUF_DISCARDABLE))
@@ -189,6 +219,149 @@ Diagnostic diag_of(term_t d) {
 
 constexpr int kMaxValueDepth = 10000;  // guard the C++ stack against s(s(s(...)))
 
+// ------------------------------------------------------------ nesting limit
+
+// The engine runs libswipl with --no-signals, which also turns off its
+// C-stack guard (a SIGSEGV handler on an alternate signal stack): reading
+// text nested about 15,000 brackets deep, or compiling a clause with a
+// 75,000-deep operator chain such as 1+1+...+1, overflows the C stack of
+// the calling thread and kills the process.  Both recursions are bounded
+// by refusing deeper terms first: the brackets of the text are counted
+// before Prolog reads it (bracket_excess), and the depth of every term
+// read is measured without recursion (too_deep) before anything else
+// touches it.  1,000 levels need well under 1 MB of C stack.
+constexpr int kMaxNesting = 1000;
+
+struct TextPosition {
+  int line = 0;    // 1-based, in the text
+  int column = 0;  // 1-based
+};
+
+// Position of the first bracket in `text` that opens level kMaxNesting + 1,
+// skipping comments, quoted items and 0'c character codes.  The count is
+// reset at each clause end (". "), so one unbalanced clause cannot make
+// the rest of the text look deep.
+std::optional<TextPosition> bracket_excess(std::string_view text) {
+  int depth = 0, line = 1;
+  std::size_t line_start = 0;
+  const std::size_t n = text.size();
+  const auto alnum = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  };
+  const auto space = [](char c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+  };
+  const auto newline = [&](std::size_t i) {
+    ++line;
+    line_start = i + 1;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      newline(i);
+    } else if (c == '%') {
+      while (i + 1 < n && text[i + 1] != '\n') ++i;
+    } else if (c == '/' && i + 1 < n && text[i + 1] == '*') {
+      for (i += 2; i + 1 < n && !(text[i] == '*' && text[i + 1] == '/'); ++i)
+        if (text[i] == '\n') newline(i);
+      ++i;
+    } else if (c == '0' && i + 1 < n && text[i + 1] == '\'' && (i == 0 || !alnum(text[i - 1]))) {
+      i += 2;  // now at the character of 0'c
+      if (i < n && text[i] == '\\')
+        ++i;  // an escape such as 0'\n: skip the escaped character too
+      else if (i + 1 < n && text[i] == '\'' && text[i + 1] == '\'')
+        ++i;  // the quote written twice
+      if (i < n && text[i] == '\n') newline(i);
+    } else if (c == '\'' || c == '"' || c == '`') {
+      for (++i; i < n; ++i) {
+        if (text[i] == '\\') {
+          ++i;
+          if (i < n && text[i] == '\n') newline(i);
+        } else if (text[i] == c) {
+          if (i + 1 < n && text[i + 1] == c)
+            ++i;  // doubled quote
+          else
+            break;
+        } else if (text[i] == '\n') {
+          newline(i);
+        }
+      }
+    } else if (c == '(' || c == '[' || c == '{') {
+      if (++depth > kMaxNesting) return TextPosition{line, static_cast<int>(i - line_start) + 1};
+    } else if (c == ')' || c == ']' || c == '}') {
+      if (depth > 0) --depth;
+    } else if (c == '.' && (i + 1 == n || space(text[i + 1]) || text[i + 1] == '%') &&
+               (i == 0 || std::strchr("#$&*+-./:<=>?@^~\\", text[i - 1]) == nullptr)) {
+      depth = 0;  // end of a clause
+    }
+  }
+  return std::nullopt;
+}
+
+std::string nesting_message(const char* what) {
+  static_assert(kMaxNesting == 1000, "update the message");
+  return std::string(what) +
+         " is nested more than 1,000 levels deep (the limit for knowledge-base text)";
+}
+
+void check_query_nesting(std::string_view goal) {
+  if (const auto at = bracket_excess(goal))
+    throw QueryError(ErrorKind::syntax, one_diag(ErrorKind::syntax, nesting_message("query"),
+                                                 SourceLocation{"<query>", at->line, at->column}));
+}
+
+// True if term `t` is nested more than `max` levels deep.  List tails do
+// not count (a list of a million elements is one level), every other
+// argument does.  Uses an explicit stack with one term reference per
+// level, never the C stack.  Precondition: `t` is acyclic (read terms are).
+bool too_deep(term_t t, int max) {
+  struct Level {
+    term_t term;
+    std::size_t next;  // next argument to visit, 1-based
+    std::size_t arity;
+  };
+  std::vector<Level> stack;
+  std::vector<term_t> refs;  // refs[d]: the term visited at level d
+  // Push `src` if it is compound; false if that exceeds `max`.
+  const auto enter = [&](term_t src) {
+    atom_t name = 0;
+    std::size_t arity = 0;
+    if (!PL_get_compound_name_arity(src, &name, &arity)) return true;
+    if (static_cast<int>(stack.size()) >= max) return false;
+    if (refs.size() == stack.size()) refs.push_back(PL_new_term_ref());
+    const term_t r = refs[stack.size()];
+    if (!PL_put_term(r, src)) return false;
+    stack.push_back(Level{r, 1, arity});
+    return true;
+  };
+  if (!enter(t)) return true;
+  while (!stack.empty()) {
+    Level& top = stack.back();
+    if (top.next > top.arity) {
+      stack.pop_back();
+      continue;
+    }
+    const std::size_t i = top.next++;
+    if (i == 2 && top.arity == 2 && PL_is_pair(top.term)) {  // a list tail: stay on this level
+      if (!PL_get_arg(2, top.term, top.term)) return false;
+      atom_t name = 0;
+      std::size_t arity = 0;
+      if (PL_get_compound_name_arity(top.term, &name, &arity)) {
+        top.next = 1;
+        top.arity = arity;
+      } else {
+        stack.pop_back();
+      }
+      continue;
+    }
+    const std::size_t level = stack.size();
+    if (refs.size() == level) refs.push_back(PL_new_term_ref());
+    if (!PL_get_arg(i, top.term, refs[level])) return false;
+    if (!enter(refs[level])) return true;
+  }
+  return false;
+}
+
 // An atom, or a compound whose arguments are all atoms or integers.
 bool is_flat_ground(term_t t) {
   atom_t name = 0;
@@ -203,7 +376,11 @@ bool is_flat_ground(term_t t) {
 }
 
 Value value_of(term_t t, int depth) {
-  if (depth > kMaxValueDepth) throw_internal("term nested too deeply to convert");
+  if (depth > kMaxValueDepth)
+    throw QueryError(
+        ErrorKind::runtime,
+        one_diag(ErrorKind::runtime, "a result term is nested more than " +
+                                         std::to_string(kMaxValueDepth) + " levels deep"));
   switch (PL_term_type(t)) {
     case PL_VARIABLE:
       return Value{};
@@ -241,10 +418,14 @@ Value value_of(term_t t, int depth) {
       atom_t name = 0;
       size_t arity = 0;
       check(PL_get_compound_name_arity(t, &name, &arity), "PL_get_compound_name_arity");
-      size_t len = 0;
-      char* s = nullptr;
-      check(PL_atom_mbchars(name, &len, &s, REP_UTF8 | BUF_DISCARDABLE), "PL_atom_mbchars");
-      std::string fname(s, len);
+      std::string fname;
+      {
+        StringsMark mark;
+        size_t len = 0;
+        char* s = nullptr;
+        check(PL_atom_mbchars(name, &len, &s, REP_UTF8 | BUF_DISCARDABLE), "PL_atom_mbchars");
+        fname.assign(s, len);
+      }
       std::vector<Value> args;
       args.reserve(arity);
       term_t a = PL_new_term_ref();
@@ -318,6 +499,88 @@ Solutions rows_of(term_t names, term_t rows) {
 
 std::atomic<bool> g_engine_alive{false};
 
+// ------------------------------------------------------------ limit checks
+
+std::size_t physical_memory() {
+  static const std::size_t bytes = [] {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    return pages > 0 && page > 0 ? static_cast<std::size_t>(pages) * static_cast<std::size_t>(page)
+                                 : std::numeric_limits<std::size_t>::max();
+  }();
+  return bytes;
+}
+
+std::string seconds_text(std::chrono::milliseconds ms) {
+  std::ostringstream os;
+  os << static_cast<double>(ms.count()) / 1000.0 << " s";
+  return os.str();
+}
+
+// `zero_allowed`: 0 turns the limit off (per query only).
+void check_time_limit(const char* setting, std::chrono::milliseconds t, bool zero_allowed) {
+  if ((zero_allowed ? t.count() >= 0 : t.count() > 0) && t <= kMaxTimeLimit) return;
+  throw std::invalid_argument(std::string(setting) + " must be " +
+                              (zero_allowed ? "0 (no limit) or a positive" : "a positive") +
+                              " number of seconds, at most " + seconds_text(kMaxTimeLimit) +
+                              " (got " + seconds_text(t) + ")");
+}
+
+void check_stack_limit(const char* setting, std::size_t bytes) {
+  if (bytes >= kMinStackLimit && bytes <= physical_memory()) return;
+  std::ostringstream os;
+  os << setting << " must be at least " << (kMinStackLimit >> 20)
+     << " MB and at most the physical memory (" << (physical_memory() >> 20) << " MB); got "
+     << bytes << " bytes";
+  throw std::invalid_argument(os.str());
+}
+
+void check_options(const EngineOptions& o) {
+  check_time_limit("time_limit", o.time_limit, false);
+  check_stack_limit("stack_limit", o.stack_limit_bytes);
+  check_time_limit("unresponsive_after", o.unresponsive_after, false);
+}
+
+void check_options(const QueryOptions& o) {
+  if (o.time_limit) check_time_limit("time_limit", *o.time_limit, true);
+  if (o.stack_limit_bytes) check_stack_limit("stack_limit", *o.stack_limit_bytes);
+}
+
+// ------------------------------------------------------------ query contexts
+
+// What is running, for the watchdog's report of a query that does not stop.
+// Descriptions of prepared and state queries are built once, when they are
+// created, and stay at a fixed index; ad-hoc queries and goal directives
+// share slot 0, rewritten per call.  The Prolog thread only selects an
+// index before a query (no allocation on the per-state path); the watchdog
+// thread copies a description under the mutex, and only when it reports.
+class QueryContexts {
+ public:
+  QueryContexts() { slots_.emplace_back(); }
+  // A fixed description; returns its index.
+  std::size_t add(std::string text, SourceLocation where) {
+    std::lock_guard lock(mu_);
+    slots_.push_back(Diagnostic{});
+    slots_.back().message = std::move(text);
+    slots_.back().where = std::move(where);
+    return slots_.size() - 1;
+  }
+  void set_adhoc(std::string_view text, SourceLocation where) {
+    std::lock_guard lock(mu_);
+    slots_.front().message.assign(text);
+    slots_.front().where = std::move(where);
+    current = 0;
+  }
+  [[nodiscard]] Diagnostic copy(std::size_t index) const {
+    std::lock_guard lock(mu_);
+    return index < slots_.size() ? slots_[index] : Diagnostic{};
+  }
+  std::size_t current = 0;  // Prolog thread only: the context of the next arm()
+
+ private:
+  mutable std::mutex mu_;
+  std::deque<Diagnostic> slots_;  // .message: the query text, .where: its location
+};
+
 // ------------------------------------------------------------ watchdog
 
 // Enforces query time limits.  arm() only stores a deadline and a
@@ -331,6 +594,12 @@ std::atomic<bool> g_engine_alive{false};
 // one armed) are ignored because the generation no longer matches.  While
 // expired, the signal is re-raised every tick, so KB code that catches
 // the exception cannot keep running.
+//
+// A single long built-in (a 10^9-character atom, 7^1000000000) handles no
+// signal until it returns, and code that intercepts every exception can
+// outlast the abort.  If a query is still running `grace` after its
+// deadline, the watchdog calls the on_unresponsive handler once, from its
+// own thread, with the context recorded when the query was armed.
 class Watchdog {
  public:
   using clock = std::chrono::steady_clock;
@@ -338,8 +607,14 @@ class Watchdog {
   static constexpr auto kIdleAfter = std::chrono::milliseconds(200);
   static constexpr auto kAbortAfter = std::chrono::milliseconds(250);
 
-  Watchdog(int prolog_thread, int signal)
-      : tid_(prolog_thread), sig_(signal), thread_([this] { run(); }) {}
+  Watchdog(int prolog_thread, int signal, QueryContexts& contexts,
+           std::function<void(const Diagnostic&)> on_unresponsive, clock::duration grace)
+      : tid_(prolog_thread),
+        sig_(signal),
+        contexts_(contexts),
+        on_unresponsive_(std::move(on_unresponsive)),
+        grace_(grace),
+        thread_([this] { run(); }) {}
   ~Watchdog() {
     {
       std::lock_guard lock(mu_);
@@ -356,6 +631,8 @@ class Watchdog {
     const auto d =
         now + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(seconds));
     deadline_.store(d.count(), std::memory_order_relaxed);
+    limit_s_.store(seconds, std::memory_order_relaxed);
+    context_.store(contexts_.current, std::memory_order_relaxed);
     armed_.store(++generation_, std::memory_order_release);
     if (idle_.load(std::memory_order_acquire)) {
       std::lock_guard lock(mu_);
@@ -363,6 +640,10 @@ class Watchdog {
     }
   }
   void disarm() noexcept { armed_.store(0, std::memory_order_release); }
+  [[nodiscard]] QueryContexts& contexts() const noexcept { return contexts_; }
+  // Prolog thread: whether the last '$aborted' came from the watchdog (and not from abort/0).
+  void note_abort() noexcept { aborted_ = true; }
+  bool take_abort() noexcept { return std::exchange(aborted_, false); }
   // 0: not expired; 1: expired (throw time_limit_exceeded); 2: expired for
   // more than kAbortAfter, i.e. the goal caught the exception and went on
   // (throw '$aborted', which catch/3 cannot swallow: it is re-thrown after
@@ -402,6 +683,10 @@ class Watchdog {
           fired_.store(g, std::memory_order_release);
         }
         PL_thread_raise(tid_, sig_);
+        if (on_unresponsive_ && reported_ != g && now.time_since_epoch() >= d + grace_) {
+          reported_ = g;
+          report(g);
+        }
         cv_.wait_for(lock, kTick);
       } else {
         cv_.wait_for(lock, std::min<clock::duration>(kTick, d - now.time_since_epoch()));
@@ -409,9 +694,37 @@ class Watchdog {
     }
   }
 
+  // Watchdog thread, holding mu_ (arm() takes it only to wake an idle watchdog).
+  void report(std::uint64_t g) {
+    const std::size_t ctx = context_.load(std::memory_order_relaxed);
+    const double limit = limit_s_.load(std::memory_order_relaxed);
+    Diagnostic d = contexts_.copy(ctx);
+    if (armed_.load(std::memory_order_acquire) != g) return;  // it stopped meanwhile
+    std::ostringstream msg;
+    msg << "time limit of " << limit << " s exceeded";
+    if (!d.message.empty()) msg << " " << d.message;
+    msg << ", and the query has not stopped "
+        << std::chrono::duration_cast<std::chrono::duration<double>>(grace_).count()
+        << " s later (a long built-in call, or code that intercepts the time-limit exception)";
+    d.severity = Diagnostic::Severity::error;
+    d.kind = ErrorKind::time_limit;
+    d.message = msg.str();
+    try {
+      on_unresponsive_(d);
+    } catch (...) {  // a handler that throws must not end the watchdog thread
+    }
+  }
+
   const int tid_;
   const int sig_;
+  QueryContexts& contexts_;
+  const std::function<void(const Diagnostic&)> on_unresponsive_;
+  const clock::duration grace_;
+  std::uint64_t reported_ = 0;    // watchdog thread only
+  bool aborted_ = false;          // Prolog thread only
   std::uint64_t generation_ = 0;  // written by the Prolog thread only
+  std::atomic<std::size_t> context_{0};
+  std::atomic<double> limit_s_{0};
   std::atomic<std::uint64_t> armed_{0};
   std::atomic<std::uint64_t> fired_{0};
   std::atomic<clock::rep> deadline_{0};
@@ -436,8 +749,24 @@ foreign_t pl_disarm(term_t, int, void*) {
   if (g_watchdog != nullptr) g_watchdog->disarm();
   return TRUE;
 }
+// rmdp_note_directive(+File, +Line): the goal directive about to run, for the
+// watchdog's report.
+foreign_t pl_note_directive(term_t a0, int, void*) {
+  if (g_watchdog != nullptr) {
+    SourceLocation where{text_of(a0), int_of(a0 + 1), 0};
+    g_watchdog->contexts().set_adhoc("in a directive", std::move(where));
+  }
+  return TRUE;
+}
+
+// rmdp_too_deep(+Term, -Max): Term is nested more than Max levels deep.
+foreign_t pl_too_deep(term_t a0, int, void*) {
+  return too_deep(a0, kMaxNesting) && PL_unify_integer(a0 + 1, kMaxNesting);
+}
 foreign_t pl_timeout_stage(term_t a0, int, void*) {
-  return PL_unify_integer(a0, g_watchdog != nullptr ? g_watchdog->stage() : 0);
+  const int stage = g_watchdog != nullptr ? g_watchdog->stage() : 0;
+  if (stage == 2) g_watchdog->note_abort();  // the handler is about to throw '$aborted'
+  return PL_unify_integer(a0, stage);
 }
 
 }  // namespace
@@ -459,12 +788,15 @@ struct Engine::Impl {
   atom_t a_ok = 0, a_error = 0, a_inf = 0, a_aborted = 0;
   functor_t f_src3 = 0, f_ok1 = 0, f_ok2 = 0, f_error1 = 0, f_error5 = 0, f_slash2 = 0;
 
-  std::unordered_map<std::string, atom_t> module_atoms;  // registered
-  std::unordered_set<atom_t> registered;                 // atoms we hold a reference to
-  std::unordered_map<atom_t, std::string> names;         // Symbol -> UTF-8 text
+  std::unordered_map<std::string, atom_t> module_atoms;       // registered
+  std::unordered_set<atom_t> registered;                      // atoms we hold a reference to
+  std::unordered_map<atom_t, std::string> names;              // Symbol -> UTF-8 text
+  std::unordered_map<atom_t, SourceLocation> module_sources;  // first source of each KB
+  detail::QueryContexts contexts;                             // outlives the watchdog
   std::unique_ptr<detail::Watchdog> watchdog;
 
   explicit Impl(const EngineOptions& o) : options(o), owner(std::this_thread::get_id()) {
+    detail::check_options(options);
     if (PL_is_initialised(nullptr, nullptr))
       throw std::logic_error("rmdp::kb: SWI-Prolog is already initialised in this process");
     std::string program = options.program;
@@ -509,6 +841,12 @@ struct Engine::Impl {
     term_t a = PL_new_term_ref();
     detail::check(PL_put_int64(a, static_cast<int64_t>(options.stack_limit_bytes)), "PL_put_int64");
     call(PL_predicate("rt_init", 1, rt), a, "rt_init/1");
+    // KB code cannot table (table/1 is refused), but tables live outside the
+    // stacks: bound them by the stack limit rather than SWI-Prolog's 1 GB.
+    const auto table_space = static_cast<intptr_t>(options.stack_limit_bytes);
+    detail::check(PL_set_prolog_flag("table_space", PL_INTEGER, table_space), "table_space");
+    detail::check(PL_set_prolog_flag("shared_table_space", PL_INTEGER, table_space),
+                  "shared_table_space");
   }
 
   ~Impl() {
@@ -527,6 +865,14 @@ struct Engine::Impl {
         PL_register_foreign_in_module(rt, "rmdp_disarm", 0,
                                       reinterpret_cast<void*>(&detail::pl_disarm), PL_FA_VARARGS),
         "register rmdp_disarm/0");
+    detail::check(
+        PL_register_foreign_in_module(rt, "rmdp_too_deep", 2,
+                                      reinterpret_cast<void*>(&detail::pl_too_deep), PL_FA_VARARGS),
+        "register rmdp_too_deep/2");
+    detail::check(PL_register_foreign_in_module(rt, "rmdp_note_directive", 2,
+                                                reinterpret_cast<void*>(&detail::pl_note_directive),
+                                                PL_FA_VARARGS),
+                  "register rmdp_note_directive/2");
     detail::check(PL_register_foreign_in_module(rt, "rmdp_timeout_stage", 1,
                                                 reinterpret_cast<void*>(&detail::pl_timeout_stage),
                                                 PL_FA_VARARGS),
@@ -538,7 +884,8 @@ struct Engine::Impl {
     act.sa_flags = PLSIG_SYNC;
     const int sig = PL_sigaction(0, &act, nullptr);
     if (sig <= 0) throw std::runtime_error("rmdp::kb: PL_sigaction could not allocate a signal");
-    watchdog = std::make_unique<detail::Watchdog>(PL_thread_self(), sig);
+    watchdog = std::make_unique<detail::Watchdog>(
+        PL_thread_self(), sig, contexts, options.on_unresponsive, options.unresponsive_after);
     detail::g_watchdog = watchdog.get();
   }
 
@@ -583,11 +930,18 @@ struct Engine::Impl {
       term_t e = PL_new_term_ref();
       atom_t a = 0;
       if (PL_recorded(ex, e) && PL_get_atom(e, &a) && a == a_aborted) {
+        Diagnostic context = contexts.copy(contexts.current);
+        if (context.message.empty()) context.message = "in `" + std::string(goal) + "`";
         std::ostringstream msg;
-        msg << "time limit of " << tl << " s exceeded in `" << goal
-            << "`; the goal intercepted the time-limit exception and was aborted";
-        throw LimitExceeded(ErrorKind::time_limit,
-                            detail::one_diag(ErrorKind::time_limit, msg.str()));
+        if (watchdog != nullptr && watchdog->take_abort()) {
+          msg << "time limit of " << tl << " s exceeded " << context.message
+              << "; the goal intercepted the time-limit exception and was aborted";
+          throw LimitExceeded(ErrorKind::time_limit,
+                              detail::one_diag(ErrorKind::time_limit, msg.str(), context.where));
+        }
+        msg << "abort/0 was called " << context.message;
+        throw QueryError(ErrorKind::runtime,
+                         detail::one_diag(ErrorKind::runtime, msg.str(), context.where));
       }
       detail::throw_internal(std::string(what) + ": " + detail::writeq_of(e));
     }
@@ -616,6 +970,7 @@ struct Engine::Impl {
       detail::check(PL_put_int64(t, static_cast<int64_t>(o.max_solutions)), "PL_put_int64");
   }
   void put_limits(term_t tl, term_t sl, const QueryOptions& o) const {
+    detail::check_options(o);
     detail::check(PL_put_float(tl, time_limit_s(o)), "PL_put_float");
     detail::check(PL_put_int64(sl, stack_limit(o)), "PL_put_int64");
   }
@@ -652,6 +1007,12 @@ struct Engine::Impl {
       detail::check(PL_cons_functor(h, f_slash2, n, a), "PL_cons_functor");
       detail::check(PL_cons_list(list, h, list), "PL_cons_list");
     }
+  }
+
+  // Where a KB's text came from (its first source), for reports that have no better place.
+  SourceLocation source_of(std::string_view module) {
+    auto it = module_sources.find(module_atom(module));
+    return it == module_sources.end() ? SourceLocation{} : SourceLocation{it->second.file, 0, 0};
   }
 
   Symbol adopt(atom_t a) {  // keep `a` alive for the engine's lifetime
@@ -707,6 +1068,18 @@ std::vector<Diagnostic> Engine::consult(std::string_view module, std::span<const
                                         const QueryOptions& opts) {
   Impl& I = *impl_;
   I.check_thread();
+  std::vector<Diagnostic> too_deep;
+  for (const Source& src : sources)
+    if (const auto at = detail::bracket_excess(src.text)) {
+      SourceLocation where{std::string(src.name), src.first_line - 1 + at->line, at->column};
+      auto d =
+          detail::one_diag(ErrorKind::syntax, detail::nesting_message("text"), std::move(where));
+      too_deep.push_back(std::move(d.front()));
+    }
+  if (!too_deep.empty()) throw ConsultError(ErrorKind::syntax, std::move(too_deep));
+  if (!sources.empty())
+    I.module_sources.emplace(I.module_atom(module),
+                             SourceLocation{std::string(sources.front().name), 0, 0});
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(5);
   PL_put_atom(a, I.module_atom(module));
@@ -720,6 +1093,7 @@ std::vector<Diagnostic> Engine::consult(std::string_view module, std::span<const
     detail::check(PL_cons_list(a + 1, s, a + 1), "PL_cons_list");
   }
   I.put_limits(a + 2, a + 3, opts);
+  I.contexts.set_adhoc("while loading the knowledge base", I.source_of(module));
   if (!I.call(I.p_consult, a, "consult_sources/5", "directive", I.time_limit_s(opts)))
     detail::throw_internal("consult_sources/5 failed");
   std::vector<Diagnostic> diags;
@@ -767,12 +1141,14 @@ Solutions Engine::query_all(std::string_view module, std::string_view goal,
                             const QueryOptions& opts) {
   Impl& I = *impl_;
   I.check_thread();
+  detail::check_query_nesting(goal);
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(6);
   PL_put_atom(a, I.module_atom(module));
   detail::put_text(a + 1, goal);
   I.put_max(a + 2, opts);
   I.put_limits(a + 3, a + 4, opts);
+  I.contexts.set_adhoc("in `" + std::string(goal) + "`", I.source_of(module));
   if (!I.call(I.p_text_query, a, "run_text_query/6", goal, I.time_limit_s(opts)))
     detail::throw_internal("run_text_query/6 failed");
   term_t r = a + 5;
@@ -791,6 +1167,7 @@ PreparedQuery Engine::prepare(std::string_view module, std::string_view goal,
                               std::vector<std::string> parameters) {
   Impl& I = *impl_;
   I.check_thread();
+  detail::check_query_nesting(goal);
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(4);
   PL_put_atom(a, I.module_atom(module));
@@ -807,8 +1184,10 @@ PreparedQuery Engine::prepare(std::string_view module, std::string_view goal,
   detail::for_each_element(detail::arg(q, 4),
                            [&](term_t n) { vars.push_back(detail::text_of(n)); });
   record_t rec = PL_record(q);
-  return PreparedQuery(*this, I.module_atom(module), rec, std::move(vars), parameters.size(),
-                       std::string(goal));
+  PreparedQuery out(*this, I.module_atom(module), rec, std::move(vars), parameters.size(),
+                    std::string(goal));
+  out.context_ = I.contexts.add("in `" + std::string(goal) + "`", I.source_of(module));
+  return out;
 }
 
 StateQuery Engine::state_query(std::string_view module, const std::vector<std::string>& fluents,
@@ -837,7 +1216,9 @@ StateQuery Engine::state_query(std::string_view module, const std::vector<std::s
   detail::check(PL_cons_functor(s, PL_new_functor(PL_new_atom("s"), 2), detail::arg(a + 3, 1),
                                 detail::arg(a + 3, 2)),
                 "PL_cons_functor");
-  return StateQuery(*this, I.module_atom(module), PL_record(s), std::move(fl));
+  StateQuery out(*this, I.module_atom(module), PL_record(s), std::move(fl));
+  out.context_ = I.contexts.add("while evaluating a state", I.source_of(module));
+  return out;
 }
 
 Symbol Engine::symbol(std::string_view name) {
@@ -853,6 +1234,7 @@ const std::string& Engine::name(Symbol s) {
   I.check_thread();
   auto it = I.names.find(s.handle());
   if (it != I.names.end()) return it->second;
+  detail::StringsMark mark;
   size_t len = 0;
   char* txt = nullptr;
   if (!PL_atom_mbchars(s.handle(), &len, &txt, REP_UTF8 | BUF_DISCARDABLE))
@@ -892,7 +1274,8 @@ PreparedQuery::PreparedQuery(PreparedQuery&& o) noexcept
       record_(std::exchange(o.record_, nullptr)),
       variables_(std::move(o.variables_)),
       n_parameters_(o.n_parameters_),
-      text_(std::move(o.text_)) {}
+      text_(std::move(o.text_)),
+      context_(o.context_) {}
 
 PreparedQuery& PreparedQuery::operator=(PreparedQuery&& o) noexcept {
   if (this != &o) {
@@ -932,6 +1315,7 @@ Solutions PreparedQuery::all(std::span<const Value> arguments, const QueryOption
   });
   I.put_max(a + 4, opts);
   I.put_limits(a + 5, a + 6, opts);
+  I.contexts.current = context_;
   if (!I.call(I.p_run_goal, a, "run_goal/8", text_, I.time_limit_s(opts)))
     detail::throw_internal("run_goal/8 failed");
   term_t rows = I.expect_ok1(a + 7);
@@ -956,7 +1340,8 @@ StateQuery::StateQuery(StateQuery&& o) noexcept
     : engine_(o.engine_),
       module_(o.module_),
       record_(std::exchange(o.record_, nullptr)),
-      fluents_(std::move(o.fluents_)) {}
+      fluents_(std::move(o.fluents_)),
+      context_(o.context_) {}
 
 StateQuery& StateQuery::operator=(StateQuery&& o) noexcept {
   if (this != &o) {
@@ -1032,6 +1417,7 @@ void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<Gr
   detail::check(PL_get_arg(1, s, a + 2), "PL_get_arg");
   detail::check(PL_get_arg(2, s, a + 3), "PL_get_arg");
   I.put_limits(a + 4, a + 5, opts);
+  I.contexts.current = context_;
   if (!I.call(I.p_eval_state, a, "eval_state/7", "state query", I.time_limit_s(opts)))
     detail::throw_internal("eval_state/7 failed");
   term_t atoms = I.expect_ok1(a + 6);
@@ -1066,6 +1452,15 @@ void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<Gr
     }
     out.push_back(std::move(g));
   });
+}
+
+// ============================================================== limits
+
+void validate(const EngineOptions& options) {
+  detail::check_options(options);
+}
+void validate(const QueryOptions& options) {
+  detail::check_options(options);
 }
 
 // ============================================================== values & errors

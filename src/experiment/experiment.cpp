@@ -8,7 +8,10 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
+
+#include <unistd.h>
 
 #include "rmdp/abstraction/abstract_environment.hpp"
 #include "rmdp/agents/active_abstraction.hpp"
@@ -46,9 +49,28 @@ std::size_t ExperimentResult::total_steps() const {
   return steps;
 }
 
+double estimated_result_bytes(const ExperimentSettings& settings,
+                              const abstraction::Abstraction& abstraction) {
+  // What every run keeps until the end: its episode records and its final Q tables (as doubles).
+  const double q_entries = static_cast<double>(abstraction.num_states()) *
+                               static_cast<double>(abstraction.model().num_actions()) +
+                           static_cast<double>(abstraction.num_abstract_states()) *
+                               static_cast<double>(abstraction.num_abstract_actions());
+  const double per_run = static_cast<double>(settings.episodes) *
+                             static_cast<double>(sizeof(agents::EpisodeStatistics)) +
+                         q_entries * static_cast<double>(sizeof(double)) +
+                         static_cast<double>(sizeof(RunResult));
+  return static_cast<double>(settings.runs) * per_run;
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+double physical_memory() {
+  return static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+         static_cast<double>(::sysconf(_SC_PAGESIZE));
+}
 
 bool evaluated(std::size_t episode, const ExperimentSettings& settings) {
   const std::size_t k = settings.eval_every;
@@ -57,12 +79,28 @@ bool evaluated(std::size_t episode, const ExperimentSettings& settings) {
 
 void validate(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
               const std::vector<transfer::PastPolicy>& past) {
-  if (settings.episodes == 0) throw std::invalid_argument("--episodes must be at least 1");
-  if (settings.runs == 0) throw std::invalid_argument("--runs must be at least 1");
-  if (settings.jobs == 0) throw std::invalid_argument("--jobs must be at least 1");
-  if (settings.max_steps && *settings.max_steps == 0) throw std::invalid_argument("--max-steps must be at least 1");
+  if (settings.episodes == 0)
+    throw std::invalid_argument("experiment: episodes must be at least 1");
+  if (settings.runs == 0) throw std::invalid_argument("experiment: runs must be at least 1");
+  if (settings.jobs == 0) throw std::invalid_argument("experiment: jobs must be at least 1");
+  if (settings.max_steps && *settings.max_steps == 0)
+    throw std::invalid_argument("experiment: max_steps must be at least 1");
+  if (!std::isfinite(settings.parameters.sarsa.initial_q))
+    throw std::invalid_argument("experiment: initial_q must be finite");
   if (!past.empty() && settings.algorithm != Algorithm::s2l)
-    throw std::invalid_argument(std::string("past policies (--reuse) need --algo s2l, not ") + to_string(settings.algorithm));
+    throw std::invalid_argument(
+        std::string("experiment: past policies need the s2l algorithm, not ") +
+        to_string(settings.algorithm));
+  const double need = estimated_result_bytes(settings, abstraction);
+  const double budget =
+      settings.memory_budget != 0 ? static_cast<double>(settings.memory_budget) : physical_memory();
+  if (budget > 0 && need > budget)
+    throw std::invalid_argument(
+        "experiment: runs x episodes = " + std::to_string(settings.runs) + " x " +
+        std::to_string(settings.episodes) + ": the results would take about " +
+        std::to_string(static_cast<unsigned long long>(need / 1048576.0)) +
+        " MB, more than the memory budget (" +
+        std::to_string(static_cast<unsigned long long>(budget / 1048576.0)) + " MB)");
   // Parameter ranges are checked by constructing the learners once, before any thread starts.
   if (settings.algorithm == Algorithm::s2l || settings.algorithm == Algorithm::passive) {
     const agents::S2lRl probe(abstraction, settings.parameters, past);
@@ -220,7 +258,17 @@ ExperimentResult run_experiment(const abstraction::Abstraction& abstraction, con
   } else {
     std::vector<std::jthread> pool;
     pool.reserve(threads);
-    for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+    try {
+      for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+    } catch (const std::system_error& e) {
+      // The threads already started stop after their current run; the pool joins them.
+      failed.store(true);
+      const std::size_t started = pool.size();
+      pool.clear();
+      throw Error("experiment: cannot start thread " + std::to_string(started + 1) + " of " +
+                  std::to_string(threads) + " (jobs = " + std::to_string(settings.jobs) +
+                  "): " + e.what());
+    }
   }
   if (failure) std::rethrow_exception(failure);
 

@@ -153,14 +153,27 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
   return j.dump(2) + "\n";
 }
 
+void check_results_folder(const std::filesystem::path& dir) {
+  core::check_output_folder(dir);
+  std::error_code error;
+  if (std::filesystem::is_directory(dir, error)) {
+    core::check_output_file(dir / "episodes.csv");
+    core::check_output_file(dir / "summary.json");
+  }
+}
+
 void write_results(const std::filesystem::path& dir, const ExperimentResult& result,
                    const ExperimentSettings& settings, const ExperimentContext& context) {
+  if (dir.empty()) throw Error("the output folder is empty");
   std::error_code error;
   std::filesystem::create_directories(dir, error);
-  if (error) throw Error("cannot create the output folder \"" + dir.string() + "\": " + error.message());
-  core::write_file_atomically(dir / "episodes.csv", [&](std::ostream& out) { write_episodes_csv(out, result); });
+  if (error)
+    throw Error("cannot create the output folder \"" + dir.string() + "\": " + error.message());
   const std::string summary = summary_json(result, settings, context);
-  core::write_file_atomically(dir / "summary.json", [&](std::ostream& out) { out << summary; });
+  // summary.json is the commit record: it is only ever next to the CSV of its own experiment.
+  core::write_files_together(
+      {{dir / "episodes.csv", [&](std::ostream& out) { write_episodes_csv(out, result); }},
+       {dir / "summary.json", [&](std::ostream& out) { out << summary; }}});
 }
 
 }  // namespace rmdp::experiment

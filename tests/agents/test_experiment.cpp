@@ -6,8 +6,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "rmdp/abstraction/task.hpp"
@@ -92,10 +94,27 @@ TEST_CASE("bad experiment settings are rejected before any run", "[experiment]")
   const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
   experiment::ExperimentSettings s;
   s.episodes = 0;
-  CHECK_THROWS_WITH(experiment::run_experiment(a, s), Catch::Contains("--episodes"));
+  // Named as settings: the library knows nothing of the command line.
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s), "experiment: episodes must be at least 1");
   s = {};
   s.runs = 0;
-  CHECK_THROWS_WITH(experiment::run_experiment(a, s), Catch::Contains("--runs"));
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s), "experiment: runs must be at least 1");
+  s = {};
+  s.parameters.sarsa.initial_q = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s), "experiment: initial_q must be finite");
+  // Results that cannot fit are refused up front with the estimate, not by std::bad_alloc later.
+  s = {};
+  s.runs = 100'000'000;
+  s.episodes = 1'000'000'000'000;
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s),
+                    Catch::StartsWith("experiment: runs x episodes = 100000000 x 1000000000000: "
+                                      "the results would take about "));
+  s = {};
+  s.episodes = 1000;
+  s.memory_budget = 1000;
+  CHECK(experiment::estimated_result_bytes(s, a) > 1000 * sizeof(agents::EpisodeStatistics));
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s),
+                    Catch::Contains("more than the memory budget"));
   s = {};
   s.parameters.sarsa.epsilon = 1.5;
   CHECK_THROWS_AS(experiment::run_experiment(a, s), std::invalid_argument);
@@ -138,4 +157,16 @@ TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomicall
   fs::remove_all(dir);
   // A folder that cannot be created is an error naming it.
   CHECK_THROWS_WITH(experiment::write_results("/proc/no-such/dir", r, s, context), Catch::Contains("/proc/no-such/dir"));
+  CHECK_THROWS_WITH(experiment::check_results_folder("/proc/no-such/dir"),
+                    Catch::Contains("/proc/no-such/dir"));
+  // A FIFO where summary.json goes is found before the experiment, not by blocking after it.
+  fs::create_directories(dir);
+  REQUIRE(::mkfifo((dir / "summary.json").c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(experiment::check_results_folder(dir),
+                    Catch::EndsWith("it is a FIFO, not a regular file"));
+  CHECK_THROWS_WITH(experiment::write_results(dir, r, s, context),
+                    Catch::EndsWith("it is a FIFO, not a regular file"));
+  CHECK(fs::is_fifo(dir / "summary.json"));
+  CHECK_FALSE(fs::exists(dir / "episodes.csv"));
+  fs::remove_all(dir);
 }

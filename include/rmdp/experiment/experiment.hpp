@@ -43,6 +43,9 @@ struct ExperimentSettings {
   /// Evaluate the greedy policies exactly (Equation 1) after the first episode and after every
   /// k-th (episodes k-1, 2k-1, ...) and the last; 0 = never.
   std::size_t eval_every = 0;
+  /// Bytes the results (episode records and final Q tables of every run) may take; 0 = the
+  /// machine's physical memory. run_experiment refuses settings whose estimate exceeds it.
+  std::size_t memory_budget = 0;
 };
 
 /// One run: its seed, every episode's statistics, and the learned tables.
@@ -77,11 +80,17 @@ struct Progress {
 };
 using ProgressCallback = std::function<void(const Progress&)>;
 
+/// The bytes the results of `settings` on `abstraction` will take (estimated_result_bytes <=
+/// memory_budget is checked before any run starts).
+double estimated_result_bytes(const ExperimentSettings& settings,
+                              const abstraction::Abstraction& abstraction);
+
 /// Runs settings.runs independent runs of the chosen agent on the abstraction's model, on
 /// settings.jobs threads; run r is seeded from derive_seed(settings.seed, r) only, so the result
 /// is bit-identical for every J. `past` (S2L-RL only) are the past abstract policies, bound to
 /// this abstraction. `progress` is called (serialised, from worker threads) every few episodes.
-/// Throws std::invalid_argument on bad settings (naming the setting), before any run starts.
+/// Throws std::invalid_argument on bad settings (naming the setting: "experiment: runs must be at
+/// least 1"), before any run starts; rmdp::Error when the threads cannot be started.
 ExperimentResult run_experiment(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
                                 const std::vector<transfer::PastPolicy>& past = {},
                                 const ProgressCallback& progress = {});

@@ -37,10 +37,15 @@ void write_episodes_csv(std::ostream& out, const ExperimentResult& result);
 std::string summary_json(const ExperimentResult& result, const ExperimentSettings& settings,
                          const ExperimentContext& context);
 
-/// Writes DIR/episodes.csv and DIR/summary.json, creating DIR if needed. Each file is written
-/// atomically, the summary last, so a summary.json is only ever next to the complete CSV of the
-/// same experiment (the CSV of an interrupted run never replaces an older one half-written).
-/// Throws rmdp::Error naming the path on failure.
+/// Checks, before an experiment starts, that write_results(dir, ...) can write there
+/// (core::check_output_folder, and the two files if DIR exists: absent or regular files). Throws
+/// rmdp::Error naming the path and the reason.
+void check_results_folder(const std::filesystem::path& dir);
+
+/// Writes DIR/episodes.csv and DIR/summary.json, creating DIR if needed, published together
+/// (core::write_files_together) with summary.json as the commit record: a summary.json is only
+/// ever next to the complete CSV of the same experiment; a run killed while publishing leaves
+/// no summary.json. Throws rmdp::Error naming the path on failure.
 void write_results(const std::filesystem::path& dir, const ExperimentResult& result,
                    const ExperimentSettings& settings, const ExperimentContext& context);
 

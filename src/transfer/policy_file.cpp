@@ -230,6 +230,33 @@ AbstractPolicyRecord read_record(const Json& root, const Reader& in) {
   return r;
 }
 
+/// nlohmann's message without its "[json.exception.parse_error.101] " tag and its own position.
+std::string json_detail(const std::string& what) {
+  std::string detail = what;
+  if (detail.starts_with("[json.exception.")) {
+    const std::size_t end = detail.find("] ");
+    if (end != std::string::npos) detail.erase(0, end + 2);
+  }
+  if (detail.starts_with("parse error")) {
+    const std::size_t colon = detail.find(": ");
+    if (colon != std::string::npos) detail.erase(0, colon + 2);
+  }
+  return detail;
+}
+
+/// "line L, column C" of the 1-based byte offset nlohmann reports.
+std::string position_of(const std::string& text, std::size_t byte) {
+  const std::size_t end = std::min(byte == 0 ? 0 : byte - 1, text.size());
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < end; ++i) {
+    if (text[i] == '\n')
+      ++line, column = 1;
+    else
+      ++column;
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
 // nlohmann keeps the last of duplicate keys silently; a duplicate is a corrupted (or badly merged)
 // file, so the parser callback rejects it.
 Json parse_strict(const std::string& text, const fs::path& file) {
@@ -249,9 +276,11 @@ Json parse_strict(const std::string& text, const fs::path& file) {
   try {
     return Json::parse(text, check);
   } catch (const Json::parse_error& e) {
-    throw PolicyFileError(file, std::string("not valid JSON (truncated or corrupted?): ") + e.what());
+    throw PolicyFileError(
+        file, position_of(text, e.byte) +
+                  ": not valid JSON (truncated or corrupted?): " + json_detail(e.what()));
   } catch (const Json::out_of_range& e) {
-    throw PolicyFileError(file, std::string("a number out of range: ") + e.what());
+    throw PolicyFileError(file, std::string("a number out of range: ") + json_detail(e.what()));
   }
 }
 
@@ -374,6 +403,11 @@ void save_policy_file(const AbstractPolicyRecord& record, const std::filesystem:
 
 AbstractPolicyRecord load_policy_file(const std::filesystem::path& file) {
   const Reader in(file);
+  // A FIFO or a device would block or never end; a policy file is a regular file.
+  std::error_code kind_error;
+  const fs::file_status status = fs::status(file, kind_error);
+  if (!kind_error && fs::exists(status) && !fs::is_regular_file(status))
+    in.fail("is not a regular file");
   std::ifstream stream(file, std::ios::binary);
   if (!stream) in.fail("cannot be opened for reading");
   std::ostringstream text;

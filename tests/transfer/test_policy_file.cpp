@@ -17,6 +17,7 @@
 #include <tuple>
 #include <vector>
 
+#include <sys/stat.h>
 #include <nlohmann/json.hpp>
 
 #include "../domain/domain_text.hpp"
@@ -437,6 +438,23 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
     t[t.find(':')] = ';';
     write_text(bad, t);
     require_policy_error(load_bad, bad, "not valid JSON");
+  }
+  SECTION("a JSON error names its line and column, not the parser's internals") {
+    write_text(bad, "{\n  \"format\": \"rmdp-abstract-policy\",\n  \"version\" 1\n}\n");
+    require_policy_error(
+        load_bad, bad,
+        "line 3, column 13: not valid JSON (truncated or corrupted?): syntax error while parsing "
+        "object separator - unexpected number literal; expected ':'");
+    try {
+      load_policy_file(bad);
+    } catch (const PolicyFileError& e) {
+      CHECK(std::string(e.what()).find("json.exception") == std::string::npos);
+    }
+  }
+  SECTION("a FIFO is refused, not read until it ends") {
+    fs::remove(bad);
+    REQUIRE(::mkfifo(bad.c_str(), 0600) == 0);
+    require_policy_error(load_bad, bad, "is not a regular file");
   }
   SECTION("NaN, infinity and null values") {
     const std::string first_q = "\"q\": ";

@@ -33,6 +33,33 @@ if(RMDP_BUILD_TESTS)
     COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_reproduction>"
       "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/navigation-reproduction-no-gnuplot"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_missing_gnuplot.cmake")
+  # Its flags share the rmdp program's checks (src/cli/flag_checks.hpp): refused at parse time with
+  # a short message, and an output folder that cannot be written before any compilation.
+  set(flag_cases
+    "seed|--seed|-1|^--seed: expected a seed, a whole number in .0, 2\\^64 - 1., got -1\n"
+    "jobs|--jobs|100000|^--jobs: at most 256 threads, got 100000\n"
+    "runs|--runs|1e3|^--runs: expected a whole number in .1, 100000000., got 1e3\n"
+    "out|--out|/proc/rmdp-no|^error: --out: cannot write into the folder \"/proc/rmdp-no\": cannot create files in \"/proc\"")
+  set(flag_tests "")
+  foreach(case IN LISTS flag_cases)
+    string(REPLACE "|" ";" fields "${case}")
+    list(GET fields 0 name)
+    list(GET fields 1 flag)
+    list(GET fields 2 value)
+    list(GET fields 3 message)
+    string(REGEX MATCH "^.error" runtime "${message}")
+    if(runtime)
+      set(code 1)
+    else()
+      set(code 105)  # CLI11's exit code for a value its validator refuses (CLI11_PARSE)
+    endif()
+    add_test(NAME example.navigation_reproduction_flag_${name}
+      COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp_navigation_reproduction>"
+        "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-flags/${name}" "-DARGS=${flag}|${value}"
+        "-DEXPECT_EXIT=${code}" "-DSTDERR_0=${message}" "-DSTDERR_NOT_0=compiled"
+        -P "${PROJECT_SOURCE_DIR}/tests/cli/run_cli.cmake")
+    list(APPEND flag_tests example.navigation_reproduction_flag_${name})
+  endforeach()
   set_tests_properties(example.embedding example.embedding_doc example.gridworld example.navigation_reproduction
-    example.navigation_reproduction_without_gnuplot PROPERTIES TIMEOUT 120 LABELS example)
+    example.navigation_reproduction_without_gnuplot ${flag_tests} PROPERTIES TIMEOUT 120 LABELS example)
 endif()

@@ -6,7 +6,7 @@ find_package(Threads REQUIRED)
 # main example. The domain and the gnuplot scripts are found in the source tree by default.
 rmdp_add_executable(rmdp_navigation_reproduction
   SOURCES navigation_reproduction.cpp
-  DEPENDS rmdp::experiment rmdp::transfer rmdp::domain rmdp::abstraction rmdp::navigation CLI11::CLI11
+  DEPENDS rmdp_cli_support rmdp::experiment rmdp::transfer rmdp::domain rmdp::abstraction rmdp::navigation CLI11::CLI11
           nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(rmdp_navigation_reproduction PRIVATE
   RMDP_NAVIGATION_DOMAIN="${PROJECT_SOURCE_DIR}/domains/navigation.rmdp"

@@ -56,6 +56,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "flag_checks.hpp"
 #include "rmdp/abstraction/settings.hpp"
 #include "rmdp/abstraction/task.hpp"
 #include "rmdp/agents/evaluation.hpp"
@@ -109,7 +110,8 @@ struct Options {
   std::size_t runs = 30;
   std::size_t episodes = 1000;
   std::size_t max_steps = 500;
-  std::size_t jobs = std::max<std::size_t>(1, std::thread::hardware_concurrency());
+  std::size_t jobs =
+      std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, rmdp::cli::max_jobs);
   std::uint64_t seed = 1;
   std::size_t eval_every = 5;
   std::size_t window = 10;
@@ -1048,7 +1050,16 @@ std::vector<std::string> draw_learned_policy(const Options& o, const Task& task,
 int run(Options o) {
   const Clock::time_point start = Clock::now();
   const fs::path out_dir(o.out);
+  // Before hours of learning: the outputs can be written, the domain is a file, the results fit.
+  rmdp::cli::check_output_folder_flag("--out", out_dir);
+  rmdp::cli::check_input_file_flag("--domain", o.domain);
+  rmdp::cli::check_result_size(
+      "--runs", o.runs, "--episodes", o.episodes,
+      sizeof(rmdp::agents::EpisodeStatistics) * o.goals.size() * num_agents);
   fs::create_directories(out_dir);
+  // summary.json is the commit record of the folder: the old one goes before any output of this
+  // run replaces another, and the new one is written last, so it only stands next to its own files.
+  fs::remove(out_dir / "summary.json");
 
   // Compile every goal (sequentially: one Prolog engine) and abstract it.
   const rmdp::domain::Domain domain = rmdp::domain::load_domain(o.domain);
@@ -1128,36 +1139,33 @@ int main(int argc, char** argv) {
   ::mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
   CLI::App app{"Reproduces Figures 1, 3 and 4 of the S2L-RL paper on the robot-navigation domain (docs/reproduction.md)."};
   Options o;
-  const auto count = CLI::Range(std::size_t{1}, std::size_t{100'000'000});
+  const auto count = rmdp::cli::count_in(1, 100'000'000);
   app.add_option("--runs", o.runs, "repetitions per task (the paper: 30)")->capture_default_str()->check(count);
   app.add_option("--episodes", o.episodes, "episodes per run, K")->capture_default_str()->check(count);
   app.add_option("--max-steps", o.max_steps, "steps per episode at most, H")->capture_default_str()->check(count);
-  app.add_option("--jobs", o.jobs, "threads (results do not depend on it; default: hardware threads)")
+  app.add_option("--jobs", o.jobs,
+                 "threads (results do not depend on it; default: hardware threads)")
       ->capture_default_str()
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1024}));
+      ->check(rmdp::cli::jobs_value());
   app.add_option("--seed", o.seed, "master seed")
       ->capture_default_str()
-      ->check(CLI::Validator(
-          [](const std::string& text) {
-            std::uint64_t value = 0;
-            const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-            return error == std::errc() && end == text.data() + text.size()
-                       ? std::string()
-                       : "Value " + text + " is not an integer in [0, 2^64)";
-          },
-          "64-BIT"));
+      ->check(rmdp::cli::seed_value());
   app.add_option("--eval-every", o.eval_every, "exact V^pi of Figure 1 after episode 1 and every k-th episode")
       ->capture_default_str()
       ->check(count);
   app.add_option("--window", o.window, "centred moving-average window of the smoothed curves (Figures 3 and 4)")
       ->capture_default_str()
       ->check(count);
-  app.add_option("--out", o.out, "output folder")->capture_default_str();
+  app.add_option("--out", o.out, "output folder")
+      ->capture_default_str()
+      ->check(rmdp::cli::non_empty_path());
   app.add_option("--goals", o.goals, "the tasks: goal cells (at least 2, for leave-one-out reuse)")
       ->delimiter(',')
       ->capture_default_str()
       ->expected(2, 1000);
-  app.add_option("--domain", o.domain, "the navigation domain file")->capture_default_str();
+  app.add_option("--domain", o.domain, "the navigation domain file")
+      ->capture_default_str()
+      ->check(rmdp::cli::non_empty_path());
   app.add_option("--plot-scripts", o.plot_scripts, "folder of the gnuplot scripts figure*.gp")->capture_default_str();
   app.add_option("--gnuplot", o.gnuplot, "the gnuplot program")->capture_default_str();
   app.add_option("--explore-by", o.explore_by,

@@ -2,11 +2,12 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# The parts of the program that need neither the DSL nor Prolog (JSON export, atomic file writes),
-# as an internal library so that tests/cli can unit-test them. Not installed, not exported.
-add_library(rmdp_cli_support STATIC model_json.cpp)
+# The parts of the program that need neither the DSL nor Prolog (JSON export, the flag checks), as
+# an internal library so that tests/cli can unit-test them and the examples share the flag checks.
+# Not installed, not exported.
+add_library(rmdp_cli_support STATIC model_json.cpp flag_checks.cpp)
 target_include_directories(rmdp_cli_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(rmdp_cli_support PUBLIC rmdp::core nlohmann_json::nlohmann_json
+target_link_libraries(rmdp_cli_support PUBLIC rmdp::core nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE rmdp_warnings rmdp_sanitizers)
 
 rmdp_add_executable(rmdp

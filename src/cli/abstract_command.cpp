@@ -14,13 +14,14 @@
 #include <boost/graph/graphviz.hpp>
 #include <nlohmann/json.hpp>
 
-#include "rmdp/core/atomic_file.hpp"
 #include "abstraction_options.hpp"
 #include "commands.hpp"
+#include "flag_checks.hpp"
 #include "report_error.hpp"
 #include "rmdp/abstraction/abstraction.hpp"
 #include "rmdp/abstraction/task.hpp"
 #include "rmdp/abstraction/verification.hpp"
+#include "rmdp/core/atomic_file.hpp"
 #include "task_options.hpp"
 
 namespace rmdp::cli {
@@ -126,6 +127,7 @@ void write_dot(std::ostream& out, const abstraction::Abstraction& a) {
 int run_abstract(const AbstractCommandOptions& options) {
   try {
     const abstraction::AbstractionSettings settings = settings_of(options.abstraction);
+    if (!options.output.empty()) check_output_file_flag("--output", options.output);
     const LoadedTask loaded = load_and_compile(options.task);
     const abstraction::Abstraction a = abstraction::abstract_task(loaded.task, settings);
     std::optional<abstraction::PartitionReport> report;
@@ -163,7 +165,9 @@ Command add_abstract_command(CLI::App& parent) {
   app->add_flag("--verify", options->verify, "Check that the S_σ, computed from the semantics, partition S");
   app->add_option("--format", options->format, "text, json (rmdp-abstraction) or dot (abstract transition graph)")
       ->check(CLI::IsMember({"text", "json", "dot"}));
-  app->add_option("--output", options->output, "Write to this file (atomically) instead of standard output");
+  app->add_option("--output", options->output,
+                  "Write to this file (atomically) instead of standard output")
+      ->check(non_empty_path());
   app->footer("Exit status: 0 on success (and, with --verify, a partition), 1 on an error or a failed verification, 2 on a bad command line.");
   return {app, [options] { return run_abstract(*options); }};
 }

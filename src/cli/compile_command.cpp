@@ -5,10 +5,11 @@
 #include <memory>
 #include <string>
 
-#include "rmdp/core/atomic_file.hpp"
 #include "commands.hpp"
+#include "flag_checks.hpp"
 #include "model_json.hpp"
 #include "report_error.hpp"
+#include "rmdp/core/atomic_file.hpp"
 #include "task_options.hpp"
 
 namespace rmdp::cli {
@@ -21,6 +22,7 @@ struct CompileCommandOptions {
 
 int run_compile(const CompileCommandOptions& options) {
   try {
+    check_output_file_flag("--export", options.export_path);  // before the (slow) compilation
     const LoadedTask loaded = load_and_compile(options.task);
     core::write_file_atomically(options.export_path,
                           [&](std::ostream& out) { write_model_json(out, loaded.task); });
@@ -42,11 +44,13 @@ Command add_compile_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "compile", "Compile a domain for one task and export the tabular model as JSON");
   add_task_options(*app, options->task);
-  app->add_option("--export", options->export_path,
-                  "Write the model to this JSON file (format rmdp-model, docs/model-json.md); written "
-                  "atomically: an existing file is replaced only on success")
+  app->add_option(
+         "--export", options->export_path,
+         "Write the model to this JSON file (format rmdp-model, docs/model-json.md); written "
+         "atomically: an existing file is replaced only on success")
       ->type_name("MODEL.json")
-      ->required();
+      ->required()
+      ->check(non_empty_path());
   app->footer(
       "Exit status: 0 when the model was written, 1 on an error in the domain, the task or while "
       "writing (no file is left behind), 2 on a bad command line.");

@@ -8,17 +8,19 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <thread>
-#include <filesystem>
 #include <vector>
 
 #include "abstraction_options.hpp"
 #include "commands.hpp"
+#include "flag_checks.hpp"
 #include "report_error.hpp"
 #include "rmdp/abstraction/task.hpp"
 #include "rmdp/experiment/experiment.hpp"
@@ -28,6 +30,29 @@
 
 namespace rmdp::cli {
 namespace {
+
+// Beyond these the learners' arithmetic (Q updates, the softmax of tau * W) leaves the doubles.
+constexpr double max_initial_q = 1e12;
+constexpr double max_temperature = 1e6;
+
+/// The pattern with every "{run}" replaced by `run`.
+std::string expand_run(const std::string& pattern, std::size_t run) {
+  std::string out;
+  std::size_t from = 0;
+  for (std::size_t at; (at = pattern.find("{run}", from)) != std::string::npos; from = at + 5)
+    out += pattern.substr(from, at - from) + std::to_string(run);
+  return out + pattern.substr(from);
+}
+
+/// The files --save-abstract-policy writes: one per run when the name holds {run}, else the first
+/// run's.
+std::vector<std::string> policy_files(const std::string& pattern, std::size_t runs) {
+  std::vector<std::string> files;
+  if (pattern.empty()) return files;
+  const bool each = pattern.find("{run}") != std::string::npos;
+  for (std::size_t r = 0; r < (each ? runs : 1); ++r) files.push_back(expand_run(pattern, r));
+  return files;
+}
 
 struct LearnCommandOptions {
   TaskOptions task;
@@ -120,11 +145,42 @@ void print_summary(std::ostream& out, const experiment::ExperimentResult& result
 int run_learn(const LearnCommandOptions& o) {
   try {
     const abstraction::AbstractionSettings abstraction_settings = settings_of(o.abstraction);
+    // Everything that can be known from the command line is checked before the compilation and
+    // the learning: a bad path must not cost the results.
+    const experiment::Algorithm algorithm = experiment::parse_algorithm(o.algorithm);
+    if (!o.reuse.empty() && algorithm != experiment::Algorithm::s2l)
+      throw Error("--reuse needs --algo s2l (past policies are S2L-RL's, Algorithm 4)");
+    if (!o.save_abstract_policy.empty() && algorithm == experiment::Algorithm::sarsa)
+      throw Error("--save-abstract-policy needs an abstract level: --algo active, passive or s2l");
+    check_result_size("--runs", o.runs, "--episodes", o.episodes,
+                      sizeof(agents::EpisodeStatistics));
+    for (const std::string& file : o.reuse) check_input_file_flag("--reuse", file);
+    if (!o.out.empty()) {
+      try {
+        experiment::check_results_folder(o.out);
+      } catch (const Error& e) {
+        throw Error(std::string("--out: ") + e.what());
+      }
+    }
+    const std::vector<std::string> save_files = policy_files(o.save_abstract_policy, o.runs);
+    for (const std::string& file : save_files) {
+      // A policy inside the --out folder, which write_results creates first, is checked as that
+      // folder.
+      const std::filesystem::path folder =
+          std::filesystem::path(file).parent_path().lexically_normal();
+      std::error_code ec;
+      if (!o.out.empty() && !std::filesystem::exists(folder, ec) &&
+          folder == std::filesystem::path(o.out).lexically_normal())
+        check_output_folder_flag("--save-abstract-policy", folder);
+      else
+        check_output_file_flag("--save-abstract-policy", file);
+    }
+
     const LoadedTask loaded = load_and_compile(o.task);
     const abstraction::Abstraction a = abstraction::abstract_task(loaded.task, abstraction_settings);
 
     experiment::ExperimentSettings settings;
-    settings.algorithm = experiment::parse_algorithm(o.algorithm);
+    settings.algorithm = algorithm;
     learn::SarsaLambdaParameters& p = settings.parameters.sarsa;
     p.epsilon = o.epsilon;
     p.learning_rate = o.learning_rate;
@@ -143,10 +199,6 @@ int run_learn(const LearnCommandOptions& o) {
     settings.jobs = o.jobs;
     settings.eval_every = o.eval_every;
 
-    if (!o.reuse.empty() && settings.algorithm != experiment::Algorithm::s2l)
-      throw Error("--reuse needs --algo s2l (past policies are S2L-RL's, Algorithm 4)");
-    if (!o.save_abstract_policy.empty() && settings.algorithm == experiment::Algorithm::sarsa)
-      throw Error("--save-abstract-policy needs an abstract level: --algo active, passive or s2l");
     const std::vector<std::filesystem::path> reuse_files(o.reuse.begin(), o.reuse.end());
     const std::vector<transfer::PastPolicy> bound =
         transfer::load_past_policies(reuse_files, a, loaded.task.domain_name);
@@ -169,18 +221,12 @@ int run_learn(const LearnCommandOptions& o) {
       for (const transfer::PastPolicy& past_policy : bound) context.past_policies.push_back(past_policy.label());
       experiment::write_results(o.out, result, settings, context);
     }
-    if (!o.save_abstract_policy.empty()) {
-      // One file per run when the name holds {run}; otherwise the first run's policy.
-      const std::string& pattern = o.save_abstract_policy;
-      const std::size_t at = pattern.find("{run}");
-      for (const experiment::RunResult& run : result.runs) {
-        if (at == std::string::npos && run.run != 0) break;
-        const std::string file =
-            at == std::string::npos ? pattern : pattern.substr(0, at) + std::to_string(run.run) + pattern.substr(at + 5);
-        transfer::save_policy_file(
-            transfer::make_policy_record(a, run.abstract_q, loaded.task.domain_name, loaded.task.parameters), file);
-        std::cout << "wrote abstract policy " << file << "\n";
-      }
+    for (std::size_t r = 0; r < save_files.size(); ++r) {
+      transfer::save_policy_file(
+          transfer::make_policy_record(a, result.runs[r].abstract_q, loaded.task.domain_name,
+                                       loaded.task.parameters),
+          save_files[r]);
+      std::cout << "wrote abstract policy " << save_files[r] << "\n";
     }
     print_summary(std::cout, result, settings, a);
     for (const transfer::PastPolicy& past_policy : bound)
@@ -204,36 +250,58 @@ Command add_learn_command(CLI::App& parent) {
   app->add_option("--algo", o->algorithm, "sarsa (Algorithm 1), active (2), passive (3) or s2l (4)")
       ->required()
       ->check(CLI::IsMember({"sarsa", "active", "passive", "s2l"}));
-  app->add_option("--episodes", o->episodes, "Episodes per run, K (default 1000)")->check(CLI::PositiveNumber);
-  app->add_option("--max-steps", o->max_steps, "Steps per episode at most, H (default: the task's horizon)")
-      ->check(CLI::PositiveNumber);
-  app->add_option("--runs", o->runs, "Independent runs, R (default 1)")->check(CLI::PositiveNumber);
-  app->add_option("--seed", o->seed, "Master seed; run r uses a seed derived from it (default 1)");
-  app->add_option("--jobs", o->jobs, "Threads; results do not depend on it (default 1)")->check(CLI::PositiveNumber);
+  app->add_option("--episodes", o->episodes, "Episodes per run, K (default 1000)")
+      ->check(count_in(1));
+  app->add_option("--max-steps", o->max_steps,
+                  "Steps per episode at most, H (default: the task's horizon)")
+      ->check(count_in(1));
+  app->add_option("--runs", o->runs, "Independent runs, R (default 1)")->check(count_in(1));
+  app->add_option("--seed", o->seed,
+                  "Master seed in [0, 2^64 - 1]; run r uses a seed derived from it (default 1)")
+      ->check(seed_value());
+  app->add_option("--jobs", o->jobs,
+                  "Threads, at most " + std::to_string(max_jobs) +
+                      "; results do not depend on it (default 1)")
+      ->check(jobs_value());
   app->add_option("--eval-every", o->eval_every,
-                  "Exact V^π of the greedy policies after the first and every k-th episode (default 0 = never)");
-  app->add_option("--out", o->out, "Write DIR/episodes.csv and DIR/summary.json (atomically)");
-  app->add_option("--reuse", o->reuse, "Abstract policy files of other tasks of the domain, reused as S2L-RL's past policies")
+                  "Exact V^π of the greedy policies after the first and every k-th episode "
+                  "(default 0 = never)")
+      ->check(count_in(0));
+  app->add_option("--out", o->out,
+                  "Write DIR/episodes.csv and DIR/summary.json (published together)")
+      ->type_name("DIR")
+      ->check(non_empty_path());
+  app->add_option(
+         "--reuse", o->reuse,
+         "Abstract policy files of other tasks of the domain, reused as S2L-RL's past policies")
+      ->check(non_empty_path())
       ->check(CLI::ExistingFile);
   app->add_option("--save-abstract-policy", o->save_abstract_policy,
-                  "Save the learned abstract policy and Q_ab (docs/policy-files.md); {run} in the name saves every run");
-  app->add_option("--epsilon", o->epsilon, "Exploration ε (default 0.2)")->check(CLI::Range(0.0, 1.0));
-  app->add_option("--learning-rate", o->learning_rate, "Learning rate μ (default 0.05)")->check(CLI::Range(0.0, 1.0));
-  app->add_option("--discount", o->discount, "Discount γ in [0, 1) (default: the task's, 0.95 in the paper)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            char* end = nullptr;
-            const double g = std::strtod(v.c_str(), &end);
-            return end != v.c_str() && *end == '\0' && g >= 0.0 && g < 1.0 ? std::string()
-                                                                           : "expected a number in [0, 1), got " + v;
-          },
-          "[0, 1)"));
-  app->add_option("--lambda", o->trace_decay, "Trace decay λ (default 0.9)")->check(CLI::Range(0.0, 1.0));
-  app->add_option("--trace-cutoff", o->trace_cutoff, "Traces below this are dropped, at most 1e-4 (default 1e-4)")
-      ->check(CLI::Range(0.0, 1e-4));
-  app->add_option("--initial-q", o->initial_q, "Q_0 of every pair (default 0, the paper's)");
-  app->add_option("--tau0", o->initial_temperature, "S2L-RL's initial temperature τ (default 0; the paper uses 10 with reuse)");
-  app->add_option("--delta-tau", o->temperature_step, "S2L-RL's temperature step Δτ (default 0.05)");
+                  "Save the learned abstract policy and Q_ab (docs/policy-files.md); every {run} "
+                  "in the name is "
+                  "replaced by the run's number and saves every run")
+      ->check(non_empty_path());
+  app->add_option("--epsilon", o->epsilon, "Exploration ε (default 0.2)")->check(real_in(0.0, 1.0));
+  app->add_option("--learning-rate", o->learning_rate, "Learning rate μ (default 0.05)")
+      ->check(real_in(0.0, 1.0));
+  app->add_option("--discount", o->discount,
+                  "Discount γ in [0, 1) (default: the task's, 0.95 in the paper)")
+      ->check(real_in(0.0, 1.0, End::closed, End::open));
+  app->add_option("--lambda", o->trace_decay, "Trace decay λ (default 0.9)")
+      ->check(real_in(0.0, 1.0));
+  app->add_option("--trace-cutoff", o->trace_cutoff,
+                  "Traces below this are dropped, at most 1e-4 (default 1e-4)")
+      ->check(real_in(0.0, 1e-4));
+  app->add_option("--initial-q", o->initial_q,
+                  "Q_0 of every pair, |Q_0| <= 1e12 (default 0, the paper's)")
+      ->check(real_in(-max_initial_q, max_initial_q));
+  app->add_option(
+         "--tau0", o->initial_temperature,
+         "S2L-RL's initial temperature τ in [0, 1e6] (default 0; the paper uses 10 with reuse)")
+      ->check(real_in(0.0, max_temperature));
+  app->add_option("--delta-tau", o->temperature_step,
+                  "S2L-RL's temperature step Δτ in [0, 1e6] (default 0.05)")
+      ->check(real_in(0.0, max_temperature));
   add_abstraction_options(*app, o->abstraction);
   app->add_flag("--progress", o->progress, "Show progress on stderr even when it is not a terminal");
   app->add_flag("--no-progress", o->no_progress, "Never show progress");

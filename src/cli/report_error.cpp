@@ -1,6 +1,8 @@
 #include "report_error.hpp"
 
+#include <new>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -38,6 +40,13 @@ void report_current_exception(std::ostream& err) {
     // One diagnostic per line, located when Prolog knew where; "error: ..." otherwise.
     const std::string_view message = e.what();
     print(err, starts_with_severity(message) ? "rmdp: " : "", message);
+  } catch (const std::bad_alloc&) {
+    // "std::bad_alloc" names an internal, not the problem.
+    print(err, "rmdp: error: ",
+          "out of memory (the model, the results or a table is too large for this machine)");
+  } catch (const std::length_error&) {
+    print(err, "rmdp: error: ",
+          "out of memory: a table would exceed the largest size this machine can address");
   } catch (const std::exception& e) {
     print(err, "rmdp: error: ", e.what());
   } catch (...) {

@@ -11,6 +11,7 @@
 
 #include "abstraction_options.hpp"
 #include "commands.hpp"
+#include "flag_checks.hpp"
 #include "report_error.hpp"
 #include "rmdp/abstraction/task.hpp"
 #include "rmdp/eval/value_iteration.hpp"
@@ -42,9 +43,13 @@ std::string task_text(const domain::CompiledTask& task) {
 
 int run_show(const ShowCommandOptions& o) {
   try {
-    // The map first: a missing or malformed map fails before the (slower) compilation.
+    // The paths and the map first: a bad one fails before the (slower) compilation.
     const std::filesystem::path map_path =
         o.map.empty() ? std::filesystem::path(o.task.file).replace_extension(".map") : std::filesystem::path(o.map);
+    check_input_file_flag(o.map.empty() ? "the map of FILE" : "--map", map_path);
+    if (!o.policy.empty()) check_input_file_flag("--policy", o.policy);
+    if (!o.png.empty()) check_output_file_flag("--png", o.png);
+    if (!o.svg.empty()) check_output_file_flag("--svg", o.svg);
     const navigation::GridMap map = navigation::load_map(map_path);
 
     const LoadedTask loaded = load_and_compile(o.task);
@@ -107,16 +112,24 @@ Command add_show_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "show", "Draw the map of a navigation task with its goal and optionally a policy as arrows (text, PNG, SVG)");
   add_task_options(*app, o->task);
-  app->add_option("--map", o->map, "The map file (default: FILE with the extension .map)")->type_name("PATH");
+  app->add_option("--map", o->map, "The map file (default: FILE with the extension .map)")
+      ->type_name("PATH")
+      ->check(non_empty_path());
   auto* policy = app->add_option("--policy", o->policy,
-                                 "Draw this abstract policy file (rmdp-abstract-policy), grounded as the learners ground it")
-                     ->type_name("POLICY.json");
+                                 "Draw this abstract policy file (rmdp-abstract-policy), grounded "
+                                 "as the learners ground it")
+                     ->type_name("POLICY.json")
+                     ->check(non_empty_path());
   auto* optimal = app->add_flag("--optimal", o->optimal, "Draw the optimal policy (value iteration)");
   policy->excludes(optimal);
   optimal->excludes(policy);
   app->add_flag("--numbers", o->numbers, "Show cell numbers instead of the map's characters");
-  app->add_option("--png", o->png, "Also write a PNG picture (drawn by gnuplot)")->type_name("OUT.png");
-  app->add_option("--svg", o->svg, "Also write an SVG picture (drawn by gnuplot)")->type_name("OUT.svg");
+  app->add_option("--png", o->png, "Also write a PNG picture (drawn by gnuplot)")
+      ->type_name("OUT.png")
+      ->check(non_empty_path());
+  app->add_option("--svg", o->svg, "Also write an SVG picture (drawn by gnuplot)")
+      ->type_name("OUT.svg")
+      ->check(non_empty_path());
   add_abstraction_options(*app, o->abstraction);
   app->footer("Exit status: 0 on success, 1 on an error, 2 on a bad command line. See docs/cli.md.");
   return {app, [o] { return run_show(*o); }};

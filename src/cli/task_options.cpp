@@ -6,6 +6,7 @@
 #include <string_view>
 #include <utility>
 
+#include "flag_checks.hpp"
 #include "rmdp/core/error.hpp"
 
 namespace rmdp::cli {
@@ -37,7 +38,7 @@ void add_task_options(CLI::App& command, TaskOptions& options) {
                   "Wall-clock limit of each Prolog query during compilation, in seconds")
       ->type_name("SECONDS")
       ->capture_default_str()
-      ->check(CLI::Range(0.001, 1e6));
+      ->check(real_in(0.001, 1e6));
 }
 
 LoadedTask load_and_compile(const TaskOptions& options) {

@@ -4,7 +4,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # Unit tests of the parts of the program that need no domain library: JSON export, atomic writes.
 rmdp_add_test(test_cli
-  SOURCES test_model_json.cpp
+  SOURCES test_model_json.cpp test_flag_checks.cpp
   DEPENDS rmdp_cli_support nlohmann_json::nlohmann_json)
 
 # End-to-end tests: run_cli.cmake runs the program once in a fresh folder and checks exit code,
@@ -76,10 +76,11 @@ rmdp_cli_test(compile_task EXIT 0
   CHECKS -DJSON_FILE=model.json -DJSON_STATES=2 -DJSON_PAIRS=1 -DJSON_OUTCOMES=2 -DJSON_GOALS=1)
 rmdp_cli_test(export_into_missing_directory EXIT 1
   ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --export no-such-dir/model.json
-  CHECKS -DNO_FILE=no-such-dir/model.json "-DSTDERR_0=^rmdp: error: cannot write \"no-such-dir/model\\.json\": ")
+  CHECKS -DNO_FILE=no-such-dir/model.json
+         "-DSTDERR_0=^rmdp: error: --export: cannot write \"no-such-dir/model\\.json\": the folder \"no-such-dir\" does not exist\n$")
 rmdp_cli_test(export_onto_directory EXIT 1
   ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --export existing-dir
-  CHECKS -DMKDIR=existing-dir "-DSTDERR_0=^rmdp: error: cannot write \"existing-dir\": ")
+  CHECKS -DMKDIR=existing-dir "-DSTDERR_0=^rmdp: error: --export: cannot write \"existing-dir\": it is a folder\n$")
 rmdp_cli_test(compile_error_writes_nothing EXIT 1
   ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --task no_such_parameter=c1 --export model.json
   CHECKS -DNO_FILE=model.json)
@@ -212,3 +213,94 @@ foreach(mode pictures no_gnuplot)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/show_pictures.cmake")
   set_tests_properties(cli.show_${mode} PROPERTIES TIMEOUT 120 LABELS cli)
 endforeach()
+
+# Outputs: special files are refused, not replaced; bad paths fail before any work; every {run}
+# is replaced; stale temporaries of killed runs are removed (docs/security.md, "Outputs").
+set(RMDP_CORRIDOR "${RMDP_CLI_DATA}/corridor.rmdp")
+rmdp_cli_test(export_onto_fifo EXIT 1 ARGS compile ${RMDP_CORRIDOR} --export model.fifo
+  CHECKS -DMKFIFO=model.fifo
+         "-DSTDERR_0=^rmdp: error: --export: cannot write \"model\\.fifo\": it is a FIFO, not a regular file\n$")
+rmdp_cli_test(export_onto_symlink EXIT 1 ARGS compile ${RMDP_CORRIDOR} --export link.json
+  CHECKS -DSYMLINK=link.json=elsewhere.json -DNO_FILE=elsewhere.json
+         "-DSTDERR_0=^rmdp: error: --export: cannot write \"link\\.json\": it is a symbolic link")
+rmdp_cli_test(export_empty_path EXIT 2 ARGS compile ${RMDP_CORRIDOR} --export <empty>
+  CHECKS "-DSTDERR_0=^--export: the path is empty\n")
+rmdp_cli_test(export_removes_stale_temporaries EXIT 0 ARGS compile ${RMDP_CORRIDOR} --export model.json
+  CHECKS -DTOUCH=model.json.rmdp.tmp-2147483646-0 -DNO_FILE=model.json.rmdp.tmp-2147483646-0 -DFILES=model.json)
+rmdp_cli_test(abstract_output_empty_path EXIT 2 ARGS abstract ${RMDP_CORRIDOR} --output <empty>
+  CHECKS "-DSTDERR_0=^--output: the path is empty\n")
+rmdp_cli_test(abstract_output_fifo EXIT 1 ARGS abstract ${RMDP_CORRIDOR} --output out.fifo
+  CHECKS -DMKFIFO=out.fifo "-DSTDERR_0=^rmdp: error: --output: cannot write \"out\\.fifo\": it is a FIFO")
+rmdp_cli_test(learn_out_empty_path EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --out <empty>
+  CHECKS "-DSTDERR_0=^--out: the path is empty\n")
+rmdp_cli_test(learn_out_fifo_summary EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 --out o
+  CHECKS -DMKDIR=o -DMKFIFO=o/summary.json -DNO_FILE=o/episodes.csv "-DSTDOUT_NOT_0=sarsa:"
+         "-DSTDERR_0=^rmdp: error: --out: cannot write \"o/summary\\.json\": it is a FIFO, not a regular file\n$")
+# The policy path is checked before learning: no output folder was written and nothing learned.
+rmdp_cli_test(learn_bad_policy_path_fails_first EXIT 1
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 20 --out o --save-abstract-policy no-such-dir/p.json
+  CHECKS -DNO_FILE=o "-DSTDOUT_NOT_0=s2l:"
+         "-DSTDERR_0=^rmdp: error: --save-abstract-policy: cannot write \"no-such-dir/p\\.json\": the folder \"no-such-dir\" does not exist\n$")
+rmdp_cli_test(learn_policy_pattern_every_run EXIT 0
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 5 --runs 2 --save-abstract-policy p{run}-of-{run}.json --no-progress
+  CHECKS "-DFILES=p0-of-0.json|p1-of-1.json" -DNO_FILE=p0-of-{run}.json "-DSTDOUT_0=wrote abstract policy p1-of-1\\.json")
+rmdp_cli_test(learn_policy_in_new_out_folder EXIT 0
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 5 --out new/o --save-abstract-policy new/o/p.json --no-progress
+  CHECKS "-DFILES=new/o/p.json|new/o/summary.json")
+rmdp_cli_test(learn_out_publishes_both EXIT 0 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 --out o --no-progress
+  CHECKS "-DFILES=o/episodes.csv|o/summary.json")
+
+# Inputs that are not regular files are refused instead of read until they end.
+rmdp_cli_test(show_map_fifo EXIT 1 ARGS show ${RMDP_NAVIGATION} --map map.fifo
+  CHECKS -DMKFIFO=map.fifo "-DSTDERR_0=^rmdp: error: --map: cannot read \"map\\.fifo\": it is a FIFO, not a regular file\n$")
+rmdp_cli_test(show_policy_fifo EXIT 1 ARGS show ${RMDP_NAVIGATION} --policy p.fifo
+  CHECKS -DMKFIFO=p.fifo "-DSTDERR_0=^rmdp: error: --policy: cannot read \"p\\.fifo\": it is a FIFO, not a regular file\n$")
+rmdp_cli_test(show_png_empty_path EXIT 2 ARGS show ${RMDP_NAVIGATION} --png <empty>
+  CHECKS "-DSTDERR_0=^--png: the path is empty\n")
+rmdp_cli_test(learn_reuse_fifo EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --reuse p.fifo
+  CHECKS -DMKFIFO=p.fifo "-DSTDERR_0=^rmdp: error: --reuse: cannot read \"p\\.fifo\": it is a FIFO, not a regular file\n$")
+
+# Numeric flags: NaN, infinities, out-of-range values, wrapping seeds and impossible sizes are
+# refused at parse time (exit 2) or before any work (exit 1), with short messages.
+# CMake's regular expressions have no {n}: 25 digits in a row would be a printed DBL_MAX.
+string(REPEAT "[0-9]" 25 digits_25)
+function(rmdp_cli_flag_test name expected_exit expected_message)
+  rmdp_cli_test(${name} EXIT ${expected_exit} ARGS ${ARGN}
+    CHECKS "-DSTDERR_0=${expected_message}" "-DSTDERR_NOT_0=${digits_25}" "-DSTDOUT_NOT_0=.")
+endfunction()
+rmdp_cli_flag_test(flag_epsilon_nan 2 "^--epsilon: expected a number in \\[0, 1\\], got nan\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --epsilon nan)
+rmdp_cli_flag_test(flag_epsilon_huge 2 "^--epsilon: expected a number in \\[0, 1\\], got 1e999\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --epsilon 1e999)
+rmdp_cli_flag_test(flag_initial_q_inf 2 "^--initial-q: expected a number in \\[-1e\\+12, 1e\\+12\\], got inf\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --initial-q inf)
+rmdp_cli_flag_test(flag_discount_nan 2 "^--discount: expected a number in .0, 1., got nan\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --discount nan)
+rmdp_cli_flag_test(flag_tau0_inf 2 "^--tau0: expected a number in \\[0, 1000000\\], got -inf\n"
+  learn ${RMDP_KEYS_DOORS} --algo s2l --tau0 -inf)
+rmdp_cli_flag_test(flag_delta_tau_nan 2 "^--delta-tau: expected a number in \\[0, 1000000\\], got NaN\n"
+  learn ${RMDP_KEYS_DOORS} --algo s2l --delta-tau NaN)
+rmdp_cli_flag_test(flag_time_limit_nan 2 "^--time-limit: expected a number in \\[0\\.001, 1000000\\], got nan\n"
+  check ${RMDP_CORRIDOR} --time-limit nan)
+rmdp_cli_flag_test(flag_time_limit_inf 2 "^--time-limit: expected a number in \\[0\\.001, 1000000\\], got inf\n"
+  check ${RMDP_CORRIDOR} --time-limit inf)
+rmdp_cli_flag_test(flag_seed_negative 2 "^--seed: expected a seed, a whole number in \\[0, 2\\^64 - 1\\], got -1\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --seed -1)
+rmdp_cli_flag_test(flag_seed_2_64 2 "^--seed: expected a seed, a whole number in \\[0, 2\\^64 - 1\\], got 18446744073709551616\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --seed 18446744073709551616)
+rmdp_cli_flag_test(flag_seed_10_23 2 "^--seed: expected a seed, a whole number in \\[0, 2\\^64 - 1\\], got 100000000000000000000000\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --seed 100000000000000000000000)
+rmdp_cli_flag_test(flag_episodes_exponent 2 "^--episodes: expected a whole number in \\[1, 2\\^64 - 1\\], got 1e3\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 1e3)
+rmdp_cli_flag_test(flag_runs_negative 2 "^--runs: expected a whole number in \\[1, 2\\^64 - 1\\], got -1\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --runs -1)
+rmdp_cli_flag_test(flag_jobs_too_many 2 "^--jobs: at most 256 threads, got 100000\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --jobs 100000)
+rmdp_cli_flag_test(flag_long_value_cut 2 "^--epsilon: expected a number in \\[0, 1\\], got aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa\\.\\.\\.\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --epsilon aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa)
+rmdp_cli_flag_test(flag_results_too_large 1
+  "^rmdp: error: --runs 100000000 x --episodes 1000000000000: the results would take about [0-9.]+ [TPEZY]B \\([0-9]+ bytes per episode\\), more than the memory \\([0-9.]+ [MGT]B\\)\n$"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --runs 100000000 --episodes 1000000000000)
+rmdp_cli_test(flag_seed_largest EXIT 0
+  ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 3 --seed 18446744073709551615 --out o --no-progress
+  CHECKS -DCONTENT_FILE=o/summary.json "-DCONTENT_0=\"seed\": 18446744073709551615,")

@@ -3,12 +3,18 @@
 # i.e. a failed test. Variables (-D...):
 #   RMDP          the rmdp executable (required)
 #   WORK_DIR      emptied, then the working directory of the run (required)
-#   ARGS          the arguments, separated by '|' (a CMake list cannot cross add_test)
+#   ARGS          the arguments, separated by '|' (a CMake list cannot cross add_test); <empty>
+#                 stands for an empty argument
 #   EXPECT_EXIT   the expected exit code (required)
 #   STDOUT_n, STDERR_n (n = 0..9)  regular expressions that the output must match
 #   STDOUT_NOT_n, STDERR_NOT_n     regular expressions that it must not match
 #   MKDIR         a folder (relative to WORK_DIR) created before the run
-#   NO_FILE       a path (relative to WORK_DIR) that must not exist afterwards
+#   MKFIFO        a FIFO (relative to WORK_DIR) created before the run; it must still be one after
+#   SYMLINK       LINK=TARGET: a symbolic link created before the run; it must still be one after
+#   TOUCH         a file (relative to WORK_DIR) created empty before the run
+#   NO_FILE, NO_FILE_1  paths (relative to WORK_DIR) that must not exist afterwards
+#   FILES         paths (relative to WORK_DIR, separated by '|') that must exist afterwards
+#   CONTENT_FILE  a file (relative to WORK_DIR) whose text must match CONTENT_0 .. CONTENT_3
 # In every case no temporary file (*.tmp-*) may be left in WORK_DIR.
 #   JSON_FILE     a model written by `rmdp compile --export` (relative to WORK_DIR), checked with
 #                 string(JSON): format, version and JSON_STATES / JSON_ACTIONS / JSON_PAIRS /
@@ -26,11 +32,33 @@ file(MAKE_DIRECTORY "${WORK_DIR}")
 if(DEFINED MKDIR)
   file(MAKE_DIRECTORY "${WORK_DIR}/${MKDIR}")
 endif()
+if(DEFINED MKFIFO)
+  execute_process(COMMAND mkfifo "${WORK_DIR}/${MKFIFO}" RESULT_VARIABLE fifo_rc)
+  if(NOT fifo_rc EQUAL 0)
+    message(FATAL_ERROR "cannot create the FIFO ${MKFIFO}")
+  endif()
+endif()
+if(DEFINED SYMLINK)
+  string(REPLACE "=" ";" link "${SYMLINK}")
+  list(GET link 0 link_name)
+  list(GET link 1 link_target)
+  file(CREATE_LINK "${link_target}" "${WORK_DIR}/${link_name}" SYMBOLIC)
+endif()
+if(DEFINED TOUCH)
+  file(TOUCH "${WORK_DIR}/${TOUCH}")
+endif()
 string(REPLACE "|" ";" args "${ARGS}")
 
-execute_process(COMMAND "${RMDP}" ${args}
-  WORKING_DIRECTORY "${WORK_DIR}"
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+# Each argument as a bracket argument, so that an empty one (<empty>) survives.
+set(command "execute_process(COMMAND [==[${RMDP}]==]")
+foreach(arg IN LISTS args)
+  if(arg STREQUAL "<empty>")
+    set(arg "")
+  endif()
+  string(APPEND command " [==[${arg}]==]")
+endforeach()
+string(APPEND command " WORKING_DIRECTORY [==[${WORK_DIR}]==] RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)")
+cmake_language(EVAL CODE "${command}")
 set(report "rmdp ${args}\n--- exit code: ${rc}\n--- stdout\n${out}--- stderr\n${err}---")
 
 if(NOT rc STREQUAL "${EXPECT_EXIT}")
@@ -52,8 +80,35 @@ foreach(i RANGE 0 9)
   endforeach()
 endforeach()
 
-if(DEFINED NO_FILE AND EXISTS "${WORK_DIR}/${NO_FILE}")
-  message(FATAL_ERROR "${NO_FILE} exists\n${report}")
+foreach(var NO_FILE NO_FILE_1)
+  if(DEFINED ${var} AND EXISTS "${WORK_DIR}/${${var}}")
+    message(FATAL_ERROR "${${var}} exists\n${report}")
+  endif()
+endforeach()
+if(DEFINED MKFIFO)
+  execute_process(COMMAND test -p "${WORK_DIR}/${MKFIFO}" RESULT_VARIABLE still_fifo)
+  if(NOT still_fifo EQUAL 0)
+    message(FATAL_ERROR "${MKFIFO} is no longer a FIFO\n${report}")
+  endif()
+endif()
+if(DEFINED SYMLINK AND NOT IS_SYMLINK "${WORK_DIR}/${link_name}")
+  message(FATAL_ERROR "${link_name} is no longer a symbolic link\n${report}")
+endif()
+if(DEFINED FILES)
+  string(REPLACE "|" ";" files "${FILES}")
+  foreach(f IN LISTS files)
+    if(NOT EXISTS "${WORK_DIR}/${f}")
+      message(FATAL_ERROR "${f} was not written\n${report}")
+    endif()
+  endforeach()
+endif()
+if(DEFINED CONTENT_FILE)
+  file(READ "${WORK_DIR}/${CONTENT_FILE}" content)
+  foreach(i RANGE 0 3)
+    if(DEFINED CONTENT_${i} AND NOT content MATCHES "${CONTENT_${i}}")
+      message(FATAL_ERROR "${CONTENT_FILE} does not match '${CONTENT_${i}}'\n${content}\n${report}")
+    endif()
+  endforeach()
 endif()
 file(GLOB_RECURSE leftovers "${WORK_DIR}/*.tmp-*")
 if(leftovers)

@@ -128,21 +128,23 @@ class Compiler {
     return quote(v_.predicate(p).name) + "/" + std::to_string(v_.predicate(p).arity());
   }
 
-  // The generated facts: types as unary predicates, static facts, task parameters.
+  // The generated facts: types as unary predicates, static facts, task parameters.  Declared
+  // discontiguous, not dynamic: each predicate exists even without facts, and stays static, so
+  // that KB code cannot assert or retract them.
   std::string facts_text() const {
     std::ostringstream out;
     for (core::TypeId t = 0; t < v_.num_types(); ++t) {
-      out << ":- dynamic(" << quote(v_.type(t).name) << "/1).\n";
+      out << ":- discontiguous(" << quote(v_.type(t).name) << "/1).\n";
       for (ConstantId c : v_.constants_of(t)) out << quote(v_.type(t).name) << "(" << prolog_constant(c) << ").\n";
     }
     for (const StaticPredicate& s : d_.statics)
-      out << ":- dynamic(" << quote(s.name) << "/" << s.argument_types.size() << ").\n";
+      out << ":- discontiguous(" << quote(s.name) << "/" << s.argument_types.size() << ").\n";
     for (const StaticFact& f : d_.facts) {
       std::vector<std::string> args;
       for (ConstantId c : f.arguments) args.push_back(prolog_constant(c));
       out << quote(d_.statics[f.predicate].name) << (args.empty() ? "" : "(" + join(args, ", ") + ")") << ".\n";
     }
-    out << ":- dynamic(param/2).\n";
+    out << ":- discontiguous(param/2).\n";
     for (std::size_t i = 0; i < d_.parameters.size(); ++i)
       out << "param(" << quote(d_.parameters[i].name) << ", "
           << prolog_constant(*v_.find_constant(parameter_values_[i].second)) << ").\n";

@@ -1,3 +1,7 @@
 rmdp_add_test(test_kb
   SOURCES test_engine.cpp
   DEPENDS rmdp::kb)
+
+rmdp_add_test(test_kb_sandbox
+  SOURCES test_sandbox.cpp
+  DEPENDS rmdp::kb)

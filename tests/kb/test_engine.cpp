@@ -308,15 +308,14 @@ TEST_CASE("time limit stops looping rules and the engine stays usable", "[limits
   err = expect_throw<LimitExceeded>([&] { (void)e.query_all("kb_loop", "loop(a)", lim); });
   CHECK_THAT(err.what(), Contains("loop/1") && Contains("loop.pl:2"));
 
-  // a rule that swallows the exception cannot escape: after a grace period
-  // the watchdog aborts it
+  // a rule that catches everything cannot catch the time limit
   e.consult("kb_sneaky", "p :- p.\nsneaky :- catch(p, _, true), sneaky.\nok.\n", "sneaky.pl", 1);
   const auto t0 = std::chrono::steady_clock::now();
   err = expect_throw<LimitExceeded>([&] { (void)e.query_all("kb_sneaky", "sneaky", lim); });
   INFO(err.what());
   CHECK(std::chrono::steady_clock::now() - t0 < 2s);
   CHECK(err.kind() == ErrorKind::time_limit);
-  CHECK_THAT(err.what(), Contains("intercepted"));
+  CHECK_THAT(err.what(), Contains("time limit of 0.3 s exceeded"));
   CHECK(e.succeeds("kb_sneaky", "ok"));
 
   // the engine default (5 s) applies when no limit is given: just check a fast query

@@ -1265,18 +1265,25 @@ with_limits(TL, SL, Call) :-
 %   call_with_time_limit/2 works too but costs ~20 us per call.
 with_time(TL, Call) :-
     (   TL > 0
-    ->  setup_call_cleanup(rmdp_arm(TL), once(Call), rmdp_disarm)
+    ->  setup_call_cleanup(( nb_setval(rmdp_kb_thrown, false), rmdp_arm(TL) ),
+                           once(Call),
+                           rmdp_disarm)
     ;   once(Call)
     ).
 
 :- public on_timeout/1.
+%   Stage 2 means that time_limit_exceeded was thrown and something went
+%   on anyway; only then is '$aborted' (which catch/3 cannot stop) used.  On
+%   a loaded machine the first signal may be handled only when the
+%   watchdog is already in stage 2: that is still the first throw.
 on_timeout(_Signal) :-
     rmdp_timeout_stage(Stage),
-    (   Stage =:= 1
-    ->  throw(time_limit_exceeded)
-    ;   Stage =:= 2                     % the goal caught time_limit_exceeded
-    ->  throw('$aborted')               % and went on: this one cannot be caught
-    ;   true                            % stale signal
+    (   Stage =:= 0
+    ->  true                            % stale signal
+    ;   Stage =:= 2, nb_current(rmdp_kb_thrown, true)
+    ->  throw('$aborted')
+    ;   nb_setval(rmdp_kb_thrown, true),
+        throw(time_limit_exceeded)
     ).
 
 :- multifile user:prolog_exception_hook/4.

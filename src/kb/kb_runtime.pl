@@ -693,11 +693,31 @@ walk_goal(G, M, Extra, PI, E, Goal) :-
     ;   Extra =:= 0,
         catch(predicate_property(M:G, meta_predicate(Spec)), _, fail),
         arg(I, Spec, S),
-        meta_arg(S, Ex),
         arg(I, G, Sub),
-        strip_hats(S, Sub, Sub1),
-        walk_goal(Sub1, M, Ex, PI, E, Goal)
+        (   S == //
+        ->  dcg_goal(Sub, Sub1),
+            walk_goal(Sub1, M, 0, PI, E, Goal)
+        ;   meta_arg(S, Ex),
+            strip_hats(S, Sub, Sub1),
+            walk_goal(Sub1, M, Ex, PI, E, Goal)
+        )
     ).
+
+%   dcg_goal(+Body, -Goal): enumerate the goals in {}/1 and the
+%   nonterminals (as Name/Arity+2 calls) of a grammar body.
+dcg_goal(B, _) :- var(B), !, fail.
+dcg_goal((A,B), G) :- !, ( dcg_goal(A, G) ; dcg_goal(B, G) ).
+dcg_goal((A;B), G) :- !, ( dcg_goal(A, G) ; dcg_goal(B, G) ).
+dcg_goal((A|B), G) :- !, ( dcg_goal(A, G) ; dcg_goal(B, G) ).
+dcg_goal((A->B), G) :- !, ( dcg_goal(A, G) ; dcg_goal(B, G) ).
+dcg_goal(\+ A, G) :- !, dcg_goal(A, G).
+dcg_goal({G0}, G) :- !, G = G0.
+dcg_goal(L, _) :- ( is_list(L) ; string(L) ), !, fail.
+dcg_goal(call(G0), G) :- !, G = G0.
+dcg_goal(NT, G) :- callable(NT), NT \= !, NT \= [], extend_nt(NT, G).
+
+extend_nt(M:NT, M:G) :- !, extend_nt(NT, G).
+extend_nt(NT, G) :- NT =.. L, append(L, [_, _], L2), G =.. L2.
 
 %   A library(yall) lambda used as a closure: its body is called with
 %   the lambda parameters bound, so it is walked as a plain goal.
@@ -771,7 +791,18 @@ kb_catch(G0, Catcher, R0, M, C, catch(G, Ball, rmdp_kb_rt:kb_recover(Ball, Catch
 kb_meta_arg(M, C, 0, A0, A) :- !, kb_goal(A0, M, C, A).
 kb_meta_arg(M, C, ^, A0, A) :- !, kb_hat_goal(A0, M, C, A).
 kb_meta_arg(M, C, N, A0, A) :- integer(N), N > 0, !, kb_closure(A0, M, C, A).
+kb_meta_arg(M, C, //, A0, A) :- !, kb_dcg_body(A0, M, C, A).
 kb_meta_arg(_, _, _, A, A).
+
+%   The goals in {}/1 of a grammar body given to phrase/2,3.
+kb_dcg_body(B, _, _, B) :- var(B), !.
+kb_dcg_body((A0,B0), M, C, (A,B)) :- !, kb_dcg_body(A0, M, C, A), kb_dcg_body(B0, M, C, B).
+kb_dcg_body((A0;B0), M, C, (A;B)) :- !, kb_dcg_body(A0, M, C, A), kb_dcg_body(B0, M, C, B).
+kb_dcg_body((A0|B0), M, C, (A|B)) :- !, kb_dcg_body(A0, M, C, A), kb_dcg_body(B0, M, C, B).
+kb_dcg_body((A0->B0), M, C, (A->B)) :- !, kb_dcg_body(A0, M, C, A), kb_dcg_body(B0, M, C, B).
+kb_dcg_body(\+ A0, M, C, \+ A) :- !, kb_dcg_body(A0, M, C, A).
+kb_dcg_body({G0}, M, C, {G}) :- !, kb_goal(G0, M, C, G).
+kb_dcg_body(B, _, _, B).
 
 kb_hat_goal(G, _, _, G) :- var(G), !.
 kb_hat_goal(V^G0, M, C, V^G) :- !, kb_hat_goal(G0, M, C, G).

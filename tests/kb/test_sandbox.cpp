@@ -117,6 +117,9 @@ TEST_CASE(
   expect_refused(":- system:put_attr(X, freeze, " + touch(p) + "), X = 1.\n", "put_attr/3", p);
   expect_refused(":- maplist(put_attr(X, freeze), [" + touch(p) + "]), X = 1.\n", "put_attr/3", p);
   expect_query_refused("ok.\n", escape, "put_attr/3", p);
+  // inside a grammar body given to phrase/2 and a yall lambda
+  expect_refused(":- phrase(({" + escape + "}, [a]), [a]).\n", "put_attr/3", p);
+  expect_refused(":- maplist([Y]>>(" + escape + ", Y = 1), [1]).\n", "put_attr/3", p);
 }
 
 TEST_CASE("put_attrs, freeze and when are refused", "[sandbox][attr]") {
@@ -323,7 +326,8 @@ TEST_CASE("catch/3 in KB code cannot catch the time limit", "[limits][catch]") {
   QueryOptions lim;
   lim.time_limit = 1000ms;
   for (const char* goal :
-       {"retry", "again", "bt", "deep", "lam", "swallow", "catch(loop, _, retry)"}) {
+       {"retry", "again", "bt", "deep", "lam", "swallow", "catch(loop, _, retry)",
+        "phrase(({catch(loop, _, retry)}, [a]), [a])"}) {
     INFO(goal);
     const auto t0 = std::chrono::steady_clock::now();
     try {

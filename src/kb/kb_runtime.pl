@@ -461,7 +461,10 @@ define_heads([PI-(File:Line)|T], M, Before, Stubs, Errors, ErrorsT) :-
     ;   rt_catch(( dynamic(M:PI), Problem = none ), E, Problem = E),
         (   Problem == none
         ->  Stubs = [PI|Stubs1], Errors = Errors1
-        ;   message_string(Problem, Msg0),
+        ;   (   Problem = error(Formal, _)         % the context names a system helper
+            ->  message_string(error(Formal, _), Msg0)
+            ;   message_string(Problem, Msg0)
+            ),
             format(string(Msg), "cannot define ~q: ~w", [PI, Msg0]),
             Stubs = Stubs1,
             Errors = [diag(error, load, File, Line, 0, Msg)|Errors1]

@@ -526,6 +526,16 @@ TEST_CASE("checking long conjunctions and negation chains and loading many block
   CHECK(e.succeeds(m, "p19999(19999)"));
 }
 
+TEST_CASE("a clause for a builtin is refused without naming system helpers", "[messages]") {
+  try {
+    engine().consult(unique_module(), "atom(x).\n", "b.pl", 1);
+    FAIL("defining atom/1 should have been refused");
+  } catch (const ConsultError& err) {
+    INFO(err.what());
+    CHECK_THAT(err.what(), Contains("cannot define atom/1") && !Contains("'$"));
+  }
+}
+
 TEST_CASE("runtime errors do not name the knowledge base's module", "[messages]") {
   Engine& e = engine();
   const std::string m = unique_module();

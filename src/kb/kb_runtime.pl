@@ -968,15 +968,36 @@ unknown_function(E) :-
 :- public kb_is/2, kb_cmp/3, kb_format/1, kb_text/1, kb_sort/1.
 
 kb_is(X, E) :-
-    (   number(E) -> X = E
-    ;   eval_bounded(E, V), X = V
-    ).
+    eval_fast(E, V),
+    X = V.
 
 kb_cmp(Op, A, B) :-
-    eval_bounded(A, VA),
-    eval_bounded(B, VB),
-    G =.. [Op, VA, VB],
-    call(G).
+    eval_fast(A, VA),
+    eval_fast(B, VB),
+    compare_numbers(Op, VA, VB).
+
+compare_numbers(<, A, B) :- A < B.
+compare_numbers(>, A, B) :- A > B.
+compare_numbers(=<, A, B) :- A =< B.
+compare_numbers(>=, A, B) :- A >= B.
+compare_numbers(=:=, A, B) :- A =:= B.
+compare_numbers(=\=, A, B) :- A =\= B.
+
+%   The common cases first: a number, or one operation on numbers.
+eval_fast(E, V) :- number(E), !, V = E.
+eval_fast(E, V) :- flat_number_expr(E), !, V is E.
+eval_fast(E, V) :- eval_bounded(E, V).
+
+flat_number_expr(E) :-
+    compound(E),
+    functor(E, N, A),
+    (   A =:= 2
+    ->  arg(1, E, X), number(X),
+        arg(2, E, Y), number(Y),
+        (   growing(N, 2) -> check_growth(N, [X, Y]) ; true )
+    ;   A =:= 1
+    ->  arg(1, E, X), number(X)
+    ).
 
 %   Evaluate bottom-up, one operation at a time, checking the size of
 %   every integer result before it is computed.  The walk is Prolog code,
@@ -988,7 +1009,7 @@ eval_bounded(E, V) :- \+ compound(E), !, V is E.     % atoms, strings
 eval_bounded([X], V) :- !, eval_bounded(X, V).
 eval_bounded(E, V) :-
     compound_name_arguments(E, N, Args),
-    maplist(eval_bounded, Args, Vs),
+    maplist(eval_fast, Args, Vs),
     check_growth(N, Vs),
     E1 =.. [N|Vs],
     V is E1.

@@ -5,3 +5,7 @@ rmdp_add_test(test_kb
 rmdp_add_test(test_kb_limits
   SOURCES test_engine_limits.cpp
   DEPENDS rmdp::kb)
+
+rmdp_add_test(test_kb_sandbox
+  SOURCES test_sandbox.cpp
+  DEPENDS rmdp::kb)

@@ -79,10 +79,15 @@ TEST_CASE("passive abstraction over the identity abstraction learns exactly the 
   REQUIRE(identity.num_abstract_states() == model.num_states());
   REQUIRE(identity.num_abstract_actions() == model.num_actions());
   const std::uint64_t seed = 7;
-  INFO("seed " << seed);
+  // Q_0 != 0 as well: then gamma Q(s', .) is not 0 at a goal, so bootstrapping there at either
+  // level would part the two tables.
+  const double initial_q = GENERATE(0.0, 0.5);
+  INFO("seed " << seed << ", Q_0 " << initial_q);
   core::TabularEnvironment env(model, seed);
   Rng rng(seed + 1);
-  agents::S2lRl learner(identity, parameters());
+  agents::S2lParameters p = parameters();
+  p.sarsa.initial_q = initial_q;
+  agents::S2lRl learner(identity, p);
   for (int episode = 0; episode < 30; ++episode) learner.run_episode_following(env, 0, rng);
   const learn::QFunction& q = learner.concrete().q();
   const learn::QFunction& q_ab = learner.abstract_level().q();
@@ -90,7 +95,7 @@ TEST_CASE("passive abstraction over the identity abstraction learns exactly the 
   for (core::StateId s = 0; s < model.num_states(); ++s)
     for (core::ActionId a : model.allowed_actions(s)) {
       REQUIRE(q_ab(identity.sigma_of(s), identity.alpha_of(s, a)) == q(s, a));
-      largest = std::max(largest, std::abs(q(s, a)));
+      largest = std::max(largest, std::abs(q(s, a) - initial_q));
     }
   CHECK(largest > 0.0);  // something was learned
 }

@@ -292,20 +292,40 @@ TEST_CASE("time limit stops looping rules and the engine stays usable", "[limits
             "loop.pl", 1);
   QueryOptions lim;
   lim.time_limit = 300ms;
+  // The time limit ends a query on one of two documented paths: the time-limit exception, which
+  // names the goal and the innermost user predicate with its file and line; or, when the goal has
+  // not handled the exception a grace period after the deadline (which a busy machine can cause by
+  // not scheduling the Prolog thread), the abort, whose message says the goal intercepted it.
+  // Both must name the limit and the goal and leave the engine usable. The first path is retried
+  // until it occurs, so that its location is checked for every goal; a goal that only ever takes
+  // the second path fails.
+  const auto limited = [&](const char* goal) {
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      INFO("goal " << goal << ", attempt " << attempt);
+      const auto t0 = std::chrono::steady_clock::now();
+      auto err = expect_throw<LimitExceeded>([&] { (void)e.query_all("kb_loop", goal, lim); });
+      const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      INFO(err.what());
+      CHECK(err.kind() == ErrorKind::time_limit);
+      CHECK_THAT(err.what(), Contains("time limit of 0.3 s exceeded") && Contains(goal));
+      CHECK(secs < 2.0);
+      CHECK(e.succeeds("kb_loop", "ok(yes)"));  // usable afterwards
+      if (std::string(err.what()).find("intercepted the time-limit exception and was aborted") ==
+          std::string::npos)
+        return err;
+    }
+    FAIL("the time limit of `" << goal << "` took the abort path five times in a row");
+    throw std::logic_error("unreachable");
+  };
   for (const char* goal : {"p", "loop(a)", "spin"}) {
-    const auto t0 = std::chrono::steady_clock::now();
-    auto err = expect_throw<LimitExceeded>([&] { (void)e.query_all("kb_loop", goal, lim); });
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const LimitExceeded err = limited(goal);
     INFO(err.what());
-    CHECK(err.kind() == ErrorKind::time_limit);
-    CHECK_THAT(err.what(), Contains("time limit of 0.3 s exceeded") && Contains(goal));
-    CHECK(secs < 2.0);
     CHECK(err.where().file == "loop.pl");
-    CHECK(e.succeeds("kb_loop", "ok(yes)"));  // usable afterwards
   }
-  auto err = expect_throw<LimitExceeded>([&] { (void)e.query_all("kb_loop", "p", lim); });
+  auto err = limited("p");
   CHECK_THAT(err.what(), Contains("p/0") && Contains("loop.pl:1"));
-  err = expect_throw<LimitExceeded>([&] { (void)e.query_all("kb_loop", "loop(a)", lim); });
+  err = limited("loop(a)");
   CHECK_THAT(err.what(), Contains("loop/1") && Contains("loop.pl:2"));
 
   // a rule that swallows the exception cannot escape: after a grace period

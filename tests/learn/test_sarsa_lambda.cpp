@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <vector>
 
+#include "../support/small_models.hpp"
 #include "rmdp/core/tabular_environment.hpp"
 #include "rmdp/gridworld/gridworld.hpp"
 #include "rmdp/learn/sarsa_lambda.hpp"
@@ -149,5 +150,84 @@ TEST_CASE("episode records count steps and discounted return", "[sarsa]") {
       CHECK(r.total_reward == 0.0);
       CHECK(r.steps == model.horizon());
     }
+  }
+}
+
+TEST_CASE("the TD error bootstraps on Q(s', a') at non-terminal steps and not at terminal ones",
+          "[sarsa][td]") {
+  learn::SarsaLambdaParameters p;
+  p.learning_rate = 0.5;
+  p.discount = 0.9;
+  p.trace_decay = 0.5;
+  p.trace_cutoff = 0.0;
+  learn::SarsaLambda sarsa(3, 2, p);
+  sarsa.begin_episode();
+  // Every entry non-zero, so that a missing or spurious gamma Q(s', a') term changes delta.
+  sarsa.q()(0, 0) = 0.5;
+  sarsa.q()(0, 1) = -1.0;
+  sarsa.q()(1, 0) = 7.0;
+  sarsa.q()(1, 1) = 2.0;
+  sarsa.q()(2, 0) = 3.0;
+  sarsa.q()(2, 1) = 4.0;
+  // Non-terminal: delta = r + gamma Q(s', a') - Q(s, a) = 1 + 0.9 * 2 - 0.5, with a' = 1 (not
+  // the greedy a' = 0 of Q-learning).
+  CHECK(sarsa.update(0, 0, 1.0, 1, 1, false) == Approx(2.3));
+  CHECK(sarsa.q()(0, 0) == Approx(0.5 + 0.5 * 2.3));
+  // Terminal: delta = r - Q(s, a) = 0.5 - 2, whatever a' and Q(s', .) are.
+  CHECK(sarsa.update(1, 1, 0.5, 2, 1, true) == Approx(-1.5));
+  CHECK(sarsa.q()(1, 1) == Approx(2.0 - 0.5 * 1.5));
+  CHECK(sarsa.q()(0, 0) == Approx(0.5 + 0.5 * 2.3 - 0.5 * 1.5 * 0.45));  // eta(0, 0) = gamma lambda
+  // The untouched entries, the terminal state's among them, keep their values.
+  CHECK(sarsa.q()(0, 1) == -1.0);
+  CHECK(sarsa.q()(1, 0) == 7.0);
+  CHECK(sarsa.q()(2, 0) == 3.0);
+  CHECK(sarsa.q()(2, 1) == 4.0);
+  // Terminal with a' = 0, as run_episode passes it: still no bootstrap on Q(s', 0) = 3.
+  sarsa.begin_episode();
+  CHECK(sarsa.update(0, 1, 0.0, 2, 0, true) == Approx(1.0));
+  CHECK(sarsa.q()(0, 1) == Approx(-0.5));
+}
+
+TEST_CASE("run_episode drops the bootstrap term at a goal and keeps it at truncation",
+          "[sarsa][td]") {
+  // Chain s0 -> s1 -> s2 (goal, R = 1) with deterministic `right`; Q_0 = 0.5 everywhere, so that
+  // gamma Q(s', a') is never 0. Greedy (epsilon = 0) with all ties: a0 is drawn uniformly.
+  const double gamma = 0.9;
+  const core::TabularRmdp model = test::make_chain(3, 1.0, gamma);
+  learn::SarsaLambdaParameters p;
+  p.learning_rate = 0.5;
+  p.discount = gamma;
+  p.trace_decay = 0.0;  // one entry moves per step: each delta can be read off Q
+  p.trace_cutoff = 0.0;
+  p.epsilon = 0.0;
+  p.initial_q = 0.5;
+  const std::uint64_t seed = 17;
+  INFO("seed " << seed);
+  core::TabularEnvironment env(model, seed);
+  Rng rng(seed);
+
+  // Horizon 1 from s0: s1 is not terminal, delta = 0 + gamma 0.5 - 0.5 whichever a0 and a1 are.
+  env.set_horizon(1);
+  {
+    learn::SarsaLambda sarsa(model.num_states(), model.num_actions(), p);
+    const learn::EpisodeRecord r = sarsa.run_episode(env, rng);
+    REQUIRE(r.truncated);
+    const double moved = 0.5 + 0.5 * (gamma * 0.5 - 0.5);
+    const bool right = sarsa.q()(0, 0) != 0.5;
+    CHECK(sarsa.q()(0, right ? 0 : 1) == Approx(moved));
+    CHECK(sarsa.q()(0, right ? 1 : 0) == 0.5);
+  }
+  // `right` from s1 enters the goal: delta = 1 - Q(s1, right), without the goal's Q_0 = 0.5.
+  // (s1, right) is visited once per episode, on its last step, so its value before the episode is
+  // its value before that step.
+  env.set_horizon(1000);
+  learn::SarsaLambda sarsa(model.num_states(), model.num_actions(), p);
+  for (int episode = 0; episode < 3; ++episode) {
+    const double before = sarsa.q()(1, 0);
+    const learn::EpisodeRecord r = sarsa.run_episode(env, rng);
+    REQUIRE(r.goal_reached);
+    CHECK(sarsa.q()(1, 0) == Approx(before + 0.5 * (1.0 - before)));
+    CHECK(sarsa.q()(2, 0) == 0.5);  // the goal's entries are never updated
+    CHECK(sarsa.q()(2, 1) == 0.5);
   }
 }

@@ -57,6 +57,13 @@ TEST_CASE("the abstraction map of the navigation task", "[abstraction]") {
   const AbstractStateId s1 = abs.sigma_of(1);
   CHECK(action_names(abs, abs.abstract_actions(s1)) == std::vector<std::string>{"goToDoorAppGoal(X)", "goToEmptyAppGoal"});
   CHECK(abs.abstract_actions(abs.sigma_of(4)).empty());
+  // Also when it shares its room with other sigmas whose actions it would otherwise explore.
+  AbstractionSettings by_region;
+  by_region.explore_by = {"inRoom", "inCorridor"};
+  const Abstraction grouped(nav.model, {}, by_region);
+  REQUIRE(grouped.members(grouped.sigma_of(4)).size() == 1);
+  CHECK(grouped.abstract_actions(grouped.sigma_of(4)).empty());
+  CHECK(!grouped.abstract_actions(grouped.sigma_of(0)).empty());  // inRoom(X) ∧ ... ∧ nearGoal
   CHECK(abs.mean_abstract_actions() > 1.0);
   // The description that was abstracted.
   CHECK(abs.description(0).size() == 4);

@@ -165,3 +165,13 @@ TEST_CASE("repeated computed outcomes add up", "[compiler]") {
   REQUIRE(out.size() == 1);  // two solutions, one self-loop of probability 1
   CHECK(out[0].probability == Approx(1.0));
 }
+
+TEST_CASE("computed outcomes whose probabilities do not sum to 1 are an error",
+          "[compiler][errors]") {
+  const std::string short_of_one = corridor_with(
+      "action left {\n  pre {| at(C), next(N, C) |}\n  outcome 1 { add at(N); del at(C); }\n}",
+      "action left {\n  pre {| at(C), next(N, C) |}\n  outcomes {| member(Prob-Add, [0.5-[at(N)], "
+      "0.4-[at(C)]]), Del = [at(C)] |}\n}");
+  CHECK_THAT(compile_error(short_of_one), Contains("the outcome probabilities of left") &&
+                                              Contains("sum to 0.9") && Contains("expected 1"));
+}

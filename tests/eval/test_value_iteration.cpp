@@ -45,3 +45,18 @@ TEST_CASE("deterministic gridworld: V*(s) = gamma^(d(s) - 1) for d(s) moves to t
   CHECK(vi.values[0] == Approx(0.95 * 0.95));
   CHECK(vi.values[3] == Approx(0.95 * 0.95 * 0.95));
 }
+
+TEST_CASE("the Bellman residual takes V = 0 in a goal, whatever the vector holds there",
+          "[value-iteration]") {
+  // s0 -> s1 (goal, R = 1 on entry): (B V)(s0) = max(1 + 0, 0 + gamma V(s0)), and a goal's own
+  // backup is 0.
+  const core::TabularRmdp chain = test::make_chain(2, 1.0, 0.9);
+  Eigen::VectorXd v(2);
+  v << 0.0, 0.5;
+  // |(B V)(s0) - V(s0)| = |1 - 0| and |0 - V(s1)| = 0.5: a backup that bootstrapped on V(s1) would
+  // give 1 + 0.9 * 0.5 in s0.
+  CHECK(eval::bellman_optimality_residual(chain, v) == Approx(1.0));
+  v << 1.0, 0.0;
+  CHECK(eval::bellman_optimality_residual(chain, v) == 0.0);
+  CHECK(eval::value_iteration(chain).values[0] == Approx(1.0));
+}

@@ -166,8 +166,8 @@ if [[ ! -f "${build}/CMakeCache.txt" ]]; then
 fi
 
 all_targets="$(printf '%s\n' "${targets[@]}" | tr ' ' '\n' | sort -u | tr '\n' ' ')"
-all_tests="$(printf '(%s)|' "${tests[@]}")"
-all_tests="${all_tests%|}"
+# Top-level alternation needs no parentheses (CMake's regular expressions allow only a few groups).
+all_tests="$(printf '%s\n' "${tests[@]}" | sort -u | paste -sd '|')"
 run_tests() {  # run_tests <regex> <log>
   (cd "${build}" && ctest -R "$1" --no-tests=error --timeout "${test_timeout}" -j1 --output-on-failure >"$2" 2>&1)
 }

@@ -132,6 +132,8 @@ class Checker {
             if (name.size() > 1 && name[0] == '0' && name.find_first_not_of("0123456789") == std::string::npos)
               fail(item.location, "integer constant '" + name + "' has a leading zero (Prolog would read it as " +
                                       std::to_string(std::stoll(name)) + ")");
+            if (d_.vocabulary->num_constants() >= max_constants)
+              fail(item.location, "more than " + std::to_string(max_constants) + " constants in the domain");
             claim_name({name, item.location}, "constant");
             d_.vocabulary->add_constant(name, type);
           }

@@ -49,7 +49,13 @@ std::string range_problem(const std::string& first, const std::string& last) {
   if (lo.digits.size() > max_digits || hi.digits.size() > max_digits) {
     return "the bounds have more than 18 digits";
   }
-  if (value_of(lo.digits) > value_of(hi.digits)) return "the lower bound exceeds the upper bound";
+  const std::uint64_t lower = value_of(lo.digits), upper = value_of(hi.digits);
+  if (lower > upper) return "the lower bound exceeds the upper bound";
+  // Checked here, before any constant is made: a range of 10^12 constants would exhaust memory.
+  if (upper - lower >= max_range_constants) {
+    return "it holds " + std::to_string(upper - lower + 1) + " constants, more than the limit of " +
+           std::to_string(max_range_constants);
+  }
   return {};
 }
 

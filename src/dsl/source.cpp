@@ -13,7 +13,8 @@ namespace {
 
 // "FILE:LINE:COLUMN: error: MESSAGE\n  LINE\n  ^" with the caret under byte `column` of the line:
 // the padding copies the line's tabs and counts one space per character (UTF-8 continuation
-// bytes take no room), so that the caret lines up in a terminal.
+// bytes take no room), so that the caret lines up in a terminal. Control characters of the line
+// are shown as '?': a NUL would end the message wherever it is printed as a C string.
 std::string format(const ast::SourceLocation& location, const std::string& message,
                    std::string_view line) {
   std::string padding;
@@ -27,9 +28,14 @@ std::string format(const ast::SourceLocation& location, const std::string& messa
       padding.push_back(' ');
     }
   }
+  std::string shown(line);
+  for (char& c : shown) {
+    const auto byte = static_cast<unsigned char>(c);
+    if ((byte < 0x20 && c != '\t') || byte == 0x7F) c = '?';
+  }
   return location.file + ":" + std::to_string(location.line) + ":" +
-         std::to_string(location.column) + ": error: " + message + "\n  " + std::string(line) +
-         "\n  " + padding + "^";
+         std::to_string(location.column) + ": error: " + message + "\n  " + shown + "\n  " +
+         padding + "^";
 }
 
 }  // namespace
@@ -42,7 +48,8 @@ SyntaxError::SyntaxError(ast::SourceLocation location, std::string message,
 
 namespace detail {
 
-Source::Source(std::string name, std::string text) : name_(std::move(name)), text_(std::move(text)) {
+Source::Source(std::string name, std::string text)
+    : name_(std::move(name)), text_(std::move(text)) {
   line_starts_.push_back(0);
   for (std::size_t i = 0; i < text_.size(); ++i) {
     if (text_[i] == '\n') line_starts_.push_back(i + 1);
@@ -68,7 +75,8 @@ void Source::fail(std::size_t offset, const std::string& message) const {
   fail_at(*this, location(offset), message);
 }
 
-void fail_at(const Source& source, const ast::SourceLocation& location, const std::string& message) {
+void fail_at(const Source& source, const ast::SourceLocation& location,
+             const std::string& message) {
   throw SyntaxError(location, message, source.line_text(location.line));
 }
 

@@ -86,3 +86,12 @@ TEST_CASE("types may be declared after their subtypes", "[checker]") {
   const domain::Domain d = check_text(corridor_with("type cell;", "type cell < place; type place;"));
   CHECK(d.vocabulary->is_subtype(*d.vocabulary->find_type("cell"), *d.vocabulary->find_type("place")));
 }
+
+TEST_CASE("a domain holds at most 1,000,000 constants", "[checker][limits]") {
+  // Three ranges, each under the range limit, exceed the domain's limit at the third.
+  const std::string many = corridor_with("constants { 1..5 : cell; }",
+                                         "constants { 1..5 : cell; c1..c400000 : cell;\n"
+                                         "  d1..d400000 : cell;\n  e1..e400000 : cell; }");
+  CHECK(error_of(many) == "5:3: more than 1000000 constants in the domain");
+  CHECK(error_of(corridor_with("constants { 1..5 : cell; }", "constants { 1..5 : cell; c1..c400000 : cell; }")) == "no error");
+}

@@ -1,5 +1,8 @@
+#include <sys/stat.h>
+
 #include <catch2/catch.hpp>
 #include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -569,4 +572,129 @@ TEST_CASE("parse_file reports include problems at the include", "[dsl][parser]")
                                          "\" (resolved to " + (canonical + "/nothing.rmdp") + ")");
     }
   }
+}
+
+TEST_CASE("parse_file reads only regular files, and no more than the limits", "[dsl][parser][limits]") {
+  const TempDir dir;
+  const std::string d = dir.path().string();
+  const std::string canonical = fs::weakly_canonical(dir.path()).string();
+
+  SECTION("a device or a FIFO as the domain file is refused without reading it") {
+    for (const char* device : {"/dev/zero", "/dev/urandom"}) {
+      try {
+        parse_file(device);
+        FAIL("no error");
+      } catch (const rmdp::Error& e) {
+        CHECK(std::string(e.what()) == std::string("file \"") + device + "\" (resolved to " +
+                                           device + ") is not a regular file");
+      }
+    }
+    const fs::path fifo = dir.path() / "fifo.rmdp";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);  // nobody writes: a blocking open would hang
+    CHECK_THROWS_WITH(parse_file(fifo), Catch::Contains("is not a regular file"));
+  }
+  SECTION("an include of a device, a FIFO or a folder is refused at the include") {
+    const fs::path fifo = dir.path() / "fifo.pl";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const fs::path main = dir.write("main.rmdp", "domain d;\ninclude \"/dev/zero\";\n");
+    CHECK(error_of([&] { parse_file(main); }) ==
+          d + "/main.rmdp:2:9: error: included file \"/dev/zero\" (resolved to /dev/zero) is not "
+              "a regular file\n  include \"/dev/zero\";\n          ^");
+    dir.write("main.rmdp", "kb include \"fifo.pl\";\nfacts include \"/dev/urandom\";\n");
+    CHECK(error_of([&] { parse_file(main); }) ==
+          d + "/main.rmdp:1:12: error: included file \"fifo.pl\" (resolved to " + canonical +
+              "/fifo.pl) is not a regular file\n  kb include \"fifo.pl\";\n             ^");
+    dir.write("main.rmdp", "facts include \"/dev/urandom\";\n");
+    CHECK_THAT(error_of([&] { parse_file(main); }),
+               Catch::StartsWith(d + "/main.rmdp:1:15: error: included file \"/dev/urandom\"") &&
+                   Catch::Contains("is not a regular file"));
+    fs::create_directories(dir.path() / "folder");
+    dir.write("main.rmdp", "include \"folder\";\n");
+    CHECK_THAT(error_of([&] { parse_file(main); }), Catch::Contains("is not a regular file"));
+  }
+  SECTION("files larger than 64 MiB in total are refused before they are read") {
+    // A sparse file: its size counts, nothing is stored or read.
+    const fs::path big = dir.path() / "big.pl";
+    std::ofstream(big).close();
+    fs::resize_file(big, (std::uint64_t{64} << 20) + 1);
+    try {
+      parse_file(big);
+      FAIL("no error");
+    } catch (const rmdp::Error& e) {
+      CHECK_THAT(e.what(), Catch::EndsWith("is larger than 64 MiB"));
+    }
+    const fs::path main = dir.write("main.rmdp", "domain d;\nkb include \"big.pl\";\n");
+    CHECK_THAT(error_of([&] { parse_file(main); }),
+               Catch::StartsWith(d + "/main.rmdp:2:12: error: included file \"big.pl\"") &&
+                   Catch::Contains("would make the files read exceed 64 MiB in total"));
+    // The budget is shared: two files of 40 bytes exceed a budget of 64 bytes.
+    dir.write("a.pl", std::string(40, '%'));
+    dir.write("main.rmdp", "kb include \"a.pl\";\nkb include \"a.pl\";\n");
+    ParseLimits limits;
+    limits.max_total_bytes = 100;
+    CHECK_THAT(error_of([&] { parse_file(main, limits); }),
+               Catch::StartsWith(d + "/main.rmdp:2:12: error: included file \"a.pl\"") &&
+                   Catch::Contains("exceed 100 bytes in total"));
+    limits.max_total_bytes = 200;
+    CHECK(parse_file(main, limits).items.size() == 2);
+  }
+  SECTION("a deep include chain stops at depth 64") {
+    for (int i = 0; i < 1000; ++i) {
+      dir.write("f" + std::to_string(i) + ".rmdp", "include \"f" + std::to_string(i + 1) + ".rmdp\";\n");
+    }
+    dir.write("f1000.rmdp", "domain d;\n");
+    const std::string message = error_of([&] { parse_file(dir.path() / "f0.rmdp"); });
+    CHECK(message == d + "/f64.rmdp:1:9: error: includes nested more than 64 deep (from " + d +
+                         "/f0.rmdp)\n  include \"f65.rmdp\";\n          ^");
+    ParseLimits limits;
+    limits.max_include_depth = 1000;
+    CHECK(parse_file(dir.path() / "f0.rmdp", limits).items.size() == 1);  // no crash either
+  }
+  SECTION("an include bomb stops after 1,000 included files") {
+    // 40 files, each including the next twice: 2^40 inclusions without the limit.
+    for (int i = 0; i < 40; ++i) {
+      const std::string next = "b" + std::to_string(i + 1) + ".rmdp";
+      dir.write("b" + std::to_string(i) + ".rmdp",
+                "include \"" + next + "\";\ninclude \"" + next + "\";\n");
+    }
+    dir.write("b40.rmdp", "type t;\n");
+    const std::string message = error_of([&] { parse_file(dir.path() / "b0.rmdp"); });
+    CHECK_THAT(message, Catch::Contains(": error: more than 1000 included files (each include "
+                                        "counts, also of a file already included)"));
+    ParseLimits limits;
+    limits.max_includes = 6;  // b0 -> b1 (x2) -> b2 (x2 each): 2 + 4 = 6 files below b0
+    dir.write("b2.rmdp", "type t;\n");
+    CHECK(parse_file(dir.path() / "b0.rmdp", limits).items.size() == 4);
+    limits.max_includes = 5;
+    CHECK_THAT(error_of([&] { parse_file(dir.path() / "b0.rmdp", limits); }),
+               Catch::StartsWith(d + "/b1.rmdp:2:9: error: more than 5 included files"));
+  }
+  SECTION("a NUL byte in an include path is reported in full") {
+    const fs::path main =
+        dir.write("main.rmdp", std::string("domain d;\nkb include \"a\0b.pl\";\n", 31));
+    CHECK(error_of([&] { parse_file(main); }) ==
+          d + "/main.rmdp:2:12: error: the included path \"a\\0b.pl\" contains a NUL byte\n"
+              "  kb include \"a?b.pl\";\n             ^");
+  }
+}
+
+TEST_CASE("a range holds at most 1,000,000 constants", "[dsl][parser][limits]") {
+  CHECK(text_error("constants { 1..1000000000000 : n; }") ==
+        "t.rmdp:1:13: error: invalid range '1..1000000000000': it holds 1000000000000 constants, "
+        "more than the limit of 1000000\n  constants { 1..1000000000000 : n; }\n              ^");
+  CHECK_THAT(text_error("constants {\n  c0..c1000000 : n; }"),
+             Catch::StartsWith("t.rmdp:2:3: error: invalid range 'c0..c1000000': it holds 1000001 constants"));
+  const ast::File file = parse_text("constants { c1..c1000000 : n; }", "t.rmdp");
+  CHECK(ast::expand(item<ast::Constants>(file, 0).groups[0].items[0]).size() == 1'000'000);
+}
+
+TEST_CASE("deep nesting in DSL syntax is a syntax error, not a deep recursion", "[dsl][parser][limits]") {
+  // The grammar has no recursive rule: an atom's arguments are flat, so `f(f(f(...` fails at the
+  // second `(` whatever the depth.
+  std::string deep = "domain d;\nfluent f(";
+  for (int i = 0; i < 1'000'000; ++i) deep += "f(";
+  CHECK_THAT(text_error(deep), Catch::StartsWith("t.rmdp:2:11: error: expected ',' or ')'"));
+  std::string atoms = "domain d;\ninitial { 1: ";
+  for (int i = 0; i < 1'000'000; ++i) atoms += "(";
+  CHECK_THAT(text_error(atoms), Catch::StartsWith("t.rmdp:2:14: error: expected ',' or ';'"));
 }

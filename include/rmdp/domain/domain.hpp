@@ -145,6 +145,10 @@ struct Domain {
   std::vector<core::PredicateId> derived() const;
 };
 
+/// The largest number of constants of a domain (all `constants` blocks together); beyond it the
+/// checker stops at the constant that exceeds it, before the vocabulary grows further.
+inline constexpr std::size_t max_constants = 1'000'000;
+
 /// Resolves the names of a parsed file and checks them: every type, constant and predicate
 /// declared once and known where used, arities and argument types, outcome probabilities in
 /// [0, 1] summing to 1 (1e-9), gamma in [0, 1), H >= 1, exactly one domain, goal and initial.

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "prolog_text.hpp"
 #include "rmdp/domain/domain.hpp"
 #include "rmdp/dsl/parser.hpp"
 
@@ -53,6 +54,7 @@ class Checker {
     declare_constants();
     declare_predicates();
     define_actions_and_rest();
+    scan_prolog_texts();
     return std::move(d_);
   }
 
@@ -386,6 +388,22 @@ class Checker {
       if (x.value < 1) fail(x.location, "horizon " + x.spelling + " must be at least 1");
       d_.horizon = static_cast<std::size_t>(x.value);
     });
+  }
+
+  // The Prolog texts, before the engine reads them (see prolog_text.hpp).
+  void scan_prolog_texts() const {
+    std::vector<const SourceText*> texts;
+    for (const SourceText& t : d_.knowledge_base) texts.push_back(&t);
+    for (const Constraint& c : d_.constraints) texts.push_back(&c.goal);
+    for (const ActionSchema& a : d_.actions) {
+      if (a.precondition) texts.push_back(&*a.precondition);
+      if (a.outcome_generator) texts.push_back(&*a.outcome_generator);
+    }
+    for (const StateReward& r : d_.state_rewards) texts.push_back(&r.condition);
+    if (d_.goal) texts.push_back(&*d_.goal);
+    if (d_.initial.where) texts.push_back(&*d_.initial.where);
+    for (const SourceText* t : texts)
+      if (auto problem = scan_prolog_text(*t)) fail(problem->location, problem->message);
   }
 
   const ast::File& file_;

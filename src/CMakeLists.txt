@@ -41,7 +41,7 @@ target_include_directories(rmdp_kb PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generate
 target_compile_definitions(rmdp_kb PRIVATE RMDP_SWIPL_EXECUTABLE="${SWIPL_EXECUTABLE}")
 
 rmdp_add_library(domain
-  SOURCES domain/checker.cpp domain/compiler.cpp domain/prolog_text.cpp domain/reachability.cpp
+  SOURCES domain/checker.cpp domain/compiler.cpp domain/kb_messages.cpp domain/prolog_text.cpp domain/reachability.cpp
   DEPENDS rmdp::core rmdp::dsl rmdp::kb)
 
 add_subdirectory(cli)

@@ -12,6 +12,7 @@
 
 #include <boost/container_hash/hash.hpp>
 
+#include "kb_messages.hpp"
 #include "rmdp/core/error.hpp"
 #include "rmdp/kb/engine.hpp"
 
@@ -33,6 +34,10 @@ std::string quote(const std::string& atom) {
 
 bool is_integer_name(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+std::string where(const SourceLocation& l) {
+  return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.column);
 }
 
 std::string join(const std::vector<std::string>& parts, const char* separator) {
@@ -61,6 +66,7 @@ class Compiler {
     limits_.time_limit = options.time_limit;
     static std::atomic<unsigned> counter{0};
     module_ = "rmdp_" + std::to_string(counter++);
+    messages_ = KbMessages(module_);
     resolve_parameters(task);
   }
 
@@ -76,7 +82,11 @@ class Compiler {
     states_ = std::make_shared<core::HerbrandBase>(d_.vocabulary, core::PredicateKind::state);
     actions_ = std::make_shared<core::HerbrandBase>(d_.vocabulary, core::PredicateKind::action);
     intern_symbols();
-    load_program();
+    try {
+      load_program();
+    } catch (const kb::Error& e) {
+      messages_.rethrow(e);
+    }
     explore();
     CompiledTask out{d_.name, parameter_values_, build(), d_.observed, statistics_};
     out.statistics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -150,10 +160,14 @@ class Compiler {
   }
 
   // A clause whose body is user text: the head and any guards go on the text's first line so that
-  // Prolog reports the lines of the .rmdp file.
-  void add_clause(const std::string& head, const std::string& guards, const SourceText& body) {
-    std::string text = head + " :- " + guards + (guards.empty() ? "" : ", ") + "(" + body.text + "\n).\n";
-    generated_.push_back({std::move(text), body.start});
+  // Prolog reports the lines of the .rmdp file (messages_ moves the columns of that line back).
+  // `construct` names the clause's predicate in messages, e.g. "constraint 'one_place'".
+  void add_clause(const std::string& predicate, const std::string& arguments, const std::string& guards,
+                  const SourceText& body, const std::string& construct, const SourceLocation& at) {
+    const std::string prefix = "'" + predicate + "'" + arguments + " :- " + guards + (guards.empty() ? "" : ", ") + "(";
+    generated_.push_back({prefix + body.text + "\n).\n", body.start});
+    messages_.text(prefix.size(), body.start);
+    messages_.name(predicate, construct, at);
   }
 
   static std::vector<std::string> variables_of(const std::vector<const AtomTemplate*>& atoms,
@@ -173,11 +187,15 @@ class Compiler {
     engine_.declare_dynamic(module_, fluent_indicators);
 
     const SourceText always{"true", d_.location};
-    add_clause("'$rmdp_goal'", "", d_.goal ? *d_.goal : always);
+    add_clause("$rmdp_goal", "", "", d_.goal ? *d_.goal : always, "the goal", d_.goal ? d_.goal->start : d_.location);
+    // One predicate per constraint and reward (not one with an index argument): a message about
+    // a predicate gives the place of its first clause, which is then the right one.
     for (std::size_t i = 0; i < d_.constraints.size(); ++i)
-      add_clause("'$rmdp_violated'(" + std::to_string(i) + ")", "", d_.constraints[i].goal);
+      add_clause("$rmdp_violated_" + std::to_string(i), "", "", d_.constraints[i].goal,
+                 "constraint '" + d_.constraints[i].name + "'", d_.constraints[i].location);
     for (std::size_t i = 0; i < d_.state_rewards.size(); ++i)
-      add_clause("'$rmdp_reward'(" + std::to_string(i) + ")", "", d_.state_rewards[i].condition);
+      add_clause("$rmdp_reward_" + std::to_string(i), "", "", d_.state_rewards[i].condition,
+                 "the condition of the reward at " + where(d_.state_rewards[i].location), d_.state_rewards[i].location);
     for (std::size_t k = 0; k < d_.actions.size(); ++k) {
       const ActionSchema& a = d_.actions[k];
       const core::Predicate& pred = v_.predicate(a.predicate);
@@ -186,13 +204,24 @@ class Compiler {
         guards.push_back(quote(v_.type(pred.argument_types[i]).name) + "(" + a.parameters[i] + ")");
       const SourceText pre = a.precondition ? *a.precondition : SourceText{"true", a.location};
       std::string head_args = join(a.parameters, ", ");
+      const std::string action = "action '" + pred.name + "'";
       if (a.outcome_generator) {
         // findall keeps repeated solutions (the state query's results are a set): each solution is
-        // one outcome, and equal outcomes are merged by adding their probabilities.
-        SourceText body{"(" + pre.text + "\n), findall(o(Prob, Add, Del), (" + a.outcome_generator->text + "\n), Outcomes)",
-                        pre.start};
-        add_clause("'$rmdp_gen_" + std::to_string(k) + "'(" + head_args + (head_args.empty() ? "" : ", ") + "Outcomes)",
-                   join(guards, ", "), body);
+        // one outcome, and equal outcomes are merged by adding their probabilities. The outcomes
+        // text starts on its own line of the .rmdp file when it can (line ends are added).
+        const SourceText& gen = *a.outcome_generator;
+        const std::size_t pre_end = pre.start.line + static_cast<std::size_t>(std::count(pre.text.begin(), pre.text.end(), '\n'));
+        std::string body_text = "(" + pre.text + "\n)";
+        const std::string findall = ", findall(o(Prob, Add, Del), (";
+        if (pre.start.file == gen.start.file && gen.start.line > pre_end) {
+          const std::size_t line_ends = gen.start.line - pre_end - 1;
+          body_text += std::string(line_ends, '\n');
+          messages_.text(findall.size() + (line_ends == 0 ? 1 : 0), gen.start);
+        }
+        body_text += findall + gen.text + "\n), Outcomes)";
+        const SourceText body{body_text, pre.start};
+        add_clause("$rmdp_gen_" + std::to_string(k), "(" + head_args + (head_args.empty() ? "" : ", ") + "Outcomes)",
+                   join(guards, ", "), body, "the precondition and outcomes of " + action, a.location);
         derived_goals_.push_back("$rmdp_gen_" + std::to_string(k) + "/" + std::to_string(a.parameters.size() + 1));
       } else {
         std::vector<const AtomTemplate*> effects;
@@ -203,8 +232,8 @@ class Compiler {
         bound_[k] = variables_of(effects, a.parameters);
         std::vector<std::string> all = a.parameters;
         all.insert(all.end(), bound_[k].begin(), bound_[k].end());
-        const std::string head = "'$rmdp_act_" + std::to_string(k) + "'" + (all.empty() ? "" : "(" + join(all, ", ") + ")");
-        add_clause(head, join(guards, ", "), pre);
+        add_clause("$rmdp_act_" + std::to_string(k), all.empty() ? "" : "(" + join(all, ", ") + ")", join(guards, ", "), pre,
+                   "the precondition of " + action, a.location);
         derived_goals_.push_back("$rmdp_act_" + std::to_string(k) + "/" + std::to_string(all.size()));
       }
     }
@@ -213,24 +242,42 @@ class Compiler {
       std::vector<const AtomTemplate*> atoms;
       for (const AtomTemplate& t : d_.initial.templates) atoms.push_back(&t);
       initial_variables_ = variables_of(atoms, {});
-      add_clause("'$rmdp_initial'(" + join(initial_variables_, ", ") + (initial_variables_.empty() ? "ok" : "") + ")", "", where);
+      add_clause("$rmdp_initial", "(" + join(initial_variables_, ", ") + (initial_variables_.empty() ? "ok" : "") + ")", "", where,
+                 "the initial condition", d_.initial.location);
     }
 
     const std::string facts = facts_text();
     const std::string facts_name = "<" + d_.name + ": types, facts and parameters>";
     std::vector<kb::Source> sources;  // views: the texts and names above and in d_ outlive the consult
     sources.push_back({facts, facts_name, 1});
-    for (const SourceText& s : d_.knowledge_base) sources.push_back({s.text, s.start.file, static_cast<int>(s.start.line)});
+    for (const SourceText& s : d_.knowledge_base) {
+      sources.push_back({s.text, s.start.file, static_cast<int>(s.start.line)});
+      messages_.text(0, s.start);
+    }
     for (const auto& [text, start] : generated_) sources.push_back({text, start.file, static_cast<int>(start.line)});
     engine_.consult(module_, sources, limits_);
 
     std::vector<std::string> derived;
     for (PredicateId p : d_.derived()) derived.push_back(v_.predicate(p).name + "/" + std::to_string(v_.predicate(p).arity()));
     derived.push_back("$rmdp_goal/0");
-    if (!d_.constraints.empty()) derived.push_back("$rmdp_violated/1");
-    if (!d_.state_rewards.empty()) derived.push_back("$rmdp_reward/1");
+    for (std::size_t i = 0; i < d_.constraints.size(); ++i) derived.push_back("$rmdp_violated_" + std::to_string(i) + "/0");
+    for (std::size_t i = 0; i < d_.state_rewards.size(); ++i) derived.push_back("$rmdp_reward_" + std::to_string(i) + "/0");
     derived.insert(derived.end(), derived_goals_.begin(), derived_goals_.end());
-    state_query_.emplace(engine_.state_query(module_, fluent_indicators, derived));
+    try {
+      state_query_.emplace(engine_.state_query(module_, fluent_indicators, derived));
+    } catch (const kb::Error& e) {
+      if (e.kind() != kb::ErrorKind::usage) throw;
+      // A derived predicate without a rule: find it, one predicate at a time.
+      for (PredicateId p : d_.derived()) {
+        try {
+          engine_.state_query(module_, fluent_indicators, {v_.predicate(p).name + "/" + std::to_string(v_.predicate(p).arity())});
+        } catch (const kb::Error&) {
+          throw DomainError(d_.declared_at[p], "derived predicate '" + v_.predicate(p).name + "' has no rule in the knowledge base "
+                                               "(write its rules in a kb block or file)");
+        }
+      }
+      throw;
+    }
   }
 
   // ---- symbols ---------------------------------------------------------------------------------
@@ -256,8 +303,10 @@ class Compiler {
       generator_symbol_[engine_.symbol("$rmdp_gen_" + std::to_string(k)).handle()] = k;
     }
     goal_symbol_ = engine_.symbol("$rmdp_goal").handle();
-    violated_symbol_ = engine_.symbol("$rmdp_violated").handle();
-    reward_symbol_ = engine_.symbol("$rmdp_reward").handle();
+    for (std::size_t i = 0; i < d_.constraints.size(); ++i)
+      violated_symbol_[engine_.symbol("$rmdp_violated_" + std::to_string(i)).handle()] = i;
+    for (std::size_t i = 0; i < d_.state_rewards.size(); ++i)
+      reward_symbol_[engine_.symbol("$rmdp_reward_" + std::to_string(i)).handle()] = i;
   }
 
   std::optional<ConstantId> constant_of(const kb::Constant& c) const {
@@ -369,7 +418,11 @@ class Compiler {
       for (ConstantId c : atom.arguments) g.args.push_back(constant_value_[c]);
       state.push_back(std::move(g));
     }
-    state_query_->evaluate(state, atoms_, terms_, limits_);
+    try {
+      state_query_->evaluate(state, atoms_, terms_, limits_);
+    } catch (const kb::Error& e) {
+      messages_.rethrow(e, "state " + describe(fluents));
+    }
 
     std::vector<AtomId> description(fluents.begin(), fluents.end());
     bool goal = false;
@@ -378,27 +431,36 @@ class Compiler {
     std::map<std::pair<std::size_t, std::vector<ConstantId>>, std::vector<ConstantId>> listed;
     // Violations first: a state that breaks B is reported before anything else about it.
     for (const kb::GroundAtom& g : atoms_)
-      if (g.predicate.handle() == violated_symbol_) {
-        const Constraint& c = d_.constraints[static_cast<std::size_t>(g.args[0].as_integer())];
+      if (auto v = violated_symbol_.find(g.predicate.handle()); v != violated_symbol_.end()) {
+        const Constraint& c = d_.constraints[v->second];
         throw DomainError(c.location, "integrity constraint '" + c.name + "' is violated in the reachable state " + describe(fluents));
       }
     for (const kb::GroundAtom& g : atoms_) {
       const std::uintptr_t h = g.predicate.handle();
+      // The user's construct that produced g: a derived predicate or an action's precondition.
+      auto construct = [&]() -> std::pair<std::string, SourceLocation> {
+        if (auto a = action_symbol_.find(h); a != action_symbol_.end())
+          return {"the precondition of action '" + v_.predicate(d_.actions[a->second].predicate).name + "'", d_.actions[a->second].location};
+        const PredicateId p = symbol_predicate_.at(h);
+        return {"derived predicate '" + v_.predicate(p).name + "'", d_.declared_at[p]};
+      };
       auto constants = [&] {
         std::vector<ConstantId> args;
         for (const kb::Constant& c : g.args) {
           auto id = constant_of(c);
-          if (!id)
-            throw Error("domain '" + d_.name + "': " + engine_.to_string(g) +
-                        " holds a term that is not a constant of the domain (in state " + describe(fluents) + ")");
+          if (!id) {
+            const auto [what, at] = construct();
+            const std::string value = c.is_integer() ? std::to_string(c.as_integer()) : engine_.name(c.symbol());
+            throw DomainError(at, what + " gives '" + value + "', which is not a constant of the domain (in state " + describe(fluents) + ")");
+          }
           args.push_back(*id);
         }
         return args;
       };
       if (h == goal_symbol_) {
         goal = true;
-      } else if (h == reward_symbol_) {
-        reward += d_.state_rewards[static_cast<std::size_t>(g.args[0].as_integer())].value;
+      } else if (auto r = reward_symbol_.find(h); r != reward_symbol_.end()) {
+        reward += d_.state_rewards[r->second].value;
       } else if (auto a = action_symbol_.find(h); a != action_symbol_.end()) {
         const std::size_t k = a->second, m = d_.actions[k].parameters.size();
         const std::vector<ConstantId> args = constants();
@@ -450,12 +512,20 @@ class Compiler {
                                                       " binds a parameter or effect variable to " + t.to_string() + ", not to constants");
       }
       auto it = generator_symbol_.find(functor.handle());
-      if (it == generator_symbol_.end()) throw Error("domain '" + d_.name + "': derived result " + t.to_string() + " is not a flat ground atom");
+      if (it == generator_symbol_.end()) {
+        const auto p = v_.find_predicate(t.name());
+        if (!p) throw Error("domain '" + d_.name + "': a derived result is not a flat ground atom");
+        throw DomainError(d_.declared_at[*p], "derived predicate '" + t.name() + "' gives " + t.to_string() +
+                                                  ", whose arguments are not all constants of the domain (in state " + describe(fluents) + ")");
+      }
       const std::size_t k = it->second, m = d_.actions[k].parameters.size();
       std::vector<ConstantId> params;
       for (std::size_t i = 0; i < m; ++i) {
         auto c = constant_of(t.args()[i]);
-        if (!c) throw Error("domain '" + d_.name + "': " + t.to_string() + ": not a constant of the domain");
+        if (!c)
+          throw DomainError(d_.actions[k].location, "the precondition of action '" + v_.predicate(d_.actions[k].predicate).name +
+                                                        "' binds parameter " + d_.actions[k].parameters[i] + " to " + t.args()[i].to_string() +
+                                                        ", which is not a constant of the domain");
         params.push_back(*c);
       }
       generated[{k, params}].push_back(&t);
@@ -540,7 +610,11 @@ class Compiler {
   }
 
   void explore() {
-    initial_states();
+    try {
+      initial_states();
+    } catch (const kb::Error& e) {
+      messages_.rethrow(e);
+    }
     while (!queue_.empty()) {
       const std::size_t s = queue_.front();
       queue_.pop_front();
@@ -548,7 +622,19 @@ class Compiler {
     }
   }
 
+  // A state that is not a goal needs an allowed action (Section 2); the model would refuse it
+  // later, naming only a state number.
+  void check_dead_ends() const {
+    for (std::size_t s = 0; s < fluent_sets_.size(); ++s)
+      if (!goals_[s] && transitions_[s].empty())
+        throw DomainError(d_.goal ? d_.goal->start : d_.location,
+                          "the reachable state " + describe(fluent_sets_[s]) +
+                              " is not a goal, and no action is allowed in it (no precondition holds there): make it a goal or "
+                              "allow an action in it");
+  }
+
   core::TabularRmdp build() {
+    check_dead_ends();
     // Ground actions numbered by their atom id: independent of the search order.
     std::vector<AtomId> action_atoms;
     for (const auto& row : transitions_)
@@ -585,6 +671,7 @@ class Compiler {
   kb::Engine& engine_;
   kb::QueryOptions limits_;
   std::string module_;
+  KbMessages messages_;
   std::vector<std::pair<std::string, std::string>> parameter_values_;
   std::shared_ptr<core::HerbrandBase> states_, actions_;
 
@@ -600,7 +687,8 @@ class Compiler {
   std::unordered_map<std::int64_t, ConstantId> integer_constant_;
   std::unordered_map<std::uintptr_t, PredicateId> symbol_predicate_;
   std::unordered_map<std::uintptr_t, std::size_t> action_symbol_, generator_symbol_;
-  std::uintptr_t goal_symbol_ = 0, violated_symbol_ = 0, reward_symbol_ = 0;
+  std::unordered_map<std::uintptr_t, std::size_t> violated_symbol_, reward_symbol_;
+  std::uintptr_t goal_symbol_ = 0;
 
   std::unordered_map<FluentSet, std::size_t, FluentSetHash> index_;
   std::vector<FluentSet> fluent_sets_;

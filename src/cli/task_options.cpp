@@ -1,7 +1,10 @@
 #include "task_options.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -49,6 +52,24 @@ LoadedTask load_and_compile(const TaskOptions& options) {
   domain::CompileOptions compile_options;
   compile_options.time_limit = std::chrono::milliseconds(
       static_cast<std::chrono::milliseconds::rep>(std::ceil(options.time_limit_seconds * 1000.0)));
+
+  // Progress of a long compilation on a terminal, on one line that the next report overwrites.
+  bool reported = false;
+  if (::isatty(STDERR_FILENO) == 1) {
+    compile_options.progress = [&reported](const domain::CompileProgress& p) {
+      std::fprintf(stderr, "\rcompiling: %zu states found, %zu expanded, %zu transitions, about %.0f MiB, %.0f s ",
+                   p.states_found, p.states_expanded, p.transitions,
+                   static_cast<double>(p.estimated_bytes) / (1024.0 * 1024.0), p.seconds);
+      std::fflush(stderr);
+      reported = true;
+    };
+  }
+  struct EndLine {
+    const bool& reported;
+    ~EndLine() {
+      if (reported) std::fputc('\n', stderr);
+    }
+  } end_line{reported};
 
   const auto start = Clock::now();
   domain::Domain checked = domain::load_domain(options.file);

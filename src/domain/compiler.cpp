@@ -87,10 +87,20 @@ class Compiler {
     } catch (const kb::Error& e) {
       messages_.rethrow(e);
     }
-    explore();
-    CompiledTask out{d_.name, parameter_values_, build(), d_.observed, statistics_};
-    out.statistics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return out;
+    std::optional<CompiledTask> out;
+    try {
+      explore();
+      out.emplace(CompiledTask{d_.name, parameter_values_, build(), d_.observed, statistics_});
+    } catch (const std::bad_alloc&) {
+      // Release the search's memory first: the message needs some.
+      const std::size_t states = fluent_sets_.size();
+      const std::uint64_t estimate = CompileMemoryModel::estimate(states, atom_count_, transition_count_);
+      release();
+      fail_at_domain("out of memory after " + std::to_string(states) + " states and " + std::to_string(transition_count_) +
+                     " transitions (about " + bytes(estimate) + " by the compiler's estimate); lower memory_budget or max_states to stop earlier");
+    }
+    out->statistics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return std::move(*out);
   }
 
  private:
@@ -382,8 +392,12 @@ class Compiler {
   std::size_t intern_state(FluentSet fluents) {
     auto [it, fresh] = index_.emplace(std::move(fluents), fluent_sets_.size());
     if (fresh) {
-      if (fluent_sets_.size() >= options_.max_states)
-        throw Error("domain '" + d_.name + "': more than " + std::to_string(options_.max_states) + " reachable states");
+      if (fluent_sets_.size() >= options_.max_states) {
+        index_.erase(it);
+        fail_at_domain("more than " + std::to_string(options_.max_states) + " reachable states (max_states); the states found need about " +
+                       bytes(CompileMemoryModel::estimate(fluent_sets_.size(), atom_count_, transition_count_)) + " so far");
+      }
+      atom_count_ += it->first.size();
       fluent_sets_.push_back(it->first);
       queue_.push_back(it->second);
       descriptions_.emplace_back();
@@ -476,6 +490,7 @@ class Compiler {
       }
     }
     std::sort(description.begin(), description.end());
+    atom_count_ += description.size() - fluents.size();  // the derived atoms
     descriptions_[s] = core::StateDescription(description);
     rewards_[s] = reward;
     goals_[s] = goal;
@@ -568,6 +583,7 @@ class Compiler {
       if (actions_->predicate_of(action) == r.action) reward += r.value;
     const std::size_t n = intern_state(std::move(next));
     transitions_[s].push_back({action, n, probability, reward});
+    ++transition_count_;
   }
 
   void initial_states() {
@@ -615,11 +631,60 @@ class Compiler {
     } catch (const kb::Error& e) {
       messages_.rethrow(e);
     }
+    std::size_t expanded = 0;
+    auto last_report = std::chrono::steady_clock::now();
     while (!queue_.empty()) {
       const std::size_t s = queue_.front();
       queue_.pop_front();
       expand(s);
+      ++expanded;
+      if (expanded % 256 != 0) continue;
+      const std::uint64_t needed = estimated_bytes(expanded);
+      if (options_.memory_budget != 0 && needed > options_.memory_budget)
+        fail_at_domain("compiling needs more memory than the budget of " + bytes(options_.memory_budget) + " (memory_budget): after " +
+                       std::to_string(expanded) + " of " + std::to_string(fluent_sets_.size()) + " states found, about " + bytes(needed) +
+                       " (" + per_state(expanded) + ")");
+      const auto now = std::chrono::steady_clock::now();
+      if (options_.progress && now - last_report >= options_.progress_interval) {
+        last_report = now;
+        options_.progress({expanded, fluent_sets_.size(), transition_count_, needed,
+                           std::chrono::duration<double>(now - start_).count()});
+      }
     }
+  }
+
+  void release() {
+    index_ = {};
+    fluent_sets_ = {};
+    queue_ = {};
+    descriptions_ = {};
+    transitions_ = {};
+  }
+
+  // The memory of the search once every state found is expanded: the queued states will add
+  // transitions at the average branching of the expanded ones.
+  std::uint64_t estimated_bytes(std::size_t expanded) const {
+    const double branching = expanded ? static_cast<double>(transition_count_) / static_cast<double>(expanded) : 0.0;
+    const auto queued_transitions = static_cast<std::uint64_t>(branching * static_cast<double>(fluent_sets_.size() - expanded));
+    return CompileMemoryModel::estimate(fluent_sets_.size(), atom_count_, transition_count_ + queued_transitions);
+  }
+
+  std::string per_state(std::size_t expanded) const {
+    const std::uint64_t states = std::max<std::uint64_t>(1, fluent_sets_.size());
+    return bytes(estimated_bytes(expanded) / states) + " per state";
+  }
+
+  static std::string bytes(std::uint64_t n) {
+    std::ostringstream out;
+    out.precision(n >= (std::uint64_t{10} << 30) ? 0 : 1);
+    if (n >= (std::uint64_t{1} << 30)) out << std::fixed << static_cast<double>(n) / static_cast<double>(std::uint64_t{1} << 30) << " GiB";
+    else if (n >= (std::uint64_t{1} << 20)) out << std::fixed << static_cast<double>(n) / static_cast<double>(std::uint64_t{1} << 20) << " MiB";
+    else out << n << " bytes";
+    return out.str();
+  }
+
+  [[noreturn]] void fail_at_domain(const std::string& message) const {
+    throw DomainError(d_.location, message);
   }
 
   // A state that is not a goal needs an allowed action (Section 2); the model would refuse it
@@ -701,6 +766,8 @@ class Compiler {
   std::vector<kb::GroundAtom> atoms_;
   std::vector<kb::Value> terms_;
   CompileStatistics statistics_;
+  std::uint64_t atom_count_ = 0, transition_count_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace

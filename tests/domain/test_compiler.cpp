@@ -218,3 +218,62 @@ TEST_CASE("errors name the user's construct and its place, never a generated pre
                      "precondition holds there): make it a goal or allow an action in it");
   }
 }
+
+namespace {
+
+// n independent switches, each switched on by its own action: 2^n states, n 2^(n-1) transitions.
+std::string switches(int n) {
+  return "domain switches;\ntype sw;\nconstants { s1..s" + std::to_string(n) +
+         " : sw; }\nfluent on(sw);\n"
+         "action flip(S: sw) {\n  pre {| \\+ on(S) |};\n  outcome 1 { add on(S); }\n}\n"
+         "goal {| \\+ (sw(S), \\+ on(S)) |};\ninitial { 1: ; }\n";
+}
+
+}  // namespace
+
+TEST_CASE("the search stops at max_states, with the memory the states need", "[compiler][limits]") {
+  domain::CompileOptions options;
+  options.max_states = 1000;
+  const std::string message = compile_error(switches(12), {}, options);
+  CHECK_THAT(message, Catch::StartsWith("corridor.rmdp:1:1: error: more than 1000 reachable states (max_states); "
+                                        "the states found need about "));
+  options.max_states = 4096;
+  CHECK(compile_text(switches(12), {}, options).model.num_states() == 4096);
+  CHECK(domain::CompileOptions{}.max_states == 1'000'000);
+}
+
+TEST_CASE("the search stops early when its memory would exceed the budget", "[compiler][limits]") {
+  // 2^14 states with 7 atoms on average and 114,688 transitions: `rmdp check` peaks 37.7 MB
+  // above the engine's own memory; the model says 39.5 MB.
+  const std::uint64_t needed = domain::CompileMemoryModel::estimate(16384, 16384 * 7, 114688);
+  CHECK(needed > 36'000'000);
+  CHECK(needed < 41'000'000);
+  domain::CompileOptions options;
+  options.memory_budget = std::uint64_t{8} << 20;
+  std::size_t reports = 0;
+  options.progress = [&](const domain::CompileProgress&) { ++reports; };
+  const std::string message = compile_error(switches(14), {}, options);
+  CHECK_THAT(message, Catch::StartsWith("corridor.rmdp:1:1: error: compiling needs more memory than the budget of "
+                                        "8.0 MiB (memory_budget): after ") &&
+                          Contains(" states found, about ") && Contains(" per state)"));
+  options.memory_budget = std::uint64_t{64} << 20;
+  CHECK(compile_text(switches(14), {}, options).model.num_states() == 16384);
+  CHECK(domain::CompileOptions{}.memory_budget == std::uint64_t{4} << 30);
+}
+
+TEST_CASE("progress is reported during a long search", "[compiler][progress]") {
+  domain::CompileOptions options;
+  options.progress_interval = std::chrono::milliseconds(0);  // at every check: every 256 states
+  std::vector<domain::CompileProgress> reports;
+  options.progress = [&](const domain::CompileProgress& p) { reports.push_back(p); };
+  const domain::CompiledTask task = compile_text(switches(11), {}, options);
+  REQUIRE(task.model.num_states() == 2048);
+  REQUIRE(reports.size() == 8);  // after 256, 512, ..., 2048 expanded states
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    CHECK(reports[i].states_expanded == 256 * (i + 1));
+    CHECK(reports[i].states_found >= reports[i].states_expanded);
+    CHECK(reports[i].estimated_bytes > 0);
+    if (i > 0) CHECK(reports[i].transitions > reports[i - 1].transitions);
+  }
+  CHECK(reports.back().transitions == 11 * 1024);
+}

@@ -1,3 +1,7 @@
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -18,9 +22,16 @@ std::string where(const SourceLocation& l) {
   return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.column);
 }
 
-// "FILE:LINE:COL: error: MESSAGE", plus the source line and a caret when the file can be read.
+// "FILE:LINE:COL: error: MESSAGE", plus the source line and a caret when the file is a regular
+// file that can be read (opened without blocking: the name may be anything, e.g. of a FIFO).
 std::string render(const SourceLocation& location, const std::string& message) {
   std::string out = where(location) + ": error: " + message;
+  const int fd = ::open(location.file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) return out;
+  struct stat info {};
+  const bool regular = ::fstat(fd, &info) == 0 && S_ISREG(info.st_mode);
+  ::close(fd);
+  if (!regular) return out;
   std::ifstream in(location.file);
   std::string line;
   for (std::size_t n = 0; in && n < location.line && std::getline(in, line); ++n) {
@@ -29,6 +40,8 @@ std::string render(const SourceLocation& location, const std::string& message) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::string caret;
     for (std::size_t i = 0; i + 1 < location.column && i < line.size(); ++i) caret += line[i] == '\t' ? '\t' : ' ';
+    for (char& c : line)
+      if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7F) c = '?';  // a NUL would end the message
     out += "\n  " + line + "\n  " + caret + "^";
   }
   return out;

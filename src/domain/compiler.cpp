@@ -79,8 +79,16 @@ class Compiler {
 
   CompiledTask run() {
     const auto start = std::chrono::steady_clock::now();
-    states_ = std::make_shared<core::HerbrandBase>(d_.vocabulary, core::PredicateKind::state);
-    actions_ = std::make_shared<core::HerbrandBase>(d_.vocabulary, core::PredicateKind::action);
+    try {
+      states_ = std::make_shared<core::HerbrandBase>(d_.vocabulary, core::PredicateKind::state);
+      actions_ = std::make_shared<core::HerbrandBase>(d_.vocabulary, core::PredicateKind::action);
+    } catch (const core::VocabularyError& e) {
+      // Too many ground atoms: at the declaration of the predicate the message names, if any.
+      SourceLocation at = d_.location;
+      for (PredicateId p = 0; p < v_.num_predicates(); ++p)
+        if (std::string(e.what()).find("'" + v_.predicate(p).name + "'") != std::string::npos) at = d_.declared_at[p];
+      throw DomainError(at, e.what());
+    }
     intern_symbols();
     try {
       load_program();

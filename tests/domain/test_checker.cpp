@@ -1,4 +1,9 @@
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
+
+#include <filesystem>
 
 #include "domain_text.hpp"
 #include "rmdp/domain/domain.hpp"
@@ -94,4 +99,18 @@ TEST_CASE("a domain holds at most 1,000,000 constants", "[checker][limits]") {
                                          "  d1..d400000 : cell;\n  e1..e400000 : cell; }");
   CHECK(error_of(many) == "5:3: more than 1000000 constants in the domain");
   CHECK(error_of(corridor_with("constants { 1..5 : cell; }", "constants { 1..5 : cell; c1..c400000 : cell; }")) == "no error");
+}
+
+TEST_CASE("a DomainError reads its source excerpt from regular files only", "[checker][limits]") {
+  const auto dir = std::filesystem::temp_directory_path() / ("rmdp-test-render-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto fifo = dir / "fifo.rmdp";
+  std::filesystem::remove(fifo);
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);  // nobody writes: reading it would block
+  const domain::DomainError e({fifo.string(), 1, 1}, "m");
+  CHECK(std::string(e.what()) == fifo.string() + ":1:1: error: m");
+  const auto nul = test::write_domain("render-nul", std::string("type a\0b;\n", 10));
+  const domain::DomainError f({nul.string(), 1, 6}, "m");
+  CHECK(std::string(f.what()) == nul.string() + ":1:6: error: m\n  type a?b;\n       ^");
+  std::filesystem::remove_all(dir);
 }

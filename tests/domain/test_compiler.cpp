@@ -277,3 +277,10 @@ TEST_CASE("progress is reported during a long search", "[compiler][progress]") {
   }
   CHECK(reports.back().transitions == 11 * 1024);
 }
+
+TEST_CASE("a predicate with too many ground atoms is an error at its declaration", "[compiler][limits]") {
+  const std::string big = "domain big;\ntype n;\nconstants { 1..70000 : n; }\nfluent f(n, n);\n"
+                          "action go(X: n) {\n  pre {| X == 1 |};\n  outcome 1 { add f(X, X); }\n}\n"
+                          "goal {| f(1, 1) |};\ninitial { 1: ; }\n";
+  CHECK_THAT(compile_error(big), Catch::StartsWith("corridor.rmdp:4:8: error: the Herbrand base of 'f' exceeds 2^32 atoms"));
+}

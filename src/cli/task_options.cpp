@@ -57,9 +57,11 @@ LoadedTask load_and_compile(const TaskOptions& options) {
   bool reported = false;
   if (::isatty(STDERR_FILENO) == 1) {
     compile_options.progress = [&reported](const domain::CompileProgress& p) {
-      std::fprintf(stderr, "\rcompiling: %zu states found, %zu expanded, %zu transitions, about %.0f MiB, %.0f s ",
-                   p.states_found, p.states_expanded, p.transitions,
-                   static_cast<double>(p.estimated_bytes) / (1024.0 * 1024.0), p.seconds);
+      std::fprintf(
+          stderr,
+          "\rcompiling: %zu states found, %zu expanded, %zu transitions, about %.0f MiB, %.0f s ",
+          p.states_found, p.states_expanded, p.transitions,
+          static_cast<double>(p.estimated_bytes) / (1024.0 * 1024.0), p.seconds);
       std::fflush(stderr);
       reported = true;
     };

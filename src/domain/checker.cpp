@@ -41,7 +41,8 @@ std::string render(const SourceLocation& location, const std::string& message) {
     std::string caret;
     for (std::size_t i = 0; i + 1 < location.column && i < line.size(); ++i) caret += line[i] == '\t' ? '\t' : ' ';
     for (char& c : line)
-      if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7F) c = '?';  // a NUL would end the message
+      if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7F)
+        c = '?';  // a NUL would end the message
     out += "\n  " + line + "\n  " + caret + "^";
   }
   return out;
@@ -148,7 +149,8 @@ class Checker {
               fail(item.location, "integer constant '" + name + "' has a leading zero (Prolog would read it as " +
                                       std::to_string(std::stoll(name)) + ")");
             if (d_.vocabulary->num_constants() >= max_constants)
-              fail(item.location, "more than " + std::to_string(max_constants) + " constants in the domain");
+              fail(item.location,
+                   "more than " + std::to_string(max_constants) + " constants in the domain");
             claim_name({name, item.location}, "constant");
             d_.vocabulary->add_constant(name, type);
           }

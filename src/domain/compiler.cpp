@@ -86,7 +86,8 @@ class Compiler {
       // Too many ground atoms: at the declaration of the predicate the message names, if any.
       SourceLocation at = d_.location;
       for (PredicateId p = 0; p < v_.num_predicates(); ++p)
-        if (std::string(e.what()).find("'" + v_.predicate(p).name + "'") != std::string::npos) at = d_.declared_at[p];
+        if (std::string(e.what()).find("'" + v_.predicate(p).name + "'") != std::string::npos)
+          at = d_.declared_at[p];
       throw DomainError(at, e.what());
     }
     intern_symbols();
@@ -102,12 +103,16 @@ class Compiler {
     } catch (const std::bad_alloc&) {
       // Release the search's memory first: the message needs some.
       const std::size_t states = fluent_sets_.size();
-      const std::uint64_t estimate = CompileMemoryModel::estimate(states, atom_count_, transition_count_);
+      const std::uint64_t estimate =
+          CompileMemoryModel::estimate(states, atom_count_, transition_count_);
       release();
-      fail_at_domain("out of memory after " + std::to_string(states) + " states and " + std::to_string(transition_count_) +
-                     " transitions (about " + bytes(estimate) + " by the compiler's estimate); lower memory_budget or max_states to stop earlier");
+      fail_at_domain(
+          "out of memory after " + std::to_string(states) + " states and " +
+          std::to_string(transition_count_) + " transitions (about " + bytes(estimate) +
+          " by the compiler's estimate); lower memory_budget or max_states to stop earlier");
     }
-    out->statistics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out->statistics.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return std::move(*out);
   }
 
@@ -180,9 +185,11 @@ class Compiler {
   // A clause whose body is user text: the head and any guards go on the text's first line so that
   // Prolog reports the lines of the .rmdp file (messages_ moves the columns of that line back).
   // `construct` names the clause's predicate in messages, e.g. "constraint 'one_place'".
-  void add_clause(const std::string& predicate, const std::string& arguments, const std::string& guards,
-                  const SourceText& body, const std::string& construct, const SourceLocation& at) {
-    const std::string prefix = "'" + predicate + "'" + arguments + " :- " + guards + (guards.empty() ? "" : ", ") + "(";
+  void add_clause(const std::string& predicate, const std::string& arguments,
+                  const std::string& guards, const SourceText& body, const std::string& construct,
+                  const SourceLocation& at) {
+    const std::string prefix =
+        "'" + predicate + "'" + arguments + " :- " + guards + (guards.empty() ? "" : ", ") + "(";
     generated_.push_back({prefix + body.text + "\n).\n", body.start});
     messages_.text(prefix.size(), body.start);
     messages_.name(predicate, construct, at);
@@ -205,7 +212,8 @@ class Compiler {
     engine_.declare_dynamic(module_, fluent_indicators);
 
     const SourceText always{"true", d_.location};
-    add_clause("$rmdp_goal", "", "", d_.goal ? *d_.goal : always, "the goal", d_.goal ? d_.goal->start : d_.location);
+    add_clause("$rmdp_goal", "", "", d_.goal ? *d_.goal : always, "the goal",
+               d_.goal ? d_.goal->start : d_.location);
     // One predicate per constraint and reward (not one with an index argument): a message about
     // a predicate gives the place of its first clause, which is then the right one.
     for (std::size_t i = 0; i < d_.constraints.size(); ++i)
@@ -213,7 +221,8 @@ class Compiler {
                  "constraint '" + d_.constraints[i].name + "'", d_.constraints[i].location);
     for (std::size_t i = 0; i < d_.state_rewards.size(); ++i)
       add_clause("$rmdp_reward_" + std::to_string(i), "", "", d_.state_rewards[i].condition,
-                 "the condition of the reward at " + where(d_.state_rewards[i].location), d_.state_rewards[i].location);
+                 "the condition of the reward at " + where(d_.state_rewards[i].location),
+                 d_.state_rewards[i].location);
     for (std::size_t k = 0; k < d_.actions.size(); ++k) {
       const ActionSchema& a = d_.actions[k];
       const core::Predicate& pred = v_.predicate(a.predicate);
@@ -228,7 +237,8 @@ class Compiler {
         // one outcome, and equal outcomes are merged by adding their probabilities. The outcomes
         // text starts on its own line of the .rmdp file when it can (line ends are added).
         const SourceText& gen = *a.outcome_generator;
-        const std::size_t pre_end = pre.start.line + static_cast<std::size_t>(std::count(pre.text.begin(), pre.text.end(), '\n'));
+        const std::size_t pre_end = pre.start.line + static_cast<std::size_t>(std::count(
+                                                         pre.text.begin(), pre.text.end(), '\n'));
         std::string body_text = "(" + pre.text + "\n)";
         const std::string findall = ", findall(o(Prob, Add, Del), (";
         if (pre.start.file == gen.start.file && gen.start.line > pre_end) {
@@ -238,8 +248,10 @@ class Compiler {
         }
         body_text += findall + gen.text + "\n), Outcomes)";
         const SourceText body{body_text, pre.start};
-        add_clause("$rmdp_gen_" + std::to_string(k), "(" + head_args + (head_args.empty() ? "" : ", ") + "Outcomes)",
-                   join(guards, ", "), body, "the precondition and outcomes of " + action, a.location);
+        add_clause("$rmdp_gen_" + std::to_string(k),
+                   "(" + head_args + (head_args.empty() ? "" : ", ") + "Outcomes)",
+                   join(guards, ", "), body, "the precondition and outcomes of " + action,
+                   a.location);
         derived_goals_.push_back("$rmdp_gen_" + std::to_string(k) + "/" + std::to_string(a.parameters.size() + 1));
       } else {
         std::vector<const AtomTemplate*> effects;
@@ -250,8 +262,8 @@ class Compiler {
         bound_[k] = variables_of(effects, a.parameters);
         std::vector<std::string> all = a.parameters;
         all.insert(all.end(), bound_[k].begin(), bound_[k].end());
-        add_clause("$rmdp_act_" + std::to_string(k), all.empty() ? "" : "(" + join(all, ", ") + ")", join(guards, ", "), pre,
-                   "the precondition of " + action, a.location);
+        add_clause("$rmdp_act_" + std::to_string(k), all.empty() ? "" : "(" + join(all, ", ") + ")",
+                   join(guards, ", "), pre, "the precondition of " + action, a.location);
         derived_goals_.push_back("$rmdp_act_" + std::to_string(k) + "/" + std::to_string(all.size()));
       }
     }
@@ -260,8 +272,10 @@ class Compiler {
       std::vector<const AtomTemplate*> atoms;
       for (const AtomTemplate& t : d_.initial.templates) atoms.push_back(&t);
       initial_variables_ = variables_of(atoms, {});
-      add_clause("$rmdp_initial", "(" + join(initial_variables_, ", ") + (initial_variables_.empty() ? "ok" : "") + ")", "", where,
-                 "the initial condition", d_.initial.location);
+      add_clause(
+          "$rmdp_initial",
+          "(" + join(initial_variables_, ", ") + (initial_variables_.empty() ? "ok" : "") + ")", "",
+          where, "the initial condition", d_.initial.location);
     }
 
     const std::string facts = facts_text();
@@ -278,8 +292,10 @@ class Compiler {
     std::vector<std::string> derived;
     for (PredicateId p : d_.derived()) derived.push_back(v_.predicate(p).name + "/" + std::to_string(v_.predicate(p).arity()));
     derived.push_back("$rmdp_goal/0");
-    for (std::size_t i = 0; i < d_.constraints.size(); ++i) derived.push_back("$rmdp_violated_" + std::to_string(i) + "/0");
-    for (std::size_t i = 0; i < d_.state_rewards.size(); ++i) derived.push_back("$rmdp_reward_" + std::to_string(i) + "/0");
+    for (std::size_t i = 0; i < d_.constraints.size(); ++i)
+      derived.push_back("$rmdp_violated_" + std::to_string(i) + "/0");
+    for (std::size_t i = 0; i < d_.state_rewards.size(); ++i)
+      derived.push_back("$rmdp_reward_" + std::to_string(i) + "/0");
     derived.insert(derived.end(), derived_goals_.begin(), derived_goals_.end());
     try {
       state_query_.emplace(engine_.state_query(module_, fluent_indicators, derived));
@@ -288,10 +304,13 @@ class Compiler {
       // A derived predicate without a rule: find it, one predicate at a time.
       for (PredicateId p : d_.derived()) {
         try {
-          engine_.state_query(module_, fluent_indicators, {v_.predicate(p).name + "/" + std::to_string(v_.predicate(p).arity())});
+          engine_.state_query(
+              module_, fluent_indicators,
+              {v_.predicate(p).name + "/" + std::to_string(v_.predicate(p).arity())});
         } catch (const kb::Error&) {
-          throw DomainError(d_.declared_at[p], "derived predicate '" + v_.predicate(p).name + "' has no rule in the knowledge base "
-                                               "(write its rules in a kb block or file)");
+          throw DomainError(d_.declared_at[p], "derived predicate '" + v_.predicate(p).name +
+                                                   "' has no rule in the knowledge base "
+                                                   "(write its rules in a kb block or file)");
         }
       }
       throw;
@@ -402,8 +421,11 @@ class Compiler {
     if (fresh) {
       if (fluent_sets_.size() >= options_.max_states) {
         index_.erase(it);
-        fail_at_domain("more than " + std::to_string(options_.max_states) + " reachable states (max_states); the states found need about " +
-                       bytes(CompileMemoryModel::estimate(fluent_sets_.size(), atom_count_, transition_count_)) + " so far");
+        fail_at_domain("more than " + std::to_string(options_.max_states) +
+                       " reachable states (max_states); the states found need about " +
+                       bytes(CompileMemoryModel::estimate(fluent_sets_.size(), atom_count_,
+                                                          transition_count_)) +
+                       " so far");
       }
       atom_count_ += it->first.size();
       fluent_sets_.push_back(it->first);
@@ -462,7 +484,9 @@ class Compiler {
       // The user's construct that produced g: a derived predicate or an action's precondition.
       auto construct = [&]() -> std::pair<std::string, SourceLocation> {
         if (auto a = action_symbol_.find(h); a != action_symbol_.end())
-          return {"the precondition of action '" + v_.predicate(d_.actions[a->second].predicate).name + "'", d_.actions[a->second].location};
+          return {"the precondition of action '" +
+                      v_.predicate(d_.actions[a->second].predicate).name + "'",
+                  d_.actions[a->second].location};
         const PredicateId p = symbol_predicate_.at(h);
         return {"derived predicate '" + v_.predicate(p).name + "'", d_.declared_at[p]};
       };
@@ -472,8 +496,11 @@ class Compiler {
           auto id = constant_of(c);
           if (!id) {
             const auto [what, at] = construct();
-            const std::string value = c.is_integer() ? std::to_string(c.as_integer()) : engine_.name(c.symbol());
-            throw DomainError(at, what + " gives '" + value + "', which is not a constant of the domain (in state " + describe(fluents) + ")");
+            const std::string value =
+                c.is_integer() ? std::to_string(c.as_integer()) : engine_.name(c.symbol());
+            throw DomainError(at, what + " gives '" + value +
+                                      "', which is not a constant of the domain (in state " +
+                                      describe(fluents) + ")");
           }
           args.push_back(*id);
         }
@@ -538,17 +565,21 @@ class Compiler {
       if (it == generator_symbol_.end()) {
         const auto p = v_.find_predicate(t.name());
         if (!p) throw Error("domain '" + d_.name + "': a derived result is not a flat ground atom");
-        throw DomainError(d_.declared_at[*p], "derived predicate '" + t.name() + "' gives " + t.to_string() +
-                                                  ", whose arguments are not all constants of the domain (in state " + describe(fluents) + ")");
+        throw DomainError(d_.declared_at[*p],
+                          "derived predicate '" + t.name() + "' gives " + t.to_string() +
+                              ", whose arguments are not all constants of the domain (in state " +
+                              describe(fluents) + ")");
       }
       const std::size_t k = it->second, m = d_.actions[k].parameters.size();
       std::vector<ConstantId> params;
       for (std::size_t i = 0; i < m; ++i) {
         auto c = constant_of(t.args()[i]);
         if (!c)
-          throw DomainError(d_.actions[k].location, "the precondition of action '" + v_.predicate(d_.actions[k].predicate).name +
-                                                        "' binds parameter " + d_.actions[k].parameters[i] + " to " + t.args()[i].to_string() +
-                                                        ", which is not a constant of the domain");
+          throw DomainError(d_.actions[k].location,
+                            "the precondition of action '" +
+                                v_.predicate(d_.actions[k].predicate).name + "' binds parameter " +
+                                d_.actions[k].parameters[i] + " to " + t.args()[i].to_string() +
+                                ", which is not a constant of the domain");
         params.push_back(*c);
       }
       generated[{k, params}].push_back(&t);
@@ -649,9 +680,10 @@ class Compiler {
       if (expanded % 256 != 0) continue;
       const std::uint64_t needed = estimated_bytes(expanded);
       if (options_.memory_budget != 0 && needed > options_.memory_budget)
-        fail_at_domain("compiling needs more memory than the budget of " + bytes(options_.memory_budget) + " (memory_budget): after " +
-                       std::to_string(expanded) + " of " + std::to_string(fluent_sets_.size()) + " states found, about " + bytes(needed) +
-                       " (" + per_state(expanded) + ")");
+        fail_at_domain("compiling needs more memory than the budget of " +
+                       bytes(options_.memory_budget) + " (memory_budget): after " +
+                       std::to_string(expanded) + " of " + std::to_string(fluent_sets_.size()) +
+                       " states found, about " + bytes(needed) + " (" + per_state(expanded) + ")");
       const auto now = std::chrono::steady_clock::now();
       if (options_.progress && now - last_report >= options_.progress_interval) {
         last_report = now;
@@ -672,9 +704,12 @@ class Compiler {
   // The memory of the search once every state found is expanded: the queued states will add
   // transitions at the average branching of the expanded ones.
   std::uint64_t estimated_bytes(std::size_t expanded) const {
-    const double branching = expanded ? static_cast<double>(transition_count_) / static_cast<double>(expanded) : 0.0;
-    const auto queued_transitions = static_cast<std::uint64_t>(branching * static_cast<double>(fluent_sets_.size() - expanded));
-    return CompileMemoryModel::estimate(fluent_sets_.size(), atom_count_, transition_count_ + queued_transitions);
+    const double branching =
+        expanded ? static_cast<double>(transition_count_) / static_cast<double>(expanded) : 0.0;
+    const auto queued_transitions =
+        static_cast<std::uint64_t>(branching * static_cast<double>(fluent_sets_.size() - expanded));
+    return CompileMemoryModel::estimate(fluent_sets_.size(), atom_count_,
+                                        transition_count_ + queued_transitions);
   }
 
   std::string per_state(std::size_t expanded) const {
@@ -685,9 +720,14 @@ class Compiler {
   static std::string bytes(std::uint64_t n) {
     std::ostringstream out;
     out.precision(n >= (std::uint64_t{10} << 30) ? 0 : 1);
-    if (n >= (std::uint64_t{1} << 30)) out << std::fixed << static_cast<double>(n) / static_cast<double>(std::uint64_t{1} << 30) << " GiB";
-    else if (n >= (std::uint64_t{1} << 20)) out << std::fixed << static_cast<double>(n) / static_cast<double>(std::uint64_t{1} << 20) << " MiB";
-    else out << n << " bytes";
+    if (n >= (std::uint64_t{1} << 30))
+      out << std::fixed << static_cast<double>(n) / static_cast<double>(std::uint64_t{1} << 30)
+          << " GiB";
+    else if (n >= (std::uint64_t{1} << 20))
+      out << std::fixed << static_cast<double>(n) / static_cast<double>(std::uint64_t{1} << 20)
+          << " MiB";
+    else
+      out << n << " bytes";
     return out.str();
   }
 
@@ -702,7 +742,8 @@ class Compiler {
       if (!goals_[s] && transitions_[s].empty())
         throw DomainError(d_.goal ? d_.goal->start : d_.location,
                           "the reachable state " + describe(fluent_sets_[s]) +
-                              " is not a goal, and no action is allowed in it (no precondition holds there): make it a goal or "
+                              " is not a goal, and no action is allowed in it (no precondition "
+                              "holds there): make it a goal or "
                               "allow an action in it");
   }
 

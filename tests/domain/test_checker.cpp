@@ -98,11 +98,13 @@ TEST_CASE("a domain holds at most 1,000,000 constants", "[checker][limits]") {
                                          "constants { 1..5 : cell; c1..c400000 : cell;\n"
                                          "  d1..d400000 : cell;\n  e1..e400000 : cell; }");
   CHECK(error_of(many) == "5:3: more than 1000000 constants in the domain");
-  CHECK(error_of(corridor_with("constants { 1..5 : cell; }", "constants { 1..5 : cell; c1..c400000 : cell; }")) == "no error");
+  CHECK(error_of(corridor_with("constants { 1..5 : cell; }",
+                               "constants { 1..5 : cell; c1..c400000 : cell; }")) == "no error");
 }
 
 TEST_CASE("a DomainError reads its source excerpt from regular files only", "[checker][limits]") {
-  const auto dir = std::filesystem::temp_directory_path() / ("rmdp-test-render-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("rmdp-test-render-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto fifo = dir / "fifo.rmdp";
   std::filesystem::remove(fifo);

@@ -166,56 +166,74 @@ TEST_CASE("repeated computed outcomes add up", "[compiler]") {
   CHECK(out[0].probability == Approx(1.0));
 }
 
-TEST_CASE("errors name the user's construct and its place, never a generated predicate", "[compiler][errors][messages]") {
+TEST_CASE("errors name the user's construct and its place, never a generated predicate",
+          "[compiler][errors][messages]") {
   // The generated predicates are named '$rmdp_...', the knowledge-base module rmdp_N.
-  const auto internal = [](const std::string& message) { return message.find("rmdp_") != std::string::npos; };
+  const auto internal = [](const std::string& message) {
+    return message.find("rmdp_") != std::string::npos;
+  };
   domain::CompileOptions quick;
   quick.time_limit = std::chrono::milliseconds(300);
   SECTION("a sandbox refusal in a precondition") {
-    const std::string message = compile_error(corridor_with("pre {| at(C), next(N, C) |}", "pre {| at(C), next(N, C), shell(ls) |}"));
-    CHECK_THAT(message, Contains("corridor.rmdp:19: error: the precondition of action 'left': calls shell/1"));
+    const std::string message = compile_error(
+        corridor_with("pre {| at(C), next(N, C) |}", "pre {| at(C), next(N, C), shell(ls) |}"));
+    CHECK_THAT(
+        message,
+        Contains("corridor.rmdp:19: error: the precondition of action 'left': calls shell/1"));
     CHECK_FALSE(internal(message));
   }
   SECTION("a time limit in the second constraint points at that constraint") {
-    const std::string message = compile_error(
-        corridor_with("constraint one_place {| at(X), at(Y), X \\== Y |}",
-                      "constraint one_place {| at(X), at(Y), X \\== Y |}\nconstraint spin {| at(3), repeat, fail |}"),
-        {}, quick);
+    const std::string message =
+        compile_error(corridor_with("constraint one_place {| at(X), at(Y), X \\== Y |}",
+                                    "constraint one_place {| at(X), at(Y), X \\== Y |}\nconstraint "
+                                    "spin {| at(3), repeat, fail |}"),
+                      {}, quick);
     CHECK(message ==
-          "corridor.rmdp:13: error: time limit of 0.3 s exceeded in state at(3) while running constraint 'spin' (corridor.rmdp:13)");
+          "corridor.rmdp:13: error: time limit of 0.3 s exceeded in state at(3) while running "
+          "constraint 'spin' (corridor.rmdp:13)");
   }
   SECTION("a time limit in the initial condition") {
-    const std::string message = compile_error(corridor_with("where {| cell(C), \\+ param(goal, C) |}", "where {| cell(C), repeat, fail |}"),
-                                              {}, quick);
+    const std::string message =
+        compile_error(corridor_with("where {| cell(C), \\+ param(goal, C) |}",
+                                    "where {| cell(C), repeat, fail |}"),
+                      {}, quick);
     CHECK_THAT(message, Contains("time limit of 0.3 s exceeded in the initial condition"));
     CHECK_FALSE(internal(message));
   }
   SECTION("a runtime error in the goal") {
-    const std::string message = compile_error(corridor_with("goal {| at(C), param(goal, C) |}", "goal {| at(C), C > foo |}"));
+    const std::string message = compile_error(
+        corridor_with("goal {| at(C), param(goal, C) |}", "goal {| at(C), C > foo |}"));
     CHECK_THAT(message, Contains("corridor.rmdp:23") && Contains("the goal"));
     CHECK_FALSE(internal(message));
   }
   SECTION("a syntax error on a goal's first line has the column of the .rmdp file") {
-    const std::string message = compile_error(corridor_with("pre {| at(C), next(C, N) |}", "pre {| at(C), next(C, N) foo |}"));
+    const std::string message = compile_error(
+        corridor_with("pre {| at(C), next(C, N) |}", "pre {| at(C), next(C, N) foo |}"));
     CHECK_THAT(message, Contains("corridor.rmdp:14:28: error: Syntax error: Operator expected"));
   }
   SECTION("a derived predicate without rules") {
     CHECK(compile_error(corridor_with("derived nearGoal;", "derived nearGoal, far;")) ==
-          "corridor.rmdp:5:19: error: derived predicate 'far' has no rule in the knowledge base (write its rules in a kb block or "
+          "corridor.rmdp:5:19: error: derived predicate 'far' has no rule in the knowledge base "
+          "(write its rules in a kb block or "
           "file)");
   }
   SECTION("a precondition that binds an effect variable to a non-constant") {
-    const std::string message = compile_error(corridor_with("pre {| at(C), next(C, N) |}", "pre {| at(C), N is C + 10 |}"));
-    CHECK(message == "corridor.rmdp:13:1: error: the precondition of action 'right' gives '11', which is not a constant of the "
-                     "domain (in state at(1))");
+    const std::string message =
+        compile_error(corridor_with("pre {| at(C), next(C, N) |}", "pre {| at(C), N is C + 10 |}"));
+    CHECK(message ==
+          "corridor.rmdp:13:1: error: the precondition of action 'right' gives '11', which is not "
+          "a constant of the "
+          "domain (in state at(1))");
   }
   SECTION("a reachable state that is not a goal and allows no action") {
-    const std::string message =
-        compile_error(corridor_with("pre {| at(C), next(N, C) |}", "pre {| at(C), next(N, C), C < 3 |}")
-                          .replace(std::string(test::corridor_domain()).find("pre {| at(C), next(C, N) |}"), 27,
-                                   "pre {| at(C), next(C, N), C < 3 |}"));
-    CHECK(message == "corridor.rmdp:23:8: error: the reachable state at(3) is not a goal, and no action is allowed in it (no "
-                     "precondition holds there): make it a goal or allow an action in it");
+    const std::string message = compile_error(
+        corridor_with("pre {| at(C), next(N, C) |}", "pre {| at(C), next(N, C), C < 3 |}")
+            .replace(std::string(test::corridor_domain()).find("pre {| at(C), next(C, N) |}"), 27,
+                     "pre {| at(C), next(C, N), C < 3 |}"));
+    CHECK(message ==
+          "corridor.rmdp:23:8: error: the reachable state at(3) is not a goal, and no action is "
+          "allowed in it (no "
+          "precondition holds there): make it a goal or allow an action in it");
   }
 }
 
@@ -235,8 +253,9 @@ TEST_CASE("the search stops at max_states, with the memory the states need", "[c
   domain::CompileOptions options;
   options.max_states = 1000;
   const std::string message = compile_error(switches(12), {}, options);
-  CHECK_THAT(message, Catch::StartsWith("corridor.rmdp:1:1: error: more than 1000 reachable states (max_states); "
-                                        "the states found need about "));
+  CHECK_THAT(message, Catch::StartsWith(
+                          "corridor.rmdp:1:1: error: more than 1000 reachable states (max_states); "
+                          "the states found need about "));
   options.max_states = 4096;
   CHECK(compile_text(switches(12), {}, options).model.num_states() == 4096);
   CHECK(domain::CompileOptions{}.max_states == 1'000'000);
@@ -253,9 +272,11 @@ TEST_CASE("the search stops early when its memory would exceed the budget", "[co
   std::size_t reports = 0;
   options.progress = [&](const domain::CompileProgress&) { ++reports; };
   const std::string message = compile_error(switches(14), {}, options);
-  CHECK_THAT(message, Catch::StartsWith("corridor.rmdp:1:1: error: compiling needs more memory than the budget of "
-                                        "8.0 MiB (memory_budget): after ") &&
-                          Contains(" states found, about ") && Contains(" per state)"));
+  CHECK_THAT(
+      message,
+      Catch::StartsWith("corridor.rmdp:1:1: error: compiling needs more memory than the budget of "
+                        "8.0 MiB (memory_budget): after ") &&
+          Contains(" states found, about ") && Contains(" per state)"));
   options.memory_budget = std::uint64_t{64} << 20;
   CHECK(compile_text(switches(14), {}, options).model.num_states() == 16384);
   CHECK(domain::CompileOptions{}.memory_budget == std::uint64_t{4} << 30);
@@ -278,9 +299,13 @@ TEST_CASE("progress is reported during a long search", "[compiler][progress]") {
   CHECK(reports.back().transitions == 11 * 1024);
 }
 
-TEST_CASE("a predicate with too many ground atoms is an error at its declaration", "[compiler][limits]") {
-  const std::string big = "domain big;\ntype n;\nconstants { 1..70000 : n; }\nfluent f(n, n);\n"
-                          "action go(X: n) {\n  pre {| X == 1 |};\n  outcome 1 { add f(X, X); }\n}\n"
-                          "goal {| f(1, 1) |};\ninitial { 1: ; }\n";
-  CHECK_THAT(compile_error(big), Catch::StartsWith("corridor.rmdp:4:8: error: the Herbrand base of 'f' exceeds 2^32 atoms"));
+TEST_CASE("a predicate with too many ground atoms is an error at its declaration",
+          "[compiler][limits]") {
+  const std::string big =
+      "domain big;\ntype n;\nconstants { 1..70000 : n; }\nfluent f(n, n);\n"
+      "action go(X: n) {\n  pre {| X == 1 |};\n  outcome 1 { add f(X, X); }\n}\n"
+      "goal {| f(1, 1) |};\ninitial { 1: ; }\n";
+  CHECK_THAT(
+      compile_error(big),
+      Catch::StartsWith("corridor.rmdp:4:8: error: the Herbrand base of 'f' exceeds 2^32 atoms"));
 }

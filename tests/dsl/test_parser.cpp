@@ -1,7 +1,7 @@
 #include <sys/stat.h>
 
-#include <catch2/catch.hpp>
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -574,7 +574,8 @@ TEST_CASE("parse_file reports include problems at the include", "[dsl][parser]")
   }
 }
 
-TEST_CASE("parse_file reads only regular files, and no more than the limits", "[dsl][parser][limits]") {
+TEST_CASE("parse_file reads only regular files, and no more than the limits",
+          "[dsl][parser][limits]") {
   const TempDir dir;
   const std::string d = dir.path().string();
   const std::string canonical = fs::weakly_canonical(dir.path()).string();
@@ -640,7 +641,8 @@ TEST_CASE("parse_file reads only regular files, and no more than the limits", "[
   }
   SECTION("a deep include chain stops at depth 64") {
     for (int i = 0; i < 1000; ++i) {
-      dir.write("f" + std::to_string(i) + ".rmdp", "include \"f" + std::to_string(i + 1) + ".rmdp\";\n");
+      dir.write("f" + std::to_string(i) + ".rmdp",
+                "include \"f" + std::to_string(i + 1) + ".rmdp\";\n");
     }
     dir.write("f1000.rmdp", "domain d;\n");
     const std::string message = error_of([&] { parse_file(dir.path() / "f0.rmdp"); });
@@ -683,12 +685,14 @@ TEST_CASE("a range holds at most 1,000,000 constants", "[dsl][parser][limits]") 
         "t.rmdp:1:13: error: invalid range '1..1000000000000': it holds 1000000000000 constants, "
         "more than the limit of 1000000\n  constants { 1..1000000000000 : n; }\n              ^");
   CHECK_THAT(text_error("constants {\n  c0..c1000000 : n; }"),
-             Catch::StartsWith("t.rmdp:2:3: error: invalid range 'c0..c1000000': it holds 1000001 constants"));
+             Catch::StartsWith(
+                 "t.rmdp:2:3: error: invalid range 'c0..c1000000': it holds 1000001 constants"));
   const ast::File file = parse_text("constants { c1..c1000000 : n; }", "t.rmdp");
   CHECK(ast::expand(item<ast::Constants>(file, 0).groups[0].items[0]).size() == 1'000'000);
 }
 
-TEST_CASE("deep nesting in DSL syntax is a syntax error, not a deep recursion", "[dsl][parser][limits]") {
+TEST_CASE("deep nesting in DSL syntax is a syntax error, not a deep recursion",
+          "[dsl][parser][limits]") {
   // The grammar has no recursive rule: an atom's arguments are flat, so `f(f(f(...` fails at the
   // second `(` whatever the depth.
   std::string deep = "domain d;\nfluent f(";

@@ -24,7 +24,8 @@ struct CompileProgress {
   std::size_t states_expanded = 0;  ///< states whose successors are known
   std::size_t states_found = 0;     ///< states reached so far (expanded or queued)
   std::size_t transitions = 0;      ///< transitions of the expanded states
-  std::uint64_t estimated_bytes = 0;  ///< memory the search needs once the queued states are expanded
+  std::uint64_t estimated_bytes =
+      0;  ///< memory the search needs once the queued states are expanded
   double seconds = 0.0;
 };
 
@@ -37,7 +38,8 @@ struct CompileMemoryModel {
   static constexpr std::uint64_t bytes_per_state = 600;
   static constexpr std::uint64_t bytes_per_atom = 24;
   static constexpr std::uint64_t bytes_per_transition = 235;
-  static std::uint64_t estimate(std::uint64_t states, std::uint64_t atoms, std::uint64_t transitions) {
+  static std::uint64_t estimate(std::uint64_t states, std::uint64_t atoms,
+                                std::uint64_t transitions) {
     return states * bytes_per_state + atoms * bytes_per_atom + transitions * bytes_per_transition;
   }
 };

@@ -211,6 +211,12 @@ TEST_CASE("errors name the user's construct and its place, never a generated pre
         corridor_with("pre {| at(C), next(C, N) |}", "pre {| at(C), next(C, N) foo |}"));
     CHECK_THAT(message, Contains("corridor.rmdp:14:28: error: Syntax error: Operator expected"));
   }
+  SECTION("a syntax error in computed outcomes has their line, lines after the precondition") {
+    const std::string computed =
+        "domain d;\ntype t;\nconstants { a : t; }\nfluent f(t);\naction go(X: t) {\n  pre {| true |}\n\n"
+        "  outcomes {| X = a, Prob = 1, Add = [f(X)],\n     Del = [], foo bar |}\n}\ngoal {| f(a) |};\ninitial { 1: ; }\n";
+    CHECK_THAT(compile_error(computed), Catch::StartsWith("corridor.rmdp:9:") && Contains("Syntax error: Operator expected"));
+  }
   SECTION("a derived predicate without rules") {
     CHECK(compile_error(corridor_with("derived nearGoal;", "derived nearGoal, far;")) ==
           "corridor.rmdp:5:19: error: derived predicate 'far' has no rule in the knowledge base "

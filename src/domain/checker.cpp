@@ -1,3 +1,7 @@
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -6,6 +10,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "prolog_text.hpp"
 #include "rmdp/domain/domain.hpp"
 #include "rmdp/dsl/parser.hpp"
 
@@ -17,9 +22,16 @@ std::string where(const SourceLocation& l) {
   return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.column);
 }
 
-// "FILE:LINE:COL: error: MESSAGE", plus the source line and a caret when the file can be read.
+// "FILE:LINE:COL: error: MESSAGE", plus the source line and a caret when the file is a regular
+// file that can be read (opened without blocking: the name may be anything, e.g. of a FIFO).
 std::string render(const SourceLocation& location, const std::string& message) {
   std::string out = where(location) + ": error: " + message;
+  const int fd = ::open(location.file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) return out;
+  struct stat info {};
+  const bool regular = ::fstat(fd, &info) == 0 && S_ISREG(info.st_mode);
+  ::close(fd);
+  if (!regular) return out;
   std::ifstream in(location.file);
   std::string line;
   for (std::size_t n = 0; in && n < location.line && std::getline(in, line); ++n) {
@@ -29,6 +41,9 @@ std::string render(const SourceLocation& location, const std::string& message) {
     std::string caret;
     for (std::size_t i = 0; i + 1 < location.column && i < line.size(); ++i)
       caret += line[i] == '\t' ? '\t' : ' ';
+    for (char& c : line)
+      if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7F)
+        c = '?';  // a NUL would end the message
     out += "\n  " + line + "\n  " + caret + "^";
   }
   return out;
@@ -56,6 +71,7 @@ class Checker {
     declare_constants();
     declare_predicates();
     define_actions_and_rest();
+    scan_prolog_texts();
     return std::move(d_);
   }
 
@@ -139,6 +155,9 @@ class Checker {
               fail(item.location, "integer constant '" + name +
                                       "' has a leading zero (Prolog would read it as " +
                                       std::to_string(std::stoll(name)) + ")");
+            if (d_.vocabulary->num_constants() >= max_constants)
+              fail(item.location,
+                   "more than " + std::to_string(max_constants) + " constants in the domain");
             claim_name({name, item.location}, "constant");
             d_.vocabulary->add_constant(name, type);
           }
@@ -433,6 +452,22 @@ class Checker {
       if (x.value < 1) fail(x.location, "horizon " + x.spelling + " must be at least 1");
       d_.horizon = static_cast<std::size_t>(x.value);
     });
+  }
+
+  // The Prolog texts, before the engine reads them (see prolog_text.hpp).
+  void scan_prolog_texts() const {
+    std::vector<const SourceText*> texts;
+    for (const SourceText& t : d_.knowledge_base) texts.push_back(&t);
+    for (const Constraint& c : d_.constraints) texts.push_back(&c.goal);
+    for (const ActionSchema& a : d_.actions) {
+      if (a.precondition) texts.push_back(&*a.precondition);
+      if (a.outcome_generator) texts.push_back(&*a.outcome_generator);
+    }
+    for (const StateReward& r : d_.state_rewards) texts.push_back(&r.condition);
+    if (d_.goal) texts.push_back(&*d_.goal);
+    if (d_.initial.where) texts.push_back(&*d_.initial.where);
+    for (const SourceText* t : texts)
+      if (auto problem = scan_prolog_text(*t)) fail(problem->location, problem->message);
   }
 
   const ast::File& file_;

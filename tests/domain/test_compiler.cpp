@@ -190,3 +190,156 @@ TEST_CASE("computed outcomes whose probabilities do not sum to 1 are an error",
   CHECK_THAT(compile_error(short_of_one), Contains("the outcome probabilities of left") &&
                                               Contains("sum to 0.9") && Contains("expected 1"));
 }
+
+TEST_CASE("errors name the user's construct and its place, never a generated predicate",
+          "[compiler][errors][messages]") {
+  // The generated predicates are named '$rmdp_...', the knowledge-base module rmdp_N.
+  const auto internal = [](const std::string& message) {
+    return message.find("rmdp_") != std::string::npos;
+  };
+  domain::CompileOptions quick;
+  quick.time_limit = std::chrono::milliseconds(300);
+  SECTION("a sandbox refusal in a precondition") {
+    const std::string message = compile_error(
+        corridor_with("pre {| at(C), next(N, C) |}", "pre {| at(C), next(N, C), shell(ls) |}"));
+    CHECK_THAT(
+        message,
+        Contains("corridor.rmdp:19: error: the precondition of action 'left': calls shell/1"));
+    CHECK_FALSE(internal(message));
+  }
+  SECTION("a time limit in the second constraint points at that constraint") {
+    const std::string message =
+        compile_error(corridor_with("constraint one_place {| at(X), at(Y), X \\== Y |}",
+                                    "constraint one_place {| at(X), at(Y), X \\== Y |}\nconstraint "
+                                    "spin {| at(3), repeat, fail |}"),
+                      {}, quick);
+    CHECK(message ==
+          "corridor.rmdp:13: error: time limit of 0.3 s exceeded in state at(3) while running "
+          "constraint 'spin' (corridor.rmdp:13)");
+  }
+  SECTION("a time limit in the initial condition") {
+    const std::string message =
+        compile_error(corridor_with("where {| cell(C), \\+ param(goal, C) |}",
+                                    "where {| cell(C), repeat, fail |}"),
+                      {}, quick);
+    CHECK_THAT(message, Contains("time limit of 0.3 s exceeded in the initial condition"));
+    CHECK_FALSE(internal(message));
+  }
+  SECTION("a runtime error in the goal") {
+    const std::string message = compile_error(
+        corridor_with("goal {| at(C), param(goal, C) |}", "goal {| at(C), C > foo |}"));
+    CHECK_THAT(message, Contains("corridor.rmdp:23") && Contains("the goal"));
+    CHECK_FALSE(internal(message));
+  }
+  SECTION("a syntax error on a goal's first line has the column of the .rmdp file") {
+    const std::string message = compile_error(
+        corridor_with("pre {| at(C), next(C, N) |}", "pre {| at(C), next(C, N) foo |}"));
+    CHECK_THAT(message, Contains("corridor.rmdp:14:28: error: Syntax error: Operator expected"));
+  }
+  SECTION("a syntax error in computed outcomes has their line, lines after the precondition") {
+    const std::string computed =
+        "domain d;\ntype t;\nconstants { a : t; }\nfluent f(t);\naction go(X: t) {\n  pre {| true "
+        "|}\n\n"
+        "  outcomes {| X = a, Prob = 1, Add = [f(X)],\n     Del = [], foo bar |}\n}\ngoal {| f(a) "
+        "|};\ninitial { 1: ; }\n";
+    CHECK_THAT(compile_error(computed), Catch::StartsWith("corridor.rmdp:9:") &&
+                                            Contains("Syntax error: Operator expected"));
+  }
+  SECTION("a derived predicate without rules") {
+    CHECK(compile_error(corridor_with("derived nearGoal;", "derived nearGoal, far;")) ==
+          "corridor.rmdp:5:19: error: derived predicate 'far' has no rule in the knowledge base "
+          "(write its rules in a kb block or "
+          "file)");
+  }
+  SECTION("a precondition that binds an effect variable to a non-constant") {
+    const std::string message =
+        compile_error(corridor_with("pre {| at(C), next(C, N) |}", "pre {| at(C), N is C + 10 |}"));
+    CHECK(message ==
+          "corridor.rmdp:13:1: error: the precondition of action 'right' gives '11', which is not "
+          "a constant of the "
+          "domain (in state at(1))");
+  }
+  SECTION("a reachable state that is not a goal and allows no action") {
+    const std::string message = compile_error(
+        corridor_with("pre {| at(C), next(N, C) |}", "pre {| at(C), next(N, C), C < 3 |}")
+            .replace(std::string(test::corridor_domain()).find("pre {| at(C), next(C, N) |}"), 27,
+                     "pre {| at(C), next(C, N), C < 3 |}"));
+    CHECK(message ==
+          "corridor.rmdp:23:8: error: the reachable state at(3) is not a goal, and no action is "
+          "allowed in it (no "
+          "precondition holds there): make it a goal or allow an action in it");
+  }
+}
+
+namespace {
+
+// n independent switches, each switched on by its own action: 2^n states, n 2^(n-1) transitions.
+std::string switches(int n) {
+  return "domain switches;\ntype sw;\nconstants { s1..s" + std::to_string(n) +
+         " : sw; }\nfluent on(sw);\n"
+         "action flip(S: sw) {\n  pre {| \\+ on(S) |};\n  outcome 1 { add on(S); }\n}\n"
+         "goal {| \\+ (sw(S), \\+ on(S)) |};\ninitial { 1: ; }\n";
+}
+
+}  // namespace
+
+TEST_CASE("the search stops at max_states, with the memory the states need", "[compiler][limits]") {
+  domain::CompileOptions options;
+  options.max_states = 1000;
+  const std::string message = compile_error(switches(12), {}, options);
+  CHECK_THAT(message, Catch::StartsWith(
+                          "corridor.rmdp:1:1: error: more than 1000 reachable states (max_states); "
+                          "the states found need about "));
+  options.max_states = 4096;
+  CHECK(compile_text(switches(12), {}, options).model.num_states() == 4096);
+  CHECK(domain::CompileOptions{}.max_states == 1'000'000);
+}
+
+TEST_CASE("the search stops early when its memory would exceed the budget", "[compiler][limits]") {
+  // 2^14 states with 7 atoms on average and 114,688 transitions: `rmdp check` peaks 37.7 MB
+  // above the engine's own memory; the model says 39.5 MB.
+  const std::uint64_t needed = domain::CompileMemoryModel::estimate(16384, 16384 * 7, 114688);
+  CHECK(needed > 36'000'000);
+  CHECK(needed < 41'000'000);
+  domain::CompileOptions options;
+  options.memory_budget = std::uint64_t{8} << 20;
+  std::size_t reports = 0;
+  options.progress = [&](const domain::CompileProgress&) { ++reports; };
+  const std::string message = compile_error(switches(14), {}, options);
+  CHECK_THAT(
+      message,
+      Catch::StartsWith("corridor.rmdp:1:1: error: compiling needs more memory than the budget of "
+                        "8.0 MiB (memory_budget): after ") &&
+          Contains(" states found, about ") && Contains(" per state)"));
+  options.memory_budget = std::uint64_t{64} << 20;
+  CHECK(compile_text(switches(14), {}, options).model.num_states() == 16384);
+  CHECK(domain::CompileOptions{}.memory_budget == std::uint64_t{4} << 30);
+}
+
+TEST_CASE("progress is reported during a long search", "[compiler][progress]") {
+  domain::CompileOptions options;
+  options.progress_interval = std::chrono::milliseconds(0);  // at every check: every 256 states
+  std::vector<domain::CompileProgress> reports;
+  options.progress = [&](const domain::CompileProgress& p) { reports.push_back(p); };
+  const domain::CompiledTask task = compile_text(switches(11), {}, options);
+  REQUIRE(task.model.num_states() == 2048);
+  REQUIRE(reports.size() == 8);  // after 256, 512, ..., 2048 expanded states
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    CHECK(reports[i].states_expanded == 256 * (i + 1));
+    CHECK(reports[i].states_found >= reports[i].states_expanded);
+    CHECK(reports[i].estimated_bytes > 0);
+    if (i > 0) CHECK(reports[i].transitions > reports[i - 1].transitions);
+  }
+  CHECK(reports.back().transitions == 11 * 1024);
+}
+
+TEST_CASE("a predicate with too many ground atoms is an error at its declaration",
+          "[compiler][limits]") {
+  const std::string big =
+      "domain big;\ntype n;\nconstants { 1..70000 : n; }\nfluent f(n, n);\n"
+      "action go(X: n) {\n  pre {| X == 1 |};\n  outcome 1 { add f(X, X); }\n}\n"
+      "goal {| f(1, 1) |};\ninitial { 1: ; }\n";
+  CHECK_THAT(
+      compile_error(big),
+      Catch::StartsWith("corridor.rmdp:4:8: error: the Herbrand base of 'f' exceeds 2^32 atoms"));
+}

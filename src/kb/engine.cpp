@@ -310,10 +310,23 @@ void check_query_nesting(std::string_view goal) {
                                                  SourceLocation{"<query>", at->line, at->column}));
 }
 
-// True if term `t` is nested more than `max` levels deep.  List tails do
-// not count (a list of a million elements is one level), every other
-// argument does.  Uses an explicit stack with one term reference per
-// level, never the C stack.  Precondition: `t` is acyclic (read terms are).
+// A list cell or a control construct that chains goals to the right (A, B / A ; B / A -> B /
+// A *-> B).  Their second argument continues the chain: the reader and the clause compiler walk
+// such chains without recursing in C, so a body of 100,000 goals is as deep as one of two.
+bool is_chain_cell(term_t t) {
+  static const functor_t chains[] = {
+      PL_new_functor(PL_new_atom(","), 2), PL_new_functor(PL_new_atom(";"), 2),
+      PL_new_functor(PL_new_atom("->"), 2), PL_new_functor(PL_new_atom("*->"), 2)};
+  if (PL_is_pair(t)) return true;
+  for (const functor_t f : chains)
+    if (PL_is_functor(t, f)) return true;
+  return false;
+}
+
+// True if term `t` is nested more than `max` levels deep.  List tails and
+// the right-hand sides of goal chains do not count (a list of a million
+// elements is one level), every other argument does.  Uses an explicit stack with one term
+// reference per level, never the C stack.  Precondition: `t` is acyclic (read terms are).
 bool too_deep(term_t t, int max) {
   struct Level {
     term_t term;
@@ -342,7 +355,7 @@ bool too_deep(term_t t, int max) {
       continue;
     }
     const std::size_t i = top.next++;
-    if (i == 2 && top.arity == 2 && PL_is_pair(top.term)) {  // a list tail: stay on this level
+    if (i == 2 && top.arity == 2 && is_chain_cell(top.term)) {  // a chain's tail: same level
       if (!PL_get_arg(2, top.term, top.term)) return false;
       atom_t name = 0;
       std::size_t arity = 0;

@@ -181,8 +181,10 @@ TEST_CASE("a query that does not stop after its time limit is reported to on_unr
           "[limits][time]") {
   using clock = std::chrono::steady_clock;
   Engine& e = engine();
-  // 7^50000000 is one GMP call of a few seconds: Prolog sees the watchdog's signal only after it.
-  e.consult("kb_unresponsive", "power(N, X) :- X is 7^N.\n", "unresponsive.pl");
+  // powm/3 with 30,000-bit operands is one GMP call of a few seconds (the sandbox bounds the size
+  // of powers, not the work of a modular power): Prolog sees the watchdog's signal only after it.
+  e.consult("kb_unresponsive", "power(N, X) :- B is 2^N + 7, M is 2^N + 1, X is powm(3, B, M).\n",
+            "unresponsive.pl");
   QueryOptions lim;
   lim.time_limit = 200ms;
   const auto reported_before = [] {
@@ -192,7 +194,7 @@ TEST_CASE("a query that does not stop after its time limit is reported to on_unr
   const std::size_t before = reported_before();
   const auto start = clock::now();
   auto err = expect_throw<LimitExceeded>(
-      [&] { (void)e.succeeds("kb_unresponsive", "power(50000000, _)", lim); });
+      [&] { (void)e.succeeds("kb_unresponsive", "power(30000, _)", lim); });
   CHECK(err.kind() == ErrorKind::time_limit);
   {
     std::lock_guard lock(reports().mu);
@@ -200,7 +202,7 @@ TEST_CASE("a query that does not stop after its time limit is reported to on_unr
     const Diagnostic& d = reports().diagnostics.back();
     CHECK(d.kind == ErrorKind::time_limit);
     CHECK(d.where.file == "unresponsive.pl");
-    CHECK_THAT(d.message, Contains("time limit of 0.2 s exceeded in `power(50000000, _)`"));
+    CHECK_THAT(d.message, Contains("time limit of 0.2 s exceeded in `power(30000, _)`"));
     CHECK_THAT(d.message, Contains("has not stopped 0.3 s later"));
     // within limit + grace + 1 s of slack
     CHECK(reports().times.back() - start < 200ms + kGrace + 1s);
@@ -210,7 +212,8 @@ TEST_CASE("a query that does not stop after its time limit is reported to on_unr
   // A goal directive is reported with its line.  (The consult fails with ConsultError, or with
   // LimitExceeded when the watchdog's abort arrives before the directive's own time-limit error.)
   const auto cerr = expect_throw<Error>([&] {
-    (void)e.consult("kb_unresponsive_directive", "ok.\n\n:- X is 7^50000000, X > 0.\n",
+    (void)e.consult("kb_unresponsive_directive",
+                    "ok.\n\n:- B is 2^30000 + 7, M is 2^30000 + 1, X is powm(3, B, M), X > 0.\n",
                     "directive.pl", 1, lim);
   });
   CHECK(cerr.kind() == ErrorKind::time_limit);
@@ -226,7 +229,7 @@ TEST_CASE("a query that does not stop after its time limit is reported to on_unr
   // A query that stops at its limit, or within it, is not reported.
   e.consult("kb_unresponsive_loop", "spin :- spin.\n", "loop.pl");
   (void)expect_throw<LimitExceeded>([&] { (void)e.succeeds("kb_unresponsive_loop", "spin", lim); });
-  CHECK(e.succeeds("kb_unresponsive", "power(10, X), X =:= 282475249", lim));
+  CHECK(e.succeeds("kb_unresponsive", "power(10, X), integer(X)", lim));
   std::this_thread::sleep_for(200ms + kGrace + 100ms);
   std::lock_guard lock(reports().mu);
   CHECK(reports().diagnostics.size() == before + 2);
@@ -277,18 +280,26 @@ TEST_CASE("invalid limits are refused, naming the setting", "[limits][options]")
 
 TEST_CASE("abort/0 in a knowledge base is not reported as a time limit", "[limits][time]") {
   Engine& e = engine();
-  e.consult("kb_abort", "stop :- abort.\nok.\n", "abort.pl");
   // abort/0 throws the same exception the watchdog uses to end a goal that intercepts the time
-  // limit; only the watchdog's own abort is a time-limit error.
+  // limit; the sandbox refuses it, in a clause and in a query, and neither is a time-limit error.
   try {
-    (void)e.succeeds("kb_abort", "stop");
+    (void)e.consult("kb_abort", "stop :- abort.\nok.\n", "abort.pl");
+    FAIL("a clause calling abort/0 was accepted");
+  } catch (const ConsultError& err) {
+    INFO(err.what());
+    CHECK(err.kind() != ErrorKind::time_limit);
+    CHECK_THAT(err.what(), Contains("abort/0") && !Contains("time limit"));
+  }
+  e.consult("kb_abort", "ok.\n", "abort.pl");
+  try {
+    (void)e.succeeds("kb_abort", "ok, abort");
     FAIL("abort/0 did not end the query");
   } catch (const LimitExceeded& err) {
     FAIL("reported as a limit: " << err.what());
   } catch (const QueryError& err) {
     INFO(err.what());
     CHECK(err.kind() != ErrorKind::time_limit);
-    CHECK_THAT(err.what(), !Contains("time limit"));
+    CHECK_THAT(err.what(), Contains("abort/0") && !Contains("time limit"));
   }
   CHECK(e.succeeds("kb_abort", "ok"));
 }

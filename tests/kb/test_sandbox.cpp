@@ -505,12 +505,18 @@ TEST_CASE("checking long conjunctions and negation chains and loading many block
   INFO("100,000-goal conjunction: " << cpu() - c0 << " s CPU");
   CHECK(cpu() - c0 < 10.0);
 
-  std::string neg = "p :- ";
-  for (int i = 0; i < 5000; ++i) neg += "\\+ ";
-  neg += "fail.\n";
+  // A negation chain nests (each \+ is one level): 900 levels check quickly, 5,000 are refused
+  // by the nesting limit before any check runs.
+  const auto negations = [](int n) {
+    std::string neg = "p :- ";
+    for (int i = 0; i < n; ++i) neg += "\\+ ";
+    return neg + "fail.\n";
+  };
   c0 = cpu();
-  e.consult(unique_module(), neg, "neg.pl", 1, unlimited);
+  e.consult(unique_module(), negations(900), "neg.pl", 1, unlimited);
   CHECK(cpu() - c0 < 10.0);
+  CHECK_THROWS_WITH(e.consult(unique_module(), negations(5000), "neg.pl", 1, unlimited),
+                    Contains("nested more than 1,000 levels"));
 
   std::vector<std::string> texts;
   for (int i = 0; i < 20000; ++i)

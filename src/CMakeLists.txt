@@ -3,6 +3,14 @@ rmdp_add_library(core
           core/tabular_rmdp.cpp core/tabular_environment.cpp core/atomic_file.cpp
   DEPENDS Boost::headers)
 
+# OS-level confinement of untrusted work (a forked child under seccomp and resource limits).
+# libseccomp from Debian's libseccomp-dev, found through pkg-config (also by the installed package).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RMDP_SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
+rmdp_add_library(confinement
+  SOURCES confinement/confinement.cpp
+  PRIVATE_DEPENDS PkgConfig::RMDP_SECCOMP)
+
 rmdp_add_library(learn
   SOURCES learn/q_function.cpp learn/eligibility_traces.cpp learn/policies.cpp learn/sarsa_lambda.cpp
   DEPENDS rmdp::core Eigen3::Eigen)

@@ -17,6 +17,8 @@ function(rmdp_add_test name)
     FAIL_REGULAR_EXPRESSION "No test cases matched|No tests ran")
 endfunction()
 
+find_package(Threads REQUIRED)
+add_subdirectory(confinement)
 add_subdirectory(core)
 add_subdirectory(learn)
 add_subdirectory(eval)

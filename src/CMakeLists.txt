@@ -49,8 +49,9 @@ target_include_directories(rmdp_kb PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generate
 target_compile_definitions(rmdp_kb PRIVATE RMDP_SWIPL_EXECUTABLE="${SWIPL_EXECUTABLE}")
 
 rmdp_add_library(domain
-  SOURCES domain/checker.cpp domain/compiler.cpp domain/reachability.cpp
-  DEPENDS rmdp::core rmdp::dsl rmdp::kb)
+  SOURCES domain/checker.cpp domain/compiler.cpp domain/reachability.cpp domain/task_codec.cpp
+          domain/confined_compile.cpp
+  DEPENDS rmdp::core rmdp::dsl rmdp::kb rmdp::confinement)
 
 add_subdirectory(cli)
 

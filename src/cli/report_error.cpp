@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "abstraction_options.hpp"
+#include "rmdp/confinement/confinement.hpp"
 #include "rmdp/core/error.hpp"
 #include "rmdp/domain/domain.hpp"
 #include "rmdp/dsl/parser.hpp"
@@ -34,6 +35,8 @@ void report_current_exception(std::ostream& err) {
     print(err, "", e.what());
   } catch (const abstraction::AbstractionError& e) {
     report_abstraction_error(e, err);  // names the flag the bad value came from
+  } catch (const confinement::Error& e) {
+    print(err, "", e.what());  // "FILE: error: ..." from the confined compile
   } catch (const kb::Error& e) {
     // One diagnostic per line, located when Prolog knew where; "error: ..." otherwise.
     const std::string_view message = e.what();

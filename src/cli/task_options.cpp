@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "rmdp/core/error.hpp"
+#include "rmdp/domain/confined_compile.hpp"
 
 namespace rmdp::cli {
 
@@ -38,10 +39,15 @@ void add_task_options(CLI::App& command, TaskOptions& options) {
       ->type_name("SECONDS")
       ->capture_default_str()
       ->check(CLI::Range(0.001, 1e6));
+  command
+      .add_option("--memory-limit", options.memory_limit_mb,
+                  "Memory budget of loading and compiling the domain (a confined process), in MiB")
+      ->type_name("MB")
+      ->capture_default_str()
+      ->check(CLI::Range(64.0, 1e7));
 }
 
 LoadedTask load_and_compile(const TaskOptions& options) {
-  using Clock = std::chrono::steady_clock;
   domain::TaskAssignment assignment;
   assignment.reserve(options.task.size());
   for (const std::string& flag : options.task) assignment.push_back(domain::parse_task_flag(flag));
@@ -50,15 +56,13 @@ LoadedTask load_and_compile(const TaskOptions& options) {
   compile_options.time_limit = std::chrono::milliseconds(
       static_cast<std::chrono::milliseconds::rep>(std::ceil(options.time_limit_seconds * 1000.0)));
 
-  const auto start = Clock::now();
-  domain::Domain checked = domain::load_domain(options.file);
-  const auto loaded = Clock::now();
-  domain::CompiledTask task = domain::compile(checked, assignment, compile_options);
-  const auto compiled = Clock::now();
-
-  return LoadedTask{std::move(checked), std::move(task),
-                    std::chrono::duration<double>(loaded - start).count(),
-                    std::chrono::duration<double>(compiled - loaded).count()};
+  domain::ConfinedCompileSettings confined;
+  confined.confinement.memory_limit_bytes =
+      static_cast<std::size_t>(options.memory_limit_mb * 1024.0 * 1024.0);
+  domain::CompiledFile file =
+      domain::compile_file_confined(options.file, assignment, compile_options, confined);
+  return LoadedTask{std::move(file.domain), std::move(file.task), file.load_seconds,
+                    file.compile_seconds};
 }
 
 }  // namespace rmdp::cli

@@ -1,6 +1,6 @@
 #pragma once
 // Options shared by the subcommands that compile a task: FILE, --task name=value (repeatable),
-// --time-limit SECONDS; and the load + compile step they all start with.
+// --time-limit SECONDS, --memory-limit MB; and the load + compile step they all start with.
 
 #include <string>
 #include <vector>
@@ -16,6 +16,7 @@ struct TaskOptions {
   std::string file;
   std::vector<std::string> task;  ///< "name=value", in command-line order
   double time_limit_seconds = 5.0;
+  double memory_limit_mb = 4096.0;  ///< of the confined load + compile
 };
 
 /// Adds FILE (positional, required), --task and --time-limit to `command`, bound to `options`.
@@ -30,8 +31,9 @@ struct LoadedTask {
   double compile_seconds = 0.0;  ///< compile (breadth-first search through Prolog)
 };
 
-/// load_domain(options.file) then compile(domain, --task assignments, --time-limit).
-/// Throws whatever the library throws (rmdp::Error and subclasses).
+/// load_domain(options.file) then compile(domain, --task assignments, --time-limit), confined
+/// (domain::compile_file_confined) under --memory-limit. Throws whatever the library throws
+/// (rmdp::Error and subclasses).
 LoadedTask load_and_compile(const TaskOptions& options);
 
 }  // namespace rmdp::cli

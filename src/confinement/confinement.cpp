@@ -135,9 +135,8 @@ void load_filter() {
   // Programs and processes. Threads (clone with CLONE_THREAD) stay allowed.
   for (int call : {SCMP_SYS(execve), SCMP_SYS(execveat), SCMP_SYS(fork), SCMP_SYS(vfork)})
     f.deny(call);
-  // Not trapped: posix_spawn clones with every signal blocked, and a trapped call with SIGSYS
-  // blocked kills the process instead of failing.
-  f.rule(SCMP_ACT_ERRNO(EPERM), SCMP_SYS(clone), {SCMP_A0(SCMP_CMP_MASKED_EQ, CLONE_THREAD, 0)});
+  // posix_spawn clones with every signal blocked: the trap then kills the child (Failure::denied).
+  f.deny(SCMP_SYS(clone), {SCMP_A0(SCMP_CMP_MASKED_EQ, CLONE_THREAD, 0)});
   // clone3 passes its flags in memory the filter cannot read: glibc falls back to clone on ENOSYS.
   f.rule(SCMP_ACT_ERRNO(ENOSYS), SCMP_SYS(clone3));
 
@@ -501,8 +500,11 @@ Result run_confined(const std::function<std::string()>& work, const Settings& se
                   "confined work exceeded its CPU-time limit (the wall-clock limit of " +
                       seconds(settings.wall_clock_limit) + " plus 2 s) and was killed");
     if (sig == SIGSYS)
-      throw Error(Failure::denied,
-                  "confined work was killed for a forbidden system call" + refused);
+      throw Error(
+          Failure::denied,
+          "confined work was killed for a forbidden system call made with signals blocked (such as "
+          "creating a process)" +
+              refused);
     std::string message = "confined work crashed with " + signal_name(sig) + " after using " +
                           mib(peak) + " of " + budget;
     if (peak * 10 >= settings.memory_limit_bytes * 9)
@@ -511,7 +513,7 @@ Result run_confined(const std::function<std::string()>& work, const Settings& se
   }
   switch (parsed.type) {
     case frame_result:
-      return Result{std::move(parsed.payload), std::move(parsed.denied)};
+      return Result{std::move(parsed.payload), std::move(parsed.denied), peak};
     case frame_memory:
       throw Error(Failure::memory_limit,
                   "confined work ran out of " + budget + " (peak " + mib(peak) + ")");

@@ -496,6 +496,7 @@ struct Engine::Impl {
     term_t a = PL_new_term_ref();
     detail::check(PL_put_int64(a, static_cast<int64_t>(options.stack_limit_bytes)), "PL_put_int64");
     call(PL_predicate("rt_init", 1, rt), a, "rt_init/1");
+    if (!options.check_sandbox) call(PL_predicate("rt_skip_sandbox", 0, rt), a, "rt_skip_sandbox/0");
   }
 
   ~Impl() {
@@ -670,6 +671,8 @@ Engine& Engine::initialise(const EngineOptions& options) {
   detail::g_engine_alive = true;
   return *h;
 }
+
+bool Engine::prolog_initialised() noexcept { return PL_is_initialised(nullptr, nullptr) != 0; }
 
 Engine::Engine(const EngineOptions& options) : impl_(std::make_unique<Impl>(options)) {}
 

@@ -13,6 +13,7 @@
 
 :- module(rmdp_kb_rt,
           [ rt_init/1,                  % +StackLimitBytes
+            rt_skip_sandbox/0,          % tests only: no sandbox check
             consult_sources/5,          % +Module, +Sources, +TL, +SL, -Result
             declare_dynamic/3,          % +Module, +PIs, -Result
             unload_kb/1,                % +Module
@@ -31,6 +32,12 @@
     kb_module/1,                        % M: created by us
     clause_loc/4,                       % ClauseRef, M, File, Line
     pred_loc/4.                         % M, Name/Arity, File, Line (first clause/decl)
+
+%   Tests only (EngineOptions::check_sandbox = false): every goal passes the
+%   sandbox check, to show what the operating-system confinement holds alone.
+:- dynamic sandbox_skipped/0.
+rt_skip_sandbox :-
+    assertz(sandbox_skipped).
 
 rt_init(StackLimit) :-
     set_prolog_flag(stack_limit, StackLimit),
@@ -362,6 +369,8 @@ check_item(goal(G, File, Line), M, File, Line, "directive", Problem) :-
 %   True if Goal, called in module M, is not acceptable. Two layers:
 %   library(sandbox) (safe_goal/1) and our own deny list of predicates
 %   that sandbox allows but that are harmful here (see denied/2).
+unsafe_goal(_, _, _, _) :-
+    sandbox_skipped, !, fail.
 unsafe_goal(M, G0, Ctx, Problem) :-
     copy_term(G0, G),
     (   catch(( safe_goal(M:G) -> R = ok ; R = failed ), E, R = error(E)),

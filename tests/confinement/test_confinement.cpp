@@ -120,13 +120,22 @@ TEST_CASE("confined work cannot create a process", "[confinement]") {
   const Result r = run_confined([] {
     const pid_t pid = ::fork();
     if (pid == 0) ::_exit(0);
-    const std::string via_fork = outcome(pid);
-    FILE* p = ::popen("true", "r");  // posix_spawn: clone without CLONE_THREAD
-    const std::string via_popen = p == nullptr ? "refused" : "ok";
-    if (p != nullptr) ::pclose(p);
-    return via_fork + " " + via_popen;
+    return outcome(pid);
   });
-  CHECK(r.bytes == "EPERM refused");
+  CHECK(r.bytes == "EPERM");
+  CHECK(mentions(r, "clone"));
+
+  // posix_spawn clones with every signal blocked: the refused call ends the child.
+  std::string message;
+  const Failure f = failure_of(
+      [] {
+        FILE* p = ::popen("true", "r");
+        if (p != nullptr) ::pclose(p);
+        return std::string(p == nullptr ? "refused" : "ran");
+      },
+      Settings{}, message);
+  CHECK(f == Failure::denied);
+  CHECK_THAT(message, Catch::Contains("forbidden system call"));
 }
 
 TEST_CASE("confined work cannot open a socket", "[confinement]") {

@@ -1,3 +1,8 @@
 rmdp_add_test(test_domain
   SOURCES test_checker.cpp test_compiler.cpp test_task_codec.cpp
   DEPENDS rmdp::domain)
+
+# Its own program: the confined compile needs a process that has not started Prolog.
+rmdp_add_test(test_confined_compile
+  SOURCES test_confined_compile.cpp
+  DEPENDS rmdp::domain rmdp::confinement)

@@ -12,13 +12,15 @@
 //    core dumps, 256 open files (the address-space limit is left out in sanitizer builds);
 //  - sets PR_SET_NO_NEW_PRIVS, then loads a seccomp filter that refuses (the call fails with
 //    EPERM, and Result::denied names it) execve/execveat, fork/vfork and clone without
-//    CLONE_THREAD (threads keep working; clone3 answers ENOSYS so that glibc falls back to clone;
-//    a refused clone is not named, as posix_spawn makes it with every signal blocked),
+//    CLONE_THREAD (threads keep working; clone3 answers ENOSYS so that glibc falls back to clone),
 //    sockets, opening files for writing or creating (open/openat with O_WRONLY, O_RDWR, O_CREAT,
 //    O_TRUNC; creat; openat2 answers ENOSYS), rename, unlink, mkdir, rmdir, link, symlink, mknod,
 //    chmod, chown, truncate, utimes and extended attributes, ptrace and access to other processes'
 //    memory, signals to other processes, raising resource limits, mount, modules, bpf, io_uring,
 //    namespaces, keyrings, System V IPC and clock changes. Reading files works.
+//
+//    A refused call is trapped (SIGSYS) to learn its name; a thread that made it with SIGSYS
+//    blocked (posix_spawn blocks every signal) is killed instead, reported as Failure::denied.
 //
 // Forking: the child runs only the given function, then leaves with _exit (no atexit handlers, no
 // destructors of the parent's objects). Other threads of the parent do not exist in the child; a
@@ -72,6 +74,7 @@ class Error : public rmdp::Error {
 struct Result {
   std::string bytes;                ///< the work's return value
   std::vector<std::string> denied;  ///< system calls the confinement refused, in order, at most 16
+  std::size_t peak_memory_bytes = 0;  ///< the child's peak resident memory
 };
 
 /// Runs `work` in a confined child process and returns its result. Throws confinement::Error when

@@ -203,6 +203,10 @@ struct EngineOptions {
   // argv[0] for PL_initialise (used to find the Prolog home).  Empty: the
   // swipl executable recorded at build time, else "rmdp".
   std::string program;
+  // FOR TESTS ONLY: false skips the sandbox check of clauses, directives and
+  // queries, to show that the operating-system confinement of a confined
+  // compile holds on its own.  Never false for untrusted code.
+  bool check_sandbox = true;
 };
 
 struct QueryOptions {
@@ -230,6 +234,9 @@ class Engine {
   // Initialise explicitly (must be the first use; throws std::logic_error
   // if the engine already exists).
   static Engine& initialise(const EngineOptions& options);
+  // True once SWI-Prolog has been initialised in this process (by us or by
+  // the host program); a process must not fork work that starts its own then.
+  [[nodiscard]] static bool prolog_initialised() noexcept;
 
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;

@@ -252,6 +252,8 @@ void confine_child(int result_write, int output_write, const Settings& settings)
   set_limit(RLIMIT_FSIZE, 0, 0, "RLIMIT_FSIZE");
   set_limit(RLIMIT_CORE, 0, 0, "RLIMIT_CORE");
   set_limit(RLIMIT_NOFILE, 256, 256, "RLIMIT_NOFILE");
+  // No RLIMIT_NPROC: it counts the user's threads too (so it would stop Prolog's watchdog thread
+  // for a non-root user) and does not apply to root; the filter stops process creation for both.
   set_limit(RLIMIT_MSGQUEUE, 0, 0, "RLIMIT_MSGQUEUE");
 
   struct sigaction action {};
@@ -463,9 +465,13 @@ Result run_confined(const std::function<std::string()>& work, const Settings& se
       break;
     }
     const pid_t w = ::wait4(pid, &status, WNOHANG, &usage);
-    if (w == pid) exited = true;
+    // ECHILD: the process ignores SIGCHLD and the kernel reaped the child; its frames still tell.
+    if (w == pid || (w < 0 && errno == ECHILD)) exited = true;
   }
-  if (!exited) ::wait4(pid, &status, 0, &usage);
+  if (!exited) {
+    while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
+    }
+  }
   if (pidfd >= 0) ::close(pidfd);
   // What the child wrote before it ended is all in the pipes now.
   if (result_open) drain(result.read, bytes, result_cap, bytes_overflow);

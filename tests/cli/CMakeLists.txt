@@ -37,6 +37,8 @@ rmdp_cli_test(bad_flag EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --no-suc
   CHECKS "-DSTDERR_0=--no-such-flag")
 rmdp_cli_test(bad_time_limit EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --time-limit -1
   CHECKS "-DSTDERR_0=--time-limit")
+rmdp_cli_test(bad_memory_limit EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --memory-limit 10
+  CHECKS "-DSTDERR_0=--memory-limit")
 rmdp_cli_test(task_without_equals EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target
   CHECKS "-DSTDERR_0=--task" "-DSTDERR_1=target")
 rmdp_cli_test(check_without_file EXIT 2 ARGS check CHECKS "-DSTDERR_0=FILE")
@@ -212,3 +214,9 @@ foreach(mode pictures no_gnuplot)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/show_pictures.cmake")
   set_tests_properties(cli.show_${mode} PROPERTIES TIMEOUT 120 LABELS cli)
 endforeach()
+
+# The confined compile's memory budget: a knowledge base that asserts facts without end stops
+# with an error naming the file and the limit.
+rmdp_cli_test(check_memory_limit EXIT 1
+  ARGS check ${RMDP_CLI_DATA}/memory_hog.rmdp --memory-limit 256 --time-limit 60
+  CHECKS "-DSTDERR_0=memory_hog.rmdp: error: " "-DSTDERR_1=memory limit of 256 MiB")

@@ -94,6 +94,31 @@ void on_denied_call(int, siginfo_t* info, void* context) {
   errno = saved;
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+#define RMDP_CONFINEMENT_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || \
+    __has_feature(thread_sanitizer)
+#define RMDP_CONFINEMENT_SANITIZED 1
+#endif
+#endif
+#ifndef RMDP_CONFINEMENT_SANITIZED
+#define RMDP_CONFINEMENT_SANITIZED 0
+#endif
+
+// Total size of the child's mappings (the first field of /proc/self/statm, in pages); 0 if unknown.
+std::size_t inherited_address_space() {
+  const int fd = ::open("/proc/self/statm", O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return 0;
+  char buffer[128];
+  const ssize_t n = ::read(fd, buffer, sizeof buffer - 1);
+  ::close(fd);
+  if (n <= 0) return 0;
+  buffer[n] = '\0';
+  const unsigned long long pages = std::strtoull(buffer, nullptr, 10);
+  return static_cast<std::size_t>(pages) * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+}
+
 [[noreturn]] void setup_failed(const std::string& what) {
   write_frame(frame_setup, what + ": " + std::strerror(errno));
   ::_exit(125);
@@ -241,9 +266,12 @@ void confine_child(int result_write, int output_write, const Settings& settings)
     for (int fd = result_fd + 1; fd < 65536; ++fd) ::close(fd);
   }
 
-  const rlim_t memory = settings.memory_limit_bytes;
-  // The address-space limit would stop the sanitizers' shadow memory: not set in those builds.
-#if !defined(__SANITIZE_ADDRESS__)
+  // The budget is what the work may add to the address space the child inherited: an embedding
+  // program may already map more than the budget (libraries, other threads' stacks, its heap).
+  // The sanitizers' shadow memory would not fit: no address-space limit in those builds.
+#if !RMDP_CONFINEMENT_SANITIZED
+  const rlim_t memory =
+      static_cast<rlim_t>(inherited_address_space() + settings.memory_limit_bytes);
   set_limit(RLIMIT_AS, memory, memory, "RLIMIT_AS");
 #endif
   const auto cpu = static_cast<rlim_t>(

@@ -8,6 +8,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -240,6 +241,25 @@ TEST_CASE("confined work beyond its memory limit ends with a memory-limit error"
       settings, message);
   CHECK(f == Failure::memory_limit);
   CHECK_THAT(message, Catch::Contains("the memory limit of 256 MiB"));
+}
+
+TEST_CASE("the memory limit is a budget on top of the caller's address space", "[confinement]") {
+  // A caller that already maps more than the budget (reserved, never touched) still leaves the
+  // work its whole budget.
+  const std::size_t reserved = std::size_t{1} << 30;
+  void* block =
+      ::mmap(nullptr, reserved, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  REQUIRE(block != MAP_FAILED);
+  Settings settings;
+  settings.memory_limit_bytes = std::size_t{256} << 20;
+  const Result r = run_confined(
+      [] {
+        std::vector<char> data(128u << 20, 1);
+        return std::to_string(data.size() >> 20);
+      },
+      settings);
+  CHECK(r.bytes == "128");
+  ::munmap(block, reserved);
 }
 
 TEST_CASE("confined work past its wall-clock limit is killed in time", "[confinement]") {

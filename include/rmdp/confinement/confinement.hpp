@@ -7,7 +7,8 @@
 //  - has stdin on /dev/null and stdout/stderr on a pipe that the parent copies to its own stderr,
 //    so that nothing the work prints can land in an output file the parent writes to stdout;
 //  - keeps no other file descriptor of the parent except the result pipe;
-//  - runs under resource limits: address space = Settings::memory_limit_bytes, CPU time = the
+//  - runs under resource limits: address space = inherited + Settings::memory_limit_bytes, CPU time
+//  = the
 //    wall-clock limit plus two seconds (a backstop), file size 0 (no regular file can grow), no
 //    core dumps, 256 open files (the address-space limit is left out in sanitizer builds);
 //  - sets PR_SET_NO_NEW_PRIVS, then loads a seccomp filter that refuses (the call fails with
@@ -42,7 +43,8 @@
 namespace rmdp::confinement {
 
 struct Settings {
-  /// Address-space limit of the child (RLIMIT_AS), bytes. Must be at least 64 MiB.
+  /// Memory budget of the work, bytes: the child's address space (RLIMIT_AS) may grow by this much
+  /// beyond what it inherited from the calling process. Must be at least 64 MiB.
   std::size_t memory_limit_bytes = std::size_t{4} << 30;
   /// Wall-clock limit of the whole work; the child is killed (SIGKILL) past it.
   std::chrono::milliseconds wall_clock_limit{std::chrono::hours(1)};

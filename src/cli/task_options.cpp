@@ -6,6 +6,7 @@
 #include <string_view>
 #include <utility>
 
+#include "flag_checks.hpp"
 #include "rmdp/core/error.hpp"
 #include "rmdp/domain/confined_compile.hpp"
 
@@ -38,13 +39,13 @@ void add_task_options(CLI::App& command, TaskOptions& options) {
                   "Wall-clock limit of each Prolog query during compilation, in seconds")
       ->type_name("SECONDS")
       ->capture_default_str()
-      ->check(CLI::Range(0.001, 1e6));
+      ->check(real_in(0.001, 1e6));
   command
       .add_option("--memory-limit", options.memory_limit_mb,
                   "Memory budget of loading and compiling the domain (a confined process), in MiB")
       ->type_name("MB")
       ->capture_default_str()
-      ->check(CLI::Range(64.0, 1e7));
+      ->check(real_in(64.0, 1e7));
 }
 
 LoadedTask load_and_compile(const TaskOptions& options) {

@@ -16,6 +16,7 @@
 
 #include <sched.h>
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdint>
 #include <cstdlib>
@@ -299,18 +300,30 @@ void confine_child(int result_write, int output_write, const Settings& settings)
   load_filter();
 }
 
+// Set in the child only. The first of the work and finish_now to claim the result sends it.
+bool g_in_child = false;
+std::atomic_flag g_result_claimed = ATOMIC_FLAG_INIT;
+
+void send_final(char type, std::string_view payload) {
+  if (g_result_claimed.test_and_set()) {
+    for (;;) ::pause();  // finish_now is sending its result and ends the process
+  }
+  write_frame(type, payload);
+}
+
 [[noreturn]] void run_child(const std::function<std::string()>& work, int result_write,
                             int output_write, const Settings& settings) {
   confine_child(result_write, output_write, settings);
+  g_in_child = true;
   try {
     const std::string bytes = work();
-    write_frame(frame_result, bytes);
+    send_final(frame_result, bytes);
   } catch (const std::bad_alloc&) {
-    write_frame(frame_memory, {});
+    send_final(frame_memory, {});
   } catch (const std::exception& e) {
-    write_frame(frame_exception, e.what());
+    send_final(frame_exception, e.what());
   } catch (...) {
-    write_frame(frame_exception, "an exception of unknown type");
+    send_final(frame_exception, "an exception of unknown type");
   }
   ::_exit(0);
 }
@@ -427,6 +440,12 @@ std::string denied_list(const std::vector<std::string>& denied) {
 }
 
 }  // namespace
+
+void finish_now(std::string_view bytes) {
+  if (!g_in_child) throw std::logic_error("confinement::finish_now called outside confined work");
+  if (!g_result_claimed.test_and_set()) write_frame(frame_result, bytes);
+  ::_exit(0);
+}
 
 std::string system_call_name(int number) {
   char* name = seccomp_syscall_resolve_num_arch(SCMP_ARCH_NATIVE, number);

@@ -93,12 +93,42 @@ std::string quoted_line(std::string_view what) {
       what.substr(begin, end == std::string_view::npos ? std::string_view::npos : end - begin));
 }
 
+void put_kb_error(Out& out, KbClass cls, kb::ErrorKind kind,
+                  const std::vector<kb::Diagnostic>& diagnostics) {
+  out.u8(tag_kb_error);
+  out.u8(cls);
+  out.u8(static_cast<std::uint8_t>(kind));
+  out.u64(diagnostics.size());
+  for (const kb::Diagnostic& d : diagnostics) {
+    out.u8(d.severity == kb::Diagnostic::Severity::warning ? 1 : 0);
+    out.u8(static_cast<std::uint8_t>(d.kind));
+    out.location(SourceLocation{d.where.file, static_cast<std::size_t>(std::max(0, d.where.line)),
+                                static_cast<std::size_t>(std::max(0, d.where.column))});
+    out.text(d.message);
+  }
+}
+
+// The watchdog's hard deadline: a query still running past its time limit plus the grace period
+// (a long built-in call, code that intercepts the time-limit exception) ends the child with the
+// watchdog's time-limit error, which names the query and its file. A state's evaluation is named
+// after the knowledge base's first source, which the compiler generates: the domain file instead.
+void end_unresponsive(const std::string& path, kb::Diagnostic d) {
+  if (d.where.file.empty() || d.where.file.front() == '<') d.where = kb::SourceLocation{path, 0, 0};
+  Out out;
+  put_kb_error(out, kb_limit, kb::ErrorKind::time_limit, {d});
+  confinement::finish_now(out.bytes);
+}
+
 std::string run_in_child(const std::string& path, const TaskAssignment& task,
                          const CompileOptions& options, const kb::EngineOptions& engine) {
   using Clock = std::chrono::steady_clock;
   Out out;
   try {
-    kb::Engine::initialise(engine);
+    kb::EngineOptions options_in_child = engine;
+    options_in_child.on_unresponsive = [path](const kb::Diagnostic& d) {
+      end_unresponsive(path, d);
+    };
+    kb::Engine::initialise(options_in_child);
     const auto start = Clock::now();
     Domain domain = load_domain(path);
     const auto loaded = Clock::now();
@@ -121,20 +151,12 @@ std::string run_in_child(const std::string& path, const TaskAssignment& task,
     out.text(quoted_line(e.what()));
   } catch (const kb::Error& e) {
     out.bytes.clear();
-    out.u8(tag_kb_error);
-    out.u8(dynamic_cast<const kb::LimitExceeded*>(&e)  ? kb_limit
-           : dynamic_cast<const kb::QueryError*>(&e)   ? kb_query
-           : dynamic_cast<const kb::ConsultError*>(&e) ? kb_consult
-                                                       : kb_error);
-    out.u8(static_cast<std::uint8_t>(e.kind()));
-    out.u64(e.diagnostics().size());
-    for (const kb::Diagnostic& d : e.diagnostics()) {
-      out.u8(d.severity == kb::Diagnostic::Severity::warning ? 1 : 0);
-      out.u8(static_cast<std::uint8_t>(d.kind));
-      out.location(SourceLocation{d.where.file, static_cast<std::size_t>(std::max(0, d.where.line)),
-                                  static_cast<std::size_t>(std::max(0, d.where.column))});
-      out.text(d.message);
-    }
+    put_kb_error(out,
+                 dynamic_cast<const kb::LimitExceeded*>(&e)  ? kb_limit
+                 : dynamic_cast<const kb::QueryError*>(&e)   ? kb_query
+                 : dynamic_cast<const kb::ConsultError*>(&e) ? kb_consult
+                                                             : kb_error,
+                 e.kind(), e.diagnostics());
   } catch (const core::ModelError& e) {
     out.bytes.clear();
     out.u8(tag_model_error);

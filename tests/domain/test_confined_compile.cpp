@@ -173,6 +173,31 @@ TEST_CASE("a query past its time limit is a limit error under confinement", "[co
   CHECK_THROWS_AS(domain::compile_file_confined(path, {}, options), kb::LimitExceeded);
 }
 
+TEST_CASE("a query that does not stop at its time limit ends the confined compile in time",
+          "[confined]") {
+  // One GMP call of several seconds: Prolog notices its time limit only after it. The watchdog's
+  // hard deadline (limit + grace) ends the child with the query's time-limit error.
+  const auto path =
+      test::write_domain("confined-unresponsive",
+                         test::corridor_with("D =< 1.", "D =< 1, X is 7^200000000, X > 0."))
+          .string();
+  domain::CompileOptions options;
+  options.time_limit = std::chrono::milliseconds(200);
+  domain::ConfinedCompileSettings settings;
+  settings.engine.unresponsive_after = std::chrono::milliseconds(300);
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    domain::compile_file_confined(path, {}, options, settings);
+    FAIL("no error");
+  } catch (const kb::LimitExceeded& e) {
+    CHECK(e.kind() == kb::ErrorKind::time_limit);
+    CHECK_THAT(e.what(), Catch::StartsWith(path + ":"));
+    CHECK_THAT(e.what(), Catch::Contains("has not stopped 0.3 s later"));
+  }
+  CHECK(std::chrono::steady_clock::now() - start <
+        std::chrono::milliseconds(200 + 300 + 1000 + 1000));
+}
+
 TEST_CASE("a confined compile past its wall-clock limit is killed in time", "[confined]") {
   // A per-query limit larger than the whole compile's: the confinement ends it.
   const auto path =

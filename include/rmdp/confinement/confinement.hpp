@@ -36,6 +36,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rmdp/core/error.hpp"
@@ -84,6 +85,11 @@ struct Result {
 /// std::invalid_argument for unusable settings. Blocks the calling thread until the child has
 /// ended.
 Result run_confined(const std::function<std::string()>& work, const Settings& settings = {});
+
+/// From inside confined work, on any thread: hand `bytes` back as the work's result and end the
+/// child at once, without waiting for the work's other threads. For a watchdog that must stop work
+/// which cannot interrupt itself. Throws std::logic_error outside a confined child.
+[[noreturn]] void finish_now(std::string_view bytes);
 
 /// "execve" for a system call number of this architecture ("syscall 1234" when unknown).
 std::string system_call_name(int number);

@@ -22,7 +22,9 @@ namespace rmdp::domain {
 
 struct ConfinedCompileSettings {
   confinement::Settings confinement;  ///< memory budget and wall-clock limit of load + compile
-  kb::EngineOptions engine;           ///< options of the child's fresh Prolog engine
+  /// Options of the child's fresh Prolog engine. Its on_unresponsive is replaced: a query still
+  /// running unresponsive_after past its time limit ends the child with that time-limit error.
+  kb::EngineOptions engine;
 };
 
 /// A domain file loaded, checked and compiled for one task.

@@ -1,7 +1,10 @@
 #include "task_options.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -57,9 +60,32 @@ LoadedTask load_and_compile(const TaskOptions& options) {
   compile_options.time_limit = std::chrono::milliseconds(
       static_cast<std::chrono::milliseconds::rep>(std::ceil(options.time_limit_seconds * 1000.0)));
 
+  // Progress of a long compilation on a terminal, on one line that the next report overwrites.
+  // The compilation runs in the confined child, whose stderr the parent copies to its own; the
+  // parent clears the line when the child is done.
+  const bool progress = ::isatty(STDERR_FILENO) == 1;
+  if (progress) {
+    compile_options.progress = [](const domain::CompileProgress& p) {
+      std::fprintf(
+          stderr,
+          "\rcompiling: %zu states found, %zu expanded, %zu transitions, about %.0f MiB, %.0f s ",
+          p.states_found, p.states_expanded, p.transitions,
+          static_cast<double>(p.estimated_bytes) / (1024.0 * 1024.0), p.seconds);
+      std::fflush(stderr);
+    };
+  }
+  struct EndLine {
+    bool clear;
+    ~EndLine() {
+      if (clear) std::fputs("\r\033[K", stderr);
+    }
+  } end_line{progress};
+
   domain::ConfinedCompileSettings confined;
   confined.confinement.memory_limit_bytes =
       static_cast<std::size_t>(options.memory_limit_mb * 1024.0 * 1024.0);
+  // The search's own estimate stops it, naming the estimate, before the operating system would.
+  compile_options.memory_budget = confined.confinement.memory_limit_bytes;
   domain::CompiledFile file =
       domain::compile_file_confined(options.file, assignment, compile_options, confined);
   return LoadedTask{std::move(file.domain), std::move(file.task), file.load_seconds,

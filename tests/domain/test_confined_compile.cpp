@@ -175,12 +175,14 @@ TEST_CASE("a query past its time limit is a limit error under confinement", "[co
 
 TEST_CASE("a query that does not stop at its time limit ends the confined compile in time",
           "[confined]") {
-  // One GMP call of several seconds: Prolog notices its time limit only after it. The watchdog's
+  // One GMP call of minutes (10^6 squarings of a 10^6-bit number): Prolog notices its time limit
+  // only after it. The watchdog's
   // hard deadline (limit + grace) ends the child with the query's time-limit error.
-  const auto path =
-      test::write_domain("confined-unresponsive",
-                         test::corridor_with("D =< 1.", "D =< 1, X is 7^200000000, X > 0."))
-          .string();
+  const auto path = test::write_domain(
+                        "confined-unresponsive",
+                        test::corridor_with(
+                            "D =< 1.", "D =< 1, M is 1 << 1000000, X is powm(3, M, M + 1), X > 0."))
+                        .string();
   domain::CompileOptions options;
   options.time_limit = std::chrono::milliseconds(200);
   domain::ConfinedCompileSettings settings;
@@ -226,7 +228,8 @@ TEST_CASE("a knowledge base beyond the memory budget ends with an error naming t
   const auto path =
       test::write_domain(
           "confined-budget",
-          corridor_running("forall(between(1, 100000000, X), assertz(junk(X, X, X)))"))
+          corridor_running(
+              "dynamic(junk/3).\n:- forall(between(1, 100000000, X), assertz(junk(X, X, X)))"))
           .string();
   domain::CompileOptions options;
   options.time_limit = std::chrono::milliseconds(60000);

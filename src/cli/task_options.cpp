@@ -11,6 +11,7 @@
 
 #include "flag_checks.hpp"
 #include "rmdp/core/error.hpp"
+#include "rmdp/domain/confined_compile.hpp"
 
 namespace rmdp::cli {
 
@@ -42,10 +43,15 @@ void add_task_options(CLI::App& command, TaskOptions& options) {
       ->type_name("SECONDS")
       ->capture_default_str()
       ->check(real_in(0.001, 1e6));
+  command
+      .add_option("--memory-limit", options.memory_limit_mb,
+                  "Memory budget of loading and compiling the domain (a confined process), in MiB")
+      ->type_name("MB")
+      ->capture_default_str()
+      ->check(real_in(64.0, 1e7));
 }
 
 LoadedTask load_and_compile(const TaskOptions& options) {
-  using Clock = std::chrono::steady_clock;
   domain::TaskAssignment assignment;
   assignment.reserve(options.task.size());
   for (const std::string& flag : options.task) assignment.push_back(domain::parse_task_flag(flag));
@@ -55,34 +61,35 @@ LoadedTask load_and_compile(const TaskOptions& options) {
       static_cast<std::chrono::milliseconds::rep>(std::ceil(options.time_limit_seconds * 1000.0)));
 
   // Progress of a long compilation on a terminal, on one line that the next report overwrites.
-  bool reported = false;
-  if (::isatty(STDERR_FILENO) == 1) {
-    compile_options.progress = [&reported](const domain::CompileProgress& p) {
+  // The compilation runs in the confined child, whose stderr the parent copies to its own; the
+  // parent clears the line when the child is done.
+  const bool progress = ::isatty(STDERR_FILENO) == 1;
+  if (progress) {
+    compile_options.progress = [](const domain::CompileProgress& p) {
       std::fprintf(
           stderr,
           "\rcompiling: %zu states found, %zu expanded, %zu transitions, about %.0f MiB, %.0f s ",
           p.states_found, p.states_expanded, p.transitions,
           static_cast<double>(p.estimated_bytes) / (1024.0 * 1024.0), p.seconds);
       std::fflush(stderr);
-      reported = true;
     };
   }
   struct EndLine {
-    const bool& reported;
+    bool clear;
     ~EndLine() {
-      if (reported) std::fputc('\n', stderr);
+      if (clear) std::fputs("\r\033[K", stderr);
     }
-  } end_line{reported};
+  } end_line{progress};
 
-  const auto start = Clock::now();
-  domain::Domain checked = domain::load_domain(options.file);
-  const auto loaded = Clock::now();
-  domain::CompiledTask task = domain::compile(checked, assignment, compile_options);
-  const auto compiled = Clock::now();
-
-  return LoadedTask{std::move(checked), std::move(task),
-                    std::chrono::duration<double>(loaded - start).count(),
-                    std::chrono::duration<double>(compiled - loaded).count()};
+  domain::ConfinedCompileSettings confined;
+  confined.confinement.memory_limit_bytes =
+      static_cast<std::size_t>(options.memory_limit_mb * 1024.0 * 1024.0);
+  // The search's own estimate stops it, naming the estimate, before the operating system would.
+  compile_options.memory_budget = confined.confinement.memory_limit_bytes;
+  domain::CompiledFile file =
+      domain::compile_file_confined(options.file, assignment, compile_options, confined);
+  return LoadedTask{std::move(file.domain), std::move(file.task), file.load_seconds,
+                    file.compile_seconds};
 }
 
 }  // namespace rmdp::cli

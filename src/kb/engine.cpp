@@ -854,6 +854,8 @@ struct Engine::Impl {
     term_t a = PL_new_term_ref();
     detail::check(PL_put_int64(a, static_cast<int64_t>(options.stack_limit_bytes)), "PL_put_int64");
     call(PL_predicate("rt_init", 1, rt), a, "rt_init/1");
+    if (!options.check_sandbox)
+      call(PL_predicate("rt_skip_sandbox", 0, rt), a, "rt_skip_sandbox/0");
     // KB code cannot table (table/1 is refused), but tables live outside the
     // stacks: bound them by the stack limit rather than SWI-Prolog's 1 GB.
     const auto table_space = static_cast<intptr_t>(options.stack_limit_bytes);
@@ -1061,6 +1063,10 @@ Engine& Engine::initialise(const EngineOptions& options) {
   h.reset(new Engine(options));
   detail::g_engine_alive = true;
   return *h;
+}
+
+bool Engine::prolog_initialised() noexcept {
+  return PL_is_initialised(nullptr, nullptr) != 0;
 }
 
 Engine::Engine(const EngineOptions& options) : impl_(std::make_unique<Impl>(options)) {}

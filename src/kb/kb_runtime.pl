@@ -13,6 +13,7 @@
 
 :- module(rmdp_kb_rt,
           [ rt_init/1,                  % +StackLimitBytes
+            rt_skip_sandbox/0,          % tests only: no sandbox check
             consult_sources/5,          % +Module, +Sources, +TL, +SL, -Result
             declare_dynamic/3,          % +Module, +PIs, -Result
             unload_kb/1,                % +Module
@@ -38,6 +39,12 @@
     kb_fluent/2,                        % M, Name/Arity: declared by the engine (fluents)
     consult_ref/1,                      % ClauseRef added by the running consult
     general_safe/3.                     % M, Name, Arity: any call is safe (sandbox)
+
+%   Tests only (EngineOptions::check_sandbox = false): every goal passes the
+%   sandbox check, to show what the operating-system confinement holds alone.
+:- dynamic sandbox_skipped/0.
+rt_skip_sandbox :-
+    assertz(sandbox_skipped).
 
 rt_init(StackLimit) :-
     set_prolog_flag(stack_limit, StackLimit),
@@ -506,6 +513,8 @@ check_item(goal(G, File, Line), M, File, Line, "directive", Problem) :-
 %   True if Goal, called in module M, is not acceptable. Two layers:
 %   library(sandbox) (safe_goal/1) and our own deny list of predicates
 %   that sandbox allows but that are harmful here (see denied/2).
+unsafe_goal(_, _, _, _) :-
+    sandbox_skipped, !, fail.
 unsafe_goal(M, G0, Ctx, Problem) :-
     copy_term(G0, G),
     (   denied_call(M, G, pre, PI, Why)

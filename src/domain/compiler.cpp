@@ -89,7 +89,7 @@ class Compiler {
     std::vector<ConstantId> value;
     for (const Parameter& p : d_.parameters) value.push_back(p.default_value);
     for (const auto& [name, text] : task) {
-      auto it = std::find_if(d_.parameters.begin(), d_.parameters.end(), [&](const Parameter& p) { return p.name == name; });
+      auto it = std::find_if(d_.parameters.begin(), d_.parameters.end(), [&wanted = name](const Parameter& p) { return p.name == wanted; });
       if (it == d_.parameters.end()) {
         std::vector<std::string> names;
         for (const Parameter& p : d_.parameters) names.push_back(p.name);

@@ -13,6 +13,12 @@ if(RMDP_SANITIZE)
     -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(rmdp_sanitizers INTERFACE -fsanitize=address,undefined)
 endif()
+# Fuzzing builds: coverage instrumentation for libFuzzer in every project target (the fuzz
+# programs themselves link -fsanitize=fuzzer, see fuzz/CMakeLists.txt).
+if(RMDP_BUILD_FUZZERS)
+  target_compile_options(rmdp_sanitizers INTERFACE -fsanitize=fuzzer-no-link -fno-omit-frame-pointer)
+  target_link_options(rmdp_sanitizers INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 
 # rmdp_add_library(<module> SOURCES ... [DEPENDS ...] [PRIVATE_DEPENDS ...])
 # Creates rmdp_<module>, its alias rmdp::<module>, and installs it into the export set.

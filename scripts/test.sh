@@ -5,11 +5,14 @@
 #   2. build/test: RelWithDebInfo with -DRMDP_WARNINGS_AS_ERRORS=ON, then ctest (includes the
 #      package consumer test: cmake --install + find_package(rmdp) from a separate project);
 #   3. build/asan: RelWithDebInfo with -DRMDP_SANITIZE=ON (AddressSanitizer + UBSan; warnings are not
-#      errors there), then ctest with halt_on_error, detect_leaks (when LSan works) and stack traces.
+#      errors there), then ctest with halt_on_error, detect_leaks (when LSan works) and stack traces;
+#   4. build/fuzz: a short fuzz run, scripts/fuzz.sh --time RMDP_FUZZ_SECONDS (default 30) per fuzz
+#      target (clang-14, libFuzzer + ASan + UBSan); a crash input is copied into
+#      tests/fuzz-regressions/ and fails the run.
 #
 # Idempotent: existing build folders are reused (incremental builds). Exits non-zero on any failure.
 # Environment: RMDP_BUILD_ROOT (default <repo>/build) moves both build folders elsewhere;
-# CTEST_PARALLEL (default 2) sets ctest -j.
+# CTEST_PARALLEL (default 2) sets ctest -j; RMDP_FUZZ_SECONDS (default 30) the fuzz time per target.
 set -euo pipefail
 
 # shellcheck source=scripts/lib.sh
@@ -91,4 +94,12 @@ fi
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=${detect_leaks}:print_stacktrace=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 run_ctest "${asan_dir}" "${asan_dir#"${RMDP_ROOT}/"} (detect_leaks=${detect_leaks})"
+
+step="fuzzing (scripts/fuzz.sh in ${build_root}/fuzz)"
+t0=${SECONDS}
+fuzz_seconds="${RMDP_FUZZ_SECONDS:-30}"
+# The sanitizer options above are ctest's; the fuzzers bring their own.
+env -u ASAN_OPTIONS -u UBSAN_OPTIONS RMDP_BUILD_ROOT="${build_root}" \
+  "${RMDP_ROOT}/scripts/fuzz.sh" --time "${fuzz_seconds}"
+summary+=("fuzzing ${fuzz_seconds}s per target without a finding ($((SECONDS - t0))s with the build);")
 step="done"

@@ -2,7 +2,8 @@
 # two ways:
 #  - with RMDP_BUILD_TESTS: rmdp_fuzz_<name>_replay, the target with replay_main.cpp (no libFuzzer),
 #    and the CTest test fuzz.replay_<name>, which feeds it every input of
-#    tests/fuzz-regressions/<name>/ (each input that ever crashed a fuzzer) and the seed files;
+#    tests/fuzz-regressions/<name>/ (each input that ever crashed a fuzzer) and the seed files
+#    (replay_main.cpp: a crash or an uncaught exception fails the test);
 #  - with RMDP_BUILD_FUZZERS (clang only): rmdp_fuzz_<name>, the libFuzzer program run by
 #    scripts/fuzz.sh. The project's libraries are then instrumented for coverage (rmdp_sanitizers).
 
@@ -31,3 +32,12 @@ file(GLOB _rmdp_fuzz_kb_seeds "${PROJECT_SOURCE_DIR}/kb/*.pl")
 
 rmdp_fuzz_target(dsl SOURCE fuzz_dsl.cpp DEPENDS rmdp::dsl rmdp::domain SEEDS ${_rmdp_fuzz_dsl_seeds})
 rmdp_fuzz_target(kb SOURCE fuzz_kb.cpp DEPENDS rmdp::kb SEEDS ${_rmdp_fuzz_kb_seeds})
+
+# Findings that need state built up over many runs of one engine (the fuzzer found them after
+# thousands of inputs): each input of tests/fuzz-regressions/kb-accumulating/ is run 20,000 times.
+if(RMDP_BUILD_TESTS)
+  add_test(NAME fuzz.replay_kb_accumulating
+    COMMAND rmdp_fuzz_kb_replay -repeat=20000 "${RMDP_FUZZ_REGRESSIONS}/kb-accumulating")
+  set_tests_properties(fuzz.replay_kb_accumulating PROPERTIES TIMEOUT 600 LABELS fuzz
+    PASS_REGULAR_EXPRESSION "replay: [0-9]+ input\\(s\\), no crash")
+endif()

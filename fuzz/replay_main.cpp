@@ -1,16 +1,19 @@
 // A main() for a fuzz target without libFuzzer: feeds every file named on the command line (or
-// found directly in a folder named there) to LLVMFuzzerTestOneInput once, in order. Used by the
-// CTest replay of tests/fuzz-regressions/ and of the seed corpora in the normal build; a crash or
-// an uncaught exception of the target fails the test.
+// found directly in a folder named there) to LLVMFuzzerTestOneInput, in order; `-repeat=N`
+// (first argument) runs each N times, for findings that need state built up over many runs. Used by
+// the CTest replay of tests/fuzz-regressions/ and of the seed corpora in the normal build; a crash
+// or an uncaught exception of the target fails the test.
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <string_view>
 #include <vector>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
@@ -20,7 +23,17 @@ namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
   std::vector<fs::path> inputs;
-  for (int i = 1; i < argc; ++i) {
+  long repeat = 1;
+  int first = 1;
+  if (argc > 1 && std::string_view(argv[1]).starts_with("-repeat=")) {
+    repeat = std::strtol(argv[1] + 8, nullptr, 10);
+    if (repeat < 1) {
+      std::fprintf(stderr, "replay: -repeat=N: expected a positive count\n");
+      return 2;
+    }
+    first = 2;
+  }
+  for (int i = first; i < argc; ++i) {
     const fs::path arg(argv[i]);
     if (fs::is_directory(arg)) {
       for (const auto& entry : fs::directory_iterator(arg)) {
@@ -46,7 +59,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     std::fprintf(stderr, "replay: %s (%zu bytes)\n", path.c_str(), bytes.size());
-    LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+    for (long r = 0; r < repeat; ++r)
+      LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
   }
   std::fprintf(stderr, "replay: %zu input(s), no crash\n", inputs.size());
   return 0;

@@ -109,19 +109,28 @@ void check(int rc, const char* what) {
   if (rc == 0) throw_internal(what);
 }
 
+// The conversions may push buffers on Prolog's string stack (non-ASCII text to UTF-8, writeq).
+// Outside a foreign predicate nothing pops them, and after some thousands of conversions the
+// process aborts with "Too many stacked strings": each conversion releases its own.
 std::string text_of(term_t t) {
+  std::string out;
+  PL_STRINGS_MARK();
   char* s = nullptr;
   size_t len = 0;
-  if (!PL_get_nchars(t, &len, &s, CVT_ATOM | CVT_STRING | CVT_INTEGER | CVT_FLOAT | REP_UTF8 | BUF_DISCARDABLE))
-    return {};
-  return std::string(s, len);
+  if (PL_get_nchars(t, &len, &s, CVT_ATOM | CVT_STRING | CVT_INTEGER | CVT_FLOAT | REP_UTF8 | BUF_DISCARDABLE))
+    out.assign(s, len);
+  PL_STRINGS_RELEASE();
+  return out;
 }
 
 std::string writeq_of(term_t t) {
+  std::string out = "<unprintable term>";
+  PL_STRINGS_MARK();
   char* s = nullptr;
   size_t len = 0;
-  if (!PL_get_nchars(t, &len, &s, CVT_WRITEQ | REP_UTF8 | BUF_DISCARDABLE)) return "<unprintable term>";
-  return std::string(s, len);
+  if (PL_get_nchars(t, &len, &s, CVT_WRITEQ | REP_UTF8 | BUF_DISCARDABLE)) out.assign(s, len);
+  PL_STRINGS_RELEASE();
+  return out;
 }
 
 int int_of(term_t t) {

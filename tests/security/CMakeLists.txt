@@ -109,6 +109,7 @@ endforeach()
 rmdp_security_case(export_symlink EXPECT any LIMIT 10 ARGS compile @DATA@/corridor.rmdp --export model.json)
 rmdp_security_case(export_fifo EXPECT error LIMIT 10 STDERR "model\\.json" ARGS compile @DATA@/corridor.rmdp --export model.json)
 rmdp_security_case(export_device EXPECT error LIMIT 10 STDERR "dev-null" ARGS compile @DATA@/corridor.rmdp --export dev-null)
+rmdp_security_case(stale_temporaries EXPECT ok LIMIT 10 ARGS compile @DATA@/corridor.rmdp --export model.json)
 rmdp_security_case(out_empty EXPECT error LIMIT 10 STDERR "--out"
   ARGS learn @DOMAINS@/keys_doors.rmdp --algo sarsa --episodes 5 --out "")
 rmdp_security_case(run_pattern_twice EXPECT ok LIMIT 30

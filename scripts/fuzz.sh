@@ -151,7 +151,7 @@ for h in "${harnesses[@]}"; do
   for f in "${artifacts}"/crash-* "${artifacts}"/timeout-* "${artifacts}"/oom-* "${artifacts}"/leak-* \
     "${artifacts}"/slow-unit-*; do
     [[ -e "${f}" ]] || continue
-    case "${f##*/}" in slow-unit-*) continue ;; esac
+    case "${f##*/}" in slow-unit-* | *.recorded) continue ;; esac
     cp -n "${f}" "${regressions}/${h}/" && found=$((found + 1))
     rmdp_log "${h}: finding ${f##*/} -> tests/fuzz-regressions/${h}/${f##*/}"
     mv "${f}" "${f}.recorded"

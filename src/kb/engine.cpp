@@ -190,7 +190,9 @@ Diagnostic diag_of(term_t d) {
   throw QueryError(k, std::move(diags));
 }
 
-constexpr int kMaxValueDepth = 10000;  // guard the C++ stack against s(s(s(...)))
+// Guards the C++ stack against s(s(s(...))) and cyclic terms: 2,000 levels fit in every stack the
+// engine runs on, also with the larger frames of a sanitizer build (10,000 overflowed 8 MB there).
+constexpr int kMaxValueDepth = 2000;
 
 // An atom, or a compound whose arguments are all atoms or integers.
 bool is_flat_ground(term_t t) {

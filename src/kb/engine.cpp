@@ -123,6 +123,20 @@ std::string text_of(term_t t) {
   return out;
 }
 
+// The UTF-8 name of an atom (see text_of for the string stack).
+std::string atom_text(atom_t a) {
+  std::string out;
+  bool ok = false;
+  PL_STRINGS_MARK();
+  char* s = nullptr;
+  size_t len = 0;
+  ok = PL_atom_mbchars(a, &len, &s, REP_UTF8 | BUF_DISCARDABLE) != 0;
+  if (ok) out.assign(s, len);
+  PL_STRINGS_RELEASE();
+  check(ok, "PL_atom_mbchars");
+  return out;
+}
+
 std::string writeq_of(term_t t) {
   std::string out = "<unprintable term>";
   PL_STRINGS_MARK();
@@ -244,10 +258,7 @@ Value value_of(term_t t, int depth) {
       atom_t name = 0;
       size_t arity = 0;
       check(PL_get_compound_name_arity(t, &name, &arity), "PL_get_compound_name_arity");
-      size_t len = 0;
-      char* s = nullptr;
-      check(PL_atom_mbchars(name, &len, &s, REP_UTF8 | BUF_DISCARDABLE), "PL_atom_mbchars");
-      std::string fname(s, len);
+      std::string fname = atom_text(name);
       std::vector<Value> args;
       args.reserve(arity);
       term_t a = PL_new_term_ref();

@@ -17,7 +17,7 @@ function(rmdp_fuzz_target name)
     target_link_libraries(rmdp_fuzz_${name}_replay PRIVATE ${ARG_DEPENDS} rmdp_warnings rmdp_sanitizers)
     add_test(NAME fuzz.replay_${name}
       COMMAND rmdp_fuzz_${name}_replay "${RMDP_FUZZ_REGRESSIONS}/${name}" ${ARG_SEEDS})
-    set_tests_properties(fuzz.replay_${name} PROPERTIES TIMEOUT 300 LABELS fuzz
+    set_tests_properties(fuzz.replay_${name} PROPERTIES TIMEOUT 120 LABELS fuzz
       PASS_REGULAR_EXPRESSION "replay: [0-9]+ input\\(s\\), no crash")
   endif()
   if(RMDP_BUILD_FUZZERS)

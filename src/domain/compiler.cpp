@@ -123,7 +123,7 @@ class Compiler {
     for (const Parameter& p : d_.parameters) value.push_back(p.default_value);
     for (const auto& [name, text] : task) {
       auto it = std::find_if(d_.parameters.begin(), d_.parameters.end(),
-                             [&](const Parameter& p) { return p.name == name; });
+                             [&wanted = name](const Parameter& p) { return p.name == wanted; });
       if (it == d_.parameters.end()) {
         std::vector<std::string> names;
         for (const Parameter& p : d_.parameters) names.push_back(p.name);

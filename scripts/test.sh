@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The full test run (the README's test command, and what CI runs through .ci/run).
 #
-#   1. installs the Debian packages of scripts/packages.txt that are missing (apt-get, as root or via sudo);
+#   1. installs the Debian packages of scripts/packages.txt that are missing (apt-get, as root or via sudo),
+#      and checks that every C++ file is clang-formatted (scripts/check_format.sh);
 #   2. build/test: RelWithDebInfo with -DRMDP_WARNINGS_AS_ERRORS=ON, then ctest (includes the
 #      package consumer test: cmake --install + find_package(rmdp) from a separate project);
 #   3. build/asan: RelWithDebInfo with -DRMDP_SANITIZE=ON (AddressSanitizer + UBSan; warnings are not
@@ -62,6 +63,10 @@ lsan_works() {
 
 step="installing missing packages"
 rmdp_ensure_packages
+
+step="checking the formatting (clang-format-14)"
+"${RMDP_ROOT}/scripts/check_format.sh"
+summary+=("formatting checked;")
 
 step="building ${test_dir} (RelWithDebInfo, warnings as errors)"
 t0=${SECONDS}

@@ -125,8 +125,14 @@ std::size_t inherited_address_space() {
   ::_exit(125);
 }
 
+// Only ever lowers a limit: a stricter limit the caller already runs under (a `ulimit -v` in the
+// user's shell, a batch system's) stays in force, and raising a hard limit would fail anyway.
 void set_limit(int resource, rlim_t soft, rlim_t hard, const char* name) {
-  const rlimit limit{soft, hard};
+  rlimit current{};
+  if (::getrlimit(resource, &current) != 0) setup_failed(std::string("getrlimit(") + name + ")");
+  const rlim_t new_hard = std::min(hard, current.rlim_max);
+  const rlim_t new_soft = std::min({soft, current.rlim_cur, new_hard});
+  const rlimit limit{new_soft, new_hard};
   if (::setrlimit(resource, &limit) != 0) setup_failed(std::string("setrlimit(") + name + ")");
 }
 

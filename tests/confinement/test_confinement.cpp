@@ -262,6 +262,38 @@ TEST_CASE("the memory limit is a budget on top of the caller's address space", "
   ::munmap(block, reserved);
 }
 
+TEST_CASE("a stricter address-space limit of the caller stays in force", "[confinement]") {
+#if defined(__SANITIZE_ADDRESS__)
+  SKIP("the sanitizers' shadow memory needs an unlimited address space");
+#else
+  // A shell's `ulimit -v` (a hard limit) lower than the caller's mapping plus the budget: the
+  // child keeps the caller's limit instead of failing to raise it. In a forked process, so that
+  // this test process keeps its own limits.
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    rlimit current{};
+    ::getrlimit(RLIMIT_AS, &current);
+    const rlim_t cap = rlim_t{3} << 30;
+    const rlimit lower{cap, cap};
+    if (::setrlimit(RLIMIT_AS, &lower) != 0) ::_exit(3);
+    try {
+      const Result r = run_confined([] {
+        std::vector<char> data(64u << 20, 1);
+        return std::to_string(data.size() >> 20);
+      });
+      ::_exit(r.bytes == "64" ? 0 : 1);
+    } catch (...) {
+      ::_exit(2);
+    }
+  }
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+#endif
+}
+
 TEST_CASE("confined work past its wall-clock limit is killed in time", "[confinement]") {
   Settings settings;
   settings.wall_clock_limit = 500ms;

@@ -149,9 +149,9 @@ check_run_pattern_twice() {
   [[ -z "${left}" ]] || { echo "a {run} was not replaced: ${left}"; return 1; }
   (($(find . -name 'p*-*.json' | wc -l) == 2)) || { echo "expected 2 policy files p<r>-<r>.json: $(ls)"; return 1; }
 }
-# A temporary of a killed run (the writer's `<target>.tmp-<pid>-<n>`, pid no longer running): the
+# A temporary of a killed run (the writer's `<target>.rmdp.tmp-<pid>-<n>`, pid no longer running): the
 # next run that writes the target removes it.
 setup_stale_temporaries() {
   corridor
-  printf '{"half": ' >model.json.tmp-999999999-0
+  printf '{"half": ' >model.json.rmdp.tmp-999999999-0
 }

@@ -127,7 +127,9 @@ for h in "${harnesses[@]}"; do
   mkdir -p "${corpus}" "${artifacts}" "${regressions}/${h}"
   budget=(-max_total_time="${time_limit}")
   [[ -z "${runs}" ]] || budget=(-runs="${runs}")
-  options=(-dict="${RMDP_ROOT}/fuzz/${h}.dict" -timeout=10 -rss_limit_mb=2560 -malloc_limit_mb=2048
+  # RMDP_FUZZ_SEED fixes libFuzzer's random seed (0, the default, draws one): with --runs and a
+  # fresh corpus the run is then the same on every machine, which is what a test run needs.
+  options=(-seed="${RMDP_FUZZ_SEED:-0}" -dict="${RMDP_ROOT}/fuzz/${h}.dict" -timeout=10 -rss_limit_mb=2560 -malloc_limit_mb=2048
     -print_final_stats=1 -artifact_prefix="${artifacts}/")
   if [[ "${h}" == kb ]]; then
     # The engine keeps caches between inputs (atoms, clause indexes): not leaks of one input.

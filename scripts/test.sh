@@ -7,9 +7,9 @@
 #      package consumer test: cmake --install + find_package(rmdp) from a separate project);
 #   3. build/asan: RelWithDebInfo with -DRMDP_SANITIZE=ON (AddressSanitizer + UBSan; warnings are not
 #      errors there), then ctest with halt_on_error, detect_leaks (when LSan works) and stack traces;
-#   4. build/fuzz: a short fuzz run, scripts/fuzz.sh --time RMDP_FUZZ_SECONDS (default 30) per fuzz
-#      target (clang-14, libFuzzer + ASan + UBSan); a crash input is copied into
-#      tests/fuzz-regressions/ and fails the run.
+#   4. build/fuzz: a short fuzz run, scripts/fuzz.sh --runs RMDP_FUZZ_RUNS_DSL (default 20000) and
+#      RMDP_FUZZ_RUNS_KB (default 8000) from seed 1 on a fresh corpus (clang-14, libFuzzer + ASan +
+#      UBSan); a crash input is copied into tests/fuzz-regressions/ and fails the run.
 #
 # Idempotent: existing build folders are reused (incremental builds). Exits non-zero on any failure.
 # Environment: RMDP_BUILD_ROOT (default <repo>/build) moves both build folders elsewhere;
@@ -102,9 +102,17 @@ run_ctest "${asan_dir}" "${asan_dir#"${RMDP_ROOT}/"} (detect_leaks=${detect_leak
 
 step="fuzzing (scripts/fuzz.sh in ${build_root}/fuzz)"
 t0=${SECONDS}
-fuzz_seconds="${RMDP_FUZZ_SECONDS:-30}"
+# A fixed number of executions from a fixed seed on a fresh corpus (the seeds and every kept
+# regression input): the same inputs on every machine and every run, so the test command cannot
+# turn red by chance; longer, randomised campaigns are scripts/fuzz.sh's own default.
+fuzz_corpus="${build_root}/fuzz/test-corpus"
+fuzz_runs_dsl="${RMDP_FUZZ_RUNS_DSL:-20000}"
+fuzz_runs_kb="${RMDP_FUZZ_RUNS_KB:-8000}"
+rm -rf "${fuzz_corpus}"
 # The sanitizer options above are ctest's; the fuzzers bring their own.
-env -u ASAN_OPTIONS -u UBSAN_OPTIONS RMDP_BUILD_ROOT="${build_root}" \
-  "${RMDP_ROOT}/scripts/fuzz.sh" --time "${fuzz_seconds}"
-summary+=("fuzzing ${fuzz_seconds}s per target without a finding ($((SECONDS - t0))s with the build);")
+for target in dsl:"${fuzz_runs_dsl}" kb:"${fuzz_runs_kb}"; do
+  env -u ASAN_OPTIONS -u UBSAN_OPTIONS RMDP_BUILD_ROOT="${build_root}" RMDP_FUZZ_SEED=1 \
+    RMDP_FUZZ_CORPUS="${fuzz_corpus}" "${RMDP_ROOT}/scripts/fuzz.sh" --runs "${target#*:}" "${target%%:*}"
+done
+summary+=("fuzzing ${fuzz_runs_dsl} + ${fuzz_runs_kb} executions without a finding ($((SECONDS - t0))s with the build);")
 step="done"

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "abstraction_options.hpp"
 #include "rmdp/confinement/confinement.hpp"
@@ -26,13 +27,24 @@ bool starts_with_severity(std::string_view message) {
   return message.starts_with("error: ") || message.starts_with("warning: ");
 }
 
+// The compiler names its settings; on the command line they are flags.
+std::string with_flag_names(std::string message) {
+  static constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
+      {"(max_states)", "(--max-states)"}, {"(memory_budget)", "(--memory-limit)"}};
+  for (const auto& [setting, flag] : kSettingFlags)
+    for (auto at = message.find(setting); at != std::string::npos; at = message.find(setting, at))
+      message.replace(at, setting.size(), flag);
+  return message;
+}
+
 }  // namespace
 
 void report_current_exception(std::ostream& err) {
   try {
     throw;
   } catch (const domain::DomainError& e) {
-    print(err, "", e.what());  // FILE:LINE:COL: error: ... with the source line and a caret
+    // FILE:LINE:COL: error: ... with the source line and a caret
+    print(err, "", with_flag_names(e.what()));
   } catch (const dsl::SyntaxError& e) {
     print(err, "", e.what());
   } catch (const abstraction::AbstractionError& e) {

@@ -42,13 +42,20 @@ void add_task_options(CLI::App& command, TaskOptions& options) {
                   "Wall-clock limit of each Prolog query during compilation, in seconds")
       ->type_name("SECONDS")
       ->capture_default_str()
-      ->check(real_in(0.001, 1e6));
+      ->check(real_in(0.001, 86400.0));
   command
       .add_option("--memory-limit", options.memory_limit_mb,
                   "Memory budget of loading and compiling the domain (a confined process), in MiB")
       ->type_name("MB")
       ->capture_default_str()
       ->check(real_in(64.0, 1e7));
+  command
+      .add_option("--max-states", options.max_states,
+                  "Most states the compilation may reach; it stops with an error and an estimate "
+                  "of the memory that more would need")
+      ->type_name("N")
+      ->capture_default_str()
+      ->check(count_in(1, 1'000'000'000));
 }
 
 LoadedTask load_and_compile(const TaskOptions& options) {
@@ -86,6 +93,7 @@ LoadedTask load_and_compile(const TaskOptions& options) {
       static_cast<std::size_t>(options.memory_limit_mb * 1024.0 * 1024.0);
   // The search's own estimate stops it, naming the estimate, before the operating system would.
   compile_options.memory_budget = confined.confinement.memory_limit_bytes;
+  compile_options.max_states = static_cast<std::size_t>(options.max_states);
   domain::CompiledFile file =
       domain::compile_file_confined(options.file, assignment, compile_options, confined);
   return LoadedTask{std::move(file.domain), std::move(file.task), file.load_seconds,

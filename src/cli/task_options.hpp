@@ -2,6 +2,7 @@
 // Options shared by the subcommands that compile a task: FILE, --task name=value (repeatable),
 // --time-limit SECONDS, --memory-limit MB; and the load + compile step they all start with.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@ struct TaskOptions {
   std::vector<std::string> task;  ///< "name=value", in command-line order
   double time_limit_seconds = 5.0;
   double memory_limit_mb = 4096.0;  ///< of the confined load + compile
+  std::uint64_t max_states = domain::CompileOptions{}.max_states;  ///< of the breadth-first search
 };
 
 /// Adds FILE (positional, required), --task and --time-limit to `command`, bound to `options`.

@@ -295,9 +295,9 @@ rmdp_cli_flag_test(flag_tau0_inf 2 "^--tau0: expected a number in \\[0, 1000000\
   learn ${RMDP_KEYS_DOORS} --algo s2l --tau0 -inf)
 rmdp_cli_flag_test(flag_delta_tau_nan 2 "^--delta-tau: expected a number in \\[0, 1000000\\], got NaN\n"
   learn ${RMDP_KEYS_DOORS} --algo s2l --delta-tau NaN)
-rmdp_cli_flag_test(flag_time_limit_nan 2 "^--time-limit: expected a number in \\[0\\.001, 1000000\\], got nan\n"
+rmdp_cli_flag_test(flag_time_limit_nan 2 "^--time-limit: expected a number in \\[0\\.001, 86400\\], got nan\n"
   check ${RMDP_CORRIDOR} --time-limit nan)
-rmdp_cli_flag_test(flag_time_limit_inf 2 "^--time-limit: expected a number in \\[0\\.001, 1000000\\], got inf\n"
+rmdp_cli_flag_test(flag_time_limit_inf 2 "^--time-limit: expected a number in \\[0\\.001, 86400\\], got inf\n"
   check ${RMDP_CORRIDOR} --time-limit inf)
 rmdp_cli_flag_test(flag_seed_negative 2 "^--seed: expected a seed, a whole number in \\[0, 2\\^64 - 1\\], got -1\n"
   learn ${RMDP_KEYS_DOORS} --algo sarsa --seed -1)

@@ -847,7 +847,7 @@ struct Engine::Impl {
     p_declare = PL_predicate("declare_dynamic", 3, rt);
     p_unload = PL_predicate("unload_kb", 1, rt);
     p_text_query = PL_predicate("run_text_query", 6, rt);
-    p_prepare = PL_predicate("prepare_query", 4, rt);
+    p_prepare = PL_predicate("prepare_query", 6, rt);
     p_run_goal = PL_predicate("run_goal", 8, rt);
     p_prepare_state = PL_predicate("prepare_state", 4, rt);
     p_eval_state = PL_predicate("eval_state", 7, rt);
@@ -1190,17 +1190,22 @@ PreparedQuery Engine::prepare(std::string_view module, std::string_view goal,
   I.check_thread();
   detail::check_query_nesting(goal);
   detail::ForeignFrame frame;
-  term_t a = PL_new_term_refs(4);
+  // Parsing and checking the text run under the engine's default limits.
+  const QueryOptions defaults;
+  term_t a = PL_new_term_refs(6);
   PL_put_atom(a, I.module_atom(module));
   detail::put_text(a + 1, goal);
   PL_put_nil(a + 2);
+  I.put_limits(a + 3, a + 4, defaults);
   term_t p = PL_new_term_ref();
   for (auto it = parameters.rbegin(); it != parameters.rend(); ++it) {
     detail::put_text(p, *it, PL_ATOM);
     detail::check(PL_cons_list(a + 2, p, a + 2), "PL_cons_list");
   }
-  if (!I.call(I.p_prepare, a, "prepare_query/4")) detail::throw_internal("prepare_query/4 failed");
-  term_t q = I.expect_ok1(a + 3);  // q(Goal, OutVars, ParamVars, OutNames)
+  I.contexts.set_adhoc("in `" + std::string(goal) + "`", I.source_of(module));
+  if (!I.call(I.p_prepare, a, "prepare_query/6", goal, I.time_limit_s(defaults)))
+    detail::throw_internal("prepare_query/6 failed");
+  term_t q = I.expect_ok1(a + 5);  // q(Goal, OutVars, ParamVars, OutNames)
   std::vector<std::string> vars;
   detail::for_each_element(detail::arg(q, 4),
                            [&](term_t n) { vars.push_back(detail::text_of(n)); });

@@ -18,12 +18,13 @@
             declare_dynamic/3,          % +Module, +PIs, -Result
             unload_kb/1,                % +Module
             run_text_query/6,           % +M, +Text, +Max, +TL, +SL, -Result
-            prepare_query/4,            % +M, +Text, +ParamNames, -Result
+            prepare_query/6,            % +M, +Text, +ParamNames, +TL, +SL, -Result
             run_goal/8,                 % +M, +Text, +Goal, +Template, +Max, +TL, +SL, -Result
             prepare_state/4,            % +M, +FluentPIs, +DerivedPIs, -Result
             eval_state/7                % +M, +Facts, +FluentHeads, +Goals, +TL, +SL, -Result
           ]).
 :- use_module(library(sandbox), [safe_goal/1]).
+:- use_module(library(prolog_wrap), [wrap_predicate/4]).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(ordsets)).
@@ -558,6 +559,19 @@ goal_leaves(G, [G|T], T).
 
 leaf_key(G, K) :- copy_term(G, K), numbervars(K, 0, _).
 
+%   library(sandbox) finds the ~@ goals of a format text with
+%   prolog_format:format_types/2, which delays the conversion of the text
+%   to codes until the text is ground and meanwhile parses an open list of
+%   codes.  For a format that is bound but not ground, such as f(_) or
+%   [0'~|_], it enumerates format specifications without end.  Such a
+%   format may still become a ~@ at run time, so it is refused, as an
+%   unbound format is.
+:- wrap_predicate(prolog_format:format_types(Format, _), rmdp_partial_format, Wrapped,
+                  (   nonvar(Format), \+ ground(Format)
+                  ->  throw(error(rmdp_partial_format(Format), _))
+                  ;   Wrapped
+                  )).
+
 %   If the most general form of a call (all arguments unbound) is safe,
 %   every call of that predicate is: the sandbox only refuses more when it
 %   knows less.  Remembered per module for predicates that are not the
@@ -595,6 +609,9 @@ sandbox_problem_(error(permission_error(call, sandboxed, G), sandbox(_, Parents)
                "calls ~q, which is not allowed in a knowledge base (sandbox: it reaches ~q)",
                [Direct, Inner])
     ).
+sandbox_problem_(error(rmdp_partial_format(_), _),
+                 "calls format with a format text that is only partly known before it runs \c
+                  (the sandbox cannot see whether it would run goals with ~@)").
 sandbox_problem_(error(existence_error(procedure, G), _), Problem) :-
     goal_pi(G, PI),
     format(string(Problem), "calls undefined predicate ~q", [PI]).
@@ -1537,9 +1554,10 @@ message_to_codes_(E, S) :-
 %   ---------------- text queries ----------------
 
 %!  parse_query(+M, +Text, -Goal, -Bindings, -Error) is det.
+%   The time limit of the caller passes through (rt_catch/3).
 parse_query(M, Text, Goal, Bindings, Error) :-
-    catch(( term_string(Goal, Text, [module(M), variable_names(Bindings),
-                                     syntax_errors(error)]),
+    rt_catch(( term_string(Goal, Text, [module(M), variable_names(Bindings),
+                                        syntax_errors(error)]),
             (   rmdp_too_deep(Goal, Max)
             ->  format(string(Msg), "query is nested more than ~D levels deep \c
                                      (the limit for knowledge-base text)", [Max]),
@@ -1594,17 +1612,34 @@ named_vars([N=V|T], Vs, Ns) :-
         named_vars(T, Vs1, Ns1)
     ).
 
+%!  checked_query(+M, +Text, +TL, +SL, -Goal, -Bindings, -Result) is det.
+%   Parse and check the query Text under the query's time and stack
+%   limits: reading and the sandbox check run library code on text of the
+%   query's author, and must end as the query itself would.  Result is ok
+%   or error(Kind, Msg, File, Line, Col).
+checked_query(M, Text, TL, SL, Goal, Bindings, Result) :-
+    guarded(M, q(Text, true), TL, SL,
+            ( parse_query(M, Text, Goal, Bindings, Err),
+              (   Err \== none
+              ->  R0 = Err
+              ;   check_query(M, Goal, R0)
+              ) ),
+            R),
+    (   R == true
+    ->  Result = R0
+    ;   R == false
+    ->  Result = error(sandbox, "query could not be checked", "<query>", 1, 0)
+    ;   Result = R
+    ).
+
 run_text_query(M, Text, Max, TL, SL, Result) :-
     (   \+ kb_module(M)
     ->  format(string(Msg), "unknown knowledge-base module ~q", [M]),
         Result = error(usage, Msg, "", 0, 0)
-    ;   parse_query(M, Text, Goal, Bindings, Err),
-        (   Err \== none
-        ->  Result = Err
-        ;   check_query(M, Goal, Check),
-            (   Check \== ok
-            ->  Result = Check
-            ;   named_vars(Bindings, Vars, Names),
+    ;   checked_query(M, Text, TL, SL, Goal, Bindings, Check),
+        (   Check \== ok
+        ->  Result = Check
+        ;   (   named_vars(Bindings, Vars, Names),
                 kb_goal(Goal, M, query, GoalX),
                 run_goal(M, Text, GoalX, Vars, Max, TL, SL, R0),
                 (   R0 = ok(Rows) -> Result = ok(Names, Rows) ; Result = R0 )
@@ -1612,19 +1647,17 @@ run_text_query(M, Text, Max, TL, SL, Result) :-
         )
     ).
 
-%!  prepare_query(+M, +Text, +ParamNames, -Result)
-%   Result = ok(q(Goal, OutVars, ParamVars, OutNames)) | error(...)
-prepare_query(M, Text, Params, Result) :-
+%!  prepare_query(+M, +Text, +ParamNames, +TL, +SL, -Result)
+%   Result = ok(q(Goal, OutVars, ParamVars, OutNames)) | error(...).  TL
+%   and SL bound the parsing and checking of Text.
+prepare_query(M, Text, Params, TL, SL, Result) :-
     (   \+ kb_module(M)
     ->  format(string(Msg), "unknown knowledge-base module ~q", [M]),
         Result = error(usage, Msg, "", 0, 0)
-    ;   parse_query(M, Text, Goal, Bindings, Err),
-        (   Err \== none
-        ->  Result = Err
-        ;   check_query(M, Goal, Check),
-            (   Check \== ok
-            ->  Result = Check
-            ;   maplist(param_var(Bindings), Params, PVars, PErrs),
+    ;   checked_query(M, Text, TL, SL, Goal, Bindings, Check),
+        (   Check \== ok
+        ->  Result = Check
+        ;   (   maplist(param_var(Bindings), Params, PVars, PErrs),
                 (   member(error(PE), PErrs)
                 ->  Result = error(usage, PE, "<query>", 1, 0)
                 ;   exclude(is_param(Params), Bindings, OutBindings),

@@ -555,3 +555,75 @@ TEST_CASE("runtime errors do not name the knowledge base's module", "[messages]"
     check_no_internal_names(err);
   }
 }
+
+TEST_CASE("a format that is bound but not ground is refused within the time limit",
+          "[sandbox][format][limits]") {
+  // A fuzzer's query: the bytes that are not UTF-8 are read as Latin-1 letters, so it reads as
+  // Epar = 'ÿb', format(V1 - V2 = 'ÿ') with two long variable names.  Left to itself, the
+  // sandbox searches such a format for ~@ without end.
+  std::string query =
+      "Epar=\xff"
+      "b,format(";
+  query += std::string(60, '\xcb');
+  query += "\xe9\x93\x9e\xdd\xc1\xc1\xc1\xc1\xc1 -Epar\xff=\xff).\n";
+  Engine& e = engine();
+  const std::string m = unique_module();
+  e.consult(m, "p.\n", "m.pl", 1);
+  QueryOptions lim;
+  lim.time_limit = 250ms;
+  for (const std::string& q :
+       {query, std::string("format(f(_))"), std::string("format([0'~|T], [true]), T = \"@\""),
+        std::string("call(format, f(_), [])"), std::string("format(atom(_), [0'a, _], [])")}) {
+    INFO(q);
+    // through call/N the sandbox does not know the format at all
+    const std::string why = q.rfind("call(", 0) == 0 ? "only known at run time"
+                                                     : "format text that is only partly known";
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      (void)e.query_all(m, q, lim);
+      FAIL("the query should have been refused");
+    } catch (const QueryError& err) {
+      INFO(err.what());
+      CHECK(err.kind() == ErrorKind::sandbox);
+      CHECK_THAT(err.what(), Contains(why));
+      check_no_internal_names(err);
+    }
+    CHECK(seconds_since(t0) < 1.25);
+  }
+  // the same in a clause body, and an unaffected format
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    e.consult(unique_module(), "ok.\nshow(C) :- format([C], []).\n", "f.pl", 1, lim);
+    FAIL("the clause should have been refused");
+  } catch (const ConsultError& err) {
+    INFO(err.what());
+    CHECK(err.kind() == ErrorKind::sandbox);
+    CHECK(err.where().line == 2);
+    CHECK_THAT(err.what(), Contains("only partly known"));
+  }
+  CHECK(seconds_since(t0) < 1.25);
+  CHECK(e.succeeds(m, "format(atom(A), \"~w-~a\", [f(_), b]), sub_atom(A, _, _, 0, '-b')", lim));
+}
+
+TEST_CASE("reading and checking a query run under its time limit", "[limits][query]") {
+  // a list of 1,000,000 elements takes well over 50 ms to read and check; the query then fails
+  // at once
+  std::string query = "fail, X = [0";
+  for (int i = 1; i < 1000000; ++i) query += "," + std::to_string(i % 1000);
+  query += "]";
+  Engine& e = engine();
+  const std::string m = unique_module();
+  e.consult(m, "p.\n", "m.pl", 1);
+  QueryOptions lim;
+  lim.time_limit = 50ms;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    (void)e.query_all(m, query, lim);
+    FAIL("reading the query should have exceeded the time limit");
+  } catch (const LimitExceeded& err) {
+    CHECK(err.kind() == ErrorKind::time_limit);
+    CHECK_THAT(err.what(), Contains("time limit of 0.05 s exceeded in `fail, X = [0,1,2"));
+    check_no_internal_names(err);
+  }
+  CHECK(seconds_since(t0) < 1.05);
+}

@@ -35,7 +35,9 @@ rmdp_fuzz_target(kb SOURCE fuzz_kb.cpp DEPENDS rmdp::kb SEEDS ${_rmdp_fuzz_kb_se
 
 # Findings that need state built up over many runs of one engine (the fuzzer found them after
 # thousands of inputs): each input of tests/fuzz-regressions/kb-accumulating/ is run 20,000 times.
-if(RMDP_BUILD_TESTS)
+# Not in the sanitizer build: what it pins is libswipl's own abort, which needs no sanitizer to
+# show, and 40,000 engine runs under ASan would take a large share of the test budget.
+if(RMDP_BUILD_TESTS AND NOT RMDP_SANITIZE)
   add_test(NAME fuzz.replay_kb_accumulating
     COMMAND rmdp_fuzz_kb_replay -repeat=20000 "${RMDP_FUZZ_REGRESSIONS}/kb-accumulating")
   set_tests_properties(fuzz.replay_kb_accumulating PROPERTIES TIMEOUT 600 LABELS fuzz

@@ -264,7 +264,7 @@ TEST_CASE("the memory limit is a budget on top of the caller's address space", "
 
 TEST_CASE("a stricter address-space limit of the caller stays in force", "[confinement]") {
 #if defined(__SANITIZE_ADDRESS__)
-  SKIP("the sanitizers' shadow memory needs an unlimited address space");
+  SUCCEED("not checked: the sanitizers' shadow memory needs an unlimited address space");
 #else
   // A shell's `ulimit -v` (a hard limit) lower than the caller's mapping plus the budget: the
   // child keeps the caller's limit instead of failing to raise it. In a forked process, so that

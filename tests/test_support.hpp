@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "rmdp/core/vocabulary.hpp"
@@ -34,6 +35,18 @@ inline std::string atom_text(const core::Vocabulary& vocabulary, const core::Ato
     out += ')';
   }
   return out;
+}
+
+/// Runs `f`, expects it to throw E (the test fails otherwise) and returns the exception.
+template <class E, class F>
+E expect_throw(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e;
+  }
+  FAIL("expected exception was not thrown");
+  throw std::logic_error("unreachable");
 }
 
 }  // namespace rmdp::test

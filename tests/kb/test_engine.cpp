@@ -9,28 +9,18 @@
 #include <thread>
 #include <vector>
 
+#include "../test_support.hpp"
 #include "rmdp/kb/engine.hpp"
 
 using namespace rmdp::kb;
 using namespace std::chrono_literals;
 using Catch::Matchers::Contains;
+using rmdp::test::expect_throw;
 
 namespace {
 
 Engine& engine() {
   return Engine::instance();
-}
-
-// Run `f`, expect it to throw E, return the exception.
-template <class E, class F>
-E expect_throw(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e;
-  }
-  FAIL("expected exception was not thrown");
-  throw std::logic_error("unreachable");
 }
 
 bool has_diag(const Error& e, int line, const std::string& fragment) {

@@ -218,9 +218,12 @@ endforeach()
 
 # The confined compile's memory budget: a knowledge base that asserts facts without end stops
 # with an error naming the file and the limit.
-rmdp_cli_test(check_memory_limit EXIT 1
-  ARGS check ${RMDP_CLI_DATA}/memory_hog.rmdp --memory-limit 256 --time-limit 60
-  CHECKS "-DSTDERR_0=memory_hog.rmdp: error: " "-DSTDERR_1=memory limit of 256 MiB")
+# Under the sanitizers the confined child has no address-space limit (their shadow memory).
+if(NOT RMDP_SANITIZE)
+  rmdp_cli_test(check_memory_limit EXIT 1
+    ARGS check ${RMDP_CLI_DATA}/memory_hog.rmdp --memory-limit 256 --time-limit 60
+    CHECKS "-DSTDERR_0=memory_hog.rmdp: error: " "-DSTDERR_1=memory limit of 256 MiB")
+endif()
 rmdp_cli_test(check_max_states EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --max-states 2
   CHECKS "-DSTDERR_0=corridor.rmdp:" "-DSTDERR_1=more than 2 reachable states .--max-states."
          "-DSTDERR_2=bytes so far")
@@ -228,6 +231,7 @@ rmdp_cli_test(bad_max_states EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --
   CHECKS "-DSTDERR_0=--max-states: expected a whole number in .1, 1000000000., got 0")
 rmdp_cli_test(time_limit_above_a_day EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp
   --time-limit 100000 CHECKS "-DSTDERR_0=--time-limit: expected a number in .0.001, 86400.")
+
 
 # Outputs: special files are refused, not replaced; bad paths fail before any work; every {run}
 # is replaced; stale temporaries of killed runs are removed (docs/security.md, "Outputs").

@@ -208,6 +208,10 @@ TEST_CASE("the calling process stays unrestricted", "[confinement]") {
 }
 
 TEST_CASE("a crash of the confined work is an error naming the signal", "[confinement]") {
+#if defined(__SANITIZE_ADDRESS__)
+  SUCCEED("not checked under AddressSanitizer: it reports the crash itself");
+  return;
+#endif
   std::string message;
   const Failure f = failure_of(
       []() -> std::string {

@@ -224,6 +224,10 @@ TEST_CASE("a confined compile past its wall-clock limit is killed in time", "[co
 
 TEST_CASE("a knowledge base beyond the memory budget ends with an error naming the budget",
           "[confined]") {
+#if defined(__SANITIZE_ADDRESS__)
+  SUCCEED("not checked under AddressSanitizer: its shadow memory rules out an address-space limit");
+  return;
+#endif
   // Clauses live outside Prolog's stacks: only the operating-system limit stops them.
   const auto path =
       test::write_domain(

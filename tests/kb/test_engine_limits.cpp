@@ -86,7 +86,9 @@ outcome(p(1.5, "text", g(h(k)))).
   CHECK(terms[1].to_string() == "outcome(o(199999, 0.5, [a, b], f(200000)))");
   const long growth = resident_kib() - after_warmup;
   INFO("resident set grew by " << growth << " KiB between query 10,000 and " << kQueries);
+#if !defined(__SANITIZE_ADDRESS__)  // its quarantine holds freed memory back on purpose
   CHECK(growth < 32 * 1024);
+#endif
 }
 
 namespace {

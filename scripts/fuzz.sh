@@ -143,7 +143,10 @@ for h in "${harnesses[@]}"; do
   start=${SECONDS}
   rc=0
   # ASan: libswipl is not instrumented; its own C-stack checks and signal handling stay as built.
-  ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_stack_use_after_return=0:handle_abort=1" \
+  # The KB engine keeps its caches until the process exits: no leak check at exit either.
+  leaks=""
+  [[ "${h}" != kb ]] || leaks=":detect_leaks=0"
+  ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_stack_use_after_return=0:handle_abort=1${leaks}" \
     "${runner[@]}" "${fuzz_dir}/fuzz/rmdp_fuzz_${h}" "${options[@]}" "${budget[@]}" \
     "${corpus}" "${seed_root}/${h}" "${regressions}/${h}" >"${log}" 2>&1 || rc=$?
   execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "${log}" | tail -n1)"

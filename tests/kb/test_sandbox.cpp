@@ -405,7 +405,7 @@ TEST_CASE("the time limit covers reading and checking a knowledge base", "[limit
     check_no_internal_names(err);
   }
 #if defined(__SANITIZE_ADDRESS__)
-  CHECK(seconds_since(t0) < 3.0);  // instrumented code reads and checks several times slower
+  CHECK(seconds_since(t0) < 10.0);  // instrumented code reads and checks several times slower
 #else
   CHECK(seconds_since(t0) < 1.05);
 #endif

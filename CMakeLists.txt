@@ -5,13 +5,17 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# A default build type only when rmdp is the top-level project: as a subproject the including
+# project decides.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 option(RMDP_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(RMDP_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(RMDP_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(RMDP_INSTALL "Generate the install rules (libraries, headers, the rmdp program, CMake package)"
+  ${PROJECT_IS_TOP_LEVEL})
 option(RMDP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(RMDP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RMDP_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; instruments the libraries)" OFF)
@@ -24,8 +28,20 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(RmdpTargets)
 
+# Every dependency, found once here (cmake/rmdpConfig.cmake.in repeats the ones the installed
+# package needs).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(SWIPL 9 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+# libseccomp has no CMake package: pkg-config (Debian's libseccomp-dev).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RMDP_SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
+if(RMDP_BUILD_TESTS)
+  find_package(Catch2 2.13 REQUIRED)
+endif()
 
 add_subdirectory(src)
 
@@ -46,12 +62,14 @@ if(RMDP_BUILD_TESTS OR RMDP_BUILD_FUZZERS)
 endif()
 
 # Package: find_package(rmdp CONFIG REQUIRED) after cmake --install.
-set(RMDP_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/rmdp")
-install(DIRECTORY include/rmdp DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
-install(EXPORT rmdpTargets NAMESPACE rmdp:: DESTINATION "${RMDP_CMAKE_INSTALL_DIR}")
-configure_package_config_file(cmake/rmdpConfig.cmake.in "${PROJECT_BINARY_DIR}/rmdpConfig.cmake"
-  INSTALL_DESTINATION "${RMDP_CMAKE_INSTALL_DIR}")
-write_basic_package_version_file("${PROJECT_BINARY_DIR}/rmdpConfigVersion.cmake"
-  COMPATIBILITY SameMinorVersion)
-install(FILES "${PROJECT_BINARY_DIR}/rmdpConfig.cmake" "${PROJECT_BINARY_DIR}/rmdpConfigVersion.cmake"
-  DESTINATION "${RMDP_CMAKE_INSTALL_DIR}")
+if(RMDP_INSTALL)
+  set(RMDP_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/rmdp")
+  install(DIRECTORY include/rmdp DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
+  install(EXPORT rmdpTargets NAMESPACE rmdp:: DESTINATION "${RMDP_CMAKE_INSTALL_DIR}")
+  configure_package_config_file(cmake/rmdpConfig.cmake.in "${PROJECT_BINARY_DIR}/rmdpConfig.cmake"
+    INSTALL_DESTINATION "${RMDP_CMAKE_INSTALL_DIR}")
+  write_basic_package_version_file("${PROJECT_BINARY_DIR}/rmdpConfigVersion.cmake"
+    COMPATIBILITY SameMinorVersion)
+  install(FILES "${PROJECT_BINARY_DIR}/rmdpConfig.cmake" "${PROJECT_BINARY_DIR}/rmdpConfigVersion.cmake"
+    DESTINATION "${RMDP_CMAKE_INSTALL_DIR}")
+endif()

@@ -29,11 +29,11 @@
 #include <CLI/CLI.hpp>
 
 #include "generated_domain.hpp"
-#include "rmdp/abstraction/task.hpp"
-#include "rmdp/abstraction/verification.hpp"
-#include "rmdp/core/random.hpp"
-#include "rmdp/domain/compiler.hpp"
-#include "rmdp/dsl/parser.hpp"
+#include "rmdp/0_base/base/random.hpp"
+#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/dsl/parser.hpp"
+#include "rmdp/3_abstraction/abstraction/task.hpp"
+#include "rmdp/3_abstraction/abstraction/verification.hpp"
 
 using namespace rmdp;
 using namespace rmdp::abstraction;
@@ -73,7 +73,7 @@ void report(const char* what, const Abstraction& abs, double abstract_s, double 
   std::printf("\n");
 }
 
-void measure(const char* what, const core::TabularRmdp& model, const std::vector<bool>& observed,
+void measure(const char* what, const model::TabularRmdp& model, const std::vector<bool>& observed,
              const AbstractionSettings& settings, int repetitions, bool verify_this = true) {
   Timing a, wall;
   for (int i = 0; i + 1 < repetitions; ++i) {
@@ -99,40 +99,40 @@ void measure(const char* what, const core::TabularRmdp& model, const std::vector
 
 // `door_actions`: every state also allows goToDoor(d) for its seen doors and one random door (drawn
 // from a generator of its own, so that the states are those without door actions).
-core::TabularRmdp synthetic(std::size_t n, std::uint64_t seed, bool door_actions = false) {
-  auto v = std::make_shared<core::Vocabulary>();
+model::TabularRmdp synthetic(std::size_t n, std::uint64_t seed, bool door_actions = false) {
+  auto v = std::make_shared<model::Vocabulary>();
   const auto object = v->add_type("object");
   const auto room = v->add_type("room", object), door = v->add_type("door", object);
   for (int i = 1; i <= 12; ++i) v->add_constant("r" + std::to_string(i), room);
   for (int i = 1; i <= 40; ++i) v->add_constant("d" + std::to_string(i), door);
-  const auto in_room = v->add_predicate("inRoom", core::PredicateKind::state, {room});
-  const auto see_door = v->add_predicate("seeDoor", core::PredicateKind::state, {door});
-  const auto app = v->add_predicate("appGoal", core::PredicateKind::state, {object});
-  const auto away = v->add_predicate("awayGoal", core::PredicateKind::state, {object});
-  const auto between = v->add_predicate("between", core::PredicateKind::state, {door, door});
-  const auto near = v->add_predicate("nearGoal", core::PredicateKind::state, {});
-  v->add_predicate("stay", core::PredicateKind::action, {});
-  const auto go_to_door = v->add_predicate("goToDoor", core::PredicateKind::action, {door});
-  auto states = std::make_shared<core::HerbrandBase>(v, core::PredicateKind::state);
-  auto actions = std::make_shared<core::HerbrandBase>(v, core::PredicateKind::action);
-  core::TabularRmdpBuilder b(states, actions);
+  const auto in_room = v->add_predicate("inRoom", model::PredicateKind::state, {room});
+  const auto see_door = v->add_predicate("seeDoor", model::PredicateKind::state, {door});
+  const auto app = v->add_predicate("appGoal", model::PredicateKind::state, {object});
+  const auto away = v->add_predicate("awayGoal", model::PredicateKind::state, {object});
+  const auto between = v->add_predicate("between", model::PredicateKind::state, {door, door});
+  const auto near = v->add_predicate("nearGoal", model::PredicateKind::state, {});
+  v->add_predicate("stay", model::PredicateKind::action, {});
+  const auto go_to_door = v->add_predicate("goToDoor", model::PredicateKind::action, {door});
+  auto states = std::make_shared<model::HerbrandBase>(v, model::PredicateKind::state);
+  auto actions = std::make_shared<model::HerbrandBase>(v, model::PredicateKind::action);
+  model::TabularRmdpBuilder b(states, actions);
   const auto stay = b.add_action(actions->id({*v->find_predicate("stay"), {}}));
-  std::vector<core::ActionId> go_to(12 + 40, 0);
+  std::vector<rmdp::ActionId> go_to(12 + 40, 0);
   if (door_actions)
-    for (core::ConstantId d = 12; d < 52; ++d)
+    for (rmdp::ConstantId d = 12; d < 52; ++d)
       go_to[d] = b.add_action(actions->id({go_to_door, {d}}));
   Rng rng(seed), action_rng(derive_seed(seed, 7));
-  std::set<std::vector<core::AtomId>> seen;
-  std::vector<core::StateId> all;
+  std::set<std::vector<rmdp::AtomId>> seen;
+  std::vector<rmdp::StateId> all;
   while (seen.size() < n) {
-    std::vector<core::AtomId> atoms;
-    const core::ConstantId r = static_cast<core::ConstantId>(uniform_index(rng, 12));
+    std::vector<rmdp::AtomId> atoms;
+    const rmdp::ConstantId r = static_cast<rmdp::ConstantId>(uniform_index(rng, 12));
     atoms.push_back(states->id({in_room, {r}}));
     if (uniform_index(rng, 2)) atoms.push_back(states->id({app, {r}}));
     const std::size_t k = 1 + uniform_index(rng, 6);
-    std::vector<core::ConstantId> doors;
+    std::vector<rmdp::ConstantId> doors;
     while (doors.size() < k) {
-      const auto d = static_cast<core::ConstantId>(12 + uniform_index(rng, 40));
+      const auto d = static_cast<rmdp::ConstantId>(12 + uniform_index(rng, 40));
       if (std::find(doors.begin(), doors.end(), d) == doors.end()) doors.push_back(d);
     }
     for (const auto d : doors) {
@@ -148,10 +148,10 @@ core::TabularRmdp synthetic(std::size_t n, std::uint64_t seed, bool door_actions
     if (uniform_index(rng, 3) == 0) atoms.push_back(states->id({near, {}}));
     std::sort(atoms.begin(), atoms.end());
     if (!seen.insert(atoms).second) continue;
-    const auto s = b.add_state(core::StateDescription(atoms));
+    const auto s = b.add_state(model::StateDescription(atoms));
     b.add_transition(s, stay, s, 1.0);
     if (door_actions) {
-      const auto extra = static_cast<core::ConstantId>(12 + uniform_index(action_rng, 40));
+      const auto extra = static_cast<rmdp::ConstantId>(12 + uniform_index(action_rng, 40));
       if (std::find(doors.begin(), doors.end(), extra) == doors.end()) doors.push_back(extra);
       for (const auto d : doors) b.add_transition(s, go_to[d], s, 1.0);
     }
@@ -197,17 +197,17 @@ int main(int argc, char** argv) {
       measure("grid, linked", task.model, task.observed, grid_linked, repetitions, false);
     }
     if (n_synthetic > 0) {
-      const core::TabularRmdp m = synthetic(n_synthetic, 1);
+      const model::TabularRmdp m = synthetic(n_synthetic, 1);
       measure("synthetic, variant/inj.", m, {}, injective, repetitions);
       if (n_plain > 0) {
         // Plain substitution: verification tests every quotient of every sigma (slower).
-        const core::TabularRmdp small =
-            n_plain == n_synthetic ? core::TabularRmdp(m) : synthetic(n_plain, 1);
+        const model::TabularRmdp small =
+            n_plain == n_synthetic ? model::TabularRmdp(m) : synthetic(n_plain, 1);
         measure("synthetic, variant/plain", small, {}, variant, 1);
       }
       measure("synthetic, core", m, {}, core, repetitions);
       // Abstract actions: the same states with goToDoor actions, fresh and linked.
-      const core::TabularRmdp md = synthetic(n_synthetic, 1, true);
+      const model::TabularRmdp md = synthetic(n_synthetic, 1, true);
       AbstractionSettings linked = injective, core_linked = core;
       linked.action_variables = core_linked.action_variables = ActionVariables::linked;
       measure("synth.+goTo, variant fresh", md, {}, injective, repetitions, false);

@@ -12,8 +12,8 @@
 #include <CLI/CLI.hpp>
 
 #include "generated_domain.hpp"
-#include "rmdp/domain/compiler.hpp"
-#include "rmdp/dsl/parser.hpp"
+#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/dsl/parser.hpp"
 
 namespace {
 

@@ -19,12 +19,12 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_clock.hpp"
-#include "rmdp/abstraction/abstraction.hpp"
-#include "rmdp/agents/s2l_rl.hpp"
-#include "rmdp/core/random.hpp"
-#include "rmdp/core/tabular_environment.hpp"
-#include "rmdp/gridworld/gridworld.hpp"
-#include "rmdp/learn/sarsa_lambda.hpp"
+#include "rmdp/0_base/base/random.hpp"
+#include "rmdp/1_model/model/tabular_environment.hpp"
+#include "rmdp/2_front_end/gridworld/gridworld.hpp"
+#include "rmdp/3_abstraction/abstraction/abstraction.hpp"
+#include "rmdp/4_learning/agents/s2l_rl.hpp"
+#include "rmdp/4_learning/learn/sarsa_lambda.hpp"
 
 namespace {
 
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   app.add_flag("--wall-clock", wall, "Time with the wall clock instead of the thread's CPU time");
   CLI11_PARSE(app, argc, argv);
 
-  const rmdp::core::TabularRmdp model = rmdp::gridworld::make_default_gridworld();
+  const rmdp::model::TabularRmdp model = rmdp::gridworld::make_default_gridworld();
   rmdp::abstraction::AbstractionSettings cells;
   cells.abstracted_types =
       abstracted == "identity" ? std::vector<std::string>{} : std::vector<std::string>{"cell"};
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     const std::uint64_t env_seed = rmdp::derive_seed(seed, 2 * run),
                         agent_seed = rmdp::derive_seed(seed, 2 * run + 1);
     {
-      rmdp::core::TabularEnvironment env(model, env_seed);
+      rmdp::model::TabularEnvironment env(model, env_seed);
       rmdp::Rng rng(agent_seed);
       rmdp::learn::SarsaLambda learner(model.num_states(), model.num_actions());
       Timing t;
@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
       sarsa_rates.push_back(t.rate());
     }
     {
-      rmdp::core::TabularEnvironment env(model, env_seed);
+      rmdp::model::TabularEnvironment env(model, env_seed);
       rmdp::Rng rng(agent_seed);
       rmdp::agents::S2lRl learner(abstraction, rmdp::agents::S2lParameters{});
       Timing t;

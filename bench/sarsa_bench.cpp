@@ -35,25 +35,25 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_clock.hpp"
-#include "rmdp/core/ids.hpp"
-#include "rmdp/core/random.hpp"
-#include "rmdp/core/tabular_environment.hpp"
-#include "rmdp/gridworld/gridworld.hpp"
-#include "rmdp/learn/epsilon_greedy_policy.hpp"
-#include "rmdp/learn/q_function.hpp"
-#include "rmdp/learn/sarsa_lambda.hpp"
+#include "rmdp/0_base/base/ids.hpp"
+#include "rmdp/0_base/base/random.hpp"
+#include "rmdp/1_model/model/tabular_environment.hpp"
+#include "rmdp/2_front_end/gridworld/gridworld.hpp"
+#include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
+#include "rmdp/4_learning/learn/q_function.hpp"
+#include "rmdp/4_learning/learn/sarsa_lambda.hpp"
 
 namespace {
 
+using rmdp::ActionId;
 using rmdp::Rng;
-using rmdp::core::ActionId;
-using rmdp::core::StateId;
-using rmdp::core::TabularEnvironment;
-using rmdp::core::TabularRmdp;
+using rmdp::StateId;
 using rmdp::learn::EpsilonGreedyPolicy;
 using rmdp::learn::QFunction;
 using rmdp::learn::SarsaLambda;
 using rmdp::learn::SarsaLambdaParameters;
+using rmdp::model::TabularEnvironment;
+using rmdp::model::TabularRmdp;
 
 constexpr double reference_cutoff = 1e-3;
 

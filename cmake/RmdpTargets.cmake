@@ -20,10 +20,53 @@ if(RMDP_BUILD_FUZZERS)
   target_link_options(rmdp_sanitizers INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
-# rmdp_add_library(<module> SOURCES ... [DEPENDS ...] [PRIVATE_DEPENDS ...])
-# Creates rmdp_<module>, its alias rmdp::<module>, and installs it into the export set.
+# The layers of the library, lowest first (docs/architecture.md). A module may depend only on
+# modules of lower layers, and on the modules of its own layer that it names as PEERS.
+set(RMDP_LAYERS base model front_end abstraction learning applications)
+
+# rmdp_add_library(<module> LAYER <layer> SOURCES ... [PEERS <module>...] [DEPENDS ...]
+#                  [PRIVATE_DEPENDS ...])
+# Creates rmdp_<module>, its alias rmdp::<module>, and installs it into the export set. Configuring
+# fails when an rmdp:: dependency (public or private) lies in a higher layer, or in the same layer
+# without being named in PEERS. The module's layer is recorded for the include check
+# (tests/layering).
 function(rmdp_add_library module)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LAYER" "SOURCES;PEERS;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  list(FIND RMDP_LAYERS "${ARG_LAYER}" layer)
+  if(layer EQUAL -1)
+    message(FATAL_ERROR "rmdp_add_library(${module}): LAYER must be one of ${RMDP_LAYERS}, got '${ARG_LAYER}'")
+  endif()
+  foreach(dependency IN LISTS ARG_DEPENDS ARG_PRIVATE_DEPENDS)
+    if(NOT dependency MATCHES "^rmdp::(.+)$")
+      continue()
+    endif()
+    set(used "${CMAKE_MATCH_1}")
+    get_property(used_layer GLOBAL PROPERTY RMDP_LAYER_OF_${used})
+    if(used_layer STREQUAL "")
+      message(FATAL_ERROR "rmdp_add_library(${module}): rmdp::${used} is not declared yet; declare "
+        "the lower layers first")
+    endif()
+    list(GET RMDP_LAYERS ${used_layer} used_layer_name)
+    if(used_layer GREATER layer)
+      message(FATAL_ERROR "rmdp_add_library(${module}): layer '${ARG_LAYER}' may not depend on "
+        "rmdp::${used} of the higher layer '${used_layer_name}'")
+    endif()
+    if(used_layer EQUAL layer AND NOT used IN_LIST ARG_PEERS)
+      message(FATAL_ERROR "rmdp_add_library(${module}): rmdp::${used} is in the same layer "
+        "'${ARG_LAYER}'; name it in PEERS to allow that")
+    endif()
+  endforeach()
+  foreach(peer IN LISTS ARG_PEERS)
+    get_property(peer_layer GLOBAL PROPERTY RMDP_LAYER_OF_${peer})
+    if(NOT peer_layer STREQUAL "${layer}")
+      message(FATAL_ERROR "rmdp_add_library(${module}): peer '${peer}' is not a module of layer '${ARG_LAYER}'")
+    endif()
+  endforeach()
+  set_property(GLOBAL PROPERTY RMDP_LAYER_OF_${module} ${layer})
+  set_property(GLOBAL APPEND PROPERTY RMDP_MODULES "${module}")
+  list(JOIN ARG_PEERS "," peers)
+  set_property(GLOBAL APPEND PROPERTY RMDP_LAYER_TABLE "${module}:${ARG_LAYER}:${layer}:${peers}")
+
   add_library(rmdp_${module} ${ARG_SOURCES})
   add_library(rmdp::${module} ALIAS rmdp_${module})
   set_target_properties(rmdp_${module} PROPERTIES EXPORT_NAME ${module} POSITION_INDEPENDENT_CODE ON)
@@ -33,10 +76,19 @@ function(rmdp_add_library module)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(rmdp_${module} PUBLIC ${ARG_DEPENDS}
     PRIVATE ${ARG_PRIVATE_DEPENDS} $<BUILD_INTERFACE:rmdp_warnings> $<BUILD_INTERFACE:rmdp_sanitizers>)
-  install(TARGETS rmdp_${module} EXPORT rmdpTargets
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  if(RMDP_INSTALL)
+    install(TARGETS rmdp_${module} EXPORT rmdpTargets
+      ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endfunction()
+
+# rmdp_write_layer_table(<file>): the declared modules as a CMake list of
+# "module:layer-name:layer-index:peer,peer", read by the include check (tests/layering).
+function(rmdp_write_layer_table file)
+  get_property(table GLOBAL PROPERTY RMDP_LAYER_TABLE)
+  file(WRITE "${file}" "${table}")
 endfunction()
 
 # rmdp_add_executable(<name> SOURCES ... DEPENDS ...): project programs get the same flags.

@@ -33,7 +33,7 @@ if(RMDP_BUILD_TESTS)
     COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_reproduction>"
       "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/navigation-reproduction-no-gnuplot"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_missing_gnuplot.cmake")
-  # Its flags share the rmdp program's checks (src/cli/flag_checks.hpp): refused at parse time with
+  # Its flags share the rmdp program's checks (src/5_applications/cli/flag_checks.hpp): refused at parse time with
   # a short message, and an output folder that cannot be written before any compilation.
   set(flag_cases
     "seed|--seed|-1|^--seed: expected a seed, a whole number in .0, 2\\^64 - 1., got -1\n"
@@ -57,7 +57,7 @@ if(RMDP_BUILD_TESTS)
       COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp_navigation_reproduction>"
         "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-flags/${name}" "-DARGS=${flag}|${value}"
         "-DEXPECT_EXIT=${code}" "-DSTDERR_0=${message}" "-DSTDERR_NOT_0=compiled"
-        -P "${PROJECT_SOURCE_DIR}/tests/cli/run_cli.cmake")
+        -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
     list(APPEND flag_tests example.navigation_reproduction_flag_${name})
   endforeach()
   set_tests_properties(example.embedding example.embedding_doc example.gridworld example.navigation_reproduction

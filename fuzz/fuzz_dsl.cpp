@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "rmdp/core/error.hpp"
-#include "rmdp/domain/domain.hpp"
-#include "rmdp/dsl/parser.hpp"
+#include "rmdp/0_base/base/error.hpp"
+#include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/2_front_end/dsl/parser.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

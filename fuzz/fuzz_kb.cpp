@@ -28,8 +28,8 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
-#include "rmdp/core/error.hpp"
-#include "rmdp/kb/engine.hpp"
+#include "rmdp/0_base/base/error.hpp"
+#include "rmdp/2_front_end/kb/engine.hpp"
 
 namespace {
 

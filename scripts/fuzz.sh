@@ -14,7 +14,7 @@
 #      (libraries instrumented for coverage + ASan + UBSan; incremental on later runs) and builds
 #      rmdp_fuzz_<harness>;
 #   2. writes seed inputs into <build root>/fuzz/seeds/<harness> from the repository (domains/,
-#      tests/cli/data/, the DSL manual's examples, kb/*.pl, raw strings of the kb tests);
+#      tests/5_applications/cli/data/, the DSL manual's examples, kb/*.pl, raw strings of the kb tests);
 #   3. runs each fuzzer on its corpus (RMDP_FUZZ_CORPUS, default <repo>/fuzz/corpus/<harness>,
 #      gitignored; it grows from run to run) with the seeds and tests/fuzz-regressions/<harness>;
 #   4. copies every crash, timeout, out-of-memory and leak input into
@@ -91,16 +91,16 @@ fenced() {
 }
 seed_root="${fuzz_dir}/seeds"
 seeds_dsl() {
-  cp domains/*.rmdp tests/cli/data/*.rmdp "$1/"
+  cp domains/*.rmdp tests/5_applications/cli/data/*.rmdp "$1/"
   fenced rmdp docs/dsl.md "$1/manual"
   fenced rmdp-fragment docs/dsl.md "$1/fragment"
   local f
-  for f in tests/dsl/test_parser.cpp tests/domain/domain_text.hpp; do raw_strings "${f}" "$1/$(basename "${f}")"; done
+  for f in tests/2_front_end/dsl/test_parser.cpp tests/support/domain_text.hpp; do raw_strings "${f}" "$1/$(basename "${f}")"; done
 }
 seeds_kb() {
   cp kb/*.pl "$1/"
   fenced prolog docs/dsl.md "$1/manual"
-  raw_strings tests/kb/test_engine.cpp "$1/test_engine"
+  raw_strings tests/2_front_end/kb/test_engine.cpp "$1/test_engine"
   # Goals of the shipped domains as queries ("\n?- GOAL", see fuzz/fuzz_kb.cpp) after their kb file.
   local d goal i
   for d in blocksworld keys_doors navigation; do

@@ -1,4 +1,3 @@
-find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
 # One Catch2 main shared by every test program (compiled once).
@@ -11,25 +10,29 @@ function(rmdp_add_test name)
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:rmdp_test_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARG_DEPENDS} rmdp_warnings rmdp_sanitizers)
   target_compile_definitions(${name} PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Shared test helpers are included as "support/...".
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests")
   # A test name that CMake's list syntax splits wrongly (a "[" or ";" in it) would match no test
   # case and pass silently: make that a failure.
   catch_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "No test cases matched|No tests ran")
 endfunction()
 
-find_package(Threads REQUIRED)
-add_subdirectory(confinement)
-add_subdirectory(core)
-add_subdirectory(learn)
-add_subdirectory(eval)
-add_subdirectory(dsl)
-add_subdirectory(kb)
-add_subdirectory(domain)
+# One folder per module, mirroring src/; then the suites that span modules.
+add_subdirectory(0_base/base)
+add_subdirectory(0_base/confinement)
+add_subdirectory(1_model/model)
+add_subdirectory(2_front_end/dsl)
+add_subdirectory(2_front_end/kb)
+add_subdirectory(2_front_end/domain)
+add_subdirectory(3_abstraction/abstraction)
+add_subdirectory(4_learning/learn)
+add_subdirectory(4_learning/eval)
+add_subdirectory(4_learning/agents)
+add_subdirectory(5_applications/transfer)
+add_subdirectory(5_applications/navigation)
+add_subdirectory(5_applications/experiment)
+add_subdirectory(5_applications/cli)
 add_subdirectory(domains)
-add_subdirectory(abstraction)
-add_subdirectory(transfer)
-add_subdirectory(navigation)
-add_subdirectory(agents)
-add_subdirectory(cli)
 add_subdirectory(package)
 add_subdirectory(security)

@@ -1,4 +1,4 @@
-// A simulator written directly against rmdp::core::Environment (no TabularRmdp), learned with
+// A simulator written directly against rmdp::model::Environment (no TabularRmdp), learned with
 // Sarsa(lambda) and checked against its known optimal policy. docs/embedding.md walks through this
 // file; CTest runs it as example.embedding.
 //
@@ -17,16 +17,16 @@
 #include <string>
 #include <system_error>
 
-#include "rmdp/core/environment.hpp"
-#include "rmdp/core/random.hpp"
-#include "rmdp/learn/episode_record.hpp"
-#include "rmdp/learn/sarsa_lambda.hpp"
+#include "rmdp/0_base/base/random.hpp"
+#include "rmdp/1_model/model/environment.hpp"
+#include "rmdp/4_learning/learn/episode_record.hpp"
+#include "rmdp/4_learning/learn/sarsa_lambda.hpp"
 
 namespace {
 
-using rmdp::core::ActionId;
-using rmdp::core::StateId;
-using rmdp::core::StepResult;
+using rmdp::ActionId;
+using rmdp::StateId;
+using rmdp::model::StepResult;
 
 /// A windy chain walk. Cells 0..9 in a row, the goal at the right end (cell 9). "right" advances
 /// one cell with probability 0.7, otherwise a gust pushes the agent one cell back (it stays in
@@ -92,12 +92,12 @@ class WindyChain {
   std::size_t steps_ = 0;
 };
 
-static_assert(rmdp::core::Environment<WindyChain>);
+static_assert(rmdp::model::Environment<WindyChain>);
 
 /// One episode of Algorithm 1 written with SarsaLambda::update(): the same draws and updates as
 /// SarsaLambda::run_episode, with room for your own bookkeeping (logging, an epsilon schedule, an
 /// abstract learner observing the same experience as in Algorithm 3).
-template <rmdp::core::Environment Env>
+template <rmdp::model::Environment Env>
 rmdp::learn::EpisodeRecord run_episode_stepwise(rmdp::learn::SarsaLambda& sarsa, Env& env,
                                                 rmdp::Rng& rng) {
   rmdp::learn::EpisodeRecord record;

@@ -1,4 +1,3 @@
-find_package(CLI11 CONFIG REQUIRED)
 
 rmdp_add_executable(rmdp_gridworld_example
   SOURCES gridworld_example.cpp

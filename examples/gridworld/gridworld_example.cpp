@@ -24,20 +24,20 @@
 
 #include <CLI/CLI.hpp>
 
-#include "rmdp/core/random.hpp"
-#include "rmdp/core/tabular_environment.hpp"
-#include "rmdp/core/tabular_rmdp.hpp"
-#include "rmdp/eval/policy_evaluation.hpp"
-#include "rmdp/eval/value_iteration.hpp"
-#include "rmdp/gridworld/gridworld.hpp"
-#include "rmdp/learn/greedy_policy.hpp"
-#include "rmdp/learn/sarsa_lambda.hpp"
+#include "rmdp/0_base/base/random.hpp"
+#include "rmdp/1_model/model/tabular_environment.hpp"
+#include "rmdp/1_model/model/tabular_rmdp.hpp"
+#include "rmdp/2_front_end/gridworld/gridworld.hpp"
+#include "rmdp/4_learning/eval/policy_evaluation.hpp"
+#include "rmdp/4_learning/eval/value_iteration.hpp"
+#include "rmdp/4_learning/learn/greedy_policy.hpp"
+#include "rmdp/4_learning/learn/sarsa_lambda.hpp"
 
 namespace {
 
-using rmdp::core::ActionId;
-using rmdp::core::StateId;
-using rmdp::core::TabularRmdp;
+using rmdp::ActionId;
+using rmdp::StateId;
+using rmdp::model::TabularRmdp;
 
 struct Options {
   std::size_t episodes = 1000;
@@ -107,7 +107,7 @@ int run(const Options& options) {
   parameters.discount = model.discount();         // learn the discount that V^pi is measured with
   rmdp::learn::SarsaLambda sarsa(model.num_states(), model.num_actions(), parameters);
   // One master seed: stream 0 drives the environment (b0, T), stream 1 the learner's choices.
-  rmdp::core::TabularEnvironment env(model, rmdp::derive_seed(options.seed, 0));
+  rmdp::model::TabularEnvironment env(model, rmdp::derive_seed(options.seed, 0));
   rmdp::Rng rng(rmdp::derive_seed(options.seed, 1));
 
   auto value_of = [&](const auto& policy) {

@@ -1,6 +1,3 @@
-find_package(CLI11 CONFIG REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(Threads REQUIRED)
 
 # The reproduction of the paper's Figures 1, 3 and 4 (docs/reproduction.md), the quick start's
 # main example. The domain and the gnuplot scripts are found in the source tree by default.

@@ -58,19 +58,19 @@
 #include <nlohmann/json.hpp>
 
 #include "flag_checks.hpp"
-#include "rmdp/abstraction/settings.hpp"
-#include "rmdp/abstraction/task.hpp"
-#include "rmdp/agents/evaluation.hpp"
-#include "rmdp/core/atomic_file.hpp"
-#include "rmdp/core/random.hpp"
-#include "rmdp/domain/compiler.hpp"
-#include "rmdp/domain/domain.hpp"
-#include "rmdp/eval/policy_evaluation.hpp"
-#include "rmdp/experiment/experiment.hpp"
-#include "rmdp/navigation/arrows.hpp"
-#include "rmdp/navigation/grid_map.hpp"
-#include "rmdp/navigation/render.hpp"
-#include "rmdp/transfer/policy_file.hpp"
+#include "rmdp/0_base/base/atomic_file.hpp"
+#include "rmdp/0_base/base/random.hpp"
+#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/3_abstraction/abstraction/settings.hpp"
+#include "rmdp/3_abstraction/abstraction/task.hpp"
+#include "rmdp/4_learning/agents/evaluation.hpp"
+#include "rmdp/4_learning/eval/policy_evaluation.hpp"
+#include "rmdp/5_applications/experiment/experiment.hpp"
+#include "rmdp/5_applications/navigation/arrows.hpp"
+#include "rmdp/5_applications/navigation/grid_map.hpp"
+#include "rmdp/5_applications/navigation/render.hpp"
+#include "rmdp/5_applications/transfer/policy_file.hpp"
 
 extern char** environ;
 
@@ -353,7 +353,7 @@ struct CurveRows {
 };
 
 void write_text(const fs::path& file, const std::string& text) {
-  rmdp::core::write_file_atomically(file, [&](std::ostream& out) { out << text; });
+  rmdp::write_file_atomically(file, [&](std::ostream& out) { out << text; });
 }
 
 std::vector<std::size_t> one_based(std::size_t episodes) {
@@ -1109,7 +1109,7 @@ std::vector<std::string> draw_figures(const Options& o, const fs::path& out_dir,
 // failure throws, as the figures' do. Returns the files written.
 std::vector<std::string> draw_learned_policy(const Options& o, const Task& task, const Results& res,
                                              const fs::path& out_dir) {
-  const rmdp::core::TabularRmdp& model = task.compiled.model;
+  const rmdp::model::TabularRmdp& model = task.compiled.model;
   const rmdp::learn::QFunction& q = res.by_task[reuse].front().runs.front().concrete_q;
   const rmdp::navigation::GroundPolicy policy =
       rmdp::navigation::ground_policy(model, rmdp::agents::greedy_distribution(model, q));

@@ -22,14 +22,14 @@
 
 #include <unistd.h>
 
-#include "../test_support.hpp"
-#include "rmdp/core/tabular_environment.hpp"
-#include "rmdp/domain/compiler.hpp"
-#include "rmdp/domain/domain.hpp"
-#include "rmdp/eval/policy_evaluation.hpp"
-#include "rmdp/eval/value_iteration.hpp"
-#include "rmdp/learn/greedy_policy.hpp"
-#include "rmdp/learn/sarsa_lambda.hpp"
+#include "rmdp/1_model/model/tabular_environment.hpp"
+#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/4_learning/eval/policy_evaluation.hpp"
+#include "rmdp/4_learning/eval/value_iteration.hpp"
+#include "rmdp/4_learning/learn/greedy_policy.hpp"
+#include "rmdp/4_learning/learn/sarsa_lambda.hpp"
+#include "support/test_support.hpp"
 
 using namespace rmdp;
 namespace fs = std::filesystem;
@@ -101,18 +101,18 @@ StateKey make_key(std::vector<std::string> atoms) {
   return key;
 }
 
-StateKey compiled_key(const core::TabularRmdp& model, core::StateId s,
+StateKey compiled_key(const model::TabularRmdp& model, rmdp::StateId s,
                       const std::set<std::string>& fluents) {
   std::vector<std::string> atoms;
-  for (const core::AtomId id : model.state_description(s).atoms()) {
-    const core::Atom atom = model.state_atoms().atom(id);
+  for (const rmdp::AtomId id : model.state_description(s).atoms()) {
+    const model::Atom atom = model.state_atoms().atom(id);
     if (fluents.count(model.vocabulary().predicate(atom.predicate).name) != 0)
       atoms.push_back(atom_text(model.vocabulary(), atom));
   }
   return make_key(std::move(atoms));
 }
 
-std::string compiled_action(const core::TabularRmdp& model, core::ActionId a) {
+std::string compiled_action(const model::TabularRmdp& model, rmdp::ActionId a) {
   return atom_text(model.vocabulary(), model.action_atoms().atom(model.action_description(a)));
 }
 
@@ -189,12 +189,12 @@ double reference_optimal_value(const ReferenceModel& m) {
 
 /// The compiled model equals the reference: same states (a bijection on fluent sets), goals,
 /// rewards, allowed actions, transition probabilities, b0, gamma; and the same V*.
-void check_against_reference(const core::TabularRmdp& model, const ReferenceModel& ref,
+void check_against_reference(const model::TabularRmdp& model, const ReferenceModel& ref,
                              const std::set<std::string>& fluents) {
   REQUIRE(model.num_states() == ref.states.size());
   std::vector<std::size_t> to_ref(model.num_states());
   std::set<std::size_t> seen;
-  for (core::StateId s = 0; s < model.num_states(); ++s) {
+  for (rmdp::StateId s = 0; s < model.num_states(); ++s) {
     const StateKey key = compiled_key(model, s, fluents);
     INFO("compiled state " << s << ": " << model.state_name(s));
     const auto it = ref.index.find(key);
@@ -206,7 +206,7 @@ void check_against_reference(const core::TabularRmdp& model, const ReferenceMode
 
   const auto b0 = model.initial_distribution();
   std::size_t mismatches = 0;
-  for (core::StateId s = 0; s < model.num_states(); ++s) {
+  for (rmdp::StateId s = 0; s < model.num_states(); ++s) {
     const std::size_t r = to_ref[s];
     INFO("state " << ref.states[r]);
     CHECK(model.is_goal(s) == ref.goal[r]);
@@ -224,7 +224,7 @@ void check_against_reference(const core::TabularRmdp& model, const ReferenceMode
       const auto expected = ref.actions[r].find(name);
       if (expected == ref.actions[r].end()) continue;  // reported by the name sets below
       std::map<std::size_t, double> got;
-      for (const core::Outcome& o : model.outcomes(model.pair_begin(s) + k)) {
+      for (const model::Outcome& o : model.outcomes(model.pair_begin(s) + k)) {
         got[to_ref[o.state]] += o.probability;
         CHECK(o.reward == Approx(ref.reward[to_ref[o.state]]).margin(1e-12));
       }
@@ -300,14 +300,14 @@ std::size_t line_of(const std::string& text, const std::string& needle) {
 }
 
 /// Sarsa(lambda) with GLIE-style schedules (epsilon and mu decay linearly over the run) and an
-/// optimistic Q_0 = 1 (the largest return), as in tests/eval/test_learning.cpp. Returns V^pi(b0)
-/// of the greedy policy of the learnt Q, evaluated exactly.
-double learn_greedy_value(const core::TabularRmdp& model, std::uint64_t seed, int episodes) {
+/// optimistic Q_0 = 1 (the largest return), as in tests/4_learning/eval/test_learning.cpp. Returns
+/// V^pi(b0) of the greedy policy of the learnt Q, evaluated exactly.
+double learn_greedy_value(const model::TabularRmdp& model, std::uint64_t seed, int episodes) {
   learn::SarsaLambdaParameters parameters;
   parameters.discount = model.discount();
   parameters.initial_q = 1.0;
   learn::SarsaLambda sarsa(model.num_states(), model.num_actions(), parameters);
-  core::TabularEnvironment env(model, derive_seed(seed, 0));
+  model::TabularEnvironment env(model, derive_seed(seed, 0));
   Rng rng(derive_seed(seed, 1));
   for (int k = 0; k < episodes; ++k) {
     const double remaining = 1.0 - static_cast<double>(k) / episodes;
@@ -526,7 +526,7 @@ TEST_CASE("the independent blocks-world enumeration counts the configurations of
 TEST_CASE("blocksworld.rmdp compiles to the independently computed model",
           "[domains][blocksworld]") {
   const domain::CompiledTask task = compile_file(blocksworld_path);
-  const core::TabularRmdp& model = task.model;
+  const model::TabularRmdp& model = task.model;
   INFO("compiled " << task.statistics.states << " states, " << task.statistics.pairs << " pairs, "
                    << task.statistics.transitions << " transitions in " << task.statistics.seconds
                    << " s");
@@ -543,7 +543,7 @@ TEST_CASE("blocksworld.rmdp compiles to the independently computed model",
 
   // exactly one goal: the tower a on b on c on d on table
   std::vector<std::string> goals;
-  for (core::StateId s = 0; s < model.num_states(); ++s)
+  for (rmdp::StateId s = 0; s < model.num_states(); ++s)
     if (model.is_goal(s)) goals.push_back(compiled_key(model, s, blocks_fluents));
   CHECK(goals == std::vector<std::string>{"on(a,b) on(b,c) on(c,d) on(d,table)"});
 }
@@ -561,7 +561,7 @@ TEST_CASE("blocksworld.rmdp builds the tower named by the task parameters",
                          {"bottom", "a"}, {"lower", "b"}, {"upper", "c"}, {"top", "d"}});
 
   const domain::CompiledTask default_task = compile_file(blocksworld_path);
-  const auto v = [](const core::TabularRmdp& m) {
+  const auto v = [](const model::TabularRmdp& m) {
     return eval::initial_value(m, eval::value_iteration(m).values);
   };
   CHECK(v(task.model) == Approx(v(default_task.model)).margin(1e-9));
@@ -602,7 +602,7 @@ TEST_CASE("Sarsa(lambda) learns a blocks-world policy within 2% of V*",
   const std::uint64_t seed = 20261;
   INFO("seed " << seed);
   const domain::CompiledTask task = compile_file(blocksworld_path);
-  const core::TabularRmdp& model = task.model;
+  const model::TabularRmdp& model = task.model;
   const double v_star = eval::initial_value(model, eval::value_iteration(model).values);
   // 3000 episodes: over seeds 1000..1199 the worst ratio V^pi / V* was 0.986.
   const double v = learn_greedy_value(model, seed, 3000);
@@ -623,7 +623,7 @@ TEST_CASE("the independent keys-and-doors search counts the reachable states",
 
 TEST_CASE("keys_doors.rmdp compiles to the independently computed model", "[domains][keys_doors]") {
   const domain::CompiledTask task = compile_file(keys_doors_path);
-  const core::TabularRmdp& model = task.model;
+  const model::TabularRmdp& model = task.model;
   INFO("compiled " << task.statistics.states << " states, " << task.statistics.pairs << " pairs, "
                    << task.statistics.transitions << " transitions in " << task.statistics.seconds
                    << " s");
@@ -634,7 +634,7 @@ TEST_CASE("keys_doors.rmdp compiles to the independently computed model", "[doma
   check_against_reference(model, keys_doors_reference(KeysDoorsDynamics{}), keys_doors_fluents);
 
   std::vector<std::string> goals;
-  for (core::StateId s = 0; s < model.num_states(); ++s)
+  for (rmdp::StateId s = 0; s < model.num_states(); ++s)
     if (model.is_goal(s)) goals.push_back(compiled_key(model, s, keys_doors_fluents));
   CHECK(goals == std::vector<std::string>{"at(c14) has(k1) has(k2) open(d1) open(d2)"});
 }
@@ -677,7 +677,7 @@ TEST_CASE("Sarsa(lambda) learns a keys-and-doors policy within 2% of V*",
   const std::uint64_t seed = 20262;
   INFO("seed " << seed);
   const domain::CompiledTask task = compile_file(keys_doors_path);
-  const core::TabularRmdp& model = task.model;
+  const model::TabularRmdp& model = task.model;
   const double v_star = eval::initial_value(model, eval::value_iteration(model).values);
   // 6000 episodes: over seeds 1000..1199 the worst ratio V^pi / V* was 0.993 (0.987 with 3000).
   const double v = learn_greedy_value(model, seed, 6000);

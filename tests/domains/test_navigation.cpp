@@ -21,13 +21,13 @@
 
 #include <unistd.h>
 
-#include "../test_support.hpp"
-#include "rmdp/abstraction/task.hpp"
-#include "rmdp/abstraction/verification.hpp"
-#include "rmdp/domain/compiler.hpp"
-#include "rmdp/domain/domain.hpp"
-#include "rmdp/eval/value_iteration.hpp"
-#include "rmdp/navigation/grid_map.hpp"
+#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/3_abstraction/abstraction/task.hpp"
+#include "rmdp/3_abstraction/abstraction/verification.hpp"
+#include "rmdp/4_learning/eval/value_iteration.hpp"
+#include "rmdp/5_applications/navigation/grid_map.hpp"
+#include "support/test_support.hpp"
 
 using namespace rmdp;
 namespace fs = std::filesystem;
@@ -41,13 +41,13 @@ const fs::path navigation_path = source_dir / "domains" / "navigation.rmdp";
 const fs::path map_path = source_dir / "domains" / "navigation.map";
 
 /// For each cell, the set of true atoms of its state (at(n) included).
-std::map<int, std::set<std::string>> atoms_by_cell(const core::TabularRmdp& model) {
+std::map<int, std::set<std::string>> atoms_by_cell(const model::TabularRmdp& model) {
   std::map<int, std::set<std::string>> out;
-  for (core::StateId s = 0; s < model.num_states(); ++s) {
+  for (rmdp::StateId s = 0; s < model.num_states(); ++s) {
     std::set<std::string> atoms;
     int cell = 0;
-    for (const core::AtomId id : model.state_description(s).atoms()) {
-      const core::Atom atom = model.state_atoms().atom(id);
+    for (const rmdp::AtomId id : model.state_description(s).atoms()) {
+      const model::Atom atom = model.state_atoms().atom(id);
       const std::string text = atom_text(model.vocabulary(), atom);
       if (text.rfind("at(", 0) == 0) cell = std::stoi(text.substr(3));
       atoms.insert(text);
@@ -69,22 +69,22 @@ std::string description(const std::set<std::string>& atoms) {
 }
 
 /// The allowed actions of a cell's state with their successors: action -> (cell -> probability).
-std::map<std::string, std::map<int, double>> moves_of(const core::TabularRmdp& model, int cell) {
-  const auto cell_of = [&](core::StateId s) {
-    for (const core::AtomId id : model.state_description(s).atoms()) {
+std::map<std::string, std::map<int, double>> moves_of(const model::TabularRmdp& model, int cell) {
+  const auto cell_of = [&](rmdp::StateId s) {
+    for (const rmdp::AtomId id : model.state_description(s).atoms()) {
       const std::string text = atom_text(model.vocabulary(), model.state_atoms().atom(id));
       if (text.rfind("at(", 0) == 0) return std::stoi(text.substr(3));
     }
     return 0;
   };
   std::map<std::string, std::map<int, double>> out;
-  for (core::StateId s = 0; s < model.num_states(); ++s) {
+  for (rmdp::StateId s = 0; s < model.num_states(); ++s) {
     if (cell_of(s) != cell) continue;
     const auto allowed = model.allowed_actions(s);
     for (std::size_t k = 0; k < allowed.size(); ++k) {
       auto& next = out[atom_text(model.vocabulary(),
                                  model.action_atoms().atom(model.action_description(allowed[k])))];
-      for (const core::Outcome& o : model.outcomes(model.pair_begin(s) + k))
+      for (const model::Outcome& o : model.outcomes(model.pair_begin(s) + k))
         next[cell_of(o.state)] += o.probability;
     }
   }
@@ -158,16 +158,16 @@ TEST_CASE(
   const domain::CompiledTask task = compile_goal(4);
   std::cout << "navigation goal=4: compiled " << task.statistics.states << " states, "
             << task.statistics.pairs << " pairs in " << task.statistics.seconds << " s\n";
-  const core::TabularRmdp& model = task.model;
+  const model::TabularRmdp& model = task.model;
   REQUIRE(model.num_states() == 184);
   CHECK(model.discount() == Approx(0.95));
   CHECK(model.horizon() == 500);
   const auto by_cell = atoms_by_cell(model);
   REQUIRE(by_cell.size() == 184);
   const auto b0 = model.initial_distribution();
-  for (core::StateId s = 0; s < model.num_states(); ++s) {
+  for (rmdp::StateId s = 0; s < model.num_states(); ++s) {
     int cell = 0;
-    for (const core::AtomId id : model.state_description(s).atoms()) {
+    for (const rmdp::AtomId id : model.state_description(s).atoms()) {
       const std::string text = atom_text(model.vocabulary(), model.state_atoms().atom(id));
       if (text.rfind("at(", 0) == 0) cell = std::stoi(text.substr(3));
     }
@@ -320,7 +320,7 @@ TEST_CASE("the navigation goal is reachable from every cell and V* is positive e
   for (const int g : paper_goals) {
     const domain::CompiledTask task = compile_goal(g);
     const auto v = eval::value_iteration(task.model).values;
-    for (core::StateId s = 0; s < task.model.num_states(); ++s) {
+    for (rmdp::StateId s = 0; s < task.model.num_states(); ++s) {
       INFO("goal " << g << ", state " << task.model.state_name(s));
       if (!task.model.is_goal(s))
         CHECK(v[s] > 0.0);  // R = 1 only at the goal: V*(s) > 0 iff reachable

@@ -47,13 +47,14 @@ foreach(f rmdpConfigVersion.cmake rmdpTargets.cmake)
     message(FATAL_ERROR "not installed: ${package_dir}/${f}")
   endif()
 endforeach()
-foreach(header core/tabular_rmdp.hpp core/tabular_environment.hpp learn/sarsa_lambda.hpp
-               eval/value_iteration.hpp gridworld/gridworld.hpp)
+foreach(header 1_model/model/tabular_rmdp.hpp 1_model/model/tabular_environment.hpp
+               4_learning/learn/sarsa_lambda.hpp 4_learning/eval/value_iteration.hpp
+               2_front_end/gridworld/gridworld.hpp)
   if(NOT EXISTS "${prefix}/include/rmdp/${header}")
     message(FATAL_ERROR "header not installed: ${prefix}/include/rmdp/${header}")
   endif()
 endforeach()
-foreach(module core learn eval gridworld)
+foreach(module base model learn eval gridworld)
   file(GLOB lib "${libdir}/librmdp_${module}.*")
   if(NOT lib)
     message(FATAL_ERROR "library rmdp_${module} not installed in ${libdir}")

@@ -42,7 +42,7 @@ function(rmdp_security_case name)
   endif()
   set_tests_properties(security.${name} PROPERTIES TIMEOUT ${timeout} LABELS "${labels}"
     PASS_REGULAR_EXPRESSION "security\\.${name}: PASS" SKIP_REGULAR_EXPRESSION "security\\.${name}: SKIPPED"
-    ENVIRONMENT "RMDP_SECURITY_CLI_DATA=${PROJECT_SOURCE_DIR}/tests/cli/data;RMDP_SECURITY_DOMAINS=${PROJECT_SOURCE_DIR}/domains;${_rmdp_security_env}")
+    ENVIRONMENT "RMDP_SECURITY_CLI_DATA=${PROJECT_SOURCE_DIR}/tests/5_applications/cli/data;RMDP_SECURITY_DOMAINS=${PROJECT_SOURCE_DIR}/domains;${_rmdp_security_env}")
 endfunction()
 
 # A file:line location in the case's own input (the message must point into the user's file).

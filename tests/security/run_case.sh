@@ -17,7 +17,7 @@
 #          --limit SECONDS [--stderr REGEX] [--stderr-not REGEX] [--no-file PATH]
 #          [--setup FUNCTION] [--check FUNCTION] -- ARG...
 # In ARG and in the case's input files, @WORK@ is the working folder, @MARKER@ the escape marker,
-# @DATA@ tests/cli/data and @DOMAINS@ domains/ (environment: RMDP_SECURITY_CLI_DATA,
+# @DATA@ tests/5_applications/cli/data and @DOMAINS@ domains/ (environment: RMDP_SECURITY_CLI_DATA,
 # RMDP_SECURITY_DOMAINS). The input is cases/NAME.* copied into the working folder, or what
 # the function `setup_NAME` (or --setup) of generate.sh writes there. The last line of output is
 # "security.NAME: PASS" or "security.NAME: FAIL: <reasons>" (exit 0 / 1), or "security.NAME:

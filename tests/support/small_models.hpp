@@ -5,43 +5,43 @@
 #include <string>
 #include <vector>
 
-#include "rmdp/core/herbrand_base.hpp"
-#include "rmdp/core/tabular_rmdp.hpp"
+#include "rmdp/1_model/model/herbrand_base.hpp"
+#include "rmdp/1_model/model/tabular_rmdp.hpp"
 
 namespace rmdp::test {
 
 /// Vocabulary with a type `cell` of n constants, state predicate at(cell), action predicates
 /// right and stay (0-ary): enough for chain-shaped models.
 struct ChainVocabulary {
-  std::shared_ptr<core::Vocabulary> vocabulary = std::make_shared<core::Vocabulary>();
-  std::shared_ptr<core::HerbrandBase> states;
-  std::shared_ptr<core::HerbrandBase> actions;
-  core::PredicateId at = 0;
+  std::shared_ptr<model::Vocabulary> vocabulary = std::make_shared<model::Vocabulary>();
+  std::shared_ptr<model::HerbrandBase> states;
+  std::shared_ptr<model::HerbrandBase> actions;
+  rmdp::PredicateId at = 0;
 
   explicit ChainVocabulary(std::size_t n) {
-    const core::TypeId cell = vocabulary->add_type("cell");
+    const rmdp::TypeId cell = vocabulary->add_type("cell");
     for (std::size_t i = 0; i < n; ++i) vocabulary->add_constant("s" + std::to_string(i), cell);
-    at = vocabulary->add_predicate("at", core::PredicateKind::state, {cell});
-    vocabulary->add_predicate("right", core::PredicateKind::action, {});
-    vocabulary->add_predicate("stay", core::PredicateKind::action, {});
-    states = std::make_shared<core::HerbrandBase>(vocabulary, core::PredicateKind::state);
-    actions = std::make_shared<core::HerbrandBase>(vocabulary, core::PredicateKind::action);
+    at = vocabulary->add_predicate("at", model::PredicateKind::state, {cell});
+    vocabulary->add_predicate("right", model::PredicateKind::action, {});
+    vocabulary->add_predicate("stay", model::PredicateKind::action, {});
+    states = std::make_shared<model::HerbrandBase>(vocabulary, model::PredicateKind::state);
+    actions = std::make_shared<model::HerbrandBase>(vocabulary, model::PredicateKind::action);
   }
-  core::StateDescription state(std::size_t i) const {
-    return core::StateDescription{states->id({at, {static_cast<core::ConstantId>(i)}})};
+  model::StateDescription state(std::size_t i) const {
+    return model::StateDescription{states->id({at, {static_cast<rmdp::ConstantId>(i)}})};
   }
 };
 
 /// Chain s0 -> s1 -> ... -> s{n-1} (goal, R = 1 on entry). Action `right` (id 0) moves right with
 /// probability p and stays otherwise; action `stay` (id 1) stays. b0 = s0.
 /// With the policy "always right", x = p / (1 - gamma (1 - p)): V(s_i) = x^(n-1-i) gamma^(n-2-i).
-inline core::TabularRmdp make_chain(std::size_t n, double p, double gamma) {
+inline model::TabularRmdp make_chain(std::size_t n, double p, double gamma) {
   ChainVocabulary v(n);
-  core::TabularRmdpBuilder b(v.states, v.actions);
+  model::TabularRmdpBuilder b(v.states, v.actions);
   for (std::size_t i = 0; i < n; ++i) b.add_state(v.state(i), i + 1 == n ? 1.0 : 0.0, i + 1 == n);
   b.add_action(v.actions->id({*v.vocabulary->find_predicate("right"), {}}));
   b.add_action(v.actions->id({*v.vocabulary->find_predicate("stay"), {}}));
-  for (core::StateId s = 0; s + 1 < n; ++s) {
+  for (rmdp::StateId s = 0; s + 1 < n; ++s) {
     b.add_transition(s, 0, s + 1, p);
     if (p < 1.0) b.add_transition(s, 0, s, 1.0 - p);
     b.add_transition(s, 1, s, 1.0);

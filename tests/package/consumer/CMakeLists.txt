@@ -7,7 +7,7 @@ find_package(rmdp 0.1 CONFIG REQUIRED)
 message(STATUS "rmdp ${rmdp_VERSION} found in ${rmdp_DIR}")
 
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE rmdp::core rmdp::learn rmdp::eval rmdp::gridworld)
+target_link_libraries(consumer PRIVATE rmdp::model rmdp::learn rmdp::eval rmdp::gridworld)
 target_compile_options(consumer PRIVATE -Wall -Wextra)
 
 # Links every exported rmdp:: target, so that a dependency missing from rmdpConfig.cmake (a target

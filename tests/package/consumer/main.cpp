@@ -7,18 +7,18 @@
 #include <exception>
 #include <iostream>
 
-#include <rmdp/core/random.hpp>
-#include <rmdp/core/tabular_environment.hpp>
-#include <rmdp/core/tabular_rmdp.hpp>
-#include <rmdp/eval/value_iteration.hpp>
-#include <rmdp/gridworld/gridworld.hpp>
-#include <rmdp/learn/sarsa_lambda.hpp>
+#include <rmdp/0_base/base/random.hpp>
+#include <rmdp/1_model/model/tabular_environment.hpp>
+#include <rmdp/1_model/model/tabular_rmdp.hpp>
+#include <rmdp/2_front_end/gridworld/gridworld.hpp>
+#include <rmdp/4_learning/eval/value_iteration.hpp>
+#include <rmdp/4_learning/learn/sarsa_lambda.hpp>
 
 int main() {
   try {
-    const rmdp::core::TabularRmdp model = rmdp::gridworld::make_default_gridworld();
+    const rmdp::model::TabularRmdp model = rmdp::gridworld::make_default_gridworld();
 
-    rmdp::core::TabularEnvironment env(model, 7);
+    rmdp::model::TabularEnvironment env(model, 7);
     rmdp::learn::SarsaLambda learner(model.num_states(), model.num_actions());
     rmdp::Rng rng(42);
     constexpr int episodes = 20;

@@ -1,0 +1,72 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "rmdp/0_base/base/random.hpp"
+#include "rmdp/1_model/model/environment.hpp"
+#include "rmdp/1_model/model/tabular_rmdp.hpp"
+
+namespace rmdp::model {
+
+/// The Environment (Gymnasium reset/step) of a compiled TabularRmdp: samples b0 and T, pays
+/// r_t = R(s_{t+1}) + R(s_t, a_t, s_{t+1}), terminates on entering G and truncates after H steps.
+///
+/// The model is shared read-only; each environment owns its generator and current state, so one
+/// model can serve many concurrent runs.
+class TabularEnvironment {
+ public:
+  explicit TabularEnvironment(const TabularRmdp& model, std::uint64_t seed = 0);
+  /// The environment keeps a reference to the model: a temporary would dangle.
+  TabularEnvironment(TabularRmdp&&, std::uint64_t = 0) = delete;
+
+  std::size_t num_states() const { return model_->num_states(); }
+  std::size_t num_actions() const { return model_->num_actions(); }
+  /// A^s; empty for goal states (the episode has ended there).
+  std::span<const ActionId> allowed_actions(StateId s) const {
+    if (model_->is_goal(s)) return {};
+    return model_->allowed_actions(s);
+  }
+
+  StateId reset(std::uint64_t seed);
+  StateId reset();
+  /// Applies a in the current state; throws std::invalid_argument when a is not in A^s.
+  StepResult step(ActionId a) {
+    const std::span<const Outcome> outcomes = model_->step_outcomes(state_, a);
+    // A deterministic step is inline and draws nothing; a stochastic one draws one uniform_real.
+    if (outcomes.size() != 1) [[unlikely]]
+      return sample_step(a, outcomes);
+    return enter(outcomes[0]);
+  }
+
+  /// Truncates episodes after `horizon` steps instead of the model's H (e.g. `--max-steps`).
+  /// Throws std::invalid_argument when horizon is 0.
+  void set_horizon(std::size_t horizon);
+  std::size_t horizon() const { return horizon_; }
+  StateId state() const { return state_; }
+  std::size_t steps() const { return steps_; }
+  const TabularRmdp& model() const { return *model_; }
+
+ private:
+  /// step() with several outcomes (one draw), or none (throws: a is not allowed).
+  StepResult sample_step(ActionId a, std::span<const Outcome> outcomes);
+  StepResult enter(const Outcome& o) {
+    state_ = o.state;
+    ++steps_;
+    const bool terminated = model_->is_goal(state_);
+    return {state_, o.reward, terminated, !terminated && steps_ >= horizon_};
+  }
+
+  const TabularRmdp* model_;
+  Rng rng_;
+  std::vector<double> initial_cdf_;
+  StateId state_ = 0;
+  std::size_t steps_ = 0;
+  std::size_t horizon_ = 0;
+};
+
+static_assert(Environment<TabularEnvironment>);
+
+}  // namespace rmdp::model

@@ -1,0 +1,191 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rmdp/0_base/base/ids.hpp"
+#include "rmdp/1_model/model/herbrand_base.hpp"
+#include "rmdp/1_model/model/state_description.hpp"
+
+namespace rmdp::model {
+
+/// Plain data of a compiled RMDP, in compressed-sparse-row form. Handed from a compiler (the DSL,
+/// a C++ generator, a JSON import) to the TabularRmdp constructor, which validates it.
+///
+/// Pairs: the allowed actions of state s are pair_action[pair_offset[s] .. pair_offset[s+1]), and
+/// pair p = (s, a) has outcomes outcome_*[outcome_offset[p] .. outcome_offset[p+1]).
+struct TabularRmdpData {
+  std::shared_ptr<const HerbrandBase> state_atoms;   ///< HB_{P_S u C}
+  std::shared_ptr<const HerbrandBase> action_atoms;  ///< HB_{P_A u C}
+
+  std::vector<StateDescription> state_descriptions;  ///< one per state; distinct
+  std::vector<AtomId> action_descriptions;           ///< one atom of action_atoms per ground action
+
+  std::vector<std::size_t> pair_offset;     ///< size |S|+1
+  std::vector<ActionId> pair_action;        ///< A^s, increasing within a state
+  std::vector<std::size_t> outcome_offset;  ///< size (number of pairs)+1
+  std::vector<StateId> outcome_state;
+  std::vector<double> outcome_probability;
+  /// Optional R(s, a, s') per outcome; empty when the model only has R(s).
+  std::vector<double> outcome_reward;
+
+  std::vector<double> state_reward;  ///< R(s), paid on entering s (see docs/model.md)
+  std::vector<bool> goal;            ///< G, absorbing: the episode ends on entry
+  std::vector<double> initial;       ///< b0
+  double discount = 0.95;            ///< gamma in [0, 1)
+  std::size_t horizon = 500;         ///< H >= 1, the maximum number of steps of an episode
+};
+
+/// One possible next state of a (s, a) pair with its probability T(s, a, s') and the reward of that
+/// transition r = R(s') + R(s, a, s').
+struct Outcome {
+  StateId state;
+  double probability;
+  double reward;
+};
+
+/// The compiled relational MDP <Sigma, S, A, T, R, G, b0> of Section 2 with discount gamma and
+/// horizon H: states with their ground descriptions, ground actions, A^s, T in CSR form.
+///
+/// The constructor validates the definition and throws ModelError naming the state, the action and
+/// the numbers: probabilities in [0, 1], each (s, a) row summing to 1 within 1e-9, goal states
+/// absorbing (no action, or only self-loops of probability 1), every non-goal state with an allowed
+/// action, b0 a distribution, gamma in [0, 1). The model is immutable and safe to share across
+/// threads.
+class TabularRmdp {
+ public:
+  static constexpr double probability_tolerance = 1e-9;
+
+  explicit TabularRmdp(TabularRmdpData data);
+
+  std::size_t num_states() const { return data_.state_descriptions.size(); }
+  std::size_t num_actions() const { return data_.action_descriptions.size(); }
+  /// Number of (s, a) pairs with a in A^s.
+  std::size_t num_pairs() const { return data_.pair_action.size(); }
+  std::size_t num_transitions() const { return data_.outcome_state.size(); }
+
+  /// A^s as stored (goal states may keep self-loop actions; TabularEnvironment exposes none there).
+  std::span<const ActionId> allowed_actions(StateId s) const {
+    return {data_.pair_action.data() + data_.pair_offset[s],
+            data_.pair_offset[s + 1] - data_.pair_offset[s]};
+  }
+  /// Index of the first pair of state s; pair (s, k-th allowed action) is pair_begin(s) + k.
+  std::size_t pair_begin(StateId s) const { return data_.pair_offset[s]; }
+  /// Pair index of (s, a), or num_pairs() when a is not allowed in s. Branch-free count of the
+  /// allowed actions below a (A^s is increasing and short), inline for the environment's step.
+  std::size_t pair_index(StateId s, ActionId a) const {
+    if (!pair_table_.empty())
+      return a < num_actions() ? pair_table_[s * num_actions() + a] : num_pairs();
+    const auto allowed = allowed_actions(s);
+    std::size_t k = 0;
+    for (const ActionId b : allowed) k += b < a;
+    if (k == allowed.size() || allowed[k] != a) return num_pairs();
+    return pair_begin(s) + k;
+  }
+  /// The outcomes an environment step from s with a can have: outcomes(pair_index(s, a)), and
+  /// empty when a is not in A^s or s is a goal (the episode has ended there). One load from a
+  /// dense (s, a) table when the model has one (see pair_index), so that a deterministic step is
+  /// two dependent loads.
+  std::span<const Outcome> step_outcomes(StateId s, ActionId a) const {
+    if (!step_table_.empty()) {
+      if (a >= num_actions()) return {};
+      const OutcomeRange r = step_table_[s * num_actions() + a];
+      return {outcomes_.data() + r.first, r.count};
+    }
+    const std::size_t pair = pair_index(s, a);
+    if (pair == num_pairs() || is_goal(s)) return {};
+    return outcomes(pair);
+  }
+  /// Outcomes of pair p, next states in increasing order.
+  std::span<const Outcome> outcomes(std::size_t pair) const {
+    return {outcomes_.data() + data_.outcome_offset[pair],
+            data_.outcome_offset[pair + 1] - data_.outcome_offset[pair]};
+  }
+
+  double state_reward(StateId s) const { return data_.state_reward[s]; }
+  bool has_transition_rewards() const { return !data_.outcome_reward.empty(); }
+  bool is_goal(StateId s) const { return goal_[s] != 0; }
+  std::span<const double> initial_distribution() const { return data_.initial; }
+  double discount() const { return data_.discount; }
+  std::size_t horizon() const { return data_.horizon; }
+
+  const StateDescription& state_description(StateId s) const { return data_.state_descriptions[s]; }
+  AtomId action_description(ActionId a) const { return data_.action_descriptions[a]; }
+  const HerbrandBase& state_atoms() const { return *data_.state_atoms; }
+  const HerbrandBase& action_atoms() const { return *data_.action_atoms; }
+  const Vocabulary& vocabulary() const { return data_.state_atoms->vocabulary(); }
+  /// `inRoom(r1) ∧ seeDoor(d2)`
+  std::string state_name(StateId s) const;
+  /// `goToDoorAppGoal(d2)`
+  std::string action_name(ActionId a) const;
+
+  const TabularRmdpData& data() const { return data_; }
+
+ private:
+  void validate() const;
+
+  TabularRmdpData data_;
+  std::vector<Outcome>
+      outcomes_;  // outcome_* interleaved, with the total reward of each transition
+  std::vector<std::uint8_t> goal_;  // data_.goal as bytes: tested on every environment step
+  // Dense (s, a) -> pair index (num_pairs() when not allowed) when |S| x |A| is small enough, so
+  // that an environment step finds its row in O(1); empty otherwise (then: search A^s).
+  std::vector<std::uint32_t> pair_table_;
+  struct OutcomeRange {
+    std::uint32_t first;
+    std::uint32_t count;  // 0: a not in A^s, or s a goal
+  };
+  // Dense (s, a) -> the outcomes of an environment step; built (and empty) together with
+  // pair_table_.
+  std::vector<OutcomeRange> step_table_;
+};
+
+/// Builds a TabularRmdp incrementally: states, actions, then transitions in any order. A^s is the
+/// set of actions given a transition from s; repeated (s, a, s') entries with the same reward are
+/// merged by adding their probabilities.
+class TabularRmdpBuilder {
+ public:
+  TabularRmdpBuilder(std::shared_ptr<const HerbrandBase> state_atoms,
+                     std::shared_ptr<const HerbrandBase> action_atoms);
+
+  StateId add_state(StateDescription description, double reward = 0.0, bool goal = false);
+  ActionId add_action(AtomId description);
+  /// T(s, a, next) += probability, with an optional R(s, a, next).
+  void add_transition(StateId s, ActionId a, StateId next, double probability,
+                      double transition_reward = 0.0);
+  void set_initial(std::vector<double> b0) { initial_ = std::move(b0); }
+  /// b0 uniform over the given states.
+  void set_initial_uniform(std::span<const StateId> states);
+  void set_discount(double gamma) { discount_ = gamma; }
+  void set_horizon(std::size_t horizon) { horizon_ = horizon; }
+
+  std::size_t num_states() const { return descriptions_.size(); }
+
+  /// Assembles the CSR arrays and validates (throws ModelError).
+  TabularRmdp build() const;
+
+ private:
+  struct Entry {
+    StateId s;
+    ActionId a;
+    StateId next;
+    double probability;
+    double reward;
+  };
+  std::shared_ptr<const HerbrandBase> state_atoms_;
+  std::shared_ptr<const HerbrandBase> action_atoms_;
+  std::vector<StateDescription> descriptions_;
+  std::vector<double> rewards_;
+  std::vector<bool> goal_;
+  std::vector<AtomId> actions_;
+  std::vector<Entry> entries_;
+  std::vector<double> initial_;
+  double discount_ = 0.95;
+  std::size_t horizon_ = 500;
+};
+
+}  // namespace rmdp::model

@@ -1,0 +1,90 @@
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rmdp/1_model/model/task.hpp"
+#include "rmdp/2_front_end/domain/domain.hpp"
+
+namespace rmdp::domain {
+
+/// `--task name=value` assignments, in command-line order.
+using TaskAssignment = std::vector<std::pair<std::string, std::string>>;
+
+/// Parses "name=value" (throws rmdp::Error naming the flag when there is no '=').
+std::pair<std::string, std::string> parse_task_flag(const std::string& flag);
+
+/// How far a compilation has got, for a progress display (CompileOptions::progress).
+struct CompileProgress {
+  std::size_t states_expanded = 0;  ///< states whose successors are known
+  std::size_t states_found = 0;     ///< states reached so far (expanded or queued)
+  std::size_t transitions = 0;      ///< transitions of the expanded states
+  std::uint64_t estimated_bytes =
+      0;  ///< memory the search needs once the queued states are expanded
+  double seconds = 0.0;
+};
+
+/// The memory a compilation needs, as measured for the breadth-first search and the TabularRmdp
+/// it builds (x86-64, glibc; peak resident memory of `rmdp check` over domains of 4,096 to
+/// 65,536 states and up to 901,072 transitions, within 1 %): per state, per atom of a state's
+/// description (fluent and derived) and per transition. The Prolog engine's own memory (about
+/// 11 MiB) and its stacks are not counted.
+struct CompileMemoryModel {
+  static constexpr std::uint64_t bytes_per_state = 600;
+  static constexpr std::uint64_t bytes_per_atom = 24;
+  static constexpr std::uint64_t bytes_per_transition = 235;
+  static std::uint64_t estimate(std::uint64_t states, std::uint64_t atoms,
+                                std::uint64_t transitions) {
+    return states * bytes_per_state + atoms * bytes_per_atom + transitions * bytes_per_transition;
+  }
+};
+
+struct CompileOptions {
+  std::chrono::milliseconds time_limit{5000};  ///< per Prolog query
+  /// The breadth-first search stops with an error beyond this many states. At the measured
+  /// 2.6 KB of a state with eight transitions, 1,000,000 states need about 2.5 GiB.
+  std::size_t max_states = 1'000'000;
+  /// The search stops with an error, giving the estimate, as soon as the memory it needs
+  /// (CompileMemoryModel, counting the transitions the queued states will add at the average
+  /// branching so far) exceeds this many bytes; 0 turns the check off.
+  std::uint64_t memory_budget = std::uint64_t{4} << 30;
+  /// Called during the search about every progress_interval (and not at all when empty), e.g.
+  /// to show progress on a terminal. It runs on the compiling thread; an exception it throws
+  /// ends the compilation.
+  std::function<void(const CompileProgress&)> progress;
+  std::chrono::milliseconds progress_interval{1000};
+};
+
+/// What the compilation did, for `rmdp check` and the benchmark.
+struct CompileStatistics {
+  std::size_t states = 0;
+  std::size_t ground_actions = 0;
+  std::size_t pairs = 0;
+  std::size_t transitions = 0;
+  std::size_t constraint_checks = 0;  ///< states x constraints
+  double seconds = 0.0;
+};
+
+/// A domain compiled for one task (model::Task), with what the compilation did.
+struct CompiledTask : model::Task {
+  CompileStatistics statistics;
+};
+
+/// Compiles a task of a checked domain into a TabularRmdp (Section 2) by breadth-first search from
+/// b0 through the embedded Prolog engine: each state's fluents are asserted, its derived atoms,
+/// allowed actions, outcomes, reward, goal test and constraint violations are read back in one
+/// query, and identical outcomes are merged. Prolog is used only here, never while learning.
+/// Throws rmdp::Error naming the flag for a bad task assignment (unknown parameter, a value that is
+/// not a constant of its type); DomainError (outcome probabilities not summing to 1, a violated
+/// constraint with the state, an ill-typed computed atom, an empty state space) or kb::Error
+/// (Prolog syntax, sandbox, time or stack limit), each naming file and line; rmdp::Error at the
+/// domain's place for max_states, memory_budget, or memory running out (std::bad_alloc).
+CompiledTask compile(const Domain& domain, const TaskAssignment& task = {},
+                     const CompileOptions& options = {});
+
+}  // namespace rmdp::domain

@@ -1,0 +1,161 @@
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rmdp/0_base/base/error.hpp"
+#include "rmdp/1_model/model/vocabulary.hpp"
+#include "rmdp/2_front_end/dsl/ast.hpp"
+
+namespace rmdp::domain {
+
+using dsl::ast::SourceLocation;
+using dsl::ast::SourceText;
+
+/// A semantic error in a domain file (unknown name, wrong arity, type mismatch, duplicate, bad
+/// probability, unknown task parameter, ...). what() reads like a syntax error:
+/// `FILE:LINE:COLUMN: error: MESSAGE`, then the source line and a caret when the file is readable.
+class DomainError : public Error {
+ public:
+  DomainError(SourceLocation location, std::string message);
+  const SourceLocation& location() const noexcept { return location_; }
+  const std::string& message() const noexcept { return message_; }
+
+ private:
+  SourceLocation location_;
+  std::string message_;
+};
+
+/// How a state predicate gets its truth value (Section 2's P_S, split as the DSL declares it).
+enum class StateRole { fluent, derived };
+
+/// An argument of an atom template: a Prolog variable, or a constant of the vocabulary.
+struct TemplateTerm {
+  bool is_variable = false;
+  std::string variable;     ///< when is_variable
+  ConstantId constant = 0;  ///< otherwise
+};
+
+/// A state atom with variables (action effects, initial templates), type-checked where it can be.
+struct AtomTemplate {
+  PredicateId predicate = 0;
+  std::vector<TemplateTerm> arguments;
+  SourceLocation location;
+};
+
+/// One probabilistic outcome of an action schema: probability, atoms added, atoms deleted.
+struct OutcomeSchema {
+  double probability = 1.0;
+  std::vector<AtomTemplate> add;
+  std::vector<AtomTemplate> del;
+  SourceLocation location;
+};
+
+/// An action schema of P_A with typed parameters, a Prolog precondition, and either listed
+/// outcomes or a knowledge-base goal that computes them (binding Prob, Add, Del).
+struct ActionSchema {
+  PredicateId predicate = 0;
+  std::vector<std::string> parameters;  ///< variable names, in argument order
+  std::optional<SourceText> precondition;
+  std::vector<OutcomeSchema> outcomes;  ///< empty when outcome_generator is set
+  std::optional<SourceText> outcome_generator;
+  SourceLocation location;
+};
+
+/// A static (background) predicate: part of the knowledge base B, not of the state.
+struct StaticPredicate {
+  std::string name;
+  std::vector<TypeId> argument_types;
+  SourceLocation location;
+};
+
+/// A ground fact of a static predicate.
+struct StaticFact {
+  std::size_t predicate = 0;  ///< index into Domain::statics
+  std::vector<ConstantId> arguments;
+  SourceLocation location;
+};
+
+/// A named integrity constraint: a goal that must never succeed in a valid state.
+struct Constraint {
+  std::string name;
+  SourceText goal;
+  SourceLocation location;
+};
+
+/// R(s) += value in every state where condition holds.
+struct StateReward {
+  double value = 0.0;
+  SourceText condition;
+  SourceLocation location;
+};
+
+/// R(s, a, s') += value for every ground action of `action`.
+struct ActionReward {
+  double value = 0.0;
+  PredicateId action = 0;
+  SourceLocation location;
+};
+
+/// b0: uniform over the fluent sets built from `templates` for every solution of `where`, or the
+/// listed states with their probabilities.
+struct InitialDistribution {
+  bool uniform = true;
+  std::vector<AtomTemplate> templates;
+  std::optional<SourceText> where;
+  std::vector<std::pair<double, std::vector<AtomTemplate>>> states;
+  SourceLocation location;
+};
+
+/// A task parameter (`parameter goal : cell = c4;`), visible in Prolog as param(goal, Value).
+struct Parameter {
+  std::string name;
+  TypeId type = 0;
+  ConstantId default_value = 0;
+  SourceLocation location;
+};
+
+/// A checked domain: the vocabulary Sigma (state predicates = fluents and derived, action
+/// predicates), the knowledge base B (static facts, Prolog sources, constraints), action schemas,
+/// reward, goal, b0, gamma, H and the task parameters. Plain data, handed to the compiler.
+struct Domain {
+  std::string name;
+  SourceLocation location;
+  std::shared_ptr<model::Vocabulary> vocabulary;
+  std::vector<StateRole> role;              ///< per PredicateId (meaningful for state predicates)
+  std::vector<bool> observed;               ///< per PredicateId: part of the observed description
+  std::vector<SourceLocation> declared_at;  ///< per PredicateId
+  std::vector<StaticPredicate> statics;
+  std::vector<StaticFact> facts;
+  std::vector<SourceText> knowledge_base;  ///< Prolog sources in order (blocks and .pl files)
+  std::vector<Constraint> constraints;
+  std::vector<ActionSchema> actions;
+  std::vector<StateReward> state_rewards;
+  std::vector<ActionReward> action_rewards;
+  std::optional<SourceText> goal;
+  InitialDistribution initial;
+  double discount = 0.95;
+  std::size_t horizon = 500;
+  std::vector<Parameter> parameters;
+
+  std::vector<PredicateId> fluents() const;
+  std::vector<PredicateId> derived() const;
+};
+
+/// The largest number of constants of a domain (all `constants` blocks together); beyond it the
+/// checker stops at the constant that exceeds it, before the vocabulary grows further.
+inline constexpr std::size_t max_constants = 1'000'000;
+
+/// Resolves the names of a parsed file and checks them: every type, constant and predicate
+/// declared once and known where used, arities and argument types, outcome probabilities in
+/// [0, 1] summing to 1 (1e-9), gamma in [0, 1), H >= 1, exactly one domain, goal and initial.
+/// Throws DomainError at the offending location.
+Domain check(const dsl::ast::File& file);
+
+/// parse_file + check.
+Domain load_domain(const std::string& path);
+
+}  // namespace rmdp::domain

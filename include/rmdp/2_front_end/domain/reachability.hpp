@@ -1,0 +1,23 @@
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "rmdp/1_model/model/tabular_rmdp.hpp"
+
+namespace rmdp::domain {
+
+/// Which states of a compiled task can still reach a goal (the state graph of T, walked backwards
+/// from G with Boost.Graph's breadth-first search). A non-goal state that cannot is a dead end: no
+/// policy ever collects the goal reward from it.
+struct ReachabilityReport {
+  std::size_t states = 0;
+  std::size_t goal_states = 0;
+  std::size_t edges = 0;           ///< distinct (s, s') with T(s, a, s') > 0 for some a
+  std::size_t reach_goal = 0;      ///< states (goals included) from which a goal is reachable
+  std::vector<StateId> dead_ends;  ///< non-goal states from which no goal is reachable
+};
+
+ReachabilityReport analyse_reachability(const model::TabularRmdp& model);
+
+}  // namespace rmdp::domain

@@ -1,0 +1,116 @@
+#pragma once
+// How much is abstracted, and how abstract states are read (issue 4, sections 1 and 3).
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rmdp/0_base/base/error.hpp"
+#include "rmdp/0_base/base/ids.hpp"
+#include "rmdp/1_model/model/vocabulary.hpp"
+
+namespace rmdp::abstraction {
+
+/// Bad abstraction input: an unknown type or predicate in the settings, an unknown semantics, an
+/// abstract state that does not parse. what() names the offending item.
+class AbstractionError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Which ground states one abstract state stands for.
+enum class Semantics {
+  /// The paper's (Section 3.1): two ground states share an abstract state when their abstracted
+  /// descriptions are variants, i.e. equal up to a bijective, type-respecting renaming of
+  /// variables.
+  variant,
+  /// The existential reading: the abstracted description is first reduced to its core under
+  /// theta-subsumption, so `seeDoor(Y) ∧ seeDoor(Z) ∧ appGoal(Y)` and `seeDoor(Y) ∧ appGoal(Y)`
+  /// are one abstract state. Coarser than `variant`.
+  core,
+};
+
+/// The substitutions allowed when an abstract state is grounded (Section 3's DNF), used by
+/// partition verification and by ground_states().
+enum class Substitution {
+  /// The paper's: any type-respecting substitution, two variables may take the same constant.
+  plain,
+  /// Object identity: distinct variables take distinct constants.
+  injective,
+};
+
+/// What the arguments of an abstract action are (Sections 3.1 and 5.1; docs/abstraction.md,
+/// "Linked abstract actions").
+enum class ActionVariables {
+  /// The default: alpha names an action predicate, each argument of an abstracted type a fresh
+  /// variable. alpha depends on the ground action alone: goToDoor(d5) -> goToDoor(X) in every
+  /// state.
+  fresh,
+  /// alpha of a ground action a taken in s: each abstracted constant of a that occurs in s's
+  /// abstracted description becomes the variable sigma uses for it, every other one a fresh
+  /// variable named after sigma's. Depends on (s, a): goToDoor(d5) -> goToDoor(Y) where d5 is
+  /// sigma's Y, goToDoor(Z) where d5 is not seen.
+  linked,
+};
+
+/// The amount of abstraction of a run. The defaults are the paper's abstraction.
+struct AbstractionSettings {
+  /// Types whose constants are replaced by variables (a listed type covers its subtypes); the
+  /// constants of every other type stay ground. nullopt (the default) abstracts every type; an
+  /// empty list abstracts nothing.
+  std::optional<std::vector<std::string>> abstracted_types;
+  /// State predicates dropped from the description before abstracting (default: none). Only
+  /// observed predicates are ever described, so leaving out an unobserved one changes nothing.
+  std::vector<std::string> left_out_predicates;
+  /// Which abstract actions an abstract state explores (Section 5.1: "the agent takes into
+  /// consideration such restrictions and explore just 8 abstract actions for each abstract
+  /// state"). Empty (the default): the abstract actions instantiable in some non-goal member of
+  /// S_sigma. Otherwise these state predicates form sigma's context — the atoms of sigma with one
+  /// of them, variables ignored — and sigma explores every abstract action instantiable in some
+  /// non-goal state whose sigma has the same context: on the navigation domain,
+  /// {inRoom, inCorridor} gives the 8 actions possible in rooms / in corridors.
+  std::vector<std::string> explore_by;
+  Semantics semantics = Semantics::variant;
+  /// Used by verification and ground_states(); the abstraction map itself does not depend on it.
+  Substitution substitution = Substitution::plain;
+  /// Fresh (default) or linked abstract actions.
+  ActionVariables action_variables = ActionVariables::fresh;
+};
+
+/// "variant" | "core"; throws AbstractionError naming the value otherwise.
+Semantics parse_semantics(std::string_view text);
+/// "plain" | "injective"; throws AbstractionError naming the value otherwise.
+Substitution parse_substitution(std::string_view text);
+/// "fresh" | "linked"; throws AbstractionError naming the value otherwise.
+ActionVariables parse_action_variables(std::string_view text);
+const char* to_string(Semantics semantics);
+const char* to_string(Substitution substitution);
+const char* to_string(ActionVariables action_variables);
+
+/// The settings resolved against a vocabulary and an observed-predicate mask: what the
+/// abstraction of a ground description keeps and what it replaces.
+struct DescriptionView {
+  /// Per ConstantId: the constant is replaced by a variable (its type, or a supertype, is
+  /// abstracted).
+  std::vector<bool> abstracted_constant;
+  /// Per TypeId: constants of exactly this type are abstracted.
+  std::vector<bool> abstracted_type;
+  /// Per PredicateId: a state predicate that is observed and not left out (part of the
+  /// description).
+  std::vector<bool> described;
+  /// Per PredicateId: one of AbstractionSettings::explore_by.
+  std::vector<bool> explore_context;
+
+  bool is_described(PredicateId p) const { return p < described.size() && described[p]; }
+};
+
+/// Resolves `settings` against `vocabulary`. `observed` is per PredicateId (the compiled task's
+/// mask); empty means every state predicate is observed. Throws AbstractionError on an unknown
+/// type, an unknown predicate or an action predicate among the left-out ones, and
+/// std::invalid_argument when `observed` is neither empty nor one entry per predicate.
+DescriptionView resolve(const AbstractionSettings& settings, const model::Vocabulary& vocabulary,
+                        const std::vector<bool>& observed = {});
+
+}  // namespace rmdp::abstraction

@@ -1,0 +1,131 @@
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+#include "rmdp/0_base/base/ids.hpp"
+#include "rmdp/0_base/base/random.hpp"
+#include "rmdp/1_model/model/environment.hpp"
+#include "rmdp/4_learning/learn/eligibility_traces.hpp"
+#include "rmdp/4_learning/learn/episode_record.hpp"
+#include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
+#include "rmdp/4_learning/learn/q_function.hpp"
+
+namespace rmdp::learn {
+
+/// Parameters of Sarsa(lambda); the defaults are the paper's (Section 5.2).
+struct SarsaLambdaParameters {
+  double learning_rate = 0.05;  ///< mu
+  double discount = 0.95;       ///< gamma
+  double trace_decay = 0.9;     ///< lambda
+  double epsilon = 0.2;         ///< exploration of the epsilon-greedy behaviour policy
+  /// Traces below this value are dropped (0 = exact). At most 1e-4; see ReplacingTraces.
+  double trace_cutoff = 1e-4;
+  /// Q_0(s, a) for every pair (the paper: 0). An optimistic value (e.g. the largest possible
+  /// return) makes the greedy part explore untried actions systematically.
+  double initial_q = 0.0;
+};
+
+/// Throws std::invalid_argument naming the first parameter out of range (mu, epsilon, lambda in
+/// [0, 1], gamma in [0, 1), cut-off in [0, 1e-4]).
+void validate(const SarsaLambdaParameters& parameters);
+
+/// Sarsa(lambda) exactly as Algorithm 1: replacing traces reset every episode, epsilon-greedy
+/// behaviour over A^s with ties broken uniformly, on-policy TD error
+/// delta_t = r_t + gamma Q(s_{t+1}, a_{t+1}) - Q(s_t, a_t) (without the bootstrap term when
+/// s_{t+1} is terminal), Q <- Q + mu delta eta.
+///
+/// Runs over any model::Environment: a compiled RMDP, a C++ simulator, or an abstraction adapter
+/// over (sigma, alpha) (Algorithm 2). update() is the step-wise entry point used by passive
+/// abstraction (Algorithm 3) and S2L-RL (Algorithm 4).
+class SarsaLambda {
+ public:
+  static constexpr double max_trace_cutoff = 1e-4;
+
+  /// Throws std::invalid_argument on a parameter out of range.
+  SarsaLambda(std::size_t num_states, std::size_t num_actions,
+              const SarsaLambdaParameters& parameters = {});
+
+  const QFunction& q() const { return q_; }
+  QFunction& q() { return q_; }
+  const SarsaLambdaParameters& parameters() const { return parameters_; }
+  const ReplacingTraces& traces() const { return traces_; }
+
+  /// mu in [0, 1].
+  void set_learning_rate(double mu);
+  /// gamma in [0, 1); rebuilds the traces (call between episodes).
+  void set_discount(double gamma);
+  /// lambda in [0, 1]; rebuilds the traces.
+  void set_trace_decay(double lambda);
+  /// epsilon in [0, 1].
+  void set_epsilon(double epsilon);
+  /// cut-off in [0, 1e-4]; rebuilds the traces.
+  void set_trace_cutoff(double cutoff);
+
+  /// (Re)initialises eta with 0.
+  void begin_episode() { traces_.clear(); }
+  /// One step of Algorithm 1 on the experience <s, a, r, s', a'>; `terminal` means s' ends the
+  /// episode in a goal (Q(s', .) is taken as 0 and a' is ignored). Returns delta_t.
+  double update(StateId s, ActionId a, double reward, StateId next, ActionId next_action,
+                bool terminal) {
+    const double target = terminal ? reward : reward + parameters_.discount * q_(next, next_action);
+    const double delta = target - q_(s, a);
+    traces_.visit(q_.index(s, a));
+    traces_.add_to(q_.data(), parameters_.learning_rate * delta);
+    return delta;
+  }
+
+  /// The epsilon-greedy behaviour policy over the current Q.
+  EpsilonGreedyPolicy behaviour_policy() const { return {q_, parameters_.epsilon}; }
+
+  /// Runs one whole episode of Algorithm 1 in `env`, drawing actions from `rng`.
+  /// The episode ends on a goal (terminated), on truncation (the last update bootstraps on the
+  /// chosen a_{t+1}, since s_{t+1} is not terminal), or in a state without allowed actions.
+  template <model::Environment Env>
+  EpisodeRecord run_episode(Env& env, Rng& rng);
+
+ private:
+  void rebuild_traces();
+
+  SarsaLambdaParameters parameters_;
+  QFunction q_;
+  ReplacingTraces traces_;
+};
+
+template <model::Environment Env>
+EpisodeRecord SarsaLambda::run_episode(Env& env, Rng& rng) {
+  begin_episode();
+  const EpsilonGreedyPolicy behaviour = behaviour_policy();
+  EpisodeRecord record;
+  StateId s = env.reset();
+  std::span<const ActionId> allowed = env.allowed_actions(s);
+  if (allowed.empty()) {
+    record.goal_reached = true;
+    return record;
+  }
+  ActionId a = behaviour.sample(s, allowed, rng);
+  double discount_power = 1.0;
+  for (;;) {
+    const model::StepResult step = env.step(a);
+    ++record.steps;
+    record.total_reward += step.reward;
+    record.discounted_return += discount_power * step.reward;
+    discount_power *= parameters_.discount;
+    const std::span<const ActionId> next_allowed = env.allowed_actions(step.state);
+    if (step.terminated || next_allowed.empty()) {
+      update(s, a, step.reward, step.state, 0, true);
+      record.goal_reached = step.terminated;
+      return record;
+    }
+    const ActionId next_action = behaviour.sample(step.state, next_allowed, rng);
+    update(s, a, step.reward, step.state, next_action, false);
+    if (step.truncated) {
+      record.truncated = true;
+      return record;
+    }
+    s = step.state;
+    a = next_action;
+  }
+}
+
+}  // namespace rmdp::learn

@@ -1,0 +1,99 @@
+#pragma once
+// Repeated learning runs of one agent on one task: the experiments of Sections 3.3 and 5.2
+// (issue 5, sections 3 and 4), on J threads with results independent of J.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rmdp/3_abstraction/abstraction/abstraction.hpp"
+#include "rmdp/4_learning/agents/episode_statistics.hpp"
+#include "rmdp/4_learning/agents/s2l_rl.hpp"
+#include "rmdp/4_learning/learn/q_function.hpp"
+#include "rmdp/5_applications/transfer/policy_file.hpp"
+
+namespace rmdp::experiment {
+
+/// The learners of `rmdp learn --algo`.
+enum class Algorithm {
+  sarsa,    ///< Sarsa(lambda), Algorithm 1 (the paper's "Concrete")
+  active,   ///< active abstraction, Algorithm 2 ("Abs-active")
+  passive,  ///< Sarsa(lambda) observed by passive abstraction, Algorithm 3 ("Abs-passive")
+  s2l,      ///< S2L-RL, Algorithm 4 (with reuse when past policies are given)
+};
+
+/// "sarsa" | "active" | "passive" | "s2l"; throws rmdp::Error naming the value otherwise.
+Algorithm parse_algorithm(std::string_view text);
+const char* to_string(Algorithm algorithm);
+
+/// One experiment. The defaults are the paper's (Section 5.2).
+struct ExperimentSettings {
+  Algorithm algorithm = Algorithm::s2l;
+  /// Both levels' Sarsa(lambda) parameters and S2L-RL's tau0 and delta_tau.
+  agents::S2lParameters parameters;
+  std::size_t episodes = 1000;           ///< K
+  std::optional<std::size_t> max_steps;  ///< H; nullopt = the model's horizon
+  std::size_t runs = 1;                  ///< R independent runs
+  std::uint64_t seed = 1;                ///< master seed: run r uses derive_seed(seed, r)
+  std::size_t jobs = 1;                  ///< J threads (results do not depend on J)
+  /// Evaluate the greedy policies exactly (Equation 1) after the first episode and after every
+  /// k-th (episodes k-1, 2k-1, ...) and the last; 0 = never.
+  std::size_t eval_every = 0;
+  /// Bytes the results (episode records and final Q tables of every run) may take; 0 = the
+  /// machine's physical memory. run_experiment refuses settings whose estimate exceeds it.
+  std::size_t memory_budget = 0;
+};
+
+/// One run: its seed, every episode's statistics, and the learned tables.
+struct RunResult {
+  std::size_t run = 0;
+  std::uint64_t seed = 0;
+  std::vector<agents::EpisodeStatistics> episodes;
+  /// Q_ab at the end (active, passive, s2l); empty (0 x 0) for sarsa.
+  learn::QFunction abstract_q{0, 0};
+  /// Q at the end (sarsa, passive, s2l); empty for active.
+  learn::QFunction concrete_q{0, 0};
+  /// S2L-RL's W_j and selection counts at the end (empty for the other algorithms).
+  std::vector<double> policy_values;
+  std::vector<std::size_t> policy_counts;
+};
+
+struct ExperimentResult {
+  std::vector<RunResult> runs;  ///< in run order
+  /// V* of the task (value iteration), computed when eval_every > 0.
+  std::optional<double> optimal_value;
+  double wall_seconds = 0.0;
+  std::size_t total_steps() const;
+};
+
+/// Progress as reported to a callback: runs finished, episodes finished over all runs.
+struct Progress {
+  std::size_t runs_done = 0;
+  std::size_t runs_total = 0;
+  std::size_t episodes_done = 0;
+  std::size_t episodes_total = 0;
+  double elapsed_seconds = 0.0;
+};
+using ProgressCallback = std::function<void(const Progress&)>;
+
+/// The bytes the results of `settings` on `abstraction` will take (estimated_result_bytes <=
+/// memory_budget is checked before any run starts).
+double estimated_result_bytes(const ExperimentSettings& settings,
+                              const abstraction::Abstraction& abstraction);
+
+/// Runs settings.runs independent runs of the chosen agent on the abstraction's model, on
+/// settings.jobs threads; run r is seeded from derive_seed(settings.seed, r) only, so the result
+/// is bit-identical for every J. `past` (S2L-RL only) are the past abstract policies, bound to
+/// this abstraction. `progress` is called (serialised, from worker threads) every few episodes.
+/// Throws std::invalid_argument on bad settings (naming the setting: "experiment: runs must be at
+/// least 1"), before any run starts; rmdp::Error when the threads cannot be started.
+ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
+                                const ExperimentSettings& settings,
+                                const std::vector<transfer::PastPolicy>& past = {},
+                                const ProgressCallback& progress = {});
+
+}  // namespace rmdp::experiment

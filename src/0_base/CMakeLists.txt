@@ -1,0 +1,12 @@
+# Layer base: errors, ids, seeded random draws, atomic publication of files, and OS-level
+# confinement of untrusted work.
+rmdp_add_library(base LAYER base
+  SOURCES base/atomic_file.cpp)
+
+# A forked child under seccomp and resource limits. libseccomp from Debian's libseccomp-dev, found
+# through pkg-config (also by the installed package).
+rmdp_add_library(confinement LAYER base
+  SOURCES confinement/confinement.cpp
+  PEERS base
+  DEPENDS rmdp::base
+  PRIVATE_DEPENDS PkgConfig::RMDP_SECCOMP)

@@ -1,0 +1,264 @@
+#include "rmdp/1_model/model/tabular_rmdp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <unordered_map>
+
+#include "rmdp/1_model/model/model_error.hpp"
+
+namespace rmdp::model {
+namespace {
+
+std::string number(double x) {
+  std::ostringstream out;
+  out.precision(17);
+  out << x;
+  return out.str();
+}
+
+[[noreturn]] void fail(const std::string& message) {
+  throw ModelError("invalid RMDP: " + message);
+}
+
+}  // namespace
+
+TabularRmdp::TabularRmdp(TabularRmdpData data) : data_(std::move(data)) {
+  validate();
+  goal_.assign(data_.goal.begin(), data_.goal.end());
+  // The dense (s, a) tables: 12 bytes per cell, at most 48 MiB.
+  constexpr std::size_t max_table = std::size_t{1} << 22;
+  constexpr std::size_t max_index = std::numeric_limits<std::uint32_t>::max();
+  if (num_states() * num_actions() <= max_table && num_pairs() < max_index &&
+      num_transitions() < max_index) {
+    pair_table_.assign(num_states() * num_actions(), static_cast<std::uint32_t>(num_pairs()));
+    step_table_.assign(num_states() * num_actions(), OutcomeRange{0, 0});
+    for (StateId s = 0; s < num_states(); ++s)
+      for (std::size_t p = data_.pair_offset[s]; p < data_.pair_offset[s + 1]; ++p) {
+        const std::size_t cell = s * num_actions() + data_.pair_action[p];
+        pair_table_[cell] = static_cast<std::uint32_t>(p);
+        if (goal_[s] == 0)
+          step_table_[cell] = {
+              static_cast<std::uint32_t>(data_.outcome_offset[p]),
+              static_cast<std::uint32_t>(data_.outcome_offset[p + 1] - data_.outcome_offset[p])};
+      }
+  }
+  const bool per_transition = !data_.outcome_reward.empty();
+  outcomes_.reserve(data_.outcome_state.size());
+  for (std::size_t p = 0; p < num_pairs(); ++p)
+    for (std::size_t k = data_.outcome_offset[p]; k < data_.outcome_offset[p + 1]; ++k) {
+      const StateId next = data_.outcome_state[k];
+      const double r = data_.state_reward[next] + (per_transition ? data_.outcome_reward[k] : 0.0);
+      outcomes_.push_back({next, data_.outcome_probability[k], r});
+    }
+}
+
+std::string TabularRmdp::state_name(StateId s) const {
+  return to_string(data_.state_descriptions.at(s), *data_.state_atoms);
+}
+
+std::string TabularRmdp::action_name(ActionId a) const {
+  return data_.action_atoms->to_string(data_.action_descriptions.at(a));
+}
+
+void TabularRmdp::validate() const {
+  const TabularRmdpData& d = data_;
+  if (!d.state_atoms || !d.action_atoms) fail("the state and action Herbrand bases are required");
+  if (d.state_atoms->kind() != PredicateKind::state ||
+      d.action_atoms->kind() != PredicateKind::action)
+    fail("state_atoms must be HB over P_S and action_atoms HB over P_A");
+  if (d.state_atoms->vocabulary_ptr() != d.action_atoms->vocabulary_ptr())
+    fail("the state and action Herbrand bases must share one vocabulary");
+  const std::size_t n = d.state_descriptions.size();
+  if (n == 0) fail("the state space is empty");
+  auto require_size = [](const char* what, std::size_t got, std::size_t want) {
+    if (got != want)
+      fail(std::string(what) + " has " + std::to_string(got) + " entries, expected " +
+           std::to_string(want));
+  };
+  require_size("state_reward", d.state_reward.size(), n);
+  require_size("goal", d.goal.size(), n);
+  require_size("initial (b0)", d.initial.size(), n);
+  require_size("pair_offset", d.pair_offset.size(), n + 1);
+  if (d.pair_offset.front() != 0 || d.pair_offset.back() != d.pair_action.size())
+    fail("pair_offset must start at 0 and end at the number of pairs");
+  const std::size_t pairs = d.pair_action.size();
+  require_size("outcome_offset", d.outcome_offset.size(), pairs + 1);
+  if (d.outcome_offset.front() != 0 || d.outcome_offset.back() != d.outcome_state.size())
+    fail("outcome_offset must start at 0 and end at the number of outcomes");
+  require_size("outcome_probability", d.outcome_probability.size(), d.outcome_state.size());
+  if (!d.outcome_reward.empty())
+    require_size("outcome_reward", d.outcome_reward.size(), d.outcome_state.size());
+  if (!(d.discount >= 0.0 && d.discount < 1.0))
+    fail("discount gamma = " + number(d.discount) + " is not in [0, 1)");
+  if (d.horizon == 0) fail("horizon H must be at least 1");
+
+  // Descriptions: atoms in range, states pairwise distinct.
+  std::unordered_map<StateDescription, StateId> seen;
+  seen.reserve(n);
+  for (StateId s = 0; s < n; ++s) {
+    for (AtomId a : d.state_descriptions[s].atoms())
+      if (a >= d.state_atoms->size())
+        fail("state " + std::to_string(s) + " holds atom id " + std::to_string(a) + " outside HB");
+    auto [it, fresh] = seen.emplace(d.state_descriptions[s], s);
+    if (!fresh)
+      fail("states " + std::to_string(it->second) + " and " + std::to_string(s) +
+           " have the same description " + to_string(d.state_descriptions[s], *d.state_atoms));
+    if (!std::isfinite(d.state_reward[s]))
+      fail("state " + std::to_string(s) + ": R(s) is not finite");
+  }
+  std::vector<AtomId> sorted_actions(d.action_descriptions);
+  std::sort(sorted_actions.begin(), sorted_actions.end());
+  if (std::adjacent_find(sorted_actions.begin(), sorted_actions.end()) != sorted_actions.end())
+    fail("two ground actions share one description");
+  for (AtomId a : d.action_descriptions)
+    if (a >= d.action_atoms->size()) fail("action atom id " + std::to_string(a) + " outside HB_A");
+
+  auto state_label = [&](StateId s) {
+    return "state " + std::to_string(s) + " (" +
+           to_string(d.state_descriptions[s], *d.state_atoms) + ")";
+  };
+  auto action_label = [&](ActionId a) {
+    return "action " + std::to_string(a) + " (" +
+           d.action_atoms->to_string(d.action_descriptions[a]) + ")";
+  };
+
+  for (StateId s = 0; s < n; ++s) {
+    if (d.pair_offset[s] > d.pair_offset[s + 1]) fail("pair_offset decreases at " + state_label(s));
+    if (!d.goal[s] && d.pair_offset[s] == d.pair_offset[s + 1])
+      fail(state_label(s) + " is not a goal state and has no allowed action");
+    for (std::size_t p = d.pair_offset[s]; p < d.pair_offset[s + 1]; ++p) {
+      const ActionId a = d.pair_action[p];
+      if (a >= d.action_descriptions.size())
+        fail(state_label(s) + " allows action id " + std::to_string(a) + ", but there are only " +
+             std::to_string(d.action_descriptions.size()) + " actions");
+      if (p > d.pair_offset[s] && d.pair_action[p - 1] >= a)
+        fail(state_label(s) + ": allowed actions must be strictly increasing");
+      const std::string where = state_label(s) + ", " + action_label(a);
+      const std::size_t begin = d.outcome_offset[p], end = d.outcome_offset[p + 1];
+      if (begin >= end) fail(where + " has no outcome");
+      double sum = 0.0;
+      for (std::size_t k = begin; k < end; ++k) {
+        const double prob = d.outcome_probability[k];
+        const StateId next = d.outcome_state[k];
+        if (next >= n)
+          fail(where + " leads to state id " + std::to_string(next) + " (only " +
+               std::to_string(n) + " states)");
+        if (k > begin && d.outcome_state[k - 1] >= next)
+          fail(where + ": outcomes must list distinct next states in increasing order");
+        if (!(prob >= 0.0 && prob <= 1.0))
+          fail(where + ": T(s, a, s') = " + number(prob) + " for next state " +
+               std::to_string(next) + " is not in [0, 1]");
+        if (!d.outcome_reward.empty() && !std::isfinite(d.outcome_reward[k]))
+          fail(where + ": R(s, a, s') is not finite");
+        sum += prob;
+      }
+      if (std::abs(sum - 1.0) > probability_tolerance)
+        fail(where + ": outcome probabilities sum to " + number(sum) +
+             ", expected 1 (tolerance 1e-9)");
+      if (d.goal[s] && (end - begin != 1 || d.outcome_state[begin] != s))
+        fail(where + ": a goal state must be absorbing (T(s, a, s) = 1), but it leads to state " +
+             std::to_string(d.outcome_state[begin] == s && end - begin > 1
+                                ? d.outcome_state[begin + 1]
+                                : d.outcome_state[begin]));
+    }
+  }
+
+  double total = 0.0;
+  for (StateId s = 0; s < n; ++s) {
+    const double b = d.initial[s];
+    if (!(b >= 0.0 && b <= 1.0))
+      fail("b0(" + std::to_string(s) + ") = " + number(b) + " is not in [0, 1]");
+    total += b;
+  }
+  if (std::abs(total - 1.0) > probability_tolerance)
+    fail("b0 sums to " + number(total) + ", expected 1 (tolerance 1e-9)");
+}
+
+TabularRmdpBuilder::TabularRmdpBuilder(std::shared_ptr<const HerbrandBase> state_atoms,
+                                       std::shared_ptr<const HerbrandBase> action_atoms)
+    : state_atoms_(std::move(state_atoms)), action_atoms_(std::move(action_atoms)) {}
+
+StateId TabularRmdpBuilder::add_state(StateDescription description, double reward, bool goal) {
+  const auto id = static_cast<StateId>(descriptions_.size());
+  descriptions_.push_back(std::move(description));
+  rewards_.push_back(reward);
+  goal_.push_back(goal);
+  return id;
+}
+
+ActionId TabularRmdpBuilder::add_action(AtomId description) {
+  const auto id = static_cast<ActionId>(actions_.size());
+  actions_.push_back(description);
+  return id;
+}
+
+void TabularRmdpBuilder::add_transition(StateId s, ActionId a, StateId next, double probability,
+                                        double transition_reward) {
+  entries_.push_back({s, a, next, probability, transition_reward});
+}
+
+void TabularRmdpBuilder::set_initial_uniform(std::span<const StateId> states) {
+  initial_.assign(descriptions_.size(), 0.0);
+  if (states.empty()) return;
+  const double p = 1.0 / static_cast<double>(states.size());
+  for (StateId s : states) {
+    if (s >= initial_.size()) throw ModelError("b0: unknown state id " + std::to_string(s));
+    initial_[s] += p;
+  }
+}
+
+TabularRmdp TabularRmdpBuilder::build() const {
+  const std::size_t n = descriptions_.size();
+  for (const Entry& e : entries_)
+    if (e.s >= n || e.next >= n || e.a >= actions_.size())
+      throw ModelError("invalid RMDP: transition (" + std::to_string(e.s) + ", " +
+                       std::to_string(e.a) + ", " + std::to_string(e.next) +
+                       ") names an unknown state or action");
+  std::vector<Entry> entries(entries_);
+  std::stable_sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) {
+    return std::tie(x.s, x.a, x.next) < std::tie(y.s, y.a, y.next);
+  });
+  const bool per_transition =
+      std::any_of(entries.begin(), entries.end(), [](const Entry& e) { return e.reward != 0.0; });
+
+  TabularRmdpData d;
+  d.state_atoms = state_atoms_;
+  d.action_atoms = action_atoms_;
+  d.state_descriptions = descriptions_;
+  d.action_descriptions = actions_;
+  d.state_reward = rewards_;
+  d.goal = goal_;
+  d.initial = initial_;
+  d.discount = discount_;
+  d.horizon = horizon_;
+  d.pair_offset.assign(n + 1, 0);
+  d.outcome_offset.push_back(0);
+  for (std::size_t i = 0; i < entries.size();) {
+    const Entry& first = entries[i];
+    d.pair_action.push_back(first.a);
+    ++d.pair_offset[first.s + 1];
+    // One pair: merge equal next states that pay the same reward.
+    for (; i < entries.size() && entries[i].s == first.s && entries[i].a == first.a; ++i) {
+      const Entry& e = entries[i];
+      const std::size_t row_begin = d.outcome_offset.back();
+      if (d.outcome_state.size() > row_begin && d.outcome_state.back() == e.next) {
+        if (per_transition && d.outcome_reward.back() != e.reward)
+          throw ModelError("invalid RMDP: state " + std::to_string(e.s) + ", action " +
+                           std::to_string(e.a) + " reaches state " + std::to_string(e.next) +
+                           " with two different rewards");
+        d.outcome_probability.back() += e.probability;
+        continue;
+      }
+      d.outcome_state.push_back(e.next);
+      d.outcome_probability.push_back(e.probability);
+      if (per_transition) d.outcome_reward.push_back(e.reward);
+    }
+    d.outcome_offset.push_back(d.outcome_state.size());
+  }
+  for (std::size_t s = 0; s < n; ++s) d.pair_offset[s + 1] += d.pair_offset[s];
+  return TabularRmdp(std::move(d));
+}
+
+}  // namespace rmdp::model

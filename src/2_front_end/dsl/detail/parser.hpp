@@ -1,0 +1,29 @@
+#pragma once
+// Declarations of the grammar's entry rules (definitions in parser_def.hpp, included only by
+// src/2_front_end/dsl/parser.cpp: the whole grammar is compiled in that one translation unit).
+
+#include <boost/spirit/home/x3/nonterminal/rule.hpp>
+#include <vector>
+
+#include "ast.hpp"
+
+namespace rmdp::dsl::detail::parser {
+
+namespace x3 = boost::spirit::x3;
+
+struct file_class;
+struct facts_file_class;
+struct skipper_class;
+
+/// A whole .rmdp text: { item }.
+using file_type = x3::rule<file_class, std::vector<x3ast::Item>>;
+/// A facts file: { ground_atom ";" }.
+using facts_file_type = x3::rule<facts_file_class, std::vector<x3ast::GroundAtom>>;
+/// Blanks, `// ...` and `/* ... */` comments.
+using skipper_type = x3::rule<skipper_class>;
+
+file_type const& file();
+facts_file_type const& facts_file();
+skipper_type const& skipper();
+
+}  // namespace rmdp::dsl::detail::parser

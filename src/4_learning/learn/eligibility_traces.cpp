@@ -1,0 +1,51 @@
+#include "rmdp/4_learning/learn/eligibility_traces.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace rmdp::learn {
+
+ReplacingTraces::ReplacingTraces(std::size_t num_entries, double decay, double cutoff)
+    : decay_(decay), cutoff_(cutoff), last_visit_(num_entries, 0) {
+  if (num_entries >= std::numeric_limits<std::uint32_t>::max() - sink_slots)
+    throw std::invalid_argument("ReplacingTraces: too many (state, action) pairs");
+  if (!(decay >= 0.0 && decay <= 1.0))
+    throw std::invalid_argument("ReplacingTraces: decay gamma*lambda = " + std::to_string(decay) +
+                                " is not in [0, 1]");
+  if (!(cutoff >= 0.0 && cutoff < 1.0))
+    throw std::invalid_argument("ReplacingTraces: cut-off " + std::to_string(cutoff) +
+                                " is not in [0, 1)");
+  // powers_[k] = decay^k by repeated multiplication (as a full table would decay them), for the
+  // ages k with decay^k >= cutoff; exact traces (cut-off 0 or decay 1) grow the table on demand.
+  powers_.assign(1, 1.0);
+  if (cutoff == 0.0 || decay == 1.0) {
+    window_ = unbounded;
+  } else {
+    for (double next = decay; next >= cutoff; next *= decay) powers_.push_back(next);
+    window_ = powers_.size();
+  }
+  sink_ = static_cast<std::uint32_t>(num_entries);
+  buffer_limit_ = window_ == unbounded ? unbounded : 2 * window_;
+  buffer_.reserve(window_ == unbounded ? 1024 : 2 * window_);
+}
+
+void ReplacingTraces::clear() {
+  active_from_ = time_;
+  active_ = 0;
+  buffer_start_ = time_;
+  buffer_.clear();
+}
+
+void ReplacingTraces::drop_expired() {
+  const std::size_t drop = buffer_.size() - (window_ - 1);
+  buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(drop));
+  buffer_start_ += drop;
+}
+
+double ReplacingTraces::trace(std::size_t entry) const {
+  const std::uint64_t visited = last_visit_.at(entry);
+  if (visited < active_from_) return 0.0;
+  return powers_[static_cast<std::size_t>(time_ - 1 - visited)];
+}
+
+}  // namespace rmdp::learn

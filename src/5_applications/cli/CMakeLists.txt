@@ -1,0 +1,20 @@
+# The `rmdp` command line.
+
+# The parts of the program that need neither the DSL nor Prolog (JSON export, the flag checks), as
+# an internal library so that tests/cli can unit-test them and the examples share the flag checks.
+# Not installed, not exported.
+add_library(rmdp_cli_support STATIC model_json.cpp flag_checks.cpp)
+target_include_directories(rmdp_cli_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(rmdp_cli_support PUBLIC rmdp::model nlohmann_json::nlohmann_json CLI11::CLI11
+  PRIVATE rmdp_warnings rmdp_sanitizers)
+
+rmdp_add_executable(rmdp
+  SOURCES main.cpp task_options.cpp report_error.cpp check_command.cpp compile_command.cpp abstract_command.cpp
+          abstraction_options.cpp learn_command.cpp show_command.cpp
+  DEPENDS rmdp_cli_support rmdp::domain rmdp::abstraction rmdp::experiment rmdp::navigation CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(rmdp PRIVATE RMDP_VERSION="${PROJECT_VERSION}")
+if(RMDP_INSTALL)
+  install(TARGETS rmdp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+# build/<dir>/bin/rmdp, the path the docs use.
+set_target_properties(rmdp PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")

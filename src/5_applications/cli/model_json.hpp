@@ -1,0 +1,19 @@
+#pragma once
+// The JSON export of a compiled task (`rmdp compile --export`), schema in docs/model-json.md.
+
+#include <iosfwd>
+
+#include "rmdp/2_front_end/domain/compiler.hpp"
+
+namespace rmdp::cli {
+
+/// Format name and version written in "format" / "version".
+inline constexpr const char* model_json_format = "rmdp-model";
+inline constexpr int model_json_version = 1;
+
+/// Writes `task` as one JSON document (format "rmdp-model", version 1) to `out`. Streams element
+/// by element (one state, action or transition row per line), so memory stays proportional to
+/// one row, not to the model. Does not flush or check `out`; the caller does.
+void write_model_json(std::ostream& out, const domain::CompiledTask& task);
+
+}  // namespace rmdp::cli

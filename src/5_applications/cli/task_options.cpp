@@ -1,0 +1,103 @@
+#include "task_options.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "flag_checks.hpp"
+#include "rmdp/0_base/base/error.hpp"
+#include "rmdp/2_front_end/domain/confined_compile.hpp"
+
+namespace rmdp::cli {
+
+void add_task_options(CLI::App& command, TaskOptions& options) {
+  command.add_option("FILE", options.file, "Domain file (.rmdp)")->type_name("PATH")->required();
+  command
+      .add_option("--task", options.task,
+                  "Set a task parameter declared with `parameter NAME : TYPE = DEFAULT;` "
+                  "(repeatable; the last assignment of a name wins)")
+      ->type_name("NAME=VALUE")
+      ->take_all()
+      ->allow_extra_args(false)
+      ->check(
+          [](const std::string& flag) -> std::string {
+            try {
+              (void)domain::parse_task_flag(flag);
+              return {};
+            } catch (const rmdp::Error& e) {
+              // CLI11 prefixes "--task: "; drop the library's own "--task " before the value.
+              std::string_view message = e.what();
+              if (message.starts_with("--task ")) message.remove_prefix(7);
+              return std::string(message);
+            }
+          },
+          "");
+  command
+      .add_option("--time-limit", options.time_limit_seconds,
+                  "Wall-clock limit of each Prolog query during compilation, in seconds")
+      ->type_name("SECONDS")
+      ->capture_default_str()
+      ->check(real_in(0.001, 86400.0));
+  command
+      .add_option("--memory-limit", options.memory_limit_mb,
+                  "Memory budget of loading and compiling the domain (a confined process), in MiB")
+      ->type_name("MB")
+      ->capture_default_str()
+      ->check(real_in(64.0, 1e7));
+  command
+      .add_option("--max-states", options.max_states,
+                  "Most states the compilation may reach; it stops with an error and an estimate "
+                  "of the memory that more would need")
+      ->type_name("N")
+      ->capture_default_str()
+      ->check(count_in(1, 1'000'000'000));
+}
+
+LoadedTask load_and_compile(const TaskOptions& options) {
+  domain::TaskAssignment assignment;
+  assignment.reserve(options.task.size());
+  for (const std::string& flag : options.task) assignment.push_back(domain::parse_task_flag(flag));
+
+  domain::CompileOptions compile_options;
+  compile_options.time_limit = std::chrono::milliseconds(
+      static_cast<std::chrono::milliseconds::rep>(std::ceil(options.time_limit_seconds * 1000.0)));
+
+  // Progress of a long compilation on a terminal, on one line that the next report overwrites.
+  // The compilation runs in the confined child, whose stderr the parent copies to its own; the
+  // parent clears the line when the child is done.
+  const bool progress = ::isatty(STDERR_FILENO) == 1;
+  if (progress) {
+    compile_options.progress = [](const domain::CompileProgress& p) {
+      std::fprintf(
+          stderr,
+          "\rcompiling: %zu states found, %zu expanded, %zu transitions, about %.0f MiB, %.0f s ",
+          p.states_found, p.states_expanded, p.transitions,
+          static_cast<double>(p.estimated_bytes) / (1024.0 * 1024.0), p.seconds);
+      std::fflush(stderr);
+    };
+  }
+  struct EndLine {
+    bool clear;
+    ~EndLine() {
+      if (clear) std::fputs("\r\033[K", stderr);
+    }
+  } end_line{progress};
+
+  domain::ConfinedCompileSettings confined;
+  confined.confinement.memory_limit_bytes =
+      static_cast<std::size_t>(options.memory_limit_mb * 1024.0 * 1024.0);
+  // The search's own estimate stops it, naming the estimate, before the operating system would.
+  compile_options.memory_budget = confined.confinement.memory_limit_bytes;
+  compile_options.max_states = static_cast<std::size_t>(options.max_states);
+  domain::CompiledFile file =
+      domain::compile_file_confined(options.file, assignment, compile_options, confined);
+  return LoadedTask{std::move(file.domain), std::move(file.task), file.load_seconds,
+                    file.compile_seconds};
+}
+
+}  // namespace rmdp::cli

@@ -1,0 +1,41 @@
+#pragma once
+// Options shared by the subcommands that compile a task: FILE, --task name=value (repeatable),
+// --time-limit SECONDS, --memory-limit MB; and the load + compile step they all start with.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/domain/domain.hpp"
+
+namespace rmdp::cli {
+
+struct TaskOptions {
+  std::string file;
+  std::vector<std::string> task;  ///< "name=value", in command-line order
+  double time_limit_seconds = 5.0;
+  double memory_limit_mb = 4096.0;  ///< of the confined load + compile
+  std::uint64_t max_states = domain::CompileOptions{}.max_states;  ///< of the breadth-first search
+};
+
+/// Adds FILE (positional, required), --task and --time-limit to `command`, bound to `options`.
+/// A --task value without '=' is a usage error (exit 2), reported by CLI11.
+void add_task_options(CLI::App& command, TaskOptions& options);
+
+/// A checked domain and its compiled task, with the time each step took.
+struct LoadedTask {
+  domain::Domain domain;
+  domain::CompiledTask task;
+  double load_seconds = 0.0;     ///< parse + check
+  double compile_seconds = 0.0;  ///< compile (breadth-first search through Prolog)
+};
+
+/// load_domain(options.file) then compile(domain, --task assignments, --time-limit), confined
+/// (domain::compile_file_confined) under --memory-limit. Throws whatever the library throws
+/// (rmdp::Error and subclasses).
+LoadedTask load_and_compile(const TaskOptions& options);
+
+}  // namespace rmdp::cli

@@ -1,0 +1,188 @@
+#include "rmdp/5_applications/experiment/output.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <ostream>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "rmdp/0_base/base/atomic_file.hpp"
+#include "rmdp/0_base/base/error.hpp"
+
+namespace rmdp::experiment {
+
+const char* const episodes_csv_header =
+    "run,seed,episode,policy,past,steps,return,discounted_return,goal,truncated,groundings,"
+    "grounding_fallbacks,absent_fallbacks,concrete_value,abstract_value";
+
+namespace {
+
+void put_real(std::ostream& out, double value) {
+  if (std::isnan(value)) return;
+  char buffer[32];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.write(buffer, end - buffer);
+}
+
+std::string policy_name(const agents::EpisodeStatistics& e) {
+  if (e.policy == agents::PolicyKind::past) return "past" + std::to_string(e.past_index + 1);
+  return agents::to_string(e.policy);
+}
+
+nlohmann::ordered_json settings_json(const abstraction::AbstractionSettings& settings) {
+  nlohmann::ordered_json j;
+  j["abstracted_types"] = settings.abstracted_types
+                              ? nlohmann::ordered_json(*settings.abstracted_types)
+                              : nlohmann::ordered_json(nullptr);
+  j["left_out_predicates"] = settings.left_out_predicates;
+  j["explore_by"] = settings.explore_by;
+  j["action_variables"] = abstraction::to_string(settings.action_variables);
+  j["semantics"] = abstraction::to_string(settings.semantics);
+  j["substitution"] = abstraction::to_string(settings.substitution);
+  return j;
+}
+
+}  // namespace
+
+void write_episodes_csv(std::ostream& out, const ExperimentResult& result) {
+  out << episodes_csv_header << '\n';
+  for (const RunResult& run : result.runs) {
+    for (const agents::EpisodeStatistics& e : run.episodes) {
+      out << run.run << ',' << run.seed << ',' << e.episode << ',' << policy_name(e) << ',';
+      if (e.policy == agents::PolicyKind::past) out << e.past_index + 1;
+      out << ',' << e.steps << ',';
+      put_real(out, e.total_reward);
+      out << ',';
+      put_real(out, e.discounted_return);
+      out << ',' << (e.goal_reached ? 1 : 0) << ',' << (e.truncated ? 1 : 0) << ',' << e.groundings
+          << ',' << e.grounding_fallbacks << ',' << e.absent_fallbacks << ',';
+      put_real(out, e.concrete_value);
+      out << ',';
+      put_real(out, e.abstract_value);
+      out << '\n';
+    }
+  }
+}
+
+std::string summary_json(const ExperimentResult& result, const ExperimentSettings& settings,
+                         const ExperimentContext& context) {
+  nlohmann::ordered_json j;
+  j["format"] = "rmdp-learn-summary";
+  j["format_version"] = 1;
+  j["version"] = context.tool_version;
+  j["domain_file"] = context.domain_file;
+  j["domain"] = context.domain;
+  nlohmann::ordered_json task = nlohmann::ordered_json::object();
+  for (const auto& [name, value] : context.task) task[name] = value;
+  j["task"] = task;
+  j["algorithm"] = to_string(settings.algorithm);
+  const learn::SarsaLambdaParameters& p = settings.parameters.sarsa;
+  j["parameters"] = {{"epsilon", p.epsilon},
+                     {"learning_rate", p.learning_rate},
+                     {"discount", p.discount},
+                     {"trace_decay", p.trace_decay},
+                     {"trace_cutoff", p.trace_cutoff},
+                     {"initial_q", p.initial_q},
+                     {"initial_temperature", settings.parameters.initial_temperature},
+                     {"temperature_step", settings.parameters.temperature_step},
+                     {"episodes", settings.episodes},
+                     {"max_steps", settings.max_steps ? nlohmann::ordered_json(*settings.max_steps)
+                                                      : nlohmann::ordered_json(nullptr)},
+                     {"runs", settings.runs},
+                     {"jobs", settings.jobs},
+                     {"eval_every", settings.eval_every}};
+  j["seed"] = settings.seed;
+  j["abstraction"] = settings_json(context.abstraction);
+  j["sizes"] = {{"states", context.num_states},
+                {"abstract_states", context.num_abstract_states},
+                {"abstract_actions", context.num_abstract_actions}};
+  j["past_policies"] = context.past_policies;
+
+  std::size_t episodes = 0, steps = 0, goals = 0, groundings = 0, fallbacks = 0, absent = 0;
+  double total_return = 0.0, discounted = 0.0;
+  std::vector<std::size_t> usage(2 + context.past_policies.size(), 0);
+  for (const RunResult& run : result.runs) {
+    for (const agents::EpisodeStatistics& e : run.episodes) {
+      ++episodes;
+      steps += e.steps;
+      goals += e.goal_reached;
+      groundings += e.groundings;
+      fallbacks += e.grounding_fallbacks;
+      absent += e.absent_fallbacks;
+      total_return += e.total_reward;
+      discounted += e.discounted_return;
+      const std::size_t j_index = e.policy == agents::PolicyKind::concrete   ? 0
+                                  : e.policy == agents::PolicyKind::abstract ? 1
+                                                                             : 2 + e.past_index;
+      if (j_index < usage.size()) ++usage[j_index];
+    }
+  }
+  const double n = episodes == 0 ? 1.0 : static_cast<double>(episodes);
+  j["totals"] = {{"episodes", episodes},
+                 {"steps", steps},
+                 {"goals_reached", goals},
+                 {"groundings", groundings},
+                 {"grounding_fallbacks", fallbacks},
+                 {"absent_fallbacks", absent},
+                 {"mean_return", total_return / n},
+                 {"mean_discounted_return", discounted / n}};
+  nlohmann::ordered_json shares = nlohmann::ordered_json::object();
+  shares["concrete"] = static_cast<double>(usage[0]) / n;
+  shares["abstract"] = static_cast<double>(usage[1]) / n;
+  for (std::size_t k = 0; k < context.past_policies.size(); ++k)
+    shares["past" + std::to_string(k + 1)] = static_cast<double>(usage[2 + k]) / n;
+  j["usage_shares"] = shares;
+
+  // The last evaluated values, averaged over runs.
+  double concrete = 0.0, abstract = 0.0;
+  std::size_t concrete_n = 0, abstract_n = 0;
+  for (const RunResult& run : result.runs) {
+    for (auto it = run.episodes.rbegin(); it != run.episodes.rend(); ++it) {
+      if (!std::isnan(it->concrete_value) || !std::isnan(it->abstract_value)) {
+        if (!std::isnan(it->concrete_value)) concrete += it->concrete_value, ++concrete_n;
+        if (!std::isnan(it->abstract_value)) abstract += it->abstract_value, ++abstract_n;
+        break;
+      }
+    }
+  }
+  nlohmann::ordered_json values = nlohmann::ordered_json::object();
+  values["optimal"] = result.optimal_value ? nlohmann::ordered_json(*result.optimal_value)
+                                           : nlohmann::ordered_json(nullptr);
+  values["final_concrete"] =
+      concrete_n ? nlohmann::ordered_json(concrete / static_cast<double>(concrete_n))
+                 : nlohmann::ordered_json(nullptr);
+  values["final_abstract"] =
+      abstract_n ? nlohmann::ordered_json(abstract / static_cast<double>(abstract_n))
+                 : nlohmann::ordered_json(nullptr);
+  j["values"] = values;
+  j["wall_seconds"] = result.wall_seconds;
+  j["steps_per_second"] =
+      result.wall_seconds > 0 ? static_cast<double>(steps) / result.wall_seconds : 0.0;
+  return j.dump(2) + "\n";
+}
+
+void check_results_folder(const std::filesystem::path& dir) {
+  check_output_folder(dir);
+  std::error_code error;
+  if (std::filesystem::is_directory(dir, error)) {
+    check_output_file(dir / "episodes.csv");
+    check_output_file(dir / "summary.json");
+  }
+}
+
+void write_results(const std::filesystem::path& dir, const ExperimentResult& result,
+                   const ExperimentSettings& settings, const ExperimentContext& context) {
+  if (dir.empty()) throw Error("the output folder is empty");
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error)
+    throw Error("cannot create the output folder \"" + dir.string() + "\": " + error.message());
+  const std::string summary = summary_json(result, settings, context);
+  // summary.json is the commit record: it is only ever next to the CSV of its own experiment.
+  write_files_together(
+      {{dir / "episodes.csv", [&](std::ostream& out) { write_episodes_csv(out, result); }},
+       {dir / "summary.json", [&](std::ostream& out) { out << summary; }}});
+}
+
+}  // namespace rmdp::experiment

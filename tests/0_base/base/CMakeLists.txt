@@ -1,0 +1,3 @@
+rmdp_add_test(test_base
+  SOURCES test_random.cpp test_atomic_file.cpp
+  DEPENDS rmdp::base)

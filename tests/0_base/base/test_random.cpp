@@ -1,0 +1,43 @@
+#include <catch2/catch.hpp>
+#include <vector>
+
+#include "rmdp/0_base/base/random.hpp"
+
+TEST_CASE("uniform_index is in range and close to uniform", "[random]") {
+  const std::uint64_t seed = 12345;
+  INFO("seed " << seed);
+  rmdp::Rng rng(seed);
+  std::vector<int> count(7, 0);
+  const int draws = 70000;
+  for (int i = 0; i < draws; ++i) {
+    const std::size_t k = rmdp::uniform_index(rng, 7);
+    REQUIRE(k < 7);
+    ++count[k];
+  }
+  for (int c : count) CHECK(std::abs(c - draws / 7) < 400);  // ~4.4 standard deviations
+  CHECK(rmdp::uniform_index(rng, 1) == 0);
+}
+
+TEST_CASE("uniform_real lies in the half-open unit interval with mean one half", "[random]") {
+  rmdp::Rng rng(7);
+  double sum = 0.0;
+  for (int i = 0; i < 100000; ++i) {
+    const double u = rmdp::uniform_real(rng);
+    REQUIRE(u >= 0.0);
+    REQUIRE(u < 1.0);
+    sum += u;
+  }
+  CHECK(sum / 100000 == Approx(0.5).margin(0.005));
+}
+
+TEST_CASE("the generator and draws are reproducible from the seed", "[random]") {
+  rmdp::Rng a(42), b(42);
+  for (int i = 0; i < 100; ++i)
+    REQUIRE(rmdp::uniform_index(a, 1000) == rmdp::uniform_index(b, 1000));
+  // std::mt19937_64's 10000th output is fixed by the standard.
+  rmdp::Rng standard;
+  standard.discard(9999);
+  CHECK(standard() == 9981545732273789042ULL);
+  CHECK(rmdp::derive_seed(1, 0) != rmdp::derive_seed(1, 1));
+  CHECK(rmdp::derive_seed(1, 0) == rmdp::derive_seed(1, 0));
+}

@@ -1,0 +1,190 @@
+#include <catch2/catch.hpp>
+
+#include "rmdp/1_model/model/model_error.hpp"
+#include "rmdp/1_model/model/tabular_rmdp.hpp"
+#include "rmdp/2_front_end/gridworld/gridworld.hpp"
+#include "support/small_models.hpp"
+
+using namespace rmdp;
+using namespace rmdp::model;
+using Catch::Matchers::Contains;
+using rmdp::test::ChainVocabulary;
+
+TEST_CASE("a compiled chain exposes states, actions, A^s and CSR transitions", "[tabular]") {
+  const TabularRmdp m = rmdp::test::make_chain(4, 0.8, 0.9);
+  CHECK(m.num_states() == 4);
+  CHECK(m.num_actions() == 2);
+  CHECK(m.num_pairs() == 6);
+  CHECK(m.allowed_actions(3).empty());
+  REQUIRE(m.allowed_actions(0).size() == 2);
+  CHECK(m.state_name(2) == "at(s2)");
+  CHECK(m.action_name(0) == "right");
+  const auto out = m.outcomes(m.pair_index(0, 0));
+  REQUIRE(out.size() == 2);
+  CHECK(out[0].state == 0);
+  CHECK(out[0].probability == Approx(0.2));
+  CHECK(out[1].state == 1);
+  CHECK(out[1].reward == 0.0);
+  CHECK(m.outcomes(m.pair_index(2, 0))[1].reward == 1.0);  // R(s') paid on entering the goal
+  CHECK(m.pair_index(3, 0) == m.num_pairs());
+  CHECK(m.is_goal(3));
+  CHECK(m.discount() == 0.9);
+}
+
+TEST_CASE("the builder merges repeated outcomes", "[tabular]") {
+  ChainVocabulary v(2);
+  TabularRmdpBuilder b(v.states, v.actions);
+  b.add_state(v.state(0));
+  b.add_state(v.state(1), 1.0, true);
+  b.add_action(0);
+  b.add_transition(0, 0, 1, 0.25);
+  b.add_transition(0, 0, 0, 0.5);
+  b.add_transition(0, 0, 1, 0.25);
+  b.set_initial({1.0, 0.0});
+  const TabularRmdp m = b.build();
+  REQUIRE(m.outcomes(0).size() == 2);
+  CHECK(m.outcomes(0)[1].probability == 0.5);
+  CHECK_FALSE(m.has_transition_rewards());
+}
+
+TEST_CASE("R(s, a, s') adds to R(s')", "[tabular]") {
+  ChainVocabulary v(2);
+  TabularRmdpBuilder b(v.states, v.actions);
+  b.add_state(v.state(0));
+  b.add_state(v.state(1), 1.0, true);
+  b.add_action(0);
+  b.add_transition(0, 0, 1, 1.0, -0.25);
+  b.set_initial({1.0, 0.0});
+  const TabularRmdp m = b.build();
+  CHECK(m.has_transition_rewards());
+  CHECK(m.outcomes(0)[0].reward == 0.75);
+}
+
+namespace {
+
+// A valid two-state model as plain data, to break one field at a time.
+TabularRmdpData valid_data() {
+  ChainVocabulary v(2);
+  TabularRmdpData d;
+  d.state_atoms = v.states;
+  d.action_atoms = v.actions;
+  d.state_descriptions = {v.state(0), v.state(1)};
+  d.action_descriptions = {0, 1};
+  d.pair_offset = {0, 2, 2};
+  d.pair_action = {0, 1};
+  d.outcome_offset = {0, 2, 3};
+  d.outcome_state = {0, 1, 0};
+  d.outcome_probability = {0.5, 0.5, 1.0};
+  d.state_reward = {0.0, 1.0};
+  d.goal = {false, true};
+  d.initial = {1.0, 0.0};
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("the valid data builds", "[tabular]") {
+  CHECK_NOTHROW(TabularRmdp(valid_data()));
+}
+
+TEST_CASE("validation names the state, the action and the numbers", "[tabular]") {
+  SECTION("a row that does not sum to 1") {
+    auto d = valid_data();
+    d.outcome_probability[1] = 0.4;
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("state 0 (at(s0)), action 0 (right)") &&
+                                          Contains("sum to 0.9") && Contains("expected 1"));
+  }
+  SECTION("a probability outside [0, 1]") {
+    auto d = valid_data();
+    d.outcome_probability = {-0.5, 1.5, 1.0};
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("T(s, a, s') = -0.5") && Contains("not in [0, 1]"));
+  }
+  SECTION("a goal state that is not absorbing") {
+    auto d = valid_data();
+    d.pair_offset = {0, 2, 3};
+    d.pair_action = {0, 1, 0};
+    d.outcome_offset = {0, 2, 3, 4};
+    d.outcome_state = {0, 1, 0, 0};
+    d.outcome_probability = {0.5, 0.5, 1.0, 1.0};
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("state 1 (at(s1)), action 0 (right)") &&
+                                          Contains("goal state must be absorbing"));
+  }
+  SECTION("a goal state with a self-loop is fine") {
+    auto d = valid_data();
+    d.pair_offset = {0, 2, 3};
+    d.pair_action = {0, 1, 0};
+    d.outcome_offset = {0, 2, 3, 4};
+    d.outcome_state = {0, 1, 0, 1};
+    d.outcome_probability = {0.5, 0.5, 1.0, 1.0};
+    CHECK_NOTHROW(TabularRmdp(d));
+  }
+  SECTION("a non-goal state without actions") {
+    auto d = valid_data();
+    d.goal = {false, false};
+    CHECK_THROWS_WITH(TabularRmdp(d),
+                      Contains("state 1 (at(s1)) is not a goal state and has no allowed action"));
+  }
+  SECTION("b0 that is not a distribution") {
+    auto d = valid_data();
+    d.initial = {0.5, 0.25};
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("b0 sums to 0.75"));
+    d.initial = {1.5, -0.5};
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("b0(0) = 1.5 is not in [0, 1]"));
+  }
+  SECTION("gamma outside [0, 1)") {
+    auto d = valid_data();
+    d.discount = 1.0;
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("discount gamma = 1 is not in [0, 1)"));
+  }
+  SECTION("an unknown next state") {
+    auto d = valid_data();
+    d.outcome_state[1] = 7;
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("leads to state id 7"));
+  }
+  SECTION("an unknown action") {
+    auto d = valid_data();
+    d.pair_action[1] = 5;
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("allows action id 5"));
+  }
+  SECTION("two states with one description") {
+    auto d = valid_data();
+    d.state_descriptions[1] = d.state_descriptions[0];
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("states 0 and 1 have the same description at(s0)"));
+  }
+  SECTION("all errors are ModelError") {
+    auto d = valid_data();
+    d.horizon = 0;
+    CHECK_THROWS_AS(TabularRmdp(d), ModelError);
+  }
+}
+
+TEST_CASE("the shipped gridworld has 184 cells and 10 moves", "[gridworld]") {
+  const TabularRmdp m = rmdp::gridworld::make_default_gridworld();
+  CHECK(m.num_states() == 184);
+  CHECK(m.num_actions() == 10);
+  std::size_t goals = 0;
+  double b0 = 0.0;
+  for (StateId s = 0; s < m.num_states(); ++s) {
+    goals += m.is_goal(s);
+    b0 += m.initial_distribution()[s];
+    if (!m.is_goal(s)) CHECK(m.initial_distribution()[s] == Approx(1.0 / 183));
+    for (ActionId a : m.allowed_actions(s)) CHECK(m.outcomes(m.pair_index(s, a)).size() == 1);
+  }
+  CHECK(goals == 1);
+  CHECK(b0 == Approx(1.0));
+  CHECK(m.state_name(0) == "at(c1)");
+  CHECK(m.action_name(9) == "move(jumpSouth)");
+}
+
+TEST_CASE("malformed gridworld maps are rejected with their position", "[gridworld]") {
+  rmdp::gridworld::GridworldSpec spec;
+  spec.moves = rmdp::gridworld::compass_moves();
+  spec.map = "..\n.x\n";
+  CHECK_THROWS_WITH(rmdp::gridworld::make_gridworld(spec),
+                    Contains("row 2, column 2: unexpected 'x'"));
+  spec.map = "..\n...G\n";
+  CHECK_THROWS_WITH(rmdp::gridworld::make_gridworld(spec),
+                    Contains("row 2 has 4 characters, expected 2"));
+  spec.map = "..\n..\n";
+  CHECK_THROWS_WITH(rmdp::gridworld::make_gridworld(spec), Contains("no goal"));
+}

@@ -1,0 +1,714 @@
+#include <sys/stat.h>
+
+#include <atomic>
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <string>
+#include <variant>
+
+#include "rmdp/2_front_end/dsl/ast.hpp"
+#include "rmdp/2_front_end/dsl/parser.hpp"
+
+namespace fs = std::filesystem;
+using namespace rmdp::dsl;
+
+namespace {
+
+// A small blocks world that uses every construct of the grammar (but the include forms).
+const char* const blocks_world = R"(// Blocks world: every construct of the DSL.
+domain blocks;
+
+/* Types, with
+   a supertype. */
+type object;
+type block < object;
+type table < object;
+type level;
+
+constants {
+  a, b c : block;
+  c1..c3 : block;
+  t1 : table;
+  0..2 : level;
+}
+
+fluent on(block, object), clear(object);
+fluent holding(block), handempty;
+derived above(block, object);
+static level_of(block, level);
+action move(block, object);
+observe on, clear;
+
+facts {
+  level_of(a, 0);
+  level_of(c1, 2);
+}
+
+kb {|
+above(X, Y) :- on(X, Y).
+above(X, Z) :- on(X, Y), above(Y, Z).
+|}
+
+constraint no_cycle {| above(X, X) |};
+
+action move(X: block, Y: object) {
+  pre {| clear(X), clear(Y), X \== Y |};
+  outcome 0.9 { add on(X, Y), clear(_Old); del clear(Y); del on(X, _Old); }
+  outcome 0.1 { }
+}
+
+action shuffle {
+  outcomes {| shuffle_outcome(Prob, Add, Del) |}
+}
+
+reward -0.04 when {| \+ on(a, b) |};
+reward 1e1 on move;
+goal {| on(a, b), on(b, c1) |};
+initial uniform { on(X, Y), clear(X) } where {| tower(X, Y) |};
+initial { 0.5: on(a, t1), handempty; 0.5 : ; }
+discount 0.9;
+horizon 40;
+parameter target : block = c2;
+)";
+
+template <typename T>
+const T& item(const ast::File& file, std::size_t index) {
+  REQUIRE(index < file.items.size());
+  const T* node = std::get_if<T>(&file.items[index]);
+  REQUIRE(node != nullptr);
+  return *node;
+}
+
+ast::SourceLocation at(std::size_t line, std::size_t column,
+                       const std::string& file = "blocks.rmdp") {
+  return {file, line, column};
+}
+
+// what() of the SyntaxError thrown by `f`, or "" if it throws none.
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const SyntaxError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string text_error(const std::string& text) {
+  return error_of([&] { parse_text(text, "t.rmdp"); });
+}
+
+// A fresh folder under the system's temporary folder, removed at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<unsigned> counter{0};
+    std::random_device seed;
+    path_ = fs::temp_directory_path() /
+            ("rmdp-dsl-test-" + std::to_string(seed()) + "-" + std::to_string(counter++));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  const fs::path& path() const { return path_; }
+
+  fs::path write(const std::string& name, const std::string& content) const {
+    const fs::path file = path_ / name;
+    fs::create_directories(file.parent_path());
+    std::ofstream(file, std::ios::binary) << content;
+    return file;
+  }
+
+ private:
+  fs::path path_;
+};
+
+}  // namespace
+
+TEST_CASE("a blocks world using every construct parses to the expected tree", "[dsl][parser]") {
+  const ast::File file = parse_text(blocks_world, "blocks.rmdp");
+  CHECK(file.path == "blocks.rmdp");
+  REQUIRE(file.items.size() == 25);
+
+  CHECK(item<ast::Domain>(file, 0) == ast::Domain{at(2, 1), {"blocks", at(2, 8)}});
+  CHECK(item<ast::TypeDecl>(file, 1) == ast::TypeDecl{at(6, 1), {"object", at(6, 6)}, {}});
+  CHECK(item<ast::TypeDecl>(file, 2) ==
+        ast::TypeDecl{at(7, 1), {"block", at(7, 6)}, ast::Identifier{"object", at(7, 14)}});
+  CHECK(item<ast::TypeDecl>(file, 4).name.name == "level");
+
+  const auto& constants = item<ast::Constants>(file, 5);
+  CHECK(constants.location == at(11, 1));
+  REQUIRE(constants.groups.size() == 4);
+  const auto& first = constants.groups[0];
+  CHECK(first.location == at(12, 3));
+  CHECK(first.type == ast::Identifier{"block", at(12, 12)});
+  REQUIRE(first.items.size() == 3);
+  CHECK(first.items[0] == ast::ConstantItem{at(12, 3), {"a", at(12, 3)}, {}});
+  CHECK(first.items[1].first.name == "b");
+  CHECK(first.items[2] == ast::ConstantItem{at(12, 8), {"c", at(12, 8)}, {}});
+  const auto& range = constants.groups[1].items.at(0);
+  CHECK(range.is_range());
+  CHECK(range.first == ast::Identifier{"c1", at(13, 3)});
+  CHECK(range.last == ast::Identifier{"c3", at(13, 7)});
+  CHECK(ast::expand(range) == std::vector<std::string>{"c1", "c2", "c3"});
+  CHECK(constants.groups[2].type.name == "table");
+  CHECK(ast::expand(constants.groups[3].items.at(0)) == std::vector<std::string>{"0", "1", "2"});
+  CHECK(constants.groups[3].type.name == "level");
+
+  const auto& fluents = item<ast::PredicateDecl>(file, 6);
+  CHECK(fluents.kind == ast::PredicateKind::fluent);
+  REQUIRE(fluents.signatures.size() == 2);
+  CHECK(fluents.signatures[0] == ast::Signature{at(18, 8),
+                                                {"on", at(18, 8)},
+                                                {{"block", at(18, 11)}, {"object", at(18, 18)}}});
+  CHECK(fluents.signatures[1].name.name == "clear");
+  const auto& fluents2 = item<ast::PredicateDecl>(file, 7);
+  REQUIRE(fluents2.signatures.size() == 2);
+  CHECK(fluents2.signatures[1].name.name == "handempty");
+  CHECK(fluents2.signatures[1].argument_types.empty());
+  CHECK(item<ast::PredicateDecl>(file, 8).kind == ast::PredicateKind::derived);
+  CHECK(item<ast::PredicateDecl>(file, 9).kind == ast::PredicateKind::static_);
+  const auto& actions = item<ast::PredicateDecl>(file, 10);
+  CHECK(actions.kind == ast::PredicateKind::action);
+  CHECK(actions.signatures.at(0).name.name == "move");
+  CHECK(std::string(ast::to_string(actions.kind)) == "action");
+
+  const auto& observe = item<ast::Observe>(file, 11);
+  REQUIRE(observe.predicates.size() == 2);
+  CHECK(observe.predicates[1] == ast::Identifier{"clear", at(23, 13)});
+
+  const auto& facts = item<ast::Facts>(file, 12);
+  CHECK_FALSE(facts.include);
+  REQUIRE(facts.atoms.size() == 2);
+  CHECK(facts.atoms[0] == ast::GroundAtom{at(26, 3),
+                                          {"level_of", at(26, 3)},
+                                          {{"a", at(26, 12)}, {"0", at(26, 15)}}});
+
+  const auto& kb = item<ast::KnowledgeBase>(file, 13);
+  CHECK_FALSE(kb.include);
+  CHECK(kb.code.text == "\nabove(X, Y) :- on(X, Y).\nabove(X, Z) :- on(X, Y), above(Y, Z).\n");
+  CHECK(kb.code.start == at(30, 6));
+
+  const auto& constraint = item<ast::Constraint>(file, 14);
+  CHECK(constraint.name.name == "no_cycle");
+  CHECK(constraint.goal == ast::SourceText{" above(X, X) ", at(35, 23)});
+
+  const auto& move = item<ast::Action>(file, 15);
+  CHECK(move.location == at(37, 1));
+  CHECK(move.name == ast::Identifier{"move", at(37, 8)});
+  REQUIRE(move.parameters.size() == 2);
+  CHECK(move.parameters[0] ==
+        ast::ActionParam{at(37, 13), {"X", at(37, 13)}, {"block", at(37, 16)}});
+  CHECK(move.parameters[1].variable.name == "Y");
+  CHECK(move.parameters[1].type.name == "object");
+  REQUIRE(move.precondition);
+  CHECK(*move.precondition == ast::SourceText{" clear(X), clear(Y), X \\== Y ", at(38, 9)});
+  CHECK_FALSE(move.outcome_generator);
+  REQUIRE(move.outcomes.size() == 2);
+  const auto& o1 = move.outcomes[0];
+  CHECK(o1.location == at(39, 3));
+  CHECK(o1.probability == ast::Number{0.9, "0.9", at(39, 11)});
+  REQUIRE(o1.add.size() == 2);
+  CHECK(o1.add[0] == ast::Atom{at(39, 21),
+                               {"on", at(39, 21)},
+                               {{ast::Term::Kind::variable, "X", at(39, 24)},
+                                {ast::Term::Kind::variable, "Y", at(39, 27)}}});
+  CHECK(o1.add[1].arguments.at(0).is_variable());
+  CHECK(o1.add[1].arguments.at(0).text == "_Old");
+  REQUIRE(o1.del.size() == 2);
+  CHECK(o1.del[0].predicate.name == "clear");
+  CHECK(o1.del[1].predicate.name == "on");
+  CHECK(move.outcomes[1].probability.value == 0.1);
+  CHECK(move.outcomes[1].add.empty());
+  CHECK(move.outcomes[1].del.empty());
+
+  const auto& shuffle = item<ast::Action>(file, 16);
+  CHECK(shuffle.parameters.empty());
+  CHECK_FALSE(shuffle.precondition);
+  CHECK(shuffle.outcomes.empty());
+  REQUIRE(shuffle.outcome_generator);
+  CHECK(shuffle.outcome_generator->text == " shuffle_outcome(Prob, Add, Del) ");
+
+  const auto& step = item<ast::Reward>(file, 17);
+  CHECK(step.value == ast::Number{-0.04, "-0.04", at(47, 8)});
+  REQUIRE(step.condition);
+  CHECK(step.condition->text == R"( \+ on(a, b) )");
+  CHECK_FALSE(step.action);
+  const auto& bonus = item<ast::Reward>(file, 18);
+  CHECK(bonus.value.value == 10.0);
+  CHECK(bonus.value.spelling == "1e1");
+  CHECK_FALSE(bonus.condition);
+  CHECK(bonus.action == ast::Identifier{"move", at(48, 15)});
+
+  CHECK(item<ast::Goal>(file, 19).condition == ast::SourceText{" on(a, b), on(b, c1) ", at(49, 8)});
+
+  const auto& uniform = item<ast::Initial>(file, 20);
+  CHECK(uniform.uniform);
+  REQUIRE(uniform.templates.size() == 2);
+  CHECK(uniform.templates[1].predicate.name == "clear");
+  REQUIRE(uniform.where);
+  CHECK(uniform.where->text == " tower(X, Y) ");
+  CHECK(uniform.states.empty());
+  const auto& listed = item<ast::Initial>(file, 21);
+  CHECK_FALSE(listed.uniform);
+  REQUIRE(listed.states.size() == 2);
+  CHECK(listed.states[0].probability.value == 0.5);
+  REQUIRE(listed.states[0].atoms.size() == 2);
+  CHECK(listed.states[0].atoms[0].arguments.at(1) ==
+        ast::Term{ast::Term::Kind::constant, "t1", at(51, 22)});
+  CHECK(listed.states[0].atoms[1].arguments.empty());
+  CHECK(listed.states[1].atoms.empty());
+
+  CHECK(item<ast::Discount>(file, 22).value == ast::Number{0.9, "0.9", at(52, 10)});
+  CHECK(item<ast::Horizon>(file, 23) == ast::Horizon{at(53, 1), 40, "40"});
+  CHECK(
+      item<ast::Parameter>(file, 24) ==
+      ast::Parameter{at(54, 1), {"target", at(54, 11)}, {"block", at(54, 20)}, {"c2", at(54, 28)}});
+  CHECK(ast::location_of(file.items[24]) == at(54, 1));
+}
+
+TEST_CASE("comments are blanks everywhere but inside Prolog blocks", "[dsl][parser]") {
+  const ast::File file =
+      parse_text(R"(/* leading */ domain /* inside */ d // trailing {| not a block
+; fluent on ( /* types: */ block , // more
+  block ) ;
+goal {| on(a, b). // kept, /* kept */ % kept
+|} ;)",
+                 "c.rmdp");
+  REQUIRE(file.items.size() == 3);
+  CHECK(item<ast::Domain>(file, 0).name == ast::Identifier{"d", {"c.rmdp", 1, 35}});
+  const auto& fluent = item<ast::PredicateDecl>(file, 1);
+  CHECK(fluent.location == ast::SourceLocation{"c.rmdp", 2, 3});
+  REQUIRE(fluent.signatures.at(0).argument_types.size() == 2);
+  CHECK(fluent.signatures[0].argument_types[1].location == ast::SourceLocation{"c.rmdp", 3, 3});
+  CHECK(item<ast::Goal>(file, 2).condition.text == " on(a, b). // kept, /* kept */ % kept\n");
+}
+
+TEST_CASE("the empty file and a file of comments have no items", "[dsl][parser]") {
+  CHECK(parse_text("", "e.rmdp").items.empty());
+  CHECK(parse_text("  // nothing\n/* at all */\n", "e.rmdp").items.empty());
+}
+
+TEST_CASE("parse_text leaves includes unresolved", "[dsl][parser]") {
+  const ast::File file = parse_text(
+      "include \"sub/x.rmdp\";\nfacts include \"f.txt\";\nkb include \"k\\\\\\\".pl\";\n",
+      "u.rmdp");
+  REQUIRE(file.items.size() == 3);
+  CHECK(item<ast::Include>(file, 0) ==
+        ast::Include{{"u.rmdp", 1, 1}, "sub/x.rmdp", {"u.rmdp", 1, 9}});
+  const auto& facts = item<ast::Facts>(file, 1);
+  CHECK(facts.atoms.empty());
+  REQUIRE(facts.include);
+  CHECK(facts.include->path == "f.txt");
+  CHECK(facts.include->location == ast::SourceLocation{"u.rmdp", 2, 15});
+  CHECK(facts.include->resolved_path.empty());
+  const auto& kb = item<ast::KnowledgeBase>(file, 2);
+  REQUIRE(kb.include);
+  CHECK(kb.include->path == "k\\\".pl");  // escapes \\ and \" resolved
+  CHECK(kb.code.text.empty());
+}
+
+TEST_CASE("ranges: integer, prefixed and zero-padded, and bounds may be equal", "[dsl][parser]") {
+  const ast::File file = parse_text("constants { 7..7 x8..x11 p08..p10 : t; }", "r.rmdp");
+  const auto& items = item<ast::Constants>(file, 0).groups.at(0).items;
+  REQUIRE(items.size() == 3);
+  CHECK(ast::expand(items[0]) == std::vector<std::string>{"7"});
+  CHECK(ast::expand(items[1]) == std::vector<std::string>{"x8", "x9", "x10", "x11"});
+  CHECK(ast::expand(items[2]) == std::vector<std::string>{"p08", "p09", "p10"});
+}
+
+TEST_CASE("syntax errors give file:line:column, the source line and a caret", "[dsl][parser]") {
+  SECTION("missing ';' (reported at the next token)") {
+    CHECK(text_error("domain blocks\ntype block;\n") ==
+          "t.rmdp:2:1: error: expected ';'\n"
+          "  type block;\n"
+          "  ^");
+  }
+  SECTION("missing ';' at the end of the file (reported after the last token)") {
+    CHECK(text_error("domain d // no semicolon\n\n") ==
+          "t.rmdp:1:9: error: expected ';'\n"
+          "  domain d // no semicolon\n"
+          "          ^");
+  }
+  SECTION("unterminated Prolog block (reported at its '{|')") {
+    CHECK(text_error("domain d;\ngoal {| on(a, b);\n\n") ==
+          "t.rmdp:2:6: error: expected '|}' to close the Prolog block opened here\n"
+          "  goal {| on(a, b);\n"
+          "       ^");
+  }
+  SECTION("range with different prefixes") {
+    CHECK(text_error("constants {\n  c5..d9 : cell;\n}\n") ==
+          "t.rmdp:2:3: error: invalid range 'c5..d9': the bounds have different prefixes ('c' and "
+          "'d')\n"
+          "    c5..d9 : cell;\n"
+          "    ^");
+  }
+  SECTION("decreasing range") {
+    CHECK(text_error("constants { 9..1 : n; }") ==
+          "t.rmdp:1:13: error: invalid range '9..1': the lower bound exceeds the upper bound\n"
+          "  constants { 9..1 : n; }\n"
+          "              ^");
+  }
+  SECTION("other invalid ranges") {
+    CHECK(text_error("constants { a..b : n; }") ==
+          "t.rmdp:1:13: error: invalid range 'a..b': both bounds must end in digits\n"
+          "  constants { a..b : n; }\n"
+          "              ^");
+    CHECK(text_error("constants { c01..c100 : n; }") ==
+          "t.rmdp:1:13: error: invalid range 'c01..c100': zero-padded bounds must have the same "
+          "number of digits\n"
+          "  constants { c01..c100 : n; }\n"
+          "              ^");
+    CHECK(text_error("constants { c1.. : n; }") ==
+          "t.rmdp:1:18: error: expected a constant\n"
+          "  constants { c1.. : n; }\n"
+          "                   ^");
+  }
+  SECTION("unknown keyword at the start of an item") {
+    CHECK(text_error("domain d;\nfluents on(block);\n") ==
+          "t.rmdp:2:1: error: expected an item keyword (domain, include, type, constants, fluent, "
+          "derived, static, action, observe, facts, kb, constraint, reward, goal, initial, "
+          "discount, horizon, parameter)\n"
+          "  fluents on(block);\n"
+          "  ^");
+  }
+  SECTION("what was expected is named") {
+    CHECK(text_error("type 3;") == "t.rmdp:1:6: error: expected a type name\n  type 3;\n       ^");
+    CHECK(text_error("goal on(a);") == "t.rmdp:1:6: error: expected '{|'\n  goal on(a);\n       ^");
+    CHECK(
+        text_error("fluent on(block block);") ==
+        "t.rmdp:1:17: error: expected ',' or ')'\n  fluent on(block block);\n                  ^");
+    CHECK(text_error("fluent on(block,);") ==
+          "t.rmdp:1:17: error: expected a type name\n  fluent on(block,);\n                  ^");
+    CHECK(text_error("kb foo") ==
+          "t.rmdp:1:4: error: expected '{|' or 'include'\n  kb foo\n     ^");
+    CHECK(text_error("facts [") ==
+          "t.rmdp:1:7: error: expected '{' or 'include'\n  facts [\n        ^");
+    CHECK(text_error("initial foo;") ==
+          "t.rmdp:1:9: error: expected 'uniform' or '{'\n  initial foo;\n          ^");
+    CHECK(text_error("reward 1 if {| true |};") ==
+          "t.rmdp:1:10: error: expected 'when' or 'on'\n  reward 1 if {| true |};\n           ^");
+    CHECK(text_error("reward x on a;") ==
+          "t.rmdp:1:8: error: expected a number\n  reward x on a;\n         ^");
+    CHECK(text_error("horizon 4.5;") ==
+          "t.rmdp:1:9: error: expected an integer\n  horizon 4.5;\n          ^");
+    CHECK(text_error("action a(X: t) { pre {| true |} }") ==
+          "t.rmdp:1:33: error: expected 'outcome' or 'outcomes'\n"
+          "  action a(X: t) { pre {| true |} }\n"
+          "                                  ^");
+    CHECK(text_error("action a(X: t, y: t) { }") ==
+          "t.rmdp:1:16: error: expected a variable\n"
+          "  action a(X: t, y: t) { }\n"
+          "                 ^");
+    CHECK(text_error("action a { outcome 1 { add p(X); mul q; } }") ==
+          "t.rmdp:1:34: error: expected 'add', 'del' or '}'\n"
+          "  action a { outcome 1 { add p(X); mul q; } }\n"
+          "                                   ^");
+    CHECK(text_error("facts { on(a, X); }") ==
+          "t.rmdp:1:15: error: expected a constant\n  facts { on(a, X); }\n                ^");
+    CHECK(text_error("parameter g : cell c4;") ==
+          "t.rmdp:1:20: error: expected '='\n  parameter g : cell c4;\n                     ^");
+    CHECK(text_error("initial { 0.5 on(a); }") ==
+          "t.rmdp:1:15: error: expected ':'\n  initial { 0.5 on(a); }\n                ^");
+  }
+  SECTION("unterminated comment and string") {
+    CHECK(text_error("domain d; /* no end\n") ==
+          "t.rmdp:1:11: error: expected '*/' to close the comment opened here\n"
+          "  domain d; /* no end\n"
+          "            ^");
+    CHECK(text_error("include \"x.rmdp;\n") ==
+          "t.rmdp:1:9: error: expected '\"' to close the string opened here\n"
+          "  include \"x.rmdp;\n"
+          "          ^");
+  }
+  SECTION("tabs are kept in the caret line, CR LF line ends are dropped") {
+    CHECK(text_error("\tdomain 3;") ==
+          "t.rmdp:1:9: error: expected a name\n  \tdomain 3;\n  \t       ^");
+    CHECK(text_error("domain d;\r\ntype 3;\r\n") ==
+          "t.rmdp:2:6: error: expected a type name\n  type 3;\n       ^");
+  }
+  SECTION("UTF-8 is fine in comments, strings and Prolog; the caret counts characters") {
+    CHECK(parse_text("// \xC3\xA9t\xC3\xA9\ninclude \"d\xC3\xA9.rmdp\"; goal {| \xC3\xA9 |};",
+                     "t.rmdp")
+              .items.size() == 2);
+    CHECK(text_error("domain d\xC3\xA9 x;") ==
+          "t.rmdp:1:9: error: expected ';'\n  domain d\xC3\xA9 x;\n          ^");
+  }
+  SECTION("the error carries its location and bare message") {
+    try {
+      parse_text("domain d;\n  type ;", "t.rmdp");
+      FAIL("no error");
+    } catch (const SyntaxError& e) {
+      CHECK(e.location() == ast::SourceLocation{"t.rmdp", 2, 8});
+      CHECK(e.message() == "expected a type name");
+      const rmdp::Error& base = e;
+      CHECK(std::string(base.what()).rfind("t.rmdp:2:8: error: expected a type name\n", 0) == 0);
+    }
+  }
+}
+
+TEST_CASE("parse_file splices includes and loads facts and kb files", "[dsl][parser]") {
+  const TempDir dir;
+  const fs::path main = dir.write("main.rmdp",
+                                  "domain d; // main\n"
+                                  "include \"parts/types.rmdp\";\n"
+                                  "facts include \"parts/facts.txt\";\n"
+                                  "kb include \"kb.pl\";\n"
+                                  "horizon 3;\n");
+  dir.write("parts/types.rmdp", "type block;\ninclude \"more.rmdp\";\n");
+  dir.write("parts/more.rmdp", "/* nested */ type table;\n");
+  const std::string facts_text = "// facts\non(a, b);\n  clear(a);\n";
+  dir.write("parts/facts.txt", facts_text);
+  const std::string kb_text = "above(X, Y) :- on(X, Y).\n";
+  dir.write("kb.pl", kb_text);
+
+  const ast::File file = parse_file(main);
+  const std::string m = main.string();
+  const std::string types = (dir.path() / "parts/types.rmdp").string();
+  const std::string more = (dir.path() / "parts/more.rmdp").string();
+  const std::string facts_file = (dir.path() / "parts/facts.txt").string();
+  const std::string kb_file = (dir.path() / "kb.pl").string();
+  CHECK(file.path == m);
+  REQUIRE(file.items.size() == 6);
+  CHECK(item<ast::Domain>(file, 0).location == ast::SourceLocation{m, 1, 1});
+  CHECK(item<ast::TypeDecl>(file, 1).name == ast::Identifier{"block", {types, 1, 6}});
+  CHECK(item<ast::TypeDecl>(file, 2).name == ast::Identifier{"table", {more, 1, 19}});
+
+  const auto& facts = item<ast::Facts>(file, 3);
+  CHECK(facts.location == ast::SourceLocation{m, 3, 1});
+  REQUIRE(facts.include);
+  CHECK(facts.include->path == "parts/facts.txt");
+  CHECK(facts.include->resolved_path == fs::weakly_canonical(facts_file).string());
+  CHECK(facts.include->content == ast::SourceText{facts_text, {facts_file, 1, 1}});
+  REQUIRE(facts.atoms.size() == 2);
+  CHECK(facts.atoms[0] == ast::GroundAtom{{facts_file, 2, 1},
+                                          {"on", {facts_file, 2, 1}},
+                                          {{"a", {facts_file, 2, 4}}, {"b", {facts_file, 2, 7}}}});
+  CHECK(facts.atoms[1].location == ast::SourceLocation{facts_file, 3, 3});
+
+  const auto& kb = item<ast::KnowledgeBase>(file, 4);
+  REQUIRE(kb.include);
+  CHECK(kb.include->resolved_path == fs::weakly_canonical(kb_file).string());
+  CHECK(kb.code == ast::SourceText{kb_text, {kb_file, 1, 1}});
+  CHECK(kb.include->content == kb.code);
+
+  CHECK(item<ast::Horizon>(file, 5).value == 3);
+}
+
+TEST_CASE("parse_file reports include problems at the include", "[dsl][parser]") {
+  const TempDir dir;
+  const std::string d = dir.path().string();
+  const std::string canonical = fs::weakly_canonical(dir.path()).string();
+
+  SECTION("missing kb file") {
+    const fs::path main = dir.write("main.rmdp", "domain d;\nkb include \"missing.pl\";\n");
+    CHECK(error_of([&] { parse_file(main); }) ==
+          d + "/main.rmdp:2:12: error: cannot open included file \"missing.pl\" (resolved to " +
+              canonical +
+              "/missing.pl)\n"
+              "  kb include \"missing.pl\";\n"
+              "             ^");
+  }
+  SECTION("missing .rmdp and facts files") {
+    const fs::path main = dir.write("main.rmdp", "include \"sub/none.rmdp\";\n");
+    CHECK(error_of([&] { parse_file(main); }) ==
+          d + "/main.rmdp:1:9: error: cannot open included file \"sub/none.rmdp\" (resolved to " +
+              canonical +
+              "/sub/none.rmdp)\n"
+              "  include \"sub/none.rmdp\";\n"
+              "          ^");
+    const fs::path facts = dir.write("facts.rmdp", "facts include \"f.txt\";");
+    CHECK(error_of([&] { parse_file(facts); }) ==
+          d + "/facts.rmdp:1:15: error: cannot open included file \"f.txt\" (resolved to " +
+              canonical +
+              "/f.txt)\n"
+              "  facts include \"f.txt\";\n"
+              "                ^");
+  }
+  SECTION("include cycle") {
+    const fs::path a = dir.write("a.rmdp", "include \"b.rmdp\";\n");
+    dir.write("b.rmdp", "domain x;\ninclude \"./a.rmdp\";\n");
+    CHECK(error_of([&] { parse_file(a); }) == d + "/b.rmdp:2:9: error: include cycle: " + d +
+                                                  "/a.rmdp -> " + d + "/b.rmdp -> " + d +
+                                                  "/a.rmdp\n"
+                                                  "  include \"./a.rmdp\";\n"
+                                                  "          ^");
+  }
+  SECTION("a file including itself") {
+    const fs::path self = dir.write("self.rmdp", "include \"self.rmdp\";");
+    CHECK(error_of([&] { parse_file(self); }) == d + "/self.rmdp:1:9: error: include cycle: " + d +
+                                                     "/self.rmdp -> " + d +
+                                                     "/self.rmdp\n"
+                                                     "  include \"self.rmdp\";\n"
+                                                     "          ^");
+  }
+  SECTION("a file included twice without a cycle is spliced twice") {
+    const fs::path main = dir.write("main.rmdp", "include \"t.rmdp\"; include \"t.rmdp\";");
+    dir.write("t.rmdp", "type t;");
+    CHECK(parse_file(main).items.size() == 2);
+  }
+  SECTION("syntax errors in included files name those files") {
+    const fs::path main =
+        dir.write("main.rmdp", "include \"sub/bad.rmdp\";\nfacts include \"bad.txt\";");
+    dir.write("sub/bad.rmdp", "type t\n");
+    CHECK(error_of([&] { parse_file(main); }) ==
+          d + "/sub/bad.rmdp:1:7: error: expected '<' or ';'\n  type t\n        ^");
+    dir.write("sub/bad.rmdp", "type t;\n");
+    dir.write("bad.txt", "on(a, b);\non(a b);\n");
+    CHECK(error_of([&] { parse_file(main); }) ==
+          d + "/bad.txt:2:6: error: expected ',' or ')'\n  on(a b);\n       ^");
+    dir.write("bad.txt", "on(a, b);\nhorizon 4;\n");
+    CHECK(error_of([&] { parse_file(main); }) ==
+          d + "/bad.txt:2:9: error: expected ';'\n  horizon 4;\n          ^");
+  }
+  SECTION("an unreadable top-level file is an rmdp::Error") {
+    const fs::path nothing = dir.path() / "nothing.rmdp";
+    try {
+      parse_file(nothing);
+      FAIL("no error");
+    } catch (const SyntaxError&) {
+      FAIL("a SyntaxError");
+    } catch (const rmdp::Error& e) {
+      CHECK(std::string(e.what()) == "cannot open file \"" + nothing.string() + "\" (resolved to " +
+                                         (canonical + "/nothing.rmdp") + ")");
+    }
+  }
+}
+
+TEST_CASE("parse_file reads only regular files, and no more than the limits",
+          "[dsl][parser][limits]") {
+  const TempDir dir;
+  const std::string d = dir.path().string();
+  const std::string canonical = fs::weakly_canonical(dir.path()).string();
+
+  SECTION("a device or a FIFO as the domain file is refused without reading it") {
+    for (const char* device : {"/dev/zero", "/dev/urandom"}) {
+      try {
+        parse_file(device);
+        FAIL("no error");
+      } catch (const rmdp::Error& e) {
+        CHECK(std::string(e.what()) == std::string("file \"") + device + "\" (resolved to " +
+                                           device + ") is not a regular file");
+      }
+    }
+    const fs::path fifo = dir.path() / "fifo.rmdp";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);  // nobody writes: a blocking open would hang
+    CHECK_THROWS_WITH(parse_file(fifo), Catch::Contains("is not a regular file"));
+  }
+  SECTION("an include of a device, a FIFO or a folder is refused at the include") {
+    const fs::path fifo = dir.path() / "fifo.pl";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    const fs::path main = dir.write("main.rmdp", "domain d;\ninclude \"/dev/zero\";\n");
+    CHECK(error_of([&] { parse_file(main); }) ==
+          d + "/main.rmdp:2:9: error: included file \"/dev/zero\" (resolved to /dev/zero) is not "
+              "a regular file\n  include \"/dev/zero\";\n          ^");
+    dir.write("main.rmdp", "kb include \"fifo.pl\";\nfacts include \"/dev/urandom\";\n");
+    CHECK(error_of([&] { parse_file(main); }) ==
+          d + "/main.rmdp:1:12: error: included file \"fifo.pl\" (resolved to " + canonical +
+              "/fifo.pl) is not a regular file\n  kb include \"fifo.pl\";\n             ^");
+    dir.write("main.rmdp", "facts include \"/dev/urandom\";\n");
+    CHECK_THAT(error_of([&] { parse_file(main); }),
+               Catch::StartsWith(d + "/main.rmdp:1:15: error: included file \"/dev/urandom\"") &&
+                   Catch::Contains("is not a regular file"));
+    fs::create_directories(dir.path() / "folder");
+    dir.write("main.rmdp", "include \"folder\";\n");
+    CHECK_THAT(error_of([&] { parse_file(main); }), Catch::Contains("is not a regular file"));
+  }
+  SECTION("files larger than 64 MiB in total are refused before they are read") {
+    // A sparse file: its size counts, nothing is stored or read.
+    const fs::path big = dir.path() / "big.pl";
+    std::ofstream(big).close();
+    fs::resize_file(big, (std::uint64_t{64} << 20) + 1);
+    try {
+      parse_file(big);
+      FAIL("no error");
+    } catch (const rmdp::Error& e) {
+      CHECK_THAT(e.what(), Catch::EndsWith("is larger than 64 MiB"));
+    }
+    const fs::path main = dir.write("main.rmdp", "domain d;\nkb include \"big.pl\";\n");
+    CHECK_THAT(error_of([&] { parse_file(main); }),
+               Catch::StartsWith(d + "/main.rmdp:2:12: error: included file \"big.pl\"") &&
+                   Catch::Contains("would make the files read exceed 64 MiB in total"));
+    // The budget is shared: two files of 40 bytes exceed a budget of 64 bytes.
+    dir.write("a.pl", std::string(40, '%'));
+    dir.write("main.rmdp", "kb include \"a.pl\";\nkb include \"a.pl\";\n");
+    ParseLimits limits;
+    limits.max_total_bytes = 100;
+    CHECK_THAT(error_of([&] { parse_file(main, limits); }),
+               Catch::StartsWith(d + "/main.rmdp:2:12: error: included file \"a.pl\"") &&
+                   Catch::Contains("exceed 100 bytes in total"));
+    limits.max_total_bytes = 200;
+    CHECK(parse_file(main, limits).items.size() == 2);
+  }
+  SECTION("a deep include chain stops at depth 64") {
+    for (int i = 0; i < 1000; ++i) {
+      dir.write("f" + std::to_string(i) + ".rmdp",
+                "include \"f" + std::to_string(i + 1) + ".rmdp\";\n");
+    }
+    dir.write("f1000.rmdp", "domain d;\n");
+    const std::string message = error_of([&] { parse_file(dir.path() / "f0.rmdp"); });
+    CHECK(message == d + "/f64.rmdp:1:9: error: includes nested more than 64 deep (from " + d +
+                         "/f0.rmdp)\n  include \"f65.rmdp\";\n          ^");
+    ParseLimits limits;
+    limits.max_include_depth = 1000;
+    CHECK(parse_file(dir.path() / "f0.rmdp", limits).items.size() == 1);  // no crash either
+  }
+  SECTION("an include bomb stops after 1,000 included files") {
+    // 40 files, each including the next twice: 2^40 inclusions without the limit.
+    for (int i = 0; i < 40; ++i) {
+      const std::string next = "b" + std::to_string(i + 1) + ".rmdp";
+      dir.write("b" + std::to_string(i) + ".rmdp",
+                "include \"" + next + "\";\ninclude \"" + next + "\";\n");
+    }
+    dir.write("b40.rmdp", "type t;\n");
+    const std::string message = error_of([&] { parse_file(dir.path() / "b0.rmdp"); });
+    CHECK_THAT(message, Catch::Contains(": error: more than 1000 included files (each include "
+                                        "counts, also of a file already included)"));
+    ParseLimits limits;
+    limits.max_includes = 6;  // b0 -> b1 (x2) -> b2 (x2 each): 2 + 4 = 6 files below b0
+    dir.write("b2.rmdp", "type t;\n");
+    CHECK(parse_file(dir.path() / "b0.rmdp", limits).items.size() == 4);
+    limits.max_includes = 5;
+    CHECK_THAT(error_of([&] { parse_file(dir.path() / "b0.rmdp", limits); }),
+               Catch::StartsWith(d + "/b1.rmdp:2:9: error: more than 5 included files"));
+  }
+  SECTION("a NUL byte in an include path is reported in full") {
+    const fs::path main =
+        dir.write("main.rmdp", std::string("domain d;\nkb include \"a\0b.pl\";\n", 31));
+    CHECK(error_of([&] { parse_file(main); }) ==
+          d + "/main.rmdp:2:12: error: the included path \"a\\0b.pl\" contains a NUL byte\n"
+              "  kb include \"a?b.pl\";\n             ^");
+  }
+}
+
+TEST_CASE("a range holds at most 1,000,000 constants", "[dsl][parser][limits]") {
+  CHECK(text_error("constants { 1..1000000000000 : n; }") ==
+        "t.rmdp:1:13: error: invalid range '1..1000000000000': it holds 1000000000000 constants, "
+        "more than the limit of 1000000\n  constants { 1..1000000000000 : n; }\n              ^");
+  CHECK_THAT(text_error("constants {\n  c0..c1000000 : n; }"),
+             Catch::StartsWith(
+                 "t.rmdp:2:3: error: invalid range 'c0..c1000000': it holds 1000001 constants"));
+  const ast::File file = parse_text("constants { c1..c1000000 : n; }", "t.rmdp");
+  CHECK(ast::expand(item<ast::Constants>(file, 0).groups[0].items[0]).size() == 1'000'000);
+}
+
+TEST_CASE("deep nesting in DSL syntax is a syntax error, not a deep recursion",
+          "[dsl][parser][limits]") {
+  // The grammar has no recursive rule: an atom's arguments are flat, so `f(f(f(...` fails at the
+  // second `(` whatever the depth.
+  std::string deep = "domain d;\nfluent f(";
+  for (int i = 0; i < 1'000'000; ++i) deep += "f(";
+  CHECK_THAT(text_error(deep), Catch::StartsWith("t.rmdp:2:11: error: expected ',' or ')'"));
+  std::string atoms = "domain d;\ninitial { 1: ";
+  for (int i = 0; i < 1'000'000; ++i) atoms += "(";
+  CHECK_THAT(text_error(atoms), Catch::StartsWith("t.rmdp:2:14: error: expected ',' or ';'"));
+}

@@ -1,0 +1,142 @@
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
+#include "rmdp/4_learning/learn/greedy_policy.hpp"
+#include "rmdp/4_learning/learn/softmax_policy.hpp"
+#include "rmdp/4_learning/learn/uniform_policy.hpp"
+
+using namespace rmdp::learn;
+using rmdp::ActionId;
+
+namespace {
+
+// Empirical distribution of policy.sample over `allowed`, compared with policy.distribution.
+template <class P>
+void check_sampling_matches_distribution(const P& policy, const std::vector<ActionId>& allowed,
+                                         std::uint64_t seed) {
+  INFO("seed " << seed);
+  rmdp::Rng rng(seed);
+  std::vector<double> expected(allowed.size());
+  policy.distribution(0, allowed, expected);
+  double total = 0.0;
+  for (double p : expected) total += p;
+  CHECK(total == Approx(1.0).epsilon(1e-12));
+  std::vector<int> count(allowed.size(), 0);
+  const int draws = 40000;
+  for (int i = 0; i < draws; ++i) {
+    const ActionId a = policy.sample(0, allowed, rng);
+    const auto k = std::find(allowed.begin(), allowed.end(), a) - allowed.begin();
+    REQUIRE(static_cast<std::size_t>(k) < allowed.size());
+    ++count[static_cast<std::size_t>(k)];
+  }
+  for (std::size_t k = 0; k < allowed.size(); ++k)
+    CHECK(static_cast<double>(count[k]) / draws == Approx(expected[k]).margin(0.012));
+}
+
+QFunction sample_q() {
+  QFunction q(1, 5);
+  q(0, 0) = 1.0;
+  q(0, 1) = 3.0;
+  q(0, 2) = 3.0;  // tie with action 1
+  q(0, 3) = -2.0;
+  q(0, 4) = 10.0;  // best, but not allowed below
+  return q;
+}
+
+}  // namespace
+
+TEST_CASE("greedy picks the best allowed action and breaks ties uniformly", "[policy]") {
+  const QFunction q = sample_q();
+  const GreedyPolicy greedy(q);
+  const std::vector<ActionId> allowed{0, 1, 2, 3};
+  std::vector<double> d(4);
+  greedy.distribution(0, allowed, d);
+  CHECK(d == std::vector<double>{0.0, 0.5, 0.5, 0.0});
+  check_sampling_matches_distribution(greedy, allowed, 11);
+  rmdp::Rng rng(1);
+  CHECK(greedy.sample(0, std::vector<ActionId>{0, 3, 4}, rng) == 4);
+}
+
+TEST_CASE("epsilon-greedy mixes the uniform and the greedy distributions", "[policy]") {
+  const QFunction q = sample_q();
+  const EpsilonGreedyPolicy policy(q, 0.2);
+  const std::vector<ActionId> allowed{0, 1, 2, 3};
+  std::vector<double> d(4);
+  policy.distribution(0, allowed, d);
+  CHECK(d[0] == Approx(0.05));
+  CHECK(d[1] == Approx(0.45));
+  check_sampling_matches_distribution(policy, allowed, 12);
+  CHECK_THROWS_AS(EpsilonGreedyPolicy(q, 1.5), std::invalid_argument);
+}
+
+TEST_CASE("softmax follows exp(Q / temperature)", "[policy]") {
+  const QFunction q = sample_q();
+  const SoftmaxPolicy policy(q, 2.0);
+  const std::vector<ActionId> allowed{0, 1, 3};
+  std::vector<double> d(3);
+  policy.distribution(0, allowed, d);
+  const double z = std::exp(0.5) + std::exp(1.5) + std::exp(-1.0);
+  CHECK(d[0] == Approx(std::exp(0.5) / z));
+  CHECK(d[1] == Approx(std::exp(1.5) / z));
+  check_sampling_matches_distribution(policy, allowed, 13);
+  CHECK_THROWS_AS(SoftmaxPolicy(q, 0.0), std::invalid_argument);
+}
+
+TEST_CASE("uniform is uniform over A^s", "[policy]") {
+  check_sampling_matches_distribution(UniformPolicy{}, {2, 5, 7}, 14);
+}
+
+namespace {
+
+// The greedy draw protocol written as a plain compare-and-branch scan: the maximum (a value is
+// taken when it is greater than the best so far, so NaN after a[0] is skipped), then one
+// uniform_index over the tied actions when there are several; a[0] when nothing ties (NaN).
+ActionId scan_argmax(const double* values, const std::vector<ActionId>& allowed, rmdp::Rng& rng) {
+  double best = values[allowed[0]];
+  for (const ActionId a : allowed)
+    if (values[a] > best) best = values[a];
+  std::vector<ActionId> tied;
+  for (const ActionId a : allowed)
+    if (values[a] == best) tied.push_back(a);
+  if (tied.empty()) return allowed[0];
+  if (tied.size() == 1) return tied[0];
+  return tied[rmdp::uniform_index(rng, tied.size())];
+}
+
+}  // namespace
+
+TEST_CASE("sample_argmax returns the scan's action and makes the scan's draws", "[policy]") {
+  // Random rows over a few values (ties are frequent), with -0.0 next to 0.0 and the odd NaN,
+  // also at a[0]; A^s of every size 1..70 (above 64 the vector path is not used), in random
+  // subsets.
+  const std::uint64_t seed = 20261213;
+  INFO("seed " << seed);
+  rmdp::Rng data(seed);
+  const double levels[] = {-1.0, -0.0, 0.0, 0.25, 0.5, 0.5, 1.0, std::nan("")};
+  std::size_t ties_seen = 0, nan_first_seen = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const std::size_t num_actions = 1 + rmdp::uniform_index(data, 70);
+    QFunction q(1, num_actions);
+    const bool with_nan = rmdp::uniform_index(data, 4) == 0;
+    for (std::size_t a = 0; a < num_actions; ++a)
+      q(0, static_cast<ActionId>(a)) = levels[rmdp::uniform_index(data, with_nan ? 8 : 7)];
+    std::vector<ActionId> allowed;
+    for (std::size_t a = 0; a < num_actions; ++a)
+      if (rmdp::uniform_index(data, 3) != 0) allowed.push_back(static_cast<ActionId>(a));
+    if (allowed.empty()) allowed.push_back(static_cast<ActionId>(num_actions - 1));
+    const std::uint64_t draw_seed = data();
+    rmdp::Rng library_rng(draw_seed), scan_rng(draw_seed);
+    const ActionId got = sample_argmax(q.row(0), allowed, library_rng);
+    const ActionId expected = scan_argmax(q.row(0), allowed, scan_rng);
+    INFO("trial " << trial << ", |A^s| = " << allowed.size());
+    REQUIRE(got == expected);
+    REQUIRE(library_rng == scan_rng);
+    ties_seen += library_rng != rmdp::Rng(draw_seed);
+    nan_first_seen += std::isnan(q(0, allowed[0]));
+  }
+  CHECK(ties_seen > 1000);
+  CHECK(nan_first_seen > 100);
+}

@@ -1,0 +1,324 @@
+# Tests of the `rmdp` program. Included from tests/CMakeLists.txt with add_subdirectory(cli).
+
+
+# Unit tests of the parts of the program that need no domain library: JSON export, atomic writes.
+rmdp_add_test(test_cli
+  SOURCES test_model_json.cpp test_flag_checks.cpp
+  DEPENDS rmdp_cli_support nlohmann_json::nlohmann_json)
+
+# End-to-end tests: run_cli.cmake runs the program once in a fresh folder and checks exit code,
+# output and files. rmdp_cli_test(<name> EXIT <code> ARGS <arg>... [CHECKS <-Dvar=value>...])
+set(RMDP_CLI_DATA "${CMAKE_CURRENT_SOURCE_DIR}/data")
+function(rmdp_cli_test name)
+  cmake_parse_arguments(ARG "" "EXIT" "ARGS;CHECKS" ${ARGN})
+  list(JOIN ARG_ARGS "|" joined)
+  add_test(NAME cli.${name}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/${name}"
+      "-DARGS=${joined}" "-DEXPECT_EXIT=${ARG_EXIT}" ${ARG_CHECKS}
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake")
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 120 LABELS cli)
+endfunction()
+
+# --help and --version.
+rmdp_cli_test(help EXIT 0 ARGS --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp" "-DSTDOUT_1=\n  check +Load" "-DSTDOUT_2=\n  compile +Compile")
+rmdp_cli_test(version EXIT 0 ARGS --version CHECKS "-DSTDOUT_0=^rmdp ${PROJECT_VERSION}\n$")
+rmdp_cli_test(check_help EXIT 0 ARGS check --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp check" "-DSTDOUT_1=FILE" "-DSTDOUT_2=--task NAME=VALUE"
+         "-DSTDOUT_3=--time-limit SECONDS")
+rmdp_cli_test(compile_help EXIT 0 ARGS compile --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp compile" "-DSTDOUT_1=--export MODEL.json" "-DSTDOUT_2=--task NAME=VALUE")
+
+# Usage errors exit 2 with CLI11's message.
+rmdp_cli_test(no_command EXIT 2 ARGS "" CHECKS "-DSTDERR_0=subcommand")
+rmdp_cli_test(unknown_command EXIT 2 ARGS frobnicate)
+rmdp_cli_test(bad_flag EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --no-such-flag
+  CHECKS "-DSTDERR_0=--no-such-flag")
+rmdp_cli_test(bad_time_limit EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --time-limit -1
+  CHECKS "-DSTDERR_0=--time-limit")
+rmdp_cli_test(bad_memory_limit EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --memory-limit 10
+  CHECKS "-DSTDERR_0=--memory-limit")
+rmdp_cli_test(task_without_equals EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target
+  CHECKS "-DSTDERR_0=--task" "-DSTDERR_1=target")
+rmdp_cli_test(check_without_file EXIT 2 ARGS check CHECKS "-DSTDERR_0=FILE")
+rmdp_cli_test(compile_without_export EXIT 2 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp
+  CHECKS "-DSTDERR_0=--export")
+
+# rmdp check.
+rmdp_cli_test(check EXIT 0 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp
+  CHECKS "-DSTDOUT_0=^domain +corridor " "-DSTDOUT_1=\ntask parameters +target=c3 \\(default\\)\n"
+         "-DSTDOUT_2=\ntypes +1\n" "-DSTDOUT_3=\nconstants +3\n"
+         "-DSTDOUT_4=\nstate predicates +1 \\(1 fluent, 0 derived; 1 observed\\)\n"
+         "-DSTDOUT_5=\nstatic predicates +1 \\(4 facts\\)\n" "-DSTDOUT_6=\naction predicates +1 \\(1 schema\\)\n"
+         "-DSTDOUT_7=\nreachable states +3\nground actions +3\n\\(s,a\\) pairs +3\ntransitions +6\ngoal states +1\n"
+         "-DSTDOUT_8=\nconstraints +1 constraint, 3 checks \\(states x constraints\\): ok\ntime +[0-9.]+ s"
+         "-DSTDOUT_9=\nok\n$")
+rmdp_cli_test(check_task EXIT 0
+  ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target=c1 --task target=c2 --time-limit 2.5
+  CHECKS "-DSTDOUT_0=\ntask parameters +target=c2 \\(--task\\)\n" "-DSTDOUT_1=\nreachable states +2\n"
+         "-DSTDOUT_2=\ngoal states +1\n")
+
+# Errors exit 1 with the library's message.
+rmdp_cli_test(missing_file EXIT 1 ARGS check no-such-domain.rmdp
+  CHECKS "-DSTDERR_0=^rmdp: error: .*no-such-domain\\.rmdp")
+rmdp_cli_test(unknown_parameter EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task no_such_parameter=c1
+  CHECKS "-DSTDERR_0=no_such_parameter" "-DSTDERR_1=error: ")
+rmdp_cli_test(syntax_error EXIT 1 ARGS check ${RMDP_CLI_DATA}/syntax_error.rmdp
+  CHECKS "-DSTDERR_0=^[^\n]*syntax_error\\.rmdp:3:[0-9]+: error: expected ")
+rmdp_cli_test(unknown_type EXIT 1 ARGS check ${RMDP_CLI_DATA}/unknown_type.rmdp
+  CHECKS "-DSTDERR_0=^[^\n]*unknown_type\\.rmdp:[0-9]+:[0-9]+: error: [^\n]*room")
+
+# rmdp compile --export.
+rmdp_cli_test(compile EXIT 0 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --export model.json
+  CHECKS -DJSON_FILE=model.json -DJSON_STATES=3 -DJSON_ACTIONS=3 -DJSON_PAIRS=3 -DJSON_OUTCOMES=6
+         -DJSON_GOALS=1 -DJSON_INITIAL=1 "-DSTDOUT_0=^wrote model\\.json: ")
+rmdp_cli_test(compile_task EXIT 0
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --task target=c2 --export model.json
+  CHECKS -DJSON_FILE=model.json -DJSON_STATES=2 -DJSON_PAIRS=1 -DJSON_OUTCOMES=2 -DJSON_GOALS=1)
+rmdp_cli_test(export_into_missing_directory EXIT 1
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --export no-such-dir/model.json
+  CHECKS -DNO_FILE=no-such-dir/model.json
+         "-DSTDERR_0=^rmdp: error: --export: cannot write \"no-such-dir/model\\.json\": the folder \"no-such-dir\" does not exist\n$")
+rmdp_cli_test(export_onto_directory EXIT 1
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --export existing-dir
+  CHECKS -DMKDIR=existing-dir "-DSTDERR_0=^rmdp: error: --export: cannot write \"existing-dir\": it is a folder\n$")
+rmdp_cli_test(compile_error_writes_nothing EXIT 1
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --task no_such_parameter=c1 --export model.json
+  CHECKS -DNO_FILE=model.json)
+
+# rmdp abstract (issue 4, section 6): on the shipped domains.
+set(RMDP_DOMAINS "${PROJECT_SOURCE_DIR}/domains")
+rmdp_cli_test(abstract_help EXIT 0 ARGS abstract --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp abstract" "-DSTDOUT_1=--semantics" "-DSTDOUT_2=--verify" "-DSTDOUT_3=--format"
+         "-DSTDOUT_4=--action-variables")
+rmdp_cli_test(abstract_verify EXIT 0 ARGS abstract ${RMDP_DOMAINS}/blocksworld.rmdp --verify
+  CHECKS "-DSTDOUT_0=σ1 = " "-DSTDOUT_1=\\|S\\| = 73, \\|S_ab\\| = " "-DSTDOUT_2=partition: yes")
+rmdp_cli_test(abstract_injective EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --verify --substitution injective
+  CHECKS "-DSTDOUT_0=partition: yes")
+rmdp_cli_test(abstract_plain_overlap EXIT 1 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --verify
+  CHECKS "-DSTDERR_0=do not partition S")
+rmdp_cli_test(abstract_json EXIT 0 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --format json
+  CHECKS "-DSTDOUT_0=\"format\": \"rmdp-abstraction\"" "-DSTDOUT_1=\"state_map\""
+         "-DSTDOUT_2=\"action_variables\": \"fresh\"")
+rmdp_cli_test(abstract_dot EXIT 0 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --format dot
+  CHECKS "-DSTDOUT_0=^digraph G" "-DSTDOUT_1=label=\"σ1: ")
+rmdp_cli_test(abstract_unknown_type EXIT 1 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --abstract-types nosuch
+  CHECKS "-DSTDERR_0=--abstract-types: unknown type 'nosuch'")
+rmdp_cli_test(abstract_unknown_predicate EXIT 1 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --leave-out nope
+  CHECKS "-DSTDERR_0=--leave-out: unknown predicate 'nope'")
+rmdp_cli_test(abstract_bad_semantics EXIT 2 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --semantics foo
+  CHECKS "-DSTDERR_0=--semantics")
+
+# rmdp learn.
+set(RMDP_KEYS_DOORS "${PROJECT_SOURCE_DIR}/domains/keys_doors.rmdp")
+rmdp_cli_test(learn_help EXIT 0 ARGS learn --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp learn" "-DSTDOUT_1=--algo" "-DSTDOUT_2=--eval-every" "-DSTDOUT_3=--jobs")
+rmdp_cli_test(learn_s2l EXIT 0
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 50 --runs 2 --eval-every 10 --out out
+  CHECKS "-DSTDOUT_0=^s2l: 2 run\\(s\\) x 50 episodes on \\|S\\| = 42" "-DSTDOUT_1=policy usage: concrete"
+         "-DSTDOUT_2=V\\* = 0\\.3998" "-DSTDOUT_3=wrote out/episodes\\.csv and out/summary\\.json"
+         "-DSTDERR_NOT_0=runs")
+rmdp_cli_test(learn_without_algo EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} CHECKS "-DSTDERR_0=--algo")
+rmdp_cli_test(learn_bad_algo EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo q-learning
+  CHECKS "-DSTDERR_0=--algo" "-DSTDERR_1=q-learning")
+rmdp_cli_test(learn_bad_epsilon EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --epsilon 1.5
+  CHECKS "-DSTDERR_0=--epsilon")
+rmdp_cli_test(learn_bad_discount EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --discount 1
+  CHECKS "-DSTDERR_0=--discount: expected a number in \\[0, 1\\)")
+rmdp_cli_test(learn_zero_episodes EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 0
+  CHECKS "-DSTDERR_0=--episodes")
+rmdp_cli_test(learn_bad_abstract_type EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo active --abstract-types room
+  CHECKS "-DSTDERR_0=--abstract-types: " "-DSTDERR_1=room")
+rmdp_cli_test(learn_out_unwritable EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 --out /proc/rmdp-no
+  CHECKS "-DSTDERR_0=/proc/rmdp-no")
+foreach(algo sarsa active passive s2l)
+  add_test(NAME cli.learn_jobs_${algo}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/learn_jobs_${algo}"
+      "-DDOMAIN=${RMDP_KEYS_DOORS}" "-DALGO=${algo}" -P "${CMAKE_CURRENT_SOURCE_DIR}/learn_jobs.cmake")
+  set_tests_properties(cli.learn_jobs_${algo} PROPERTIES TIMEOUT 120 LABELS cli)
+endforeach()
+
+rmdp_cli_test(abstract_navigation EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --verify
+  CHECKS "-DSTDOUT_0=inRoom\\(X\\) ∧ seeDoor\\(Y\\) ∧ appGoal\\(Y\\) ∧ nearGoal" "-DSTDOUT_1=\\|S\\| = 184, " "-DSTDOUT_2=partition: yes")
+add_test(NAME cli.learn_reuse
+  COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/learn_reuse"
+    "-DNAVIGATION=${PROJECT_SOURCE_DIR}/domains/navigation.rmdp" "-DKEYS_DOORS=${RMDP_KEYS_DOORS}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/learn_reuse.cmake")
+set_tests_properties(cli.learn_reuse PROPERTIES TIMEOUT 120 LABELS cli)
+
+# Linked abstract actions: pickup(k1) takes the variable of key_here(...) in its sigma, move stays
+# fresh (named after sigma's variables); the default stays fresh.
+rmdp_cli_test(abstract_linked EXIT 0 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --action-variables linked
+  CHECKS "-DSTDOUT_0=\nσ[0-9]+ = at\\(X\\) ∧ key_here\\(Y\\)\n[^\n]*\n  abstract actions: move\\(Z\\) pickup\\(Y\\)\n"
+         "-DSTDOUT_1=\naction variables linked: "
+         "-DSTDOUT_2=\nsemantics variant, action variables linked\n$")
+rmdp_cli_test(abstract_fresh_default EXIT 0 ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp
+  CHECKS "-DSTDOUT_0=\nσ[0-9]+ = at\\(X\\) ∧ key_here\\(Y\\)\n[^\n]*\n  abstract actions: move\\(X\\) pickup\\(X\\)\n"
+         "-DSTDOUT_1=\nsemantics variant, action variables fresh\n$" "-DSTDOUT_NOT_0=action variables linked")
+rmdp_cli_test(abstract_linked_json EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --action-variables linked --format json
+  CHECKS "-DSTDOUT_0=\"action_variables\": \"linked\"" "-DSTDOUT_1=\"name\": \"pickup\\(Y\\)\"")
+rmdp_cli_test(abstract_linked_dot EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --action-variables linked --format dot
+  CHECKS "-DSTDOUT_0=^digraph G" "-DSTDOUT_1=label=\"unlock\\([YZW]\\)\"")
+rmdp_cli_test(abstract_bad_action_variables EXIT 2
+  ARGS abstract ${RMDP_DOMAINS}/keys_doors.rmdp --action-variables loose
+  CHECKS "-DSTDERR_0=--action-variables: loose not in")
+rmdp_cli_test(abstract_explore_by EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --explore-by inRoom,inCorridor
+  CHECKS "-DSTDOUT_0=mean abstract actions per σ = 6\n")
+rmdp_cli_test(abstract_bad_explore_by EXIT 1
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --explore-by inKitchen
+  CHECKS "-DSTDERR_0=--explore-by: unknown predicate 'inKitchen'")
+
+# rmdp show: the navigation map and policies as text and pictures.
+set(RMDP_NAVIGATION "${PROJECT_SOURCE_DIR}/domains/navigation.rmdp")
+rmdp_cli_test(show_help EXIT 0 ARGS show --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp show" "-DSTDOUT_1=--policy POLICY\\.json" "-DSTDOUT_2=--optimal"
+         "-DSTDOUT_3=--png OUT\\.png" "-DSTDOUT_4=--numbers")
+rmdp_cli_test(show_map EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=4
+  CHECKS "-DSTDOUT_0=^map [^\n]*navigation\\.map, task goal=4 slip=p0: 184 cells, goal 4\n#####################\n#AAAG#BBBB#CCCC#DDDD#\n"
+         "-DSTDOUT_1=\n#HHH#################\n#####################\n$")
+rmdp_cli_test(show_numbers EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=12 --numbers
+  CHECKS "-DSTDOUT_0=\n ####   1    2    3    4  ####   5    6    7    8  ####   9   10   11   12G ####  13 ")
+rmdp_cli_test(show_optimal EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=4 --optimal
+  CHECKS "-DSTDOUT_0=\n\noptimal policy \\(value iteration\\):\n#####################\n#>>>G#>>vv#>>vv#>>vv#\n"
+         "-DSTDOUT_1=\n###\\^####v####v####v##\n")
+rmdp_cli_test(show_policy EXIT 0
+  ARGS show ${RMDP_NAVIGATION} --policy ${RMDP_CLI_DATA}/navigation-rooms.policy.json
+  CHECKS "-DSTDOUT_0=\nabstract policy navigation-rooms\\.policy\\.json \\(goal=4, slip=p0\\), grounded; 3 of 24 abstract states known:\n#####################\n#>>>G#"
+         "-DSTDOUT_1=\n#######\\^#####\\^####\\^##\n")
+rmdp_cli_test(show_policy_of_another_domain EXIT 1
+  ARGS show ${RMDP_NAVIGATION} --policy ${RMDP_CLI_DATA}/corridor.policy.json
+  CHECKS "-DSTDERR_0=^rmdp: error: policy file \"[^\"]*corridor\\.policy\\.json\": written for domain \"corridor\", the target task is of domain \"navigation\"")
+rmdp_cli_test(show_missing_policy EXIT 1 ARGS show ${RMDP_NAVIGATION} --policy no-such.policy.json
+  CHECKS "-DSTDERR_0=^rmdp: error: policy file \"no-such\\.policy\\.json\": ")
+rmdp_cli_test(show_policy_and_optimal EXIT 2 ARGS show ${RMDP_NAVIGATION} --optimal --policy x.json
+  CHECKS "-DSTDERR_0=--policy excludes --optimal")
+rmdp_cli_test(show_missing_map EXIT 1 ARGS show ${RMDP_NAVIGATION} --map no-such.map
+  CHECKS "-DSTDERR_0=^no-such\\.map: error: cannot read the map file\n$")
+rmdp_cli_test(show_default_map_missing EXIT 1 ARGS show ${RMDP_CLI_DATA}/corridor.rmdp
+  CHECKS "-DSTDERR_0=^[^\n]*data/corridor\\.map: error: cannot read the map file\n$")
+rmdp_cli_test(show_not_a_navigation_task EXIT 1
+  ARGS show ${RMDP_CLI_DATA}/corridor.rmdp --map ${PROJECT_SOURCE_DIR}/domains/navigation.map
+  CHECKS "-DSTDERR_0=^rmdp: error: state 0 is at\\(c1\\), which is not a cell of the map \\(1 \\.\\. 184\\)")
+rmdp_cli_test(show_without_file EXIT 2 ARGS show CHECKS "-DSTDERR_0=FILE")
+rmdp_cli_test(show_bad_flag EXIT 2 ARGS show ${RMDP_NAVIGATION} --arrows CHECKS "-DSTDERR_0=--arrows")
+find_program(RMDP_GNUPLOT gnuplot)
+foreach(mode pictures no_gnuplot)
+  add_test(NAME cli.show_${mode}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/show_${mode}"
+      "-DDOMAIN=${RMDP_NAVIGATION}" "-DGNUPLOT=${RMDP_GNUPLOT}" "-DMODE=${mode}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/show_pictures.cmake")
+  set_tests_properties(cli.show_${mode} PROPERTIES TIMEOUT 120 LABELS cli)
+endforeach()
+
+# The confined compile's memory budget: a knowledge base that asserts facts without end stops
+# with an error naming the file and the limit.
+# Under the sanitizers the confined child has no address-space limit (their shadow memory).
+if(NOT RMDP_SANITIZE)
+  rmdp_cli_test(check_memory_limit EXIT 1
+    ARGS check ${RMDP_CLI_DATA}/memory_hog.rmdp --memory-limit 256 --time-limit 60
+    CHECKS "-DSTDERR_0=memory_hog.rmdp: error: " "-DSTDERR_1=memory limit of 256 MiB")
+endif()
+rmdp_cli_test(check_max_states EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --max-states 2
+  CHECKS "-DSTDERR_0=corridor.rmdp:" "-DSTDERR_1=more than 2 reachable states .--max-states."
+         "-DSTDERR_2=bytes so far")
+rmdp_cli_test(bad_max_states EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --max-states 0
+  CHECKS "-DSTDERR_0=--max-states: expected a whole number in .1, 1000000000., got 0")
+rmdp_cli_test(time_limit_above_a_day EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp
+  --time-limit 100000 CHECKS "-DSTDERR_0=--time-limit: expected a number in .0.001, 86400.")
+
+
+# Outputs: special files are refused, not replaced; bad paths fail before any work; every {run}
+# is replaced; stale temporaries of killed runs are removed (docs/security.md, "Outputs").
+set(RMDP_CORRIDOR "${RMDP_CLI_DATA}/corridor.rmdp")
+rmdp_cli_test(export_onto_fifo EXIT 1 ARGS compile ${RMDP_CORRIDOR} --export model.fifo
+  CHECKS -DMKFIFO=model.fifo
+         "-DSTDERR_0=^rmdp: error: --export: cannot write \"model\\.fifo\": it is a FIFO, not a regular file\n$")
+rmdp_cli_test(export_onto_symlink EXIT 1 ARGS compile ${RMDP_CORRIDOR} --export link.json
+  CHECKS -DSYMLINK=link.json=elsewhere.json -DNO_FILE=elsewhere.json
+         "-DSTDERR_0=^rmdp: error: --export: cannot write \"link\\.json\": it is a symbolic link")
+rmdp_cli_test(export_empty_path EXIT 2 ARGS compile ${RMDP_CORRIDOR} --export <empty>
+  CHECKS "-DSTDERR_0=^--export: the path is empty\n")
+rmdp_cli_test(export_removes_stale_temporaries EXIT 0 ARGS compile ${RMDP_CORRIDOR} --export model.json
+  CHECKS -DTOUCH=model.json.rmdp.tmp-2147483646-0 -DNO_FILE=model.json.rmdp.tmp-2147483646-0 -DFILES=model.json)
+rmdp_cli_test(abstract_output_empty_path EXIT 2 ARGS abstract ${RMDP_CORRIDOR} --output <empty>
+  CHECKS "-DSTDERR_0=^--output: the path is empty\n")
+rmdp_cli_test(abstract_output_fifo EXIT 1 ARGS abstract ${RMDP_CORRIDOR} --output out.fifo
+  CHECKS -DMKFIFO=out.fifo "-DSTDERR_0=^rmdp: error: --output: cannot write \"out\\.fifo\": it is a FIFO")
+rmdp_cli_test(learn_out_empty_path EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --out <empty>
+  CHECKS "-DSTDERR_0=^--out: the path is empty\n")
+rmdp_cli_test(learn_out_fifo_summary EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 --out o
+  CHECKS -DMKDIR=o -DMKFIFO=o/summary.json -DNO_FILE=o/episodes.csv "-DSTDOUT_NOT_0=sarsa:"
+         "-DSTDERR_0=^rmdp: error: --out: cannot write \"o/summary\\.json\": it is a FIFO, not a regular file\n$")
+# The policy path is checked before learning: no output folder was written and nothing learned.
+rmdp_cli_test(learn_bad_policy_path_fails_first EXIT 1
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 20 --out o --save-abstract-policy no-such-dir/p.json
+  CHECKS -DNO_FILE=o "-DSTDOUT_NOT_0=s2l:"
+         "-DSTDERR_0=^rmdp: error: --save-abstract-policy: cannot write \"no-such-dir/p\\.json\": the folder \"no-such-dir\" does not exist\n$")
+rmdp_cli_test(learn_policy_pattern_every_run EXIT 0
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 5 --runs 2 --save-abstract-policy p{run}-of-{run}.json --no-progress
+  CHECKS "-DFILES=p0-of-0.json|p1-of-1.json" -DNO_FILE=p0-of-{run}.json "-DSTDOUT_0=wrote abstract policy p1-of-1\\.json")
+rmdp_cli_test(learn_policy_in_new_out_folder EXIT 0
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 5 --out new/o --save-abstract-policy new/o/p.json --no-progress
+  CHECKS "-DFILES=new/o/p.json|new/o/summary.json")
+rmdp_cli_test(learn_out_publishes_both EXIT 0 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 --out o --no-progress
+  CHECKS "-DFILES=o/episodes.csv|o/summary.json")
+
+# Inputs that are not regular files are refused instead of read until they end.
+rmdp_cli_test(show_map_fifo EXIT 1 ARGS show ${RMDP_NAVIGATION} --map map.fifo
+  CHECKS -DMKFIFO=map.fifo "-DSTDERR_0=^rmdp: error: --map: cannot read \"map\\.fifo\": it is a FIFO, not a regular file\n$")
+rmdp_cli_test(show_policy_fifo EXIT 1 ARGS show ${RMDP_NAVIGATION} --policy p.fifo
+  CHECKS -DMKFIFO=p.fifo "-DSTDERR_0=^rmdp: error: --policy: cannot read \"p\\.fifo\": it is a FIFO, not a regular file\n$")
+rmdp_cli_test(show_png_empty_path EXIT 2 ARGS show ${RMDP_NAVIGATION} --png <empty>
+  CHECKS "-DSTDERR_0=^--png: the path is empty\n")
+rmdp_cli_test(learn_reuse_fifo EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --reuse p.fifo
+  CHECKS -DMKFIFO=p.fifo "-DSTDERR_0=^rmdp: error: --reuse: cannot read \"p\\.fifo\": it is a FIFO, not a regular file\n$")
+
+# Numeric flags: NaN, infinities, out-of-range values, wrapping seeds and impossible sizes are
+# refused at parse time (exit 2) or before any work (exit 1), with short messages.
+# CMake's regular expressions have no {n}: 25 digits in a row would be a printed DBL_MAX.
+string(REPEAT "[0-9]" 25 digits_25)
+function(rmdp_cli_flag_test name expected_exit expected_message)
+  rmdp_cli_test(${name} EXIT ${expected_exit} ARGS ${ARGN}
+    CHECKS "-DSTDERR_0=${expected_message}" "-DSTDERR_NOT_0=${digits_25}" "-DSTDOUT_NOT_0=.")
+endfunction()
+rmdp_cli_flag_test(flag_epsilon_nan 2 "^--epsilon: expected a number in \\[0, 1\\], got nan\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --epsilon nan)
+rmdp_cli_flag_test(flag_epsilon_huge 2 "^--epsilon: expected a number in \\[0, 1\\], got 1e999\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --epsilon 1e999)
+rmdp_cli_flag_test(flag_initial_q_inf 2 "^--initial-q: expected a number in \\[-1e\\+12, 1e\\+12\\], got inf\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --initial-q inf)
+rmdp_cli_flag_test(flag_discount_nan 2 "^--discount: expected a number in .0, 1., got nan\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --discount nan)
+rmdp_cli_flag_test(flag_tau0_inf 2 "^--tau0: expected a number in \\[0, 1000000\\], got -inf\n"
+  learn ${RMDP_KEYS_DOORS} --algo s2l --tau0 -inf)
+rmdp_cli_flag_test(flag_delta_tau_nan 2 "^--delta-tau: expected a number in \\[0, 1000000\\], got NaN\n"
+  learn ${RMDP_KEYS_DOORS} --algo s2l --delta-tau NaN)
+rmdp_cli_flag_test(flag_time_limit_nan 2 "^--time-limit: expected a number in \\[0\\.001, 86400\\], got nan\n"
+  check ${RMDP_CORRIDOR} --time-limit nan)
+rmdp_cli_flag_test(flag_time_limit_inf 2 "^--time-limit: expected a number in \\[0\\.001, 86400\\], got inf\n"
+  check ${RMDP_CORRIDOR} --time-limit inf)
+rmdp_cli_flag_test(flag_seed_negative 2 "^--seed: expected a seed, a whole number in \\[0, 2\\^64 - 1\\], got -1\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --seed -1)
+rmdp_cli_flag_test(flag_seed_2_64 2 "^--seed: expected a seed, a whole number in \\[0, 2\\^64 - 1\\], got 18446744073709551616\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --seed 18446744073709551616)
+rmdp_cli_flag_test(flag_seed_10_23 2 "^--seed: expected a seed, a whole number in \\[0, 2\\^64 - 1\\], got 100000000000000000000000\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --seed 100000000000000000000000)
+rmdp_cli_flag_test(flag_episodes_exponent 2 "^--episodes: expected a whole number in \\[1, 2\\^64 - 1\\], got 1e3\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 1e3)
+rmdp_cli_flag_test(flag_runs_negative 2 "^--runs: expected a whole number in \\[1, 2\\^64 - 1\\], got -1\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --runs -1)
+rmdp_cli_flag_test(flag_jobs_too_many 2 "^--jobs: at most 256 threads, got 100000\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --jobs 100000)
+rmdp_cli_flag_test(flag_long_value_cut 2 "^--epsilon: expected a number in \\[0, 1\\], got aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa\\.\\.\\.\n"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --epsilon aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa)
+rmdp_cli_flag_test(flag_results_too_large 1
+  "^rmdp: error: --runs 100000000 x --episodes 1000000000000: the results would take about [0-9.]+ [TPEZY]B \\([0-9]+ bytes per episode\\), more than the memory \\([0-9.]+ [MGT]B\\)\n$"
+  learn ${RMDP_KEYS_DOORS} --algo sarsa --runs 100000000 --episodes 1000000000000)
+rmdp_cli_test(flag_seed_largest EXIT 0
+  ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 3 --seed 18446744073709551615 --out o --no-progress
+  CHECKS -DCONTENT_FILE=o/summary.json "-DCONTENT_0=\"seed\": 18446744073709551615,")

@@ -1,0 +1,180 @@
+// The experiment runner: results independent of the number of threads, evaluation schedule,
+// settings validation, and the CSV/JSON outputs.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/3_abstraction/abstraction/task.hpp"
+#include "rmdp/5_applications/experiment/experiment.hpp"
+#include "rmdp/5_applications/experiment/output.hpp"
+
+using namespace rmdp;
+namespace fs = std::filesystem;
+
+namespace {
+
+const domain::CompiledTask& keys_doors() {
+  static const domain::CompiledTask task = domain::compile(
+      domain::load_domain(fs::path(RMDP_SOURCE_DIR) / "domains" / "keys_doors.rmdp"));
+  return task;
+}
+
+std::string csv_of(const experiment::ExperimentResult& r) {
+  std::ostringstream out;
+  experiment::write_episodes_csv(out, r);
+  return out.str();
+}
+
+}  // namespace
+
+TEST_CASE("every algorithm gives the same CSV bytes on 1 and 2 threads",
+          "[experiment][determinism]") {
+  const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
+  for (const char* name : {"sarsa", "active", "passive", "s2l"}) {
+    experiment::ExperimentSettings s;
+    s.algorithm = experiment::parse_algorithm(name);
+    s.episodes = 60;
+    s.runs = 5;
+    s.seed = 99;
+    s.eval_every = 20;
+    INFO(name << ", seed " << s.seed);
+    s.jobs = 1;
+    const std::string one = csv_of(experiment::run_experiment(a, s));
+    s.jobs = 2;
+    const std::string two = csv_of(experiment::run_experiment(a, s));
+    CHECK(one == two);
+    s.seed = 100;
+    CHECK(csv_of(experiment::run_experiment(a, s)) != one);  // the seed matters
+  }
+}
+
+TEST_CASE("evaluation after the first, every k-th and the last episode, and V* once",
+          "[experiment][evaluation]") {
+  const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
+  experiment::ExperimentSettings s;
+  s.algorithm = experiment::Algorithm::passive;
+  s.episodes = 25;
+  s.eval_every = 10;
+  const experiment::ExperimentResult r = experiment::run_experiment(a, s);
+  REQUIRE(r.runs.size() == 1);
+  REQUIRE(r.optimal_value);
+  for (const agents::EpisodeStatistics& e : r.runs[0].episodes) {
+    const bool expected = e.episode == 0 || e.episode == 9 || e.episode == 19 || e.episode == 24;
+    INFO("episode " << e.episode);
+    CHECK(!std::isnan(e.concrete_value) == expected);
+    CHECK(!std::isnan(e.abstract_value) == expected);
+    if (expected) CHECK(e.concrete_value <= *r.optimal_value + 1e-9);
+  }
+  s.eval_every = 0;
+  CHECK_FALSE(experiment::run_experiment(a, s).optimal_value);
+}
+
+TEST_CASE("a max-steps setting truncates episodes", "[experiment]") {
+  const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
+  experiment::ExperimentSettings s;
+  s.algorithm = experiment::Algorithm::sarsa;
+  s.episodes = 30;
+  s.max_steps = 3;
+  const experiment::ExperimentResult result = experiment::run_experiment(a, s);
+  for (const agents::EpisodeStatistics& e : result.runs[0].episodes) {
+    CHECK(e.steps <= 3);
+    CHECK((e.goal_reached || e.truncated));
+  }
+}
+
+TEST_CASE("bad experiment settings are rejected before any run", "[experiment]") {
+  const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
+  experiment::ExperimentSettings s;
+  s.episodes = 0;
+  // Named as settings: the library knows nothing of the command line.
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s), "experiment: episodes must be at least 1");
+  s = {};
+  s.runs = 0;
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s), "experiment: runs must be at least 1");
+  s = {};
+  s.parameters.sarsa.initial_q = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s), "experiment: initial_q must be finite");
+  // Results that cannot fit are refused up front with the estimate, not by std::bad_alloc later.
+  s = {};
+  s.runs = 100'000'000;
+  s.episodes = 1'000'000'000'000;
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s),
+                    Catch::StartsWith("experiment: runs x episodes = 100000000 x 1000000000000: "
+                                      "the results would take about "));
+  s = {};
+  s.episodes = 1000;
+  s.memory_budget = 1000;
+  CHECK(experiment::estimated_result_bytes(s, a) > 1000 * sizeof(agents::EpisodeStatistics));
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s),
+                    Catch::Contains("more than the memory budget"));
+  s = {};
+  s.parameters.sarsa.epsilon = 1.5;
+  CHECK_THROWS_AS(experiment::run_experiment(a, s), std::invalid_argument);
+  s = {};
+  s.algorithm = experiment::Algorithm::sarsa;
+  std::vector<transfer::PastPolicy> past{transfer::PastPolicy(
+      "p", std::vector<std::vector<abstraction::AbstractActionId>>(a.num_abstract_states()),
+      a.num_abstract_actions())};
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s, past), Catch::Contains("s2l"));
+  CHECK_THROWS_AS(experiment::parse_algorithm("q-learning"), Error);
+}
+
+TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomically",
+          "[experiment][output]") {
+  const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
+  experiment::ExperimentSettings s;
+  s.episodes = 10;
+  s.runs = 3;
+  s.eval_every = 5;
+  const experiment::ExperimentResult r = experiment::run_experiment(a, s);
+  const fs::path dir =
+      fs::temp_directory_path() / ("rmdp-experiment-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  experiment::ExperimentContext context;
+  context.domain = "keys_doors";
+  experiment::write_results(dir, r, s, context);
+  std::ifstream csv(dir / "episodes.csv");
+  std::string line;
+  std::getline(csv, line);
+  CHECK(line == experiment::episodes_csv_header);
+  std::size_t rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  CHECK(rows == 30);
+  std::ifstream summary(dir / "summary.json");
+  std::stringstream text;
+  text << summary.rdbuf();
+  CHECK_THAT(text.str(),
+             Catch::Contains("\"algorithm\": \"s2l\"") && Catch::Contains("\"usage_shares\""));
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    ++files;
+    CHECK(entry.path().filename().string().find(".tmp-") == std::string::npos);
+  }
+  CHECK(files == 2);
+  fs::remove_all(dir);
+  // A folder that cannot be created is an error naming it.
+  CHECK_THROWS_WITH(experiment::write_results("/proc/no-such/dir", r, s, context),
+                    Catch::Contains("/proc/no-such/dir"));
+  CHECK_THROWS_WITH(experiment::check_results_folder("/proc/no-such/dir"),
+                    Catch::Contains("/proc/no-such/dir"));
+  // A FIFO where summary.json goes is found before the experiment, not by blocking after it.
+  fs::create_directories(dir);
+  REQUIRE(::mkfifo((dir / "summary.json").c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(experiment::check_results_folder(dir),
+                    Catch::EndsWith("it is a FIFO, not a regular file"));
+  CHECK_THROWS_WITH(experiment::write_results(dir, r, s, context),
+                    Catch::EndsWith("it is a FIFO, not a regular file"));
+  CHECK(fs::is_fifo(dir / "summary.json"));
+  CHECK_FALSE(fs::exists(dir / "episodes.csv"));
+  fs::remove_all(dir);
+}

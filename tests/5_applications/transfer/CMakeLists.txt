@@ -1,0 +1,5 @@
+# Abstract policy files: round trips, transfer to another task, bad files. The tests edit files as
+# JSON, hence nlohmann_json here too.
+rmdp_add_test(test_transfer
+  SOURCES test_policy_file.cpp
+  DEPENDS rmdp::transfer rmdp::abstraction rmdp::learn rmdp::domain nlohmann_json::nlohmann_json)

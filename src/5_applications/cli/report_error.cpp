@@ -13,6 +13,7 @@
 #include "rmdp/2_front_end/domain/domain.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
 #include "rmdp/2_front_end/kb/engine.hpp"
+#include "setting_flags.hpp"
 
 namespace rmdp::cli {
 namespace {
@@ -47,6 +48,8 @@ void report_current_exception(std::ostream& err) {
     print(err, "", with_flag_names(e.what()));
   } catch (const dsl::SyntaxError& e) {
     print(err, "", e.what());
+  } catch (const SettingsError& e) {
+    print(err, "rmdp: error: ", settings_message(e.setting(), e.problem()));
   } catch (const abstraction::AbstractionError& e) {
     report_abstraction_error(e, err);  // names the flag the bad value came from
   } catch (const confinement::Error& e) {

@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace rmdp {
 
@@ -13,6 +14,26 @@ namespace rmdp {
 class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// Settings a library call cannot use: a value out of range, an unknown name. The setting is named
+/// as its settings object spells it (`ExperimentSettings::episodes`), never as a command-line flag;
+/// an application maps that name back to what its user typed (a flag, a key of a file).
+class SettingsError : public Error {
+ public:
+  /// what() is "SETTING PROBLEM", e.g. "ExperimentSettings::episodes must be at least 1, got 0".
+  SettingsError(std::string setting, std::string problem)
+      : Error(setting + " " + problem),
+        setting_(std::move(setting)),
+        problem_(std::move(problem)) {}
+  /// `Struct::field`, as declared in the settings' header.
+  const std::string& setting() const { return setting_; }
+  /// What is wrong with its value, starting lower-case: "must be at least 1, got 0".
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string setting_;
+  std::string problem_;
 };
 
 }  // namespace rmdp

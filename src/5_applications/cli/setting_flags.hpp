@@ -1,0 +1,17 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace rmdp::cli {
+
+/// The command-line flag a library setting is given by (`ExperimentSettings::episodes` ->
+/// `--episodes`), or nothing when no flag sets it.
+std::optional<std::string_view> flag_of_setting(std::string_view setting);
+
+/// A SettingsError's message as a user of the command line reads it: "--episodes: must be at least
+/// 1, got 0" when the setting has a flag, the library's own message otherwise.
+std::string settings_message(std::string_view setting, std::string_view problem);
+
+}  // namespace rmdp::cli

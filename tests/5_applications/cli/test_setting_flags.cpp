@@ -1,0 +1,17 @@
+#include <catch2/catch.hpp>
+
+#include "setting_flags.hpp"
+
+using namespace rmdp::cli;
+
+TEST_CASE("a setting given by a flag is reported under the flag's name", "[cli]") {
+  CHECK(flag_of_setting("CompileOptions::max_states") == "--max-states");
+  CHECK(settings_message("CompileOptions::max_states", "must be at least 1, got 0") ==
+        "--max-states: must be at least 1, got 0");
+}
+
+TEST_CASE("a setting no flag sets keeps the library's name", "[cli]") {
+  CHECK_FALSE(flag_of_setting("NoSuchSettings::field").has_value());
+  CHECK(settings_message("NoSuchSettings::field", "must be positive") ==
+        "NoSuchSettings::field must be positive");
+}

@@ -19,7 +19,6 @@
 namespace rmdp::domain {
 namespace {
 
-
 std::string quote(const std::string& atom) {
   std::string out = "'";
   for (char c : atom) {

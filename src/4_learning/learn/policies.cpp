@@ -10,7 +10,6 @@
 
 namespace rmdp::learn {
 
-
 void GreedyPolicy::distribution(StateId s, std::span<const ActionId> allowed,
                                 std::span<double> out) const {
   const double* values = q_->row(s);

@@ -36,3 +36,8 @@ add_subdirectory(5_applications/cli)
 add_subdirectory(domains)
 add_subdirectory(package)
 add_subdirectory(security)
+
+# The mutation list (scripts/mutants.txt) must keep selecting one line per mutant as the code
+# changes; otherwise a mutant silently stops testing anything.
+add_test(NAME mutants.list COMMAND "${PROJECT_SOURCE_DIR}/scripts/mutants.sh" -n)
+set_tests_properties(mutants.list PROPERTIES TIMEOUT 60)

@@ -6,7 +6,8 @@ rmdp_add_library(base LAYER base
 # A forked child under seccomp and resource limits. libseccomp from Debian's libseccomp-dev, found
 # through pkg-config (also by the installed package).
 rmdp_add_library(confinement LAYER base
-  SOURCES confinement/confinement.cpp
+  SOURCES confinement/confinement.cpp confinement/confined_child.cpp confinement/system_call_filter.cpp
+          confinement/result_frames.cpp
   PEERS base
   DEPENDS rmdp::base
   PRIVATE_DEPENDS PkgConfig::RMDP_SECCOMP)

@@ -62,8 +62,10 @@ std::string TabularRmdp::action_name(ActionId a) const {
   return data_.action_atoms->to_string(data_.action_descriptions.at(a));
 }
 
-void TabularRmdp::validate() const {
-  const TabularRmdpData& d = data_;
+namespace {
+
+// The Herbrand bases, the array sizes and offsets, gamma and H.
+void validate_shape(const TabularRmdpData& d) {
   if (!d.state_atoms || !d.action_atoms) fail("the state and action Herbrand bases are required");
   if (d.state_atoms->kind() != PredicateKind::state ||
       d.action_atoms->kind() != PredicateKind::action)
@@ -93,8 +95,11 @@ void TabularRmdp::validate() const {
   if (!(d.discount >= 0.0 && d.discount < 1.0))
     fail("discount gamma = " + number(d.discount) + " is not in [0, 1)");
   if (d.horizon == 0) fail("horizon H must be at least 1");
+}
 
-  // Descriptions: atoms in range, states pairwise distinct.
+// Descriptions: atoms in range, states pairwise distinct, finite rewards, distinct actions.
+void validate_descriptions(const TabularRmdpData& d) {
+  const std::size_t n = d.state_descriptions.size();
   std::unordered_map<StateDescription, StateId> seen;
   seen.reserve(n);
   for (StateId s = 0; s < n; ++s) {
@@ -114,7 +119,11 @@ void TabularRmdp::validate() const {
     fail("two ground actions share one description");
   for (AtomId a : d.action_descriptions)
     if (a >= d.action_atoms->size()) fail("action atom id " + std::to_string(a) + " outside HB_A");
+}
 
+// A^s, T and R(s, a, s') of every state, and absorbing goals.
+void validate_transitions(const TabularRmdpData& d) {
+  const std::size_t n = d.state_descriptions.size();
   auto state_label = [&](StateId s) {
     return "state " + std::to_string(s) + " (" +
            to_string(d.state_descriptions[s], *d.state_atoms) + ")";
@@ -154,7 +163,7 @@ void TabularRmdp::validate() const {
           fail(where + ": R(s, a, s') is not finite");
         sum += prob;
       }
-      if (std::abs(sum - 1.0) > probability_tolerance)
+      if (std::abs(sum - 1.0) > TabularRmdp::probability_tolerance)
         fail(where + ": outcome probabilities sum to " + number(sum) +
              ", expected 1 (tolerance 1e-9)");
       if (d.goal[s] && (end - begin != 1 || d.outcome_state[begin] != s))
@@ -164,7 +173,11 @@ void TabularRmdp::validate() const {
                                 : d.outcome_state[begin]));
     }
   }
+}
 
+// b0 is a distribution.
+void validate_initial(const TabularRmdpData& d) {
+  const std::size_t n = d.state_descriptions.size();
   double total = 0.0;
   for (StateId s = 0; s < n; ++s) {
     const double b = d.initial[s];
@@ -172,8 +185,17 @@ void TabularRmdp::validate() const {
       fail("b0(" + std::to_string(s) + ") = " + number(b) + " is not in [0, 1]");
     total += b;
   }
-  if (std::abs(total - 1.0) > probability_tolerance)
+  if (std::abs(total - 1.0) > TabularRmdp::probability_tolerance)
     fail("b0 sums to " + number(total) + ", expected 1 (tolerance 1e-9)");
+}
+
+}  // namespace
+
+void TabularRmdp::validate() const {
+  validate_shape(data_);
+  validate_descriptions(data_);
+  validate_transitions(data_);
+  validate_initial(data_);
 }
 
 TabularRmdpBuilder::TabularRmdpBuilder(std::shared_ptr<const HerbrandBase> state_atoms,

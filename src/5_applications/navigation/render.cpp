@@ -130,22 +130,18 @@ std::string render_ascii(const GridMap& map, std::span<const int> goals, const C
   return out;
 }
 
-std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const CellArrows* arrows,
-                           const std::filesystem::path& output, const std::string& title,
-                           const PictureOptions& options) {
-  const std::set<int> goal = checked_goals(map, goals, arrows);
-  if (options.pixels_per_cell < 8)
-    throw std::invalid_argument("pixels_per_cell must be at least 8");
-  const int cols = static_cast<int>(map.num_cols());
-  const int rows = static_cast<int>(map.num_rows());
-  const int title_px = title.empty() ? 0 : 3 * options.pixels_per_cell / 2;
-  const int width = cols * options.pixels_per_cell;
-  const int height = rows * options.pixels_per_cell + title_px;
-  const int font = std::max(5, options.pixels_per_cell / 5);
+namespace {
 
-  std::ostringstream g;
-  g << "# Drawn by rmdp::navigation::gnuplot_script: one square per map cell, x = column, y = row "
-       "(downwards).\n";
+// A gnuplot data block of labels or arrows and the plot style that draws it.
+struct Layer {
+  std::string name, style;
+  std::ostringstream rows;
+  bool empty = true;
+};
+
+// Terminal, size and font for the image format.
+void write_terminal(std::ostringstream& g, int width, int height, int font,
+                    const PictureOptions& options) {
   if (options.format == ImageFormat::png) {
     g << "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
       << "  set terminal pngcairo size " << width << "," << height << " font 'sans," << font + 2
@@ -156,6 +152,11 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
   } else {
     g << "set terminal svg size " << width << "," << height << " font 'sans," << font + 2 << "'\n";
   }
+}
+
+// Output file, title, and axes that put cell (row, column) at x = column, y = row.
+void write_axes(std::ostringstream& g, const std::filesystem::path& output,
+                const std::string& title, int cols, int rows, int height, int title_px) {
   // Plain text: room and cell names must not be read as enhanced-text markup.
   g << "set termoption noenhanced\n";
   g << "set output " << quoted(output.string()) << "\n";
@@ -164,7 +165,11 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
     << "set lmargin at screen 0\nset rmargin at screen 1\nset bmargin at screen 0\n"
     << "set tmargin at screen " << static_cast<double>(height - title_px) / height << "\n"
     << "set xrange [0:" << cols << "]\nset yrange [" << rows << ":0]\n";
+}
 
+void write_squares(std::ostringstream& g, const GridMap& map, const std::set<int>& goal) {
+  const int cols = static_cast<int>(map.num_cols());
+  const int rows = static_cast<int>(map.num_rows());
   // Squares: walls light grey, rooms dark, corridors white, doors brown, goals green.
   int object = 0;
   for (int r = 0; r < rows; ++r)
@@ -189,7 +194,9 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
     if (cell.marker != 0)
       g << "set object " << ++object << " circle at " << cell.col + 0.78 << "," << cell.row + 0.78
         << " size 0.16 fc rgb '#1f6fd0' fs solid 1.0 noborder front\n";
+}
 
+void write_walls(std::ostringstream& g, const GridMap& map) {
   // Walls: a thick line on every side between a free square and a wall square.
   g << "$walls << EOD\n";
   for (const Cell& cell : map.cells()) {
@@ -200,15 +207,14 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
     if (!map.number_at(r, c + 1)) g << c + 1 << " " << r << " 0 1\n";
   }
   g << "EOD\n";
+}
 
+// Cell numbers, door/marker/goal names and policy arrows, each on light and on dark squares.
+std::vector<Layer> label_layers(const GridMap& map, const std::set<int>& goal,
+                                const CellArrows* arrows, int font, const PictureOptions& options) {
   // Text and arrows come in a light and a dark variant: light on the dark squares.
   const auto dark = [&](const Cell& cell) {
     return cell.kind != RegionKind::corridor || goal.count(cell.number) > 0;
-  };
-  struct Layer {
-    std::string name, style;
-    std::ostringstream rows;
-    bool empty = true;
   };
   std::vector<Layer> layers;
   for (const bool on_dark : {false, true}) {
@@ -265,6 +271,32 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
     layers.push_back(std::move(names));
     layers.push_back(std::move(heads));
   }
+  return layers;
+}
+
+}  // namespace
+
+std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const CellArrows* arrows,
+                           const std::filesystem::path& output, const std::string& title,
+                           const PictureOptions& options) {
+  const std::set<int> goal = checked_goals(map, goals, arrows);
+  if (options.pixels_per_cell < 8)
+    throw std::invalid_argument("pixels_per_cell must be at least 8");
+  const int cols = static_cast<int>(map.num_cols());
+  const int rows = static_cast<int>(map.num_rows());
+  const int title_px = title.empty() ? 0 : 3 * options.pixels_per_cell / 2;
+  const int width = cols * options.pixels_per_cell;
+  const int height = rows * options.pixels_per_cell + title_px;
+  const int font = std::max(5, options.pixels_per_cell / 5);
+
+  std::ostringstream g;
+  g << "# Drawn by rmdp::navigation::gnuplot_script: one square per map cell, x = column, y = row "
+       "(downwards).\n";
+  write_terminal(g, width, height, font, options);
+  write_axes(g, output, title, cols, rows, height, title_px);
+  write_squares(g, map, goal);
+  write_walls(g, map);
+  const std::vector<Layer> layers = label_layers(map, goal, arrows, font, options);
   for (const Layer& layer : layers)
     if (!layer.empty) g << layer.name << " << EOD\n" << layer.rows.str() << "EOD\n";
 

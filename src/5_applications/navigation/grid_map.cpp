@@ -26,11 +26,10 @@ bool is_free(char c) {
   throw MapError(source + ":" + std::to_string(line) + ": error: " + reason);
 }
 
-}  // namespace
-
-GridMap GridMap::parse(std::string_view text, const std::string& source) {
-  GridMap map;
-  std::vector<std::size_t> line_of;  // the file line of each row, for messages
+// The quoted lines of the file ("...") as rows, with the file line of each, for messages.
+std::vector<std::string> read_rows(std::string_view text, const std::string& source,
+                                   std::vector<std::size_t>& line_of) {
+  std::vector<std::string> rows;
   std::size_t line_number = 0;
   std::size_t start = 0;
   while (start <= text.size()) {
@@ -42,18 +41,22 @@ GridMap GridMap::parse(std::string_view text, const std::string& source) {
       const std::size_t close = line.find('"', 1);
       if (close == std::string_view::npos)
         fail_at(source, line_number, "a map row without its closing '\"'");
-      map.rows_.emplace_back(line.substr(1, close - 1));
+      rows.emplace_back(line.substr(1, close - 1));
       line_of.push_back(line_number);
     }
     if (end == text.size()) break;
     start = end + 1;
   }
-  if (map.rows_.empty()) throw MapError(source + ": error: no map rows (lines starting with '\"')");
+  return rows;
+}
 
-  const std::size_t width = map.rows_.front().size();
-  const std::size_t height = map.rows_.size();
+// Every row as wide as the first, only known characters, and wall all around.
+void check_rows(const std::vector<std::string>& rows, const std::vector<std::size_t>& line_of,
+                const std::string& source) {
+  const std::size_t width = rows.front().size();
+  const std::size_t height = rows.size();
   for (std::size_t r = 0; r < height; ++r) {
-    const std::string& row = map.rows_[r];
+    const std::string& row = rows[r];
     if (row.size() != width)
       fail_at(source, line_of[r],
               "row " + std::to_string(r) + " has " + std::to_string(row.size()) +
@@ -70,6 +73,18 @@ GridMap GridMap::parse(std::string_view text, const std::string& source) {
                     std::to_string(c));
     }
   }
+}
+
+}  // namespace
+
+GridMap GridMap::parse(std::string_view text, const std::string& source) {
+  GridMap map;
+  std::vector<std::size_t> line_of;  // the file line of each row, for messages
+  map.rows_ = read_rows(text, source, line_of);
+  if (map.rows_.empty()) throw MapError(source + ": error: no map rows (lines starting with '\"')");
+  check_rows(map.rows_, line_of, source);
+  const std::size_t width = map.rows_.front().size();
+  const std::size_t height = map.rows_.size();
 
   map.number_.assign(width * height, 0);
   int doors = 0, markers = 0;

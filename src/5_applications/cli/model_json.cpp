@@ -27,24 +27,9 @@ void write_array(std::ostream& out, std::string_view indent, std::string_view ke
   out << ']';
 }
 
-}  // namespace
-
-void write_model_json(std::ostream& out, const domain::CompiledTask& task) {
-  const model::TabularRmdp& model = task.model;
-  const model::Vocabulary& vocabulary = model.vocabulary();
-  const model::HerbrandBase& state_atoms = model.state_atoms();
-
-  Json parameters = Json::object();
-  for (const auto& [name, value] : task.parameters) parameters[name] = value;
-
-  out << "{\n";
-  out << "  \"format\": " << Json(model_json_format).dump() << ",\n";
-  out << "  \"version\": " << model_json_version << ",\n";
-  out << "  \"domain\": " << Json(task.domain_name).dump() << ",\n";
-  out << "  \"parameters\": " << parameters.dump() << ",\n";
-  out << "  \"discount\": " << Json(model.discount()).dump() << ",\n";
-  out << "  \"horizon\": " << Json(model.horizon()).dump() << ",\n";
-
+// Types, constants and predicates, with the observed mask of the state predicates.
+void write_vocabulary(std::ostream& out, const model::Vocabulary& vocabulary,
+                      const std::vector<bool>& observed) {
   out << "  \"vocabulary\": {\n";
   write_array(out, "    ", "types", vocabulary.num_types(), [&](std::size_t i) {
     const model::Type& type = vocabulary.type(static_cast<TypeId>(i));
@@ -71,11 +56,15 @@ void write_model_json(std::ostream& out, const domain::CompiledTask& task) {
     j["name"] = predicate.name;
     j["kind"] = is_state ? "state" : "action";
     j["arguments"] = std::move(arguments);
-    j["observed"] = is_state && i < task.observed.size() && task.observed[i];
+    j["observed"] = is_state && i < observed.size() && observed[i];
     return j;
   });
   out << "\n  },\n";
+}
 
+// Every state with its atoms, reward and goal flag; every ground action.
+void write_states_and_actions(std::ostream& out, const model::TabularRmdp& model) {
+  const model::HerbrandBase& state_atoms = model.state_atoms();
   write_array(out, "  ", "states", model.num_states(), [&](std::size_t i) {
     const auto s = static_cast<StateId>(i);
     Json atoms = Json::array();
@@ -98,7 +87,10 @@ void write_model_json(std::ostream& out, const domain::CompiledTask& task) {
     return j;
   });
   out << ",\n";
+}
 
+// b0 as its support.
+void write_initial(std::ostream& out, const model::TabularRmdp& model) {
   const auto initial = model.initial_distribution();
   std::size_t support = 0;
   for (const double p : initial) support += p != 0.0 ? 1 : 0;
@@ -112,7 +104,9 @@ void write_model_json(std::ostream& out, const domain::CompiledTask& task) {
     return j;
   });
   out << ",\n";
+}
 
+void write_transitions(std::ostream& out, const model::TabularRmdp& model) {
   // One row per (s, a) pair, in pair order: by state, then by increasing action id.
   std::vector<StateId> pair_state(model.num_pairs());
   for (StateId s = 0; s < model.num_states(); ++s) {
@@ -135,6 +129,29 @@ void write_model_json(std::ostream& out, const domain::CompiledTask& task) {
     j["outcomes"] = std::move(outcomes);
     return j;
   });
+}
+
+}  // namespace
+
+void write_model_json(std::ostream& out, const model::Task& task) {
+  const model::TabularRmdp& model = task.model;
+  const model::Vocabulary& vocabulary = model.vocabulary();
+
+  Json parameters = Json::object();
+  for (const auto& [name, value] : task.parameters) parameters[name] = value;
+
+  out << "{\n";
+  out << "  \"format\": " << Json(model_json_format).dump() << ",\n";
+  out << "  \"version\": " << model_json_version << ",\n";
+  out << "  \"domain\": " << Json(task.domain_name).dump() << ",\n";
+  out << "  \"parameters\": " << parameters.dump() << ",\n";
+  out << "  \"discount\": " << Json(model.discount()).dump() << ",\n";
+  out << "  \"horizon\": " << Json(model.horizon()).dump() << ",\n";
+
+  write_vocabulary(out, vocabulary, task.observed);
+  write_states_and_actions(out, model);
+  write_initial(out, model);
+  write_transitions(out, model);
   out << "\n}\n";
 }
 

@@ -3,7 +3,7 @@
 
 #include <iosfwd>
 
-#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/1_model/model/task.hpp"
 
 namespace rmdp::cli {
 
@@ -14,6 +14,6 @@ inline constexpr int model_json_version = 1;
 /// Writes `task` as one JSON document (format "rmdp-model", version 1) to `out`. Streams element
 /// by element (one state, action or transition row per line), so memory stays proportional to
 /// one row, not to the model. Does not flush or check `out`; the caller does.
-void write_model_json(std::ostream& out, const domain::CompiledTask& task);
+void write_model_json(std::ostream& out, const model::Task& task);
 
 }  // namespace rmdp::cli

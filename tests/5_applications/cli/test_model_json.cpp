@@ -14,15 +14,14 @@ using rmdp::cli::write_model_json;
 
 namespace {
 
-rmdp::domain::CompiledTask chain_task(std::size_t n) {
+rmdp::model::Task chain_task(std::size_t n) {
   rmdp::model::TabularRmdp model = rmdp::test::make_chain(n, 0.75, 0.9);
   std::vector<bool> observed(model.vocabulary().num_predicates(), false);
   observed[*model.vocabulary().find_predicate("at")] = true;
-  return rmdp::domain::CompiledTask{
-      "chain", {{"goal", "s2"}, {"size", "3"}}, std::move(model), observed, {}};
+  return rmdp::model::Task{"chain", {{"goal", "s2"}, {"size", "3"}}, std::move(model), observed};
 }
 
-json export_json(const rmdp::domain::CompiledTask& task) {
+json export_json(const rmdp::model::Task& task) {
   std::ostringstream out;
   write_model_json(out, task);
   return json::parse(out.str());  // throws on invalid JSON
@@ -108,7 +107,7 @@ TEST_CASE("the export of a model with no parameters and a spread b0", "[cli][jso
   b.add_transition(0, 0, 2, 1.0);
   b.add_transition(1, 0, 2, 1.0, -0.5);
   b.set_initial({0.5, 0.5, 0.0});
-  auto task = rmdp::domain::CompiledTask{"d", {}, b.build(), {}, {}};
+  auto task = rmdp::model::Task{"d", {}, b.build(), {}};
   const json j = export_json(task);
   CHECK(j.at("parameters") == json::object());
   CHECK(j.at("initial") ==

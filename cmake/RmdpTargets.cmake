@@ -24,19 +24,19 @@ endif()
 # modules of lower layers, and on the modules of its own layer that it names as PEERS.
 set(RMDP_LAYERS base model front_end abstraction learning applications)
 
-# rmdp_add_library(<module> LAYER <layer> SOURCES ... [PEERS <module>...] [DEPENDS ...]
-#                  [PRIVATE_DEPENDS ...])
-# Creates rmdp_<module>, its alias rmdp::<module>, and installs it into the export set. Configuring
-# fails when an rmdp:: dependency (public or private) lies in a higher layer, or in the same layer
-# without being named in PEERS. The module's layer is recorded for the include check
-# (tests/layering).
-function(rmdp_add_library module)
-  cmake_parse_arguments(ARG "" "LAYER" "SOURCES;PEERS;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
-  list(FIND RMDP_LAYERS "${ARG_LAYER}" layer)
+# _rmdp_declare_module(<module> <layer> <peers> <dependency>...): checks the rmdp:: dependencies of
+# a module against its layer and records the module in the layer table. <peers> is a list of
+# same-layer modules, or "*" for all of them.
+function(_rmdp_declare_module module layer_name peers)
+  list(FIND RMDP_LAYERS "${layer_name}" layer)
   if(layer EQUAL -1)
-    message(FATAL_ERROR "rmdp_add_library(${module}): LAYER must be one of ${RMDP_LAYERS}, got '${ARG_LAYER}'")
+    message(FATAL_ERROR "rmdp_add_library(${module}): LAYER must be one of ${RMDP_LAYERS}, got '${layer_name}'")
   endif()
-  foreach(dependency IN LISTS ARG_DEPENDS ARG_PRIVATE_DEPENDS)
+  get_property(known GLOBAL PROPERTY RMDP_LAYER_OF_${module})
+  if(NOT "${known}" STREQUAL "")
+    message(FATAL_ERROR "rmdp_add_library(${module}): the module is declared twice")
+  endif()
+  foreach(dependency IN LISTS ARGN)
     if(NOT dependency MATCHES "^rmdp::(.+)$")
       continue()
     endif()
@@ -48,24 +48,38 @@ function(rmdp_add_library module)
     endif()
     list(GET RMDP_LAYERS ${used_layer} used_layer_name)
     if(used_layer GREATER layer)
-      message(FATAL_ERROR "rmdp_add_library(${module}): layer '${ARG_LAYER}' may not depend on "
+      message(FATAL_ERROR "rmdp_add_library(${module}): layer '${layer_name}' may not depend on "
         "rmdp::${used} of the higher layer '${used_layer_name}'")
     endif()
-    if(used_layer EQUAL layer AND NOT used IN_LIST ARG_PEERS)
+    if(used_layer EQUAL layer AND NOT used IN_LIST peers AND NOT "*" IN_LIST peers)
       message(FATAL_ERROR "rmdp_add_library(${module}): rmdp::${used} is in the same layer "
-        "'${ARG_LAYER}'; name it in PEERS to allow that")
+        "'${layer_name}'; name it in PEERS to allow that")
     endif()
   endforeach()
-  foreach(peer IN LISTS ARG_PEERS)
+  foreach(peer IN LISTS peers)
+    if(peer STREQUAL "*")
+      continue()
+    endif()
     get_property(peer_layer GLOBAL PROPERTY RMDP_LAYER_OF_${peer})
     if(NOT peer_layer STREQUAL "${layer}")
-      message(FATAL_ERROR "rmdp_add_library(${module}): peer '${peer}' is not a module of layer '${ARG_LAYER}'")
+      message(FATAL_ERROR "rmdp_add_library(${module}): peer '${peer}' is not a module of layer '${layer_name}'")
     endif()
   endforeach()
   set_property(GLOBAL PROPERTY RMDP_LAYER_OF_${module} ${layer})
   set_property(GLOBAL APPEND PROPERTY RMDP_MODULES "${module}")
-  list(JOIN ARG_PEERS "," peers)
-  set_property(GLOBAL APPEND PROPERTY RMDP_LAYER_TABLE "${module}:${ARG_LAYER}:${layer}:${peers}")
+  list(JOIN peers "," peer_text)
+  set_property(GLOBAL APPEND PROPERTY RMDP_LAYER_TABLE "${module}:${layer_name}:${layer}:${peer_text}")
+endfunction()
+
+# rmdp_add_library(<module> LAYER <layer> SOURCES ... [PEERS <module>...] [DEPENDS ...]
+#                  [PRIVATE_DEPENDS ...])
+# Creates rmdp_<module>, its alias rmdp::<module>, and installs it into the export set. Configuring
+# fails when an rmdp:: dependency (public or private) lies in a higher layer, or in the same layer
+# without being named in PEERS. The module's layer is recorded for the include check
+# (cmake/check_layers.cmake, the test layering.includes).
+function(rmdp_add_library module)
+  cmake_parse_arguments(ARG "" "LAYER" "SOURCES;PEERS;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  _rmdp_declare_module(${module} "${ARG_LAYER}" "${ARG_PEERS}" ${ARG_DEPENDS} ${ARG_PRIVATE_DEPENDS})
 
   add_library(rmdp_${module} ${ARG_SOURCES})
   add_library(rmdp::${module} ALIAS rmdp_${module})
@@ -85,15 +99,22 @@ function(rmdp_add_library module)
 endfunction()
 
 # rmdp_write_layer_table(<file>): the declared modules as a CMake list of
-# "module:layer-name:layer-index:peer,peer", read by the include check (tests/layering).
+# "module:layer-name:layer-index:peer,peer" ("*": every module of the layer), read by the include
+# check (cmake/check_layers.cmake).
 function(rmdp_write_layer_table file)
   get_property(table GLOBAL PROPERTY RMDP_LAYER_TABLE)
   file(WRITE "${file}" "${table}")
 endfunction()
 
-# rmdp_add_executable(<name> SOURCES ... DEPENDS ...): project programs get the same flags.
+# rmdp_add_executable(<name> [MODULE <folder> LAYER <layer>] SOURCES ... DEPENDS ...): project
+# programs get the same flags. A program with a MODULE is the module of that folder of its layer
+# (src/<layer folder>/<folder>/): it may use every module of its own and the lower layers, and
+# its includes are checked like a library's.
 function(rmdp_add_executable name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "MODULE;LAYER" "SOURCES;DEPENDS" ${ARGN})
+  if(DEFINED ARG_MODULE)
+    _rmdp_declare_module(${ARG_MODULE} "${ARG_LAYER}" "*" ${ARG_DEPENDS})
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} rmdp_warnings rmdp_sanitizers)
 endfunction()

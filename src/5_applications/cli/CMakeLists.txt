@@ -8,7 +8,7 @@ target_include_directories(rmdp_cli_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}"
 target_link_libraries(rmdp_cli_support PUBLIC rmdp::model nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE rmdp_warnings rmdp_sanitizers)
 
-rmdp_add_executable(rmdp
+rmdp_add_executable(rmdp MODULE cli LAYER applications
   SOURCES main.cpp task_options.cpp report_error.cpp check_command.cpp compile_command.cpp abstract_command.cpp
           abstraction_options.cpp learn_command.cpp show_command.cpp
   DEPENDS rmdp_cli_support rmdp::domain rmdp::abstraction rmdp::experiment rmdp::navigation CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,1 @@
+// Compiled by nothing: the fixture project is only configured.

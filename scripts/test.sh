@@ -3,8 +3,12 @@
 #
 #   1. installs the Debian packages of scripts/packages.txt that are missing (apt-get, as root or via sudo),
 #      and checks that every C++ file is clang-formatted (scripts/check_format.sh);
-#   2. build/test: RelWithDebInfo with -DRMDP_WARNINGS_AS_ERRORS=ON, then ctest (includes the
-#      package consumer test: cmake --install + find_package(rmdp) from a separate project);
+#   2. build/test: RelWithDebInfo with -DRMDP_WARNINGS_AS_ERRORS=ON (configuring fails on a library
+#      that depends on a higher layer or an undeclared peer), then ctest, which includes the
+#      layering checks (layering.includes scans every rmdp include of include/ and src/;
+#      layering.scanner.* and layering.configure.* show both checks failing on a violation), the
+#      package consumer test (cmake --install + find_package(rmdp) from a separate project) and the
+#      subproject test (add_subdirectory(rmdp) from a separate project, installing nothing of rmdp);
 #   3. build/asan: RelWithDebInfo with -DRMDP_SANITIZE=ON (AddressSanitizer + UBSan; warnings are not
 #      errors there), then ctest with halt_on_error, detect_leaks (when LSan works) and stack traces;
 #   4. build/fuzz: a short fuzz run, scripts/fuzz.sh --runs RMDP_FUZZ_RUNS_DSL (default 20000) and

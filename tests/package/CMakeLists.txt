@@ -15,3 +15,19 @@ if(NOT RMDP_SANITIZE)
   # Judged by the exit code: the script stops with FATAL_ERROR (exit 1) on any failure.
   set_tests_properties(package.consumer PROPERTIES TIMEOUT 600 LABELS package)
 endif()
+
+# Subproject test: a separate project (subproject/) builds rmdp from source with add_subdirectory,
+# links rmdp::learn, and installs nothing of rmdp. Skipped in sanitizer builds like the test above
+# (it is a plain build of its own, whose options are the including project's).
+if(NOT RMDP_SANITIZE)
+  add_test(NAME package.subproject
+    COMMAND "${CMAKE_COMMAND}"
+      "-DRMDP_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/subproject"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/subproject-test"
+      "-DCONSUMER_GENERATOR=${CMAKE_GENERATOR}"
+      "-DCONSUMER_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+      "-DCONSUMER_CXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_subproject_test.cmake")
+  set_tests_properties(package.subproject PROPERTIES TIMEOUT 600 LABELS package)
+endif()

@@ -1,4 +1,4 @@
-// Abstraction speed (issue 4, section 8): abstracting ~10^5 ground states (target: under 2 s) and
+// Abstraction speed: abstracting ~10^5 ground states (target: under 2 s) and
 // verifying the partition of each shipped domain (target: under 5 s).
 //
 //   rmdp_abstraction_bench [--grid W] [--synthetic N] [--synthetic-plain N] [--no-shipped]

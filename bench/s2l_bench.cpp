@@ -1,5 +1,5 @@
-// S2L-RL environment steps per second against plain Sarsa(lambda), in the same run (issue 5,
-// section 6: S2L-RL at least 0.6x).
+// S2L-RL environment steps per second against plain Sarsa(lambda), in the same run (target:
+// S2L-RL at least 0.6x).
 //
 // Both run on the benchmark gridworld (the default 184-cell, 10-move gridworld of the foundation
 // benchmark) with the paper's parameters and the same seeds; S2L-RL runs over the abstraction

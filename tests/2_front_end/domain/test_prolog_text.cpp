@@ -59,7 +59,7 @@ TEST_CASE("brackets nested deeper than the limit are reported at the first one t
   CHECK(problem_of(deep, 11) == "");
   CHECK(problem_of(deep, 10) == "3:16: Prolog text nested more than 10 brackets deep");
   CHECK(problem_of("'((((' , \"[[[[\", % ((((\n x", 2) == "");
-  // The issue's crash: 100,000 nested terms in a goal.
+  // 100,000 nested terms in a goal: refused by the nesting limit before Prolog reads the text.
   std::string goal = "X = ";
   for (int i = 0; i < 100'000; ++i) goal += "f(";
   CHECK_THAT(problem_of(goal),

@@ -86,7 +86,7 @@ rmdp_cli_test(compile_error_writes_nothing EXIT 1
   ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --task no_such_parameter=c1 --export model.json
   CHECKS -DNO_FILE=model.json)
 
-# rmdp abstract (issue 4, section 6): on the shipped domains.
+# rmdp abstract: on the shipped domains.
 set(RMDP_DOMAINS "${PROJECT_SOURCE_DIR}/domains")
 rmdp_cli_test(abstract_help EXIT 0 ARGS abstract --help
   CHECKS "-DSTDOUT_0=Usage: rmdp abstract" "-DSTDOUT_1=--semantics" "-DSTDOUT_2=--verify" "-DSTDOUT_3=--format"

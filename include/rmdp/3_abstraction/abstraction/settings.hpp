@@ -1,5 +1,5 @@
 #pragma once
-// How much is abstracted, and how abstract states are read (issue 4, sections 1 and 3).
+// How much is abstracted, and how abstract states are read.
 
 #include <cstddef>
 #include <optional>

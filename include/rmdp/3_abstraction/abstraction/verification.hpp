@@ -1,5 +1,5 @@
 #pragma once
-// Partition verification (issue 4, section 3): S_sigma computed from the semantics of Section 3
+// Partition verification: S_sigma computed from the semantics of Section 3
 // itself, by grounding sigma, and checked against the abstraction map.
 
 #include <cstddef>

@@ -1,6 +1,6 @@
 #pragma once
 // Exact values (Equation 1) of the policies the learners hold: the greedy concrete policy and the
-// greedy abstract policy grounded as in Section 3.2 (issue 5, section 3).
+// greedy abstract policy grounded as in Section 3.2.
 
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"

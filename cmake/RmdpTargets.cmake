@@ -24,17 +24,17 @@ endif()
 # modules of lower layers, and on the modules of its own layer that it names as PEERS.
 set(RMDP_LAYERS base model front_end abstraction learning applications)
 
-# _rmdp_declare_module(<module> <layer> <peers> <dependency>...): checks the rmdp:: dependencies of
-# a module against its layer and records the module in the layer table. <peers> is a list of
-# same-layer modules, or "*" for all of them.
-function(_rmdp_declare_module module layer_name peers)
+# _rmdp_declare_module(<caller> <module> <layer> <peers> <dependency>...): checks the rmdp::
+# dependencies of a module against its layer and records the module in the layer table. <peers> is
+# a list of same-layer modules, or "*" for all of them; <caller> starts every error message.
+function(_rmdp_declare_module caller module layer_name peers)
   list(FIND RMDP_LAYERS "${layer_name}" layer)
   if(layer EQUAL -1)
-    message(FATAL_ERROR "rmdp_add_library(${module}): LAYER must be one of ${RMDP_LAYERS}, got '${layer_name}'")
+    message(FATAL_ERROR "${caller}: LAYER must be one of ${RMDP_LAYERS}, got '${layer_name}'")
   endif()
   get_property(known GLOBAL PROPERTY RMDP_LAYER_OF_${module})
   if(NOT "${known}" STREQUAL "")
-    message(FATAL_ERROR "rmdp_add_library(${module}): the module is declared twice")
+    message(FATAL_ERROR "${caller}: the module is declared twice")
   endif()
   foreach(dependency IN LISTS ARGN)
     if(NOT dependency MATCHES "^rmdp::(.+)$")
@@ -42,17 +42,17 @@ function(_rmdp_declare_module module layer_name peers)
     endif()
     set(used "${CMAKE_MATCH_1}")
     get_property(used_layer GLOBAL PROPERTY RMDP_LAYER_OF_${used})
-    if(used_layer STREQUAL "")
-      message(FATAL_ERROR "rmdp_add_library(${module}): rmdp::${used} is not declared yet; declare "
-        "the lower layers first")
+    if("${used_layer}" STREQUAL "")
+      message(FATAL_ERROR "${caller}: rmdp::${used} is not declared yet: a module "
+        "may use only the modules of lower layers and its peers, declared before it")
     endif()
     list(GET RMDP_LAYERS ${used_layer} used_layer_name)
     if(used_layer GREATER layer)
-      message(FATAL_ERROR "rmdp_add_library(${module}): layer '${layer_name}' may not depend on "
+      message(FATAL_ERROR "${caller}: layer '${layer_name}' may not depend on "
         "rmdp::${used} of the higher layer '${used_layer_name}'")
     endif()
     if(used_layer EQUAL layer AND NOT used IN_LIST peers AND NOT "*" IN_LIST peers)
-      message(FATAL_ERROR "rmdp_add_library(${module}): rmdp::${used} is in the same layer "
+      message(FATAL_ERROR "${caller}: rmdp::${used} is in the same layer "
         "'${layer_name}'; name it in PEERS to allow that")
     endif()
   endforeach()
@@ -61,8 +61,8 @@ function(_rmdp_declare_module module layer_name peers)
       continue()
     endif()
     get_property(peer_layer GLOBAL PROPERTY RMDP_LAYER_OF_${peer})
-    if(NOT peer_layer STREQUAL "${layer}")
-      message(FATAL_ERROR "rmdp_add_library(${module}): peer '${peer}' is not a module of layer '${layer_name}'")
+    if(NOT "${peer_layer}" STREQUAL "${layer}")
+      message(FATAL_ERROR "${caller}: peer '${peer}' is not a module of layer '${layer_name}'")
     endif()
   endforeach()
   set_property(GLOBAL PROPERTY RMDP_LAYER_OF_${module} ${layer})
@@ -79,7 +79,7 @@ endfunction()
 # (cmake/check_layers.cmake, the test layering.includes).
 function(rmdp_add_library module)
   cmake_parse_arguments(ARG "" "LAYER" "SOURCES;PEERS;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
-  _rmdp_declare_module(${module} "${ARG_LAYER}" "${ARG_PEERS}" ${ARG_DEPENDS} ${ARG_PRIVATE_DEPENDS})
+  _rmdp_declare_module("rmdp_add_library(${module})" ${module} "${ARG_LAYER}" "${ARG_PEERS}" ${ARG_DEPENDS} ${ARG_PRIVATE_DEPENDS})
 
   add_library(rmdp_${module} ${ARG_SOURCES})
   add_library(rmdp::${module} ALIAS rmdp_${module})
@@ -113,7 +113,7 @@ endfunction()
 function(rmdp_add_executable name)
   cmake_parse_arguments(ARG "" "MODULE;LAYER" "SOURCES;DEPENDS" ${ARGN})
   if(DEFINED ARG_MODULE)
-    _rmdp_declare_module(${ARG_MODULE} "${ARG_LAYER}" "*" ${ARG_DEPENDS})
+    _rmdp_declare_module("rmdp_add_executable(${name} MODULE ${ARG_MODULE})" ${ARG_MODULE} "${ARG_LAYER}" "*" ${ARG_DEPENDS})
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} rmdp_warnings rmdp_sanitizers)

@@ -58,5 +58,7 @@ rmdp_add_configure_test(ok 0 "the layering of the fixture holds"
   "-DEXPECT_TABLE=base:base:0:,model:model:1:,dsl:front_end:2:,kb:front_end:2:,domain:front_end:2:dsl,tool:front_end:2:*")
 rmdp_add_configure_test(upward 1
   "rmdp_add_library(shortcut): layer 'model' may not depend on rmdp::dsl of the higher layer 'front_end'")
+rmdp_add_configure_test(undeclared 1
+  "rmdp_add_library(lookahead): rmdp::learn is not declared yet: a module may use only the modules of lower layers and its peers, declared before it")
 rmdp_add_configure_test(peer 1
   "rmdp_add_library(checker): rmdp::kb is in the same layer 'front_end'; name it in PEERS to allow that")

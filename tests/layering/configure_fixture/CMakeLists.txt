@@ -22,6 +22,10 @@ if(CASE STREQUAL "upward")
 elseif(CASE STREQUAL "peer")
   # kb is in the same layer but not named in PEERS (a private dependency is checked too).
   rmdp_add_library(checker LAYER front_end SOURCES empty.cpp PEERS dsl PRIVATE_DEPENDS rmdp::kb)
+elseif(CASE STREQUAL "undeclared")
+  # A module of a higher layer is declared later, so using it from below names a module not
+  # declared yet.
+  rmdp_add_library(lookahead LAYER model SOURCES empty.cpp DEPENDS rmdp::learn)
 elseif(NOT CASE STREQUAL "ok")
   message(FATAL_ERROR "unknown CASE '${CASE}'")
 endif()

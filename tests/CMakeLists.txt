@@ -34,6 +34,7 @@ add_subdirectory(5_applications/navigation)
 add_subdirectory(5_applications/experiment)
 add_subdirectory(5_applications/cli)
 add_subdirectory(domains)
+add_subdirectory(layering)
 add_subdirectory(package)
 add_subdirectory(security)
 

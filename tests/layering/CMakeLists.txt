@@ -62,3 +62,9 @@ rmdp_add_configure_test(undeclared 1
   "rmdp_add_library(lookahead): rmdp::learn is not declared yet: a module may use only the modules of lower layers and its peers, declared before it")
 rmdp_add_configure_test(peer 1
   "rmdp_add_library(checker): rmdp::kb is in the same layer 'front_end'; name it in PEERS to allow that")
+
+# The tree listing docs/architecture.md shows is the tree's.
+add_test(NAME layering.doc_listing
+  COMMAND "${CMAKE_COMMAND}" "-DROOT=${PROJECT_SOURCE_DIR}" "-DDOC=${PROJECT_SOURCE_DIR}/docs/architecture.md"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/check_tree_listing.cmake")
+set_tests_properties(layering.doc_listing PROPERTIES TIMEOUT 60 LABELS layering)

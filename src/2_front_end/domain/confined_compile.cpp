@@ -28,6 +28,7 @@ enum Tag : char {
   tag_kb_error = 'K',
   tag_model_error = 'M',
   tag_vocabulary_error = 'V',
+  tag_task_parameter_error = 'P',
   tag_error = 'G',
 };
 
@@ -157,6 +158,12 @@ std::string run_in_child(const std::string& path, const TaskAssignment& task,
                  : dynamic_cast<const kb::ConsultError*>(&e) ? kb_consult
                                                              : kb_error,
                  e.kind(), e.diagnostics());
+  } catch (const TaskParameterError& e) {
+    out.bytes.clear();
+    out.u8(tag_task_parameter_error);
+    out.text(e.parameter());
+    out.text(e.value());
+    out.text(e.problem());
   } catch (const model::ModelError& e) {
     out.bytes.clear();
     out.u8(tag_model_error);
@@ -235,6 +242,11 @@ std::string mib(std::size_t bytes) {
         default:
           throw kb::Error(kind, std::move(diagnostics));
       }
+    }
+    case tag_task_parameter_error: {
+      std::string parameter = in.text();
+      std::string value = in.text();
+      throw TaskParameterError(std::move(parameter), std::move(value), in.text());
     }
     case tag_model_error:
       throw model::ModelError(in.text());

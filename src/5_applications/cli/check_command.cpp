@@ -30,9 +30,9 @@ std::string describe_parameters(const LoadedTask& loaded, const TaskOptions& opt
   if (loaded.task.parameters.empty()) return "(none)";
   std::string out;
   for (const auto& [name, value] : loaded.task.parameters) {
-    const bool given = std::any_of(
-        options.task.begin(), options.task.end(),
-        [&](const std::string& flag) { return domain::parse_task_flag(flag).first == name; });
+    const bool given =
+        std::any_of(options.task.begin(), options.task.end(),
+                    [&](const std::string& flag) { return parse_task_flag(flag).first == name; });
     if (!out.empty()) out += ", ";
     out += name + "=" + value + (given ? " (--task)" : " (default)");
   }

@@ -10,10 +10,12 @@
 #include "abstraction_options.hpp"
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/0_base/confinement/confinement.hpp"
+#include "rmdp/2_front_end/domain/compiler.hpp"
 #include "rmdp/2_front_end/domain/domain.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
 #include "rmdp/2_front_end/kb/engine.hpp"
 #include "setting_flags.hpp"
+#include "task_options.hpp"
 
 namespace rmdp::cli {
 namespace {
@@ -46,6 +48,8 @@ void report_current_exception(std::ostream& err) {
   } catch (const domain::DomainError& e) {
     // FILE:LINE:COL: error: ... with the source line and a caret
     print(err, "", with_flag_names(e.what()));
+  } catch (const domain::TaskParameterError& e) {
+    print(err, "rmdp: error: ", task_flag_message(e));
   } catch (const dsl::SyntaxError& e) {
     print(err, "", e.what());
   } catch (const SettingsError& e) {

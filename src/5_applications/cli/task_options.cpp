@@ -15,6 +15,17 @@
 
 namespace rmdp::cli {
 
+std::pair<std::string, std::string> parse_task_flag(const std::string& flag) {
+  const auto eq = flag.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == flag.size())
+    throw Error("--task " + flag + ": expected name=value (e.g. --task goal=c81)");
+  return {flag.substr(0, eq), flag.substr(eq + 1)};
+}
+
+std::string task_flag_message(const domain::TaskParameterError& error) {
+  return "--task " + error.parameter() + "=" + error.value() + ": " + error.problem();
+}
+
 void add_task_options(CLI::App& command, TaskOptions& options) {
   command.add_option("FILE", options.file, "Domain file (.rmdp)")->type_name("PATH")->required();
   command
@@ -27,10 +38,10 @@ void add_task_options(CLI::App& command, TaskOptions& options) {
       ->check(
           [](const std::string& flag) -> std::string {
             try {
-              (void)domain::parse_task_flag(flag);
+              (void)parse_task_flag(flag);
               return {};
             } catch (const rmdp::Error& e) {
-              // CLI11 prefixes "--task: "; drop the library's own "--task " before the value.
+              // CLI11 prefixes "--task: "; drop our own "--task " before the value.
               std::string_view message = e.what();
               if (message.starts_with("--task ")) message.remove_prefix(7);
               return std::string(message);
@@ -61,7 +72,7 @@ void add_task_options(CLI::App& command, TaskOptions& options) {
 LoadedTask load_and_compile(const TaskOptions& options) {
   domain::TaskAssignment assignment;
   assignment.reserve(options.task.size());
-  for (const std::string& flag : options.task) assignment.push_back(domain::parse_task_flag(flag));
+  for (const std::string& flag : options.task) assignment.push_back(parse_task_flag(flag));
 
   domain::CompileOptions compile_options;
   compile_options.time_limit = std::chrono::milliseconds(

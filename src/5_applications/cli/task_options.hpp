@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +21,13 @@ struct TaskOptions {
   double memory_limit_mb = 4096.0;  ///< of the confined load + compile
   std::uint64_t max_states = domain::CompileOptions{}.max_states;  ///< of the breadth-first search
 };
+
+/// Parses a --task value "name=value" (throws rmdp::Error naming the flag when the '=', the name or
+/// the value is missing).
+std::pair<std::string, std::string> parse_task_flag(const std::string& flag);
+
+/// How an error in a --task assignment reads on the command line: "--task NAME=VALUE: PROBLEM".
+std::string task_flag_message(const domain::TaskParameterError& error);
 
 /// Adds FILE (positional, required), --task and --time-limit to `command`, bound to `options`.
 /// A --task value without '=' is a usage error (exit 2), reported by CLI11.

@@ -72,12 +72,24 @@ TEST_CASE("a task parameter selects another member of the family", "[compiler]")
 
 TEST_CASE("an unknown or ill-typed task parameter is an error", "[compiler][errors]") {
   CHECK(compile_error(test::corridor_domain(), {{"gaol", "3"}}) ==
-        "--task gaol=3: the domain 'corridor' has no task parameter 'gaol' (its parameters: goal)");
+        "task parameter 'gaol' = '3': the domain 'corridor' has no task parameter 'gaol' (its "
+        "parameters: goal)");
   CHECK(compile_error(test::corridor_domain(), {{"goal", "x"}}) ==
-        "--task goal=x: 'x' is not a constant of type 'cell'");
-  CHECK_THROWS_WITH(domain::parse_task_flag("goal"),
-                    "--task goal: expected name=value (e.g. --task goal=c81)");
-  CHECK(domain::parse_task_flag("goal=81") == std::pair<std::string, std::string>{"goal", "81"});
+        "task parameter 'goal' = 'x': 'x' is not a constant of type 'cell'");
+  // Every assignment is checked, also one that a later assignment of the name overrides.
+  CHECK_THAT(compile_error(test::corridor_domain(), {{"goal", "x"}, {"goal", "3"}}),
+             Contains("'x' is not a constant"));
+  CHECK(
+      compile_text(test::corridor_domain(), {{"goal", "2"}, {"goal", "3"}}).parameters[0].second ==
+      "3");
+  try {
+    compile_text(test::corridor_domain(), {{"goal", "x"}});
+    FAIL("no error");
+  } catch (const domain::TaskParameterError& e) {
+    CHECK(e.parameter() == "goal");
+    CHECK(e.value() == "x");
+    CHECK(e.problem() == "'x' is not a constant of type 'cell'");
+  }
 }
 
 TEST_CASE("an integrity constraint catches a broken effect with the state", "[compiler][errors]") {

@@ -131,8 +131,14 @@ TEST_CASE("a confined compile keeps the task assignment", "[confined]") {
   const domain::CompiledFile f = domain::compile_file_confined(path, {{"goal", "3"}});
   REQUIRE(f.task.parameters.size() == 1);
   CHECK(f.task.parameters.front() == std::pair<std::string, std::string>("goal", "3"));
-  CHECK_THROWS_WITH(domain::compile_file_confined(path, {{"nogoal", "3"}}),
-                    Catch::Contains("nogoal"));
+  try {
+    domain::compile_file_confined(path, {{"nogoal", "3"}});
+    FAIL("no error");
+  } catch (const domain::TaskParameterError& e) {
+    CHECK(e.parameter() == "nogoal");
+    CHECK(e.value() == "3");
+    CHECK_THAT(e.problem(), Catch::StartsWith("the domain 'corridor' has no task parameter"));
+  }
 }
 
 TEST_CASE("errors of a confined compile keep their type, file, line and column", "[confined]") {

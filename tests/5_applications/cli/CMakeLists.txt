@@ -39,7 +39,7 @@ rmdp_cli_test(bad_time_limit EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --
 rmdp_cli_test(bad_memory_limit EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --memory-limit 10
   CHECKS "-DSTDERR_0=--memory-limit")
 rmdp_cli_test(task_without_equals EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target
-  CHECKS "-DSTDERR_0=--task" "-DSTDERR_1=target")
+  CHECKS "-DSTDERR_0=--task: target: expected name=value \\(e\\.g\\. --task goal=c81\\)")
 rmdp_cli_test(check_without_file EXIT 2 ARGS check CHECKS "-DSTDERR_0=FILE")
 rmdp_cli_test(compile_without_export EXIT 2 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp
   CHECKS "-DSTDERR_0=--export")
@@ -62,7 +62,9 @@ rmdp_cli_test(check_task EXIT 0
 rmdp_cli_test(missing_file EXIT 1 ARGS check no-such-domain.rmdp
   CHECKS "-DSTDERR_0=^rmdp: error: .*no-such-domain\\.rmdp")
 rmdp_cli_test(unknown_parameter EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task no_such_parameter=c1
-  CHECKS "-DSTDERR_0=no_such_parameter" "-DSTDERR_1=error: ")
+  CHECKS "-DSTDERR_0=^rmdp: error: --task no_such_parameter=c1: the domain 'corridor' has no task parameter 'no_such_parameter' \\(its parameters: target\\)\n$")
+rmdp_cli_test(task_value_not_a_constant EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target=zz
+  CHECKS "-DSTDERR_0=^rmdp: error: --task target=zz: 'zz' is not a constant of type 'cell'\n$")
 rmdp_cli_test(syntax_error EXIT 1 ARGS check ${RMDP_CLI_DATA}/syntax_error.rmdp
   CHECKS "-DSTDERR_0=^[^\n]*syntax_error\\.rmdp:3:[0-9]+: error: expected ")
 rmdp_cli_test(unknown_type EXIT 1 ARGS check ${RMDP_CLI_DATA}/unknown_type.rmdp

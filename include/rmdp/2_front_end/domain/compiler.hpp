@@ -13,11 +13,24 @@
 
 namespace rmdp::domain {
 
-/// `--task name=value` assignments, in command-line order.
+/// Values for task parameters, (name, value) pairs in the order given; when a name is given twice
+/// the later value wins. A parameter not given keeps its declared default.
 using TaskAssignment = std::vector<std::pair<std::string, std::string>>;
 
-/// Parses "name=value" (throws rmdp::Error naming the flag when there is no '=').
-std::pair<std::string, std::string> parse_task_flag(const std::string& flag);
+/// A task assignment compile() cannot use: a name the domain declares no parameter of, or a value
+/// that is not a constant of the parameter's type. what() is "task parameter 'NAME' = 'VALUE':
+/// PROBLEM"; an application shows the assignment as its user wrote it instead.
+class TaskParameterError : public Error {
+ public:
+  TaskParameterError(std::string parameter, std::string value, std::string problem);
+  const std::string& parameter() const noexcept { return parameter_; }
+  const std::string& value() const noexcept { return value_; }
+  /// E.g. "'x' is not a constant of type 'cell'".
+  const std::string& problem() const noexcept { return problem_; }
+
+ private:
+  std::string parameter_, value_, problem_;
+};
 
 /// How far a compilation has got, for a progress display (CompileOptions::progress).
 struct CompileProgress {
@@ -79,8 +92,8 @@ struct CompiledTask : model::Task {
 /// b0 through the embedded Prolog engine: each state's fluents are asserted, its derived atoms,
 /// allowed actions, outcomes, reward, goal test and constraint violations are read back in one
 /// query, and identical outcomes are merged. Prolog is used only here, never while learning.
-/// Throws rmdp::Error naming the flag for a bad task assignment (unknown parameter, a value that is
-/// not a constant of its type); DomainError (outcome probabilities not summing to 1, a violated
+/// Throws TaskParameterError for a bad task assignment (unknown parameter, a value that is not a
+/// constant of its type); DomainError (outcome probabilities not summing to 1, a violated
 /// constraint with the state, an ill-typed computed atom, an empty state space) or kb::Error
 /// (Prolog syntax, sandbox, time or stack limit), each naming file and line; rmdp::Error at the
 /// domain's place for max_states, memory_budget, or memory running out (std::bad_alloc).

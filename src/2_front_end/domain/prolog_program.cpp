@@ -1,0 +1,258 @@
+#include "prolog_program.hpp"
+
+#include <algorithm>
+#include <optional>
+#include <sstream>
+
+namespace rmdp::domain {
+namespace {
+
+std::string quote(const std::string& atom) {
+  std::string out = "'";
+  for (char c : atom) {
+    if (c == '\'' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "'";
+}
+
+std::vector<std::string> variables_of(const std::vector<const AtomTemplate*>& atoms,
+                                      const std::vector<std::string>& exclude) {
+  std::vector<std::string> out;
+  for (const AtomTemplate* a : atoms)
+    for (const TemplateTerm& t : a->arguments)
+      if (t.is_variable && std::find(exclude.begin(), exclude.end(), t.variable) == exclude.end() &&
+          std::find(out.begin(), out.end(), t.variable) == out.end())
+        out.push_back(t.variable);
+  return out;
+}
+
+std::string arguments_of(const std::vector<std::string>& variables) {
+  return "(" + join(variables, ", ") + (variables.empty() ? "ok" : "") + ")";
+}
+
+class ProgramWriter {
+ public:
+  ProgramWriter(kb::Engine& engine, const std::string& module, const Domain& d,
+                const std::vector<std::pair<std::string, std::string>>& parameters,
+                KbMessages& messages, const kb::QueryOptions& limits)
+      : engine_(engine),
+        module_(module),
+        d_(d),
+        v_(*d.vocabulary),
+        parameters_(parameters),
+        messages_(messages),
+        limits_(limits) {}
+
+  LoadedProgram load() {
+    std::vector<std::string> fluent_indicators;
+    for (PredicateId p : d_.fluents()) fluent_indicators.push_back(indicator(p));
+    engine_.declare_dynamic(module_, fluent_indicators);
+    add_clauses();
+    consult();
+    return LoadedProgram{prepare_state_query(fluent_indicators), std::move(effect_variables_),
+                         std::move(initial_variables_)};
+  }
+
+ private:
+  std::string prolog_constant(ConstantId c) const {
+    const std::string& name = v_.constant(c).name;
+    return is_integer_name(name) ? std::to_string(std::stoll(name)) : quote(name);
+  }
+
+  // Unquoted, as declare_dynamic and state_query take them.
+  std::string indicator(PredicateId p) const {
+    return v_.predicate(p).name + "/" + std::to_string(v_.predicate(p).arity());
+  }
+
+  // The generated facts: types as unary predicates, static facts, task parameters.  Declared
+  // discontiguous, not dynamic: each predicate exists even without facts, and stays static, so
+  // that KB code cannot assert or retract them.
+  std::string facts_text() const {
+    std::ostringstream out;
+    for (TypeId t = 0; t < v_.num_types(); ++t) {
+      out << ":- discontiguous(" << quote(v_.type(t).name) << "/1).\n";
+      for (ConstantId c : v_.constants_of(t))
+        out << quote(v_.type(t).name) << "(" << prolog_constant(c) << ").\n";
+    }
+    for (const StaticPredicate& s : d_.statics)
+      out << ":- discontiguous(" << quote(s.name) << "/" << s.argument_types.size() << ").\n";
+    for (const StaticFact& f : d_.facts) {
+      std::vector<std::string> args;
+      for (ConstantId c : f.arguments) args.push_back(prolog_constant(c));
+      out << quote(d_.statics[f.predicate].name)
+          << (args.empty() ? "" : "(" + join(args, ", ") + ")") << ".\n";
+    }
+    out << ":- discontiguous(param/2).\n";
+    for (std::size_t i = 0; i < d_.parameters.size(); ++i)
+      out << "param(" << quote(d_.parameters[i].name) << ", "
+          << prolog_constant(*v_.find_constant(parameters_[i].second)) << ").\n";
+    return out.str();
+  }
+
+  // A clause whose body is user text: the head and any guards go on the text's first line so that
+  // Prolog reports the lines of the .rmdp file (messages_ moves the columns of that line back).
+  // `construct` names the clause's predicate in messages, e.g. "constraint 'one_place'".
+  void add_clause(const std::string& predicate, const std::string& arguments,
+                  const std::string& guards, const SourceText& body, const std::string& construct,
+                  const SourceLocation& at) {
+    const std::string prefix =
+        "'" + predicate + "'" + arguments + " :- " + guards + (guards.empty() ? "" : ", ") + "(";
+    clauses_.push_back({prefix + body.text + "\n).\n", body.start});
+    messages_.text(prefix.size(), body.start);
+    messages_.name(predicate, construct, at);
+  }
+
+  void add_clauses() {
+    const SourceText always{"true", d_.location};
+    add_clause(generated::goal, "", "", d_.goal ? *d_.goal : always, "the goal",
+               d_.goal ? d_.goal->start : d_.location);
+    for (std::size_t i = 0; i < d_.constraints.size(); ++i)
+      add_clause(generated::violated(i), "", "", d_.constraints[i].goal,
+                 "constraint '" + d_.constraints[i].name + "'", d_.constraints[i].location);
+    for (std::size_t i = 0; i < d_.state_rewards.size(); ++i)
+      add_clause(generated::reward(i), "", "", d_.state_rewards[i].condition,
+                 "the condition of the reward at " + where(d_.state_rewards[i].location),
+                 d_.state_rewards[i].location);
+    for (std::size_t k = 0; k < d_.actions.size(); ++k) add_action_clause(k);
+    if (d_.initial.uniform) {
+      const SourceText where =
+          d_.initial.where ? *d_.initial.where : SourceText{"true", d_.initial.location};
+      std::vector<const AtomTemplate*> atoms;
+      for (const AtomTemplate& t : d_.initial.templates) atoms.push_back(&t);
+      initial_variables_ = variables_of(atoms, {});
+      add_clause(generated::initial, arguments_of(initial_variables_), "", where,
+                 "the initial condition", d_.initial.location);
+    }
+  }
+
+  void add_action_clause(std::size_t k) {
+    const ActionSchema& a = d_.actions[k];
+    const model::Predicate& pred = v_.predicate(a.predicate);
+    std::vector<std::string> guards;
+    for (std::size_t i = 0; i < a.parameters.size(); ++i)
+      guards.push_back(quote(v_.type(pred.argument_types[i]).name) + "(" + a.parameters[i] + ")");
+    const SourceText pre = a.precondition ? *a.precondition : SourceText{"true", a.location};
+    const std::string action = "action '" + pred.name + "'";
+    if (a.outcome_generator) {
+      const std::string head_args = join(a.parameters, ", ");
+      add_clause(generated::computed_action(k),
+                 "(" + head_args + (head_args.empty() ? "" : ", ") + "Outcomes)",
+                 join(guards, ", "), computed_outcomes_body(pre, *a.outcome_generator),
+                 "the precondition and outcomes of " + action, a.location);
+      derived_goals_.push_back(generated::computed_action(k) + "/" +
+                               std::to_string(a.parameters.size() + 1));
+    } else {
+      std::vector<const AtomTemplate*> effects;
+      for (const OutcomeSchema& o : a.outcomes) {
+        for (const AtomTemplate& t : o.add) effects.push_back(&t);
+        for (const AtomTemplate& t : o.del) effects.push_back(&t);
+      }
+      effect_variables_[k] = variables_of(effects, a.parameters);
+      std::vector<std::string> all = a.parameters;
+      all.insert(all.end(), effect_variables_[k].begin(), effect_variables_[k].end());
+      add_clause(generated::listed_action(k), all.empty() ? "" : "(" + join(all, ", ") + ")",
+                 join(guards, ", "), pre, "the precondition of " + action, a.location);
+      derived_goals_.push_back(generated::listed_action(k) + "/" + std::to_string(all.size()));
+    }
+  }
+
+  // findall keeps repeated solutions (the state query's results are a set): each solution is one
+  // outcome, and equal outcomes are merged by adding their probabilities. The outcomes text starts
+  // on its own line of the .rmdp file when it can (line ends are added).
+  SourceText computed_outcomes_body(const SourceText& pre, const SourceText& gen) {
+    const std::size_t pre_end = pre.start.line + static_cast<std::size_t>(std::count(
+                                                     pre.text.begin(), pre.text.end(), '\n'));
+    std::string body_text = "(" + pre.text + "\n)";
+    const std::string findall = ", findall(o(Prob, Add, Del), (";
+    if (pre.start.file == gen.start.file && gen.start.line > pre_end) {
+      const std::size_t line_ends = gen.start.line - pre_end - 1;
+      body_text += std::string(line_ends, '\n');
+      messages_.text(findall.size() + (line_ends == 0 ? 1 : 0), gen.start);
+    }
+    body_text += findall + gen.text + "\n), Outcomes)";
+    return SourceText{body_text, pre.start};
+  }
+
+  void consult() {
+    const std::string facts = facts_text();
+    const std::string facts_name = "<" + d_.name + ": types, facts and parameters>";
+    std::vector<kb::Source> sources;  // views: the texts and names above and in d_ outlive it
+    sources.push_back({facts, facts_name, 1});
+    for (const SourceText& s : d_.knowledge_base) {
+      sources.push_back({s.text, s.start.file, static_cast<int>(s.start.line)});
+      messages_.text(0, s.start);
+    }
+    for (const auto& [text, start] : clauses_)
+      sources.push_back({text, start.file, static_cast<int>(start.line)});
+    engine_.consult(module_, sources, limits_);
+  }
+
+  kb::StateQuery prepare_state_query(const std::vector<std::string>& fluent_indicators) {
+    std::vector<std::string> derived;
+    for (PredicateId p : d_.derived()) derived.push_back(indicator(p));
+    derived.push_back(generated::goal + "/0");
+    for (std::size_t i = 0; i < d_.constraints.size(); ++i)
+      derived.push_back(generated::violated(i) + "/0");
+    for (std::size_t i = 0; i < d_.state_rewards.size(); ++i)
+      derived.push_back(generated::reward(i) + "/0");
+    derived.insert(derived.end(), derived_goals_.begin(), derived_goals_.end());
+    try {
+      return engine_.state_query(module_, fluent_indicators, derived);
+    } catch (const kb::Error& e) {
+      if (e.kind() != kb::ErrorKind::usage) throw;
+      // A derived predicate without a rule: find it, one predicate at a time.
+      for (PredicateId p : d_.derived()) {
+        try {
+          engine_.state_query(module_, fluent_indicators, {indicator(p)});
+        } catch (const kb::Error&) {
+          throw DomainError(d_.declared_at[p], "derived predicate '" + v_.predicate(p).name +
+                                                   "' has no rule in the knowledge base "
+                                                   "(write its rules in a kb block or file)");
+        }
+      }
+      throw;
+    }
+  }
+
+  kb::Engine& engine_;
+  const std::string& module_;
+  const Domain& d_;
+  const model::Vocabulary& v_;
+  const std::vector<std::pair<std::string, std::string>>& parameters_;
+  KbMessages& messages_;
+  const kb::QueryOptions& limits_;
+
+  std::vector<std::pair<std::string, SourceLocation>> clauses_;
+  std::vector<std::string> derived_goals_;
+  std::map<std::size_t, std::vector<std::string>> effect_variables_;
+  std::vector<std::string> initial_variables_;
+};
+
+}  // namespace
+
+std::string LoadedProgram::initial_goal() const {
+  return "'" + generated::initial + "'" + arguments_of(initial_variables);
+}
+
+LoadedProgram load_program(kb::Engine& engine, const std::string& module, const Domain& domain,
+                           const std::vector<std::pair<std::string, std::string>>& parameters,
+                           KbMessages& messages, const kb::QueryOptions& limits) {
+  return ProgramWriter(engine, module, domain, parameters, messages, limits).load();
+}
+
+std::string where(const SourceLocation& l) {
+  return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.column);
+}
+
+std::string join(const std::vector<std::string>& parts, const char* separator) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? separator : "") + parts[i];
+  return out;
+}
+
+bool is_integer_name(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+}  // namespace rmdp::domain

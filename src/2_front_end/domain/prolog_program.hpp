@@ -1,0 +1,74 @@
+#pragma once
+// The Prolog program of a task: the domain's types, static facts and task parameters as facts;
+// every goal of the domain (goal, constraints, rewards, preconditions, outcomes, the initial
+// condition) wrapped in a clause of a generated predicate; and the domain's knowledge base, all
+// consulted into a module of the compilation's own. The state query then evaluates a state
+// against it in one call.
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "kb_messages.hpp"
+#include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/2_front_end/kb/engine.hpp"
+
+namespace rmdp::domain {
+
+/// The generated predicates, without quotes. One predicate per constraint and reward (not one with
+/// an index argument): a message about a predicate gives the place of its first clause, which is
+/// then the right one.
+namespace generated {
+inline const std::string goal = "$rmdp_goal";
+inline const std::string initial = "$rmdp_initial";
+/// Action k with listed outcomes: its parameters, then its effect variables.
+inline std::string listed_action(std::size_t k) {
+  return "$rmdp_act_" + std::to_string(k);
+}
+/// Action k with computed outcomes: its parameters, then the list of o(Prob, Add, Del).
+inline std::string computed_action(std::size_t k) {
+  return "$rmdp_gen_" + std::to_string(k);
+}
+inline std::string violated(std::size_t i) {
+  return "$rmdp_violated_" + std::to_string(i);
+}
+inline std::string reward(std::size_t i) {
+  return "$rmdp_reward_" + std::to_string(i);
+}
+}  // namespace generated
+
+/// A task's program, consulted, with what reading its answers needs.
+struct LoadedProgram {
+  kb::StateQuery state_query;
+  /// Per action with listed outcomes: the variables of its effects that are not parameters, in the
+  /// order of the arguments of generated::listed_action(k) after the parameters.
+  std::map<std::size_t, std::vector<std::string>> effect_variables;
+  /// The variables of a uniform initial condition's templates, in the order of the arguments of
+  /// generated::initial.
+  std::vector<std::string> initial_variables;
+
+  /// The goal whose solutions are the initial states of a uniform initial condition.
+  std::string initial_goal() const;
+};
+
+/// Writes the program of `domain` for the task `parameters` (name, value in declaration order),
+/// consults it into `module` and prepares the state query over the domain's fluents. Registers the
+/// generated predicates and texts with `messages` as it goes, so that they can translate what the
+/// engine reports. Throws kb::Error as the engine reports it, and DomainError for a derived
+/// predicate without a rule.
+LoadedProgram load_program(kb::Engine& engine, const std::string& module, const Domain& domain,
+                           const std::vector<std::pair<std::string, std::string>>& parameters,
+                           KbMessages& messages, const kb::QueryOptions& limits);
+
+/// "FILE:LINE:COLUMN".
+std::string where(const SourceLocation& location);
+
+/// `parts` joined by `separator`.
+std::string join(const std::vector<std::string>& parts, const char* separator);
+
+/// Whether `name` is a constant that Prolog reads as an integer.
+bool is_integer_name(const std::string& name);
+
+}  // namespace rmdp::domain

@@ -1,0 +1,93 @@
+#pragma once
+// The states a compilation's breadth-first search has found, their transitions and b0, with the
+// memory they take by CompileMemoryModel; and the TabularRmdp made from them at the end.
+
+#include <boost/container_hash/hash.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "rmdp/1_model/model/herbrand_base.hpp"
+#include "rmdp/1_model/model/tabular_rmdp.hpp"
+#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/domain/domain.hpp"
+
+namespace rmdp::domain {
+
+/// Fluent sets are the identity of a state: sorted atom ids.
+using FluentSet = std::vector<AtomId>;
+struct FluentSetHash {
+  std::size_t operator()(const FluentSet& s) const { return boost::hash_range(s.begin(), s.end()); }
+};
+
+struct Transition {
+  AtomId action;  ///< in the action Herbrand base
+  std::size_t next;
+  double probability;
+  double reward;
+};
+
+/// "512 bytes", "3.5 MiB", "1.2 GiB", "12 GiB".
+std::string describe_bytes(std::uint64_t n);
+
+class StateSpace {
+ public:
+  /// Errors name `domain_location` (the domain's declaration).
+  StateSpace(std::size_t max_states, SourceLocation domain_location)
+      : max_states_(max_states), domain_location_(std::move(domain_location)) {}
+
+  /// The state of `fluents`, queued for expansion when it is new. Throws DomainError beyond
+  /// max_states, with the memory the states found need.
+  std::size_t intern(FluentSet fluents);
+  bool has_queued() const { return !queue_.empty(); }
+  std::size_t next_queued();
+
+  std::size_t size() const { return fluent_sets_.size(); }
+  const FluentSet& fluents(std::size_t s) const { return fluent_sets_[s]; }
+  bool is_goal(std::size_t s) const { return goals_[s]; }
+  std::uint64_t transitions() const { return transition_count_; }
+
+  /// What the state query says of state s: its description (fluents and derived atoms, sorted),
+  /// R(s) and whether it is a goal.
+  void set_state(std::size_t s, std::vector<AtomId> description, double reward, bool goal);
+  void add_transition(std::size_t s, const Transition& t);
+  void add_initial(std::size_t s, double probability);
+
+  /// The memory of the states, atoms and transitions found so far.
+  std::uint64_t estimated_bytes() const;
+  /// The memory of the search once every state found is expanded: the queued states will add
+  /// transitions at the average branching of the `expanded` ones.
+  std::uint64_t estimated_bytes(std::size_t expanded) const;
+
+  /// Frees the search's memory (after std::bad_alloc: the message needs some).
+  void release();
+
+  /// The model of the states found, their ground actions numbered by atom id (independent of the
+  /// search order). Throws DomainError for a reachable state that is neither a goal nor has an
+  /// allowed action. Fills `statistics` but for constraint_checks and seconds.
+  model::TabularRmdp build(const Domain& domain,
+                           const std::shared_ptr<const model::HerbrandBase>& states,
+                           const std::shared_ptr<const model::HerbrandBase>& actions,
+                           CompileStatistics& statistics) const;
+
+ private:
+  std::size_t max_states_;
+  SourceLocation domain_location_;
+  std::unordered_map<FluentSet, std::size_t, FluentSetHash> index_;
+  std::vector<FluentSet> fluent_sets_;
+  std::deque<std::size_t> queue_;
+  std::vector<model::StateDescription> descriptions_;
+  std::vector<double> rewards_;
+  std::vector<bool> goals_;
+  std::vector<std::vector<Transition>> transitions_;
+  std::vector<double> initial_;
+  std::uint64_t atom_count_ = 0, transition_count_ = 0;
+};
+
+}  // namespace rmdp::domain

@@ -1,18 +1,13 @@
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#include "checker.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <map>
+#include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
-#include <unordered_map>
 
 #include "prolog_text.hpp"
-#include "rmdp/2_front_end/domain/domain.hpp"
-#include "rmdp/2_front_end/dsl/parser.hpp"
 
 namespace rmdp::domain {
 namespace ast = dsl::ast;
@@ -20,33 +15,6 @@ namespace {
 
 std::string where(const SourceLocation& l) {
   return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.column);
-}
-
-// "FILE:LINE:COL: error: MESSAGE", plus the source line and a caret when the file is a regular
-// file that can be read (opened without blocking: the name may be anything, e.g. of a FIFO).
-std::string render(const SourceLocation& location, const std::string& message) {
-  std::string out = where(location) + ": error: " + message;
-  const int fd = ::open(location.file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) return out;
-  struct stat info {};
-  const bool regular = ::fstat(fd, &info) == 0 && S_ISREG(info.st_mode);
-  ::close(fd);
-  if (!regular) return out;
-  std::ifstream in(location.file);
-  std::string line;
-  for (std::size_t n = 0; in && n < location.line && std::getline(in, line); ++n) {
-  }
-  if (in && location.line > 0 && location.column > 0) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::string caret;
-    for (std::size_t i = 0; i + 1 < location.column && i < line.size(); ++i)
-      caret += line[i] == '\t' ? '\t' : ' ';
-    for (char& c : line)
-      if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7F)
-        c = '?';  // a NUL would end the message
-    out += "\n  " + line + "\n  " + caret + "^";
-  }
-  return out;
 }
 
 [[noreturn]] void fail(const SourceLocation& at, const std::string& message) {
@@ -60,450 +28,425 @@ std::string number(double x) {
   return out.str();
 }
 
-class Checker {
- public:
-  explicit Checker(const ast::File& file) : file_(file) {}
-
-  Domain run() {
-    d_.vocabulary = std::make_shared<model::Vocabulary>();
-    declare_domain();
-    declare_types();
-    declare_constants();
-    declare_predicates();
-    define_actions_and_rest();
-    scan_prolog_texts();
-    return std::move(d_);
-  }
-
- private:
-  template <class T, class F>
-  void each(F&& f) {
-    for (const ast::Item& item : file_.items)
-      if (const T* x = std::get_if<T>(&item)) f(*x);
-  }
-
-  void declare_domain() {
-    std::optional<SourceLocation> first;
-    each<ast::Domain>([&](const ast::Domain& x) {
-      if (first)
-        fail(x.location, "a second 'domain' declaration (the first is at " + where(*first) + ")");
-      first = x.location;
-      d_.name = x.name.name;
-      d_.location = x.location;
-    });
-    if (!first) fail({file_.path, 1, 1}, "the file declares no 'domain NAME;'");
-  }
-
-  void claim_name(const ast::Identifier& id, const char* what) {
-    auto [it, fresh] = names_.emplace(id.name, std::make_pair(std::string(what), id.location));
-    if (!fresh)
-      fail(id.location, "duplicate name '" + id.name + "': already declared as a " +
-                            it->second.first + " at " + where(it->second.second));
-  }
-
-  TypeId type_of(const ast::Identifier& id) const {
-    auto t = d_.vocabulary->find_type(id.name);
-    if (!t) fail(id.location, "unknown type '" + id.name + "'");
-    return *t;
-  }
-
-  ConstantId constant_of(const ast::Identifier& id) const {
-    auto c = d_.vocabulary->find_constant(id.name);
-    if (!c) fail(id.location, "unknown constant '" + id.name + "'");
-    return *c;
-  }
-
-  void declare_types() {
-    std::vector<const ast::TypeDecl*> pending;
-    each<ast::TypeDecl>([&](const ast::TypeDecl& t) {
-      claim_name(t.name, "type");
-      pending.push_back(&t);
-    });
-    // Supertypes may be declared in any order: add a type once its supertype exists.
-    while (!pending.empty()) {
-      const std::size_t before = pending.size();
-      std::erase_if(pending, [&](const ast::TypeDecl* t) {
-        if (t->supertype) {
-          auto super = d_.vocabulary->find_type(t->supertype->name);
-          if (!super) return false;
-          d_.vocabulary->add_type(t->name.name, *super);
-        } else {
-          d_.vocabulary->add_type(t->name.name);
-        }
-        return true;
-      });
-      if (pending.size() == before) {
-        const ast::TypeDecl* t = pending.front();
-        const bool declared =
-            std::any_of(pending.begin(), pending.end(),
-                        [&](const ast::TypeDecl* u) { return u->name.name == t->supertype->name; });
-        fail(t->supertype->location, declared
-                                         ? "the supertypes of '" + t->name.name + "' form a cycle"
-                                         : "unknown type '" + t->supertype->name + "'");
-      }
-    }
-  }
-
-  void declare_constants() {
-    each<ast::Constants>([&](const ast::Constants& block) {
-      for (const ast::ConstantGroup& g : block.groups) {
-        const TypeId type = type_of(g.type);
-        for (const ast::ConstantItem& item : g.items)
-          for (const std::string& name : ast::expand(item)) {
-            if (name.size() > 1 && name[0] == '0' &&
-                name.find_first_not_of("0123456789") == std::string::npos)
-              fail(item.location, "integer constant '" + name +
-                                      "' has a leading zero (Prolog would read it as " +
-                                      std::to_string(std::stoll(name)) + ")");
-            if (d_.vocabulary->num_constants() >= max_constants)
-              fail(item.location,
-                   "more than " + std::to_string(max_constants) + " constants in the domain");
-            claim_name({name, item.location}, "constant");
-            d_.vocabulary->add_constant(name, type);
-          }
-      }
-    });
-  }
-
-  std::vector<TypeId> types_of(const ast::Signature& s) const {
-    std::vector<TypeId> types;
-    for (const ast::Identifier& t : s.argument_types) types.push_back(type_of(t));
-    return types;
-  }
-
-  PredicateId add_predicate(const ast::Signature& s, model::PredicateKind kind, StateRole role) {
-    claim_name(s.name, kind == model::PredicateKind::action ? "action predicate" : "predicate");
-    const PredicateId p = d_.vocabulary->add_predicate(s.name.name, kind, types_of(s));
-    d_.role.push_back(role);
-    d_.declared_at.push_back(s.location);
-    return p;
-  }
-
-  void declare_predicates() {
-    each<ast::PredicateDecl>([&](const ast::PredicateDecl& decl) {
-      for (const ast::Signature& s : decl.signatures) {
-        switch (decl.kind) {
-          case ast::PredicateKind::fluent:
-            add_predicate(s, model::PredicateKind::state, StateRole::fluent);
-            break;
-          case ast::PredicateKind::derived:
-            add_predicate(s, model::PredicateKind::state, StateRole::derived);
-            break;
-          case ast::PredicateKind::action:
-            add_predicate(s, model::PredicateKind::action, StateRole::fluent);
-            break;
-          case ast::PredicateKind::static_:
-            claim_name(s.name, "static predicate");
-            d_.statics.push_back({s.name.name, types_of(s), s.location});
-            break;
-        }
-      }
-    });
-    // Action definitions declare their predicate when no declaration did.
-    each<ast::Action>([&](const ast::Action& a) {
-      if (d_.vocabulary->find_predicate(a.name.name)) return;
-      ast::Signature s{a.location, a.name, {}};
-      for (const ast::ActionParam& p : a.parameters) s.argument_types.push_back(p.type);
-      add_predicate(s, model::PredicateKind::action, StateRole::fluent);
-    });
-    const auto& v = *d_.vocabulary;
-    d_.observed.assign(v.num_predicates(), false);
-    bool any_observe = false;
-    each<ast::Observe>([&](const ast::Observe& o) {
-      any_observe = true;
-      for (const ast::Identifier& id : o.predicates) {
-        auto p = v.find_predicate(id.name);
-        if (!p || v.predicate(*p).kind != model::PredicateKind::state)
-          fail(id.location, "'" + id.name +
-                                "' is not a state predicate (only fluents and derived predicates "
-                                "can be observed)");
-        d_.observed[*p] = true;
-      }
-    });
-    if (!any_observe)
-      for (PredicateId p = 0; p < v.num_predicates(); ++p)
-        d_.observed[p] = v.predicate(p).kind == model::PredicateKind::state;
-  }
-
-  // A state predicate given by name, checked for role and arity.
-  PredicateId fluent_of(const ast::Identifier& id, std::size_t arity, const char* use) const {
-    const auto& v = *d_.vocabulary;
-    auto p = v.find_predicate(id.name);
-    if (!p) {
-      const bool is_static =
-          std::any_of(d_.statics.begin(), d_.statics.end(),
-                      [&](const StaticPredicate& s) { return s.name == id.name; });
-      fail(id.location, is_static
-                            ? "'" + id.name + "' is a static predicate; " + use + " only fluents"
-                            : "unknown predicate '" + id.name + "'");
-    }
-    if (v.predicate(*p).kind != model::PredicateKind::state || d_.role[*p] != StateRole::fluent)
-      fail(id.location,
-           "'" + id.name + "' is " +
-               (v.predicate(*p).kind == model::PredicateKind::action ? "an action predicate"
-                                                                     : "a derived predicate") +
-               "; " + use + " only fluents");
-    check_arity(id, v.predicate(*p).arity(), arity);
-    return *p;
-  }
-
-  static void check_arity(const ast::Identifier& id, std::size_t expected, std::size_t given) {
-    if (expected != given)
-      fail(id.location, "wrong arity: '" + id.name + "' takes " + std::to_string(expected) +
-                            " argument" + (expected == 1 ? "" : "s") + ", given " +
-                            std::to_string(given));
-  }
-
-  void check_constant_type(const ast::Identifier& c, ConstantId id, TypeId expected,
-                           const std::string& pred, std::size_t position) const {
-    const auto& v = *d_.vocabulary;
-    if (!v.is_subtype(v.constant(id).type, expected))
-      fail(c.location, "type mismatch: argument " + std::to_string(position + 1) + " of '" + pred +
-                           "' must be of type '" + v.type(expected).name + "', but '" + c.name +
-                           "' is of type '" + v.type(v.constant(id).type).name + "'");
-  }
-
-  // `params` maps a variable to its declared type (action parameters); other variables are free.
-  AtomTemplate make_template(const ast::Atom& atom, const std::map<std::string, TypeId>& params,
-                             const char* use, bool allow_variables = true) const {
-    const PredicateId p = fluent_of(atom.predicate, atom.arguments.size(), use);
-    const auto& v = *d_.vocabulary;
-    const model::Predicate& pred = v.predicate(p);
-    AtomTemplate t{p, {}, atom.location};
-    for (std::size_t i = 0; i < atom.arguments.size(); ++i) {
-      const ast::Term& term = atom.arguments[i];
-      if (term.is_variable()) {
-        if (!allow_variables)
-          fail(term.location,
-               "a listed initial state must be ground, but '" + term.text + "' is a variable");
-        auto it = params.find(term.text);
-        if (it != params.end() && !v.is_subtype(it->second, pred.argument_types[i]) &&
-            !v.is_subtype(pred.argument_types[i], it->second))
-          fail(term.location, "type mismatch: argument " + std::to_string(i + 1) + " of '" +
-                                  pred.name + "' must be of type '" +
-                                  v.type(pred.argument_types[i]).name + "', but parameter " +
-                                  term.text + " is of type '" + v.type(it->second).name + "'");
-        t.arguments.push_back({true, term.text, 0});
-      } else {
-        const ast::Identifier id{term.text, term.location};
-        const ConstantId c = constant_of(id);
-        check_constant_type(id, c, pred.argument_types[i], pred.name, i);
-        t.arguments.push_back({false, {}, c});
-      }
-    }
-    return t;
-  }
-
-  void define_actions_and_rest() {
-    const auto& v = *d_.vocabulary;
-    each<ast::Parameter>([&](const ast::Parameter& p) {
-      claim_name(p.name, "task parameter");
-      const TypeId type = type_of(p.type);
-      const ConstantId value = constant_of(p.default_value);
-      if (!v.is_subtype(v.constant(value).type, type))
-        fail(p.default_value.location, "type mismatch: parameter '" + p.name.name +
-                                           "' is of type '" + v.type(type).name + "', but '" +
-                                           p.default_value.name + "' is of type '" +
-                                           v.type(v.constant(value).type).name + "'");
-      d_.parameters.push_back({p.name.name, type, value, p.location});
-    });
-
-    each<ast::Facts>([&](const ast::Facts& f) {
-      for (const ast::GroundAtom& atom : f.atoms) {
-        auto it = std::find_if(d_.statics.begin(), d_.statics.end(), [&](const StaticPredicate& s) {
-          return s.name == atom.predicate.name;
-        });
-        if (it == d_.statics.end())
-          fail(atom.predicate.location, v.find_predicate(atom.predicate.name)
-                                            ? "facts may only use static predicates, but '" +
-                                                  atom.predicate.name + "' is not static"
-                                            : "unknown predicate '" + atom.predicate.name + "'");
-        check_arity(atom.predicate, it->argument_types.size(), atom.arguments.size());
-        StaticFact fact{static_cast<std::size_t>(it - d_.statics.begin()), {}, atom.location};
-        for (std::size_t i = 0; i < atom.arguments.size(); ++i) {
-          const ConstantId c = constant_of(atom.arguments[i]);
-          check_constant_type(atom.arguments[i], c, it->argument_types[i], it->name, i);
-          fact.arguments.push_back(c);
-        }
-        d_.facts.push_back(std::move(fact));
-      }
-    });
-
-    each<ast::KnowledgeBase>(
-        [&](const ast::KnowledgeBase& kb) { d_.knowledge_base.push_back(kb.code); });
-
-    each<ast::Constraint>([&](const ast::Constraint& c) {
-      for (const Constraint& other : d_.constraints)
-        if (other.name == c.name.name)
-          fail(c.name.location, "duplicate constraint '" + c.name.name + "' (the first is at " +
-                                    where(other.location) + ")");
-      d_.constraints.push_back({c.name.name, c.goal, c.location});
-    });
-
-    std::set<PredicateId> defined;
-    each<ast::Action>([&](const ast::Action& a) {
-      const PredicateId p = *v.find_predicate(a.name.name);
-      const model::Predicate& pred = v.predicate(p);
-      if (pred.kind != model::PredicateKind::action)
-        fail(a.name.location,
-             "'" + a.name.name + "' is a state predicate, not an action predicate");
-      if (!defined.insert(p).second)
-        fail(a.name.location, "a second definition of action '" + a.name.name + "'");
-      check_arity(a.name, pred.arity(), a.parameters.size());
-      ActionSchema schema{p, {}, a.precondition, {}, a.outcome_generator, a.location};
-      std::map<std::string, TypeId> params;
-      for (std::size_t i = 0; i < a.parameters.size(); ++i) {
-        const ast::ActionParam& ap = a.parameters[i];
-        const TypeId t = type_of(ap.type);
-        if (t != pred.argument_types[i])
-          fail(ap.type.location, "type mismatch: parameter " + ap.variable.name + " of '" +
-                                     pred.name + "' is declared of type '" +
-                                     v.type(pred.argument_types[i]).name + "'");
-        if (!params.emplace(ap.variable.name, t).second)
-          fail(ap.variable.location,
-               "duplicate parameter " + ap.variable.name + " of action '" + pred.name + "'");
-        schema.parameters.push_back(ap.variable.name);
-      }
-      double total = 0.0;
-      for (const ast::Outcome& o : a.outcomes) {
-        if (!(o.probability.value >= 0.0 && o.probability.value <= 1.0))
-          fail(o.probability.location,
-               "outcome probability " + o.probability.spelling + " is not in [0, 1]");
-        total += o.probability.value;
-        OutcomeSchema out{o.probability.value, {}, {}, o.location};
-        for (const ast::Atom& atom : o.add)
-          out.add.push_back(make_template(atom, params, "effects may add"));
-        for (const ast::Atom& atom : o.del)
-          out.del.push_back(make_template(atom, params, "effects may delete"));
-        schema.outcomes.push_back(std::move(out));
-      }
-      if (!a.outcomes.empty() && std::abs(total - 1.0) > 1e-9)
-        fail(a.location, "outcome probabilities of action '" + pred.name + "' sum to " +
-                             number(total) + ", expected 1");
-      d_.actions.push_back(std::move(schema));
-    });
-    for (PredicateId p = 0; p < v.num_predicates(); ++p)
-      if (v.predicate(p).kind == model::PredicateKind::action && !defined.contains(p))
-        fail(d_.declared_at[p],
-             "action '" + v.predicate(p).name + "' is declared but has no definition");
-
-    each<ast::Reward>([&](const ast::Reward& r) {
-      if (r.condition) {
-        d_.state_rewards.push_back({r.value.value, *r.condition, r.location});
-      } else {
-        auto p = v.find_predicate(r.action->name);
-        if (!p || v.predicate(*p).kind != model::PredicateKind::action)
-          fail(r.action->location, "'" + r.action->name + "' is not an action predicate");
-        d_.action_rewards.push_back({r.value.value, *p, r.location});
-      }
-    });
-
-    std::optional<SourceLocation> goal_at;
-    each<ast::Goal>([&](const ast::Goal& g) {
-      if (goal_at) fail(g.location, "a second goal (the first is at " + where(*goal_at) + ")");
-      goal_at = g.location;
-      d_.goal = g.condition;
-    });
-    if (!goal_at) fail(d_.location, "the domain has no goal: add `goal {| ... |};`");
-
-    std::optional<SourceLocation> initial_at;
-    each<ast::Initial>([&](const ast::Initial& init) {
-      if (initial_at)
-        fail(init.location,
-             "a second initial distribution (the first is at " + where(*initial_at) + ")");
-      initial_at = init.location;
-      d_.initial.uniform = init.uniform;
-      d_.initial.location = init.location;
-      d_.initial.where = init.where;
-      for (const ast::Atom& atom : init.templates)
-        d_.initial.templates.push_back(make_template(atom, {}, "initial states hold"));
-      double total = 0.0;
-      for (const ast::WeightedState& s : init.states) {
-        if (!(s.probability.value >= 0.0 && s.probability.value <= 1.0))
-          fail(s.probability.location,
-               "initial probability " + s.probability.spelling + " is not in [0, 1]");
-        total += s.probability.value;
-        std::vector<AtomTemplate> atoms;
-        for (const ast::Atom& atom : s.atoms)
-          atoms.push_back(make_template(atom, {}, "initial states hold", false));
-        d_.initial.states.emplace_back(s.probability.value, std::move(atoms));
-      }
-      if (!init.uniform && std::abs(total - 1.0) > 1e-9)
-        fail(init.location, "initial probabilities sum to " + number(total) + ", expected 1");
-    });
-    if (!initial_at)
-      fail(d_.location, "the domain has no initial distribution: add `initial ...;`");
-
-    std::optional<SourceLocation> discount_at, horizon_at;
-    each<ast::Discount>([&](const ast::Discount& x) {
-      if (discount_at)
-        fail(x.location, "a second discount (the first is at " + where(*discount_at) + ")");
-      discount_at = x.location;
-      if (!(x.value.value >= 0.0 && x.value.value < 1.0))
-        fail(x.value.location, "discount " + x.value.spelling + " is not in [0, 1)");
-      d_.discount = x.value.value;
-    });
-    each<ast::Horizon>([&](const ast::Horizon& x) {
-      if (horizon_at)
-        fail(x.location, "a second horizon (the first is at " + where(*horizon_at) + ")");
-      horizon_at = x.location;
-      if (x.value < 1) fail(x.location, "horizon " + x.spelling + " must be at least 1");
-      d_.horizon = static_cast<std::size_t>(x.value);
-    });
-  }
-
-  // The Prolog texts, before the engine reads them (see prolog_text.hpp).
-  void scan_prolog_texts() const {
-    std::vector<const SourceText*> texts;
-    for (const SourceText& t : d_.knowledge_base) texts.push_back(&t);
-    for (const Constraint& c : d_.constraints) texts.push_back(&c.goal);
-    for (const ActionSchema& a : d_.actions) {
-      if (a.precondition) texts.push_back(&*a.precondition);
-      if (a.outcome_generator) texts.push_back(&*a.outcome_generator);
-    }
-    for (const StateReward& r : d_.state_rewards) texts.push_back(&r.condition);
-    if (d_.goal) texts.push_back(&*d_.goal);
-    if (d_.initial.where) texts.push_back(&*d_.initial.where);
-    for (const SourceText* t : texts)
-      if (auto problem = scan_prolog_text(*t)) fail(problem->location, problem->message);
-  }
-
-  const ast::File& file_;
-  Domain d_;
-  std::unordered_map<std::string, std::pair<std::string, SourceLocation>> names_;
-};
-
 }  // namespace
 
-DomainError::DomainError(SourceLocation location, std::string message)
-    : Error(render(location, message)),
-      location_(std::move(location)),
-      message_(std::move(message)) {}
-
-std::vector<PredicateId> Domain::fluents() const {
-  std::vector<PredicateId> out;
-  for (PredicateId p = 0; p < vocabulary->num_predicates(); ++p)
-    if (vocabulary->predicate(p).kind == model::PredicateKind::state &&
-        role[p] == StateRole::fluent)
-      out.push_back(p);
-  return out;
+Domain Checker::run() {
+  d_.vocabulary = std::make_shared<model::Vocabulary>();
+  declare_domain();
+  declare_types();
+  declare_constants();
+  declare_predicates();
+  define_parameters();
+  define_facts();
+  define_knowledge_base();
+  define_actions();
+  define_rewards();
+  define_goal_and_initial();
+  define_discount_and_horizon();
+  scan_prolog_texts();
+  return std::move(d_);
 }
 
-std::vector<PredicateId> Domain::derived() const {
-  std::vector<PredicateId> out;
-  for (PredicateId p = 0; p < vocabulary->num_predicates(); ++p)
-    if (vocabulary->predicate(p).kind == model::PredicateKind::state &&
-        role[p] == StateRole::derived)
-      out.push_back(p);
-  return out;
+void Checker::declare_domain() {
+  std::optional<SourceLocation> first;
+  each<ast::Domain>([&](const ast::Domain& x) {
+    if (first)
+      fail(x.location, "a second 'domain' declaration (the first is at " + where(*first) + ")");
+    first = x.location;
+    d_.name = x.name.name;
+    d_.location = x.location;
+  });
+  if (!first) fail({file_.path, 1, 1}, "the file declares no 'domain NAME;'");
 }
 
-Domain check(const ast::File& file) {
-  return Checker(file).run();
+void Checker::claim_name(const ast::Identifier& id, const char* what) {
+  auto [it, fresh] = names_.emplace(id.name, std::make_pair(std::string(what), id.location));
+  if (!fresh)
+    fail(id.location, "duplicate name '" + id.name + "': already declared as a " +
+                          it->second.first + " at " + where(it->second.second));
 }
 
-Domain load_domain(const std::string& path) {
-  return check(dsl::parse_file(path));
+TypeId Checker::type_of(const ast::Identifier& id) const {
+  auto t = d_.vocabulary->find_type(id.name);
+  if (!t) fail(id.location, "unknown type '" + id.name + "'");
+  return *t;
+}
+
+ConstantId Checker::constant_of(const ast::Identifier& id) const {
+  auto c = d_.vocabulary->find_constant(id.name);
+  if (!c) fail(id.location, "unknown constant '" + id.name + "'");
+  return *c;
+}
+
+void Checker::declare_types() {
+  std::vector<const ast::TypeDecl*> pending;
+  each<ast::TypeDecl>([&](const ast::TypeDecl& t) {
+    claim_name(t.name, "type");
+    pending.push_back(&t);
+  });
+  // Supertypes may be declared in any order: add a type once its supertype exists.
+  while (!pending.empty()) {
+    const std::size_t before = pending.size();
+    std::erase_if(pending, [&](const ast::TypeDecl* t) {
+      if (t->supertype) {
+        auto super = d_.vocabulary->find_type(t->supertype->name);
+        if (!super) return false;
+        d_.vocabulary->add_type(t->name.name, *super);
+      } else {
+        d_.vocabulary->add_type(t->name.name);
+      }
+      return true;
+    });
+    if (pending.size() == before) {
+      const ast::TypeDecl* t = pending.front();
+      const bool declared =
+          std::any_of(pending.begin(), pending.end(),
+                      [&](const ast::TypeDecl* u) { return u->name.name == t->supertype->name; });
+      fail(t->supertype->location, declared
+                                       ? "the supertypes of '" + t->name.name + "' form a cycle"
+                                       : "unknown type '" + t->supertype->name + "'");
+    }
+  }
+}
+
+void Checker::declare_constants() {
+  each<ast::Constants>([&](const ast::Constants& block) {
+    for (const ast::ConstantGroup& g : block.groups) {
+      const TypeId type = type_of(g.type);
+      for (const ast::ConstantItem& item : g.items)
+        for (const std::string& name : ast::expand(item)) {
+          if (name.size() > 1 && name[0] == '0' &&
+              name.find_first_not_of("0123456789") == std::string::npos)
+            fail(item.location, "integer constant '" + name +
+                                    "' has a leading zero (Prolog would read it as " +
+                                    std::to_string(std::stoll(name)) + ")");
+          if (d_.vocabulary->num_constants() >= max_constants)
+            fail(item.location,
+                 "more than " + std::to_string(max_constants) + " constants in the domain");
+          claim_name({name, item.location}, "constant");
+          d_.vocabulary->add_constant(name, type);
+        }
+    }
+  });
+}
+
+std::vector<TypeId> Checker::types_of(const ast::Signature& s) const {
+  std::vector<TypeId> types;
+  for (const ast::Identifier& t : s.argument_types) types.push_back(type_of(t));
+  return types;
+}
+
+PredicateId Checker::add_predicate(const ast::Signature& s, model::PredicateKind kind,
+                                   StateRole role) {
+  claim_name(s.name, kind == model::PredicateKind::action ? "action predicate" : "predicate");
+  const PredicateId p = d_.vocabulary->add_predicate(s.name.name, kind, types_of(s));
+  d_.role.push_back(role);
+  d_.declared_at.push_back(s.location);
+  return p;
+}
+
+void Checker::declare_predicates() {
+  each<ast::PredicateDecl>([&](const ast::PredicateDecl& decl) {
+    for (const ast::Signature& s : decl.signatures) {
+      switch (decl.kind) {
+        case ast::PredicateKind::fluent:
+          add_predicate(s, model::PredicateKind::state, StateRole::fluent);
+          break;
+        case ast::PredicateKind::derived:
+          add_predicate(s, model::PredicateKind::state, StateRole::derived);
+          break;
+        case ast::PredicateKind::action:
+          add_predicate(s, model::PredicateKind::action, StateRole::fluent);
+          break;
+        case ast::PredicateKind::static_:
+          claim_name(s.name, "static predicate");
+          d_.statics.push_back({s.name.name, types_of(s), s.location});
+          break;
+      }
+    }
+  });
+  // Action definitions declare their predicate when no declaration did.
+  each<ast::Action>([&](const ast::Action& a) {
+    if (d_.vocabulary->find_predicate(a.name.name)) return;
+    ast::Signature s{a.location, a.name, {}};
+    for (const ast::ActionParam& p : a.parameters) s.argument_types.push_back(p.type);
+    add_predicate(s, model::PredicateKind::action, StateRole::fluent);
+  });
+  const auto& v = *d_.vocabulary;
+  d_.observed.assign(v.num_predicates(), false);
+  bool any_observe = false;
+  each<ast::Observe>([&](const ast::Observe& o) {
+    any_observe = true;
+    for (const ast::Identifier& id : o.predicates) {
+      auto p = v.find_predicate(id.name);
+      if (!p || v.predicate(*p).kind != model::PredicateKind::state)
+        fail(id.location, "'" + id.name +
+                              "' is not a state predicate (only fluents and derived predicates "
+                              "can be observed)");
+      d_.observed[*p] = true;
+    }
+  });
+  if (!any_observe)
+    for (PredicateId p = 0; p < v.num_predicates(); ++p)
+      d_.observed[p] = v.predicate(p).kind == model::PredicateKind::state;
+}
+
+PredicateId Checker::fluent_of(const ast::Identifier& id, std::size_t arity,
+                               const char* use) const {
+  const auto& v = *d_.vocabulary;
+  auto p = v.find_predicate(id.name);
+  if (!p) {
+    const bool is_static = std::any_of(d_.statics.begin(), d_.statics.end(),
+                                       [&](const StaticPredicate& s) { return s.name == id.name; });
+    fail(id.location, is_static
+                          ? "'" + id.name + "' is a static predicate; " + use + " only fluents"
+                          : "unknown predicate '" + id.name + "'");
+  }
+  if (v.predicate(*p).kind != model::PredicateKind::state || d_.role[*p] != StateRole::fluent)
+    fail(id.location,
+         "'" + id.name + "' is " +
+             (v.predicate(*p).kind == model::PredicateKind::action ? "an action predicate"
+                                                                   : "a derived predicate") +
+             "; " + use + " only fluents");
+  check_arity(id, v.predicate(*p).arity(), arity);
+  return *p;
+}
+
+void Checker::check_arity(const ast::Identifier& id, std::size_t expected, std::size_t given) {
+  if (expected != given)
+    fail(id.location, "wrong arity: '" + id.name + "' takes " + std::to_string(expected) +
+                          " argument" + (expected == 1 ? "" : "s") + ", given " +
+                          std::to_string(given));
+}
+
+void Checker::check_constant_type(const ast::Identifier& c, ConstantId id, TypeId expected,
+                                  const std::string& pred, std::size_t position) const {
+  const auto& v = *d_.vocabulary;
+  if (!v.is_subtype(v.constant(id).type, expected))
+    fail(c.location, "type mismatch: argument " + std::to_string(position + 1) + " of '" + pred +
+                         "' must be of type '" + v.type(expected).name + "', but '" + c.name +
+                         "' is of type '" + v.type(v.constant(id).type).name + "'");
+}
+
+AtomTemplate Checker::make_template(const ast::Atom& atom,
+                                    const std::map<std::string, TypeId>& params, const char* use,
+                                    bool allow_variables) const {
+  const PredicateId p = fluent_of(atom.predicate, atom.arguments.size(), use);
+  const auto& v = *d_.vocabulary;
+  const model::Predicate& pred = v.predicate(p);
+  AtomTemplate t{p, {}, atom.location};
+  for (std::size_t i = 0; i < atom.arguments.size(); ++i) {
+    const ast::Term& term = atom.arguments[i];
+    if (term.is_variable()) {
+      if (!allow_variables)
+        fail(term.location,
+             "a listed initial state must be ground, but '" + term.text + "' is a variable");
+      auto it = params.find(term.text);
+      if (it != params.end() && !v.is_subtype(it->second, pred.argument_types[i]) &&
+          !v.is_subtype(pred.argument_types[i], it->second))
+        fail(term.location, "type mismatch: argument " + std::to_string(i + 1) + " of '" +
+                                pred.name + "' must be of type '" +
+                                v.type(pred.argument_types[i]).name + "', but parameter " +
+                                term.text + " is of type '" + v.type(it->second).name + "'");
+      t.arguments.push_back({true, term.text, 0});
+    } else {
+      const ast::Identifier id{term.text, term.location};
+      const ConstantId c = constant_of(id);
+      check_constant_type(id, c, pred.argument_types[i], pred.name, i);
+      t.arguments.push_back({false, {}, c});
+    }
+  }
+  return t;
+}
+
+void Checker::define_parameters() {
+  const auto& v = *d_.vocabulary;
+  each<ast::Parameter>([&](const ast::Parameter& p) {
+    claim_name(p.name, "task parameter");
+    const TypeId type = type_of(p.type);
+    const ConstantId value = constant_of(p.default_value);
+    if (!v.is_subtype(v.constant(value).type, type))
+      fail(p.default_value.location, "type mismatch: parameter '" + p.name.name + "' is of type '" +
+                                         v.type(type).name + "', but '" + p.default_value.name +
+                                         "' is of type '" + v.type(v.constant(value).type).name +
+                                         "'");
+    d_.parameters.push_back({p.name.name, type, value, p.location});
+  });
+}
+
+void Checker::define_facts() {
+  const auto& v = *d_.vocabulary;
+  each<ast::Facts>([&](const ast::Facts& f) {
+    for (const ast::GroundAtom& atom : f.atoms) {
+      auto it = std::find_if(d_.statics.begin(), d_.statics.end(), [&](const StaticPredicate& s) {
+        return s.name == atom.predicate.name;
+      });
+      if (it == d_.statics.end())
+        fail(atom.predicate.location, v.find_predicate(atom.predicate.name)
+                                          ? "facts may only use static predicates, but '" +
+                                                atom.predicate.name + "' is not static"
+                                          : "unknown predicate '" + atom.predicate.name + "'");
+      check_arity(atom.predicate, it->argument_types.size(), atom.arguments.size());
+      StaticFact fact{static_cast<std::size_t>(it - d_.statics.begin()), {}, atom.location};
+      for (std::size_t i = 0; i < atom.arguments.size(); ++i) {
+        const ConstantId c = constant_of(atom.arguments[i]);
+        check_constant_type(atom.arguments[i], c, it->argument_types[i], it->name, i);
+        fact.arguments.push_back(c);
+      }
+      d_.facts.push_back(std::move(fact));
+    }
+  });
+}
+
+void Checker::define_knowledge_base() {
+  each<ast::KnowledgeBase>(
+      [&](const ast::KnowledgeBase& kb) { d_.knowledge_base.push_back(kb.code); });
+  each<ast::Constraint>([&](const ast::Constraint& c) {
+    for (const Constraint& other : d_.constraints)
+      if (other.name == c.name.name)
+        fail(c.name.location, "duplicate constraint '" + c.name.name + "' (the first is at " +
+                                  where(other.location) + ")");
+    d_.constraints.push_back({c.name.name, c.goal, c.location});
+  });
+}
+
+void Checker::define_actions() {
+  const auto& v = *d_.vocabulary;
+  std::set<PredicateId> defined;
+  each<ast::Action>([&](const ast::Action& a) {
+    const PredicateId p = *v.find_predicate(a.name.name);
+    if (v.predicate(p).kind != model::PredicateKind::action)
+      fail(a.name.location, "'" + a.name.name + "' is a state predicate, not an action predicate");
+    if (!defined.insert(p).second)
+      fail(a.name.location, "a second definition of action '" + a.name.name + "'");
+    d_.actions.push_back(define_action(a, p));
+  });
+  for (PredicateId p = 0; p < v.num_predicates(); ++p)
+    if (v.predicate(p).kind == model::PredicateKind::action && !defined.contains(p))
+      fail(d_.declared_at[p],
+           "action '" + v.predicate(p).name + "' is declared but has no definition");
+}
+
+ActionSchema Checker::define_action(const ast::Action& a, PredicateId p) const {
+  const auto& v = *d_.vocabulary;
+  const model::Predicate& pred = v.predicate(p);
+  check_arity(a.name, pred.arity(), a.parameters.size());
+  ActionSchema schema{p, {}, a.precondition, {}, a.outcome_generator, a.location};
+  std::map<std::string, TypeId> params;
+  for (std::size_t i = 0; i < a.parameters.size(); ++i) {
+    const ast::ActionParam& ap = a.parameters[i];
+    const TypeId t = type_of(ap.type);
+    if (t != pred.argument_types[i])
+      fail(ap.type.location, "type mismatch: parameter " + ap.variable.name + " of '" + pred.name +
+                                 "' is declared of type '" + v.type(pred.argument_types[i]).name +
+                                 "'");
+    if (!params.emplace(ap.variable.name, t).second)
+      fail(ap.variable.location,
+           "duplicate parameter " + ap.variable.name + " of action '" + pred.name + "'");
+    schema.parameters.push_back(ap.variable.name);
+  }
+  double total = 0.0;
+  for (const ast::Outcome& o : a.outcomes) {
+    if (!(o.probability.value >= 0.0 && o.probability.value <= 1.0))
+      fail(o.probability.location,
+           "outcome probability " + o.probability.spelling + " is not in [0, 1]");
+    total += o.probability.value;
+    OutcomeSchema out{o.probability.value, {}, {}, o.location};
+    for (const ast::Atom& atom : o.add)
+      out.add.push_back(make_template(atom, params, "effects may add"));
+    for (const ast::Atom& atom : o.del)
+      out.del.push_back(make_template(atom, params, "effects may delete"));
+    schema.outcomes.push_back(std::move(out));
+  }
+  if (!a.outcomes.empty() && std::abs(total - 1.0) > 1e-9)
+    fail(a.location, "outcome probabilities of action '" + pred.name + "' sum to " + number(total) +
+                         ", expected 1");
+  return schema;
+}
+
+void Checker::define_rewards() {
+  const auto& v = *d_.vocabulary;
+  each<ast::Reward>([&](const ast::Reward& r) {
+    if (r.condition) {
+      d_.state_rewards.push_back({r.value.value, *r.condition, r.location});
+    } else {
+      auto p = v.find_predicate(r.action->name);
+      if (!p || v.predicate(*p).kind != model::PredicateKind::action)
+        fail(r.action->location, "'" + r.action->name + "' is not an action predicate");
+      d_.action_rewards.push_back({r.value.value, *p, r.location});
+    }
+  });
+}
+
+void Checker::define_goal_and_initial() {
+  std::optional<SourceLocation> goal_at;
+  each<ast::Goal>([&](const ast::Goal& g) {
+    if (goal_at) fail(g.location, "a second goal (the first is at " + where(*goal_at) + ")");
+    goal_at = g.location;
+    d_.goal = g.condition;
+  });
+  if (!goal_at) fail(d_.location, "the domain has no goal: add `goal {| ... |};`");
+
+  std::optional<SourceLocation> initial_at;
+  each<ast::Initial>([&](const ast::Initial& init) {
+    if (initial_at)
+      fail(init.location,
+           "a second initial distribution (the first is at " + where(*initial_at) + ")");
+    initial_at = init.location;
+    d_.initial.uniform = init.uniform;
+    d_.initial.location = init.location;
+    d_.initial.where = init.where;
+    for (const ast::Atom& atom : init.templates)
+      d_.initial.templates.push_back(make_template(atom, {}, "initial states hold"));
+    double total = 0.0;
+    for (const ast::WeightedState& s : init.states) {
+      if (!(s.probability.value >= 0.0 && s.probability.value <= 1.0))
+        fail(s.probability.location,
+             "initial probability " + s.probability.spelling + " is not in [0, 1]");
+      total += s.probability.value;
+      std::vector<AtomTemplate> atoms;
+      for (const ast::Atom& atom : s.atoms)
+        atoms.push_back(make_template(atom, {}, "initial states hold", false));
+      d_.initial.states.emplace_back(s.probability.value, std::move(atoms));
+    }
+    if (!init.uniform && std::abs(total - 1.0) > 1e-9)
+      fail(init.location, "initial probabilities sum to " + number(total) + ", expected 1");
+  });
+  if (!initial_at) fail(d_.location, "the domain has no initial distribution: add `initial ...;`");
+}
+
+void Checker::define_discount_and_horizon() {
+  std::optional<SourceLocation> discount_at, horizon_at;
+  each<ast::Discount>([&](const ast::Discount& x) {
+    if (discount_at)
+      fail(x.location, "a second discount (the first is at " + where(*discount_at) + ")");
+    discount_at = x.location;
+    if (!(x.value.value >= 0.0 && x.value.value < 1.0))
+      fail(x.value.location, "discount " + x.value.spelling + " is not in [0, 1)");
+    d_.discount = x.value.value;
+  });
+  each<ast::Horizon>([&](const ast::Horizon& x) {
+    if (horizon_at)
+      fail(x.location, "a second horizon (the first is at " + where(*horizon_at) + ")");
+    horizon_at = x.location;
+    if (x.value < 1) fail(x.location, "horizon " + x.spelling + " must be at least 1");
+    d_.horizon = static_cast<std::size_t>(x.value);
+  });
+}
+
+void Checker::scan_prolog_texts() const {
+  std::vector<const SourceText*> texts;
+  for (const SourceText& t : d_.knowledge_base) texts.push_back(&t);
+  for (const Constraint& c : d_.constraints) texts.push_back(&c.goal);
+  for (const ActionSchema& a : d_.actions) {
+    if (a.precondition) texts.push_back(&*a.precondition);
+    if (a.outcome_generator) texts.push_back(&*a.outcome_generator);
+  }
+  for (const StateReward& r : d_.state_rewards) texts.push_back(&r.condition);
+  if (d_.goal) texts.push_back(&*d_.goal);
+  if (d_.initial.where) texts.push_back(&*d_.initial.where);
+  for (const SourceText* t : texts)
+    if (auto problem = scan_prolog_text(*t)) fail(problem->location, problem->message);
 }
 
 }  // namespace rmdp::domain

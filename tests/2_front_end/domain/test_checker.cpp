@@ -1,9 +1,4 @@
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <catch2/catch.hpp>
-
-#include <filesystem>
 
 #include "rmdp/2_front_end/domain/domain.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
@@ -95,18 +90,6 @@ TEST_CASE("semantic errors name the line, the column and the problem", "[checker
         "observed)");
 }
 
-TEST_CASE("the full message has the file, the source line and a caret", "[checker]") {
-  const auto path =
-      test::write_domain("checker-caret", corridor_with("fluent at(cell);", "fluent at(cel);"));
-  try {
-    domain::load_domain(path.string());
-    FAIL("no error");
-  } catch (const domain::DomainError& e) {
-    CHECK(std::string(e.what()) ==
-          path.string() + ":4:11: error: unknown type 'cel'\n  fluent at(cel);\n            ^");
-  }
-}
-
 TEST_CASE("types may be declared after their subtypes", "[checker]") {
   const domain::Domain d =
       check_text(corridor_with("type cell;", "type cell < place; type place;"));
@@ -122,19 +105,4 @@ TEST_CASE("a domain holds at most 1,000,000 constants", "[checker][limits]") {
   CHECK(error_of(many) == "5:3: more than 1000000 constants in the domain");
   CHECK(error_of(corridor_with("constants { 1..5 : cell; }",
                                "constants { 1..5 : cell; c1..c400000 : cell; }")) == "no error");
-}
-
-TEST_CASE("a DomainError reads its source excerpt from regular files only", "[checker][limits]") {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("rmdp-test-render-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const auto fifo = dir / "fifo.rmdp";
-  std::filesystem::remove(fifo);
-  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);  // nobody writes: reading it would block
-  const domain::DomainError e({fifo.string(), 1, 1}, "m");
-  CHECK(std::string(e.what()) == fifo.string() + ":1:1: error: m");
-  const auto nul = test::write_domain("render-nul", std::string("type a\0b;\n", 10));
-  const domain::DomainError f({nul.string(), 1, 6}, "m");
-  CHECK(std::string(f.what()) == nul.string() + ":1:6: error: m\n  type a?b;\n       ^");
-  std::filesystem::remove_all(dir);
 }

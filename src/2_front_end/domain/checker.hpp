@@ -1,0 +1,72 @@
+#pragma once
+// The checker behind check() (domain.hpp): resolves the names of a parsed file into a Domain in
+// the order of the file's dependencies (declarations first: domain, types, constants, predicates;
+// then what uses them), checking each item as it goes, so that the first error is reported.
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/2_front_end/dsl/ast.hpp"
+
+namespace rmdp::domain {
+
+class Checker {
+ public:
+  explicit Checker(const dsl::ast::File& file) : file_(file) {}
+  /// The checked domain; throws DomainError at the first problem.
+  Domain run();
+
+ private:
+  template <class T, class F>
+  void each(F&& f) {
+    for (const dsl::ast::Item& item : file_.items)
+      if (const T* x = std::get_if<T>(&item)) f(*x);
+  }
+
+  // Declarations.
+  void declare_domain();
+  void declare_types();
+  void declare_constants();
+  void declare_predicates();
+  void claim_name(const dsl::ast::Identifier& id, const char* what);
+  PredicateId add_predicate(const dsl::ast::Signature& s, model::PredicateKind kind,
+                            StateRole role);
+
+  // Names in use.
+  TypeId type_of(const dsl::ast::Identifier& id) const;
+  ConstantId constant_of(const dsl::ast::Identifier& id) const;
+  std::vector<TypeId> types_of(const dsl::ast::Signature& s) const;
+  /// A state predicate given by name, checked for role and arity.
+  PredicateId fluent_of(const dsl::ast::Identifier& id, std::size_t arity, const char* use) const;
+  static void check_arity(const dsl::ast::Identifier& id, std::size_t expected, std::size_t given);
+  void check_constant_type(const dsl::ast::Identifier& c, ConstantId id, TypeId expected,
+                           const std::string& pred, std::size_t position) const;
+  /// `params` maps a variable to its declared type (action parameters); other variables are free.
+  AtomTemplate make_template(const dsl::ast::Atom& atom,
+                             const std::map<std::string, TypeId>& params, const char* use,
+                             bool allow_variables = true) const;
+
+  // Definitions.
+  void define_parameters();
+  void define_facts();
+  void define_knowledge_base();  ///< kb blocks and files, constraints
+  void define_actions();
+  ActionSchema define_action(const dsl::ast::Action& a, PredicateId p) const;
+  void define_rewards();
+  void define_goal_and_initial();
+  void define_discount_and_horizon();
+  /// The Prolog texts, before the engine reads them (see prolog_text.hpp).
+  void scan_prolog_texts() const;
+
+  const dsl::ast::File& file_;
+  Domain d_;
+  std::unordered_map<std::string, std::pair<std::string, SourceLocation>> names_;
+};
+
+}  // namespace rmdp::domain

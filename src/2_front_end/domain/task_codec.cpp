@@ -1,12 +1,16 @@
-// Binary encoding of a Domain and its CompiledTask (see task_codec.hpp).
+// Binary encoding of a Domain and its CompiledTask (see task_codec.hpp). Each type is written by
+// one overload of put() and read back by the matching get(); a struct is its fields in order
+// (fields() below, shared by both directions), a vector its count then its elements, an optional
+// a flag then its value.
 
 #include "rmdp/2_front_end/domain/task_codec.hpp"
 
 #include <bit>
+#include <concepts>
 #include <cstdint>
-#include <cstring>
 #include <memory>
 #include <optional>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -19,6 +23,8 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little ||
               std::endian::native == std::endian::big);
+// A size is written as a u64, by the overload for std::uint64_t.
+static_assert(std::is_same_v<std::size_t, std::uint64_t>);
 
 class Writer {
  public:
@@ -62,7 +68,6 @@ class Reader {
       x |= std::uint64_t{static_cast<unsigned char>(in_[at_++])} << (8 * i);
     return x;
   }
-  std::size_t size() { return static_cast<std::size_t>(u64()); }
   double f64() { return std::bit_cast<double>(u64()); }
   bool boolean() { return u8() != 0; }
   std::string text() {
@@ -73,7 +78,7 @@ class Reader {
   }
   /// A count of elements of at least `bytes_each` bytes that the rest of the input can hold.
   std::size_t count(std::size_t bytes_each) {
-    const std::size_t n = size();
+    const std::size_t n = u64();
     if (bytes_each > 0 && n > (in_.size() - at_) / bytes_each) fail();
     return n;
   }
@@ -92,122 +97,204 @@ class Reader {
   std::size_t at_ = 0;
 };
 
-// ------------------------------------------------------------------ pieces
+// ---------------------------------------------------------------- structs as their fields
 
-void put(Writer& w, const SourceLocation& l) {
-  w.text(l.file);
-  w.u64(l.line);
-  w.u64(l.column);
+template <class S, class T>
+concept Is = std::same_as<std::remove_const_t<S>, T>;
+
+void fields(Is<SourceLocation> auto& l, auto&& f) {
+  f(l.file, l.line, l.column);
 }
-SourceLocation get_location(Reader& r) {
-  SourceLocation l;
-  l.file = r.text();
-  l.line = r.size();
-  l.column = r.size();
-  return l;
+void fields(Is<SourceText> auto& t, auto&& f) {
+  f(t.text, t.start);
+}
+void fields(Is<TemplateTerm> auto& t, auto&& f) {
+  f(t.is_variable, t.variable, t.constant);
+}
+void fields(Is<AtomTemplate> auto& a, auto&& f) {
+  f(a.predicate, a.arguments, a.location);
+}
+void fields(Is<StaticPredicate> auto& s, auto&& f) {
+  f(s.name, s.argument_types, s.location);
+}
+void fields(Is<StaticFact> auto& s, auto&& f) {
+  f(s.predicate, s.arguments, s.location);
+}
+void fields(Is<Constraint> auto& c, auto&& f) {
+  f(c.name, c.goal, c.location);
+}
+void fields(Is<OutcomeSchema> auto& o, auto&& f) {
+  f(o.probability, o.add, o.del, o.location);
+}
+void fields(Is<ActionSchema> auto& a, auto&& f) {
+  f(a.predicate, a.parameters, a.precondition, a.outcomes, a.outcome_generator, a.location);
+}
+void fields(Is<StateReward> auto& s, auto&& f) {
+  f(s.value, s.condition, s.location);
+}
+void fields(Is<ActionReward> auto& a, auto&& f) {
+  f(a.value, a.action, a.location);
+}
+void fields(Is<InitialDistribution> auto& i, auto&& f) {
+  f(i.uniform, i.templates, i.where, i.states, i.location);
+}
+void fields(Is<Parameter> auto& p, auto&& f) {
+  f(p.name, p.type, p.default_value, p.location);
+}
+// All but the vocabulary, which is written first and shared.
+void fields(Is<Domain> auto& d, auto&& f) {
+  f(d.name, d.location, d.role, d.observed, d.declared_at, d.statics, d.facts, d.knowledge_base,
+    d.constraints, d.actions, d.state_rewards, d.action_rewards, d.goal, d.initial, d.discount,
+    d.horizon, d.parameters);
+}
+// All but the Herbrand bases, which are made from the shared vocabulary.
+void fields(Is<model::TabularRmdpData> auto& m, auto&& f) {
+  f(m.state_descriptions, m.action_descriptions, m.pair_offset, m.pair_action, m.outcome_offset,
+    m.outcome_state, m.outcome_probability, m.outcome_reward, m.state_reward, m.goal, m.initial,
+    m.discount, m.horizon);
+}
+void fields(Is<CompileStatistics> auto& s, auto&& f) {
+  f(s.states, s.ground_actions, s.pairs, s.transitions, s.constraint_checks, s.seconds);
 }
 
-void put(Writer& w, const SourceText& t) {
-  w.text(t.text);
-  put(w, t.start);
-}
-SourceText get_text(Reader& r) {
-  SourceText t;
-  t.text = r.text();
-  t.start = get_location(r);
-  return t;
-}
+// ---------------------------------------------------------------------------------- put
 
-void put(Writer& w, const std::optional<SourceText>& t) {
-  w.boolean(t.has_value());
-  if (t) put(w, *t);
+void put(Writer& w, bool b) {
+  w.boolean(b);
 }
-std::optional<SourceText> get_optional_text(Reader& r) {
-  if (!r.boolean()) return std::nullopt;
-  return get_text(r);
+void put(Writer& w, std::uint32_t x) {
+  w.u32(x);
 }
-
-void put(Writer& w, const std::vector<bool>& v) {
+void put(Writer& w, std::uint64_t x) {
+  w.u64(x);
+}
+void put(Writer& w, double x) {
+  w.f64(x);
+}
+void put(Writer& w, const std::string& s) {
+  w.text(s);
+}
+void put(Writer& w, StateRole role) {
+  w.boolean(role == StateRole::derived);
+}
+void put(Writer& w, const model::StateDescription& s) {
+  w.u64(s.size());
+  for (const AtomId a : s.atoms()) w.u32(a);
+}
+template <class T>
+void put(Writer& w, const std::optional<T>& x) {
+  w.boolean(x.has_value());
+  if (x) put(w, *x);
+}
+template <class A, class B>
+void put(Writer& w, const std::pair<A, B>& p) {
+  put(w, p.first);
+  put(w, p.second);
+}
+template <class T>
+void put(Writer& w, const std::vector<T>& v) {
   w.u64(v.size());
-  for (const bool b : v) w.boolean(b);
+  for (const T& x : v) put(w, x);
 }
-std::vector<bool> get_bools(Reader& r) {
-  std::vector<bool> v(r.count(1));
+template <class T>
+void put(Writer& w, const T& x) {
+  fields(x, [&](const auto&... field) { (put(w, field), ...); });
+}
+template <class... T>
+requires(sizeof...(T) > 1) void put(Writer& w, const T&... x) {
+  (put(w, x), ...);
+}
+
+// ---------------------------------------------------------------------------------- get
+
+// The fewest bytes that encode a T: what a count of Ts is checked against before allocating.
+template <class T>
+std::size_t min_bytes() {
+  if constexpr (std::is_same_v<T, bool> || std::is_enum_v<T>)
+    return 1;
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return 4;
+  else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string> ||
+                     std::is_same_v<T, model::StateDescription>)
+    return 8;  // a u64, a double, or the count of a string or description
+  else if constexpr (requires { typename T::value_type; })
+    return std::is_same_v<T, std::optional<typename T::value_type>> ? 1 : 8;
+  else if constexpr (requires { typename T::first_type; })
+    return min_bytes<typename T::first_type>() + min_bytes<typename T::second_type>();
+  else {
+    static const std::size_t n = [] {
+      T x{};
+      std::size_t sum = 0;
+      fields(x,
+             [&](auto&... field) { ((sum += min_bytes<std::decay_t<decltype(field)>>()), ...); });
+      return sum;
+    }();
+    return n;
+  }
+}
+
+void get(Reader& r, bool& b) {
+  b = r.boolean();
+}
+void get(Reader& r, std::uint32_t& x) {
+  x = r.u32();
+}
+void get(Reader& r, std::uint64_t& x) {
+  x = r.u64();
+}
+void get(Reader& r, double& x) {
+  x = r.f64();
+}
+void get(Reader& r, std::string& s) {
+  s = r.text();
+}
+void get(Reader& r, StateRole& role) {
+  role = r.boolean() ? StateRole::derived : StateRole::fluent;
+}
+void get(Reader& r, model::StateDescription& s) {
+  std::vector<AtomId> atoms(r.count(4));
+  for (auto& a : atoms) a = r.u32();
+  s = model::StateDescription(atoms);
+}
+void get(Reader& r, std::vector<bool>& v) {
+  v.resize(r.count(1));
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = r.boolean();
-  return v;
+}
+template <class T>
+void get(Reader& r, std::optional<T>& x) {
+  x.reset();
+  if (r.boolean()) get(r, x.emplace());
+}
+template <class A, class B>
+void get(Reader& r, std::pair<A, B>& p) {
+  get(r, p.first);
+  get(r, p.second);
+}
+template <class T>
+void get(Reader& r, std::vector<T>& v) {
+  v.resize(r.count(min_bytes<T>()));
+  for (T& x : v) get(r, x);
+}
+template <class T>
+void get(Reader& r, T& x) {
+  fields(x, [&](auto&... field) { (get(r, field), ...); });
+}
+template <class... T>
+requires(sizeof...(T) > 1) void get(Reader& r, T&... x) {
+  (get(r, x), ...);
 }
 
-void put(Writer& w, const std::vector<std::uint32_t>& v) {
-  w.u64(v.size());
-  for (const std::uint32_t x : v) w.u32(x);
-}
-std::vector<std::uint32_t> get_u32s(Reader& r) {
-  std::vector<std::uint32_t> v(r.count(4));
-  for (auto& x : v) x = r.u32();
-  return v;
-}
-
-void put(Writer& w, const std::vector<std::size_t>& v) {
-  w.u64(v.size());
-  for (const std::size_t x : v) w.u64(x);
-}
-std::vector<std::size_t> get_sizes(Reader& r) {
-  std::vector<std::size_t> v(r.count(8));
-  for (auto& x : v) x = r.size();
-  return v;
-}
-
-void put(Writer& w, const std::vector<double>& v) {
-  w.u64(v.size());
-  for (const double x : v) w.f64(x);
-}
-std::vector<double> get_doubles(Reader& r) {
-  std::vector<double> v(r.count(8));
-  for (auto& x : v) x = r.f64();
-  return v;
-}
-
-template <class T, class F>
-void put_all(Writer& w, const std::vector<T>& v, F each) {
-  w.u64(v.size());
-  for (const T& x : v) each(x);
-}
-template <class T, class F>
-std::vector<T> get_all(Reader& r, std::size_t min_bytes, F each) {
-  const std::size_t n = r.count(min_bytes);
-  std::vector<T> v;
-  v.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) v.push_back(each());
-  return v;
-}
-
-void put(Writer& w, const std::vector<SourceLocation>& v) {
-  put_all(w, v, [&](const SourceLocation& l) { put(w, l); });
-}
-std::vector<SourceLocation> get_locations(Reader& r) {
-  return get_all<SourceLocation>(r, 24, [&] { return get_location(r); });
-}
-
-// ------------------------------------------------------------- vocabulary
+// ----------------------------------------------------------------------------- vocabulary
 
 void put(Writer& w, const model::Vocabulary& v) {
   w.u64(v.num_types());
-  for (TypeId t = 0; t < v.num_types(); ++t) {
-    w.text(v.type(t).name);
-    w.boolean(v.type(t).supertype.has_value());
-    if (v.type(t).supertype) w.u32(*v.type(t).supertype);
-  }
+  for (TypeId t = 0; t < v.num_types(); ++t) put(w, v.type(t).name, v.type(t).supertype);
   w.u64(v.num_constants());
-  for (ConstantId c = 0; c < v.num_constants(); ++c) {
-    w.text(v.constant(c).name);
-    w.u32(v.constant(c).type);
-  }
+  for (ConstantId c = 0; c < v.num_constants(); ++c) put(w, v.constant(c).name, v.constant(c).type);
   w.u64(v.num_predicates());
   for (PredicateId p = 0; p < v.num_predicates(); ++p) {
     const model::Predicate& pred = v.predicate(p);
-    w.text(pred.name);
-    w.boolean(pred.kind == model::PredicateKind::action);
-    put(w, pred.argument_types);
+    put(w, pred.name, pred.kind == model::PredicateKind::action, pred.argument_types);
   }
 }
 
@@ -216,274 +303,29 @@ std::shared_ptr<model::Vocabulary> get_vocabulary(Reader& r) {
   auto v = std::make_shared<model::Vocabulary>();
   const std::size_t types = r.count(9);
   for (std::size_t i = 0; i < types; ++i) {
-    std::string name = r.text();
+    std::string name;
     std::optional<TypeId> super;
-    if (r.boolean()) super = r.u32();
+    get(r, name, super);
     v->add_type(std::move(name), super);
   }
   const std::size_t constants = r.count(12);
   for (std::size_t i = 0; i < constants; ++i) {
-    std::string name = r.text();
-    v->add_constant(std::move(name), r.u32());
+    std::string name;
+    TypeId type = 0;
+    get(r, name, type);
+    v->add_constant(std::move(name), type);
   }
   const std::size_t predicates = r.count(17);
   for (std::size_t i = 0; i < predicates; ++i) {
-    std::string name = r.text();
-    const auto kind = r.boolean() ? model::PredicateKind::action : model::PredicateKind::state;
-    v->add_predicate(std::move(name), kind, get_u32s(r));
+    std::string name;
+    bool action = false;
+    std::vector<TypeId> argument_types;
+    get(r, name, action, argument_types);
+    v->add_predicate(std::move(name),
+                     action ? model::PredicateKind::action : model::PredicateKind::state,
+                     std::move(argument_types));
   }
   return v;
-}
-
-// ----------------------------------------------------------------- domain
-
-void put(Writer& w, const AtomTemplate& a) {
-  w.u32(a.predicate);
-  put_all(w, a.arguments, [&](const TemplateTerm& t) {
-    w.boolean(t.is_variable);
-    w.text(t.variable);
-    w.u32(t.constant);
-  });
-  put(w, a.location);
-}
-AtomTemplate get_template(Reader& r) {
-  AtomTemplate a;
-  a.predicate = r.u32();
-  a.arguments = get_all<TemplateTerm>(r, 13, [&] {
-    TemplateTerm t;
-    t.is_variable = r.boolean();
-    t.variable = r.text();
-    t.constant = r.u32();
-    return t;
-  });
-  a.location = get_location(r);
-  return a;
-}
-void put(Writer& w, const std::vector<AtomTemplate>& v) {
-  put_all(w, v, [&](const AtomTemplate& a) { put(w, a); });
-}
-std::vector<AtomTemplate> get_templates(Reader& r) {
-  return get_all<AtomTemplate>(r, 36, [&] { return get_template(r); });
-}
-
-void put_domain(Writer& w, const Domain& d) {
-  w.text(d.name);
-  put(w, d.location);
-  put_all(w, d.role, [&](StateRole role) { w.boolean(role == StateRole::derived); });
-  put(w, d.observed);
-  put(w, d.declared_at);
-  put_all(w, d.statics, [&](const StaticPredicate& s) {
-    w.text(s.name);
-    put(w, s.argument_types);
-    put(w, s.location);
-  });
-  put_all(w, d.facts, [&](const StaticFact& f) {
-    w.u64(f.predicate);
-    put(w, f.arguments);
-    put(w, f.location);
-  });
-  put_all(w, d.knowledge_base, [&](const SourceText& t) { put(w, t); });
-  put_all(w, d.constraints, [&](const Constraint& c) {
-    w.text(c.name);
-    put(w, c.goal);
-    put(w, c.location);
-  });
-  put_all(w, d.actions, [&](const ActionSchema& a) {
-    w.u32(a.predicate);
-    put_all(w, a.parameters, [&](const std::string& p) { w.text(p); });
-    put(w, a.precondition);
-    put_all(w, a.outcomes, [&](const OutcomeSchema& o) {
-      w.f64(o.probability);
-      put(w, o.add);
-      put(w, o.del);
-      put(w, o.location);
-    });
-    put(w, a.outcome_generator);
-    put(w, a.location);
-  });
-  put_all(w, d.state_rewards, [&](const StateReward& s) {
-    w.f64(s.value);
-    put(w, s.condition);
-    put(w, s.location);
-  });
-  put_all(w, d.action_rewards, [&](const ActionReward& a) {
-    w.f64(a.value);
-    w.u32(a.action);
-    put(w, a.location);
-  });
-  put(w, d.goal);
-  w.boolean(d.initial.uniform);
-  put(w, d.initial.templates);
-  put(w, d.initial.where);
-  put_all(w, d.initial.states, [&](const std::pair<double, std::vector<AtomTemplate>>& s) {
-    w.f64(s.first);
-    put(w, s.second);
-  });
-  put(w, d.initial.location);
-  w.f64(d.discount);
-  w.u64(d.horizon);
-  put_all(w, d.parameters, [&](const Parameter& p) {
-    w.text(p.name);
-    w.u32(p.type);
-    w.u32(p.default_value);
-    put(w, p.location);
-  });
-}
-
-Domain get_domain(Reader& r, std::shared_ptr<model::Vocabulary> vocabulary) {
-  Domain d;
-  d.vocabulary = std::move(vocabulary);
-  d.name = r.text();
-  d.location = get_location(r);
-  d.role = get_all<StateRole>(r, 1,
-                              [&] { return r.boolean() ? StateRole::derived : StateRole::fluent; });
-  d.observed = get_bools(r);
-  d.declared_at = get_locations(r);
-  d.statics = get_all<StaticPredicate>(r, 40, [&] {
-    StaticPredicate s;
-    s.name = r.text();
-    s.argument_types = get_u32s(r);
-    s.location = get_location(r);
-    return s;
-  });
-  d.facts = get_all<StaticFact>(r, 40, [&] {
-    StaticFact f;
-    f.predicate = r.size();
-    f.arguments = get_u32s(r);
-    f.location = get_location(r);
-    return f;
-  });
-  d.knowledge_base = get_all<SourceText>(r, 32, [&] { return get_text(r); });
-  d.constraints = get_all<Constraint>(r, 56, [&] {
-    Constraint c;
-    c.name = r.text();
-    c.goal = get_text(r);
-    c.location = get_location(r);
-    return c;
-  });
-  d.actions = get_all<ActionSchema>(r, 46, [&] {
-    ActionSchema a;
-    a.predicate = r.u32();
-    a.parameters = get_all<std::string>(r, 8, [&] { return r.text(); });
-    a.precondition = get_optional_text(r);
-    a.outcomes = get_all<OutcomeSchema>(r, 48, [&] {
-      OutcomeSchema o;
-      o.probability = r.f64();
-      o.add = get_templates(r);
-      o.del = get_templates(r);
-      o.location = get_location(r);
-      return o;
-    });
-    a.outcome_generator = get_optional_text(r);
-    a.location = get_location(r);
-    return a;
-  });
-  d.state_rewards = get_all<StateReward>(r, 64, [&] {
-    StateReward s;
-    s.value = r.f64();
-    s.condition = get_text(r);
-    s.location = get_location(r);
-    return s;
-  });
-  d.action_rewards = get_all<ActionReward>(r, 36, [&] {
-    ActionReward a;
-    a.value = r.f64();
-    a.action = r.u32();
-    a.location = get_location(r);
-    return a;
-  });
-  d.goal = get_optional_text(r);
-  d.initial.uniform = r.boolean();
-  d.initial.templates = get_templates(r);
-  d.initial.where = get_optional_text(r);
-  d.initial.states = get_all<std::pair<double, std::vector<AtomTemplate>>>(r, 16, [&] {
-    const double p = r.f64();
-    return std::make_pair(p, get_templates(r));
-  });
-  d.initial.location = get_location(r);
-  d.discount = r.f64();
-  d.horizon = r.size();
-  d.parameters = get_all<Parameter>(r, 40, [&] {
-    Parameter p;
-    p.name = r.text();
-    p.type = r.u32();
-    p.default_value = r.u32();
-    p.location = get_location(r);
-    return p;
-  });
-  return d;
-}
-
-// ------------------------------------------------------------------- task
-
-void put_task(Writer& w, const CompiledTask& t) {
-  w.text(t.domain_name);
-  put_all(w, t.parameters, [&](const std::pair<std::string, std::string>& p) {
-    w.text(p.first);
-    w.text(p.second);
-  });
-  const model::TabularRmdpData& m = t.model.data();
-  put_all(w, m.state_descriptions, [&](const model::StateDescription& s) {
-    w.u64(s.size());
-    for (const AtomId a : s.atoms()) w.u32(a);
-  });
-  put(w, m.action_descriptions);
-  put(w, m.pair_offset);
-  put(w, m.pair_action);
-  put(w, m.outcome_offset);
-  put(w, m.outcome_state);
-  put(w, m.outcome_probability);
-  put(w, m.outcome_reward);
-  put(w, m.state_reward);
-  put(w, m.goal);
-  put(w, m.initial);
-  w.f64(m.discount);
-  w.u64(m.horizon);
-  put(w, t.observed);
-  const CompileStatistics& s = t.statistics;
-  for (const std::size_t n :
-       {s.states, s.ground_actions, s.pairs, s.transitions, s.constraint_checks})
-    w.u64(n);
-  w.f64(s.seconds);
-}
-
-CompiledTask get_task(Reader& r, const std::shared_ptr<model::Vocabulary>& vocabulary) {
-  std::string name = r.text();
-  auto parameters = get_all<std::pair<std::string, std::string>>(r, 16, [&] {
-    std::string key = r.text();
-    return std::make_pair(std::move(key), r.text());
-  });
-  model::TabularRmdpData m;
-  m.state_atoms = std::make_shared<model::HerbrandBase>(vocabulary, model::PredicateKind::state);
-  m.action_atoms = std::make_shared<model::HerbrandBase>(vocabulary, model::PredicateKind::action);
-  m.state_descriptions = get_all<model::StateDescription>(r, 8, [&] {
-    std::vector<AtomId> atoms(r.count(4));
-    for (auto& a : atoms) a = r.u32();
-    return model::StateDescription(atoms);
-  });
-  m.action_descriptions = get_u32s(r);
-  m.pair_offset = get_sizes(r);
-  m.pair_action = get_u32s(r);
-  m.outcome_offset = get_sizes(r);
-  m.outcome_state = get_u32s(r);
-  m.outcome_probability = get_doubles(r);
-  m.outcome_reward = get_doubles(r);
-  m.state_reward = get_doubles(r);
-  m.goal = get_bools(r);
-  m.initial = get_doubles(r);
-  m.discount = r.f64();
-  m.horizon = r.size();
-  std::vector<bool> observed = get_bools(r);
-  CompileStatistics s;
-  s.states = r.size();
-  s.ground_actions = r.size();
-  s.pairs = r.size();
-  s.transitions = r.size();
-  s.constraint_checks = r.size();
-  s.seconds = r.f64();
-  return CompiledTask{{std::move(name), std::move(parameters), model::TabularRmdp(std::move(m)),
-                       std::move(observed)},
-                      s};
 }
 
 }  // namespace
@@ -491,16 +333,28 @@ CompiledTask get_task(Reader& r, const std::shared_ptr<model::Vocabulary>& vocab
 std::string encode(const Domain& domain, const CompiledTask& task) {
   Writer w;
   put(w, *domain.vocabulary);
-  put_domain(w, domain);
-  put_task(w, task);
+  put(w, domain);
+  put(w, task.domain_name, task.parameters, task.model.data(), task.observed, task.statistics);
   return w.take();
 }
 
 DomainTask decode(std::string_view bytes) {
   Reader r(bytes);
   std::shared_ptr<model::Vocabulary> vocabulary = get_vocabulary(r);
-  Domain domain = get_domain(r, vocabulary);
-  CompiledTask task = get_task(r, vocabulary);
+  Domain domain;
+  domain.vocabulary = vocabulary;
+  get(r, domain);
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> parameters;
+  model::TabularRmdpData m;
+  m.state_atoms = std::make_shared<model::HerbrandBase>(vocabulary, model::PredicateKind::state);
+  m.action_atoms = std::make_shared<model::HerbrandBase>(vocabulary, model::PredicateKind::action);
+  std::vector<bool> observed;
+  CompileStatistics statistics;
+  get(r, name, parameters, m, observed, statistics);
+  CompiledTask task{{std::move(name), std::move(parameters), model::TabularRmdp(std::move(m)),
+                     std::move(observed)},
+                    statistics};
   r.finish();
   return DomainTask{std::move(domain), std::move(task)};
 }

@@ -16,7 +16,7 @@ using dsl::ast::SourceLocation;
 using dsl::ast::SourceText;
 
 /// A semantic error in a domain file (unknown name, wrong arity, type mismatch, duplicate, bad
-/// probability, unknown task parameter, ...). what() reads like a syntax error:
+/// probability, ...). what() reads like a syntax error:
 /// `FILE:LINE:COLUMN: error: MESSAGE`, then the source line and a caret when the file is readable.
 class DomainError : public Error {
  public:

@@ -41,7 +41,7 @@ class TabularEnvironment {
     return enter(outcomes[0]);
   }
 
-  /// Truncates episodes after `horizon` steps instead of the model's H (e.g. `--max-steps`).
+  /// Truncates episodes after `horizon` steps instead of the model's H.
   /// Throws std::invalid_argument when horizon is 0.
   void set_horizon(std::size_t horizon);
   std::size_t horizon() const { return horizon_; }

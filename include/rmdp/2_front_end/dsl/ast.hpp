@@ -299,7 +299,7 @@ struct Horizon {
   friend bool operator==(const Horizon&, const Horizon&) = default;
 };
 
-/// `parameter name : type = default;` — a task parameter (`--task name=value`).
+/// `parameter name : type = default;` — a task parameter, given a value per task (a TaskAssignment).
 struct Parameter {
   SourceLocation location;
   Identifier name;

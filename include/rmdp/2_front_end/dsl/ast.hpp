@@ -299,7 +299,8 @@ struct Horizon {
   friend bool operator==(const Horizon&, const Horizon&) = default;
 };
 
-/// `parameter name : type = default;` — a task parameter, given a value per task (a TaskAssignment).
+/// `parameter name : type = default;` — a task parameter, given a value per task (a
+/// TaskAssignment).
 struct Parameter {
   SourceLocation location;
   Identifier name;

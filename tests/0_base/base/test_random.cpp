@@ -39,5 +39,16 @@ TEST_CASE("the generator and draws are reproducible from the seed", "[random]") 
   standard.discard(9999);
   CHECK(standard() == 9981545732273789042ULL);
   CHECK(rmdp::derive_seed(1, 0) != rmdp::derive_seed(1, 1));
-  CHECK(rmdp::derive_seed(1, 0) == rmdp::derive_seed(1, 0));
+}
+
+TEST_CASE("derive_seed(m, k) is output k + 1 of SplitMix64 seeded with m", "[random]") {
+  // The reference outputs of Vigna's splitmix64.c: for seed 0 they start e220a8397b1dcdaf,
+  // 6e789e6aa1b965f4, 06c45d188009454f; for seed 1234567, 6457827717110365317, ...
+  CHECK(rmdp::derive_seed(0, 0) == 0xE220A8397B1DCDAFULL);
+  CHECK(rmdp::derive_seed(0, 1) == 0x6E789E6AA1B965F4ULL);
+  CHECK(rmdp::derive_seed(0, 2) == 0x06C45D188009454FULL);
+  CHECK(rmdp::derive_seed(1234567, 0) == 6457827717110365317ULL);
+  CHECK(rmdp::derive_seed(1234567, 1) == 3203168211198807973ULL);
+  CHECK(rmdp::derive_seed(1234567, 2) == 9817491932198370423ULL);
+  CHECK(rmdp::derive_seed(1, 0) == 10451216379200822465ULL);
 }

@@ -63,19 +63,35 @@ TEST_CASE("the horizon truncates an episode", "[environment]") {
   CHECK(env.steps() == 0);
 }
 
+namespace {
+
+// The states visited from `start` by 200 steps of `right`, restarting (reset()) at the goal.
+std::vector<StateId> walk_from(TabularEnvironment& env, StateId start) {
+  std::vector<StateId> states{start};
+  for (int i = 0; i < 200; ++i) {
+    const StepResult r = env.step(0);
+    states.push_back(r.state);
+    if (r.terminated) states.push_back(env.reset());
+  }
+  return states;
+}
+
+}  // namespace
+
 TEST_CASE("reset(seed) restarts the same stream", "[environment]") {
   const TabularRmdp m = rmdp::test::make_chain(5, 0.5, 0.9);
-  TabularEnvironment a(m), b(m);
-  a.reset(99);
-  b.reset(99);
-  for (int i = 0; i < 50; ++i) {
-    const StepResult x = a.step(0), y = b.step(0);
-    REQUIRE(x.state == y.state);
-    if (x.terminated) {
-      a.reset();
-      b.reset();
-    }
-  }
+  // Different construction seeds and a different history before the reset: only the seed counts.
+  TabularEnvironment a(m, 1), b(m, 2);
+  b.reset();
+  b.step(0);
+  const std::vector<StateId> first = walk_from(a, a.reset(99));
+  CHECK(walk_from(b, b.reset(99)) == first);
+  CHECK(walk_from(a, a.reset(99)) == first);  // again, after the stream has been used
+  // It is the stream of an environment constructed with seed 99.
+  TabularEnvironment fresh(m, 99);
+  CHECK(walk_from(fresh, fresh.reset()) == first);
+  // Another seed gives another stream: 200 fair coin flips agree by chance with odds 2^-200.
+  CHECK(walk_from(b, b.reset(100)) != first);
 }
 
 TEST_CASE("an action outside A^s is refused", "[environment]") {

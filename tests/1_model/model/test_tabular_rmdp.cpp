@@ -2,7 +2,6 @@
 
 #include "rmdp/1_model/model/model_error.hpp"
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
-#include "rmdp/2_front_end/gridworld/gridworld.hpp"
 #include "support/small_models.hpp"
 
 using namespace rmdp;
@@ -83,8 +82,37 @@ TabularRmdpData valid_data() {
 
 }  // namespace
 
-TEST_CASE("the valid data builds", "[tabular]") {
-  CHECK_NOTHROW(TabularRmdp(valid_data()));
+TEST_CASE("the valid data builds a model that holds exactly that data", "[tabular]") {
+  TabularRmdpData d = valid_data();
+  d.discount = 0.8;
+  d.horizon = 7;
+  const TabularRmdp m(d);
+  CHECK(m.num_states() == 2);
+  CHECK(m.num_actions() == 2);
+  CHECK(m.num_pairs() == 2);
+  CHECK(m.num_transitions() == 3);
+  CHECK(m.state_name(1) == "at(s1)");
+  CHECK(m.action_name(1) == "stay");
+  REQUIRE(m.allowed_actions(0).size() == 2);
+  CHECK(m.allowed_actions(0)[1] == 1);
+  CHECK(m.allowed_actions(1).empty());
+  const auto right = m.outcomes(m.pair_index(0, 0));
+  REQUIRE(right.size() == 2);
+  CHECK(right[0].state == 0);
+  CHECK(right[0].probability == 0.5);
+  CHECK(right[0].reward == 0.0);
+  CHECK(right[1].state == 1);
+  CHECK(right[1].reward == 1.0);  // R(s') of the goal
+  const auto stay = m.outcomes(m.pair_index(0, 1));
+  REQUIRE(stay.size() == 1);
+  CHECK(stay[0].state == 0);
+  CHECK(stay[0].probability == 1.0);
+  CHECK_FALSE(m.is_goal(0));
+  CHECK(m.is_goal(1));
+  CHECK(m.initial_distribution()[0] == 1.0);
+  CHECK(m.initial_distribution()[1] == 0.0);
+  CHECK(m.discount() == 0.8);
+  CHECK(m.horizon() == 7);
 }
 
 TEST_CASE("validation names the state, the action and the numbers", "[tabular]") {
@@ -116,7 +144,13 @@ TEST_CASE("validation names the state, the action and the numbers", "[tabular]")
     d.outcome_offset = {0, 2, 3, 4};
     d.outcome_state = {0, 1, 0, 1};
     d.outcome_probability = {0.5, 0.5, 1.0, 1.0};
-    CHECK_NOTHROW(TabularRmdp(d));
+    const TabularRmdp m(d);
+    CHECK(m.is_goal(1));
+    REQUIRE(m.pair_index(1, 0) == 2);
+    const auto loop = m.outcomes(2);
+    REQUIRE(loop.size() == 1);
+    CHECK(loop[0].state == 1);
+    CHECK(loop[0].probability == 1.0);
   }
   SECTION("a non-goal state without actions") {
     auto d = valid_data();
@@ -156,35 +190,4 @@ TEST_CASE("validation names the state, the action and the numbers", "[tabular]")
     d.horizon = 0;
     CHECK_THROWS_AS(TabularRmdp(d), ModelError);
   }
-}
-
-TEST_CASE("the shipped gridworld has 184 cells and 10 moves", "[gridworld]") {
-  const TabularRmdp m = rmdp::gridworld::make_default_gridworld();
-  CHECK(m.num_states() == 184);
-  CHECK(m.num_actions() == 10);
-  std::size_t goals = 0;
-  double b0 = 0.0;
-  for (StateId s = 0; s < m.num_states(); ++s) {
-    goals += m.is_goal(s);
-    b0 += m.initial_distribution()[s];
-    if (!m.is_goal(s)) CHECK(m.initial_distribution()[s] == Approx(1.0 / 183));
-    for (ActionId a : m.allowed_actions(s)) CHECK(m.outcomes(m.pair_index(s, a)).size() == 1);
-  }
-  CHECK(goals == 1);
-  CHECK(b0 == Approx(1.0));
-  CHECK(m.state_name(0) == "at(c1)");
-  CHECK(m.action_name(9) == "move(jumpSouth)");
-}
-
-TEST_CASE("malformed gridworld maps are rejected with their position", "[gridworld]") {
-  rmdp::gridworld::GridworldSpec spec;
-  spec.moves = rmdp::gridworld::compass_moves();
-  spec.map = "..\n.x\n";
-  CHECK_THROWS_WITH(rmdp::gridworld::make_gridworld(spec),
-                    Contains("row 2, column 2: unexpected 'x'"));
-  spec.map = "..\n...G\n";
-  CHECK_THROWS_WITH(rmdp::gridworld::make_gridworld(spec),
-                    Contains("row 2 has 4 characters, expected 2"));
-  spec.map = "..\n..\n";
-  CHECK_THROWS_WITH(rmdp::gridworld::make_gridworld(spec), Contains("no goal"));
 }

@@ -1,0 +1,3 @@
+rmdp_add_test(test_gridworld
+  SOURCES test_gridworld.cpp
+  DEPENDS rmdp::gridworld)

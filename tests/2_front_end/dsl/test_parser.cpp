@@ -12,6 +12,7 @@
 
 #include "rmdp/2_front_end/dsl/ast.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
+#include "support/golden_files.hpp"
 
 namespace fs = std::filesystem;
 using namespace rmdp::dsl;
@@ -326,133 +327,37 @@ TEST_CASE("ranges: integer, prefixed and zero-padded, and bounds may be equal", 
   CHECK(ast::expand(items[2]) == std::vector<std::string>{"p08", "p09", "p10"});
 }
 
-TEST_CASE("syntax errors give file:line:column, the source line and a caret", "[dsl][parser]") {
-  SECTION("missing ';' (reported at the next token)") {
-    CHECK(text_error("domain blocks\ntype block;\n") ==
-          "t.rmdp:2:1: error: expected ';'\n"
-          "  type block;\n"
-          "  ^");
-  }
-  SECTION("missing ';' at the end of the file (reported after the last token)") {
-    CHECK(text_error("domain d // no semicolon\n\n") ==
-          "t.rmdp:1:9: error: expected ';'\n"
-          "  domain d // no semicolon\n"
-          "          ^");
-  }
-  SECTION("unterminated Prolog block (reported at its '{|')") {
-    CHECK(text_error("domain d;\ngoal {| on(a, b);\n\n") ==
-          "t.rmdp:2:6: error: expected '|}' to close the Prolog block opened here\n"
-          "  goal {| on(a, b);\n"
-          "       ^");
-  }
-  SECTION("range with different prefixes") {
-    CHECK(text_error("constants {\n  c5..d9 : cell;\n}\n") ==
-          "t.rmdp:2:3: error: invalid range 'c5..d9': the bounds have different prefixes ('c' and "
-          "'d')\n"
-          "    c5..d9 : cell;\n"
-          "    ^");
-  }
-  SECTION("decreasing range") {
-    CHECK(text_error("constants { 9..1 : n; }") ==
-          "t.rmdp:1:13: error: invalid range '9..1': the lower bound exceeds the upper bound\n"
-          "  constants { 9..1 : n; }\n"
-          "              ^");
-  }
-  SECTION("other invalid ranges") {
-    CHECK(text_error("constants { a..b : n; }") ==
-          "t.rmdp:1:13: error: invalid range 'a..b': both bounds must end in digits\n"
-          "  constants { a..b : n; }\n"
-          "              ^");
-    CHECK(text_error("constants { c01..c100 : n; }") ==
-          "t.rmdp:1:13: error: invalid range 'c01..c100': zero-padded bounds must have the same "
-          "number of digits\n"
-          "  constants { c01..c100 : n; }\n"
-          "              ^");
-    CHECK(text_error("constants { c1.. : n; }") ==
-          "t.rmdp:1:18: error: expected a constant\n"
-          "  constants { c1.. : n; }\n"
-          "                   ^");
-  }
-  SECTION("unknown keyword at the start of an item") {
-    CHECK(text_error("domain d;\nfluents on(block);\n") ==
-          "t.rmdp:2:1: error: expected an item keyword (domain, include, type, constants, fluent, "
-          "derived, static, action, observe, facts, kb, constraint, reward, goal, initial, "
-          "discount, horizon, parameter)\n"
-          "  fluents on(block);\n"
-          "  ^");
-  }
-  SECTION("what was expected is named") {
-    CHECK(text_error("type 3;") == "t.rmdp:1:6: error: expected a type name\n  type 3;\n       ^");
-    CHECK(text_error("goal on(a);") == "t.rmdp:1:6: error: expected '{|'\n  goal on(a);\n       ^");
-    CHECK(
-        text_error("fluent on(block block);") ==
-        "t.rmdp:1:17: error: expected ',' or ')'\n  fluent on(block block);\n                  ^");
-    CHECK(text_error("fluent on(block,);") ==
-          "t.rmdp:1:17: error: expected a type name\n  fluent on(block,);\n                  ^");
-    CHECK(text_error("kb foo") ==
-          "t.rmdp:1:4: error: expected '{|' or 'include'\n  kb foo\n     ^");
-    CHECK(text_error("facts [") ==
-          "t.rmdp:1:7: error: expected '{' or 'include'\n  facts [\n        ^");
-    CHECK(text_error("initial foo;") ==
-          "t.rmdp:1:9: error: expected 'uniform' or '{'\n  initial foo;\n          ^");
-    CHECK(text_error("reward 1 if {| true |};") ==
-          "t.rmdp:1:10: error: expected 'when' or 'on'\n  reward 1 if {| true |};\n           ^");
-    CHECK(text_error("reward x on a;") ==
-          "t.rmdp:1:8: error: expected a number\n  reward x on a;\n         ^");
-    CHECK(text_error("horizon 4.5;") ==
-          "t.rmdp:1:9: error: expected an integer\n  horizon 4.5;\n          ^");
-    CHECK(text_error("action a(X: t) { pre {| true |} }") ==
-          "t.rmdp:1:33: error: expected 'outcome' or 'outcomes'\n"
-          "  action a(X: t) { pre {| true |} }\n"
-          "                                  ^");
-    CHECK(text_error("action a(X: t, y: t) { }") ==
-          "t.rmdp:1:16: error: expected a variable\n"
-          "  action a(X: t, y: t) { }\n"
-          "                 ^");
-    CHECK(text_error("action a { outcome 1 { add p(X); mul q; } }") ==
-          "t.rmdp:1:34: error: expected 'add', 'del' or '}'\n"
-          "  action a { outcome 1 { add p(X); mul q; } }\n"
-          "                                   ^");
-    CHECK(text_error("facts { on(a, X); }") ==
-          "t.rmdp:1:15: error: expected a constant\n  facts { on(a, X); }\n                ^");
-    CHECK(text_error("parameter g : cell c4;") ==
-          "t.rmdp:1:20: error: expected '='\n  parameter g : cell c4;\n                     ^");
-    CHECK(text_error("initial { 0.5 on(a); }") ==
-          "t.rmdp:1:15: error: expected ':'\n  initial { 0.5 on(a); }\n                ^");
-  }
-  SECTION("unterminated comment and string") {
-    CHECK(text_error("domain d; /* no end\n") ==
-          "t.rmdp:1:11: error: expected '*/' to close the comment opened here\n"
-          "  domain d; /* no end\n"
-          "            ^");
-    CHECK(text_error("include \"x.rmdp;\n") ==
-          "t.rmdp:1:9: error: expected '\"' to close the string opened here\n"
-          "  include \"x.rmdp;\n"
-          "          ^");
-  }
-  SECTION("tabs are kept in the caret line, CR LF line ends are dropped") {
-    CHECK(text_error("\tdomain 3;") ==
-          "t.rmdp:1:9: error: expected a name\n  \tdomain 3;\n  \t       ^");
-    CHECK(text_error("domain d;\r\ntype 3;\r\n") ==
-          "t.rmdp:2:6: error: expected a type name\n  type 3;\n       ^");
-  }
-  SECTION("UTF-8 is fine in comments, strings and Prolog; the caret counts characters") {
-    CHECK(parse_text("// \xC3\xA9t\xC3\xA9\ninclude \"d\xC3\xA9.rmdp\"; goal {| \xC3\xA9 |};",
-                     "t.rmdp")
-              .items.size() == 2);
-    CHECK(text_error("domain d\xC3\xA9 x;") ==
-          "t.rmdp:1:9: error: expected ';'\n  domain d\xC3\xA9 x;\n          ^");
-  }
-  SECTION("the error carries its location and bare message") {
-    try {
-      parse_text("domain d;\n  type ;", "t.rmdp");
-      FAIL("no error");
-    } catch (const SyntaxError& e) {
-      CHECK(e.location() == ast::SourceLocation{"t.rmdp", 2, 8});
-      CHECK(e.message() == "expected a type name");
-      const rmdp::Error& base = e;
-      CHECK(std::string(base.what()).rfind("t.rmdp:2:8: error: expected a type name\n", 0) == 0);
-    }
+TEST_CASE("every diagnostic of diagnostics/<case>.input is diagnostics/<case>.expect",
+          "[dsl][parser][diagnostics]") {
+  // Each case is parsed with parse_file, as the command line does, includes and all; the expected
+  // text is what() of the error (file:line:column: error: message, the source line, a caret).
+  rmdp::test::check_golden_files(fs::path(RMDP_SOURCE_DIR) / "tests/2_front_end/dsl/diagnostics",
+                                 [](const fs::path& input) {
+                                   try {
+                                     parse_file(input);
+                                   } catch (const rmdp::Error& e) {
+                                     return std::string(e.what()) + "\n";
+                                   }
+                                   return std::string("no error\n");
+                                 });
+}
+
+TEST_CASE("UTF-8 is fine in comments, strings and Prolog", "[dsl][parser]") {
+  CHECK(
+      parse_text("// \xC3\xA9t\xC3\xA9\ninclude \"d\xC3\xA9.rmdp\"; goal {| \xC3\xA9 |};", "t.rmdp")
+          .items.size() == 2);
+}
+
+TEST_CASE("a syntax error carries its location and bare message", "[dsl][parser]") {
+  try {
+    parse_text("domain d;\n  type ;", "t.rmdp");
+    FAIL("no error");
+  } catch (const SyntaxError& e) {
+    CHECK(e.location() == ast::SourceLocation{"t.rmdp", 2, 8});
+    CHECK(e.message() == "expected a type name");
+    const rmdp::Error& base = e;
+    CHECK(std::string(base.what()) ==
+          "t.rmdp:2:8: error: expected a type name\n    type ;\n         ^");
   }
 }
 
@@ -504,71 +409,16 @@ TEST_CASE("parse_file splices includes and loads facts and kb files", "[dsl][par
   CHECK(item<ast::Horizon>(file, 5).value == 3);
 }
 
-TEST_CASE("parse_file reports include problems at the include", "[dsl][parser]") {
+// The include problems reported at the include are cases of diagnostics/.
+TEST_CASE("parse_file splices a file included twice and refuses an unreadable top-level file",
+          "[dsl][parser]") {
   const TempDir dir;
-  const std::string d = dir.path().string();
   const std::string canonical = fs::weakly_canonical(dir.path()).string();
 
-  SECTION("missing kb file") {
-    const fs::path main = dir.write("main.rmdp", "domain d;\nkb include \"missing.pl\";\n");
-    CHECK(error_of([&] { parse_file(main); }) ==
-          d + "/main.rmdp:2:12: error: cannot open included file \"missing.pl\" (resolved to " +
-              canonical +
-              "/missing.pl)\n"
-              "  kb include \"missing.pl\";\n"
-              "             ^");
-  }
-  SECTION("missing .rmdp and facts files") {
-    const fs::path main = dir.write("main.rmdp", "include \"sub/none.rmdp\";\n");
-    CHECK(error_of([&] { parse_file(main); }) ==
-          d + "/main.rmdp:1:9: error: cannot open included file \"sub/none.rmdp\" (resolved to " +
-              canonical +
-              "/sub/none.rmdp)\n"
-              "  include \"sub/none.rmdp\";\n"
-              "          ^");
-    const fs::path facts = dir.write("facts.rmdp", "facts include \"f.txt\";");
-    CHECK(error_of([&] { parse_file(facts); }) ==
-          d + "/facts.rmdp:1:15: error: cannot open included file \"f.txt\" (resolved to " +
-              canonical +
-              "/f.txt)\n"
-              "  facts include \"f.txt\";\n"
-              "                ^");
-  }
-  SECTION("include cycle") {
-    const fs::path a = dir.write("a.rmdp", "include \"b.rmdp\";\n");
-    dir.write("b.rmdp", "domain x;\ninclude \"./a.rmdp\";\n");
-    CHECK(error_of([&] { parse_file(a); }) == d + "/b.rmdp:2:9: error: include cycle: " + d +
-                                                  "/a.rmdp -> " + d + "/b.rmdp -> " + d +
-                                                  "/a.rmdp\n"
-                                                  "  include \"./a.rmdp\";\n"
-                                                  "          ^");
-  }
-  SECTION("a file including itself") {
-    const fs::path self = dir.write("self.rmdp", "include \"self.rmdp\";");
-    CHECK(error_of([&] { parse_file(self); }) == d + "/self.rmdp:1:9: error: include cycle: " + d +
-                                                     "/self.rmdp -> " + d +
-                                                     "/self.rmdp\n"
-                                                     "  include \"self.rmdp\";\n"
-                                                     "          ^");
-  }
   SECTION("a file included twice without a cycle is spliced twice") {
     const fs::path main = dir.write("main.rmdp", "include \"t.rmdp\"; include \"t.rmdp\";");
     dir.write("t.rmdp", "type t;");
     CHECK(parse_file(main).items.size() == 2);
-  }
-  SECTION("syntax errors in included files name those files") {
-    const fs::path main =
-        dir.write("main.rmdp", "include \"sub/bad.rmdp\";\nfacts include \"bad.txt\";");
-    dir.write("sub/bad.rmdp", "type t\n");
-    CHECK(error_of([&] { parse_file(main); }) ==
-          d + "/sub/bad.rmdp:1:7: error: expected '<' or ';'\n  type t\n        ^");
-    dir.write("sub/bad.rmdp", "type t;\n");
-    dir.write("bad.txt", "on(a, b);\non(a b);\n");
-    CHECK(error_of([&] { parse_file(main); }) ==
-          d + "/bad.txt:2:6: error: expected ',' or ')'\n  on(a b);\n       ^");
-    dir.write("bad.txt", "on(a, b);\nhorizon 4;\n");
-    CHECK(error_of([&] { parse_file(main); }) ==
-          d + "/bad.txt:2:9: error: expected ';'\n  horizon 4;\n          ^");
   }
   SECTION("an unreadable top-level file is an rmdp::Error") {
     const fs::path nothing = dir.path() / "nothing.rmdp";
@@ -604,14 +454,11 @@ TEST_CASE("parse_file reads only regular files, and no more than the limits",
     REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);  // nobody writes: a blocking open would hang
     CHECK_THROWS_WITH(parse_file(fifo), Catch::Contains("is not a regular file"));
   }
-  SECTION("an include of a device, a FIFO or a folder is refused at the include") {
+  SECTION("an include of a FIFO or a device is refused at the include") {
+    // Includes of /dev/zero and of a folder are cases of diagnostics/.
     const fs::path fifo = dir.path() / "fifo.pl";
     REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
-    const fs::path main = dir.write("main.rmdp", "domain d;\ninclude \"/dev/zero\";\n");
-    CHECK(error_of([&] { parse_file(main); }) ==
-          d + "/main.rmdp:2:9: error: included file \"/dev/zero\" (resolved to /dev/zero) is not "
-              "a regular file\n  include \"/dev/zero\";\n          ^");
-    dir.write("main.rmdp", "kb include \"fifo.pl\";\nfacts include \"/dev/urandom\";\n");
+    const fs::path main = dir.write("main.rmdp", "kb include \"fifo.pl\";\n");
     CHECK(error_of([&] { parse_file(main); }) ==
           d + "/main.rmdp:1:12: error: included file \"fifo.pl\" (resolved to " + canonical +
               "/fifo.pl) is not a regular file\n  kb include \"fifo.pl\";\n             ^");
@@ -619,9 +466,6 @@ TEST_CASE("parse_file reads only regular files, and no more than the limits",
     CHECK_THAT(error_of([&] { parse_file(main); }),
                Catch::StartsWith(d + "/main.rmdp:1:15: error: included file \"/dev/urandom\"") &&
                    Catch::Contains("is not a regular file"));
-    fs::create_directories(dir.path() / "folder");
-    dir.write("main.rmdp", "include \"folder\";\n");
-    CHECK_THAT(error_of([&] { parse_file(main); }), Catch::Contains("is not a regular file"));
   }
   SECTION("files larger than 64 MiB in total are refused before they are read") {
     // A sparse file: its size counts, nothing is stored or read.
@@ -681,22 +525,10 @@ TEST_CASE("parse_file reads only regular files, and no more than the limits",
     CHECK_THAT(error_of([&] { parse_file(dir.path() / "b0.rmdp", limits); }),
                Catch::StartsWith(d + "/b1.rmdp:2:9: error: more than 5 included files"));
   }
-  SECTION("a NUL byte in an include path is reported in full") {
-    const fs::path main =
-        dir.write("main.rmdp", std::string("domain d;\nkb include \"a\0b.pl\";\n", 31));
-    CHECK(error_of([&] { parse_file(main); }) ==
-          d + "/main.rmdp:2:12: error: the included path \"a\\0b.pl\" contains a NUL byte\n"
-              "  kb include \"a?b.pl\";\n             ^");
-  }
 }
 
 TEST_CASE("a range holds at most 1,000,000 constants", "[dsl][parser][limits]") {
-  CHECK(text_error("constants { 1..1000000000000 : n; }") ==
-        "t.rmdp:1:13: error: invalid range '1..1000000000000': it holds 1000000000000 constants, "
-        "more than the limit of 1000000\n  constants { 1..1000000000000 : n; }\n              ^");
-  CHECK_THAT(text_error("constants {\n  c0..c1000000 : n; }"),
-             Catch::StartsWith(
-                 "t.rmdp:2:3: error: invalid range 'c0..c1000000': it holds 1000001 constants"));
+  // Ranges above the limit are cases of diagnostics/.
   const ast::File file = parse_text("constants { c1..c1000000 : n; }", "t.rmdp");
   CHECK(ast::expand(item<ast::Constants>(file, 0).groups[0].items[0]).size() == 1'000'000);
 }

@@ -8,6 +8,7 @@
 #include "rmdp/2_front_end/domain/domain.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
 #include "support/domain_text.hpp"
+#include "support/golden_files.hpp"
 
 using namespace rmdp;
 using rmdp::test::corridor_with;
@@ -50,61 +51,21 @@ TEST_CASE("the corridor domain checks", "[checker]") {
   CHECK(d.observed[*d.vocabulary->find_predicate("nearGoal")]);
 }
 
-TEST_CASE("semantic errors name the line, the column and the problem", "[checker]") {
-  CHECK(error_of(corridor_with("fluent at(cell);", "fluent at(cel);")) ==
-        "4:11: unknown type 'cel'");
-  CHECK(error_of(corridor_with("facts { next(1, 2);", "facts { next(1, 9);")) ==
-        "7:17: unknown constant '9'");
-  CHECK(error_of(corridor_with("facts { next(1, 2);", "facts { nxt(1, 2);")) ==
-        "7:9: unknown predicate 'nxt'");
-  CHECK(error_of(corridor_with("facts { next(1, 2);", "facts { next(1);")) ==
-        "7:9: wrong arity: 'next' takes 2 arguments, given 1");
-  CHECK(error_of(corridor_with("outcome 1 { add at(N); del at(C); }",
-                               "outcome 1 { add at(N, C); del at(C); }")) ==
-        "20:19: wrong arity: 'at' takes 1 argument, given 2");
-  CHECK(error_of(corridor_with("type cell;", "type cell; type room; constants { r1 : room; }")
-                     .replace(std::string(
-                                  corridor_with("type cell;",
-                                                "type cell; type room; constants { r1 : room; }"))
-                                  .find("next(1, 2)"),
-                              10, "next(1, r1)")) ==
-        "7:17: type mismatch: argument 2 of 'next' must be of type 'cell', but 'r1' is of type "
-        "'room'");
-  CHECK(error_of(corridor_with("derived nearGoal;", "derived nearGoal, at;")) ==
-        "5:19: duplicate name 'at': already declared as a predicate at corridor.rmdp:4:8");
-  CHECK(error_of(corridor_with("outcome 0.2 { }", "outcome 0.1 { }")) ==
-        "13:1: outcome probabilities of action 'right' sum to 0.9, expected 1");
-  CHECK(error_of(corridor_with("outcome 0.8 {", "outcome 1.8 {")) ==
-        "15:11: outcome probability 1.8 is not in [0, 1]");
-  CHECK(error_of(corridor_with("outcome 0.8 { add at(N);", "outcome 0.8 { add nearGoal;")) ==
-        "15:21: 'nearGoal' is a derived predicate; effects may add only fluents");
-  CHECK(error_of(corridor_with("discount 0.9;", "discount 1.0;")) ==
-        "25:10: discount 1.0 is not in [0, 1)");
-  CHECK(error_of(corridor_with("horizon 50;", "horizon 0;")) ==
-        "26:1: horizon 0 must be at least 1");
-  CHECK(error_of(corridor_with("parameter goal : cell = 5;", "parameter goal : cell = 7;")) ==
-        "8:25: unknown constant '7'");
-  CHECK(error_of(corridor_with("goal {| at(C), param(goal, C) |};", "")) ==
-        "1:1: the domain has no goal: add `goal {| ... |};`");
-  CHECK(error_of(corridor_with("type cell;", "type cell < place;")) ==
-        "2:13: unknown type 'place'");
-  CHECK(error_of(corridor_with("type cell;", "type cell < room; type room < cell;")) ==
-        "2:13: the supertypes of 'cell' form a cycle");
-  CHECK(error_of(std::string(test::corridor_domain()) + "observe next;\n") ==
-        "27:9: 'next' is not a state predicate (only fluents and derived predicates can be "
-        "observed)");
-}
-
-TEST_CASE("the full message has the file, the source line and a caret", "[checker]") {
-  const auto path =
-      test::write_domain("checker-caret", corridor_with("fluent at(cell);", "fluent at(cel);"));
-  try {
-    domain::load_domain(path.string());
-    FAIL("no error");
-  } catch (const domain::DomainError& e) {
-    CHECK(std::string(e.what()) ==
-          path.string() + ":4:11: error: unknown type 'cel'\n  fluent at(cel);\n            ^");
-  }
+TEST_CASE("every diagnostic of diagnostics/<case>.input is diagnostics/<case>.expect",
+          "[checker][diagnostics]") {
+  // Each case is a variant of the corridor domain (support/domain_text.hpp) loaded as the command
+  // line does; the expected text is what() of the DomainError: file:line:column: error: message,
+  // the source line and a caret.
+  test::check_golden_files(
+      std::filesystem::path(RMDP_SOURCE_DIR) / "tests/2_front_end/domain/diagnostics",
+      [](const std::filesystem::path& input) {
+        try {
+          domain::load_domain(input.string());
+        } catch (const Error& e) {
+          return std::string(e.what()) + "\n";
+        }
+        return std::string("no error\n");
+      });
 }
 
 TEST_CASE("types may be declared after their subtypes", "[checker]") {

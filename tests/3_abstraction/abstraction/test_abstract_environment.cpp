@@ -19,6 +19,7 @@ TEST_CASE("the abstract environment maps reset and step to sigma and grounds alp
   CHECK(env.num_states() == abs.num_abstract_states());
   CHECK(env.num_actions() == abs.num_abstract_actions());
   CHECK_THROWS_AS(env.step(0), std::invalid_argument);  // before reset
+  std::size_t fallbacks = 0;
   for (std::uint64_t seed = 0; seed < 40; ++seed) {
     const rmdp::StateId sigma = env.reset(seed);
     const rmdp::StateId s = env.ground_state();
@@ -32,20 +33,35 @@ TEST_CASE("the abstract environment maps reset and step to sigma and grounds alp
     const model::StepResult r = env.step(alpha);
     const Grounding& g = env.last_grounding();
     if (g.fallback()) {
+      ++fallbacks;
       CHECK(abs.allowed_ground_actions(s, alpha).empty());
     } else {
       CHECK(abs.alpha_of(g.action) == alpha);
     }
     CHECK(r.state == abs.sigma_of(env.ground_state()));
     CHECK(r.terminated == nav.model.is_goal(env.ground_state()));
-    if (r.terminated) {
-      CHECK(env.allowed_actions(r.state).empty());
-      CHECK_THROWS_AS(env.step(alpha), std::invalid_argument);
-    }
   }
+  // Both kinds of grounding were seen, so the checks of each branch ran.
+  INFO("fallbacks " << fallbacks);
+  CHECK(fallbacks > 0);
+  CHECK(fallbacks < 40);
   CHECK(env.statistics().total() == 40);
   env.reset_statistics();
   CHECK(env.statistics().total() == 0);
+  // No single step from those resets reaches the goal: walk an episode to its end, where sigma
+  // allows nothing and a further step is refused.
+  rmdp::StateId sigma = env.reset(7);
+  model::StepResult last;
+  for (std::size_t t = 0; t < 100000 && !last.terminated; ++t) {
+    const auto allowed = env.allowed_actions(sigma);
+    REQUIRE_FALSE(allowed.empty());
+    last = env.step(allowed[t % allowed.size()]);
+    sigma = last.truncated ? env.reset() : last.state;
+  }
+  REQUIRE(last.terminated);
+  CHECK(nav.model.is_goal(env.ground_state()));
+  CHECK(env.allowed_actions(last.state).empty());
+  CHECK_THROWS_AS(env.step(0), std::invalid_argument);
 }
 
 TEST_CASE("Sarsa(lambda) runs unchanged over (sigma, alpha) and the fallbacks are counted",

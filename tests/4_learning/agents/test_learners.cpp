@@ -194,11 +194,11 @@ TEST_CASE("S2L-RL follows a past policy greedily and falls back where it knows n
   CHECK(unknown.absent_fallbacks == unknown.steps);
   CHECK(unknown.groundings == 0);
   CHECK_THROWS_AS(learner.run_episode_following(env, 4, rng), std::invalid_argument);
-  // A past policy bound to another abstraction is refused.
-  std::vector<transfer::PastPolicy> wrong{
-      transfer::PastPolicy("wrong", {{}}, a.num_abstract_actions())};
-  if (a.num_abstract_states() != 1)
-    CHECK_THROWS_AS(agents::S2lRl(a, p, wrong), std::invalid_argument);
+  // A past policy bound to another abstraction (one sigma more) is refused.
+  std::vector<transfer::PastPolicy> wrong{transfer::PastPolicy(
+      "wrong", std::vector<std::vector<abstraction::AbstractActionId>>(a.num_abstract_states() + 1),
+      a.num_abstract_actions())};
+  CHECK_THROWS_AS(agents::S2lRl(a, p, wrong), std::invalid_argument);
 }
 
 TEST_CASE("S2L-RL's greedy concrete policy comes within 2% of V* on keys and doors",

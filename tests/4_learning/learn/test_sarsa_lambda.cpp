@@ -145,8 +145,10 @@ TEST_CASE("episode records count steps and discounted return", "[sarsa]") {
   learn::SarsaLambda sarsa(model.num_states(), model.num_actions());
   model::TabularEnvironment env(model, seed);
   Rng rng(seed);
+  int goals = 0;
   for (int i = 0; i < 50; ++i) {
     const learn::EpisodeRecord r = sarsa.run_episode(env, rng);
+    goals += r.goal_reached;
     CHECK(r.steps >= 1);
     CHECK(r.steps <= model.horizon());
     CHECK(r.goal_reached != r.truncated);
@@ -158,6 +160,10 @@ TEST_CASE("episode records count steps and discounted return", "[sarsa]") {
       CHECK(r.steps == model.horizon());
     }
   }
+  // Both kinds of episode occurred, so the checks of each branch ran.
+  INFO(goals << " of 50 episodes reached the goal");
+  CHECK(goals > 0);
+  CHECK(goals < 50);
 }
 
 TEST_CASE("the TD error bootstraps on Q(s', a') at non-terminal steps and not at terminal ones",

@@ -5,5 +5,5 @@ rmdp_add_test(test_domains
 
 # The robot-navigation domain (domains/navigation.rmdp, .map, kb/navigation.pl).
 rmdp_add_test(test_navigation
-  SOURCES test_navigation.cpp
-  DEPENDS rmdp::domain rmdp::abstraction rmdp::eval rmdp::navigation)
+  SOURCES test_navigation.cpp test_navigation_learning.cpp
+  DEPENDS rmdp::domain rmdp::abstraction rmdp::eval rmdp::navigation rmdp::experiment)

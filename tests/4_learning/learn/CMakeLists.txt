@@ -1,3 +1,5 @@
 rmdp_add_test(test_learn
   SOURCES test_eligibility_traces.cpp test_policies.cpp test_sarsa_lambda.cpp
-  DEPENDS rmdp::learn rmdp::gridworld)
+          test_sarsa_lambda_convergence.cpp
+  # The convergence tests measure the learned policy's value with rmdp::eval.
+  DEPENDS rmdp::learn rmdp::eval rmdp::gridworld)

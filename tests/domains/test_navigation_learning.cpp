@@ -1,6 +1,6 @@
-// Learning on the shipped navigation domain (issue 5, section 5): in the first episodes the
-// abstract learners' greedy policies are worth more than Sarsa(lambda)'s (the paper's Figure 1),
-// with a margin beyond the noise of the runs.
+// Learning on the shipped navigation domain: in the first episodes the abstract learners' greedy
+// policies are worth more than Sarsa(lambda)'s (the paper's Figure 1), with a margin beyond the
+// noise of the runs.
 
 #include <catch2/catch.hpp>
 

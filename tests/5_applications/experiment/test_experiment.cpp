@@ -68,6 +68,7 @@ TEST_CASE("evaluation after the first, every k-th and the last episode, and V* o
   const experiment::ExperimentResult r = experiment::run_experiment(a, s);
   REQUIRE(r.runs.size() == 1);
   REQUIRE(r.optimal_value);
+  REQUIRE(r.runs[0].episodes.size() == 25);
   for (const agents::EpisodeStatistics& e : r.runs[0].episodes) {
     const bool expected = e.episode == 0 || e.episode == 9 || e.episode == 19 || e.episode == 24;
     INFO("episode " << e.episode);
@@ -86,10 +87,15 @@ TEST_CASE("a max-steps setting truncates episodes", "[experiment]") {
   s.episodes = 30;
   s.max_steps = 3;
   const experiment::ExperimentResult result = experiment::run_experiment(a, s);
+  REQUIRE(result.runs.size() == 1);
+  REQUIRE(result.runs[0].episodes.size() == 30);
+  std::size_t truncated = 0;
   for (const agents::EpisodeStatistics& e : result.runs[0].episodes) {
     CHECK(e.steps <= 3);
     CHECK((e.goal_reached || e.truncated));
+    truncated += e.truncated && e.steps == 3;
   }
+  CHECK(truncated > 0);  // three steps do not reach the goal from every start
 }
 
 TEST_CASE("bad experiment settings are rejected before any run", "[experiment]") {

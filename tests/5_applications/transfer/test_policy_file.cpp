@@ -208,11 +208,14 @@ TEST_CASE("hard doubles and ties survive a round trip", "[transfer]") {
     const fs::path file = dir / ("q" + std::to_string(i) + ".json");
     save_policy_file(make_policy_record(abs, q, task.domain_name, task.parameters), file);
     const AbstractPolicyRecord r = load_policy_file(file);
+    std::size_t compared = 0;
     for (const StateEntry& e : r.states)
       for (const ActionValue& a : e.actions) {
         const double original = q(*abs.find_state(e.state), *abs.find_action(a.action));
         CHECK(std::bit_cast<std::uint64_t>(a.q) == std::bit_cast<std::uint64_t>(original));
+        ++compared;
       }
+    CHECK(compared == abs.abstract_actions(near).size() + abs.abstract_actions(far).size());
     const PastPolicy past = PastPolicy::bind(r, abs, "corridor", file);
     CHECK(to_vector(past.greedy(near)).size() == abs.abstract_actions(near).size());
     CHECK(to_vector(past.greedy(far)) == expected_greedy(abs, q, far));

@@ -11,14 +11,17 @@ TEST_CASE("the shipped gridworld has 184 cells and 10 moves", "[gridworld]") {
   const TabularRmdp m = rmdp::gridworld::make_default_gridworld();
   CHECK(m.num_states() == 184);
   CHECK(m.num_actions() == 10);
-  std::size_t goals = 0;
+  std::size_t goals = 0, pairs = 0;
   double b0 = 0.0;
   for (StateId s = 0; s < m.num_states(); ++s) {
     goals += m.is_goal(s);
     b0 += m.initial_distribution()[s];
     if (!m.is_goal(s)) CHECK(m.initial_distribution()[s] == Approx(1.0 / 183));
     for (ActionId a : m.allowed_actions(s)) CHECK(m.outcomes(m.pair_index(s, a)).size() == 1);
+    pairs += m.allowed_actions(s).size();
   }
+  CHECK(pairs == m.num_pairs());
+  CHECK(pairs >= 183);  // so the loop checked moves: at least one per non-goal cell
   CHECK(goals == 1);
   CHECK(b0 == Approx(1.0));
   CHECK(m.state_name(0) == "at(c1)");

@@ -70,6 +70,7 @@
 #include "rmdp/5_applications/navigation/arrows.hpp"
 #include "rmdp/5_applications/navigation/grid_map.hpp"
 #include "rmdp/5_applications/navigation/render.hpp"
+#include "rmdp/5_applications/transfer/bind_past_policy.hpp"
 #include "rmdp/5_applications/transfer/policy_file.hpp"
 
 extern char** environ;
@@ -493,21 +494,21 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
       for (std::size_t i; !failed.load() && (i = next.fetch_add(1)) < reuse_runs.size();) {
         const std::size_t t = i / o.runs, r = i % o.runs;
         const Task& target = *tasks[t];
-        std::vector<rmdp::transfer::PastPolicy> bound;
+        std::vector<rmdp::agents::PastPolicy> bound;
         for (std::size_t u = 0; u < n; ++u) {
           if (u == t) continue;
           // Run 0 is read back from its file, the others are bound from the records in memory.
-          if (r == 0)
-            bound.push_back(rmdp::transfer::PastPolicy::load(
-                res.policy_files[u], target.abstraction, target.compiled.domain_name));
-          else
-            bound.push_back(rmdp::transfer::PastPolicy::bind(
-                records[u][r], target.abstraction, target.compiled.domain_name,
-                "goal" + tasks[u]->goal + ".run" + std::to_string(r)));
-          bind_stats[i].push_back(bound.back().statistics());
+          rmdp::transfer::BoundPastPolicy b =
+              r == 0 ? rmdp::transfer::load_past_policy(res.policy_files[u], target.abstraction,
+                                                        target.compiled.domain_name)
+                     : rmdp::transfer::bind_past_policy(
+                           records[u][r], target.abstraction, target.compiled.domain_name,
+                           "goal" + tasks[u]->goal + ".run" + std::to_string(r));
+          bind_stats[i].push_back(b.statistics);
+          bound.push_back(std::move(b.policy));
         }
         // The exact value of each transferred policy followed greedily on its target.
-        for (const rmdp::transfer::PastPolicy& p : bound)
+        for (const rmdp::agents::PastPolicy& p : bound)
           past_values[i].push_back(rmdp::agents::policy_value(
               target.compiled.model,
               rmdp::agents::past_policy_distribution(target.abstraction, p)));

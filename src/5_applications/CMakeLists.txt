@@ -1,16 +1,22 @@
 # Layer applications: files, flags, processes and pictures, over the public APIs below.
 
+# Abstract policy files (S2L-RL transfer): records, their JSON files, and their binding to a target
+# task as the learners' past policies.
+rmdp_add_library(transfer LAYER applications
+  SOURCES transfer/policy_record.cpp transfer/policy_file.cpp transfer/bind_past_policy.cpp
+  DEPENDS rmdp::abstraction rmdp::learn rmdp::agents
+  PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
+
 # The navigation map read in C++, policies as arrows on it, and its pictures (ASCII; PNG/SVG drawn
 # by the gnuplot program at run time, so no image library is linked).
 rmdp_add_library(navigation LAYER applications
   SOURCES navigation/grid_map.cpp navigation/arrows.cpp navigation/render.cpp
-  DEPENDS rmdp::model rmdp::abstraction rmdp::eval rmdp::transfer
-  PRIVATE_DEPENDS rmdp::agents)
+  DEPENDS rmdp::model rmdp::abstraction rmdp::eval rmdp::agents)
 
 # Repeated runs of one agent on one task, on J threads.
 rmdp_add_library(experiment LAYER applications
   SOURCES experiment/experiment.cpp experiment/output.cpp
-  DEPENDS rmdp::agents rmdp::transfer
+  DEPENDS rmdp::agents
   PRIVATE_DEPENDS Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 add_subdirectory(cli)

@@ -80,7 +80,7 @@ eval::PairDistribution grounded_abstract_distribution(const abstraction::Abstrac
 }
 
 eval::PairDistribution past_policy_distribution(const abstraction::Abstraction& abstraction,
-                                                const transfer::PastPolicy& past) {
+                                                const PastPolicy& past) {
   if (past.num_states() != abstraction.num_abstract_states())
     throw std::invalid_argument("past_policy_distribution: policy " + past.label() +
                                 " is bound to another abstraction");

@@ -5,13 +5,13 @@
 namespace rmdp::agents {
 
 S2lRl::S2lRl(const abstraction::Abstraction& abstraction, const S2lParameters& parameters,
-             std::vector<transfer::PastPolicy> past_policies)
+             std::vector<PastPolicy> past_policies)
     : abstraction_(&abstraction),
       concrete_(abstraction.num_states(), abstraction.num_actions(), parameters.sarsa),
       passive_(abstraction, parameters.sarsa),
       past_(std::move(past_policies)),
       selector_(2 + past_.size(), parameters.initial_temperature, parameters.temperature_step) {
-  for (const transfer::PastPolicy& past : past_)
+  for (const PastPolicy& past : past_)
     if (past.num_states() != abstraction.num_abstract_states())
       throw std::invalid_argument("S2lRl: past policy " + past.label() + " is bound to " +
                                   std::to_string(past.num_states()) +

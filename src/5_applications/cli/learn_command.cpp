@@ -25,6 +25,7 @@
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/5_applications/experiment/experiment.hpp"
 #include "rmdp/5_applications/experiment/output.hpp"
+#include "rmdp/5_applications/transfer/bind_past_policy.hpp"
 #include "rmdp/5_applications/transfer/policy_file.hpp"
 #include "task_options.hpp"
 
@@ -209,7 +210,7 @@ int run_learn(const LearnCommandOptions& o) {
     settings.eval_every = o.eval_every;
 
     const std::vector<std::filesystem::path> reuse_files(o.reuse.begin(), o.reuse.end());
-    const std::vector<transfer::PastPolicy> bound =
+    const std::vector<agents::PastPolicy> bound =
         transfer::load_past_policies(reuse_files, a, loaded.task.domain_name);
 
     const bool show_progress = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
@@ -227,7 +228,7 @@ int run_learn(const LearnCommandOptions& o) {
       context.num_states = a.num_states();
       context.num_abstract_states = a.num_abstract_states();
       context.num_abstract_actions = a.num_abstract_actions();
-      for (const transfer::PastPolicy& past_policy : bound)
+      for (const agents::PastPolicy& past_policy : bound)
         context.past_policies.push_back(past_policy.label());
       experiment::write_results(o.out, result, settings, context);
     }
@@ -239,7 +240,7 @@ int run_learn(const LearnCommandOptions& o) {
       std::cout << "wrote abstract policy " << save_files[r] << "\n";
     }
     print_summary(std::cout, result, settings, a);
-    for (const transfer::PastPolicy& past_policy : bound)
+    for (const agents::PastPolicy& past_policy : bound)
       std::cout << "  past policy " << past_policy.label() << ": knows "
                 << past_policy.known_states() << " of " << a.num_abstract_states()
                 << " abstract states\n";

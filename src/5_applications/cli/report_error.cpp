@@ -13,6 +13,7 @@
 #include "rmdp/2_front_end/domain/domain.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
 #include "rmdp/2_front_end/kb/engine.hpp"
+#include "rmdp/5_applications/transfer/policy_record.hpp"
 #include "setting_flags.hpp"
 
 namespace rmdp::cli {
@@ -28,10 +29,12 @@ bool starts_with_severity(std::string_view message) {
   return message.starts_with("error: ") || message.starts_with("warning: ");
 }
 
-// The compiler names its settings; on the command line they are flags.
+// The compiler and the policy binder name their settings; on the command line they are flags.
 std::string with_flag_names(std::string message) {
   static constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
-      {"(max_states)", "(--max-states)"}, {"(memory_budget)", "(--memory-limit)"}};
+      {"(max_states)", "(--max-states)"},
+      {"(memory_budget)", "(--memory-limit)"},
+      {"(AbstractionSettings::action_variables = linked)", "(--action-variables linked)"}};
   for (const auto& [setting, flag] : kSettingFlags)
     for (auto at = message.find(setting); at != std::string::npos; at = message.find(setting, at))
       message.replace(at, setting.size(), flag);
@@ -50,6 +53,8 @@ void report_current_exception(std::ostream& err) {
     print(err, "", e.what());
   } catch (const SettingsError& e) {
     print(err, "rmdp: error: ", settings_message(e.setting(), e.problem()));
+  } catch (const transfer::PolicyFileError& e) {
+    print(err, "rmdp: error: ", with_flag_names(e.what()));
   } catch (const abstraction::AbstractionError& e) {
     report_abstraction_error(e, err);  // names the flag the bad value came from
   } catch (const confinement::Error& e) {

@@ -18,7 +18,7 @@
 #include "rmdp/5_applications/navigation/arrows.hpp"
 #include "rmdp/5_applications/navigation/grid_map.hpp"
 #include "rmdp/5_applications/navigation/render.hpp"
-#include "rmdp/5_applications/transfer/policy_file.hpp"
+#include "rmdp/5_applications/transfer/bind_past_policy.hpp"
 #include "task_options.hpp"
 
 namespace rmdp::cli {
@@ -66,8 +66,8 @@ int run_show(const ShowCommandOptions& o) {
     if (!o.policy.empty()) {
       const abstraction::Abstraction a =
           abstraction::abstract_task(loaded.task, settings_of(o.abstraction));
-      const transfer::PastPolicy past =
-          transfer::PastPolicy::load(o.policy, a, loaded.task.domain_name);
+      const agents::PastPolicy past =
+          transfer::load_past_policy(o.policy, a, loaded.task.domain_name).policy;
       arrows =
           navigation::arrows_of(map, model, cells, navigation::grounded_abstract_policy(a, past));
       policy_label = "abstract policy " + past.label() + ", grounded; " +

@@ -83,7 +83,7 @@ bool evaluated(std::size_t episode, const ExperimentSettings& settings) {
 }
 
 void validate(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
-              const std::vector<transfer::PastPolicy>& past) {
+              const std::vector<agents::PastPolicy>& past) {
   if (settings.episodes == 0)
     throw std::invalid_argument("experiment: episodes must be at least 1");
   if (settings.runs == 0) throw std::invalid_argument("experiment: runs must be at least 1");
@@ -118,7 +118,7 @@ void validate(const abstraction::Abstraction& abstraction, const ExperimentSetti
 class Run {
  public:
   Run(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
-      const std::vector<transfer::PastPolicy>& past, std::size_t index)
+      const std::vector<agents::PastPolicy>& past, std::size_t index)
       : abstraction_(abstraction), settings_(settings), past_(past) {
     result_.run = index;
     result_.seed = derive_seed(settings.seed, index);
@@ -171,7 +171,7 @@ class Run {
       case Algorithm::s2l: {
         const bool select = settings_.algorithm == Algorithm::s2l;
         agents::S2lRl learner(abstraction_, settings_.parameters,
-                              select ? past_ : std::vector<transfer::PastPolicy>{});
+                              select ? past_ : std::vector<agents::PastPolicy>{});
         for (std::size_t e = 0; e < settings_.episodes; ++e) {
           agents::EpisodeStatistics statistics =
               select ? learner.run_episode(env, rng) : learner.run_episode_following(env, 0, rng);
@@ -208,7 +208,7 @@ class Run {
 
   const abstraction::Abstraction& abstraction_;
   const ExperimentSettings& settings_;
-  const std::vector<transfer::PastPolicy>& past_;
+  const std::vector<agents::PastPolicy>& past_;
   RunResult result_;
 };
 
@@ -216,7 +216,7 @@ class Run {
 
 ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
                                 const ExperimentSettings& settings,
-                                const std::vector<transfer::PastPolicy>& past,
+                                const std::vector<agents::PastPolicy>& past,
                                 const ProgressCallback& progress) {
   validate(abstraction, settings, past);
   const Clock::time_point start = Clock::now();

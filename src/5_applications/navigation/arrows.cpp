@@ -47,7 +47,7 @@ GroundPolicy ground_policy(const model::TabularRmdp& model, const eval::PairDist
 }
 
 GroundPolicy grounded_abstract_policy(const abstraction::Abstraction& abstraction,
-                                      const transfer::PastPolicy& past) {
+                                      const agents::PastPolicy& past) {
   if (past.num_states() != abstraction.num_abstract_states())
     throw std::invalid_argument(
         "grounded_abstract_policy: the policy is bound to another abstraction");

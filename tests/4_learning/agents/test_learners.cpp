@@ -174,9 +174,8 @@ TEST_CASE("S2L-RL follows a past policy greedily and falls back where it knows n
       none(a.num_abstract_states());
   for (abstraction::AbstractStateId sigma = 0; sigma < a.num_abstract_states(); ++sigma)
     if (!a.abstract_actions(sigma).empty()) all[sigma] = {a.abstract_actions(sigma)[0]};
-  std::vector<transfer::PastPolicy> past{
-      transfer::PastPolicy("first", all, a.num_abstract_actions()),
-      transfer::PastPolicy("empty", none, a.num_abstract_actions())};
+  std::vector<agents::PastPolicy> past{agents::PastPolicy("first", all, a.num_abstract_actions()),
+                                       agents::PastPolicy("empty", none, a.num_abstract_actions())};
   agents::S2lParameters p = parameters();
   p.sarsa.epsilon = 0.0;  // greedy: every step follows the chosen policy
   agents::S2lRl learner(a, p, past);
@@ -195,8 +194,8 @@ TEST_CASE("S2L-RL follows a past policy greedily and falls back where it knows n
   CHECK(unknown.groundings == 0);
   CHECK_THROWS_AS(learner.run_episode_following(env, 4, rng), std::invalid_argument);
   // A past policy bound to another abstraction is refused.
-  std::vector<transfer::PastPolicy> wrong{
-      transfer::PastPolicy("wrong", {{}}, a.num_abstract_actions())};
+  std::vector<agents::PastPolicy> wrong{
+      agents::PastPolicy("wrong", {{}}, a.num_abstract_actions())};
   if (a.num_abstract_states() != 1)
     CHECK_THROWS_AS(agents::S2lRl(a, p, wrong), std::invalid_argument);
 }

@@ -13,8 +13,8 @@
 #include "rmdp/1_model/model/tabular_environment.hpp"
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
+#include "rmdp/4_learning/agents/past_policy.hpp"
 #include "rmdp/4_learning/agents/s2l_rl.hpp"
-#include "rmdp/5_applications/transfer/policy_file.hpp"
 
 using namespace rmdp;
 using rmdp::ActionId;
@@ -212,7 +212,7 @@ TEST_CASE(
   greedy[a.sigma_of(DoorsModel::s0)] = {*a.find_action("goToDoor(X)")};
   agents::S2lParameters p = exact_parameters();
   p.sarsa.epsilon = 0.0;
-  agents::S2lRl learner(a, p, {transfer::PastPolicy("doors", greedy, a.num_abstract_actions())});
+  agents::S2lRl learner(a, p, {agents::PastPolicy("doors", greedy, a.num_abstract_actions())});
   const std::uint64_t seed = 31;
   INFO("seed " << seed);
   model::TabularEnvironment base(m.model, seed);
@@ -233,7 +233,7 @@ TEST_CASE("Algorithm 4 updates Q in every episode and Q_ab only in those that fo
   p.sarsa.initial_q = 0.5;
   p.initial_temperature = 0.0;  // uniform selection at first: every policy is followed
   p.temperature_step = 0.01;
-  agents::S2lRl learner(a, p, {transfer::PastPolicy("stay", greedy, a.num_abstract_actions())});
+  agents::S2lRl learner(a, p, {agents::PastPolicy("stay", greedy, a.num_abstract_actions())});
   REQUIRE(learner.num_policies() == 3);
   const std::uint64_t seed = 99;
   INFO("seed " << seed);

@@ -277,6 +277,12 @@ rmdp_cli_test(show_png_empty_path EXIT 2 ARGS show ${RMDP_NAVIGATION} --png <emp
   CHECKS "-DSTDERR_0=^--png: the path is empty\n")
 rmdp_cli_test(learn_reuse_fifo EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --reuse p.fifo
   CHECKS -DMKFIFO=p.fifo "-DSTDERR_0=^rmdp: error: --reuse: cannot read \"p\\.fifo\": it is a FIFO, not a regular file\n$")
+# The binder names the abstraction setting that makes a policy file unusable; rmdp names its flag.
+rmdp_cli_test(learn_reuse_linked EXIT 1
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 5 --action-variables linked
+       --reuse ${RMDP_CLI_DATA}/corridor.policy.json
+  CHECKS "-DSTDERR_0=^rmdp: error: policy file \"[^\"]*corridor\\.policy\\.json\": the target task uses linked abstract actions \\(--action-variables linked\\)"
+         "-DSTDERR_NOT_0=AbstractionSettings")
 
 # Numeric flags: NaN, infinities, out-of-range values, wrapping seeds and impossible sizes are
 # refused at parse time (exit 2) or before any work (exit 1), with short messages.

@@ -122,7 +122,7 @@ TEST_CASE("bad experiment settings are rejected before any run", "[experiment]")
   CHECK_THROWS_AS(experiment::run_experiment(a, s), std::invalid_argument);
   s = {};
   s.algorithm = experiment::Algorithm::sarsa;
-  std::vector<transfer::PastPolicy> past{transfer::PastPolicy(
+  std::vector<agents::PastPolicy> past{agents::PastPolicy(
       "p", std::vector<std::vector<abstraction::AbstractActionId>>(a.num_abstract_states()),
       a.num_abstract_actions())};
   CHECK_THROWS_WITH(experiment::run_experiment(a, s, past), Catch::Contains("s2l"));

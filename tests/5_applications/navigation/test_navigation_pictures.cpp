@@ -25,7 +25,7 @@
 #include "rmdp/5_applications/navigation/arrows.hpp"
 #include "rmdp/5_applications/navigation/grid_map.hpp"
 #include "rmdp/5_applications/navigation/render.hpp"
-#include "rmdp/5_applications/transfer/policy_file.hpp"
+#include "rmdp/5_applications/transfer/bind_past_policy.hpp"
 #include "support/test_support.hpp"
 
 using namespace rmdp;
@@ -300,8 +300,8 @@ TEST_CASE(
       entry.actions = {{marker_action, 1.0}};
       entry.greedy = {marker_action};
     }
-  const transfer::PastPolicy past =
-      transfer::PastPolicy::bind(record, a, task.domain_name, "test.policy.json");
+  const agents::PastPolicy past =
+      transfer::bind_past_policy(record, a, task.domain_name, "test.policy.json").policy;
   const navigation::GroundPolicy policy = navigation::grounded_abstract_policy(a, past);
   REQUIRE(policy.probabilities.size() == model.num_states());
   std::size_t fallbacks = 0, instantiated = 0;
@@ -329,8 +329,8 @@ TEST_CASE(
 
   // A policy that knows no sigma acts uniformly over A^s.
   record.states.clear();
-  const transfer::PastPolicy unknown =
-      transfer::PastPolicy::bind(record, a, task.domain_name, "empty.policy.json");
+  const agents::PastPolicy unknown =
+      transfer::bind_past_policy(record, a, task.domain_name, "empty.policy.json").policy;
   const navigation::GroundPolicy uniform = navigation::grounded_abstract_policy(a, unknown);
   for (rmdp::StateId s = 0; s < model.num_states(); ++s)
     for (const double x : uniform.probabilities[s])
@@ -338,7 +338,7 @@ TEST_CASE(
 
   // A policy of another domain does not bind.
   record.domain = "corridor";
-  CHECK_THROWS_AS(transfer::PastPolicy::bind(record, a, task.domain_name, "other.policy.json"),
+  CHECK_THROWS_AS(transfer::bind_past_policy(record, a, task.domain_name, "other.policy.json"),
                   transfer::PolicyFileError);
 }
 

@@ -1,5 +1,5 @@
-// Abstract policy files: save -> load -> bind round trips, transfer between two tasks of one
-// domain, and every kind of bad file the loader and binder must refuse.
+// Abstract policy files: save -> load round trips that keep every value bit-exact and every byte
+// of the layout, and every kind of bad file the loader must refuse.
 
 #include <catch2/catch.hpp>
 
@@ -7,30 +7,20 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
-#include <map>
-#include <set>
-#include <sstream>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include <sys/stat.h>
 #include <nlohmann/json.hpp>
 
-#include "rmdp/1_model/model/tabular_environment.hpp"
-#include "rmdp/2_front_end/domain/compiler.hpp"
-#include "rmdp/2_front_end/dsl/parser.hpp"
-#include "rmdp/3_abstraction/abstraction/abstract_environment.hpp"
-#include "rmdp/3_abstraction/abstraction/task.hpp"
-#include "rmdp/4_learning/learn/sarsa_lambda.hpp"
+#include "policy_fixtures.hpp"
+#include "rmdp/5_applications/transfer/bind_past_policy.hpp"
 #include "rmdp/5_applications/transfer/policy_file.hpp"
-#include "support/domain_text.hpp"
 
 using namespace rmdp;
 using namespace rmdp::transfer;
+using namespace rmdp::test;
 using abstraction::AbstractActionId;
 using abstraction::Abstraction;
 using abstraction::AbstractionSettings;
@@ -38,103 +28,7 @@ using abstraction::AbstractStateId;
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-namespace {
-
-domain::CompiledTask compile_shipped(const std::string& name,
-                                     const domain::TaskAssignment& task = {}) {
-  return domain::compile(
-      domain::check(dsl::parse_file(fs::path(RMDP_SOURCE_DIR) / "domains" / name)), task);
-}
-
-domain::CompiledTask compile_corridor(const domain::TaskAssignment& task = {}) {
-  return domain::compile(domain::check(dsl::parse_text(test::corridor_domain(), "corridor.rmdp")),
-                         task);
-}
-
-/// Q_ab learned by Sarsa(lambda) over the abstract environment (the active abstraction of Algorithm
-/// 2).
-learn::QFunction learn_q_ab(const domain::CompiledTask& task, const Abstraction& abs, int episodes,
-                            std::uint64_t seed) {
-  model::TabularEnvironment concrete(task.model);
-  abstraction::AbstractEnvironment env(abs, concrete, seed);
-  env.reset(seed);
-  learn::SarsaLambda sarsa(env.num_states(), env.num_actions());
-  Rng rng(seed);
-  for (int e = 0; e < episodes; ++e) sarsa.run_episode(env, rng);
-  return sarsa.q();
-}
-
-/// A fresh, empty folder of its own for each test.
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rmdp-test-transfer-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-/// argmax over abstract_actions(sigma) of Q_ab, computed here independently of the library.
-std::vector<AbstractActionId> expected_greedy(const Abstraction& abs, const learn::QFunction& q,
-                                              AbstractStateId sigma) {
-  std::vector<AbstractActionId> out;
-  double best = -std::numeric_limits<double>::infinity();
-  for (const AbstractActionId alpha : abs.abstract_actions(sigma))
-    best = std::max(best, q(sigma, alpha));
-  for (const AbstractActionId alpha : abs.abstract_actions(sigma))
-    if (q(sigma, alpha) == best) out.push_back(alpha);
-  return out;
-}
-
-std::vector<AbstractActionId> to_vector(std::span<const AbstractActionId> s) {
-  return {s.begin(), s.end()};
-}
-
-/// Expects `f` to throw PolicyFileError whose message names `file` and contains `reason`.
-template <class F>
-void require_policy_error(F&& f, const fs::path& file, const std::string& reason) {
-  try {
-    f();
-    FAIL("no PolicyFileError; expected: " << reason);
-  } catch (const PolicyFileError& e) {
-    INFO(e.what());
-    CHECK(e.file() == file);
-    CHECK(std::string(e.what()).find("\"" + file.string() + "\"") != std::string::npos);
-    CHECK(e.reason().find(reason) != std::string::npos);
-    const Error& base = e;  // the one type a command line catches
-    CHECK(std::string(base.what()).find(reason) != std::string::npos);
-  }
-}
-
-/// A keys-and-doors task and the policy learned on it, shared by several tests.
-struct KeysDoorsSource {
-  explicit KeysDoorsSource(const std::string& goal)
-      : task(compile_shipped("keys_doors.rmdp", {{"goal", goal}})),
-        abs(abstraction::abstract_task(task)),
-        q(learn_q_ab(task, abs, 150, 11)),
-        record(make_policy_record(abs, q, task.domain_name, task.parameters)) {}
-  domain::CompiledTask task;
-  Abstraction abs;  // refers to task.model: never copied or moved
-  learn::QFunction q;
-  AbstractPolicyRecord record;
-};
-
-/// Goal c14, beyond both doors.
-const KeysDoorsSource& keys_doors_source() {
-  static const KeysDoorsSource source("c14");
-  return source;
-}
-
-}  // namespace
-
-TEST_CASE("save, load and bind on the same task give the greedy sets of Q_ab, values bit-exact",
+TEST_CASE("save and load on the same task keep every value bit-exact and every byte",
           "[transfer]") {
   const KeysDoorsSource& src = keys_doors_source();
   const fs::path file = fresh_dir("roundtrip") / "goal-c14.policy.json";
@@ -160,21 +54,7 @@ TEST_CASE("save, load and bind on the same task give the greedy sets of Q_ab, va
     }
   }
   CHECK(nonzero > 0);  // something was learned, so the values are not all the trivial 0.0
-
-  const PastPolicy past = PastPolicy::bind(loaded, src.abs, src.task.domain_name, file);
-  REQUIRE(past.num_states() == src.abs.num_abstract_states());
-  std::size_t with_actions = 0;
-  for (AbstractStateId sigma = 0; sigma < src.abs.num_abstract_states(); ++sigma) {
-    INFO(src.abs.state_name(sigma));
-    CHECK(to_vector(past.greedy(sigma)) == expected_greedy(src.abs, src.q, sigma));
-    CHECK(past.knows(sigma) == !src.abs.abstract_actions(sigma).empty());
-    with_actions += !src.abs.abstract_actions(sigma).empty();
-  }
-  CHECK(past.known_states() == with_actions);
-  CHECK(past.statistics().matched_states == src.abs.num_abstract_states());
-  CHECK(past.statistics().absent_states == src.abs.num_abstract_states() - with_actions);
-  CHECK(past.statistics().dropped_actions == 0);
-  CHECK(past.label() == "goal-c14.policy.json (goal=c14)");
+  CHECK(loaded.states == src.record.states);  // the greedy sets too
 
   // Saving what was loaded writes the same bytes.
   const fs::path again = file.parent_path() / "again.json";
@@ -213,142 +93,9 @@ TEST_CASE("hard doubles and ties survive a round trip", "[transfer]") {
         const double original = q(*abs.find_state(e.state), *abs.find_action(a.action));
         CHECK(std::bit_cast<std::uint64_t>(a.q) == std::bit_cast<std::uint64_t>(original));
       }
-    const PastPolicy past = PastPolicy::bind(r, abs, "corridor", file);
+    const agents::PastPolicy past = bind_past_policy(r, abs, "corridor", file).policy;
     CHECK(to_vector(past.greedy(near)).size() == abs.abstract_actions(near).size());
     CHECK(to_vector(past.greedy(far)) == expected_greedy(abs, q, far));
-  }
-}
-
-TEST_CASE("the empty conjunction: saved, bound, and accepted as a foreign name", "[transfer]") {
-  const domain::CompiledTask task = compile_corridor();
-  AbstractionSettings s;
-  s.left_out_predicates = {"at"};  // leaves nearGoal or nothing
-  const Abstraction abs = abstraction::abstract_task(task, s);
-  REQUIRE(abs.find_state("⊤"));
-  learn::QFunction q(abs.num_abstract_states(), abs.num_abstract_actions());
-  q(*abs.find_state("⊤"), *abs.find_action("right")) = 0.5;
-  const fs::path file = fresh_dir("empty") / "top.json";
-  save_policy_file(make_policy_record(abs, q, "corridor", task.parameters), file);
-  REQUIRE(read_text(file).find("\"state\": \"⊤\"") != std::string::npos);
-  const PastPolicy past = PastPolicy::load(file, abs, "corridor");
-  CHECK(to_vector(past.greedy(*abs.find_state("⊤"))) ==
-        std::vector<AbstractActionId>{*abs.find_action("right")});
-
-  // A target (default settings) without ⊤: the name parses over the vocabulary, so it is absent.
-  const Abstraction full = abstraction::abstract_task(task);
-  REQUIRE_FALSE(full.find_state("⊤"));
-  AbstractPolicyRecord r = make_policy_record(
-      full, learn::QFunction(full.num_abstract_states(), full.num_abstract_actions()), "corridor",
-      {});
-  r.states.insert(r.states.begin(), StateEntry{"⊤", {{"right", 1.0}}, {"right"}});
-  const PastPolicy bound = PastPolicy::bind(r, full, "corridor", file);
-  CHECK(bound.statistics().file_states == full.num_abstract_states() + 1);
-  CHECK(bound.statistics().matched_states == full.num_abstract_states());
-}
-
-TEST_CASE("a policy bound to another goal of the domain: matched and absent sigmas", "[transfer]") {
-  // c14 -> c24: the same S_ab (no predicate says where the goal is), every sigma matched. c31 ->
-  // c14: goal c31 is next to the start, so its few sigmas leave most of those of c14 absent.
-  const auto [source_goal, target_goal, some_absent] =
-      GENERATE(std::make_tuple("c14", "c24", false), std::make_tuple("c31", "c14", true));
-  INFO("source goal " << source_goal << ", target goal " << target_goal);
-  const KeysDoorsSource source(source_goal);
-  const fs::path file = fresh_dir("other-goal") / (std::string(source_goal) + ".json");
-  save_policy_file(source.record, file);
-
-  const domain::CompiledTask target_task =
-      compile_shipped("keys_doors.rmdp", {{"goal", target_goal}});
-  const Abstraction target = abstraction::abstract_task(target_task);
-  const PastPolicy past = PastPolicy::load(file, target, target_task.domain_name);
-  REQUIRE(past.num_states() == target.num_abstract_states());
-
-  std::map<std::string, const StateEntry*> by_name;
-  for (const StateEntry& e : source.record.states) by_name[e.state] = &e;
-  std::size_t known = 0, matched = 0, absent_by_name = 0;
-  for (AbstractStateId sigma = 0; sigma < target.num_abstract_states(); ++sigma) {
-    INFO(target.state_name(sigma));
-    const auto it = by_name.find(target.state_name(sigma));
-    if (it == by_name.end()) {
-      ++absent_by_name;
-      CHECK_FALSE(past.knows(sigma));
-      CHECK(past.greedy(sigma).empty());
-      continue;
-    }
-    ++matched;
-    std::set<std::string> expected(it->second->greedy.begin(), it->second->greedy.end()), got;
-    for (const AbstractActionId alpha : past.greedy(sigma)) got.insert(target.action_name(alpha));
-    CHECK(got == expected);  // every alpha of keys_doors is an alpha of both tasks
-    CHECK(past.knows(sigma) == !expected.empty());
-    known += !expected.empty();
-  }
-  CHECK(past.statistics().file_states == source.abs.num_abstract_states());
-  CHECK(past.statistics().matched_states == matched);
-  CHECK(past.known_states() == known);
-  CHECK(past.statistics().absent_states == target.num_abstract_states() - known);
-  CHECK(past.statistics().dropped_actions == 0);
-  CHECK(matched > 0);
-  CHECK((absent_by_name > 0) == some_absent);
-  CHECK(past.label() == std::string(source_goal) + ".json (goal=" + source_goal + ")");
-}
-
-TEST_CASE("load_past_policies keeps the order of the files", "[transfer]") {
-  const KeysDoorsSource& src = keys_doors_source();
-  const fs::path dir = fresh_dir("several");
-  AbstractPolicyRecord other = src.record;
-  other.task = {{"goal", "c24"}};
-  save_policy_file(src.record, dir / "a.json");
-  save_policy_file(other, dir / "b.json");
-  const std::vector<fs::path> files = {dir / "b.json", dir / "a.json"};
-  const std::vector<PastPolicy> past = load_past_policies(files, src.abs, "keys_doors");
-  REQUIRE(past.size() == 2);
-  CHECK(past[0].label() == "b.json (goal=c24)");
-  CHECK(past[1].label() == "a.json (goal=c14)");
-  CHECK(past[0].source_task() == other.task);
-}
-
-TEST_CASE(
-    "greedy alphas that the target does not have are dropped, foreign names must be canonical",
-    "[transfer]") {
-  const KeysDoorsSource& src = keys_doors_source();
-  const fs::path file = fresh_dir("foreign-alpha") / "p.json";
-  const AbstractStateId sigma = *src.abs.find_state(src.record.states.front().state);
-  REQUIRE(!src.record.states.front().actions.empty());
-  const std::string known =
-      src.record.states.front().actions.front().action;  // an alpha of the target
-
-  SECTION(
-      "a valid alpha over the vocabulary, not an abstract action of the target, tied with a known "
-      "one") {
-    AbstractPolicyRecord r = src.record;
-    r.states.front().actions = {{"move(north)", 1.0}, {known, 1.0}, {"unlock(X)", 0.5}};
-    r.states.front().greedy = {"move(north)", known};
-    const PastPolicy past = PastPolicy::bind(r, src.abs, "keys_doors", file);
-    CHECK(to_vector(past.greedy(sigma)) ==
-          std::vector<AbstractActionId>{*src.abs.find_action(known)});
-    CHECK(past.statistics().dropped_actions == 1);
-  }
-  SECTION("a sigma whose only greedy alpha is dropped is absent") {
-    AbstractPolicyRecord r = src.record;
-    r.states.front().actions = {{"move(north)", 1.0}};
-    r.states.front().greedy = {"move(north)"};
-    const PastPolicy past = PastPolicy::bind(r, src.abs, "keys_doors", file);
-    CHECK_FALSE(past.knows(sigma));
-    CHECK(past.statistics().absent_states ==
-          PastPolicy::bind(src.record, src.abs, "keys_doors", file).statistics().absent_states + 1);
-  }
-  SECTION("an alpha not in canonical form") {
-    AbstractPolicyRecord r = src.record;
-    r.states.front().actions = {{"move(Y)", 1.0}};
-    r.states.front().greedy = {"move(Y)"};
-    require_policy_error(
-        [&] { PastPolicy::bind(r, src.abs, "keys_doors", file); }, file,
-        "action \"move(Y)\" is not in canonical form (the abstraction prints it \"move(X)\")");
-  }
-  SECTION("a sigma not in canonical form") {
-    AbstractPolicyRecord r = src.record;
-    r.states.front().state = "has(Y) ∧ at(X)";
-    require_policy_error([&] { PastPolicy::bind(r, src.abs, "keys_doors", file); }, file,
-                         "state \"has(Y) ∧ at(X)\" is not in canonical form");
   }
 }
 
@@ -361,7 +108,6 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
   const std::string text = read_text(good);
   const fs::path bad = dir / "bad.json";
   const auto load_bad = [&] { load_policy_file(bad); };
-  const auto bind_bad = [&] { PastPolicy::load(bad, src.abs, "keys_doors"); };
   // Edits the file as JSON (keys stay in order), writes it to `bad`.
   const auto edited = [&](auto&& edit) {
     Json j = Json::parse(text);
@@ -369,51 +115,9 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
     write_text(bad, j.dump(2));
   };
   const auto replaced = [&](const std::string& from, const std::string& to) {
-    std::string t = text;
-    std::size_t at = 0, n = 0;
-    while ((at = t.find(from, at)) != std::string::npos) {
-      t.replace(at, from.size(), to);
-      at += to.size();
-      ++n;
-    }
-    REQUIRE(n > 0);
-    write_text(bad, t);
+    write_replaced(bad, text, from, to);
   };
 
-  SECTION("another domain") {
-    replaced("\"domain\": \"keys_doors\"", "\"domain\": \"blocksworld\"");
-    CHECK_NOTHROW(load_bad());
-    require_policy_error(
-        bind_bad, bad,
-        "written for domain \"blocksworld\", the target task is of domain \"keys_doors\"");
-  }
-  SECTION("other abstraction settings") {
-    AbstractionSettings s;
-    s.abstracted_types = std::vector<std::string>{"cell", "direction"};
-    const Abstraction partial = abstraction::abstract_task(src.task, s);
-    require_policy_error(
-        [&] { PastPolicy::load(good, partial, "keys_doors"); }, good,
-        "written with other abstraction settings (abstracted types all, left-out predicates [], "
-        "semantics variant) than the target's (abstracted types [\"cell\", \"direction\"]");
-    s = {};
-    s.semantics = abstraction::Semantics::core;
-    require_policy_error(
-        [&] { PastPolicy::load(good, abstraction::abstract_task(src.task, s), "keys_doors"); },
-        good, "semantics core)");
-  }
-  SECTION("the order of listed types does not matter, the substitution is not compared") {
-    AbstractionSettings s;
-    s.abstracted_types = std::vector<std::string>{"cell", "direction"};
-    s.substitution = abstraction::Substitution::injective;
-    const Abstraction partial = abstraction::abstract_task(src.task, s);
-    const AbstractPolicyRecord r = make_policy_record(
-        partial, learn::QFunction(partial.num_abstract_states(), partial.num_abstract_actions()),
-        "keys_doors", {});
-    AbstractPolicyRecord reordered = r;
-    reordered.settings.abstracted_types = std::vector<std::string>{"direction", "cell"};
-    reordered.settings.substitution = abstraction::Substitution::plain;
-    CHECK(PastPolicy::bind(reordered, partial, "keys_doors", bad).known_states() > 0);
-  }
   SECTION("a newer format version") {
     replaced("\"version\": 1,", "\"version\": 2,");
     require_policy_error(load_bad, bad,
@@ -429,40 +133,6 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
     replaced("\"rmdp-abstract-policy\"", "\"rmdp-model\"");
     require_policy_error(load_bad, bad,
                          "not an abstract policy file: \"format\" is \"rmdp-model\"");
-  }
-  SECTION("an unknown predicate in a sigma") {
-    replaced("has(", "holds(");
-    require_policy_error(bind_bad, bad, "does not fit the target task: ");
-    require_policy_error(bind_bad, bad, "unknown predicate 'holds'");
-  }
-  SECTION("an unknown predicate in an alpha") {
-    replaced("pickup(", "grab(");
-    require_policy_error(bind_bad, bad, "action \"grab(X)\" does not fit the target task: ");
-    require_policy_error(bind_bad, bad, "unknown predicate 'grab'");
-  }
-  SECTION("a state predicate used as an action") {
-    replaced("\"pickup(X)\"", "\"at(X)\"");
-    require_policy_error(bind_bad, bad, "a state predicate, expected an action predicate");
-  }
-  SECTION("an unknown constant") {
-    // Keys stay ground when only cells and directions are abstracted: `has(k2)`.
-    AbstractionSettings s;
-    s.abstracted_types = std::vector<std::string>{"cell", "direction"};
-    const Abstraction partial = abstraction::abstract_task(src.task, s);
-    const fs::path file = dir / "partial.json";
-    save_policy_file(make_policy_record(partial,
-                                        learn::QFunction(partial.num_abstract_states(),
-                                                         partial.num_abstract_actions()),
-                                        "keys_doors", src.task.parameters),
-                     file);
-    const std::string partial_text = read_text(file);
-    REQUIRE(partial_text.find("k2") != std::string::npos);
-    CHECK_NOTHROW(PastPolicy::load(file, partial, "keys_doors"));
-    std::string t = partial_text;
-    for (std::size_t at = 0; (at = t.find("k2", at)) != std::string::npos;) t.replace(at, 2, "k9");
-    write_text(bad, t);
-    require_policy_error([&] { PastPolicy::load(bad, partial, "keys_doors"); }, bad,
-                         "unknown constant 'k9'");
   }
   SECTION("a truncated file") {
     write_text(bad, text.substr(0, text.size() / 2));
@@ -597,9 +267,6 @@ TEST_CASE("saving fails cleanly: a missing folder, a record that does not valida
   std::size_t entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
   CHECK(entries == 1);  // no temporary left behind
-
-  CHECK_THROWS_AS(make_policy_record(src.abs, learn::QFunction(1, 1), "keys_doors", {}),
-                  std::invalid_argument);
 }
 
 TEST_CASE(
@@ -636,22 +303,9 @@ TEST_CASE(
     for (std::size_t k = 0; k < from_doc.states[i].actions.size(); ++k)
       CHECK(from_doc.states[i].actions[k].action == from_run.states[i].actions[k].action);
   }
-  const PastPolicy past = PastPolicy::bind(from_doc, abs, "corridor", example);
+  const agents::PastPolicy past = bind_past_policy(from_doc, abs, "corridor", example).policy;
   CHECK(to_vector(past.greedy(*abs.find_state("at(X)"))) ==
         std::vector<AbstractActionId>{*abs.find_action("right")});
   // For the record: the file a run writes (copy it into the doc when the format changes).
   UNSCOPED_INFO("produced " << produced);
-}
-
-TEST_CASE("linked abstract actions are refused by policy files of format 1, both ways",
-          "[transfer][linked]") {
-  const KeysDoorsSource& src = keys_doors_source();
-  abstraction::AbstractionSettings linked;
-  linked.action_variables = abstraction::ActionVariables::linked;
-  const abstraction::Abstraction target(src.task.model, src.task.observed, linked);
-  const learn::QFunction q_ab(target.num_abstract_states(), target.num_abstract_actions());
-  CHECK_THROWS_WITH(transfer::make_policy_record(target, q_ab, "keys_doors", {}),
-                    Catch::Contains("linked"));
-  CHECK_THROWS_WITH(transfer::PastPolicy::bind(src.record, target, "keys_doors", "fresh.json"),
-                    Catch::Contains("fresh.json") && Catch::Contains("linked"));
 }

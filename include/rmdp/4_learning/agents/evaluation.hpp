@@ -4,9 +4,9 @@
 
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
+#include "rmdp/4_learning/agents/past_policy.hpp"
 #include "rmdp/4_learning/eval/policy_evaluation.hpp"
 #include "rmdp/4_learning/learn/q_function.hpp"
-#include "rmdp/5_applications/transfer/policy_file.hpp"
 
 namespace rmdp::agents {
 
@@ -25,7 +25,7 @@ eval::PairDistribution grounded_abstract_distribution(const abstraction::Abstrac
 /// the policy does not know sigma(s). Throws std::invalid_argument when it is bound to another
 /// abstraction.
 eval::PairDistribution past_policy_distribution(const abstraction::Abstraction& abstraction,
-                                                const transfer::PastPolicy& past);
+                                                const PastPolicy& past);
 
 /// V^pi = sum_s b0(s) V^pi(s) of Equation (1), by the exact linear solve.
 double policy_value(const model::TabularRmdp& model, const eval::PairDistribution& pi);

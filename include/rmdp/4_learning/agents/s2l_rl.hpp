@@ -14,11 +14,11 @@
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
 #include "rmdp/4_learning/agents/episode_statistics.hpp"
 #include "rmdp/4_learning/agents/passive_abstraction.hpp"
+#include "rmdp/4_learning/agents/past_policy.hpp"
 #include "rmdp/4_learning/agents/policy_selector.hpp"
 #include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
 #include "rmdp/4_learning/learn/greedy_policy.hpp"
 #include "rmdp/4_learning/learn/sarsa_lambda.hpp"
-#include "rmdp/5_applications/transfer/policy_file.hpp"
 
 namespace rmdp::agents {
 
@@ -51,9 +51,8 @@ class S2lRl {
  public:
   /// Throws std::invalid_argument on bad parameters or a past policy over another number of sigma.
   S2lRl(const abstraction::Abstraction& abstraction, const S2lParameters& parameters,
-        std::vector<transfer::PastPolicy> past_policies = {});
-  S2lRl(abstraction::Abstraction&&, const S2lParameters&,
-        std::vector<transfer::PastPolicy> = {}) = delete;
+        std::vector<PastPolicy> past_policies = {});
+  S2lRl(abstraction::Abstraction&&, const S2lParameters&, std::vector<PastPolicy> = {}) = delete;
 
   std::size_t num_policies() const { return 2 + past_.size(); }
   /// One episode of Algorithm 4 in `env`, a concrete environment over the abstraction's model.
@@ -73,7 +72,7 @@ class S2lRl {
   const learn::SarsaLambda& concrete() const { return concrete_; }
   const PassiveAbstraction& abstract_level() const { return passive_; }
   const PolicySelector& selector() const { return selector_; }
-  std::span<const transfer::PastPolicy> past_policies() const { return past_; }
+  std::span<const PastPolicy> past_policies() const { return past_; }
   const abstraction::Abstraction& abstraction() const { return *abstraction_; }
   static PolicyKind kind(std::size_t j) {
     return j == 0 ? PolicyKind::concrete : j == 1 ? PolicyKind::abstract : PolicyKind::past;
@@ -111,7 +110,7 @@ class S2lRl {
   const abstraction::Abstraction* abstraction_;
   learn::SarsaLambda concrete_;
   PassiveAbstraction passive_;
-  std::vector<transfer::PastPolicy> past_;
+  std::vector<PastPolicy> past_;
   PolicySelector selector_;
 };
 
@@ -138,7 +137,7 @@ inline S2lRl::Decision S2lRl::act(const learn::EpsilonGreedyPolicy& behaviour, s
         abstraction_->abstract_actions(sigma);
     return ground(learn::sample_argmax(passive_.q().row(sigma), alphas, rng), s, rng);
   }
-  const transfer::PastPolicy& past = past_[j - 2];
+  const PastPolicy& past = past_[j - 2];
   if (!past.knows(sigma))
     return {allowed[uniform_index(rng, allowed.size())], Choice::absent_fallback};
   const std::span<const abstraction::AbstractActionId> best = past.greedy(sigma);

@@ -12,9 +12,9 @@
 
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
 #include "rmdp/4_learning/agents/episode_statistics.hpp"
+#include "rmdp/4_learning/agents/past_policy.hpp"
 #include "rmdp/4_learning/agents/s2l_rl.hpp"
 #include "rmdp/4_learning/learn/q_function.hpp"
-#include "rmdp/5_applications/transfer/policy_file.hpp"
 
 namespace rmdp::experiment {
 
@@ -93,7 +93,7 @@ double estimated_result_bytes(const ExperimentSettings& settings,
 /// least 1"), before any run starts; rmdp::Error when the threads cannot be started.
 ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
                                 const ExperimentSettings& settings,
-                                const std::vector<transfer::PastPolicy>& past = {},
+                                const std::vector<agents::PastPolicy>& past = {},
                                 const ProgressCallback& progress = {});
 
 }  // namespace rmdp::experiment

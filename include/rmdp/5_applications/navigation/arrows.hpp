@@ -9,10 +9,10 @@
 
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
+#include "rmdp/4_learning/agents/past_policy.hpp"
 #include "rmdp/4_learning/eval/policy_evaluation.hpp"
 #include "rmdp/4_learning/eval/value_iteration.hpp"
 #include "rmdp/5_applications/navigation/grid_map.hpp"
-#include "rmdp/5_applications/transfer/policy_file.hpp"
 
 namespace rmdp::navigation {
 
@@ -35,7 +35,7 @@ GroundPolicy ground_policy(const model::TabularRmdp& model, const eval::PairDist
 /// alpha uniform over past.greedy(sigma(s)), then a uniform over A_alpha ∩ A^s, or over A^s when
 /// that is empty; uniform over A^s when the policy does not know sigma(s) (the learners' rule).
 GroundPolicy grounded_abstract_policy(const abstraction::Abstraction& abstraction,
-                                      const transfer::PastPolicy& past);
+                                      const agents::PastPolicy& past);
 
 /// What a cell's picture shows.
 enum class Direction { none, north, east, south, west, goal };

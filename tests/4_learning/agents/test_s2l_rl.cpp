@@ -21,10 +21,10 @@
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/4_learning/agents/evaluation.hpp"
+#include "rmdp/4_learning/agents/past_policy.hpp"
 #include "rmdp/4_learning/agents/s2l_rl.hpp"
 #include "rmdp/4_learning/eval/value_iteration.hpp"
 #include "rmdp/4_learning/learn/sarsa_lambda.hpp"
-#include "rmdp/5_applications/transfer/policy_file.hpp"
 
 using namespace rmdp;
 using rmdp::ActionId;
@@ -219,7 +219,7 @@ TEST_CASE(
   greedy[a.sigma_of(DoorsModel::s0)] = {*a.find_action("goToDoor(X)")};
   agents::S2lParameters p = exact_parameters();
   p.sarsa.epsilon = 0.0;
-  agents::S2lRl learner(a, p, {transfer::PastPolicy("doors", greedy, a.num_abstract_actions())});
+  agents::S2lRl learner(a, p, {agents::PastPolicy("doors", greedy, a.num_abstract_actions())});
   const std::uint64_t seed = 31;
   INFO("seed " << seed);
   model::TabularEnvironment base(m.model, seed);
@@ -240,7 +240,7 @@ TEST_CASE("Algorithm 4 updates Q in every episode and Q_ab only in those that fo
   p.sarsa.initial_q = 0.5;
   p.initial_temperature = 0.0;  // uniform selection at first: every policy is followed
   p.temperature_step = 0.01;
-  agents::S2lRl learner(a, p, {transfer::PastPolicy("stay", greedy, a.num_abstract_actions())});
+  agents::S2lRl learner(a, p, {agents::PastPolicy("stay", greedy, a.num_abstract_actions())});
   REQUIRE(learner.num_policies() == 3);
   const std::uint64_t seed = 99;
   INFO("seed " << seed);
@@ -353,9 +353,8 @@ TEST_CASE("S2L-RL follows a past policy greedily and falls back where it knows n
       none(a.num_abstract_states());
   for (abstraction::AbstractStateId sigma = 0; sigma < a.num_abstract_states(); ++sigma)
     if (!a.abstract_actions(sigma).empty()) all[sigma] = {a.abstract_actions(sigma)[0]};
-  std::vector<transfer::PastPolicy> past{
-      transfer::PastPolicy("first", all, a.num_abstract_actions()),
-      transfer::PastPolicy("empty", none, a.num_abstract_actions())};
+  std::vector<agents::PastPolicy> past{agents::PastPolicy("first", all, a.num_abstract_actions()),
+                                       agents::PastPolicy("empty", none, a.num_abstract_actions())};
   agents::S2lParameters p = exact_parameters();
   p.sarsa.epsilon = 0.0;  // greedy: every step follows the chosen policy
   agents::S2lRl learner(a, p, past);
@@ -374,7 +373,7 @@ TEST_CASE("S2L-RL follows a past policy greedily and falls back where it knows n
   CHECK(unknown.groundings == 0);
   CHECK_THROWS_AS(learner.run_episode_following(env, 4, rng), std::invalid_argument);
   // A past policy bound to another abstraction (one sigma more) is refused.
-  std::vector<transfer::PastPolicy> wrong{transfer::PastPolicy(
+  std::vector<agents::PastPolicy> wrong{agents::PastPolicy(
       "wrong", std::vector<std::vector<abstraction::AbstractActionId>>(a.num_abstract_states() + 1),
       a.num_abstract_actions())};
   CHECK_THROWS_AS(agents::S2lRl(a, p, wrong), std::invalid_argument);

@@ -3,6 +3,9 @@
 #include <map>
 #include <stdexcept>
 
+#include "canonical.hpp"
+#include "core.hpp"
+#include "homomorphism.hpp"
 #include "pattern.hpp"
 #include "rmdp/3_abstraction/abstraction/settings.hpp"
 
@@ -303,10 +306,11 @@ AbstractState canonical_form(const AbstractState& state, const model::Vocabulary
 
 AbstractState core_of(const AbstractState& state, const model::Vocabulary& vocabulary) {
   check_well_formed(state, vocabulary);
+  detail::CoreReducer cores(vocabulary);
   detail::Canonicalizer c(vocabulary);
   detail::Pattern reduced, out;
   std::vector<std::uint32_t> key;
-  c.reduce_to_core(detail::to_pattern(state), reduced);
+  cores.reduce(detail::to_pattern(state), reduced);
   c.canonicalize(reduced, out, key);
   return detail::to_state(out);
 }

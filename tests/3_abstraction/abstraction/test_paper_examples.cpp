@@ -4,6 +4,7 @@
 
 #include "models.hpp"
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
+#include "rmdp/3_abstraction/abstraction/groundings.hpp"
 #include "rmdp/3_abstraction/abstraction/verification.hpp"
 
 using namespace rmdp;

@@ -176,6 +176,14 @@ class Abstraction {
   Grounding grounding(AbstractActionId alpha, StateId s, Rng& rng) const;
 
  private:
+  // The constructor's phases, in order.
+  std::vector<std::string> abstract_states();
+  void abstract_actions_linked(std::vector<std::string> names);
+  void abstract_actions_fresh();
+  void index_instantiable_actions();
+  std::vector<std::size_t> explore_groups(std::size_t& groups) const;
+  void collect_explored_actions();
+
   [[noreturn]] static void throw_per_action(const char* what);
   [[noreturn]] void throw_not_allowed(StateId s, ActionId a) const;
 

@@ -3,26 +3,31 @@
 #include <stdexcept>
 
 namespace rmdp::abstraction {
+namespace {
 
-Semantics parse_semantics(std::string_view text) {
-  if (text == "variant") return Semantics::variant;
-  if (text == "core") return Semantics::core;
-  throw AbstractionError("unknown semantics '" + std::string(text) +
-                         "' (expected 'variant' or 'core')");
+// The fields resolve() checks, as SettingsError names them.
+constexpr const char* abstracted_types_field = "AbstractionSettings::abstracted_types";
+constexpr const char* left_out_field = "AbstractionSettings::left_out_predicates";
+constexpr const char* explore_by_field = "AbstractionSettings::explore_by";
+
+}  // namespace
+
+std::optional<Semantics> semantics_from_name(std::string_view name) {
+  if (name == "variant") return Semantics::variant;
+  if (name == "core") return Semantics::core;
+  return std::nullopt;
 }
 
-Substitution parse_substitution(std::string_view text) {
-  if (text == "plain") return Substitution::plain;
-  if (text == "injective") return Substitution::injective;
-  throw AbstractionError("unknown substitution '" + std::string(text) +
-                         "' (expected 'plain' or 'injective')");
+std::optional<Substitution> substitution_from_name(std::string_view name) {
+  if (name == "plain") return Substitution::plain;
+  if (name == "injective") return Substitution::injective;
+  return std::nullopt;
 }
 
-ActionVariables parse_action_variables(std::string_view text) {
-  if (text == "fresh") return ActionVariables::fresh;
-  if (text == "linked") return ActionVariables::linked;
-  throw AbstractionError("unknown action variables '" + std::string(text) +
-                         "' (expected 'fresh' or 'linked')");
+std::optional<ActionVariables> action_variables_from_name(std::string_view name) {
+  if (name == "fresh") return ActionVariables::fresh;
+  if (name == "linked") return ActionVariables::linked;
+  return std::nullopt;
 }
 
 const char* to_string(Semantics semantics) {
@@ -47,9 +52,10 @@ DescriptionView resolve(const AbstractionSettings& settings, const model::Vocabu
       if (!t) {
         std::string known;
         for (TypeId i = 0; i < nt; ++i) known += (i ? ", " : "") + v.type(i).name;
-        throw AbstractionError("unknown type '" + name +
-                               "' among the abstracted types (the types are: " +
-                               (known.empty() ? std::string("none") : known) + ")");
+        throw SettingsError(abstracted_types_field,
+                            "unknown type '" + name +
+                                "' among the abstracted types (the types are: " +
+                                (known.empty() ? std::string("none") : known) + ")");
       }
       listed[*t] = true;
     }
@@ -75,23 +81,26 @@ DescriptionView resolve(const AbstractionSettings& settings, const model::Vocabu
   for (const std::string& name : settings.left_out_predicates) {
     const auto p = v.find_predicate(name);
     if (!p)
-      throw AbstractionError("unknown predicate '" + name + "' among the left-out predicates");
+      throw SettingsError(left_out_field,
+                          "unknown predicate '" + name + "' among the left-out predicates");
     if (v.predicate(*p).kind != model::PredicateKind::state)
-      throw AbstractionError(
+      throw SettingsError(
+          left_out_field,
           "'" + name +
-          "' is an action predicate; only state predicates can be left out of the description");
+              "' is an action predicate; only state predicates can be left out of the description");
     view.described[*p] = false;
   }
   view.explore_context.assign(np, false);
   for (const std::string& name : settings.explore_by) {
     const auto p = v.find_predicate(name);
     if (!p)
-      throw AbstractionError("unknown predicate '" + name + "' among the explore-by predicates");
+      throw SettingsError(explore_by_field,
+                          "unknown predicate '" + name + "' among the explore-by predicates");
     if (!view.described[*p])
-      throw AbstractionError(
-          "'" + name +
-          "' among the explore-by predicates is not part of the description (an action "
-          "predicate, unobserved or left out)");
+      throw SettingsError(explore_by_field,
+                          "'" + name +
+                              "' among the explore-by predicates is not part of the description "
+                              "(an action predicate, unobserved or left out)");
     view.explore_context[*p] = true;
   }
   return view;

@@ -1,6 +1,9 @@
 #include "abstraction_options.hpp"
 
-#include <ostream>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
 
 namespace rmdp::cli {
 
@@ -37,28 +40,30 @@ void add_abstraction_options(CLI::App& command, AbstractionOptions& options) {
       ->check(CLI::IsMember({"fresh", "linked"}));
 }
 
+namespace {
+
+// The flag's value, already checked against the names by its CLI::IsMember.
+template <class T>
+T value_of(const std::string& text, std::optional<T> (*from_name)(std::string_view),
+           const char* flag) {
+  const std::optional<T> value = from_name(text);
+  if (!value) throw std::invalid_argument(std::string(flag) + ": unknown value '" + text + "'");
+  return *value;
+}
+
+}  // namespace
+
 abstraction::AbstractionSettings settings_of(const AbstractionOptions& options) {
   abstraction::AbstractionSettings s;
   if (options.abstract_types_given) s.abstracted_types = options.abstract_types;
   s.left_out_predicates = options.leave_out;
   s.explore_by = options.explore_by;
-  s.semantics = abstraction::parse_semantics(options.semantics);
-  s.substitution = abstraction::parse_substitution(options.substitution);
-  s.action_variables = abstraction::parse_action_variables(options.action_variables);
+  s.semantics = value_of(options.semantics, abstraction::semantics_from_name, "--semantics");
+  s.substitution =
+      value_of(options.substitution, abstraction::substitution_from_name, "--substitution");
+  s.action_variables = value_of(options.action_variables, abstraction::action_variables_from_name,
+                                "--action-variables");
   return s;
-}
-
-void report_abstraction_error(const abstraction::AbstractionError& error, std::ostream& err) {
-  const std::string message = error.what();
-  const char* flag = message.find("abstracted types") != std::string::npos ? "--abstract-types: "
-                     : message.find("left out") != std::string::npos ||
-                             message.find("left-out") != std::string::npos
-                         ? "--leave-out: "
-                     : message.find("explore-by") != std::string::npos ? "--explore-by: "
-                     : message.find("action variables") != std::string::npos
-                         ? "--action-variables: "
-                         : "";
-  err << "rmdp: error: " << flag << message << "\n";
 }
 
 }  // namespace rmdp::cli

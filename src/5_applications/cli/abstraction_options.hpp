@@ -23,10 +23,10 @@ struct AbstractionOptions {
 
 /// Adds the flags to `command`, bound to `options`.
 void add_abstraction_options(CLI::App& command, AbstractionOptions& options);
-/// The settings the flags ask for (throws AbstractionError on a bad semantics or substitution).
+/// The settings the flags ask for. The names of the semantics, substitution and action variables
+/// are checked when the flags are parsed (a name that slipped past throws std::invalid_argument).
+/// A bad type or predicate is found when the settings are resolved against the task: that
+/// SettingsError names its AbstractionSettings field, which setting_flags.cpp maps to the flag.
 abstraction::AbstractionSettings settings_of(const AbstractionOptions& options);
-/// Prints an AbstractionError (call inside its catch block) as `rmdp: error: --FLAG: message`,
-/// naming the flag the bad value came from.
-void report_abstraction_error(const abstraction::AbstractionError& error, std::ostream& err);
 
 }  // namespace rmdp::cli

@@ -7,7 +7,6 @@
 #include <string_view>
 #include <utility>
 
-#include "abstraction_options.hpp"
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/0_base/confinement/confinement.hpp"
 #include "rmdp/2_front_end/domain/domain.hpp"
@@ -50,8 +49,6 @@ void report_current_exception(std::ostream& err) {
     print(err, "", e.what());
   } catch (const SettingsError& e) {
     print(err, "rmdp: error: ", settings_message(e.setting(), e.problem()));
-  } catch (const abstraction::AbstractionError& e) {
-    report_abstraction_error(e, err);  // names the flag the bad value came from
   } catch (const confinement::Error& e) {
     print(err, "", e.what());  // "FILE: error: ..." from the confined compile
   } catch (const kb::Error& e) {

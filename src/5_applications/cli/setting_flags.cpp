@@ -10,6 +10,9 @@ namespace {
 constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"CompileOptions::max_states", "--max-states"},
     {"CompileOptions::memory_budget", "--memory-limit"},
+    {"AbstractionSettings::abstracted_types", "--abstract-types"},
+    {"AbstractionSettings::left_out_predicates", "--leave-out"},
+    {"AbstractionSettings::explore_by", "--explore-by"},
 };
 
 }  // namespace

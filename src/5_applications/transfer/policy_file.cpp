@@ -211,14 +211,20 @@ AbstractPolicyRecord read_record(const Json& root, const Reader& in) {
   if (!types.is_null()) r.settings.abstracted_types = in.strings(types, "\"abstracted_types\"");
   r.settings.left_out_predicates = in.strings(
       in.field(abs, "left_out_predicates", "\"abstraction\""), "\"left_out_predicates\"");
-  try {
-    r.settings.semantics = abstraction::parse_semantics(
-        in.string(in.field(abs, "semantics", "\"abstraction\""), "\"semantics\""));
-    r.settings.substitution = abstraction::parse_substitution(
-        in.string(in.field(abs, "substitution", "\"abstraction\""), "\"substitution\""));
-  } catch (const abstraction::AbstractionError& e) {
-    in.fail(std::string("in \"abstraction\": ") + e.what());
-  }
+  const std::string semantics =
+      in.string(in.field(abs, "semantics", "\"abstraction\""), "\"semantics\"");
+  const auto semantics_value = abstraction::semantics_from_name(semantics);
+  if (!semantics_value)
+    in.fail("in \"abstraction\": unknown semantics '" + semantics +
+            "' (expected 'variant' or 'core')");
+  r.settings.semantics = *semantics_value;
+  const std::string substitution =
+      in.string(in.field(abs, "substitution", "\"abstraction\""), "\"substitution\"");
+  const auto substitution_value = abstraction::substitution_from_name(substitution);
+  if (!substitution_value)
+    in.fail("in \"abstraction\": unknown substitution '" + substitution +
+            "' (expected 'plain' or 'injective')");
+  r.settings.substitution = *substitution_value;
 
   const Json& states = in.array(in.field(root, "states", "the top level"), "\"states\"");
   r.states.reserve(states.size());

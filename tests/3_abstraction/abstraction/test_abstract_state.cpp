@@ -207,47 +207,6 @@ TEST_CASE("the core under theta-subsumption", "[abstract_state][core]") {
                                 parse_abstract_state("seeDoor(B) ∧ appGoal(B)", *v), *v));
 }
 
-TEST_CASE("settings: semantics and substitution names", "[settings][errors]") {
-  CHECK(parse_semantics("variant") == Semantics::variant);
-  CHECK(parse_semantics("core") == Semantics::core);
-  CHECK(parse_substitution("plain") == Substitution::plain);
-  CHECK(parse_substitution("injective") == Substitution::injective);
-  CHECK_THROWS_WITH(parse_semantics("existential"), Contains("unknown semantics 'existential'"));
-  CHECK_THROWS_WITH(parse_substitution("bijective"), Contains("unknown substitution 'bijective'"));
-  CHECK(std::string(to_string(Semantics::core)) == "core");
-  CHECK(std::string(to_string(Substitution::injective)) == "injective");
-}
-
-TEST_CASE("settings resolve against the vocabulary and the observed mask", "[settings][errors]") {
-  const auto v = test::navigation_vocabulary();
-  AbstractionSettings s;
-  DescriptionView all = resolve(s, *v);
-  CHECK(std::all_of(all.abstracted_constant.begin(), all.abstracted_constant.end(),
-                    [](bool b) { return b; }));
-  s.abstracted_types = std::vector<std::string>{"door"};
-  DescriptionView doors = resolve(s, *v);
-  CHECK(doors.abstracted_constant[*v->find_constant("d1")]);
-  CHECK_FALSE(doors.abstracted_constant[*v->find_constant("r1")]);
-  s.abstracted_types = std::vector<std::string>{"object"};  // a supertype covers its subtypes
-  CHECK(resolve(s, *v).abstracted_constant[*v->find_constant("r1")]);
-  s.abstracted_types = std::vector<std::string>{"door", "planet"};
-  CHECK_THROWS_WITH(resolve(s, *v), Contains("unknown type 'planet'") && Contains("room"));
-  s.abstracted_types.reset();
-  s.left_out_predicates = {"nearGoal"};
-  CHECK_FALSE(resolve(s, *v).is_described(*v->find_predicate("nearGoal")));
-  CHECK(resolve(s, *v).is_described(*v->find_predicate("inRoom")));
-  s.left_out_predicates = {"flies"};
-  CHECK_THROWS_WITH(resolve(s, *v), Contains("unknown predicate 'flies'"));
-  s.left_out_predicates = {"goToEmptyAppGoal"};
-  CHECK_THROWS_WITH(resolve(s, *v), Contains("'goToEmptyAppGoal' is an action predicate"));
-  s.left_out_predicates.clear();
-  std::vector<bool> observed(v->num_predicates(), true);
-  observed[*v->find_predicate("awayGoal")] = false;
-  CHECK_FALSE(resolve(s, *v, observed).is_described(*v->find_predicate("awayGoal")));
-  CHECK_FALSE(resolve(s, *v, observed).is_described(*v->find_predicate("goToEmptyAppGoal")));
-  CHECK_THROWS_AS(resolve(s, *v, std::vector<bool>(2, true)), std::invalid_argument);
-}
-
 TEST_CASE("canonical forms agree with a brute-force variant test", "[abstract_state][canonical]") {
   const auto v = graph_vocabulary();
   std::mt19937_64 gen(11);

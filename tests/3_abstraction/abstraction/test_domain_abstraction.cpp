@@ -166,5 +166,5 @@ TEST_CASE("explore_by names state predicates of the description", "[domain][expl
   CHECK_THROWS_WITH(abstract_task(task, bad),
                     Catch::Contains("inKitchen") && Catch::Contains("explore-by"));
   bad.explore_by = {"goToEmptyAppGoal"};
-  CHECK_THROWS_AS(abstract_task(task, bad), AbstractionError);
+  CHECK_THROWS_AS(abstract_task(task, bad), SettingsError);
 }

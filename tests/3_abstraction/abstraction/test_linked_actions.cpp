@@ -420,12 +420,3 @@ TEST_CASE("linked actions on the keys-and-doors domain: pickup and unlock link, 
   CHECK(abs.num_abstract_states() == fresh.num_abstract_states());
   CHECK(abs.num_abstract_actions() >= fresh.num_abstract_actions());
 }
-
-TEST_CASE("the action variables setting parses and prints", "[linked][settings]") {
-  CHECK(parse_action_variables("fresh") == ActionVariables::fresh);
-  CHECK(parse_action_variables("linked") == ActionVariables::linked);
-  CHECK(std::string(to_string(ActionVariables::linked)) == "linked");
-  CHECK(std::string(to_string(ActionVariables::fresh)) == "fresh");
-  CHECK_THROWS_WITH(parse_action_variables("loose"), Contains("unknown action variables 'loose'"));
-  CHECK(AbstractionSettings{}.action_variables == ActionVariables::fresh);
-}

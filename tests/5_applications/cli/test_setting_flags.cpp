@@ -15,3 +15,9 @@ TEST_CASE("a setting no flag sets keeps the library's name", "[cli]") {
   CHECK(settings_message("NoSuchSettings::field", "must be positive") ==
         "NoSuchSettings::field must be positive");
 }
+
+TEST_CASE("the abstraction settings are reported under the abstraction flags", "[cli]") {
+  CHECK(flag_of_setting("AbstractionSettings::abstracted_types") == "--abstract-types");
+  CHECK(flag_of_setting("AbstractionSettings::left_out_predicates") == "--leave-out");
+  CHECK(flag_of_setting("AbstractionSettings::explore_by") == "--explore-by");
+}

@@ -1,5 +1,5 @@
 #pragma once
-// How much is abstracted, and how abstract states are read (issue 4, sections 1 and 3).
+// How much is abstracted, and how abstract states are read.
 
 #include <cstddef>
 #include <optional>
@@ -13,8 +13,9 @@
 
 namespace rmdp::abstraction {
 
-/// Bad abstraction input: an unknown type or predicate in the settings, an unknown semantics, an
-/// abstract state that does not parse. what() names the offending item.
+/// Bad abstraction input other than settings: an abstract state or action that does not parse, a
+/// conjunction whose symmetry search or grounding exceeds its limit. what() names the offending
+/// item. Bad settings are rmdp::SettingsError, naming the AbstractionSettings field.
 class AbstractionError : public Error {
  public:
   using Error::Error;
@@ -79,12 +80,11 @@ struct AbstractionSettings {
   ActionVariables action_variables = ActionVariables::fresh;
 };
 
-/// "variant" | "core"; throws AbstractionError naming the value otherwise.
-Semantics parse_semantics(std::string_view text);
-/// "plain" | "injective"; throws AbstractionError naming the value otherwise.
-Substitution parse_substitution(std::string_view text);
-/// "fresh" | "linked"; throws AbstractionError naming the value otherwise.
-ActionVariables parse_action_variables(std::string_view text);
+/// The names of the values, as to_string() prints them and files store them: "variant" | "core",
+/// "plain" | "injective", "fresh" | "linked". nullopt for any other name.
+std::optional<Semantics> semantics_from_name(std::string_view name);
+std::optional<Substitution> substitution_from_name(std::string_view name);
+std::optional<ActionVariables> action_variables_from_name(std::string_view name);
 const char* to_string(Semantics semantics);
 const char* to_string(Substitution substitution);
 const char* to_string(ActionVariables action_variables);
@@ -107,9 +107,11 @@ struct DescriptionView {
 };
 
 /// Resolves `settings` against `vocabulary`. `observed` is per PredicateId (the compiled task's
-/// mask); empty means every state predicate is observed. Throws AbstractionError on an unknown
-/// type, an unknown predicate or an action predicate among the left-out ones, and
-/// std::invalid_argument when `observed` is neither empty nor one entry per predicate.
+/// mask); empty means every state predicate is observed. Throws rmdp::SettingsError naming the
+/// field (AbstractionSettings::abstracted_types, ::left_out_predicates, ::explore_by) on an unknown
+/// type, an unknown predicate, an action predicate among the left-out ones or an explore_by
+/// predicate outside the description; std::invalid_argument when `observed` is neither empty nor
+/// one entry per predicate.
 DescriptionView resolve(const AbstractionSettings& settings, const model::Vocabulary& vocabulary,
                         const std::vector<bool>& observed = {});
 

@@ -539,7 +539,13 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
     edited([](Json& j) { j["task"]["goal"] = 14; });
     require_policy_error(load_bad, bad, "task parameter \"goal\" is not a string");
     edited([](Json& j) { j["abstraction"]["semantics"] = "loose"; });
-    require_policy_error(load_bad, bad, "in \"abstraction\": ");
+    require_policy_error(load_bad, bad,
+                         "in \"abstraction\": unknown semantics 'loose' (expected 'variant' or "
+                         "'core')");
+    edited([](Json& j) { j["abstraction"]["substitution"] = "bijective"; });
+    require_policy_error(load_bad, bad,
+                         "in \"abstraction\": unknown substitution 'bijective' (expected 'plain' "
+                         "or 'injective')");
     edited([](Json& j) { j["comment"] = "hi"; });
     require_policy_error(load_bad, bad, "unknown field \"comment\" in the top level");
     write_text(bad, "[]");

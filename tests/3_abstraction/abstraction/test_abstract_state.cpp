@@ -177,7 +177,7 @@ TEST_CASE("random relabellings of random conjunctions have one canonical form",
 
 TEST_CASE("the core under theta-subsumption", "[abstract_state][core]") {
   const auto v = test::navigation_vocabulary();
-  // The example.
+  // A door seen twice, once approaching the goal: the bare seeDoor(Z) folds onto seeDoor(Y).
   CHECK(core_text("seeDoor(Y) ∧ seeDoor(Z) ∧ appGoal(Y)", *v) == "seeDoor(X) ∧ appGoal(X)");
   CHECK(core_text("seeDoor(Y) ∧ seeDoor(Z) ∧ seeDoor(W)", *v) == "seeDoor(X)");
   CHECK(core_text("inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ seeDoor(Z) ∧ awayGoal(Z)", *v) ==

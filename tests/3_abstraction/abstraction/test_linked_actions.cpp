@@ -40,9 +40,9 @@ const std::vector<std::string>& linked_actions() {
   return a;
 }
 
-// The example (d1 plays d5, d3 plays d7), the same sigma with other doors, two symmetric
-// doors, two doors in different roles twice, and a corridor with a folded door (for core
-// semantics).
+// The example of docs/abstraction.md, "Linked abstract actions" (d1 plays d5, d3 plays d7), the
+// same sigma with other doors, two symmetric doors, two doors in different roles twice, and a
+// corridor with a folded door (for core semantics).
 const std::vector<test::ListedState>& linked_states() {
   static const std::vector<test::ListedState> s = {
       /* 0 */ {"inRoom(r2) ∧ seeDoor(d1) ∧ appGoal(d1) ∧ nearGoal",
@@ -168,7 +168,7 @@ AbstractAction oracle(const Abstraction& abs, rmdp::StateId s, rmdp::ActionId a)
 
 }  // namespace
 
-TEST_CASE("linked actions: the issue's example, seen and unseen doors", "[linked]") {
+TEST_CASE("linked actions: the documented example, seen and unseen doors", "[linked]") {
   const LinkedModel lm;
   const Abstraction abs(lm.model, {}, linked());
   REQUIRE(abs.linked());

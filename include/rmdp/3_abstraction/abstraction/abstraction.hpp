@@ -1,6 +1,6 @@
 #pragma once
-// The compiled abstraction of a task (issue 4, sections 1, 2, 4, 5): S_ab, A_ab, the maps
-// s -> sigma and (s, a) -> alpha as flat arrays, A_alpha ∩ A^s in CSR form, and grounding().
+// The compiled abstraction of a task: S_ab, A_ab, the maps s -> sigma and (s, a) -> alpha as flat
+// arrays, A_alpha ∩ A^s in CSR form, and grounding().
 
 #include <cstddef>
 #include <cstdint>

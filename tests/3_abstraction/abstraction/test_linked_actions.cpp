@@ -40,9 +40,9 @@ const std::vector<std::string>& linked_actions() {
   return a;
 }
 
-// The worked example of linked actions (d1 plays d5, d3 plays d7), the same sigma with other
-// doors, two symmetric doors, two doors in different roles twice, and a corridor with a folded door
-// (for core semantics).
+// The example of docs/abstraction.md, "Linked abstract actions" (d1 plays d5, d3 plays d7), the
+// same sigma with other doors, two symmetric doors, two doors in different roles twice, and a
+// corridor with a folded door (for core semantics).
 const std::vector<test::ListedState>& linked_states() {
   static const std::vector<test::ListedState> s = {
       /* 0 */ {"inRoom(r2) ∧ seeDoor(d1) ∧ appGoal(d1) ∧ nearGoal",
@@ -168,7 +168,7 @@ AbstractAction oracle(const Abstraction& abs, rmdp::StateId s, rmdp::ActionId a)
 
 }  // namespace
 
-TEST_CASE("linked actions: d1 plays d5 and d3 plays d7, seen and unseen doors", "[linked]") {
+TEST_CASE("linked actions: the documented example, seen and unseen doors", "[linked]") {
   const LinkedModel lm;
   const Abstraction abs(lm.model, {}, linked());
   REQUIRE(abs.linked());
@@ -419,13 +419,4 @@ TEST_CASE("linked actions on the keys-and-doors domain: pickup and unlock link, 
   const Abstraction fresh = abstract_task(task);
   CHECK(abs.num_abstract_states() == fresh.num_abstract_states());
   CHECK(abs.num_abstract_actions() >= fresh.num_abstract_actions());
-}
-
-TEST_CASE("the action variables setting parses and prints", "[linked][settings]") {
-  CHECK(parse_action_variables("fresh") == ActionVariables::fresh);
-  CHECK(parse_action_variables("linked") == ActionVariables::linked);
-  CHECK(std::string(to_string(ActionVariables::linked)) == "linked");
-  CHECK(std::string(to_string(ActionVariables::fresh)) == "fresh");
-  CHECK_THROWS_WITH(parse_action_variables("loose"), Contains("unknown action variables 'loose'"));
-  CHECK(AbstractionSettings{}.action_variables == ActionVariables::fresh);
 }

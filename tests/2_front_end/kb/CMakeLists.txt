@@ -1,5 +1,5 @@
 rmdp_add_test(test_kb
-  SOURCES test_engine.cpp
+  SOURCES test_engine.cpp test_prepared_query.cpp test_state_query.cpp
   DEPENDS rmdp::kb)
 
 rmdp_add_test(test_kb_limits

@@ -1,0 +1,102 @@
+// The Prolog side of rmdp::kb::Engine: SWI-Prolog's start-up, the handles of
+// the runtime (kb_runtime.pl), calls into it and the state every query shares.
+#pragma once
+
+#include <SWI-Prolog.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "query_contexts.hpp"
+#include "rmdp/2_front_end/kb/engine.hpp"
+#include "watchdog.hpp"
+
+namespace rmdp::kb::detail {
+
+struct SymbolAccess {
+  static constexpr Symbol make(std::uintptr_t handle) { return Symbol(handle); }
+};
+
+// True while the process-wide Engine exists: prepared and state queries
+// outliving it must not touch Prolog.
+bool engine_alive() noexcept;
+void set_engine_alive(bool alive) noexcept;
+
+struct EngineImpl {
+  EngineOptions options;
+  std::thread::id owner;
+  std::vector<std::string> argv_storage;  // PL_initialise keeps pointers into argv
+  std::vector<char*> argv;
+
+  // cached predicate handles (PL_predicate does a lookup; cache once)
+  predicate_t p_consult = nullptr, p_declare = nullptr, p_unload = nullptr, p_text_query = nullptr,
+              p_prepare = nullptr, p_run_goal = nullptr, p_prepare_state = nullptr,
+              p_eval_state = nullptr;
+  // cached atoms/functors
+  atom_t a_ok = 0, a_error = 0, a_inf = 0, a_aborted = 0;
+  functor_t f_src3 = 0, f_ok1 = 0, f_ok2 = 0, f_error1 = 0, f_error5 = 0, f_slash2 = 0;
+
+  std::unordered_map<std::string, atom_t> module_atoms;       // registered
+  std::unordered_set<atom_t> registered;                      // atoms we hold a reference to
+  std::unordered_map<atom_t, std::string> names;              // Symbol -> UTF-8 text
+  std::unordered_map<atom_t, SourceLocation> module_sources;  // first source of each KB
+  QueryContexts contexts;                                     // outlives the watchdog
+  std::unique_ptr<Watchdog> watchdog;
+
+  explicit EngineImpl(const EngineOptions& o);
+  ~EngineImpl();
+  EngineImpl(const EngineImpl&) = delete;
+  EngineImpl& operator=(const EngineImpl&) = delete;
+
+  // std::logic_error unless called from the thread that created the engine.
+  void check_thread() const;
+
+  // Call a runtime predicate.  The runtime catches everything, so a Prolog
+  // exception here is an internal error -- except '$aborted', which the
+  // watchdog throws when a goal swallowed time_limit_exceeded (catch/3
+  // re-throws '$aborted' after running the recovery goal).  `goal` and `tl`
+  // (the time limit, s) describe the call in that report.
+  bool call(predicate_t pred, term_t args, const char* what, std::string_view goal = {},
+            double tl = 0);
+
+  // The module's atom, registered on first use.
+  atom_t module_atom(std::string_view m);
+
+  double time_limit_s(const QueryOptions& o) const;
+  int64_t stack_limit(const QueryOptions& o) const;
+  // The solution bound of `o`: an integer, or inf.
+  void put_max(term_t t, const QueryOptions& o) const;
+  // Validate `o` and put its time limit (s) into `tl`, its stack limit (bytes) into `sl`.
+  void put_limits(term_t tl, term_t sl, const QueryOptions& o) const;
+
+  // Result = ok(X) -> X; error(...) -> throw
+  term_t expect_ok1(term_t result);
+
+  // Name/Arity texts as a list of '/'(Name, Arity); Error (usage) for a malformed one.
+  void put_pi_list(term_t list, const std::vector<std::string>& pis);
+
+  // Where a KB's text came from (its first source), for reports that have no better place.
+  SourceLocation source_of(std::string_view module);
+
+  // Keep `a` alive for the engine's lifetime.
+  Symbol adopt(atom_t a);
+  // UTF-8 name of a symbol, cached.
+  const std::string& name(Symbol s);
+  // "pred(a, 3)"
+  std::string to_string(const GroundAtom& atom);
+
+ private:
+  void start_prolog();
+  void load_runtime();
+  void cache_handles();
+  void init_runtime();
+  [[noreturn]] void throw_aborted(std::string_view goal, double tl);
+};
+
+}  // namespace rmdp::kb::detail

@@ -1,0 +1,193 @@
+// rmdp::kb state queries: Engine::state_query and StateQuery.  See state_query.hpp.
+#include "rmdp/2_front_end/kb/state_query.hpp"
+
+#include <SWI-Prolog.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+
+#include "conversion.hpp"
+#include "diagnostics.hpp"
+#include "engine_impl.hpp"
+#include "prolog_guards.hpp"
+#include "terms.hpp"
+
+namespace rmdp::kb {
+namespace detail {
+
+struct StateQueryState {
+  struct Fluent {
+    atom_t name;
+    std::size_t arity;
+    functor_t functor;
+  };
+  EngineImpl* engine = nullptr;
+  atom_t module = 0;          // registered
+  record_t record = nullptr;  // s(FluentHeads, DerivedGoals)
+  std::vector<Fluent> fluents;
+  std::size_t context = 0;  // its description for the watchdog
+
+  StateQueryState() = default;
+  StateQueryState(const StateQueryState&) = delete;
+  StateQueryState& operator=(const StateQueryState&) = delete;
+  ~StateQueryState() {
+    if (record != nullptr && engine_alive() && std::this_thread::get_id() == engine->owner)
+      PL_erase(record);
+  }
+
+  // The declared fluent of `atom`; std::invalid_argument if there is none.
+  const Fluent& fluent_of(const GroundAtom& atom) const {
+    const Fluent* fl = nullptr;  // few fluents: linear search beats hashing
+    for (const Fluent& f : fluents)
+      if (f.name == atom.predicate.handle() && f.arity == atom.args.size()) fl = &f;
+    if (fl == nullptr)
+      throw std::invalid_argument("rmdp::kb::StateQuery: " + engine->to_string(atom) +
+                                  " is not an atom of a declared fluent");
+    return *fl;
+  }
+};
+
+namespace {
+
+// `state` as a list of facts in `list`, built back to front with one scratch argument block.
+void put_facts(const StateQueryState& S, term_t list, std::span<const GroundAtom> state) {
+  std::size_t max_arity = 0;
+  for (const auto& f : state) max_arity = std::max(max_arity, f.args.size());
+  term_t av = PL_new_term_refs(static_cast<int>(std::max<std::size_t>(max_arity, 1)));
+  term_t fact = PL_new_term_ref();
+  PL_put_nil(list);
+  for (auto it = state.rbegin(); it != state.rend(); ++it) {
+    const StateQueryState::Fluent& fl = S.fluent_of(*it);
+    for (std::size_t i = 0; i < it->args.size(); ++i) {
+      const Constant& c = it->args[i];
+      if (c.is_symbol())
+        PL_put_atom(av + i, c.symbol().handle());
+      else
+        check(PL_put_int64(av + i, c.as_integer()), "PL_put_int64");
+    }
+    if (fl.arity == 0)
+      PL_put_atom(fact, fl.name);
+    else
+      check(PL_cons_functor_v(fact, fl.functor, av), "PL_cons_functor_v");
+    check(PL_cons_list(list, fact, list), "PL_cons_list");
+  }
+}
+
+[[noreturn]] void throw_derived_error(const char* what, term_t t) {
+  throw QueryError(ErrorKind::runtime,
+                   one_diag(ErrorKind::runtime, std::string(what) + writeq_of(t)));
+}
+
+// A derived result `t` as a flat ground atom; `x` is a scratch reference.
+GroundAtom ground_atom_of(EngineImpl& I, term_t t, term_t x) {
+  atom_t name = 0;
+  size_t arity = 0;
+  if (!PL_get_name_arity(t, &name, &arity))
+    throw_derived_error("derived result is not an atom: ", t);
+  GroundAtom g{I.adopt(name), {}};
+  g.args.reserve(arity);
+  for (size_t i = 1; i <= arity; ++i) {
+    check(PL_get_arg(i, t, x), "PL_get_arg");
+    atom_t av_atom = 0;
+    int64_t iv = 0;
+    if (PL_get_atom(x, &av_atom))
+      g.args.emplace_back(I.adopt(av_atom));
+    else if (PL_is_integer(x) && PL_get_int64(x, &iv))
+      g.args.push_back(Constant::integer(iv));
+    else
+      throw_derived_error("derived atom is not flat and ground: ", t);
+  }
+  return g;
+}
+
+}  // namespace
+}  // namespace detail
+
+StateQuery Engine::state_query(std::string_view module, const std::vector<std::string>& fluents,
+                               const std::vector<std::string>& derived) {
+  detail::EngineImpl& I = *impl_;
+  I.check_thread();
+  detail::ForeignFrame frame;
+  term_t a = PL_new_term_refs(4);
+  PL_put_atom(a, I.module_atom(module));
+  I.put_pi_list(a + 1, fluents);
+  I.put_pi_list(a + 2, derived);
+  if (!I.call(I.p_prepare_state, a, "prepare_state/4"))
+    detail::throw_internal("prepare_state/4 failed");
+  if (PL_is_functor(a + 3, I.f_error5)) detail::throw_query_error(a + 3);
+  if (!PL_is_functor(a + 3, I.f_ok2))
+    detail::throw_internal("prepare_state/4: " + detail::writeq_of(a + 3));
+  auto state = std::make_unique<detail::StateQueryState>();
+  detail::for_each_element(detail::arg(a + 3, 1), [&](term_t h) {
+    atom_t n = 0;
+    size_t ar = 0;
+    detail::check(PL_get_name_arity(h, &n, &ar), "PL_get_name_arity");
+    I.adopt(n);
+    state->fluents.push_back(detail::StateQueryState::Fluent{n, ar, PL_new_functor(n, ar)});
+  });
+  term_t s = PL_new_term_ref();
+  detail::check(PL_cons_functor(s, PL_new_functor(PL_new_atom("s"), 2), detail::arg(a + 3, 1),
+                                detail::arg(a + 3, 2)),
+                "PL_cons_functor");
+  state->engine = &I;
+  state->module = I.module_atom(module);
+  state->record = PL_record(s);
+  state->context = I.contexts.add("while evaluating a state", I.source_of(module));
+  return StateQuery(std::move(state));
+}
+
+StateQuery::StateQuery(std::unique_ptr<detail::StateQueryState> state) : state_(std::move(state)) {}
+StateQuery::StateQuery(StateQuery&&) noexcept = default;
+StateQuery& StateQuery::operator=(StateQuery&&) noexcept = default;
+StateQuery::~StateQuery() = default;
+
+std::vector<GroundAtom> StateQuery::evaluate(std::span<const GroundAtom> state,
+                                             const QueryOptions& opts) {
+  std::vector<GroundAtom> out;
+  evaluate(state, out, opts);
+  return out;
+}
+
+void StateQuery::evaluate(std::span<const GroundAtom> state, std::vector<GroundAtom>& out,
+                          const QueryOptions& opts) {
+  evaluate_into(state, out, nullptr, opts);
+}
+
+void StateQuery::evaluate(std::span<const GroundAtom> state, std::vector<GroundAtom>& atoms,
+                          std::vector<Value>& terms, const QueryOptions& opts) {
+  evaluate_into(state, atoms, &terms, opts);
+}
+
+void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<GroundAtom>& out,
+                               std::vector<Value>* terms, const QueryOptions& opts) {
+  if (terms) terms->clear();
+  if (!state_) throw std::logic_error("rmdp::kb::StateQuery: moved-from object");
+  const detail::StateQueryState& S = *state_;
+  detail::EngineImpl& I = *S.engine;
+  I.check_thread();
+  out.clear();
+  detail::ForeignFrame frame;
+  term_t a = PL_new_term_refs(7);
+  PL_put_atom(a, S.module);
+  detail::put_facts(S, a + 1, state);
+  term_t s = PL_new_term_ref();
+  detail::check(PL_recorded(S.record, s), "PL_recorded");
+  detail::check(PL_get_arg(1, s, a + 2), "PL_get_arg");
+  detail::check(PL_get_arg(2, s, a + 3), "PL_get_arg");
+  I.put_limits(a + 4, a + 5, opts);
+  I.contexts.current = S.context;
+  if (!I.call(I.p_eval_state, a, "eval_state/7", "state query", I.time_limit_s(opts)))
+    detail::throw_internal("eval_state/7 failed");
+  term_t atoms = I.expect_ok1(a + 6);
+  term_t x = PL_new_term_ref();
+  detail::for_each_element(atoms, [&](term_t t) {
+    if (terms && !detail::is_flat_ground(t))
+      terms->push_back(detail::value_of(t, 0));
+    else
+      out.push_back(detail::ground_atom_of(I, t, x));
+  });
+}
+
+}  // namespace rmdp::kb

@@ -35,7 +35,7 @@
 namespace rmdp::kb {
 
 namespace detail {
-class EngineImpl;  // the Prolog side of the engine (src/2_front_end/kb)
+struct EngineImpl;  // the Prolog side of the engine (src/2_front_end/kb)
 }  // namespace detail
 
 // One chunk of Prolog text with its origin.  For a block that starts at

@@ -5,10 +5,6 @@
 #include <limits>
 #include <vector>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 namespace rmdp::learn {
 
 /// Replacing eligibility traces of Algorithm 1 (and of Algorithms 2-3 over (sigma, alpha)):
@@ -20,9 +16,7 @@ namespace rmdp::learn {
 /// buffer. Nothing is decayed in place; an update walks the window once and multiplies by a
 /// precomputed power table (built by repeated multiplication, so values equal a full-table
 /// implementation bit for bit). A revisited pair's older slot is redirected to one of
-/// `sink_slots` scratch entries after the table, chosen by the slot's time: a pair revisited step
-/// after step (an agent pushing against a wall) would otherwise chain every update through one
-/// memory cell, each addition waiting for the previous store.
+/// `sink_slots` scratch entries after the table, so that an update needs no branch.
 ///
 /// Cut-off c > 0: W is the number of ages k with (gamma*lambda)^k >= c, i.e. every trace below c is
 /// treated as 0 (so each update differs from the exact one by less than |scale| * c per dropped
@@ -39,64 +33,21 @@ class ReplacingTraces {
 
   /// eta <- 0 (new episode). O(1).
   void clear();
-  /// Advances one step: eta(entry) <- 1, every other trace multiplied by the decay.
-  void visit(std::size_t entry) {
-    // The earlier visit of this pair, if still active, no longer carries a trace. Times start at 1
-    // and last_visit_ at 0, so one comparison with the oldest active time decides.
-    const std::uint64_t previous = last_visit_[entry];
-    if (previous >= active_from_)
-      buffer_[previous - buffer_start_] = sink_ + static_cast<std::uint32_t>(previous % sink_slots);
-    if (buffer_.size() >= buffer_limit_) [[unlikely]]
-      drop_expired();
-    buffer_.push_back(static_cast<std::uint32_t>(entry));
-    last_visit_[entry] = time_++;
-    if (active_ < window_) {
-      ++active_;
-      if (powers_.size() < active_) [[unlikely]]
-        powers_.push_back(powers_.back() * decay_);  // exact mode: the table grows with the episode
-    } else {
-      ++active_from_;
-    }
-  }
-  /// values[x] += scale * eta(x) for every active pair x; `values` has num_entries + sink_slots
-  /// slots (the sinks receive garbage).
-  void add_to(double* values, double scale) const {
-    const std::uint32_t* end = buffer_.data() + buffer_.size();  // one past the newest visit
-    const double* power = powers_.data();
-    std::size_t k = 0;
-#if defined(__SSE2__)
-    // Two ages per iteration: one mulpd gives both increments (each lane rounds as mulsd would),
-    // then two scalar additions in slot order, so every value is the same bit for bit (a sink may
-    // appear in both slots only with sink_slots < 2).
-    const __m128d scale2 = _mm_set1_pd(scale);
-    for (; k + 2 <= active_; k += 2) {
-      const __m128d increment = _mm_mul_pd(_mm_loadu_pd(power + k), scale2);
-      const std::uint32_t* at = end - k;
-      values[at[-1]] += _mm_cvtsd_f64(increment);
-      values[at[-2]] += _mm_cvtsd_f64(_mm_unpackhi_pd(increment, increment));
-    }
-#endif
-    for (; k < active_; ++k) values[end[-1 - static_cast<std::ptrdiff_t>(k)]] += scale * power[k];
-  }
+  /// Advances one step: eta(entry) <- 1, every other trace multiplied by the decay. Amortised O(1).
+  void visit(std::size_t entry);
+  /// values[x] += scale * eta(x) for every active pair x, in O(active_slots()); `values` has
+  /// num_entries + sink_slots slots (the sinks receive garbage). Each addition rounds as the
+  /// scalar values[x] += scale * eta(x) does, with or without vector instructions.
+  void add_to(double* values, double scale) const;
   /// eta(entry) now (for tests and inspection).
   double trace(std::size_t entry) const;
 
   /// Number of steps whose visits are still active (window length, including superseded slots).
-  std::size_t active_slots() const {
-    return active_;
-  }
-  std::size_t window() const {
-    return window_;
-  }
-  double decay() const {
-    return decay_;
-  }
-  double cutoff() const {
-    return cutoff_;
-  }
-  std::size_t num_entries() const {
-    return last_visit_.size();
-  }
+  std::size_t active_slots() const { return active_; }
+  std::size_t window() const { return window_; }
+  double decay() const { return decay_; }
+  double cutoff() const { return cutoff_; }
+  std::size_t num_entries() const { return last_visit_.size(); }
 
  private:
   /// Keeps only the last window_-1 slots of the buffer; amortised O(1) per visit.
@@ -117,3 +68,5 @@ class ReplacingTraces {
 };
 
 }  // namespace rmdp::learn
+
+#include "rmdp/4_learning/learn/detail/eligibility_traces.hpp"  // IWYU pragma: export

@@ -23,12 +23,9 @@ class EpsilonGreedyPolicy {
   void distribution(StateId s, std::span<const ActionId> allowed, std::span<double> out) const;
 
   double epsilon() const { return epsilon_; }
-  /// The exploration coin alone (one draw): true with probability epsilon. What sample() flips
-  /// first; S2L-RL flips it too before following any of its policies greedily.
-  bool explores(Rng& rng) const {
-    // uniform_real(rng) < epsilon, compared on the integer draw: (x >> 11) * 2^-53 < epsilon.
-    return (rng() >> 11) < explore_below_;
-  }
+  /// The exploration coin alone (one draw): true exactly when uniform_real(rng) < epsilon. What
+  /// sample() flips first; S2L-RL flips it too before following any of its policies greedily.
+  bool explores(Rng& rng) const;
   void set_epsilon(double epsilon);
 
  private:
@@ -37,12 +34,8 @@ class EpsilonGreedyPolicy {
   std::uint64_t explore_below_;  // ceil(epsilon * 2^53), exact
 };
 
-[[gnu::always_inline]] inline ActionId EpsilonGreedyPolicy::sample(
-    StateId s, std::span<const ActionId> allowed, Rng& rng) const {
-  if (explores(rng)) return allowed[uniform_index(rng, allowed.size())];
-  return greedy_.sample(s, allowed, rng);
-}
-
 static_assert(Policy<EpsilonGreedyPolicy>);
 
 }  // namespace rmdp::learn
+
+#include "rmdp/4_learning/learn/detail/epsilon_greedy_policy.hpp"  // IWYU pragma: export

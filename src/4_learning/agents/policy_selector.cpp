@@ -2,10 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "rmdp/0_base/base/error.hpp"
+
 namespace rmdp::agents {
+namespace {
+
+std::string shown(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+}  // namespace
 
 PolicySelector::PolicySelector(std::size_t num_policies, double initial_temperature,
                                double temperature_step)
@@ -14,10 +26,13 @@ PolicySelector::PolicySelector(std::size_t num_policies, double initial_temperat
       sums_(num_policies, 0.0),
       counts_(num_policies, 0) {
   if (num_policies == 0) throw std::invalid_argument("PolicySelector: no policy to select from");
-  if (!std::isfinite(initial_temperature) || !std::isfinite(temperature_step))
-    throw std::invalid_argument(
-        "PolicySelector: the temperature tau0 = " + std::to_string(initial_temperature) +
-        " and its step delta_tau = " + std::to_string(temperature_step) + " must be finite");
+  // Both come from S2lParameters, a user's settings.
+  if (!std::isfinite(initial_temperature))
+    throw SettingsError("S2lParameters::initial_temperature",
+                        "must be finite, got " + shown(initial_temperature));
+  if (!std::isfinite(temperature_step))
+    throw SettingsError("S2lParameters::temperature_step",
+                        "must be finite, got " + shown(temperature_step));
 }
 
 double PolicySelector::value(std::size_t j) const {

@@ -10,7 +10,6 @@
 
 namespace rmdp::learn {
 
-
 void GreedyPolicy::distribution(StateId s, std::span<const ActionId> allowed,
                                 std::span<double> out) const {
   const double* values = q_->row(s);
@@ -29,7 +28,8 @@ EpsilonGreedyPolicy::EpsilonGreedyPolicy(const QFunction& q, double epsilon)
 
 void EpsilonGreedyPolicy::set_epsilon(double epsilon) {
   if (!(epsilon >= 0.0 && epsilon <= 1.0))
-    throw std::invalid_argument("epsilon must be in [0, 1], got " + std::to_string(epsilon));
+    throw std::invalid_argument("EpsilonGreedyPolicy: epsilon must be in [0, 1], got " +
+                                std::to_string(epsilon));
   epsilon_ = epsilon;
   explore_below_ = static_cast<std::uint64_t>(std::ceil(epsilon * 0x1.0p53));
 }
@@ -47,7 +47,7 @@ SoftmaxPolicy::SoftmaxPolicy(const QFunction& q, double temperature) : q_(&q), t
 
 void SoftmaxPolicy::set_temperature(double temperature) {
   if (!(temperature > 0.0) || !std::isfinite(temperature))
-    throw std::invalid_argument("softmax temperature must be positive and finite, got " +
+    throw std::invalid_argument("SoftmaxPolicy: temperature must be positive and finite, got " +
                                 std::to_string(temperature));
   temperature_ = temperature;
 }

@@ -1,67 +1,100 @@
 #include "rmdp/4_learning/learn/sarsa_lambda.hpp"
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "rmdp/0_base/base/error.hpp"
 
 namespace rmdp::learn {
 namespace {
 
-void require_unit(const char* name, double value, bool open_top = false) {
-  if (!(value >= 0.0 && (open_top ? value < 1.0 : value <= 1.0)))
-    throw std::invalid_argument(std::string("Sarsa(lambda): ") + name + " must be in [0, 1" +
-                                (open_top ? ")" : "]") + ", got " + std::to_string(value));
+std::string shown(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+/// What is wrong with a value that must lie in [0, 1] (or [0, 1) with `open_top`); empty if
+/// nothing is.
+std::string unit_problem(double value, bool open_top = false) {
+  if (value >= 0.0 && (open_top ? value < 1.0 : value <= 1.0)) return {};
+  return std::string("must be in [0, 1") + (open_top ? ")" : "]") + ", got " + shown(value);
+}
+
+std::string cutoff_problem(double cutoff) {
+  if (cutoff >= 0.0 && cutoff <= SarsaLambda::max_trace_cutoff) return {};
+  return "must be in [0, 1e-4], got " + shown(cutoff);
+}
+
+std::string finite_problem(double value) {
+  if (std::isfinite(value)) return {};
+  return "must be finite, got " + shown(value);
+}
+
+std::string setting(const char* field) {
+  return std::string("SarsaLambdaParameters::") + field;
+}
+
+/// A parameters object comes from settings (a user's choice): a bad value is a SettingsError.
+void require_setting(const char* field, const std::string& problem) {
+  if (!problem.empty()) throw SettingsError(setting(field), problem);
+}
+
+/// A setter's argument comes from the calling program: a bad value is a programming error.
+void require_argument(const char* field, const std::string& problem) {
+  if (!problem.empty()) throw std::invalid_argument(setting(field) + " " + problem);
+}
+
+const SarsaLambdaParameters& validated(const SarsaLambdaParameters& parameters) {
+  validate(parameters);
+  return parameters;
 }
 
 }  // namespace
 
 void validate(const SarsaLambdaParameters& p) {
-  require_unit("mu", p.learning_rate);
-  require_unit("epsilon", p.epsilon);
-  require_unit("gamma", p.discount, true);
-  require_unit("lambda", p.trace_decay);
-  if (!(p.trace_cutoff >= 0.0 && p.trace_cutoff <= SarsaLambda::max_trace_cutoff))
-    throw std::invalid_argument("Sarsa(lambda): the trace cut-off must be in [0, 1e-4], got " +
-                                std::to_string(p.trace_cutoff));
+  require_setting("learning_rate", unit_problem(p.learning_rate));
+  require_setting("epsilon", unit_problem(p.epsilon));
+  require_setting("discount", unit_problem(p.discount, true));
+  require_setting("trace_decay", unit_problem(p.trace_decay));
+  require_setting("trace_cutoff", cutoff_problem(p.trace_cutoff));
+  require_setting("initial_q", finite_problem(p.initial_q));
 }
 
 SarsaLambda::SarsaLambda(std::size_t num_states, std::size_t num_actions,
                          const SarsaLambdaParameters& parameters)
-    : parameters_(parameters),
+    : parameters_(validated(parameters)),
       q_(num_states, num_actions, parameters.initial_q),
       traces_(num_states * num_actions, 0.0, 0.0) {
-  set_learning_rate(parameters.learning_rate);
-  set_epsilon(parameters.epsilon);
-  require_unit("gamma", parameters.discount, true);
-  require_unit("lambda", parameters.trace_decay);
-  set_trace_cutoff(parameters.trace_cutoff);
+  rebuild_traces();
 }
 
 void SarsaLambda::set_learning_rate(double mu) {
-  require_unit("mu", mu);
+  require_argument("learning_rate", unit_problem(mu));
   parameters_.learning_rate = mu;
 }
 
 void SarsaLambda::set_discount(double gamma) {
-  require_unit("gamma", gamma, true);
+  require_argument("discount", unit_problem(gamma, true));
   parameters_.discount = gamma;
   rebuild_traces();
 }
 
 void SarsaLambda::set_trace_decay(double lambda) {
-  require_unit("lambda", lambda);
+  require_argument("trace_decay", unit_problem(lambda));
   parameters_.trace_decay = lambda;
   rebuild_traces();
 }
 
 void SarsaLambda::set_epsilon(double epsilon) {
-  require_unit("epsilon", epsilon);
+  require_argument("epsilon", unit_problem(epsilon));
   parameters_.epsilon = epsilon;
 }
 
 void SarsaLambda::set_trace_cutoff(double cutoff) {
-  if (!(cutoff >= 0.0 && cutoff <= max_trace_cutoff))
-    throw std::invalid_argument("Sarsa(lambda): the trace cut-off must be in [0, 1e-4], got " +
-                                std::to_string(cutoff));
+  require_argument("trace_cutoff", cutoff_problem(cutoff));
   parameters_.trace_cutoff = cutoff;
   rebuild_traces();
 }

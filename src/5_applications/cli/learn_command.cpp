@@ -14,8 +14,10 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "abstraction_options.hpp"
@@ -34,6 +36,27 @@ namespace {
 // Beyond these the learners' arithmetic (Q updates, the softmax of tau * W) leaves the doubles.
 constexpr double max_initial_q = 1e12;
 constexpr double max_temperature = 1e6;
+
+// The --algo names; CLI11 admits only these.
+constexpr std::pair<std::string_view, experiment::Algorithm> kAlgorithms[] = {
+    {"sarsa", experiment::Algorithm::sarsa},
+    {"active", experiment::Algorithm::active},
+    {"passive", experiment::Algorithm::passive},
+    {"s2l", experiment::Algorithm::s2l},
+};
+
+std::vector<std::string> algorithm_names() {
+  std::vector<std::string> names;
+  for (const auto& [name, algorithm] : kAlgorithms) names.emplace_back(name);
+  return names;
+}
+
+experiment::Algorithm algorithm_named(std::string_view name) {
+  for (const auto& [known, algorithm] : kAlgorithms)
+    if (known == name) return algorithm;
+  throw Error("--algo: unknown algorithm \"" + std::string(name) +
+              "\": expected sarsa, active, passive or s2l");
+}
 
 /// The pattern with every "{run}" replaced by `run`.
 std::string expand_run(const std::string& pattern, std::size_t run) {
@@ -154,7 +177,7 @@ int run_learn(const LearnCommandOptions& o) {
     const abstraction::AbstractionSettings abstraction_settings = settings_of(o.abstraction);
     // Everything that can be known from the command line is checked before the compilation and
     // the learning: a bad path must not cost the results.
-    const experiment::Algorithm algorithm = experiment::parse_algorithm(o.algorithm);
+    const experiment::Algorithm algorithm = algorithm_named(o.algorithm);
     if (!o.reuse.empty() && algorithm != experiment::Algorithm::s2l)
       throw Error("--reuse needs --algo s2l (past policies are S2L-RL's, Algorithm 4)");
     if (!o.save_abstract_policy.empty() && algorithm == experiment::Algorithm::sarsa)
@@ -262,7 +285,7 @@ Command add_learn_command(CLI::App& parent) {
   add_task_options(*app, o->task);
   app->add_option("--algo", o->algorithm, "sarsa (Algorithm 1), active (2), passive (3) or s2l (4)")
       ->required()
-      ->check(CLI::IsMember({"sarsa", "active", "passive", "s2l"}));
+      ->check(CLI::IsMember(algorithm_names()));
   app->add_option("--episodes", o->episodes, "Episodes per run, K (default 1000)")
       ->check(count_in(1));
   app->add_option("--max-steps", o->max_steps,

@@ -10,6 +10,20 @@ namespace {
 constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"CompileOptions::max_states", "--max-states"},
     {"CompileOptions::memory_budget", "--memory-limit"},
+    // rmdp learn
+    {"ExperimentSettings::algorithm", "--algo"},
+    {"ExperimentSettings::episodes", "--episodes"},
+    {"ExperimentSettings::max_steps", "--max-steps"},
+    {"ExperimentSettings::runs", "--runs"},
+    {"ExperimentSettings::jobs", "--jobs"},
+    {"SarsaLambdaParameters::learning_rate", "--learning-rate"},
+    {"SarsaLambdaParameters::discount", "--discount"},
+    {"SarsaLambdaParameters::trace_decay", "--lambda"},
+    {"SarsaLambdaParameters::epsilon", "--epsilon"},
+    {"SarsaLambdaParameters::trace_cutoff", "--trace-cutoff"},
+    {"SarsaLambdaParameters::initial_q", "--initial-q"},
+    {"S2lParameters::initial_temperature", "--tau0"},
+    {"S2lParameters::temperature_step", "--delta-tau"},
 };
 
 }  // namespace

@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <exception>
 #include <mutex>
-#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -23,15 +21,6 @@
 #include "rmdp/4_learning/learn/sarsa_lambda.hpp"
 
 namespace rmdp::experiment {
-
-Algorithm parse_algorithm(std::string_view text) {
-  if (text == "sarsa") return Algorithm::sarsa;
-  if (text == "active") return Algorithm::active;
-  if (text == "passive") return Algorithm::passive;
-  if (text == "s2l") return Algorithm::s2l;
-  throw Error("unknown algorithm \"" + std::string(text) +
-              "\": expected sarsa, active, passive or s2l");
-}
 
 const char* to_string(Algorithm algorithm) {
   switch (algorithm) {
@@ -82,30 +71,37 @@ bool evaluated(std::size_t episode, const ExperimentSettings& settings) {
   return k != 0 && (episode == 0 || (episode + 1) % k == 0 || episode + 1 == settings.episodes);
 }
 
+std::string size_text(double bytes) {
+  if (bytes < 1048576.0) return std::to_string(static_cast<unsigned long long>(bytes)) + " bytes";
+  return std::to_string(static_cast<unsigned long long>(bytes / 1048576.0)) + " MB";
+}
+
+void require_at_least_one(const char* field, std::size_t value) {
+  if (value == 0)
+    throw SettingsError(std::string("ExperimentSettings::") + field, "must be at least 1, got 0");
+}
+
 void validate(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
               const std::vector<transfer::PastPolicy>& past) {
-  if (settings.episodes == 0)
-    throw std::invalid_argument("experiment: episodes must be at least 1");
-  if (settings.runs == 0) throw std::invalid_argument("experiment: runs must be at least 1");
-  if (settings.jobs == 0) throw std::invalid_argument("experiment: jobs must be at least 1");
-  if (settings.max_steps && *settings.max_steps == 0)
-    throw std::invalid_argument("experiment: max_steps must be at least 1");
-  if (!std::isfinite(settings.parameters.sarsa.initial_q))
-    throw std::invalid_argument("experiment: initial_q must be finite");
+  require_at_least_one("episodes", settings.episodes);
+  require_at_least_one("runs", settings.runs);
+  require_at_least_one("jobs", settings.jobs);
+  if (settings.max_steps) require_at_least_one("max_steps", *settings.max_steps);
+  learn::validate(settings.parameters.sarsa);
   if (!past.empty() && settings.algorithm != Algorithm::s2l)
-    throw std::invalid_argument(
-        std::string("experiment: past policies need the s2l algorithm, not ") +
-        to_string(settings.algorithm));
+    throw SettingsError(
+        "ExperimentSettings::algorithm",
+        std::string("must be s2l to reuse past policies, got ") + to_string(settings.algorithm));
   const double need = estimated_result_bytes(settings, abstraction);
   const double budget =
       settings.memory_budget != 0 ? static_cast<double>(settings.memory_budget) : physical_memory();
   if (budget > 0 && need > budget)
-    throw std::invalid_argument(
-        "experiment: runs x episodes = " + std::to_string(settings.runs) + " x " +
-        std::to_string(settings.episodes) + ": the results would take about " +
-        std::to_string(static_cast<unsigned long long>(need / 1048576.0)) +
-        " MB, more than the memory budget (" +
-        std::to_string(static_cast<unsigned long long>(budget / 1048576.0)) + " MB)");
+    throw SettingsError(
+        "ExperimentSettings::memory_budget",
+        "of " + size_text(budget) + (settings.memory_budget == 0 ? " (the machine's memory)" : "") +
+            " is less than the results of runs x episodes = " + std::to_string(settings.runs) +
+            " x " + std::to_string(settings.episodes) + " would take (about " + size_text(need) +
+            ")");
   // Parameter ranges are checked by constructing the learners once, before any thread starts.
   if (settings.algorithm == Algorithm::s2l || settings.algorithm == Algorithm::passive) {
     const agents::S2lRl probe(abstraction, settings.parameters, past);

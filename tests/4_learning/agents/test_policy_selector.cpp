@@ -4,8 +4,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
+#include "rmdp/0_base/base/error.hpp"
 #include "rmdp/4_learning/agents/policy_selector.hpp"
 
 using rmdp::Rng;
@@ -79,5 +81,14 @@ TEST_CASE("a large tau W does not overflow the softmax", "[s2l][selector]") {
 
 TEST_CASE("bad selector settings are rejected", "[s2l][selector]") {
   CHECK_THROWS_AS(PolicySelector(0, 0.0, 0.05), std::invalid_argument);
-  CHECK_THROWS_AS(PolicySelector(2, std::nan(""), 0.05), std::invalid_argument);
+  // The temperatures are S2L-RL's settings, named as such.
+  CHECK_THROWS_AS(PolicySelector(2, std::nan(""), 0.05), rmdp::SettingsError);
+  CHECK_THROWS_WITH(PolicySelector(2, 0.0, std::numeric_limits<double>::infinity()),
+                    "S2lParameters::temperature_step must be finite, got inf");
+  try {
+    PolicySelector(2, std::nan(""), std::nan(""));
+    FAIL("a NaN temperature was accepted");
+  } catch (const rmdp::SettingsError& e) {
+    CHECK(e.setting() == "S2lParameters::initial_temperature");
+  }
 }

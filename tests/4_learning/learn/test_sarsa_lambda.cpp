@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
+#include <limits>
+#include <string>
 #include <vector>
 
+#include "rmdp/0_base/base/error.hpp"
 #include "rmdp/1_model/model/tabular_environment.hpp"
 #include "rmdp/2_front_end/gridworld/gridworld.hpp"
 #include "rmdp/4_learning/learn/sarsa_lambda.hpp"
@@ -124,16 +127,15 @@ TEST_CASE("one update follows the TD error of Algorithm 1", "[sarsa]") {
   CHECK(sarsa.q()(0, 0) == Approx(1.4 - 0.45));
 }
 
-TEST_CASE("parameter setters validate their ranges", "[sarsa]") {
+TEST_CASE("parameter setters reject a value out of range as a programming error", "[sarsa]") {
   learn::SarsaLambda sarsa(2, 2);
   CHECK_THROWS_AS(sarsa.set_learning_rate(1.5), std::invalid_argument);
   CHECK_THROWS_AS(sarsa.set_discount(1.0), std::invalid_argument);
   CHECK_THROWS_AS(sarsa.set_trace_decay(-0.1), std::invalid_argument);
   CHECK_THROWS_AS(sarsa.set_epsilon(2.0), std::invalid_argument);
   CHECK_THROWS_AS(sarsa.set_trace_cutoff(1e-3), std::invalid_argument);
-  learn::SarsaLambdaParameters bad;
-  bad.discount = 1.0;
-  CHECK_THROWS_AS(learn::SarsaLambda(2, 2, bad), std::invalid_argument);
+  CHECK_THROWS_WITH(sarsa.set_learning_rate(-1.0),
+                    "SarsaLambdaParameters::learning_rate must be in [0, 1], got -1");
   sarsa.set_trace_cutoff(0.0);
   CHECK(sarsa.traces().window() == learn::ReplacingTraces::unbounded);
 }
@@ -237,4 +239,40 @@ TEST_CASE("run_episode drops the bootstrap term at a goal and keeps it at trunca
     CHECK(sarsa.q()(2, 0) == 0.5);  // the goal's entries are never updated
     CHECK(sarsa.q()(2, 1) == 0.5);
   }
+}
+
+TEST_CASE("parameters out of range are settings errors naming the field", "[sarsa]") {
+  const auto problem_of = [](const learn::SarsaLambdaParameters& p) -> std::string {
+    try {
+      learn::validate(p);
+    } catch (const rmdp::SettingsError& e) {
+      // The constructor refuses the same setting.
+      CHECK_THROWS_AS(learn::SarsaLambda(2, 2, p), rmdp::SettingsError);
+      CHECK_THROWS_WITH(learn::SarsaLambda(2, 2, p), std::string(e.what()));
+      return e.what();
+    }
+    return "accepted";
+  };
+  learn::SarsaLambdaParameters p;
+  CHECK(problem_of(p) == "accepted");
+  p.learning_rate = 1.5;
+  CHECK(problem_of(p) == "SarsaLambdaParameters::learning_rate must be in [0, 1], got 1.5");
+  p = {};
+  p.epsilon = -0.5;
+  CHECK(problem_of(p) == "SarsaLambdaParameters::epsilon must be in [0, 1], got -0.5");
+  p = {};
+  p.discount = 1.0;
+  CHECK(problem_of(p) == "SarsaLambdaParameters::discount must be in [0, 1), got 1");
+  p = {};
+  p.trace_decay = 2.0;
+  CHECK(problem_of(p) == "SarsaLambdaParameters::trace_decay must be in [0, 1], got 2");
+  p = {};
+  p.trace_cutoff = 1e-3;
+  CHECK(problem_of(p) == "SarsaLambdaParameters::trace_cutoff must be in [0, 1e-4], got 0.001");
+  p = {};
+  p.initial_q = std::numeric_limits<double>::infinity();
+  CHECK(problem_of(p) == "SarsaLambdaParameters::initial_q must be finite, got inf");
+  // The first field out of range, in declaration order.
+  p.learning_rate = 2.0;
+  CHECK(problem_of(p) == "SarsaLambdaParameters::learning_rate must be in [0, 1], got 2");
 }

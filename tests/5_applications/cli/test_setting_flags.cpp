@@ -15,3 +15,14 @@ TEST_CASE("a setting no flag sets keeps the library's name", "[cli]") {
   CHECK(settings_message("NoSuchSettings::field", "must be positive") ==
         "NoSuchSettings::field must be positive");
 }
+
+TEST_CASE("the learners' settings are reported under the flags of rmdp learn", "[cli]") {
+  CHECK(flag_of_setting("ExperimentSettings::episodes") == "--episodes");
+  CHECK(flag_of_setting("ExperimentSettings::algorithm") == "--algo");
+  CHECK(flag_of_setting("SarsaLambdaParameters::trace_decay") == "--lambda");
+  CHECK(flag_of_setting("S2lParameters::initial_temperature") == "--tau0");
+  CHECK(settings_message("ExperimentSettings::runs", "must be at least 1, got 0") ==
+        "--runs: must be at least 1, got 0");
+  // No flag sets the results' memory budget: the library's name stays.
+  CHECK_FALSE(flag_of_setting("ExperimentSettings::memory_budget").has_value());
+}

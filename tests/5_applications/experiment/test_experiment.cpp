@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "rmdp/0_base/base/error.hpp"
 #include "rmdp/2_front_end/domain/compiler.hpp"
 #include "rmdp/2_front_end/domain/domain.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
@@ -40,9 +41,12 @@ std::string csv_of(const experiment::ExperimentResult& r) {
 TEST_CASE("every algorithm gives the same CSV bytes on 1 and 2 threads",
           "[experiment][determinism]") {
   const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
-  for (const char* name : {"sarsa", "active", "passive", "s2l"}) {
+  for (const experiment::Algorithm algorithm :
+       {experiment::Algorithm::sarsa, experiment::Algorithm::active, experiment::Algorithm::passive,
+        experiment::Algorithm::s2l}) {
+    const char* name = experiment::to_string(algorithm);
     experiment::ExperimentSettings s;
-    s.algorithm = experiment::parse_algorithm(name);
+    s.algorithm = algorithm;
     s.episodes = 60;
     s.runs = 5;
     s.seed = 99;
@@ -95,38 +99,65 @@ TEST_CASE("a max-steps setting truncates episodes", "[experiment]") {
 TEST_CASE("bad experiment settings are rejected before any run", "[experiment]") {
   const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
   experiment::ExperimentSettings s;
+  // Named as settings, by the field of the struct that declares them: the library knows nothing
+  // of the command line.
+  const auto setting_of = [&](const experiment::ExperimentSettings& settings,
+                              const std::vector<transfer::PastPolicy>& past = {}) -> std::string {
+    try {
+      experiment::run_experiment(a, settings, past);
+    } catch (const SettingsError& e) {
+      return e.setting();
+    }
+    return "accepted";
+  };
   s.episodes = 0;
-  // Named as settings: the library knows nothing of the command line.
-  CHECK_THROWS_WITH(experiment::run_experiment(a, s), "experiment: episodes must be at least 1");
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s),
+                    "ExperimentSettings::episodes must be at least 1, got 0");
   s = {};
   s.runs = 0;
-  CHECK_THROWS_WITH(experiment::run_experiment(a, s), "experiment: runs must be at least 1");
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s),
+                    "ExperimentSettings::runs must be at least 1, got 0");
+  s = {};
+  s.jobs = 0;
+  CHECK(setting_of(s) == "ExperimentSettings::jobs");
+  s = {};
+  s.max_steps = 0;
+  CHECK(setting_of(s) == "ExperimentSettings::max_steps");
   s = {};
   s.parameters.sarsa.initial_q = std::numeric_limits<double>::infinity();
-  CHECK_THROWS_WITH(experiment::run_experiment(a, s), "experiment: initial_q must be finite");
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s),
+                    "SarsaLambdaParameters::initial_q must be finite, got inf");
   // Results that cannot fit are refused up front with the estimate, not by std::bad_alloc later.
   s = {};
   s.runs = 100'000'000;
   s.episodes = 1'000'000'000'000;
+  CHECK(setting_of(s) == "ExperimentSettings::memory_budget");
   CHECK_THROWS_WITH(experiment::run_experiment(a, s),
-                    Catch::StartsWith("experiment: runs x episodes = 100000000 x 1000000000000: "
-                                      "the results would take about "));
+                    Catch::Contains("(the machine's memory) is less than the results of runs x "
+                                    "episodes = 100000000 x 1000000000000 would take (about "));
   s = {};
   s.episodes = 1000;
   s.memory_budget = 1000;
   CHECK(experiment::estimated_result_bytes(s, a) > 1000 * sizeof(agents::EpisodeStatistics));
   CHECK_THROWS_WITH(experiment::run_experiment(a, s),
-                    Catch::Contains("more than the memory budget"));
+                    Catch::StartsWith("ExperimentSettings::memory_budget of 1000 bytes is less "
+                                      "than the results of runs x episodes = 1 x 1000"));
   s = {};
   s.parameters.sarsa.epsilon = 1.5;
-  CHECK_THROWS_AS(experiment::run_experiment(a, s), std::invalid_argument);
+  CHECK(setting_of(s) == "SarsaLambdaParameters::epsilon");
+  s = {};
+  s.parameters.initial_temperature = std::numeric_limits<double>::quiet_NaN();
+  CHECK(setting_of(s) == "S2lParameters::initial_temperature");
   s = {};
   s.algorithm = experiment::Algorithm::sarsa;
   std::vector<transfer::PastPolicy> past{transfer::PastPolicy(
       "p", std::vector<std::vector<abstraction::AbstractActionId>>(a.num_abstract_states()),
       a.num_abstract_actions())};
-  CHECK_THROWS_WITH(experiment::run_experiment(a, s, past), Catch::Contains("s2l"));
-  CHECK_THROWS_AS(experiment::parse_algorithm("q-learning"), Error);
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s, past),
+                    "ExperimentSettings::algorithm must be s2l to reuse past policies, got sarsa");
+  s.algorithm = experiment::Algorithm::s2l;
+  s.episodes = 2;
+  CHECK(setting_of(s, past) == "accepted");
 }
 
 TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomically",

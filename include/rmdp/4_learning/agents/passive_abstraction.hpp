@@ -20,7 +20,7 @@ namespace rmdp::agents {
 class PassiveAbstraction {
  public:
   /// The abstract level's Sarsa(lambda) parameters (mu, gamma, lambda, trace cut-off, Q_0);
-  /// throws std::invalid_argument on one out of range.
+  /// throws rmdp::SettingsError naming one out of range (learn::validate).
   PassiveAbstraction(const abstraction::Abstraction& abstraction,
                      const learn::SarsaLambdaParameters& parameters);
   PassiveAbstraction(abstraction::Abstraction&&, const learn::SarsaLambdaParameters&) = delete;

@@ -17,7 +17,9 @@ namespace rmdp::agents {
 /// policy order (the last policy takes what rounding leaves).
 class PolicySelector {
  public:
-  /// Throws std::invalid_argument when num_policies is 0 or a temperature is not finite.
+  /// The temperatures are S2lParameters::initial_temperature and ::temperature_step: throws
+  /// rmdp::SettingsError naming the first that is not finite; std::invalid_argument when
+  /// num_policies is 0.
   PolicySelector(std::size_t num_policies, double initial_temperature, double temperature_step);
 
   std::size_t num_policies() const { return sums_.size(); }

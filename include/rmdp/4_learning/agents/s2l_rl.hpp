@@ -49,7 +49,8 @@ struct S2lParameters {
 /// Keeps a reference to the abstraction (and through it to the model), which must outlive it.
 class S2lRl {
  public:
-  /// Throws std::invalid_argument on bad parameters or a past policy over another number of sigma.
+  /// Throws rmdp::SettingsError naming a bad parameter, std::invalid_argument on a past policy
+  /// over another number of sigma.
   S2lRl(const abstraction::Abstraction& abstraction, const S2lParameters& parameters,
         std::vector<transfer::PastPolicy> past_policies = {});
   S2lRl(abstraction::Abstraction&&, const S2lParameters&,

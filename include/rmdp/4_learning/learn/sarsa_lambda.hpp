@@ -26,8 +26,9 @@ struct SarsaLambdaParameters {
   double initial_q = 0.0;
 };
 
-/// Throws std::invalid_argument naming the first parameter out of range (mu, epsilon, lambda in
-/// [0, 1], gamma in [0, 1), cut-off in [0, 1e-4]).
+/// Throws rmdp::SettingsError naming the first parameter out of range, in declaration order
+/// (`SarsaLambdaParameters::learning_rate must be in [0, 1], got 1.5`): learning_rate, epsilon
+/// and trace_decay in [0, 1], discount in [0, 1), trace_cutoff in [0, 1e-4], initial_q finite.
 void validate(const SarsaLambdaParameters& parameters);
 
 /// Sarsa(lambda) exactly as Algorithm 1: replacing traces reset every episode, epsilon-greedy
@@ -42,7 +43,7 @@ class SarsaLambda {
  public:
   static constexpr double max_trace_cutoff = 1e-4;
 
-  /// Throws std::invalid_argument on a parameter out of range.
+  /// Throws rmdp::SettingsError on a parameter out of range, as validate() does.
   SarsaLambda(std::size_t num_states, std::size_t num_actions,
               const SarsaLambdaParameters& parameters = {});
 
@@ -50,6 +51,9 @@ class SarsaLambda {
   QFunction& q() { return q_; }
   const SarsaLambdaParameters& parameters() const { return parameters_; }
   const ReplacingTraces& traces() const { return traces_; }
+
+  // Each setter changes one parameter; a value out of its range (validate()'s) is the calling
+  // program's mistake: std::invalid_argument naming the parameter.
 
   /// mu in [0, 1].
   void set_learning_rate(double mu);

@@ -7,7 +7,6 @@
 #include <functional>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
@@ -18,7 +17,7 @@
 
 namespace rmdp::experiment {
 
-/// The learners of `rmdp learn --algo`.
+/// The learners an experiment runs.
 enum class Algorithm {
   sarsa,    ///< Sarsa(lambda), Algorithm 1 (the paper's "Concrete")
   active,   ///< active abstraction, Algorithm 2 ("Abs-active")
@@ -26,8 +25,7 @@ enum class Algorithm {
   s2l,      ///< S2L-RL, Algorithm 4 (with reuse when past policies are given)
 };
 
-/// "sarsa" | "active" | "passive" | "s2l"; throws rmdp::Error naming the value otherwise.
-Algorithm parse_algorithm(std::string_view text);
+/// "sarsa" | "active" | "passive" | "s2l", as the results' summary records the algorithm.
 const char* to_string(Algorithm algorithm);
 
 /// One experiment. The defaults are the paper's (Section 5.2).
@@ -89,8 +87,10 @@ double estimated_result_bytes(const ExperimentSettings& settings,
 /// settings.jobs threads; run r is seeded from derive_seed(settings.seed, r) only, so the result
 /// is bit-identical for every J. `past` (S2L-RL only) are the past abstract policies, bound to
 /// this abstraction. `progress` is called (serialised, from worker threads) every few episodes.
-/// Throws std::invalid_argument on bad settings (naming the setting: "experiment: runs must be at
-/// least 1"), before any run starts; rmdp::Error when the threads cannot be started.
+/// Throws rmdp::SettingsError on bad settings, before any run starts, naming the setting as it is
+/// declared ("ExperimentSettings::runs must be at least 1, got 0"; the learners' parameters as
+/// learn::validate and PolicySelector name them; "ExperimentSettings::memory_budget ..." when the
+/// results would not fit); rmdp::Error when the threads cannot be started.
 ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
                                 const ExperimentSettings& settings,
                                 const std::vector<transfer::PastPolicy>& past = {},

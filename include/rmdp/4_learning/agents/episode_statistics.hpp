@@ -1,5 +1,5 @@
 #pragma once
-// What one learning episode of any agent did: the per-episode statistics of issue 5, section 3.
+// What one learning episode of any agent did: the statistics every learner reports per episode.
 
 #include <cstddef>
 #include <cstdint>
@@ -33,7 +33,7 @@ struct EpisodeStatistics {
   /// Groundings that succeeded (a drawn from A_alpha ∩ A^s).
   std::size_t groundings = 0;
   /// Greedy steps of a past policy in a sigma the policy file does not know: a uniformly random
-  /// allowed action instead (issue 5, section 2).
+  /// allowed action instead.
   std::size_t absent_fallbacks = 0;
   /// Exact V^pi (Equation 1) after this episode of the greedy concrete / greedy grounded abstract
   /// policy; NaN when not evaluated in this episode or when the agent has no such policy.

@@ -1,6 +1,6 @@
 #pragma once
-// Repeated learning runs of one agent on one task: the experiments of Sections 3.3 and 5.2
-// (issue 5, sections 3 and 4), on J threads with results independent of J.
+// Repeated learning runs of one agent on one task (the experiments of Sections 3.3 and 5.2),
+// on J threads with results independent of J.
 
 #include <cstddef>
 #include <cstdint>

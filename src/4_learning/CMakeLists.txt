@@ -2,7 +2,8 @@
 
 # Q functions, eligibility traces, policies, Sarsa(lambda) (Algorithm 1).
 rmdp_add_library(learn LAYER learning
-  SOURCES learn/q_function.cpp learn/eligibility_traces.cpp learn/policies.cpp learn/sarsa_lambda.cpp
+  SOURCES learn/q_function.cpp learn/eligibility_traces.cpp learn/greedy_policy.cpp
+          learn/epsilon_greedy_policy.cpp learn/softmax_policy.cpp learn/sarsa_lambda.cpp
   DEPENDS rmdp::model Eigen3::Eigen)
 
 # Exact V^pi and V*.

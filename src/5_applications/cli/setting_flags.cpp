@@ -13,6 +13,20 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"AbstractionSettings::abstracted_types", "--abstract-types"},
     {"AbstractionSettings::left_out_predicates", "--leave-out"},
     {"AbstractionSettings::explore_by", "--explore-by"},
+    // rmdp learn
+    {"ExperimentSettings::algorithm", "--algo"},
+    {"ExperimentSettings::episodes", "--episodes"},
+    {"ExperimentSettings::max_steps", "--max-steps"},
+    {"ExperimentSettings::runs", "--runs"},
+    {"ExperimentSettings::jobs", "--jobs"},
+    {"SarsaLambdaParameters::learning_rate", "--learning-rate"},
+    {"SarsaLambdaParameters::discount", "--discount"},
+    {"SarsaLambdaParameters::trace_decay", "--lambda"},
+    {"SarsaLambdaParameters::epsilon", "--epsilon"},
+    {"SarsaLambdaParameters::trace_cutoff", "--trace-cutoff"},
+    {"SarsaLambdaParameters::initial_q", "--initial-q"},
+    {"S2lParameters::initial_temperature", "--tau0"},
+    {"S2lParameters::temperature_step", "--delta-tau"},
 };
 
 }  // namespace

@@ -21,3 +21,14 @@ TEST_CASE("the abstraction settings are reported under the abstraction flags", "
   CHECK(flag_of_setting("AbstractionSettings::left_out_predicates") == "--leave-out");
   CHECK(flag_of_setting("AbstractionSettings::explore_by") == "--explore-by");
 }
+
+TEST_CASE("the learners' settings are reported under the flags of rmdp learn", "[cli]") {
+  CHECK(flag_of_setting("ExperimentSettings::episodes") == "--episodes");
+  CHECK(flag_of_setting("ExperimentSettings::algorithm") == "--algo");
+  CHECK(flag_of_setting("SarsaLambdaParameters::trace_decay") == "--lambda");
+  CHECK(flag_of_setting("S2lParameters::initial_temperature") == "--tau0");
+  CHECK(settings_message("ExperimentSettings::runs", "must be at least 1, got 0") ==
+        "--runs: must be at least 1, got 0");
+  // No flag sets the results' memory budget: the library's name stays.
+  CHECK_FALSE(flag_of_setting("ExperimentSettings::memory_budget").has_value());
+}

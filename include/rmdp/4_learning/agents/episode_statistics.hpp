@@ -1,5 +1,5 @@
 #pragma once
-// What one learning episode of any agent did: the statistics every agent reports per episode.
+// What one learning episode of any agent did: the statistics every learner reports per episode.
 
 #include <cstddef>
 #include <cstdint>

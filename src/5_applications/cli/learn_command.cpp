@@ -173,65 +173,77 @@ void print_summary(std::ostream& out, const experiment::ExperimentResult& result
   out << "  " << result.total_steps() << " steps in " << result.wall_seconds << " s\n";
 }
 
+// Everything that can be known from the command line is checked before the compilation and the
+// learning: a bad path must not cost the results. Returns the policy files to save.
+std::vector<std::string> check_before_learning(const LearnCommandOptions& o,
+                                               experiment::Algorithm algorithm) {
+  if (!o.reuse.empty() && algorithm != experiment::Algorithm::s2l)
+    throw Error("--reuse needs --algo s2l (past policies are S2L-RL's, Algorithm 4)");
+  if (!o.save_abstract_policy.empty() && algorithm == experiment::Algorithm::sarsa)
+    throw Error("--save-abstract-policy needs an abstract level: --algo active, passive or s2l");
+  check_result_size("--runs", o.runs, "--episodes", o.episodes, sizeof(agents::EpisodeStatistics));
+  for (const std::string& file : o.reuse) check_input_file_flag("--reuse", file);
+  if (!o.out.empty()) {
+    try {
+      experiment::check_results_folder(o.out);
+    } catch (const Error& e) {
+      throw Error(std::string("--out: ") + e.what());
+    }
+  }
+  const std::vector<std::string> save_files = policy_files(o.save_abstract_policy, o.runs);
+  for (const std::string& file : save_files) {
+    // A policy inside the --out folder, which write_results creates first, is checked as that
+    // folder.
+    const std::filesystem::path folder =
+        std::filesystem::path(file).parent_path().lexically_normal();
+    std::error_code ec;
+    if (!o.out.empty() && !std::filesystem::exists(folder, ec) &&
+        folder == std::filesystem::path(o.out).lexically_normal())
+      check_output_folder_flag("--save-abstract-policy", folder);
+    else
+      check_output_file_flag("--save-abstract-policy", file);
+  }
+  return save_files;
+}
+
+// The learner's settings from the flags; the model's discount and the paper's tau0 by default.
+experiment::ExperimentSettings experiment_settings(const LearnCommandOptions& o,
+                                                   experiment::Algorithm algorithm,
+                                                   const model::TabularRmdp& model) {
+  experiment::ExperimentSettings settings;
+  settings.algorithm = algorithm;
+  learn::SarsaLambdaParameters& p = settings.parameters.sarsa;
+  p.epsilon = o.epsilon;
+  p.learning_rate = o.learning_rate;
+  p.discount = o.discount.value_or(model.discount());
+  p.trace_decay = o.trace_decay;
+  p.trace_cutoff = o.trace_cutoff;
+  p.initial_q = o.initial_q;
+  // The paper's tau0: 0 without reuse (pi_c and pi_ab start equally likely), 10 with reuse (the
+  // past policies, already built, are preferred at first).
+  settings.parameters.initial_temperature =
+      o.initial_temperature.value_or(o.reuse.empty() ? 0.0 : 10.0);
+  settings.parameters.temperature_step = o.temperature_step;
+  settings.episodes = o.episodes;
+  settings.max_steps = o.max_steps;
+  settings.runs = o.runs;
+  settings.seed = o.seed;
+  settings.jobs = o.jobs;
+  settings.eval_every = o.eval_every;
+  return settings;
+}
+
 int run_learn(const LearnCommandOptions& o) {
   try {
     const abstraction::AbstractionSettings abstraction_settings = settings_of(o.abstraction);
-    // Everything that can be known from the command line is checked before the compilation and
-    // the learning: a bad path must not cost the results.
     const experiment::Algorithm algorithm = algorithm_named(o.algorithm);
-    if (!o.reuse.empty() && algorithm != experiment::Algorithm::s2l)
-      throw Error("--reuse needs --algo s2l (past policies are S2L-RL's, Algorithm 4)");
-    if (!o.save_abstract_policy.empty() && algorithm == experiment::Algorithm::sarsa)
-      throw Error("--save-abstract-policy needs an abstract level: --algo active, passive or s2l");
-    check_result_size("--runs", o.runs, "--episodes", o.episodes,
-                      sizeof(agents::EpisodeStatistics));
-    for (const std::string& file : o.reuse) check_input_file_flag("--reuse", file);
-    if (!o.out.empty()) {
-      try {
-        experiment::check_results_folder(o.out);
-      } catch (const Error& e) {
-        throw Error(std::string("--out: ") + e.what());
-      }
-    }
-    const std::vector<std::string> save_files = policy_files(o.save_abstract_policy, o.runs);
-    for (const std::string& file : save_files) {
-      // A policy inside the --out folder, which write_results creates first, is checked as that
-      // folder.
-      const std::filesystem::path folder =
-          std::filesystem::path(file).parent_path().lexically_normal();
-      std::error_code ec;
-      if (!o.out.empty() && !std::filesystem::exists(folder, ec) &&
-          folder == std::filesystem::path(o.out).lexically_normal())
-        check_output_folder_flag("--save-abstract-policy", folder);
-      else
-        check_output_file_flag("--save-abstract-policy", file);
-    }
-
+    const std::vector<std::string> save_files = check_before_learning(o, algorithm);
     const LoadedTask loaded = load_and_compile(o.task);
     const abstraction::Abstraction a =
         abstraction::abstract_task(loaded.task, abstraction_settings);
 
-    experiment::ExperimentSettings settings;
-    settings.algorithm = algorithm;
-    learn::SarsaLambdaParameters& p = settings.parameters.sarsa;
-    p.epsilon = o.epsilon;
-    p.learning_rate = o.learning_rate;
-    p.discount = o.discount.value_or(loaded.task.model.discount());
-    p.trace_decay = o.trace_decay;
-    p.trace_cutoff = o.trace_cutoff;
-    p.initial_q = o.initial_q;
-    // The paper's tau0: 0 without reuse (pi_c and pi_ab start equally likely), 10 with reuse (the
-    // past policies, already built, are preferred at first).
-    settings.parameters.initial_temperature =
-        o.initial_temperature.value_or(o.reuse.empty() ? 0.0 : 10.0);
-    settings.parameters.temperature_step = o.temperature_step;
-    settings.episodes = o.episodes;
-    settings.max_steps = o.max_steps;
-    settings.runs = o.runs;
-    settings.seed = o.seed;
-    settings.jobs = o.jobs;
-    settings.eval_every = o.eval_every;
-
+    const experiment::ExperimentSettings settings =
+        experiment_settings(o, algorithm, loaded.task.model);
     const std::vector<std::filesystem::path> reuse_files(o.reuse.begin(), o.reuse.end());
     const std::vector<agents::PastPolicy> bound =
         transfer::load_past_policies(reuse_files, a, loaded.task.domain_name);

@@ -65,43 +65,35 @@ void write_episodes_csv(std::ostream& out, const ExperimentResult& result) {
   }
 }
 
-std::string summary_json(const ExperimentResult& result, const ExperimentSettings& settings,
-                         const ExperimentContext& context) {
-  nlohmann::ordered_json j;
-  j["format"] = "rmdp-learn-summary";
-  j["format_version"] = 1;
-  j["version"] = context.tool_version;
-  j["domain_file"] = context.domain_file;
-  j["domain"] = context.domain;
-  nlohmann::ordered_json task = nlohmann::ordered_json::object();
-  for (const auto& [name, value] : context.task) task[name] = value;
-  j["task"] = task;
-  j["algorithm"] = to_string(settings.algorithm);
-  const learn::SarsaLambdaParameters& p = settings.parameters.sarsa;
-  j["parameters"] = {{"epsilon", p.epsilon},
-                     {"learning_rate", p.learning_rate},
-                     {"discount", p.discount},
-                     {"trace_decay", p.trace_decay},
-                     {"trace_cutoff", p.trace_cutoff},
-                     {"initial_q", p.initial_q},
-                     {"initial_temperature", settings.parameters.initial_temperature},
-                     {"temperature_step", settings.parameters.temperature_step},
-                     {"episodes", settings.episodes},
-                     {"max_steps", settings.max_steps ? nlohmann::ordered_json(*settings.max_steps)
-                                                      : nlohmann::ordered_json(nullptr)},
-                     {"runs", settings.runs},
-                     {"jobs", settings.jobs},
-                     {"eval_every", settings.eval_every}};
-  j["seed"] = settings.seed;
-  j["abstraction"] = settings_json(context.abstraction);
-  j["sizes"] = {{"states", context.num_states},
-                {"abstract_states", context.num_abstract_states},
-                {"abstract_actions", context.num_abstract_actions}};
-  j["past_policies"] = context.past_policies;
+namespace {
 
+using Json = nlohmann::ordered_json;
+
+// The learner's parameters and the experiment's schedule.
+Json parameters_json(const ExperimentSettings& settings) {
+  const learn::SarsaLambdaParameters& p = settings.parameters.sarsa;
+  return {{"epsilon", p.epsilon},
+          {"learning_rate", p.learning_rate},
+          {"discount", p.discount},
+          {"trace_decay", p.trace_decay},
+          {"trace_cutoff", p.trace_cutoff},
+          {"initial_q", p.initial_q},
+          {"initial_temperature", settings.parameters.initial_temperature},
+          {"temperature_step", settings.parameters.temperature_step},
+          {"episodes", settings.episodes},
+          {"max_steps", settings.max_steps ? Json(*settings.max_steps) : Json(nullptr)},
+          {"runs", settings.runs},
+          {"jobs", settings.jobs},
+          {"eval_every", settings.eval_every}};
+}
+
+// Totals over every episode of every run, and the share of episodes each policy was followed in;
+// `steps` receives the total number of steps.
+void put_totals(Json& j, const ExperimentResult& result, std::size_t num_past_policies,
+                std::size_t& steps_out) {
   std::size_t episodes = 0, steps = 0, goals = 0, groundings = 0, fallbacks = 0, absent = 0;
   double total_return = 0.0, discounted = 0.0;
-  std::vector<std::size_t> usage(2 + context.past_policies.size(), 0);
+  std::vector<std::size_t> usage(2 + num_past_policies, 0);
   for (const RunResult& run : result.runs) {
     for (const agents::EpisodeStatistics& e : run.episodes) {
       ++episodes;
@@ -127,14 +119,17 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
                  {"absent_fallbacks", absent},
                  {"mean_return", total_return / n},
                  {"mean_discounted_return", discounted / n}};
-  nlohmann::ordered_json shares = nlohmann::ordered_json::object();
+  Json shares = Json::object();
   shares["concrete"] = static_cast<double>(usage[0]) / n;
   shares["abstract"] = static_cast<double>(usage[1]) / n;
-  for (std::size_t k = 0; k < context.past_policies.size(); ++k)
+  for (std::size_t k = 0; k < num_past_policies; ++k)
     shares["past" + std::to_string(k + 1)] = static_cast<double>(usage[2 + k]) / n;
   j["usage_shares"] = shares;
+  steps_out = steps;
+}
 
-  // The last evaluated values, averaged over runs.
+// V* and the last evaluated values of the greedy policies, averaged over runs.
+Json final_values_json(const ExperimentResult& result) {
   double concrete = 0.0, abstract = 0.0;
   std::size_t concrete_n = 0, abstract_n = 0;
   for (const RunResult& run : result.runs) {
@@ -146,16 +141,40 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
       }
     }
   }
-  nlohmann::ordered_json values = nlohmann::ordered_json::object();
-  values["optimal"] = result.optimal_value ? nlohmann::ordered_json(*result.optimal_value)
-                                           : nlohmann::ordered_json(nullptr);
+  Json values = Json::object();
+  values["optimal"] = result.optimal_value ? Json(*result.optimal_value) : Json(nullptr);
   values["final_concrete"] =
-      concrete_n ? nlohmann::ordered_json(concrete / static_cast<double>(concrete_n))
-                 : nlohmann::ordered_json(nullptr);
+      concrete_n ? Json(concrete / static_cast<double>(concrete_n)) : Json(nullptr);
   values["final_abstract"] =
-      abstract_n ? nlohmann::ordered_json(abstract / static_cast<double>(abstract_n))
-                 : nlohmann::ordered_json(nullptr);
-  j["values"] = values;
+      abstract_n ? Json(abstract / static_cast<double>(abstract_n)) : Json(nullptr);
+  return values;
+}
+
+}  // namespace
+
+std::string summary_json(const ExperimentResult& result, const ExperimentSettings& settings,
+                         const ExperimentContext& context) {
+  nlohmann::ordered_json j;
+  j["format"] = "rmdp-learn-summary";
+  j["format_version"] = 1;
+  j["version"] = context.tool_version;
+  j["domain_file"] = context.domain_file;
+  j["domain"] = context.domain;
+  nlohmann::ordered_json task = nlohmann::ordered_json::object();
+  for (const auto& [name, value] : context.task) task[name] = value;
+  j["task"] = task;
+  j["algorithm"] = to_string(settings.algorithm);
+  j["parameters"] = parameters_json(settings);
+  j["seed"] = settings.seed;
+  j["abstraction"] = settings_json(context.abstraction);
+  j["sizes"] = {{"states", context.num_states},
+                {"abstract_states", context.num_abstract_states},
+                {"abstract_actions", context.num_abstract_actions}};
+  j["past_policies"] = context.past_policies;
+
+  std::size_t steps = 0;
+  put_totals(j, result, context.past_policies.size(), steps);
+  j["values"] = final_values_json(result);
   j["wall_seconds"] = result.wall_seconds;
   j["steps_per_second"] =
       result.wall_seconds > 0 ? static_cast<double>(steps) / result.wall_seconds : 0.0;

@@ -1,52 +1,14 @@
-#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 
-#include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
+#include "policy_sampling.hpp"
 #include "rmdp/4_learning/learn/greedy_policy.hpp"
-#include "rmdp/4_learning/learn/softmax_policy.hpp"
-#include "rmdp/4_learning/learn/uniform_policy.hpp"
 
 using namespace rmdp::learn;
 using rmdp::ActionId;
-
-namespace {
-
-// Empirical distribution of policy.sample over `allowed`, compared with policy.distribution.
-template <class P>
-void check_sampling_matches_distribution(const P& policy, const std::vector<ActionId>& allowed,
-                                         std::uint64_t seed) {
-  INFO("seed " << seed);
-  rmdp::Rng rng(seed);
-  std::vector<double> expected(allowed.size());
-  policy.distribution(0, allowed, expected);
-  double total = 0.0;
-  for (double p : expected) total += p;
-  CHECK(total == Approx(1.0).epsilon(1e-12));
-  std::vector<int> count(allowed.size(), 0);
-  const int draws = 40000;
-  for (int i = 0; i < draws; ++i) {
-    const ActionId a = policy.sample(0, allowed, rng);
-    const auto k = std::find(allowed.begin(), allowed.end(), a) - allowed.begin();
-    REQUIRE(static_cast<std::size_t>(k) < allowed.size());
-    ++count[static_cast<std::size_t>(k)];
-  }
-  for (std::size_t k = 0; k < allowed.size(); ++k)
-    CHECK(static_cast<double>(count[k]) / draws == Approx(expected[k]).margin(0.012));
-}
-
-QFunction sample_q() {
-  QFunction q(1, 5);
-  q(0, 0) = 1.0;
-  q(0, 1) = 3.0;
-  q(0, 2) = 3.0;  // tie with action 1
-  q(0, 3) = -2.0;
-  q(0, 4) = 10.0;  // best, but not allowed below
-  return q;
-}
-
-}  // namespace
+using rmdp::test::check_sampling_matches_distribution;
+using rmdp::test::sample_q;
 
 TEST_CASE("greedy picks the best allowed action and breaks ties uniformly", "[policy]") {
   const QFunction q = sample_q();
@@ -58,35 +20,6 @@ TEST_CASE("greedy picks the best allowed action and breaks ties uniformly", "[po
   check_sampling_matches_distribution(greedy, allowed, 11);
   rmdp::Rng rng(1);
   CHECK(greedy.sample(0, std::vector<ActionId>{0, 3, 4}, rng) == 4);
-}
-
-TEST_CASE("epsilon-greedy mixes the uniform and the greedy distributions", "[policy]") {
-  const QFunction q = sample_q();
-  const EpsilonGreedyPolicy policy(q, 0.2);
-  const std::vector<ActionId> allowed{0, 1, 2, 3};
-  std::vector<double> d(4);
-  policy.distribution(0, allowed, d);
-  CHECK(d[0] == Approx(0.05));
-  CHECK(d[1] == Approx(0.45));
-  check_sampling_matches_distribution(policy, allowed, 12);
-  CHECK_THROWS_AS(EpsilonGreedyPolicy(q, 1.5), std::invalid_argument);
-}
-
-TEST_CASE("softmax follows exp(Q / temperature)", "[policy]") {
-  const QFunction q = sample_q();
-  const SoftmaxPolicy policy(q, 2.0);
-  const std::vector<ActionId> allowed{0, 1, 3};
-  std::vector<double> d(3);
-  policy.distribution(0, allowed, d);
-  const double z = std::exp(0.5) + std::exp(1.5) + std::exp(-1.0);
-  CHECK(d[0] == Approx(std::exp(0.5) / z));
-  CHECK(d[1] == Approx(std::exp(1.5) / z));
-  check_sampling_matches_distribution(policy, allowed, 13);
-  CHECK_THROWS_AS(SoftmaxPolicy(q, 0.0), std::invalid_argument);
-}
-
-TEST_CASE("uniform is uniform over A^s", "[policy]") {
-  check_sampling_matches_distribution(UniformPolicy{}, {2, 5, 7}, 14);
 }
 
 namespace {

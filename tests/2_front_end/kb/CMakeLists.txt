@@ -1,5 +1,6 @@
 rmdp_add_test(test_kb
-  SOURCES test_engine.cpp test_prepared_query.cpp test_state_query.cpp
+  SOURCES test_engine.cpp test_prepared_query.cpp test_state_query.cpp test_value.cpp
+          test_symbol.cpp test_options.cpp
   DEPENDS rmdp::kb)
 
 rmdp_add_test(test_kb_limits

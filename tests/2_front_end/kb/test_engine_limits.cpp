@@ -227,25 +227,7 @@ TEST_CASE("a query that does not stop after its time limit is reported to on_unr
   CHECK(reports().diagnostics.size() == before + 2);
 }
 
-TEST_CASE("invalid limits are refused, naming the setting", "[limits][options]") {
-  EngineOptions good;
-  CHECK_NOTHROW(validate(good));
-  EngineOptions bad = good;
-  bad.time_limit = 0ms;
-  CHECK_THROWS_WITH(validate(bad), Contains("time_limit must be a positive number of seconds"));
-  bad.time_limit = -5ms;
-  CHECK_THROWS_AS(validate(bad), std::invalid_argument);
-  bad.time_limit = kMaxTimeLimit + 1ms;
-  CHECK_THROWS_WITH(validate(bad), Contains("at most 86400 s"));
-  bad = good;
-  bad.stack_limit_bytes = 0;
-  CHECK_THROWS_WITH(validate(bad), Contains("stack_limit must be at least 1 MB"));
-  bad.stack_limit_bytes = std::numeric_limits<std::size_t>::max();
-  CHECK_THROWS_WITH(validate(bad), Contains("at most the physical memory"));
-  bad = good;
-  bad.unresponsive_after = 0ms;
-  CHECK_THROWS_WITH(validate(bad), Contains("unresponsive_after must be"));
-
+TEST_CASE("invalid per-query limits are refused by every call", "[limits][options]") {
   // Per query: 0 turns the time limit off, negative and huge values are refused by every call.
   Engine& e = engine();
   e.declare_dynamic("kb_options", {"at/1"});

@@ -280,6 +280,19 @@ TEST_CASE("a confined compile refuses to start from a process running Prolog", "
 
 // ------------------------------------------------------------ escapes
 
+// abort/0 raises the exception the time-limit watchdog also uses; the sandbox refuses it, so only
+// an engine without the sandbox reaches it: it must be reported as abort/0, not as an internal
+// error of the engine, nor as a time limit.
+TEST_CASE("without the Prolog sandbox, abort/0 in KB code is reported as abort/0",
+          "[confined][abort]") {
+  const auto path = test::write_domain("abort-directive", corridor_running("abort")).string();
+  const std::string message =
+      what_of([&] { domain::compile_file_confined(path, {}, {}, without_sandbox()); });
+  INFO(message);
+  CHECK_THAT(message, Catch::Contains("abort/0 was called"));
+  CHECK_THAT(message, !Catch::Contains("internal error") && !Catch::Contains("time limit"));
+}
+
 TEST_CASE("without the Prolog sandbox, a shell command is still refused under confinement",
           "[confined][escape]") {
   const fs::path file = marker("shell");

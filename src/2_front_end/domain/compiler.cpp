@@ -113,13 +113,14 @@ class Compiler {
       if (expanded % 256 != 0) continue;
       const std::uint64_t needed = space_.estimated_bytes(expanded);
       if (options_.memory_budget != 0 && needed > options_.memory_budget)
-        throw DomainError(d_.location,
-                          "compiling needs more memory than the budget of " +
-                              describe_bytes(options_.memory_budget) + " (memory_budget): after " +
-                              std::to_string(expanded) + " of " + std::to_string(space_.size()) +
-                              " states found, about " + describe_bytes(needed) + " (" +
-                              describe_bytes(needed / std::max<std::uint64_t>(1, space_.size())) +
-                              " per state)");
+        throw DomainError(
+            d_.location, "compiling needs more memory than the budget of " +
+                             describe_bytes(options_.memory_budget) +
+                             " (CompileOptions::memory_budget): after " + std::to_string(expanded) +
+                             " of " + std::to_string(space_.size()) + " states found, about " +
+                             describe_bytes(needed) + " (" +
+                             describe_bytes(needed / std::max<std::uint64_t>(1, space_.size())) +
+                             " per state)");
       const auto now = std::chrono::steady_clock::now();
       if (options_.progress && now - last_report >= options_.progress_interval) {
         last_report = now;

@@ -26,10 +26,11 @@ std::size_t StateSpace::intern(FluentSet fluents) {
   if (fresh) {
     if (fluent_sets_.size() >= max_states_) {
       index_.erase(it);
-      throw DomainError(domain_location_,
-                        "more than " + std::to_string(max_states_) +
-                            " reachable states (max_states); the states found need about " +
-                            describe_bytes(estimated_bytes()) + " so far");
+      throw DomainError(
+          domain_location_,
+          "more than " + std::to_string(max_states_) +
+              " reachable states (CompileOptions::max_states); the states found need about " +
+              describe_bytes(estimated_bytes()) + " so far");
     }
     atom_count_ += it->first.size();
     fluent_sets_.push_back(it->first);

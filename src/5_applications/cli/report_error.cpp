@@ -30,18 +30,6 @@ bool starts_with_severity(std::string_view message) {
   return message.starts_with("error: ") || message.starts_with("warning: ");
 }
 
-// The compiler and the policy binder name their settings; on the command line they are flags.
-std::string with_flag_names(std::string message) {
-  static constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
-      {"(max_states)", "(--max-states)"},
-      {"(memory_budget)", "(--memory-limit)"},
-      {"(AbstractionSettings::action_variables = linked)", "(--action-variables linked)"}};
-  for (const auto& [setting, flag] : kSettingFlags)
-    for (auto at = message.find(setting); at != std::string::npos; at = message.find(setting, at))
-      message.replace(at, setting.size(), flag);
-  return message;
-}
-
 }  // namespace
 
 void report_current_exception(std::ostream& err) {

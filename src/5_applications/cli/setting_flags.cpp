@@ -13,6 +13,7 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"AbstractionSettings::abstracted_types", "--abstract-types"},
     {"AbstractionSettings::left_out_predicates", "--leave-out"},
     {"AbstractionSettings::explore_by", "--explore-by"},
+    {"AbstractionSettings::action_variables", "--action-variables"},
     // rmdp learn
     {"ExperimentSettings::algorithm", "--algo"},
     {"ExperimentSettings::episodes", "--episodes"},
@@ -41,6 +42,26 @@ std::string settings_message(std::string_view setting, std::string_view problem)
   if (const auto flag = flag_of_setting(setting))
     return std::string(*flag) + ": " + std::string(problem);
   return std::string(setting) + " " + std::string(problem);
+}
+
+std::string with_flag_names(std::string message) {
+  for (const auto& [setting, flag] : kSettingFlags) {
+    const std::string named = "(" + std::string(setting);
+    for (auto at = message.find(named); at != std::string::npos; at = message.find(named, at)) {
+      std::size_t end = at + named.size();
+      std::string replacement = "(" + std::string(flag);
+      if (message.compare(end, 3, " = ") == 0) {
+        end += 3;
+        replacement += ' ';  // "(Struct::field = value)" reads "(--flag value)"
+      } else if (end >= message.size() || message[end] != ')') {
+        at = end;  // a longer name that merely starts with this one
+        continue;
+      }
+      message.replace(at, end - at, replacement);
+      at += replacement.size();
+    }
+  }
+  return message;
 }
 
 }  // namespace rmdp::cli

@@ -14,4 +14,9 @@ std::optional<std::string_view> flag_of_setting(std::string_view setting);
 /// 1, got 0" when the setting has a flag, the library's own message otherwise.
 std::string settings_message(std::string_view setting, std::string_view problem);
 
+/// A library message with every setting it names in parentheses written as its flag:
+/// "(CompileOptions::max_states)" as "(--max-states)", "(AbstractionSettings::action_variables =
+/// linked)" as "(--action-variables linked)". Settings without a flag stay as they are.
+std::string with_flag_names(std::string message);
+
 }  // namespace rmdp::cli

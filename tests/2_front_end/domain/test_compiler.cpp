@@ -299,9 +299,11 @@ TEST_CASE("the search stops at max_states, with the memory the states need", "[c
   domain::CompileOptions options;
   options.max_states = 1000;
   const std::string message = compile_error(switches(12), {}, options);
-  CHECK_THAT(message, Catch::StartsWith(
-                          "corridor.rmdp:1:1: error: more than 1000 reachable states (max_states); "
-                          "the states found need about "));
+  CHECK_THAT(
+      message,
+      Catch::StartsWith(
+          "corridor.rmdp:1:1: error: more than 1000 reachable states (CompileOptions::max_states); "
+          "the states found need about "));
   options.max_states = 4096;
   CHECK(compile_text(switches(12), {}, options).model.num_states() == 4096);
   CHECK(domain::CompileOptions{}.max_states == 1'000'000);
@@ -321,7 +323,7 @@ TEST_CASE("the search stops early when its memory would exceed the budget", "[co
   CHECK_THAT(
       message,
       Catch::StartsWith("corridor.rmdp:1:1: error: compiling needs more memory than the budget of "
-                        "8.0 MiB (memory_budget): after ") &&
+                        "8.0 MiB (CompileOptions::memory_budget): after ") &&
           Contains(" states found, about ") && Contains(" per state)"));
   options.memory_budget = std::uint64_t{64} << 20;
   CHECK(compile_text(switches(14), {}, options).model.num_states() == 16384);

@@ -38,6 +38,9 @@ rmdp_cli_test(bad_time_limit EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --
   CHECKS "-DSTDERR_0=--time-limit")
 rmdp_cli_test(bad_memory_limit EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --memory-limit 10
   CHECKS "-DSTDERR_0=--memory-limit")
+# A library limit reached during the compilation is reported under the flag that sets it.
+rmdp_cli_test(max_states_reached EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --max-states 2
+  CHECKS "-DSTDERR_0=more than 2 reachable states \\(--max-states\\)" "-DSTDERR_NOT_0=CompileOptions")
 rmdp_cli_test(task_without_equals EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target
   CHECKS "-DSTDERR_0=--task: target: expected name=value \\(e\\.g\\. --task goal=c81\\)")
 rmdp_cli_test(check_without_file EXIT 2 ARGS check CHECKS "-DSTDERR_0=FILE")

@@ -32,3 +32,19 @@ TEST_CASE("the learners' settings are reported under the flags of rmdp learn", "
   // No flag sets the results' memory budget: the library's name stays.
   CHECK_FALSE(flag_of_setting("ExperimentSettings::memory_budget").has_value());
 }
+
+TEST_CASE("settings named inside a library message are written as their flags", "[cli]") {
+  CHECK(
+      with_flag_names("more than 10 reachable states (CompileOptions::max_states); about 1 MiB") ==
+      "more than 10 reachable states (--max-states); about 1 MiB");
+  CHECK(with_flag_names("the budget of 4.0 GiB (CompileOptions::memory_budget): after 3 states") ==
+        "the budget of 4.0 GiB (--memory-limit): after 3 states");
+  CHECK(with_flag_names("linked abstract actions (AbstractionSettings::action_variables = linked); "
+                        "policy files") ==
+        "linked abstract actions (--action-variables linked); policy files");
+  // Every occurrence; settings without a flag and bare names stay as they are.
+  CHECK(with_flag_names("(CompileOptions::max_states) and (CompileOptions::max_states)") ==
+        "(--max-states) and (--max-states)");
+  CHECK(with_flag_names("(ExperimentSettings::memory_budget) CompileOptions::max_states") ==
+        "(ExperimentSettings::memory_budget) CompileOptions::max_states");
+}

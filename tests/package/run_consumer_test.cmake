@@ -19,13 +19,7 @@ set(consumer_build "${WORK_DIR}/build")
 file(REMOVE_RECURSE "${prefix}" "${consumer_build}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 
-function(run_step name)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${name} failed (${rc}):\n${ARGN}\n--- stdout\n${out}\n--- stderr\n${err}")
-  endif()
-  set(step_output "${out}" PARENT_SCOPE)
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
 
 # 1. Install.
 set(config_args)

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <system_error>
@@ -86,6 +87,9 @@ void validate(const abstraction::Abstraction& abstraction, const ExperimentSetti
   require_at_least_one("episodes", settings.episodes);
   require_at_least_one("runs", settings.runs);
   require_at_least_one("jobs", settings.jobs);
+  if (settings.first_run > std::numeric_limits<std::size_t>::max() - settings.runs)
+    throw SettingsError("ExperimentSettings::first_run",
+                        "+ runs must stay below 2^64, got " + std::to_string(settings.first_run));
   if (settings.max_steps) require_at_least_one("max_steps", *settings.max_steps);
   learn::validate(settings.parameters.sarsa);
   if (!past.empty() && settings.algorithm != Algorithm::s2l)
@@ -120,8 +124,9 @@ class Run {
     result_.seed = derive_seed(settings.seed, index);
   }
 
+  /// The run's result, or nullopt when `after_episode` asked to stop (it returns true to stop).
   template <typename Step>
-  RunResult execute(Step&& after_episode) {
+  std::optional<RunResult> execute(Step&& after_episode) {
     const model::TabularRmdp& model = abstraction_.model();
     model::TabularEnvironment env(model, derive_seed(result_.seed, 0));
     if (settings_.max_steps) env.set_horizon(*settings_.max_steps);
@@ -143,7 +148,7 @@ class Run {
           if (evaluated(e, settings_))
             statistics.concrete_value =
                 agents::policy_value(model, agents::greedy_distribution(model, learner.q()));
-          finish(e, statistics, after_episode);
+          if (finish(e, statistics, after_episode)) return std::nullopt;
         }
         result_.concrete_q = learner.q();
         break;
@@ -158,7 +163,7 @@ class Run {
           if (evaluated(e, settings_))
             statistics.abstract_value = agents::policy_value(
                 model, agents::grounded_abstract_distribution(abstraction_, learner.q()));
-          finish(e, statistics, after_episode);
+          if (finish(e, statistics, after_episode)) return std::nullopt;
         }
         result_.abstract_q = learner.q();
         break;
@@ -178,7 +183,7 @@ class Run {
                 model,
                 agents::grounded_abstract_distribution(abstraction_, learner.abstract_level().q()));
           }
-          finish(e, statistics, after_episode);
+          if (finish(e, statistics, after_episode)) return std::nullopt;
         }
         result_.concrete_q = learner.concrete().q();
         result_.abstract_q = learner.abstract_level().q();
@@ -196,10 +201,10 @@ class Run {
 
  private:
   template <typename Step>
-  void finish(std::size_t episode, agents::EpisodeStatistics& statistics, Step& after_episode) {
+  bool finish(std::size_t episode, agents::EpisodeStatistics& statistics, Step& after_episode) {
     statistics.episode = episode;
     result_.episodes.push_back(statistics);
-    after_episode();
+    return after_episode();
   }
 
   const abstraction::Abstraction& abstraction_;
@@ -209,6 +214,27 @@ class Run {
 };
 
 }  // namespace
+
+std::optional<RunResult> run_one(const abstraction::Abstraction& abstraction,
+                                 const ExperimentSettings& settings,
+                                 const std::vector<agents::PastPolicy>& past, std::size_t run,
+                                 const std::function<bool()>& stop,
+                                 const std::function<void()>& after_episode) {
+  ExperimentSettings one = settings;
+  one.runs = 1;
+  one.first_run = 0;
+  one.jobs = 1;
+  validate(abstraction, one, past);
+  return Run(abstraction, one, past, run).execute([&] {
+    if (after_episode) after_episode();
+    return stop && stop();
+  });
+}
+
+double optimal_value(const abstraction::Abstraction& abstraction) {
+  return eval::initial_value(abstraction.model(),
+                             eval::value_iteration(abstraction.model()).values);
+}
 
 ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
                                 const ExperimentSettings& settings,
@@ -242,12 +268,13 @@ ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
     try {
       for (std::size_t r; !failed.load() && (r = next_run.fetch_add(1)) < settings.runs;) {
         std::size_t since_report = 0;
-        result.runs[r] = Run(abstraction, settings, past, r).execute([&] {
+        result.runs[r] = *Run(abstraction, settings, past, settings.first_run + r).execute([&] {
           episodes_done.fetch_add(1, std::memory_order_relaxed);
           if (++since_report == 50) {
             since_report = 0;
             report();
           }
+          return false;
         });
         runs_done.fetch_add(1);
         report();
@@ -279,9 +306,7 @@ ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
   }
   if (failure) std::rethrow_exception(failure);
 
-  if (settings.eval_every != 0)
-    result.optimal_value =
-        eval::initial_value(abstraction.model(), eval::value_iteration(abstraction.model()).values);
+  if (settings.eval_every != 0) result.optimal_value = optimal_value(abstraction);
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }

@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -60,6 +62,53 @@ TEST_CASE("every algorithm gives the same CSV bytes on 1 and 2 threads",
     s.seed = 100;
     CHECK(csv_of(experiment::run_experiment(a, s)) != one);  // the seed matters
   }
+}
+
+TEST_CASE("runs split by first_run, or run one by one, equal one experiment",
+          "[experiment][determinism]") {
+  const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
+  for (const experiment::Algorithm algorithm :
+       {experiment::Algorithm::sarsa, experiment::Algorithm::active, experiment::Algorithm::passive,
+        experiment::Algorithm::s2l}) {
+    INFO(experiment::to_string(algorithm));
+    experiment::ExperimentSettings s;
+    s.algorithm = algorithm;
+    s.episodes = 40;
+    s.runs = 5;
+    s.seed = 17;
+    s.eval_every = 10;
+    const experiment::ExperimentResult whole = experiment::run_experiment(a, s);
+    experiment::ExperimentResult parts;
+    for (const auto& [first, count] : {std::pair<std::size_t, std::size_t>{0, 2}, {2, 3}}) {
+      s.first_run = first;
+      s.runs = count;
+      experiment::ExperimentResult part = experiment::run_experiment(a, s);
+      for (experiment::RunResult& run : part.runs) parts.runs.push_back(std::move(run));
+    }
+    CHECK(csv_of(parts) == csv_of(whole));
+    experiment::ExperimentResult single;
+    for (std::size_t r = 0; r < 5; ++r) {
+      std::optional<experiment::RunResult> run = experiment::run_one(a, s, {}, r);
+      REQUIRE(run);
+      CHECK(run->run == r);
+      single.runs.push_back(std::move(*run));
+    }
+    CHECK(csv_of(single) == csv_of(whole));
+    REQUIRE(whole.optimal_value);
+    CHECK(experiment::optimal_value(a) == *whole.optimal_value);
+  }
+}
+
+TEST_CASE("run_one stops when asked, after the episode that asked", "[experiment]") {
+  const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
+  experiment::ExperimentSettings s;
+  s.episodes = 50;
+  std::size_t episodes = 0;
+  const std::optional<experiment::RunResult> run = experiment::run_one(
+      a, s, {}, 0, [&] { return episodes == 7; }, [&] { ++episodes; });
+  CHECK_FALSE(run);
+  CHECK(episodes == 7);
+  CHECK(experiment::run_one(a, s, {}, 0, [] { return false; }).has_value());
 }
 
 TEST_CASE("evaluation after the first, every k-th and the last episode, and V* once",

@@ -36,8 +36,11 @@ struct ExperimentSettings {
   std::size_t episodes = 1000;           ///< K
   std::optional<std::size_t> max_steps;  ///< H; nullopt = the model's horizon
   std::size_t runs = 1;                  ///< R independent runs
-  std::uint64_t seed = 1;                ///< master seed: run r uses derive_seed(seed, r)
-  std::size_t jobs = 1;                  ///< J threads (results do not depend on J)
+  /// The number of the first run: the runs are first_run, ..., first_run + runs - 1, so R runs
+  /// split into parts with consecutive first_run equal one R-run experiment.
+  std::size_t first_run = 0;
+  std::uint64_t seed = 1;  ///< master seed: run r uses derive_seed(seed, r)
+  std::size_t jobs = 1;    ///< J threads (results do not depend on J)
   /// Evaluate the greedy policies exactly (Equation 1) after the first episode and after every
   /// k-th (episodes k-1, 2k-1, ...) and the last; 0 = never.
   std::size_t eval_every = 0;
@@ -83,8 +86,26 @@ using ProgressCallback = std::function<void(const Progress&)>;
 double estimated_result_bytes(const ExperimentSettings& settings,
                               const abstraction::Abstraction& abstraction);
 
+/// Why run_one returned without a result.
+enum class RunStop { finished, stopped };
+
+/// Run number `run` alone on the calling thread, with exactly the result run_experiment gives for
+/// it (seeded from derive_seed(settings.seed, run) only; settings.runs, first_run and jobs are not
+/// used). Checks the settings as run_experiment does. `stop` is polled after every episode: when it
+/// returns true the run is abandoned and std::nullopt returned. `after_episode` (may be empty) is
+/// called after every episode.
+std::optional<RunResult> run_one(const abstraction::Abstraction& abstraction,
+                                 const ExperimentSettings& settings,
+                                 const std::vector<agents::PastPolicy>& past, std::size_t run,
+                                 const std::function<bool()>& stop = {},
+                                 const std::function<void()>& after_episode = {});
+
+/// V* of the abstraction's task (value iteration, Equation 1), as ExperimentResult::optimal_value.
+double optimal_value(const abstraction::Abstraction& abstraction);
+
 /// Runs settings.runs independent runs of the chosen agent on the abstraction's model, on
-/// settings.jobs threads; run r is seeded from derive_seed(settings.seed, r) only, so the result
+/// settings.jobs threads; run r (first_run <= r < first_run + runs) is seeded from
+/// derive_seed(settings.seed, r) only, so the result
 /// is bit-identical for every J. `past` (S2L-RL only) are the past abstract policies, bound to
 /// this abstraction. `progress` is called (serialised, from worker threads) every few episodes.
 /// Throws rmdp::SettingsError on bad settings, before any run starts, naming the setting as it is

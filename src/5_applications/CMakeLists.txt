@@ -16,7 +16,8 @@ rmdp_add_library(navigation LAYER applications
 # Repeated runs of one agent on one task, on J threads.
 rmdp_add_library(experiment LAYER applications
   SOURCES experiment/experiment.cpp experiment/output.cpp
+          experiment/statistics.cpp experiment/stored_study.cpp
   DEPENDS rmdp::agents
-  PRIVATE_DEPENDS Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  PRIVATE_DEPENDS Threads::Threads Boost::headers $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 add_subdirectory(cli)

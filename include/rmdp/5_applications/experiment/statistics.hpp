@@ -14,6 +14,10 @@ struct Estimate {
   double ci95 = 0.0;  ///< t_{0.975, n-1} sd / sqrt(n); NaN when n < 2
 };
 
+/// t_{0.975, df}: the 97.5% quantile of Student's t with `df` degrees of freedom (Boost.Math);
+/// NaN for df = 0.
+double t_quantile_975(std::size_t degrees_of_freedom);
+
 /// The estimate of the values' mean; NaN values are left out.
 Estimate estimate(const std::vector<double>& values);
 

@@ -36,6 +36,9 @@ find_package(Threads REQUIRED)
 find_package(SWIPL 9 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+# Experiment files are TOML (Debian's libtomlplusplus-dev); runs are identified by SHA-256 (OpenSSL).
+find_package(tomlplusplus 3 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 # libseccomp has no CMake package: pkg-config (Debian's libseccomp-dev).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(RMDP_SECCOMP REQUIRED IMPORTED_TARGET libseccomp)

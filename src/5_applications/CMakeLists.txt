@@ -13,10 +13,15 @@ rmdp_add_library(navigation LAYER applications
   SOURCES navigation/grid_map.cpp navigation/arrows.cpp navigation/render.cpp
   DEPENDS rmdp::model rmdp::abstraction rmdp::eval rmdp::agents)
 
-# Repeated runs of one agent on one task, on J threads.
+# Repeated runs of one agent on one task, on J threads; studies read from experiment files.
 rmdp_add_library(experiment LAYER applications
   SOURCES experiment/experiment.cpp experiment/output.cpp
+    experiment/experiment_file.cpp experiment/toml_reading.cpp experiment/overrides.cpp
+    experiment/experiment_reading.cpp experiment/part_reading.cpp experiment/part_keys.cpp
+    experiment/study_expansion.cpp experiment/resolved_json.cpp experiment/first_difference.cpp
+    experiment/study.cpp experiment/sha256.cpp
   DEPENDS rmdp::agents
-  PRIVATE_DEPENDS Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  PRIVATE_DEPENDS Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+    tomlplusplus::tomlplusplus OpenSSL::Crypto)
 
 add_subdirectory(cli)

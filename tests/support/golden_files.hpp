@@ -1,6 +1,7 @@
 #pragma once
-// Golden-file tests of diagnostics: a folder holds one <case>.input and one <case>.expect per
-// case; the messages produced for the input must equal the expected text byte for byte.
+// Golden-file tests of diagnostics: a folder holds one <case>.input (or another extension the
+// test names) and one <case>.expect per case; the messages produced for the input must equal the
+// expected text byte for byte.
 //
 // The folder's absolute path (as given and canonical) is replaced by its own name in the messages,
 // so that the expected text does not depend on where the checkout lives. A missing .expect, an
@@ -36,21 +37,22 @@ inline std::string replace_all(std::string text, const std::string& from, const 
   return text;
 }
 
-/// Runs `diagnose` on every <case>.input of `folder` (in name order) and checks its result, with
-/// the folder's path replaced by its name, against <case>.expect.
+/// Runs `diagnose` on every <case>.input (<case><input_extension>) of `folder` (in name order)
+/// and checks its result, with the folder's path replaced by its name, against <case>.expect.
 inline void check_golden_files(
     const std::filesystem::path& folder,
-    const std::function<std::string(const std::filesystem::path&)>& diagnose) {
+    const std::function<std::string(const std::filesystem::path&)>& diagnose,
+    const std::string& input_extension = ".input") {
   namespace fs = std::filesystem;
   INFO("golden files in " << folder.string());
   REQUIRE(fs::is_directory(folder));
   std::vector<fs::path> inputs;
   for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
     const fs::path& path = entry.path();
-    if (path.extension() == ".input") inputs.push_back(path);
+    if (path.extension() == input_extension) inputs.push_back(path);
     if (path.extension() == ".expect") {
-      INFO(path.filename().string() << " has no .input");
-      CHECK(fs::exists(fs::path(path).replace_extension(".input")));
+      INFO(path.filename().string() << " has no " << input_extension);
+      CHECK(fs::exists(fs::path(path).replace_extension(input_extension)));
     }
   }
   std::sort(inputs.begin(), inputs.end());

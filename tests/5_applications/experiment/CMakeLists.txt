@@ -2,3 +2,8 @@
 rmdp_add_test(test_experiment
   SOURCES test_experiment.cpp
   DEPENDS rmdp::experiment rmdp::gridworld rmdp::domain)
+
+# Experiment files: expansion, seeds, ids, transfer, overrides, diagnostics; the documented example.
+rmdp_add_test(test_experiment_file
+  SOURCES test_experiment_file.cpp
+  DEPENDS rmdp::experiment OpenSSL::Crypto)

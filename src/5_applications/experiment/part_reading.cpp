@@ -1,0 +1,185 @@
+#include "part_reading.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <string>
+#include <utility>
+
+#include "part_keys.hpp"
+
+namespace rmdp::experiment::detail {
+namespace {
+
+/// The node of `key` for an entry: its own, else [defaults]'s; with the path it is named by.
+struct Found {
+  const toml::node* node = nullptr;
+  std::string path;
+};
+
+class EntryReader {
+ public:
+  EntryReader(const toml::table& entry, std::string path, const toml::table* defaults,
+              const TomlPlaces& places)
+      : entry_(entry), path_(std::move(path)), defaults_(defaults), places_(places) {}
+
+  Found find(std::string_view key) const {
+    if (const toml::node* node = entry_.get(key)) return {node, child_key(path_, key)};
+    if (defaults_ != nullptr)
+      if (const toml::node* node = defaults_->get(key)) return {node, child_key("defaults", key)};
+    return {};
+  }
+  Place at(const Found& found) const { return places_.at(*found.node, found.path); }
+  const toml::table& entry() const { return entry_; }
+  const std::string& path() const { return path_; }
+  const TomlPlaces& places() const { return places_; }
+
+ private:
+  const toml::table& entry_;
+  std::string path_;
+  const toml::table* defaults_;
+  const TomlPlaces& places_;
+};
+
+bool simple_name(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
+
+void read_save(const EntryReader& r, PartDescription& part) {
+  const Found found = r.find("save");
+  if (found.node == nullptr) return;
+  const toml::array& names = array_value(*found.node, r.at(found));
+  for (const toml::node& node : names) {
+    const Place place = r.places().at(node, found.path);
+    const std::string name = string_value(node, place);
+    if (name == "abstract_policy")
+      part.save_abstract_policy = true;
+    else if (name == "q")
+      part.save_q = true;
+    else
+      fail(place, "must name abstract_policy or q, got \"" + name + "\"");
+  }
+}
+
+TransferDescription read_transfer(const ExperimentDescription& d, const toml::node& node,
+                                  const std::string& path, const TomlPlaces& places) {
+  TransferDescription t;
+  t.place = places.at(node, path);
+  const toml::table& table = table_value(node, t.place);
+  check_known_keys(table, {"from", "tasks", "experiment", "results"}, path, places);
+  const toml::node& from = required(table, "from", path, places);
+  t.from_place = places.at(from, child_key(path, "from"));
+  t.from = string_value(from, t.from_place);
+  if (const toml::node* tasks = table.get("tasks")) {
+    const Place place = places.at(*tasks, child_key(path, "tasks"));
+    const std::string which = string_value(*tasks, place);
+    if (which != "others" && which != "all")
+      fail(place, "must be others (leave-one-out) or all, got \"" + which + "\"");
+    t.include_own_task = which == "all";
+  }
+  const toml::node* experiment = table.get("experiment");
+  const toml::node* results = table.get("results");
+  if (experiment != nullptr) {
+    t.experiment_place = places.at(*experiment, child_key(path, "experiment"));
+    t.experiment_as_given = string_value(*experiment, t.experiment_place);
+    t.experiment = (d.file.parent_path() / t.experiment_as_given).lexically_normal();
+    if (results == nullptr)
+      fail(places.at(table, child_key(path, "results")),
+           "required with experiment: the output folder of that experiment's runs");
+  }
+  if (results != nullptr) {
+    const Place place = places.at(*results, child_key(path, "results"));
+    if (experiment == nullptr)
+      fail(place, "names another experiment's output folder: give its experiment file too");
+    t.results_as_given = string_value(*results, place);
+    t.results = (d.file.parent_path() / t.results_as_given).lexically_normal();
+  }
+  return t;
+}
+
+void read_part_parameters(const ExperimentDescription& d, const EntryReader& r,
+                          PartDescription& part) {
+  for (const std::string& key : parameter_keys()) {
+    const Found found = r.find(key);
+    ParameterValues values;
+    if (found.node != nullptr) {
+      values = read_parameter(key, *found.node, found.path, r.places());
+    } else if (key == "episodes" && !d.episodes.is_null()) {
+      values.values.push_back(d.episodes);
+    } else if (key == "max_steps" && !d.max_steps.is_null()) {
+      values.values.push_back(d.max_steps);
+    } else {
+      values.values.push_back(builtin_default(key, part.transfer.has_value()));
+    }
+    part.parameters.emplace(key, std::move(values));
+  }
+}
+
+PartDescription read_part(const ExperimentDescription& d, const EntryReader& r) {
+  check_known_keys(r.entry(), entry_keys(), r.path(), r.places());
+  PartDescription part;
+  const toml::node& name = required(r.entry(), "name", r.path(), r.places());
+  part.place = r.places().at(name, child_key(r.path(), "name"));
+  part.name = string_value(name, part.place);
+  if (!simple_name(part.name))
+    fail(part.place, "must be letters, digits, '_' and '-', got \"" + part.name + "\"");
+  const Found algorithm = r.find("algorithm");
+  if (algorithm.node == nullptr)
+    fail(r.places().at(r.entry(), child_key(r.path(), "algorithm")), "required key is missing");
+  const std::string algorithm_name = string_value(*algorithm.node, r.at(algorithm));
+  const std::optional<Algorithm> chosen = algorithm_from_name(algorithm_name);
+  if (!chosen)
+    fail(r.at(algorithm), "must be sarsa, active, passive or s2l, got \"" + algorithm_name + "\"");
+  part.algorithm = *chosen;
+  if (const toml::node* transfer = r.entry().get("transfer")) {
+    part.transfer = read_transfer(d, *transfer, child_key(r.path(), "transfer"), r.places());
+    if (part.algorithm != Algorithm::s2l)
+      fail(part.transfer->place, std::string("only s2l reuses past policies; this entry's "
+                                             "algorithm is ") +
+                                     to_string(part.algorithm));
+  }
+  read_save(r, part);
+  read_part_parameters(d, r, part);
+  return part;
+}
+
+}  // namespace
+
+void read_parts(const toml::table& root, const TomlPlaces& places, ExperimentDescription& d) {
+  const toml::table* defaults = nullptr;
+  if (const toml::node* node = root.get("defaults")) {
+    defaults = &table_value(*node, places.at(*node, "defaults"));
+    for (const char* own : {"name", "transfer"})
+      if (const toml::node* key = defaults->get(own))
+        fail(places.at(*key, child_key("defaults", own)),
+             "belongs to one algorithm entry, not to [defaults]");
+    std::vector<std::string> keys;
+    for (const std::string& key : entry_keys())
+      if (key != "name" && key != "transfer") keys.push_back(key);
+    check_known_keys(*defaults, keys, "defaults", places);
+  }
+  const toml::array& list =
+      array_of_tables(required(root, "algorithm", "", places), "algorithm", places);
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const EntryReader reader(*list.get(i)->as_table(), element_key("algorithm", i), defaults,
+                             places);
+    PartDescription part = read_part(d, reader);
+    const auto [at, added] = seen.emplace(part.name, i);
+    if (!added)
+      fail(part.place, "duplicate name \"" + part.name + "\" (also algorithm[" +
+                           std::to_string(at->second) + "])");
+    d.parts.push_back(std::move(part));
+  }
+}
+
+std::vector<std::string> PartDescription::swept() const {
+  std::vector<std::string> names;
+  for (const auto& [key, values] : parameters)
+    if (values.swept()) names.push_back(key);
+  return names;
+}
+
+}  // namespace rmdp::experiment::detail

@@ -18,6 +18,10 @@
 
 namespace rmdp::experiment::detail {
 
+/// The most runs (and tasks) a study may have: a typo such as runs = 100000000 is an error, not
+/// an attempt to hold 10^8 run descriptions in memory.
+inline constexpr std::size_t max_study_runs = 1'000'000;
+
 /// Where a value was written, so that problems found after reading (transfer, cycles) can name
 /// it. An override's value has override_number > 0 and override_key its key as given;
 /// override_target is the key it sets, spelt as `key` is ("algorithm[1].epsilon").
@@ -80,6 +84,7 @@ struct ExperimentDescription {
   std::string name;
   std::uint64_t seed = 1;
   std::size_t runs = 1;
+  Place runs_place;
   nlohmann::json episodes;   ///< [experiment]'s, or null
   nlohmann::json max_steps;  ///< [experiment]'s, or null
   std::vector<DomainDescription> domains;

@@ -57,7 +57,8 @@ void read_experiment_table(const toml::table& root, const TomlPlaces& places,
   if (const toml::node* seed = table.get("seed"))
     d.seed = read_seed(*seed, places.at(*seed, "experiment.seed"));
   const toml::node& runs = required(table, "runs", "experiment", places);
-  d.runs = positive_integer(runs, places.at(runs, "experiment.runs"));
+  d.runs_place = places.at(runs, "experiment.runs");
+  d.runs = positive_integer(runs, d.runs_place);
   if (const toml::node* episodes = table.get("episodes"))
     d.episodes = positive_integer(*episodes, places.at(*episodes, "experiment.episodes"));
   if (const toml::node* max_steps = table.get("max_steps"))
@@ -95,6 +96,9 @@ std::vector<Assignments> expand_task_grid(const toml::table& grid, const std::st
     } else {
       add(node);
     }
+    if (tasks.size() > max_study_runs / values.size())
+      fail(places.at(node, key),
+           "the grid has more than " + std::to_string(max_study_runs) + " tasks");
     std::vector<Assignments> product;
     for (const Assignments& task : tasks)
       for (const std::string& value : values) {

@@ -246,6 +246,23 @@ class RunBuilder {
   std::map<std::tuple<std::size_t, std::size_t, std::size_t>, std::string> ids_;
 };
 
+/// Fails when the study would have more than max_study_runs runs.
+void check_run_count(const ExperimentDescription& d, std::size_t tasks) {
+  std::size_t total = 0;
+  for (const PartDescription& part : d.parts) {
+    std::size_t runs = d.runs;
+    const auto times = [&](std::size_t n) {
+      runs = runs > max_study_runs / n ? max_study_runs + 1 : runs * n;
+    };
+    times(tasks);
+    for (const auto& [key, values] : part.parameters) times(values.values.size());
+    total = std::min(total + runs, max_study_runs + 1);
+  }
+  if (total > max_study_runs)
+    fail(d.runs_place, "the study would have more than " + std::to_string(max_study_runs) +
+                           " runs (parts x grid points x tasks x runs)");
+}
+
 }  // namespace
 
 Study expand_study(ExperimentDescription d, const ReadOtherStudy& read_other) {
@@ -256,6 +273,7 @@ Study expand_study(ExperimentDescription d, const ReadOtherStudy& read_other) {
   for (const DomainDescription& domain : d.domains)
     for (const Assignments& parameters : domain.tasks)
       study.tasks.push_back(StudyTask{study.tasks.size(), domain.file, domain.sha256, parameters});
+  check_run_count(d, study.tasks.size());
   const PartOrder order(d, read_other);
   for (std::size_t p = 0; p < d.parts.size(); ++p)
     if (const std::optional<std::size_t> s = order.internal_source(p))

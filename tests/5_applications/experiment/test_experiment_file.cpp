@@ -4,102 +4,26 @@
 
 #include <catch2/catch.hpp>
 
-#include <openssl/evp.h>
-
-#include <array>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <random>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "rmdp/0_base/base/random.hpp"
 #include "rmdp/5_applications/experiment/experiment_file.hpp"
 #include "rmdp/5_applications/experiment/study.hpp"
+#include "study_fixture.hpp"
 #include "support/golden_files.hpp"
 #include "support/test_support.hpp"
 
 using namespace rmdp;
 using namespace rmdp::experiment;
+using rmdp::test::StudyFixture;
+using rmdp::test::two_parts;
 namespace fs = std::filesystem;
 
 namespace {
-
-/// A fresh folder under the system's temporary folder, removed with its contents at the end.
-class TempFolder {
- public:
-  TempFolder() {
-    std::random_device device;
-    path_ = fs::temp_directory_path() /
-            ("rmdp-experiment-file-" + std::to_string(device()) + "-" + std::to_string(device()));
-    fs::create_directories(path_);
-  }
-  ~TempFolder() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempFolder(const TempFolder&) = delete;
-  TempFolder& operator=(const TempFolder&) = delete;
-  const fs::path& path() const { return path_; }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path file = path_ / name;
-    fs::create_directories(file.parent_path());
-    std::ofstream(file, std::ios::binary) << text;
-    return file;
-  }
-
- private:
-  fs::path path_;
-};
-
-std::string sha256_hex(const std::string& bytes) {
-  std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
-  unsigned int size = 0;
-  REQUIRE(EVP_Digest(bytes.data(), bytes.size(), digest.data(), &size, EVP_sha256(), nullptr) == 1);
-  std::ostringstream hex;
-  for (unsigned int i = 0; i < size; ++i) {
-    const char* digits = "0123456789abcdef";
-    hex << digits[digest[i] >> 4] << digits[digest[i] & 0xf];
-  }
-  return hex.str();
-}
-
-/// A folder with two small domain files (only hashed by read_experiment_file).
-struct Fixture {
-  TempFolder folder;
-  Fixture() {
-    folder.write("a.rmdp", "domain a; // first\n");
-    folder.write("b.rmdp", "domain b; // second\n");
-  }
-  Study read(const std::string& text, const std::vector<ExperimentOverride>& overrides = {}) {
-    return read_experiment_file(folder.write("study.toml", text), overrides);
-  }
-};
-
-const std::string two_parts = R"(
-[experiment]
-name = "demo"
-seed = 7
-runs = 3
-episodes = 20
-
-[[domain]]
-file = "a.rmdp"
-tasks = { goal = [4, 12, 81] }
-
-[[algorithm]]
-name = "concrete"
-algorithm = "sarsa"
-epsilon = [0.1, 0.2]
-
-[[algorithm]]
-name = "s2l"
-algorithm = "s2l"
-max_steps = 50
-)";
 
 std::vector<std::string> ids_of(const Study& study) {
   std::vector<std::string> ids;
@@ -107,7 +31,7 @@ std::vector<std::string> ids_of(const Study& study) {
   return ids;
 }
 
-std::string expect_error(Fixture& f, const std::string& text,
+std::string expect_error(StudyFixture& f, const std::string& text,
                          const std::vector<ExperimentOverride>& overrides = {}) {
   try {
     f.read(text, overrides);
@@ -122,7 +46,7 @@ std::string expect_error(Fixture& f, const std::string& text,
 
 TEST_CASE("parts x grid points x tasks x runs, ordered by part, grid point, task, run",
           "[experiment][experiment_file]") {
-  Fixture f;
+  StudyFixture f;
   const Study study = f.read(two_parts);
   CHECK(study.name == "demo");
   CHECK(study.seed == 7);
@@ -162,7 +86,7 @@ TEST_CASE("parts x grid points x tasks x runs, ordered by part, grid point, task
 
 TEST_CASE("task grids: cartesian product in sorted key order, arrays of grids concatenated",
           "[experiment][experiment_file]") {
-  Fixture f;
+  StudyFixture f;
   const Study study = f.read(R"(
 [experiment]
 name = "grid"
@@ -193,14 +117,14 @@ algorithm = "active"
                                              {}};
   CHECK(tasks == expected);
   CHECK(study.tasks[6].domain_file.filename() == "b.rmdp");
-  CHECK(study.tasks[6].domain_sha256 == sha256_hex("domain b; // second\n"));
-  CHECK(study.tasks[0].domain_sha256 == sha256_hex("domain a; // first\n"));
+  CHECK(study.tasks[6].domain_sha256 == rmdp::test::sha256_hex("domain b; // second\n"));
+  CHECK(study.tasks[0].domain_sha256 == rmdp::test::sha256_hex("domain a; // first\n"));
   CHECK(study.runs.size() == 10);
 }
 
 TEST_CASE("a part's grid is the product of its swept keys in sorted order",
           "[experiment][experiment_file]") {
-  Fixture f;
+  StudyFixture f;
   const Study study = f.read(R"(
 [experiment]
 name = "sweep"
@@ -231,7 +155,7 @@ abstracted_types = [["cell"], []]
 
 TEST_CASE("defaults: the entry's, then [defaults], then [experiment], then the learners'",
           "[experiment][experiment_file]") {
-  Fixture f;
+  StudyFixture f;
   const Study study = f.read(R"(
 [experiment]
 name = "defaults"
@@ -281,7 +205,7 @@ algorithm = "active"
 
 TEST_CASE("seeds: derive_seed(base, seed_stream + task), run r seeded derive_seed(that, r)",
           "[experiment][experiment_file]") {
-  Fixture f;
+  StudyFixture f;
   const Study study = f.read(R"(
 [experiment]
 name = "seeds"
@@ -318,22 +242,9 @@ seed_stream = 1000
         std::string::npos);
 }
 
-TEST_CASE("a run's id is the SHA-256 of its resolved settings, 16 hex digits",
-          "[experiment][experiment_file][study]") {
-  Fixture f;
-  const Study study = f.read(two_parts);
-  std::set<std::string> distinct;
-  for (const RunSpec& run : study.runs) {
-    CHECK(run.id == sha256_hex(resolved_settings_json(study, run)).substr(0, 16));
-    CHECK(run.id.find_first_not_of("0123456789abcdef") == std::string::npos);
-    distinct.insert(run.id);
-  }
-  CHECK(distinct.size() == study.runs.size());
-}
-
 TEST_CASE("ids stay when comments or the order of keys change, and change with any setting",
           "[experiment][experiment_file]") {
-  Fixture f;
+  StudyFixture f;
   const std::vector<std::string> base = ids_of(f.read(two_parts));
   const std::string reordered = R"(
 # the same study, written differently
@@ -387,7 +298,7 @@ name = "s2l"
 
 TEST_CASE("leave-one-out transfer within a file: sources, stages and saved policies",
           "[experiment][experiment_file]") {
-  Fixture f;
+  StudyFixture f;
   const Study study = f.read(R"(
 [experiment]
 name = "transfer"
@@ -454,39 +365,9 @@ transfer = { from = "s2l", tasks = "all" }
         std::string::npos);
 }
 
-TEST_CASE("chains of transfer take one stage per link", "[experiment][experiment_file][study]") {
-  Fixture f;
-  const Study study = f.read(R"(
-[experiment]
-name = "chain"
-runs = 1
-[[domain]]
-file = "a.rmdp"
-tasks = { goal = [1, 2] }
-[[algorithm]]
-name = "third"
-algorithm = "s2l"
-transfer = { from = "second", tasks = "all" }
-[[algorithm]]
-name = "second"
-algorithm = "s2l"
-transfer = { from = "first" }
-[[algorithm]]
-name = "first"
-algorithm = "active"
-)");
-  CHECK(study.num_stages() == 3);
-  std::vector<std::string> order;
-  for (const RunSpec& run : study.runs)
-    if (order.empty() || order.back() != run.part) order.push_back(run.part);
-  CHECK(order == std::vector<std::string>{"first", "second", "third"});
-  CHECK(study.runs.back().stage == 2);
-  CHECK(study.runs[2].save_abstract_policy);  // second: a target and a source
-}
-
 TEST_CASE("transfer from another experiment file: its runs are the sources, with their folder",
           "[experiment][experiment_file]") {
-  Fixture f;
+  StudyFixture f;
   f.folder.write("sources/source.toml", R"(
 [experiment]
 name = "sources"
@@ -535,7 +416,7 @@ transfer = { from = "learned", experiment = "sources/source.toml", results = "ou
 
 TEST_CASE("overrides set keys by dotted path before the file is checked",
           "[experiment][experiment_file][overrides]") {
-  Fixture f;
+  StudyFixture f;
   const Study plain = f.read(two_parts);
   const Study changed = f.read(two_parts, {{"experiment.runs", "2"},
                                            {"algorithm.s2l.epsilon", "[0.1, 0.3]"},
@@ -554,7 +435,7 @@ TEST_CASE("overrides set keys by dotted path before the file is checked",
 
 TEST_CASE("a bad override is reported as the override, not as a place in the file",
           "[experiment][experiment_file][overrides]") {
-  Fixture f;
+  StudyFixture f;
   CHECK(expect_error(f, two_parts, {{"experiment.runs", "0"}}) ==
         (f.folder.path() / "study.toml").string() +
             ": override 1 (experiment.runs): must be at least 1, got 0");
@@ -589,7 +470,7 @@ TEST_CASE("first_difference names the first key that differs", "[experiment][exp
   CHECK(*first_difference(R"({"l":[{"x":1},{"x":2}]})", R"({"l":[{"x":1},{"x":3}]})") ==
         "l[1].x: was 2, now 3");
   CHECK(*first_difference(R"({"l":[1]})", R"({"l":[1,2]})") == "l[1]: added");
-  Fixture f;
+  StudyFixture f;
   const Study a = f.read(two_parts);
   CHECK_FALSE(first_difference(a.resolved_json, f.read(two_parts).resolved_json).has_value());
   std::string text = two_parts;

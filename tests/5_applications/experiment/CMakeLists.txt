@@ -5,5 +5,5 @@ rmdp_add_test(test_experiment
 
 # Experiment files: expansion, seeds, ids, transfer, overrides, diagnostics; the documented example.
 rmdp_add_test(test_experiment_file
-  SOURCES test_experiment_file.cpp test_study.cpp
+  SOURCES test_experiment_file.cpp test_study.cpp test_experiments_doc.cpp
   DEPENDS rmdp::experiment OpenSSL::Crypto nlohmann_json::nlohmann_json)

@@ -7,3 +7,8 @@ rmdp_add_test(test_experiment
 rmdp_add_test(test_stored_results
   SOURCES test_statistics.cpp test_stored_study.cpp
   DEPENDS rmdp::experiment nlohmann_json::nlohmann_json)
+
+# Experiment files: expansion, seeds, ids, transfer, overrides, diagnostics; the documented example.
+rmdp_add_test(test_experiment_file
+  SOURCES test_experiment_file.cpp test_study.cpp test_experiments_doc.cpp
+  DEPENDS rmdp::experiment OpenSSL::Crypto nlohmann_json::nlohmann_json)

@@ -17,6 +17,9 @@ rmdp_add_library(navigation LAYER applications
 rmdp_add_library(experiment LAYER applications
   SOURCES experiment/experiment.cpp experiment/output.cpp
           experiment/statistics.cpp experiment/stored_study.cpp
+          experiment/report.cpp experiment/report_groups.cpp experiment/tidy_csv.cpp
+          experiment/curves.cpp experiment/report_summary.cpp experiment/transfer_matrix.cpp
+          experiment/figures.cpp experiment/gnuplot.cpp
   DEPENDS rmdp::agents
   PRIVATE_DEPENDS Threads::Threads Boost::headers $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 

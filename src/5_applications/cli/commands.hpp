@@ -23,5 +23,6 @@ Command add_compile_command(CLI::App& parent);
 Command add_abstract_command(CLI::App& parent);
 Command add_learn_command(CLI::App& parent);
 Command add_show_command(CLI::App& parent);
+Command add_report_command(CLI::App& parent);
 
 }  // namespace rmdp::cli

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
 
     const std::vector<Command> commands{
         add_check_command(app), add_compile_command(app), add_abstract_command(app),
-        add_learn_command(app), add_show_command(app),
+        add_learn_command(app), add_show_command(app),    add_report_command(app),
     };
 
     try {

@@ -333,3 +333,13 @@ rmdp_cli_flag_test(flag_results_too_large 1
 rmdp_cli_test(flag_seed_largest EXIT 0
   ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 3 --seed 18446744073709551615 --out o --no-progress
   CHECKS -DCONTENT_FILE=o/summary.json "-DCONTENT_0=\"seed\": 18446744073709551615,")
+
+# rmdp report: a study's output folder as tables, curves, a summary and figures.
+rmdp_cli_test(report_help EXIT 0 ARGS report --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp report" "-DSTDOUT_1=--window W" "-DSTDOUT_2=--no-figures"
+         "-DSTDOUT_3=--out DIR")
+rmdp_cli_test(report_not_a_study EXIT 1 ARGS report empty
+  CHECKS -DMKDIR=empty "-DSTDERR_0=^rmdp: error: \"empty\" is not a study's output folder: it has no study\\.json\n$"
+         -DNO_FILE=empty/report)
+rmdp_cli_test(report_window_zero EXIT 2 ARGS report empty --window 0
+  CHECKS -DMKDIR=empty "-DSTDERR_0=--window" -DNO_FILE=empty/report)

@@ -5,5 +5,5 @@ rmdp_add_test(test_experiment
 
 # Estimates over runs, and a study's output folder read back.
 rmdp_add_test(test_stored_results
-  SOURCES test_statistics.cpp test_stored_study.cpp
+  SOURCES test_statistics.cpp test_stored_study.cpp test_report.cpp
   DEPENDS rmdp::experiment nlohmann_json::nlohmann_json)

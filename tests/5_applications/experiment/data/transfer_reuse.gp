@@ -1,0 +1,31 @@
+# transfer_reuse: drawn by rmdp report. Redraw with
+#   gnuplot -e "format='svg'" transfer_reuse.gp > transfer_reuse.svg
+if (!exists("format")) format = 'svg'
+if (format eq 'svg') {
+  set terminal svg size 800,480 dynamic noenhanced font 'Helvetica,12' background '#ffffff'
+} else {
+  set terminal pngcairo size 800,480 noenhanced font 'Helvetica,10' background '#ffffff'
+}
+if (exists("output")) set output output
+set grid lc rgb '#dddddd'
+set border lc rgb '#444444'
+set title 'Share of episodes following the past policy of each source (reuse)'
+set xlabel 'source task'
+set ylabel 'target task'
+set xtics ('goal=4' 0, 'goal=12' 1)
+set ytics ('goal=4' 0, 'goal=12' 1)
+set xtics rotate by -30
+set xrange [-0.5:2-0.5]
+set yrange [2-0.5:-0.5]
+set cbrange [0:*]
+set cblabel 'share of the target''s episodes'
+set palette defined (0 '#ffffff', 1 '#0072B2')
+unset grid
+$matrix << EOD
+0 0 0
+1 0 0.5
+0 1 0.25
+1 1 0
+EOD
+plot $matrix using 1:2:3 with image notitle, \
+     $matrix using 1:2:(sprintf('%.2f', $3)) with labels notitle

@@ -3,7 +3,8 @@ rmdp_add_test(test_experiment
   SOURCES test_experiment.cpp
   DEPENDS rmdp::experiment rmdp::gridworld rmdp::domain)
 
-# Estimates over runs, and a study's output folder read back.
+# Estimates over runs, a study's output folder read back, and its report.
 rmdp_add_test(test_stored_results
-  SOURCES test_statistics.cpp test_stored_study.cpp test_report.cpp
+  SOURCES test_statistics.cpp test_stored_study.cpp test_report_groups.cpp test_tidy_csv.cpp
+          test_curves.cpp test_transfer_matrix.cpp test_figures.cpp test_gnuplot.cpp test_report.cpp
   DEPENDS rmdp::experiment nlohmann_json::nlohmann_json)

@@ -1,0 +1,41 @@
+// The figure scripts: their names, two of them against golden files.
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "rmdp/5_applications/experiment/curves.hpp"
+#include "rmdp/5_applications/experiment/figures.hpp"
+#include "rmdp/5_applications/experiment/report_groups.hpp"
+#include "rmdp/5_applications/experiment/transfer_matrix.hpp"
+
+#include "report_fixture.hpp"
+
+namespace fs = std::filesystem;
+using namespace rmdp::test;
+
+TEST_CASE("the figure scripts equal the golden ones", "[report]") {
+  const Loaded l = load("report-scripts");
+  const auto groups = rmdp::experiment::group_runs(l.study);
+  const auto curves = rmdp::experiment::all_curves(groups, {1, 3});
+  const auto matrices = rmdp::experiment::transfer_matrices(l.study, groups);
+  const auto scripts = rmdp::experiment::figure_scripts(curves, matrices, 3);
+  std::vector<std::string> names;
+  for (const auto& s : scripts) names.push_back(s.name);
+  CHECK(names == std::vector<std::string>{"learning_grid_task0", "learning_grid_task1",
+                                          "values_grid_task1", "learning_grid_all",
+                                          "values_grid_all", "usage_reuse_grid_all",
+                                          "transfer_reuse"});
+  const fs::path golden = fs::path(RMDP_SOURCE_DIR) / "tests/5_applications/experiment/data";
+  for (const auto& s : scripts) {
+    if (s.name != "learning_grid_task0" && s.name != "transfer_reuse") continue;
+    const fs::path expect = golden / (s.name + ".gp");
+    if (!fs::exists(expect) && std::getenv("RMDP_WRITE_EXPECT"))
+      StudyFolder::write_text(expect, s.script);
+    INFO(s.name);
+    CHECK(s.script == read(expect));
+  }
+  fs::remove_all(l.dir);
+}

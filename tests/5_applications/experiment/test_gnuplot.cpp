@@ -1,0 +1,60 @@
+// gnuplot as a program: string literals, programs run without a shell, figures written whole.
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "rmdp/0_base/base/error.hpp"
+#include "rmdp/5_applications/experiment/gnuplot.hpp"
+#include "study_folder.hpp"
+#include "support/golden_files.hpp"
+
+namespace fs = std::filesystem;
+using rmdp::experiment::draw_gnuplot_figure;
+using rmdp::experiment::gnuplot_string;
+using rmdp::experiment::run_program;
+
+TEST_CASE("gnuplot strings double their quotes and refuse newlines", "[gnuplot]") {
+  CHECK(gnuplot_string("it's") == "'it''s'");
+  CHECK(gnuplot_string("$(rm -rf)") == "'$(rm -rf)'");
+  CHECK_THROWS_AS(gnuplot_string("a\nb"), std::invalid_argument);
+}
+
+TEST_CASE("programs run without a shell and their output is captured", "[gnuplot]") {
+  const auto echoed = run_program({"printf", "%s|", "a b", "$HOME;"});
+  REQUIRE(echoed);
+  CHECK(echoed->status == 0);
+  CHECK(echoed->output == "a b|$HOME;|");
+  const auto failed = run_program({"false"});
+  REQUIRE(failed);
+  CHECK(failed->status == 1);
+  CHECK(!run_program({"rmdp-no-such-program"}));
+  CHECK(!rmdp::experiment::gnuplot_available("rmdp-no-such-program"));
+}
+
+TEST_CASE("a figure is drawn whole, or an error names the script", "[gnuplot]") {
+  const fs::path dir = rmdp::test::scratch_folder("gnuplot");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path good = dir / "good.gp", bad = dir / "bad.gp";
+  rmdp::test::StudyFolder::write_text(
+      good, "set terminal svg\nif (exists(\"output\")) set output output\nplot x\n");
+  rmdp::test::StudyFolder::write_text(bad, "set terminal svg\nplot no_such_function(x)\n");
+  draw_gnuplot_figure("gnuplot", good, "svg", "", dir / "good.svg");
+  CHECK(rmdp::test::read_golden(dir / "good.svg").find("<svg") != std::string::npos);
+  try {
+    draw_gnuplot_figure("gnuplot", bad, "svg", "", dir / "bad.svg");
+    FAIL("no error");
+  } catch (const rmdp::Error& e) {
+    CHECK(std::string(e.what()).rfind("gnuplot failed on \"" + bad.string() + "\"", 0) == 0);
+  }
+  CHECK_THROWS_AS(draw_gnuplot_figure("rmdp-no-such-gnuplot", good, "svg", "", dir / "x.svg"),
+                  rmdp::experiment::MissingGnuplot);
+  CHECK(!fs::exists(dir / "bad.svg"));
+  CHECK(!fs::exists(dir / "x.svg"));
+  for (const auto& entry : fs::directory_iterator(dir))
+    CHECK(entry.path().filename().string().find(".rmdp.tmp-") == std::string::npos);
+  fs::remove_all(dir);
+}

@@ -1,6 +1,7 @@
 #include "rmdp/5_applications/experiment/statistics.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -12,12 +13,27 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
+double computed_t_quantile_975(std::size_t degrees_of_freedom) {
+  const boost::math::students_t distribution(static_cast<double>(degrees_of_freedom));
+  return boost::math::quantile(distribution, 0.975);
+}
+
+// A report asks for the same few quantiles once per point of every curve, and each costs
+// microseconds: the common ones are computed once (thread-safely, as a function-local static).
+constexpr std::size_t tabulated = 256;
+
 }  // namespace
 
 double t_quantile_975(std::size_t degrees_of_freedom) {
   if (degrees_of_freedom == 0) return nan;
-  const boost::math::students_t distribution(static_cast<double>(degrees_of_freedom));
-  return boost::math::quantile(distribution, 0.975);
+  static const std::array<double, tabulated + 1> table = [] {
+    std::array<double, tabulated + 1> t{};
+    t[0] = nan;
+    for (std::size_t df = 1; df <= tabulated; ++df) t[df] = computed_t_quantile_975(df);
+    return t;
+  }();
+  if (degrees_of_freedom <= tabulated) return table[degrees_of_freedom];
+  return computed_t_quantile_975(degrees_of_freedom);
 }
 
 Estimate estimate(const std::vector<double>& values) {

@@ -34,11 +34,12 @@ std::optional<ProgramOutput> run_program(const std::vector<std::string>& argv);
 /// Whether `program --version` runs and exits 0.
 bool gnuplot_available(const std::string& program);
 
-/// Draws `script` with `program`: `program -e "format='FORMAT'; VARIABLES" SCRIPT`, the script
-/// writing the picture to its standard output when no `output` variable is set. The picture is
-/// written to `target` atomically. `format` is "svg" or "png"; `variables` are further gnuplot
-/// assignments (may be empty). Throws MissingGnuplot when the program cannot be started,
-/// rmdp::Error naming the script when gnuplot fails or writes nothing.
+/// Draws `script` with `program`: `program -e "format='FORMAT'; VARIABLES" SCRIPT`. The script
+/// must draw to its standard output (no `set output`, or only `if (exists("output"))`): the
+/// picture is captured from there and written to `target` atomically, so no half-drawn file is
+/// ever seen and no temporary is left behind by a killed gnuplot. `format` is "svg" or "png";
+/// `variables` are further gnuplot assignments (may be empty). Throws MissingGnuplot when the
+/// program cannot be started, rmdp::Error naming the script when gnuplot fails or writes nothing.
 void draw_gnuplot_figure(const std::string& program, const std::filesystem::path& script,
                          const std::string& format, const std::string& variables,
                          const std::filesystem::path& target);

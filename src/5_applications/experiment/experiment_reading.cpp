@@ -53,7 +53,15 @@ void read_experiment_table(const toml::table& root, const TomlPlaces& places,
   check_known_keys(table, {"name", "seed", "runs", "episodes", "max_steps"}, "experiment", places);
   const toml::node& name = required(table, "name", "experiment", places);
   d.name = string_value(name, places.at(name, "experiment.name"));
-  if (d.name.empty()) fail(places.at(name, "experiment.name"), "must not be empty");
+  // The name is the default output folder's: one plain path component.
+  const bool plain =
+      !d.name.empty() && d.name.front() != '.' &&
+      std::all_of(d.name.begin(), d.name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+      });
+  if (!plain)
+    fail(places.at(name, "experiment.name"),
+         "must be letters, digits, '_', '-' and '.' (not first), got \"" + d.name + "\"");
   if (const toml::node* seed = table.get("seed"))
     d.seed = read_seed(*seed, places.at(*seed, "experiment.seed"));
   const toml::node& runs = required(table, "runs", "experiment", places);

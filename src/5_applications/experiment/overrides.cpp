@@ -64,6 +64,8 @@ class OverrideApplier {
       const std::string& segment = segments[s];
       toml::node* node = table->get(segment);
       const std::string here = child_key(path, segment);
+      if (node == nullptr && s == 0 && (segment == "algorithm" || segment == "domain"))
+        fail_here("the file has no [[" + segment + "]] entries");
       if (node == nullptr) {
         table->insert(segment, toml::table{});
         node = table->get(segment);

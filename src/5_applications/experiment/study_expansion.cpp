@@ -222,10 +222,10 @@ class RunBuilder {
     const TransferDescription& t = *d_.parts[p].transfer;
     const Study* other = order_.external(p);
     const std::vector<StudyTask>& tasks = other != nullptr ? other->tasks : study_.tasks;
-    const fs::path domain = canonical_or_same(task.domain_file);
+    const fs::path& domain = canonical(task.domain_file);
     std::vector<SourceRun> sources;
     for (const StudyTask& candidate : tasks) {
-      if (canonical_or_same(candidate.domain_file) != domain) continue;
+      if (canonical(candidate.domain_file) != domain) continue;
       const bool own = other != nullptr ? candidate.parameters == task.parameters
                                         : candidate.index == task.index;
       if (own && !t.include_own_task) continue;
@@ -240,9 +240,17 @@ class RunBuilder {
     return sources;
   }
 
+  /// The canonical path of a domain file, looked up once.
+  const fs::path& canonical(const fs::path& file) const {
+    auto found = canonical_.find(file);
+    if (found == canonical_.end()) found = canonical_.emplace(file, canonical_or_same(file)).first;
+    return found->second;
+  }
+
   const ExperimentDescription& d_;
   Study& study_;
   const PartOrder& order_;
+  mutable std::map<fs::path, fs::path> canonical_;
   std::map<std::tuple<std::size_t, std::size_t, std::size_t>, std::string> ids_;
 };
 

@@ -451,6 +451,16 @@ TEST_CASE("a bad override is reported as the override, not as a place in the fil
   CHECK(
       expect_error(f, two_parts, {{"algorithm.s2l.semantics", "core"}})
           .starts_with(prefix + "algorithm.s2l.semantics): the value core is not a TOML value ("));
+  CHECK(expect_error(f, two_parts, {{"domain.0.file", "\"missing.rmdp\""}}) ==
+        prefix +
+            "domain.0.file): no such domain file: " + (f.folder.path() / "missing.rmdp").string());
+  // A key inside an overriding table is named after the override.
+  CHECK(expect_error(f, two_parts, {{"algorithm.s2l.transfer", "{ from = \"concrete\" }"}}) ==
+        prefix + "algorithm.s2l.transfer): algorithm[1].transfer.from: the source part concrete " +
+            "sweeps epsilon: a transfer source must have one grid point");
+  CHECK(
+      expect_error(f, "[experiment]\nname = \"x\"\nruns = 1\n", {{"algorithm.a.epsilon", "0.1"}}) ==
+      prefix + "algorithm.a.epsilon): the file has no [[algorithm]] entries");
   CHECK(expect_error(f, two_parts, {{"experiment.name.x", "1"}}) ==
         prefix + "experiment.name.x): experiment.name is a string, not a table");
   const auto e = rmdp::test::expect_throw<ExperimentFileError>([&] {

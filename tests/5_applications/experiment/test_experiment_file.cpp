@@ -487,6 +487,12 @@ TEST_CASE("first_difference names the first key that differs", "[experiment][exp
   text.replace(text.find("runs = 3"), 8, "runs = 4");
   CHECK(*first_difference(a.resolved_json, f.read(text).resolved_json) ==
         "experiment.runs: was 3, now 4");
+  // An edited domain file is a changed study too.
+  const std::string old_sha = a.tasks[0].domain_sha256;
+  f.folder.write("a.rmdp", "domain a; // edited\n");
+  const Study edited = f.read(two_parts);
+  CHECK(*first_difference(a.resolved_json, edited.resolved_json) ==
+        "domain[0].sha256: was \"" + old_sha + "\", now \"" + edited.tasks[0].domain_sha256 + "\"");
 }
 
 TEST_CASE("every diagnostic of diagnostics/<case>.toml is diagnostics/<case>.expect",

@@ -52,7 +52,8 @@ struct RunSpec {
   std::size_t task = 0;
   std::size_t run = 0;  ///< run number r, 0 <= r < runs
   /// algorithm, parameters, episodes, max_steps, eval_every, and seed = derive_seed(study seed,
-  /// seed_stream + task), so that run r's seed is derive_seed(settings.seed, r) (run_one).
+  /// seed_stream + task), so that run r's seed is derive_seed(settings.seed, r) (run_one);
+  /// runs = 1 and first_run = run, so that run_experiment with these settings is this run alone.
   /// `discount_from_task` says the discount is the task model's, set when the task is compiled.
   ExperimentSettings settings;
   bool discount_from_task = true;

@@ -412,6 +412,39 @@ transfer = { from = "learned", experiment = "sources/source.toml", results = "ou
     CHECK(s.id == same->id);
   }
   CHECK(study.runs[2].sources.size() == 3);  // goal 4 is not among the source's tasks
+
+  // Files are read in turn: a study reusing one that itself reuses another is a stage further.
+  f.folder.write("middle.toml", R"(
+[experiment]
+name = "middle"
+runs = 2
+[[domain]]
+file = "a.rmdp"
+tasks = { goal = [1, 2] }
+[[algorithm]]
+name = "again"
+algorithm = "s2l"
+save = ["abstract_policy"]
+transfer = { from = "learned", experiment = "sources/source.toml", results = "out/sources" }
+)");
+  const Study last = f.read(R"(
+[experiment]
+name = "last"
+runs = 1
+[[domain]]
+file = "a.rmdp"
+tasks = { goal = 3 }
+[[algorithm]]
+name = "third"
+algorithm = "s2l"
+transfer = { from = "again", experiment = "middle.toml", results = "out/middle" }
+)");
+  const Study middle = read_experiment_file(f.folder.path() / "middle.toml");
+  REQUIRE(last.runs.size() == 1);
+  CHECK(last.runs[0].stage == 2);
+  REQUIRE(last.runs[0].sources.size() == 2);
+  CHECK(last.runs[0].sources[0].id == middle.runs[0].id);  // again, goal 1, run 0
+  CHECK(last.runs[0].sources[1].id == middle.runs[2].id);  // again, goal 2, run 0
 }
 
 TEST_CASE("overrides set keys by dotted path before the file is checked",

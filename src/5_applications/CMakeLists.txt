@@ -14,9 +14,19 @@ rmdp_add_library(navigation LAYER applications
   DEPENDS rmdp::model rmdp::abstraction rmdp::eval rmdp::agents)
 
 # Repeated runs of one agent on one task, on J threads.
-rmdp_add_library(experiment LAYER applications
+rmdp_add_library(experiment LAYER applications PEERS transfer
   SOURCES experiment/experiment.cpp experiment/output.cpp
-  DEPENDS rmdp::agents
+          experiment/run_store.cpp experiment/run_record.cpp experiment/study_runner.cpp
+  DEPENDS rmdp::agents rmdp::domain rmdp::transfer
   PRIVATE_DEPENDS Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+# Every run records the version and, when the source is a git checkout, the commit it was built
+# from (read when CMake configures).
+execute_process(COMMAND git -C "${PROJECT_SOURCE_DIR}" rev-parse HEAD
+  OUTPUT_VARIABLE rmdp_git_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rmdp_git_result)
+if(NOT rmdp_git_result EQUAL 0)
+  set(rmdp_git_commit "")
+endif()
+set_source_files_properties(experiment/run_record.cpp PROPERTIES COMPILE_DEFINITIONS
+  "RMDP_VERSION=\"${PROJECT_VERSION}\";RMDP_GIT_COMMIT=\"${rmdp_git_commit}\"")
 
 add_subdirectory(cli)

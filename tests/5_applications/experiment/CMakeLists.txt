@@ -2,3 +2,11 @@
 rmdp_add_test(test_experiment
   SOURCES test_experiment.cpp
   DEPENDS rmdp::experiment rmdp::gridworld rmdp::domain)
+
+# Studies: the output folder's store and the runner (resume, shards, threads, stops).
+rmdp_add_test(test_run_store
+  SOURCES test_run_store.cpp provisional_study.cpp
+  DEPENDS rmdp::experiment nlohmann_json::nlohmann_json)
+rmdp_add_test(test_study_runner
+  SOURCES test_study_runner.cpp provisional_study.cpp
+  DEPENDS rmdp::experiment rmdp::domain nlohmann_json::nlohmann_json)

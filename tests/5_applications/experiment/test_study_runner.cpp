@@ -1,0 +1,239 @@
+// Running a study: every run persists on its own, finished runs are skipped, and neither threads,
+// shards, resumes nor stops change a byte of the results.
+
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "rmdp/0_base/base/error.hpp"
+#include "rmdp/5_applications/experiment/run_store.hpp"
+#include "rmdp/5_applications/experiment/study_runner.hpp"
+#include "support/hand_study.hpp"
+#include "support/test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace rmdp;
+using namespace rmdp::experiment;
+
+namespace {
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("rmdp-study-runner-" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+StudyRunOutcome run(const Study& study, const fs::path& out, std::size_t jobs = 1,
+                    std::size_t shard = 1, std::size_t shards = 1) {
+  StudyRunSettings settings;
+  settings.out = out;
+  settings.jobs = jobs;
+  settings.shard = shard;
+  settings.shards = shards;
+  settings.command = "test";
+  const std::atomic<bool> stop{false};
+  return run_study(study, settings, stop);
+}
+
+/// The uninterrupted single-process run every other way of running must equal.
+const std::map<std::string, std::string>& reference() {
+  static const std::map<std::string, std::string> files = [] {
+    const fs::path out = fresh_folder("reference");
+    const StudyRunOutcome outcome = run(test::hand_study(), out);
+    REQUIRE(outcome.finished_now == test::hand_study().runs.size());
+    return test::folder_files(out);
+  }();
+  return files;
+}
+
+std::size_t temporaries(const fs::path& out) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(out / "runs"))
+    n += e.path().filename().string().starts_with(".tmp-");
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("shard_runs: shards are disjoint, cover the study, and agree with stages", "[study]") {
+  const Study study = test::hand_study(3);
+  std::multiset<std::size_t> all;
+  for (std::size_t k = 1; k <= 3; ++k) {
+    const std::vector<std::size_t> mine = shard_runs(study, k, 3);
+    CHECK(mine == shard_runs(study, k, 3));
+    CHECK_FALSE(mine.empty());
+    std::vector<std::size_t> by_stage = shard_runs(study, k, 3, 0);
+    const std::vector<std::size_t> stage1 = shard_runs(study, k, 3, 1);
+    by_stage.insert(by_stage.end(), stage1.begin(), stage1.end());
+    CHECK(by_stage == mine);
+    for (std::size_t i : stage1) CHECK(study.runs[i].stage == 1);
+    all.insert(mine.begin(), mine.end());
+  }
+  CHECK(all.size() == study.runs.size());
+  CHECK(std::set<std::size_t>(all.begin(), all.end()).size() == study.runs.size());
+  CHECK(shard_runs(study, 1, 1).size() == study.runs.size());
+  const SettingsError e = test::expect_throw<SettingsError>([&] { shard_runs(study, 4, 3); });
+  CHECK(e.setting() == "StudyRunSettings::shard");
+  CHECK_THROWS_AS(shard_runs(study, 0, 3), SettingsError);
+  CHECK_THROWS_AS(shard_runs(study, 1, 0), SettingsError);
+}
+
+TEST_CASE("run_study: every run has its folder and records", "[study]") {
+  const Study study = test::hand_study();
+  const auto& files = reference();
+  CHECK(files.count("study.json") == 1);
+  for (const RunSpec& spec : study.runs) {
+    const std::string dir = "runs/" + spec.id + "/";
+    REQUIRE(files.count(dir + "run.json") == 1);
+    REQUIRE(files.count(dir + "episodes.csv") == 1);
+    CHECK(files.count(dir + "q.csv") == (spec.save_q ? 1 : 0));
+    CHECK(files.count(dir + "abstract_policy.json") == (spec.save_abstract_policy ? 1 : 0));
+    const auto j = nlohmann::json::parse(files.at(dir + "run.json"));
+    CHECK(j["format"] == "rmdp-run/1");
+    CHECK(j["id"] == spec.id);
+    CHECK(j["part"] == spec.part);
+    CHECK(j["seed"] == std::to_string(spec.seed()));
+    CHECK(j["task"]["domain"] == "keys_doors");
+    CHECK(j["settings"]["max_steps"] == 60);
+    CHECK(j["settings"]["discount"] == 0.95);  // the task's
+    CHECK(j["sources"].size() == spec.sources.size());
+    CHECK(j["results"]["optimal_value"].is_null() == (spec.settings.eval_every == 0));
+    CHECK(j["results"]["policy_values"].size() ==
+          (spec.part == "sarsa" ? 0u : 2u + spec.sources.size()));
+    std::vector<std::string> listed = j["files"];
+    CHECK(std::find(listed.begin(), listed.end(), "episodes.csv") != listed.end());
+    CHECK(std::find(listed.begin(), listed.end(), "provenance.json") != listed.end());
+    // One row per episode, of this run and seed.
+    const std::string& csv = files.at(dir + "episodes.csv");
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 12);
+    CHECK(csv.find("\n" + std::to_string(spec.run) + "," + std::to_string(spec.seed()) + ",0,") !=
+          std::string::npos);
+  }
+}
+
+TEST_CASE("run_study: finished runs are skipped, a missing one is redone identically", "[study]") {
+  const Study study = test::hand_study();
+  const fs::path out = fresh_folder("skip");
+  run(study, out);
+  const fs::file_time_type before =
+      fs::last_write_time(out / "runs" / study.runs[0].id / "run.json");
+  const StudyRunOutcome again = run(study, out);
+  CHECK(again.finished_now == 0);
+  CHECK(again.already_finished == study.runs.size());
+  CHECK(fs::last_write_time(out / "runs" / study.runs[0].id / "run.json") == before);
+
+  // A source run (of "s2l") and a plain run removed: only these two run again.
+  fs::remove_all(out / "runs" / study.runs[0].id);
+  fs::remove_all(out / "runs" / study.runs[4].id);
+  const StudyRunOutcome resumed = run(study, out);
+  CHECK(resumed.finished_now == 2);
+  CHECK(resumed.already_finished == study.runs.size() - 2);
+  CHECK(test::folder_files(out) == reference());
+}
+
+TEST_CASE("run_study: results do not depend on the number of threads", "[study]") {
+  const fs::path out = fresh_folder("jobs2");
+  const StudyRunOutcome outcome = run(test::hand_study(), out, 2);
+  CHECK(outcome.finished_now == test::hand_study().runs.size());
+  CHECK(outcome.persistence_seconds > 0.0);
+  CHECK(test::folder_files(out) == reference());
+}
+
+TEST_CASE("run_study: the union of shards is the unsharded study, byte for byte", "[study]") {
+  const Study study = test::hand_study();
+  const fs::path out = fresh_folder("shards");
+  // Shard 1 comes first: its stage-1 runs wait for sources that shards 2 and 3 have not run yet.
+  const StudyRunOutcome first = run(study, out, 1, 1, 3);
+  CHECK(first.waiting > 0);
+  CHECK(first.remaining == first.waiting);
+  CHECK_FALSE(first.stopped);
+  CHECK(run(study, out, 1, 2, 3).finished_now > 0);
+  CHECK(run(study, out, 2, 3, 3).finished_now > 0);
+  const StudyRunOutcome last = run(study, out, 1, 1, 3);
+  CHECK(last.finished_now == first.waiting);
+  CHECK(last.waiting == 0);
+  CHECK(test::folder_files(out) == reference());
+}
+
+TEST_CASE("run_study: a stop abandons running runs without output, a resume completes", "[study]") {
+  const Study study = test::hand_study();
+  SECTION("stopped before the start: nothing is run") {
+    const fs::path out = fresh_folder("stopped_first");
+    StudyRunSettings settings;
+    settings.out = out;
+    const std::atomic<bool> stop{true};
+    const StudyRunOutcome outcome = run_study(study, settings, stop);
+    CHECK(outcome.stopped);
+    CHECK(outcome.finished_now == 0);
+    CHECK(outcome.remaining == study.runs.size());
+    CHECK(fs::is_empty(out / "runs"));
+  }
+  SECTION("stopped after the first run: the other thread's run is abandoned") {
+    const fs::path out = fresh_folder("stopped_later");
+    StudyRunSettings settings;
+    settings.out = out;
+    settings.jobs = 2;
+    std::atomic<bool> stop{false};
+    const StudyRunOutcome outcome = run_study(study, settings, stop, [&](const StudyProgress& p) {
+      if (p.runs_done >= 1) stop.store(true);
+    });
+    CHECK(outcome.stopped);
+    CHECK(outcome.finished_now >= 1);
+    CHECK(outcome.finished_now < study.runs.size());
+    CHECK(outcome.remaining == study.runs.size() - outcome.finished_now);
+    CHECK(temporaries(out) == 0);
+    // What is there is complete and final.
+    for (const auto& [name, content] : test::folder_files(out)) {
+      REQUIRE(reference().count(name) == 1);
+      CHECK(reference().at(name) == content);
+    }
+    const StudyRunOutcome resumed = run(study, out);
+    CHECK(resumed.finished_now == outcome.remaining);
+    CHECK(test::folder_files(out) == reference());
+  }
+}
+
+TEST_CASE("run_study: bad settings and folders fail before any work", "[study]") {
+  const Study study = test::hand_study();
+  const std::atomic<bool> stop{false};
+  const fs::path out = fresh_folder("bad");
+  StudyRunSettings settings;
+  settings.out = out;
+  settings.shard = 4;
+  settings.shards = 3;
+  const SettingsError shard =
+      test::expect_throw<SettingsError>([&] { run_study(study, settings, stop); });
+  CHECK(shard.setting() == "StudyRunSettings::shard");
+  CHECK(shard.problem() == "must be in [1, 3], got 4");
+  settings.shard = 1;
+  settings.stage = 2;
+  CHECK(test::expect_throw<SettingsError>([&] { run_study(study, settings, stop); }).setting() ==
+        "StudyRunSettings::stage");
+  settings.stage.reset();
+  settings.jobs = 0;
+  CHECK(test::expect_throw<SettingsError>([&] { run_study(study, settings, stop); }).setting() ==
+        "StudyRunSettings::jobs");
+  CHECK_FALSE(fs::exists(out));
+
+  settings.jobs = 1;
+  settings.out = "/proc/rmdp-no-study";
+  CHECK_THROWS_AS(run_study(study, settings, stop), Error);
+
+  // A source run of another study that is not there.
+  Study external = study;
+  for (RunSpec& spec : external.runs)
+    for (SourceRun& source : spec.sources) source.results = out / "elsewhere";
+  settings.out = out;
+  const Error missing = test::expect_throw<Error>([&] { run_study(external, settings, stop); });
+  CHECK_THAT(missing.what(), Catch::Contains("which is not there: run that study first") &&
+                                 Catch::Contains("elsewhere"));
+  CHECK_FALSE(fs::exists(out / "study.json"));
+}

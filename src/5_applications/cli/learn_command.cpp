@@ -68,13 +68,15 @@ std::string expand_run(const std::string& pattern, std::size_t run) {
   return out + pattern.substr(from);
 }
 
-/// The files --save-abstract-policy writes: one per run when the name holds {run}, else the first
-/// run's.
-std::vector<std::string> policy_files(const std::string& pattern, std::size_t runs) {
+/// The files --save-abstract-policy writes: one per run (named by the run's number) when the name
+/// holds {run}, else the first run's.
+std::vector<std::string> policy_files(const std::string& pattern, std::size_t first_run,
+                                      std::size_t runs) {
   std::vector<std::string> files;
   if (pattern.empty()) return files;
   const bool each = pattern.find("{run}") != std::string::npos;
-  for (std::size_t r = 0; r < (each ? runs : 1); ++r) files.push_back(expand_run(pattern, r));
+  for (std::size_t r = 0; r < (each ? runs : 1); ++r)
+    files.push_back(expand_run(pattern, first_run + r));
   return files;
 }
 
@@ -85,6 +87,7 @@ struct LearnCommandOptions {
   std::size_t episodes = 1000;
   std::optional<std::size_t> max_steps;
   std::size_t runs = 1;
+  std::size_t first_run = 0;
   std::uint64_t seed = 1;
   std::size_t jobs = 1;
   std::size_t eval_every = 0;
@@ -190,7 +193,8 @@ std::vector<std::string> check_before_learning(const LearnCommandOptions& o,
       throw Error(std::string("--out: ") + e.what());
     }
   }
-  const std::vector<std::string> save_files = policy_files(o.save_abstract_policy, o.runs);
+  const std::vector<std::string> save_files =
+      policy_files(o.save_abstract_policy, o.first_run, o.runs);
   for (const std::string& file : save_files) {
     // A policy inside the --out folder, which write_results creates first, is checked as that
     // folder.
@@ -227,6 +231,7 @@ experiment::ExperimentSettings experiment_settings(const LearnCommandOptions& o,
   settings.episodes = o.episodes;
   settings.max_steps = o.max_steps;
   settings.runs = o.runs;
+  settings.first_run = o.first_run;
   settings.seed = o.seed;
   settings.jobs = o.jobs;
   settings.eval_every = o.eval_every;
@@ -305,6 +310,10 @@ Command add_learn_command(CLI::App& parent) {
                   "Steps per episode at most, H (default: the task's horizon)")
       ->check(count_in(1));
   app->add_option("--runs", o->runs, "Independent runs, R (default 1)")->check(count_in(1));
+  app->add_option("--first-run", o->first_run,
+                  "Number of the first run: runs N .. N+R-1, seeded as in one longer experiment, "
+                  "so parts with consecutive first runs equal it (default 0)")
+      ->check(count_in(0));
   app->add_option("--seed", o->seed,
                   "Master seed in [0, 2^64 - 1]; run r uses a seed derived from it (default 1)")
       ->check(seed_value());

@@ -19,6 +19,7 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"ExperimentSettings::episodes", "--episodes"},
     {"ExperimentSettings::max_steps", "--max-steps"},
     {"ExperimentSettings::runs", "--runs"},
+    {"ExperimentSettings::first_run", "--first-run"},
     {"ExperimentSettings::jobs", "--jobs"},
     {"SarsaLambdaParameters::learning_rate", "--learning-rate"},
     {"SarsaLambdaParameters::discount", "--discount"},
@@ -28,6 +29,15 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"SarsaLambdaParameters::initial_q", "--initial-q"},
     {"S2lParameters::initial_temperature", "--tau0"},
     {"S2lParameters::temperature_step", "--delta-tau"},
+    // rmdp run
+    {"StudyRunSettings::out", "--out"},
+    {"StudyRunSettings::jobs", "--jobs"},
+    {"StudyRunSettings::shard", "--shard"},
+    {"StudyRunSettings::shards", "--shard"},
+    {"StudyRunSettings::stage", "--stage"},
+    {"StudyRunSettings::new_study", "--new-study"},
+    {"SlurmJobSettings::shards", "--shards"},
+    {"SlurmJobSettings::jobs", "--jobs"},
 };
 
 }  // namespace

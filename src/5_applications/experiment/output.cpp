@@ -83,6 +83,7 @@ Json parameters_json(const ExperimentSettings& settings) {
           {"episodes", settings.episodes},
           {"max_steps", settings.max_steps ? Json(*settings.max_steps) : Json(nullptr)},
           {"runs", settings.runs},
+          {"first_run", settings.first_run},
           {"jobs", settings.jobs},
           {"eval_every", settings.eval_every}};
 }
@@ -156,7 +157,7 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
                          const ExperimentContext& context) {
   nlohmann::ordered_json j;
   j["format"] = "rmdp-learn-summary";
-  j["format_version"] = 1;
+  j["format_version"] = 2;
   j["version"] = context.tool_version;
   j["domain_file"] = context.domain_file;
   j["domain"] = context.domain;
@@ -165,7 +166,8 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
   j["task"] = task;
   j["algorithm"] = to_string(settings.algorithm);
   j["parameters"] = parameters_json(settings);
-  j["seed"] = settings.seed;
+  // As digits: seeds above 2^53 would lose digits in readers that take JSON numbers as doubles.
+  j["seed"] = std::to_string(settings.seed);
   j["abstraction"] = settings_json(context.abstraction);
   j["sizes"] = {{"states", context.num_states},
                 {"abstract_states", context.num_abstract_states},

@@ -332,4 +332,4 @@ rmdp_cli_flag_test(flag_results_too_large 1
   learn ${RMDP_KEYS_DOORS} --algo sarsa --runs 100000000 --episodes 1000000000000)
 rmdp_cli_test(flag_seed_largest EXIT 0
   ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 3 --seed 18446744073709551615 --out o --no-progress
-  CHECKS -DCONTENT_FILE=o/summary.json "-DCONTENT_0=\"seed\": 18446744073709551615,")
+  CHECKS -DCONTENT_FILE=o/summary.json "-DCONTENT_0=\"seed\": \"18446744073709551615\",")

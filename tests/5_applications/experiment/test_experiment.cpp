@@ -222,6 +222,7 @@ TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomicall
   s.episodes = 10;
   s.runs = 3;
   s.eval_every = 5;
+  s.seed = 18446744073709551557ull;  // above 2^53: a double would lose its last digits
   const experiment::ExperimentResult r = experiment::run_experiment(a, s);
   const fs::path dir =
       fs::temp_directory_path() / ("rmdp-experiment-" + std::to_string(::getpid()));
@@ -240,7 +241,8 @@ TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomicall
   std::stringstream text;
   text << summary.rdbuf();
   CHECK_THAT(text.str(),
-             Catch::Contains("\"algorithm\": \"s2l\"") && Catch::Contains("\"usage_shares\""));
+             Catch::Contains("\"algorithm\": \"s2l\"") && Catch::Contains("\"usage_shares\"") &&
+                 Catch::Contains("\"seed\": \"18446744073709551557\""));
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     ++files;

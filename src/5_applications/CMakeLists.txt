@@ -16,9 +16,10 @@ rmdp_add_library(navigation LAYER applications
 # Repeated runs of one agent on one task, on J threads.
 rmdp_add_library(experiment LAYER applications PEERS transfer
   SOURCES experiment/experiment.cpp experiment/output.cpp
+          experiment/statistics.cpp experiment/stored_study.cpp
           experiment/run_store.cpp experiment/run_record.cpp experiment/study_runner.cpp
   DEPENDS rmdp::agents rmdp::domain rmdp::transfer
-  PRIVATE_DEPENDS Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  PRIVATE_DEPENDS Threads::Threads Boost::headers $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 # Every run records the version and, when the source is a git checkout, the commit it was built
 # from (read when CMake configures).
 execute_process(COMMAND git -C "${PROJECT_SOURCE_DIR}" rev-parse HEAD

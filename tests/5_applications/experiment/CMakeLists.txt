@@ -10,3 +10,8 @@ rmdp_add_test(test_run_store
 rmdp_add_test(test_study_runner
   SOURCES test_study_runner.cpp provisional_study.cpp
   DEPENDS rmdp::experiment rmdp::domain nlohmann_json::nlohmann_json)
+
+# Estimates over runs, and a study's output folder read back.
+rmdp_add_test(test_stored_results
+  SOURCES test_statistics.cpp test_stored_study.cpp
+  DEPENDS rmdp::experiment nlohmann_json::nlohmann_json)

@@ -48,3 +48,12 @@ TEST_CASE("settings named inside a library message are written as their flags", 
   CHECK(with_flag_names("(ExperimentSettings::memory_budget) CompileOptions::max_states") ==
         "(ExperimentSettings::memory_budget) CompileOptions::max_states");
 }
+
+TEST_CASE("the study runner's settings are reported under the flags of rmdp run", "[cli]") {
+  CHECK(flag_of_setting("StudyRunSettings::shard") == "--shard");
+  CHECK(flag_of_setting("StudyRunSettings::jobs") == "--jobs");
+  CHECK(flag_of_setting("StudyRunSettings::stage") == "--stage");
+  CHECK(with_flag_names("start a new study there (StudyRunSettings::new_study)") ==
+        "start a new study there (--new-study)");
+  CHECK(flag_of_setting("ExperimentSettings::first_run") == "--first-run");
+}

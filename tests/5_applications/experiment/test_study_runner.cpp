@@ -14,6 +14,7 @@
 
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/5_applications/experiment/run_store.hpp"
+#include "rmdp/5_applications/experiment/stored_study.hpp"
 #include "rmdp/5_applications/experiment/study_runner.hpp"
 #include "support/hand_study.hpp"
 #include "support/test_support.hpp"
@@ -43,10 +44,12 @@ StudyRunOutcome run(const Study& study, const fs::path& out, std::size_t jobs = 
   return run_study(study, settings, stop);
 }
 
+const fs::path reference_folder = fresh_folder("reference");
+
 /// The uninterrupted single-process run every other way of running must equal.
 const std::map<std::string, std::string>& reference() {
   static const std::map<std::string, std::string> files = [] {
-    const fs::path out = fresh_folder("reference");
+    const fs::path& out = reference_folder;
     const StudyRunOutcome outcome = run(test::hand_study(), out);
     REQUIRE(outcome.finished_now == test::hand_study().runs.size());
     return test::folder_files(out);
@@ -116,6 +119,23 @@ TEST_CASE("run_study: every run has its folder and records", "[study]") {
     CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 12);
     CHECK(csv.find("\n" + std::to_string(spec.run) + "," + std::to_string(spec.seed()) + ",0,") !=
           std::string::npos);
+  }
+}
+
+TEST_CASE("run_study: the folder reads back as the study it ran", "[study]") {
+  const Study study = test::hand_study();
+  reference();
+  const StoredStudy stored = load_stored_study(reference_folder);
+  CHECK(stored.name == "hand");
+  CHECK(stored.missing.empty());
+  CHECK(stored.ignored_folders == 0);
+  REQUIRE(stored.runs.size() == study.runs.size());
+  for (std::size_t i = 0; i < study.runs.size(); ++i) {
+    CHECK(stored.runs[i].id == study.runs[i].id);
+    CHECK(stored.runs[i].seed == study.runs[i].seed());
+    CHECK(stored.runs[i].episodes.size() == 12);
+    CHECK(stored.runs[i].sources.size() == study.runs[i].sources.size());
+    CHECK(stored.runs[i].has_abstract_policy == study.runs[i].save_abstract_policy);
   }
 }
 

@@ -13,13 +13,19 @@ rmdp_add_library(navigation LAYER applications
   SOURCES navigation/grid_map.cpp navigation/arrows.cpp navigation/render.cpp
   DEPENDS rmdp::model rmdp::abstraction rmdp::eval rmdp::agents)
 
-# Repeated runs of one agent on one task, on J threads.
+# Repeated runs of one agent on one task, on J threads; studies read from experiment files, and
+# run into output folders that persist every run.
 rmdp_add_library(experiment LAYER applications PEERS transfer
   SOURCES experiment/experiment.cpp experiment/output.cpp
-          experiment/statistics.cpp experiment/stored_study.cpp
-          experiment/run_store.cpp experiment/run_record.cpp experiment/study_runner.cpp
+    experiment/experiment_file.cpp experiment/toml_reading.cpp experiment/overrides.cpp
+    experiment/experiment_reading.cpp experiment/part_reading.cpp experiment/part_keys.cpp
+    experiment/study_expansion.cpp experiment/resolved_json.cpp experiment/first_difference.cpp
+    experiment/study.cpp experiment/sha256.cpp
+    experiment/statistics.cpp experiment/stored_study.cpp
+    experiment/run_store.cpp experiment/run_record.cpp experiment/study_runner.cpp
   DEPENDS rmdp::agents rmdp::domain rmdp::transfer
-  PRIVATE_DEPENDS Threads::Threads Boost::headers $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  PRIVATE_DEPENDS Threads::Threads Boost::headers $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+    tomlplusplus::tomlplusplus OpenSSL::Crypto)
 # Every run records the version and, when the source is a git checkout, the commit it was built
 # from (read when CMake configures).
 execute_process(COMMAND git -C "${PROJECT_SOURCE_DIR}" rev-parse HEAD

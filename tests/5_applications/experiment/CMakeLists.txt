@@ -5,13 +5,18 @@ rmdp_add_test(test_experiment
 
 # Studies: the output folder's store and the runner (resume, shards, threads, stops).
 rmdp_add_test(test_run_store
-  SOURCES test_run_store.cpp provisional_study.cpp
+  SOURCES test_run_store.cpp
   DEPENDS rmdp::experiment nlohmann_json::nlohmann_json)
 rmdp_add_test(test_study_runner
-  SOURCES test_study_runner.cpp provisional_study.cpp
+  SOURCES test_study_runner.cpp
   DEPENDS rmdp::experiment rmdp::domain nlohmann_json::nlohmann_json)
 
 # Estimates over runs, and a study's output folder read back.
 rmdp_add_test(test_stored_results
   SOURCES test_statistics.cpp test_stored_study.cpp
   DEPENDS rmdp::experiment nlohmann_json::nlohmann_json)
+
+# Experiment files: expansion, seeds, ids, transfer, overrides, diagnostics; the documented example.
+rmdp_add_test(test_experiment_file
+  SOURCES test_experiment_file.cpp test_study.cpp test_experiments_doc.cpp
+  DEPENDS rmdp::experiment OpenSSL::Crypto nlohmann_json::nlohmann_json)

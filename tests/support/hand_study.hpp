@@ -1,6 +1,6 @@
 #pragma once
-// A small study built by hand (not read from an experiment file) over keys_doors, and the
-// comparison of output folders, for the runner's tests.
+// A small study built by hand (not read from an experiment file) over keys_doors, for the
+// runner's tests.
 //
 // Parts: "sarsa" (evaluated every 4 episodes, saves q), "s2l" (saves its abstract policy) and
 // "reuse" (S2L-RL reusing "s2l"'s runs on the other task: stage 1). Tasks goal=c14 and goal=c34.
@@ -12,7 +12,7 @@
 
 #include "rmdp/0_base/base/random.hpp"
 #include "rmdp/5_applications/experiment/study.hpp"
-#include "support/test_support.hpp"
+#include "support/folder_files.hpp"
 
 namespace rmdp::test {
 
@@ -64,19 +64,6 @@ inline experiment::Study hand_study(std::size_t runs = 2, std::size_t episodes =
   study.resolved_json = "{\"episodes\":" + std::to_string(episodes) +
                         ",\"name\":\"hand\",\"runs\":" + std::to_string(runs) + "}";
   return study;
-}
-
-/// Every file under `dir` (relative path -> content), provenance.json files left out unless
-/// `with_provenance`.
-inline std::map<std::string, std::string> folder_files(const std::filesystem::path& dir,
-                                                       bool with_provenance = false) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
-    if (!entry.is_regular_file()) continue;
-    if (!with_provenance && entry.path().filename() == "provenance.json") continue;
-    files[std::filesystem::relative(entry.path(), dir).generic_string()] = read_text(entry.path());
-  }
-  return files;
 }
 
 }  // namespace rmdp::test

@@ -1,6 +1,9 @@
 // The `rmdp` program: one CLI11 subcommand per task, each in its own <name>_command.cpp.
 
+#include <malloc.h>
+
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -12,8 +15,23 @@
 #error "RMDP_VERSION must be defined (the project version, from CMake)"
 #endif
 
+namespace rmdp::cli {
+std::vector<std::string>& command_line() {
+  static std::vector<std::string> words;
+  return words;
+}
+}  // namespace rmdp::cli
+
 int main(int argc, char** argv) {
   using namespace rmdp::cli;
+  // Each exact evaluation (Eigen's SparseLU, tens of thousands in a study) allocates and frees
+  // large work arrays. With glibc's defaults these are mmap-ed or trimmed back with madvise on
+  // every free, and in a multi-threaded process each madvise is a TLB shoot-down on all cores:
+  // measured on the 2-core VM of docs/performance.md, 8 s of system time out of 33 s of wall
+  // time. Keeping freed memory in the process removes it; the peak stays tens of MB.
+  ::mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  ::mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+  command_line().assign(argv, argv + argc);
   try {
     CLI::App app{"rmdp: reinforcement learning over relational MDPs", "rmdp"};
     app.set_version_flag("--version", "rmdp " RMDP_VERSION, "Print the version and exit");
@@ -22,7 +40,7 @@ int main(int argc, char** argv) {
 
     const std::vector<Command> commands{
         add_check_command(app), add_compile_command(app), add_abstract_command(app),
-        add_learn_command(app), add_show_command(app),
+        add_learn_command(app), add_show_command(app),    add_run_command(app),
     };
 
     try {

@@ -333,3 +333,36 @@ rmdp_cli_flag_test(flag_results_too_large 1
 rmdp_cli_test(flag_seed_largest EXIT 0
   ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 3 --seed 18446744073709551615 --out o --no-progress
   CHECKS -DCONTENT_FILE=o/summary.json "-DCONTENT_0=\"seed\": \"18446744073709551615\",")
+
+# rmdp run: a small sweep (data/sweep.toml) resumed, sharded, interrupted, and refused where the
+# output folder holds another or a changed study.
+set(RMDP_SWEEP "${RMDP_CLI_DATA}/sweep.toml")
+foreach(mode resume shards signals folders)
+  add_test(NAME cli.run_${mode}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/run_${mode}"
+      "-DEXPERIMENT=${RMDP_SWEEP}" "-DMODE=${mode}" -P "${CMAKE_CURRENT_SOURCE_DIR}/run_study.cmake")
+  set_tests_properties(cli.run_${mode} PROPERTIES TIMEOUT 120 LABELS cli)
+endforeach()
+rmdp_cli_test(run_help EXIT 0 ARGS run --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp run" "-DSTDOUT_1=--shard I/N" "-DSTDOUT_2=--new-study"
+         "-DSTDOUT_3=--set KEY=VALUE")
+rmdp_cli_test(run_shard_out_of_range EXIT 2 ARGS run ${RMDP_SWEEP} --shard 4/3
+  CHECKS "-DSTDERR_0=--shard: expected I/N with 1 <= I <= N, got 4/3" -DNO_FILE=results)
+rmdp_cli_test(run_shard_zero EXIT 2 ARGS run ${RMDP_SWEEP} --shard 0/3
+  CHECKS "-DSTDERR_0=--shard: expected I/N with 1 <= I <= N, got 0/3")
+rmdp_cli_test(run_shard_malformed EXIT 2 ARGS run ${RMDP_SWEEP} --shard 2
+  CHECKS "-DSTDERR_0=--shard: expected I/N, shard I of N \\(e\\.g\\. 2/4\\), got 2")
+rmdp_cli_test(run_out_read_only EXIT 1 ARGS run ${RMDP_SWEEP} --out /proc/rmdp-study
+  CHECKS "-DSTDERR_0=^rmdp: error: [^\n]*/proc/rmdp-study")
+rmdp_cli_test(run_missing_experiment EXIT 1 ARGS run no-such.toml
+  CHECKS "-DSTDERR_0=no-such\\.toml" -DNO_FILE=results)
+rmdp_cli_test(run_bad_set EXIT 2 ARGS run ${RMDP_SWEEP} --set runs
+  CHECKS "-DSTDERR_0=--set: expected KEY=VALUE")
+
+# SIGKILL at ten moments of a sweep, resumed each time: no run folder is ever incomplete and the
+# result equals an uninterrupted run byte for byte.
+rmdp_add_test(test_run_kill
+  SOURCES test_run_kill.cpp
+  DEPENDS rmdp::model nlohmann_json::nlohmann_json)
+target_compile_definitions(test_run_kill PRIVATE RMDP_EXECUTABLE="$<TARGET_FILE:rmdp>")
+add_dependencies(test_run_kill rmdp)

@@ -1,0 +1,286 @@
+// `rmdp run EXPERIMENT.toml [--out DIR] [--jobs J] [--shard I/N] [--stage S] [--new-study]
+// [--set KEY=VALUE]... [--progress | --no-progress]`: runs a study, every run persisted as it
+// ends (docs/experiments.md, docs/cli.md).
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <tuple>
+#include <typeinfo>
+#include <vector>
+
+#include "commands.hpp"
+#include "flag_checks.hpp"
+#include "report_error.hpp"
+#include "rmdp/0_base/base/error.hpp"
+#include "rmdp/5_applications/experiment/experiment_file.hpp"
+#include "rmdp/5_applications/experiment/run_store.hpp"
+#include "rmdp/5_applications/experiment/study_runner.hpp"
+#include "setting_flags.hpp"
+
+namespace rmdp::cli {
+namespace {
+
+// Set by the SIGINT/SIGTERM handler, which does nothing else: the runner polls it between
+// episodes, so the process stops at a point where no file is being written.
+std::atomic<bool> stop_requested{false};
+std::atomic<int> stop_signal{0};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
+
+extern "C" void request_stop(int signal_number) {
+  stop_signal.store(signal_number);
+  stop_requested.store(true);
+}
+
+void install_stop_handlers() {
+  struct sigaction action {};
+  action.sa_handler = request_stop;
+  sigemptyset(&action.sa_mask);
+  // A second signal ends the process at once (the default action): runs that were not
+  // published are lost, published ones never are.
+  action.sa_flags = SA_RESETHAND;
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
+
+struct RunCommandOptions {
+  std::string experiment;
+  std::string out;
+  std::size_t jobs = 1;
+  std::string shard;  ///< "I/N"
+  std::optional<std::size_t> stage;
+  bool new_study = false;
+  std::vector<std::string> set;  ///< "KEY=VALUE" overrides, in order
+  bool progress = false;
+  bool no_progress = false;
+};
+
+/// "I/N" with 1 <= I <= N, or nothing.
+std::optional<std::pair<std::size_t, std::size_t>> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return std::nullopt;
+  std::size_t shard = 0, shards = 0;
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  const auto [a, ea] = std::from_chars(begin, begin + slash, shard);
+  const auto [b, eb] = std::from_chars(begin + slash + 1, end, shards);
+  if (ea != std::errc() || a != begin + slash || eb != std::errc() || b != end || slash == 0 ||
+      slash + 1 == text.size())
+    return std::nullopt;
+  return std::pair{shard, shards};
+}
+
+CLI::Validator shard_value() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        const auto shard = parse_shard(text);
+        if (!shard) return "expected I/N, shard I of N (e.g. 2/4), got " + text.substr(0, 40);
+        if (shard->second == 0 || shard->first == 0 || shard->first > shard->second)
+          return "expected I/N with 1 <= I <= N, got " + text.substr(0, 40);
+        return {};
+      },
+      "I/N");
+}
+
+CLI::Validator override_value() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        const auto equals = text.find('=');
+        if (equals == std::string::npos || equals == 0)
+          return "expected KEY=VALUE (e.g. --set experiment.runs=8), got " + text.substr(0, 40);
+        return {};
+      },
+      "KEY=VALUE");
+}
+
+std::vector<experiment::ExperimentOverride> overrides_of(const std::vector<std::string>& set) {
+  std::vector<experiment::ExperimentOverride> overrides;
+  for (const std::string& item : set) {
+    const auto equals = item.find('=');
+    overrides.push_back({item.substr(0, equals), item.substr(equals + 1)});
+  }
+  return overrides;
+}
+
+/// Progress on a terminal: runs done, ETA; one line rewritten in place, at most ten times a second.
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool enabled) : enabled_(enabled) {}
+  void operator()(const experiment::StudyProgress& p) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (p.runs_done != p.runs_total && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    const double eta = p.runs_done > 0 ? p.elapsed_seconds / static_cast<double>(p.runs_done) *
+                                             static_cast<double>(p.runs_total - p.runs_done)
+                                       : 0.0;
+    std::fprintf(stderr, "\rrmdp run: runs %zu/%zu, %.0f s, ETA %.0f s   ", p.runs_done,
+                 p.runs_total, p.elapsed_seconds, eta);
+    if (p.runs_done == p.runs_total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+/// Prints the error in flight in terms of this command's flags: StudyRunSettings and
+/// SlurmJobSettings fields as their flags; the learners' settings (they come from the experiment
+/// file, whose reader names the key) as the library names them.
+void report_run_error(const RunCommandOptions& options) {
+  try {
+    throw;
+  } catch (const experiment::ExperimentFileError& e) {
+    if (e.override_number() == 0 || e.override_number() > options.set.size()) {
+      std::cerr << "rmdp: error: " << e.what() << "\n";
+      return;
+    }
+    // "FILE: override N (KEY): PROBLEM" as the flag that gave it: "--set KEY=VALUE: PROBLEM".
+    const std::string what = e.what();
+    const std::string marker = "(" + e.key() + "): ";
+    const auto at = what.find(marker);
+    std::cerr << "rmdp: error: --set " << options.set[e.override_number() - 1] << ": "
+              << (at == std::string::npos ? what : what.substr(at + marker.size())) << "\n";
+  } catch (const SettingsError& e) {
+    const bool ours = e.setting().starts_with("StudyRunSettings::") ||
+                      e.setting().starts_with("SlurmJobSettings::");
+    std::cerr << "rmdp: error: " << (ours ? settings_message(e.setting(), e.problem()) : e.what())
+              << "\n";
+  } catch (const Error& e) {
+    if (typeid(e) == typeid(Error))
+      std::cerr << "rmdp: error: " << with_flag_names(e.what()) << "\n";
+    else
+      report_current_exception(std::cerr);
+  } catch (...) {
+    report_current_exception(std::cerr);
+  }
+}
+
+/// The command line as a shell reads it back: arguments with other characters single-quoted.
+std::string shell_words(const std::vector<std::string>& words) {
+  std::string line;
+  for (const std::string& word : words) {
+    if (!line.empty()) line += ' ';
+    const bool plain = !word.empty() && word.find_first_not_of(
+                                            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                            "0123456789_./=:,@%+-") == std::string::npos;
+    if (plain) {
+      line += word;
+      continue;
+    }
+    line += '\'';
+    for (char c : word) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += '\'';
+  }
+  return line;
+}
+
+int run_locally(const RunCommandOptions& o, const experiment::Study& study,
+                const std::filesystem::path& out, const std::string& command) {
+  experiment::StudyRunSettings settings;
+  settings.out = out;
+  settings.jobs = o.jobs;
+  if (!o.shard.empty()) std::tie(settings.shard, settings.shards) = *parse_shard(o.shard);
+  settings.stage = o.stage;
+  settings.new_study = o.new_study;
+  settings.command = command;
+  const bool show = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
+  ProgressLine line(show);
+  install_stop_handlers();
+  const experiment::StudyRunOutcome outcome = experiment::run_study(
+      study, settings, stop_requested, [&line](const experiment::StudyProgress& p) { line(p); });
+  if (show && outcome.stopped) std::fprintf(stderr, "\n");
+
+  const std::string shard = std::to_string(settings.shard) + "/" + std::to_string(settings.shards);
+  std::cout << "study " << study.name << " in " << out.string() << ", shard " << shard << ": "
+            << outcome.finished_now << " run(s) finished now, " << outcome.already_finished
+            << " already finished, " << outcome.remaining << " not run\n";
+  std::cout << "  " << outcome.wall_seconds << " s, of which " << outcome.persistence_seconds
+            << " s writing run folders (summed over threads)\n";
+  if (outcome.stopped) {
+    const int signal_number = stop_signal.load();
+    std::cerr << "rmdp run: interrupted by " << (signal_number == SIGTERM ? "SIGTERM" : "SIGINT")
+              << "; the runs that finished are kept. Resume with the same command:\n  " << command
+              << "\n";
+    return signal_number == SIGTERM ? exit_terminated : exit_interrupted;
+  }
+  if (outcome.waiting != 0) {
+    std::cerr << "rmdp run: " << outcome.waiting
+              << " run(s) of this shard reuse runs of other shards that are not finished yet; "
+                 "run the same command again when those shards are done:\n  "
+              << command << "\n";
+    return exit_waiting;
+  }
+  std::cout << "  report: rmdp report " << out.string() << "\n";
+  return exit_ok;
+}
+
+int run_run(const RunCommandOptions& o) {
+  try {
+    const std::string command = shell_words(command_line());
+    const experiment::Study study =
+        experiment::read_experiment_file(o.experiment, overrides_of(o.set));
+    const std::filesystem::path out = o.out.empty() ? std::filesystem::path("results") / study.name
+                                                    : std::filesystem::path(o.out);
+    return run_locally(o, study, out, command);
+  } catch (...) {
+    report_run_error(o);
+    return exit_error;
+  }
+}
+
+}  // namespace
+
+Command add_run_command(CLI::App& parent) {
+  auto o = std::make_shared<RunCommandOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "run", "Run a study written as an experiment file, every run persisted as it ends");
+  app->add_option("EXPERIMENT", o->experiment, "The experiment file (TOML, docs/experiments.md)")
+      ->required()
+      ->check(non_empty_path());
+  app->add_option("--out", o->out, "The study's output folder (default results/<name>)")
+      ->type_name("DIR")
+      ->check(non_empty_path());
+  app->add_option("--jobs", o->jobs,
+                  "Threads, at most " + std::to_string(max_jobs) +
+                      "; results do not depend on it (default 1)")
+      ->check(jobs_value());
+  app->add_option("--shard", o->shard,
+                  "Run shard I of N only (1 <= I <= N); the union of the N shards is the "
+                  "whole study, byte for byte")
+      ->type_name("I/N")
+      ->check(shard_value());
+  app->add_option("--stage", o->stage,
+                  "Run only the runs of this stage (0 = without transfer; "
+                  "as SLURM job arrays run them)")
+      ->check(count_in(0));
+  app->add_option("--set", o->set,
+                  "Change the experiment file as it is read: KEY a dotted path "
+                  "(experiment.runs, algorithm.s2l.episodes), VALUE a TOML value; repeatable")
+      ->type_name("KEY=VALUE")
+      ->check(override_value());
+  app->add_flag("--new-study", o->new_study,
+                "Accept an output folder that holds another or a changed experiment: its "
+                "study.json is replaced; run folders of unchanged runs are kept and reused");
+  app->add_flag("--progress", o->progress,
+                "Show progress on stderr even when it is not a terminal");
+  app->add_flag("--no-progress", o->no_progress, "Never show progress");
+  app->footer(
+      "Exit status: 0 when every run of the shard is done, 1 on an error, 2 on a bad command "
+      "line, 3 when runs wait for other shards' runs, 130/143 when interrupted by "
+      "SIGINT/SIGTERM (run the same command again to resume). See docs/experiments.md.");
+  return {app, [o] { return run_run(*o); }};
+}
+
+}  // namespace rmdp::cli

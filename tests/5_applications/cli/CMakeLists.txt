@@ -367,7 +367,6 @@ rmdp_add_test(test_run_kill
 target_compile_definitions(test_run_kill PRIVATE RMDP_EXECUTABLE="$<TARGET_FILE:rmdp>")
 add_dependencies(test_run_kill rmdp)
 
-
 # rmdp report: a study's output folder as tables, curves, a summary and figures.
 rmdp_cli_test(report_help EXIT 0 ARGS report --help
   CHECKS "-DSTDOUT_0=Usage: rmdp report" "-DSTDOUT_1=--window W" "-DSTDOUT_2=--no-figures"

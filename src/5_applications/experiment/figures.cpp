@@ -23,7 +23,8 @@ struct Line {
   std::string title;
 };
 
-std::string header(const std::string& name, const std::string& title) {
+// The title's second line says what the figure is of, so that the first stays short enough to fit.
+std::string header(const std::string& name, const std::string& title, const std::string& of) {
   std::ostringstream s;
   s << "# " << name << ": drawn by rmdp report. Redraw with\n"
     << "#   gnuplot -e \"format='svg'\" " << name << ".gp > " << name << ".svg\n"
@@ -38,7 +39,7 @@ std::string header(const std::string& name, const std::string& title) {
     << "if (exists(\"output\")) set output output\n"
     << "set grid lc rgb '#dddddd'\n"
     << "set border lc rgb '#444444'\n"
-    << "set title " << gnuplot_string(title) << "\n";
+    << "set title " << gnuplot_string(title) << " . \"\\n\" . " << gnuplot_string(of) << "\n";
   return s.str();
 }
 
@@ -97,11 +98,12 @@ std::string smoothing(std::size_t window) {
 FigureScript learning_figure(const std::vector<Line>& lines, std::size_t window) {
   const RunGroup& g = *lines.front().curve->group;
   const std::string name = "learning_" + key_stem(g);
-  return {name, header(name, "Discounted return per episode" + smoothing(window) +
-                                 ", mean and 95% CI (" + where(g) + ")") +
-                    "set xlabel 'episode'\nset ylabel 'discounted return'\n"
-                    "set key outside right top box opaque\n" +
-                    plot_lines(lines, "")};
+  return {name,
+          header(name, "Discounted return per episode" + smoothing(window) + ", mean and 95% CI",
+                 where(g)) +
+              "set xlabel 'episode'\nset ylabel 'discounted return'\n"
+              "set key outside right top box opaque\n" +
+              plot_lines(lines, "")};
 }
 
 FigureScript values_figure(const std::vector<Line>& lines) {
@@ -115,7 +117,7 @@ FigureScript values_figure(const std::vector<Line>& lines) {
   if (!optimal.empty())
     extra = ", \\\n     " + csv_number(estimate(optimal).mean) +
             " with lines dt 2 lw 1.5 lc rgb '#000000' title 'V* (optimal)'";
-  return {name, header(name, "Value of the greedy policy, mean and 95% CI (" + where(g) + ")") +
+  return {name, header(name, "Value of the greedy policy, mean and 95% CI", where(g)) +
                     "set xlabel 'episode'\nset ylabel 'V'\n"
                     "set key outside right top box opaque\n" +
                     plot_lines(lines, extra)};
@@ -124,8 +126,7 @@ FigureScript values_figure(const std::vector<Line>& lines) {
 FigureScript usage_figure(const std::vector<Line>& lines, std::size_t window) {
   const RunGroup& g = *lines.front().curve->group;
   const std::string name = "usage_" + part_stem(*g.part, g.point) + "_" + key_stem(g);
-  return {name, header(name, "Policy followed by " + line_title(g) + smoothing(window) + " (" +
-                                 where(g) + ")") +
+  return {name, header(name, "Policy followed by " + line_title(g) + smoothing(window), where(g)) +
                     "set xlabel 'episode'\nset ylabel 'share of runs'\nset yrange [0:1]\n"
                     "set key outside right top box opaque\n" +
                     plot_lines(lines, "")};
@@ -134,8 +135,8 @@ FigureScript usage_figure(const std::vector<Line>& lines, std::size_t window) {
 FigureScript transfer_figure(const TransferMatrix& m) {
   const std::string name = "transfer_" + part_stem(*m.part, m.point);
   std::ostringstream s;
-  s << header(name, "Share of episodes following the past policy of each source (" + m.part->name +
-                        (m.swept.empty() ? "" : " " + assignments_label(m.swept)) + ")");
+  s << header(name, "Share of the episodes following the past policy of each source task",
+              m.part->name + (m.swept.empty() ? "" : " " + assignments_label(m.swept)));
   auto tics = [](const char* axis, const std::vector<std::string>& labels) {
     std::ostringstream t;
     t << "set " << axis << " (";

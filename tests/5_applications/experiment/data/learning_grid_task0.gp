@@ -9,7 +9,7 @@ if (format eq 'svg') {
 if (exists("output")) set output output
 set grid lc rgb '#dddddd'
 set border lc rgb '#444444'
-set title 'Discounted return per episode, 3-episode moving average, mean and 95% CI (grid, task 0)'
+set title 'Discounted return per episode, 3-episode moving average, mean and 95% CI' . "\n" . 'grid, task 0'
 set xlabel 'episode'
 set ylabel 'discounted return'
 set key outside right top box opaque

@@ -9,7 +9,7 @@ if (format eq 'svg') {
 if (exists("output")) set output output
 set grid lc rgb '#dddddd'
 set border lc rgb '#444444'
-set title 'Share of episodes following the past policy of each source (reuse)'
+set title 'Share of the episodes following the past policy of each source task' . "\n" . 'reuse'
 set xlabel 'source task'
 set ylabel 'target task'
 set xtics ('goal=4' 0, 'goal=12' 1)

@@ -3,6 +3,14 @@ rmdp_add_test(test_experiment
   SOURCES test_experiment.cpp
   DEPENDS rmdp::experiment rmdp::gridworld rmdp::domain)
 
+# Studies: the output folder's store and the runner (resume, shards, threads, stops).
+rmdp_add_test(test_run_store
+  SOURCES test_run_store.cpp
+  DEPENDS rmdp::experiment nlohmann_json::nlohmann_json)
+rmdp_add_test(test_study_runner
+  SOURCES test_study_runner.cpp
+  DEPENDS rmdp::experiment rmdp::domain nlohmann_json::nlohmann_json)
+
 # Estimates over runs, a study's output folder read back, and its report.
 rmdp_add_test(test_stored_results
   SOURCES test_statistics.cpp test_stored_study.cpp test_report_groups.cpp test_tidy_csv.cpp

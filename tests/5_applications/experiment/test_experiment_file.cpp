@@ -412,6 +412,39 @@ transfer = { from = "learned", experiment = "sources/source.toml", results = "ou
     CHECK(s.id == same->id);
   }
   CHECK(study.runs[2].sources.size() == 3);  // goal 4 is not among the source's tasks
+
+  // Files are read in turn: a study reusing one that itself reuses another is a stage further.
+  f.folder.write("middle.toml", R"(
+[experiment]
+name = "middle"
+runs = 2
+[[domain]]
+file = "a.rmdp"
+tasks = { goal = [1, 2] }
+[[algorithm]]
+name = "again"
+algorithm = "s2l"
+save = ["abstract_policy"]
+transfer = { from = "learned", experiment = "sources/source.toml", results = "out/sources" }
+)");
+  const Study last = f.read(R"(
+[experiment]
+name = "last"
+runs = 1
+[[domain]]
+file = "a.rmdp"
+tasks = { goal = 3 }
+[[algorithm]]
+name = "third"
+algorithm = "s2l"
+transfer = { from = "again", experiment = "middle.toml", results = "out/middle" }
+)");
+  const Study middle = read_experiment_file(f.folder.path() / "middle.toml");
+  REQUIRE(last.runs.size() == 1);
+  CHECK(last.runs[0].stage == 2);
+  REQUIRE(last.runs[0].sources.size() == 2);
+  CHECK(last.runs[0].sources[0].id == middle.runs[0].id);  // again, goal 1, run 0
+  CHECK(last.runs[0].sources[1].id == middle.runs[2].id);  // again, goal 2, run 0
 }
 
 TEST_CASE("overrides set keys by dotted path before the file is checked",
@@ -451,6 +484,16 @@ TEST_CASE("a bad override is reported as the override, not as a place in the fil
   CHECK(
       expect_error(f, two_parts, {{"algorithm.s2l.semantics", "core"}})
           .starts_with(prefix + "algorithm.s2l.semantics): the value core is not a TOML value ("));
+  CHECK(expect_error(f, two_parts, {{"domain.0.file", "\"missing.rmdp\""}}) ==
+        prefix +
+            "domain.0.file): no such domain file: " + (f.folder.path() / "missing.rmdp").string());
+  // A key inside an overriding table is named after the override.
+  CHECK(expect_error(f, two_parts, {{"algorithm.s2l.transfer", "{ from = \"concrete\" }"}}) ==
+        prefix + "algorithm.s2l.transfer): algorithm[1].transfer.from: the source part concrete " +
+            "sweeps epsilon: a transfer source must have one grid point");
+  CHECK(
+      expect_error(f, "[experiment]\nname = \"x\"\nruns = 1\n", {{"algorithm.a.epsilon", "0.1"}}) ==
+      prefix + "algorithm.a.epsilon): the file has no [[algorithm]] entries");
   CHECK(expect_error(f, two_parts, {{"experiment.name.x", "1"}}) ==
         prefix + "experiment.name.x): experiment.name is a string, not a table");
   const auto e = rmdp::test::expect_throw<ExperimentFileError>([&] {
@@ -477,6 +520,12 @@ TEST_CASE("first_difference names the first key that differs", "[experiment][exp
   text.replace(text.find("runs = 3"), 8, "runs = 4");
   CHECK(*first_difference(a.resolved_json, f.read(text).resolved_json) ==
         "experiment.runs: was 3, now 4");
+  // An edited domain file is a changed study too.
+  const std::string old_sha = a.tasks[0].domain_sha256;
+  f.folder.write("a.rmdp", "domain a; // edited\n");
+  const Study edited = f.read(two_parts);
+  CHECK(*first_difference(a.resolved_json, edited.resolved_json) ==
+        "domain[0].sha256: was \"" + old_sha + "\", now \"" + edited.tasks[0].domain_sha256 + "\"");
 }
 
 TEST_CASE("every diagnostic of diagnostics/<case>.toml is diagnostics/<case>.expect",

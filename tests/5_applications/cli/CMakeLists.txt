@@ -377,3 +377,8 @@ rmdp_cli_test(report_not_a_study EXIT 1 ARGS report empty
          -DNO_FILE=empty/report)
 rmdp_cli_test(report_window_zero EXIT 2 ARGS report empty --window 0
   CHECKS -DMKDIR=empty "-DSTDERR_0=--window" -DNO_FILE=empty/report)
+# rmdp run then rmdp report on a small study: tables, summary, figures, a missing run, no gnuplot.
+add_test(NAME cli.report_study
+  COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/report_study"
+    "-DEXPERIMENT=${RMDP_CLI_DATA}/report.toml" -P "${CMAKE_CURRENT_SOURCE_DIR}/report_study.cmake")
+set_tests_properties(cli.report_study PROPERTIES TIMEOUT 120 LABELS cli)

@@ -39,6 +39,7 @@ void create_folder(const fs::path& dir) {
 
 void draw_figures(const std::vector<FigureScript>& scripts, const ReportSettings& settings,
                   ReportOutcome& outcome) {
+  if (scripts.empty()) return;  // no finished run yet: nothing to draw, gnuplot not needed
   if (!gnuplot_available(settings.gnuplot))
     throw MissingGnuplot("gnuplot (\"" + settings.gnuplot +
                          "\") cannot be run, so no figure was drawn (the tables are written); "

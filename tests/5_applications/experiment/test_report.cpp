@@ -105,3 +105,21 @@ TEST_CASE("without gnuplot the tables are written, then MissingGnuplot", "[repor
   CHECK(!fs::exists(settings.out / "figures"));
   fs::remove_all(l.dir);
 }
+
+TEST_CASE("a study without a finished run reports its missing runs and draws nothing", "[report]") {
+  const fs::path dir = scratch_folder("report-empty");
+  StudyFolder s = report_study();
+  for (FolderRun& r : s.runs) r.written = false;
+  s.write(dir);
+  const rmdp::experiment::StoredStudy study = rmdp::experiment::load_stored_study(dir);
+  rmdp::experiment::ReportSettings settings;
+  settings.out = dir / "report";
+  settings.gnuplot = "rmdp-no-such-gnuplot";  // not needed: there is nothing to draw
+  const auto outcome = rmdp::experiment::write_report(study, settings);
+  CHECK(outcome.figures == 0);
+  CHECK(lines_of(read(settings.out / "runs.csv")).size() == 1);
+  const nlohmann::json summary = nlohmann::json::parse(read(settings.out / "summary.json"));
+  CHECK(summary["runs"]["missing"] == 8);
+  CHECK(summary["groups"].empty());
+  fs::remove_all(dir);
+}

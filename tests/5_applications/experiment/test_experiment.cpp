@@ -240,9 +240,9 @@ TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomicall
   std::ifstream summary(dir / "summary.json");
   std::stringstream text;
   text << summary.rdbuf();
-  CHECK_THAT(text.str(),
-             Catch::Contains("\"algorithm\": \"s2l\"") && Catch::Contains("\"usage_shares\"") &&
-                 Catch::Contains("\"seed\": \"18446744073709551557\""));
+  CHECK_THAT(text.str(), Catch::Contains("\"algorithm\": \"s2l\"") &&
+                             Catch::Contains("\"usage_shares\"") &&
+                             Catch::Contains("\"seed\": \"18446744073709551557\""));
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     ++files;

@@ -37,5 +37,6 @@ Command add_abstract_command(CLI::App& parent);
 Command add_learn_command(CLI::App& parent);
 Command add_show_command(CLI::App& parent);
 Command add_run_command(CLI::App& parent);
+Command add_report_command(CLI::App& parent);
 
 }  // namespace rmdp::cli

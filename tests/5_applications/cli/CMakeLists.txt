@@ -366,3 +366,13 @@ rmdp_add_test(test_run_kill
   DEPENDS rmdp::model nlohmann_json::nlohmann_json)
 target_compile_definitions(test_run_kill PRIVATE RMDP_EXECUTABLE="$<TARGET_FILE:rmdp>")
 add_dependencies(test_run_kill rmdp)
+
+# rmdp report: a study's output folder as tables, curves, a summary and figures.
+rmdp_cli_test(report_help EXIT 0 ARGS report --help
+  CHECKS "-DSTDOUT_0=Usage: rmdp report" "-DSTDOUT_1=--window W" "-DSTDOUT_2=--no-figures"
+         "-DSTDOUT_3=--out DIR")
+rmdp_cli_test(report_not_a_study EXIT 1 ARGS report empty
+  CHECKS -DMKDIR=empty "-DSTDERR_0=^rmdp: error: \"empty\" is not a study's output folder: it has no study\\.json\n$"
+         -DNO_FILE=empty/report)
+rmdp_cli_test(report_window_zero EXIT 2 ARGS report empty --window 0
+  CHECKS -DMKDIR=empty "-DSTDERR_0=--window" -DNO_FILE=empty/report)

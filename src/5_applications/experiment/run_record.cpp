@@ -8,11 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rmdp_git_commit.hpp"  // generated at build time
+
 #ifndef RMDP_VERSION
 #error "RMDP_VERSION must be defined (the project version, from CMake)"
-#endif
-#ifndef RMDP_GIT_COMMIT
-#define RMDP_GIT_COMMIT ""
 #endif
 
 namespace rmdp::experiment {

@@ -147,6 +147,10 @@ endforeach()
 rmdp_cli_test(abstract_navigation EXIT 0
   ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --verify
   CHECKS "-DSTDOUT_0=inRoom\\(X\\) ∧ seeDoor\\(Y\\) ∧ appGoal\\(Y\\) ∧ nearGoal" "-DSTDOUT_1=\\|S\\| = 184, " "-DSTDOUT_2=partition: yes")
+add_test(NAME cli.learn_first_run
+  COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/learn_first_run"
+    "-DDOMAIN=${RMDP_KEYS_DOORS}" -P "${CMAKE_CURRENT_SOURCE_DIR}/learn_first_run.cmake")
+set_tests_properties(cli.learn_first_run PROPERTIES TIMEOUT 120 LABELS cli)
 add_test(NAME cli.learn_reuse
   COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/learn_reuse"
     "-DNAVIGATION=${PROJECT_SOURCE_DIR}/domains/navigation.rmdp" "-DKEYS_DOORS=${RMDP_KEYS_DOORS}"

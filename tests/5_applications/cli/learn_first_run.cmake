@@ -1,0 +1,38 @@
+# cmake -P script behind cli.learn_first_run: `rmdp learn --runs 3` equals `--runs 1` followed by
+# `--runs 2 --first-run 1`, row for row, and {run} names policies by the run's number.
+# Variables: RMDP, WORK_DIR, DOMAIN.
+cmake_minimum_required(VERSION 3.25)
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+function(learn out)
+  execute_process(COMMAND "${RMDP}" learn "${DOMAIN}" --algo s2l --episodes 30 --eval-every 10
+                          --seed 77 --out ${out} --no-progress ${ARGN}
+    WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "rmdp learn ${ARGN} failed (${rc}):\n${stdout}\n${stderr}")
+  endif()
+endfunction()
+learn(all --runs 3)
+learn(first --runs 1)
+learn(rest --runs 2 --first-run 1 --save-abstract-policy "p{run}.json")
+file(STRINGS "${WORK_DIR}/all/episodes.csv" all)
+file(STRINGS "${WORK_DIR}/first/episodes.csv" first)
+file(STRINGS "${WORK_DIR}/rest/episodes.csv" rest)
+list(REMOVE_AT rest 0)  # the header, which first/episodes.csv has
+list(APPEND first ${rest})
+if(NOT all STREQUAL first)
+  message(FATAL_ERROR "--runs 1 and --runs 2 --first-run 1 together differ from --runs 3")
+endif()
+file(READ "${WORK_DIR}/rest/summary.json" summary)
+string(JSON first_run GET "${summary}" parameters first_run)
+if(NOT first_run EQUAL 1)
+  message(FATAL_ERROR "summary.json records first_run ${first_run}, expected 1")
+endif()
+foreach(f p1.json p2.json)
+  if(NOT EXISTS "${WORK_DIR}/${f}")
+    message(FATAL_ERROR "${f} was not written: {run} must be the run's number")
+  endif()
+endforeach()
+if(EXISTS "${WORK_DIR}/p0.json")
+  message(FATAL_ERROR "p0.json: run 0 is not one of these runs")
+endif()

@@ -4,12 +4,15 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <filesystem>
 #include <regex>
 #include <sstream>
 #include <string>
 
 #include "rmdp/5_applications/experiment/experiment_file.hpp"
+#include "rmdp/5_applications/experiment/stored_study.hpp"
+#include "rmdp/5_applications/experiment/study_runner.hpp"
 #include "study_fixture.hpp"
 #include "support/test_support.hpp"
 
@@ -73,4 +76,37 @@ TEST_CASE("the experiment file of docs/experiments.md expands as the text says",
   // The domain it names is the checkout's own (hashed from the copy).
   CHECK(study.tasks[0].domain_sha256 ==
         rmdp::test::sha256_hex(rmdp::test::read_text(source_dir / "domains/navigation.rmdp")));
+}
+
+TEST_CASE("the experiment file of docs/experiments.md runs, cut down to one short run per task",
+          "[experiment][study][docs]") {
+  const std::string doc =
+      section(rmdp::test::read_text(source_dir / "docs/experiments.md"), "## The experiment file");
+  rmdp::test::TempFolder checkout;
+  fs::create_directories(checkout.path() / "domains");
+  for (const fs::directory_entry& entry : fs::directory_iterator(source_dir / "domains"))
+    if (entry.is_regular_file())
+      fs::copy_file(entry.path(), checkout.path() / "domains" / entry.path().filename(),
+                    fs::copy_options::overwrite_existing);
+  // The domain's knowledge base, which it includes from ../kb/.
+  fs::copy(source_dir / "kb", checkout.path() / "kb", fs::copy_options::recursive);
+  const fs::path file = checkout.write("experiments/navigation_small.toml", first_toml_block(doc));
+  const rmdp::experiment::Study study = rmdp::experiment::read_experiment_file(
+      file, {{"experiment.runs", "1"}, {"experiment.episodes", "20"}});
+
+  rmdp::experiment::StudyRunSettings settings;
+  settings.out = checkout.path() / "results";
+  settings.jobs = 2;
+  const std::atomic<bool> stop{false};
+  const rmdp::experiment::StudyRunOutcome outcome =
+      rmdp::experiment::run_study(study, settings, stop);
+  CHECK(outcome.finished_now == study.runs.size());
+  CHECK(outcome.remaining == 0);
+  const rmdp::experiment::StoredStudy stored = rmdp::experiment::load_stored_study(settings.out);
+  CHECK(stored.missing.empty());
+  REQUIRE(stored.runs.size() == study.runs.size());
+  for (const rmdp::experiment::StoredRun& run : stored.runs) {
+    CHECK(run.episodes.size() == 20);
+    CHECK(run.optimal_value.has_value());  // eval_every = 50 from [defaults]
+  }
 }

@@ -15,7 +15,7 @@ rmdp_add_library(navigation LAYER applications
 
 # Repeated runs of one agent on one task, on J threads.
 rmdp_add_library(experiment LAYER applications
-  SOURCES experiment/experiment.cpp experiment/output.cpp
+  SOURCES experiment/experiment.cpp experiment/output.cpp experiment/slurm_job.cpp
   DEPENDS rmdp::agents
   PRIVATE_DEPENDS Threads::Threads $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 

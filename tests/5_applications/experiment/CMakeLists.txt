@@ -2,3 +2,8 @@
 rmdp_add_test(test_experiment
   SOURCES test_experiment.cpp
   DEPENDS rmdp::experiment rmdp::gridworld rmdp::domain)
+
+# SLURM job arrays of a study: the scripts, and their submission through a fake sbatch.
+rmdp_add_test(test_slurm_job
+  SOURCES test_slurm_job.cpp
+  DEPENDS rmdp::experiment)

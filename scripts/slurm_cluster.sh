@@ -214,6 +214,8 @@ AccountingStorageType=accounting_storage/none
 JobAcctGatherType=jobacct_gather/none
 JobCompType=jobcomp/none
 MpiDefault=none
+# No mail is sent; without this slurmctld logs that the default mail program is missing.
+MailProg=/bin/true
 ReturnToService=2
 # Finished jobs stay visible to squeue -t all / scontrol show job for 10 minutes.
 MinJobAge=600

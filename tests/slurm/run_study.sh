@@ -123,7 +123,7 @@ for stage in 0 1; do
 done
 [[ -e "${a}/slurm/stage2.sbatch" ]] && fail "a third stage was written for a two-stage study"
 tasks="$(new_job_states)"
-echo "array tasks of this study:" ${tasks}
+echo "array tasks of this study: $(tr '\n' ' ' <<<"${tasks}")"
 completed="$(grep -c ' COMPLETED$' <<<"${tasks}")"
 if ((completed != 6)) || grep -v -q ' COMPLETED$' <<<"${tasks}"; then
   diagnose

@@ -171,7 +171,9 @@ chmod 0600 "${key}"
 
 if [[ -z "$(running_pid munged)" ]]; then
   rm -f "${munge_socket}" "${munge_socket}.lock"
-  munged --socket="${munge_socket}" --key-file="${key}" --pid-file="$(pid_file_of munged)" \
+  # --force: munged also refuses a key or socket below a group-writable folder (a build folder
+  # in a CI checkout may be one); this daemon serves only the test cluster.
+  munged --force --socket="${munge_socket}" --key-file="${key}" --pid-file="$(pid_file_of munged)" \
     --log-file="${munge_dir}/munged.log" --seed-file="${munge_dir}/munged.seed" ||
     die "munged did not start (see ${munge_dir}/munged.log)"
   log "started munged (socket ${munge_socket})"

@@ -7,3 +7,8 @@ rmdp_add_test(test_experiment
 rmdp_add_test(test_slurm_job
   SOURCES test_slurm_job.cpp
   DEPENDS rmdp::experiment)
+
+# Estimates over runs, and a study's output folder read back.
+rmdp_add_test(test_stored_results
+  SOURCES test_statistics.cpp test_stored_study.cpp
+  DEPENDS rmdp::experiment nlohmann_json::nlohmann_json)

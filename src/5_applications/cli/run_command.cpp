@@ -1,6 +1,7 @@
 // `rmdp run EXPERIMENT.toml [--out DIR] [--jobs J] [--shard I/N] [--stage S] [--new-study]
-// [--set KEY=VALUE]... [--progress | --no-progress]`: runs a study, every run persisted as it
-// ends (docs/experiments.md, docs/cli.md).
+// [--set KEY=VALUE]... [--slurm [--shards N] [--slurm-option OPT]... [--submit]]
+// [--progress | --no-progress]`: runs a study, every run persisted as it ends, or writes it as
+// SLURM job arrays (docs/experiments.md, docs/cli.md).
 
 #include <signal.h>
 #include <unistd.h>
@@ -25,6 +26,7 @@
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/5_applications/experiment/experiment_file.hpp"
 #include "rmdp/5_applications/experiment/run_store.hpp"
+#include "rmdp/5_applications/experiment/slurm_job.hpp"
 #include "rmdp/5_applications/experiment/study_runner.hpp"
 #include "setting_flags.hpp"
 
@@ -63,6 +65,10 @@ struct RunCommandOptions {
   std::vector<std::string> set;  ///< "KEY=VALUE" overrides, in order
   bool progress = false;
   bool no_progress = false;
+  bool slurm = false;
+  std::size_t slurm_shards = 4;
+  std::vector<std::string> slurm_options;
+  bool submit = false;
 };
 
 /// "I/N" with 1 <= I <= N, or nothing.
@@ -186,6 +192,51 @@ std::string shell_words(const std::vector<std::string>& words) {
   return line;
 }
 
+std::filesystem::path absolute_path(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+  return ec ? path : absolute.lexically_normal();
+}
+
+// The array tasks run this very program, by the path the kernel knows it by.
+std::filesystem::path this_program() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw Error("cannot find the rmdp executable (/proc/self/exe): " + ec.message());
+  return self;
+}
+
+int write_slurm(const RunCommandOptions& o, const experiment::Study& study,
+                const std::filesystem::path& out) {
+  // The manifest is written now, so that every array task finds the study it belongs to (a new
+  // one with --new-study) and none needs --new-study itself.
+  experiment::check_study_folder(study, out, o.new_study);
+  experiment::open_study_folder(study, out);
+  experiment::SlurmJobSettings settings;
+  settings.rmdp = this_program();
+  settings.experiment_file = absolute_path(o.experiment);
+  settings.out = absolute_path(out);
+  settings.shards = o.slurm_shards;
+  settings.stages = study.num_stages();
+  settings.jobs = o.jobs;
+  settings.sbatch_options = o.slurm_options;
+  // The tasks must read the study as this process did: with the same overrides.
+  for (const std::string& item : o.set)
+    settings.run_arguments.insert(settings.run_arguments.end(), {"--set", item});
+  const std::vector<std::filesystem::path> scripts = experiment::write_slurm_scripts(settings);
+  for (const auto& script : scripts) std::cout << "wrote " << script.string() << "\n";
+  if (!o.submit) {
+    std::cout << "submit them in order, each after the previous one succeeded, or run again with "
+                 "--submit\n";
+    return exit_ok;
+  }
+  const std::vector<std::string> ids = experiment::submit_slurm_scripts(scripts);
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    std::cout << "submitted stage " << k << " as job " << ids[k] << "\n";
+  std::cout << "when they are done: rmdp report " << out.string() << "\n";
+  return exit_ok;
+}
+
 int run_locally(const RunCommandOptions& o, const experiment::Study& study,
                 const std::filesystem::path& out, const std::string& command) {
   experiment::StudyRunSettings settings;
@@ -233,6 +284,7 @@ int run_run(const RunCommandOptions& o) {
         experiment::read_experiment_file(o.experiment, overrides_of(o.set));
     const std::filesystem::path out = o.out.empty() ? std::filesystem::path("results") / study.name
                                                     : std::filesystem::path(o.out);
+    if (o.slurm) return write_slurm(o, study, out);
     return run_locally(o, study, out, command);
   } catch (...) {
     report_run_error(o);
@@ -256,15 +308,16 @@ Command add_run_command(CLI::App& parent) {
                   "Threads, at most " + std::to_string(max_jobs) +
                       "; results do not depend on it (default 1)")
       ->check(jobs_value());
-  app->add_option("--shard", o->shard,
-                  "Run shard I of N only (1 <= I <= N); the union of the N shards is the "
-                  "whole study, byte for byte")
-      ->type_name("I/N")
-      ->check(shard_value());
-  app->add_option("--stage", o->stage,
-                  "Run only the runs of this stage (0 = without transfer; "
-                  "as SLURM job arrays run them)")
-      ->check(count_in(0));
+  CLI::Option* shard =
+      app->add_option("--shard", o->shard,
+                      "Run shard I of N only (1 <= I <= N); the union of the N shards is the "
+                      "whole study, byte for byte")
+          ->type_name("I/N")
+          ->check(shard_value());
+  CLI::Option* stage = app->add_option("--stage", o->stage,
+                                       "Run only the runs of this stage (0 = without transfer; "
+                                       "as SLURM job arrays run them)")
+                           ->check(count_in(0));
   app->add_option("--set", o->set,
                   "Change the experiment file as it is read: KEY a dotted path "
                   "(experiment.runs, algorithm.s2l.episodes), VALUE a TOML value; repeatable")
@@ -273,6 +326,24 @@ Command add_run_command(CLI::App& parent) {
   app->add_flag("--new-study", o->new_study,
                 "Accept an output folder that holds another or a changed experiment: its "
                 "study.json is replaced; run folders of unchanged runs are kept and reused");
+  CLI::Option* slurm =
+      app->add_flag("--slurm", o->slurm,
+                    "Write the study as SLURM job arrays (DIR/slurm/stage<S>.sbatch, one array "
+                    "per stage, one array task per shard) instead of running it")
+          ->excludes(shard, stage);
+  app->add_option("--shards", o->slurm_shards, "With --slurm: array tasks per stage (default 4)")
+      ->check(count_in(1))
+      ->needs(slurm);
+  app->add_option("--slurm-option", o->slurm_options,
+                  "With --slurm: one more #SBATCH option of every job script, e.g. "
+                  "--slurm-option=--partition=long; repeatable")
+      ->type_name("OPT")
+      ->allow_extra_args(false)
+      ->needs(slurm);
+  app->add_flag("--submit", o->submit,
+                "With --slurm: submit the job arrays with sbatch, each stage after the previous "
+                "one succeeded")
+      ->needs(slurm);
   app->add_flag("--progress", o->progress,
                 "Show progress on stderr even when it is not a terminal");
   app->add_flag("--no-progress", o->no_progress, "Never show progress");

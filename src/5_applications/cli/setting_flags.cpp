@@ -38,6 +38,9 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"StudyRunSettings::new_study", "--new-study"},
     {"SlurmJobSettings::shards", "--shards"},
     {"SlurmJobSettings::jobs", "--jobs"},
+    {"SlurmJobSettings::out", "--out"},
+    {"SlurmJobSettings::experiment_file", "EXPERIMENT"},
+    {"SlurmJobSettings::sbatch_options", "--slurm-option"},
 };
 
 }  // namespace

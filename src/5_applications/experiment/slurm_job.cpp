@@ -121,7 +121,9 @@ void write_script(std::ostream& out, const SlurmJobSettings& s, std::size_t stag
       << "exec " << shell_quoted(s.rmdp.string()) << " run "
       << shell_quoted(s.experiment_file.string()) << " --out " << shell_quoted(s.out.string())
       << " --shard \"${SLURM_ARRAY_TASK_ID}/" << shards << "\" --stage " << stage << " --jobs "
-      << s.jobs << "\n";
+      << s.jobs;
+  for (const std::string& argument : s.run_arguments) out << " " << shell_quoted(argument);
+  out << "\n";
 }
 
 }  // namespace

@@ -359,6 +359,27 @@ rmdp_cli_test(run_missing_experiment EXIT 1 ARGS run no-such.toml
 rmdp_cli_test(run_bad_set EXIT 2 ARGS run ${RMDP_SWEEP} --set runs
   CHECKS "-DSTDERR_0=--set: expected KEY=VALUE")
 
+# rmdp run --slurm (docs/experiments.md, "SLURM"): job scripts without a scheduler, a missing
+# sbatch, and flags that make no sense with it. The sweep has two stages.
+rmdp_cli_test(run_slurm_scripts EXIT 0 ARGS run ${RMDP_SWEEP} --out o --slurm --shards 2
+  --slurm-option=--partition=debug
+  CHECKS "-DSTDOUT_0=wrote [^\n]*/o/slurm/stage0\\.sbatch\n" "-DSTDOUT_1=/o/slurm/stage1\\.sbatch\n"
+         "-DFILES=o/study.json|o/slurm/stage0.sbatch|o/slurm/stage1.sbatch" -DNO_FILE=o/slurm/stage2.sbatch
+         -DCONTENT_FILE=o/slurm/stage1.sbatch "-DCONTENT_0=\n#SBATCH --array=1-2\n"
+         "-DCONTENT_1=\n#SBATCH --partition=debug\n" "-DCONTENT_2=--shard \"\\$\\{SLURM_ARRAY_TASK_ID\\}/2\" --stage 1 --jobs 1\n")
+rmdp_cli_test(run_slurm_no_sbatch EXIT 1 ARGS run ${RMDP_SWEEP} --out o --slurm --submit
+  CHECKS "-DSTDERR_0=^rmdp: error: sbatch not found on PATH\n$" "-DFILES=o/slurm/stage1.sbatch")
+set_tests_properties(cli.run_slurm_no_sbatch PROPERTIES
+  ENVIRONMENT "PATH=${CMAKE_CURRENT_BINARY_DIR}/work/no-programs-here")
+rmdp_cli_test(run_slurm_bad_option EXIT 1 ARGS run ${RMDP_SWEEP} --out o --slurm --slurm-option=partition=x
+  CHECKS "-DSTDERR_0=^rmdp: error: --slurm-option: must each be one sbatch option starting with '-', got \"partition=x\"\n$")
+rmdp_cli_test(run_slurm_shards_zero EXIT 2 ARGS run ${RMDP_SWEEP} --slurm --shards 0
+  CHECKS "-DSTDERR_0=--shards" -DNO_FILE=results)
+rmdp_cli_test(run_slurm_with_shard EXIT 2 ARGS run ${RMDP_SWEEP} --slurm --shard 1/2
+  CHECKS "-DSTDERR_0=--shard excludes --slurm" -DNO_FILE=results)
+rmdp_cli_test(run_submit_without_slurm EXIT 2 ARGS run ${RMDP_SWEEP} --submit
+  CHECKS "-DSTDERR_0=--submit requires --slurm" -DNO_FILE=results)
+
 # SIGKILL at ten moments of a sweep, resumed each time: no run folder is ever incomplete and the
 # result equals an uninterrupted run byte for byte.
 rmdp_add_test(test_run_kill

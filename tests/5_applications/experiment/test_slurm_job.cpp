@@ -147,20 +147,23 @@ TEST_CASE("write_slurm_scripts writes one job array per stage, one array task pe
   CHECK(rmdp::test::read_text(scripts[0]).find("/slurm/stage0-%A_%a.out\"\n") != std::string::npos);
 }
 
-TEST_CASE("An array task's script runs rmdp with its shard, the stage and the paths unchanged") {
+TEST_CASE("An array task's script runs rmdp with its shard, stage, paths and overrides unchanged") {
   Scratch dir("exec");
   SlurmJobSettings s = settings_in(dir.path);
   fs::create_directories(s.rmdp.parent_path());
   const fs::path args = dir.path / "args.txt";
   write_executable(s.rmdp, "#!/bin/bash\nfor a in \"$@\"; do printf '%s\\n' \"$a\"; done > " +
                                shell_word(args.string()) + "\n");
+  // A TOML string with a quote, a space and a line break in it, as a user's --set may hold.
+  s.run_arguments = {"--set", "experiment.name=\"it's a\nstudy\""};
   const auto scripts = write_slurm_scripts(s);
   // As slurmd starts an array task: bash on the script, the task's index in the environment.
   REQUIRE(std::system(("SLURM_ARRAY_TASK_ID=2 bash " + shell_word(scripts[1].string())).c_str()) ==
           0);
   CHECK(lines_of(rmdp::test::read_text(args)) ==
         std::vector<std::string>{"run", s.experiment_file.string(), "--out", s.out.string(),
-                                 "--shard", "2/3", "--stage", "1", "--jobs", "2"});
+                                 "--shard", "2/3", "--stage", "1", "--jobs", "2", "--set",
+                                 "experiment.name=\"it's a", "study\""});
 }
 
 TEST_CASE("write_slurm_scripts names the setting it cannot use") {

@@ -17,11 +17,15 @@ struct SlurmJobSettings {
   std::size_t stages = 1;                   ///< Study::num_stages()
   std::size_t jobs = 1;                     ///< threads per array task (--cpus-per-task)
   std::vector<std::string> sbatch_options;  ///< extra `#SBATCH` options, e.g. "--partition=debug"
+  /// More arguments of every array task's `rmdp run`, after the others: the overrides the study
+  /// was read with ("--set", "experiment.runs=8"), without which the tasks would read another
+  /// study.
+  std::vector<std::string> run_arguments;
 };
 
 /// Writes out/slurm/stage<k>.sbatch for every stage and returns them in stage order. Each array
-/// task k runs `rmdp run EXPERIMENT --out OUT --shard k/N --stage s --jobs J`; logs go to
-/// out/slurm/. Throws SettingsError ("SlurmJobSettings::shards must be at least 1") or
+/// task k runs `rmdp run EXPERIMENT --out OUT --shard k/N --stage s --jobs J RUN_ARGUMENTS...`;
+/// logs go to out/slurm/. Throws SettingsError ("SlurmJobSettings::shards must be at least 1") or
 /// rmdp::Error naming a file that cannot be written.
 std::vector<std::filesystem::path> write_slurm_scripts(const SlurmJobSettings& settings);
 

@@ -52,6 +52,9 @@ eval::PairDistribution grounded_greedy(const abstraction::Abstraction& abstracti
         out[k] += share / static_cast<double>(ground.size());
       }
     }
+    // Tied abstract actions that ground to the same action add their shares 1/k, which can round
+    // to a hair above 1; the exact value is 1.
+    for (std::size_t k = 0; k < allowed.size(); ++k) out[k] = std::min(out[k], 1.0);
   }
   return pi;
 }

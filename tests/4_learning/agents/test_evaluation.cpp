@@ -3,7 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "agents_fixture.hpp"
@@ -75,4 +77,25 @@ TEST_CASE(
   const double v = agents::policy_value(task.model, pi);
   CHECK(v >= 0.0);
   CHECK(v <= v_star + 1e-12);
+}
+
+TEST_CASE("a grounded policy whose abstract actions share one ground action gives it at most 1",
+          "[evaluation]") {
+  // Navigation with only rooms abstracted and the actions explored by inRoom and inCorridor: in
+  // some states several tied abstract actions ground to the same single action, whose shares
+  // 1/k add up to a hair above 1 in floating point.
+  const domain::CompiledTask task = domain::compile(
+      domain::load_domain(fs::path(RMDP_SOURCE_DIR) / "domains" / "navigation.rmdp"),
+      {{"goal", "4"}});
+  abstraction::AbstractionSettings settings;
+  settings.abstracted_types = std::vector<std::string>{"room"};
+  settings.explore_by = {"inRoom", "inCorridor"};
+  const abstraction::Abstraction a = abstraction::abstract_task(task, settings);
+  for (const double tie : {0.0, 1.0}) {
+    learn::QFunction q_ab(a.num_abstract_states(), a.num_abstract_actions(), tie);
+    const eval::PairDistribution pi = agents::grounded_abstract_distribution(a, q_ab);
+    for (const double p : pi) CHECK(p <= 1.0);
+    check_distribution(task.model, pi);
+    CHECK(std::isfinite(agents::policy_value(task.model, pi)));
+  }
 }

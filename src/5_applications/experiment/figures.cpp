@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "rmdp/5_applications/experiment/gnuplot.hpp"
@@ -132,6 +133,13 @@ FigureScript usage_figure(const std::vector<Line>& lines, std::size_t window) {
                     plot_lines(lines, "")};
 }
 
+// A share as the heat map prints it, quoted as a data column.
+std::string two_digits(double share) {
+  char text[32];
+  std::snprintf(text, sizeof text, "\"%.2f\"", share);
+  return text;
+}
+
 FigureScript transfer_figure(const TransferMatrix& m) {
   const std::string name = "transfer_" + part_stem(*m.part, m.point);
   std::ostringstream s;
@@ -159,13 +167,25 @@ FigureScript transfer_figure(const TransferMatrix& m) {
     << "set yrange [" << targets.size() << "-0.5:-0.5]\n"
     << "set cbrange [0:*]\nset cblabel 'share of the target''s episodes'\n"
     << "set palette defined (0 '#ffffff', 1 '#0072B2')\nunset grid\n"
-    << "$matrix << EOD\n";
+    << "set key outside bottom center horizontal noautotitle\n";
+  // Cells without a source (a target's own task under leave-one-out) are grey and say so: a
+  // measured share of 0 and no policy to choose must not look alike.
+  std::ostringstream matrix, labels, missing;
   for (std::size_t y = 0; y < m.targets.size(); ++y)
-    for (std::size_t x = 0; x < m.sources.size(); ++x)
-      s << x << ' ' << y << ' ' << csv_number(m.share[y][x]) << '\n';
-  s << "EOD\n"
-    << "plot $matrix using 1:2:3 with image notitle, \\\n"
-    << "     $matrix using 1:2:(sprintf('%.2f', $3)) with labels notitle\n";
+    for (std::size_t x = 0; x < m.sources.size(); ++x) {
+      const bool has = m.has_source[y][x];
+      matrix << x << ' ' << y << ' ' << csv_number(has ? m.share[y][x] : 0.0) << '\n';
+      labels << x << ' ' << y << ' ' << (has ? two_digits(m.share[y][x]) : "\"no source\"") << '\n';
+      if (!has) missing << x << ' ' << y << '\n';
+    }
+  s << "$matrix << EOD\n" << matrix.str() << "EOD\n$labels << EOD\n" << labels.str() << "EOD\n";
+  const bool any_missing = !missing.str().empty();
+  if (any_missing) s << "$nosource << EOD\n" << missing.str() << "EOD\n";
+  s << "plot $matrix using 1:2:3 with image notitle, \\\n";
+  if (any_missing)
+    s << "     $nosource using 1:2:(0.5):(0.5) with boxxy fs solid 1.0 noborder lc rgb '#bbbbbb' "
+         "title 'no source: no past policy of this task for this target', \\\n";
+  s << "     $labels using 1:2:3 with labels notitle\n";
   return {name, s.str()};
 }
 

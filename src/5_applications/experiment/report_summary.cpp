@@ -107,9 +107,17 @@ Json matrix_json(const TransferMatrix& m) {
     sources.push_back({{"task", s.task},
                        {"results", s.results.empty() ? Json(nullptr) : Json(s.results.string())},
                        {"label", s.label}});
+  // A cell with no source (the target's own task under leave-one-out) is null, not a share of 0.
+  Json share = Json::array();
+  for (std::size_t t = 0; t < m.share.size(); ++t) {
+    Json row = Json::array();
+    for (std::size_t s = 0; s < m.share[t].size(); ++s)
+      row.push_back(m.has_source[t][s] ? Json(m.share[t][s]) : Json(nullptr));
+    share.push_back(row);
+  }
   return {{"part", m.part->name},   {"swept", assignments_json(m.swept)},
           {"targets", m.targets},   {"sources", sources},
-          {"episodes", m.episodes}, {"share", m.share}};
+          {"episodes", m.episodes}, {"share", share}};
 }
 
 }  // namespace

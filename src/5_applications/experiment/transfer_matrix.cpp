@@ -14,6 +14,7 @@ std::size_t source_index(TransferMatrix& m, const StoredStudy& study, const Sour
                                 : source.results.string() + " task " + std::to_string(source.task);
   m.sources.push_back({source.results, source.task, label});
   for (std::vector<double>& row : m.share) row.push_back(0.0);
+  for (std::vector<bool>& row : m.has_source) row.push_back(false);
   return m.sources.size() - 1;
 }
 
@@ -44,8 +45,11 @@ std::vector<TransferMatrix> transfer_matrices(const StoredStudy& study,
     TransferMatrix& m = *it;
     m.targets.push_back(*group.task);
     m.share.emplace_back(m.sources.size(), 0.0);
+    m.has_source.emplace_back(m.sources.size(), false);
     std::size_t episodes = 0;
     for (const StoredRun* run : group.runs) {
+      for (const SourceRun& source : run->sources)
+        m.has_source.back()[source_index(m, study, source)] = true;
       for (const agents::EpisodeStatistics& e : run->episodes) {
         ++episodes;
         if (e.policy != agents::PolicyKind::past || e.past_index >= run->sources.size()) continue;

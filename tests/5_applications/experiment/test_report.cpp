@@ -58,7 +58,8 @@ TEST_CASE("the report writes its tables and summary, with the missing runs", "[r
   CHECK(reuse1["final_concrete_value"]["mean"] == 1.5);
   CHECK(reuse1["policy_usage"]["all"]["past"] == 0.25);
   CHECK(reuse1["policy_usage"]["all"]["concrete"] == 0.75);
-  CHECK(summary["transfer"][0]["share"] == nlohmann::json({{0.0, 0.5}, {0.25, 0.0}}));
+  // A target's own task under leave-one-out has no source: null, not 0.
+  CHECK(summary["transfer"][0]["share"] == nlohmann::json::parse("[[null, 0.5], [0.25, null]]"));
   fs::remove_all(l.dir);
 }
 

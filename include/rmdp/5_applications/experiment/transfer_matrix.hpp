@@ -25,6 +25,10 @@ struct TransferMatrix {
   std::vector<Source> sources;  ///< this study's tasks in study order, then others as first met
   std::vector<std::size_t> episodes;       ///< per target: episodes of its runs
   std::vector<std::vector<double>> share;  ///< targets x sources
+  /// targets x sources: whether any run of the target had the past policy of that source. A cell
+  /// without one (a target's own task under leave-one-out reuse) has no share at all, which must
+  /// not read as a measured 0; its `share` is 0.
+  std::vector<std::vector<bool>> has_source;
 };
 
 /// One matrix per grid point of every part with transfer that has finished runs, built from the

@@ -21,11 +21,23 @@ set cbrange [0:*]
 set cblabel 'share of the target''s episodes'
 set palette defined (0 '#ffffff', 1 '#0072B2')
 unset grid
+set key outside bottom center horizontal noautotitle
 $matrix << EOD
 0 0 0
 1 0 0.5
 0 1 0.25
 1 1 0
 EOD
+$labels << EOD
+0 0 "no source"
+1 0 "0.50"
+0 1 "0.25"
+1 1 "no source"
+EOD
+$nosource << EOD
+0 0
+1 1
+EOD
 plot $matrix using 1:2:3 with image notitle, \
-     $matrix using 1:2:(sprintf('%.2f', $3)) with labels notitle
+     $nosource using 1:2:(0.5):(0.5) with boxxy fs solid 1.0 noborder lc rgb '#bbbbbb' title 'no source: no past policy of this task for this target', \
+     $labels using 1:2:3 with labels notitle

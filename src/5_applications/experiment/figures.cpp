@@ -24,17 +24,48 @@ struct Line {
   std::string title;
 };
 
+// Where the key goes: right of the plot while its titles are short; below it, in as many columns
+// as fit, once they are long (a swept list-valued parameter), so that the plot keeps its width.
+// The figure grows by the key's rows.
+struct KeyPlacement {
+  std::string command;
+  std::size_t height = 480;
+};
+
+KeyPlacement key_placement(const std::vector<std::string>& titles) {
+  constexpr std::size_t longest_beside = 28, chars_per_line = 100;
+  std::size_t longest = 0;
+  for (const std::string& t : titles) longest = std::max(longest, t.size());
+  if (longest <= longest_beside) return {"set key outside right top box opaque\n", 480};
+  const std::size_t columns = std::max<std::size_t>(1, chars_per_line / (longest + 8));
+  const std::size_t rows = (titles.size() + columns - 1) / columns;
+  // The bottom margin leaves room for the tic labels and the x label above the key.
+  return {"set key outside center bottom horizontal box opaque maxcols " + std::to_string(columns) +
+              "\nset bmargin " + std::to_string(rows + 5) + "\n",
+          480 + 18 * rows};
+}
+
+KeyPlacement key_placement(const std::vector<Line>& lines, bool optimal = false) {
+  std::vector<std::string> titles;
+  for (const Line& line : lines) titles.push_back(line.title);
+  if (optimal) titles.push_back("V* (optimal)");
+  return key_placement(titles);
+}
+
 // The title's second line says what the figure is of, so that the first stays short enough to fit.
-std::string header(const std::string& name, const std::string& title, const std::string& of) {
+std::string header(const std::string& name, const std::string& title, const std::string& of,
+                   std::size_t height = 480) {
   std::ostringstream s;
   s << "# " << name << ": drawn by rmdp report. Redraw with\n"
     << "#   gnuplot -e \"format='svg'\" " << name << ".gp > " << name << ".svg\n"
     << "if (!exists(\"format\")) format = 'svg'\n"
     << "if (format eq 'svg') {\n"
-    << "  set terminal svg size 800,480 dynamic noenhanced font 'Helvetica,12' background "
+    << "  set terminal svg size 800," << height
+    << " dynamic noenhanced font 'Helvetica,12' background "
        "'#ffffff'\n"
     << "} else {\n"
-    << "  set terminal pngcairo size 800,480 noenhanced font 'Helvetica,10' background "
+    << "  set terminal pngcairo size 800," << height
+    << " noenhanced font 'Helvetica,10' background "
        "'#ffffff'\n"
     << "}\n"
     << "if (exists(\"output\")) set output output\n"
@@ -99,11 +130,11 @@ std::string smoothing(std::size_t window) {
 FigureScript learning_figure(const std::vector<Line>& lines, std::size_t window) {
   const RunGroup& g = *lines.front().curve->group;
   const std::string name = "learning_" + key_stem(g);
+  const KeyPlacement key = key_placement(lines);
   return {name,
           header(name, "Discounted return per episode" + smoothing(window) + ", mean and 95% CI",
-                 where(g)) +
-              "set xlabel 'episode'\nset ylabel 'discounted return'\n"
-              "set key outside right top box opaque\n" +
+                 where(g), key.height) +
+              "set xlabel 'episode'\nset ylabel 'discounted return'\n" + key.command +
               plot_lines(lines, "")};
 }
 
@@ -118,19 +149,20 @@ FigureScript values_figure(const std::vector<Line>& lines) {
   if (!optimal.empty())
     extra = ", \\\n     " + csv_number(estimate(optimal).mean) +
             " with lines dt 2 lw 1.5 lc rgb '#000000' title 'V* (optimal)'";
-  return {name, header(name, "Value of the greedy policy, mean and 95% CI", where(g)) +
-                    "set xlabel 'episode'\nset ylabel 'V'\n"
-                    "set key outside right top box opaque\n" +
+  const KeyPlacement key = key_placement(lines, !optimal.empty());
+  return {name, header(name, "Value of the greedy policy, mean and 95% CI", where(g), key.height) +
+                    "set xlabel 'episode'\nset ylabel 'V'\n" + key.command +
                     plot_lines(lines, extra)};
 }
 
 FigureScript usage_figure(const std::vector<Line>& lines, std::size_t window) {
   const RunGroup& g = *lines.front().curve->group;
   const std::string name = "usage_" + part_stem(*g.part, g.point) + "_" + key_stem(g);
-  return {name, header(name, "Policy followed by " + line_title(g) + smoothing(window), where(g)) +
-                    "set xlabel 'episode'\nset ylabel 'share of runs'\nset yrange [0:1]\n"
-                    "set key outside right top box opaque\n" +
-                    plot_lines(lines, "")};
+  const KeyPlacement key = key_placement(lines);
+  return {name, header(name, "Policy followed by " + line_title(g) + smoothing(window), where(g),
+                       key.height) +
+                    "set xlabel 'episode'\nset ylabel 'share of runs'\nset yrange [0:1]\n" +
+                    key.command + plot_lines(lines, "")};
 }
 
 // A share as the heat map prints it, quoted as a data column.

@@ -39,3 +39,25 @@ TEST_CASE("the figure scripts equal the golden ones", "[report]") {
   }
   fs::remove_all(l.dir);
 }
+
+TEST_CASE("a key of long titles goes below the plot, which keeps its width", "[report]") {
+  const fs::path dir = scratch_folder("report-long-key");
+  StudyFolder s = report_study();
+  for (FolderRun& r : s.runs)
+    if (r.id == "b0") r.swept = {{"epsilon", "[\"a_long_type_name\",\"another_one\"]"}};
+  s.write(dir);
+  const rmdp::experiment::StoredStudy study = rmdp::experiment::load_stored_study(dir);
+  const auto groups = rmdp::experiment::group_runs(study);
+  const auto scripts =
+      rmdp::experiment::figure_scripts(rmdp::experiment::all_curves(groups, {1}), {}, 1);
+  REQUIRE(!scripts.empty());
+  const std::string& task0 = scripts.front().script;
+  REQUIRE(scripts.front().name == "learning_grid_task0");
+  CHECK(task0.find("set key outside center bottom horizontal box opaque maxcols 1\n") !=
+        std::string::npos);
+  CHECK(task0.find("set key outside right") == std::string::npos);
+  // Four lines (sarsa, eps at both points, reuse) below the plot: four rows more.
+  CHECK(task0.find("size 800,552 ") != std::string::npos);
+  CHECK(task0.find("set bmargin 9\n") != std::string::npos);
+  fs::remove_all(dir);
+}

@@ -1,6 +1,8 @@
 #include "rmdp/5_applications/experiment/transfer_matrix.hpp"
 
 #include <algorithm>
+#include <tuple>
+#include <utility>
 
 namespace rmdp::experiment {
 
@@ -26,6 +28,34 @@ TransferMatrix empty_matrix(const StoredStudy& study, const RunGroup& group) {
   // This study's tasks come first, in study order, so matrices of leave-one-out reuse are square.
   for (const StudyTask& task : study.tasks) m.sources.push_back({{}, task.index, task_label(task)});
   return m;
+}
+
+// Keeps only the columns some target had as a source (reuse from another study needs none of
+// this study's tasks), this study's tasks first, then other studies' by folder and task, so that
+// the columns do not depend on which policy a run happened to follow first.
+void tidy_sources(TransferMatrix& m) {
+  std::vector<std::size_t> keep;
+  for (std::size_t s = 0; s < m.sources.size(); ++s)
+    if (std::any_of(m.has_source.begin(), m.has_source.end(),
+                    [&](const std::vector<bool>& row) { return row[s]; }))
+      keep.push_back(s);
+  std::stable_sort(keep.begin(), keep.end(), [&](std::size_t a, std::size_t b) {
+    const TransferMatrix::Source &x = m.sources[a], &y = m.sources[b];
+    return std::make_tuple(!x.results.empty(), x.results, x.task) <
+           std::make_tuple(!y.results.empty(), y.results, y.task);
+  });
+  TransferMatrix tidy = m;
+  tidy.sources.clear();
+  for (std::size_t s : keep) tidy.sources.push_back(m.sources[s]);
+  for (std::size_t t = 0; t < m.targets.size(); ++t) {
+    tidy.share[t].clear();
+    tidy.has_source[t].clear();
+    for (std::size_t s : keep) {
+      tidy.share[t].push_back(m.share[t][s]);
+      tidy.has_source[t].push_back(m.has_source[t][s]);
+    }
+  }
+  m = std::move(tidy);
 }
 
 }  // namespace
@@ -61,6 +91,7 @@ std::vector<TransferMatrix> transfer_matrices(const StoredStudy& study,
     if (episodes > 0)
       for (double& share : m.share.back()) share /= static_cast<double>(episodes);
   }
+  for (TransferMatrix& m : out) tidy_sources(m);
   return out;
 }
 

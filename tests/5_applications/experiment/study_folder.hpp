@@ -124,7 +124,11 @@ struct StudyFolder {
     for (const auto& [k, v] : r.swept) swept[k] = v;
     Json sources = Json::array();
     for (const experiment::SourceRun& s : r.sources)
-      sources.push_back({{"id", s.id}, {"task", s.task}, {"run", s.run}, {"results", nullptr}});
+      sources.push_back(
+          {{"id", s.id},
+           {"task", s.task},
+           {"run", s.run},
+           {"results", s.results.empty() ? Json(nullptr) : Json(s.results.string())}});
     return Json{{"format", "rmdp-run/1"},
                 {"id", r.id},
                 {"study", name},

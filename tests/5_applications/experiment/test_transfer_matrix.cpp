@@ -43,3 +43,29 @@ TEST_CASE("a source that was offered but never chosen is a measured 0", "[report
   CHECK(matrices[0].has_source[1] == std::vector<bool>{true, false});
   fs::remove_all(dir);
 }
+
+TEST_CASE("sources of another study replace this study's columns, in task order", "[report]") {
+  const fs::path dir = scratch_folder("report-transfer-other");
+  StudyFolder s = report_study();
+  for (FolderRun& r : s.runs) {
+    if (r.id == "c0") r.sources = {SourceRun{"x1", 1, 0, "other"}, SourceRun{"x0", 0, 0, "other"}};
+    if (r.id == "c1") r.sources = {SourceRun{"x0", 0, 0, "other"}};
+  }
+  s.write(dir);
+  const rmdp::experiment::StoredStudy study = rmdp::experiment::load_stored_study(dir);
+  const auto matrices =
+      rmdp::experiment::transfer_matrices(study, rmdp::experiment::group_runs(study));
+  REQUIRE(matrices.size() == 1);
+  const auto& m = matrices[0];
+  // No target had one of this study's tasks as a source: those columns go. The other study's
+  // tasks come in task order, though task 1 was met first.
+  REQUIRE(m.sources.size() == 2);
+  CHECK(m.sources[0].results == "other");
+  CHECK(m.sources[0].task == 0);
+  CHECK(m.sources[1].task == 1);
+  CHECK(m.sources[0].label == "other task 0");
+  // c0 followed past1 (its sources[0], other task 1) in 2 of 4 episodes; c1 past1 = other task 0.
+  CHECK(m.share == std::vector<std::vector<double>>{{0.0, 0.5}, {0.25, 0.0}});
+  CHECK(m.has_source == std::vector<std::vector<bool>>{{true, true}, {true, false}});
+  fs::remove_all(dir);
+}

@@ -22,7 +22,9 @@ struct TransferMatrix {
     std::size_t task = 0;
     std::string label;  ///< task_label of this study's task; "RESULTS task N" for another's
   };
-  std::vector<Source> sources;  ///< this study's tasks in study order, then others as first met
+  /// The tasks some target had as a source: this study's in study order, then other studies' by
+  /// folder and task.
+  std::vector<Source> sources;
   std::vector<std::size_t> episodes;       ///< per target: episodes of its runs
   std::vector<std::vector<double>> share;  ///< targets x sources
   /// targets x sources: whether any run of the target had the past policy of that source. A cell

@@ -93,10 +93,16 @@ Command add_report_command(CLI::App& parent) {
       ->type_name("W")
       ->allow_extra_args(false)
       ->check(count_in(1));
-  app->add_flag("--no-figures", o->no_figures, "Write the tables only; do not run gnuplot");
+  app->add_flag("--no-figures", o->no_figures,
+                "Write the tables and summary.json only; gnuplot is not needed");
   app->add_option("--gnuplot", o->gnuplot, "The gnuplot program (default: gnuplot on PATH)")
       ->type_name("PROGRAM")
       ->check(non_empty_path());
+  app->footer(
+      "Runs of the study that are not finished yet are reported as missing (a warning, and in "
+      "summary.json); the report covers the others. Exit status: 0 when the report is written, "
+      "1 on an error (not a study's folder, a damaged file, gnuplot missing after the tables are "
+      "written), 2 on a bad command line. See docs/experiments.md, \"The report\".");
   return {app, [o] { return run_report(*o); }};
 }
 

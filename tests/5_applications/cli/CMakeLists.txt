@@ -370,7 +370,7 @@ add_dependencies(test_run_kill rmdp)
 # rmdp report: a study's output folder as tables, curves, a summary and figures.
 rmdp_cli_test(report_help EXIT 0 ARGS report --help
   CHECKS "-DSTDOUT_0=Usage: rmdp report" "-DSTDOUT_1=--window W" "-DSTDOUT_2=--no-figures"
-         "-DSTDOUT_3=--out DIR")
+         "-DSTDOUT_3=--out DIR" "-DSTDOUT_4=Exit status: 0 when the report is written")
 rmdp_cli_test(report_not_a_study EXIT 1 ARGS report empty
   CHECKS -DMKDIR=empty "-DSTDERR_0=^rmdp: error: \"empty\" is not a study's output folder: it has no study\\.json\n$"
          -DNO_FILE=empty/report)

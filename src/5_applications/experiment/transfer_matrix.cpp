@@ -1,6 +1,8 @@
 #include "rmdp/5_applications/experiment/transfer_matrix.hpp"
 
 #include <algorithm>
+#include <tuple>
+#include <utility>
 
 namespace rmdp::experiment {
 
@@ -14,6 +16,7 @@ std::size_t source_index(TransferMatrix& m, const StoredStudy& study, const Sour
                                 : source.results.string() + " task " + std::to_string(source.task);
   m.sources.push_back({source.results, source.task, label});
   for (std::vector<double>& row : m.share) row.push_back(0.0);
+  for (std::vector<bool>& row : m.has_source) row.push_back(false);
   return m.sources.size() - 1;
 }
 
@@ -25,6 +28,34 @@ TransferMatrix empty_matrix(const StoredStudy& study, const RunGroup& group) {
   // This study's tasks come first, in study order, so matrices of leave-one-out reuse are square.
   for (const StudyTask& task : study.tasks) m.sources.push_back({{}, task.index, task_label(task)});
   return m;
+}
+
+// Keeps only the columns some target had as a source (reuse from another study needs none of
+// this study's tasks), this study's tasks first, then other studies' by folder and task, so that
+// the columns do not depend on which policy a run happened to follow first.
+void tidy_sources(TransferMatrix& m) {
+  std::vector<std::size_t> keep;
+  for (std::size_t s = 0; s < m.sources.size(); ++s)
+    if (std::any_of(m.has_source.begin(), m.has_source.end(),
+                    [&](const std::vector<bool>& row) { return row[s]; }))
+      keep.push_back(s);
+  std::stable_sort(keep.begin(), keep.end(), [&](std::size_t a, std::size_t b) {
+    const TransferMatrix::Source &x = m.sources[a], &y = m.sources[b];
+    return std::make_tuple(!x.results.empty(), x.results, x.task) <
+           std::make_tuple(!y.results.empty(), y.results, y.task);
+  });
+  TransferMatrix tidy = m;
+  tidy.sources.clear();
+  for (std::size_t s : keep) tidy.sources.push_back(m.sources[s]);
+  for (std::size_t t = 0; t < m.targets.size(); ++t) {
+    tidy.share[t].clear();
+    tidy.has_source[t].clear();
+    for (std::size_t s : keep) {
+      tidy.share[t].push_back(m.share[t][s]);
+      tidy.has_source[t].push_back(m.has_source[t][s]);
+    }
+  }
+  m = std::move(tidy);
 }
 
 }  // namespace
@@ -44,8 +75,11 @@ std::vector<TransferMatrix> transfer_matrices(const StoredStudy& study,
     TransferMatrix& m = *it;
     m.targets.push_back(*group.task);
     m.share.emplace_back(m.sources.size(), 0.0);
+    m.has_source.emplace_back(m.sources.size(), false);
     std::size_t episodes = 0;
     for (const StoredRun* run : group.runs) {
+      for (const SourceRun& source : run->sources)
+        m.has_source.back()[source_index(m, study, source)] = true;
       for (const agents::EpisodeStatistics& e : run->episodes) {
         ++episodes;
         if (e.policy != agents::PolicyKind::past || e.past_index >= run->sources.size()) continue;
@@ -57,6 +91,7 @@ std::vector<TransferMatrix> transfer_matrices(const StoredStudy& study,
     if (episodes > 0)
       for (double& share : m.share.back()) share /= static_cast<double>(episodes);
   }
+  for (TransferMatrix& m : out) tidy_sources(m);
   return out;
 }
 

@@ -60,6 +60,7 @@ struct RunCommandOptions {
   std::string shard;  ///< "I/N"
   std::optional<std::size_t> stage;
   bool new_study = false;
+  bool sync = false;
   std::vector<std::string> set;  ///< "KEY=VALUE" overrides, in order
   bool progress = false;
   bool no_progress = false;
@@ -194,6 +195,7 @@ int run_locally(const RunCommandOptions& o, const experiment::Study& study,
   if (!o.shard.empty()) std::tie(settings.shard, settings.shards) = *parse_shard(o.shard);
   settings.stage = o.stage;
   settings.new_study = o.new_study;
+  settings.sync = o.sync;
   settings.command = command;
   const bool show = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
   ProgressLine line(show);
@@ -206,6 +208,9 @@ int run_locally(const RunCommandOptions& o, const experiment::Study& study,
   std::cout << "study " << study.name << " in " << out.string() << ", shard " << shard << ": "
             << outcome.finished_now << " run(s) finished now, " << outcome.already_finished
             << " already finished, " << outcome.remaining << " not run\n";
+  if (outcome.damaged != 0)
+    std::cout << "  " << outcome.damaged
+              << " run folder(s) left incomplete by a power loss were removed and run again\n";
   std::cout << "  " << outcome.wall_seconds << " s, of which " << outcome.persistence_seconds
             << " s writing run folders (summed over threads)\n";
   if (outcome.stopped) {
@@ -273,6 +278,9 @@ Command add_run_command(CLI::App& parent) {
   app->add_flag("--new-study", o->new_study,
                 "Accept an output folder that holds another or a changed experiment: its "
                 "study.json is replaced; run folders of unchanged runs are kept and reused");
+  app->add_flag("--sync", o->sync,
+                "fsync every run folder as it is published, so that it survives a power loss "
+                "(slower: about six fsyncs per run)");
   app->add_flag("--progress", o->progress,
                 "Show progress on stderr even when it is not a terminal");
   app->add_flag("--no-progress", o->no_progress, "Never show progress");

@@ -36,6 +36,7 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"StudyRunSettings::shards", "--shard"},
     {"StudyRunSettings::stage", "--stage"},
     {"StudyRunSettings::new_study", "--new-study"},
+    {"StudyRunSettings::sync", "--sync"},
     {"SlurmJobSettings::shards", "--shards"},
     {"SlurmJobSettings::jobs", "--jobs"},
 };

@@ -157,6 +157,38 @@ bool run_is_finished(const fs::path& out, const std::string& id) {
   return fs::is_directory(run_folder(out, id), ec);
 }
 
+bool run_folder_complete(const fs::path& out, const std::string& id) {
+  const fs::path folder = run_folder(out, id);
+  std::error_code ec;
+  const auto size = fs::file_size(folder / "run.json", ec);
+  if (ec || size == 0) return false;
+  std::ifstream in(folder / "run.json", std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto record = nlohmann::json::parse(text.str(), nullptr, false);
+  if (record.is_discarded() || !record.is_object() || !record.contains("files") ||
+      !record["files"].is_array())
+    return false;
+  for (const auto& name : record["files"]) {
+    if (!name.is_string()) return false;
+    const auto file_size = fs::file_size(folder / name.get<std::string>(), ec);
+    if (ec || file_size == 0) return false;
+  }
+  return true;
+}
+
+void remove_run_folder(const fs::path& out, const std::string& id) {
+  const fs::path aside =
+      out / "runs" /
+      (temporary_marker + id + "-" + host_name() + "-" + std::to_string(::getpid()) + "-damaged");
+  std::error_code ec;
+  fs::rename(run_folder(out, id), aside, ec);
+  if (ec)
+    throw Error("cannot remove the damaged run folder " + quoted(run_folder(out, id)) + ": " +
+                ec.message());
+  fs::remove_all(aside, ec);
+}
+
 void check_study_folder(const Study& study, const fs::path& out, bool new_study) {
   check_output_folder(out);
   std::error_code ec;
@@ -228,27 +260,30 @@ std::size_t remove_stale_run_temporaries(const fs::path& out) {
   return removed;
 }
 
-RunFile text_file(std::string name, std::string content) {
-  return {std::move(name), [content = std::move(content)](const fs::path& file) {
-            const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-            if (fd < 0) throw Error("cannot create " + quoted(file) + ": " + errno_text(errno));
-            std::size_t written = 0;
-            while (written < content.size()) {
-              const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
-              if (n < 0 && errno == EINTR) continue;
-              if (n <= 0) {
-                const int error = errno;
-                ::close(fd);
-                throw Error("cannot write " + quoted(file) + ": " + errno_text(error));
-              }
-              written += static_cast<std::size_t>(n);
-            }
-            if (::close(fd) != 0)
-              throw Error("cannot write " + quoted(file) + ": " + errno_text(errno));
-          }};
+namespace {
+
+void write_new_file(const fs::path& file, const std::string& content, bool sync) {
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) throw Error("cannot create " + quoted(file) + ": " + errno_text(errno));
+  std::size_t written = 0;
+  int error = 0;
+  while (written < content.size() && error == 0) {
+    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      error = n < 0 ? errno : EIO;
+    else
+      written += static_cast<std::size_t>(n);
+  }
+  if (error == 0 && sync && ::fsync(fd) != 0 && errno != EINVAL) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) throw Error("cannot write " + quoted(file) + ": " + errno_text(error));
 }
 
-bool publish_run(const fs::path& out, const std::string& id, const std::vector<RunFile>& files) {
+}  // namespace
+
+bool publish_run(const fs::path& out, const std::string& id, const std::vector<RunFile>& files,
+                 bool sync) {
   static std::atomic<unsigned long> counter{0};
   const fs::path runs = out / "runs";
   const fs::path temporary =
@@ -260,11 +295,8 @@ bool publish_run(const fs::path& out, const std::string& id, const std::vector<R
     throw Error("cannot create " + quoted(temporary) + ": " +
                 (ec ? ec.message() : std::string("it exists")));
   try {
-    for (const RunFile& file : files) {
-      file.write(temporary / file.name);
-      sync_path(temporary / file.name, false);
-    }
-    sync_path(temporary, true);
+    for (const RunFile& file : files) write_new_file(temporary / file.name, file.content, sync);
+    if (sync) sync_path(temporary, true);
     if (::rename(temporary.c_str(), target.c_str()) != 0) {
       const int error = errno;
       // A folder of the same run is there: another process published it meanwhile, and since a
@@ -275,7 +307,7 @@ bool publish_run(const fs::path& out, const std::string& id, const std::vector<R
       }
       throw Error("cannot publish the run folder " + quoted(target) + ": " + errno_text(error));
     }
-    sync_path(runs, true);
+    if (sync) sync_path(runs, true);
   } catch (...) {
     fs::remove_all(temporary, ec);
     throw;

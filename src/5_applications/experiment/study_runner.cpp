@@ -120,6 +120,13 @@ class Preparation {
     return *abstractions_.emplace(key, std::move(made)).first->second;
   }
 
+  /// A source run's policy file, read once however many target tasks bind it.
+  const transfer::AbstractPolicyRecord& policy_record(const fs::path& file) {
+    auto found = records_.find(file.string());
+    if (found != records_.end()) return found->second;
+    return records_.emplace(file.string(), transfer::load_policy_file(file)).first->second;
+  }
+
   double optimal(const RunSpec& run) {
     auto found = optimal_.find(run.task);
     if (found != optimal_.end()) return found->second;
@@ -132,6 +139,7 @@ class Preparation {
   std::map<std::size_t, std::unique_ptr<domain::CompiledTask>> tasks_;
   std::map<std::string, std::unique_ptr<abstraction::Abstraction>> abstractions_;
   std::map<std::size_t, double> optimal_;
+  std::map<std::string, transfer::AbstractPolicyRecord> records_;
 };
 
 /// One run ready to start: everything it reads is made, and its past policies bound.
@@ -157,8 +165,9 @@ Job prepare_job(const RunSpec& run, Preparation& preparation, const fs::path& ou
   for (const SourceRun& source : run.sources) {
     const fs::path file =
         run_folder(source_folder(source, out), source.id) / "abstract_policy.json";
-    job.past.push_back(
-        transfer::load_past_policy(file, *job.abstraction, job.task->domain_name).policy);
+    job.past.push_back(transfer::bind_past_policy(preparation.policy_record(file), *job.abstraction,
+                                                  job.task->domain_name, file)
+                           .policy);
   }
   job.facts.domain = job.task->domain_name;
   job.facts.num_states = job.abstraction->num_states();
@@ -178,22 +187,21 @@ std::vector<RunFile> run_files(const Study& study, const Job& job, RunResult res
   const RunResult& r = one.runs.front();
   std::ostringstream csv;
   write_episodes_csv(csv, one);
-  files.push_back(text_file("episodes.csv", csv.str()));
-  if (run.save_abstract_policy && r.abstract_q.num_states() != 0) {
-    auto record = std::make_shared<transfer::AbstractPolicyRecord>(transfer::make_policy_record(
-        *job.abstraction, r.abstract_q, job.task->domain_name, job.task->parameters));
-    files.push_back({"abstract_policy.json", [record](const fs::path& file) {
-                       transfer::save_policy_file(*record, file);
-                     }});
-  }
+  files.push_back({"episodes.csv", csv.str()});
+  if (run.save_abstract_policy && r.abstract_q.num_states() != 0)
+    files.push_back({"abstract_policy.json",
+                     transfer::policy_file_text(
+                         transfer::make_policy_record(*job.abstraction, r.abstract_q,
+                                                      job.task->domain_name, job.task->parameters),
+                         run_folder(settings.out, run.id) / "abstract_policy.json")});
   if (run.save_q && r.concrete_q.num_states() != 0)
-    files.push_back(text_file("q.csv", q_csv(job.task->model, r.concrete_q)));
+    files.push_back({"q.csv", q_csv(job.task->model, r.concrete_q)});
   files.push_back(
-      text_file("provenance.json", provenance_json(settings.command, settings.shard,
-                                                   settings.shards, settings.jobs, wall_seconds)));
+      {"provenance.json", provenance_json(settings.command, settings.shard, settings.shards,
+                                          settings.jobs, wall_seconds)});
   std::vector<std::string> names;
   for (const RunFile& file : files) names.push_back(file.name);
-  files.push_back(text_file("run.json", run_json(study, run, job.effective, job.facts, r, names)));
+  files.push_back({"run.json", run_json(study, run, job.effective, job.facts, r, names)});
   return files;
 }
 
@@ -252,9 +260,10 @@ class StageRunner {
                                               job.run->run, [this] { return stop_.load(); });
     if (!result) return;  // stopped: abandoned, nothing written
     const double wall = seconds_since(begin);
+    // Persistence is everything after the learning: the files' text and their publication.
     const Clock::time_point publish_start = Clock::now();
     publish_run(settings_.out, job.run->id,
-                run_files(study_, job, std::move(*result), settings_, wall));
+                run_files(study_, job, std::move(*result), settings_, wall), settings_.sync);
     const double publishing = seconds_since(publish_start);
     const std::lock_guard<std::mutex> lock(mutex_);
     outcome_.persistence_seconds += publishing;
@@ -306,15 +315,27 @@ StudyRunOutcome run_study(const Study& study, const StudyRunSettings& settings,
   check_study_folder(study, settings.out, settings.new_study);
 
   StudyRunOutcome outcome;
-  std::vector<std::size_t> todo;
+  std::vector<std::size_t> todo, shard_done;
   for (const std::size_t i : shard_runs(study, settings.shard, settings.shards, settings.stage)) {
     if (run_is_finished(settings.out, study.runs[i].id))
-      ++outcome.already_finished;
+      shard_done.push_back(i);
     else
       todo.push_back(i);
   }
+  outcome.already_finished = shard_done.size();
   check_external_sources(study, todo);
   open_study_folder(study, settings.out);
+  // A folder counted as finished that a power loss left incomplete (its files were renamed into
+  // place before the kernel wrote them back) is removed and its run done again.
+  for (std::size_t k = 0; k < shard_done.size(); ++k) {
+    const std::size_t i = shard_done[k];
+    if (run_folder_complete(settings.out, study.runs[i].id)) continue;
+    remove_run_folder(settings.out, study.runs[i].id);
+    ++outcome.damaged;
+    --outcome.already_finished;
+    todo.push_back(i);
+  }
+  std::sort(todo.begin(), todo.end());
 
   StudyProgress state;
   state.runs_total = todo.size();

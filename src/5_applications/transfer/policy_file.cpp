@@ -254,6 +254,18 @@ Json parse_strict(const std::string& text, const fs::path& file) {
 
 }  // namespace
 
+std::string policy_file_text(const AbstractPolicyRecord& record,
+                             const std::filesystem::path& file_for_messages) {
+  validate_policy_record(record, file_for_messages);
+  try {
+    std::ostringstream out;
+    write_record(out, record);
+    return out.str();
+  } catch (const Json::exception& e) {
+    throw PolicyFileError(file_for_messages, std::string("cannot encode the record: ") + e.what());
+  }
+}
+
 void save_policy_file(const AbstractPolicyRecord& record, const std::filesystem::path& file) {
   validate_policy_record(record, file);
   try {

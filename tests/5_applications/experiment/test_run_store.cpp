@@ -57,15 +57,18 @@ std::string this_host() {
 TEST_CASE("publish_run: the folder appears with every file, no temporary stays", "[run_store]") {
   const fs::path out = fresh_folder("publish");
   fs::create_directories(out / "runs");
+  const bool sync = GENERATE(false, true);
+  fs::remove_all(out / "runs");
+  fs::create_directories(out / "runs");
   REQUIRE(publish_run(out, "00000000000000aa",
-                      {text_file("episodes.csv", "a,b\n1,2\n"), text_file("run.json", "{}\n")}));
+                      {{"episodes.csv", "a,b\n1,2\n"}, {"run.json", "{}\n"}}, sync));
   CHECK(run_is_finished(out, "00000000000000aa"));
   CHECK(test::read_text(out / "runs" / "00000000000000aa" / "episodes.csv") == "a,b\n1,2\n");
   CHECK(test::read_text(out / "runs" / "00000000000000aa" / "run.json") == "{}\n");
   CHECK(entries(out / "runs") == 1);
 
   // The same run published again (another process got there first) leaves the folder as it is.
-  CHECK_FALSE(publish_run(out, "00000000000000aa", {text_file("run.json", "other\n")}));
+  CHECK_FALSE(publish_run(out, "00000000000000aa", {{"run.json", "other\n"}}, sync));
   CHECK(test::read_text(out / "runs" / "00000000000000aa" / "run.json") == "{}\n");
   CHECK(entries(out / "runs") == 1);
 }
@@ -74,11 +77,12 @@ TEST_CASE("publish_run: a file that fails leaves neither the folder nor a tempor
           "[run_store]") {
   const fs::path out = fresh_folder("publish_fails");
   fs::create_directories(out / "runs");
-  const RunFile failing{"run.json", [](const fs::path&) { throw Error("disk full"); }};
+  // A file that cannot be created (its folder does not exist) after one that was written.
+  const RunFile failing{"no-such-folder/run.json", "{}\n"};
   const Error e = test::expect_throw<Error>([&] {
-    publish_run(out, "00000000000000bb", {text_file("episodes.csv", "x\n"), failing});
+    publish_run(out, "00000000000000bb", {{"episodes.csv", "x\n"}, failing}, false);
   });
-  CHECK(std::string(e.what()) == "disk full");
+  CHECK_THAT(e.what(), Catch::Contains("cannot create") && Catch::Contains("no-such-folder"));
   CHECK_FALSE(run_is_finished(out, "00000000000000bb"));
   CHECK(entries(out / "runs") == 0);
 }
@@ -161,4 +165,22 @@ TEST_CASE("check_study_folder: unwritable folders and foreign files fail first",
   const fs::path file_runs = fresh_folder("runs_file");
   std::ofstream(file_runs / "runs") << "x";
   CHECK_THROWS_AS(check_study_folder(study, file_runs, false), Error);
+}
+
+TEST_CASE("run_folder_complete: run.json and every file it lists, none empty", "[run_store]") {
+  const fs::path out = fresh_folder("complete");
+  fs::create_directories(out / "runs");
+  const std::string record = "{\"files\": [\"episodes.csv\"]}\n";
+  publish_run(out, "00000000000000d1", {{"episodes.csv", "x\n"}, {"run.json", record}}, false);
+  CHECK(run_folder_complete(out, "00000000000000d1"));
+  // What a power loss can leave: renamed folders whose files were never written back.
+  publish_run(out, "00000000000000d2", {{"episodes.csv", ""}, {"run.json", record}}, false);
+  CHECK_FALSE(run_folder_complete(out, "00000000000000d2"));
+  publish_run(out, "00000000000000d3", {{"episodes.csv", "x\n"}, {"run.json", ""}}, false);
+  CHECK_FALSE(run_folder_complete(out, "00000000000000d3"));
+  publish_run(out, "00000000000000d4", {{"run.json", record}}, false);
+  CHECK_FALSE(run_folder_complete(out, "00000000000000d4"));
+  remove_run_folder(out, "00000000000000d2");
+  CHECK_FALSE(run_is_finished(out, "00000000000000d2"));
+  CHECK(entries(out / "runs") == 3);
 }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -156,6 +157,30 @@ TEST_CASE("run_study: finished runs are skipped, a missing one is redone identic
   const StudyRunOutcome resumed = run(study, out);
   CHECK(resumed.finished_now == 2);
   CHECK(resumed.already_finished == study.runs.size() - 2);
+  CHECK(test::folder_files(out) == reference());
+}
+
+TEST_CASE("run_study: a run folder a power loss emptied is run again", "[study]") {
+  const Study study = test::hand_study();
+  const fs::path out = fresh_folder("damaged");
+  run(study, out);
+  // The folder was renamed into place, but its CSV never reached the disk.
+  std::ofstream(out / "runs" / study.runs[3].id / "episodes.csv", std::ios::trunc).flush();
+  const StudyRunOutcome resumed = run(study, out);
+  CHECK(resumed.damaged == 1);
+  CHECK(resumed.finished_now == 1);
+  CHECK(resumed.already_finished == study.runs.size() - 1);
+  CHECK(test::folder_files(out) == reference());
+}
+
+TEST_CASE("run_study: fsync-ed publication gives the same bytes", "[study]") {
+  const fs::path out = fresh_folder("sync");
+  StudyRunSettings settings;
+  settings.out = out;
+  settings.sync = true;
+  const std::atomic<bool> stop{false};
+  CHECK(run_study(test::hand_study(), settings, stop).finished_now ==
+        test::hand_study().runs.size());
   CHECK(test::folder_files(out) == reference());
 }
 

@@ -62,6 +62,17 @@ TEST_CASE("save and load on the same task keep every value bit-exact and every b
   CHECK(read_text(again) == read_text(file));
 }
 
+TEST_CASE("policy_file_text is the saved file's bytes, validated first", "[transfer]") {
+  const KeysDoorsSource& src = keys_doors_source();
+  const fs::path file = fresh_dir("text") / "p.json";
+  save_policy_file(src.record, file);
+  CHECK(policy_file_text(src.record, file) == read_text(file));
+  AbstractPolicyRecord broken = src.record;
+  broken.format_version = 2;
+  require_policy_error([&] { policy_file_text(broken, "named.json"); }, "named.json",
+                       "format version 2 is not supported");
+}
+
 TEST_CASE("hard doubles and ties survive a round trip", "[transfer]") {
   const domain::CompiledTask task = compile_corridor();
   const Abstraction abs = abstraction::abstract_task(task);

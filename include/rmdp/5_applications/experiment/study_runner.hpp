@@ -22,7 +22,11 @@ struct StudyRunSettings {
   std::size_t shards = 1;
   std::optional<std::size_t> stage;  ///< only this stage's runs (as SLURM job arrays run them)
   bool new_study = false;  ///< accept an output folder holding another or a changed experiment
-  std::string command;     ///< the command line, recorded with every run
+  /// fsync every file and folder of a run as it is published, so that it survives a power loss
+  /// (about six fsyncs per run). Without it a run folder is still whole whenever the process
+  /// dies; one that a power loss damaged is run again on resume.
+  bool sync = false;
+  std::string command;  ///< the command line, recorded with every run
 };
 
 struct StudyProgress {
@@ -39,7 +43,8 @@ struct StudyRunOutcome {
   std::size_t waiting = 0;           ///< of those, waiting for source runs of other shards
   bool stopped = false;              ///< a stop was requested
   double wall_seconds = 0.0;
-  double persistence_seconds = 0.0;  ///< summed over threads: writing run folders
+  double persistence_seconds = 0.0;  ///< summed over threads: making and writing run folders
+  std::size_t damaged = 0;  ///< run folders a power loss left incomplete, removed and run again
 };
 
 /// The indices into study.runs of shard `shard` of `shards` (of `stage` only, when given): a

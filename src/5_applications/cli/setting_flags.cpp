@@ -39,6 +39,9 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"StudyRunSettings::sync", "--sync"},
     {"SlurmJobSettings::shards", "--shards"},
     {"SlurmJobSettings::jobs", "--jobs"},
+    {"SlurmJobSettings::out", "--out"},
+    {"SlurmJobSettings::experiment_file", "EXPERIMENT"},
+    {"SlurmJobSettings::sbatch_options", "--slurm-option"},
 };
 
 }  // namespace

@@ -224,6 +224,7 @@ int write_slurm(const RunCommandOptions& o, const experiment::Study& study,
   // The tasks must read the study as this process did: with the same overrides.
   for (const std::string& item : o.set)
     settings.run_arguments.insert(settings.run_arguments.end(), {"--set", item});
+  if (o.sync) settings.run_arguments.push_back("--sync");
   const std::vector<std::filesystem::path> scripts = experiment::write_slurm_scripts(settings);
   for (const auto& script : scripts) std::cout << "wrote " << script.string() << "\n";
   if (!o.submit) {

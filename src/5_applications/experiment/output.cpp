@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <ostream>
+#include <string>
 #include <system_error>
 
 #include <nlohmann/json.hpp>
@@ -18,11 +19,18 @@ const char* const episodes_csv_header =
 
 namespace {
 
-void put_real(std::ostream& out, double value) {
+void put_real(std::string& out, double value) {
   if (std::isnan(value)) return;
   char buffer[32];
   const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  out.write(buffer, end - buffer);
+  out.append(buffer, end);
+}
+
+template <typename Integer>
+void put_number(std::string& out, Integer value) {
+  char buffer[24];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, end);
 }
 
 std::string policy_name(const agents::EpisodeStatistics& e) {
@@ -47,20 +55,40 @@ nlohmann::ordered_json settings_json(const abstraction::AbstractionSettings& set
 
 void write_episodes_csv(std::ostream& out, const ExperimentResult& result) {
   out << episodes_csv_header << '\n';
+  // Each row is made in a buffer and written at once: a study writes a row per episode of every
+  // run, and the stream's per-field formatting was most of the time spent persisting a run.
+  std::string row;
   for (const RunResult& run : result.runs) {
     for (const agents::EpisodeStatistics& e : run.episodes) {
-      out << run.run << ',' << run.seed << ',' << e.episode << ',' << policy_name(e) << ',';
-      if (e.policy == agents::PolicyKind::past) out << e.past_index + 1;
-      out << ',' << e.steps << ',';
-      put_real(out, e.total_reward);
-      out << ',';
-      put_real(out, e.discounted_return);
-      out << ',' << (e.goal_reached ? 1 : 0) << ',' << (e.truncated ? 1 : 0) << ',' << e.groundings
-          << ',' << e.grounding_fallbacks << ',' << e.absent_fallbacks << ',';
-      put_real(out, e.concrete_value);
-      out << ',';
-      put_real(out, e.abstract_value);
-      out << '\n';
+      row.clear();
+      put_number(row, run.run);
+      row += ',';
+      put_number(row, run.seed);
+      row += ',';
+      put_number(row, e.episode);
+      row += ',';
+      row += policy_name(e);
+      row += ',';
+      if (e.policy == agents::PolicyKind::past) put_number(row, e.past_index + 1);
+      row += ',';
+      put_number(row, e.steps);
+      row += ',';
+      put_real(row, e.total_reward);
+      row += ',';
+      put_real(row, e.discounted_return);
+      row += e.goal_reached ? ",1," : ",0,";
+      row += e.truncated ? "1," : "0,";
+      put_number(row, e.groundings);
+      row += ',';
+      put_number(row, e.grounding_fallbacks);
+      row += ',';
+      put_number(row, e.absent_fallbacks);
+      row += ',';
+      put_real(row, e.concrete_value);
+      row += ',';
+      put_real(row, e.abstract_value);
+      row += '\n';
+      out.write(row.data(), static_cast<std::streamsize>(row.size()));
     }
   }
 }

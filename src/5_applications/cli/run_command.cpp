@@ -29,6 +29,7 @@
 #include "rmdp/5_applications/experiment/slurm_job.hpp"
 #include "rmdp/5_applications/experiment/study_runner.hpp"
 #include "setting_flags.hpp"
+#include "task_options.hpp"
 
 namespace rmdp::cli {
 namespace {
@@ -56,6 +57,7 @@ void install_stop_handlers() {
 }
 
 struct RunCommandOptions {
+  CompileLimitOptions limits;
   std::string experiment;
   std::string out;
   std::size_t jobs = 1;
@@ -225,6 +227,15 @@ int write_slurm(const RunCommandOptions& o, const experiment::Study& study,
   for (const std::string& item : o.set)
     settings.run_arguments.insert(settings.run_arguments.end(), {"--set", item});
   if (o.sync) settings.run_arguments.push_back("--sync");
+  // ... and compile its tasks under the same limits.
+  const auto shortest = [](double value) {
+    char buffer[32];
+    return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
+  };
+  settings.run_arguments.insert(
+      settings.run_arguments.end(),
+      {"--time-limit", shortest(o.limits.time_limit_seconds), "--memory-limit",
+       shortest(o.limits.memory_limit_mb), "--max-states", std::to_string(o.limits.max_states)});
   const std::vector<std::filesystem::path> scripts = experiment::write_slurm_scripts(settings);
   for (const auto& script : scripts) std::cout << "wrote " << script.string() << "\n";
   if (!o.submit) {
@@ -249,6 +260,8 @@ int run_locally(const RunCommandOptions& o, const experiment::Study& study,
   settings.new_study = o.new_study;
   settings.sync = o.sync;
   settings.command = command;
+  settings.compile = compile_options_of(o.limits);
+  settings.confinement = confinement_of(o.limits);
   const bool show = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
   ProgressLine line(show);
   install_stop_handlers();
@@ -332,6 +345,7 @@ Command add_run_command(CLI::App& parent) {
   app->add_flag("--new-study", o->new_study,
                 "Accept an output folder that holds another or a changed experiment: its "
                 "study.json is replaced; run folders of unchanged runs are kept and reused");
+  add_compile_limit_options(*app, o->limits);
   app->add_flag("--sync", o->sync,
                 "fsync every run folder as it is published, so that it survives a power loss "
                 "(slower: about six fsyncs per run)");

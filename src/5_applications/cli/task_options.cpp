@@ -48,6 +48,10 @@ void add_task_options(CLI::App& command, TaskOptions& options) {
             }
           },
           "");
+  add_compile_limit_options(command, options);
+}
+
+void add_compile_limit_options(CLI::App& command, CompileLimitOptions& options) {
   command
       .add_option("--time-limit", options.time_limit_seconds,
                   "Wall-clock limit of each Prolog query during compilation, in seconds")
@@ -69,14 +73,29 @@ void add_task_options(CLI::App& command, TaskOptions& options) {
       ->check(count_in(1, 1'000'000'000));
 }
 
+domain::CompileOptions compile_options_of(const CompileLimitOptions& options) {
+  domain::CompileOptions compile;
+  compile.time_limit = std::chrono::milliseconds(
+      static_cast<std::chrono::milliseconds::rep>(std::ceil(options.time_limit_seconds * 1000.0)));
+  // The search's own estimate stops it, naming the estimate, before the operating system would.
+  compile.memory_budget = confinement_of(options).confinement.memory_limit_bytes;
+  compile.max_states = static_cast<std::size_t>(options.max_states);
+  return compile;
+}
+
+domain::ConfinedCompileSettings confinement_of(const CompileLimitOptions& options) {
+  domain::ConfinedCompileSettings confined;
+  confined.confinement.memory_limit_bytes =
+      static_cast<std::size_t>(options.memory_limit_mb * 1024.0 * 1024.0);
+  return confined;
+}
+
 LoadedTask load_and_compile(const TaskOptions& options) {
   domain::TaskAssignment assignment;
   assignment.reserve(options.task.size());
   for (const std::string& flag : options.task) assignment.push_back(parse_task_flag(flag));
 
-  domain::CompileOptions compile_options;
-  compile_options.time_limit = std::chrono::milliseconds(
-      static_cast<std::chrono::milliseconds::rep>(std::ceil(options.time_limit_seconds * 1000.0)));
+  domain::CompileOptions compile_options = compile_options_of(options);
 
   // Progress of a long compilation on a terminal, on one line that the next report overwrites.
   // The compilation runs in the confined child, whose stderr the parent copies to its own; the
@@ -99,12 +118,7 @@ LoadedTask load_and_compile(const TaskOptions& options) {
     }
   } end_line{progress};
 
-  domain::ConfinedCompileSettings confined;
-  confined.confinement.memory_limit_bytes =
-      static_cast<std::size_t>(options.memory_limit_mb * 1024.0 * 1024.0);
-  // The search's own estimate stops it, naming the estimate, before the operating system would.
-  compile_options.memory_budget = confined.confinement.memory_limit_bytes;
-  compile_options.max_states = static_cast<std::size_t>(options.max_states);
+  const domain::ConfinedCompileSettings confined = confinement_of(options);
   domain::CompiledFile file =
       domain::compile_file_confined(options.file, assignment, compile_options, confined);
   return LoadedTask{std::move(file.domain), std::move(file.task), file.load_seconds,

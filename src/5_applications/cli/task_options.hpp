@@ -10,17 +10,29 @@
 #include <CLI/CLI.hpp>
 
 #include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/domain/confined_compile.hpp"
 #include "rmdp/2_front_end/domain/domain.hpp"
 
 namespace rmdp::cli {
 
-struct TaskOptions {
-  std::string file;
-  std::vector<std::string> task;  ///< "name=value", in command-line order
+/// --time-limit, --memory-limit and --max-states: the limits of loading and compiling a task.
+struct CompileLimitOptions {
   double time_limit_seconds = 5.0;
   double memory_limit_mb = 4096.0;  ///< of the confined load + compile
   std::uint64_t max_states = domain::CompileOptions{}.max_states;  ///< of the breadth-first search
 };
+
+struct TaskOptions : CompileLimitOptions {
+  std::string file;
+  std::vector<std::string> task;  ///< "name=value", in command-line order
+};
+
+/// Adds --time-limit, --memory-limit and --max-states to `command`, bound to `options`.
+void add_compile_limit_options(CLI::App& command, CompileLimitOptions& options);
+
+/// The compile options and the confined child's settings those flags give.
+domain::CompileOptions compile_options_of(const CompileLimitOptions& options);
+domain::ConfinedCompileSettings confinement_of(const CompileLimitOptions& options);
 
 /// Parses a --task value "name=value" (throws rmdp::Error naming the flag when the '=', the name or
 /// the value is missing).
@@ -29,7 +41,8 @@ std::pair<std::string, std::string> parse_task_flag(const std::string& flag);
 /// How an error in a --task assignment reads on the command line: "--task NAME=VALUE: PROBLEM".
 std::string task_flag_message(const domain::TaskParameterError& error);
 
-/// Adds FILE (positional, required), --task and --time-limit to `command`, bound to `options`.
+/// Adds FILE (positional, required), --task and the compile limits to `command`, bound to
+/// `options`.
 /// A --task value without '=' is a usage error (exit 2), reported by CLI11.
 void add_task_options(CLI::App& command, TaskOptions& options);
 

@@ -13,6 +13,7 @@
 
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/domain/confined_compile.hpp"
 #include "rmdp/2_front_end/domain/domain.hpp"
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
@@ -92,22 +93,21 @@ std::string abstraction_key(std::size_t task, const abstraction::AbstractionSett
   return key.str();
 }
 
-/// Compiled tasks, their abstractions and V*, each made once and only when a run needs it.
-/// Compilation uses the one Prolog engine, so everything here runs on the calling thread.
+/// Compiled tasks, their abstractions and V*, each made once and only when a run needs it. Each
+/// task is loaded and compiled in its own confined child process, one after the other.
 class Preparation {
  public:
-  explicit Preparation(const Study& study) : study_(study) {}
+  Preparation(const Study& study, const StudyRunSettings& settings)
+      : study_(study), settings_(settings) {}
 
   const domain::CompiledTask& task(std::size_t t) {
     auto found = tasks_.find(t);
     if (found != tasks_.end()) return *found->second;
     const StudyTask& st = study_.tasks.at(t);
-    const std::string file = st.domain_file.string();
-    auto domain = domains_.find(file);
-    if (domain == domains_.end()) domain = domains_.emplace(file, domain::load_domain(file)).first;
     const domain::TaskAssignment assignment(st.parameters.begin(), st.parameters.end());
-    auto compiled =
-        std::make_unique<domain::CompiledTask>(domain::compile(domain->second, assignment));
+    domain::CompiledFile file = domain::compile_file_confined(
+        st.domain_file.string(), assignment, settings_.compile, settings_.confinement);
+    auto compiled = std::make_unique<domain::CompiledTask>(std::move(file.task));
     return *tasks_.emplace(t, std::move(compiled)).first->second;
   }
 
@@ -135,7 +135,7 @@ class Preparation {
 
  private:
   const Study& study_;
-  std::map<std::string, domain::Domain> domains_;
+  const StudyRunSettings& settings_;
   std::map<std::size_t, std::unique_ptr<domain::CompiledTask>> tasks_;
   std::map<std::string, std::unique_ptr<abstraction::Abstraction>> abstractions_;
   std::map<std::size_t, double> optimal_;
@@ -340,7 +340,7 @@ StudyRunOutcome run_study(const Study& study, const StudyRunSettings& settings,
   StudyProgress state;
   state.runs_total = todo.size();
   if (progress) progress(state);
-  Preparation preparation(study);
+  Preparation preparation(study, settings);
   StageRunner runner(study, settings, stop, progress, state, outcome, start);
   // study.runs are in stage order, and so is todo: each stage starts when this shard's runs of
   // the previous one are done, and takes the runs whose sources are there by then.

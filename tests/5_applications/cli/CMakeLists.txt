@@ -232,6 +232,14 @@ if(NOT RMDP_SANITIZE)
     ARGS check ${RMDP_CLI_DATA}/memory_hog.rmdp --memory-limit 256 --time-limit 60
     CHECKS "-DSTDERR_0=memory_hog.rmdp: error: " "-DSTDERR_1=memory limit of 256 MiB")
 endif()
+# rmdp run compiles every task of a study in the same confined child, under the same flags.
+if(NOT RMDP_SANITIZE)
+  rmdp_cli_test(run_memory_limit EXIT 1
+    ARGS run ${RMDP_CLI_DATA}/memory_hog.toml --out o --memory-limit 256 --time-limit 60
+    CHECKS "-DSTDERR_0=memory_hog.rmdp: error: " "-DSTDERR_1=memory limit of 256 MiB")
+endif()
+rmdp_cli_test(run_max_states EXIT 1 ARGS run ${RMDP_CLI_DATA}/corridor_study.toml --out o --max-states 2
+  CHECKS "-DSTDERR_0=corridor.rmdp:" "-DSTDERR_1=more than 2 reachable states .--max-states.")
 rmdp_cli_test(check_max_states EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --max-states 2
   CHECKS "-DSTDERR_0=corridor.rmdp:" "-DSTDERR_1=more than 2 reachable states .--max-states."
          "-DSTDERR_2=bytes so far")
@@ -370,7 +378,7 @@ rmdp_cli_test(run_slurm_scripts EXIT 0 ARGS run ${RMDP_SWEEP} --out o --slurm --
   CHECKS "-DSTDOUT_0=wrote [^\n]*/o/slurm/stage0\\.sbatch\n" "-DSTDOUT_1=/o/slurm/stage1\\.sbatch\n"
          "-DFILES=o/study.json|o/slurm/stage0.sbatch|o/slurm/stage1.sbatch" -DNO_FILE=o/slurm/stage2.sbatch
          -DCONTENT_FILE=o/slurm/stage1.sbatch "-DCONTENT_0=\n#SBATCH --array=1-2\n"
-         "-DCONTENT_1=\n#SBATCH --partition=debug\n" "-DCONTENT_2=--shard \"\\$\\{SLURM_ARRAY_TASK_ID\\}/2\" --stage 1 --jobs 1\n")
+         "-DCONTENT_1=\n#SBATCH --partition=debug\n" "-DCONTENT_2=--shard \"\\$\\{SLURM_ARRAY_TASK_ID\\}/2\" --stage 1 --jobs 1 '--time-limit' '5' '--memory-limit' '4096' '--max-states' '1000000'\n")
 rmdp_cli_test(run_slurm_no_sbatch EXIT 1 ARGS run ${RMDP_SWEEP} --out o --slurm --submit
   CHECKS "-DSTDERR_0=^rmdp: error: sbatch not found on PATH\n$" "-DFILES=o/slurm/stage1.sbatch")
 set_tests_properties(cli.run_slurm_no_sbatch PROPERTIES

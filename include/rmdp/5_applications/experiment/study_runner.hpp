@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/domain/confined_compile.hpp"
 #include "rmdp/5_applications/experiment/study.hpp"
 
 namespace rmdp::experiment {
@@ -27,6 +29,11 @@ struct StudyRunSettings {
   /// dies; one that a power loss damaged is run again on resume.
   bool sync = false;
   std::string command;  ///< the command line, recorded with every run
+  /// Limits of each task's compilation (Prolog time per query, states, memory estimate). The
+  /// domain files are untrusted code: each task is loaded and compiled in a confined child
+  /// process (domain::compile_file_confined) under `confinement`'s limits.
+  domain::CompileOptions compile;
+  domain::ConfinedCompileSettings confinement;
 };
 
 struct StudyProgress {

@@ -1,6 +1,7 @@
 #include "toml_reading.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -85,8 +86,11 @@ toml::table parse_toml_file(const std::filesystem::path& file) {
   try {
     return toml::parse(text.str(), file.string());
   } catch (const toml::parse_error& e) {
-    throw ExperimentFileError(file, e.source().begin.line, e.source().begin.column, "",
-                              std::string(e.description()));
+    // toml++ capitalises its messages; ours start in lower case after the place.
+    std::string problem(e.description());
+    if (!problem.empty())
+      problem[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(problem[0])));
+    throw ExperimentFileError(file, e.source().begin.line, e.source().begin.column, "", problem);
   }
 }
 

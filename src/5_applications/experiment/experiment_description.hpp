@@ -87,6 +87,8 @@ struct ExperimentDescription {
   Place runs_place;
   nlohmann::json episodes;   ///< [experiment]'s, or null
   nlohmann::json max_steps;  ///< [experiment]'s, or null
+  /// [defaults] as written (each value checked), so that a changed default is named as such.
+  nlohmann::json defaults = nlohmann::json::object();
   std::vector<DomainDescription> domains;
   std::vector<PartDescription> parts;
 };

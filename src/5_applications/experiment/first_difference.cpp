@@ -48,6 +48,22 @@ std::optional<std::string> difference(const nlohmann::json& was, const nlohmann:
          ", now " + shown(now);
 }
 
+/// The top level in the order a user reads a change: the tables written as such ([experiment],
+/// [defaults]) before the domains and the entries whose resolved values they set.
+std::optional<std::string> top_level_difference(const nlohmann::json& was,
+                                                const nlohmann::json& now) {
+  if (!was.is_object() || !now.is_object()) return difference(was, now, "");
+  for (const char* key : {"experiment", "defaults"}) {
+    const bool in_was = was.contains(key);
+    const bool in_now = now.contains(key);
+    if (in_was && !in_now) return std::string(key) + ": removed";
+    if (!in_was && in_now) return std::string(key) + ": added";
+    if (in_was)
+      if (auto found = difference(was[key], now[key], key)) return found;
+  }
+  return difference(was, now, "");
+}
+
 }  // namespace
 
 std::optional<std::string> first_difference(const std::string& old_resolved,
@@ -58,7 +74,7 @@ std::optional<std::string> first_difference(const std::string& old_resolved,
   if (was.is_discarded() || now.is_discarded())
     return std::string("(the whole experiment): ") + (was.is_discarded() ? "the old" : "the new") +
            " resolved experiment is not JSON";
-  return difference(was, now, "");
+  return top_level_difference(was, now);
 }
 
 }  // namespace rmdp::experiment

@@ -16,6 +16,11 @@
 
 namespace rmdp::experiment::detail {
 
+/// Why an entry of linked action variables cannot save its abstract policy (a problem text).
+inline constexpr const char* linked_not_saved =
+    "an abstract policy of linked action variables cannot be saved (policy files hold fresh ones "
+    "only)";
+
 /// Every key an algorithm entry (or [defaults]) may have, in the order the documentation lists.
 const std::vector<std::string>& entry_keys();
 

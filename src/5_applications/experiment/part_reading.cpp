@@ -41,6 +41,11 @@ class EntryReader {
   const TomlPlaces& places_;
 };
 
+/// " (for algorithm[1])" when `key` is not the entry's own (it came from [defaults]).
+std::string entry_hint(const std::string& key, const std::string& entry) {
+  return key.starts_with(entry + ".") ? std::string() : " (for " + entry + ")";
+}
+
 bool simple_name(const std::string& name) {
   return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
@@ -60,6 +65,27 @@ void read_save(const EntryReader& r, PartDescription& part) {
       part.save_q = true;
     else
       fail(place, "must name abstract_policy or q, got \"" + name + "\"");
+    // A run would otherwise silently keep nothing of what the file asked for.
+    if (name == "abstract_policy" && part.algorithm == Algorithm::sarsa)
+      fail(place, "sarsa learns no abstract policy to save" + entry_hint(found.path, r.path()));
+    if (name == "q" && part.algorithm == Algorithm::active)
+      fail(place, "active learns no concrete Q to save" + entry_hint(found.path, r.path()));
+  }
+}
+
+/// Refuses linked action variables where an abstract policy goes through a policy file: saving
+/// one, or reusing past ones (transfer::bind_past_policy refuses linked targets).
+void check_linked_policy_files(const EntryReader& r, const PartDescription& part) {
+  const ParameterValues& values = part.parameters.at("action_variables");
+  for (std::size_t i = 0; i < values.values.size() && i < values.places.size(); ++i) {
+    if (values.values[i] != "linked") continue;
+    const std::string hint = entry_hint(values.places[i].key, r.path());
+    if (part.save_abstract_policy) fail(values.places[i], std::string(linked_not_saved) + hint);
+    if (part.transfer)
+      fail(values.places[i],
+           "a part with transfer cannot use linked action variables: past policies come from "
+           "policy files, which hold fresh ones only" +
+               hint);
   }
 }
 
@@ -142,7 +168,31 @@ PartDescription read_part(const ExperimentDescription& d, const EntryReader& r) 
   }
   read_save(r, part);
   read_part_parameters(d, r, part);
+  check_linked_policy_files(r, part);
   return part;
+}
+
+/// [defaults] as JSON: a parameter as part entries hold it (one value or the grid), algorithm
+/// and save as written.
+nlohmann::json defaults_json(const toml::table& defaults, const TomlPlaces& places) {
+  nlohmann::json j = nlohmann::json::object();
+  const std::vector<std::string>& parameters = parameter_keys();
+  for (auto&& [name, node] : defaults) {
+    const std::string key(name.str());
+    const std::string path = child_key("defaults", key);
+    if (std::find(parameters.begin(), parameters.end(), key) != parameters.end()) {
+      const ParameterValues values = read_parameter(key, node, path, places);
+      j[key] = values.swept() ? nlohmann::json(values.values) : values.values.front();
+    } else if (key == "save") {
+      nlohmann::json names = nlohmann::json::array();
+      for (const toml::node& element : array_value(node, places.at(node, path)))
+        names.push_back(string_value(element, places.at(element, path)));
+      j[key] = names;
+    } else {
+      j[key] = string_value(node, places.at(node, path));
+    }
+  }
+  return j;
 }
 
 }  // namespace
@@ -159,6 +209,7 @@ void read_parts(const toml::table& root, const TomlPlaces& places, ExperimentDes
     for (const std::string& key : entry_keys())
       if (key != "name" && key != "transfer") keys.push_back(key);
     check_known_keys(*defaults, keys, "defaults", places);
+    d.defaults = defaults_json(*defaults, places);
   }
   const toml::array& list =
       array_of_tables(required(root, "algorithm", "", places), "algorithm", places);

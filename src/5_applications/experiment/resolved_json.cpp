@@ -39,6 +39,9 @@ std::string resolved_experiment_json(const ExperimentDescription& d) {
                             {"runs", d.runs},
                             {"episodes", d.episodes},
                             {"max_steps", d.max_steps}};
+  // The file's own tables beside the resolved entries, so that first_difference names the key
+  // a user edited ([experiment] episodes) before the entries it sets.
+  resolved["defaults"] = d.defaults;
   nlohmann::json domains = nlohmann::json::array();
   for (const DomainDescription& domain : d.domains) {
     nlohmann::json tasks = nlohmann::json::array();

@@ -254,6 +254,18 @@ class RunBuilder {
   std::map<std::tuple<std::size_t, std::size_t, std::size_t>, std::string> ids_;
 };
 
+/// A transfer source saves its abstract policy, which a policy file cannot hold for linked
+/// action variables (a source has one grid point).
+void check_source_saves(const ExperimentDescription& d, std::size_t source, std::size_t target) {
+  const ParameterValues& values = d.parts[source].parameters.at("action_variables");
+  if (values.places.empty() || values.values.front() != "linked") return;
+  const std::string entry = element_key("algorithm", source);
+  const std::string hint =
+      values.places.front().key.starts_with(entry + ".") ? "" : " (for " + entry + ")";
+  fail(values.places.front(), std::string(linked_not_saved) + hint + "; " + d.parts[target].name +
+                                  " transfers from this part, and a source saves its policy");
+}
+
 /// Fails when the study would have more than max_study_runs runs.
 void check_run_count(const ExperimentDescription& d, std::size_t tasks) {
   std::size_t total = 0;
@@ -284,8 +296,10 @@ Study expand_study(ExperimentDescription d, const ReadOtherStudy& read_other) {
   check_run_count(d, study.tasks.size());
   const PartOrder order(d, read_other);
   for (std::size_t p = 0; p < d.parts.size(); ++p)
-    if (const std::optional<std::size_t> s = order.internal_source(p))
+    if (const std::optional<std::size_t> s = order.internal_source(p)) {
+      check_source_saves(d, *s, p);
       d.parts[*s].save_abstract_policy = true;
+    }
   for (const PartDescription& part : d.parts) {
     StudyPart summary{part.name, part.algorithm, part.swept(), std::nullopt};
     if (part.transfer) summary.transfer = transfer_source(*part.transfer);

@@ -177,7 +177,7 @@ episodes = 60
 discount = 0.9
 [[algorithm]]
 name = "inherited"
-algorithm = "active"
+algorithm = "passive"
 )");
   REQUIRE(study.runs.size() == 2);
   const RunSpec& own = study.runs[0];
@@ -463,7 +463,7 @@ TEST_CASE("overrides set keys by dotted path before the file is checked",
   const Study defaults = f.read(two_parts, {{"defaults.trace_decay", "0.5"}});
   for (const RunSpec& run : defaults.runs) CHECK(run.settings.parameters.sarsa.trace_decay == 0.5);
   CHECK(*first_difference(plain.resolved_json, defaults.resolved_json) ==
-        "algorithm[0].trace_decay: was 0.9, now 0.5");
+        "defaults.trace_decay: added");
 }
 
 TEST_CASE("a bad override is reported as the override, not as a place in the file",
@@ -520,6 +520,23 @@ TEST_CASE("first_difference names the first key that differs", "[experiment][exp
   text.replace(text.find("runs = 3"), 8, "runs = 4");
   CHECK(*first_difference(a.resolved_json, f.read(text).resolved_json) ==
         "experiment.runs: was 3, now 4");
+  // A key of [experiment] or [defaults] is named as written, not as the entries it sets.
+  text = two_parts;
+  text.replace(text.find("episodes = 20"), 13, "episodes = 21");
+  const Study more = f.read(text);
+  REQUIRE(more.runs[0].settings.episodes == 21);
+  CHECK(*first_difference(a.resolved_json, more.resolved_json) ==
+        "experiment.episodes: was 20, now 21");
+  const std::string with_defaults = two_parts + "[defaults]\ntrace_decay = 0.5\n";
+  text = with_defaults;
+  text.replace(text.find("trace_decay = 0.5"), 17, "trace_decay = 0.7");
+  CHECK(*first_difference(f.read(with_defaults).resolved_json, f.read(text).resolved_json) ==
+        "defaults.trace_decay: was 0.5, now 0.7");
+  // An entry's own key is still named by its entry.
+  text = two_parts;
+  text.replace(text.find("max_steps = 50"), 14, "max_steps = 60");
+  CHECK(*first_difference(a.resolved_json, f.read(text).resolved_json) ==
+        "algorithm[1].max_steps: was 50, now 60");
   // An edited domain file is a changed study too.
   const std::string old_sha = a.tasks[0].domain_sha256;
   f.folder.write("a.rmdp", "domain a; // edited\n");

@@ -57,7 +57,9 @@ Study read_experiment_file(const std::filesystem::path& file,
                            const std::vector<ExperimentOverride>& overrides = {});
 
 /// The first difference between two resolved experiments (Study::resolved_json), as
-/// `key: was OLD, now NEW` (or `key: added` / `key: removed`); nullopt when they are equal.
+/// `key: was OLD, now NEW` (or `key: added` / `key: removed`); nullopt when they are equal. The
+/// `experiment` and `defaults` tables are compared first: a key written there is named, not the
+/// entries' resolved keys it sets.
 std::optional<std::string> first_difference(const std::string& old_resolved,
                                             const std::string& new_resolved);
 

@@ -15,7 +15,19 @@ std::vector<std::string> task_domains(const StoredStudy& study) {
     domains[run.task] = run.domain;
     seen[run.task] = true;
   }
-  return domains;
+  // Two files may declare domains of the same name (a copy with another map): the name alone
+  // would merge their rows and give their figures one file name, so such names carry the file.
+  std::map<std::string, std::vector<std::string>> files_of;
+  for (const StudyTask& task : study.tasks) {
+    std::vector<std::string>& files = files_of[domains[task.index]];
+    if (std::find(files.begin(), files.end(), task.domain_file.string()) == files.end())
+      files.push_back(task.domain_file.string());
+  }
+  std::vector<std::string> out = domains;
+  for (const StudyTask& task : study.tasks)
+    if (files_of[domains[task.index]].size() > 1)
+      out[task.index] = domains[task.index] + " (" + task.domain_file.string() + ")";
+  return out;
 }
 
 std::string task_label(const StudyTask& task) {

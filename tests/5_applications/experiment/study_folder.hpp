@@ -22,8 +22,13 @@
 namespace rmdp::test {
 
 struct FolderTask {
-  std::string domain = "grid";
+  FolderTask(std::string domain_ = "grid", experiment::Assignments parameters_ = {},
+             std::string file_ = {})
+      : domain(std::move(domain_)), parameters(std::move(parameters_)), file(std::move(file_)) {}
+  std::string domain;
   experiment::Assignments parameters;
+  std::string file;  ///< the domain file; empty: DOMAIN.rmdp
+  std::string domain_file() const { return file.empty() ? domain + ".rmdp" : file; }
 };
 
 struct FolderPart {
@@ -86,7 +91,7 @@ struct StudyFolder {
       Json parameters = Json::object();
       for (const auto& [k, v] : tasks[t].parameters) parameters[k] = v;
       j["tasks"].push_back({{"index", t},
-                            {"domain_file", tasks[t].domain + ".rmdp"},
+                            {"domain_file", tasks[t].domain_file()},
                             {"domain_sha256", std::string(64, '0')},
                             {"parameters", parameters}});
     }
@@ -137,7 +142,7 @@ struct StudyFolder {
                 {"task",
                  {{"index", r.task},
                   {"domain", tasks[r.task].domain},
-                  {"domain_file", tasks[r.task].domain + ".rmdp"},
+                  {"domain_file", tasks[r.task].domain_file()},
                   {"domain_sha256", std::string(64, '0')},
                   {"parameters", parameters}}},
                 {"run", r.run},

@@ -22,7 +22,7 @@ struct RunGroup {
 };
 
 /// The domain name of each task: its runs' record of it, else the domain file's stem (a task whose
-/// runs are all missing).
+/// runs are all missing); "NAME (FILE)" when more than one domain file of the study has that name.
 std::vector<std::string> task_domains(const StoredStudy& study);
 
 /// "goal=4 size=3" (the task's parameters), or "task N" for a task without parameters.

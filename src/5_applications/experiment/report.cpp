@@ -37,6 +37,23 @@ void create_folder(const fs::path& dir) {
   if (error) throw Error("cannot create the folder \"" + dir.string() + "\": " + error.message());
 }
 
+// Figures of an earlier report that this one does not draw (a study changed with --new-study,
+// another window): left there, they would pass for this report's. Only figure files go.
+void remove_stale_figures(const fs::path& dir, const std::vector<FigureScript>& scripts) {
+  std::error_code error;
+  std::vector<fs::path> stale;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir, error)) {
+    const fs::path& file = entry.path();
+    const std::string extension = file.extension().string();
+    if (extension != ".gp" && extension != ".svg" && extension != ".png") continue;
+    const std::string stem = file.stem().string();
+    if (std::none_of(scripts.begin(), scripts.end(),
+                     [&](const FigureScript& f) { return f.name == stem; }))
+      stale.push_back(file);
+  }
+  for (const fs::path& file : stale) fs::remove(file, error);
+}
+
 void draw_figures(const std::vector<FigureScript>& scripts, const ReportSettings& settings,
                   ReportOutcome& outcome) {
   if (scripts.empty()) return;  // no finished run yet: nothing to draw, gnuplot not needed
@@ -58,6 +75,7 @@ void draw_figures(const std::vector<FigureScript>& scripts, const ReportSettings
     }
     ++outcome.figures;
   }
+  remove_stale_figures(dir, scripts);
 }
 
 }  // namespace

@@ -77,8 +77,16 @@ TEST_CASE("figures are drawn by gnuplot as SVG and PNG", "[report][gnuplot]") {
   const Loaded l = load("report-figures");
   rmdp::experiment::ReportSettings settings;
   settings.out = l.dir / "report";
+  // An earlier report's figure that this one does not draw goes; other files stay.
+  fs::create_directories(settings.out / "figures");
+  StudyFolder::write_text(settings.out / "figures" / "learning_gone_task9.png", "old");
+  StudyFolder::write_text(settings.out / "figures" / "learning_gone_task9.gp", "old");
+  StudyFolder::write_text(settings.out / "figures" / "notes.txt", "mine");
   const auto outcome = rmdp::experiment::write_report(l.study, settings);
   CHECK(outcome.figures == 7);
+  CHECK(!fs::exists(settings.out / "figures" / "learning_gone_task9.png"));
+  CHECK(!fs::exists(settings.out / "figures" / "learning_gone_task9.gp"));
+  CHECK(fs::exists(settings.out / "figures" / "notes.txt"));
   const std::string svg = read(settings.out / "figures" / "transfer_reuse.svg");
   CHECK(svg.find("<svg") != std::string::npos);
   const std::string png = read(settings.out / "figures" / "learning_grid_all.png");

@@ -60,13 +60,14 @@ void write_runs_csv(std::ostream& out, const StoredStudy& study) {
   const std::vector<std::string> task_names = task_parameter_names(study);
   const std::vector<std::string> swept_names = swept_parameter_names(study);
   const std::vector<std::string> domains = task_domains(study);
-  out << "domain";
+  // `task` (the index) as in curves.csv: task parameters alone need not tell tasks apart.
+  out << "domain,task";
   for (const std::string& name : task_names) out << ',' << csv_field("task." + name);
   out << ",part,algorithm";
   for (const std::string& name : swept_names) out << ',' << csv_field("param." + name);
   out << ',' << episodes_csv_header << '\n';
   for (const StoredRun& run : study.runs) {
-    std::string prefix = csv_field(domains[run.task]);
+    std::string prefix = csv_field(domains[run.task]) + "," + std::to_string(run.task);
     for (const std::string& name : task_names)
       prefix += "," + value_of(study.tasks[run.task].parameters, name);
     prefix += "," + csv_field(run.part) + "," + to_string(run.algorithm);

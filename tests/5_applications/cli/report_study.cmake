@@ -44,10 +44,10 @@ if(NOT n EQUAL 481)
   message(FATAL_ERROR "runs.csv: expected 1 + 16 x 30 lines, got ${n}")
 endif()
 list(GET rows 0 header)
-expect_match("${header}" "^domain,task\\.goal,part,algorithm,param\\.epsilon,run,seed,episode,policy,"
+expect_match("${header}" "^domain,task,task\\.goal,part,algorithm,param\\.epsilon,run,seed,episode,policy,"
   "runs.csv header")
 list(GET rows 1 first)
-expect_match("${first}" "^keys_doors,c14,sarsa,sarsa,0\\.1,0,[0-9]+,0," "runs.csv first row")
+expect_match("${first}" "^keys_doors,0,c14,sarsa,sarsa,0\\.1,0,[0-9]+,0," "runs.csv first row")
 file(READ "${WORK_DIR}/study/report/curves.csv" curves)
 expect_match("${curves}" "\nkeys_doors,all,,reuse,s2l,,policy_past,10,0,4," "curves.csv")
 expect_match("${curves}" "\nkeys_doors,0,c14,sarsa,sarsa,0\\.3,concrete_value,1,9,2," "curves.csv")

@@ -61,10 +61,12 @@ int run_report(const ReportCommandOptions& o) {
       std::cerr << "rmdp: error: " << e.what() << "; or pass --no-figures\n";
       return exit_error;
     }
-    std::cout << "report of study " << study.name << ": " << study.runs.size() << " runs";
+    std::cout << "report of study " << study.name << ": " << study.runs.size()
+              << (study.runs.size() == 1 ? " run" : " runs");
     if (!study.missing.empty()) std::cout << " (" << study.missing.size() << " missing)";
-    std::cout << ", " << outcome.figures << " figures\n  wrote "
-              << (settings.out / "runs.csv").string() << ", curves.csv, summary.json";
+    std::cout << ", " << outcome.figures << (outcome.figures == 1 ? " figure" : " figures")
+              << "\n  wrote " << (settings.out / "runs.csv").string()
+              << ", curves.csv, summary.json";
     if (settings.figures) std::cout << " and figures/";
     std::cout << "\n";
     return exit_ok;

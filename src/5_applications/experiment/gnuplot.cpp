@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <memory>
 #include <ostream>
 #include <stdexcept>
 
@@ -62,6 +64,15 @@ std::optional<ProgramOutput> run_program(const std::vector<std::string>& argv) {
   ::posix_spawn_file_actions_init(&actions);
   ::posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   ::posix_spawn_file_actions_adddup2(&actions, write_end.fd, STDOUT_FILENO);
+  // Standard error goes to an unnamed file, read once the program is done: a second pipe would
+  // need both read at once.
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> errors(std::tmpfile(), &std::fclose);
+  if (!errors) {
+    ::posix_spawn_file_actions_destroy(&actions);
+    throw Error(std::string("cannot create a file for the messages of ") + argv[0] + ": " +
+                std::strerror(errno));
+  }
+  ::posix_spawn_file_actions_adddup2(&actions, ::fileno(errors.get()), STDERR_FILENO);
   pid_t pid = 0;
   const int error = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
   ::posix_spawn_file_actions_destroy(&actions);
@@ -83,6 +94,9 @@ std::optional<ProgramOutput> run_program(const std::vector<std::string>& argv) {
     }
   }
   result.status = wait_for(pid);
+  std::rewind(errors.get());
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, errors.get())) > 0;)
+    result.messages.append(buffer, n);
   // posix_spawnp may report a missing program only through the child's exit status 127.
   if (result.status == 127) return std::nullopt;
   return result;
@@ -101,10 +115,15 @@ void draw_gnuplot_figure(const std::string& program, const std::filesystem::path
   const std::optional<ProgramOutput> drawn =
       run_program({program, "-e", assignments, script.string()});
   if (!drawn) throw MissingGnuplot("gnuplot (\"" + program + "\") cannot be run");
+  std::string messages = drawn->messages;
+  while (!messages.empty() && (messages.back() == '\n' || messages.back() == ' '))
+    messages.pop_back();
+  const std::string said = messages.empty() ? "" : ":\n" + messages;
   if (drawn->status != 0)
     throw Error("gnuplot failed on \"" + script.string() + "\" (exit status " +
-                std::to_string(drawn->status) + "; its messages are above)");
-  if (drawn->output.empty()) throw Error("gnuplot drew nothing from \"" + script.string() + "\"");
+                std::to_string(drawn->status) + ")" + said);
+  if (drawn->output.empty())
+    throw Error("gnuplot drew nothing from \"" + script.string() + "\"" + said);
   write_file_atomically(target, [&](std::ostream& out) { out << drawn->output; });
 }
 

@@ -30,6 +30,11 @@ TEST_CASE("programs run without a shell and their output is captured", "[gnuplot
   const auto failed = run_program({"false"});
   REQUIRE(failed);
   CHECK(failed->status == 1);
+  const auto complained = run_program({"ls", "/rmdp-no-such-folder"});
+  REQUIRE(complained);
+  CHECK(complained->status != 0);
+  CHECK(complained->output.empty());
+  CHECK(complained->messages.find("rmdp-no-such-folder") != std::string::npos);
   CHECK(!run_program({"rmdp-no-such-program"}));
   CHECK(!rmdp::experiment::gnuplot_available("rmdp-no-such-program"));
 }
@@ -49,6 +54,8 @@ TEST_CASE("a figure is drawn whole, or an error names the script", "[gnuplot]") 
     FAIL("no error");
   } catch (const rmdp::Error& e) {
     CHECK(std::string(e.what()).rfind("gnuplot failed on \"" + bad.string() + "\"", 0) == 0);
+    // gnuplot's own words follow, rather than going to the terminal unexplained.
+    CHECK(std::string(e.what()).find("no_such_function") != std::string::npos);
   }
   CHECK_THROWS_AS(draw_gnuplot_figure("rmdp-no-such-gnuplot", good, "svg", "", dir / "x.svg"),
                   rmdp::experiment::MissingGnuplot);

@@ -23,12 +23,13 @@ class MissingGnuplot : public Error {
 std::string gnuplot_string(std::string_view text);
 
 struct ProgramOutput {
-  int status = 0;      ///< the exit status; 128 + N when killed by signal N
-  std::string output;  ///< everything it wrote to its standard output
+  int status = 0;        ///< the exit status; 128 + N when killed by signal N
+  std::string output;    ///< everything it wrote to its standard output
+  std::string messages;  ///< everything it wrote to its standard error
 };
 
 /// Runs argv[0], found on PATH, with argv (no shell), standard input /dev/null, standard output
-/// captured and standard error the caller's. std::nullopt when the program cannot be started.
+/// and standard error captured. std::nullopt when the program cannot be started.
 std::optional<ProgramOutput> run_program(const std::vector<std::string>& argv);
 
 /// Whether `program --version` runs and exits 0.
@@ -39,7 +40,9 @@ bool gnuplot_available(const std::string& program);
 /// picture is captured from there and written to `target` atomically, so no half-drawn file is
 /// ever seen and no temporary is left behind by a killed gnuplot. `format` is "svg" or "png";
 /// `variables` are further gnuplot assignments (may be empty). Throws MissingGnuplot when the
-/// program cannot be started, rmdp::Error naming the script when gnuplot fails or writes nothing.
+/// program cannot be started, rmdp::Error naming the script and quoting gnuplot's messages when
+/// it fails or writes nothing. The messages of a figure that is drawn (gnuplot's warnings, such
+/// as an empty y range of a flat curve) are dropped: they do not concern the reader.
 void draw_gnuplot_figure(const std::string& program, const std::filesystem::path& script,
                          const std::string& format, const std::string& variables,
                          const std::filesystem::path& target);

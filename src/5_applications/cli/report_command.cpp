@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "commands.hpp"
@@ -54,6 +55,14 @@ int run_report(const ReportCommandOptions& o) {
     settings.figures = !o.no_figures;
     settings.gnuplot = o.gnuplot;
     warn_missing(study);
+    // A study's folder may be read-only (shared results): say how to write the report elsewhere.
+    std::error_code unwritable;
+    std::filesystem::create_directories(settings.out, unwritable);
+    if (unwritable && o.out.empty()) {
+      std::cerr << "rmdp: error: cannot create the report's folder \"" << settings.out.string()
+                << "\": " << unwritable.message() << "; write it elsewhere with --out DIR\n";
+      return exit_error;
+    }
     experiment::ReportOutcome outcome;
     try {
       outcome = experiment::write_report(study, settings);

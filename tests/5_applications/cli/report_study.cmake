@@ -100,4 +100,12 @@ file(GLOB drawn "${WORK_DIR}/nognuplot/figures/*")
 if(drawn)
   message(FATAL_ERROR "figures without gnuplot: ${drawn}")
 endif()
+
+# The study's folder cannot take the report (here a file in the way; a read-only folder alike):
+# the error names the folder and --out (after the warning that no run is there).
+file(COPY "${WORK_DIR}/study/study.json" DESTINATION "${WORK_DIR}/blocked")
+file(WRITE "${WORK_DIR}/blocked/report" "in the way")
+run(1 "${RMDP}" report blocked --no-figures)
+expect_match("${err}" "rmdp: error: cannot create the report's folder \"blocked/report\": .*; write it elsewhere with --out DIR\n$"
+  "stderr")
 file(REMOVE_RECURSE "${WORK_DIR}")

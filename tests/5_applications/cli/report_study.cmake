@@ -44,10 +44,10 @@ if(NOT n EQUAL 481)
   message(FATAL_ERROR "runs.csv: expected 1 + 16 x 30 lines, got ${n}")
 endif()
 list(GET rows 0 header)
-expect_match("${header}" "^domain,task\\.goal,part,algorithm,param\\.epsilon,run,seed,episode,policy,"
+expect_match("${header}" "^domain,task,task\\.goal,part,algorithm,param\\.epsilon,run,seed,episode,policy,"
   "runs.csv header")
 list(GET rows 1 first)
-expect_match("${first}" "^keys_doors,c14,sarsa,sarsa,0\\.1,0,[0-9]+,0," "runs.csv first row")
+expect_match("${first}" "^keys_doors,0,c14,sarsa,sarsa,0\\.1,0,[0-9]+,0," "runs.csv first row")
 file(READ "${WORK_DIR}/study/report/curves.csv" curves)
 expect_match("${curves}" "\nkeys_doors,all,,reuse,s2l,,policy_past,10,0,4," "curves.csv")
 expect_match("${curves}" "\nkeys_doors,0,c14,sarsa,sarsa,0\\.3,concrete_value,1,9,2," "curves.csv")
@@ -100,4 +100,12 @@ file(GLOB drawn "${WORK_DIR}/nognuplot/figures/*")
 if(drawn)
   message(FATAL_ERROR "figures without gnuplot: ${drawn}")
 endif()
+
+# The study's folder cannot take the report (here a file in the way; a read-only folder alike):
+# the error names the folder and --out (after the warning that no run is there).
+file(COPY "${WORK_DIR}/study/study.json" DESTINATION "${WORK_DIR}/blocked")
+file(WRITE "${WORK_DIR}/blocked/report" "in the way")
+run(1 "${RMDP}" report blocked --no-figures)
+expect_match("${err}" "rmdp: error: cannot create the report's folder \"blocked/report\": .*; write it elsewhere with --out DIR\n$"
+  "stderr")
 file(REMOVE_RECURSE "${WORK_DIR}")

@@ -384,10 +384,12 @@ ExperimentSettings base_settings(const Options& o, const Task& task, std::size_t
   return s;
 }
 
-// The seed of S2L-RL with reuse on task t, run r (one experiment per run: its past policies
-// differ per run). Stream 1000 + t keeps these apart from the per-task seeds above.
-std::uint64_t reuse_seed(const Options& o, std::size_t t, std::size_t r) {
-  return rmdp::derive_seed(rmdp::derive_seed(o.seed, 1000 + t), r);
+// The master seed of S2L-RL with reuse on task t (one experiment per run, as its past policies
+// differ per run; run r is that experiment's first_run, so it is seeded derive_seed(this, r), as
+// run r of a study part with seed stream 1000 is). Stream 1000 + t keeps these apart from the
+// per-task seeds above.
+std::uint64_t reuse_seed(const Options& o, std::size_t t) {
+  return rmdp::derive_seed(o.seed, 1000 + t);
 }
 
 double seconds_since(Clock::time_point start) {
@@ -520,7 +522,8 @@ Results run_all(const Options& o, const std::vector<std::unique_ptr<Task>>& task
         s.parameters.initial_temperature = tau0_with_reuse;
         s.runs = 1;
         s.jobs = 1;
-        s.seed = reuse_seed(o, t, r);
+        s.seed = reuse_seed(o, t);
+        s.first_run = r;
         s.eval_every = 0;
         ExperimentResult one = rmdp::experiment::run_experiment(target.abstraction, s, bound);
         reuse_runs[i] = std::move(one.runs.front());

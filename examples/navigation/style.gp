@@ -1,6 +1,7 @@
 # Shared set-up of the figure*.gp scripts, loaded by each. The program passes, with gnuplot -e:
 #   data     the tidy CSV (agent,quantity,window,episode,n,mean,ci95)
-#   output   the file to write (a temporary name, renamed into place by the program)
+#   output   the file to write; without it the picture goes to standard output (the program
+#            writes that to the figure's file atomically)
 #   format   'svg' or 'png'
 #   window   the smoothing window of the smoothed curves
 #   subtitle e.g. "5 tasks × 30 runs, seed 1"
@@ -9,7 +10,7 @@ if (format eq 'svg') {
 } else {
   set terminal pngcairo size 760,440 enhanced font 'Helvetica,10' background '#ffffff'
 }
-set output output
+if (exists('output')) { set output output }
 set datafile separator ','
 set grid lc rgb '#dddddd'
 set border lc rgb '#444444'

@@ -1,0 +1,253 @@
+// The paper's claims checked on the navigation study (docs/reproduction.md): reads the output
+// folder that `rmdp run examples/navigation/navigation.toml` wrote and writes, into --out (default
+// DIR/claims), the curves of Figures 1, 3 and 4 as tidy CSV (mean and 95% confidence half-width,
+// Student's t, over tasks x runs), report.txt, summary.json, the figures (gnuplot, SVG and PNG)
+// and the map of the greedy policy learned by S2L-RL with reuse, each file atomically.
+//
+//   rmdp_navigation_claims DIR [--out DIR/claims] [--window 10] [--require CLAIM]... [--no-plots]
+//
+// Output is a deterministic function of the study folder and the flags, except the times.
+// Exit status: 0; 1 on an error (including a missing gnuplot, after the CSVs are written;
+// --no-plots skips the figures); 2 when a claim named by --require does not hold; CLI11's codes
+// for bad flags.
+
+#include <charconv>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "flag_checks.hpp"
+#include "navigation_analysis.hpp"
+#include "navigation_study.hpp"
+#include "rmdp/0_base/base/atomic_file.hpp"
+#include "rmdp/0_base/base/error.hpp"
+#include "rmdp/4_learning/agents/evaluation.hpp"
+#include "rmdp/4_learning/learn/q_function.hpp"
+#include "rmdp/5_applications/experiment/gnuplot.hpp"
+#include "rmdp/5_applications/navigation/arrows.hpp"
+#include "rmdp/5_applications/navigation/grid_map.hpp"
+#include "rmdp/5_applications/navigation/render.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace navigation_claims;
+
+struct Options {
+  std::string study;
+  std::string out;  // default: study/claims
+  std::size_t window = 10;
+  std::string plot_scripts = RMDP_NAVIGATION_PLOT_SCRIPTS;
+  std::string gnuplot = "gnuplot";
+  bool no_plots = false;
+  std::vector<std::string> require;
+  std::string command_line;
+};
+
+void write_text(const fs::path& file, const std::string& text) {
+  rmdp::write_file_atomically(file, [&](std::ostream& out) { out << text; });
+}
+
+// figure<name>.gp draws DATA in FORMAT (svg | png) to its standard output, which the shared
+// gnuplot helper writes to the figure's file atomically: a figure is never half-written.
+std::vector<std::string> draw_figures(const Options& o, const fs::path& out_dir,
+                                      const std::string& subtitle) {
+  if (!rmdp::experiment::gnuplot_available(o.gnuplot))
+    throw rmdp::experiment::MissingGnuplot(
+        "gnuplot (\"" + o.gnuplot +
+        "\") cannot be run; install it (Debian: apt-get install gnuplot-nox, see "
+        "scripts/packages.txt) or pass --no-plots");
+  struct Figure {
+    const char* script;
+    const char* data;
+    const char* name;
+  };
+  const Figure figures[] = {{"figure1.gp", "figure1.csv", "figure1"},
+                            {"figure3_return.gp", "figure3.csv", "figure3_return"},
+                            {"figure3_cumulative.gp", "figure3.csv", "figure3_cumulative"},
+                            {"figure4.gp", "figure4.csv", "figure4"}};
+  using rmdp::experiment::gnuplot_string;
+  const std::string variables = "window=" + std::to_string(o.window) +
+                                "; subtitle=" + gnuplot_string(subtitle) + "; set loadpath " +
+                                gnuplot_string(o.plot_scripts);
+  std::vector<std::string> written;
+  for (const Figure& f : figures) {
+    for (const char* format : {"svg", "png"}) {
+      const fs::path target = out_dir / (std::string(f.name) + "." + format);
+      rmdp::experiment::draw_gnuplot_figure(
+          o.gnuplot, fs::path(o.plot_scripts) / f.script, format,
+          "data=" + gnuplot_string((out_dir / f.data).string()) + "; " + variables, target);
+      written.push_back(target.string());
+    }
+  }
+  return written;
+}
+
+// The final concrete Q of a run, from its q.csv ("state,<action>..." and one row per state in
+// the model's state order; a state's name may be quoted and hold commas, the values do not).
+rmdp::learn::QFunction read_q(const fs::path& file, const rmdp::model::TabularRmdp& model) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw rmdp::Error(file.string() + ": cannot be read");
+  rmdp::learn::QFunction q(model.num_states(), model.num_actions());
+  std::string line;
+  std::getline(in, line);  // header
+  std::size_t s = 0;
+  for (; std::getline(in, line); ++s) {
+    if (s >= model.num_states()) throw rmdp::Error(file.string() + ": more rows than states");
+    std::size_t end = line.size();
+    for (std::size_t a = model.num_actions(); a-- > 0;) {
+      const std::size_t comma = line.rfind(',', end - 1);
+      if (comma == std::string::npos || end == 0)
+        throw rmdp::Error(file.string() + ":" + std::to_string(s + 2) + ": too few values");
+      double value = 0.0;
+      const auto [ptr, error] = std::from_chars(line.data() + comma + 1, line.data() + end, value);
+      if (error != std::errc() || ptr != line.data() + end)
+        throw rmdp::Error(file.string() + ":" + std::to_string(s + 2) + ": not a number");
+      q(static_cast<rmdp::StateId>(s), static_cast<rmdp::ActionId>(a)) = value;
+      end = comma;
+    }
+  }
+  if (s != model.num_states()) throw rmdp::Error(file.string() + ": fewer rows than states");
+  return q;
+}
+
+// The map of the first task with the greedy concrete policy learned by S2L-RL with reuse in its
+// first run, as arrows: ASCII always, PNG and SVG (drawn by --gnuplot) unless --no-plots.
+std::vector<std::string> draw_learned_policy(const Options& o, const NavigationStudy& study,
+                                             const fs::path& out_dir) {
+  const Task& task = *study.tasks.front();
+  const rmdp::experiment::StoredRun& run = *study.runs[reuse].front().stored;
+  if (!run.has_q)
+    throw rmdp::Error(run.folder.string() + ": no q.csv (the s2l_reuse part must save \"q\")");
+  const rmdp::model::TabularRmdp& model = task.compiled.model;
+  const rmdp::learn::QFunction q = read_q(run.folder / "q.csv", model);
+  const rmdp::navigation::GroundPolicy policy =
+      rmdp::navigation::ground_policy(model, rmdp::agents::greedy_distribution(model, q));
+  const rmdp::navigation::GridMap map = rmdp::navigation::load_map(
+      fs::path(study.stored.tasks.front().domain_file).replace_extension(".map"));
+  const std::vector<int> cells = rmdp::navigation::cells_of_states(model, map);
+  const rmdp::navigation::CellArrows arrows =
+      rmdp::navigation::arrows_of(map, model, cells, policy);
+  const std::vector<int> goals{std::stoi(task.goal)};
+  const std::string stem = "map_policy_goal" + task.goal;
+  write_text(out_dir / (stem + ".txt"),
+             "greedy concrete policy of S2L-RL with reuse, goal " + task.goal + ", run 1, after " +
+                 std::to_string(study.settings.episodes) + " episodes\n" +
+                 rmdp::navigation::render_ascii(map, goals, &arrows));
+  std::vector<std::string> written{stem + ".txt"};
+  if (o.no_plots) return written;
+  const std::string title = "goal " + task.goal + ": greedy policy learned by S2L-RL with reuse";
+  rmdp::navigation::PictureOptions picture;
+  picture.gnuplot = o.gnuplot;
+  for (const auto& [format, extension] : {std::pair{rmdp::navigation::ImageFormat::png, ".png"},
+                                          std::pair{rmdp::navigation::ImageFormat::svg, ".svg"}}) {
+    picture.format = format;
+    rmdp::navigation::write_gnuplot_image(map, goals, &arrows, out_dir / (stem + extension), title,
+                                          picture);
+    written.push_back(stem + extension);
+  }
+  return written;
+}
+
+int run(const Options& o) {
+  const fs::path out_dir = o.out.empty() ? fs::path(o.study) / "claims" : fs::path(o.out);
+  rmdp::cli::check_output_folder_flag("--out", out_dir);
+  const NavigationStudy study = load_navigation_study(o.study);
+  Analysis an = analyse(study, o.window, o.command_line);
+  fs::create_directories(out_dir);
+  // summary.json is the commit record of the folder: the old one goes before any output of this
+  // check replaces another, and the new one is written last, so it only stands next to its own.
+  fs::remove(out_dir / "summary.json");
+  write_text(out_dir / "figure1.csv", an.figure1);
+  write_text(out_dir / "figure3.csv", an.figure3);
+  write_text(out_dir / "figure4.csv", an.figure4);
+
+  // Figures of an earlier check in this folder go first: figures never disagree with the CSVs.
+  const std::vector<std::string> drawn{"figure1", "figure3_return", "figure3_cumulative", "figure4",
+                                       "map_policy_goal" + study.tasks.front()->goal};
+  for (const std::string& name : drawn)
+    for (const char* format : {".svg", ".png"}) fs::remove(out_dir / (name + format));
+  std::vector<std::string> figures;
+  std::optional<std::string> plot_error;
+  if (o.no_plots) {
+    figures = draw_learned_policy(o, study, out_dir);  // the ASCII map only
+  } else {
+    const std::string subtitle = std::to_string(study.tasks.size()) + " tasks × " +
+                                 std::to_string(study.settings.runs_per_task) + " runs, seed " +
+                                 std::to_string(study.settings.seed);
+    try {
+      figures = draw_figures(o, out_dir, subtitle);
+      const std::vector<std::string> maps = draw_learned_policy(o, study, out_dir);
+      figures.insert(figures.end(), maps.begin(), maps.end());
+    } catch (const std::exception& e) {
+      plot_error = e.what();
+    }
+  }
+  an.summary["figures"] = figures;
+  write_text(out_dir / "report.txt", an.report);
+  write_text(out_dir / "summary.json", an.summary.dump(2) + "\n");
+
+  std::fputs(an.report.c_str(), stdout);
+  std::printf("wrote %s/{figure1,figure3,figure4}.csv, summary.json, report.txt%s\n",
+              out_dir.string().c_str(), figures.size() > 1 ? " and the figures (SVG, PNG)" : "");
+  if (plot_error) {
+    std::fprintf(stderr, "error: %s (the CSVs, report.txt and summary.json are written)\n",
+                 plot_error->c_str());
+    return 1;
+  }
+  bool failed = false;
+  for (const std::string& id : o.require)
+    for (const Claim& c : an.claims)
+      if (c.id == id && !c.holds) {
+        std::fprintf(stderr, "error: required claim %s does not hold: %s\n", id.c_str(),
+                     c.evidence.c_str());
+        failed = true;
+      }
+  return failed ? 2 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Checks the S2L-RL paper's claims (Figures 1, 3 and 4) on the navigation study written by "
+      "`rmdp run examples/navigation/navigation.toml` (docs/reproduction.md)."};
+  Options o;
+  app.add_option("DIR", o.study, "the study's output folder")
+      ->required()
+      ->check(rmdp::cli::non_empty_path());
+  app.add_option("--out", o.out, "output folder (default: DIR/claims)")
+      ->check(rmdp::cli::non_empty_path());
+  app.add_option("--window", o.window,
+                 "centred moving-average window of the smoothed curves (Figures 3 and 4)")
+      ->capture_default_str()
+      ->check(rmdp::cli::count_in(1, 100'000'000));
+  app.add_option("--plot-scripts", o.plot_scripts, "folder of the gnuplot scripts figure*.gp")
+      ->capture_default_str();
+  app.add_option("--gnuplot", o.gnuplot, "the gnuplot program")->capture_default_str();
+  app.add_flag("--no-plots", o.no_plots, "write the CSVs and the report, but draw no figures");
+  app.add_option("--require", o.require, "exit with status 2 unless this claim holds (repeatable)")
+      ->check(CLI::IsMember(claim_ids));
+  std::string footer = "Claims:";
+  for (const std::string& id : claim_ids) footer += (footer.size() > 7 ? ", " : " ") + id;
+  app.footer(footer + ".");
+  CLI11_PARSE(app, argc, argv);
+  for (int i = 0; i < argc; ++i)
+    o.command_line += (i ? " " : "") + std::string(i ? argv[i] : "rmdp_navigation_claims");
+
+  try {
+    return run(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,96 @@
+#pragma once
+// The navigation study's output folder (examples/navigation/navigation.toml, run by `rmdp run`)
+// read back for the claims check: the five learners' runs per task, the compiled tasks, and how the
+// leave-one-out past policies matched each target task.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/3_abstraction/abstraction/abstraction.hpp"
+#include "rmdp/3_abstraction/abstraction/settings.hpp"
+#include "rmdp/5_applications/experiment/stored_study.hpp"
+
+namespace navigation_claims {
+
+/// The study's parts, by the names navigation.toml gives them.
+enum Agent : std::size_t { sarsa, active, passive, s2l, reuse, num_agents };
+inline constexpr std::array<const char*, num_agents> agent_id{"sarsa", "abs_active", "abs_passive",
+                                                              "s2l", "s2l_reuse"};
+
+/// The settings the study's runs were made with, as their run.json files record them.
+struct StudySettings {
+  std::size_t runs_per_task = 0;
+  std::size_t episodes = 0;
+  std::size_t max_steps = 0;
+  std::uint64_t seed = 0;
+  std::size_t eval_every = 0;  ///< of the abstract learners (Figure 1)
+  double epsilon = 0.0;
+  double learning_rate = 0.0;
+  double discount = 0.0;
+  double trace_decay = 0.0;
+  double trace_cutoff = 0.0;
+  double initial_q = 0.0;
+  double temperature_step = 0.0;
+  double tau0_without_reuse = 0.0;
+  double tau0_with_reuse = 0.0;
+  rmdp::abstraction::AbstractionSettings abstraction;
+};
+
+/// One task: the compiled goal and its abstraction (which refers to the model, so neither moves).
+struct Task {
+  std::string goal;
+  rmdp::domain::CompiledTask compiled;
+  rmdp::abstraction::Abstraction abstraction;
+  double optimal_value = 0.0;  ///< V*, as the evaluated runs record it
+  Task(std::string g, rmdp::domain::CompiledTask c,
+       const rmdp::abstraction::AbstractionSettings& settings);
+};
+
+/// One finished run and what its run.json and provenance.json add to the stored episodes.
+struct AgentRun {
+  const rmdp::experiment::StoredRun* stored = nullptr;
+  std::vector<double> policy_values;  ///< S2L-RL's final W_j
+  std::vector<std::size_t> policy_counts;
+  double wall_seconds = 0.0;
+};
+
+/// How one target task's past policies matched it, averaged over runs.
+struct BindSummary {
+  std::size_t source = 0, target = 0;
+  double matched_states = 0.0;  ///< file entries that are sigmas of the target
+  double known_states = 0.0;    ///< target sigmas with advice
+  double dropped_actions = 0.0;
+  std::size_t target_states = 0;
+  double value = 0.0;  ///< V^pi on the target of the past policy followed greedily (no epsilon)
+};
+
+struct NavigationStudy {
+  std::filesystem::path folder;
+  rmdp::experiment::StoredStudy stored;
+  StudySettings settings;
+  std::vector<std::unique_ptr<Task>> tasks;
+  /// runs[agent]: task-major, then run number (the paper's "150 executions").
+  std::array<std::vector<AgentRun>, num_agents> runs;
+  std::vector<BindSummary> binds;  ///< per target, per source in task order
+  /// V^pi of each target's own S2L-RL abstract policy at the end, mean over runs.
+  std::vector<double> own_abstract_value;
+  /// Sarsa(lambda) and the concrete level of Abs-passive agree on every episode's steps and return.
+  bool sarsa_equals_passive_concrete = false;
+  std::array<double, num_agents> seconds{};  ///< the parts' learning time summed over runs
+  double load_seconds = 0.0;                 ///< reading the folder, compiling, binding
+
+  std::vector<const rmdp::experiment::StoredRun*> runs_of(Agent a) const;
+};
+
+/// Reads the study in `folder` (written by `rmdp run` from navigation.toml or a file with the same
+/// parts), compiles its tasks and binds the reuse runs' past policies to their targets. Throws
+/// rmdp::Error when the folder is not such a study or runs are missing (naming how many).
+NavigationStudy load_navigation_study(const std::filesystem::path& folder);
+
+}  // namespace navigation_claims

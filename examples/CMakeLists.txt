@@ -1,4 +1,5 @@
-# Example programs: the README quick start (navigation: the paper's experiments), the grid world,
+# Example programs: the README quick start (navigation: the paper's experiments as an experiment
+# file and the check of its claims), the grid world,
 # and the program docs/embedding.md walks through (embedding). Each one is also a test.
 
 add_subdirectory(navigation)
@@ -19,47 +20,64 @@ if(RMDP_BUILD_TESTS)
   # (uniformly tied) greedy policy is at 0.10.
   add_test(NAME example.gridworld
     COMMAND rmdp_gridworld_example --episodes 300 --eval-every 100 --require-ratio 0.4)
-  # A reduced-scale reproduction (5 tasks x 8 runs x 100 episodes, figures drawn): fails on any
-  # error, or unless S2L-RL is above Sarsa(lambda) over episodes 1-100 and reuse above S2L-RL over
-  # episodes 1-10 with non-overlapping 95% confidence intervals. Gaps between the intervals with
-  # seed 7: 0.030 and 0.058 (the differences are 0.062 and 0.120); both claims hold for seeds 1-8
-  # at this scale. About 2 s in Release.
-  add_test(NAME example.navigation_reproduction
-    COMMAND rmdp_navigation_reproduction --runs 8 --episodes 100 --eval-every 20 --jobs 2 --seed 7
-      --out "${CMAKE_CURRENT_BINARY_DIR}/navigation-reproduction-test"
+  # The paper's study at reduced scale (5 tasks x 8 runs x 100 episodes, seed 7, V^pi every 20
+  # episodes), through the commands the quick start runs: `rmdp run` with overrides, `rmdp report`
+  # (figures drawn) and the claims check, which fails unless S2L-RL is above Sarsa(lambda) over
+  # episodes 1-100 and reuse above S2L-RL over episodes 1-10 with non-overlapping 95% confidence
+  # intervals (Student's t). Gaps between the intervals with seed 7: 0.018 and 0.076 (the
+  # differences are 0.053 and 0.133); both claims hold for seeds 1-8 at this scale.
+  set(navigation_study "${CMAKE_CURRENT_BINARY_DIR}/navigation-study/study")
+  add_test(NAME example.navigation_study
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-study"
+      "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/navigation.toml|--out|study|--jobs|2|--set|experiment.runs=8|--set|experiment.episodes=100|--set|experiment.seed=7|--set|algorithm.abs_active.eval_every=20|--set|algorithm.abs_passive.eval_every=20"
+      "-DEXPECT_EXIT=0" "-DFILES=study/study.json"
+      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+  set_tests_properties(example.navigation_study PROPERTIES FIXTURES_SETUP navigation_study)
+  add_test(NAME example.navigation_report COMMAND rmdp report "${navigation_study}")
+  add_test(NAME example.navigation_claims
+    COMMAND rmdp_navigation_claims "${navigation_study}"
       --require s2l-above-sarsa-early --require reuse-above-s2l-early)
-  # Without gnuplot the CSVs are still written and the program fails with a message that says so.
-  add_test(NAME example.navigation_reproduction_without_gnuplot
-    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_reproduction>"
-      "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/navigation-reproduction-no-gnuplot"
+  # Without gnuplot the CSVs are still written and the check fails with a message that says so.
+  add_test(NAME example.navigation_claims_without_gnuplot
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_claims>"
+      "-DSTUDY=${navigation_study}"
+      "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/navigation-claims-no-gnuplot"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_missing_gnuplot.cmake")
-  # Its flags share the rmdp program's checks (src/5_applications/cli/flag_checks.hpp): refused at parse time with
-  # a short message, and an output folder that cannot be written before any compilation.
+  set_tests_properties(example.navigation_report example.navigation_claims
+    example.navigation_claims_without_gnuplot PROPERTIES FIXTURES_REQUIRED navigation_study)
+  # Its flags share the rmdp program's checks (src/5_applications/cli/flag_checks.hpp): refused at
+  # parse time with a short message; an output folder that cannot be written, or a folder that is
+  # not a study, before anything is read or written.
   set(flag_cases
-    "seed|--seed|-1|^--seed: expected a seed, a whole number in .0, 2\\^64 - 1., got -1\n"
-    "jobs|--jobs|100000|^--jobs: at most 256 threads, got 100000\n"
-    "runs|--runs|1e3|^--runs: expected a whole number in .1, 100000000., got 1e3\n"
-    "out|--out|/proc/rmdp-no|^error: --out: cannot write into the folder \"/proc/rmdp-no\": cannot create files in \"/proc\"")
+    "window|--window|0|105|^--window: expected a whole number in .1, 100000000., got 0\n"
+    "require|--require|no-such-claim|105|^--require: no-such-claim not in .abstract-faster,"
+    "no_dir|--no-plots|<empty>|106|^DIR is required"
+    "out|--out|/proc/rmdp-no|1|^error: --out: cannot write into the folder \"/proc/rmdp-no\": cannot create files in \"/proc\""
+    "not_a_study|--no-plots|.|1|^error: \"[^\"]*\" is not a study's output folder: it has no study.json")
   set(flag_tests "")
   foreach(case IN LISTS flag_cases)
     string(REPLACE "|" ";" fields "${case}")
     list(GET fields 0 name)
     list(GET fields 1 flag)
     list(GET fields 2 value)
-    list(GET fields 3 message)
-    string(REGEX MATCH "^.error" runtime "${message}")
-    if(runtime)
-      set(code 1)
+    list(GET fields 3 code)
+    list(GET fields 4 message)
+    if(name STREQUAL "no_dir")
+      set(args "${flag}")
+    elseif(name STREQUAL "not_a_study")
+      set(args ".|${flag}")
     else()
-      set(code 105)  # CLI11's exit code for a value its validator refuses (CLI11_PARSE)
+      set(args "study-that-is-not-read|${flag}|${value}")
     endif()
-    add_test(NAME example.navigation_reproduction_flag_${name}
-      COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp_navigation_reproduction>"
-        "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-flags/${name}" "-DARGS=${flag}|${value}"
-        "-DEXPECT_EXIT=${code}" "-DSTDERR_0=${message}" "-DSTDERR_NOT_0=compiled"
+    add_test(NAME example.navigation_claims_flag_${name}
+      COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp_navigation_claims>"
+        "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-claims-flags/${name}" "-DARGS=${args}"
+        "-DEXPECT_EXIT=${code}" "-DSTDERR_0=${message}" "-DNO_FILE=claims"
         -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
-    list(APPEND flag_tests example.navigation_reproduction_flag_${name})
+    list(APPEND flag_tests example.navigation_claims_flag_${name})
   endforeach()
-  set_tests_properties(example.embedding example.embedding_doc example.gridworld example.navigation_reproduction
-    example.navigation_reproduction_without_gnuplot ${flag_tests} PROPERTIES TIMEOUT 120 LABELS example)
+  set_tests_properties(example.embedding example.embedding_doc example.gridworld
+    example.navigation_study example.navigation_report example.navigation_claims
+    example.navigation_claims_without_gnuplot ${flag_tests} PROPERTIES TIMEOUT 120 LABELS example)
 endif()

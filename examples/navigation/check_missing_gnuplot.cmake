@@ -1,10 +1,10 @@
-# example.navigation_reproduction_without_gnuplot: a tiny run with a gnuplot that does not exist
+# example.navigation_claims_without_gnuplot: the claims check with a gnuplot that does not exist
 # must exit with status 1, name gnuplot in its message, and still write the CSVs and the summary.
-#   cmake -DPROGRAM=<rmdp_navigation_reproduction> -DOUT=<folder> -P check_missing_gnuplot.cmake
+#   cmake -DPROGRAM=<rmdp_navigation_claims> -DSTUDY=<study folder> -DOUT=<folder>
+#     -P check_missing_gnuplot.cmake
 file(REMOVE_RECURSE "${OUT}")
 execute_process(
-  COMMAND "${PROGRAM}" --runs 1 --episodes 5 --eval-every 5 --jobs 1 --goals 4,12 --out "${OUT}"
-    --gnuplot rmdp-no-such-gnuplot
+  COMMAND "${PROGRAM}" "${STUDY}" --out "${OUT}" --gnuplot rmdp-no-such-gnuplot
   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT status EQUAL 1)
   message(FATAL_ERROR "expected exit status 1, got ${status}\n${out}\n${err}")

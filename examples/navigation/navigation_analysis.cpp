@@ -210,7 +210,7 @@ void Analyser::header(const std::string& command) {
       {"explore_by", abs.explore_by}};
 
   const std::size_t n = study_.tasks.size();
-  const std::filesystem::path& domain = study_.stored.tasks.front().domain_file;
+  const std::filesystem::path& domain = study_.domain_file;
   rep_ << "Reproduction of Figures 1, 3, 4 on "
        << (domain.parent_path().filename() / domain.filename()).string() << "\n";
   rep_ << "study: " << study_.folder.string() << " (" << study_.stored.runs.size()

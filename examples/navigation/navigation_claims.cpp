@@ -44,7 +44,8 @@ using namespace navigation_claims;
 
 struct Options {
   std::string study;
-  std::string out;  // default: study/claims
+  std::string out;     // default: study/claims
+  std::string domain;  // default: the study's
   std::size_t window = 10;
   std::string plot_scripts = RMDP_NAVIGATION_PLOT_SCRIPTS;
   std::string gnuplot = "gnuplot";
@@ -132,8 +133,8 @@ std::vector<std::string> draw_learned_policy(const Options& o, const NavigationS
   const rmdp::learn::QFunction q = read_q(run.folder / "q.csv", model);
   const rmdp::navigation::GroundPolicy policy =
       rmdp::navigation::ground_policy(model, rmdp::agents::greedy_distribution(model, q));
-  const rmdp::navigation::GridMap map = rmdp::navigation::load_map(
-      fs::path(study.stored.tasks.front().domain_file).replace_extension(".map"));
+  const rmdp::navigation::GridMap map =
+      rmdp::navigation::load_map(fs::path(study.domain_file).replace_extension(".map"));
   const std::vector<int> cells = rmdp::navigation::cells_of_states(model, map);
   const rmdp::navigation::CellArrows arrows =
       rmdp::navigation::arrows_of(map, model, cells, policy);
@@ -161,7 +162,8 @@ std::vector<std::string> draw_learned_policy(const Options& o, const NavigationS
 int run(const Options& o) {
   const fs::path out_dir = o.out.empty() ? fs::path(o.study) / "claims" : fs::path(o.out);
   rmdp::cli::check_output_folder_flag("--out", out_dir);
-  const NavigationStudy study = load_navigation_study(o.study);
+  if (!o.domain.empty()) rmdp::cli::check_input_file_flag("--domain", o.domain);
+  const NavigationStudy study = load_navigation_study(o.study, o.domain);
   Analysis an = analyse(study, o.window, o.command_line);
   fs::create_directories(out_dir);
   // summary.json is the commit record of the folder: the old one goes before any output of this
@@ -226,6 +228,9 @@ int main(int argc, char** argv) {
       ->required()
       ->check(rmdp::cli::non_empty_path());
   app.add_option("--out", o.out, "output folder (default: DIR/claims)")
+      ->check(rmdp::cli::non_empty_path());
+  app.add_option("--domain", o.domain,
+                 "the navigation domain file to compile the tasks from (default: the study's)")
       ->check(rmdp::cli::non_empty_path());
   app.add_option("--window", o.window,
                  "centred moving-average window of the smoothed curves (Figures 3 and 4)")

@@ -201,12 +201,16 @@ void bind_past_policies(NavigationStudy& study) {
 }
 
 void compile_tasks(NavigationStudy& study) {
-  std::map<fs::path, rmdp::domain::Domain> domains;
+  for (const rmdp::experiment::StudyTask& t : study.stored.tasks)
+    if (t.domain_file != study.stored.tasks.front().domain_file)
+      throw rmdp::Error(study.folder.string() + ": the tasks come from more than one domain file");
+  if (study.domain_file.empty()) study.domain_file = study.stored.tasks.front().domain_file;
+  if (!fs::exists(study.domain_file))
+    throw rmdp::Error("the study's domain file \"" + study.domain_file.string() +
+                      "\" is not there (a relative path is relative to the folder rmdp run was "
+                      "started in): run from that folder, or name the file with --domain");
+  const rmdp::domain::Domain domain = rmdp::domain::load_domain(study.domain_file.string());
   for (const rmdp::experiment::StudyTask& t : study.stored.tasks) {
-    auto domain = domains.find(t.domain_file);
-    if (domain == domains.end())
-      domain =
-          domains.emplace(t.domain_file, rmdp::domain::load_domain(t.domain_file.string())).first;
     std::string goal;
     for (const auto& [name, value] : t.parameters)
       if (name == "goal") goal = value;
@@ -214,8 +218,8 @@ void compile_tasks(NavigationStudy& study) {
       throw rmdp::Error(study.folder.string() + ": task " + std::to_string(t.index + 1) +
                         " has no goal parameter");
     const rmdp::domain::TaskAssignment assignment(t.parameters.begin(), t.parameters.end());
-    study.tasks.push_back(std::make_unique<Task>(
-        goal, rmdp::domain::compile(domain->second, assignment), study.settings.abstraction));
+    study.tasks.push_back(std::make_unique<Task>(goal, rmdp::domain::compile(domain, assignment),
+                                                 study.settings.abstraction));
   }
   for (const AgentRun& run : study.runs[passive]) {
     Task& task = *study.tasks.at(run.stored->task);
@@ -243,10 +247,11 @@ std::vector<const StoredRun*> NavigationStudy::runs_of(Agent a) const {
   return out;
 }
 
-NavigationStudy load_navigation_study(const fs::path& folder) {
+NavigationStudy load_navigation_study(const fs::path& folder, const fs::path& domain_file) {
   const auto start = std::chrono::steady_clock::now();
   NavigationStudy study;
   study.folder = folder;
+  study.domain_file = domain_file;
   study.stored = rmdp::experiment::load_stored_study(folder);
   if (!study.stored.missing.empty())
     throw rmdp::Error(folder.string() + ": " + std::to_string(study.stored.missing.size()) +

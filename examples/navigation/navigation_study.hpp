@@ -72,6 +72,8 @@ struct BindSummary {
 
 struct NavigationStudy {
   std::filesystem::path folder;
+  /// The domain file the tasks are compiled from: the study's, or the one the caller names.
+  std::filesystem::path domain_file;
   rmdp::experiment::StoredStudy stored;
   StudySettings settings;
   std::vector<std::unique_ptr<Task>> tasks;
@@ -89,8 +91,12 @@ struct NavigationStudy {
 };
 
 /// Reads the study in `folder` (written by `rmdp run` from navigation.toml or a file with the same
-/// parts), compiles its tasks and binds the reuse runs' past policies to their targets. Throws
-/// rmdp::Error when the folder is not such a study or runs are missing (naming how many).
-NavigationStudy load_navigation_study(const std::filesystem::path& folder);
+/// parts), compiles its tasks and binds the reuse runs' past policies to their targets. The tasks
+/// are compiled from `domain_file` when it is given, else from the study's domain file (a relative
+/// path is relative to the folder `rmdp run` was started in). Throws rmdp::Error when the folder
+/// is not such a study, runs are missing (naming how many), or a task no longer compiles to the
+/// study's.
+NavigationStudy load_navigation_study(const std::filesystem::path& folder,
+                                      const std::filesystem::path& domain_file = {});
 
 }  // namespace navigation_claims

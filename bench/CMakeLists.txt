@@ -22,6 +22,13 @@ rmdp_add_executable(rmdp_s2l_bench
   SOURCES s2l_bench.cpp
   DEPENDS rmdp::agents rmdp::gridworld CLI11::CLI11)
 
+# The paper-scale navigation study: the purpose-built reference loop against experiment::run_study
+# (wall-time ratio at most 1.05, persistence at most 5% of it; docs/performance.md).
+rmdp_add_executable(rmdp_experiment_bench
+  SOURCES experiment_bench.cpp
+  DEPENDS rmdp::experiment rmdp::transfer rmdp::domain rmdp::abstraction CLI11::CLI11 Threads::Threads)
+target_compile_definitions(rmdp_experiment_bench PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # Smoke runs: the benchmarks keep working (these assert nothing about speed).
 if(RMDP_BUILD_TESTS)
   add_test(NAME bench.sarsa_smoke COMMAND rmdp_sarsa_bench --episodes 5 --runs 1 --warmup 0)
@@ -29,6 +36,9 @@ if(RMDP_BUILD_TESTS)
   add_test(NAME bench.abstraction_smoke
     COMMAND rmdp_abstraction_bench --grid 10 --synthetic 200 --synthetic-plain 100 --repetitions 1)
   add_test(NAME bench.s2l_smoke COMMAND rmdp_s2l_bench --episodes 5 --runs 1)
+  add_test(NAME bench.experiment_smoke
+    COMMAND rmdp_experiment_bench --scale 0.01 --repetitions 1 --check --tmp "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(bench.sarsa_smoke bench.compile_smoke bench.abstraction_smoke bench.s2l_smoke
+    bench.experiment_smoke
     PROPERTIES TIMEOUT 120 LABELS bench)
 endif()

@@ -44,8 +44,15 @@ if(RMDP_BUILD_TESTS)
       "-DSTUDY=${navigation_study}"
       "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/navigation-claims-no-gnuplot"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_missing_gnuplot.cmake")
+  # A study with a run missing is refused, naming how many, before anything is written.
+  add_test(NAME example.navigation_claims_missing_runs
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_claims>"
+      "-DSTUDY=${navigation_study}"
+      "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/navigation-claims-missing-runs"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_missing_runs.cmake")
   set_tests_properties(example.navigation_report example.navigation_claims
-    example.navigation_claims_without_gnuplot PROPERTIES FIXTURES_REQUIRED navigation_study)
+    example.navigation_claims_without_gnuplot example.navigation_claims_missing_runs
+    PROPERTIES FIXTURES_REQUIRED navigation_study)
   # Its flags share the rmdp program's checks (src/5_applications/cli/flag_checks.hpp): refused at
   # parse time with a short message; an output folder that cannot be written, or a folder that is
   # not a study, before anything is read or written.
@@ -79,5 +86,6 @@ if(RMDP_BUILD_TESTS)
   endforeach()
   set_tests_properties(example.embedding example.embedding_doc example.gridworld
     example.navigation_study example.navigation_report example.navigation_claims
-    example.navigation_claims_without_gnuplot ${flag_tests} PROPERTIES TIMEOUT 120 LABELS example)
+    example.navigation_claims_without_gnuplot example.navigation_claims_missing_runs ${flag_tests}
+    PROPERTIES TIMEOUT 120 LABELS example)
 endif()

@@ -36,8 +36,12 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"StudyRunSettings::shards", "--shard"},
     {"StudyRunSettings::stage", "--stage"},
     {"StudyRunSettings::new_study", "--new-study"},
+    {"StudyRunSettings::sync", "--sync"},
     {"SlurmJobSettings::shards", "--shards"},
     {"SlurmJobSettings::jobs", "--jobs"},
+    {"SlurmJobSettings::out", "--out"},
+    {"SlurmJobSettings::experiment_file", "EXPERIMENT"},
+    {"SlurmJobSettings::sbatch_options", "--slurm-option"},
 };
 
 }  // namespace

@@ -11,6 +11,7 @@
 // --scale S multiplies the runs and episodes (0.1: 3 runs x 100 episodes) for quick runs.
 
 #include <malloc.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -50,6 +51,14 @@ using rmdp::experiment::ExperimentSettings;
 using rmdp::experiment::RunResult;
 using rmdp::experiment::RunSpec;
 using rmdp::experiment::Study;
+
+// The process's CPU time: both sides run one after the other in this process, so it counts
+// exactly their work (all threads), and not the time other processes take the pinned core.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -234,11 +243,11 @@ int main(int argc, char** argv) {
     std::printf("study %s: %zu runs, jobs %zu, scale %g\n", study.name.c_str(), study.runs.size(),
                 jobs, scale);
     const std::atomic<bool> stop{false};
-    std::vector<double> reference, studied, ratio, persistence;
+    std::vector<double> reference, studied, ratio, persistence, cpu_ratio;
     for (std::size_t rep = 0; rep < repetitions; ++rep) {
-      const double a0 = rmdp::bench::now_seconds(true);
+      const double a0 = rmdp::bench::now_seconds(true), a0_cpu = cpu_seconds();
       const std::size_t n = reference_loop(study, jobs);
-      const double a = rmdp::bench::now_seconds(true) - a0;
+      const double a = rmdp::bench::now_seconds(true) - a0, a_cpu = cpu_seconds() - a0_cpu;
 
       const fs::path out = fs::path(tmp) / ("rmdp-experiment-bench-" + std::to_string(::getpid()) +
                                             "-" + std::to_string(rep));
@@ -247,10 +256,10 @@ int main(int argc, char** argv) {
       settings.out = out;
       settings.jobs = jobs;
       settings.command = "rmdp_experiment_bench";
-      const double b0 = rmdp::bench::now_seconds(true);
+      const double b0 = rmdp::bench::now_seconds(true), b0_cpu = cpu_seconds();
       const rmdp::experiment::StudyRunOutcome outcome =
           rmdp::experiment::run_study(study, settings, stop);
-      const double b = rmdp::bench::now_seconds(true) - b0;
+      const double b = rmdp::bench::now_seconds(true) - b0, b_cpu = cpu_seconds() - b0_cpu;
       if (outcome.finished_now != n)
         throw std::runtime_error("run_study finished " + std::to_string(outcome.finished_now) +
                                  " runs, the reference " + std::to_string(n));
@@ -264,14 +273,17 @@ int main(int argc, char** argv) {
       studied.push_back(b);
       ratio.push_back(b / a);
       persistence.push_back(outcome.persistence_seconds / b);
+      cpu_ratio.push_back(b_cpu / a_cpu);
       std::printf(
-          "repetition %zu: reference %.2f s, run_study %.2f s (persistence %.3f s), ratio %.3f\n",
-          rep + 1, a, b, outcome.persistence_seconds, b / a);
+          "repetition %zu: reference %.2f s (CPU %.2f s), run_study %.2f s (CPU %.2f s, "
+          "persistence %.3f s), ratio %.3f (CPU %.3f)\n",
+          rep + 1, a, a_cpu, b, b_cpu, outcome.persistence_seconds, b / a, b_cpu / a_cpu);
       std::fflush(stdout);
     }
     std::printf("median: reference %.2f s, run_study %.2f s\n", median(reference), median(studied));
     std::printf("persistence / wall (median): %.2f%% (target <= 5%%)\n",
                 100.0 * median(persistence));
+    std::printf("CPU-time ratio run_study / reference (median): %.3f\n", median(cpu_ratio));
     std::printf("wall-time ratio run_study / reference (median): %.3f (target <= 1.05)\n",
                 median(ratio));
   } catch (const std::exception& e) {

@@ -33,7 +33,7 @@
 
 #include "bench_clock.hpp"
 #include "rmdp/2_front_end/domain/compiler.hpp"
-#include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/2_front_end/domain/confined_compile.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/5_applications/experiment/experiment.hpp"
 #include "rmdp/5_applications/experiment/experiment_file.hpp"
@@ -71,18 +71,14 @@ struct Tasks {
   std::vector<std::unique_ptr<rmdp::abstraction::Abstraction>> abstraction;
 };
 
+// Compiled as run_study compiles them, each in a confined child (this process never starts
+// Prolog, which a confined compile requires).
 Tasks compile_tasks(const Study& study) {
   Tasks t;
-  std::map<fs::path, rmdp::domain::Domain> domains;
   for (const rmdp::experiment::StudyTask& task : study.tasks) {
-    auto domain = domains.find(task.domain_file);
-    if (domain == domains.end())
-      domain =
-          domains.emplace(task.domain_file, rmdp::domain::load_domain(task.domain_file.string()))
-              .first;
     const rmdp::domain::TaskAssignment assignment(task.parameters.begin(), task.parameters.end());
     t.compiled.push_back(std::make_unique<rmdp::domain::CompiledTask>(
-        rmdp::domain::compile(domain->second, assignment)));
+        rmdp::domain::compile_file_confined(task.domain_file.string(), assignment).task));
   }
   t.abstraction.resize(study.tasks.size());
   for (const RunSpec& run : study.runs)

@@ -75,7 +75,7 @@ int run_report(const ReportCommandOptions& o) {
     if (!study.missing.empty()) std::cout << " (" << study.missing.size() << " missing)";
     std::cout << ", " << outcome.figures << (outcome.figures == 1 ? " figure" : " figures")
               << "\n  wrote " << (settings.out / "runs.csv").string()
-              << ", curves.csv, summary.json";
+              << ", curves.csv, transfer.csv, summary.json";
     if (settings.figures) std::cout << " and figures/";
     std::cout << "\n";
     return exit_ok;

@@ -95,6 +95,8 @@ ReportOutcome write_report(const StoredStudy& study, const ReportSettings& setti
   write(settings.out / "runs.csv", [&](std::ostream& out) { write_runs_csv(out, study); });
   write(settings.out / "curves.csv",
         [&](std::ostream& out) { write_curves_csv(out, study, curves); });
+  write(settings.out / "transfer.csv",
+        [&](std::ostream& out) { write_transfer_csv(out, study, matrices); });
   const std::string summary = report_summary_json(study, groups, matrices, windows);
   write(settings.out / "summary.json", [&](std::ostream& out) { out << summary; });
   if (settings.figures)

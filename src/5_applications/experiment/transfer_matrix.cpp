@@ -1,8 +1,11 @@
 #include "rmdp/5_applications/experiment/transfer_matrix.hpp"
 
 #include <algorithm>
+#include <ostream>
 #include <tuple>
 #include <utility>
+
+#include "rmdp/5_applications/experiment/tidy_csv.hpp"
 
 namespace rmdp::experiment {
 
@@ -93,6 +96,30 @@ std::vector<TransferMatrix> transfer_matrices(const StoredStudy& study,
   }
   for (TransferMatrix& m : out) tidy_sources(m);
   return out;
+}
+
+void write_transfer_csv(std::ostream& out, const StoredStudy& study,
+                        const std::vector<TransferMatrix>& matrices) {
+  const std::vector<std::string> swept_names = swept_parameter_names(study);
+  out << "part";
+  for (const std::string& name : swept_names) out << ',' << csv_field("param." + name);
+  out << ",target,source,source_results,source_label,episodes,share\n";
+  for (const TransferMatrix& m : matrices) {
+    std::string prefix = csv_field(m.part->name);
+    for (const std::string& name : swept_names) {
+      prefix += ',';
+      for (const auto& [key, value] : m.swept)
+        if (key == name) prefix += csv_field(value);
+    }
+    for (std::size_t t = 0; t < m.targets.size(); ++t)
+      for (std::size_t s = 0; s < m.sources.size(); ++s) {
+        const TransferMatrix::Source& source = m.sources[s];
+        out << prefix << ',' << m.targets[t] << ',' << source.task << ','
+            << csv_field(source.results.string()) << ',' << csv_field(source.label) << ','
+            << m.episodes[t] << ',' << (m.has_source[t][s] ? csv_number(m.share[t][s]) : "")
+            << '\n';
+      }
+  }
 }
 
 }  // namespace rmdp::experiment

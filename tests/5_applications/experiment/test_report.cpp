@@ -25,9 +25,9 @@ TEST_CASE("the report writes its tables and summary, with the missing runs", "[r
   settings.windows = {3};
   settings.figures = false;
   const auto outcome = rmdp::experiment::write_report(l.study, settings);
-  CHECK(outcome.files == std::vector<fs::path>{settings.out / "runs.csv",
-                                               settings.out / "curves.csv",
-                                               settings.out / "summary.json"});
+  CHECK(outcome.files ==
+        std::vector<fs::path>{settings.out / "runs.csv", settings.out / "curves.csv",
+                              settings.out / "transfer.csv", settings.out / "summary.json"});
   CHECK(!fs::exists(settings.out / "figures"));
   const nlohmann::json summary = nlohmann::json::parse(read(settings.out / "summary.json"));
   CHECK(summary["format"] == "rmdp-report/1");

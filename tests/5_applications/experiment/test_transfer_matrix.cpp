@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <sstream>
 #include <vector>
 
 #include "rmdp/5_applications/experiment/report_groups.hpp"
@@ -26,6 +27,14 @@ TEST_CASE("the transfer matrix counts past policies by their source task", "[rep
   CHECK(m.share == std::vector<std::vector<double>>{{0.0, 0.5}, {0.25, 0.0}});
   // Leave-one-out: a target's own task is no source at all, not a share of 0.
   CHECK(m.has_source == std::vector<std::vector<bool>>{{false, true}, {true, false}});
+  std::ostringstream csv;
+  rmdp::experiment::write_transfer_csv(csv, l.study, matrices);
+  CHECK(csv.str() ==
+        "part,param.epsilon,target,source,source_results,source_label,episodes,share\n"
+        "reuse,,0,0,,goal=4,4,\n"
+        "reuse,,0,1,,goal=12,4,0.5\n"
+        "reuse,,1,0,,goal=4,4,0.25\n"
+        "reuse,,1,1,,goal=12,4,\n");
   fs::remove_all(l.dir);
 }
 

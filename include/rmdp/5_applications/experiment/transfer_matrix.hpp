@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -37,5 +38,11 @@ struct TransferMatrix {
 /// per-task groups. A run's past policy j (EpisodeStatistics::past_index) is its sources[j].
 std::vector<TransferMatrix> transfer_matrices(const StoredStudy& study,
                                               const std::vector<RunGroup>& groups);
+
+/// transfer.csv: "part,param.<swept>...,target,source,source_results,source_label,episodes,share",
+/// one row per matrix x target x source; `share` is empty where the target had no policy of that
+/// source (its own task under leave-one-out), which is not a measured 0.
+void write_transfer_csv(std::ostream& out, const StoredStudy& study,
+                        const std::vector<TransferMatrix>& matrices);
 
 }  // namespace rmdp::experiment

@@ -147,6 +147,10 @@ endforeach()
 rmdp_cli_test(abstract_navigation EXIT 0
   ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --verify
   CHECKS "-DSTDOUT_0=inRoom\\(X\\) ∧ seeDoor\\(Y\\) ∧ appGoal\\(Y\\) ∧ nearGoal" "-DSTDOUT_1=\\|S\\| = 184, " "-DSTDOUT_2=partition: yes")
+add_test(NAME cli.learn_first_run
+  COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/learn_first_run"
+    "-DDOMAIN=${RMDP_KEYS_DOORS}" -P "${CMAKE_CURRENT_SOURCE_DIR}/learn_first_run.cmake")
+set_tests_properties(cli.learn_first_run PROPERTIES TIMEOUT 120 LABELS cli)
 add_test(NAME cli.learn_reuse
   COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/learn_reuse"
     "-DNAVIGATION=${PROJECT_SOURCE_DIR}/domains/navigation.rmdp" "-DKEYS_DOORS=${RMDP_KEYS_DOORS}"
@@ -228,6 +232,14 @@ if(NOT RMDP_SANITIZE)
     ARGS check ${RMDP_CLI_DATA}/memory_hog.rmdp --memory-limit 256 --time-limit 60
     CHECKS "-DSTDERR_0=memory_hog.rmdp: error: " "-DSTDERR_1=memory limit of 256 MiB")
 endif()
+# rmdp run compiles every task of a study in the same confined child, under the same flags.
+if(NOT RMDP_SANITIZE)
+  rmdp_cli_test(run_memory_limit EXIT 1
+    ARGS run ${RMDP_CLI_DATA}/memory_hog.toml --out o --memory-limit 256 --time-limit 60
+    CHECKS "-DSTDERR_0=memory_hog.rmdp: error: " "-DSTDERR_1=memory limit of 256 MiB")
+endif()
+rmdp_cli_test(run_max_states EXIT 1 ARGS run ${RMDP_CLI_DATA}/corridor_study.toml --out o --max-states 2
+  CHECKS "-DSTDERR_0=corridor.rmdp:" "-DSTDERR_1=more than 2 reachable states .--max-states.")
 rmdp_cli_test(check_max_states EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --max-states 2
   CHECKS "-DSTDERR_0=corridor.rmdp:" "-DSTDERR_1=more than 2 reachable states .--max-states."
          "-DSTDERR_2=bytes so far")
@@ -358,6 +370,27 @@ rmdp_cli_test(run_missing_experiment EXIT 1 ARGS run no-such.toml
   CHECKS "-DSTDERR_0=no-such\\.toml" -DNO_FILE=results)
 rmdp_cli_test(run_bad_set EXIT 2 ARGS run ${RMDP_SWEEP} --set runs
   CHECKS "-DSTDERR_0=--set: expected KEY=VALUE")
+
+# rmdp run --slurm (docs/experiments.md, "SLURM"): job scripts without a scheduler, a missing
+# sbatch, and flags that make no sense with it. The sweep has two stages.
+rmdp_cli_test(run_slurm_scripts EXIT 0 ARGS run ${RMDP_SWEEP} --out o --slurm --shards 2
+  --slurm-option=--partition=debug
+  CHECKS "-DSTDOUT_0=wrote [^\n]*/o/slurm/stage0\\.sbatch\n" "-DSTDOUT_1=/o/slurm/stage1\\.sbatch\n"
+         "-DFILES=o/study.json|o/slurm/stage0.sbatch|o/slurm/stage1.sbatch" -DNO_FILE=o/slurm/stage2.sbatch
+         -DCONTENT_FILE=o/slurm/stage1.sbatch "-DCONTENT_0=\n#SBATCH --array=1-2\n"
+         "-DCONTENT_1=\n#SBATCH --partition=debug\n" "-DCONTENT_2=--shard \"\\$\\{SLURM_ARRAY_TASK_ID\\}/2\" --stage 1 --jobs 1 '--time-limit' '5' '--memory-limit' '4096' '--max-states' '1000000'\n")
+rmdp_cli_test(run_slurm_no_sbatch EXIT 1 ARGS run ${RMDP_SWEEP} --out o --slurm --submit
+  CHECKS "-DSTDERR_0=^rmdp: error: sbatch not found on PATH\n$" "-DFILES=o/slurm/stage1.sbatch")
+set_tests_properties(cli.run_slurm_no_sbatch PROPERTIES
+  ENVIRONMENT "PATH=${CMAKE_CURRENT_BINARY_DIR}/work/no-programs-here")
+rmdp_cli_test(run_slurm_bad_option EXIT 1 ARGS run ${RMDP_SWEEP} --out o --slurm --slurm-option=partition=x
+  CHECKS "-DSTDERR_0=^rmdp: error: --slurm-option: must each be one sbatch option starting with '-', got \"partition=x\"\n$")
+rmdp_cli_test(run_slurm_shards_zero EXIT 2 ARGS run ${RMDP_SWEEP} --slurm --shards 0
+  CHECKS "-DSTDERR_0=--shards" -DNO_FILE=results)
+rmdp_cli_test(run_slurm_with_shard EXIT 2 ARGS run ${RMDP_SWEEP} --slurm --shard 1/2
+  CHECKS "-DSTDERR_0=--shard excludes --slurm" -DNO_FILE=results)
+rmdp_cli_test(run_submit_without_slurm EXIT 2 ARGS run ${RMDP_SWEEP} --submit
+  CHECKS "-DSTDERR_0=--submit requires --slurm" -DNO_FILE=results)
 
 # SIGKILL at ten moments of a sweep, resumed each time: no run folder is ever incomplete and the
 # result equals an uninterrupted run byte for byte.

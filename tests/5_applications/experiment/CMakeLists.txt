@@ -3,6 +3,11 @@ rmdp_add_test(test_experiment
   SOURCES test_experiment.cpp
   DEPENDS rmdp::experiment rmdp::gridworld rmdp::domain)
 
+# SLURM job arrays of a study: the scripts, and their submission through a fake sbatch.
+rmdp_add_test(test_slurm_job
+  SOURCES test_slurm_job.cpp
+  DEPENDS rmdp::experiment)
+
 # Studies: the output folder's store and the runner (resume, shards, threads, stops).
 rmdp_add_test(test_run_store
   SOURCES test_run_store.cpp

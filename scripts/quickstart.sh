@@ -56,6 +56,9 @@ run() {
   rmdp_log "running ${1#"${RMDP_ROOT}/"} ${*:2}"
   "$@"
 }
-run "${rmdp_program}" run "${EXPERIMENT}" --out "${out}" ${run_args[@]+"${run_args[@]}"}
+# Every core by default (the results do not depend on it), unless the arguments say otherwise.
+jobs=()
+[[ " ${run_args[*]-} " == *" --jobs"* ]] || jobs=(--jobs "$(nproc)")
+run "${rmdp_program}" run "${EXPERIMENT}" --out "${out}" ${jobs[@]+"${jobs[@]}"} ${run_args[@]+"${run_args[@]}"}
 run "${rmdp_program}" report "${out}" ${report_args[@]+"${report_args[@]}"}
 run "${claims_program}" "${out}" ${claims_args[@]+"${claims_args[@]}"}

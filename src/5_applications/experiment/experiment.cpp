@@ -82,8 +82,10 @@ void require_at_least_one(const char* field, std::size_t value) {
     throw SettingsError(std::string("ExperimentSettings::") + field, "must be at least 1, got 0");
 }
 
+/// `probe_learners`: construct the learners once to check their parameter ranges. run_one does not
+/// need it: it constructs the learner at once on the calling thread, which throws the same errors.
 void validate(const abstraction::Abstraction& abstraction, const ExperimentSettings& settings,
-              const std::vector<agents::PastPolicy>& past) {
+              const std::vector<agents::PastPolicy>& past, bool probe_learners = true) {
   require_at_least_one("episodes", settings.episodes);
   require_at_least_one("runs", settings.runs);
   require_at_least_one("jobs", settings.jobs);
@@ -107,6 +109,7 @@ void validate(const abstraction::Abstraction& abstraction, const ExperimentSetti
             " x " + std::to_string(settings.episodes) + " would take (about " + size_text(need) +
             ")");
   // Parameter ranges are checked by constructing the learners once, before any thread starts.
+  if (!probe_learners) return;
   if (settings.algorithm == Algorithm::s2l || settings.algorithm == Algorithm::passive) {
     const agents::S2lRl probe(abstraction, settings.parameters, past);
   } else {
@@ -224,7 +227,7 @@ std::optional<RunResult> run_one(const abstraction::Abstraction& abstraction,
   one.runs = 1;
   one.first_run = 0;
   one.jobs = 1;
-  validate(abstraction, one, past);
+  validate(abstraction, one, past, /*probe_learners=*/false);
   return Run(abstraction, one, past, run).execute([&] {
     if (after_episode) after_episode();
     return stop && stop();

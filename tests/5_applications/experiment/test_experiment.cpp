@@ -111,6 +111,31 @@ TEST_CASE("run_one stops when asked, after the episode that asked", "[experiment
   CHECK(experiment::run_one(a, s, {}, 0, [] { return false; }).has_value());
 }
 
+TEST_CASE("run_one refuses bad learner settings as run_experiment does, before any episode",
+          "[experiment]") {
+  const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
+  std::size_t episodes = 0;
+  const auto setting_of = [&](const experiment::ExperimentSettings& settings) -> std::string {
+    try {
+      (void)experiment::run_one(a, settings, {}, 0, {}, [&] { ++episodes; });
+    } catch (const SettingsError& e) {
+      return e.setting();
+    }
+    return "accepted";
+  };
+  experiment::ExperimentSettings s;
+  s.parameters.initial_temperature = std::numeric_limits<double>::quiet_NaN();
+  CHECK(setting_of(s) == "S2lParameters::initial_temperature");
+  s = {};
+  s.parameters.temperature_step = std::numeric_limits<double>::infinity();
+  CHECK(setting_of(s) == "S2lParameters::temperature_step");
+  s = {};
+  s.algorithm = experiment::Algorithm::active;
+  s.parameters.sarsa.epsilon = 1.5;
+  CHECK(setting_of(s) == "SarsaLambdaParameters::epsilon");
+  CHECK(episodes == 0);
+}
+
 TEST_CASE("evaluation after the first, every k-th and the last episode, and V* once",
           "[experiment][evaluation]") {
   const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());

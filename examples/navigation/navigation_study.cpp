@@ -200,15 +200,46 @@ void bind_past_policies(NavigationStudy& study) {
   }
 }
 
+/// The study's domain file as found from its first run's provenance.json: study.json records it
+/// relative to the experiment file's folder (so that it is the same wherever `rmdp run` started),
+/// and provenance.json says where the experiment file was. Throws when that is not knowable.
+fs::path default_domain_file(const NavigationStudy& study) {
+  const std::string& written = study.stored.tasks.front().domain_file_as_written;
+  const std::string hint = "the study records its domain file as \"" + written +
+                           "\", relative to the experiment file's folder, ";
+  if (fs::path(written).is_absolute()) return written;
+  if (study.stored.runs.empty())
+    throw rmdp::Error(hint + "and has no run to tell where that was: name the file with --domain");
+  const fs::path provenance = study.stored.runs.front().folder / "provenance.json";
+  std::ifstream in(provenance);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  const auto text = [&j](const char* key) {
+    return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>()
+                                                                  : std::string();
+  };
+  const fs::path experiment = text("experiment_file");
+  const fs::path cwd = text("working_directory");
+  if (experiment.empty() || (experiment.is_relative() && cwd.empty()))
+    throw rmdp::Error(hint + "and " + provenance.string() +
+                      " does not say where that was: name the file with --domain");
+  const fs::path domain =
+      ((experiment.is_absolute() ? experiment : cwd / experiment).parent_path() / written)
+          .lexically_normal();
+  if (!fs::exists(domain))
+    throw rmdp::Error(hint + "which was \"" + domain.parent_path().string() +
+                      "\" when the study ran, and it is not there now: name the file with "
+                      "--domain");
+  return domain;
+}
+
 void compile_tasks(NavigationStudy& study) {
   for (const rmdp::experiment::StudyTask& t : study.stored.tasks)
-    if (t.domain_file != study.stored.tasks.front().domain_file)
+    if (t.domain_file_as_written != study.stored.tasks.front().domain_file_as_written)
       throw rmdp::Error(study.folder.string() + ": the tasks come from more than one domain file");
-  if (study.domain_file.empty()) study.domain_file = study.stored.tasks.front().domain_file;
+  if (study.domain_file.empty()) study.domain_file = default_domain_file(study);
   if (!fs::exists(study.domain_file))
     throw rmdp::Error("the study's domain file \"" + study.domain_file.string() +
-                      "\" is not there (a relative path is relative to the folder rmdp run was "
-                      "started in): run from that folder, or name the file with --domain");
+                      "\" is not there: name the file with --domain");
   const rmdp::domain::Domain domain = rmdp::domain::load_domain(study.domain_file.string());
   for (const rmdp::experiment::StudyTask& t : study.stored.tasks) {
     std::string goal;

@@ -92,8 +92,9 @@ struct NavigationStudy {
 
 /// Reads the study in `folder` (written by `rmdp run` from navigation.toml or a file with the same
 /// parts), compiles its tasks and binds the reuse runs' past policies to their targets. The tasks
-/// are compiled from `domain_file` when it is given, else from the study's domain file (a relative
-/// path is relative to the folder `rmdp run` was started in). Throws rmdp::Error when the folder
+/// are compiled from `domain_file` when it is given, else from the study's domain file, found
+/// relative to where the experiment file was when the study ran (its runs' provenance.json).
+/// Throws rmdp::Error when the folder
 /// is not such a study, runs are missing (naming how many), or a task no longer compiles to the
 /// study's.
 NavigationStudy load_navigation_study(const std::filesystem::path& folder,

@@ -25,10 +25,11 @@ inline experiment::Study hand_study(std::size_t runs = 2, std::size_t episodes =
   const std::filesystem::path domain =
       std::filesystem::path(RMDP_SOURCE_DIR) / "domains" / "keys_doors.rmdp";
   for (std::size_t t = 0; t < 2; ++t)
-    study.tasks.push_back({t, domain, "0123abcd", {{"goal", t == 0 ? "c14" : "c34"}}});
+    study.tasks.push_back(
+        {t, domain, "0123abcd", {{"goal", t == 0 ? "c14" : "c34"}}, domain.string()});
   study.parts.push_back({"sarsa", Algorithm::sarsa, {}, std::nullopt});
   study.parts.push_back({"s2l", Algorithm::s2l, {}, std::nullopt});
-  const experiment::TransferSource transfer{"s2l", {}, {}, false};
+  const experiment::TransferSource transfer{"s2l", {}, {}, false, {}, {}};
   study.parts.push_back({"reuse", Algorithm::s2l, {}, transfer});
   std::map<std::string, std::string> ids;  // "part/task/run" -> id
   std::size_t serial = 0;
@@ -53,7 +54,7 @@ inline experiment::Study hand_study(std::size_t runs = 2, std::size_t episodes =
           run.settings.parameters.initial_temperature = 10.0;
           run.transfer = transfer;
           run.sources.push_back(
-              {ids["s2l/" + std::to_string(1 - t) + "/" + std::to_string(r)], 1 - t, r, {}});
+              {ids["s2l/" + std::to_string(1 - t) + "/" + std::to_string(r)], 1 - t, r, {}, {}});
           run.stage = 1;
         }
         ids[run.part + "/" + std::to_string(t) + "/" + std::to_string(r)] = run.id;

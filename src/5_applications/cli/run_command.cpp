@@ -10,6 +10,7 @@
 #include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -98,7 +99,7 @@ CLI::Validator shard_value() {
           return "expected I/N with 1 <= I <= N, got " + text.substr(0, 40);
         return {};
       },
-      "I/N");
+      "");  // unnamed: CLI11 would append a name to the type name in --help ("I/N:I/N")
 }
 
 CLI::Validator override_value() {
@@ -109,7 +110,7 @@ CLI::Validator override_value() {
           return "expected KEY=VALUE (e.g. --set experiment.runs=8), got " + text.substr(0, 40);
         return {};
       },
-      "KEY=VALUE");
+      "");
 }
 
 std::vector<experiment::ExperimentOverride> overrides_of(const std::vector<std::string>& set) {
@@ -167,6 +168,17 @@ void report_run_error(const RunCommandOptions& options) {
     std::cerr << "rmdp: error: " << (ours ? settings_message(e.setting(), e.problem()) : e.what())
               << "\n";
   } catch (const Error& e) {
+    // A run's located diagnostic, printed as it is, then the run it stopped (the library says
+    // "in part ..., task ..., run ...").
+    if (const auto* nested = dynamic_cast<const std::nested_exception*>(&e)) {
+      try {
+        nested->rethrow_nested();
+      } catch (...) {
+        report_current_exception(std::cerr);
+      }
+      std::cerr << "rmdp: note: " << e.what() << "\n";
+      return;
+    }
     if (typeid(e) == typeid(Error))
       std::cerr << "rmdp: error: " << with_flag_names(e.what()) << "\n";
     else
@@ -305,6 +317,14 @@ int run_run(const RunCommandOptions& o) {
                                                     : std::filesystem::path(o.out);
     if (o.slurm) return write_slurm(o, study, out);
     return run_locally(o, study, out, command);
+  } catch (const SettingsError& e) {
+    // A stage the study does not have is a flag out of its range, as --shard 4/3 is: exit 2.
+    if (e.setting() != "StudyRunSettings::stage") {
+      report_run_error(o);
+      return exit_error;
+    }
+    std::cerr << settings_message(e.setting(), e.problem()) << "\n";
+    return exit_usage;
   } catch (...) {
     report_run_error(o);
     return exit_error;

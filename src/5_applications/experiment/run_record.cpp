@@ -4,7 +4,9 @@
 
 #include <charconv>
 #include <ctime>
+#include <filesystem>
 #include <sstream>
+#include <system_error>
 
 #include <nlohmann/json.hpp>
 
@@ -96,7 +98,7 @@ std::string run_json(const Study& study, const RunSpec& run, const ExperimentSet
   j["algorithm"] = to_string(effective.algorithm);
   j["task"] = {{"index", task.index},
                {"domain", facts.domain},
-               {"domain_file", task.domain_file.string()},
+               {"domain_file", task.domain_file_as_written},
                {"domain_sha256", task.domain_sha256},
                {"parameters", assignments_json(task.parameters)}};
   j["run"] = run.run;
@@ -111,7 +113,7 @@ std::string run_json(const Study& study, const RunSpec& run, const ExperimentSet
         {{"id", source.id},
          {"task", source.task},
          {"run", source.run},
-         {"results", source.results.empty() ? Json(nullptr) : Json(source.results.string())}});
+         {"results", source.results.empty() ? Json(nullptr) : Json(source.results_as_written)}});
   j["sources"] = sources;
   j["rmdp_version"] = RMDP_VERSION;
   const std::string commit = RMDP_GIT_COMMIT;
@@ -144,7 +146,8 @@ std::string q_csv(const model::TabularRmdp& model, const learn::QFunction& q) {
 }
 
 std::string provenance_json(const std::string& command, std::size_t shard, std::size_t shards,
-                            std::size_t jobs, double wall_seconds) {
+                            std::size_t jobs, double wall_seconds,
+                            const std::filesystem::path& experiment_file) {
   const std::time_t now = std::time(nullptr);
   std::tm utc{};
   ::gmtime_r(&now, &utc);
@@ -160,6 +163,10 @@ std::string provenance_json(const std::string& command, std::size_t shard, std::
   j["shard"] = std::to_string(shard) + "/" + std::to_string(shards);
   j["jobs"] = jobs;
   j["wall_seconds"] = wall_seconds;
+  j["experiment_file"] = experiment_file.string();
+  std::error_code ec;
+  const std::filesystem::path cwd = std::filesystem::current_path(ec);
+  j["working_directory"] = ec ? Json(nullptr) : Json(cwd.string());
   return j.dump(2) + "\n";
 }
 

@@ -3,6 +3,7 @@
 // run.json, q.csv and provenance.json (docs/experiments.md, "The output folder").
 
 #include <cstddef>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,9 +33,11 @@ std::string run_json(const Study& study, const RunSpec& run, const ExperimentSet
 /// The final concrete Q: header "state,<action name>...", one row per state (RFC 4180 quoting).
 std::string q_csv(const model::TabularRmdp& model, const learn::QFunction& q);
 
-/// What is not a function of the experiment: command, date (UTC, ISO 8601), host, shard, threads
-/// and the run's wall time.
+/// What is not a function of the experiment: command, date (UTC, ISO 8601), host, shard, threads,
+/// the run's wall time, and where the experiment file was (as given and the working directory it
+/// is relative to), which study.json and run.json leave out so that they are the same everywhere.
 std::string provenance_json(const std::string& command, std::size_t shard, std::size_t shards,
-                            std::size_t jobs, double wall_seconds);
+                            std::size_t jobs, double wall_seconds,
+                            const std::filesystem::path& experiment_file);
 
 }  // namespace rmdp::experiment

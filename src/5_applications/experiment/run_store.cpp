@@ -49,8 +49,9 @@ Json transfer_json(const std::optional<TransferSource>& transfer) {
   Json j;
   j["from"] = transfer->part;
   j["tasks"] = transfer->include_own_task ? "all" : "others";
-  j["experiment"] = transfer->experiment.empty() ? Json(nullptr) : Json(transfer->experiment);
-  j["results"] = transfer->results.empty() ? Json(nullptr) : Json(transfer->results);
+  j["experiment"] =
+      transfer->experiment.empty() ? Json(nullptr) : Json(transfer->experiment_as_written);
+  j["results"] = transfer->results.empty() ? Json(nullptr) : Json(transfer->results_as_written);
   return j;
 }
 
@@ -119,13 +120,15 @@ std::string study_manifest_json(const Study& study) {
   Json j;
   j["format"] = manifest_format;
   j["name"] = study.name;
-  j["experiment_file"] = study.file.string();
+  // The name only, and the domain files as the experiment file writes them: the manifest must
+  // not depend on the folder `rmdp run` was started in (provenance.json records that).
+  j["experiment_file"] = study.file.filename().string();
   j["resolved"] = nlohmann::json::parse(study.resolved_json);
   j["seed"] = std::to_string(study.seed);
   Json tasks = Json::array();
   for (const StudyTask& task : study.tasks)
     tasks.push_back({{"index", task.index},
-                     {"domain_file", task.domain_file.string()},
+                     {"domain_file", task.domain_file_as_written},
                      {"domain_sha256", task.domain_sha256},
                      {"parameters", assignments_json(task.parameters)}});
   j["tasks"] = tasks;

@@ -103,8 +103,9 @@ std::optional<TransferSource> transfer_of(const fs::path& file, const Json& valu
   for (const char* key : {"experiment", "results"}) {
     const auto it = value.find(key);
     if (it == value.end() || it->is_null()) continue;
-    (std::string(key) == "experiment" ? t.experiment : t.results) =
-        text_of(file, *it, what + "." + key);
+    const std::string text = text_of(file, *it, what + "." + key);
+    (std::string(key) == "experiment" ? t.experiment : t.results) = text;
+    (std::string(key) == "experiment" ? t.experiment_as_written : t.results_as_written) = text;
   }
   return t;
 }
@@ -118,7 +119,8 @@ std::vector<StudyTask> tasks_of(const fs::path& file, const Json& study) {
     StudyTask t;
     t.index = count_of(file, member(file, tasks[i], where, "index"), where + ".index");
     if (t.index != i) fail(file, where + ".index must be " + std::to_string(i));
-    t.domain_file = text_of(file, member(file, tasks[i], where, "domain_file"), where);
+    t.domain_file_as_written = text_of(file, member(file, tasks[i], where, "domain_file"), where);
+    t.domain_file = t.domain_file_as_written;
     t.domain_sha256 = text_of(file, member(file, tasks[i], where, "domain_sha256"), where);
     t.parameters =
         assignments_of(file, member(file, tasks[i], where, "parameters"), where + ".parameters");
@@ -298,8 +300,10 @@ std::vector<SourceRun> sources_of(const fs::path& file, const Json& value) {
     s.task = count_of(file, member(file, value[i], where, "task"), where + ".task");
     s.run = count_of(file, member(file, value[i], where, "run"), where + ".run");
     const auto results = value[i].find("results");
-    if (results != value[i].end() && !results->is_null())
-      s.results = text_of(file, *results, where + ".results");
+    if (results != value[i].end() && !results->is_null()) {
+      s.results_as_written = text_of(file, *results, where + ".results");
+      s.results = s.results_as_written;
+    }
     out.push_back(std::move(s));
   }
   return out;

@@ -156,7 +156,12 @@ std::vector<std::vector<std::pair<std::string, const nlohmann::json*>>> grid_poi
 }
 
 TransferSource transfer_source(const TransferDescription& t) {
-  return TransferSource{t.from, t.experiment, t.results, t.include_own_task};
+  return TransferSource{t.from,
+                        t.experiment,
+                        t.results,
+                        t.include_own_task,
+                        t.experiment_as_given,
+                        t.results_as_given};
 }
 
 class RunBuilder {
@@ -229,8 +234,8 @@ class RunBuilder {
       const bool own = other != nullptr ? candidate.parameters == task.parameters
                                         : candidate.index == task.index;
       if (own && !t.include_own_task) continue;
-      sources.push_back(
-          SourceRun{"", candidate.index, 0, other != nullptr ? t.results : fs::path()});
+      sources.push_back(SourceRun{"", candidate.index, 0, other != nullptr ? t.results : fs::path(),
+                                  other != nullptr ? t.results_as_given : std::string()});
     }
     if (sources.empty())
       fail(t.place, "task " + std::to_string(task.index) + " (" + task_text(task) + ") has no " +
@@ -292,7 +297,8 @@ Study expand_study(ExperimentDescription d, const ReadOtherStudy& read_other) {
   study.seed = d.seed;
   for (const DomainDescription& domain : d.domains)
     for (const Assignments& parameters : domain.tasks)
-      study.tasks.push_back(StudyTask{study.tasks.size(), domain.file, domain.sha256, parameters});
+      study.tasks.push_back(StudyTask{study.tasks.size(), domain.file, domain.sha256, parameters,
+                                      domain.file_as_given});
   check_run_count(d, study.tasks.size());
   const PartOrder order(d, read_other);
   for (std::size_t p = 0; p < d.parts.size(); ++p)

@@ -9,8 +9,10 @@
 #include <sstream>
 #include <system_error>
 #include <thread>
+#include <typeinfo>
 #include <utility>
 
+#include "part_keys.hpp"
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/2_front_end/domain/compiler.hpp"
 #include "rmdp/2_front_end/domain/confined_compile.hpp"
@@ -177,6 +179,44 @@ Job prepare_job(const RunSpec& run, Preparation& preparation, const fs::path& ou
   return job;
 }
 
+/// Where a run is in the study, as its errors say it: the part, the task and its parameters, the
+/// run number.
+std::string run_context(const Study& study, const RunSpec& run) {
+  std::string text = "part \"" + run.part + "\", task " + std::to_string(run.task);
+  const Assignments& parameters = study.tasks.at(run.task).parameters;
+  for (std::size_t i = 0; i < parameters.size(); ++i)
+    text += (i == 0 ? " (" : ", ") + parameters[i].first + "=" + parameters[i].second;
+  if (!parameters.empty()) text += ")";
+  return text + ", run " + std::to_string(run.run);
+}
+
+/// Rethrows the error being handled, made while preparing or learning `run`, with the run's
+/// place in the study; a setting the experiment file gives is named by its key there
+/// ("algorithm[1].explore_by"), not by the library's settings name.
+[[noreturn]] void rethrow_for_run(const Study& study, const RunSpec& run) {
+  const std::string where = " (" + run_context(study, run) + ")";
+  try {
+    throw;
+  } catch (const SettingsError& e) {
+    const auto colon = e.setting().rfind("::");
+    const std::string field =
+        colon == std::string::npos ? e.setting() : e.setting().substr(colon + 2);
+    const std::vector<std::string>& keys = detail::parameter_keys();
+    const auto part = std::find_if(study.parts.begin(), study.parts.end(),
+                                   [&](const StudyPart& p) { return p.name == run.part; });
+    if (std::find(keys.begin(), keys.end(), field) == keys.end() || part == study.parts.end())
+      throw Error(e.what() + where);
+    throw Error(study.file.string() + ": algorithm[" +
+                std::to_string(static_cast<std::size_t>(part - study.parts.begin())) + "]." +
+                field + ": " + e.problem() + where);
+  } catch (const Error& e) {
+    // A located diagnostic (a domain file's error, a confined compile's) keeps its type and
+    // form; the run's place comes with it as the outer error.
+    if (typeid(e) != typeid(Error)) std::throw_with_nested(Error("in " + run_context(study, run)));
+    throw Error(e.what() + where);
+  }
+}
+
 /// The files of a finished run, run.json last.
 std::vector<RunFile> run_files(const Study& study, const Job& job, RunResult result,
                                const StudyRunSettings& settings, double wall_seconds) {
@@ -198,7 +238,7 @@ std::vector<RunFile> run_files(const Study& study, const Job& job, RunResult res
     files.push_back({"q.csv", q_csv(job.task->model, r.concrete_q)});
   files.push_back(
       {"provenance.json", provenance_json(settings.command, settings.shard, settings.shards,
-                                          settings.jobs, wall_seconds)});
+                                          settings.jobs, wall_seconds, study.file)});
   std::vector<std::string> names;
   for (const RunFile& file : files) names.push_back(file.name);
   files.push_back({"run.json", run_json(study, run, job.effective, job.facts, r, names)});
@@ -256,8 +296,13 @@ class StageRunner {
 
   void run_job(const Job& job) {
     const Clock::time_point begin = Clock::now();
-    std::optional<RunResult> result = run_one(*job.abstraction, job.settings, job.past,
-                                              job.run->run, [this] { return stop_.load(); });
+    std::optional<RunResult> result;
+    try {
+      result = run_one(*job.abstraction, job.settings, job.past, job.run->run,
+                       [this] { return stop_.load(); });
+    } catch (...) {
+      rethrow_for_run(study_, *job.run);
+    }
     if (!result) return;  // stopped: abandoned, nothing written
     const double wall = seconds_since(begin);
     // Persistence is everything after the learning: the files' text and their publication.
@@ -354,10 +399,15 @@ StudyRunOutcome run_study(const Study& study, const StudyRunSettings& settings,
       const bool ready = std::all_of(run.sources.begin(), run.sources.end(), [&](const auto& s) {
         return run_is_finished(source_folder(s, settings.out), s.id);
       });
-      if (ready)
-        jobs.push_back(prepare_job(run, preparation, settings.out));
-      else
+      if (!ready) {
         ++outcome.waiting;
+        continue;
+      }
+      try {
+        jobs.push_back(prepare_job(run, preparation, settings.out));
+      } catch (...) {
+        rethrow_for_run(study, run);
+      }
     }
     runner.run(jobs);
     begin = end;

@@ -349,15 +349,23 @@ rmdp_cli_test(flag_seed_largest EXIT 0
 # rmdp run: a small sweep (data/sweep.toml) resumed, sharded, interrupted, and refused where the
 # output folder holds another or a changed study.
 set(RMDP_SWEEP "${RMDP_CLI_DATA}/sweep.toml")
-foreach(mode resume shards signals folders)
+foreach(mode resume shards signals folders cwd)
   add_test(NAME cli.run_${mode}
     COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/run_${mode}"
       "-DEXPERIMENT=${RMDP_SWEEP}" "-DMODE=${mode}" -P "${CMAKE_CURRENT_SOURCE_DIR}/run_study.cmake")
   set_tests_properties(cli.run_${mode} PROPERTIES TIMEOUT 120 LABELS cli)
 endforeach()
 rmdp_cli_test(run_help EXIT 0 ARGS run --help
-  CHECKS "-DSTDOUT_0=Usage: rmdp run" "-DSTDOUT_1=--shard I/N" "-DSTDOUT_2=--new-study"
-         "-DSTDOUT_3=--set KEY=VALUE")
+  CHECKS "-DSTDOUT_0=Usage: rmdp run" "-DSTDOUT_1=--shard I/N " "-DSTDOUT_2=--new-study"
+         "-DSTDOUT_3=--set KEY=VALUE " "-DSTDOUT_NOT_0=I/N:" "-DSTDOUT_NOT_1=KEY=VALUE:")
+# A stage the study does not have is a flag out of its range, as --shard 4/3 is.
+rmdp_cli_test(run_stage_out_of_range EXIT 2 ARGS run ${RMDP_SWEEP} --stage 5 --out o
+  CHECKS "-DSTDERR_0=^--stage: must be below the study's number of stages, 2, got 5\n$")
+# An error inside one run names the file's key, the part, the task and the run, and no
+# internal settings name; the run that finished before it is kept.
+rmdp_cli_test(run_error_in_run EXIT 1 ARGS run ${RMDP_CLI_DATA}/run_error.toml --out o --no-progress
+  CHECKS "-DSTDERR_0=^rmdp: error: [^\n]*run_error\\.toml: algorithm\\[1\\]\\.explore_by: [^\n]*no_such_predicate[^\n]* \\(part \"act\", task 0 \\(goal=c14\\), run 0\\)\n$"
+         "-DSTDERR_NOT_0=AbstractionSettings")
 rmdp_cli_test(run_shard_out_of_range EXIT 2 ARGS run ${RMDP_SWEEP} --shard 4/3
   CHECKS "-DSTDERR_0=--shard: expected I/N with 1 <= I <= N, got 4/3" -DNO_FILE=results)
 rmdp_cli_test(run_shard_zero EXIT 2 ARGS run ${RMDP_SWEEP} --shard 0/3

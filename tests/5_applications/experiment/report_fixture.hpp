@@ -50,12 +50,12 @@ inline StudyFolder report_study() {
   s.runs.push_back(make_run("b1", "eps", "sarsa", 0, 0, {2, 2, 2, 2}));
   s.runs.back().swept = {{"epsilon", "0.2"}};
   FolderRun r0 = make_run("c0", "reuse", "s2l", 0, 0, {1, 1, 1, 1});
-  r0.sources = {SourceRun{"s1", 1, 0, {}}};
+  r0.sources = {SourceRun{"s1", 1, 0, {}, ""}};
   r0.episodes[0].policy = PolicyKind::past;
   r0.episodes[1].policy = PolicyKind::past;
   r0.episodes[2].policy = PolicyKind::abstract;
   FolderRun r1 = make_run("c1", "reuse", "s2l", 1, 0, {1, 1, 1, 1});
-  r1.sources = {SourceRun{"s0", 0, 0, {}}};
+  r1.sources = {SourceRun{"s0", 0, 0, {}, ""}};
   r1.episodes[3].policy = PolicyKind::past;
   r1.optimal_value = 5.0;
   r1.episodes[1].concrete_value = 0.5;

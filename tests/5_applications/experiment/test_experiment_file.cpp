@@ -54,6 +54,7 @@ TEST_CASE("parts x grid points x tasks x runs, ordered by part, grid point, task
   CHECK(study.tasks[1].parameters == Assignments{{"goal", "12"}});
   CHECK(study.tasks[2].index == 2);
   CHECK(study.tasks[0].domain_file == (f.folder.path() / "a.rmdp").lexically_normal());
+  CHECK(study.tasks[0].domain_file_as_written == "a.rmdp");
   REQUIRE(study.parts.size() == 2);
   CHECK(study.parts[0].swept == std::vector<std::string>{"epsilon"});
   CHECK(study.parts[1].swept.empty());
@@ -400,11 +401,14 @@ transfer = { from = "learned", experiment = "sources/source.toml", results = "ou
   REQUIRE(run.transfer.has_value());
   CHECK(run.transfer->experiment == (f.folder.path() / "sources/source.toml").lexically_normal());
   CHECK(run.transfer->results == (f.folder.path() / "out/sources").lexically_normal());
+  CHECK(run.transfer->experiment_as_written == "sources/source.toml");
+  CHECK(run.transfer->results_as_written == "out/sources");
   REQUIRE(run.sources.size() == 2);
   CHECK(run.sources[0].task == 0);
   CHECK(run.sources[1].task == 2);
   for (const SourceRun& s : run.sources) {
     CHECK(s.results == (f.folder.path() / "out/sources").lexically_normal());
+    CHECK(s.results_as_written == "out/sources");
     const auto same = std::find_if(source.runs.begin(), source.runs.end(), [&](const RunSpec& r) {
       return r.task == s.task && r.run == s.run;
     });

@@ -48,8 +48,10 @@ TEST_CASE("sources of another study replace this study's columns, in task order"
   const fs::path dir = scratch_folder("report-transfer-other");
   StudyFolder s = report_study();
   for (FolderRun& r : s.runs) {
-    if (r.id == "c0") r.sources = {SourceRun{"x1", 1, 0, "other"}, SourceRun{"x0", 0, 0, "other"}};
-    if (r.id == "c1") r.sources = {SourceRun{"x0", 0, 0, "other"}};
+    if (r.id == "c0")
+      r.sources = {SourceRun{"x1", 1, 0, "other", "other"},
+                   SourceRun{"x0", 0, 0, "other", "other"}};
+    if (r.id == "c1") r.sources = {SourceRun{"x0", 0, 0, "other", "other"}};
   }
   s.write(dir);
   const rmdp::experiment::StoredStudy study = rmdp::experiment::load_stored_study(dir);

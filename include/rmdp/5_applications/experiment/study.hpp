@@ -26,6 +26,10 @@ struct StudyTask {
   std::filesystem::path domain_file;  ///< resolved against the experiment file's folder
   std::string domain_sha256;          ///< of the domain file's bytes, lowercase hex
   Assignments parameters;
+  /// As the experiment file writes it (relative to the file's folder): what study.json and
+  /// run.json record, so that they do not depend on the folder `rmdp run` is started in. A
+  /// stored study's `domain_file` is this path too (the experiment file's folder is unknown).
+  std::string domain_file_as_written;
 };
 
 /// Where a run's past policies come from (S2L-RL with reuse): the final Q_ab of runs of another
@@ -35,6 +39,8 @@ struct TransferSource {
   std::filesystem::path experiment;  ///< empty: this study; else another experiment file
   std::filesystem::path results;     ///< that experiment's output folder (when `experiment` is set)
   bool include_own_task = false;     ///< tasks = "all"; false: "others" (leave-one-out)
+  std::string experiment_as_written;  ///< `experiment` as the file writes it: what is recorded
+  std::string results_as_written;     ///< `results` as the file writes it: what is recorded
 };
 
 /// A source run of a transfer, as the target run's settings record it.
@@ -42,7 +48,8 @@ struct SourceRun {
   std::string id;
   std::size_t task = 0;  ///< index into the source study's tasks
   std::size_t run = 0;
-  std::filesystem::path results;  ///< the output folder holding it; empty: the target's own
+  std::filesystem::path results;   ///< the output folder holding it; empty: the target's own
+  std::string results_as_written;  ///< `results` as the experiment file writes it: recorded
 };
 
 /// One run, fully resolved: everything that determines its results.

@@ -50,8 +50,16 @@ if(RMDP_BUILD_TESTS)
       "-DSTUDY=${navigation_study}"
       "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/navigation-claims-missing-runs"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_missing_runs.cmake")
+  # The domain file is found where the runs' provenance says the experiment file was; when it
+  # is not there, the check asks for --domain.
+  add_test(NAME example.navigation_claims_domain_not_found
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_claims>"
+      "-DSTUDY=${navigation_study}" "-DDOMAIN=${PROJECT_SOURCE_DIR}/domains/navigation.rmdp"
+      "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/navigation-claims-domain-not-found"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_domain_not_found.cmake")
   set_tests_properties(example.navigation_report example.navigation_claims
     example.navigation_claims_without_gnuplot example.navigation_claims_missing_runs
+    example.navigation_claims_domain_not_found
     PROPERTIES FIXTURES_REQUIRED navigation_study)
   # Its flags share the rmdp program's checks (src/5_applications/cli/flag_checks.hpp): refused at
   # parse time with a short message; an output folder that cannot be written, or a folder that is

@@ -222,13 +222,12 @@ fs::path default_domain_file(const NavigationStudy& study) {
   if (experiment.empty() || (experiment.is_relative() && cwd.empty()))
     throw rmdp::Error(hint + "and " + provenance.string() +
                       " does not say where that was: name the file with --domain");
-  const fs::path domain =
-      ((experiment.is_absolute() ? experiment : cwd / experiment).parent_path() / written)
-          .lexically_normal();
+  const fs::path where = experiment.is_absolute() ? experiment : cwd / experiment;
+  const fs::path domain = (where.parent_path() / written).lexically_normal();
   if (!fs::exists(domain))
-    throw rmdp::Error(hint + "which was \"" + domain.parent_path().string() +
-                      "\" when the study ran, and it is not there now: name the file with "
-                      "--domain");
+    throw rmdp::Error(hint + "and the experiment file was \"" + where.string() +
+                      "\" when the study ran, but \"" + domain.string() +
+                      "\" is not there now: name the file with --domain");
   return domain;
 }
 

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rmdp/0_base/base/error.hpp"
+#include "rmdp/2_front_end/domain/confined_compile.hpp"
 #include "rmdp/2_front_end/domain/domain.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/4_learning/agents/evaluation.hpp"
@@ -239,7 +240,8 @@ void compile_tasks(NavigationStudy& study) {
   if (!fs::exists(study.domain_file))
     throw rmdp::Error("the study's domain file \"" + study.domain_file.string() +
                       "\" is not there: name the file with --domain");
-  const rmdp::domain::Domain domain = rmdp::domain::load_domain(study.domain_file.string());
+  // The domain file is untrusted code: each task is loaded and compiled in a confined child, as
+  // rmdp run compiled it.
   for (const rmdp::experiment::StudyTask& t : study.stored.tasks) {
     std::string goal;
     for (const auto& [name, value] : t.parameters)
@@ -248,8 +250,9 @@ void compile_tasks(NavigationStudy& study) {
       throw rmdp::Error(study.folder.string() + ": task " + std::to_string(t.index + 1) +
                         " has no goal parameter");
     const rmdp::domain::TaskAssignment assignment(t.parameters.begin(), t.parameters.end());
-    study.tasks.push_back(std::make_unique<Task>(goal, rmdp::domain::compile(domain, assignment),
-                                                 study.settings.abstraction));
+    study.tasks.push_back(std::make_unique<Task>(
+        goal, rmdp::domain::compile_file_confined(study.domain_file.string(), assignment).task,
+        study.settings.abstraction));
   }
   for (const AgentRun& run : study.runs[passive]) {
     Task& task = *study.tasks.at(run.stored->task);

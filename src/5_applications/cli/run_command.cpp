@@ -276,7 +276,6 @@ int run_locally(const RunCommandOptions& o, const experiment::Study& study,
   settings.confinement = confinement_of(o.limits);
   const bool show = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
   ProgressLine line(show);
-  install_stop_handlers();
   const experiment::StudyRunOutcome outcome = experiment::run_study(
       study, settings, stop_requested, [&line](const experiment::StudyProgress& p) { line(p); });
   if (show && outcome.stopped) std::fprintf(stderr, "\n");
@@ -309,6 +308,9 @@ int run_locally(const RunCommandOptions& o, const experiment::Study& study,
 }
 
 int run_run(const RunCommandOptions& o) {
+  // From the start, so that a signal while the file is read or the tasks compile still ends the
+  // study the documented way (the runner sees the request before its first run).
+  if (!o.slurm) install_stop_handlers();
   try {
     const std::string command = shell_words(command_line());
     const experiment::Study study =

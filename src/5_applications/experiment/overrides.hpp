@@ -1,6 +1,6 @@
 #pragma once
-// Overrides of an experiment file's keys (`rmdp run --set KEY=VALUE`), applied to its TOML tree
-// before it is read. Internal to the experiment module.
+// Overrides of an experiment file's keys (ExperimentOverride: a dotted key and a TOML value),
+// applied to its TOML tree before it is read. Internal to the experiment module.
 
 #include <vector>
 

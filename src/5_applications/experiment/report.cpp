@@ -37,8 +37,9 @@ void create_folder(const fs::path& dir) {
   if (error) throw Error("cannot create the folder \"" + dir.string() + "\": " + error.message());
 }
 
-// Figures of an earlier report that this one does not draw (a study changed with --new-study,
-// another window): left there, they would pass for this report's. Only figure files go.
+// Figures of an earlier report that this one does not draw (a study started anew with
+// other runs, other ReportSettings::windows): left there, they would pass for this report's. Only
+// figure files go.
 void remove_stale_figures(const fs::path& dir, const std::vector<FigureScript>& scripts) {
   std::error_code error;
   std::vector<fs::path> stale;

@@ -1,21 +1,15 @@
 #include "rmdp/5_applications/experiment/slurm_job.hpp"
 
-#include <fcntl.h>
-#include <poll.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cstring>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <system_error>
 
 #include "rmdp/0_base/base/atomic_file.hpp"
 #include "rmdp/0_base/base/error.hpp"
-
-extern char** environ;
+#include "rmdp/5_applications/experiment/program.hpp"
 
 namespace rmdp::experiment {
 
@@ -145,87 +139,6 @@ std::vector<fs::path> write_slurm_scripts(const SlurmJobSettings& settings) {
 
 namespace {
 
-struct ProgramResult {
-  int status = 0;
-  std::string out;
-  std::string err;
-};
-
-// Closes a descriptor on every path out.
-struct Descriptor {
-  int fd = -1;
-  ~Descriptor() {
-    if (fd >= 0) ::close(fd);
-  }
-  void close() {
-    if (fd >= 0) ::close(fd);
-    fd = -1;
-  }
-};
-
-// Reads both pipes until the program closes them (reading one only could block the program on a
-// full other one).
-void read_both(Descriptor& out, Descriptor& err, ProgramResult& result) {
-  while (out.fd >= 0 || err.fd >= 0) {
-    pollfd fds[2] = {{out.fd, POLLIN, 0}, {err.fd, POLLIN, 0}};
-    if (::poll(fds, 2, -1) < 0) {
-      if (errno == EINTR) continue;
-      throw Error(std::string("cannot read sbatch's output: ") + std::strerror(errno));
-    }
-    Descriptor* pipes[2] = {&out, &err};
-    std::string* texts[2] = {&result.out, &result.err};
-    for (int i = 0; i < 2; ++i) {
-      if (pipes[i]->fd < 0 || fds[i].revents == 0) continue;
-      char buffer[4096];
-      const ssize_t n = ::read(pipes[i]->fd, buffer, sizeof buffer);
-      if (n > 0)
-        texts[i]->append(buffer, static_cast<std::size_t>(n));
-      else if (n == 0 || errno != EINTR)
-        pipes[i]->close();
-    }
-  }
-}
-
-// Runs `args` (args[0] looked up on PATH unless it names a path) with stdin from /dev/null.
-ProgramResult run_program(const std::vector<std::string>& args) {
-  int out_pipe[2];
-  int err_pipe[2];
-  if (::pipe2(out_pipe, O_CLOEXEC) != 0)
-    throw Error(std::string("cannot run sbatch: ") + std::strerror(errno));
-  Descriptor out_read{out_pipe[0]}, out_write{out_pipe[1]};
-  if (::pipe2(err_pipe, O_CLOEXEC) != 0)
-    throw Error(std::string("cannot run sbatch: ") + std::strerror(errno));
-  Descriptor err_read{err_pipe[0]}, err_write{err_pipe[1]};
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, out_write.fd, STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, err_write.fd, STDERR_FILENO);
-  std::vector<std::string> copies = args;
-  std::vector<char*> argv;
-  for (std::string& a : copies) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned =
-      ::posix_spawnp(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  out_write.close();
-  err_write.close();
-  if (spawned == ENOENT) {
-    if (args[0].find('/') == std::string::npos) throw Error(args[0] + " not found on PATH");
-    throw Error(args[0] + " not found");
-  }
-  if (spawned != 0) throw Error("cannot run " + args[0] + ": " + std::strerror(spawned));
-
-  ProgramResult result;
-  read_both(out_read, err_read, result);
-  while (::waitpid(pid, &result.status, 0) < 0)
-    if (errno != EINTR)
-      throw Error("waiting for " + args[0] + ": " + std::string(std::strerror(errno)));
-  return result;
-}
-
 std::string trimmed(const std::string& text) {
   const auto first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) return "";
@@ -263,25 +176,22 @@ std::vector<std::string> submit_slurm_scripts(const std::vector<fs::path>& scrip
     std::vector<std::string> args{sbatch, "--parsable"};
     if (!ids.empty()) args.push_back("--dependency=afterok:" + ids.back());
     args.push_back(script.string());
-    ProgramResult result;
-    try {
-      result = run_program(args);
-    } catch (const Error& e) {
-      throw Error(e.what() + submitted_so_far(scripts, ids));
-    }
-    const std::string message = trimmed(result.err.empty() ? result.out : result.err);
-    if (!WIFEXITED(result.status) || WEXITSTATUS(result.status) != 0) {
-      const std::string how = WIFEXITED(result.status)
-                                  ? "exit status " + std::to_string(WEXITSTATUS(result.status))
-                                  : "a signal";
-      throw Error(sbatch + " refused \"" + script.string() + "\" (" + how + ")" +
+    const std::optional<ProgramOutput> result = run_program(args);
+    if (!result)
+      throw Error(sbatch +
+                  (sbatch.find('/') == std::string::npos ? " not found on PATH" : " not found") +
+                  submitted_so_far(scripts, ids));
+    const std::string message =
+        trimmed(result->messages.empty() ? result->output : result->messages);
+    if (result->status != 0)
+      throw Error(sbatch + " refused \"" + script.string() + "\" (exit status " +
+                  std::to_string(result->status) + ")" +
                   (message.empty() ? std::string() : ": " + message) +
                   submitted_so_far(scripts, ids));
-    }
-    const std::string id = job_id_of(result.out);
+    const std::string id = job_id_of(result->output);
     if (id.empty())
       throw Error(sbatch + " printed no job id for \"" + script.string() + "\": \"" +
-                  trimmed(result.out) + "\"" + submitted_so_far(scripts, ids));
+                  trimmed(result->output) + "\"" + submitted_so_far(scripts, ids));
     ids.push_back(id);
   }
   return ids;

@@ -1,4 +1,4 @@
-// gnuplot as a program: string literals, programs run without a shell, figures written whole.
+// gnuplot as a program: string literals, its presence, figures written whole.
 
 #include <catch2/catch.hpp>
 
@@ -14,7 +14,6 @@
 namespace fs = std::filesystem;
 using rmdp::experiment::draw_gnuplot_figure;
 using rmdp::experiment::gnuplot_string;
-using rmdp::experiment::run_program;
 
 TEST_CASE("gnuplot strings double their quotes and refuse newlines", "[gnuplot]") {
   CHECK(gnuplot_string("it's") == "'it''s'");
@@ -22,20 +21,7 @@ TEST_CASE("gnuplot strings double their quotes and refuse newlines", "[gnuplot]"
   CHECK_THROWS_AS(gnuplot_string("a\nb"), std::invalid_argument);
 }
 
-TEST_CASE("programs run without a shell and their output is captured", "[gnuplot]") {
-  const auto echoed = run_program({"printf", "%s|", "a b", "$HOME;"});
-  REQUIRE(echoed);
-  CHECK(echoed->status == 0);
-  CHECK(echoed->output == "a b|$HOME;|");
-  const auto failed = run_program({"false"});
-  REQUIRE(failed);
-  CHECK(failed->status == 1);
-  const auto complained = run_program({"ls", "/rmdp-no-such-folder"});
-  REQUIRE(complained);
-  CHECK(complained->status != 0);
-  CHECK(complained->output.empty());
-  CHECK(complained->messages.find("rmdp-no-such-folder") != std::string::npos);
-  CHECK(!run_program({"rmdp-no-such-program"}));
+TEST_CASE("gnuplot_available is false for a program that is not there", "[gnuplot]") {
   CHECK(!rmdp::experiment::gnuplot_available("rmdp-no-such-program"));
 }
 

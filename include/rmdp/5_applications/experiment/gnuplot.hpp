@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rmdp/0_base/base/error.hpp"
+#include "rmdp/5_applications/experiment/program.hpp"
 
 namespace rmdp::experiment {
 
@@ -21,16 +22,6 @@ class MissingGnuplot : public Error {
 /// A gnuplot single-quoted string literal: no escapes inside except '' for a quote. Throws
 /// std::invalid_argument for a newline, which would end the command.
 std::string gnuplot_string(std::string_view text);
-
-struct ProgramOutput {
-  int status = 0;        ///< the exit status; 128 + N when killed by signal N
-  std::string output;    ///< everything it wrote to its standard output
-  std::string messages;  ///< everything it wrote to its standard error
-};
-
-/// Runs argv[0], found on PATH, with argv (no shell), standard input /dev/null, standard output
-/// and standard error captured. std::nullopt when the program cannot be started.
-std::optional<ProgramOutput> run_program(const std::vector<std::string>& argv);
 
 /// Whether `program --version` runs and exits 0.
 bool gnuplot_available(const std::string& program);

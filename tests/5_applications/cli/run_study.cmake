@@ -107,15 +107,17 @@ elseif(MODE STREQUAL "shards")
   endforeach()
   expect_same_folder(ref sharded)
 elseif(MODE STREQUAL "signals")
-  find_program(TIMEOUT timeout REQUIRED)
+  find_program(SH sh REQUIRED)
   foreach(signal INT TERM)
     if(signal STREQUAL "INT")
       set(code 130)
     else()
       set(code 143)
     endif()
-    # Runs far too long to finish in a second: every run is abandoned.
-    run(${code} "${TIMEOUT}" --preserve-status -s ${signal} 1 "${RMDP}" run "${EXPERIMENT}" --no-progress
+    # Runs far too long to finish: every run is abandoned. The signal comes once study.json is
+    # written, when the study has begun.
+    run(${code} "${SH}" "${CMAKE_CURRENT_LIST_DIR}/signal_when_started.sh" ${signal}
+        "${WORK_DIR}/stop${signal}/study.json" "${RMDP}" run "${EXPERIMENT}" --no-progress
         --out stop${signal} --set experiment.episodes=10000000)
     if(NOT err MATCHES "interrupted by SIG${signal}; the runs that finished are kept\\. Resume with the same command:\n  [^\n]*rmdp run [^\n]*sweep\\.toml --no-progress --out stop${signal} --set experiment\\.episodes=10000000\n")
       message(FATAL_ERROR "no resume message:\n${err}")

@@ -30,7 +30,7 @@ if(RMDP_BUILD_TESTS)
   add_test(NAME example.navigation_study
     COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
       "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-study"
-      "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/navigation.toml|--out|study|--jobs|2|--set|experiment.runs=8|--set|experiment.episodes=100|--set|experiment.seed=7|--set|algorithm.abs_active.eval_every=20|--set|algorithm.abs_passive.eval_every=20"
+      "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/navigation.toml|-o|study|-j|2|--set|experiment.runs=8|--set|experiment.episodes=100|--set|experiment.seed=7|--set|algorithm.abs_active.eval_every=20|--set|algorithm.abs_passive.eval_every=20"
       "-DEXPECT_EXIT=0" "-DFILES=study/study.json"
       -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
   set_tests_properties(example.navigation_study PROPERTIES FIXTURES_SETUP navigation_study)
@@ -65,10 +65,11 @@ if(RMDP_BUILD_TESTS)
   # parse time with a short message; an output folder that cannot be written, or a folder that is
   # not a study, before anything is read or written.
   set(flag_cases
-    "window|--window|0|105|^--window: expected a whole number in .1, 100000000., got 0\n"
-    "require|--require|no-such-claim|105|^--require: no-such-claim not in .abstract-faster,"
-    "no_dir|--no-plots|<empty>|106|^DIR is required"
-    "out|--out|/proc/rmdp-no|1|^error: --out: cannot write into the folder \"/proc/rmdp-no\": cannot create files in \"/proc\""
+    "window|--window|0|2|^--window: expected a whole number in .1, 100000000., got 0\n"
+    "require|--require|no-such-claim|2|^--require: no-such-claim not in .abstract-faster,"
+    "no_dir|--no-plots|<empty>|2|^DIR is required"
+    "out|-o|/proc/rmdp-no|1|^error: --output: cannot write into the folder \"/proc/rmdp-no\": cannot create files in \"/proc\""
+    "removed_out|--out|claims|2|^rmdp_navigation_claims: error: --out was renamed -o/--output\n$"
     "not_a_study|--no-plots|.|1|^error: \"[^\"]*\" is not a study's output folder: it has no study.json")
   set(flag_tests "")
   foreach(case IN LISTS flag_cases)

@@ -13,7 +13,7 @@ foreach(p IN LISTS provenances)
   file(WRITE "${p}" "${text}")
 endforeach()
 execute_process(
-  COMMAND "${PROGRAM}" "${WORK}/study" --no-plots --out "${WORK}/claims"
+  COMMAND "${PROGRAM}" "${WORK}/study" --no-plots -o "${WORK}/claims"
   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT status EQUAL 1)
   message(FATAL_ERROR "expected exit status 1, got ${status}\n${out}\n${err}")
@@ -22,7 +22,7 @@ if(NOT err MATCHES "relative to the experiment file's folder.*/nonexistent.*--do
   message(FATAL_ERROR "the message does not ask for --domain:\n${err}")
 endif()
 execute_process(
-  COMMAND "${PROGRAM}" "${WORK}/study" --no-plots --out "${WORK}/claims" --domain "${DOMAIN}"
+  COMMAND "${PROGRAM}" "${WORK}/study" --no-plots -o "${WORK}/claims" --domain "${DOMAIN}"
   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "with --domain: exit status ${status}\n${out}\n${err}")

@@ -4,7 +4,7 @@
 #     -P check_missing_gnuplot.cmake
 file(REMOVE_RECURSE "${OUT}")
 execute_process(
-  COMMAND "${PROGRAM}" "${STUDY}" --out "${OUT}" --gnuplot rmdp-no-such-gnuplot
+  COMMAND "${PROGRAM}" "${STUDY}" -o "${OUT}" --gnuplot rmdp-no-such-gnuplot
   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT status EQUAL 1)
   message(FATAL_ERROR "expected exit status 1, got ${status}\n${out}\n${err}")

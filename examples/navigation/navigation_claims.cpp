@@ -1,15 +1,15 @@
 // The paper's claims checked on the navigation study (docs/reproduction.md): reads the output
-// folder that `rmdp run examples/navigation/navigation.toml` wrote and writes, into --out (default
+// folder that `rmdp run examples/navigation/navigation.toml` wrote and writes, into -o (default
 // DIR/claims), the curves of Figures 1, 3 and 4 as tidy CSV (mean and 95% confidence half-width,
 // Student's t, over tasks x runs), report.txt, summary.json, the figures (gnuplot, SVG and PNG)
 // and the map of the greedy policy learned by S2L-RL with reuse, each file atomically.
 //
-//   rmdp_navigation_claims DIR [--out DIR/claims] [--window 10] [--require CLAIM]... [--no-plots]
+//   rmdp_navigation_claims DIR [-o DIR/claims] [--window 10] [--require CLAIM]... [--no-plots]
 //
 // Output is a deterministic function of the study folder and the flags, except the times.
-// Exit status: 0; 1 on an error (including a missing gnuplot, after the CSVs are written;
-// --no-plots skips the figures); 2 when a claim named by --require does not hold; CLI11's codes
-// for bad flags.
+// Exit status, as rmdp's (docs/cli.md): 0; 1 on an error (including a missing gnuplot, after the
+// CSVs are written; --no-plots skips the figures); 2 on a bad command line; 4 when a claim named
+// by --require is not reproduced.
 
 #include <charconv>
 #include <cstdio>
@@ -28,6 +28,7 @@
 #include "flag_checks.hpp"
 #include "navigation_analysis.hpp"
 #include "navigation_study.hpp"
+#include "removed_flags.hpp"
 #include "rmdp/0_base/base/atomic_file.hpp"
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/4_learning/agents/evaluation.hpp"
@@ -41,6 +42,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace navigation_claims;
+
+/// The exit status when a claim named by --require is not reproduced: apart from errors (1) and
+/// bad command lines (2), so that a script can tell a failed reproduction from a mistyped flag.
+constexpr int exit_claim_not_reproduced = 4;
 
 struct Options {
   std::string study;
@@ -161,7 +166,7 @@ std::vector<std::string> draw_learned_policy(const Options& o, const NavigationS
 
 int run(const Options& o) {
   const fs::path out_dir = o.out.empty() ? fs::path(o.study) / "claims" : fs::path(o.out);
-  rmdp::cli::check_output_folder_flag("--out", out_dir);
+  rmdp::cli::check_output_folder_flag("--output", out_dir);
   if (!o.domain.empty()) rmdp::cli::check_input_file_flag("--domain", o.domain);
   const NavigationStudy study = load_navigation_study(o.study, o.domain);
   Analysis an = analyse(study, o.window, o.command_line);
@@ -214,7 +219,7 @@ int run(const Options& o) {
                      c.evidence.c_str());
         failed = true;
       }
-  return failed ? 2 : 0;
+  return failed ? exit_claim_not_reproduced : 0;
 }
 
 }  // namespace
@@ -227,8 +232,9 @@ int main(int argc, char** argv) {
   app.add_option("DIR", o.study, "the study's output folder")
       ->required()
       ->check(rmdp::cli::non_empty_path());
-  app.add_option("--out", o.out, "output folder (default: DIR/claims)")
+  app.add_option("-o,--output", o.out, "output folder (default: DIR/claims)")
       ->check(rmdp::cli::non_empty_path());
+  rmdp::cli::add_removed_flag(app, "--out", "-o/--output");
   app.add_option("--domain", o.domain,
                  "the navigation domain file to compile the tasks from (default: the study's)")
       ->check(rmdp::cli::non_empty_path());
@@ -240,12 +246,16 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--gnuplot", o.gnuplot, "the gnuplot program")->capture_default_str();
   app.add_flag("--no-plots", o.no_plots, "write the CSVs and the report, but draw no figures");
-  app.add_option("--require", o.require, "exit with status 2 unless this claim holds (repeatable)")
+  app.add_option("--require", o.require, "exit with status 4 unless this claim holds (repeatable)")
       ->check(CLI::IsMember(claim_ids));
   std::string footer = "Claims:";
   for (const std::string& id : claim_ids) footer += (footer.size() > 7 ? ", " : " ") + id;
   app.footer(footer + ".");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return rmdp::cli::exit_of_parse_error(app, e, "rmdp_navigation_claims");
+  }
   for (int i = 0; i < argc; ++i)
     o.command_line += (i ? " " : "") + std::string(i ? argv[i] : "rmdp_navigation_claims");
 

@@ -106,12 +106,12 @@ foreach(case retract_param retract_static abort_directive abort_goal use_module_
 endforeach()
 
 # --- outputs ------------------------------------------------------------------------------------
-rmdp_security_case(export_symlink EXPECT any LIMIT 10 ARGS compile @DATA@/corridor.rmdp --export model.json)
-rmdp_security_case(export_fifo EXPECT error LIMIT 10 STDERR "model\\.json" ARGS compile @DATA@/corridor.rmdp --export model.json)
-rmdp_security_case(export_device EXPECT error LIMIT 10 STDERR "dev-null" ARGS compile @DATA@/corridor.rmdp --export dev-null)
-rmdp_security_case(stale_temporaries EXPECT ok LIMIT 10 ARGS compile @DATA@/corridor.rmdp --export model.json)
-rmdp_security_case(out_empty EXPECT error LIMIT 10 STDERR "--out"
-  ARGS learn @DOMAINS@/keys_doors.rmdp --algo sarsa --episodes 5 --out "")
+rmdp_security_case(export_symlink EXPECT any LIMIT 10 ARGS compile @DATA@/corridor.rmdp -o model.json)
+rmdp_security_case(export_fifo EXPECT error LIMIT 10 STDERR "model\\.json" ARGS compile @DATA@/corridor.rmdp -o model.json)
+rmdp_security_case(export_device EXPECT error LIMIT 10 STDERR "dev-null" ARGS compile @DATA@/corridor.rmdp --output dev-null)
+rmdp_security_case(stale_temporaries EXPECT ok LIMIT 10 ARGS compile @DATA@/corridor.rmdp -o model.json)
+rmdp_security_case(out_empty EXPECT error LIMIT 10 STDERR "--output"
+  ARGS learn @DOMAINS@/keys_doors.rmdp --algo sarsa --episodes 5 --output "")
 rmdp_security_case(run_pattern_twice EXPECT ok LIMIT 30
   ARGS learn @DOMAINS@/keys_doors.rmdp --algo s2l --episodes 5 --runs 2 --save-abstract-policy "p{run}-{run}.json")
 # The path is checked before learning: 10^7 episodes would take far longer than the limit.

@@ -95,7 +95,7 @@ new_job_states() {
 }
 
 echo "== rmdp run --slurm --shards 3 --submit"
-timeout 60 "${rmdp}" run "${experiment}" --out "${a}" --slurm --shards 3 --submit ||
+timeout 60 "${rmdp}" run "${experiment}" -o "${a}" --slurm --shards 3 --submit ||
   fail "rmdp run --slurm --submit failed (exit $?)"
 
 echo "== waiting (at most ${timeout_seconds} s) for the jobs"
@@ -133,7 +133,7 @@ fi
 echo "== rmdp report A"
 timeout 300 "${rmdp}" report "${a}" || { diagnose; fail "rmdp report on the SLURM study failed (exit $?)"; }
 echo "== rmdp run (one process) and rmdp report B"
-timeout 600 "${rmdp}" run "${experiment}" --out "${b}" || fail "rmdp run in one process failed (exit $?)"
+timeout 600 "${rmdp}" run "${experiment}" -o "${b}" || fail "rmdp run in one process failed (exit $?)"
 timeout 300 "${rmdp}" report "${b}" || fail "rmdp report on the one-process study failed (exit $?)"
 
 # The files to compare: relative paths, without provenance and the SLURM folder.

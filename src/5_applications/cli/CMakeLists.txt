@@ -3,7 +3,7 @@
 # The parts of the program that need neither the DSL nor Prolog (JSON export, the flag checks), as
 # an internal library so that tests/cli can unit-test them and the examples share the flag checks.
 # Not installed, not exported.
-add_library(rmdp_cli_support STATIC model_json.cpp flag_checks.cpp setting_flags.cpp)
+add_library(rmdp_cli_support STATIC model_json.cpp flag_checks.cpp setting_flags.cpp removed_flags.cpp)
 target_include_directories(rmdp_cli_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(rmdp_cli_support PUBLIC rmdp::model nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE rmdp_warnings rmdp_sanitizers)

@@ -1,6 +1,6 @@
 // `rmdp abstract FILE [--task NAME=VALUE ...] [--abstract-types T,...] [--leave-out P,...]
 // [--semantics variant|core] [--substitution plain|injective] [--action-variables fresh|linked]
-// [--verify] [--format text|json|dot] [--output PATH]`: the abstract states and actions of a task
+// [--verify] [--format text|json|dot] [-o PATH]`: the abstract states and actions of a task
 // (Section 3), optionally with the partition verdict; `dot` is the abstract transition graph.
 
 #include <iostream>
@@ -192,7 +192,7 @@ Command add_abstract_command(CLI::App& parent) {
   app->add_option("--format", options->format,
                   "text, json (rmdp-abstraction) or dot (abstract transition graph)")
       ->check(CLI::IsMember({"text", "json", "dot"}));
-  app->add_option("--output", options->output,
+  app->add_option("-o,--output", options->output,
                   "Write to this file (atomically) instead of standard output")
       ->check(non_empty_path());
   app->footer(

@@ -33,7 +33,7 @@ CLI::Validator seed_value();
 /// A thread count in [1, max_jobs].
 CLI::Validator jobs_value();
 
-/// A path that is not empty (`--out ''` is an error, not "no output").
+/// A path that is not empty (`--output ''` is an error, not "no output").
 CLI::Validator non_empty_path();
 
 /// Throws rmdp::Error `FLAG: cannot write "PATH": REASON` unless `path` can be written as an output

@@ -1,5 +1,5 @@
 // `rmdp learn FILE [--task NAME=VALUE ...] --algo sarsa|active|passive|s2l [--episodes K]
-// [--max-steps H] [--runs R] [--seed N] [--jobs J] [--eval-every k] [--out DIR] [learning
+// [--max-steps H] [--runs R] [--seed N] [-j J] [--eval-every k] [-o DIR] [learning
 // parameters] [abstraction flags]`: runs the learners of Algorithms 1-4 on a task (docs/cli.md).
 
 #include <unistd.h>
@@ -23,6 +23,7 @@
 #include "abstraction_options.hpp"
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "removed_flags.hpp"
 #include "report_error.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/5_applications/experiment/experiment.hpp"
@@ -91,7 +92,7 @@ struct LearnCommandOptions {
   std::uint64_t seed = 1;
   std::size_t jobs = 1;
   std::size_t eval_every = 0;
-  std::string out;
+  std::string output;
   std::vector<std::string> reuse;
   std::string save_abstract_policy;
   double epsilon = 0.2;
@@ -186,23 +187,23 @@ std::vector<std::string> check_before_learning(const LearnCommandOptions& o,
     throw Error("--save-abstract-policy needs an abstract level: --algo active, passive or s2l");
   check_result_size("--runs", o.runs, "--episodes", o.episodes, sizeof(agents::EpisodeStatistics));
   for (const std::string& file : o.reuse) check_input_file_flag("--reuse", file);
-  if (!o.out.empty()) {
+  if (!o.output.empty()) {
     try {
-      experiment::check_results_folder(o.out);
+      experiment::check_results_folder(o.output);
     } catch (const Error& e) {
-      throw Error(std::string("--out: ") + e.what());
+      throw Error(std::string("--output: ") + e.what());
     }
   }
   const std::vector<std::string> save_files =
       policy_files(o.save_abstract_policy, o.first_run, o.runs);
   for (const std::string& file : save_files) {
-    // A policy inside the --out folder, which write_results creates first, is checked as that
+    // A policy inside the --output folder, which write_results creates first, is checked as that
     // folder.
     const std::filesystem::path folder =
         std::filesystem::path(file).parent_path().lexically_normal();
     std::error_code ec;
-    if (!o.out.empty() && !std::filesystem::exists(folder, ec) &&
-        folder == std::filesystem::path(o.out).lexically_normal())
+    if (!o.output.empty() && !std::filesystem::exists(folder, ec) &&
+        folder == std::filesystem::path(o.output).lexically_normal())
       check_output_folder_flag("--save-abstract-policy", folder);
     else
       check_output_file_flag("--save-abstract-policy", file);
@@ -258,7 +259,7 @@ int run_learn(const LearnCommandOptions& o) {
     const experiment::ExperimentResult result = experiment::run_experiment(
         a, settings, bound, [&line](const experiment::Progress& pr) { line(pr); });
 
-    if (!o.out.empty()) {
+    if (!o.output.empty()) {
       experiment::ExperimentContext context;
       context.tool_version = RMDP_VERSION;
       context.domain_file = o.task.file;
@@ -270,7 +271,7 @@ int run_learn(const LearnCommandOptions& o) {
       context.num_abstract_actions = a.num_abstract_actions();
       for (const agents::PastPolicy& past_policy : bound)
         context.past_policies.push_back(past_policy.label());
-      experiment::write_results(o.out, result, settings, context);
+      experiment::write_results(o.output, result, settings, context);
     }
     for (std::size_t r = 0; r < save_files.size(); ++r) {
       transfer::save_policy_file(
@@ -284,8 +285,8 @@ int run_learn(const LearnCommandOptions& o) {
       std::cout << "  past policy " << past_policy.label() << ": knows "
                 << past_policy.known_states() << " of " << a.num_abstract_states()
                 << " abstract states\n";
-    if (!o.out.empty())
-      std::cout << "  wrote " << o.out << "/episodes.csv and " << o.out << "/summary.json\n";
+    if (!o.output.empty())
+      std::cout << "  wrote " << o.output << "/episodes.csv and " << o.output << "/summary.json\n";
     return exit_ok;
   } catch (...) {
     report_current_exception(std::cerr);
@@ -317,7 +318,7 @@ Command add_learn_command(CLI::App& parent) {
   app->add_option("--seed", o->seed,
                   "Master seed in [0, 2^64 - 1]; run r uses a seed derived from it (default 1)")
       ->check(seed_value());
-  app->add_option("--jobs", o->jobs,
+  app->add_option("-j,--jobs", o->jobs,
                   "Threads, at most " + std::to_string(max_jobs) +
                       "; results do not depend on it (default 1)")
       ->check(jobs_value());
@@ -325,10 +326,11 @@ Command add_learn_command(CLI::App& parent) {
                   "Exact V^π of the greedy policies after the first and every k-th episode "
                   "(default 0 = never)")
       ->check(count_in(0));
-  app->add_option("--out", o->out,
+  app->add_option("-o,--output", o->output,
                   "Write DIR/episodes.csv and DIR/summary.json (published together)")
       ->type_name("DIR")
       ->check(non_empty_path());
+  add_removed_flag(*app, "--out", "-o/--output");
   app->add_option(
          "--reuse", o->reuse,
          "Abstract policy files of other tasks of the domain, reused as S2L-RL's past policies")

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "removed_flags.hpp"
 #include "report_error.hpp"
 
 #ifndef RMDP_VERSION
@@ -34,8 +35,8 @@ int main(int argc, char** argv) {
   command_line().assign(argv, argv + argc);
   try {
     CLI::App app{"rmdp: reinforcement learning over relational MDPs", "rmdp"};
-    app.set_version_flag("--version", "rmdp " RMDP_VERSION, "Print the version and exit");
-    app.require_subcommand(1);
+    app.set_version_flag("-V,--version", "rmdp " RMDP_VERSION, "Print the version and exit");
+    app.require_subcommand(0, 1);
     app.footer("Run `rmdp COMMAND --help` for the options of a command. See docs/cli.md.");
 
     const std::vector<Command> commands{
@@ -47,14 +48,14 @@ int main(int argc, char** argv) {
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-      // --help and --version exit 0 (printed to stdout); usage errors exit 2 (stderr).
-      return app.exit(e) == 0 ? exit_ok : exit_usage;
+      return exit_of_parse_error(app, e, "rmdp");
     }
     for (const Command& command : commands) {
       if (command.app->parsed()) return command.run();
     }
-    std::cerr << "rmdp: error: no command given\n";  // unreachable: require_subcommand(1)
-    return exit_usage;
+    // `rmdp` alone: what it can do, as `rmdp --help` says it.
+    std::cout << app.help() << std::flush;
+    return exit_ok;
   } catch (...) {
     report_current_exception(std::cerr);
     return exit_error;

@@ -1,5 +1,5 @@
 #pragma once
-// The JSON export of a compiled task (`rmdp compile --export`), schema in docs/model-json.md.
+// The JSON export of a compiled task (`rmdp compile -o`), schema in docs/model-json.md.
 
 #include <iosfwd>
 

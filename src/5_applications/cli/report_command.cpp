@@ -1,4 +1,4 @@
-// `rmdp report DIR [--out DIR/report] [--window W]... [--no-figures] [--gnuplot PROGRAM]`: the
+// `rmdp report DIR [-o DIR/report] [--window W]... [--no-figures] [--gnuplot PROGRAM]`: the
 // tidy CSV, curves with 95% CIs, summary and figures of a study's output folder (docs/cli.md).
 
 #include <filesystem>
@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "removed_flags.hpp"
 #include "report_error.hpp"
 #include "rmdp/5_applications/experiment/gnuplot.hpp"
 #include "rmdp/5_applications/experiment/report.hpp"
@@ -20,7 +21,7 @@ namespace {
 
 struct ReportCommandOptions {
   std::string dir;
-  std::string out;  ///< empty: DIR/report
+  std::string output;  ///< empty: DIR/report
   std::vector<std::size_t> windows;
   bool no_figures = false;
   std::string gnuplot = "gnuplot";
@@ -49,8 +50,8 @@ int run_report(const ReportCommandOptions& o) {
   try {
     const experiment::StoredStudy study = experiment::load_stored_study(o.dir);
     experiment::ReportSettings settings;
-    settings.out =
-        o.out.empty() ? std::filesystem::path(o.dir) / "report" : std::filesystem::path(o.out);
+    settings.out = o.output.empty() ? std::filesystem::path(o.dir) / "report"
+                                    : std::filesystem::path(o.output);
     if (!o.windows.empty()) settings.windows = o.windows;
     settings.figures = !o.no_figures;
     settings.gnuplot = o.gnuplot;
@@ -58,9 +59,9 @@ int run_report(const ReportCommandOptions& o) {
     // A study's folder may be read-only (shared results): say how to write the report elsewhere.
     std::error_code unwritable;
     std::filesystem::create_directories(settings.out, unwritable);
-    if (unwritable && o.out.empty()) {
+    if (unwritable && o.output.empty()) {
       std::cerr << "rmdp: error: cannot create the report's folder \"" << settings.out.string()
-                << "\": " << unwritable.message() << "; write it elsewhere with --out DIR\n";
+                << "\": " << unwritable.message() << "; write it elsewhere with -o DIR\n";
       return exit_error;
     }
     experiment::ReportOutcome outcome;
@@ -91,13 +92,15 @@ Command add_report_command(CLI::App& parent) {
   auto o = std::make_shared<ReportCommandOptions>();
   CLI::App* app = parent.add_subcommand(
       "report", "Tidy CSV, curves with 95% CIs, a summary and figures of a study's output folder");
-  app->add_option("DIR", o->dir, "The study's output folder (rmdp run --out)")
+  app->add_option("DIR", o->dir, "The study's output folder (rmdp run -o)")
       ->required()
       ->check(non_empty_path())
       ->check(CLI::ExistingDirectory);
-  app->add_option("--out", o->out, "Write the report into this folder (default DIR/report)")
+  app->add_option("-o,--output", o->output,
+                  "Write the report into this folder (default DIR/report)")
       ->type_name("DIR")
       ->check(non_empty_path());
+  add_removed_flag(*app, "--out", "-o/--output");
   app->add_option("--window", o->windows,
                   "Smoothing window W of the per-episode curves, in episodes; repeatable; the "
                   "figures use the largest (default 10; 1 = none is always written)")

@@ -1,4 +1,4 @@
-// `rmdp run EXPERIMENT.toml [--out DIR] [--jobs J] [--shard I/N] [--stage S] [--new-study]
+// `rmdp run EXPERIMENT.toml [-o DIR] [-j J] [--shard I/N] [--stage S] [--new-study]
 // [--set KEY=VALUE]... [--slurm [--shards N] [--slurm-option OPT]... [--submit]]
 // [--progress | --no-progress]`: runs a study, every run persisted as it ends, or writes it as
 // SLURM job arrays (docs/experiments.md, docs/cli.md).
@@ -23,6 +23,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "removed_flags.hpp"
 #include "report_error.hpp"
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/5_applications/experiment/experiment_file.hpp"
@@ -60,7 +61,7 @@ void install_stop_handlers() {
 struct RunCommandOptions {
   CompileLimitOptions limits;
   std::string experiment;
-  std::string out;
+  std::string output;
   std::size_t jobs = 1;
   std::string shard;  ///< "I/N"
   std::optional<std::size_t> stage;
@@ -315,8 +316,9 @@ int run_run(const RunCommandOptions& o) {
     const std::string command = shell_words(command_line());
     const experiment::Study study =
         experiment::read_experiment_file(o.experiment, overrides_of(o.set));
-    const std::filesystem::path out = o.out.empty() ? std::filesystem::path("results") / study.name
-                                                    : std::filesystem::path(o.out);
+    const std::filesystem::path out = o.output.empty()
+                                          ? std::filesystem::path("results") / study.name
+                                          : std::filesystem::path(o.output);
     if (o.slurm) return write_slurm(o, study, out);
     return run_locally(o, study, out, command);
   } catch (const SettingsError& e) {
@@ -342,10 +344,11 @@ Command add_run_command(CLI::App& parent) {
   app->add_option("EXPERIMENT", o->experiment, "The experiment file (TOML, docs/experiments.md)")
       ->required()
       ->check(non_empty_path());
-  app->add_option("--out", o->out, "The study's output folder (default results/<name>)")
+  app->add_option("-o,--output", o->output, "The study's output folder (default results/<name>)")
       ->type_name("DIR")
       ->check(non_empty_path());
-  app->add_option("--jobs", o->jobs,
+  add_removed_flag(*app, "--out", "-o/--output");
+  app->add_option("-j,--jobs", o->jobs,
                   "Threads, at most " + std::to_string(max_jobs) +
                       "; results do not depend on it (default 1)")
       ->check(jobs_value());

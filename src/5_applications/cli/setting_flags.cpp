@@ -30,7 +30,7 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"S2lParameters::initial_temperature", "--tau0"},
     {"S2lParameters::temperature_step", "--delta-tau"},
     // rmdp run
-    {"StudyRunSettings::out", "--out"},
+    {"StudyRunSettings::out", "--output"},
     {"StudyRunSettings::jobs", "--jobs"},
     {"StudyRunSettings::shard", "--shard"},
     {"StudyRunSettings::shards", "--shard"},
@@ -39,7 +39,7 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"StudyRunSettings::sync", "--sync"},
     {"SlurmJobSettings::shards", "--shards"},
     {"SlurmJobSettings::jobs", "--jobs"},
-    {"SlurmJobSettings::out", "--out"},
+    {"SlurmJobSettings::out", "--output"},
     {"SlurmJobSettings::experiment_file", "EXPERIMENT"},
     {"SlurmJobSettings::sbatch_options", "--slurm-option"},
 };

@@ -1,17 +1,21 @@
 // `rmdp show FILE [--task NAME=VALUE ...] [--map PATH] [--policy POLICY.json | --optimal]
-// [--numbers] [--png OUT.png] [--svg OUT.svg]`: the map of a navigation task with its goal, and
-// optionally a policy drawn as arrows, as text on stdout and as pictures (docs/cli.md).
+// [--numbers] [-o PICTURE]...`: the map of a navigation task with its goal, and optionally a
+// policy drawn as arrows, as text on stdout and as pictures, their format by the extension of
+// their name (docs/cli.md).
 
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "abstraction_options.hpp"
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "removed_flags.hpp"
 #include "report_error.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/4_learning/eval/value_iteration.hpp"
@@ -31,9 +35,33 @@ struct ShowCommandOptions {
   std::string policy;
   bool optimal = false;
   bool numbers = false;
-  std::string png;
-  std::string svg;
+  std::vector<std::string> pictures;  ///< -o, in command-line order
 };
+
+// The picture formats -o writes, by the extension of the file's name.
+constexpr std::pair<std::string_view, navigation::ImageFormat> kPictureFormats[] = {
+    {".png", navigation::ImageFormat::png},
+    {".svg", navigation::ImageFormat::svg},
+};
+
+std::optional<navigation::ImageFormat> picture_format(const std::filesystem::path& path) {
+  for (const auto& [extension, format] : kPictureFormats)
+    if (path.extension() == extension) return format;
+  return std::nullopt;
+}
+
+CLI::Validator picture_path() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        if (picture_format(text)) return {};
+        std::string known;
+        for (const auto& [extension, format] : kPictureFormats)
+          known += (known.empty() ? "" : " or ") + std::string(extension);
+        return "the picture's format is its name's extension, " + known + ", got \"" +
+               text.substr(0, 40) + "\"";
+      },
+      "");
+}
 
 std::string task_text(const domain::CompiledTask& task) {
   std::string out;
@@ -50,8 +78,7 @@ int run_show(const ShowCommandOptions& o) {
                       : std::filesystem::path(o.map);
     check_input_file_flag(o.map.empty() ? "the map of FILE" : "--map", map_path);
     if (!o.policy.empty()) check_input_file_flag("--policy", o.policy);
-    if (!o.png.empty()) check_output_file_flag("--png", o.png);
-    if (!o.svg.empty()) check_output_file_flag("--svg", o.svg);
+    for (const std::string& picture : o.pictures) check_output_file_flag("--output", picture);
     const navigation::GridMap map = navigation::load_map(map_path);
 
     const LoadedTask loaded = load_and_compile(o.task);
@@ -96,13 +123,11 @@ int run_show(const ShowCommandOptions& o) {
                              ? std::string("optimal policy")
                              : "policy " + std::filesystem::path(o.policy).filename().string())
                : std::string());
-    if (!o.png.empty()) {
-      navigation::write_gnuplot_png(map, goals, drawn, o.png, title);
-      std::cout << "wrote " << o.png << "\n";
-    }
-    if (!o.svg.empty()) {
-      navigation::write_gnuplot_svg(map, goals, drawn, o.svg, title);
-      std::cout << "wrote " << o.svg << "\n";
+    for (const std::string& picture : o.pictures) {
+      navigation::PictureOptions options;
+      options.format = *picture_format(picture);
+      navigation::write_gnuplot_image(map, goals, drawn, picture, title, options);
+      std::cout << "wrote " << picture << "\n";
     }
     return exit_ok;
   } catch (const navigation::MapError& e) {
@@ -138,12 +163,15 @@ Command add_show_command(CLI::App& parent) {
   policy->excludes(optimal);
   optimal->excludes(policy);
   app->add_flag("--numbers", o->numbers, "Show cell numbers instead of the map's characters");
-  app->add_option("--png", o->png, "Also write a PNG picture (drawn by gnuplot)")
-      ->type_name("OUT.png")
-      ->check(non_empty_path());
-  app->add_option("--svg", o->svg, "Also write an SVG picture (drawn by gnuplot)")
-      ->type_name("OUT.svg")
-      ->check(non_empty_path());
+  app->add_option("-o,--output", o->pictures,
+                  "Also write the map as a picture drawn by gnuplot, its format by the "
+                  "extension: .png or .svg; repeatable")
+      ->type_name("PICTURE")
+      ->allow_extra_args(false)
+      ->check(non_empty_path())
+      ->check(picture_path());
+  add_removed_flag(*app, "--png", "-o/--output");
+  add_removed_flag(*app, "--svg", "-o/--output");
   add_abstraction_options(*app, o->abstraction);
   app->footer(
       "Exit status: 0 on success, 1 on an error, 2 on a bad command line. See docs/cli.md.");

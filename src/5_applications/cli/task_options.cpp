@@ -29,7 +29,7 @@ std::string task_flag_message(const domain::TaskParameterError& error) {
 void add_task_options(CLI::App& command, TaskOptions& options) {
   command.add_option("FILE", options.file, "Domain file (.rmdp)")->type_name("PATH")->required();
   command
-      .add_option("--task", options.task,
+      .add_option("-t,--task", options.task,
                   "Set a task parameter declared with `parameter NAME : TYPE = DEFAULT;` "
                   "(repeatable; the last assignment of a name wins)")
       ->type_name("NAME=VALUE")

@@ -113,7 +113,7 @@ void write_script(std::ostream& out, const SlurmJobSettings& s, std::size_t stag
     out << "#SBATCH " << sbatch_quoted(option) << "\n";
   out << "set -eu\n"
       << "exec " << shell_quoted(s.rmdp.string()) << " run "
-      << shell_quoted(s.experiment_file.string()) << " --out " << shell_quoted(s.out.string())
+      << shell_quoted(s.experiment_file.string()) << " --output " << shell_quoted(s.out.string())
       << " --shard \"${SLURM_ARRAY_TASK_ID}/" << shards << "\" --stage " << stage << " --jobs "
       << s.jobs;
   for (const std::string& argument : s.run_arguments) out << " " << shell_quoted(argument);

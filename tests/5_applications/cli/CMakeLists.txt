@@ -27,10 +27,11 @@ rmdp_cli_test(check_help EXIT 0 ARGS check --help
   CHECKS "-DSTDOUT_0=Usage: rmdp check" "-DSTDOUT_1=FILE" "-DSTDOUT_2=--task NAME=VALUE"
          "-DSTDOUT_3=--time-limit SECONDS")
 rmdp_cli_test(compile_help EXIT 0 ARGS compile --help
-  CHECKS "-DSTDOUT_0=Usage: rmdp compile" "-DSTDOUT_1=--export MODEL.json" "-DSTDOUT_2=--task NAME=VALUE")
+  CHECKS "-DSTDOUT_0=Usage: rmdp compile" "-DSTDOUT_1=-o,--output MODEL.json REQUIRED" "-DSTDOUT_2=--task NAME=VALUE")
 
 # Usage errors exit 2 with CLI11's message.
-rmdp_cli_test(no_command EXIT 2 ARGS "" CHECKS "-DSTDERR_0=subcommand")
+# Bare, the program prints the general help to stdout.
+rmdp_cli_test(no_command EXIT 0 ARGS "" CHECKS "-DSTDOUT_0=^rmdp: reinforcement learning over relational MDPs\nUsage: rmdp " "-DSTDOUT_1=\n  check +Load")
 rmdp_cli_test(unknown_command EXIT 2 ARGS frobnicate)
 rmdp_cli_test(bad_flag EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --no-such-flag
   CHECKS "-DSTDERR_0=--no-such-flag")
@@ -44,8 +45,8 @@ rmdp_cli_test(max_states_reached EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmd
 rmdp_cli_test(task_without_equals EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target
   CHECKS "-DSTDERR_0=--task: target: expected name=value \\(e\\.g\\. --task goal=c81\\)")
 rmdp_cli_test(check_without_file EXIT 2 ARGS check CHECKS "-DSTDERR_0=FILE")
-rmdp_cli_test(compile_without_export EXIT 2 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp
-  CHECKS "-DSTDERR_0=--export")
+rmdp_cli_test(compile_without_output EXIT 2 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp
+  CHECKS "-DSTDERR_0=--output is required")
 
 # rmdp check.
 rmdp_cli_test(check EXIT 0 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp
@@ -73,22 +74,22 @@ rmdp_cli_test(syntax_error EXIT 1 ARGS check ${RMDP_CLI_DATA}/syntax_error.rmdp
 rmdp_cli_test(unknown_type EXIT 1 ARGS check ${RMDP_CLI_DATA}/unknown_type.rmdp
   CHECKS "-DSTDERR_0=^[^\n]*unknown_type\\.rmdp:[0-9]+:[0-9]+: error: [^\n]*room")
 
-# rmdp compile --export.
-rmdp_cli_test(compile EXIT 0 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --export model.json
+# rmdp compile -o.
+rmdp_cli_test(compile EXIT 0 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp -o model.json
   CHECKS -DJSON_FILE=model.json -DJSON_STATES=3 -DJSON_ACTIONS=3 -DJSON_PAIRS=3 -DJSON_OUTCOMES=6
          -DJSON_GOALS=1 -DJSON_INITIAL=1 "-DSTDOUT_0=^wrote model\\.json: ")
 rmdp_cli_test(compile_task EXIT 0
-  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --task target=c2 --export model.json
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --task target=c2 -o model.json
   CHECKS -DJSON_FILE=model.json -DJSON_STATES=2 -DJSON_PAIRS=1 -DJSON_OUTCOMES=2 -DJSON_GOALS=1)
 rmdp_cli_test(export_into_missing_directory EXIT 1
-  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --export no-such-dir/model.json
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp -o no-such-dir/model.json
   CHECKS -DNO_FILE=no-such-dir/model.json
-         "-DSTDERR_0=^rmdp: error: --export: cannot write \"no-such-dir/model\\.json\": the folder \"no-such-dir\" does not exist\n$")
+         "-DSTDERR_0=^rmdp: error: --output: cannot write \"no-such-dir/model\\.json\": the folder \"no-such-dir\" does not exist\n$")
 rmdp_cli_test(export_onto_directory EXIT 1
-  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --export existing-dir
-  CHECKS -DMKDIR=existing-dir "-DSTDERR_0=^rmdp: error: --export: cannot write \"existing-dir\": it is a folder\n$")
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --output existing-dir
+  CHECKS -DMKDIR=existing-dir "-DSTDERR_0=^rmdp: error: --output: cannot write \"existing-dir\": it is a folder\n$")
 rmdp_cli_test(compile_error_writes_nothing EXIT 1
-  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --task no_such_parameter=c1 --export model.json
+  ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --task no_such_parameter=c1 -o model.json
   CHECKS -DNO_FILE=model.json)
 
 # rmdp abstract: on the shipped domains.
@@ -120,7 +121,7 @@ set(RMDP_KEYS_DOORS "${PROJECT_SOURCE_DIR}/domains/keys_doors.rmdp")
 rmdp_cli_test(learn_help EXIT 0 ARGS learn --help
   CHECKS "-DSTDOUT_0=Usage: rmdp learn" "-DSTDOUT_1=--algo" "-DSTDOUT_2=--eval-every" "-DSTDOUT_3=--jobs")
 rmdp_cli_test(learn_s2l EXIT 0
-  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 50 --runs 2 --eval-every 10 --out out
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 50 --runs 2 --eval-every 10 -o out
   CHECKS "-DSTDOUT_0=^s2l: 2 run\\(s\\) x 50 episodes on \\|S\\| = 42" "-DSTDOUT_1=policy usage: concrete"
          "-DSTDOUT_2=V\\* = 0\\.3998" "-DSTDOUT_3=wrote out/episodes\\.csv and out/summary\\.json"
          "-DSTDERR_NOT_0=runs")
@@ -135,7 +136,7 @@ rmdp_cli_test(learn_zero_episodes EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo sa
   CHECKS "-DSTDERR_0=--episodes")
 rmdp_cli_test(learn_bad_abstract_type EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo active --abstract-types room
   CHECKS "-DSTDERR_0=--abstract-types: " "-DSTDERR_1=room")
-rmdp_cli_test(learn_out_unwritable EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 --out /proc/rmdp-no
+rmdp_cli_test(learn_out_unwritable EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 --output /proc/rmdp-no
   CHECKS "-DSTDERR_0=/proc/rmdp-no")
 foreach(algo sarsa active passive s2l)
   add_test(NAME cli.learn_jobs_${algo}
@@ -186,7 +187,7 @@ rmdp_cli_test(abstract_bad_explore_by EXIT 1
 set(RMDP_NAVIGATION "${PROJECT_SOURCE_DIR}/domains/navigation.rmdp")
 rmdp_cli_test(show_help EXIT 0 ARGS show --help
   CHECKS "-DSTDOUT_0=Usage: rmdp show" "-DSTDOUT_1=--policy POLICY\\.json" "-DSTDOUT_2=--optimal"
-         "-DSTDOUT_3=--png OUT\\.png" "-DSTDOUT_4=--numbers")
+         "-DSTDOUT_3=-o,--output PICTURE" "-DSTDOUT_4=--numbers")
 rmdp_cli_test(show_map EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=4
   CHECKS "-DSTDOUT_0=^map [^\n]*navigation\\.map, task goal=4 slip=p0: 184 cells, goal 4\n#####################\n#AAAG#BBBB#CCCC#DDDD#\n"
          "-DSTDOUT_1=\n#HHH#################\n#####################\n$")
@@ -235,10 +236,10 @@ endif()
 # rmdp run compiles every task of a study in the same confined child, under the same flags.
 if(NOT RMDP_SANITIZE)
   rmdp_cli_test(run_memory_limit EXIT 1
-    ARGS run ${RMDP_CLI_DATA}/memory_hog.toml --out o --memory-limit 256 --time-limit 60
+    ARGS run ${RMDP_CLI_DATA}/memory_hog.toml -o o --memory-limit 256 --time-limit 60
     CHECKS "-DSTDERR_0=memory_hog.rmdp: error: " "-DSTDERR_1=memory limit of 256 MiB")
 endif()
-rmdp_cli_test(run_max_states EXIT 1 ARGS run ${RMDP_CLI_DATA}/corridor_study.toml --out o --max-states 2
+rmdp_cli_test(run_max_states EXIT 1 ARGS run ${RMDP_CLI_DATA}/corridor_study.toml -o o --max-states 2
   CHECKS "-DSTDERR_0=corridor.rmdp:" "-DSTDERR_1=more than 2 reachable states .--max-states.")
 rmdp_cli_test(check_max_states EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --max-states 2
   CHECKS "-DSTDERR_0=corridor.rmdp:" "-DSTDERR_1=more than 2 reachable states .--max-states."
@@ -252,37 +253,37 @@ rmdp_cli_test(time_limit_above_a_day EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor
 # Outputs: special files are refused, not replaced; bad paths fail before any work; every {run}
 # is replaced; stale temporaries of killed runs are removed (docs/security.md, "Outputs").
 set(RMDP_CORRIDOR "${RMDP_CLI_DATA}/corridor.rmdp")
-rmdp_cli_test(export_onto_fifo EXIT 1 ARGS compile ${RMDP_CORRIDOR} --export model.fifo
+rmdp_cli_test(export_onto_fifo EXIT 1 ARGS compile ${RMDP_CORRIDOR} -o model.fifo
   CHECKS -DMKFIFO=model.fifo
-         "-DSTDERR_0=^rmdp: error: --export: cannot write \"model\\.fifo\": it is a FIFO, not a regular file\n$")
-rmdp_cli_test(export_onto_symlink EXIT 1 ARGS compile ${RMDP_CORRIDOR} --export link.json
+         "-DSTDERR_0=^rmdp: error: --output: cannot write \"model\\.fifo\": it is a FIFO, not a regular file\n$")
+rmdp_cli_test(export_onto_symlink EXIT 1 ARGS compile ${RMDP_CORRIDOR} --output link.json
   CHECKS -DSYMLINK=link.json=elsewhere.json -DNO_FILE=elsewhere.json
-         "-DSTDERR_0=^rmdp: error: --export: cannot write \"link\\.json\": it is a symbolic link")
-rmdp_cli_test(export_empty_path EXIT 2 ARGS compile ${RMDP_CORRIDOR} --export <empty>
-  CHECKS "-DSTDERR_0=^--export: the path is empty\n")
-rmdp_cli_test(export_removes_stale_temporaries EXIT 0 ARGS compile ${RMDP_CORRIDOR} --export model.json
+         "-DSTDERR_0=^rmdp: error: --output: cannot write \"link\\.json\": it is a symbolic link")
+rmdp_cli_test(export_empty_path EXIT 2 ARGS compile ${RMDP_CORRIDOR} -o <empty>
+  CHECKS "-DSTDERR_0=^--output: the path is empty\n")
+rmdp_cli_test(export_removes_stale_temporaries EXIT 0 ARGS compile ${RMDP_CORRIDOR} -o model.json
   CHECKS -DTOUCH=model.json.rmdp.tmp-2147483646-0 -DNO_FILE=model.json.rmdp.tmp-2147483646-0 -DFILES=model.json)
-rmdp_cli_test(abstract_output_empty_path EXIT 2 ARGS abstract ${RMDP_CORRIDOR} --output <empty>
+rmdp_cli_test(abstract_output_empty_path EXIT 2 ARGS abstract ${RMDP_CORRIDOR} -o <empty>
   CHECKS "-DSTDERR_0=^--output: the path is empty\n")
 rmdp_cli_test(abstract_output_fifo EXIT 1 ARGS abstract ${RMDP_CORRIDOR} --output out.fifo
   CHECKS -DMKFIFO=out.fifo "-DSTDERR_0=^rmdp: error: --output: cannot write \"out\\.fifo\": it is a FIFO")
-rmdp_cli_test(learn_out_empty_path EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --out <empty>
-  CHECKS "-DSTDERR_0=^--out: the path is empty\n")
-rmdp_cli_test(learn_out_fifo_summary EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 --out o
+rmdp_cli_test(learn_out_empty_path EXIT 2 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --output <empty>
+  CHECKS "-DSTDERR_0=^--output: the path is empty\n")
+rmdp_cli_test(learn_out_fifo_summary EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 -o o
   CHECKS -DMKDIR=o -DMKFIFO=o/summary.json -DNO_FILE=o/episodes.csv "-DSTDOUT_NOT_0=sarsa:"
-         "-DSTDERR_0=^rmdp: error: --out: cannot write \"o/summary\\.json\": it is a FIFO, not a regular file\n$")
+         "-DSTDERR_0=^rmdp: error: --output: cannot write \"o/summary\\.json\": it is a FIFO, not a regular file\n$")
 # The policy path is checked before learning: no output folder was written and nothing learned.
 rmdp_cli_test(learn_bad_policy_path_fails_first EXIT 1
-  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 20 --out o --save-abstract-policy no-such-dir/p.json
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 20 -o o --save-abstract-policy no-such-dir/p.json
   CHECKS -DNO_FILE=o "-DSTDOUT_NOT_0=s2l:"
          "-DSTDERR_0=^rmdp: error: --save-abstract-policy: cannot write \"no-such-dir/p\\.json\": the folder \"no-such-dir\" does not exist\n$")
 rmdp_cli_test(learn_policy_pattern_every_run EXIT 0
   ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 5 --runs 2 --save-abstract-policy p{run}-of-{run}.json --no-progress
   CHECKS "-DFILES=p0-of-0.json|p1-of-1.json" -DNO_FILE=p0-of-{run}.json "-DSTDOUT_0=wrote abstract policy p1-of-1\\.json")
 rmdp_cli_test(learn_policy_in_new_out_folder EXIT 0
-  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 5 --out new/o --save-abstract-policy new/o/p.json --no-progress
+  ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --episodes 5 --output new/o --save-abstract-policy new/o/p.json --no-progress
   CHECKS "-DFILES=new/o/p.json|new/o/summary.json")
-rmdp_cli_test(learn_out_publishes_both EXIT 0 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 --out o --no-progress
+rmdp_cli_test(learn_out_publishes_both EXIT 0 ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 5 -o o --no-progress
   CHECKS "-DFILES=o/episodes.csv|o/summary.json")
 
 # Inputs that are not regular files are refused instead of read until they end.
@@ -290,8 +291,8 @@ rmdp_cli_test(show_map_fifo EXIT 1 ARGS show ${RMDP_NAVIGATION} --map map.fifo
   CHECKS -DMKFIFO=map.fifo "-DSTDERR_0=^rmdp: error: --map: cannot read \"map\\.fifo\": it is a FIFO, not a regular file\n$")
 rmdp_cli_test(show_policy_fifo EXIT 1 ARGS show ${RMDP_NAVIGATION} --policy p.fifo
   CHECKS -DMKFIFO=p.fifo "-DSTDERR_0=^rmdp: error: --policy: cannot read \"p\\.fifo\": it is a FIFO, not a regular file\n$")
-rmdp_cli_test(show_png_empty_path EXIT 2 ARGS show ${RMDP_NAVIGATION} --png <empty>
-  CHECKS "-DSTDERR_0=^--png: the path is empty\n")
+rmdp_cli_test(show_picture_empty_path EXIT 2 ARGS show ${RMDP_NAVIGATION} -o <empty>
+  CHECKS "-DSTDERR_0=^--output: the path is empty\n")
 rmdp_cli_test(learn_reuse_fifo EXIT 1 ARGS learn ${RMDP_KEYS_DOORS} --algo s2l --reuse p.fifo
   CHECKS -DMKFIFO=p.fifo "-DSTDERR_0=^rmdp: error: --reuse: cannot read \"p\\.fifo\": it is a FIFO, not a regular file\n$")
 # The binder names the abstraction setting that makes a policy file unusable; rmdp names its flag.
@@ -343,7 +344,7 @@ rmdp_cli_flag_test(flag_results_too_large 1
   "^rmdp: error: --runs 100000000 x --episodes 1000000000000: the results would take about [0-9.]+ [TPEZY]B \\([0-9]+ bytes per episode\\), more than the memory \\([0-9.]+ [MGT]B\\)\n$"
   learn ${RMDP_KEYS_DOORS} --algo sarsa --runs 100000000 --episodes 1000000000000)
 rmdp_cli_test(flag_seed_largest EXIT 0
-  ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 3 --seed 18446744073709551615 --out o --no-progress
+  ARGS learn ${RMDP_KEYS_DOORS} --algo sarsa --episodes 3 --seed 18446744073709551615 -o o --no-progress
   CHECKS -DCONTENT_FILE=o/summary.json "-DCONTENT_0=\"seed\": \"18446744073709551615\",")
 
 # rmdp run: a small sweep (data/sweep.toml) resumed, sharded, interrupted, and refused where the
@@ -359,11 +360,11 @@ rmdp_cli_test(run_help EXIT 0 ARGS run --help
   CHECKS "-DSTDOUT_0=Usage: rmdp run" "-DSTDOUT_1=--shard I/N " "-DSTDOUT_2=--new-study"
          "-DSTDOUT_3=--set KEY=VALUE " "-DSTDOUT_NOT_0=I/N:" "-DSTDOUT_NOT_1=KEY=VALUE:")
 # A stage the study does not have is a flag out of its range, as --shard 4/3 is.
-rmdp_cli_test(run_stage_out_of_range EXIT 2 ARGS run ${RMDP_SWEEP} --stage 5 --out o
+rmdp_cli_test(run_stage_out_of_range EXIT 2 ARGS run ${RMDP_SWEEP} --stage 5 -o o
   CHECKS "-DSTDERR_0=^--stage: must be below the study's number of stages, 2, got 5\n$")
 # An error inside one run names the file's key, the part, the task and the run, and no
 # internal settings name; the run that finished before it is kept.
-rmdp_cli_test(run_error_in_run EXIT 1 ARGS run ${RMDP_CLI_DATA}/run_error.toml --out o --no-progress
+rmdp_cli_test(run_error_in_run EXIT 1 ARGS run ${RMDP_CLI_DATA}/run_error.toml -o o --no-progress
   CHECKS "-DSTDERR_0=^rmdp: error: [^\n]*run_error\\.toml: algorithm\\[1\\]\\.explore_by: [^\n]*no_such_predicate[^\n]* \\(part \"act\", task 0 \\(goal=c14\\), run 0\\)\n$"
          "-DSTDERR_NOT_0=AbstractionSettings")
 rmdp_cli_test(run_shard_out_of_range EXIT 2 ARGS run ${RMDP_SWEEP} --shard 4/3
@@ -372,7 +373,7 @@ rmdp_cli_test(run_shard_zero EXIT 2 ARGS run ${RMDP_SWEEP} --shard 0/3
   CHECKS "-DSTDERR_0=--shard: expected I/N with 1 <= I <= N, got 0/3")
 rmdp_cli_test(run_shard_malformed EXIT 2 ARGS run ${RMDP_SWEEP} --shard 2
   CHECKS "-DSTDERR_0=--shard: expected I/N, shard I of N \\(e\\.g\\. 2/4\\), got 2")
-rmdp_cli_test(run_out_read_only EXIT 1 ARGS run ${RMDP_SWEEP} --out /proc/rmdp-study
+rmdp_cli_test(run_out_read_only EXIT 1 ARGS run ${RMDP_SWEEP} -o /proc/rmdp-study
   CHECKS "-DSTDERR_0=^rmdp: error: [^\n]*/proc/rmdp-study")
 rmdp_cli_test(run_missing_experiment EXIT 1 ARGS run no-such.toml
   CHECKS "-DSTDERR_0=no-such\\.toml" -DNO_FILE=results)
@@ -381,17 +382,17 @@ rmdp_cli_test(run_bad_set EXIT 2 ARGS run ${RMDP_SWEEP} --set runs
 
 # rmdp run --slurm (docs/experiments.md, "SLURM"): job scripts without a scheduler, a missing
 # sbatch, and flags that make no sense with it. The sweep has two stages.
-rmdp_cli_test(run_slurm_scripts EXIT 0 ARGS run ${RMDP_SWEEP} --out o --slurm --shards 2
+rmdp_cli_test(run_slurm_scripts EXIT 0 ARGS run ${RMDP_SWEEP} -o o --slurm --shards 2
   --slurm-option=--partition=debug
   CHECKS "-DSTDOUT_0=wrote [^\n]*/o/slurm/stage0\\.sbatch\n" "-DSTDOUT_1=/o/slurm/stage1\\.sbatch\n"
          "-DFILES=o/study.json|o/slurm/stage0.sbatch|o/slurm/stage1.sbatch" -DNO_FILE=o/slurm/stage2.sbatch
          -DCONTENT_FILE=o/slurm/stage1.sbatch "-DCONTENT_0=\n#SBATCH --array=1-2\n"
          "-DCONTENT_1=\n#SBATCH --partition=debug\n" "-DCONTENT_2=--shard \"\\$\\{SLURM_ARRAY_TASK_ID\\}/2\" --stage 1 --jobs 1 '--time-limit' '5' '--memory-limit' '4096' '--max-states' '1000000'\n")
-rmdp_cli_test(run_slurm_no_sbatch EXIT 1 ARGS run ${RMDP_SWEEP} --out o --slurm --submit
+rmdp_cli_test(run_slurm_no_sbatch EXIT 1 ARGS run ${RMDP_SWEEP} -o o --slurm --submit
   CHECKS "-DSTDERR_0=^rmdp: error: sbatch not found on PATH\n$" "-DFILES=o/slurm/stage1.sbatch")
 set_tests_properties(cli.run_slurm_no_sbatch PROPERTIES
   ENVIRONMENT "PATH=${CMAKE_CURRENT_BINARY_DIR}/work/no-programs-here")
-rmdp_cli_test(run_slurm_bad_option EXIT 1 ARGS run ${RMDP_SWEEP} --out o --slurm --slurm-option=partition=x
+rmdp_cli_test(run_slurm_bad_option EXIT 1 ARGS run ${RMDP_SWEEP} -o o --slurm --slurm-option=partition=x
   CHECKS "-DSTDERR_0=^rmdp: error: --slurm-option: must each be one sbatch option starting with '-', got \"partition=x\"\n$")
 rmdp_cli_test(run_slurm_shards_zero EXIT 2 ARGS run ${RMDP_SWEEP} --slurm --shards 0
   CHECKS "-DSTDERR_0=--shards" -DNO_FILE=results)
@@ -411,7 +412,7 @@ add_dependencies(test_run_kill rmdp)
 # rmdp report: a study's output folder as tables, curves, a summary and figures.
 rmdp_cli_test(report_help EXIT 0 ARGS report --help
   CHECKS "-DSTDOUT_0=Usage: rmdp report" "-DSTDOUT_1=--window W" "-DSTDOUT_2=--no-figures"
-         "-DSTDOUT_3=--out DIR" "-DSTDOUT_4=Exit status: 0 when the report is written")
+         "-DSTDOUT_3=-o,--output DIR" "-DSTDOUT_4=Exit status: 0 when the report is written")
 rmdp_cli_test(report_not_a_study EXIT 1 ARGS report empty
   CHECKS -DMKDIR=empty "-DSTDERR_0=^rmdp: error: \"empty\" is not a study's output folder: it has no study\\.json\n$"
          -DNO_FILE=empty/report)

@@ -6,7 +6,7 @@ file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 function(learn out)
   execute_process(COMMAND "${RMDP}" learn "${DOMAIN}" --algo s2l --episodes 30 --eval-every 10
-                          --seed 77 --out ${out} --no-progress ${ARGN}
+                          --seed 77 -o ${out} --no-progress ${ARGN}
     WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "rmdp learn ${ARGN} failed (${rc}):\n${stdout}\n${stderr}")

@@ -5,7 +5,7 @@ file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 foreach(jobs 1 2)
   execute_process(COMMAND "${RMDP}" learn "${DOMAIN}" --algo ${ALGO} --runs 6 --episodes 80 --eval-every 20
-                          --seed 123 --jobs ${jobs} --out out${jobs} --no-progress
+                          --seed 123 --jobs ${jobs} -o out${jobs} --no-progress
     WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "rmdp learn --jobs ${jobs} failed (${rc}):\n${out}\n${err}")

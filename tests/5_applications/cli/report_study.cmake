@@ -30,7 +30,7 @@ function(expect_same a b)
   endif()
 endfunction()
 
-run(0 "${RMDP}" run "${EXPERIMENT}" --out study --no-progress)
+run(0 "${RMDP}" run "${EXPERIMENT}" -o study --no-progress)
 
 # 2 tasks x 2 runs x (2 Sarsa grid points + S2L-RL + reuse) = 16 runs of 30 episodes.
 run(0 "${RMDP}" report study)
@@ -68,7 +68,7 @@ foreach(figure learning_keys_doors_task0 learning_keys_doors_all values_keys_doo
 endforeach()
 
 # The report is a function of the folder: again, into another folder, the same bytes.
-run(0 "${RMDP}" report study --out again --no-figures)
+run(0 "${RMDP}" report study -o again --no-figures)
 foreach(f runs.csv curves.csv summary.json)
   expect_same(study/report/${f} again/${f})
 endforeach()
@@ -77,7 +77,7 @@ endforeach()
 file(READ "${WORK_DIR}/study/study.json" study)
 string(JSON removed GET "${study}" runs 0 id)
 file(REMOVE_RECURSE "${WORK_DIR}/study/runs/${removed}")
-run(0 "${RMDP}" report study --out partial --no-figures)
+run(0 "${RMDP}" report study -o partial --no-figures)
 expect_match("${err}" "warning: 1 of 16 runs of the study are missing \\(listed in summary\\.json\\); reporting the 15 that are there"
   "stderr")
 expect_match("${err}" "runs/${removed}" "stderr")
@@ -88,7 +88,7 @@ if(NOT missing_id STREQUAL removed)
 endif()
 
 # Without gnuplot: the tables and the summary, then exit 1 naming gnuplot and --no-figures.
-run(1 "${RMDP}" report study --out nognuplot --gnuplot rmdp-no-such-gnuplot)
+run(1 "${RMDP}" report study -o nognuplot --gnuplot rmdp-no-such-gnuplot)
 expect_match("${err}" "rmdp: error: gnuplot \\(\"rmdp-no-such-gnuplot\"\\) cannot be run.*--no-figures"
   "stderr")
 foreach(f runs.csv curves.csv summary.json)
@@ -102,10 +102,10 @@ if(drawn)
 endif()
 
 # The study's folder cannot take the report (here a file in the way; a read-only folder alike):
-# the error names the folder and --out (after the warning that no run is there).
+# the error names the folder and -o (after the warning that no run is there).
 file(COPY "${WORK_DIR}/study/study.json" DESTINATION "${WORK_DIR}/blocked")
 file(WRITE "${WORK_DIR}/blocked/report" "in the way")
 run(1 "${RMDP}" report blocked --no-figures)
-expect_match("${err}" "rmdp: error: cannot create the report's folder \"blocked/report\": .*; write it elsewhere with --out DIR\n$"
+expect_match("${err}" "rmdp: error: cannot create the report's folder \"blocked/report\": .*; write it elsewhere with -o DIR\n$"
   "stderr")
 file(REMOVE_RECURSE "${WORK_DIR}")

@@ -16,7 +16,7 @@
 #   FILES         paths (relative to WORK_DIR, separated by '|') that must exist afterwards
 #   CONTENT_FILE  a file (relative to WORK_DIR) whose text must match CONTENT_0 .. CONTENT_3
 # In every case no temporary file (*.tmp-*) may be left in WORK_DIR.
-#   JSON_FILE     a model written by `rmdp compile --export` (relative to WORK_DIR), checked with
+#   JSON_FILE     a model written by `rmdp compile -o` (relative to WORK_DIR), checked with
 #                 string(JSON): format, version and JSON_STATES / JSON_ACTIONS / JSON_PAIRS /
 #                 JSON_OUTCOMES / JSON_GOALS / JSON_INITIAL when given
 cmake_minimum_required(VERSION 3.25)

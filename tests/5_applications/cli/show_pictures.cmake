@@ -1,5 +1,5 @@
-# cmake -P script behind the cli.show_png* tests (see CMakeLists.txt beside it): `rmdp show --png
-# --svg` in a fresh folder. Variables (-D...):
+# cmake -P script behind the cli.show_pictures and cli.show_no_gnuplot tests (see CMakeLists.txt
+# beside it): `rmdp show -o map.png --output map.svg` in a fresh folder. Variables (-D...):
 #   RMDP, WORK_DIR, DOMAIN  the program, the folder (emptied first), the navigation domain file
 #   GNUPLOT                 the gnuplot found at configure time ("" or *-NOTFOUND when none)
 #   MODE                    "pictures": with gnuplot, both files are written whole (PNG signature,
@@ -10,7 +10,7 @@ cmake_minimum_required(VERSION 3.25)
 
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
-set(args show "${DOMAIN}" --task goal=4 --optimal --png map.png --svg map.svg)
+set(args show "${DOMAIN}" --task goal=4 --optimal -o map.png --output map.svg)
 if(MODE STREQUAL "no_gnuplot")
   # rmdp links only shared libraries from standard locations, so an empty PATH hides gnuplot alone.
   set(command "${CMAKE_COMMAND}" -E env "PATH=${WORK_DIR}/empty-path" "${RMDP}" ${args})

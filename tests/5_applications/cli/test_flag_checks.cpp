@@ -66,8 +66,8 @@ TEST_CASE("paths: empty ones are refused, sizes beyond the memory are refused wi
           "[cli][flags]") {
   CHECK(check(non_empty_path(), "") == "the path is empty");
   CHECK(check(non_empty_path(), "x").empty());
-  CHECK_THROWS_WITH(check_output_file_flag("--export", "/dev/null"),
-                    "--export: cannot write \"/dev/null\": it is a device, not a regular file");
+  CHECK_THROWS_WITH(check_output_file_flag("--output", "/dev/null"),
+                    "--output: cannot write \"/dev/null\": it is a device, not a regular file");
   CHECK_THROWS_WITH(check_input_file_flag("--map", "/dev/zero"),
                     "--map: cannot read \"/dev/zero\": it is a device, not a regular file");
   CHECK_NOTHROW(

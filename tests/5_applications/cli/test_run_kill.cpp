@@ -33,7 +33,7 @@ namespace {
 const fs::path experiment_file =
     fs::path(RMDP_SOURCE_DIR) / "tests" / "5_applications" / "cli" / "data" / "sweep.toml";
 
-/// Starts `rmdp run EXPERIMENT --out OUT --jobs 2`, its output to OUT.log.
+/// Starts `rmdp run EXPERIMENT -o OUT -j 2`, its output to OUT.log.
 pid_t start_run(const fs::path& out) {
   const std::string log = out.string() + ".log";
   posix_spawn_file_actions_t actions;
@@ -42,18 +42,9 @@ pid_t start_run(const fs::path& out) {
                                    O_WRONLY | O_CREAT | O_APPEND, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   // A few seconds of work in all, so that the kills fall inside runs and between them.
-  std::vector<std::string> words{RMDP_EXECUTABLE,
-                                 "run",
-                                 experiment_file.string(),
-                                 "--out",
-                                 out.string(),
-                                 "--jobs",
-                                 "2",
-                                 "--no-progress",
-                                 "--set",
-                                 "experiment.episodes=12000",
-                                 "--set",
-                                 "experiment.runs=4"};
+  std::vector<std::string> words{
+      RMDP_EXECUTABLE, "run",   experiment_file.string(),    "-o",    out.string(),       "-j", "2",
+      "--no-progress", "--set", "experiment.episodes=12000", "--set", "experiment.runs=4"};
   std::vector<char*> argv;
   for (std::string& w : words) argv.push_back(w.data());
   argv.push_back(nullptr);

@@ -139,7 +139,7 @@ TEST_CASE("write_slurm_scripts writes one job array per stage, one array task pe
   const std::string base =
       tmp + "/rmdp slurm " + q + "test\" scripts-" + std::to_string(::getpid());
   const std::string expected_exec = "exec '" + base + "/bin dir/rmdp' run '" + base +
-                                    "/my study.toml' --out '" + base +
+                                    "/my study.toml' --output '" + base +
                                     "/results 50%' --shard \"${SLURM_ARRAY_TASK_ID}/3\" --stage 1 "
                                     "--jobs 2\n";
   CHECK(text.substr(text.size() - expected_exec.size()) == expected_exec);
@@ -161,7 +161,7 @@ TEST_CASE("An array task's script runs rmdp with its shard, stage, paths and ove
   REQUIRE(std::system(("SLURM_ARRAY_TASK_ID=2 bash " + shell_word(scripts[1].string())).c_str()) ==
           0);
   CHECK(lines_of(rmdp::test::read_text(args)) ==
-        std::vector<std::string>{"run", s.experiment_file.string(), "--out", s.out.string(),
+        std::vector<std::string>{"run", s.experiment_file.string(), "--output", s.out.string(),
                                  "--shard", "2/3", "--stage", "1", "--jobs", "2", "--set",
                                  "experiment.name=\"it's a", "study\""});
 }

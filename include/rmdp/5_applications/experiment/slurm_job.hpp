@@ -24,7 +24,7 @@ struct SlurmJobSettings {
 };
 
 /// Writes out/slurm/stage<k>.sbatch for every stage and returns them in stage order. Each array
-/// task k runs `rmdp run EXPERIMENT --out OUT --shard k/N --stage s --jobs J RUN_ARGUMENTS...`;
+/// task k runs `rmdp run EXPERIMENT --output OUT --shard k/N --stage s --jobs J RUN_ARGUMENTS...`;
 /// logs go to out/slurm/. Throws SettingsError ("SlurmJobSettings::shards must be at least 1") or
 /// rmdp::Error naming a file that cannot be written.
 std::vector<std::filesystem::path> write_slurm_scripts(const SlurmJobSettings& settings);

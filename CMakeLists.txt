@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(rmdp VERSION 0.1.0 DESCRIPTION "Reinforcement learning over relational MDPs with abstraction and transfer" LANGUAGES CXX)
+project(rmdp VERSION 0.2.0 DESCRIPTION "Reinforcement learning over relational MDPs with abstraction and transfer" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

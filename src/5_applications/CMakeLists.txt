@@ -29,16 +29,5 @@ rmdp_add_library(experiment LAYER applications PEERS transfer
   DEPENDS rmdp::agents rmdp::domain rmdp::transfer
   PRIVATE_DEPENDS Threads::Threads Boost::headers $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
     tomlplusplus::tomlplusplus OpenSSL::Crypto)
-# Every run records the version and, in a git checkout, the commit it was built from: the header
-# is brought up to date at every build (cmake/git_commit.cmake).
-set(rmdp_git_commit_header "${CMAKE_CURRENT_BINARY_DIR}/generated/rmdp_git_commit.hpp")
-add_custom_target(rmdp_git_commit
-  COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" "-DOUTPUT=${rmdp_git_commit_header}"
-    -P "${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake"
-  BYPRODUCTS "${rmdp_git_commit_header}" VERBATIM)
-add_dependencies(rmdp_experiment rmdp_git_commit)
-target_include_directories(rmdp_experiment PRIVATE "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>")
-set_source_files_properties(experiment/run_record.cpp PROPERTIES
-  COMPILE_DEFINITIONS "RMDP_VERSION=\"${PROJECT_VERSION}\"" OBJECT_DEPENDS "${rmdp_git_commit_header}")
 
 add_subdirectory(cli)

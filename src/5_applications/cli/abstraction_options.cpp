@@ -29,8 +29,8 @@ void add_abstraction_options(CLI::App& command, AbstractionOptions& options) {
       ->check(CLI::IsMember({"variant", "core"}));
   command
       .add_option("--substitution", options.substitution,
-                  "S_σ semantics for --verify and verification: plain (the paper's) or injective; "
-                  "the abstraction map does not depend on it")
+                  "S_σ semantics of the partition check: plain (the paper's) or injective; the "
+                  "abstraction map does not depend on it")
       ->check(CLI::IsMember({"plain", "injective"}));
   command
       .add_option("--action-variables", options.action_variables,

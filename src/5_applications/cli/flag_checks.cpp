@@ -1,13 +1,16 @@
 #include "flag_checks.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iterator>
 #include <string_view>
 #include <system_error>
 
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -151,14 +154,20 @@ void check_output_folder_flag(const std::string& flag, const std::filesystem::pa
 }
 
 void check_input_file_flag(const std::string& flag, const std::filesystem::path& path) {
+  const auto refuse = [&](const std::string& what) {
+    throw Error(flag + ": cannot read \"" + path.string() + "\": " + what);
+  };
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return;
-  const std::string what = S_ISDIR(st.st_mode)    ? "it is a folder"
-                           : S_ISFIFO(st.st_mode) ? "it is a FIFO, not a regular file"
-                           : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)
-                               ? "it is a device, not a regular file"
-                               : "it is not a regular file";
-  throw Error(flag + ": cannot read \"" + path.string() + "\": " + what);
+  if (::stat(path.c_str(), &st) != 0)
+    refuse(errno == ENOENT || errno == ENOTDIR ? "it does not exist" : std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    refuse(S_ISDIR(st.st_mode)                          ? "it is a folder"
+           : S_ISFIFO(st.st_mode)                       ? "it is a FIFO, not a regular file"
+           : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "it is a device, not a regular file"
+                                                        : "it is not a regular file");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) refuse(std::strerror(errno));
+  ::close(fd);
 }
 
 void check_result_size(const std::string& runs_flag, std::uint64_t runs,

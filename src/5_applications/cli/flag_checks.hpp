@@ -43,9 +43,10 @@ void check_output_file_flag(const std::string& flag, const std::filesystem::path
 /// The same for an output folder (check_output_folder).
 void check_output_folder_flag(const std::string& flag, const std::filesystem::path& dir);
 
-/// Throws rmdp::Error `FLAG: cannot read "PATH": REASON` when `path` exists but is not a regular
-/// file (a FIFO or a device would block or never end). A missing file is left to the reader,
-/// which names it.
+/// Throws rmdp::Error `FLAG: cannot read "PATH": REASON` unless `path` is a regular file this
+/// process can open for reading: a missing file ("it does not exist"), one it may not read, and a
+/// FIFO, a device or a folder (which would block or never end) are refused before any work, in
+/// terms of the flag that named them (an error in an input: exit 1).
 void check_input_file_flag(const std::string& flag, const std::filesystem::path& path);
 
 /// Throws rmdp::Error unless runs x episodes episode records (`bytes_each` bytes) fit in this

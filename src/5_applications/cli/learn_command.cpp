@@ -23,8 +23,10 @@
 #include "abstraction_options.hpp"
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "progress_line.hpp"
 #include "removed_flags.hpp"
 #include "report_error.hpp"
+#include "rmdp/0_base/base/version.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/5_applications/experiment/experiment.hpp"
 #include "rmdp/5_applications/experiment/output.hpp"
@@ -107,30 +109,19 @@ struct LearnCommandOptions {
   bool no_progress = false;
 };
 
-/// Progress on a terminal: runs done, episodes per second, ETA; one line rewritten in place, at
-/// most ten times a second.
-class ProgressLine {
- public:
-  explicit ProgressLine(bool enabled) : enabled_(enabled) {}
-  void operator()(const experiment::Progress& p) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (p.runs_done != p.runs_total && now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    const double rate =
-        p.elapsed_seconds > 0 ? static_cast<double>(p.episodes_done) / p.elapsed_seconds : 0.0;
-    const double eta =
-        rate > 0 ? static_cast<double>(p.episodes_total - p.episodes_done) / rate : 0.0;
-    std::fprintf(stderr, "\rrmdp learn: runs %zu/%zu, %.0f episodes/s, ETA %.0f s   ", p.runs_done,
-                 p.runs_total, rate, eta);
-    if (p.runs_done == p.runs_total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  bool enabled_;
-  std::chrono::steady_clock::time_point last_{};
-};
+/// Progress: runs done, episodes per second, ETA.
+void show_progress(ProgressLine& line, const experiment::Progress& p) {
+  const bool last = p.runs_done == p.runs_total;
+  if (!line.due(last)) return;
+  const double rate =
+      p.elapsed_seconds > 0 ? static_cast<double>(p.episodes_done) / p.elapsed_seconds : 0.0;
+  const double eta =
+      rate > 0 ? static_cast<double>(p.episodes_total - p.episodes_done) / rate : 0.0;
+  char text[160];
+  std::snprintf(text, sizeof text, "rmdp learn: runs %zu/%zu, %.0f episodes/s, ETA %.0f s   ",
+                p.runs_done, p.runs_total, rate, eta);
+  line.show(text, last);
+}
 
 void print_summary(std::ostream& out, const experiment::ExperimentResult& result,
                    const experiment::ExperimentSettings& settings,
@@ -179,12 +170,7 @@ void print_summary(std::ostream& out, const experiment::ExperimentResult& result
 
 // Everything that can be known from the command line is checked before the compilation and the
 // learning: a bad path must not cost the results. Returns the policy files to save.
-std::vector<std::string> check_before_learning(const LearnCommandOptions& o,
-                                               experiment::Algorithm algorithm) {
-  if (!o.reuse.empty() && algorithm != experiment::Algorithm::s2l)
-    throw Error("--reuse needs --algo s2l (past policies are S2L-RL's, Algorithm 4)");
-  if (!o.save_abstract_policy.empty() && algorithm == experiment::Algorithm::sarsa)
-    throw Error("--save-abstract-policy needs an abstract level: --algo active, passive or s2l");
+std::vector<std::string> check_before_learning(const LearnCommandOptions& o) {
   check_result_size("--runs", o.runs, "--episodes", o.episodes, sizeof(agents::EpisodeStatistics));
   for (const std::string& file : o.reuse) check_input_file_flag("--reuse", file);
   if (!o.output.empty()) {
@@ -243,7 +229,7 @@ int run_learn(const LearnCommandOptions& o) {
   try {
     const abstraction::AbstractionSettings abstraction_settings = settings_of(o.abstraction);
     const experiment::Algorithm algorithm = algorithm_named(o.algorithm);
-    const std::vector<std::string> save_files = check_before_learning(o, algorithm);
+    const std::vector<std::string> save_files = check_before_learning(o);
     const LoadedTask loaded = load_and_compile(o.task);
     const abstraction::Abstraction a =
         abstraction::abstract_task(loaded.task, abstraction_settings);
@@ -254,14 +240,16 @@ int run_learn(const LearnCommandOptions& o) {
     const std::vector<agents::PastPolicy> bound =
         transfer::load_past_policies(reuse_files, a, loaded.task.domain_name);
 
-    const bool show_progress = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
-    ProgressLine line(show_progress);
+    const bool progress = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
+    ProgressLine line(progress);
+    if (progress) end_progress_line_on_signals();
     const experiment::ExperimentResult result = experiment::run_experiment(
-        a, settings, bound, [&line](const experiment::Progress& pr) { line(pr); });
+        a, settings, bound, [&line](const experiment::Progress& pr) { show_progress(line, pr); });
+    line.end();
 
     if (!o.output.empty()) {
       experiment::ExperimentContext context;
-      context.tool_version = RMDP_VERSION;
+      context.tool_version = rmdp::version();
       context.domain_file = o.task.file;
       context.domain = loaded.task.domain_name;
       context.task = loaded.task.parameters;
@@ -334,8 +322,7 @@ Command add_learn_command(CLI::App& parent) {
   app->add_option(
          "--reuse", o->reuse,
          "Abstract policy files of other tasks of the domain, reused as S2L-RL's past policies")
-      ->check(non_empty_path())
-      ->check(CLI::ExistingFile);
+      ->check(non_empty_path());
   app->add_option("--save-abstract-policy", o->save_abstract_policy,
                   "Save the learned abstract policy and Q_ab (docs/policy-files.md); every {run} "
                   "in the name is "
@@ -357,17 +344,29 @@ Command add_learn_command(CLI::App& parent) {
       ->check(real_in(-max_initial_q, max_initial_q));
   app->add_option(
          "--tau0", o->initial_temperature,
-         "S2L-RL's initial temperature τ in [0, 1e6] (default 0; the paper uses 10 with reuse)")
+         "S2L-RL's initial temperature τ in [0, 1e6] (default: 10 with --reuse, else 0, as in "
+         "the paper)")
       ->check(real_in(0.0, max_temperature));
   app->add_option("--delta-tau", o->temperature_step,
                   "S2L-RL's temperature step Δτ in [0, 1e6] (default 0.05)")
       ->check(real_in(0.0, max_temperature));
   add_abstraction_options(*app, o->abstraction);
-  app->add_flag("--progress", o->progress,
-                "Show progress on stderr even when it is not a terminal");
-  app->add_flag("--no-progress", o->no_progress, "Never show progress");
+  CLI::Option* progress = app->add_flag("--progress", o->progress,
+                                        "Show progress on stderr even when it is not a terminal");
+  app->add_flag("--no-progress", o->no_progress, "Never show progress")->excludes(progress);
+  // Flags that only some learners use: given with another, the command line is contradictory.
+  app->callback([o] {
+    if (!o->reuse.empty() && o->algorithm != "s2l")
+      throw CLI::ValidationError("--reuse",
+                                 "needs --algo s2l (past policies are S2L-RL's, Algorithm 4)");
+    if (!o->save_abstract_policy.empty() && o->algorithm == "sarsa")
+      throw CLI::ValidationError(
+          "--save-abstract-policy",
+          "needs an abstract level: --algo active, passive or s2l, not sarsa");
+  });
   app->footer(
-      "Exit status: 0 on success, 1 on an error, 2 on a bad command line. See docs/cli.md.");
+      "Exit status: 0 on success, 1 on an error in an input (the domain, a policy file) or while "
+      "learning or writing, 2 on a bad command line. See docs/cli.md.");
   return {app, [o] { return run_learn(*o); }};
 }
 

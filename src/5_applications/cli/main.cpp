@@ -11,16 +11,24 @@
 #include "commands.hpp"
 #include "removed_flags.hpp"
 #include "report_error.hpp"
-
-#ifndef RMDP_VERSION
-#error "RMDP_VERSION must be defined (the project version, from CMake)"
-#endif
+#include "rmdp/0_base/base/version.hpp"
 
 namespace rmdp::cli {
 std::vector<std::string>& command_line() {
   static std::vector<std::string> words;
   return words;
 }
+
+namespace {
+/// "rmdp 0.2.0 (git 1a2b3c4d5e6f)", "-dirty" after the commit when the tree had changes, "(git
+/// unknown)" when not built from git: enough to find the source again.
+std::string version_line() {
+  const std::string commit = git_commit();
+  const std::string shown =
+      commit == "unknown" ? commit : commit.substr(0, 12) + (git_tree_dirty() ? "-dirty" : "");
+  return std::string("rmdp ") + version() + " (git " + shown + ")";
+}
+}  // namespace
 }  // namespace rmdp::cli
 
 int main(int argc, char** argv) {
@@ -35,7 +43,7 @@ int main(int argc, char** argv) {
   command_line().assign(argv, argv + argc);
   try {
     CLI::App app{"rmdp: reinforcement learning over relational MDPs", "rmdp"};
-    app.set_version_flag("-V,--version", "rmdp " RMDP_VERSION, "Print the version and exit");
+    app.set_version_flag("-V,--version", version_line(), "Print the version and exit");
     app.require_subcommand(0, 1);
     app.footer("Run `rmdp COMMAND --help` for the options of a command. See docs/cli.md.");
 

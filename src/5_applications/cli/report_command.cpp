@@ -12,6 +12,7 @@
 #include "flag_checks.hpp"
 #include "removed_flags.hpp"
 #include "report_error.hpp"
+#include "rmdp/0_base/base/error.hpp"
 #include "rmdp/5_applications/experiment/gnuplot.hpp"
 #include "rmdp/5_applications/experiment/report.hpp"
 #include "rmdp/5_applications/experiment/stored_study.hpp"
@@ -48,6 +49,10 @@ void warn_missing(const experiment::StoredStudy& study) {
 
 int run_report(const ReportCommandOptions& o) {
   try {
+    // A folder that is not there is an input that cannot be read (exit 1), named as such.
+    std::error_code missing;
+    if (!std::filesystem::exists(o.dir, missing))
+      throw Error("cannot read the study's folder \"" + o.dir + "\": it does not exist");
     const experiment::StoredStudy study = experiment::load_stored_study(o.dir);
     experiment::ReportSettings settings;
     settings.out = o.output.empty() ? std::filesystem::path(o.dir) / "report"
@@ -94,8 +99,7 @@ Command add_report_command(CLI::App& parent) {
       "report", "Tidy CSV, curves with 95% CIs, a summary and figures of a study's output folder");
   app->add_option("DIR", o->dir, "The study's output folder (rmdp run -o)")
       ->required()
-      ->check(non_empty_path())
-      ->check(CLI::ExistingDirectory);
+      ->check(non_empty_path());
   app->add_option("-o,--output", o->output,
                   "Write the report into this folder (default DIR/report)")
       ->type_name("DIR")
@@ -107,11 +111,13 @@ Command add_report_command(CLI::App& parent) {
       ->type_name("W")
       ->allow_extra_args(false)
       ->check(count_in(1));
-  app->add_flag("--no-figures", o->no_figures,
-                "Write the tables and summary.json only; gnuplot is not needed");
+  CLI::Option* no_figures =
+      app->add_flag("--no-figures", o->no_figures,
+                    "Write the tables and summary.json only; gnuplot is not needed");
   app->add_option("--gnuplot", o->gnuplot, "The gnuplot program (default: gnuplot on PATH)")
       ->type_name("PROGRAM")
-      ->check(non_empty_path());
+      ->check(non_empty_path())
+      ->excludes(no_figures);
   app->footer(
       "Runs of the study that are not finished yet are reported as missing (a warning, and in "
       "summary.json); the report covers the others. Exit status: 0 when the report is written, "

@@ -23,6 +23,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "progress_line.hpp"
 #include "removed_flags.hpp"
 #include "report_error.hpp"
 #include "rmdp/0_base/base/error.hpp"
@@ -42,7 +43,15 @@ std::atomic<bool> stop_requested{false};
 std::atomic<int> stop_signal{0};
 static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
 
+// A second signal ends the process at once (the default action, after ending the progress line):
+// runs that were not published are lost, published ones never are.
 extern "C" void request_stop(int signal_number) {
+  if (stop_requested.load()) {
+    end_progress_line_from_signal();
+    ::signal(signal_number, SIG_DFL);
+    ::raise(signal_number);
+    return;
+  }
   stop_signal.store(signal_number);
   stop_requested.store(true);
 }
@@ -51,9 +60,7 @@ void install_stop_handlers() {
   struct sigaction action {};
   action.sa_handler = request_stop;
   sigemptyset(&action.sa_mask);
-  // A second signal ends the process at once (the default action): runs that were not
-  // published are lost, published ones never are.
-  action.sa_flags = SA_RESETHAND;
+  action.sa_flags = 0;
   ::sigaction(SIGINT, &action, nullptr);
   ::sigaction(SIGTERM, &action, nullptr);
 }
@@ -123,28 +130,18 @@ std::vector<experiment::ExperimentOverride> overrides_of(const std::vector<std::
   return overrides;
 }
 
-/// Progress on a terminal: runs done, ETA; one line rewritten in place, at most ten times a second.
-class ProgressLine {
- public:
-  explicit ProgressLine(bool enabled) : enabled_(enabled) {}
-  void operator()(const experiment::StudyProgress& p) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (p.runs_done != p.runs_total && now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    const double eta = p.runs_done > 0 ? p.elapsed_seconds / static_cast<double>(p.runs_done) *
-                                             static_cast<double>(p.runs_total - p.runs_done)
-                                       : 0.0;
-    std::fprintf(stderr, "\rrmdp run: runs %zu/%zu, %.0f s, ETA %.0f s   ", p.runs_done,
-                 p.runs_total, p.elapsed_seconds, eta);
-    if (p.runs_done == p.runs_total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  bool enabled_;
-  std::chrono::steady_clock::time_point last_{};
-};
+/// Progress: runs done, ETA.
+void show_progress(ProgressLine& line, const experiment::StudyProgress& p) {
+  const bool last = p.runs_done == p.runs_total;
+  if (!line.due(last)) return;
+  const double eta = p.runs_done > 0 ? p.elapsed_seconds / static_cast<double>(p.runs_done) *
+                                           static_cast<double>(p.runs_total - p.runs_done)
+                                     : 0.0;
+  char text[160];
+  std::snprintf(text, sizeof text, "rmdp run: runs %zu/%zu, %.0f s, ETA %.0f s   ", p.runs_done,
+                p.runs_total, p.elapsed_seconds, eta);
+  line.show(text, last);
+}
 
 /// Prints the error in flight in terms of this command's flags: StudyRunSettings and
 /// SlurmJobSettings fields as their flags; the learners' settings (they come from the experiment
@@ -278,8 +275,9 @@ int run_locally(const RunCommandOptions& o, const experiment::Study& study,
   const bool show = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
   ProgressLine line(show);
   const experiment::StudyRunOutcome outcome = experiment::run_study(
-      study, settings, stop_requested, [&line](const experiment::StudyProgress& p) { line(p); });
-  if (show && outcome.stopped) std::fprintf(stderr, "\n");
+      study, settings, stop_requested,
+      [&line](const experiment::StudyProgress& p) { show_progress(line, p); });
+  line.end();
 
   const std::string shard = std::to_string(settings.shard) + "/" + std::to_string(settings.shards);
   std::cout << "study " << study.name << " in " << out.string() << ", shard " << shard << ": "
@@ -392,9 +390,9 @@ Command add_run_command(CLI::App& parent) {
                 "With --slurm: submit the job arrays with sbatch, each stage after the previous "
                 "one succeeded")
       ->needs(slurm);
-  app->add_flag("--progress", o->progress,
-                "Show progress on stderr even when it is not a terminal");
-  app->add_flag("--no-progress", o->no_progress, "Never show progress");
+  CLI::Option* progress = app->add_flag("--progress", o->progress,
+                                        "Show progress on stderr even when it is not a terminal");
+  app->add_flag("--no-progress", o->no_progress, "Never show progress")->excludes(progress);
   app->footer(
       "Exit status: 0 when every run of the shard is done, 1 on an error, 2 on a bad command "
       "line, 3 when runs wait for other shards' runs, 130/143 when interrupted by "

@@ -17,6 +17,7 @@
 #include "flag_checks.hpp"
 #include "removed_flags.hpp"
 #include "report_error.hpp"
+#include "rmdp/0_base/base/error.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/4_learning/eval/value_iteration.hpp"
 #include "rmdp/5_applications/navigation/arrows.hpp"
@@ -76,7 +77,12 @@ int run_show(const ShowCommandOptions& o) {
     const std::filesystem::path map_path =
         o.map.empty() ? std::filesystem::path(o.task.file).replace_extension(".map")
                       : std::filesystem::path(o.map);
-    check_input_file_flag(o.map.empty() ? "the map of FILE" : "--map", map_path);
+    try {
+      check_input_file_flag("--map", map_path);
+    } catch (const Error& e) {
+      if (!o.map.empty()) throw;
+      throw Error(std::string(e.what()) + " (the default: FILE with the extension .map)");
+    }
     if (!o.policy.empty()) check_input_file_flag("--policy", o.policy);
     for (const std::string& picture : o.pictures) check_output_file_flag("--output", picture);
     const navigation::GridMap map = navigation::load_map(map_path);

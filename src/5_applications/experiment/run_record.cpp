@@ -10,11 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rmdp_git_commit.hpp"  // generated at build time
-
-#ifndef RMDP_VERSION
-#error "RMDP_VERSION must be defined (the project version, from CMake)"
-#endif
+#include "rmdp/0_base/base/version.hpp"
 
 namespace rmdp::experiment {
 namespace {
@@ -115,9 +111,9 @@ std::string run_json(const Study& study, const RunSpec& run, const ExperimentSet
          {"run", source.run},
          {"results", source.results.empty() ? Json(nullptr) : Json(source.results_as_written)}});
   j["sources"] = sources;
-  j["rmdp_version"] = RMDP_VERSION;
-  const std::string commit = RMDP_GIT_COMMIT;
-  j["git_commit"] = commit.empty() ? Json(nullptr) : Json(commit);
+  j["rmdp_version"] = rmdp::version();
+  const std::string commit = rmdp::git_commit();
+  j["git_commit"] = commit == "unknown" ? Json(nullptr) : Json(commit);
   j["results"] = results_json(facts, result);
   j["files"] = files;
   return j.dump(2) + "\n";

@@ -22,7 +22,6 @@ endfunction()
 # --help and --version.
 rmdp_cli_test(help EXIT 0 ARGS --help
   CHECKS "-DSTDOUT_0=Usage: rmdp" "-DSTDOUT_1=\n  check +Load" "-DSTDOUT_2=\n  compile +Compile")
-rmdp_cli_test(version EXIT 0 ARGS --version CHECKS "-DSTDOUT_0=^rmdp ${PROJECT_VERSION}\n$")
 rmdp_cli_test(check_help EXIT 0 ARGS check --help
   CHECKS "-DSTDOUT_0=Usage: rmdp check" "-DSTDOUT_1=FILE" "-DSTDOUT_2=--task NAME=VALUE"
          "-DSTDOUT_3=--time-limit SECONDS")
@@ -204,13 +203,11 @@ rmdp_cli_test(show_policy_of_another_domain EXIT 1
   ARGS show ${RMDP_NAVIGATION} --policy ${RMDP_CLI_DATA}/corridor.policy.json
   CHECKS "-DSTDERR_0=^rmdp: error: policy file \"[^\"]*corridor\\.policy\\.json\": written for domain \"corridor\", the target task is of domain \"navigation\"")
 rmdp_cli_test(show_missing_policy EXIT 1 ARGS show ${RMDP_NAVIGATION} --policy no-such.policy.json
-  CHECKS "-DSTDERR_0=^rmdp: error: policy file \"no-such\\.policy\\.json\": ")
+  CHECKS "-DSTDERR_0=^rmdp: error: --policy: cannot read \"no-such\\.policy\\.json\": it does not exist\n$")
 rmdp_cli_test(show_policy_and_optimal EXIT 2 ARGS show ${RMDP_NAVIGATION} --optimal --policy x.json
   CHECKS "-DSTDERR_0=--policy excludes --optimal")
-rmdp_cli_test(show_missing_map EXIT 1 ARGS show ${RMDP_NAVIGATION} --map no-such.map
-  CHECKS "-DSTDERR_0=^no-such\\.map: error: cannot read the map file\n$")
 rmdp_cli_test(show_default_map_missing EXIT 1 ARGS show ${RMDP_CLI_DATA}/corridor.rmdp
-  CHECKS "-DSTDERR_0=^[^\n]*data/corridor\\.map: error: cannot read the map file\n$")
+  CHECKS "-DSTDERR_0=^rmdp: error: --map: cannot read \"[^\n]*data/corridor\\.map\": it does not exist \\(the default: FILE with the extension \\.map\\)\n$")
 rmdp_cli_test(show_not_a_navigation_task EXIT 1
   ARGS show ${RMDP_CLI_DATA}/corridor.rmdp --map ${PROJECT_SOURCE_DIR}/domains/navigation.map
   CHECKS "-DSTDERR_0=^rmdp: error: state 0 is at\\(c1\\), which is not a cell of the map \\(1 \\.\\. 184\\)")
@@ -423,3 +420,87 @@ add_test(NAME cli.report_study
   COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/report_study"
     "-DEXPERIMENT=${RMDP_CLI_DATA}/report.toml" -P "${CMAKE_CURRENT_SOURCE_DIR}/report_study.cmake")
 set_tests_properties(cli.report_study PROPERTIES TIMEOUT 120 LABELS cli)
+
+# The convention every command follows (docs/cli.md, "Conventions"): exit statuses, removed and
+# conflicting flags, the version, the help run bare, progress that ends its line.
+#
+# Exit statuses, one row per command and case: "name|exit|stderr pattern|arguments...". 0
+# success, 1 an error in an input (a missing file, named with its flag), 2 a bad command line.
+# 3 (runs waiting for other shards) is cli.run_shards', 130/143 cli.run_signals' and
+# cli.progress_interrupted_*', 4 example.navigation_claims_not_reproduced's.
+set(RMDP_SWEEP_CORRIDOR "${RMDP_CLI_DATA}/corridor_study.toml")
+set(exit_cases
+  "check_ok|0||check|${RMDP_CORRIDOR}"
+  "check_missing_file|1|^rmdp: error: cannot open file \"no-such\\.rmdp\"|check|no-such.rmdp"
+  "check_bad_flag|2|^The following argument was not expected: --frob|check|${RMDP_CORRIDOR}|--frob"
+  "compile_ok|0||compile|${RMDP_CORRIDOR}|-o|m.json"
+  "compile_missing_file|1|no-such\\.rmdp|compile|no-such.rmdp|-o|m.json"
+  "compile_missing_output|2|--output is required|compile|${RMDP_CORRIDOR}"
+  "abstract_ok|0||abstract|${RMDP_CORRIDOR}|--output|a.txt"
+  "abstract_missing_file|1|no-such\\.rmdp|abstract|no-such.rmdp"
+  "abstract_bad_format|2|^--format: |abstract|${RMDP_CORRIDOR}|--format|xml"
+  "learn_ok|0||learn|${RMDP_CORRIDOR}|--algo|sarsa|--episodes|3|-j|2|--runs|2"
+  "learn_missing_file|1|no-such\\.rmdp|learn|no-such.rmdp|--algo|sarsa"
+  "learn_missing_reuse|1|^rmdp: error: --reuse: cannot read \"no-such\\.json\": it does not exist\n$|learn|${RMDP_CORRIDOR}|--algo|s2l|--reuse|no-such.json"
+  "learn_reuse_folder|1|^rmdp: error: --reuse: cannot read \"d\": it is a folder\n$|learn|${RMDP_CORRIDOR}|--algo|s2l|--reuse|d"
+  "learn_bad_jobs|2|^--jobs: expected a number of threads in \\[1, 256\\], got 0\n|learn|${RMDP_CORRIDOR}|--algo|sarsa|-j|0"
+  "show_ok|0||show|${RMDP_NAVIGATION}|-t|goal=4"
+  "show_missing_file|1|no-such\\.rmdp|show|no-such.rmdp|--map|${PROJECT_SOURCE_DIR}/domains/navigation.map"
+  "show_missing_map|1|^rmdp: error: --map: cannot read \"no-such\\.map\": it does not exist\n$|show|${RMDP_NAVIGATION}|--map|no-such.map"
+  "show_missing_policy|1|^rmdp: error: --policy: cannot read \"no-such\\.json\": it does not exist\n$|show|${RMDP_NAVIGATION}|--policy|no-such.json"
+  "show_picture_format|2|^--output: the picture's format is its name's extension, \\.png or \\.svg, got \"map\\.jpg\"\n|show|${RMDP_NAVIGATION}|-o|map.jpg"
+  "run_ok|0||run|${RMDP_SWEEP_CORRIDOR}|-o|s|-j|2"
+  "run_missing_file|1|no-such\\.toml|run|no-such.toml"
+  "run_bad_shard|2|^--shard: |run|${RMDP_SWEEP_CORRIDOR}|--shard|0/1"
+  "report_missing_folder|1|^rmdp: error: cannot read the study's folder \"no-such\": it does not exist\n$|report|no-such"
+  "report_bad_window|2|^--window: |report|d|--window|0"
+  # Removed names: what to write instead, before anything else is looked at.
+  "removed_export|2|^rmdp: error: --export was renamed -o/--output\n$|compile|no-such.rmdp|--export|m.json"
+  "removed_export_equals|2|^rmdp: error: --export was renamed -o/--output\n$|compile|${RMDP_CORRIDOR}|--export=m.json"
+  "removed_learn_out|2|^rmdp: error: --out was renamed -o/--output\n$|learn|${RMDP_CORRIDOR}|--algo|sarsa|--out|o"
+  "removed_run_out|2|^rmdp: error: --out was renamed -o/--output\n$|run|${RMDP_SWEEP_CORRIDOR}|--out|o"
+  "removed_report_out|2|^rmdp: error: --out was renamed -o/--output\n$|report|d|--out|o"
+  "removed_png|2|^rmdp: error: --png was renamed -o/--output\n$|show|${RMDP_NAVIGATION}|--png|m.png"
+  "removed_svg|2|^rmdp: error: --svg was renamed -o/--output\n$|show|${RMDP_NAVIGATION}|--svg"
+  # Conflicting flags.
+  "conflict_learn_progress|2|^--progress excludes --no-progress\n|learn|${RMDP_CORRIDOR}|--algo|sarsa|--progress|--no-progress"
+  "conflict_run_progress|2|^--progress excludes --no-progress\n|run|${RMDP_SWEEP_CORRIDOR}|--no-progress|--progress"
+  "conflict_report_gnuplot|2|^--no-figures excludes --gnuplot\n|report|d|--no-figures|--gnuplot|gnuplot"
+  "conflict_learn_reuse_algo|2|^--reuse: needs --algo s2l|learn|${RMDP_CORRIDOR}|--algo|sarsa|--reuse|p.json"
+  "conflict_learn_save_sarsa|2|^--save-abstract-policy: needs an abstract level|learn|${RMDP_CORRIDOR}|--algo|sarsa|--save-abstract-policy|p.json")
+foreach(case IN LISTS exit_cases)
+  string(REPLACE "|" ";" fields "${case}")
+  list(POP_FRONT fields name code message)
+  set(checks "-DMKDIR=d" "-DNO_FILE=o")
+  if(NOT message STREQUAL "")
+    list(APPEND checks "-DSTDERR_0=${message}")
+  endif()
+  if(code EQUAL 0)
+    list(APPEND checks "-DSTDERR_NOT_0=error")
+  elseif(code EQUAL 2)
+    list(APPEND checks "-DSTDOUT_NOT_0=.")  # nothing was done
+  endif()
+  rmdp_cli_test(exit_${name} EXIT ${code} ARGS ${fields} CHECKS ${checks})
+endforeach()
+
+# `rmdp` alone prints what `rmdp --help` prints, to stdout, and exits 0; the version line has the
+# commit of this checkout (or "unknown"); -V is --version; each command's --help lists the flags
+# its section of docs/cli.md lists, and no others.
+foreach(mode bare version short_version)
+  add_test(NAME cli.convention_${mode}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      "-DVERSION=${PROJECT_VERSION}" "-DMODE=${mode}" -P "${CMAKE_CURRENT_SOURCE_DIR}/convention.cmake")
+  set_tests_properties(cli.convention_${mode} PROPERTIES TIMEOUT 60 LABELS cli)
+endforeach()
+
+# A progress line ends with a newline when the command is interrupted (and the status is the
+# signal's, 130) and when an error stops it.
+foreach(command learn run)
+  add_test(NAME cli.progress_interrupted_${command}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/progress_${command}"
+      "-DSUBCOMMAND=${command}" "-DDOMAIN=${RMDP_KEYS_DOORS}" "-DEXPERIMENT=${RMDP_SWEEP}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/progress_line.cmake")
+  set_tests_properties(cli.progress_interrupted_${command} PROPERTIES TIMEOUT 120 LABELS cli)
+endforeach()
+rmdp_cli_test(progress_error EXIT 1 ARGS run ${RMDP_CLI_DATA}/run_error.toml -o o --progress
+  CHECKS "-DSTDERR_0=^\rrmdp run: runs 0/[0-9]+, [^\n]*\n(\r[^\n]*\n)*rmdp: error: ")

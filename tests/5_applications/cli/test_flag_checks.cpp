@@ -70,8 +70,11 @@ TEST_CASE("paths: empty ones are refused, sizes beyond the memory are refused wi
                     "--output: cannot write \"/dev/null\": it is a device, not a regular file");
   CHECK_THROWS_WITH(check_input_file_flag("--map", "/dev/zero"),
                     "--map: cannot read \"/dev/zero\": it is a device, not a regular file");
-  CHECK_NOTHROW(
-      check_input_file_flag("--map", "/no/such/file"));  // left to the reader, which names it
+  CHECK_THROWS_WITH(check_input_file_flag("--map", "/no/such/file"),
+                    "--map: cannot read \"/no/such/file\": it does not exist");
+  CHECK_THROWS_WITH(check_input_file_flag("--reuse", "/"),
+                    "--reuse: cannot read \"/\": it is a folder");
+  CHECK_NOTHROW(check_input_file_flag("--map", "/proc/self/exe"));
   CHECK_THROWS_WITH(
       check_result_size("--runs", 100'000'000, "--episodes", 1'000'000'000'000, 88),
       Catch::StartsWith(

@@ -18,6 +18,14 @@ option(RMDP_INSTALL "Generate the install rules (libraries, headers, the rmdp pr
   ${PROJECT_IS_TOP_LEVEL})
 option(RMDP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(RMDP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# ALL builds every Catch2 program; UNSANITIZED only those with checks that cannot run under the
+# sanitizers (address-space limits, freed-memory accounting): a plain build beside a sanitizer
+# build that runs the rest (scripts/test.sh) compiles each test once instead of twice.
+set(RMDP_UNIT_TESTS ALL CACHE STRING "Which Catch2 test programs to build (ALL or UNSANITIZED)")
+set_property(CACHE RMDP_UNIT_TESTS PROPERTY STRINGS ALL UNSANITIZED)
+if(NOT RMDP_UNIT_TESTS MATCHES "^(ALL|UNSANITIZED)$")
+  message(FATAL_ERROR "RMDP_UNIT_TESTS must be ALL or UNSANITIZED, not '${RMDP_UNIT_TESTS}'")
+endif()
 option(RMDP_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; instruments the libraries)" OFF)
 if(RMDP_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "RMDP_BUILD_FUZZERS needs clang (libFuzzer), e.g. CXX=clang++-14; this is ${CMAKE_CXX_COMPILER_ID}")

@@ -6,6 +6,12 @@ add_library(rmdp_warnings INTERFACE)
 # `"literal" + std::string` at -O2/-O3 (GCC bug 105651).
 target_compile_options(rmdp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${RMDP_WARNINGS_AS_ERRORS}>:-Werror>)
+# GCC's sanitizer instrumentation gives false -Wmaybe-uninitialized positives (inside std::regex
+# and std::function, GCC's manual warns of it): reported, not errors, in a sanitizer build; the
+# plain build keeps them errors.
+if(RMDP_SANITIZE AND RMDP_WARNINGS_AS_ERRORS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(rmdp_warnings INTERFACE -Wno-error=maybe-uninitialized)
+endif()
 
 add_library(rmdp_sanitizers INTERFACE)
 if(RMDP_SANITIZE)

@@ -4,13 +4,17 @@
 #   1. installs the Debian packages of scripts/packages.txt that are missing (apt-get, as root or via sudo),
 #      and checks that every C++ file is clang-formatted (scripts/check_format.sh);
 #   2. build/test: RelWithDebInfo with -DRMDP_WARNINGS_AS_ERRORS=ON (configuring fails on a library
-#      that depends on a higher layer or an undeclared peer), then ctest, which includes the
-#      layering checks (layering.includes scans every rmdp include of include/ and src/;
+#      that depends on a higher layer or an undeclared peer) and -DRMDP_UNIT_TESTS=UNSANITIZED (of
+#      the Catch2 programs only those with checks that cannot run under the sanitizers), then
+#      ctest: every script test (the CLI's, the examples', security, SLURM, benchmark smoke
+#      runs), the layering checks (layering.includes scans every rmdp include of include/ and src/;
 #      layering.scanner.* and layering.configure.* show both checks failing on a violation), the
 #      package consumer test (cmake --install + find_package(rmdp) from a separate project) and the
 #      subproject test (add_subdirectory(rmdp) from a separate project, installing nothing of rmdp);
-#   3. build/asan: RelWithDebInfo with -DRMDP_SANITIZE=ON (AddressSanitizer + UBSan; warnings are not
-#      errors there), then ctest with halt_on_error, detect_leaks (when LSan works) and stack traces;
+#   3. build/asan: RelWithDebInfo with -DRMDP_SANITIZE=ON (AddressSanitizer + UBSan; warnings are
+#      errors there too, but for GCC's false -Wmaybe-uninitialized under the sanitizers), every
+#      Catch2 program, then ctest with halt_on_error, detect_leaks (when LSan works) and stack
+#      traces. Each unit test is compiled once, in the build that checks the most;
 #   4. build/fuzz: a short fuzz run, scripts/fuzz.sh --runs RMDP_FUZZ_RUNS_DSL (default 20000) and
 #      RMDP_FUZZ_RUNS_KB (default 8000) from seed 1 on a fresh corpus (clang-14, libFuzzer + ASan +
 #      UBSan); a crash input is copied into tests/fuzz-regressions/ and fails the run.
@@ -77,20 +81,21 @@ t0=${SECONDS}
 # -g1 (line tables: enough for failure backtraces) instead of -g: the Spirit and nlohmann TUs
 # compile markedly faster, which keeps the whole CI within its time budget on 2 cores.
 rmdp_configure_build "${test_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
-  -DRMDP_WARNINGS_AS_ERRORS=ON -DRMDP_SANITIZE=OFF -DRMDP_BUILD_TESTS=ON -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=ON
+  -DRMDP_WARNINGS_AS_ERRORS=ON -DRMDP_SANITIZE=OFF -DRMDP_BUILD_TESTS=ON -DRMDP_UNIT_TESTS=UNSANITIZED \
+  -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=ON
 summary+=("${test_dir#"${RMDP_ROOT}/"} built in $((SECONDS - t0))s,")
 step="ctest in ${test_dir}"
 run_ctest "${test_dir}" "${test_dir#"${RMDP_ROOT}/"}"
 
 step="building ${asan_dir} (RelWithDebInfo, ASan+UBSan)"
 t0=${SECONDS}
-# No -Werror here: sanitizer instrumentation makes GCC report false positives (notably
-# -Wmaybe-uninitialized inside std::regex/std::function), and GCC's manual advises against combining
-# -Werror with sanitizers. build/test is the warnings gate.
+# -Werror but for -Wmaybe-uninitialized: sanitizer instrumentation makes GCC report false positives
+# of it (inside std::regex/std::function); build/test keeps it an error for everything it builds.
 # -O1 -g1: sanitizer builds need little optimisation and line tables only; the benchmarks are not
 # built here (their smoke tests run in build/test; they time code, they test nothing ASan adds).
 rmdp_configure_build "${asan_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-  -DRMDP_WARNINGS_AS_ERRORS=OFF -DRMDP_SANITIZE=ON -DRMDP_BUILD_TESTS=ON -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=OFF
+  -DRMDP_WARNINGS_AS_ERRORS=ON -DRMDP_SANITIZE=ON -DRMDP_BUILD_TESTS=ON -DRMDP_UNIT_TESTS=ALL -DRMDP_BUILD_EXAMPLES=ON \
+  -DRMDP_BUILD_BENCH=OFF
 summary+=("${asan_dir#"${RMDP_ROOT}/"} built in $((SECONDS - t0))s,")
 
 step="ctest in ${asan_dir}"

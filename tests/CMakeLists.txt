@@ -4,9 +4,14 @@ include(Catch)
 add_library(rmdp_test_main OBJECT catch_main.cpp)
 target_link_libraries(rmdp_test_main PUBLIC Catch2::Catch2 rmdp_sanitizers)
 
-# rmdp_add_test(<name> SOURCES ... DEPENDS ...): a Catch2 program whose test cases CTest discovers.
+# rmdp_add_test(<name> [UNSANITIZED_CHECKS] SOURCES ... DEPENDS ...): a Catch2 program whose test
+# cases CTest discovers. UNSANITIZED_CHECKS: some of its checks run only without the sanitizers,
+# so it is built also when RMDP_UNIT_TESTS is UNSANITIZED.
 function(rmdp_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "UNSANITIZED_CHECKS" "" "SOURCES;DEPENDS" ${ARGN})
+  if(RMDP_UNIT_TESTS STREQUAL "UNSANITIZED" AND NOT ARG_UNSANITIZED_CHECKS)
+    return()
+  endif()
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:rmdp_test_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARG_DEPENDS} rmdp_warnings rmdp_sanitizers)
   target_compile_definitions(${name} PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

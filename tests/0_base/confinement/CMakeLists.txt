@@ -1,3 +1,3 @@
-rmdp_add_test(test_confinement
+rmdp_add_test(test_confinement UNSANITIZED_CHECKS
   SOURCES test_confinement.cpp
   DEPENDS rmdp::confinement Threads::Threads)

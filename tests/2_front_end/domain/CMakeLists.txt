@@ -3,6 +3,6 @@ rmdp_add_test(test_domain
   DEPENDS rmdp::domain)
 
 # Its own program: the confined compile needs a process that has not started Prolog.
-rmdp_add_test(test_confined_compile
+rmdp_add_test(test_confined_compile UNSANITIZED_CHECKS
   SOURCES test_confined_compile.cpp
   DEPENDS rmdp::domain rmdp::confinement)

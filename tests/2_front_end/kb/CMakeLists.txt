@@ -3,10 +3,10 @@ rmdp_add_test(test_kb
           test_symbol.cpp test_options.cpp
   DEPENDS rmdp::kb)
 
-rmdp_add_test(test_kb_limits
+rmdp_add_test(test_kb_limits UNSANITIZED_CHECKS
   SOURCES test_engine_limits.cpp
   DEPENDS rmdp::kb)
 
-rmdp_add_test(test_kb_sandbox
+rmdp_add_test(test_kb_sandbox UNSANITIZED_CHECKS
   SOURCES test_sandbox.cpp
   DEPENDS rmdp::kb)

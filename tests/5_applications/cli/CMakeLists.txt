@@ -405,8 +405,10 @@ rmdp_cli_test(run_submit_without_slurm EXIT 2 ARGS run ${RMDP_SWEEP} --submit
 rmdp_add_test(test_run_kill
   SOURCES test_run_kill.cpp
   DEPENDS rmdp::model nlohmann_json::nlohmann_json)
-target_compile_definitions(test_run_kill PRIVATE RMDP_EXECUTABLE="$<TARGET_FILE:rmdp>")
-add_dependencies(test_run_kill rmdp)
+if(TARGET test_run_kill)  # not built when RMDP_UNIT_TESTS is UNSANITIZED
+  target_compile_definitions(test_run_kill PRIVATE RMDP_EXECUTABLE="$<TARGET_FILE:rmdp>")
+  add_dependencies(test_run_kill rmdp)
+endif()
 
 # rmdp report: a study's output folder as tables, curves, a summary and figures.
 rmdp_cli_test(report_help EXIT 0 ARGS report --help

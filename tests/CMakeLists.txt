@@ -39,6 +39,7 @@ add_subdirectory(layering)
 add_subdirectory(package)
 add_subdirectory(security)
 add_subdirectory(slurm)
+add_subdirectory(docs)
 
 # The mutation list (scripts/mutants.txt) must keep selecting one line per mutant as the code
 # changes; otherwise a mutant silently stops testing anything.

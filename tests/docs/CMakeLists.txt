@@ -1,0 +1,84 @@
+# The docs that run (docs/architecture.md, "How the docs are tested"): scripts/check_docs.py checks
+# the code fences of README.md and docs/*.md, runs their ```console and ```sh blocks against the
+# rmdp of this build, and extracts their ```cpp blocks, which docs.cpp compiles.
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+  message(WARNING "python3 not found: the docs tests (docs.*) are skipped")
+  return()
+endif()
+
+set(checker "${PROJECT_SOURCE_DIR}/scripts/check_docs.py")
+file(GLOB docs CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/README.md" "${PROJECT_SOURCE_DIR}/docs/*.md")
+# A change of a markdown file re-extracts its C++ at the next build.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${docs} "${checker}")
+
+# Files whose owners are still bringing them to the convention: checked by no test until they are
+# removed from this list.
+set(docs_not_yet_checked docs/cli.md docs/embedding.md)
+foreach(file IN LISTS docs_not_yet_checked)
+  list(REMOVE_ITEM docs "${PROJECT_SOURCE_DIR}/${file}")
+endforeach()
+
+add_test(NAME docs.fences COMMAND Python3::Interpreter "${checker}" fences --root "${PROJECT_SOURCE_DIR}" ${docs})
+set_tests_properties(docs.fences PROPERTIES TIMEOUT 60 LABELS docs)
+
+# What the docs run and compile is independent of the sanitizers: a sanitizer build only repeats it
+# (slower), so only plain builds run and compile the docs.
+if(RMDP_SANITIZE)
+  return()
+endif()
+
+# One test per markdown file with blocks to run; the commands of a file depend on each other.
+execute_process(COMMAND "${Python3_EXECUTABLE}" "${checker}" runnable ${docs}
+  OUTPUT_VARIABLE runnable OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE status)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "scripts/check_docs.py runnable failed")
+endif()
+string(REPLACE "\n" ";" runnable "${runnable}")
+set(path_args --path "$<TARGET_FILE_DIR:rmdp>")
+if(TARGET rmdp_navigation_claims)
+  list(APPEND path_args --path "$<TARGET_FILE_DIR:rmdp_navigation_claims>")
+endif()
+foreach(file IN LISTS runnable)
+  get_filename_component(name "${file}" NAME_WE)
+  add_test(NAME docs.run.${name}
+    COMMAND Python3::Interpreter "${checker}" run "${file}" --source "${PROJECT_SOURCE_DIR}"
+      --root "${PROJECT_SOURCE_DIR}" ${path_args} --timeout 120)
+  set_tests_properties(docs.run.${name} PROPERTIES TIMEOUT 300 LABELS docs)
+endforeach()
+
+# The ```cpp blocks, written into the build folder at configure time and compiled by docs.cpp
+# (not by the default build: a snippet that stops compiling fails a named test, it does not stop
+# the build). Each is a complete translation unit against the public headers; docs/cli.md's may
+# also use the CLI's private headers.
+set(snippet_dir "${CMAKE_CURRENT_BINARY_DIR}/snippets")
+execute_process(COMMAND "${Python3_EXECUTABLE}" "${checker}" cpp --out "${snippet_dir}"
+  --root "${PROJECT_SOURCE_DIR}" ${docs}
+  OUTPUT_VARIABLE snippets OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE status)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "scripts/check_docs.py cpp failed")
+endif()
+string(REPLACE "\n" ";" snippets "${snippets}")
+set(cli_snippets ${snippets})
+list(FILTER cli_snippets INCLUDE REGEX "/cli_l[0-9]+\\.cpp$")
+list(FILTER snippets EXCLUDE REGEX "/cli_l[0-9]+\\.cpp$")
+set(snippet_targets "")
+if(snippets)
+  add_library(rmdp_docs_snippets OBJECT EXCLUDE_FROM_ALL ${snippets})
+  target_link_libraries(rmdp_docs_snippets PRIVATE rmdp::base rmdp::confinement rmdp::model
+    rmdp::gridworld rmdp::dsl rmdp::kb rmdp::domain rmdp::abstraction rmdp::learn rmdp::eval
+    rmdp::agents rmdp::transfer rmdp::navigation rmdp::experiment rmdp_warnings)
+  list(APPEND snippet_targets rmdp_docs_snippets)
+endif()
+if(cli_snippets)
+  add_library(rmdp_docs_cli_snippets OBJECT EXCLUDE_FROM_ALL ${cli_snippets})
+  target_link_libraries(rmdp_docs_cli_snippets PRIVATE $<TARGET_PROPERTY:rmdp,LINK_LIBRARIES>)
+  target_include_directories(rmdp_docs_cli_snippets PRIVATE "${PROJECT_SOURCE_DIR}/src/5_applications/cli")
+  list(APPEND snippet_targets rmdp_docs_cli_snippets)
+endif()
+add_test(NAME docs.cpp
+  COMMAND "${CMAKE_COMMAND}" "-DPYTHON=${Python3_EXECUTABLE}" "-DCHECKER=${checker}"
+    "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" "-DSNIPPET_DIR=${snippet_dir}" "-DBUILD_DIR=${PROJECT_BINARY_DIR}"
+    "-DCONFIG=$<CONFIG>" "-DTARGETS=${snippet_targets}" "-DDOCS=${docs}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/compile_snippets.cmake")
+set_tests_properties(docs.cpp PROPERTIES TIMEOUT 600 LABELS docs)

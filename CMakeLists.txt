@@ -27,6 +27,7 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(RmdpTargets)
+include(RmdpData)
 
 # Every dependency, found once here (cmake/rmdpConfig.cmake.in repeats the ones the installed
 # package needs).
@@ -75,4 +76,7 @@ if(RMDP_INSTALL)
     COMPATIBILITY SameMinorVersion)
   install(FILES "${PROJECT_BINARY_DIR}/rmdpConfig.cmake" "${PROJECT_BINARY_DIR}/rmdpConfigVersion.cmake"
     DESTINATION "${RMDP_CMAKE_INSTALL_DIR}")
+  # What the installed programs read (domains, knowledge bases, experiment files) and the
+  # documents (cmake/RmdpData.cmake).
+  rmdp_install_data()
 endif()

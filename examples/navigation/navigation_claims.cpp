@@ -36,18 +36,30 @@
 #include "rmdp/5_applications/navigation/arrows.hpp"
 #include "rmdp/5_applications/navigation/grid_map.hpp"
 #include "rmdp/5_applications/navigation/render.hpp"
+#include "shipped_data.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace navigation_claims;
 
+// The gnuplot scripts: the installed ones of the program's shipped data when it has them (an
+// installed rmdp_navigation_claims), else the source tree's.
+std::string default_plot_scripts() {
+  if (const std::optional<fs::path> data = rmdp::cli::shipped_data_dir()) {
+    const fs::path installed = *data / "examples" / "navigation";
+    std::error_code ec;
+    if (fs::is_regular_file(installed / "figure1.gp", ec)) return installed.string();
+  }
+  return RMDP_NAVIGATION_PLOT_SCRIPTS;
+}
+
 struct Options {
   std::string study;
   std::string out;     // default: study/claims
   std::string domain;  // default: the study's
   std::size_t window = 10;
-  std::string plot_scripts = RMDP_NAVIGATION_PLOT_SCRIPTS;
+  std::string plot_scripts = default_plot_scripts();
   std::string gnuplot = "gnuplot";
   bool no_plots = false;
   std::vector<std::string> require;

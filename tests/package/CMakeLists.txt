@@ -31,3 +31,26 @@ if(NOT RMDP_SANITIZE)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_subproject_test.cmake")
   set_tests_properties(package.subproject PROPERTIES TIMEOUT 600 LABELS package)
 endif()
+
+# Install test: installs this build into a prefix inside the build folder, moves the prefix, and
+# runs the installed rmdp (and rmdp_navigation_claims when the examples are built) from an empty
+# folder on the shipped data, by installed path and by short name. Skipped in sanitizer builds
+# like the tests above.
+if(NOT RMDP_SANITIZE AND RMDP_INSTALL)
+  set(rmdp_with_claims OFF)
+  if(TARGET rmdp_navigation_claims)
+    set(rmdp_with_claims ON)
+  endif()
+  add_test(NAME package.install
+    COMMAND "${CMAKE_COMMAND}"
+      "-DRMDP_BUILD_DIR=${PROJECT_BINARY_DIR}"
+      "-DRMDP_CONFIG=$<CONFIG>"
+      "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test"
+      "-DBIN_DIR=${CMAKE_INSTALL_BINDIR}"
+      "-DDATA_DIR=${RMDP_DATA_INSTALL_DIR}"
+      "-DDOC_DIR=${CMAKE_INSTALL_DOCDIR}"
+      "-DWITH_CLAIMS=${rmdp_with_claims}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_install_test.cmake")
+  set_tests_properties(package.install PROPERTIES TIMEOUT 300 LABELS package)
+endif()

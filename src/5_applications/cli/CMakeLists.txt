@@ -7,6 +7,11 @@ add_library(rmdp_cli_support STATIC model_json.cpp flag_checks.cpp setting_flags
 target_include_directories(rmdp_cli_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(rmdp_cli_support PUBLIC rmdp::model nlohmann_json::nlohmann_json CLI11::CLI11
   PRIVATE rmdp_warnings rmdp_sanitizers)
+# The shipped data and their short names, found from the program's own path
+# (cmake/RmdpData.cmake).
+target_sources(rmdp_cli_support PRIVATE shipped_data.cpp)
+set_source_files_properties(shipped_data.cpp PROPERTIES
+  COMPILE_DEFINITIONS "RMDP_DATA_FROM_BIN=\"${RMDP_DATA_FROM_BIN}\"")
 
 rmdp_add_executable(rmdp MODULE cli LAYER applications
   SOURCES main.cpp task_options.cpp report_error.cpp check_command.cpp compile_command.cpp abstract_command.cpp

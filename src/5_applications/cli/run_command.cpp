@@ -30,6 +30,7 @@
 #include "rmdp/5_applications/experiment/slurm_job.hpp"
 #include "rmdp/5_applications/experiment/study_runner.hpp"
 #include "setting_flags.hpp"
+#include "shipped_data.hpp"
 #include "task_options.hpp"
 
 namespace rmdp::cli {
@@ -313,6 +314,7 @@ int run_run(const RunCommandOptions& o) {
   if (!o.slurm) install_stop_handlers();
   try {
     const std::string command = shell_words(command_line());
+    require_shipped_or_existing("EXPERIMENT", o.experiment, ShippedKind::experiment);
     const experiment::Study study =
         experiment::read_experiment_file(o.experiment, overrides_of(o.set));
     const std::filesystem::path out = o.out.empty() ? std::filesystem::path("results") / study.name
@@ -368,6 +370,14 @@ Command add_run_command(CLI::App& parent) {
                 "Accept an output folder that holds another or a changed experiment: its "
                 "study.json is replaced; run folders of unchanged runs are kept and reused");
   add_compile_limit_options(*app, o->limits);
+  // A shipped experiment file may be named by its short name (shipped_data.hpp).
+  app->get_option("EXPERIMENT")
+      ->description(
+          "The experiment file (TOML, docs/experiments.md), or the name of one shipped "
+          "with rmdp (navigation)")
+      ->transform(
+          [](const std::string& file) { return resolve_shipped(file, ShippedKind::experiment); },
+          "", "");
   app->add_flag("--sync", o->sync,
                 "fsync every run folder as it is published, so that it survives a power loss "
                 "(slower: about six fsyncs per run)");

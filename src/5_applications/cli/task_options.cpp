@@ -12,6 +12,7 @@
 #include "flag_checks.hpp"
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/2_front_end/domain/confined_compile.hpp"
+#include "shipped_data.hpp"
 
 namespace rmdp::cli {
 
@@ -49,6 +50,12 @@ void add_task_options(CLI::App& command, TaskOptions& options) {
           },
           "");
   add_compile_limit_options(command, options);
+  // A shipped domain may be named by its short name (shipped_data.hpp).
+  command.get_option("FILE")
+      ->description("Domain file (.rmdp), or the name of a domain shipped with rmdp (navigation)")
+      ->transform(
+          [](const std::string& file) { return resolve_shipped(file, ShippedKind::domain); }, "",
+          "");
 }
 
 void add_compile_limit_options(CLI::App& command, CompileLimitOptions& options) {
@@ -91,6 +98,7 @@ domain::ConfinedCompileSettings confinement_of(const CompileLimitOptions& option
 }
 
 LoadedTask load_and_compile(const TaskOptions& options) {
+  require_shipped_or_existing("FILE", options.file, ShippedKind::domain);
   domain::TaskAssignment assignment;
   assignment.reserve(options.task.size());
   for (const std::string& flag : options.task) assignment.push_back(parse_task_flag(flag));

@@ -3,7 +3,7 @@
 
 # Unit tests of the parts of the program that need no domain library: JSON export, atomic writes.
 rmdp_add_test(test_cli
-  SOURCES test_model_json.cpp test_flag_checks.cpp test_setting_flags.cpp
+  SOURCES test_model_json.cpp test_flag_checks.cpp test_setting_flags.cpp test_shipped_data.cpp
   DEPENDS rmdp_cli_support nlohmann_json::nlohmann_json)
 
 # End-to-end tests: run_cli.cmake runs the program once in a fresh folder and checks exit code,

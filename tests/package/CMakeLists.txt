@@ -54,3 +54,10 @@ if(NOT RMDP_SANITIZE AND RMDP_INSTALL)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_install_test.cmake")
   set_tests_properties(package.install PROPERTIES TIMEOUT 300 LABELS package)
 endif()
+
+# The release documents (CITATION.cff, CHANGELOG.md, LICENSE) agree with each other and with the
+# project's version.
+add_test(NAME package.metadata
+  COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" "-DPROJECT_VERSION=${PROJECT_VERSION}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/check_metadata.cmake")
+set_tests_properties(package.metadata PROPERTIES TIMEOUT 60 LABELS package)

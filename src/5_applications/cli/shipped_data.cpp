@@ -73,7 +73,12 @@ std::vector<std::string> shipped_names(const fs::path& data, ShippedKind kind) {
 std::string resolve_shipped(const std::string& argument, ShippedKind kind,
                             const std::optional<fs::path>& data) {
   const fs::path given(argument);
-  if (!data || argument.empty() || given.has_parent_path() || exists_at_all(given)) return argument;
+  // A folder can be no domain or experiment file: a folder of that name (a study's output folder,
+  // say) does not hide the shipped file.
+  std::error_code ec;
+  if (!data || argument.empty() || given.has_parent_path() ||
+      (exists_at_all(given) && !fs::is_directory(given, ec)))
+    return argument;
   fs::path name = given;
   if (name.extension() == extension_of(kind)) name.replace_extension();
   if (name.empty() || name == "." || name == "..") return argument;

@@ -25,10 +25,10 @@ std::optional<std::filesystem::path> shipped_data_dir();
 /// examples/*/*.toml.
 std::vector<std::string> shipped_names(const std::filesystem::path& data, ShippedKind kind);
 
-/// The file a command-line argument names. `argument` itself when something of that name exists
-/// or it has a folder part; otherwise the shipped file of that short name ("navigation" or
-/// "navigation.rmdp"; "navigation" or "navigation.toml" for experiments) when `data` has one;
-/// otherwise `argument` unchanged.
+/// The file a command-line argument names. `argument` itself when it has a folder part or
+/// something other than a folder of that name exists; otherwise the shipped file of that short name
+/// ("navigation" or "navigation.rmdp"; "navigation" or "navigation.toml" for experiments) when
+/// `data` has one; otherwise `argument` unchanged.
 std::string resolve_shipped(const std::string& argument, ShippedKind kind,
                             const std::optional<std::filesystem::path>& data);
 

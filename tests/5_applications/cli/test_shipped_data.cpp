@@ -89,11 +89,17 @@ TEST_CASE("resolve_shipped leaves every other argument as it is", "[cli][shipped
   CHECK(resolve_shipped("navigation.rmdp", ShippedKind::experiment, f.data) == "navigation.rmdp");
   // Without a data folder nothing is looked up.
   CHECK(resolve_shipped("navigation", ShippedKind::domain, std::nullopt) == "navigation");
-  // Something of that name in the working directory wins, even a folder.
+  // A file of that name in the working directory wins; a folder does not, since it can be no
+  // domain file, unless no shipped file has the name.
   touch(f.work / "navigation");
   CHECK(resolve_shipped("navigation", ShippedKind::domain, f.data) == "navigation");
   fs::create_directories(f.work / "navigation.rmdp");
-  CHECK(resolve_shipped("navigation.rmdp", ShippedKind::domain, f.data) == "navigation.rmdp");
+  CHECK(resolve_shipped("navigation.rmdp", ShippedKind::domain, f.data) ==
+        (f.data / "domains" / "navigation.rmdp").string());
+  fs::create_directories(f.work / "sweep");
+  CHECK(resolve_shipped("sweep", ShippedKind::experiment, f.data) ==
+        (f.data / "examples" / "other" / "sweep.toml").string());
+  CHECK(resolve_shipped("sweep", ShippedKind::domain, f.data) == "sweep");
 }
 
 TEST_CASE("require_shipped_or_existing names the argument and lists the shipped names",

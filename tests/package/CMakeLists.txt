@@ -61,3 +61,13 @@ add_test(NAME package.metadata
   COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" "-DPROJECT_VERSION=${PROJECT_VERSION}"
     -P "${CMAKE_CURRENT_SOURCE_DIR}/check_metadata.cmake")
 set_tests_properties(package.metadata PROPERTIES TIMEOUT 60 LABELS package)
+
+# The build tree's rmdp finds the source tree's data the way the installed one finds its own
+# (cmake/RmdpData.cmake): a shipped domain by short name from a folder that has no such file.
+add_test(NAME package.build_tree_short_name
+  COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+    "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/build-tree-short-name" "-DARGS=check|keys_doors"
+    "-DEXPECT_EXIT=0"
+    "-DSTDOUT_0=^domain +keys_doors \\([^\n]*/share/rmdp/domains/keys_doors\\.rmdp\\)\n" "-DSTDOUT_1=\nok\n$"
+    -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+set_tests_properties(package.build_tree_short_name PROPERTIES TIMEOUT 60 LABELS package)

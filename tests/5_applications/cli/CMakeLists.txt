@@ -3,8 +3,12 @@
 
 # Unit tests of the parts of the program that need no domain library: JSON export, atomic writes.
 rmdp_add_test(test_cli
-  SOURCES test_model_json.cpp test_flag_checks.cpp test_setting_flags.cpp test_shipped_data.cpp
+  SOURCES test_model_json.cpp test_flag_checks.cpp test_setting_flags.cpp
   DEPENDS rmdp_cli_support nlohmann_json::nlohmann_json)
+if(TARGET test_cli)  # not built when RMDP_UNIT_TESTS is UNSANITIZED
+  # The shipped data's short names (shipped_data.hpp).
+  target_sources(test_cli PRIVATE test_shipped_data.cpp)
+endif()
 
 # End-to-end tests: run_cli.cmake runs the program once in a fresh folder and checks exit code,
 # output and files. rmdp_cli_test(<name> EXIT <code> ARGS <arg>... [CHECKS <-Dvar=value>...])

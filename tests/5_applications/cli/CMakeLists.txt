@@ -1,9 +1,8 @@
 # Tests of the `rmdp` program. Included from tests/CMakeLists.txt with add_subdirectory(cli).
 
-
 # Unit tests of the parts of the program that need no domain library: JSON export, atomic writes.
 rmdp_add_test(test_cli
-  SOURCES test_model_json.cpp test_flag_checks.cpp test_setting_flags.cpp
+  SOURCES test_model_json.cpp test_flag_checks.cpp test_setting_flags.cpp test_shipped_data.cpp
   DEPENDS rmdp_cli_support nlohmann_json::nlohmann_json)
 
 # End-to-end tests: run_cli.cmake runs the program once in a fresh folder and checks exit code,
@@ -403,8 +402,10 @@ rmdp_cli_test(run_submit_without_slurm EXIT 2 ARGS run ${RMDP_SWEEP} --submit
 rmdp_add_test(test_run_kill
   SOURCES test_run_kill.cpp
   DEPENDS rmdp::model nlohmann_json::nlohmann_json)
-target_compile_definitions(test_run_kill PRIVATE RMDP_EXECUTABLE="$<TARGET_FILE:rmdp>")
-add_dependencies(test_run_kill rmdp)
+if(TARGET test_run_kill)  # not built when RMDP_UNIT_TESTS is UNSANITIZED
+  target_compile_definitions(test_run_kill PRIVATE RMDP_EXECUTABLE="$<TARGET_FILE:rmdp>")
+  add_dependencies(test_run_kill rmdp)
+endif()
 
 # rmdp report: a study's output folder as tables, curves, a summary and figures.
 rmdp_cli_test(report_help EXIT 0 ARGS report --help

@@ -38,6 +38,15 @@ if(RMDP_BUILD_TESTS)
   add_test(NAME example.navigation_claims
     COMMAND rmdp_navigation_claims "${navigation_study}"
       --require s2l-above-sarsa-early --require reuse-above-s2l-early)
+  # A claim that does not hold at this scale (100 episodes: no "late" episodes) named by --require:
+  # exit status 4, apart from errors (1) and bad command lines (2), with the claim's evidence.
+  add_test(NAME example.navigation_claims_not_reproduced
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp_navigation_claims>"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-claims-not-reproduced"
+      "-DARGS=${navigation_study}|--no-plots|-o|claims|--require|concrete-dominates-late"
+      "-DEXPECT_EXIT=4" "-DSTDERR_0=^error: required claim concrete-dominates-late does not hold: "
+      "-DFILES=claims/summary.json"
+      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
   # Without gnuplot the CSVs are still written and the check fails with a message that says so.
   add_test(NAME example.navigation_claims_without_gnuplot
     COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_claims>"
@@ -58,7 +67,7 @@ if(RMDP_BUILD_TESTS)
       "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/navigation-claims-domain-not-found"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_domain_not_found.cmake")
   set_tests_properties(example.navigation_report example.navigation_claims
-    example.navigation_claims_without_gnuplot example.navigation_claims_missing_runs
+    example.navigation_claims_not_reproduced example.navigation_claims_without_gnuplot example.navigation_claims_missing_runs
     example.navigation_claims_domain_not_found
     PROPERTIES FIXTURES_REQUIRED navigation_study)
   # Its flags share the rmdp program's checks (src/5_applications/cli/flag_checks.hpp): refused at
@@ -95,6 +104,7 @@ if(RMDP_BUILD_TESTS)
   endforeach()
   set_tests_properties(example.embedding example.embedding_doc example.gridworld
     example.navigation_study example.navigation_report example.navigation_claims
-    example.navigation_claims_without_gnuplot example.navigation_claims_missing_runs ${flag_tests}
+    example.navigation_claims_not_reproduced example.navigation_claims_without_gnuplot
+    example.navigation_claims_missing_runs ${flag_tests}
     PROPERTIES TIMEOUT 120 LABELS example)
 endif()

@@ -88,9 +88,15 @@ function(check_version requested expected)
                         "is '${PACKAGE_VERSION_COMPATIBLE}', expected ${expected}")
   endif()
 endfunction()
-check_version(0.1 TRUE)
-check_version(0.2 FALSE)
-check_version(1.0 FALSE)
+# SameMinorVersion: this major.minor is compatible, the next minor and the next major are not.
+string(REPLACE "." ";" project_parts "${RMDP_VERSION}")
+list(GET project_parts 0 project_major)
+list(GET project_parts 1 project_minor)
+math(EXPR next_minor "${project_minor} + 1")
+math(EXPR next_major "${project_major} + 1")
+check_version(${project_major}.${project_minor} TRUE)
+check_version(${project_major}.${next_minor} FALSE)
+check_version(${next_major}.0 FALSE)
 
 # 3. Configure, build and run the consumer against the prefix only (no package registry, so a
 # build tree registered with export(PACKAGE) cannot stand in for the installed package).

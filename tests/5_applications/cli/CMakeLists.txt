@@ -432,7 +432,7 @@ set_tests_properties(cli.report_study PROPERTIES TIMEOUT 120 LABELS cli)
 set(RMDP_SWEEP_CORRIDOR "${RMDP_CLI_DATA}/corridor_study.toml")
 set(exit_cases
   "check_ok|0||check|${RMDP_CORRIDOR}"
-  "check_missing_file|1|^rmdp: error: cannot open file \"no-such\\.rmdp\"|check|no-such.rmdp"
+  "check_missing_file|1|^rmdp: error: FILE \"no-such\\.rmdp\": no such file|check|no-such.rmdp"
   "check_bad_flag|2|^The following argument was not expected: --frob|check|${RMDP_CORRIDOR}|--frob"
   "compile_ok|0||compile|${RMDP_CORRIDOR}|-o|m.json"
   "compile_missing_file|1|no-such\\.rmdp|compile|no-such.rmdp|-o|m.json"
@@ -493,6 +493,14 @@ foreach(mode bare version short_version)
       "-DVERSION=${PROJECT_VERSION}" "-DMODE=${mode}" -P "${CMAKE_CURRENT_SOURCE_DIR}/convention.cmake")
   set_tests_properties(cli.convention_${mode} PROPERTIES TIMEOUT 60 LABELS cli)
 endforeach()
+
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.help_flags_documented
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/check_help_flags.py"
+      "$<TARGET_FILE:rmdp>" "${PROJECT_SOURCE_DIR}/docs/cli.md")
+  set_tests_properties(cli.help_flags_documented PROPERTIES TIMEOUT 60 LABELS cli)
+endif()
 
 # A progress line ends with a newline when the command is interrupted (and the status is the
 # signal's, 130) and when an error stops it.

@@ -90,8 +90,8 @@ Tasks compile_tasks(const Study& study) {
 
 ExperimentSettings settings_of(const RunSpec& run, const Tasks& tasks) {
   ExperimentSettings s = run.settings;
-  if (run.discount_from_task)
-    s.parameters.sarsa.discount = tasks.compiled[run.task]->model.discount();
+  if (!run.discount_from_task) s.discount = run.settings.parameters.sarsa.discount;
+  (void)tasks;  // the task's discount is run_experiment's default
   return s;
 }
 

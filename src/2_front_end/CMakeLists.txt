@@ -37,5 +37,6 @@ rmdp_add_library(domain LAYER front_end
           domain/prolog_program.cpp domain/kb_messages.cpp domain/kb_symbols.cpp
           domain/state_space.cpp domain/state_expansion.cpp domain/compiler.cpp
           domain/reachability.cpp domain/task_codec.cpp domain/confined_compile.cpp
+          domain/load_task.cpp
   PEERS dsl kb
   DEPENDS rmdp::model rmdp::dsl rmdp::kb rmdp::confinement)

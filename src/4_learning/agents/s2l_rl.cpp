@@ -10,7 +10,8 @@ S2lRl::S2lRl(const abstraction::Abstraction& abstraction, const S2lParameters& p
       concrete_(abstraction.num_states(), abstraction.num_actions(), parameters.sarsa),
       passive_(abstraction, parameters.sarsa),
       past_(std::move(past_policies)),
-      selector_(2 + past_.size(), parameters.initial_temperature, parameters.temperature_step) {
+      selector_(2 + past_.size(), parameters.initial_temperature_for(past_.size()),
+                parameters.temperature_step) {
   for (const PastPolicy& past : past_)
     if (past.num_states() != abstraction.num_abstract_states())
       throw std::invalid_argument("S2lRl: past policy " + past.label() + " is bound to " +

@@ -210,23 +210,20 @@ std::vector<std::string> check_before_learning(const LearnCommandOptions& o,
   return save_files;
 }
 
-// The learner's settings from the flags; the model's discount and the paper's tau0 by default.
+// The learner's settings from the flags; without --discount and --tau0 the library's defaults
+// (the model's discount, the paper's tau0).
 experiment::ExperimentSettings experiment_settings(const LearnCommandOptions& o,
-                                                   experiment::Algorithm algorithm,
-                                                   const model::TabularRmdp& model) {
+                                                   experiment::Algorithm algorithm) {
   experiment::ExperimentSettings settings;
   settings.algorithm = algorithm;
   learn::SarsaLambdaParameters& p = settings.parameters.sarsa;
   p.epsilon = o.epsilon;
   p.learning_rate = o.learning_rate;
-  p.discount = o.discount.value_or(model.discount());
+  settings.discount = o.discount;
   p.trace_decay = o.trace_decay;
   p.trace_cutoff = o.trace_cutoff;
   p.initial_q = o.initial_q;
-  // The paper's tau0: 0 without reuse (pi_c and pi_ab start equally likely), 10 with reuse (the
-  // past policies, already built, are preferred at first).
-  settings.parameters.initial_temperature =
-      o.initial_temperature.value_or(o.reuse.empty() ? 0.0 : 10.0);
+  settings.parameters.initial_temperature = o.initial_temperature;
   settings.parameters.temperature_step = o.temperature_step;
   settings.episodes = o.episodes;
   settings.max_steps = o.max_steps;
@@ -247,11 +244,12 @@ int run_learn(const LearnCommandOptions& o) {
     const abstraction::Abstraction a =
         abstraction::abstract_task(loaded.task, abstraction_settings);
 
-    const experiment::ExperimentSettings settings =
-        experiment_settings(o, algorithm, loaded.task.model);
     const std::vector<std::filesystem::path> reuse_files(o.reuse.begin(), o.reuse.end());
     const std::vector<agents::PastPolicy> bound =
         transfer::load_past_policies(reuse_files, a, loaded.task.domain_name);
+    // As the summary records them.
+    const experiment::ExperimentSettings settings = experiment::effective_settings(
+        experiment_settings(o, algorithm), loaded.task.model, bound.size());
 
     const bool show_progress = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
     ProgressLine line(show_progress);

@@ -8,8 +8,10 @@ namespace {
 // One row per library setting a flag of `rmdp` (or of the examples, which share these checks)
 // sets. Keep in step with the flags' help and docs/cli.md.
 constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
+    {"CompileOptions::time_limit", "--time-limit"},
     {"CompileOptions::max_states", "--max-states"},
     {"CompileOptions::memory_budget", "--memory-limit"},
+    {"confinement::Settings::memory_limit_bytes", "--memory-limit"},
     {"AbstractionSettings::abstracted_types", "--abstract-types"},
     {"AbstractionSettings::left_out_predicates", "--leave-out"},
     {"AbstractionSettings::explore_by", "--explore-by"},
@@ -21,6 +23,7 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"ExperimentSettings::runs", "--runs"},
     {"ExperimentSettings::first_run", "--first-run"},
     {"ExperimentSettings::jobs", "--jobs"},
+    {"ExperimentSettings::discount", "--discount"},
     {"SarsaLambdaParameters::learning_rate", "--learning-rate"},
     {"SarsaLambdaParameters::discount", "--discount"},
     {"SarsaLambdaParameters::trace_decay", "--lambda"},

@@ -11,7 +11,7 @@
 
 #include "flag_checks.hpp"
 #include "rmdp/0_base/base/error.hpp"
-#include "rmdp/2_front_end/domain/confined_compile.hpp"
+#include "rmdp/2_front_end/domain/load_task.hpp"
 
 namespace rmdp::cli {
 
@@ -91,18 +91,18 @@ domain::ConfinedCompileSettings confinement_of(const CompileLimitOptions& option
 }
 
 LoadedTask load_and_compile(const TaskOptions& options) {
-  domain::TaskAssignment assignment;
-  assignment.reserve(options.task.size());
-  for (const std::string& flag : options.task) assignment.push_back(parse_task_flag(flag));
-
-  domain::CompileOptions compile_options = compile_options_of(options);
+  domain::TaskSettings settings;
+  settings.parameters.reserve(options.task.size());
+  for (const std::string& flag : options.task) settings.parameters.push_back(parse_task_flag(flag));
+  settings.compile = compile_options_of(options);
+  settings.confinement = confinement_of(options);
 
   // Progress of a long compilation on a terminal, on one line that the next report overwrites.
   // The compilation runs in the confined child, whose stderr the parent copies to its own; the
   // parent clears the line when the child is done.
   const bool progress = ::isatty(STDERR_FILENO) == 1;
   if (progress) {
-    compile_options.progress = [](const domain::CompileProgress& p) {
+    settings.compile.progress = [](const domain::CompileProgress& p) {
       std::fprintf(
           stderr,
           "\rcompiling: %zu states found, %zu expanded, %zu transitions, about %.0f MiB, %.0f s ",
@@ -118,9 +118,7 @@ LoadedTask load_and_compile(const TaskOptions& options) {
     }
   } end_line{progress};
 
-  const domain::ConfinedCompileSettings confined = confinement_of(options);
-  domain::CompiledFile file =
-      domain::compile_file_confined(options.file, assignment, compile_options, confined);
+  domain::CompiledFile file = domain::load_task(options.file, settings);
   return LoadedTask{std::move(file.domain), std::move(file.task), file.load_seconds,
                     file.compile_seconds};
 }

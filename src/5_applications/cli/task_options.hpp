@@ -54,9 +54,8 @@ struct LoadedTask {
   double compile_seconds = 0.0;  ///< compile (breadth-first search through Prolog)
 };
 
-/// load_domain(options.file) then compile(domain, --task assignments, --time-limit), confined
-/// (domain::compile_file_confined) under --memory-limit. Throws whatever the library throws
-/// (rmdp::Error and subclasses).
+/// domain::load_task(options.file) with the --task assignments and the compile limits, confined
+/// under --memory-limit. Throws whatever the library throws (rmdp::Error and subclasses).
 LoadedTask load_and_compile(const TaskOptions& options);
 
 }  // namespace rmdp::cli

@@ -93,6 +93,15 @@ void validate(const abstraction::Abstraction& abstraction, const ExperimentSetti
     throw SettingsError("ExperimentSettings::first_run",
                         "+ runs must stay below 2^64, got " + std::to_string(settings.first_run));
   if (settings.max_steps) require_at_least_one("max_steps", *settings.max_steps);
+  if (settings.discount) {
+    learn::SarsaLambdaParameters probe;
+    probe.discount = *settings.discount;
+    try {
+      learn::validate(probe);
+    } catch (const SettingsError& e) {
+      throw SettingsError("ExperimentSettings::discount", e.problem());
+    }
+  }
   learn::validate(settings.parameters.sarsa);
   if (!past.empty() && settings.algorithm != Algorithm::s2l)
     throw SettingsError(
@@ -218,12 +227,22 @@ class Run {
 
 }  // namespace
 
+ExperimentSettings effective_settings(const ExperimentSettings& settings,
+                                      const model::TabularRmdp& model, std::size_t past_policies) {
+  ExperimentSettings effective = settings;
+  effective.discount = settings.discount.value_or(model.discount());
+  effective.parameters.sarsa.discount = *effective.discount;
+  effective.parameters.initial_temperature =
+      settings.parameters.initial_temperature_for(past_policies);
+  return effective;
+}
+
 std::optional<RunResult> run_one(const abstraction::Abstraction& abstraction,
                                  const ExperimentSettings& settings,
                                  const std::vector<agents::PastPolicy>& past, std::size_t run,
                                  const std::function<bool()>& stop,
                                  const std::function<void()>& after_episode) {
-  ExperimentSettings one = settings;
+  ExperimentSettings one = effective_settings(settings, abstraction.model(), past.size());
   one.runs = 1;
   one.first_run = 0;
   one.jobs = 1;
@@ -240,9 +259,11 @@ double optimal_value(const abstraction::Abstraction& abstraction) {
 }
 
 ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
-                                const ExperimentSettings& settings,
+                                const ExperimentSettings& given_settings,
                                 const std::vector<agents::PastPolicy>& past,
                                 const ProgressCallback& progress) {
+  const ExperimentSettings settings =
+      effective_settings(given_settings, abstraction.model(), past.size());
   validate(abstraction, settings, past);
   const Clock::time_point start = Clock::now();
   ExperimentResult result;

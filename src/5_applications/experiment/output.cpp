@@ -98,15 +98,15 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 // The learner's parameters and the experiment's schedule.
-Json parameters_json(const ExperimentSettings& settings) {
+Json parameters_json(const ExperimentSettings& settings, std::size_t past_policies) {
   const learn::SarsaLambdaParameters& p = settings.parameters.sarsa;
   return {{"epsilon", p.epsilon},
           {"learning_rate", p.learning_rate},
-          {"discount", p.discount},
+          {"discount", settings.discount.value_or(p.discount)},
           {"trace_decay", p.trace_decay},
           {"trace_cutoff", p.trace_cutoff},
           {"initial_q", p.initial_q},
-          {"initial_temperature", settings.parameters.initial_temperature},
+          {"initial_temperature", settings.parameters.initial_temperature_for(past_policies)},
           {"temperature_step", settings.parameters.temperature_step},
           {"episodes", settings.episodes},
           {"max_steps", settings.max_steps ? Json(*settings.max_steps) : Json(nullptr)},
@@ -193,7 +193,7 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
   for (const auto& [name, value] : context.task) task[name] = value;
   j["task"] = task;
   j["algorithm"] = to_string(settings.algorithm);
-  j["parameters"] = parameters_json(settings);
+  j["parameters"] = parameters_json(settings, context.past_policies.size());
   // As digits: seeds above 2^53 would lose digits in readers that take JSON numbers as doubles.
   j["seed"] = std::to_string(settings.seed);
   j["abstraction"] = settings_json(context.abstraction);

@@ -171,8 +171,7 @@ nlohmann::json builtin_default(std::string_view key, bool with_transfer) {
   const agents::S2lParameters p;
   const abstraction::AbstractionSettings a;
   const ExperimentSettings e;
-  // The paper's tau0 with reuse (Section 5.2); without past policies tau0 = 0 (S2lParameters).
-  if (key == "initial_temperature") return with_transfer ? 10.0 : p.initial_temperature;
+  if (key == "initial_temperature") return agents::paper_initial_temperature(with_transfer);
   if (key == "epsilon") return p.sarsa.epsilon;
   if (key == "learning_rate") return p.sarsa.learning_rate;
   if (key == "trace_decay") return p.sarsa.trace_decay;

@@ -51,7 +51,7 @@ Json settings_json(const RunSpec& run, const ExperimentSettings& effective) {
   j["trace_decay"] = p.trace_decay;
   j["trace_cutoff"] = p.trace_cutoff;
   j["initial_q"] = p.initial_q;
-  j["initial_temperature"] = effective.parameters.initial_temperature;
+  j["initial_temperature"] = effective.parameters.initial_temperature_for(run.sources.size());
   j["temperature_step"] = effective.parameters.temperature_step;
   j["abstraction"] = abstraction_json(run.abstraction);
   return j;

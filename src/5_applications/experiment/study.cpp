@@ -30,7 +30,7 @@ std::string resolved_settings_json(const Study& study, const RunSpec& run) {
   j["trace_decay"] = s.trace_decay;
   j["trace_cutoff"] = s.trace_cutoff;
   j["initial_q"] = s.initial_q;
-  j["initial_temperature"] = run.settings.parameters.initial_temperature;
+  j["initial_temperature"] = run.settings.parameters.initial_temperature_for(run.sources.size());
   j["temperature_step"] = run.settings.parameters.temperature_step;
   j["episodes"] = run.settings.episodes;
   j["max_steps"] =

@@ -160,10 +160,6 @@ Job prepare_job(const RunSpec& run, Preparation& preparation, const fs::path& ou
   job.run = &run;
   job.task = &preparation.task(run.task);
   job.abstraction = &preparation.abstraction(run);
-  job.settings = run.settings;
-  if (run.discount_from_task) job.settings.parameters.sarsa.discount = job.task->model.discount();
-  job.effective = job.settings;
-  job.effective.max_steps = run.settings.max_steps.value_or(job.task->model.horizon());
   for (const SourceRun& source : run.sources) {
     const fs::path file =
         run_folder(source_folder(source, out), source.id) / "abstract_policy.json";
@@ -171,6 +167,13 @@ Job prepare_job(const RunSpec& run, Preparation& preparation, const fs::path& ou
                                                   job.task->domain_name, file)
                            .policy);
   }
+  // A run's own discount is in its learner's parameters (RunSpec::discount_from_task).
+  ExperimentSettings settings = run.settings;
+  settings.discount.reset();
+  if (!run.discount_from_task) settings.discount = run.settings.parameters.sarsa.discount;
+  job.settings = effective_settings(settings, job.task->model, job.past.size());
+  job.effective = job.settings;
+  job.effective.max_steps = run.settings.max_steps.value_or(job.task->model.horizon());
   job.facts.domain = job.task->domain_name;
   job.facts.num_states = job.abstraction->num_states();
   job.facts.num_abstract_states = job.abstraction->num_abstract_states();

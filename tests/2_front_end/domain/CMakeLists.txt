@@ -6,3 +6,8 @@ rmdp_add_test(test_domain
 rmdp_add_test(test_confined_compile
   SOURCES test_confined_compile.cpp
   DEPENDS rmdp::domain rmdp::confinement)
+
+# Its own program for the same reason: load_task is confined by default.
+rmdp_add_test(test_load_task
+  SOURCES test_load_task.cpp
+  DEPENDS rmdp::domain)

@@ -402,3 +402,20 @@ TEST_CASE("S2L-RL's greedy concrete policy comes within 2% of V* on keys and doo
   }
   CHECK(mean >= 0.98 * v_star);
 }
+
+TEST_CASE("tau0 unset is the paper's: 10 when past policies are reused, 0 without",
+          "[s2l][defaults]") {
+  const DoorsModel m;
+  const abstraction::Abstraction a(m.model);
+  const std::vector<std::vector<abstraction::AbstractActionId>> greedy(a.num_abstract_states());
+  const agents::PastPolicy past("past", greedy, a.num_abstract_actions());
+  agents::S2lParameters p;
+  CHECK_FALSE(p.initial_temperature.has_value());
+  CHECK(agents::S2lRl(a, p).selector().temperature() == 0.0);
+  CHECK(agents::S2lRl(a, p, {past}).selector().temperature() == 10.0);
+  CHECK(p.initial_temperature_for(0) == 0.0);
+  CHECK(p.initial_temperature_for(2) == 10.0);
+  p.initial_temperature = 3.0;  // a value given is kept, with or without reuse
+  CHECK(agents::S2lRl(a, p).selector().temperature() == 3.0);
+  CHECK(agents::S2lRl(a, p, {past}).selector().temperature() == 3.0);
+}

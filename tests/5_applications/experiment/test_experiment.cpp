@@ -20,6 +20,7 @@
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/5_applications/experiment/experiment.hpp"
 #include "rmdp/5_applications/experiment/output.hpp"
+#include "support/domain_text.hpp"
 
 using namespace rmdp;
 namespace fs = std::filesystem;
@@ -290,4 +291,34 @@ TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomicall
   CHECK(fs::is_fifo(dir / "summary.json"));
   CHECK_FALSE(fs::exists(dir / "episodes.csv"));
   fs::remove_all(dir);
+}
+
+TEST_CASE("the learners' discount is the model's unless ExperimentSettings::discount is set",
+          "[experiment][defaults]") {
+  // The corridor's gamma is 0.9, not the 0.95 of SarsaLambdaParameters' default.
+  const fs::path file = test::write_domain("experiment-discount", test::corridor_domain());
+  const domain::CompiledTask task = domain::compile(domain::load_domain(file.string()));
+  REQUIRE(task.model.discount() == 0.9);
+  const abstraction::Abstraction a = abstraction::abstract_task(task);
+
+  experiment::ExperimentSettings s;
+  CHECK_FALSE(s.discount.has_value());
+  const experiment::ExperimentSettings e = experiment::effective_settings(s, task.model, 0);
+  CHECK(e.discount == 0.9);
+  CHECK(e.parameters.sarsa.discount == 0.9);
+  CHECK(e.parameters.initial_temperature == 0.0);
+  CHECK(experiment::effective_settings(s, task.model, 1).parameters.initial_temperature == 10.0);
+
+  s.episodes = 30;
+  s.seed = 5;
+  const std::string by_default = csv_of(experiment::run_experiment(a, s));
+  s.discount = 0.9;
+  CHECK(csv_of(experiment::run_experiment(a, s)) == by_default);
+  s.discount = 0.95;
+  CHECK(csv_of(experiment::run_experiment(a, s)) != by_default);
+  CHECK(experiment::effective_settings(s, task.model, 0).parameters.sarsa.discount == 0.95);
+
+  s.discount = 1.0;
+  CHECK_THROWS_WITH(experiment::run_experiment(a, s),
+                    "ExperimentSettings::discount must be in [0, 1), got 1");
 }

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -22,13 +23,24 @@
 
 namespace rmdp::agents {
 
-/// Parameters of S2L-RL; the defaults are the paper's (Section 5.2) without reuse (tau0 = 0; the
-/// paper uses tau0 = 10 with reuse).
+/// The paper's tau0 (Section 5.2): 10 when past policies are reused (they, already built, are
+/// preferred at first), 0 without (pi_c and pi_ab start equally likely).
+constexpr double paper_initial_temperature(bool reuses_past_policies) {
+  return reuses_past_policies ? 10.0 : 0.0;
+}
+
+/// Parameters of S2L-RL; the defaults are the paper's (Section 5.2).
 struct S2lParameters {
   /// mu, gamma, lambda, epsilon, trace cut-off and Q_0 of both levels.
   learn::SarsaLambdaParameters sarsa;
-  double initial_temperature = 0.0;  ///< tau0
-  double temperature_step = 0.05;    ///< delta_tau
+  /// tau0; nullopt = the paper's, paper_initial_temperature(past policies are given).
+  std::optional<double> initial_temperature;
+  double temperature_step = 0.05;  ///< delta_tau
+
+  /// tau0 of an S2L-RL learner given `past_policies` past policies.
+  double initial_temperature_for(std::size_t past_policies) const {
+    return initial_temperature.value_or(paper_initial_temperature(past_policies != 0));
+  }
 };
 
 /// S2L-RL, Algorithm 4. Policies are numbered as the paper's W_j: 0 = pi_c (greedy in Q), 1 = pi_ab

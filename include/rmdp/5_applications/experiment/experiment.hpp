@@ -31,8 +31,12 @@ const char* to_string(Algorithm algorithm);
 /// One experiment. The defaults are the paper's (Section 5.2).
 struct ExperimentSettings {
   Algorithm algorithm = Algorithm::s2l;
-  /// Both levels' Sarsa(lambda) parameters and S2L-RL's tau0 and delta_tau.
+  /// Both levels' Sarsa(lambda) parameters and S2L-RL's tau0 and delta_tau. The learners'
+  /// discount is `discount` below: the runs replace parameters.sarsa.discount with it.
   agents::S2lParameters parameters;
+  /// gamma of the learners; nullopt = the model's (TabularRmdp::discount(), the task's
+  /// `discount`), the gamma that Equation 1's values of the evaluation use too.
+  std::optional<double> discount;
   std::size_t episodes = 1000;           ///< K
   std::optional<std::size_t> max_steps;  ///< H; nullopt = the model's horizon
   std::size_t runs = 1;                  ///< R independent runs
@@ -80,6 +84,13 @@ struct Progress {
   double elapsed_seconds = 0.0;
 };
 using ProgressCallback = std::function<void(const Progress&)>;
+
+/// `settings` as the runs of the abstraction's task with `past_policies` past policies use them:
+/// discount and parameters.sarsa.discount set to `discount` or else the model's gamma,
+/// parameters.initial_temperature set to S2lParameters::initial_temperature_for(past_policies).
+/// Everything else is kept (max_steps too). The results' files record these values.
+ExperimentSettings effective_settings(const ExperimentSettings& settings,
+                                      const model::TabularRmdp& model, std::size_t past_policies);
 
 /// The bytes the results of `settings` on `abstraction` will take (estimated_result_bytes <=
 /// memory_budget is checked before any run starts).

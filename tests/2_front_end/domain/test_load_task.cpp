@@ -1,0 +1,168 @@
+// load_task: one call from a domain file to its compiled task, confined (the default) or in this
+// process, with the task's parameters and the compile limits taken from TaskSettings; settings it
+// cannot use are refused by name before the file is read.
+//
+// The confined call needs a process that has not started Prolog, so every in-process call here
+// runs in a plain forked child and hands back a canonical dump of what it got.
+
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <functional>
+#include <string>
+
+#include "rmdp/0_base/base/error.hpp"
+#include "rmdp/2_front_end/domain/load_task.hpp"
+#include "rmdp/2_front_end/kb/engine.hpp"
+#include "support/domain_text.hpp"
+#include "task_dump.hpp"
+
+using namespace rmdp;
+
+namespace {
+
+// Runs `work` in a plain forked child (no confinement) and returns what it wrote, or
+// "exception: WHAT".
+std::string in_child(const std::function<std::string()>& work) {
+  int fds[2];
+  REQUIRE(::pipe(fds) == 0);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::close(fds[0]);
+    std::string out;
+    try {
+      out = work();
+    } catch (const std::exception& e) {
+      out = std::string("exception: ") + e.what();
+    }
+    std::size_t at = 0;
+    while (at < out.size()) {
+      const ssize_t n = ::write(fds[1], out.data() + at, out.size() - at);
+      if (n <= 0) break;
+      at += static_cast<std::size_t>(n);
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string out;
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(fds[0], buffer, sizeof buffer)) > 0;)
+    out.append(buffer, static_cast<std::size_t>(n));
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return out;
+}
+
+std::string dump(const domain::CompiledFile& f) {
+  return test::dump(f.domain) + test::dump(f.task);
+}
+
+domain::TaskSettings in_process() {
+  domain::TaskSettings s;
+  s.confined = false;
+  return s;
+}
+
+std::string setting_refused(const domain::TaskSettings& settings) {
+  try {
+    domain::load_task("/nonexistent/never-read.rmdp", settings);
+  } catch (const SettingsError& e) {
+    return e.setting() + " " + e.problem();
+  }
+  return "accepted";
+}
+
+}  // namespace
+
+TEST_CASE("load_task gives the same domain and task confined and in-process", "[load_task]") {
+  const auto path = test::write_domain("load-task-same", test::corridor_domain()).string();
+  domain::TaskSettings settings;
+  settings.parameters = {{"goal", "4"}, {"goal", "3"}};  // the last value of a name wins
+  const domain::CompiledFile confined = domain::load_task(path, settings);
+  CHECK_FALSE(kb::Engine::prolog_initialised());  // confined: this process never started Prolog
+  REQUIRE(confined.task.parameters.size() == 1);
+  CHECK(confined.task.parameters.front() == std::pair<std::string, std::string>("goal", "3"));
+  CHECK(confined.task.model.num_states() == 5);
+  CHECK(confined.compile_seconds > 0.0);
+
+  const std::string unconfined = in_child([&] {
+    domain::TaskSettings s = settings;
+    s.confined = false;
+    const domain::CompiledFile f = domain::load_task(path, s);
+    const bool started = kb::Engine::prolog_initialised();
+    return (started ? "" : "Prolog not started ") + dump(f);
+  });
+  CHECK(unconfined == dump(confined));
+  // Another goal is another task.
+  CHECK(in_child([&] { return dump(domain::load_task(path, in_process())); }) != dump(confined));
+}
+
+TEST_CASE("load_task applies the compile limits of its settings", "[load_task]") {
+  const auto path = test::write_domain("load-task-limits", test::corridor_domain()).string();
+  domain::TaskSettings settings;
+  settings.compile.max_states = 2;
+  try {
+    domain::load_task(path, settings);
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK_THAT(e.what(), Catch::Contains("CompileOptions::max_states"));
+  }
+  const std::string out = in_child([&] {
+    domain::TaskSettings s = in_process();
+    s.compile.max_states = 2;
+    return dump(domain::load_task(path, s));
+  });
+  CHECK_THAT(out,
+             Catch::StartsWith("exception: ") && Catch::Contains("CompileOptions::max_states"));
+}
+
+TEST_CASE("load_task reports a bad parameter and a missing file as the library does",
+          "[load_task]") {
+  const auto path = test::write_domain("load-task-errors", test::corridor_domain()).string();
+  domain::TaskSettings settings;
+  settings.parameters = {{"goal", "9"}};
+  CHECK_THROWS_AS(domain::load_task(path, settings), domain::TaskParameterError);
+  const std::string missing =
+      (std::filesystem::temp_directory_path() / "rmdp-test-load-task-none.rmdp").string();
+  CHECK_THROWS_AS(domain::load_task(missing), Error);
+  const std::string out = in_child([&] {
+    try {
+      domain::load_task(missing, in_process());
+    } catch (const Error& e) {
+      return std::string("rmdp::Error ") + e.what();
+    }
+    return std::string("no error");
+  });
+  CHECK_THAT(out, Catch::StartsWith("rmdp::Error ") && Catch::Contains(missing));
+}
+
+TEST_CASE("load_task refuses settings it cannot use, by name, before reading the file",
+          "[load_task]") {
+  domain::TaskSettings s;
+  s.compile.time_limit = std::chrono::milliseconds(0);
+  CHECK(setting_refused(s) == "CompileOptions::time_limit must be positive, got 0 ms");
+  s = {};
+  s.compile.max_states = 0;
+  CHECK(setting_refused(s) == "CompileOptions::max_states must be at least 1, got 0");
+  s = {};
+  s.compile.progress = [](const domain::CompileProgress&) {};
+  s.compile.progress_interval = std::chrono::milliseconds(-1);
+  CHECK(setting_refused(s) == "CompileOptions::progress_interval must be positive, got -1 ms");
+  s = {};
+  s.confinement.confinement.memory_limit_bytes = 1000;
+  CHECK(setting_refused(s) ==
+        "confinement::Settings::memory_limit_bytes must be at least 64 MiB (67108864 bytes), got "
+        "1000");
+  s = {};
+  s.confinement.confinement.wall_clock_limit = std::chrono::milliseconds(0);
+  CHECK(setting_refused(s) == "confinement::Settings::wall_clock_limit must be positive, got 0 ms");
+  // In-process, the confinement's settings are not used.
+  s.confined = false;
+  s.confinement.confinement.memory_limit_bytes = 1000;
+  CHECK_NOTHROW(domain::validate(s));
+}

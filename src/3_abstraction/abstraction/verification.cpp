@@ -9,6 +9,7 @@
 #include "grounder.hpp"
 #include "membership.hpp"
 #include "pattern.hpp"
+#include "rmdp/3_abstraction/abstraction/numbering.hpp"
 #include "structural.hpp"
 
 namespace rmdp::abstraction {
@@ -98,7 +99,7 @@ std::string counterexample(const Abstraction& abs, const PartitionReport& r, con
            model::to_string(model::StateDescription(d), base) + "`";
   };
   auto sigma_text = [&](AbstractStateId sigma) {
-    return "σ" + std::to_string(sigma) + " = `" + abs.state_name(sigma) + "`";
+    return sigma_label(sigma) + " = `" + abs.state_name(sigma) + "`";
   };
   auto witness = [&](AbstractStateId sigma, StateId s) {
     std::vector<ConstantId> theta;
@@ -120,8 +121,7 @@ std::string counterexample(const Abstraction& abs, const PartitionReport& r, con
         state_text(*worst) + " is in " + std::to_string(o.sigmas.size()) + " abstract states:";
     for (const AbstractStateId sigma : o.sigmas)
       text += "\n  " + sigma_text(sigma) + witness(sigma, *worst);
-    return text + "\n  (the abstraction map puts it in σ" + std::to_string(abs.sigma_of(*worst)) +
-           ")";
+    return text + "\n  (the abstraction map puts it in " + sigma_label(abs.sigma_of(*worst)) + ")";
   }
   if (worst)
     return state_text(*worst) + " is in no abstract state (the abstraction map puts it in " +

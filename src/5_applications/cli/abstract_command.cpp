@@ -20,6 +20,7 @@
 #include "report_error.hpp"
 #include "rmdp/0_base/base/atomic_file.hpp"
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
+#include "rmdp/3_abstraction/abstraction/numbering.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/3_abstraction/abstraction/verification.hpp"
 #include "task_options.hpp"
@@ -40,8 +41,8 @@ void write_text(std::ostream& out, const abstraction::Abstraction& a,
   const model::TabularRmdp& m = a.model();
   for (abstraction::AbstractStateId sigma = 0; sigma < a.num_abstract_states(); ++sigma) {
     const auto members = a.members(sigma);
-    out << "σ" << sigma + 1 << " = " << a.state_name(sigma) << "\n  |S_σ| = " << members.size()
-        << ":";
+    out << abstraction::sigma_label(sigma) << " = " << a.state_name(sigma)
+        << "\n  |S_σ| = " << members.size() << ":";
     for (StateId s : members) out << " " << s;
     out << "\n  abstract actions:";
     for (abstraction::AbstractActionId alpha : a.abstract_actions(sigma))
@@ -68,7 +69,7 @@ void write_json(std::ostream& out, const abstraction::Abstraction& a,
                 const abstraction::PartitionReport* report) {
   nlohmann::ordered_json j;
   j["format"] = "rmdp-abstraction";
-  j["version"] = 1;
+  j["format_version"] = 2;
   j["semantics"] = abstraction::to_string(a.settings().semantics);
   j["substitution"] = abstraction::to_string(a.settings().substitution);
   j["action_variables"] = abstraction::to_string(a.settings().action_variables);
@@ -76,7 +77,7 @@ void write_json(std::ostream& out, const abstraction::Abstraction& a,
   j["abstract_states"] = nlohmann::ordered_json::array();
   for (abstraction::AbstractStateId sigma = 0; sigma < a.num_abstract_states(); ++sigma) {
     nlohmann::ordered_json x;
-    x["id"] = sigma;
+    x["sigma"] = abstraction::display_number(sigma);
     x["name"] = a.state_name(sigma);
     const auto members = a.members(sigma);
     x["members"] = std::vector<StateId>(members.begin(), members.end());
@@ -90,12 +91,15 @@ void write_json(std::ostream& out, const abstraction::Abstraction& a,
   for (abstraction::AbstractActionId alpha = 0; alpha < a.num_abstract_actions(); ++alpha) {
     const auto ground = a.ground_actions(alpha);
     j["abstract_actions"].push_back(
-        {{"id", alpha},
+        {{"alpha", abstraction::display_number(alpha)},
          {"name", a.action_name(alpha)},
          {"ground_actions", std::vector<ActionId>(ground.begin(), ground.end())}});
   }
-  j["state_map"] =
-      std::vector<abstraction::AbstractStateId>(a.state_map().begin(), a.state_map().end());
+  std::vector<std::size_t> state_map;
+  state_map.reserve(a.num_states());
+  for (const abstraction::AbstractStateId sigma : a.state_map())
+    state_map.push_back(abstraction::display_number(sigma));
+  j["state_map"] = state_map;
   j["mean_abstract_actions"] = a.mean_abstract_actions();
   if (report) {
     j["verification"] = {{"partition", report->is_partition()},
@@ -135,7 +139,7 @@ void write_dot(std::ostream& out, const abstraction::Abstraction& a) {
   }
   std::vector<std::string> vertex(a.num_abstract_states());
   for (std::size_t i = 0; i < vertex.size(); ++i)
-    vertex[i] = "σ" + std::to_string(i + 1) + ": " +
+    vertex[i] = abstraction::sigma_label(static_cast<abstraction::AbstractStateId>(i)) + ": " +
                 a.state_name(static_cast<abstraction::AbstractStateId>(i)) + " (" +
                 std::to_string(a.members(static_cast<abstraction::AbstractStateId>(i)).size()) +
                 ")";

@@ -3,6 +3,7 @@
 #include "models.hpp"
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
 #include "rmdp/3_abstraction/abstraction/groundings.hpp"
+#include "rmdp/3_abstraction/abstraction/numbering.hpp"
 #include "rmdp/3_abstraction/abstraction/verification.hpp"
 
 using namespace rmdp;
@@ -62,6 +63,20 @@ TEST_CASE(
   CHECK_THAT(r.counterexample,
              Contains("`inCorridor(X) ∧ seeDoor(Y) ∧ seeDoor(Z)` by {X/c1, Y/d1, Z/d1}"));
   CHECK_THAT(r.counterexample, Contains("`inCorridor(X) ∧ seeDoor(Y)` by {X/c1, Y/d1}"));
+  // Each σ by the number users see everywhere (id + 1), with its own name.
+  for (const AbstractStateId sigma : seven->sigmas)
+    CHECK_THAT(r.counterexample, Contains("\n  σ" + std::to_string(sigma + 1) + " = `" +
+                                          abs.state_name(sigma) + "`"));
+  CHECK_THAT(r.counterexample, Contains("(the abstraction map puts it in σ" +
+                                        std::to_string(abs.sigma_of(7) + 1) + ")"));
+}
+
+TEST_CASE("abstract states and actions are numbered from 1 for users", "[verification]") {
+  CHECK(display_number(0) == 1);
+  CHECK(display_number(13) == 14);
+  CHECK(sigma_label(0) == "σ1");
+  CHECK(sigma_label(4) == "σ5");
+  CHECK(alpha_label(2) == "α3");
 }
 
 TEST_CASE("the structural method and matching give the S_sigma of the enumeration",

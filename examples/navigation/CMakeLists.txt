@@ -7,4 +7,4 @@ rmdp_add_executable(rmdp_navigation_claims
   DEPENDS rmdp_cli_support rmdp::experiment rmdp::transfer rmdp::domain rmdp::abstraction
           rmdp::navigation CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(rmdp_navigation_claims PRIVATE
-  RMDP_NAVIGATION_PLOT_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}")
+  RMDP_NAVIGATION_PLOT_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}" RMDP_VERSION="${PROJECT_VERSION}")

@@ -184,6 +184,9 @@ class Analyser {
 void Analyser::header(const std::string& command) {
   const StudySettings& s = study_.settings;
   nlohmann::json& js = an_.summary;
+  js["format"] = "rmdp-navigation-claims";
+  js["format_version"] = 1;
+  js["rmdp_version"] = RMDP_VERSION;
   js["command"] = command;
   js["study"] = study_.folder.string();
   js["settings"] = {{"runs_per_task", s.runs_per_task},
@@ -196,15 +199,15 @@ void Analyser::header(const std::string& command) {
                     {"epsilon", s.epsilon},
                     {"learning_rate", s.learning_rate},
                     {"discount", s.discount},
-                    {"lambda", s.trace_decay},
-                    {"delta_tau", s.temperature_step},
-                    {"tau0_without_reuse", s.tau0_without_reuse},
-                    {"tau0_with_reuse", s.tau0_with_reuse},
+                    {"trace_decay", s.trace_decay},
+                    {"temperature_step", s.temperature_step},
+                    {"initial_temperature_without_reuse", s.tau0_without_reuse},
+                    {"initial_temperature_with_reuse", s.tau0_with_reuse},
                     {"confidence_interval", "95%, Student's t with n - 1 degrees of freedom"}};
   const rmdp::abstraction::AbstractionSettings& abs = s.abstraction;
   js["abstraction"] = {
       {"abstracted_types",
-       abs.abstracted_types ? nlohmann::json(*abs.abstracted_types) : nlohmann::json("all")},
+       abs.abstracted_types ? nlohmann::json(*abs.abstracted_types) : nlohmann::json(nullptr)},
       {"left_out_predicates", abs.left_out_predicates},
       {"semantics", rmdp::abstraction::to_string(abs.semantics)},
       {"explore_by", abs.explore_by}};
@@ -247,7 +250,7 @@ void Analyser::tasks() {
                            {"states", a.num_states()},
                            {"abstract_states", a.num_abstract_states()},
                            {"abstract_actions", a.num_abstract_actions()},
-                           {"mean_abstract_actions_per_state", a.mean_abstract_actions()},
+                           {"mean_abstract_actions", a.mean_abstract_actions()},
                            {"optimal_value", task->optimal_value}});
   }
   rep_ << "  average V* = " << fixed(x_.v_star, 5) << "\n\n";

@@ -268,6 +268,7 @@ int run_learn(const LearnCommandOptions& o) {
       context.num_states = a.num_states();
       context.num_abstract_states = a.num_abstract_states();
       context.num_abstract_actions = a.num_abstract_actions();
+      context.horizon = loaded.task.model.horizon();
       for (const agents::PastPolicy& past_policy : bound)
         context.past_policies.push_back(past_policy.label());
       experiment::write_results(o.out, result, settings, context);

@@ -142,7 +142,7 @@ void write_model_json(std::ostream& out, const model::Task& task) {
 
   out << "{\n";
   out << "  \"format\": " << Json(model_json_format).dump() << ",\n";
-  out << "  \"version\": " << model_json_version << ",\n";
+  out << "  \"format_version\": " << model_json_version << ",\n";
   out << "  \"domain\": " << Json(task.domain_name).dump() << ",\n";
   out << "  \"parameters\": " << parameters.dump() << ",\n";
   out << "  \"discount\": " << Json(model.discount()).dump() << ",\n";

@@ -7,13 +7,13 @@
 
 namespace rmdp::cli {
 
-/// Format name and version written in "format" / "version".
+/// Format name and version written in "format" / "format_version".
 inline constexpr const char* model_json_format = "rmdp-model";
-inline constexpr int model_json_version = 1;
+inline constexpr int model_json_version = 2;
 
-/// Writes `task` as one JSON document (format "rmdp-model", version 1) to `out`. Streams element
-/// by element (one state, action or transition row per line), so memory stays proportional to
-/// one row, not to the model. Does not flush or check `out`; the caller does.
+/// Writes `task` as one JSON document (format "rmdp-model", format version 2) to `out`. Streams
+/// element by element (one state, action or transition row per line), so memory stays proportional
+/// to one row, not to the model. Does not flush or check `out`; the caller does.
 void write_model_json(std::ostream& out, const model::Task& task);
 
 }  // namespace rmdp::cli

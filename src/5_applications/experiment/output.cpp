@@ -98,7 +98,7 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 // The learner's parameters and the experiment's schedule.
-Json parameters_json(const ExperimentSettings& settings) {
+Json parameters_json(const ExperimentSettings& settings, std::size_t horizon) {
   const learn::SarsaLambdaParameters& p = settings.parameters.sarsa;
   return {{"epsilon", p.epsilon},
           {"learning_rate", p.learning_rate},
@@ -109,7 +109,7 @@ Json parameters_json(const ExperimentSettings& settings) {
           {"initial_temperature", settings.parameters.initial_temperature},
           {"temperature_step", settings.parameters.temperature_step},
           {"episodes", settings.episodes},
-          {"max_steps", settings.max_steps ? Json(*settings.max_steps) : Json(nullptr)},
+          {"max_steps", settings.max_steps.value_or(horizon)},
           {"runs", settings.runs},
           {"first_run", settings.first_run},
           {"jobs", settings.jobs},
@@ -185,15 +185,15 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
                          const ExperimentContext& context) {
   nlohmann::ordered_json j;
   j["format"] = "rmdp-learn-summary";
-  j["format_version"] = 2;
-  j["version"] = context.tool_version;
+  j["format_version"] = 3;
+  j["rmdp_version"] = context.tool_version;
   j["domain_file"] = context.domain_file;
   j["domain"] = context.domain;
   nlohmann::ordered_json task = nlohmann::ordered_json::object();
   for (const auto& [name, value] : context.task) task[name] = value;
   j["task"] = task;
   j["algorithm"] = to_string(settings.algorithm);
-  j["parameters"] = parameters_json(settings);
+  j["parameters"] = parameters_json(settings, context.horizon);
   // As digits: seeds above 2^53 would lose digits in readers that take JSON numbers as doubles.
   j["seed"] = std::to_string(settings.seed);
   j["abstraction"] = settings_json(context.abstraction);

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "record_formats.hpp"
+
 namespace rmdp::experiment {
 
 namespace {
@@ -144,7 +146,8 @@ std::string report_summary_json(const StoredStudy& study, const std::vector<RunG
                                 const std::vector<TransferMatrix>& matrices,
                                 const std::vector<std::size_t>& windows) {
   Json j;
-  j["format"] = "rmdp-report/1";
+  j["format"] = report_format.name;
+  j["format_version"] = report_format.version;
   j["study"] = study.name;
   j["confidence_interval"] =
       "95% CI of the mean over runs: mean +/- t(0.975, n-1) * sd / sqrt(n), Student's t with "

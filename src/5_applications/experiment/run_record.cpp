@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "record_formats.hpp"
 #include "rmdp_git_commit.hpp"  // generated at build time
 
 #ifndef RMDP_VERSION
@@ -91,7 +92,8 @@ std::string run_json(const Study& study, const RunSpec& run, const ExperimentSet
                      const std::vector<std::string>& files) {
   const StudyTask& task = study.tasks.at(run.task);
   Json j;
-  j["format"] = "rmdp-run/1";
+  j["format"] = run_format.name;
+  j["format_version"] = run_format.version;
   j["id"] = run.id;
   j["study"] = study.name;
   j["part"] = run.part;
@@ -156,7 +158,9 @@ std::string provenance_json(const std::string& command, std::size_t shard, std::
   char host[256] = {};
   if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
   Json j;
-  j["format"] = "rmdp-run-provenance/1";
+  j["format"] = provenance_format.name;
+  j["format_version"] = provenance_format.version;
+  j["rmdp_version"] = RMDP_VERSION;
   j["command"] = command;
   j["date"] = date;
   j["host"] = host;

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "record_formats.hpp"
 #include "rmdp/0_base/base/atomic_file.hpp"
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/5_applications/experiment/experiment_file.hpp"
@@ -27,7 +28,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-constexpr const char* manifest_format = "rmdp-study/1";
 constexpr const char* temporary_marker = ".tmp-";
 
 std::string errno_text(int error) {
@@ -106,11 +106,10 @@ Json read_manifest(const fs::path& file) {
   std::stringstream text;
   text << in.rdbuf();
   Json j = Json::parse(text.str(), nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("format") ||
-      j["format"] != manifest_format || !j.contains("name") || !j["name"].is_string() ||
-      !j.contains("resolved"))
+  if (j.is_discarded() || !record_format_problem(j, study_format).empty() || !j.contains("name") ||
+      !j["name"].is_string() || !j.contains("resolved"))
     throw Error("the output folder " + quoted(file.parent_path()) + " holds a study.json " +
-                "that is not a study's manifest (format " + manifest_format + ")");
+                "that is not a study's manifest (format " + study_format.name + ")");
   return j;
 }
 
@@ -118,7 +117,8 @@ Json read_manifest(const fs::path& file) {
 
 std::string study_manifest_json(const Study& study) {
   Json j;
-  j["format"] = manifest_format;
+  j["format"] = study_format.name;
+  j["format_version"] = study_format.version;
   j["name"] = study.name;
   // The name only, and the domain files as the experiment file writes them: the manifest must
   // not depend on the folder `rmdp run` was started in (provenance.json records that).

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "record_formats.hpp"
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/5_applications/experiment/output.hpp"
 
@@ -22,9 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-
-constexpr const char* study_format = "rmdp-study/1";
-constexpr const char* run_format = "rmdp-run/1";
 
 [[noreturn]] void fail(const fs::path& file, const std::string& problem) {
   throw Error(file.string() + ": " + problem);
@@ -318,9 +316,8 @@ void expect_same(const fs::path& file, const char* key, const T& found, const T&
 StoredRun read_run(const fs::path& folder, const Listed& listed, const StudyPart& part) {
   const fs::path file = folder / "run.json";
   const Json j = read_json(file);
-  const Json& format = member(file, j, "the run", "format");
-  if (format != run_format)
-    fail(file, std::string("\"format\" must be \"") + run_format + "\", got " + format.dump());
+  if (const std::string problem = record_format_problem(j, run_format); !problem.empty())
+    fail(file, problem);
   StoredRun r;
   r.folder = folder;
   r.id = text_of(file, member(file, j, "the run", "id"), "\"id\"");
@@ -372,10 +369,8 @@ StoredStudy load_stored_study(const fs::path& dir) {
   if (!fs::is_regular_file(manifest, error))
     throw Error("\"" + dir.string() + "\" is not a study's output folder: it has no study.json");
   const Json study = read_json(manifest);
-  const Json& format = member(manifest, study, "the study", "format");
-  if (format != study_format)
-    fail(manifest,
-         std::string("\"format\" must be \"") + study_format + "\", got " + format.dump());
+  if (const std::string problem = record_format_problem(study, study_format); !problem.empty())
+    fail(manifest, problem);
   StoredStudy out;
   out.name = text_of(manifest, member(manifest, study, "the study", "name"), "\"name\"");
   out.tasks = tasks_of(manifest, study);

@@ -58,7 +58,8 @@ void check_compatible(const AbstractPolicyRecord& record, const abstraction::Abs
   if (target.linked())
     fail(source,
          "the target task uses linked abstract actions (AbstractionSettings::action_variables = "
-         "linked); policy files of format version 1 hold fresh-variable abstract actions only");
+         "linked); policy files of format versions 1 and 2 hold fresh-variable abstract actions "
+         "only");
   if (record.domain != target_domain)
     fail(source, "written for domain " + in_quotes(record.domain) +
                      ", the target task is of domain " + in_quotes(target_domain));

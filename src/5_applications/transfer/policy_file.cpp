@@ -8,6 +8,7 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <unordered_set>
 #include <vector>
 
@@ -29,6 +30,11 @@ using detail::state_where;
 // Writing. A hand-made layout (one action per line) around nlohmann's dump of each scalar, which
 // escapes strings and prints doubles in their shortest round-trip form.
 
+/// The top-level key that holds the format version: "version" in version 1, "format_version" since.
+const char* version_key(int format_version) {
+  return format_version == 1 ? "version" : "format_version";
+}
+
 std::string dump(const Json& j) {
   return j.dump(-1, ' ', false, Json::error_handler_t::strict);
 }
@@ -36,7 +42,8 @@ std::string dump(const Json& j) {
 void write_record(std::ostream& out, const AbstractPolicyRecord& r) {
   out << "{\n";
   out << "  \"format\": " << dump(policy_file_format) << ",\n";
-  out << "  \"version\": " << r.format_version << ",\n";
+  // Version 1 named the key "version"; a loaded version-1 record is saved as it was read.
+  out << "  \"" << version_key(r.format_version) << "\": " << r.format_version << ",\n";
   out << "  \"domain\": " << dump(r.domain) << ",\n";
   out << "  \"task\": {";
   for (std::size_t i = 0; i < r.task.size(); ++i)
@@ -125,8 +132,11 @@ AbstractPolicyRecord read_record(const Json& root, const Reader& in) {
   if (format != policy_file_format)
     in.fail("not an abstract policy file: \"format\" is " + in_quotes(format) + ", expected " +
             in_quotes(policy_file_format));
-  const Json& version = in.field(root, "version", "the top level");
-  if (!version.is_number_integer()) in.fail("\"version\" is not an integer");
+  // Version 1 named the key "version", later versions "format_version".
+  const char* key =
+      root.contains("format_version") || !root.contains("version") ? "format_version" : "version";
+  const Json& version = in.field(root, key, "the top level");
+  if (!version.is_number_integer()) in.fail(in_quotes(key) + " is not an integer");
   if (version.is_number_unsigned()
           ? version.get<std::uint64_t>() > static_cast<std::uint64_t>(policy_file_version)
           : version.get<std::int64_t>() > policy_file_version)
@@ -135,10 +145,13 @@ AbstractPolicyRecord read_record(const Json& root, const Reader& in) {
   if (version.get<std::int64_t>() < 1)
     in.fail("format version " + version.dump() + " is not a valid version");
 
+  if (version_key(version.get<int>()) != std::string_view(key))
+    in.fail("format version " + version.dump() + " names its version \"" +
+            version_key(version.get<int>()) + "\", not \"" + key + "\"");
+
   AbstractPolicyRecord r;
   r.format_version = version.get<int>();
-  in.only_fields(root, {"format", "version", "domain", "task", "abstraction", "states"},
-                 "the top level");
+  in.only_fields(root, {"format", key, "domain", "task", "abstraction", "states"}, "the top level");
   r.domain = in.string(in.field(root, "domain", "the top level"), "\"domain\"");
 
   const Json& task = in.object(in.field(root, "task", "the top level"), "\"task\"");

@@ -75,11 +75,12 @@ AbstractPolicyRecord make_policy_record(const abstraction::Abstraction& abstract
         std::to_string(q_ab.num_actions()) + ", the abstraction has " +
         std::to_string(abstraction.num_abstract_states()) + " abstract states and " +
         std::to_string(abstraction.num_abstract_actions()) + " abstract actions");
-  // Linked abstract actions are named relative to their sigma's variables: format 1 keys actions by
-  // name alone and cannot tell goToDoor(Y) of one sigma from goToDoor(Y) of another.
+  // Linked abstract actions are named relative to their sigma's variables: the format keys actions
+  // by name alone and cannot tell goToDoor(Y) of one sigma from goToDoor(Y) of another.
   if (abstraction.linked())
     throw std::invalid_argument(
-        "make_policy_record: policy files (format version 1) hold fresh-variable abstract actions "
+        "make_policy_record: policy files (format versions 1 and 2) hold fresh-variable abstract "
+        "actions "
         "only, not linked ones");
   AbstractPolicyRecord r;
   r.domain = std::move(domain);

@@ -32,7 +32,8 @@ json export_json(const rmdp::model::Task& task) {
 TEST_CASE("the export header names the format, the domain and the task", "[cli][json]") {
   const json j = export_json(chain_task(3));
   CHECK(j.at("format") == "rmdp-model");
-  CHECK(j.at("version") == 1);
+  CHECK(j.at("format_version") == 2);
+  CHECK_FALSE(j.contains("version"));
   CHECK(j.at("domain") == "chain");
   CHECK(j.at("parameters") == json{{"goal", "s2"}, {"size", "3"}});
   CHECK(j.at("discount").get<double>() == 0.9);
@@ -93,7 +94,7 @@ TEST_CASE("the export writes one row per line", "[cli][json]") {
   std::ostringstream out;
   write_model_json(out, chain_task(4));
   const std::string text = out.str();
-  CHECK(text.starts_with("{\n  \"format\": \"rmdp-model\",\n  \"version\": 1,\n"));
+  CHECK(text.starts_with("{\n  \"format\": \"rmdp-model\",\n  \"format_version\": 2,\n"));
   CHECK(text.find("\n    {\"id\":1,\"atoms\":[\"at(s1)\"],\"reward\":0.0,\"goal\":false},\n") !=
         std::string::npos);
   CHECK(text.ends_with("\n  ]\n}\n"));

@@ -81,7 +81,8 @@ struct StudyFolder {
   nlohmann::ordered_json study_json() const {
     using Json = nlohmann::ordered_json;
     Json j;
-    j["format"] = "rmdp-study/1";
+    j["format"] = "rmdp-study";
+    j["format_version"] = 2;
     j["name"] = name;
     j["experiment_file"] = name + ".toml";
     j["resolved"] = Json::object();
@@ -134,7 +135,8 @@ struct StudyFolder {
            {"task", s.task},
            {"run", s.run},
            {"results", s.results.empty() ? Json(nullptr) : Json(s.results.string())}});
-    return Json{{"format", "rmdp-run/1"},
+    return Json{{"format", "rmdp-run"},
+                {"format_version", 2},
                 {"id", r.id},
                 {"study", name},
                 {"part", r.part},

@@ -254,6 +254,8 @@ TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomicall
   fs::remove_all(dir);
   experiment::ExperimentContext context;
   context.domain = "keys_doors";
+  context.tool_version = "9.8.7";
+  context.horizon = a.model().horizon();
   experiment::write_results(dir, r, s, context);
   std::ifstream csv(dir / "episodes.csv");
   std::string line;
@@ -268,6 +270,10 @@ TEST_CASE("the outputs: CSV rows per run x episode, a summary, written atomicall
   CHECK_THAT(text.str(), Catch::Contains("\"algorithm\": \"s2l\"") &&
                              Catch::Contains("\"usage_shares\"") &&
                              Catch::Contains("\"seed\": \"18446744073709551557\""));
+  // The cap that applied (the model's H, max_steps being unset) and the tool's version by name.
+  CHECK_THAT(text.str(), Catch::Contains("\"max_steps\": " + std::to_string(a.model().horizon())) &&
+                             Catch::Contains("\"rmdp_version\": \"9.8.7\"") &&
+                             !Catch::Contains("\"version\""));
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     ++files;

@@ -30,7 +30,8 @@ TEST_CASE("the report writes its tables and summary, with the missing runs", "[r
                               settings.out / "transfer.csv", settings.out / "summary.json"});
   CHECK(!fs::exists(settings.out / "figures"));
   const nlohmann::json summary = nlohmann::json::parse(read(settings.out / "summary.json"));
-  CHECK(summary["format"] == "rmdp-report/1");
+  CHECK(summary["format"] == "rmdp-report");
+  CHECK(summary["format_version"] == 2);
   CHECK(summary["confidence_interval"].get<std::string>().find("t(0.975, n-1)") !=
         std::string::npos);
   CHECK(summary["windows"] == nlohmann::json({1, 3}));

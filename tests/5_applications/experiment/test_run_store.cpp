@@ -111,7 +111,8 @@ TEST_CASE("study_manifest_json: name, seed as digits, tasks, parts, runs", "[run
   experiment::Study study = test::hand_study();
   study.seed = 18446744073709551615ull;
   const auto j = nlohmann::json::parse(study_manifest_json(study));
-  CHECK(j["format"] == "rmdp-study/1");
+  CHECK(j["format"] == "rmdp-study");
+  CHECK(j["format_version"] == 2);
   CHECK(j["name"] == "hand");
   CHECK(j["seed"] == "18446744073709551615");
   CHECK(j["resolved"]["runs"] == 2);

@@ -117,6 +117,22 @@ TEST_CASE("past policies are read back with their numbers", "[stored_study]") {
   fs::remove_all(dir);
 }
 
+TEST_CASE("a study folder of the previous record formats is still read", "[stored_study]") {
+  const fs::path dir = rmdp::test::scratch_folder("stored-previous");
+  two_runs().write(dir);
+  const fs::path run_json = dir / "runs" / "aaaa000000000001" / "run.json";
+  // Before "format_version", the version was part of the name and there was no other key.
+  replace_in(dir / "study.json", "\"format\": \"rmdp-study\",\n  \"format_version\": 2",
+             "\"format\": \"rmdp-study/1\"");
+  replace_in(run_json, "\"format\": \"rmdp-run\",\n  \"format_version\": 2",
+             "\"format\": \"rmdp-run/1\"");
+  const rmdp::experiment::StoredStudy study = rmdp::experiment::load_stored_study(dir);
+  REQUIRE(study.runs.size() == 1);
+  CHECK(study.runs[0].id == "aaaa000000000001");
+  CHECK(study.runs[0].episodes.size() == 2);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("a damaged episodes.csv is named with its line", "[stored_study]") {
   const fs::path dir = rmdp::test::scratch_folder("stored-csv");
   const fs::path csv = dir / "runs" / "aaaa000000000001" / "episodes.csv";
@@ -155,7 +171,7 @@ TEST_CASE("damaged JSON files are named", "[stored_study]") {
   const fs::path run_json = dir / "runs" / "aaaa000000000001" / "run.json";
 
   two_runs().write(dir);
-  StudyFolder::write_text(run_json, "{\n  \"format\": \"rmdp-run/1\",\n  \"id\": }\n");
+  StudyFolder::write_text(run_json, "{\n  \"format\": \"rmdp-run\",\n  \"id\": }\n");
   const std::string syntax = message_of(dir);
   CHECK(syntax.rfind(run_json.string() + ": not valid JSON", 0) == 0);
   CHECK(syntax.find("line 3") != std::string::npos);
@@ -169,9 +185,18 @@ TEST_CASE("damaged JSON files are named", "[stored_study]") {
   CHECK(message_of(dir) == run_json.string() + ": \"seed\" must be a string");
 
   two_runs().write(dir);
-  replace_in(dir / "study.json", "rmdp-study/1", "rmdp-study/9");
+  replace_in(dir / "study.json", "\"rmdp-study\"", "\"rmdp-study/9\"");
   CHECK(message_of(dir) == (dir / "study.json").string() +
-                               ": \"format\" must be \"rmdp-study/1\", got \"rmdp-study/9\"");
+                               ": \"format\" must be \"rmdp-study\", got \"rmdp-study/9\"");
+
+  two_runs().write(dir);
+  replace_in(dir / "study.json", "\"format_version\": 2", "\"format_version\": 3");
+  CHECK(message_of(dir) == (dir / "study.json").string() +
+                               ": \"format_version\" 3 is newer than this build reads (up to 2)");
+
+  two_runs().write(dir);
+  replace_in(run_json, "\"format_version\": 2,", "");
+  CHECK(message_of(dir) == run_json.string() + ": there is no \"format_version\"");
 
   two_runs().write(dir);
   replace_in(dir / "study.json", "\"part\": \"sarsa\"", "\"part\": \"nope\"");

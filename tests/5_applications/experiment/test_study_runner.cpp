@@ -101,7 +101,8 @@ TEST_CASE("run_study: every run has its folder and records", "[study]") {
     CHECK(files.count(dir + "q.csv") == (spec.save_q ? 1 : 0));
     CHECK(files.count(dir + "abstract_policy.json") == (spec.save_abstract_policy ? 1 : 0));
     const auto j = nlohmann::json::parse(files.at(dir + "run.json"));
-    CHECK(j["format"] == "rmdp-run/1");
+    CHECK(j["format"] == "rmdp-run");
+    CHECK(j["format_version"] == 2);
     CHECK(j["id"] == spec.id);
     CHECK(j["part"] == spec.part);
     CHECK(j["seed"] == std::to_string(spec.seed()));

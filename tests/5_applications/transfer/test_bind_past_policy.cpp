@@ -273,6 +273,6 @@ TEST_CASE("policy files that do not fit the target task are refused with the rea
                          "fresh.json",
                          "the target task uses linked abstract actions "
                          "(AbstractionSettings::action_variables = linked); policy files of "
-                         "format version 1 hold fresh-variable abstract actions only");
+                         "format versions 1 and 2 hold fresh-variable abstract actions only");
   }
 }

@@ -35,7 +35,7 @@ TEST_CASE("save and load on the same task keep every value bit-exact and every b
   save_policy_file(src.record, file);
   const AbstractPolicyRecord loaded = load_policy_file(file);
 
-  CHECK(loaded.format_version == 1);
+  CHECK(loaded.format_version == 2);
   CHECK(loaded.domain == "keys_doors");
   CHECK(loaded.task == src.task.parameters);
   CHECK(loaded.settings.abstracted_types == std::nullopt);
@@ -62,15 +62,40 @@ TEST_CASE("save and load on the same task keep every value bit-exact and every b
   CHECK(read_text(again) == read_text(file));
 }
 
+TEST_CASE("a file of format version 1 (key \"version\") is still read, and saved as it was",
+          "[transfer]") {
+  const KeysDoorsSource& src = keys_doors_source();
+  const fs::path dir = fresh_dir("version1");
+  save_policy_file(src.record, dir / "current.json");
+  const std::string current = read_text(dir / "current.json");
+  const fs::path old = dir / "old.json";
+  write_replaced(old, current, "\"format_version\": 2,", "\"version\": 1,");
+  const AbstractPolicyRecord loaded = load_policy_file(old);
+  CHECK(loaded.format_version == 1);
+  CHECK(loaded.states == src.record.states);
+  save_policy_file(loaded, dir / "again.json");
+  CHECK(read_text(dir / "again.json") == read_text(old));
+  // Each version has its own key; a mixture is refused, naming the key.
+  write_replaced(old, current, "\"format_version\": 2,", "\"version\": 2,");
+  require_policy_error([&] { load_policy_file(old); }, old,
+                       "format version 2 names its version \"format_version\", not \"version\"");
+  write_replaced(old, current, "\"format_version\": 2,", "\"format_version\": 1,");
+  require_policy_error([&] { load_policy_file(old); }, old,
+                       "format version 1 names its version \"version\", not \"format_version\"");
+  write_replaced(old, current, "\"format_version\": 2,", "\"format_version\": 2, \"version\": 1,");
+  require_policy_error([&] { load_policy_file(old); }, old,
+                       "unknown field \"version\" in the top level");
+}
+
 TEST_CASE("policy_file_text is the saved file's bytes, validated first", "[transfer]") {
   const KeysDoorsSource& src = keys_doors_source();
   const fs::path file = fresh_dir("text") / "p.json";
   save_policy_file(src.record, file);
   CHECK(policy_file_text(src.record, file) == read_text(file));
   AbstractPolicyRecord broken = src.record;
-  broken.format_version = 2;
+  broken.format_version = 3;
   require_policy_error([&] { policy_file_text(broken, "named.json"); }, "named.json",
-                       "format version 2 is not supported");
+                       "format version 3 is not supported");
 }
 
 TEST_CASE("hard doubles and ties survive a round trip", "[transfer]") {
@@ -133,14 +158,14 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
   };
 
   SECTION("a newer format version") {
-    replaced("\"version\": 1,", "\"version\": 2,");
+    replaced("\"format_version\": 2,", "\"format_version\": 3,");
     require_policy_error(load_bad, bad,
-                         "format version 2 is newer than this build reads (up to 1)");
+                         "format version 3 is newer than this build reads (up to 2)");
   }
   SECTION("a version that is not a positive integer") {
-    replaced("\"version\": 1,", "\"version\": 1.0,");
-    require_policy_error(load_bad, bad, "\"version\" is not an integer");
-    replaced("\"version\": 1,", "\"version\": 0,");
+    replaced("\"format_version\": 2,", "\"format_version\": 2.0,");
+    require_policy_error(load_bad, bad, "\"format_version\" is not an integer");
+    replaced("\"format_version\": 2,", "\"format_version\": 0,");
     require_policy_error(load_bad, bad, "format version 0 is not a valid version");
   }
   SECTION("another format") {
@@ -203,7 +228,7 @@ TEST_CASE("bad policy files are refused with the file name and the reason, never
     require_policy_error(load_bad, bad, "duplicate key \"domain\" in one object");
   }
   SECTION("missing fields") {
-    for (const char* key : {"domain", "task", "abstraction", "states", "version"}) {
+    for (const char* key : {"domain", "task", "abstraction", "states", "format_version"}) {
       edited([&](Json& j) { j.erase(key); });
       require_policy_error(load_bad, bad,
                            std::string("missing field \"") + key + "\" in the top level");
@@ -280,9 +305,9 @@ TEST_CASE("saving fails cleanly: a missing folder, a record that does not valida
   broken.states.front().actions.front().q = std::numeric_limits<double>::quiet_NaN();
   require_policy_error([&] { save_policy_file(broken, file); }, file, "is not finite");
   broken = src.record;
-  broken.format_version = 2;
+  broken.format_version = 3;
   require_policy_error([&] { save_policy_file(broken, file); }, file,
-                       "format version 2 is not supported");
+                       "format version 3 is not supported");
   CHECK(read_text(file) == before);
   std::size_t entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
@@ -313,6 +338,7 @@ TEST_CASE(
 
   const AbstractPolicyRecord from_doc = load_policy_file(example),
                              from_run = load_policy_file(produced);
+  CHECK(from_doc.format_version == from_run.format_version);
   CHECK(from_doc.domain == from_run.domain);
   CHECK(from_doc.task == from_run.task);
   REQUIRE(from_doc.states.size() == from_run.states.size());

@@ -75,9 +75,9 @@ TEST_CASE("validate_policy_record names the file and the first broken invariant"
 
   SECTION("an unsupported version") {
     r.format_version = 0;
-    broken("format version 0 is not supported (this build reads 1 to 1)");
-    r.format_version = 2;
-    broken("format version 2 is not supported");
+    broken("format version 0 is not supported (this build reads 1 to 2)");
+    r.format_version = 3;
+    broken("format version 3 is not supported");
   }
   SECTION("an empty domain") {
     r.domain.clear();

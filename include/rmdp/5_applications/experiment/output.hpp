@@ -21,6 +21,9 @@ struct ExperimentContext {
   std::size_t num_states = 0;
   std::size_t num_abstract_states = 0;
   std::size_t num_abstract_actions = 0;
+  /// The model's H, the episode cap when ExperimentSettings::max_steps is unset: the summary
+  /// records the cap that applied.
+  std::size_t horizon = 0;
   std::vector<std::string> past_policies;  ///< labels (files), in policy order 2..
 };
 

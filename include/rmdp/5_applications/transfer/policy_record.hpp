@@ -17,7 +17,7 @@ namespace rmdp::transfer {
 
 /// The format tag and the only version this build writes; it reads versions 1..policy_file_version.
 inline constexpr const char* policy_file_format = "rmdp-abstract-policy";
-inline constexpr int policy_file_version = 1;
+inline constexpr int policy_file_version = 2;
 
 /// A policy file that cannot be read, written or used for a target task: bad JSON, a missing or
 /// ill-typed field, a non-finite Q_ab value, a duplicate sigma, an inconsistent greedy set, a newer

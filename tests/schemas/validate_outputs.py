@@ -1,0 +1,232 @@
+#!/usr/bin/env python3
+"""Validates every kind of JSON file rmdp writes against its schema in docs/schemas/.
+
+Runs the built programs on small tasks of the shipped domains, collects one file of each kind,
+validates each against docs/schemas/<kind>.schema.json, and checks that each schema rejects a
+mutated copy of that output (a key removed, a wrong value), so that a schema accepting anything
+cannot pass. With --metaschema only: checks every schema file against the JSON Schema 2020-12
+metaschema and that every schema has an output here (and every output a schema).
+
+usage: validate_outputs.py --source DIR --work DIR --rmdp PATH [--claims PATH]
+       validate_outputs.py --source DIR --metaschema
+"""
+
+import argparse
+import copy
+import glob
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+try:
+    import jsonschema
+except ImportError:
+    sys.exit("python3-jsonschema is missing (Debian: apt-get install python3-jsonschema)")
+
+Validator = jsonschema.Draft202012Validator
+
+# Every schema and, per schema, mutations of a valid document that it must reject.
+MUTATIONS = {
+    "model": [("del", ["format_version"]), ("set", ["format"], "rmdp-abstraction"),
+              ("set", ["states", 0, "goal"], "no"), ("set", ["version"], 1)],
+    "abstraction": [("del", ["abstract_states", 0, "sigma"]), ("set", ["state_map", 0], 0),
+                    ("set", ["abstract_actions", 0, "alpha"], 0), ("set", ["version"], 1)],
+    "abstract-policy": [("del", ["format_version"]), ("set", ["format_version"], 1),
+                        ("set", ["states", 0, "actions", 0, "q"], None),
+                        ("set", ["abstraction", "semantics"], "loose")],
+    "learn-summary": [("del", ["rmdp_version"]), ("set", ["parameters", "max_steps"], None),
+                      ("set", ["parameters", "lambda"], 0.9), ("set", ["version"], "0.2.0")],
+    "study": [("set", ["format"], "rmdp-study/1"), ("del", ["runs", 0, "id"]),
+              ("set", ["seed"], 1)],
+    "run": [("set", ["format"], "rmdp-run/1"), ("set", ["settings", "max_steps"], None),
+            ("del", ["rmdp_version"]), ("set", ["id"], "not-an-id")],
+    "provenance": [("del", ["rmdp_version"]), ("set", ["shard"], "1"),
+                   ("set", ["format_version"], "2")],
+    "report": [("del", ["groups", 0, "return"]), ("set", ["format"], "rmdp-report/1"),
+               ("set", ["groups", 0, "steps", "early", "n"], -1)],
+    "navigation-claims": [("del", ["claims"]), ("set", ["settings", "lambda"], 0.9),
+                          ("set", ["settings", "max_steps"], None)],
+}
+
+
+def schema_file(source, kind):
+    return os.path.join(source, "docs", "schemas", kind + ".schema.json")
+
+
+def load(path):
+    with open(path, encoding="utf-8") as f:
+        return json.load(f)
+
+
+def check_metaschemas(source):
+    files = sorted(glob.glob(os.path.join(source, "docs", "schemas", "*.schema.json")))
+    kinds = {os.path.basename(f)[: -len(".schema.json")] for f in files}
+    if kinds != set(MUTATIONS):
+        sys.exit("schemas %s and tested outputs %s differ" % (sorted(kinds), sorted(MUTATIONS)))
+    for f in files:
+        schema = load(f)
+        if schema.get("$schema") != "https://json-schema.org/draft/2020-12/schema":
+            sys.exit(f + ": not a JSON Schema draft 2020-12 document")
+        try:
+            Validator.check_schema(schema)
+        except jsonschema.exceptions.SchemaError as e:
+            sys.exit(f + ": not a valid schema: " + e.message)
+        # A broken schema must be caught by the check above.
+        broken = dict(schema, type="no-such-type")
+        try:
+            Validator.check_schema(broken)
+            sys.exit(f + ": the metaschema accepted a broken copy")
+        except jsonschema.exceptions.SchemaError:
+            pass
+        print("ok   " + os.path.relpath(f, source))
+
+
+def run(args, cwd, allowed=(0,)):
+    done = subprocess.run(args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                          text=True, timeout=300)
+    if done.returncode not in allowed:
+        sys.exit("%s exited %d\n%s%s" % (" ".join(args), done.returncode, done.stdout,
+                                         done.stderr))
+    return done
+
+
+def mutate(document, mutation):
+    doc = copy.deepcopy(document)
+    op, path = mutation[0], mutation[1]
+    target = doc
+    for key in path[:-1]:
+        target = target[key]
+    if op == "del":
+        del target[path[-1]]
+    else:
+        target[path[-1]] = mutation[2]
+    return doc
+
+
+def validate(source, kind, path):
+    validator = Validator(load(schema_file(source, kind)))
+    document = load(path)
+    errors = sorted(validator.iter_errors(document), key=lambda e: list(e.path))
+    if errors:
+        sys.exit("%s does not follow %s.schema.json:\n  %s" % (
+            path, kind, "\n  ".join("%s: %s" % (list(e.path), e.message) for e in errors[:10])))
+    for mutation in MUTATIONS[kind]:
+        if validator.is_valid(mutate(document, mutation)):
+            sys.exit("%s.schema.json accepts %s mutated by %s" % (kind, path, mutation))
+    print("ok   %-18s %s" % (kind, os.path.basename(os.path.dirname(path)) + "/" +
+                             os.path.basename(path)))
+
+
+STUDY = """
+[experiment]
+name = "schemas"
+seed = 3
+runs = 2
+episodes = 8
+max_steps = 40
+
+[[domain]]
+file = "{domain}"
+tasks = {{ goal = ["c14", "c34"] }}
+
+[[algorithm]]
+name = "sarsa"
+algorithm = "sarsa"
+epsilon = [0.1, 0.3]
+eval_every = 4
+save = ["q"]
+
+[[algorithm]]
+name = "s2l"
+algorithm = "s2l"
+
+[[algorithm]]
+name = "reuse"
+algorithm = "s2l"
+initial_temperature = 10.0
+seed_stream = 1000
+transfer = {{ from = "s2l", tasks = "others" }}
+"""
+
+# The navigation study of the paper, cut down to seconds: the claims check needs its parts.
+NAVIGATION_SETTINGS = ["experiment.runs=2", "experiment.episodes=6",
+                       "algorithm.abs_active.eval_every=3", "algorithm.abs_passive.eval_every=3"]
+
+
+def produce(source, work, rmdp, claims):
+    """Runs the programs; returns [(kind, path)]."""
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    domains = os.path.join(source, "domains")
+    keys_doors = os.path.join(domains, "keys_doors.rmdp")
+    out = []
+
+    run([rmdp, "compile", os.path.join(domains, "blocksworld.rmdp"), "--export", "model.json"],
+        work)
+    out.append(("model", "model.json"))
+
+    # Plain substitution: not a partition (exit 1), so the verification has a counterexample.
+    run([rmdp, "abstract", keys_doors, "--verify", "--format", "json", "--output",
+         "abstraction.json"], work, allowed=(1,))
+    out.append(("abstraction", "abstraction.json"))
+
+    run([rmdp, "learn", keys_doors, "--algo", "s2l", "--episodes", "5", "--runs", "2",
+         "--no-progress", "--save-abstract-policy", "policy.json", "--out", "learn"], work)
+    out.append(("learn-summary", "learn/summary.json"))
+    out.append(("abstract-policy", "policy.json"))
+
+    with open(os.path.join(work, "study.toml"), "w", encoding="utf-8") as f:
+        f.write(STUDY.format(domain=keys_doors))
+    run([rmdp, "run", "study.toml", "--out", "study", "--no-progress"], work)
+    out.append(("study", "study/study.json"))
+    runs = sorted(glob.glob(os.path.join(work, "study", "runs", "*", "run.json")))
+    with_sources = [r for r in runs if load(r)["sources"]]
+    if not runs or not with_sources:
+        sys.exit("the study has no runs, or none with sources")
+    for record in (runs[0], with_sources[0]):
+        out.append(("run", os.path.relpath(record, work)))
+        out.append(("provenance", os.path.relpath(
+            os.path.join(os.path.dirname(record), "provenance.json"), work)))
+    policies = glob.glob(os.path.join(work, "study", "runs", "*", "abstract_policy.json"))
+    if not policies:
+        sys.exit("the study saved no abstract policy")
+    out.append(("abstract-policy", os.path.relpath(policies[0], work)))
+
+    run([rmdp, "report", "study", "--out", "report", "--no-figures"], work)
+    out.append(("report", "report/summary.json"))
+
+    if claims:
+        navigation = os.path.join(source, "examples", "navigation", "navigation.toml")
+        args = [rmdp, "run", navigation, "--out", "navigation", "--no-progress"]
+        for setting in NAVIGATION_SETTINGS:
+            args += ["--set", setting]
+        run(args, work)
+        # Exit 2 or 4: a claim of the paper is not reproduced on so few episodes.
+        run([claims, "navigation", "--out", "claims", "--no-plots"], work, allowed=(0, 2, 4))
+        out.append(("navigation-claims", "claims/summary.json"))
+    return [(kind, os.path.join(work, path)) for kind, path in out]
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--source", required=True)
+    parser.add_argument("--work")
+    parser.add_argument("--rmdp")
+    parser.add_argument("--claims")
+    parser.add_argument("--metaschema", action="store_true")
+    a = parser.parse_args()
+    if a.metaschema:
+        check_metaschemas(a.source)
+        return
+    outputs = produce(a.source, a.work, a.rmdp, a.claims)
+    for kind, path in outputs:
+        validate(a.source, kind, path)
+    missing = set(MUTATIONS) - {kind for kind, _ in outputs}
+    if missing:
+        sys.exit("no output validated against " + ", ".join(sorted(missing)))
+
+
+if __name__ == "__main__":
+    main()

@@ -163,23 +163,23 @@ def produce(source, work, rmdp, claims):
     keys_doors = os.path.join(domains, "keys_doors.rmdp")
     out = []
 
-    run([rmdp, "compile", os.path.join(domains, "blocksworld.rmdp"), "--export", "model.json"],
+    run([rmdp, "compile", os.path.join(domains, "blocksworld.rmdp"), "-o", "model.json"],
         work)
     out.append(("model", "model.json"))
 
     # Plain substitution: not a partition (exit 1), so the verification has a counterexample.
-    run([rmdp, "abstract", keys_doors, "--verify", "--format", "json", "--output",
+    run([rmdp, "abstract", keys_doors, "--verify", "--format", "json", "-o",
          "abstraction.json"], work, allowed=(1,))
     out.append(("abstraction", "abstraction.json"))
 
     run([rmdp, "learn", keys_doors, "--algo", "s2l", "--episodes", "5", "--runs", "2",
-         "--no-progress", "--save-abstract-policy", "policy.json", "--out", "learn"], work)
+         "--no-progress", "--save-abstract-policy", "policy.json", "-o", "learn"], work)
     out.append(("learn-summary", "learn/summary.json"))
     out.append(("abstract-policy", "policy.json"))
 
     with open(os.path.join(work, "study.toml"), "w", encoding="utf-8") as f:
         f.write(STUDY.format(domain=keys_doors))
-    run([rmdp, "run", "study.toml", "--out", "study", "--no-progress"], work)
+    run([rmdp, "run", "study.toml", "-o", "study", "--no-progress"], work)
     out.append(("study", "study/study.json"))
     runs = sorted(glob.glob(os.path.join(work, "study", "runs", "*", "run.json")))
     with_sources = [r for r in runs if load(r)["sources"]]
@@ -194,17 +194,17 @@ def produce(source, work, rmdp, claims):
         sys.exit("the study saved no abstract policy")
     out.append(("abstract-policy", os.path.relpath(policies[0], work)))
 
-    run([rmdp, "report", "study", "--out", "report", "--no-figures"], work)
+    run([rmdp, "report", "study", "-o", "report", "--no-figures"], work)
     out.append(("report", "report/summary.json"))
 
     if claims:
         navigation = os.path.join(source, "examples", "navigation", "navigation.toml")
-        args = [rmdp, "run", navigation, "--out", "navigation", "--no-progress"]
+        args = [rmdp, "run", navigation, "-o", "navigation", "--no-progress"]
         for setting in NAVIGATION_SETTINGS:
             args += ["--set", setting]
         run(args, work)
-        # Exit 2 or 4: a claim of the paper is not reproduced on so few episodes.
-        run([claims, "navigation", "--out", "claims", "--no-plots"], work, allowed=(0, 2, 4))
+        # Exit 4: a claim of the paper is not reproduced on so few episodes.
+        run([claims, "navigation", "-o", "claims", "--no-plots"], work, allowed=(0, 4))
         out.append(("navigation-claims", "claims/summary.json"))
     return [(kind, os.path.join(work, path)) for kind, path in out]
 

@@ -10,8 +10,8 @@
 namespace rmdp::experiment {
 
 /// A record kind: "format" is `name`, "format_version" at most `version`. The records written
-/// before "format_version" existed had "format": `previous` ("rmdp-run/1") and no version; their
-/// keys are those of version 1 of the current format, so readers accept them.
+/// before "format_version" existed had "format": `previous` ("rmdp-run/1") and no version: version
+/// 1, which readers accept (run.json's version 1 named its sizes num_states, ...).
 struct RecordFormat {
   const char* name;
   int version;

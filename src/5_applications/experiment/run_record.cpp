@@ -62,9 +62,10 @@ Json results_json(const RunTaskFacts& facts, const RunResult& result) {
   std::size_t steps = 0;
   for (const agents::EpisodeStatistics& e : result.episodes) steps += e.steps;
   Json j;
-  j["num_states"] = facts.num_states;
-  j["num_abstract_states"] = facts.num_abstract_states;
-  j["num_abstract_actions"] = facts.num_abstract_actions;
+  // As `rmdp learn`'s summary names the sizes.
+  j["states"] = facts.num_states;
+  j["abstract_states"] = facts.num_abstract_states;
+  j["abstract_actions"] = facts.num_abstract_actions;
   j["steps"] = steps;
   j["optimal_value"] = facts.optimal_value ? Json(*facts.optimal_value) : Json(nullptr);
   j["policy_values"] = result.policy_values;

@@ -337,11 +337,15 @@ StoredRun read_run(const fs::path& folder, const Listed& listed, const StudyPart
   const auto sources = j.find("sources");
   if (sources != j.end()) r.sources = sources_of(file, *sources);
   const Json& results = member(file, j, "the run", "results");
-  r.num_states = count_of(file, member(file, results, "\"results\"", "num_states"), "num_states");
-  r.num_abstract_states = count_of(
-      file, member(file, results, "\"results\"", "num_abstract_states"), "num_abstract_states");
-  r.num_abstract_actions = count_of(
-      file, member(file, results, "\"results\"", "num_abstract_actions"), "num_abstract_actions");
+  // The previous record named the sizes num_states, ...
+  const bool previous = j.at("format") == run_format.previous;
+  const auto size = [&](const char* key, const char* previous_key) {
+    const char* k = previous ? previous_key : key;
+    return count_of(file, member(file, results, "\"results\"", k), std::string("results.") + k);
+  };
+  r.num_states = size("states", "num_states");
+  r.num_abstract_states = size("abstract_states", "num_abstract_states");
+  r.num_abstract_actions = size("abstract_actions", "num_abstract_actions");
   const Json& optimal = member(file, results, "\"results\"", "optimal_value");
   if (!optimal.is_null()) {
     if (!optimal.is_number()) fail(file, "results.optimal_value must be a number or null");

@@ -126,10 +126,18 @@ TEST_CASE("a study folder of the previous record formats is still read", "[store
              "\"format\": \"rmdp-study/1\"");
   replace_in(run_json, "\"format\": \"rmdp-run\",\n  \"format_version\": 2",
              "\"format\": \"rmdp-run/1\"");
+  for (const char* size : {"states", "abstract_states", "abstract_actions"})
+    replace_in(run_json, std::string("\"") + size + "\":", std::string("\"num_") + size + "\":");
   const rmdp::experiment::StoredStudy study = rmdp::experiment::load_stored_study(dir);
   REQUIRE(study.runs.size() == 1);
   CHECK(study.runs[0].id == "aaaa000000000001");
   CHECK(study.runs[0].episodes.size() == 2);
+  CHECK(study.runs[0].num_states == 4);
+  CHECK(study.runs[0].num_abstract_actions == 3);
+  // A current record with the previous keys is not read as either.
+  two_runs().write(dir);
+  replace_in(run_json, "\"abstract_states\":", "\"num_abstract_states\":");
+  CHECK(message_of(dir) == run_json.string() + ": \"results\" has no \"abstract_states\"");
   fs::remove_all(dir);
 }
 

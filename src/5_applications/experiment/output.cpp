@@ -193,7 +193,8 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
   for (const auto& [name, value] : context.task) task[name] = value;
   j["task"] = task;
   j["algorithm"] = to_string(settings.algorithm);
-  j["parameters"] = parameters_json(settings, context.horizon);
+  // "settings", as run.json names them ("parameters" are a task's in every other file).
+  j["settings"] = parameters_json(settings, context.horizon);
   // As digits: seeds above 2^53 would lose digits in readers that take JSON numbers as doubles.
   j["seed"] = std::to_string(settings.seed);
   j["abstraction"] = settings_json(context.abstraction);

@@ -25,7 +25,7 @@ if(NOT out MATCHES "past policy p0\\.json \\(goal=12[^\n]*: knows [0-9]+ of [0-9
   message(FATAL_ERROR "no past-policy line:\n${out}")
 endif()
 file(READ "${WORK_DIR}/o/summary.json" summary)
-string(JSON tau0 GET "${summary}" parameters initial_temperature)
+string(JSON tau0 GET "${summary}" settings initial_temperature)
 if(NOT tau0 EQUAL 10)
   message(FATAL_ERROR "tau0 with reuse should default to 10, got ${tau0}")
 endif()

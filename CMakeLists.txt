@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(rmdp VERSION 0.1.0 DESCRIPTION "Reinforcement learning over relational MDPs with abstraction and transfer" LANGUAGES CXX)
+project(rmdp VERSION 0.2.0 DESCRIPTION "Reinforcement learning over relational MDPs with abstraction and transfer" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -35,6 +35,7 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(RmdpTargets)
+include(RmdpData)
 
 # Every dependency, found once here (cmake/rmdpConfig.cmake.in repeats the ones the installed
 # package needs).
@@ -83,4 +84,7 @@ if(RMDP_INSTALL)
     COMPATIBILITY SameMinorVersion)
   install(FILES "${PROJECT_BINARY_DIR}/rmdpConfig.cmake" "${PROJECT_BINARY_DIR}/rmdpConfigVersion.cmake"
     DESTINATION "${RMDP_CMAKE_INSTALL_DIR}")
+  # What the installed programs read (domains, knowledge bases, experiment files) and the
+  # documents (cmake/RmdpData.cmake).
+  rmdp_install_data()
 endif()

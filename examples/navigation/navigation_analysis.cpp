@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "navigation_numbers.hpp"
+#include "rmdp/0_base/base/version.hpp"
 #include "rmdp/4_learning/agents/episode_statistics.hpp"
 #include "rmdp/5_applications/experiment/statistics.hpp"
 
@@ -186,7 +187,7 @@ void Analyser::header(const std::string& command) {
   nlohmann::json& js = an_.summary;
   js["format"] = "rmdp-navigation-claims";
   js["format_version"] = 1;
-  js["rmdp_version"] = RMDP_VERSION;
+  js["rmdp_version"] = rmdp::version();
   js["command"] = command;
   js["study"] = study_.folder.string();
   js["settings"] = {{"runs_per_task", s.runs_per_task},

@@ -37,6 +37,7 @@
 #include "rmdp/5_applications/navigation/arrows.hpp"
 #include "rmdp/5_applications/navigation/grid_map.hpp"
 #include "rmdp/5_applications/navigation/render.hpp"
+#include "shipped_data.hpp"
 
 namespace {
 
@@ -47,12 +48,23 @@ using namespace navigation_claims;
 /// bad command lines (2), so that a script can tell a failed reproduction from a mistyped flag.
 constexpr int exit_claim_not_reproduced = 4;
 
+// The gnuplot scripts: the installed ones of the program's shipped data when it has them (an
+// installed rmdp_navigation_claims), else the source tree's.
+std::string default_plot_scripts() {
+  if (const std::optional<fs::path> data = rmdp::cli::shipped_data_dir()) {
+    const fs::path installed = *data / "examples" / "navigation";
+    std::error_code ec;
+    if (fs::is_regular_file(installed / "figure1.gp", ec)) return installed.string();
+  }
+  return RMDP_NAVIGATION_PLOT_SCRIPTS;
+}
+
 struct Options {
   std::string study;
   std::string out;     // default: study/claims
   std::string domain;  // default: the study's
   std::size_t window = 10;
-  std::string plot_scripts = RMDP_NAVIGATION_PLOT_SCRIPTS;
+  std::string plot_scripts = default_plot_scripts();
   std::string gnuplot = "gnuplot";
   bool no_plots = false;
   std::vector<std::string> require;

@@ -98,15 +98,16 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 // The learner's parameters and the experiment's schedule.
-Json parameters_json(const ExperimentSettings& settings, std::size_t horizon) {
+Json parameters_json(const ExperimentSettings& settings, std::size_t past_policies,
+                     std::size_t horizon) {
   const learn::SarsaLambdaParameters& p = settings.parameters.sarsa;
   return {{"epsilon", p.epsilon},
           {"learning_rate", p.learning_rate},
-          {"discount", p.discount},
+          {"discount", settings.discount.value_or(p.discount)},
           {"trace_decay", p.trace_decay},
           {"trace_cutoff", p.trace_cutoff},
           {"initial_q", p.initial_q},
-          {"initial_temperature", settings.parameters.initial_temperature},
+          {"initial_temperature", settings.parameters.initial_temperature_for(past_policies)},
           {"temperature_step", settings.parameters.temperature_step},
           {"episodes", settings.episodes},
           {"max_steps", settings.max_steps.value_or(horizon)},
@@ -194,7 +195,7 @@ std::string summary_json(const ExperimentResult& result, const ExperimentSetting
   j["task"] = task;
   j["algorithm"] = to_string(settings.algorithm);
   // "settings", as run.json names them ("parameters" are a task's in every other file).
-  j["settings"] = parameters_json(settings, context.horizon);
+  j["settings"] = parameters_json(settings, context.past_policies.size(), context.horizon);
   // As digits: seeds above 2^53 would lose digits in readers that take JSON numbers as doubles.
   j["seed"] = std::to_string(settings.seed);
   j["abstraction"] = settings_json(context.abstraction);

@@ -11,11 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "record_formats.hpp"
-#include "rmdp_git_commit.hpp"  // generated at build time
-
-#ifndef RMDP_VERSION
-#error "RMDP_VERSION must be defined (the project version, from CMake)"
-#endif
+#include "rmdp/0_base/base/version.hpp"
 
 namespace rmdp::experiment {
 namespace {
@@ -52,7 +48,7 @@ Json settings_json(const RunSpec& run, const ExperimentSettings& effective) {
   j["trace_decay"] = p.trace_decay;
   j["trace_cutoff"] = p.trace_cutoff;
   j["initial_q"] = p.initial_q;
-  j["initial_temperature"] = effective.parameters.initial_temperature;
+  j["initial_temperature"] = effective.parameters.initial_temperature_for(run.sources.size());
   j["temperature_step"] = effective.parameters.temperature_step;
   j["abstraction"] = abstraction_json(run.abstraction);
   return j;
@@ -118,9 +114,9 @@ std::string run_json(const Study& study, const RunSpec& run, const ExperimentSet
          {"run", source.run},
          {"results", source.results.empty() ? Json(nullptr) : Json(source.results_as_written)}});
   j["sources"] = sources;
-  j["rmdp_version"] = RMDP_VERSION;
-  const std::string commit = RMDP_GIT_COMMIT;
-  j["git_commit"] = commit.empty() ? Json(nullptr) : Json(commit);
+  j["rmdp_version"] = rmdp::version();
+  const std::string commit = rmdp::git_commit();
+  j["git_commit"] = commit == "unknown" ? Json(nullptr) : Json(commit);
   j["results"] = results_json(facts, result);
   j["files"] = files;
   return j.dump(2) + "\n";
@@ -161,7 +157,7 @@ std::string provenance_json(const std::string& command, std::size_t shard, std::
   Json j;
   j["format"] = provenance_format.name;
   j["format_version"] = provenance_format.version;
-  j["rmdp_version"] = RMDP_VERSION;
+  j["rmdp_version"] = rmdp::version();
   j["command"] = command;
   j["date"] = date;
   j["host"] = host;

@@ -1,5 +1,5 @@
 # Package consumer test: installs this build into a prefix inside the build folder, then builds and
-# runs a separate project (consumer/) that uses it through find_package(rmdp 0.1 CONFIG REQUIRED).
+# runs a separate project (consumer/) that uses it through find_package(rmdp 0.2 CONFIG REQUIRED).
 # Skipped in sanitizer builds (the installed libraries would need the sanitizer runtime).
 if(NOT RMDP_SANITIZE)
   add_test(NAME package.consumer

@@ -69,8 +69,8 @@ foreach(f IN LISTS target_files)
   endforeach()
 endforeach()
 
-# The version file: SameMinorVersion, so 0.1 (and this exact version) match, the next minor and
-# major do not.
+# The version file: SameMinorVersion, so this major.minor (and this exact version) match; the
+# previous and the next minor, and the next major, do not.
 function(check_version requested expected)
   set(PACKAGE_FIND_VERSION "${requested}")
   string(REPLACE "." ";" parts "${requested}")
@@ -88,9 +88,18 @@ function(check_version requested expected)
                         "is '${PACKAGE_VERSION_COMPATIBLE}', expected ${expected}")
   endif()
 endfunction()
-check_version(0.1 TRUE)
-check_version(0.2 FALSE)
-check_version(1.0 FALSE)
+string(REPLACE "." ";" _version_parts "${RMDP_VERSION}")
+list(GET _version_parts 0 _major)
+list(GET _version_parts 1 _minor)
+math(EXPR _next_minor "${_minor} + 1")
+math(EXPR _next_major "${_major} + 1")
+check_version(${_major}.${_minor} TRUE)
+check_version(${_major}.${_next_minor} FALSE)
+check_version(${_next_major}.0 FALSE)
+if(_minor GREATER 0)
+  math(EXPR _previous_minor "${_minor} - 1")
+  check_version(${_major}.${_previous_minor} FALSE)
+endif()
 
 # 3. Configure, build and run the consumer against the prefix only (no package registry, so a
 # build tree registered with export(PACKAGE) cannot stand in for the installed package).

@@ -3,7 +3,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(rmdp_consumer LANGUAGES CXX)
 
-find_package(rmdp 0.1 CONFIG REQUIRED)
+find_package(rmdp 0.2 CONFIG REQUIRED)
 message(STATUS "rmdp ${rmdp_VERSION} found in ${rmdp_DIR}")
 
 add_executable(consumer main.cpp)

@@ -28,6 +28,11 @@ if(RMDP_SANITIZE)
   return()
 endif()
 
+# The checker itself, on small markdown files of its own.
+add_test(NAME docs.checker
+  COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_check_docs.py" "${checker}")
+set_tests_properties(docs.checker PROPERTIES TIMEOUT 120 LABELS docs)
+
 # One test per markdown file with blocks to run; the commands of a file depend on each other.
 execute_process(COMMAND "${Python3_EXECUTABLE}" "${checker}" runnable ${docs}
   OUTPUT_VARIABLE runnable OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE status)

@@ -390,8 +390,13 @@ def runnable(args):
 
 
 def snippet_name(path, block):
-    stem = os.path.splitext(os.path.basename(path))[0]
-    return f"{stem}_l{block.line}.cpp"
+    """<file>_l<line>.cpp, <file> the markdown file's path below docs/ (or the root) without .md,
+    folders joined by dots: docs/cli.md -> cli_l12.cpp, docs/schemas/README.md -> schemas.README_l3.cpp."""
+    name = os.path.splitext(block.path.replace(os.sep, "/"))[0]
+    if name.startswith("docs/"):
+        name = name[len("docs/"):]
+    name = name.lstrip("./").replace("/", ".")
+    return f"{name}_l{block.line}.cpp"
 
 
 def snippets(args):

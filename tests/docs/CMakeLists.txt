@@ -8,7 +8,8 @@ if(NOT Python3_Interpreter_FOUND)
 endif()
 
 set(checker "${PROJECT_SOURCE_DIR}/scripts/check_docs.py")
-file(GLOB docs CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/README.md" "${PROJECT_SOURCE_DIR}/docs/*.md")
+file(GLOB_RECURSE docs CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/docs/*.md")
+list(PREPEND docs "${PROJECT_SOURCE_DIR}/README.md")
 # A change of a markdown file re-extracts its C++ at the next build.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${docs} "${checker}")
 
@@ -45,7 +46,12 @@ if(TARGET rmdp_navigation_claims)
   list(APPEND path_args --path "$<TARGET_FILE_DIR:rmdp_navigation_claims>")
 endif()
 foreach(file IN LISTS runnable)
-  get_filename_component(name "${file}" NAME_WE)
+  # docs.run.README for README.md, docs.run.cli for docs/cli.md, docs.run.schemas.README for
+  # docs/schemas/README.md.
+  file(RELATIVE_PATH name "${PROJECT_SOURCE_DIR}/docs" "${file}")
+  string(REGEX REPLACE "^\\.\\./" "" name "${name}")
+  string(REGEX REPLACE "\\.md$" "" name "${name}")
+  string(REPLACE "/" "." name "${name}")
   add_test(NAME docs.run.${name}
     COMMAND Python3::Interpreter "${checker}" run "${file}" --source "${PROJECT_SOURCE_DIR}"
       --root "${PROJECT_SOURCE_DIR}" ${path_args} --timeout 120)

@@ -219,6 +219,7 @@ def limits(memory_kb):
         if memory_kb:
             resource.setrlimit(resource.RLIMIT_AS, (memory_kb * 1024, memory_kb * 1024))
         resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+        resource.setrlimit(resource.RLIMIT_FSIZE, (1 << 30, 1 << 30))  # no file beyond 1 GiB
 
     return apply
 

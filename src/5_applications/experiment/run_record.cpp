@@ -10,11 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rmdp_git_commit.hpp"  // generated at build time
-
-#ifndef RMDP_VERSION
-#error "RMDP_VERSION must be defined (the project version, from CMake)"
-#endif
+#include "record_formats.hpp"
+#include "rmdp/0_base/base/version.hpp"
 
 namespace rmdp::experiment {
 namespace {
@@ -51,7 +48,7 @@ Json settings_json(const RunSpec& run, const ExperimentSettings& effective) {
   j["trace_decay"] = p.trace_decay;
   j["trace_cutoff"] = p.trace_cutoff;
   j["initial_q"] = p.initial_q;
-  j["initial_temperature"] = effective.parameters.initial_temperature;
+  j["initial_temperature"] = effective.parameters.initial_temperature_for(run.sources.size());
   j["temperature_step"] = effective.parameters.temperature_step;
   j["abstraction"] = abstraction_json(run.abstraction);
   return j;
@@ -91,7 +88,8 @@ std::string run_json(const Study& study, const RunSpec& run, const ExperimentSet
                      const std::vector<std::string>& files) {
   const StudyTask& task = study.tasks.at(run.task);
   Json j;
-  j["format"] = "rmdp-run/1";
+  j["format"] = run_format.name;
+  j["format_version"] = run_format.version;
   j["id"] = run.id;
   j["study"] = study.name;
   j["part"] = run.part;
@@ -115,9 +113,9 @@ std::string run_json(const Study& study, const RunSpec& run, const ExperimentSet
          {"run", source.run},
          {"results", source.results.empty() ? Json(nullptr) : Json(source.results_as_written)}});
   j["sources"] = sources;
-  j["rmdp_version"] = RMDP_VERSION;
-  const std::string commit = RMDP_GIT_COMMIT;
-  j["git_commit"] = commit.empty() ? Json(nullptr) : Json(commit);
+  j["rmdp_version"] = rmdp::version();
+  const std::string commit = rmdp::git_commit();
+  j["git_commit"] = commit == "unknown" ? Json(nullptr) : Json(commit);
   j["results"] = results_json(facts, result);
   j["files"] = files;
   return j.dump(2) + "\n";
@@ -156,7 +154,9 @@ std::string provenance_json(const std::string& command, std::size_t shard, std::
   char host[256] = {};
   if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
   Json j;
-  j["format"] = "rmdp-run-provenance/1";
+  j["format"] = provenance_format.name;
+  j["format_version"] = provenance_format.version;
+  j["rmdp_version"] = rmdp::version();
   j["command"] = command;
   j["date"] = date;
   j["host"] = host;

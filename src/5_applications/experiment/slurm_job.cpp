@@ -9,7 +9,7 @@
 
 #include "rmdp/0_base/base/atomic_file.hpp"
 #include "rmdp/0_base/base/error.hpp"
-#include "rmdp/5_applications/experiment/program.hpp"
+#include "rmdp/0_base/base/program.hpp"
 
 namespace rmdp::experiment {
 

@@ -5,17 +5,15 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-extern char** environ;
+#include "rmdp/0_base/base/program.hpp"
 
 namespace rmdp::navigation {
 namespace {
@@ -78,7 +76,7 @@ std::string temporary_beside(const std::filesystem::path& target, const std::str
 }
 
 /// Removes the files it names when it goes out of scope (after a failure, or the script and the
-/// error log after success).
+/// script after success).
 struct TemporaryFiles {
   std::vector<std::string> paths;
   ~TemporaryFiles() {
@@ -88,15 +86,6 @@ struct TemporaryFiles {
     }
   }
 };
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  std::string s = text.str();
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
-}
 
 }  // namespace
 
@@ -319,8 +308,7 @@ void write_gnuplot_image(const GridMap& map, std::span<const int> goals, const C
   TemporaryFiles temporaries;
   const std::string image = temporary_beside(path, "");
   const std::string script_path = temporary_beside(path, ".gp");
-  const std::string log_path = temporary_beside(path, ".log");
-  temporaries.paths = {image, script_path, log_path};
+  temporaries.paths = {image, script_path};
 
   {
     std::ofstream script(script_path, std::ios::binary | std::ios::trunc);
@@ -330,33 +318,15 @@ void write_gnuplot_image(const GridMap& map, std::span<const int> goals, const C
     if (!script) fail("cannot write \"" + script_path + "\"");
   }
 
-  // posix_spawnp, not std::system: no shell parses the paths, and a missing program is reported as
-  // such instead of as a shell's exit status 127.
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<std::string> args{options.gnuplot, script_path};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned =
-      posix_spawnp(&pid, options.gnuplot.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned == ENOENT)
+  const std::optional<ProgramOutput> drawn = run_program({options.gnuplot, script_path});
+  if (!drawn)
     fail("the program '" + options.gnuplot +
          "' was not found in PATH; pictures need gnuplot (Debian: apt-get install gnuplot-nox)");
-  if (spawned != 0) fail("cannot run '" + options.gnuplot + "': " + std::strerror(spawned));
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) fail("waiting for gnuplot: " + std::string(std::strerror(errno)));
-  const std::string log = read_all(log_path);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  std::string log = drawn->output + drawn->messages;
+  while (!log.empty() && (log.back() == '\n' || log.back() == ' ')) log.pop_back();
+  if (drawn->status != 0) {
     const std::string how =
-        WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status)) : "a signal";
+        drawn->status > 128 ? "a signal" : "exit status " + std::to_string(drawn->status);
     fail("gnuplot failed (" + how + ")" + (log.empty() ? std::string() : ": " + log));
   }
   std::error_code ec;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "rmdp/0_base/base/error.hpp"
-#include "rmdp/5_applications/experiment/program.hpp"
+#include "rmdp/0_base/base/program.hpp"
 
 namespace rmdp::experiment {
 

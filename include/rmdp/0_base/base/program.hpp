@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace rmdp::experiment {
+namespace rmdp {
 
 struct ProgramOutput {
   int status = 0;        ///< the exit status; 128 + N when killed by signal N
@@ -18,4 +18,4 @@ struct ProgramOutput {
 /// and standard error captured. std::nullopt when the program cannot be started.
 std::optional<ProgramOutput> run_program(const std::vector<std::string>& argv);
 
-}  // namespace rmdp::experiment
+}  // namespace rmdp

@@ -1,4 +1,4 @@
-#include "rmdp/5_applications/experiment/program.hpp"
+#include "rmdp/0_base/base/program.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -15,7 +15,7 @@
 
 extern char** environ;
 
-namespace rmdp::experiment {
+namespace rmdp {
 
 namespace {
 
@@ -92,4 +92,4 @@ std::optional<ProgramOutput> run_program(const std::vector<std::string>& argv) {
   return result;
 }
 
-}  // namespace rmdp::experiment
+}  // namespace rmdp

@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "rmdp/5_applications/experiment/program.hpp"
+#include "rmdp/0_base/base/program.hpp"
 
-using rmdp::experiment::run_program;
+using rmdp::run_program;
 
 TEST_CASE("programs run without a shell and their output is captured", "[program]") {
   const auto echoed = run_program({"printf", "%s|", "a b", "$HOME;"});

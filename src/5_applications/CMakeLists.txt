@@ -10,7 +10,8 @@ rmdp_add_library(transfer LAYER applications
 # The navigation map read in C++, policies as arrows on it, and its pictures (ASCII; PNG/SVG drawn
 # by the gnuplot program at run time, so no image library is linked).
 rmdp_add_library(navigation LAYER applications
-  SOURCES navigation/grid_map.cpp navigation/arrows.cpp navigation/render.cpp
+  SOURCES navigation/grid_map.cpp navigation/arrows.cpp navigation/abstract_cells.cpp
+    navigation/render.cpp
   DEPENDS rmdp::model rmdp::abstraction rmdp::eval rmdp::agents)
 
 # Repeated runs of one agent on one task, on J threads; studies read from experiment files, and

@@ -1,13 +1,17 @@
 // `rmdp show FILE [--task NAME=VALUE ...] [--map PATH] [--policy POLICY.json | --optimal]
-// [--numbers] [--png OUT.png] [--svg OUT.svg]`: the map of a navigation task with its goal, and
-// optionally a policy drawn as arrows, as text on stdout and as pictures (docs/cli.md).
+// [--abstraction] [--numbers] [--png OUT.png] [--svg OUT.svg]`: the map of a navigation task with
+// its goal, optionally a policy drawn as arrows and the cells coloured by abstract state, as text
+// on stdout and as pictures (docs/cli.md).
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "abstraction_options.hpp"
 #include "commands.hpp"
@@ -30,10 +34,18 @@ struct ShowCommandOptions {
   std::string map;
   std::string policy;
   bool optimal = false;
+  bool abstraction_map = false;
   bool numbers = false;
   std::string png;
   std::string svg;
 };
+
+// ANSI colours only for a person at a terminal, and never when NO_COLOR is set (no-color.org):
+// a file or a pipe gets the glyphs alone.
+bool colour_terminal() {
+  const char* no_colour = std::getenv("NO_COLOR");
+  return ::isatty(STDOUT_FILENO) == 1 && (no_colour == nullptr || *no_colour == '\0');
+}
 
 std::string task_text(const domain::CompiledTask& task) {
   std::string out;
@@ -61,18 +73,22 @@ int run_show(const ShowCommandOptions& o) {
     for (StateId s = 0; s < model.num_states(); ++s)
       if (model.is_goal(s)) goals.push_back(cells[s]);
 
+    std::optional<abstraction::Abstraction> a;
+    if (!o.policy.empty() || o.abstraction_map)
+      a.emplace(abstraction::abstract_task(loaded.task, settings_of(o.abstraction)));
+    std::optional<navigation::CellSigmas> sigmas;
+    if (o.abstraction_map) sigmas = navigation::sigmas_of(map, *a, cells);
+
     std::optional<navigation::CellArrows> arrows;
     std::string policy_label;
     if (!o.policy.empty()) {
-      const abstraction::Abstraction a =
-          abstraction::abstract_task(loaded.task, settings_of(o.abstraction));
       const agents::PastPolicy past =
-          transfer::load_past_policy(o.policy, a, loaded.task.domain_name).policy;
+          transfer::load_past_policy(o.policy, *a, loaded.task.domain_name).policy;
       arrows =
-          navigation::arrows_of(map, model, cells, navigation::grounded_abstract_policy(a, past));
+          navigation::arrows_of(map, model, cells, navigation::grounded_abstract_policy(*a, past));
       policy_label = "abstract policy " + past.label() + ", grounded; " +
                      std::to_string(past.known_states()) + " of " +
-                     std::to_string(a.num_abstract_states()) + " abstract states known";
+                     std::to_string(a->num_abstract_states()) + " abstract states known";
     } else if (o.optimal) {
       const eval::ValueIterationResult vi = eval::value_iteration(model);
       arrows = navigation::arrows_of(map, model, cells, navigation::optimal_policy(model, vi));
@@ -88,21 +104,29 @@ int run_show(const ShowCommandOptions& o) {
       std::cout << "\n"
                 << policy_label << ":\n"
                 << navigation::render_ascii(map, goals, drawn, o.numbers);
+    if (sigmas) {
+      const bool colour = colour_terminal();
+      std::cout << "\nabstract states (" << a->num_abstract_states() << " σ; "
+                << (o.numbers ? "σ numbers" : "one character per σ") << "):\n"
+                << navigation::render_sigmas_ascii(map, *sigmas, o.numbers, colour)
+                << navigation::sigma_legend(*sigmas, colour);
+    }
     std::cout.flush();
 
-    const std::string title =
-        loaded.task.domain_name + " " + task_text(loaded.task) +
-        (drawn ? ": " + (o.policy.empty()
-                             ? std::string("optimal policy")
-                             : "policy " + std::filesystem::path(o.policy).filename().string())
-               : std::string());
-    if (!o.png.empty()) {
-      navigation::write_gnuplot_png(map, goals, drawn, o.png, title);
-      std::cout << "wrote " << o.png << "\n";
-    }
-    if (!o.svg.empty()) {
-      navigation::write_gnuplot_svg(map, goals, drawn, o.svg, title);
-      std::cout << "wrote " << o.svg << "\n";
+    std::string title = loaded.task.domain_name + " " + task_text(loaded.task);
+    if (drawn)
+      title += ": " + (o.policy.empty()
+                           ? std::string("optimal policy")
+                           : "policy " + std::filesystem::path(o.policy).filename().string());
+    if (sigmas) title += drawn ? ", abstract states" : ": abstract states";
+    navigation::PictureOptions picture;
+    picture.abstraction = sigmas ? &*sigmas : nullptr;
+    for (const auto& [path, format] : {std::pair{o.png, navigation::ImageFormat::png},
+                                       std::pair{o.svg, navigation::ImageFormat::svg}}) {
+      if (path.empty()) continue;
+      picture.format = format;
+      navigation::write_gnuplot_image(map, goals, drawn, path, title, picture);
+      std::cout << "wrote " << path << "\n";
     }
     return exit_ok;
   } catch (const navigation::MapError& e) {
@@ -121,9 +145,10 @@ int run_show(const ShowCommandOptions& o) {
 
 Command add_show_command(CLI::App& parent) {
   auto o = std::make_shared<ShowCommandOptions>();
-  CLI::App* app = parent.add_subcommand("show",
-                                        "Draw the map of a navigation task with its goal and "
-                                        "optionally a policy as arrows (text, PNG, SVG)");
+  CLI::App* app = parent.add_subcommand(
+      "show",
+      "Draw the map of a navigation task with its goal and "
+      "optionally a policy as arrows or the abstract states (text, PNG, SVG)");
   add_task_options(*app, o->task);
   app->add_option("--map", o->map, "The map file (default: FILE with the extension .map)")
       ->type_name("PATH")
@@ -137,6 +162,9 @@ Command add_show_command(CLI::App& parent) {
       app->add_flag("--optimal", o->optimal, "Draw the optimal policy (value iteration)");
   policy->excludes(optimal);
   optimal->excludes(policy);
+  app->add_flag("--abstraction", o->abstraction_map,
+                "Also colour the cells by abstract state, with a legend naming each σ (in the "
+                "text on a terminal, and in the pictures)");
   app->add_flag("--numbers", o->numbers, "Show cell numbers instead of the map's characters");
   app->add_option("--png", o->png, "Also write a PNG picture (drawn by gnuplot)")
       ->type_name("OUT.png")

@@ -1,6 +1,8 @@
 #include "rmdp/5_applications/navigation/render.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -138,25 +140,134 @@ void write_terminal(std::ostringstream& g, int width, int height, int font,
       << "} else {\n"
       << "  set terminal png size " << width << "," << height << "\n"
       << "}\n";
-  } else {
+  } else if (options.format == ImageFormat::svg) {
     g << "set terminal svg size " << width << "," << height << " font 'sans," << font + 2 << "'\n";
+  } else {
+    // 96 pixels to the inch, and the font in points at that scale: the PDF looks like the PNG.
+    char size[64];
+    std::snprintf(size, sizeof size, "%.2fin,%.2fin", width / 96.0, height / 96.0);
+    g << "set terminal pdfcairo size " << size << " font 'sans," << (font + 2) * 0.75 << "'\n";
   }
 }
 
+// Where the map goes in the picture: its squares, the title above them, and the legend (if any)
+// right of them, all in pixels.
+struct Frame {
+  int map_width = 0, map_height = 0;  ///< the squares
+  int title = 0;                      ///< the title's band above the squares
+  int width = 0, height = 0;          ///< the whole picture
+};
+
 // Output file, title, and axes that put cell (row, column) at x = column, y = row.
 void write_axes(std::ostringstream& g, const std::filesystem::path& output,
-                const std::string& title, int cols, int rows, int height, int title_px) {
+                const std::string& title, int cols, int rows, const Frame& frame) {
   // Plain text: room and cell names must not be read as enhanced-text markup.
-  g << "set termoption noenhanced\n";
+  g << "set termoption noenhanced\nset encoding utf8\n";
   g << "set output " << quoted(output.string()) << "\n";
   if (!title.empty()) g << "set title " << quoted(one_line(title)) << "\n";
+  const double top = static_cast<double>(frame.height - frame.title) / frame.height;
+  const double bottom =
+      static_cast<double>(frame.height - frame.title - frame.map_height) / frame.height;
   g << "unset key\nunset border\nunset tics\n"
-    << "set lmargin at screen 0\nset rmargin at screen 1\nset bmargin at screen 0\n"
-    << "set tmargin at screen " << static_cast<double>(height - title_px) / height << "\n"
+    << "set lmargin at screen 0\nset rmargin at screen "
+    << static_cast<double>(frame.map_width) / frame.width << "\nset bmargin at screen " << bottom
+    << "\nset tmargin at screen " << top << "\n"
     << "set xrange [0:" << cols << "]\nset yrange [" << rows << ":0]\n";
 }
 
-void write_squares(std::ostringstream& g, const GridMap& map, const std::set<int>& goal) {
+// The legend of a map coloured by abstract state, one entry per σ that has a cell: its titles.
+std::vector<std::pair<int, std::string>> legend_entries(const CellSigmas& sigmas) {
+  std::vector<std::pair<int, std::string>> out;
+  for (std::size_t i = 0; i < sigmas.names.size(); ++i) {
+    const int k = static_cast<int>(i) + 1;
+    if (sigmas.cells_in(k) > 0)
+      out.emplace_back(k, "σ" + std::to_string(k) + " = " + one_line(sigmas.names[i]));
+  }
+  if (sigmas.cells_in(CellSigmas::mixed) > 0)
+    out.emplace_back(CellSigmas::mixed, "* more than one σ");
+  return out;
+}
+
+// Characters, not bytes: σ and ∧ take one place each.
+std::size_t characters(const std::string& text) {
+  std::size_t n = 0;
+  for (const char c : text)
+    if ((static_cast<unsigned char>(c) & 0xc0) != 0x80) ++n;
+  return n;
+}
+
+// One line of the legend: the first of an entry shows σ's colour, the others continue its text.
+struct LegendLine {
+  int sigma = 0;  ///< the σ whose colour box starts this line; 0 on a continuation
+  std::string text;
+};
+
+// The entries' titles broken before a ` ∧ ` once a line would pass `width` characters: a
+// canonical form of ten atoms would otherwise make the legend wider than the map.
+std::vector<LegendLine> legend_lines(const std::vector<std::pair<int, std::string>>& entries,
+                                     std::size_t width) {
+  static const std::string conjunction = " ∧ ";
+  std::vector<LegendLine> out;
+  for (const auto& [k, title] : entries) {
+    LegendLine line{k, ""};
+    std::size_t from = 0;
+    while (from < title.size()) {
+      std::size_t next = title.find(conjunction, from + 1);
+      if (next == std::string::npos) next = title.size();
+      const std::string piece = title.substr(from, next - from);
+      if (!line.text.empty() && characters(line.text) + characters(piece) > width) {
+        out.push_back(line);
+        line = {0, "    " + piece.substr(1)};  // the continuation starts with `∧ `
+      } else {
+        line.text += piece;
+      }
+      from = next;
+    }
+    out.push_back(line);
+  }
+  return out;
+}
+
+// The legend right of the squares, in screen coordinates: a box of each σ's colour and its title.
+// Its size in pixels is legend_size().
+struct LegendMetrics {
+  int line = 0, box = 0, gap = 0, char_width = 0;
+};
+
+LegendMetrics legend_metrics(int font) {
+  const int key_font = font + 2;
+  return {key_font * 3 / 2 + 1, key_font, key_font / 2 + 4, key_font * 2 / 3 + 1};
+}
+
+std::pair<int, int> legend_size(const std::vector<LegendLine>& lines, int font) {
+  const LegendMetrics m = legend_metrics(font);
+  std::size_t longest = 0;
+  for (const LegendLine& line : lines) longest = std::max(longest, characters(line.text));
+  return {4 * m.gap + m.box + static_cast<int>(longest) * m.char_width,
+          static_cast<int>(lines.size() + 2) * m.line};
+}
+
+void write_legend(std::ostringstream& g, const std::vector<LegendLine>& lines, const Frame& frame,
+                  int font) {
+  const LegendMetrics m = legend_metrics(font);
+  const auto x = [&](int px) { return static_cast<double>(px) / frame.width; };
+  const auto y = [&](int px) { return static_cast<double>(frame.height - px) / frame.height; };
+  const int left = frame.map_width + m.gap;
+  int top = frame.title + m.line / 2;
+  int object = 100000;  // above the squares' numbers
+  for (const LegendLine& line : lines) {
+    if (line.sigma != 0)
+      g << "set object " << ++object << " rect from screen " << x(left) << "," << y(top + 2)
+        << " to screen " << x(left + m.box) << "," << y(top + 2 + m.box) << " fc rgb '"
+        << sigma_colour(line.sigma) << "' fs solid 1.0 border lc rgb '#606060'\n";
+    g << "set label " << quoted(line.text) << " at screen " << x(left + m.box + m.gap) << ","
+      << y(top + m.box - 1) << " left font '," << font + 2 << "'\n";
+    top += m.line;
+  }
+}
+
+void write_squares(std::ostringstream& g, const GridMap& map, const std::set<int>& goal,
+                   const CellSigmas* sigmas) {
   const int cols = static_cast<int>(map.num_cols());
   const int rows = static_cast<int>(map.num_rows());
   // Squares: walls light grey, rooms dark, corridors white, doors brown, goals green.
@@ -167,7 +278,8 @@ void write_squares(std::ostringstream& g, const GridMap& map, const std::set<int
       std::string colour = "#d0d0d0";
       if (n) {
         const Cell& cell = map.cell(*n);
-        colour = goal.count(*n)                  ? "#2e8b57"
+        colour = sigmas                          ? sigma_colour(sigmas->at(*n))
+                 : goal.count(*n)                ? "#2e8b57"
                  : cell.kind == RegionKind::room ? "#4a4a4a"
                  : cell.kind == RegionKind::door ? "#a0522d"
                                                  : "#ffffff";
@@ -202,7 +314,9 @@ void write_walls(std::ostringstream& g, const GridMap& map) {
 std::vector<Layer> label_layers(const GridMap& map, const std::set<int>& goal,
                                 const CellArrows* arrows, int font, const PictureOptions& options) {
   // Text and arrows come in a light and a dark variant: light on the dark squares.
+  const CellSigmas* sigmas = options.abstraction;
   const auto dark = [&](const Cell& cell) {
+    if (sigmas) return !is_light_colour(sigma_colour(sigmas->at(cell.number)));
     return cell.kind != RegionKind::corridor || goal.count(cell.number) > 0;
   };
   std::vector<Layer> layers;
@@ -215,6 +329,11 @@ std::vector<Layer> label_layers(const GridMap& map, const std::set<int>& goal,
         {},
         true};
     Layer names{"$names" + suffix, numbers.style, {}, true};
+    Layer sigma_numbers{"$sigmas" + suffix,
+                        "using 1:2:3 with labels center font '," + std::to_string(font + 3) +
+                            "' tc rgb '" + colour + "'",
+                        {},
+                        true};
     Layer heads{"$arrows" + suffix,
                 "using 1:2:3:4 with vectors head filled size 0.18,25 lw 2 lc rgb '" + colour + "'",
                 {},
@@ -229,6 +348,13 @@ std::vector<Layer> label_layers(const GridMap& map, const std::set<int>& goal,
       if (cell.door != 0) label = "d" + std::to_string(cell.door);
       if (cell.marker != 0) label = "m" + std::to_string(cell.marker);
       if (goal.count(cell.number)) label = "G";
+      if (sigmas) {
+        const int k = sigmas->at(cell.number);
+        sigma_numbers.rows << cell.col + 0.5 << " " << cell.row + 0.55 << " "
+                           << (k == CellSigmas::mixed ? std::string("*") : std::to_string(k))
+                           << "\n";
+        sigma_numbers.empty = false;
+      }
       if (!label.empty()) {
         names.rows << cell.col + 0.06 << " " << cell.row + 0.86 << " " << label << "\n";
         names.empty = false;
@@ -258,6 +384,7 @@ std::vector<Layer> label_layers(const GridMap& map, const std::set<int>& goal,
     }
     layers.push_back(std::move(numbers));
     layers.push_back(std::move(names));
+    layers.push_back(std::move(sigma_numbers));
     layers.push_back(std::move(heads));
   }
   return layers;
@@ -271,19 +398,33 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
   const std::set<int> goal = checked_goals(map, goals, arrows);
   if (options.pixels_per_cell < 8)
     throw std::invalid_argument("pixels_per_cell must be at least 8");
+  if (options.abstraction && options.abstraction->sigma.size() != map.num_cells())
+    throw std::invalid_argument("the abstract states of " +
+                                std::to_string(options.abstraction->sigma.size()) +
+                                " cells do not fit a map of " + std::to_string(map.num_cells()));
   const int cols = static_cast<int>(map.num_cols());
   const int rows = static_cast<int>(map.num_rows());
-  const int title_px = title.empty() ? 0 : 3 * options.pixels_per_cell / 2;
-  const int width = cols * options.pixels_per_cell;
-  const int height = rows * options.pixels_per_cell + title_px;
   const int font = std::max(5, options.pixels_per_cell / 5);
+  Frame frame;
+  frame.map_width = cols * options.pixels_per_cell;
+  frame.map_height = rows * options.pixels_per_cell;
+  frame.title = title.empty() ? 0 : 3 * options.pixels_per_cell / 2;
+  frame.width = frame.map_width;
+  frame.height = frame.map_height + frame.title;
+  std::vector<LegendLine> legend;
+  if (options.abstraction) {
+    legend = legend_lines(legend_entries(*options.abstraction), 64);
+    const auto [legend_width, legend_height] = legend_size(legend, font);
+    frame.width += legend_width;
+    frame.height = std::max(frame.height, legend_height + frame.title);
+  }
 
   std::ostringstream g;
   g << "# Drawn by rmdp::navigation::gnuplot_script: one square per map cell, x = column, y = row "
        "(downwards).\n";
-  write_terminal(g, width, height, font, options);
-  write_axes(g, output, title, cols, rows, height, title_px);
-  write_squares(g, map, goal);
+  write_terminal(g, frame.width, frame.height, font, options);
+  write_axes(g, output, title, cols, rows, frame);
+  write_squares(g, map, goal, options.abstraction);
   write_walls(g, map);
   const std::vector<Layer> layers = label_layers(map, goal, arrows, font, options);
   for (const Layer& layer : layers)
@@ -291,10 +432,13 @@ std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const
 
   // An empty data block would only make gnuplot warn; leaving it out of the plot keeps its log
   // clean.
-  g << "plot $walls using 1:2:3:4 with vectors nohead lw "
-    << std::max(2, options.pixels_per_cell / 10) << " lc rgb 'black'";
+  std::ostringstream plot;
+  plot << "plot $walls using 1:2:3:4 with vectors nohead lw "
+       << std::max(2, options.pixels_per_cell / 10) << " lc rgb 'black'";
   for (const Layer& layer : layers)
-    if (!layer.empty) g << ", \\\n  " << layer.name << " " << layer.style;
+    if (!layer.empty) plot << ", \\\n  " << layer.name << " " << layer.style;
+  if (!legend.empty()) write_legend(g, legend, frame, font);
+  g << plot.str();
   g << "\nunset output\n";
   return g.str();
 }
@@ -347,6 +491,15 @@ void write_gnuplot_svg(const GridMap& map, std::span<const int> goals, const Cel
   PictureOptions options;
   options.format = ImageFormat::svg;
   write_gnuplot_image(map, goals, arrows, path, title, options);
+}
+
+std::optional<ImageFormat> image_format_of(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension == ".png") return ImageFormat::png;
+  if (extension == ".svg") return ImageFormat::svg;
+  if (extension == ".pdf") return ImageFormat::pdf;
+  return std::nullopt;
 }
 
 }  // namespace rmdp::navigation

@@ -199,6 +199,16 @@ rmdp_cli_test(show_policy EXIT 0
   ARGS show ${RMDP_NAVIGATION} --policy ${RMDP_CLI_DATA}/navigation-rooms.policy.json
   CHECKS "-DSTDOUT_0=\nabstract policy navigation-rooms\\.policy\\.json \\(goal=4, slip=p0\\), grounded; 3 of 24 abstract states known:\n#####################\n#>>>G#"
          "-DSTDOUT_1=\n#######\\^#####\\^####\\^##\n")
+# The map by abstract state: glyphs in the cells, the legend with σ numbered from 1; no colours
+# when standard output is not a terminal.
+rmdp_cli_test(show_abstraction EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=4 --abstraction
+  CHECKS "-DSTDOUT_0=\n\nabstract states \\(24 σ; one character per σ\\):\n#####################\n#gggg#gggg#oooo#oooo#\n"
+         "-DSTDOUT_1=\n  1  σ1 = inCorridor\\(X\\) ∧ [^\n]*  \\(1 cell\\)\n"
+         "-DSTDOUT_2=\n  o  σ24 = inRoom\\(X\\) ∧ seeEmptySpace  \\(72 cells\\)\n$"
+         "-DSTDOUT_NOT_0=\\[48;2;")
+rmdp_cli_test(show_abstraction_numbers EXIT 0
+  ARGS show ${RMDP_NAVIGATION} --task goal=4 --abstraction --numbers
+  CHECKS "-DSTDOUT_0=\nabstract states \\(24 σ; σ numbers\\):\n ### ### [^\n]*\n ###  16  16  16  16 ###  16  16  16  16 ###  24  24  24  24 ###")
 rmdp_cli_test(show_policy_of_another_domain EXIT 1
   ARGS show ${RMDP_NAVIGATION} --policy ${RMDP_CLI_DATA}/corridor.policy.json
   CHECKS "-DSTDERR_0=^rmdp: error: policy file \"[^\"]*corridor\\.policy\\.json\": written for domain \"corridor\", the target task is of domain \"navigation\"")

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "navigation_fixture.hpp"
+#include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/4_learning/eval/value_iteration.hpp"
 #include "rmdp/5_applications/navigation/arrows.hpp"
 #include "rmdp/5_applications/navigation/grid_map.hpp"
@@ -201,4 +202,72 @@ TEST_CASE("write_gnuplot_png and _svg write whole pictures, or nothing with a cl
     message = e.what();
   }
   CHECK_THAT(message, Catch::Matchers::Contains("no-such-dir/map.png\": cannot create"));
+}
+
+TEST_CASE("image_format_of reads the format from the extension", "[navigation]") {
+  CHECK(navigation::image_format_of("a/map.png") == navigation::ImageFormat::png);
+  CHECK(navigation::image_format_of("map.SVG") == navigation::ImageFormat::svg);
+  CHECK(navigation::image_format_of("map.pdf") == navigation::ImageFormat::pdf);
+  CHECK(!navigation::image_format_of("map.txt"));
+  CHECK(!navigation::image_format_of("map"));
+}
+
+TEST_CASE("a map coloured by abstract state has its legend right of the squares, also as PDF",
+          "[navigation]") {
+  const navigation::GridMap map = navigation::load_map(map_path);
+  const domain::CompiledTask task = compile_goal(4);
+  const abstraction::Abstraction a = abstraction::abstract_task(task);
+  const navigation::CellSigmas sigmas =
+      navigation::sigmas_of(map, a, navigation::cells_of_states(task.model, map));
+  const std::vector<int> goal{4};
+  navigation::PictureOptions options;
+  options.abstraction = &sigmas;
+  const std::string script = navigation::gnuplot_script(map, goal, nullptr, "x.png", "t", options);
+
+  // The squares end where the legend begins: every legend label and box lies right of them.
+  const std::size_t at = script.find("set rmargin at screen ");
+  REQUIRE(at != std::string::npos);
+  const double squares_end = std::stod(script.substr(at + 22));
+  CHECK(squares_end < 0.75);
+  std::size_t labels = 0;
+  for (const std::string& line : lines_of(script)) {
+    if (line.rfind("set label ", 0) != 0) continue;
+    ++labels;
+    const std::size_t screen = line.find(" at screen ");
+    REQUIRE(screen != std::string::npos);
+    CHECK(std::stod(line.substr(screen + 11)) > squares_end);
+  }
+  CHECK(labels >= a.num_abstract_states());
+  CHECK_THAT(script, Catch::Matchers::Contains("set label 'σ1 = " + sigmas.names[0].substr(0, 10)));
+  // Cell 1's square has its σ's colour.
+  const navigation::Cell& first = map.cell(1);
+  CHECK_THAT(script, Catch::Matchers::Contains("rect from " + std::to_string(first.col) + "," +
+                                               std::to_string(first.row) + " to " +
+                                               std::to_string(first.col + 1) + "," +
+                                               std::to_string(first.row + 1) + " fc rgb '" +
+                                               navigation::sigma_colour(sigmas.at(1)) + "'"));
+  CHECK_THAT(script, Catch::Matchers::Contains("$sigmas_"));
+
+  // PDF: vector, 96 squares of 32 pixels to the inch; the map of 21 columns is 7 inches wide.
+  options.abstraction = nullptr;
+  options.format = navigation::ImageFormat::pdf;
+  CHECK_THAT(navigation::gnuplot_script(map, goal, nullptr, "x.pdf", "", options),
+             Catch::Matchers::Contains("set terminal pdfcairo size 7.00in,5.67in"));
+  navigation::CellSigmas short_sigmas = sigmas;
+  short_sigmas.sigma.resize(3);
+  options.abstraction = &short_sigmas;
+  CHECK_THROWS_AS(navigation::gnuplot_script(map, goal, nullptr, "x.pdf", "", options),
+                  std::invalid_argument);
+
+  if (!gnuplot_available()) {
+    WARN("gnuplot is not installed: the PDF picture is not tested");
+    return;
+  }
+  ScratchDir dir("navigation-pdf");
+  options.abstraction = &sigmas;
+  navigation::write_gnuplot_image(map, goal, nullptr, dir.path / "map.pdf", "t", options);
+  const std::string pdf = read_text(dir.path / "map.pdf");
+  REQUIRE(pdf.size() > 1000);
+  CHECK(pdf.substr(0, 5) == "%PDF-");
+  CHECK(dir.entries() == std::vector<std::string>{"map.pdf"});
 }

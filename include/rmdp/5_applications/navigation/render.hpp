@@ -1,11 +1,14 @@
 #pragma once
-// Pictures of a navigation map, with its goal and optionally a policy's arrows: as text, and as a
-// PNG or SVG drawn by gnuplot (a runtime program; no image code lives here).
+// Pictures of a navigation map, with its goal and optionally a policy's arrows or its cells
+// coloured by abstract state: as text, and as a PNG, SVG or PDF drawn by gnuplot (a runtime
+// program; no image code lives here).
 
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 
+#include "rmdp/5_applications/navigation/abstract_cells.hpp"
 #include "rmdp/5_applications/navigation/arrows.hpp"
 #include "rmdp/5_applications/navigation/grid_map.hpp"
 
@@ -24,8 +27,12 @@ namespace rmdp::navigation {
 std::string render_ascii(const GridMap& map, std::span<const int> goals,
                          const CellArrows* arrows = nullptr, bool numbers = false);
 
-/// The image formats gnuplot writes for us.
-enum class ImageFormat { png, svg };
+/// The image formats gnuplot writes for us. A PDF is vector graphics, sized at 96 squares of
+/// pixels_per_cell to the inch (a 21-column map at 32 pixels is 7 inches wide: a page's width).
+enum class ImageFormat { png, svg, pdf };
+
+/// The format named by a file's extension (`.png`, `.svg`, `.pdf`, in any case), if any.
+std::optional<ImageFormat> image_format_of(const std::filesystem::path& path);
 
 /// How write_gnuplot_image() draws.
 struct PictureOptions {
@@ -33,11 +40,16 @@ struct PictureOptions {
   int pixels_per_cell = 32;         ///< the image is num_cols x num_rows squares of this size
   bool numbers = true;              ///< draw the cell numbers (small, in each square's corner)
   std::string gnuplot = "gnuplot";  ///< the program, looked up in PATH
+  /// When given (one σ per cell of the map), every free square takes its σ's colour and carries
+  /// its σ number, and a legend right of the map names each σ that has a cell. The picture grows
+  /// by the legend's width, and by its height where the map is lower than the legend.
+  const CellSigmas* abstraction = nullptr;
 };
 
 /// The gnuplot script that draws `map`: rooms dark, corridors white, doors and markers labelled,
 /// thick walls, the goal, cell numbers and arrows, written to `output` with the title `title`.
-/// It picks the pngcairo terminal when this gnuplot has it, else png.
+/// It picks the pngcairo terminal when this gnuplot has it, else png. Throws
+/// std::invalid_argument when options.abstraction does not fit `map`.
 std::string gnuplot_script(const GridMap& map, std::span<const int> goals, const CellArrows* arrows,
                            const std::filesystem::path& output, const std::string& title,
                            const PictureOptions& options = {});

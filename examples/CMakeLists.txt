@@ -38,6 +38,13 @@ if(RMDP_BUILD_TESTS)
   add_test(NAME example.navigation_claims
     COMMAND rmdp_navigation_claims "${navigation_study}"
       --require s2l-above-sarsa-early --require reuse-above-s2l-early)
+  # The figures it drew: SVG, PNG at the size style.gp sets, PDF; every key outside the plot.
+  add_test(NAME example.navigation_figures
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_claims>"
+      "-DSTUDY=${navigation_study}" "-DCLAIMS=${CMAKE_CURRENT_BINARY_DIR}/navigation-figures"
+      "-DSCRIPTS=${CMAKE_CURRENT_SOURCE_DIR}/navigation"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_figures.cmake")
+  set_tests_properties(example.navigation_figures PROPERTIES FIXTURES_REQUIRED navigation_study)
   # Without gnuplot the CSVs are still written and the check fails with a message that says so.
   add_test(NAME example.navigation_claims_without_gnuplot
     COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_claims>"

@@ -4,7 +4,6 @@ load 'style.gp'
 set title sprintf("Policy followed by S2L-RL with reuse, %d-episode moving average (%s)", window, subtitle)
 set ylabel 'fraction of runs'
 set yrange [0:1]
-set key center right
 kinds = "concrete abstract past"
 title(i) = i == 1 ? 'concrete π_c' : i == 2 ? 'abstract π_{ab}' : 'past π_{past}'
 plot for [i=1:3] data using 4:(low('s2l_reuse',word(kinds,i),window)):(high('s2l_reuse',word(kinds,i),window)) \

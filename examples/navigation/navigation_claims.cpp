@@ -1,8 +1,8 @@
 // The paper's claims checked on the navigation study (docs/reproduction.md): reads the output
 // folder that `rmdp run examples/navigation/navigation.toml` wrote and writes, into --out (default
 // DIR/claims), the curves of Figures 1, 3 and 4 as tidy CSV (mean and 95% confidence half-width,
-// Student's t, over tasks x runs), report.txt, summary.json, the figures (gnuplot, SVG and PNG)
-// and the map of the greedy policy learned by S2L-RL with reuse, each file atomically.
+// Student's t, over tasks x runs), report.txt, summary.json, the figures (gnuplot: SVG, PNG and
+// PDF) and the map of the greedy policy learned by S2L-RL with reuse, each file atomically.
 //
 //   rmdp_navigation_claims DIR [--out DIR/claims] [--window 10] [--require CLAIM]... [--no-plots]
 //
@@ -58,7 +58,7 @@ void write_text(const fs::path& file, const std::string& text) {
   rmdp::write_file_atomically(file, [&](std::ostream& out) { out << text; });
 }
 
-// figure<name>.gp draws DATA in FORMAT (svg | png) to its standard output, which the shared
+// figure<name>.gp draws DATA in FORMAT (svg | png | pdf) to its standard output, which the shared
 // gnuplot helper writes to the figure's file atomically: a figure is never half-written.
 std::vector<std::string> draw_figures(const Options& o, const fs::path& out_dir,
                                       const std::string& subtitle) {
@@ -82,7 +82,7 @@ std::vector<std::string> draw_figures(const Options& o, const fs::path& out_dir,
                                 gnuplot_string(o.plot_scripts);
   std::vector<std::string> written;
   for (const Figure& f : figures) {
-    for (const char* format : {"svg", "png"}) {
+    for (const char* format : {"svg", "png", "pdf"}) {
       const fs::path target = out_dir / (std::string(f.name) + "." + format);
       rmdp::experiment::draw_gnuplot_figure(
           o.gnuplot, fs::path(o.plot_scripts) / f.script, format,
@@ -150,7 +150,8 @@ std::vector<std::string> draw_learned_policy(const Options& o, const NavigationS
   rmdp::navigation::PictureOptions picture;
   picture.gnuplot = o.gnuplot;
   for (const auto& [format, extension] : {std::pair{rmdp::navigation::ImageFormat::png, ".png"},
-                                          std::pair{rmdp::navigation::ImageFormat::svg, ".svg"}}) {
+                                          std::pair{rmdp::navigation::ImageFormat::svg, ".svg"},
+                                          std::pair{rmdp::navigation::ImageFormat::pdf, ".pdf"}}) {
     picture.format = format;
     rmdp::navigation::write_gnuplot_image(map, goals, &arrows, out_dir / (stem + extension), title,
                                           picture);
@@ -177,7 +178,7 @@ int run(const Options& o) {
   const std::vector<std::string> drawn{"figure1", "figure3_return", "figure3_cumulative", "figure4",
                                        "map_policy_goal" + study.tasks.front()->goal};
   for (const std::string& name : drawn)
-    for (const char* format : {".svg", ".png"}) fs::remove(out_dir / (name + format));
+    for (const char* format : {".svg", ".png", ".pdf"}) fs::remove(out_dir / (name + format));
   std::vector<std::string> figures;
   std::optional<std::string> plot_error;
   if (o.no_plots) {
@@ -200,7 +201,8 @@ int run(const Options& o) {
 
   std::fputs(an.report.c_str(), stdout);
   std::printf("wrote %s/{figure1,figure3,figure4}.csv, summary.json, report.txt%s\n",
-              out_dir.string().c_str(), figures.size() > 1 ? " and the figures (SVG, PNG)" : "");
+              out_dir.string().c_str(),
+              figures.size() > 1 ? " and the figures (SVG, PNG, PDF)" : "");
   if (plot_error) {
     std::fprintf(stderr, "error: %s (the CSVs, report.txt and summary.json are written)\n",
                  plot_error->c_str());

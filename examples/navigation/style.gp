@@ -2,19 +2,26 @@
 #   data     the tidy CSV (agent,quantity,window,episode,n,mean,ci95)
 #   output   the file to write; without it the picture goes to standard output (the program
 #            writes that to the figure's file atomically)
-#   format   'svg' or 'png'
+#   format   'svg', 'png' or 'pdf'
 #   window   the smoothing window of the smoothed curves
 #   subtitle e.g. "5 tasks × 30 runs, seed 1"
+# SVG for the screen; PNG at twice that size (fonts and lines scaled alike) for slides; PDF as
+# vector graphics for print, 7 inches wide: the text width of a two-column paper (figure*).
 if (format eq 'svg') {
   set terminal svg size 760,440 dynamic enhanced font 'Helvetica,13' background '#ffffff'
 } else {
-  set terminal pngcairo size 760,440 enhanced font 'Helvetica,10' background '#ffffff'
+  if (format eq 'pdf') {
+    set terminal pdfcairo size 7in,4.05in enhanced font 'Helvetica,9' linewidth 1 background '#ffffff'
+  } else {
+    set terminal pngcairo size 1520,880 enhanced font 'Helvetica,20' linewidth 2 background '#ffffff'
+  }
 }
 if (exists('output')) { set output output }
 set datafile separator ','
 set grid lc rgb '#dddddd'
 set border lc rgb '#444444'
-set key bottom right box opaque
+# The key goes right of the plot, never over the curves.
+set key outside right top vertical box opaque
 set xlabel 'episode'
 # Okabe-Ito colours, distinguishable with colour-blindness.
 colors = "#0072B2 #D55E00 #009E73 #CC79A7 #E69F00"

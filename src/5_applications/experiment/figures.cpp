@@ -52,21 +52,35 @@ KeyPlacement key_placement(const std::vector<Line>& lines, bool optimal = false)
   return key_placement(titles);
 }
 
+// The PDF's height in inches for an SVG of 800 x `height` pixels: the same proportions, 7 inches
+// wide.
+std::string print_height(std::size_t height) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", 7.0 * static_cast<double>(height) / 800.0);
+  return text;
+}
+
 // The title's second line says what the figure is of, so that the first stays short enough to fit.
 std::string header(const std::string& name, const std::string& title, const std::string& of,
                    std::size_t height = 480) {
   std::ostringstream s;
   s << "# " << name << ": drawn by rmdp report. Redraw with\n"
     << "#   gnuplot -e \"format='svg'\" " << name << ".gp > " << name << ".svg\n"
+    << "# (or format='png', format='pdf')\n"
     << "if (!exists(\"format\")) format = 'svg'\n"
+    // SVG for the screen; PNG at twice its size, fonts and lines scaled alike; PDF as vector
+    // graphics 7 inches wide (the text width of a two-column paper), fonts in print sizes.
     << "if (format eq 'svg') {\n"
     << "  set terminal svg size 800," << height
-    << " dynamic noenhanced font 'Helvetica,12' background "
-       "'#ffffff'\n"
+    << " dynamic noenhanced font 'Helvetica,12' background '#ffffff'\n"
     << "} else {\n"
-    << "  set terminal pngcairo size 800," << height
-    << " noenhanced font 'Helvetica,10' background "
-       "'#ffffff'\n"
+    << "  if (format eq 'pdf') {\n"
+    << "    set terminal pdfcairo size 7in," << print_height(height)
+    << "in noenhanced font 'Helvetica,8' background '#ffffff'\n"
+    << "  } else {\n"
+    << "    set terminal pngcairo size 1600," << 2 * height
+    << " noenhanced font 'Helvetica,20' linewidth 2 background '#ffffff'\n"
+    << "  }\n"
     << "}\n"
     << "if (exists(\"output\")) set output output\n"
     << "set grid lc rgb '#dddddd'\n"

@@ -46,7 +46,8 @@ void remove_stale_figures(const fs::path& dir, const std::vector<FigureScript>& 
   for (const fs::directory_entry& entry : fs::directory_iterator(dir, error)) {
     const fs::path& file = entry.path();
     const std::string extension = file.extension().string();
-    if (extension != ".gp" && extension != ".svg" && extension != ".png") continue;
+    if (extension != ".gp" && extension != ".svg" && extension != ".png" && extension != ".pdf")
+      continue;
     const std::string stem = file.stem().string();
     if (std::none_of(scripts.begin(), scripts.end(),
                      [&](const FigureScript& f) { return f.name == stem; }))
@@ -69,7 +70,7 @@ void draw_figures(const std::vector<FigureScript>& scripts, const ReportSettings
     const fs::path script = dir / (figure.name + ".gp");
     write_file_atomically(script, [&](std::ostream& out) { out << figure.script; });
     outcome.files.push_back(script);
-    for (const char* format : {"svg", "png"}) {
+    for (const char* format : {"svg", "png", "pdf"}) {
       const fs::path picture = dir / (figure.name + "." + format);
       draw_gnuplot_figure(settings.gnuplot, script, format, "", picture);
       outcome.files.push_back(picture);

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,27 @@ TEST_CASE("the figure scripts equal the golden ones", "[report]") {
       StudyFolder::write_text(expect, s.script);
     INFO(s.name);
     CHECK(s.script == read(expect));
+  }
+  fs::remove_all(l.dir);
+}
+
+TEST_CASE("every figure's key is outside the data, and each draws SVG, PNG and PDF", "[report]") {
+  const Loaded l = load("report-keys");
+  const auto groups = rmdp::experiment::group_runs(l.study);
+  const auto curves = rmdp::experiment::all_curves(groups, {1, 3});
+  const auto matrices = rmdp::experiment::transfer_matrices(l.study, groups);
+  for (const auto& s : rmdp::experiment::figure_scripts(curves, matrices, 3)) {
+    INFO(s.name);
+    std::size_t keys = 0;
+    std::istringstream lines(s.script);
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("set key", 0) == 0) {
+        ++keys;
+        CHECK(line.find(" outside ") != std::string::npos);
+      }
+    CHECK(keys == 1);
+    CHECK(s.script.find("set terminal pdfcairo size 7in,") != std::string::npos);
+    CHECK(s.script.find("set terminal pngcairo size 1600,") != std::string::npos);
   }
   fs::remove_all(l.dir);
 }

@@ -3,6 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdint>
+#include <utility>
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -73,7 +76,23 @@ TEST_CASE("a window of 0 is refused before anything is written", "[report]") {
   fs::remove_all(l.dir);
 }
 
-TEST_CASE("figures are drawn by gnuplot as SVG and PNG", "[report][gnuplot]") {
+namespace {
+
+// The width and height a PNG's header (IHDR, the first chunk) gives.
+std::pair<std::uint32_t, std::uint32_t> png_size(const std::string& png) {
+  REQUIRE(png.size() > 24);
+  REQUIRE(png.substr(12, 4) == "IHDR");
+  const auto word = [&](std::size_t at) {
+    std::uint32_t n = 0;
+    for (std::size_t i = 0; i < 4; ++i) n = n << 8 | static_cast<unsigned char>(png[at + i]);
+    return n;
+  };
+  return {word(16), word(20)};
+}
+
+}  // namespace
+
+TEST_CASE("figures are drawn by gnuplot as SVG, PNG and PDF", "[report][gnuplot]") {
   const Loaded l = load("report-figures");
   rmdp::experiment::ReportSettings settings;
   settings.out = l.dir / "report";
@@ -92,6 +111,19 @@ TEST_CASE("figures are drawn by gnuplot as SVG and PNG", "[report][gnuplot]") {
   const std::string png = read(settings.out / "figures" / "learning_grid_all.png");
   REQUIRE(png.size() > 8);
   CHECK(png.substr(1, 3) == "PNG");
+  // Twice the SVG's 800 pixels wide (and its height, 480 and more for the key's rows).
+  const auto [width, height] = png_size(png);
+  CHECK(width == 1600);
+  CHECK(height >= 960);
+  CHECK(height % 2 == 0);
+  // Every figure as vector PDF too.
+  std::size_t pdfs = 0;
+  for (const auto& entry : fs::directory_iterator(settings.out / "figures")) {
+    if (entry.path().extension() != ".pdf") continue;
+    ++pdfs;
+    CHECK(read(entry.path()).substr(0, 5) == "%PDF-");
+  }
+  CHECK(pdfs == 7);
   for (const auto& entry : fs::directory_iterator(settings.out / "figures"))
     CHECK(entry.path().filename().string().find(".rmdp.tmp-") == std::string::npos);
   fs::remove_all(l.dir);

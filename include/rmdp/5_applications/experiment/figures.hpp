@@ -1,7 +1,8 @@
 #pragma once
 // The report's figures as gnuplot scripts that hold their data: learning curves with 95% CI bands
 // per task (and per domain over its tasks), the evaluated values with V*, S2L-RL's policy usage,
-// and transfer matrices as heat maps. Each script draws SVG or PNG (docs/experiments.md).
+// and transfer matrices as heat maps. Each script draws SVG, PNG or PDF (docs/experiments.md), its
+// key outside the data.
 
 #include <cstddef>
 #include <string>
@@ -13,8 +14,9 @@
 namespace rmdp::experiment {
 
 struct FigureScript {
-  std::string name;    ///< file stem: "learning_navigation_task0", "transfer_s2l_reuse", ...
-  std::string script;  ///< the gnuplot script; `format` ('svg' | 'png') is set by the caller
+  std::string name;  ///< file stem: "learning_navigation_task0", "transfer_s2l_reuse", ...
+  std::string
+      script;  ///< the gnuplot script; `format` ('svg' | 'png' | 'pdf') is set by the caller
 };
 
 /// The scripts, in the order of the groups. The smoothed curves (returns, policy usage) are drawn

@@ -30,9 +30,10 @@ struct ReportOutcome {
 std::vector<std::size_t> report_windows(const ReportSettings& settings);
 
 /// Writes out/runs.csv, out/curves.csv, out/summary.json and (settings.figures) out/figures/:
-/// NAME.gp, NAME.svg and NAME.png per figure; every file atomically. The tables come first: when
-/// gnuplot cannot be run they are written and MissingGnuplot is thrown; when gnuplot fails,
-/// rmdp::Error names the script. Throws SettingsError for bad settings, before writing anything.
+/// NAME.gp, NAME.svg, NAME.png and NAME.pdf per figure; every file atomically. The tables come
+/// first: when gnuplot cannot be run they are written and MissingGnuplot is thrown; when gnuplot
+/// fails, rmdp::Error names the script. Throws SettingsError for bad settings, before writing
+/// anything.
 ReportOutcome write_report(const StoredStudy& study, const ReportSettings& settings);
 
 }  // namespace rmdp::experiment

@@ -1,10 +1,15 @@
 # learning_grid_task0: drawn by rmdp report. Redraw with
 #   gnuplot -e "format='svg'" learning_grid_task0.gp > learning_grid_task0.svg
+# (or format='png', format='pdf')
 if (!exists("format")) format = 'svg'
 if (format eq 'svg') {
   set terminal svg size 800,480 dynamic noenhanced font 'Helvetica,12' background '#ffffff'
 } else {
-  set terminal pngcairo size 800,480 noenhanced font 'Helvetica,10' background '#ffffff'
+  if (format eq 'pdf') {
+    set terminal pdfcairo size 7in,4.20in noenhanced font 'Helvetica,8' background '#ffffff'
+  } else {
+    set terminal pngcairo size 1600,960 noenhanced font 'Helvetica,20' linewidth 2 background '#ffffff'
+  }
 }
 if (exists("output")) set output output
 set grid lc rgb '#dddddd'

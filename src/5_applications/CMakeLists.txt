@@ -25,7 +25,7 @@ rmdp_add_library(experiment LAYER applications PEERS transfer
     experiment/statistics.cpp experiment/stored_study.cpp
     experiment/report.cpp experiment/report_groups.cpp experiment/tidy_csv.cpp
     experiment/curves.cpp experiment/report_summary.cpp experiment/transfer_matrix.cpp
-    experiment/figures.cpp experiment/gnuplot.cpp
+    experiment/figures.cpp experiment/gnuplot.cpp experiment/graphviz.cpp
     experiment/run_store.cpp experiment/run_record.cpp experiment/study_runner.cpp
   DEPENDS rmdp::agents rmdp::domain rmdp::transfer
   PRIVATE_DEPENDS Threads::Threads Boost::headers $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>

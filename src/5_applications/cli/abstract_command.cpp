@@ -1,7 +1,8 @@
 // `rmdp abstract FILE [--task NAME=VALUE ...] [--abstract-types T,...] [--leave-out P,...]
 // [--semantics variant|core] [--substitution plain|injective] [--action-variables fresh|linked]
 // [--verify] [--format text|json|dot] [--output PATH]`: the abstract states and actions of a task
-// (Section 3), optionally with the partition verdict; `dot` is the abstract transition graph.
+// (Section 3), optionally with the partition verdict; `dot` is the abstract transition graph,
+// rendered by graphviz when PATH ends in .svg, .png or .pdf.
 
 #include <iostream>
 #include <map>
@@ -22,6 +23,7 @@
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/3_abstraction/abstraction/verification.hpp"
+#include "rmdp/5_applications/experiment/graphviz.hpp"
 #include "task_options.hpp"
 
 namespace rmdp::cli {
@@ -31,7 +33,7 @@ struct AbstractCommandOptions {
   TaskOptions task;
   AbstractionOptions abstraction;
   bool verify = false;
-  std::string format = "text";
+  std::string format;  ///< empty: text, or dot for a picture
   std::string output;
 };
 
@@ -144,7 +146,15 @@ void write_dot(std::ostream& out, const abstraction::Abstraction& a) {
 }
 #pragma GCC diagnostic pop
 
-int run_abstract(const AbstractCommandOptions& options) {
+int run_abstract(AbstractCommandOptions options) {
+  // A picture is of the transition graph: its format is dot, and no other can be drawn.
+  const bool picture = !options.output.empty() && experiment::dot_format_of(options.output);
+  if (picture && !options.format.empty() && options.format != "dot") {
+    std::cerr << "rmdp: error: --format " << options.format << " cannot be drawn: --output "
+              << options.output << " renders the abstract transition graph (--format dot)\n";
+    return exit_usage;
+  }
+  if (options.format.empty()) options.format = picture ? "dot" : "text";
   try {
     const abstraction::AbstractionSettings settings = settings_of(options.abstraction);
     if (!options.output.empty()) check_output_file_flag("--output", options.output);
@@ -163,6 +173,10 @@ int run_abstract(const AbstractCommandOptions& options) {
     if (options.output.empty()) {
       write(std::cout);
       std::cout.flush();
+    } else if (picture) {
+      std::ostringstream dot;
+      write(dot);
+      experiment::render_dot(dot.str(), options.output);
     } else {
       write_file_atomically(options.output, write);
     }
@@ -190,10 +204,12 @@ Command add_abstract_command(CLI::App& parent) {
   app->add_flag("--verify", options->verify,
                 "Check that the S_σ, computed from the semantics, partition S");
   app->add_option("--format", options->format,
-                  "text, json (rmdp-abstraction) or dot (abstract transition graph)")
+                  "text (default), json (rmdp-abstraction) or dot (abstract transition graph; "
+                  "the default for a picture)")
       ->check(CLI::IsMember({"text", "json", "dot"}));
   app->add_option("--output", options->output,
-                  "Write to this file (atomically) instead of standard output")
+                  "Write to this file (atomically) instead of standard output; a .svg, .png or "
+                  ".pdf file is the transition graph rendered by graphviz's dot")
       ->check(non_empty_path());
   app->footer(
       "Exit status: 0 on success (and, with --verify, a partition), 1 on an error or a failed "

@@ -147,6 +147,28 @@ endforeach()
 rmdp_cli_test(abstract_navigation EXIT 0
   ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --verify
   CHECKS "-DSTDOUT_0=inRoom\\(X\\) ∧ seeDoor\\(Y\\) ∧ appGoal\\(Y\\) ∧ nearGoal" "-DSTDOUT_1=\\|S\\| = 184, " "-DSTDOUT_2=partition: yes")
+# The abstract transition graph as dot text and rendered by graphviz (dot: Debian's graphviz).
+find_program(RMDP_DOT dot)
+foreach(mode render no_dot)
+  foreach(domain navigation keys_doors)
+    if(domain STREQUAL "navigation")
+      set(file "${RMDP_DOMAINS}/navigation.rmdp")
+      set(task goal=4)
+    else()
+      set(file "${RMDP_KEYS_DOORS}")
+      set(task goal=c14)
+    endif()
+    add_test(NAME cli.abstract_graph_${mode}_${domain}
+      COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+        "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/abstract_graph_${mode}_${domain}"
+        "-DDOMAIN=${file}" "-DTASK=${task}" "-DDOT=${RMDP_DOT}" "-DMODE=${mode}"
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/abstract_graph.cmake")
+    set_tests_properties(cli.abstract_graph_${mode}_${domain} PROPERTIES TIMEOUT 120 LABELS cli)
+  endforeach()
+endforeach()
+rmdp_cli_test(abstract_picture_of_text EXIT 2
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --format json --output graph.svg
+  CHECKS "-DSTDERR_0=^rmdp: error: --format json cannot be drawn: --output graph\\.svg renders the abstract transition graph \\(--format dot\\)\n$")
 add_test(NAME cli.learn_first_run
   COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/learn_first_run"
     "-DDOMAIN=${RMDP_KEYS_DOORS}" -P "${CMAKE_CURRENT_SOURCE_DIR}/learn_first_run.cmake")

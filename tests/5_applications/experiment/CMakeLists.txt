@@ -19,7 +19,8 @@ rmdp_add_test(test_study_runner
 # Estimates over runs, a study's output folder read back, and its report.
 rmdp_add_test(test_stored_results
   SOURCES test_statistics.cpp test_stored_study.cpp test_report_groups.cpp test_tidy_csv.cpp
-          test_curves.cpp test_transfer_matrix.cpp test_figures.cpp test_gnuplot.cpp test_report.cpp
+          test_curves.cpp test_transfer_matrix.cpp test_figures.cpp test_gnuplot.cpp test_graphviz.cpp
+          test_report.cpp
   DEPENDS rmdp::experiment nlohmann_json::nlohmann_json)
 
 # Experiment files: expansion, seeds, ids, transfer, overrides, diagnostics; the documented example.

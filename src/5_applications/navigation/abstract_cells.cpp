@@ -94,7 +94,7 @@ std::string render_sigmas_ascii(const GridMap& map, const CellSigmas& sigmas, bo
                                 " cells do not fit a map of " + std::to_string(map.num_cells()));
   std::string out;
   for (std::size_t r = 0; r < map.num_rows(); ++r) {
-    bool coloured = false;  // whether the last square set colours that must be reset
+    std::string current;  // the colours the last square set, to be reset before a wall
     for (std::size_t c = 0; c < map.num_cols(); ++c) {
       const auto n = map.number_at(static_cast<int>(r), static_cast<int>(c));
       const int k = n ? sigmas.at(*n) : CellSigmas::no_state;
@@ -110,16 +110,15 @@ std::string render_sigmas_ascii(const GridMap& map, const CellSigmas& sigmas, bo
         std::snprintf(field, sizeof field, "%4d", k);
         square = field;
       }
-      if (colour && k != CellSigmas::no_state) {
-        out += ansi_colours(sigma_colour(k));
-        coloured = true;
-      } else if (coloured) {
-        out += ansi_reset;
-        coloured = false;
+      const std::string wanted =
+          colour && k != CellSigmas::no_state ? ansi_colours(sigma_colour(k)) : std::string();
+      if (wanted != current) {
+        out += wanted.empty() ? std::string(ansi_reset) : wanted;
+        current = wanted;
       }
       out += square;
     }
-    if (coloured) out += ansi_reset;
+    if (!current.empty()) out += ansi_reset;
     out += '\n';
   }
   return out;

@@ -227,10 +227,34 @@ rmdp_cli_test(show_abstraction EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=4
   CHECKS "-DSTDOUT_0=\n\nabstract states \\(24 σ; one character per σ\\):\n#####################\n#gggg#gggg#oooo#oooo#\n"
          "-DSTDOUT_1=\n  1  σ1 = inCorridor\\(X\\) ∧ [^\n]*  \\(1 cell\\)\n"
          "-DSTDOUT_2=\n  o  σ24 = inRoom\\(X\\) ∧ seeEmptySpace  \\(72 cells\\)\n$"
-         "-DSTDOUT_NOT_0=\\[48;2;")
+         "-DSTDOUT_NOT_0=\\[48")
 rmdp_cli_test(show_abstraction_numbers EXIT 0
   ARGS show ${RMDP_NAVIGATION} --task goal=4 --abstraction --numbers
   CHECKS "-DSTDOUT_0=\nabstract states \\(24 σ; σ numbers\\):\n ### ### [^\n]*\n ###  16  16  16  16 ###  16  16  16  16 ###  24  24  24  24 ###")
+# On a terminal (script(1) gives rmdp a pseudo-terminal) the cells take their σ's colours, in the
+# map and in the legend; NO_COLOR turns them off.
+find_program(RMDP_SCRIPT script)
+if(RMDP_SCRIPT)
+  string(ASCII 27 esc)
+  foreach(case colour no_colour)
+    set(command "$<TARGET_FILE:rmdp> show ${RMDP_NAVIGATION} --task goal=4 --abstraction")
+    # Two variables, not one list: a '[' in a list element hides the ';' after it.
+    if(case STREQUAL "colour")
+      set(check_map "-DSTDOUT_0=\n#${esc}\\[48[^m]+mgggg${esc}\\[0m#")
+      set(check_legend "-DSTDOUT_1=${esc}\\[0m  σ24 = ")
+    else()
+      set(command "env NO_COLOR=1 ${command}")
+      set(check_map "-DSTDOUT_0=\n#gggg#gggg#oooo#oooo#")
+      set(check_legend "-DSTDOUT_NOT_0=\\[48")
+    endif()
+    add_test(NAME cli.show_abstraction_terminal_${case}
+      COMMAND "${CMAKE_COMMAND}" "-DRMDP=${RMDP_SCRIPT}"
+        "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/show_abstraction_terminal_${case}"
+        "-DARGS=-qec|${command}|/dev/null" "-DEXPECT_EXIT=0" "${check_map}" "${check_legend}"
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake")
+    set_tests_properties(cli.show_abstraction_terminal_${case} PROPERTIES TIMEOUT 120 LABELS cli)
+  endforeach()
+endif()
 rmdp_cli_test(show_policy_of_another_domain EXIT 1
   ARGS show ${RMDP_NAVIGATION} --policy ${RMDP_CLI_DATA}/corridor.policy.json
   CHECKS "-DSTDERR_0=^rmdp: error: policy file \"[^\"]*corridor\\.policy\\.json\": written for domain \"corridor\", the target task is of domain \"navigation\"")

@@ -5,7 +5,7 @@
 cmake_minimum_required(VERSION 3.25)
 
 file(REMOVE_RECURSE "${CLAIMS}")
-execute_process(COMMAND "${PROGRAM}" "${STUDY}" --out "${CLAIMS}"
+execute_process(COMMAND "${PROGRAM}" "${STUDY}" -o "${CLAIMS}"
   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "the claims check failed (exit status ${status})\n${out}\n${err}")

@@ -1,6 +1,6 @@
 // `rmdp abstract FILE [--task NAME=VALUE ...] [--abstract-types T,...] [--leave-out P,...]
 // [--semantics variant|core] [--substitution plain|injective] [--action-variables fresh|linked]
-// [--verify] [--format text|json|dot] [--output PATH]`: the abstract states and actions of a task
+// [--verify] [--format text|json|dot] [-o PATH]`: the abstract states and actions of a task
 // (Section 3), optionally with the partition verdict; `dot` is the abstract transition graph,
 // rendered by graphviz when PATH ends in .svg, .png or .pdf.
 
@@ -207,7 +207,7 @@ Command add_abstract_command(CLI::App& parent) {
                   "text (default), json (rmdp-abstraction) or dot (abstract transition graph; "
                   "the default for a picture)")
       ->check(CLI::IsMember({"text", "json", "dot"}));
-  app->add_option("--output", options->output,
+  app->add_option("-o,--output", options->output,
                   "Write to this file (atomically) instead of standard output; a .svg, .png or "
                   ".pdf file is the transition graph rendered by graphviz's dot")
       ->check(non_empty_path());

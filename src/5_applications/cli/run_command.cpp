@@ -1,4 +1,4 @@
-// `rmdp run EXPERIMENT.toml [--out DIR] [--jobs J] [--shard I/N] [--stage S] [--new-study]
+// `rmdp run EXPERIMENT.toml [-o DIR] [-j J] [--shard I/N] [--stage S] [--new-study]
 // [--set KEY=VALUE]... [--slurm [--shards N] [--slurm-option OPT]... [--submit]]
 // [--progress | --no-progress]`: runs a study, every run persisted as it ends, or writes it as
 // SLURM job arrays (docs/experiments.md, docs/cli.md).
@@ -23,6 +23,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "removed_flags.hpp"
 #include "report_error.hpp"
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/5_applications/experiment/experiment_file.hpp"
@@ -30,6 +31,7 @@
 #include "rmdp/5_applications/experiment/slurm_job.hpp"
 #include "rmdp/5_applications/experiment/study_runner.hpp"
 #include "setting_flags.hpp"
+#include "shipped_data.hpp"
 #include "task_options.hpp"
 
 namespace rmdp::cli {
@@ -60,7 +62,7 @@ void install_stop_handlers() {
 struct RunCommandOptions {
   CompileLimitOptions limits;
   std::string experiment;
-  std::string out;
+  std::string output;
   std::size_t jobs = 1;
   std::string shard;  ///< "I/N"
   std::optional<std::size_t> stage;
@@ -313,10 +315,12 @@ int run_run(const RunCommandOptions& o) {
   if (!o.slurm) install_stop_handlers();
   try {
     const std::string command = shell_words(command_line());
+    require_shipped_or_existing("EXPERIMENT", o.experiment, ShippedKind::experiment);
     const experiment::Study study =
         experiment::read_experiment_file(o.experiment, overrides_of(o.set));
-    const std::filesystem::path out = o.out.empty() ? std::filesystem::path("results") / study.name
-                                                    : std::filesystem::path(o.out);
+    const std::filesystem::path out = o.output.empty()
+                                          ? std::filesystem::path("results") / study.name
+                                          : std::filesystem::path(o.output);
     if (o.slurm) return write_slurm(o, study, out);
     return run_locally(o, study, out, command);
   } catch (const SettingsError& e) {
@@ -342,10 +346,11 @@ Command add_run_command(CLI::App& parent) {
   app->add_option("EXPERIMENT", o->experiment, "The experiment file (TOML, docs/experiments.md)")
       ->required()
       ->check(non_empty_path());
-  app->add_option("--out", o->out, "The study's output folder (default results/<name>)")
+  app->add_option("-o,--output", o->output, "The study's output folder (default results/<name>)")
       ->type_name("DIR")
       ->check(non_empty_path());
-  app->add_option("--jobs", o->jobs,
+  add_removed_flag(*app, "--out", "-o/--output");
+  app->add_option("-j,--jobs", o->jobs,
                   "Threads, at most " + std::to_string(max_jobs) +
                       "; results do not depend on it (default 1)")
       ->check(jobs_value());
@@ -368,6 +373,14 @@ Command add_run_command(CLI::App& parent) {
                 "Accept an output folder that holds another or a changed experiment: its "
                 "study.json is replaced; run folders of unchanged runs are kept and reused");
   add_compile_limit_options(*app, o->limits);
+  // A shipped experiment file may be named by its short name (shipped_data.hpp).
+  app->get_option("EXPERIMENT")
+      ->description(
+          "The experiment file (TOML, docs/experiments.md), or the name of one shipped "
+          "with rmdp (navigation)")
+      ->transform(
+          [](const std::string& file) { return resolve_shipped(file, ShippedKind::experiment); },
+          "", "");
   app->add_flag("--sync", o->sync,
                 "fsync every run folder as it is published, so that it survives a power loss "
                 "(slower: about six fsyncs per run)");

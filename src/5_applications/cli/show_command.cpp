@@ -1,7 +1,7 @@
 // `rmdp show FILE [--task NAME=VALUE ...] [--map PATH] [--policy POLICY.json | --optimal]
-// [--abstraction] [--numbers] [--png OUT.png] [--svg OUT.svg]`: the map of a navigation task with
-// its goal, optionally a policy drawn as arrows and the cells coloured by abstract state, as text
-// on stdout and as pictures (docs/cli.md).
+// [--abstraction] [--numbers] [-o PICTURE]...`: the map of a navigation task with its goal,
+// optionally a policy drawn as arrows and the cells coloured by abstract state, as text on stdout
+// and as pictures, their format by the extension of their name (docs/cli.md).
 
 #include <cstdlib>
 #include <filesystem>
@@ -9,6 +9,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -16,6 +18,7 @@
 #include "abstraction_options.hpp"
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "removed_flags.hpp"
 #include "report_error.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/4_learning/eval/value_iteration.hpp"
@@ -36,8 +39,7 @@ struct ShowCommandOptions {
   bool optimal = false;
   bool abstraction_map = false;
   bool numbers = false;
-  std::string png;
-  std::string svg;
+  std::vector<std::string> pictures;  ///< -o, in command-line order
 };
 
 // ANSI colours only for a person at a terminal, and never when NO_COLOR is set (no-color.org):
@@ -45,6 +47,32 @@ struct ShowCommandOptions {
 bool colour_terminal() {
   const char* no_colour = std::getenv("NO_COLOR");
   return ::isatty(STDOUT_FILENO) == 1 && (no_colour == nullptr || *no_colour == '\0');
+}
+
+// The picture formats -o writes, by the extension of the file's name.
+constexpr std::pair<std::string_view, navigation::ImageFormat> kPictureFormats[] = {
+    {".png", navigation::ImageFormat::png},
+    {".svg", navigation::ImageFormat::svg},
+    {".pdf", navigation::ImageFormat::pdf},
+};
+
+std::optional<navigation::ImageFormat> picture_format(const std::filesystem::path& path) {
+  for (const auto& [extension, format] : kPictureFormats)
+    if (path.extension() == extension) return format;
+  return std::nullopt;
+}
+
+CLI::Validator picture_path() {
+  return CLI::Validator(
+      [](const std::string& text) -> std::string {
+        if (picture_format(text)) return {};
+        std::string known;
+        for (const auto& [extension, format] : kPictureFormats)
+          known += (known.empty() ? "" : " or ") + std::string(extension);
+        return "the picture's format is its name's extension, " + known + ", got \"" +
+               text.substr(0, 40) + "\"";
+      },
+      "");
 }
 
 std::string task_text(const domain::CompiledTask& task) {
@@ -62,8 +90,7 @@ int run_show(const ShowCommandOptions& o) {
                       : std::filesystem::path(o.map);
     check_input_file_flag(o.map.empty() ? "the map of FILE" : "--map", map_path);
     if (!o.policy.empty()) check_input_file_flag("--policy", o.policy);
-    if (!o.png.empty()) check_output_file_flag("--png", o.png);
-    if (!o.svg.empty()) check_output_file_flag("--svg", o.svg);
+    for (const std::string& picture : o.pictures) check_output_file_flag("--output", picture);
     const navigation::GridMap map = navigation::load_map(map_path);
 
     const LoadedTask loaded = load_and_compile(o.task);
@@ -119,14 +146,12 @@ int run_show(const ShowCommandOptions& o) {
                            ? std::string("optimal policy")
                            : "policy " + std::filesystem::path(o.policy).filename().string());
     if (sigmas) title += drawn ? ", abstract states" : ": abstract states";
-    navigation::PictureOptions picture;
-    picture.abstraction = sigmas ? &*sigmas : nullptr;
-    for (const auto& [path, format] : {std::pair{o.png, navigation::ImageFormat::png},
-                                       std::pair{o.svg, navigation::ImageFormat::svg}}) {
-      if (path.empty()) continue;
-      picture.format = format;
-      navigation::write_gnuplot_image(map, goals, drawn, path, title, picture);
-      std::cout << "wrote " << path << "\n";
+    for (const std::string& picture : o.pictures) {
+      navigation::PictureOptions options;
+      options.format = *picture_format(picture);
+      options.abstraction = sigmas ? &*sigmas : nullptr;
+      navigation::write_gnuplot_image(map, goals, drawn, picture, title, options);
+      std::cout << "wrote " << picture << "\n";
     }
     return exit_ok;
   } catch (const navigation::MapError& e) {
@@ -148,7 +173,7 @@ Command add_show_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "show",
       "Draw the map of a navigation task with its goal and "
-      "optionally a policy as arrows or the abstract states (text, PNG, SVG)");
+      "optionally a policy as arrows or the abstract states (text, PNG, SVG, PDF)");
   add_task_options(*app, o->task);
   app->add_option("--map", o->map, "The map file (default: FILE with the extension .map)")
       ->type_name("PATH")
@@ -166,12 +191,15 @@ Command add_show_command(CLI::App& parent) {
                 "Also colour the cells by abstract state, with a legend naming each σ (in the "
                 "text on a terminal, and in the pictures)");
   app->add_flag("--numbers", o->numbers, "Show cell numbers instead of the map's characters");
-  app->add_option("--png", o->png, "Also write a PNG picture (drawn by gnuplot)")
-      ->type_name("OUT.png")
-      ->check(non_empty_path());
-  app->add_option("--svg", o->svg, "Also write an SVG picture (drawn by gnuplot)")
-      ->type_name("OUT.svg")
-      ->check(non_empty_path());
+  app->add_option("-o,--output", o->pictures,
+                  "Also write the map as a picture drawn by gnuplot, its format by the "
+                  "extension: .png, .svg or .pdf; repeatable")
+      ->type_name("PICTURE")
+      ->allow_extra_args(false)
+      ->check(non_empty_path())
+      ->check(picture_path());
+  add_removed_flag(*app, "--png", "-o/--output");
+  add_removed_flag(*app, "--svg", "-o/--output");
   add_abstraction_options(*app, o->abstraction);
   app->footer(
       "Exit status: 0 on success, 1 on an error, 2 on a bad command line. See docs/cli.md.");

@@ -33,7 +33,7 @@ function(run_rmdp out_var)
 endfunction()
 
 # The dot text needs no graphviz; with dot it must render without errors or warnings.
-run_rmdp(text --format dot --output graph.dot)
+run_rmdp(text --format dot -o graph.dot)
 if(NOT text_rc EQUAL 0)
   message(FATAL_ERROR "expected exit code 0 for the dot text\n${text_report}")
 endif()
@@ -50,7 +50,7 @@ if(have_dot)
 endif()
 
 foreach(extension svg png pdf)
-  run_rmdp(picture --output graph.${extension})
+  run_rmdp(picture -o graph.${extension})
   set(file "${WORK_DIR}/graph.${extension}")
   if(have_dot)
     if(NOT picture_rc EQUAL 0)

@@ -10,7 +10,6 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -49,17 +48,12 @@ bool colour_terminal() {
   return ::isatty(STDOUT_FILENO) == 1 && (no_colour == nullptr || *no_colour == '\0');
 }
 
-// The picture formats -o writes, by the extension of the file's name.
-constexpr std::pair<std::string_view, navigation::ImageFormat> kPictureFormats[] = {
-    {".png", navigation::ImageFormat::png},
-    {".svg", navigation::ImageFormat::svg},
-    {".pdf", navigation::ImageFormat::pdf},
-};
+// The picture formats -o writes, by the extension of the file's name (navigation::image_format_of
+// decides; this list names them in the message).
+constexpr std::string_view kPictureExtensions[] = {".png", ".svg", ".pdf"};
 
 std::optional<navigation::ImageFormat> picture_format(const std::filesystem::path& path) {
-  for (const auto& [extension, format] : kPictureFormats)
-    if (path.extension() == extension) return format;
-  return std::nullopt;
+  return navigation::image_format_of(path);
 }
 
 CLI::Validator picture_path() {
@@ -67,7 +61,7 @@ CLI::Validator picture_path() {
       [](const std::string& text) -> std::string {
         if (picture_format(text)) return {};
         std::string known;
-        for (const auto& [extension, format] : kPictureFormats)
+        for (const std::string_view extension : kPictureExtensions)
           known += (known.empty() ? "" : " or ") + std::string(extension);
         return "the picture's format is its name's extension, " + known + ", got \"" +
                text.substr(0, 40) + "\"";

@@ -20,6 +20,21 @@ std::string gnuplot_string(std::string_view text) {
   return out + "'";
 }
 
+namespace {
+
+// Cairo stamps a PDF with the time it was drawn; the same data must give the same file (a study
+// run on SLURM and in one process report alike), so the stamp becomes the epoch. Same length:
+// the PDF's cross-reference offsets stay right.
+void fix_creation_date(std::string& pdf) {
+  static constexpr std::string_view key = "/CreationDate (D:";
+  static constexpr std::string_view epoch = "19700101000000";
+  const std::size_t at = pdf.find(key);
+  if (at == std::string::npos || at + key.size() + epoch.size() > pdf.size()) return;
+  pdf.replace(at + key.size(), epoch.size(), epoch);
+}
+
+}  // namespace
+
 bool gnuplot_available(const std::string& program) {
   const std::optional<ProgramOutput> version = run_program({program, "--version"});
   return version && version->status == 0;
@@ -42,7 +57,9 @@ void draw_gnuplot_figure(const std::string& program, const std::filesystem::path
                 std::to_string(drawn->status) + ")" + said);
   if (drawn->output.empty())
     throw Error("gnuplot drew nothing from \"" + script.string() + "\"" + said);
-  write_file_atomically(target, [&](std::ostream& out) { out << drawn->output; });
+  std::string picture = drawn->output;
+  if (format == "pdf") fix_creation_date(picture);
+  write_file_atomically(target, [&](std::ostream& out) { out << picture; });
 }
 
 }  // namespace rmdp::experiment

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "rmdp/3_abstraction/abstraction/numbering.hpp"
+
 namespace rmdp::navigation {
 
 namespace {
@@ -15,11 +17,6 @@ constexpr const char* palette[] = {
     "#0067a5", "#f99379", "#604e97", "#f6a600", "#b3446c", "#dcd300", "#882d17", "#8db600",
     "#654522", "#e25822", "#2b3d26", "#17becf", "#aec7e8", "#ff9896", "#c5b0d5", "#7f7f7f"};
 constexpr int palette_size = sizeof palette / sizeof palette[0];
-
-// The σ number users see for the library's 0-based id.
-int display_sigma(abstraction::AbstractStateId sigma) {
-  return static_cast<int>(sigma) + 1;
-}
 
 }  // namespace
 
@@ -40,7 +37,7 @@ CellSigmas sigmas_of(const GridMap& map, const abstraction::Abstraction& abstrac
     if (n < 1 || static_cast<std::size_t>(n) > map.num_cells())
       throw std::invalid_argument("state " + std::to_string(s) + " stands on " + std::to_string(n) +
                                   ", not a cell of the map");
-    const int k = display_sigma(abstraction.sigma_of(s));
+    const int k = static_cast<int>(abstraction::display_number(abstraction.sigma_of(s)));
     int& cell = out.sigma[static_cast<std::size_t>(n - 1)];
     cell = cell == CellSigmas::no_state || cell == k ? k : CellSigmas::mixed;
   }

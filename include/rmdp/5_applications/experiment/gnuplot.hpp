@@ -29,7 +29,8 @@ bool gnuplot_available(const std::string& program);
 /// Draws `script` with `program`: `program -e "format='FORMAT'; VARIABLES" SCRIPT`. The script
 /// must draw to its standard output (no `set output`, or only `if (exists("output"))`): the
 /// picture is captured from there and written to `target` atomically, so no half-drawn file is
-/// ever seen and no temporary is left behind by a killed gnuplot. `format` is "svg" or "png";
+/// ever seen and no temporary is left behind by a killed gnuplot. `format` is "svg", "png" or
+/// "pdf" (a PDF's creation date is set to the epoch: the same script gives the same file);
 /// `variables` are further gnuplot assignments (may be empty). Throws MissingGnuplot when the
 /// program cannot be started, rmdp::Error naming the script and quoting gnuplot's messages when
 /// it fails or writes nothing. The messages of a figure that is drawn (gnuplot's warnings, such

@@ -47,6 +47,13 @@ if(RMDP_BUILD_TESTS)
       "-DEXPECT_EXIT=4" "-DSTDERR_0=^error: required claim concrete-dominates-late does not hold: "
       "-DFILES=claims/summary.json"
       -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+  # The figures it drew: SVG, PNG at the size style.gp sets, PDF; every key outside the plot.
+  add_test(NAME example.navigation_figures
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_claims>"
+      "-DSTUDY=${navigation_study}" "-DCLAIMS=${CMAKE_CURRENT_BINARY_DIR}/navigation-figures"
+      "-DSCRIPTS=${CMAKE_CURRENT_SOURCE_DIR}/navigation"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_figures.cmake")
+  set_tests_properties(example.navigation_figures PROPERTIES FIXTURES_REQUIRED navigation_study)
   # Without gnuplot the CSVs are still written and the check fails with a message that says so.
   add_test(NAME example.navigation_claims_without_gnuplot
     COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_claims>"

@@ -22,7 +22,7 @@ add_custom_target(rmdp_git_commit
     -P "${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake"
   BYPRODUCTS "${rmdp_git_commit_source}" VERBATIM)
 rmdp_add_library(base LAYER base
-  SOURCES base/atomic_file.cpp "${rmdp_git_commit_source}")
+  SOURCES base/atomic_file.cpp base/program.cpp "${rmdp_git_commit_source}")
 add_dependencies(rmdp_base rmdp_git_commit)
 
 # A forked child under seccomp and resource limits. libseccomp from Debian's libseccomp-dev, found

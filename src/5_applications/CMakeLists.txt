@@ -10,7 +10,8 @@ rmdp_add_library(transfer LAYER applications
 # The navigation map read in C++, policies as arrows on it, and its pictures (ASCII; PNG/SVG drawn
 # by the gnuplot program at run time, so no image library is linked).
 rmdp_add_library(navigation LAYER applications
-  SOURCES navigation/grid_map.cpp navigation/arrows.cpp navigation/render.cpp
+  SOURCES navigation/grid_map.cpp navigation/arrows.cpp navigation/abstract_cells.cpp
+    navigation/render.cpp
   DEPENDS rmdp::model rmdp::abstraction rmdp::eval rmdp::agents)
 
 # Repeated runs of one agent on one task, on J threads; studies read from experiment files, and
@@ -24,7 +25,7 @@ rmdp_add_library(experiment LAYER applications PEERS transfer
     experiment/statistics.cpp experiment/stored_study.cpp
     experiment/report.cpp experiment/report_groups.cpp experiment/tidy_csv.cpp
     experiment/curves.cpp experiment/report_summary.cpp experiment/transfer_matrix.cpp
-    experiment/figures.cpp experiment/gnuplot.cpp experiment/program.cpp
+    experiment/figures.cpp experiment/gnuplot.cpp experiment/graphviz.cpp
     experiment/run_store.cpp experiment/run_record.cpp experiment/study_runner.cpp
   DEPENDS rmdp::agents rmdp::domain rmdp::transfer
   PRIVATE_DEPENDS Threads::Threads Boost::headers $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>

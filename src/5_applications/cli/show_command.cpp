@@ -1,16 +1,18 @@
 // `rmdp show FILE [--task NAME=VALUE ...] [--map PATH] [--policy POLICY.json | --optimal]
-// [--numbers] [-o PICTURE]...`: the map of a navigation task with its goal, and optionally a
-// policy drawn as arrows, as text on stdout and as pictures, their format by the extension of
-// their name (docs/cli.md).
+// [--abstraction] [--numbers] [-o PICTURE]...`: the map of a navigation task with its goal,
+// optionally a policy drawn as arrows and the cells coloured by abstract state, as text on stdout
+// and as pictures, their format by the extension of their name (docs/cli.md).
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 #include "abstraction_options.hpp"
 #include "commands.hpp"
@@ -35,20 +37,24 @@ struct ShowCommandOptions {
   std::string map;
   std::string policy;
   bool optimal = false;
+  bool abstraction_map = false;
   bool numbers = false;
   std::vector<std::string> pictures;  ///< -o, in command-line order
 };
 
-// The picture formats -o writes, by the extension of the file's name.
-constexpr std::pair<std::string_view, navigation::ImageFormat> kPictureFormats[] = {
-    {".png", navigation::ImageFormat::png},
-    {".svg", navigation::ImageFormat::svg},
-};
+// ANSI colours only for a person at a terminal, and never when NO_COLOR is set (no-color.org):
+// a file or a pipe gets the glyphs alone.
+bool colour_terminal() {
+  const char* no_colour = std::getenv("NO_COLOR");
+  return ::isatty(STDOUT_FILENO) == 1 && (no_colour == nullptr || *no_colour == '\0');
+}
+
+// The picture formats -o writes, by the extension of the file's name (navigation::image_format_of
+// decides; this list names them in the message).
+constexpr std::string_view kPictureExtensions[] = {".png", ".svg", ".pdf"};
 
 std::optional<navigation::ImageFormat> picture_format(const std::filesystem::path& path) {
-  for (const auto& [extension, format] : kPictureFormats)
-    if (path.extension() == extension) return format;
-  return std::nullopt;
+  return navigation::image_format_of(path);
 }
 
 CLI::Validator picture_path() {
@@ -56,7 +62,7 @@ CLI::Validator picture_path() {
       [](const std::string& text) -> std::string {
         if (picture_format(text)) return {};
         std::string known;
-        for (const auto& [extension, format] : kPictureFormats)
+        for (const std::string_view extension : kPictureExtensions)
           known += (known.empty() ? "" : " or ") + std::string(extension);
         return "the picture's format is its name's extension, " + known + ", got \"" +
                text.substr(0, 40) + "\"";
@@ -94,18 +100,22 @@ int run_show(const ShowCommandOptions& o) {
     for (StateId s = 0; s < model.num_states(); ++s)
       if (model.is_goal(s)) goals.push_back(cells[s]);
 
+    std::optional<abstraction::Abstraction> a;
+    if (!o.policy.empty() || o.abstraction_map)
+      a.emplace(abstraction::abstract_task(loaded.task, settings_of(o.abstraction)));
+    std::optional<navigation::CellSigmas> sigmas;
+    if (o.abstraction_map) sigmas = navigation::sigmas_of(map, *a, cells);
+
     std::optional<navigation::CellArrows> arrows;
     std::string policy_label;
     if (!o.policy.empty()) {
-      const abstraction::Abstraction a =
-          abstraction::abstract_task(loaded.task, settings_of(o.abstraction));
       const agents::PastPolicy past =
-          transfer::load_past_policy(o.policy, a, loaded.task.domain_name).policy;
+          transfer::load_past_policy(o.policy, *a, loaded.task.domain_name).policy;
       arrows =
-          navigation::arrows_of(map, model, cells, navigation::grounded_abstract_policy(a, past));
+          navigation::arrows_of(map, model, cells, navigation::grounded_abstract_policy(*a, past));
       policy_label = "abstract policy " + past.label() + ", grounded; " +
                      std::to_string(past.known_states()) + " of " +
-                     std::to_string(a.num_abstract_states()) + " abstract states known";
+                     std::to_string(a->num_abstract_states()) + " abstract states known";
     } else if (o.optimal) {
       const eval::ValueIterationResult vi = eval::value_iteration(model);
       arrows = navigation::arrows_of(map, model, cells, navigation::optimal_policy(model, vi));
@@ -121,17 +131,25 @@ int run_show(const ShowCommandOptions& o) {
       std::cout << "\n"
                 << policy_label << ":\n"
                 << navigation::render_ascii(map, goals, drawn, o.numbers);
+    if (sigmas) {
+      const bool colour = colour_terminal();
+      std::cout << "\nabstract states (" << a->num_abstract_states() << " σ; "
+                << (o.numbers ? "σ numbers" : "one character per σ") << "):\n"
+                << navigation::render_sigmas_ascii(map, *sigmas, o.numbers, colour)
+                << navigation::sigma_legend(*sigmas, colour);
+    }
     std::cout.flush();
 
-    const std::string title =
-        loaded.task.domain_name + " " + task_text(loaded.task) +
-        (drawn ? ": " + (o.policy.empty()
-                             ? std::string("optimal policy")
-                             : "policy " + std::filesystem::path(o.policy).filename().string())
-               : std::string());
+    std::string title = loaded.task.domain_name + " " + task_text(loaded.task);
+    if (drawn)
+      title += ": " + (o.policy.empty()
+                           ? std::string("optimal policy")
+                           : "policy " + std::filesystem::path(o.policy).filename().string());
+    if (sigmas) title += drawn ? ", abstract states" : ": abstract states";
     for (const std::string& picture : o.pictures) {
       navigation::PictureOptions options;
       options.format = *picture_format(picture);
+      options.abstraction = sigmas ? &*sigmas : nullptr;
       navigation::write_gnuplot_image(map, goals, drawn, picture, title, options);
       std::cout << "wrote " << picture << "\n";
     }
@@ -152,9 +170,10 @@ int run_show(const ShowCommandOptions& o) {
 
 Command add_show_command(CLI::App& parent) {
   auto o = std::make_shared<ShowCommandOptions>();
-  CLI::App* app = parent.add_subcommand("show",
-                                        "Draw the map of a navigation task with its goal and "
-                                        "optionally a policy as arrows (text, PNG, SVG)");
+  CLI::App* app = parent.add_subcommand(
+      "show",
+      "Draw the map of a navigation task with its goal and "
+      "optionally a policy as arrows or the abstract states (text, PNG, SVG, PDF)");
   add_task_options(*app, o->task);
   app->add_option("--map", o->map, "The map file (default: FILE with the extension .map)")
       ->type_name("PATH")
@@ -168,10 +187,13 @@ Command add_show_command(CLI::App& parent) {
       app->add_flag("--optimal", o->optimal, "Draw the optimal policy (value iteration)");
   policy->excludes(optimal);
   optimal->excludes(policy);
+  app->add_flag("--abstraction", o->abstraction_map,
+                "Also colour the cells by abstract state, with a legend naming each σ (in the "
+                "text on a terminal, and in the pictures)");
   app->add_flag("--numbers", o->numbers, "Show cell numbers instead of the map's characters");
   app->add_option("-o,--output", o->pictures,
                   "Also write the map as a picture drawn by gnuplot, its format by the "
-                  "extension: .png or .svg; repeatable")
+                  "extension: .png, .svg or .pdf; repeatable")
       ->type_name("PICTURE")
       ->allow_extra_args(false)
       ->check(non_empty_path())

@@ -146,6 +146,28 @@ endforeach()
 rmdp_cli_test(abstract_navigation EXIT 0
   ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --verify
   CHECKS "-DSTDOUT_0=inRoom\\(X\\) ∧ seeDoor\\(Y\\) ∧ appGoal\\(Y\\) ∧ nearGoal" "-DSTDOUT_1=\\|S\\| = 184, " "-DSTDOUT_2=partition: yes")
+# The abstract transition graph as dot text and rendered by graphviz (dot: Debian's graphviz).
+find_program(RMDP_DOT dot)
+foreach(mode render no_dot)
+  foreach(domain navigation keys_doors)
+    if(domain STREQUAL "navigation")
+      set(file "${RMDP_DOMAINS}/navigation.rmdp")
+      set(task goal=4)
+    else()
+      set(file "${RMDP_KEYS_DOORS}")
+      set(task goal=c14)
+    endif()
+    add_test(NAME cli.abstract_graph_${mode}_${domain}
+      COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+        "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/abstract_graph_${mode}_${domain}"
+        "-DDOMAIN=${file}" "-DTASK=${task}" "-DDOT=${RMDP_DOT}" "-DMODE=${mode}"
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/abstract_graph.cmake")
+    set_tests_properties(cli.abstract_graph_${mode}_${domain} PROPERTIES TIMEOUT 120 LABELS cli)
+  endforeach()
+endforeach()
+rmdp_cli_test(abstract_picture_of_text EXIT 2
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --format json --output graph.svg
+  CHECKS "-DSTDERR_0=^rmdp: error: --format json cannot be drawn: --output graph\\.svg renders the abstract transition graph \\(--format dot\\)\n$")
 add_test(NAME cli.learn_first_run
   COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/learn_first_run"
     "-DDOMAIN=${RMDP_KEYS_DOORS}" -P "${CMAKE_CURRENT_SOURCE_DIR}/learn_first_run.cmake")
@@ -198,6 +220,40 @@ rmdp_cli_test(show_policy EXIT 0
   ARGS show ${RMDP_NAVIGATION} --policy ${RMDP_CLI_DATA}/navigation-rooms.policy.json
   CHECKS "-DSTDOUT_0=\nabstract policy navigation-rooms\\.policy\\.json \\(goal=4, slip=p0\\), grounded; 3 of 24 abstract states known:\n#####################\n#>>>G#"
          "-DSTDOUT_1=\n#######\\^#####\\^####\\^##\n")
+# The map by abstract state: glyphs in the cells, the legend with σ numbered from 1; no colours
+# when standard output is not a terminal.
+rmdp_cli_test(show_abstraction EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=4 --abstraction
+  CHECKS "-DSTDOUT_0=\n\nabstract states \\(24 σ; one character per σ\\):\n#####################\n#gggg#gggg#oooo#oooo#\n"
+         "-DSTDOUT_1=\n  1  σ1 = inCorridor\\(X\\) ∧ [^\n]*  \\(1 cell\\)\n"
+         "-DSTDOUT_2=\n  o  σ24 = inRoom\\(X\\) ∧ seeEmptySpace  \\(72 cells\\)\n$"
+         "-DSTDOUT_NOT_0=\\[48")
+rmdp_cli_test(show_abstraction_numbers EXIT 0
+  ARGS show ${RMDP_NAVIGATION} --task goal=4 --abstraction --numbers
+  CHECKS "-DSTDOUT_0=\nabstract states \\(24 σ; σ numbers\\):\n ### ### [^\n]*\n ###  16  16  16  16 ###  16  16  16  16 ###  24  24  24  24 ###")
+# On a terminal (script(1) gives rmdp a pseudo-terminal) the cells take their σ's colours, in the
+# map and in the legend; NO_COLOR turns them off.
+find_program(RMDP_SCRIPT script)
+if(RMDP_SCRIPT)
+  string(ASCII 27 esc)
+  foreach(case colour no_colour)
+    set(command "$<TARGET_FILE:rmdp> show ${RMDP_NAVIGATION} --task goal=4 --abstraction")
+    # Two variables, not one list: a '[' in a list element hides the ';' after it.
+    if(case STREQUAL "colour")
+      set(check_map "-DSTDOUT_0=\n#${esc}\\[48[^m]+mgggg${esc}\\[0m#")
+      set(check_legend "-DSTDOUT_1=${esc}\\[0m  σ24 = ")
+    else()
+      set(command "env NO_COLOR=1 ${command}")
+      set(check_map "-DSTDOUT_0=\n#gggg#gggg#oooo#oooo#")
+      set(check_legend "-DSTDOUT_NOT_0=\\[48")
+    endif()
+    add_test(NAME cli.show_abstraction_terminal_${case}
+      COMMAND "${CMAKE_COMMAND}" "-DRMDP=${RMDP_SCRIPT}"
+        "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/show_abstraction_terminal_${case}"
+        "-DARGS=-qec|${command}|/dev/null" "-DEXPECT_EXIT=0" "${check_map}" "${check_legend}"
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake")
+    set_tests_properties(cli.show_abstraction_terminal_${case} PROPERTIES TIMEOUT 120 LABELS cli)
+  endforeach()
+endif()
 rmdp_cli_test(show_policy_of_another_domain EXIT 1
   ARGS show ${RMDP_NAVIGATION} --policy ${RMDP_CLI_DATA}/corridor.policy.json
   CHECKS "-DSTDERR_0=^rmdp: error: policy file \"[^\"]*corridor\\.policy\\.json\": written for domain \"corridor\", the target task is of domain \"navigation\"")
@@ -220,6 +276,12 @@ foreach(mode pictures no_gnuplot)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/show_pictures.cmake")
   set_tests_properties(cli.show_${mode} PROPERTIES TIMEOUT 120 LABELS cli)
 endforeach()
+add_test(NAME cli.show_abstraction_pictures
+  COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+    "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/show_abstraction_pictures"
+    "-DDOMAIN=${RMDP_NAVIGATION}" "-DGNUPLOT=${RMDP_GNUPLOT}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/show_abstraction_pictures.cmake")
+set_tests_properties(cli.show_abstraction_pictures PROPERTIES TIMEOUT 120 LABELS cli)
 
 # The confined compile's memory budget: a knowledge base that asserts facts without end stops
 # with an error naming the file and the limit.
@@ -449,7 +511,7 @@ set(exit_cases
   "show_missing_file|1|no-such\\.rmdp|show|no-such.rmdp|--map|${PROJECT_SOURCE_DIR}/domains/navigation.map"
   "show_missing_map|1|^rmdp: error: --map: cannot read \"no-such\\.map\": it does not exist\n$|show|${RMDP_NAVIGATION}|--map|no-such.map"
   "show_missing_policy|1|^rmdp: error: --policy: cannot read \"no-such\\.json\": it does not exist\n$|show|${RMDP_NAVIGATION}|--policy|no-such.json"
-  "show_picture_format|2|^--output: the picture's format is its name's extension, \\.png or \\.svg, got \"map\\.jpg\"\n|show|${RMDP_NAVIGATION}|-o|map.jpg"
+  "show_picture_format|2|^--output: the picture's format is its name's extension, \\.png or \\.svg or \\.pdf, got \"map\\.jpg\"\n|show|${RMDP_NAVIGATION}|-o|map.jpg"
   "run_ok|0||run|${RMDP_SWEEP_CORRIDOR}|-o|s|-j|2"
   "run_missing_file|1|no-such\\.toml|run|no-such.toml"
   "run_bad_shard|2|^--shard: |run|${RMDP_SWEEP_CORRIDOR}|--shard|0/1"

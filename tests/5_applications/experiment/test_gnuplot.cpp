@@ -51,3 +51,16 @@ TEST_CASE("a figure is drawn whole, or an error names the script", "[gnuplot]") 
     CHECK(entry.path().filename().string().find(".rmdp.tmp-") == std::string::npos);
   fs::remove_all(dir);
 }
+
+TEST_CASE("a PDF figure carries no time stamp: the same script gives the same file", "[gnuplot]") {
+  const fs::path dir = rmdp::test::scratch_folder("gnuplot-pdf");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path script = dir / "figure.gp";
+  rmdp::test::StudyFolder::write_text(script, "set terminal pdfcairo size 3in,2in\nplot x\n");
+  draw_gnuplot_figure("gnuplot", script, "pdf", "", dir / "figure.pdf");
+  const std::string pdf = rmdp::test::read_golden(dir / "figure.pdf");
+  CHECK(pdf.substr(0, 5) == "%PDF-");
+  CHECK(pdf.find("/CreationDate (D:19700101000000") != std::string::npos);
+  fs::remove_all(dir);
+}

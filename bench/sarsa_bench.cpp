@@ -41,6 +41,7 @@
 #include "rmdp/2_front_end/gridworld/gridworld.hpp"
 #include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
 #include "rmdp/4_learning/learn/q_function.hpp"
+#include "rmdp/4_learning/learn/q_matrix.hpp"
 #include "rmdp/4_learning/learn/sarsa_lambda.hpp"
 
 namespace {
@@ -171,7 +172,7 @@ LibraryTraceCounts count_library_traces(const TabularRmdp& model, std::size_t ep
   LibraryTraceCounts counts;
   counts.slots_per_step = steps ? static_cast<double>(slots) / static_cast<double>(steps) : 0.0;
   counts.live_per_step = steps ? static_cast<double>(live) / static_cast<double>(steps) : 0.0;
-  counts.matches_run_episode = q_library.matrix() == learner.q().matrix();
+  counts.matches_run_episode = rmdp::learn::matrix(q_library) == rmdp::learn::matrix(learner.q());
   return counts;
 }
 
@@ -335,7 +336,8 @@ ReferenceChecks check_reference(const TabularRmdp& model, std::size_t episodes,
                 SarsaLambdaParameters{}.trace_cutoff);
   run_reference(model, episodes, master, 0, ReferencePolicy::plain, &plain);
   run_reference(model, episodes, master, 0, ReferencePolicy::library, &library_policy);
-  return {same_cutoff.matrix() == library.matrix(), plain.matrix() == library_policy.matrix()};
+  return {rmdp::learn::matrix(same_cutoff) == rmdp::learn::matrix(library),
+          rmdp::learn::matrix(plain) == rmdp::learn::matrix(library_policy)};
 }
 
 double median(std::vector<double> v) {

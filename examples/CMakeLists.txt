@@ -1,6 +1,6 @@
 # Example programs: the README quick start (navigation: the paper's experiments as an experiment
 # file and the check of its claims), the grid world,
-# and the program docs/embedding.md walks through (embedding). Each one is also a test.
+# and the programs docs/embedding.md shows (embedding). Each one is also a test.
 
 add_subdirectory(navigation)
 add_subdirectory(gridworld)
@@ -10,10 +10,15 @@ add_subdirectory(embedding)
 if(RMDP_BUILD_TESTS)
   # Learns a user-written Environment and fails unless the greedy policy is the optimal one.
   add_test(NAME example.embedding COMMAND rmdp_embedding_example)
-  # The code docs/embedding.md quotes must still be the example's.
+  # From a domain file to S2L-RL with transfer; fails on any error, or when the saved abstract
+  # policy is never followed on the second task.
+  add_test(NAME example.transfer
+    COMMAND rmdp_transfer_example "${PROJECT_SOURCE_DIR}/domains/navigation.rmdp"
+      "${CMAKE_CURRENT_BINARY_DIR}/transfer-goal12-policy.json")
+  # Every C++ block of docs/embedding.md must be one of these programs, whole and as it is.
   add_test(NAME example.embedding_doc
     COMMAND "${CMAKE_COMMAND}" "-DDOC=${PROJECT_SOURCE_DIR}/docs/embedding.md"
-      "-DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/embedding/embedding_example.cpp"
+      "-DROOT=${PROJECT_SOURCE_DIR}"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/embedding/check_doc_sync.cmake")
   # A short run; fails on any error, or if the greedy policy reaches less than 40% of V*. After 300
   # episodes the default seed reaches 0.62 and seeds 1-40 all lie in [0.53, 0.80]; the initial
@@ -92,7 +97,7 @@ if(RMDP_BUILD_TESTS)
         -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
     list(APPEND flag_tests example.navigation_claims_flag_${name})
   endforeach()
-  set_tests_properties(example.embedding example.embedding_doc example.gridworld
+  set_tests_properties(example.embedding example.transfer example.embedding_doc example.gridworld
     example.navigation_study example.navigation_report example.navigation_claims
     example.navigation_claims_without_gnuplot example.navigation_claims_missing_runs ${flag_tests}
     PROPERTIES TIMEOUT 120 LABELS example)

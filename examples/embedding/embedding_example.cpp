@@ -1,11 +1,12 @@
 // A simulator written directly against rmdp::model::Environment (no TabularRmdp), learned with
-// Sarsa(lambda) and checked against its known optimal policy. docs/embedding.md walks through this
-// file; CTest runs it as example.embedding.
+// Sarsa(lambda) and checked against its known optimal policy. docs/embedding.md shows this file;
+// CTest runs it as example.embedding.
 //
 //   rmdp_embedding_example [seed]
 //
 // Exit status 0 when the learned greedy policy is the optimal one, 1 otherwise, 2 on bad arguments.
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cstddef>
@@ -160,7 +161,9 @@ int main(int argc, char** argv) {
   rmdp::Rng rng2(rmdp::derive_seed(seed, 1));
   rmdp::learn::SarsaLambda stepwise(env2.num_states(), env2.num_actions());
   for (std::size_t h = 0; h < episodes; ++h) run_episode_stepwise(stepwise, env2, rng2);
-  const bool same = sarsa.q().matrix() == stepwise.q().matrix();
+  const rmdp::learn::QFunction& learned = sarsa.q();
+  const bool same =
+      std::equal(learned.data(), learned.data() + learned.num_entries(), stepwise.q().data());
 
   std::printf(
       "windy chain, %zu cells; Sarsa(lambda), %zu episodes (%zu reached the goal), seed %llu\n",

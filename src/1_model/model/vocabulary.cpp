@@ -1,6 +1,7 @@
 #include "rmdp/1_model/model/vocabulary.hpp"
 
 #include <algorithm>
+#include <unordered_map>
 
 #include "rmdp/1_model/model/model_error.hpp"
 
@@ -16,14 +17,40 @@ std::optional<std::uint32_t> find_in(const Index& index, std::string_view name) 
 
 }  // namespace
 
+struct Vocabulary::NameIndex {
+  std::unordered_map<std::string, TypeId> types;
+  std::unordered_map<std::string, ConstantId> constants;
+  std::unordered_map<std::string, PredicateId> predicates;
+};
+
+Vocabulary::Vocabulary() : index_(std::make_unique<NameIndex>()) {}
+Vocabulary::Vocabulary(const Vocabulary& other)
+    : types_(other.types_),
+      constants_(other.constants_),
+      predicates_(other.predicates_),
+      members_(other.members_),
+      index_(std::make_unique<NameIndex>(other.index_ ? *other.index_ : NameIndex{})) {}
+Vocabulary::Vocabulary(Vocabulary&& other) noexcept = default;
+Vocabulary& Vocabulary::operator=(const Vocabulary& other) {
+  if (this != &other) *this = Vocabulary(other);
+  return *this;
+}
+Vocabulary& Vocabulary::operator=(Vocabulary&& other) noexcept = default;
+Vocabulary::~Vocabulary() = default;
+
+Vocabulary::NameIndex& Vocabulary::index() {
+  if (!index_) index_ = std::make_unique<NameIndex>();  // a moved-from vocabulary, reused
+  return *index_;
+}
+
 TypeId Vocabulary::add_type(std::string name, std::optional<TypeId> supertype) {
   if (name.empty()) throw VocabularyError("a type needs a non-empty name");
-  if (type_index_.contains(name)) throw VocabularyError("duplicate type '" + name + "'");
+  if (index().types.contains(name)) throw VocabularyError("duplicate type '" + name + "'");
   if (supertype && *supertype >= types_.size())
     throw VocabularyError("type '" + name + "' names an unknown supertype id " +
                           std::to_string(*supertype));
   const auto id = static_cast<TypeId>(types_.size());
-  type_index_.emplace(name, id);
+  index().types.emplace(name, id);
   types_.push_back({std::move(name), supertype});
   members_.emplace_back();
   return id;
@@ -31,11 +58,11 @@ TypeId Vocabulary::add_type(std::string name, std::optional<TypeId> supertype) {
 
 ConstantId Vocabulary::add_constant(std::string name, TypeId type) {
   if (name.empty()) throw VocabularyError("a constant needs a non-empty name");
-  if (constant_index_.contains(name)) throw VocabularyError("duplicate constant '" + name + "'");
+  if (index().constants.contains(name)) throw VocabularyError("duplicate constant '" + name + "'");
   if (type >= types_.size())
     throw VocabularyError("constant '" + name + "' has an unknown type id " + std::to_string(type));
   const auto id = static_cast<ConstantId>(constants_.size());
-  constant_index_.emplace(name, id);
+  index().constants.emplace(name, id);
   constants_.push_back({std::move(name), type});
   for (std::optional<TypeId> t = type; t; t = types_[*t].supertype) members_[*t].push_back(id);
   return id;
@@ -44,25 +71,26 @@ ConstantId Vocabulary::add_constant(std::string name, TypeId type) {
 PredicateId Vocabulary::add_predicate(std::string name, PredicateKind kind,
                                       std::vector<TypeId> argument_types) {
   if (name.empty()) throw VocabularyError("a predicate needs a non-empty name");
-  if (predicate_index_.contains(name)) throw VocabularyError("duplicate predicate '" + name + "'");
+  if (index().predicates.contains(name))
+    throw VocabularyError("duplicate predicate '" + name + "'");
   for (TypeId t : argument_types)
     if (t >= types_.size())
       throw VocabularyError("predicate '" + name + "' has an argument of unknown type id " +
                             std::to_string(t));
   const auto id = static_cast<PredicateId>(predicates_.size());
-  predicate_index_.emplace(name, id);
+  index().predicates.emplace(name, id);
   predicates_.push_back({std::move(name), kind, std::move(argument_types)});
   return id;
 }
 
 std::optional<TypeId> Vocabulary::find_type(std::string_view name) const {
-  return find_in(type_index_, name);
+  return index_ ? find_in(index_->types, name) : std::nullopt;
 }
 std::optional<ConstantId> Vocabulary::find_constant(std::string_view name) const {
-  return find_in(constant_index_, name);
+  return index_ ? find_in(index_->constants, name) : std::nullopt;
 }
 std::optional<PredicateId> Vocabulary::find_predicate(std::string_view name) const {
-  return find_in(predicate_index_, name);
+  return index_ ? find_in(index_->predicates, name) : std::nullopt;
 }
 
 bool Vocabulary::is_subtype(TypeId type, TypeId ancestor) const {

@@ -55,7 +55,7 @@ Eigen::VectorXd expected_reward(const model::TabularRmdp& model, const PairDistr
 
 // (P_pi V)(s), with goal states contributing V = 0.
 Eigen::VectorXd expected_next(const model::TabularRmdp& model, const PairDistribution& pi,
-                              const Eigen::VectorXd& v) {
+                              const Eigen::Ref<const Eigen::VectorXd>& v) {
   Eigen::VectorXd out = Eigen::VectorXd::Zero(v.size());
   for_each_weighted_outcome(model, pi, [&](StateId s, StateId next, double w, double) {
     if (!model.is_goal(next)) out[s] += w * v[next];
@@ -82,7 +82,19 @@ PairDistribution deterministic_distribution(const model::TabularRmdp& model,
   return pi;
 }
 
-Eigen::VectorXd evaluate_policy(const model::TabularRmdp& model, const PairDistribution& pi) {
+namespace {
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+Eigen::Map<const Eigen::VectorXd> as_vector(std::span<const double> values) {
+  return {values.data(), static_cast<Eigen::Index>(values.size())};
+}
+
+}  // namespace
+
+std::vector<double> evaluate_policy(const model::TabularRmdp& model, const PairDistribution& pi) {
   check_distribution(model, pi);
   const auto n = static_cast<Eigen::Index>(model.num_states());
   const double gamma = model.discount();
@@ -103,12 +115,12 @@ Eigen::VectorXd evaluate_policy(const model::TabularRmdp& model, const PairDistr
   if (solver.info() != Eigen::Success) throw Error("policy evaluation: the linear solve failed");
   for (Eigen::Index s = 0; s < n; ++s)
     if (model.is_goal(static_cast<StateId>(s))) v[s] = 0.0;
-  return v;
+  return to_vector(v);
 }
 
-Eigen::VectorXd evaluate_policy_iteratively(const model::TabularRmdp& model,
-                                            const PairDistribution& pi, double tolerance,
-                                            std::size_t max_iterations) {
+std::vector<double> evaluate_policy_iteratively(const model::TabularRmdp& model,
+                                                const PairDistribution& pi, double tolerance,
+                                                std::size_t max_iterations) {
   check_distribution(model, pi);
   const Eigen::VectorXd r = expected_reward(model, pi);
   Eigen::VectorXd v = Eigen::VectorXd::Zero(r.size());
@@ -116,27 +128,27 @@ Eigen::VectorXd evaluate_policy_iteratively(const model::TabularRmdp& model,
     Eigen::VectorXd next = r + model.discount() * expected_next(model, pi, v);
     const double change = (next - v).lpNorm<Eigen::Infinity>();
     v.swap(next);
-    if (change <= tolerance) return v;
+    if (change <= tolerance) return to_vector(v);
   }
   throw Error("iterative policy evaluation did not converge in " + std::to_string(max_iterations) +
               " iterations");
 }
 
-double initial_value(const model::TabularRmdp& model, const Eigen::VectorXd& values) {
+double initial_value(const model::TabularRmdp& model, std::span<const double> values) {
   const auto b0 = model.initial_distribution();
   double v = 0.0;
-  for (std::size_t s = 0; s < b0.size(); ++s) v += b0[s] * values[static_cast<Eigen::Index>(s)];
+  for (std::size_t s = 0; s < b0.size(); ++s) v += b0[s] * values[s];
   return v;
 }
 
 double bellman_residual(const model::TabularRmdp& model, const PairDistribution& pi,
-                        const Eigen::VectorXd& values) {
+                        std::span<const double> values) {
   check_distribution(model, pi);
-  Eigen::VectorXd lhs =
-      expected_reward(model, pi) + model.discount() * expected_next(model, pi, values);
+  const Eigen::Map<const Eigen::VectorXd> v = as_vector(values);
+  Eigen::VectorXd lhs = expected_reward(model, pi) + model.discount() * expected_next(model, pi, v);
   for (StateId s = 0; s < model.num_states(); ++s)
     if (model.is_goal(s)) lhs[s] = 0.0;
-  return (lhs - values).lpNorm<Eigen::Infinity>();
+  return (lhs - v).lpNorm<Eigen::Infinity>();
 }
 
 }  // namespace rmdp::eval

@@ -5,13 +5,15 @@
 #include <limits>
 #include <string>
 
+#include <Eigen/Core>
+
 #include "rmdp/0_base/base/error.hpp"
 
 namespace rmdp::eval {
 namespace {
 
 // One Bellman optimality backup of every state; fills Q per pair when `q` is given.
-Eigen::VectorXd backup(const model::TabularRmdp& model, const Eigen::VectorXd& v,
+Eigen::VectorXd backup(const model::TabularRmdp& model, const Eigen::Ref<const Eigen::VectorXd>& v,
                        std::vector<double>* q) {
   Eigen::VectorXd next = Eigen::VectorXd::Zero(v.size());
   const double gamma = model.discount();
@@ -37,19 +39,20 @@ ValueIterationResult value_iteration(const model::TabularRmdp& model, double tol
                                      std::size_t max_iterations) {
   const double gamma = model.discount();
   ValueIterationResult result;
-  result.values = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.num_states()));
+  Eigen::VectorXd values = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.num_states()));
   for (result.iterations = 1; result.iterations <= max_iterations; ++result.iterations) {
-    Eigen::VectorXd next = backup(model, result.values, nullptr);
-    result.residual = (next - result.values).lpNorm<Eigen::Infinity>();
-    result.values.swap(next);
+    Eigen::VectorXd next = backup(model, values, nullptr);
+    result.residual = (next - values).lpNorm<Eigen::Infinity>();
+    values.swap(next);
     result.error_bound = gamma < 1.0 ? gamma / (1.0 - gamma) * result.residual : result.residual;
     if (result.error_bound <= tolerance) break;
   }
   if (result.iterations > max_iterations)
     throw Error("value iteration did not reach the tolerance in " + std::to_string(max_iterations) +
                 " iterations");
+  result.values.assign(values.data(), values.data() + values.size());
   result.pair_values.assign(model.num_pairs(), 0.0);
-  backup(model, result.values, &result.pair_values);
+  backup(model, values, &result.pair_values);
   result.policy.assign(model.num_states(), 0);
   for (StateId s = 0; s < model.num_states(); ++s) {
     const auto allowed = model.allowed_actions(s);
@@ -62,8 +65,11 @@ ValueIterationResult value_iteration(const model::TabularRmdp& model, double tol
   return result;
 }
 
-double bellman_optimality_residual(const model::TabularRmdp& model, const Eigen::VectorXd& values) {
-  return (backup(model, values, nullptr) - values).lpNorm<Eigen::Infinity>();
+double bellman_optimality_residual(const model::TabularRmdp& model,
+                                   std::span<const double> values) {
+  const Eigen::Map<const Eigen::VectorXd> v(values.data(),
+                                            static_cast<Eigen::Index>(values.size()));
+  return (backup(model, v, nullptr) - v).lpNorm<Eigen::Infinity>();
 }
 
 }  // namespace rmdp::eval

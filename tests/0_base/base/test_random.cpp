@@ -1,4 +1,7 @@
 #include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <random>
 #include <vector>
 
 #include "rmdp/0_base/base/random.hpp"
@@ -39,6 +42,27 @@ TEST_CASE("the generator and draws are reproducible from the seed", "[random]") 
   standard.discard(9999);
   CHECK(standard() == 9981545732273789042ULL);
   CHECK(rmdp::derive_seed(1, 0) != rmdp::derive_seed(1, 1));
+}
+
+TEST_CASE("Rng draws exactly what std::mt19937_64 draws, after seed() and discard() too",
+          "[random]") {
+  for (const std::uint64_t seed : {0ULL, 1ULL, 5489ULL, 0xffffffffffffffffULL, 12345678901234ULL}) {
+    INFO("seed " << seed);
+    std::mt19937_64 standard(seed);
+    rmdp::Rng rng(seed);
+    bool same = true;
+    for (int i = 0; i < 2000; ++i) same &= standard() == rng();  // several twists of 312 words
+    CHECK(same);
+    standard.seed(seed + 7);
+    rng.seed(seed + 7);
+    standard.discard(1000);
+    rng.discard(1000);
+    CHECK(standard() == rng());
+  }
+  rmdp::Rng a(3), b(3);
+  CHECK(a == b);
+  a();
+  CHECK_FALSE(a == b);
 }
 
 TEST_CASE("derive_seed(m, k) is output k + 1 of SplitMix64 seeded with m", "[random]") {

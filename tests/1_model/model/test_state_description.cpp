@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
+#include <functional>
 #include <memory>
 #include <unordered_set>
+#include <utility>
+#include <vector>
 
 #include "rmdp/1_model/model/herbrand_base.hpp"
 #include "rmdp/1_model/model/state_description.hpp"
@@ -37,4 +40,40 @@ TEST_CASE("a state description prints in the paper's notation", "[state]") {
   CHECK(to_string(s, hb) == "inRoom(r1) ∧ seeDoor(d2)");
   CHECK(to_string(StateDescription{hb.id({near_goal, {}})}, hb) == "nearGoal");
   CHECK(to_string(StateDescription{}, hb) == "⊤");
+}
+
+TEST_CASE("a state description beyond its inline atoms copies, moves and compares by its atoms",
+          "[state]") {
+  const std::vector<rmdp::AtomId> many{9, 3, 7, 1, 8, 2, 6, 5};  // more than inline_capacity
+  REQUIRE(many.size() > rmdp::model::StateDescription::inline_capacity);
+  const rmdp::model::StateDescription big(many);
+  const rmdp::model::StateDescription small{4, 2, 4};
+  CHECK(std::vector<rmdp::AtomId>(big.atoms().begin(), big.atoms().end()) ==
+        std::vector<rmdp::AtomId>{1, 2, 3, 5, 6, 7, 8, 9});
+  CHECK(small.size() == 2);
+
+  rmdp::model::StateDescription copy = big;
+  CHECK(copy == big);
+  CHECK(copy.atoms().data() != big.atoms().data());  // its own storage
+  rmdp::model::StateDescription moved = std::move(copy);
+  CHECK(moved == big);
+  copy = small;  // a moved-from description can be assigned again
+  CHECK(copy == small);
+  copy = big;
+  CHECK(copy == big);
+  copy = small;
+  CHECK(copy == small);
+  moved = std::move(copy);
+  CHECK(moved == small);
+  CHECK(moved.contains(4));
+  CHECK_FALSE(moved.contains(3));
+
+  // Duplicates beyond the inline size that leave few atoms, and the order of descriptions.
+  const rmdp::model::StateDescription dup(std::vector<rmdp::AtomId>{5, 5, 5, 5, 5, 5, 5, 1});
+  CHECK(dup == rmdp::model::StateDescription({1, 5}));
+  CHECK(rmdp::model::StateDescription({1, 2}) < rmdp::model::StateDescription({1, 3}));
+  CHECK(rmdp::model::StateDescription({1, 2}) < big);  // {1, 2} is a prefix of big's atoms
+  CHECK_FALSE(big < rmdp::model::StateDescription({1, 2}));
+  CHECK(std::hash<rmdp::model::StateDescription>{}(big) ==
+        std::hash<rmdp::model::StateDescription>{}(rmdp::model::StateDescription(many)));
 }

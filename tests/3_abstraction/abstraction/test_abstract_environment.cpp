@@ -3,6 +3,7 @@
 #include "models.hpp"
 #include "rmdp/1_model/model/tabular_environment.hpp"
 #include "rmdp/3_abstraction/abstraction/abstract_environment.hpp"
+#include "rmdp/4_learning/learn/q_matrix.hpp"
 #include "rmdp/4_learning/learn/sarsa_lambda.hpp"
 
 using namespace rmdp;
@@ -81,7 +82,7 @@ TEST_CASE("Sarsa(lambda) runs unchanged over (sigma, alpha) and the fallbacks ar
       steps += rec.steps;
     }
     return std::tuple{goals, steps, env.statistics(),
-                      learn::QTable(sarsa.q().matrix())};  // a copy: the learner dies here
+                      learn::QTable(learn::matrix(sarsa.q()))};  // a copy: the learner dies here
   };
   const auto [goals, steps, stats, q] = run(AbstractActionSet::sigma_members, 3);
   CHECK(goals == 400);  // every state of this task leads to the goal

@@ -1,5 +1,7 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include "rmdp/0_base/base/error.hpp"
@@ -9,6 +11,18 @@
 #include "rmdp/4_learning/learn/uniform_policy.hpp"
 #include "support/small_models.hpp"
 
+namespace {
+
+// The largest |a[s] - b[s]|.
+double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  REQUIRE(a.size() == b.size());
+  double d = 0.0;
+  for (std::size_t s = 0; s < a.size(); ++s) d = std::max(d, std::abs(a[s] - b[s]));
+  return d;
+}
+
+}  // namespace
+
 using namespace rmdp;
 
 TEST_CASE("V^pi of a stochastic chain has its closed form", "[evaluation]") {
@@ -17,12 +31,12 @@ TEST_CASE("V^pi of a stochastic chain has its closed form", "[evaluation]") {
   const model::TabularRmdp chain = test::make_chain(n, p, gamma);
   const std::vector<rmdp::ActionId> right(n, 0);
   const eval::PairDistribution pi = eval::deterministic_distribution(chain, right);
-  const Eigen::VectorXd v = eval::evaluate_policy(chain, pi);
+  const std::vector<double> v = eval::evaluate_policy(chain, pi);
   const double x = p / (1.0 - gamma * (1.0 - p));
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double expected = std::pow(x, static_cast<double>(n - 1 - i)) *
                             std::pow(gamma, static_cast<double>(n - 2 - i));
-    CHECK(v[static_cast<Eigen::Index>(i)] == Approx(expected).epsilon(1e-12));
+    CHECK(v[i] == Approx(expected).epsilon(1e-12));
   }
   CHECK(v[n - 1] == 0.0);  // the goal: the episode has ended, R(goal) was paid on entry
   CHECK(eval::initial_value(chain, v) == Approx(v[0]).epsilon(1e-15));
@@ -33,18 +47,19 @@ TEST_CASE("a policy that never moves has value zero", "[evaluation]") {
   const model::TabularRmdp chain = test::make_chain(4, 1.0, 0.9);
   const eval::PairDistribution pi =
       eval::deterministic_distribution(chain, std::vector<rmdp::ActionId>(4, 1));
-  CHECK(eval::evaluate_policy(chain, pi).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(max_difference(eval::evaluate_policy(chain, pi), std::vector<double>(chain.num_states())) ==
+        0.0);
 }
 
 TEST_CASE("the sparse solve equals iterative evaluation to 1e-9", "[evaluation]") {
   const model::TabularRmdp model = gridworld::make_default_gridworld(0.3);
   const eval::PairDistribution uniform = eval::pair_distribution(model, learn::UniformPolicy{});
-  const Eigen::VectorXd direct = eval::evaluate_policy(model, uniform);
-  const Eigen::VectorXd iterative = eval::evaluate_policy_iteratively(model, uniform, 1e-14);
-  CHECK((direct - iterative).lpNorm<Eigen::Infinity>() < 1e-9);
+  const std::vector<double> direct = eval::evaluate_policy(model, uniform);
+  const std::vector<double> iterative = eval::evaluate_policy_iteratively(model, uniform, 1e-14);
+  CHECK(max_difference(direct, iterative) < 1e-9);
   CHECK(eval::bellman_residual(model, uniform, direct) < 1e-12);
-  CHECK(direct.maxCoeff() > 0.0);
-  CHECK(direct.maxCoeff() <= 1.0);
+  CHECK(*std::max_element(direct.begin(), direct.end()) > 0.0);
+  CHECK(*std::max_element(direct.begin(), direct.end()) <= 1.0);
 }
 
 TEST_CASE("a non-distribution is rejected", "[evaluation]") {

@@ -1,10 +1,25 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 #include "rmdp/2_front_end/gridworld/gridworld.hpp"
 #include "rmdp/4_learning/eval/policy_evaluation.hpp"
 #include "rmdp/4_learning/eval/value_iteration.hpp"
 #include "support/small_models.hpp"
+
+namespace {
+
+// The largest |a[s] - b[s]|.
+double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  REQUIRE(a.size() == b.size());
+  double d = 0.0;
+  for (std::size_t s = 0; s < a.size(); ++s) d = std::max(d, std::abs(a[s] - b[s]));
+  return d;
+}
+
+}  // namespace
 
 using namespace rmdp;
 
@@ -24,9 +39,9 @@ TEST_CASE("V* satisfies the Bellman optimality equation to 1e-9", "[value-iterat
   CHECK(vi.error_bound <= 1e-12);
   CHECK(vi.error_bound == Approx(0.95 / 0.05 * vi.residual));
   // The greedy policy of V* has value V* (policy evaluation agrees with value iteration).
-  const Eigen::VectorXd v =
+  const std::vector<double> v =
       eval::evaluate_policy(model, eval::deterministic_distribution(model, vi.policy));
-  CHECK((v - vi.values).lpNorm<Eigen::Infinity>() < 1e-9);
+  CHECK(max_difference(v, vi.values) < 1e-9);
   // Q*(s, pi*(s)) = V*(s).
   for (rmdp::StateId s = 0; s < model.num_states(); ++s) {
     if (model.is_goal(s)) continue;
@@ -53,12 +68,11 @@ TEST_CASE("the Bellman residual takes V = 0 in a goal, whatever the vector holds
   // s0 -> s1 (goal, R = 1 on entry): (B V)(s0) = max(1 + 0, 0 + gamma V(s0)), and a goal's own
   // backup is 0.
   const model::TabularRmdp chain = test::make_chain(2, 1.0, 0.9);
-  Eigen::VectorXd v(2);
-  v << 0.0, 0.5;
+  std::vector<double> v{0.0, 0.5};
   // |(B V)(s0) - V(s0)| = |1 - 0| and |0 - V(s1)| = 0.5: a backup that bootstrapped on V(s1) would
   // give 1 + 0.9 * 0.5 in s0.
   CHECK(eval::bellman_optimality_residual(chain, v) == Approx(1.0));
-  v << 1.0, 0.0;
+  v = {1.0, 0.0};
   CHECK(eval::bellman_optimality_residual(chain, v) == 0.0);
   CHECK(eval::value_iteration(chain).values[0] == Approx(1.0));
 }

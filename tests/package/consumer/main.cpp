@@ -29,14 +29,14 @@ int main() {
       goals += record.goal_reached ? 1 : 0;
       steps += record.steps;
     }
-    const double q_max = learner.q().matrix().maxCoeff();
+    const rmdp::learn::QFunction& q = learner.q();
+    const double q_max = *std::max_element(q.data(), q.data() + q.num_entries());
 
     const rmdp::eval::ValueIterationResult vi = rmdp::eval::value_iteration(model, 1e-10);
-    const double v_max = vi.values.maxCoeff();
+    const double v_max = *std::max_element(vi.values.begin(), vi.values.end());
 
-    const bool ok = steps > 0 && std::isfinite(q_max) &&
-                    vi.values.size() == static_cast<long>(model.num_states()) && v_max > 0.0 &&
-                    v_max <= 1.0 && vi.error_bound <= 1e-10;
+    const bool ok = steps > 0 && std::isfinite(q_max) && vi.values.size() == model.num_states() &&
+                    v_max > 0.0 && v_max <= 1.0 && vi.error_bound <= 1e-10;
     std::cout << (ok ? "consumer ok" : "consumer FAILED") << " states=" << model.num_states()
               << " actions=" << model.num_actions() << " episodes=" << episodes
               << " goals=" << goals << " steps=" << steps << " max_q=" << q_max

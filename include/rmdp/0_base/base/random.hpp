@@ -8,12 +8,66 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <random>
 
 namespace rmdp {
 
-/// The generator every learner, policy and environment of rmdp draws from: 64-bit Mersenne twister.
-using Rng = std::mt19937_64;
+/// The generator every learner, policy and environment of rmdp draws from: the 64-bit Mersenne
+/// twister, MT19937-64, whose output the C++ standard fixes (std::mt19937_64: the same seed gives
+/// the same numbers). Written out here so that rmdp's headers need not include <random>. A uniform
+/// random bit generator: it can drive the standard's algorithms too (std::shuffle).
+class Rng {
+ public:
+  using result_type = std::uint64_t;
+  static constexpr result_type default_seed = 5489u;
+  static constexpr result_type min() { return 0; }
+  static constexpr result_type max() { return ~result_type{0}; }
+
+  Rng() : Rng(default_seed) {}
+  explicit Rng(result_type seed) { this->seed(seed); }
+
+  void seed(result_type value) {
+    state_[0] = value;
+    for (std::size_t i = 1; i < n; ++i)
+      state_[i] = 6364136223846793005ULL * (state_[i - 1] ^ (state_[i - 1] >> 62)) + i;
+    next_ = n;
+  }
+
+  result_type operator()() {
+    if (next_ >= n) twist();
+    result_type z = state_[next_++];
+    z ^= (z >> 29) & 0x5555555555555555ULL;
+    z ^= (z << 17) & 0x71d67fffeda60000ULL;
+    z ^= (z << 37) & 0xfff7eee000000000ULL;
+    return z ^ (z >> 43);
+  }
+
+  void discard(unsigned long long draws) {
+    for (; draws != 0; --draws) (*this)();
+  }
+
+  friend bool operator==(const Rng& a, const Rng& b) = default;
+
+ private:
+  static constexpr std::size_t n = 312, m = 156;
+  static constexpr result_type upper = ~result_type{0} << 31, lower = ~upper;
+  static constexpr result_type matrix = 0xb5026f5aa96619e9ULL;
+
+  // All n words at once, as the standard's definition in its usual form (libstdc++'s too).
+  void twist() {
+    const auto mix = [](result_type high, result_type low, result_type far) {
+      const result_type y = (high & upper) | (low & lower);
+      return far ^ (y >> 1) ^ ((y & 1) ? matrix : 0);
+    };
+    std::size_t k = 0;
+    for (; k < n - m; ++k) state_[k] = mix(state_[k], state_[k + 1], state_[k + m]);
+    for (; k < n - 1; ++k) state_[k] = mix(state_[k], state_[k + 1], state_[k + m - n]);
+    state_[n - 1] = mix(state_[n - 1], state_[0], state_[m - 1]);
+    next_ = 0;
+  }
+
+  result_type state_[n];
+  std::size_t next_ = n;
+};
 
 /// Uniform double in [0, 1) from the top 53 bits of one draw.
 inline double uniform_real(Rng& rng) {

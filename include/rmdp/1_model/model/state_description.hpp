@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <initializer_list>
 #include <span>
 #include <string>
-
-#include <boost/container/small_vector.hpp>
 
 #include "rmdp/0_base/base/ids.hpp"
 
@@ -15,35 +14,50 @@ namespace rmdp::model {
 class HerbrandBase;
 
 /// A ground state description (Section 2): the set of its true ground atoms; every other atom of
-/// the Herbrand base is false (closed world assumption, Example 1). Stored as a sorted small vector
-/// of atom ids, so that equality, hashing and membership are cheap and most states never allocate.
+/// the Herbrand base is false (closed world assumption, Example 1). Stored as a sorted array of
+/// atom ids, inline up to six atoms (most states never allocate), so that equality, hashing and
+/// membership are cheap.
 class StateDescription {
  public:
-  using Storage = boost::container::small_vector<AtomId, 6>;
+  static constexpr std::size_t inline_capacity = 6;
 
   StateDescription() = default;
   /// Sorts and removes duplicates.
   explicit StateDescription(std::span<const AtomId> atoms);
   StateDescription(std::initializer_list<AtomId> atoms)
       : StateDescription(std::span<const AtomId>(atoms.begin(), atoms.size())) {}
+  StateDescription(const StateDescription& other);
+  StateDescription(StateDescription&& other) noexcept;
+  StateDescription& operator=(const StateDescription& other);
+  StateDescription& operator=(StateDescription&& other) noexcept;
+  ~StateDescription() { release(); }
 
-  std::span<const AtomId> atoms() const { return {atoms_.data(), atoms_.size()}; }
-  std::size_t size() const { return atoms_.size(); }
-  bool empty() const { return atoms_.empty(); }
-  bool contains(AtomId atom) const {
-    return std::binary_search(atoms_.begin(), atoms_.end(), atom);
-  }
+  std::span<const AtomId> atoms() const { return {data(), size_}; }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  bool contains(AtomId atom) const { return std::binary_search(data(), data() + size_, atom); }
   std::size_t hash() const;
 
   friend bool operator==(const StateDescription& a, const StateDescription& b) {
-    return a.atoms_ == b.atoms_;
+    return a.size_ == b.size_ && std::equal(a.data(), a.data() + a.size_, b.data());
   }
   friend bool operator<(const StateDescription& a, const StateDescription& b) {
-    return a.atoms_ < b.atoms_;
+    return std::lexicographical_compare(a.data(), a.data() + a.size_, b.data(), b.data() + b.size_);
   }
 
  private:
-  Storage atoms_;
+  bool is_inline() const { return size_ <= inline_capacity; }
+  const AtomId* data() const { return is_inline() ? local_ : heap_; }
+  void release() noexcept {
+    if (!is_inline()) delete[] heap_;
+  }
+  void copy_from(const StateDescription& other);
+
+  std::size_t size_ = 0;
+  union {
+    AtomId local_[inline_capacity] = {};  ///< when size_ <= inline_capacity
+    AtomId* heap_;                        ///< otherwise: size_ atoms
+  };
 };
 
 /// The conjunction in the paper's notation, `inRoom(r1) ∧ seeDoor(d2)`, atoms in id order;

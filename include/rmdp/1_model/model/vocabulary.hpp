@@ -1,11 +1,11 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include "rmdp/0_base/base/ids.hpp"
@@ -53,6 +53,13 @@ struct Atom {
 /// always available without a separate "freeze" step.
 class Vocabulary {
  public:
+  Vocabulary();
+  Vocabulary(const Vocabulary& other);
+  Vocabulary(Vocabulary&& other) noexcept;
+  Vocabulary& operator=(const Vocabulary& other);
+  Vocabulary& operator=(Vocabulary&& other) noexcept;
+  ~Vocabulary();
+
   /// Adds a type; throws VocabularyError on a duplicate name or an unknown supertype.
   TypeId add_type(std::string name, std::optional<TypeId> supertype = std::nullopt);
   /// Adds a constant of `type`; throws VocabularyError on a duplicate name or an unknown type.
@@ -91,9 +98,11 @@ class Vocabulary {
   std::vector<Constant> constants_;
   std::vector<Predicate> predicates_;
   std::vector<std::vector<ConstantId>> members_;  // per type, including subtypes' constants
-  std::unordered_map<std::string, TypeId> type_index_;
-  std::unordered_map<std::string, ConstantId> constant_index_;
-  std::unordered_map<std::string, PredicateId> predicate_index_;
+  // Name -> id of the types, constants and predicates, behind a pointer so that this header needs
+  // no hash map (it is part of every model's headers). Never null, except in a moved-from object.
+  struct NameIndex;
+  std::unique_ptr<NameIndex> index_;
+  NameIndex& index();
 };
 
 }  // namespace rmdp::model

@@ -4,8 +4,6 @@
 #include <span>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
 #include "rmdp/4_learning/learn/policy.hpp"
 
@@ -33,23 +31,25 @@ PairDistribution pair_distribution(const model::TabularRmdp& model, const P& pol
 PairDistribution deterministic_distribution(const model::TabularRmdp& model,
                                             std::span<const ActionId> action);
 
-/// Exact V^pi of Equation (1) per state: the sparse linear solve (I - gamma P_pi) V = R_pi, with
-/// R_pi(s) = sum_a pi(a|s) sum_s' T(s,a,s') (R(s') + R(s,a,s')), and V = 0 in goal states (the
-/// episode has ended there: R(g) is paid once, on entry). Uses the model's gamma; the horizon H is
-/// not part of Equation (1). Throws rmdp::Error when pi is not a distribution over A^s (1e-9).
-Eigen::VectorXd evaluate_policy(const model::TabularRmdp& model, const PairDistribution& pi);
+/// Exact V^pi of Equation (1) per state (one value per state): the sparse linear solve (I - gamma
+/// P_pi) V = R_pi, with R_pi(s) = sum_a pi(a|s) sum_s' T(s,a,s') (R(s') + R(s,a,s')), and V = 0 in
+/// goal states (the episode has ended there: R(g) is paid once, on entry). Uses the model's gamma;
+/// the horizon H is not part of Equation (1). Throws rmdp::Error when pi is not a distribution over
+/// A^s (1e-9).
+std::vector<double> evaluate_policy(const model::TabularRmdp& model, const PairDistribution& pi);
 
 /// The same V^pi by iterating V <- R_pi + gamma P_pi V until the sup-norm change is below
 /// `tolerance` (a cross-check of the linear solve).
-Eigen::VectorXd evaluate_policy_iteratively(const model::TabularRmdp& model,
-                                            const PairDistribution& pi, double tolerance = 1e-13,
-                                            std::size_t max_iterations = 1000000);
+std::vector<double> evaluate_policy_iteratively(const model::TabularRmdp& model,
+                                                const PairDistribution& pi,
+                                                double tolerance = 1e-13,
+                                                std::size_t max_iterations = 1000000);
 
 /// The scalar V^pi = sum_s b0(s) V^pi(s) of Equation (1).
-double initial_value(const model::TabularRmdp& model, const Eigen::VectorXd& values);
+double initial_value(const model::TabularRmdp& model, std::span<const double> values);
 
 /// Sup-norm of the Bellman residual of V for policy pi: max_s |R_pi(s) + gamma (P_pi V)(s) - V(s)|.
 double bellman_residual(const model::TabularRmdp& model, const PairDistribution& pi,
-                        const Eigen::VectorXd& values);
+                        std::span<const double> values);
 
 }  // namespace rmdp::eval

@@ -1,9 +1,8 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
 
@@ -11,7 +10,7 @@ namespace rmdp::eval {
 
 /// V*, Q* and a greedy optimal policy of a TabularRmdp.
 struct ValueIterationResult {
-  Eigen::VectorXd values;           ///< V*(s); 0 in goal states
+  std::vector<double> values;       ///< V*(s) per state; 0 in goal states
   std::vector<double> pair_values;  ///< Q*(s, a) per model pair
   std::vector<ActionId> policy;     ///< a greedy action per state (first maximiser; 0 in goals)
   double residual = 0.0;            ///< sup-norm of the last change ||V_k - V_{k-1}||
@@ -26,6 +25,6 @@ ValueIterationResult value_iteration(const model::TabularRmdp& model, double tol
                                      std::size_t max_iterations = 1000000);
 
 /// Sup-norm of the Bellman optimality residual max_s |max_a (R + gamma P V)(s, a) - V(s)|.
-double bellman_optimality_residual(const model::TabularRmdp& model, const Eigen::VectorXd& values);
+double bellman_optimality_residual(const model::TabularRmdp& model, std::span<const double> values);
 
 }  // namespace rmdp::eval

@@ -1,23 +1,20 @@
 #pragma once
 
 #include <cstddef>
-
-#include <Eigen/Core>
+#include <vector>
 
 #include "rmdp/0_base/base/ids.hpp"
 #include "rmdp/4_learning/learn/eligibility_traces.hpp"
 
 namespace rmdp::learn {
 
-/// A Q table as an Eigen matrix: one row per state, one column per action.
-using QTable = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
 /// The action-value function Q(s, a) of a tabular learner (Algorithm 1), owned by the learner and
 /// read by policies through a const reference.
 ///
 /// Stored flat, row-major, with ReplacingTraces::sink_slots extra "sink" cells after the last
 /// entry: eligibility traces send the updates of superseded trace slots there, which keeps their
-/// update loop free of branches. The sinks are never part of matrix().
+/// update loop free of branches. The sinks are never part of the table: q_matrix.hpp views the
+/// |S| x |A| table as an Eigen matrix.
 class QFunction {
  public:
   QFunction(std::size_t num_states, std::size_t num_actions, double initial_value = 0.0);
@@ -32,15 +29,6 @@ class QFunction {
   /// Q(s, ·) as a contiguous array of num_actions() values.
   const double* row(StateId s) const { return values_.data() + s * num_actions_; }
 
-  /// The table as a |S| x |A| matrix (view; valid while this object lives).
-  Eigen::Map<const QTable> matrix() const {
-    return {values_.data(), static_cast<Eigen::Index>(num_states_),
-            static_cast<Eigen::Index>(num_actions_)};
-  }
-  Eigen::Map<QTable> matrix() {
-    return {values_.data(), static_cast<Eigen::Index>(num_states_),
-            static_cast<Eigen::Index>(num_actions_)};
-  }
   /// Flat storage of num_entries() + ReplacingTraces::sink_slots doubles; the last ones are the
   /// sinks.
   double* data() { return values_.data(); }
@@ -51,7 +39,7 @@ class QFunction {
  private:
   std::size_t num_states_;
   std::size_t num_actions_;
-  Eigen::VectorXd values_;
+  std::vector<double> values_;
 };
 
 }  // namespace rmdp::learn

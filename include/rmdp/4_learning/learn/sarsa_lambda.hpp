@@ -6,6 +6,7 @@
 #include "rmdp/0_base/base/ids.hpp"
 #include "rmdp/0_base/base/random.hpp"
 #include "rmdp/1_model/model/environment.hpp"
+#include "rmdp/1_model/model/tabular_environment.hpp"
 #include "rmdp/4_learning/learn/eligibility_traces.hpp"
 #include "rmdp/4_learning/learn/episode_record.hpp"
 #include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
@@ -131,5 +132,10 @@ EpisodeRecord SarsaLambda::run_episode(Env& env, Rng& rng) {
     a = next_action;
   }
 }
+
+// The episode over a compiled model is compiled once, in the library (the same inline code, at the
+// same speed): a program that learns a TabularEnvironment does not compile it again.
+extern template EpisodeRecord SarsaLambda::run_episode<model::TabularEnvironment>(
+    model::TabularEnvironment& env, Rng& rng);
 
 }  // namespace rmdp::learn

@@ -31,3 +31,43 @@ if(NOT RMDP_SANITIZE)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_subproject_test.cmake")
   set_tests_properties(package.subproject PROPERTIES TIMEOUT 600 LABELS package)
 endif()
+
+# Install test: installs this build into a prefix inside the build folder, moves the prefix, and
+# runs the installed rmdp (and rmdp_navigation_claims when the examples are built) from an empty
+# folder on the shipped data, by installed path and by short name. Skipped in sanitizer builds
+# like the tests above.
+if(NOT RMDP_SANITIZE AND RMDP_INSTALL)
+  set(rmdp_with_claims OFF)
+  if(TARGET rmdp_navigation_claims)
+    set(rmdp_with_claims ON)
+  endif()
+  add_test(NAME package.install
+    COMMAND "${CMAKE_COMMAND}"
+      "-DRMDP_BUILD_DIR=${PROJECT_BINARY_DIR}"
+      "-DRMDP_CONFIG=$<CONFIG>"
+      "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test"
+      "-DBIN_DIR=${CMAKE_INSTALL_BINDIR}"
+      "-DDATA_DIR=${RMDP_DATA_INSTALL_DIR}"
+      "-DDOC_DIR=${CMAKE_INSTALL_DOCDIR}"
+      "-DWITH_CLAIMS=${rmdp_with_claims}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_install_test.cmake")
+  set_tests_properties(package.install PROPERTIES TIMEOUT 300 LABELS package)
+endif()
+
+# The release documents (CITATION.cff, CHANGELOG.md, LICENSE) agree with each other and with the
+# project's version.
+add_test(NAME package.metadata
+  COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}" "-DPROJECT_VERSION=${PROJECT_VERSION}"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/check_metadata.cmake")
+set_tests_properties(package.metadata PROPERTIES TIMEOUT 60 LABELS package)
+
+# The build tree's rmdp finds the source tree's data the way the installed one finds its own
+# (cmake/RmdpData.cmake): a shipped domain by short name from a folder that has no such file.
+add_test(NAME package.build_tree_short_name
+  COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+    "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/build-tree-short-name" "-DARGS=check|keys_doors"
+    "-DEXPECT_EXIT=0"
+    "-DSTDOUT_0=^domain +keys_doors \\([^\n]*/share/rmdp/domains/keys_doors\\.rmdp\\)\n" "-DSTDOUT_1=\nok\n$"
+    -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+set_tests_properties(package.build_tree_short_name PROPERTIES TIMEOUT 60 LABELS package)

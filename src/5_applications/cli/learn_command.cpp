@@ -1,5 +1,5 @@
 // `rmdp learn FILE [--task NAME=VALUE ...] --algo sarsa|active|passive|s2l [--episodes K]
-// [--max-steps H] [--runs R] [--seed N] [--jobs J] [--eval-every k] [--out DIR] [learning
+// [--max-steps H] [--runs R] [--seed N] [-j J] [--eval-every k] [-o DIR] [learning
 // parameters] [abstraction flags]`: runs the learners of Algorithms 1-4 on a task (docs/cli.md).
 
 #include <unistd.h>
@@ -23,7 +23,10 @@
 #include "abstraction_options.hpp"
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "progress_line.hpp"
+#include "removed_flags.hpp"
 #include "report_error.hpp"
+#include "rmdp/0_base/base/version.hpp"
 #include "rmdp/3_abstraction/abstraction/task.hpp"
 #include "rmdp/5_applications/experiment/experiment.hpp"
 #include "rmdp/5_applications/experiment/output.hpp"
@@ -91,7 +94,7 @@ struct LearnCommandOptions {
   std::uint64_t seed = 1;
   std::size_t jobs = 1;
   std::size_t eval_every = 0;
-  std::string out;
+  std::string output;
   std::vector<std::string> reuse;
   std::string save_abstract_policy;
   double epsilon = 0.2;
@@ -106,30 +109,19 @@ struct LearnCommandOptions {
   bool no_progress = false;
 };
 
-/// Progress on a terminal: runs done, episodes per second, ETA; one line rewritten in place, at
-/// most ten times a second.
-class ProgressLine {
- public:
-  explicit ProgressLine(bool enabled) : enabled_(enabled) {}
-  void operator()(const experiment::Progress& p) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (p.runs_done != p.runs_total && now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    const double rate =
-        p.elapsed_seconds > 0 ? static_cast<double>(p.episodes_done) / p.elapsed_seconds : 0.0;
-    const double eta =
-        rate > 0 ? static_cast<double>(p.episodes_total - p.episodes_done) / rate : 0.0;
-    std::fprintf(stderr, "\rrmdp learn: runs %zu/%zu, %.0f episodes/s, ETA %.0f s   ", p.runs_done,
-                 p.runs_total, rate, eta);
-    if (p.runs_done == p.runs_total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  bool enabled_;
-  std::chrono::steady_clock::time_point last_{};
-};
+/// Progress: runs done, episodes per second, ETA.
+void show_progress(ProgressLine& line, const experiment::Progress& p) {
+  const bool last = p.runs_done == p.runs_total;
+  if (!line.due(last)) return;
+  const double rate =
+      p.elapsed_seconds > 0 ? static_cast<double>(p.episodes_done) / p.elapsed_seconds : 0.0;
+  const double eta =
+      rate > 0 ? static_cast<double>(p.episodes_total - p.episodes_done) / rate : 0.0;
+  char text[160];
+  std::snprintf(text, sizeof text, "rmdp learn: runs %zu/%zu, %.0f episodes/s, ETA %.0f s   ",
+                p.runs_done, p.runs_total, rate, eta);
+  line.show(text, last);
+}
 
 void print_summary(std::ostream& out, const experiment::ExperimentResult& result,
                    const experiment::ExperimentSettings& settings,
@@ -178,31 +170,26 @@ void print_summary(std::ostream& out, const experiment::ExperimentResult& result
 
 // Everything that can be known from the command line is checked before the compilation and the
 // learning: a bad path must not cost the results. Returns the policy files to save.
-std::vector<std::string> check_before_learning(const LearnCommandOptions& o,
-                                               experiment::Algorithm algorithm) {
-  if (!o.reuse.empty() && algorithm != experiment::Algorithm::s2l)
-    throw Error("--reuse needs --algo s2l (past policies are S2L-RL's, Algorithm 4)");
-  if (!o.save_abstract_policy.empty() && algorithm == experiment::Algorithm::sarsa)
-    throw Error("--save-abstract-policy needs an abstract level: --algo active, passive or s2l");
+std::vector<std::string> check_before_learning(const LearnCommandOptions& o) {
   check_result_size("--runs", o.runs, "--episodes", o.episodes, sizeof(agents::EpisodeStatistics));
   for (const std::string& file : o.reuse) check_input_file_flag("--reuse", file);
-  if (!o.out.empty()) {
+  if (!o.output.empty()) {
     try {
-      experiment::check_results_folder(o.out);
+      experiment::check_results_folder(o.output);
     } catch (const Error& e) {
-      throw Error(std::string("--out: ") + e.what());
+      throw Error(std::string("--output: ") + e.what());
     }
   }
   const std::vector<std::string> save_files =
       policy_files(o.save_abstract_policy, o.first_run, o.runs);
   for (const std::string& file : save_files) {
-    // A policy inside the --out folder, which write_results creates first, is checked as that
+    // A policy inside the --output folder, which write_results creates first, is checked as that
     // folder.
     const std::filesystem::path folder =
         std::filesystem::path(file).parent_path().lexically_normal();
     std::error_code ec;
-    if (!o.out.empty() && !std::filesystem::exists(folder, ec) &&
-        folder == std::filesystem::path(o.out).lexically_normal())
+    if (!o.output.empty() && !std::filesystem::exists(folder, ec) &&
+        folder == std::filesystem::path(o.output).lexically_normal())
       check_output_folder_flag("--save-abstract-policy", folder);
     else
       check_output_file_flag("--save-abstract-policy", file);
@@ -239,7 +226,7 @@ int run_learn(const LearnCommandOptions& o) {
   try {
     const abstraction::AbstractionSettings abstraction_settings = settings_of(o.abstraction);
     const experiment::Algorithm algorithm = algorithm_named(o.algorithm);
-    const std::vector<std::string> save_files = check_before_learning(o, algorithm);
+    const std::vector<std::string> save_files = check_before_learning(o);
     const LoadedTask loaded = load_and_compile(o.task);
     const abstraction::Abstraction a =
         abstraction::abstract_task(loaded.task, abstraction_settings);
@@ -251,14 +238,16 @@ int run_learn(const LearnCommandOptions& o) {
     const experiment::ExperimentSettings settings = experiment::effective_settings(
         experiment_settings(o, algorithm), loaded.task.model, bound.size());
 
-    const bool show_progress = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
-    ProgressLine line(show_progress);
+    const bool progress = !o.no_progress && (o.progress || ::isatty(STDERR_FILENO) == 1);
+    ProgressLine line(progress);
+    if (progress) end_progress_line_on_signals();
     const experiment::ExperimentResult result = experiment::run_experiment(
-        a, settings, bound, [&line](const experiment::Progress& pr) { line(pr); });
+        a, settings, bound, [&line](const experiment::Progress& pr) { show_progress(line, pr); });
+    line.end();
 
-    if (!o.out.empty()) {
+    if (!o.output.empty()) {
       experiment::ExperimentContext context;
-      context.tool_version = RMDP_VERSION;
+      context.tool_version = rmdp::version();
       context.domain_file = o.task.file;
       context.domain = loaded.task.domain_name;
       context.task = loaded.task.parameters;
@@ -266,9 +255,10 @@ int run_learn(const LearnCommandOptions& o) {
       context.num_states = a.num_states();
       context.num_abstract_states = a.num_abstract_states();
       context.num_abstract_actions = a.num_abstract_actions();
+      context.horizon = loaded.task.model.horizon();
       for (const agents::PastPolicy& past_policy : bound)
         context.past_policies.push_back(past_policy.label());
-      experiment::write_results(o.out, result, settings, context);
+      experiment::write_results(o.output, result, settings, context);
     }
     for (std::size_t r = 0; r < save_files.size(); ++r) {
       transfer::save_policy_file(
@@ -282,8 +272,8 @@ int run_learn(const LearnCommandOptions& o) {
       std::cout << "  past policy " << past_policy.label() << ": knows "
                 << past_policy.known_states() << " of " << a.num_abstract_states()
                 << " abstract states\n";
-    if (!o.out.empty())
-      std::cout << "  wrote " << o.out << "/episodes.csv and " << o.out << "/summary.json\n";
+    if (!o.output.empty())
+      std::cout << "  wrote " << o.output << "/episodes.csv and " << o.output << "/summary.json\n";
     return exit_ok;
   } catch (...) {
     report_current_exception(std::cerr);
@@ -315,7 +305,7 @@ Command add_learn_command(CLI::App& parent) {
   app->add_option("--seed", o->seed,
                   "Master seed in [0, 2^64 - 1]; run r uses a seed derived from it (default 1)")
       ->check(seed_value());
-  app->add_option("--jobs", o->jobs,
+  app->add_option("-j,--jobs", o->jobs,
                   "Threads, at most " + std::to_string(max_jobs) +
                       "; results do not depend on it (default 1)")
       ->check(jobs_value());
@@ -323,15 +313,15 @@ Command add_learn_command(CLI::App& parent) {
                   "Exact V^π of the greedy policies after the first and every k-th episode "
                   "(default 0 = never)")
       ->check(count_in(0));
-  app->add_option("--out", o->out,
+  app->add_option("-o,--output", o->output,
                   "Write DIR/episodes.csv and DIR/summary.json (published together)")
       ->type_name("DIR")
       ->check(non_empty_path());
+  add_removed_flag(*app, "--out", "-o/--output");
   app->add_option(
          "--reuse", o->reuse,
          "Abstract policy files of other tasks of the domain, reused as S2L-RL's past policies")
-      ->check(non_empty_path())
-      ->check(CLI::ExistingFile);
+      ->check(non_empty_path());
   app->add_option("--save-abstract-policy", o->save_abstract_policy,
                   "Save the learned abstract policy and Q_ab (docs/policy-files.md); every {run} "
                   "in the name is "
@@ -353,17 +343,29 @@ Command add_learn_command(CLI::App& parent) {
       ->check(real_in(-max_initial_q, max_initial_q));
   app->add_option(
          "--tau0", o->initial_temperature,
-         "S2L-RL's initial temperature τ in [0, 1e6] (default 0; the paper uses 10 with reuse)")
+         "S2L-RL's initial temperature τ in [0, 1e6] (default: 10 with --reuse, else 0, as in "
+         "the paper)")
       ->check(real_in(0.0, max_temperature));
   app->add_option("--delta-tau", o->temperature_step,
                   "S2L-RL's temperature step Δτ in [0, 1e6] (default 0.05)")
       ->check(real_in(0.0, max_temperature));
   add_abstraction_options(*app, o->abstraction);
-  app->add_flag("--progress", o->progress,
-                "Show progress on stderr even when it is not a terminal");
-  app->add_flag("--no-progress", o->no_progress, "Never show progress");
+  CLI::Option* progress = app->add_flag("--progress", o->progress,
+                                        "Show progress on stderr even when it is not a terminal");
+  app->add_flag("--no-progress", o->no_progress, "Never show progress")->excludes(progress);
+  // Flags that only some learners use: given with another, the command line is contradictory.
+  app->callback([o] {
+    if (!o->reuse.empty() && o->algorithm != "s2l")
+      throw CLI::ValidationError("--reuse",
+                                 "needs --algo s2l (past policies are S2L-RL's, Algorithm 4)");
+    if (!o->save_abstract_policy.empty() && o->algorithm == "sarsa")
+      throw CLI::ValidationError(
+          "--save-abstract-policy",
+          "needs an abstract level: --algo active, passive or s2l, not sarsa");
+  });
   app->footer(
-      "Exit status: 0 on success, 1 on an error, 2 on a bad command line. See docs/cli.md.");
+      "Exit status: 0 on success, 1 on an error in an input (the domain, a policy file) or while "
+      "learning or writing, 2 on a bad command line. See docs/cli.md.");
   return {app, [o] { return run_learn(*o); }};
 }
 

@@ -16,7 +16,7 @@
 #   FILES         paths (relative to WORK_DIR, separated by '|') that must exist afterwards
 #   CONTENT_FILE  a file (relative to WORK_DIR) whose text must match CONTENT_0 .. CONTENT_3
 # In every case no temporary file (*.tmp-*) may be left in WORK_DIR.
-#   JSON_FILE     a model written by `rmdp compile --export` (relative to WORK_DIR), checked with
+#   JSON_FILE     a model written by `rmdp compile -o` (relative to WORK_DIR), checked with
 #                 string(JSON): format, version and JSON_STATES / JSON_ACTIONS / JSON_PAIRS /
 #                 JSON_OUTCOMES / JSON_GOALS / JSON_INITIAL when given
 cmake_minimum_required(VERSION 3.25)
@@ -126,9 +126,9 @@ if(DEFINED JSON_FILE)
   if(json_error)
     message(FATAL_ERROR "${JSON_FILE} is not a valid model: ${json_error}\n${json}")
   endif()
-  string(JSON version GET "${json}" version)
-  if(NOT format STREQUAL "rmdp-model" OR NOT version EQUAL 1)
-    message(FATAL_ERROR "${JSON_FILE}: format '${format}' version '${version}', expected rmdp-model 1")
+  string(JSON version GET "${json}" format_version)
+  if(NOT format STREQUAL "rmdp-model" OR NOT version EQUAL 2)
+    message(FATAL_ERROR "${JSON_FILE}: format '${format}' version '${version}', expected rmdp-model 2")
   endif()
   foreach(key domain parameters discount horizon vocabulary states actions initial transitions)
     string(JSON type ERROR_VARIABLE missing TYPE "${json}" ${key})

@@ -66,12 +66,15 @@ TEST_CASE("paths: empty ones are refused, sizes beyond the memory are refused wi
           "[cli][flags]") {
   CHECK(check(non_empty_path(), "") == "the path is empty");
   CHECK(check(non_empty_path(), "x").empty());
-  CHECK_THROWS_WITH(check_output_file_flag("--export", "/dev/null"),
-                    "--export: cannot write \"/dev/null\": it is a device, not a regular file");
+  CHECK_THROWS_WITH(check_output_file_flag("--output", "/dev/null"),
+                    "--output: cannot write \"/dev/null\": it is a device, not a regular file");
   CHECK_THROWS_WITH(check_input_file_flag("--map", "/dev/zero"),
                     "--map: cannot read \"/dev/zero\": it is a device, not a regular file");
-  CHECK_NOTHROW(
-      check_input_file_flag("--map", "/no/such/file"));  // left to the reader, which names it
+  CHECK_THROWS_WITH(check_input_file_flag("--map", "/no/such/file"),
+                    "--map: cannot read \"/no/such/file\": it does not exist");
+  CHECK_THROWS_WITH(check_input_file_flag("--reuse", "/"),
+                    "--reuse: cannot read \"/\": it is a folder");
+  CHECK_NOTHROW(check_input_file_flag("--map", "/proc/self/exe"));
   CHECK_THROWS_WITH(
       check_result_size("--runs", 100'000'000, "--episodes", 1'000'000'000'000, 88),
       Catch::StartsWith(

@@ -14,7 +14,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${docs} "${checke
 
 # Files whose owners are still bringing them to the convention: checked by no test until they are
 # removed from this list.
-set(docs_not_yet_checked docs/cli.md docs/embedding.md)
+set(docs_not_yet_checked docs/cli.md)
 foreach(file IN LISTS docs_not_yet_checked)
   list(REMOVE_ITEM docs "${PROJECT_SOURCE_DIR}/${file}")
 endforeach()

@@ -13,13 +13,6 @@ list(PREPEND docs "${PROJECT_SOURCE_DIR}/README.md")
 # A change of a markdown file re-extracts its C++ at the next build.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${docs} "${checker}")
 
-# Files whose owners are still bringing them to the convention: checked by no test until they are
-# removed from this list.
-set(docs_not_yet_checked docs/embedding.md)
-foreach(file IN LISTS docs_not_yet_checked)
-  list(REMOVE_ITEM docs "${PROJECT_SOURCE_DIR}/${file}")
-endforeach()
-
 add_test(NAME docs.fences COMMAND Python3::Interpreter "${checker}" fences --root "${PROJECT_SOURCE_DIR}" ${docs})
 set_tests_properties(docs.fences PROPERTIES TIMEOUT 60 LABELS docs)
 

@@ -6,7 +6,8 @@ target_link_libraries(rmdp_test_main PUBLIC Catch2::Catch2 rmdp_sanitizers)
 
 # rmdp_add_test(<name> [UNSANITIZED_CHECKS] SOURCES ... DEPENDS ...): a Catch2 program whose test
 # cases CTest discovers. UNSANITIZED_CHECKS: some of its checks run only without the sanitizers,
-# so it is built also when RMDP_UNIT_TESTS is UNSANITIZED.
+# so it is built also when RMDP_UNIT_TESTS is UNSANITIZED. Otherwise the program may not exist:
+# settings of it made after this call go inside if(TARGET <name>).
 function(rmdp_add_test name)
   cmake_parse_arguments(ARG "UNSANITIZED_CHECKS" "" "SOURCES;DEPENDS" ${ARGN})
   if(RMDP_UNIT_TESTS STREQUAL "UNSANITIZED" AND NOT ARG_UNSANITIZED_CHECKS)

@@ -33,6 +33,7 @@ namespace {
 #define RMDP_CONFINEMENT_SANITIZED 0
 #endif
 
+#if !RMDP_CONFINEMENT_SANITIZED
 // Total size of the child's mappings (the first field of /proc/self/statm, in pages); 0 if unknown.
 std::size_t inherited_address_space() {
   const int fd = ::open("/proc/self/statm", O_RDONLY | O_CLOEXEC);
@@ -45,6 +46,7 @@ std::size_t inherited_address_space() {
   const unsigned long long pages = std::strtoull(buffer, nullptr, 10);
   return static_cast<std::size_t>(pages) * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
 }
+#endif
 
 // Only ever lowers a limit: a stricter limit the caller already runs under (a `ulimit -v` in the
 // user's shell, a batch system's) stays in force, and raising a hard limit would fail anyway.

@@ -41,4 +41,12 @@ if(RMDP_BUILD_TESTS)
   set_tests_properties(bench.sarsa_smoke bench.compile_smoke bench.abstraction_smoke bench.s2l_smoke
     bench.experiment_smoke
     PROPERTIES TIMEOUT 120 LABELS bench)
+  # The consumer's compile time against the headers of another revision (here the same one) needs
+  # a git checkout.
+  if(EXISTS "${PROJECT_SOURCE_DIR}/.git")
+    add_test(NAME bench.consumer_compile_time_smoke
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/consumer_compile_time.sh" --rounds 1 HEAD)
+    set_tests_properties(bench.consumer_compile_time_smoke PROPERTIES TIMEOUT 120 LABELS bench
+      PASS_REGULAR_EXPRESSION "ratio: [0-9]+\\.[0-9][0-9]")
+  endif()
 endif()

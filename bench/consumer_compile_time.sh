@@ -21,16 +21,20 @@ revision="$1"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 consumer="${root}/tests/package/consumer/main.cpp"
 before="$(mktemp -d)"
-trap 'git -C "${root}" worktree remove --force "${before}" >/dev/null 2>&1 || rm -rf "${before}"' EXIT
+trap 'git -C "${root}" worktree remove --force "${before}" >/dev/null 2>&1 || rm -rf "${before}"; rm -f "${before}.errors"' EXIT
 git -C "${root}" worktree add --detach --force "${before}" "${revision}" >/dev/null 2>&1 ||
   { echo "$0: cannot check out ${revision}" >&2; exit 1; }
 
 pin=()
 if command -v taskset >/dev/null; then pin=(taskset -c 0); fi
+errors="${before}.errors"
+# Bash's own `time` (the user and system CPU seconds of the compiler), not /usr/bin/time, which a
+# minimal Debian lacks.
 compile() {
-  local include="$1" out
-  out="$( { /usr/bin/time -f "%U %S" "${pin[@]}" "${CXX:-g++}" -std=c++20 -O2 -I "${include}" \
-    -isystem /usr/include/eigen3 -c "${consumer}" -o /dev/null; } 2>&1 | tail -n1)"
+  local include="$1" out TIMEFORMAT='%U %S'
+  out="$( { time "${pin[@]}" "${CXX:-g++}" -std=c++20 -O2 -I "${include}" -isystem /usr/include/eigen3 \
+    -c "${consumer}" -o /dev/null 2>"${errors}"; } 2>&1)" ||
+    { echo "$0: the consumer does not compile against ${include}:" >&2; cat "${errors}" >&2; exit 1; }
   awk '{ printf "%.2f", $1 + $2 }' <<<"${out}"
 }
 median() { tr ' ' '\n' | sort -n | awk '{ a[NR] = $1 } END { print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2 }'; }

@@ -93,9 +93,11 @@ t0=${SECONDS}
 # of it (inside std::regex/std::function); build/test keeps it an error for everything it builds.
 # -O1 -g1: sanitizer builds need little optimisation and line tables only; the benchmarks are not
 # built here (their smoke tests run in build/test; they time code, they test nothing ASan adds).
+# The test programs' own code at -O0 (RMDP_TEST_CXX_FLAGS): under the sanitizers a Catch2 file
+# compiles in about half the time, and the libraries they test stay at -O1.
 rmdp_configure_build "${asan_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-  -DRMDP_WARNINGS_AS_ERRORS=ON -DRMDP_SANITIZE=ON -DRMDP_BUILD_TESTS=ON -DRMDP_UNIT_TESTS=ALL -DRMDP_BUILD_EXAMPLES=ON \
-  -DRMDP_BUILD_BENCH=OFF
+  -DRMDP_WARNINGS_AS_ERRORS=ON -DRMDP_SANITIZE=ON -DRMDP_BUILD_TESTS=ON -DRMDP_UNIT_TESTS=ALL -DRMDP_TEST_CXX_FLAGS=-O0 \
+  -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=OFF
 summary+=("${asan_dir#"${RMDP_ROOT}/"} built in $((SECONDS - t0))s,")
 
 step="ctest in ${asan_dir}"

@@ -3,6 +3,10 @@ include(Catch)
 # One Catch2 main shared by every test program (compiled once).
 add_library(rmdp_test_main OBJECT catch_main.cpp)
 target_link_libraries(rmdp_test_main PUBLIC Catch2::Catch2 rmdp_sanitizers)
+# Extra compiler flags of the test programs only, after the build type's (the last -O wins).
+set(RMDP_TEST_CXX_FLAGS "" CACHE STRING "Extra compiler flags of the Catch2 test programs")
+separate_arguments(_rmdp_test_cxx_flags UNIX_COMMAND "${RMDP_TEST_CXX_FLAGS}")
+target_compile_options(rmdp_test_main PRIVATE ${_rmdp_test_cxx_flags})
 
 # rmdp_add_test(<name> [UNSANITIZED_CHECKS] SOURCES ... DEPENDS ...): a Catch2 program whose test
 # cases CTest discovers. UNSANITIZED_CHECKS: some of its checks run only without the sanitizers,
@@ -16,6 +20,7 @@ function(rmdp_add_test name)
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:rmdp_test_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARG_DEPENDS} rmdp_warnings rmdp_sanitizers)
   target_compile_definitions(${name} PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(${name} PRIVATE ${_rmdp_test_cxx_flags})
   # Shared test helpers are included as "support/...".
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests")
   # A test name that CMake's list syntax splits wrongly (a "[" or ";" in it) would match no test

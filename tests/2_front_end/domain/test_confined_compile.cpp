@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "plain_child.hpp"
 #include "rmdp/0_base/confinement/confinement.hpp"
 #include "rmdp/2_front_end/domain/confined_compile.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
@@ -36,40 +37,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Runs `work` in a plain forked child (no confinement) and returns what it wrote.
-std::string unconfined(const std::function<std::string()>& work) {
-  int fds[2];
-  REQUIRE(::pipe(fds) == 0);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::close(fds[0]);
-    std::string out;
-    try {
-      out = work();
-    } catch (const std::exception& e) {
-      out = std::string("exception: ") + e.what();
-    }
-    std::size_t at = 0;
-    while (at < out.size()) {
-      const ssize_t n = ::write(fds[1], out.data() + at, out.size() - at);
-      if (n <= 0) break;
-      at += static_cast<std::size_t>(n);
-    }
-    ::_exit(0);
-  }
-  ::close(fds[1]);
-  std::string out;
-  char buffer[65536];
-  for (ssize_t n; (n = ::read(fds[0], buffer, sizeof buffer)) > 0;)
-    out.append(buffer, static_cast<std::size_t>(n));
-  ::close(fds[0]);
-  ::waitpid(pid, nullptr, 0);
-  return out;
-}
-
 std::string in_process_dump(const std::string& path, const kb::EngineOptions& engine = {}) {
-  return unconfined([&] {
+  return test::in_plain_child([&] {
     kb::Engine::initialise(engine);
     const domain::Domain d = domain::load_domain(path);
     return test::dump(d) + test::dump(domain::compile(d));
@@ -148,7 +117,7 @@ TEST_CASE("errors of a confined compile keep their type, file, line and column",
   CHECK_THROWS_AS(domain::compile_file_confined(syntax), dsl::SyntaxError);
   const std::string syntax_message = what_of([&] { domain::compile_file_confined(syntax); });
   CHECK(syntax_message ==
-        unconfined([&] { return what_of([&] { domain::load_domain(syntax); }); }));
+        test::in_plain_child([&] { return what_of([&] { domain::load_domain(syntax); }); }));
   CHECK_THAT(syntax_message, Catch::StartsWith(syntax + ":5:1: error: expected"));
 
   const auto semantic =
@@ -156,13 +125,13 @@ TEST_CASE("errors of a confined compile keep their type, file, line and column",
           .string();
   CHECK_THROWS_AS(domain::compile_file_confined(semantic), domain::DomainError);
   CHECK(what_of([&] { domain::compile_file_confined(semantic); }) ==
-        unconfined([&] { return what_of([&] { domain::load_domain(semantic); }); }));
+        test::in_plain_child([&] { return what_of([&] { domain::load_domain(semantic); }); }));
 
   const auto prolog =
       test::write_domain("confined-prolog", test::corridor_with("D =< 1.", "D =< 1 foo.")).string();
   CHECK_THROWS_AS(domain::compile_file_confined(prolog), kb::Error);
   const std::string prolog_message = what_of([&] { domain::compile_file_confined(prolog); });
-  CHECK(prolog_message == unconfined([&] {
+  CHECK(prolog_message == test::in_plain_child([&] {
           kb::Engine::instance();
           return what_of([&] { domain::compile(domain::load_domain(prolog)); });
         }));
@@ -271,7 +240,7 @@ TEST_CASE("Prolog's stack limit is kept within the memory budget", "[confined]")
 
 TEST_CASE("a confined compile refuses to start from a process running Prolog", "[confined]") {
   const auto path = test::write_domain("confined-live", test::corridor_domain()).string();
-  const std::string out = unconfined([&] {
+  const std::string out = test::in_plain_child([&] {
     kb::Engine::instance();
     return what_of([&] { domain::compile_file_confined(path); });
   });

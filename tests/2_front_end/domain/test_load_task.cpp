@@ -14,6 +14,7 @@
 #include <functional>
 #include <string>
 
+#include "plain_child.hpp"
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/2_front_end/domain/load_task.hpp"
 #include "rmdp/2_front_end/kb/engine.hpp"
@@ -23,40 +24,6 @@
 using namespace rmdp;
 
 namespace {
-
-// Runs `work` in a plain forked child (no confinement) and returns what it wrote, or
-// "exception: WHAT".
-std::string in_child(const std::function<std::string()>& work) {
-  int fds[2];
-  REQUIRE(::pipe(fds) == 0);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::close(fds[0]);
-    std::string out;
-    try {
-      out = work();
-    } catch (const std::exception& e) {
-      out = std::string("exception: ") + e.what();
-    }
-    std::size_t at = 0;
-    while (at < out.size()) {
-      const ssize_t n = ::write(fds[1], out.data() + at, out.size() - at);
-      if (n <= 0) break;
-      at += static_cast<std::size_t>(n);
-    }
-    ::_exit(0);
-  }
-  ::close(fds[1]);
-  std::string out;
-  char buffer[4096];
-  for (ssize_t n; (n = ::read(fds[0], buffer, sizeof buffer)) > 0;)
-    out.append(buffer, static_cast<std::size_t>(n));
-  ::close(fds[0]);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return out;
-}
 
 std::string dump(const domain::CompiledFile& f) {
   return test::dump(f.domain) + test::dump(f.task);
@@ -90,7 +57,7 @@ TEST_CASE("load_task gives the same domain and task confined and in-process", "[
   CHECK(confined.task.model.num_states() == 5);
   CHECK(confined.compile_seconds > 0.0);
 
-  const std::string unconfined = in_child([&] {
+  const std::string unconfined = test::in_plain_child([&] {
     domain::TaskSettings s = settings;
     s.confined = false;
     const domain::CompiledFile f = domain::load_task(path, s);
@@ -99,7 +66,8 @@ TEST_CASE("load_task gives the same domain and task confined and in-process", "[
   });
   CHECK(unconfined == dump(confined));
   // Another goal is another task.
-  CHECK(in_child([&] { return dump(domain::load_task(path, in_process())); }) != dump(confined));
+  CHECK(test::in_plain_child([&] { return dump(domain::load_task(path, in_process())); }) !=
+        dump(confined));
 }
 
 TEST_CASE("load_task applies the compile limits of its settings", "[load_task]") {
@@ -112,7 +80,7 @@ TEST_CASE("load_task applies the compile limits of its settings", "[load_task]")
   } catch (const Error& e) {
     CHECK_THAT(e.what(), Catch::Contains("CompileOptions::max_states"));
   }
-  const std::string out = in_child([&] {
+  const std::string out = test::in_plain_child([&] {
     domain::TaskSettings s = in_process();
     s.compile.max_states = 2;
     return dump(domain::load_task(path, s));
@@ -130,7 +98,7 @@ TEST_CASE("load_task reports a bad parameter and a missing file as the library d
   const std::string missing =
       (std::filesystem::temp_directory_path() / "rmdp-test-load-task-none.rmdp").string();
   CHECK_THROWS_AS(domain::load_task(missing), Error);
-  const std::string out = in_child([&] {
+  const std::string out = test::in_plain_child([&] {
     try {
       domain::load_task(missing, in_process());
     } catch (const Error& e) {

@@ -3,15 +3,27 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rmdp/1_model/model/vocabulary.hpp"
 
 namespace rmdp::test {
+
+/// The largest |a[i] - b[i]|; the test fails (REQUIRE) when the sizes differ.
+inline double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  REQUIRE(a.size() == b.size());
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
 
 /// The whole file; the test fails (REQUIRE) when it cannot be opened.
 inline std::string read_text(const std::filesystem::path& path) {

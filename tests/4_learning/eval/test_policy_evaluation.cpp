@@ -10,20 +10,10 @@
 #include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
 #include "rmdp/4_learning/learn/uniform_policy.hpp"
 #include "support/small_models.hpp"
-
-namespace {
-
-// The largest |a[s] - b[s]|.
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  REQUIRE(a.size() == b.size());
-  double d = 0.0;
-  for (std::size_t s = 0; s < a.size(); ++s) d = std::max(d, std::abs(a[s] - b[s]));
-  return d;
-}
-
-}  // namespace
+#include "support/test_support.hpp"
 
 using namespace rmdp;
+using test::max_difference;
 
 TEST_CASE("V^pi of a stochastic chain has its closed form", "[evaluation]") {
   const double p = 0.7, gamma = 0.9;

@@ -8,20 +8,10 @@
 #include "rmdp/4_learning/eval/policy_evaluation.hpp"
 #include "rmdp/4_learning/eval/value_iteration.hpp"
 #include "support/small_models.hpp"
-
-namespace {
-
-// The largest |a[s] - b[s]|.
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  REQUIRE(a.size() == b.size());
-  double d = 0.0;
-  for (std::size_t s = 0; s < a.size(); ++s) d = std::max(d, std::abs(a[s] - b[s]));
-  return d;
-}
-
-}  // namespace
+#include "support/test_support.hpp"
 
 using namespace rmdp;
+using test::max_difference;
 
 TEST_CASE("V* of the chain is the value of always moving right", "[value-iteration]") {
   const model::TabularRmdp chain = test::make_chain(5, 0.6, 0.95);

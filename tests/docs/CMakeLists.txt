@@ -27,6 +27,32 @@ add_test(NAME docs.checker
   COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_check_docs.py" "${checker}")
 set_tests_properties(docs.checker PROPERTIES TIMEOUT 120 LABELS docs)
 
+# The splicer of the generated blocks (scripts/splice_fragments.py), on small markdown files of its
+# own, and docs/reproduction.md holds a marker for each block the claims program writes for the
+# navigation study (the fixture's blocks name them; their text is the fixture's own).
+add_test(NAME docs.splice
+  COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_splice_fragments.py"
+    "${PROJECT_SOURCE_DIR}/scripts/splice_fragments.py" "${PROJECT_SOURCE_DIR}/docs/reproduction.md"
+    "${CMAKE_CURRENT_SOURCE_DIR}/data/reproduction_fragments.md")
+set_tests_properties(docs.splice PROPERTIES TIMEOUT 120 LABELS docs)
+
+# The generated tables and figures of the docs are what the code produces: the one documented
+# command, scripts/reproduce_docs.sh, in --check mode with this build's programs (the paper-scale
+# studies: about a minute of CPU time per study).
+set(claims_fragments OFF)
+file(GLOB claims_sources "${PROJECT_SOURCE_DIR}/examples/navigation/*.cpp")
+foreach(source IN LISTS claims_sources)
+  file(STRINGS "${source}" marker REGEX "begin generated")
+  if(marker)
+    set(claims_fragments ON)
+  endif()
+endforeach()
+if(TARGET rmdp_navigation_claims AND claims_fragments)
+  add_test(NAME docs.reproduction
+    COMMAND "${PROJECT_SOURCE_DIR}/scripts/reproduce_docs.sh" --check --build "${PROJECT_BINARY_DIR}" --jobs 2)
+  set_tests_properties(docs.reproduction PROPERTIES TIMEOUT 1500 LABELS docs PROCESSORS 2)
+endif()
+
 # One test per markdown file with blocks to run; the commands of a file depend on each other.
 execute_process(COMMAND "${Python3_EXECUTABLE}" "${checker}" runnable ${docs}
   OUTPUT_VARIABLE runnable OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE status)

@@ -48,5 +48,12 @@ if(RMDP_BUILD_TESTS)
       COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/consumer_compile_time.sh" --rounds 1 HEAD)
     set_tests_properties(bench.consumer_compile_time_smoke PROPERTIES TIMEOUT 120 LABELS bench
       PASS_REGULAR_EXPRESSION "ratio: [0-9]+\\.[0-9][0-9]")
+    # The quick start's time against another revision's (here the same tree's), at a tiny scale
+    # and with this build's rmdp on both sides: the timing and the ratio, not the baseline build.
+    add_test(NAME bench.quickstart_time_smoke
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/quickstart_time.sh" --rounds 1 --build "${PROJECT_BINARY_DIR}"
+        --baseline-build "${PROJECT_BINARY_DIR}" --set experiment.runs=1 --set experiment.episodes=20 HEAD)
+    set_tests_properties(bench.quickstart_time_smoke PROPERTIES TIMEOUT 120 LABELS bench
+      PASS_REGULAR_EXPRESSION "ratio: [0-9]+\\.[0-9][0-9] \\(CPU time")
   endif()
 endif()

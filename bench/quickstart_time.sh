@@ -82,9 +82,12 @@ else
   [[ -n "${launcher}" ]] || ! command -v ccache >/dev/null || launcher=ccache
   [[ -z "${launcher}" ]] || config+=(-DCMAKE_CXX_COMPILER_LAUNCHER="${launcher}" -DCMAKE_C_COMPILER_LAUNCHER="${launcher}")
   echo "building rmdp of ${revision} (${type})" >&2
-  cmake -S "${before}" -B "${before}/build/baseline" "${config[@]}" >"${out}/build.log" 2>&1 &&
-    cmake --build "${before}/build/baseline" -j"$(nproc)" --target rmdp >>"${out}/build.log" 2>&1 ||
-    { echo "$0: cannot build rmdp of ${revision}:" >&2; tail -n 40 "${out}/build.log" >&2; exit 1; }
+  if ! { cmake -S "${before}" -B "${before}/build/baseline" "${config[@]}" &&
+    cmake --build "${before}/build/baseline" -j"$(nproc)" --target rmdp; } >"${out}/build.log" 2>&1; then
+    echo "$0: cannot build rmdp of ${revision}:" >&2
+    tail -n 40 "${out}/build.log" >&2
+    exit 1
+  fi
   old_rmdp="${before}/build/baseline/bin/rmdp"
 fi
 [[ -x "${old_rmdp}" ]] || { echo "$0: not built: ${old_rmdp}" >&2; exit 1; }

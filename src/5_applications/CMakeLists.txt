@@ -20,7 +20,8 @@ rmdp_add_library(experiment LAYER applications PEERS transfer
   SOURCES experiment/experiment.cpp experiment/output.cpp
     experiment/experiment_file.cpp experiment/toml_reading.cpp experiment/overrides.cpp
     experiment/experiment_reading.cpp experiment/part_reading.cpp experiment/part_keys.cpp
-    experiment/study_expansion.cpp experiment/resolved_json.cpp experiment/first_difference.cpp
+    experiment/study_expansion.cpp experiment/transfer_sources.cpp experiment/resolved_json.cpp
+    experiment/first_difference.cpp
     experiment/study.cpp experiment/sha256.cpp experiment/slurm_job.cpp
     experiment/statistics.cpp experiment/stored_study.cpp
     experiment/report.cpp experiment/report_groups.cpp experiment/tidy_csv.cpp

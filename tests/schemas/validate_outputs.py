@@ -148,7 +148,7 @@ name = "reuse"
 algorithm = "s2l"
 initial_temperature = 10.0
 seed_stream = 1000
-transfer = {{ from = "s2l", tasks = "others" }}
+transfer = {{ from = "s2l", tasks = "others", vary = ["goal"] }}
 """
 
 # The navigation study of the paper, cut down to seconds: the claims check needs its parts.

@@ -29,7 +29,7 @@ inline experiment::Study hand_study(std::size_t runs = 2, std::size_t episodes =
         {t, domain, "0123abcd", {{"goal", t == 0 ? "c14" : "c34"}}, domain.string()});
   study.parts.push_back({"sarsa", Algorithm::sarsa, {}, std::nullopt});
   study.parts.push_back({"s2l", Algorithm::s2l, {}, std::nullopt});
-  const experiment::TransferSource transfer{"s2l", {}, {}, false, {}, {}};
+  const experiment::TransferSource transfer{"s2l", {}, {}, false, {}, {}, {}};
   study.parts.push_back({"reuse", Algorithm::s2l, {}, transfer});
   std::map<std::string, std::string> ids;  // "part/task/run" -> id
   std::size_t serial = 0;

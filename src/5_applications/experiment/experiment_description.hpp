@@ -60,9 +60,13 @@ struct TransferDescription {
   std::string results_as_given;
   std::filesystem::path experiment;  ///< resolved against the experiment file's folder
   std::filesystem::path results;
+  /// Task parameters a source task may differ in from the target (`vary`); empty: every one.
+  std::vector<std::string> vary;
   Place place;  ///< of the `transfer` table
   Place from_place;
   Place experiment_place;
+  Place vary_place;                ///< of the `vary` array
+  std::vector<Place> vary_places;  ///< of each name in `vary`
 };
 
 struct PartDescription {

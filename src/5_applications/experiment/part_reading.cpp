@@ -89,12 +89,32 @@ void check_linked_policy_files(const EntryReader& r, const PartDescription& part
   }
 }
 
+/// `vary`: a non-empty list of distinct task parameter names (which ones the tasks have is
+/// checked when the study is expanded, against the source tasks).
+void read_vary(const toml::node& node, const std::string& key, const TomlPlaces& places,
+               TransferDescription& t) {
+  t.vary_place = places.at(node, key);
+  const toml::array& names = array_value(node, t.vary_place);
+  if (names.empty())
+    fail(t.vary_place,
+         "an empty array varies no task parameter; leave vary out to transfer from every task "
+         "of the same domain file");
+  for (const toml::node& element : names) {
+    const Place place = places.at(element, key);
+    std::string name = string_value(element, place);
+    if (std::find(t.vary.begin(), t.vary.end(), name) != t.vary.end())
+      fail(place, "repeats the task parameter " + name);
+    t.vary.push_back(std::move(name));
+    t.vary_places.push_back(place);
+  }
+}
+
 TransferDescription read_transfer(const ExperimentDescription& d, const toml::node& node,
                                   const std::string& path, const TomlPlaces& places) {
   TransferDescription t;
   t.place = places.at(node, path);
   const toml::table& table = table_value(node, t.place);
-  check_known_keys(table, {"from", "tasks", "experiment", "results"}, path, places);
+  check_known_keys(table, {"from", "tasks", "vary", "experiment", "results"}, path, places);
   const toml::node& from = required(table, "from", path, places);
   t.from_place = places.at(from, child_key(path, "from"));
   t.from = string_value(from, t.from_place);
@@ -105,6 +125,8 @@ TransferDescription read_transfer(const ExperimentDescription& d, const toml::no
       fail(place, "must be others (leave-one-out) or all, got \"" + which + "\"");
     t.include_own_task = which == "all";
   }
+  if (const toml::node* vary = table.get("vary"))
+    read_vary(*vary, child_key(path, "vary"), places, t);
   const toml::node* experiment = table.get("experiment");
   const toml::node* results = table.get("results");
   if (experiment != nullptr) {

@@ -26,6 +26,8 @@ nlohmann::json part_json(const PartDescription& part) {
                          {"tasks", t.include_own_task ? "all" : "others"},
                          {"experiment", t.experiment_as_given},
                          {"results", t.results_as_given}};
+    // Only when set, so that the resolved experiment of a file without it stays as it was.
+    if (!t.vary.empty()) entry["transfer"]["vary"] = t.vary;
   }
   return entry;
 }

@@ -52,6 +52,7 @@ Json transfer_json(const std::optional<TransferSource>& transfer) {
   j["experiment"] =
       transfer->experiment.empty() ? Json(nullptr) : Json(transfer->experiment_as_written);
   j["results"] = transfer->results.empty() ? Json(nullptr) : Json(transfer->results_as_written);
+  if (!transfer->vary.empty()) j["vary"] = transfer->vary;
   return j;
 }
 

@@ -98,6 +98,11 @@ std::optional<TransferSource> transfer_of(const fs::path& file, const Json& valu
   if (tasks != "all" && tasks != "others")
     fail(file, what + ".tasks must be \"all\" or \"others\", got \"" + tasks + "\"");
   t.include_own_task = tasks == "all";
+  if (const auto vary = value.find("vary"); vary != value.end()) {
+    if (!vary->is_array()) fail(file, what + ".vary must be an array of task parameter names");
+    for (std::size_t i = 0; i < vary->size(); ++i)
+      t.vary.push_back(text_of(file, (*vary)[i], what + ".vary[" + std::to_string(i) + "]"));
+  }
   for (const char* key : {"experiment", "results"}) {
     const auto it = value.find(key);
     if (it == value.end() || it->is_null()) continue;

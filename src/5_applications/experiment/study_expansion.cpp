@@ -3,31 +3,16 @@
 #include <algorithm>
 #include <map>
 #include <optional>
-#include <system_error>
 #include <tuple>
 #include <utility>
 
 #include "part_keys.hpp"
 #include "sha256.hpp"
 #include "toml_reading.hpp"
+#include "transfer_sources.hpp"
 
 namespace rmdp::experiment::detail {
 namespace {
-
-namespace fs = std::filesystem;
-
-fs::path canonical_or_same(const fs::path& path) {
-  std::error_code error;
-  fs::path canonical = fs::weakly_canonical(path, error);
-  return error ? path : canonical;
-}
-
-/// "keys_doors.rmdp, goal=c14": a task as messages name it.
-std::string task_text(const StudyTask& task) {
-  std::string text = task.domain_file.filename().string();
-  for (const auto& [name, value] : task.parameters) text += ", " + name + "=" + value;
-  return text;
-}
 
 std::vector<std::string> part_names(const ExperimentDescription& d) {
   std::vector<std::string> names;
@@ -40,12 +25,8 @@ std::string did_you_mean(const std::string& name, const std::vector<std::string>
   return close.empty() ? std::string() : "; did you mean " + close + "?";
 }
 
-/// A transfer source part must have one grid point and learn an abstract policy.
-void check_source_part(const Place& at, const std::string& where, Algorithm algorithm,
-                       const std::vector<std::string>& swept) {
-  if (!swept.empty())
-    fail(at, "the source part" + where + " sweeps " + swept.front() +
-                 ": a transfer source must have one grid point");
+/// A transfer source part must learn an abstract policy.
+void check_source_part(const Place& at, const std::string& where, Algorithm algorithm) {
   if (algorithm == Algorithm::sarsa)
     fail(at, "the source part" + where + " is sarsa, which learns no abstract policy");
 }
@@ -93,7 +74,7 @@ class PartOrder {
       for (auto it = on_path; it != path.end(); ++it) cycle += d_.parts[*it].name + " -> ";
       fail(t.from_place, "transfer sources form a cycle: " + cycle + d_.parts[s].name);
     }
-    check_source_part(t.from_place, " " + t.from, d_.parts[s].algorithm, d_.parts[s].swept());
+    check_source_part(t.from_place, " " + t.from, d_.parts[s].algorithm);
     visit(s, path);
     source_[p] = s;
     stage_[p] = 1 + *stage_[s];
@@ -110,7 +91,7 @@ class PartOrder {
       fail(t.from_place, t.experiment_as_given + " has no algorithm entry named \"" + t.from +
                              "\"" + did_you_mean(t.from, names));
     const StudyPart& source = other.parts[static_cast<std::size_t>(found - names.begin())];
-    check_source_part(t.from_place, where, source.algorithm, source.swept);
+    check_source_part(t.from_place, where, source.algorithm);
     std::size_t stage = 0;
     bool saved = true;
     std::size_t runs = 0;
@@ -137,32 +118,22 @@ class PartOrder {
   std::map<std::size_t, const Study*> external_;
 };
 
-/// Every grid point of a part: one value per parameter, keys in sorted order, the first key
-/// varying slowest.
-std::vector<std::vector<std::pair<std::string, const nlohmann::json*>>> grid_points(
-    const PartDescription& part) {
-  std::vector<std::vector<std::pair<std::string, const nlohmann::json*>>> points(1);
-  for (const auto& [key, values] : part.parameters) {
-    std::vector<std::vector<std::pair<std::string, const nlohmann::json*>>> next;
-    for (const auto& point : points)
-      for (const nlohmann::json& value : values.values) {
-        auto extended = point;
-        extended.emplace_back(key, &value);
-        next.push_back(std::move(extended));
-      }
-    points = std::move(next);
-  }
-  return points;
-}
-
 TransferSource transfer_source(const TransferDescription& t) {
   return TransferSource{t.from,
                         t.experiment,
                         t.results,
                         t.include_own_task,
                         t.experiment_as_given,
-                        t.results_as_given};
+                        t.results_as_given,
+                        t.vary};
 }
+
+/// The grid point of a transfer's source part that a target grid point takes: its position in
+/// this study's part, or the swept values of another study's runs.
+struct SourcePoint {
+  std::size_t internal = 0;
+  Assignments external;
+};
 
 class RunBuilder {
  public:
@@ -171,18 +142,25 @@ class RunBuilder {
 
   void add_part(std::size_t p) {
     const PartDescription& part = d_.parts[p];
-    for (const auto& point : grid_points(part))
+    const Study* other = order_.external(p);
+    std::optional<SourceTasks> source_tasks;
+    if (part.transfer)
+      source_tasks.emplace(*part.transfer, study_.tasks,
+                           other != nullptr ? other->tasks : study_.tasks, other != nullptr);
+    const std::vector<GridPoint> points = grid_points(part);
+    for (std::size_t g = 0; g < points.size(); ++g) {
+      const SourcePoint from = part.transfer ? source_point(p, points[g]) : SourcePoint{};
       for (const StudyTask& task : study_.tasks) {
         const std::vector<SourceRun> sources =
-            part.transfer ? task_sources(p, task) : std::vector<SourceRun>{};
-        for (std::size_t r = 0; r < d_.runs; ++r) add_run(p, point, task, r, sources);
+            source_tasks ? source_tasks->of(task) : std::vector<SourceRun>{};
+        for (std::size_t r = 0; r < d_.runs; ++r) add_run(p, g, points[g], task, r, sources, from);
       }
+    }
   }
 
  private:
-  void add_run(std::size_t p,
-               const std::vector<std::pair<std::string, const nlohmann::json*>>& point,
-               const StudyTask& task, std::size_t r, std::vector<SourceRun> sources) {
+  void add_run(std::size_t p, std::size_t g, const GridPoint& point, const StudyTask& task,
+               std::size_t r, std::vector<SourceRun> sources, const SourcePoint& from) {
     const PartDescription& part = d_.parts[p];
     RunSpec run;
     run.part = part.name;
@@ -203,72 +181,60 @@ class RunBuilder {
     if (part.transfer) run.transfer = transfer_source(*part.transfer);
     for (SourceRun& source : sources) source.run = r;
     run.sources = std::move(sources);
-    for (SourceRun& source : run.sources) source.id = id_of(source, p);
+    for (SourceRun& source : run.sources) source.id = id_of(source, p, from);
     run.save_abstract_policy = part.save_abstract_policy;
     run.save_q = part.save_q;
     run.stage = order_.stage(p);
     run.id = sha256_hex(resolved_settings_json(study_, run)).substr(0, 16);
-    ids_[{p, run.task, run.run}] = run.id;
+    ids_[{p, g, run.task, run.run}] = run.id;
     study_.runs.push_back(std::move(run));
   }
 
-  std::string id_of(const SourceRun& source, std::size_t target) const {
-    if (const std::optional<std::size_t> s = order_.internal_source(target))
-      return ids_.at({*s, source.task, source.run});
-    const Study& other = *order_.external(target);
-    const std::string& from = d_.parts[target].transfer->from;
-    for (const RunSpec& run : other.runs)
-      if (run.part == from && run.task == source.task && run.run == source.run) return run.id;
-    return {};
-  }
-
-  /// The tasks a run of part p on `task` takes its past policies from, in study task order.
-  std::vector<SourceRun> task_sources(std::size_t p, const StudyTask& task) const {
-    const TransferDescription& t = *d_.parts[p].transfer;
-    const Study* other = order_.external(p);
-    const std::vector<StudyTask>& tasks = other != nullptr ? other->tasks : study_.tasks;
-    const fs::path& domain = canonical(task.domain_file);
-    std::vector<SourceRun> sources;
-    for (const StudyTask& candidate : tasks) {
-      if (canonical(candidate.domain_file) != domain) continue;
-      const bool own = other != nullptr ? candidate.parameters == task.parameters
-                                        : candidate.index == task.index;
-      if (own && !t.include_own_task) continue;
-      sources.push_back(SourceRun{"", candidate.index, 0, other != nullptr ? t.results : fs::path(),
-                                  other != nullptr ? t.results_as_given : std::string()});
+  SourcePoint source_point(std::size_t p, const GridPoint& point) const {
+    const PartDescription& part = d_.parts[p];
+    SourcePoint from;
+    if (const std::optional<std::size_t> s = order_.internal_source(p)) {
+      from.internal = source_grid_point(part, point, d_.parts[*s]);
+      return from;
     }
-    if (sources.empty())
-      fail(t.place, "task " + std::to_string(task.index) + " (" + task_text(task) + ") has no " +
-                        (t.include_own_task ? "" : "other ") +
-                        "task of the same domain file to transfer from" +
-                        (other != nullptr ? " in " + t.experiment_as_given : std::string()));
-    return sources;
+    const Study& other = *order_.external(p);
+    for (const StudyPart& source : other.parts)
+      if (source.name == part.transfer->from)
+        from.external = other_source_grid_point(part, point, source, other);
+    return from;
   }
 
-  /// The canonical path of a domain file, looked up once.
-  const fs::path& canonical(const fs::path& file) const {
-    auto found = canonical_.find(file);
-    if (found == canonical_.end()) found = canonical_.emplace(file, canonical_or_same(file)).first;
-    return found->second;
+  std::string id_of(const SourceRun& source, std::size_t target, const SourcePoint& from) const {
+    if (const std::optional<std::size_t> s = order_.internal_source(target))
+      return ids_.at({*s, from.internal, source.task, source.run});
+    const Study& other = *order_.external(target);
+    const std::string& part = d_.parts[target].transfer->from;
+    for (const RunSpec& run : other.runs)
+      if (run.part == part && run.task == source.task && run.run == source.run &&
+          run.swept == from.external)
+        return run.id;
+    return {};
   }
 
   const ExperimentDescription& d_;
   Study& study_;
   const PartOrder& order_;
-  mutable std::map<fs::path, fs::path> canonical_;
-  std::map<std::tuple<std::size_t, std::size_t, std::size_t>, std::string> ids_;
+  /// Run ids by part, grid point, task and run number.
+  std::map<std::tuple<std::size_t, std::size_t, std::size_t, std::size_t>, std::string> ids_;
 };
 
-/// A transfer source saves its abstract policy, which a policy file cannot hold for linked
-/// action variables (a source has one grid point).
+/// A transfer source saves its abstract policy at every grid point, which a policy file cannot
+/// hold for linked action variables.
 void check_source_saves(const ExperimentDescription& d, std::size_t source, std::size_t target) {
   const ParameterValues& values = d.parts[source].parameters.at("action_variables");
-  if (values.places.empty() || values.values.front() != "linked") return;
-  const std::string entry = element_key("algorithm", source);
-  const std::string hint =
-      values.places.front().key.starts_with(entry + ".") ? "" : " (for " + entry + ")";
-  fail(values.places.front(), std::string(linked_not_saved) + hint + "; " + d.parts[target].name +
-                                  " transfers from this part, and a source saves its policy");
+  for (std::size_t i = 0; i < values.values.size() && i < values.places.size(); ++i) {
+    if (values.values[i] != "linked") continue;
+    const std::string entry = element_key("algorithm", source);
+    const std::string hint =
+        values.places[i].key.starts_with(entry + ".") ? "" : " (for " + entry + ")";
+    fail(values.places[i], std::string(linked_not_saved) + hint + "; " + d.parts[target].name +
+                               " transfers from this part, and a source saves its policy");
+  }
 }
 
 /// Fails when the study would have more than max_study_runs runs.

@@ -23,7 +23,8 @@ rmdp_add_test(test_stored_results
           test_report.cpp
   DEPENDS rmdp::experiment nlohmann_json::nlohmann_json)
 
-# Experiment files: expansion, seeds, ids, transfer, overrides, diagnostics; the documented example.
+# Experiment files: expansion, seeds, ids, transfer (sources by vary and grid point), overrides,
+# diagnostics; the documented example.
 rmdp_add_test(test_experiment_file
-  SOURCES test_experiment_file.cpp test_study.cpp test_experiments_doc.cpp
+  SOURCES test_experiment_file.cpp test_transfer_sources.cpp test_study.cpp test_experiments_doc.cpp
   DEPENDS rmdp::experiment OpenSSL::Crypto nlohmann_json::nlohmann_json)

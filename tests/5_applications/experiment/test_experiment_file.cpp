@@ -494,7 +494,7 @@ TEST_CASE("a bad override is reported as the override, not as a place in the fil
   // A key inside an overriding table is named after the override.
   CHECK(expect_error(f, two_parts, {{"algorithm.s2l.transfer", "{ from = \"concrete\" }"}}) ==
         prefix + "algorithm.s2l.transfer): algorithm[1].transfer.from: the source part concrete " +
-            "sweeps epsilon: a transfer source must have one grid point");
+            "is sarsa, which learns no abstract policy");
   CHECK(
       expect_error(f, "[experiment]\nname = \"x\"\nruns = 1\n", {{"algorithm.a.epsilon", "0.1"}}) ==
       prefix + "algorithm.a.epsilon): the file has no [[algorithm]] entries");

@@ -33,7 +33,7 @@ struct StudyTask {
 };
 
 /// Where a run's past policies come from (S2L-RL with reuse): the final Q_ab of runs of another
-/// part with the same run number.
+/// part with the same run number, at the grid point whose swept values are the target's.
 struct TransferSource {
   std::string part;                  ///< the source part's name
   std::filesystem::path experiment;  ///< empty: this study; else another experiment file
@@ -41,6 +41,10 @@ struct TransferSource {
   bool include_own_task = false;     ///< tasks = "all"; false: "others" (leave-one-out)
   std::string experiment_as_written;  ///< `experiment` as the file writes it: what is recorded
   std::string results_as_written;     ///< `results` as the file writes it: what is recorded
+  /// The task parameters in which a source task may differ from the target (`vary`): the
+  /// sources are the tasks equal to the target on every other parameter. Empty: every task of
+  /// the target's domain file.
+  std::vector<std::string> vary;
 };
 
 /// A source run of a transfer, as the target run's settings record it.

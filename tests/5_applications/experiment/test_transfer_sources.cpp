@@ -13,13 +13,17 @@
 #include <tuple>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "rmdp/5_applications/experiment/experiment_file.hpp"
+#include "rmdp/5_applications/experiment/report.hpp"
 #include "rmdp/5_applications/experiment/report_groups.hpp"
 #include "rmdp/5_applications/experiment/stored_study.hpp"
 #include "rmdp/5_applications/experiment/study.hpp"
 #include "rmdp/5_applications/experiment/study_runner.hpp"
 #include "rmdp/5_applications/experiment/transfer_matrix.hpp"
 #include "study_fixture.hpp"
+#include "support/test_support.hpp"
 
 using namespace rmdp;
 using namespace rmdp::experiment;
@@ -322,5 +326,19 @@ transfer = { from = "s2l", vary = ["goal"] }
     for (std::size_t t = 0; t < 4; ++t)
       for (std::size_t s = 0; s < 4; ++s)
         CHECK(m.has_source[t][s] == (m.sources[s].task == other_goal.at(m.targets[t])));
+  }
+  // The report's summary: a share only where a target had a source, one matrix per grid point.
+  ReportSettings report;
+  report.out = f.folder.path() / "report";
+  report.figures = false;
+  write_report(stored, report);
+  const nlohmann::json summary =
+      nlohmann::json::parse(rmdp::test::read_text(report.out / "summary.json"));
+  REQUIRE(summary["transfer"].size() == 2);
+  for (const nlohmann::json& m : summary["transfer"]) {
+    REQUIRE(m["share"].size() == 4);
+    for (std::size_t t = 0; t < 4; ++t)
+      for (std::size_t s = 0; s < 4; ++s)
+        CHECK(m["share"][t][s].is_null() != (s == other_goal.at(t)));
   }
 }

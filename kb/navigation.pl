@@ -2,8 +2,9 @@
     domain of Section 5.1 of the paper.  docs/navigation.md explains every definition and why.
 
     Provided by the compiler: the fluent at/1 (asserted per state), the type predicates cell/1,
-    room/1, corridor/1, door/1, marker/1, object/1, percent/1, and the task parameters
-    param(goal, Cell) and param(slip, Percent).  Provided by domains/navigation.map (a `kb
+    room/1, corridor/1, door/1, marker/1, object/1, percent/1, metric/1, tie_rule/1, cost/1, and
+    the task parameters param(goal, Cell), param(slip, Percent), param(distance, Metric),
+    param(ties, TieRule) and param(step_cost, Cost).  Provided by domains/navigation.map (a `kb
     include` before this file): map_rows/1, the ASCII map as a list of strings.
 
     Everything that depends only on the map and the task (cell numbering, regions, doors,
@@ -20,7 +21,7 @@
 :- use_module(library(solution_sequences)).
 
 :- dynamic square/4, adjacent/2, region_of/2, door_cells/3, marker_cell/2, goal_distance/2,
-           region_distance/2, sight/3.
+           cell_key/2, region_key/2, sight/3.
 
 % ------------------------------------------------------------------------------------- the map
 
@@ -210,10 +211,35 @@ within_two(N, Pairs) :-
 %  goal_distance(Cell, D): the length of a shortest path from Cell to the goal cell.
 :- param(goal, G), bfs_distances([G], Pairs), forall(member(N-D, Pairs), assertz(goal_distance(N, D))).
 
-%  region_distance(Region, D): the distance of the region's nearest cell to the goal.
-:- forall(( region_of(_, R), \+ region_distance(R, _) ),
-          ( aggregate_all(min(D), ( region_of(N, R), goal_distance(N, D) ), Min),
-            assertz(region_distance(R, Min)) )).
+%  The task's reading of "closer to the goal" (param distance, docs/navigation.md): every point
+%  the robot compares (a cell, the doorway between a door cell and its corridor cell) gets an
+%  integer KEY whose order is the order of its distance to the goal, so that comparisons are exact:
+%    path:      2 * the length of a shortest path over free cells (a doorway: 2 * the nearer of
+%               its two cells + 1, half-way between them);
+%    manhattan: |dx| + |dy| to the goal cell, walls ignored, in half cells (2 * |dx| + 2 * |dy|;
+%               a doorway is the mid-point of its two cells);
+%    euclidean: the straight line to the goal cell, walls ignored: the squared length in half
+%               cells ((2 dx)^2 + (2 dy)^2; the square root keeps the order).
+task_metric(Metric) :- param(distance, Metric).
+
+%  point_key(Metric, X2, Y2, Key): the key of the point at doubled coordinates X2, Y2 (a cell
+%  X, Y is 2X, 2Y; a doorway between two cells is at the sum of their coordinates).
+point_key(manhattan, X2, Y2, Key) :-
+    param(goal, G), square(G, GX, GY, _),
+    Key is abs(X2 - 2 * GX) + abs(Y2 - 2 * GY).
+point_key(euclidean, X2, Y2, Key) :-
+    param(goal, G), square(G, GX, GY, _),
+    Key is (X2 - 2 * GX) ^ 2 + (Y2 - 2 * GY) ^ 2.
+
+%  cell_key(Cell, Key) for the task's metric.
+:- task_metric(path) -> forall(goal_distance(N, D), ( K is 2 * D, assertz(cell_key(N, K)) ))
+   ; task_metric(M), forall(square(N, X, Y, _), ( X2 is 2 * X, Y2 is 2 * Y, point_key(M, X2, Y2, K),
+                                              assertz(cell_key(N, K)) )).
+
+%  region_key(Region, Key): the key of the region's nearest cell to the goal.
+:- forall(( region_of(_, R), \+ region_key(R, _) ),
+          ( aggregate_all(min(K), ( region_of(N, R), cell_key(N, K) ), Min),
+            assertz(region_key(R, Min)) )).
 
 %  sight(Cell, Seen, K): Seen is K <= 2 steps from Cell.
 :- forall(square(N, _, _, _), ( within_two(N, Pairs), forall(member(M-K, Pairs), assertz(sight(N, M, K))) )).
@@ -222,24 +248,38 @@ within_two(N, Pairs) :-
 
 % -------------------------------------------------------------------- distances of objects
 
-%  object_distance2(Object, D2): TWICE the distance of Object to the goal (integers, no
-%  floating point):
-%    door:     the doorway between the door cell and its corridor cell, half-way between the
-%              two: 2 * min(d(door cell), d(corridor cell)) + 1 (never equal to the agent's);
+%  object_key(Object, Key): the key of Object's distance to the goal:
+%    door:     the doorway between the door cell and its corridor cell (with the path metric
+%              half-way between the two, so never equal to the agent's);
 %    marker:   its cell;
 %    room, corridor: its nearest cell to the goal.
-object_distance2(Door, D2) :-
+object_key(Door, Key) :-
     door_cells(Door, N, C), !,
-    goal_distance(N, DN), goal_distance(C, DC),
-    D2 is 2 * min(DN, DC) + 1.
-object_distance2(Marker, D2) :-
+    doorway_key(N, C, Key).
+object_key(Marker, Key) :-
     marker_cell(Marker, N), !,
-    goal_distance(N, D), D2 is 2 * D.
-object_distance2(Region, D2) :-
-    region_distance(Region, D), D2 is 2 * D.
+    cell_key(N, Key).
+object_key(Region, Key) :-
+    region_key(Region, Key).
 
-%  agent_distance2(D2): twice the agent's distance to the goal.
-agent_distance2(D2) :- at(C), goal_distance(C, D), D2 is 2 * D.
+doorway_key(N, C, Key) :-
+    task_metric(path), !,
+    cell_key(N, KN), cell_key(C, KC),
+    Key is min(KN, KC) + 1.
+doorway_key(N, C, Key) :-
+    task_metric(M), square(N, XN, YN, _), square(C, XC, YC, _),
+    X2 is XN + XC, Y2 is YN + YC,
+    point_key(M, X2, Y2, Key).
+
+%  agent_key(Key): the key of the agent's cell.
+agent_key(Key) :- at(C), cell_key(C, Key).
+
+%  relative_side(ObjectKey, AgentKey, Side): the object is nearer to the goal than the agent
+%  (app) or farther (away); an object as near as the agent is neither, or counts as the task's
+%  param ties says (away or app).
+relative_side(K, A, app) :- K < A, !.
+relative_side(K, A, away) :- K > A, !.
+relative_side(_, _, Side) :- param(ties, Side), Side \== neither.
 
 % ------------------------------------------------------------------ the state predicates
 
@@ -284,8 +324,11 @@ seen_object(O) :- seeAdjRoom(O).
 seen_object(O) :- seeAdjCorridor(O).
 seen_object(O) :- marker_in_sight(O, _).
 
-appGoal(O) :- distinct(O, seen_object(O)), object_distance2(O, D2), agent_distance2(A2), D2 < A2.
-awayGoal(O) :- distinct(O, seen_object(O)), object_distance2(O, D2), agent_distance2(A2), D2 > A2.
+appGoal(O) :- object_side(O, app).
+awayGoal(O) :- object_side(O, away).
+
+object_side(O, Side) :-
+    distinct(O, seen_object(O)), object_key(O, K), agent_key(A), relative_side(K, A, Side).
 
 % ----------------------------------------------------------------------------- the motion
 
@@ -326,11 +369,12 @@ object_of_kind(corridor, O) :- seeAdjCorridor(O).
 object_of_kind(marker, O) :- marker_in_sight(O, _).
 
 %  empty_step(Side, Next): inside a room, Next is a neighbouring cell of the same room that is
-%  not a door and is nearer to (app) or farther from (away) the goal.
+%  not a door and is nearer to (app) or farther from (away) the goal by the task's metric (a step
+%  always changes the distance: ties cannot occur).
 empty_step(Side, Next) :-
-    at(C), region_of(C, R), room(R), goal_distance(C, D0),
+    at(C), region_of(C, R), room(R), cell_key(C, K0),
     adjacent(C, Next), region_of(Next, R), \+ door_cells(_, Next, _),
-    goal_distance(Next, D), closer(Side, D, D0).
+    cell_key(Next, K), closer(Side, K, K0).
 
 %  slip_probability(P): the task's slip probability (param slip = pN is N percent).
 slip_probability(P) :- param(slip, S), atom_concat(p, Digits, S), atom_number(Digits, N), P is N / 100.

@@ -212,19 +212,35 @@ std::vector<std::size_t> Abstraction::explore_groups(std::size_t& groups) const 
   return group;
 }
 
+// The action predicates explore_except rules out in sigma: those paired with a predicate of one
+// of its atoms.
+std::vector<PredicateId> Abstraction::excluded_action_predicates(AbstractStateId sigma) const {
+  std::vector<PredicateId> out;
+  for (const auto& [state_predicate, action_predicate] : view_.explore_exclusions)
+    for (const AbstractAtom& atom : sigmas_[sigma].atoms)
+      if (atom.predicate == state_predicate) {
+        out.push_back(action_predicate);
+        break;
+      }
+  return out;
+}
+
 // The abstract actions each sigma explores: the union of instantiable_actions over the non-goal
-// states of its explore group.
+// states of its explore group, or with explore_all every alpha of A_ab; less those of the action
+// predicates explore_except rules out in sigma.
 void Abstraction::collect_explored_actions() {
   const model::TabularRmdp& model = *model_;
   std::size_t groups = 0;
   const std::vector<std::size_t> group = explore_groups(groups);
   std::vector<std::vector<AbstractActionId>> group_alphas(groups);
-  for (StateId s = 0; s < model.num_states(); ++s) {
+  for (StateId s = 0; s < model.num_states() && !settings_.explore_all; ++s) {
     if (model.is_goal(s)) continue;
     const auto alphas = instantiable_actions(s);
     std::vector<AbstractActionId>& into = group_alphas[group[sigma_of_[s]]];
     into.insert(into.end(), alphas.begin(), alphas.end());
   }
+  std::vector<AbstractActionId> every(alphas_.size());
+  std::iota(every.begin(), every.end(), AbstractActionId{0});
   sigma_alpha_offset_.assign(1, 0);
   std::vector<AbstractActionId> union_of;
   for (AbstractStateId sigma = 0; sigma < sigmas_.size(); ++sigma) {
@@ -232,9 +248,19 @@ void Abstraction::collect_explored_actions() {
     for (const StateId s : members(sigma)) has_non_goal = has_non_goal || !model.is_goal(s);
     union_of.clear();
     // A sigma whose members are all goals explores nothing: the episode has ended there.
-    if (has_non_goal) union_of = group_alphas[group[sigma]];
+    if (has_non_goal) union_of = settings_.explore_all ? every : group_alphas[group[sigma]];
     std::sort(union_of.begin(), union_of.end());
     union_of.erase(std::unique(union_of.begin(), union_of.end()), union_of.end());
+    const std::vector<PredicateId> excluded = excluded_action_predicates(sigma);
+    const bool had_actions = !union_of.empty();
+    std::erase_if(union_of, [&](AbstractActionId alpha) {
+      return std::find(excluded.begin(), excluded.end(), alphas_[alpha].predicate) !=
+             excluded.end();
+    });
+    if (had_actions && union_of.empty())
+      throw SettingsError(
+          "AbstractionSettings::explore_except",
+          "leaves the abstract state '" + sigma_names_[sigma] + "' no abstract action to explore");
     sigma_alpha_.insert(sigma_alpha_.end(), union_of.begin(), union_of.end());
     sigma_alpha_offset_.push_back(sigma_alpha_.size());
   }

@@ -9,6 +9,33 @@ namespace {
 constexpr const char* abstracted_types_field = "AbstractionSettings::abstracted_types";
 constexpr const char* left_out_field = "AbstractionSettings::left_out_predicates";
 constexpr const char* explore_by_field = "AbstractionSettings::explore_by";
+constexpr const char* explore_all_field = "AbstractionSettings::explore_all";
+constexpr const char* explore_except_field = "AbstractionSettings::explore_except";
+
+// The explore_except entries as (state predicate, action predicate) ids.
+std::vector<std::pair<PredicateId, PredicateId>> resolve_exclusions(
+    const std::vector<ExploreExclusion>& exclusions, const model::Vocabulary& v,
+    const std::vector<bool>& described) {
+  std::vector<std::pair<PredicateId, PredicateId>> out;
+  for (const ExploreExclusion& e : exclusions) {
+    const std::string entry = " in the explore-except entry '" + to_string(e) + "'";
+    const auto p = v.find_predicate(e.predicate);
+    if (!p)
+      throw SettingsError(explore_except_field, "unknown predicate '" + e.predicate + "'" + entry);
+    if (!described[*p])
+      throw SettingsError(explore_except_field,
+                          "'" + e.predicate + "'" + entry +
+                              " is not part of the description (an action predicate, unobserved "
+                              "or left out)");
+    const auto a = v.find_predicate(e.action);
+    if (!a) throw SettingsError(explore_except_field, "unknown action '" + e.action + "'" + entry);
+    if (v.predicate(*a).kind != model::PredicateKind::action)
+      throw SettingsError(explore_except_field,
+                          "'" + e.action + "'" + entry + " is a state predicate, not an action");
+    out.emplace_back(*p, *a);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -28,6 +55,18 @@ std::optional<ActionVariables> action_variables_from_name(std::string_view name)
   if (name == "fresh") return ActionVariables::fresh;
   if (name == "linked") return ActionVariables::linked;
   return std::nullopt;
+}
+
+std::string to_string(const ExploreExclusion& exclusion) {
+  return exclusion.predicate + ":" + exclusion.action;
+}
+
+std::optional<ExploreExclusion> explore_exclusion_from_string(std::string_view text) {
+  const std::size_t colon = text.find(':');
+  if (colon == std::string_view::npos || colon == 0 || colon + 1 == text.size() ||
+      text.find(':', colon + 1) != std::string_view::npos)
+    return std::nullopt;
+  return ExploreExclusion{std::string(text.substr(0, colon)), std::string(text.substr(colon + 1))};
 }
 
 const char* to_string(Semantics semantics) {
@@ -103,6 +142,16 @@ DescriptionView resolve(const AbstractionSettings& settings, const model::Vocabu
                               "(an action predicate, unobserved or left out)");
     view.explore_context[*p] = true;
   }
+  if (settings.explore_all && !settings.explore_by.empty())
+    throw SettingsError(explore_by_field,
+                        "has no effect when every abstract action is explored "
+                        "(AbstractionSettings::explore_all)");
+  if (settings.explore_all && settings.action_variables == ActionVariables::linked)
+    throw SettingsError(explore_all_field,
+                        "cannot be combined with linked action variables "
+                        "(AbstractionSettings::action_variables = linked): a linked abstract "
+                        "action names the variables of the abstract state it was taken in");
+  view.explore_exclusions = resolve_exclusions(settings.explore_except, v, view.described);
   return view;
 }
 

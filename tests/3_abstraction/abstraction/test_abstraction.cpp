@@ -174,3 +174,72 @@ TEST_CASE("grounding draws uniformly from A_alpha ∩ A^s, else from A^s",
   CHECK_THROWS_AS(abs.grounding(99, 0, rng), std::invalid_argument);
   CHECK_THROWS_AS(abs.grounding(app, 99, rng), std::invalid_argument);
 }
+
+TEST_CASE("explore_all: every non-goal sigma explores A_ab, less its explore_except actions",
+          "[abstraction][explore]") {
+  const test::Navigation nav;
+  const Abstraction members_only(nav.model);
+  AbstractionSettings all;
+  all.explore_all = true;
+  const Abstraction every(nav.model, {}, all);
+  REQUIRE(every.num_abstract_actions() == 3);
+  REQUIRE(every.num_abstract_states() == members_only.num_abstract_states());
+  const std::vector<std::string> a_ab = {"goToDoorAppGoal(X)", "goToDoorAwayGoal(X)",
+                                         "goToEmptyAppGoal"};
+  for (AbstractStateId sigma = 0; sigma < every.num_abstract_states(); ++sigma) {
+    INFO(every.state_name(sigma));
+    if (sigma == every.sigma_of(4))  // the goal's own sigma
+      CHECK(every.abstract_actions(sigma).empty());
+    else
+      CHECK(action_names(every, every.abstract_actions(sigma)) == a_ab);
+  }
+  CHECK(every.mean_abstract_actions() > members_only.mean_abstract_actions());
+  // The corridor cannot see empty space: ruled out there, kept in the rooms.
+  all.explore_except = {{"inCorridor", "goToEmptyAppGoal"}};
+  const Abstraction paper_like(nav.model, {}, all);
+  for (const rmdp::StateId s : {0u, 1u, 2u, 3u, 9u})
+    CHECK(action_names(paper_like, paper_like.abstract_actions(paper_like.sigma_of(s))) == a_ab);
+  for (const rmdp::StateId s : {5u, 6u, 7u, 8u, 10u})
+    CHECK(action_names(paper_like, paper_like.abstract_actions(paper_like.sigma_of(s))) ==
+          std::vector<std::string>{"goToDoorAppGoal(X)", "goToDoorAwayGoal(X)"});
+}
+
+TEST_CASE("explore_except rules actions out of the instantiable ones and of explore_by's groups",
+          "[abstraction][explore]") {
+  const test::Navigation nav;
+  const Abstraction members_only(nav.model);
+  AbstractionSettings except;
+  except.explore_except = {{"inRoom", "goToEmptyAppGoal"}};
+  const Abstraction a(nav.model, {}, except);
+  CHECK(action_names(a, a.abstract_actions(a.sigma_of(1))) ==
+        std::vector<std::string>{"goToDoorAppGoal(X)"});
+  CHECK(action_names(a, a.abstract_actions(a.sigma_of(0))) ==
+        std::vector<std::string>{"goToDoorAppGoal(X)"});
+  // Corridor sigmas have no inRoom atom: what their members allow, as without the exclusion.
+  for (const rmdp::StateId s : {5u, 6u, 7u, 8u, 10u})
+    CHECK(action_names(a, a.abstract_actions(a.sigma_of(s))) ==
+          action_names(members_only, members_only.abstract_actions(members_only.sigma_of(s))));
+  // After explore_by's grouping: every corridor sigma explores the corridor's actions but one.
+  AbstractionSettings grouped;
+  grouped.explore_by = {"inRoom", "inCorridor"};
+  grouped.explore_except = {{"inCorridor", "goToDoorAwayGoal"}};
+  const Abstraction g(nav.model, {}, grouped);
+  for (const rmdp::StateId s : {5u, 6u, 7u, 8u, 10u})
+    CHECK(action_names(g, g.abstract_actions(g.sigma_of(s))) ==
+          std::vector<std::string>{"goToDoorAppGoal(X)"});
+  // An exclusion that leaves a sigma nothing to explore is an error naming the sigma; the goal's
+  // sigma, which explores nothing anyway, is no such case.
+  AbstractionSettings empty;
+  empty.explore_except = {{"nearGoal", "goToDoorAppGoal"}, {"nearGoal", "goToEmptyAppGoal"}};
+  try {
+    const Abstraction none(nav.model, {}, empty);
+    FAIL("no error");
+  } catch (const SettingsError& e) {
+    CHECK(e.setting() == "AbstractionSettings::explore_except");
+    CHECK_THAT(e.problem(), Contains("'inRoom(X) ∧ seeDoor(Y) ∧ appGoal(Y) ∧ nearGoal'"));
+  }
+  empty.explore_except.pop_back();
+  const Abstraction one_left(nav.model, {}, empty);
+  CHECK(action_names(one_left, one_left.abstract_actions(one_left.sigma_of(0))) ==
+        std::vector<std::string>{"goToEmptyAppGoal"});
+}

@@ -168,3 +168,84 @@ TEST_CASE("explore_by names state predicates of the description", "[domain][expl
   bad.explore_by = {"goToEmptyAppGoal"};
   CHECK_THROWS_AS(abstract_task(task, bad), SettingsError);
 }
+
+namespace {
+
+// The paper's action sets on the navigation domain (Section 5.1): every action predicate less
+// markers in rooms and empty space in corridors.
+AbstractionSettings papers_eight() {
+  AbstractionSettings s;
+  s.explore_all = true;
+  s.explore_except = {{"inRoom", "goToMarkerAppGoal"},
+                      {"inRoom", "goToMarkerAwayGoal"},
+                      {"inCorridor", "goToEmptyAppGoal"},
+                      {"inCorridor", "goToEmptyAwayGoal"}};
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("explore_all with the paper's exclusions: 8 abstract actions per navigation sigma",
+          "[domain][explore]") {
+  for (const char* goal : {"4", "12", "81", "95", "181"}) {
+    INFO("goal " << goal);
+    const domain::CompiledTask task = compile_shipped("navigation.rmdp", {{"goal", goal}});
+    const Abstraction abs = abstract_task(task, papers_eight());
+    REQUIRE(abs.num_abstract_actions() == 10);
+    std::size_t non_goal = 0;
+    for (AbstractStateId sigma = 0; sigma < abs.num_abstract_states(); ++sigma) {
+      const std::string& name = abs.state_name(sigma);
+      INFO(name);
+      const auto members = abs.members(sigma);
+      if (std::all_of(members.begin(), members.end(),
+                      [&](rmdp::StateId s) { return task.model.is_goal(s); })) {
+        CHECK(abs.abstract_actions(sigma).empty());
+        continue;
+      }
+      ++non_goal;
+      CHECK(abs.abstract_actions(sigma).size() == 8);
+      const bool room = name.find("inRoom(") != std::string::npos;
+      CHECK(room != (name.find("inCorridor(") != std::string::npos));  // exactly one region kind
+      for (const AbstractActionId alpha : abs.abstract_actions(sigma)) {
+        const std::string& action = abs.action_name(alpha);
+        CHECK(action.find(room ? "Marker" : "Empty") == std::string::npos);
+      }
+    }
+    CHECK(non_goal + 1 >= abs.num_abstract_states());
+    CHECK(abs.mean_abstract_actions() > 7.0);
+  }
+}
+
+TEST_CASE("explore_except alone leaves the navigation abstraction as it is", "[domain][explore]") {
+  // Rooms show no markers and corridors no empty space, so the exclusions rule out nothing a
+  // member can instantiate.
+  const domain::CompiledTask task = compile_shipped("navigation.rmdp", {{"goal", "4"}});
+  AbstractionSettings except = papers_eight();
+  except.explore_all = false;
+  const Abstraction plain = abstract_task(task), excepted = abstract_task(task, except);
+  REQUIRE(excepted.num_abstract_states() == plain.num_abstract_states());
+  for (AbstractStateId sigma = 0; sigma < plain.num_abstract_states(); ++sigma) {
+    CHECK(excepted.state_name(sigma) == plain.state_name(sigma));
+    const auto a = plain.abstract_actions(sigma), b = excepted.abstract_actions(sigma);
+    CHECK(std::vector<AbstractActionId>(a.begin(), a.end()) ==
+          std::vector<AbstractActionId>(b.begin(), b.end()));
+  }
+  CHECK(excepted.mean_abstract_actions() == plain.mean_abstract_actions());
+}
+
+TEST_CASE("explore_except and explore_all errors on the navigation domain", "[domain][explore]") {
+  const domain::CompiledTask task = compile_shipped("navigation.rmdp", {{"goal", "4"}});
+  AbstractionSettings bad = papers_eight();
+  bad.explore_except.push_back({"inKitchen", "goToEmptyAppGoal"});
+  CHECK_THROWS_WITH(
+      abstract_task(task, bad),
+      Catch::Contains("AbstractionSettings::explore_except") && Catch::Contains("inKitchen"));
+  bad = papers_eight();
+  bad.explore_except.push_back({"inRoom", "goToKitchen"});
+  CHECK_THROWS_WITH(abstract_task(task, bad),
+                    Catch::Contains("AbstractionSettings::explore_except") &&
+                        Catch::Contains("unknown action 'goToKitchen'"));
+  bad = papers_eight();
+  bad.explore_by = {"inRoom", "inCorridor"};
+  CHECK_THROWS_WITH(abstract_task(task, bad), Catch::Contains("AbstractionSettings::explore_by"));
+}

@@ -103,3 +103,68 @@ TEST_CASE("settings: explore_by names predicates of the description", "[settings
                     Contains("'nearGoal'") && Contains("not part of the description"));
   CHECK(setting_of_error(s, *v) == "AbstractionSettings::explore_by");
 }
+
+TEST_CASE("settings: the text form of an explore_except entry", "[settings][explore]") {
+  const ExploreExclusion e{"inRoom", "goToMarkerAppGoal"};
+  CHECK(to_string(e) == "inRoom:goToMarkerAppGoal");
+  CHECK(explore_exclusion_from_string("inRoom:goToMarkerAppGoal") == e);
+  CHECK(explore_exclusion_from_string(to_string(ExploreExclusion{"a", "b"})) ==
+        ExploreExclusion{"a", "b"});
+  for (const char* bad : {"", ":", "inRoom", "inRoom:", ":goToMarkerAppGoal", "a:b:c", "a::b"}) {
+    INFO(bad);
+    CHECK_FALSE(explore_exclusion_from_string(bad));
+  }
+  CHECK_FALSE(AbstractionSettings{}.explore_all);
+  CHECK(AbstractionSettings{}.explore_except.empty());
+}
+
+TEST_CASE("settings: explore_except pairs a described state predicate with an action predicate",
+          "[settings][errors][explore]") {
+  const auto v = test::navigation_vocabulary();
+  AbstractionSettings s;
+  s.explore_except = {{"inCorridor", "goToEmptyAppGoal"}, {"nearGoal", "goToDoorAwayGoal"}};
+  CHECK(setting_of_error(s, *v) == "no error");
+  CHECK(resolve(s, *v).explore_exclusions ==
+        std::vector<std::pair<PredicateId, PredicateId>>{
+            {*v->find_predicate("inCorridor"), *v->find_predicate("goToEmptyAppGoal")},
+            {*v->find_predicate("nearGoal"), *v->find_predicate("goToDoorAwayGoal")}});
+  CHECK(resolve(AbstractionSettings{}, *v).explore_exclusions.empty());
+  const auto error_of = [&](ExploreExclusion e, std::vector<std::string> left_out = {}) {
+    AbstractionSettings bad;
+    bad.explore_except = {std::move(e)};
+    bad.left_out_predicates = std::move(left_out);
+    CHECK(setting_of_error(bad, *v) == "AbstractionSettings::explore_except");
+    try {
+      resolve(bad, *v);
+    } catch (const SettingsError& x) {
+      return x.problem();
+    }
+    return std::string("no error");
+  };
+  CHECK_THAT(error_of({"inKitchen", "goToEmptyAppGoal"}),
+             Contains("unknown predicate 'inKitchen'") && Contains("'inKitchen:goToEmptyAppGoal'"));
+  CHECK_THAT(error_of({"inRoom", "goToKitchen"}), Contains("unknown action 'goToKitchen'"));
+  CHECK_THAT(error_of({"inRoom", "seeDoor"}), Contains("'seeDoor'") && Contains("not an action"));
+  CHECK_THAT(error_of({"goToEmptyAppGoal", "goToDoorAppGoal"}),
+             Contains("not part of the description"));
+  CHECK_THAT(error_of({"nearGoal", "goToDoorAppGoal"}, {"nearGoal"}),
+             Contains("not part of the description"));
+}
+
+TEST_CASE("settings: explore_all excludes explore_by and linked action variables",
+          "[settings][errors][explore]") {
+  const auto v = test::navigation_vocabulary();
+  AbstractionSettings s;
+  s.explore_all = true;
+  CHECK(setting_of_error(s, *v) == "no error");
+  s.explore_by = {"inRoom"};
+  CHECK(setting_of_error(s, *v) == "AbstractionSettings::explore_by");
+  CHECK_THROWS_WITH(resolve(s, *v),
+                    Contains("no effect") && Contains("(AbstractionSettings::explore_all)"));
+  s.explore_by.clear();
+  s.action_variables = ActionVariables::linked;
+  CHECK(setting_of_error(s, *v) == "AbstractionSettings::explore_all");
+  s.explore_all = false;
+  s.explore_by = {"inRoom"};
+  CHECK(setting_of_error(s, *v) == "no error");
+}

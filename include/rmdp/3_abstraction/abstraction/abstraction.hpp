@@ -64,7 +64,9 @@ struct AbstractionStatistics {
 class Abstraction {
  public:
   /// `observed`: per PredicateId, the compiled task's mask (CompiledTask::observed); empty means
-  /// every state predicate is observed. Throws AbstractionError on bad settings (see resolve()).
+  /// every state predicate is observed. Throws rmdp::SettingsError on bad settings (see resolve()),
+  /// also naming AbstractionSettings::explore_except when its exclusions leave a sigma that had
+  /// abstract actions to explore with none.
   explicit Abstraction(const model::TabularRmdp& model, const std::vector<bool>& observed = {},
                        const AbstractionSettings& settings = {});
   Abstraction(model::TabularRmdp&&, const std::vector<bool>& = {},
@@ -154,8 +156,10 @@ class Abstraction {
   }
   /// The abstract actions sigma explores (the paper's per-sigma action set, Section 5.1),
   /// increasing: those instantiable in at least one non-goal member of S_sigma, or, with
-  /// AbstractionSettings::explore_by, in a non-goal state of any sigma of the same context. Empty
-  /// when every member is a goal. Grounding one that is not instantiable in s falls back to A^s.
+  /// AbstractionSettings::explore_by, in a non-goal state of any sigma of the same context, or,
+  /// with AbstractionSettings::explore_all, every alpha of A_ab; in each case less the action
+  /// predicates AbstractionSettings::explore_except rules out for sigma's atoms. Empty when every
+  /// member is a goal. Grounding one that is not instantiable in s falls back to A^s.
   std::span<const AbstractActionId> abstract_actions(AbstractStateId sigma) const {
     return {sigma_alpha_.data() + sigma_alpha_offset_[sigma],
             sigma_alpha_offset_[sigma + 1] - sigma_alpha_offset_[sigma]};
@@ -182,6 +186,7 @@ class Abstraction {
   void abstract_actions_fresh();
   void index_instantiable_actions();
   std::vector<std::size_t> explore_groups(std::size_t& groups) const;
+  std::vector<PredicateId> excluded_action_predicates(AbstractStateId sigma) const;
   void collect_explored_actions();
 
   [[noreturn]] static void throw_per_action(const char* what);

@@ -1,10 +1,12 @@
 #pragma once
 // How much is abstracted, and how abstract states are read.
 
+#include <compare>
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "rmdp/0_base/base/error.hpp"
@@ -56,6 +58,20 @@ enum class ActionVariables {
   linked,
 };
 
+/// An abstract state with an atom of `predicate` does not explore the abstract actions of the
+/// action predicate `action` (AbstractionSettings::explore_except). Text form "PREDICATE:ACTION".
+struct ExploreExclusion {
+  std::string predicate;
+  std::string action;
+  friend bool operator==(const ExploreExclusion&, const ExploreExclusion&) = default;
+  friend auto operator<=>(const ExploreExclusion&, const ExploreExclusion&) = default;
+};
+
+/// "inRoom:goToMarkerAppGoal".
+std::string to_string(const ExploreExclusion& exclusion);
+/// The text form back: exactly one ':' with a non-empty name on each side; nullopt otherwise.
+std::optional<ExploreExclusion> explore_exclusion_from_string(std::string_view text);
+
 /// The amount of abstraction of a run. The defaults are the paper's abstraction.
 struct AbstractionSettings {
   /// Types whose constants are replaced by variables (a listed type covers its subtypes); the
@@ -73,6 +89,22 @@ struct AbstractionSettings {
   /// non-goal state whose sigma has the same context: on the navigation domain,
   /// {inRoom, inCorridor} gives the 8 actions possible in rooms / in corridors.
   std::vector<std::string> explore_by;
+  /// Every abstract action of A_ab is explored in every sigma with a non-goal member, less those
+  /// of explore_except, instead of the instantiable ones. The paper's agent "explore[s] just 8
+  /// abstract actions for each abstract state" (Section 5.1): all 10 action predicates of the
+  /// navigation domain less the two each kind of region rules out, which explore_except states.
+  /// An alpha that s cannot instantiate is grounded by the fallback (a uniform action of A^s).
+  /// Combined with a non-empty explore_by it is a SettingsError naming
+  /// AbstractionSettings::explore_by (explore_by would have no effect), and with
+  /// ActionVariables::linked one naming AbstractionSettings::explore_all (a linked alpha names
+  /// the variables of the sigma it was taken in, so A_ab is no set common to every sigma).
+  bool explore_all = false;
+  /// Abstract actions ruled out by an atom of sigma: a sigma with an atom of `predicate` (a state
+  /// predicate of the description) does not explore the abstract actions of the action predicate
+  /// `action`. Applies with and without explore_all and after explore_by's grouping. The paper's
+  /// restrictions on navigation: "inRoom:goToMarkerAppGoal", "inRoom:goToMarkerAwayGoal",
+  /// "inCorridor:goToEmptyAppGoal", "inCorridor:goToEmptyAwayGoal". Empty by default.
+  std::vector<ExploreExclusion> explore_except;
   Semantics semantics = Semantics::variant;
   /// Used by verification and ground_states(); the abstraction map itself does not depend on it.
   Substitution substitution = Substitution::plain;
@@ -102,16 +134,20 @@ struct DescriptionView {
   std::vector<bool> described;
   /// Per PredicateId: one of AbstractionSettings::explore_by.
   std::vector<bool> explore_context;
+  /// AbstractionSettings::explore_except resolved: (state predicate, action predicate) pairs.
+  std::vector<std::pair<PredicateId, PredicateId>> explore_exclusions;
 
   bool is_described(PredicateId p) const { return p < described.size() && described[p]; }
 };
 
 /// Resolves `settings` against `vocabulary`. `observed` is per PredicateId (the compiled task's
 /// mask); empty means every state predicate is observed. Throws rmdp::SettingsError naming the
-/// field (AbstractionSettings::abstracted_types, ::left_out_predicates, ::explore_by) on an unknown
-/// type, an unknown predicate, an action predicate among the left-out ones or an explore_by
-/// predicate outside the description; std::invalid_argument when `observed` is neither empty nor
-/// one entry per predicate.
+/// field (AbstractionSettings::abstracted_types, ::left_out_predicates, ::explore_by,
+/// ::explore_except, ::explore_all) on an unknown type, an unknown predicate, an action predicate
+/// among the left-out ones, an explore_by predicate or explore_except state predicate outside the
+/// description, an explore_except action that is no action predicate, explore_all with explore_by
+/// or with linked action variables; std::invalid_argument when `observed` is neither empty nor one
+/// entry per predicate.
 DescriptionView resolve(const AbstractionSettings& settings, const model::Vocabulary& vocabulary,
                         const std::vector<bool>& observed = {});
 

@@ -396,3 +396,93 @@ TEST_CASE("a navigation map that disagrees with the declared constants is reject
   INFO(message);
   CHECK_THAT(message, Catch::Matchers::Contains("the map defines the markers"));
 }
+
+namespace {
+
+domain::CompiledTask compile_reading(int goal, const std::string& distance,
+                                     const std::string& ties = "neither",
+                                     const std::string& step_cost = "h0") {
+  return domain::compile(domain::load_domain(navigation_path.string()),
+                         {{"goal", std::to_string(goal)},
+                          {"distance", distance},
+                          {"ties", ties},
+                          {"step_cost", step_cost}});
+}
+
+/// The number of states from which some action sequence reaches a goal.
+std::size_t states_reaching_goal(const model::TabularRmdp& model) {
+  const auto v = eval::value_iteration(model).values;
+  std::size_t n = 0;
+  for (rmdp::StateId s = 0; s < model.num_states(); ++s) n += model.is_goal(s) || v[s] > 0.0;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("the navigation task parameters default to the path reading, no ties, no step cost",
+          "[domains][navigation]") {
+  for (const int g : {4, 181}) {
+    const domain::CompiledTask implicit = compile_goal(g);
+    const domain::CompiledTask explicit_defaults = compile_reading(g, "path", "neither", "h0");
+    INFO("goal " << g);
+    REQUIRE(implicit.model.num_states() == explicit_defaults.model.num_states());
+    for (rmdp::StateId s = 0; s < implicit.model.num_states(); ++s)
+      CHECK(implicit.model.state_name(s) == explicit_defaults.model.state_name(s));
+    for (int cell = 1; cell <= 184; ++cell) {
+      INFO("cell " << cell);
+      CHECK(moves_of(implicit.model, cell).empty() == (cell == g));  // the goal is absorbing
+      CHECK(moves_of(implicit.model, cell) == moves_of(explicit_defaults.model, cell));
+    }
+  }
+}
+
+TEST_CASE("the navigation distance and ties parameters: Manhattan and straight-line readings",
+          "[domains][navigation]") {
+  using Moves = std::map<std::string, std::map<int, double>>;
+  // Goal 4 is column 4, row 1. On marker m3 (cell 57, column 5 of corridor a, row 5) the markers
+  // m2 (55, column 3) and m4 (59, column 7) are two steps away. By shortest path m2 is nearer the
+  // goal (through door d1); by Manhattan and straight-line distance m2 and the agent are exactly
+  // as far (|dx| = 1 for both), m4 is farther.
+  const Moves path = moves_of(compile_reading(4, "path").model, 57);
+  CHECK(path.count("goToMarkerAppGoal(m2)") == 1);
+  for (const std::string metric : {"manhattan", "euclidean"}) {
+    INFO(metric);
+    const Moves neither = moves_of(compile_reading(4, metric, "neither").model, 57);
+    CHECK(neither.count("goToMarkerAppGoal(m2)") == 0);
+    CHECK(neither.count("goToMarkerAwayGoal(m2)") == 0);
+    CHECK(neither.at("goToMarkerAwayGoal(m4)") == std::map<int, double>{{58, 1.0}});
+    const Moves away = moves_of(compile_reading(4, metric, "away").model, 57);
+    CHECK(away.at("goToMarkerAwayGoal(m2)") == std::map<int, double>{{56, 1.0}});
+    const Moves app = moves_of(compile_reading(4, metric, "app").model, 57);
+    CHECK(app.at("goToMarkerAppGoal(m2)") == std::map<int, double>{{56, 1.0}});
+  }
+  // Cell 35 inside room A (column 3, row 3): by Manhattan distance both 19 (up) and 36 (right)
+  // are one nearer the goal and 34 (left) one farther, as by path; straight-line distance agrees.
+  const Moves manhattan35 = moves_of(compile_reading(4, "manhattan").model, 35);
+  CHECK(manhattan35.at("goToEmptyAppGoal") == std::map<int, double>{{19, 0.5}, {36, 0.5}});
+  CHECK(manhattan35.at("goToEmptyAwayGoal") == std::map<int, double>{{34, 1.0}});
+  // Room B (cells 5-8, 20-23, 37-40) lies east of A: geometrically its floor nearest to the goal
+  // is its west wall, so without ties the robot east of m3 can never pass it westwards, and only
+  // the cells of A and around its door reach the goal. Counting ties as either side restores
+  // every route.
+  CHECK(states_reaching_goal(compile_reading(4, "path").model) == 184);
+  CHECK(states_reaching_goal(compile_reading(4, "manhattan", "neither").model) < 184);
+  for (const std::string metric : {"manhattan", "euclidean"})
+    for (const std::string ties : {"away", "app"}) {
+      INFO(metric << ", ties " << ties);
+      for (const int g : paper_goals)
+        CHECK(states_reaching_goal(compile_reading(g, metric, ties).model) == 184);
+    }
+}
+
+TEST_CASE("the navigation step_cost parameter adds a cost to every step, the goal's included",
+          "[domains][navigation]") {
+  const std::pair<const char*, double> costs[] = {
+      {"h0", 0.0}, {"h1", 0.01}, {"h2", 0.02}, {"h5", 0.05}};
+  for (const auto& [name, cost] : costs) {
+    INFO(name);
+    const domain::CompiledTask task = compile_reading(4, "path", "neither", name);
+    for (rmdp::StateId s = 0; s < task.model.num_states(); ++s)
+      CHECK(task.model.state_reward(s) == Approx((task.model.is_goal(s) ? 1.0 : 0.0) - cost));
+  }
+}

@@ -16,7 +16,8 @@
 # produces them. --build DIR takes the rmdp and rmdp_navigation_claims of that build folder as
 # they are; without it build/release is configured and built (Release, as ./scripts/quickstart.sh
 # does). --jobs J (default: every core) changes only the wall time. --work DIR keeps the studies in
-# DIR (default: a temporary folder, removed at the end); an existing study there is resumed.
+# DIR (default: a temporary folder, removed at the end); the runs of a study found there are not
+# run again (rmdp run resumes), so reuse DIR only while the code is unchanged.
 # Environment: RMDP_BUILD_ROOT (default <repo>/build) moves build/release elsewhere.
 set -euo pipefail
 

@@ -37,8 +37,9 @@ add_test(NAME docs.splice
 set_tests_properties(docs.splice PROPERTIES TIMEOUT 120 LABELS docs)
 
 # The generated tables and figures of the docs are what the code produces: the one documented
-# command, scripts/reproduce_docs.sh, in --check mode with this build's programs (the paper-scale
-# studies: about a minute of CPU time per study).
+# command, scripts/reproduce_docs.sh, in --check mode with this build's programs: the paper-scale
+# navigation study and, once it exists, the sensitivity study of its variants (about 5 minutes of
+# CPU time together). Registered once the claims program writes the fragments.
 set(claims_fragments OFF)
 file(GLOB claims_sources "${PROJECT_SOURCE_DIR}/examples/navigation/*.cpp")
 foreach(source IN LISTS claims_sources)

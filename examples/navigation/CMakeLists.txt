@@ -5,7 +5,9 @@
 # when it is installed (cmake/RmdpData.cmake), in the source tree otherwise.
 rmdp_add_executable(rmdp_navigation_claims
   SOURCES navigation_claims.cpp navigation_analysis.cpp navigation_numbers.cpp navigation_study.cpp
-  DEPENDS rmdp_cli_support rmdp::experiment rmdp::transfer rmdp::domain rmdp::abstraction
+          navigation_series.cpp navigation_variants.cpp navigation_fragments.cpp
+          navigation_overview.cpp
+  DEPENDS rmdp_cli_support rmdp::experiment rmdp::transfer rmdp::domain rmdp::dsl rmdp::abstraction
           rmdp::navigation CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(rmdp_navigation_claims PRIVATE
   RMDP_NAVIGATION_PLOT_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}")

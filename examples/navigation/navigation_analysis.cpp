@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "navigation_numbers.hpp"
+#include "navigation_series.hpp"
 #include "rmdp/0_base/base/version.hpp"
 #include "rmdp/4_learning/agents/episode_statistics.hpp"
 #include "rmdp/5_applications/experiment/statistics.hpp"
@@ -26,113 +27,10 @@ using rmdp::agents::EpisodeStatistics;
 using rmdp::agents::PolicyKind;
 using rmdp::experiment::Estimate;
 using rmdp::experiment::StoredRun;
-using Runs = std::vector<const StoredRun*>;
-using Series = std::vector<std::vector<double>>;
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr std::array<PolicyKind, 3> kinds{PolicyKind::concrete, PolicyKind::abstract,
                                           PolicyKind::past};
-
-// The per-run mean of series[i][from, to) (clipped), as an estimate over runs.
-Estimate mean_over(const Series& series, std::size_t from, std::size_t to) {
-  std::vector<double> means;
-  for (const std::vector<double>& s : series) {
-    const std::size_t hi = std::min(to, s.size());
-    if (from >= hi) continue;
-    means.push_back(std::accumulate(s.begin() + static_cast<std::ptrdiff_t>(from),
-                                    s.begin() + static_cast<std::ptrdiff_t>(hi), 0.0) /
-                    static_cast<double>(hi - from));
-  }
-  return rmdp::experiment::estimate(means);
-}
-
-// One number per episode per run.
-template <typename F>
-Series per_episode(const Runs& runs, F&& value) {
-  Series out;
-  out.reserve(runs.size());
-  for (const StoredRun* run : runs) {
-    std::vector<double> s;
-    s.reserve(run->episodes.size());
-    for (const EpisodeStatistics& e : run->episodes) s.push_back(value(e));
-    out.push_back(std::move(s));
-  }
-  return out;
-}
-
-// The evaluated episodes (1-based) and, per run, the values there. Every run has the same
-// schedule; a run that disagrees is an error in the study.
-struct Evaluated {
-  std::vector<std::size_t> episodes;
-  Series values;
-};
-
-Evaluated evaluated(const Runs& runs, double EpisodeStatistics::*field) {
-  Evaluated out;
-  for (const StoredRun* run : runs) {
-    std::vector<std::size_t> episodes;
-    std::vector<double> values;
-    for (const EpisodeStatistics& e : run->episodes)
-      if (!std::isnan(e.*field)) {
-        episodes.push_back(e.episode + 1);
-        values.push_back(e.*field);
-      }
-    if (out.values.empty())
-      out.episodes = episodes;
-    else if (episodes != out.episodes)
-      throw std::runtime_error("runs were evaluated after different episodes");
-    out.values.push_back(std::move(values));
-  }
-  return out;
-}
-
-Series cumulative(Series series) {
-  for (std::vector<double>& s : series) std::partial_sum(s.begin(), s.end(), s.begin());
-  return series;
-}
-
-// The first point (1-based episode) from which the mean curve stays at or above `fraction` of its
-// final value: how fast a learner settles, independent of where it settles.
-std::optional<std::size_t> settling_episode(const std::vector<std::size_t>& episodes,
-                                            const std::vector<Estimate>& c, double fraction) {
-  if (c.empty()) return std::nullopt;
-  const double target = fraction * c.back().mean;
-  std::optional<std::size_t> first;
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    if (c[k].mean >= target) {
-      if (!first) first = episodes[k];
-    } else {
-      first.reset();
-    }
-  }
-  return first;
-}
-
-// Shortest round-trip form, so that equal numbers give equal bytes; NaN as an empty field.
-std::string num(double v) {
-  if (std::isnan(v)) return {};
-  char buffer[64];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  if (error != std::errc()) throw std::runtime_error("number formatting failed");
-  return std::string(buffer, end);
-}
-
-nlohmann::json estimate_json(const Estimate& e) {
-  auto finite = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
-  return {{"n", e.n}, {"mean", finite(e.mean)}, {"sd", finite(e.sd)}, {"ci95", finite(e.ci95)}};
-}
-
-// The tidy curve files: one row per agent x quantity x window x episode.
-struct CurveRows {
-  std::ostringstream text;
-  CurveRows() { text << "agent,quantity,window,episode,n,mean,ci95\n"; }
-  void add(const std::string& agent, const std::string& quantity, std::size_t window,
-           const std::vector<std::size_t>& episodes, const std::vector<Estimate>& c) {
-    for (std::size_t k = 0; k < c.size(); ++k)
-      text << agent << ',' << quantity << ',' << window << ',' << episodes[k] << ',' << c[k].n
-           << ',' << num(c[k].mean) << ',' << num(c[k].ci95) << '\n';
-  }
-};
 
 class Analyser {
  public:
@@ -159,6 +57,7 @@ class Analyser {
     an_.figure3 = figure3_.text.str();
     an_.figure4 = figure4_.text.str();
     an_.report = rep_.str();
+    an_.numbers = x_;
     return std::move(an_);
   }
 
@@ -186,10 +85,14 @@ void Analyser::header(const std::string& command) {
   const StudySettings& s = study_.settings;
   nlohmann::json& js = an_.summary;
   js["format"] = "rmdp-navigation-claims";
-  js["format_version"] = 1;
+  js["format_version"] = 2;
   js["rmdp_version"] = rmdp::version();
   js["command"] = command;
   js["study"] = study_.folder.string();
+  js["variant"] = {{"column", study_.variant.column},
+                   {"label", study_.variant.label},
+                   {"task_parameters", assignments_json(study_.variant.task_parameters)},
+                   {"swept", assignments_json(study_.variant.swept)}};
   js["settings"] = {{"runs_per_task", s.runs_per_task},
                     {"episodes", s.episodes},
                     {"max_steps", s.max_steps},
@@ -217,8 +120,11 @@ void Analyser::header(const std::string& command) {
   const std::filesystem::path& domain = study_.domain_file;
   rep_ << "Reproduction of Figures 1, 3, 4 on "
        << (domain.parent_path().filename() / domain.filename()).string() << "\n";
-  rep_ << "study: " << study_.folder.string() << " (" << study_.stored.runs.size()
+  rep_ << "study: " << study_.folder.string() << " (" << study_.num_runs
        << " runs)\ncommand: " << command << "\n";
+  if (study_.num_variants > 1 || study_.variant.label != "default")
+    rep_ << "variant: " << study_.variant.column << " " << study_.variant.label << " ("
+         << settings_text(study_.variant) << ") of " << study_.num_variants << "\n";
   rep_ << "settings: " << n << " tasks x " << s.runs_per_task << " runs = " << n * s.runs_per_task
        << " runs per agent, " << s.episodes << " episodes of at most " << s.max_steps
        << " steps, seed " << s.seed << ", V^pi after episode 1 and every " << s.eval_every
@@ -422,11 +328,11 @@ void Analyser::transfer() {
     const double own = study_.own_abstract_value[b.target];
     char line[200];
     std::snprintf(line, sizeof line, "  %6s  %6s  %13zu  %20.1f  %18.1f  %10.4f  %9.4f  %6.4f\n",
-                  target.goal.c_str(), study_.tasks[b.source]->goal.c_str(), b.target_states,
-                  b.matched_states, b.known_states, b.value, own, target.optimal_value);
+                  target.goal.c_str(), b.source.c_str(), b.target_states, b.matched_states,
+                  b.known_states, b.value, own, target.optimal_value);
     rep_ << line;
     js.push_back({{"target", target.goal},
-                  {"source", study_.tasks[b.source]->goal},
+                  {"source", b.source},
                   {"target_abstract_states", b.target_states},
                   {"matched_states", b.matched_states},
                   {"known_states", b.known_states},
@@ -513,7 +419,28 @@ void Analyser::print_claims() {
   for (const Claim& c : an_.claims) {
     rep_ << "  [" << (c.holds ? "holds" : "FAILS") << "] " << c.id << ": " << c.paper
          << "\n          " << c.evidence << "\n";
-    js.push_back({{"id", c.id}, {"paper", c.paper}, {"holds", c.holds}, {"evidence", c.evidence}});
+    js.push_back({{"id", c.id},
+                  {"paper", c.paper},
+                  {"holds", c.holds},
+                  {"evidence", c.evidence},
+                  {"figures", c.figures}});
+  }
+  rep_ << "\n";
+  std::vector<std::pair<std::string, std::size_t>> sizes;
+  for (const auto& task : study_.tasks)
+    sizes.emplace_back(task->goal, task->abstraction.num_abstract_states());
+  an_.criteria = navigation_claims::decide_criteria(x_, an_.claims, sizes);
+  rep_ << "Search criteria: a variant on which the paper's results hold together\n";
+  nlohmann::json& criteria = an_.summary["criteria"];
+  criteria = nlohmann::json::array();
+  for (const Claim& c : an_.criteria) {
+    rep_ << "  [" << (c.holds ? "met" : "NOT MET") << "] " << c.id << ": " << c.paper
+         << "\n          " << c.evidence << "\n";
+    criteria.push_back({{"id", c.id},
+                        {"criterion", c.paper},
+                        {"holds", c.holds},
+                        {"evidence", c.evidence},
+                        {"figures", c.figures}});
   }
   rep_ << "\n";
   rep_ << "Learning time (sum over runs): ";

@@ -19,6 +19,8 @@ struct Analysis {
   std::string figure1, figure3, figure4;  ///< CSV: agent,quantity,window,episode,n,mean,ci95
   nlohmann::json summary;
   std::vector<Claim> claims;
+  std::vector<Claim> criteria;  ///< the search criteria (decide_criteria)
+  Numbers numbers;
   std::string report;
 };
 

@@ -1,10 +1,14 @@
 // The paper's claims checked on the navigation study (docs/reproduction.md): reads the output
 // folder that `rmdp run examples/navigation/navigation.toml` wrote and writes, into -o (default
 // DIR/claims), the curves of Figures 1, 3 and 4 as tidy CSV (mean and 95% confidence half-width,
-// Student's t, over tasks x runs), report.txt, summary.json, the figures (gnuplot: SVG, PNG and
-// PDF) and the map of the greedy policy learned by S2L-RL with reuse, each file atomically.
+// Student's t, over tasks x runs), report.txt, summary.json, fragments.md (the docs' tables), the
+// figures (gnuplot: SVG, PNG and PDF) and the map of the greedy policy learned by S2L-RL with
+// reuse, each file atomically. A study of several variants (navigation_variants.hpp) gets those
+// per variant in -o/<label>/, and variants.csv, report.txt, summary.json and fragments.md of all
+// of them side by side in -o.
 //
 //   rmdp_navigation_claims DIR [-o DIR/claims] [--window 10] [--require CLAIM]... [--no-plots]
+//                          [--variant LABEL]
 //
 // Output is a deterministic function of the study folder and the flags, except the times.
 // Exit status, as rmdp's (docs/cli.md): 0; 1 on an error (including a missing gnuplot, after the
@@ -27,6 +31,8 @@
 
 #include "flag_checks.hpp"
 #include "navigation_analysis.hpp"
+#include "navigation_fragments.hpp"
+#include "navigation_overview.hpp"
 #include "navigation_study.hpp"
 #include "removed_flags.hpp"
 #include "rmdp/0_base/base/atomic_file.hpp"
@@ -68,6 +74,7 @@ struct Options {
   std::string gnuplot = "gnuplot";
   bool no_plots = false;
   std::vector<std::string> require;
+  std::string variant;  // default: every variant
   std::string command_line;
 };
 
@@ -177,12 +184,9 @@ std::vector<std::string> draw_learned_policy(const Options& o, const NavigationS
   return written;
 }
 
-int run(const Options& o) {
-  const fs::path out_dir = o.out.empty() ? fs::path(o.study) / "claims" : fs::path(o.out);
-  rmdp::cli::check_output_folder_flag("--output", out_dir);
-  if (!o.domain.empty()) rmdp::cli::check_input_file_flag("--domain", o.domain);
-  const NavigationStudy study = load_navigation_study(o.study, o.domain);
-  Analysis an = analyse(study, o.window, o.command_line);
+// Every output of one variant into `out_dir`, summary.json last; the error of the figures, if any.
+std::optional<std::string> write_variant(const Options& o, const NavigationStudy& study,
+                                         Analysis& an, const fs::path& out_dir) {
   fs::create_directories(out_dir);
   // summary.json is the commit record of the folder: the old one goes before any output of this
   // check replaces another, and the new one is written last, so it only stands next to its own.
@@ -201,9 +205,11 @@ int run(const Options& o) {
   if (o.no_plots) {
     figures = draw_learned_policy(o, study, out_dir);  // the ASCII map only
   } else {
-    const std::string subtitle = std::to_string(study.tasks.size()) + " tasks × " +
-                                 std::to_string(study.settings.runs_per_task) + " runs, seed " +
-                                 std::to_string(study.settings.seed);
+    const std::string subtitle =
+        std::to_string(study.tasks.size()) + " tasks × " +
+        std::to_string(study.settings.runs_per_task) + " runs, seed " +
+        std::to_string(study.settings.seed) +
+        (study.num_variants > 1 ? ", " + study.variant.label : std::string());
     try {
       figures = draw_figures(o, out_dir, subtitle);
       const std::vector<std::string> maps = draw_learned_policy(o, study, out_dir);
@@ -213,27 +219,75 @@ int run(const Options& o) {
     }
   }
   an.summary["figures"] = figures;
+  an.summary["variants"] = nlohmann::json::array({variant_entry({&study, &an}, ".")});
   write_text(out_dir / "report.txt", an.report);
+  write_text(out_dir / "fragments.md", reproduction_fragments(an));
   write_text(out_dir / "summary.json", an.summary.dump(2) + "\n");
+  return plot_error;
+}
 
-  std::fputs(an.report.c_str(), stdout);
-  std::printf("wrote %s/{figure1,figure3,figure4}.csv, summary.json, report.txt%s\n",
-              out_dir.string().c_str(),
-              figures.size() > 1 ? " and the figures (SVG, PNG, PDF)" : "");
+// --require: every variant's claim; the evidence of each that fails.
+bool required_claims_hold(const Options& o, const std::vector<VariantResult>& results) {
+  bool failed = false;
+  for (const std::string& id : o.require)
+    for (const VariantResult& v : results)
+      for (const Claim& c : v.analysis->claims)
+        if (c.id == id && !c.holds) {
+          const std::string where = results.size() > 1 ? " in variant " + v.study->variant.column +
+                                                             " " + v.study->variant.label
+                                                       : std::string();
+          std::fprintf(stderr, "error: required claim %s does not hold%s: %s\n", id.c_str(),
+                       where.c_str(), c.evidence.c_str());
+          failed = true;
+        }
+  return !failed;
+}
+
+int run(const Options& o) {
+  const fs::path out_dir = o.out.empty() ? fs::path(o.study) / "claims" : fs::path(o.out);
+  rmdp::cli::check_output_folder_flag("--output", out_dir);
+  if (!o.domain.empty()) rmdp::cli::check_input_file_flag("--domain", o.domain);
+  const LoadedStudy loaded = load_navigation_study(o.study, o.domain, o.variant);
+  std::vector<Analysis> analyses;
+  for (const NavigationStudy& study : loaded.variants)
+    analyses.push_back(analyse(study, o.window, o.command_line));
+  std::vector<VariantResult> results;
+  for (std::size_t i = 0; i < analyses.size(); ++i)
+    results.push_back({&loaded.variants[i], &analyses[i]});
+  fs::create_directories(out_dir);
+  fs::remove(out_dir / "summary.json");
+  std::optional<std::string> plot_error;
+  if (results.size() == 1) {
+    Analysis& an = analyses.front();
+    plot_error = write_variant(o, loaded.variants.front(), an, out_dir);
+    std::fputs(an.report.c_str(), stdout);
+    std::printf(
+        "wrote %s/{figure1,figure3,figure4}.csv, summary.json, report.txt, fragments.md%s\n",
+        out_dir.string().c_str(),
+        an.summary["figures"].size() > 1 ? " and the figures (SVG, PNG, PDF)" : "");
+  } else {
+    for (std::size_t i = 0; i < analyses.size(); ++i) {
+      const std::optional<std::string> error = write_variant(
+          o, loaded.variants[i], analyses[i], out_dir / loaded.variants[i].variant.label);
+      if (error && !plot_error) plot_error = error;
+    }
+    const std::string report = overview_report(results, o.command_line);
+    write_text(out_dir / "variants.csv", variants_csv(results));
+    write_text(out_dir / "fragments.md", sensitivity_fragments(results));
+    write_text(out_dir / "report.txt", report);
+    write_text(out_dir / "summary.json", overview_summary(results, o.command_line).dump(2) + "\n");
+    std::fputs(report.c_str(), stdout);
+    std::printf(
+        "wrote %s/{variants.csv,fragments.md,report.txt,summary.json} and per variant "
+        "the outputs of one into %s/<label>/\n",
+        out_dir.string().c_str(), out_dir.string().c_str());
+  }
   if (plot_error) {
     std::fprintf(stderr, "error: %s (the CSVs, report.txt and summary.json are written)\n",
                  plot_error->c_str());
     return 1;
   }
-  bool failed = false;
-  for (const std::string& id : o.require)
-    for (const Claim& c : an.claims)
-      if (c.id == id && !c.holds) {
-        std::fprintf(stderr, "error: required claim %s does not hold: %s\n", id.c_str(),
-                     c.evidence.c_str());
-        failed = true;
-      }
-  return failed ? exit_claim_not_reproduced : 0;
+  return required_claims_hold(o, results) ? 0 : exit_claim_not_reproduced;
 }
 
 }  // namespace
@@ -260,8 +314,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--gnuplot", o.gnuplot, "the gnuplot program")->capture_default_str();
   app.add_flag("--no-plots", o.no_plots, "write the CSVs and the report, but draw no figures");
-  app.add_option("--require", o.require, "exit with status 4 unless this claim holds (repeatable)")
+  app.add_option("--require", o.require,
+                 "exit with status 4 unless this claim holds in every variant (repeatable)")
       ->check(CLI::IsMember(claim_ids));
+  app.add_option("--variant", o.variant,
+                 "check only this variant of the study (its label or V1, V2, ...), as a study of "
+                 "one variant")
+      ->check(rmdp::cli::non_empty_path());
   std::string footer = "Claims:";
   for (const std::string& id : claim_ids) footer += (footer.size() > 7 ? ", " : " ") + id;
   app.footer(footer + ".");

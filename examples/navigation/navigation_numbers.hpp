@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rmdp/5_applications/experiment/statistics.hpp"
@@ -27,7 +28,18 @@ struct Claim {
   std::string paper;  ///< what the paper says
   bool holds = false;
   std::string evidence;
+  std::string figures;  ///< the deciding numbers, short (for tables side by side)
 };
+
+/// The search for a variant on which the paper's results hold together: all claims, the paper's
+/// range of |S_ab| on every goal, and its policy usage of S2L-RL with reuse over all episodes
+/// (concrete / past / abstract) within `usage_tolerance` of each share.
+inline constexpr std::size_t paper_abstract_states_min = 23, paper_abstract_states_max = 32;
+inline constexpr std::array<double, 3> paper_usage{0.86, 0.10, 0.04};
+inline constexpr double usage_tolerance = 0.10;
+
+/// The criteria's ids, in decide_criteria's order.
+extern const std::vector<std::string> criterion_ids;
 
 /// What the report's sections compute and the claims compare.
 struct Numbers {
@@ -46,8 +58,16 @@ struct Numbers {
 /// The nine claims, in claim_ids' order.
 std::vector<Claim> decide_claims(const Numbers& x);
 
+/// The search criteria on the claims and |S_ab| of each goal ("goal", count), in criterion_ids'
+/// order; the last is "all-criteria".
+std::vector<Claim> decide_criteria(
+    const Numbers& x, const std::vector<Claim>& claims,
+    const std::vector<std::pair<std::string, std::size_t>>& abstract_states);
+
 /// `v` with `digits` decimals; "n/a" for NaN.
 std::string fixed(double v, int digits);
+/// A share in percent with one decimal ("n/a" for NaN).
+std::string percent(double share);
 /// "mean ± ci95".
 std::string pm(const rmdp::experiment::Estimate& e, int digits);
 

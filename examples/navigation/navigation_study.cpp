@@ -102,15 +102,16 @@ StudySettings settings_of(const NavigationStudy& study) {
   s.tau0_with_reuse = get<double>(reuse_file, reuse_learner, "initial_temperature");
   const auto [passive_file, passive_learner] = settings(passive);
   s.eval_every = get<std::size_t>(passive_file, passive_learner, "eval_every");
-  s.runs_per_task = static_cast<std::size_t>(
-      std::count_if(study.runs[sarsa].begin(), study.runs[sarsa].end(),
-                    [](const AgentRun& r) { return r.stored->task == 0; }));
+  s.runs_per_task =
+      static_cast<std::size_t>(std::count_if(study.runs[sarsa].begin(), study.runs[sarsa].end(),
+                                             [](const AgentRun& r) { return r.task == 0; }));
   return s;
 }
 
-AgentRun agent_run(const StoredRun& stored) {
+AgentRun agent_run(const StoredRun& stored, std::size_t task) {
   AgentRun run;
   run.stored = &stored;
+  run.task = task;
   const fs::path record = stored.folder / "run.json";
   const Json results = read_json(record).at("results");
   run.policy_values = get<std::vector<double>>(record, results, "policy_values");
@@ -159,20 +160,38 @@ fs::path policy_file(const NavigationStudy& study, const rmdp::experiment::Sourc
   return results / "runs" / source.id / "abstract_policy.json";
 }
 
-// The leave-one-out binds of every reuse run, and the targets' own abstract policy values.
-void bind_past_policies(NavigationStudy& study) {
+// A source task by its goal, and by its other task parameters too when they are not the target
+// variant's (sources from every task of the domain file, or from another experiment).
+std::string source_label(const NavigationStudy& study, const rmdp::experiment::StoredStudy& stored,
+                         const rmdp::experiment::SourceRun& source) {
+  if (!source.results.empty() || source.task >= stored.tasks.size())
+    return "task " + std::to_string(source.task + 1) +
+           (source.results.empty() ? "" : " of " + source.results.string());
+  const rmdp::experiment::StudyTask& task = stored.tasks[source.task];
+  std::string label = goal_of(task);
+  const auto& variant_tasks = study.variant.tasks;
+  if (std::find(variant_tasks.begin(), variant_tasks.end(), source.task) != variant_tasks.end())
+    return label;
+  std::string others;
+  for (const auto& [name, value] : task.parameters)
+    if (name != "goal") others += (others.empty() ? "" : ",") + name + "=" + value;
+  return label + " " + (others.empty() ? "defaults" : others);
+}
+
+// The binds of every reuse run's past policies, and the targets' own abstract policy values.
+void bind_past_policies(NavigationStudy& study, const rmdp::experiment::StoredStudy& stored) {
   const std::size_t n = study.tasks.size(), runs = study.settings.runs_per_task;
   std::map<std::pair<std::size_t, std::size_t>, BindSummary> binds;
   study.own_abstract_value.assign(n, 0.0);
   for (const AgentRun& run : study.runs[reuse]) {
     const StoredRun& target_run = *run.stored;
-    const Task& target = *study.tasks.at(target_run.task);
+    const Task& target = *study.tasks.at(run.task);
     for (const rmdp::experiment::SourceRun& source : target_run.sources) {
       const rmdp::transfer::BoundPastPolicy b = rmdp::transfer::load_past_policy(
           policy_file(study, source), target.abstraction, target.compiled.domain_name);
-      BindSummary& s = binds[{target_run.task, source.task}];
-      s.source = source.task;
-      s.target = target_run.task;
+      BindSummary& s = binds[{run.task, source.task}];
+      s.source = source_label(study, stored, source);
+      s.target = run.task;
       s.target_states = target.abstraction.num_abstract_states();
       s.value += rmdp::agents::policy_value(
           target.compiled.model,
@@ -190,10 +209,10 @@ void bind_past_policies(NavigationStudy& study) {
     study.binds.push_back(s);
   }
   for (const AgentRun& run : study.runs[s2l]) {
-    const Task& task = *study.tasks.at(run.stored->task);
+    const Task& task = *study.tasks.at(run.task);
     const rmdp::learn::QFunction q =
         abstract_q_of(run.stored->folder / "abstract_policy.json", task.abstraction);
-    study.own_abstract_value[run.stored->task] +=
+    study.own_abstract_value[run.task] +=
         rmdp::agents::policy_value(
             task.compiled.model,
             rmdp::agents::grounded_abstract_distribution(task.abstraction, q)) /
@@ -204,14 +223,14 @@ void bind_past_policies(NavigationStudy& study) {
 /// The study's domain file as found from its first run's provenance.json: study.json records it
 /// relative to the experiment file's folder (so that it is the same wherever `rmdp run` started),
 /// and provenance.json says where the experiment file was. Throws when that is not knowable.
-fs::path default_domain_file(const NavigationStudy& study) {
-  const std::string& written = study.stored.tasks.front().domain_file_as_written;
+fs::path default_domain_file(const rmdp::experiment::StoredStudy& stored) {
+  const std::string& written = stored.tasks.front().domain_file_as_written;
   const std::string hint = "the study records its domain file as \"" + written +
                            "\", relative to the experiment file's folder, ";
   if (fs::path(written).is_absolute()) return written;
-  if (study.stored.runs.empty())
+  if (stored.runs.empty())
     throw rmdp::Error(hint + "and has no run to tell where that was: name the file with --domain");
-  const fs::path provenance = study.stored.runs.front().folder / "provenance.json";
+  const fs::path provenance = stored.runs.front().folder / "provenance.json";
   std::ifstream in(provenance);
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
   const auto text = [&j](const char* key) {
@@ -232,30 +251,44 @@ fs::path default_domain_file(const NavigationStudy& study) {
   return domain;
 }
 
-void compile_tasks(NavigationStudy& study) {
-  for (const rmdp::experiment::StudyTask& t : study.stored.tasks)
-    if (t.domain_file_as_written != study.stored.tasks.front().domain_file_as_written)
-      throw rmdp::Error(study.folder.string() + ": the tasks come from more than one domain file");
-  if (study.domain_file.empty()) study.domain_file = default_domain_file(study);
-  if (!fs::exists(study.domain_file))
-    throw rmdp::Error("the study's domain file \"" + study.domain_file.string() +
+// The study's domain file: `domain_file` when given, else the one the study names.
+fs::path domain_file_of(const fs::path& folder, const rmdp::experiment::StoredStudy& stored,
+                        fs::path domain_file) {
+  for (const rmdp::experiment::StudyTask& t : stored.tasks)
+    if (t.domain_file_as_written != stored.tasks.front().domain_file_as_written)
+      throw rmdp::Error(folder.string() + ": the tasks come from more than one domain file");
+  if (domain_file.empty()) domain_file = default_domain_file(stored);
+  if (!fs::exists(domain_file))
+    throw rmdp::Error("the study's domain file \"" + domain_file.string() +
                       "\" is not there: name the file with --domain");
-  // The domain file is untrusted code: each task is loaded and compiled in a confined child, as
-  // rmdp run compiled it.
-  for (const rmdp::experiment::StudyTask& t : study.stored.tasks) {
-    std::string goal;
-    for (const auto& [name, value] : t.parameters)
-      if (name == "goal") goal = value;
-    if (goal.empty())
-      throw rmdp::Error(study.folder.string() + ": task " + std::to_string(t.index + 1) +
-                        " has no goal parameter");
-    const rmdp::domain::TaskAssignment assignment(t.parameters.begin(), t.parameters.end());
+  return domain_file;
+}
+
+// The domain file is untrusted code: each task the variants need is loaded and compiled in a
+// confined child, as rmdp run compiled it, once for all variants.
+void compile_tasks(const fs::path& folder, const fs::path& domain_file,
+                   const std::vector<Variant>& variants, LoadedStudy& loaded) {
+  loaded.compiled.resize(loaded.stored.tasks.size());
+  for (const Variant& v : variants)
+    for (std::size_t t : v.tasks) {
+      if (loaded.compiled[t]) continue;
+      const rmdp::experiment::StudyTask& task = loaded.stored.tasks.at(t);
+      if (goal_of(task).empty())
+        throw rmdp::Error(folder.string() + ": task " + std::to_string(task.index + 1) +
+                          " has no goal parameter");
+      const rmdp::domain::TaskAssignment assignment(task.parameters.begin(), task.parameters.end());
+      loaded.compiled[t] = std::make_unique<rmdp::domain::CompiledTask>(
+          rmdp::domain::compile_file_confined(domain_file.string(), assignment).task);
+    }
+}
+
+// The variant's tasks under its abstraction settings, checked against the runs.
+void build_tasks(NavigationStudy& study, const LoadedStudy& loaded) {
+  for (std::size_t t : study.variant.tasks)
     study.tasks.push_back(std::make_unique<Task>(
-        goal, rmdp::domain::compile_file_confined(study.domain_file.string(), assignment).task,
-        study.settings.abstraction));
-  }
+        goal_of(loaded.stored.tasks.at(t)), *loaded.compiled.at(t), study.settings.abstraction));
   for (const AgentRun& run : study.runs[passive]) {
-    Task& task = *study.tasks.at(run.stored->task);
+    Task& task = *study.tasks.at(run.task);
     if (run.stored->num_abstract_states != task.abstraction.num_abstract_states() ||
         run.stored->num_states != task.abstraction.num_states())
       throw rmdp::Error(study.folder.string() + ": the domain file of task " + task.goal +
@@ -268,10 +301,10 @@ void compile_tasks(NavigationStudy& study) {
 
 }  // namespace
 
-Task::Task(std::string g, rmdp::domain::CompiledTask c,
+Task::Task(std::string g, const rmdp::domain::CompiledTask& c,
            const rmdp::abstraction::AbstractionSettings& settings)
     : goal(std::move(g)),
-      compiled(std::move(c)),
+      compiled(c),
       abstraction(rmdp::abstraction::abstract_task(compiled, settings)) {}
 
 std::vector<const StoredRun*> NavigationStudy::runs_of(Agent a) const {
@@ -280,30 +313,33 @@ std::vector<const StoredRun*> NavigationStudy::runs_of(Agent a) const {
   return out;
 }
 
-NavigationStudy load_navigation_study(const fs::path& folder, const fs::path& domain_file) {
-  const auto start = std::chrono::steady_clock::now();
-  NavigationStudy study;
-  study.folder = folder;
-  study.domain_file = domain_file;
-  study.stored = rmdp::experiment::load_stored_study(folder);
-  if (!study.stored.missing.empty())
-    throw rmdp::Error(folder.string() + ": " + std::to_string(study.stored.missing.size()) +
-                      " runs of the study are missing (the claims need all of them; `rmdp run` "
-                      "the experiment file again to finish it)");
+namespace {
+
+// The variants `only` names (a label or a column), or all of them.
+std::vector<Variant> selected(std::vector<Variant> variants, const std::string& only,
+                              const fs::path& folder) {
+  if (only.empty()) return variants;
+  std::string known;
+  for (Variant& v : variants) {
+    if (v.label == only || v.column == only) return {std::move(v)};
+    known += (known.empty() ? "" : ", ") + v.column + " " + v.label;
+  }
+  throw rmdp::Error(folder.string() + ": the study has no variant \"" + only +
+                    "\" (its variants: " + known + ")");
+}
+
+void load_variant(NavigationStudy& study, const LoadedStudy& loaded) {
+  const Variant& v = study.variant;
   for (std::size_t a = 0; a < num_agents; ++a) {
-    if (std::none_of(study.stored.parts.begin(), study.stored.parts.end(),
-                     [&](const auto& p) { return p.name == agent_id[a]; }))
-      throw rmdp::Error(
-          folder.string() + ": the study has no part named \"" + agent_id[a] +
-          "\" (the claims check needs the parts of examples/navigation/navigation.toml)");
-    for (const StoredRun& run : study.stored.runs)
-      if (run.part == agent_id[a]) study.runs[a].push_back(agent_run(run));
-    if (study.runs[a].empty())
-      throw rmdp::Error(folder.string() + ": the part \"" + agent_id[a] + "\" has no runs");
+    for (const StoredRun* run : v.runs[a]) {
+      const auto local = std::find(v.tasks.begin(), v.tasks.end(), run->task) - v.tasks.begin();
+      study.runs[a].push_back(agent_run(*run, static_cast<std::size_t>(local)));
+    }
     for (const AgentRun& run : study.runs[a]) study.seconds[a] += run.wall_seconds;
+    study.num_runs += study.runs[a].size();
   }
   study.settings = settings_of(study);
-  compile_tasks(study);
+  build_tasks(study, loaded);
   // Figure 1's Concrete curve is the evaluated concrete level of the Abs-passive runs; it stands
   // for Sarsa(lambda) only while S2lRl following pi_c reproduces SarsaLambda::run_episode bit for
   // bit (s2l_rl.hpp promises it). If that ever breaks, say so instead of plotting the wrong curve.
@@ -315,10 +351,47 @@ NavigationStudy load_navigation_study(const fs::path& folder, const fs::path& do
         "they have the same seeds (S2lRl following pi_c no longer reproduces "
         "SarsaLambda::run_episode): Figure 1's Concrete curve would not be Sarsa(lambda)'s; "
         "evaluate the Sarsa(lambda) runs instead");
-  bind_past_policies(study);
-  study.load_seconds =
+  bind_past_policies(study, loaded.stored);
+}
+
+}  // namespace
+
+LoadedStudy load_navigation_study(const fs::path& folder, const fs::path& domain_file,
+                                  const std::string& only_variant) {
+  const auto start = std::chrono::steady_clock::now();
+  LoadedStudy loaded;
+  loaded.stored = rmdp::experiment::load_stored_study(folder);
+  const rmdp::experiment::StoredStudy& stored = loaded.stored;
+  if (!stored.missing.empty())
+    throw rmdp::Error(folder.string() + ": " + std::to_string(stored.missing.size()) +
+                      " runs of the study are missing (the claims need all of them; `rmdp run` "
+                      "the experiment file again to finish it)");
+  for (std::size_t a = 0; a < num_agents; ++a) {
+    if (std::none_of(stored.parts.begin(), stored.parts.end(),
+                     [&](const auto& p) { return p.name == agent_id[a]; }))
+      throw rmdp::Error(
+          folder.string() + ": the study has no part named \"" + agent_id[a] +
+          "\" (the claims check needs the parts of examples/navigation/navigation.toml)");
+    if (std::none_of(stored.runs.begin(), stored.runs.end(),
+                     [&](const StoredRun& r) { return r.part == agent_id[a]; }))
+      throw rmdp::Error(folder.string() + ": the part \"" + agent_id[a] + "\" has no runs");
+  }
+  const fs::path domain = domain_file_of(folder, stored, domain_file);
+  const std::vector<Variant> all = group_variants(stored, folder, parameter_defaults(domain));
+  const std::vector<Variant> variants = selected(all, only_variant, folder);
+  compile_tasks(folder, domain, variants, loaded);
+  for (const Variant& v : variants) {
+    NavigationStudy& study = loaded.variants.emplace_back();
+    study.folder = folder;
+    study.domain_file = domain;
+    study.variant = v;
+    study.num_variants = all.size();
+    load_variant(study, loaded);
+  }
+  const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return study;
+  for (NavigationStudy& study : loaded.variants) study.load_seconds = seconds;
+  return loaded;
 }
 
 }  // namespace navigation_claims

@@ -1,7 +1,7 @@
 #pragma once
 // The navigation study's output folder (examples/navigation/navigation.toml, run by `rmdp run`)
-// read back for the claims check: the five learners' runs per task, the compiled tasks, and how the
-// leave-one-out past policies matched each target task.
+// read back for the claims check: per variant (navigation_variants.hpp) the five learners' runs per
+// task, the compiled tasks, and how the past policies matched each target task.
 
 #include <array>
 #include <cstddef>
@@ -11,17 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "navigation_variants.hpp"
 #include "rmdp/2_front_end/domain/compiler.hpp"
 #include "rmdp/3_abstraction/abstraction/abstraction.hpp"
 #include "rmdp/3_abstraction/abstraction/settings.hpp"
 #include "rmdp/5_applications/experiment/stored_study.hpp"
 
 namespace navigation_claims {
-
-/// The study's parts, by the names navigation.toml gives them.
-enum Agent : std::size_t { sarsa, active, passive, s2l, reuse, num_agents };
-inline constexpr std::array<const char*, num_agents> agent_id{"sarsa", "abs_active", "abs_passive",
-                                                              "s2l", "s2l_reuse"};
 
 /// The settings the study's runs were made with, as their run.json files record them.
 struct StudySettings {
@@ -42,19 +38,21 @@ struct StudySettings {
   rmdp::abstraction::AbstractionSettings abstraction;
 };
 
-/// One task: the compiled goal and its abstraction (which refers to the model, so neither moves).
+/// One task of a variant: the compiled goal (shared by the variants) and its abstraction under the
+/// variant's settings (which refers to the model, so neither moves).
 struct Task {
   std::string goal;
-  rmdp::domain::CompiledTask compiled;
+  const rmdp::domain::CompiledTask& compiled;
   rmdp::abstraction::Abstraction abstraction;
   double optimal_value = 0.0;  ///< V*, as the evaluated runs record it
-  Task(std::string g, rmdp::domain::CompiledTask c,
+  Task(std::string g, const rmdp::domain::CompiledTask& c,
        const rmdp::abstraction::AbstractionSettings& settings);
 };
 
 /// One finished run and what its run.json and provenance.json add to the stored episodes.
 struct AgentRun {
   const rmdp::experiment::StoredRun* stored = nullptr;
+  std::size_t task = 0;               ///< index into the variant's tasks
   std::vector<double> policy_values;  ///< S2L-RL's final W_j
   std::vector<std::size_t> policy_counts;
   double wall_seconds = 0.0;
@@ -62,7 +60,8 @@ struct AgentRun {
 
 /// How one target task's past policies matched it, averaged over runs.
 struct BindSummary {
-  std::size_t source = 0, target = 0;
+  std::size_t target = 0;       ///< index into the variant's tasks
+  std::string source;           ///< its goal; with the source's variant when that is another one
   double matched_states = 0.0;  ///< file entries that are sigmas of the target
   double known_states = 0.0;    ///< target sigmas with advice
   double dropped_actions = 0.0;
@@ -70,11 +69,14 @@ struct BindSummary {
   double value = 0.0;  ///< V^pi on the target of the past policy followed greedily (no epsilon)
 };
 
+/// One variant of the study, with everything the analysis needs.
 struct NavigationStudy {
   std::filesystem::path folder;
   /// The domain file the tasks are compiled from: the study's, or the one the caller names.
   std::filesystem::path domain_file;
-  rmdp::experiment::StoredStudy stored;
+  Variant variant;
+  std::size_t num_variants = 1;  ///< of the study
+  std::size_t num_runs = 0;      ///< the variant's
   StudySettings settings;
   std::vector<std::unique_ptr<Task>> tasks;
   /// runs[agent]: task-major, then run number (the paper's "150 executions").
@@ -90,14 +92,24 @@ struct NavigationStudy {
   std::vector<const rmdp::experiment::StoredRun*> runs_of(Agent a) const;
 };
 
+/// A study read back: its stored runs, the compiled tasks and the variants that refer to both
+/// (moving it keeps them valid).
+struct LoadedStudy {
+  rmdp::experiment::StoredStudy stored;
+  std::vector<std::unique_ptr<rmdp::domain::CompiledTask>> compiled;  ///< per study task, or null
+  std::vector<NavigationStudy> variants;
+};
+
 /// Reads the study in `folder` (written by `rmdp run` from navigation.toml or a file with the same
-/// parts), compiles its tasks and binds the reuse runs' past policies to their targets. The tasks
-/// are compiled from `domain_file` when it is given, else from the study's domain file, found
-/// relative to where the experiment file was when the study ran (its runs' provenance.json).
-/// Throws rmdp::Error when the folder
-/// is not such a study, runs are missing (naming how many), or a task no longer compiles to the
+/// parts), compiles its tasks and binds the reuse runs' past policies to their targets, per
+/// variant. The tasks are compiled from `domain_file` when it is given, else from the study's
+/// domain file, found relative to where the experiment file was when the study ran (its runs'
+/// provenance.json). With `only_variant` (a label or a column name such as "V2") only that variant
+/// is read. Throws rmdp::Error when the folder is not such a study, runs are missing (naming how
+/// many), a variant is incomplete, `only_variant` names none, or a task no longer compiles to the
 /// study's.
-NavigationStudy load_navigation_study(const std::filesystem::path& folder,
-                                      const std::filesystem::path& domain_file = {});
+LoadedStudy load_navigation_study(const std::filesystem::path& folder,
+                                  const std::filesystem::path& domain_file = {},
+                                  const std::string& only_variant = {});
 
 }  // namespace navigation_claims

@@ -48,12 +48,21 @@ MUTATIONS = {
     "report": [("del", ["groups", 0, "return"]), ("set", ["format"], "rmdp-report/1"),
                ("set", ["groups", 0, "steps", "early", "n"], -1)],
     "navigation-claims": [("del", ["claims"]), ("set", ["settings", "lambda"], 0.9),
-                          ("set", ["settings", "max_steps"], None)],
+                          ("set", ["settings", "max_steps"], None),
+                          ("set", ["variants", 0, "claims", 0, "holds"], "yes")],
+    # The same schema, on the summary of a study of several variants (KIND:what names the schema
+    # KIND for another kind of document of it).
+    "navigation-claims:variants": [("del", ["variants", 1]), ("set", ["format_version"], 1),
+                                   ("del", ["variants", 0, "criteria"]),
+                                   ("set", ["variants", 1, "column"], "X2")],
 }
+
+# A study of two variants: the paper's goals with the domain's defaults and with 10% slip.
+NAVIGATION_VARIANTS = 'domain.0.tasks=[{goal=[4,12,81,95,181]},{goal=[4,12,81,95,181],slip="p10"}]'
 
 
 def schema_file(source, kind):
-    return os.path.join(source, "docs", "schemas", kind + ".schema.json")
+    return os.path.join(source, "docs", "schemas", kind.split(":")[0] + ".schema.json")
 
 
 def load(path):
@@ -64,7 +73,7 @@ def load(path):
 def check_metaschemas(source):
     files = sorted(glob.glob(os.path.join(source, "docs", "schemas", "*.schema.json")))
     kinds = {os.path.basename(f)[: -len(".schema.json")] for f in files}
-    if kinds != set(MUTATIONS):
+    if kinds != {kind.split(":")[0] for kind in MUTATIONS}:
         sys.exit("schemas %s and tested outputs %s differ" % (sorted(kinds), sorted(MUTATIONS)))
     for f in files:
         schema = load(f)
@@ -207,6 +216,11 @@ def produce(source, work, rmdp, claims):
         # Exit 4: a claim of the paper is not reproduced on so few episodes.
         run([claims, "navigation", "-o", "claims", "--no-plots"], work, allowed=(0, 4))
         out.append(("navigation-claims", "claims/summary.json"))
+        variants = [rmdp, "run", navigation, "-o", "variants", "--no-progress"]
+        run(variants + args[len(variants):] + ["--set", NAVIGATION_VARIANTS], work)
+        run([claims, "variants", "-o", "variants-claims", "--no-plots"], work, allowed=(0, 4))
+        out.append(("navigation-claims:variants", "variants-claims/summary.json"))
+        out.append(("navigation-claims", "variants-claims/slip=p10/summary.json"))
     return [(kind, os.path.join(work, path)) for kind, path in out]
 
 

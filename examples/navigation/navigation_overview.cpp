@@ -1,5 +1,6 @@
 #include "navigation_overview.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -85,8 +86,10 @@ std::string overview_report(const std::vector<VariantResult>& variants,
       << first.folder.string() << "\ncommand: " << command << "\n";
   out << "each variant's report, tables and figures are in its folder (-o/<label>/)\n\n";
   out << "Variants\n";
+  std::size_t width = 0;
+  for (const VariantResult& v : variants) width = std::max(width, v.study->variant.label.size());
   for (const VariantResult& v : variants)
-    out << "  " << padded(v.study->variant.column, 4) << padded(v.study->variant.label, 24) << " "
+    out << "  " << padded(v.study->variant.column, 4) << padded(v.study->variant.label, width + 2)
         << settings_text(v.study->variant) << "\n";
   out << "\nThe paper's claims (a difference counts only when the 95% CIs do not overlap)\n";
   table(out, variants, &Analysis::claims, "holds", "FAILS");

@@ -47,6 +47,33 @@ bool includes(const Assignments& big, const Assignments& small) {
   });
 }
 
+// The variants' grid points: one grid point of each part, merged where they agree on the keys
+// they share (a part that sweeps nothing, or other keys, joins every point of the others).
+std::vector<Assignments> grid(const std::array<std::vector<Assignments>, num_agents>& parts) {
+  std::vector<Assignments> points{{}};
+  for (const std::vector<Assignments>& part : parts) {
+    if (part.empty()) continue;  // a part without runs: check_complete names it
+    std::vector<Assignments> next;
+    for (const Assignments& p : points)
+      for (const Assignments& q : part) {
+        Assignments merged = p;
+        bool agree = true;
+        for (const auto& [name, value] : q) {
+          const auto same = std::find_if(merged.begin(), merged.end(),
+                                         [&](const auto& m) { return m.first == name; });
+          if (same == merged.end())
+            merged.emplace_back(name, value);
+          else
+            agree = agree && same->second == value;
+        }
+        if (agree && std::find(next.begin(), next.end(), merged) == next.end())
+          next.push_back(std::move(merged));
+      }
+    points = std::move(next);
+  }
+  return points;
+}
+
 // A value as a folder name may hold it: a list's brackets and quotes dropped, its commas '+',
 // anything but letters, digits and ._:=+- an underscore.
 std::string label_text(const std::string& text) {
@@ -136,35 +163,26 @@ std::map<std::string, std::string> parameter_defaults(const fs::path& domain_fil
 
 std::vector<Variant> group_variants(const StoredStudy& study, const fs::path& folder,
                                     const std::map<std::string, std::string>& parameter_defaults) {
-  auto is_agent = [](const StoredRun& r) {
-    return std::find_if(agent_id.begin(), agent_id.end(),
-                        [&](const char* id) { return r.part == id; }) != agent_id.end();
-  };
-  // The task keys in task order; per key, the grid points (swept settings) in run order.
-  std::vector<std::pair<Assignments, std::vector<Assignments>>> keys;
+  // The task keys in task order; per key and part, the part's grid points in run order.
+  std::vector<std::pair<Assignments, std::array<std::vector<Assignments>, num_agents>>> keys;
   for (const rmdp::experiment::StudyTask& task : study.tasks) {
     const Assignments key = task_key(task);
     if (std::none_of(keys.begin(), keys.end(), [&](const auto& k) { return k.first == key; }))
       keys.push_back({key, {}});
   }
-  for (const StoredRun& run : study.runs) {
-    if (!is_agent(run)) continue;
-    const Assignments key = task_key(study.tasks.at(run.task));
-    auto& points = std::find_if(keys.begin(), keys.end(), [&](const auto& k) {
-                     return k.first == key;
-                   })->second;
-    if (std::find(points.begin(), points.end(), run.swept) == points.end())
-      points.push_back(run.swept);
-  }
+  for (const StoredRun& run : study.runs)
+    for (std::size_t a = 0; a < num_agents; ++a) {
+      if (run.part != agent_id[a]) continue;
+      const Assignments key = task_key(study.tasks.at(run.task));
+      auto& points = std::find_if(keys.begin(), keys.end(), [&](const auto& k) {
+                       return k.first == key;
+                     })->second[a];
+      if (std::find(points.begin(), points.end(), run.swept) == points.end())
+        points.push_back(run.swept);
+    }
   std::vector<Variant> variants;
-  for (const auto& [key, points] : keys) {
-    for (const Assignments& point : points) {
-      // Only the largest grid points are variants: a part that sweeps less joins every one of
-      // them that agrees with it.
-      if (std::any_of(points.begin(), points.end(), [&](const Assignments& other) {
-            return other.size() > point.size() && includes(other, point);
-          }))
-        continue;
+  for (const auto& [key, part_points] : keys) {
+    for (const Assignments& point : grid(part_points)) {
       Variant v;
       v.task_parameters = key;
       v.swept = point;

@@ -32,11 +32,13 @@ struct Variant {
   std::array<std::vector<const rmdp::experiment::StoredRun*>, num_agents> runs;
 };
 
-/// The variants of `study` in the order of their tasks, then of their grid points. A run belongs
-/// to the variant of its task's parameters (compared exactly) whose swept settings include the
-/// run's (a part that sweeps nothing serves every grid point of the others). `parameter_defaults`
-/// (name -> the domain's default) and the abstraction settings' defaults are left out of labels.
-/// Throws rmdp::Error naming the variant when one lacks a part, a goal of the others, or runs.
+/// The variants of `study` in the order of their tasks, then of their grid points. A variant's
+/// grid point is one grid point of each part, merged where the parts sweep the same key with the
+/// same value; a run belongs to the variant of its task's parameters (compared exactly) whose grid
+/// point includes the run's swept settings (a part that sweeps nothing serves every point).
+/// `parameter_defaults` (name -> the domain's default) and the abstraction settings' defaults are
+/// left out of labels. Throws rmdp::Error naming the variant when one lacks a part, a goal of the
+/// others, or runs.
 std::vector<Variant> group_variants(const rmdp::experiment::StoredStudy& study,
                                     const std::filesystem::path& folder,
                                     const std::map<std::string, std::string>& parameter_defaults);

@@ -50,7 +50,10 @@ if(RMDP_BUILD_TESTS)
       "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-claims-not-reproduced"
       "-DARGS=${navigation_study}|--no-plots|-o|claims|--require|concrete-dominates-late"
       "-DEXPECT_EXIT=4" "-DSTDERR_0=^error: required claim concrete-dominates-late does not hold: "
-      "-DFILES=claims/summary.json"
+      "-DFILES=claims/summary.json|claims/fragments.md"
+      "-DCONTENT_FILE=claims/fragments.md"
+      "-DCONTENT_0=^<!-- begin generated reproduction-tasks -->\n"
+      "-DCONTENT_1=\n<!-- end generated reproduction-claims -->\n$"
       -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
   # The figures it drew: SVG, PNG at the size style.gp sets, PDF; every key outside the plot.
   add_test(NAME example.navigation_figures

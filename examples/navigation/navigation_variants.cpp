@@ -27,6 +27,8 @@ const std::map<std::string, std::string>& abstraction_defaults() {
         {"abstracted_types", "null"},
         {"left_out_predicates", "[]"},
         {"explore_by", "[]"},
+        {"explore_all", "false"},
+        {"explore_except", "[]"},
         {"semantics", rmdp::abstraction::to_string(s.semantics)},
         {"substitution", rmdp::abstraction::to_string(s.substitution)},
         {"action_variables", rmdp::abstraction::to_string(s.action_variables)}};

@@ -1,6 +1,6 @@
 # example.navigation_variants_claims: the claims check of a study with four variants (the goals
-# with the domain's defaults and with slip=p10, x S2L-RL with reuse at epsilon 0.2 and 0.9; the
-# other parts sweep nothing and serve both epsilons). Checks the per-variant outputs, the side by
+# with slip=p0, the domain's default, and slip=p10, their tasks interleaved, x S2L-RL with reuse at
+# epsilon 0.2 and 0.9; the other parts sweep nothing and serve both epsilons). Checks the per-variant outputs, the side by
 # side ones (variants.csv, summary.json, fragments.md with the sensitivity blocks only), --require
 # across the variants (exit 4 naming each variant where the claim fails, and only those) and
 # --variant.
@@ -85,8 +85,11 @@ file(READ "${WORK}/claims/summary.json" summary)
 string(JSON count LENGTH "${summary}" variants)
 string(JSON label GET "${summary}" variants 3 label)
 string(JSON slip GET "${summary}" variants 3 task_parameters slip)
-if(NOT count EQUAL 4 OR NOT label STREQUAL "slip=p10,epsilon=0.9" OR NOT slip STREQUAL "p10")
-  message(FATAL_ERROR "summary.json: variants ${count}, the fourth ${label} slip ${slip}")
+string(JSON default_slip GET "${summary}" variants 0 task_parameters slip)
+if(NOT count EQUAL 4 OR NOT label STREQUAL "slip=p10,epsilon=0.9" OR NOT slip STREQUAL "p10"
+   OR NOT default_slip STREQUAL "p0")
+  message(FATAL_ERROR "summary.json: variants ${count}, the fourth ${label} slip ${slip}, the "
+    "first slip ${default_slip}")
 endif()
 file(READ "${WORK}/claims/fragments.md" fragments)
 if(NOT fragments MATCHES "\\| `reuse-above-s2l-early` \\| holds: [^|]+\\| \\*\\*fails\\*\\*: ")
@@ -104,7 +107,7 @@ endif()
 check_run(0 out err -o "${WORK}/one" --variant V1 --require reuse-above-s2l-early)
 check_blocks("${WORK}/one/fragments.md" sensitivity ${reproduction})
 file(READ "${WORK}/one/report.txt" report)
-if(NOT report MATCHES "\nvariant: V1 epsilon=0.2 \\(epsilon=0.2\\) of 4\n" OR EXISTS
+if(NOT report MATCHES "\nvariant: V1 epsilon=0.2 \\(slip=p0, epsilon=0.2\\) of 4\n" OR EXISTS
    "${WORK}/one/variants.csv")
   message(FATAL_ERROR "--variant V1:\n${report}")
 endif()

@@ -46,7 +46,9 @@ set(sensitivity sensitivity-variants sensitivity-claims sensitivity-abstract-sta
 set(reproduction reproduction-tasks reproduction-figure1 reproduction-figure3
   reproduction-figure4 reproduction-diagnostics reproduction-claims)
 
-# 1. Every variant, a claim that holds in all of them.
+# 1. Every variant, a claim that holds in all of them; over the outputs of a check of one variant
+# in the same folder, which must go.
+check_run(0 out err -o "${WORK}/claims" --variant V2)
 check_run(0 out err -o "${WORK}/claims" --require s2l-above-sarsa-early)
 foreach(file variants.csv fragments.md report.txt summary.json)
   if(NOT EXISTS "${WORK}/claims/${file}")
@@ -103,12 +105,13 @@ if(NOT err MATCHES "reuse-above-s2l-early does not hold in variant V2 epsilon=0.
   message(FATAL_ERROR "--require across variants:\n${err}")
 endif()
 
-# 3. One variant: a study of one, the reproduction blocks at the top of -o.
-check_run(0 out err -o "${WORK}/one" --variant V1 --require reuse-above-s2l-early)
-check_blocks("${WORK}/one/fragments.md" sensitivity ${reproduction})
-file(READ "${WORK}/one/report.txt" report)
+# 3. One variant: a study of one, the reproduction blocks at the top of -o (over the outputs of
+# all of them, whose variants.csv must go).
+check_run(0 out err -o "${WORK}/claims" --variant V1 --require reuse-above-s2l-early)
+check_blocks("${WORK}/claims/fragments.md" sensitivity ${reproduction})
+file(READ "${WORK}/claims/report.txt" report)
 if(NOT report MATCHES "\nvariant: V1 epsilon=0.2 \\(slip=p0, epsilon=0.2\\) of 4\n" OR EXISTS
-   "${WORK}/one/variants.csv")
+   "${WORK}/claims/variants.csv")
   message(FATAL_ERROR "--variant V1:\n${report}")
 endif()
 check_run(1 out err -o "${WORK}/none" --variant no-such)

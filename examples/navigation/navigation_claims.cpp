@@ -259,6 +259,7 @@ int run(const Options& o) {
   std::optional<std::string> plot_error;
   if (results.size() == 1) {
     Analysis& an = analyses.front();
+    fs::remove(out_dir / "variants.csv");  // of an earlier check of several variants
     plot_error = write_variant(o, loaded.variants.front(), an, out_dir);
     std::fputs(an.report.c_str(), stdout);
     std::printf(
@@ -266,6 +267,17 @@ int run(const Options& o) {
         out_dir.string().c_str(),
         an.summary["figures"].size() > 1 ? " and the figures (SVG, PNG, PDF)" : "");
   } else {
+    // The outputs of an earlier check of one variant in this folder would stand for all of them.
+    const std::vector<std::string> single{
+        "figure1",
+        "figure3",
+        "figure4",
+        "figure3_return",
+        "figure3_cumulative",
+        "map_policy_goal" + loaded.variants.front().tasks.front()->goal};
+    for (const std::string& name : single)
+      for (const char* extension : {".csv", ".svg", ".png", ".pdf", ".txt"})
+        fs::remove(out_dir / (name + extension));
     for (std::size_t i = 0; i < analyses.size(); ++i) {
       const std::optional<std::string> error = write_variant(
           o, loaded.variants[i], analyses[i], out_dir / loaded.variants[i].variant.label);

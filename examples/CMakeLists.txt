@@ -85,16 +85,16 @@ if(RMDP_BUILD_TESTS)
     example.navigation_claims_not_reproduced example.navigation_claims_without_gnuplot example.navigation_claims_missing_runs
     example.navigation_claims_domain_not_found
     PROPERTIES FIXTURES_REQUIRED navigation_study)
-  # A study of four variants at the same reduced scale: the five goals with slip=p0 (the domain's
-  # default, so not in the labels) and slip=p10, x S2L-RL with reuse at epsilon 0.2 and 0.9 (the
-  # parts that sweep nothing serve both). Until transfer can be restricted to the tasks of one variant, the reuse runs take
-  # their past policies from all nine other tasks. check_variants.cmake checks the outputs per
-  # variant and side by side, --require across the variants and --variant.
+  # A study of four variants at the same reduced scale: the five goals with distance=path (the
+  # domain's default, so not in the labels) and distance=manhattan, x S2L-RL with reuse at epsilon
+  # 0.2 and 0.9 (the parts that sweep nothing serve both); reuse is leave-one-out among the goals
+  # of the same distance (vary = ["goal"]). check_variants.cmake checks the outputs per variant and
+  # side by side, --require across the variants and --variant.
   set(navigation_variants "${CMAKE_CURRENT_BINARY_DIR}/navigation-variants/study")
   add_test(NAME example.navigation_variants_study
     COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
       "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants"
-      "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/navigation.toml|-o|study|-j|2|--no-progress|--set|experiment.runs=8|--set|experiment.episodes=100|--set|experiment.seed=7|--set|algorithm.abs_active.eval_every=20|--set|algorithm.abs_passive.eval_every=20|--set|domain.0.tasks={goal=[4,12,81,95,181],slip=[\"p0\",\"p10\"]}|--set|algorithm.s2l_reuse.epsilon=[0.2,0.9]"
+      "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/navigation.toml|-o|study|-j|2|--no-progress|--set|experiment.runs=8|--set|experiment.episodes=100|--set|experiment.seed=7|--set|algorithm.abs_active.eval_every=20|--set|algorithm.abs_passive.eval_every=20|--set|domain.0.tasks={goal=[4,12,81,95,181],distance=[\"path\",\"manhattan\"]}|--set|algorithm.s2l_reuse.epsilon=[0.2,0.9]|--set|algorithm.s2l_reuse.transfer={from=\"s2l\",vary=[\"goal\"]}"
       "-DEXPECT_EXIT=0" "-DFILES=study/study.json"
       -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
   set_tests_properties(example.navigation_variants_study PROPERTIES

@@ -1,9 +1,9 @@
 # example.navigation_variants_claims: the claims check of a study with four variants (the goals
-# with slip=p0, the domain's default, and slip=p10, their tasks interleaved, x S2L-RL with reuse at
-# epsilon 0.2 and 0.9; the other parts sweep nothing and serve both epsilons). Checks the per-variant outputs, the side by
-# side ones (variants.csv, summary.json, fragments.md with the sensitivity blocks only), --require
-# across the variants (exit 4 naming each variant where the claim fails, and only those) and
-# --variant.
+# with distance=path, the domain's default, and distance=manhattan, their tasks interleaved, x
+# S2L-RL with reuse at epsilon 0.2 and 0.9; the other parts sweep nothing and serve both
+# epsilons). Checks the per-variant outputs, the side by side ones (variants.csv, summary.json,
+# fragments.md with the sensitivity blocks only), --require across the variants (exit 4 naming
+# each variant where the claim fails, and only those) and --variant.
 #   cmake -DPROGRAM=<rmdp_navigation_claims> -DSTUDY=<study folder> -DWORK=<folder>
 #     -P check_variants.cmake
 file(REMOVE_RECURSE "${WORK}")
@@ -40,7 +40,8 @@ function(check_blocks file other)
   endif()
 endfunction()
 
-set(labels "epsilon=0.2" "epsilon=0.9" "slip=p10,epsilon=0.2" "slip=p10,epsilon=0.9")
+set(labels "epsilon=0.2" "epsilon=0.9" "distance=manhattan,epsilon=0.2"
+  "distance=manhattan,epsilon=0.9")
 set(sensitivity sensitivity-variants sensitivity-claims sensitivity-abstract-states
   sensitivity-usage sensitivity-criteria)
 set(reproduction reproduction-tasks reproduction-figure1 reproduction-figure3
@@ -49,7 +50,7 @@ set(reproduction reproduction-tasks reproduction-figure1 reproduction-figure3
 # 1. Every variant, a claim that holds in all of them; over the outputs of a check of one variant
 # in the same folder, which must go.
 check_run(0 out err -o "${WORK}/claims" --variant V2)
-check_run(0 out err -o "${WORK}/claims" --require s2l-above-sarsa-early)
+check_run(0 out err -o "${WORK}/claims" --require abstract-below-optimum)
 foreach(file variants.csv fragments.md report.txt summary.json)
   if(NOT EXISTS "${WORK}/claims/${file}")
     message(FATAL_ERROR "no ${file} at the top of -o")
@@ -76,8 +77,8 @@ if(NOT n EQUAL 53)  # a header, 4 variants x (9 claims + 4 criteria)
   message(FATAL_ERROR "variants.csv has ${n} lines, expected 53")
 endif()
 foreach(row "V1,epsilon=0.2,reuse-above-s2l-early,true," "V2,epsilon=0.9,reuse-above-s2l-early,false,"
-    "V3,\"slip=p10,epsilon=0.2\",reuse-above-s2l-early,true,"
-    "V4,\"slip=p10,epsilon=0.9\",abstract-states,true,")
+    "V3,\"distance=manhattan,epsilon=0.2\",reuse-above-s2l-early,false,"
+    "V4,\"distance=manhattan,epsilon=0.9\",abstract-states,false,")
   string(FIND "${rows}" "\n${row}" found)
   if(found EQUAL -1)
     message(FATAL_ERROR "variants.csv has no row starting ${row}:\n${rows}")
@@ -86,22 +87,23 @@ endforeach()
 file(READ "${WORK}/claims/summary.json" summary)
 string(JSON count LENGTH "${summary}" variants)
 string(JSON label GET "${summary}" variants 3 label)
-string(JSON slip GET "${summary}" variants 3 task_parameters slip)
-string(JSON default_slip GET "${summary}" variants 0 task_parameters slip)
-if(NOT count EQUAL 4 OR NOT label STREQUAL "slip=p10,epsilon=0.9" OR NOT slip STREQUAL "p10"
-   OR NOT default_slip STREQUAL "p0")
-  message(FATAL_ERROR "summary.json: variants ${count}, the fourth ${label} slip ${slip}, the "
-    "first slip ${default_slip}")
+string(JSON distance GET "${summary}" variants 3 task_parameters distance)
+string(JSON default_distance GET "${summary}" variants 0 task_parameters distance)
+if(NOT count EQUAL 4 OR NOT label STREQUAL "distance=manhattan,epsilon=0.9"
+   OR NOT distance STREQUAL "manhattan" OR NOT default_distance STREQUAL "path")
+  message(FATAL_ERROR "summary.json: variants ${count}, the fourth ${label} distance ${distance}, "
+    "the first distance ${default_distance}")
 endif()
 file(READ "${WORK}/claims/fragments.md" fragments)
 if(NOT fragments MATCHES "\\| `reuse-above-s2l-early` \\| holds: [^|]+\\| \\*\\*fails\\*\\*: ")
   message(FATAL_ERROR "fragments.md: reuse-above-s2l-early is not holds in V1, fails in V2")
 endif()
 
-# 2. A claim that fails in two of the variants: both named, the others not.
+# 2. A claim that fails in three of the variants: each named, the other not.
 check_run(4 out err -o "${WORK}/claims" --require reuse-above-s2l-early)
 if(NOT err MATCHES "reuse-above-s2l-early does not hold in variant V2 epsilon=0.9: "
-   OR NOT err MATCHES "in variant V4 slip=p10,epsilon=0.9: " OR err MATCHES "V1|V3")
+   OR NOT err MATCHES "in variant V3 distance=manhattan,epsilon=0.2: "
+   OR NOT err MATCHES "in variant V4 distance=manhattan,epsilon=0.9: " OR err MATCHES "V1")
   message(FATAL_ERROR "--require across variants:\n${err}")
 endif()
 
@@ -110,7 +112,7 @@ endif()
 check_run(0 out err -o "${WORK}/claims" --variant V1 --require reuse-above-s2l-early)
 check_blocks("${WORK}/claims/fragments.md" sensitivity ${reproduction})
 file(READ "${WORK}/claims/report.txt" report)
-if(NOT report MATCHES "\nvariant: V1 epsilon=0.2 \\(slip=p0, epsilon=0.2\\) of 4\n" OR EXISTS
+if(NOT report MATCHES "\nvariant: V1 epsilon=0.2 \\(distance=path, epsilon=0.2\\) of 4\n" OR EXISTS
    "${WORK}/claims/variants.csv")
   message(FATAL_ERROR "--variant V1:\n${report}")
 endif()

@@ -106,6 +106,26 @@ if(RMDP_BUILD_TESTS)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_variants.cmake")
   set_tests_properties(example.navigation_variants_claims PROPERTIES
     FIXTURES_REQUIRED navigation_variants_study)
+  # Two parts that sweep epsilon with values that never agree leave no variant with all five
+  # parts: refused, naming the tasks, before anything is written.
+  add_test(NAME example.navigation_variants_disagree
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants-disagree"
+      "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/navigation.toml|-o|study|-j|2|--no-progress|--set|experiment.runs=2|--set|experiment.episodes=10|--set|algorithm.abs_active.epsilon=[0.1,0.2]|--set|algorithm.s2l_reuse.epsilon=[0.3,0.4]"
+      "-DEXPECT_EXIT=0" "-DFILES=study/study.json"
+      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+  set_tests_properties(example.navigation_variants_disagree PROPERTIES
+    FIXTURES_SETUP navigation_variants_disagree)
+  add_test(NAME example.navigation_variants_disagree_claims
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp_navigation_claims>"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants-disagree-claims"
+      "-DARGS=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants-disagree/study|--no-plots|-o|claims"
+      "-DEXPECT_EXIT=1"
+      "-DSTDERR_0=^error: [^\n]*: the parts sweep a setting with values that never agree, so no variant of the tasks with the defaults has all five parts\n$"
+      "-DNO_FILE=claims"
+      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+  set_tests_properties(example.navigation_variants_disagree_claims PROPERTIES
+    FIXTURES_REQUIRED navigation_variants_disagree)
   # Its flags share the rmdp program's checks (src/5_applications/cli/flag_checks.hpp): refused at
   # parse time with a short message; an output folder that cannot be written, or a folder that is
   # not a study, before anything is read or written.
@@ -142,6 +162,7 @@ if(RMDP_BUILD_TESTS)
     example.navigation_study example.navigation_report example.navigation_claims
     example.navigation_claims_not_reproduced example.navigation_claims_without_gnuplot
     example.navigation_claims_missing_runs example.navigation_variants_study
-    example.navigation_variants_claims ${flag_tests}
+    example.navigation_variants_claims example.navigation_variants_disagree
+    example.navigation_variants_disagree_claims ${flag_tests}
     PROPERTIES TIMEOUT 120 LABELS example)
 endif()

@@ -184,7 +184,13 @@ std::vector<Variant> group_variants(const StoredStudy& study, const fs::path& fo
     }
   std::vector<Variant> variants;
   for (const auto& [key, part_points] : keys) {
-    for (const Assignments& point : grid(part_points)) {
+    const std::vector<Assignments> points = grid(part_points);
+    if (points.empty())
+      throw rmdp::Error(folder.string() +
+                        ": the parts sweep a setting with values that never agree, so no variant "
+                        "of the tasks with " +
+                        settings_text(Variant{"", "", key, {}, {}, {}}) + " has all five parts");
+    for (const Assignments& point : points) {
       Variant v;
       v.task_parameters = key;
       v.swept = point;

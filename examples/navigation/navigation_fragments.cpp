@@ -45,7 +45,7 @@ std::string cell(const std::string& text) {
 
 std::string row(const std::vector<std::string>& cells) {
   std::string out = "|";
-  for (const std::string& c : cells) out += " " + c + " |";
+  for (const std::string& c : cells) out += c.empty() ? " |" : " " + c + " |";
   return out + "\n";
 }
 
@@ -143,6 +143,11 @@ std::string figure4_block(const Json& s) {
   const Kind kinds[] = {{"concrete", "concrete π_c", "86%"},
                         {"abstract", "abstract π_ab", "4%"},
                         {"past", "past π_past", "10%"}};
+  // Each reuse run follows its concrete policy, its abstract one and one per source.
+  const std::size_t policies = s.at("behaviour").at("s2l_reuse").at("final_policy_values").size();
+  const std::size_t past = policies > 2 ? policies - 2 : 0;
+  const std::string past_name =
+      "past π_past (" + std::to_string(past) + (past == 1 ? " policy)" : " policies)");
   for (const auto& [agent, name] :
        {std::pair{"s2l_reuse", "S2L-RL with reuse"}, std::pair{"s2l", "S2L-RL"}}) {
     bool first_row = true;
@@ -150,8 +155,9 @@ std::string figure4_block(const Json& s) {
       const Json& u = s.at("figure4").at(agent).at(k.id);
       const bool reuse = std::string(agent) == "s2l_reuse";
       if (!reuse && std::string(k.id) == "past") continue;  // S2L-RL has no past policies
+      const std::string kind = std::string(k.id) == "past" ? past_name : k.name;
       out +=
-          row({first_row ? name : "", k.name, percent(u.at("all")), percent(u.at("first_episodes")),
+          row({first_row ? name : "", kind, percent(u.at("all")), percent(u.at("first_episodes")),
                percent(u.at("later_episodes")), reuse ? k.paper : "–"});
       first_row = false;
     }

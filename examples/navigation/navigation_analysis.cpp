@@ -109,12 +109,16 @@ void Analyser::header(const std::string& command) {
                     {"initial_temperature_with_reuse", s.tau0_with_reuse},
                     {"confidence_interval", "95%, Student's t with n - 1 degrees of freedom"}};
   const rmdp::abstraction::AbstractionSettings& abs = s.abstraction;
+  std::vector<std::string> exclusions;
+  for (const auto& e : abs.explore_except) exclusions.push_back(rmdp::abstraction::to_string(e));
   js["abstraction"] = {
       {"abstracted_types",
        abs.abstracted_types ? nlohmann::json(*abs.abstracted_types) : nlohmann::json(nullptr)},
       {"left_out_predicates", abs.left_out_predicates},
       {"semantics", rmdp::abstraction::to_string(abs.semantics)},
-      {"explore_by", abs.explore_by}};
+      {"explore_by", abs.explore_by},
+      {"explore_all", abs.explore_all},
+      {"explore_except", exclusions}};
 
   const std::size_t n = study_.tasks.size();
   const std::filesystem::path& domain = study_.domain_file;
@@ -137,7 +141,12 @@ void Analyser::header(const std::string& command) {
        << (abs.abstracted_types ? std::to_string(abs.abstracted_types->size()) + " listed"
                                 : std::string("all"))
        << ", left-out predicates " << abs.left_out_predicates.size() << ", semantics "
-       << rmdp::abstraction::to_string(abs.semantics) << "\n";
+       << rmdp::abstraction::to_string(abs.semantics);
+  // Only when set, so that the report of a study with the default action sets stays as it was.
+  if (abs.explore_all) rep_ << ", every abstract action explored";
+  for (std::size_t i = 0; i < exclusions.size(); ++i)
+    rep_ << (i ? " " : ", not explored: ") << exclusions[i];
+  rep_ << "\n";
   rep_ << "confidence intervals: 95%, Student's t with n - 1 degrees of freedom over the runs\n\n";
 }
 

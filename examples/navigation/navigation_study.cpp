@@ -63,6 +63,16 @@ rmdp::abstraction::AbstractionSettings abstraction_of(const fs::path& file, cons
     s.abstracted_types = get<std::vector<std::string>>(file, a, "abstracted_types");
   s.left_out_predicates = get<std::vector<std::string>>(file, a, "left_out_predicates");
   s.explore_by = get<std::vector<std::string>>(file, a, "explore_by");
+  // Absent from the run.json of studies stored before the two settings existed: the defaults.
+  if (a.contains("explore_all")) s.explore_all = get<bool>(file, a, "explore_all");
+  if (a.contains("explore_except"))
+    for (const std::string& text : get<std::vector<std::string>>(file, a, "explore_except")) {
+      const auto exclusion = rmdp::abstraction::explore_exclusion_from_string(text);
+      if (!exclusion)
+        throw rmdp::Error(file.string() + ": \"explore_except\" holds \"" + text +
+                          "\", not PREDICATE:ACTION");
+      s.explore_except.push_back(*exclusion);
+    }
   const auto semantics =
       rmdp::abstraction::semantics_from_name(get<std::string>(file, a, "semantics"));
   const auto substitution =

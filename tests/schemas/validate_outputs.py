@@ -37,12 +37,15 @@ MUTATIONS = {
                         ("set", ["states", 0, "actions", 0, "q"], None),
                         ("set", ["abstraction", "semantics"], "loose")],
     "learn-summary": [("del", ["rmdp_version"]), ("set", ["settings", "max_steps"], None),
-                      ("set", ["settings", "lambda"], 0.9), ("set", ["version"], "0.2.0")],
+                      ("set", ["settings", "lambda"], 0.9), ("set", ["version"], "0.2.0"),
+                      ("set", ["abstraction", "explore_all"], "yes"),
+                      ("set", ["abstraction", "explore_except"], ["has"])],
     "study": [("set", ["format"], "rmdp-study/1"), ("del", ["runs", 0, "id"]),
               ("set", ["seed"], 1)],
     "run": [("set", ["format"], "rmdp-run/1"), ("set", ["settings", "max_steps"], None),
             ("del", ["rmdp_version"]), ("set", ["id"], "not-an-id"),
-            ("set", ["results", "num_states"], 4)],
+            ("set", ["results", "num_states"], 4),
+            ("set", ["settings", "abstraction", "explore_except"], ["has"])],
     "provenance": [("del", ["rmdp_version"]), ("set", ["shard"], "1"),
                    ("set", ["format_version"], "2")],
     "report": [("del", ["groups", 0, "return"]), ("set", ["format"], "rmdp-report/1"),
@@ -148,6 +151,8 @@ name = "reuse"
 algorithm = "s2l"
 initial_temperature = 10.0
 seed_stream = 1000
+explore_all = true
+explore_except = ["has:pickup"]
 transfer = {{ from = "s2l", tasks = "others" }}
 """
 
@@ -176,6 +181,11 @@ def produce(source, work, rmdp, claims):
     run([rmdp, "learn", keys_doors, "--algo", "s2l", "--episodes", "5", "--runs", "2",
          "--no-progress", "--save-abstract-policy", "policy.json", "-o", "learn"], work)
     out.append(("learn-summary", "learn/summary.json"))
+    # Every abstract action explored, less those of an exclusion: the two settings' own shapes.
+    run([rmdp, "learn", keys_doors, "--algo", "passive", "--episodes", "3", "--runs", "1",
+         "--no-progress", "--explore-all", "--explore-except", "has:pickup", "-o",
+         "learn-explore"], work)
+    out.append(("learn-summary", "learn-explore/summary.json"))
     out.append(("abstract-policy", "policy.json"))
 
     with open(os.path.join(work, "study.toml"), "w", encoding="utf-8") as f:

@@ -23,6 +23,21 @@ void add_abstraction_options(CLI::App& command, AbstractionOptions& options) {
                   "explore (default: "
                   "each sigma explores what its members allow); comma separated")
       ->delimiter(',');
+  command.add_flag("--explore-all", options.explore_all,
+                   "Every abstract state explores every abstract action of A_ab (the paper's "
+                   "action sets, less --explore-except), not only those its members allow");
+  command
+      .add_option("--explore-except", options.explore_except,
+                  "PRED:ACTION: abstract states with an atom of state predicate PRED do not "
+                  "explore the abstract actions of action predicate ACTION; repeatable or comma "
+                  "separated")
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            if (abstraction::explore_exclusion_from_string(text)) return {};
+            return "must be PREDICATE:ACTION, got '" + text + "'";
+          },
+          "PRED:ACTION"));
   command
       .add_option("--semantics", options.semantics,
                   "variant (the paper's) or core (θ-subsumption core)")
@@ -58,6 +73,12 @@ abstraction::AbstractionSettings settings_of(const AbstractionOptions& options) 
   if (options.abstract_types_given) s.abstracted_types = options.abstract_types;
   s.left_out_predicates = options.leave_out;
   s.explore_by = options.explore_by;
+  s.explore_all = options.explore_all;
+  for (const std::string& text : options.explore_except) {
+    const auto exclusion = abstraction::explore_exclusion_from_string(text);
+    if (!exclusion) throw std::invalid_argument("--explore-except: not PREDICATE:ACTION: " + text);
+    s.explore_except.push_back(*exclusion);
+  }
   s.semantics = value_of(options.semantics, abstraction::semantics_from_name, "--semantics");
   s.substitution =
       value_of(options.substitution, abstraction::substitution_from_name, "--substitution");

@@ -1,6 +1,7 @@
 #pragma once
 // The abstraction flags shared by the subcommands that abstract a task (abstract, learn):
-// --abstract-types, --leave-out, --semantics, --substitution, --action-variables, --explore-by.
+// --abstract-types, --leave-out, --semantics, --substitution, --action-variables, --explore-by,
+// --explore-all, --explore-except.
 
 #include <string>
 #include <vector>
@@ -16,6 +17,8 @@ struct AbstractionOptions {
   bool abstract_types_given = false;
   std::vector<std::string> leave_out;
   std::vector<std::string> explore_by;
+  bool explore_all = false;
+  std::vector<std::string> explore_except;  ///< "PREDICATE:ACTION" each
   std::string semantics = "variant";
   std::string substitution = "plain";
   std::string action_variables = "fresh";

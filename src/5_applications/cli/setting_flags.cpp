@@ -15,6 +15,8 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"AbstractionSettings::abstracted_types", "--abstract-types"},
     {"AbstractionSettings::left_out_predicates", "--leave-out"},
     {"AbstractionSettings::explore_by", "--explore-by"},
+    {"AbstractionSettings::explore_all", "--explore-all"},
+    {"AbstractionSettings::explore_except", "--explore-except"},
     {"AbstractionSettings::action_variables", "--action-variables"},
     // rmdp learn
     {"ExperimentSettings::algorithm", "--algo"},
@@ -57,7 +59,7 @@ std::optional<std::string_view> flag_of_setting(std::string_view setting) {
 
 std::string settings_message(std::string_view setting, std::string_view problem) {
   if (const auto flag = flag_of_setting(setting))
-    return std::string(*flag) + ": " + std::string(problem);
+    return std::string(*flag) + ": " + with_flag_names(std::string(problem));
   return std::string(setting) + " " + std::string(problem);
 }
 

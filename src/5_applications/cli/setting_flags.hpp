@@ -11,7 +11,8 @@ namespace rmdp::cli {
 std::optional<std::string_view> flag_of_setting(std::string_view setting);
 
 /// A SettingsError's message as a user of the command line reads it: "--episodes: must be at least
-/// 1, got 0" when the setting has a flag, the library's own message otherwise.
+/// 1, got 0" when the setting has a flag (and the settings the problem names in parentheses
+/// written as their flags, as with_flag_names() does), the library's own message otherwise.
 std::string settings_message(std::string_view setting, std::string_view problem);
 
 /// A library message with every setting it names in parentheses written as its flag:

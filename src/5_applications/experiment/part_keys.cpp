@@ -20,6 +20,8 @@ enum class Kind {
   positive_count,  ///< an integer >= 1
   choice,          ///< one of a few names
   names,           ///< a list of strings
+  boolean,         ///< true or false
+  exclusions,      ///< a list of "PREDICATE:ACTION" strings (AbstractionSettings::explore_except)
 };
 
 /// Checks one real value by setting it alone on the default parameters and validating them as
@@ -68,6 +70,8 @@ const std::map<std::string, KeyInfo, std::less<>>& key_infos() {
       {"abstracted_types", {Kind::names, {}}},
       {"left_out_predicates", {Kind::names, {}}},
       {"explore_by", {Kind::names, {}}},
+      {"explore_all", {Kind::boolean, {}}},
+      {"explore_except", {Kind::exclusions, {}}},
       {"action_variables", {Kind::choice, {"fresh", "linked"}}},
       {"semantics", {Kind::choice, {"variant", "core"}}},
       {"substitution", {Kind::choice, {"plain", "injective"}}},
@@ -88,11 +92,17 @@ std::string choices_text(const std::vector<std::string>& choices) {
   return text;
 }
 
-nlohmann::json read_names(const toml::array& array, const Place& place, const TomlPlaces& places) {
+nlohmann::json read_names(const toml::array& array, const Place& place, const TomlPlaces& places,
+                          bool exclusions) {
   nlohmann::json names = nlohmann::json::array();
   for (std::size_t i = 0; i < array.size(); ++i) {
     const toml::node& element = *array.get(i);
-    names.push_back(string_value(element, places.at(element, place.key)));
+    const Place at = places.at(element, place.key);
+    std::string name = string_value(element, at);
+    if (exclusions && !abstraction::explore_exclusion_from_string(name))
+      fail(at, "must be \"PREDICATE:ACTION\" (a state predicate and an action predicate), got \"" +
+                   name + "\"");
+    names.push_back(std::move(name));
   }
   return names;
 }
@@ -129,7 +139,11 @@ nlohmann::json read_one(std::string_view key, const KeyInfo& info, const toml::n
       return name;
     }
     case Kind::names:
-      return read_names(array_value(node, place), place, places);
+    case Kind::exclusions:
+      return read_names(array_value(node, place), place, places, info.kind == Kind::exclusions);
+    case Kind::boolean:
+      if (const auto* b = node.as_boolean()) return b->get();
+      fail(place, "must be true or false, got " + type_name(node));
   }
   return nullptr;
 }
@@ -138,7 +152,7 @@ nlohmann::json read_one(std::string_view key, const KeyInfo& info, const toml::n
 bool is_grid(const KeyInfo& info, const toml::node& node, const Place& place) {
   const toml::array* array = node.as_array();
   if (array == nullptr) return false;
-  if (info.kind != Kind::names) return true;
+  if (info.kind != Kind::names && info.kind != Kind::exclusions) return true;
   std::size_t arrays = 0;
   for (const toml::node& element : *array) arrays += element.is_array() ? 1 : 0;
   if (arrays != 0 && arrays != array->size())
@@ -149,12 +163,30 @@ bool is_grid(const KeyInfo& info, const toml::node& node, const Place& place) {
 }  // namespace
 
 const std::vector<std::string>& entry_keys() {
-  static const std::vector<std::string> keys = {
-      "name",        "algorithm",        "epsilon",    "learning_rate",       "discount",
-      "trace_decay", "trace_cutoff",     "initial_q",  "initial_temperature", "temperature_step",
-      "episodes",    "max_steps",        "eval_every", "abstracted_types",    "left_out_predicates",
-      "explore_by",  "action_variables", "semantics",  "substitution",        "save",
-      "seed_stream", "transfer"};
+  static const std::vector<std::string> keys = {"name",
+                                                "algorithm",
+                                                "epsilon",
+                                                "learning_rate",
+                                                "discount",
+                                                "trace_decay",
+                                                "trace_cutoff",
+                                                "initial_q",
+                                                "initial_temperature",
+                                                "temperature_step",
+                                                "episodes",
+                                                "max_steps",
+                                                "eval_every",
+                                                "abstracted_types",
+                                                "left_out_predicates",
+                                                "explore_by",
+                                                "explore_all",
+                                                "explore_except",
+                                                "action_variables",
+                                                "semantics",
+                                                "substitution",
+                                                "save",
+                                                "seed_stream",
+                                                "transfer"};
   return keys;
 }
 
@@ -183,6 +215,8 @@ nlohmann::json builtin_default(std::string_view key, bool with_transfer) {
   if (key == "seed_stream") return 0u;
   if (key == "left_out_predicates") return a.left_out_predicates;
   if (key == "explore_by") return a.explore_by;
+  if (key == "explore_all") return a.explore_all;
+  if (key == "explore_except") return exclusions_json(a.explore_except);
   if (key == "action_variables") return abstraction::to_string(a.action_variables);
   if (key == "semantics") return abstraction::to_string(a.semantics);
   if (key == "substitution") return abstraction::to_string(a.substitution);
@@ -240,11 +274,23 @@ void apply_parameter(std::string_view key, const nlohmann::json& value, RunSpec&
   }
   if (key == "left_out_predicates") a.left_out_predicates = value.get<std::vector<std::string>>();
   if (key == "explore_by") a.explore_by = value.get<std::vector<std::string>>();
+  if (key == "explore_all") a.explore_all = value.get<bool>();
+  if (key == "explore_except") {
+    a.explore_except.clear();
+    for (const std::string& text : value.get<std::vector<std::string>>())
+      a.explore_except.push_back(*abstraction::explore_exclusion_from_string(text));
+  }
   if (key == "action_variables")
     a.action_variables = *abstraction::action_variables_from_name(value.get<std::string>());
   if (key == "semantics") a.semantics = *abstraction::semantics_from_name(value.get<std::string>());
   if (key == "substitution")
     a.substitution = *abstraction::substitution_from_name(value.get<std::string>());
+}
+
+nlohmann::json exclusions_json(const std::vector<abstraction::ExploreExclusion>& exclusions) {
+  nlohmann::json texts = nlohmann::json::array();
+  for (const abstraction::ExploreExclusion& e : exclusions) texts.push_back(to_string(e));
+  return texts;
 }
 
 std::optional<Algorithm> algorithm_from_name(std::string_view name) {

@@ -39,6 +39,9 @@ ParameterValues read_parameter(std::string_view key, const toml::node& node,
 /// Sets parameter `key` of `run` to `value` (a value read_parameter or builtin_default gave).
 void apply_parameter(std::string_view key, const nlohmann::json& value, RunSpec& run);
 
+/// AbstractionSettings::explore_except in its text form: an array of "PREDICATE:ACTION".
+nlohmann::json exclusions_json(const std::vector<abstraction::ExploreExclusion>& exclusions);
+
 /// The algorithm of its name ("sarsa", "active", "passive", "s2l").
 std::optional<Algorithm> algorithm_from_name(std::string_view name);
 

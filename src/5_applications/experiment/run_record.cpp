@@ -30,6 +30,10 @@ Json abstraction_json(const abstraction::AbstractionSettings& settings) {
       settings.abstracted_types ? Json(*settings.abstracted_types) : Json(nullptr);
   j["left_out_predicates"] = settings.left_out_predicates;
   j["explore_by"] = settings.explore_by;
+  j["explore_all"] = settings.explore_all;
+  j["explore_except"] = Json::array();
+  for (const abstraction::ExploreExclusion& e : settings.explore_except)
+    j["explore_except"].push_back(to_string(e));
   j["action_variables"] = abstraction::to_string(settings.action_variables);
   j["semantics"] = abstraction::to_string(settings.semantics);
   j["substitution"] = abstraction::to_string(settings.substitution);

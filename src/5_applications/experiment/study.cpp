@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "part_keys.hpp"
+
 namespace rmdp::experiment {
 
 std::size_t Study::num_stages() const {
@@ -43,6 +45,11 @@ std::string resolved_settings_json(const Study& study, const RunSpec& run) {
                       {"action_variables", abstraction::to_string(a.action_variables)},
                       {"semantics", abstraction::to_string(a.semantics)},
                       {"substitution", abstraction::to_string(a.substitution)}};
+  // Settings added after studies were first stored enter only when they differ from their
+  // defaults, so that the runs of existing study folders keep their ids and resume.
+  if (a.explore_all) j["abstraction"]["explore_all"] = true;
+  if (!a.explore_except.empty())
+    j["abstraction"]["explore_except"] = detail::exclusions_json(a.explore_except);
   // Seeds as digit strings: JSON readers that hold numbers as doubles would round them.
   j["seed"] = std::to_string(run.settings.seed);
   j["run"] = run.run;

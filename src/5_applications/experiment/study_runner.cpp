@@ -1,6 +1,7 @@
 #include "rmdp/5_applications/experiment/study_runner.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <exception>
 #include <map>
@@ -90,6 +91,8 @@ std::string abstraction_key(std::size_t task, const abstraction::AbstractionSett
   for (const std::string& p : s.left_out_predicates) key << p << ',';
   key << '|';
   for (const std::string& p : s.explore_by) key << p << ',';
+  key << '|' << s.explore_all << '|';
+  for (const abstraction::ExploreExclusion& e : s.explore_except) key << to_string(e) << ',';
   key << '|' << to_string(s.semantics) << '|' << to_string(s.substitution) << '|'
       << to_string(s.action_variables);
   return key.str();
@@ -193,6 +196,28 @@ std::string run_context(const Study& study, const RunSpec& run) {
   return text + ", run " + std::to_string(run.run);
 }
 
+/// `problem` with the settings it names in parentheses, "(AbstractionSettings::explore_all)",
+/// written as the experiment file's keys, "(explore_all)".
+std::string with_key_names(std::string problem, const std::vector<std::string>& keys) {
+  const auto is_name = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  };
+  for (const std::string& key : keys) {
+    const std::string qualified = "::" + key;
+    for (std::size_t at = problem.find(qualified); at != std::string::npos;
+         at = problem.find(qualified, at + 1)) {
+      const std::size_t end = at + qualified.size();
+      if (end < problem.size() && is_name(problem[end])) continue;  // a longer name
+      std::size_t open = at;
+      while (open > 0 && (is_name(problem[open - 1]) || problem[open - 1] == ':')) --open;
+      if (open == 0 || problem[open - 1] != '(' || open == at) continue;
+      problem.erase(open, at + 2 - open);
+      at = open;
+    }
+  }
+  return problem;
+}
+
 /// Rethrows the error being handled, made while preparing or learning `run`, with the run's
 /// place in the study; a setting the experiment file gives is named by its key there
 /// ("algorithm[1].explore_by"), not by the library's settings name.
@@ -211,7 +236,7 @@ std::string run_context(const Study& study, const RunSpec& run) {
       throw Error(e.what() + where);
     throw Error(study.file.string() + ": algorithm[" +
                 std::to_string(static_cast<std::size_t>(part - study.parts.begin())) + "]." +
-                field + ": " + e.problem() + where);
+                field + ": " + with_key_names(e.problem(), keys) + where);
   } catch (const Error& e) {
     // A located diagnostic (a domain file's error, a confined compile's) keeps its type and
     // form; the run's place comes with it as the outer error.

@@ -202,6 +202,20 @@ rmdp_cli_test(abstract_explore_by EXIT 0
 rmdp_cli_test(abstract_bad_explore_by EXIT 1
   ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --explore-by inKitchen
   CHECKS "-DSTDERR_0=--explore-by: unknown predicate 'inKitchen'")
+rmdp_cli_test(abstract_explore_all EXIT 0
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --explore-all
+       --explore-except inRoom:goToMarkerAppGoal,inRoom:goToMarkerAwayGoal
+       --explore-except inCorridor:goToEmptyAppGoal --explore-except inCorridor:goToEmptyAwayGoal
+  CHECKS "-DSTDOUT_0=mean abstract actions per σ = 8\n")
+rmdp_cli_test(abstract_explore_except_not_pair EXIT 2
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --explore-except inRoom
+  CHECKS "-DSTDERR_0=--explore-except: must be PREDICATE:ACTION, got 'inRoom'")
+rmdp_cli_test(abstract_bad_explore_except EXIT 1
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --explore-except inRoom:goToKitchen
+  CHECKS "-DSTDERR_0=--explore-except: unknown action 'goToKitchen'")
+rmdp_cli_test(abstract_explore_all_with_explore_by EXIT 1
+  ARGS abstract ${RMDP_DOMAINS}/navigation.rmdp --task goal=4 --explore-all --explore-by inRoom
+  CHECKS "-DSTDERR_0=--explore-by: has no effect when every abstract action is explored \\(--explore-all\\)")
 
 # rmdp show: the navigation map and policies as text and pictures.
 set(RMDP_NAVIGATION "${PROJECT_SOURCE_DIR}/domains/navigation.rmdp")
@@ -424,6 +438,10 @@ rmdp_cli_test(run_stage_out_of_range EXIT 2 ARGS run ${RMDP_SWEEP} --stage 5 -o 
 # internal settings name; the run that finished before it is kept.
 rmdp_cli_test(run_error_in_run EXIT 1 ARGS run ${RMDP_CLI_DATA}/run_error.toml -o o --no-progress
   CHECKS "-DSTDERR_0=^rmdp: error: [^\n]*run_error\\.toml: algorithm\\[1\\]\\.explore_by: [^\n]*no_such_predicate[^\n]* \\(part \"act\", task 0 \\(goal=c14\\), run 0\\)\n$"
+         "-DSTDERR_NOT_0=AbstractionSettings")
+rmdp_cli_test(run_explore_all_with_explore_by EXIT 1
+  ARGS run ${RMDP_CLI_DATA}/run_explore_error.toml -o o --no-progress
+  CHECKS "-DSTDERR_0=^rmdp: error: [^\n]*run_explore_error\\.toml: algorithm\\[0\\]\\.explore_by: has no effect when every abstract action is explored \\(explore_all\\) \\(part \"act\", task 0 \\(goal=c14\\), run 0\\)\n$"
          "-DSTDERR_NOT_0=AbstractionSettings")
 rmdp_cli_test(run_shard_out_of_range EXIT 2 ARGS run ${RMDP_SWEEP} --shard 4/3
   CHECKS "-DSTDERR_0=--shard: expected I/N with 1 <= I <= N, got 4/3" -DNO_FILE=results)

@@ -20,6 +20,13 @@ TEST_CASE("the abstraction settings are reported under the abstraction flags", "
   CHECK(flag_of_setting("AbstractionSettings::abstracted_types") == "--abstract-types");
   CHECK(flag_of_setting("AbstractionSettings::left_out_predicates") == "--leave-out");
   CHECK(flag_of_setting("AbstractionSettings::explore_by") == "--explore-by");
+  CHECK(flag_of_setting("AbstractionSettings::explore_all") == "--explore-all");
+  CHECK(flag_of_setting("AbstractionSettings::explore_except") == "--explore-except");
+  // Another setting the problem names is written as its flag too.
+  CHECK(settings_message("AbstractionSettings::explore_by",
+                         "has no effect when every abstract action is explored "
+                         "(AbstractionSettings::explore_all)") ==
+        "--explore-by: has no effect when every abstract action is explored (--explore-all)");
 }
 
 TEST_CASE("the learners' settings are reported under the flags of rmdp learn", "[cli]") {

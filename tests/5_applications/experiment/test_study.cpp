@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <map>
 #include <set>
 #include <string>
 
@@ -106,4 +107,86 @@ transfer = { from = "learned" }
   StudyFixture elsewhere;
   const Study moved = elsewhere.read(file);
   for (std::size_t i = 0; i < study.runs.size(); ++i) CHECK(moved.runs[i].id == study.runs[i].id);
+}
+
+TEST_CASE("the ids of default runs do not change when new settings are added",
+          "[experiment][study][compatibility]") {
+  // Pins compatibility: existing study folders resume only while their runs keep their ids, so
+  // a setting added later enters the resolved settings only when it differs from its default.
+  // These literals were computed before explore_all and explore_except existed; do not update
+  // them to make a change pass.
+  StudyFixture f;
+  const Study study = f.read(R"(
+[experiment]
+name = "pinned"
+seed = 7
+runs = 1
+[[domain]]
+file = "a.rmdp"
+tasks = { goal = [1, 2] }
+[[algorithm]]
+name = "learned"
+algorithm = "passive"
+explore_by = ["inRoom"]
+[[algorithm]]
+name = "reuse"
+algorithm = "s2l"
+transfer = { from = "learned" }
+)");
+  REQUIRE(study.runs.size() == 4);
+  CHECK(study.runs[0].id == "c14bab51c94b3ce9");  // learned, goal 1
+  CHECK(study.runs[1].id == "8f8d705b189df529");  // learned, goal 2
+  CHECK(study.runs[2].id == "9903f98b61161741");  // reuse, goal 1
+  CHECK(study.runs[3].id == "cf4aee0d5ea60124");  // reuse, goal 2
+  const nlohmann::json j = nlohmann::json::parse(resolved_settings_json(study, study.runs[2]));
+  CHECK_FALSE(j.at("abstraction").contains("explore_all"));
+  CHECK_FALSE(j.at("abstraction").contains("explore_except"));
+}
+
+TEST_CASE("explore_all and explore_except enter the resolved settings when they are set",
+          "[experiment][study]") {
+  StudyFixture f;
+  const Study study = f.read(R"(
+[experiment]
+name = "explore"
+runs = 1
+[[domain]]
+file = "a.rmdp"
+tasks = { goal = 1 }
+[[algorithm]]
+name = "all"
+algorithm = "passive"
+explore_all = [false, true]
+[[algorithm]]
+name = "except"
+algorithm = "active"
+explore_except = [[], ["inRoom:goToMarkerAppGoal"], ["inRoom:goToMarkerAppGoal", "inCorridor:goToEmptyAppGoal"]]
+)");
+  REQUIRE(study.runs.size() == 5);
+  std::set<std::string> ids;
+  for (const RunSpec& run : study.runs) ids.insert(run.id);
+  CHECK(ids.size() == 5);
+  const auto abstraction_of = [&](std::size_t i) {
+    return nlohmann::json::parse(resolved_settings_json(study, study.runs[i])).at("abstraction");
+  };
+  std::map<std::string, std::vector<nlohmann::json>> seen;
+  for (std::size_t i = 0; i < study.runs.size(); ++i)
+    seen[study.runs[i].part].push_back(abstraction_of(i));
+  REQUIRE(seen["all"].size() == 2);
+  REQUIRE(seen["except"].size() == 3);
+  std::set<std::string> all_values, except_values;
+  for (const nlohmann::json& a : seen["all"]) {
+    CHECK_FALSE(a.contains("explore_except"));
+    all_values.insert(a.contains("explore_all") ? a.at("explore_all").dump() : "absent");
+  }
+  CHECK(all_values == std::set<std::string>{"absent", "true"});
+  for (const nlohmann::json& a : seen["except"]) {
+    CHECK_FALSE(a.contains("explore_all"));
+    except_values.insert(a.contains("explore_except") ? a.at("explore_except").dump() : "absent");
+  }
+  CHECK(except_values ==
+        std::set<std::string>{"absent", R"(["inRoom:goToMarkerAppGoal"])",
+                              R"(["inRoom:goToMarkerAppGoal","inCorridor:goToEmptyAppGoal"])"});
+  for (const RunSpec& run : study.runs)
+    if (run.part == "all") CHECK(run.abstraction.explore_except.empty());
 }

@@ -153,7 +153,7 @@ initial_temperature = 10.0
 seed_stream = 1000
 explore_all = true
 explore_except = ["has:pickup"]
-transfer = {{ from = "s2l", tasks = "others" }}
+transfer = {{ from = "s2l", tasks = "others", vary = ["goal"] }}
 """
 
 # The navigation study of the paper, cut down to seconds: the claims check needs its parts.

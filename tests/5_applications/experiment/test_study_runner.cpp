@@ -283,3 +283,36 @@ TEST_CASE("run_study: bad settings and folders fail before any work", "[study]")
                                  Catch::Contains("elsewhere"));
   CHECK_FALSE(fs::exists(out / "study.json"));
 }
+
+TEST_CASE("run_study: runs that differ only in explore_all each get their own abstraction",
+          "[study][explore]") {
+  // The runner builds one abstraction per task and abstraction settings; if explore_all were not
+  // part of that key, both parts below would share one and learn bit for bit alike.
+  Study study = test::hand_study(1, 12);
+  std::erase_if(study.runs, [](const RunSpec& r) { return r.part != "s2l"; });
+  std::erase_if(study.parts, [](const StudyPart& p) { return p.name != "s2l"; });
+  study.parts.push_back({"s2l_all", Algorithm::s2l, {}, std::nullopt});
+  const std::size_t n = study.runs.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    RunSpec all = study.runs[i];
+    all.part = "s2l_all";
+    all.id = "fff" + all.id.substr(3);
+    all.abstraction.explore_all = true;
+    all.save_abstract_policy = false;
+    study.runs[i].save_abstract_policy = false;
+    study.runs.push_back(all);
+  }
+  const fs::path out = fresh_folder("explore_all");
+  REQUIRE(run(study, out).finished_now == 2 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const fs::path own = out / "runs" / study.runs[i].id, all = out / "runs" / study.runs[n + i].id;
+    CHECK(test::read_text(own / "episodes.csv") != test::read_text(all / "episodes.csv"));
+    const auto abstraction = [](const fs::path& dir) {
+      return nlohmann::json::parse(test::read_text(dir / "run.json"))["settings"]["abstraction"];
+    };
+    CHECK(abstraction(own)["explore_all"] == false);
+    CHECK(abstraction(all)["explore_all"] == true);
+    CHECK(abstraction(all)["explore_except"] == nlohmann::json::array());
+  }
+  fs::remove_all(out);
+}

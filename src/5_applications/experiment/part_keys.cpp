@@ -163,30 +163,16 @@ bool is_grid(const KeyInfo& info, const toml::node& node, const Place& place) {
 }  // namespace
 
 const std::vector<std::string>& entry_keys() {
-  static const std::vector<std::string> keys = {"name",
-                                                "algorithm",
-                                                "epsilon",
-                                                "learning_rate",
-                                                "discount",
-                                                "trace_decay",
-                                                "trace_cutoff",
-                                                "initial_q",
-                                                "initial_temperature",
-                                                "temperature_step",
-                                                "episodes",
-                                                "max_steps",
-                                                "eval_every",
-                                                "abstracted_types",
-                                                "left_out_predicates",
-                                                "explore_by",
-                                                "explore_all",
-                                                "explore_except",
-                                                "action_variables",
-                                                "semantics",
-                                                "substitution",
-                                                "save",
-                                                "seed_stream",
-                                                "transfer"};
+  static const std::vector<std::string> keys = {
+      "name", "algorithm",
+      // the learners'
+      "epsilon", "learning_rate", "discount", "trace_decay", "trace_cutoff", "initial_q",
+      "initial_temperature", "temperature_step", "episodes", "max_steps", "eval_every",
+      // the abstraction's
+      "abstracted_types", "left_out_predicates", "explore_by", "explore_all", "explore_except",
+      "action_variables", "semantics", "substitution",
+      // the run's
+      "save", "seed_stream", "transfer"};
   return keys;
 }
 

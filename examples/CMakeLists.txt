@@ -50,7 +50,10 @@ if(RMDP_BUILD_TESTS)
       "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-claims-not-reproduced"
       "-DARGS=${navigation_study}|--no-plots|-o|claims|--require|concrete-dominates-late"
       "-DEXPECT_EXIT=4" "-DSTDERR_0=^error: required claim concrete-dominates-late does not hold: "
-      "-DFILES=claims/summary.json"
+      "-DFILES=claims/summary.json|claims/fragments.md"
+      "-DCONTENT_FILE=claims/fragments.md"
+      "-DCONTENT_0=^<!-- begin generated reproduction-tasks -->\n"
+      "-DCONTENT_1=\n<!-- end generated reproduction-claims -->\n$"
       -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
   # The figures it drew: SVG, PNG at the size style.gp sets, PDF; every key outside the plot.
   add_test(NAME example.navigation_figures
@@ -82,6 +85,47 @@ if(RMDP_BUILD_TESTS)
     example.navigation_claims_not_reproduced example.navigation_claims_without_gnuplot example.navigation_claims_missing_runs
     example.navigation_claims_domain_not_found
     PROPERTIES FIXTURES_REQUIRED navigation_study)
+  # A study of four variants at the same reduced scale: the five goals with distance=path (the
+  # domain's default, so not in the labels) and distance=manhattan, x S2L-RL with reuse at epsilon
+  # 0.2 and 0.9 (the parts that sweep nothing serve both); reuse is leave-one-out among the goals
+  # of the same distance (vary = ["goal"]). check_variants.cmake checks the outputs per variant and
+  # side by side, --require across the variants and --variant.
+  set(navigation_variants "${CMAKE_CURRENT_BINARY_DIR}/navigation-variants/study")
+  add_test(NAME example.navigation_variants_study
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants"
+      "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/navigation.toml|-o|study|-j|2|--no-progress|--set|experiment.runs=8|--set|experiment.episodes=100|--set|experiment.seed=7|--set|algorithm.abs_active.eval_every=20|--set|algorithm.abs_passive.eval_every=20|--set|domain.0.tasks={goal=[4,12,81,95,181],distance=[\"path\",\"manhattan\"]}|--set|algorithm.s2l_reuse.epsilon=[0.2,0.9]|--set|algorithm.s2l_reuse.transfer={from=\"s2l\",vary=[\"goal\"]}"
+      "-DEXPECT_EXIT=0" "-DFILES=study/study.json"
+      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+  set_tests_properties(example.navigation_variants_study PROPERTIES
+    FIXTURES_SETUP navigation_variants_study)
+  add_test(NAME example.navigation_variants_claims
+    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_claims>"
+      "-DSTUDY=${navigation_variants}"
+      "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants-claims"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_variants.cmake")
+  set_tests_properties(example.navigation_variants_claims PROPERTIES
+    FIXTURES_REQUIRED navigation_variants_study)
+  # Two parts that sweep epsilon with values that never agree leave no variant with all five
+  # parts: refused, naming the tasks, before anything is written.
+  add_test(NAME example.navigation_variants_disagree
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants-disagree"
+      "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/navigation.toml|-o|study|-j|2|--no-progress|--set|experiment.runs=2|--set|experiment.episodes=10|--set|algorithm.abs_active.epsilon=[0.1,0.2]|--set|algorithm.s2l_reuse.epsilon=[0.3,0.4]"
+      "-DEXPECT_EXIT=0" "-DFILES=study/study.json"
+      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+  set_tests_properties(example.navigation_variants_disagree PROPERTIES
+    FIXTURES_SETUP navigation_variants_disagree)
+  add_test(NAME example.navigation_variants_disagree_claims
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp_navigation_claims>"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants-disagree-claims"
+      "-DARGS=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants-disagree/study|--no-plots|-o|claims"
+      "-DEXPECT_EXIT=1"
+      "-DSTDERR_0=^error: [^\n]*: the parts sweep a setting with values that never agree, so no variant of the tasks with the defaults has all five parts\n$"
+      "-DNO_FILE=claims"
+      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+  set_tests_properties(example.navigation_variants_disagree_claims PROPERTIES
+    FIXTURES_REQUIRED navigation_variants_disagree)
   # Its flags share the rmdp program's checks (src/5_applications/cli/flag_checks.hpp): refused at
   # parse time with a short message; an output folder that cannot be written, or a folder that is
   # not a study, before anything is read or written.
@@ -117,6 +161,8 @@ if(RMDP_BUILD_TESTS)
   set_tests_properties(example.embedding example.transfer example.embedding_doc example.gridworld
     example.navigation_study example.navigation_report example.navigation_claims
     example.navigation_claims_not_reproduced example.navigation_claims_without_gnuplot
-    example.navigation_claims_missing_runs ${flag_tests}
+    example.navigation_claims_missing_runs example.navigation_variants_study
+    example.navigation_variants_claims example.navigation_variants_disagree
+    example.navigation_variants_disagree_claims ${flag_tests}
     PROPERTIES TIMEOUT 120 LABELS example)
 endif()

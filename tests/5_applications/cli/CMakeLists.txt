@@ -223,7 +223,7 @@ rmdp_cli_test(show_help EXIT 0 ARGS show --help
   CHECKS "-DSTDOUT_0=Usage: rmdp show" "-DSTDOUT_1=--policy POLICY\\.json" "-DSTDOUT_2=--optimal"
          "-DSTDOUT_3=-o,--output PICTURE" "-DSTDOUT_4=--numbers")
 rmdp_cli_test(show_map EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=4
-  CHECKS "-DSTDOUT_0=^map [^\n]*navigation\\.map, task goal=4 slip=p0: 184 cells, goal 4\n#####################\n#AAAG#BBBB#CCCC#DDDD#\n"
+  CHECKS "-DSTDOUT_0=^map [^\n]*navigation\\.map, task goal=4 slip=p0 distance=path ties=neither step_cost=h0: 184 cells, goal 4\n#####################\n#AAAG#BBBB#CCCC#DDDD#\n"
          "-DSTDOUT_1=\n#HHH#################\n#####################\n$")
 rmdp_cli_test(show_numbers EXIT 0 ARGS show ${RMDP_NAVIGATION} --task goal=12 --numbers
   CHECKS "-DSTDOUT_0=\n ####   1    2    3    4  ####   5    6    7    8  ####   9   10   11   12G ####  13 ")

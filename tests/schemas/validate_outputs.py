@@ -37,23 +37,35 @@ MUTATIONS = {
                         ("set", ["states", 0, "actions", 0, "q"], None),
                         ("set", ["abstraction", "semantics"], "loose")],
     "learn-summary": [("del", ["rmdp_version"]), ("set", ["settings", "max_steps"], None),
-                      ("set", ["settings", "lambda"], 0.9), ("set", ["version"], "0.2.0")],
+                      ("set", ["settings", "lambda"], 0.9), ("set", ["version"], "0.2.0"),
+                      ("set", ["abstraction", "explore_all"], "yes"),
+                      ("set", ["abstraction", "explore_except"], ["has"])],
     "study": [("set", ["format"], "rmdp-study/1"), ("del", ["runs", 0, "id"]),
               ("set", ["seed"], 1)],
     "run": [("set", ["format"], "rmdp-run/1"), ("set", ["settings", "max_steps"], None),
             ("del", ["rmdp_version"]), ("set", ["id"], "not-an-id"),
-            ("set", ["results", "num_states"], 4)],
+            ("set", ["results", "num_states"], 4),
+            ("set", ["settings", "abstraction", "explore_except"], ["has"])],
     "provenance": [("del", ["rmdp_version"]), ("set", ["shard"], "1"),
                    ("set", ["format_version"], "2")],
     "report": [("del", ["groups", 0, "return"]), ("set", ["format"], "rmdp-report/1"),
                ("set", ["groups", 0, "steps", "early", "n"], -1)],
     "navigation-claims": [("del", ["claims"]), ("set", ["settings", "lambda"], 0.9),
-                          ("set", ["settings", "max_steps"], None)],
+                          ("set", ["settings", "max_steps"], None),
+                          ("set", ["variants", 0, "claims", 0, "holds"], "yes")],
+    # The same schema, on the summary of a study of several variants (KIND:what names the schema
+    # KIND for another kind of document of it).
+    "navigation-claims:variants": [("del", ["variants", 1]), ("set", ["format_version"], 1),
+                                   ("del", ["variants", 0, "criteria"]),
+                                   ("set", ["variants", 1, "column"], "X2")],
 }
+
+# A study of two variants: the paper's goals with the domain's defaults and with 10% slip.
+NAVIGATION_VARIANTS = 'domain.0.tasks=[{goal=[4,12,81,95,181]},{goal=[4,12,81,95,181],slip="p10"}]'
 
 
 def schema_file(source, kind):
-    return os.path.join(source, "docs", "schemas", kind + ".schema.json")
+    return os.path.join(source, "docs", "schemas", kind.split(":")[0] + ".schema.json")
 
 
 def load(path):
@@ -64,7 +76,7 @@ def load(path):
 def check_metaschemas(source):
     files = sorted(glob.glob(os.path.join(source, "docs", "schemas", "*.schema.json")))
     kinds = {os.path.basename(f)[: -len(".schema.json")] for f in files}
-    if kinds != set(MUTATIONS):
+    if kinds != {kind.split(":")[0] for kind in MUTATIONS}:
         sys.exit("schemas %s and tested outputs %s differ" % (sorted(kinds), sorted(MUTATIONS)))
     for f in files:
         schema = load(f)
@@ -148,6 +160,8 @@ name = "reuse"
 algorithm = "s2l"
 initial_temperature = 10.0
 seed_stream = 1000
+explore_all = true
+explore_except = ["has:pickup"]
 transfer = {{ from = "s2l", tasks = "others", vary = ["goal"] }}
 """
 
@@ -176,6 +190,11 @@ def produce(source, work, rmdp, claims):
     run([rmdp, "learn", keys_doors, "--algo", "s2l", "--episodes", "5", "--runs", "2",
          "--no-progress", "--save-abstract-policy", "policy.json", "-o", "learn"], work)
     out.append(("learn-summary", "learn/summary.json"))
+    # Every abstract action explored, less those of an exclusion: the two settings' own shapes.
+    run([rmdp, "learn", keys_doors, "--algo", "passive", "--episodes", "3", "--runs", "1",
+         "--no-progress", "--explore-all", "--explore-except", "has:pickup", "-o",
+         "learn-explore"], work)
+    out.append(("learn-summary", "learn-explore/summary.json"))
     out.append(("abstract-policy", "policy.json"))
 
     with open(os.path.join(work, "study.toml"), "w", encoding="utf-8") as f:
@@ -207,6 +226,11 @@ def produce(source, work, rmdp, claims):
         # Exit 4: a claim of the paper is not reproduced on so few episodes.
         run([claims, "navigation", "-o", "claims", "--no-plots"], work, allowed=(0, 4))
         out.append(("navigation-claims", "claims/summary.json"))
+        variants = [rmdp, "run", navigation, "-o", "variants", "--no-progress"]
+        run(variants + args[len(variants):] + ["--set", NAVIGATION_VARIANTS], work)
+        run([claims, "variants", "-o", "variants-claims", "--no-plots"], work, allowed=(0, 4))
+        out.append(("navigation-claims:variants", "variants-claims/summary.json"))
+        out.append(("navigation-claims", "variants-claims/slip=p10/summary.json"))
     return [(kind, os.path.join(work, path)) for kind, path in out]
 
 

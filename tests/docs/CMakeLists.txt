@@ -29,7 +29,7 @@ set_tests_properties(docs.checker PROPERTIES TIMEOUT 120 LABELS docs)
 
 # The splicer of the generated blocks (scripts/splice_fragments.py), on small markdown files of its
 # own, and docs/reproduction.md holds a marker for each block the claims program writes for the
-# navigation study (the fixture's blocks name them; their text is the fixture's own).
+# navigation and sensitivity studies (the fixture's blocks name them; their text is the fixture's).
 add_test(NAME docs.splice
   COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/test_splice_fragments.py"
     "${PROJECT_SOURCE_DIR}/scripts/splice_fragments.py" "${PROJECT_SOURCE_DIR}/docs/reproduction.md"

@@ -5,8 +5,8 @@ changed number in --check mode, and names FILE:LINE of every malformed layout.
 usage: test_splice_fragments.py SPLICER [DOC.md FRAGMENTS.md]
 
 With DOC.md and FRAGMENTS.md (docs/reproduction.md and tests/docs/data/reproduction_fragments.md)
-it also checks that the doc holds a marker for every fragment the claims program writes for a
-single-variant study, and no other.
+it also checks that the doc holds a marker for every fragment the claims program writes for the
+navigation study and for the sensitivity study of its variants, and no other.
 """
 
 import os

@@ -38,17 +38,9 @@ set_tests_properties(docs.splice PROPERTIES TIMEOUT 120 LABELS docs)
 
 # The generated tables and figures of the docs are what the code produces: the one documented
 # command, scripts/reproduce_docs.sh, in --check mode with this build's programs: the paper-scale
-# navigation study and, once it exists, the sensitivity study of its variants (about 5 minutes of
-# CPU time together). Registered once the claims program writes the fragments.
-set(claims_fragments OFF)
-file(GLOB claims_sources "${PROJECT_SOURCE_DIR}/examples/navigation/*.cpp")
-foreach(source IN LISTS claims_sources)
-  file(STRINGS "${source}" marker REGEX "begin generated")
-  if(marker)
-    set(claims_fragments ON)
-  endif()
-endforeach()
-if(TARGET rmdp_navigation_claims AND claims_fragments)
+# navigation study and the sensitivity study of its variants (about 5 minutes of
+# CPU time together). It needs the examples (RMDP_BUILD_EXAMPLES).
+if(TARGET rmdp_navigation_claims)
   add_test(NAME docs.reproduction
     COMMAND "${PROJECT_SOURCE_DIR}/scripts/reproduce_docs.sh" --check --build "${PROJECT_BINARY_DIR}" --jobs 2)
   set_tests_properties(docs.reproduction PROPERTIES TIMEOUT 1500 LABELS docs PROCESSORS 2)

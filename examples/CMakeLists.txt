@@ -106,6 +106,37 @@ if(RMDP_BUILD_TESTS)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_variants.cmake")
   set_tests_properties(example.navigation_variants_claims PROPERTIES
     FIXTURES_REQUIRED navigation_variants_study)
+  # The sensitivity study (sensitivity.toml: five readings x two action sets, ten variants) at the
+  # reduced scale of the tests, seed 7: the claims are decided for every variant, each gets its
+  # folder of outputs, and the side-by-side tables are written. docs.reproduction runs it at paper
+  # scale.
+  set(navigation_sensitivity "${CMAKE_CURRENT_BINARY_DIR}/navigation-sensitivity/study")
+  add_test(NAME example.navigation_sensitivity_study
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-sensitivity"
+      "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/sensitivity.toml|-o|study|-j|2|--no-progress|--set|experiment.runs=4|--set|experiment.episodes=60|--set|experiment.seed=7|--set|algorithm.abs_active.eval_every=20|--set|algorithm.abs_passive.eval_every=20"
+      "-DEXPECT_EXIT=0" "-DFILES=study/study.json"
+      "-DSTDOUT_0=1000 run\\(s\\) finished now"
+      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+  set_tests_properties(example.navigation_sensitivity_study PROPERTIES
+    FIXTURES_SETUP navigation_sensitivity_study)
+  set(sensitivity_files "claims/fragments.md|claims/variants.csv|claims/summary.json")
+  foreach(variant default explore_all=true ties=app ties=app,explore_all=true
+          distance=manhattan,ties=away distance=manhattan,ties=away,explore_all=true
+          distance=euclidean,ties=away distance=euclidean,ties=away,explore_all=true
+          step_cost=h1 step_cost=h1,explore_all=true)
+    string(APPEND sensitivity_files "|claims/${variant}/report.txt|claims/${variant}/summary.json")
+  endforeach()
+  add_test(NAME example.navigation_sensitivity_claims
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp_navigation_claims>"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-sensitivity-claims"
+      "-DARGS=${navigation_sensitivity}|--no-plots|-o|claims"
+      "-DEXPECT_EXIT=0" "-DFILES=${sensitivity_files}"
+      "-DSTDOUT_0=V10 "
+      "-DSTDOUT_1=abstract-below-optimum"
+      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+  set_tests_properties(example.navigation_sensitivity_claims PROPERTIES
+    FIXTURES_REQUIRED navigation_sensitivity_study)
   # Two parts that sweep epsilon with values that never agree leave no variant with all five
   # parts: refused, naming the tasks, before anything is written.
   add_test(NAME example.navigation_variants_disagree

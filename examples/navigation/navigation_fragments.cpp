@@ -257,6 +257,28 @@ std::string side_by_side(const std::vector<VariantResult>& variants, const char*
   return out;
 }
 
+// Whether each claim holds, one short cell per variant, and how many hold: the overview the
+// detailed side-by-side table (figures in every cell) is too wide to give at a glance.
+std::string holds_matrix(const std::vector<VariantResult>& variants) {
+  std::vector<std::string> head = columns_head("claim", variants);
+  std::string out = row(head) + rule(head.size());
+  const Json& first = summary_of(variants.front()).at("claims");
+  std::vector<std::size_t> held(variants.size(), 0);
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    std::vector<std::string> cells{"`" + first[i].at("id").get<std::string>() + "`"};
+    for (std::size_t k = 0; k < variants.size(); ++k) {
+      const bool holds = summary_of(variants[k]).at("claims").at(i).at("holds").get<bool>();
+      held[k] += holds;
+      cells.push_back(holds ? "holds" : "**fails**");
+    }
+    out += row(cells);
+  }
+  std::vector<std::string> total{"claims that hold"};
+  for (const std::size_t n : held)
+    total.push_back(std::to_string(n) + "/" + std::to_string(first.size()));
+  return out + row(total);
+}
+
 std::string abstract_states_block(const std::vector<VariantResult>& variants) {
   std::vector<std::string> head{"variant"};
   for (const Json& t : summary_of(variants.front()).at("tasks"))
@@ -317,7 +339,8 @@ std::string reproduction_fragments(const Analysis& analysis) {
 std::string sensitivity_fragments(const std::vector<VariantResult>& variants) {
   std::string out =
       block("sensitivity-variants", variants_block(variants)) +
-      block("sensitivity-claims", side_by_side(variants, "claims", "holds", "**fails**")) +
+      block("sensitivity-claims", holds_matrix(variants) + "\nThe figures that decide them:\n\n" +
+                                      side_by_side(variants, "claims", "holds", "**fails**")) +
       block("sensitivity-abstract-states", abstract_states_block(variants)) +
       block("sensitivity-usage", usage_block(variants)) +
       block("sensitivity-criteria", side_by_side(variants, "criteria", "yes", "**no**"));

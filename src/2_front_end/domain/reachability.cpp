@@ -42,6 +42,12 @@ ReachabilityReport analyse_reachability(const model::TabularRmdp& model) {
     else
       report.dead_ends.push_back(s);
   }
+  const auto b0 = model.initial_distribution();
+  for (StateId s = 0; s < b0.size() && s < n; ++s) {
+    if (b0[s] <= 0.0) continue;
+    ++report.initial_states;
+    if (colour[s] != boost::white_color) ++report.initial_reach_goal;
+  }
   return report;
 }
 

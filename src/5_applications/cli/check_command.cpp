@@ -19,6 +19,7 @@ namespace {
 
 struct CheckOptions {
   TaskOptions task;
+  bool strict = false;
 };
 
 std::string plural(std::size_t n, const std::string& word) {
@@ -39,7 +40,8 @@ std::string describe_parameters(const LoadedTask& loaded, const TaskOptions& opt
   return out;
 }
 
-void print_summary(std::ostream& out, const LoadedTask& loaded, const TaskOptions& options) {
+void print_summary(std::ostream& out, const LoadedTask& loaded, const TaskOptions& options,
+                   const domain::ReachabilityReport& reach) {
   const domain::Domain& d = loaded.domain;
   const domain::CompiledTask& task = loaded.task;
   const model::TabularRmdp& model = task.model;
@@ -83,7 +85,6 @@ void print_summary(std::ostream& out, const LoadedTask& loaded, const TaskOption
   row("(s,a) pairs", count(model.num_pairs()));
   row("transitions", count(model.num_transitions()));
   row("goal states", count(goals));
-  const rmdp::domain::ReachabilityReport reach = rmdp::domain::analyse_reachability(model);
   std::string reach_row =
       count(reach.reach_goal) + " of " + count(reach.states) + " states can reach a goal";
   if (!reach.dead_ends.empty())
@@ -95,13 +96,34 @@ void print_summary(std::ostream& out, const LoadedTask& loaded, const TaskOption
   row("time", seconds(loaded.load_seconds + loaded.compile_seconds) + " (load " +
                   seconds(loaded.load_seconds) + ", compile " + seconds(loaded.compile_seconds) +
                   ")");
-  out << "ok\n";
+}
+
+// A domain whose episodes can never reach a goal compiles, and may be meant (a domain under
+// construction, a task scored by its costs until the horizon), so by default this is a warning;
+// --strict makes it an error for scripts that check domain files.
+bool no_goal_reachable(const domain::ReachabilityReport& reach) {
+  return reach.initial_states > 0 && reach.initial_reach_goal == 0;
 }
 
 int run_check(const CheckOptions& options) {
   try {
     const LoadedTask loaded = load_and_compile(options.task);
-    print_summary(std::cout, loaded, options.task);
+    const domain::ReachabilityReport reach = domain::analyse_reachability(loaded.task.model);
+    print_summary(std::cout, loaded, options.task, reach);
+    if (no_goal_reachable(reach)) {
+      std::cout.flush();
+      const std::string problem =
+          options.task.file + ": no goal is reachable from " +
+          (reach.initial_states == 1
+               ? std::string("the initial state")
+               : "any of the " + plural(reach.initial_states, "initial state"));
+      if (options.strict) {
+        std::cerr << "rmdp: error: " << problem << " (--strict)\n";
+        return exit_error;
+      }
+      std::cerr << "rmdp: warning: " << problem << " (an error with --strict)\n";
+    }
+    std::cout << "ok\n";
     std::cout.flush();
     return exit_ok;
   } catch (...) {
@@ -117,9 +139,13 @@ Command add_check_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "check", "Load, check and compile a domain for one task, and print a summary of the model");
   add_task_options(*app, options->task);
+  app->add_flag("--strict", options->strict,
+                "An error (exit 1), not a warning, when no goal is reachable from any initial "
+                "state");
   app->footer(
       "Exit status: 0 when the domain compiles, 1 on an error in the domain or the task "
-      "(printed as FILE:LINE:COL: error: ...), 2 on a bad command line.");
+      "(printed as FILE:LINE:COL: error: ...) and with --strict when no goal is reachable from "
+      "any initial state, 2 on a bad command line.");
   return Command{app, [options] { return run_check(*options); }};
 }
 

@@ -43,6 +43,16 @@ rmdp_cli_test(max_states_reached EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmd
 rmdp_cli_test(task_without_equals EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target
   CHECKS "-DSTDERR_0=--task: target: expected name=value \\(e\\.g\\. --task goal=c81\\)")
 rmdp_cli_test(check_without_file EXIT 2 ARGS check CHECKS "-DSTDERR_0=FILE")
+# A domain whose goal no episode can reach compiles: a warning, and an error with --strict.
+rmdp_cli_test(check_unreachable_goal EXIT 0 ARGS check ${RMDP_CLI_DATA}/unreachable_goal.rmdp
+  CHECKS "-DSTDOUT_0=goal reachable     0 of 2 states can reach a goal[^\n]*\n.*\nok\n$"
+         "-DSTDERR_0=^rmdp: warning: [^\n]*unreachable_goal\\.rmdp: no goal is reachable from the initial state \\(an error with --strict\\)\n$")
+rmdp_cli_test(check_unreachable_goal_strict EXIT 1
+  ARGS check ${RMDP_CLI_DATA}/unreachable_goal.rmdp --strict
+  CHECKS "-DSTDERR_0=^rmdp: error: [^\n]*unreachable_goal\\.rmdp: no goal is reachable from the initial state \\(--strict\\)\n$"
+         "-DSTDOUT_NOT_0=\nok\n")
+rmdp_cli_test(check_strict_reachable EXIT 0 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --strict
+  CHECKS "-DSTDOUT_0=\nok\n$" "-DSTDERR_NOT_0=warning|error")
 rmdp_cli_test(compile_without_output EXIT 2 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp
   CHECKS "-DSTDERR_0=--output is required")
 

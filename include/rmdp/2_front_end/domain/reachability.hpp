@@ -16,6 +16,10 @@ struct ReachabilityReport {
   std::size_t edges = 0;           ///< distinct (s, s') with T(s, a, s') > 0 for some a
   std::size_t reach_goal = 0;      ///< states (goals included) from which a goal is reachable
   std::vector<StateId> dead_ends;  ///< non-goal states from which no goal is reachable
+  std::size_t initial_states = 0;  ///< states with b0(s) > 0
+  /// Of those, the states from which a goal is reachable: 0 (with initial_states > 0) means no
+  /// episode can ever reach a goal.
+  std::size_t initial_reach_goal = 0;
 };
 
 ReachabilityReport analyse_reachability(const model::TabularRmdp& model);

@@ -171,8 +171,8 @@ TEST_CASE("the reachability report finds dead ends", "[compiler][reachability]")
   CHECK(ok.goal_states == 1);
   CHECK(ok.reach_goal == 5);
   CHECK(ok.dead_ends.empty());
-  CHECK(ok.initial_states == 1);
-  CHECK(ok.initial_reach_goal == 1);
+  CHECK(ok.initial_states == 4);  // b0 is uniform over the four non-goal cells
+  CHECK(ok.initial_reach_goal == 4);
   // Without `right`'s success the goal is never reached: it is not even a reachable state.
   const std::string stuck =
       corridor_with("outcome 0.8 { add at(N); del at(C); }\n  outcome 0.2 { }", "outcome 1 { }");
@@ -181,7 +181,7 @@ TEST_CASE("the reachability report finds dead ends", "[compiler][reachability]")
   CHECK(bad.goal_states == 0);
   CHECK(bad.reach_goal == 0);
   CHECK(bad.dead_ends.size() == 4);
-  CHECK(bad.initial_states == 1);
+  CHECK(bad.initial_states == 4);
   CHECK(bad.initial_reach_goal == 0);  // no episode ever reaches a goal
 }
 

@@ -5,6 +5,8 @@
 #include <utility>
 #include <variant>
 
+#include <nlohmann/json.hpp>
+
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
 #include "rmdp/3_abstraction/abstraction/settings.hpp"
@@ -18,17 +20,21 @@ using rmdp::experiment::Assignments;
 using rmdp::experiment::StoredRun;
 using rmdp::experiment::StoredStudy;
 
-// The abstraction settings at their defaults, as the runs' swept values spell them: a sweep such
-// as explore_all = [false, true] labels its default point by the other settings alone.
+// The abstraction settings at their defaults, as the runs' swept values spell them (a string as
+// itself, anything else as JSON): a sweep such as explore_all = [false, true] labels its default
+// point by the other settings alone. Derived from AbstractionSettings' own defaults.
 const std::map<std::string, std::string>& abstraction_defaults() {
   static const std::map<std::string, std::string> defaults = [] {
     const rmdp::abstraction::AbstractionSettings s;
+    nlohmann::json exclusions = nlohmann::json::array();
+    for (const auto& e : s.explore_except) exclusions.push_back(rmdp::abstraction::to_string(e));
     return std::map<std::string, std::string>{
-        {"abstracted_types", "null"},
-        {"left_out_predicates", "[]"},
-        {"explore_by", "[]"},
-        {"explore_all", "false"},
-        {"explore_except", "[]"},
+        {"abstracted_types",
+         s.abstracted_types ? nlohmann::json(*s.abstracted_types).dump() : "null"},
+        {"left_out_predicates", nlohmann::json(s.left_out_predicates).dump()},
+        {"explore_by", nlohmann::json(s.explore_by).dump()},
+        {"explore_all", nlohmann::json(s.explore_all).dump()},
+        {"explore_except", exclusions.dump()},
         {"semantics", rmdp::abstraction::to_string(s.semantics)},
         {"substitution", rmdp::abstraction::to_string(s.substitution)},
         {"action_variables", rmdp::abstraction::to_string(s.action_variables)}};

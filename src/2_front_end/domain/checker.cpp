@@ -88,8 +88,10 @@ void Checker::declare_types() {
   while (!pending.empty()) {
     const std::size_t before = pending.size();
     std::erase_if(pending, [&](const ast::TypeDecl* t) {
-      if (t->supertype) {
-        auto super = d_.vocabulary->find_type(t->supertype->name);
+      if (t->supertypes.size() > 1)
+        fail(t->supertypes[1].location, "a type has at most one supertype");
+      if (!t->supertypes.empty()) {
+        auto super = d_.vocabulary->find_type(t->supertypes.front().name);
         if (!super) return false;
         d_.vocabulary->add_type(t->name.name, *super);
       } else {
@@ -99,12 +101,12 @@ void Checker::declare_types() {
     });
     if (pending.size() == before) {
       const ast::TypeDecl* t = pending.front();
-      const bool declared =
-          std::any_of(pending.begin(), pending.end(),
-                      [&](const ast::TypeDecl* u) { return u->name.name == t->supertype->name; });
-      fail(t->supertype->location, declared
-                                       ? "the supertypes of '" + t->name.name + "' form a cycle"
-                                       : "unknown type '" + t->supertype->name + "'");
+      const bool declared = std::any_of(
+          pending.begin(), pending.end(),
+          [&](const ast::TypeDecl* u) { return u->name.name == t->supertypes.front().name; });
+      fail(t->supertypes.front().location,
+           declared ? "the supertypes of '" + t->name.name + "' form a cycle"
+                    : "unknown type '" + t->supertypes.front().name + "'");
     }
   }
 }
@@ -370,9 +372,10 @@ void Checker::define_rewards() {
     if (r.condition) {
       d_.state_rewards.push_back({r.value.value, *r.condition, r.location});
     } else {
-      auto p = v.find_predicate(r.action->name);
+      const ast::Identifier& name = r.action->predicate;
+      auto p = v.find_predicate(name.name);
       if (!p || v.predicate(*p).kind != model::PredicateKind::action)
-        fail(r.action->location, "'" + r.action->name + "' is not an action predicate");
+        fail(name.location, "'" + name.name + "' is not an action predicate");
       d_.action_rewards.push_back({r.value.value, *p, r.location});
     }
   });

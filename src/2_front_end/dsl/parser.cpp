@@ -94,8 +94,8 @@ class Converter {
   }
 
   ast::Item operator()(const x3ast::TypeDecl& node) const {
-    ast::TypeDecl result{location(node), identifier(node.name), std::nullopt};
-    if (node.supertype) result.supertype = identifier(*node.supertype);
+    ast::TypeDecl result{location(node), identifier(node.name), {}};
+    if (node.supertype) result.supertypes.push_back(identifier(*node.supertype));
     return result;
   }
 
@@ -169,7 +169,7 @@ class Converter {
     if (node.precondition) result.precondition = prolog(*node.precondition);
     if (const auto* outcomes = boost::get<std::vector<x3ast::Outcome>>(&node.effects.get())) {
       for (const auto& o : *outcomes) {
-        ast::Outcome converted{location(o), number(o.probability), {}, {}};
+        ast::Outcome converted{location(o), number(o.probability), {}, {}, {}};
         for (const auto& line : o.lines) {
           auto& target = line.add ? converted.add : converted.del;
           for (const auto& a : line.atoms) target.push_back(atom(a));
@@ -187,7 +187,9 @@ class Converter {
   }
 
   ast::Item operator()(const x3ast::RewardOn& node) const {
-    return ast::Reward{location(node), number(node.value), std::nullopt, identifier(node.action)};
+    const ast::Identifier action = identifier(node.action);
+    return ast::Reward{location(node), number(node.value), std::nullopt,
+                       ast::Atom{action.location, action, {}}};
   }
 
   ast::Item operator()(const x3ast::Goal& node) const {

@@ -95,7 +95,7 @@ void note_features(const ast::File& file, std::set<std::string>& seen) {
           if constexpr (std::is_same_v<T, ast::Include>) seen.insert("include");
           if constexpr (std::is_same_v<T, ast::TypeDecl>) {
             seen.insert("type");
-            if (node.supertype) seen.insert("supertype");
+            if (!node.supertypes.empty()) seen.insert("supertype");
           }
           if constexpr (std::is_same_v<T, ast::Constants>) {
             seen.insert("constants");

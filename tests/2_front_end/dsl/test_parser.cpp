@@ -143,7 +143,7 @@ TEST_CASE("a blocks world using every construct parses to the expected tree", "[
   CHECK(item<ast::Domain>(file, 0) == ast::Domain{at(2, 1), {"blocks", at(2, 8)}});
   CHECK(item<ast::TypeDecl>(file, 1) == ast::TypeDecl{at(6, 1), {"object", at(6, 6)}, {}});
   CHECK(item<ast::TypeDecl>(file, 2) ==
-        ast::TypeDecl{at(7, 1), {"block", at(7, 6)}, ast::Identifier{"object", at(7, 14)}});
+        ast::TypeDecl{at(7, 1), {"block", at(7, 6)}, {ast::Identifier{"object", at(7, 14)}}});
   CHECK(item<ast::TypeDecl>(file, 4).name.name == "level");
 
   const auto& constants = item<ast::Constants>(file, 5);
@@ -248,7 +248,7 @@ TEST_CASE("a blocks world using every construct parses to the expected tree", "[
   CHECK(bonus.value.value == 10.0);
   CHECK(bonus.value.spelling == "1e1");
   CHECK_FALSE(bonus.condition);
-  CHECK(bonus.action == ast::Identifier{"move", at(48, 15)});
+  CHECK(bonus.action == ast::Atom{at(48, 15), ast::Identifier{"move", at(48, 15)}, {}});
 
   CHECK(item<ast::Goal>(file, 19).condition == ast::SourceText{" on(a, b), on(b, c1) ", at(49, 8)});
 

@@ -108,11 +108,11 @@ struct Include {
   friend bool operator==(const Include&, const Include&) = default;
 };
 
-/// `type name [< supertype];`
+/// `type name [< supertype, ...];`
 struct TypeDecl {
   SourceLocation location;
   Identifier name;
-  std::optional<Identifier> supertype;
+  std::vector<Identifier> supertypes;  ///< empty for a type without supertype
 
   friend bool operator==(const TypeDecl&, const TypeDecl&) = default;
 };
@@ -220,12 +220,86 @@ struct ActionParam {
   friend bool operator==(const ActionParam&, const ActionParam&) = default;
 };
 
-/// `outcome p { add a, b; del c; ... }`: the atoms of all `add` lines, then of all `del` lines.
+struct Effect;
+
+/// `add a, b;` inside a nested effect block.
+struct AddEffect {
+  SourceLocation location;
+  std::vector<Atom> atoms;
+
+  friend bool operator==(const AddEffect&, const AddEffect&) = default;
+};
+
+/// `del a, b;` inside a nested effect block.
+struct DelEffect {
+  SourceLocation location;
+  std::vector<Atom> atoms;
+
+  friend bool operator==(const DelEffect&, const DelEffect&) = default;
+};
+
+/// `reward v;`: R(s, a, s') += v for the transition whose effect holds this statement.
+struct RewardEffect {
+  SourceLocation location;
+  Number value;
+
+  friend bool operator==(const RewardEffect&, const RewardEffect&) = default;
+};
+
+/// `when {| C |} { effects }`: the effects apply when C holds in the state before the action.
+struct WhenEffect {
+  SourceLocation location;
+  SourceText condition;
+  std::vector<Effect> effects;
+
+  friend bool operator==(const WhenEffect&, const WhenEffect&) = default;
+};
+
+/// `forall (X : t, ...) { effects }`: the effects for every binding of the variables to constants
+/// of their types, together.
+struct ForallEffect {
+  SourceLocation location;
+  std::vector<ActionParam> variables;
+  std::vector<Effect> effects;
+
+  friend bool operator==(const ForallEffect&, const ForallEffect&) = default;
+};
+
+/// `p { effects }` inside `probabilistic { ... }`.
+struct ProbabilisticBranch {
+  SourceLocation location;
+  Number probability;
+  std::vector<Effect> effects;
+
+  friend bool operator==(const ProbabilisticBranch&, const ProbabilisticBranch&) = default;
+};
+
+/// `probabilistic { p1 { effects } p2 { effects } ... }`: one branch with its probability; with
+/// probabilities summing below 1, nothing happens with the rest.
+struct ProbabilisticEffect {
+  SourceLocation location;
+  std::vector<ProbabilisticBranch> branches;
+
+  friend bool operator==(const ProbabilisticEffect&, const ProbabilisticEffect&) = default;
+};
+
+/// One statement of an effect block.
+struct Effect {
+  std::variant<AddEffect, DelEffect, RewardEffect, WhenEffect, ForallEffect, ProbabilisticEffect>
+      node;
+
+  friend bool operator==(const Effect&, const Effect&) = default;
+};
+
+/// `outcome p { add a, b; del c; ... }`: the atoms of all `add` lines, then of all `del` lines;
+/// the outcome's other statements (`reward`, `when`, `forall`, `probabilistic`) in source order
+/// in `effects`.
 struct Outcome {
   SourceLocation location;
   Number probability;
   std::vector<Atom> add;
   std::vector<Atom> del;
+  std::vector<Effect> effects;
 
   friend bool operator==(const Outcome&, const Outcome&) = default;
 };
@@ -243,14 +317,26 @@ struct Action {
   friend bool operator==(const Action&, const Action&) = default;
 };
 
-/// `reward v when {| G |};` (condition set) or `reward v on a;` (action set) — exactly one is set.
+/// `reward v when {| G |};` (condition set, action unset): R(s) += v on entering a state where G
+/// holds. `reward v on a;` or `reward v on a(t1, ..., tn) [when {| G |}];` (action set): R(s, a,
+/// s')
+/// += v for every ground action matching the pattern (an action written without arguments matches
+/// all of its ground actions) in a state where G, if given, holds before the action.
 struct Reward {
   SourceLocation location;
   Number value;
   std::optional<SourceText> condition;
-  std::optional<Identifier> action;
+  std::optional<Atom> action;
 
   friend bool operator==(const Reward&, const Reward&) = default;
+};
+
+/// `terminal {| G |};`: a state where G holds ends the episode without being a goal.
+struct Terminal {
+  SourceLocation location;
+  SourceText condition;
+
+  friend bool operator==(const Terminal&, const Terminal&) = default;
 };
 
 /// `goal {| G |};`
@@ -313,7 +399,7 @@ struct Parameter {
 /// One top-level item, in source order.
 using Item =
     std::variant<Domain, Include, TypeDecl, Constants, PredicateDecl, Observe, Facts, KnowledgeBase,
-                 Constraint, Action, Reward, Goal, Initial, Discount, Horizon, Parameter>;
+                 Constraint, Action, Reward, Terminal, Goal, Initial, Discount, Horizon, Parameter>;
 
 /// A parsed file: its items in source order (with parse_file(): includes spliced in place).
 struct File {

@@ -27,6 +27,9 @@ std::string number(double x) {
 TabularRmdp::TabularRmdp(TabularRmdpData data) : data_(std::move(data)) {
   validate();
   goal_.assign(data_.goal.begin(), data_.goal.end());
+  end_ = goal_;
+  for (std::size_t s = 0; s < data_.terminal.size(); ++s)
+    if (data_.terminal[s]) end_[s] = 1;
   // The dense (s, a) tables: 12 bytes per cell, at most 48 MiB.
   constexpr std::size_t max_table = std::size_t{1} << 22;
   constexpr std::size_t max_index = std::numeric_limits<std::uint32_t>::max();
@@ -38,7 +41,7 @@ TabularRmdp::TabularRmdp(TabularRmdpData data) : data_(std::move(data)) {
       for (std::size_t p = data_.pair_offset[s]; p < data_.pair_offset[s + 1]; ++p) {
         const std::size_t cell = s * num_actions() + data_.pair_action[p];
         pair_table_[cell] = static_cast<std::uint32_t>(p);
-        if (goal_[s] == 0)
+        if (end_[s] == 0)
           step_table_[cell] = {
               static_cast<std::uint32_t>(data_.outcome_offset[p]),
               static_cast<std::uint32_t>(data_.outcome_offset[p + 1] - data_.outcome_offset[p])};
@@ -81,6 +84,7 @@ void validate_shape(const TabularRmdpData& d) {
   };
   require_size("state_reward", d.state_reward.size(), n);
   require_size("goal", d.goal.size(), n);
+  if (!d.terminal.empty()) require_size("terminal", d.terminal.size(), n);
   require_size("initial (b0)", d.initial.size(), n);
   require_size("pair_offset", d.pair_offset.size(), n + 1);
   if (d.pair_offset.front() != 0 || d.pair_offset.back() != d.pair_action.size())
@@ -135,7 +139,8 @@ void validate_transitions(const TabularRmdpData& d) {
 
   for (StateId s = 0; s < n; ++s) {
     if (d.pair_offset[s] > d.pair_offset[s + 1]) fail("pair_offset decreases at " + state_label(s));
-    if (!d.goal[s] && d.pair_offset[s] == d.pair_offset[s + 1])
+    const bool terminal = !d.terminal.empty() && d.terminal[s];
+    if (!d.goal[s] && !terminal && d.pair_offset[s] == d.pair_offset[s + 1])
       fail(state_label(s) + " is not a goal state and has no allowed action");
     for (std::size_t p = d.pair_offset[s]; p < d.pair_offset[s + 1]; ++p) {
       const ActionId a = d.pair_action[p];
@@ -171,6 +176,12 @@ void validate_transitions(const TabularRmdpData& d) {
              std::to_string(d.outcome_state[begin] == s && end - begin > 1
                                 ? d.outcome_state[begin + 1]
                                 : d.outcome_state[begin]));
+      if (terminal && (end - begin != 1 || d.outcome_state[begin] != s))
+        fail(where +
+             ": a terminal state must be absorbing (T(s, a, s) = 1), but it leads to state " +
+             std::to_string(d.outcome_state[begin] == s && end - begin > 1
+                                ? d.outcome_state[begin + 1]
+                                : d.outcome_state[begin]));
     }
   }
 }
@@ -202,11 +213,13 @@ TabularRmdpBuilder::TabularRmdpBuilder(std::shared_ptr<const HerbrandBase> state
                                        std::shared_ptr<const HerbrandBase> action_atoms)
     : state_atoms_(std::move(state_atoms)), action_atoms_(std::move(action_atoms)) {}
 
-StateId TabularRmdpBuilder::add_state(StateDescription description, double reward, bool goal) {
+StateId TabularRmdpBuilder::add_state(StateDescription description, double reward, bool goal,
+                                      bool terminal) {
   const auto id = static_cast<StateId>(descriptions_.size());
   descriptions_.push_back(std::move(description));
   rewards_.push_back(reward);
   goal_.push_back(goal);
+  terminal_.push_back(terminal);
   return id;
 }
 
@@ -252,6 +265,9 @@ TabularRmdp TabularRmdpBuilder::build() const {
   d.action_descriptions = actions_;
   d.state_reward = rewards_;
   d.goal = goal_;
+  // Empty without terminal states: such a model is as before they existed.
+  if (std::find(terminal_.begin(), terminal_.end(), true) != terminal_.end())
+    d.terminal = terminal_;
   d.initial = initial_;
   d.discount = discount_;
   d.horizon = horizon_;

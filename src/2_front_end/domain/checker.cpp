@@ -42,6 +42,7 @@ Domain Checker::run() {
   define_actions();
   define_rewards();
   define_goal_and_initial();
+  define_terminals();
   define_discount_and_horizon();
   scan_prolog_texts();
   return std::move(d_);
@@ -367,18 +368,53 @@ ActionSchema Checker::define_action(const ast::Action& a, PredicateId p) const {
 }
 
 void Checker::define_rewards() {
-  const auto& v = *d_.vocabulary;
   each<ast::Reward>([&](const ast::Reward& r) {
-    if (r.condition) {
+    if (r.action)
+      d_.action_rewards.push_back(define_action_reward(r));
+    else
       d_.state_rewards.push_back({r.value.value, *r.condition, r.location});
-    } else {
-      const ast::Identifier& name = r.action->predicate;
-      auto p = v.find_predicate(name.name);
-      if (!p || v.predicate(*p).kind != model::PredicateKind::action)
-        fail(name.location, "'" + name.name + "' is not an action predicate");
-      d_.action_rewards.push_back({r.value.value, *p, r.location});
-    }
   });
+}
+
+// `reward v on a(t1, ..., tn) [when {| G |}];`: the pattern has the action's arity, its constants
+// the types of the action's arguments, and a variable written twice arguments of related types.
+ActionReward Checker::define_action_reward(const ast::Reward& r) const {
+  const auto& v = *d_.vocabulary;
+  const ast::Identifier& name = r.action->predicate;
+  auto p = v.find_predicate(name.name);
+  if (!p || v.predicate(*p).kind != model::PredicateKind::action)
+    fail(name.location, "'" + name.name + "' is not an action predicate");
+  const model::Predicate& pred = v.predicate(*p);
+  ActionReward reward{r.value.value, *p, {}, r.condition, r.location};
+  const std::vector<ast::Term>& pattern = r.action->arguments;
+  if (!pattern.empty()) check_arity(name, pred.arity(), pattern.size());
+  std::map<std::string, std::size_t> first_use;  // variable -> argument position
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    const ast::Term& term = pattern[i];
+    const TypeId type = pred.argument_types[i];
+    if (!term.is_variable()) {
+      const ast::Identifier id{term.text, term.location};
+      const ConstantId c = constant_of(id);
+      check_constant_type(id, c, type, pred.name, i);
+      reward.arguments.push_back({false, {}, c});
+      continue;
+    }
+    if (term.text != "_") {
+      auto [it, fresh] = first_use.emplace(term.text, i);
+      const TypeId before = pred.argument_types[it->second];
+      if (!fresh && !v.is_subtype(before, type) && !v.is_subtype(type, before))
+        fail(term.location, "type mismatch: variable " + term.text + " is argument " +
+                                std::to_string(it->second + 1) + " of '" + pred.name +
+                                "', of type '" + v.type(before).name + "', and argument " +
+                                std::to_string(i + 1) + ", of type '" + v.type(type).name + "'");
+    }
+    reward.arguments.push_back({true, term.text, 0});
+  }
+  return reward;
+}
+
+void Checker::define_terminals() {
+  each<ast::Terminal>([&](const ast::Terminal& t) { d_.terminals.push_back(t.condition); });
 }
 
 void Checker::define_goal_and_initial() {
@@ -446,6 +482,9 @@ void Checker::scan_prolog_texts() const {
     if (a.outcome_generator) texts.push_back(&*a.outcome_generator);
   }
   for (const StateReward& r : d_.state_rewards) texts.push_back(&r.condition);
+  for (const ActionReward& r : d_.action_rewards)
+    if (r.condition) texts.push_back(&*r.condition);
+  for (const SourceText& t : d_.terminals) texts.push_back(&t);
   if (d_.goal) texts.push_back(&*d_.goal);
   if (d_.initial.where) texts.push_back(&*d_.initial.where);
   for (const SourceText* t : texts)

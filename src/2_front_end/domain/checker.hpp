@@ -59,6 +59,8 @@ class Checker {
   void define_actions();
   ActionSchema define_action(const dsl::ast::Action& a, PredicateId p) const;
   void define_rewards();
+  ActionReward define_action_reward(const dsl::ast::Reward& r) const;
+  void define_terminals();
   void define_goal_and_initial();
   void define_discount_and_horizon();
   /// The Prolog texts, before the engine reads them (see prolog_text.hpp).

@@ -33,6 +33,11 @@ KbSymbols::KbSymbols(kb::Engine& engine, const Domain& d) : vocabulary(d.vocabul
     violated[engine.symbol(generated::violated(i)).handle()] = i;
   for (std::size_t i = 0; i < d.state_rewards.size(); ++i)
     reward[engine.symbol(generated::reward(i)).handle()] = i;
+  for (std::size_t i = 0; i < d.action_rewards.size(); ++i)
+    if (d.action_rewards[i].condition)
+      action_reward[engine.symbol(generated::action_reward(i)).handle()] = i;
+  for (std::size_t i = 0; i < d.terminals.size(); ++i)
+    terminal[engine.symbol(generated::terminal(i)).handle()] = i;
 }
 
 std::optional<ConstantId> KbSymbols::constant_of(const kb::Constant& c) const {

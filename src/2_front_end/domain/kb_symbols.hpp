@@ -31,6 +31,8 @@ struct KbSymbols {
   /// Symbol handle -> index of the action, constraint or state reward it was generated for.
   std::unordered_map<std::uintptr_t, std::size_t> listed_action, computed_action;
   std::unordered_map<std::uintptr_t, std::size_t> violated, reward;
+  /// Symbol handle -> index of the action reward (with a condition) or terminal condition.
+  std::unordered_map<std::uintptr_t, std::size_t> action_reward, terminal;
   std::uintptr_t goal = 0;
 };
 

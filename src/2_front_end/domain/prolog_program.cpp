@@ -115,6 +115,7 @@ class ProgramWriter {
                  "the condition of the reward at " + where(d_.state_rewards[i].location),
                  d_.state_rewards[i].location);
     for (std::size_t k = 0; k < d_.actions.size(); ++k) add_action_clause(k);
+    add_reward_and_terminal_clauses();
     if (d_.initial.uniform) {
       const SourceText where =
           d_.initial.where ? *d_.initial.where : SourceText{"true", d_.initial.location};
@@ -123,6 +124,38 @@ class ProgramWriter {
       initial_variables_ = variables_of(atoms, {});
       add_clause(generated::initial, arguments_of(initial_variables_), "", where,
                  "the initial condition", d_.initial.location);
+    }
+  }
+
+  // The conditions of action rewards and terminal states, answered by the state query as derived
+  // goals: an action reward's answers are the argument tuples its condition holds for.
+  void add_reward_and_terminal_clauses() {
+    for (std::size_t i = 0; i < d_.action_rewards.size(); ++i) {
+      const ActionReward& r = d_.action_rewards[i];
+      if (!r.condition) continue;
+      const model::Predicate& pred = v_.predicate(r.action);
+      std::vector<std::string> head, guards;
+      for (std::size_t j = 0; j < r.arguments.size(); ++j) {
+        const TemplateTerm& t = r.arguments[j];
+        if (!t.is_variable) {
+          head.push_back(prolog_constant(t.constant));
+          continue;
+        }
+        // `_` would leave the answer unbound: a fresh variable of the argument's type instead.
+        const std::string var = t.variable == "_" ? "_RmdpArg" + std::to_string(j) : t.variable;
+        const bool first = std::find(head.begin(), head.end(), var) == head.end();
+        head.push_back(var);
+        if (first) guards.push_back(quote(v_.type(pred.argument_types[j]).name) + "(" + var + ")");
+      }
+      add_clause(generated::action_reward(i), head.empty() ? "" : "(" + join(head, ", ") + ")",
+                 join(guards, ", "), *r.condition,
+                 "the condition of the reward at " + where(r.location), r.location);
+      derived_goals_.push_back(generated::action_reward(i) + "/" + std::to_string(head.size()));
+    }
+    for (std::size_t i = 0; i < d_.terminals.size(); ++i) {
+      add_clause(generated::terminal(i), "", "", d_.terminals[i], "the terminal condition",
+                 d_.terminals[i].start);
+      derived_goals_.push_back(generated::terminal(i) + "/0");
     }
   }
 

@@ -37,6 +37,14 @@ inline std::string violated(std::size_t i) {
 inline std::string reward(std::size_t i) {
   return "$rmdp_reward_" + std::to_string(i);
 }
+/// The condition of action reward i (one with a condition): 0-ary when its pattern has no
+/// arguments, else the action's arguments as the pattern gives them, each ground.
+inline std::string action_reward(std::size_t i) {
+  return "$rmdp_action_reward_" + std::to_string(i);
+}
+inline std::string terminal(std::size_t i) {
+  return "$rmdp_terminal_" + std::to_string(i);
+}
 }  // namespace generated
 
 /// A task's program, consulted, with what reading its answers needs.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "rmdp/1_model/model/model_error.hpp"
@@ -61,7 +62,8 @@ void StateExpander::expand(std::size_t s) {
   check_constraints(fluents);
   const auto listed = read_state(s, fluents);
   constraint_checks_ += d_.constraints.size();
-  if (space_.is_goal(s)) return;  // absorbing: the episode ends on entry
+  // Absorbing: the episode ends on entry.
+  if (space_.is_goal(s) || space_.is_terminal(s)) return;
   add_listed_outcomes(s, fluents, listed);
   for (const auto& [action, rows] : computed_outcomes(fluents))
     add_computed_outcomes(s, fluents, action, rows);
@@ -102,10 +104,12 @@ std::map<StateExpander::GroundAction, std::vector<ConstantId>> StateExpander::re
   bool goal = false;
   double reward = 0.0;
   std::map<GroundAction, std::vector<ConstantId>> listed;
+  reward_conditions_.clear();
   for (const kb::GroundAtom& g : atoms_) {
     const std::uintptr_t h = g.predicate.handle();
     if (h == sym.goal) {
       goal = true;
+    } else if (read_reward_or_terminal(s, g, fluents)) {
     } else if (auto r = sym.reward.find(h); r != sym.reward.end()) {
       reward += d_.state_rewards[r->second].value;
     } else if (auto a = sym.listed_action.find(h); a != sym.listed_action.end()) {
@@ -127,6 +131,22 @@ std::map<StateExpander::GroundAction, std::vector<ConstantId>> StateExpander::re
   std::sort(description.begin(), description.end());
   space_.set_state(s, std::move(description), reward, goal);
   return listed;
+}
+
+// An answer of an action reward's condition (the arguments it holds for) or of a terminal
+// condition; false for any other answer.
+bool StateExpander::read_reward_or_terminal(std::size_t s, const kb::GroundAtom& g,
+                                            const FluentSet& fluents) {
+  const std::uintptr_t h = g.predicate.handle();
+  if (auto r = c_.symbols.action_reward.find(h); r != c_.symbols.action_reward.end()) {
+    reward_conditions_.emplace(r->second, constants_of(g, fluents));
+    return true;
+  }
+  if (c_.symbols.terminal.contains(h)) {
+    space_.set_terminal(s);
+    return true;
+  }
+  return false;
 }
 
 // The arguments of an answer of a derived predicate or of an action's precondition.
@@ -302,11 +322,49 @@ FluentSet StateExpander::apply(const FluentSet& fluents, std::vector<AtomId> add
 void StateExpander::add_transition(std::size_t s, AtomId action, FluentSet next,
                                    double probability) {
   if (probability == 0.0) return;
-  double reward = 0.0;
-  for (const ActionReward& r : d_.action_rewards)
-    if (c_.actions.predicate_of(action) == r.action) reward += r.value;
+  const double reward = action_reward(action);
   const std::size_t n = space_.intern(std::move(next));
   space_.add_transition(s, {action, n, probability, reward});
+}
+
+// R(s, a, s') of the action rewards whose pattern matches the ground action and whose condition
+// held in the state being expanded.
+double StateExpander::action_reward(AtomId action) const {
+  double reward = 0.0;
+  const PredicateId p = c_.actions.predicate_of(action);
+  std::optional<model::Atom> atom;  // only for a pattern or a condition
+  for (std::size_t i = 0; i < d_.action_rewards.size(); ++i) {
+    const ActionReward& r = d_.action_rewards[i];
+    if (r.action != p) continue;
+    if (!r.arguments.empty() || r.condition) {
+      if (!atom) atom = c_.actions.atom(action);
+      if (!matches(r.arguments, atom->arguments)) continue;
+      if (r.condition &&
+          !reward_conditions_.contains(
+              {i, r.arguments.empty() ? std::vector<ConstantId>{} : atom->arguments}))
+        continue;
+    }
+    reward += r.value;
+  }
+  return reward;
+}
+
+// Whether the ground arguments match a pattern (empty: any); `_` matches anything, another
+// variable the same constant wherever it occurs.
+bool StateExpander::matches(const std::vector<TemplateTerm>& pattern,
+                            const std::vector<ConstantId>& args) {
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    const TemplateTerm& t = pattern[i];
+    if (!t.is_variable) {
+      if (t.constant != args[i]) return false;
+      continue;
+    }
+    if (t.variable == "_") continue;
+    for (std::size_t j = 0; j < i; ++j)
+      if (pattern[j].is_variable && pattern[j].variable == t.variable && args[j] != args[i])
+        return false;
+  }
+  return true;
 }
 
 // ---- atoms -------------------------------------------------------------------------------------

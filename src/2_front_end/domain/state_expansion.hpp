@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -62,6 +63,10 @@ class StateExpander {
   std::map<GroundAction, std::vector<ConstantId>> read_state(std::size_t s,
                                                              const FluentSet& fluents);
   std::vector<ConstantId> constants_of(const kb::GroundAtom& g, const FluentSet& fluents) const;
+  bool read_reward_or_terminal(std::size_t s, const kb::GroundAtom& g, const FluentSet& fluents);
+  double action_reward(AtomId action) const;
+  static bool matches(const std::vector<TemplateTerm>& pattern,
+                      const std::vector<ConstantId>& args);
   void add_listed_outcomes(std::size_t s, const FluentSet& fluents,
                            const std::map<GroundAction, std::vector<ConstantId>>& listed);
   std::map<GroundAction, std::vector<const kb::Value*>> computed_outcomes(
@@ -91,6 +96,9 @@ class StateExpander {
   std::vector<kb::GroundAtom> atoms_;  // the query's answers for the state being expanded
   std::vector<kb::Value> terms_;
   std::size_t constraint_checks_ = 0;
+  // The (action reward, arguments) whose condition holds in the state being expanded (arguments
+  // empty for a pattern without arguments).
+  std::set<std::pair<std::size_t, std::vector<ConstantId>>> reward_conditions_;
 };
 
 }  // namespace rmdp::domain

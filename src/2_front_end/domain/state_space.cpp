@@ -38,6 +38,7 @@ std::size_t StateSpace::intern(FluentSet fluents) {
     descriptions_.emplace_back();
     rewards_.push_back(0.0);
     goals_.push_back(false);
+    terminals_.push_back(false);
     transitions_.emplace_back();
   }
   return it->second;
@@ -92,15 +93,15 @@ model::TabularRmdp StateSpace::build(const Domain& d,
                                      const std::shared_ptr<const model::HerbrandBase>& states,
                                      const std::shared_ptr<const model::HerbrandBase>& actions,
                                      CompileStatistics& statistics) const {
-  // A state that is not a goal needs an allowed action (Section 2); the model would refuse it
-  // later, naming only a state number.
+  // A state that is neither a goal nor terminal needs an allowed action (Section 2); the model
+  // would refuse it later, naming only a state number.
   for (std::size_t s = 0; s < fluent_sets_.size(); ++s)
-    if (!goals_[s] && transitions_[s].empty())
+    if (!goals_[s] && !terminals_[s] && transitions_[s].empty())
       throw DomainError(d.goal ? d.goal->start : d.location,
                         "the reachable state " +
                             to_string(model::StateDescription(fluent_sets_[s]), *states) +
                             " is not a goal, and no action is allowed in it (no precondition "
-                            "holds there): make it a goal or "
+                            "holds there): make it a goal, declare it `terminal`, or "
                             "allow an action in it");
   std::vector<AtomId> action_atoms;
   for (const auto& row : transitions_)
@@ -110,7 +111,7 @@ model::TabularRmdp StateSpace::build(const Domain& d,
 
   model::TabularRmdpBuilder builder(states, actions);
   for (std::size_t s = 0; s < fluent_sets_.size(); ++s)
-    builder.add_state(descriptions_[s], rewards_[s], goals_[s]);
+    builder.add_state(descriptions_[s], rewards_[s], goals_[s], !goals_[s] && terminals_[s]);
   for (AtomId a : action_atoms) builder.add_action(a);
   for (std::size_t s = 0; s < transitions_.size(); ++s)
     for (const Transition& t : transitions_[s]) {

@@ -51,6 +51,9 @@ class StateSpace {
   std::size_t size() const { return fluent_sets_.size(); }
   const FluentSet& fluents(std::size_t s) const { return fluent_sets_[s]; }
   bool is_goal(std::size_t s) const { return goals_[s]; }
+  /// Whether a terminal condition holds in state s (set while it is expanded).
+  bool is_terminal(std::size_t s) const { return terminals_[s]; }
+  void set_terminal(std::size_t s) { terminals_[s] = true; }
   std::uint64_t transitions() const { return transition_count_; }
 
   /// What the state query says of state s: its description (fluents and derived atoms, sorted),
@@ -85,6 +88,7 @@ class StateSpace {
   std::vector<model::StateDescription> descriptions_;
   std::vector<double> rewards_;
   std::vector<bool> goals_;
+  std::vector<bool> terminals_;
   std::vector<std::vector<Transition>> transitions_;
   std::vector<double> initial_;
   std::uint64_t atom_count_ = 0, transition_count_ = 0;

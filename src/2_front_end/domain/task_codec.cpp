@@ -133,7 +133,7 @@ void fields(Is<StateReward> auto& s, auto&& f) {
   f(s.value, s.condition, s.location);
 }
 void fields(Is<ActionReward> auto& a, auto&& f) {
-  f(a.value, a.action, a.location);
+  f(a.value, a.action, a.arguments, a.condition, a.location);
 }
 void fields(Is<InitialDistribution> auto& i, auto&& f) {
   f(i.uniform, i.templates, i.where, i.states, i.location);
@@ -144,14 +144,14 @@ void fields(Is<Parameter> auto& p, auto&& f) {
 // All but the vocabulary, which is written first and shared.
 void fields(Is<Domain> auto& d, auto&& f) {
   f(d.name, d.location, d.role, d.observed, d.declared_at, d.statics, d.facts, d.knowledge_base,
-    d.constraints, d.actions, d.state_rewards, d.action_rewards, d.goal, d.initial, d.discount,
-    d.horizon, d.parameters);
+    d.constraints, d.actions, d.state_rewards, d.action_rewards, d.goal, d.terminals, d.initial,
+    d.discount, d.horizon, d.parameters);
 }
 // All but the Herbrand bases, which are made from the shared vocabulary.
 void fields(Is<model::TabularRmdpData> auto& m, auto&& f) {
   f(m.state_descriptions, m.action_descriptions, m.pair_offset, m.pair_action, m.outcome_offset,
-    m.outcome_state, m.outcome_probability, m.outcome_reward, m.state_reward, m.goal, m.initial,
-    m.discount, m.horizon);
+    m.outcome_state, m.outcome_probability, m.outcome_reward, m.state_reward, m.goal, m.terminal,
+    m.initial, m.discount, m.horizon);
 }
 void fields(Is<CompileStatistics> auto& s, auto&& f) {
   f(s.states, s.ground_actions, s.pairs, s.transitions, s.constraint_checks, s.seconds);

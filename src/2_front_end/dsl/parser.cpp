@@ -187,12 +187,13 @@ class Converter {
   }
 
   ast::Item operator()(const x3ast::RewardOn& node) const {
-    const ast::Identifier action = identifier(node.action);
-    return ast::Reward{location(node), number(node.value), std::nullopt,
-                       ast::Atom{action.location, action, {}}};
+    ast::Reward result{location(node), number(node.value), std::nullopt, atom(node.action)};
+    if (node.condition) result.condition = prolog(*node.condition);
+    return result;
   }
 
   ast::Item operator()(const x3ast::Goal& node) const {
+    if (node.terminal) return ast::Terminal{location(node), prolog(node.condition)};
     return ast::Goal{location(node), prolog(node.condition)};
   }
 

@@ -83,9 +83,16 @@ inline std::string dump(const domain::Domain& d) {
   for (const auto& r : d.state_rewards)
     o << "reward " << hex(r.value) << " " << where(r.location) << " "
       << dump(std::optional<domain::SourceText>(r.condition)) << "\n";
-  for (const auto& r : d.action_rewards)
-    o << "action reward " << hex(r.value) << " " << r.action << " " << where(r.location) << "\n";
+  for (const auto& r : d.action_rewards) {
+    o << "action reward " << hex(r.value) << " " << r.action << " " << where(r.location) << " "
+      << dump(r.condition);
+    for (const auto& t : r.arguments)
+      o << " " << (t.is_variable ? "?" + t.variable : std::to_string(t.constant));
+    o << "\n";
+  }
   o << "goal " << dump(d.goal) << "\n";
+  for (const auto& t : d.terminals)
+    o << "terminal " << dump(std::optional<domain::SourceText>(t)) << "\n";
   o << "initial " << d.initial.uniform << " " << where(d.initial.location) << " "
     << dump(d.initial.where);
   for (const auto& t : d.initial.templates) o << " " << dump(t);
@@ -115,7 +122,7 @@ inline std::string dump(const domain::CompiledTask& t) {
   for (rmdp::ActionId a = 0; a < m.num_actions(); ++a) o << "a " << m.action_name(a) << "\n";
   for (rmdp::StateId st = 0; st < m.num_states(); ++st) {
     o << "s " << m.state_name(st) << " r " << hex(m.state_reward(st)) << " g " << m.is_goal(st)
-      << " b0 " << hex(m.initial_distribution()[st]) << "\n";
+      << " t " << m.is_terminal(st) << " b0 " << hex(m.initial_distribution()[st]) << "\n";
     for (std::size_t k = 0; k < m.allowed_actions(st).size(); ++k) {
       o << "  " << m.allowed_actions(st)[k] << ":";
       for (const model::Outcome& out : m.outcomes(m.pair_begin(st) + k))

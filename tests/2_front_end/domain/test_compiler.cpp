@@ -283,7 +283,8 @@ TEST_CASE("errors name the user's construct and its place, never a generated pre
     CHECK(message ==
           "corridor.rmdp:23:8: error: the reachable state at(3) is not a goal, and no action is "
           "allowed in it (no "
-          "precondition holds there): make it a goal or allow an action in it");
+          "precondition holds there): make it a goal, declare it `terminal`, or allow an action in "
+          "it");
   }
 }
 

@@ -116,8 +116,13 @@ void note_features(const ast::File& file, std::set<std::string>& seen) {
                                                : "action listed outcomes");
             if (node.precondition) seen.insert("pre");
           }
-          if constexpr (std::is_same_v<T, ast::Reward>)
-            seen.insert(node.condition ? "reward when" : "reward on");
+          if constexpr (std::is_same_v<T, ast::Reward>) {
+            if (!node.action) seen.insert("reward when");
+            if (node.action) seen.insert("reward on");
+            if (node.action && !node.action->arguments.empty()) seen.insert("reward on pattern");
+            if (node.action && node.condition) seen.insert("reward on when");
+          }
+          if constexpr (std::is_same_v<T, ast::Terminal>) seen.insert("terminal");
           if constexpr (std::is_same_v<T, ast::Goal>) seen.insert("goal");
           if constexpr (std::is_same_v<T, ast::Initial>) {
             seen.insert(node.uniform ? "initial uniform" : "initial listed");
@@ -176,6 +181,9 @@ TEST_CASE("every ```rmdp block of docs/dsl.md is a syntactically valid domain fi
                                             "pre",
                                             "reward when",
                                             "reward on",
+                                            "reward on pattern",
+                                            "reward on when",
+                                            "terminal",
                                             "goal",
                                             "initial uniform",
                                             "where",
@@ -208,8 +216,8 @@ TEST_CASE("the ```ebnf block of docs/dsl.md defines exactly the rules of the DSL
       "constants", "constant_group", "constant_item", "predicates", "signature",
       "observe",   "facts",          "ground_atom",   "kb",         "constraint",
       "action",    "param",          "effects",       "outcome",    "atom",
-      "term",      "reward",         "goal",          "initial",    "discount",
-      "horizon",   "parameter"};
+      "term",      "reward",         "terminal",      "goal",       "initial",
+      "discount",  "horizon",        "parameter"};
   std::set<std::string> names;
   for (const auto& [name, count] : defined) {
     names.insert(name);

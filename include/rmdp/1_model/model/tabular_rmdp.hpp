@@ -35,9 +35,12 @@ struct TabularRmdpData {
 
   std::vector<double> state_reward;  ///< R(s), paid on entering s (see docs/model.md)
   std::vector<bool> goal;            ///< G, absorbing: the episode ends on entry
-  std::vector<double> initial;       ///< b0
-  double discount = 0.95;            ///< gamma in [0, 1)
-  std::size_t horizon = 500;         ///< H >= 1, the maximum number of steps of an episode
+  /// Terminal states that are not goals (a crash, fuel run out): absorbing, the episode ends on
+  /// entry without reaching G. Empty when the model has none; else one per state.
+  std::vector<bool> terminal;
+  std::vector<double> initial;  ///< b0
+  double discount = 0.95;       ///< gamma in [0, 1)
+  std::size_t horizon = 500;    ///< H >= 1, the maximum number of steps of an episode
 };
 
 /// One possible next state of a (s, a) pair with its probability T(s, a, s') and the reward of that
@@ -53,9 +56,9 @@ struct Outcome {
 ///
 /// The constructor validates the definition and throws ModelError naming the state, the action and
 /// the numbers: probabilities in [0, 1], each (s, a) row summing to 1 within 1e-9, goal states
-/// absorbing (no action, or only self-loops of probability 1), every non-goal state with an allowed
-/// action, b0 a distribution, gamma in [0, 1). The model is immutable and safe to share across
-/// threads.
+/// absorbing (no action, or only self-loops of probability 1), terminal states likewise, every
+/// other state with an allowed action, b0 a distribution, gamma in [0, 1). The model is immutable
+/// and safe to share across threads.
 class TabularRmdp {
  public:
   static constexpr double probability_tolerance = 1e-9;
@@ -87,7 +90,7 @@ class TabularRmdp {
     return pair_begin(s) + k;
   }
   /// The outcomes an environment step from s with a can have: outcomes(pair_index(s, a)), and
-  /// empty when a is not in A^s or s is a goal (the episode has ended there). One load from a
+  /// empty when a is not in A^s or s is terminal (the episode has ended there). One load from a
   /// dense (s, a) table when the model has one (see pair_index), so that a deterministic step is
   /// two dependent loads.
   std::span<const Outcome> step_outcomes(StateId s, ActionId a) const {
@@ -97,7 +100,7 @@ class TabularRmdp {
       return {outcomes_.data() + r.first, r.count};
     }
     const std::size_t pair = pair_index(s, a);
-    if (pair == num_pairs() || is_goal(s)) return {};
+    if (pair == num_pairs() || is_terminal(s)) return {};
     return outcomes(pair);
   }
   /// Outcomes of pair p, next states in increasing order.
@@ -108,7 +111,12 @@ class TabularRmdp {
 
   double state_reward(StateId s) const { return data_.state_reward[s]; }
   bool has_transition_rewards() const { return !data_.outcome_reward.empty(); }
+  /// Whether s is in G.
   bool is_goal(StateId s) const { return goal_[s] != 0; }
+  /// Whether the episode ends on entering s: a goal or a terminal state.
+  bool is_terminal(StateId s) const { return end_[s] != 0; }
+  /// Whether some state is terminal without being a goal.
+  bool has_terminal_states() const { return !data_.terminal.empty(); }
   std::span<const double> initial_distribution() const { return data_.initial; }
   double discount() const { return data_.discount; }
   std::size_t horizon() const { return data_.horizon; }
@@ -131,13 +139,14 @@ class TabularRmdp {
   TabularRmdpData data_;
   std::vector<Outcome>
       outcomes_;  // outcome_* interleaved, with the total reward of each transition
-  std::vector<std::uint8_t> goal_;  // data_.goal as bytes: tested on every environment step
+  std::vector<std::uint8_t> goal_;  // data_.goal as bytes
+  std::vector<std::uint8_t> end_;   // goal or terminal, as bytes: tested on every environment step
   // Dense (s, a) -> pair index (num_pairs() when not allowed) when |S| x |A| is small enough, so
   // that an environment step finds its row in O(1); empty otherwise (then: search A^s).
   std::vector<std::uint32_t> pair_table_;
   struct OutcomeRange {
     std::uint32_t first;
-    std::uint32_t count;  // 0: a not in A^s, or s a goal
+    std::uint32_t count;  // 0: a not in A^s, or s terminal
   };
   // Dense (s, a) -> the outcomes of an environment step; built (and empty) together with
   // pair_table_.
@@ -152,7 +161,9 @@ class TabularRmdpBuilder {
   TabularRmdpBuilder(std::shared_ptr<const HerbrandBase> state_atoms,
                      std::shared_ptr<const HerbrandBase> action_atoms);
 
-  StateId add_state(StateDescription description, double reward = 0.0, bool goal = false);
+  /// `terminal`: the episode ends on entering the state, which is not a goal.
+  StateId add_state(StateDescription description, double reward = 0.0, bool goal = false,
+                    bool terminal = false);
   ActionId add_action(AtomId description);
   /// T(s, a, next) += probability, with an optional R(s, a, next).
   void add_transition(StateId s, ActionId a, StateId next, double probability,
@@ -181,6 +192,7 @@ class TabularRmdpBuilder {
   std::vector<StateDescription> descriptions_;
   std::vector<double> rewards_;
   std::vector<bool> goal_;
+  std::vector<bool> terminal_;
   std::vector<AtomId> actions_;
   std::vector<Entry> entries_;
   std::vector<double> initial_;

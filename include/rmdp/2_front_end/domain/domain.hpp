@@ -93,10 +93,15 @@ struct StateReward {
   SourceLocation location;
 };
 
-/// R(s, a, s') += value for every ground action of `action`.
+/// R(s, a, s') += value for every ground action of `action` that matches the pattern
+/// `arguments` (empty: every ground action of it; else one term per argument, a constant matching
+/// itself and a variable any constant, the same variable the same constant) in a state s where
+/// `condition`, with the pattern's variables bound to the action's arguments, holds.
 struct ActionReward {
   double value = 0.0;
   PredicateId action = 0;
+  std::vector<TemplateTerm> arguments;
+  std::optional<SourceText> condition;
   SourceLocation location;
 };
 
@@ -136,6 +141,9 @@ struct Domain {
   std::vector<StateReward> state_rewards;
   std::vector<ActionReward> action_rewards;
   std::optional<SourceText> goal;
+  /// `terminal` conditions: a reachable state where one holds, and that is not a goal, ends the
+  /// episode without being a goal.
+  std::vector<SourceText> terminals;
   InitialDistribution initial;
   double discount = 0.95;
   std::size_t horizon = 500;

@@ -142,12 +142,18 @@ struct RewardWhen : x3::position_tagged {
   Prolog condition;
 };
 
+/// `reward v on pattern [when {| G |}];`: the pattern is an atom whose arguments may be
+/// variables; without parentheses it matches every ground action of the predicate.
 struct RewardOn : x3::position_tagged {
   Number value;
-  Ident action;
+  Atom action;
+  boost::optional<Prolog> condition;
 };
 
+/// `goal {| G |};` or (terminal == true) `terminal {| G |};`: one node, as the item variant can
+/// hold no more alternatives.
 struct Goal : x3::position_tagged {
+  bool terminal = false;
   Prolog condition;
 };
 

@@ -229,6 +229,8 @@ RMDP_DSL_RULE_ID(effects_class);
 RMDP_DSL_RULE_ID(action_def_class);
 RMDP_DSL_RULE_ID(reward_when_class);
 RMDP_DSL_RULE_ID(reward_on_class);
+RMDP_DSL_RULE_ID(action_pattern_class);
+RMDP_DSL_RULE_ID(terminal_class);
 RMDP_DSL_RULE_ID(goal_class);
 RMDP_DSL_RULE_ID(init_uniform_class);
 RMDP_DSL_RULE_ID(weighted_state_class);
@@ -308,6 +310,8 @@ x3::rule<effects_class, x3ast::Effects> const effects = "'outcome' or 'outcomes'
 x3::rule<action_def_class, x3ast::ActionDef> const action_def = "'action'";
 x3::rule<reward_when_class, x3ast::RewardWhen> const reward_when = "'reward'";
 x3::rule<reward_on_class, x3ast::RewardOn> const reward_on = "'reward'";
+x3::rule<action_pattern_class, x3ast::Atom> const action_pattern = "an action name";
+x3::rule<terminal_class, x3ast::Goal> const terminal = "'terminal'";
 x3::rule<goal_class, x3ast::Goal> const goal = "'goal'";
 x3::rule<init_uniform_class, x3ast::InitUniform> const init_uniform = "'initial'";
 x3::rule<weighted_state_class, x3ast::WeightedState> const weighted_state = "a probability";
@@ -317,7 +321,8 @@ x3::rule<horizon_class, x3ast::Horizon> const horizon = "'horizon'";
 x3::rule<parameter_class, x3ast::Parameter> const parameter = "'parameter'";
 x3::rule<item_class, x3ast::Item> const item =
     "an item keyword (domain, include, type, constants, fluent, derived, static, action, "
-    "observe, facts, kb, constraint, reward, goal, initial, discount, horizon, parameter)";
+    "observe, facts, kb, constraint, reward, terminal, goal, initial, discount, horizon, "
+    "parameter)";
 
 file_type const file_rule = "a file";
 facts_file_type const facts_file_rule = "a facts file";
@@ -442,10 +447,16 @@ auto const action_def_def = keyword("action") >> action_guard > predicate_name >
                             -(keyword("pre") > prolog > -x3::lit(';')) > effects > token("}");
 
 auto const reward_when_def = keyword("reward") >> number >> keyword("when") > prolog > token(";");
+// `reward v on move;` pays on every ground action of move; `reward v on move(c2, Y) when {| G |};`
+// on those matching the pattern in a state where G holds (the pattern's variables bound).
+auto const action_pattern_def = predicate_name >>
+                                -(x3::lit('(') > terms > token(")", "',' or ')'"));
 auto const reward_on_def = keyword("reward") > number >
-                           keyword("on", "'when' or 'on'") > predicate_name > token(";");
+                           keyword("on", "'when' or 'on'") > action_pattern >
+                           -(keyword("when") > prolog) > token(";", "'when' or ';'");
+auto const terminal_def = keyword("terminal") >> x3::attr(true) > prolog > token(";");
 
-auto const goal_def = keyword("goal") > prolog > token(";");
+auto const goal_def = keyword("goal") >> x3::attr(false) > prolog > token(";");
 
 auto const init_uniform_def = keyword("initial") >> keyword("uniform") > token("{") > atoms >
                               token("}", "',' or '}'") > -(keyword("where") > prolog) >
@@ -461,14 +472,14 @@ auto const parameter_def = keyword("parameter") > identifier > token(":") > type
 
 auto const item_def = domain | include | type_decl | constants | action_def | pred_decl | observe |
                       facts_block | facts_include | kb_include | kb_block | constraint |
-                      reward_when | reward_on | goal | init_uniform | init_explicit | discount |
-                      horizon | parameter;
+                      reward_when | reward_on | terminal | goal | init_uniform | init_explicit |
+                      discount | horizon | parameter;
 
 BOOST_SPIRIT_DEFINE(domain, include, type_decl, const_item, const_group, constants, signature,
                     pred_decl, observe, ground_atom, facts_block, facts_include, kb_include,
                     kb_block, constraint, param, atom, effect_line, outcome, effects, action_def)
-BOOST_SPIRIT_DEFINE(reward_when, reward_on, goal, init_uniform, weighted_state, init_explicit,
-                    discount, horizon, parameter, item)
+BOOST_SPIRIT_DEFINE(reward_when, reward_on, action_pattern, terminal, goal, init_uniform,
+                    weighted_state, init_explicit, discount, horizon, parameter, item)
 
 // ---------------------------------------------------------------------------------------------
 // Entry rules

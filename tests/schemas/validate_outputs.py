@@ -165,6 +165,26 @@ explore_except = ["has:pickup"]
 transfer = {{ from = "s2l", tasks = "others", vary = ["goal"] }}
 """
 
+# A model with terminal states, whose export marks them (docs/dsl.md's "Terminal" example).
+FUEL = """domain fuel;
+type cell;
+type level;
+constants { 0..3 : cell; f0, f1, f2, f3 : level; }
+fluent at(cell), fuel(level);
+static next(cell, cell), less(level, level);
+facts { next(0, 1); next(1, 2); next(2, 3); less(f1, f0); less(f2, f1); less(f3, f2); }
+action drive {
+  pre {| at(C), next(C, N), fuel(F), less(F, G) |};
+  outcome 0.8 { add at(N), fuel(G); del at(C), fuel(F); }
+  outcome 0.2 { add fuel(G); del fuel(F); }
+}
+reward 10 when {| at(3) |};
+reward -1 on drive;
+goal {| at(3) |};
+terminal {| fuel(f0) |};
+initial { 1: at(0), fuel(f3); }
+"""
+
 # The navigation study of the paper, cut down to seconds: the claims check needs its parts.
 NAVIGATION_SETTINGS = ["experiment.runs=2", "experiment.episodes=6",
                        "algorithm.abs_active.eval_every=3", "algorithm.abs_passive.eval_every=3"]
@@ -181,6 +201,13 @@ def produce(source, work, rmdp, claims):
     run([rmdp, "compile", os.path.join(domains, "blocksworld.rmdp"), "-o", "model.json"],
         work)
     out.append(("model", "model.json"))
+    with open(os.path.join(work, "fuel.rmdp"), "w", encoding="utf-8") as f:
+        f.write(FUEL)
+    run([rmdp, "compile", "fuel.rmdp", "-o", "model-terminal.json"], work)
+    if sum(1 for s in load(os.path.join(work, "model-terminal.json"))["states"]
+           if s.get("terminal")) != 3:
+        sys.exit("model-terminal.json: expected 3 terminal states")
+    out.append(("model", "model-terminal.json"))
 
     # Plain substitution: not a partition (exit 1), so the verification has a counterexample.
     run([rmdp, "abstract", keys_doors, "--verify", "--format", "json", "-o",

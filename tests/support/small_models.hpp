@@ -54,4 +54,29 @@ inline model::TabularRmdp make_chain(std::size_t n, double p, double gamma) {
   return b.build();
 }
 
+/// A cliff walk s0 -> s1 -> s2 (goal, R = 1 on entry): action `right` (id 0) moves right with
+/// probability p and falls into s3 (R = -1 on entry) otherwise; `stay` (id 1) stays at a cost of
+/// R(s, a, s') = -0.05. s3 is a terminal state that is not a goal, or with `disguised` a goal (the
+/// workaround before terminal states existed): both have the same values. b0 = s0. With p = 0.9
+/// and gamma = 0.9, "always right" is optimal: V(s1) = 2p - 1, V(s0) = p gamma V(s1) - (1 - p).
+inline model::TabularRmdp make_cliff(double p, double gamma, bool disguised = false) {
+  ChainVocabulary v(4);
+  model::TabularRmdpBuilder b(v.states, v.actions);
+  b.add_state(v.state(0));
+  b.add_state(v.state(1));
+  b.add_state(v.state(2), 1.0, true);
+  b.add_state(v.state(3), -1.0, disguised, !disguised);
+  b.add_action(v.actions->id({*v.vocabulary->find_predicate("right"), {}}));
+  b.add_action(v.actions->id({*v.vocabulary->find_predicate("stay"), {}}));
+  for (rmdp::StateId s = 0; s < 2; ++s) {
+    b.add_transition(s, 0, s + 1, p);
+    b.add_transition(s, 0, 3, 1.0 - p);
+    b.add_transition(s, 1, s, 1.0, -0.05);
+  }
+  b.set_initial({1.0, 0.0, 0.0, 0.0});
+  b.set_discount(gamma);
+  b.set_horizon(1000);
+  return b.build();
+}
+
 }  // namespace rmdp::test

@@ -13,7 +13,7 @@ ReachabilityReport analyse_reachability(const model::TabularRmdp& model) {
   const std::size_t n = model.num_states();
   std::vector<std::pair<std::size_t, std::size_t>> edges;
   for (StateId s = 0; s < n; ++s) {
-    if (model.is_goal(s)) continue;
+    if (model.is_terminal(s)) continue;  // absorbing: nothing leaves a goal or terminal state
     for (std::size_t p = model.pair_begin(s);
          p < model.pair_begin(s) + model.allowed_actions(s).size(); ++p)
       for (const model::Outcome& o : model.outcomes(p))
@@ -30,6 +30,7 @@ ReachabilityReport analyse_reachability(const model::TabularRmdp& model) {
   auto colours =
       boost::make_iterator_property_map(colour.begin(), boost::get(boost::vertex_index, reversed));
   for (StateId s = 0; s < n; ++s) {
+    report.terminal_states += model.is_terminal(s) && !model.is_goal(s);
     if (!model.is_goal(s)) continue;
     ++report.goal_states;
     if (colour[s] == boost::white_color)

@@ -225,16 +225,16 @@ std::vector<PredicateId> Abstraction::excluded_action_predicates(AbstractStateId
   return out;
 }
 
-// The abstract actions each sigma explores: the union of instantiable_actions over the non-goal
-// states of its explore group, or with explore_all every alpha of A_ab; less those of the action
-// predicates explore_except rules out in sigma.
+// The abstract actions each sigma explores: the union of instantiable_actions over the non-terminal
+// states (neither goal nor terminal) of its explore group, or with explore_all every alpha of A_ab;
+// less those of the action predicates explore_except rules out in sigma.
 void Abstraction::collect_explored_actions() {
   const model::TabularRmdp& model = *model_;
   std::size_t groups = 0;
   const std::vector<std::size_t> group = explore_groups(groups);
   std::vector<std::vector<AbstractActionId>> group_alphas(groups);
   for (StateId s = 0; s < model.num_states() && !settings_.explore_all; ++s) {
-    if (model.is_goal(s)) continue;
+    if (model.is_terminal(s)) continue;
     const auto alphas = instantiable_actions(s);
     std::vector<AbstractActionId>& into = group_alphas[group[sigma_of_[s]]];
     into.insert(into.end(), alphas.begin(), alphas.end());
@@ -245,9 +245,10 @@ void Abstraction::collect_explored_actions() {
   std::vector<AbstractActionId> union_of;
   for (AbstractStateId sigma = 0; sigma < sigmas_.size(); ++sigma) {
     bool has_non_goal = false;
-    for (const StateId s : members(sigma)) has_non_goal = has_non_goal || !model.is_goal(s);
+    for (const StateId s : members(sigma)) has_non_goal = has_non_goal || !model.is_terminal(s);
     union_of.clear();
-    // A sigma whose members are all goals explores nothing: the episode has ended there.
+    // A sigma whose members are all goals or terminal explores nothing: the episode has ended
+    // there.
     if (has_non_goal) union_of = settings_.explore_all ? every : group_alphas[group[sigma]];
     std::sort(union_of.begin(), union_of.end());
     union_of.erase(std::unique(union_of.begin(), union_of.end()), union_of.end());

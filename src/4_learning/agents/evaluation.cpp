@@ -26,7 +26,7 @@ eval::PairDistribution grounded_greedy(const abstraction::Abstraction& abstracti
   const model::TabularRmdp& model = abstraction.model();
   eval::PairDistribution pi(model.num_pairs(), 0.0);
   for (StateId s = 0; s < model.num_states(); ++s) {
-    if (model.is_goal(s)) continue;
+    if (model.is_terminal(s)) continue;
     const std::span<const ActionId> allowed = model.allowed_actions(s);
     if (allowed.empty()) continue;
     double* out = pi.data() + model.pair_begin(s);

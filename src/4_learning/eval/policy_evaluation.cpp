@@ -16,7 +16,7 @@ void check_distribution(const model::TabularRmdp& model, const PairDistribution&
     throw Error("policy has " + std::to_string(pi.size()) + " pair probabilities, the model has " +
                 std::to_string(model.num_pairs()) + " pairs");
   for (StateId s = 0; s < model.num_states(); ++s) {
-    if (model.is_goal(s)) continue;
+    if (model.is_terminal(s)) continue;
     double sum = 0.0;
     for (std::size_t p = model.pair_begin(s);
          p < model.pair_begin(s) + model.allowed_actions(s).size(); ++p) {
@@ -35,7 +35,7 @@ void check_distribution(const model::TabularRmdp& model, const PairDistribution&
 template <class F>
 void for_each_weighted_outcome(const model::TabularRmdp& model, const PairDistribution& pi, F&& f) {
   for (StateId s = 0; s < model.num_states(); ++s) {
-    if (model.is_goal(s)) continue;
+    if (model.is_terminal(s)) continue;
     const std::size_t begin = model.pair_begin(s);
     for (std::size_t k = 0; k < model.allowed_actions(s).size(); ++k) {
       const double w = pi[begin + k];
@@ -58,7 +58,7 @@ Eigen::VectorXd expected_next(const model::TabularRmdp& model, const PairDistrib
                               const Eigen::Ref<const Eigen::VectorXd>& v) {
   Eigen::VectorXd out = Eigen::VectorXd::Zero(v.size());
   for_each_weighted_outcome(model, pi, [&](StateId s, StateId next, double w, double) {
-    if (!model.is_goal(next)) out[s] += w * v[next];
+    if (!model.is_terminal(next)) out[s] += w * v[next];
   });
   return out;
 }
@@ -72,7 +72,7 @@ PairDistribution deterministic_distribution(const model::TabularRmdp& model,
                 std::to_string(model.num_states()) + " states");
   PairDistribution pi(model.num_pairs(), 0.0);
   for (StateId s = 0; s < model.num_states(); ++s) {
-    if (model.is_goal(s)) continue;
+    if (model.is_terminal(s)) continue;
     const std::size_t p = model.pair_index(s, action[s]);
     if (p == model.num_pairs())
       throw Error("deterministic policy: action " + std::to_string(action[s]) +
@@ -102,7 +102,7 @@ std::vector<double> evaluate_policy(const model::TabularRmdp& model, const PairD
   entries.reserve(model.num_transitions() + model.num_states());
   for (Eigen::Index s = 0; s < n; ++s) entries.emplace_back(s, s, 1.0);
   for_each_weighted_outcome(model, pi, [&](StateId s, StateId next, double w, double) {
-    if (!model.is_goal(next)) entries.emplace_back(s, next, -gamma * w);
+    if (!model.is_terminal(next)) entries.emplace_back(s, next, -gamma * w);
   });
   Eigen::SparseMatrix<double> a(n, n);
   a.setFromTriplets(entries.begin(), entries.end());  // sums duplicates
@@ -114,7 +114,7 @@ std::vector<double> evaluate_policy(const model::TabularRmdp& model, const PairD
   Eigen::VectorXd v = solver.solve(expected_reward(model, pi));
   if (solver.info() != Eigen::Success) throw Error("policy evaluation: the linear solve failed");
   for (Eigen::Index s = 0; s < n; ++s)
-    if (model.is_goal(static_cast<StateId>(s))) v[s] = 0.0;
+    if (model.is_terminal(static_cast<StateId>(s))) v[s] = 0.0;
   return to_vector(v);
 }
 
@@ -147,7 +147,7 @@ double bellman_residual(const model::TabularRmdp& model, const PairDistribution&
   const Eigen::Map<const Eigen::VectorXd> v = as_vector(values);
   Eigen::VectorXd lhs = expected_reward(model, pi) + model.discount() * expected_next(model, pi, v);
   for (StateId s = 0; s < model.num_states(); ++s)
-    if (model.is_goal(s)) lhs[s] = 0.0;
+    if (model.is_terminal(s)) lhs[s] = 0.0;
   return (lhs - v).lpNorm<Eigen::Infinity>();
 }
 

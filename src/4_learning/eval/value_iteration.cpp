@@ -18,13 +18,14 @@ Eigen::VectorXd backup(const model::TabularRmdp& model, const Eigen::Ref<const E
   Eigen::VectorXd next = Eigen::VectorXd::Zero(v.size());
   const double gamma = model.discount();
   for (StateId s = 0; s < model.num_states(); ++s) {
-    if (model.is_goal(s)) continue;
+    if (model.is_terminal(s)) continue;
     double best = -std::numeric_limits<double>::infinity();
     const std::size_t begin = model.pair_begin(s);
     for (std::size_t k = 0; k < model.allowed_actions(s).size(); ++k) {
       double value = 0.0;
       for (const model::Outcome& o : model.outcomes(begin + k))
-        value += o.probability * (o.reward + (model.is_goal(o.state) ? 0.0 : gamma * v[o.state]));
+        value +=
+            o.probability * (o.reward + (model.is_terminal(o.state) ? 0.0 : gamma * v[o.state]));
       if (q) (*q)[begin + k] = value;
       best = std::max(best, value);
     }
@@ -56,7 +57,7 @@ ValueIterationResult value_iteration(const model::TabularRmdp& model, double tol
   result.policy.assign(model.num_states(), 0);
   for (StateId s = 0; s < model.num_states(); ++s) {
     const auto allowed = model.allowed_actions(s);
-    if (model.is_goal(s) || allowed.empty()) continue;
+    if (model.is_terminal(s) || allowed.empty()) continue;
     const auto first =
         result.pair_values.begin() + static_cast<std::ptrdiff_t>(model.pair_begin(s));
     const auto best = std::max_element(first, first + static_cast<std::ptrdiff_t>(allowed.size()));

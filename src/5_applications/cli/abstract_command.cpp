@@ -123,7 +123,7 @@ void write_dot(std::ostream& out, const abstraction::Abstraction& a) {
   const model::TabularRmdp& m = a.model();
   std::map<std::pair<std::size_t, std::size_t>, std::set<std::string>> labels;
   for (StateId s = 0; s < m.num_states(); ++s) {
-    if (m.is_goal(s)) continue;
+    if (m.is_terminal(s)) continue;
     // By pair, so that linked α (which depend on s) label the edges of their own σ.
     for (std::size_t pair = m.pair_begin(s); pair < m.pair_begin(s) + m.allowed_actions(s).size();
          ++pair)

@@ -85,6 +85,8 @@ void print_summary(std::ostream& out, const LoadedTask& loaded, const TaskOption
   row("(s,a) pairs", count(model.num_pairs()));
   row("transitions", count(model.num_transitions()));
   row("goal states", count(goals));
+  // Only for domains that declare terminal states: the summary of others is as it was.
+  if (!d.terminals.empty()) row("terminal states", count(reach.terminal_states));
   std::string reach_row =
       count(reach.reach_goal) + " of " + count(reach.states) + " states can reach a goal";
   if (!reach.dead_ends.empty())

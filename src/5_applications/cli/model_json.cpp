@@ -62,7 +62,8 @@ void write_vocabulary(std::ostream& out, const model::Vocabulary& vocabulary,
   out << "\n  },\n";
 }
 
-// Every state with its atoms, reward and goal flag; every ground action.
+// Every state with its atoms, reward and goal flag (and `"terminal": true` for a terminal state
+// that is not a goal: models without them are written as before); every ground action.
 void write_states_and_actions(std::ostream& out, const model::TabularRmdp& model) {
   const model::HerbrandBase& state_atoms = model.state_atoms();
   write_array(out, "  ", "states", model.num_states(), [&](std::size_t i) {
@@ -75,6 +76,7 @@ void write_states_and_actions(std::ostream& out, const model::TabularRmdp& model
     j["atoms"] = std::move(atoms);
     j["reward"] = model.state_reward(s);
     j["goal"] = model.is_goal(s);
+    if (model.is_terminal(s) && !model.is_goal(s)) j["terminal"] = true;
     return j;
   });
   out << ",\n";

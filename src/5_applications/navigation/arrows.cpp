@@ -18,7 +18,7 @@ GroundPolicy optimal_policy(const model::TabularRmdp& model,
   GroundPolicy policy;
   policy.probabilities.resize(model.num_states());
   for (StateId s = 0; s < model.num_states(); ++s) {
-    if (model.is_goal(s)) continue;
+    if (model.is_terminal(s)) continue;
     const auto allowed = model.allowed_actions(s);
     const auto it = std::find(allowed.begin(), allowed.end(), result.policy[s]);
     if (it == allowed.end())
@@ -38,7 +38,7 @@ GroundPolicy ground_policy(const model::TabularRmdp& model, const eval::PairDist
   GroundPolicy policy;
   policy.probabilities.resize(model.num_states());
   for (StateId s = 0; s < model.num_states(); ++s) {
-    if (model.is_goal(s)) continue;
+    if (model.is_terminal(s)) continue;
     const auto begin = pi.begin() + static_cast<std::ptrdiff_t>(model.pair_begin(s));
     policy.probabilities[s].assign(
         begin, begin + static_cast<std::ptrdiff_t>(model.allowed_actions(s).size()));
@@ -87,6 +87,7 @@ CellArrows arrows_of(const GridMap& map, const model::TabularRmdp& model,
       arrows.direction.at(static_cast<std::size_t>(cell - 1)) = Direction::goal;
       continue;
     }
+    if (model.is_terminal(s)) continue;  // no action: no arrow
     const auto allowed = model.allowed_actions(s);
     const std::vector<double>& p = policy.probabilities[s];
     if (p.size() != allowed.size())

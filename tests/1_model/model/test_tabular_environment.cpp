@@ -40,6 +40,28 @@ TEST_CASE("entering the goal terminates and pays R(goal)", "[environment]") {
   CHECK_THROWS_AS(env.step(0), std::invalid_argument);
 }
 
+TEST_CASE("entering a terminal state terminates without reaching the goal", "[environment]") {
+  const TabularRmdp m = rmdp::test::make_cliff(0.0, 0.9);  // right always falls
+  TabularEnvironment env(m, 1);
+  env.reset();
+  const StepResult r = env.step(0);
+  CHECK(r.state == 3);
+  CHECK(r.terminated);
+  CHECK(r.not_goal);
+  CHECK_FALSE(r.truncated);
+  CHECK(r.reward == -1.0);
+  CHECK(env.allowed_actions(3).empty());
+  CHECK_THROWS_AS(env.step(0), std::invalid_argument);
+  // Entering the goal: terminated, not not_goal.
+  const TabularRmdp safe = rmdp::test::make_cliff(1.0, 0.9);
+  TabularEnvironment walk(safe, 1);
+  walk.reset();
+  CHECK_FALSE(walk.step(0).terminated);
+  const StepResult last = walk.step(0);
+  CHECK(last.terminated);
+  CHECK_FALSE(last.not_goal);
+}
+
 TEST_CASE("the horizon truncates an episode", "[environment]") {
   rmdp::test::ChainVocabulary v(2);
   TabularRmdpBuilder b(v.states, v.actions);

@@ -113,6 +113,20 @@ TEST_CASE("the valid data builds a model that holds exactly that data", "[tabula
   CHECK(m.initial_distribution()[1] == 0.0);
   CHECK(m.discount() == 0.8);
   CHECK(m.horizon() == 7);
+  // Without terminal states: is_terminal is is_goal.
+  CHECK_FALSE(m.has_terminal_states());
+  CHECK_FALSE(m.is_terminal(0));
+  CHECK(m.is_terminal(1));
+}
+
+TEST_CASE("the builder stores terminal flags only when some state is terminal", "[tabular]") {
+  CHECK(rmdp::test::make_chain(3, 0.5, 0.9).data().terminal.empty());
+  const TabularRmdp cliff = rmdp::test::make_cliff(0.9, 0.9);
+  CHECK(cliff.data().terminal == std::vector<bool>{false, false, false, true});
+  CHECK(cliff.is_terminal(2));  // the goal
+  CHECK(cliff.is_goal(2));
+  CHECK(cliff.is_terminal(3));
+  CHECK_FALSE(cliff.is_goal(3));
 }
 
 TEST_CASE("validation names the state, the action and the numbers", "[tabular]") {
@@ -157,6 +171,37 @@ TEST_CASE("validation names the state, the action and the numbers", "[tabular]")
     d.goal = {false, false};
     CHECK_THROWS_WITH(TabularRmdp(d),
                       Contains("state 1 (at(s1)) is not a goal state and has no allowed action"));
+  }
+  SECTION("a terminal state without actions is fine, and ends the episode") {
+    auto d = valid_data();
+    d.goal = {false, false};
+    d.terminal = {false, true};
+    const TabularRmdp m(d);
+    CHECK_FALSE(m.is_goal(1));
+    CHECK(m.is_terminal(1));
+    CHECK_FALSE(m.is_terminal(0));
+    CHECK(m.has_terminal_states());
+  }
+  SECTION("a terminal state that is not absorbing") {
+    auto d = valid_data();
+    d.goal = {false, false};
+    d.terminal = {false, true};
+    d.pair_offset = {0, 2, 3};
+    d.pair_action = {0, 1, 0};
+    d.outcome_offset = {0, 2, 3, 4};
+    d.outcome_state = {0, 1, 0, 0};
+    d.outcome_probability = {0.5, 0.5, 1.0, 1.0};
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("state 1 (at(s1)), action 0 (right)") &&
+                                          Contains("terminal state must be absorbing"));
+    d.outcome_state = {0, 1, 0, 1};  // a self-loop
+    const TabularRmdp m(d);
+    CHECK(m.is_terminal(1));
+    CHECK(m.step_outcomes(1, 0).empty());  // the episode has ended there
+  }
+  SECTION("terminal flags for some of the states") {
+    auto d = valid_data();
+    d.terminal = {true};
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("terminal has 1 entries, expected 2"));
   }
   SECTION("b0 that is not a distribution") {
     auto d = valid_data();

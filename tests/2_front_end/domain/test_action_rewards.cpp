@@ -8,7 +8,9 @@
 
 #include "rmdp/2_front_end/domain/compiler.hpp"
 #include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/2_front_end/domain/task_codec.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
+#include "task_dump.hpp"
 
 using namespace rmdp;
 
@@ -139,4 +141,16 @@ TEST_CASE("reward patterns are checked against the action's signature", "[checke
   CHECK(check_error(two_types) ==
         "type mismatch: variable X is argument 1 of 'put', of type 'box', and argument 2, of "
         "type 'cell'");
+}
+
+TEST_CASE("reward patterns and conditions survive encode and decode", "[domain][codec][rewards]") {
+  const domain::Domain d = domain::check(dsl::parse_text(line_domain(), "line.rmdp"));
+  const domain::CompiledTask t = domain::compile(d);
+  const domain::DomainTask back = domain::decode(domain::encode(d, t));
+  CHECK(test::dump(back.domain) == test::dump(d));
+  CHECK(test::dump(back.task) == test::dump(t));
+  REQUIRE(back.domain.action_rewards.size() == 5);
+  CHECK(back.domain.action_rewards[1].arguments.size() == 2);
+  CHECK(back.domain.action_rewards[1].arguments[1].variable == "Y");
+  CHECK(back.domain.action_rewards[2].condition->text == R"( \+ flag, Y == c2 )");
 }

@@ -282,3 +282,38 @@ TEST_CASE("parameters out of range are settings errors naming the field", "[sars
   p.learning_rate = 2.0;
   CHECK(problem_of(p) == "SarsaLambdaParameters::learning_rate must be in [0, 1], got 2");
 }
+
+TEST_CASE("run_episode ends at a terminal state without bootstrapping or reaching the goal",
+          "[sarsa][td][terminal]") {
+  // The cliff walk with p = 0: `right` always falls into the terminal s3 (R = -1). Q_0 = 0.5, so
+  // a bootstrap on Q(s3, .) would show; greedy ties between right and stay are drawn uniformly,
+  // and horizon 1 ends an episode that stays.
+  const double gamma = 0.9;
+  const model::TabularRmdp model = test::make_cliff(0.0, gamma);
+  learn::SarsaLambdaParameters p;
+  p.learning_rate = 0.5;
+  p.discount = gamma;
+  p.trace_decay = 0.0;
+  p.trace_cutoff = 0.0;
+  p.epsilon = 0.0;
+  p.initial_q = 0.5;
+  const std::uint64_t seed = 3;
+  INFO("seed " << seed);
+  model::TabularEnvironment env(model, seed);
+  env.set_horizon(1);
+  Rng rng(seed);
+  int fell = 0;
+  for (int i = 0; i < 40; ++i) {
+    learn::SarsaLambda sarsa(model.num_states(), model.num_actions(), p);
+    const learn::EpisodeRecord r = sarsa.run_episode(env, rng);
+    if (r.truncated) continue;  // stayed
+    ++fell;
+    CHECK_FALSE(r.goal_reached);
+    CHECK(r.steps == 1);
+    CHECK(r.total_reward == -1.0);
+    // delta = r - Q(s0, right) = -1 - 0.5, no gamma Q(s3, a') term.
+    CHECK(sarsa.q()(0, 0) == Approx(0.5 + 0.5 * (-1.5)));
+  }
+  INFO(fell << " of 40 episodes fell");
+  CHECK(fell > 0);
+}

@@ -12,7 +12,8 @@
 namespace rmdp::model {
 
 /// The Environment (Gymnasium reset/step) of a compiled TabularRmdp: samples b0 and T, pays
-/// r_t = R(s_{t+1}) + R(s_t, a_t, s_{t+1}), terminates on entering G and truncates after H steps.
+/// r_t = R(s_{t+1}) + R(s_t, a_t, s_{t+1}), terminates on entering G or a terminal state and
+/// truncates after H steps.
 ///
 /// The model is shared read-only; each environment owns its generator and current state, so one
 /// model can serve many concurrent runs.
@@ -24,9 +25,9 @@ class TabularEnvironment {
 
   std::size_t num_states() const { return model_->num_states(); }
   std::size_t num_actions() const { return model_->num_actions(); }
-  /// A^s; empty for goal states (the episode has ended there).
+  /// A^s; empty for goal and terminal states (the episode has ended there).
   std::span<const ActionId> allowed_actions(StateId s) const {
-    if (model_->is_goal(s)) return {};
+    if (model_->is_terminal(s)) return {};
     return model_->allowed_actions(s);
   }
 
@@ -55,8 +56,9 @@ class TabularEnvironment {
   StepResult enter(const Outcome& o) {
     state_ = o.state;
     ++steps_;
-    const bool terminated = model_->is_goal(state_);
-    return {state_, o.reward, terminated, !terminated && steps_ >= horizon_};
+    const bool terminated = model_->is_terminal(state_);
+    return {state_, o.reward, terminated, !terminated && steps_ >= horizon_,
+            terminated && !model_->is_goal(state_)};
   }
 
   const TabularRmdp* model_;

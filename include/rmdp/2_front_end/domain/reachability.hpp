@@ -13,6 +13,9 @@ namespace rmdp::domain {
 struct ReachabilityReport {
   std::size_t states = 0;
   std::size_t goal_states = 0;
+  /// Terminal states that are not goals: the episode ends there, and no goal is reachable from
+  /// them (they are among the dead ends).
+  std::size_t terminal_states = 0;
   std::size_t edges = 0;           ///< distinct (s, s') with T(s, a, s') > 0 for some a
   std::size_t reach_goal = 0;      ///< states (goals included) from which a goal is reachable
   std::vector<StateId> dead_ends;  ///< non-goal states from which no goal is reachable

@@ -203,7 +203,7 @@ EpisodeStatistics S2lRl::run_loop(Env& env, std::size_t j, Rng& rng) {
       if constexpr (FollowsConcrete)
         passive_.observe_abstract(sigma, alpha, step.reward, abstraction_->sigma_of(step.state), 0,
                                   true);
-      statistics.goal_reached = step.terminated;
+      statistics.goal_reached = step.terminated && !step.not_goal;
       return statistics;
     }
     const Decision next =

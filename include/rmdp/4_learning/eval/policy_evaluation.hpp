@@ -10,15 +10,17 @@
 namespace rmdp::eval {
 
 /// A stochastic policy over a TabularRmdp: pi(a | s) for every allowed pair, indexed like the
-/// model's pairs (pair_begin(s) + k is the k-th action of A^s). Goal states are ignored.
+/// model's pairs (pair_begin(s) + k is the k-th action of A^s). Goal and terminal states are
+/// ignored.
 using PairDistribution = std::vector<double>;
 
-/// pi(. | s) of `policy` for every non-goal state of `model`, as a PairDistribution.
+/// pi(. | s) of `policy` for every state of `model` that is not terminal (is_terminal), as a
+/// PairDistribution.
 template <learn::Policy P>
 PairDistribution pair_distribution(const model::TabularRmdp& model, const P& policy) {
   PairDistribution pi(model.num_pairs(), 0.0);
   for (StateId s = 0; s < model.num_states(); ++s) {
-    if (model.is_goal(s)) continue;
+    if (model.is_terminal(s)) continue;
     const auto allowed = model.allowed_actions(s);
     policy.distribution(s, allowed,
                         std::span<double>(pi.data() + model.pair_begin(s), allowed.size()));
@@ -27,15 +29,15 @@ PairDistribution pair_distribution(const model::TabularRmdp& model, const P& pol
 }
 
 /// The deterministic policy s -> action[s] as a PairDistribution (throws rmdp::Error when
-/// action[s] is not allowed in a non-goal state s).
+/// action[s] is not allowed in a state s that is not terminal).
 PairDistribution deterministic_distribution(const model::TabularRmdp& model,
                                             std::span<const ActionId> action);
 
 /// Exact V^pi of Equation (1) per state (one value per state): the sparse linear solve (I - gamma
 /// P_pi) V = R_pi, with R_pi(s) = sum_a pi(a|s) sum_s' T(s,a,s') (R(s') + R(s,a,s')), and V = 0 in
-/// goal states (the episode has ended there: R(g) is paid once, on entry). Uses the model's gamma;
-/// the horizon H is not part of Equation (1). Throws rmdp::Error when pi is not a distribution over
-/// A^s (1e-9).
+/// goal and terminal states (the episode has ended there: R(g) is paid once, on entry). Uses the
+/// model's gamma; the horizon H is not part of Equation (1). Throws rmdp::Error when pi is not a
+/// distribution over A^s (1e-9).
 std::vector<double> evaluate_policy(const model::TabularRmdp& model, const PairDistribution& pi);
 
 /// The same V^pi by iterating V <- R_pi + gamma P_pi V until the sup-norm change is below

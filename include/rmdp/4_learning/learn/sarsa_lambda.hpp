@@ -119,7 +119,7 @@ EpisodeRecord SarsaLambda::run_episode(Env& env, Rng& rng) {
     const std::span<const ActionId> next_allowed = env.allowed_actions(step.state);
     if (step.terminated || next_allowed.empty()) {
       update(s, a, step.reward, step.state, 0, true);
-      record.goal_reached = step.terminated;
+      record.goal_reached = step.terminated && !step.not_goal;
       return record;
     }
     const ActionId next_action = behaviour.sample(step.state, next_allowed, rng);

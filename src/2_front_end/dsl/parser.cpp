@@ -83,6 +83,63 @@ class Converter {
     return {location(path), path.value, {}, {}};
   }
 
+  // ---- effects
+
+  ast::Outcome outcome(const x3ast::Outcome& node) const {
+    ast::Outcome result{location(node), number(node.probability), {}, {}, {}};
+    for (const auto& statement : node.statements) {
+      if (const auto* line = boost::get<x3ast::EffectLine>(&statement.get())) {
+        auto& target = line->add ? result.add : result.del;
+        for (const auto& a : line->atoms) target.push_back(atom(a));
+      } else {
+        result.effects.push_back(effect(statement));
+      }
+    }
+    return result;
+  }
+
+  std::vector<ast::Effect> effects(const std::vector<x3ast::EffectStmt>& nodes) const {
+    std::vector<ast::Effect> result;
+    result.reserve(nodes.size());
+    for (const auto& node : nodes) result.push_back(effect(node));
+    return result;
+  }
+
+  // Recursive like the grammar, hence bounded by max_effect_nesting.
+  ast::Effect effect(const x3ast::EffectStmt& node) const {
+    struct Visitor {
+      using result_type = ast::Effect;
+      const Converter& c;
+      ast::Effect operator()(const x3ast::EffectLine& x) const {
+        if (x.add) return {ast::AddEffect{c.location(x), c.atoms(x.atoms)}};
+        return {ast::DelEffect{c.location(x), c.atoms(x.atoms)}};
+      }
+      ast::Effect operator()(const x3ast::RewardStmt& x) const {
+        return {ast::RewardEffect{c.location(x), c.number(x.value)}};
+      }
+      ast::Effect operator()(const x3::forward_ast<x3ast::WhenStmt>& x) const {
+        return {ast::WhenEffect{c.location(x.get()), c.prolog(x.get().condition),
+                                c.effects(x.get().effects)}};
+      }
+      ast::Effect operator()(const x3::forward_ast<x3ast::ForallStmt>& x) const {
+        ast::ForallEffect result{c.location(x.get()), {}, c.effects(x.get().effects)};
+        for (const auto& p : x.get().variables) result.variables.push_back(c.param(p));
+        return {std::move(result)};
+      }
+      ast::Effect operator()(const x3::forward_ast<x3ast::ProbStmt>& x) const {
+        ast::ProbabilisticEffect result{c.location(x.get()), {}};
+        for (const auto& b : x.get().branches)
+          result.branches.push_back({c.location(b), c.number(b.probability), c.effects(b.effects)});
+        return {std::move(result)};
+      }
+    };
+    return boost::apply_visitor(Visitor{*this}, node.get());
+  }
+
+  ast::ActionParam param(const x3ast::Param& p) const {
+    return {location(p), identifier(p.variable), identifier(p.type)};
+  }
+
   // ---- items
 
   ast::Item operator()(const x3ast::Domain& node) const {
@@ -163,18 +220,11 @@ class Converter {
 
   ast::Item operator()(const x3ast::ActionDef& node) const {
     ast::Action result{location(node), identifier(node.name), {}, std::nullopt, {}, std::nullopt};
-    for (const auto& p : node.parameters) {
-      result.parameters.push_back({location(p), identifier(p.variable), identifier(p.type)});
-    }
+    for (const auto& p : node.parameters) result.parameters.push_back(param(p));
     if (node.precondition) result.precondition = prolog(*node.precondition);
     if (const auto* outcomes = boost::get<std::vector<x3ast::Outcome>>(&node.effects.get())) {
       for (const auto& o : *outcomes) {
-        ast::Outcome converted{location(o), number(o.probability), {}, {}, {}};
-        for (const auto& line : o.lines) {
-          auto& target = line.add ? converted.add : converted.del;
-          for (const auto& a : line.atoms) target.push_back(atom(a));
-        }
-        result.outcomes.push_back(std::move(converted));
+        result.outcomes.push_back(outcome(o));
       }
     } else {
       result.outcome_generator = prolog(boost::get<x3ast::Prolog>(node.effects.get()));
@@ -267,17 +317,21 @@ void run(const Source& source, const Rule& rule, Attribute& attribute,
          parser::error_handler_type& handler) {
   const std::string& text = source.text();
   parser::Failure failure;
-  auto const grammar = x3::with<x3::error_handler_tag>(
-      std::ref(handler))[x3::with<parser::failure_tag>(std::ref(failure))[rule]];
+  std::size_t depth = 0;
+  auto const grammar =
+      x3::with<x3::error_handler_tag>(std::ref(handler))[x3::with<parser::failure_tag>(
+          std::ref(failure))[x3::with<parser::depth_tag>(std::ref(depth))[rule]]];
   iterator_type first = text.begin();
   bool ok = false;
   try {
     ok = x3::phrase_parse(first, text.end(), grammar, parser::skipper(), attribute);
   } catch (const x3::expectation_failure<iterator_type>& x) {  // thrown outside the entry rule
-    failure = {true, x.where(), x.which()};
+    failure = {true, x.where(), x.which(),
+               dynamic_cast<const parser::limit_failure*>(&x) != nullptr};
   }
   if (failure.failed) {
-    source.fail(offending_offset(source, failure.where), "expected " + failure.which);
+    source.fail(offending_offset(source, failure.where),
+                failure.is_message ? failure.which : "expected " + failure.which);
   }
   if (!ok || first != text.end()) {  // cannot happen with `*(!eoi > x)`; kept as a safety net
     source.fail(offending_offset(source, first), std::string("expected ") + rule.name);

@@ -544,3 +544,103 @@ TEST_CASE("deep nesting in DSL syntax is a syntax error, not a deep recursion",
   for (int i = 0; i < 1'000'000; ++i) atoms += "(";
   CHECK_THAT(text_error(atoms), Catch::StartsWith("t.rmdp:2:14: error: expected ',' or ';'"));
 }
+
+TEST_CASE("nested effects parse into the effect trees of an outcome", "[dsl][parser][effects]") {
+  const ast::File file = parse_text(R"(action move(X: cell, Y: cell) {
+  outcome 1 {
+    add at(Y); del at(X);
+    reward -1;
+    when {| wet(X) |} { del dry(X); }
+    forall (B: box, C: cell) { when {| on(B, X) |} { del on(B, X); add on(B, Y); } }
+    probabilistic { 0.25 { add slipped; } 0.5 { reward -2; } }
+    add moved;
+  }
+})",
+                                    "e.rmdp");
+  const auto& action = item<ast::Action>(file, 0);
+  REQUIRE(action.outcomes.size() == 1);
+  const ast::Outcome& o = action.outcomes[0];
+  // The direct add and del lines stay flat, the other statements in source order.
+  REQUIRE(o.add.size() == 2);
+  CHECK(o.add[0].predicate.name == "at");
+  CHECK(o.add[1].predicate.name == "moved");
+  REQUIRE(o.del.size() == 1);
+  REQUIRE(o.effects.size() == 4);
+
+  const auto& reward = std::get<ast::RewardEffect>(o.effects[0].node);
+  CHECK(reward.location == ast::SourceLocation{"e.rmdp", 4, 5});
+  CHECK(reward.value.value == -1.0);
+  CHECK(reward.value.spelling == "-1");
+
+  const auto& when = std::get<ast::WhenEffect>(o.effects[1].node);
+  CHECK(when.location == ast::SourceLocation{"e.rmdp", 5, 5});
+  CHECK(when.condition.text == " wet(X) ");
+  CHECK(when.condition.start == ast::SourceLocation{"e.rmdp", 5, 12});
+  REQUIRE(when.effects.size() == 1);
+  const auto& del = std::get<ast::DelEffect>(when.effects[0].node);
+  CHECK(del.location == ast::SourceLocation{"e.rmdp", 5, 25});
+  REQUIRE(del.atoms.size() == 1);
+  CHECK(del.atoms[0].predicate.name == "dry");
+  CHECK(del.atoms[0].arguments.at(0).is_variable());
+
+  const auto& forall = std::get<ast::ForallEffect>(o.effects[2].node);
+  CHECK(forall.location == ast::SourceLocation{"e.rmdp", 6, 5});
+  REQUIRE(forall.variables.size() == 2);
+  CHECK(forall.variables[0].variable.name == "B");
+  CHECK(forall.variables[0].type.name == "box");
+  CHECK(forall.variables[1].variable.name == "C");
+  REQUIRE(forall.effects.size() == 1);
+  const auto& inner = std::get<ast::WhenEffect>(forall.effects[0].node);
+  CHECK(inner.condition.text == " on(B, X) ");
+  REQUIRE(inner.effects.size() == 2);
+  CHECK(std::holds_alternative<ast::DelEffect>(inner.effects[0].node));
+  const auto& add = std::get<ast::AddEffect>(inner.effects[1].node);
+  CHECK(add.atoms.at(0).arguments.at(1).text == "Y");
+
+  const auto& prob = std::get<ast::ProbabilisticEffect>(o.effects[3].node);
+  CHECK(prob.location == ast::SourceLocation{"e.rmdp", 7, 5});
+  REQUIRE(prob.branches.size() == 2);
+  CHECK(prob.branches[0].probability.spelling == "0.25");
+  CHECK(prob.branches[0].location == ast::SourceLocation{"e.rmdp", 7, 21});
+  REQUIRE(prob.branches[0].effects.size() == 1);
+  CHECK(std::get<ast::AddEffect>(prob.branches[0].effects[0].node).atoms.at(0).predicate.name ==
+        "slipped");
+  CHECK(prob.branches[1].probability.value == 0.5);
+  CHECK(std::get<ast::RewardEffect>(prob.branches[1].effects.at(0).node).value.value == -2.0);
+}
+
+TEST_CASE("effect blocks may be empty and nest in any order", "[dsl][parser][effects]") {
+  const ast::File file = parse_text(
+      "action a { outcome 1 { when {| p |} { } probabilistic { 1 { forall (X: t) "
+      "{ probabilistic { 0.5 { when {| q(X) |} { add r(X); } } } } } } } }",
+      "n.rmdp");
+  const ast::Outcome& o = item<ast::Action>(file, 0).outcomes.at(0);
+  REQUIRE(o.effects.size() == 2);
+  CHECK(std::get<ast::WhenEffect>(o.effects[0].node).effects.empty());
+  const auto& p = std::get<ast::ProbabilisticEffect>(o.effects[1].node);
+  const auto& f = std::get<ast::ForallEffect>(p.branches.at(0).effects.at(0).node);
+  const auto& q = std::get<ast::ProbabilisticEffect>(f.effects.at(0).node);
+  const auto& w = std::get<ast::WhenEffect>(q.branches.at(0).effects.at(0).node);
+  CHECK(std::get<ast::AddEffect>(w.effects.at(0).node).atoms.at(0).predicate.name == "r");
+}
+
+TEST_CASE("effects nest at most max_effect_nesting deep", "[dsl][parser][effects][limits]") {
+  auto nested = [](std::size_t depth) {
+    std::string text = "domain d;\naction a { outcome 1 {";
+    for (std::size_t i = 0; i < depth; ++i) text += " when {| true |} {";
+    text += " add p;";
+    for (std::size_t i = 0; i < depth; ++i) text += " }";
+    return text + " } }";
+  };
+  const ast::File ok = parse_text(nested(max_effect_nesting), "t.rmdp");
+  CHECK(item<ast::Action>(ok, 1).outcomes.at(0).effects.size() == 1);
+  // The 33rd `when` (after 22 bytes and 32 whens of 18 bytes) opens its block at its 18th byte.
+  CHECK_THAT(text_error(nested(max_effect_nesting + 1)),
+             Catch::StartsWith("t.rmdp:2:" + std::to_string(22 + 18 * 32 + 18) +
+                               ": error: effects nested deeper than 32"));
+  // A hostile depth fails the same way, without exhausting the stack.
+  CHECK_THAT(text_error(nested(1'000'000)), Catch::Contains("effects nested deeper than 32"));
+  std::string branches = "action a { outcome 1 {";
+  for (int i = 0; i < 100'000; ++i) branches += " probabilistic { 1 {";
+  CHECK_THAT(text_error(branches), Catch::Contains("error: effects nested deeper than 32"));
+}

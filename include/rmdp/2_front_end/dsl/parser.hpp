@@ -27,8 +27,13 @@
 //  - `{| ... |}` ends at the first `|}`, whatever it is in (Prolog quotes, comments);
 //  - a range is one ast::ConstantItem (not expanded), checked when parsed (see ast::expand);
 //  - a file may be included several times when that makes no cycle (its items then repeat);
-//  - the grammar has no recursive rule (atoms are flat, Prolog blocks are raw text), so no input
-//    can nest the parser deeply; the nesting of the Prolog text is the domain checker's business.
+//  - the only recursive rules are the effect blocks of an outcome (`when`, `forall`,
+//    `probabilistic` hold blocks of statements); a block nested deeper than max_effect_nesting is
+//    an error at its '{' ("effects nested deeper than 32"), so no input can nest the parser
+//    deeply (atoms are flat, Prolog blocks are raw text; the nesting of the Prolog text is the
+//    domain checker's business);
+//  - `add` and `del` lines directly in an outcome go to ast::Outcome::add / del; its other
+//    statements, and every statement of a nested block, to the ast::Effect trees.
 
 #include <cstddef>
 #include <cstdint>
@@ -60,6 +65,10 @@ class SyntaxError : public Error {
 /// parsed: "invalid range 'c1..c2000000': it holds 2000000 constants, more than the limit of
 /// 1000000".
 inline constexpr std::uint64_t max_range_constants = 1'000'000;
+
+/// The deepest nesting of effect blocks (`when`, `forall`, a branch of `probabilistic`) inside an
+/// outcome: a block at depth max_effect_nesting + 1 is a SyntaxError at its '{'.
+inline constexpr std::size_t max_effect_nesting = 32;
 
 /// Bounds on what parse_file reads, so that no file (a device, a FIFO, an include bomb) can make
 /// it hang or exhaust memory. Only regular files are read (opened without blocking). Each bound

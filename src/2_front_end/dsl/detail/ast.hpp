@@ -119,9 +119,44 @@ struct EffectLine : x3::position_tagged {
   std::vector<Atom> atoms;
 };
 
+/// `reward v;` inside an outcome.
+struct RewardStmt : x3::position_tagged {
+  Number value;
+};
+
+struct WhenStmt;
+struct ForallStmt;
+struct ProbStmt;
+
+/// One statement of an effect block; the compound ones hold blocks of statements.
+struct EffectStmt : x3::variant<EffectLine, RewardStmt, x3::forward_ast<WhenStmt>,
+                                x3::forward_ast<ForallStmt>, x3::forward_ast<ProbStmt>> {
+  using base_type::base_type;
+  using base_type::operator=;
+};
+
+struct WhenStmt : x3::position_tagged {
+  Prolog condition;
+  std::vector<EffectStmt> effects;
+};
+
+struct ForallStmt : x3::position_tagged {
+  std::vector<Param> variables;
+  std::vector<EffectStmt> effects;
+};
+
+struct Branch : x3::position_tagged {
+  Number probability;
+  std::vector<EffectStmt> effects;
+};
+
+struct ProbStmt : x3::position_tagged {
+  std::vector<Branch> branches;
+};
+
 struct Outcome : x3::position_tagged {
   Number probability;
-  std::vector<EffectLine> lines;
+  std::vector<EffectStmt> statements;
 };
 
 /// Either a list of outcomes or an `outcomes {| G |}` generator.

@@ -17,6 +17,7 @@
 #include "ast_adapted.hpp"
 #include "config.hpp"
 #include "parser.hpp"
+#include "rmdp/2_front_end/dsl/parser.hpp"
 
 namespace rmdp::dsl::detail::parser {
 
@@ -140,9 +141,60 @@ struct string_parser : x3::parser<string_parser> {
   }
 };
 
+/// Zero-width parsers around a nested effect block: `enter_block` counts one more level in the
+/// context's depth (depth_tag) and throws a limit_failure at the block beyond max_effect_nesting,
+/// so that no input can nest the recursive effect rules deep enough to overflow the stack;
+/// `leave_block` counts it back. An error ends the whole parse, so a failure between the two
+/// leaves no count to undo.
+struct enter_block_parser : x3::parser<enter_block_parser> {
+  using attribute_type = x3::unused_type;
+  static bool const has_attribute = false;
+
+  template <typename Iterator, typename Context, typename RContext, typename Attribute>
+  bool parse(Iterator& first, Iterator const& last, Context const& context, RContext&,
+             Attribute&) const {
+    std::size_t& depth = x3::get<depth_tag>(context).get();
+    if (depth >= max_effect_nesting) {
+      Iterator i = first;
+      x3::skip_over(i, last, context);
+      boost::throw_exception(
+          limit_failure(i, "effects nested deeper than " + std::to_string(max_effect_nesting)));
+    }
+    ++depth;
+    return true;
+  }
+};
+
+struct leave_block_parser : x3::parser<leave_block_parser> {
+  using attribute_type = x3::unused_type;
+  static bool const has_attribute = false;
+
+  template <typename Iterator, typename Context, typename RContext, typename Attribute>
+  bool parse(Iterator&, Iterator const&, Context const& context, RContext&, Attribute&) const {
+    --x3::get<depth_tag>(context).get();
+    return true;
+  }
+};
+
 }  // namespace rmdp::dsl::detail::parser
 
 namespace boost::spirit::x3 {
+
+template <>
+struct get_info<rmdp::dsl::detail::parser::enter_block_parser> {
+  using result_type = std::string;
+  std::string operator()(rmdp::dsl::detail::parser::enter_block_parser const&) const {
+    return "a nested effect block";
+  }
+};
+
+template <>
+struct get_info<rmdp::dsl::detail::parser::leave_block_parser> {
+  using result_type = std::string;
+  std::string operator()(rmdp::dsl::detail::parser::leave_block_parser const&) const {
+    return "the end of a nested effect block";
+  }
+};
 
 template <>
 struct get_info<rmdp::dsl::detail::parser::token_parser> {
@@ -187,6 +239,7 @@ struct error_handler_base {
       failure.failed = true;
       failure.where = x.where();
       failure.which = x.which();
+      failure.is_message = dynamic_cast<const limit_failure*>(&x) != nullptr;
     }
     return x3::error_handler_result::fail;
   }
@@ -224,6 +277,11 @@ RMDP_DSL_RULE_ID(constraint_class);
 RMDP_DSL_RULE_ID(param_class);
 RMDP_DSL_RULE_ID(atom_class);
 RMDP_DSL_RULE_ID(effect_line_class);
+RMDP_DSL_RULE_ID(reward_stmt_class);
+RMDP_DSL_RULE_ID(when_stmt_class);
+RMDP_DSL_RULE_ID(forall_stmt_class);
+RMDP_DSL_RULE_ID(branch_class);
+RMDP_DSL_RULE_ID(prob_stmt_class);
 RMDP_DSL_RULE_ID(outcome_class);
 RMDP_DSL_RULE_ID(effects_class);
 RMDP_DSL_RULE_ID(action_def_class);
@@ -250,6 +308,9 @@ struct atoms_class;
 struct const_groups_class;
 struct fact_lines_class;
 struct weighted_states_class;
+struct effect_stmt_class;
+struct effect_stmts_class;
+struct branches_class;
 
 struct file_class : error_handler_base {};
 struct facts_file_class : error_handler_base {};
@@ -303,6 +364,14 @@ x3::rule<constraint_class, x3ast::Constraint> const constraint = "'constraint'";
 x3::rule<param_class, x3ast::Param> const param = "a variable";
 x3::rule<atom_class, x3ast::Atom> const atom = "an atom";
 x3::rule<effect_line_class, x3ast::EffectLine> const effect_line = "'add' or 'del'";
+x3::rule<effect_stmt_class, x3ast::EffectStmt> const effect_stmt = "an effect";
+x3::rule<effect_stmts_class, std::vector<x3ast::EffectStmt>> const effect_stmts = "an effect";
+x3::rule<reward_stmt_class, x3ast::RewardStmt> const reward_stmt = "'reward'";
+x3::rule<when_stmt_class, x3ast::WhenStmt> const when_stmt = "'when'";
+x3::rule<forall_stmt_class, x3ast::ForallStmt> const forall_stmt = "'forall'";
+x3::rule<branch_class, x3ast::Branch> const branch = "a probability";
+x3::rule<branches_class, std::vector<x3ast::Branch>> const branches = "a probability";
+x3::rule<prob_stmt_class, x3ast::ProbStmt> const prob_stmt = "'probabilistic'";
 x3::rule<outcome_class, x3ast::Outcome> const outcome = "'outcome'";
 x3::rule<effects_class, x3ast::Effects> const effects = "'outcome' or 'outcomes'";
 x3::rule<action_def_class, x3ast::ActionDef> const action_def = "'action'";
@@ -430,8 +499,30 @@ auto const atom_def = predicate_name >> -(x3::lit('(') > terms > token(")", "','
 auto const effect_line_def = ((keyword("add") >> x3::attr(true)) |
                               (keyword("del") >> x3::attr(false))) > atoms >
                              token(";", "',' or ';'");
-auto const outcome_def = keyword("outcome") > number > token("{") > *effect_line >
-                         token("}", "'add', 'del' or '}'");
+// Effect blocks nest (`when`, `forall`, `probabilistic` hold blocks of statements): the only
+// recursive rules of the grammar, bounded by enter_block / leave_block.
+constexpr enter_block_parser enter_block{};
+constexpr leave_block_parser leave_block{};
+constexpr std::string_view statement_or_close =
+    "'add', 'del', 'reward', 'when', 'forall', 'probabilistic' or '}'";
+auto const effect_stmt_def = effect_line | reward_stmt | when_stmt | forall_stmt | prob_stmt;
+auto const effect_stmts_def = *effect_stmt;
+auto const reward_stmt_def = keyword("reward") > number > token(";");
+auto const when_stmt_def = keyword("when") > prolog > enter_block >
+                           token("{", "'{' after the condition of 'when'") > effect_stmts >
+                           token("}", statement_or_close) > leave_block;
+auto const forall_stmt_def = keyword("forall") > token("(") > params >
+                             token(")", "',' or ')'") > enter_block >
+                             token("{", "'{' after the variables of 'forall'") > effect_stmts >
+                             token("}", statement_or_close) > leave_block;
+auto const branch_def = number > enter_block >
+                        token("{", "'{' after the branch probability") > effect_stmts >
+                        token("}", statement_or_close) > leave_block;
+auto const branches_def = +branch;
+auto const prob_stmt_def = keyword("probabilistic") > token("{") > branches >
+                           token("}", "a probability or '}'");
+auto const outcome_def = keyword("outcome") > number > token("{") > effect_stmts >
+                         token("}", statement_or_close);
 auto const effects_def = +outcome | (keyword("outcomes") > prolog > -x3::lit(';'));
 // `action` starts both a definition and a declaration of action predicates: it is a definition
 // when the name is followed by `{` or by `( X :`.
@@ -467,6 +558,8 @@ auto const item_def = domain | include | type_decl | constants | action_def | pr
 BOOST_SPIRIT_DEFINE(domain, include, type_decl, const_item, const_group, constants, signature,
                     pred_decl, observe, ground_atom, facts_block, facts_include, kb_include,
                     kb_block, constraint, param, atom, effect_line, outcome, effects, action_def)
+BOOST_SPIRIT_DEFINE(effect_stmt, effect_stmts, reward_stmt, when_stmt, forall_stmt, branch,
+                    branches, prob_stmt)
 BOOST_SPIRIT_DEFINE(reward_when, reward_on, goal, init_uniform, weighted_state, init_explicit,
                     discount, horizon, parameter, item)
 

@@ -58,6 +58,25 @@ class Checker {
   void define_knowledge_base();  ///< kb blocks and files, constraints
   void define_actions();
   ActionSchema define_action(const dsl::ast::Action& a, PredicateId p) const;
+  /// The checked statements of a nested effect block of action `action`; `scope` maps the
+  /// action's parameters and the enclosing forall variables to their types (the first
+  /// `parameters` entries of `names` are the parameters), `depth` is the block's nesting.
+  std::vector<EffectSchema> define_effects(const std::vector<dsl::ast::Effect>& effects,
+                                           std::map<std::string, TypeId>& scope,
+                                           std::vector<std::string>& names, std::size_t parameters,
+                                           const std::string& action, std::size_t depth) const;
+  EffectSchema define_effect(const dsl::ast::Effect& effect, std::map<std::string, TypeId>& scope,
+                             std::vector<std::string>& names, std::size_t parameters,
+                             const std::string& action, std::size_t depth) const;
+  static void check_forall_names(const ActionSchema& a, const std::string& action);
+  EffectSchema define_forall(const dsl::ast::ForallEffect& forall,
+                             std::map<std::string, TypeId>& scope, std::vector<std::string>& names,
+                             std::size_t parameters, const std::string& action,
+                             std::size_t depth) const;
+  EffectSchema define_probabilistic(const dsl::ast::ProbabilisticEffect& p,
+                                    std::map<std::string, TypeId>& scope,
+                                    std::vector<std::string>& names, std::size_t parameters,
+                                    const std::string& action, std::size_t depth) const;
   void define_rewards();
   void define_goal_and_initial();
   void define_discount_and_horizon();

@@ -85,13 +85,13 @@ class Reader {
   void finish() const {
     if (at_ != in_.size()) fail();
   }
+  [[noreturn]] static void fail() {
+    throw Error("malformed compiled-task data (not produced by this build's encoder)");
+  }
 
  private:
   void need(std::size_t n) const {
     if (in_.size() - at_ < n) fail();
-  }
-  [[noreturn]] static void fail() {
-    throw Error("malformed compiled-task data (not produced by this build's encoder)");
   }
   std::string_view in_;
   std::size_t at_ = 0;
@@ -123,8 +123,17 @@ void fields(Is<StaticFact> auto& s, auto&& f) {
 void fields(Is<Constraint> auto& c, auto&& f) {
   f(c.name, c.goal, c.location);
 }
+void fields(Is<EffectVariable> auto& v, auto&& f) {
+  f(v.name, v.type, v.location);
+}
+void fields(Is<EffectBranch> auto& b, auto&& f) {
+  f(b.probability, b.effects, b.location);
+}
+void fields(Is<EffectSchema> auto& e, auto&& f) {
+  f(e.kind, e.atoms, e.reward, e.condition, e.variables, e.effects, e.branches, e.location);
+}
 void fields(Is<OutcomeSchema> auto& o, auto&& f) {
-  f(o.probability, o.add, o.del, o.location);
+  f(o.probability, o.add, o.del, o.location, o.effects);
 }
 void fields(Is<ActionSchema> auto& a, auto&& f) {
   f(a.predicate, a.parameters, a.precondition, a.outcomes, a.outcome_generator, a.location);
@@ -176,6 +185,9 @@ void put(Writer& w, const std::string& s) {
 }
 void put(Writer& w, StateRole role) {
   w.boolean(role == StateRole::derived);
+}
+void put(Writer& w, EffectSchema::Kind kind) {
+  w.u8(static_cast<std::uint8_t>(kind));
 }
 void put(Writer& w, const model::StateDescription& s) {
   w.u64(s.size());
@@ -250,6 +262,11 @@ void get(Reader& r, std::string& s) {
 }
 void get(Reader& r, StateRole& role) {
   role = r.boolean() ? StateRole::derived : StateRole::fluent;
+}
+void get(Reader& r, EffectSchema::Kind& kind) {
+  const std::uint8_t x = r.u8();
+  if (x > static_cast<std::uint8_t>(EffectSchema::Kind::probabilistic)) r.fail();
+  kind = static_cast<EffectSchema::Kind>(x);
 }
 void get(Reader& r, model::StateDescription& s) {
   std::vector<AtomId> atoms(r.count(4));

@@ -32,6 +32,25 @@ inline std::string dump(const std::optional<domain::SourceText>& t) {
   return t ? "[" + t->text + "]@" + where(t->start) : "none";
 }
 
+// A nested effect block, one statement a line, indented by its depth.
+inline void dump(std::ostream& o, const std::vector<domain::EffectSchema>& effects, int depth) {
+  for (const auto& e : effects) {
+    o << std::string(static_cast<std::size_t>(2 * depth), ' ') << "effect "
+      << static_cast<int>(e.kind) << " " << where(e.location) << " " << hex(e.reward) << " "
+      << dump(std::optional<domain::SourceText>(e.condition));
+    for (const auto& t : e.atoms) o << " " << dump(t);
+    for (const auto& v : e.variables)
+      o << " " << v.name << ":" << v.type << "@" << where(v.location);
+    o << "\n";
+    dump(o, e.effects, depth + 1);
+    for (const auto& b : e.branches) {
+      o << std::string(static_cast<std::size_t>(2 * depth + 1), ' ') << "branch "
+        << hex(b.probability) << " " << where(b.location) << "\n";
+      dump(o, b.effects, depth + 1);
+    }
+  }
+}
+
 inline std::string dump(const domain::Domain& d) {
   std::ostringstream o;
   const model::Vocabulary& v = *d.vocabulary;
@@ -78,6 +97,7 @@ inline std::string dump(const domain::Domain& d) {
       for (const auto& t : out.add) o << " +" << dump(t);
       for (const auto& t : out.del) o << " -" << dump(t);
       o << "\n";
+      dump(o, out.effects, 2);
     }
   }
   for (const auto& r : d.state_rewards)

@@ -79,3 +79,105 @@ TEST_CASE("a domain holds at most 1,000,000 constants", "[checker][limits]") {
   CHECK(error_of(corridor_with("constants { 1..5 : cell; }",
                                "constants { 1..5 : cell; c1..c400000 : cell; }")) == "no error");
 }
+
+namespace {
+
+// The corridor whose `left` action has the outcome `body` instead of its own.
+std::string corridor_left(const std::string& body) {
+  return corridor_with("  outcome 1 { add at(N); del at(C); }", "  outcome 1 { " + body + " }");
+}
+
+}  // namespace
+
+TEST_CASE("nested effects become an effect tree of the outcome", "[checker][effects]") {
+  const domain::Domain d = check_text(corridor_left(
+      "add at(N); reward -0.5; when {| N > 2 |} { del at(C); }\n"
+      "forall (X : cell, Y : cell) { when {| next(X, Y) |} { add at(X); } }\n"
+      "probabilistic { 0.25 { reward 2; } 0.5 { probabilistic { 1 { add at(1); } } } }"));
+  using Kind = domain::EffectSchema::Kind;
+  const domain::OutcomeSchema& o = d.actions.at(1).outcomes.at(0);
+  REQUIRE(o.add.size() == 1);
+  REQUIRE(o.effects.size() == 4);
+  CHECK(o.effects[0].kind == Kind::reward);
+  CHECK(o.effects[0].reward == -0.5);
+  CHECK(o.effects[0].location.line == 20);
+  const domain::EffectSchema& when = o.effects[1];
+  CHECK(when.kind == Kind::when);
+  CHECK(when.condition.text == " N > 2 ");
+  REQUIRE(when.effects.size() == 1);
+  CHECK(when.effects[0].kind == Kind::del);
+  CHECK(when.effects[0].atoms.at(0).arguments.at(0).variable == "C");
+  const domain::EffectSchema& forall = o.effects[2];
+  CHECK(forall.kind == Kind::forall);
+  REQUIRE(forall.variables.size() == 2);
+  CHECK(forall.variables[0].name == "X");
+  CHECK(forall.variables[1].type == *d.vocabulary->find_type("cell"));
+  CHECK(forall.effects.at(0).effects.at(0).kind == Kind::add);
+  const domain::EffectSchema& prob = o.effects[3];
+  CHECK(prob.kind == Kind::probabilistic);
+  REQUIRE(prob.branches.size() == 2);
+  CHECK(prob.branches[0].probability == 0.25);
+  CHECK(prob.branches[0].effects.at(0).reward == 2.0);
+  CHECK(prob.branches[1]
+            .effects.at(0)
+            .branches.at(0)
+            .effects.at(0)
+            .atoms.at(0)
+            .arguments.at(0)
+            .constant == *d.vocabulary->find_constant("1"));
+}
+
+TEST_CASE("nested effects are checked where they are written", "[checker][effects]") {
+  // Atoms: arity, role, and the types of forall variables.
+  CHECK(error_of(corridor_left("when {| true |} { add at(N, C); }")) ==
+        "20:37: wrong arity: 'at' takes 1 argument, given 2");
+  CHECK(error_of(corridor_left("when {| true |} { add nearGoal; }")) ==
+        "20:37: 'nearGoal' is a derived predicate; effects may add only fluents");
+  std::string two_types = corridor_left("forall (O : other) { del at(O); }");
+  two_types.replace(two_types.find("type cell;"), 10, "type cell; type other;");
+  two_types.replace(two_types.find("1..5 : cell;"), 12, "1..5 : cell; o1 : other;");
+  CHECK(error_of(two_types) ==
+        "20:43: type mismatch: argument 1 of 'at' must be of type 'cell', but parameter O is of "
+        "type 'other'");
+  CHECK(error_of(corridor_left("forall (X : place) { del at(X); }")) ==
+        "20:27: unknown type 'place'");
+  // Forall variables: not a parameter, nor a variable of an enclosing forall; scoped to the block.
+  CHECK(error_of(corridor_with("action left {", "action left(C : cell) {")
+                     .replace(corridor_with("action left {", "action left(C : cell) {")
+                                  .find("  outcome 1 { add at(N); del at(C); }"),
+                              37, "  outcome 1 { forall (C : cell) { del at(C); } }")) ==
+        "20:23: forall variable C is already a parameter of action 'left': give it another name");
+  CHECK(error_of(corridor_left("forall (X : cell) { forall (Y : cell, X : cell) { } }")) ==
+        "20:53: forall variable X is already a variable of this or an enclosing forall: give it "
+        "another name");
+  CHECK(error_of(corridor_left("forall (X : cell) { } forall (X : cell) { del at(X); }")) ==
+        "no error");
+  // Probabilities: each in [0, 1], at most 1 together (1e-9).
+  CHECK(error_of(corridor_left("probabilistic { -0.5 { } }")) ==
+        "20:31: branch probability -0.5 is not in [0, 1]");
+  CHECK(error_of(corridor_left("probabilistic { 0.5 { } 0.5000001 { } }")) ==
+        "20:15: branch probabilities of a probabilistic effect of action 'left' sum to 1.0000001, "
+        "more than 1");
+  CHECK(error_of(corridor_left("probabilistic { 0.1 { } 0.2 { } 0.7 { } }")) == "no error");
+  CHECK(error_of(corridor_left("probabilistic { 0.3 { } }")) == "no error");
+}
+
+TEST_CASE("a tree built without the parser is bounded in depth too", "[checker][effects][limits]") {
+  dsl::ast::File file = dsl::parse_text(corridor_left("add at(N);"), "corridor.rmdp");
+  dsl::ast::Action* left = nullptr;
+  for (auto& item : file.items)
+    if (auto* a = std::get_if<dsl::ast::Action>(&item); a && a->name.name == "left") left = a;
+  REQUIRE(left != nullptr);
+  dsl::ast::Effect effect{dsl::ast::AddEffect{{"deep.rmdp", 1, 1}, {}}};
+  for (std::size_t i = 0; i <= dsl::max_effect_nesting; ++i)
+    effect =
+        dsl::ast::Effect{dsl::ast::WhenEffect{{"deep.rmdp", i + 2, 1}, {"true", {}}, {effect}}};
+  left->outcomes.at(0).effects.push_back(effect);
+  try {
+    domain::check(file);
+    FAIL("no error");
+  } catch (const domain::DomainError& e) {
+    CHECK(e.message() == "effects nested deeper than 32");
+    CHECK(e.location().line == 2);  // the innermost when, at depth 33
+  }
+}

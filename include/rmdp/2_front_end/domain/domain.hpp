@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -46,12 +47,56 @@ struct AtomTemplate {
   SourceLocation location;
 };
 
-/// One probabilistic outcome of an action schema: probability, atoms added, atoms deleted.
+struct EffectSchema;
+
+/// A variable of a `forall` effect with its type: it ranges over the constants of the type
+/// (subtypes included).
+struct EffectVariable {
+  std::string name;
+  TypeId type = 0;
+  SourceLocation location;
+};
+
+/// `p { effects }` of a probabilistic effect.
+struct EffectBranch {
+  double probability = 0.0;
+  std::vector<EffectSchema> effects;
+  SourceLocation location;
+};
+
+/// One checked statement of a nested effect block. The fields that matter depend on `kind`:
+///  - add, del: `atoms` (variables: action parameters, enclosing forall variables, or effect
+///    variables that the precondition binds);
+///  - reward: `reward`, paid as R(s, a, s') += reward by the transitions the statement is part of;
+///  - when: `condition` (a Prolog goal read in the state before the action, never an
+///    intermediate one) and `effects`, which apply only where the condition holds;
+///  - forall: `variables` and `effects`, applied together for every binding of the variables;
+///  - probabilistic: `branches`, one of which applies with its probability (nothing with the
+///    rest to 1).
+/// Statements of one block combine independently (their outcome distributions multiply); a
+/// successor is (s \ deletes) ∪ adds: an add wins over a delete of the same atom.
+struct EffectSchema {
+  enum class Kind : std::uint8_t { add, del, reward, when, forall, probabilistic };
+  Kind kind = Kind::add;
+  std::vector<AtomTemplate> atoms;
+  double reward = 0.0;
+  SourceText condition;
+  std::vector<EffectVariable> variables;
+  std::vector<EffectSchema> effects;
+  std::vector<EffectBranch> branches;
+  SourceLocation location;
+};
+
+/// One probabilistic outcome of an action schema: probability, atoms added, atoms deleted (the
+/// `add` and `del` lines directly in the outcome), and the outcome's other statements in source
+/// order (`effects`: rewards, conditional, universal and nested probabilistic effects), which
+/// combine independently with the lines.
 struct OutcomeSchema {
   double probability = 1.0;
   std::vector<AtomTemplate> add;
   std::vector<AtomTemplate> del;
   SourceLocation location;
+  std::vector<EffectSchema> effects;
 };
 
 /// An action schema of P_A with typed parameters, a Prolog precondition, and either listed

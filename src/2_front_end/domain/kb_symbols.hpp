@@ -31,6 +31,8 @@ struct KbSymbols {
   /// Symbol handle -> index of the action, constraint or state reward it was generated for.
   std::unordered_map<std::uintptr_t, std::size_t> listed_action, computed_action;
   std::unordered_map<std::uintptr_t, std::size_t> violated, reward;
+  /// Symbol handle -> number w of the `when` effect (prolog_program.hpp's when_effects()).
+  std::unordered_map<std::uintptr_t, std::size_t> when_condition;
   std::uintptr_t goal = 0;
 };
 

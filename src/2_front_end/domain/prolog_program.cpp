@@ -1,6 +1,7 @@
 #include "prolog_program.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <optional>
 #include <sstream>
 
@@ -115,6 +116,7 @@ class ProgramWriter {
                  "the condition of the reward at " + where(d_.state_rewards[i].location),
                  d_.state_rewards[i].location);
     for (std::size_t k = 0; k < d_.actions.size(); ++k) add_action_clause(k);
+    add_when_clauses();
     if (d_.initial.uniform) {
       const SourceText where =
           d_.initial.where ? *d_.initial.where : SourceText{"true", d_.initial.location};
@@ -143,18 +145,60 @@ class ProgramWriter {
       derived_goals_.push_back(generated::computed_action(k) + "/" +
                                std::to_string(a.parameters.size() + 1));
     } else {
-      std::vector<const AtomTemplate*> effects;
-      for (const OutcomeSchema& o : a.outcomes) {
-        for (const AtomTemplate& t : o.add) effects.push_back(&t);
-        for (const AtomTemplate& t : o.del) effects.push_back(&t);
-      }
-      effect_variables_[k] = variables_of(effects, a.parameters);
+      effect_variables_[k] = effect_variables(a);
       std::vector<std::string> all = a.parameters;
       all.insert(all.end(), effect_variables_[k].begin(), effect_variables_[k].end());
       add_clause(generated::listed_action(k), all.empty() ? "" : "(" + join(all, ", ") + ")",
                  join(guards, ", "), pre, "the precondition of " + action, a.location);
       derived_goals_.push_back(generated::listed_action(k) + "/" + std::to_string(all.size()));
     }
+  }
+
+  // A `when` condition is a clause over the ground actions its action allows (through the action's
+  // own clause, so that the precondition's other variables stay its own), for every binding of the
+  // enclosing forall variables: all of them are answered by the one state query.
+  void add_when_clauses() {
+    const std::vector<WhenEffect> whens = when_effects(d_);
+    for (std::size_t w = 0; w < whens.size(); ++w) {
+      const WhenEffect& when = whens[w];
+      const ActionSchema& a = d_.actions[when.action];
+      std::vector<std::string> bound = a.parameters;
+      const std::vector<std::string>& effect = effect_variables_.at(when.action);
+      bound.insert(bound.end(), effect.begin(), effect.end());
+      std::string guards = "'" + generated::listed_action(when.action) + "'" +
+                           (bound.empty() ? "" : "(" + join(bound, ", ") + ")");
+      for (const EffectVariable& v : forall_variables_of(when)) {
+        guards += ", " + quote(v_.type(v.type).name) + "(" + v.name + ")";
+        bound.push_back(v.name);
+      }
+      add_clause(generated::when_condition(w), bound.empty() ? "" : "(" + join(bound, ", ") + ")",
+                 guards, when.effect->condition,
+                 "the condition of the when at " + where(when.effect->location) + " of action '" +
+                     v_.predicate(a.predicate).name + "'",
+                 when.effect->location);
+      derived_goals_.push_back(generated::when_condition(w) + "/" + std::to_string(bound.size()));
+    }
+  }
+
+  // The typed forall variables around a `when`, outermost first.
+  std::vector<EffectVariable> forall_variables_of(const WhenEffect& when) const {
+    std::vector<EffectVariable> out;
+    const std::function<bool(const std::vector<EffectSchema>&)> find =
+        [&](const std::vector<EffectSchema>& block) {
+          for (const EffectSchema& e : block) {
+            if (&e == when.effect) return true;
+            const std::size_t outer = out.size();
+            out.insert(out.end(), e.variables.begin(), e.variables.end());
+            if (find(e.effects)) return true;
+            for (const EffectBranch& b : e.branches)
+              if (find(b.effects)) return true;
+            out.resize(outer);
+          }
+          return false;
+        };
+    for (const OutcomeSchema& o : d_.actions[when.action].outcomes)
+      if (find(o.effects)) break;
+    return out;
   }
 
   // findall keeps repeated solutions (the state query's results are a set): each solution is one
@@ -230,6 +274,66 @@ class ProgramWriter {
 };
 
 }  // namespace
+
+namespace {
+
+void collect_whens(std::size_t k, const std::vector<EffectSchema>& block,
+                   std::vector<std::string>& forall, std::vector<WhenEffect>& out) {
+  for (const EffectSchema& e : block) {
+    if (e.kind == EffectSchema::Kind::when) out.push_back({k, &e, forall});
+    const std::size_t outer = forall.size();
+    for (const EffectVariable& v : e.variables) forall.push_back(v.name);
+    collect_whens(k, e.effects, forall, out);
+    for (const EffectBranch& b : e.branches) collect_whens(k, b.effects, forall, out);
+    forall.resize(outer);
+  }
+}
+
+void collect_variables(const std::vector<EffectSchema>& block, std::vector<std::string>& bound,
+                       std::vector<std::string>& out) {
+  for (const EffectSchema& e : block) {
+    for (const AtomTemplate& t : e.atoms)
+      for (const TemplateTerm& term : t.arguments)
+        if (term.is_variable &&
+            std::find(bound.begin(), bound.end(), term.variable) == bound.end() &&
+            std::find(out.begin(), out.end(), term.variable) == out.end())
+          out.push_back(term.variable);
+    const std::size_t outer = bound.size();
+    for (const EffectVariable& v : e.variables) bound.push_back(v.name);
+    collect_variables(e.effects, bound, out);
+    for (const EffectBranch& b : e.branches) collect_variables(b.effects, bound, out);
+    bound.resize(outer);
+  }
+}
+
+}  // namespace
+
+std::vector<WhenEffect> when_effects(const Domain& domain) {
+  std::vector<WhenEffect> out;
+  for (std::size_t k = 0; k < domain.actions.size(); ++k) {
+    std::vector<std::string> forall;
+    for (const OutcomeSchema& o : domain.actions[k].outcomes)
+      collect_whens(k, o.effects, forall, out);
+  }
+  return out;
+}
+
+std::vector<std::string> effect_variables(const ActionSchema& a) {
+  std::vector<const AtomTemplate*> atoms;
+  for (const OutcomeSchema& o : a.outcomes) {
+    for (const AtomTemplate& t : o.add) atoms.push_back(&t);
+    for (const AtomTemplate& t : o.del) atoms.push_back(&t);
+  }
+  std::vector<std::string> out = variables_of(atoms, a.parameters);
+  for (const OutcomeSchema& o : a.outcomes) {
+    std::vector<std::string> bound = a.parameters;
+    bound.insert(bound.end(), out.begin(), out.end());
+    std::vector<std::string> nested;
+    collect_variables(o.effects, bound, nested);
+    out.insert(out.end(), nested.begin(), nested.end());
+  }
+  return out;
+}
 
 std::string LoadedProgram::initial_goal() const {
   return "'" + generated::initial + "'" + arguments_of(initial_variables);

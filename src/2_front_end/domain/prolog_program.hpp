@@ -31,6 +31,12 @@ inline std::string listed_action(std::size_t k) {
 inline std::string computed_action(std::size_t k) {
   return "$rmdp_gen_" + std::to_string(k);
 }
+/// The condition of `when` effect w (numbered across the domain as when_effects() lists them):
+/// its action's parameters, effect variables, then the enclosing forall variables, outermost
+/// first; true for the ground actions allowed in the state whose condition holds there.
+inline std::string when_condition(std::size_t w) {
+  return "$rmdp_when_" + std::to_string(w);
+}
 inline std::string violated(std::size_t i) {
   return "$rmdp_violated_" + std::to_string(i);
 }
@@ -61,6 +67,22 @@ struct LoadedProgram {
 LoadedProgram load_program(kb::Engine& engine, const std::string& module, const Domain& domain,
                            const std::vector<std::pair<std::string, std::string>>& parameters,
                            KbMessages& messages, const kb::QueryOptions& limits);
+
+/// A `when` effect of an action with listed outcomes.
+struct WhenEffect {
+  std::size_t action = 0;                     ///< index into Domain::actions
+  const EffectSchema* effect = nullptr;       ///< its node in the action's effect tree
+  std::vector<std::string> forall_variables;  ///< enclosing, outermost first
+};
+
+/// Every `when` effect of the domain, action by action, each action's depth first in source
+/// order: the index of one is its number w in generated::when_condition(w).
+std::vector<WhenEffect> when_effects(const Domain& domain);
+
+/// The effect variables of a listed action: the variables of its effect atoms that are neither
+/// parameters nor (where they are used) variables of an enclosing forall, in order of first use
+/// (the `add` and `del` lines of the outcomes first, then their nested effects).
+std::vector<std::string> effect_variables(const ActionSchema& action);
 
 /// "FILE:LINE:COLUMN".
 std::string where(const SourceLocation& location);

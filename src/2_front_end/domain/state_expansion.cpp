@@ -2,11 +2,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
+#include <tuple>
 
 #include "rmdp/1_model/model/model_error.hpp"
 
 namespace rmdp::domain {
+
+namespace {
+
+std::vector<std::vector<std::string>> effect_variables_of(const SearchContext& c) {
+  std::vector<std::vector<std::string>> out(c.domain.actions.size());
+  for (const auto& [k, variables] : c.program.effect_variables) out[k] = variables;
+  return out;
+}
+
+}  // namespace
+
+StateExpander::StateExpander(const SearchContext& context, StateSpace& space)
+    : c_(context),
+      d_(context.domain),
+      v_(*context.domain.vocabulary),
+      space_(space),
+      effects_(context.domain, effect_variables_of(context), context.states) {}
 
 // ---- initial states ----------------------------------------------------------------------------
 
@@ -102,9 +121,12 @@ std::map<StateExpander::GroundAction, std::vector<ConstantId>> StateExpander::re
   bool goal = false;
   double reward = 0.0;
   std::map<GroundAction, std::vector<ConstantId>> listed;
+  effects_.clear_conditions();
   for (const kb::GroundAtom& g : atoms_) {
     const std::uintptr_t h = g.predicate.handle();
-    if (h == sym.goal) {
+    if (auto w = sym.when_condition.find(h); w != sym.when_condition.end()) {
+      record_condition(g, w->second, fluents);
+    } else if (h == sym.goal) {
       goal = true;
     } else if (auto r = sym.reward.find(h); r != sym.reward.end()) {
       reward += d_.state_rewards[r->second].value;
@@ -124,6 +146,7 @@ std::map<StateExpander::GroundAction, std::vector<ConstantId>> StateExpander::re
                                     "derived atom " + c_.engine.to_string(g)));
     }
   }
+  effects_.sort_conditions();
   std::sort(description.begin(), description.end());
   space_.set_state(s, std::move(description), reward, goal);
   return listed;
@@ -168,6 +191,10 @@ void StateExpander::add_listed_outcomes(
   for (const auto& [key, bound] : listed) {
     const auto& [k, params] = key;
     const ActionSchema& a = d_.actions[k];
+    if (effects_.has_effects(k)) {
+      add_effect_outcomes(s, fluents, k, params, bound);
+      continue;
+    }
     const std::vector<std::string>& variables = c_.program.effect_variables[k];
     std::map<std::string, ConstantId> binding;
     for (std::size_t i = 0; i < params.size(); ++i) binding[a.parameters[i]] = params[i];
@@ -180,6 +207,60 @@ void StateExpander::add_listed_outcomes(
       for (const AtomTemplate& t : o.del) del.push_back(instantiate(t, binding, name));
       add_transition(s, action, apply(fluents, add, del), o.probability);
     }
+  }
+}
+
+// ---- nested effects ----------------------------------------------------------------------------
+
+// An answer of a when condition: the ground action and forall binding for which it holds.
+void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t w,
+                                     const FluentSet& fluents) {
+  std::vector<ConstantId>& row = effects_.record_condition(w);
+  for (const kb::Constant& c : g.args) {
+    auto id = c_.symbols.constant_of(c);
+    if (!id) {
+      const std::string value =
+          c.is_integer() ? std::to_string(c.as_integer()) : c_.engine.name(c.symbol());
+      throw DomainError(when_effects(d_).at(w).effect->location,
+                        "the precondition of the action of this when binds an effect variable "
+                        "to '" +
+                            value + "', which is not a constant of the domain (in state " +
+                            describe(fluents) + ")");
+    }
+    row.push_back(*id);
+  }
+}
+
+// The outcomes of the effect trees, merged by successor state: the model holds one R(s, a, s'), so
+// outcomes that reach one state with different rewards pay their expected reward (the values of
+// every policy are unchanged; only the spread of the reward is lost).
+void StateExpander::add_effect_outcomes(std::size_t s, const FluentSet& fluents, std::size_t k,
+                                        const std::vector<ConstantId>& params,
+                                        const std::vector<ConstantId>& bound) {
+  const ActionSchema& a = d_.actions[k];
+  const AtomId action = c_.actions.id({a.predicate, params});
+  effect_binding_.assign(params.begin(), params.end());
+  effect_binding_.insert(effect_binding_.end(), bound.begin(), bound.end());
+  effect_outcomes_.clear();
+  effects_.outcomes(k, effect_binding_, action_name(k, params), effect_outcomes_);
+  std::vector<std::tuple<FluentSet, double, double>> successors;  // s', reward, probability
+  successors.reserve(effect_outcomes_.size());
+  for (EffectOutcome& o : effect_outcomes_)
+    successors.emplace_back(apply(fluents, std::move(o.add), std::move(o.del)), o.reward,
+                            o.probability);
+  std::sort(successors.begin(), successors.end());
+  for (std::size_t i = 0; i < successors.size();) {
+    auto& [next, reward, probability] = successors[i];
+    double total = probability, weighted = probability * reward;
+    bool same_reward = true;
+    std::size_t j = i + 1;
+    for (; j < successors.size() && std::get<0>(successors[j]) == next; ++j) {
+      total += std::get<2>(successors[j]);
+      weighted += std::get<2>(successors[j]) * std::get<1>(successors[j]);
+      same_reward = same_reward && std::get<1>(successors[j]) == reward;
+    }
+    add_transition(s, action, std::move(next), total, same_reward ? reward : weighted / total);
+    i = j;
   }
 }
 
@@ -214,12 +295,19 @@ StateExpander::computed_outcomes(const FluentSet& fluents) const {
 // derived predicate's.
 void StateExpander::fail_on_term(const kb::Value& t, const FluentSet& fluents) const {
   const kb::Symbol functor = c_.engine.symbol(t.name());
+  std::optional<std::size_t> listed_k;
   if (auto listed = c_.symbols.listed_action.find(functor.handle());
-      listed != c_.symbols.listed_action.end()) {
+      listed != c_.symbols.listed_action.end())
+    listed_k = listed->second;
+  else if (auto when = c_.symbols.when_condition.find(functor.handle());
+           when != c_.symbols.when_condition.end())
+    listed_k = when_effects(d_).at(when->second).action;  // it holds its action's answer
+  if (listed_k) {
     // An effect variable left unbound by the precondition.
-    const std::size_t k = listed->second, m = d_.actions[k].parameters.size();
+    const std::size_t k = *listed_k, m = d_.actions[k].parameters.size();
+    const std::size_t e = c_.program.effect_variables[k].size();
     const std::string& action = v_.predicate(d_.actions[k].predicate).name;
-    for (std::size_t i = m; i < t.args().size(); ++i)
+    for (std::size_t i = m; i < std::min(t.args().size(), m + e); ++i)
       if (t.args()[i].is_variable())
         throw DomainError(d_.actions[k].location,
                           "variable " + c_.program.effect_variables[k][i - m] + " of " + action +
@@ -299,10 +387,10 @@ FluentSet StateExpander::apply(const FluentSet& fluents, std::vector<AtomId> add
 }
 
 // A successor with R(s, a, s'); an outcome of probability 0 is no transition.
-void StateExpander::add_transition(std::size_t s, AtomId action, FluentSet next,
-                                   double probability) {
+void StateExpander::add_transition(std::size_t s, AtomId action, FluentSet next, double probability,
+                                   double effect_reward) {
   if (probability == 0.0) return;
-  double reward = 0.0;
+  double reward = effect_reward;
   for (const ActionReward& r : d_.action_rewards)
     if (c_.actions.predicate_of(action) == r.action) reward += r.value;
   const std::size_t n = space_.intern(std::move(next));

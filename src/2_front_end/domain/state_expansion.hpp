@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "effect_evaluation.hpp"
 #include "kb_messages.hpp"
 #include "kb_symbols.hpp"
 #include "prolog_program.hpp"
@@ -36,8 +37,7 @@ struct SearchContext {
 
 class StateExpander {
  public:
-  StateExpander(const SearchContext& context, StateSpace& space)
-      : c_(context), d_(context.domain), v_(*context.domain.vocabulary), space_(space) {}
+  StateExpander(const SearchContext& context, StateSpace& space);
 
   /// Interns b0's states with their probabilities. Throws DomainError when there is none, or for
   /// a binding of the initial condition that is not a constant; kb::Error as the engine reports
@@ -73,7 +73,13 @@ class StateExpander {
                         const std::string& name) const;
   static FluentSet apply(const FluentSet& fluents, std::vector<AtomId> add,
                          std::vector<AtomId> del);
-  void add_transition(std::size_t s, AtomId action, FluentSet next, double probability);
+  /// `effect_reward`: R(s, a, s') of the outcome's own `reward` statements.
+  void add_transition(std::size_t s, AtomId action, FluentSet next, double probability,
+                      double effect_reward = 0.0);
+  void add_effect_outcomes(std::size_t s, const FluentSet& fluents, std::size_t k,
+                           const std::vector<ConstantId>& params,
+                           const std::vector<ConstantId>& bound);
+  void record_condition(const kb::GroundAtom& g, std::size_t w, const FluentSet& fluents);
 
   std::string describe(const FluentSet& fluents) const;
   std::string action_name(std::size_t k, const std::vector<ConstantId>& args) const;
@@ -91,6 +97,9 @@ class StateExpander {
   std::vector<kb::GroundAtom> atoms_;  // the query's answers for the state being expanded
   std::vector<kb::Value> terms_;
   std::size_t constraint_checks_ = 0;
+  EffectEvaluator effects_;
+  std::vector<EffectOutcome> effect_outcomes_;  // reused from one ground action to the next
+  std::vector<ConstantId> effect_binding_;
 };
 
 }  // namespace rmdp::domain

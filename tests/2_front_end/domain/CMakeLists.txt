@@ -1,5 +1,6 @@
 rmdp_add_test(test_domain
   SOURCES test_domain.cpp test_checker.cpp test_compiler.cpp test_prolog_text.cpp test_task_codec.cpp
+          test_effect_evaluation.cpp
   DEPENDS rmdp::domain)
 
 # Its own program: the confined compile needs a process that has not started Prolog.

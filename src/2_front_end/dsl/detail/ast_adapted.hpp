@@ -33,8 +33,8 @@ BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::Outcome, probability, statem
 BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::ActionDef, name, parameters, precondition,
                           effects)
 BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::RewardWhen, value, condition)
-BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::RewardOn, value, action)
-BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::Goal, condition)
+BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::RewardOn, value, action, condition)
+BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::Goal, terminal, condition)
 BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::InitUniform, templates, where)
 BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::WeightedState, probability, atoms)
 BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::InitExplicit, states)

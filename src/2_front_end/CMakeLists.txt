@@ -7,7 +7,7 @@ rmdp_add_library(gridworld LAYER front_end
 
 # The Spirit X3 parser of the relational DSL and its Spirit-free AST.
 rmdp_add_library(dsl LAYER front_end
-  SOURCES dsl/parser.cpp dsl/source.cpp dsl/ast.cpp dsl/files.cpp
+  SOURCES dsl/parser.cpp dsl/source.cpp dsl/ast.cpp dsl/files.cpp dsl/printer.cpp
   DEPENDS rmdp::base)
 
 # The embedded SWI-Prolog engine. Its Prolog half (kb/kb_runtime.pl) is compiled in as a string.

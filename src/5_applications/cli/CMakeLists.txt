@@ -17,7 +17,7 @@ rmdp_add_executable(rmdp MODULE cli LAYER applications
   SOURCES main.cpp task_options.cpp report_error.cpp check_command.cpp compile_command.cpp abstract_command.cpp
           abstraction_options.cpp learn_command.cpp show_command.cpp report_command.cpp run_command.cpp
           progress_line.cpp
-  DEPENDS rmdp_cli_support rmdp::domain rmdp::abstraction rmdp::experiment rmdp::navigation rmdp::transfer CLI11::CLI11 nlohmann_json::nlohmann_json)
+  DEPENDS rmdp_cli_support rmdp::domain rmdp::eval rmdp::abstraction rmdp::experiment rmdp::navigation rmdp::transfer CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(RMDP_INSTALL)
   install(TARGETS rmdp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -12,6 +12,8 @@
 #include "commands.hpp"
 #include "report_error.hpp"
 #include "rmdp/2_front_end/domain/reachability.hpp"
+#include "rmdp/4_learning/eval/goal_probability.hpp"
+#include "rmdp/4_learning/eval/value_iteration.hpp"
 #include "task_options.hpp"
 
 namespace rmdp::cli {
@@ -65,6 +67,11 @@ void print_summary(std::ostream& out, const LoadedTask& loaded, const TaskOption
     out << std::left << std::setw(19) << key << value << '\n';
   };
   auto count = [](std::size_t n) { return std::to_string(n); };
+  auto number = [](double x) {
+    std::ostringstream os;
+    os << std::setprecision(6) << (x == 0.0 ? 0.0 : x);  // never "-0"
+    return os.str();
+  };
   auto seconds = [](double s) {
     std::ostringstream os;
     os << std::fixed << std::setprecision(3) << s << " s";
@@ -91,6 +98,16 @@ void print_summary(std::ostream& out, const LoadedTask& loaded, const TaskOption
     reach_row += "; dead ends: " + plural(reach.dead_ends.size(), "state") + ", e.g. " +
                  model.state_name(reach.dead_ends.front());
   row("goal reachable", reach_row);
+  // What planners report: the optimal value and the optimal probability of ever reaching a goal
+  // (MAXPROB, undiscounted), both from b0.
+  const eval::ValueIterationResult vi = eval::value_iteration(model, 1e-9);
+  double v0 = 0.0;
+  const auto b0 = model.initial_distribution();
+  for (StateId s = 0; s < b0.size(); ++s) v0 += b0[s] * vi.values[s];
+  const eval::GoalProbabilityResult maxprob = eval::max_goal_probability(model, 1e-10);
+  row("V*(b0)", number(v0) + " (value iteration, discount " + number(model.discount()) + ")");
+  row("goal probability",
+      number(maxprob.from_initial) + " from b0 (MAXPROB: the best policy's, undiscounted)");
   row("constraints", plural(d.constraints.size(), "constraint") + ", " +
                          plural(stats.constraint_checks, "check") + " (states x constraints): ok");
   row("time", seconds(loaded.load_seconds + loaded.compile_seconds) + " (load " +

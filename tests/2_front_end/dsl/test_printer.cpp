@@ -321,9 +321,11 @@ TEST_CASE("the printer writes nested effects, reward patterns and terminal items
   ast::Outcome o;
   o.probability = num(1.0, "1");
   o.add = {atom("at", {"X"})};
-  ast::ProbabilisticBranch b1{{}, num(0.25), {ast::Effect{ast::AddEffect{{}, {atom("slipped", {})}}}}};
+  ast::ProbabilisticBranch b1{
+      {}, num(0.25), {ast::Effect{ast::AddEffect{{}, {atom("slipped", {})}}}}};
   ast::ProbabilisticBranch b2{{}, num(0.5, "0.50"), {ast::Effect{ast::RewardEffect{{}, num(-2)}}}};
-  ast::WhenEffect when{{}, ast::SourceText{"on(B, X)", {}},
+  ast::WhenEffect when{{},
+                       ast::SourceText{"on(B, X)", {}},
                        {ast::Effect{ast::DelEffect{{}, {atom("on", {"B", "X"})}}}}};
   ast::ActionParam box;
   box.variable.name = "B";

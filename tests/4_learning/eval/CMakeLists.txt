@@ -1,3 +1,3 @@
 rmdp_add_test(test_eval
-  SOURCES test_policy_evaluation.cpp test_value_iteration.cpp
+  SOURCES test_policy_evaluation.cpp test_value_iteration.cpp test_goal_probability.cpp
   DEPENDS rmdp::eval rmdp::gridworld)

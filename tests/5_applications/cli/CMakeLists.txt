@@ -45,7 +45,7 @@ rmdp_cli_test(task_without_equals EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rm
 rmdp_cli_test(check_without_file EXIT 2 ARGS check CHECKS "-DSTDERR_0=FILE")
 # A domain whose goal no episode can reach compiles: a warning, and an error with --strict.
 rmdp_cli_test(check_unreachable_goal EXIT 0 ARGS check ${RMDP_CLI_DATA}/unreachable_goal.rmdp
-  CHECKS "-DSTDOUT_0=goal reachable     0 of 2 states can reach a goal[^\n]*\n.*\nok\n$"
+  CHECKS "-DSTDOUT_0=goal reachable     0 of 2 states can reach a goal[^\n]*\nV\\*\\(b0\\) +0 [^\n]*\ngoal probability +0 from b0 .*\nok\n$"
          "-DSTDERR_0=^rmdp: warning: [^\n]*unreachable_goal\\.rmdp: no goal is reachable from the initial state \\(an error with --strict\\)\n$")
 rmdp_cli_test(check_unreachable_goal_strict EXIT 1
   ARGS check ${RMDP_CLI_DATA}/unreachable_goal.rmdp --strict
@@ -63,7 +63,7 @@ rmdp_cli_test(check EXIT 0 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp
          "-DSTDOUT_4=\nstate predicates +1 \\(1 fluent, 0 derived; 1 observed\\)\n"
          "-DSTDOUT_5=\nstatic predicates +1 \\(4 facts\\)\n" "-DSTDOUT_6=\naction predicates +1 \\(1 schema\\)\n"
          "-DSTDOUT_7=\nreachable states +3\nground actions +3\n\\(s,a\\) pairs +3\ntransitions +6\ngoal states +1\n"
-         "-DSTDOUT_8=\nconstraints +1 constraint, 3 checks \\(states x constraints\\): ok\ntime +[0-9.]+ s"
+         "-DSTDOUT_8=\ngoal reachable +3 of 3 states can reach a goal\nV\\*\\(b0\\) +0\\.627603 \\(value iteration, discount 0\\.9\\)\ngoal probability +1 from b0 \\(MAXPROB: the best policy's, undiscounted\\)\nconstraints +1 constraint, 3 checks \\(states x constraints\\): ok\ntime +[0-9.]+ s"
          "-DSTDOUT_9=\nok\n$")
 rmdp_cli_test(check_task EXIT 0
   ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target=c1 --task target=c2 --time-limit 2.5

@@ -78,6 +78,8 @@ class Checker {
                                     std::vector<std::string>& names, std::size_t parameters,
                                     const std::string& action, std::size_t depth) const;
   void define_rewards();
+  ActionReward define_action_reward(const dsl::ast::Reward& r) const;
+  void define_terminals();
   void define_goal_and_initial();
   void define_discount_and_horizon();
   /// The Prolog texts, before the engine reads them (see prolog_text.hpp).

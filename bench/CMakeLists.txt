@@ -11,6 +11,12 @@ rmdp_add_executable(rmdp_compile_bench
   SOURCES compile_bench.cpp
   DEPENDS rmdp::domain CLI11::CLI11)
 
+# Conditional and universal effects against the same dynamics in plain listed outcomes: cost per
+# state, target <= 1.5x (docs/performance.md).
+rmdp_add_executable(rmdp_effects_compile_bench
+  SOURCES effects_compile_bench.cpp
+  DEPENDS rmdp::domain CLI11::CLI11)
+
 # Abstraction speed: 10^5 states abstracted under 2 s; verification of the shipped domains under 5 s.
 rmdp_add_executable(rmdp_abstraction_bench
   SOURCES abstraction_bench.cpp
@@ -33,13 +39,15 @@ target_compile_definitions(rmdp_experiment_bench PRIVATE RMDP_SOURCE_DIR="${PROJ
 if(RMDP_BUILD_TESTS)
   add_test(NAME bench.sarsa_smoke COMMAND rmdp_sarsa_bench --episodes 5 --runs 1 --warmup 0)
   add_test(NAME bench.compile_smoke COMMAND rmdp_compile_bench --small 5 --large 10 --repetitions 1)
+  add_test(NAME bench.effects_compile_smoke
+    COMMAND rmdp_effects_compile_bench --width 3 --boxes 2 --repetitions 1)
   add_test(NAME bench.abstraction_smoke
     COMMAND rmdp_abstraction_bench --grid 10 --synthetic 200 --synthetic-plain 100 --repetitions 1)
   add_test(NAME bench.s2l_smoke COMMAND rmdp_s2l_bench --episodes 5 --runs 1)
   add_test(NAME bench.experiment_smoke
     COMMAND rmdp_experiment_bench --scale 0.01 --repetitions 1 --check --tmp "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(bench.sarsa_smoke bench.compile_smoke bench.abstraction_smoke bench.s2l_smoke
-    bench.experiment_smoke
+    bench.experiment_smoke bench.effects_compile_smoke
     PROPERTIES TIMEOUT 120 LABELS bench)
   # The consumer's compile time against the headers of another revision (here the same one) needs
   # a git checkout.

@@ -32,7 +32,7 @@ EffectEvaluator::EffectEvaluator(const Domain& domain,
     if (nested) {
       std::vector<std::string> names = a.parameters;
       names.insert(names.end(), effect_variables[k].begin(), effect_variables[k].end());
-      compiled.slots = names.size();
+      compiled.slots = compiled.bound = names.size();
       for (const OutcomeSchema& o : a.outcomes) {
         Outcome out{o.probability, {}, {}, {}};
         for (const AtomTemplate& t : o.add) out.add.push_back(compile_atom(t, names));
@@ -44,15 +44,18 @@ EffectEvaluator::EffectEvaluator(const Domain& domain,
     actions_.push_back(std::move(compiled));
   }
   // Number the when nodes as when_effects() does: action by action, depth first, in order.
-  const auto number = [&](auto& self, std::vector<Node>& block) -> void {
+  const auto number = [&](auto& self, std::vector<Node>& block, std::size_t bound) -> void {
     for (Node& n : block) {
-      if (n.kind == EffectSchema::Kind::when) n.when = whens++;
-      self(self, n.block);
-      for (Branch& b : n.branches) self(self, b.block);
+      if (n.kind == EffectSchema::Kind::when) {
+        n.when = whens++;
+        forall_depth_.push_back(n.key_size - bound);
+      }
+      self(self, n.block, bound);
+      for (Branch& b : n.branches) self(self, b.block, bound);
     }
   };
   for (Action& a : actions_)
-    for (Outcome& o : a.outcomes) number(number, o.block);
+    for (Outcome& o : a.outcomes) number(number, o.block, a.bound);
   conditions_.resize(whens);
   condition_count_.assign(whens, 0);
 }

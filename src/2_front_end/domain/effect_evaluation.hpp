@@ -45,6 +45,9 @@ class EffectEvaluator {
   /// Whether action k has nested effects (else its outcomes are plain add and del lines).
   bool has_effects(std::size_t k) const { return !actions_[k].outcomes.empty(); }
 
+  /// The number of forall variables around when condition w (numbered as when_effects() does).
+  std::size_t forall_depth(std::size_t w) const { return forall_depth_[w]; }
+
   /// Forgets the conditions of the previous state.
   void clear_conditions();
   /// The storage for one answer of when condition w in the current state (its arguments as the
@@ -93,6 +96,7 @@ class EffectEvaluator {
   struct Action {
     std::vector<Outcome> outcomes;  ///< empty for an action without nested effects
     std::size_t slots = 0;
+    std::size_t bound = 0;  ///< parameters and effect variables: the first slots
   };
   using Distribution = std::vector<EffectOutcome>;
 
@@ -115,6 +119,7 @@ class EffectEvaluator {
   std::vector<Action> actions_;
   std::vector<std::vector<std::vector<ConstantId>>> conditions_;  // per w: the true tuples
   std::vector<std::size_t> condition_count_;                      // per w: how many are used
+  std::vector<std::size_t> forall_depth_;                         // per w
   std::vector<ConstantId> slots_;
   const std::string* action_ = nullptr;  // the ground action being evaluated, for errors
 };

@@ -28,9 +28,8 @@ KbSymbols::KbSymbols(kb::Engine& engine, const Domain& d) : vocabulary(d.vocabul
     listed_action[engine.symbol(generated::listed_action(k)).handle()] = k;
     computed_action[engine.symbol(generated::computed_action(k)).handle()] = k;
   }
-  const std::size_t whens = when_effects(d).size();
-  for (std::size_t w = 0; w < whens; ++w)
-    when_condition[engine.symbol(generated::when_condition(w)).handle()] = w;
+  for (const WhenEffect& w : when_effects(d))
+    when_condition[engine.symbol(generated::when_condition(w.action)).handle()] = w.action;
   goal = engine.symbol(generated::goal).handle();
   for (std::size_t i = 0; i < d.constraints.size(); ++i)
     violated[engine.symbol(generated::violated(i)).handle()] = i;

@@ -31,7 +31,7 @@ struct KbSymbols {
   /// Symbol handle -> index of the action, constraint or state reward it was generated for.
   std::unordered_map<std::uintptr_t, std::size_t> listed_action, computed_action;
   std::unordered_map<std::uintptr_t, std::size_t> violated, reward;
-  /// Symbol handle -> number w of the `when` effect (prolog_program.hpp's when_effects()).
+  /// Symbol handle -> index of the action whose `when` conditions it answers.
   std::unordered_map<std::uintptr_t, std::size_t> when_condition;
   /// Symbol handle -> index of the action reward (with a condition) or terminal condition.
   std::unordered_map<std::uintptr_t, std::size_t> action_reward, terminal;

@@ -187,31 +187,83 @@ class ProgramWriter {
     }
   }
 
-  // A `when` condition is a clause over the ground actions its action allows (through the action's
-  // own clause, so that the precondition's other variables stay its own), for every binding of the
-  // enclosing forall variables: all of them are answered by the one state query.
+  // The `when` conditions of an action are one clause over the ground actions the action allows
+  // (through the action's own clause, once for all its conditions, so that the precondition's
+  // other variables stay its own), a disjunct per condition for every binding of its enclosing
+  // forall variables: all of them are answered by the one state query. Each condition's text
+  // starts on its own line of the .rmdp file when it can (line ends are added).
   void add_when_clauses() {
     const std::vector<WhenEffect> whens = when_effects(d_);
-    for (std::size_t w = 0; w < whens.size(); ++w) {
-      const WhenEffect& when = whens[w];
-      const ActionSchema& a = d_.actions[when.action];
-      std::vector<std::string> bound = a.parameters;
-      const std::vector<std::string>& effect = effect_variables_.at(when.action);
-      bound.insert(bound.end(), effect.begin(), effect.end());
-      std::string guards = "'" + generated::listed_action(when.action) + "'" +
-                           (bound.empty() ? "" : "(" + join(bound, ", ") + ")");
-      for (const EffectVariable& v : forall_variables_of(when)) {
-        guards += ", " + quote(v_.type(v.type).name) + "(" + v.name + ")";
-        bound.push_back(v.name);
-      }
-      add_clause(generated::when_condition(w), bound.empty() ? "" : "(" + join(bound, ", ") + ")",
-                 guards, when.effect->condition,
-                 "the condition of the when at " + where(when.effect->location) + " of action '" +
-                     v_.predicate(a.predicate).name + "'",
-                 when.effect->location);
-      derived_goals_.push_back(generated::when_condition(w) + "/" + std::to_string(bound.size()));
+    for (std::size_t first = 0; first < whens.size();) {
+      const std::size_t k = whens[first].action;
+      std::size_t last = first;
+      while (last < whens.size() && whens[last].action == k) ++last;
+      add_when_clause(k,
+                      std::vector<WhenEffect>(whens.begin() + static_cast<std::ptrdiff_t>(first),
+                                              whens.begin() + static_cast<std::ptrdiff_t>(last)));
+      first = last;
     }
   }
+
+  void add_when_clause(std::size_t k, const std::vector<WhenEffect>& whens) {
+    const ActionSchema& a = d_.actions[k];
+    std::vector<std::string> bound = a.parameters;
+    const std::vector<std::string>& effect = effect_variables_.at(k);
+    bound.insert(bound.end(), effect.begin(), effect.end());
+    std::vector<std::vector<EffectVariable>> forall;
+    std::size_t depth = 0;
+    for (const WhenEffect& w : whens) {
+      forall.push_back(forall_variables_of(w));
+      depth = std::max(depth, forall.back().size());
+    }
+    std::vector<std::string> head = bound;
+    head.push_back(generated::when_number);
+    for (std::size_t i = 0; i < depth; ++i) head.push_back(forall_slot(i));
+    // One disjunct: its number, its forall variables' types, its condition, the head's forall
+    // slots (padded with the number).
+    const auto opening = [&](std::size_t j) {
+      std::string text = generated::when_number + " = " + std::to_string(j);
+      for (const EffectVariable& v : forall[j])
+        text += ", " + quote(v_.type(v.type).name) + "(" + v.name + ")";
+      return text;
+    };
+    const auto closing = [&](std::size_t j) {
+      std::string text = "\n)";
+      for (std::size_t i = 0; i < depth; ++i)
+        text += ", " + forall_slot(i) + " = " +
+                (i < forall[j].size() ? forall[j][i].name : generated::when_number);
+      return text;
+    };
+    const SourceText& c0 = whens[0].effect->condition;
+    std::string body = c0.text + closing(0);
+    std::size_t line = c0.start.line +
+                       static_cast<std::size_t>(std::count(c0.text.begin(), c0.text.end(), '\n')) +
+                       1;
+    for (std::size_t j = 1; j < whens.size(); ++j) {
+      const SourceText& c = whens[j].effect->condition;
+      const std::string lead = "; " + opening(j) + ", (";
+      if (c.start.file == c0.start.file && c.start.line > line) {
+        body += std::string(c.start.line - line - 1, '\n') + "\n";
+        messages_.text(lead.size(), c.start);
+        line = c.start.line;
+      } else {
+        body += "\n";
+        ++line;
+      }
+      body += lead + c.text + closing(j);
+      line += static_cast<std::size_t>(std::count(c.text.begin(), c.text.end(), '\n')) + 1;
+    }
+    const std::string guards = "'" + generated::listed_action(k) + "'" +
+                               (bound.empty() ? "" : "(" + join(bound, ", ") + ")") + ", (" +
+                               opening(0);
+    add_clause(generated::when_condition(k), "(" + join(head, ", ") + ")", guards,
+               SourceText{body, c0.start},
+               "the condition of a when of action '" + v_.predicate(a.predicate).name + "'",
+               whens[0].effect->location);
+    derived_goals_.push_back(generated::when_condition(k) + "/" + std::to_string(head.size()));
+  }
+
+  static std::string forall_slot(std::size_t i) { return "_RmdpForall" + std::to_string(i); }
 
   // The typed forall variables around a `when`, outermost first.
   std::vector<EffectVariable> forall_variables_of(const WhenEffect& when) const {

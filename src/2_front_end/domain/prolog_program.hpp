@@ -31,12 +31,15 @@ inline std::string listed_action(std::size_t k) {
 inline std::string computed_action(std::size_t k) {
   return "$rmdp_gen_" + std::to_string(k);
 }
-/// The condition of `when` effect w (numbered across the domain as when_effects() lists them):
-/// its action's parameters, effect variables, then the enclosing forall variables, outermost
-/// first; true for the ground actions allowed in the state whose condition holds there.
-inline std::string when_condition(std::size_t w) {
-  return "$rmdp_when_" + std::to_string(w);
+/// The `when` conditions of action k with listed outcomes: its parameters, its effect variables,
+/// the number J of the condition among the action's (in the order of when_effects()), then the
+/// condition's enclosing forall variables, outermost first, padded with J to the action's deepest
+/// nesting; true for the ground actions allowed in the state whose condition J holds there.
+inline std::string when_condition(std::size_t k) {
+  return "$rmdp_when_" + std::to_string(k);
 }
+/// The variable of J in a when_condition clause.
+inline const std::string when_number = "_RmdpWhen";
 inline std::string violated(std::size_t i) {
   return "$rmdp_violated_" + std::to_string(i);
 }

@@ -25,7 +25,11 @@ StateExpander::StateExpander(const SearchContext& context, StateSpace& space)
       d_(context.domain),
       v_(*context.domain.vocabulary),
       space_(space),
-      effects_(context.domain, effect_variables_of(context), context.states) {}
+      effects_(context.domain, effect_variables_of(context), context.states) {
+  when_base_.assign(d_.actions.size(), 0);
+  const std::vector<WhenEffect> whens = when_effects(d_);
+  for (std::size_t w = whens.size(); w-- > 0;) when_base_[whens[w].action] = w;
+}
 
 // ---- initial states ----------------------------------------------------------------------------
 
@@ -231,20 +235,27 @@ void StateExpander::add_listed_outcomes(
 
 // ---- nested effects ----------------------------------------------------------------------------
 
-// An answer of a when condition: the ground action and forall binding for which it holds.
-void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t w,
+// An answer of action k's when conditions: the ground action, the condition's number among the
+// action's, and the forall binding for which it holds.
+void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t k,
                                      const FluentSet& fluents) {
+  const std::size_t bound = d_.actions[k].parameters.size() + c_.program.effect_variables[k].size();
+  const kb::Constant& number = g.args[bound];
+  const std::size_t w = when_base_[k] + static_cast<std::size_t>(number.as_integer());
+  const std::size_t depth = effects_.forall_depth(w);
   std::vector<ConstantId>& row = effects_.record_condition(w);
-  for (const kb::Constant& c : g.args) {
+  for (std::size_t i = 0; i < bound + 1 + depth; ++i) {
+    if (i == bound) continue;
+    const kb::Constant& c = g.args[i];
     auto id = c_.symbols.constant_of(c);
     if (!id) {
       const std::string value =
           c.is_integer() ? std::to_string(c.as_integer()) : c_.engine.name(c.symbol());
-      throw DomainError(when_effects(d_).at(w).effect->location,
-                        "the precondition of the action of this when binds an effect variable "
-                        "to '" +
-                            value + "', which is not a constant of the domain (in state " +
-                            describe(fluents) + ")");
+      throw DomainError(
+          d_.actions[k].location,
+          "the precondition of action '" + v_.predicate(d_.actions[k].predicate).name +
+              "' binds an effect variable to '" + value +
+              "', which is not a constant of the domain (in state " + describe(fluents) + ")");
     }
     row.push_back(*id);
   }
@@ -320,7 +331,7 @@ void StateExpander::fail_on_term(const kb::Value& t, const FluentSet& fluents) c
     listed_k = listed->second;
   else if (auto when = c_.symbols.when_condition.find(functor.handle());
            when != c_.symbols.when_condition.end())
-    listed_k = when_effects(d_).at(when->second).action;  // it holds its action's answer
+    listed_k = when->second;  // it holds its action's answer
   if (listed_k) {
     // An effect variable left unbound by the precondition.
     const std::size_t k = *listed_k, m = d_.actions[k].parameters.size();

@@ -84,7 +84,7 @@ class StateExpander {
   void add_effect_outcomes(std::size_t s, const FluentSet& fluents, std::size_t k,
                            const std::vector<ConstantId>& params,
                            const std::vector<ConstantId>& bound);
-  void record_condition(const kb::GroundAtom& g, std::size_t w, const FluentSet& fluents);
+  void record_condition(const kb::GroundAtom& g, std::size_t k, const FluentSet& fluents);
 
   std::string describe(const FluentSet& fluents) const;
   std::string action_name(std::size_t k, const std::vector<ConstantId>& args) const;
@@ -105,6 +105,7 @@ class StateExpander {
   EffectEvaluator effects_;
   std::vector<EffectOutcome> effect_outcomes_;  // reused from one ground action to the next
   std::vector<ConstantId> effect_binding_;
+  std::vector<std::size_t> when_base_;  // per action: the number of its first when condition
   // The (action reward, arguments) whose condition holds in the state being expanded (arguments
   // empty for a pattern without arguments).
   std::set<std::pair<std::size_t, std::vector<ConstantId>>> reward_conditions_;

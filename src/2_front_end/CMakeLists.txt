@@ -10,6 +10,13 @@ rmdp_add_library(dsl LAYER front_end
   SOURCES dsl/parser.cpp dsl/source.cpp dsl/ast.cpp dsl/files.cpp
   DEPENDS rmdp::base)
 
+# The PPDDL front end: a Spirit X3 reader of PPDDL lowered into the DSL's syntax tree.
+rmdp_add_library(ppddl LAYER front_end
+  SOURCES ppddl/parser.cpp ppddl/source.cpp ppddl/reader.cpp ppddl/formulas.cpp
+          ppddl/lowering.cpp ppddl/ppddl.cpp
+  PEERS dsl
+  DEPENDS rmdp::base rmdp::dsl)
+
 # The embedded SWI-Prolog engine. Its Prolog half (kb/kb_runtime.pl) is compiled in as a string.
 set(RMDP_KB_RUNTIME_PL "${CMAKE_CURRENT_SOURCE_DIR}/kb/kb_runtime.pl")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${RMDP_KB_RUNTIME_PL}")

@@ -1,0 +1,185 @@
+// Lowered names, variable scopes, and PPDDL formulas as Prolog text.
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "detail/lowering.hpp"
+
+namespace rmdp::ppddl::detail {
+
+namespace {
+
+std::string where(const SourceLocation& l) {
+  return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.column);
+}
+
+/// A constant as an operand of '==': in parentheses, since a name such as `table` or `dynamic`
+/// is a Prolog prefix operator that would otherwise take the rest of the goal as its operand.
+std::string operand(const Term& t, const std::string& text) {
+  return t.variable ? text : "(" + text + ")";
+}
+
+std::string term_text(const Term& t, Names& names, const Scope& scope) {
+  if (!t.variable) return names.object(t.name);
+  const std::string* v = scope.find(t.name.key);
+  if (!v) names.fail(t.name.location, "unknown variable '?" + t.name.spelling + "'");
+  return *v;
+}
+
+std::string join(const std::vector<std::string>& parts, const std::string& separator) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? separator : "") + parts[i];
+  return out;
+}
+
+}  // namespace
+
+std::string dsl_name(const std::string& key) {
+  std::string out = key;
+  std::replace(out.begin(), out.end(), '-', '_');
+  return out;
+}
+
+std::string Names::claim(const Name& name, const std::string& what) {
+  const std::string lowered = dsl_name(name.key);
+  auto [it, fresh] =
+      claimed_.emplace(lowered, std::make_pair(what + " '" + name.spelling + "'", name.location));
+  if (!fresh)
+    fail(name.location, "the " + what + " '" + name.spelling + "' lowers to the DSL name '" +
+                            lowered + "' of the " + it->second.first + " at " +
+                            where(it->second.second) +
+                            " (the DSL has one name space for types, predicates, actions and "
+                            "objects)");
+  return lowered;
+}
+
+std::string Names::fresh(const std::string& base, const SourceLocation& at,
+                         const std::string& what) {
+  std::string name = base;
+  for (int i = 2; claimed_.contains(name); ++i) name = base + "_" + std::to_string(i);
+  claimed_.emplace(name, std::make_pair(what, at));
+  return name;
+}
+
+std::string Names::type(const TypeRef& t) {
+  if (t.members.empty()) return "object";
+  std::vector<std::string> members;
+  for (const Name& m : t.members) {
+    auto it = types.find(m.key);
+    if (it == types.end()) fail(m.location, "unknown type '" + m.spelling + "'");
+    if (std::find(members.begin(), members.end(), it->second) == members.end())
+      members.push_back(it->second);
+  }
+  if (members.size() == 1) return members.front();
+  std::sort(members.begin(), members.end());
+  auto found = unions.find(members);
+  if (found != unions.end()) return found->second;
+  const std::string name =
+      fresh("either_" + join(members, "_"), t.location, "union type (either ...)");
+  unions.emplace(members, name);
+  type_order.emplace_back(name, t.location);
+  supertypes[name] = {"object"};
+  for (const std::string& m : members) supertypes[m].push_back(name);
+  return name;
+}
+
+const Names::Predicate& Names::predicate(const Atom& atom) const {
+  auto it = predicates.find(atom.predicate.key);
+  if (it == predicates.end())
+    fail(atom.predicate.location, "unknown predicate '" + atom.predicate.spelling + "'");
+  const std::size_t arity = it->second.argument_types.size();
+  if (arity != atom.arguments.size())
+    fail(atom.predicate.location, "wrong arity: '" + atom.predicate.spelling + "' takes " +
+                                      std::to_string(arity) + " argument" +
+                                      (arity == 1 ? "" : "s") + ", given " +
+                                      std::to_string(atom.arguments.size()));
+  return it->second;
+}
+
+const std::string& Names::object(const Name& name) const {
+  auto it = objects.find(name.key);
+  if (it == objects.end()) fail(name.location, "unknown object '" + name.spelling + "'");
+  return it->second;
+}
+
+std::string Scope::bind(const Name& variable) {
+  const std::string base = "X_" + dsl_name(variable.key);
+  std::string name = base;
+  for (int i = 2; used_.contains(name); ++i) name = base + "_" + std::to_string(i);
+  used_.insert(name);
+  bound_.emplace_back(variable.key, name);
+  return name;
+}
+
+const std::string* Scope::find(const std::string& key) const {
+  for (auto it = bound_.rbegin(); it != bound_.rend(); ++it)
+    if (it->first == key) return &it->second;
+  return nullptr;
+}
+
+std::string type_guard(const std::string& type, const std::string& variable) {
+  return type + "(" + variable + ")";
+}
+
+std::string prolog(const Atom& a, Names& names, const Scope& scope) {
+  const Names::Predicate& p = names.predicate(a);
+  if (a.arguments.empty()) return p.name;
+  std::vector<std::string> args;
+  for (const Term& t : a.arguments) args.push_back(term_text(t, names, scope));
+  return p.name + "(" + join(args, ", ") + ")";
+}
+
+std::string prolog(const Formula& f, Names& names, Scope& scope) {
+  using Kind = Formula::Kind;
+  switch (f.kind) {
+    case Kind::atom:
+      return prolog(f.atom, names, scope);
+    case Kind::equal: {
+      const std::string a = term_text(f.terms[0], names, scope);
+      const std::string b = term_text(f.terms[1], names, scope);
+      return operand(f.terms[0], a) + " == " + operand(f.terms[1], b);
+    }
+    case Kind::conjunction:
+    case Kind::disjunction: {
+      if (f.children.empty()) return f.kind == Kind::conjunction ? "true" : "fail";
+      std::vector<std::string> parts;
+      for (const Formula& c : f.children) parts.push_back(prolog(c, names, scope));
+      if (parts.size() == 1) return parts.front();
+      return "(" + join(parts, f.kind == Kind::conjunction ? ", " : " ; ") + ")";
+    }
+    case Kind::negation:
+      return "\\+ (" + prolog(f.children[0], names, scope) + ")";
+    case Kind::implication:
+      return "(\\+ (" + prolog(f.children[0], names, scope) + ") ; " +
+             prolog(f.children[1], names, scope) + ")";
+    case Kind::exists:
+    case Kind::forall: {
+      std::vector<std::string> guards;
+      for (const Typed& v : f.variables) {
+        const std::string type = names.type(v.type);
+        guards.push_back(type_guard(type, scope.bind(v.name)));
+      }
+      const std::string body = prolog(f.children[0], names, scope);
+      scope.pop(f.variables.size());
+      if (guards.empty()) return body;
+      if (f.kind == Kind::exists) return "(" + join(guards, ", ") + ", " + body + ")";
+      const std::string generator =
+          guards.size() == 1 ? guards.front() : "(" + join(guards, ", ") + ")";
+      return "forall(" + generator + ", " + body + ")";
+    }
+  }
+  return "true";
+}
+
+dsl::ast::Atom dsl_atom(const Atom& a, Names& names, const Scope& scope) {
+  const Names::Predicate& p = names.predicate(a);
+  dsl::ast::Atom out{a.location, {p.name, a.predicate.location}, {}};
+  for (const Term& t : a.arguments) {
+    const auto kind = t.variable ? dsl::ast::Term::Kind::variable : dsl::ast::Term::Kind::constant;
+    out.arguments.push_back({kind, term_text(t, names, scope), t.name.location});
+  }
+  return out;
+}
+
+}  // namespace rmdp::ppddl::detail

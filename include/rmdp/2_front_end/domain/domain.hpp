@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -46,12 +47,56 @@ struct AtomTemplate {
   SourceLocation location;
 };
 
-/// One probabilistic outcome of an action schema: probability, atoms added, atoms deleted.
+struct EffectSchema;
+
+/// A variable of a `forall` effect with its type: it ranges over the constants of the type
+/// (subtypes included).
+struct EffectVariable {
+  std::string name;
+  TypeId type = 0;
+  SourceLocation location;
+};
+
+/// `p { effects }` of a probabilistic effect.
+struct EffectBranch {
+  double probability = 0.0;
+  std::vector<EffectSchema> effects;
+  SourceLocation location;
+};
+
+/// One checked statement of a nested effect block. The fields that matter depend on `kind`:
+///  - add, del: `atoms` (variables: action parameters, enclosing forall variables, or effect
+///    variables that the precondition binds);
+///  - reward: `reward`, paid as R(s, a, s') += reward by the transitions the statement is part of;
+///  - when: `condition` (a Prolog goal read in the state before the action, never an
+///    intermediate one) and `effects`, which apply only where the condition holds;
+///  - forall: `variables` and `effects`, applied together for every binding of the variables;
+///  - probabilistic: `branches`, one of which applies with its probability (nothing with the
+///    rest to 1).
+/// Statements of one block combine independently (their outcome distributions multiply); a
+/// successor is (s \ deletes) ∪ adds: an add wins over a delete of the same atom.
+struct EffectSchema {
+  enum class Kind : std::uint8_t { add, del, reward, when, forall, probabilistic };
+  Kind kind = Kind::add;
+  std::vector<AtomTemplate> atoms;
+  double reward = 0.0;
+  SourceText condition;
+  std::vector<EffectVariable> variables;
+  std::vector<EffectSchema> effects;
+  std::vector<EffectBranch> branches;
+  SourceLocation location;
+};
+
+/// One probabilistic outcome of an action schema: probability, atoms added, atoms deleted (the
+/// `add` and `del` lines directly in the outcome), and the outcome's other statements in source
+/// order (`effects`: rewards, conditional, universal and nested probabilistic effects), which
+/// combine independently with the lines.
 struct OutcomeSchema {
   double probability = 1.0;
   std::vector<AtomTemplate> add;
   std::vector<AtomTemplate> del;
   SourceLocation location;
+  std::vector<EffectSchema> effects;
 };
 
 /// An action schema of P_A with typed parameters, a Prolog precondition, and either listed
@@ -93,10 +138,15 @@ struct StateReward {
   SourceLocation location;
 };
 
-/// R(s, a, s') += value for every ground action of `action`.
+/// R(s, a, s') += value for every ground action of `action` that matches the pattern
+/// `arguments` (empty: every ground action of it; else one term per argument, a constant matching
+/// itself and a variable any constant, the same variable the same constant) in a state s where
+/// `condition`, with the pattern's variables bound to the action's arguments, holds.
 struct ActionReward {
   double value = 0.0;
   PredicateId action = 0;
+  std::vector<TemplateTerm> arguments;
+  std::optional<SourceText> condition;
   SourceLocation location;
 };
 
@@ -136,6 +186,9 @@ struct Domain {
   std::vector<StateReward> state_rewards;
   std::vector<ActionReward> action_rewards;
   std::optional<SourceText> goal;
+  /// `terminal` conditions: a reachable state where one holds, and that is not a goal, ends the
+  /// episode without being a goal.
+  std::vector<SourceText> terminals;
   InitialDistribution initial;
   double discount = 0.95;
   std::size_t horizon = 500;

@@ -59,3 +59,51 @@ TEST_CASE("a lowered STRIPS domain compiles to its states and transitions", "[pp
     if (o.state == start) stay = o.probability;
   CHECK(stay == Approx(0.2));
 }
+
+namespace {
+
+// From a (with fuel), one drive: to b without fuel (0.25), a dead end, or to the goal c (0.75).
+// Driving costs 1 (a decrease of the reward), the goal pays 10 on entry.
+const char* const trip = R"(
+(define (domain trip)
+  (:requirements :rewards :probabilistic-effects)
+  (:predicates (at-a) (at-b) (at-c) (fuel))
+  (:action drive
+    :precondition (and (at-a) (fuel))
+    :effect (and (decrease (reward) 1) (not (at-a))
+                 (probabilistic 0.25 (and (at-b) (not (fuel))) 0.75 (at-c)))))
+(define (problem go) (:domain trip)
+  (:init (at-a) (fuel))
+  (:goal (at-c))
+  (:goal-reward 10)
+  (:metric maximize (reward)))
+)";
+
+}  // namespace
+
+TEST_CASE("a dead end is terminal; action rewards and the goal reward are paid",
+          "[ppddl][compile]") {
+  const domain::CompiledTask task = compile(trip, "");
+  const model::TabularRmdp& m = task.model;
+  REQUIRE(m.num_states() == 3);
+  StateId start = 0;
+  for (StateId s = 0; s < m.num_states(); ++s)
+    if (m.initial_distribution()[s] == 1.0) start = s;
+  REQUIRE(m.allowed_actions(start).size() == 1);
+  const auto outcomes = m.outcomes(m.pair_begin(start));
+  REQUIRE(outcomes.size() == 2);
+  for (const auto& o : outcomes) {
+    // An outcome's reward is R(s, a, s') + R(s'): -1 for driving, +10 on entering the goal.
+    if (m.is_goal(o.state)) {
+      CHECK(o.reward == Approx(9.0));
+      CHECK(o.probability == Approx(0.75));
+      CHECK(m.state_reward(o.state) == Approx(10.0));
+    } else {
+      CHECK(o.reward == Approx(-1.0));
+      CHECK(o.probability == Approx(0.25));
+      CHECK(m.is_terminal(o.state));  // b without fuel: no action, not a goal
+      CHECK(m.state_reward(o.state) == 0.0);
+    }
+  }
+  CHECK(m.state_reward(start) == 0.0);
+}

@@ -119,9 +119,44 @@ struct EffectLine : x3::position_tagged {
   std::vector<Atom> atoms;
 };
 
+/// `reward v;` inside an outcome.
+struct RewardStmt : x3::position_tagged {
+  Number value;
+};
+
+struct WhenStmt;
+struct ForallStmt;
+struct ProbStmt;
+
+/// One statement of an effect block; the compound ones hold blocks of statements.
+struct EffectStmt : x3::variant<EffectLine, RewardStmt, x3::forward_ast<WhenStmt>,
+                                x3::forward_ast<ForallStmt>, x3::forward_ast<ProbStmt>> {
+  using base_type::base_type;
+  using base_type::operator=;
+};
+
+struct WhenStmt : x3::position_tagged {
+  Prolog condition;
+  std::vector<EffectStmt> effects;
+};
+
+struct ForallStmt : x3::position_tagged {
+  std::vector<Param> variables;
+  std::vector<EffectStmt> effects;
+};
+
+struct Branch : x3::position_tagged {
+  Number probability;
+  std::vector<EffectStmt> effects;
+};
+
+struct ProbStmt : x3::position_tagged {
+  std::vector<Branch> branches;
+};
+
 struct Outcome : x3::position_tagged {
   Number probability;
-  std::vector<EffectLine> lines;
+  std::vector<EffectStmt> statements;
 };
 
 /// Either a list of outcomes or an `outcomes {| G |}` generator.
@@ -142,12 +177,18 @@ struct RewardWhen : x3::position_tagged {
   Prolog condition;
 };
 
+/// `reward v on pattern [when {| G |}];`: the pattern is an atom whose arguments may be
+/// variables; without parentheses it matches every ground action of the predicate.
 struct RewardOn : x3::position_tagged {
   Number value;
-  Ident action;
+  Atom action;
+  boost::optional<Prolog> condition;
 };
 
+/// `goal {| G |};` or (terminal == true) `terminal {| G |};`: one node, as the item variant can
+/// hold no more alternatives.
 struct Goal : x3::position_tagged {
+  bool terminal = false;
   Prolog condition;
 };
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "rmdp/2_front_end/ppddl/ppddl.hpp"
+#include "rmdp/4_learning/eval/goal_probability.hpp"
 #include "rmdp/4_learning/eval/policy_evaluation.hpp"
 #include "rmdp/4_learning/eval/value_iteration.hpp"
 #include "support/test_support.hpp"
@@ -23,29 +24,6 @@ CompiledProblem compile_ppddl(const std::filesystem::path& domain_file,
   domain::Domain d = domain::check(ppddl::load(domain_file, problem_file));
   domain::CompiledTask task = domain::compile(d);
   return {std::move(d), std::move(task)};
-}
-
-std::vector<double> compiled_maxprob(const model::TabularRmdp& model) {
-  std::vector<double> p(model.num_states(), 0.0);
-  for (StateId s = 0; s < model.num_states(); ++s) p[s] = model.is_goal(s) ? 1.0 : 0.0;
-  for (int sweep = 0; sweep < 1000000; ++sweep) {
-    double change = 0.0;
-    for (StateId s = 0; s < model.num_states(); ++s) {
-      if (model.is_goal(s)) continue;
-      double best = 0.0;
-      for (std::size_t pair = model.pair_begin(s);
-           pair < model.pair_begin(s) + model.allowed_actions(s).size(); ++pair) {
-        double q = 0.0;
-        for (const model::Outcome& o : model.outcomes(pair)) q += o.probability * p[o.state];
-        best = std::max(best, q);
-      }
-      change = std::max(change, std::abs(best - p[s]));
-      p[s] = best;
-    }
-    if (change < 1e-14) return p;
-  }
-  FAIL("MAXPROB of the compiled model did not converge");
-  return p;
 }
 
 namespace {
@@ -139,10 +117,8 @@ void check_against_reference(const CompiledProblem& compiled, const ReferenceMdp
 
   const double v_star = eval::initial_value(model, eval::value_iteration(model).values);
   CHECK(v_star == Approx(reference_values(ref)[ref.initial]).margin(1e-9));
-  const auto maxprob = compiled_maxprob(model);
-  double compiled_b0 = 0.0;
-  for (StateId s = 0; s < model.num_states(); ++s) compiled_b0 += b0[s] * maxprob[s];
-  CHECK(compiled_b0 == Approx(reference_maxprob(ref)[ref.initial]).margin(1e-9));
+  CHECK(eval::max_goal_probability(model, 1e-13).from_initial ==
+        Approx(reference_maxprob(ref)[ref.initial]).margin(1e-9));
 }
 
 }  // namespace rmdp::test

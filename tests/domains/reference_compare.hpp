@@ -20,14 +20,11 @@ struct CompiledProblem {
 CompiledProblem compile_ppddl(const std::filesystem::path& domain_file,
                               const std::filesystem::path& problem_file = {});
 
-/// MAXPROB(s) of a compiled model: the least fixed point of P = max_a sum T P with P = 1 in goal
-/// states and 0 in states with no action, iterated from 0 until the change is below 1e-14.
-std::vector<double> compiled_maxprob(const model::TabularRmdp& model);
-
 /// The compiled model equals the reference, which the test fails (CHECK) otherwise: the same
 /// number of states and a bijection on their fluent atoms; in each state the same goal flag, the
 /// same ground actions and for each the same successors with the same probabilities and rewards
-/// (1e-9); the same initial state and discount; V*(b0) and MAXPROB(b0) within 1e-9.
+/// (1e-9); the same initial state and discount; V*(b0) (eval::value_iteration) and MAXPROB(b0)
+/// (eval::max_goal_probability) within 1e-9.
 void check_against_reference(const CompiledProblem& compiled, const ReferenceMdp& reference);
 
 }  // namespace rmdp::test

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 namespace rmdp::test {
@@ -14,6 +16,12 @@ std::size_t ReferenceMdp::dead_ends() const {
 
 std::size_t ReferenceMdp::goal_states() const {
   return static_cast<std::size_t>(std::count(goal.begin(), goal.end(), true));
+}
+
+std::string six_digits(double x) {
+  std::ostringstream out;
+  out << std::setprecision(6) << x;
+  return out.str();
 }
 
 std::string make_state_key(std::vector<std::string> atoms) {

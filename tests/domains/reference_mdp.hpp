@@ -39,6 +39,9 @@ struct ReferenceMdp {
   std::size_t goal_states() const;
 };
 
+/// `x` with six significant digits, as docs/ppddl.md's table of the shipped domains shows it.
+std::string six_digits(double x);
+
 /// Joins atoms into a state key (sorted).
 std::string make_state_key(std::vector<std::string> atoms);
 

@@ -194,9 +194,18 @@ TEST_CASE("elevators reference: a jam nobody can repair strands the riders") {
 }
 
 TEST_CASE("elevators: the compiled PPDDL problems equal the reference model") {
-  const auto [problem, file] =
-      GENERATE(table<const Problem*, const char*>({{&p01, "p01.pddl"}, {&p02, "p02.pddl"}}));
+  // The figures of docs/ppddl.md's table: states, goal states, dead ends, V*(b0), MAXPROB.
+  const auto [problem, file, states, goals, dead_ends, v_star, maxprob] = GENERATE(
+      table<const Problem*, const char*, std::size_t, std::size_t, std::size_t, const char*,
+            const char*>({{&p01, "p01.pddl", 154, 4, 30, "14.941", "0.888889"},
+                          {&p02, "p02.pddl", 14716, 60, 439, "16.5468", "0.987654"}}));
   INFO(file);
+  const ReferenceMdp reference = elevator_reference(*problem);
+  CHECK(reference.keys.size() == states);
+  CHECK(reference.goal_states() == goals);
+  CHECK(reference.dead_ends() == dead_ends);
+  CHECK(six_digits(reference_values(reference)[reference.initial]) == v_star);
+  CHECK(six_digits(reference_maxprob(reference)[reference.initial]) == maxprob);
   check_against_reference(compile_ppddl(elevators_dir / "domain.pddl", elevators_dir / file),
-                          elevator_reference(*problem));
+                          reference);
 }

@@ -151,10 +151,20 @@ TEST_CASE("exploding blocks world reference: what a detonation can and cannot sp
 }
 
 TEST_CASE("exploding blocks world: the compiled PPDDL problems equal the reference model") {
-  const auto [problem, file] = GENERATE(table<const Problem*, const char*>(
-      {{&p01, "p01.pddl"}, {&p02, "p02.pddl"}, {&p03, "p03.pddl"}}));
+  // The figures of docs/ppddl.md's table: states, goal states, dead ends, V*(b0), MAXPROB.
+  const auto [problem, file, states, goals, dead_ends, v_star, maxprob] = GENERATE(
+      table<const Problem*, const char*, std::size_t, std::size_t, std::size_t, const char*,
+            const char*>({{&p01, "p01.pddl", 282, 12, 15, "0.773781", "1"},
+                          {&p02, "p02.pddl", 4459, 94, 224, "0.773781", "1"},
+                          {&p03, "p03.pddl", 81693, 1070, 3882, "0.567224", "0.9"}}));
   INFO(file);
-  check_against_reference(compile_ppddl(blocks_dir / file), exploding_reference(*problem));
+  const ReferenceMdp reference = exploding_reference(*problem);
+  CHECK(reference.keys.size() == states);
+  CHECK(reference.goal_states() == goals);
+  CHECK(reference.dead_ends() == dead_ends);
+  CHECK(six_digits(reference_values(reference)[reference.initial]) == v_star);
+  CHECK(six_digits(reference_maxprob(reference)[reference.initial]) == maxprob);
+  check_against_reference(compile_ppddl(blocks_dir / file), reference);
 }
 
 TEST_CASE("exploding blocks world: put-on-block without (= ...) may put a block on itself") {

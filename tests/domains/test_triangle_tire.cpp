@@ -180,13 +180,20 @@ TEST_CASE("triangle tire world reference: the safe route along the edge reaches 
 }
 
 TEST_CASE("triangle tire world: the compiled PPDDL problems equal the reference model") {
-  const auto [n, file, states] = GENERATE(table<int, const char*, std::size_t>(
-      {{1, "p01.pddl", 0}, {2, "p02.pddl", 0}, {3, "p03.pddl", 0}}));
+  // The figures of docs/ppddl.md's table: states, goal states, dead ends, V*(b0), MAXPROB.
+  const auto [n, file, states, goals, dead_ends, v_star, maxprob] = GENERATE(
+      table<int, const char*, std::size_t, std::size_t, std::size_t, const char*, const char*>(
+          {{1, "p01.pddl", 80, 30, 2, "76.8058", "1"},
+           {2, "p02.pddl", 2038, 702, 34, "58.0165", "1"},
+           {3, "p03.pddl", 65324, 22654, 770, "45.9919", "1"}}));
   INFO(file);
   const Triangle t(n);
   const ReferenceMdp reference = triangle_reference(t);
-  const CompiledProblem compiled = compile_ppddl(triangle_dir / "domain.pddl", triangle_dir / file);
-  check_against_reference(compiled, reference);
-  CHECK(reference_maxprob(reference)[reference.initial] == Approx(1.0).margin(1e-12));
-  if (states != 0) CHECK(reference.keys.size() == states);
+  CHECK(reference.keys.size() == states);
+  CHECK(reference.goal_states() == goals);
+  CHECK(reference.dead_ends() == dead_ends);
+  CHECK(six_digits(reference_values(reference)[reference.initial]) == v_star);
+  CHECK(six_digits(reference_maxprob(reference)[reference.initial]) == maxprob);
+  check_against_reference(compile_ppddl(triangle_dir / "domain.pddl", triangle_dir / file),
+                          reference);
 }

@@ -7,8 +7,15 @@ rmdp_add_library(gridworld LAYER front_end
 
 # The Spirit X3 parser of the relational DSL and its Spirit-free AST.
 rmdp_add_library(dsl LAYER front_end
-  SOURCES dsl/parser.cpp dsl/source.cpp dsl/ast.cpp dsl/files.cpp
+  SOURCES dsl/parser.cpp dsl/source.cpp dsl/ast.cpp dsl/files.cpp dsl/printer.cpp
   DEPENDS rmdp::base)
+
+# The PPDDL front end: a Spirit X3 reader of PPDDL lowered into the DSL's syntax tree.
+rmdp_add_library(ppddl LAYER front_end
+  SOURCES ppddl/parser.cpp ppddl/source.cpp ppddl/reader.cpp ppddl/formulas.cpp
+          ppddl/lowering.cpp ppddl/ppddl.cpp
+  PEERS dsl
+  DEPENDS rmdp::base rmdp::dsl)
 
 # The embedded SWI-Prolog engine. Its Prolog half (kb/kb_runtime.pl) is compiled in as a string.
 set(RMDP_KB_RUNTIME_PL "${CMAKE_CURRENT_SOURCE_DIR}/kb/kb_runtime.pl")
@@ -33,9 +40,10 @@ target_compile_definitions(rmdp_kb PRIVATE RMDP_SWIPL_EXECUTABLE="${SWIPL_EXECUT
 
 # Checked domains and their compilation into tasks (in-process, or confined in a child).
 rmdp_add_library(domain LAYER front_end
-  SOURCES domain/domain.cpp domain/checker.cpp domain/prolog_text.cpp domain/task_parameters.cpp
+  SOURCES domain/domain.cpp domain/checker.cpp domain/checker_effects.cpp domain/prolog_text.cpp domain/task_parameters.cpp
           domain/prolog_program.cpp domain/kb_messages.cpp domain/kb_symbols.cpp
-          domain/state_space.cpp domain/state_expansion.cpp domain/compiler.cpp
+          domain/state_space.cpp domain/state_expansion.cpp domain/effect_evaluation.cpp
+          domain/compiler.cpp
           domain/reachability.cpp domain/task_codec.cpp domain/confined_compile.cpp
           domain/load_task.cpp
   PEERS dsl kb

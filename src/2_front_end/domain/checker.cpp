@@ -28,6 +28,16 @@ std::string number(double x) {
   return out.str();
 }
 
+// The conditions of the `when` effects of a block and of the blocks it holds.
+void add_conditions(const std::vector<EffectSchema>& effects,
+                    std::vector<const SourceText*>& texts) {
+  for (const EffectSchema& e : effects) {
+    if (e.kind == EffectSchema::Kind::when) texts.push_back(&e.condition);
+    add_conditions(e.effects, texts);
+    for (const EffectBranch& b : e.branches) add_conditions(b.effects, texts);
+  }
+}
+
 }  // namespace
 
 Domain Checker::run() {
@@ -354,13 +364,16 @@ ActionSchema Checker::define_action(const ast::Action& a, PredicateId p) const {
       fail(o.probability.location,
            "outcome probability " + o.probability.spelling + " is not in [0, 1]");
     total += o.probability.value;
-    OutcomeSchema out{o.probability.value, {}, {}, o.location};
+    OutcomeSchema out{o.probability.value, {}, {}, o.location, {}};
     for (const ast::Atom& atom : o.add)
       out.add.push_back(make_template(atom, params, "effects may add"));
     for (const ast::Atom& atom : o.del)
       out.del.push_back(make_template(atom, params, "effects may delete"));
+    std::vector<std::string> names = schema.parameters;
+    out.effects = define_effects(o.effects, params, names, names.size(), pred.name, 0);
     schema.outcomes.push_back(std::move(out));
   }
+  check_forall_names(schema, pred.name);
   if (!a.outcomes.empty() && std::abs(total - 1.0) > 1e-9)
     fail(a.location, "outcome probabilities of action '" + pred.name + "' sum to " + number(total) +
                          ", expected 1");
@@ -480,6 +493,7 @@ void Checker::scan_prolog_texts() const {
   for (const ActionSchema& a : d_.actions) {
     if (a.precondition) texts.push_back(&*a.precondition);
     if (a.outcome_generator) texts.push_back(&*a.outcome_generator);
+    for (const OutcomeSchema& o : a.outcomes) add_conditions(o.effects, texts);
   }
   for (const StateReward& r : d_.state_rewards) texts.push_back(&r.condition);
   for (const ActionReward& r : d_.action_rewards)

@@ -117,7 +117,7 @@ rmdp::learn::EpisodeRecord run_episode_stepwise(rmdp::learn::SarsaLambda& sarsa,
     const auto next_allowed = env.allowed_actions(step.state);
     if (step.terminated || next_allowed.empty()) {  // Q(s', .) = 0: no a_{t+1} is needed
       sarsa.update(s, a, step.reward, step.state, 0, /*terminal=*/true);
-      record.goal_reached = step.terminated;
+      record.goal_reached = step.terminated && !step.not_goal;
       return record;
     }
     const ActionId next_action = behaviour.sample(step.state, next_allowed, rng);

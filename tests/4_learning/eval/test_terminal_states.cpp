@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "rmdp/4_learning/eval/goal_probability.hpp"
 #include "rmdp/4_learning/eval/policy_evaluation.hpp"
 #include "rmdp/4_learning/eval/value_iteration.hpp"
 #include "support/small_models.hpp"
@@ -60,4 +61,13 @@ TEST_CASE("V^pi of always right on the cliff walk is hand-computed",
   // V(s1) = 0.5 * 1 + 0.5 * (-1) = 0; V(s0) = 0.5 * (0 + 0.9 * 0) + 0.5 * (-1) = -0.5.
   CHECK(v[1] == Approx(0.0).margin(1e-12));
   CHECK(v[0] == Approx(-0.5).epsilon(1e-12));
+}
+
+TEST_CASE("a terminal state counts as not reaching the goal, unlike its disguise as a goal",
+          "[goal-probability][terminal]") {
+  // Two rights in a row: p^2. Disguised as a goal, the fall would count as reaching it: 1.
+  CHECK(eval::max_goal_probability(test::make_cliff(0.9, 0.9)).from_initial ==
+        Approx(0.81).epsilon(1e-9));
+  CHECK(eval::max_goal_probability(test::make_cliff(0.9, 0.9, true)).from_initial ==
+        Approx(1.0).epsilon(1e-9));
 }

@@ -64,7 +64,13 @@ rmdp_cli_test(check EXIT 0 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp
          "-DSTDOUT_5=\nstatic predicates +1 \\(4 facts\\)\n" "-DSTDOUT_6=\naction predicates +1 \\(1 schema\\)\n"
          "-DSTDOUT_7=\nreachable states +3\nground actions +3\n\\(s,a\\) pairs +3\ntransitions +6\ngoal states +1\n"
          "-DSTDOUT_8=\ngoal reachable +3 of 3 states can reach a goal\nV\\*\\(b0\\) +0\\.627603 \\(value iteration, discount 0\\.9\\)\ngoal probability +1 from b0 \\(MAXPROB: the best policy's, undiscounted\\)\nconstraints +1 constraint, 3 checks \\(states x constraints\\): ok\ntime +[0-9.]+ s"
-         "-DSTDOUT_9=\nok\n$")
+         "-DSTDOUT_9=\nok\n$" "-DSTDOUT_NOT_0=terminal states")
+# A domain with terminal states: their row, the dead ends they are, and V*(b0) and MAXPROB by hand:
+# three drives of cost 1 each, the goal (10, on entry) reached after the third with 0.8^3.
+rmdp_cli_test(check_terminal EXIT 0 ARGS check ${RMDP_CLI_DATA}/fuel.rmdp
+  CHECKS "-DSTDOUT_0=\ngoal states +1\nterminal states +3\ngoal reachable +4 of 10 states can reach a goal; dead ends: 6 states"
+         "-DSTDOUT_1=\nV\\*\\(b0\\) +1\\.7683 \\(value iteration, discount 0\\.95\\)\ngoal probability +0\\.512 from b0 "
+         "-DSTDOUT_2=\nok\n$")
 rmdp_cli_test(check_task EXIT 0
   ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --task target=c1 --task target=c2 --time-limit 2.5
   CHECKS "-DSTDOUT_0=\ntask parameters +target=c2 \\(--task\\)\n" "-DSTDOUT_1=\nreachable states +2\n"

@@ -116,3 +116,15 @@ TEST_CASE("the export of a model with no parameters and a spread b0", "[cli][jso
   CHECK(j.at("vocabulary").at("predicates")[0].at("observed") == false);  // no observed list given
   CHECK(j.at("transitions")[1].at("outcomes")[0].at("reward") == -0.5);   // R(s') + R(s, a, s')
 }
+
+TEST_CASE("the export marks a terminal state that is not a goal, and only it", "[cli][json]") {
+  rmdp::model::TabularRmdp model = rmdp::test::make_cliff(0.9, 0.9);
+  std::vector<bool> observed(model.vocabulary().num_predicates(), true);
+  const json j = export_json(rmdp::model::Task{"cliff", {}, std::move(model), observed});
+  const json& states = j.at("states");
+  REQUIRE(states.size() == 4);
+  CHECK(states[3] == json::parse(
+                         R"j({"id": 3, "atoms": ["at(s3)"], "reward": -1.0, "goal": false,
+                              "terminal": true})j"));
+  for (std::size_t s = 0; s < 3; ++s) CHECK_FALSE(states[s].contains("terminal"));
+}

@@ -181,6 +181,16 @@ def produce(source, work, rmdp, claims):
     run([rmdp, "compile", os.path.join(domains, "blocksworld.rmdp"), "-o", "model.json"],
         work)
     out.append(("model", "model.json"))
+    # Several supertypes: the "supertypes" form of a type.
+    with open(os.path.join(work, "lift.rmdp"), "w", encoding="utf-8") as f:
+        f.write("domain lift;\ntype place; type landing < cell, level; type cell < place;\n"
+                "type level < place;\nconstants { c1 : cell; l1, l2 : landing; }\n"
+                "fluent at(place);\naction ride(level);\n"
+                "action ride(To: level) { pre {| at(F), F \\== To |}; "
+                "outcome 1 { add at(To); del at(F); } }\n"
+                "goal {| at(l2) |};\ninitial { 1: at(l1); }\n")
+    run([rmdp, "compile", "lift.rmdp", "-o", "lift-model.json"], work)
+    out.append(("model", "lift-model.json"))
 
     # Plain substitution: not a partition (exit 1), so the verification has a counterexample.
     run([rmdp, "abstract", keys_doors, "--verify", "--format", "json", "-o",

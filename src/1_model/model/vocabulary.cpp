@@ -1,6 +1,7 @@
 #include "rmdp/1_model/model/vocabulary.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <unordered_map>
 
 #include "rmdp/1_model/model/model_error.hpp"
@@ -29,6 +30,7 @@ Vocabulary::Vocabulary(const Vocabulary& other)
       constants_(other.constants_),
       predicates_(other.predicates_),
       members_(other.members_),
+      ancestors_(other.ancestors_),
       index_(std::make_unique<NameIndex>(other.index_ ? *other.index_ : NameIndex{})) {}
 Vocabulary::Vocabulary(Vocabulary&& other) noexcept = default;
 Vocabulary& Vocabulary::operator=(const Vocabulary& other) {
@@ -51,9 +53,44 @@ TypeId Vocabulary::add_type(std::string name, std::optional<TypeId> supertype) {
                           std::to_string(*supertype));
   const auto id = static_cast<TypeId>(types_.size());
   index().types.emplace(name, id);
-  types_.push_back({std::move(name), supertype});
+  types_.push_back({std::move(name), {}});
   members_.emplace_back();
+  ancestors_.push_back({id});
+  if (supertype) {
+    types_.back().supertypes.push_back(*supertype);
+    const std::vector<TypeId>& above = ancestors_[*supertype];
+    ancestors_.back().insert(ancestors_.back().begin(), above.begin(), above.end());
+  }
   return id;
+}
+
+void Vocabulary::add_supertype(TypeId type, TypeId supertype) {
+  if (type >= types_.size() || supertype >= types_.size())
+    throw VocabularyError("add_supertype: unknown type id " +
+                          std::to_string(type >= types_.size() ? type : supertype));
+  if (is_subtype(supertype, type))
+    throw VocabularyError("making '" + types_[supertype].name + "' a supertype of '" +
+                          types_[type].name + "' would form a cycle");
+  std::vector<TypeId>& direct = types_[type].supertypes;
+  if (std::find(direct.begin(), direct.end(), supertype) != direct.end()) return;
+  direct.push_back(supertype);
+  // Every subtype of `type` (itself included) gains the ancestors of `supertype`, and each of
+  // those ancestors gains the constants of `type`; sorted unions keep both lists in id order.
+  const std::vector<TypeId> above = ancestors_[supertype];
+  for (TypeId t = 0; t < types_.size(); ++t) {
+    if (!is_subtype(t, type)) continue;
+    std::vector<TypeId> merged;
+    std::set_union(ancestors_[t].begin(), ancestors_[t].end(), above.begin(), above.end(),
+                   std::back_inserter(merged));
+    ancestors_[t] = std::move(merged);
+  }
+  const std::vector<ConstantId> joining = members_[type];
+  for (TypeId a : above) {
+    std::vector<ConstantId> merged;
+    std::set_union(members_[a].begin(), members_[a].end(), joining.begin(), joining.end(),
+                   std::back_inserter(merged));
+    members_[a] = std::move(merged);
+  }
 }
 
 ConstantId Vocabulary::add_constant(std::string name, TypeId type) {
@@ -64,7 +101,7 @@ ConstantId Vocabulary::add_constant(std::string name, TypeId type) {
   const auto id = static_cast<ConstantId>(constants_.size());
   index().constants.emplace(name, id);
   constants_.push_back({std::move(name), type});
-  for (std::optional<TypeId> t = type; t; t = types_[*t].supertype) members_[*t].push_back(id);
+  for (TypeId t : ancestors_[type]) members_[t].push_back(id);
   return id;
 }
 
@@ -94,9 +131,8 @@ std::optional<PredicateId> Vocabulary::find_predicate(std::string_view name) con
 }
 
 bool Vocabulary::is_subtype(TypeId type, TypeId ancestor) const {
-  for (std::optional<TypeId> t = type; t; t = types_.at(*t).supertype)
-    if (*t == ancestor) return true;
-  return false;
+  const std::vector<TypeId>& above = ancestors_.at(type);
+  return std::binary_search(above.begin(), above.end(), ancestor);
 }
 
 std::optional<std::size_t> Vocabulary::position_in(TypeId type, ConstantId constant) const {

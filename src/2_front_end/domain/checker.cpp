@@ -82,33 +82,72 @@ void Checker::declare_types() {
   std::vector<const ast::TypeDecl*> pending;
   each<ast::TypeDecl>([&](const ast::TypeDecl& t) {
     claim_name(t.name, "type");
+    for (std::size_t i = 0; i < t.supertypes.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (t.supertypes[j].name == t.supertypes[i].name)
+          fail(t.supertypes[i].location, "'" + t.supertypes[i].name +
+                                             "' is listed twice as a supertype of '" + t.name.name +
+                                             "'");
     pending.push_back(&t);
   });
-  // Supertypes may be declared in any order: add a type once its supertype exists.
+  // Supertypes may be declared in any order: add a type once all its supertypes exist. For a
+  // single-parent hierarchy this gives the ids it always had.
+  auto& v = *d_.vocabulary;
+  const auto missing = [&](const ast::TypeDecl* t) -> const ast::Identifier* {
+    for (const ast::Identifier& s : t->supertypes)
+      if (!v.find_type(s.name)) return &s;
+    return nullptr;
+  };
   while (!pending.empty()) {
     const std::size_t before = pending.size();
     std::erase_if(pending, [&](const ast::TypeDecl* t) {
-      if (t->supertypes.size() > 1)
-        fail(t->supertypes[1].location, "a type has at most one supertype");
-      if (!t->supertypes.empty()) {
-        auto super = d_.vocabulary->find_type(t->supertypes.front().name);
-        if (!super) return false;
-        d_.vocabulary->add_type(t->name.name, *super);
-      } else {
-        d_.vocabulary->add_type(t->name.name);
+      if (missing(t)) return false;
+      if (t->supertypes.empty()) {
+        v.add_type(t->name.name);
+        return true;
       }
+      const TypeId id = v.add_type(t->name.name, *v.find_type(t->supertypes.front().name));
+      for (std::size_t i = 1; i < t->supertypes.size(); ++i)
+        v.add_supertype(id, *v.find_type(t->supertypes[i].name));
       return true;
     });
-    if (pending.size() == before) {
-      const ast::TypeDecl* t = pending.front();
-      const bool declared = std::any_of(
-          pending.begin(), pending.end(),
-          [&](const ast::TypeDecl* u) { return u->name.name == t->supertypes.front().name; });
-      fail(t->supertypes.front().location,
-           declared ? "the supertypes of '" + t->name.name + "' form a cycle"
-                    : "unknown type '" + t->supertypes.front().name + "'");
-    }
+    if (pending.size() == before) fail_on_type_hierarchy(pending);
   }
+}
+
+void Checker::fail_on_type_hierarchy(const std::vector<const ast::TypeDecl*>& pending) const {
+  const auto declared = [&](const std::string& name) {
+    return std::any_of(pending.begin(), pending.end(),
+                       [&](const ast::TypeDecl* u) { return u->name.name == name; });
+  };
+  // An undeclared supertype first: a cycle is only certain once every name is known.
+  for (const ast::TypeDecl* t : pending)
+    for (const ast::Identifier& s : t->supertypes)
+      if (!d_.vocabulary->find_type(s.name) && !declared(s.name))
+        fail(s.location, "unknown type '" + s.name + "'");
+  // Every pending type waits for a pending supertype: following them from the first one must
+  // come back to a type already visited, which lies on a cycle.
+  const ast::TypeDecl* t = pending.front();
+  std::vector<const ast::TypeDecl*> path;
+  const ast::Identifier* edge = nullptr;
+  while (std::find(path.begin(), path.end(), t) == path.end()) {
+    path.push_back(t);
+    edge = nullptr;
+    for (const ast::Identifier& s : t->supertypes)
+      if (!d_.vocabulary->find_type(s.name)) {
+        edge = &s;
+        break;
+      }
+    t = *std::find_if(pending.begin(), pending.end(),
+                      [&](const ast::TypeDecl* u) { return u->name.name == edge->name; });
+  }
+  const ast::TypeDecl* on_cycle = t;
+  for (const ast::Identifier& s : on_cycle->supertypes)
+    if (!d_.vocabulary->find_type(s.name)) {
+      edge = &s;
+      break;
+    }
+  fail(edge->location, "the supertypes of '" + on_cycle->name.name + "' form a cycle");
 }
 
 void Checker::declare_constants() {

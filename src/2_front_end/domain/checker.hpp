@@ -32,6 +32,9 @@ class Checker {
   // Declarations.
   void declare_domain();
   void declare_types();
+  /// No pending type can be added: an unknown supertype, or a cycle.
+  [[noreturn]] void fail_on_type_hierarchy(
+      const std::vector<const dsl::ast::TypeDecl*>& pending) const;
   void declare_constants();
   void declare_predicates();
   void claim_name(const dsl::ast::Identifier& id, const char* what);

@@ -288,7 +288,7 @@ requires(sizeof...(T) > 1) void get(Reader& r, T&... x) {
 
 void put(Writer& w, const model::Vocabulary& v) {
   w.u64(v.num_types());
-  for (TypeId t = 0; t < v.num_types(); ++t) put(w, v.type(t).name, v.type(t).supertype);
+  for (TypeId t = 0; t < v.num_types(); ++t) put(w, v.type(t).name, v.type(t).supertypes);
   w.u64(v.num_constants());
   for (ConstantId c = 0; c < v.num_constants(); ++c) put(w, v.constant(c).name, v.constant(c).type);
   w.u64(v.num_predicates());
@@ -298,16 +298,20 @@ void put(Writer& w, const model::Vocabulary& v) {
   }
 }
 
-// Ids are dense and given in order, so adding in id order gives every name its original id.
+// Ids are dense and given in order, so adding in id order gives every name its original id. A
+// supertype may have a larger id than its subtype (Vocabulary::add_supertype), so the edges are
+// added once every type exists, each type's in its original order.
 std::shared_ptr<model::Vocabulary> get_vocabulary(Reader& r) {
   auto v = std::make_shared<model::Vocabulary>();
   const std::size_t types = r.count(9);
+  std::vector<std::vector<TypeId>> supertypes(types);
   for (std::size_t i = 0; i < types; ++i) {
     std::string name;
-    std::optional<TypeId> super;
-    get(r, name, super);
-    v->add_type(std::move(name), super);
+    get(r, name, supertypes[i]);
+    v->add_type(std::move(name));
   }
+  for (std::size_t i = 0; i < types; ++i)
+    for (TypeId s : supertypes[i]) v->add_supertype(static_cast<TypeId>(i), s);
   const std::size_t constants = r.count(12);
   for (std::size_t i = 0; i < constants; ++i) {
     std::string name;

@@ -95,7 +95,7 @@ class Converter {
 
   ast::Item operator()(const x3ast::TypeDecl& node) const {
     ast::TypeDecl result{location(node), identifier(node.name), {}};
-    if (node.supertype) result.supertypes.push_back(identifier(*node.supertype));
+    for (const auto& super : node.supertypes) result.supertypes.push_back(identifier(super));
     return result;
   }
 

@@ -99,8 +99,8 @@ DescriptionView resolve(const AbstractionSettings& settings, const model::Vocabu
       listed[*t] = true;
     }
     for (TypeId t = 0; t < nt; ++t)
-      for (std::optional<TypeId> a = t; a; a = v.type(*a).supertype)
-        if (listed[*a]) {
+      for (TypeId a : v.ancestors(t))  // a listed type covers its subtypes through any path
+        if (listed[a]) {
           view.abstracted_type[t] = true;
           break;
         }

@@ -35,7 +35,17 @@ void write_vocabulary(std::ostream& out, const model::Vocabulary& vocabulary,
     const model::Type& type = vocabulary.type(static_cast<TypeId>(i));
     Json j;
     j["name"] = type.name;
-    j["supertype"] = type.supertype ? Json(vocabulary.type(*type.supertype).name) : Json(nullptr);
+    // One supertype or none: "supertype" as format version 2 always had it. Several: the list
+    // instead, so that a reader expecting one supertype fails rather than misreads the type.
+    if (type.supertypes.size() <= 1) {
+      j["supertype"] = type.supertypes.empty()
+                           ? Json(nullptr)
+                           : Json(vocabulary.type(type.supertypes.front()).name);
+    } else {
+      Json names = Json::array();
+      for (TypeId s : type.supertypes) names.push_back(vocabulary.type(s).name);
+      j["supertypes"] = std::move(names);
+    }
     return j;
   });
   out << ",\n";

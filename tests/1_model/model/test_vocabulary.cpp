@@ -65,6 +65,82 @@ TEST_CASE("duplicate names and unknown ids are rejected", "[vocabulary]") {
   CHECK_THROWS_AS(f.v->add_type("t", 99), VocabularyError);
 }
 
+namespace {
+
+std::vector<ConstantId> members(const Vocabulary& v, TypeId t) {
+  auto m = v.constants_of(t);
+  return {m.begin(), m.end()};
+}
+
+}  // namespace
+
+TEST_CASE("a type with several supertypes belongs to each, its constants once", "[vocabulary]") {
+  // A diamond: sub < cell, level; cell < place; level < place.
+  Vocabulary v;
+  const TypeId place = v.add_type("place");
+  const TypeId cell = v.add_type("cell", place);
+  const TypeId level = v.add_type("level", place);
+  const TypeId sub = v.add_type("sub", cell);
+  v.add_supertype(sub, level);
+  const ConstantId c1 = v.add_constant("c1", cell);
+  const ConstantId s1 = v.add_constant("s1", sub);
+  const ConstantId l1 = v.add_constant("l1", level);
+  const ConstantId s2 = v.add_constant("s2", sub);
+  CHECK(v.type(sub).supertypes == std::vector<TypeId>{cell, level});
+  CHECK(members(v, place) == std::vector<ConstantId>{c1, s1, l1, s2});  // each once, id order
+  CHECK(members(v, cell) == std::vector<ConstantId>{c1, s1, s2});
+  CHECK(members(v, level) == std::vector<ConstantId>{s1, l1, s2});
+  CHECK(members(v, sub) == std::vector<ConstantId>{s1, s2});
+  CHECK(v.is_subtype(sub, level));
+  CHECK(v.is_subtype(sub, place));
+  CHECK_FALSE(v.is_subtype(cell, level));
+  CHECK(std::vector<TypeId>(v.ancestors(sub).begin(), v.ancestors(sub).end()) ==
+        std::vector<TypeId>{place, cell, level, sub});
+  CHECK(v.position_in(level, l1) == 1);
+  const PredicateId at = v.add_predicate("at", PredicateKind::state, {level});
+  CHECK_NOTHROW(v.check_atom({at, {s2}}));
+  CHECK_THROWS_WITH(v.check_atom({at, {c1}}),
+                    "argument 1 of 'at' must be of type 'level', but 'c1' is of type 'cell'");
+}
+
+TEST_CASE("a supertype added after the constants gives the order of one built at once",
+          "[vocabulary]") {
+  // A union type made after its members (PPDDL's `either`): same domains as declared upfront.
+  Vocabulary late;
+  const TypeId a = late.add_type("a");
+  const TypeId b = late.add_type("b");
+  late.add_constant("a1", a);
+  late.add_constant("b1", b);
+  late.add_constant("a2", a);
+  const TypeId sub = late.add_type("sub", a);
+  late.add_constant("s1", sub);
+  const TypeId either = late.add_type("either_a_b");
+  late.add_supertype(b, either);
+  late.add_supertype(a, either);
+  late.add_supertype(a, either);  // given twice, kept once
+  CHECK(late.type(a).supertypes == std::vector<TypeId>{either});
+  CHECK(members(late, either) == std::vector<ConstantId>{0, 1, 2, 3});
+  CHECK(late.is_subtype(sub, either));  // through a
+  late.add_constant("b2", b);
+  CHECK(members(late, either) == std::vector<ConstantId>{0, 1, 2, 3, 4});
+}
+
+TEST_CASE("a supertype that would close a cycle is rejected", "[vocabulary]") {
+  Vocabulary v;
+  const TypeId top = v.add_type("top");
+  const TypeId mid = v.add_type("mid", top);
+  const TypeId low = v.add_type("low", mid);
+  const TypeId other = v.add_type("other");
+  CHECK_THROWS_WITH(v.add_supertype(top, low),
+                    "making 'low' a supertype of 'top' would form a cycle");
+  CHECK_THROWS_AS(v.add_supertype(mid, mid), VocabularyError);
+  CHECK_THROWS_AS(v.add_supertype(mid, 99), VocabularyError);
+  v.add_supertype(other, top);  // not a cycle: other was a root
+  CHECK(v.is_subtype(other, top));
+  CHECK_FALSE(v.is_subtype(low, other));
+  CHECK(v.type(top).supertypes.empty());
+}
+
 TEST_CASE("atoms are checked for arity and argument types", "[vocabulary]") {
   Fixture f;
   CHECK_NOTHROW(f.v->check_atom({f.app_goal, {f.d1}}));

@@ -32,13 +32,19 @@ inline std::string dump(const std::optional<domain::SourceText>& t) {
   return t ? "[" + t->text + "]@" + where(t->start) : "none";
 }
 
+inline std::string supertypes_of(const model::Vocabulary& v, rmdp::TypeId t) {
+  std::string out;
+  for (rmdp::TypeId s : v.type(t).supertypes) out += (out.empty() ? "" : ",") + std::to_string(s);
+  return out;
+}
+
 inline std::string dump(const domain::Domain& d) {
   std::ostringstream o;
   const model::Vocabulary& v = *d.vocabulary;
   o << "domain " << d.name << " " << where(d.location) << "\n";
   for (rmdp::TypeId t = 0; t < v.num_types(); ++t)
     o << "type " << v.type(t).name << " "
-      << (v.type(t).supertype ? std::to_string(*v.type(t).supertype) : "-") << "\n";
+      << (v.type(t).supertypes.empty() ? "-" : supertypes_of(v, t)) << "\n";
   for (rmdp::ConstantId c = 0; c < v.num_constants(); ++c)
     o << "constant " << v.constant(c).name << " " << v.constant(c).type << "\n";
   for (rmdp::PredicateId p = 0; p < v.num_predicates(); ++p) {

@@ -70,6 +70,49 @@ TEST_CASE("types may be declared after their subtypes", "[checker]") {
                                  *d.vocabulary->find_type("place")));
 }
 
+TEST_CASE("a type may have several supertypes, declared in any order", "[checker]") {
+  // sub < cell, level where level comes last: a constant of sub is a cell and a level.
+  const std::string text =
+      corridor_with("type cell;\nconstants { 1..5 : cell; }",
+                    "type sub < cell, level; type cell < place; type place; type level < place;\n"
+                    "constants { 1..5 : cell; s1 : sub; l1 : level; }\nstatic on_level(level);\n"
+                    "facts { on_level(s1); on_level(l1); }");
+  const domain::Domain d = check_text(text);
+  const model::Vocabulary& v = *d.vocabulary;
+  const TypeId sub = *v.find_type("sub"), cell = *v.find_type("cell"),
+               level = *v.find_type("level"), place = *v.find_type("place");
+  CHECK(v.type(sub).supertypes == std::vector<TypeId>{cell, level});
+  CHECK(v.is_subtype(sub, place));
+  const auto cells = v.constants_of(cell), levels = v.constants_of(level);
+  CHECK(cells.size() == 6);                  // 1..5 and s1
+  CHECK(levels.size() == 2);                 // s1 and l1
+  CHECK(v.constants_of(place).size() == 7);  // s1 once
+  // Types are added once all their supertypes exist: place, cell, level, then sub.
+  CHECK(place == 0);
+  CHECK(sub == 3);
+  std::string wrong = text;
+  wrong.replace(wrong.find("on_level(l1)"), 12, "on_level(1)");
+  CHECK(error_of(wrong) ==
+        "5:32: type mismatch: argument 1 of 'on_level' must be of type "
+        "'level', but '1' is of type 'cell'");
+}
+
+TEST_CASE("errors in a list of supertypes", "[checker]") {
+  CHECK(error_of(corridor_with("type cell;", "type cell < room, place; type room;")) ==
+        "2:19: unknown type 'place'");
+  CHECK(error_of(corridor_with("type cell;", "type cell < room, room; type room;")) ==
+        "2:19: 'room' is listed twice as a supertype of 'cell'");
+  // The cycle is reported at a type on it, not at a type that only leads to it.
+  CHECK(
+      error_of(corridor_with("type cell;", "type cell < a, b; type a; type b < c; type c < b;")) ==
+      "2:36: the supertypes of 'b' form a cycle");
+  CHECK(error_of(corridor_with("type cell;", "type cell < a; type a < b, cell; type b;")) ==
+        "2:13: the supertypes of 'cell' form a cycle");
+  // An unknown name is reported even when a cycle would be found first.
+  CHECK(error_of(corridor_with("type cell;", "type cell < a; type a < cell; type x < y;")) ==
+        "2:40: unknown type 'y'");
+}
+
 TEST_CASE("a domain holds at most 1,000,000 constants", "[checker][limits]") {
   // Three ranges, each under the range limit, exceed the domain's limit at the third.
   const std::string many = corridor_with("constants { 1..5 : cell; }",

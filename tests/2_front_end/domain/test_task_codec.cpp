@@ -33,6 +33,16 @@ TEST_CASE("a compiled task survives encode and decode on every shipped domain", 
   auto paths = shipped_domains();
   REQUIRE(paths.size() >= 3);
   paths.push_back(test::write_domain("codec", test::corridor_domain()));
+  // Several supertypes, one of them declared after its subtype.
+  paths.push_back(test::write_domain("codec-lift", R"(domain lift;
+type place; type landing < cell, level; type cell < place; type level < place;
+constants { c1 : cell; l1, l2 : landing; top : level; }
+fluent at(place);
+action ride(level);
+action ride(To: level) { pre {| at(F), F \== To |}; outcome 1 { add at(To); del at(F); } }
+goal {| at(top) |};
+initial { 1: at(c1); }
+)"));
   for (const auto& path : paths) {
     INFO(path.string());
     const domain::Domain d = domain::load_domain(path.string());

@@ -96,6 +96,7 @@ void note_features(const ast::File& file, std::set<std::string>& seen) {
           if constexpr (std::is_same_v<T, ast::TypeDecl>) {
             seen.insert("type");
             if (!node.supertypes.empty()) seen.insert("supertype");
+            if (node.supertypes.size() > 1) seen.insert("several supertypes");
           }
           if constexpr (std::is_same_v<T, ast::Constants>) {
             seen.insert("constants");
@@ -159,6 +160,7 @@ TEST_CASE("every ```rmdp block of docs/dsl.md is a syntactically valid domain fi
                                             "include",
                                             "type",
                                             "supertype",
+                                            "several supertypes",
                                             "constants",
                                             "range",
                                             "decl fluent",

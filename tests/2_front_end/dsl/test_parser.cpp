@@ -318,6 +318,19 @@ TEST_CASE("parse_text leaves includes unresolved", "[dsl][parser]") {
   CHECK(kb.code.text.empty());
 }
 
+TEST_CASE("a type may list several supertypes", "[dsl][parser]") {
+  const ast::File file = parse_text("type sub < cell, level ,place;", "t.rmdp");
+  const auto& t = item<ast::TypeDecl>(file, 0);
+  REQUIRE(t.supertypes.size() == 3);
+  CHECK(t.supertypes[0] == ast::Identifier{"cell", {"t.rmdp", 1, 12}});
+  CHECK(t.supertypes[1] == ast::Identifier{"level", {"t.rmdp", 1, 18}});
+  CHECK(t.supertypes[2].name == "place");
+  CHECK_THROWS_WITH(parse_text("type sub < cell,;", "t.rmdp"),
+                    Catch::Matchers::Contains("1:17: error: expected a type name"));
+  CHECK_THROWS_WITH(parse_text("type sub < cell level;", "t.rmdp"),
+                    Catch::Matchers::Contains("1:17: error: expected '<' or ';'"));
+}
+
 TEST_CASE("ranges: integer, prefixed and zero-padded, and bounds may be equal", "[dsl][parser]") {
   const ast::File file = parse_text("constants { 7..7 x8..x11 p08..p10 : t; }", "r.rmdp");
   const auto& items = item<ast::Constants>(file, 0).groups.at(0).items;

@@ -54,6 +54,28 @@ TEST_CASE("settings: the names of the semantics, substitutions and action variab
   CHECK(AbstractionSettings{}.action_variables == ActionVariables::fresh);
 }
 
+TEST_CASE("an abstracted type covers its subtypes through any of their supertypes", "[settings]") {
+  // landing < cell, level: abstracting level abstracts the landings, not the other cells.
+  model::Vocabulary v;
+  const TypeId cell = v.add_type("cell");
+  const TypeId level = v.add_type("level");
+  const TypeId landing = v.add_type("landing", cell);
+  v.add_supertype(landing, level);
+  const ConstantId c1 = v.add_constant("c1", cell);
+  const ConstantId l1 = v.add_constant("l1", landing);
+  const ConstantId top = v.add_constant("top", level);
+  v.add_predicate("at", model::PredicateKind::state, {cell});
+  AbstractionSettings s;
+  s.abstracted_types = std::vector<std::string>{"level"};
+  const DescriptionView view = resolve(s, v);
+  CHECK(view.abstracted_constant[l1]);
+  CHECK(view.abstracted_constant[top]);
+  CHECK_FALSE(view.abstracted_constant[c1]);
+  s.abstracted_types = std::vector<std::string>{"cell"};
+  CHECK(resolve(s, v).abstracted_constant[l1]);
+  CHECK_FALSE(resolve(s, v).abstracted_constant[top]);
+}
+
 TEST_CASE("settings resolve against the vocabulary and the observed mask", "[settings][errors]") {
   const auto v = test::navigation_vocabulary();
   AbstractionSettings s;

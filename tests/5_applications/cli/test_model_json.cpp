@@ -51,6 +51,28 @@ TEST_CASE("the export lists the vocabulary", "[cli][json]") {
     {"name": "stay", "kind": "action", "arguments": [], "observed": false}])j"));
 }
 
+TEST_CASE("a type with several supertypes lists them instead of one supertype", "[cli][json]") {
+  rmdp::test::ChainVocabulary v(2);
+  const rmdp::TypeId cell = *v.vocabulary->find_type("cell");
+  const rmdp::TypeId level = v.vocabulary->add_type("level");
+  const rmdp::TypeId landing = v.vocabulary->add_type("landing", cell);
+  v.vocabulary->add_supertype(landing, level);
+  rmdp::model::TabularRmdpBuilder b(v.states, v.actions);
+  b.add_state(v.state(0), 0.0, false);
+  b.add_state(v.state(1), 1.0, true);
+  b.add_action(v.actions->id({*v.vocabulary->find_predicate("right"), {}}));
+  b.add_transition(0, 0, 1, 1.0);
+  b.set_initial({1.0, 0.0});
+  b.set_discount(0.9);
+  b.set_horizon(10);
+  std::vector<bool> observed(v.vocabulary->num_predicates(), true);
+  const rmdp::model::Task task{"lift", {}, b.build(), observed};
+  CHECK(export_json(task).at("vocabulary").at("types") == json::parse(R"j([
+    {"name": "cell", "supertype": null},
+    {"name": "level", "supertype": null},
+    {"name": "landing", "supertypes": ["cell", "level"]}])j"));
+}
+
 TEST_CASE("the export has every state, action, initial probability and transition", "[cli][json]") {
   const auto task = chain_task(3);
   const auto& model = task.model;

@@ -15,10 +15,12 @@ namespace rmdp::model {
 /// Whether a predicate belongs to P_S (describes states) or P_A (names actions), Section 2.
 enum class PredicateKind { state, action };
 
-/// A type of constants; a type may refine a supertype (e.g. `door` < `object`).
+/// A type of constants; a type may refine one or several supertypes (e.g. `door` < `object`,
+/// `sub` < `cell`, `level`): the types form a directed acyclic graph.
 struct Type {
   std::string name;
-  std::optional<TypeId> supertype;
+  /// The direct supertypes, in the order they were given (empty for a root type).
+  std::vector<TypeId> supertypes;
 };
 
 /// A constant of C (an object of the environment) with its most specific type.
@@ -48,9 +50,11 @@ struct Atom {
 /// The finite, typed relational vocabulary Sigma = C u P_S u P_A of Section 2, with every name
 /// interned to a dense id. Types, constants and predicates each have their own name space.
 ///
-/// The vocabulary only grows: a supertype must exist before its subtypes, and the constants of each
-/// type (including those of its subtypes) are kept in id order, so that the domain of a type is
-/// always available without a separate "freeze" step.
+/// The vocabulary only grows: a type is added with at most one supertype, which must exist, and may
+/// gain further supertypes later (add_supertype), in any order as long as no cycle forms. The
+/// constants of each type (including those of its subtypes, through any path, each once) are kept
+/// in id order, so that the domain of a type is always available without a separate "freeze"
+/// step, and its order does not depend on how the hierarchy was built.
 class Vocabulary {
  public:
   Vocabulary();
@@ -62,6 +66,11 @@ class Vocabulary {
 
   /// Adds a type; throws VocabularyError on a duplicate name or an unknown supertype.
   TypeId add_type(std::string name, std::optional<TypeId> supertype = std::nullopt);
+  /// Makes `supertype` a further direct supertype of `type` (both may have constants already):
+  /// the constants of `type` join constants_of() of `supertype` and of its ancestors. A supertype
+  /// given twice is kept once. Throws VocabularyError on an unknown id or when `supertype` is
+  /// `type` or one of its subtypes (a cycle).
+  void add_supertype(TypeId type, TypeId supertype);
   /// Adds a constant of `type`; throws VocabularyError on a duplicate name or an unknown type.
   ConstantId add_constant(std::string name, TypeId type);
   /// Adds a predicate; throws VocabularyError on a duplicate name or an unknown argument type.
@@ -80,8 +89,10 @@ class Vocabulary {
   std::optional<ConstantId> find_constant(std::string_view name) const;
   std::optional<PredicateId> find_predicate(std::string_view name) const;
 
-  /// True when `type` is `ancestor` or one of its (transitive) subtypes.
+  /// True when `type` is `ancestor` or one of its (transitive) subtypes, through any path.
   bool is_subtype(TypeId type, TypeId ancestor) const;
+  /// `type` and all its (transitive) supertypes, in increasing id order.
+  std::span<const TypeId> ancestors(TypeId type) const { return ancestors_.at(type); }
   /// The constants whose type is `type` or a subtype of it, in increasing id order.
   std::span<const ConstantId> constants_of(TypeId type) const { return members_.at(type); }
   /// Position of `constant` in constants_of(type), or nullopt when it is not of that type.
@@ -98,6 +109,7 @@ class Vocabulary {
   std::vector<Constant> constants_;
   std::vector<Predicate> predicates_;
   std::vector<std::vector<ConstantId>> members_;  // per type, including subtypes' constants
+  std::vector<std::vector<TypeId>> ancestors_;    // per type, itself included, sorted
   // Name -> id of the types, constants and predicates, behind a pointer so that this header needs
   // no hash map (it is part of every model's headers). Never null, except in a moved-from object.
   struct NameIndex;

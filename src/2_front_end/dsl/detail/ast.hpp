@@ -46,7 +46,7 @@ struct Include : x3::position_tagged {
 
 struct TypeDecl : x3::position_tagged {
   Ident name;
-  boost::optional<Ident> supertype;
+  std::vector<Ident> supertypes;
 };
 
 struct ConstItem : x3::position_tagged {

@@ -8,7 +8,7 @@
 
 BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::Domain, name)
 BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::Include, path)
-BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::TypeDecl, name, supertype)
+BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::TypeDecl, name, supertypes)
 BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::ConstItem, first, last)
 BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::ConstGroup, items, type)
 BOOST_FUSION_ADAPT_STRUCT(rmdp::dsl::detail::x3ast::Constants, groups)

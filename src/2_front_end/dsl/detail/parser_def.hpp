@@ -395,7 +395,7 @@ BOOST_SPIRIT_DEFINE(type_names, signatures, const_items, constant_list, predicat
 
 auto const domain_def = keyword("domain") > identifier > token(";");
 auto const include_def = keyword("include") > string_literal > token(";");
-auto const type_decl_def = keyword("type") > type_name > -(x3::lit('<') > type_name) >
+auto const type_decl_def = keyword("type") > type_name > -(x3::lit('<') > type_names) >
                            token(";", "'<' or ';'");
 
 auto const const_item_def = constant >> -(x3::lit("..") > constant);

@@ -38,6 +38,25 @@ inline std::string supertypes_of(const model::Vocabulary& v, rmdp::TypeId t) {
   return out;
 }
 
+// A nested effect block, one statement a line, indented by its depth.
+inline void dump(std::ostream& o, const std::vector<domain::EffectSchema>& effects, int depth) {
+  for (const auto& e : effects) {
+    o << std::string(static_cast<std::size_t>(2 * depth), ' ') << "effect "
+      << static_cast<int>(e.kind) << " " << where(e.location) << " " << hex(e.reward) << " "
+      << dump(std::optional<domain::SourceText>(e.condition));
+    for (const auto& t : e.atoms) o << " " << dump(t);
+    for (const auto& v : e.variables)
+      o << " " << v.name << ":" << v.type << "@" << where(v.location);
+    o << "\n";
+    dump(o, e.effects, depth + 1);
+    for (const auto& b : e.branches) {
+      o << std::string(static_cast<std::size_t>(2 * depth + 1), ' ') << "branch "
+        << hex(b.probability) << " " << where(b.location) << "\n";
+      dump(o, b.effects, depth + 1);
+    }
+  }
+}
+
 inline std::string dump(const domain::Domain& d) {
   std::ostringstream o;
   const model::Vocabulary& v = *d.vocabulary;
@@ -84,14 +103,22 @@ inline std::string dump(const domain::Domain& d) {
       for (const auto& t : out.add) o << " +" << dump(t);
       for (const auto& t : out.del) o << " -" << dump(t);
       o << "\n";
+      dump(o, out.effects, 2);
     }
   }
   for (const auto& r : d.state_rewards)
     o << "reward " << hex(r.value) << " " << where(r.location) << " "
       << dump(std::optional<domain::SourceText>(r.condition)) << "\n";
-  for (const auto& r : d.action_rewards)
-    o << "action reward " << hex(r.value) << " " << r.action << " " << where(r.location) << "\n";
+  for (const auto& r : d.action_rewards) {
+    o << "action reward " << hex(r.value) << " " << r.action << " " << where(r.location) << " "
+      << dump(r.condition);
+    for (const auto& t : r.arguments)
+      o << " " << (t.is_variable ? "?" + t.variable : std::to_string(t.constant));
+    o << "\n";
+  }
   o << "goal " << dump(d.goal) << "\n";
+  for (const auto& t : d.terminals)
+    o << "terminal " << dump(std::optional<domain::SourceText>(t)) << "\n";
   o << "initial " << d.initial.uniform << " " << where(d.initial.location) << " "
     << dump(d.initial.where);
   for (const auto& t : d.initial.templates) o << " " << dump(t);
@@ -121,7 +148,7 @@ inline std::string dump(const domain::CompiledTask& t) {
   for (rmdp::ActionId a = 0; a < m.num_actions(); ++a) o << "a " << m.action_name(a) << "\n";
   for (rmdp::StateId st = 0; st < m.num_states(); ++st) {
     o << "s " << m.state_name(st) << " r " << hex(m.state_reward(st)) << " g " << m.is_goal(st)
-      << " b0 " << hex(m.initial_distribution()[st]) << "\n";
+      << " t " << m.is_terminal(st) << " b0 " << hex(m.initial_distribution()[st]) << "\n";
     for (std::size_t k = 0; k < m.allowed_actions(st).size(); ++k) {
       o << "  " << m.allowed_actions(st)[k] << ":";
       for (const model::Outcome& out : m.outcomes(m.pair_begin(st) + k))

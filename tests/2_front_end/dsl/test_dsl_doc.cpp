@@ -96,6 +96,7 @@ void note_features(const ast::File& file, std::set<std::string>& seen) {
           if constexpr (std::is_same_v<T, ast::TypeDecl>) {
             seen.insert("type");
             if (!node.supertypes.empty()) seen.insert("supertype");
+            if (node.supertypes.size() > 1) seen.insert("several supertypes");
           }
           if constexpr (std::is_same_v<T, ast::Constants>) {
             seen.insert("constants");
@@ -164,6 +165,7 @@ TEST_CASE("every ```rmdp block of docs/dsl.md is a syntactically valid domain fi
                                             "include",
                                             "type",
                                             "supertype",
+                                            "several supertypes",
                                             "constants",
                                             "range",
                                             "decl fluent",
@@ -217,7 +219,7 @@ TEST_CASE("the ```ebnf block of docs/dsl.md defines exactly the rules of the DSL
       "observe",   "facts",          "ground_atom",   "kb",         "constraint",
       "action",    "param",          "effects",       "outcome",    "atom",
       "term",      "reward",         "terminal",      "goal",       "initial",
-      "discount",  "horizon",        "parameter"};
+      "discount",  "horizon",        "parameter",  "amount"};
   std::set<std::string> names;
   for (const auto& [name, count] : defined) {
     names.insert(name);

@@ -277,3 +277,41 @@ TEST_CASE("errors in a when condition name its place in the .rmdp file", "[compi
   CHECK_THAT(error("when {| nowhere(1) |} { add b; }"),
              Catch::Contains("effects.rmdp:5:") && Catch::Contains("nowhere"));
 }
+
+TEST_CASE("the example of docs/dsl.md has the outcomes the page gives", "[compiler][effects]") {
+  const std::string text = R"(domain boxes;
+type cell;
+type box;
+constants { c1..c3 : cell; b1, b2 : box; }
+fluent at(cell), on(box, cell), wet(box), wet_floor(cell), slipped;
+static next(cell, cell);
+facts { next(c1, c2); next(c2, c3); }
+action carry(X: cell, Y: cell) {
+  pre {| at(X), next(X, Y) |};
+  outcome 1 {
+    reward -1;
+    probabilistic {
+      0.8 {
+        del at(X); add at(Y);
+        forall (B: box) {
+          when {| on(B, X) |} {
+            del on(B, X); add on(B, Y);
+            when {| wet_floor(Y) |} { probabilistic { 0.5 { add wet(B); } } }
+          }
+        }
+      }
+      0.2 { add slipped; reward -2; }
+    }
+  }
+}
+goal {| on(b1, c3), on(b2, c3) |};
+initial { 1: at(c1), on(b1, c1), on(b2, c1), wet_floor(c2); }
+)";
+  const std::string moved = "at(c2) ∧ on(b1,c2) ∧ on(b2,c2)";
+  check_rows(initial_rows(compile_text(text)),
+             {{"at(c1) ∧ on(b1,c1) ∧ on(b2,c1) ∧ wet_floor(c2) ∧ slipped", 0.2, -3.0},
+              {moved + " ∧ wet(b1) ∧ wet(b2) ∧ wet_floor(c2)", 0.2, -1.0},
+              {moved + " ∧ wet(b1) ∧ wet_floor(c2)", 0.2, -1.0},
+              {moved + " ∧ wet(b2) ∧ wet_floor(c2)", 0.2, -1.0},
+              {moved + " ∧ wet_floor(c2)", 0.2, -1.0}});
+}

@@ -85,6 +85,27 @@ std::vector<Block> blocks_tagged(const std::vector<Block>& blocks, const std::st
   return selected;
 }
 
+// The nested effect statements of a block ("effect when", ...), recursively.
+void note_effects(const std::vector<ast::Effect>& effects, std::set<std::string>& seen) {
+  for (const ast::Effect& e : effects) {
+    if (std::holds_alternative<ast::AddEffect>(e.node)) seen.insert("effect add");
+    if (std::holds_alternative<ast::DelEffect>(e.node)) seen.insert("effect del");
+    if (std::holds_alternative<ast::RewardEffect>(e.node)) seen.insert("effect reward");
+    if (const auto* w = std::get_if<ast::WhenEffect>(&e.node)) {
+      seen.insert("effect when");
+      note_effects(w->effects, seen);
+    }
+    if (const auto* f = std::get_if<ast::ForallEffect>(&e.node)) {
+      seen.insert("effect forall");
+      note_effects(f->effects, seen);
+    }
+    if (const auto* p = std::get_if<ast::ProbabilisticEffect>(&e.node)) {
+      seen.insert("effect probabilistic");
+      for (const auto& b : p->branches) note_effects(b.effects, seen);
+    }
+  }
+}
+
 // What the rmdp blocks demonstrate, to check that every construct has a parsed example.
 void note_features(const ast::File& file, std::set<std::string>& seen) {
   for (const ast::Item& item : file.items) {
@@ -115,6 +136,7 @@ void note_features(const ast::File& file, std::set<std::string>& seen) {
             seen.insert(node.outcome_generator ? "action computed outcomes"
                                                : "action listed outcomes");
             if (node.precondition) seen.insert("pre");
+            for (const auto& o : node.outcomes) note_effects(o.effects, seen);
           }
           if constexpr (std::is_same_v<T, ast::Reward>) {
             if (!node.action) seen.insert("reward when");
@@ -179,6 +201,12 @@ TEST_CASE("every ```rmdp block of docs/dsl.md is a syntactically valid domain fi
                                             "action listed outcomes",
                                             "action computed outcomes",
                                             "pre",
+                                            "effect add",
+                                            "effect del",
+                                            "effect reward",
+                                            "effect when",
+                                            "effect forall",
+                                            "effect probabilistic",
                                             "reward when",
                                             "reward on",
                                             "reward on pattern",
@@ -215,9 +243,9 @@ TEST_CASE("the ```ebnf block of docs/dsl.md defines exactly the rules of the DSL
       "file",      "item",           "domain",        "include",    "type",
       "constants", "constant_group", "constant_item", "predicates", "signature",
       "observe",   "facts",          "ground_atom",   "kb",         "constraint",
-      "action",    "param",          "effects",       "outcome",    "atom",
-      "term",      "reward",         "terminal",      "goal",       "initial",
-      "discount",  "horizon",        "parameter"};
+      "action",    "param",          "effects",       "outcome",    "effect",
+      "branch",    "atom",           "term",          "reward",     "terminal",
+      "goal",      "initial",        "discount",      "horizon",    "parameter"};
   std::set<std::string> names;
   for (const auto& [name, count] : defined) {
     names.insert(name);

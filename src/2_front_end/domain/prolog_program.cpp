@@ -183,7 +183,9 @@ class ProgramWriter {
       all.insert(all.end(), effect_variables_[k].begin(), effect_variables_[k].end());
       add_clause(generated::listed_action(k), all.empty() ? "" : "(" + join(all, ", ") + ")",
                  join(guards, ", "), pre, "the precondition of " + action, a.location);
-      derived_goals_.push_back(generated::listed_action(k) + "/" + std::to_string(all.size()));
+      // An action with when conditions is answered by their clause, which calls this one.
+      if (!has_conditions(k))
+        derived_goals_.push_back(generated::listed_action(k) + "/" + std::to_string(all.size()));
     }
   }
 
@@ -203,6 +205,12 @@ class ProgramWriter {
                                               whens.begin() + static_cast<std::ptrdiff_t>(last)));
       first = last;
     }
+  }
+
+  bool has_conditions(std::size_t k) const {
+    const auto whens = when_effects(d_);
+    return std::any_of(whens.begin(), whens.end(),
+                       [&](const WhenEffect& w) { return w.action == k; });
   }
 
   void add_when_clause(std::size_t k, const std::vector<WhenEffect>& whens) {
@@ -253,9 +261,13 @@ class ProgramWriter {
       body += lead + c.text + closing(j);
       line += static_cast<std::size_t>(std::count(c.text.begin(), c.text.end(), '\n')) + 1;
     }
+    // The first disjunct, J = -1, answers every ground action allowed, with its effect variables.
+    std::string allowed = generated::when_number + " = -1";
+    for (std::size_t i = 0; i < depth; ++i)
+      allowed += ", " + forall_slot(i) + " = " + generated::when_number;
     const std::string guards = "'" + generated::listed_action(k) + "'" +
                                (bound.empty() ? "" : "(" + join(bound, ", ") + ")") + ", (" +
-                               opening(0);
+                               allowed + " ; " + opening(0);
     add_clause(generated::when_condition(k), "(" + join(head, ", ") + ")", guards,
                SourceText{body, c0.start},
                "the condition of a when of action '" + v_.predicate(a.predicate).name + "'",

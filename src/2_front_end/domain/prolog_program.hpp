@@ -34,7 +34,9 @@ inline std::string computed_action(std::size_t k) {
 /// The `when` conditions of action k with listed outcomes: its parameters, its effect variables,
 /// the number J of the condition among the action's (in the order of when_effects()), then the
 /// condition's enclosing forall variables, outermost first, padded with J to the action's deepest
-/// nesting; true for the ground actions allowed in the state whose condition J holds there.
+/// nesting; true for the ground actions allowed in the state whose condition J holds there, and,
+/// with J = -1, for every ground action allowed (the state query asks this predicate instead of
+/// listed_action(k), so that the precondition runs once).
 inline std::string when_condition(std::size_t k) {
   return "$rmdp_when_" + std::to_string(k);
 }

@@ -131,23 +131,14 @@ std::map<StateExpander::GroundAction, std::vector<ConstantId>> StateExpander::re
   for (const kb::GroundAtom& g : atoms_) {
     const std::uintptr_t h = g.predicate.handle();
     if (auto w = sym.when_condition.find(h); w != sym.when_condition.end()) {
-      record_condition(g, w->second, fluents);
+      record_condition(g, w->second, fluents, listed);
     } else if (h == sym.goal) {
       goal = true;
     } else if (read_reward_or_terminal(s, g, fluents)) {
     } else if (auto r = sym.reward.find(h); r != sym.reward.end()) {
       reward += d_.state_rewards[r->second].value;
     } else if (auto a = sym.listed_action.find(h); a != sym.listed_action.end()) {
-      const std::size_t k = a->second, m = d_.actions[k].parameters.size();
-      const std::vector<ConstantId> args = constants_of(g, fluents);
-      std::vector<ConstantId> params(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(m));
-      std::vector<ConstantId> bound(args.begin() + static_cast<std::ptrdiff_t>(m), args.end());
-      auto [it, fresh] = listed.emplace(std::make_pair(k, params), bound);
-      if (!fresh && it->second != bound)
-        throw DomainError(d_.actions[k].location,
-                          "the precondition of " + action_name(k, params) +
-                              " binds its effect variables in two ways in state " +
-                              describe(fluents) + ": the effects must be determined by the action");
+      add_listed(listed, a->second, constants_of(g, fluents), fluents);
     } else if (auto p = sym.symbol_predicate.find(h); p != sym.symbol_predicate.end()) {
       description.push_back(atom_id(p->second, constants_of(g, fluents), d_.declared_at[p->second],
                                     "derived atom " + c_.engine.to_string(g)));
@@ -173,6 +164,21 @@ bool StateExpander::read_reward_or_terminal(std::size_t s, const kb::GroundAtom&
     return true;
   }
   return false;
+}
+
+// A ground action allowed in the state, with its effect variables (`args`: both).
+void StateExpander::add_listed(std::map<GroundAction, std::vector<ConstantId>>& listed,
+                               std::size_t k, const std::vector<ConstantId>& args,
+                               const FluentSet& fluents) const {
+  const std::size_t m = d_.actions[k].parameters.size();
+  std::vector<ConstantId> params(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(m));
+  std::vector<ConstantId> bound(args.begin() + static_cast<std::ptrdiff_t>(m), args.end());
+  auto [it, fresh] = listed.emplace(std::make_pair(k, params), bound);
+  if (!fresh && it->second != bound)
+    throw DomainError(d_.actions[k].location,
+                      "the precondition of " + action_name(k, params) +
+                          " binds its effect variables in two ways in state " + describe(fluents) +
+                          ": the effects must be determined by the action");
 }
 
 // The arguments of an answer of a derived predicate or of an action's precondition.
@@ -235,15 +241,18 @@ void StateExpander::add_listed_outcomes(
 
 // ---- nested effects ----------------------------------------------------------------------------
 
-// An answer of action k's when conditions: the ground action, the condition's number among the
-// action's, and the forall binding for which it holds.
+// An answer of action k's when conditions: the ground action, the condition's number J among the
+// action's (-1: the ground action is allowed, whatever its conditions), and the forall binding
+// for which condition J holds.
 void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t k,
-                                     const FluentSet& fluents) {
+                                     const FluentSet& fluents,
+                                     std::map<GroundAction, std::vector<ConstantId>>& listed) {
   const std::size_t bound = d_.actions[k].parameters.size() + c_.program.effect_variables[k].size();
-  const kb::Constant& number = g.args[bound];
-  const std::size_t w = when_base_[k] + static_cast<std::size_t>(number.as_integer());
-  const std::size_t depth = effects_.forall_depth(w);
-  std::vector<ConstantId>& row = effects_.record_condition(w);
+  const std::int64_t number = g.args[bound].as_integer();
+  const std::size_t w = when_base_[k] + static_cast<std::size_t>(std::max<std::int64_t>(0, number));
+  const std::size_t depth = number < 0 ? 0 : effects_.forall_depth(w);
+  std::vector<ConstantId>& row = number < 0 ? effect_binding_ : effects_.record_condition(w);
+  row.clear();
   for (std::size_t i = 0; i < bound + 1 + depth; ++i) {
     if (i == bound) continue;
     const kb::Constant& c = g.args[i];
@@ -254,11 +263,12 @@ void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t k,
       throw DomainError(
           d_.actions[k].location,
           "the precondition of action '" + v_.predicate(d_.actions[k].predicate).name +
-              "' binds an effect variable to '" + value +
+              "' binds a parameter or effect variable to '" + value +
               "', which is not a constant of the domain (in state " + describe(fluents) + ")");
     }
     row.push_back(*id);
   }
+  if (number < 0) add_listed(listed, k, effect_binding_, fluents);
 }
 
 // The outcomes of the effect trees, merged by successor state: the model holds one R(s, a, s'), so

@@ -84,7 +84,10 @@ class StateExpander {
   void add_effect_outcomes(std::size_t s, const FluentSet& fluents, std::size_t k,
                            const std::vector<ConstantId>& params,
                            const std::vector<ConstantId>& bound);
-  void record_condition(const kb::GroundAtom& g, std::size_t k, const FluentSet& fluents);
+  void record_condition(const kb::GroundAtom& g, std::size_t k, const FluentSet& fluents,
+                        std::map<GroundAction, std::vector<ConstantId>>& listed);
+  void add_listed(std::map<GroundAction, std::vector<ConstantId>>& listed, std::size_t k,
+                  const std::vector<ConstantId>& args, const FluentSet& fluents) const;
 
   std::string describe(const FluentSet& fluents) const;
   std::string action_name(std::size_t k, const std::vector<ConstantId>& args) const;

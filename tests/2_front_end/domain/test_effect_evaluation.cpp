@@ -315,3 +315,25 @@ initial { 1: at(c1), on(b1, c1), on(b2, c1), wet_floor(c2); }
               {moved + " ∧ wet(b2) ∧ wet_floor(c2)", 0.2, -1.0},
               {moved + " ∧ wet_floor(c2)", 0.2, -1.0}});
 }
+
+TEST_CASE("an effect variable that the precondition leaves unbound is an error with effects too",
+          "[compiler][effects][errors]") {
+  const std::string text = R"(domain ub;
+type cell;
+constants { c1, c2 : cell; }
+fluent at(cell), seen(cell);
+action look {
+  pre {| at(X) |}
+  outcome 1 { when {| at(X) |} { add seen(Z); } }
+}
+goal {| seen(c1) |};
+initial { 1: at(c1); }
+)";
+  try {
+    compile_text(text);
+    FAIL("no error");
+  } catch (const domain::DomainError& e) {
+    CHECK(e.location().line == 5);
+    CHECK_THAT(e.message(), Catch::Contains("variable Z of look is not bound by the precondition"));
+  }
+}

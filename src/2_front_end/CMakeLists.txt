@@ -33,10 +33,10 @@ target_compile_definitions(rmdp_kb PRIVATE RMDP_SWIPL_EXECUTABLE="${SWIPL_EXECUT
 
 # Checked domains and their compilation into tasks (in-process, or confined in a child).
 rmdp_add_library(domain LAYER front_end
-  SOURCES domain/domain.cpp domain/checker.cpp domain/checker_effects.cpp domain/prolog_text.cpp domain/task_parameters.cpp
-          domain/prolog_program.cpp domain/kb_messages.cpp domain/kb_symbols.cpp
-          domain/state_space.cpp domain/state_expansion.cpp domain/effect_evaluation.cpp
-          domain/compiler.cpp
+  SOURCES domain/domain.cpp domain/checker.cpp domain/checker_effects.cpp domain/prolog_text.cpp
+          domain/task_parameters.cpp domain/prolog_program.cpp domain/kb_messages.cpp
+          domain/kb_symbols.cpp domain/state_space.cpp domain/state_expansion.cpp
+          domain/state_expansion_effects.cpp domain/effect_evaluation.cpp domain/compiler.cpp
           domain/reachability.cpp domain/task_codec.cpp domain/confined_compile.cpp
           domain/load_task.cpp
   PEERS dsl kb

@@ -27,7 +27,8 @@ function(rmdp_fuzz_target name)
   endif()
 endfunction()
 
-file(GLOB _rmdp_fuzz_dsl_seeds "${PROJECT_SOURCE_DIR}/domains/*.rmdp" "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/data/*.rmdp")
+file(GLOB _rmdp_fuzz_dsl_seeds "${PROJECT_SOURCE_DIR}/domains/*.rmdp" "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/data/*.rmdp"
+  "${PROJECT_SOURCE_DIR}/fuzz/seeds/dsl/*.rmdp")
 file(GLOB _rmdp_fuzz_kb_seeds "${PROJECT_SOURCE_DIR}/kb/*.pl")
 
 rmdp_fuzz_target(dsl SOURCE fuzz_dsl.cpp DEPENDS rmdp::dsl rmdp::domain SEEDS ${_rmdp_fuzz_dsl_seeds})

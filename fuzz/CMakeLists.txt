@@ -31,6 +31,8 @@ file(GLOB _rmdp_fuzz_dsl_seeds "${PROJECT_SOURCE_DIR}/domains/*.rmdp" "${PROJECT
 file(GLOB _rmdp_fuzz_kb_seeds "${PROJECT_SOURCE_DIR}/kb/*.pl")
 
 rmdp_fuzz_target(dsl SOURCE fuzz_dsl.cpp DEPENDS rmdp::dsl rmdp::domain SEEDS ${_rmdp_fuzz_dsl_seeds})
+file(GLOB _rmdp_fuzz_ppddl_seeds "${PROJECT_SOURCE_DIR}/domains/ppddl/*.pddl" "${PROJECT_SOURCE_DIR}/tests/2_front_end/ppddl/diagnostics/*.input")
+rmdp_fuzz_target(ppddl SOURCE fuzz_ppddl.cpp DEPENDS rmdp::ppddl rmdp::domain SEEDS ${_rmdp_fuzz_ppddl_seeds})
 rmdp_fuzz_target(kb SOURCE fuzz_kb.cpp DEPENDS rmdp::kb SEEDS ${_rmdp_fuzz_kb_seeds})
 
 # Findings that need state built up over many runs of one engine (the fuzzer found them after

@@ -3,8 +3,8 @@
 #
 #   scripts/fuzz.sh [--time SECONDS | --runs N] [--cpu CPU] [--no-asan] [HARNESS...]
 #
-# HARNESS: dsl (text -> parse -> check) and/or kb (consult + query in the embedded engine);
-# default: both, one after the other. --time bounds each harness's run (default 30 s), --runs its
+# HARNESS: dsl (text -> parse -> check), ppddl (PPDDL text -> lower -> print -> parse, check)
+# and/or kb (consult + query in the embedded engine); default: dsl and kb, one after the other. --time bounds each harness's run (default 30 s), --runs its
 # number of executions instead. --cpu pins the fuzzers to one CPU (taskset) and runs them niced.
 # --no-asan builds <build root>/fuzz-noasan instead: libFuzzer and coverage only, -O2, without
 # ASan and UBSan, many times faster (the parser and checker run about 30 times faster), for long
@@ -41,7 +41,7 @@ while (($# > 0)); do
     --cpu) cpu="$2"; shift 2 ;;
     --no-asan) sanitize=OFF; shift ;;
     -h | --help) sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed -e '$d' -e 's/^# \{0,1\}//'; exit 0 ;;
-    dsl | kb) harnesses+=("$1"); shift ;;
+    dsl | kb | ppddl) harnesses+=("$1"); shift ;;
     *) rmdp_die "fuzz.sh: unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -96,6 +96,12 @@ seeds_dsl() {
   fenced rmdp-fragment docs/dsl.md "$1/fragment"
   local f
   for f in tests/2_front_end/dsl/test_parser.cpp tests/support/domain_text.hpp; do raw_strings "${f}" "$1/$(basename "${f}")"; done
+}
+seeds_ppddl() {
+  cp tests/2_front_end/ppddl/diagnostics/*.input "$1/"
+  if compgen -G "domains/ppddl/*.pddl" >/dev/null; then cp domains/ppddl/*.pddl "$1/"; fi
+  local f
+  for f in tests/2_front_end/ppddl/test_*.cpp; do raw_strings "${f}" "$1/$(basename "${f}")"; done
 }
 seeds_kb() {
   cp kb/*.pl "$1/"

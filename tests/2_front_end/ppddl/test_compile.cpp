@@ -81,7 +81,7 @@ const char* const trip = R"(
 
 }  // namespace
 
-TEST_CASE("a dead end is terminal; action rewards and the goal reward are paid",
+TEST_CASE("a dead end is terminal, action rewards and the goal reward are paid",
           "[ppddl][compile]") {
   const domain::CompiledTask task = compile(trip, "");
   const model::TabularRmdp& m = task.model;

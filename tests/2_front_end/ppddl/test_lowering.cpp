@@ -48,7 +48,7 @@ const char* const one_file = R"(
 
 }  // namespace
 
-TEST_CASE("domain and problem in one text; LoweringSettings::problem picks one of several",
+TEST_CASE("domain and problem in one text, LoweringSettings::problem picks one of several",
           "[ppddl][lowering]") {
   LoweringSettings s;
   s.problem = "SECOND";  // names are case-insensitive
@@ -66,7 +66,7 @@ TEST_CASE("domain and problem in one text; LoweringSettings::problem picks one o
                     "problems: first, second)");
 }
 
-TEST_CASE("names are lower-cased with '-' as '_'; comments are skipped", "[ppddl][lowering]") {
+TEST_CASE("names are lower-cased with '-' as '_', comments are skipped", "[ppddl][lowering]") {
   CHECK(lowered("(:Predicates (Is-On ?X)) ; a comment (with parentheses\n"
                 "(:ACTION Turn-On :Parameters (?Lamp) :effect (IS-ON ?lamp))",
                 "(:objects Lamp-1) (:init) (:goal (is-on lamp-1))",

@@ -9,6 +9,7 @@
 #include "render.hpp"
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
+#include "rmdp/2_front_end/dsl/printer.hpp"
 #include "rmdp/2_front_end/ppddl/ppddl.hpp"
 
 namespace fs = std::filesystem;
@@ -58,4 +59,33 @@ TEST_CASE("a STRIPS domain with typing and a top-level probabilistic effect", "[
         "initial { 1: on(a, b), on_table(b), clear(a); }\n"
         "discount 0.95;\n"
         "horizon 100;\n");
+}
+
+TEST_CASE("the lowered tree has a DSL text that parses back to it", "[ppddl]") {
+  // What `rmdp translate` relies on: dsl::print of a lowered tree is a .rmdp text whose tree is
+  // the lowered one (locations aside), for every construct the lowering generates.
+  const char* const domain = R"(
+(define (domain all)
+  (:requirements :adl :probabilistic-effects :rewards)
+  (:types vehicle place - object car - vehicle)
+  (:constants home - place)
+  (:predicates (at ?v - vehicle ?p - place) (road ?a ?b - place) (flag) (near ?x - (either vehicle place)))
+  (:action go
+    :parameters (?v - vehicle ?a ?b - place)
+    :precondition (and (at ?v ?a) (or (road ?a ?b) (road ?b ?a)) (not (= ?a ?b))
+                       (exists (?c - car) (not (at ?c ?b))) (forall (?p - place) (imply (flag) (road ?p ?p))))
+    :effect (and (increase (reward) 1) (not (at ?v ?a))
+                 (when (flag) (and (decrease (reward) 2) (not (flag))))
+                 (forall (?p - place) (when (road ?p ?b) (flag)))
+                 (probabilistic 0.5 (at ?v ?b) 1/4 (probabilistic 0.5 (flag)))))
+  (:action wait :parameters (?x - (either place vehicle)) :effect (probabilistic 0.9 (near ?x))))
+(define (problem p) (:domain all)
+  (:objects c - car v - vehicle work - place)
+  (:init (at v home) (road home work))
+  (:goal (at v work)) (:goal-reward 5))
+)";
+  const ast::File lowered = lower_text(domain, "all.pddl", "", "");
+  const std::string text = rmdp::dsl::print(lowered);
+  INFO(text);
+  CHECK(render(rmdp::dsl::parse_text(text, "all.rmdp")) == render(lowered));
 }

@@ -51,10 +51,10 @@ const std::set<std::string> supported_requirements = {":strips",
                                                       ":action-costs"};
 
 const std::set<std::string> unsupported_requirements = {
-    ":numeric-fluents",        ":object-fluents",        ":durative-actions",
-    ":duration-inequalities",  ":continuous-effects",    ":derived-predicates",
-    ":timed-initial-literals", ":preferences",           ":constraints",
-    ":non-deterministic",      ":partial-observability", ":mdp"};
+    ":numeric-fluents",        ":object-fluents",       ":durative-actions",
+    ":duration-inequalities",  ":continuous-effects",   ":derived-predicates",
+    ":timed-initial-literals", ":preferences",          ":constraints",
+    ":non-deterministic",      ":partial-observability"};
 
 /// The elements of one list, read left to right.
 class Cursor {

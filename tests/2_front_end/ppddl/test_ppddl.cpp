@@ -89,3 +89,24 @@ TEST_CASE("the lowered tree has a DSL text that parses back to it", "[ppddl]") {
   INFO(text);
   CHECK(render(rmdp::dsl::parse_text(text, "all.rmdp")) == render(lowered));
 }
+
+TEST_CASE("PPDDL names that are DSL keywords print and parse back", "[ppddl]") {
+  const char* const domain = R"(
+(define (domain keywords)
+  (:types type)
+  (:predicates (add ?x - type) (del ?x - type) (reward) (outcome) (pre) (goal)
+               (probabilistic-x) (initial ?x - type ?y - type))
+  (:action forall-x :parameters (?on - type)
+    :precondition (and (add ?on) (not (del ?on)))
+    :effect (and (del ?on) (reward) (outcome) (pre) (goal)
+                 (probabilistic 0.5 (initial ?on uniform)))))
+(define (problem p) (:domain keywords)
+  (:objects on uniform where - type)
+  (:init (add on) (add where))
+  (:goal (goal)))
+)";
+  const ast::File lowered = lower_text(domain, "k.pddl", "", "");
+  const std::string text = rmdp::dsl::print(lowered);
+  INFO(text);
+  CHECK(render(rmdp::dsl::parse_text(text, "k.rmdp")) == render(lowered));
+}

@@ -1,8 +1,11 @@
 // Lowered PPDDL domains through the DSL's checker and compiler: the states and transitions of
 // small domains, counted by hand.
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "rmdp/2_front_end/domain/compiler.hpp"
 #include "rmdp/2_front_end/ppddl/ppddl.hpp"
@@ -106,4 +109,82 @@ TEST_CASE("a dead end is terminal, action rewards and the goal reward are paid",
     }
   }
   CHECK(m.state_reward(start) == 0.0);
+}
+
+namespace {
+
+// Two lamps; the effects exercise mdpsim's semantics as the compiler applies them.
+const char* const lamps = R"(
+(define (domain lamps)
+  (:requirements :adl :probabilistic-effects :rewards)
+  (:types lamp)
+  (:predicates (on ?l - lamp) (broken ?l - lamp) (done))
+  (:action toggle :parameters (?l - lamp)            ; both conditions are read before the action
+    :effect (and (when (on ?l) (not (on ?l))) (when (not (on ?l)) (on ?l))))
+  (:action all-off :precondition (exists (?l - lamp) (on ?l))
+    :effect (forall (?l - lamp) (not (on ?l))))
+  (:action flicker :parameters (?l - lamp)           ; two independent probabilistic effects
+    :precondition (not (broken ?l))
+    :effect (and (probabilistic 0.5 (on ?l))
+                 (probabilistic 0.5 (and (broken ?l) (decrease (reward) 3)))))
+  (:action refresh :parameters (?l - lamp)           ; the add wins over the delete
+    :precondition (on ?l) :effect (and (not (on ?l)) (on ?l))))
+(define (problem two) (:domain lamps)
+  (:objects l1 l2 - lamp) (:init) (:goal (done)))
+)";
+
+/// Each allowed action of s with its successors: "action: {atoms} p r, ..." per line, sorted.
+std::string transitions(const model::TabularRmdp& m, StateId s) {
+  std::vector<std::string> lines;
+  const auto allowed = m.allowed_actions(s);
+  for (std::size_t k = 0; k < allowed.size(); ++k) {
+    std::vector<std::string> outs;
+    for (const auto& o : m.outcomes(m.pair_begin(s) + k)) {
+      std::ostringstream out;
+      out << model::to_string(m.state_description(o.state), m.state_atoms()) << " " << o.probability
+          << " " << o.reward;
+      outs.push_back(out.str());
+    }
+    std::sort(outs.begin(), outs.end());
+    std::string line = m.action_atoms().to_string(m.action_description(allowed[k])) + ":";
+    for (const std::string& o : outs) line += " " + o + ",";
+    lines.push_back(line);
+  }
+  std::sort(lines.begin(), lines.end());
+  std::string text;
+  for (const std::string& l : lines) text += l + "\n";
+  return text;
+}
+
+StateId state_named(const model::TabularRmdp& m, const std::string& description) {
+  for (StateId s = 0; s < m.num_states(); ++s)
+    if (model::to_string(m.state_description(s), m.state_atoms()) == description) return s;
+  FAIL("no state " << description);
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("when, forall and independent probabilistic effects compile as mdpsim applies them",
+          "[ppddl][compile]") {
+  const domain::CompiledTask task = compile(lamps, "");
+  const model::TabularRmdp& m = task.model;
+  CHECK(m.num_states() == 16);  // every subset of on(l1), on(l2), broken(l1), broken(l2)
+  // From b0 (all off, none broken): a toggle lights its lamp; a flicker is the product of its
+  // two halves, -3 with the breaking.
+  CHECK(transitions(m, state_named(m, "⊤")) ==
+        "flicker(l1): broken(l1) 0.25 -3, on(l1) 0.25 0, on(l1) ∧ broken(l1) 0.25 -3, ⊤ 0.25 0,\n"
+        "flicker(l2): broken(l2) 0.25 -3, on(l2) 0.25 0, on(l2) ∧ broken(l2) 0.25 -3, ⊤ 0.25 0,\n"
+        "toggle(l1): on(l1) 1 0,\n"
+        "toggle(l2): on(l2) 1 0,\n");
+  // With l1 on: toggling turns it off (the second condition is read before the first effect),
+  // all-off turns every lamp off, refresh keeps it on.
+  CHECK(transitions(m, state_named(m, "on(l1)")) ==
+        "all_off: ⊤ 1 0,\n"
+        "flicker(l1): on(l1) 0.5 0, on(l1) ∧ broken(l1) 0.5 -3,\n"
+        "flicker(l2): on(l1) 0.25 0, on(l1) ∧ broken(l2) 0.25 -3, on(l1) ∧ on(l2) 0.25 0, on(l1) ∧ "
+        "on(l2) ∧ broken(l2) 0.25 -3,\n"
+        "refresh(l1): on(l1) 1 0,\n"
+        "toggle(l1): ⊤ 1 0,\n"
+        "toggle(l2): on(l1) ∧ on(l2) 1 0,\n");
 }

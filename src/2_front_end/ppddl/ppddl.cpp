@@ -14,6 +14,7 @@
 
 #include "detail/lowering.hpp"
 #include "detail/model.hpp"
+#include "detail/numbers.hpp"
 #include "detail/sexp.hpp"
 #include "detail/source.hpp"
 #include "rmdp/0_base/base/error.hpp"
@@ -58,7 +59,7 @@ std::string read_file(const fs::path& path, std::size_t budget) {
 void check(const LoweringSettings& settings) {
   if (settings.discount && !(*settings.discount >= 0.0 && *settings.discount < 1.0))
     throw Error("LoweringSettings::discount must be in [0, 1), got " +
-                std::to_string(*settings.discount));
+                detail::exact_spelling(*settings.discount));
   if (settings.horizon && *settings.horizon < 1)
     throw Error("LoweringSettings::horizon must be at least 1");
   if (settings.horizon && *settings.horizon > static_cast<std::size_t>(INT64_MAX))

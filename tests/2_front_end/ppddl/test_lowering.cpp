@@ -209,7 +209,7 @@ TEST_CASE("discount and horizon: the defaults, or LoweringSettings", "[ppddl][lo
         "discount 0.9;\nhorizon 40;\n");
   s.discount = 1.0;
   CHECK_THROWS_WITH(lowered(domain, "(:init) (:goal (a))", {}, s),
-                    "LoweringSettings::discount must be in [0, 1), got 1.000000");
+                    "LoweringSettings::discount must be in [0, 1), got 1");
   s.discount.reset();
   s.horizon = 0;
   CHECK_THROWS_WITH(lowered(domain, "(:init) (:goal (a))", {}, s),

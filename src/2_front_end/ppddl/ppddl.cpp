@@ -104,10 +104,15 @@ dsl::ast::File lower_text(std::string_view domain_text, const std::string& domai
   std::optional<detail::Source> problem_source;
   std::string problem_file = domain_name;
   if (!problem_text.empty()) {
+    // With a problem file, its problems are the ones to choose from (a domain file may hold
+    // problems of its own); a domain it holds is one more to match the problem against.
     problem_source.emplace(problem_name, std::string(problem_text));
     sources.add(&*problem_source);
     problem_file = problem_name;
-    detail::read(detail::parse_source(*problem_source), sources, defs);
+    detail::Definitions more;
+    detail::read(detail::parse_source(*problem_source), sources, more);
+    defs.problems = std::move(more.problems);
+    for (auto& d : more.domains) defs.domains.push_back(std::move(d));
   }
   const detail::ProblemDef& problem = choose_problem(defs, problem_file, settings.problem);
   if (defs.domains.empty()) throw Error(domain_name + " holds no (define (domain NAME) ...)");

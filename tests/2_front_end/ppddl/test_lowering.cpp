@@ -250,3 +250,15 @@ TEST_CASE("generated nodes are located at the PPDDL constructs, in both files",
   REQUIRE(constants);
   CHECK(constants->groups.at(0).items.at(0).location == ast::SourceLocation{"p.pddl", 2, 13});
 }
+
+TEST_CASE("with a problem file, its problems are chosen from, not the domain file's",
+          "[ppddl][lowering]") {
+  const std::string problem = "(define (problem other) (:domain switch) (:init) (:goal (on)))";
+  const std::string text = render(lower_text(one_file, "both.pddl", problem, "other.pddl"));
+  CHECK(text.find("initial { 1: ; }") != std::string::npos);
+  LoweringSettings s;
+  s.problem = "first";
+  CHECK_THROWS_WITH(lower_text(one_file, "both.pddl", problem, "other.pddl", s),
+                    "LoweringSettings::problem: other.pddl holds no problem 'first' (its "
+                    "problems: other)");
+}

@@ -159,7 +159,10 @@ std::string transitions(const model::TabularRmdp& m, StateId s) {
 StateId state_named(const model::TabularRmdp& m, const std::string& description) {
   for (StateId s = 0; s < m.num_states(); ++s)
     if (model::to_string(m.state_description(s), m.state_atoms()) == description) return s;
-  FAIL("no state " << description);
+  std::string known;
+  for (StateId s = 0; s < m.num_states(); ++s)
+    known += " [" + model::to_string(m.state_description(s), m.state_atoms()) + "]";
+  FAIL("no state " << description << " among" << known);
   return 0;
 }
 
@@ -187,4 +190,23 @@ TEST_CASE("when, forall and independent probabilistic effects compile as mdpsim 
         "refresh(l1): on(l1) 1 0,\n"
         "toggle(l1): ⊤ 1 0,\n"
         "toggle(l2): on(l1) ∧ on(l2) 1 0,\n");
+}
+
+TEST_CASE("an untyped domain: every object is an object, parameters may bind the same one",
+          "[ppddl][compile]") {
+  const char* const text = R"(
+(define (domain swap)
+  (:predicates (holds ?a ?b))
+  (:action pass :parameters (?a ?b) :precondition (holds ?a ?b)
+    :effect (and (not (holds ?a ?b)) (holds ?b ?a))))
+(define (problem two) (:domain swap)
+  (:objects x y) (:init (holds x y) (holds x x)) (:goal (and (holds y x) (holds x x))))
+)";
+  const domain::CompiledTask task = compile(text, "");
+  const model::TabularRmdp& m = task.model;
+  // pass(x, x) keeps holds(x, x) (the add wins), pass(x, y) reaches the goal.
+  REQUIRE(m.num_states() == 2);
+  CHECK(transitions(m, state_named(m, "holds(x,x) ∧ holds(x,y)")) ==
+        "pass(x,x): holds(x,x) ∧ holds(x,y) 1 0,\n"
+        "pass(x,y): holds(x,x) ∧ holds(y,x) 1 0,\n");
 }

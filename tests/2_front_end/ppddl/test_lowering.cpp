@@ -48,7 +48,7 @@ const char* const one_file = R"(
 
 }  // namespace
 
-TEST_CASE("domain and problem in one text; LoweringSettings::problem picks one of several",
+TEST_CASE("domain and problem in one text, LoweringSettings::problem picks one of several",
           "[ppddl][lowering]") {
   LoweringSettings s;
   s.problem = "SECOND";  // names are case-insensitive
@@ -66,7 +66,7 @@ TEST_CASE("domain and problem in one text; LoweringSettings::problem picks one o
                     "problems: first, second)");
 }
 
-TEST_CASE("names are lower-cased with '-' as '_'; comments are skipped", "[ppddl][lowering]") {
+TEST_CASE("names are lower-cased with '-' as '_', comments are skipped", "[ppddl][lowering]") {
   CHECK(lowered("(:Predicates (Is-On ?X)) ; a comment (with parentheses\n"
                 "(:ACTION Turn-On :Parameters (?Lamp) :effect (IS-ON ?lamp))",
                 "(:objects Lamp-1) (:init) (:goal (is-on lamp-1))",
@@ -209,7 +209,7 @@ TEST_CASE("discount and horizon: the defaults, or LoweringSettings", "[ppddl][lo
         "discount 0.9;\nhorizon 40;\n");
   s.discount = 1.0;
   CHECK_THROWS_WITH(lowered(domain, "(:init) (:goal (a))", {}, s),
-                    "LoweringSettings::discount must be in [0, 1), got 1.000000");
+                    "LoweringSettings::discount must be in [0, 1), got 1");
   s.discount.reset();
   s.horizon = 0;
   CHECK_THROWS_WITH(lowered(domain, "(:init) (:goal (a))", {}, s),
@@ -249,4 +249,16 @@ TEST_CASE("generated nodes are located at the PPDDL constructs, in both files",
   CHECK(goal->condition.start == ast::SourceLocation{"p.pddl", 4, 10});
   REQUIRE(constants);
   CHECK(constants->groups.at(0).items.at(0).location == ast::SourceLocation{"p.pddl", 2, 13});
+}
+
+TEST_CASE("with a problem file, its problems are chosen from, not the domain file's",
+          "[ppddl][lowering]") {
+  const std::string problem = "(define (problem other) (:domain switch) (:init) (:goal (on)))";
+  const std::string text = render(lower_text(one_file, "both.pddl", problem, "other.pddl"));
+  CHECK(text.find("initial { 1: ; }") != std::string::npos);
+  LoweringSettings s;
+  s.problem = "first";
+  CHECK_THROWS_WITH(lower_text(one_file, "both.pddl", problem, "other.pddl", s),
+                    "LoweringSettings::problem: other.pddl holds no problem 'first' (its "
+                    "problems: other)");
 }

@@ -155,6 +155,9 @@ class Printer {
               block(depth, x.effects);
             },
             [&](const ast::ProbabilisticEffect& x) {
+              if (x.branches.empty())
+                throw Error("cannot write a probabilistic effect without branches" +
+                            where(x.location));
               indent(depth);
               out_ += "probabilistic {\n";
               for (const ast::ProbabilisticBranch& b : x.branches) {

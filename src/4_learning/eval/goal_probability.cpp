@@ -20,7 +20,7 @@ GoalProbabilityResult max_goal_probability(const model::TabularRmdp& model, doub
        ++result.iterations) {
     double change = 0.0;
     for (StateId s = 0; s < model.num_states(); ++s) {
-      if (model.is_goal(s)) continue;
+      if (model.is_terminal(s)) continue;  // a goal (1), or an end that is not one (0)
       double best = 0.0;
       const std::size_t begin = model.pair_begin(s);
       for (std::size_t k = 0; k < model.allowed_actions(s).size(); ++k) {

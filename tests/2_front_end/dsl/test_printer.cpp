@@ -387,8 +387,42 @@ TEST_CASE("the printer refuses trees that have no DSL text", "[dsl][printer]") {
   action.name.name = "a";
   file.items = {action};
   CHECK_THROWS_WITH(print(file), Catch::Contains("without outcomes"));
+  ast::Outcome outcome;
+  outcome.probability.spelling = "1";
+  outcome.effects = {ast::Effect{ast::ProbabilisticEffect{}}};
+  action.outcomes = {outcome};
+  file.items = {action};
+  CHECK_THROWS_WITH(print(file), Catch::Contains("probabilistic effect without branches"));
   // A number without spelling: the shortest text that reads back to it.
   discount.value.value = 0.1;
   file.items = {discount};
   CHECK(print(file) == "discount 0.1;\n");
+}
+
+TEST_CASE("the printed nested effects, reward patterns and terminal items parse back",
+          "[dsl][printer]") {
+  const std::string source = R"(domain effects;
+action move(X : cell, Y : cell) {
+  pre {| adjacent(X, Y) |}
+  outcome 0.9 {
+    add at(Y); del at(X);
+    reward -1;
+    when {| wet(X) |} { del dry(X); reward -0.5; }
+    forall (B : box, C : cell) { when {| on(B, X) |} { del on(B, X); add on(B, Y); } }
+    probabilistic { 0.25 { add slipped; } 0.5 { reward -2; probabilistic { 1e-1 { del at(Y); } } } }
+  }
+  outcome 0.1 { }
+}
+reward -0.5 on move(c2, Y);
+reward 10 on deliver(P, D) when {| wants(P, D) |};
+reward 1 on wait;
+terminal {| fuel(0) |};
+)";
+  const ast::File file = parse_text(source, "effects.rmdp");
+  const std::string text = check_round_trip(file);
+  CHECK(text.find("    forall (B : box, C : cell) {\n      when {| on(B, X) |} {\n") !=
+        std::string::npos);
+  CHECK(text.find("          1e-1 {\n            del at(Y);\n") != std::string::npos);
+  CHECK(text.find("reward -0.5 on move(c2, Y);\n") != std::string::npos);
+  CHECK(text.find("terminal {| fuel(0) |};\n") != std::string::npos);
 }

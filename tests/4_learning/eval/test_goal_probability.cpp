@@ -75,3 +75,26 @@ TEST_CASE("MAXPROB stops with an error when the iterations run out", "[goal-prob
   CHECK_THROWS_WITH(eval::max_goal_probability(chain, 1e-13, 3),
                     Catch::Contains("did not reach the tolerance in 3 iterations"));
 }
+
+TEST_CASE("MAXPROB is 0 in a terminal state that is not a goal", "[goal-probability]") {
+  // s0: `right` reaches the goal g with 0.3 and the terminal crash state c with 0.7; `stay`
+  // stays. The crash ends the episode: P*(c) = 0, and retrying is impossible, so P*(s0) = 0.3.
+  test::ChainVocabulary v(3);
+  model::TabularRmdpBuilder b(v.states, v.actions);
+  const StateId s0 = b.add_state(v.state(0));
+  const StateId c = b.add_state(v.state(1), 0.0, false, /*terminal=*/true);
+  const StateId g = b.add_state(v.state(2), 1.0, true);
+  const ActionId right = b.add_action(v.actions->id({*v.vocabulary->find_predicate("right"), {}}));
+  const ActionId stay = b.add_action(v.actions->id({*v.vocabulary->find_predicate("stay"), {}}));
+  b.add_transition(s0, right, g, 0.3);
+  b.add_transition(s0, right, c, 0.7);
+  b.add_transition(s0, stay, s0, 1.0);
+  b.set_initial({1.0, 0.0, 0.0});
+  const model::TabularRmdp m = b.build();
+  REQUIRE(m.is_terminal(c));
+  const eval::GoalProbabilityResult r = eval::max_goal_probability(m);
+  CHECK(r.probabilities[c] == 0.0);
+  CHECK(r.probabilities[g] == 1.0);
+  CHECK(r.probabilities[s0] == Approx(0.3).margin(1e-12));
+  CHECK(r.from_initial == Approx(0.3).margin(1e-12));
+}

@@ -21,7 +21,8 @@ namespace rmdp::dsl {
 
 /// The DSL text of `file`. Throws rmdp::Error when the tree has no DSL text: Prolog text holding
 /// `|}` (which would end its block), a number that is not finite, an empty list where the grammar
-/// needs an element (an `add` without atoms is skipped instead: it means nothing), an action with
+/// needs an element (a `forall` without variables, a `probabilistic` without branches; an `add`
+/// without atoms is skipped instead: it means nothing), an action with
 /// neither outcomes nor an outcome generator.
 std::string print(const ast::File& file);
 

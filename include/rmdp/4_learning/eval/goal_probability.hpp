@@ -11,14 +11,17 @@ namespace rmdp::eval {
 
 /// P*(s) per state and its expectation under b0.
 struct GoalProbabilityResult {
-  std::vector<double> probabilities;  ///< P*(s) per state: 1 in goals, 0 where no action is allowed
-  double from_initial = 0.0;          ///< sum_s b0(s) P*(s)
-  double last_change = 0.0;           ///< ||P_k - P_{k-1}|| of the last sweep
+  /// P*(s) per state: 1 in goals, 0 in terminal states that are not goals and where no action is
+  /// allowed.
+  std::vector<double> probabilities;
+  double from_initial = 0.0;  ///< sum_s b0(s) P*(s)
+  double last_change = 0.0;   ///< ||P_k - P_{k-1}|| of the last sweep
   std::size_t iterations = 0;
 };
 
 /// Value iteration P_{k+1}(s) = max_{a in A^s} sum_s' T(s, a, s') P_k(s') from P_0 = 0 outside
-/// goals, with P = 1 in goals and P = 0 in states without an allowed action; undiscounted, rewards
+/// goals, with P = 1 in goals and P = 0 in the other terminal states (the episode ends there) and
+/// in states without an allowed action; undiscounted, rewards
 /// ignored. The sweeps are Gauss-Seidel (each uses the values already updated in it).
 ///
 /// Stopping rule: the first sweep whose largest change is at most `tolerance`. Each P_k is a lower

@@ -45,10 +45,12 @@ std::string describe(const ReferenceMdp& ref,
                      const std::map<std::pair<std::size_t, long long>, double>& expected) {
   std::ostringstream text;
   for (const auto& [t, p] : got)
-    text << "  " << p << " -> " << ref.keys[t.first] << " reward " << t.second * 1e-9 << '\n';
+    text << "  " << p << " -> " << ref.keys[t.first] << " reward "
+         << static_cast<double>(t.second) * 1e-9 << '\n';
   text << "expected\n";
   for (const auto& [t, p] : expected)
-    text << "  " << p << " -> " << ref.keys[t.first] << " reward " << t.second * 1e-9 << '\n';
+    text << "  " << p << " -> " << ref.keys[t.first] << " reward "
+         << static_cast<double>(t.second) * 1e-9 << '\n';
   return text.str();
 }
 

@@ -170,11 +170,12 @@ TEST_CASE("exploding blocks world: the compiled PPDDL problems equal the referen
 TEST_CASE("exploding blocks world: put-on-block without (= ...) may put a block on itself") {
   // The competition's put-on-block: mdpsim grounds ?b1 and ?b2 to the same block too.
   const std::string text = read_text(blocks_dir / "p01.pddl");
-  const std::string guard = " (not (= ?b1 ?b2))";
-  const auto at = text.find(guard);
+  const std::string guarded = "(no-destroyed ?b2) (not (= ?b1 ?b2))";
+  const auto at = text.find(guarded);
   REQUIRE(at != std::string::npos);
+  REQUIRE(text.find(guarded, at + 1) == std::string::npos);
   std::string unguarded = text;
-  unguarded.erase(at, guard.size());
+  unguarded.replace(at, guarded.size(), "(no-destroyed ?b2)");
   const fs::path file = fs::temp_directory_path() / "rmdp-exploding-unguarded.pddl";
   {
     std::ofstream out(file, std::ios::binary);

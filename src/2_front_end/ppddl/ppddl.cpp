@@ -14,6 +14,7 @@
 
 #include "detail/lowering.hpp"
 #include "detail/model.hpp"
+#include "detail/numbers.hpp"
 #include "detail/sexp.hpp"
 #include "detail/source.hpp"
 #include "rmdp/0_base/base/error.hpp"
@@ -58,7 +59,7 @@ std::string read_file(const fs::path& path, std::size_t budget) {
 void check(const LoweringSettings& settings) {
   if (settings.discount && !(*settings.discount >= 0.0 && *settings.discount < 1.0))
     throw Error("LoweringSettings::discount must be in [0, 1), got " +
-                std::to_string(*settings.discount));
+                detail::exact_spelling(*settings.discount));
   if (settings.horizon && *settings.horizon < 1)
     throw Error("LoweringSettings::horizon must be at least 1");
   if (settings.horizon && *settings.horizon > static_cast<std::size_t>(INT64_MAX))
@@ -103,10 +104,15 @@ dsl::ast::File lower_text(std::string_view domain_text, const std::string& domai
   std::optional<detail::Source> problem_source;
   std::string problem_file = domain_name;
   if (!problem_text.empty()) {
+    // With a problem file, its problems are the ones to choose from (a domain file may hold
+    // problems of its own); a domain it holds is one more to match the problem against.
     problem_source.emplace(problem_name, std::string(problem_text));
     sources.add(&*problem_source);
     problem_file = problem_name;
-    detail::read(detail::parse_source(*problem_source), sources, defs);
+    detail::Definitions more;
+    detail::read(detail::parse_source(*problem_source), sources, more);
+    defs.problems = std::move(more.problems);
+    for (auto& d : more.domains) defs.domains.push_back(std::move(d));
   }
   const detail::ProblemDef& problem = choose_problem(defs, problem_file, settings.problem);
   if (defs.domains.empty()) throw Error(domain_name + " holds no (define (domain NAME) ...)");

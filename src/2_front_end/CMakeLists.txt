@@ -45,6 +45,6 @@ rmdp_add_library(domain LAYER front_end
           domain/state_space.cpp domain/state_expansion.cpp domain/effect_evaluation.cpp
           domain/compiler.cpp
           domain/reachability.cpp domain/task_codec.cpp domain/confined_compile.cpp
-          domain/load_task.cpp
-  PEERS dsl kb
-  DEPENDS rmdp::model rmdp::dsl rmdp::kb rmdp::confinement)
+          domain/load_task.cpp domain/domain_file.cpp
+  PEERS dsl kb ppddl
+  DEPENDS rmdp::model rmdp::dsl rmdp::kb rmdp::ppddl rmdp::confinement)

@@ -120,8 +120,9 @@ void end_unresponsive(const std::string& path, kb::Diagnostic d) {
   confinement::finish_now(out.bytes);
 }
 
-std::string run_in_child(const std::string& path, const TaskAssignment& task,
-                         const CompileOptions& options, const kb::EngineOptions& engine) {
+std::string run_in_child(const std::string& path, const PpddlInputs& ppddl,
+                         const TaskAssignment& task, const CompileOptions& options,
+                         const kb::EngineOptions& engine) {
   using Clock = std::chrono::steady_clock;
   Out out;
   try {
@@ -131,7 +132,7 @@ std::string run_in_child(const std::string& path, const TaskAssignment& task,
     };
     kb::Engine::initialise(options_in_child);
     const auto start = Clock::now();
-    Domain domain = load_domain(path);
+    Domain domain = load_domain(path, ppddl);
     const auto loaded = Clock::now();
     CompiledTask compiled = compile(domain, task, options);
     const auto done = Clock::now();
@@ -263,7 +264,8 @@ std::string mib(std::size_t bytes) {
 
 CompiledFile compile_file_confined(const std::string& path, const TaskAssignment& task,
                                    const CompileOptions& options,
-                                   const ConfinedCompileSettings& settings) {
+                                   const ConfinedCompileSettings& settings,
+                                   const PpddlInputs& ppddl) {
   if (kb::Engine::prolog_initialised())
     throw std::logic_error(
         "compile_file_confined: SWI-Prolog is already running in this process; a confined compile "
@@ -274,8 +276,8 @@ CompiledFile compile_file_confined(const std::string& path, const TaskAssignment
       std::min(engine.stack_limit_bytes, settings.confinement.memory_limit_bytes / 2);
   confinement::Result result;
   try {
-    result = confinement::run_confined([&] { return run_in_child(path, task, options, engine); },
-                                       settings.confinement);
+    result = confinement::run_confined(
+        [&] { return run_in_child(path, ppddl, task, options, engine); }, settings.confinement);
   } catch (const confinement::Error& e) {
     throw confinement::Error(e.failure(), path + ": error: " + e.what());
   }

@@ -1,6 +1,7 @@
 // The checked domain: its error type, its queries, and check() (the checker is checker.hpp).
 
 #include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/2_front_end/domain/domain_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -75,7 +76,7 @@ Domain check(const dsl::ast::File& file) {
 }
 
 Domain load_domain(const std::string& path) {
-  return check(dsl::parse_file(path));
+  return load_domain(path, PpddlInputs{});
 }
 
 }  // namespace rmdp::domain

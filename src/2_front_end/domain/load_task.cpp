@@ -42,12 +42,14 @@ void validate(const TaskSettings& settings) {
 
 CompiledFile load_task(const std::string& path, const TaskSettings& settings) {
   validate(settings);
+  validate(settings.ppddl, path);
   if (settings.confined)
-    return compile_file_confined(path, settings.parameters, settings.compile, settings.confinement);
+    return compile_file_confined(path, settings.parameters, settings.compile, settings.confinement,
+                                 settings.ppddl);
   if (!kb::Engine::prolog_initialised()) kb::Engine::initialise(settings.confinement.engine);
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  Domain domain = load_domain(path);
+  Domain domain = load_domain(path, settings.ppddl);
   const auto loaded = Clock::now();
   CompiledTask task = compile(domain, settings.parameters, settings.compile);
   const auto done = Clock::now();

@@ -38,5 +38,6 @@ Command add_learn_command(CLI::App& parent);
 Command add_show_command(CLI::App& parent);
 Command add_run_command(CLI::App& parent);
 Command add_report_command(CLI::App& parent);
+Command add_translate_command(CLI::App& parent);
 
 }  // namespace rmdp::cli

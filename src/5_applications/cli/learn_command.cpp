@@ -227,7 +227,10 @@ int run_learn(const LearnCommandOptions& o) {
     const abstraction::AbstractionSettings abstraction_settings = settings_of(o.abstraction);
     const experiment::Algorithm algorithm = algorithm_named(o.algorithm);
     const std::vector<std::string> save_files = check_before_learning(o);
-    const LoadedTask loaded = load_and_compile(o.task);
+    // --discount is the learner's; a PPDDL task, which states none, takes it as its own too.
+    TaskOptions task_options = o.task;
+    if (domain::is_ppddl_file(task_options.file) && o.discount) task_options.discount = o.discount;
+    const LoadedTask loaded = load_and_compile(task_options);
     const abstraction::Abstraction a =
         abstraction::abstract_task(loaded.task, abstraction_settings);
 
@@ -288,7 +291,7 @@ Command add_learn_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "learn",
       "Learn on a task with Sarsa(λ), active or passive abstraction, or S2L-RL (Algorithms 1-4)");
-  add_task_options(*app, o->task);
+  add_task_options(*app, o->task, /*discount_flag=*/false);
   app->add_option("--algo", o->algorithm, "sarsa (Algorithm 1), active (2), passive (3) or s2l (4)")
       ->required()
       ->check(CLI::IsMember(algorithm_names()));

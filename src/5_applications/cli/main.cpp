@@ -48,9 +48,9 @@ int main(int argc, char** argv) {
     app.footer("Run `rmdp COMMAND --help` for the options of a command. See docs/cli.md.");
 
     const std::vector<Command> commands{
-        add_check_command(app),  add_compile_command(app), add_abstract_command(app),
-        add_learn_command(app),  add_show_command(app),    add_run_command(app),
-        add_report_command(app),
+        add_check_command(app),  add_compile_command(app),   add_abstract_command(app),
+        add_learn_command(app),  add_show_command(app),      add_run_command(app),
+        add_report_command(app), add_translate_command(app),
     };
 
     try {

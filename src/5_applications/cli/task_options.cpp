@@ -13,6 +13,7 @@
 #include "rmdp/0_base/base/error.hpp"
 #include "rmdp/2_front_end/domain/load_task.hpp"
 #include "shipped_data.hpp"
+#include "sidecar.hpp"
 
 namespace rmdp::cli {
 
@@ -27,8 +28,10 @@ std::string task_flag_message(const domain::TaskParameterError& error) {
   return "--task " + error.parameter() + "=" + error.value() + ": " + error.problem();
 }
 
-void add_task_options(CLI::App& command, TaskOptions& options) {
-  command.add_option("FILE", options.file, "Domain file (.rmdp)")->type_name("PATH")->required();
+void add_task_options(CLI::App& command, TaskOptions& options, bool discount_flag) {
+  command.add_option("FILE", options.file, "Domain file (.rmdp, or PPDDL: .pddl, .ppddl)")
+      ->type_name("PATH")
+      ->required();
   command
       .add_option("-t,--task", options.task,
                   "Set a task parameter declared with `parameter NAME : TYPE = DEFAULT;` "
@@ -50,12 +53,39 @@ void add_task_options(CLI::App& command, TaskOptions& options) {
           },
           "");
   add_compile_limit_options(command, options);
+  add_ppddl_options(command, options, discount_flag);
   // A shipped domain may be named by its short name (shipped_data.hpp).
   command.get_option("FILE")
-      ->description("Domain file (.rmdp), or the name of a domain shipped with rmdp (navigation)")
+      ->description(
+          "Domain file (.rmdp, or PPDDL: .pddl, .ppddl), or the name of a domain shipped with "
+          "rmdp (navigation)")
       ->transform(
           [](const std::string& file) { return resolve_shipped(file, ShippedKind::domain); }, "",
           "");
+}
+
+void add_ppddl_options(CLI::App& command, PpddlOptions& options, bool discount_flag) {
+  command
+      .add_option("--problem", options.problem,
+                  "PPDDL problem file of a PPDDL FILE (default: FILE holds the problem too)")
+      ->type_name("PROBLEM.pddl")
+      ->check(non_empty_path());
+  if (discount_flag)
+    command
+        .add_option("--discount", options.discount,
+                    "Discount γ in [0, 1) of a PPDDL task (default: the sidecar's, else 0.95)")
+        ->type_name("GAMMA")
+        ->check(real_in(0.0, 1.0, End::closed, End::open));
+  command
+      .add_option("--horizon", options.horizon,
+                  "Horizon H of a PPDDL task (default: the sidecar's, else 100)")
+      ->type_name("H")
+      ->check(count_in(1, 1'000'000'000));
+  command
+      .add_option("--sidecar", options.sidecar,
+                  "TOML file giving a PPDDL task's `discount` and `horizon` (flags override it)")
+      ->type_name("FILE.toml")
+      ->check(non_empty_path());
 }
 
 void add_compile_limit_options(CLI::App& command, CompileLimitOptions& options) {
@@ -97,6 +127,24 @@ domain::ConfinedCompileSettings confinement_of(const CompileLimitOptions& option
   return confined;
 }
 
+domain::PpddlInputs ppddl_inputs_of(const PpddlOptions& options, const std::string& file) {
+  domain::PpddlInputs inputs;
+  if (!options.sidecar.empty()) {
+    if (!domain::is_ppddl_file(file))
+      throw Error("--sidecar: is only for a PPDDL domain (.pddl, .ppddl), not " + file);
+    check_input_file_flag("--sidecar", options.sidecar);
+    const Sidecar sidecar = read_sidecar(options.sidecar);
+    inputs.discount = sidecar.discount;
+    inputs.horizon = sidecar.horizon;
+  }
+  inputs.problem_file = options.problem;
+  if (options.discount) inputs.discount = options.discount;
+  if (options.horizon) inputs.horizon = options.horizon;
+  if (!inputs.problem_file.empty() && domain::is_ppddl_file(file))
+    check_input_file_flag("--problem", inputs.problem_file);
+  return inputs;
+}
+
 LoadedTask load_and_compile(const TaskOptions& options) {
   require_shipped_or_existing("FILE", options.file, ShippedKind::domain);
   domain::TaskSettings settings;
@@ -104,6 +152,7 @@ LoadedTask load_and_compile(const TaskOptions& options) {
   for (const std::string& flag : options.task) settings.parameters.push_back(parse_task_flag(flag));
   settings.compile = compile_options_of(options);
   settings.confinement = confinement_of(options);
+  settings.ppddl = ppddl_inputs_of(options, options.file);
 
   // Progress of a long compilation on a terminal, on one line that the next report overwrites.
   // The compilation runs in the confined child, whose stderr the parent copies to its own; the

@@ -134,3 +134,79 @@ TEST_CASE("load_task refuses settings it cannot use, by name, before reading the
   s.confinement.confinement.memory_limit_bytes = 1000;
   CHECK_NOTHROW(domain::validate(s));
 }
+
+TEST_CASE("load_task refuses PPDDL inputs for a .rmdp file and out of range, by name",
+          "[load_task][ppddl]") {
+  domain::TaskSettings s;
+  s.ppddl.problem_file = "p.pddl";
+  CHECK(setting_refused(s) ==
+        "PpddlInputs::problem_file is only for a PPDDL domain (.pddl, .ppddl), not "
+        "/nonexistent/never-read.rmdp");
+  s = {};
+  s.ppddl.discount = 0.5;
+  CHECK_THAT(setting_refused(s), Catch::StartsWith("PpddlInputs::discount is only for a PPDDL"));
+  s = {};
+  s.ppddl.horizon = 3;
+  CHECK_THAT(setting_refused(s), Catch::StartsWith("PpddlInputs::horizon is only for a PPDDL"));
+  auto refused_for_ppddl = [](const domain::PpddlInputs& inputs) {
+    try {
+      domain::validate(inputs, "/nonexistent/x.PDDL");  // the extension in any case
+    } catch (const SettingsError& e) {
+      return e.setting() + " " + e.problem();
+    }
+    return std::string("accepted");
+  };
+  domain::PpddlInputs inputs;
+  inputs.discount = 1.0;
+  CHECK(refused_for_ppddl(inputs) == "PpddlInputs::discount must be in [0, 1), got 1");
+  inputs.discount = 0.0;
+  inputs.horizon = 0;
+  CHECK(refused_for_ppddl(inputs) == "PpddlInputs::horizon must be at least 1, got 0");
+  inputs.horizon = 1;
+  inputs.problem_file = "p.pddl";
+  CHECK(refused_for_ppddl(inputs) == "accepted");
+  CHECK(domain::is_ppddl_file("a/b.ppddl"));
+  CHECK(domain::is_ppddl_file("b.Pddl"));
+  CHECK_FALSE(domain::is_ppddl_file("b.rmdp"));
+  CHECK_FALSE(domain::is_ppddl_file("pddl"));
+}
+
+TEST_CASE(
+    "load_task reads a PPDDL domain and its problem, confined as in-process, with the "
+    "discount and horizon of its settings",
+    "[load_task][ppddl]") {
+  const auto domain_path = test::write_domain("load-task-ppddl", R"((define (domain hop)
+  (:requirements :strips :typing :probabilistic-effects)
+  (:types spot)
+  (:predicates (at ?s - spot) (link ?a ?b - spot))
+  (:action hop
+    :parameters (?a ?b - spot)
+    :precondition (and (at ?a) (link ?a ?b))
+    :effect (probabilistic 0.5 (and (not (at ?a)) (at ?b)))))
+)",
+                                              "hop.pddl");
+  const auto problem_path = test::write_domain("load-task-ppddl", R"((define (problem hop-3)
+  (:domain hop)
+  (:objects s1 s2 s3 - spot)
+  (:init (at s1) (link s1 s2) (link s2 s3))
+  (:goal (at s3)))
+)",
+                                               "hop-3.pddl");
+  domain::TaskSettings settings;
+  settings.ppddl.problem_file = problem_path.string();
+  settings.ppddl.discount = 0.5;
+  settings.ppddl.horizon = 7;
+  const domain::CompiledFile confined = domain::load_task(domain_path.string(), settings);
+  CHECK(confined.task.model.num_states() == 3);
+  CHECK(confined.task.model.discount() == 0.5);
+  CHECK(confined.task.model.horizon() == 7);
+  const std::string unconfined = test::in_plain_child([&] {
+    domain::TaskSettings s = settings;
+    s.confined = false;
+    return dump(domain::load_task(domain_path.string(), s));
+  });
+  CHECK(unconfined == dump(confined));
+  // Without the problem file the domain file alone holds no problem: an error of the front end.
+  settings.ppddl.problem_file.clear();
+  CHECK_THROWS_AS(domain::load_task(domain_path.string(), settings), Error);
+}

@@ -3,6 +3,7 @@
 # Unit tests of the parts of the program that need no domain library: JSON export, atomic writes.
 rmdp_add_test(test_cli
   SOURCES test_model_json.cpp test_flag_checks.cpp test_setting_flags.cpp test_shipped_data.cpp
+          test_sidecar.cpp
   DEPENDS rmdp_cli_support nlohmann_json::nlohmann_json)
 
 # End-to-end tests: run_cli.cmake runs the program once in a fresh folder and checks exit code,
@@ -81,6 +82,67 @@ rmdp_cli_test(syntax_error EXIT 1 ARGS check ${RMDP_CLI_DATA}/syntax_error.rmdp
   CHECKS "-DSTDERR_0=^[^\n]*syntax_error\\.rmdp:3:[0-9]+: error: expected ")
 rmdp_cli_test(unknown_type EXIT 1 ARGS check ${RMDP_CLI_DATA}/unknown_type.rmdp
   CHECKS "-DSTDERR_0=^[^\n]*unknown_type\\.rmdp:[0-9]+:[0-9]+: error: [^\n]*room")
+
+# A PPDDL domain and its problem (--problem), with what PPDDL does not state from the flags or a
+# sidecar (flags override it); each of these inputs with a .rmdp file is an error naming its flag.
+set(RMDP_TWO_ROUTES "${RMDP_CLI_DATA}/two_routes.pddl")
+rmdp_cli_test(ppddl_check EXIT 0 ARGS check ${RMDP_TWO_ROUTES} --problem ${RMDP_CLI_DATA}/two_routes_p1.pddl
+  CHECKS "-DSTDOUT_0=^domain +two_routes " "-DSTDOUT_1=\nreachable states +3\n"
+         "-DSTDOUT_2=\nV\\*\\(b0\\) +[0-9.]+ \\(value iteration, discount 0\\.95\\)\ngoal probability +1 from b0"
+         "-DSTDOUT_3=\nok\n$")
+rmdp_cli_test(ppddl_sidecar EXIT 0 ARGS compile ${RMDP_TWO_ROUTES} --problem ${RMDP_CLI_DATA}/two_routes_p1.pddl
+  --sidecar ${RMDP_CLI_DATA}/two_routes.toml -o model.json
+  CHECKS -DJSON_FILE=model.json -DCONTENT_FILE=model.json "-DCONTENT_0=\"discount\": 0\\.5,"
+         "-DCONTENT_1=\"horizon\": 12,")
+rmdp_cli_test(ppddl_flags_over_sidecar EXIT 0 ARGS compile ${RMDP_TWO_ROUTES} --problem ${RMDP_CLI_DATA}/two_routes_p1.pddl
+  --sidecar ${RMDP_CLI_DATA}/two_routes.toml --discount 0.8 --horizon 30 -o model.json
+  CHECKS -DCONTENT_FILE=model.json "-DCONTENT_0=\"discount\": 0\\.8,"
+         "-DCONTENT_1=\"horizon\": 30,")
+rmdp_cli_test(ppddl_missing_problem EXIT 1 ARGS check ${RMDP_TWO_ROUTES} --problem no-such-problem.pddl
+  CHECKS "-DSTDERR_0=^rmdp: error: --problem: cannot read \"no-such-problem\\.pddl\": it does not exist\n$")
+rmdp_cli_test(ppddl_bad_sidecar EXIT 1 ARGS check ${RMDP_TWO_ROUTES} --sidecar ${RMDP_CLI_DATA}/bad_sidecar.toml
+  CHECKS "-DSTDERR_0=^rmdp: error: --sidecar [^\n]*bad_sidecar\\.toml:2:1: unknown key 'gamma' \\(a sidecar holds discount and horizon\\)\n$")
+rmdp_cli_test(ppddl_bad_discount EXIT 2 ARGS check ${RMDP_TWO_ROUTES} --discount 1
+  CHECKS "-DSTDERR_0=--discount")
+foreach(command "check" "compile|-o|model.json" "abstract" "learn|--algo|sarsa")
+  string(REGEX REPLACE "[|].*" "" name "${command}")
+  string(REPLACE "|" ";" command "${command}")
+  rmdp_cli_test(problem_with_rmdp_${name} EXIT 1
+    ARGS ${command} ${RMDP_CLI_DATA}/corridor.rmdp --problem ${RMDP_CLI_DATA}/two_routes_p1.pddl
+    CHECKS "-DSTDERR_0=^rmdp: error: --problem: is only for a PPDDL domain \\(\\.pddl, \\.ppddl\\), not [^\n]*corridor\\.rmdp\n$")
+endforeach()
+rmdp_cli_test(discount_with_rmdp EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --discount 0.5
+  CHECKS "-DSTDERR_0=^rmdp: error: --discount: is only for a PPDDL domain \\(\\.pddl, \\.ppddl\\), not [^\n]*corridor\\.rmdp, which states its own discount\n$")
+rmdp_cli_test(horizon_with_rmdp EXIT 1 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp --horizon 5 -o model.json
+  CHECKS -DNO_FILE=model.json "-DSTDERR_0=^rmdp: error: --horizon: is only for a PPDDL domain")
+rmdp_cli_test(sidecar_with_rmdp EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --sidecar ${RMDP_CLI_DATA}/two_routes.toml
+  CHECKS "-DSTDERR_0=^rmdp: error: --sidecar: is only for a PPDDL domain \\(\\.pddl, \\.ppddl\\), not [^\n]*corridor\\.rmdp\n$")
+
+# rmdp translate: the translation compiles to the same model, byte for byte, and translating it
+# again changes nothing.
+function(rmdp_translate_test name input header)
+  list(JOIN ARGN "|" joined)
+  add_test(NAME cli.translate_${name}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/translate_${name}"
+      "-DINPUT=${input}" "-DARGS=${joined}" "-DHEADER=${header}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/translate_same_model.cmake")
+  set_tests_properties(cli.translate_${name} PROPERTIES TIMEOUT 120 LABELS cli)
+endfunction()
+rmdp_translate_test(ppddl ${RMDP_TWO_ROUTES}
+  "^// Translated by `rmdp translate` from .*two_routes\\.pddl and .*two_routes_p1\\.pddl\\.$"
+  --problem ${RMDP_CLI_DATA}/two_routes_p1.pddl)
+rmdp_translate_test(rmdp_includes ${PROJECT_SOURCE_DIR}/domains/keys_doors.rmdp
+  "^// Translated by `rmdp translate` from .*keys_doors\\.rmdp\\.$")
+rmdp_translate_test(rmdp_corridor ${RMDP_CLI_DATA}/corridor.rmdp
+  "^// Translated by `rmdp translate` from .*corridor\\.rmdp\\.$")
+rmdp_cli_test(translate_problem_with_rmdp EXIT 1
+  ARGS translate ${RMDP_CLI_DATA}/corridor.rmdp --problem ${RMDP_CLI_DATA}/two_routes_p1.pddl -o out.rmdp
+  CHECKS -DNO_FILE=out.rmdp "-DSTDERR_0=^rmdp: error: --problem: is only for a PPDDL domain")
+rmdp_cli_test(translate_syntax_error EXIT 1
+  ARGS translate ${RMDP_CLI_DATA}/syntax_error.rmdp -o out.rmdp
+  CHECKS -DNO_FILE=out.rmdp "-DSTDERR_0=^[^\n]*syntax_error\\.rmdp:3:[0-9]+: error: expected ")
+rmdp_cli_test(translate_without_output EXIT 2 ARGS translate ${RMDP_CLI_DATA}/corridor.rmdp
+  CHECKS "-DSTDERR_0=--output is required")
 
 # rmdp compile -o.
 rmdp_cli_test(compile EXIT 0 ARGS compile ${RMDP_CLI_DATA}/corridor.rmdp -o model.json

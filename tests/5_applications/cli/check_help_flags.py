@@ -12,7 +12,7 @@ import re
 import subprocess
 import sys
 
-COMMANDS = ["check", "compile", "abstract", "learn", "show", "run", "report"]
+COMMANDS = ["check", "compile", "abstract", "learn", "show", "run", "report", "translate"]
 FLAG = r"-{1,2}[A-Za-z][A-Za-z0-9-]*"
 
 

@@ -16,6 +16,7 @@
 #include "rmdp/0_base/confinement/confinement.hpp"
 #include "rmdp/2_front_end/domain/compiler.hpp"
 #include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/2_front_end/domain/domain_file.hpp"
 #include "rmdp/2_front_end/kb/engine.hpp"
 
 namespace rmdp::domain {
@@ -35,13 +36,15 @@ struct CompiledFile {
   double compile_seconds = 0.0;  ///< compile, in the child
 };
 
-/// load_domain(path) then compile(domain, task, options), in a confined child process. Throws what
+/// load_domain(path, ppddl) then compile(domain, task, options), in a confined child process (a
+/// PPDDL domain and its problem file are read there too). Throws what
 /// those throw, with the same type and message; a kb::Error caused by a refused system call gets a
 /// last diagnostic naming the call. Throws confinement::Error, "PATH: error: ..." in terms of
 /// `settings.confinement`, when the child crashed or went past a limit, and when the domain's code
 /// made a refused system call but the compile went on (Failure::denied).
 CompiledFile compile_file_confined(const std::string& path, const TaskAssignment& task = {},
                                    const CompileOptions& options = {},
-                                   const ConfinedCompileSettings& settings = {});
+                                   const ConfinedCompileSettings& settings = {},
+                                   const PpddlInputs& ppddl = {});
 
 }  // namespace rmdp::domain

@@ -208,7 +208,8 @@ inline constexpr std::size_t max_constants = 1'000'000;
 /// Throws DomainError at the offending location.
 Domain check(const dsl::ast::File& file);
 
-/// parse_file + check.
+/// parse_file + check; a PPDDL file (.pddl, .ppddl) is lowered instead of parsed, with its
+/// problem in the same file (domain_file.hpp gives the problem file, discount and horizon).
 Domain load_domain(const std::string& path);
 
 }  // namespace rmdp::domain

@@ -7,6 +7,7 @@
 
 #include "rmdp/2_front_end/domain/compiler.hpp"
 #include "rmdp/2_front_end/domain/confined_compile.hpp"
+#include "rmdp/2_front_end/domain/domain_file.hpp"
 
 namespace rmdp::domain {
 
@@ -15,6 +16,9 @@ struct TaskSettings {
   /// Values of the domain's parameters (`parameter goal : cell = c4;`), in the order given; the
   /// last value of a name wins, a parameter not given keeps its default.
   TaskAssignment parameters;
+  /// For a PPDDL domain file (.pddl, .ppddl): its problem file, discount and horizon. Any of them
+  /// set for a .rmdp file is an error (domain_file.hpp).
+  PpddlInputs ppddl;
   /// The limits of the compilation (per-query time limit, max_states, memory_budget) and its
   /// progress callback. Confined, the callback runs in the child process: it may print (the
   /// child's output is copied to the caller's stderr) but what it changes stays in the child.
@@ -36,7 +40,8 @@ struct TaskSettings {
 void validate(const TaskSettings& settings);
 
 /// The domain file at `path` loaded, checked and compiled for the task `settings.parameters`
-/// gives. Throws SettingsError (validate) before reading the file; then what load_domain and
+/// gives, a PPDDL file lowered with `settings.ppddl`. Throws SettingsError (validate, and
+/// validate(settings.ppddl, path)) before reading the file; then what load_domain and
 /// compile throw, with the same types and messages confined or not (dsl::SyntaxError,
 /// DomainError, kb::Error, TaskParameterError, rmdp::Error for a file that cannot be read or a
 /// limit of `settings.compile`); confined, also confinement::Error when the child crashed or went

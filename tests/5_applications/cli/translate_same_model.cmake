@@ -1,0 +1,37 @@
+# cmake -P script behind the cli.translate_* tests: `rmdp translate` the input (with ARGS, '|'
+# separated, e.g. a --problem), then compile the input and the translation: the exported models
+# must be identical, byte for byte. Variables: RMDP, WORK_DIR, INPUT, ARGS (optional), HEADER (a
+# regular expression the translation's first line must match).
+cmake_minimum_required(VERSION 3.25)
+file(REMOVE_RECURSE "${WORK_DIR}")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+string(REPLACE "|" ";" extra "${ARGS}")
+function(run)
+  execute_process(COMMAND "${RMDP}" ${ARGN} WORKING_DIRECTORY "${WORK_DIR}"
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "rmdp ${ARGN}: exit ${rc}\n${out}\n${err}")
+  endif()
+endfunction()
+run(translate "${INPUT}" ${extra} -o translated.rmdp)
+file(STRINGS "${WORK_DIR}/translated.rmdp" first LIMIT_COUNT 1)
+if(NOT first MATCHES "${HEADER}")
+  message(FATAL_ERROR "the translation starts with '${first}', expected '${HEADER}'")
+endif()
+run(compile "${INPUT}" ${extra} -o original.json)
+run(compile translated.rmdp -o translated.json)
+file(READ "${WORK_DIR}/original.json" original)
+file(READ "${WORK_DIR}/translated.json" translated)
+if(NOT original STREQUAL translated)
+  message(FATAL_ERROR "the models of ${INPUT} and of its translation differ")
+endif()
+# The translation of the translation is the same text but for the header: a fixed point.
+run(translate translated.rmdp -o again.rmdp)
+file(READ "${WORK_DIR}/translated.rmdp" once)
+file(READ "${WORK_DIR}/again.rmdp" twice)
+string(REGEX REPLACE "^[^\n]*\n" "" once "${once}")
+string(REGEX REPLACE "^[^\n]*\n" "" twice "${twice}")
+string(REGEX REPLACE "^// The PPDDL lowering[^\n]*\n" "" once "${once}")
+if(NOT once STREQUAL twice)
+  message(FATAL_ERROR "translating the translation changed it")
+endif()

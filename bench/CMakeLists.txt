@@ -17,6 +17,12 @@ rmdp_add_executable(rmdp_effects_compile_bench
   SOURCES effects_compile_bench.cpp
   DEPENDS rmdp::domain CLI11::CLI11)
 
+# A PPDDL domain compiled against its .rmdp translation (ratio at most 1.2; docs/performance.md).
+rmdp_add_executable(rmdp_ppddl_compile_bench
+  SOURCES ppddl_compile_bench.cpp
+  DEPENDS rmdp::ppddl rmdp::domain rmdp::dsl CLI11::CLI11)
+target_compile_definitions(rmdp_ppddl_compile_bench PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # Abstraction speed: 10^5 states abstracted under 2 s; verification of the shipped domains under 5 s.
 rmdp_add_executable(rmdp_abstraction_bench
   SOURCES abstraction_bench.cpp
@@ -43,11 +49,14 @@ if(RMDP_BUILD_TESTS)
     COMMAND rmdp_effects_compile_bench --width 3 --boxes 2 --repetitions 1)
   add_test(NAME bench.abstraction_smoke
     COMMAND rmdp_abstraction_bench --grid 10 --synthetic 200 --synthetic-plain 100 --repetitions 1)
+  add_test(NAME bench.ppddl_compile_smoke COMMAND rmdp_ppddl_compile_bench --repetitions 1
+    --domain "${PROJECT_SOURCE_DIR}/domains/ppddl/elevators/domain.pddl"
+    --problem "${PROJECT_SOURCE_DIR}/domains/ppddl/elevators/p01.pddl")
   add_test(NAME bench.s2l_smoke COMMAND rmdp_s2l_bench --episodes 5 --runs 1)
   add_test(NAME bench.experiment_smoke
     COMMAND rmdp_experiment_bench --scale 0.01 --repetitions 1 --check --tmp "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(bench.sarsa_smoke bench.compile_smoke bench.abstraction_smoke bench.s2l_smoke
-    bench.experiment_smoke bench.effects_compile_smoke
+    bench.experiment_smoke bench.effects_compile_smoke bench.ppddl_compile_smoke
     PROPERTIES TIMEOUT 120 LABELS bench)
   # The consumer's compile time against the headers of another revision (here the same one) needs
   # a git checkout.

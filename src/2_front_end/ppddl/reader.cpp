@@ -104,6 +104,7 @@ class Reader {
       out.domains.push_back(std::move(d));
     } else {
       ProblemDef p;
+      seen_.clear();
       p.name = name;
       p.location = node.location;
       while (!c.done()) problem_item(c.next(""), p);
@@ -352,9 +353,11 @@ class Reader {
     Action a;
     a.location = item.location;
     a.name = name(c.next("an action name"), "an action name");
+    std::set<std::string> seen;
     while (!c.done()) {
       const Node& k = c.next("");
       const std::string key = k.is_list ? "" : lower(k.text);
+      if (!key.empty() && !seen.insert(key).second) fail(k, "a second '" + k.text + "'");
       if (key == ":parameters") {
         a.parameters = typed_list_node(c.next("'(' and parameters"), true);
       } else if (key == ":precondition") {
@@ -470,8 +473,10 @@ class Reader {
     }
   }
 
-  void problem_item(const Node& item, ProblemDef& p) const {
+  void problem_item(const Node& item, ProblemDef& p) {
     const std::string k = head_keyword(item, "a problem item '(:domain ...)', '(:init ...)', ...");
+    if (k != ":requirements" && k != ":objects" && k != ":init" && !seen_.insert(k).second)
+      fail(item.children[0], "a second '(" + item.children[0].text + " ...)'");
     Cursor c(item, sources_);
     c.next("");
     if (k == ":domain") {
@@ -502,6 +507,7 @@ class Reader {
   }
 
   const Sources& sources_;
+  std::set<std::string> seen_;  ///< the items of the problem being read
 };
 
 }  // namespace

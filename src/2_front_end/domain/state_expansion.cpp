@@ -131,23 +131,14 @@ std::map<StateExpander::GroundAction, std::vector<ConstantId>> StateExpander::re
   for (const kb::GroundAtom& g : atoms_) {
     const std::uintptr_t h = g.predicate.handle();
     if (auto w = sym.when_condition.find(h); w != sym.when_condition.end()) {
-      record_condition(g, w->second, fluents);
+      record_condition(g, w->second, fluents, listed);
     } else if (h == sym.goal) {
       goal = true;
     } else if (read_reward_or_terminal(s, g, fluents)) {
     } else if (auto r = sym.reward.find(h); r != sym.reward.end()) {
       reward += d_.state_rewards[r->second].value;
     } else if (auto a = sym.listed_action.find(h); a != sym.listed_action.end()) {
-      const std::size_t k = a->second, m = d_.actions[k].parameters.size();
-      const std::vector<ConstantId> args = constants_of(g, fluents);
-      std::vector<ConstantId> params(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(m));
-      std::vector<ConstantId> bound(args.begin() + static_cast<std::ptrdiff_t>(m), args.end());
-      auto [it, fresh] = listed.emplace(std::make_pair(k, params), bound);
-      if (!fresh && it->second != bound)
-        throw DomainError(d_.actions[k].location,
-                          "the precondition of " + action_name(k, params) +
-                              " binds its effect variables in two ways in state " +
-                              describe(fluents) + ": the effects must be determined by the action");
+      add_listed(listed, a->second, constants_of(g, fluents), fluents);
     } else if (auto p = sym.symbol_predicate.find(h); p != sym.symbol_predicate.end()) {
       description.push_back(atom_id(p->second, constants_of(g, fluents), d_.declared_at[p->second],
                                     "derived atom " + c_.engine.to_string(g)));
@@ -173,6 +164,21 @@ bool StateExpander::read_reward_or_terminal(std::size_t s, const kb::GroundAtom&
     return true;
   }
   return false;
+}
+
+// A ground action allowed in the state, with its effect variables (`args`: both).
+void StateExpander::add_listed(std::map<GroundAction, std::vector<ConstantId>>& listed,
+                               std::size_t k, const std::vector<ConstantId>& args,
+                               const FluentSet& fluents) const {
+  const std::size_t m = d_.actions[k].parameters.size();
+  std::vector<ConstantId> params(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(m));
+  std::vector<ConstantId> bound(args.begin() + static_cast<std::ptrdiff_t>(m), args.end());
+  auto [it, fresh] = listed.emplace(std::make_pair(k, params), bound);
+  if (!fresh && it->second != bound)
+    throw DomainError(d_.actions[k].location,
+                      "the precondition of " + action_name(k, params) +
+                          " binds its effect variables in two ways in state " + describe(fluents) +
+                          ": the effects must be determined by the action");
 }
 
 // The arguments of an answer of a derived predicate or of an action's precondition.
@@ -230,67 +236,6 @@ void StateExpander::add_listed_outcomes(
       for (const AtomTemplate& t : o.del) del.push_back(instantiate(t, binding, name));
       add_transition(s, action, apply(fluents, add, del), o.probability);
     }
-  }
-}
-
-// ---- nested effects ----------------------------------------------------------------------------
-
-// An answer of action k's when conditions: the ground action, the condition's number among the
-// action's, and the forall binding for which it holds.
-void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t k,
-                                     const FluentSet& fluents) {
-  const std::size_t bound = d_.actions[k].parameters.size() + c_.program.effect_variables[k].size();
-  const kb::Constant& number = g.args[bound];
-  const std::size_t w = when_base_[k] + static_cast<std::size_t>(number.as_integer());
-  const std::size_t depth = effects_.forall_depth(w);
-  std::vector<ConstantId>& row = effects_.record_condition(w);
-  for (std::size_t i = 0; i < bound + 1 + depth; ++i) {
-    if (i == bound) continue;
-    const kb::Constant& c = g.args[i];
-    auto id = c_.symbols.constant_of(c);
-    if (!id) {
-      const std::string value =
-          c.is_integer() ? std::to_string(c.as_integer()) : c_.engine.name(c.symbol());
-      throw DomainError(
-          d_.actions[k].location,
-          "the precondition of action '" + v_.predicate(d_.actions[k].predicate).name +
-              "' binds an effect variable to '" + value +
-              "', which is not a constant of the domain (in state " + describe(fluents) + ")");
-    }
-    row.push_back(*id);
-  }
-}
-
-// The outcomes of the effect trees, merged by successor state: the model holds one R(s, a, s'), so
-// outcomes that reach one state with different rewards pay their expected reward (the values of
-// every policy are unchanged; only the spread of the reward is lost).
-void StateExpander::add_effect_outcomes(std::size_t s, const FluentSet& fluents, std::size_t k,
-                                        const std::vector<ConstantId>& params,
-                                        const std::vector<ConstantId>& bound) {
-  const ActionSchema& a = d_.actions[k];
-  const AtomId action = c_.actions.id({a.predicate, params});
-  effect_binding_.assign(params.begin(), params.end());
-  effect_binding_.insert(effect_binding_.end(), bound.begin(), bound.end());
-  effect_outcomes_.clear();
-  effects_.outcomes(k, effect_binding_, action_name(k, params), effect_outcomes_);
-  std::vector<std::tuple<FluentSet, double, double>> successors;  // s', reward, probability
-  successors.reserve(effect_outcomes_.size());
-  for (EffectOutcome& o : effect_outcomes_)
-    successors.emplace_back(apply(fluents, std::move(o.add), std::move(o.del)), o.reward,
-                            o.probability);
-  std::sort(successors.begin(), successors.end());
-  for (std::size_t i = 0; i < successors.size();) {
-    auto& [next, reward, probability] = successors[i];
-    double total = probability, weighted = probability * reward;
-    bool same_reward = true;
-    std::size_t j = i + 1;
-    for (; j < successors.size() && std::get<0>(successors[j]) == next; ++j) {
-      total += std::get<2>(successors[j]);
-      weighted += std::get<2>(successors[j]) * std::get<1>(successors[j]);
-      same_reward = same_reward && std::get<1>(successors[j]) == reward;
-    }
-    add_transition(s, action, std::move(next), total, same_reward ? reward : weighted / total);
-    i = j;
   }
 }
 

@@ -210,3 +210,27 @@ TEST_CASE("an untyped domain: every object is an object, parameters may bind the
         "pass(x,x): holds(x,x) ∧ holds(x,y) 1 0,\n"
         "pass(x,y): holds(x,x) ∧ holds(y,x) 1 0,\n");
 }
+
+TEST_CASE("either types: a union of its members, which have several supertypes",
+          "[ppddl][compile]") {
+  // A parameter of (either passenger staff) ranges over both; an attendant (a passenger and a
+  // staff member) is counted once; forall over the union reaches every member's objects.
+  const char* const text = R"(
+(define (domain crew)
+  (:types passenger staff - object attendant - (either passenger staff))
+  (:predicates (aboard ?p - (either passenger staff)) (all-aboard))
+  (:action board :parameters (?p - (either staff passenger)) :precondition (not (aboard ?p))
+    :effect (aboard ?p))
+  (:action check :precondition (forall (?p - (either passenger staff)) (aboard ?p))
+    :effect (all-aboard)))
+(define (problem p) (:domain crew)
+  (:objects ann - passenger sam - staff tim - attendant) (:init) (:goal (all-aboard)))
+)";
+  const domain::CompiledTask task = compile(text, "");
+  const model::TabularRmdp& m = task.model;
+  CHECK(m.num_states() == 9);  // the 8 subsets of three aboard, then all-aboard (a goal)
+  CHECK(transitions(m, state_named(m, "⊤")) ==
+        "board(ann): aboard(ann) 1 0,\n"
+        "board(sam): aboard(sam) 1 0,\n"
+        "board(tim): aboard(tim) 1 0,\n");
+}

@@ -110,3 +110,19 @@ TEST_CASE("PPDDL names that are DSL keywords print and parse back", "[ppddl]") {
   INFO(text);
   CHECK(render(rmdp::dsl::parse_text(text, "k.rmdp")) == render(lowered));
 }
+
+TEST_CASE("several supertypes and either types print and parse back", "[ppddl]") {
+  const char* const domain = R"(
+(define (domain kinds)
+  (:types vehicle place - object car - (either vehicle place) boat - vehicle boat - place)
+  (:predicates (near ?x - (either car place)) (floats ?b - boat))
+  (:action wait :parameters (?x - (either car place)) :effect (near ?x)))
+(define (problem p) (:domain kinds) (:objects c - car b - boat) (:init) (:goal (near c)))
+)";
+  const ast::File lowered = lower_text(domain, "kinds.pddl", "", "");
+  const std::string text = rmdp::dsl::print(lowered);
+  INFO(text);
+  CHECK(render(rmdp::dsl::parse_text(text, "kinds.rmdp")) == render(lowered));
+  CHECK(text.find("type car < vehicle, place, either_car_place;") != std::string::npos);
+  CHECK(text.find("type boat < vehicle, place;") != std::string::npos);
+}

@@ -12,7 +12,7 @@ rmdp_add_library(dsl LAYER front_end
 
 # The PPDDL front end: a Spirit X3 reader of PPDDL lowered into the DSL's syntax tree.
 rmdp_add_library(ppddl LAYER front_end
-  SOURCES ppddl/parser.cpp ppddl/source.cpp ppddl/reader.cpp ppddl/formulas.cpp
+  SOURCES ppddl/parser.cpp ppddl/source.cpp ppddl/reader.cpp ppddl/expressions.cpp ppddl/formulas.cpp
           ppddl/lowering.cpp ppddl/ppddl.cpp
   PEERS dsl
   DEPENDS rmdp::base rmdp::dsl)

@@ -126,3 +126,23 @@ TEST_CASE("several supertypes and either types print and parse back", "[ppddl]")
   CHECK(text.find("type car < vehicle, place, either_car_place;") != std::string::npos);
   CHECK(text.find("type boat < vehicle, place;") != std::string::npos);
 }
+
+TEST_CASE("load reads a domain file and a problem file, locations in each", "[ppddl]") {
+  const fs::path folder = fs::temp_directory_path() / "rmdp_test_ppddl_load";
+  fs::create_directories(folder);
+  std::ofstream(folder / "domain.pddl") << blocks_domain;
+  std::ofstream(folder / "problem.pddl") << blocks_problem;
+  const ast::File file = rmdp::ppddl::load(folder / "domain.pddl", folder / "problem.pddl");
+  CHECK(file.path == (folder / "domain.pddl").string());
+  CHECK(render(file) == render(lower_text(blocks_domain, "d.pddl", blocks_problem, "p.pddl")));
+  bool goal_in_problem = false;
+  for (const ast::Item& item : file.items)
+    if (const auto* g = std::get_if<ast::Goal>(&item))
+      goal_in_problem = g->location.file == (folder / "problem.pddl").string();
+  CHECK(goal_in_problem);
+  std::ofstream(folder / "empty.pddl").flush();
+  CHECK_THROWS_WITH(
+      rmdp::ppddl::load(folder / "domain.pddl", folder / "empty.pddl"),
+      "file \"" + (folder / "empty.pddl").string() + "\" is empty: it holds no problem");
+  fs::remove_all(folder);
+}

@@ -123,15 +123,19 @@ class Lowering {
       names_.types[t.name.key] = names_.claim(t.name, "type");
       names_.type_order.emplace_back(names_.types[t.name.key], t.name.location);
     }
+    // A supertype named only after '-' is a type too, under object (as planners read
+    // `(:types car truck - vehicle)`).
+    for (const Typed& t : d_.types)
+      for (const Name& m : t.type.members)
+        if (!names_.types.contains(m.key)) {
+          names_.types[m.key] = names_.claim(m, "type");
+          names_.type_order.emplace_back(names_.types[m.key], m.location);
+        }
     // `t - (either a b)` in :types makes t a subtype of a and of b (mdpsim's reading).
     for (const Typed& t : d_.types) {
       if (t.name.key == "object") continue;
       auto& supers = names_.supertypes[names_.types[t.name.key]];
-      for (const Name& m : t.type.members) {
-        auto it = names_.types.find(m.key);
-        if (it == names_.types.end()) names_.fail(m.location, "unknown type '" + m.spelling + "'");
-        supers.push_back(it->second);
-      }
+      for (const Name& m : t.type.members) supers.push_back(names_.types[m.key]);
     }
   }
 

@@ -96,6 +96,14 @@ TEST_CASE("types: several supertypes, either in :types and in parameters", "[ppd
         "action go(X_v : either_car_truck, X_p : place) { outcome 1 { add at(X_v, X_p); } }\n");
 }
 
+TEST_CASE("a supertype named only after '-' is a type under object", "[ppddl][lowering]") {
+  CHECK(lowered("(:types car truck - vehicle)", "(:init) (:goal (and))", {"type"}) ==
+        "type object;\n"
+        "type car < vehicle;\n"
+        "type truck < vehicle;\n"
+        "type vehicle < object;\n");
+}
+
 TEST_CASE("formulas: and, or, not, imply, exists, forall, = as Prolog", "[ppddl][lowering]") {
   const std::string domain =
       "(:requirements :adl) (:types t)"

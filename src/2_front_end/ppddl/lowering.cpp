@@ -304,6 +304,8 @@ class Lowering {
     ast::Action out{a.location,  {dsl_name(a.name.key), a.name.location}, {}, std::nullopt, {},
                     std::nullopt};
     for (const Typed& v : a.parameters) {
+      if (scope.find(v.name.key))
+        names_.fail(v.name.location, "a second parameter '?" + v.name.spelling + "'");
       const std::string type = names_.type(v.type);
       out.parameters.push_back(
           {v.name.location,

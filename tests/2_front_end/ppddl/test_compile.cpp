@@ -234,3 +234,20 @@ TEST_CASE("either types: a union of its members, which have several supertypes",
         "board(sam): aboard(sam) 1 0,\n"
         "board(tim): aboard(tim) 1 0,\n");
 }
+
+TEST_CASE("the checker's errors on a lowered domain name the .pddl file", "[ppddl][compile]") {
+  const char* const domain =
+      "(define (domain d) (:types a b)\n  (:predicates (p ?x - a))\n"
+      "  (:action x :parameters (?x - a) :effect (p ?x)))";
+  const char* const problem =
+      "(define (problem q) (:domain d)\n  (:objects o - b)\n"
+      "  (:init (p o)) (:goal (p o)))";
+  try {
+    domain::check(ppddl::lower_text(domain, "d.pddl", problem, "p.pddl"));
+    FAIL("no error");
+  } catch (const rmdp::Error& e) {
+    CHECK_THAT(e.what(), Catch::Matchers::StartsWith(
+                             "p.pddl:3:13: error: type mismatch: argument 1 of 'p' must be of "
+                             "type 'a', but 'o' is of type 'b'"));
+  }
+}

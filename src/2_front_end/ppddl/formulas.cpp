@@ -71,7 +71,9 @@ std::string Names::type(const TypeRef& t) {
     if (std::find(members.begin(), members.end(), it->second) == members.end())
       members.push_back(it->second);
   }
-  if (members.size() == 1) return members.front();
+  // A union with object is object (which has no supertype to give).
+  if (members.size() == 1 || std::find(members.begin(), members.end(), "object") != members.end())
+    return members.size() == 1 ? members.front() : "object";
   std::sort(members.begin(), members.end());
   auto found = unions.find(members);
   if (found != unions.end()) return found->second;

@@ -104,6 +104,11 @@ TEST_CASE("a supertype named only after '-' is a type under object", "[ppddl][lo
         "type vehicle < object;\n");
 }
 
+TEST_CASE("an either type with object is object", "[ppddl][lowering]") {
+  CHECK(lowered("(:types t) (:predicates (p ?x - (either t object)))", "(:init) (:goal (and))",
+                {"fluent", "static"}) == "static p(object);\n");
+}
+
 TEST_CASE("formulas: and, or, not, imply, exists, forall, = as Prolog", "[ppddl][lowering]") {
   const std::string domain =
       "(:requirements :adl) (:types t)"

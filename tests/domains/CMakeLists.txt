@@ -78,3 +78,19 @@ rmdp_ppddl_cli_test(learn_s2l_elevators EXIT 0
   ARGS learn ${elevators} --algo s2l --episodes 30 --runs 1 --eval-every 10 --no-progress -o out
   CHECKS "-DSTDOUT_0=^s2l: 1 run\\(s\\) x 30 episodes on \\|S\\| = 154, " "-DSTDOUT_1=\n  V\\* = 14\\.941"
          "-DFILES=out/episodes.csv|out/summary.json")
+
+# rmdp translate on each set: the .rmdp translation compiles to the same exported model, byte for
+# byte (tests/5_applications/cli/translate_same_model.cmake).
+foreach(case "triangle_tire|${RMDP_PPDDL}/triangle_tire/domain.pddl|--problem|${RMDP_PPDDL}/triangle_tire/p01.pddl"
+             "exploding_blocks|${RMDP_PPDDL}/exploding_blocks/p01.pddl"
+             "elevators|${RMDP_PPDDL}/elevators/domain.pddl|--problem|${RMDP_PPDDL}/elevators/p01.pddl")
+  string(REPLACE "|" ";" fields "${case}")
+  list(POP_FRONT fields name input)
+  list(JOIN fields "|" joined)
+  add_test(NAME ppddl_cli.translate_${name}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/translate_${name}" "-DINPUT=${input}"
+      "-DARGS=${joined}" "-DHEADER=^// Translated by `rmdp translate` from "
+      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/translate_same_model.cmake")
+  set_tests_properties(ppddl_cli.translate_${name} PROPERTIES TIMEOUT 120 LABELS cli)
+endforeach()

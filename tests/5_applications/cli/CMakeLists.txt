@@ -131,6 +131,9 @@ endfunction()
 rmdp_translate_test(ppddl ${RMDP_TWO_ROUTES}
   "^// Translated by `rmdp translate` from .*two_routes\\.pddl and .*two_routes_p1\\.pddl\\.$"
   --problem ${RMDP_CLI_DATA}/two_routes_p1.pddl)
+rmdp_translate_test(triangle_tire ${PROJECT_SOURCE_DIR}/domains/ppddl/triangle_tire/domain.pddl
+  "^// Translated by `rmdp translate` from .*domain\\.pddl and .*p01\\.pddl\\.$"
+  --problem ${PROJECT_SOURCE_DIR}/domains/ppddl/triangle_tire/p01.pddl --horizon 40)
 rmdp_translate_test(rmdp_includes ${PROJECT_SOURCE_DIR}/domains/keys_doors.rmdp
   "^// Translated by `rmdp translate` from .*keys_doors\\.rmdp\\.$")
 rmdp_translate_test(rmdp_corridor ${RMDP_CLI_DATA}/corridor.rmdp

@@ -172,6 +172,22 @@ class Printer {
         e.node);
   }
 
+  // A range's last bound: a constant, or `prefix{n}` naming a count task parameter n where the
+  // tree has such bounds (the prefix is the first bound's, without its digits).
+  template <class Item>
+  void range_end(const Item& c) {
+    if constexpr (requires { c.last_count; }) {
+      if (c.last_count) {
+        const std::string& first = c.first.name;
+        const auto digits = first.find_last_not_of("0123456789");
+        out_ += ".." + first.substr(0, digits == std::string::npos ? 0 : digits + 1) + "{" +
+                c.last_count->name + "}";
+        return;
+      }
+    }
+    if (c.last) out_ += ".." + c.last->name;
+  }
+
   void item(const ast::Domain& x) { out_ += "domain " + x.name.name + ";\n"; }
 
   void item(const ast::Include& x) {
@@ -197,7 +213,7 @@ class Printer {
       indent(1);
       list(g.items, [this](const ast::ConstantItem& c) {
         out_ += c.first.name;
-        if (c.last) out_ += ".." + c.last->name;
+        range_end(c);
       });
       out_ += " : " + g.type.name + ";\n";
     }

@@ -242,23 +242,25 @@ class ProgramWriter {
                 (i < forall[j].size() ? forall[j][i].name : generated::when_number);
       return text;
     };
+    // Each disjunct after the first starts on its condition's line when the text so far has not
+    // gone past it; `tail` is what the current line holds so far.
     const SourceText& c0 = whens[0].effect->condition;
     std::string body = c0.text + closing(0);
+    std::string tail = closing(0).substr(1);
     std::size_t line = c0.start.line +
                        static_cast<std::size_t>(std::count(c0.text.begin(), c0.text.end(), '\n')) +
                        1;
     for (std::size_t j = 1; j < whens.size(); ++j) {
       const SourceText& c = whens[j].effect->condition;
-      const std::string lead = "; " + opening(j) + ", (";
-      if (c.start.file == c0.start.file && c.start.line > line) {
-        body += std::string(c.start.line - line - 1, '\n') + "\n";
-        messages_.text(lead.size(), c.start);
+      const std::string lead = " ; " + opening(j) + ", (";
+      if (c.start.file == c0.start.file && c.start.line >= line) {
+        if (c.start.line > line) tail.clear();
+        body += std::string(c.start.line - line, '\n');
+        messages_.text(tail.size() + lead.size(), c.start);
         line = c.start.line;
-      } else {
-        body += "\n";
-        ++line;
       }
       body += lead + c.text + closing(j);
+      tail = closing(j).substr(1);
       line += static_cast<std::size_t>(std::count(c.text.begin(), c.text.end(), '\n')) + 1;
     }
     // The first disjunct, J = -1, answers every ground action allowed, with its effect variables.

@@ -276,6 +276,17 @@ TEST_CASE("errors in a when condition name its place in the .rmdp file", "[compi
   CHECK_THAT(error("when {| a, ( |} { add b; }"), Catch::Contains("effects.rmdp:5:"));
   CHECK_THAT(error("when {| nowhere(1) |} { add b; }"),
              Catch::Contains("effects.rmdp:5:") && Catch::Contains("nowhere"));
+  // The conditions of one action are one clause: each keeps its own line and column.
+  const std::string two_lines =
+      "domain fx;\nfluent a, b, done;\naction go {\n  pre {| \\+ done |}\n  outcome 1 { add done;\n"
+      "    when {| a |} { add b; }\n    when {| b, ( |} { add a; } }\n}\ngoal {| done |};\n"
+      "initial { 1: ; }\n";
+  try {
+    compile_text(two_lines);
+    FAIL("no error");
+  } catch (const std::exception& e) {
+    CHECK_THAT(e.what(), Catch::StartsWith("effects.rmdp:7:18: error: Syntax error"));
+  }
 }
 
 TEST_CASE("the example of docs/dsl.md has the outcomes the page gives", "[compiler][effects]") {

@@ -35,7 +35,7 @@ endif()
 # rmdp_install_data(): the install rules of the data and the documents.
 function(rmdp_install_data)
   install(DIRECTORY "${PROJECT_SOURCE_DIR}/domains/" DESTINATION "${RMDP_DATA_INSTALL_DIR}/domains"
-    FILES_MATCHING PATTERN "*.rmdp" PATTERN "*.map" PATTERN "*.facts")
+    FILES_MATCHING PATTERN "*.rmdp" PATTERN "*.map" PATTERN "*.facts" PATTERN "*.pddl")
   install(DIRECTORY "${PROJECT_SOURCE_DIR}/kb/" DESTINATION "${RMDP_DATA_INSTALL_DIR}/kb" FILES_MATCHING PATTERN "*.pl")
   # What rmdp run, rmdp report and rmdp_navigation_claims read: the experiment file and the
   # figures' gnuplot scripts (not the example programs' sources).

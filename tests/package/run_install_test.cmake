@@ -27,7 +27,8 @@ include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
 
 # The source tree's data files, relative to the source tree; kept to compare at the end.
 file(GLOB data_files RELATIVE "${SOURCE_DIR}" "${SOURCE_DIR}/domains/*.rmdp"
-  "${SOURCE_DIR}/domains/*.map" "${SOURCE_DIR}/domains/*.facts" "${SOURCE_DIR}/kb/*.pl"
+  "${SOURCE_DIR}/domains/*.map" "${SOURCE_DIR}/domains/*.facts" "${SOURCE_DIR}/domains/ppddl/*/*.pddl"
+  "${SOURCE_DIR}/kb/*.pl"
   "${SOURCE_DIR}/examples/navigation/*.toml" "${SOURCE_DIR}/examples/navigation/*.gp")
 file(GLOB_RECURSE doc_files RELATIVE "${SOURCE_DIR}" "${SOURCE_DIR}/docs/*")
 list(APPEND doc_files README.md LICENSE CITATION.cff CHANGELOG.md)

@@ -29,6 +29,7 @@ enum Tag : char {
   tag_model_error = 'M',
   tag_vocabulary_error = 'V',
   tag_task_parameter_error = 'P',
+  tag_settings_error = 'C',
   tag_error = 'G',
 };
 
@@ -165,6 +166,11 @@ std::string run_in_child(const std::string& path, const PpddlInputs& ppddl,
     out.text(e.parameter());
     out.text(e.value());
     out.text(e.problem());
+  } catch (const SettingsError& e) {
+    out.bytes.clear();
+    out.u8(tag_settings_error);
+    out.text(e.setting());
+    out.text(e.problem());
   } catch (const model::ModelError& e) {
     out.bytes.clear();
     out.u8(tag_model_error);
@@ -248,6 +254,10 @@ std::string mib(std::size_t bytes) {
       std::string parameter = in.text();
       std::string value = in.text();
       throw TaskParameterError(std::move(parameter), std::move(value), in.text());
+    }
+    case tag_settings_error: {
+      std::string setting = in.text();
+      throw SettingsError(std::move(setting), in.text());
     }
     case tag_model_error:
       throw model::ModelError(in.text());

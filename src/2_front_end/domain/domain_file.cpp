@@ -33,6 +33,7 @@ void validate(const PpddlInputs& inputs, const std::string& path) {
   if (!is_ppddl_file(path)) {
     const std::string only = "is only for a PPDDL domain (.pddl, .ppddl), not " + path;
     if (!inputs.problem_file.empty()) throw SettingsError("PpddlInputs::problem_file", only);
+    if (!inputs.problem_name.empty()) throw SettingsError("PpddlInputs::problem_name", only);
     if (inputs.discount)
       throw SettingsError("PpddlInputs::discount", only + ", which states its own discount");
     if (inputs.horizon)
@@ -52,6 +53,7 @@ dsl::ast::File read_domain_file(const std::string& path, const PpddlInputs& inpu
   ppddl::LoweringSettings lowering;
   lowering.discount = inputs.discount;
   lowering.horizon = inputs.horizon;
+  lowering.problem = inputs.problem_name;
   return ppddl::load(path, inputs.problem_file, lowering);
 }
 

@@ -78,12 +78,14 @@ const detail::ProblemDef& choose_problem(const detail::Definitions& defs, const 
   if (!wanted.empty()) {
     for (const auto& p : defs.problems)
       if (p.name.key == detail::lower(wanted)) return p;
-    throw Error("LoweringSettings::problem: " + file + " holds no problem '" + wanted +
-                "' (its problems: " + names_of(defs.problems) + ")");
+    throw SettingsError("LoweringSettings::problem",
+                        "'" + wanted + "' is no problem of " + file +
+                            " (its problems: " + names_of(defs.problems) + ")");
   }
   if (defs.problems.size() > 1)
-    throw Error(file + " holds several problems (" + names_of(defs.problems) +
-                "): choose one with LoweringSettings::problem");
+    throw SettingsError(
+        "LoweringSettings::problem",
+        "must name one of the problems " + file + " holds (" + names_of(defs.problems) + ")");
   return defs.problems.front();
 }
 

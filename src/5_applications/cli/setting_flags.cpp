@@ -13,6 +13,8 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"CompileOptions::memory_budget", "--memory-limit"},
     {"confinement::Settings::memory_limit_bytes", "--memory-limit"},
     {"PpddlInputs::problem_file", "--problem"},
+    {"PpddlInputs::problem_name", "--problem-name"},
+    {"LoweringSettings::problem", "--problem-name"},
     {"PpddlInputs::discount", "--discount"},
     {"PpddlInputs::horizon", "--horizon"},
     {"AbstractionSettings::abstracted_types", "--abstract-types"},

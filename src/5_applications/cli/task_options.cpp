@@ -70,6 +70,11 @@ void add_ppddl_options(CLI::App& command, PpddlOptions& options, bool discount_f
                   "PPDDL problem file of a PPDDL FILE (default: FILE holds the problem too)")
       ->type_name("PROBLEM.pddl")
       ->check(non_empty_path());
+  command
+      .add_option("--problem-name", options.problem_name,
+                  "Which problem, (define (problem NAME) ...), of a problem file that holds "
+                  "several (default: its only one)")
+      ->type_name("NAME");
   if (discount_flag)
     command
         .add_option("--discount", options.discount,
@@ -138,6 +143,7 @@ domain::PpddlInputs ppddl_inputs_of(const PpddlOptions& options, const std::stri
     inputs.horizon = sidecar.horizon;
   }
   inputs.problem_file = options.problem;
+  inputs.problem_name = options.problem_name;
   if (options.discount) inputs.discount = options.discount;
   if (options.horizon) inputs.horizon = options.horizon;
   if (!inputs.problem_file.empty() && domain::is_ppddl_file(file))

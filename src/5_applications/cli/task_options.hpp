@@ -29,6 +29,7 @@ struct CompileLimitOptions {
 /// --problem, --discount, --horizon and --sidecar: what a PPDDL domain file needs beside itself.
 struct PpddlOptions {
   std::string problem;                 ///< --problem: a PPDDL problem file
+  std::string problem_name;            ///< --problem-name: which problem of that file
   std::optional<double> discount;      ///< --discount (a PPDDL task's)
   std::optional<std::size_t> horizon;  ///< --horizon (a PPDDL task's)
   std::string sidecar;                 ///< --sidecar: a TOML file with `discount` and `horizon`
@@ -39,7 +40,8 @@ struct TaskOptions : CompileLimitOptions, PpddlOptions {
   std::vector<std::string> task;  ///< "name=value", in command-line order
 };
 
-/// Adds --problem, --horizon, --sidecar and, with `discount_flag`, --discount to `command`.
+/// Adds --problem, --problem-name, --horizon, --sidecar and, with `discount_flag`, --discount to
+/// `command`.
 void add_ppddl_options(CLI::App& command, PpddlOptions& options, bool discount_flag = true);
 
 /// The PPDDL inputs of the flags for the domain file `file`: the sidecar's values (read here),

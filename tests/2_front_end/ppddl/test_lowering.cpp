@@ -58,11 +58,11 @@ TEST_CASE("domain and problem in one text, LoweringSettings::problem picks one o
   CHECK(render(lower_text(one_file, "both.pddl", "", "", s)).find("initial { 1: ; }") !=
         std::string::npos);
   CHECK_THROWS_WITH(lower_text(one_file, "both.pddl", "", ""),
-                    "both.pddl holds several problems (first, second): choose one with "
-                    "LoweringSettings::problem");
+                    "LoweringSettings::problem must name one of the problems both.pddl holds "
+                    "(first, second)");
   s.problem = "third";
   CHECK_THROWS_WITH(lower_text(one_file, "both.pddl", "", "", s),
-                    "LoweringSettings::problem: both.pddl holds no problem 'third' (its "
+                    "LoweringSettings::problem 'third' is no problem of both.pddl (its "
                     "problems: first, second)");
 }
 
@@ -272,6 +272,6 @@ TEST_CASE("with a problem file, its problems are chosen from, not the domain fil
   LoweringSettings s;
   s.problem = "first";
   CHECK_THROWS_WITH(lower_text(one_file, "both.pddl", problem, "other.pddl", s),
-                    "LoweringSettings::problem: other.pddl holds no problem 'first' (its "
+                    "LoweringSettings::problem 'first' is no problem of other.pddl (its "
                     "problems: other)");
 }

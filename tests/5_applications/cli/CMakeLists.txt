@@ -100,6 +100,17 @@ rmdp_cli_test(ppddl_flags_over_sidecar EXIT 0 ARGS compile ${RMDP_TWO_ROUTES} --
          "-DCONTENT_1=\"horizon\": 30,")
 rmdp_cli_test(ppddl_missing_problem EXIT 1 ARGS check ${RMDP_TWO_ROUTES} --problem no-such-problem.pddl
   CHECKS "-DSTDERR_0=^rmdp: error: --problem: cannot read \"no-such-problem\\.pddl\": it does not exist\n$")
+set(RMDP_TWO_PROBLEMS "${RMDP_CLI_DATA}/two_routes_problems.pddl")
+rmdp_cli_test(ppddl_problem_name EXIT 0 ARGS check ${RMDP_TWO_ROUTES} --problem ${RMDP_TWO_PROBLEMS}
+  --problem-name START-AT-B
+  CHECKS "-DSTDOUT_0=\nreachable states +2\n" "-DSTDOUT_1=\nok\n$")
+rmdp_cli_test(ppddl_problem_name_needed EXIT 1 ARGS check ${RMDP_TWO_ROUTES} --problem ${RMDP_TWO_PROBLEMS}
+  CHECKS "-DSTDERR_0=^rmdp: error: --problem-name: must name one of the problems [^\n]*two_routes_problems\\.pddl holds \\(start-at-a, start-at-b\\)\n$")
+rmdp_cli_test(ppddl_problem_name_unknown EXIT 1 ARGS check ${RMDP_TWO_ROUTES} --problem ${RMDP_TWO_PROBLEMS}
+  --problem-name start-at-c
+  CHECKS "-DSTDERR_0=^rmdp: error: --problem-name: 'start-at-c' is no problem of [^\n]*two_routes_problems\\.pddl \\(its problems: start-at-a, start-at-b\\)\n$")
+rmdp_cli_test(problem_name_with_rmdp EXIT 1 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --problem-name x
+  CHECKS "-DSTDERR_0=^rmdp: error: --problem-name: is only for a PPDDL domain")
 rmdp_cli_test(ppddl_bad_sidecar EXIT 1 ARGS check ${RMDP_TWO_ROUTES} --sidecar ${RMDP_CLI_DATA}/bad_sidecar.toml
   CHECKS "-DSTDERR_0=^rmdp: error: --sidecar [^\n]*bad_sidecar\\.toml:2:1: unknown key 'gamma' \\(a sidecar holds discount and horizon\\)\n$")
 rmdp_cli_test(ppddl_bad_discount EXIT 2 ARGS check ${RMDP_TWO_ROUTES} --discount 1

@@ -19,12 +19,17 @@ struct PpddlInputs {
   /// The problem file; empty: the domain file holds the problem too (as the 2008 competition's
   /// files do).
   std::string problem_file;
+  /// The problem's name, `(define (problem NAME) ...)`, when the problem's file holds several;
+  /// empty: the file's only problem.
+  std::string problem_name;
   /// The task's discount, in [0, 1); unset: the PPDDL front end's default.
   std::optional<double> discount;
   /// The task's horizon, at least 1; unset: the PPDDL front end's default.
   std::optional<std::size_t> horizon;
 
-  bool empty() const { return problem_file.empty() && !discount && !horizon; }
+  bool empty() const {
+    return problem_file.empty() && problem_name.empty() && !discount && !horizon;
+  }
 };
 
 /// Whether `path` names a PPDDL file: its extension is `.pddl` or `.ppddl` (any case).
@@ -32,8 +37,8 @@ bool is_ppddl_file(const std::string& path);
 
 /// Throws rmdp::SettingsError naming the first input that cannot be used with the domain file
 /// `path`: "PpddlInputs::problem_file is only for a PPDDL domain (.pddl, .ppddl), not x.rmdp",
-/// the same for discount and horizon, "PpddlInputs::discount must be in [0, 1), got 1",
-/// "PpddlInputs::horizon must be at least 1, got 0".
+/// the same for problem_name, discount and horizon, "PpddlInputs::discount must be in [0, 1), got
+/// 1", "PpddlInputs::horizon must be at least 1, got 0".
 void validate(const PpddlInputs& inputs, const std::string& path);
 
 /// The syntax tree of the domain file at `path`: dsl::parse_file for a `.rmdp` file (includes

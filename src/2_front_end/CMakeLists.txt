@@ -33,7 +33,7 @@ target_compile_definitions(rmdp_kb PRIVATE RMDP_SWIPL_EXECUTABLE="${SWIPL_EXECUT
 
 # Checked domains and their compilation into tasks (in-process, or confined in a child).
 rmdp_add_library(domain LAYER front_end
-  SOURCES domain/domain.cpp domain/checker.cpp domain/prolog_text.cpp domain/task_parameters.cpp
+  SOURCES domain/domain.cpp domain/checker.cpp domain/checker_parameters.cpp domain/prolog_text.cpp domain/task_parameters.cpp
           domain/prolog_program.cpp domain/kb_messages.cpp domain/kb_symbols.cpp
           domain/state_space.cpp domain/state_expansion.cpp domain/compiler.cpp
           domain/reachability.cpp domain/task_codec.cpp domain/confined_compile.cpp

@@ -73,6 +73,8 @@ void add_conditions(const std::vector<EffectSchema>& effects,
 Domain Checker::run() {
   d_.vocabulary = std::make_shared<model::Vocabulary>();
   declare_domain();
+  declare_task_values();
+  resolve_numbers();
   declare_types();
   declare_constants();
   declare_predicates();
@@ -196,7 +198,7 @@ void Checker::declare_constants() {
     for (const ast::ConstantGroup& g : block.groups) {
       const TypeId type = type_of(g.type);
       for (const ast::ConstantItem& item : g.items)
-        for (const std::string& name : ast::expand(item)) {
+        for (const std::string& name : constants_of_item(item)) {
           if (name.size() > 1 && name[0] == '0' &&
               name.find_first_not_of("0123456789") == std::string::npos)
             fail(item.location, "integer constant '" + name +
@@ -339,21 +341,6 @@ AtomTemplate Checker::make_template(const ast::Atom& atom,
     }
   }
   return t;
-}
-
-void Checker::define_parameters() {
-  const auto& v = *d_.vocabulary;
-  each<ast::Parameter>([&](const ast::Parameter& p) {
-    claim_name(p.name, "task parameter");
-    const TypeId type = type_of(p.type);
-    const ConstantId value = constant_of(p.default_value);
-    if (!v.is_subtype(v.constant(value).type, type))
-      fail(p.default_value.location, "type mismatch: parameter '" + p.name.name + "' is of type '" +
-                                         v.type(type).name + "', but '" + p.default_value.name +
-                                         "' is of type '" + v.type(v.constant(value).type).name +
-                                         "'");
-    d_.parameters.push_back({p.name.name, type, value, p.location});
-  });
 }
 
 void Checker::define_facts() {

@@ -18,7 +18,9 @@ namespace rmdp::domain {
 
 class Checker {
  public:
-  explicit Checker(const dsl::ast::File& file) : file_(file) {}
+  /// `task` gives the values of number and count parameters (checked here) and is kept for
+  /// its names (checked against the declared parameters).
+  Checker(const dsl::ast::File& file, const TaskAssignment& task) : file_(file), task_(task) {}
   /// The checked domain; throws DomainError at the first problem.
   Domain run();
 
@@ -56,6 +58,15 @@ class Checker {
                              bool allow_variables = true) const;
 
   // Definitions.
+  // Task parameters (checker_parameters.cpp).
+  /// The values of number and count parameters: the task's, else the defaults.
+  void declare_task_values();
+  /// Every parameter name written as an amount gets its value (probabilities checked in [0, 1]).
+  void resolve_numbers();
+  void resolve_effects(std::vector<dsl::ast::Effect>& effects);
+  void resolve(dsl::ast::Number& n, const char* probability);
+  /// The constants of a `constants` item; a count range's for its parameter's value.
+  std::vector<std::string> constants_of_item(const dsl::ast::ConstantItem& item) const;
   void define_parameters();
   void define_facts();
   void define_knowledge_base();  ///< kb blocks and files, constraints
@@ -88,7 +99,16 @@ class Checker {
   /// The Prolog texts, before the engine reads them (see prolog_text.hpp).
   void scan_prolog_texts() const;
 
-  const dsl::ast::File& file_;
+  /// A copy whose numbers resolve_numbers() sets to the task's values.
+  dsl::ast::File file_;
+  const TaskAssignment& task_;
+  struct NumericValue {
+    Parameter::Kind kind = Parameter::Kind::number;
+    double value = 0.0;
+    const std::string* task_text = nullptr;  ///< the task's value, or null for the default
+    std::string default_text;
+  };
+  std::map<std::string, NumericValue> numeric_;
   Domain d_;
   std::unordered_map<std::string, std::pair<std::string, SourceLocation>> names_;
 };

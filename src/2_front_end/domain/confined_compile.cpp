@@ -131,7 +131,7 @@ std::string run_in_child(const std::string& path, const TaskAssignment& task,
     };
     kb::Engine::initialise(options_in_child);
     const auto start = Clock::now();
-    Domain domain = load_domain(path);
+    Domain domain = load_domain(path, task);
     const auto loaded = Clock::now();
     CompiledTask compiled = compile(domain, task, options);
     const auto done = Clock::now();

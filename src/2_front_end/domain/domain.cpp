@@ -70,12 +70,12 @@ std::vector<PredicateId> Domain::derived() const {
   return out;
 }
 
-Domain check(const dsl::ast::File& file) {
-  return Checker(file).run();
+Domain check(const dsl::ast::File& file, const TaskAssignment& task) {
+  return Checker(file, task).run();
 }
 
-Domain load_domain(const std::string& path) {
-  return check(dsl::parse_file(path));
+Domain load_domain(const std::string& path, const TaskAssignment& task) {
+  return check(dsl::parse_file(path), task);
 }
 
 }  // namespace rmdp::domain

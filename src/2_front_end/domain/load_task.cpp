@@ -47,7 +47,7 @@ CompiledFile load_task(const std::string& path, const TaskSettings& settings) {
   if (!kb::Engine::prolog_initialised()) kb::Engine::initialise(settings.confinement.engine);
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  Domain domain = load_domain(path);
+  Domain domain = load_domain(path, settings.parameters);
   const auto loaded = Clock::now();
   CompiledTask task = compile(domain, settings.parameters, settings.compile);
   const auto done = Clock::now();

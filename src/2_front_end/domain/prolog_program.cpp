@@ -84,9 +84,12 @@ class ProgramWriter {
           << (args.empty() ? "" : "(" + join(args, ", ") + ")") << ".\n";
     }
     out << ":- discontiguous(param/2).\n";
-    for (std::size_t i = 0; i < d_.parameters.size(); ++i)
+    for (std::size_t i = 0; i < d_.parameters.size(); ++i)  // a number or count as a number
       out << "param(" << quote(d_.parameters[i].name) << ", "
-          << prolog_constant(*v_.find_constant(parameters_[i].second)) << ").\n";
+          << (d_.parameters[i].kind == Parameter::Kind::constant
+                  ? prolog_constant(*v_.find_constant(parameters_[i].second))
+                  : parameters_[i].second)
+          << ").\n";
     return out.str();
   }
 

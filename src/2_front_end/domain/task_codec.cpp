@@ -148,7 +148,7 @@ void fields(Is<InitialDistribution> auto& i, auto&& f) {
   f(i.uniform, i.templates, i.where, i.states, i.location);
 }
 void fields(Is<Parameter> auto& p, auto&& f) {
-  f(p.name, p.type, p.default_value, p.location);
+  f(p.name, p.type, p.default_value, p.location, p.kind, p.value);
 }
 // All but the vocabulary, which is written first and shared.
 void fields(Is<Domain> auto& d, auto&& f) {
@@ -187,6 +187,9 @@ void put(Writer& w, StateRole role) {
   w.boolean(role == StateRole::derived);
 }
 void put(Writer& w, EffectSchema::Kind kind) {
+  w.u8(static_cast<std::uint8_t>(kind));
+}
+void put(Writer& w, Parameter::Kind kind) {
   w.u8(static_cast<std::uint8_t>(kind));
 }
 void put(Writer& w, const model::StateDescription& s) {
@@ -267,6 +270,11 @@ void get(Reader& r, EffectSchema::Kind& kind) {
   const std::uint8_t x = r.u8();
   if (x > static_cast<std::uint8_t>(EffectSchema::Kind::probabilistic)) r.fail();
   kind = static_cast<EffectSchema::Kind>(x);
+}
+void get(Reader& r, Parameter::Kind& kind) {
+  const std::uint8_t x = r.u8();
+  if (x > static_cast<std::uint8_t>(Parameter::Kind::count)) r.fail();
+  kind = static_cast<Parameter::Kind>(x);
 }
 void get(Reader& r, model::StateDescription& s) {
   std::vector<AtomId> atoms(r.count(4));

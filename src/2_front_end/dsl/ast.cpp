@@ -107,5 +107,34 @@ std::vector<std::string> expand(const ConstantItem& item) {
   return result;
 }
 
+std::vector<std::string> expand(const ConstantItem& item, std::uint64_t count) {
+  if (!item.last_count) return expand(item);
+  const Bound lo = split(item.first.name);
+  const std::size_t width = zero_padded(lo.digits) ? lo.digits.size() : 0;
+  const std::string range = item.first.name + ".." + lo.prefix + "{" + item.last_count->name + "}";
+  const std::string count_digits = std::to_string(count);
+  if (width > 0 && count_digits.size() > width)
+    throw SyntaxError(item.location,
+                      "the range '" + range + "' pads its constants to " + std::to_string(width) +
+                          " digits, but " + item.last_count->name + " = " + count_digits +
+                          " has more",
+                      {});
+  const std::uint64_t lower = value_of(lo.digits);
+  std::vector<std::string> result;
+  if (count < lower) return result;
+  if (count - lower >= max_range_constants)
+    throw SyntaxError(item.location,
+                      "the range '" + range + "' holds " + std::to_string(count - lower + 1) +
+                          " constants, more than the limit of " +
+                          std::to_string(max_range_constants),
+                      {});
+  for (std::uint64_t v = lower; v <= count; ++v) {
+    std::string digits = std::to_string(v);
+    if (digits.size() < width) digits.insert(0, width - digits.size(), '0');
+    result.push_back(lo.prefix + digits);
+  }
+  return result;
+}
+
 }  // namespace ast
 }  // namespace rmdp::dsl

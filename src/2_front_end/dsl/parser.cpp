@@ -39,6 +39,22 @@ class Converter {
   ast::Identifier identifier(const x3ast::Ident& node) const { return {node.text, location(node)}; }
 
   ast::Number number(const x3ast::Number& node) const {
+    const char c = node.text.front();
+    if (c == '_' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'))
+      return {0.0, node.text, location(node), node.text, false};
+    if (const auto name =
+            node.text.find_first_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ_");
+        name != std::string::npos && node.text.find('-', 1) != std::string::npos &&
+        node.text.find('-', 1) < name) {
+      // `1 - slip` (blanks or comments may surround the minus).
+      const std::string one = node.text.substr(0, node.text.find_first_of(" \t\r\n/-"));
+      const std::string parameter = node.text.substr(name);
+      if (one != "1")
+        source_.fail(offset(node), "only the complement `1 - " + parameter +
+                                       "` of a numeric parameter may be written, not " + "`" +
+                                       node.text + "`");
+      return {0.0, "1 - " + parameter, location(node), parameter, true};
+    }
     std::string_view spelling = node.text;
     if (!spelling.empty() && spelling.front() == '+') spelling.remove_prefix(1);
     double value = 0.0;
@@ -161,8 +177,10 @@ class Converter {
     for (const auto& group : node.groups) {
       ast::ConstantGroup converted{location(group), {}, identifier(group.type)};
       for (const auto& item : group.items) {
-        ast::ConstantItem c{location(item), identifier(item.first), std::nullopt};
-        if (item.last) {
+        ast::ConstantItem c{location(item), identifier(item.first), std::nullopt, std::nullopt};
+        if (item.last && item.last->text.find('{') != std::string::npos) {
+          count_bound(item, c);
+        } else if (item.last) {
           c.last = identifier(*item.last);
           const std::string problem = range_problem(item.first.text, item.last->text);
           if (!problem.empty()) {
@@ -175,6 +193,26 @@ class Converter {
       result.groups.push_back(std::move(converted));
     }
     return result;
+  }
+
+  // `first..prefix{n}`: the prefixes agree and the first bound ends in digits (checked as a
+  // literal range from first to itself, with the written prefix).
+  void count_bound(const x3ast::ConstItem& item, ast::ConstantItem& c) const {
+    const std::string& text = item.last->text;
+    const std::size_t open = text.find('{');
+    const std::string prefix = text.substr(0, open);
+    const std::string name = text.substr(open + 1, text.size() - open - 2);
+    std::size_t digits = item.first.text.size();
+    while (digits > 0 && item.first.text[digits - 1] >= '0' && item.first.text[digits - 1] <= '9')
+      --digits;
+    const std::string problem =
+        digits == item.first.text.size()
+            ? std::string("the first bound must end in digits")
+            : range_problem(item.first.text, prefix + item.first.text.substr(digits));
+    if (!problem.empty())
+      source_.fail(offset(item),
+                   "invalid range '" + item.first.text + ".." + text + "': " + problem);
+    c.last_count = ast::Identifier{name, source_.location(offset(*item.last) + open + 1)};
   }
 
   ast::Item operator()(const x3ast::PredDecl& node) const {

@@ -195,6 +195,10 @@ class Printer {
       list(g.items, [this](const ast::ConstantItem& c) {
         out_ += c.first.name;
         if (c.last) out_ += ".." + c.last->name;
+        if (c.last_count) {  // `c1..c{n}`: the first bound's prefix, then the parameter
+          const std::size_t digits = c.first.name.find_last_not_of("0123456789") + 1;
+          out_ += ".." + c.first.name.substr(0, digits) + "{" + c.last_count->name + "}";
+        }
       });
       out_ += " : " + g.type.name + ";\n";
     }

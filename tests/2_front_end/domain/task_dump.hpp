@@ -129,7 +129,7 @@ inline std::string dump(const domain::Domain& d) {
   o << "\ndiscount " << hex(d.discount) << " horizon " << d.horizon << "\n";
   for (const auto& p : d.parameters)
     o << "parameter " << p.name << " " << p.type << " " << p.default_value << " "
-      << where(p.location) << "\n";
+      << where(p.location) << " " << static_cast<int>(p.kind) << " " << hex(p.value) << "\n";
   return o.str();
 }
 

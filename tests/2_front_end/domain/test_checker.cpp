@@ -224,3 +224,96 @@ TEST_CASE("a tree built without the parser is bounded in depth too", "[checker][
     CHECK(e.location().line == 2);  // the innermost when, at depth 33
   }
 }
+
+namespace {
+
+// The corridor with a number parameter in its probabilities and a count parameter in its range.
+std::string with_parameters(const std::string& constants = "constants { 1..{n} : cell; }",
+                            const std::string& right =
+                                "outcome 1 - slip { add at(N); del at(C); "
+                                "}\n  outcome slip { }") {
+  std::string text =
+      corridor_with("constants { 1..5 : cell; }",
+                    "parameter n : count = 5;\nparameter slip : number = 0.2;\n" + constants);
+  const std::string from = "outcome 0.8 { add at(N); del at(C); }\n  outcome 0.2 { }";
+  return text.replace(text.find(from), from.size(), right);
+}
+
+domain::Domain check_task(const std::string& text, const domain::TaskAssignment& task) {
+  return domain::check(dsl::parse_text(text, "corridor.rmdp"), task);
+}
+
+// The TaskParameterError of checking `text` for `task`, as "NAME=VALUE: PROBLEM".
+std::string task_error_of(const std::string& text, const domain::TaskAssignment& task) {
+  try {
+    check_task(text, task);
+  } catch (const domain::TaskParameterError& e) {
+    return e.parameter() + "=" + e.value() + ": " + e.problem();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("number and count parameters take the task's values", "[checker][parameters]") {
+  const domain::Domain d = check_text(with_parameters());
+  CHECK(d.vocabulary->num_constants() == 5);
+  REQUIRE(d.parameters.size() == 3);  // n, slip, goal: in declaration order
+  CHECK(d.parameters[0].name == "n");
+  CHECK(d.parameters[0].kind == domain::Parameter::Kind::count);
+  CHECK(d.parameters[0].value == 5);
+  CHECK(d.parameters[1].kind == domain::Parameter::Kind::number);
+  CHECK(d.parameters[2].kind == domain::Parameter::Kind::constant);
+  CHECK(d.actions[0].outcomes[0].probability == Approx(0.8));
+  CHECK(d.actions[0].outcomes[1].probability == 0.2);
+  const domain::Domain t = check_task(with_parameters(), {{"n", "8"}, {"slip", "0.5"}});
+  CHECK(t.vocabulary->num_constants() == 8);
+  CHECK(t.vocabulary->constant(7).name == "8");
+  CHECK(t.parameters[1].value == 0.5);
+  CHECK(t.actions[0].outcomes[0].probability == 0.5);
+  // The last assignment of a name wins; zero-padded ranges pad to the first bound's width.
+  const domain::Domain padded = check_task(
+      with_parameters("constants { 1..5 : cell; c01..c{n} : cell; }"), {{"n", "3"}, {"n", "12"}});
+  CHECK(padded.vocabulary->num_constants() == 17);
+  CHECK(padded.vocabulary->constant(5).name == "c01");
+  CHECK(padded.vocabulary->constant(16).name == "c12");
+  CHECK(check_task(with_parameters("constants { 1..5 : cell; c1..c{n} : cell; }"), {{"n", "0"}})
+            .vocabulary->num_constants() == 5);
+}
+
+TEST_CASE("errors of number and count parameters", "[checker][parameters][errors]") {
+  CHECK(task_error_of(with_parameters(), {{"slip", "abc"}}) == "slip=abc: 'abc' is not a number");
+  CHECK(task_error_of(with_parameters(), {{"n", "-1"}}) ==
+        "n=-1: '-1' is not a count (an integer from 0 to 1000000)");
+  CHECK(task_error_of(with_parameters(), {{"n", "1000001"}}) ==
+        "n=1000001: '1000001' is not a count (an integer from 0 to 1000000)");
+  CHECK(task_error_of(with_parameters(), {{"size", "3"}}) ==
+        "size=3: the domain 'corridor' has no task parameter 'size' (its parameters: n, slip, "
+        "goal)");
+  // A probability out of [0, 1] is reported where it is used, naming the parameter.
+  CHECK(task_error_of(with_parameters(), {{"slip", "1.5"}}) ==
+        "slip=1.5: outcome probability 1 - slip is -0.5, not in [0, 1] (at corridor.rmdp:17:11)");
+  std::string p_default = corridor_with("parameter goal : cell = 5;",
+                                        "parameter goal : cell = 5; parameter p : number = 2;");
+  p_default.replace(p_default.find("outcome 0.8"), 11, "outcome 1 - p");
+  CHECK(error_of(p_default) ==
+        "15:11: outcome probability 1 - p is -1, not in [0, 1] (p = 2, its default)");
+  CHECK(error_of(with_parameters("constants { 1..{m} : cell; }")) ==
+        "5:17: unknown count parameter 'm'");
+  CHECK(error_of(with_parameters("constants { 1..{slip} : cell; }")) ==
+        "5:17: 'slip' is a number parameter; a range's bound must be a count parameter");
+  CHECK(error_of(with_parameters("constants { 1..5 : cell; }",
+                                 "outcome 1 - sleep { add at(N); del at(C); }")) ==
+        "17:11: unknown number parameter 'sleep'");
+  CHECK(error_of(with_parameters("constants { 1..5 : cell; }",
+                                 "outcome goal { add at(N); del at(C); }")) ==
+        "17:11: 'goal' is a task parameter of a type, not a number parameter");
+  CHECK(error_of(corridor_with("parameter goal : cell = 5;", "parameter p : number = c4;")) ==
+        "8:24: the default of number parameter 'p' must be a number, got 'c4'");
+  CHECK(error_of(corridor_with("parameter goal : cell = 5;", "parameter k : count = 1.5;")) ==
+        "8:23: the default of count parameter 'k' must be an integer from 0 to 1000000, got "
+        "'1.5'");
+  CHECK(task_error_of(with_parameters("constants { 1..5 : cell; c01..c{n} : cell; }"),
+                      {{"n", "100"}}) ==
+        "n=100: the range 'c01..c{n}' pads its constants to 2 digits, but n = 100 has more");
+}

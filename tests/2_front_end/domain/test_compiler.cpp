@@ -362,3 +362,98 @@ TEST_CASE("a predicate with too many ground atoms is an error at its declaration
       compile_error(big),
       Catch::StartsWith("corridor.rmdp:4:8: error: the Herbrand base of 'f' exceeds 2^32 atoms"));
 }
+
+namespace {
+
+// The corridor of docs/dsl.md: n cells (a count parameter), moves right that slip (a number).
+const char* const slippery = R"(domain slippery;
+type cell;
+parameter n : count = 4;
+parameter slip : number = 0.25;
+parameter step_cost : number = -0.1;
+constants { c1..c{n} : cell; }
+fluent at(cell);
+action right;
+kb {|
+succ_cell(A, B) :- param(n, N), between(2, N, J), I is J - 1,
+                   atom_concat(c, I, A), atom_concat(c, J, B).
+|}
+action right {
+  pre {| at(C), succ_cell(C, D) |}
+  outcome 1 - slip { add at(D); del at(C); }
+  outcome slip { }
+}
+reward step_cost when {| \+ at(c1) |};
+reward 1 when {| param(slip, S), S > 0.2, at(c2) |};
+goal {| param(n, N), atom_concat(c, N, Last), at(Last) |};
+initial { 1: at(c1); }
+)";
+
+// Checked and compiled for the same task, as load_task does.
+domain::CompiledTask compile_task(const std::string& text, const domain::TaskAssignment& task) {
+  return domain::compile(domain::check(dsl::parse_text(text, "slippery.rmdp"), task), task);
+}
+
+// The state whose description is at(cell).
+rmdp::StateId state_at(const model::TabularRmdp& m, const std::string& cell) {
+  for (rmdp::StateId s = 0; s < m.num_states(); ++s)
+    if (m.state_name(s) == "at(" + cell + ")") return s;
+  throw std::logic_error("no state at(" + cell + ")");
+}
+
+// The probability of the move from at(from) to at(to).
+double move_probability(const domain::CompiledTask& t, const std::string& from,
+                        const std::string& to) {
+  const model::TabularRmdp& m = t.model;
+  const rmdp::StateId s = state_at(m, from), s2 = state_at(m, to);
+  double p = 0.0;
+  for (std::size_t k = 0; k < m.allowed_actions(s).size(); ++k)
+    for (const auto& o : m.outcomes(m.pair_begin(s) + k))
+      if (o.state == s2) p += o.probability;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("a number parameter sets outcome probabilities and rewards exactly",
+          "[compiler][parameters]") {
+  const domain::CompiledTask by_default = compile_task(slippery, {});
+  CHECK(move_probability(by_default, "c1", "c2") == 0.75);
+  CHECK(move_probability(by_default, "c1", "c1") == 0.25);
+  const domain::CompiledTask slip = compile_task(slippery, {{"slip", "0.1"}});
+  CHECK(move_probability(slip, "c1", "c2") == 1.0 - 0.1);
+  CHECK(move_probability(slip, "c2", "c2") == 0.1);
+  // Prolog sees the value as a float: param(slip, 0.1), and by default 0.25 > 0.2.
+  CHECK(slip.parameters == std::vector<std::pair<std::string, std::string>>{
+                               {"n", "4"}, {"slip", "0.1"}, {"step_cost", "-0.1"}});
+  const auto reward_of = [](const domain::CompiledTask& t, const std::string& cell) {
+    return t.model.state_reward(state_at(t.model, cell));
+  };
+  CHECK(reward_of(by_default, "c2") == Approx(1.0 - 0.1));
+  CHECK(reward_of(slip, "c2") == -0.1);
+  CHECK(reward_of(compile_task(slippery, {{"step_cost", "-2"}}), "c3") == -2.0);
+  // A sure move: slip = 0 leaves one outcome (a zero-probability outcome vanishes).
+  CHECK(move_probability(compile_task(slippery, {{"slip", "0"}}), "c1", "c2") == 1.0);
+}
+
+TEST_CASE("a count parameter sets the number of constants and of states",
+          "[compiler][parameters]") {
+  // n cells, one state per cell the agent can be in: at(c1) .. at(cn), all reachable.
+  CHECK(compile_task(slippery, {}).model.num_states() == 4);
+  const domain::CompiledTask six = compile_task(slippery, {{"n", "6"}});
+  CHECK(six.model.num_states() == 6);
+  CHECK(six.model.vocabulary().num_constants() == 6);
+  CHECK(six.parameters.front() == std::pair<std::string, std::string>{"n", "6"});
+  CHECK(compile_task(slippery, {{"n", "1"}}).model.num_states() == 1);  // c1 is the goal
+}
+
+TEST_CASE("compile refuses a number or count the domain was not checked with",
+          "[compiler][parameters][errors]") {
+  const domain::Domain d = domain::check(dsl::parse_text(slippery, "slippery.rmdp"));
+  CHECK_THROWS_WITH(domain::compile(d, {{"n", "6"}}),
+                    "task parameter 'n' = '6': the domain was checked with n = 4; check it for "
+                    "this task (domain::check(file, task) or load_domain(path, task))");
+  CHECK_THROWS_WITH(domain::compile(d, {{"slip", "x"}}),
+                    "task parameter 'slip' = 'x': 'x' is not a number");
+  CHECK_NOTHROW(domain::compile(d, {{"slip", "0.25"}, {"n", "4"}}));  // the same values
+}

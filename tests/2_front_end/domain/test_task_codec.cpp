@@ -43,6 +43,19 @@ action ride(To: level) { pre {| at(F), F \== To |}; outcome 1 { add at(To); del 
 goal {| at(top) |};
 initial { 1: at(c1); }
 )"));
+  // Number and count parameters (their kinds and values travel with the domain).
+  paths.push_back(test::write_domain("codec-slippery", R"(domain slippery;
+type cell;
+parameter n : count = 3;
+parameter slip : number = 0.25;
+constants { c1..c{n} : cell; }
+fluent at(cell);
+action right;
+action right { pre {| at(c1) |} outcome 1 - slip { add at(c2); del at(c1); } outcome slip { } }
+reward slip when {| at(c2) |};
+goal {| param(n, N), N > 2, at(c2) |};
+initial { 1: at(c1); }
+)"));
   for (const auto& path : paths) {
     INFO(path.string());
     const domain::Domain d = domain::load_domain(path.string());

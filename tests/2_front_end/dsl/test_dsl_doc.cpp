@@ -101,8 +101,10 @@ void note_features(const ast::File& file, std::set<std::string>& seen) {
           if constexpr (std::is_same_v<T, ast::Constants>) {
             seen.insert("constants");
             for (const auto& group : node.groups)
-              for (const auto& c : group.items)
+              for (const auto& c : group.items) {
                 if (c.is_range()) seen.insert("range");
+                if (c.last_count) seen.insert("count range");
+              }
           }
           if constexpr (std::is_same_v<T, ast::PredicateDecl>)
             seen.insert(std::string("decl ") + ast::to_string(node.kind));
@@ -131,7 +133,18 @@ void note_features(const ast::File& file, std::set<std::string>& seen) {
           }
           if constexpr (std::is_same_v<T, ast::Discount>) seen.insert("discount");
           if constexpr (std::is_same_v<T, ast::Horizon>) seen.insert("horizon");
-          if constexpr (std::is_same_v<T, ast::Parameter>) seen.insert("parameter");
+          if constexpr (std::is_same_v<T, ast::Parameter>) {
+            seen.insert("parameter");
+            if (node.type.name == "number") seen.insert("number parameter");
+            if (node.type.name == "count") seen.insert("count parameter");
+          }
+          if constexpr (std::is_same_v<T, ast::Action>)
+            for (const auto& o : node.outcomes)
+              if (o.probability.is_parameter())
+                seen.insert(o.probability.complement ? "probability 1 - parameter"
+                                                     : "probability parameter");
+          if constexpr (std::is_same_v<T, ast::Reward>)
+            if (node.value.is_parameter()) seen.insert("reward parameter");
         },
         item);
   }
@@ -192,7 +205,13 @@ TEST_CASE("every ```rmdp block of docs/dsl.md is a syntactically valid domain fi
                                             "initial listed",
                                             "discount",
                                             "horizon",
-                                            "parameter"};
+                                            "parameter",
+                                            "number parameter",
+                                            "count parameter",
+                                            "count range",
+                                            "probability parameter",
+                                            "probability 1 - parameter",
+                                            "reward parameter"};
   for (const std::string& construct : constructs) {
     INFO("no ```rmdp block of docs/dsl.md demonstrates: " << construct);
     CHECK(seen.count(construct) == 1);
@@ -219,7 +238,7 @@ TEST_CASE("the ```ebnf block of docs/dsl.md defines exactly the rules of the DSL
       "observe",   "facts",          "ground_atom",   "kb",         "constraint",
       "action",    "param",          "effects",       "outcome",    "atom",
       "term",      "reward",         "terminal",      "goal",       "initial",
-      "discount",  "horizon",        "parameter",  "amount"};
+      "discount",  "horizon",        "parameter",     "amount"};
   std::set<std::string> names;
   for (const auto& [name, count] : defined) {
     names.insert(name);

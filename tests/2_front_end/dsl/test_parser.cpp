@@ -331,6 +331,66 @@ TEST_CASE("a type may list several supertypes", "[dsl][parser]") {
                     Catch::Matchers::Contains("1:17: error: expected '<' or ';'"));
 }
 
+TEST_CASE("amounts name numeric task parameters, and ranges may end at a count parameter",
+          "[dsl][parser]") {
+  const ast::File file = parse_text(
+      "parameter slip : number = 0.25; parameter n : count = 4;\n"
+      "constants { c1..c{n} 1..{n} p01..p{n} : cell; }\n"
+      "action a { outcome 1 - slip { reward slip; } outcome slip { } }\n"
+      "reward -0.5 when {| true |}; reward step on a;",
+      "p.rmdp");
+  const auto& slip = item<ast::Parameter>(file, 0);
+  CHECK(slip.type.name == "number");
+  CHECK(slip.default_value == ast::Identifier{"0.25", {"p.rmdp", 1, 27}});
+  CHECK(item<ast::Parameter>(file, 1).default_value.name == "4");
+  const auto& items = item<ast::Constants>(file, 2).groups.at(0).items;
+  REQUIRE(items.size() == 3);
+  CHECK_FALSE(items[0].last);
+  CHECK(items[0].last_count == ast::Identifier{"n", {"p.rmdp", 2, 19}});
+  CHECK(items[0].is_range());
+  CHECK(items[1].last_count->name == "n");
+  CHECK(ast::expand(items[0], 3) == std::vector<std::string>{"c1", "c2", "c3"});
+  CHECK(ast::expand(items[1], 0).empty());
+  CHECK(ast::expand(items[2], 10) == std::vector<std::string>{"p01", "p02", "p03", "p04", "p05",
+                                                              "p06", "p07", "p08", "p09", "p10"});
+  CHECK_THROWS_WITH(ast::expand(items[2], 100),
+                    Catch::Matchers::Contains("pads its constants to 2 digits, but n = 100"));
+  const auto& a = item<ast::Action>(file, 3);
+  REQUIRE(a.outcomes.size() == 2);
+  const ast::Number& complement = a.outcomes[0].probability;
+  CHECK(complement.parameter == "slip");
+  CHECK(complement.complement);
+  CHECK(complement.spelling == "1 - slip");
+  CHECK(complement.location == ast::SourceLocation{"p.rmdp", 3, 20});
+  CHECK(a.outcomes[1].probability.parameter == "slip");
+  CHECK_FALSE(a.outcomes[1].probability.complement);
+  REQUIRE(a.outcomes[0].effects.size() == 1);
+  CHECK(std::get<ast::RewardEffect>(a.outcomes[0].effects[0].node).value.parameter == "slip");
+  CHECK(item<ast::Reward>(file, 4).value.value == -0.5);
+  CHECK_FALSE(item<ast::Reward>(file, 4).value.is_parameter());
+  CHECK(item<ast::Reward>(file, 5).value.parameter == "step");
+}
+
+TEST_CASE("errors in amounts and count bounds", "[dsl][parser]") {
+  const auto error = [](const std::string& text) {
+    try {
+      parse_text(text, "e.rmdp");
+    } catch (const SyntaxError& e) {
+      return std::to_string(e.location().column) + ": " + e.message();
+    }
+    return std::string("no error");
+  };
+  CHECK(error("action a { outcome 0.5 - slip { } }") ==
+        "20: only the complement `1 - slip` of a numeric parameter may be written, not `0.5 - "
+        "slip`");
+  CHECK(error("constants { c1..d{n} : t; }") ==
+        "13: invalid range 'c1..d{n}': the bounds have different prefixes ('c' and 'd')");
+  CHECK(error("constants { c..c{n} : t; }") ==
+        "13: invalid range 'c..c{n}': the first bound must end in digits");
+  CHECK(error("reward when {| true |};") == "8: expected a number or a numeric parameter");
+  CHECK(error("parameter p : number = ;") == "24: expected a constant or a number");
+}
+
 TEST_CASE("ranges: integer, prefixed and zero-padded, and bounds may be equal", "[dsl][parser]") {
   const ast::File file = parse_text("constants { 7..7 x8..x11 p08..p10 : t; }", "r.rmdp");
   const auto& items = item<ast::Constants>(file, 0).groups.at(0).items;

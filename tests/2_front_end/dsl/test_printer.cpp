@@ -100,6 +100,7 @@ void clear_item(ast::Item& item) {
               clear(c.location);
               clear(c.first);
               if (c.last) clear(*c.last);
+              if (c.last_count) clear(*c.last_count);
             }
           }
         if constexpr (std::is_same_v<T, ast::PredicateDecl>)

@@ -70,6 +70,18 @@ rmdp_cli_test(check_task EXIT 0
   CHECKS "-DSTDOUT_0=\ntask parameters +target=c2 \\(--task\\)\n" "-DSTDOUT_1=\nreachable states +2\n"
          "-DSTDOUT_2=\ngoal states +1\n")
 
+# Number and count parameters: the task decides the probabilities and the number of cells.
+rmdp_cli_test(check_number_and_count_task EXIT 0
+  ARGS check ${RMDP_CLI_DATA}/slippery.rmdp --task slip=0.25 --task n=6
+  CHECKS "-DSTDOUT_0=\ntask parameters +n=6 \\(--task\\), slip=0\\.25 \\(--task\\), step_cost=-0\\.1 \\(default\\)\n"
+         "-DSTDOUT_1=\nconstants +6\n" "-DSTDOUT_2=\nreachable states +6\n")
+rmdp_cli_test(task_value_not_a_number EXIT 1 ARGS check ${RMDP_CLI_DATA}/slippery.rmdp --task slip=high
+  CHECKS "-DSTDERR_0=^rmdp: error: --task slip=high: 'high' is not a number\n$")
+rmdp_cli_test(task_value_not_a_count EXIT 1 ARGS check ${RMDP_CLI_DATA}/slippery.rmdp --task n=2.5
+  CHECKS "-DSTDERR_0=^rmdp: error: --task n=2\\.5: '2\\.5' is not a count \\(an integer from 0 to 1000000\\)\n$")
+rmdp_cli_test(task_probability_out_of_range EXIT 1 ARGS check ${RMDP_CLI_DATA}/slippery.rmdp --task slip=1.5
+  CHECKS "-DSTDERR_0=^rmdp: error: --task slip=1\\.5: outcome probability 1 - slip is -0\\.5, not in \\[0, 1\\] \\(at [^\n]*slippery\\.rmdp:20:11\\)\n$")
+
 # Errors exit 1 with the library's message.
 rmdp_cli_test(missing_file EXIT 1 ARGS check no-such-domain.rmdp
   CHECKS "-DSTDERR_0=^rmdp: error: .*no-such-domain\\.rmdp")

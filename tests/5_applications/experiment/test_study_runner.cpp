@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rmdp/0_base/base/error.hpp"
+#include "rmdp/5_applications/experiment/experiment_file.hpp"
 #include "rmdp/5_applications/experiment/run_store.hpp"
 #include "rmdp/5_applications/experiment/stored_study.hpp"
 #include "rmdp/5_applications/experiment/study_runner.hpp"
@@ -315,4 +316,56 @@ TEST_CASE("run_study: runs that differ only in explore_all each get their own ab
     CHECK(abstraction(all)["explore_except"] == nlohmann::json::array());
   }
   fs::remove_all(out);
+}
+
+TEST_CASE("run_study: numbers in an experiment file's tasks set number and count parameters",
+          "[study][parameters]") {
+  // TOML numbers become the strings the domain's task assignment reads: n = 3 is "3", slip = 0.5
+  // is "0.5"; the count decides the number of cells and so of states.
+  const fs::path dir = fresh_folder("number-parameters");
+  fs::create_directories(dir);
+  std::ofstream(dir / "slippery.rmdp") << R"(domain slippery;
+type cell;
+parameter n : count = 4;
+parameter slip : number = 0.25;
+constants { c1..c{n} : cell; }
+fluent at(cell);
+action right;
+kb {|
+succ_cell(A, B) :- param(n, N), between(2, N, J), I is J - 1,
+                   atom_concat(c, I, A), atom_concat(c, J, B).
+|}
+action right {
+  pre {| at(C), succ_cell(C, D) |}
+  outcome 1 - slip { add at(D); del at(C); }
+  outcome slip { }
+}
+goal {| param(n, N), atom_concat(c, N, Last), at(Last) |};
+initial { 1: at(c1); }
+)";
+  std::ofstream(dir / "study.toml") << R"([experiment]
+name = "slip"
+runs = 1
+episodes = 2
+[[domain]]
+file = "slippery.rmdp"
+tasks = { n = [3, 5], slip = 0.5 }
+[[algorithm]]
+name = "concrete"
+algorithm = "sarsa"
+max_steps = 5
+)";
+  const Study study = read_experiment_file(dir / "study.toml");
+  REQUIRE(study.tasks.size() == 2);
+  CHECK(study.tasks[1].parameters == Assignments{{"n", "5"}, {"slip", "0.5"}});
+  const StudyRunOutcome outcome = run(study, dir / "out");
+  REQUIRE(outcome.finished_now == 2);
+  std::map<std::string, std::size_t> states;
+  for (const RunSpec& spec : study.runs) {
+    std::ifstream in(dir / "out" / "runs" / spec.id / "run.json");
+    const auto j = nlohmann::json::parse(in);
+    states[j["task"]["parameters"]["n"].get<std::string>()] = j["results"]["states"];
+    CHECK(j["task"]["parameters"]["slip"] == "0.5");
+  }
+  CHECK(states == std::map<std::string, std::size_t>{{"3", 3}, {"5", 5}});
 }

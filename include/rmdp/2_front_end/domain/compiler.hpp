@@ -13,25 +13,6 @@
 
 namespace rmdp::domain {
 
-/// Values for task parameters, (name, value) pairs in the order given; when a name is given twice
-/// the later value wins. A parameter not given keeps its declared default.
-using TaskAssignment = std::vector<std::pair<std::string, std::string>>;
-
-/// A task assignment compile() cannot use: a name the domain declares no parameter of, or a value
-/// that is not a constant of the parameter's type. what() is "task parameter 'NAME' = 'VALUE':
-/// PROBLEM"; an application shows the assignment as its user wrote it instead.
-class TaskParameterError : public Error {
- public:
-  TaskParameterError(std::string parameter, std::string value, std::string problem);
-  const std::string& parameter() const noexcept { return parameter_; }
-  const std::string& value() const noexcept { return value_; }
-  /// E.g. "'x' is not a constant of type 'cell'".
-  const std::string& problem() const noexcept { return problem_; }
-
- private:
-  std::string parameter_, value_, problem_;
-};
-
 /// How far a compilation has got, for a progress display (CompileOptions::progress).
 struct CompileProgress {
   std::size_t states_expanded = 0;  ///< states whose successors are known

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rmdp/0_base/base/error.hpp"
@@ -28,6 +29,26 @@ class DomainError : public Error {
  private:
   SourceLocation location_;
   std::string message_;
+};
+
+/// Values for task parameters, (name, value) pairs in the order given; when a name is given twice
+/// the later value wins. A parameter not given keeps its declared default.
+using TaskAssignment = std::vector<std::pair<std::string, std::string>>;
+
+/// A task assignment check() or compile() cannot use: a name the domain declares no parameter of,
+/// a value that is not a constant of the parameter's type, not a number, not a count, or a number
+/// that puts a probability of the domain outside [0, 1]. what() is "task parameter 'NAME' =
+/// 'VALUE': PROBLEM"; an application shows the assignment as its user wrote it instead.
+class TaskParameterError : public Error {
+ public:
+  TaskParameterError(std::string parameter, std::string value, std::string problem);
+  const std::string& parameter() const noexcept { return parameter_; }
+  const std::string& value() const noexcept { return value_; }
+  /// E.g. "'x' is not a constant of type 'cell'".
+  const std::string& problem() const noexcept { return problem_; }
+
+ private:
+  std::string parameter_, value_, problem_;
 };
 
 /// How a state predicate gets its truth value (Section 2's P_S, split as the DSL declares it).
@@ -162,10 +183,17 @@ struct InitialDistribution {
 
 /// A task parameter (`parameter goal : cell = c4;`), visible in Prolog as param(goal, Value).
 struct Parameter {
+  /// A constant of a type; a real number (`parameter slip : number = 0.25;`); an integer from 0
+  /// (`parameter n : count = 4;`), which may also be a range's last bound.
+  enum class Kind : std::uint32_t { constant, number, count };
   std::string name;
-  TypeId type = 0;
-  ConstantId default_value = 0;
+  TypeId type = 0;               ///< Kind::constant only
+  ConstantId default_value = 0;  ///< Kind::constant only
   SourceLocation location;
+  Kind kind = Kind::constant;
+  /// Kind::number and Kind::count: the value the domain was checked with (the task's, else the
+  /// default), already in the probabilities, rewards and constants it determines.
+  double value = 0.0;
 };
 
 /// A checked domain: the vocabulary Sigma (state predicates = fluents and derived, action
@@ -206,9 +234,14 @@ inline constexpr std::size_t max_constants = 1'000'000;
 /// declared once and known where used, arities and argument types, outcome probabilities in
 /// [0, 1] summing to 1 (1e-9), gamma in [0, 1), H >= 1, exactly one domain, goal and initial.
 /// Throws DomainError at the offending location.
-Domain check(const dsl::ast::File& file);
+/// The task's values of number and count parameters are part of the checked domain (they decide
+/// probabilities, rewards and the constants of count ranges), so check() takes the task: its
+/// names must be parameters of the file and its values for number and count parameters must be
+/// numbers and counts (else TaskParameterError, as compile() reports it); the values of constant
+/// parameters are checked by compile(), which must be given the same task.
+Domain check(const dsl::ast::File& file, const TaskAssignment& task = {});
 
 /// parse_file + check.
-Domain load_domain(const std::string& path);
+Domain load_domain(const std::string& path, const TaskAssignment& task = {});
 
 }  // namespace rmdp::domain

@@ -53,11 +53,19 @@ struct Identifier {
 };
 
 /// A decimal number (probability, reward, discount) with its original spelling ("-0.04", "1e-3").
+/// Where the grammar takes an `amount` (outcome and branch probabilities, reward values) it may
+/// instead name a number or count task parameter, `slip`, or its complement `1 - slip`: then
+/// `parameter` is the name (and its location that of the number), `complement` tells the second
+/// form, `spelling` is "slip" or "1 - slip", and the parser leaves `value` at 0; check() sets
+/// `value` to the task's value (1 minus it for the complement) before anything reads it.
 struct Number {
   double value = 0.0;
   std::string spelling;
   SourceLocation location;
+  std::string parameter{};  ///< empty for a literal
+  bool complement = false;  ///< `1 - parameter`
 
+  bool is_parameter() const { return !parameter.empty(); }
   friend bool operator==(const Number&, const Number&) = default;
 };
 
@@ -117,13 +125,18 @@ struct TypeDecl {
   friend bool operator==(const TypeDecl&, const TypeDecl&) = default;
 };
 
-/// One constant `c`, or a validated range `first..last` (`1..184`, `c1..c184`) of a ConstantGroup.
+/// One constant `c`, or a validated range `first..last` (`1..184`, `c1..c184`) of a ConstantGroup,
+/// or a range whose last bound is a count task parameter, `c1..c{n}` (`1..{n}` for integers):
+/// then `last_count` is the parameter's name (located at the name), `last` is unset, and the
+/// parser has checked that the first bound ends in digits and that the prefixes agree; the
+/// constants depend on the task (expand(item, count)).
 struct ConstantItem {
   SourceLocation location;
   Identifier first;
-  std::optional<Identifier> last;  ///< set for a range
+  std::optional<Identifier> last;          ///< set for a range with a literal last bound
+  std::optional<Identifier> last_count{};  ///< set for `first..prefix{n}`
 
-  bool is_range() const { return last.has_value(); }
+  bool is_range() const { return last.has_value() || last_count.has_value(); }
   friend bool operator==(const ConstantItem&, const ConstantItem&) = default;
 };
 
@@ -386,12 +399,13 @@ struct Horizon {
 };
 
 /// `parameter name : type = default;` — a task parameter, given a value per task (a
-/// TaskAssignment).
+/// TaskAssignment). `type` is a type name, or `number` (a real parameter) or `count` (an integer
+/// from 0, usable as a range's last bound), which name these kinds here whatever types exist.
 struct Parameter {
   SourceLocation location;
   Identifier name;
   Identifier type;
-  Identifier default_value;  ///< a constant
+  Identifier default_value;  ///< as written: a constant, or a number ("0.25", "-1", "4")
 
   friend bool operator==(const Parameter&, const Parameter&) = default;
 };
@@ -421,5 +435,12 @@ const char* to_string(PredicateKind kind);
 /// number of digits and the constants are zero-padded to it (`c01..c12` = c01, c02, ..., c12).
 /// Throws rmdp::dsl::SyntaxError (at the item) for an invalid range, which the parser never yields.
 std::vector<std::string> expand(const ConstantItem& item);
+
+/// The constants of a range whose last bound is a count parameter (item.last_count set) for the
+/// parameter's value `count`: first, ..., prefix + count, none when count is below the first
+/// bound's number; zero-padded to the first bound's width when it has a leading zero. Throws
+/// rmdp::dsl::SyntaxError (at the item) when `count` has more digits than that width, or the
+/// range would hold more constants than a literal range may.
+std::vector<std::string> expand(const ConstantItem& item, std::uint64_t count);
 
 }  // namespace rmdp::dsl::ast

@@ -255,6 +255,9 @@ RMDP_DSL_RULE_ID(constant_class);
 RMDP_DSL_RULE_ID(variable_class);
 RMDP_DSL_RULE_ID(term_class);
 RMDP_DSL_RULE_ID(number_class);
+RMDP_DSL_RULE_ID(amount_class);
+RMDP_DSL_RULE_ID(range_bound_class);
+RMDP_DSL_RULE_ID(parameter_value_class);
 RMDP_DSL_RULE_ID(integer_class);
 RMDP_DSL_RULE_ID(string_class);
 RMDP_DSL_RULE_ID(prolog_class);
@@ -329,6 +332,9 @@ x3::rule<constant_class, x3ast::Ident> const constant = "a constant";
 x3::rule<variable_class, x3ast::Ident> const variable = "a variable";
 x3::rule<term_class, x3ast::Ident> const term = "a variable or a constant";
 x3::rule<number_class, x3ast::Number> const number = "a number";
+x3::rule<amount_class, x3ast::Number> const amount = "a number or a numeric parameter";
+x3::rule<range_bound_class, x3ast::Ident> const range_bound = "a constant";
+x3::rule<parameter_value_class, x3ast::Ident> const parameter_value = "a constant or a number";
 x3::rule<integer_class, x3ast::Number> const integer = "an integer";
 x3::rule<string_class, x3ast::String> const string_literal = "a string";
 x3::rule<prolog_class, x3ast::Prolog> const prolog = "'{|'";
@@ -426,10 +432,26 @@ auto const constant_def =
 auto const variable_def =
     x3::raw[x3::lexeme[(ascii::upper | x3::lit('_')) >> *(ascii::alnum | x3::lit('_'))]][set_text];
 auto const term_def = x3::raw[name_chars | digits][set_text];
-auto const number_def =
-    x3::raw[x3::lexeme[-sign >> +ascii::digit >> -(x3::lit('.') >> +ascii::digit) >>
-                       -((x3::lit('e') | x3::lit('E')) >> -sign >> +ascii::digit) >>
-                       !(ascii::alnum | x3::lit('_') | x3::lit('.'))]][set_text];
+auto const number_chars = x3::lexeme[-sign >> +ascii::digit >> -(x3::lit('.') >> +ascii::digit) >>
+                                     -((x3::lit('e') | x3::lit('E')) >> -sign >> +ascii::digit) >>
+                                     !(ascii::alnum | x3::lit('_') | x3::lit('.'))];
+auto const number_def = x3::raw[number_chars][set_text];
+// A number, a numeric task parameter `slip`, or `1 - slip` (the converter checks the 1). The
+// keywords that may follow or replace an amount are not parameter names: `reward when` and a
+// statement after a `probabilistic` branch stay errors.
+auto const parameter_name =
+    !(keyword("when") | keyword("on") | keyword("add") | keyword("del") | keyword("reward") |
+      keyword("forall") | keyword("probabilistic") | keyword("outcome") | keyword("outcomes")) >>
+    x3::lexeme[(ascii::alpha | x3::lit('_')) >> *(ascii::alnum | x3::lit('_'))];
+auto const amount_def = x3::raw[(number_chars >> x3::lit('-') >> parameter_name) | number_chars |
+                                parameter_name][set_text];
+// The last bound of a range: a constant, or `prefix{n}` with a count parameter n.
+auto const range_bound_def =
+    x3::raw[x3::lexeme[*(ascii::alnum | x3::lit('_')) >> x3::lit('{') >> name_chars >>
+                       x3::lit('}')] |
+            x3::lexeme[ascii::lower >> *(ascii::alnum | x3::lit('_'))] | digits][set_text];
+auto const parameter_value_def =
+    x3::raw[number_chars | x3::lexeme[ascii::lower >> *(ascii::alnum | x3::lit('_'))]][set_text];
 auto const integer_def =
     x3::raw[x3::lexeme[-sign >> +ascii::digit >> !(ascii::alnum | x3::lit('_') | x3::lit('.'))]]
            [set_text];
@@ -440,6 +462,7 @@ auto const kb_code_def = prolog_block;
 auto const skipper_rule_def =
     ascii::space | (x3::lit("//") >> *(x3::char_ - x3::eol)) | block_comment;
 
+BOOST_SPIRIT_DEFINE(amount, range_bound, parameter_value)
 BOOST_SPIRIT_DEFINE(identifier, type_name, predicate_name, constant, variable, term, number,
                     integer, string_literal, prolog, kb_code, skipper_rule)
 
@@ -472,7 +495,7 @@ auto const include_def = keyword("include") > string_literal > token(";");
 auto const type_decl_def = keyword("type") > type_name > -(x3::lit('<') > type_names) >
                            token(";", "'<' or ';'");
 
-auto const const_item_def = constant >> -(x3::lit("..") > constant);
+auto const const_item_def = constant >> -(x3::lit("..") > range_bound);
 auto const const_group_def = const_items > token(":") > type_name > token(";");
 auto const constants_def = keyword("constants") > token("{") > const_groups >
                            token("}", "a constant or '}'");
@@ -512,7 +535,7 @@ constexpr std::string_view statement_or_close =
     "'add', 'del', 'reward', 'when', 'forall', 'probabilistic' or '}'";
 auto const effect_stmt_def = effect_line | reward_stmt | when_stmt | forall_stmt | prob_stmt;
 auto const effect_stmts_def = *effect_stmt;
-auto const reward_stmt_def = keyword("reward") > number > token(";");
+auto const reward_stmt_def = keyword("reward") > amount > token(";");
 auto const when_stmt_def = keyword("when") > prolog > enter_block >
                            token("{", "'{' after the condition of 'when'") > effect_stmts >
                            token("}", statement_or_close) > leave_block;
@@ -520,13 +543,13 @@ auto const forall_stmt_def = keyword("forall") > token("(") > params >
                              token(")", "',' or ')'") > enter_block >
                              token("{", "'{' after the variables of 'forall'") > effect_stmts >
                              token("}", statement_or_close) > leave_block;
-auto const branch_def = number > enter_block >
+auto const branch_def = amount > enter_block >
                         token("{", "'{' after the branch probability") > effect_stmts >
                         token("}", statement_or_close) > leave_block;
 auto const branches_def = +branch;
 auto const prob_stmt_def = keyword("probabilistic") > token("{") > branches >
                            token("}", "a probability or '}'");
-auto const outcome_def = keyword("outcome") > number > token("{") > effect_stmts >
+auto const outcome_def = keyword("outcome") > amount > token("{") > effect_stmts >
                          token("}", statement_or_close);
 auto const effects_def = +outcome | (keyword("outcomes") > prolog > -x3::lit(';'));
 // `action` starts both a definition and a declaration of action predicates: it is a definition
@@ -537,12 +560,12 @@ auto const action_def_def = keyword("action") >> action_guard > predicate_name >
                             -(x3::lit('(') > params > token(")", "',' or ')'")) > token("{") >
                             -(keyword("pre") > prolog > -x3::lit(';')) > effects > token("}");
 
-auto const reward_when_def = keyword("reward") >> number >> keyword("when") > prolog > token(";");
+auto const reward_when_def = keyword("reward") >> amount >> keyword("when") > prolog > token(";");
 // `reward v on move;` pays on every ground action of move; `reward v on move(c2, Y) when {| G |};`
 // on those matching the pattern in a state where G holds (the pattern's variables bound).
 auto const action_pattern_def = predicate_name >>
                                 -(x3::lit('(') > terms > token(")", "',' or ')'"));
-auto const reward_on_def = keyword("reward") > number >
+auto const reward_on_def = keyword("reward") > amount >
                            keyword("on", "'when' or 'on'") > action_pattern >
                            -(keyword("when") > prolog) > token(";", "'when' or ';'");
 auto const terminal_def = keyword("terminal") >> x3::attr(true) > prolog > token(";");
@@ -559,7 +582,7 @@ auto const init_explicit_def = keyword("initial") > token("{", "'uniform' or '{'
 auto const discount_def = keyword("discount") > number > token(";");
 auto const horizon_def = keyword("horizon") > integer > token(";");
 auto const parameter_def = keyword("parameter") > identifier > token(":") > type_name >
-                           token("=") > constant > token(";");
+                           token("=") > parameter_value > token(";");
 
 auto const item_def = domain | include | type_decl | constants | action_def | pred_decl | observe |
                       facts_block | facts_include | kb_include | kb_block | constraint |

@@ -4,10 +4,32 @@
 #include <cmath>
 #include <optional>
 #include <set>
+#include <tuple>
 
 #include "rmdp/1_model/model/model_error.hpp"
 
 namespace rmdp::domain {
+
+namespace {
+
+std::vector<std::vector<std::string>> effect_variables_of(const SearchContext& c) {
+  std::vector<std::vector<std::string>> out(c.domain.actions.size());
+  for (const auto& [k, variables] : c.program.effect_variables) out[k] = variables;
+  return out;
+}
+
+}  // namespace
+
+StateExpander::StateExpander(const SearchContext& context, StateSpace& space)
+    : c_(context),
+      d_(context.domain),
+      v_(*context.domain.vocabulary),
+      space_(space),
+      effects_(context.domain, effect_variables_of(context), context.states) {
+  when_base_.assign(d_.actions.size(), 0);
+  const std::vector<WhenEffect> whens = when_effects(d_);
+  for (std::size_t w = whens.size(); w-- > 0;) when_base_[whens[w].action] = w;
+}
 
 // ---- initial states ----------------------------------------------------------------------------
 
@@ -104,30 +126,25 @@ std::map<StateExpander::GroundAction, std::vector<ConstantId>> StateExpander::re
   bool goal = false;
   double reward = 0.0;
   std::map<GroundAction, std::vector<ConstantId>> listed;
+  effects_.clear_conditions();
   reward_conditions_.clear();
   for (const kb::GroundAtom& g : atoms_) {
     const std::uintptr_t h = g.predicate.handle();
-    if (h == sym.goal) {
+    if (auto w = sym.when_condition.find(h); w != sym.when_condition.end()) {
+      record_condition(g, w->second, fluents, listed);
+    } else if (h == sym.goal) {
       goal = true;
     } else if (read_reward_or_terminal(s, g, fluents)) {
     } else if (auto r = sym.reward.find(h); r != sym.reward.end()) {
       reward += d_.state_rewards[r->second].value;
     } else if (auto a = sym.listed_action.find(h); a != sym.listed_action.end()) {
-      const std::size_t k = a->second, m = d_.actions[k].parameters.size();
-      const std::vector<ConstantId> args = constants_of(g, fluents);
-      std::vector<ConstantId> params(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(m));
-      std::vector<ConstantId> bound(args.begin() + static_cast<std::ptrdiff_t>(m), args.end());
-      auto [it, fresh] = listed.emplace(std::make_pair(k, params), bound);
-      if (!fresh && it->second != bound)
-        throw DomainError(d_.actions[k].location,
-                          "the precondition of " + action_name(k, params) +
-                              " binds its effect variables in two ways in state " +
-                              describe(fluents) + ": the effects must be determined by the action");
+      add_listed(listed, a->second, constants_of(g, fluents), fluents);
     } else if (auto p = sym.symbol_predicate.find(h); p != sym.symbol_predicate.end()) {
       description.push_back(atom_id(p->second, constants_of(g, fluents), d_.declared_at[p->second],
                                     "derived atom " + c_.engine.to_string(g)));
     }
   }
+  effects_.sort_conditions();
   std::sort(description.begin(), description.end());
   space_.set_state(s, std::move(description), reward, goal);
   return listed;
@@ -147,6 +164,21 @@ bool StateExpander::read_reward_or_terminal(std::size_t s, const kb::GroundAtom&
     return true;
   }
   return false;
+}
+
+// A ground action allowed in the state, with its effect variables (`args`: both).
+void StateExpander::add_listed(std::map<GroundAction, std::vector<ConstantId>>& listed,
+                               std::size_t k, const std::vector<ConstantId>& args,
+                               const FluentSet& fluents) const {
+  const std::size_t m = d_.actions[k].parameters.size();
+  std::vector<ConstantId> params(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(m));
+  std::vector<ConstantId> bound(args.begin() + static_cast<std::ptrdiff_t>(m), args.end());
+  auto [it, fresh] = listed.emplace(std::make_pair(k, params), bound);
+  if (!fresh && it->second != bound)
+    throw DomainError(d_.actions[k].location,
+                      "the precondition of " + action_name(k, params) +
+                          " binds its effect variables in two ways in state " + describe(fluents) +
+                          ": the effects must be determined by the action");
 }
 
 // The arguments of an answer of a derived predicate or of an action's precondition.
@@ -188,6 +220,10 @@ void StateExpander::add_listed_outcomes(
   for (const auto& [key, bound] : listed) {
     const auto& [k, params] = key;
     const ActionSchema& a = d_.actions[k];
+    if (effects_.has_effects(k)) {
+      add_effect_outcomes(s, fluents, k, params, bound);
+      continue;
+    }
     const std::vector<std::string>& variables = c_.program.effect_variables[k];
     std::map<std::string, ConstantId> binding;
     for (std::size_t i = 0; i < params.size(); ++i) binding[a.parameters[i]] = params[i];
@@ -234,12 +270,19 @@ StateExpander::computed_outcomes(const FluentSet& fluents) const {
 // derived predicate's.
 void StateExpander::fail_on_term(const kb::Value& t, const FluentSet& fluents) const {
   const kb::Symbol functor = c_.engine.symbol(t.name());
+  std::optional<std::size_t> listed_k;
   if (auto listed = c_.symbols.listed_action.find(functor.handle());
-      listed != c_.symbols.listed_action.end()) {
+      listed != c_.symbols.listed_action.end())
+    listed_k = listed->second;
+  else if (auto when = c_.symbols.when_condition.find(functor.handle());
+           when != c_.symbols.when_condition.end())
+    listed_k = when->second;  // it holds its action's answer
+  if (listed_k) {
     // An effect variable left unbound by the precondition.
-    const std::size_t k = listed->second, m = d_.actions[k].parameters.size();
+    const std::size_t k = *listed_k, m = d_.actions[k].parameters.size();
+    const std::size_t e = c_.program.effect_variables[k].size();
     const std::string& action = v_.predicate(d_.actions[k].predicate).name;
-    for (std::size_t i = m; i < t.args().size(); ++i)
+    for (std::size_t i = m; i < std::min(t.args().size(), m + e); ++i)
       if (t.args()[i].is_variable())
         throw DomainError(d_.actions[k].location,
                           "variable " + c_.program.effect_variables[k][i - m] + " of " + action +
@@ -319,10 +362,10 @@ FluentSet StateExpander::apply(const FluentSet& fluents, std::vector<AtomId> add
 }
 
 // A successor with R(s, a, s'); an outcome of probability 0 is no transition.
-void StateExpander::add_transition(std::size_t s, AtomId action, FluentSet next,
-                                   double probability) {
+void StateExpander::add_transition(std::size_t s, AtomId action, FluentSet next, double probability,
+                                   double effect_reward) {
   if (probability == 0.0) return;
-  const double reward = action_reward(action);
+  const double reward = effect_reward + action_reward(action);
   const std::size_t n = space_.intern(std::move(next));
   space_.add_transition(s, {action, n, probability, reward});
 }

@@ -1,0 +1,212 @@
+// Lowered PPDDL domains through the DSL's checker and compiler: the states and transitions of
+// small domains, counted by hand.
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/ppddl/ppddl.hpp"
+
+using namespace rmdp;
+
+namespace {
+
+domain::CompiledTask compile(const std::string& domain_text, const std::string& problem_text) {
+  return domain::compile(
+      domain::check(ppddl::lower_text(domain_text, "d.pddl", problem_text, "p.pddl")));
+}
+
+// A corridor c1 - c2 - c3: moving succeeds with 0.8, else nothing happens; the goal is c3.
+const char* const corridor = R"(
+(define (domain corridor)
+  (:requirements :strips :typing :probabilistic-effects)
+  (:types cell)
+  (:predicates (at ?c - cell) (adjacent ?a - cell ?b - cell))
+  (:action move
+    :parameters (?from - cell ?to - cell)
+    :precondition (and (at ?from) (adjacent ?from ?to))
+    :effect (probabilistic 0.8 (and (at ?to) (not (at ?from))))))
+)";
+
+const char* const corridor_problem = R"(
+(define (problem three) (:domain corridor)
+  (:objects c1 c2 c3 - cell)
+  (:init (at c1) (adjacent c1 c2) (adjacent c2 c1) (adjacent c2 c3) (adjacent c3 c2))
+  (:goal (at c3)))
+)";
+
+}  // namespace
+
+TEST_CASE("a lowered STRIPS domain compiles to its states and transitions", "[ppddl][compile]") {
+  const domain::CompiledTask task = compile(corridor, corridor_problem);
+  const model::TabularRmdp& m = task.model;
+  REQUIRE(m.num_states() == 3);  // at(c1), at(c2), at(c3)
+  CHECK(m.num_actions() == 3);   // the moves allowed outside the goal: c1-c2, c2-c1, c2-c3
+  std::size_t goals = 0;
+  for (StateId s = 0; s < m.num_states(); ++s) goals += m.is_goal(s);
+  CHECK(goals == 1);
+  CHECK(m.discount() == Approx(0.95));
+  CHECK(m.horizon() == 100);
+  // b0 = {at(c1)}: one allowed move, to c2 with 0.8, staying with 0.2.
+  StateId start = 0;
+  for (StateId s = 0; s < m.num_states(); ++s)
+    if (m.initial_distribution()[s] == 1.0) start = s;
+  REQUIRE(m.allowed_actions(start).size() == 1);
+  const auto outcomes = m.outcomes(m.pair_begin(start));
+  REQUIRE(outcomes.size() == 2);
+  double stay = 0.0;
+  for (const auto& o : outcomes)
+    if (o.state == start) stay = o.probability;
+  CHECK(stay == Approx(0.2));
+}
+
+namespace {
+
+// From a (with fuel), one drive: to b without fuel (0.25), a dead end, or to the goal c (0.75).
+// Driving costs 1 (a decrease of the reward), the goal pays 10 on entry.
+const char* const trip = R"(
+(define (domain trip)
+  (:requirements :rewards :probabilistic-effects)
+  (:predicates (at-a) (at-b) (at-c) (fuel))
+  (:action drive
+    :precondition (and (at-a) (fuel))
+    :effect (and (decrease (reward) 1) (not (at-a))
+                 (probabilistic 0.25 (and (at-b) (not (fuel))) 0.75 (at-c)))))
+(define (problem go) (:domain trip)
+  (:init (at-a) (fuel))
+  (:goal (at-c))
+  (:goal-reward 10)
+  (:metric maximize (reward)))
+)";
+
+}  // namespace
+
+TEST_CASE("a dead end is terminal, action rewards and the goal reward are paid",
+          "[ppddl][compile]") {
+  const domain::CompiledTask task = compile(trip, "");
+  const model::TabularRmdp& m = task.model;
+  REQUIRE(m.num_states() == 3);
+  StateId start = 0;
+  for (StateId s = 0; s < m.num_states(); ++s)
+    if (m.initial_distribution()[s] == 1.0) start = s;
+  REQUIRE(m.allowed_actions(start).size() == 1);
+  const auto outcomes = m.outcomes(m.pair_begin(start));
+  REQUIRE(outcomes.size() == 2);
+  for (const auto& o : outcomes) {
+    // An outcome's reward is R(s, a, s') + R(s'): -1 for driving, +10 on entering the goal.
+    if (m.is_goal(o.state)) {
+      CHECK(o.reward == Approx(9.0));
+      CHECK(o.probability == Approx(0.75));
+      CHECK(m.state_reward(o.state) == Approx(10.0));
+    } else {
+      CHECK(o.reward == Approx(-1.0));
+      CHECK(o.probability == Approx(0.25));
+      CHECK(m.is_terminal(o.state));  // b without fuel: no action, not a goal
+      CHECK(m.state_reward(o.state) == 0.0);
+    }
+  }
+  CHECK(m.state_reward(start) == 0.0);
+}
+
+namespace {
+
+// Two lamps; the effects exercise mdpsim's semantics as the compiler applies them.
+const char* const lamps = R"(
+(define (domain lamps)
+  (:requirements :adl :probabilistic-effects :rewards)
+  (:types lamp)
+  (:predicates (on ?l - lamp) (broken ?l - lamp) (done))
+  (:action toggle :parameters (?l - lamp)            ; both conditions are read before the action
+    :effect (and (when (on ?l) (not (on ?l))) (when (not (on ?l)) (on ?l))))
+  (:action all-off :precondition (exists (?l - lamp) (on ?l))
+    :effect (forall (?l - lamp) (not (on ?l))))
+  (:action flicker :parameters (?l - lamp)           ; two independent probabilistic effects
+    :precondition (not (broken ?l))
+    :effect (and (probabilistic 0.5 (on ?l))
+                 (probabilistic 0.5 (and (broken ?l) (decrease (reward) 3)))))
+  (:action refresh :parameters (?l - lamp)           ; the add wins over the delete
+    :precondition (on ?l) :effect (and (not (on ?l)) (on ?l))))
+(define (problem two) (:domain lamps)
+  (:objects l1 l2 - lamp) (:init) (:goal (done)))
+)";
+
+/// Each allowed action of s with its successors: "action: {atoms} p r, ..." per line, sorted.
+std::string transitions(const model::TabularRmdp& m, StateId s) {
+  std::vector<std::string> lines;
+  const auto allowed = m.allowed_actions(s);
+  for (std::size_t k = 0; k < allowed.size(); ++k) {
+    std::vector<std::string> outs;
+    for (const auto& o : m.outcomes(m.pair_begin(s) + k)) {
+      std::ostringstream out;
+      out << model::to_string(m.state_description(o.state), m.state_atoms()) << " " << o.probability
+          << " " << o.reward;
+      outs.push_back(out.str());
+    }
+    std::sort(outs.begin(), outs.end());
+    std::string line = m.action_atoms().to_string(m.action_description(allowed[k])) + ":";
+    for (const std::string& o : outs) line += " " + o + ",";
+    lines.push_back(line);
+  }
+  std::sort(lines.begin(), lines.end());
+  std::string text;
+  for (const std::string& l : lines) text += l + "\n";
+  return text;
+}
+
+StateId state_named(const model::TabularRmdp& m, const std::string& description) {
+  for (StateId s = 0; s < m.num_states(); ++s)
+    if (model::to_string(m.state_description(s), m.state_atoms()) == description) return s;
+  std::string known;
+  for (StateId s = 0; s < m.num_states(); ++s)
+    known += " [" + model::to_string(m.state_description(s), m.state_atoms()) + "]";
+  FAIL("no state " << description << " among" << known);
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("when, forall and independent probabilistic effects compile as mdpsim applies them",
+          "[ppddl][compile]") {
+  const domain::CompiledTask task = compile(lamps, "");
+  const model::TabularRmdp& m = task.model;
+  CHECK(m.num_states() == 16);  // every subset of on(l1), on(l2), broken(l1), broken(l2)
+  // From b0 (all off, none broken): a toggle lights its lamp; a flicker is the product of its
+  // two halves, -3 with the breaking.
+  CHECK(transitions(m, state_named(m, "⊤")) ==
+        "flicker(l1): broken(l1) 0.25 -3, on(l1) 0.25 0, on(l1) ∧ broken(l1) 0.25 -3, ⊤ 0.25 0,\n"
+        "flicker(l2): broken(l2) 0.25 -3, on(l2) 0.25 0, on(l2) ∧ broken(l2) 0.25 -3, ⊤ 0.25 0,\n"
+        "toggle(l1): on(l1) 1 0,\n"
+        "toggle(l2): on(l2) 1 0,\n");
+  // With l1 on: toggling turns it off (the second condition is read before the first effect),
+  // all-off turns every lamp off, refresh keeps it on.
+  CHECK(transitions(m, state_named(m, "on(l1)")) ==
+        "all_off: ⊤ 1 0,\n"
+        "flicker(l1): on(l1) 0.5 0, on(l1) ∧ broken(l1) 0.5 -3,\n"
+        "flicker(l2): on(l1) 0.25 0, on(l1) ∧ broken(l2) 0.25 -3, on(l1) ∧ on(l2) 0.25 0, on(l1) ∧ "
+        "on(l2) ∧ broken(l2) 0.25 -3,\n"
+        "refresh(l1): on(l1) 1 0,\n"
+        "toggle(l1): ⊤ 1 0,\n"
+        "toggle(l2): on(l1) ∧ on(l2) 1 0,\n");
+}
+
+TEST_CASE("an untyped domain: every object is an object, parameters may bind the same one",
+          "[ppddl][compile]") {
+  const char* const text = R"(
+(define (domain swap)
+  (:predicates (holds ?a ?b))
+  (:action pass :parameters (?a ?b) :precondition (holds ?a ?b)
+    :effect (and (not (holds ?a ?b)) (holds ?b ?a))))
+(define (problem two) (:domain swap)
+  (:objects x y) (:init (holds x y) (holds x x)) (:goal (and (holds y x) (holds x x))))
+)";
+  const domain::CompiledTask task = compile(text, "");
+  const model::TabularRmdp& m = task.model;
+  // pass(x, x) keeps holds(x, x) (the add wins), pass(x, y) reaches the goal.
+  REQUIRE(m.num_states() == 2);
+  CHECK(transitions(m, state_named(m, "holds(x,x) ∧ holds(x,y)")) ==
+        "pass(x,x): holds(x,x) ∧ holds(x,y) 1 0,\n"
+        "pass(x,y): holds(x,x) ∧ holds(y,x) 1 0,\n");
+}

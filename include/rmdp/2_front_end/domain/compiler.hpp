@@ -73,11 +73,13 @@ struct CompiledTask : model::Task {
 /// b0 through the embedded Prolog engine: each state's fluents are asserted, its derived atoms,
 /// allowed actions, outcomes, reward, goal test and constraint violations are read back in one
 /// query, and identical outcomes are merged. Prolog is used only here, never while learning.
-/// Throws TaskParameterError for a bad task assignment (unknown parameter, a value that is not a
-/// constant of its type); DomainError (outcome probabilities not summing to 1, a violated
-/// constraint with the state, an ill-typed computed atom, an empty state space) or kb::Error
-/// (Prolog syntax, sandbox, time or stack limit), each naming file and line; rmdp::Error at the
-/// domain's place for max_states, memory_budget, or memory running out (std::bad_alloc).
+/// `task` must be the assignment `domain` was checked with (check(file, task)) as far as number and
+/// count parameters go. Throws TaskParameterError for a bad task assignment (unknown parameter, a
+/// value that is not a constant of its type, not a number or count, or another number or count
+/// than the domain was checked with); DomainError (outcome probabilities not summing to 1, a
+/// violated constraint with the state, an ill-typed computed atom, an empty state space) or
+/// kb::Error (Prolog syntax, sandbox, time or stack limit), each naming file and line; rmdp::Error
+/// at the domain's place for max_states, memory_budget, or memory running out (std::bad_alloc).
 CompiledTask compile(const Domain& domain, const TaskAssignment& task = {},
                      const CompileOptions& options = {});
 

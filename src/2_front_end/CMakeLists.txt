@@ -12,7 +12,7 @@ rmdp_add_library(dsl LAYER front_end
 
 # The PPDDL front end: a Spirit X3 reader of PPDDL lowered into the DSL's syntax tree.
 rmdp_add_library(ppddl LAYER front_end
-  SOURCES ppddl/parser.cpp ppddl/source.cpp ppddl/reader.cpp ppddl/formulas.cpp
+  SOURCES ppddl/parser.cpp ppddl/source.cpp ppddl/reader.cpp ppddl/expressions.cpp ppddl/formulas.cpp
           ppddl/lowering.cpp ppddl/ppddl.cpp
   PEERS dsl
   DEPENDS rmdp::base rmdp::dsl)
@@ -46,6 +46,6 @@ rmdp_add_library(domain LAYER front_end
           domain/kb_symbols.cpp domain/state_space.cpp domain/state_expansion.cpp
           domain/state_expansion_effects.cpp domain/effect_evaluation.cpp domain/compiler.cpp
           domain/reachability.cpp domain/task_codec.cpp domain/confined_compile.cpp
-          domain/load_task.cpp
-  PEERS dsl kb
-  DEPENDS rmdp::model rmdp::dsl rmdp::kb rmdp::confinement)
+          domain/load_task.cpp domain/domain_file.cpp
+  PEERS dsl kb ppddl
+  DEPENDS rmdp::model rmdp::dsl rmdp::kb rmdp::ppddl rmdp::confinement)

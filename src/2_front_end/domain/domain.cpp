@@ -1,6 +1,7 @@
 // The checked domain: its error type, its queries, and check() (the checker is checker.hpp).
 
 #include "rmdp/2_front_end/domain/domain.hpp"
+#include "rmdp/2_front_end/domain/domain_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -75,7 +76,7 @@ Domain check(const dsl::ast::File& file, const TaskAssignment& task) {
 }
 
 Domain load_domain(const std::string& path, const TaskAssignment& task) {
-  return check(dsl::parse_file(path), task);
+  return load_domain(path, PpddlInputs{}, task);
 }
 
 }  // namespace rmdp::domain

@@ -241,7 +241,8 @@ inline constexpr std::size_t max_constants = 1'000'000;
 /// parameters are checked by compile(), which must be given the same task.
 Domain check(const dsl::ast::File& file, const TaskAssignment& task = {});
 
-/// parse_file + check.
+/// parse_file + check; a PPDDL file (.pddl, .ppddl) is lowered instead of parsed, with its
+/// problem in the same file (domain_file.hpp gives the problem file, discount and horizon).
 Domain load_domain(const std::string& path, const TaskAssignment& task = {});
 
 }  // namespace rmdp::domain

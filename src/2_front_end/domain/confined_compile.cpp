@@ -133,7 +133,7 @@ std::string run_in_child(const std::string& path, const PpddlInputs& ppddl,
     };
     kb::Engine::initialise(options_in_child);
     const auto start = Clock::now();
-    Domain domain = load_domain(path, ppddl);
+    Domain domain = load_domain(path, ppddl, task);
     const auto loaded = Clock::now();
     CompiledTask compiled = compile(domain, task, options);
     const auto done = Clock::now();

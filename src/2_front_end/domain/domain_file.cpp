@@ -57,8 +57,8 @@ dsl::ast::File read_domain_file(const std::string& path, const PpddlInputs& inpu
   return ppddl::load(path, inputs.problem_file, lowering);
 }
 
-Domain load_domain(const std::string& path, const PpddlInputs& inputs) {
-  return check(read_domain_file(path, inputs));
+Domain load_domain(const std::string& path, const PpddlInputs& inputs, const TaskAssignment& task) {
+  return check(read_domain_file(path, inputs), task);
 }
 
 }  // namespace rmdp::domain

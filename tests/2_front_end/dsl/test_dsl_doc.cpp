@@ -122,8 +122,10 @@ void note_features(const ast::File& file, std::set<std::string>& seen) {
           if constexpr (std::is_same_v<T, ast::Constants>) {
             seen.insert("constants");
             for (const auto& group : node.groups)
-              for (const auto& c : group.items)
+              for (const auto& c : group.items) {
                 if (c.is_range()) seen.insert("range");
+                if (c.last_count) seen.insert("count range");
+              }
           }
           if constexpr (std::is_same_v<T, ast::PredicateDecl>)
             seen.insert(std::string("decl ") + ast::to_string(node.kind));
@@ -153,7 +155,18 @@ void note_features(const ast::File& file, std::set<std::string>& seen) {
           }
           if constexpr (std::is_same_v<T, ast::Discount>) seen.insert("discount");
           if constexpr (std::is_same_v<T, ast::Horizon>) seen.insert("horizon");
-          if constexpr (std::is_same_v<T, ast::Parameter>) seen.insert("parameter");
+          if constexpr (std::is_same_v<T, ast::Parameter>) {
+            seen.insert("parameter");
+            if (node.type.name == "number") seen.insert("number parameter");
+            if (node.type.name == "count") seen.insert("count parameter");
+          }
+          if constexpr (std::is_same_v<T, ast::Action>)
+            for (const auto& o : node.outcomes)
+              if (o.probability.is_parameter())
+                seen.insert(o.probability.complement ? "probability 1 - parameter"
+                                                     : "probability parameter");
+          if constexpr (std::is_same_v<T, ast::Reward>)
+            if (node.value.is_parameter()) seen.insert("reward parameter");
         },
         item);
   }
@@ -220,7 +233,13 @@ TEST_CASE("every ```rmdp block of docs/dsl.md is a syntactically valid domain fi
                                             "initial listed",
                                             "discount",
                                             "horizon",
-                                            "parameter"};
+                                            "parameter",
+                                            "number parameter",
+                                            "count parameter",
+                                            "count range",
+                                            "probability parameter",
+                                            "probability 1 - parameter",
+                                            "reward parameter"};
   for (const std::string& construct : constructs) {
     INFO("no ```rmdp block of docs/dsl.md demonstrates: " << construct);
     CHECK(seen.count(construct) == 1);

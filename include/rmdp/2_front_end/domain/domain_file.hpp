@@ -46,7 +46,8 @@ void validate(const PpddlInputs& inputs, const std::string& path);
 /// dsl::SyntaxError and rmdp::Error as those do.
 dsl::ast::File read_domain_file(const std::string& path, const PpddlInputs& inputs = {});
 
-/// check(read_domain_file(path, inputs)).
-Domain load_domain(const std::string& path, const PpddlInputs& inputs);
+/// check(read_domain_file(path, inputs), task).
+Domain load_domain(const std::string& path, const PpddlInputs& inputs,
+                   const TaskAssignment& task = {});
 
 }  // namespace rmdp::domain

@@ -71,12 +71,12 @@ std::vector<PredicateId> Domain::derived() const {
   return out;
 }
 
-Domain check(const dsl::ast::File& file) {
-  return Checker(file).run();
+Domain check(const dsl::ast::File& file, const TaskAssignment& task) {
+  return Checker(file, task).run();
 }
 
-Domain load_domain(const std::string& path) {
-  return load_domain(path, PpddlInputs{});
+Domain load_domain(const std::string& path, const TaskAssignment& task) {
+  return load_domain(path, PpddlInputs{}, task);
 }
 
 }  // namespace rmdp::domain

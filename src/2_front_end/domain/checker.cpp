@@ -7,15 +7,11 @@
 #include <set>
 #include <sstream>
 
+#include "prolog_program.hpp"
 #include "prolog_text.hpp"
 
 namespace rmdp::domain {
 namespace ast = dsl::ast;
-namespace {
-
-std::string where(const SourceLocation& l) {
-  return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.column);
-}
 
 [[noreturn]] void fail(const SourceLocation& at, const std::string& message) {
   throw DomainError(at, message);
@@ -27,6 +23,8 @@ std::string number(double x) {
   out << x;
   return out.str();
 }
+
+namespace {
 
 // The conditions of the `when` effects of a block and of the blocks it holds.
 void add_conditions(const std::vector<EffectSchema>& effects,

@@ -16,6 +16,12 @@
 
 namespace rmdp::domain {
 
+/// Throws DomainError(message) at `at`: how every check of the checker reports its problem.
+[[noreturn]] void fail(const SourceLocation& at, const std::string& message);
+
+/// A number as the checker's messages write it: up to 12 significant digits, no trailing zeros.
+std::string number(double x);
+
 class Checker {
  public:
   /// `task` gives the values of number and count parameters (checked here) and is kept for

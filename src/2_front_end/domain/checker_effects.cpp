@@ -14,17 +14,6 @@ namespace rmdp::domain {
 namespace ast = dsl::ast;
 namespace {
 
-[[noreturn]] void fail(const SourceLocation& at, const std::string& message) {
-  throw DomainError(at, message);
-}
-
-std::string number(double x) {
-  std::ostringstream out;
-  out.precision(12);
-  out << x;
-  return out.str();
-}
-
 // The variables of the atoms of a block that are not in `bound` (forall variables in scope).
 void free_variables(const std::vector<EffectSchema>& effects, std::vector<std::string>& bound,
                     std::set<std::string>& out) {

@@ -4,27 +4,13 @@
 #include <sstream>
 
 #include "checker.hpp"
+#include "prolog_program.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
 #include "task_parameters.hpp"
 
 namespace rmdp::domain {
 namespace ast = dsl::ast;
 namespace {
-
-[[noreturn]] void fail(const SourceLocation& at, const std::string& message) {
-  throw DomainError(at, message);
-}
-
-std::string where(const SourceLocation& l) {
-  return l.file + ":" + std::to_string(l.line) + ":" + std::to_string(l.column);
-}
-
-std::string shortest(double x) {
-  std::ostringstream out;
-  out.precision(12);
-  out << x;
-  return out.str();
-}
 
 std::string count_range(std::uint64_t) {
   return "an integer from 0 to " + std::to_string(max_count);
@@ -121,7 +107,7 @@ void Checker::resolve(ast::Number& n, const char* probability) {
   n.value = n.complement ? 1.0 - v.value : v.value;
   if (!probability || (n.value >= 0.0 && n.value <= 1.0)) return;
   const std::string problem =
-      std::string(probability) + " " + n.spelling + " is " + shortest(n.value) + ", not in [0, 1]";
+      std::string(probability) + " " + n.spelling + " is " + number(n.value) + ", not in [0, 1]";
   if (v.task_text)
     throw TaskParameterError(n.parameter, *v.task_text,
                              problem + " (at " + where(n.location) + ")");

@@ -87,17 +87,16 @@ std::vector<Node> parse_source(const Source& source) {
   try {
     ok = x3::phrase_parse(first, text.end(), grammar, parser::skipper(), lists);
   } catch (const parser::TooDeep& x) {
-    source.fail(source.location(static_cast<std::size_t>(x.where - text.begin())),
+    source.fail(static_cast<std::size_t>(x.where - text.begin()),
                 "parentheses nested deeper than " + std::to_string(max_nesting));
   } catch (const x3::expectation_failure<iterator_type>& x) {  // thrown outside the entry rule
     failure = {true, x.where(), x.which()};
   }
   if (failure.failed) {
-    source.fail(source.location(offending_offset(source, failure.where)),
-                "expected " + failure.which);
+    source.fail(offending_offset(source, failure.where), "expected " + failure.which);
   }
   if (!ok || first != text.end()) {  // cannot happen with `*(!eoi > list)`; kept as a safety net
-    source.fail(source.location(offending_offset(source, first)), "expected '('");
+    source.fail(offending_offset(source, first), "expected '('");
   }
   const Converter convert(source, handler);
   std::vector<Node> nodes;

@@ -23,6 +23,10 @@
 namespace rmdp::domain {
 namespace {
 
+// States per call into Prolog: enough to spread the call's cost, few enough to keep a batch's
+// answers small.
+constexpr std::size_t batch_size = 64;
+
 class Compiler {
  public:
   Compiler(const Domain& d, const TaskAssignment& task, const CompileOptions& options)
@@ -56,9 +60,8 @@ class Compiler {
     }
     std::optional<CompiledTask> out;
     try {
-      StateExpander expander(
-          {d_, engine_, module_, limits_, messages_, symbols, *program, *states_, *actions_},
-          space_);
+      StateExpander expander({d_, engine_, module_, limits_, messages_, symbols, *program,
+                              program->state_query, *states_, *actions_});
       explore(expander);
       CompileStatistics statistics;
       model::TabularRmdp model = space_.build(d_, states_, actions_, statistics);
@@ -98,35 +101,50 @@ class Compiler {
     }
   }
 
-  // Breadth-first from b0, checking the memory budget every 256 states and reporting progress.
+  // Breadth-first from b0, a batch of queued states per call into Prolog, checking the memory
+  // budget every 256 states and reporting progress.
   void explore(StateExpander& expander) {
     try {
-      expander.add_initial_states();
+      expander.add_initial_states(space_);
     } catch (const kb::Error& e) {
       messages_.rethrow(e);
     }
-    std::size_t expanded = 0;
-    auto last_report = std::chrono::steady_clock::now();
+    std::vector<std::size_t> batch;
+    std::vector<const FluentSet*> fluents;
+    std::vector<Expansion> expansions;
     while (space_.has_queued()) {
-      expander.expand(space_.next_queued());
-      ++expanded;
-      if (expanded % 256 != 0) continue;
-      const std::uint64_t needed = space_.estimated_bytes(expanded);
-      if (options_.memory_budget != 0 && needed > options_.memory_budget)
-        throw DomainError(
-            d_.location, "compiling needs more memory than the budget of " +
-                             describe_bytes(options_.memory_budget) +
-                             " (CompileOptions::memory_budget): after " + std::to_string(expanded) +
-                             " of " + std::to_string(space_.size()) + " states found, about " +
-                             describe_bytes(needed) + " (" +
-                             describe_bytes(needed / std::max<std::uint64_t>(1, space_.size())) +
-                             " per state)");
-      const auto now = std::chrono::steady_clock::now();
-      if (options_.progress && now - last_report >= options_.progress_interval) {
-        last_report = now;
-        options_.progress({expanded, space_.size(), space_.transitions(), needed,
-                           std::chrono::duration<double>(now - start_).count()});
+      batch.clear();
+      fluents.clear();
+      while (batch.size() < batch_size && space_.has_queued()) {
+        batch.push_back(space_.next_queued());
+        fluents.push_back(&space_.fluents(batch.back()));
       }
+      expander.expand(fluents, expansions);  // before committing: that moves the fluent sets
+      for (std::size_t i = 0; i < expansions.size(); ++i) {
+        commit(space_, batch[i], expansions[i]);
+        count_expanded();
+      }
+    }
+  }
+
+  // One more state expanded: every 256 states, the memory budget and progress.
+  void count_expanded() {
+    const std::size_t expanded = ++expanded_;
+    if (expanded % 256 != 0) return;
+    const std::uint64_t needed = space_.estimated_bytes(expanded);
+    if (options_.memory_budget != 0 && needed > options_.memory_budget)
+      throw DomainError(
+          d_.location,
+          "compiling needs more memory than the budget of " +
+              describe_bytes(options_.memory_budget) + " (CompileOptions::memory_budget): after " +
+              std::to_string(expanded) + " of " + std::to_string(space_.size()) +
+              " states found, about " + describe_bytes(needed) + " (" +
+              describe_bytes(needed / std::max<std::uint64_t>(1, space_.size())) + " per state)");
+    const auto now = std::chrono::steady_clock::now();
+    if (options_.progress && now - last_report_ >= options_.progress_interval) {
+      last_report_ = now;
+      options_.progress({expanded, space_.size(), space_.transitions(), needed,
+                         std::chrono::duration<double>(now - start_).count()});
     }
   }
 
@@ -140,6 +158,8 @@ class Compiler {
   std::shared_ptr<model::HerbrandBase> states_, actions_;
   StateSpace space_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_report_ = start_;
+  std::size_t expanded_ = 0;
 };
 
 }  // namespace

@@ -21,8 +21,9 @@ bool tuple_less(const std::vector<ConstantId>& a, const std::vector<ConstantId>&
 
 EffectEvaluator::EffectEvaluator(const Domain& domain,
                                  const std::vector<std::vector<std::string>>& effect_variables,
-                                 const model::HerbrandBase& states)
-    : d_(domain), states_(states) {
+                                 const model::HerbrandBase& states,
+                                 const model::HerbrandBase& actions)
+    : d_(domain), states_(states), action_base_(actions) {
   std::size_t whens = 0;
   for (std::size_t k = 0; k < d_.actions.size(); ++k) {
     const ActionSchema& a = d_.actions[k];
@@ -137,10 +138,10 @@ bool EffectEvaluator::holds(const Node& node) const {
 
 // ---- evaluation --------------------------------------------------------------------------------
 
-void EffectEvaluator::outcomes(std::size_t k, const std::vector<ConstantId>& bound,
-                               const std::string& action, std::vector<EffectOutcome>& out) {
+void EffectEvaluator::outcomes(std::size_t k, const std::vector<ConstantId>& bound, AtomId action,
+                               std::vector<EffectOutcome>& out) {
   const Action& a = actions_[k];
-  action_ = &action;
+  action_ = action;
   slots_.assign(bound.begin(), bound.end());
   slots_.resize(std::max(a.slots, bound.size()));
   Distribution d;
@@ -223,7 +224,7 @@ void EffectEvaluator::apply_probabilistic(const Node& node, Distribution& d) {
 
 void EffectEvaluator::check_size(std::size_t outcomes, const SourceLocation& at) const {
   if (outcomes > max_effect_outcomes)
-    throw DomainError(at, "the effects of " + *action_ + " have more than " +
+    throw DomainError(at, "the effects of " + action_name() + " have more than " +
                               std::to_string(max_effect_outcomes) +
                               " outcomes in one state (independent probabilistic effects "
                               "multiply their branches)");
@@ -237,8 +238,13 @@ AtomId EffectEvaluator::instantiate(const Atom& atom) const {
   try {
     return states_.id({atom.predicate, args});
   } catch (const model::VocabularyError& e) {
-    throw DomainError(atom.location, "effect atom of " + *action_ + " is ill-typed: " + e.what());
+    throw DomainError(atom.location,
+                      "effect atom of " + action_name() + " is ill-typed: " + e.what());
   }
+}
+
+std::string EffectEvaluator::action_name() const {
+  return action_base_.to_string(action_);
 }
 
 }  // namespace rmdp::domain

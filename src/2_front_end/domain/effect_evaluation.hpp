@@ -37,10 +37,10 @@ struct EffectOutcome {
 class EffectEvaluator {
  public:
   /// `effect_variables[k]`: the effect variables of action k in the order of its generated
-  /// clause; `states`: the state atoms' Herbrand base.
+  /// clause; `states`, `actions`: the Herbrand bases of state atoms and ground actions.
   EffectEvaluator(const Domain& domain,
                   const std::vector<std::vector<std::string>>& effect_variables,
-                  const model::HerbrandBase& states);
+                  const model::HerbrandBase& states, const model::HerbrandBase& actions);
 
   /// Whether action k has nested effects (else its outcomes are plain add and del lines).
   bool has_effects(std::size_t k) const { return !actions_[k].outcomes.empty(); }
@@ -57,8 +57,8 @@ class EffectEvaluator {
 
   /// The outcomes of action k in the current state, its parameters and effect variables bound
   /// to `bound` (in the order of its generated clause), before merging (an outcome may repeat),
-  /// zero probabilities left out. `action` names it in errors.
-  void outcomes(std::size_t k, const std::vector<ConstantId>& bound, const std::string& action,
+  /// zero probabilities left out. `action` (in the action Herbrand base) names it in errors.
+  void outcomes(std::size_t k, const std::vector<ConstantId>& bound, AtomId action,
                 std::vector<EffectOutcome>& out);
 
  private:
@@ -115,13 +115,16 @@ class EffectEvaluator {
   void check_size(std::size_t outcomes, const SourceLocation& at) const;
 
   const Domain& d_;
+  std::string action_name() const;
+
   const model::HerbrandBase& states_;
+  const model::HerbrandBase& action_base_;
   std::vector<Action> actions_;
   std::vector<std::vector<std::vector<ConstantId>>> conditions_;  // per w: the true tuples
   std::vector<std::size_t> condition_count_;                      // per w: how many are used
   std::vector<std::size_t> forall_depth_;                         // per w
   std::vector<ConstantId> slots_;
-  const std::string* action_ = nullptr;  // the ground action being evaluated, for errors
+  AtomId action_ = 0;  // the ground action being evaluated, for errors
 };
 
 }  // namespace rmdp::domain

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <set>
 #include <tuple>
@@ -12,6 +13,8 @@ namespace rmdp::domain {
 
 namespace {
 
+constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
+
 std::vector<std::vector<std::string>> effect_variables_of(const SearchContext& c) {
   std::vector<std::vector<std::string>> out(c.domain.actions.size());
   for (const auto& [k, variables] : c.program.effect_variables) out[k] = variables;
@@ -20,20 +23,65 @@ std::vector<std::vector<std::string>> effect_variables_of(const SearchContext& c
 
 }  // namespace
 
-StateExpander::StateExpander(const SearchContext& context, StateSpace& space)
+void commit(StateSpace& space, std::size_t s, Expansion& e) {
+  if (e.terminal) space.set_terminal(s);
+  space.set_state(s, std::move(e.description), e.reward, e.goal);
+  for (Expansion::Successor& t : e.successors)
+    space.add_transition(s, {t.action, space.intern(std::move(t.next)), t.probability, t.reward});
+  if (e.error) std::rethrow_exception(e.error);
+}
+
+StateExpander::StateExpander(const SearchContext& context)
     : c_(context),
       d_(context.domain),
       v_(*context.domain.vocabulary),
-      space_(space),
-      effects_(context.domain, effect_variables_of(context), context.states) {
+      effects_(context.domain, effect_variables_of(context), context.states, context.actions) {
   when_base_.assign(d_.actions.size(), 0);
   const std::vector<WhenEffect> whens = when_effects(d_);
   for (std::size_t w = whens.size(); w-- > 0;) when_base_[whens[w].action] = w;
+  last_listed_.assign(d_.actions.size(), npos);
+  compile_listed_outcomes();
+}
+
+// The add and del lines of each action without nested effects, their variables as slots.
+void StateExpander::compile_listed_outcomes() {
+  listed_outcomes_.resize(d_.actions.size());
+  for (std::size_t k = 0; k < d_.actions.size(); ++k) {
+    const ActionSchema& a = d_.actions[k];
+    if (a.outcome_generator || effects_.has_effects(k)) continue;
+    std::vector<std::string> names = a.parameters;
+    const auto variables = c_.program.effect_variables.find(k);
+    if (variables != c_.program.effect_variables.end())
+      names.insert(names.end(), variables->second.begin(), variables->second.end());
+    const auto compile = [&](const AtomTemplate& t) {
+      SlotAtom atom{&t, {}, {}};
+      for (const TemplateTerm& term : t.arguments) {
+        if (!term.is_variable) {
+          atom.slots.push_back(npos);
+          continue;
+        }
+        const auto it = std::find(names.begin(), names.end(), term.variable);
+        if (it == names.end()) {
+          if (atom.unbound.empty()) atom.unbound = term.variable;
+          atom.slots.push_back(npos);
+        } else {
+          atom.slots.push_back(static_cast<std::size_t>(it - names.begin()));
+        }
+      }
+      return atom;
+    };
+    for (const OutcomeSchema& o : a.outcomes) {
+      ListedOutcome out{o.probability, {}, {}};
+      for (const AtomTemplate& t : o.add) out.add.push_back(compile(t));
+      for (const AtomTemplate& t : o.del) out.del.push_back(compile(t));
+      listed_outcomes_[k].push_back(std::move(out));
+    }
+  }
 }
 
 // ---- initial states ----------------------------------------------------------------------------
 
-void StateExpander::add_initial_states() {
+void StateExpander::add_initial_states(StateSpace& space) {
   std::vector<std::pair<FluentSet, double>> initial;
   auto sorted = [](FluentSet set) {
     std::sort(set.begin(), set.end());
@@ -73,42 +121,85 @@ void StateExpander::add_initial_states() {
     throw DomainError(
         d_.initial.location,
         "the reachable state space is empty: no state satisfies the initial condition");
-  for (auto& [set, p] : initial) space_.add_initial(space_.intern(set), p);
+  for (auto& [set, p] : initial) space.add_initial(space.intern(set), p);
+}
+
+// ---- a batch of states -------------------------------------------------------------------------
+
+void StateExpander::expand(const std::vector<const FluentSet*>& fluents,
+                           std::vector<Expansion>& out) {
+  batch_ends_.clear();
+  std::size_t n = 0;
+  for (const FluentSet* f : fluents) {
+    for (AtomId id : *f) {
+      auto it = ground_.find(id);
+      if (it == ground_.end()) {
+        const model::Atom atom = c_.states.atom(id);
+        kb::GroundAtom g{c_.symbols.predicate_symbol[atom.predicate], {}};
+        for (ConstantId c : atom.arguments) g.args.push_back(c_.symbols.constant_value[c]);
+        it = ground_.emplace(id, std::move(g)).first;
+      }
+      if (n < batch_atoms_.size())
+        batch_atoms_[n] = it->second;
+      else
+        batch_atoms_.push_back(it->second);
+      ++n;
+    }
+    batch_ends_.push_back(n);
+  }
+  std::exception_ptr error;
+  try {
+    c_.query.evaluate(std::span<const kb::GroundAtom>(batch_atoms_.data(), n), batch_ends_,
+                      batch_answers_, c_.limits);
+  } catch (const kb::Error&) {
+    error = std::current_exception();
+  }
+  const std::size_t answered = batch_answers_.size();
+  out.resize(std::min(fluents.size(), answered + (error ? 1 : 0)));
+  for (std::size_t i = 0; i < answered; ++i) {
+    Expansion& e = out[i];
+    e = Expansion{};
+    try {
+      expand_one(*fluents[i], batch_answers_[i], e);
+    } catch (...) {
+      e.error = std::current_exception();
+      out.resize(i + 1);
+      return;
+    }
+  }
+  if (error) {
+    Expansion& e = out[answered];
+    e = Expansion{};
+    try {
+      try {
+        std::rethrow_exception(error);
+      } catch (const kb::Error& k) {
+        c_.messages.rethrow(k, "state " + describe(*fluents[answered]));
+      }
+    } catch (...) {
+      e.error = std::current_exception();
+    }
+  }
 }
 
 // ---- one state ---------------------------------------------------------------------------------
 
-void StateExpander::expand(std::size_t s) {
-  const FluentSet fluents = space_.fluents(s);  // a copy: interning successors may move it
-  evaluate(fluents);
+void StateExpander::expand_one(const FluentSet& fluents, const kb::StateAnswers& answers,
+                               Expansion& e) {
+  answers_ = &answers;
   check_constraints(fluents);
-  const auto listed = read_state(s, fluents);
+  read_state(fluents, e);
   constraint_checks_ += d_.constraints.size();
   // Absorbing: the episode ends on entry.
-  if (space_.is_goal(s) || space_.is_terminal(s)) return;
-  add_listed_outcomes(s, fluents, listed);
+  if (e.goal || e.terminal) return;
+  add_listed_outcomes(fluents, e);
   for (const auto& [action, rows] : computed_outcomes(fluents))
-    add_computed_outcomes(s, fluents, action, rows);
-}
-
-void StateExpander::evaluate(const FluentSet& fluents) {
-  std::vector<kb::GroundAtom> state;
-  for (AtomId id : fluents) {
-    const model::Atom atom = c_.states.atom(id);
-    kb::GroundAtom g{c_.symbols.predicate_symbol[atom.predicate], {}};
-    for (ConstantId c : atom.arguments) g.args.push_back(c_.symbols.constant_value[c]);
-    state.push_back(std::move(g));
-  }
-  try {
-    c_.program.state_query.evaluate(state, atoms_, terms_, c_.limits);
-  } catch (const kb::Error& e) {
-    c_.messages.rethrow(e, "state " + describe(fluents));
-  }
+    add_computed_outcomes(fluents, action, rows, e);
 }
 
 // A state that breaks B is reported before anything else about it.
 void StateExpander::check_constraints(const FluentSet& fluents) const {
-  for (const kb::GroundAtom& g : atoms_)
+  for (const kb::GroundAtom& g : answers_->atoms)
     if (auto v = c_.symbols.violated.find(g.predicate.handle()); v != c_.symbols.violated.end()) {
       const Constraint& c = d_.constraints[v->second];
       throw DomainError(c.location, "integrity constraint '" + c.name +
@@ -117,74 +208,95 @@ void StateExpander::check_constraints(const FluentSet& fluents) const {
     }
 }
 
-// The state's description, reward and goal test; returns per listed ground action the bound
-// variables of its (unique) solution.
-std::map<StateExpander::GroundAction, std::vector<ConstantId>> StateExpander::read_state(
-    std::size_t s, const FluentSet& fluents) {
+// The state's description, reward, goal and terminal test, and the ground actions allowed in it
+// with the bound variables of their (unique) solution.
+void StateExpander::read_state(const FluentSet& fluents, Expansion& e) {
   const KbSymbols& sym = c_.symbols;
-  std::vector<AtomId> description(fluents.begin(), fluents.end());
-  bool goal = false;
-  double reward = 0.0;
-  std::map<GroundAction, std::vector<ConstantId>> listed;
+  e.description.assign(fluents.begin(), fluents.end());
   effects_.clear_conditions();
   reward_conditions_.clear();
-  for (const kb::GroundAtom& g : atoms_) {
+  listed_.clear();
+  listed_args_.clear();
+  std::fill(last_listed_.begin(), last_listed_.end(), npos);
+  for (const kb::GroundAtom& g : answers_->atoms) {
     const std::uintptr_t h = g.predicate.handle();
     if (auto w = sym.when_condition.find(h); w != sym.when_condition.end()) {
-      record_condition(g, w->second, fluents, listed);
+      record_condition(g, w->second, fluents);
     } else if (h == sym.goal) {
-      goal = true;
-    } else if (read_reward_or_terminal(s, g, fluents)) {
+      e.goal = true;
+    } else if (read_reward_or_terminal(g, fluents, e)) {
     } else if (auto r = sym.reward.find(h); r != sym.reward.end()) {
-      reward += d_.state_rewards[r->second].value;
+      e.reward += d_.state_rewards[r->second].value;
     } else if (auto a = sym.listed_action.find(h); a != sym.listed_action.end()) {
-      add_listed(listed, a->second, constants_of(g, fluents), fluents);
+      add_listed(a->second, constants_of(g, fluents), fluents);
     } else if (auto p = sym.symbol_predicate.find(h); p != sym.symbol_predicate.end()) {
-      description.push_back(atom_id(p->second, constants_of(g, fluents), d_.declared_at[p->second],
-                                    "derived atom " + c_.engine.to_string(g)));
+      e.description.push_back(atom_id(p->second, constants_of(g, fluents),
+                                      d_.declared_at[p->second],
+                                      "derived atom " + c_.engine.to_string(g)));
     }
   }
   effects_.sort_conditions();
-  std::sort(description.begin(), description.end());
-  space_.set_state(s, std::move(description), reward, goal);
-  return listed;
+  sort_listed();
+  std::sort(e.description.begin(), e.description.end());
 }
 
 // An answer of an action reward's condition (the arguments it holds for) or of a terminal
 // condition; false for any other answer.
-bool StateExpander::read_reward_or_terminal(std::size_t s, const kb::GroundAtom& g,
-                                            const FluentSet& fluents) {
+bool StateExpander::read_reward_or_terminal(const kb::GroundAtom& g, const FluentSet& fluents,
+                                            Expansion& e) {
   const std::uintptr_t h = g.predicate.handle();
   if (auto r = c_.symbols.action_reward.find(h); r != c_.symbols.action_reward.end()) {
     reward_conditions_.emplace(r->second, constants_of(g, fluents));
     return true;
   }
   if (c_.symbols.terminal.contains(h)) {
-    space_.set_terminal(s);
+    e.terminal = true;
     return true;
   }
   return false;
 }
 
-// A ground action allowed in the state, with its effect variables (`args`: both).
-void StateExpander::add_listed(std::map<GroundAction, std::vector<ConstantId>>& listed,
-                               std::size_t k, const std::vector<ConstantId>& args,
-                               const FluentSet& fluents) const {
+// A ground action allowed in the state, with its effect variables (`args`: both). The answers of
+// one action come sorted with its parameters first, so that those of one ground action are
+// consecutive: a repeated ground action is one of the action's last entry.
+void StateExpander::add_listed(std::size_t k, const std::vector<ConstantId>& args,
+                               const FluentSet& fluents) {
   const std::size_t m = d_.actions[k].parameters.size();
-  std::vector<ConstantId> params(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(m));
-  std::vector<ConstantId> bound(args.begin() + static_cast<std::ptrdiff_t>(m), args.end());
-  auto [it, fresh] = listed.emplace(std::make_pair(k, params), bound);
-  if (!fresh && it->second != bound)
-    throw DomainError(d_.actions[k].location,
-                      "the precondition of " + action_name(k, params) +
-                          " binds its effect variables in two ways in state " + describe(fluents) +
-                          ": the effects must be determined by the action");
+  if (const std::size_t last = last_listed_[k]; last != npos) {
+    const ConstantId* previous = listed_args_.data() + listed_[last].offset;
+    if (std::equal(args.begin(), args.begin() + static_cast<std::ptrdiff_t>(m), previous)) {
+      if (!std::equal(args.begin() + static_cast<std::ptrdiff_t>(m), args.end(), previous + m)) {
+        const std::vector<ConstantId> params(args.begin(),
+                                             args.begin() + static_cast<std::ptrdiff_t>(m));
+        throw DomainError(d_.actions[k].location,
+                          "the precondition of " + action_name(k, params) +
+                              " binds its effect variables in two ways in state " +
+                              describe(fluents) + ": the effects must be determined by the action");
+      }
+      return;
+    }
+  }
+  last_listed_[k] = listed_.size();
+  listed_.push_back({k, listed_args_.size()});
+  listed_args_.insert(listed_args_.end(), args.begin(), args.end());
+}
+
+// By action, then parameters: the order of a map keyed by (action, parameters).
+void StateExpander::sort_listed() {
+  std::sort(listed_.begin(), listed_.end(), [&](const Listed& x, const Listed& y) {
+    if (x.k != y.k) return x.k < y.k;
+    const std::size_t m = d_.actions[x.k].parameters.size();
+    const ConstantId* a = listed_args_.data() + x.offset;
+    const ConstantId* b = listed_args_.data() + y.offset;
+    return std::lexicographical_compare(a, a + m, b, b + m);
+  });
 }
 
 // The arguments of an answer of a derived predicate or of an action's precondition.
 std::vector<ConstantId> StateExpander::constants_of(const kb::GroundAtom& g,
                                                     const FluentSet& fluents) const {
   std::vector<ConstantId> args;
+  args.reserve(g.args.size());
   for (const kb::Constant& c : g.args) {
     auto id = c_.symbols.constant_of(c);
     if (!id) {
@@ -214,27 +326,22 @@ std::vector<ConstantId> StateExpander::constants_of(const kb::GroundAtom& g,
 
 // ---- listed outcomes ---------------------------------------------------------------------------
 
-void StateExpander::add_listed_outcomes(
-    std::size_t s, const FluentSet& fluents,
-    const std::map<GroundAction, std::vector<ConstantId>>& listed) {
-  for (const auto& [key, bound] : listed) {
-    const auto& [k, params] = key;
-    const ActionSchema& a = d_.actions[k];
-    if (effects_.has_effects(k)) {
-      add_effect_outcomes(s, fluents, k, params, bound);
+void StateExpander::add_listed_outcomes(const FluentSet& fluents, Expansion& e) {
+  for (const Listed& l : listed_) {
+    const ActionSchema& a = d_.actions[l.k];
+    const std::size_t m = a.parameters.size();
+    const ConstantId* args = listed_args_.data() + l.offset;
+    if (effects_.has_effects(l.k)) {
+      add_effect_outcomes(fluents, l.k, args, e);
       continue;
     }
-    const std::vector<std::string>& variables = c_.program.effect_variables[k];
-    std::map<std::string, ConstantId> binding;
-    for (std::size_t i = 0; i < params.size(); ++i) binding[a.parameters[i]] = params[i];
-    for (std::size_t i = 0; i < bound.size(); ++i) binding[variables[i]] = bound[i];
-    const std::string name = action_name(k, params);
-    const AtomId action = c_.actions.id({a.predicate, params});
-    for (const OutcomeSchema& o : a.outcomes) {
-      std::vector<AtomId> add, del;
-      for (const AtomTemplate& t : o.add) add.push_back(instantiate(t, binding, name));
-      for (const AtomTemplate& t : o.del) del.push_back(instantiate(t, binding, name));
-      add_transition(s, action, apply(fluents, add, del), o.probability);
+    const AtomId action = c_.actions.id({a.predicate, std::vector<ConstantId>(args, args + m)});
+    for (const ListedOutcome& o : listed_outcomes_[l.k]) {
+      add_.clear();
+      del_.clear();
+      for (const SlotAtom& t : o.add) add_.push_back(instantiate(t, args, action));
+      for (const SlotAtom& t : o.del) del_.push_back(instantiate(t, args, action));
+      add_transition(e, action, apply(fluents, add_, del_), o.probability);
     }
   }
 }
@@ -245,7 +352,7 @@ void StateExpander::add_listed_outcomes(
 std::map<StateExpander::GroundAction, std::vector<const kb::Value*>>
 StateExpander::computed_outcomes(const FluentSet& fluents) const {
   std::map<GroundAction, std::vector<const kb::Value*>> out;
-  for (const kb::Value& t : terms_) {
+  for (const kb::Value& t : answers_->terms) {
     const kb::Symbol functor = c_.engine.symbol(t.name());
     auto it = c_.symbols.computed_action.find(functor.handle());
     if (it == c_.symbols.computed_action.end()) fail_on_term(t, fluents);
@@ -280,12 +387,12 @@ void StateExpander::fail_on_term(const kb::Value& t, const FluentSet& fluents) c
   if (listed_k) {
     // An effect variable left unbound by the precondition.
     const std::size_t k = *listed_k, m = d_.actions[k].parameters.size();
-    const std::size_t e = c_.program.effect_variables[k].size();
+    const std::size_t e = c_.program.effect_variables.at(k).size();
     const std::string& action = v_.predicate(d_.actions[k].predicate).name;
     for (std::size_t i = m; i < std::min(t.args().size(), m + e); ++i)
       if (t.args()[i].is_variable())
         throw DomainError(d_.actions[k].location,
-                          "variable " + c_.program.effect_variables[k][i - m] + " of " + action +
+                          "variable " + c_.program.effect_variables.at(k)[i - m] + " of " + action +
                               " is not bound by the precondition (in state " + describe(fluents) +
                               ")");
     throw DomainError(d_.actions[k].location, "the precondition of " + action +
@@ -300,59 +407,60 @@ void StateExpander::fail_on_term(const kb::Value& t, const FluentSet& fluents) c
                         describe(fluents) + ")");
 }
 
-void StateExpander::add_computed_outcomes(std::size_t s, const FluentSet& fluents,
-                                          const GroundAction& ground,
-                                          const std::vector<const kb::Value*>& rows) {
+void StateExpander::add_computed_outcomes(const FluentSet& fluents, const GroundAction& ground,
+                                          const std::vector<const kb::Value*>& rows, Expansion& e) {
   const auto& [k, params] = ground;
   const ActionSchema& a = d_.actions[k];
   const std::size_t m = a.parameters.size();
-  const std::string name = action_name(k, params);
   if (rows.size() > 1)
     throw DomainError(a.location,
-                      "the precondition of " + name +
+                      "the precondition of " + action_name(k, params) +
                           " has several solutions that compute different outcomes in state " +
                           describe(fluents) + ": the outcomes must be determined by the action");
   const AtomId action = c_.actions.id({a.predicate, params});
   const kb::Value& outcomes = rows.front()->args()[m];
   if (outcomes.kind() != kb::Value::Kind::list || outcomes.args().empty())
     throw DomainError(a.outcome_generator->start,
-                      "the outcomes of " + name + " have no solution in state " +
+                      "the outcomes of " + action_name(k, params) + " have no solution in state " +
                           describe(fluents) + " although its precondition holds");
   double total = 0.0;
   for (const kb::Value& o : outcomes.args()) {
-    const double p = probability_of(o.args()[0], a, name);
+    const double p = probability_of(o.args()[0], a, action);
     total += p;
-    add_transition(
-        s, action,
-        apply(fluents, effect_atoms(o.args()[1], a, name), effect_atoms(o.args()[2], a, name)), p);
+    std::vector<AtomId> add = effect_atoms(o.args()[1], a, action);
+    std::vector<AtomId> del = effect_atoms(o.args()[2], a, action);
+    add_transition(e, action, apply(fluents, add, del), p);
   }
   if (std::abs(total - 1.0) > 1e-9)
     throw DomainError(a.outcome_generator->start,
-                      "the outcome probabilities of " + name + " sum to " + std::to_string(total) +
-                          ", expected 1, in state " + describe(fluents));
+                      "the outcome probabilities of " + action_name(k, params) + " sum to " +
+                          std::to_string(total) + ", expected 1, in state " + describe(fluents));
 }
 
 double StateExpander::probability_of(const kb::Value& prob, const ActionSchema& a,
-                                     const std::string& name) const {
+                                     AtomId action) const {
   double p = 0.0;
   if (prob.kind() == kb::Value::Kind::integer)
     p = static_cast<double>(prob.as_integer());
   else if (prob.kind() == kb::Value::Kind::floating)
     p = prob.as_floating();
   else
-    throw DomainError(a.outcome_generator->start, "the outcomes of " + name + " bind Prob to " +
-                                                      prob.to_string() + ", not a number");
+    throw DomainError(a.outcome_generator->start,
+                      "the outcomes of " + c_.actions.to_string(action) + " bind Prob to " +
+                          prob.to_string() + ", not a number");
   if (!(p >= 0.0 && p <= 1.0))
-    throw DomainError(a.outcome_generator->start, "the outcomes of " + name + " have probability " +
-                                                      prob.to_string() + ", not in [0, 1]");
+    throw DomainError(a.outcome_generator->start,
+                      "the outcomes of " + c_.actions.to_string(action) + " have probability " +
+                          prob.to_string() + ", not in [0, 1]");
   return p;
 }
 
 // The fluents after an outcome: `del` removed, `add` added.
-FluentSet StateExpander::apply(const FluentSet& fluents, std::vector<AtomId> add,
-                               std::vector<AtomId> del) {
+FluentSet StateExpander::apply(const FluentSet& fluents, std::vector<AtomId>& add,
+                               std::vector<AtomId>& del) {
   std::sort(del.begin(), del.end());
   FluentSet next;
+  next.reserve(fluents.size() + add.size());
   for (AtomId a : fluents)
     if (!std::binary_search(del.begin(), del.end(), a)) next.push_back(a);
   next.insert(next.end(), add.begin(), add.end());
@@ -362,18 +470,18 @@ FluentSet StateExpander::apply(const FluentSet& fluents, std::vector<AtomId> add
 }
 
 // A successor with R(s, a, s'); an outcome of probability 0 is no transition.
-void StateExpander::add_transition(std::size_t s, AtomId action, FluentSet next, double probability,
-                                   double effect_reward) {
+void StateExpander::add_transition(Expansion& e, AtomId action, FluentSet next, double probability,
+                                   double effect_reward) const {
   if (probability == 0.0) return;
   const double reward = effect_reward + action_reward(action);
-  const std::size_t n = space_.intern(std::move(next));
-  space_.add_transition(s, {action, n, probability, reward});
+  e.successors.push_back({action, std::move(next), probability, reward});
 }
 
 // R(s, a, s') of the action rewards whose pattern matches the ground action and whose condition
 // held in the state being expanded.
 double StateExpander::action_reward(AtomId action) const {
   double reward = 0.0;
+  if (d_.action_rewards.empty()) return reward;
   const PredicateId p = c_.actions.predicate_of(action);
   std::optional<model::Atom> atom;  // only for a pattern or a condition
   for (std::size_t i = 0; i < d_.action_rewards.size(); ++i) {
@@ -448,13 +556,32 @@ AtomId StateExpander::instantiate(const AtomTemplate& t,
   return atom_id(t.predicate, args, t.location, "effect atom of " + action);
 }
 
+// An effect atom of a listed outcome, its slots bound to the ground action's `args`.
+AtomId StateExpander::instantiate(const SlotAtom& t, const ConstantId* args, AtomId action) const {
+  if (!t.unbound.empty())
+    throw DomainError(t.source->location, "variable " + t.unbound + " of " +
+                                              c_.actions.to_string(action) +
+                                              " is not bound by the precondition");
+  model::Atom atom{t.source->predicate, {}};
+  atom.arguments.reserve(t.slots.size());
+  for (std::size_t i = 0; i < t.slots.size(); ++i)
+    atom.arguments.push_back(t.slots[i] == npos ? t.source->arguments[i].constant
+                                                : args[t.slots[i]]);
+  try {
+    return c_.states.id(atom);
+  } catch (const model::VocabularyError& e) {
+    throw DomainError(t.source->location, "effect atom of " + c_.actions.to_string(action) +
+                                              " is ill-typed: " + e.what());
+  }
+}
+
 // The atoms of a computed effect list (a kb::Value list of atoms).
 std::vector<AtomId> StateExpander::effect_atoms(const kb::Value& list, const ActionSchema& a,
-                                                const std::string& action) const {
+                                                AtomId action_id) const {
   if (list.kind() != kb::Value::Kind::list)
-    throw DomainError(
-        a.outcome_generator->start,
-        "the outcomes of " + action + " must bind Add and Del to lists, got " + list.to_string());
+    throw DomainError(a.outcome_generator->start,
+                      "the outcomes of " + c_.actions.to_string(action_id) +
+                          " must bind Add and Del to lists, got " + list.to_string());
   std::vector<AtomId> out;
   for (const kb::Value& atom : list.args()) {
     auto p = (atom.kind() == kb::Value::Kind::atom || atom.kind() == kb::Value::Kind::compound)
@@ -462,20 +589,21 @@ std::vector<AtomId> StateExpander::effect_atoms(const kb::Value& list, const Act
                  : std::nullopt;
     if (!p || v_.predicate(*p).kind != model::PredicateKind::state ||
         d_.role[*p] != StateRole::fluent)
-      throw DomainError(a.outcome_generator->start, "the outcomes of " + action + " name " +
-                                                        atom.to_string() +
-                                                        ", which is not a fluent atom");
+      throw DomainError(a.outcome_generator->start,
+                        "the outcomes of " + c_.actions.to_string(action_id) + " name " +
+                            atom.to_string() + ", which is not a fluent atom");
     std::vector<ConstantId> args;
     for (const kb::Value& x : atom.args()) {
       auto c = c_.symbols.constant_of(x);
       if (!c)
-        throw DomainError(a.outcome_generator->start, "the outcomes of " + action + " hold " +
-                                                          atom.to_string() + ": '" + x.to_string() +
-                                                          "' is not a constant");
+        throw DomainError(a.outcome_generator->start,
+                          "the outcomes of " + c_.actions.to_string(action_id) + " hold " +
+                              atom.to_string() + ": '" + x.to_string() + "' is not a constant");
       args.push_back(*c);
     }
-    out.push_back(atom_id(*p, args, a.outcome_generator->start,
-                          "outcome atom " + atom.to_string() + " of " + action));
+    out.push_back(
+        atom_id(*p, args, a.outcome_generator->start,
+                "outcome atom " + atom.to_string() + " of " + c_.actions.to_string(action_id)));
   }
   return out;
 }

@@ -16,9 +16,9 @@ namespace rmdp::domain {
 // action's (-1: the ground action is allowed, whatever its conditions), and the forall binding
 // for which condition J holds.
 void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t k,
-                                     const FluentSet& fluents,
-                                     std::map<GroundAction, std::vector<ConstantId>>& listed) {
-  const std::size_t bound = d_.actions[k].parameters.size() + c_.program.effect_variables[k].size();
+                                     const FluentSet& fluents) {
+  const std::size_t bound =
+      d_.actions[k].parameters.size() + c_.program.effect_variables.at(k).size();
   const std::int64_t number = g.args[bound].as_integer();
   const std::size_t w = when_base_[k] + static_cast<std::size_t>(std::max<std::int64_t>(0, number));
   const std::size_t depth = number < 0 ? 0 : effects_.forall_depth(w);
@@ -39,26 +39,24 @@ void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t k,
     }
     row.push_back(*id);
   }
-  if (number < 0) add_listed(listed, k, effect_binding_, fluents);
+  if (number < 0) add_listed(k, effect_binding_, fluents);
 }
 
 // The outcomes of the effect trees, merged by successor state: the model holds one R(s, a, s'), so
 // outcomes that reach one state with different rewards pay their expected reward (the values of
 // every policy are unchanged; only the spread of the reward is lost).
-void StateExpander::add_effect_outcomes(std::size_t s, const FluentSet& fluents, std::size_t k,
-                                        const std::vector<ConstantId>& params,
-                                        const std::vector<ConstantId>& bound) {
+void StateExpander::add_effect_outcomes(const FluentSet& fluents, std::size_t k,
+                                        const ConstantId* args, Expansion& e) {
   const ActionSchema& a = d_.actions[k];
-  const AtomId action = c_.actions.id({a.predicate, params});
-  effect_binding_.assign(params.begin(), params.end());
-  effect_binding_.insert(effect_binding_.end(), bound.begin(), bound.end());
+  const std::size_t m = a.parameters.size();
+  const AtomId action = c_.actions.id({a.predicate, std::vector<ConstantId>(args, args + m)});
+  effect_binding_.assign(args, args + m + c_.program.effect_variables.at(k).size());
   effect_outcomes_.clear();
-  effects_.outcomes(k, effect_binding_, action_name(k, params), effect_outcomes_);
+  effects_.outcomes(k, effect_binding_, action, effect_outcomes_);
   std::vector<std::tuple<FluentSet, double, double>> successors;  // s', reward, probability
   successors.reserve(effect_outcomes_.size());
   for (EffectOutcome& o : effect_outcomes_)
-    successors.emplace_back(apply(fluents, std::move(o.add), std::move(o.del)), o.reward,
-                            o.probability);
+    successors.emplace_back(apply(fluents, o.add, o.del), o.reward, o.probability);
   std::sort(successors.begin(), successors.end());
   for (std::size_t i = 0; i < successors.size();) {
     auto& [next, reward, probability] = successors[i];
@@ -70,7 +68,7 @@ void StateExpander::add_effect_outcomes(std::size_t s, const FluentSet& fluents,
       weighted += std::get<2>(successors[j]) * std::get<1>(successors[j]);
       same_reward = same_reward && std::get<1>(successors[j]) == reward;
     }
-    add_transition(s, action, std::move(next), total, same_reward ? reward : weighted / total);
+    add_transition(e, action, std::move(next), total, same_reward ? reward : weighted / total);
     i = j;
   }
 }

@@ -97,6 +97,7 @@ void EngineImpl::cache_handles() {
   f_ok2 = PL_new_functor(a_ok, 2);
   f_error1 = PL_new_functor(a_error, 1);
   f_error5 = PL_new_functor(a_error, 5);
+  f_error6 = PL_new_functor(a_error, 6);
   f_slash2 = PL_new_functor(PL_new_atom("/"), 2);
   const char* rt = kRuntimeModule;
   p_consult = PL_predicate("consult_sources", 5, rt);
@@ -107,6 +108,8 @@ void EngineImpl::cache_handles() {
   p_run_goal = PL_predicate("run_goal", 8, rt);
   p_prepare_state = PL_predicate("prepare_state", 4, rt);
   p_eval_state = PL_predicate("eval_state", 7, rt);
+  p_prepare_state_goals = PL_predicate("prepare_state_goals", 3, rt);
+  p_eval_states = PL_predicate("eval_states", 8, rt);
 }
 
 void EngineImpl::init_runtime() {

@@ -37,10 +37,11 @@ struct EngineImpl {
   // cached predicate handles (PL_predicate does a lookup; cache once)
   predicate_t p_consult = nullptr, p_declare = nullptr, p_unload = nullptr, p_text_query = nullptr,
               p_prepare = nullptr, p_run_goal = nullptr, p_prepare_state = nullptr,
-              p_eval_state = nullptr;
+              p_eval_state = nullptr, p_prepare_state_goals = nullptr, p_eval_states = nullptr;
   // cached atoms/functors
   atom_t a_ok = 0, a_error = 0, a_inf = 0, a_aborted = 0;
-  functor_t f_src3 = 0, f_ok1 = 0, f_ok2 = 0, f_error1 = 0, f_error5 = 0, f_slash2 = 0;
+  functor_t f_src3 = 0, f_ok1 = 0, f_ok2 = 0, f_error1 = 0, f_error5 = 0, f_error6 = 0,
+            f_slash2 = 0;
 
   std::unordered_map<std::string, atom_t> module_atoms;       // registered
   std::unordered_set<atom_t> registered;                      // atoms we hold a reference to

@@ -21,7 +21,9 @@
             prepare_query/6,            % +M, +Text, +ParamNames, +TL, +SL, -Result
             run_goal/8,                 % +M, +Text, +Goal, +Template, +Max, +TL, +SL, -Result
             prepare_state/4,            % +M, +FluentPIs, +DerivedPIs, -Result
-            eval_state/7                % +M, +Facts, +FluentHeads, +Goals, +TL, +SL, -Result
+            eval_state/7,               % +M, +Facts, +FluentHeads, +Goals, +TL, +SL, -Result
+            prepare_state_goals/3,      % +M, +Goals, -Key
+            eval_states/8               % +M, +Key, +States, +FluentHeads, +Goals, +TL, +SL, -Result
           ]).
 :- use_module(library(sandbox), [safe_goal/1]).
 :- use_module(library(prolog_wrap), [wrap_predicate/4]).
@@ -39,7 +41,9 @@
     kb_dynamic/2,                       % M, Name/Arity: declared dynamic by KB text
     kb_fluent/2,                        % M, Name/Arity: declared by the engine (fluents)
     consult_ref/1,                      % ClauseRef added by the running consult
-    general_safe/3.                     % M, Name, Arity: any call is safe (sandbox)
+    general_safe/3,                     % M, Name, Arity: any call is safe (sandbox)
+    state_key/2,                        % M, Key: a dispatcher of M's state goals
+    state_goal/2.                       % Key, Goal: calls M:Goal (compiled, no call/1)
 
 %   Tests only (EngineOptions::check_sandbox = false): every goal passes the
 %   sandbox check, to show what the operating-system confinement holds alone.
@@ -82,7 +86,8 @@ unload_kb(M) :-
         retractall(pred_loc_(_, _, M, _, _)),
         retractall(kb_dynamic(M, _)),
         retractall(kb_fluent(M, _)),
-        retractall(general_safe(M, _, _))
+        retractall(general_safe(M, _, _)),
+        forall(retract(state_key(M, Key)), retractall(state_goal(Key, _)))
     ;   true
     ).
 
@@ -1742,3 +1747,73 @@ clear_fluents([H|Hs], M) :- retractall(M:H), clear_fluents(Hs, M).
 derive(Goals, M, Atoms) :-
     findall(G, ( member(G, Goals), call(M:G) ), L),
     sort(L, Atoms).
+
+%!  prepare_state_goals(+M, +Goals, -Key)
+%   A dispatcher over the derived goals of a state query: state_goal(Key, G)
+%   has a clause per goal whose body is M:G compiled, so that a state's
+%   derivation costs no meta-call per goal.  Removed with the module.
+prepare_state_goals(M, Goals, Key) :-
+    flag(rmdp_state_key, Key, Key + 1),
+    assertz(state_key(M, Key)),
+    forall(member(G, Goals), assertz((state_goal(Key, G) :- M:G))).
+
+%!  eval_states(+M, +Key, +States, +FluentHeads, +Goals, +TL, +SL, -Result)
+%   Evaluates each state of States in turn as eval_state/7 does, in one
+%   call: a state is a list of fact lists, one per fluent head of
+%   FluentHeads in its order.  The time limit TL applies to each state.  A
+%   fluent whose facts are those of the previous state keeps its clauses
+%   (the clauses and their order are the same as if asserted anew); all are
+%   removed at the end.  Result = ok(AnswerLists) | error(Kind, Msg, File,
+%   Line, Col, I) for the state I (from 0) that raised it.
+eval_states(M, Key, States, FHeads, Goals, TL, SL, Result) :-
+    Count = count(0),
+    guarded_(M, q("state query", Goals), TL, SL,
+             setup_call_cleanup(true,
+                                with_stack_limit(SL, eval_each(States, none, FHeads, M, Key,
+                                                               TL, Count, Answers)),
+                                ( rmdp_disarm, clear_fluents(FHeads, M) )),
+             R),
+    (   R == true
+    ->  Result = ok(Answers)
+    ;   R = error(Kind, Msg, File, Line, Col)
+    ->  arg(1, Count, I),
+        Result = error(Kind, Msg, File, Line, Col, I)
+    ;   Result = ok([])                 % unreachable: each step succeeds
+    ).
+
+with_stack_limit(SL, Call) :-
+    current_prolog_flag(stack_limit, Old),
+    (   SL > 0, SL =\= Old
+    ->  setup_call_cleanup(set_prolog_flag(stack_limit, SL), once(Call),
+                           set_prolog_flag(stack_limit, Old))
+    ;   once(Call)
+    ).
+
+eval_each([], _, _, _, _, _, _, []).
+eval_each([S|Ss], Prev, FHeads, M, Key, TL, Count, [Atoms|As]) :-
+    set_fluents(S, Prev, FHeads, M),
+    (   TL > 0
+    ->  nb_setval(rmdp_kb_thrown, false),
+        rmdp_arm(TL),
+        findall(G, state_goal(Key, G), L),
+        rmdp_disarm
+    ;   findall(G, state_goal(Key, G), L)
+    ),
+    sort(L, Atoms),
+    arg(1, Count, I0),
+    I is I0 + 1,
+    nb_setarg(1, Count, I),
+    eval_each(Ss, S, FHeads, M, Key, TL, Count, As).
+
+set_fluents([], _, [], _).
+set_fluents([Fs|Fss], Prev, [H|Hs], M) :-
+    (   Prev = [P|Ps]
+    ->  (   P == Fs
+        ->  true
+        ;   retractall(M:H),
+            assert_facts(Fs, M)
+        )
+    ;   Ps = none,
+        assert_facts(Fs, M)
+    ),
+    set_fluents(Fss, Ps, Hs, M).

@@ -4,6 +4,7 @@
 #include <SWI-Prolog.h>
 
 #include <algorithm>
+#include <exception>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -26,6 +27,7 @@ struct StateQueryState {
   EngineImpl* engine = nullptr;
   atom_t module = 0;          // registered
   record_t record = nullptr;  // s(FluentHeads, DerivedGoals)
+  std::int64_t key = 0;       // of its dispatcher over the derived goals (prepare_state_goals/3)
   std::vector<Fluent> fluents;
   std::size_t context = 0;  // its description for the watchdog
 
@@ -38,14 +40,16 @@ struct StateQueryState {
   }
 
   // The declared fluent of `atom`; std::invalid_argument if there is none.
-  const Fluent& fluent_of(const GroundAtom& atom) const {
-    const Fluent* fl = nullptr;  // few fluents: linear search beats hashing
-    for (const Fluent& f : fluents)
-      if (f.name == atom.predicate.handle() && f.arity == atom.args.size()) fl = &f;
-    if (fl == nullptr)
+  const Fluent& fluent_of(const GroundAtom& atom) const { return fluents[fluent_index(atom)]; }
+  std::size_t fluent_index(const GroundAtom& atom) const {
+    std::size_t found = fluents.size();  // few fluents: linear search beats hashing
+    for (std::size_t i = 0; i < fluents.size(); ++i)
+      if (fluents[i].name == atom.predicate.handle() && fluents[i].arity == atom.args.size())
+        found = i;
+    if (found == fluents.size())
       throw std::invalid_argument("rmdp::kb::StateQuery: " + engine->to_string(atom) +
                                   " is not an atom of a declared fluent");
-    return *fl;
+    return found;
   }
 };
 
@@ -73,6 +77,36 @@ void put_facts(const StateQueryState& S, term_t list, std::span<const GroundAtom
       check(PL_cons_functor_v(fact, fl.functor, av), "PL_cons_functor_v");
     check(PL_cons_list(list, fact, list), "PL_cons_list");
   }
+}
+
+// One fact of `atom` (of fluent `fl`) in `fact`, its arguments built in `av`.
+void put_fact(const StateQueryState::Fluent& fl, const GroundAtom& atom, term_t av, term_t fact) {
+  for (std::size_t i = 0; i < atom.args.size(); ++i) {
+    const Constant& c = atom.args[i];
+    if (c.is_symbol())
+      PL_put_atom(av + i, c.symbol().handle());
+    else
+      check(PL_put_int64(av + i, c.as_integer()), "PL_put_int64");
+  }
+  if (fl.arity == 0)
+    PL_put_atom(fact, fl.name);
+  else
+    check(PL_cons_functor_v(fact, fl.functor, av), "PL_cons_functor_v");
+}
+
+// `state` as eval_states/8 takes it in `list`: one list of facts per declared fluent, in the order
+// of the declaration, each in the order of `state`. `groups` holds one term per fluent.
+void put_fact_groups(const StateQueryState& S, term_t list, std::span<const GroundAtom> state,
+                     term_t groups, term_t av, term_t fact) {
+  for (std::size_t f = 0; f < S.fluents.size(); ++f) PL_put_nil(groups + f);
+  for (auto it = state.rbegin(); it != state.rend(); ++it) {
+    const std::size_t f = S.fluent_index(*it);
+    put_fact(S.fluents[f], *it, av, fact);
+    check(PL_cons_list(groups + f, fact, groups + f), "PL_cons_list");
+  }
+  PL_put_nil(list);
+  for (std::size_t f = S.fluents.size(); f-- > 0;)
+    check(PL_cons_list(list, groups + f, list), "PL_cons_list");
 }
 
 [[noreturn]] void throw_derived_error(const char* what, term_t t) {
@@ -134,6 +168,12 @@ StateQuery Engine::state_query(std::string_view module, const std::vector<std::s
   state->engine = &I;
   state->module = I.module_atom(module);
   state->record = PL_record(s);
+  term_t k = PL_new_term_refs(3);
+  PL_put_atom(k, state->module);
+  detail::check(PL_put_term(k + 1, detail::arg(a + 3, 2)), "PL_put_term");
+  if (!I.call(I.p_prepare_state_goals, k, "prepare_state_goals/3"))
+    detail::throw_internal("prepare_state_goals/3 failed");
+  detail::check(PL_get_int64(k + 2, &state->key), "PL_get_int64");
   state->context = I.contexts.add("while evaluating a state", I.source_of(module));
   return StateQuery(std::move(state));
 }
@@ -188,6 +228,83 @@ void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<Gr
     else
       out.push_back(detail::ground_atom_of(I, t, x));
   });
+}
+
+void StateQuery::evaluate(std::span<const GroundAtom> atoms, std::span<const std::size_t> ends,
+                          std::vector<StateAnswers>& out, const QueryOptions& opts) {
+  std::exception_ptr error;
+  const std::size_t failed = evaluate_batch(atoms, ends, out, opts, error);
+  if (!error) return;
+  // The answers of the states before the one that failed were lost with the error: evaluate them
+  // again (should one of them fail now, under a time limit, its error is the first).
+  if (failed > 0) evaluate(atoms, ends.first(failed), out, opts);
+  std::rethrow_exception(error);
+}
+
+std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
+                                       std::span<const std::size_t> ends,
+                                       std::vector<StateAnswers>& out, const QueryOptions& opts,
+                                       std::exception_ptr& error) {
+  if (!state_) throw std::logic_error("rmdp::kb::StateQuery: moved-from object");
+  const detail::StateQueryState& S = *state_;
+  detail::EngineImpl& I = *S.engine;
+  I.check_thread();
+  out.resize(ends.size());
+  for (StateAnswers& a : out) {
+    a.atoms.clear();
+    a.terms.clear();
+  }
+  if (ends.empty()) return 0;
+  detail::ForeignFrame frame;
+  term_t a = PL_new_term_refs(8);
+  PL_put_atom(a, S.module);
+  detail::check(PL_put_int64(a + 1, S.key), "PL_put_int64");
+  {
+    std::size_t max_arity = 0;
+    for (const GroundAtom& g : atoms) max_arity = std::max(max_arity, g.args.size());
+    term_t av = PL_new_term_refs(static_cast<int>(std::max<std::size_t>(max_arity, 1)));
+    term_t fact = PL_new_term_ref();
+    term_t groups = PL_new_term_refs(static_cast<int>(std::max<std::size_t>(S.fluents.size(), 1)));
+    term_t state = PL_new_term_ref();
+    PL_put_nil(a + 2);
+    for (std::size_t i = ends.size(); i-- > 0;) {
+      const std::size_t begin = i == 0 ? 0 : ends[i - 1];
+      detail::put_fact_groups(S, state, atoms.subspan(begin, ends[i] - begin), groups, av, fact);
+      detail::check(PL_cons_list(a + 2, state, a + 2), "PL_cons_list");
+    }
+  }
+  term_t s = PL_new_term_ref();
+  detail::check(PL_recorded(S.record, s), "PL_recorded");
+  detail::check(PL_get_arg(1, s, a + 3), "PL_get_arg");
+  detail::check(PL_get_arg(2, s, a + 4), "PL_get_arg");
+  I.put_limits(a + 5, a + 6, opts);
+  I.contexts.current = S.context;
+  if (!I.call(I.p_eval_states, a, "eval_states/8", "state query", I.time_limit_s(opts)))
+    detail::throw_internal("eval_states/8 failed");
+  if (PL_is_functor(a + 7, I.f_error6)) {
+    std::int64_t failed = 0;
+    detail::check(PL_get_int64(detail::arg(a + 7, 6), &failed), "PL_get_int64");
+    out.resize(static_cast<std::size_t>(failed));
+    try {
+      detail::throw_query_error(a + 7);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    return static_cast<std::size_t>(failed);
+  }
+  term_t lists = I.expect_ok1(a + 7);
+  term_t x = PL_new_term_ref();
+  std::size_t i = 0;
+  detail::for_each_element(lists, [&](term_t answers) {
+    StateAnswers& into = out[i++];
+    detail::for_each_element(answers, [&](term_t t) {
+      if (!detail::is_flat_ground(t))
+        into.terms.push_back(detail::value_of(t, 0));
+      else
+        into.atoms.push_back(detail::ground_atom_of(I, t, x));
+    });
+  });
+  return ends.size();
 }
 
 }  // namespace rmdp::kb

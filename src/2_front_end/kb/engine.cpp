@@ -93,17 +93,19 @@ const EngineOptions& Engine::options() const noexcept {
 std::vector<Diagnostic> Engine::consult(std::string_view module, std::span<const Source> sources,
                                         const QueryOptions& opts) {
   detail::EngineImpl& I = *impl_;
-  I.check_thread();
+  I.check_main("consult");
   check_consult_nesting(sources);
-  if (!sources.empty())
-    I.module_sources.emplace(I.module_atom(module),
-                             SourceLocation{std::string(sources.front().name), 0, 0});
+  if (!sources.empty()) {
+    const atom_t m = I.module_atom(module);
+    std::unique_lock lock(I.shared);
+    I.module_sources.emplace(m, SourceLocation{std::string(sources.front().name), 0, 0});
+  }
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(5);
   PL_put_atom(a, I.module_atom(module));
   put_sources(I, a + 1, sources);
   I.put_limits(a + 2, a + 3, opts);
-  I.contexts.set_adhoc("while loading the knowledge base", I.source_of(module));
+  I.set_adhoc("while loading the knowledge base", I.source_of(module));
   if (!I.call(I.p_consult, a, "consult_sources/5", "directive", I.time_limit_s(opts)))
     detail::throw_internal("consult_sources/5 failed");
   std::vector<Diagnostic> diags = diags_of(detail::arg(a + 4, 1));
@@ -119,22 +121,36 @@ std::vector<Diagnostic> Engine::consult(std::string_view module, std::string_vie
   return consult(module, std::span<const Source>(&src, 1), opts);
 }
 
-void Engine::declare_dynamic(std::string_view module, const std::vector<std::string>& indicators) {
-  detail::EngineImpl& I = *impl_;
-  I.check_thread();
+namespace {
+// declare_dynamic(M, PIs, Kind, Result) of the runtime, Kind = dynamic or thread_local.
+void declare(detail::EngineImpl& I, std::string_view module,
+             const std::vector<std::string>& indicators, const char* kind) {
   detail::ForeignFrame frame;
-  term_t a = PL_new_term_refs(3);
+  term_t a = PL_new_term_refs(4);
   PL_put_atom(a, I.module_atom(module));
   I.put_pi_list(a + 1, indicators);
-  if (!I.call(I.p_declare, a, "declare_dynamic/3"))
-    detail::throw_internal("declare_dynamic/3 failed");
-  if (PL_is_functor(a + 2, I.f_error1))
-    throw Error(ErrorKind::usage, diags_of(detail::arg(a + 2, 1)));
+  detail::check(PL_put_atom_chars(a + 2, kind), "PL_put_atom_chars");
+  if (!I.call(I.p_declare, a, "declare_dynamic/4"))
+    detail::throw_internal("declare_dynamic/4 failed");
+  if (PL_is_functor(a + 3, I.f_error1))
+    throw Error(ErrorKind::usage, diags_of(detail::arg(a + 3, 1)));
+}
+}  // namespace
+
+void Engine::declare_dynamic(std::string_view module, const std::vector<std::string>& indicators) {
+  impl_->check_main("declare_dynamic");
+  declare(*impl_, module, indicators, "dynamic");
+}
+
+void Engine::declare_thread_local(std::string_view module,
+                                  const std::vector<std::string>& indicators) {
+  impl_->check_main("declare_thread_local");
+  declare(*impl_, module, indicators, "thread_local");
 }
 
 void Engine::unload(std::string_view module) {
   detail::EngineImpl& I = *impl_;
-  I.check_thread();
+  I.check_main("unload");
   detail::ForeignFrame frame;
   term_t a = PL_new_term_ref();
   PL_put_atom(a, I.module_atom(module));
@@ -152,7 +168,7 @@ Solutions Engine::query_all(std::string_view module, std::string_view goal,
   detail::put_text(a + 1, goal);
   I.put_max(a + 2, opts);
   I.put_limits(a + 3, a + 4, opts);
-  I.contexts.set_adhoc("in `" + std::string(goal) + "`", I.source_of(module));
+  I.set_adhoc("in `" + std::string(goal) + "`", I.source_of(module));
   if (!I.call(I.p_text_query, a, "run_text_query/6", goal, I.time_limit_s(opts)))
     detail::throw_internal("run_text_query/6 failed");
   term_t r = a + 5;
@@ -170,9 +186,7 @@ bool Engine::succeeds(std::string_view module, std::string_view goal, const Quer
 Symbol Engine::symbol(std::string_view name) {
   detail::EngineImpl& I = *impl_;
   I.check_thread();
-  atom_t a = PL_new_atom_mbchars(REP_UTF8, name.size(), name.data());  // +1 reference
-  if (!I.registered.insert(a).second) PL_unregister_atom(a);           // already held
-  return detail::SymbolAccess::make(a);
+  return I.adopt_referenced(PL_new_atom_mbchars(REP_UTF8, name.size(), name.data()));
 }
 
 const std::string& Engine::name(Symbol s) {

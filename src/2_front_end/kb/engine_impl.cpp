@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 
 #include "diagnostics.hpp"
 #include "nesting.hpp"
@@ -27,8 +28,16 @@ constexpr const char kRuntimeSource[] =
 constexpr const char* kRuntimeModule = "rmdp_kb_rt";
 
 std::atomic<bool> g_engine_alive{false};
+thread_local PrologThread* t_thread = nullptr;
 
 }  // namespace
+
+PrologThread* current_thread() noexcept {
+  return t_thread;
+}
+void set_current_thread(PrologThread* t) noexcept {
+  t_thread = t;
+}
 
 bool engine_alive() noexcept {
   return g_engine_alive;
@@ -42,8 +51,12 @@ EngineImpl::EngineImpl(const EngineOptions& o) : options(o), owner(std::this_thr
   if (PL_is_initialised(nullptr, nullptr))
     throw std::logic_error("rmdp::kb: SWI-Prolog is already initialised in this process");
   start_prolog();
+  main_thread.engine = this;
+  main_thread.serial = ++serials;
+  set_current_thread(&main_thread);
   load_runtime();
   watchdog = start_watchdog(contexts, options);
+  main_thread.slot = current_slot();
   register_nesting_predicate();
   cache_handles();
   init_runtime();
@@ -51,6 +64,7 @@ EngineImpl::EngineImpl(const EngineOptions& o) : options(o), owner(std::this_thr
 
 EngineImpl::~EngineImpl() {
   stop_watchdog(watchdog);
+  if (current_thread() == &main_thread) set_current_thread(nullptr);
   // Only the owning thread may clean up; at exit from another thread we leak.
   if (std::this_thread::get_id() == owner) PL_cleanup(0);
 }
@@ -100,7 +114,7 @@ void EngineImpl::cache_handles() {
   f_slash2 = PL_new_functor(PL_new_atom("/"), 2);
   const char* rt = kRuntimeModule;
   p_consult = PL_predicate("consult_sources", 5, rt);
-  p_declare = PL_predicate("declare_dynamic", 3, rt);
+  p_declare = PL_predicate("declare_dynamic", 4, rt);
   p_unload = PL_predicate("unload_kb", 1, rt);
   p_text_query = PL_predicate("run_text_query", 6, rt);
   p_prepare = PL_predicate("prepare_query", 6, rt);
@@ -116,17 +130,58 @@ void EngineImpl::init_runtime() {
   call(PL_predicate("rt_init", 1, kRuntimeModule), a, "rt_init/1");
   if (!options.check_sandbox)
     call(PL_predicate("rt_skip_sandbox", 0, kRuntimeModule), a, "rt_skip_sandbox/0");
-  // KB code cannot table (table/1 is refused), but tables live outside the
-  // stacks: bound them by the stack limit rather than SWI-Prolog's 1 GB.
+  init_table_space();
   const auto table_space = static_cast<intptr_t>(options.stack_limit_bytes);
-  check(PL_set_prolog_flag("table_space", PL_INTEGER, table_space), "table_space");
   check(PL_set_prolog_flag("shared_table_space", PL_INTEGER, table_space), "shared_table_space");
 }
 
-void EngineImpl::check_thread() const {
-  if (std::this_thread::get_id() != owner)
+// KB code cannot table (table/1 is refused), but tables live outside the
+// stacks: bound them by the stack limit rather than SWI-Prolog's 1 GB.
+// The flag is per thread.
+void EngineImpl::init_table_space() {
+  const auto table_space = static_cast<intptr_t>(options.stack_limit_bytes);
+  check(PL_set_prolog_flag("table_space", PL_INTEGER, table_space), "table_space");
+}
+
+void EngineImpl::init_thread() {
+  ForeignFrame frame;
+  term_t a = PL_new_term_ref();
+  check(PL_put_int64(a, static_cast<int64_t>(options.stack_limit_bytes)), "PL_put_int64");
+  call(PL_predicate("rt_init", 1, kRuntimeModule), a, "rt_init/1");
+  init_table_space();
+}
+
+PrologThread& EngineImpl::check_thread() const {
+  PrologThread* t = current_thread();
+  if (t == nullptr || t->engine != this)
     throw std::logic_error(
-        "rmdp::kb::Engine used from a thread other than the one that created it");
+        "rmdp::kb::Engine used from a thread other than the one that created it "
+        "(or a worker of Engine::parallel)");
+  return *t;
+}
+
+void EngineImpl::check_main(const char* what) const {
+  if (current_thread() != &main_thread || in_parallel.load())
+    throw std::logic_error(std::string("rmdp::kb::Engine::") + what +
+                           ": only the thread that created the engine may call it, and not "
+                           "while Engine::parallel runs");
+}
+
+void EngineImpl::check_bound(std::uint64_t serial, const char* what) const {
+  if (check_thread().serial != serial)
+    throw std::logic_error(std::string("rmdp::kb::") + what +
+                           " used on a thread other than the one that made it (objects made "
+                           "inside Engine::parallel are bound to their worker's thread)");
+}
+
+void EngineImpl::set_adhoc(std::string_view text, SourceLocation where) {
+  Watchdog::Slot& s = *check_thread().slot;
+  contexts.set(s.adhoc, text, std::move(where));
+  s.current = s.adhoc;
+}
+
+void EngineImpl::set_context(std::size_t context) {
+  check_thread().slot->current = context;
 }
 
 bool EngineImpl::call(predicate_t pred, term_t args, const char* what, std::string_view goal,
@@ -153,10 +208,11 @@ bool EngineImpl::call(predicate_t pred, term_t args, const char* what, std::stri
 // '$aborted' reached us: from the watchdog (the goal intercepted the time-limit exception) or
 // from abort/0 in KB code.
 void EngineImpl::throw_aborted(std::string_view goal, double tl) {
-  Diagnostic context = contexts.copy(contexts.current);
+  Watchdog::Slot* slot = current_slot();
+  Diagnostic context = slot != nullptr ? contexts.copy(slot->current) : Diagnostic{};
   if (context.message.empty()) context.message = "in `" + std::string(goal) + "`";
   std::ostringstream msg;
-  if (watchdog != nullptr && watchdog->take_abort()) {
+  if (slot != nullptr && std::exchange(slot->aborted, false)) {
     msg << "time limit of " << tl << " s exceeded " << context.message
         << "; the goal intercepted the time-limit exception and was aborted";
     throw LimitExceeded(ErrorKind::time_limit,
@@ -168,11 +224,17 @@ void EngineImpl::throw_aborted(std::string_view goal, double tl) {
 
 atom_t EngineImpl::module_atom(std::string_view m) {
   if (m.empty()) throw std::invalid_argument("rmdp::kb: empty module name");
-  auto it = module_atoms.find(std::string(m));
-  if (it != module_atoms.end()) return it->second;
-  atom_t a = PL_new_atom_mbchars(REP_UTF8, m.size(), m.data());
-  module_atoms.emplace(std::string(m), a);
-  return a;
+  const std::string key(m);
+  {
+    std::shared_lock lock(shared);
+    auto it = module_atoms.find(key);
+    if (it != module_atoms.end()) return it->second;
+  }
+  atom_t a = PL_new_atom_mbchars(REP_UTF8, m.size(), m.data());  // +1 reference
+  std::unique_lock lock(shared);
+  const auto [it, added] = module_atoms.emplace(key, a);
+  if (!added) PL_unregister_atom(a);  // another thread was first
+  return it->second;
 }
 
 double EngineImpl::time_limit_s(const QueryOptions& o) const {
@@ -235,23 +297,46 @@ void EngineImpl::put_pi_list(term_t list, const std::vector<std::string>& pis) {
 }
 
 SourceLocation EngineImpl::source_of(std::string_view module) {
-  auto it = module_sources.find(module_atom(module));
+  const atom_t m = module_atom(module);
+  std::shared_lock lock(shared);
+  auto it = module_sources.find(m);
   return it == module_sources.end() ? SourceLocation{} : SourceLocation{it->second.file, 0, 0};
 }
 
+// The calling thread's cache answers most calls without the shared lock.
 Symbol EngineImpl::adopt(atom_t a) {
-  if (registered.insert(a).second) PL_register_atom(a);
+  PrologThread* t = current_thread();
+  if (t != nullptr && t->adopted.contains(a)) return SymbolAccess::make(a);
+  {
+    std::unique_lock lock(shared);
+    if (registered.insert(a).second) PL_register_atom(a);
+  }
+  if (t != nullptr) t->adopted.insert(a);
   return SymbolAccess::make(a);
 }
 
+Symbol EngineImpl::adopt_referenced(atom_t a) {
+  {
+    std::unique_lock lock(shared);
+    if (!registered.insert(a).second) PL_unregister_atom(a);  // already held
+  }
+  if (PrologThread* t = current_thread()) t->adopted.insert(a);
+  return SymbolAccess::make(a);
+}
+
+// References into `names` stay valid: an unordered_map never moves its elements.
 const std::string& EngineImpl::name(Symbol s) {
-  auto it = names.find(s.handle());
-  if (it != names.end()) return it->second;
+  {
+    std::shared_lock lock(shared);
+    auto it = names.find(s.handle());
+    if (it != names.end()) return it->second;
+  }
   StringsMark mark;
   size_t len = 0;
   char* txt = nullptr;
   if (!PL_atom_mbchars(s.handle(), &len, &txt, REP_UTF8 | BUF_DISCARDABLE))
     throw std::invalid_argument("rmdp::kb: invalid symbol");
+  std::unique_lock lock(shared);
   return names.emplace(s.handle(), std::string(txt, len)).first->second;
 }
 

@@ -4,8 +4,11 @@
 
 #include <SWI-Prolog.h>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
+#include <shared_mutex>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -28,9 +31,27 @@ struct SymbolAccess {
 bool engine_alive() noexcept;
 void set_engine_alive(bool alive) noexcept;
 
+struct PrologThread;
+// The calling thread's engine state (null: none attached), set by EngineImpl and parallel().
+PrologThread* current_thread() noexcept;
+void set_current_thread(PrologThread* t) noexcept;
+
+// The engine's state of one thread with a Prolog engine attached: the
+// engine's own thread, or a worker of Engine::parallel.
+struct EngineImpl;
+struct PrologThread {
+  EngineImpl* engine = nullptr;
+  std::uint64_t serial = 0;            // unique per attachment: what objects are bound to
+  Watchdog::Slot* slot = nullptr;      // its time limit
+  std::unordered_set<atom_t> adopted;  // atoms known to be in EngineImpl::registered
+};
+
 struct EngineImpl {
   EngineOptions options;
   std::thread::id owner;
+  PrologThread main_thread;
+  std::atomic<bool> in_parallel{false};  // Engine::parallel is running
+  std::atomic<std::uint64_t> serials{0};
   std::vector<std::string> argv_storage;  // PL_initialise keeps pointers into argv
   std::vector<char*> argv;
 
@@ -42,6 +63,8 @@ struct EngineImpl {
   atom_t a_ok = 0, a_error = 0, a_inf = 0, a_aborted = 0;
   functor_t f_src3 = 0, f_ok1 = 0, f_ok2 = 0, f_error1 = 0, f_error5 = 0, f_slash2 = 0;
 
+  // Shared by every thread, under `shared`: workers intern atoms and look up names too.
+  mutable std::shared_mutex shared;
   std::unordered_map<std::string, atom_t> module_atoms;       // registered
   std::unordered_set<atom_t> registered;                      // atoms we hold a reference to
   std::unordered_map<atom_t, std::string> names;              // Symbol -> UTF-8 text
@@ -54,8 +77,22 @@ struct EngineImpl {
   EngineImpl(const EngineImpl&) = delete;
   EngineImpl& operator=(const EngineImpl&) = delete;
 
-  // std::logic_error unless called from the thread that created the engine.
-  void check_thread() const;
+  // std::logic_error unless the calling thread has a Prolog engine of this
+  // Engine (its own thread, or a worker inside parallel()).  Returns it.
+  PrologThread& check_thread() const;
+  // std::logic_error unless called from the thread that created the engine,
+  // outside parallel(): `what` (consult, unload, ...) changes the program.
+  void check_main(const char* what) const;
+  // std::logic_error unless the calling thread is the one of `serial` (an
+  // object made there: `what`).
+  void check_bound(std::uint64_t serial, const char* what) const;
+  // Set up the calling thread's Prolog engine (flags, runtime globals) as the main one's.
+  void init_thread();
+
+  // The calling thread's description of its next ad-hoc query or directive.
+  void set_adhoc(std::string_view text, SourceLocation where);
+  // The context the calling thread's next query reports (an index of `contexts`).
+  void set_context(std::size_t context);
 
   // Call a runtime predicate.  The runtime catches everything, so a Prolog
   // exception here is an internal error -- except '$aborted', which the
@@ -86,6 +123,8 @@ struct EngineImpl {
 
   // Keep `a` alive for the engine's lifetime.
   Symbol adopt(atom_t a);
+  // As adopt, but `a` carries a reference of the caller's, dropped if one is held already.
+  Symbol adopt_referenced(atom_t a);
   // UTF-8 name of a symbol, cached.
   const std::string& name(Symbol s);
   // "pred(a, 3)"
@@ -96,6 +135,7 @@ struct EngineImpl {
   void load_runtime();
   void cache_handles();
   void init_runtime();
+  void init_table_space();
   [[noreturn]] void throw_aborted(std::string_view goal, double tl);
 };
 

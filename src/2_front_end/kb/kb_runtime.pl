@@ -15,7 +15,7 @@
           [ rt_init/1,                  % +StackLimitBytes
             rt_skip_sandbox/0,          % tests only: no sandbox check
             consult_sources/5,          % +Module, +Sources, +TL, +SL, -Result
-            declare_dynamic/3,          % +Module, +PIs, -Result
+            declare_dynamic/4,          % +Module, +PIs, +Kind, -Result
             unload_kb/1,                % +Module
             run_text_query/6,           % +M, +Text, +Max, +TL, +SL, -Result
             prepare_query/6,            % +M, +Text, +ParamNames, +TL, +SL, -Result
@@ -75,15 +75,24 @@ local_pi(M, N/A) :-
     predicate_property(M:H, implementation_module(M)),
     \+ predicate_property(M:H, imported_from(_)).
 
+%   abolish/1 refuses thread-local predicates: they lose the clauses of this
+%   thread (the only one running queries now) and stay declared.
 unload_kb(M) :-
     (   kb_module(M)
-    ->  forall(local_pi(M, PI), abolish(M:PI)),
+    ->  forall(local_pi(M, PI), unload_pi(M, PI)),
         retractall(clause_loc(_, M, _, _)),
         retractall(pred_loc_(_, _, M, _, _)),
         retractall(kb_dynamic(M, _)),
         retractall(kb_fluent(M, _)),
         retractall(general_safe(M, _, _))
     ;   true
+    ).
+
+unload_pi(M, N/A) :-
+    functor(H, N, A),
+    (   predicate_property(M:H, (thread_local))
+    ->  retractall(M:H)
+    ;   abolish(M:N/A)
     ).
 
 %   catch/3 for the runtime's own error handling: the engine's limit
@@ -460,7 +469,12 @@ first_occurrences([PI-Loc|T], A0, Firsts) :-
 define_heads([], _, _, [], E, E).
 define_heads([PI-(File:Line)|T], M, Before, Stubs, Errors, ErrorsT) :-
     PI = N/A, functor(H, N, A),
-    (   ord_memberchk(PI, Before)
+    (   predicate_property(M:H, (thread_local))
+    ->  format(string(Msg), "predicate ~q is a thread-local fluent: the engine sets its \c
+                             clauses for each state, a knowledge base cannot define them", [PI]),
+        Stubs = Stubs1,
+        Errors = [diag(error, load, File, Line, 0, Msg)|Errors1]
+    ;   ord_memberchk(PI, Before)
     ->  (   predicate_property(M:H, dynamic)
         ->  Stubs = Stubs1, Errors = Errors1
         ;   ( pred_loc(M, PI, F0, L0) -> true ; F0 = "?", L0 = 0 ),
@@ -1304,15 +1318,36 @@ run_goals([goal(G, File, Line)|Is], M, TL-SL, Errors) :- !,
 run_goals([_|Is], M, Limits, Errors) :-
     run_goals(Is, M, Limits, Errors).
 
-declare_dynamic(M, PIs, Result) :-
+%   Kind is dynamic or thread_local: a thread-local fluent has clauses of
+%   its own in each thread, so that workers of Engine::parallel evaluate
+%   different states at once.
+declare_dynamic(M, PIs, Kind, Result) :-
     catch(( ensure_kb_module(M),
             forall(member(PI, PIs),
                    ( ( PI = N/A, atom(N), integer(A) -> true
                      ; throw(kb_error(usage, "not a predicate indicator: ~q"-[PI])) ),
-                     dynamic(M:PI),
+                     declare_fluent(Kind, M, PI),
                      ( kb_fluent(M, PI) -> true ; assertz(kb_fluent(M, PI)) ) )),
             Result = ok ),
           E, ( internal_diag(E, D), Result = error([D]) )).
+
+%   A predicate keeps its kind: SWI-Prolog turns a dynamic predicate into a
+%   thread-local one only while it has no clauses, and keeps a thread-local
+%   one when it is declared dynamic.
+declare_fluent(Kind, M, N/A) :-
+    functor(H, N, A),
+    (   predicate_property(M:H, (thread_local))
+    ->  Was = (thread_local)
+    ;   predicate_property(M:H, dynamic)
+    ->  Was = (dynamic)
+    ;   Was = none
+    ),
+    (   Was \== none, Was \== Kind
+    ->  throw(kb_error(usage, "~q is already declared ~w, not ~w"-[N/A, Was, Kind]))
+    ;   Kind == (thread_local)
+    ->  thread_local(M:N/A)
+    ;   dynamic(M:N/A)
+    ).
 
                  /*******************************
                  *            QUERIES           *

@@ -19,6 +19,7 @@ namespace detail {
 
 struct PreparedQueryState {
   EngineImpl* engine = nullptr;
+  std::uint64_t thread = 0;   // the PrologThread::serial of the thread that made it
   atom_t module = 0;          // registered
   record_t record = nullptr;  // q(Goal, OutVars, ParamVars, OutNames)
   std::vector<std::string> variables;
@@ -30,8 +31,7 @@ struct PreparedQueryState {
   PreparedQueryState(const PreparedQueryState&) = delete;
   PreparedQueryState& operator=(const PreparedQueryState&) = delete;
   ~PreparedQueryState() {
-    if (record != nullptr && engine_alive() && std::this_thread::get_id() == engine->owner)
-      PL_erase(record);
+    if (record != nullptr && engine_alive() && current_thread() != nullptr) PL_erase(record);
   }
 };
 
@@ -55,7 +55,7 @@ PreparedQuery Engine::prepare(std::string_view module, std::string_view goal,
     detail::put_text(p, *it, PL_ATOM);
     detail::check(PL_cons_list(a + 2, p, a + 2), "PL_cons_list");
   }
-  I.contexts.set_adhoc("in `" + std::string(goal) + "`", I.source_of(module));
+  I.set_adhoc("in `" + std::string(goal) + "`", I.source_of(module));
   if (!I.call(I.p_prepare, a, "prepare_query/6", goal, I.time_limit_s(defaults)))
     detail::throw_internal("prepare_query/6 failed");
   term_t q = I.expect_ok1(a + 5);  // q(Goal, OutVars, ParamVars, OutNames)
@@ -63,6 +63,7 @@ PreparedQuery Engine::prepare(std::string_view module, std::string_view goal,
   detail::for_each_element(detail::arg(q, 4),
                            [&](term_t n) { state->variables.push_back(detail::text_of(n)); });
   state->engine = &I;
+  state->thread = I.check_thread().serial;
   state->module = I.module_atom(module);
   state->record = PL_record(q);
   state->n_parameters = parameters.size();
@@ -86,7 +87,7 @@ Solutions PreparedQuery::all(std::span<const Value> arguments, const QueryOption
   if (!state_) throw std::logic_error("rmdp::kb::PreparedQuery: moved-from object");
   const detail::PreparedQueryState& S = *state_;
   detail::EngineImpl& I = *S.engine;
-  I.check_thread();
+  I.check_bound(S.thread, "PreparedQuery");
   if (arguments.size() != S.n_parameters)
     throw std::invalid_argument("rmdp::kb::PreparedQuery: expected " +
                                 std::to_string(S.n_parameters) + " arguments, got " +
@@ -107,7 +108,7 @@ Solutions PreparedQuery::all(std::span<const Value> arguments, const QueryOption
   });
   I.put_max(a + 4, opts);
   I.put_limits(a + 5, a + 6, opts);
-  I.contexts.current = S.context;
+  I.set_context(S.context);
   if (!I.call(I.p_run_goal, a, "run_goal/8", S.text, I.time_limit_s(opts)))
     detail::throw_internal("run_goal/8 failed");
   term_t rows = I.expect_ok1(a + 7);

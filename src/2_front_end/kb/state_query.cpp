@@ -24,6 +24,7 @@ struct StateQueryState {
     functor_t functor;
   };
   EngineImpl* engine = nullptr;
+  std::uint64_t thread = 0;   // the PrologThread::serial of the thread that made it
   atom_t module = 0;          // registered
   record_t record = nullptr;  // s(FluentHeads, DerivedGoals)
   std::vector<Fluent> fluents;
@@ -33,8 +34,7 @@ struct StateQueryState {
   StateQueryState(const StateQueryState&) = delete;
   StateQueryState& operator=(const StateQueryState&) = delete;
   ~StateQueryState() {
-    if (record != nullptr && engine_alive() && std::this_thread::get_id() == engine->owner)
-      PL_erase(record);
+    if (record != nullptr && engine_alive() && current_thread() != nullptr) PL_erase(record);
   }
 
   // The declared fluent of `atom`; std::invalid_argument if there is none.
@@ -132,6 +132,7 @@ StateQuery Engine::state_query(std::string_view module, const std::vector<std::s
                                 detail::arg(a + 3, 2)),
                 "PL_cons_functor");
   state->engine = &I;
+  state->thread = I.check_thread().serial;
   state->module = I.module_atom(module);
   state->record = PL_record(s);
   state->context = I.contexts.add("while evaluating a state", I.source_of(module));
@@ -166,7 +167,7 @@ void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<Gr
   if (!state_) throw std::logic_error("rmdp::kb::StateQuery: moved-from object");
   const detail::StateQueryState& S = *state_;
   detail::EngineImpl& I = *S.engine;
-  I.check_thread();
+  I.check_bound(S.thread, "StateQuery");
   out.clear();
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(7);
@@ -177,7 +178,7 @@ void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<Gr
   detail::check(PL_get_arg(1, s, a + 2), "PL_get_arg");
   detail::check(PL_get_arg(2, s, a + 3), "PL_get_arg");
   I.put_limits(a + 4, a + 5, opts);
-  I.contexts.current = S.context;
+  I.set_context(S.context);
   if (!I.call(I.p_eval_state, a, "eval_state/7", "state query", I.time_limit_s(opts)))
     detail::throw_internal("eval_state/7 failed");
   term_t atoms = I.expect_ok1(a + 6);

@@ -15,30 +15,34 @@ namespace {
 
 // The watchdog the foreign predicates talk to; null when no engine runs.
 Watchdog* g_watchdog = nullptr;
+// The calling thread's slot of g_watchdog.
+thread_local Watchdog::Slot* t_slot = nullptr;
 
 // Foreign predicates in module rmdp_kb_rt (PL_FA_VARARGS signature).
 foreign_t pl_arm(term_t a0, int /*arity*/, void* /*ctx*/) {
   double secs = 0;
   if (!PL_get_float(a0, &secs)) return PL_type_error("float", a0);
-  if (g_watchdog != nullptr) g_watchdog->arm(secs);
+  if (Watchdog::Slot* s = current_slot()) g_watchdog->arm(*s, secs);
   return TRUE;
 }
 foreign_t pl_disarm(term_t, int, void*) {
-  if (g_watchdog != nullptr) g_watchdog->disarm();
+  if (Watchdog::Slot* s = current_slot()) Watchdog::disarm(*s);
   return TRUE;
 }
 // rmdp_note_directive(+File, +Line): the goal directive about to run, for the
 // watchdog's report.
 foreign_t pl_note_directive(term_t a0, int, void*) {
-  if (g_watchdog != nullptr) {
+  if (Watchdog::Slot* s = current_slot()) {
     SourceLocation where{text_of(a0), int_of(a0 + 1), 0};
-    g_watchdog->contexts().set_adhoc("in a directive", std::move(where));
+    g_watchdog->contexts().set(s->adhoc, "in a directive", std::move(where));
+    s->current = s->adhoc;
   }
   return TRUE;
 }
 foreign_t pl_timeout_stage(term_t a0, int, void*) {
-  const int stage = g_watchdog != nullptr ? g_watchdog->stage() : 0;
-  if (stage == 2) g_watchdog->note_abort();  // the handler is about to throw '$aborted'
+  Watchdog::Slot* s = current_slot();
+  const int stage = s != nullptr ? Watchdog::stage(*s) : 0;
+  if (stage == 2) s->aborted = true;  // the handler is about to throw '$aborted'
   return PL_unify_integer(a0, stage);
 }
 
@@ -55,54 +59,65 @@ void Watchdog::run() {
   std::unique_lock lock(mu_);
   auto last_armed = clock::now();
   while (!stop_) {
-    const auto g = armed_.load(std::memory_order_acquire);
     const auto now = clock::now();
-    if (g == 0) {
+    bool armed = false;
+    clock::duration wait = kTick;
+    for (const auto& s : slots_) {
+      const auto g = s->armed.load(std::memory_order_acquire);
+      if (g == 0) continue;
+      armed = true;
+      const auto d = clock::duration(s->deadline.load(std::memory_order_relaxed));
+      if (s->armed.load(std::memory_order_acquire) != g) continue;  // re-armed meanwhile
+      if (now.time_since_epoch() >= d)
+        expire(*s, g, now, d);
+      else
+        wait = std::min<clock::duration>(wait, d - now.time_since_epoch());
+    }
+    if (!armed) {
       wait_unarmed(lock, now, last_armed);
       continue;
     }
     last_armed = now;
-    const auto d = clock::duration(deadline_.load(std::memory_order_relaxed));
-    if (armed_.load(std::memory_order_acquire) != g) continue;  // re-armed meanwhile
-    if (now.time_since_epoch() >= d)
-      expire(lock, g, now, d);
-    else
-      cv_.wait_for(lock, std::min<clock::duration>(kTick, d - now.time_since_epoch()));
+    cv_.wait_for(lock, wait);
   }
+}
+
+bool Watchdog::any_armed() const {
+  return std::any_of(slots_.begin(), slots_.end(),
+                     [](const std::unique_ptr<Slot>& s) { return s->armed.load() != 0; });
 }
 
 void Watchdog::wait_unarmed(std::unique_lock<std::mutex>& lock, clock::time_point now,
                             clock::time_point& last_armed) {
   if (now - last_armed > kIdleAfter) {  // sleep until the next arm()
-    idle_.store(true, std::memory_order_release);
-    cv_.wait(lock, [&] { return stop_ || armed_.load(std::memory_order_acquire) != 0; });
-    idle_.store(false, std::memory_order_release);
+    idle_.store(true);
+    cv_.wait(lock, [&] { return stop_ || any_armed(); });
+    idle_.store(false);
     last_armed = clock::now();
   } else {
     cv_.wait_for(lock, kTick);
   }
 }
 
-void Watchdog::expire(std::unique_lock<std::mutex>& lock, std::uint64_t g, clock::time_point now,
-                      clock::duration deadline) {
-  if (fired_.load(std::memory_order_relaxed) != g) {
-    fired_at_.store(now.time_since_epoch().count(), std::memory_order_relaxed);
-    fired_.store(g, std::memory_order_release);
+// Watchdog thread, holding mu_: `s` stays in slots_ (and its thread's engine alive) meanwhile.
+void Watchdog::expire(Slot& s, std::uint64_t g, clock::time_point now, clock::duration deadline) {
+  if (s.fired.load(std::memory_order_relaxed) != g) {
+    s.fired_at.store(now.time_since_epoch().count(), std::memory_order_relaxed);
+    s.fired.store(g, std::memory_order_release);
   }
-  PL_thread_raise(tid_, sig_);
-  if (on_unresponsive_ && reported_ != g && now.time_since_epoch() >= deadline + grace_) {
-    reported_ = g;
-    report(g);
+  PL_thread_raise(s.tid, sig_);
+  if (on_unresponsive_ && s.reported != g && now.time_since_epoch() >= deadline + grace_) {
+    s.reported = g;
+    report(s, g);
   }
-  cv_.wait_for(lock, kTick);
 }
 
 // Watchdog thread, holding mu_ (arm() takes it only to wake an idle watchdog).
-void Watchdog::report(std::uint64_t g) {
-  const std::size_t ctx = context_.load(std::memory_order_relaxed);
-  const double limit = limit_s_.load(std::memory_order_relaxed);
+void Watchdog::report(Slot& s, std::uint64_t g) {
+  const std::size_t ctx = s.context.load(std::memory_order_relaxed);
+  const double limit = s.limit_s.load(std::memory_order_relaxed);
   Diagnostic d = contexts_.copy(ctx);
-  if (armed_.load(std::memory_order_acquire) != g) return;  // it stopped meanwhile
+  if (s.armed.load(std::memory_order_acquire) != g) return;  // it stopped meanwhile
   std::ostringstream msg;
   msg << "time limit of " << limit << " s exceeded";
   if (!d.message.empty()) msg << " " << d.message;
@@ -130,15 +145,32 @@ std::unique_ptr<Watchdog> start_watchdog(QueryContexts& contexts, const EngineOp
   act.sa_flags = PLSIG_SYNC;
   const int sig = PL_sigaction(0, &act, nullptr);
   if (sig <= 0) throw std::runtime_error("rmdp::kb: PL_sigaction could not allocate a signal");
-  auto watchdog = std::make_unique<Watchdog>(PL_thread_self(), sig, contexts,
-                                             options.on_unresponsive, options.unresponsive_after);
+  auto watchdog = std::make_unique<Watchdog>(sig, contexts, options.on_unresponsive,
+                                             options.unresponsive_after);
   g_watchdog = watchdog.get();
+  attach_thread(0);  // the engine's own thread: its ad-hoc slot is slot 0
   return watchdog;
 }
 
 void stop_watchdog(std::unique_ptr<Watchdog>& watchdog) {
   g_watchdog = nullptr;
+  t_slot = nullptr;
   watchdog.reset();
+}
+
+Watchdog::Slot* current_slot() noexcept {
+  return g_watchdog != nullptr ? t_slot : nullptr;
+}
+
+Watchdog::Slot* attach_thread(std::size_t adhoc_context) {
+  if (g_watchdog == nullptr) throw std::logic_error("rmdp::kb: the watchdog is not running");
+  t_slot = g_watchdog->add(PL_thread_self(), adhoc_context);
+  return t_slot;
+}
+
+void detach_thread() noexcept {
+  if (g_watchdog != nullptr && t_slot != nullptr) g_watchdog->remove(t_slot);
+  t_slot = nullptr;
 }
 
 }  // namespace rmdp::kb::detail

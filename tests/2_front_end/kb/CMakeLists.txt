@@ -10,3 +10,7 @@ rmdp_add_test(test_kb_limits UNSANITIZED_CHECKS
 rmdp_add_test(test_kb_sandbox UNSANITIZED_CHECKS
   SOURCES test_sandbox.cpp
   DEPENDS rmdp::kb)
+
+rmdp_add_test(test_kb_parallel
+  SOURCES test_parallel.cpp
+  DEPENDS rmdp::kb Threads::Threads)

@@ -7,9 +7,13 @@
 // state queries.
 //
 // Threading: the engine is bound to the thread that created it (Prolog's
-// "main" engine).  Every member function checks this and throws
-// std::logic_error when called from another thread (calling the Prolog C
-// API from a thread without a Prolog engine would crash).
+// "main" engine) and, inside parallel(), to its workers' threads, each
+// with a Prolog engine of its own.  Every member function checks this and
+// throws std::logic_error when called from any other thread (calling the
+// Prolog C API from a thread without a Prolog engine would crash).  The
+// members that change the program (consult, unload, declare_dynamic,
+// declare_thread_local) and parallel() itself run only on the creating
+// thread, outside parallel().
 #pragma once
 
 #include <chrono>
@@ -47,6 +51,9 @@ struct Source {
   int first_line = 1;
 };
 
+// The most threads Engine::parallel runs at once.
+inline constexpr std::size_t kMaxParallelThreads = 1024;
+
 class Engine {
  public:
   // The process-wide engine; initialised with default options on first use.
@@ -78,6 +85,14 @@ class Engine {
   // Declare predicates ("at/1") dynamic, e.g. fluents, before consulting
   // rules that use them.
   void declare_dynamic(std::string_view module, const std::vector<std::string>& indicators);
+  // Like declare_dynamic, but thread-local: each thread sees only the
+  // clauses it asserted itself (StateQuery's fluents, so that workers can
+  // evaluate different states at once).  A knowledge base cannot define
+  // clauses of a thread-local predicate (ConsultError), and a predicate
+  // keeps its kind: declaring a dynamic one thread-local, or the other way
+  // round, is an Error (usage).  unload() empties thread-local predicates
+  // but they stay declared.
+  void declare_thread_local(std::string_view module, const std::vector<std::string>& indicators);
 
   // Remove all predicates of a knowledge-base module.
   void unload(std::string_view module);
@@ -103,6 +118,23 @@ class Engine {
   const std::string& name(Symbol s);
   // Render a ground atom as text, e.g. "at(c17)".
   std::string to_string(const GroundAtom& atom);
+
+  // Runs body(worker) for worker in [0, threads) on `threads` threads at
+  // once, each with a Prolog engine of its own attached (worker 0 runs on
+  // the calling thread).  Inside body, the members of this Engine
+  // (prepare, state_query, query_all, symbol, name, ...) may be called from
+  // that thread, and objects they make (PreparedQuery, StateQuery) are
+  // bound to it (std::logic_error elsewhere).  Every query there runs under
+  // the same sandbox and QueryOptions limits (time limit per query per
+  // thread, stack limits per thread) as on the creating thread.  Returns
+  // when every body has returned; if bodies throw, rethrows the exception
+  // of the lowest worker.  threads == 1 runs body(0) on the calling thread.
+  // Not reentrant (std::logic_error for parallel() inside body); threads
+  // outside [1, kMaxParallelThreads] is std::invalid_argument; a thread or
+  // Prolog engine that cannot be created throws (std::system_error,
+  // std::runtime_error) after the workers that did start have returned.
+  // Symbols are process-wide: one made on any thread is valid on all.
+  void parallel(std::size_t threads, const std::function<void(std::size_t worker)>& body);
 
  private:
   explicit Engine(const EngineOptions& options);

@@ -16,7 +16,7 @@ namespace detail {
 struct PreparedQueryState;  // the recorded goal and what runs it (src/2_front_end/kb)
 }  // namespace detail
 
-// Made by Engine::prepare; bound to the engine and its thread like the engine itself.
+// Made by Engine::prepare; bound to the engine and to the thread that made it.
 class PreparedQuery {
  public:
   PreparedQuery(PreparedQuery&&) noexcept;

@@ -16,7 +16,8 @@ namespace detail {
 struct StateQueryState;  // the recorded fluents and derived goals (src/2_front_end/kb)
 }  // namespace detail
 
-// Made by Engine::state_query; bound to the engine and its thread like the engine itself.
+// Made by Engine::state_query; bound to the engine and to the thread that made it.  Its
+// fluents should be thread-local (Engine::declare_thread_local) when it is used in parallel.
 class StateQuery {
  public:
   StateQuery(StateQuery&&) noexcept;

@@ -24,7 +24,8 @@ struct StateAnswers {
   std::vector<Value> terms;       // the other results
 };
 
-// Made by Engine::state_query; bound to the engine and its thread like the engine itself.
+// Made by Engine::state_query; bound to the engine and to the thread that made it.  Its
+// fluents should be thread-local (Engine::declare_thread_local) when it is used in parallel.
 class StateQuery {
  public:
   StateQuery(StateQuery&&) noexcept;

@@ -10,10 +10,14 @@
 #include <memory>
 #include <new>
 #include <optional>
+#include <string>
+#include <thread>
 
 #include "kb_messages.hpp"
 #include "kb_symbols.hpp"
+#include "parallel_search.hpp"
 #include "prolog_program.hpp"
+#include "rmdp/0_base/base/error.hpp"
 #include "rmdp/1_model/model/model_error.hpp"
 #include "rmdp/2_front_end/kb/engine.hpp"
 #include "state_expansion.hpp"
@@ -23,9 +27,14 @@
 namespace rmdp::domain {
 namespace {
 
-// States per call into Prolog: enough to spread the call's cost, few enough to keep a batch's
-// answers small.
-constexpr std::size_t batch_size = 64;
+std::size_t threads_of(const CompileOptions& options) {
+  if (options.threads > kb::kMaxParallelThreads)
+    throw SettingsError("CompileOptions::threads", "must be at most " +
+                                                       std::to_string(kb::kMaxParallelThreads) +
+                                                       ", got " + std::to_string(options.threads));
+  if (options.threads != 0) return options.threads;
+  return std::max<std::size_t>(1, std::thread::hardware_concurrency());
+}
 
 class Compiler {
  public:
@@ -60,12 +69,13 @@ class Compiler {
     }
     std::optional<CompiledTask> out;
     try {
-      StateExpander expander({d_, engine_, module_, limits_, messages_, symbols, *program,
-                              program->state_query, *states_, *actions_});
-      explore(expander);
+      const SearchContext context{d_,        engine_,  module_,  limits_,
+                                  messages_, symbols,  *program, program->state_query,
+                                  *states_,  *actions_};
+      const std::size_t checks = explore(context);
       CompileStatistics statistics;
       model::TabularRmdp model = space_.build(d_, states_, actions_, statistics);
-      statistics.constraint_checks = expander.constraint_checks();
+      statistics.constraint_checks = checks;
       out.emplace(
           CompiledTask{{d_.name, parameter_values_, std::move(model), d_.observed}, statistics});
     } catch (const std::bad_alloc&) {
@@ -101,30 +111,21 @@ class Compiler {
     }
   }
 
-  // Breadth-first from b0, a batch of queued states per call into Prolog, checking the memory
-  // budget every 256 states and reporting progress.
-  void explore(StateExpander& expander) {
+  // Breadth-first from b0 on options_.threads threads (ParallelSearch), checking the memory
+  // budget every 256 states and reporting progress; returns the constraint checks made.
+  std::size_t explore(const SearchContext& context) {
     try {
-      expander.add_initial_states(space_);
+      StateExpander(context).add_initial_states(space_);
     } catch (const kb::Error& e) {
       messages_.rethrow(e);
     }
-    std::vector<std::size_t> batch;
-    std::vector<const FluentSet*> fluents;
-    std::vector<Expansion> expansions;
-    while (space_.has_queued()) {
-      batch.clear();
-      fluents.clear();
-      while (batch.size() < batch_size && space_.has_queued()) {
-        batch.push_back(space_.next_queued());
-        fluents.push_back(&space_.fluents(batch.back()));
-      }
-      expander.expand(fluents, expansions);  // before committing: that moves the fluent sets
-      for (std::size_t i = 0; i < expansions.size(); ++i) {
-        commit(space_, batch[i], expansions[i]);
-        count_expanded();
-      }
-    }
+    ParallelSearch search(space_, threads_of(options_), [this] { count_expanded(); });
+    return search.run(engine_, [&](std::size_t worker) {
+      if (worker == 0) return std::make_unique<StateExpander>(context);
+      return std::make_unique<StateExpander>(
+          context,
+          std::make_unique<kb::StateQuery>(context.program.make_state_query(engine_, module_)));
+    });
   }
 
   // One more state expanded: every 256 states, the memory budget and progress.

@@ -48,11 +48,12 @@ class ProgramWriter {
   LoadedProgram load() {
     std::vector<std::string> fluent_indicators;
     for (PredicateId p : d_.fluents()) fluent_indicators.push_back(indicator(p));
-    engine_.declare_dynamic(module_, fluent_indicators);
+    engine_.declare_thread_local(module_, fluent_indicators);
     add_clauses();
     consult();
-    return LoadedProgram{prepare_state_query(fluent_indicators), std::move(effect_variables_),
-                         std::move(initial_variables_)};
+    kb::StateQuery query = prepare_state_query(fluent_indicators);
+    return LoadedProgram{std::move(query), fluent_indicators, derived_indicators(),
+                         std::move(effect_variables_), std::move(initial_variables_)};
   }
 
  private:
@@ -334,7 +335,7 @@ class ProgramWriter {
     engine_.consult(module_, sources, limits_);
   }
 
-  kb::StateQuery prepare_state_query(const std::vector<std::string>& fluent_indicators) {
+  std::vector<std::string> derived_indicators() const {
     std::vector<std::string> derived;
     for (PredicateId p : d_.derived()) derived.push_back(indicator(p));
     derived.push_back(generated::goal + "/0");
@@ -343,8 +344,12 @@ class ProgramWriter {
     for (std::size_t i = 0; i < d_.state_rewards.size(); ++i)
       derived.push_back(generated::reward(i) + "/0");
     derived.insert(derived.end(), derived_goals_.begin(), derived_goals_.end());
+    return derived;
+  }
+
+  kb::StateQuery prepare_state_query(const std::vector<std::string>& fluent_indicators) {
     try {
-      return engine_.state_query(module_, fluent_indicators, derived);
+      return engine_.state_query(module_, fluent_indicators, derived_indicators());
     } catch (const kb::Error& e) {
       if (e.kind() != kb::ErrorKind::usage) throw;
       // A derived predicate without a rule: find it, one predicate at a time.
@@ -435,6 +440,11 @@ std::vector<std::string> effect_variables(const ActionSchema& a) {
     out.insert(out.end(), nested.begin(), nested.end());
   }
   return out;
+}
+
+kb::StateQuery LoadedProgram::make_state_query(kb::Engine& engine,
+                                               const std::string& module) const {
+  return engine.state_query(module, fluents, derived);
 }
 
 std::string LoadedProgram::initial_goal() const {

@@ -60,7 +60,11 @@ inline std::string terminal(std::size_t i) {
 
 /// A task's program, consulted, with what reading its answers needs.
 struct LoadedProgram {
+  /// The state query of the thread that loaded the program.
   kb::StateQuery state_query;
+  /// The fluents (thread-local, so that threads evaluate states at once) and the derived goals of
+  /// the state query, as predicate indicators.
+  std::vector<std::string> fluents, derived;
   /// Per action with listed outcomes: the variables of its effects that are not parameters, in the
   /// order of the arguments of generated::listed_action(k) after the parameters.
   std::map<std::size_t, std::vector<std::string>> effect_variables;
@@ -70,6 +74,9 @@ struct LoadedProgram {
 
   /// The goal whose solutions are the initial states of a uniform initial condition.
   std::string initial_goal() const;
+  /// Another state query like state_query, for the calling thread (a worker of
+  /// kb::Engine::parallel).
+  kb::StateQuery make_state_query(kb::Engine& engine, const std::string& module) const;
 };
 
 /// Writes the program of `domain` for the task `parameters` (name, value in declaration order),

@@ -31,11 +31,25 @@ void commit(StateSpace& space, std::size_t s, Expansion& e) {
   if (e.error) std::rethrow_exception(e.error);
 }
 
+StateExpander::StateExpander(const SearchContext& context, std::unique_ptr<kb::StateQuery> query)
+    : own_query_(std::move(query)),
+      c_{context.domain,  context.engine,  context.module, context.limits, context.messages,
+         context.symbols, context.program, *own_query_,    context.states, context.actions},
+      d_(context.domain),
+      v_(*context.domain.vocabulary),
+      effects_(context.domain, effect_variables_of(context), context.states, context.actions) {
+  prepare();
+}
+
 StateExpander::StateExpander(const SearchContext& context)
     : c_(context),
       d_(context.domain),
       v_(*context.domain.vocabulary),
       effects_(context.domain, effect_variables_of(context), context.states, context.actions) {
+  prepare();
+}
+
+void StateExpander::prepare() {
   when_base_.assign(d_.actions.size(), 0);
   const std::vector<WhenEffect> whens = when_effects(d_);
   for (std::size_t w = whens.size(); w-- > 0;) when_base_[whens[w].action] = w;

@@ -67,6 +67,9 @@ void commit(StateSpace& space, std::size_t s, Expansion& e);
 class StateExpander {
  public:
   explicit StateExpander(const SearchContext& context);
+  /// With a state query of its own (made on the thread that uses the expander) instead of the
+  /// context's.
+  StateExpander(const SearchContext& context, std::unique_ptr<kb::StateQuery> query);
 
   /// Interns b0's states with their probabilities. Throws DomainError when there is none, or for
   /// a binding of the initial condition that is not a constant; kb::Error as the engine reports
@@ -129,6 +132,7 @@ class StateExpander {
   void record_condition(const kb::GroundAtom& g, std::size_t k, const FluentSet& fluents);
   void add_listed(std::size_t k, const std::vector<ConstantId>& args, const FluentSet& fluents);
   void sort_listed();
+  void prepare();
   void compile_listed_outcomes();
 
   std::string describe(const FluentSet& fluents) const;
@@ -141,6 +145,7 @@ class StateExpander {
   std::vector<AtomId> effect_atoms(const kb::Value& list, const ActionSchema& a,
                                    AtomId action) const;
 
+  std::unique_ptr<kb::StateQuery> own_query_;
   SearchContext c_;
   const Domain& d_;
   const model::Vocabulary& v_;

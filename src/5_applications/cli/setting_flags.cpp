@@ -11,6 +11,7 @@ constexpr std::pair<std::string_view, std::string_view> kSettingFlags[] = {
     {"CompileOptions::time_limit", "--time-limit"},
     {"CompileOptions::max_states", "--max-states"},
     {"CompileOptions::memory_budget", "--memory-limit"},
+    {"CompileOptions::threads", "--compile-threads"},
     {"confinement::Settings::memory_limit_bytes", "--memory-limit"},
     {"PpddlInputs::problem_file", "--problem"},
     {"PpddlInputs::problem_name", "--problem-name"},

@@ -113,6 +113,13 @@ void add_compile_limit_options(CLI::App& command, CompileLimitOptions& options) 
       ->type_name("N")
       ->capture_default_str()
       ->check(count_in(1, 1'000'000'000));
+  command
+      .add_option("--compile-threads", options.compile_threads,
+                  "Threads compiling the domain at once, each with a Prolog engine of its own (0: "
+                  "one per core); the model is the same for any number")
+      ->type_name("N")
+      ->capture_default_str()
+      ->check(count_in(0, 1024));
 }
 
 domain::CompileOptions compile_options_of(const CompileLimitOptions& options) {
@@ -122,6 +129,7 @@ domain::CompileOptions compile_options_of(const CompileLimitOptions& options) {
   // The search's own estimate stops it, naming the estimate, before the operating system would.
   compile.memory_budget = confinement_of(options).confinement.memory_limit_bytes;
   compile.max_states = static_cast<std::size_t>(options.max_states);
+  compile.threads = static_cast<std::size_t>(options.compile_threads);
   return compile;
 }
 

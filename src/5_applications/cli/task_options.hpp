@@ -19,11 +19,13 @@
 
 namespace rmdp::cli {
 
-/// --time-limit, --memory-limit and --max-states: the limits of loading and compiling a task.
+/// --time-limit, --memory-limit, --max-states and --compile-threads: the limits of loading and
+/// compiling a task, and the threads compiling it.
 struct CompileLimitOptions {
   double time_limit_seconds = 5.0;
   double memory_limit_mb = 4096.0;  ///< of the confined load + compile
   std::uint64_t max_states = domain::CompileOptions{}.max_states;  ///< of the breadth-first search
+  std::uint64_t compile_threads = domain::CompileOptions{}.threads;  ///< 0: one per core
 };
 
 /// --problem, --discount, --horizon and --sidecar: what a PPDDL domain file needs beside itself.
@@ -52,7 +54,8 @@ void add_ppddl_options(CLI::App& command, PpddlOptions& options, bool discount_f
 /// library, whose errors name their flags (setting_flags.cpp).
 domain::PpddlInputs ppddl_inputs_of(const PpddlOptions& options, const std::string& file);
 
-/// Adds --time-limit, --memory-limit and --max-states to `command`, bound to `options`.
+/// Adds --time-limit, --memory-limit, --max-states and --compile-threads to `command`, bound to
+/// `options`.
 void add_compile_limit_options(CLI::App& command, CompileLimitOptions& options);
 
 /// The compile options and the confined child's settings those flags give.

@@ -52,6 +52,11 @@ struct CompileOptions {
   /// ends the compilation.
   std::function<void(const CompileProgress&)> progress;
   std::chrono::milliseconds progress_interval{1000};
+  /// Threads expanding the search's frontier at once, each with a Prolog engine of its own; 0:
+  /// one per core (std::thread::hardware_concurrency()). At most kb::kMaxParallelThreads. The
+  /// result (states, actions, transitions, their numbering, the first error) is the same for
+  /// any number.
+  std::size_t threads = 0;
 };
 
 /// What the compilation did, for `rmdp check` and the benchmark.

@@ -167,6 +167,27 @@ rmdp_translate_test(rmdp_includes ${PROJECT_SOURCE_DIR}/domains/keys_doors.rmdp
   "^// Translated by `rmdp translate` from .*keys_doors\\.rmdp\\.$")
 rmdp_translate_test(rmdp_corridor ${RMDP_CLI_DATA}/corridor.rmdp
   "^// Translated by `rmdp translate` from .*corridor\\.rmdp\\.$")
+# rmdp compile --compile-threads N: the same model, byte for byte, on 1, 2 and 3 threads; a thread
+# count out of range is a bad command line.
+function(rmdp_compile_threads_test name input)
+  list(JOIN ARGN "|" joined)
+  add_test(NAME cli.compile_threads_${name}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/compile_threads_${name}"
+      "-DINPUT=${input}" "-DARGS=${joined}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/compile_threads_same_model.cmake")
+  set_tests_properties(cli.compile_threads_${name} PROPERTIES TIMEOUT 300 LABELS cli)
+endfunction()
+foreach(shipped blocksworld keys_doors navigation)
+  rmdp_compile_threads_test(${shipped} ${PROJECT_SOURCE_DIR}/domains/${shipped}.rmdp)
+endforeach()
+rmdp_compile_threads_test(triangle_tire ${PROJECT_SOURCE_DIR}/domains/ppddl/triangle_tire/domain.pddl
+  --problem ${PROJECT_SOURCE_DIR}/domains/ppddl/triangle_tire/p02.pddl)
+rmdp_compile_threads_test(elevators ${PROJECT_SOURCE_DIR}/domains/ppddl/elevators/domain.pddl
+  --problem ${PROJECT_SOURCE_DIR}/domains/ppddl/elevators/p01.pddl)
+rmdp_compile_threads_test(exploding_blocks ${PROJECT_SOURCE_DIR}/domains/ppddl/exploding_blocks/p02.pddl)
+rmdp_cli_test(bad_compile_threads EXIT 2 ARGS check ${RMDP_CLI_DATA}/corridor.rmdp --compile-threads 1025
+  CHECKS "-DSTDERR_0=--compile-threads")
+
 rmdp_cli_test(translate_problem_with_rmdp EXIT 1
   ARGS translate ${RMDP_CLI_DATA}/corridor.rmdp --problem ${RMDP_CLI_DATA}/two_routes_p1.pddl -o out.rmdp
   CHECKS -DNO_FILE=out.rmdp "-DSTDERR_0=^rmdp: error: --problem: is only for a PPDDL domain")

@@ -33,6 +33,7 @@ rmdp_add_library(kb LAYER front_end
   SOURCES kb/engine.cpp kb/engine_impl.cpp kb/prepared_query.cpp kb/state_query.cpp
           kb/watchdog.cpp kb/nesting.cpp kb/conversion.cpp kb/diagnostics.cpp kb/terms.cpp
           kb/error.cpp kb/value.cpp kb/options.cpp kb/parallel.cpp
+          kb/worker_pool.cpp
   DEPENDS rmdp::base
   PRIVATE_DEPENDS swipl::libswipl Threads::Threads)
 target_include_directories(rmdp_kb PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")

@@ -63,6 +63,7 @@ EngineImpl::EngineImpl(const EngineOptions& o) : options(o), owner(std::this_thr
 }
 
 EngineImpl::~EngineImpl() {
+  pool.reset();  // the workers' Prolog engines go before the watchdog and Prolog itself
   stop_watchdog(watchdog);
   if (current_thread() == &main_thread) set_current_thread(nullptr);
   // Only the owning thread may clean up; at exit from another thread we leak.

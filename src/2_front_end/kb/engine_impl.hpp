@@ -19,6 +19,7 @@
 #include "query_contexts.hpp"
 #include "rmdp/2_front_end/kb/engine.hpp"
 #include "watchdog.hpp"
+#include "worker_pool.hpp"
 
 namespace rmdp::kb::detail {
 
@@ -71,6 +72,7 @@ struct EngineImpl {
   std::unordered_map<atom_t, SourceLocation> module_sources;  // first source of each KB
   QueryContexts contexts;                                     // outlives the watchdog
   std::unique_ptr<Watchdog> watchdog;
+  std::unique_ptr<WorkerPool> pool;  // Engine::parallel's workers, made on first use
 
   explicit EngineImpl(const EngineOptions& o);
   ~EngineImpl();

@@ -14,3 +14,8 @@ rmdp_add_test(test_kb_sandbox UNSANITIZED_CHECKS
 rmdp_add_test(test_kb_parallel
   SOURCES test_parallel.cpp
   DEPENDS rmdp::kb Threads::Threads)
+
+# Its own program: the test process must not start Prolog before forking the confined child.
+rmdp_add_test(test_kb_parallel_confined UNSANITIZED_CHECKS
+  SOURCES test_parallel_confined.cpp
+  DEPENDS rmdp::kb rmdp::confinement)

@@ -376,6 +376,16 @@ TEST_CASE("queries are bound to the thread that made them", "[parallel][errors]"
   CHECK(refused_prepared);
   REQUIRE(made_in_worker.has_value());
   CHECK_THROWS_AS(made_in_worker->evaluate({}), std::logic_error);
+  // worker 1 runs on the same thread in the next call: what it made is still its own there
+  std::vector<bool> usable(3, false);
+  e.parallel(3, [&](std::size_t w) {
+    try {
+      (void)made_in_worker->evaluate({});
+      usable[w] = true;
+    } catch (const std::logic_error&) {
+    }
+  });
+  CHECK(usable == std::vector<bool>{false, true, false});
   CHECK(made_here.evaluate({}).empty());  // still fine on its own thread
   // and a thread that is no worker at all is refused
   bool refused_outside = false;

@@ -134,6 +134,10 @@ class Engine {
   // Prolog engine that cannot be created throws (std::system_error,
   // std::runtime_error) after the workers that did start have returned.
   // Symbols are process-wide: one made on any thread is valid on all.
+  // The workers' threads and Prolog engines are kept from one call to the
+  // next (made on first use, ended with the engine): worker w runs on the
+  // same thread in every call, so objects it made stay usable by worker w
+  // in later calls.
   void parallel(std::size_t threads, const std::function<void(std::size_t worker)>& body);
 
  private:

@@ -122,6 +122,7 @@ void EngineImpl::cache_handles() {
   p_run_goal = PL_predicate("run_goal", 8, rt);
   p_prepare_state = PL_predicate("prepare_state", 4, rt);
   p_eval_state = PL_predicate("eval_state", 7, rt);
+  p_shared_fluents = PL_predicate("shared_fluents", 3, rt);
 }
 
 void EngineImpl::init_runtime() {

@@ -51,7 +51,8 @@ struct EngineImpl {
   EngineOptions options;
   std::thread::id owner;
   PrologThread main_thread;
-  std::atomic<bool> in_parallel{false};  // Engine::parallel is running
+  std::atomic<bool> in_parallel{false};          // Engine::parallel is running
+  std::atomic<std::size_t> parallel_threads{0};  // on that many threads
   std::atomic<std::uint64_t> serials{0};
   std::vector<std::string> argv_storage;  // PL_initialise keeps pointers into argv
   std::vector<char*> argv;
@@ -59,7 +60,7 @@ struct EngineImpl {
   // cached predicate handles (PL_predicate does a lookup; cache once)
   predicate_t p_consult = nullptr, p_declare = nullptr, p_unload = nullptr, p_text_query = nullptr,
               p_prepare = nullptr, p_run_goal = nullptr, p_prepare_state = nullptr,
-              p_eval_state = nullptr;
+              p_eval_state = nullptr, p_shared_fluents = nullptr;
   // cached atoms/functors
   atom_t a_ok = 0, a_error = 0, a_inf = 0, a_aborted = 0;
   functor_t f_src3 = 0, f_ok1 = 0, f_ok2 = 0, f_error1 = 0, f_error5 = 0, f_slash2 = 0;

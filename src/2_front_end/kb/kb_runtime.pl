@@ -21,6 +21,7 @@
             prepare_query/6,            % +M, +Text, +ParamNames, +TL, +SL, -Result
             run_goal/8,                 % +M, +Text, +Goal, +Template, +Max, +TL, +SL, -Result
             prepare_state/4,            % +M, +FluentPIs, +DerivedPIs, -Result
+            shared_fluents/3,           % +M, +FluentHeads, -SharedPIs
             eval_state/7                % +M, +Facts, +FluentHeads, +Goals, +TL, +SL, -Result
           ]).
 :- use_module(library(sandbox), [safe_goal/1]).
@@ -1753,6 +1754,13 @@ prepare_state_(M, Fluents, Derived, Result) :-
     ).
 
 kb_pi_head(N/A, H) :- functor(H, N, A).
+
+%   The fluents of FluentHeads that every thread shares (not thread-local).
+shared_fluents(M, FHeads, Shared) :-
+    findall(N/A, ( member(H, FHeads),
+                   \+ predicate_property(M:H, (thread_local)),
+                   functor(H, N, A) ),
+            Shared).
 
 %!  eval_state(+M, +Facts, +FluentHeads, +Goals, +TL, +SL, -Result)
 %   Assert Facts in M, collect all solutions of Goals (sorted, no

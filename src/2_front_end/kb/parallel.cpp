@@ -23,10 +23,14 @@ namespace {
 // Marks the engine as running parallel() for the scope.
 class ParallelScope {
  public:
-  explicit ParallelScope(detail::EngineImpl& engine) : engine_(engine) {
+  ParallelScope(detail::EngineImpl& engine, std::size_t threads) : engine_(engine) {
+    engine_.parallel_threads.store(threads);
     engine_.in_parallel.store(true);
   }
-  ~ParallelScope() { engine_.in_parallel.store(false); }
+  ~ParallelScope() {
+    engine_.in_parallel.store(false);
+    engine_.parallel_threads.store(0);
+  }
   ParallelScope(const ParallelScope&) = delete;
   ParallelScope& operator=(const ParallelScope&) = delete;
 
@@ -43,7 +47,7 @@ void Engine::parallel(std::size_t threads, const std::function<void(std::size_t 
     throw std::invalid_argument("rmdp::kb::Engine::parallel: threads must be from 1 to " +
                                 std::to_string(kMaxParallelThreads) + ", not " +
                                 std::to_string(threads));
-  const ParallelScope scope(I);
+  const ParallelScope scope(I, threads);
   if (threads == 1) {
     body(0);
     return;

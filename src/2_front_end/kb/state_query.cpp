@@ -102,6 +102,25 @@ GroundAtom ground_atom_of(EngineImpl& I, term_t t, term_t x) {
   return g;
 }
 
+// Workers that assert states into the same shared fluents would see each other's facts: inside
+// parallel() on several threads, a state query needs thread-local fluents.  `module` is the
+// module's atom, `heads` the fluents' heads.
+void check_thread_local(EngineImpl& I, term_t module, term_t heads) {
+  term_t a = PL_new_term_refs(3);
+  check(PL_put_term(a, module), "PL_put_term");
+  check(PL_put_term(a + 1, heads), "PL_put_term");
+  if (!I.call(I.p_shared_fluents, a, "shared_fluents/3")) throw_internal("shared_fluents/3 failed");
+  std::string shared;
+  for_each_element(a + 2,
+                   [&](term_t pi) { shared += (shared.empty() ? "" : ", ") + writeq_of(pi); });
+  if (!shared.empty())
+    throw Error(ErrorKind::usage,
+                one_diag(ErrorKind::usage,
+                         "fluents " + shared +
+                             " are shared by every thread: declare them with "
+                             "Engine::declare_thread_local to evaluate states in parallel"));
+}
+
 }  // namespace
 }  // namespace detail
 
@@ -119,6 +138,7 @@ StateQuery Engine::state_query(std::string_view module, const std::vector<std::s
   if (PL_is_functor(a + 3, I.f_error5)) detail::throw_query_error(a + 3);
   if (!PL_is_functor(a + 3, I.f_ok2))
     detail::throw_internal("prepare_state/4: " + detail::writeq_of(a + 3));
+  if (I.parallel_threads.load() > 1) detail::check_thread_local(I, a, detail::arg(a + 3, 1));
   auto state = std::make_unique<detail::StateQueryState>();
   detail::for_each_element(detail::arg(a + 3, 1), [&](term_t h) {
     atom_t n = 0;

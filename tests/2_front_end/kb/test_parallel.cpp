@@ -426,3 +426,57 @@ TEST_CASE("thread-local fluents keep their kind and cannot be defined by a knowl
   const std::vector<GroundAtom> s{{e.symbol("t"), {Constant::integer(7)}}};
   REQUIRE(q.evaluate(s).size() == 1);
 }
+
+TEST_CASE("a state query in parallel needs thread-local fluents", "[parallel][declare]") {
+  Engine& e = engine();
+  e.declare_dynamic("kb_par_shared", {"s/1"});
+  e.declare_thread_local("kb_par_shared", {"l/1"});
+  e.consult("kb_par_shared", "g(X) :- s(X).\nh(X) :- l(X).\n", "shared.pl");
+  std::vector<std::string> refused(2);
+  std::vector<bool> made_local(2, false);
+  e.parallel(2, [&](std::size_t w) {
+    try {
+      (void)e.state_query("kb_par_shared", {"s/1", "l/1"}, {"g/1"});
+    } catch (const Error& err) {
+      if (err.kind() == ErrorKind::usage) refused[w] = err.what();
+    }
+    made_local[w] = e.state_query("kb_par_shared", {"l/1"}, {"h/1"}).evaluate({}).empty();
+  });
+  for (std::size_t w = 0; w < 2; ++w) {
+    CHECK_THAT(refused[w], Contains("fluents s/1 are shared by every thread") &&
+                               Contains("declare_thread_local"));
+    CHECK(made_local[w]);
+  }
+  // alone, shared fluents are fine
+  bool alone = false;
+  e.parallel(1, [&](std::size_t) {
+    alone = e.state_query("kb_par_shared", {"s/1"}, {"g/1"}).evaluate({}).empty();
+  });
+  CHECK(alone);
+}
+
+TEST_CASE("the nesting limit holds in workers", "[parallel][nesting]") {
+  Engine& e = engine();
+  e.consult("kb_par_nest", "ok.\n", "nest.pl");
+  const auto nested = [](int depth) {
+    std::string t = "X = ";
+    for (int i = 0; i < depth; ++i) t += "f(";
+    t += "a";
+    for (int i = 0; i < depth; ++i) t += ")";
+    return t;
+  };
+  std::vector<std::size_t> rows(2, 0);
+  std::vector<ErrorKind> deep(2, ErrorKind::usage);
+  e.parallel(2, [&](std::size_t w) {
+    rows[w] = e.query_all("kb_par_nest", nested(999)).size();
+    try {
+      (void)e.query_all("kb_par_nest", nested(20000));
+    } catch (const QueryError& err) {
+      deep[w] = err.kind();
+    }
+  });
+  for (std::size_t w = 0; w < 2; ++w) {
+    CHECK(rows[w] == 1);
+    CHECK(deep[w] == ErrorKind::syntax);
+  }
+}

@@ -682,6 +682,9 @@ denied(PI, any, "tables would keep results from one query to the next") :-
                    abolish_private_tables/0, abolish_shared_tables/0,
                    abolish_module_tables/1, tnot/1, not_exists/1, current_table/2,
                    start_tabling/2, start_tabling/4]).
+denied(PI, any, "its answer depends on the thread that runs the query, so results would \c
+                 depend on the number of threads") :-
+    member(PI, [thread_self/1, thread_statistics/3]).
 denied(catch/3, closure, "catch/3 may only be called directly").
 denied(catch_with_backtrace/3, closure, "catch_with_backtrace/3 may only be called directly").
 denied(PI, closure, "it may only be called directly: the engine bounds its cost there") :-

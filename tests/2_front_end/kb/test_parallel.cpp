@@ -301,7 +301,13 @@ TEST_CASE("the sandbox holds in workers", "[parallel][sandbox]") {
   e.consult("kb_par_sb", "ok.\n", "sb.pl");
   std::vector<ErrorKind> kinds(2, ErrorKind::usage);
   std::vector<ErrorKind> prepared(2, ErrorKind::usage);
+  std::vector<std::string> thread_dependent(2);
   e.parallel(2, [&](std::size_t w) {
+    try {  // an answer that would differ between workers
+      (void)e.query_all("kb_par_sb", "thread_self(T)");
+    } catch (const QueryError& err) {
+      if (err.kind() == ErrorKind::sandbox) thread_dependent[w] = err.what();
+    }
     try {
       (void)e.query_all("kb_par_sb", "shell('echo unsafe')");
     } catch (const QueryError& err) {
@@ -316,7 +322,12 @@ TEST_CASE("the sandbox holds in workers", "[parallel][sandbox]") {
   for (std::size_t w = 0; w < 2; ++w) {
     CHECK(kinds[w] == ErrorKind::sandbox);
     CHECK(prepared[w] == ErrorKind::sandbox);
+    CHECK_THAT(thread_dependent[w], Contains("thread_self/1") && Contains("number of threads"));
   }
+  // the same in a knowledge base's rules
+  const auto err = expect_throw<ConsultError>(
+      [&] { (void)e.consult("kb_par_sb2", "who(T) :- thread_self(T).\n", "sb2.pl"); });
+  CHECK(err.kind() == ErrorKind::sandbox);
 }
 
 TEST_CASE("the program cannot change while parallel runs", "[parallel][errors]") {

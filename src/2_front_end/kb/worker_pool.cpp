@@ -2,6 +2,7 @@
 #include "worker_pool.hpp"
 
 #include <SWI-Prolog.h>
+#include <signal.h>
 
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,7 @@ namespace {
 class WorkerEngine {
  public:
   explicit WorkerEngine(EngineImpl& engine) : engine_(engine) {
+    ::sigaltstack(nullptr, &alt_stack_);
     PL_thread_attr_t attr{};
     // Without these an attached engine gets SWI-Prolog's defaults (1 GB), not the engine's.
     attr.stack_limit = engine.options.stack_limit_bytes;
@@ -43,15 +45,20 @@ class WorkerEngine {
   WorkerEngine& operator=(const WorkerEngine&) = delete;
 
  private:
-  // The watchdog lets go of the thread before its Prolog engine goes.
+  // The watchdog lets go of the thread before its Prolog engine goes.  A new
+  // engine points the thread's signal stack at a buffer of its own, which
+  // destroying the engine frees but does not unset: the thread gets back the
+  // signal stack it had (none, or a sanitizer's) first.
   void release() noexcept {
     detach_thread();
     engine_.contexts.release_adhoc(adhoc_);
     set_current_thread(nullptr);
+    ::sigaltstack(&alt_stack_, nullptr);
     PL_thread_destroy_engine();
   }
 
   EngineImpl& engine_;
+  stack_t alt_stack_{};
   PrologThread thread_;
   std::size_t adhoc_ = 0;
 };

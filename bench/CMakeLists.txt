@@ -74,3 +74,9 @@ if(RMDP_BUILD_TESTS)
       PASS_REGULAR_EXPRESSION "ratio: [0-9]+\\.[0-9][0-9] \\(CPU time")
   endif()
 endif()
+
+# Prolog engines in parallel: parallel()'s cost per call, thread-local against dynamic fluents,
+# and the cost per state with 1, 2 and 4 workers (docs/performance.md).
+rmdp_add_executable(rmdp_kb_parallel_bench
+  SOURCES kb_parallel_bench.cpp
+  DEPENDS rmdp::kb CLI11::CLI11)

@@ -63,6 +63,7 @@ EngineImpl::EngineImpl(const EngineOptions& o) : options(o), owner(std::this_thr
 }
 
 EngineImpl::~EngineImpl() {
+  pool.reset();  // the workers' Prolog engines go before the watchdog and Prolog itself
   stop_watchdog(watchdog);
   if (current_thread() == &main_thread) set_current_thread(nullptr);
   // Only the owning thread may clean up; at exit from another thread we leak.
@@ -124,6 +125,7 @@ void EngineImpl::cache_handles() {
   p_eval_state = PL_predicate("eval_state", 7, rt);
   p_prepare_state_goals = PL_predicate("prepare_state_goals", 3, rt);
   p_eval_states = PL_predicate("eval_states", 8, rt);
+  p_shared_fluents = PL_predicate("shared_fluents", 3, rt);
 }
 
 void EngineImpl::init_runtime() {

@@ -21,6 +21,7 @@
             prepare_query/6,            % +M, +Text, +ParamNames, +TL, +SL, -Result
             run_goal/8,                 % +M, +Text, +Goal, +Template, +Max, +TL, +SL, -Result
             prepare_state/4,            % +M, +FluentPIs, +DerivedPIs, -Result
+            shared_fluents/3,           % +M, +FluentHeads, -SharedPIs
             eval_state/7,               % +M, +Facts, +FluentHeads, +Goals, +TL, +SL, -Result
             prepare_state_goals/3,      % +M, +Goals, -Key
             eval_states/8               % +M, +Key, +States, +FluentHeads, +Goals, +TL, +SL, -Result
@@ -686,6 +687,9 @@ denied(PI, any, "tables would keep results from one query to the next") :-
                    abolish_private_tables/0, abolish_shared_tables/0,
                    abolish_module_tables/1, tnot/1, not_exists/1, current_table/2,
                    start_tabling/2, start_tabling/4]).
+denied(PI, any, "its answer depends on the thread that runs the query, so results would \c
+                 depend on the number of threads") :-
+    member(PI, [thread_self/1, thread_statistics/3]).
 denied(catch/3, closure, "catch/3 may only be called directly").
 denied(catch_with_backtrace/3, closure, "catch_with_backtrace/3 may only be called directly").
 denied(PI, closure, "it may only be called directly: the engine bounds its cost there") :-
@@ -1758,6 +1762,13 @@ prepare_state_(M, Fluents, Derived, Result) :-
     ).
 
 kb_pi_head(N/A, H) :- functor(H, N, A).
+
+%   The fluents of FluentHeads that every thread shares (not thread-local).
+shared_fluents(M, FHeads, Shared) :-
+    findall(N/A, ( member(H, FHeads),
+                   \+ predicate_property(M:H, (thread_local)),
+                   functor(H, N, A) ),
+            Shared).
 
 %!  eval_state(+M, +Facts, +FluentHeads, +Goals, +TL, +SL, -Result)
 %   Assert Facts in M, collect all solutions of Goals (sorted, no

@@ -301,7 +301,13 @@ TEST_CASE("the sandbox holds in workers", "[parallel][sandbox]") {
   e.consult("kb_par_sb", "ok.\n", "sb.pl");
   std::vector<ErrorKind> kinds(2, ErrorKind::usage);
   std::vector<ErrorKind> prepared(2, ErrorKind::usage);
+  std::vector<std::string> thread_dependent(2);
   e.parallel(2, [&](std::size_t w) {
+    try {  // an answer that would differ between workers
+      (void)e.query_all("kb_par_sb", "thread_self(T)");
+    } catch (const QueryError& err) {
+      if (err.kind() == ErrorKind::sandbox) thread_dependent[w] = err.what();
+    }
     try {
       (void)e.query_all("kb_par_sb", "shell('echo unsafe')");
     } catch (const QueryError& err) {
@@ -316,7 +322,12 @@ TEST_CASE("the sandbox holds in workers", "[parallel][sandbox]") {
   for (std::size_t w = 0; w < 2; ++w) {
     CHECK(kinds[w] == ErrorKind::sandbox);
     CHECK(prepared[w] == ErrorKind::sandbox);
+    CHECK_THAT(thread_dependent[w], Contains("thread_self/1") && Contains("number of threads"));
   }
+  // the same in a knowledge base's rules
+  const auto err = expect_throw<ConsultError>(
+      [&] { (void)e.consult("kb_par_sb2", "who(T) :- thread_self(T).\n", "sb2.pl"); });
+  CHECK(err.kind() == ErrorKind::sandbox);
 }
 
 TEST_CASE("the program cannot change while parallel runs", "[parallel][errors]") {
@@ -376,6 +387,16 @@ TEST_CASE("queries are bound to the thread that made them", "[parallel][errors]"
   CHECK(refused_prepared);
   REQUIRE(made_in_worker.has_value());
   CHECK_THROWS_AS(made_in_worker->evaluate({}), std::logic_error);
+  // worker 1 runs on the same thread in the next call: what it made is still its own there
+  std::vector<bool> usable(3, false);
+  e.parallel(3, [&](std::size_t w) {
+    try {
+      (void)made_in_worker->evaluate({});
+      usable[w] = true;
+    } catch (const std::logic_error&) {
+    }
+  });
+  CHECK(usable == std::vector<bool>{false, true, false});
   CHECK(made_here.evaluate({}).empty());  // still fine on its own thread
   // and a thread that is no worker at all is refused
   bool refused_outside = false;
@@ -415,4 +436,58 @@ TEST_CASE("thread-local fluents keep their kind and cannot be defined by a knowl
   StateQuery q = e.state_query("kb_par_kind", {"t/1"}, {"u/1"});
   const std::vector<GroundAtom> s{{e.symbol("t"), {Constant::integer(7)}}};
   REQUIRE(q.evaluate(s).size() == 1);
+}
+
+TEST_CASE("a state query in parallel needs thread-local fluents", "[parallel][declare]") {
+  Engine& e = engine();
+  e.declare_dynamic("kb_par_shared", {"s/1"});
+  e.declare_thread_local("kb_par_shared", {"l/1"});
+  e.consult("kb_par_shared", "g(X) :- s(X).\nh(X) :- l(X).\n", "shared.pl");
+  std::vector<std::string> refused(2);
+  std::vector<bool> made_local(2, false);
+  e.parallel(2, [&](std::size_t w) {
+    try {
+      (void)e.state_query("kb_par_shared", {"s/1", "l/1"}, {"g/1"});
+    } catch (const Error& err) {
+      if (err.kind() == ErrorKind::usage) refused[w] = err.what();
+    }
+    made_local[w] = e.state_query("kb_par_shared", {"l/1"}, {"h/1"}).evaluate({}).empty();
+  });
+  for (std::size_t w = 0; w < 2; ++w) {
+    CHECK_THAT(refused[w], Contains("fluents s/1 are shared by every thread") &&
+                               Contains("declare_thread_local"));
+    CHECK(made_local[w]);
+  }
+  // alone, shared fluents are fine
+  bool alone = false;
+  e.parallel(1, [&](std::size_t) {
+    alone = e.state_query("kb_par_shared", {"s/1"}, {"g/1"}).evaluate({}).empty();
+  });
+  CHECK(alone);
+}
+
+TEST_CASE("the nesting limit holds in workers", "[parallel][nesting]") {
+  Engine& e = engine();
+  e.consult("kb_par_nest", "ok.\n", "nest.pl");
+  const auto nested = [](int depth) {
+    std::string t = "X = ";
+    for (int i = 0; i < depth; ++i) t += "f(";
+    t += "a";
+    for (int i = 0; i < depth; ++i) t += ")";
+    return t;
+  };
+  std::vector<std::size_t> rows(2, 0);
+  std::vector<ErrorKind> deep(2, ErrorKind::usage);
+  e.parallel(2, [&](std::size_t w) {
+    rows[w] = e.query_all("kb_par_nest", nested(999)).size();
+    try {
+      (void)e.query_all("kb_par_nest", nested(20000));
+    } catch (const QueryError& err) {
+      deep[w] = err.kind();
+    }
+  });
+  for (std::size_t w = 0; w < 2; ++w) {
+    CHECK(rows[w] == 1);
+    CHECK(deep[w] == ErrorKind::syntax);
+  }
 }

@@ -246,8 +246,10 @@ int write_slurm(const RunCommandOptions& o, const experiment::Study& study,
   settings.run_arguments.insert(
       settings.run_arguments.end(),
       {"--time-limit", shortest(o.limits.time_limit_seconds), "--memory-limit",
-       shortest(o.limits.memory_limit_mb), "--max-states", std::to_string(o.limits.max_states),
-       "--compile-threads", std::to_string(o.limits.compile_threads)});
+       shortest(o.limits.memory_limit_mb), "--max-states", std::to_string(o.limits.max_states)});
+  if (o.limits.compile_threads != 0)  // else the default: every core of the node
+    settings.run_arguments.insert(settings.run_arguments.end(),
+                                  {"--compile-threads", std::to_string(o.limits.compile_threads)});
   const std::vector<std::filesystem::path> scripts = experiment::write_slurm_scripts(settings);
   for (const auto& script : scripts) std::cout << "wrote " << script.string() << "\n";
   if (!o.submit) {

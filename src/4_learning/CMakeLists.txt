@@ -8,7 +8,8 @@ rmdp_add_library(learn LAYER learning
 
 # Exact V^pi and V*.
 rmdp_add_library(eval LAYER learning
-  SOURCES eval/policy_evaluation.cpp eval/value_iteration.cpp eval/goal_probability.cpp
+  SOURCES eval/policy_evaluation.cpp eval/policy_evaluator.cpp eval/policy_system.cpp
+          eval/value_iteration.cpp eval/goal_probability.cpp
   PEERS learn
   DEPENDS rmdp::model rmdp::learn Eigen3::Eigen)
 

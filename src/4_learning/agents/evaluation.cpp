@@ -92,7 +92,11 @@ eval::PairDistribution past_policy_distribution(const abstraction::Abstraction& 
 }
 
 double policy_value(const model::TabularRmdp& model, const eval::PairDistribution& pi) {
-  return eval::initial_value(model, eval::evaluate_policy(model, pi));
+  // One evaluator per thread: a learner's greedy policies of one model share a few sparsity
+  // patterns, whose LU analysis (and, when the policy is unchanged, the answer) it reuses. Reuse
+  // leaves every number as a fresh solve gives it, so results do not depend on the threads.
+  thread_local eval::PolicyEvaluator evaluator;
+  return eval::initial_value(model, evaluator.evaluate(model, pi));
 }
 
 }  // namespace rmdp::agents

@@ -27,7 +27,10 @@ eval::PairDistribution grounded_abstract_distribution(const abstraction::Abstrac
 eval::PairDistribution past_policy_distribution(const abstraction::Abstraction& abstraction,
                                                 const PastPolicy& past);
 
-/// V^pi = sum_s b0(s) V^pi(s) of Equation (1), by the exact linear solve.
+/// V^pi = sum_s b0(s) V^pi(s) of Equation (1), by eval::PolicyEvaluator with its default settings
+/// (a sparse LU up to 2000 states, an iterative solve within 1e-9 of V's scale above). The calling
+/// thread keeps one evaluator, so the evaluations of a learner's policies reuse the LU's symbolic
+/// analysis; the values are bit for bit those of eval::evaluate_policy.
 double policy_value(const model::TabularRmdp& model, const eval::PairDistribution& pi);
 
 }  // namespace rmdp::agents

@@ -5,14 +5,10 @@
 #include <vector>
 
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
+#include "rmdp/4_learning/eval/policy_evaluator.hpp"
 #include "rmdp/4_learning/learn/policy.hpp"
 
 namespace rmdp::eval {
-
-/// A stochastic policy over a TabularRmdp: pi(a | s) for every allowed pair, indexed like the
-/// model's pairs (pair_begin(s) + k is the k-th action of A^s). Goal and terminal states are
-/// ignored.
-using PairDistribution = std::vector<double>;
 
 /// pi(. | s) of `policy` for every state of `model` that is not terminal (is_terminal), as a
 /// PairDistribution.
@@ -36,9 +32,13 @@ PairDistribution deterministic_distribution(const model::TabularRmdp& model,
 /// Exact V^pi of Equation (1) per state (one value per state): the sparse linear solve (I - gamma
 /// P_pi) V = R_pi, with R_pi(s) = sum_a pi(a|s) sum_s' T(s,a,s') (R(s') + R(s,a,s')), and V = 0 in
 /// goal and terminal states (the episode has ended there: R(g) is paid once, on entry). Uses the
-/// model's gamma; the horizon H is not part of Equation (1). Throws rmdp::Error when pi is not a
-/// distribution over A^s (1e-9).
-std::vector<double> evaluate_policy(const model::TabularRmdp& model, const PairDistribution& pi);
+/// model's gamma; the horizon H is not part of Equation (1). The method follows `settings`
+/// (PolicyEvaluator): by default a sparse LU up to 2000 states, above that an iterative solver
+/// whose answer is within 1e-9 * |V|_inf of V^pi in every state. A caller that evaluates many
+/// policies of one model keeps a PolicyEvaluator instead, which reuses the LU's symbolic analysis.
+/// Throws rmdp::Error when pi is not a distribution over A^s (1e-9).
+std::vector<double> evaluate_policy(const model::TabularRmdp& model, const PairDistribution& pi,
+                                    const EvaluationSettings& settings = {});
 
 /// The same V^pi by iterating V <- R_pi + gamma P_pi V until the sup-norm change is below
 /// `tolerance` (a cross-check of the linear solve).

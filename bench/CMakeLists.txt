@@ -41,6 +41,12 @@ rmdp_add_executable(rmdp_experiment_bench
   DEPENDS rmdp::experiment rmdp::transfer rmdp::domain rmdp::abstraction CLI11::CLI11 Threads::Threads)
 target_compile_definitions(rmdp_experiment_bench PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Exact policy evaluation: plain SparseLU against the chosen method on grids up to 10^6 states and a
+# generated logistics domain (docs/performance.md).
+rmdp_add_executable(rmdp_eval_bench
+  SOURCES eval_bench.cpp
+  DEPENDS rmdp::eval rmdp::gridworld rmdp::domain rmdp::dsl CLI11::CLI11)
+
 # Smoke runs: the benchmarks keep working (these assert nothing about speed).
 if(RMDP_BUILD_TESTS)
   add_test(NAME bench.sarsa_smoke COMMAND rmdp_sarsa_bench --episodes 5 --runs 1 --warmup 0)
@@ -53,10 +59,12 @@ if(RMDP_BUILD_TESTS)
     --domain "${PROJECT_SOURCE_DIR}/domains/ppddl/elevators/domain.pddl"
     --problem "${PROJECT_SOURCE_DIR}/domains/ppddl/elevators/p01.pddl")
   add_test(NAME bench.s2l_smoke COMMAND rmdp_s2l_bench --episodes 5 --runs 1)
+  add_test(NAME bench.eval_smoke COMMAND rmdp_eval_bench --grid 10 50 --trucks 1 --packages 2
+    --cities 1 --repetitions 1 --reuse-solves 10)
   add_test(NAME bench.experiment_smoke
     COMMAND rmdp_experiment_bench --scale 0.01 --repetitions 1 --check --tmp "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(bench.sarsa_smoke bench.compile_smoke bench.abstraction_smoke bench.s2l_smoke
-    bench.experiment_smoke bench.effects_compile_smoke bench.ppddl_compile_smoke
+    bench.experiment_smoke bench.effects_compile_smoke bench.ppddl_compile_smoke bench.eval_smoke
     PROPERTIES TIMEOUT 120 LABELS bench)
   # The consumer's compile time against the headers of another revision (here the same one) needs
   # a git checkout.

@@ -114,19 +114,19 @@ EvaluationMethod method_for(const detail::PolicySystem& system,
   return n <= settings.direct_limit ? EvaluationMethod::sparse_lu : EvaluationMethod::iterative;
 }
 
-// BiCGSTAB (ILUT) attempts with a tightening tolerance, then Gauss-Seidel sweeps, until the bound
+// BiCGSTAB (Jacobi) attempts with a tightening tolerance, then Gauss-Seidel sweeps, until the bound
 // holds; false when it never does.
 bool solve_iteratively(const detail::PolicySystem& system, const model::TabularRmdp& model,
                        const EvaluationSettings& settings, Eigen::VectorXd& v,
                        EvaluationReport& report) {
-  const RowMatrix a = system.matrix;
+  const RowMatrix& a = system.matrix;
   const double slack = 1.0 - system.contraction;
   const auto met = [&] {
     zero_terminal(model, v);
     report.error_bound = error_bound(a, system.reward, v, system.contraction);
     return report.error_bound <= settings.tolerance * v.lpNorm<Eigen::Infinity>();
   };
-  Eigen::BiCGSTAB<RowMatrix, Eigen::IncompleteLUT<double>> krylov;
+  Eigen::BiCGSTAB<RowMatrix, Eigen::DiagonalPreconditioner<double>> krylov;
   krylov.setMaxIterations(static_cast<Eigen::Index>(settings.max_iterations));
   krylov.compute(a);
   v = Eigen::VectorXd::Zero(a.rows());
@@ -170,9 +170,10 @@ std::vector<double> PolicyEvaluator::evaluate(const model::TabularRmdp& model,
     report_ = EvaluationReport{};
   }
   report_.method = EvaluationMethod::sparse_lu;
+  const ColumnMatrix matrix = system.matrix;
   if (settings_.cached_patterns == 0) {
     Lu lu;
-    lu.compute(system.matrix);
+    lu.compute(matrix);
     v = lu_solve(lu, system.reward);
     zero_terminal(model, v);
     return std::vector<double>(v.data(), v.data() + v.size());
@@ -180,11 +181,11 @@ std::vector<double> PolicyEvaluator::evaluate(const model::TabularRmdp& model,
   Cache& cache = *cache_;
   LuSlot* slot = nullptr;
   for (auto& candidate : cache.slots)
-    if (same_pattern(candidate->matrix, system.matrix)) slot = candidate.get();
+    if (same_pattern(candidate->matrix, matrix)) slot = candidate.get();
   if (slot) {
     report_.pattern_reused = true;
     const ColumnMatrix& old = slot->matrix;
-    if (same_bits(old.valuePtr(), system.matrix.valuePtr(), old.nonZeros()) &&
+    if (same_bits(old.valuePtr(), matrix.valuePtr(), old.nonZeros()) &&
         slot->reward.size() == system.reward.size() &&
         same_bits(slot->reward.data(), system.reward.data(), system.reward.size())) {
       report_.answer_reused = true;
@@ -201,10 +202,10 @@ std::vector<double> PolicyEvaluator::evaluate(const model::TabularRmdp& model,
         if (candidate->used < slot->used) slot = candidate.get();
     }
     slot->answer.resize(0);
-    slot->lu.analyzePattern(system.matrix);
+    slot->lu.analyzePattern(matrix);
   }
   slot->used = ++cache.clock;
-  slot->matrix = system.matrix;
+  slot->matrix = matrix;
   slot->reward.resize(0);  // not a valid answer key until the solve succeeds
   slot->lu.factorize(slot->matrix);
   v = lu_solve(slot->lu, system.reward);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rmdp/0_base/base/error.hpp"
@@ -51,20 +52,64 @@ PolicySystem policy_system(const model::TabularRmdp& model, const PairDistributi
   const double gamma = model.discount();
   PolicySystem system;
   system.reward = Eigen::VectorXd::Zero(n);
-  std::vector<double> row_sum(model.num_states(), 0.0);
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(model.num_transitions() + model.num_states());
-  for (Eigen::Index s = 0; s < n; ++s) entries.emplace_back(s, s, 1.0);
+  // Row by row, each row's entries summed in the order of the transitions, starting from the
+  // diagonal's 1: the sums Eigen's setFromTriplets would form from the triplets (s, s, 1) for
+  // every s followed by (s, s', -gamma w) in transition order, so the LU sees the same matrix bit
+  // for bit, built without sorting all triplets.
+  std::vector<int> outer(model.num_states() + 1, 0);
+  std::vector<int> inner;
+  std::vector<double> values;
+  inner.reserve(model.num_transitions() + model.num_states());
+  values.reserve(model.num_transitions() + model.num_states());
+  std::vector<std::pair<int, double>> row;
+  double largest = 0.0;
+  StateId current = 0;
+  const auto close_row = [&] {
+    std::sort(row.begin(), row.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (const auto& [column, value] : row) {
+      inner.push_back(column);
+      values.push_back(value);
+    }
+    outer[current + 1] = static_cast<int>(inner.size());
+  };
+  const auto open_row = [&](StateId s) {
+    row.assign(1, {static_cast<int>(s), 1.0});
+    current = s;
+  };
+  system.matrix.resize(n, n);
+  if (n == 0) return system;
+  double row_sum = 0.0;
+  open_row(0);
   for_each_weighted_outcome(model, pi, [&](StateId s, StateId next, double w, double reward) {
+    while (current < s) {
+      close_row();
+      largest = std::max(largest, row_sum);
+      row_sum = 0.0;
+      open_row(current + 1);
+    }
     system.reward[s] += w * reward;
     if (model.is_terminal(next)) return;
-    entries.emplace_back(s, next, -gamma * w);
-    row_sum[s] += w;
+    row_sum += w;
+    const int column = static_cast<int>(next);
+    const double value = -gamma * w;
+    const auto same = std::find_if(row.begin(), row.end(),
+                                   [&](const auto& entry) { return entry.first == column; });
+    if (same == row.end())
+      row.emplace_back(column, value);
+    else
+      same->second += value;
   });
-  system.matrix.resize(n, n);
-  system.matrix.setFromTriplets(entries.begin(), entries.end());  // sums duplicates
-  system.matrix.makeCompressed();
-  const double largest = row_sum.empty() ? 0.0 : *std::max_element(row_sum.begin(), row_sum.end());
+  largest = std::max(largest, row_sum);
+  while (true) {
+    close_row();
+    if (current + 1 >= model.num_states()) break;
+    open_row(current + 1);
+  }
+  system.matrix.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), system.matrix.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), system.matrix.innerIndexPtr());
+  std::copy(values.begin(), values.end(), system.matrix.valuePtr());
   system.contraction = gamma * largest;
   return system;
 }

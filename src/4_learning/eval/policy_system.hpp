@@ -36,10 +36,10 @@ Eigen::VectorXd expected_reward(const model::TabularRmdp& model, const PairDistr
 Eigen::VectorXd expected_next(const model::TabularRmdp& model, const PairDistribution& pi,
                               const Eigen::Ref<const Eigen::VectorXd>& v);
 
-/// I - gamma P_pi (terminal successors dropped, duplicates summed, compressed column-major), R_pi,
+/// I - gamma P_pi (terminal successors dropped, duplicates summed, compressed row-major), R_pi,
 /// and q = gamma * max_s sum_s' P_pi(s, s') over successors that are not terminal.
 struct PolicySystem {
-  Eigen::SparseMatrix<double> matrix;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> matrix;
   Eigen::VectorXd reward;
   double contraction = 0.0;
 };

@@ -25,7 +25,7 @@ enum class EvaluationMethod {
   /// Eigen's SparseLU (COLAMD ordering): exact up to rounding, the same numbers bit for bit as a
   /// fresh factorisation whether or not the symbolic analysis is reused.
   sparse_lu,
-  /// BiCGSTAB with an incomplete-LU (ILUT) preconditioner, then Gauss-Seidel sweeps while the
+  /// BiCGSTAB with a diagonal (Jacobi) preconditioner, then Gauss-Seidel sweeps while the
   /// error bound is not met, then sparse_lu as the last resort. Needs room for the bound: with q
   /// as in EvaluationSettings::tolerance, tolerance * (1 - q) >= 1e-13 (a residual target well
   /// above the rounding of V; for tolerance 1e-9, q <= 0.9999), else sparse_lu solves it.

@@ -99,4 +99,9 @@ double policy_value(const model::TabularRmdp& model, const eval::PairDistributio
   return eval::initial_value(model, evaluator.evaluate(model, pi));
 }
 
+double policy_value(eval::PolicyEvaluator& evaluator, const eval::PairDistribution& pi) {
+  const std::vector<double> values = evaluator.evaluate(pi);
+  return eval::initial_value(*evaluator.model(), values);
+}
+
 }  // namespace rmdp::agents

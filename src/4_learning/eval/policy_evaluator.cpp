@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -27,14 +28,12 @@ bool same_bits(const T* a, const T* b, Eigen::Index count) {
   return count == 0 || std::memcmp(a, b, static_cast<std::size_t>(count) * sizeof(T)) == 0;
 }
 
-bool same_pattern(const ColumnMatrix& a, const ColumnMatrix& b) {
-  return a.rows() == b.rows() && a.cols() == b.cols() && a.nonZeros() == b.nonZeros() &&
-         same_bits(a.outerIndexPtr(), b.outerIndexPtr(), a.outerSize() + 1) &&
-         same_bits(a.innerIndexPtr(), b.innerIndexPtr(), a.nonZeros());
-}
-
-// Sparse LU with its analysis and last answer, for one sparsity pattern.
+// Sparse LU with its analysis and last answer, for one sparsity pattern (kept row-major as built,
+// the form a new system is compared in).
 struct LuSlot {
+  std::vector<int> outer;
+  std::vector<int> inner;
+  std::vector<double> values;
   ColumnMatrix matrix;
   Eigen::VectorXd reward;
   Eigen::VectorXd answer;
@@ -79,7 +78,16 @@ void gauss_seidel_sweep(const RowMatrix& a, const Eigen::VectorXd& reward, Eigen
 
 }  // namespace
 
+// A policy of the bound model and its answer.
+struct Memo {
+  PairDistribution pi;
+  std::vector<double> answer;
+  std::uint64_t used = 0;
+};
+
 struct PolicyEvaluator::Cache {
+  detail::PolicySystem system;
+  std::vector<Memo> memos;
   std::vector<std::unique_ptr<LuSlot>> slots;
   std::uint64_t clock = 0;
 };
@@ -91,6 +99,11 @@ PolicyEvaluator::PolicyEvaluator(EvaluationSettings settings)
                 std::to_string(settings_.tolerance));
 }
 
+PolicyEvaluator::PolicyEvaluator(const model::TabularRmdp& model, EvaluationSettings settings)
+    : PolicyEvaluator(settings) {
+  model_ = &model;
+}
+
 PolicyEvaluator::~PolicyEvaluator() = default;
 PolicyEvaluator::PolicyEvaluator(PolicyEvaluator&&) noexcept = default;
 PolicyEvaluator& PolicyEvaluator::operator=(PolicyEvaluator&&) noexcept = default;
@@ -99,7 +112,7 @@ namespace {
 
 EvaluationMethod method_for(const detail::PolicySystem& system,
                             const EvaluationSettings& settings) {
-  const auto n = static_cast<std::size_t>(system.matrix.rows());
+  const auto n = static_cast<std::size_t>(system.size());
   // The iterative answer must reach a residual of tolerance * (1 - q) * |V|: at least ~500 ulps.
   if (!(settings.tolerance * (1.0 - system.contraction) >= minimum_relative_residual))
     return EvaluationMethod::sparse_lu;
@@ -119,7 +132,7 @@ EvaluationMethod method_for(const detail::PolicySystem& system,
 bool solve_iteratively(const detail::PolicySystem& system, const model::TabularRmdp& model,
                        const EvaluationSettings& settings, Eigen::VectorXd& v,
                        EvaluationReport& report) {
-  const RowMatrix& a = system.matrix;
+  const RowMatrix a = system.view();
   const double slack = 1.0 - system.contraction;
   const auto met = [&] {
     zero_terminal(model, v);
@@ -155,13 +168,17 @@ bool solve_iteratively(const detail::PolicySystem& system, const model::TabularR
 
 EvaluationMethod choose_method(const model::TabularRmdp& model, const PairDistribution& pi,
                                const EvaluationSettings& settings) {
-  return method_for(detail::policy_system(model, pi), settings);
+  detail::PolicySystem system;
+  detail::build_policy_system(model, pi, system);
+  return method_for(system, settings);
 }
 
 std::vector<double> PolicyEvaluator::evaluate(const model::TabularRmdp& model,
                                               const PairDistribution& pi) {
   report_ = EvaluationReport{};
-  const detail::PolicySystem system = detail::policy_system(model, pi);
+  Cache& cache = *cache_;
+  detail::PolicySystem& system = cache.system;
+  detail::build_policy_system(model, pi, system);
   Eigen::VectorXd v;
   if (method_for(system, settings_) == EvaluationMethod::iterative) {
     report_.method = EvaluationMethod::iterative;
@@ -170,22 +187,21 @@ std::vector<double> PolicyEvaluator::evaluate(const model::TabularRmdp& model,
     report_ = EvaluationReport{};
   }
   report_.method = EvaluationMethod::sparse_lu;
-  const ColumnMatrix matrix = system.matrix;
   if (settings_.cached_patterns == 0) {
     Lu lu;
-    lu.compute(matrix);
+    lu.compute(ColumnMatrix(system.view()));
     v = lu_solve(lu, system.reward);
     zero_terminal(model, v);
     return std::vector<double>(v.data(), v.data() + v.size());
   }
-  Cache& cache = *cache_;
   LuSlot* slot = nullptr;
   for (auto& candidate : cache.slots)
-    if (same_pattern(candidate->matrix, matrix)) slot = candidate.get();
+    if (candidate->outer == system.outer && candidate->inner == system.inner)
+      slot = candidate.get();
   if (slot) {
     report_.pattern_reused = true;
-    const ColumnMatrix& old = slot->matrix;
-    if (same_bits(old.valuePtr(), matrix.valuePtr(), old.nonZeros()) &&
+    if (same_bits(slot->values.data(), system.values.data(),
+                  static_cast<Eigen::Index>(system.values.size())) &&
         slot->reward.size() == system.reward.size() &&
         same_bits(slot->reward.data(), system.reward.data(), system.reward.size())) {
       report_.answer_reused = true;
@@ -201,18 +217,51 @@ std::vector<double> PolicyEvaluator::evaluate(const model::TabularRmdp& model,
       for (auto& candidate : cache.slots)
         if (candidate->used < slot->used) slot = candidate.get();
     }
-    slot->answer.resize(0);
-    slot->lu.analyzePattern(matrix);
+    slot->outer = system.outer;
+    slot->inner = system.inner;
+    slot->matrix = system.view();
+    slot->lu.analyzePattern(slot->matrix);
   }
   slot->used = ++cache.clock;
-  slot->matrix = matrix;
+  slot->values = system.values;
   slot->reward.resize(0);  // not a valid answer key until the solve succeeds
+  slot->matrix = system.view();
   slot->lu.factorize(slot->matrix);
   v = lu_solve(slot->lu, system.reward);
   zero_terminal(model, v);
   slot->reward = system.reward;
   slot->answer = v;
   return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+std::vector<double> PolicyEvaluator::evaluate(const PairDistribution& pi) {
+  if (!model_) throw std::logic_error("PolicyEvaluator::evaluate(pi): no model is bound");
+  Cache& cache = *cache_;
+  for (Memo& memo : cache.memos)
+    if (memo.pi.size() == pi.size() &&
+        same_bits(memo.pi.data(), pi.data(), static_cast<Eigen::Index>(pi.size()))) {
+      report_ = EvaluationReport{};
+      report_.method = EvaluationMethod::sparse_lu;
+      report_.pattern_reused = report_.answer_reused = true;
+      memo.used = ++cache.clock;
+      return memo.answer;
+    }
+  std::vector<double> answer = evaluate(*model_, pi);
+  // Only LU answers are remembered: an iterative solve is large, and not worth a copy of pi.
+  if (report_.method != EvaluationMethod::sparse_lu || settings_.cached_patterns == 0)
+    return answer;
+  Memo* memo = nullptr;
+  if (cache.memos.size() < settings_.cached_patterns) {
+    memo = &cache.memos.emplace_back();
+  } else {
+    memo = &cache.memos.front();
+    for (Memo& candidate : cache.memos)
+      if (candidate.used < memo->used) memo = &candidate;
+  }
+  memo->pi = pi;
+  memo->answer = answer;
+  memo->used = ++cache.clock;
+  return answer;
 }
 
 }  // namespace rmdp::eval

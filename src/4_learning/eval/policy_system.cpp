@@ -46,46 +46,43 @@ Eigen::VectorXd expected_next(const model::TabularRmdp& model, const PairDistrib
   return out;
 }
 
-PolicySystem policy_system(const model::TabularRmdp& model, const PairDistribution& pi) {
+void build_policy_system(const model::TabularRmdp& model, const PairDistribution& pi,
+                         PolicySystem& system) {
   check_distribution(model, pi);
   const auto n = static_cast<Eigen::Index>(model.num_states());
   const double gamma = model.discount();
-  PolicySystem system;
-  system.reward = Eigen::VectorXd::Zero(n);
+  system.reward.setZero(n);
+  system.outer.assign(model.num_states() + 1, 0);
+  system.inner.clear();
+  system.values.clear();
+  system.contraction = 0.0;
+  if (n == 0) return;
   // Row by row, each row's entries summed in the order of the transitions, starting from the
-  // diagonal's 1: the sums Eigen's setFromTriplets would form from the triplets (s, s, 1) for
-  // every s followed by (s, s', -gamma w) in transition order, so the LU sees the same matrix bit
-  // for bit, built without sorting all triplets.
-  std::vector<int> outer(model.num_states() + 1, 0);
-  std::vector<int> inner;
-  std::vector<double> values;
-  inner.reserve(model.num_transitions() + model.num_states());
-  values.reserve(model.num_transitions() + model.num_states());
-  std::vector<std::pair<int, double>> row;
-  double largest = 0.0;
+  // diagonal's 1: the sums Eigen's setFromTriplets forms from the triplets (s, s, 1) for every s
+  // followed by (s, s', -gamma w) in transition order, so the LU sees the same matrix bit for bit,
+  // built without sorting all triplets.
+  auto& row = system.row;
   StateId current = 0;
+  double row_sum = 0.0, largest = 0.0;
   const auto close_row = [&] {
     std::sort(row.begin(), row.end(),
               [](const auto& x, const auto& y) { return x.first < y.first; });
     for (const auto& [column, value] : row) {
-      inner.push_back(column);
-      values.push_back(value);
+      system.inner.push_back(column);
+      system.values.push_back(value);
     }
-    outer[current + 1] = static_cast<int>(inner.size());
+    system.outer[current + 1] = static_cast<int>(system.inner.size());
+    largest = std::max(largest, row_sum);
   };
   const auto open_row = [&](StateId s) {
     row.assign(1, {static_cast<int>(s), 1.0});
+    row_sum = 0.0;
     current = s;
   };
-  system.matrix.resize(n, n);
-  if (n == 0) return system;
-  double row_sum = 0.0;
   open_row(0);
   for_each_weighted_outcome(model, pi, [&](StateId s, StateId next, double w, double reward) {
     while (current < s) {
       close_row();
-      largest = std::max(largest, row_sum);
-      row_sum = 0.0;
       open_row(current + 1);
     }
     system.reward[s] += w * reward;
@@ -100,18 +97,12 @@ PolicySystem policy_system(const model::TabularRmdp& model, const PairDistributi
     else
       same->second += value;
   });
-  largest = std::max(largest, row_sum);
   while (true) {
     close_row();
     if (current + 1 >= model.num_states()) break;
     open_row(current + 1);
   }
-  system.matrix.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
-  std::copy(outer.begin(), outer.end(), system.matrix.outerIndexPtr());
-  std::copy(inner.begin(), inner.end(), system.matrix.innerIndexPtr());
-  std::copy(values.begin(), values.end(), system.matrix.valuePtr());
   system.contraction = gamma * largest;
-  return system;
 }
 
 }  // namespace rmdp::eval::detail

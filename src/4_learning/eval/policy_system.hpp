@@ -2,6 +2,9 @@
 // The linear system (I - gamma P_pi) V = R_pi of a policy, shared by the evaluators of this
 // module (private to it: Eigen stays out of the public headers).
 
+#include <utility>
+#include <vector>
+
 #include <Eigen/SparseCore>
 
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
@@ -36,15 +39,27 @@ Eigen::VectorXd expected_reward(const model::TabularRmdp& model, const PairDistr
 Eigen::VectorXd expected_next(const model::TabularRmdp& model, const PairDistribution& pi,
                               const Eigen::Ref<const Eigen::VectorXd>& v);
 
-/// I - gamma P_pi (terminal successors dropped, duplicates summed, compressed row-major), R_pi,
-/// and q = gamma * max_s sum_s' P_pi(s, s') over successors that are not terminal.
+/// I - gamma P_pi as compressed row-major arrays (terminal successors dropped, duplicates summed,
+/// columns increasing in each row), R_pi, and q = gamma * max_s sum_s' P_pi(s, s') over successors
+/// that are not terminal. Kept by an evaluator between solves, so that building a system
+/// allocates nothing once the buffers have grown.
 struct PolicySystem {
-  Eigen::SparseMatrix<double, Eigen::RowMajor> matrix;
+  std::vector<int> outer;
+  std::vector<int> inner;
+  std::vector<double> values;
   Eigen::VectorXd reward;
   double contraction = 0.0;
+  std::vector<std::pair<int, double>> row;  // scratch: the row being summed
+
+  Eigen::Index size() const { return reward.size(); }
+  Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> view() const {
+    return {size(),       size(),       static_cast<Eigen::Index>(inner.size()),
+            outer.data(), inner.data(), values.data()};
+  }
 };
 
-/// The system of pi (pi checked first).
-PolicySystem policy_system(const model::TabularRmdp& model, const PairDistribution& pi);
+/// Builds the system of pi into `system` (pi checked first).
+void build_policy_system(const model::TabularRmdp& model, const PairDistribution& pi,
+                         PolicySystem& system);
 
 }  // namespace rmdp::eval::detail

@@ -140,6 +140,8 @@ class Run {
   template <typename Step>
   std::optional<RunResult> execute(Step&& after_episode) {
     const model::TabularRmdp& model = abstraction_.model();
+    // Kept for the run: its greedy policies repeat, and so do their LU analyses.
+    eval::PolicyEvaluator evaluator(model);
     model::TabularEnvironment env(model, derive_seed(result_.seed, 0));
     if (settings_.max_steps) env.set_horizon(*settings_.max_steps);
     Rng rng(derive_seed(result_.seed, 1));
@@ -159,7 +161,7 @@ class Run {
           statistics.truncated = record.truncated;
           if (evaluated(e, settings_))
             statistics.concrete_value =
-                agents::policy_value(model, agents::greedy_distribution(model, learner.q()));
+                agents::policy_value(evaluator, agents::greedy_distribution(model, learner.q()));
           if (finish(e, statistics, after_episode)) return std::nullopt;
         }
         result_.concrete_q = learner.q();
@@ -174,7 +176,7 @@ class Run {
           agents::EpisodeStatistics statistics = learner.run_episode(abstract_env, rng);
           if (evaluated(e, settings_))
             statistics.abstract_value = agents::policy_value(
-                model, agents::grounded_abstract_distribution(abstraction_, learner.q()));
+                evaluator, agents::grounded_abstract_distribution(abstraction_, learner.q()));
           if (finish(e, statistics, after_episode)) return std::nullopt;
         }
         result_.abstract_q = learner.q();
@@ -190,9 +192,9 @@ class Run {
               select ? learner.run_episode(env, rng) : learner.run_episode_following(env, 0, rng);
           if (evaluated(e, settings_)) {
             statistics.concrete_value = agents::policy_value(
-                model, agents::greedy_distribution(model, learner.concrete().q()));
+                evaluator, agents::greedy_distribution(model, learner.concrete().q()));
             statistics.abstract_value = agents::policy_value(
-                model,
+                evaluator,
                 agents::grounded_abstract_distribution(abstraction_, learner.abstract_level().q()));
           }
           if (finish(e, statistics, after_episode)) return std::nullopt;

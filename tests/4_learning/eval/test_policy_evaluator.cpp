@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -253,4 +254,21 @@ TEST_CASE("evaluator settings and policies are checked", "[evaluator]") {
   const model::TabularRmdp chain = test::make_chain(4, 0.5, 0.9);
   eval::PolicyEvaluator evaluator;
   CHECK_THROWS_AS(evaluator.evaluate(chain, eval::PairDistribution(chain.num_pairs(), 0.0)), Error);
+}
+
+TEST_CASE("an evaluator bound to a model answers a repeated policy from memory", "[evaluator]") {
+  const model::TabularRmdp model = random_model(120, 2, 0.9, 21);
+  std::mt19937 rng(4);
+  const eval::PairDistribution a = random_policy(model, true, rng);
+  const eval::PairDistribution b = random_policy(model, false, rng);
+  eval::PolicyEvaluator bound(model);
+  REQUIRE(bound.model() == &model);
+  std::vector<bool> answered;
+  for (const eval::PairDistribution* pi : {&a, &b, &a, &b, &b}) {
+    CHECK(bound.evaluate(*pi) == eval::evaluate_policy(model, *pi));
+    answered.push_back(bound.last_report().answer_reused);
+  }
+  CHECK(answered == std::vector<bool>{false, false, true, true, true});
+  eval::PolicyEvaluator unbound;
+  CHECK_THROWS_AS(unbound.evaluate(a), std::logic_error);
 }

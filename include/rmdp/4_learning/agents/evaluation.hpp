@@ -33,4 +33,9 @@ eval::PairDistribution past_policy_distribution(const abstraction::Abstraction& 
 /// analysis; the values are bit for bit those of eval::evaluate_policy.
 double policy_value(const model::TabularRmdp& model, const eval::PairDistribution& pi);
 
+/// The same V^pi with an evaluator bound to the model (eval::PolicyEvaluator(model)), which a
+/// learner's loop keeps: it also answers a policy it has just evaluated without building its
+/// system again. The same values bit for bit.
+double policy_value(eval::PolicyEvaluator& evaluator, const eval::PairDistribution& pi);
+
 }  // namespace rmdp::agents

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
@@ -75,6 +76,10 @@ struct EvaluationReport {
 class PolicyEvaluator {
  public:
   explicit PolicyEvaluator(EvaluationSettings settings = {});
+  /// An evaluator bound to one model, which must outlive it and stay unchanged: evaluate(pi) then
+  /// also remembers the last few policies (EvaluationSettings::cached_patterns of them) and
+  /// answers a policy equal bit for bit to one of them without building its system.
+  explicit PolicyEvaluator(const model::TabularRmdp& model, EvaluationSettings settings = {});
   ~PolicyEvaluator();
   PolicyEvaluator(PolicyEvaluator&&) noexcept;
   PolicyEvaluator& operator=(PolicyEvaluator&&) noexcept;
@@ -83,12 +88,17 @@ class PolicyEvaluator {
   /// distribution over A^s (1e-9), when EvaluationSettings are invalid (tolerance not positive)
   /// or when the system is singular.
   std::vector<double> evaluate(const model::TabularRmdp& model, const PairDistribution& pi);
+  /// evaluate(model, pi) with the bound model (std::logic_error when none is bound).
+  std::vector<double> evaluate(const PairDistribution& pi);
 
   const EvaluationSettings& settings() const { return settings_; }
+  /// The bound model, or nullptr.
+  const model::TabularRmdp* model() const { return model_; }
   const EvaluationReport& last_report() const { return report_; }
 
  private:
   struct Cache;
+  const model::TabularRmdp* model_ = nullptr;
   EvaluationSettings settings_;
   EvaluationReport report_;
   std::unique_ptr<Cache> cache_;

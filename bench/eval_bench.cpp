@@ -167,7 +167,14 @@ int main(int argc, char** argv) {
   app.add_option("--vi-limit", o.vi_limit, "skip value iteration above this many states");
   app.add_option("--reuse-solves", o.reuse_solves, "solves of the analysis-reuse comparison");
   app.add_flag("--wall", o.wall, "wall-clock time instead of this thread's CPU time");
+  bool print_logistics = false;
+  app.add_flag("--print-logistics", print_logistics,
+               "print the logistics domain's text (for rmdp learn) and exit");
   CLI11_PARSE(app, argc, argv);
+  if (print_logistics) {
+    std::fputs(bench::generated_logistics(o.logistics).c_str(), stdout);
+    return 0;
+  }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each line as it is measured
 
   compare_reuse(o);

@@ -75,6 +75,7 @@ struct Options {
   std::size_t vi_limit = 2000000;
   int reuse_solves = 2000;
   bool wall = false;
+  eval::EvaluationSettings chosen;
 };
 
 // Best-of-`repetitions` seconds of each side, interleaved: LU, chosen, value iteration, LU, ...
@@ -94,7 +95,7 @@ void compare(const std::string& name, const model::TabularRmdp& model, const Opt
       best_lu = std::min(best_lu, bench::now_seconds(o.wall) - t);
     }
     t = bench::now_seconds(o.wall);
-    eval::PolicyEvaluator evaluator;  // a fresh one: nothing cached from the last repetition
+    eval::PolicyEvaluator evaluator(o.chosen);  // fresh: nothing cached from the last repetition
     chosen = evaluator.evaluate(model, pi);
     best_chosen = std::min(best_chosen, bench::now_seconds(o.wall) - t);
     report = evaluator.last_report();
@@ -166,6 +167,8 @@ int main(int argc, char** argv) {
   app.add_option("--lu-limit", o.lu_limit, "skip the plain LU above this many states");
   app.add_option("--vi-limit", o.vi_limit, "skip value iteration above this many states");
   app.add_option("--reuse-solves", o.reuse_solves, "solves of the analysis-reuse comparison");
+  app.add_option("--direct-limit", o.chosen.direct_limit,
+                 "the chosen side's EvaluationSettings::direct_limit (0: iterative at every size)");
   app.add_flag("--wall", o.wall, "wall-clock time instead of this thread's CPU time");
   bool print_logistics = false;
   app.add_flag("--print-logistics", print_logistics,

@@ -35,9 +35,10 @@ enum class EvaluationMethod {
 
 struct EvaluationSettings {
   EvaluationMethod method = EvaluationMethod::automatic;
-  /// automatic: the largest number of states solved by sparse_lu (fill-in stays small and the LU
-  /// is faster than the iterative set-up below it; docs/performance.md, "Exact policy
-  /// evaluation").
+  /// automatic: the largest number of states solved by sparse_lu. Below it the LU is exact, its
+  /// analyses and answers are reused across a learner's evaluations, and small models keep the
+  /// numbers they always had; a single fresh solve there is a few milliseconds either way
+  /// (docs/performance.md, "Exact policy evaluation").
   std::size_t direct_limit = 2000;
   /// iterative: the accuracy contract. With q = gamma * max_s sum_s' P_pi(s, s') < 1 and the
   /// Bellman residual r = |R_pi + gamma P_pi V - V|_inf of the answer V, |V - V^pi|_inf <=

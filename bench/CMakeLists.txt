@@ -1,10 +1,11 @@
 # Benchmarks: speed goals live here, never in timed unit tests (see docs/performance.md).
 
-# Sarsa(lambda) steps per second, library vs a swap-and-pop sparse trace list.
-# Smoke run (quick, for a CTest test): rmdp_sarsa_bench --episodes 5 --runs 1 --warmup 0
+# Sarsa(lambda) steps per second, library vs a swap-and-pop sparse trace list, on the gridworld,
+# navigation (its allowed actions; every action allowed) and open grids of 10^5 and 10^6 cells.
 rmdp_add_executable(rmdp_sarsa_bench
   SOURCES sarsa_bench.cpp
-  DEPENDS rmdp::learn rmdp::gridworld CLI11::CLI11)
+  DEPENDS rmdp::learn rmdp::gridworld rmdp::domain CLI11::CLI11)
+target_compile_definitions(rmdp_sarsa_bench PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # States compiled per second at ~1e4 and ~1e5 states (docs/performance.md).
 rmdp_add_executable(rmdp_compile_bench
@@ -43,7 +44,8 @@ target_compile_definitions(rmdp_experiment_bench PRIVATE RMDP_SOURCE_DIR="${PROJ
 
 # Smoke runs: the benchmarks keep working (these assert nothing about speed).
 if(RMDP_BUILD_TESTS)
-  add_test(NAME bench.sarsa_smoke COMMAND rmdp_sarsa_bench --episodes 5 --runs 1 --warmup 0)
+  add_test(NAME bench.sarsa_smoke COMMAND rmdp_sarsa_bench --episodes 5 --runs 1 --warmup 0
+    --models gridworld,navigation,navigation-all,grid-1000)
   add_test(NAME bench.compile_smoke COMMAND rmdp_compile_bench --small 5 --large 10 --repetitions 1)
   add_test(NAME bench.effects_compile_smoke
     COMMAND rmdp_effects_compile_bench --width 3 --boxes 2 --repetitions 1)

@@ -1,24 +1,29 @@
-// Sarsa(lambda) environment steps per second: rmdp::learn::SarsaLambda (ReplacingTraces, sliding
-// window, cut-off 1e-4) against a reference Sarsa(lambda) written here with a plain sparse trace
-// list, swap-and-pop and cut-off 1e-3, the way popular C++ libraries keep their traces (e.g.
+// Sarsa(lambda) environment steps per second: rmdp::learn::SarsaLambda (ReplacingTraces, cut-off
+// 1e-4) against a reference Sarsa(lambda) written here with a plain sparse trace list of distinct
+// pairs, swap-and-pop and cut-off 1e-3, the way popular C++ libraries keep their traces (e.g.
 // AI-Toolbox's SARSAL::stepUpdateQ).
 //
-// Both sides run the same environment (the default 184-cell, 10-move gridworld), the same
-// Algorithm 1 control flow, the same epsilon-greedy draw protocol and the same seeds. The
-// reference's epsilon-greedy policy is a plain header-style one written below (a fixed yardstick
-// that does not move when the library changes); --reference-policy library makes it use
-// rmdp::learn::EpsilonGreedyPolicy instead, so that only the trace handling differs. Both choices
-// draw identically (checked at start-up).
+// One invocation measures several models one after the other (--models; sarsa_models.hpp): the
+// default 184-cell, 10-move gridworld; the navigation domain compiled from
+// domains/navigation.rmdp (goal 4) with its own allowed actions, and with all of its ground actions
+// allowed (the others as self-loops); open grids of 10^5 and 10^6 cells. On each, both sides run
+// the same environment, the same Algorithm 1 control flow, the same epsilon-greedy draw protocol
+// and the same seeds. The reference's epsilon-greedy policy is a plain header-style one written
+// below (a fixed yardstick that does not move when the library changes); --reference-policy
+// library makes it use rmdp::learn::EpsilonGreedyPolicy instead, so that only the trace handling
+// differs. Both choices draw identically (checked at start-up).
 //
-// Start-up checks (untimed): the reference run with the library's cut-off 1e-4 reproduces the
-// library's Q bit for bit, and both reference policies draw identically; a failure is printed as a
-// WARNING and makes the exit status 1.
+// Start-up checks (untimed, per model): the reference run with the library's cut-off 1e-4
+// reproduces the library's Q bit for bit, and both reference policies draw identically; a failure
+// is printed as a WARNING and makes the exit status 1.
 //
 // Runs are interleaved (library, reference, library, ...); each side reports its median
 // steps/second. Timer: the thread's CPU time by default (robust on a shared machine), or
-// --clock wall. The last line is the ratio library/reference. See docs/performance.md.
+// --clock wall. Each model ends with its ratio library/reference; the last line is the smallest of
+// them. See docs/performance.md.
 //
 // Smoke mode (for a CTest test): rmdp_sarsa_bench --episodes 5 --runs 1 --warmup 0
+//   --models gridworld,navigation,navigation-all,grid-1000
 
 #include <time.h>
 
@@ -38,11 +43,11 @@
 #include "rmdp/0_base/base/ids.hpp"
 #include "rmdp/0_base/base/random.hpp"
 #include "rmdp/1_model/model/tabular_environment.hpp"
-#include "rmdp/2_front_end/gridworld/gridworld.hpp"
 #include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
 #include "rmdp/4_learning/learn/q_function.hpp"
 #include "rmdp/4_learning/learn/q_matrix.hpp"
 #include "rmdp/4_learning/learn/sarsa_lambda.hpp"
+#include "sarsa_models.hpp"
 
 namespace {
 
@@ -352,23 +357,114 @@ double sum_of(const std::vector<RunResult>& runs, std::uint64_t RunResult::*fiel
   return total;
 }
 
+/// What one model's measurement gave.
+struct ModelResult {
+  std::string name;
+  double library_rate = 0.0, reference_rate = 0.0;
+  bool checks_pass = false;
+  double ratio() const { return reference_rate > 0.0 ? library_rate / reference_rate : 0.0; }
+};
+
+struct Settings {
+  std::size_t runs = 21;
+  std::size_t episodes = 1000;
+  std::size_t warmup = 1;
+  std::uint64_t seed = 1;
+  ReferencePolicy policy = ReferencePolicy::plain;
+  bool verbose = false;
+};
+
+ModelResult measure(const rmdp::bench::SarsaModel& m, const Settings& settings) {
+  const TabularRmdp& model = m.model;
+  const SarsaLambdaParameters p;
+  const std::size_t runs = settings.runs, episodes = settings.episodes;
+  const std::uint64_t seed = settings.seed;
+  std::printf("\n[%s] %s: %zu states, %zu actions, %.2f allowed per state, horizon %zu\n",
+              m.name.c_str(), m.description.c_str(), model.num_states(), model.num_actions(),
+              static_cast<double>(model.num_pairs()) / static_cast<double>(model.num_states()),
+              model.horizon());
+  std::fflush(stdout);
+
+  // Untimed: the library's trace counts and the two consistency checks; then warm-up runs.
+  const LibraryTraceCounts counts = count_library_traces(model, episodes, seed);
+  const ReferenceChecks checks = check_reference(model, episodes, seed);
+  for (std::size_t w = 0; w < settings.warmup; ++w) {
+    run_library(model, episodes, seed, runs + w);
+    run_reference(model, episodes, seed, runs + w, settings.policy);
+  }
+
+  std::vector<RunResult> library, reference;
+  std::vector<double> library_rate, reference_rate;
+  for (std::size_t r = 0; r < runs; ++r) {  // interleaved: A B A B ...
+    library.push_back(run_library(model, episodes, seed, r));
+    reference.push_back(run_reference(model, episodes, seed, r, settings.policy));
+    library_rate.push_back(library.back().steps_per_second());
+    reference_rate.push_back(reference.back().steps_per_second());
+    if (settings.verbose)
+      std::printf(
+          "run %2zu: library %7.3f Msteps/s (%7llu steps) | reference %7.3f Msteps/s (%7llu "
+          "steps)\n",
+          r + 1, library_rate.back() * 1e-6, static_cast<unsigned long long>(library.back().steps),
+          reference_rate.back() * 1e-6, static_cast<unsigned long long>(reference.back().steps));
+  }
+
+  if (!counts.matches_run_episode)
+    std::printf("WARNING: the counting replica of run_episode does not reproduce its Q\n");
+  if (!checks.matches_library)
+    std::printf("WARNING: the reference with cut-off %.0e does not reproduce the library's Q\n",
+                p.trace_cutoff);
+  if (!checks.policies_agree)
+    std::printf("WARNING: the plain and library reference policies do not agree\n");
+  const double tail = static_cast<double>(runs * std::min<std::size_t>(100, episodes));
+  const double all = static_cast<double>(runs * episodes);
+  ModelResult result{m.name, median(library_rate), median(reference_rate),
+                     counts.matches_run_episode && checks.matches_library && checks.policies_agree};
+  std::printf(
+      "library   (SarsaLambda::run_episode, cut-off %.0e): median %7.3f Msteps/s; %.1f "
+      "steps/episode (last 100: %.1f); per step %.1f trace slots walked, %.1f live traces\n",
+      p.trace_cutoff, result.library_rate * 1e-6, sum_of(library, &RunResult::steps) / all,
+      sum_of(library, &RunResult::last_steps) / tail, counts.slots_per_step, counts.live_per_step);
+  std::printf(
+      "reference (swap-and-pop list, cut-off %.0e):       median %7.3f Msteps/s; %.1f "
+      "steps/episode (last 100: %.1f); per step %.1f traces\n",
+      reference_cutoff, result.reference_rate * 1e-6, sum_of(reference, &RunResult::steps) / all,
+      sum_of(reference, &RunResult::last_steps) / tail,
+      sum_of(reference, &RunResult::trace_sum) / sum_of(reference, &RunResult::steps));
+  std::printf("[%s] ratio library/reference: %.2f%s\n", m.name.c_str(), result.ratio(),
+              result.checks_pass ? "" : " (start-up checks FAILED)");
+  std::fflush(stdout);
+  return result;
+}
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t from = 0;
+  for (;;) {
+    const std::size_t comma = list.find(',', from);
+    out.push_back(list.substr(from, comma - from));
+    if (comma == std::string::npos) return out;
+    from = comma + 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
       "Sarsa(lambda) steps per second: rmdp::learn::SarsaLambda vs a swap-and-pop trace list"};
-  std::size_t runs = 21;
-  std::size_t episodes = 1000;
-  std::size_t warmup = 1;
-  std::uint64_t seed = 1;
+  Settings settings;
   std::string clock = "cpu";
   std::string reference_policy = "plain";
-  app.add_option("--runs", runs, "timed runs per side, interleaved; the median is reported")
+  std::string models = "gridworld,navigation,navigation-all,grid-1e5,grid-1e6";
+  std::string navigation = RMDP_SOURCE_DIR "/domains/navigation.rmdp";
+  std::string goal = "4";
+  app.add_option("--runs", settings.runs,
+                 "timed runs per side, interleaved; the median is reported")
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
-  app.add_option("--episodes", episodes, "episodes per run")
+  app.add_option("--episodes", settings.episodes, "episodes per run")
       ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}));
-  app.add_option("--warmup", warmup, "untimed warm-up runs per side");
-  app.add_option("--seed", seed,
+  app.add_option("--warmup", settings.warmup, "untimed warm-up runs per side");
+  app.add_option("--seed", settings.seed,
                  "master seed (run r: environment derive_seed(seed, 2r), agent 2r+1)");
   app.add_option("--clock", clock, "timer: cpu (thread CPU time) or wall (steady_clock)")
       ->check(CLI::IsMember({"cpu", "wall"}));
@@ -376,71 +472,42 @@ int main(int argc, char** argv) {
                  "epsilon-greedy of the reference: plain (written in the bench) or library "
                  "(rmdp::learn::EpsilonGreedyPolicy)")
       ->check(CLI::IsMember({"plain", "library"}));
+  app.add_option("--models", models,
+                 "comma-separated models, measured one after the other: gridworld, navigation, "
+                 "navigation-all (every action allowed), grid-N (an open grid of N cells)");
+  app.add_option("--navigation", navigation, "the navigation domain file");
+  app.add_option("--goal", goal, "the navigation task's goal cell");
+  app.add_flag("--verbose", settings.verbose, "print every run");
   CLI11_PARSE(app, argc, argv);
   use_wall_clock = clock == "wall";
-  const ReferencePolicy policy =
-      reference_policy == "plain" ? ReferencePolicy::plain : ReferencePolicy::library;
+  settings.policy = reference_policy == "plain" ? ReferencePolicy::plain : ReferencePolicy::library;
 
   try {
-    const TabularRmdp model = rmdp::gridworld::make_default_gridworld();
     const SarsaLambdaParameters p;
-    std::printf("Sarsa(lambda) on the default gridworld: %zu states, %zu actions, horizon %zu\n",
-                model.num_states(), model.num_actions(), model.horizon());
     std::printf(
-        "epsilon %.2f, mu %.2f, gamma %.2f, lambda %.2f; %zu episodes x %zu runs, seed %llu, "
-        "%s clock, reference policy %s\n",
-        p.epsilon, p.learning_rate, p.discount, p.trace_decay, episodes, runs,
-        static_cast<unsigned long long>(seed), use_wall_clock ? "wall" : "thread CPU",
+        "Sarsa(lambda): epsilon %.2f, mu %.2f, gamma %.2f, lambda %.2f; %zu episodes x %zu runs, "
+        "seed %llu, %s clock, reference policy %s\n",
+        p.epsilon, p.learning_rate, p.discount, p.trace_decay, settings.episodes, settings.runs,
+        static_cast<unsigned long long>(settings.seed), use_wall_clock ? "wall" : "thread CPU",
         reference_policy.c_str());
-
-    // Untimed: the library's trace counts and the two consistency checks; then warm-up runs.
-    const LibraryTraceCounts counts = count_library_traces(model, episodes, seed);
-    const ReferenceChecks checks = check_reference(model, episodes, seed);
-    for (std::size_t w = 0; w < warmup; ++w) {
-      run_library(model, episodes, seed, runs + w);
-      run_reference(model, episodes, seed, runs + w, policy);
+    std::vector<ModelResult> results;
+    for (const std::string& name : split(models)) {
+      // One model in memory at a time (a grid of 10^6 cells holds several hundred MB).
+      const rmdp::bench::SarsaModel m = rmdp::bench::make_sarsa_model(name, navigation, goal);
+      results.push_back(measure(m, settings));
     }
-
-    std::vector<RunResult> library, reference;
-    std::vector<double> library_rate, reference_rate;
-    for (std::size_t r = 0; r < runs; ++r) {  // interleaved: A B A B ...
-      library.push_back(run_library(model, episodes, seed, r));
-      reference.push_back(run_reference(model, episodes, seed, r, policy));
-      library_rate.push_back(library.back().steps_per_second());
-      reference_rate.push_back(reference.back().steps_per_second());
-      std::printf(
-          "run %2zu: library %7.3f Msteps/s (%6llu steps) | reference %7.3f Msteps/s (%6llu "
-          "steps)\n",
-          r + 1, library_rate.back() * 1e-6, static_cast<unsigned long long>(library.back().steps),
-          reference_rate.back() * 1e-6, static_cast<unsigned long long>(reference.back().steps));
+    std::printf("\n%-16s %12s %12s %7s\n", "model", "library", "reference", "ratio");
+    bool ok = true;
+    const ModelResult* smallest = &results.front();
+    for (const ModelResult& r : results) {
+      std::printf("%-16s %12.3f %12.3f %7.2f%s\n", r.name.c_str(), r.library_rate * 1e-6,
+                  r.reference_rate * 1e-6, r.ratio(), r.checks_pass ? "" : "  checks FAILED");
+      ok = ok && r.checks_pass;
+      if (r.ratio() < smallest->ratio()) smallest = &r;
     }
-
-    if (!counts.matches_run_episode)
-      std::printf("WARNING: the counting replica of run_episode does not reproduce its Q\n");
-    if (!checks.matches_library)
-      std::printf("WARNING: the reference with cut-off %.0e does not reproduce the library's Q\n",
-                  p.trace_cutoff);
-    if (!checks.policies_agree)
-      std::printf("WARNING: the plain and library reference policies do not agree\n");
-    const double tail = static_cast<double>(runs * std::min<std::size_t>(100, episodes));
-    const double all = static_cast<double>(runs * episodes);
-    const double lib_median = median(library_rate), ref_median = median(reference_rate);
-    std::printf(
-        "library   (SarsaLambda::run_episode, ReplacingTraces, cut-off %.0e): median %.3f "
-        "Msteps/s; "
-        "%.1f steps/episode (last 100: %.1f); per step %.1f trace slots walked, %.1f live traces\n",
-        p.trace_cutoff, lib_median * 1e-6, sum_of(library, &RunResult::steps) / all,
-        sum_of(library, &RunResult::last_steps) / tail, counts.slots_per_step,
-        counts.live_per_step);
-    std::printf(
-        "reference (swap-and-pop (s, a, e) list, cut-off %.0e):             median %.3f Msteps/s; "
-        "%.1f steps/episode (last 100: %.1f); per step %.1f traces\n",
-        reference_cutoff, ref_median * 1e-6, sum_of(reference, &RunResult::steps) / all,
-        sum_of(reference, &RunResult::last_steps) / tail,
-        sum_of(reference, &RunResult::trace_sum) / sum_of(reference, &RunResult::steps));
-    std::printf("ratio library/reference: %.2f\n",
-                ref_median > 0.0 ? lib_median / ref_median : 0.0);
-    return counts.matches_run_episode && checks.matches_library && checks.policies_agree ? 0 : 1;
+    std::printf("ratio library/reference: %.2f (smallest, %s)\n", smallest->ratio(),
+                smallest->name.c_str());
+    return ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rmdp_sarsa_bench: %s\n", e.what());
     return 1;

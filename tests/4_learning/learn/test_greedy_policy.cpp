@@ -42,23 +42,36 @@ ActionId scan_argmax(const double* values, const std::vector<ActionId>& allowed,
 }  // namespace
 
 TEST_CASE("sample_argmax returns the scan's action and makes the scan's draws", "[policy]") {
-  // Random rows over a few values (ties are frequent), with -0.0 next to 0.0 and the odd NaN,
-  // also at a[0]; A^s of every size 1..70 (above 64 the vector path is not used), in random
-  // subsets.
+  // Random rows over a few values (ties are frequent), or of distinct values (a unique maximum),
+  // with -0.0 next to 0.0 and the odd NaN, also at a[0]; A^s of every size 1..200 (the vector
+  // path changes at 64 actions), as random subsets, as every action, and as a run of consecutive
+  // actions (the unaligned-load path above 64).
   const std::uint64_t seed = 20261213;
   INFO("seed " << seed);
   rmdp::Rng data(seed);
   const double levels[] = {-1.0, -0.0, 0.0, 0.25, 0.5, 0.5, 1.0, std::nan("")};
-  std::size_t ties_seen = 0, nan_first_seen = 0;
-  for (int trial = 0; trial < 20000; ++trial) {
-    const std::size_t num_actions = 1 + rmdp::uniform_index(data, 70);
+  std::size_t ties_seen = 0, nan_first_seen = 0, wide_seen = 0, wide_unique_seen = 0;
+  for (int trial = 0; trial < 30000; ++trial) {
+    const std::size_t num_actions = 1 + rmdp::uniform_index(data, 200);
     QFunction q(1, num_actions);
     const bool with_nan = rmdp::uniform_index(data, 4) == 0;
+    const bool distinct = rmdp::uniform_index(data, 3) == 0;
     for (std::size_t a = 0; a < num_actions; ++a)
-      q(0, static_cast<ActionId>(a)) = levels[rmdp::uniform_index(data, with_nan ? 8 : 7)];
+      q(0, static_cast<ActionId>(a)) =
+          distinct ? rmdp::uniform_real(data) : levels[rmdp::uniform_index(data, with_nan ? 8 : 7)];
+    if (distinct && with_nan)
+      q(0, static_cast<ActionId>(rmdp::uniform_index(data, num_actions))) = std::nan("");
     std::vector<ActionId> allowed;
-    for (std::size_t a = 0; a < num_actions; ++a)
-      if (rmdp::uniform_index(data, 3) != 0) allowed.push_back(static_cast<ActionId>(a));
+    const std::size_t shape = rmdp::uniform_index(data, 3);
+    if (shape == 0) {  // a random subset
+      for (std::size_t a = 0; a < num_actions; ++a)
+        if (rmdp::uniform_index(data, 3) != 0) allowed.push_back(static_cast<ActionId>(a));
+    } else {  // every action, or a run of consecutive ones
+      const std::size_t from = shape == 1 ? 0 : rmdp::uniform_index(data, num_actions);
+      const std::size_t to =
+          shape == 1 ? num_actions : from + 1 + rmdp::uniform_index(data, num_actions - from);
+      for (std::size_t a = from; a < to; ++a) allowed.push_back(static_cast<ActionId>(a));
+    }
     if (allowed.empty()) allowed.push_back(static_cast<ActionId>(num_actions - 1));
     const std::uint64_t draw_seed = data();
     rmdp::Rng library_rng(draw_seed), scan_rng(draw_seed);
@@ -67,9 +80,14 @@ TEST_CASE("sample_argmax returns the scan's action and makes the scan's draws", 
     INFO("trial " << trial << ", |A^s| = " << allowed.size());
     REQUIRE(got == expected);
     REQUIRE(library_rng == scan_rng);
-    ties_seen += library_rng != rmdp::Rng(draw_seed);
+    const bool tie_broken = library_rng != rmdp::Rng(draw_seed);
+    ties_seen += tie_broken;
     nan_first_seen += std::isnan(q(0, allowed[0]));
+    wide_seen += allowed.size() > 64;
+    wide_unique_seen += allowed.size() > 64 && !tie_broken;
   }
   CHECK(ties_seen > 1000);
   CHECK(nan_first_seen > 100);
+  CHECK(wide_seen > 5000);
+  CHECK(wide_unique_seen > 1000);
 }

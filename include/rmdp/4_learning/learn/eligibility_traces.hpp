@@ -39,6 +39,11 @@ class ReplacingTraces {
   /// num_entries + sink_slots slots (the sinks receive garbage). Each addition rounds as the
   /// scalar values[x] += scale * eta(x) does, with or without vector instructions.
   void add_to(double* values, double scale) const;
+  /// A hint (no effect on any value): entries first..first+count-1 will be visited soon.
+  void prefetch(std::size_t first, std::size_t count) const {
+    __builtin_prefetch(last_visit_.data() + first);
+    __builtin_prefetch(last_visit_.data() + first + count - 1);
+  }
   /// eta(entry) now (for tests and inspection).
   double trace(std::size_t entry) const;
 

@@ -75,8 +75,12 @@ class SarsaLambda {
                 bool terminal) {
     const double target = terminal ? reward : reward + parameters_.discount * q_(next, next_action);
     const double delta = target - q_(s, a);
+    const double scale = parameters_.learning_rate * delta;
     traces_.visit(q_.index(s, a));
-    traces_.add_to(q_.data(), parameters_.learning_rate * delta);
+    // A zero step (delta = 0, as on every step before a reward is first seen) adds +-0 to every
+    // traced entry, which changes no value: skip the walk. (Only the sign of a -0.0 entry could
+    // differ, and no comparison or later sum can tell; Q starts at +0.0 unless told otherwise.)
+    if (scale != 0.0) traces_.add_to(q_.data(), scale);
     return delta;
   }
 
@@ -91,6 +95,15 @@ class SarsaLambda {
 
  private:
   void rebuild_traces();
+  /// Starts loading what the next step reads of state s (Q(s, .) for the action choice, the trace
+  /// times of (s, .) for the visit) while the environment's own loads for s are under way: on a
+  /// large table these are cache misses, and without a hint they would wait for one another.
+  void prefetch(StateId s) const {
+    const double* row = q_.row(s);
+    __builtin_prefetch(row);
+    __builtin_prefetch(row + q_.num_actions() - 1);
+    traces_.prefetch(q_.index(s, 0), q_.num_actions());
+  }
 
   SarsaLambdaParameters parameters_;
   QFunction q_;
@@ -112,6 +125,7 @@ EpisodeRecord SarsaLambda::run_episode(Env& env, Rng& rng) {
   double discount_power = 1.0;
   for (;;) {
     const model::StepResult step = env.step(a);
+    prefetch(step.state);
     ++record.steps;
     record.total_reward += step.reward;
     record.discounted_return += discount_power * step.reward;

@@ -38,9 +38,56 @@ inline ActionId sample_argmax_scan(const double* values, std::span<const ActionI
   for (std::size_t i = first;; ++i)
     if (values[a[i]] == best && pick-- == 0) return a[i];
 }
+#if defined(__SSE2__)
+/// Q(s, a[2j]) and Q(s, a[2j + 1]) in one register: one unaligned load when A^s is a run of
+/// consecutive actions (`Contiguous`, e.g. every action allowed), else two gathered loads.
+template <bool Contiguous>
+inline __m128d argmax_pair(const double* values, const ActionId* a, std::size_t j) {
+  if constexpr (Contiguous) return _mm_loadu_pd(values + a[0] + 2 * j);
+  return _mm_loadh_pd(_mm_load_sd(values + a[2 * j]), values + a[2 * j + 1]);
+}
+
+/// sample_argmax over more than 64 actions: the maximum by maxpd over pairs as below, then the
+/// tied actions as one 64-bit mask per block of 64 actions (the total is the sum of their
+/// popcounts, the first the lowest bit of the first non-empty block). Same result and draws as the
+/// scan; the rare tie break among several maxima walks the values as the scan does.
+template <bool Contiguous>
+inline ActionId sample_argmax_wide(const double* values, std::span<const ActionId> allowed,
+                                   Rng& rng) {
+  const ActionId* a = allowed.data();
+  const std::size_t n = allowed.size(), full = n / 2;
+  __m128d m = _mm_set1_pd(values[a[0]]);
+  for (std::size_t j = 0; j < full; ++j) m = _mm_max_pd(argmax_pair<Contiguous>(values, a, j), m);
+  const __m128d last = _mm_set1_pd(values[a[n - 1]]);  // odd n: the last action in both lanes
+  if (n & 1) m = _mm_max_pd(last, m);
+  const __m128d best = _mm_max_sd(_mm_unpackhi_pd(m, m), m);  // lane 0: max(m1, m0)
+  const __m128d best2 = _mm_unpacklo_pd(best, best);
+  std::size_t ties = 0, first = 0;
+  bool found = false;
+  for (std::size_t j0 = 0; j0 < (n + 1) / 2; j0 += 32) {
+    const std::size_t j1 = std::min((n + 1) / 2, j0 + 32);
+    std::uint64_t tied = 0;
+    for (std::size_t j = j1; j-- > j0;) {
+      const __m128d pair = j < full ? argmax_pair<Contiguous>(values, a, j) : last;
+      tied = tied << 2 | static_cast<std::uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(pair, best2)));
+    }
+    if (j1 == (n + 1) / 2 && (n & 1)) tied &= ~(std::uint64_t{2} << 2 * (j1 - 1 - j0));
+    ties += static_cast<std::size_t>(std::popcount(tied));
+    if (!found && tied != 0) {
+      found = true;
+      first = 2 * j0 + static_cast<std::size_t>(std::countr_zero(tied));
+    }
+  }
+  if (ties <= 1) return a[first];  // ties == 0 only if values[a[0]] is NaN: a[0], as the scan
+  const double top = _mm_cvtsd_f64(best);
+  std::size_t pick = uniform_index(rng, ties);
+  for (std::size_t i = first;; ++i)
+    if (values[a[i]] == top && pick-- == 0) return a[i];
+}
+#endif
 }  // namespace detail
 
-/// Up to 64 actions (SSE2): the values are gathered two by two into registers once; the maximum
+/// With SSE2, up to 64 actions: the values are gathered two by two into registers once; the maximum
 /// is a maxpd per pair (each lane computes max(v, m) as the scalar scan's std::max does, and both
 /// lanes start from values[a[0]], so NaN is handled exactly as by the scan); the tied actions are
 /// one bit mask (cmpeqpd, movmskpd): their number is its popcount, the first its lowest bit. Same
@@ -74,8 +121,12 @@ inline ActionId sample_argmax_scan(const double* values, std::span<const ActionI
     for (; pick > 0; --pick) tied &= tied - 1;
     return a[std::countr_zero(tied)];
   }
-#endif
+  // More actions (every ground action allowed, say): the same with one tie mask per 64 actions.
+  if (a[n - 1] - a[0] == n - 1) return detail::sample_argmax_wide<true>(values, allowed, rng);
+  return detail::sample_argmax_wide<false>(values, allowed, rng);
+#else
   return detail::sample_argmax_scan(values, allowed, rng);
+#endif
 }
 
 [[gnu::always_inline]] inline ActionId GreedyPolicy::sample(StateId s,

@@ -124,6 +124,7 @@ RunResult run_library(const TabularRmdp& model, std::size_t episodes, std::uint6
 struct LibraryTraceCounts {
   double slots_per_step = 0.0;
   double live_per_step = 0.0;
+  double zero_update_share = 0.0;  // steps whose mu * delta is 0 (no trace walk)
   bool matches_run_episode = false;
 };
 
@@ -136,8 +137,10 @@ LibraryTraceCounts count_library_traces(const TabularRmdp& model, std::size_t ep
   const std::size_t window = learner.traces().window();
   std::vector<std::size_t> visits;  // entries visited in this episode, in order
   std::vector<std::uint64_t> seen(learner.q().num_entries(), 0);
-  std::uint64_t stamp = 0, steps = 0, slots = 0, live = 0;
-  auto count_step = [&] {
+  std::uint64_t stamp = 0, steps = 0, slots = 0, live = 0, zero = 0;
+  const double mu = learner.parameters().learning_rate;
+  auto count_step = [&](double delta) {
+    zero += mu * delta == 0.0;
     slots += learner.traces().active_slots();
     ++stamp;
     const std::size_t n = std::min(visits.size(), window);
@@ -160,13 +163,11 @@ LibraryTraceCounts count_library_traces(const TabularRmdp& model, std::size_t ep
       const auto next_allowed = env.allowed_actions(step.state);
       visits.push_back(learner.q().index(s, a));
       if (step.terminated || next_allowed.empty()) {
-        learner.update(s, a, step.reward, step.state, 0, true);
-        count_step();
+        count_step(learner.update(s, a, step.reward, step.state, 0, true));
         break;
       }
       const ActionId next_action = behaviour.sample(step.state, next_allowed, rng);
-      learner.update(s, a, step.reward, step.state, next_action, false);
-      count_step();
+      count_step(learner.update(s, a, step.reward, step.state, next_action, false));
       if (step.truncated) break;
       s = step.state;
       a = next_action;
@@ -177,6 +178,7 @@ LibraryTraceCounts count_library_traces(const TabularRmdp& model, std::size_t ep
   LibraryTraceCounts counts;
   counts.slots_per_step = steps ? static_cast<double>(slots) / static_cast<double>(steps) : 0.0;
   counts.live_per_step = steps ? static_cast<double>(live) / static_cast<double>(steps) : 0.0;
+  counts.zero_update_share = steps ? static_cast<double>(zero) / static_cast<double>(steps) : 0.0;
   counts.matches_run_episode = rmdp::learn::matrix(q_library) == rmdp::learn::matrix(learner.q());
   return counts;
 }
@@ -421,9 +423,11 @@ ModelResult measure(const rmdp::bench::SarsaModel& m, const Settings& settings) 
                      counts.matches_run_episode && checks.matches_library && checks.policies_agree};
   std::printf(
       "library   (SarsaLambda::run_episode, cut-off %.0e): median %7.3f Msteps/s; %.1f "
-      "steps/episode (last 100: %.1f); per step %.1f trace slots walked, %.1f live traces\n",
+      "steps/episode (last 100: %.1f); per step %.1f trace slots, %.1f live traces; %.0f%% of "
+      "steps with mu*delta = 0\n",
       p.trace_cutoff, result.library_rate * 1e-6, sum_of(library, &RunResult::steps) / all,
-      sum_of(library, &RunResult::last_steps) / tail, counts.slots_per_step, counts.live_per_step);
+      sum_of(library, &RunResult::last_steps) / tail, counts.slots_per_step, counts.live_per_step,
+      100.0 * counts.zero_update_share);
   std::printf(
       "reference (swap-and-pop list, cut-off %.0e):       median %7.3f Msteps/s; %.1f "
       "steps/episode (last 100: %.1f); per step %.1f traces\n",

@@ -67,7 +67,8 @@ SarsaLambda::SarsaLambda(std::size_t num_states, std::size_t num_actions,
                          const SarsaLambdaParameters& parameters)
     : parameters_(validated(parameters)),
       q_(num_states, num_actions, parameters.initial_q),
-      traces_(num_states * num_actions, 0.0, 0.0) {
+      traces_(num_states * num_actions, 0.0, 0.0),
+      skip_zero_steps_(!(parameters_.initial_q == 0.0 && std::signbit(parameters_.initial_q))) {
   rebuild_traces();
 }
 

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -316,4 +317,29 @@ TEST_CASE("run_episode ends at a terminal state without bootstrapping or reachin
   }
   INFO(fell << " of 40 episodes fell");
   CHECK(fell > 0);
+}
+
+TEST_CASE("a step with mu * delta = 0 changes Q as the full update does, signs of zero included",
+          "[sarsa][td]") {
+  // The full update adds mu * delta * eta = +0.0 to every traced entry; that changes no value but
+  // turns a -0.0 into +0.0. Q_0 = +0.0 (no entry is ever -0.0) and Q_0 = -0.0 (every entry is).
+  for (const double q0 : {0.0, -0.0}) {
+    INFO("Q_0 = " << q0 << (std::signbit(q0) ? " (-0.0)" : ""));
+    learn::SarsaLambdaParameters p;
+    p.initial_q = q0;
+    learn::SarsaLambda sarsa(3, 2, p);
+    sarsa.begin_episode();
+    // delta = 0 + gamma Q(1, 0) - Q(0, 0) = 0 (+0.0 for either Q_0), twice.
+    CHECK(sarsa.update(0, 0, 0.0, 1, 0, false) == 0.0);
+    CHECK(sarsa.update(1, 0, 0.0, 2, 0, false) == 0.0);
+    CHECK_FALSE(std::signbit(sarsa.q()(0, 0)));  // traced: -0.0 + +0.0 = +0.0
+    CHECK_FALSE(std::signbit(sarsa.q()(1, 0)));
+    CHECK(std::signbit(sarsa.q()(0, 1)) == std::signbit(q0));  // never traced: Q_0
+    CHECK(std::signbit(sarsa.q()(2, 0)) == std::signbit(q0));
+    // A non-zero step after zero ones sees the same traces as with the full update.
+    CHECK(sarsa.update(2, 1, 1.0, 0, 1, true) == 1.0);
+    CHECK(sarsa.q()(2, 1) == 0.05);
+    CHECK(sarsa.q()(1, 0) == 0.05 * 0.95 * 0.9);
+    CHECK(sarsa.q()(0, 0) == 0.05 * (0.95 * 0.9 * (0.95 * 0.9)));
+  }
 }

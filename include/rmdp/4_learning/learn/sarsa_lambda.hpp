@@ -7,6 +7,7 @@
 #include "rmdp/0_base/base/random.hpp"
 #include "rmdp/1_model/model/environment.hpp"
 #include "rmdp/1_model/model/tabular_environment.hpp"
+#include "rmdp/4_learning/learn/detail/environment_prefetch.hpp"
 #include "rmdp/4_learning/learn/eligibility_traces.hpp"
 #include "rmdp/4_learning/learn/episode_record.hpp"
 #include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
@@ -49,6 +50,8 @@ class SarsaLambda {
               const SarsaLambdaParameters& parameters = {});
 
   const QFunction& q() const { return q_; }
+  /// Writable Q (an initial value function, say). Do not store -0.0 in it unless Q_0 is -0.0:
+  /// update() relies on no entry being -0.0 to skip steps whose mu * delta is 0.
   QFunction& q() { return q_; }
   const SarsaLambdaParameters& parameters() const { return parameters_; }
   const ReplacingTraces& traces() const { return traces_; }
@@ -77,10 +80,10 @@ class SarsaLambda {
     const double delta = target - q_(s, a);
     const double scale = parameters_.learning_rate * delta;
     traces_.visit(q_.index(s, a));
-    // A zero step (delta = 0, as on every step before a reward is first seen) adds +-0 to every
-    // traced entry, which changes no value: skip the walk. (Only the sign of a -0.0 entry could
-    // differ, and no comparison or later sum can tell; Q starts at +0.0 unless told otherwise.)
-    if (scale != 0.0) traces_.add_to(q_.data(), scale);
+    // A zero step (mu * delta = 0, as on every step before a reward is first seen) adds +-0 to
+    // every traced entry, which changes no entry but a -0.0 (to +0.0): skip the walk. No entry is
+    // ever -0.0 (x + y is -0.0 only if both are) unless Q_0 is, and then it is not skipped.
+    if (scale != 0.0 || !skip_zero_steps_) traces_.add_to(q_.data(), scale);
     return delta;
   }
 
@@ -108,6 +111,7 @@ class SarsaLambda {
   SarsaLambdaParameters parameters_;
   QFunction q_;
   ReplacingTraces traces_;
+  bool skip_zero_steps_;  // Q_0 is not -0.0 (see update)
 };
 
 template <model::Environment Env>
@@ -131,6 +135,7 @@ EpisodeRecord SarsaLambda::run_episode(Env& env, Rng& rng) {
     record.discounted_return += discount_power * step.reward;
     discount_power *= parameters_.discount;
     const std::span<const ActionId> next_allowed = env.allowed_actions(step.state);
+    detail::prefetch_step(env, step.state, next_allowed);
     if (step.terminated || next_allowed.empty()) {
       update(s, a, step.reward, step.state, 0, true);
       record.goal_reached = step.terminated && !step.not_goal;

@@ -74,8 +74,8 @@ class SarsaLambda {
   void begin_episode() { traces_.clear(); }
   /// One step of Algorithm 1 on the experience <s, a, r, s', a'>; `terminal` means s' ends the
   /// episode in a goal (Q(s', .) is taken as 0 and a' is ignored). Returns delta_t.
-  double update(StateId s, ActionId a, double reward, StateId next, ActionId next_action,
-                bool terminal) {
+  [[gnu::always_inline]] double update(StateId s, ActionId a, double reward, StateId next,
+                                       ActionId next_action, bool terminal) {
     const double target = terminal ? reward : reward + parameters_.discount * q_(next, next_action);
     const double delta = target - q_(s, a);
     const double scale = parameters_.learning_rate * delta;

@@ -7,7 +7,6 @@
 #include "rmdp/0_base/base/random.hpp"
 #include "rmdp/1_model/model/environment.hpp"
 #include "rmdp/1_model/model/tabular_environment.hpp"
-#include "rmdp/4_learning/learn/detail/environment_prefetch.hpp"
 #include "rmdp/4_learning/learn/eligibility_traces.hpp"
 #include "rmdp/4_learning/learn/episode_record.hpp"
 #include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
@@ -135,7 +134,6 @@ EpisodeRecord SarsaLambda::run_episode(Env& env, Rng& rng) {
     record.discounted_return += discount_power * step.reward;
     discount_power *= parameters_.discount;
     const std::span<const ActionId> next_allowed = env.allowed_actions(step.state);
-    detail::prefetch_step(env, step.state, next_allowed);
     if (step.terminated || next_allowed.empty()) {
       update(s, a, step.reward, step.state, 0, true);
       record.goal_reached = step.terminated && !step.not_goal;

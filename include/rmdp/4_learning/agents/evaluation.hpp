@@ -27,7 +27,15 @@ eval::PairDistribution grounded_abstract_distribution(const abstraction::Abstrac
 eval::PairDistribution past_policy_distribution(const abstraction::Abstraction& abstraction,
                                                 const PastPolicy& past);
 
-/// V^pi = sum_s b0(s) V^pi(s) of Equation (1), by the exact linear solve.
+/// V^pi = sum_s b0(s) V^pi(s) of Equation (1), by eval::PolicyEvaluator with its default settings
+/// (a sparse LU up to 2000 states, an iterative solve within 1e-9 of V's scale above). The calling
+/// thread keeps one evaluator, so the evaluations of a learner's policies reuse the LU's symbolic
+/// analysis; the values are bit for bit those of eval::evaluate_policy.
 double policy_value(const model::TabularRmdp& model, const eval::PairDistribution& pi);
+
+/// The same V^pi with an evaluator bound to the model (eval::PolicyEvaluator(model)), which a
+/// learner's loop keeps: it also answers a policy it has just evaluated without building its
+/// system again. The same values bit for bit.
+double policy_value(eval::PolicyEvaluator& evaluator, const eval::PairDistribution& pi);
 
 }  // namespace rmdp::agents

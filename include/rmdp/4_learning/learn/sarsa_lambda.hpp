@@ -49,6 +49,8 @@ class SarsaLambda {
               const SarsaLambdaParameters& parameters = {});
 
   const QFunction& q() const { return q_; }
+  /// Writable Q (an initial value function, say). Do not store -0.0 in it unless Q_0 is -0.0:
+  /// update() relies on no entry being -0.0 to skip steps whose mu * delta is 0.
   QFunction& q() { return q_; }
   const SarsaLambdaParameters& parameters() const { return parameters_; }
   const ReplacingTraces& traces() const { return traces_; }
@@ -71,12 +73,16 @@ class SarsaLambda {
   void begin_episode() { traces_.clear(); }
   /// One step of Algorithm 1 on the experience <s, a, r, s', a'>; `terminal` means s' ends the
   /// episode in a goal (Q(s', .) is taken as 0 and a' is ignored). Returns delta_t.
-  double update(StateId s, ActionId a, double reward, StateId next, ActionId next_action,
-                bool terminal) {
+  [[gnu::always_inline]] double update(StateId s, ActionId a, double reward, StateId next,
+                                       ActionId next_action, bool terminal) {
     const double target = terminal ? reward : reward + parameters_.discount * q_(next, next_action);
     const double delta = target - q_(s, a);
+    const double scale = parameters_.learning_rate * delta;
     traces_.visit(q_.index(s, a));
-    traces_.add_to(q_.data(), parameters_.learning_rate * delta);
+    // A zero step (mu * delta = 0, as on every step before a reward is first seen) adds +-0 to
+    // every traced entry, which changes no entry but a -0.0 (to +0.0): skip the walk. No entry is
+    // ever -0.0 (x + y is -0.0 only if both are) unless Q_0 is, and then it is not skipped.
+    if (scale != 0.0 || !skip_zero_steps_) traces_.add_to(q_.data(), scale);
     return delta;
   }
 
@@ -91,10 +97,20 @@ class SarsaLambda {
 
  private:
   void rebuild_traces();
+  /// Starts loading what the next step reads of state s (Q(s, .) for the action choice, the trace
+  /// times of (s, .) for the visit) while the environment's own loads for s are under way: on a
+  /// large table these are cache misses, and without a hint they would wait for one another.
+  void prefetch(StateId s) const {
+    const double* row = q_.row(s);
+    __builtin_prefetch(row);
+    __builtin_prefetch(row + q_.num_actions() - 1);
+    traces_.prefetch(q_.index(s, 0), q_.num_actions());
+  }
 
   SarsaLambdaParameters parameters_;
   QFunction q_;
   ReplacingTraces traces_;
+  bool skip_zero_steps_;  // Q_0 is not -0.0 (see update)
 };
 
 template <model::Environment Env>
@@ -112,6 +128,7 @@ EpisodeRecord SarsaLambda::run_episode(Env& env, Rng& rng) {
   double discount_power = 1.0;
   for (;;) {
     const model::StepResult step = env.step(a);
+    prefetch(step.state);
     ++record.steps;
     record.total_reward += step.reward;
     record.discounted_return += discount_power * step.reward;

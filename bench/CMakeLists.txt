@@ -11,6 +11,12 @@ rmdp_add_executable(rmdp_compile_bench
   SOURCES compile_bench.cpp
   DEPENDS rmdp::domain CLI11::CLI11)
 
+# Bytes per state held after compiling the taxi-like domain (target <= 700) and the peak resident
+# memory per state during the compilation (docs/performance.md).
+rmdp_add_executable(rmdp_compile_memory_bench
+  SOURCES compile_memory_bench.cpp
+  DEPENDS rmdp::domain CLI11::CLI11)
+
 # Conditional and universal effects against the same dynamics in plain listed outcomes: cost per
 # state, target <= 1.5x (docs/performance.md).
 rmdp_add_executable(rmdp_effects_compile_bench
@@ -45,6 +51,8 @@ target_compile_definitions(rmdp_experiment_bench PRIVATE RMDP_SOURCE_DIR="${PROJ
 if(RMDP_BUILD_TESTS)
   add_test(NAME bench.sarsa_smoke COMMAND rmdp_sarsa_bench --episodes 5 --runs 1 --warmup 0)
   add_test(NAME bench.compile_smoke COMMAND rmdp_compile_bench --small 5 --large 10 --repetitions 1)
+  add_test(NAME bench.compile_memory_smoke
+    COMMAND rmdp_compile_memory_bench --width 4 --passengers 2)
   add_test(NAME bench.effects_compile_smoke
     COMMAND rmdp_effects_compile_bench --width 3 --boxes 2 --repetitions 1)
   add_test(NAME bench.abstraction_smoke
@@ -56,7 +64,7 @@ if(RMDP_BUILD_TESTS)
   add_test(NAME bench.experiment_smoke
     COMMAND rmdp_experiment_bench --scale 0.01 --repetitions 1 --check --tmp "${CMAKE_CURRENT_BINARY_DIR}")
   set_tests_properties(bench.sarsa_smoke bench.compile_smoke bench.abstraction_smoke bench.s2l_smoke
-    bench.experiment_smoke bench.effects_compile_smoke bench.ppddl_compile_smoke
+    bench.experiment_smoke bench.effects_compile_smoke bench.ppddl_compile_smoke bench.compile_memory_smoke
     PROPERTIES TIMEOUT 120 LABELS bench)
   # The consumer's compile time against the headers of another revision (here the same one) needs
   # a git checkout.

@@ -79,6 +79,15 @@ Atom HerbrandBase::atom(AtomId id) const {
   return a;
 }
 
+std::size_t HerbrandBase::memory_bytes() const {
+  std::size_t n = sizeof(*this) + offsets_.capacity() * sizeof(AtomId) +
+                  counts_.capacity() * sizeof(std::size_t) +
+                  by_offset_.capacity() * sizeof(PredicateId) +
+                  domains_.capacity() * sizeof(std::vector<ConstantId>);
+  for (const auto& d : domains_) n += d.capacity() * sizeof(ConstantId);
+  return n;
+}
+
 std::string HerbrandBase::to_string(AtomId id) const {
   return vocabulary_->to_string(atom(id));
 }

@@ -1,6 +1,8 @@
 #include "rmdp/1_model/model/state_description.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <stdexcept>
 
 #include "rmdp/1_model/model/herbrand_base.hpp"
 
@@ -8,6 +10,8 @@ namespace rmdp::model {
 
 StateDescription::StateDescription(std::span<const AtomId> atoms) {
   const std::size_t given = atoms.size();
+  if (given > std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("a state description of more than 2^32 - 1 atoms");
   AtomId* out = given <= inline_capacity ? local_ : new AtomId[given];
   std::copy(atoms.begin(), atoms.end(), out);
   std::sort(out, out + given);
@@ -20,7 +24,7 @@ StateDescription::StateDescription(std::span<const AtomId> atoms) {
       heap_ = out;
     }
   }
-  size_ = kept;
+  size_ = static_cast<std::uint32_t>(kept);
 }
 
 void StateDescription::copy_from(const StateDescription& other) {
@@ -98,3 +102,4 @@ std::string to_string(const StateDescription& description, const HerbrandBase& b
 }
 
 }  // namespace rmdp::model
+static_assert(sizeof(rmdp::model::StateDescription) == 48);

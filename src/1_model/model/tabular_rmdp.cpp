@@ -1,9 +1,11 @@
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 #include <unordered_map>
 
 #include "rmdp/1_model/model/model_error.hpp"
@@ -22,47 +24,150 @@ std::string number(double x) {
   throw ModelError("invalid RMDP: " + message);
 }
 
+void validate(const TabularRmdpData& d);
+
 }  // namespace
 
-TabularRmdp::TabularRmdp(TabularRmdpData data) : data_(std::move(data)) {
-  validate();
-  goal_.assign(data_.goal.begin(), data_.goal.end());
+TabularRmdp::TabularRmdp(TabularRmdpData data) {
+  validate(data);
+  compact(data);
+  make_table();
+}
+
+void TabularRmdp::compact(TabularRmdpData& d) {
+  constexpr std::size_t max_index = std::numeric_limits<std::uint32_t>::max() - 1;
+  if (d.pair_action.size() > max_index || d.outcome_state.size() > max_index)
+    fail("more than " + std::to_string(max_index) + " pairs or outcomes");
+  state_atoms_ = std::move(d.state_atoms);
+  action_atoms_ = std::move(d.action_atoms);
+  descriptions_ = std::move(d.state_descriptions);
+  action_descriptions_ = std::move(d.action_descriptions);
+  pair_offset_.assign(d.pair_offset.begin(), d.pair_offset.end());
+  d.pair_offset = {};
+  pair_action_ = std::move(d.pair_action);
+  outcome_offset_.assign(d.outcome_offset.begin(), d.outcome_offset.end());
+  d.outcome_offset = {};
+  state_reward_ = std::move(d.state_reward);
+  goal_.assign(d.goal.begin(), d.goal.end());
   end_ = goal_;
-  for (std::size_t s = 0; s < data_.terminal.size(); ++s)
-    if (data_.terminal[s]) end_[s] = 1;
-  // The dense (s, a) tables: 12 bytes per cell, at most 48 MiB.
-  constexpr std::size_t max_table = std::size_t{1} << 22;
-  constexpr std::size_t max_index = std::numeric_limits<std::uint32_t>::max();
-  if (num_states() * num_actions() <= max_table && num_pairs() < max_index &&
-      num_transitions() < max_index) {
-    pair_table_.assign(num_states() * num_actions(), static_cast<std::uint32_t>(num_pairs()));
-    step_table_.assign(num_states() * num_actions(), OutcomeRange{0, 0});
-    for (StateId s = 0; s < num_states(); ++s)
-      for (std::size_t p = data_.pair_offset[s]; p < data_.pair_offset[s + 1]; ++p) {
-        const std::size_t cell = s * num_actions() + data_.pair_action[p];
-        pair_table_[cell] = static_cast<std::uint32_t>(p);
-        if (end_[s] == 0)
-          step_table_[cell] = {
-              static_cast<std::uint32_t>(data_.outcome_offset[p]),
-              static_cast<std::uint32_t>(data_.outcome_offset[p + 1] - data_.outcome_offset[p])};
-      }
+  for (std::size_t s = 0; s < d.terminal.size(); ++s)
+    if (d.terminal[s]) end_[s] = 1;
+  terminal_ = std::move(d.terminal);
+  initial_ = std::move(d.initial);
+  // A compiler may hand over vectors grown by push_back: their slack would stay for the model's
+  // life.
+  descriptions_.shrink_to_fit();
+  action_descriptions_.shrink_to_fit();
+  pair_action_.shrink_to_fit();
+  state_reward_.shrink_to_fit();
+  initial_.shrink_to_fit();
+  discount_ = d.discount;
+  horizon_ = d.horizon;
+  has_transition_rewards_ = !d.outcome_reward.empty();
+  outcomes_.reserve(d.outcome_state.size());
+  bool recoverable = true;
+  for (std::size_t k = 0; k < d.outcome_state.size(); ++k) {
+    const StateId next = d.outcome_state[k];
+    const double own = has_transition_rewards_ ? d.outcome_reward[k] : 0.0;
+    const double r = state_reward_[next] + own;
+    recoverable = recoverable && std::bit_cast<std::uint64_t>(r - state_reward_[next]) ==
+                                     std::bit_cast<std::uint64_t>(own);
+    outcomes_.push_back({next, d.outcome_probability[k], r});
   }
-  const bool per_transition = !data_.outcome_reward.empty();
-  outcomes_.reserve(data_.outcome_state.size());
-  for (std::size_t p = 0; p < num_pairs(); ++p)
-    for (std::size_t k = data_.outcome_offset[p]; k < data_.outcome_offset[p + 1]; ++k) {
-      const StateId next = data_.outcome_state[k];
-      const double r = data_.state_reward[next] + (per_transition ? data_.outcome_reward[k] : 0.0);
-      outcomes_.push_back({next, data_.outcome_probability[k], r});
+  d.outcome_state = {};
+  d.outcome_probability = {};
+  if (has_transition_rewards_ && !recoverable) {
+    outcome_reward_ = std::move(d.outcome_reward);
+    outcome_reward_.shrink_to_fit();
+  }
+}
+
+// The dense (s, a) cells: 6 bytes each, at most 24 MiB.
+void TabularRmdp::make_table() {
+  constexpr std::size_t max_table = std::size_t{1} << 22;
+  constexpr std::size_t max_cell = Cell::none - 1;
+  const std::size_t n = num_states(), m = num_actions();
+  if (n * m > max_table) return;
+  for (StateId s = 0; s < n; ++s)
+    if (pair_offset_[s + 1] - pair_offset_[s] > max_cell ||
+        outcome_offset_[pair_offset_[s + 1]] - outcome_offset_[pair_offset_[s]] > max_cell)
+      return;
+  table_.assign(n * m, Cell{Cell::none, 0, 0});
+  state_outcome_.resize(n);
+  for (StateId s = 0; s < n; ++s) {
+    const std::uint32_t first_pair = pair_offset_[s], first = outcome_offset_[first_pair];
+    state_outcome_[s] = first;
+    for (std::uint32_t p = first_pair; p < pair_offset_[s + 1]; ++p) {
+      Cell& c = table_[s * m + pair_action_[p]];
+      c.pair = static_cast<std::uint16_t>(p - first_pair);
+      if (end_[s] != 0) continue;
+      c.first = static_cast<std::uint16_t>(outcome_offset_[p] - first);
+      c.count = static_cast<std::uint16_t>(outcome_offset_[p + 1] - outcome_offset_[p]);
     }
+  }
+}
+
+TabularRmdpData TabularRmdp::data() const {
+  TabularRmdpData d;
+  d.state_atoms = state_atoms_;
+  d.action_atoms = action_atoms_;
+  d.state_descriptions = descriptions_;
+  d.action_descriptions = action_descriptions_;
+  d.pair_offset.assign(pair_offset_.begin(), pair_offset_.end());
+  d.pair_action = pair_action_;
+  d.outcome_offset.assign(outcome_offset_.begin(), outcome_offset_.end());
+  d.outcome_state.reserve(outcomes_.size());
+  d.outcome_probability.reserve(outcomes_.size());
+  for (const Outcome& o : outcomes_) {
+    d.outcome_state.push_back(o.state);
+    d.outcome_probability.push_back(o.probability);
+  }
+  if (!outcome_reward_.empty()) {
+    d.outcome_reward = outcome_reward_;
+  } else if (has_transition_rewards_) {
+    d.outcome_reward.reserve(outcomes_.size());
+    for (const Outcome& o : outcomes_)
+      d.outcome_reward.push_back(o.reward - state_reward_[o.state]);
+  }
+  d.state_reward = state_reward_;
+  d.goal.assign(goal_.begin(), goal_.end());
+  d.terminal = terminal_;
+  d.initial = initial_;
+  d.discount = discount_;
+  d.horizon = horizon_;
+  return d;
+}
+
+namespace {
+
+template <class T>
+std::size_t bytes_of(const std::vector<T>& v) {
+  if constexpr (std::is_same_v<T, bool>)
+    return (v.capacity() + 7) / 8;
+  else
+    return v.capacity() * sizeof(T);
+}
+
+}  // namespace
+
+std::size_t TabularRmdp::memory_bytes() const {
+  std::size_t n = sizeof(*this) + bytes_of(descriptions_) + bytes_of(action_descriptions_) +
+                  bytes_of(pair_offset_) + bytes_of(pair_action_) + bytes_of(outcome_offset_) +
+                  bytes_of(outcomes_) + bytes_of(outcome_reward_) + bytes_of(state_reward_) +
+                  bytes_of(goal_) + bytes_of(end_) + bytes_of(terminal_) + bytes_of(initial_) +
+                  bytes_of(table_) + bytes_of(state_outcome_);
+  for (const StateDescription& d : descriptions_) n += d.heap_bytes();
+  if (state_atoms_) n += state_atoms_->memory_bytes();
+  if (action_atoms_) n += action_atoms_->memory_bytes();
+  return n;
 }
 
 std::string TabularRmdp::state_name(StateId s) const {
-  return to_string(data_.state_descriptions.at(s), *data_.state_atoms);
+  return to_string(descriptions_.at(s), *state_atoms_);
 }
 
 std::string TabularRmdp::action_name(ActionId a) const {
-  return data_.action_atoms->to_string(data_.action_descriptions.at(a));
+  return action_atoms_->to_string(action_descriptions_.at(a));
 }
 
 namespace {
@@ -202,12 +307,16 @@ void validate_initial(const TabularRmdpData& d) {
 
 }  // namespace
 
-void TabularRmdp::validate() const {
-  validate_shape(data_);
-  validate_descriptions(data_);
-  validate_transitions(data_);
-  validate_initial(data_);
+namespace {
+
+void validate(const TabularRmdpData& d) {
+  validate_shape(d);
+  validate_descriptions(d);
+  validate_transitions(d);
+  validate_initial(d);
 }
+
+}  // namespace
 
 TabularRmdpBuilder::TabularRmdpBuilder(std::shared_ptr<const HerbrandBase> state_atoms,
                                        std::shared_ptr<const HerbrandBase> action_atoms)

@@ -1,9 +1,11 @@
 #include "state_space.hpp"
 
 #include <algorithm>
-#include <set>
 #include <sstream>
+#include <tuple>
+
 #include <utility>
+#include "rmdp/1_model/model/model_error.hpp"
 
 namespace rmdp::domain {
 
@@ -33,7 +35,7 @@ std::size_t StateSpace::intern(FluentSet fluents) {
               describe_bytes(estimated_bytes()) + " so far");
     }
     atom_count_ += it->first.size();
-    fluent_sets_.push_back(it->first);
+    fluent_sets_.push_back(&it->first);
     queue_.push_back(it->second);
     descriptions_.emplace_back();
     rewards_.push_back(0.0);
@@ -52,14 +54,15 @@ std::size_t StateSpace::next_queued() {
 
 void StateSpace::set_state(std::size_t s, std::vector<AtomId> description, double reward,
                            bool goal) {
-  atom_count_ += description.size() - fluent_sets_[s].size();  // the derived atoms
+  atom_count_ += description.size() - fluent_sets_[s]->size();  // the derived atoms
   descriptions_[s] = model::StateDescription(description);
   rewards_[s] = reward;
   goals_[s] = goal;
 }
 
 void StateSpace::add_transition(std::size_t s, const Transition& t) {
-  transitions_[s].push_back(t);
+  transitions_[s].push_back(
+      {t.action, static_cast<std::uint32_t>(t.next), t.probability, t.reward});
   ++transition_count_;
 }
 
@@ -82,51 +85,110 @@ std::uint64_t StateSpace::estimated_bytes(std::size_t expanded) const {
 }
 
 void StateSpace::release() {
-  index_ = {};
   fluent_sets_ = {};
+  index_ = {};
   queue_ = {};
   descriptions_ = {};
   transitions_ = {};
 }
 
-model::TabularRmdp StateSpace::build(const Domain& d,
-                                     const std::shared_ptr<const model::HerbrandBase>& states,
-                                     const std::shared_ptr<const model::HerbrandBase>& actions,
-                                     CompileStatistics& statistics) const {
+void StateSpace::check_dead_ends(const Domain& d, const model::HerbrandBase& states) const {
   // A state that is neither a goal nor terminal needs an allowed action (Section 2); the model
   // would refuse it later, naming only a state number.
   for (std::size_t s = 0; s < fluent_sets_.size(); ++s)
     if (!goals_[s] && !terminals_[s] && transitions_[s].empty())
       throw DomainError(d.goal ? d.goal->start : d.location,
                         "the reachable state " +
-                            to_string(model::StateDescription(fluent_sets_[s]), *states) +
+                            to_string(model::StateDescription(*fluent_sets_[s]), states) +
                             " is not a goal, and no action is allowed in it (no precondition "
                             "holds there): make it a goal, declare it `terminal`, or "
                             "allow an action in it");
+}
+
+// State s's pairs and outcomes, appended to d's CSR arrays: its transitions ordered by (action,
+// next state) in a stable sort, equal next states of one action merged by adding their
+// probabilities in the order found (as TabularRmdpBuilder does).
+void StateSpace::add_pairs(std::size_t s, std::span<const AtomId> action_atoms, bool per_transition,
+                           model::TabularRmdpData& d) {
+  std::vector<Edge>& row = transitions_[s];
+  for (Edge& e : row)
+    e.action =
+        static_cast<AtomId>(std::lower_bound(action_atoms.begin(), action_atoms.end(), e.action) -
+                            action_atoms.begin());
+  std::stable_sort(row.begin(), row.end(), [](const Edge& x, const Edge& y) {
+    return std::tie(x.action, x.next) < std::tie(y.action, y.next);
+  });
+  for (std::size_t i = 0; i < row.size();) {
+    const ActionId a = row[i].action;
+    d.pair_action.push_back(a);
+    const std::size_t row_begin = d.outcome_state.size();
+    for (; i < row.size() && row[i].action == a; ++i) {
+      const Edge& e = row[i];
+      if (d.outcome_state.size() > row_begin && d.outcome_state.back() == e.next) {
+        if (per_transition && d.outcome_reward.back() != e.reward)
+          throw model::ModelError("invalid RMDP: state " + std::to_string(s) + ", action " +
+                                  std::to_string(a) + " reaches state " + std::to_string(e.next) +
+                                  " with two different rewards");
+        d.outcome_probability.back() += e.probability;
+        continue;
+      }
+      d.outcome_state.push_back(e.next);
+      d.outcome_probability.push_back(e.probability);
+      if (per_transition) d.outcome_reward.push_back(e.reward);
+    }
+    d.outcome_offset.push_back(d.outcome_state.size());
+  }
+  d.pair_offset.push_back(d.pair_action.size());
+  row = {};
+}
+
+model::TabularRmdp StateSpace::build(const Domain& d,
+                                     const std::shared_ptr<const model::HerbrandBase>& states,
+                                     const std::shared_ptr<const model::HerbrandBase>& actions,
+                                     CompileStatistics& statistics) {
+  check_dead_ends(d, *states);
+  const std::size_t n = fluent_sets_.size();
   std::vector<AtomId> action_atoms;
+  bool per_transition = false;
   for (const auto& row : transitions_)
-    for (const Transition& t : row) action_atoms.push_back(t.action);
+    for (const Edge& t : row) {
+      action_atoms.push_back(t.action);
+      per_transition = per_transition || t.reward != 0.0;
+    }
   std::sort(action_atoms.begin(), action_atoms.end());
   action_atoms.erase(std::unique(action_atoms.begin(), action_atoms.end()), action_atoms.end());
+  // The search's index is no longer needed: free it before the model's arrays grow.
+  fluent_sets_ = {};
+  index_ = {};
+  queue_ = {};
 
-  model::TabularRmdpBuilder builder(states, actions);
-  for (std::size_t s = 0; s < fluent_sets_.size(); ++s)
-    builder.add_state(descriptions_[s], rewards_[s], goals_[s], !goals_[s] && terminals_[s]);
-  for (AtomId a : action_atoms) builder.add_action(a);
-  for (std::size_t s = 0; s < transitions_.size(); ++s)
-    for (const Transition& t : transitions_[s]) {
-      const auto a = static_cast<ActionId>(
-          std::lower_bound(action_atoms.begin(), action_atoms.end(), t.action) -
-          action_atoms.begin());
-      builder.add_transition(static_cast<StateId>(s), a, static_cast<StateId>(t.next),
-                             t.probability, t.reward);
+  model::TabularRmdpData m;
+  m.state_atoms = states;
+  m.action_atoms = actions;
+  m.state_descriptions = std::move(descriptions_);
+  m.action_descriptions = action_atoms;
+  m.pair_offset.reserve(n + 1);
+  m.pair_offset.push_back(0);
+  m.outcome_offset.push_back(0);
+  m.outcome_state.reserve(transition_count_);
+  m.outcome_probability.reserve(transition_count_);
+  if (per_transition) m.outcome_reward.reserve(transition_count_);
+  for (std::size_t s = 0; s < n; ++s) add_pairs(s, action_atoms, per_transition, m);
+  transitions_ = {};
+  m.state_reward = std::move(rewards_);
+  m.goal = goals_;
+  // Empty without terminal states that are not goals: such a model is as before they existed.
+  for (std::size_t s = 0; s < n; ++s)
+    if (terminals_[s] && !goals_[s]) {
+      m.terminal.assign(n, false);
+      for (std::size_t t = 0; t < n; ++t) m.terminal[t] = terminals_[t] && !goals_[t];
+      break;
     }
-  std::vector<double> initial = initial_;
-  initial.resize(fluent_sets_.size(), 0.0);
-  builder.set_initial(std::move(initial));
-  builder.set_discount(d.discount);
-  builder.set_horizon(d.horizon);
-  model::TabularRmdp model = builder.build();
+  m.initial = std::move(initial_);
+  m.initial.resize(n, 0.0);
+  m.discount = d.discount;
+  m.horizon = d.horizon;
+  model::TabularRmdp model(std::move(m));
   statistics.states = model.num_states();
   statistics.ground_actions = model.num_actions();
   statistics.pairs = model.num_pairs();

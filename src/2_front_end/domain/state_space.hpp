@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -49,7 +50,7 @@ class StateSpace {
   std::size_t next_queued();
 
   std::size_t size() const { return fluent_sets_.size(); }
-  const FluentSet& fluents(std::size_t s) const { return fluent_sets_[s]; }
+  const FluentSet& fluents(std::size_t s) const { return *fluent_sets_[s]; }
   bool is_goal(std::size_t s) const { return goals_[s]; }
   /// Whether a terminal condition holds in state s (set while it is expanded).
   bool is_terminal(std::size_t s) const { return terminals_[s]; }
@@ -73,23 +74,38 @@ class StateSpace {
 
   /// The model of the states found, their ground actions numbered by atom id (independent of the
   /// search order). Throws DomainError for a reachable state that is neither a goal nor has an
-  /// allowed action. Fills `statistics` but for constraint_checks and seconds.
+  /// allowed action. Fills `statistics` but for constraint_checks and seconds. Consumes the
+  /// search (afterwards only size() and transitions() keep their meaning): each state's
+  /// transitions are freed as soon as the model's arrays hold them, so that the search and the
+  /// model are never both whole in memory.
   model::TabularRmdp build(const Domain& domain,
                            const std::shared_ptr<const model::HerbrandBase>& states,
                            const std::shared_ptr<const model::HerbrandBase>& actions,
-                           CompileStatistics& statistics) const;
+                           CompileStatistics& statistics);
 
  private:
+  // A transition as held during the search: 24 bytes.
+  struct Edge {
+    AtomId action;
+    std::uint32_t next;
+    double probability;
+    double reward;
+  };
+  void check_dead_ends(const Domain& domain, const model::HerbrandBase& states) const;
+  void add_pairs(std::size_t s, std::span<const AtomId> action_atoms, bool per_transition,
+                 model::TabularRmdpData& d);
+
   std::size_t max_states_;
   SourceLocation domain_location_;
   std::unordered_map<FluentSet, std::size_t, FluentSetHash> index_;
-  std::vector<FluentSet> fluent_sets_;
+  // The keys of index_ (its nodes never move): each fluent set is held once.
+  std::vector<const FluentSet*> fluent_sets_;
   std::deque<std::size_t> queue_;
   std::vector<model::StateDescription> descriptions_;
   std::vector<double> rewards_;
   std::vector<bool> goals_;
   std::vector<bool> terminals_;
-  std::vector<std::vector<Transition>> transitions_;
+  std::vector<std::vector<Edge>> transitions_;
   std::vector<double> initial_;
   std::uint64_t atom_count_ = 0, transition_count_ = 0;
 };

@@ -44,13 +44,15 @@ TEST_CASE("a state description prints in the paper's notation", "[state]") {
 
 TEST_CASE("a state description beyond its inline atoms copies, moves and compares by its atoms",
           "[state]") {
-  const std::vector<rmdp::AtomId> many{9, 3, 7, 1, 8, 2, 6, 5};  // more than inline_capacity
+  const std::vector<rmdp::AtomId> many{9, 3, 7, 1, 8, 2, 6, 5, 12, 11, 10};  // beyond inline
   REQUIRE(many.size() > rmdp::model::StateDescription::inline_capacity);
   const rmdp::model::StateDescription big(many);
   const rmdp::model::StateDescription small{4, 2, 4};
   CHECK(std::vector<rmdp::AtomId>(big.atoms().begin(), big.atoms().end()) ==
-        std::vector<rmdp::AtomId>{1, 2, 3, 5, 6, 7, 8, 9});
+        std::vector<rmdp::AtomId>{1, 2, 3, 5, 6, 7, 8, 9, 10, 11, 12});
   CHECK(small.size() == 2);
+  CHECK(big.heap_bytes() == many.size() * sizeof(rmdp::AtomId));
+  CHECK(small.heap_bytes() == 0);
 
   rmdp::model::StateDescription copy = big;
   CHECK(copy == big);
@@ -69,7 +71,8 @@ TEST_CASE("a state description beyond its inline atoms copies, moves and compare
   CHECK_FALSE(moved.contains(3));
 
   // Duplicates beyond the inline size that leave few atoms, and the order of descriptions.
-  const rmdp::model::StateDescription dup(std::vector<rmdp::AtomId>{5, 5, 5, 5, 5, 5, 5, 1});
+  const rmdp::model::StateDescription dup(
+      std::vector<rmdp::AtomId>{5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 1});
   CHECK(dup == rmdp::model::StateDescription({1, 5}));
   CHECK(rmdp::model::StateDescription({1, 2}) < rmdp::model::StateDescription({1, 3}));
   CHECK(rmdp::model::StateDescription({1, 2}) < big);  // {1, 2} is a prefix of big's atoms

@@ -1,5 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+
 #include "rmdp/1_model/model/model_error.hpp"
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
 #include "support/small_models.hpp"
@@ -117,6 +121,84 @@ TEST_CASE("the valid data builds a model that holds exactly that data", "[tabula
   CHECK_FALSE(m.has_terminal_states());
   CHECK_FALSE(m.is_terminal(0));
   CHECK(m.is_terminal(1));
+}
+
+namespace {
+
+void check_same_data(const TabularRmdpData& a, const TabularRmdpData& b) {
+  CHECK(a.state_atoms == b.state_atoms);
+  CHECK(a.action_atoms == b.action_atoms);
+  CHECK(a.state_descriptions == b.state_descriptions);
+  CHECK(a.action_descriptions == b.action_descriptions);
+  CHECK(a.pair_offset == b.pair_offset);
+  CHECK(a.pair_action == b.pair_action);
+  CHECK(a.outcome_offset == b.outcome_offset);
+  CHECK(a.outcome_state == b.outcome_state);
+  CHECK(a.outcome_probability == b.outcome_probability);
+  REQUIRE(a.outcome_reward.size() == b.outcome_reward.size());
+  for (std::size_t k = 0; k < a.outcome_reward.size(); ++k)  // bit for bit, -0.0 included
+    CHECK(std::bit_cast<std::uint64_t>(a.outcome_reward[k]) ==
+          std::bit_cast<std::uint64_t>(b.outcome_reward[k]));
+  CHECK(a.state_reward == b.state_reward);
+  CHECK(a.goal == b.goal);
+  CHECK(a.terminal == b.terminal);
+  CHECK(a.initial == b.initial);
+  CHECK(a.discount == b.discount);
+  CHECK(a.horizon == b.horizon);
+}
+
+}  // namespace
+
+TEST_CASE("data() gives back exactly the data the model was made from", "[tabular]") {
+  TabularRmdpData d = valid_data();
+  check_same_data(TabularRmdp(d).data(), d);
+  // R(s, a, s') that R(s') + R(s, a, s') - R(s') recovers exactly (the model then keeps only the
+  // sums), and values it does not: 0.1 + 0.2 - 0.1 != 0.2 in doubles, and -0.0.
+  d.outcome_reward = {-1.0, 20.0, -0.5};
+  check_same_data(TabularRmdp(d).data(), d);
+  d.state_reward = {0.1, 1.0};
+  d.outcome_reward = {0.2, 0.0, -1.0};
+  const TabularRmdp inexact(d);
+  CHECK(inexact.outcomes(0)[0].reward == 0.1 + 0.2);
+  check_same_data(inexact.data(), d);
+  d.state_reward = {0.0, 1.0};
+  d.outcome_reward = {-0.0, 0.0, 0.0};
+  check_same_data(TabularRmdp(d).data(), d);
+  d.terminal = {false, true};
+  check_same_data(TabularRmdp(d).data(), d);
+}
+
+TEST_CASE("a model's memory_bytes counts its arrays and grows with its transitions", "[tabular]") {
+  const TabularRmdp small = rmdp::test::make_chain(3, 0.5, 0.9);
+  const TabularRmdp large = rmdp::test::make_chain(300, 0.5, 0.9);
+  CHECK(small.memory_bytes() > sizeof(TabularRmdp));
+  // Per transition at least its Outcome, per state at least its description.
+  CHECK(large.memory_bytes() - small.memory_bytes() >=
+        (large.num_transitions() - small.num_transitions()) * sizeof(rmdp::model::Outcome) +
+            297 * sizeof(rmdp::model::StateDescription));
+}
+
+TEST_CASE("the dense (s, a) cells give the pairs and steps A^s and the outcomes say", "[tabular]") {
+  // Small models have the cells; a terminal state keeps its pairs but steps nowhere.
+  const TabularRmdp cliff = rmdp::test::make_cliff(0.9, 0.9);
+  const TabularRmdp chain = rmdp::test::make_chain(30, 0.5, 0.9);
+  for (const TabularRmdp* m : {&cliff, &chain}) {
+    for (rmdp::StateId s = 0; s < m->num_states(); ++s)
+      for (rmdp::ActionId a = 0; a <= m->num_actions(); ++a) {
+        const auto allowed = m->allowed_actions(s);
+        const auto it = std::find(allowed.begin(), allowed.end(), a);
+        const std::size_t want =
+            it == allowed.end() ? m->num_pairs() : m->pair_begin(s) + (it - allowed.begin());
+        CHECK(m->pair_index(s, a) == want);
+        const auto step = m->step_outcomes(s, a);
+        if (want == m->num_pairs() || m->is_terminal(s)) {
+          CHECK(step.empty());
+        } else {
+          CHECK(step.data() == m->outcomes(want).data());
+          CHECK(step.size() == m->outcomes(want).size());
+        }
+      }
+  }
 }
 
 TEST_CASE("the builder stores terminal flags only when some state is terminal", "[tabular]") {

@@ -39,6 +39,8 @@ class HerbrandBase {
   /// First id of predicate p's range and the number of its ground atoms.
   AtomId offset(PredicateId p) const { return offsets_.at(p); }
   std::size_t count(PredicateId p) const { return counts_.at(p); }
+  /// The bytes this base holds (its object and arrays; the vocabulary is shared, not counted).
+  std::size_t memory_bytes() const;
 
  private:
   std::shared_ptr<const Vocabulary> vocabulary_;

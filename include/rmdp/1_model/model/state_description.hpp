@@ -15,11 +15,12 @@ class HerbrandBase;
 
 /// A ground state description (Section 2): the set of its true ground atoms; every other atom of
 /// the Herbrand base is false (closed world assumption, Example 1). Stored as a sorted array of
-/// atom ids, inline up to six atoms (most states never allocate), so that equality, hashing and
-/// membership are cheap.
+/// atom ids, inline up to ten atoms (most states never allocate: a compiled model's descriptions
+/// then lie in one array, which no freed search memory fragments), so that equality, hashing and
+/// membership are cheap. 48 bytes.
 class StateDescription {
  public:
-  static constexpr std::size_t inline_capacity = 6;
+  static constexpr std::size_t inline_capacity = 10;
 
   StateDescription() = default;
   /// Sorts and removes duplicates.
@@ -37,6 +38,8 @@ class StateDescription {
   bool empty() const { return size_ == 0; }
   bool contains(AtomId atom) const { return std::binary_search(data(), data() + size_, atom); }
   std::size_t hash() const;
+  /// Heap bytes beyond sizeof(StateDescription): none for an inline description.
+  std::size_t heap_bytes() const { return is_inline() ? 0 : size_ * sizeof(AtomId); }
 
   friend bool operator==(const StateDescription& a, const StateDescription& b) {
     return a.size_ == b.size_ && std::equal(a.data(), a.data() + a.size_, b.data());
@@ -53,7 +56,7 @@ class StateDescription {
   }
   void copy_from(const StateDescription& other);
 
-  std::size_t size_ = 0;
+  std::uint32_t size_ = 0;
   union {
     AtomId local_[inline_capacity] = {};  ///< when size_ <= inline_capacity
     AtomId* heap_;                        ///< otherwise: size_ atoms

@@ -63,26 +63,30 @@ class TabularRmdp {
  public:
   static constexpr double probability_tolerance = 1e-9;
 
+  /// Validates `data`, then keeps it in a compact form (32-bit offsets, each outcome once): at most
+  /// 2^32 - 2 pairs and as many outcomes (ModelError beyond).
   explicit TabularRmdp(TabularRmdpData data);
 
-  std::size_t num_states() const { return data_.state_descriptions.size(); }
-  std::size_t num_actions() const { return data_.action_descriptions.size(); }
+  std::size_t num_states() const { return descriptions_.size(); }
+  std::size_t num_actions() const { return action_descriptions_.size(); }
   /// Number of (s, a) pairs with a in A^s.
-  std::size_t num_pairs() const { return data_.pair_action.size(); }
-  std::size_t num_transitions() const { return data_.outcome_state.size(); }
+  std::size_t num_pairs() const { return pair_action_.size(); }
+  std::size_t num_transitions() const { return outcomes_.size(); }
 
   /// A^s as stored (goal states may keep self-loop actions; TabularEnvironment exposes none there).
   std::span<const ActionId> allowed_actions(StateId s) const {
-    return {data_.pair_action.data() + data_.pair_offset[s],
-            data_.pair_offset[s + 1] - data_.pair_offset[s]};
+    return {pair_action_.data() + pair_offset_[s], pair_offset_[s + 1] - pair_offset_[s]};
   }
   /// Index of the first pair of state s; pair (s, k-th allowed action) is pair_begin(s) + k.
-  std::size_t pair_begin(StateId s) const { return data_.pair_offset[s]; }
+  std::size_t pair_begin(StateId s) const { return pair_offset_[s]; }
   /// Pair index of (s, a), or num_pairs() when a is not allowed in s. Branch-free count of the
   /// allowed actions below a (A^s is increasing and short), inline for the environment's step.
   std::size_t pair_index(StateId s, ActionId a) const {
-    if (!pair_table_.empty())
-      return a < num_actions() ? pair_table_[s * num_actions() + a] : num_pairs();
+    if (!table_.empty()) {
+      if (a >= num_actions()) return num_pairs();
+      const Cell c = table_[s * num_actions() + a];
+      return c.pair == Cell::none ? num_pairs() : pair_offset_[s] + c.pair;
+    }
     const auto allowed = allowed_actions(s);
     std::size_t k = 0;
     for (const ActionId b : allowed) k += b < a;
@@ -90,14 +94,14 @@ class TabularRmdp {
     return pair_begin(s) + k;
   }
   /// The outcomes an environment step from s with a can have: outcomes(pair_index(s, a)), and
-  /// empty when a is not in A^s or s is terminal (the episode has ended there). One load from a
-  /// dense (s, a) table when the model has one (see pair_index), so that a deterministic step is
-  /// two dependent loads.
+  /// empty when a is not in A^s or s is terminal (the episode has ended there). With the dense
+  /// (s, a) table (see pair_index) the cell and the state's first outcome load independently, so
+  /// that a deterministic step is two dependent loads.
   std::span<const Outcome> step_outcomes(StateId s, ActionId a) const {
-    if (!step_table_.empty()) {
+    if (!table_.empty()) {
       if (a >= num_actions()) return {};
-      const OutcomeRange r = step_table_[s * num_actions() + a];
-      return {outcomes_.data() + r.first, r.count};
+      const Cell c = table_[s * num_actions() + a];
+      return {outcomes_.data() + state_outcome_[s] + c.first, c.count};
     }
     const std::size_t pair = pair_index(s, a);
     if (pair == num_pairs() || is_terminal(s)) return {};
@@ -105,52 +109,73 @@ class TabularRmdp {
   }
   /// Outcomes of pair p, next states in increasing order.
   std::span<const Outcome> outcomes(std::size_t pair) const {
-    return {outcomes_.data() + data_.outcome_offset[pair],
-            data_.outcome_offset[pair + 1] - data_.outcome_offset[pair]};
+    return {outcomes_.data() + outcome_offset_[pair],
+            outcome_offset_[pair + 1] - outcome_offset_[pair]};
   }
 
-  double state_reward(StateId s) const { return data_.state_reward[s]; }
-  bool has_transition_rewards() const { return !data_.outcome_reward.empty(); }
+  double state_reward(StateId s) const { return state_reward_[s]; }
+  bool has_transition_rewards() const { return has_transition_rewards_; }
   /// Whether s is in G.
   bool is_goal(StateId s) const { return goal_[s] != 0; }
   /// Whether the episode ends on entering s: a goal or a terminal state.
   bool is_terminal(StateId s) const { return end_[s] != 0; }
   /// Whether some state is terminal without being a goal.
-  bool has_terminal_states() const { return !data_.terminal.empty(); }
-  std::span<const double> initial_distribution() const { return data_.initial; }
-  double discount() const { return data_.discount; }
-  std::size_t horizon() const { return data_.horizon; }
+  bool has_terminal_states() const { return !terminal_.empty(); }
+  std::span<const double> initial_distribution() const { return initial_; }
+  double discount() const { return discount_; }
+  std::size_t horizon() const { return horizon_; }
 
-  const StateDescription& state_description(StateId s) const { return data_.state_descriptions[s]; }
-  AtomId action_description(ActionId a) const { return data_.action_descriptions[a]; }
-  const HerbrandBase& state_atoms() const { return *data_.state_atoms; }
-  const HerbrandBase& action_atoms() const { return *data_.action_atoms; }
-  const Vocabulary& vocabulary() const { return data_.state_atoms->vocabulary(); }
+  const StateDescription& state_description(StateId s) const { return descriptions_[s]; }
+  AtomId action_description(ActionId a) const { return action_descriptions_[a]; }
+  const HerbrandBase& state_atoms() const { return *state_atoms_; }
+  const HerbrandBase& action_atoms() const { return *action_atoms_; }
+  const Vocabulary& vocabulary() const { return state_atoms_->vocabulary(); }
   /// `inRoom(r1) ∧ seeDoor(d2)`
   std::string state_name(StateId s) const;
   /// `goToDoorAppGoal(d2)`
   std::string action_name(ActionId a) const;
 
-  const TabularRmdpData& data() const { return data_; }
+  /// The model as plain data, equal to what it was made from (a copy, made on each call).
+  TabularRmdpData data() const;
+
+  /// The bytes the model holds: its object, every array (by capacity, with the atoms of the state
+  /// descriptions held on the heap) and both Herbrand bases (the shared vocabulary not counted).
+  /// Allocator overhead is not counted.
+  std::size_t memory_bytes() const;
 
  private:
-  void validate() const;
+  void compact(TabularRmdpData& data);
+  void make_table();
 
-  TabularRmdpData data_;
-  std::vector<Outcome>
-      outcomes_;  // outcome_* interleaved, with the total reward of each transition
-  std::vector<std::uint8_t> goal_;  // data_.goal as bytes
+  std::shared_ptr<const HerbrandBase> state_atoms_, action_atoms_;
+  std::vector<StateDescription> descriptions_;
+  std::vector<AtomId> action_descriptions_;
+  std::vector<std::uint32_t> pair_offset_;     // size |S|+1
+  std::vector<ActionId> pair_action_;          // A^s, increasing within a state
+  std::vector<std::uint32_t> outcome_offset_;  // size (number of pairs)+1
+  // T with the total reward R(s') + R(s, a, s') of each transition: what a step reads.
+  std::vector<Outcome> outcomes_;
+  // R(s, a, s') per outcome, kept only when it cannot be recovered exactly from an outcome's
+  // total reward minus R(s') (see data()); empty otherwise.
+  std::vector<double> outcome_reward_;
+  bool has_transition_rewards_ = false;
+  std::vector<double> state_reward_;
+  std::vector<std::uint8_t> goal_;  // G as bytes
   std::vector<std::uint8_t> end_;   // goal or terminal, as bytes: tested on every environment step
-  // Dense (s, a) -> pair index (num_pairs() when not allowed) when |S| x |A| is small enough, so
-  // that an environment step finds its row in O(1); empty otherwise (then: search A^s).
-  std::vector<std::uint32_t> pair_table_;
-  struct OutcomeRange {
-    std::uint32_t first;
-    std::uint32_t count;  // 0: a not in A^s, or s terminal
+  std::vector<bool> terminal_;      // as given: empty, or one flag per state
+  std::vector<double> initial_;
+  double discount_ = 0.95;
+  std::size_t horizon_ = 500;
+  // Dense (s, a) cells, when |S| x |A| is small enough and each state's pairs and outcomes fit 16
+  // bits, so that an environment step finds its row in O(1); empty otherwise (then: search A^s).
+  struct Cell {
+    static constexpr std::uint16_t none = 0xFFFF;
+    std::uint16_t pair;   // pair index - pair_begin(s), or none: a not in A^s
+    std::uint16_t first;  // first outcome - state_outcome_[s]
+    std::uint16_t count;  // outcomes of a step: 0 when a is not in A^s or s is terminal
   };
-  // Dense (s, a) -> the outcomes of an environment step; built (and empty) together with
-  // pair_table_.
-  std::vector<OutcomeRange> step_table_;
+  std::vector<Cell> table_;
+  std::vector<std::uint32_t> state_outcome_;  // with table_: the first outcome of state s
 };
 
 /// Builds a TabularRmdp incrementally: states, actions, then transitions in any order. A^s is the

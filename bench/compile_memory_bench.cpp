@@ -65,15 +65,18 @@ double per(std::int64_t bytes, std::size_t states) {
 int main(int argc, char** argv) {
   CLI::App app{"rmdp compile memory benchmark: bytes per state of a compiled taxi-like task"};
   int width = 12, passengers = 4;
+  std::string file;
   rmdp::domain::CompileOptions options;
   app.add_option("--width", width, "grid width W (W^2 * 3^P states)")->check(CLI::Range(2, 1000));
   app.add_option("--passengers", passengers, "passengers P")->check(CLI::Range(1, 12));
+  app.add_option("--file", file, "a .rmdp domain (its default task) instead of the taxi");
   app.add_option("--max-states", options.max_states, "CompileOptions::max_states");
   app.add_option("--memory-budget", options.memory_budget,
                  "CompileOptions::memory_budget in bytes (0: no check)");
   CLI11_PARSE(app, argc, argv);
   try {
-    const rmdp::domain::Domain domain = taxi(width, passengers);
+    const rmdp::domain::Domain domain =
+        file.empty() ? taxi(width, passengers) : rmdp::domain::check(rmdp::dsl::parse_file(file));
     rmdp::domain::compile(taxi(2, 1));  // starts the engine
     malloc_trim(0);
     const std::uint64_t malloc_before = malloc_bytes(), resident_before = resident_bytes();
@@ -87,8 +90,12 @@ int main(int argc, char** argv) {
     const auto resident_held = static_cast<std::int64_t>(resident_bytes() - resident_before);
     const rmdp::model::TabularRmdp& m = task.model;
     const std::size_t n = m.num_states();
-    std::printf("taxi %dx%d: %zu states, %zu ground actions, %zu pairs, %zu transitions\n", width,
-                passengers, n, m.num_actions(), m.num_pairs(), m.num_transitions());
+    std::size_t atoms = 0;
+    for (rmdp::StateId s = 0; s < n; ++s) atoms += m.state_description(s).size();
+    const std::string name =
+        file.empty() ? "taxi " + std::to_string(width) + "x" + std::to_string(passengers) : file;
+    std::printf("%s: %zu states, %zu atoms, %zu ground actions, %zu pairs, %zu transitions\n",
+                name.c_str(), n, atoms, m.num_actions(), m.num_pairs(), m.num_transitions());
     std::printf("compile: %.3f s CPU, %.2f us/state\n", seconds,
                 1e6 * seconds / static_cast<double>(n));
     std::printf(
@@ -97,8 +104,13 @@ int main(int argc, char** argv) {
         per(static_cast<std::int64_t>(m.memory_bytes()), n), per(malloc_held, n),
         per(resident_held, n));
     if (peak_known)
-      std::printf("peak during compilation, bytes per state: %.0f resident above the start\n",
-                  per(static_cast<std::int64_t>(peak - resident_before), n));
+      std::printf(
+          "peak during compilation, bytes per state: %.0f resident above the start "
+          "(%llu bytes; CompileMemoryModel says %llu)\n",
+          per(static_cast<std::int64_t>(peak - resident_before), n),
+          static_cast<unsigned long long>(peak - resident_before),
+          static_cast<unsigned long long>(
+              rmdp::domain::CompileMemoryModel::estimate(n, atoms, m.num_transitions())));
     else
       std::printf("peak during compilation: unknown (/proc/self/clear_refs not writable)\n");
     return 0;

@@ -6,7 +6,7 @@
 #include <limits>
 #include <sstream>
 #include <type_traits>
-#include <unordered_map>
+#include <utility>
 
 #include "rmdp/1_model/model/model_error.hpp"
 
@@ -206,18 +206,35 @@ void validate_shape(const TabularRmdpData& d) {
   if (d.horizon == 0) fail("horizon H must be at least 1");
 }
 
+// The first state whose description an earlier state has too, with that earlier state; n when
+// the descriptions are distinct. Sorting state numbers (4 bytes a state) rather than hashing the
+// descriptions keeps the check's memory small next to the model's.
+std::pair<StateId, StateId> first_repeated(const std::vector<StateDescription>& descriptions) {
+  const auto n = static_cast<StateId>(descriptions.size());
+  std::vector<StateId> order(n);
+  for (StateId s = 0; s < n; ++s) order[s] = s;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](StateId a, StateId b) { return descriptions[a] < descriptions[b]; });
+  std::pair<StateId, StateId> first{n, n};  // (earlier state, repeating state)
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const std::size_t run = i - 1;  // order[run] is the first of its description (stable sort)
+    if (!(descriptions[order[run]] == descriptions[order[i]])) continue;
+    if (order[i] < first.second) first = {order[run], order[i]};
+    while (i + 1 < order.size() && descriptions[order[i + 1]] == descriptions[order[run]]) ++i;
+  }
+  return first;
+}
+
 // Descriptions: atoms in range, states pairwise distinct, finite rewards, distinct actions.
 void validate_descriptions(const TabularRmdpData& d) {
   const std::size_t n = d.state_descriptions.size();
-  std::unordered_map<StateDescription, StateId> seen;
-  seen.reserve(n);
+  const auto [earlier, repeated] = first_repeated(d.state_descriptions);
   for (StateId s = 0; s < n; ++s) {
     for (AtomId a : d.state_descriptions[s].atoms())
       if (a >= d.state_atoms->size())
         fail("state " + std::to_string(s) + " holds atom id " + std::to_string(a) + " outside HB");
-    auto [it, fresh] = seen.emplace(d.state_descriptions[s], s);
-    if (!fresh)
-      fail("states " + std::to_string(it->second) + " and " + std::to_string(s) +
+    if (s == repeated)
+      fail("states " + std::to_string(earlier) + " and " + std::to_string(s) +
            " have the same description " + to_string(d.state_descriptions[s], *d.state_atoms));
     if (!std::isfinite(d.state_reward[s]))
       fail("state " + std::to_string(s) + ": R(s) is not finite");

@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <sstream>
 #include <tuple>
-
+#include <unordered_set>
 #include <utility>
+
 #include "rmdp/1_model/model/model_error.hpp"
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace rmdp::domain {
 
@@ -92,6 +97,18 @@ void StateSpace::release() {
   transitions_ = {};
 }
 
+namespace {
+
+// The search's small blocks, once freed, stay resident in the allocator's free lists; glibc can
+// hand their pages back, so that the model's arrays do not come on top of them.
+void return_free_memory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
+}  // namespace
+
 void StateSpace::check_dead_ends(const Domain& d, const model::HerbrandBase& states) const {
   // A state that is neither a goal nor terminal needs an allowed action (Section 2); the model
   // would refuse it later, naming only a state number.
@@ -148,19 +165,20 @@ model::TabularRmdp StateSpace::build(const Domain& d,
                                      CompileStatistics& statistics) {
   check_dead_ends(d, *states);
   const std::size_t n = fluent_sets_.size();
-  std::vector<AtomId> action_atoms;
+  std::unordered_set<AtomId> used;
   bool per_transition = false;
   for (const auto& row : transitions_)
     for (const Edge& t : row) {
-      action_atoms.push_back(t.action);
+      used.insert(t.action);
       per_transition = per_transition || t.reward != 0.0;
     }
+  std::vector<AtomId> action_atoms(used.begin(), used.end());
   std::sort(action_atoms.begin(), action_atoms.end());
-  action_atoms.erase(std::unique(action_atoms.begin(), action_atoms.end()), action_atoms.end());
   // The search's index is no longer needed: free it before the model's arrays grow.
   fluent_sets_ = {};
   index_ = {};
   queue_ = {};
+  return_free_memory();
 
   model::TabularRmdpData m;
   m.state_atoms = states;
@@ -173,8 +191,12 @@ model::TabularRmdp StateSpace::build(const Domain& d,
   m.outcome_state.reserve(transition_count_);
   m.outcome_probability.reserve(transition_count_);
   if (per_transition) m.outcome_reward.reserve(transition_count_);
-  for (std::size_t s = 0; s < n; ++s) add_pairs(s, action_atoms, per_transition, m);
+  for (std::size_t s = 0; s < n; ++s) {
+    add_pairs(s, action_atoms, per_transition, m);
+    if (s % 65536 == 65535) return_free_memory();
+  }
   transitions_ = {};
+  return_free_memory();
   m.state_reward = std::move(rewards_);
   m.goal = goals_;
   // Empty without terminal states that are not goals: such a model is as before they existed.

@@ -312,6 +312,12 @@ TEST_CASE("validation names the state, the action and the numbers", "[tabular]")
     d.state_descriptions[1] = d.state_descriptions[0];
     CHECK_THROWS_WITH(TabularRmdp(d), Contains("states 0 and 1 have the same description at(s0)"));
   }
+  SECTION("the first state that repeats an earlier description is named, with that state") {
+    auto d = rmdp::test::make_chain(5, 0.5, 0.9).data();
+    d.state_descriptions[3] = d.state_descriptions[1];  // the first repeat, of state 1
+    d.state_descriptions[4] = d.state_descriptions[0];  // sorts first, repeats later
+    CHECK_THROWS_WITH(TabularRmdp(d), Contains("states 1 and 3 have the same description at(s1)"));
+  }
   SECTION("all errors are ModelError") {
     auto d = valid_data();
     d.horizon = 0;

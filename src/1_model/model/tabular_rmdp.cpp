@@ -82,29 +82,25 @@ void TabularRmdp::compact(TabularRmdpData& d) {
   }
 }
 
-// The dense (s, a) cells: 6 bytes each, at most 24 MiB.
+// The dense (s, a) cells: 8 bytes each, at most 32 MiB.
 void TabularRmdp::make_table() {
   constexpr std::size_t max_table = std::size_t{1} << 22;
   constexpr std::size_t max_cell = Cell::none - 1;
   const std::size_t n = num_states(), m = num_actions();
   if (n * m > max_table) return;
   for (StateId s = 0; s < n; ++s)
-    if (pair_offset_[s + 1] - pair_offset_[s] > max_cell ||
-        outcome_offset_[pair_offset_[s + 1]] - outcome_offset_[pair_offset_[s]] > max_cell)
-      return;
-  table_.assign(n * m, Cell{Cell::none, 0, 0});
-  state_outcome_.resize(n);
-  for (StateId s = 0; s < n; ++s) {
-    const std::uint32_t first_pair = pair_offset_[s], first = outcome_offset_[first_pair];
-    state_outcome_[s] = first;
-    for (std::uint32_t p = first_pair; p < pair_offset_[s + 1]; ++p) {
+    if (pair_offset_[s + 1] - pair_offset_[s] > max_cell) return;
+  for (std::size_t p = 0; p < num_pairs(); ++p)
+    if (outcome_offset_[p + 1] - outcome_offset_[p] > max_cell) return;
+  table_.assign(n * m, Cell{0, 0, Cell::none});
+  for (StateId s = 0; s < n; ++s)
+    for (std::uint32_t p = pair_offset_[s]; p < pair_offset_[s + 1]; ++p) {
       Cell& c = table_[s * m + pair_action_[p]];
-      c.pair = static_cast<std::uint16_t>(p - first_pair);
+      c.pair = static_cast<std::uint16_t>(p - pair_offset_[s]);
       if (end_[s] != 0) continue;
-      c.first = static_cast<std::uint16_t>(outcome_offset_[p] - first);
+      c.first = outcome_offset_[p];
       c.count = static_cast<std::uint16_t>(outcome_offset_[p + 1] - outcome_offset_[p]);
     }
-  }
 }
 
 TabularRmdpData TabularRmdp::data() const {
@@ -155,7 +151,7 @@ std::size_t TabularRmdp::memory_bytes() const {
                   bytes_of(pair_offset_) + bytes_of(pair_action_) + bytes_of(outcome_offset_) +
                   bytes_of(outcomes_) + bytes_of(outcome_reward_) + bytes_of(state_reward_) +
                   bytes_of(goal_) + bytes_of(end_) + bytes_of(terminal_) + bytes_of(initial_) +
-                  bytes_of(table_) + bytes_of(state_outcome_);
+                  bytes_of(table_);
   for (const StateDescription& d : descriptions_) n += d.heap_bytes();
   if (state_atoms_) n += state_atoms_->memory_bytes();
   if (action_atoms_) n += action_atoms_->memory_bytes();

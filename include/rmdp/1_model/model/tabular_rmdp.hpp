@@ -94,14 +94,14 @@ class TabularRmdp {
     return pair_begin(s) + k;
   }
   /// The outcomes an environment step from s with a can have: outcomes(pair_index(s, a)), and
-  /// empty when a is not in A^s or s is terminal (the episode has ended there). With the dense
-  /// (s, a) table (see pair_index) the cell and the state's first outcome load independently, so
-  /// that a deterministic step is two dependent loads.
+  /// empty when a is not in A^s or s is terminal (the episode has ended there). One load from a
+  /// dense (s, a) table when the model has one (see pair_index), so that a deterministic step is
+  /// two dependent loads.
   std::span<const Outcome> step_outcomes(StateId s, ActionId a) const {
     if (!table_.empty()) {
       if (a >= num_actions()) return {};
       const Cell c = table_[s * num_actions() + a];
-      return {outcomes_.data() + state_outcome_[s] + c.first, c.count};
+      return {outcomes_.data() + c.first, c.count};
     }
     const std::size_t pair = pair_index(s, a);
     if (pair == num_pairs() || is_terminal(s)) return {};
@@ -166,16 +166,16 @@ class TabularRmdp {
   std::vector<double> initial_;
   double discount_ = 0.95;
   std::size_t horizon_ = 500;
-  // Dense (s, a) cells, when |S| x |A| is small enough and each state's pairs and outcomes fit 16
-  // bits, so that an environment step finds its row in O(1); empty otherwise (then: search A^s).
+  // Dense (s, a) cells, when |S| x |A| is small enough and each state's pairs and a pair's outcomes
+  // fit 16 bits, so that an environment step finds its row in O(1); empty otherwise (then: search
+  // A^s).
   struct Cell {
     static constexpr std::uint16_t none = 0xFFFF;
-    std::uint16_t pair;   // pair index - pair_begin(s), or none: a not in A^s
-    std::uint16_t first;  // first outcome - state_outcome_[s]
+    std::uint32_t first;  // first outcome of a step
     std::uint16_t count;  // outcomes of a step: 0 when a is not in A^s or s is terminal
+    std::uint16_t pair;   // pair index - pair_begin(s), or none: a not in A^s
   };
   std::vector<Cell> table_;
-  std::vector<std::uint32_t> state_outcome_;  // with table_: the first outcome of state s
 };
 
 /// Builds a TabularRmdp incrementally: states, actions, then transitions in any order. A^s is the

@@ -21,6 +21,7 @@
 #include "bench_clock.hpp"
 #include "generated_taxi.hpp"
 #include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/domain/task_codec.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
 
 namespace {
@@ -85,6 +86,14 @@ int main(int argc, char** argv) {
     const rmdp::domain::CompiledTask task = rmdp::domain::compile(domain, {}, options);
     const double seconds = rmdp::bench::now_seconds(false) - start;
     const std::uint64_t peak = peak_resident_bytes();
+    // What the confined compile's child does next: encode the task and append it to its reply.
+    std::uint64_t encoded_size = 0, peak_encoded = 0;
+    {
+      std::string reply(17, '\0');
+      reply += rmdp::domain::encode(domain, task);
+      encoded_size = reply.size();
+      peak_encoded = peak_resident_bytes();
+    }
     malloc_trim(0);
     const auto malloc_held = static_cast<std::int64_t>(malloc_bytes() - malloc_before);
     const auto resident_held = static_cast<std::int64_t>(resident_bytes() - resident_before);
@@ -103,6 +112,12 @@ int main(int argc, char** argv) {
         "%.0f by malloc, %.0f resident (target <= 700)\n",
         per(static_cast<std::int64_t>(m.memory_bytes()), n), per(malloc_held, n),
         per(resident_held, n));
+    if (peak_known)
+      std::printf(
+          "peak with the task encoded as the confined child sends it (%.0f bytes per "
+          "state): %.0f bytes per state\n",
+          per(static_cast<std::int64_t>(encoded_size), n),
+          per(static_cast<std::int64_t>(peak_encoded - resident_before), n));
     if (peak_known)
       std::printf(
           "peak during compilation, bytes per state: %.0f resident above the start "

@@ -315,11 +315,12 @@ TEST_CASE("the search stops at max_states, with the memory the states need", "[c
 }
 
 TEST_CASE("the search stops early when its memory would exceed the budget", "[compiler][limits]") {
-  // 2^14 states with 7 atoms on average and 114,688 transitions: `rmdp check` peaks 37.7 MB
-  // above the engine's own memory; the model says 39.5 MB.
+  // 2^14 states with 7 atoms on average and 114,688 transitions: a compilation and the encoded
+  // task a confined child sends peak 20.9 MB above the start (rmdp_compile_memory_bench --file);
+  // the model says 21.0 MB.
   const std::uint64_t needed = domain::CompileMemoryModel::estimate(16384, 16384 * 7, 114688);
-  CHECK(needed > 36'000'000);
-  CHECK(needed < 41'000'000);
+  CHECK(needed > 19'000'000);
+  CHECK(needed < 23'000'000);
   domain::CompileOptions options;
   options.memory_budget = std::uint64_t{8} << 20;
   std::size_t reports = 0;

@@ -23,15 +23,19 @@ struct CompileProgress {
   double seconds = 0.0;
 };
 
-/// The memory a compilation needs, as measured for the breadth-first search and the TabularRmdp
-/// it builds (x86-64, glibc; peak resident memory of `rmdp check` over domains of 4,096 to
-/// 65,536 states and up to 901,072 transitions, within 1 %): per state, per atom of a state's
-/// description (fluent and derived) and per transition. The Prolog engine's own memory (about
+/// The memory a compilation needs at its peak: the breadth-first search, the TabularRmdp it builds
+/// and the encoded task a confined compile's child sends back (x86-64, glibc), per state, per atom
+/// of a state's description (fluent and derived) and per transition. Fitted to the peak resident
+/// memory above the start of rmdp_compile_memory_bench --file (a compilation, then the task
+/// encoded as the child does it) over nine domains of 10,000 to 104,838 states, 1.6 to 8
+/// transitions and 2 to 15 atoms a state: within -7 % .. +18 % of each, but +43 % for a domain of
+/// few transitions and many atoms (PPDDL triangle_tire p03); 16,384 states of 7 atoms and 7
+/// transitions: 20.9 MB measured, 21.0 MB by the model. The Prolog engine's own memory (about
 /// 11 MiB) and its stacks are not counted.
 struct CompileMemoryModel {
-  static constexpr std::uint64_t bytes_per_state = 600;
-  static constexpr std::uint64_t bytes_per_atom = 24;
-  static constexpr std::uint64_t bytes_per_transition = 235;
+  static constexpr std::uint64_t bytes_per_state = 650;
+  static constexpr std::uint64_t bytes_per_atom = 30;
+  static constexpr std::uint64_t bytes_per_transition = 60;
   static std::uint64_t estimate(std::uint64_t states, std::uint64_t atoms,
                                 std::uint64_t transitions) {
     return states * bytes_per_state + atoms * bytes_per_atom + transitions * bytes_per_transition;
@@ -40,8 +44,9 @@ struct CompileMemoryModel {
 
 struct CompileOptions {
   std::chrono::milliseconds time_limit{5000};  ///< per Prolog query
-  /// The breadth-first search stops with an error beyond this many states. At the measured
-  /// 2.6 KB of a state with eight transitions, 1,000,000 states need about 2.5 GiB.
+  /// The breadth-first search stops with an error beyond this many states. At about 1.3 KB of a
+  /// state with eight atoms and eight transitions at the peak (CompileMemoryModel), 1,000,000
+  /// states need about 1.2 GiB; the compiled model then holds 250 to 600 bytes a state.
   std::size_t max_states = 1'000'000;
   /// The search stops with an error, giving the estimate, as soon as the memory it needs
   /// (CompileMemoryModel, counting the transitions the queued states will add at the average

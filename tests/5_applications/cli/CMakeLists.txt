@@ -696,9 +696,12 @@ foreach(command learn run)
   set_tests_properties(cli.progress_interrupted_${command} PROPERTIES TIMEOUT 120 LABELS cli)
 endforeach()
 # A long compilation shows its progress when stderr is a terminal (the CLI's isatty test).
-add_test(NAME cli.compile_progress_on_terminal
-  COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/compile_progress"
-    -P "${CMAKE_CURRENT_SOURCE_DIR}/compile_progress.cmake")
-set_tests_properties(cli.compile_progress_on_terminal PROPERTIES TIMEOUT 120 LABELS cli)
+foreach(command check compile)
+  add_test(NAME cli.compile_progress_on_terminal_${command}
+    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>" "-DSUBCOMMAND=${command}"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/compile_progress_${command}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/compile_progress.cmake")
+  set_tests_properties(cli.compile_progress_on_terminal_${command} PROPERTIES TIMEOUT 120 LABELS cli)
+endforeach()
 rmdp_cli_test(progress_error EXIT 1 ARGS run ${RMDP_CLI_DATA}/run_error.toml -o o --progress
   CHECKS "-DSTDERR_0=^\rrmdp run: runs 0/[0-9]+, [^\n]*\n(\r[^\n]*\n)*rmdp: error: ")

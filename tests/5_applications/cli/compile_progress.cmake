@@ -1,7 +1,7 @@
-# cmake -P script behind cli.compile_progress_on_terminal (see CMakeLists.txt beside it): `rmdp
-# check` of a domain that takes seconds to compile, its stderr a terminal (a pty from script(1)),
-# shows the compile progress line; the run is stopped once the line is there.
-#   RMDP, WORK_DIR
+# cmake -P script behind cli.compile_progress_on_terminal_* (see CMakeLists.txt beside it): `rmdp
+# SUBCOMMAND` of a domain that takes seconds to compile, its stderr a terminal (a pty from
+# script(1)), shows the compile progress line; the run is stopped once the line is there.
+#   RMDP, WORK_DIR, SUBCOMMAND ("check" or "compile")
 cmake_minimum_required(VERSION 3.25)
 find_program(SH sh REQUIRED)
 find_program(SCRIPT script REQUIRED)
@@ -26,13 +26,17 @@ action north { pre {| y(I), succ(I, J) |} outcome 1 { add y(J); del y(I); } }
 goal {| x(${width}), y(${width}) |};
 initial { 1: x(1), y(1); }
 ")
+set(output "")
+if(SUBCOMMAND STREQUAL "compile")
+  set(output "--output model.json")
+endif()
 execute_process(
-  COMMAND "${SH}" -c "\"$0\" -qfec \"'$1' check grid.rmdp --max-states 300000\" out.txt >/dev/null 2>&1 &
+  COMMAND "${SH}" -c "\"$0\" -qfec \"'$1' $2 grid.rmdp --max-states 300000 $3\" out.txt >/dev/null 2>&1 &
     pid=$!
     while ! grep -q 'compiling: [0-9]* states found' out.txt 2>/dev/null && kill -0 $pid 2>/dev/null; do
       sleep 0.1
     done
-    kill -TERM $pid 2>/dev/null; wait $pid; exit 0" "${SCRIPT}" "${RMDP}"
+    kill -TERM $pid 2>/dev/null; wait $pid; exit 0" "${SCRIPT}" "${RMDP}" "${SUBCOMMAND}" "${output}"
   WORKING_DIRECTORY "${WORK_DIR}" RESULT_VARIABLE rc)
 file(READ "${WORK_DIR}/out.txt" out)
 if(NOT out MATCHES "\rcompiling: [0-9]+ states found, [0-9]+ expanded, [0-9]+ transitions, about [0-9]+ MiB, [0-9]+ s")

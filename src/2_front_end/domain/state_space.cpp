@@ -77,16 +77,15 @@ void StateSpace::add_initial(std::size_t s, double probability) {
 }
 
 std::uint64_t StateSpace::estimated_bytes() const {
-  return CompileMemoryModel::estimate(fluent_sets_.size(), atom_count_, transition_count_);
+  return CompileMemoryModel::estimate(size(), atom_count_, transition_count_);
 }
 
 std::uint64_t StateSpace::estimated_bytes(std::size_t expanded) const {
   const double branching =
       expanded ? static_cast<double>(transition_count_) / static_cast<double>(expanded) : 0.0;
   const auto queued_transitions =
-      static_cast<std::uint64_t>(branching * static_cast<double>(fluent_sets_.size() - expanded));
-  return CompileMemoryModel::estimate(fluent_sets_.size(), atom_count_,
-                                      transition_count_ + queued_transitions);
+      static_cast<std::uint64_t>(branching * static_cast<double>(size() - expanded));
+  return CompileMemoryModel::estimate(size(), atom_count_, transition_count_ + queued_transitions);
 }
 
 void StateSpace::release() {

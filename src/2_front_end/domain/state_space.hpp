@@ -49,7 +49,7 @@ class StateSpace {
   bool has_queued() const { return !queue_.empty(); }
   std::size_t next_queued();
 
-  std::size_t size() const { return fluent_sets_.size(); }
+  std::size_t size() const { return goals_.size(); }
   const FluentSet& fluents(std::size_t s) const { return *fluent_sets_[s]; }
   bool is_goal(std::size_t s) const { return goals_[s]; }
   /// Whether a terminal condition holds in state s (set while it is expanded).

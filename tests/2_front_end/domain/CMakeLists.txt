@@ -1,6 +1,7 @@
 rmdp_add_test(test_domain
   SOURCES test_domain.cpp test_checker.cpp test_compiler.cpp test_prolog_text.cpp test_task_codec.cpp
           test_action_rewards.cpp test_effect_evaluation.cpp test_terminal_states.cpp
+          test_state_space.cpp
   DEPENDS rmdp::domain)
 
 # Its own program: the confined compile needs a process that has not started Prolog.

@@ -1,0 +1,103 @@
+#include <catch2/catch.hpp>
+
+#include "../../../src/2_front_end/domain/state_space.hpp"
+#include "rmdp/1_model/model/model_error.hpp"
+#include "support/small_models.hpp"
+
+using namespace rmdp;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// A three-state chain as the search would find it: s0 and s1 expanded, s2 a goal. The action
+// atoms are 0 (right) and 1 (stay).
+struct Search {
+  test::ChainVocabulary v{3};
+  domain::Domain d;
+  domain::StateSpace space{100, {}};
+  std::size_t s0 = 0, s1 = 0, s2 = 0;
+
+  Search() {
+    d.discount = 0.9;
+    d.horizon = 20;
+    s0 = space.intern({v.states->id({v.at, {0}})});
+    space.add_initial(s0, 1.0);
+    s1 = space.intern({v.states->id({v.at, {1}})});
+    s2 = space.intern({v.states->id({v.at, {2}})});
+    for (const std::size_t s : {s0, s1, s2})
+      space.set_state(s, space.fluents(s), s == s2 ? 1.0 : 0.0, s == s2);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the state space numbers fluent sets in the order found and keeps each once",
+          "[state_space]") {
+  Search search;
+  domain::StateSpace& space = search.space;
+  CHECK(search.s0 == 0);
+  CHECK(search.s1 == 1);
+  CHECK(search.s2 == 2);
+  const domain::FluentSet* first = &space.fluents(0);
+  CHECK(space.intern(space.fluents(1)) == 1);                 // known: not queued again
+  for (AtomId a = 0; a < 3; ++a) space.intern({a, 100 + a});  // more states: the index grows
+  CHECK(&space.fluents(0) == first);                          // the set did not move
+  CHECK(space.size() == 6);
+  CHECK(space.next_queued() == 0);
+  CHECK(space.next_queued() == 1);
+}
+
+TEST_CASE("building numbers actions by atom id and merges equal outcomes in the order added",
+          "[state_space]") {
+  Search search;
+  domain::StateSpace& space = search.space;
+  // Added out of order: stay (atom 1) before right (atom 0), and right's s1 in two parts.
+  space.add_transition(0, {1, 0, 1.0, -1.0});
+  space.add_transition(0, {0, 1, 0.25, -1.0});
+  space.add_transition(0, {0, 0, 0.5, -1.0});
+  space.add_transition(0, {0, 1, 0.25, -1.0});
+  space.add_transition(1, {0, 2, 1.0, 0.0});
+  domain::CompileStatistics statistics;
+  const model::TabularRmdp m = space.build(search.d, search.v.states, search.v.actions, statistics);
+  CHECK(statistics.states == 3);
+  CHECK(statistics.ground_actions == 2);
+  CHECK(statistics.pairs == 3);
+  CHECK(statistics.transitions == 4);
+  CHECK(space.size() == 3);  // still known after the search is consumed
+  REQUIRE(m.allowed_actions(0).size() == 2);
+  CHECK(m.action_description(0) == 0);
+  CHECK(m.action_description(1) == 1);
+  const auto right = m.outcomes(m.pair_index(0, 0));
+  REQUIRE(right.size() == 2);
+  CHECK(right[0].state == 0);
+  CHECK(right[0].probability == 0.5);
+  CHECK(right[1].state == 1);
+  CHECK(right[1].probability == 0.5);
+  CHECK(m.data().outcome_reward == std::vector<double>{-1.0, -1.0, -1.0, 0.0});
+  CHECK(m.outcomes(m.pair_index(1, 0))[0].reward == 1.0);  // R(s2) on entry
+  CHECK(m.is_goal(2));
+  CHECK(m.initial_distribution()[0] == 1.0);
+  CHECK(m.discount() == 0.9);
+  CHECK(m.horizon() == 20);
+  CHECK_FALSE(m.has_terminal_states());
+}
+
+TEST_CASE("building refuses one next state reached with two rewards, and a dead end",
+          "[state_space]") {
+  SECTION("two rewards") {
+    Search search;
+    search.space.add_transition(0, {0, 1, 0.5, -1.0});
+    search.space.add_transition(0, {0, 1, 0.5, -2.0});
+    search.space.add_transition(1, {0, 2, 1.0, 0.0});
+    domain::CompileStatistics statistics;
+    CHECK_THROWS_WITH(search.space.build(search.d, search.v.states, search.v.actions, statistics),
+                      Contains("state 0, action 0 reaches state 1 with two different rewards"));
+  }
+  SECTION("a dead end") {
+    Search search;
+    search.space.add_transition(0, {0, 1, 1.0, 0.0});
+    domain::CompileStatistics statistics;
+    CHECK_THROWS_WITH(search.space.build(search.d, search.v.states, search.v.actions, statistics),
+                      Contains("the reachable state at(s1) is not a goal"));
+  }
+}

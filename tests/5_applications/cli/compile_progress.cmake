@@ -1,6 +1,7 @@
 # cmake -P script behind cli.compile_progress_on_terminal_* (see CMakeLists.txt beside it): `rmdp
 # SUBCOMMAND` of a domain that takes seconds to compile, its stderr a terminal (a pty from
-# script(1)), shows the compile progress line; the run is stopped once the line is there.
+# script(1)), shows the compile progress line; the run is stopped once a whole line is there (script
+# may write a line in pieces).
 #   RMDP, WORK_DIR, SUBCOMMAND ("check" or "compile")
 cmake_minimum_required(VERSION 3.25)
 find_program(SH sh REQUIRED)
@@ -33,7 +34,7 @@ endif()
 execute_process(
   COMMAND "${SH}" -c "\"$0\" -qfec \"'$1' $2 grid.rmdp --max-states 300000 $3\" out.txt >/dev/null 2>&1 &
     pid=$!
-    while ! grep -q 'compiling: [0-9]* states found' out.txt 2>/dev/null && kill -0 $pid 2>/dev/null; do
+    while ! grep -q 'compiling: [0-9]* states found, [0-9]* expanded, [0-9]* transitions, about [0-9]* MiB, [0-9]* s' out.txt 2>/dev/null && kill -0 $pid 2>/dev/null; do
       sleep 0.1
     done
     kill -TERM $pid 2>/dev/null; wait $pid; exit 0" "${SCRIPT}" "${RMDP}" "${SUBCOMMAND}" "${output}"

@@ -366,6 +366,21 @@ void TabularRmdpBuilder::set_initial_uniform(std::span<const StateId> states) {
   }
 }
 
+void append_outcome(TabularRmdpData& d, std::size_t row_begin, StateId s, ActionId a, StateId next,
+                    double probability, double reward, bool per_transition) {
+  if (d.outcome_state.size() > row_begin && d.outcome_state.back() == next) {
+    if (per_transition && d.outcome_reward.back() != reward)
+      throw ModelError("invalid RMDP: state " + std::to_string(s) + ", action " +
+                       std::to_string(a) + " reaches state " + std::to_string(next) +
+                       " with two different rewards");
+    d.outcome_probability.back() += probability;
+    return;
+  }
+  d.outcome_state.push_back(next);
+  d.outcome_probability.push_back(probability);
+  if (per_transition) d.outcome_reward.push_back(reward);
+}
+
 TabularRmdp TabularRmdpBuilder::build() const {
   const std::size_t n = descriptions_.size();
   for (const Entry& e : entries_)
@@ -402,18 +417,8 @@ TabularRmdp TabularRmdpBuilder::build() const {
     // One pair: merge equal next states that pay the same reward.
     for (; i < entries.size() && entries[i].s == first.s && entries[i].a == first.a; ++i) {
       const Entry& e = entries[i];
-      const std::size_t row_begin = d.outcome_offset.back();
-      if (d.outcome_state.size() > row_begin && d.outcome_state.back() == e.next) {
-        if (per_transition && d.outcome_reward.back() != e.reward)
-          throw ModelError("invalid RMDP: state " + std::to_string(e.s) + ", action " +
-                           std::to_string(e.a) + " reaches state " + std::to_string(e.next) +
-                           " with two different rewards");
-        d.outcome_probability.back() += e.probability;
-        continue;
-      }
-      d.outcome_state.push_back(e.next);
-      d.outcome_probability.push_back(e.probability);
-      if (per_transition) d.outcome_reward.push_back(e.reward);
+      append_outcome(d, d.outcome_offset.back(), e.s, e.a, e.next, e.probability, e.reward,
+                     per_transition);
     }
     d.outcome_offset.push_back(d.outcome_state.size());
   }

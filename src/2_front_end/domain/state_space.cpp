@@ -6,7 +6,6 @@
 #include <unordered_set>
 #include <utility>
 
-#include "rmdp/1_model/model/model_error.hpp"
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -140,17 +139,8 @@ void StateSpace::add_pairs(std::size_t s, std::span<const AtomId> action_atoms, 
     const std::size_t row_begin = d.outcome_state.size();
     for (; i < row.size() && row[i].action == a; ++i) {
       const Edge& e = row[i];
-      if (d.outcome_state.size() > row_begin && d.outcome_state.back() == e.next) {
-        if (per_transition && d.outcome_reward.back() != e.reward)
-          throw model::ModelError("invalid RMDP: state " + std::to_string(s) + ", action " +
-                                  std::to_string(a) + " reaches state " + std::to_string(e.next) +
-                                  " with two different rewards");
-        d.outcome_probability.back() += e.probability;
-        continue;
-      }
-      d.outcome_state.push_back(e.next);
-      d.outcome_probability.push_back(e.probability);
-      if (per_transition) d.outcome_reward.push_back(e.reward);
+      model::append_outcome(d, row_begin, static_cast<StateId>(s), a, e.next, e.probability,
+                            e.reward, per_transition);
     }
     d.outcome_offset.push_back(d.outcome_state.size());
   }

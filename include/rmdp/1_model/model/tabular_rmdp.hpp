@@ -43,6 +43,13 @@ struct TabularRmdpData {
   std::size_t horizon = 500;    ///< H >= 1, the maximum number of steps of an episode
 };
 
+/// Appends the outcome (next, probability, reward) of the pair (s, a) whose outcomes start at
+/// `row_begin` in d's CSR arrays. An outcome to the same next state as the one just before it is
+/// merged into it (probabilities added in the order given); with `per_transition`, the reward is
+/// stored too, and two different rewards for one next state throw ModelError.
+void append_outcome(TabularRmdpData& d, std::size_t row_begin, StateId s, ActionId a, StateId next,
+                    double probability, double reward, bool per_transition);
+
 /// One possible next state of a (s, a) pair with its probability T(s, a, s') and the reward of that
 /// transition r = R(s') + R(s, a, s').
 struct Outcome {

@@ -55,30 +55,6 @@ struct StateQueryState {
 
 namespace {
 
-// `state` as a list of facts in `list`, built back to front with one scratch argument block.
-void put_facts(const StateQueryState& S, term_t list, std::span<const GroundAtom> state) {
-  std::size_t max_arity = 0;
-  for (const auto& f : state) max_arity = std::max(max_arity, f.args.size());
-  term_t av = PL_new_term_refs(static_cast<int>(std::max<std::size_t>(max_arity, 1)));
-  term_t fact = PL_new_term_ref();
-  PL_put_nil(list);
-  for (auto it = state.rbegin(); it != state.rend(); ++it) {
-    const StateQueryState::Fluent& fl = S.fluent_of(*it);
-    for (std::size_t i = 0; i < it->args.size(); ++i) {
-      const Constant& c = it->args[i];
-      if (c.is_symbol())
-        PL_put_atom(av + i, c.symbol().handle());
-      else
-        check(PL_put_int64(av + i, c.as_integer()), "PL_put_int64");
-    }
-    if (fl.arity == 0)
-      PL_put_atom(fact, fl.name);
-    else
-      check(PL_cons_functor_v(fact, fl.functor, av), "PL_cons_functor_v");
-    check(PL_cons_list(list, fact, list), "PL_cons_list");
-  }
-}
-
 // One fact of `atom` (of fluent `fl`) in `fact`, its arguments built in `av`.
 void put_fact(const StateQueryState::Fluent& fl, const GroundAtom& atom, term_t av, term_t fact) {
   for (std::size_t i = 0; i < atom.args.size(); ++i) {
@@ -92,6 +68,19 @@ void put_fact(const StateQueryState::Fluent& fl, const GroundAtom& atom, term_t 
     PL_put_atom(fact, fl.name);
   else
     check(PL_cons_functor_v(fact, fl.functor, av), "PL_cons_functor_v");
+}
+
+// `state` as a list of facts in `list`, built back to front with one scratch argument block.
+void put_facts(const StateQueryState& S, term_t list, std::span<const GroundAtom> state) {
+  std::size_t max_arity = 0;
+  for (const auto& f : state) max_arity = std::max(max_arity, f.args.size());
+  term_t av = PL_new_term_refs(static_cast<int>(std::max<std::size_t>(max_arity, 1)));
+  term_t fact = PL_new_term_ref();
+  PL_put_nil(list);
+  for (auto it = state.rbegin(); it != state.rend(); ++it) {
+    put_fact(S.fluent_of(*it), *it, av, fact);
+    check(PL_cons_list(list, fact, list), "PL_cons_list");
+  }
 }
 
 // `state` as eval_states/8 takes it in `list`: one list of facts per declared fluent, in the order

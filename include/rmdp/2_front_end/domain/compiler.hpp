@@ -26,10 +26,10 @@ struct CompileProgress {
 /// The memory a compilation needs at its peak: the breadth-first search, the TabularRmdp it builds
 /// and the encoded task a confined compile's child sends back (x86-64, glibc), per state, per atom
 /// of a state's description (fluent and derived) and per transition. Fitted to the peak resident
-/// memory above the start of rmdp_compile_memory_bench --file (a compilation, then the task
-/// encoded as the child does it) over nine domains of 10,000 to 104,838 states, 1.6 to 8
-/// transitions and 2 to 15 atoms a state: within -7 % .. +18 % of each, but +43 % for a domain of
-/// few transitions and many atoms (PPDDL triangle_tire p03); 16,384 states of 7 atoms and 7
+/// memory above the start of a process that compiles a domain and then encodes the task as the
+/// child does (bench/compile_memory_bench.cpp) over nine domains of 10,000 to 104,838 states, 1.6
+/// to 8 transitions and 2 to 15 atoms a state: within -7 % .. +18 % of each, but +43 % for a domain
+/// of few transitions and many atoms (PPDDL triangle_tire p03); 16,384 states of 7 atoms and 7
 /// transitions: 20.9 MB measured, 21.0 MB by the model. The Prolog engine's own memory (about
 /// 11 MiB) and its stacks are not counted.
 struct CompileMemoryModel {

@@ -6,7 +6,6 @@
 #include <unordered_set>
 #include <utility>
 
-
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif

@@ -243,7 +243,9 @@ void validate_descriptions(const TabularRmdpData& d) {
     if (a >= d.action_atoms->size()) fail("action atom id " + std::to_string(a) + " outside HB_A");
 }
 
-// A^s, T and R(s, a, s') of every state, and absorbing goals.
+// A^s, T and R(s, a, s') of every state, and absorbing goals. The labels that name a state and
+// an action are made only for the check that fails: formatting them for every pair cost more
+// than the checks.
 void validate_transitions(const TabularRmdpData& d) {
   const std::size_t n = d.state_descriptions.size();
   auto state_label = [&](StateId s) {
@@ -267,39 +269,35 @@ void validate_transitions(const TabularRmdpData& d) {
              std::to_string(d.action_descriptions.size()) + " actions");
       if (p > d.pair_offset[s] && d.pair_action[p - 1] >= a)
         fail(state_label(s) + ": allowed actions must be strictly increasing");
-      const std::string where = state_label(s) + ", " + action_label(a);
+      const auto fail_at = [&](const std::string& what) {
+        fail(state_label(s) + ", " + action_label(a) + what);
+      };
       const std::size_t begin = d.outcome_offset[p], end = d.outcome_offset[p + 1];
-      if (begin >= end) fail(where + " has no outcome");
+      if (begin >= end) fail_at(" has no outcome");
       double sum = 0.0;
       for (std::size_t k = begin; k < end; ++k) {
         const double prob = d.outcome_probability[k];
         const StateId next = d.outcome_state[k];
         if (next >= n)
-          fail(where + " leads to state id " + std::to_string(next) + " (only " +
-               std::to_string(n) + " states)");
+          fail_at(" leads to state id " + std::to_string(next) + " (only " + std::to_string(n) +
+                  " states)");
         if (k > begin && d.outcome_state[k - 1] >= next)
-          fail(where + ": outcomes must list distinct next states in increasing order");
+          fail_at(": outcomes must list distinct next states in increasing order");
         if (!(prob >= 0.0 && prob <= 1.0))
-          fail(where + ": T(s, a, s') = " + number(prob) + " for next state " +
-               std::to_string(next) + " is not in [0, 1]");
+          fail_at(": T(s, a, s') = " + number(prob) + " for next state " + std::to_string(next) +
+                  " is not in [0, 1]");
         if (!d.outcome_reward.empty() && !std::isfinite(d.outcome_reward[k]))
-          fail(where + ": R(s, a, s') is not finite");
+          fail_at(": R(s, a, s') is not finite");
         sum += prob;
       }
       if (std::abs(sum - 1.0) > TabularRmdp::probability_tolerance)
-        fail(where + ": outcome probabilities sum to " + number(sum) +
-             ", expected 1 (tolerance 1e-9)");
-      if (d.goal[s] && (end - begin != 1 || d.outcome_state[begin] != s))
-        fail(where + ": a goal state must be absorbing (T(s, a, s) = 1), but it leads to state " +
-             std::to_string(d.outcome_state[begin] == s && end - begin > 1
-                                ? d.outcome_state[begin + 1]
-                                : d.outcome_state[begin]));
-      if (terminal && (end - begin != 1 || d.outcome_state[begin] != s))
-        fail(where +
-             ": a terminal state must be absorbing (T(s, a, s) = 1), but it leads to state " +
-             std::to_string(d.outcome_state[begin] == s && end - begin > 1
-                                ? d.outcome_state[begin + 1]
-                                : d.outcome_state[begin]));
+        fail_at(": outcome probabilities sum to " + number(sum) + ", expected 1 (tolerance 1e-9)");
+      if ((d.goal[s] || terminal) && (end - begin != 1 || d.outcome_state[begin] != s))
+        fail_at(std::string(": a ") + (d.goal[s] ? "goal" : "terminal") +
+                " state must be absorbing (T(s, a, s) = 1), but it leads to state " +
+                std::to_string(d.outcome_state[begin] == s && end - begin > 1
+                                   ? d.outcome_state[begin + 1]
+                                   : d.outcome_state[begin]));
     }
   }
 }

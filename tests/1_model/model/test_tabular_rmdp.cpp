@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include "rmdp/1_model/model/model_error.hpp"
 #include "rmdp/1_model/model/tabular_rmdp.hpp"
@@ -322,5 +325,92 @@ TEST_CASE("validation names the state, the action and the numbers", "[tabular]")
     auto d = valid_data();
     d.horizon = 0;
     CHECK_THROWS_AS(TabularRmdp(d), ModelError);
+  }
+}
+
+TEST_CASE("each check of A^s, T and R(s, a, s') gives its whole message", "[tabular]") {
+  // The whole text, not a part: the labels of the state and the action are made only when a
+  // check fails, and must read as they always have.
+  const std::string at_s0_right = "invalid RMDP: state 0 (at(s0)), action 0 (right)";
+  SECTION("probabilities that do not sum to 1") {
+    auto d = valid_data();
+    d.outcome_probability[1] = 0.4;
+    CHECK_THROWS_WITH(TabularRmdp(d), at_s0_right +
+                                          ": outcome probabilities sum to 0.90000000000000002, "
+                                          "expected 1 (tolerance 1e-9)");
+  }
+  SECTION("a probability outside [0, 1]") {
+    auto d = valid_data();
+    d.outcome_probability = {-0.5, 1.5, 1.0};
+    CHECK_THROWS_WITH(TabularRmdp(d),
+                      at_s0_right + ": T(s, a, s') = -0.5 for next state 0 is not in [0, 1]");
+  }
+  SECTION("a pair without outcomes") {
+    auto d = valid_data();
+    d.outcome_offset = {0, 2, 2};
+    d.outcome_state = {0, 1};
+    d.outcome_probability = {0.5, 0.5};
+    CHECK_THROWS_WITH(TabularRmdp(d),
+                      "invalid RMDP: state 0 (at(s0)), action 1 (stay) has no outcome");
+  }
+  SECTION("an unknown next state") {
+    auto d = valid_data();
+    d.outcome_state[1] = 7;
+    CHECK_THROWS_WITH(TabularRmdp(d), at_s0_right + " leads to state id 7 (only 2 states)");
+  }
+  SECTION("next states out of order") {
+    auto d = valid_data();
+    d.outcome_state = {1, 0, 0};
+    CHECK_THROWS_WITH(
+        TabularRmdp(d),
+        at_s0_right + ": outcomes must list distinct next states in increasing order");
+  }
+  SECTION("an unknown action") {
+    auto d = valid_data();
+    d.pair_action[1] = 5;
+    CHECK_THROWS_WITH(TabularRmdp(d),
+                      "invalid RMDP: state 0 (at(s0)) allows action id 5, but "
+                      "there are only 2 actions");
+  }
+  SECTION("allowed actions out of order") {
+    auto d = valid_data();
+    d.pair_action = {1, 0};
+    CHECK_THROWS_WITH(
+        TabularRmdp(d),
+        "invalid RMDP: state 0 (at(s0)): allowed actions must be strictly increasing");
+  }
+  SECTION("R(s, a, s') that is not finite") {
+    auto d = valid_data();
+    d.outcome_reward = {0.0, std::numeric_limits<double>::infinity(), 0.0};
+    CHECK_THROWS_WITH(TabularRmdp(d), at_s0_right + ": R(s, a, s') is not finite");
+  }
+  SECTION("a goal or terminal state that is not absorbing") {
+    auto d = valid_data();
+    d.pair_offset = {0, 2, 3};
+    d.pair_action = {0, 1, 0};
+    d.outcome_offset = {0, 2, 3, 4};
+    d.outcome_state = {0, 1, 0, 0};
+    d.outcome_probability = {0.5, 0.5, 1.0, 1.0};
+    CHECK_THROWS_WITH(TabularRmdp(d),
+                      "invalid RMDP: state 1 (at(s1)), action 0 (right): a goal state must be "
+                      "absorbing (T(s, a, s) = 1), but it leads to state 0");
+    d.goal = {false, false};
+    d.terminal = {false, true};
+    CHECK_THROWS_WITH(TabularRmdp(d),
+                      "invalid RMDP: state 1 (at(s1)), action 0 (right): a terminal state must be "
+                      "absorbing (T(s, a, s) = 1), but it leads to state 0");
+  }
+  SECTION("a state that is neither a goal nor has an action") {
+    auto d = valid_data();
+    d.goal = {false, false};
+    CHECK_THROWS_WITH(TabularRmdp(d),
+                      "invalid RMDP: state 1 (at(s1)) is not a goal state and has no allowed "
+                      "action");
+  }
+  SECTION("pair offsets that decrease, in a later state") {
+    auto d = rmdp::test::make_chain(3, 0.5, 0.9).data();
+    REQUIRE(d.pair_offset == std::vector<std::size_t>{0, 2, 4, 4});
+    d.pair_offset = {0, 2, 1, 4};
+    CHECK_THROWS_WITH(TabularRmdp(d), "invalid RMDP: pair_offset decreases at state 1 (at(s1))");
   }
 }

@@ -40,6 +40,23 @@ HerbrandBase::HerbrandBase(std::shared_ptr<const Vocabulary> vocabulary, Predica
 
 AtomId HerbrandBase::id(const Atom& atom) const {
   const Vocabulary& v = *vocabulary_;
+  // An atom of this kind whose every argument is in its type's domain (as the base holds them) is
+  // well-typed: the domains only grow, so that check_atom could not fail. Any other atom takes
+  // the checked way below, which says what is wrong with it.
+  if (atom.predicate < v.num_predicates()) {
+    const Predicate& pred = v.predicate(atom.predicate);
+    if (pred.kind == kind_ && atom.arguments.size() == pred.arity()) {
+      std::size_t index = 0;
+      std::size_t i = 0;
+      for (; i < pred.arity(); ++i) {
+        const auto& dom = domains_[pred.argument_types[i]];
+        auto it = std::lower_bound(dom.begin(), dom.end(), atom.arguments[i]);
+        if (it == dom.end() || *it != atom.arguments[i]) break;
+        index = index * dom.size() + static_cast<std::size_t>(it - dom.begin());
+      }
+      if (i == pred.arity()) return static_cast<AtomId>(offsets_[atom.predicate] + index);
+    }
+  }
   v.check_atom(atom);
   const Predicate& pred = v.predicate(atom.predicate);
   if (pred.kind != kind_)

@@ -45,7 +45,6 @@ std::size_t ParallelSearch::run(
 // is left; every worker expands batches while the window has room.
 void ParallelSearch::work(std::size_t worker, StateExpander& expander) {
   std::unique_lock<std::mutex> lock(mutex_);
-  std::vector<const FluentSet*> fluents;
   while (!stop_) {
     if (worker == 0 && !batches_.empty() && batches_.begin()->second.expanded) {
       commit_front();
@@ -63,9 +62,7 @@ void ParallelSearch::work(std::size_t worker, StateExpander& expander) {
     }
     Batch& batch = batches_.at(sequence);  // map nodes stay put while others are added
     lock.unlock();
-    fluents.clear();
-    for (const FluentSet& f : batch.fluents) fluents.push_back(&f);
-    expander.expand(fluents, batch.expansions);
+    expander.expand(batch.fluents, batch.expansions);
     lock.lock();
     batch.expanded = true;
     changed_.notify_all();
@@ -80,9 +77,24 @@ bool ParallelSearch::take(std::size_t& sequence) {
   const std::size_t n = std::clamp<std::size_t>((queued + threads_ - 1) / threads_, 1, batch_size);
   sequence = taken_++;
   Batch& batch = batches_[sequence];
+  if (!spare_.empty()) {
+    batch = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  batch.states.clear();
+  batch.atoms.clear();
+  batch.fluents.clear();
+  batch.expanded = false;
   while (batch.states.size() < n && space_.has_queued()) {
     batch.states.push_back(space_.next_queued());
-    batch.fluents.push_back(space_.fluents(batch.states.back()));
+    const Fluents f = space_.fluents(batch.states.back());
+    batch.atoms.insert(batch.atoms.end(), f.begin(), f.end());
+  }
+  const AtomId* at = batch.atoms.data();
+  for (const std::size_t s : batch.states) {
+    const std::size_t size = space_.fluents(s).size();
+    batch.fluents.emplace_back(at, size);
+    at += size;
   }
   handed_out_ += batch.states.size();
   return true;
@@ -102,6 +114,7 @@ void ParallelSearch::commit_front() {
     changed_.notify_all();
     throw;
   }
+  spare_.push_back(std::move(batch));
   batches_.erase(front);
   changed_.notify_all();
 }

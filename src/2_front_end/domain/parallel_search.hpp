@@ -34,9 +34,12 @@ class ParallelSearch {
       const std::function<std::unique_ptr<StateExpander>(std::size_t worker)>& expander);
 
  private:
+  // The states' fluents are copied: the state space's move as it grows. A committed batch is
+  // kept for a later one, which reuses the memory of its arrays.
   struct Batch {
     std::vector<std::size_t> states;
-    std::vector<FluentSet> fluents;
+    std::vector<AtomId> atoms;
+    std::vector<Fluents> fluents;  // of states[i], in atoms
     std::vector<Expansion> expansions;
     bool expanded = false;
   };
@@ -51,6 +54,7 @@ class ParallelSearch {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::size_t, Batch> batches_;  // taken and not yet committed, by sequence number
+  std::vector<Batch> spare_;              // committed, for reuse
   std::size_t taken_ = 0;                 // batches taken so far
   std::size_t handed_out_ = 0;            // states taken so far
   bool stop_ = false;

@@ -23,6 +23,19 @@ std::vector<std::vector<std::string>> effect_variables_of(const SearchContext& c
 
 }  // namespace
 
+// Id of a computed state atom; `what()` says where it came from, for the error.
+template <class What>
+AtomId StateExpander::atom_id(PredicateId p, std::span<const ConstantId> args,
+                              const SourceLocation& at, const What& what) const {
+  atom_.predicate = p;
+  atom_.arguments.assign(args.begin(), args.end());
+  try {
+    return c_.states.id(atom_);
+  } catch (const model::VocabularyError& e) {
+    throw DomainError(at, what() + " is ill-typed: " + e.what());
+  }
+}
+
 StateExpander::StateExpander(const SearchContext& context, std::unique_ptr<kb::StateQuery> query)
     : own_query_(std::move(query)),
       c_{context.domain,  context.engine,  context.module, context.limits, context.messages,
@@ -47,12 +60,12 @@ void StateExpander::prepare() {
   for (std::size_t w = whens.size(); w-- > 0;) when_base_[whens[w].action] = w;
   last_listed_.assign(d_.actions.size(), npos);
   compile_listed_outcomes();
+  make_roles();
 }
 
 // ---- one state ---------------------------------------------------------------------------------
 
-void StateExpander::expand_one(const FluentSet& fluents, const kb::StateAnswers& answers,
-                               Expansion& e) {
+void StateExpander::expand_one(Fluents fluents, const kb::StateAnswers& answers, Expansion& e) {
   answers_ = &answers;
   check_constraints(fluents);
   read_state(fluents, e);
@@ -65,10 +78,11 @@ void StateExpander::expand_one(const FluentSet& fluents, const kb::StateAnswers&
 }
 
 // A state that breaks B is reported before anything else about it.
-void StateExpander::check_constraints(const FluentSet& fluents) const {
+void StateExpander::check_constraints(Fluents fluents) const {
+  if (c_.symbols.violated.empty()) return;
   for (const kb::GroundAtom& g : answers_->atoms)
-    if (auto v = c_.symbols.violated.find(g.predicate.handle()); v != c_.symbols.violated.end()) {
-      const Constraint& c = d_.constraints[v->second];
+    if (const AnswerRole& r = role_of(g.predicate.handle()); r.violated != npos) {
+      const Constraint& c = d_.constraints[r.violated];
       throw DomainError(c.location, "integrity constraint '" + c.name +
                                         "' is violated in the reachable state " +
                                         describe(fluents));
@@ -77,8 +91,8 @@ void StateExpander::check_constraints(const FluentSet& fluents) const {
 
 // The state's description, reward, goal and terminal test, and the ground actions allowed in it
 // with the bound variables of their (unique) solution.
-void StateExpander::read_state(const FluentSet& fluents, Expansion& e) {
-  const KbSymbols& sym = c_.symbols;
+void StateExpander::read_state(Fluents fluents, Expansion& e) {
+  using Kind = AnswerRole::Kind;
   e.description.assign(fluents.begin(), fluents.end());
   effects_.clear_conditions();
   reward_conditions_.clear();
@@ -86,20 +100,33 @@ void StateExpander::read_state(const FluentSet& fluents, Expansion& e) {
   listed_args_.clear();
   std::fill(last_listed_.begin(), last_listed_.end(), npos);
   for (const kb::GroundAtom& g : answers_->atoms) {
-    const std::uintptr_t h = g.predicate.handle();
-    if (auto w = sym.when_condition.find(h); w != sym.when_condition.end()) {
-      record_condition(g, w->second, fluents);
-    } else if (h == sym.goal) {
-      e.goal = true;
-    } else if (read_reward_or_terminal(g, fluents, e)) {
-    } else if (auto r = sym.reward.find(h); r != sym.reward.end()) {
-      e.reward += d_.state_rewards[r->second].value;
-    } else if (auto a = sym.listed_action.find(h); a != sym.listed_action.end()) {
-      add_listed(a->second, constants_of(g, fluents), fluents);
-    } else if (auto p = sym.symbol_predicate.find(h); p != sym.symbol_predicate.end()) {
-      e.description.push_back(atom_id(p->second, constants_of(g, fluents),
-                                      d_.declared_at[p->second],
-                                      "derived atom " + c_.engine.to_string(g)));
+    const AnswerRole& r = role_of(g.predicate.handle());
+    switch (r.kind) {
+      case Kind::when:
+        record_condition(g, r.index, fluents);
+        break;
+      case Kind::goal:
+        e.goal = true;
+        break;
+      case Kind::action_reward:
+        reward_conditions_.emplace(r.index, constants_of(g, fluents));
+        break;
+      case Kind::terminal:
+        e.terminal = true;
+        break;
+      case Kind::reward:
+        e.reward += d_.state_rewards[r.index].value;
+        break;
+      case Kind::listed:
+        add_listed(r.index, constants_of(g, fluents), fluents);
+        break;
+      case Kind::derived:
+        e.description.push_back(atom_id(static_cast<PredicateId>(r.index), constants_of(g, fluents),
+                                        d_.declared_at[r.index],
+                                        [&] { return "derived atom " + c_.engine.to_string(g); }));
+        break;
+      case Kind::other:
+        break;
     }
   }
   effects_.sort_conditions();
@@ -107,27 +134,47 @@ void StateExpander::read_state(const FluentSet& fluents, Expansion& e) {
   std::sort(e.description.begin(), e.description.end());
 }
 
-// An answer of an action reward's condition (the arguments it holds for) or of a terminal
-// condition; false for any other answer.
-bool StateExpander::read_reward_or_terminal(const kb::GroundAtom& g, const FluentSet& fluents,
-                                            Expansion& e) {
-  const std::uintptr_t h = g.predicate.handle();
-  if (auto r = c_.symbols.action_reward.find(h); r != c_.symbols.action_reward.end()) {
-    reward_conditions_.emplace(r->second, constants_of(g, fluents));
-    return true;
+// Each answer predicate's role, in the order read_state once tried KbSymbols' maps: the first
+// map that holds a predicate decides (the later ones are written first and overwritten).
+void StateExpander::make_roles() {
+  using Kind = AnswerRole::Kind;
+  const KbSymbols& sym = c_.symbols;
+  const auto put = [&](const std::unordered_map<std::uintptr_t, std::size_t>& map, Kind kind) {
+    for (const auto& [h, index] : map) {
+      AnswerRole& r = roles_[h];
+      r.kind = kind;
+      r.index = index;
+    }
+  };
+  for (const auto& [h, p] : sym.symbol_predicate) {
+    AnswerRole& r = roles_[h];
+    r.kind = Kind::derived;
+    r.index = p;
   }
-  if (c_.symbols.terminal.contains(h)) {
-    e.terminal = true;
-    return true;
-  }
-  return false;
+  put(sym.listed_action, Kind::listed);
+  put(sym.reward, Kind::reward);
+  put(sym.terminal, Kind::terminal);
+  put(sym.action_reward, Kind::action_reward);
+  roles_[sym.goal].kind = Kind::goal;
+  put(sym.when_condition, Kind::when);
+  for (const auto& [h, index] : sym.violated) roles_[h].violated = index;
+}
+
+const StateExpander::AnswerRole& StateExpander::role_of(std::uintptr_t handle) const {
+  static const AnswerRole none;
+  if (last_role_ != nullptr && last_handle_ == handle) return *last_role_;
+  const auto it = roles_.find(handle);
+  if (it == roles_.end()) return none;
+  last_handle_ = handle;
+  last_role_ = &it->second;
+  return it->second;
 }
 
 // A ground action allowed in the state, with its effect variables (`args`: both). The answers of
 // one action come sorted with its parameters first, so that those of one ground action are
 // consecutive: a repeated ground action is one of the action's last entry.
 void StateExpander::add_listed(std::size_t k, const std::vector<ConstantId>& args,
-                               const FluentSet& fluents) {
+                               Fluents fluents) {
   const std::size_t m = d_.actions[k].parameters.size();
   if (const std::size_t last = last_listed_[k]; last != npos) {
     const ConstantId* previous = listed_args_.data() + listed_[last].offset;
@@ -160,10 +207,10 @@ void StateExpander::sort_listed() {
 }
 
 // The arguments of an answer of a derived predicate or of an action's precondition.
-std::vector<ConstantId> StateExpander::constants_of(const kb::GroundAtom& g,
-                                                    const FluentSet& fluents) const {
-  std::vector<ConstantId> args;
-  args.reserve(g.args.size());
+const std::vector<ConstantId>& StateExpander::constants_of(const kb::GroundAtom& g,
+                                                           Fluents fluents) {
+  std::vector<ConstantId>& args = args_;
+  args.clear();
   for (const kb::Constant& c : g.args) {
     auto id = c_.symbols.constant_of(c);
     if (!id) {
@@ -193,7 +240,7 @@ std::vector<ConstantId> StateExpander::constants_of(const kb::GroundAtom& g,
 
 // ---- listed outcomes ---------------------------------------------------------------------------
 
-void StateExpander::add_listed_outcomes(const FluentSet& fluents, Expansion& e) {
+void StateExpander::add_listed_outcomes(Fluents fluents, Expansion& e) {
   for (const Listed& l : listed_) {
     const ActionSchema& a = d_.actions[l.k];
     const std::size_t m = a.parameters.size();
@@ -202,13 +249,15 @@ void StateExpander::add_listed_outcomes(const FluentSet& fluents, Expansion& e) 
       add_effect_outcomes(fluents, l.k, args, e);
       continue;
     }
-    const AtomId action = c_.actions.id({a.predicate, std::vector<ConstantId>(args, args + m)});
+    const AtomId action = action_id(a.predicate, {args, m});
     for (const ListedOutcome& o : listed_outcomes_[l.k]) {
       add_.clear();
       del_.clear();
       for (const SlotAtom& t : o.add) add_.push_back(instantiate(t, args, action));
       for (const SlotAtom& t : o.del) del_.push_back(instantiate(t, args, action));
-      add_transition(e, action, apply(fluents, add_, del_), o.probability);
+      const std::size_t begin = e.next_atoms.size();
+      apply(fluents, add_, del_, e.next_atoms);
+      add_transition(e, action, begin, o.probability);
     }
   }
 }
@@ -217,7 +266,7 @@ void StateExpander::add_listed_outcomes(const FluentSet& fluents, Expansion& e) 
 
 // The answers of the actions with computed outcomes, grouped by ground action.
 std::map<StateExpander::GroundAction, std::vector<const kb::Value*>>
-StateExpander::computed_outcomes(const FluentSet& fluents) const {
+StateExpander::computed_outcomes(Fluents fluents) const {
   std::map<GroundAction, std::vector<const kb::Value*>> out;
   for (const kb::Value& t : answers_->terms) {
     const kb::Symbol functor = c_.engine.symbol(t.name());
@@ -242,7 +291,7 @@ StateExpander::computed_outcomes(const FluentSet& fluents) const {
 
 // An answer with a non-constant argument that is not a computed action's: a listed action's or a
 // derived predicate's.
-void StateExpander::fail_on_term(const kb::Value& t, const FluentSet& fluents) const {
+void StateExpander::fail_on_term(const kb::Value& t, Fluents fluents) const {
   const kb::Symbol functor = c_.engine.symbol(t.name());
   std::optional<std::size_t> listed_k;
   if (auto listed = c_.symbols.listed_action.find(functor.handle());
@@ -274,7 +323,7 @@ void StateExpander::fail_on_term(const kb::Value& t, const FluentSet& fluents) c
                         describe(fluents) + ")");
 }
 
-void StateExpander::add_computed_outcomes(const FluentSet& fluents, const GroundAction& ground,
+void StateExpander::add_computed_outcomes(Fluents fluents, const GroundAction& ground,
                                           const std::vector<const kb::Value*>& rows, Expansion& e) {
   const auto& [k, params] = ground;
   const ActionSchema& a = d_.actions[k];
@@ -296,7 +345,9 @@ void StateExpander::add_computed_outcomes(const FluentSet& fluents, const Ground
     total += p;
     std::vector<AtomId> add = effect_atoms(o.args()[1], a, action);
     std::vector<AtomId> del = effect_atoms(o.args()[2], a, action);
-    add_transition(e, action, apply(fluents, add, del), p);
+    const std::size_t begin = e.next_atoms.size();
+    apply(fluents, add, del, e.next_atoms);
+    add_transition(e, action, begin, p);
   }
   if (std::abs(total - 1.0) > 1e-9)
     throw DomainError(a.outcome_generator->start,
@@ -322,26 +373,30 @@ double StateExpander::probability_of(const kb::Value& prob, const ActionSchema& 
   return p;
 }
 
-// The fluents after an outcome: `del` removed, `add` added.
-FluentSet StateExpander::apply(const FluentSet& fluents, std::vector<AtomId>& add,
-                               std::vector<AtomId>& del) {
+// The fluents kept are sorted already (a state's are): each added atom is put in its place.
+void StateExpander::apply(Fluents fluents, std::vector<AtomId>& add, std::vector<AtomId>& del,
+                          std::vector<AtomId>& out) {
   std::sort(del.begin(), del.end());
-  FluentSet next;
-  next.reserve(fluents.size() + add.size());
+  const std::size_t begin = out.size();
   for (AtomId a : fluents)
-    if (!std::binary_search(del.begin(), del.end(), a)) next.push_back(a);
-  next.insert(next.end(), add.begin(), add.end());
-  std::sort(next.begin(), next.end());
-  next.erase(std::unique(next.begin(), next.end()), next.end());
-  return next;
+    if (!std::binary_search(del.begin(), del.end(), a)) out.push_back(a);
+  for (const AtomId a : add) {
+    const auto at =
+        std::lower_bound(out.begin() + static_cast<std::ptrdiff_t>(begin), out.end(), a);
+    if (at == out.end() || *at != a) out.insert(at, a);
+  }
 }
 
 // A successor with R(s, a, s'); an outcome of probability 0 is no transition.
-void StateExpander::add_transition(Expansion& e, AtomId action, FluentSet next, double probability,
-                                   double effect_reward) const {
-  if (probability == 0.0) return;
+void StateExpander::add_transition(Expansion& e, AtomId action, std::size_t begin,
+                                   double probability, double effect_reward) const {
+  if (probability == 0.0) {
+    e.next_atoms.resize(begin);
+    return;
+  }
   const double reward = effect_reward + action_reward(action);
-  e.successors.push_back({action, std::move(next), probability, reward});
+  e.successors.push_back(
+      {action, static_cast<std::uint32_t>(e.next_atoms.size() - begin), probability, reward});
 }
 
 // R(s, a, s') of the action rewards whose pattern matches the ground action and whose condition
@@ -387,7 +442,7 @@ bool StateExpander::matches(const std::vector<TemplateTerm>& pattern,
 
 // ---- atoms -------------------------------------------------------------------------------------
 
-std::string StateExpander::describe(const FluentSet& fluents) const {
+std::string StateExpander::describe(Fluents fluents) const {
   return to_string(model::StateDescription(fluents), c_.states);
 }
 
@@ -395,14 +450,10 @@ std::string StateExpander::action_name(std::size_t k, const std::vector<Constant
   return c_.actions.to_string(c_.actions.id({d_.actions[k].predicate, args}));
 }
 
-// Id of a computed state atom; `what` says where it came from for the error.
-AtomId StateExpander::atom_id(PredicateId p, const std::vector<ConstantId>& args,
-                              const SourceLocation& at, const std::string& what) const {
-  try {
-    return c_.states.id({p, args});
-  } catch (const model::VocabularyError& e) {
-    throw DomainError(at, what + " is ill-typed: " + e.what());
-  }
+AtomId StateExpander::action_id(PredicateId predicate, std::span<const ConstantId> args) const {
+  atom_.predicate = predicate;
+  atom_.arguments.assign(args.begin(), args.end());
+  return c_.actions.id(atom_);
 }
 
 AtomId StateExpander::instantiate(const AtomTemplate& t,
@@ -420,7 +471,7 @@ AtomId StateExpander::instantiate(const AtomTemplate& t,
                                         " is not bound by the precondition");
     args.push_back(it->second);
   }
-  return atom_id(t.predicate, args, t.location, "effect atom of " + action);
+  return atom_id(t.predicate, args, t.location, [&] { return "effect atom of " + action; });
 }
 
 // An effect atom of a listed outcome, its slots bound to the ground action's `args`.
@@ -429,8 +480,9 @@ AtomId StateExpander::instantiate(const SlotAtom& t, const ConstantId* args, Ato
     throw DomainError(t.source->location, "variable " + t.unbound + " of " +
                                               c_.actions.to_string(action) +
                                               " is not bound by the precondition");
-  model::Atom atom{t.source->predicate, {}};
-  atom.arguments.reserve(t.slots.size());
+  model::Atom& atom = atom_;
+  atom.predicate = t.source->predicate;
+  atom.arguments.clear();
   for (std::size_t i = 0; i < t.slots.size(); ++i)
     atom.arguments.push_back(t.slots[i] == npos ? t.source->arguments[i].constant
                                                 : args[t.slots[i]]);
@@ -468,9 +520,9 @@ std::vector<AtomId> StateExpander::effect_atoms(const kb::Value& list, const Act
                               atom.to_string() + ": '" + x.to_string() + "' is not a constant");
       args.push_back(*c);
     }
-    out.push_back(
-        atom_id(*p, args, a.outcome_generator->start,
-                "outcome atom " + atom.to_string() + " of " + c_.actions.to_string(action_id)));
+    out.push_back(atom_id(*p, args, a.outcome_generator->start, [&] {
+      return "outcome atom " + atom.to_string() + " of " + c_.actions.to_string(action_id);
+    }));
   }
   return out;
 }

@@ -7,10 +7,12 @@
 // would, whichever thread expanded them. Also the initial states the search starts from.
 
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <map>
 #include <memory>
 #include <set>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -46,8 +48,8 @@ struct SearchContext {
 /// them.
 struct Expansion {
   struct Successor {
-    AtomId action;  ///< in the action Herbrand base
-    FluentSet next;
+    AtomId action;        ///< in the action Herbrand base
+    std::uint32_t atoms;  ///< its fluent set: the next `atoms` of next_atoms
     double probability;
     double reward;
   };
@@ -56,8 +58,13 @@ struct Expansion {
   bool goal = false;
   bool terminal = false;
   std::vector<Successor> successors;
+  /// The successors' fluent sets one after another, in their order.
+  std::vector<AtomId> next_atoms;
   /// Raised while expanding the state, after the successors above: reported when committed.
   std::exception_ptr error;
+
+  /// Empty, as a new one, but keeping the memory of its arrays for the next state.
+  void clear();
 };
 
 /// Records expansion `e` of state s: its description, then its successors (interned in order,
@@ -81,7 +88,7 @@ class StateExpander {
   /// outcomes that are not determined by the ground action or whose probabilities do not sum to
   /// 1: DomainError; a kb::Error translated by the context's messages) gets it as its
   /// Expansion::error and is the last one in `out`.
-  void expand(const std::vector<const FluentSet*>& fluents, std::vector<Expansion>& out);
+  void expand(std::span<const Fluents> fluents, std::vector<Expansion>& out);
 
   /// States checked against every constraint: expanded states x constraints.
   std::size_t constraint_checks() const { return constraint_checks_; }
@@ -105,40 +112,62 @@ class StateExpander {
     std::vector<SlotAtom> add, del;
   };
   using GroundAction = std::pair<std::size_t, std::vector<ConstantId>>;
+  // What an answer's predicate is to the search (KbSymbols' maps in one), with the index its map
+  // gives; and the constraint that it says is violated, if any.
+  struct AnswerRole {
+    enum class Kind : std::uint8_t {
+      other,
+      when,
+      goal,
+      action_reward,
+      terminal,
+      reward,
+      listed,
+      derived
+    };
+    Kind kind = Kind::other;
+    std::size_t index = 0;
+    std::size_t violated = static_cast<std::size_t>(-1);
+  };
 
-  void expand_one(const FluentSet& fluents, const kb::StateAnswers& answers, Expansion& e);
-  void put_ground_atoms(const FluentSet& fluents);
-  void check_constraints(const FluentSet& fluents) const;
-  void read_state(const FluentSet& fluents, Expansion& e);
-  std::vector<ConstantId> constants_of(const kb::GroundAtom& g, const FluentSet& fluents) const;
-  bool read_reward_or_terminal(const kb::GroundAtom& g, const FluentSet& fluents, Expansion& e);
+  void expand_one(Fluents fluents, const kb::StateAnswers& answers, Expansion& e);
+  void check_constraints(Fluents fluents) const;
+  void read_state(Fluents fluents, Expansion& e);
+  /// The arguments of g as constants, in a buffer reused by the next call.
+  const std::vector<ConstantId>& constants_of(const kb::GroundAtom& g, Fluents fluents);
   double action_reward(AtomId action) const;
   static bool matches(const std::vector<TemplateTerm>& pattern,
                       const std::vector<ConstantId>& args);
-  void add_listed_outcomes(const FluentSet& fluents, Expansion& e);
-  std::map<GroundAction, std::vector<const kb::Value*>> computed_outcomes(
-      const FluentSet& fluents) const;
-  [[noreturn]] void fail_on_term(const kb::Value& t, const FluentSet& fluents) const;
-  void add_computed_outcomes(const FluentSet& fluents, const GroundAction& action,
+  void add_listed_outcomes(Fluents fluents, Expansion& e);
+  std::map<GroundAction, std::vector<const kb::Value*>> computed_outcomes(Fluents fluents) const;
+  [[noreturn]] void fail_on_term(const kb::Value& t, Fluents fluents) const;
+  void add_computed_outcomes(Fluents fluents, const GroundAction& action,
                              const std::vector<const kb::Value*>& rows, Expansion& e);
   double probability_of(const kb::Value& prob, const ActionSchema& a, AtomId action) const;
-  static FluentSet apply(const FluentSet& fluents, std::vector<AtomId>& add,
-                         std::vector<AtomId>& del);
-  /// `effect_reward`: R(s, a, s') of the outcome's own `reward` statements.
-  void add_transition(Expansion& e, AtomId action, FluentSet next, double probability,
+  /// Appends the fluents after an outcome to `out`: `del` removed, `add` added.
+  static void apply(Fluents fluents, std::vector<AtomId>& add, std::vector<AtomId>& del,
+                    std::vector<AtomId>& out);
+  /// The successor whose fluents are e.next_atoms from `begin` on. `effect_reward`: R(s, a, s')
+  /// of the outcome's own `reward` statements.
+  void add_transition(Expansion& e, AtomId action, std::size_t begin, double probability,
                       double effect_reward = 0.0) const;
-  void add_effect_outcomes(const FluentSet& fluents, std::size_t k, const ConstantId* args,
-                           Expansion& e);
-  void record_condition(const kb::GroundAtom& g, std::size_t k, const FluentSet& fluents);
-  void add_listed(std::size_t k, const std::vector<ConstantId>& args, const FluentSet& fluents);
+  void add_effect_outcomes(Fluents fluents, std::size_t k, const ConstantId* args, Expansion& e);
+  void record_condition(const kb::GroundAtom& g, std::size_t k, Fluents fluents);
+  void add_listed(std::size_t k, const std::vector<ConstantId>& args, Fluents fluents);
   void sort_listed();
   void prepare();
+  void make_roles();
+  const AnswerRole& role_of(std::uintptr_t handle) const;
   void compile_listed_outcomes();
 
-  std::string describe(const FluentSet& fluents) const;
+  std::string describe(Fluents fluents) const;
   std::string action_name(std::size_t k, const std::vector<ConstantId>& args) const;
-  AtomId atom_id(PredicateId p, const std::vector<ConstantId>& args, const SourceLocation& at,
-                 const std::string& what) const;
+  /// `what()` says where the atom came from, for the error.
+  template <class What>
+  AtomId atom_id(PredicateId p, std::span<const ConstantId> args, const SourceLocation& at,
+                 const What& what) const;
+  /// The id of ground action `predicate(args)`.
+  AtomId action_id(PredicateId predicate, std::span<const ConstantId> args) const;
   AtomId instantiate(const AtomTemplate& t, const std::map<std::string, ConstantId>& binding,
                      const std::string& action) const;
   AtomId instantiate(const SlotAtom& t, const ConstantId* args, AtomId action) const;
@@ -170,6 +199,11 @@ class StateExpander {
   std::vector<std::size_t> batch_ends_;
   std::vector<kb::StateAnswers> batch_answers_;
   std::vector<AtomId> add_, del_;  // reused scratch of one outcome
+  std::vector<ConstantId> args_;   // of constants_of
+  std::unordered_map<std::uintptr_t, AnswerRole> roles_;
+  mutable std::uintptr_t last_handle_ = 0;  // the last role looked up, as answers come in runs
+  mutable const AnswerRole* last_role_ = nullptr;
+  mutable model::Atom atom_;  // reused for the look-up of an atom's id
 };
 
 }  // namespace rmdp::domain

@@ -16,11 +16,24 @@ constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
 
 }  // namespace
 
+void Expansion::clear() {
+  description.clear();
+  reward = 0.0;
+  goal = false;
+  terminal = false;
+  successors.clear();
+  next_atoms.clear();
+  error = nullptr;
+}
+
 void commit(StateSpace& space, std::size_t s, Expansion& e) {
   if (e.terminal) space.set_terminal(s);
-  space.set_state(s, std::move(e.description), e.reward, e.goal);
-  for (Expansion::Successor& t : e.successors)
-    space.add_transition(s, {t.action, space.intern(std::move(t.next)), t.probability, t.reward});
+  space.set_state(s, e.description, e.reward, e.goal);
+  const AtomId* next = e.next_atoms.data();
+  for (const Expansion::Successor& t : e.successors) {
+    space.add_transition(s, {t.action, space.intern({next, t.atoms}), t.probability, t.reward});
+    next += t.atoms;
+  }
   if (e.error) std::rethrow_exception(e.error);
 }
 
@@ -107,12 +120,11 @@ void StateExpander::add_initial_states(StateSpace& space) {
 
 // ---- a batch of states -------------------------------------------------------------------------
 
-void StateExpander::expand(const std::vector<const FluentSet*>& fluents,
-                           std::vector<Expansion>& out) {
+void StateExpander::expand(std::span<const Fluents> fluents, std::vector<Expansion>& out) {
   batch_ends_.clear();
   std::size_t n = 0;
-  for (const FluentSet* f : fluents) {
-    for (AtomId id : *f) {
+  for (const Fluents f : fluents) {
+    for (AtomId id : f) {
       auto it = ground_.find(id);
       if (it == ground_.end()) {
         const model::Atom atom = c_.states.atom(id);
@@ -139,9 +151,9 @@ void StateExpander::expand(const std::vector<const FluentSet*>& fluents,
   out.resize(std::min(fluents.size(), answered + (error ? 1 : 0)));
   for (std::size_t i = 0; i < answered; ++i) {
     Expansion& e = out[i];
-    e = Expansion{};
+    e.clear();
     try {
-      expand_one(*fluents[i], batch_answers_[i], e);
+      expand_one(fluents[i], batch_answers_[i], e);
     } catch (...) {
       e.error = std::current_exception();
       out.resize(i + 1);
@@ -150,12 +162,12 @@ void StateExpander::expand(const std::vector<const FluentSet*>& fluents,
   }
   if (error) {
     Expansion& e = out[answered];
-    e = Expansion{};
+    e.clear();
     try {
       try {
         std::rethrow_exception(error);
       } catch (const kb::Error& k) {
-        c_.messages.rethrow(k, "state " + describe(*fluents[answered]));
+        c_.messages.rethrow(k, "state " + describe(fluents[answered]));
       }
     } catch (...) {
       e.error = std::current_exception();

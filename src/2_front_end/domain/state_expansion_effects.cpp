@@ -15,8 +15,7 @@ namespace rmdp::domain {
 // An answer of action k's when conditions: the ground action, the condition's number J among the
 // action's (-1: the ground action is allowed, whatever its conditions), and the forall binding
 // for which condition J holds.
-void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t k,
-                                     const FluentSet& fluents) {
+void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t k, Fluents fluents) {
   const std::size_t bound =
       d_.actions[k].parameters.size() + c_.program.effect_variables.at(k).size();
   const std::int64_t number = g.args[bound].as_integer();
@@ -45,18 +44,21 @@ void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t k,
 // The outcomes of the effect trees, merged by successor state: the model holds one R(s, a, s'), so
 // outcomes that reach one state with different rewards pay their expected reward (the values of
 // every policy are unchanged; only the spread of the reward is lost).
-void StateExpander::add_effect_outcomes(const FluentSet& fluents, std::size_t k,
-                                        const ConstantId* args, Expansion& e) {
+void StateExpander::add_effect_outcomes(Fluents fluents, std::size_t k, const ConstantId* args,
+                                        Expansion& e) {
   const ActionSchema& a = d_.actions[k];
   const std::size_t m = a.parameters.size();
-  const AtomId action = c_.actions.id({a.predicate, std::vector<ConstantId>(args, args + m)});
+  const AtomId action = action_id(a.predicate, {args, m});
   effect_binding_.assign(args, args + m + c_.program.effect_variables.at(k).size());
   effect_outcomes_.clear();
   effects_.outcomes(k, effect_binding_, action, effect_outcomes_);
   std::vector<std::tuple<FluentSet, double, double>> successors;  // s', reward, probability
   successors.reserve(effect_outcomes_.size());
-  for (EffectOutcome& o : effect_outcomes_)
-    successors.emplace_back(apply(fluents, o.add, o.del), o.reward, o.probability);
+  for (EffectOutcome& o : effect_outcomes_) {
+    FluentSet next;
+    apply(fluents, o.add, o.del, next);
+    successors.emplace_back(std::move(next), o.reward, o.probability);
+  }
   std::sort(successors.begin(), successors.end());
   for (std::size_t i = 0; i < successors.size();) {
     auto& [next, reward, probability] = successors[i];
@@ -68,7 +70,9 @@ void StateExpander::add_effect_outcomes(const FluentSet& fluents, std::size_t k,
       weighted += std::get<2>(successors[j]) * std::get<1>(successors[j]);
       same_reward = same_reward && std::get<1>(successors[j]) == reward;
     }
-    add_transition(e, action, std::move(next), total, same_reward ? reward : weighted / total);
+    const std::size_t begin = e.next_atoms.size();
+    e.next_atoms.insert(e.next_atoms.end(), next.begin(), next.end());
+    add_transition(e, action, begin, total, same_reward ? reward : weighted / total);
     i = j;
   }
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 #include <unordered_set>
 #include <utility>
@@ -26,46 +27,77 @@ std::string describe_bytes(std::uint64_t n) {
   return out.str();
 }
 
-std::size_t StateSpace::intern(FluentSet fluents) {
-  auto [it, fresh] = index_.emplace(std::move(fluents), fluent_sets_.size());
-  if (fresh) {
-    if (fluent_sets_.size() >= max_states_) {
-      index_.erase(it);
-      throw DomainError(
-          domain_location_,
-          "more than " + std::to_string(max_states_) +
-              " reachable states (CompileOptions::max_states); the states found need about " +
-              describe_bytes(estimated_bytes()) + " so far");
-    }
-    atom_count_ += it->first.size();
-    fluent_sets_.push_back(&it->first);
-    queue_.push_back(it->second);
-    descriptions_.emplace_back();
-    rewards_.push_back(0.0);
-    goals_.push_back(false);
-    terminals_.push_back(false);
-    transitions_.emplace_back();
+std::uint64_t StateSpace::hash(Fluents fluents) {
+  std::uint64_t h = 0x243f6a8885a308d3ULL ^ fluents.size();
+  for (AtomId a : fluents) {
+    h = (h ^ a) * 0x9e3779b97f4a7c15ULL;
+    h ^= h >> 29;
   }
-  return it->second;
+  h *= 0xd6e8feb86659fd93ULL;
+  return h ^ (h >> 32);
 }
 
-std::size_t StateSpace::next_queued() {
-  const std::size_t s = queue_.front();
-  queue_.pop_front();
+// Twice the slots, every state placed anew by the hash bits its slot keeps.
+void StateSpace::grow_index() {
+  std::vector<std::uint64_t> old = std::move(index_);
+  index_.assign(old.empty() ? 1024 : 2 * old.size(), 0);
+  const std::size_t mask = index_.size() - 1;
+  for (const std::uint64_t slot : old) {
+    if (slot == 0) continue;
+    const std::size_t s = (slot & 0xffffffffULL) - 1;
+    std::size_t i = hash(fluents(s)) & mask;
+    while (index_[i] != 0) i = (i + 1) & mask;
+    index_[i] = slot;
+  }
+}
+
+std::size_t StateSpace::intern(Fluents fluents) {
+  if (2 * (size() + 1) > index_.size()) grow_index();
+  const std::uint64_t h = hash(fluents);
+  const std::uint64_t tag = h & ~0xffffffffULL;
+  const std::size_t mask = index_.size() - 1;
+  std::size_t i = h & mask;
+  for (; index_[i] != 0; i = (i + 1) & mask) {
+    if ((index_[i] & ~0xffffffffULL) != tag) continue;
+    const std::size_t s = (index_[i] & 0xffffffffULL) - 1;
+    const Fluents known = this->fluents(s);
+    if (std::equal(known.begin(), known.end(), fluents.begin(), fluents.end())) return s;
+  }
+  const std::size_t s = size();
+  if (s >= max_states_)
+    throw DomainError(
+        domain_location_,
+        "more than " + std::to_string(max_states_) +
+            " reachable states (CompileOptions::max_states); the states found need about " +
+            describe_bytes(estimated_bytes()) + " so far");
+  if (s >= 0xffffffffULL) throw DomainError(domain_location_, "more than 2^32 - 1 states");
+  index_[i] = tag | (s + 1);
+  atoms_.insert(atoms_.end(), fluents.begin(), fluents.end());
+  atom_offset_.push_back(atoms_.size());
+  atom_count_ += fluents.size();
+  descriptions_.emplace_back();
+  rewards_.push_back(0.0);
+  goals_.push_back(false);
+  terminals_.push_back(false);
+  edge_count_.push_back(0);
   return s;
 }
 
-void StateSpace::set_state(std::size_t s, std::vector<AtomId> description, double reward,
+void StateSpace::set_state(std::size_t s, std::span<const AtomId> description, double reward,
                            bool goal) {
-  atom_count_ += description.size() - fluent_sets_[s]->size();  // the derived atoms
+  atom_count_ += description.size() - fluents(s).size();  // the derived atoms
   descriptions_[s] = model::StateDescription(description);
   rewards_[s] = reward;
   goals_[s] = goal;
 }
 
 void StateSpace::add_transition(std::size_t s, const Transition& t) {
-  transitions_[s].push_back(
-      {t.action, static_cast<std::uint32_t>(t.next), t.probability, t.reward});
+  if (s < last_edge_state_)
+    throw std::logic_error("StateSpace::add_transition: state " + std::to_string(s) +
+                           " after state " + std::to_string(last_edge_state_));
+  last_edge_state_ = s;
+  edges_.push_back({t.action, static_cast<std::uint32_t>(t.next), t.probability, t.reward});
+  ++edge_count_[s];
   ++transition_count_;
 }
 
@@ -87,11 +119,12 @@ std::uint64_t StateSpace::estimated_bytes(std::size_t expanded) const {
 }
 
 void StateSpace::release() {
-  fluent_sets_ = {};
+  atoms_ = {};
+  atom_offset_ = {};
   index_ = {};
-  queue_ = {};
   descriptions_ = {};
-  transitions_ = {};
+  edges_ = {};
+  edge_count_ = {};
 }
 
 namespace {
@@ -109,29 +142,60 @@ void return_free_memory() {
 void StateSpace::check_dead_ends(const Domain& d, const model::HerbrandBase& states) const {
   // A state that is neither a goal nor terminal needs an allowed action (Section 2); the model
   // would refuse it later, naming only a state number.
-  for (std::size_t s = 0; s < fluent_sets_.size(); ++s)
-    if (!goals_[s] && !terminals_[s] && transitions_[s].empty())
+  for (std::size_t s = 0; s < size(); ++s)
+    if (!goals_[s] && !terminals_[s] && edge_count_[s] == 0)
       throw DomainError(d.goal ? d.goal->start : d.location,
                         "the reachable state " +
-                            to_string(model::StateDescription(*fluent_sets_[s]), states) +
+                            to_string(model::StateDescription(fluents(s)), states) +
                             " is not a goal, and no action is allowed in it (no precondition "
                             "holds there): make it a goal, declare it `terminal`, or "
                             "allow an action in it");
 }
 
-// State s's pairs and outcomes, appended to d's CSR arrays: its transitions ordered by (action,
-// next state) in a stable sort, equal next states of one action merged by adding their
-// probabilities in the order found (as TabularRmdpBuilder does).
+// The action atoms of the transitions, sorted: marked in a bit per atom of the action Herbrand
+// base when it is small enough, else gathered in a hash set.
+std::vector<AtomId> StateSpace::used_actions(std::size_t action_atoms) const {
+  std::vector<AtomId> out;
+  if (action_atoms <= (std::size_t{1} << 26)) {
+    std::vector<bool> used(action_atoms, false);
+    for (const Edge& t : edges_) used[t.action] = true;
+    for (std::size_t a = 0; a < action_atoms; ++a)
+      if (used[a]) out.push_back(static_cast<AtomId>(a));
+    return out;
+  }
+  std::unordered_set<AtomId> used;
+  for (const Edge& t : edges_) used.insert(t.action);
+  out.assign(used.begin(), used.end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// State s's pairs and outcomes, appended to d's CSR arrays: its transitions (taken from the front
+// of edges_ into `row`) ordered by (action, next state) in a stable sort, equal next states of
+// one action merged by adding their probabilities in the order found (as TabularRmdpBuilder
+// does).
 void StateSpace::add_pairs(std::size_t s, std::span<const AtomId> action_atoms, bool per_transition,
-                           model::TabularRmdpData& d) {
-  std::vector<Edge>& row = transitions_[s];
+                           std::vector<Edge>& row, model::TabularRmdpData& d) {
+  row.assign(edges_.begin(), edges_.begin() + edge_count_[s]);
+  edges_.erase(edges_.begin(), edges_.begin() + edge_count_[s]);
   for (Edge& e : row)
     e.action =
         static_cast<AtomId>(std::lower_bound(action_atoms.begin(), action_atoms.end(), e.action) -
                             action_atoms.begin());
-  std::stable_sort(row.begin(), row.end(), [](const Edge& x, const Edge& y) {
+  const auto before = [](const Edge& x, const Edge& y) {
     return std::tie(x.action, x.next) < std::tie(y.action, y.next);
-  });
+  };
+  if (row.size() <= 32) {
+    // An insertion sort: stable, and without the buffer std::stable_sort allocates.
+    for (std::size_t i = 1; i < row.size(); ++i) {
+      const Edge e = row[i];
+      std::size_t j = i;
+      for (; j > 0 && before(e, row[j - 1]); --j) row[j] = row[j - 1];
+      row[j] = e;
+    }
+  } else {
+    std::stable_sort(row.begin(), row.end(), before);
+  }
   for (std::size_t i = 0; i < row.size();) {
     const ActionId a = row[i].action;
     d.pair_action.push_back(a);
@@ -144,7 +208,6 @@ void StateSpace::add_pairs(std::size_t s, std::span<const AtomId> action_atoms, 
     d.outcome_offset.push_back(d.outcome_state.size());
   }
   d.pair_offset.push_back(d.pair_action.size());
-  row = {};
 }
 
 model::TabularRmdp StateSpace::build(const Domain& d,
@@ -152,20 +215,14 @@ model::TabularRmdp StateSpace::build(const Domain& d,
                                      const std::shared_ptr<const model::HerbrandBase>& actions,
                                      CompileStatistics& statistics) {
   check_dead_ends(d, *states);
-  const std::size_t n = fluent_sets_.size();
-  std::unordered_set<AtomId> used;
-  bool per_transition = false;
-  for (const auto& row : transitions_)
-    for (const Edge& t : row) {
-      used.insert(t.action);
-      per_transition = per_transition || t.reward != 0.0;
-    }
-  std::vector<AtomId> action_atoms(used.begin(), used.end());
-  std::sort(action_atoms.begin(), action_atoms.end());
+  const std::size_t n = size();
+  const bool per_transition =
+      std::any_of(edges_.begin(), edges_.end(), [](const Edge& t) { return t.reward != 0.0; });
+  const std::vector<AtomId> action_atoms = used_actions(actions->size());
   // The search's index is no longer needed: free it before the model's arrays grow.
-  fluent_sets_ = {};
+  atoms_ = {};
+  atom_offset_ = {};
   index_ = {};
-  queue_ = {};
   return_free_memory();
 
   model::TabularRmdpData m;
@@ -179,11 +236,13 @@ model::TabularRmdp StateSpace::build(const Domain& d,
   m.outcome_state.reserve(transition_count_);
   m.outcome_probability.reserve(transition_count_);
   if (per_transition) m.outcome_reward.reserve(transition_count_);
+  std::vector<Edge> row;
   for (std::size_t s = 0; s < n; ++s) {
-    add_pairs(s, action_atoms, per_transition, m);
+    add_pairs(s, action_atoms, per_transition, row, m);
     if (s % 65536 == 65535) return_free_memory();
   }
-  transitions_ = {};
+  edges_ = {};
+  edge_count_ = {};
   return_free_memory();
   m.state_reward = std::move(rewards_);
   m.goal = goals_;

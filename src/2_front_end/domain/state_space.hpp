@@ -2,15 +2,12 @@
 // The states a compilation's breadth-first search has found, their transitions and b0, with the
 // memory they take by CompileMemoryModel; and the TabularRmdp made from them at the end.
 
-#include <boost/container_hash/hash.hpp>
-
 #include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <memory>
 #include <span>
 #include <string>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -23,9 +20,8 @@ namespace rmdp::domain {
 
 /// Fluent sets are the identity of a state: sorted atom ids.
 using FluentSet = std::vector<AtomId>;
-struct FluentSetHash {
-  std::size_t operator()(const FluentSet& s) const { return boost::hash_range(s.begin(), s.end()); }
-};
+/// A fluent set held elsewhere (by the state space, a batch, an expansion).
+using Fluents = std::span<const AtomId>;
 
 struct Transition {
   AtomId action;  ///< in the action Herbrand base
@@ -43,14 +39,18 @@ class StateSpace {
   StateSpace(std::size_t max_states, SourceLocation domain_location)
       : max_states_(max_states), domain_location_(std::move(domain_location)) {}
 
-  /// The state of `fluents`, queued for expansion when it is new. Throws DomainError beyond
-  /// max_states, with the memory the states found need.
-  std::size_t intern(FluentSet fluents);
-  bool has_queued() const { return !queue_.empty(); }
-  std::size_t next_queued();
+  /// The state of `fluents` (sorted, distinct), queued for expansion when it is new. Throws
+  /// DomainError beyond max_states, with the memory the states found need.
+  std::size_t intern(Fluents fluents);
+  /// The queue is the states in the order found: those not yet handed out by next_queued.
+  bool has_queued() const { return next_queued_ < size(); }
+  std::size_t next_queued() { return next_queued_++; }
 
   std::size_t size() const { return goals_.size(); }
-  const FluentSet& fluents(std::size_t s) const { return *fluent_sets_[s]; }
+  /// Valid until the next intern of a new state.
+  Fluents fluents(std::size_t s) const {
+    return {atoms_.data() + atom_offset_[s], atom_offset_[s + 1] - atom_offset_[s]};
+  }
   bool is_goal(std::size_t s) const { return goals_[s]; }
   /// Whether a terminal condition holds in state s (set while it is expanded).
   bool is_terminal(std::size_t s) const { return terminals_[s]; }
@@ -59,7 +59,9 @@ class StateSpace {
 
   /// What the state query says of state s: its description (fluents and derived atoms, sorted),
   /// R(s) and whether it is a goal.
-  void set_state(std::size_t s, std::vector<AtomId> description, double reward, bool goal);
+  void set_state(std::size_t s, std::span<const AtomId> description, double reward, bool goal);
+  /// The transitions of a state are added after those of every state with a lower number (as
+  /// the search expands them), else std::logic_error.
   void add_transition(std::size_t s, const Transition& t);
   void add_initial(std::size_t s, double probability);
 
@@ -92,20 +94,33 @@ class StateSpace {
     double reward;
   };
   void check_dead_ends(const Domain& domain, const model::HerbrandBase& states) const;
+  std::vector<AtomId> used_actions(std::size_t action_atoms) const;
   void add_pairs(std::size_t s, std::span<const AtomId> action_atoms, bool per_transition,
-                 model::TabularRmdpData& d);
+                 std::vector<Edge>& row, model::TabularRmdpData& d);
+  static std::uint64_t hash(Fluents fluents);
+  void grow_index();
 
   std::size_t max_states_;
   SourceLocation domain_location_;
-  std::unordered_map<FluentSet, std::size_t, FluentSetHash> index_;
-  // The keys of index_ (its nodes never move): each fluent set is held once.
-  std::vector<const FluentSet*> fluent_sets_;
-  std::deque<std::size_t> queue_;
+  // The fluent sets of the states, one after another: state s holds
+  // atoms_[atom_offset_[s], atom_offset_[s + 1]).
+  std::vector<AtomId> atoms_;
+  std::vector<std::size_t> atom_offset_{0};
+  // Open addressing with linear probing, at most half full: per slot, the upper 32 bits of the
+  // fluent set's hash and its state number + 1 (0: an empty slot). No allocation per state, and
+  // a mismatch is mostly told by the hash bits without reading the atoms.
+  std::vector<std::uint64_t> index_;
+  std::size_t next_queued_ = 0;
   std::vector<model::StateDescription> descriptions_;
   std::vector<double> rewards_;
   std::vector<bool> goals_;
   std::vector<bool> terminals_;
-  std::vector<std::vector<Edge>> transitions_;
+  // The transitions in the order of their states (the order they are added): state s has
+  // edge_count_[s] of them. A deque grows without moving them and is consumed from its front
+  // when the model is built, freeing its blocks as it goes.
+  std::deque<Edge> edges_;
+  std::vector<std::uint32_t> edge_count_;
+  std::size_t last_edge_state_ = 0;
   std::vector<double> initial_;
   std::uint64_t atom_count_ = 0, transition_count_ = 0;
 };

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <stdexcept>
+
 #include "../../../src/2_front_end/domain/state_space.hpp"
 #include "rmdp/1_model/model/model_error.hpp"
 #include "support/small_models.hpp"
@@ -14,16 +16,16 @@ namespace {
 struct Search {
   test::ChainVocabulary v{3};
   domain::Domain d;
-  domain::StateSpace space{100, {}};
+  domain::StateSpace space{10000, {}};
   std::size_t s0 = 0, s1 = 0, s2 = 0;
 
   Search() {
     d.discount = 0.9;
     d.horizon = 20;
-    s0 = space.intern({v.states->id({v.at, {0}})});
+    s0 = space.intern(domain::FluentSet{v.states->id({v.at, {0}})});
     space.add_initial(s0, 1.0);
-    s1 = space.intern({v.states->id({v.at, {1}})});
-    s2 = space.intern({v.states->id({v.at, {2}})});
+    s1 = space.intern(domain::FluentSet{v.states->id({v.at, {1}})});
+    s2 = space.intern(domain::FluentSet{v.states->id({v.at, {2}})});
     for (const std::size_t s : {s0, s1, s2})
       space.set_state(s, space.fluents(s), s == s2 ? 1.0 : 0.0, s == s2);
   }
@@ -38,13 +40,43 @@ TEST_CASE("the state space numbers fluent sets in the order found and keeps each
   CHECK(search.s0 == 0);
   CHECK(search.s1 == 1);
   CHECK(search.s2 == 2);
-  const domain::FluentSet* first = &space.fluents(0);
-  CHECK(space.intern(space.fluents(1)) == 1);                 // known: not queued again
-  for (AtomId a = 0; a < 3; ++a) space.intern({a, 100 + a});  // more states: the index grows
-  CHECK(&space.fluents(0) == first);                          // the set did not move
-  CHECK(space.size() == 6);
+  const domain::FluentSet first(space.fluents(0).begin(), space.fluents(0).end());
+  CHECK(space.intern(space.fluents(1)) == 1);  // known: not queued again
+  CHECK(space.size() == 3);
+  // More states than the index's first slots: it grows, and every state keeps its number.
+  for (AtomId a = 0; a < 3000; ++a) CHECK(space.intern(domain::FluentSet{a, 10000 + a}) == 3 + a);
+  CHECK(space.size() == 3003);
+  for (AtomId a = 0; a < 3000; ++a) CHECK(space.intern(domain::FluentSet{a, 10000 + a}) == 3 + a);
+  CHECK(space.intern(domain::FluentSet{}) == 3003);  // the empty set is a state too
+  CHECK(space.intern(domain::FluentSet{}) == 3003);
+  CHECK(space.size() == 3004);
+  const domain::Fluents again = space.fluents(0);
+  CHECK(domain::FluentSet(again.begin(), again.end()) == first);
+  const domain::Fluents later = space.fluents(2999 + 3);
+  CHECK(domain::FluentSet(later.begin(), later.end()) == domain::FluentSet{2999, 12999});
   CHECK(space.next_queued() == 0);
   CHECK(space.next_queued() == 1);
+  CHECK(space.has_queued());
+}
+
+TEST_CASE("the state space stops at max_states with the memory found so far", "[state_space]") {
+  domain::StateSpace space{2, {}};
+  CHECK(space.intern(domain::FluentSet{1}) == 0);
+  CHECK(space.intern(domain::FluentSet{2}) == 1);
+  CHECK(space.intern(domain::FluentSet{1}) == 0);  // a known state is no new one
+  CHECK_THROWS_WITH(space.intern(domain::FluentSet{3}),
+                    Contains("more than 2 reachable states (CompileOptions::max_states)"));
+  CHECK(space.size() == 2);
+}
+
+TEST_CASE("the state space takes a state's transitions after those of the states before it",
+          "[state_space]") {
+  domain::StateSpace space{10, {}};
+  for (AtomId a = 0; a < 3; ++a) space.intern(domain::FluentSet{a});
+  space.add_transition(0, {0, 1, 1.0, 0.0});
+  space.add_transition(2, {0, 1, 1.0, 0.0});
+  CHECK_THROWS_AS(space.add_transition(1, {0, 1, 1.0, 0.0}), std::logic_error);
+  CHECK(space.transitions() == 2);
 }
 
 TEST_CASE("building numbers actions by atom id and merges equal outcomes in the order added",

@@ -50,9 +50,18 @@ AtomId HerbrandBase::id(const Atom& atom) const {
       std::size_t i = 0;
       for (; i < pred.arity(); ++i) {
         const auto& dom = domains_[pred.argument_types[i]];
-        auto it = std::lower_bound(dom.begin(), dom.end(), atom.arguments[i]);
-        if (it == dom.end() || *it != atom.arguments[i]) break;
-        index = index * dom.size() + static_cast<std::size_t>(it - dom.begin());
+        const ConstantId c = atom.arguments[i];
+        std::size_t at = 0;
+        // A type's constants are mostly declared together, so that their ids follow each other.
+        if (!dom.empty() && c >= dom.front() && c - dom.front() < dom.size() &&
+            dom[c - dom.front()] == c) {
+          at = c - dom.front();
+        } else {
+          auto it = std::lower_bound(dom.begin(), dom.end(), c);
+          if (it == dom.end() || *it != c) break;
+          at = static_cast<std::size_t>(it - dom.begin());
+        }
+        index = index * dom.size() + at;
       }
       if (i == pred.arity()) return static_cast<AtomId>(offsets_[atom.predicate] + index);
     }

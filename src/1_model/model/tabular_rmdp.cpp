@@ -202,23 +202,28 @@ void validate_shape(const TabularRmdpData& d) {
   if (d.horizon == 0) fail("horizon H must be at least 1");
 }
 
-// The first state whose description an earlier state has too, with that earlier state; n when
-// the descriptions are distinct. Sorting state numbers (4 bytes a state) rather than hashing the
-// descriptions keeps the check's memory small next to the model's.
+// The first state whose description an earlier state has too, with the first state of that
+// description; n when the descriptions are distinct. The states go into an open-addressing table
+// of state numbers in order (at most 8 bytes a state, no copy of a description), so the first
+// one that finds its description there is the first that repeats one.
 std::pair<StateId, StateId> first_repeated(const std::vector<StateDescription>& descriptions) {
   const auto n = static_cast<StateId>(descriptions.size());
-  std::vector<StateId> order(n);
-  for (StateId s = 0; s < n; ++s) order[s] = s;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](StateId a, StateId b) { return descriptions[a] < descriptions[b]; });
-  std::pair<StateId, StateId> first{n, n};  // (earlier state, repeating state)
-  for (std::size_t i = 1; i < order.size(); ++i) {
-    const std::size_t run = i - 1;  // order[run] is the first of its description (stable sort)
-    if (!(descriptions[order[run]] == descriptions[order[i]])) continue;
-    if (order[i] < first.second) first = {order[run], order[i]};
-    while (i + 1 < order.size() && descriptions[order[i + 1]] == descriptions[order[run]]) ++i;
+  std::size_t slots = 16;
+  while (slots < 2 * static_cast<std::size_t>(n)) slots *= 2;
+  const std::size_t mask = slots - 1;
+  std::vector<StateId> table(slots, 0);  // state + 1; 0 for an empty slot
+  for (StateId s = 0; s < n; ++s) {
+    std::size_t h = descriptions[s].hash();
+    h ^= h >> 29;  // FNV-1a's low bits alone index the table poorly
+    for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+      if (table[i] == 0) {
+        table[i] = s + 1;
+        break;
+      }
+      if (descriptions[table[i] - 1] == descriptions[s]) return {table[i] - 1, s};
+    }
   }
-  return first;
+  return {n, n};
 }
 
 // Descriptions: atoms in range, states pairwise distinct, finite rewards, distinct actions.

@@ -395,8 +395,9 @@ void StateExpander::add_transition(Expansion& e, AtomId action, std::size_t begi
     return;
   }
   const double reward = effect_reward + action_reward(action);
-  e.successors.push_back(
-      {action, static_cast<std::uint32_t>(e.next_atoms.size() - begin), probability, reward});
+  const Fluents next(e.next_atoms.data() + begin, e.next_atoms.size() - begin);
+  e.successors.push_back({action, static_cast<std::uint32_t>(next.size()), StateSpace::hash(next),
+                          probability, reward});
 }
 
 // R(s, a, s') of the action rewards whose pattern matches the ground action and whose condition

@@ -50,6 +50,7 @@ struct Expansion {
   struct Successor {
     AtomId action;        ///< in the action Herbrand base
     std::uint32_t atoms;  ///< its fluent set: the next `atoms` of next_atoms
+    std::uint64_t hash;   ///< of its fluent set (StateSpace::hash), made by the expanding thread
     double probability;
     double reward;
   };

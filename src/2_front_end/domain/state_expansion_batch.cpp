@@ -29,9 +29,12 @@ void Expansion::clear() {
 void commit(StateSpace& space, std::size_t s, Expansion& e) {
   if (e.terminal) space.set_terminal(s);
   space.set_state(s, e.description, e.reward, e.goal);
+  // The index's slots of all successors are asked for first, to be in cache when looked up.
+  for (const Expansion::Successor& t : e.successors) space.prefetch(t.hash);
   const AtomId* next = e.next_atoms.data();
   for (const Expansion::Successor& t : e.successors) {
-    space.add_transition(s, {t.action, space.intern({next, t.atoms}), t.probability, t.reward});
+    space.add_transition(
+        s, {t.action, space.intern({next, t.atoms}, t.hash), t.probability, t.reward});
     next += t.atoms;
   }
   if (e.error) std::rethrow_exception(e.error);

@@ -51,9 +51,8 @@ void StateSpace::grow_index() {
   }
 }
 
-std::size_t StateSpace::intern(Fluents fluents) {
+std::size_t StateSpace::intern(Fluents fluents, std::uint64_t h) {
   if (2 * (size() + 1) > index_.size()) grow_index();
-  const std::uint64_t h = hash(fluents);
   const std::uint64_t tag = h & ~0xffffffffULL;
   const std::size_t mask = index_.size() - 1;
   std::size_t i = h & mask;

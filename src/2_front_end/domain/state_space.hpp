@@ -41,7 +41,15 @@ class StateSpace {
 
   /// The state of `fluents` (sorted, distinct), queued for expansion when it is new. Throws
   /// DomainError beyond max_states, with the memory the states found need.
-  std::size_t intern(Fluents fluents);
+  std::size_t intern(Fluents fluents) { return intern(fluents, hash(fluents)); }
+  /// The same with the set's hash(), as made where the set was.
+  std::size_t intern(Fluents fluents, std::uint64_t hash);
+  /// The hash of a fluent set that the state space's index uses.
+  static std::uint64_t hash(Fluents fluents);
+  /// A hint: the fluent set of this hash will be interned soon.
+  void prefetch(std::uint64_t hash) const {
+    if (!index_.empty()) __builtin_prefetch(&index_[hash & (index_.size() - 1)]);
+  }
   /// The queue is the states in the order found: those not yet handed out by next_queued.
   bool has_queued() const { return next_queued_ < size(); }
   std::size_t next_queued() { return next_queued_++; }
@@ -97,7 +105,6 @@ class StateSpace {
   std::vector<AtomId> used_actions(std::size_t action_atoms) const;
   void add_pairs(std::size_t s, std::span<const AtomId> action_atoms, bool per_transition,
                  std::vector<Edge>& row, model::TabularRmdpData& d);
-  static std::uint64_t hash(Fluents fluents);
   void grow_index();
 
   std::size_t max_states_;

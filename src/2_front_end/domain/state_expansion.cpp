@@ -61,6 +61,7 @@ void StateExpander::prepare() {
   last_listed_.assign(d_.actions.size(), npos);
   compile_listed_outcomes();
   make_roles();
+  make_lookups();
 }
 
 // ---- one state ---------------------------------------------------------------------------------
@@ -160,6 +161,64 @@ void StateExpander::make_roles() {
   for (const auto& [h, index] : sym.violated) roles_[h].violated = index;
 }
 
+// The look-ups made per answer and per outcome, as tables: the integer constants when their range
+// is dense, the ids of the actions without parameters, and per one-slot effect atom its ids.
+void StateExpander::make_lookups() {
+  const auto& integers = c_.symbols.integer_constant;
+  if (!integers.empty()) {
+    std::int64_t low = integers.begin()->first, high = low;
+    for (const auto& [value, c] : integers) {
+      low = std::min(low, value);
+      high = std::max(high, value);
+    }
+    const auto range = static_cast<std::uint64_t>(high) - static_cast<std::uint64_t>(low);
+    if (range < 4 * integers.size() + 64) {
+      integer_base_ = low;
+      integer_constant_.assign(range + 1, std::numeric_limits<ConstantId>::max());
+      for (const auto& [value, c] : integers)
+        integer_constant_[static_cast<std::uint64_t>(value) - static_cast<std::uint64_t>(low)] = c;
+    }
+  }
+  action_ids_.assign(d_.actions.size(), std::numeric_limits<AtomId>::max());
+  for (std::size_t k = 0; k < d_.actions.size(); ++k) try {
+      if (d_.actions[k].parameters.empty()) action_ids_[k] = action_id(d_.actions[k].predicate, {});
+    } catch (const model::VocabularyError&) {
+      // Left to the look-up when the action is allowed, which reports it as before.
+    }
+  const std::size_t constants = v_.num_constants();
+  if (constants > 4096) return;
+  for (auto& outcomes : listed_outcomes_)
+    for (ListedOutcome& o : outcomes)
+      for (auto* atoms : {&o.add, &o.del})
+        for (SlotAtom& t : *atoms) {
+          if (!t.unbound.empty()) continue;
+          std::size_t slots = 0;
+          for (std::size_t i = 0; i < t.slots.size(); ++i)
+            if (t.slots[i] != npos) {
+              ++slots;
+              t.only_slot = i;
+            }
+          if (slots != 1) {
+            t.only_slot = npos;
+            continue;
+          }
+          t.only_slot = t.slots[t.only_slot];  // the slot itself
+          t.ids.assign(constants, std::numeric_limits<AtomId>::max());
+        }
+}
+
+std::optional<ConstantId> StateExpander::constant_of(const kb::Constant& c) const {
+  if (c.is_integer() && !integer_constant_.empty()) {
+    const std::uint64_t i =
+        static_cast<std::uint64_t>(c.as_integer()) - static_cast<std::uint64_t>(integer_base_);
+    if (i >= integer_constant_.size()) return std::nullopt;
+    const ConstantId id = integer_constant_[i];
+    if (id == std::numeric_limits<ConstantId>::max()) return std::nullopt;
+    return id;
+  }
+  return c_.symbols.constant_of(c);
+}
+
 const StateExpander::AnswerRole& StateExpander::role_of(std::uintptr_t handle) const {
   static const AnswerRole none;
   if (last_role_ != nullptr && last_handle_ == handle) return *last_role_;
@@ -212,7 +271,7 @@ const std::vector<ConstantId>& StateExpander::constants_of(const kb::GroundAtom&
   std::vector<ConstantId>& args = args_;
   args.clear();
   for (const kb::Constant& c : g.args) {
-    auto id = c_.symbols.constant_of(c);
+    auto id = constant_of(c);
     if (!id) {
       // The user's construct that produced g.
       const std::uintptr_t h = g.predicate.handle();
@@ -249,7 +308,9 @@ void StateExpander::add_listed_outcomes(Fluents fluents, Expansion& e) {
       add_effect_outcomes(fluents, l.k, args, e);
       continue;
     }
-    const AtomId action = action_id(a.predicate, {args, m});
+    const AtomId action = m == 0 && action_ids_[l.k] != std::numeric_limits<AtomId>::max()
+                              ? action_ids_[l.k]
+                              : action_id(a.predicate, {args, m});
     for (const ListedOutcome& o : listed_outcomes_[l.k]) {
       add_.clear();
       del_.clear();
@@ -481,6 +542,15 @@ AtomId StateExpander::instantiate(const SlotAtom& t, const ConstantId* args, Ato
     throw DomainError(t.source->location, "variable " + t.unbound + " of " +
                                               c_.actions.to_string(action) +
                                               " is not bound by the precondition");
+  constexpr AtomId none_id = std::numeric_limits<AtomId>::max();
+  AtomId* known = nullptr;
+  if (t.only_slot != npos) {
+    const ConstantId c = args[t.only_slot];
+    if (c < t.ids.size()) {
+      known = &t.ids[c];
+      if (*known != none_id) return *known;
+    }
+  }
   model::Atom& atom = atom_;
   atom.predicate = t.source->predicate;
   atom.arguments.clear();
@@ -488,7 +558,9 @@ AtomId StateExpander::instantiate(const SlotAtom& t, const ConstantId* args, Ato
     atom.arguments.push_back(t.slots[i] == npos ? t.source->arguments[i].constant
                                                 : args[t.slots[i]]);
   try {
-    return c_.states.id(atom);
+    const AtomId id = c_.states.id(atom);
+    if (known != nullptr) *known = id;
+    return id;
   } catch (const model::VocabularyError& e) {
     throw DomainError(t.source->location, "effect atom of " + c_.actions.to_string(action) +
                                               " is ill-typed: " + e.what());

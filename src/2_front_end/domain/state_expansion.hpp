@@ -11,6 +11,7 @@
 #include <exception>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
@@ -107,6 +108,10 @@ class StateExpander {
     const AtomTemplate* source;
     std::vector<std::size_t> slots;  // per argument: a slot, or npos for a constant
     std::string unbound;             // a variable that is no slot, if any (an error when used)
+    // With exactly one slot: the id of the atom per constant in it, once looked up (none_id
+    // before); its other arguments are constants.
+    std::size_t only_slot = static_cast<std::size_t>(-1);
+    mutable std::vector<AtomId> ids;
   };
   struct ListedOutcome {
     double probability;
@@ -136,6 +141,8 @@ class StateExpander {
   void read_state(Fluents fluents, Expansion& e);
   /// The arguments of g as constants, in a buffer reused by the next call.
   const std::vector<ConstantId>& constants_of(const kb::GroundAtom& g, Fluents fluents);
+  /// KbSymbols::constant_of, through a table for integers in a dense range.
+  std::optional<ConstantId> constant_of(const kb::Constant& c) const;
   double action_reward(AtomId action) const;
   static bool matches(const std::vector<TemplateTerm>& pattern,
                       const std::vector<ConstantId>& args);
@@ -158,6 +165,7 @@ class StateExpander {
   void sort_listed();
   void prepare();
   void make_roles();
+  void make_lookups();
   const AnswerRole& role_of(std::uintptr_t handle) const;
   void compile_listed_outcomes();
 
@@ -201,6 +209,9 @@ class StateExpander {
   std::vector<kb::StateAnswers> batch_answers_;
   std::vector<AtomId> add_, del_;  // reused scratch of one outcome
   std::vector<ConstantId> args_;   // of constants_of
+  std::int64_t integer_base_ = 0;  // integer_base_ + i holds constant integer_constant_[i]
+  std::vector<ConstantId> integer_constant_;
+  std::vector<AtomId> action_ids_;  // per action without parameters: its id (else none)
   std::unordered_map<std::uintptr_t, AnswerRole> roles_;
   mutable std::uintptr_t last_handle_ = 0;  // the last role looked up, as answers come in runs
   mutable const AnswerRole* last_role_ = nullptr;

@@ -51,7 +51,7 @@ void StateExpander::compile_listed_outcomes() {
     if (variables != c_.program.effect_variables.end())
       names.insert(names.end(), variables->second.begin(), variables->second.end());
     const auto compile = [&](const AtomTemplate& t) {
-      SlotAtom atom{&t, {}, {}};
+      SlotAtom atom{&t, {}, {}, npos, {}};
       for (const TemplateTerm& term : t.arguments) {
         if (!term.is_variable) {
           atom.slots.push_back(npos);

@@ -26,7 +26,7 @@ void StateExpander::record_condition(const kb::GroundAtom& g, std::size_t k, Flu
   for (std::size_t i = 0; i < bound + 1 + depth; ++i) {
     if (i == bound) continue;
     const kb::Constant& c = g.args[i];
-    auto id = c_.symbols.constant_of(c);
+    auto id = constant_of(c);
     if (!id) {
       const std::string value =
           c.is_integer() ? std::to_string(c.as_integer()) : c_.engine.name(c.symbol());

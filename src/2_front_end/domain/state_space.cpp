@@ -60,7 +60,10 @@ std::size_t StateSpace::intern(Fluents fluents, std::uint64_t h) {
     if ((index_[i] & ~0xffffffffULL) != tag) continue;
     const std::size_t s = (index_[i] & 0xffffffffULL) - 1;
     const Fluents known = this->fluents(s);
-    if (std::equal(known.begin(), known.end(), fluents.begin(), fluents.end())) return s;
+    if (known.size() != fluents.size()) continue;
+    std::size_t k = 0;  // a loop: a call of memcmp costs more than these few atoms
+    while (k < known.size() && known[k] == fluents[k]) ++k;
+    if (k == known.size()) return s;
   }
   const std::size_t s = size();
   if (s >= max_states_)
@@ -175,8 +178,11 @@ std::vector<AtomId> StateSpace::used_actions(std::size_t action_atoms) const {
 // does).
 void StateSpace::add_pairs(std::size_t s, std::span<const AtomId> action_atoms, bool per_transition,
                            std::vector<Edge>& row, model::TabularRmdpData& d) {
-  row.assign(edges_.begin(), edges_.begin() + edge_count_[s]);
-  edges_.erase(edges_.begin(), edges_.begin() + edge_count_[s]);
+  row.clear();
+  for (std::uint32_t k = 0; k < edge_count_[s]; ++k) {
+    row.push_back(edges_.front());
+    edges_.pop_front();
+  }
   for (Edge& e : row)
     e.action =
         static_cast<AtomId>(std::lower_bound(action_atoms.begin(), action_atoms.end(), e.action) -

@@ -8,8 +8,9 @@ namespace rmdp::domain {
 namespace {
 
 // States per call into Prolog: enough to spread the call's cost, few enough to keep a batch's
-// answers small and every thread busy.
-constexpr std::size_t batch_size = 64;
+// answers small and every thread busy (a short queue is shared out, see take). 256 rather than
+// 64 took 1.5-3 % less CPU on the grid benchmark, on one thread and on two.
+constexpr std::size_t batch_size = 256;
 // Batches taken and not yet committed, per thread: the window in which threads may run ahead
 // of the commits.
 constexpr std::size_t batches_per_thread = 4;

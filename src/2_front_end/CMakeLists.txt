@@ -45,7 +45,7 @@ rmdp_add_library(domain LAYER front_end
           domain/checker_parameters.cpp domain/prolog_text.cpp
           domain/task_parameters.cpp domain/prolog_program.cpp domain/kb_messages.cpp
           domain/kb_symbols.cpp domain/state_space.cpp domain/state_expansion.cpp
-          domain/state_expansion_effects.cpp domain/state_expansion_batch.cpp domain/effect_evaluation.cpp domain/parallel_search.cpp domain/compiler.cpp
+          domain/state_expansion_effects.cpp domain/state_expansion_batch.cpp domain/state_expansion_lookups.cpp domain/effect_evaluation.cpp domain/parallel_search.cpp domain/compiler.cpp
           domain/reachability.cpp domain/task_codec.cpp domain/confined_compile.cpp
           domain/load_task.cpp domain/domain_file.cpp
   PEERS dsl kb ppddl

@@ -155,10 +155,11 @@ void StateSpace::check_dead_ends(const Domain& d, const model::HerbrandBase& sta
 }
 
 // The action atoms of the transitions, sorted: marked in a bit per atom of the action Herbrand
-// base when it is small enough, else gathered in a hash set.
+// base when that is not much more than the transitions (a huge base of few ground actions would
+// cost more to scan than the transitions), else gathered in a hash set.
 std::vector<AtomId> StateSpace::used_actions(std::size_t action_atoms) const {
   std::vector<AtomId> out;
-  if (action_atoms <= (std::size_t{1} << 26)) {
+  if (action_atoms <= std::max<std::uint64_t>(std::uint64_t{1} << 16, 64 * transition_count_)) {
     std::vector<bool> used(action_atoms, false);
     for (const Edge& t : edges_) used[t.action] = true;
     for (std::size_t a = 0; a < action_atoms; ++a)

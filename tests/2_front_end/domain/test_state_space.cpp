@@ -133,3 +133,38 @@ TEST_CASE("building refuses one next state reached with two rewards, and a dead 
                       Contains("the reachable state at(s1) is not a goal"));
   }
 }
+
+TEST_CASE("building numbers the actions used by atom id in a huge action base as in a small one",
+          "[state_space]") {
+  // 400 cells and jump(cell, cell): 160,000 ground actions, of which the transitions use three.
+  test::ChainVocabulary v{400};
+  const PredicateId jump =
+      v.vocabulary->add_predicate("jump", model::PredicateKind::action,
+                                  {v.vocabulary->predicate(v.at).argument_types[0],
+                                   v.vocabulary->predicate(v.at).argument_types[0]});
+  const auto actions =
+      std::make_shared<model::HerbrandBase>(v.vocabulary, model::PredicateKind::action);
+  REQUIRE(actions->size() > 65536 * 2);
+  const AtomId far = actions->id({jump, {399, 0}}), near = actions->id({jump, {0, 1}});
+  domain::Domain d;
+  d.discount = 0.9;
+  d.horizon = 10;
+  domain::StateSpace space{10, {}};
+  const std::size_t s0 = space.intern(domain::FluentSet{v.states->id({v.at, {0}})});
+  const std::size_t s1 = space.intern(domain::FluentSet{v.states->id({v.at, {1}})});
+  space.add_initial(s0, 1.0);
+  for (const std::size_t s : {s0, s1}) space.set_state(s, space.fluents(s), 0.0, s == s1);
+  space.add_transition(s0, {far, s1, 1.0, 0.0});
+  space.add_transition(s0, {near, s1, 1.0, 0.0});
+  space.add_transition(s0, {0, s0, 1.0, 0.0});  // right
+  domain::CompileStatistics statistics;
+  const model::TabularRmdp m = space.build(d, v.states, actions, statistics);
+  REQUIRE(m.num_actions() == 3);
+  CHECK(m.action_description(0) == 0);
+  CHECK(m.action_description(1) == near);
+  CHECK(m.action_description(2) == far);
+  CHECK(m.action_name(2) == "jump(s399,s0)");
+  REQUIRE(m.allowed_actions(0).size() == 3);
+  CHECK(m.outcomes(m.pair_index(0, 0))[0].state == 0);
+  CHECK(m.outcomes(m.pair_index(0, 2))[0].state == 1);
+}

@@ -1809,14 +1809,21 @@ prepare_state_goals(M, Goals, Key) :-
 %   FluentHeads in its order.  The time limit TL applies to each state.  A
 %   fluent whose facts are those of the previous state keeps its clauses
 %   (the clauses and their order are the same as if asserted anew); all are
-%   removed at the end.  Result = ok(AnswerLists) | error(Kind, Msg, File,
-%   Line, Col, I) for the state I (from 0) that raised it.
+%   removed at the end.  Result = ok(Answers) | error(Kind, Msg, File,
+%   Line, Col, I) for the state I (from 0) that raised it.  Answers holds
+%   I-Atom for every answer Atom of state I, sorted: by state, then each
+%   state's answers in the standard order without duplicates, which is
+%   what sorting the state's own answers gives.
+%
+%   One findall/3 over the whole batch: its generator asserts each state in
+%   turn and then backtracks into its goals, so that a state costs no
+%   findall, no sort and no list of its own.
 eval_states(M, Key, States, FHeads, Goals, TL, SL, Result) :-
     Count = count(0),
     guarded_(M, q("state query", Goals), TL, SL,
              setup_call_cleanup(true,
-                                with_stack_limit(SL, eval_each(States, none, FHeads, M, Key,
-                                                               TL, Count, Answers)),
+                                with_stack_limit(SL, eval_all(States, FHeads, M, Key, TL, Count,
+                                                              Answers)),
                                 ( rmdp_disarm, clear_fluents(FHeads, M) )),
              R),
     (   R == true
@@ -1824,7 +1831,7 @@ eval_states(M, Key, States, FHeads, Goals, TL, SL, Result) :-
     ;   R = error(Kind, Msg, File, Line, Col)
     ->  arg(1, Count, I),
         Result = error(Kind, Msg, File, Line, Col, I)
-    ;   Result = ok([])                 % unreachable: each step succeeds
+    ;   Result = ok([])                 % unreachable: the findall succeeds
     ).
 
 with_stack_limit(SL, Call) :-
@@ -1835,21 +1842,27 @@ with_stack_limit(SL, Call) :-
     ;   once(Call)
     ).
 
-eval_each([], _, _, _, _, _, _, []).
-eval_each([S|Ss], Prev, FHeads, M, Key, TL, Count, [Atoms|As]) :-
+eval_all(States, FHeads, M, Key, TL, Count, Answers) :-
+    findall(A, state_answer(States, none, 0, FHeads, M, Key, TL, Count, A), L),
+    sort(L, Answers).
+
+%   state_answer(+States, +Prev, +I, +FHeads, +M, +Key, +TL, +Count, -I-G):
+%   the answers of the first state of States (number I), then those of the
+%   rest.  Count holds the number of the state being evaluated.  Arming the
+%   watchdog again gives the next state its own deadline; the deadline of
+%   the last one ends with rmdp_disarm in eval_states/8.
+state_answer([S|_], Prev, I, FHeads, M, Key, TL, Count, I-G) :-
+    nb_setarg(1, Count, I),
     set_fluents(S, Prev, FHeads, M),
     (   TL > 0
     ->  nb_setval(rmdp_kb_thrown, false),
-        rmdp_arm(TL),
-        findall(G, state_goal(Key, G), L),
-        rmdp_disarm
-    ;   findall(G, state_goal(Key, G), L)
+        rmdp_arm(TL)
+    ;   true
     ),
-    sort(L, Atoms),
-    arg(1, Count, I0),
-    I is I0 + 1,
-    nb_setarg(1, Count, I),
-    eval_each(Ss, S, FHeads, M, Key, TL, Count, As).
+    state_goal(Key, G).
+state_answer([S|Ss], _, I, FHeads, M, Key, TL, Count, A) :-
+    I1 is I + 1,
+    state_answer(Ss, S, I1, FHeads, M, Key, TL, Count, A).
 
 set_fluents([], _, [], _).
 set_fluents([Fs|Fss], Prev, [H|Hs], M) :-

@@ -125,6 +125,30 @@ GroundAtom ground_atom_of(EngineImpl& I, term_t t, term_t x) {
   return g;
 }
 
+// `t` into `g` if it is a flat ground atom (as ground_atom_of gives it, reusing g's storage),
+// else false with `g` unspecified; `x` is a scratch reference.
+bool put_flat_ground(EngineImpl& I, term_t t, term_t x, GroundAtom& g) {
+  atom_t name = 0;
+  size_t arity = 0;
+  if (!PL_get_name_arity(t, &name, &arity)) return false;
+  g.args.clear();
+  for (size_t i = 1; i <= arity; ++i) {
+    check(PL_get_arg(i, t, x), "PL_get_arg");
+    atom_t av_atom = 0;
+    int64_t iv = 0;
+    if (PL_get_atom(x, &av_atom))
+      g.args.emplace_back(I.adopt(av_atom));
+    else if (!PL_is_integer(x))
+      return false;
+    else if (PL_get_int64(x, &iv))
+      g.args.push_back(Constant::integer(iv));
+    else
+      throw_derived_error("derived atom is not flat and ground: ", t);
+  }
+  g.predicate = I.adopt(name);
+  return true;
+}
+
 // Workers that assert states into the same shared fluents would see each other's facts: inside
 // parallel() on several threads, a state query needs thread-local fluents.  `module` is the
 // module's atom, `heads` the fluents' heads.
@@ -259,11 +283,9 @@ std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
   const detail::StateQueryState& S = *state_;
   detail::EngineImpl& I = *S.engine;
   I.check_bound(S.thread, "StateQuery");
+  // The atoms of `out` are kept until overwritten, so that their argument vectors are reused.
   out.resize(ends.size());
-  for (StateAnswers& a : out) {
-    a.atoms.clear();
-    a.terms.clear();
-  }
+  for (StateAnswers& a : out) a.terms.clear();
   if (ends.empty()) return 0;
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(8);
@@ -295,6 +317,7 @@ std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
     std::int64_t failed = 0;
     detail::check(PL_get_int64(detail::arg(a + 7, 6), &failed), "PL_get_int64");
     out.resize(static_cast<std::size_t>(failed));
+    for (StateAnswers& answers : out) answers.atoms.clear();
     try {
       detail::throw_query_error(a + 7);
     } catch (...) {
@@ -302,18 +325,24 @@ std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
     }
     return static_cast<std::size_t>(failed);
   }
-  term_t lists = I.expect_ok1(a + 7);
+  // I-Answer pairs sorted by I: each state's answers are a run, in their order.
+  term_t pairs = I.expect_ok1(a + 7);
+  term_t t = PL_new_term_ref();
   term_t x = PL_new_term_ref();
-  std::size_t i = 0;
-  detail::for_each_element(lists, [&](term_t answers) {
-    StateAnswers& into = out[i++];
-    detail::for_each_element(answers, [&](term_t t) {
-      if (!detail::is_flat_ground(t))
-        into.terms.push_back(detail::value_of(t, 0));
-      else
-        into.atoms.push_back(detail::ground_atom_of(I, t, x));
-    });
+  std::vector<std::size_t> used(ends.size(), 0);  // atoms of out[i] filled so far
+  detail::for_each_element(pairs, [&](term_t pair) {
+    std::int64_t state = 0;
+    detail::check(PL_get_arg(1, pair, x) && PL_get_int64(x, &state), "state index");
+    detail::check(PL_get_arg(2, pair, t), "PL_get_arg");
+    const auto i = static_cast<std::size_t>(state);
+    StateAnswers& into = out[i];
+    if (used[i] == into.atoms.size()) into.atoms.emplace_back();
+    if (detail::put_flat_ground(I, t, x, into.atoms[used[i]]))
+      ++used[i];
+    else
+      into.terms.push_back(detail::value_of(t, 0));
   });
+  for (std::size_t i = 0; i < ends.size(); ++i) out[i].atoms.resize(used[i]);
   return ends.size();
 }
 

@@ -119,6 +119,177 @@ TEST_CASE("state queries: assert fluents, derive atoms, retract", "[state]") {
   CHECK_THROWS_AS(e.state_query("kb_ints", {"next/2"}, {"next/2"}), QueryError);  // not dynamic
 }
 
+namespace {
+
+// The answers of one state as text: its atoms, then its terms.
+std::vector<std::string> text_of(Engine& e, const std::vector<GroundAtom>& atoms,
+                                 const std::vector<Value>& terms) {
+  std::vector<std::string> text;
+  for (const GroundAtom& g : atoms) text.push_back(e.to_string(g));
+  for (const Value& v : terms) text.push_back("term " + v.to_string());
+  return text;
+}
+
+// A knowledge base whose answers show the clause order of the fluents (first/1), report terms
+// that are not flat atoms (cost/1), raise an error in one state (broken/0) and loop in another
+// (stuck/0), or take some 50 ms of work (slow/0).
+const char* batch_kb =
+    ":- dynamic at/1.\n"
+    ":- dynamic holding/1.\n"
+    "first(X) :- at(X), !.\n"
+    "here(X) :- at(X).\n"
+    "carries(K) :- holding(K).\n"
+    "cost(c(N, [K])) :- holding(K), aggregate_all(count, at(_), N0), N is N0 / 2.\n"
+    "pair(X, 7) :- at(X), holding(_).\n"
+    "empty :- \\+ at(_), \\+ holding(_).\n"
+    "broken :- at(bad), atom_length(_, _).\n"
+    "slow :- at(slow), \\+ (between(1, 200000, X), X < 0).\n"
+    "stuck :- at(loop), stuck_(0).\n"
+    "stuck_(N) :- N1 is N + 1, stuck_(N1).\n";
+
+}  // namespace
+
+TEST_CASE("a batch of states answers each state as evaluating it alone does", "[state][batch]") {
+  Engine& e = engine();
+  e.consult("kb_batch", batch_kb, "batch.pl", 1);
+  StateQuery q = e.state_query("kb_batch", {"at/1", "holding/1"},
+                               {"first/1", "here/1", "carries/1", "cost/1", "pair/2", "empty/0"});
+  const Symbol at = e.symbol("at"), holding = e.symbol("holding");
+  const auto a = [&](const char* c) { return GroundAtom{at, {e.symbol(c)}}; };
+  const auto h = [&](const char* k) { return GroundAtom{holding, {e.symbol(k)}}; };
+  // Consecutive states that keep one fluent and change the other, repeat a state, reorder the
+  // facts of a fluent (first/1 sees the new order), drop every fact, and mix integers in.
+  const std::vector<std::vector<GroundAtom>> states{
+      {a("p"), a("q"), h("k1")},
+      {a("p"), a("q"), h("k2")},
+      {a("q"), a("p"), h("k2")},
+      {a("q"), a("p"), h("k2")},
+      {},
+      {h("k1"), a("r")},
+      {GroundAtom{at, {Constant::integer(-3)}}, GroundAtom{at, {Constant::integer(12)}}},
+      {a("r")},
+  };
+  std::vector<GroundAtom> atoms;
+  std::vector<std::size_t> ends;
+  for (const auto& st : states) {
+    atoms.insert(atoms.end(), st.begin(), st.end());
+    ends.push_back(atoms.size());
+  }
+  std::vector<StateAnswers> batch;
+  q.evaluate(atoms, ends, batch);
+  REQUIRE(batch.size() == states.size());
+  std::vector<std::vector<std::string>> alone;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    std::vector<GroundAtom> one;
+    std::vector<Value> terms;
+    q.evaluate(states[i], one, terms);
+    alone.push_back(text_of(e, one, terms));
+    INFO("state " << i);
+    CHECK(text_of(e, batch[i].atoms, batch[i].terms) == alone.back());
+  }
+  // What the states answer, so that the comparison above cannot pass on empty answers.
+  using Texts = std::vector<std::string>;
+  CHECK(alone[0] == Texts{"carries(k1)", "first(p)", "here(p)", "here(q)", "pair(p, 7)",
+                          "pair(q, 7)", "term cost(c(1, [k1]))"});
+  CHECK(alone[2] == Texts{"carries(k2)", "first(q)", "here(p)", "here(q)", "pair(p, 7)",
+                          "pair(q, 7)", "term cost(c(1, [k2]))"});
+  CHECK(alone[3] == alone[2]);
+  CHECK(alone[4] == Texts{"empty"});
+  CHECK(alone[5] ==
+        Texts{"carries(k1)", "first(r)", "here(r)", "pair(r, 7)", "term cost(c(0.5, [k1]))"});
+  CHECK(alone[6] == Texts{"first(-3)", "here(-3)", "here(12)"});
+  CHECK(alone[7] == Texts{"first(r)", "here(r)"});
+  // Every fluent is retracted after the batch; a second batch into the same vector replaces the
+  // answers of the first, fewer states included.
+  CHECK_FALSE(e.succeeds("kb_batch", "at(_)"));
+  CHECK_FALSE(e.succeeds("kb_batch", "holding(_)"));
+  const std::vector<std::size_t> two{ends[5] - ends[4], ends[6] - ends[4]};
+  q.evaluate(std::span<const GroundAtom>(atoms).subspan(ends[4], two.back()), two, batch);
+  REQUIRE(batch.size() == 2);
+  CHECK(text_of(e, batch[0].atoms, batch[0].terms) == alone[5]);
+  CHECK(text_of(e, batch[1].atoms, batch[1].terms) == alone[6]);
+  std::vector<StateAnswers> none{StateAnswers{}};
+  q.evaluate({}, std::span<const std::size_t>{}, none);
+  CHECK(none.empty());
+}
+
+TEST_CASE("a batch of states stops at the first state that raises an error", "[state][batch]") {
+  Engine& e = engine();
+  static const bool consulted = (e.consult("kb_batch_err", batch_kb, "batch.pl", 1), true);
+  REQUIRE(consulted);
+  StateQuery q = e.state_query("kb_batch_err", {"at/1", "holding/1"},
+                               {"here/1", "carries/1", "broken/0", "slow/0", "stuck/0"});
+  const Symbol at = e.symbol("at"), holding = e.symbol("holding");
+  const auto a = [&](const char* c) { return GroundAtom{at, {e.symbol(c)}}; };
+  const auto h = [&](const char* k) { return GroundAtom{holding, {e.symbol(k)}}; };
+  const auto batch_of = [](const std::vector<std::vector<GroundAtom>>& states,
+                           std::vector<GroundAtom>& atoms, std::vector<std::size_t>& ends) {
+    for (const auto& st : states) {
+      atoms.insert(atoms.end(), st.begin(), st.end());
+      ends.push_back(atoms.size());
+    }
+  };
+  SECTION("an error in the third state") {
+    std::vector<GroundAtom> atoms;
+    std::vector<std::size_t> ends;
+    batch_of({{a("p"), h("k1")}, {a("q"), h("k1")}, {a("bad")}, {a("r")}}, atoms, ends);
+    std::vector<StateAnswers> out;
+    try {
+      q.evaluate(atoms, ends, out);
+      FAIL("the batch did not raise the error of state 2");
+    } catch (const QueryError& err) {
+      INFO(err.what());
+      CHECK(err.kind() != ErrorKind::time_limit);
+      CHECK_THAT(err.what(), Catch::Contains("nstantiat"));
+    }
+    REQUIRE(out.size() == 2);
+    CHECK(text_of(e, out[0].atoms, out[0].terms) ==
+          std::vector<std::string>{"carries(k1)", "here(p)"});
+    CHECK(text_of(e, out[1].atoms, out[1].terms) ==
+          std::vector<std::string>{"carries(k1)", "here(q)"});
+    CHECK_FALSE(e.succeeds("kb_batch_err", "at(_)"));
+  }
+  SECTION("an error in the first state") {
+    std::vector<GroundAtom> atoms;
+    std::vector<std::size_t> ends;
+    batch_of({{a("bad")}, {a("r")}}, atoms, ends);
+    std::vector<StateAnswers> out(3);
+    CHECK_THROWS_AS(q.evaluate(atoms, ends, out), QueryError);
+    CHECK(out.empty());
+  }
+  SECTION("the time limit applies to each state and names the query") {
+    // 25 slow states take more than the limit of 1 s together, each well inside it; only the
+    // looping state after them exceeds it.
+    QueryOptions limit;
+    limit.time_limit = 1s;
+    std::vector<GroundAtom> atoms;
+    std::vector<std::size_t> ends;
+    std::vector<std::vector<GroundAtom>> states(25, {a("slow"), h("k1")});
+    states.push_back({a("loop")});
+    batch_of(states, atoms, ends);
+    std::vector<StateAnswers> out;
+    try {
+      q.evaluate(atoms, ends, out, limit);
+      FAIL("the looping state did not exceed the time limit");
+    } catch (const QueryError& err) {
+      INFO(err.what());
+      CHECK(err.kind() == ErrorKind::time_limit);
+      CHECK_THAT(err.what(), Catch::Contains("state query"));
+    }
+    REQUIRE(out.size() == 25);
+    CHECK(text_of(e, out[24].atoms, out[24].terms) ==
+          std::vector<std::string>{"slow", "carries(k1)", "here(slow)"});
+    CHECK_FALSE(e.succeeds("kb_batch_err", "at(_)"));
+    // The engine goes on: the next batch answers.
+    out.clear();
+    q.evaluate(std::span<const GroundAtom>(atoms).first(2),
+               std::span<const std::size_t>(ends).first(1), out, limit);
+    REQUIRE(out.size() == 1);
+    CHECK(text_of(e, out[0].atoms, out[0].terms) ==
+          std::vector<std::string>{"slow", "carries(k1)", "here(slow)"});
+  }
+}
+
 TEST_CASE("benchmark: 10^4 assert/query/retract cycles", "[bench]") {
   Engine& e = engine();
   const std::string flat = flat_domain() +

@@ -1398,25 +1398,24 @@ with_limits(TL, SL, Call) :-
 %   call_with_time_limit/2 works too but costs ~20 us per call.
 with_time(TL, Call) :-
     (   TL > 0
-    ->  setup_call_cleanup(( nb_setval(rmdp_kb_thrown, false), rmdp_arm(TL) ),
-                           once(Call),
-                           rmdp_disarm)
+    ->  setup_call_cleanup(rmdp_arm(TL), once(Call), rmdp_disarm)
     ;   once(Call)
     ).
 
 :- public on_timeout/1.
-%   Stage 2 means that time_limit_exceeded was thrown and something went
-%   on anyway; only then is '$aborted' (which catch/3 cannot stop) used.  On
-%   a loaded machine the first signal may be handled only when the
-%   watchdog is already in stage 2: that is still the first throw.
+%   rmdp_timeout_stage/1 (watchdog.cpp) gives 0 for a stale signal, 1 to
+%   throw time_limit_exceeded, and 2 when that was thrown for the same arm
+%   and something went on anyway: only then is '$aborted' (which catch/3
+%   cannot stop) used.  On a loaded machine the first signal may be handled
+%   only when the watchdog is already past its abort delay: that is still
+%   the first throw (stage 1).
 on_timeout(_Signal) :-
     rmdp_timeout_stage(Stage),
     (   Stage =:= 0
     ->  true                            % stale signal
-    ;   Stage =:= 2, nb_current(rmdp_kb_thrown, true)
+    ;   Stage =:= 2
     ->  throw('$aborted')
-    ;   nb_setval(rmdp_kb_thrown, true),
-        throw(time_limit_exceeded)
+    ;   throw(time_limit_exceeded)
     ).
 
 :- multifile user:prolog_exception_hook/4.
@@ -1855,8 +1854,7 @@ state_answer([S|_], Prev, I, FHeads, M, Key, TL, Count, I-G) :-
     nb_setarg(1, Count, I),
     set_fluents(S, Prev, FHeads, M),
     (   TL > 0
-    ->  nb_setval(rmdp_kb_thrown, false),
-        rmdp_arm(TL)
+    ->  rmdp_arm(TL)
     ;   true
     ),
     state_goal(Key, G).

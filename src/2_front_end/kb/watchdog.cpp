@@ -39,10 +39,19 @@ foreign_t pl_note_directive(term_t a0, int, void*) {
   }
   return TRUE;
 }
+// rmdp_timeout_stage(-Stage), for the signal handler: 0 when the signal is stale; 1 to throw
+// time_limit_exceeded; 2 when that was thrown for this arm() already and the query went on for
+// more than kAbortAfter since its deadline: throw '$aborted'.  The slot, not a Prolog global
+// variable, remembers the throw: arm() starts a new generation, so that each arm needs no reset.
 foreign_t pl_timeout_stage(term_t a0, int, void*) {
   Watchdog::Slot* s = current_slot();
-  const int stage = s != nullptr ? Watchdog::stage(*s) : 0;
-  if (stage == 2) s->aborted = true;  // the handler is about to throw '$aborted'
+  int stage = s != nullptr ? Watchdog::stage(*s) : 0;
+  if (stage == 0) return PL_unify_integer(a0, 0);
+  // Only this thread arms its slot: `armed` cannot change under us.
+  const std::uint64_t generation = s->armed.load(std::memory_order_relaxed);
+  if (stage == 2) s->aborted = true;  // the handler may be about to throw '$aborted'
+  if (stage == 2 && s->thrown != generation) stage = 1;  // the first throw, however late
+  s->thrown = generation;
   return PL_unify_integer(a0, stage);
 }
 

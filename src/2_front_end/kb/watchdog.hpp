@@ -52,10 +52,11 @@ class Watchdog {
   struct Slot {
     Slot(int prolog_thread, std::size_t adhoc_context)
         : tid(prolog_thread), adhoc(adhoc_context), current(adhoc_context) {}
-    const int tid;            // its Prolog thread id, for PL_thread_raise
-    const std::size_t adhoc;  // its QueryContexts slot for ad-hoc queries and directives
-    std::size_t current;      // the context of the next arm()
-    bool aborted = false;     // whether the last '$aborted' came from the watchdog
+    const int tid;             // its Prolog thread id, for PL_thread_raise
+    const std::size_t adhoc;   // its QueryContexts slot for ad-hoc queries and directives
+    std::size_t current;       // the context of the next arm()
+    bool aborted = false;      // whether the last '$aborted' came from the watchdog
+    std::uint64_t thrown = 0;  // the generation whose time-limit exception was thrown
     std::uint64_t generation = 0;
     std::uint64_t reported = 0;  // watchdog thread only
     std::atomic<std::size_t> context{0};

@@ -4,6 +4,7 @@
 #include <SWI-Prolog.h>
 
 #include <algorithm>
+#include <array>
 #include <exception>
 #include <stdexcept>
 #include <thread>
@@ -125,9 +126,30 @@ GroundAtom ground_atom_of(EngineImpl& I, term_t t, term_t x) {
   return g;
 }
 
+// The atoms a batch's answers name, adopted once per batch: the answers of a batch repeat a few
+// predicate names and constants, and EngineImpl::adopt is a hash look-up per call.
+class AdoptedAtoms {
+ public:
+  explicit AdoptedAtoms(EngineImpl& engine) : engine_(engine) {}
+  Symbol operator()(atom_t a) {
+    for (std::size_t i = 0; i < size_; ++i)
+      if (atoms_[i] == a) return SymbolAccess::make(a);
+    const Symbol s = engine_.adopt(a);
+    atoms_[next_] = a;
+    next_ = (next_ + 1) % atoms_.size();
+    size_ = std::max(size_, next_ == 0 ? atoms_.size() : next_);
+    return s;
+  }
+
+ private:
+  EngineImpl& engine_;
+  std::array<atom_t, 16> atoms_{};
+  std::size_t size_ = 0, next_ = 0;
+};
+
 // `t` into `g` if it is a flat ground atom (as ground_atom_of gives it, reusing g's storage),
 // else false with `g` unspecified; `x` is a scratch reference.
-bool put_flat_ground(EngineImpl& I, term_t t, term_t x, GroundAtom& g) {
+bool put_flat_ground(AdoptedAtoms& adopt, term_t t, term_t x, GroundAtom& g) {
   atom_t name = 0;
   size_t arity = 0;
   if (!PL_get_name_arity(t, &name, &arity)) return false;
@@ -137,7 +159,7 @@ bool put_flat_ground(EngineImpl& I, term_t t, term_t x, GroundAtom& g) {
     atom_t av_atom = 0;
     int64_t iv = 0;
     if (PL_get_atom(x, &av_atom))
-      g.args.emplace_back(I.adopt(av_atom));
+      g.args.emplace_back(adopt(av_atom));
     else if (!PL_is_integer(x))
       return false;
     else if (PL_get_int64(x, &iv))
@@ -145,7 +167,7 @@ bool put_flat_ground(EngineImpl& I, term_t t, term_t x, GroundAtom& g) {
     else
       throw_derived_error("derived atom is not flat and ground: ", t);
   }
-  g.predicate = I.adopt(name);
+  g.predicate = adopt(name);
   return true;
 }
 
@@ -330,6 +352,7 @@ std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
   term_t t = PL_new_term_ref();
   term_t x = PL_new_term_ref();
   std::vector<std::size_t> used(ends.size(), 0);  // atoms of out[i] filled so far
+  detail::AdoptedAtoms adopt(I);
   detail::for_each_element(pairs, [&](term_t pair) {
     std::int64_t state = 0;
     detail::check(PL_get_arg(1, pair, x) && PL_get_int64(x, &state), "state index");
@@ -337,7 +360,7 @@ std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
     const auto i = static_cast<std::size_t>(state);
     StateAnswers& into = out[i];
     if (used[i] == into.atoms.size()) into.atoms.emplace_back();
-    if (detail::put_flat_ground(I, t, x, into.atoms[used[i]]))
+    if (detail::put_flat_ground(adopt, t, x, into.atoms[used[i]]))
       ++used[i];
     else
       into.terms.push_back(detail::value_of(t, 0));

@@ -171,6 +171,38 @@ bool put_flat_ground(AdoptedAtoms& adopt, term_t t, term_t x, GroundAtom& g) {
   return true;
 }
 
+// The I-Answer pairs of eval_states/8 into `out` (one element per state): sorted by I, each
+// state's answers are a run, in their order. A derived atom that cannot be read (an integer
+// argument beyond 64 bits) is the error of its state: `out` keeps the states before it, and the
+// state's index is returned with `error`; else out.size().
+std::size_t read_answers(EngineImpl& I, term_t pairs, std::vector<StateAnswers>& out,
+                         std::exception_ptr& error) {
+  term_t t = PL_new_term_ref();
+  term_t x = PL_new_term_ref();
+  std::vector<std::size_t> used(out.size(), 0);  // atoms of out[i] filled so far
+  AdoptedAtoms adopt(I);
+  std::size_t i = 0;
+  try {
+    for_each_element(pairs, [&](term_t pair) {
+      std::int64_t state = 0;
+      check(PL_get_arg(1, pair, x) && PL_get_int64(x, &state), "state index");
+      check(PL_get_arg(2, pair, t), "PL_get_arg");
+      i = static_cast<std::size_t>(state);
+      StateAnswers& into = out[i];
+      if (used[i] == into.atoms.size()) into.atoms.emplace_back();
+      if (put_flat_ground(adopt, t, x, into.atoms[used[i]]))
+        ++used[i];
+      else
+        into.terms.push_back(value_of(t, 0));
+    });
+  } catch (const QueryError&) {
+    error = std::current_exception();
+    out.resize(i);
+  }
+  for (std::size_t k = 0; k < out.size(); ++k) out[k].atoms.resize(used[k]);
+  return error ? i : out.size();
+}
+
 // Workers that assert states into the same shared fluents would see each other's facts: inside
 // parallel() on several threads, a state query needs thread-local fluents.  `module` is the
 // module's atom, `heads` the fluents' heads.
@@ -347,26 +379,7 @@ std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
     }
     return static_cast<std::size_t>(failed);
   }
-  // I-Answer pairs sorted by I: each state's answers are a run, in their order.
-  term_t pairs = I.expect_ok1(a + 7);
-  term_t t = PL_new_term_ref();
-  term_t x = PL_new_term_ref();
-  std::vector<std::size_t> used(ends.size(), 0);  // atoms of out[i] filled so far
-  detail::AdoptedAtoms adopt(I);
-  detail::for_each_element(pairs, [&](term_t pair) {
-    std::int64_t state = 0;
-    detail::check(PL_get_arg(1, pair, x) && PL_get_int64(x, &state), "state index");
-    detail::check(PL_get_arg(2, pair, t), "PL_get_arg");
-    const auto i = static_cast<std::size_t>(state);
-    StateAnswers& into = out[i];
-    if (used[i] == into.atoms.size()) into.atoms.emplace_back();
-    if (detail::put_flat_ground(adopt, t, x, into.atoms[used[i]]))
-      ++used[i];
-    else
-      into.terms.push_back(detail::value_of(t, 0));
-  });
-  for (std::size_t i = 0; i < ends.size(); ++i) out[i].atoms.resize(used[i]);
-  return ends.size();
+  return detail::read_answers(I, I.expect_ok1(a + 7), out, error);
 }
 
 }  // namespace rmdp::kb

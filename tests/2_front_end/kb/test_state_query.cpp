@@ -132,7 +132,7 @@ std::vector<std::string> text_of(Engine& e, const std::vector<GroundAtom>& atoms
 
 // A knowledge base whose answers show the clause order of the fluents (first/1), report terms
 // that are not flat atoms (cost/1), raise an error in one state (broken/0) and loop in another
-// (stuck/0), or take some 50 ms of work (slow/0).
+// (stuck/0), take some 50 ms of work (slow/0), or answer an integer beyond 64 bits (huge/1).
 const char* batch_kb =
     ":- dynamic at/1.\n"
     ":- dynamic holding/1.\n"
@@ -143,6 +143,7 @@ const char* batch_kb =
     "pair(X, 7) :- at(X), holding(_).\n"
     "empty :- \\+ at(_), \\+ holding(_).\n"
     "broken :- at(bad), atom_length(_, _).\n"
+    "huge(X) :- at(big), X is 2 ** 70.\n"
     "slow :- at(slow), \\+ (between(1, 200000, X), X < 0).\n"
     "stuck :- at(loop), stuck_(0).\n"
     "stuck_(N) :- N1 is N + 1, stuck_(N1).\n";
@@ -218,7 +219,7 @@ TEST_CASE("a batch of states stops at the first state that raises an error", "[s
   static const bool consulted = (e.consult("kb_batch_err", batch_kb, "batch.pl", 1), true);
   REQUIRE(consulted);
   StateQuery q = e.state_query("kb_batch_err", {"at/1", "holding/1"},
-                               {"here/1", "carries/1", "broken/0", "slow/0", "stuck/0"});
+                               {"here/1", "carries/1", "broken/0", "huge/1", "slow/0", "stuck/0"});
   const Symbol at = e.symbol("at"), holding = e.symbol("holding");
   const auto a = [&](const char* c) { return GroundAtom{at, {e.symbol(c)}}; };
   const auto h = [&](const char* k) { return GroundAtom{holding, {e.symbol(k)}}; };
@@ -256,6 +257,21 @@ TEST_CASE("a batch of states stops at the first state that raises an error", "[s
     std::vector<StateAnswers> out(3);
     CHECK_THROWS_AS(q.evaluate(atoms, ends, out), QueryError);
     CHECK(out.empty());
+  }
+  SECTION("an answer that is no 64-bit integer is the error of its state") {
+    std::vector<GroundAtom> atoms;
+    std::vector<std::size_t> ends;
+    batch_of({{a("p")}, {a("big")}, {a("r")}}, atoms, ends);
+    std::vector<StateAnswers> out;
+    try {
+      q.evaluate(atoms, ends, out);
+      FAIL("the batch read huge(2 ** 70) as a flat atom");
+    } catch (const QueryError& err) {
+      INFO(err.what());
+      CHECK_THAT(err.what(), Catch::Contains("not flat and ground"));
+    }
+    REQUIRE(out.size() == 1);
+    CHECK(text_of(e, out[0].atoms, out[0].terms) == std::vector<std::string>{"here(p)"});
   }
   SECTION("the time limit applies to each state and names the query") {
     // 25 slow states take more than the limit of 1 s together, each well inside it; only the

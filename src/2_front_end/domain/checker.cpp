@@ -368,7 +368,13 @@ ActionSchema Checker::define_action(const ast::Action& a, PredicateId p) const {
   const auto& v = *d_.vocabulary;
   const model::Predicate& pred = v.predicate(p);
   check_arity(a.name, pred.arity(), a.parameters.size());
-  ActionSchema schema{p, {}, a.precondition, {}, a.outcome_generator, a.location};
+  ActionSchema schema{p,
+                      {},
+                      a.guarded_precondition ? a.guarded_precondition : a.precondition,
+                      {},
+                      a.outcome_generator,
+                      a.location,
+                      a.guarded_precondition.has_value()};
   std::map<std::string, TypeId> params;
   for (std::size_t i = 0; i < a.parameters.size(); ++i) {
     const ast::ActionParam& ap = a.parameters[i];

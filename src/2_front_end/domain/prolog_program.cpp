@@ -169,7 +169,7 @@ class ProgramWriter {
     const ActionSchema& a = d_.actions[k];
     const model::Predicate& pred = v_.predicate(a.predicate);
     std::vector<std::string> guards;
-    for (std::size_t i = 0; i < a.parameters.size(); ++i)
+    for (std::size_t i = 0; i < a.parameters.size() && !a.guarded; ++i)
       guards.push_back(quote(v_.type(pred.argument_types[i]).name) + "(" + a.parameters[i] + ")");
     const SourceText pre = a.precondition ? *a.precondition : SourceText{"true", a.location};
     const std::string action = "action '" + pred.name + "'";

@@ -136,7 +136,8 @@ void fields(Is<OutcomeSchema> auto& o, auto&& f) {
   f(o.probability, o.add, o.del, o.location, o.effects);
 }
 void fields(Is<ActionSchema> auto& a, auto&& f) {
-  f(a.predicate, a.parameters, a.precondition, a.outcomes, a.outcome_generator, a.location);
+  f(a.predicate, a.parameters, a.precondition, a.outcomes, a.outcome_generator, a.location,
+    a.guarded);
 }
 void fields(Is<StateReward> auto& s, auto&& f) {
   f(s.value, s.condition, s.location);

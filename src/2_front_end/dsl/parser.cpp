@@ -257,7 +257,8 @@ class Converter {
   }
 
   ast::Item operator()(const x3ast::ActionDef& node) const {
-    ast::Action result{location(node), identifier(node.name), {}, std::nullopt, {}, std::nullopt};
+    ast::Action result{location(node), identifier(node.name), {}, std::nullopt, {},
+                       std::nullopt,   std::nullopt};
     for (const auto& p : node.parameters) result.parameters.push_back(param(p));
     if (node.precondition) result.precondition = prolog(*node.precondition);
     if (const auto* outcomes = boost::get<std::vector<x3ast::Outcome>>(&node.effects.get())) {

@@ -33,6 +33,22 @@ std::string join(const std::vector<std::string>& parts, const std::string& separ
   return out;
 }
 
+/// The conjuncts of a formula, through nested conjunctions, in order.
+void conjuncts(const Formula& f, std::vector<const Formula*>& out) {
+  if (f.kind != Formula::Kind::conjunction) {
+    out.push_back(&f);
+    return;
+  }
+  for (const Formula& c : f.children) conjuncts(c, out);
+}
+
+bool names_variable(const Atom& a, const std::string& variable, const Scope& scope) {
+  return std::any_of(a.arguments.begin(), a.arguments.end(), [&](const Term& t) {
+    const std::string* v = t.variable ? scope.find(t.name.key) : nullptr;
+    return v && *v == variable;
+  });
+}
+
 }  // namespace
 
 std::string dsl_name(const std::string& key) {
@@ -124,6 +140,30 @@ std::string type_guard(const std::string& type, const std::string& variable) {
   return type + "(" + variable + ")";
 }
 
+std::string guarded(const std::vector<Guard>& guards, const Formula* f, Names& names,
+                    Scope& scope) {
+  std::vector<const Formula*> goals;
+  if (f) conjuncts(*f, goals);
+  std::vector<const Guard*> pending;
+  for (const Guard& g : guards) pending.push_back(&g);
+  std::vector<std::string> parts;
+  const auto place = [&](const Atom* after) {
+    std::erase_if(pending, [&](const Guard* g) {
+      if (after && !names_variable(*after, g->variable, scope)) return false;
+      parts.push_back(g->goal);
+      return true;
+    });
+  };
+  for (const Formula* g : goals) {
+    if (g->kind != Formula::Kind::atom) place(nullptr);
+    parts.push_back(prolog(*g, names, scope));
+    if (g->kind == Formula::Kind::atom) place(&g->atom);
+  }
+  place(nullptr);
+  if (parts.empty()) return "true";
+  return parts.size() == 1 ? parts.front() : "(" + join(parts, ", ") + ")";
+}
+
 std::string prolog(const Atom& a, Names& names, const Scope& scope) {
   const Names::Predicate& p = names.predicate(a);
   if (a.arguments.empty()) return p.name;
@@ -157,17 +197,24 @@ std::string prolog(const Formula& f, Names& names, Scope& scope) {
              prolog(f.children[1], names, scope) + ")";
     case Kind::exists:
     case Kind::forall: {
-      std::vector<std::string> guards;
+      std::vector<Guard> guards;
       for (const Typed& v : f.variables) {
         const std::string type = names.type(v.type);
-        guards.push_back(type_guard(type, scope.bind(v.name)));
+        const std::string variable = scope.bind(v.name);
+        guards.push_back({variable, type_guard(type, variable)});
+      }
+      if (guards.empty() || f.kind == Kind::exists) {
+        // Existence only: the guards go after the leading atoms that bind their variables.
+        const std::string body = guarded(guards, &f.children[0], names, scope);
+        scope.pop(f.variables.size());
+        return body;
       }
       const std::string body = prolog(f.children[0], names, scope);
       scope.pop(f.variables.size());
-      if (guards.empty()) return body;
-      if (f.kind == Kind::exists) return "(" + join(guards, ", ") + ", " + body + ")";
+      std::vector<std::string> goals;
+      for (const Guard& g : guards) goals.push_back(g.goal);
       const std::string generator =
-          guards.size() == 1 ? guards.front() : "(" + join(guards, ", ") + ")";
+          goals.size() == 1 ? goals.front() : "(" + join(goals, ", ") + ")";
       return "forall(" + generator + ", " + body + ")";
     }
   }

@@ -301,21 +301,31 @@ class Lowering {
 
   void action(const Action& a) {
     Scope scope;
-    ast::Action out{a.location,  {dsl_name(a.name.key), a.name.location}, {}, std::nullopt, {},
-                    std::nullopt};
+    ast::Action out{
+        a.location,  {dsl_name(a.name.key), a.name.location}, {}, std::nullopt, {}, std::nullopt,
+        std::nullopt};
+    std::vector<Guard> guards;
     for (const Typed& v : a.parameters) {
       if (scope.find(v.name.key))
         names_.fail(v.name.location, "a second parameter '?" + v.name.spelling + "'");
       const std::string type = names_.type(v.type);
+      const std::string variable = scope.bind(v.name);
+      guards.push_back({variable, type_guard(type, variable)});
       out.parameters.push_back(
           {v.name.location,
-           {scope.bind(v.name), v.name.location},
+           {variable, v.name.location},
            {type, v.type.members.empty() ? v.name.location : v.type.location}});
     }
-    if (a.precondition &&
-        !(a.precondition->kind == Formula::Kind::conjunction && a.precondition->children.empty()))
-      out.precondition =
-          ast::SourceText{prolog(*a.precondition, names_, scope), a.precondition->location};
+    const Formula* pre = a.precondition ? &*a.precondition : nullptr;
+    if (pre && pre->kind == Formula::Kind::conjunction && pre->children.empty()) pre = nullptr;
+    // Both texts bind the precondition's quantified variables in the same order, to the same
+    // names; the guarded one is what is compiled, the other what `rmdp translate` writes.
+    if (!guards.empty()) {
+      Scope same = scope;
+      out.guarded_precondition =
+          ast::SourceText{guarded(guards, pre, names_, same), pre ? pre->location : a.location};
+    }
+    if (pre) out.precondition = ast::SourceText{prolog(*pre, names_, scope), pre->location};
     outcomes(a, out, scope);
     actions_.push_back(std::move(out));
   }
@@ -349,14 +359,15 @@ class Lowering {
     std::vector<std::string> allowed;
     for (const Action& a : d_.actions) {
       Scope scope;
-      std::vector<std::string> parts;
-      for (const Typed& v : a.parameters)
-        parts.push_back(type_guard(names_.type(v.type), scope.bind(v.name)));
-      if (a.precondition) parts.push_back(prolog(*a.precondition, names_, scope));
-      std::string text;
-      for (std::size_t i = 0; i < parts.size(); ++i) text += (i ? ", " : "") + parts[i];
-      if (parts.empty() || text == "true") return std::nullopt;
-      allowed.push_back(parts.size() == 1 ? text : "(" + text + ")");
+      std::vector<Guard> guards;
+      for (const Typed& v : a.parameters) {
+        const std::string variable = scope.bind(v.name);
+        guards.push_back({variable, type_guard(names_.type(v.type), variable)});
+      }
+      const std::string text =
+          guarded(guards, a.precondition ? &*a.precondition : nullptr, names_, scope);
+      if (text == "true") return std::nullopt;
+      allowed.push_back(text);
     }
     std::string any;
     for (std::size_t i = 0; i < allowed.size(); ++i) any += (i ? " ; " : "") + allowed[i];

@@ -95,7 +95,7 @@ inline std::string dump(const domain::Domain& d) {
       << dump(std::optional<domain::SourceText>(c.goal)) << "\n";
   for (const auto& a : d.actions) {
     o << "action " << a.predicate << " " << where(a.location) << " pre " << dump(a.precondition)
-      << " gen " << dump(a.outcome_generator);
+      << " gen " << dump(a.outcome_generator) << (a.guarded ? " guarded" : "");
     for (const auto& p : a.parameters) o << " " << p;
     o << "\n";
     for (const auto& out : a.outcomes) {

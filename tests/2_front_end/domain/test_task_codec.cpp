@@ -68,6 +68,14 @@ initial { 1: at(c1); }
     // One vocabulary, shared by the domain and the model, as the compiler leaves it.
     CHECK(&back.task.model.vocabulary() == back.domain.vocabulary.get());
   }
+  // A precondition that holds its parameters' guards (set by the PPDDL lowering) travels too.
+  const domain::Domain d =
+      domain::load_domain(test::write_domain("codec-guarded", test::corridor_domain()).string());
+  domain::Domain guarded = d;
+  for (domain::ActionSchema& a : guarded.actions) a.guarded = true;
+  REQUIRE(test::dump(guarded) != test::dump(d));
+  CHECK(test::dump(domain::decode(domain::encode(guarded, domain::compile(d))).domain) ==
+        test::dump(guarded));
 }
 
 TEST_CASE("decode refuses bytes cut short or followed by more", "[domain][codec]") {

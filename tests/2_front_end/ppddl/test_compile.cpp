@@ -3,11 +3,14 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <filesystem>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "rmdp/2_front_end/domain/compiler.hpp"
+#include "rmdp/2_front_end/dsl/ast.hpp"
 #include "rmdp/2_front_end/ppddl/ppddl.hpp"
 
 using namespace rmdp;
@@ -250,4 +253,128 @@ TEST_CASE("the checker's errors on a lowered domain name the .pddl file", "[ppdd
                              "p.pddl:3:13: error: type mismatch: argument 1 of 'p' must be of "
                              "type 'a', but 'o' is of type 'b'"));
   }
+}
+
+namespace {
+
+namespace ast = dsl::ast;
+
+/// The lowered tree as the DSL compiles it with every parameter's type guard first: the actions'
+/// guarded preconditions dropped (the compiler then writes the guards before the precondition)
+/// and the dead-end condition rebuilt with the guards before each precondition.
+ast::File guards_first(ast::File file) {
+  std::string goal, allowed;
+  for (ast::Item& item : file.items) {
+    if (auto* a = std::get_if<ast::Action>(&item)) {
+      a->guarded_precondition.reset();
+      std::string text;
+      for (const ast::ActionParam& p : a->parameters)
+        text += (text.empty() ? "" : ", ") + p.type.name + "(" + p.variable.name + ")";
+      if (a->precondition) text += (text.empty() ? "" : ", ") + a->precondition->text;
+      allowed += (allowed.empty() ? "(" : " ; (") + (text.empty() ? "true" : text) + ")";
+    }
+    if (const auto* g = std::get_if<ast::Goal>(&item)) goal = g->condition.text;
+  }
+  for (ast::Item& item : file.items)
+    if (auto* t = std::get_if<ast::Terminal>(&item))
+      t->condition.text = "\\+ (" + goal + "), \\+ (" + allowed + ")";
+  return file;
+}
+
+std::size_t guarded_actions(const ast::File& file) {
+  return static_cast<std::size_t>(
+      std::count_if(file.items.begin(), file.items.end(), [](const ast::Item& item) {
+        const auto* a = std::get_if<ast::Action>(&item);
+        return a && a->guarded_precondition;
+      }));
+}
+
+/// Two compilations of one domain are the same model: the same numbering of states and actions,
+/// the same transitions, rewards, goals, terminal states and b0.
+void check_same_model(const model::TabularRmdp& a, const model::TabularRmdp& b) {
+  const model::TabularRmdpData x = a.data(), y = b.data();
+  REQUIRE(x.state_descriptions.size() == y.state_descriptions.size());
+  for (std::size_t s = 0; s < x.state_descriptions.size(); ++s)
+    CHECK(model::to_string(x.state_descriptions[s], *x.state_atoms) ==
+          model::to_string(y.state_descriptions[s], *y.state_atoms));
+  REQUIRE(x.action_descriptions.size() == y.action_descriptions.size());
+  for (std::size_t k = 0; k < x.action_descriptions.size(); ++k)
+    CHECK(x.action_atoms->to_string(x.action_descriptions[k]) ==
+          y.action_atoms->to_string(y.action_descriptions[k]));
+  CHECK(x.pair_offset == y.pair_offset);
+  CHECK(x.pair_action == y.pair_action);
+  CHECK(x.outcome_offset == y.outcome_offset);
+  CHECK(x.outcome_state == y.outcome_state);
+  CHECK(x.outcome_probability == y.outcome_probability);
+  CHECK(x.outcome_reward == y.outcome_reward);
+  CHECK(x.state_reward == y.state_reward);
+  CHECK(x.goal == y.goal);
+  CHECK(x.terminal == y.terminal);
+  CHECK(x.initial == y.initial);
+}
+
+// Robots and a box in two rooms, whose preconditions put guards in every position: a parameter
+// bound by an atom whose argument type is a supertype (`in` takes any thing), one bound only
+// under a negation (lock), parameters compared by `=` (hand), no leading atom at all (drop), an
+// exists, and an atom naming a constant. A guard moved past a negation or an `=`, or dropped
+// after an atom of a wider type, changes the model.
+const char* const robots = R"(
+(define (domain robots)
+  (:requirements :typing :negative-preconditions :equality :existential-preconditions
+                 :probabilistic-effects)
+  (:types robot box - thing room)
+  (:constants r1 - room)
+  (:predicates (in ?t - thing ?r - room) (holding ?r - robot ?b - box) (free ?r - robot)
+               (locked ?r - room) (door ?a ?b - room))
+  (:action go :parameters (?r - robot ?from ?to - room)
+    :precondition (and (in ?r ?from) (door ?from ?to) (not (locked ?to)))
+    :effect (and (not (in ?r ?from)) (in ?r ?to)))
+  (:action pick :parameters (?r - robot ?b - box ?x - room)
+    :precondition (and (free ?r) (in ?b ?x) (in ?r ?x))
+    :effect (and (not (free ?r)) (holding ?r ?b) (not (in ?b ?x))))
+  (:action drop :parameters (?r - robot ?b - box ?x - room)
+    :precondition (and (not (free ?r)) (holding ?r ?b) (in ?r ?x))
+    :effect (and (free ?r) (not (holding ?r ?b)) (in ?b ?x)))
+  (:action lock :parameters (?r - robot ?x - room)
+    :precondition (and (free ?r) (not (locked ?x)))
+    :effect (probabilistic 0.5 (locked ?x)))
+  (:action unlock :parameters (?r - robot ?x - room)
+    :precondition (and (locked ?x) (exists (?y - room) (and (door ?y ?x) (in ?r ?y))))
+    :effect (not (locked ?x)))
+  (:action hand :parameters (?a ?b - robot ?x - box)
+    :precondition (and (holding ?a ?x) (free ?b) (not (= ?a ?b)))
+    :effect (and (not (holding ?a ?x)) (holding ?b ?x) (free ?a) (not (free ?b))))
+  (:action rest :parameters (?r - robot)
+    :precondition (and (in ?r r1) (free ?r))
+    :effect (not (locked r1))))
+(define (problem two) (:domain robots)
+  (:objects a1 a2 - robot b1 - box r2 - room)
+  (:init (in a1 r1) (in a2 r2) (in b1 r1) (free a1) (free a2) (door r1 r2) (door r2 r1))
+  (:goal (and (holding a2 b1) (locked r1))))
+)";
+
+}  // namespace
+
+TEST_CASE("the guards after the leading atoms compile the model of the guards first",
+          "[ppddl][compile]") {
+  // The same states in the same order, the same actions and transitions: the placement changes
+  // only how fast a state's actions are found.
+  const auto check_file = [](const ast::File& lowered) {
+    INFO(lowered.path);
+    CHECK(guarded_actions(lowered) > 0);
+    const domain::CompiledTask placed = domain::compile(domain::check(lowered));
+    const domain::CompiledTask first = domain::compile(domain::check(guards_first(lowered)));
+    check_same_model(placed.model, first.model);
+    return placed.model.num_states();
+  };
+  CHECK(check_file(ppddl::lower_text(robots, "robots.pddl", "", "")) > 20);
+  check_file(ppddl::lower_text(corridor, "d.pddl", corridor_problem, "p.pddl"));
+  check_file(ppddl::lower_text(lamps, "lamps.pddl", "", ""));
+  const std::filesystem::path shipped =
+      std::filesystem::path(RMDP_SOURCE_DIR) / "domains" / "ppddl";
+  check_file(ppddl::load(shipped / "triangle_tire" / "domain.pddl",
+                         shipped / "triangle_tire" / "p02.pddl"));
+  check_file(ppddl::load(shipped / "exploding_blocks" / "p02.pddl", ""));
+  check_file(
+      ppddl::load(shipped / "elevators" / "domain.pddl", shipped / "elevators" / "p01.pddl"));
 }

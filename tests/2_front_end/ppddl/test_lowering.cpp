@@ -38,6 +38,20 @@ std::string lowered(const std::string& domain_items, const std::string& problem_
   return out;
 }
 
+/// Each action's guarded precondition (what is compiled), "name: text" per line; "name: -" for
+/// an action without one (no parameters: its precondition is compiled as it is).
+std::string guarded_preconditions(const std::string& domain_items,
+                                  const std::string& problem_items) {
+  const std::string text = "(define (domain d) " + domain_items + ")\n(define (problem p) " +
+                           "(:domain d) " + problem_items + ")\n";
+  std::string out;
+  for (const ast::Item& item : lower_text(text, "x.pddl", "", "").items)
+    if (const auto* a = std::get_if<ast::Action>(&item))
+      out += a->name.name + ": " +
+             (a->guarded_precondition ? a->guarded_precondition->text : std::string("-")) + "\n";
+  return out;
+}
+
 const char* const one_file = R"(
 (define (domain switch)
   (:predicates (on))
@@ -120,13 +134,80 @@ TEST_CASE("formulas: and, or, not, imply, exists, forall, = as Prolog", "[ppddl]
       " :effect (r))";
   CHECK(lowered(domain, "(:objects c1 - t) (:init) (:goal (or))", {"action"}) ==
         "action a(X_x : t, X_y : t) { pre {| ((p(X_x) ; \\+ (p(X_y))), (\\+ (r) ; q(X_x, X_y)), "
-        "\\+ (X_x == X_y), X_x == (c1), (t(X_z), q(X_x, X_z)), forall((t(X_z_2), t(X_w)), "
-        "q(X_z_2, X_w)), (object(X_x_2), p(X_x_2))) |} outcome 1 { add r; } }\n");
+        "\\+ (X_x == X_y), X_x == (c1), (q(X_x, X_z), t(X_z)), forall((t(X_z_2), t(X_w)), "
+        "q(X_z_2, X_w)), (p(X_x_2), object(X_x_2))) |} outcome 1 { add r; } }\n");
   // An empty disjunction is false, an empty conjunction true (and no precondition at all).
   CHECK(lowered("(:predicates (r)) (:action a :precondition () :effect (r))",
                 "(:init) (:goal (or))", {"action", "goal"}) ==
         "action a { outcome 1 { add r; } }\n"
         "goal {| fail |};\n");
+}
+
+TEST_CASE("a parameter's type guard follows the first leading atom that binds it",
+          "[ppddl][lowering]") {
+  // The triangle tire world's actions: the car's place is looked up, not every pair of places.
+  const std::string tire =
+      "(:types location)"
+      "(:predicates (vehicle-at ?l - location) (spare-in ?l - location) (road ?a ?b - location)"
+      " (not-flattire) (hasspare))"
+      "(:action move-car :parameters (?from - location ?to - location)"
+      " :precondition (and (vehicle-at ?from) (road ?from ?to) (not-flattire))"
+      " :effect (and (vehicle-at ?to) (not (vehicle-at ?from))))"
+      "(:action loadtire :parameters (?loc - location)"
+      " :precondition (and (vehicle-at ?loc) (spare-in ?loc)) :effect (hasspare))"
+      "(:action changetire :precondition (hasspare) :effect (not-flattire))";
+  const std::string problem = "(:objects a b - location) (:init (vehicle-at a)) (:goal (hasspare))";
+  CHECK(guarded_preconditions(tire, problem) ==
+        "move_car: (vehicle_at(X_from), location(X_from), road(X_from, X_to), location(X_to), "
+        "not_flattire)\n"
+        "loadtire: (vehicle_at(X_loc), location(X_loc), spare_in(X_loc))\n"
+        "changetire: -\n");
+  // The precondition `rmdp translate` writes is the formula's, for the DSL to put guards first.
+  CHECK(lowered(tire, problem, {"action move_car"}) ==
+        "action move_car(X_from : location, X_to : location) { pre {| (vehicle_at(X_from), "
+        "road(X_from, X_to), not_flattire) |} outcome 1 { add vehicle_at(X_to); del "
+        "vehicle_at(X_from); } }\n");
+  // The dead-end condition places them the same way.
+  CHECK(lowered(tire, problem, {"terminal"}) ==
+        "terminal {| \\+ (hasspare), \\+ ((vehicle_at(X_from), location(X_from), road(X_from, "
+        "X_to), location(X_to), not_flattire) ; (vehicle_at(X_loc), location(X_loc), "
+        "spare_in(X_loc)) ; hasspare) |};\n");
+  // Nested conjunctions are leading atoms too; a guard stays even when the atom's argument has
+  // the parameter's type (here a supertype: `thing` holds boxes as well).
+  CHECK(guarded_preconditions("(:types robot box - thing room)"
+                              "(:predicates (in ?t - thing ?r - room) (free ?r - robot))"
+                              "(:action a :parameters (?r - robot ?x - room)"
+                              " :precondition (and (and (free ?r)) (and (in ?r ?x))) :effect ())",
+                              "(:init) (:goal (and))") ==
+        "a: (free(X_r), robot(X_r), in(X_r, X_x), room(X_x))\n");
+}
+
+TEST_CASE("a guard that no leading atom binds stays before the first goal that is not an atom",
+          "[ppddl][lowering]") {
+  const std::string predicates =
+      "(:requirements :adl) (:types t) (:constants c - t)"
+      "(:predicates (p ?x - t) (q ?x - t ?y - t) (r))";
+  const auto with = [&](const std::string& parameters, const std::string& precondition) {
+    return guarded_preconditions(
+        predicates + "(:action a :parameters (" + parameters + ")" +
+            (precondition.empty() ? "" : " :precondition " + precondition) + " :effect (r))",
+        "(:init) (:goal (r))");
+  };
+  // Bound only under a negation: `\+ p(X_y)` with X_y unbound would ask whether no p holds.
+  CHECK(with("?x ?y - t", "(and (p ?x) (not (p ?y)))") ==
+        "a: (p(X_x), t(X_x), t(X_y), \\+ (p(X_y)))\n");
+  // No leading atom: every guard first, also before an atom after the negation; `==` needs both
+  // sides bound.
+  CHECK(with("?x ?y - t", "(and (not (= ?x ?y)) (p ?x) (q ?x ?y))") ==
+        "a: (t(X_x), t(X_y), \\+ (X_x == X_y), p(X_x), q(X_x, X_y))\n");
+  CHECK(with("?x - t", "(or (p ?x) (r))") == "a: (t(X_x), (p(X_x) ; r))\n");
+  CHECK(with("?x - t", "(exists (?y - t) (q ?x ?y))") == "a: (t(X_x), (q(X_x, X_y), t(X_y)))\n");
+  // An atom that names only a constant binds nothing; an atom after a non-atom is not leading.
+  CHECK(with("?x ?y - t", "(and (p c) (q ?x c) (r) (not (r)) (p ?y))") ==
+        "a: (p(c), q(X_x, c), t(X_x), r, t(X_y), \\+ (r), p(X_y))\n");
+  // No precondition, or an empty one: the guards alone.
+  CHECK(with("?x ?y - t", "") == "a: (t(X_x), t(X_y))\n");
+  CHECK(with("?x - t", "(and)") == "a: t(X_x)\n");
 }
 
 TEST_CASE("effects: a top-level probabilistic of atoms is listed outcomes with the remainder",
@@ -205,7 +286,7 @@ TEST_CASE("dead ends are terminal, unless an action without parameters is always
   CHECK(lowered("(:predicates (a) (b)) (:action x :parameters (?o) :precondition (a) :effect (b))"
                 "(:action y :precondition (not (a)) :effect (a))",
                 "(:objects o1) (:init) (:goal (b))",
-                {"terminal"}) == "terminal {| \\+ (b), \\+ ((object(X_o), a) ; \\+ (a)) |};\n");
+                {"terminal"}) == "terminal {| \\+ (b), \\+ ((a, object(X_o)) ; \\+ (a)) |};\n");
   CHECK(
       lowered("(:predicates (a) (b)) (:action x :effect (b))", "(:init) (:goal (b))", {"terminal"})
           .empty());
@@ -255,6 +336,8 @@ TEST_CASE("generated nodes are located at the PPDDL constructs, in both files",
   CHECK(action->parameters.at(0).variable.location == ast::SourceLocation{"d.pddl", 3, 27});
   REQUIRE(action->precondition);
   CHECK(action->precondition->start == ast::SourceLocation{"d.pddl", 4, 19});
+  REQUIRE(action->guarded_precondition);
+  CHECK(action->guarded_precondition->start == ast::SourceLocation{"d.pddl", 4, 19});
   const ast::Atom& add = action->outcomes.at(0).add.at(0);
   CHECK(add.location == ast::SourceLocation{"d.pddl", 5, 13});
   CHECK(add.arguments.at(0).location == ast::SourceLocation{"d.pddl", 5, 16});

@@ -54,8 +54,8 @@ TEST_CASE("a STRIPS domain with typing and a top-level probabilistic effect", "[
         "clear(X_b)) |} outcome 0.75 { add on_table(X_b), clear(X_from); del on(X_b, X_from); } "
         "outcome 0.25 { } }\n"
         "goal {| (on_table(a), on_table(b)) |};\n"
-        "terminal {| \\+ ((on_table(a), on_table(b))), \\+ ((block(X_b), block(X_from), "
-        "(on(X_b, X_from), clear(X_b)))) |};\n"
+        "terminal {| \\+ ((on_table(a), on_table(b))), \\+ ((on(X_b, X_from), block(X_b), "
+        "block(X_from), clear(X_b))) |};\n"
         "initial { 1: on(a, b), on_table(b), clear(a); }\n"
         "discount 0.95;\n"
         "horizon 100;\n");

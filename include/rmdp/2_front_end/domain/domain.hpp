@@ -129,6 +129,9 @@ struct ActionSchema {
   std::vector<OutcomeSchema> outcomes;  ///< empty when outcome_generator is set
   std::optional<SourceText> outcome_generator;
   SourceLocation location;
+  /// The precondition holds every parameter's type guard, placed by the front end
+  /// (ast::Action::guarded_precondition): the compiler writes none before it.
+  bool guarded = false;
 };
 
 /// A static (background) predicate: part of the knowledge base B, not of the state.

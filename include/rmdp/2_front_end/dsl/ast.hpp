@@ -326,6 +326,11 @@ struct Action {
   std::optional<SourceText> precondition;
   std::vector<Outcome> outcomes;
   std::optional<SourceText> outcome_generator;
+  /// Set only by a front end that places the parameters' type guards itself (the PPDDL
+  /// lowering): the precondition with a guard `type(X)` for every parameter in it, compiled as
+  /// it is instead of the guards followed by `precondition`, and with the same answers. The
+  /// parser never sets it and the printer writes `precondition`.
+  std::optional<SourceText> guarded_precondition;
 
   friend bool operator==(const Action&, const Action&) = default;
 };

@@ -89,6 +89,26 @@ std::string prolog(const Formula& f, Names& names, Scope& scope);
 std::string prolog(const Atom& a, Names& names, const Scope& scope);
 /// The Prolog guard `t(X)` of a typed variable bound in scope (after Scope::bind).
 std::string type_guard(const std::string& type, const std::string& variable);
+
+/// A typed variable's guard: its Prolog variable and the goal `t(X)`.
+struct Guard {
+  std::string variable;
+  std::string goal;
+};
+
+/// The Prolog text of the guards and then the formula `f` (none: true), with each guard moved to
+/// right after the first of f's leading atoms that names its variable; the guards of variables
+/// that no leading atom names come before f's first conjunct that is not an atom. f's leading
+/// atoms are its conjuncts (through nested `and`s) up to the first that is not an atom.
+///
+/// The answers are those of the guards first, and the order does not matter: every PPDDL atom
+/// is a lookup of facts (a fluent or a static predicate), which binds its variables to objects
+/// or fails, never raises an error and gives the same solutions whatever is bound before it, and
+/// a guard is a lookup of facts too; the goals that depend on what is bound (`==`, `\+`,
+/// `forall`, `;`) still come after every guard. The state query sorts its answers.
+/// So a state's actions are found by looking up the fluents that bind their parameters instead
+/// of enumerating every tuple of objects of the parameters' types.
+std::string guarded(const std::vector<Guard>& guards, const Formula* f, Names& names, Scope& scope);
 /// The DSL atom of an effect or initial atom (variables from scope, objects as constants).
 dsl::ast::Atom dsl_atom(const Atom& a, Names& names, const Scope& scope);
 

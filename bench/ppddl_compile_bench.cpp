@@ -1,7 +1,9 @@
 // Compilation of a PPDDL domain against the same domain written in the DSL (the text `rmdp
 // translate` writes for it): parse, lower (PPDDL only), check and compile each, alternately, and
 // report the ratio of the medians (target: PPDDL / .rmdp <= 1.2). Both sides compile the same
-// domain model, so the ratio measures what reading PPDDL costs beyond reading the DSL.
+// domain model, so the ratio measures what reading PPDDL costs beyond reading the DSL, and what
+// the lowering's placement of the parameters' type guards saves: the .rmdp text has the
+// precondition alone, which the DSL compiles with the guards first (docs/ppddl.md, grounding).
 
 #include <algorithm>
 #include <cstdio>
@@ -32,10 +34,12 @@ double median(std::vector<double> v) {
 }
 
 template <typename Load>
-Run measure(Load load, bool wall_clock) {
+Run measure(Load load, bool wall_clock, std::size_t threads) {
   const double start = rmdp::bench::now_seconds(wall_clock);
   const rmdp::domain::Domain domain = rmdp::domain::check(load());
-  const rmdp::domain::CompiledTask task = rmdp::domain::compile(domain);
+  rmdp::domain::CompileOptions options;
+  options.threads = threads;
+  const rmdp::domain::CompiledTask task = rmdp::domain::compile(domain, {}, options);
   const double seconds = rmdp::bench::now_seconds(wall_clock) - start;
   return {seconds, task.model.num_states(), task.model.num_transitions()};
 }
@@ -49,19 +53,23 @@ int main(int argc, char** argv) {
   std::string problem_file = (dir / "elevators" / "p02.pddl").string();
   int repetitions = 5;
   bool wall_clock = false;
+  std::size_t threads = 0;
   app.add_option("--domain", domain_file, "the PPDDL domain file");
   app.add_option("--problem", problem_file, "the PPDDL problem file (\"\": the domain file's)");
   app.add_option("--repetitions", repetitions, "timed compilations per side, alternating")
       ->check(CLI::PositiveNumber);
   app.add_flag("--wall", wall_clock, "time by the wall clock instead of the thread's CPU time");
+  app.add_option("--threads", threads,
+                 "threads compiling each side (CompileOptions::threads; 0: one per core); the "
+                 "CPU time is the calling thread's, the whole compilation's only with 1");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto from_ppddl = [&] { return rmdp::ppddl::load(domain_file, problem_file); };
     const std::string rmdp_text = rmdp::dsl::print(from_ppddl());
     const auto from_rmdp = [&] { return rmdp::dsl::parse_text(rmdp_text, "translated.rmdp"); };
     // One untimed compilation of each side first (the Prolog engine starts on the first).
-    const Run first_ppddl = measure(from_ppddl, wall_clock);
-    const Run first_rmdp = measure(from_rmdp, wall_clock);
+    const Run first_ppddl = measure(from_ppddl, wall_clock, threads);
+    const Run first_rmdp = measure(from_rmdp, wall_clock, threads);
     if (first_ppddl.states != first_rmdp.states ||
         first_ppddl.transitions != first_rmdp.transitions) {
       std::printf(
@@ -72,8 +80,8 @@ int main(int argc, char** argv) {
     }
     std::vector<double> ppddl, rmdp;
     for (int r = 0; r < repetitions; ++r) {
-      ppddl.push_back(measure(from_ppddl, wall_clock).seconds);
-      rmdp.push_back(measure(from_rmdp, wall_clock).seconds);
+      ppddl.push_back(measure(from_ppddl, wall_clock, threads).seconds);
+      rmdp.push_back(measure(from_rmdp, wall_clock, threads).seconds);
     }
     const double a = median(ppddl), b = median(rmdp);
     std::printf(

@@ -101,13 +101,13 @@ struct Guard {
 /// that no leading atom names come before f's first conjunct that is not an atom. f's leading
 /// atoms are its conjuncts (through nested `and`s) up to the first that is not an atom.
 ///
-/// The answers are those of the guards first, and the order does not matter: every PPDDL atom
-/// is a lookup of facts (a fluent or a static predicate), which binds its variables to objects
-/// or fails, never raises an error and gives the same solutions whatever is bound before it, and
-/// a guard is a lookup of facts too; the goals that depend on what is bound (`==`, `\+`,
-/// `forall`, `;`) still come after every guard. The state query sorts its answers.
-/// So a state's actions are found by looking up the fluents that bind their parameters instead
-/// of enumerating every tuple of objects of the parameters' types.
+/// The answers are those of the guards first: a PPDDL atom is a lookup of facts (of a fluent or
+/// a static predicate), as a guard is, which binds its variables to objects or fails and never
+/// raises an error, so a conjunction of them has the same solutions in any order; the goals whose
+/// meaning depends on what is bound (`==`, `\+`, `forall`, `;`) still come after every guard.
+/// Only the order of the solutions may differ, and the state query sorts its answers. So a
+/// state's actions are found by looking up the fluents that bind their parameters instead of
+/// trying every tuple of objects of the parameters' types.
 std::string guarded(const std::vector<Guard>& guards, const Formula* f, Names& names, Scope& scope);
 /// The DSL atom of an effect or initial atom (variables from scope, objects as constants).
 dsl::ast::Atom dsl_atom(const Atom& a, Names& names, const Scope& scope);

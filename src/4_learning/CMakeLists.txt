@@ -4,6 +4,7 @@
 rmdp_add_library(learn LAYER learning
   SOURCES learn/q_function.cpp learn/eligibility_traces.cpp learn/greedy_policy.cpp
           learn/epsilon_greedy_policy.cpp learn/softmax_policy.cpp learn/sarsa_lambda.cpp
+          learn/sarsa_lambda_tabular.cpp
   DEPENDS rmdp::model Eigen3::Eigen)
 
 # Exact V^pi and V*.

@@ -38,6 +38,19 @@ StateId TabularEnvironment::reset() {
   return state_;
 }
 
+const Outcome& TabularEnvironment::draw_outcome_walk(StateId s, ActionId a,
+                                                     std::span<const Outcome> outcomes) {
+  if (outcomes.empty())
+    throw std::invalid_argument("action " + std::to_string(a) + " is not allowed in state " +
+                                std::to_string(s));
+  double u = uniform_real(rng_);
+  for (const Outcome& o : outcomes) {
+    if (u < o.probability) return o;
+    u -= o.probability;
+  }
+  return outcomes.back();
+}
+
 StepResult TabularEnvironment::sample_step(ActionId a, std::span<const Outcome> outcomes) {
   if (outcomes.empty())
     throw std::invalid_argument("action " + std::to_string(a) + " is not allowed in state " +

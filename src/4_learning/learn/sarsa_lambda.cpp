@@ -105,7 +105,4 @@ void SarsaLambda::rebuild_traces() {
                             parameters_.trace_cutoff);
 }
 
-template EpisodeRecord SarsaLambda::run_episode<model::TabularEnvironment>(
-    model::TabularEnvironment& env, Rng& rng);
-
 }  // namespace rmdp::learn

@@ -215,3 +215,79 @@ TEST_CASE("step_outcomes and steps agree with pair_index, with and without the d
   env.reset();
   CHECK_THROWS_WITH(env.step(5), "action 5 is not allowed in state 0");
 }
+
+TEST_CASE(
+    "prefetch_steps takes every state, with and without the dense tables, and changes nothing",
+    "[environment]") {
+  // Every state, the goal with its stored self-loop and the last state among them; a state
+  // without any pair is make_fan's goals (below). The walks repeat after the hints.
+  const TabularRmdp small = make_ring(9), large = make_ring(2048);
+  for (const TabularRmdp* m : {&small, &large}) {
+    for (StateId s = 0; s < m->num_states(); ++s) m->prefetch_steps(s);
+    check_step_outcomes(*m);
+  }
+  check_walk(small, 11);
+  check_walk(large, 12);
+}
+
+namespace {
+
+// A fan: from state 0, action k - 1 (k = 1..n) has k outcomes, to states 1..k with probabilities
+// proportional to 1, 2, ..., k; states 1..n are goals paying R = i. b0 = state 0.
+TabularRmdp make_fan(std::size_t n) {
+  auto vocabulary = std::make_shared<Vocabulary>();
+  const TypeId cell = vocabulary->add_type("cell");
+  const TypeId arm = vocabulary->add_type("arm");
+  for (std::size_t i = 0; i <= n; ++i) vocabulary->add_constant("c" + std::to_string(i), cell);
+  for (std::size_t k = 1; k <= n; ++k) vocabulary->add_constant("k" + std::to_string(k), arm);
+  const PredicateId at = vocabulary->add_predicate("at", PredicateKind::state, {cell});
+  const PredicateId pull = vocabulary->add_predicate("pull", PredicateKind::action, {arm});
+  auto states = std::make_shared<HerbrandBase>(vocabulary, PredicateKind::state);
+  auto actions = std::make_shared<HerbrandBase>(vocabulary, PredicateKind::action);
+  TabularRmdpBuilder b(states, actions);
+  for (std::size_t i = 0; i <= n; ++i)
+    b.add_state(StateDescription{states->id({at, {static_cast<ConstantId>(i)}})},
+                static_cast<double>(i), i > 0);
+  for (std::size_t k = 1; k <= n; ++k) {
+    b.add_action(actions->id({pull, {static_cast<ConstantId>(n + k)}}));
+    const double total = static_cast<double>(k * (k + 1) / 2);
+    for (std::size_t i = 1; i <= k; ++i)
+      b.add_transition(0, static_cast<ActionId>(k - 1), static_cast<StateId>(i),
+                       static_cast<double>(i) / total);
+  }
+  std::vector<double> b0(n + 1, 0.0);
+  b0[0] = 1.0;
+  b.set_initial(b0);
+  return b.build();
+}
+
+}  // namespace
+
+TEST_CASE("draw_outcome draws the outcome step() enters, with the same draws", "[environment]") {
+  // One to six outcomes: the single one (no draw), the branch-free two to four, the walk beyond.
+  const std::size_t n = 6;
+  const TabularRmdp m = make_fan(n);
+  for (ActionId a = 0; a < n; ++a) {
+    INFO("action " << a << " (" << a + 1 << " outcomes)");
+    TabularEnvironment stepped(m, 7 + a), drawn(m, 7 + a);
+    std::vector<int> seen(n + 1, 0);
+    for (int t = 0; t < 400; ++t) {
+      REQUIRE(stepped.reset() == drawn.reset());
+      const StepResult r = stepped.step(a);
+      const Outcome& o = drawn.draw_outcome(drawn.state(), a);
+      REQUIRE(o.state == r.state);
+      CHECK(o.reward == r.reward);
+      drawn.set_position(o.state, drawn.steps() + 1);
+      REQUIRE(drawn.state() == stepped.state());
+      REQUIRE(drawn.steps() == stepped.steps());
+      ++seen[o.state];
+    }
+    // Every outcome occurred (the least likely has probability 2 / (k (k + 1)) >= 1/21).
+    for (std::size_t i = 1; i <= a + 1; ++i) CHECK(seen[i] > 0);
+  }
+  for (StateId s = 0; s < m.num_states(); ++s) m.prefetch_steps(s);  // goals without any pair
+  TabularEnvironment env(m, 1);
+  env.reset();
+  CHECK_THROWS_WITH(env.draw_outcome(0, 7), "action 7 is not allowed in state 0");
+  CHECK_THROWS_WITH(env.draw_outcome(1, 0), "action 0 is not allowed in state 1");  // a goal
+}

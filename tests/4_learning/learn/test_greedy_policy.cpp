@@ -51,8 +51,11 @@ TEST_CASE("sample_argmax returns the scan's action and makes the scan's draws", 
   rmdp::Rng data(seed);
   const double levels[] = {-1.0, -0.0, 0.0, 0.25, 0.5, 0.5, 1.0, std::nan("")};
   std::size_t ties_seen = 0, nan_first_seen = 0, wide_seen = 0, wide_unique_seen = 0;
+  std::size_t small_seen = 0, small_ties_seen = 0;
   for (int trial = 0; trial < 30000; ++trial) {
-    const std::size_t num_actions = 1 + rmdp::uniform_index(data, 200);
+    // One trial in four over at most 6 actions, where A^s has the four-action path's sizes.
+    const std::size_t num_actions =
+        1 + rmdp::uniform_index(data, rmdp::uniform_index(data, 4) == 0 ? 6 : 200);
     QFunction q(1, num_actions);
     const bool with_nan = rmdp::uniform_index(data, 4) == 0;
     const bool distinct = rmdp::uniform_index(data, 3) == 0;
@@ -85,7 +88,11 @@ TEST_CASE("sample_argmax returns the scan's action and makes the scan's draws", 
     nan_first_seen += std::isnan(q(0, allowed[0]));
     wide_seen += allowed.size() > 64;
     wide_unique_seen += allowed.size() > 64 && !tie_broken;
+    small_seen += allowed.size() <= 4;
+    small_ties_seen += allowed.size() <= 4 && tie_broken;
   }
+  CHECK(small_seen > 3000);
+  CHECK(small_ties_seen > 500);
   CHECK(ties_seen > 1000);
   CHECK(nan_first_seen > 100);
   CHECK(wide_seen > 5000);

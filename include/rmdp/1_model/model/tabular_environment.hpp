@@ -42,6 +42,43 @@ class TabularEnvironment {
     return enter(outcomes[0]);
   }
 
+  /// For a learner that runs an episode's steps itself (SarsaLambda over a compiled model): the
+  /// outcome step(a) enters from state s when s is the current state, drawn exactly as step()
+  /// draws it (nothing for a single outcome; else one uniform_real u from this environment's
+  /// generator, the first outcome with u < T(s, a, s') after the probabilities before it are taken
+  /// off u, the last one should rounding leave u past them all). Enters nothing: the learner moves
+  /// the environment with set_position. Throws std::invalid_argument when a is not in A^s.
+  const Outcome& draw_outcome(StateId s, ActionId a) {
+    const std::span<const Outcome> outcomes = model_->step_outcomes(s, a);
+    if (outcomes.size() == 1) [[likely]]
+      return outcomes[0];
+    if (outcomes.size() <= 4 && !outcomes.empty()) {
+      // Two to four outcomes, with no branch on u: the same subtractions and comparisons as the
+      // walk, every one made and the first success kept (a stochastic step's outcome is not
+      // predictable, so a branch on it would mispredict).
+      const Outcome* o = outcomes.data();
+      const std::size_t last = outcomes.size() - 1;
+      double u = uniform_real(rng_);
+      std::size_t chosen = last;
+      bool found = false;
+      for (std::size_t i = 0; i < 4; ++i) {
+        const std::size_t k = i < last ? i : last;
+        const bool hit = !found && i <= last && u < o[k].probability;
+        chosen = hit ? i : chosen;
+        found = found || hit;
+        u -= o[k].probability;
+      }
+      return o[chosen];
+    }
+    return draw_outcome_walk(s, a, outcomes);
+  }
+  /// Where a learner that drew its steps with draw_outcome has taken the episode: `steps` steps
+  /// since reset(), now in `state` (what the same steps through step() would have left).
+  void set_position(StateId state, std::size_t steps) {
+    state_ = state;
+    steps_ = steps;
+  }
+
   /// Truncates episodes after `horizon` steps instead of the model's H.
   /// Throws std::invalid_argument when horizon is 0.
   void set_horizon(std::size_t horizon);
@@ -53,6 +90,8 @@ class TabularEnvironment {
  private:
   /// step() with several outcomes (one draw), or none (throws: a is not allowed).
   StepResult sample_step(ActionId a, std::span<const Outcome> outcomes);
+  /// draw_outcome with more than four outcomes (the walk of sample_step), or none (throws).
+  const Outcome& draw_outcome_walk(StateId s, ActionId a, std::span<const Outcome> outcomes);
   StepResult enter(const Outcome& o) {
     state_ = o.state;
     ++steps_;

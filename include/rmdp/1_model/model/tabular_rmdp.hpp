@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -58,6 +59,18 @@ struct Outcome {
   double reward;
 };
 
+namespace detail {
+/// Starts loading the cache line of p (TabularRmdp::prefetch_steps). An asm statement on x86,
+/// because GCC's dead-code elimination drops a __builtin_prefetch whose address comes from a load.
+inline void prefetch_line(const void* p) {
+#if defined(__x86_64__) || defined(__i386__)
+  asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
+#else
+  __builtin_prefetch(p);
+#endif
+}
+}  // namespace detail
+
 /// The compiled relational MDP <Sigma, S, A, T, R, G, b0> of Section 2 with discount gamma and
 /// horizon H: states with their ground descriptions, ground actions, A^s, T in CSR form.
 ///
@@ -113,6 +126,30 @@ class TabularRmdp {
     const std::size_t pair = pair_index(s, a);
     if (pair == num_pairs() || is_terminal(s)) return {};
     return outcomes(pair);
+  }
+  /// A hint, with no effect on any value: step_outcomes(s, a) will soon be read for some a (a
+  /// learner calls it as soon as it knows the next state, before it chooses the action), so start
+  /// loading what that reads: the dense row of s (or its pairs and their outcome offsets) and up
+  /// to 512 bytes of the outcomes of s. On a model larger than the caches these loads form the
+  /// chain of misses of a step; issued early, they overlap the learner's own.
+  void prefetch_steps(StateId s) const {
+    const std::uint32_t begin = pair_offset_[s], end = pair_offset_[s + 1];
+    if (begin == end) return;  // no action: nothing to step
+    if (!table_.empty()) {
+      const Cell* row = table_.data() + static_cast<std::size_t>(s) * num_actions();
+      detail::prefetch_line(row);
+      detail::prefetch_line(row + num_actions() - 1);
+    } else {
+      detail::prefetch_line(pair_action_.data() + begin);
+      detail::prefetch_line(outcome_offset_.data() + begin);
+      detail::prefetch_line(outcome_offset_.data() + end);
+    }
+    const std::uint32_t first = outcome_offset_[begin];
+    const std::uint32_t count =
+        std::min<std::uint32_t>(outcome_offset_[end] - first, 512 / sizeof(Outcome));
+    const Outcome* o = outcomes_.data() + first;
+    for (std::uint32_t k = 0; k < count; k += 64 / sizeof(Outcome)) detail::prefetch_line(o + k);
+    detail::prefetch_line(o + count - 1);
   }
   /// Outcomes of pair p, next states in increasing order.
   std::span<const Outcome> outcomes(std::size_t pair) const {

@@ -94,6 +94,10 @@ class SarsaLambda {
   /// chosen a_{t+1}, since s_{t+1} is not terminal), or in a state without allowed actions.
   template <model::Environment Env>
   EpisodeRecord run_episode(Env& env, Rng& rng);
+  /// The same episode over a compiled model, with the same draws, the same Q and the same record
+  /// as the template's, the environment's step written into the loop (TabularEnvironment's
+  /// draw_outcome) and the next state's model rows fetched while its action is chosen.
+  EpisodeRecord run_episode(model::TabularEnvironment& env, Rng& rng);
 
  private:
   void rebuild_traces();
@@ -149,10 +153,5 @@ EpisodeRecord SarsaLambda::run_episode(Env& env, Rng& rng) {
     a = next_action;
   }
 }
-
-// The episode over a compiled model is compiled once, in the library (the same inline code, at the
-// same speed): a program that learns a TabularEnvironment does not compile it again.
-extern template EpisodeRecord SarsaLambda::run_episode<model::TabularEnvironment>(
-    model::TabularEnvironment& env, Rng& rng);
 
 }  // namespace rmdp::learn

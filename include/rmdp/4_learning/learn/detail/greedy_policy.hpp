@@ -97,6 +97,25 @@ inline ActionId sample_argmax_wide(const double* values, std::span<const ActionI
 #if defined(__SSE2__)
   const ActionId* a = allowed.data();
   const std::size_t n = allowed.size();
+  if (n <= 4) [[likely]] {
+    // Up to four actions, as the general path below with two pairs and no loop, so that the size
+    // of A^s (which varies from state to state) is no branch: a missing action's lane repeats
+    // a[0], which leaves the maximum as it is (maxpd keeps m when a lane is not above it, and m
+    // starts at values[a[0]]), and its tie bit is masked off.
+    const ActionId a1 = a[n > 1 ? 1 : 0], a2 = a[n > 2 ? 2 : 0], a3 = a[n > 3 ? 3 : 0];
+    const __m128d p0 = _mm_loadh_pd(_mm_load_sd(values + a[0]), values + a1);
+    const __m128d p1 = _mm_loadh_pd(_mm_load_sd(values + a2), values + a3);
+    const __m128d m = _mm_max_pd(p1, _mm_max_pd(p0, _mm_set1_pd(values[a[0]])));
+    const __m128d best = _mm_max_sd(_mm_unpackhi_pd(m, m), m);
+    const __m128d best2 = _mm_unpacklo_pd(best, best);
+    std::uint64_t tied = static_cast<std::uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(p1, best2))) << 2 |
+                         static_cast<std::uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(p0, best2)));
+    tied &= (std::uint64_t{1} << n) - 1;
+    if ((tied & (tied - 1)) == 0) return a[tied == 0 ? 0 : std::countr_zero(tied)];
+    std::size_t pick = uniform_index(rng, static_cast<std::size_t>(std::popcount(tied)));
+    for (; pick > 0; --pick) tied &= tied - 1;
+    return a[std::countr_zero(tied)];
+  }
   if (n <= 64) [[likely]] {
     __m128d pairs[32];
     const std::size_t full = n / 2;

@@ -1,9 +1,51 @@
 #include "rmdp/4_learning/learn/eligibility_traces.hpp"
 
+#include <cstdlib>
+#include <new>
 #include <stdexcept>
 #include <string>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace rmdp::learn {
+
+namespace detail {
+
+#if defined(__linux__)
+namespace {
+constexpr std::size_t huge_page = std::size_t{2} << 20;
+bool is_large(std::size_t bytes) {
+  return bytes >= 2 * huge_page;
+}
+}  // namespace
+#endif
+
+void* allocate_table(std::size_t bytes) {
+#if defined(__linux__)
+  if (is_large(bytes)) {
+    const std::size_t size = (bytes + huge_page - 1) / huge_page * huge_page;
+    void* p = std::aligned_alloc(huge_page, size);
+    if (p == nullptr) throw std::bad_alloc();
+    madvise(p, size, MADV_HUGEPAGE);  // a hint: without huge pages the table is as before
+    return p;
+  }
+#endif
+  return ::operator new(bytes);
+}
+
+void free_table(void* p, std::size_t bytes) noexcept {
+#if defined(__linux__)
+  if (is_large(bytes)) {
+    std::free(p);
+    return;
+  }
+#endif
+  ::operator delete(p);
+}
+
+}  // namespace detail
 
 ReplacingTraces::ReplacingTraces(std::size_t num_entries, double decay, double cutoff)
     : decay_(decay), cutoff_(cutoff), last_visit_(num_entries, 0) {

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "rmdp/4_learning/learn/eligibility_traces.hpp"
@@ -83,4 +85,32 @@ TEST_CASE("decay 0 keeps only the last visit", "[traces]") {
 TEST_CASE("invalid trace parameters are rejected", "[traces]") {
   CHECK_THROWS_AS(ReplacingTraces(3, 1.5, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(ReplacingTraces(3, 0.5, -1.0), std::invalid_argument);
+}
+
+TEST_CASE("table storage: large tables start on a 2 MiB boundary, small ones anywhere, all usable",
+          "[traces]") {
+  for (const std::size_t bytes :
+       {std::size_t{64}, std::size_t{4} << 20, (std::size_t{9} << 20) + 8}) {
+    INFO(bytes << " bytes");
+    void* p = rmdp::learn::detail::allocate_table(bytes);
+    REQUIRE(p != nullptr);
+#if defined(__linux__)
+    if (bytes >= (std::size_t{4} << 20))
+      CHECK(reinterpret_cast<std::uintptr_t>(p) % (std::size_t{2} << 20) == 0);
+#endif
+    auto* words = static_cast<std::uint64_t*>(p);
+    const std::size_t n = bytes / sizeof(std::uint64_t);
+    for (std::size_t i = 0; i < n; ++i) words[i] = i * 3;
+    std::uint64_t sum = 0;
+    for (std::size_t i = 0; i < n; ++i) sum += words[i];
+    CHECK(sum == 3 * (n * (n - 1) / 2));
+    rmdp::learn::detail::free_table(p, bytes);
+  }
+  // A trace table past 4 MiB: the traces behave as on a small one.
+  ReplacingTraces traces(std::size_t{1} << 20, 0.5, 0.0);
+  traces.visit(7);
+  traces.visit((std::size_t{1} << 20) - 1);
+  CHECK(traces.trace(7) == 0.5);
+  CHECK(traces.trace((std::size_t{1} << 20) - 1) == 1.0);
+  CHECK(traces.trace(8) == 0.0);
 }

@@ -5,6 +5,9 @@
 #include <limits>
 #include <vector>
 
+#include "rmdp/4_learning/learn/detail/prefetch.hpp"
+#include "rmdp/4_learning/learn/detail/table_allocator.hpp"
+
 namespace rmdp::learn {
 
 /// Replacing eligibility traces of Algorithm 1 (and of Algorithms 2-3 over (sigma, alpha)):
@@ -41,8 +44,8 @@ class ReplacingTraces {
   void add_to(double* values, double scale) const;
   /// A hint (no effect on any value): entries first..first+count-1 will be visited soon.
   void prefetch(std::size_t first, std::size_t count) const {
-    __builtin_prefetch(last_visit_.data() + first);
-    __builtin_prefetch(last_visit_.data() + first + count - 1);
+    detail::prefetch_line(last_visit_.data() + first);
+    detail::prefetch_line(last_visit_.data() + first + count - 1);
   }
   /// eta(entry) now (for tests and inspection).
   double trace(std::size_t entry) const;
@@ -67,9 +70,11 @@ class ReplacingTraces {
   std::uint64_t active_from_ = 1;   // time of the oldest visit that still carries a trace
   std::size_t active_ = 0;          // time_ - active_from_ (superseded slots included)
   std::uint64_t buffer_start_ = 1;  // time of buffer_[0]
-  std::vector<std::uint64_t> last_visit_;  // per pair, time of its last visit; 0 = never
-  std::vector<std::uint32_t> buffer_;      // entry visited at time buffer_start_ + i (or a sink)
-  std::vector<double> powers_;             // powers_[k] = decay^k by repeated multiplication
+  // Per pair, time of its last visit (0 = never); huge pages on a large table, since a step reads
+  // it at a new state's row.
+  std::vector<std::uint64_t, detail::TableAllocator<std::uint64_t>> last_visit_;
+  std::vector<std::uint32_t> buffer_;  // entry visited at time buffer_start_ + i (or a sink)
+  std::vector<double> powers_;         // powers_[k] = decay^k by repeated multiplication
 };
 
 }  // namespace rmdp::learn

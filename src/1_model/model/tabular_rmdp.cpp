@@ -202,23 +202,28 @@ void validate_shape(const TabularRmdpData& d) {
   if (d.horizon == 0) fail("horizon H must be at least 1");
 }
 
-// The first state whose description an earlier state has too, with that earlier state; n when
-// the descriptions are distinct. Sorting state numbers (4 bytes a state) rather than hashing the
-// descriptions keeps the check's memory small next to the model's.
+// The first state whose description an earlier state has too, with the first state of that
+// description; n when the descriptions are distinct. The states go into an open-addressing table
+// of state numbers in order (at most 8 bytes a state, no copy of a description), so the first
+// one that finds its description there is the first that repeats one.
 std::pair<StateId, StateId> first_repeated(const std::vector<StateDescription>& descriptions) {
   const auto n = static_cast<StateId>(descriptions.size());
-  std::vector<StateId> order(n);
-  for (StateId s = 0; s < n; ++s) order[s] = s;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](StateId a, StateId b) { return descriptions[a] < descriptions[b]; });
-  std::pair<StateId, StateId> first{n, n};  // (earlier state, repeating state)
-  for (std::size_t i = 1; i < order.size(); ++i) {
-    const std::size_t run = i - 1;  // order[run] is the first of its description (stable sort)
-    if (!(descriptions[order[run]] == descriptions[order[i]])) continue;
-    if (order[i] < first.second) first = {order[run], order[i]};
-    while (i + 1 < order.size() && descriptions[order[i + 1]] == descriptions[order[run]]) ++i;
+  std::size_t slots = 16;
+  while (slots < 2 * static_cast<std::size_t>(n)) slots *= 2;
+  const std::size_t mask = slots - 1;
+  std::vector<StateId> table(slots, 0);  // state + 1; 0 for an empty slot
+  for (StateId s = 0; s < n; ++s) {
+    std::size_t h = descriptions[s].hash();
+    h ^= h >> 29;  // FNV-1a's low bits alone index the table poorly
+    for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+      if (table[i] == 0) {
+        table[i] = s + 1;
+        break;
+      }
+      if (descriptions[table[i] - 1] == descriptions[s]) return {table[i] - 1, s};
+    }
   }
-  return first;
+  return {n, n};
 }
 
 // Descriptions: atoms in range, states pairwise distinct, finite rewards, distinct actions.
@@ -243,7 +248,9 @@ void validate_descriptions(const TabularRmdpData& d) {
     if (a >= d.action_atoms->size()) fail("action atom id " + std::to_string(a) + " outside HB_A");
 }
 
-// A^s, T and R(s, a, s') of every state, and absorbing goals.
+// A^s, T and R(s, a, s') of every state, and absorbing goals. The labels that name a state and
+// an action are made only for the check that fails: formatting them for every pair cost more
+// than the checks.
 void validate_transitions(const TabularRmdpData& d) {
   const std::size_t n = d.state_descriptions.size();
   auto state_label = [&](StateId s) {
@@ -267,39 +274,35 @@ void validate_transitions(const TabularRmdpData& d) {
              std::to_string(d.action_descriptions.size()) + " actions");
       if (p > d.pair_offset[s] && d.pair_action[p - 1] >= a)
         fail(state_label(s) + ": allowed actions must be strictly increasing");
-      const std::string where = state_label(s) + ", " + action_label(a);
+      const auto fail_at = [&](const std::string& what) {
+        fail(state_label(s) + ", " + action_label(a) + what);
+      };
       const std::size_t begin = d.outcome_offset[p], end = d.outcome_offset[p + 1];
-      if (begin >= end) fail(where + " has no outcome");
+      if (begin >= end) fail_at(" has no outcome");
       double sum = 0.0;
       for (std::size_t k = begin; k < end; ++k) {
         const double prob = d.outcome_probability[k];
         const StateId next = d.outcome_state[k];
         if (next >= n)
-          fail(where + " leads to state id " + std::to_string(next) + " (only " +
-               std::to_string(n) + " states)");
+          fail_at(" leads to state id " + std::to_string(next) + " (only " + std::to_string(n) +
+                  " states)");
         if (k > begin && d.outcome_state[k - 1] >= next)
-          fail(where + ": outcomes must list distinct next states in increasing order");
+          fail_at(": outcomes must list distinct next states in increasing order");
         if (!(prob >= 0.0 && prob <= 1.0))
-          fail(where + ": T(s, a, s') = " + number(prob) + " for next state " +
-               std::to_string(next) + " is not in [0, 1]");
+          fail_at(": T(s, a, s') = " + number(prob) + " for next state " + std::to_string(next) +
+                  " is not in [0, 1]");
         if (!d.outcome_reward.empty() && !std::isfinite(d.outcome_reward[k]))
-          fail(where + ": R(s, a, s') is not finite");
+          fail_at(": R(s, a, s') is not finite");
         sum += prob;
       }
       if (std::abs(sum - 1.0) > TabularRmdp::probability_tolerance)
-        fail(where + ": outcome probabilities sum to " + number(sum) +
-             ", expected 1 (tolerance 1e-9)");
-      if (d.goal[s] && (end - begin != 1 || d.outcome_state[begin] != s))
-        fail(where + ": a goal state must be absorbing (T(s, a, s) = 1), but it leads to state " +
-             std::to_string(d.outcome_state[begin] == s && end - begin > 1
-                                ? d.outcome_state[begin + 1]
-                                : d.outcome_state[begin]));
-      if (terminal && (end - begin != 1 || d.outcome_state[begin] != s))
-        fail(where +
-             ": a terminal state must be absorbing (T(s, a, s) = 1), but it leads to state " +
-             std::to_string(d.outcome_state[begin] == s && end - begin > 1
-                                ? d.outcome_state[begin + 1]
-                                : d.outcome_state[begin]));
+        fail_at(": outcome probabilities sum to " + number(sum) + ", expected 1 (tolerance 1e-9)");
+      if ((d.goal[s] || terminal) && (end - begin != 1 || d.outcome_state[begin] != s))
+        fail_at(std::string(": a ") + (d.goal[s] ? "goal" : "terminal") +
+                " state must be absorbing (T(s, a, s) = 1), but it leads to state " +
+                std::to_string(d.outcome_state[begin] == s && end - begin > 1
+                                   ? d.outcome_state[begin + 1]
+                                   : d.outcome_state[begin]));
     }
   }
 }

@@ -4,6 +4,7 @@
 #include <SWI-Prolog.h>
 
 #include <algorithm>
+#include <array>
 #include <exception>
 #include <stdexcept>
 #include <thread>
@@ -123,6 +124,83 @@ GroundAtom ground_atom_of(EngineImpl& I, term_t t, term_t x) {
       throw_derived_error("derived atom is not flat and ground: ", t);
   }
   return g;
+}
+
+// The atoms a batch's answers name, adopted once per batch: the answers of a batch repeat a few
+// predicate names and constants, and EngineImpl::adopt is a hash look-up per call.
+class AdoptedAtoms {
+ public:
+  explicit AdoptedAtoms(EngineImpl& engine) : engine_(engine) {}
+  Symbol operator()(atom_t a) {
+    for (std::size_t i = 0; i < size_; ++i)
+      if (atoms_[i] == a) return SymbolAccess::make(a);
+    const Symbol s = engine_.adopt(a);
+    atoms_[next_] = a;
+    next_ = (next_ + 1) % atoms_.size();
+    size_ = std::max(size_, next_ == 0 ? atoms_.size() : next_);
+    return s;
+  }
+
+ private:
+  EngineImpl& engine_;
+  std::array<atom_t, 16> atoms_{};
+  std::size_t size_ = 0, next_ = 0;
+};
+
+// `t` into `g` if it is a flat ground atom (as ground_atom_of gives it, reusing g's storage),
+// else false with `g` unspecified; `x` is a scratch reference.
+bool put_flat_ground(AdoptedAtoms& adopt, term_t t, term_t x, GroundAtom& g) {
+  atom_t name = 0;
+  size_t arity = 0;
+  if (!PL_get_name_arity(t, &name, &arity)) return false;
+  g.args.clear();
+  for (size_t i = 1; i <= arity; ++i) {
+    check(PL_get_arg(i, t, x), "PL_get_arg");
+    atom_t av_atom = 0;
+    int64_t iv = 0;
+    if (PL_get_atom(x, &av_atom))
+      g.args.emplace_back(adopt(av_atom));
+    else if (!PL_is_integer(x))
+      return false;
+    else if (PL_get_int64(x, &iv))
+      g.args.push_back(Constant::integer(iv));
+    else
+      throw_derived_error("derived atom is not flat and ground: ", t);
+  }
+  g.predicate = adopt(name);
+  return true;
+}
+
+// The I-Answer pairs of eval_states/8 into `out` (one element per state): sorted by I, each
+// state's answers are a run, in their order. A derived atom that cannot be read (an integer
+// argument beyond 64 bits) is the error of its state: `out` keeps the states before it, and the
+// state's index is returned with `error`; else out.size().
+std::size_t read_answers(EngineImpl& I, term_t pairs, std::vector<StateAnswers>& out,
+                         std::exception_ptr& error) {
+  term_t t = PL_new_term_ref();
+  term_t x = PL_new_term_ref();
+  std::vector<std::size_t> used(out.size(), 0);  // atoms of out[i] filled so far
+  AdoptedAtoms adopt(I);
+  std::size_t i = 0;
+  try {
+    for_each_element(pairs, [&](term_t pair) {
+      std::int64_t state = 0;
+      check(PL_get_arg(1, pair, x) && PL_get_int64(x, &state), "state index");
+      check(PL_get_arg(2, pair, t), "PL_get_arg");
+      i = static_cast<std::size_t>(state);
+      StateAnswers& into = out[i];
+      if (used[i] == into.atoms.size()) into.atoms.emplace_back();
+      if (put_flat_ground(adopt, t, x, into.atoms[used[i]]))
+        ++used[i];
+      else
+        into.terms.push_back(value_of(t, 0));
+    });
+  } catch (const QueryError&) {
+    error = std::current_exception();
+    out.resize(i);
+  }
+  for (std::size_t k = 0; k < out.size(); ++k) out[k].atoms.resize(used[k]);
+  return error ? i : out.size();
 }
 
 // Workers that assert states into the same shared fluents would see each other's facts: inside
@@ -259,11 +337,9 @@ std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
   const detail::StateQueryState& S = *state_;
   detail::EngineImpl& I = *S.engine;
   I.check_bound(S.thread, "StateQuery");
+  // The atoms of `out` are kept until overwritten, so that their argument vectors are reused.
   out.resize(ends.size());
-  for (StateAnswers& a : out) {
-    a.atoms.clear();
-    a.terms.clear();
-  }
+  for (StateAnswers& a : out) a.terms.clear();
   if (ends.empty()) return 0;
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(8);
@@ -295,6 +371,7 @@ std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
     std::int64_t failed = 0;
     detail::check(PL_get_int64(detail::arg(a + 7, 6), &failed), "PL_get_int64");
     out.resize(static_cast<std::size_t>(failed));
+    for (StateAnswers& answers : out) answers.atoms.clear();
     try {
       detail::throw_query_error(a + 7);
     } catch (...) {
@@ -302,19 +379,7 @@ std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
     }
     return static_cast<std::size_t>(failed);
   }
-  term_t lists = I.expect_ok1(a + 7);
-  term_t x = PL_new_term_ref();
-  std::size_t i = 0;
-  detail::for_each_element(lists, [&](term_t answers) {
-    StateAnswers& into = out[i++];
-    detail::for_each_element(answers, [&](term_t t) {
-      if (!detail::is_flat_ground(t))
-        into.terms.push_back(detail::value_of(t, 0));
-      else
-        into.atoms.push_back(detail::ground_atom_of(I, t, x));
-    });
-  });
-  return ends.size();
+  return detail::read_answers(I, I.expect_ok1(a + 7), out, error);
 }
 
 }  // namespace rmdp::kb

@@ -20,6 +20,15 @@
 namespace rmdp::learn {
 
 namespace detail {
+/// The number of set bits, inline: without -mpopcnt std::popcount is a call into libgcc, and the
+/// wide argmax counts one mask per 64 actions on every call.
+inline std::size_t count_bits(std::uint64_t x) {
+  x -= (x >> 1) & 0x5555555555555555ULL;
+  x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
+  x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
+  return static_cast<std::size_t>((x * 0x0101010101010101ULL) >> 56);
+}
+
 /// sample_argmax's general path: a compare-and-branch-free scan (any number of actions).
 inline ActionId sample_argmax_scan(const double* values, std::span<const ActionId> allowed,
                                    Rng& rng) {
@@ -52,8 +61,9 @@ inline __m128d argmax_pair(const double* values, const ActionId* a, std::size_t 
 /// popcounts, the first the lowest bit of the first non-empty block). Same result and draws as the
 /// scan; the rare tie break among several maxima walks the values as the scan does.
 template <bool Contiguous>
-inline ActionId sample_argmax_wide(const double* values, std::span<const ActionId> allowed,
-                                   Rng& rng) {
+[[gnu::always_inline]] inline ActionId sample_argmax_wide(const double* values,
+                                                          std::span<const ActionId> allowed,
+                                                          Rng& rng) {
   const ActionId* a = allowed.data();
   const std::size_t n = allowed.size(), full = n / 2;
   __m128d m = _mm_set1_pd(values[a[0]]);
@@ -72,7 +82,7 @@ inline ActionId sample_argmax_wide(const double* values, std::span<const ActionI
       tied = tied << 2 | static_cast<std::uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(pair, best2)));
     }
     if (j1 == (n + 1) / 2 && (n & 1)) tied &= ~(std::uint64_t{2} << 2 * (j1 - 1 - j0));
-    ties += static_cast<std::size_t>(std::popcount(tied));
+    ties += count_bits(tied);
     if (!found && tied != 0) {
       found = true;
       first = 2 * j0 + static_cast<std::size_t>(std::countr_zero(tied));

@@ -7,6 +7,7 @@
 #include "rmdp/0_base/base/random.hpp"
 #include "rmdp/1_model/model/environment.hpp"
 #include "rmdp/1_model/model/tabular_environment.hpp"
+#include "rmdp/4_learning/learn/detail/prefetch.hpp"
 #include "rmdp/4_learning/learn/eligibility_traces.hpp"
 #include "rmdp/4_learning/learn/episode_record.hpp"
 #include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
@@ -94,6 +95,10 @@ class SarsaLambda {
   /// chosen a_{t+1}, since s_{t+1} is not terminal), or in a state without allowed actions.
   template <model::Environment Env>
   EpisodeRecord run_episode(Env& env, Rng& rng);
+  /// The same episode over a compiled model, with the same draws, the same Q and the same record
+  /// as the template's, the environment's step written into the loop (TabularEnvironment's
+  /// draw_outcome) and the next state's model rows fetched while its action is chosen.
+  EpisodeRecord run_episode(model::TabularEnvironment& env, Rng& rng);
 
  private:
   void rebuild_traces();
@@ -102,8 +107,8 @@ class SarsaLambda {
   /// large table these are cache misses, and without a hint they would wait for one another.
   void prefetch(StateId s) const {
     const double* row = q_.row(s);
-    __builtin_prefetch(row);
-    __builtin_prefetch(row + q_.num_actions() - 1);
+    detail::prefetch_line(row);
+    detail::prefetch_line(row + q_.num_actions() - 1);
     traces_.prefetch(q_.index(s, 0), q_.num_actions());
   }
 
@@ -149,10 +154,5 @@ EpisodeRecord SarsaLambda::run_episode(Env& env, Rng& rng) {
     a = next_action;
   }
 }
-
-// The episode over a compiled model is compiled once, in the library (the same inline code, at the
-// same speed): a program that learns a TabularEnvironment does not compile it again.
-extern template EpisodeRecord SarsaLambda::run_episode<model::TabularEnvironment>(
-    model::TabularEnvironment& env, Rng& rng);
 
 }  // namespace rmdp::learn

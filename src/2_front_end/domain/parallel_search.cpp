@@ -1,6 +1,7 @@
 #include "parallel_search.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <exception>
 #include <utility>
 
@@ -14,6 +15,14 @@ constexpr std::size_t batch_size = 256;
 // Batches taken and not yet committed, per thread: the window in which threads may run ahead
 // of the commits.
 constexpr std::size_t batches_per_thread = 4;
+// A batch costs about 50 us besides its states (the call into Prolog and waking a thread: on the
+// grid benchmark, whose queue stays short, sharing it out in ever smaller batches took 17 % more
+// CPU on two threads than on one). While other batches are out, which will queue more states, a
+// worker waits for enough queued states to take about this long to expand, at the cost per state
+// measured so far, up to half a full batch: cheap states go in large batches, and states that
+// take milliseconds are still shared out one by one.
+constexpr double min_batch_seconds = 1e-3;
+constexpr std::size_t max_min_batch = batch_size / 2;
 
 }  // namespace
 
@@ -63,19 +72,28 @@ void ParallelSearch::work(std::size_t worker, StateExpander& expander) {
     }
     Batch& batch = batches_.at(sequence);  // map nodes stay put while others are added
     lock.unlock();
+    const auto start = std::chrono::steady_clock::now();
     expander.expand(batch.fluents, batch.expansions);
+    const std::chrono::duration<double> spent = std::chrono::steady_clock::now() - start;
     lock.lock();
+    const double per_state = spent.count() / static_cast<double>(batch.states.size());
+    seconds_per_state_ =
+        seconds_per_state_ == 0.0 ? per_state : 0.75 * seconds_per_state_ + 0.25 * per_state;
     batch.expanded = true;
     changed_.notify_all();
   }
 }
 
 // The next queued states as a batch, if the window has room: about an equal share of the queue
-// for each thread while it is short.
+// for each thread while it is short, but not fewer states than min_batch() while other batches
+// are out. Which states a batch holds changes no result: batches are committed in queue order.
 bool ParallelSearch::take(std::size_t& sequence) {
   if (!space_.has_queued() || batches_.size() >= batches_per_thread * threads_) return false;
   const std::size_t queued = space_.size() - handed_out_;
-  const std::size_t n = std::clamp<std::size_t>((queued + threads_ - 1) / threads_, 1, batch_size);
+  const std::size_t least = std::min(queued, min_batch());
+  if (queued < min_batch() && !batches_.empty()) return false;
+  const std::size_t n = std::clamp<std::size_t>((queued + threads_ - 1) / threads_,
+                                                std::max<std::size_t>(least, 1), batch_size);
   sequence = taken_++;
   Batch& batch = batches_[sequence];
   if (!spare_.empty()) {
@@ -99,6 +117,15 @@ bool ParallelSearch::take(std::size_t& sequence) {
   }
   handed_out_ += batch.states.size();
   return true;
+}
+
+// The fewest states worth a batch of their own while other batches are out (min_batch_seconds).
+std::size_t ParallelSearch::min_batch() const {
+  if (seconds_per_state_ == 0.0) return 1;
+  const double states = min_batch_seconds / seconds_per_state_;
+  return states >= static_cast<double>(max_min_batch)
+             ? max_min_batch
+             : std::max<std::size_t>(1, static_cast<std::size_t>(states));
 }
 
 // Commits the oldest batch; a state's error ends the search.

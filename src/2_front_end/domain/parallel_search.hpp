@@ -46,6 +46,7 @@ class ParallelSearch {
 
   void work(std::size_t worker, StateExpander& expander);
   bool take(std::size_t& sequence);
+  std::size_t min_batch() const;
   void commit_front();
 
   StateSpace& space_;
@@ -59,6 +60,7 @@ class ParallelSearch {
   std::size_t handed_out_ = 0;            // states taken so far
   bool stop_ = false;
   std::size_t constraint_checks_ = 0;
+  double seconds_per_state_ = 0.0;  // of expanding, a moving average over the batches
 };
 
 }  // namespace rmdp::domain

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rmdp/0_base/base/ids.hpp"
+#include "rmdp/0_base/base/prefetch.hpp"
 #include "rmdp/1_model/model/herbrand_base.hpp"
 #include "rmdp/1_model/model/state_description.hpp"
 
@@ -58,18 +59,6 @@ struct Outcome {
   double probability;
   double reward;
 };
-
-namespace detail {
-/// Starts loading the cache line of p (TabularRmdp::prefetch_steps). An asm statement on x86,
-/// because GCC's dead-code elimination drops a __builtin_prefetch whose address comes from a load.
-inline void prefetch_line(const void* p) {
-#if defined(__x86_64__) || defined(__i386__)
-  asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
-#else
-  __builtin_prefetch(p);
-#endif
-}
-}  // namespace detail
 
 /// The compiled relational MDP <Sigma, S, A, T, R, G, b0> of Section 2 with discount gamma and
 /// horizon H: states with their ground descriptions, ground actions, A^s, T in CSR form.
@@ -137,19 +126,19 @@ class TabularRmdp {
     if (begin == end) return;  // no action: nothing to step
     if (!table_.empty()) {
       const Cell* row = table_.data() + static_cast<std::size_t>(s) * num_actions();
-      detail::prefetch_line(row);
-      detail::prefetch_line(row + num_actions() - 1);
+      prefetch_line(row);
+      prefetch_line(row + num_actions() - 1);
     } else {
-      detail::prefetch_line(pair_action_.data() + begin);
-      detail::prefetch_line(outcome_offset_.data() + begin);
-      detail::prefetch_line(outcome_offset_.data() + end);
+      prefetch_line(pair_action_.data() + begin);
+      prefetch_line(outcome_offset_.data() + begin);
+      prefetch_line(outcome_offset_.data() + end);
     }
     const std::uint32_t first = outcome_offset_[begin];
     const std::uint32_t count =
         std::min<std::uint32_t>(outcome_offset_[end] - first, 512 / sizeof(Outcome));
     const Outcome* o = outcomes_.data() + first;
-    for (std::uint32_t k = 0; k < count; k += 64 / sizeof(Outcome)) detail::prefetch_line(o + k);
-    detail::prefetch_line(o + count - 1);
+    for (std::uint32_t k = 0; k < count; k += 64 / sizeof(Outcome)) prefetch_line(o + k);
+    prefetch_line(o + count - 1);
   }
   /// Outcomes of pair p, next states in increasing order.
   std::span<const Outcome> outcomes(std::size_t pair) const {

@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "rmdp/4_learning/learn/detail/prefetch.hpp"
+#include "rmdp/0_base/base/prefetch.hpp"
 #include "rmdp/4_learning/learn/detail/table_allocator.hpp"
 
 namespace rmdp::learn {
@@ -44,8 +44,8 @@ class ReplacingTraces {
   void add_to(double* values, double scale) const;
   /// A hint (no effect on any value): entries first..first+count-1 will be visited soon.
   void prefetch(std::size_t first, std::size_t count) const {
-    detail::prefetch_line(last_visit_.data() + first);
-    detail::prefetch_line(last_visit_.data() + first + count - 1);
+    prefetch_line(last_visit_.data() + first);
+    prefetch_line(last_visit_.data() + first + count - 1);
   }
   /// eta(entry) now (for tests and inspection).
   double trace(std::size_t entry) const;

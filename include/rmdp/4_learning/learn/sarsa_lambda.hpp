@@ -4,10 +4,10 @@
 #include <span>
 
 #include "rmdp/0_base/base/ids.hpp"
+#include "rmdp/0_base/base/prefetch.hpp"
 #include "rmdp/0_base/base/random.hpp"
 #include "rmdp/1_model/model/environment.hpp"
 #include "rmdp/1_model/model/tabular_environment.hpp"
-#include "rmdp/4_learning/learn/detail/prefetch.hpp"
 #include "rmdp/4_learning/learn/eligibility_traces.hpp"
 #include "rmdp/4_learning/learn/episode_record.hpp"
 #include "rmdp/4_learning/learn/epsilon_greedy_policy.hpp"
@@ -107,8 +107,8 @@ class SarsaLambda {
   /// large table these are cache misses, and without a hint they would wait for one another.
   void prefetch(StateId s) const {
     const double* row = q_.row(s);
-    detail::prefetch_line(row);
-    detail::prefetch_line(row + q_.num_actions() - 1);
+    prefetch_line(row);
+    prefetch_line(row + q_.num_actions() - 1);
     traces_.prefetch(q_.index(s, 0), q_.num_actions());
   }
 

@@ -1,8 +1,8 @@
 #pragma once
-// A cache-line prefetch the compiler keeps, for the learners' hints (ReplacingTraces::prefetch,
-// SarsaLambda's fetch of the next state's rows).
+// A cache-line prefetch for the models' and learners' hints (TabularRmdp::prefetch_steps,
+// ReplacingTraces::prefetch, SarsaLambda's fetch of the next state's rows).
 
-namespace rmdp::learn::detail {
+namespace rmdp {
 
 /// Starts loading the cache line of p; no effect on any value. An asm statement on x86, because
 /// GCC's dead-code elimination drops a __builtin_prefetch at -O2 (and, at -O3, one whose address
@@ -15,4 +15,4 @@ inline void prefetch_line(const void* p) {
 #endif
 }
 
-}  // namespace rmdp::learn::detail
+}  // namespace rmdp

@@ -222,6 +222,21 @@ void check_thread_local(EngineImpl& I, term_t module, term_t heads) {
                              "Engine::declare_thread_local to evaluate states in parallel"));
 }
 
+// The query's state, once it is known to be usable on this thread.
+const StateQueryState& usable(const std::unique_ptr<StateQueryState>& state) {
+  if (!state) throw std::logic_error("rmdp::kb::StateQuery: moved-from object");
+  state->engine->check_bound(state->thread, "StateQuery");
+  return *state;
+}
+
+// The fluents' heads and the derived goals recorded by Engine::state_query, into heads and goals.
+void put_heads_and_goals(const StateQueryState& S, term_t heads, term_t goals) {
+  term_t s = PL_new_term_ref();
+  check(PL_recorded(S.record, s), "PL_recorded");
+  check(PL_get_arg(1, s, heads), "PL_get_arg");
+  check(PL_get_arg(2, s, goals), "PL_get_arg");
+}
+
 }  // namespace
 }  // namespace detail
 
@@ -291,19 +306,14 @@ void StateQuery::evaluate(std::span<const GroundAtom> state, std::vector<GroundA
 void StateQuery::evaluate_into(std::span<const GroundAtom> state, std::vector<GroundAtom>& out,
                                std::vector<Value>* terms, const QueryOptions& opts) {
   if (terms) terms->clear();
-  if (!state_) throw std::logic_error("rmdp::kb::StateQuery: moved-from object");
-  const detail::StateQueryState& S = *state_;
+  const detail::StateQueryState& S = detail::usable(state_);
   detail::EngineImpl& I = *S.engine;
-  I.check_bound(S.thread, "StateQuery");
   out.clear();
   detail::ForeignFrame frame;
   term_t a = PL_new_term_refs(7);
   PL_put_atom(a, S.module);
   detail::put_facts(S, a + 1, state);
-  term_t s = PL_new_term_ref();
-  detail::check(PL_recorded(S.record, s), "PL_recorded");
-  detail::check(PL_get_arg(1, s, a + 2), "PL_get_arg");
-  detail::check(PL_get_arg(2, s, a + 3), "PL_get_arg");
+  detail::put_heads_and_goals(S, a + 2, a + 3);
   I.put_limits(a + 4, a + 5, opts);
   I.set_context(S.context);
   if (!I.call(I.p_eval_state, a, "eval_state/7", "state query", I.time_limit_s(opts)))
@@ -333,10 +343,8 @@ std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
                                        std::span<const std::size_t> ends,
                                        std::vector<StateAnswers>& out, const QueryOptions& opts,
                                        std::exception_ptr& error) {
-  if (!state_) throw std::logic_error("rmdp::kb::StateQuery: moved-from object");
-  const detail::StateQueryState& S = *state_;
+  const detail::StateQueryState& S = detail::usable(state_);
   detail::EngineImpl& I = *S.engine;
-  I.check_bound(S.thread, "StateQuery");
   // The atoms of `out` are kept until overwritten, so that their argument vectors are reused.
   out.resize(ends.size());
   for (StateAnswers& a : out) a.terms.clear();
@@ -359,10 +367,7 @@ std::size_t StateQuery::evaluate_batch(std::span<const GroundAtom> atoms,
       detail::check(PL_cons_list(a + 2, state, a + 2), "PL_cons_list");
     }
   }
-  term_t s = PL_new_term_ref();
-  detail::check(PL_recorded(S.record, s), "PL_recorded");
-  detail::check(PL_get_arg(1, s, a + 3), "PL_get_arg");
-  detail::check(PL_get_arg(2, s, a + 4), "PL_get_arg");
+  detail::put_heads_and_goals(S, a + 3, a + 4);
   I.put_limits(a + 5, a + 6, opts);
   I.set_context(S.context);
   if (!I.call(I.p_eval_states, a, "eval_states/8", "state query", I.time_limit_s(opts)))

@@ -15,40 +15,17 @@
 
 #include "rmdp/2_front_end/kb/engine.hpp"
 #include "support/test_support.hpp"
+#include "support/watched_engine.hpp"
 
 using namespace rmdp::kb;
 using namespace std::chrono_literals;
 using Catch::Matchers::Contains;
 using rmdp::test::expect_throw;
+using rmdp::test::watchdog_grace;
+using rmdp::test::watchdog_reports;
+using rmdp::test::watched_engine;
 
 namespace {
-
-// What the watchdog reported through EngineOptions::on_unresponsive (written by its thread).
-struct Reports {
-  std::mutex mu;
-  std::vector<Diagnostic> diagnostics;
-  std::vector<std::chrono::steady_clock::time_point> times;
-};
-Reports& reports() {
-  static Reports r;
-  return r;
-}
-
-constexpr auto kGrace = std::chrono::milliseconds(300);
-
-Engine& engine() {
-  static Engine& e = []() -> Engine& {
-    EngineOptions options;
-    options.unresponsive_after = kGrace;
-    options.on_unresponsive = [](const Diagnostic& d) {
-      std::lock_guard lock(reports().mu);
-      reports().diagnostics.push_back(d);
-      reports().times.push_back(std::chrono::steady_clock::now());
-    };
-    return Engine::initialise(options);
-  }();
-  return e;
-}
 
 // Resident set size of this process in KiB (Linux).
 long resident_kib() {
@@ -61,7 +38,7 @@ long resident_kib() {
 }  // namespace
 
 TEST_CASE("computed outcome terms do not leak per state query", "[limits][memory]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.declare_dynamic("kb_computed", {"at/1"});
   e.consult("kb_computed", R"PL(
 outcome(o(X, 0.5, [a, b], f(Y))) :- at(X), Y is X + 1.
@@ -120,7 +97,7 @@ const std::vector<std::string> kShapes{"parentheses", "compound", "list", "opera
 }  // namespace
 
 TEST_CASE("deeply nested text is refused with a location, never a crash", "[limits][nesting]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.consult("kb_nesting", "p(_).\n", "nesting.pl");
   for (const std::size_t n : {std::size_t{10000}, std::size_t{100000}, std::size_t{1000000}}) {
     for (const std::string& shape : kShapes) {
@@ -172,7 +149,7 @@ TEST_CASE("deeply nested text is refused with a location, never a crash", "[limi
 TEST_CASE("a query that does not stop after its time limit is reported to on_unresponsive",
           "[limits][time]") {
   using clock = std::chrono::steady_clock;
-  Engine& e = engine();
+  Engine& e = watched_engine();
   // powm/3 with 30,000-bit operands is one GMP call of a few seconds (the sandbox bounds the size
   // of powers, not the work of a modular power): Prolog sees the watchdog's signal only after it.
   e.consult("kb_unresponsive", "power(N, X) :- B is 2^N + 7, M is 2^N + 1, X is powm(3, B, M).\n",
@@ -180,8 +157,8 @@ TEST_CASE("a query that does not stop after its time limit is reported to on_unr
   QueryOptions lim;
   lim.time_limit = 200ms;
   const auto reported_before = [] {
-    std::lock_guard lock(reports().mu);
-    return reports().diagnostics.size();
+    std::lock_guard lock(watchdog_reports().mu);
+    return watchdog_reports().diagnostics.size();
   };
   const std::size_t before = reported_before();
   const auto start = clock::now();
@@ -189,16 +166,16 @@ TEST_CASE("a query that does not stop after its time limit is reported to on_unr
       [&] { (void)e.succeeds("kb_unresponsive", "power(30000, _)", lim); });
   CHECK(err.kind() == ErrorKind::time_limit);
   {
-    std::lock_guard lock(reports().mu);
-    REQUIRE(reports().diagnostics.size() == before + 1);  // once per query
-    const Diagnostic& d = reports().diagnostics.back();
+    std::lock_guard lock(watchdog_reports().mu);
+    REQUIRE(watchdog_reports().diagnostics.size() == before + 1);  // once per query
+    const Diagnostic& d = watchdog_reports().diagnostics.back();
     CHECK(d.kind == ErrorKind::time_limit);
     CHECK(d.where.file == "unresponsive.pl");
     CHECK_THAT(d.message, Contains("time limit of 0.2 s exceeded in `power(30000, _)`"));
     CHECK_THAT(d.message, Contains("has not stopped 0.3 s later"));
     // within limit + grace + 1 s of slack
-    CHECK(reports().times.back() - start < 200ms + kGrace + 1s);
-    CHECK(reports().times.back() - start >= 200ms + kGrace);
+    CHECK(watchdog_reports().times.back() - start < 200ms + watchdog_grace + 1s);
+    CHECK(watchdog_reports().times.back() - start >= 200ms + watchdog_grace);
   }
 
   // A goal directive is reported with its line.  (The consult fails with ConsultError, or with
@@ -210,9 +187,9 @@ TEST_CASE("a query that does not stop after its time limit is reported to on_unr
   });
   CHECK(cerr.kind() == ErrorKind::time_limit);
   {
-    std::lock_guard lock(reports().mu);
-    REQUIRE(reports().diagnostics.size() == before + 2);
-    const Diagnostic& d = reports().diagnostics.back();
+    std::lock_guard lock(watchdog_reports().mu);
+    REQUIRE(watchdog_reports().diagnostics.size() == before + 2);
+    const Diagnostic& d = watchdog_reports().diagnostics.back();
     CHECK(d.where.file == "directive.pl");
     CHECK(d.where.line == 3);
     CHECK_THAT(d.message, Contains("in a directive"));
@@ -222,14 +199,14 @@ TEST_CASE("a query that does not stop after its time limit is reported to on_unr
   e.consult("kb_unresponsive_loop", "spin :- spin.\n", "loop.pl");
   (void)expect_throw<LimitExceeded>([&] { (void)e.succeeds("kb_unresponsive_loop", "spin", lim); });
   CHECK(e.succeeds("kb_unresponsive", "power(10, X), integer(X)", lim));
-  std::this_thread::sleep_for(200ms + kGrace + 100ms);
-  std::lock_guard lock(reports().mu);
-  CHECK(reports().diagnostics.size() == before + 2);
+  std::this_thread::sleep_for(200ms + watchdog_grace + 100ms);
+  std::lock_guard lock(watchdog_reports().mu);
+  CHECK(watchdog_reports().diagnostics.size() == before + 2);
 }
 
 TEST_CASE("invalid per-query limits are refused by every call", "[limits][options]") {
   // Per query: 0 turns the time limit off, negative and huge values are refused by every call.
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.declare_dynamic("kb_options", {"at/1"});
   e.consult("kb_options", "p.\n", "options.pl");
   QueryOptions off;
@@ -253,7 +230,7 @@ TEST_CASE("invalid per-query limits are refused by every call", "[limits][option
 }
 
 TEST_CASE("abort/0 in a knowledge base is not reported as a time limit", "[limits][time]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   // abort/0 throws the same exception the watchdog uses to end a goal that intercepts the time
   // limit; the sandbox refuses it, in a clause and in a query, and neither is a time-limit error.
   try {
@@ -279,7 +256,7 @@ TEST_CASE("abort/0 in a knowledge base is not reported as a time limit", "[limit
 }
 
 TEST_CASE("table space is bounded by the stack limit", "[limits][memory]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.consult("kb_tables", "ok.\n", "tables.pl");
   const Solutions s = e.query_all("kb_tables", "current_prolog_flag(table_space, T)");
   REQUIRE(s.size() == 1);

@@ -16,36 +16,16 @@
 
 #include "rmdp/2_front_end/kb/engine.hpp"
 #include "support/test_support.hpp"
+#include "support/watched_engine.hpp"
 
 using namespace rmdp::kb;
 using namespace std::chrono_literals;
 using Catch::Matchers::Contains;
 using rmdp::test::expect_throw;
+using rmdp::test::watchdog_reports;
+using rmdp::test::watched_engine;
 
 namespace {
-
-// What the watchdog reported through EngineOptions::on_unresponsive (written by its thread).
-struct Reports {
-  std::mutex mu;
-  std::vector<Diagnostic> diagnostics;
-};
-Reports& reports() {
-  static Reports r;
-  return r;
-}
-
-Engine& engine() {
-  static Engine& e = []() -> Engine& {
-    EngineOptions options;
-    options.unresponsive_after = 300ms;
-    options.on_unresponsive = [](const Diagnostic& d) {
-      std::lock_guard lock(reports().mu);
-      reports().diagnostics.push_back(d);
-    };
-    return Engine::initialise(options);
-  }();
-  return e;
-}
 
 // A grid of 12 x 12 cells as atoms c_X_Y, walls and keys; fluents at/1 and holding/1.
 void consult_grid(Engine& e, std::string_view module) {
@@ -86,7 +66,7 @@ const std::vector<std::string> kDerived = {"can_move/1", "can_pick/1", "carrying
 
 TEST_CASE("parallel state queries over thread-local fluents agree with sequential ones",
           "[parallel][state]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   consult_grid(e, "kb_par_grid");
   constexpr int kStates = 600;  // each state several times, in different workers
   std::vector<std::vector<GroundAtom>> sequential(kStates);
@@ -121,7 +101,7 @@ TEST_CASE("parallel state queries over thread-local fluents agree with sequentia
 }
 
 TEST_CASE("every thread sees only the fluents it asserted", "[parallel][state]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.declare_thread_local("kb_par_own", {"f/1"});
   e.consult("kb_par_own", "count(N) :- aggregate_all(count, f(_), N).\nfirst(X) :- f(X), !.\n",
             "own.pl");
@@ -149,7 +129,7 @@ TEST_CASE("every thread sees only the fluents it asserted", "[parallel][state]")
 }
 
 TEST_CASE("prepared and ad-hoc queries run in workers", "[parallel][query]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.consult("kb_par_q", "sq(X, Y) :- Y is X * X.\nnum(N) :- between(1, 50, N).\n", "q.pl");
   constexpr std::size_t kThreads = 3;
   std::vector<std::int64_t> sums(kThreads, 0);
@@ -172,7 +152,7 @@ TEST_CASE("prepared and ad-hoc queries run in workers", "[parallel][query]") {
 
 TEST_CASE("the time limit fires in a worker and is reported as on the engine's thread",
           "[parallel][time]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.consult("kb_par_loop", "p :- p.\nok(yes).\nsneaky :- catch(p, _, true), sneaky.\n", "ploop.pl");
   QueryOptions lim;
   lim.time_limit = 300ms;
@@ -209,15 +189,15 @@ TEST_CASE("the time limit fires in a worker and is reported as on the engine's t
 }
 
 TEST_CASE("a worker's unresponsive query is reported with its own context", "[parallel][time]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.consult("kb_par_slow", "power(N, X) :- B is 2^N + 7, M is 2^N + 1, X is powm(3, B, M).\n",
             "slow.pl");
   QueryOptions lim;
   lim.time_limit = 200ms;
   std::size_t before = 0;
   {
-    std::lock_guard lock(reports().mu);
-    before = reports().diagnostics.size();
+    std::lock_guard lock(watchdog_reports().mu);
+    before = watchdog_reports().diagnostics.size();
   }
   ErrorKind kind = ErrorKind::usage;
   e.parallel(2, [&](std::size_t w) {
@@ -232,15 +212,15 @@ TEST_CASE("a worker's unresponsive query is reported with its own context", "[pa
     }
   });
   CHECK(kind == ErrorKind::time_limit);
-  std::lock_guard lock(reports().mu);
-  REQUIRE(reports().diagnostics.size() == before + 1);
-  const Diagnostic& d = reports().diagnostics.back();
+  std::lock_guard lock(watchdog_reports().mu);
+  REQUIRE(watchdog_reports().diagnostics.size() == before + 1);
+  const Diagnostic& d = watchdog_reports().diagnostics.back();
   CHECK(d.where.file == "slow.pl");
   CHECK_THAT(d.message, Contains("time limit of 0.2 s exceeded in `power(30000, _)`"));
 }
 
 TEST_CASE("the stack limit holds per worker", "[parallel][stack]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.consult("kb_par_grow", "grow(L) :- grow([x|L]).\nok.\n", "grow.pl");
   QueryOptions lim;
   lim.stack_limit_bytes = std::size_t{32} << 20;
@@ -272,7 +252,7 @@ TEST_CASE("the stack limit holds per worker", "[parallel][stack]") {
 
 TEST_CASE("an exception in a worker is rethrown after every worker returned",
           "[parallel][errors]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   constexpr std::size_t kThreads = 4;
   std::vector<std::atomic<bool>> finished(kThreads);
   const auto err = expect_throw<std::runtime_error>([&] {
@@ -297,7 +277,7 @@ TEST_CASE("an exception in a worker is rethrown after every worker returned",
 }
 
 TEST_CASE("the sandbox holds in workers", "[parallel][sandbox]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.consult("kb_par_sb", "ok.\n", "sb.pl");
   std::vector<ErrorKind> kinds(2, ErrorKind::usage);
   std::vector<ErrorKind> prepared(2, ErrorKind::usage);
@@ -331,7 +311,7 @@ TEST_CASE("the sandbox holds in workers", "[parallel][sandbox]") {
 }
 
 TEST_CASE("the program cannot change while parallel runs", "[parallel][errors]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.consult("kb_par_fixed", "ok.\n", "fixed.pl");
   for (const std::size_t worker : {std::size_t{0}, std::size_t{1}}) {
     INFO("worker " << worker);
@@ -362,7 +342,7 @@ TEST_CASE("the program cannot change while parallel runs", "[parallel][errors]")
 }
 
 TEST_CASE("queries are bound to the thread that made them", "[parallel][errors]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.declare_thread_local("kb_par_bound", {"f/1"});
   e.consult("kb_par_bound", "g(X) :- f(X).\n", "bound.pl");
   StateQuery made_here = e.state_query("kb_par_bound", {"f/1"}, {"g/1"});
@@ -413,7 +393,7 @@ TEST_CASE("queries are bound to the thread that made them", "[parallel][errors]"
 
 TEST_CASE("thread-local fluents keep their kind and cannot be defined by a knowledge base",
           "[parallel][declare]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.declare_dynamic("kb_par_kind", {"d/1"});
   e.declare_thread_local("kb_par_kind", {"t/1"});
   e.declare_thread_local("kb_par_kind", {"t/1"});  // again: fine
@@ -439,7 +419,7 @@ TEST_CASE("thread-local fluents keep their kind and cannot be defined by a knowl
 }
 
 TEST_CASE("a state query in parallel needs thread-local fluents", "[parallel][declare]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.declare_dynamic("kb_par_shared", {"s/1"});
   e.declare_thread_local("kb_par_shared", {"l/1"});
   e.consult("kb_par_shared", "g(X) :- s(X).\nh(X) :- l(X).\n", "shared.pl");
@@ -467,7 +447,7 @@ TEST_CASE("a state query in parallel needs thread-local fluents", "[parallel][de
 }
 
 TEST_CASE("the nesting limit holds in workers", "[parallel][nesting]") {
-  Engine& e = engine();
+  Engine& e = watched_engine();
   e.consult("kb_par_nest", "ok.\n", "nest.pl");
   const auto nested = [](int depth) {
     std::string t = "X = ";

@@ -124,3 +124,13 @@ function(rmdp_add_executable name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} rmdp_warnings rmdp_sanitizers)
 endfunction()
+
+# rmdp_add_python_module(<name> MODULE <folder> LAYER <layer> SOURCES ... DEPENDS ...): a Python
+# extension module (pybind11) that is the module of that folder of its layer, like a program with
+# a MODULE: it may use every module of its own and the lower layers, and its includes are checked.
+function(rmdp_add_python_module name)
+  cmake_parse_arguments(ARG "" "MODULE;LAYER" "SOURCES;DEPENDS" ${ARGN})
+  _rmdp_declare_module("rmdp_add_python_module(${name} MODULE ${ARG_MODULE})" ${ARG_MODULE} "${ARG_LAYER}" "*" ${ARG_DEPENDS})
+  pybind11_add_module(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} rmdp_warnings)
+endfunction()

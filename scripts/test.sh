@@ -82,7 +82,7 @@ t0=${SECONDS}
 # compile markedly faster, which keeps the whole CI within its time budget on 2 cores.
 rmdp_configure_build "${test_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
   -DRMDP_WARNINGS_AS_ERRORS=ON -DRMDP_SANITIZE=OFF -DRMDP_BUILD_TESTS=ON -DRMDP_UNIT_TESTS=UNSANITIZED \
-  -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=ON
+  -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=ON -DRMDP_PYTHON=ON -DPython3_EXECUTABLE=/usr/bin/python3
 summary+=("${test_dir#"${RMDP_ROOT}/"} built in $((SECONDS - t0))s,")
 step="ctest in ${test_dir}"
 run_ctest "${test_dir}" "${test_dir#"${RMDP_ROOT}/"}"
@@ -97,7 +97,7 @@ t0=${SECONDS}
 # compiles in about half the time, and the libraries they test stay at -O1.
 rmdp_configure_build "${asan_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DRMDP_WARNINGS_AS_ERRORS=ON -DRMDP_SANITIZE=ON -DRMDP_BUILD_TESTS=ON -DRMDP_UNIT_TESTS=ALL -DRMDP_TEST_CXX_FLAGS=-O0 \
-  -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=OFF
+  -DRMDP_BUILD_EXAMPLES=ON -DRMDP_BUILD_BENCH=OFF -DRMDP_PYTHON=OFF
 summary+=("${asan_dir#"${RMDP_ROOT}/"} built in $((SECONDS - t0))s,")
 
 step="ctest in ${asan_dir}"

@@ -33,3 +33,8 @@ rmdp_add_library(experiment LAYER applications PEERS transfer
     tomlplusplus::tomlplusplus OpenSSL::Crypto)
 
 add_subdirectory(cli)
+
+# The Python module rmdp: a thin binding over the same public APIs the command line uses.
+if(RMDP_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -414,3 +414,25 @@ TEST_CASE("each check of A^s, T and R(s, a, s') gives its whole message", "[tabu
     CHECK_THROWS_WITH(TabularRmdp(d), "invalid RMDP: pair_offset decreases at state 1 (at(s1))");
   }
 }
+
+TEST_CASE("the compact arrays are the ones A^s, the outcomes and the flags read", "[tabular]") {
+  const TabularRmdp cliff = rmdp::test::make_cliff(0.9, 0.9);
+  const TabularRmdp chain = rmdp::test::make_chain(30, 0.5, 0.9);
+  for (const TabularRmdp* m : {&cliff, &chain}) {
+    REQUIRE(m->pair_offsets().size() == m->num_states() + 1);
+    REQUIRE(m->pair_actions().size() == m->num_pairs());
+    REQUIRE(m->outcome_offsets().size() == m->num_pairs() + 1);
+    REQUIRE(m->outcome_table().size() == m->num_transitions());
+    CHECK(m->pair_offsets().back() == m->num_pairs());
+    CHECK(m->outcome_offsets().back() == m->num_transitions());
+    for (rmdp::StateId s = 0; s < m->num_states(); ++s) {
+      CHECK(m->pair_offsets()[s] == m->pair_begin(s));
+      CHECK(m->pair_actions().data() + m->pair_offsets()[s] == m->allowed_actions(s).data());
+      CHECK(m->state_rewards()[s] == m->state_reward(s));
+      CHECK((m->goal_flags()[s] == 1) == m->is_goal(s));
+      CHECK((m->end_flags()[s] == 1) == m->is_terminal(s));
+    }
+    for (std::size_t p = 0; p < m->num_pairs(); ++p)
+      CHECK(m->outcome_table().data() + m->outcome_offsets()[p] == m->outcomes(p).data());
+  }
+}

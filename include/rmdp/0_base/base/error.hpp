@@ -36,4 +36,11 @@ class SettingsError : public Error {
   std::string problem_;
 };
 
+/// Work that ended early because the caller's stop callback asked it to; what() says which work
+/// stopped and where it was (`compilation stopped after 12,345 states`).
+class Stopped : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace rmdp

@@ -146,6 +146,21 @@ class TabularRmdp {
             outcome_offset_[pair + 1] - outcome_offset_[pair]};
   }
 
+  /// The compact arrays themselves, read-only, for views that copy nothing (numpy arrays of the
+  /// Python bindings). A^s is pair_actions()[pair_offsets()[s] .. pair_offsets()[s+1]), and pair
+  /// p has the outcomes outcome_table()[outcome_offsets()[p] .. outcome_offsets()[p+1]). Valid
+  /// while the model lives.
+  std::span<const std::uint32_t> pair_offsets() const { return pair_offset_; }
+  std::span<const ActionId> pair_actions() const { return pair_action_; }
+  std::span<const std::uint32_t> outcome_offsets() const { return outcome_offset_; }
+  std::span<const Outcome> outcome_table() const { return outcomes_; }
+  /// R(s) for every state.
+  std::span<const double> state_rewards() const { return state_reward_; }
+  /// Per state: 1 when it is in G, else 0.
+  std::span<const std::uint8_t> goal_flags() const { return goal_; }
+  /// Per state: 1 when the episode ends on entering it (a goal or a terminal state), else 0.
+  std::span<const std::uint8_t> end_flags() const { return end_; }
+
   double state_reward(StateId s) const { return state_reward_[s]; }
   bool has_transition_rewards() const { return has_transition_rewards_; }
   /// Whether s is in G.

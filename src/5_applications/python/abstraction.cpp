@@ -1,0 +1,11 @@
+#include <pybind11/pybind11.h>
+
+#include "bindings.hpp"
+
+namespace py = pybind11;
+
+namespace rmdp::python {
+
+void bind_abstraction(py::module_&) {}
+
+}  // namespace rmdp::python

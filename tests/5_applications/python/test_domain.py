@@ -95,3 +95,28 @@ def test_in_process_compilation_gives_the_same_model(corridor_path):
 def _compile_in_process(path):
     task = rmdp.Domain(path).compile(rmdp.CompileSettings(confined=False))
     return task.transitions.probabilities.tolist()
+
+
+def resident_bytes():
+    with open("/proc/self/statm") as statm:
+        return int(statm.read().split()[1]) * 4096
+
+
+def test_repeated_compilation_does_not_leak(grid_path):
+    domain = rmdp.Domain(grid_path(30))
+
+    def use_tasks(count):
+        for _ in range(count):
+            task = domain.compile()
+            views = (task.transitions.probabilities, task.goal, task.allowed_actions(0))
+            assert views[0].sum() > 0
+            del task, views
+
+    use_tasks(5)  # allocator pools and caches settle first
+    gc.collect()
+    before = resident_bytes()
+    one_task = domain.compile().memory_bytes
+    use_tasks(30)
+    gc.collect()
+    # 900 states: each leaked task would keep its model (one_task bytes, about 0.3 MB).
+    assert resident_bytes() - before < 10 * one_task

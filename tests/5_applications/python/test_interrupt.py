@@ -1,0 +1,94 @@
+"""Long calls release the GIL and stop on Ctrl-C with rmdp.Interrupted (a KeyboardInterrupt)."""
+
+import _thread
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
+import pytest
+
+import rmdp
+
+
+def interrupt_after(seconds):
+    """Simulates Ctrl-C: raises SIGINT's KeyboardInterrupt in the main thread after `seconds`."""
+    timer = threading.Timer(seconds, _thread.interrupt_main)
+    timer.start()
+    return timer
+
+
+def test_a_small_grid_compiles(grid_path):
+    task = rmdp.Domain(grid_path(4)).compile()
+    assert task.num_states == 16
+
+
+def test_ctrl_c_stops_a_confined_compilation(grid_path):
+    domain = rmdp.Domain(grid_path(700))  # 490,000 states: seconds of work
+    start = time.monotonic()
+    interrupt_after(0.5)
+    with pytest.raises(rmdp.Interrupted) as caught:
+        domain.compile()
+    assert time.monotonic() - start < 4.0
+    assert isinstance(caught.value, KeyboardInterrupt)
+    assert isinstance(caught.value.__cause__, KeyboardInterrupt)
+    assert "stopped" in str(caught.value)
+    # The process is fine afterwards: the next compilation works.
+    assert rmdp.Domain(grid_path(3)).compile().num_states == 9
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_ctrl_c_stops_learning_after_the_current_episode(grid_path, jobs):
+    task = rmdp.Domain(grid_path(20)).compile()
+    start = time.monotonic()
+    interrupt_after(0.3)
+    with pytest.raises(rmdp.Interrupted) as caught:
+        rmdp.learn(task, algorithm="sarsa", episodes=10**7, runs=2, jobs=jobs)
+    assert time.monotonic() - start < 4.0
+    assert "experiment stopped after" in str(caught.value)
+
+
+def test_other_python_threads_run_while_a_long_call_works(grid_path):
+    task = rmdp.Domain(grid_path(20)).compile()
+    ticks = []
+    done = threading.Event()
+
+    def tick():
+        while not done.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.01)
+
+    ticker = threading.Thread(target=tick)
+    ticker.start()
+    try:
+        start = time.monotonic()
+        rmdp.learn(task, algorithm="sarsa", episodes=2000)
+        end = time.monotonic()
+    finally:
+        done.set()
+        ticker.join()
+    during = [t for t in ticks if start < t < end]
+    # Holding the GIL for the whole call would leave no tick inside it.
+    assert end - start < 0.05 or len(during) >= 2
+
+
+def test_ctrl_c_stops_an_in_process_compilation(grid_path):
+    # In process, the compilation runs on the calling thread (the Prolog engine is bound to it):
+    # a child interpreter, so that this one never starts an engine.
+    path = grid_path(700)
+    script = textwrap.dedent(f"""
+        import _thread, threading, time, rmdp
+        domain = rmdp.Domain({path!r})
+        threading.Timer(0.5, _thread.interrupt_main).start()
+        start = time.monotonic()
+        try:
+            domain.compile(rmdp.CompileSettings(confined=False))
+        except rmdp.Interrupted as e:
+            print("interrupted", round(time.monotonic() - start, 1), e)
+    """)
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("interrupted"), out.stdout + out.stderr
+    assert float(out.stdout.split()[1]) < 4.0

@@ -3,6 +3,7 @@
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 
 #include <cstdint>
 #include <optional>
@@ -27,12 +28,10 @@ void Discrete::seed(std::optional<std::uint64_t> seed) {
 
 std::int64_t Discrete::sample(const std::optional<py::array>& mask) {
   if (!mask) return start_ + static_cast<std::int64_t>(uniform_index(rng_, n_));
-  const auto flags = py::array_t<bool, py::array::forcecast>::ensure(*mask);
-  if (!flags || flags.ndim() != 1 || flags.shape(0) != n_ ||
-      !py::isinstance<py::dtype>(mask->dtype()) || mask->dtype().kind() != 'b')
+  if (mask->ndim() != 1 || mask->shape(0) != n_ || mask->dtype().kind() != 'b')
     throw py::value_error("Discrete.sample: the mask must be a bool array of shape (" +
                           std::to_string(n_) + ",)");
-  const auto view = flags.unchecked<1>();
+  const auto view = mask->unchecked<bool, 1>();
   std::vector<std::int64_t> allowed;
   for (std::int64_t i = 0; i < n_; ++i)
     if (view(i)) allowed.push_back(i);
@@ -45,9 +44,10 @@ bool Discrete::contains(py::handle x) const {
   std::int64_t value = 0;
   if (py::isinstance<py::int_>(x)) {
     value = x.cast<std::int64_t>();
-  } else if (py::isinstance<py::array>(x) || py::hasattr(x, "dtype")) {
-    const py::array a = py::reinterpret_borrow<py::array>(x);
-    if (a.ndim() != 0 || (a.dtype().kind() != 'i' && a.dtype().kind() != 'u')) return false;
+  } else if (py::hasattr(x, "dtype") && py::hasattr(x, "ndim")) {
+    // A numpy integer scalar or a 0-d integer array (not a bool, float or larger array).
+    const char kind = x.attr("dtype").attr("kind").cast<std::string>().front();
+    if (x.attr("ndim").cast<int>() != 0 || (kind != 'i' && kind != 'u')) return false;
     const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(x.ptr()));
     if (!index) {
       PyErr_Clear();

@@ -5,7 +5,7 @@
 
 rmdp_add_python_module(_rmdp MODULE python LAYER applications
   SOURCES module.cpp errors.cpp interrupt.cpp spaces.cpp domain.cpp environment.cpp abstraction.cpp
-    evaluation.cpp policy_files.cpp learning.cpp
+    abstract_environment.cpp evaluation.cpp policy_files.cpp learning.cpp
   DEPENDS rmdp::domain rmdp::abstraction rmdp::learn rmdp::eval rmdp::agents rmdp::transfer
     rmdp::experiment)
 set(RMDP_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/rmdp")

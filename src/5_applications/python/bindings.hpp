@@ -12,8 +12,10 @@ void bind_spaces(pybind11::module_& m);
 void bind_domain(pybind11::module_& m);
 /// rmdp.Environment over a compiled task (environment.cpp).
 void bind_environment(pybind11::module_& m);
-/// rmdp.Abstraction, its verification and rmdp.AbstractEnvironment (abstraction.cpp).
+/// rmdp.Abstraction and rmdp.PartitionReport, its verification (abstraction.cpp).
 void bind_abstraction(pybind11::module_& m);
+/// rmdp.AbstractEnvironment over (sigma, alpha) (abstract_environment.cpp).
+void bind_abstract_environment(pybind11::module_& m);
 /// rmdp.evaluate_policy, rmdp.value_iteration and the greedy policies (evaluation.cpp).
 void bind_evaluation(pybind11::module_& m);
 /// Abstract policy files: save, load, bind as past policies (policy_files.cpp).

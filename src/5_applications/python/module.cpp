@@ -19,6 +19,7 @@ PYBIND11_MODULE(_rmdp, m) {
   rmdp::python::bind_domain(m);
   rmdp::python::bind_environment(m);
   rmdp::python::bind_abstraction(m);
+  rmdp::python::bind_abstract_environment(m);
   rmdp::python::bind_evaluation(m);
   rmdp::python::bind_policy_files(m);
   rmdp::python::bind_learning(m);

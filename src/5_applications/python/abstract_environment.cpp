@@ -9,7 +9,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "arrays.hpp"
 #include "bindings.hpp"
 #include "errors.hpp"
 #include "handles.hpp"
@@ -57,6 +59,7 @@ class AbstractEnv {
         observation_space_(static_cast<std::int64_t>(env_.num_states())),
         action_space_(static_cast<std::int64_t>(env_.num_actions())) {
     concrete_.set_horizon(horizon_of(max_steps, abstraction_->task()->model()));
+    size_mask_cache();
   }
 
   py::tuple reset(std::optional<std::uint64_t> seed, const std::optional<py::dict>&) {
@@ -64,8 +67,8 @@ class AbstractEnv {
     state_ = sigma;
     running_ = true;
     py::dict info;
-    info["action_mask"] = mask(sigma);
-    info["ground_state"] = env_.ground_state();
+    info[keys_.action_mask] = mask(sigma);
+    info[keys_.ground_state] = py::int_(env_.ground_state());
     return py::make_tuple(sigma, info);
   }
 
@@ -85,10 +88,10 @@ class AbstractEnv {
     state_ = r.state;
     running_ = !r.terminated && !r.truncated;
     py::dict info;
-    info["action_mask"] = mask(r.state);
-    info["ground_state"] = env_.ground_state();
-    info["ground_action"] = env_.last_grounding().action;
-    info["grounding"] = env_.last_grounding().fallback() ? "fallback" : "instantiated";
+    info[keys_.action_mask] = mask(r.state);
+    info[keys_.ground_state] = py::int_(env_.ground_state());
+    info[keys_.ground_action] = py::int_(env_.last_grounding().action);
+    info[keys_.grounding] = env_.last_grounding().fallback() ? keys_.fallback : keys_.instantiated;
     return py::make_tuple(r.state, r.reward, r.terminated, r.truncated, info);
   }
 
@@ -126,14 +129,54 @@ class AbstractEnv {
     return static_cast<ActionId>(value);
   }
 
-  /// info["action_mask"]: the abstract actions the wrapper allows in sigma, as a bool array.
-  py::array mask(StateId sigma) const {
+  /// info["action_mask"]: the abstract actions the wrapper allows in sigma, the current abstract
+  /// state, as a read-only bool array. It depends on sigma (sigma_members) or on the ground state
+  /// (current_state) alone, and is empty once the episode has terminated, so each one is built
+  /// once and shared by every info that shows it.
+  py::object mask(StateId sigma) {
+    if (env_.allowed_actions(sigma).empty()) {
+      if (!ended_mask_) ended_mask_ = build_mask(sigma);
+      return ended_mask_;
+    }
+    if (masks_.empty()) return build_mask(sigma);
+    py::object& cached =
+        masks_[env_.action_set() == AbstractActionSet::sigma_members ? sigma : env_.ground_state()];
+    if (!cached) cached = build_mask(sigma);
+    return cached;
+  }
+
+  py::array build_mask(StateId sigma) const {
     py::array_t<bool> flags(static_cast<py::ssize_t>(env_.num_actions()));
     bool* data = flags.mutable_data();
     std::fill(data, data + env_.num_actions(), false);
     for (const ActionId alpha : env_.allowed_actions(sigma)) data[alpha] = true;
-    return flags;
+    return make_readonly(flags);
   }
+
+  /// One cache slot per sigma (sigma_members) or ground state (current_state), unless the masks
+  /// of all of them could take more than mask_cache_bytes: then each info gets a new mask.
+  static constexpr std::size_t mask_cache_bytes = std::size_t{64} << 20;
+  void size_mask_cache() {
+    const std::size_t slots = env_.action_set() == AbstractActionSet::sigma_members
+                                  ? env_.num_states()
+                                  : abstraction_->task()->model().num_states();
+    constexpr std::size_t array_overhead = 128;  // a numpy array object without its data
+    if (slots * (env_.num_actions() + array_overhead) <= mask_cache_bytes) masks_.resize(slots);
+  }
+
+  /// The keys and strings of info, interned: a dict lookup with a literal key then compares
+  /// pointers.
+  struct Keys {
+    py::str action_mask = intern("action_mask");
+    py::str ground_state = intern("ground_state");
+    py::str ground_action = intern("ground_action");
+    py::str grounding = intern("grounding");
+    py::str instantiated = intern("instantiated");
+    py::str fallback = intern("fallback");
+    static py::str intern(const char* text) {
+      return py::reinterpret_steal<py::str>(PyUnicode_InternFromString(text));
+    }
+  };
 
   AbstractionHandle abstraction_;  // first: the environments refer to its model and abstraction
   model::TabularEnvironment concrete_;
@@ -142,6 +185,9 @@ class AbstractEnv {
   Discrete action_space_;
   StateId state_ = 0;
   bool running_ = false;
+  Keys keys_;
+  std::vector<py::object> masks_;
+  py::object ended_mask_;
 };
 
 }  // namespace

@@ -48,6 +48,8 @@ def test_the_spaces_and_the_types_of_reset_and_step(abstraction):
     assert type(sigma) is int and env.observation_space.contains(sigma)
     mask = info["action_mask"]
     assert mask.dtype == np.bool_ and mask.shape == (abstraction.num_abstract_actions,)
+    with pytest.raises(ValueError):
+        mask[0] = not mask[0]  # read-only: a mask shown once stays the mask of its state
     assert type(info["ground_state"]) is int and abstraction.sigma(info["ground_state"]) == sigma
     alpha = int(np.flatnonzero(mask)[0])
     result = env.step(alpha)
@@ -98,9 +100,11 @@ def test_ground_states_follow_t_and_groundings_the_rule(navigation, abstraction)
     s = info["ground_state"]
     assert navigation.initial[s] > 0
     steps = fallbacks = 0
+    shown = []
     for _ in range(600):
         mask = info["action_mask"]
         assert np.flatnonzero(mask).tolist() == abstraction.abstract_actions(sigma).tolist()
+        shown.append((sigma, mask))
         alpha = int(rng.choice(np.flatnonzero(mask)))
         sigma, reward, terminated, truncated, info = env.step(alpha)
         steps += 1
@@ -121,6 +125,8 @@ def test_ground_states_follow_t_and_groundings_the_rule(navigation, abstraction)
             sigma, info = env.reset()
         s = info["ground_state"]
     assert env.statistics == {"instantiated": steps - fallbacks, "fallbacks": fallbacks}
+    for sigma, mask in shown:  # the masks of earlier steps have not changed since
+        assert np.flatnonzero(mask).tolist() == abstraction.abstract_actions(sigma).tolist()
     assert fallbacks > 0  # the abstract actions of sigma include some its members cannot take
     env.reset_statistics()
     assert env.statistics == {"instantiated": 0, "fallbacks": 0}

@@ -93,7 +93,9 @@ def test_the_first_reset_without_a_seed_uses_the_constructors(abstraction):
     assert unseeded(3) != unseeded(4)
 
 
-def test_ground_states_follow_t_and_groundings_the_rule(navigation, abstraction):
+@pytest.mark.parametrize("action_variables", ["fresh", "linked"])
+def test_ground_states_follow_t_and_groundings_the_rule(navigation, action_variables):
+    abstraction = rmdp.Abstraction(navigation, action_variables=action_variables)
     env = rmdp.AbstractEnvironment(abstraction, seed=2)
     rng = np.random.default_rng(2)
     sigma, info = env.reset(seed=2)
@@ -127,7 +129,8 @@ def test_ground_states_follow_t_and_groundings_the_rule(navigation, abstraction)
     assert env.statistics == {"instantiated": steps - fallbacks, "fallbacks": fallbacks}
     for sigma, mask in shown:  # the masks of earlier steps have not changed since
         assert np.flatnonzero(mask).tolist() == abstraction.abstract_actions(sigma).tolist()
-    assert fallbacks > 0  # the abstract actions of sigma include some its members cannot take
+    # The abstract actions of sigma include some that its members cannot all take.
+    assert 0 < fallbacks < steps
     env.reset_statistics()
     assert env.statistics == {"instantiated": 0, "fallbacks": 0}
 

@@ -280,6 +280,10 @@ def test_grounding_draws_from_the_allowed_ground_actions_or_falls_back(navigatio
             if len(candidates) > 1 or (not candidates and len(allowed) > 1):
                 assert len(drawn) > 1  # uniform over the set, not its first element
     assert fallbacks > 0 and instantiated > 0
+    goal = int(np.flatnonzero(navigation.goal)[0])
+    assert navigation.allowed_actions(goal).size == 0
+    with pytest.raises(ValueError, match="no allowed action"):
+        abstraction.grounding(0, goal, 1)
 
 
 def test_linked_abstract_actions_depend_on_the_state(navigation):

@@ -129,13 +129,6 @@ std::optional<std::int64_t> action_value(py::handle action) {
   return value;
 }
 
-TaskHandle task_of(const py::object& task) {
-  if (!py::isinstance<Task>(task))
-    throw py::type_error("Environment: task must be an rmdp.Task, got " +
-                         py::type::of(task).attr("__name__").cast<std::string>());
-  return task.cast<TaskHandle>();
-}
-
 std::vector<std::string> atom_names(const model::TabularRmdp& m, StateId s) {
   std::vector<std::string> atoms;
   for (const AtomId atom : m.state_description(s).atoms())
@@ -146,10 +139,10 @@ std::vector<std::string> atom_names(const model::TabularRmdp& m, StateId s) {
 /// rmdp.Environment: a TabularEnvironment, the task it runs on and what step() shows of it.
 class Environment {
  public:
-  Environment(py::object task_object, std::uint64_t seed, std::optional<std::int64_t> max_steps,
+  Environment(const TaskHandle& task, std::uint64_t seed, std::optional<std::int64_t> max_steps,
               bool describe)
-      : task_object_(std::move(task_object)),
-        task_(task_of(task_object_)),
+      : task_object_(py::cast(task)),  // the caller's rmdp.Task object, which pybind11 finds
+        task_(task),
         env_(task_->model(), seed),
         describe_(describe) {
     if (max_steps) {
@@ -177,7 +170,7 @@ class Environment {
     observation_space_ = py::cast(Discrete(static_cast<std::int64_t>(env_.num_states())));
   }
 
-  py::tuple reset(std::optional<std::uint64_t> seed, py::handle options) {
+  py::tuple reset(std::optional<std::uint64_t> seed, const py::object& options) {
     const std::optional<StateId> start = start_of(options);
     StateId s = seed ? env_.reset(*seed) : env_.reset();
     if (start) {
@@ -190,7 +183,7 @@ class Environment {
     return py::make_tuple(steal(PyLong_FromUnsignedLong(s)), std::move(info));
   }
 
-  py::tuple step(py::handle action) {
+  py::tuple step(const py::object& action) {
     const std::optional<std::int64_t> a = action_value(action);
     if (!running_) [[unlikely]]
       raise_not_running();
@@ -204,7 +197,7 @@ class Environment {
 
   /// The 5-tuple step() returns in the current state, built the same way but without stepping:
   /// the benchmark's bare call (bench/python_step_bench.py).
-  py::tuple baseline(py::handle) { return result(env_.state(), 0.0, false, false, false); }
+  py::tuple baseline(const py::object&) { return result(env_.state(), 0.0, false, false, false); }
 
   py::object mask(StateId s) const {
     const std::size_t actions = env_.num_actions();
@@ -375,7 +368,7 @@ void bind_environment(py::module_& m) {
       "observation is the state index, info['action_mask'] the allowed actions "
       "(docs/python.md, \"Environments\").");
   environment
-      .def(py::init<py::object, std::uint64_t, std::optional<std::int64_t>, bool>(),
+      .def(py::init<const TaskHandle&, std::uint64_t, std::optional<std::int64_t>, bool>(),
            py::arg("task"), py::kw_only(), py::arg("seed") = 0, py::arg("max_steps") = py::none(),
            py::arg("describe") = false,
            "An environment over `task` (an rmdp.Task, kept alive). `seed` seeds its generator: "
@@ -424,7 +417,8 @@ void bind_environment(py::module_& m) {
   environment.attr("spec") = py::none();
 
   m.def(
-      "_step_baseline", [](Environment& env, py::handle action) { return env.baseline(action); },
+      "_step_baseline",
+      [](Environment& env, const py::object& action) { return env.baseline(action); },
       py::arg("env"), py::arg("action"),
       "The benchmark's bare call: the 5-tuple step() would return in the current state, built "
       "the same way, without stepping.");

@@ -455,3 +455,95 @@ def test_the_environment_keeps_its_task_alive(corridor_path):
     # The mask handed out keeps what it shows, not the task.
     assert alive() is None
     np.testing.assert_array_equal(mask, [False, True, False])
+
+
+class Mt19937_64:
+    """The library's generator (std::mt19937_64, base/random.hpp), written out in Python."""
+
+    MASK = (1 << 64) - 1
+
+    def __init__(self, seed):
+        self.state = [seed & self.MASK]
+        for i in range(1, 312):
+            previous = self.state[-1]
+            self.state.append((6364136223846793005 * (previous ^ (previous >> 62)) + i) & self.MASK)
+        self.next = 312
+
+    def __call__(self):
+        if self.next >= 312:
+            upper, lower = self.MASK ^ ((1 << 31) - 1), (1 << 31) - 1
+            s = self.state
+            for k in range(312):
+                y = (s[k] & upper) | (s[(k + 1) % 312] & lower)
+                s[k] = s[(k + 156) % 312] ^ (y >> 1) ^ (0xB5026F5AA96619E9 if y & 1 else 0)
+            self.next = 0
+        z = self.state[self.next]
+        self.next += 1
+        z ^= (z >> 29) & 0x5555555555555555
+        z ^= (z << 17) & 0x71D67FFFEDA60000 & self.MASK
+        z ^= (z << 37) & 0xFFF7EEE000000000 & self.MASK
+        return z ^ (z >> 43)
+
+    def uniform_real(self):
+        return (self() >> 11) * 2.0**-53
+
+
+def reference_run(task, seed, actions_rng, steps):
+    """What TabularEnvironment draws (tabular_environment.cpp): reset scales one uniform_real by b0's total
+    and takes the first state whose running sum exceeds it; a step with several outcomes draws one
+    uniform_real and takes the first outcome whose probability exceeds what is left of it."""
+    rng = Mt19937_64(seed)
+    cdf, total = [], 0.0
+    for p in task.initial:
+        total += float(p)
+        cdf.append(total)
+    t = task.transitions
+    trajectory = []
+
+    def reset():
+        u = rng.uniform_real() * cdf[-1]
+        return next(s for s, c in enumerate(cdf) if c > u)
+
+    obs, count = reset(), 0
+    trajectory.append(obs)
+    for _ in range(steps):
+        allowed = task.allowed_actions(obs)
+        k = int(actions_rng.integers(len(allowed)))
+        p = t.state_indptr[obs] + k
+        begin, end = t.indptr[p], t.indptr[p + 1]
+        chosen = end - 1
+        if end - begin > 1:
+            u = rng.uniform_real()
+            for o in range(begin, end):
+                if u < t.probabilities[o]:
+                    chosen = o
+                    break
+                u -= t.probabilities[o]
+        obs, count = int(t.indices[chosen]), count + 1
+        trajectory.append((int(allowed[k]), obs, float(t.rewards[chosen])))
+        if task.terminal[obs] or count >= task.horizon:
+            obs, count = reset(), 0
+            trajectory.append(obs)
+    return trajectory
+
+
+def environment_run(task, seed, actions_rng, steps):
+    env = rmdp.Environment(task, seed=seed)
+    obs, info = env.reset()
+    trajectory = [obs]
+    for _ in range(steps):
+        allowed = env.allowed_actions()
+        action = int(allowed[int(actions_rng.integers(len(allowed)))])
+        obs, reward, terminated, truncated, info = env.step(action)
+        trajectory.append((action, obs, reward))
+        if terminated or truncated:
+            obs, info = env.reset()
+            trajectory.append(obs)
+    return trajectory
+
+
+@pytest.mark.parametrize("seed", [0, 7, 2**63 + 5])
+def test_the_draws_are_the_librarys_bit_for_bit(corridor, navigation, seed):
+    for task in (corridor, navigation):
+        expected = reference_run(task, seed, np.random.default_rng(seed % 97), 1500)
+        assert environment_run(task, seed, np.random.default_rng(seed % 97), 1500) == expected

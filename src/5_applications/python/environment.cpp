@@ -29,9 +29,6 @@ namespace py = pybind11;
 namespace rmdp::python {
 namespace {
 
-/// The most states whose mask rows an environment keeps (see Environment::rows_).
-std::size_t cached_rows_limit = std::size_t{1} << 16;
-
 /// A^s of every state of a task as dense bool rows, all false for the goal and terminal states
 /// (the environment allows nothing there): shared by the environments of one task.
 struct MaskTable {
@@ -41,6 +38,8 @@ struct MaskTable {
 
 /// The largest mask matrix built (bytes); a larger task gets a fresh mask array per step.
 std::size_t mask_matrix_limit = std::size_t{64} << 20;
+/// The most states whose mask rows an environment keeps (see Environment::rows_).
+std::size_t cached_rows_limit = std::size_t{1} << 16;
 
 /// The mask matrix of `task`, built on first use and shared while an environment holds it; null
 /// when it would exceed mask_matrix_limit. Called with the GIL held, which guards the cache.
@@ -88,8 +87,8 @@ py::object steal(PyObject* object) {
   return py::reinterpret_steal<py::object>(object);
 }
 
-/// A 1-D read-only bool array of `count` bytes at `data`, kept alive by `base` (null: the array
-/// owns fresh, zeroed storage, which the caller fills before it is shown).
+/// A 1-D read-only bool array of `count` bytes at `data`, kept alive by `base`; for data null, a
+/// writable array owning fresh uninitialised storage, which the caller fills and marks read-only.
 py::array bool_array(std::size_t count, const std::uint8_t* data, py::handle base) {
   const auto& api = py::detail::npy_api::get();
   Py_intptr_t shape[1] = {static_cast<Py_intptr_t>(count)};
@@ -347,8 +346,9 @@ class Environment {
   bool running_ = false;  // an episode is running: started and not terminated or truncated
   std::shared_ptr<const MaskTable> masks_;
   py::array mask_matrix_;  // masks_ as a read-only (|S|, |A|) array, when masks_ is not null
-  // The row view of each state made so far, handed out again: a view costs more than the rest of
-  // a step. Only for tasks of up to cached_rows_limit states, to bound what an environment holds.
+  // The row view of each state made so far, handed out again: making a view costs about a third
+  // of a step (docs/python.md, "Performance"). Only for tasks of up to cached_rows_limit states,
+  // to bound what an environment holds.
   mutable std::vector<py::object> rows_;
   py::object action_space_;
   py::object observation_space_;

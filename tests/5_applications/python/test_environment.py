@@ -411,10 +411,17 @@ def resident_bytes():
         return int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
 
 
-def test_no_leak_under_repeated_construction(navigation, mask_limits):
+@pytest.mark.parametrize("kind", ["cached", "view", "fresh"])
+def test_no_leak_under_repeated_construction(navigation, mask_limits, kind):
+    if kind == "view":
+        rmdp._rmdp._set_mask_limits(cached_states=0)
+    elif kind == "fresh":
+        rmdp._rmdp._set_mask_limits(matrix_bytes=0)
+
     def churn(count):
         for i in range(count):
             env = rmdp.Environment(navigation, seed=i, describe=i % 2 == 0)
+            assert env._mask_kind == kind
             obs, info = env.reset()
             for _ in range(5):
                 action = int(env.allowed_actions()[0])
@@ -428,15 +435,10 @@ def test_no_leak_under_repeated_construction(navigation, mask_limits):
     before = resident_bytes()
     churn(2000)
     grown = resident_bytes() - before
-    # An environment holds ~16 KB (its generator, b0's CDF, cached mask rows): 2000 leaked ones
-    # would add ~30 MB.
+    # A kept environment of this task takes ~11 KB (its generator, its spaces' generators, b0's
+    # CDF, the mask rows), a kept step's 5-tuple ~0.4 KB: 2000 leaked environments would add
+    # ~22 MB, their 12000 results ~5 MB.
     assert grown < 4 << 20, f"resident memory grew by {grown} bytes"
-    # The same with a fresh mask per step.
-    rmdp._rmdp._set_mask_limits(matrix_bytes=0)
-    churn(200)
-    before = resident_bytes()
-    churn(2000)
-    assert resident_bytes() - before < 4 << 20
 
 
 def test_the_environment_keeps_its_task_alive(corridor_path):

@@ -92,6 +92,14 @@ if(RMDP_BUILD_TESTS)
     set_tests_properties(bench.quickstart_time_smoke PROPERTIES TIMEOUT 120 LABELS bench
       PASS_REGULAR_EXPRESSION "ratio: [0-9]+\\.[0-9][0-9] \\(CPU time")
   endif()
+  if(RMDP_PYTHON)
+    # env.step driven from Python against a bare pybind11 call returning the same 5-tuple.
+    add_test(NAME bench.python_step_smoke
+      COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/python_step_bench.py" --quick)
+    set_tests_properties(bench.python_step_smoke PROPERTIES TIMEOUT 120 LABELS bench
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
+      PASS_REGULAR_EXPRESSION "ratio [0-9]+\\.[0-9][0-9]")
+  endif()
 endif()
 
 # Prolog engines in parallel: parallel()'s cost per call, thread-local against dynamic fluents,

@@ -168,6 +168,18 @@ def test_every_way_of_making_masks_gives_the_same_masks(navigation, mask_limits,
         np.testing.assert_array_equal(mask, expected_mask(navigation, obs))
 
 
+def test_the_action_space_samples_within_the_mask(navigation):
+    env = rmdp.Environment(navigation, seed=2)
+    env.action_space.seed(3)
+    obs, info = env.reset()
+    for _ in range(200):
+        action = env.action_space.sample(mask=info["action_mask"])
+        assert action in env.allowed_actions()
+        obs, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            obs, info = env.reset()
+
+
 def test_numpy_integer_actions_are_accepted(corridor):
     for action in (np.int64(C2), np.int32(C2), np.uint8(C2), np.intp(C2)):
         env = rmdp.Environment(corridor)

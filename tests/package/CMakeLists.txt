@@ -55,6 +55,25 @@ if(NOT RMDP_SANITIZE AND RMDP_INSTALL)
   set_tests_properties(package.install PROPERTIES TIMEOUT 300 LABELS package)
 endif()
 
+# Python package test: installs this build into a prefix inside the build folder, moves the
+# prefix, and runs a Python program (python_consumer/) that imports the installed package rmdp with
+# nothing of the build tree on its path, compiles tasks and evaluates policies. Only with the Python
+# module (which cannot be built with the sanitizers).
+if(RMDP_PYTHON AND RMDP_INSTALL)
+  add_test(NAME package.python
+    COMMAND "${CMAKE_COMMAND}"
+      "-DRMDP_BUILD_DIR=${PROJECT_BINARY_DIR}"
+      "-DRMDP_CONFIG=$<CONFIG>"
+      "-DRMDP_VERSION=${PROJECT_VERSION}"
+      "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/python-test"
+      "-DPYTHON=${Python3_EXECUTABLE}"
+      "-DPYTHON_DIR=${RMDP_PYTHON_INSTALL_DIR}"
+      "-DDATA_DIR=${RMDP_DATA_INSTALL_DIR}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_python_test.cmake")
+  set_tests_properties(package.python PROPERTIES TIMEOUT 300 LABELS package)
+endif()
+
 # The release documents (CITATION.cff, CHANGELOG.md, LICENSE) agree with each other and with the
 # project's version.
 add_test(NAME package.metadata

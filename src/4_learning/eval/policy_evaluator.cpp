@@ -95,8 +95,8 @@ struct PolicyEvaluator::Cache {
 PolicyEvaluator::PolicyEvaluator(EvaluationSettings settings)
     : settings_(settings), cache_(std::make_unique<Cache>()) {
   if (!(settings_.tolerance > 0.0))
-    throw Error("EvaluationSettings::tolerance must be positive, not " +
-                std::to_string(settings_.tolerance));
+    throw SettingsError("EvaluationSettings::tolerance",
+                        "must be positive, got " + std::to_string(settings_.tolerance));
 }
 
 PolicyEvaluator::PolicyEvaluator(const model::TabularRmdp& model, EvaluationSettings settings)

@@ -250,7 +250,14 @@ TEST_CASE("one evaluator serves several models", "[evaluator]") {
 TEST_CASE("evaluator settings and policies are checked", "[evaluator]") {
   eval::EvaluationSettings bad;
   bad.tolerance = 0.0;
-  CHECK_THROWS_AS(eval::PolicyEvaluator(bad), Error);
+  try {
+    eval::PolicyEvaluator{bad};
+    FAIL("a tolerance of 0 was accepted");
+  } catch (const SettingsError& e) {
+    CHECK(e.setting() == "EvaluationSettings::tolerance");
+    CHECK(
+        std::string(e.what()).starts_with("EvaluationSettings::tolerance must be positive, got 0"));
+  }
   const model::TabularRmdp chain = test::make_chain(4, 0.5, 0.9);
   eval::PolicyEvaluator evaluator;
   CHECK_THROWS_AS(evaluator.evaluate(chain, eval::PairDistribution(chain.num_pairs(), 0.0)), Error);

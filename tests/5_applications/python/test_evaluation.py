@@ -329,8 +329,9 @@ def test_bad_settings_and_bad_value_arrays_are_reported(corridor):
     assert raised.value.setting == "method"
     with pytest.raises(TypeError):
         rmdp.evaluate_policy(corridor, pi, method=1)
-    with pytest.raises(rmdp.Error, match="tolerance"):
+    with pytest.raises(rmdp.SettingsError, match="^tolerance must be positive") as caught:
         rmdp.evaluate_policy(corridor, pi, tolerance=0.0)
+    assert caught.value.setting == "tolerance"
     with pytest.raises(TypeError):
         rmdp.evaluate_policy(corridor, pi, direct_limit=-1)
     with pytest.raises(ValueError, match=r"\(num_states,\) = \(3,\)"):

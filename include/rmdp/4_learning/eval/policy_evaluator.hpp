@@ -76,6 +76,7 @@ struct EvaluationReport {
 /// once; it may serve any number of models (the cache is keyed by the matrix, not the model).
 class PolicyEvaluator {
  public:
+  /// Throws rmdp::SettingsError naming EvaluationSettings::tolerance when it is not positive.
   explicit PolicyEvaluator(EvaluationSettings settings = {});
   /// An evaluator bound to one model, which must outlive it and stay unchanged: evaluate(pi) then
   /// also remembers the last few policies (EvaluationSettings::cached_patterns of them) and
@@ -86,8 +87,8 @@ class PolicyEvaluator {
   PolicyEvaluator& operator=(PolicyEvaluator&&) noexcept;
 
   /// V^pi per state, V = 0 in goal and terminal states. Throws rmdp::Error when pi is not a
-  /// distribution over A^s (1e-9), when EvaluationSettings are invalid (tolerance not positive)
-  /// or when the system is singular.
+  /// distribution over A^s (1e-9), when EvaluationSettings are invalid (tolerance not positive: a
+  /// SettingsError) or when the system is singular.
   std::vector<double> evaluate(const model::TabularRmdp& model, const PairDistribution& pi);
   /// evaluate(model, pi) with the bound model (std::logic_error when none is bound).
   std::vector<double> evaluate(const PairDistribution& pi);

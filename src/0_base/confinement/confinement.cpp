@@ -1,5 +1,6 @@
 // The parent side of run_confined: fork, wait for the child with a deadline while forwarding its
-// output, and turn every way the child can end into a Result or a confinement::Error.
+// output and polling the caller's stop callback, and turn every way the child can end into a
+// Result, a confinement::Error or rmdp::Stopped.
 
 #include "rmdp/0_base/confinement/confinement.hpp"
 
@@ -15,6 +16,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <exception>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -30,6 +32,8 @@ using namespace detail;
 using Clock = std::chrono::steady_clock;
 
 constexpr std::size_t max_forwarded_output = std::size_t{1} << 20;
+// How often the parent calls the caller's stop callback while it waits.
+constexpr std::chrono::milliseconds stop_poll_interval{100};
 
 std::string mib(std::size_t bytes) {
   return std::to_string((bytes + (1u << 19)) >> 20) + " MiB";
@@ -114,14 +118,20 @@ struct Ending {
   std::string bytes;  // everything the child wrote to the result pipe
   bool bytes_overflow = false;
   bool timed_out = false;
+  bool stopped = false;           // the stop callback returned true
+  std::exception_ptr stop_error;  // what the stop callback threw
+  std::chrono::milliseconds waited{0};
   int status = 0;  // of wait4
   rusage usage{};
 };
 
-// Waits for the child until it ends or the deadline passes (then kills it), forwarding what it
-// prints to stderr when the settings ask for it and killing it when its result grows too large.
-Ending wait_for_child(pid_t pid, Pipe& result, Pipe& output, Clock::time_point deadline,
-                      const Settings& settings) {
+// Waits for the child until it ends, the deadline passes or `stop` asks to stop (then kills it),
+// forwarding what it prints to stderr when the settings ask for it and killing it when its result
+// grows too large. The child is reaped whichever way it ended.
+Ending wait_for_child(pid_t pid, Pipe& result, Pipe& output, Clock::time_point start,
+                      const Settings& settings, const std::function<bool()>& stop) {
+  const Clock::time_point deadline = start + settings.wall_clock_limit;
+  Clock::time_point next_stop_poll = start;
   // A pidfd tells when the child has ended even if a descriptor of its pipes leaked elsewhere.
   const int pidfd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
   Ending e;
@@ -140,12 +150,26 @@ Ending wait_for_child(pid_t pid, Pipe& result, Pipe& output, Clock::time_point d
       ::kill(pid, SIGKILL);
       break;
     }
+    if (stop && now >= next_stop_poll) {
+      try {
+        e.stopped = stop();
+      } catch (...) {
+        e.stop_error = std::current_exception();
+      }
+      if (e.stopped || e.stop_error) {
+        e.waited = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
+        ::kill(pid, SIGKILL);
+        break;
+      }
+      next_stop_poll = now + stop_poll_interval;
+    }
     pollfd fds[3];
     nfds_t n = 0;
     if (result_open) fds[n++] = {result.read, POLLIN, 0};
     if (output_open) fds[n++] = {output.read, POLLIN, 0};
     if (pidfd >= 0) fds[n++] = {pidfd, POLLIN, 0};
-    auto wait = std::chrono::ceil<std::chrono::milliseconds>(deadline - now).count();
+    const Clock::time_point until = stop ? std::min(deadline, next_stop_poll) : deadline;
+    auto wait = std::chrono::ceil<std::chrono::milliseconds>(until - now).count();
     if (pidfd < 0) wait = std::min<decltype(wait)>(wait, 20);
     ::poll(fds, n, static_cast<int>(std::min<decltype(wait)>(wait, 1000 * 60)));
     if (result_open) result_open = drain(result.read, e.bytes, result_cap, e.bytes_overflow);
@@ -205,6 +229,10 @@ Ending wait_for_child(pid_t pid, Pipe& result, Pipe& output, Clock::time_point d
 
 // The child's result, or the error that says how it ended without one.
 Result interpret(Ending e, const Settings& settings) {
+  if (e.stop_error) std::rethrow_exception(e.stop_error);
+  if (e.stopped)
+    throw Stopped("confined work stopped on request after " + seconds(e.waited) +
+                  " and was killed");
   Frames frames = parse_frames(e.bytes);
   std::vector<std::string> denied;
   for (const int number : frames.denied) denied.push_back(system_call_name(number));
@@ -241,7 +269,8 @@ Result interpret(Ending e, const Settings& settings) {
 
 }  // namespace
 
-Result run_confined(const std::function<std::string()>& work, const Settings& settings) {
+Result run_confined(const std::function<std::string()>& work, const Settings& settings,
+                    const std::function<bool()>& stop) {
   if (settings.memory_limit_bytes < (std::size_t{64} << 20))
     throw std::invalid_argument("confinement: the memory limit must be at least 64 MiB");
   if (settings.wall_clock_limit <= std::chrono::milliseconds::zero())
@@ -256,8 +285,7 @@ Result run_confined(const std::function<std::string()>& work, const Settings& se
   if (pid == 0) run_child(work, result.write, output.write, settings);
   result.close_write();
   output.close_write();
-  return interpret(wait_for_child(pid, result, output, start + settings.wall_clock_limit, settings),
-                   settings);
+  return interpret(wait_for_child(pid, result, output, start, settings, stop), settings);
 }
 
 }  // namespace rmdp::confinement

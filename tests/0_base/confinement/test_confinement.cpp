@@ -1,8 +1,9 @@
 // run_confined: the child may compute, allocate, start threads and read files, and may not run
 // programs, create processes, open sockets, write or remove files or signal other processes; each
-// way the child can end becomes a confinement::Error of its kind. Every refusal is checked against
-// what the same call does unconfined (in the test process), so that a test cannot pass when the
-// call would have succeeded anyway.
+// way the child can end becomes a confinement::Error of its kind, and a stop callback that asks to
+// stop ends the child with rmdp::Stopped. Every refusal is checked against what the same call does
+// unconfined (in the test process), so that a test cannot pass when the call would have succeeded
+// anyway.
 
 #include <catch2/catch.hpp>
 
@@ -23,10 +24,12 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "rmdp/0_base/base/error.hpp"
 #include "rmdp/0_base/confinement/confinement.hpp"
 
 namespace {
@@ -60,6 +63,12 @@ Failure failure_of(const std::function<std::string()>& work, const Settings& set
   }
   FAIL("the confined work did not fail");
   return Failure::setup;
+}
+
+// True when this process has no child left, running or unreaped.
+bool no_child_left() {
+  errno = 0;
+  return ::waitpid(-1, nullptr, WNOHANG) == -1 && errno == ECHILD;
 }
 
 bool mentions(const Result& r, const std::string& call) {
@@ -313,6 +322,76 @@ TEST_CASE("confined work past its wall-clock limit is killed in time", "[confine
   CHECK(f == Failure::time_limit);
   CHECK_THAT(message, Catch::Contains("wall-clock limit of 0.5 s"));
   CHECK(elapsed < 1500ms);
+}
+
+TEST_CASE("a stop callback that returns true kills and reaps the child", "[confinement][stop]") {
+  REQUIRE(no_child_left());
+  const auto start = std::chrono::steady_clock::now();
+  int calls = 0;
+  std::string message;
+  try {
+    (void)run_confined(
+        [] {
+          std::this_thread::sleep_for(30s);
+          return std::string("slept");
+        },
+        Settings{}, [&] { return ++calls == 3; });
+    FAIL("the confined work was not stopped");
+  } catch (const rmdp::confinement::Error& e) {
+    FAIL("a stop is not a confinement failure: " << e.what());
+  } catch (const rmdp::Stopped& e) {
+    message = e.what();
+  }
+  const auto elapsed = std::chrono::steady_clock::now() - start;
+  CHECK(calls == 3);  // polled while the child ran, and no more once it said stop
+  CHECK_THAT(message, Catch::StartsWith("confined work stopped on request after "));
+  CHECK(elapsed < 10s);
+  CHECK(no_child_left());
+}
+
+TEST_CASE("a stop callback that returns false keeps the result", "[confinement][stop]") {
+  int calls = 0;
+  const Result r = run_confined(
+      [] {
+        std::this_thread::sleep_for(500ms);
+        return std::string("done\0after", 10);
+      },
+      Settings{},
+      [&] {
+        ++calls;
+        return false;
+      });
+  CHECK(r.bytes == std::string("done\0after", 10));
+  CHECK(calls >= 2);  // at the start and at least once while the child slept
+  CHECK(no_child_left());
+}
+
+TEST_CASE("an exception of the stop callback ends the child and reaches the caller",
+          "[confinement][stop]") {
+  const auto start = std::chrono::steady_clock::now();
+  int calls = 0;
+  std::string message;
+  try {
+    (void)run_confined(
+        [] {
+          std::this_thread::sleep_for(30s);
+          return std::string("slept");
+        },
+        Settings{},
+        [&]() -> bool {
+          if (++calls == 2) throw std::runtime_error("KeyboardInterrupt");
+          return false;
+        });
+    FAIL("the exception of the stop callback was lost");
+  } catch (const rmdp::Error& e) {
+    FAIL("the exception of the stop callback was replaced: " << e.what());
+  } catch (const std::runtime_error& e) {
+    message = e.what();
+  }
+  CHECK(message == "KeyboardInterrupt");
+  CHECK(calls == 2);
+  CHECK(std::chrono::steady_clock::now() - start < 10s);
+  CHECK(no_child_left());
 }
 
 TEST_CASE("what confined work prints does not reach the parent's standard output",

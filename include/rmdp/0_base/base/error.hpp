@@ -2,7 +2,8 @@
 // Library exceptions. Every error raised for bad input (a domain file, a model, a policy file)
 // derives from rmdp::Error, so that a command line or an embedding program can catch one type and
 // print what() verbatim. Programming errors (a parameter out of range given to a setter, an action
-// outside A^s) throw std::invalid_argument, as the standard library does.
+// outside A^s) throw std::invalid_argument, as the standard library does. A long call that its
+// caller asked to stop throws rmdp::Stopped.
 
 #include <stdexcept>
 #include <string>
@@ -34,6 +35,14 @@ class SettingsError : public Error {
  private:
   std::string setting_;
   std::string problem_;
+};
+
+/// Work that ended early because the caller's stop callback asked it to; what() says which work
+/// stopped and where it was (e.g. "a.rmdp: compilation stopped on request after 12345 states
+/// expanded, 20000 found"). Nothing of the stopped work is returned.
+class Stopped : public Error {
+ public:
+  using Error::Error;
 };
 
 }  // namespace rmdp

@@ -84,7 +84,14 @@ struct Result {
 /// the child crashed, exceeded a limit, or `work` threw (an exception's what() is kept); throws
 /// std::invalid_argument for unusable settings. Blocks the calling thread until the child has
 /// ended.
-Result run_confined(const std::function<std::string()>& work, const Settings& settings = {});
+///
+/// `stop` (may be empty) is called on the calling thread while it waits for the child: once at
+/// the start and then every 100 ms. When it returns true the child is killed (SIGKILL) and reaped,
+/// and rmdp::Stopped is thrown ("confined work stopped on request after 1.2 s"); an exception it
+/// throws is thrown again once the child has been killed and reaped. The child never sees it: it
+/// is how a caller stops work that cannot look at the caller's memory.
+Result run_confined(const std::function<std::string()>& work, const Settings& settings = {},
+                    const std::function<bool()>& stop = {});
 
 /// From inside confined work, on any thread: hand `bytes` back as the work's result and end the
 /// child at once, without waiting for the work's other threads. For a watchdog that must stop work

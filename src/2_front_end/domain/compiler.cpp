@@ -1,12 +1,14 @@
 // compile(): the task's Prolog program is loaded into a module of its own, then a breadth-first
 // search from b0 expands every reachable state through the state query, within the limits of
-// CompileOptions, and the states found become the TabularRmdp.
+// CompileOptions (until CompileOptions::stop asks to stop), and the states found become the
+// TabularRmdp.
 
 #include "rmdp/2_front_end/domain/compiler.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <new>
 #include <optional>
@@ -112,14 +114,18 @@ class Compiler {
   }
 
   // Breadth-first from b0 on options_.threads threads (ParallelSearch), checking the memory
-  // budget every 256 states and reporting progress; returns the constraint checks made.
+  // budget every 256 states and reporting progress, and asking options_.stop between batches;
+  // returns the constraint checks made.
   std::size_t explore(const SearchContext& context) {
     try {
       StateExpander(context).add_initial_states(space_);
     } catch (const kb::Error& e) {
       messages_.rethrow(e);
     }
-    ParallelSearch search(space_, threads_of(options_), [this] { count_expanded(); });
+    std::function<void()> between_batches;
+    if (options_.stop) between_batches = [this] { poll_stop(); };
+    ParallelSearch search(
+        space_, threads_of(options_), [this] { count_expanded(); }, std::move(between_batches));
     return search.run(engine_, [&](std::size_t worker) {
       if (worker == 0) return std::make_unique<StateExpander>(context);
       return std::make_unique<StateExpander>(
@@ -147,6 +153,14 @@ class Compiler {
       options_.progress({expanded, space_.size(), space_.transitions(), needed,
                          std::chrono::duration<double>(now - start_).count()});
     }
+  }
+
+  void poll_stop() {
+    if (!options_.stop()) return;
+    const std::string& file = d_.location.file;
+    throw Stopped((file.empty() ? "" : file + ": ") + "compilation stopped on request after " +
+                  std::to_string(expanded_) + " states expanded, " + std::to_string(space_.size()) +
+                  " found");
   }
 
   const Domain& d_;

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "rmdp/0_base/base/error.hpp"
 #include "rmdp/1_model/model/model_error.hpp"
 #include "rmdp/2_front_end/domain/task_codec.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
@@ -284,12 +285,18 @@ CompiledFile compile_file_confined(const std::string& path, const TaskAssignment
   kb::EngineOptions engine = settings.engine;
   engine.stack_limit_bytes =
       std::min(engine.stack_limit_bytes, settings.confinement.memory_limit_bytes / 2);
+  // The child cannot see what makes the caller's stop return true: the caller's process asks it.
+  CompileOptions in_child = options;
+  in_child.stop = nullptr;
   confinement::Result result;
   try {
-    result = confinement::run_confined(
-        [&] { return run_in_child(path, ppddl, task, options, engine); }, settings.confinement);
+    result =
+        confinement::run_confined([&] { return run_in_child(path, ppddl, task, in_child, engine); },
+                                  settings.confinement, options.stop);
   } catch (const confinement::Error& e) {
     throw confinement::Error(e.failure(), path + ": error: " + e.what());
+  } catch (const Stopped& e) {
+    throw Stopped(path + ": compilation stopped: " + e.what());
   }
   In in{result.bytes};
   const char tag = static_cast<char>(in.u8());

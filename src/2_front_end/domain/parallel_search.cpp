@@ -27,10 +27,12 @@ constexpr std::size_t max_min_batch = batch_size / 2;
 }  // namespace
 
 ParallelSearch::ParallelSearch(StateSpace& space, std::size_t threads,
-                               std::function<void()> committed)
+                               std::function<void()> committed,
+                               std::function<void()> between_batches)
     : space_(space),
       threads_(std::max<std::size_t>(threads, 1)),
-      committed_(std::move(committed)) {}
+      committed_(std::move(committed)),
+      between_batches_(std::move(between_batches)) {}
 
 std::size_t ParallelSearch::run(
     kb::Engine& engine,
@@ -58,6 +60,11 @@ void ParallelSearch::work(std::size_t worker, StateExpander& expander) {
   while (!stop_) {
     if (worker == 0 && !batches_.empty() && batches_.begin()->second.expanded) {
       commit_front();
+      if (between_batches_) {
+        lock.unlock();
+        between_batches_();  // an exception ends the search: run() stops the other workers
+        lock.lock();
+      }
       continue;
     }
     if (worker == 0 && batches_.empty() && !space_.has_queued()) {

@@ -22,8 +22,12 @@ namespace rmdp::domain {
 class ParallelSearch {
  public:
   /// `committed` runs on the calling thread after each state is committed (the memory budget and
-  /// progress); an exception it throws ends the search.
-  ParallelSearch(StateSpace& space, std::size_t threads, std::function<void()> committed);
+  /// progress); `between_batches` (may be empty) after each batch is committed, without the
+  /// search's lock, so that a slow call holds up no worker (a stop request; it may read what only
+  /// the commits change: the states found, the transitions). An exception either throws ends the
+  /// search.
+  ParallelSearch(StateSpace& space, std::size_t threads, std::function<void()> committed,
+                 std::function<void()> between_batches = {});
 
   /// Expands every queued state and every state found, until none is left. `expander(worker)`
   /// makes the expander of a worker on the worker's thread (worker 0: the calling thread), where
@@ -52,6 +56,7 @@ class ParallelSearch {
   StateSpace& space_;
   std::size_t threads_;
   std::function<void()> committed_;
+  std::function<void()> between_batches_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::size_t, Batch> batches_;  // taken and not yet committed, by sequence number

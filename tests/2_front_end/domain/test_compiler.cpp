@@ -1,10 +1,17 @@
 #include <catch2/catch.hpp>
 
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "rmdp/0_base/base/error.hpp"
 #include "rmdp/2_front_end/domain/compiler.hpp"
 #include "rmdp/2_front_end/domain/reachability.hpp"
 #include "rmdp/2_front_end/dsl/parser.hpp"
 #include "rmdp/2_front_end/kb/engine.hpp"
 #include "support/domain_text.hpp"
+#include "task_dump.hpp"
 
 using namespace rmdp;
 using Catch::Matchers::Contains;
@@ -351,6 +358,77 @@ TEST_CASE("progress is reported during a long search", "[compiler][progress]") {
     if (i > 0) CHECK(reports[i].transitions > reports[i - 1].transitions);
   }
   CHECK(reports.back().transitions == 11 * 1024);
+}
+
+namespace {
+
+// The numbers of "corridor.rmdp: compilation stopped on request after E states expanded, F
+// found", or {0, 0}.
+std::pair<std::size_t, std::size_t> stopped_at(const std::string& message) {
+  const std::string head = "corridor.rmdp: compilation stopped on request after ";
+  const auto middle = message.find(" states expanded, ");
+  if (message.rfind(head, 0) != 0 || middle == std::string::npos || message.size() < 6 ||
+      message.compare(message.size() - 6, 6, " found") != 0)
+    return {0, 0};
+  const std::size_t found_at = middle + std::string(" states expanded, ").size();
+  return {std::stoul(message.substr(head.size(), middle - head.size())),
+          std::stoul(message.substr(found_at, message.size() - 6 - found_at))};
+}
+
+}  // namespace
+
+TEST_CASE("CompileOptions::stop ends the search between batches with rmdp::Stopped",
+          "[compiler][stop]") {
+  const domain::Domain d = domain::check(dsl::parse_text(switches(15), "corridor.rmdp"));
+  for (const std::size_t threads : {std::size_t{1}, std::size_t{2}}) {
+    INFO("threads = " << threads);
+    domain::CompileOptions options;
+    options.threads = threads;
+    std::size_t calls = 0;
+    options.stop = [&] { return ++calls == 6; };
+    std::string message;
+    try {
+      (void)domain::compile(d, {}, options);
+      FAIL("the compilation was not stopped");
+    } catch (const domain::DomainError& e) {
+      FAIL("a stop is not a domain error: " << e.what());
+    } catch (const Stopped& e) {
+      message = e.what();
+    }
+    INFO(message);
+    CHECK(calls == 6);  // not asked again once it said stop
+    const auto [expanded, found] = stopped_at(message);
+    // Six batches of at most 256 states, out of 2^15.
+    CHECK(expanded >= 6);
+    CHECK(expanded <= 6 * 256);
+    CHECK(found > expanded);
+    CHECK(found < 32768);
+  }
+}
+
+TEST_CASE("a stop that never asks to stop changes nothing, and one that throws ends the search",
+          "[compiler][stop]") {
+  const domain::Domain d = domain::check(dsl::parse_text(switches(15), "corridor.rmdp"));
+  for (const std::size_t threads : {std::size_t{1}, std::size_t{2}}) {
+    INFO("threads = " << threads);
+    domain::CompileOptions options;
+    options.threads = threads;
+    const std::string plain = test::dump(domain::compile(d, {}, options));
+    std::size_t calls = 0;
+    options.stop = [&] {
+      ++calls;
+      return false;
+    };
+    CHECK(test::dump(domain::compile(d, {}, options)) == plain);
+    CHECK(calls >= 32768 / 256);  // between batches of at most 256 states, all the way
+    calls = 0;
+    options.stop = [&]() -> bool {
+      if (++calls == 3) throw std::runtime_error("KeyboardInterrupt");
+      return false;
+    };
+    CHECK_THROWS_WITH(domain::compile(d, {}, options), "KeyboardInterrupt");
+    CHECK(calls == 3);
+  }
 }
 
 TEST_CASE("a predicate with too many ground atoms is an error at its declaration",

@@ -3,14 +3,17 @@
 // cannot use are refused by name before the file is read.
 //
 // The confined call needs a process that has not started Prolog, so every in-process call here
-// runs in a plain forked child and hands back a canonical dump of what it got.
+// runs in a plain forked child and hands back a canonical dump of what it got. A stop callback
+// ends the compile with rmdp::Stopped either way.
 
 #include <catch2/catch.hpp>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstddef>
 #include <functional>
 #include <string>
 
@@ -209,4 +212,92 @@ TEST_CASE(
   // Without the problem file the domain file alone holds no problem: an error of the front end.
   settings.ppddl.problem_file.clear();
   CHECK_THROWS_AS(domain::load_task(domain_path.string(), settings), Error);
+}
+
+namespace {
+
+// n independent switches, each switched on by its own action: 2^n states.
+std::string switches(int n) {
+  return "domain switches;\ntype sw;\nconstants { s1..s" + std::to_string(n) +
+         " : sw; }\nfluent on(sw);\n"
+         "action flip(S: sw) {\n  pre {| \\+ on(S) |};\n  outcome 1 { add on(S); }\n}\n"
+         "goal {| \\+ (sw(S), \\+ on(S)) |};\ninitial { 1: ; }\n";
+}
+
+// True when this process has no child left, running or unreaped.
+bool no_child_left() {
+  errno = 0;
+  return ::waitpid(-1, nullptr, WNOHANG) == -1 && errno == ECHILD;
+}
+
+}  // namespace
+
+TEST_CASE("load_task stops a confined compile when CompileOptions::stop asks, killing the child",
+          "[load_task][stop]") {
+  // 2^17 states: seconds of work, stopped after about 200 ms.
+  const auto path = test::write_domain("load-task-stop", switches(17)).string();
+  REQUIRE(no_child_left());
+  domain::TaskSettings settings;
+  std::size_t calls = 0;
+  settings.compile.stop = [&] { return ++calls == 3; };
+  const auto start = std::chrono::steady_clock::now();
+  std::string message;
+  try {
+    (void)domain::load_task(path, settings);
+    FAIL("the compilation was not stopped");
+  } catch (const confinement::Error& e) {
+    FAIL("a stop is not a confinement failure: " << e.what());
+  } catch (const domain::DomainError& e) {
+    FAIL("a stop is not a domain error: " << e.what());
+  } catch (const Stopped& e) {
+    message = e.what();
+  }
+  CHECK(calls == 3);  // asked by this process while the child ran, not again once it said stop
+  CHECK_THAT(message, Catch::StartsWith(path + ": compilation stopped: confined work stopped on "
+                                               "request after "));
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(10));
+  CHECK(no_child_left());
+  CHECK_FALSE(kb::Engine::prolog_initialised());
+
+  // In this process the search asks it between its batches.
+  const std::string out = test::in_plain_child([&] {
+    domain::TaskSettings s = in_process();
+    std::size_t asked = 0;
+    s.compile.stop = [&] { return ++asked == 4; };
+    try {
+      domain::load_task(path, s);
+    } catch (const Stopped& e) {
+      return "Stopped after " + std::to_string(asked) + " calls: " + e.what();
+    }
+    return std::string("not stopped");
+  });
+  CHECK_THAT(out, Catch::StartsWith("Stopped after 4 calls: " + path +
+                                    ": compilation stopped on request after ") &&
+                      Catch::Contains(" states expanded, "));
+}
+
+TEST_CASE("a stop that never asks to stop changes nothing of what load_task gives",
+          "[load_task][stop]") {
+  const auto path = test::write_domain("load-task-no-stop", switches(8)).string();
+  domain::TaskSettings settings;
+  const std::string plain = dump(domain::load_task(path, settings));
+  std::size_t calls = 0;
+  settings.compile.stop = [&] {
+    ++calls;
+    return false;
+  };
+  CHECK(dump(domain::load_task(path, settings)) == plain);
+  CHECK(calls >= 1);
+  const std::string unconfined = test::in_plain_child([&] {
+    domain::TaskSettings s = settings;
+    s.confined = false;
+    std::size_t asked = 0;
+    s.compile.stop = [&] {
+      ++asked;
+      return false;
+    };
+    const std::string text = dump(domain::load_task(path, s));
+    return (asked >= 1 ? "" : "never asked ") + text;
+  });
+  CHECK(unconfined == plain);
 }

@@ -62,6 +62,14 @@ struct CompileOptions {
   /// result (states, actions, transitions, their numbering, the first error) is the same for
   /// any number.
   std::size_t threads = 0;
+  /// Asked whether to stop (not at all when empty) on the thread that called compile, whatever
+  /// the number of threads, between the batches of the breadth-first search: after each batch of
+  /// at most 256 states is committed. True ends the compilation with rmdp::Stopped naming the
+  /// states expanded and found so far ("a.rmdp: compilation stopped on request after 2048 states
+  /// expanded, 4109 found"); an exception it throws ends the compilation too. Confined
+  /// (load_task, compile_file_confined), the calling process asks it instead, every 100 ms, and
+  /// kills the child on true.
+  std::function<bool()> stop;
 };
 
 /// What the compilation did, for `rmdp check` and the benchmark.
@@ -89,7 +97,8 @@ struct CompiledTask : model::Task {
 /// than the domain was checked with); DomainError (outcome probabilities not summing to 1, a
 /// violated constraint with the state, an ill-typed computed atom, an empty state space) or
 /// kb::Error (Prolog syntax, sandbox, time or stack limit), each naming file and line; rmdp::Error
-/// at the domain's place for max_states, memory_budget, or memory running out (std::bad_alloc).
+/// at the domain's place for max_states, memory_budget, or memory running out (std::bad_alloc);
+/// rmdp::Stopped when options.stop asked to stop.
 CompiledTask compile(const Domain& domain, const TaskAssignment& task = {},
                      const CompileOptions& options = {});
 

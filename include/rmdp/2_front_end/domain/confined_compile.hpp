@@ -41,7 +41,10 @@ struct CompiledFile {
 /// those throw, with the same type and message; a kb::Error caused by a refused system call gets a
 /// last diagnostic naming the call. Throws confinement::Error, "PATH: error: ..." in terms of
 /// `settings.confinement`, when the child crashed or went past a limit, and when the domain's code
-/// made a refused system call but the compile went on (Failure::denied).
+/// made a refused system call but the compile went on (Failure::denied). `options.stop` is asked
+/// by this process every 100 ms while the child runs (the child gets `options` without it): true
+/// kills the child and throws rmdp::Stopped, "PATH: compilation stopped: confined work stopped on
+/// request after 1.2 s and was killed".
 CompiledFile compile_file_confined(const std::string& path, const TaskAssignment& task = {},
                                    const CompileOptions& options = {},
                                    const ConfinedCompileSettings& settings = {},

@@ -19,9 +19,11 @@ struct TaskSettings {
   /// For a PPDDL domain file (.pddl, .ppddl): its problem file, discount and horizon. Any of them
   /// set for a .rmdp file is an error (domain_file.hpp).
   PpddlInputs ppddl;
-  /// The limits of the compilation (per-query time limit, max_states, memory_budget) and its
-  /// progress callback. Confined, the callback runs in the child process: it may print (the
-  /// child's output is copied to the caller's stderr) but what it changes stays in the child.
+  /// The limits of the compilation (per-query time limit, max_states, memory_budget), its
+  /// progress callback and its stop callback. Confined, the progress callback runs in the child
+  /// process: it may print (the child's output is copied to the caller's stderr) but what it
+  /// changes stays in the child; the stop callback runs in this process, every 100 ms while the
+  /// child works (CompileOptions::stop).
   CompileOptions compile;
   /// Load and compile in a confined child process (the default: the domain's Prolog code may not
   /// run programs, create processes, open sockets or write files). false runs both in this process,
@@ -46,7 +48,8 @@ void validate(const TaskSettings& settings);
 /// DomainError, kb::Error, TaskParameterError, rmdp::Error for a file that cannot be read or a
 /// limit of `settings.compile`); confined, also confinement::Error when the child crashed or went
 /// past a limit of `settings.confinement`, and std::logic_error when this process has started
-/// SWI-Prolog. In-process, the engine is started with settings.confinement.engine unless it runs.
+/// SWI-Prolog; rmdp::Stopped, confined or not, when settings.compile.stop asked to stop.
+/// In-process, the engine is started with settings.confinement.engine unless it runs.
 CompiledFile load_task(const std::string& path, const TaskSettings& settings = {});
 
 }  // namespace rmdp::domain

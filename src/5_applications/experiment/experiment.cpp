@@ -6,9 +6,11 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <thread>
+#include <utility>
 
 #include <unistd.h>
 
@@ -263,7 +265,8 @@ double optimal_value(const abstraction::Abstraction& abstraction) {
 ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
                                 const ExperimentSettings& given_settings,
                                 const std::vector<agents::PastPolicy>& past,
-                                const ProgressCallback& progress) {
+                                const ProgressCallback& progress,
+                                const std::function<bool()>& stop) {
   const ExperimentSettings settings =
       effective_settings(given_settings, abstraction.model(), past.size());
   validate(abstraction, settings, past);
@@ -277,6 +280,8 @@ ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
   std::mutex report_mutex;
   std::exception_ptr failure;
   std::atomic<bool> failed{false};
+  // Set once stop returned true or threw: every worker then ends after its current episode.
+  std::atomic<bool> halted{false};
 
   const auto report = [&] {
     if (!progress) return;
@@ -290,18 +295,36 @@ ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
     progress(p);
   };
 
+  // After an episode: whether the worker ends here.
+  const auto halt = [&] {
+    if (!stop) return false;
+    if (halted.load()) return true;
+    try {
+      if (!stop()) return false;
+    } catch (...) {
+      halted.store(true);
+      throw;
+    }
+    halted.store(true);
+    return true;
+  };
+
   const auto worker = [&] {
     try {
-      for (std::size_t r; !failed.load() && (r = next_run.fetch_add(1)) < settings.runs;) {
+      for (std::size_t r;
+           !failed.load() && !halted.load() && (r = next_run.fetch_add(1)) < settings.runs;) {
         std::size_t since_report = 0;
-        result.runs[r] = *Run(abstraction, settings, past, settings.first_run + r).execute([&] {
-          episodes_done.fetch_add(1, std::memory_order_relaxed);
-          if (++since_report == 50) {
-            since_report = 0;
-            report();
-          }
-          return false;
-        });
+        std::optional<RunResult> run =
+            Run(abstraction, settings, past, settings.first_run + r).execute([&] {
+              episodes_done.fetch_add(1, std::memory_order_relaxed);
+              if (++since_report == 50) {
+                since_report = 0;
+                report();
+              }
+              return halt();
+            });
+        if (!run) break;
+        result.runs[r] = std::move(*run);
         runs_done.fetch_add(1);
         report();
       }
@@ -331,6 +354,9 @@ ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
     }
   }
   if (failure) std::rethrow_exception(failure);
+  if (halted.load())
+    throw Stopped("experiment stopped on request after " + std::to_string(episodes_done.load()) +
+                  " of " + std::to_string(settings.runs * settings.episodes) + " episodes");
 
   if (settings.eval_every != 0) result.optimal_value = optimal_value(abstraction);
   result.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -1,14 +1,18 @@
 // The experiment runner: results independent of the number of threads, evaluation schedule,
-// settings validation, and the CSV/JSON outputs.
+// settings validation, stopping on request, and the CSV/JSON outputs.
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include <sys/stat.h>
@@ -110,6 +114,113 @@ TEST_CASE("run_one stops when asked, after the episode that asked", "[experiment
   CHECK_FALSE(run);
   CHECK(episodes == 7);
   CHECK(experiment::run_one(a, s, {}, 0, [] { return false; }).has_value());
+}
+
+namespace {
+
+// K of "experiment stopped on request after K of N episodes", or -1.
+long stopped_after(const std::string& message, std::size_t total) {
+  const std::string head = "experiment stopped on request after ";
+  const std::string tail = " of " + std::to_string(total) + " episodes";
+  if (message.rfind(head, 0) != 0 || message.size() < head.size() + tail.size() ||
+      message.compare(message.size() - tail.size(), tail.size(), tail) != 0)
+    return -1;
+  return std::stol(message.substr(head.size(), message.size() - head.size() - tail.size()));
+}
+
+bool same_q(const learn::QFunction& a, const learn::QFunction& b) {
+  return a.num_states() == b.num_states() && a.num_entries() == b.num_entries() &&
+         std::memcmp(a.data(), b.data(), a.num_entries() * sizeof(double)) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("run_experiment stops when asked, after the current episode of every worker",
+          "[experiment][stop]") {
+  const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
+  experiment::ExperimentSettings s;
+  s.episodes = 50;
+  s.runs = 4;
+  for (const std::size_t jobs : {std::size_t{1}, std::size_t{2}}) {
+    INFO("jobs = " << jobs);
+    s.jobs = jobs;
+    std::atomic<std::size_t> calls{0};
+    std::string message;
+    try {
+      (void)experiment::run_experiment(a, s, {}, {}, [&] { return ++calls >= 30; });
+      FAIL("the experiment was not stopped");
+    } catch (const Stopped& e) {
+      message = e.what();
+    }
+    const long episodes = stopped_after(message, 200);
+    INFO(message);
+    if (jobs == 1) {
+      CHECK(episodes == 30);
+      CHECK(calls.load() == 30);  // never asked again once it said stop
+    } else {
+      // The other worker ends after the episode it was running.
+      CHECK(episodes >= 30);
+      CHECK(episodes <= 31);
+      CHECK(calls.load() <= 31);
+    }
+  }
+}
+
+TEST_CASE("a stop that never asks to stop leaves the experiment's result bit for bit",
+          "[experiment][stop]") {
+  const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
+  for (const experiment::Algorithm algorithm :
+       {experiment::Algorithm::sarsa, experiment::Algorithm::s2l}) {
+    experiment::ExperimentSettings s;
+    s.algorithm = algorithm;
+    s.episodes = 40;
+    s.runs = 3;
+    s.eval_every = 10;
+    for (const std::size_t jobs : {std::size_t{1}, std::size_t{2}}) {
+      INFO(experiment::to_string(algorithm) << ", jobs = " << jobs);
+      s.jobs = jobs;
+      const experiment::ExperimentResult plain = experiment::run_experiment(a, s);
+      std::atomic<std::size_t> calls{0};
+      const experiment::ExperimentResult asked = experiment::run_experiment(a, s, {}, {}, [&] {
+        ++calls;
+        return false;
+      });
+      CHECK(calls.load() == 120);  // after every episode
+      CHECK(csv_of(asked) == csv_of(plain));
+      REQUIRE(asked.runs.size() == plain.runs.size());
+      for (std::size_t r = 0; r < plain.runs.size(); ++r) {
+        CHECK(same_q(asked.runs[r].concrete_q, plain.runs[r].concrete_q));
+        CHECK(same_q(asked.runs[r].abstract_q, plain.runs[r].abstract_q));
+        CHECK(asked.runs[r].policy_values == plain.runs[r].policy_values);
+        CHECK(asked.runs[r].policy_counts == plain.runs[r].policy_counts);
+      }
+      CHECK(asked.optimal_value == plain.optimal_value);
+    }
+  }
+}
+
+TEST_CASE("an exception of the stop callback ends the experiment and reaches the caller",
+          "[experiment][stop]") {
+  const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
+  experiment::ExperimentSettings s;
+  s.episodes = 50;
+  s.runs = 4;
+  s.jobs = 2;
+  std::atomic<std::size_t> calls{0};
+  std::string message;
+  try {
+    (void)experiment::run_experiment(a, s, {}, {}, [&]() -> bool {
+      if (++calls == 10) throw std::runtime_error("KeyboardInterrupt");
+      return false;
+    });
+    FAIL("the exception was lost");
+  } catch (const Error& e) {
+    FAIL("the exception was replaced: " << e.what());
+  } catch (const std::runtime_error& e) {
+    message = e.what();
+  }
+  CHECK(message == "KeyboardInterrupt");
+  CHECK(calls.load() < 20);  // ended early: the other worker did not go on to the 200th episode
 }
 
 TEST_CASE("run_one refuses bad learner settings as run_experiment does, before any episode",

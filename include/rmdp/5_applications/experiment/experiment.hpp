@@ -119,13 +119,19 @@ double optimal_value(const abstraction::Abstraction& abstraction);
 /// derive_seed(settings.seed, r) only, so the result
 /// is bit-identical for every J. `past` (S2L-RL only) are the past abstract policies, bound to
 /// this abstraction. `progress` is called (serialised, from worker threads) every few episodes.
-/// Throws rmdp::SettingsError on bad settings, before any run starts, naming the setting as it is
-/// declared ("ExperimentSettings::runs must be at least 1, got 0"; the learners' parameters as
-/// learn::validate and PolicySelector name them; "ExperimentSettings::memory_budget ..." when the
-/// results would not fit); rmdp::Error when the threads cannot be started.
+/// `stop` (may be empty) is called after every episode by the thread that ran it: with jobs > 1
+/// from the worker threads, several at once, so it must be thread-safe (e.g. read a
+/// std::atomic<bool>). Once it has returned true, every worker ends after its current episode
+/// (without asking again) and run_experiment throws rmdp::Stopped ("experiment stopped on request
+/// after 1234 of 10000 episodes"); an exception it throws ends the workers the same way and is
+/// thrown again. Throws rmdp::SettingsError on bad settings, before any run starts, naming the
+/// setting as it is declared ("ExperimentSettings::runs must be at least 1, got 0"; the learners'
+/// parameters as learn::validate and PolicySelector name them; "ExperimentSettings::memory_budget
+/// ..." when the results would not fit); rmdp::Error when the threads cannot be started.
 ExperimentResult run_experiment(const abstraction::Abstraction& abstraction,
                                 const ExperimentSettings& settings,
                                 const std::vector<agents::PastPolicy>& past = {},
-                                const ProgressCallback& progress = {});
+                                const ProgressCallback& progress = {},
+                                const std::function<bool()>& stop = {});
 
 }  // namespace rmdp::experiment

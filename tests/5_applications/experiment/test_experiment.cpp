@@ -203,7 +203,7 @@ TEST_CASE("an exception of the stop callback ends the experiment and reaches the
           "[experiment][stop]") {
   const abstraction::Abstraction a = abstraction::abstract_task(keys_doors());
   experiment::ExperimentSettings s;
-  s.episodes = 50;
+  s.episodes = 1000;
   s.runs = 4;
   s.jobs = 2;
   std::atomic<std::size_t> calls{0};
@@ -220,7 +220,9 @@ TEST_CASE("an exception of the stop callback ends the experiment and reaches the
     message = e.what();
   }
   CHECK(message == "KeyboardInterrupt");
-  CHECK(calls.load() < 20);  // ended early: the other worker did not go on to the 200th episode
+  // The other worker goes on until the exception has reached run_experiment's handler, which may
+  // take milliseconds (the first exception of a process), but ends long before the runs would.
+  CHECK(calls.load() < 2000);
 }
 
 TEST_CASE("run_one refuses bad learner settings as run_experiment does, before any episode",

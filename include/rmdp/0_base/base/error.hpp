@@ -38,8 +38,7 @@ class SettingsError : public Error {
 };
 
 /// Work that ended early because the caller's stop callback asked it to; what() says which work
-/// stopped and where it was (e.g. "a.rmdp: compilation stopped on request after 12345 states
-/// expanded, 20000 found"). Nothing of the stopped work is returned.
+/// stopped and where it was (`compilation stopped after 12,345 states`).
 class Stopped : public Error {
  public:
   using Error::Error;

@@ -2,8 +2,7 @@
 // Library exceptions. Every error raised for bad input (a domain file, a model, a policy file)
 // derives from rmdp::Error, so that a command line or an embedding program can catch one type and
 // print what() verbatim. Programming errors (a parameter out of range given to a setter, an action
-// outside A^s) throw std::invalid_argument, as the standard library does. A long call that its
-// caller asked to stop throws rmdp::Stopped.
+// outside A^s) throw std::invalid_argument, as the standard library does.
 
 #include <stdexcept>
 #include <string>

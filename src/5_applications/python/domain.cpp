@@ -91,7 +91,8 @@ TaskHandle compile_task(const DomainFile& file, const std::optional<CompileSetti
   settings.ppddl = file.ppddl;
   require_existing(file.path);
   std::optional<domain::CompiledFile> compiled;
-  const auto work = [&](const StopCallback&) {
+  const auto work = [&](const StopCallback& stop) {
+    settings.compile.stop = stop;
     compiled.emplace(domain::load_task(file.path, settings));
   };
   if (settings.confined)

@@ -12,11 +12,20 @@ import pytest
 import rmdp
 
 
-def interrupt_after(seconds):
-    """Simulates Ctrl-C: raises SIGINT's KeyboardInterrupt in the main thread after `seconds`."""
-    timer = threading.Timer(seconds, _thread.interrupt_main)
-    timer.start()
-    return timer
+@pytest.fixture
+def interrupt_after():
+    """Simulates Ctrl-C: interrupt_after(t) raises SIGINT's KeyboardInterrupt in the main thread
+    after t seconds; a timer still pending when the test ends is cancelled."""
+    timers = []
+
+    def start(seconds):
+        timer = threading.Timer(seconds, _thread.interrupt_main)
+        timers.append(timer)
+        timer.start()
+
+    yield start
+    for timer in timers:
+        timer.cancel()
 
 
 def test_a_small_grid_compiles(grid_path):
@@ -24,7 +33,7 @@ def test_a_small_grid_compiles(grid_path):
     assert task.num_states == 16
 
 
-def test_ctrl_c_stops_a_confined_compilation(grid_path):
+def test_ctrl_c_stops_a_confined_compilation(grid_path, interrupt_after):
     domain = rmdp.Domain(grid_path(700))  # 490,000 states: seconds of work
     start = time.monotonic()
     interrupt_after(0.5)
@@ -39,7 +48,7 @@ def test_ctrl_c_stops_a_confined_compilation(grid_path):
 
 
 @pytest.mark.parametrize("jobs", [1, 2])
-def test_ctrl_c_stops_learning_after_the_current_episode(grid_path, jobs):
+def test_ctrl_c_stops_learning_after_the_current_episode(grid_path, interrupt_after, jobs):
     task = rmdp.Domain(grid_path(20)).compile()
     start = time.monotonic()
     interrupt_after(0.3)

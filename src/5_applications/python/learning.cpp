@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -120,12 +121,21 @@ py::dict episode_views(const std::vector<EpisodeStatistics>& episodes, py::handl
   return views;
 }
 
-template <std::size_t Size>
-void copy_field(const std::vector<experiment::RunResult>& runs, std::size_t offset, char* out) {
+constexpr std::size_t item_size(FieldKind kind) {
+  return kind == FieldKind::flag || kind == FieldKind::policy ? 1 : 8;
+}
+
+// The fields of every episode copied in one pass over the runs' records (a pass per field would
+// read the whole records once per field: the copy is bound by memory, not by the arithmetic).
+template <std::size_t... F>
+void copy_fields(const std::vector<experiment::RunResult>& runs,
+                 std::array<char*, std::size(fields)>& out, std::index_sequence<F...>) {
   for (const experiment::RunResult& run : runs)
     for (const EpisodeStatistics& e : run.episodes) {
-      std::memcpy(out, reinterpret_cast<const char*>(&e) + offset, Size);
-      out += Size;
+      const auto* record = reinterpret_cast<const char*>(&e);
+      ((std::memcpy(out[F], record + fields[F].offset, item_size(fields[F].kind)),
+        out[F] += item_size(fields[F].kind)),
+       ...);
     }
 }
 
@@ -133,20 +143,20 @@ py::dict statistics_matrices(const Learning& learning) {
   const std::vector<experiment::RunResult>& runs = learning.result.runs;
   const auto rows = static_cast<py::ssize_t>(runs.size());
   const auto columns = static_cast<py::ssize_t>(learning.settings.episodes);
-  py::dict matrices;
-  for (const Field& field : fields) {
-    py::array matrix(dtype_of(field.kind), {rows, columns});
-    char* out = static_cast<char*>(matrix.mutable_data());
-    {
-      py::gil_scoped_release release;
-      if (matrix.itemsize() == 1)
-        copy_field<1>(runs, field.offset, out);
-      else
-        copy_field<8>(runs, field.offset, out);
-    }
-    matrices[field.name] = make_readonly(matrix);
+  std::vector<py::array> matrices;
+  std::array<char*, std::size(fields)> out{};
+  for (std::size_t f = 0; f < std::size(fields); ++f) {
+    matrices.emplace_back(dtype_of(fields[f].kind), std::vector<py::ssize_t>{rows, columns});
+    out[f] = static_cast<char*>(matrices.back().mutable_data());
   }
-  return matrices;
+  {
+    py::gil_scoped_release release;
+    copy_fields(runs, out, std::make_index_sequence<std::size(fields)>());
+  }
+  py::dict statistics;
+  for (std::size_t f = 0; f < std::size(fields); ++f)
+    statistics[fields[f].name] = make_readonly(matrices[f]);
+  return statistics;
 }
 
 /// Q or Q_ab as a read-only |S| x |A| matrix over the table (without its trace sinks); None for

@@ -99,3 +99,23 @@ endif()
 rmdp_add_executable(rmdp_kb_parallel_bench
   SOURCES kb_parallel_bench.cpp
   DEPENDS rmdp::kb CLI11::CLI11)
+
+# rmdp.learn against the same learning through the C++ API: the C++ side of
+# bench/python_learn_bench.py (target: Python within 5%; docs/python.md, "Performance").
+rmdp_add_executable(rmdp_learn_api_bench
+  SOURCES learn_api_bench.cpp
+  DEPENDS rmdp::experiment rmdp::domain rmdp::abstraction CLI11::CLI11)
+target_compile_definitions(rmdp_learn_api_bench PRIVATE RMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(RMDP_BUILD_TESTS)
+  add_test(NAME bench.learn_api_smoke COMMAND rmdp_learn_api_bench --episodes 5 --runs 2)
+  set_tests_properties(bench.learn_api_smoke PROPERTIES TIMEOUT 120 LABELS bench
+    PASS_REGULAR_EXPRESSION "^seconds [0-9.]+ cpu [0-9.]+ steps [0-9]+ library [0-9.]+")
+  if(RMDP_PYTHON)
+    add_test(NAME bench.python_learn_smoke
+      COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/python_learn_bench.py"
+        --binary "$<TARGET_FILE:rmdp_learn_api_bench>" --episodes 20 --runs 2 --repetitions 1)
+    set_tests_properties(bench.python_learn_smoke PROPERTIES TIMEOUT 120 LABELS bench
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+      PASS_REGULAR_EXPRESSION "ratio Python / C\\+\\+: [0-9.]+ wall")
+  endif()
+endif()

@@ -365,3 +365,25 @@ def test_the_settings_repeat_the_experiment(corridor):
     assert settings["initial_temperature"] == 0.0  # the paper's tau0 without reuse
     assert (settings["epsilon"], settings["temperature_step"], settings["seed"]) == (0.1, 0.5, 21)
     assert_same_results(rmdp.learn(corridor, **settings), result)
+
+
+def resident_bytes():
+    with open("/proc/self/statm", encoding="ascii") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def test_results_are_freed_with_their_last_array(navigation):
+    def learn_and_drop():
+        result = rmdp.learn(navigation, algorithm="s2l", episodes=3000, max_steps=100)
+        views = result.runs[0].episodes, result.runs[0].concrete_q, result.statistics
+        del result
+        return views[1][0, 0]
+
+    for _ in range(5):
+        learn_and_drop()
+    before = resident_bytes()
+    for _ in range(40):
+        learn_and_drop()
+    # Each result holds its 3000 episode records, Q, Q_ab and the statistics copy: kept, 40 of them
+    # add about 48 MB.
+    assert resident_bytes() - before < 10 * 2**20

@@ -1,4 +1,5 @@
-"""Long calls release the GIL and stop on Ctrl-C with rmdp.Interrupted (a KeyboardInterrupt)."""
+"""Long calls release the GIL and stop on Ctrl-C with rmdp.Interrupted (a KeyboardInterrupt): a
+compilation, confined or in process (test_learning.py has the learners')."""
 
 import _thread
 import subprocess
@@ -45,41 +46,6 @@ def test_ctrl_c_stops_a_confined_compilation(grid_path, interrupt_after):
     assert "stopped" in str(caught.value)
     # The process is fine afterwards: the next compilation works.
     assert rmdp.Domain(grid_path(3)).compile().num_states == 9
-
-
-@pytest.mark.parametrize("jobs", [1, 2])
-def test_ctrl_c_stops_learning_after_the_current_episode(grid_path, interrupt_after, jobs):
-    task = rmdp.Domain(grid_path(20)).compile()
-    start = time.monotonic()
-    interrupt_after(0.3)
-    with pytest.raises(rmdp.Interrupted) as caught:
-        rmdp.learn(task, algorithm="sarsa", episodes=10**7, runs=2, jobs=jobs)
-    assert time.monotonic() - start < 4.0
-    assert "experiment stopped after" in str(caught.value)
-
-
-def test_other_python_threads_run_while_a_long_call_works(grid_path):
-    task = rmdp.Domain(grid_path(20)).compile()
-    ticks = []
-    done = threading.Event()
-
-    def tick():
-        while not done.is_set():
-            ticks.append(time.monotonic())
-            time.sleep(0.01)
-
-    ticker = threading.Thread(target=tick)
-    ticker.start()
-    try:
-        start = time.monotonic()
-        rmdp.learn(task, algorithm="sarsa", episodes=2000)
-        end = time.monotonic()
-    finally:
-        done.set()
-        ticker.join()
-    during = [t for t in ticks if start < t < end]
-    # Holding the GIL for the whole call would leave no tick inside it.
-    assert end - start < 0.05 or len(during) >= 2
 
 
 def test_ctrl_c_stops_an_in_process_compilation(grid_path):

@@ -4,7 +4,7 @@
 # site-packages (RMDP_PYTHON_INSTALL_DIR).
 
 rmdp_add_python_module(_rmdp MODULE python LAYER applications
-  SOURCES module.cpp errors.cpp interrupt.cpp spaces.cpp domain.cpp environment.cpp abstraction.cpp
+  SOURCES module.cpp errors.cpp interrupt.cpp task_parameters.cpp spaces.cpp domain.cpp environment.cpp abstraction.cpp
     abstract_environment.cpp evaluation.cpp policy_files.cpp learning.cpp
   DEPENDS rmdp::domain rmdp::abstraction rmdp::learn rmdp::eval rmdp::agents rmdp::transfer
     rmdp::experiment)

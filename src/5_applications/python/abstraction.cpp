@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "abstraction.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "errors.hpp"
@@ -101,8 +102,9 @@ AbstractionSettings settings_of(std::optional<std::vector<std::string>> abstract
   return s;
 }
 
-/// The settings as the keywords of rmdp.Abstraction take them: Abstraction(task, **settings).
-py::dict settings_dict(const AbstractionSettings& s) {
+}  // namespace
+
+py::dict abstraction_settings_dict(const AbstractionSettings& s) {
   py::dict d;
   d["abstracted_types"] = s.abstracted_types ? py::cast(*s.abstracted_types) : py::none();
   d["left_out_predicates"] = s.left_out_predicates;
@@ -117,6 +119,8 @@ py::dict settings_dict(const AbstractionSettings& s) {
   d["action_variables"] = abstraction::to_string(s.action_variables);
   return d;
 }
+
+namespace {
 
 std::string range_text(std::size_t size) {
   return size == 0 ? std::string("(there are none)") : "0.." + std::to_string(size - 1);
@@ -313,7 +317,9 @@ void bind_abstraction(py::module_& m) {
       .def_property_readonly("task", &Abstraction::task, "The task abstracted (kept alive).")
       .def_property_readonly(
           "settings",
-          [](const Abstraction& a) { return settings_dict(a.abstraction().settings()); },
+          [](const Abstraction& a) {
+            return abstraction_settings_dict(a.abstraction().settings());
+          },
           "The settings as keywords: rmdp.Abstraction(task, **abstraction.settings) builds the "
           "same abstraction.")
       .def_property_readonly("num_states",

@@ -19,6 +19,7 @@
 #include "interrupt.hpp"
 #include "rmdp/2_front_end/domain/domain_file.hpp"
 #include "rmdp/2_front_end/domain/load_task.hpp"
+#include "task_parameters.hpp"
 
 namespace py = pybind11;
 
@@ -63,31 +64,10 @@ domain::TaskSettings task_settings(const CompileSettings& settings) {
   return task;
 }
 
-/// A task parameter's value as the domain file would spell it: a str as given, an int or a float
-/// as Python prints it (repr, which reads back to the same float).
-std::string parameter_text(const std::string& name, py::handle value) {
-  if (py::isinstance<py::bool_>(value))
-    throw py::type_error("task parameter " + name + ": expected str, int or float, got bool");
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  if (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value))
-    return py::repr(value).cast<std::string>();
-  throw py::type_error("task parameter " + name + ": expected str, int or float, got " +
-                       py::type::of(value).attr("__name__").cast<std::string>());
-}
-
-domain::TaskAssignment assignment_of(const py::kwargs& parameters) {
-  domain::TaskAssignment assignment;
-  for (const auto& [key, value] : parameters) {
-    const std::string name = key.cast<std::string>();
-    assignment.emplace_back(name, parameter_text(name, value));
-  }
-  return assignment;
-}
-
 TaskHandle compile_task(const DomainFile& file, const std::optional<CompileSettings>& given,
                         const py::kwargs& parameters) {
   domain::TaskSettings settings = task_settings(given.value_or(CompileSettings{}));
-  settings.parameters = assignment_of(parameters);
+  settings.parameters = task_assignment(parameters);
   settings.ppddl = file.ppddl;
   require_existing(file.path);
   std::optional<domain::CompiledFile> compiled;

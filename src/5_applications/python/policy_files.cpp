@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "abstraction.hpp"
 #include "bindings.hpp"
 #include "errors.hpp"
 #include "handles.hpp"
@@ -20,6 +21,7 @@
 #include "rmdp/5_applications/transfer/policy_file.hpp"
 #include "rmdp/5_applications/transfer/policy_record.hpp"
 #include "task_or_abstraction.hpp"
+#include "task_parameters.hpp"
 
 namespace py = pybind11;
 
@@ -72,33 +74,7 @@ std::vector<std::pair<std::string, std::string>> recorded_task(const Abstraction
   if (!py::isinstance<py::dict>(task))
     throw py::type_error("task: expected a dict of task parameters, got " +
                          py::type::of(task).attr("__name__").cast<std::string>());
-  std::vector<std::pair<std::string, std::string>> parameters;
-  for (const auto& [name, value] : task.cast<py::dict>()) {
-    if (!py::isinstance<py::str>(name)) throw py::type_error("task: parameter names must be str");
-    if (py::isinstance<py::bool_>(value) ||
-        !(py::isinstance<py::str>(value) || py::isinstance<py::int_>(value) ||
-          py::isinstance<py::float_>(value)))
-      throw py::type_error("task: the value of " + name.cast<std::string>() +
-                           " must be a str, int or float");
-    parameters.emplace_back(name.cast<std::string>(), py::str(value).cast<std::string>());
-  }
-  return parameters;
-}
-
-py::dict settings_dict(const abstraction::AbstractionSettings& s) {
-  py::dict d;
-  d["abstracted_types"] = s.abstracted_types ? py::cast(*s.abstracted_types) : py::none();
-  d["left_out_predicates"] = s.left_out_predicates;
-  d["explore_by"] = s.explore_by;
-  d["explore_all"] = s.explore_all;
-  py::list exclusions;
-  for (const abstraction::ExploreExclusion& e : s.explore_except)
-    exclusions.append(abstraction::to_string(e));
-  d["explore_except"] = exclusions;
-  d["action_variables"] = abstraction::to_string(s.action_variables);
-  d["semantics"] = abstraction::to_string(s.semantics);
-  d["substitution"] = abstraction::to_string(s.substitution);
-  return d;
+  return task_assignment(task.cast<py::dict>());
 }
 
 py::list states_list(const transfer::AbstractPolicyRecord& record) {
@@ -171,7 +147,8 @@ void bind_policy_files(py::module_& m) {
           },
           "The source task's parameters, as text.")
       .def_property_readonly(
-          "settings", [](const PolicyRecord& r) { return settings_dict(r.record.settings); },
+          "settings",
+          [](const PolicyRecord& r) { return abstraction_settings_dict(r.record.settings); },
           "The abstraction settings the policy was learned with, by AbstractionSettings' names.")
       .def_property_readonly(
           "states", [](const PolicyRecord& r) { return states_list(r.record); },

@@ -22,11 +22,7 @@ file(MAKE_DIRECTORY "${WORK_DIR}")
 include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
 
 # 1. Install.
-set(config_args)
-if(NOT RMDP_CONFIG STREQUAL "")
-  set(config_args --config "${RMDP_CONFIG}")
-endif()
-run_step("cmake --install" "${CMAKE_COMMAND}" --install "${RMDP_BUILD_DIR}" --prefix "${prefix}" ${config_args})
+install_rmdp("${prefix}")
 
 # 2. The installed tree.
 file(GLOB_RECURSE config_files "${prefix}/*/rmdpConfig.cmake")

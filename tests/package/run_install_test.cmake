@@ -36,11 +36,7 @@ file(GLOB_RECURSE source_data_before RELATIVE "${SOURCE_DIR}" "${SOURCE_DIR}/dom
   "${SOURCE_DIR}/kb/*" "${SOURCE_DIR}/examples/navigation/*")
 
 # 1. Install.
-set(config_args)
-if(NOT RMDP_CONFIG STREQUAL "")
-  set(config_args --config "${RMDP_CONFIG}")
-endif()
-run_step("cmake --install" "${CMAKE_COMMAND}" --install "${RMDP_BUILD_DIR}" --prefix "${prefix}" ${config_args})
+install_rmdp("${prefix}")
 
 # 2. What was installed.
 set(programs rmdp)

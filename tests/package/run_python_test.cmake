@@ -26,11 +26,7 @@ file(MAKE_DIRECTORY "${elsewhere}")
 include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
 
 # 1. Install.
-set(config_args)
-if(NOT RMDP_CONFIG STREQUAL "")
-  set(config_args --config "${RMDP_CONFIG}")
-endif()
-run_step("cmake --install" "${CMAKE_COMMAND}" --install "${RMDP_BUILD_DIR}" --prefix "${prefix}" ${config_args})
+install_rmdp("${prefix}")
 
 # 2. The installed package.
 set(package "${prefix}/${PYTHON_DIR}/rmdp")

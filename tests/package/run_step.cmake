@@ -7,3 +7,14 @@ function(run_step name)
   endif()
   set(step_output "${out}" PARENT_SCOPE)
 endfunction()
+
+# install_rmdp(<prefix>): the step `cmake --install` of the build RMDP_BUILD_DIR into <prefix>,
+# of the configuration RMDP_CONFIG when it is set (a multi-configuration generator); leaves
+# `config_args` (the --config option, or nothing) for the steps that build after it.
+macro(install_rmdp prefix)
+  set(config_args)
+  if(NOT RMDP_CONFIG STREQUAL "")
+    set(config_args --config "${RMDP_CONFIG}")
+  endif()
+  run_step("cmake --install" "${CMAKE_COMMAND}" --install "${RMDP_BUILD_DIR}" --prefix "${prefix}" ${config_args})
+endmacro()

@@ -56,8 +56,9 @@ if(RMDP_BUILD_TESTS)
 endif()
 
 # The Python module (src/5_applications/python): pybind11 and a Python 3 whose interpreter imports
-# numpy (Debian's pybind11-dev, python3-dev, python3-numpy). On by default when they are found and
-# the build is not instrumented (a sanitizer build's module could not be loaded by a plain python3).
+# numpy (Debian's pybind11-dev, python3-dev, python3-numpy). On by default when rmdp is the top-level
+# project, they are found and the build is not instrumented (a sanitizer build's module could not
+# be loaded by a plain python3).
 # Where another python3 comes first on PATH (pyenv), give Debian's: -DPython3_EXECUTABLE=/usr/bin/python3.
 include(RmdpPython)
 rmdp_find_python(_rmdp_python_default)

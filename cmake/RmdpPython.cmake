@@ -1,12 +1,12 @@
 # Finding what the Python module needs: a Python 3 interpreter with its development files and
 # numpy, and pybind11's CMake package.
 
-# rmdp_find_python(<out>): sets <out> to ON when every dependency is present and the build is not
-# instrumented (RMDP_SANITIZE, RMDP_BUILD_FUZZERS), else OFF; finds quietly, so that a build
-# without them only goes without the module.
+# rmdp_find_python(<out>): sets <out> to ON when rmdp is the top-level project, every dependency is
+# present and the build is not instrumented (RMDP_SANITIZE, RMDP_BUILD_FUZZERS), else OFF; finds
+# quietly, so that a build without them only goes without the module.
 function(rmdp_find_python out)
   set(${out} OFF PARENT_SCOPE)
-  if(RMDP_SANITIZE OR RMDP_BUILD_FUZZERS)
+  if(NOT PROJECT_IS_TOP_LEVEL OR RMDP_SANITIZE OR RMDP_BUILD_FUZZERS)
     return()
   endif()
   find_package(Python3 3.9 QUIET COMPONENTS Interpreter Development.Module)

@@ -5,7 +5,9 @@
 //   seconds WALL cpu CPU steps STEPS library LIBRARY
 // WALL is the steady clock, CPU the process's CPU time (all threads), STEPS the experiment's total
 // steps (equal to Python's for the same settings: the same work), LIBRARY run_experiment's own wall
-// time (ExperimentResult::wall_seconds).
+// time (ExperimentResult::wall_seconds). With --q-out FILE, the last repetition's final Q tables
+// are written to FILE as raw float64 values, run by run: Q (|S| x |A|, row-major; none for active)
+// then Q_ab (none for sarsa), for the Python tests to compare with rmdp.learn's bit for bit.
 //
 //   rmdp_learn_api_bench --domain domains/navigation.rmdp -t goal=4 --algorithm s2l --episodes 2000
 
@@ -14,6 +16,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <utility>
@@ -47,6 +50,7 @@ int main(int argc, char** argv) {
   rmdp::experiment::ExperimentSettings settings;
   std::optional<std::size_t> max_steps;
   std::size_t repetitions = 1;
+  std::string q_out;
   app.add_option("--domain", domain_file, "Domain file (default: the navigation domain)");
   app.add_option("-t,--task", parameters, "Task parameter NAME=VALUE (repeatable)");
   app.add_option("--algorithm", algorithm, "sarsa, active, passive or s2l (default s2l)")
@@ -57,6 +61,7 @@ int main(int argc, char** argv) {
   app.add_option("--jobs", settings.jobs, "Threads (default 1)");
   app.add_option("--max-steps", max_steps, "Steps per episode at most (default: the horizon)");
   app.add_option("--repetitions", repetitions, "Timed repetitions (default 1)");
+  app.add_option("--q-out", q_out, "Write the final Q tables as raw float64 values to this file");
   CLI11_PARSE(app, argc, argv);
   settings.max_steps = max_steps;
   for (const rmdp::experiment::Algorithm a :
@@ -88,6 +93,17 @@ int main(int argc, char** argv) {
       std::printf("seconds %.6f cpu %.6f steps %zu library %.6f\n", wall, cpu, result.total_steps(),
                   result.wall_seconds);
       std::fflush(stdout);
+      if (!q_out.empty() && r + 1 == repetitions) {
+        std::ofstream out(q_out, std::ios::binary);
+        for (const rmdp::experiment::RunResult& run : result.runs)
+          for (const rmdp::learn::QFunction* q : {&run.concrete_q, &run.abstract_q})
+            out.write(reinterpret_cast<const char*>(q->data()),
+                      static_cast<std::streamsize>(q->num_entries() * sizeof(double)));
+        if (!out.flush()) {
+          std::fprintf(stderr, "rmdp_learn_api_bench: cannot write %s\n", q_out.c_str());
+          return 1;
+        }
+      }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rmdp_learn_api_bench: %s\n", e.what());

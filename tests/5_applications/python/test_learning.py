@@ -21,12 +21,18 @@ FIELDS = ("episode", "policy", "past_index", "steps", "total_reward", "discounte
           "concrete_value", "abstract_value")
 
 
-def rmdp_binary():
+def built_program(relative, what):
+    """A program of the build folder (RMDP_BINARY_DIR, as CTest sets it), or a skip when that
+    build has not made it."""
     build = pathlib.Path(os.environ.get("RMDP_BINARY_DIR", pathlib.Path(__file__).parents[3] / "build" / "dev"))
-    binary = build / "bin" / "rmdp"
-    if not binary.exists():
-        pytest.skip(f"the command line {binary} is not built")
-    return str(binary)
+    program = build / relative
+    if not program.exists():
+        pytest.skip(f"{what} {program} is not built")
+    return str(program)
+
+
+def rmdp_binary():
+    return built_program("bin/rmdp", "the command line")
 
 
 def run_cli(*arguments):
@@ -107,6 +113,25 @@ def test_sarsa_equals_the_command_line_bit_for_bit(corridor, corridor_path, tmp_
     for key, value in summary["settings"].items():
         assert result.settings[key] == value, key
     assert result.total_steps == summary["totals"]["steps"] == result.statistics["steps"].sum()
+
+
+@pytest.mark.parametrize("algorithm", ["sarsa", "active", "passive", "s2l"])
+def test_every_q_table_equals_the_cpp_apis_bit_for_bit(navigation, tmp_path, algorithm):
+    # The command line writes no Q table: the C++ side of the learning benchmark runs
+    # run_experiment with the same settings and writes every run's final tables.
+    binary = built_program("bench/rmdp_learn_api_bench", "the learning benchmark")
+    tables = tmp_path / "q.f64"
+    completed = subprocess.run(
+        [binary, "--domain", source_path("domains/navigation.rmdp"), "--algorithm", algorithm,
+         "--episodes", "40", "--runs", "3", "--seed", "9", "--max-steps", "150", "--q-out",
+         str(tables)], capture_output=True, text=True, timeout=300)
+    assert completed.returncode == 0, completed.stderr
+    result = rmdp.learn(navigation, algorithm=algorithm, episodes=40, runs=3, seed=9, max_steps=150)
+    python_tables = [q.ravel() for run in result.runs for q in (run.concrete_q, run.abstract_q)
+                     if q is not None]
+    expected = np.fromfile(tables, dtype=np.float64)
+    assert expected.size == sum(q.size for q in python_tables)
+    assert np.concatenate(python_tables).tobytes() == expected.tobytes()
 
 
 def test_s2l_equals_the_command_line_with_its_saved_q_ab(navigation, tmp_path):

@@ -7,19 +7,14 @@
 # build folder), never into the source tree.
 cmake_minimum_required(VERSION 3.25)
 
-foreach(var RMDP_BUILD_DIR RMDP_VERSION CONSUMER_SOURCE_DIR WORK_DIR CONSUMER_GENERATOR
-            CONSUMER_CXX_COMPILER)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "run_consumer_test.cmake: ${var} is not set")
-  endif()
-endforeach()
+include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
+require_variables(run_consumer_test.cmake RMDP_BUILD_DIR RMDP_VERSION CONSUMER_SOURCE_DIR WORK_DIR
+  CONSUMER_GENERATOR CONSUMER_CXX_COMPILER)
 
 set(prefix "${WORK_DIR}/prefix")
 set(consumer_build "${WORK_DIR}/build")
 file(REMOVE_RECURSE "${prefix}" "${consumer_build}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
-
-include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
 
 # 1. Install.
 install_rmdp("${prefix}")

@@ -11,19 +11,9 @@
 # build folder), never into the source tree.
 cmake_minimum_required(VERSION 3.25)
 
-foreach(var RMDP_BUILD_DIR SOURCE_DIR WORK_DIR BIN_DIR DATA_DIR DOC_DIR)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "run_install_test.cmake: ${var} is not set")
-  endif()
-endforeach()
-
-set(prefix "${WORK_DIR}/prefix")
-set(moved "${WORK_DIR}/moved-prefix")
-set(elsewhere "${WORK_DIR}/elsewhere")
-file(REMOVE_RECURSE "${prefix}" "${moved}" "${elsewhere}")
-file(MAKE_DIRECTORY "${elsewhere}")
-
 include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
+require_variables(run_install_test.cmake RMDP_BUILD_DIR SOURCE_DIR WORK_DIR BIN_DIR DATA_DIR DOC_DIR)
+fresh_prefix_folders()
 
 # The source tree's data files, relative to the source tree; kept to compare at the end.
 file(GLOB data_files RELATIVE "${SOURCE_DIR}" "${SOURCE_DIR}/domains/*.rmdp"

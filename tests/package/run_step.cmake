@@ -18,3 +18,23 @@ macro(install_rmdp prefix)
   endif()
   run_step("cmake --install" "${CMAKE_COMMAND}" --install "${RMDP_BUILD_DIR}" --prefix "${prefix}" ${config_args})
 endmacro()
+
+# require_variables(<script> <variable>...): fails, naming the script, when a variable it is given
+# with -D is unset or empty.
+function(require_variables script)
+  foreach(var IN LISTS ARGN)
+    if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
+      message(FATAL_ERROR "${script}: ${var} is not set")
+    endif()
+  endforeach()
+endfunction()
+
+# fresh_prefix_folders(): `prefix` (the install), `moved` (where it is moved to, to show that it
+# is relocatable) and `elsewhere` (an empty working folder) below WORK_DIR, emptied.
+macro(fresh_prefix_folders)
+  set(prefix "${WORK_DIR}/prefix")
+  set(moved "${WORK_DIR}/moved-prefix")
+  set(elsewhere "${WORK_DIR}/elsewhere")
+  file(REMOVE_RECURSE "${prefix}" "${moved}" "${elsewhere}")
+  file(MAKE_DIRECTORY "${elsewhere}")
+endmacro()

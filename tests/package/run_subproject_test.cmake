@@ -6,18 +6,14 @@
 # Any failure is a FATAL_ERROR, i.e. a failed test. Everything is written below WORK_DIR.
 cmake_minimum_required(VERSION 3.25)
 
-foreach(var RMDP_SOURCE_DIR CONSUMER_SOURCE_DIR WORK_DIR CONSUMER_GENERATOR CONSUMER_CXX_COMPILER)
-  if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
-    message(FATAL_ERROR "run_subproject_test.cmake: ${var} is not set")
-  endif()
-endforeach()
+include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
+require_variables(run_subproject_test.cmake RMDP_SOURCE_DIR CONSUMER_SOURCE_DIR WORK_DIR
+  CONSUMER_GENERATOR CONSUMER_CXX_COMPILER)
 
 set(build "${WORK_DIR}/build")
 set(prefix "${WORK_DIR}/prefix")
 file(REMOVE_RECURSE "${build}" "${prefix}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
-
-include("${CMAKE_CURRENT_LIST_DIR}/run_step.cmake")
 
 # 1. Configure. The compiler launcher of the including build (ccache) is reused when it has one.
 set(launcher_args)

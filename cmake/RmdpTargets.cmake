@@ -134,3 +134,11 @@ function(rmdp_add_python_module name)
   pybind11_add_module(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} rmdp_warnings)
 endfunction()
+
+# rmdp_declare_module(<module> LAYER <layer> [PEERS <module>...]): a module whose folder is in the
+# tree but that this build does not build (an option turned it off): declared all the same, so
+# that the include check (layering.includes) knows its folder and checks its includes.
+function(rmdp_declare_module module)
+  cmake_parse_arguments(ARG "" "LAYER" "PEERS" ${ARGN})
+  _rmdp_declare_module("rmdp_declare_module(${module})" ${module} "${ARG_LAYER}" "${ARG_PEERS}")
+endfunction()

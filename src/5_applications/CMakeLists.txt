@@ -37,4 +37,6 @@ add_subdirectory(cli)
 # The Python module rmdp: a thin binding over the same public APIs the command line uses.
 if(RMDP_PYTHON)
   add_subdirectory(python)
+else()
+  rmdp_declare_module(python LAYER applications PEERS "*")
 endif()

@@ -629,5 +629,9 @@ TEST_CASE("reading and checking a query run under its time limit", "[limits][que
     CHECK_THAT(err.what(), Contains("time limit of 0.05 s exceeded in `fail, X = [0,1,2"));
     check_no_internal_names(err);
   }
+#if defined(__SANITIZE_ADDRESS__)
+  CHECK(seconds_since(t0) < 10.0);  // instrumented code reads and checks several times slower
+#else
   CHECK(seconds_since(t0) < 1.05);
+#endif
 }

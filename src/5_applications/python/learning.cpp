@@ -212,13 +212,13 @@ py::dict settings_dict(const Learning& learning) {
   d["jobs"] = s.jobs;
   d["eval_every"] = s.eval_every;
   d["max_steps"] = s.max_steps.value_or(learning.horizon);
-  d["discount"] = s.discount.value_or(p.discount);
+  d["discount"] = *s.discount;  // resolved by effective_settings, as tau0 below
   d["learning_rate"] = p.learning_rate;
   d["trace_decay"] = p.trace_decay;
   d["epsilon"] = p.epsilon;
   d["trace_cutoff"] = p.trace_cutoff;
   d["initial_q"] = p.initial_q;
-  d["initial_temperature"] = s.parameters.initial_temperature_for(learning.past_files.size());
+  d["initial_temperature"] = *s.parameters.initial_temperature;
   d["temperature_step"] = s.parameters.temperature_step;
   d["memory_budget"] = s.memory_budget;
   d["past_policies"] = learning.past_files;

@@ -10,7 +10,9 @@ rmdp_add_test(test_navigation
 
 # The PPDDL domains (domains/ppddl/): compiled through the PPDDL front end and compared, state by
 # state, with reference models written in the tests; docs/ppddl.md's pddl blocks are their text.
-rmdp_add_test(test_ppddl_domains
+# The sanitized build compares only the smaller problems (compared_in_this_build), so the program is
+# built in both.
+rmdp_add_test(test_ppddl_domains UNSANITIZED_CHECKS
   SOURCES reference_mdp.cpp reference_compare.cpp test_triangle_tire.cpp test_exploding_blocks.cpp
     test_elevators.cpp test_ppddl_doc.cpp
   DEPENDS rmdp::ppddl rmdp::domain rmdp::eval)

@@ -200,6 +200,10 @@ TEST_CASE("elevators: the compiled PPDDL problems equal the reference model") {
             const char*>({{&p01, "p01.pddl", 154, 4, 30, "14.941", "0.888889"},
                           {&p02, "p02.pddl", 14716, 60, 439, "16.5468", "0.987654"}}));
   INFO(file);
+  if (!compared_in_this_build(states)) {
+    SUCCEED("compared in the unsanitized build only");
+    return;
+  }
   const ReferenceMdp reference = elevator_reference(*problem);
   CHECK(reference.keys.size() == states);
   CHECK(reference.goal_states() == goals);

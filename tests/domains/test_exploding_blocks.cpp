@@ -158,6 +158,10 @@ TEST_CASE("exploding blocks world: the compiled PPDDL problems equal the referen
                           {&p02, "p02.pddl", 4459, 94, 224, "0.773781", "1"},
                           {&p03, "p03.pddl", 81693, 1070, 3882, "0.567224", "0.9"}}));
   INFO(file);
+  if (!compared_in_this_build(states)) {
+    SUCCEED("compared in the unsanitized build only");
+    return;
+  }
   const ReferenceMdp reference = exploding_reference(*problem);
   CHECK(reference.keys.size() == states);
   CHECK(reference.goal_states() == goals);

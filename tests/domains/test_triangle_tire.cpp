@@ -166,7 +166,8 @@ const fs::path triangle_dir = fs::path{RMDP_SOURCE_DIR} / "domains" / "ppddl" / 
 }  // namespace
 
 TEST_CASE("triangle tire world reference: the safe route along the edge reaches the goal surely") {
-  for (int n = 1; n <= 3; ++n) {
+  const int largest = compared_in_this_build(65324) ? 3 : 2;  // size 3: p03's 65,324 states
+  for (int n = 1; n <= largest; ++n) {
     INFO("size " << n);
     const Triangle t(n);
     const ReferenceMdp m = triangle_reference(t);
@@ -187,6 +188,10 @@ TEST_CASE("triangle tire world: the compiled PPDDL problems equal the reference 
            {2, "p02.pddl", 2038, 702, 34, "58.0165", "1"},
            {3, "p03.pddl", 65324, 22654, 770, "45.9919", "1"}}));
   INFO(file);
+  if (!compared_in_this_build(states)) {
+    SUCCEED("compared in the unsanitized build only");
+    return;
+  }
   const Triangle t(n);
   const ReferenceMdp reference = triangle_reference(t);
   CHECK(reference.keys.size() == states);

@@ -85,58 +85,64 @@ if(RMDP_BUILD_TESTS)
     example.navigation_claims_not_reproduced example.navigation_claims_without_gnuplot example.navigation_claims_missing_runs
     example.navigation_claims_domain_not_found
     PROPERTIES FIXTURES_REQUIRED navigation_study)
-  # A study of four variants at the same reduced scale: the five goals with distance=path (the
-  # domain's default, so not in the labels) and distance=manhattan, x S2L-RL with reuse at epsilon
-  # 0.2 and 0.9 (the parts that sweep nothing serve both); reuse is leave-one-out among the goals
-  # of the same distance (vary = ["goal"]). check_variants.cmake checks the outputs per variant and
-  # side by side, --require across the variants and --variant.
-  set(navigation_variants "${CMAKE_CURRENT_BINARY_DIR}/navigation-variants/study")
-  add_test(NAME example.navigation_variants_study
-    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
-      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants"
-      "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/navigation.toml|-o|study|-j|2|--no-progress|--set|experiment.runs=8|--set|experiment.episodes=100|--set|experiment.seed=7|--set|algorithm.abs_active.eval_every=20|--set|algorithm.abs_passive.eval_every=20|--set|domain.0.tasks={goal=[4,12,81,95,181],distance=[\"path\",\"manhattan\"]}|--set|algorithm.s2l_reuse.epsilon=[0.2,0.9]|--set|algorithm.s2l_reuse.transfer={from=\"s2l\",vary=[\"goal\"]}"
-      "-DEXPECT_EXIT=0" "-DFILES=study/study.json"
-      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
-  set_tests_properties(example.navigation_variants_study PROPERTIES
-    FIXTURES_SETUP navigation_variants_study)
-  add_test(NAME example.navigation_variants_claims
-    COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_claims>"
-      "-DSTUDY=${navigation_variants}"
-      "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants-claims"
-      -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_variants.cmake")
-  set_tests_properties(example.navigation_variants_claims PROPERTIES
-    FIXTURES_REQUIRED navigation_variants_study)
-  # The sensitivity study (sensitivity.toml: five readings x two action sets, ten variants) at the
-  # reduced scale of the tests, seed 7: the claims are decided for every variant, each gets its
-  # folder of outputs, and the side-by-side tables are written. docs.reproduction runs it at paper
-  # scale.
-  set(navigation_sensitivity "${CMAKE_CURRENT_BINARY_DIR}/navigation-sensitivity/study")
-  add_test(NAME example.navigation_sensitivity_study
-    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
-      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-sensitivity"
-      "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/sensitivity.toml|-o|study|-j|2|--no-progress|--set|experiment.runs=4|--set|experiment.episodes=60|--set|experiment.seed=7|--set|algorithm.abs_active.eval_every=20|--set|algorithm.abs_passive.eval_every=20"
-      "-DEXPECT_EXIT=0" "-DFILES=study/study.json"
-      "-DSTDOUT_0=1000 run\\(s\\) finished now"
-      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
-  set_tests_properties(example.navigation_sensitivity_study PROPERTIES
-    FIXTURES_SETUP navigation_sensitivity_study)
-  set(sensitivity_files "claims/fragments.md|claims/variants.csv|claims/summary.json")
-  foreach(variant default explore_all=true ties=app ties=app,explore_all=true
-          distance=manhattan,ties=away distance=manhattan,ties=away,explore_all=true
-          distance=euclidean,ties=away distance=euclidean,ties=away,explore_all=true
-          step_cost=h1 step_cost=h1,explore_all=true)
-    string(APPEND sensitivity_files "|claims/${variant}/report.txt|claims/${variant}/summary.json")
-  endforeach()
-  add_test(NAME example.navigation_sensitivity_claims
-    COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp_navigation_claims>"
-      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-sensitivity-claims"
-      "-DARGS=${navigation_sensitivity}|--no-plots|-o|claims"
-      "-DEXPECT_EXIT=0" "-DFILES=${sensitivity_files}"
-      "-DSTDOUT_0=V10 "
-      "-DSTDOUT_1=abstract-below-optimum"
-      -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
-  set_tests_properties(example.navigation_sensitivity_claims PROPERTIES
-    FIXTURES_REQUIRED navigation_sensitivity_study)
+  # The studies of several variants are the longest example tests (40 s each under the
+  # sanitizers); they run in the unsanitized build, where their checks of the outputs are the point.
+  # The sanitized build still runs one small study of variants (navigation_variants_disagree) and
+  # the navigation study.
+  if(NOT RMDP_SANITIZE)
+    # A study of four variants at the same reduced scale: the five goals with distance=path (the
+    # domain's default, so not in the labels) and distance=manhattan, x S2L-RL with reuse at epsilon
+    # 0.2 and 0.9 (the parts that sweep nothing serve both); reuse is leave-one-out among the goals
+    # of the same distance (vary = ["goal"]). check_variants.cmake checks the outputs per variant and
+    # side by side, --require across the variants and --variant.
+    set(navigation_variants "${CMAKE_CURRENT_BINARY_DIR}/navigation-variants/study")
+    add_test(NAME example.navigation_variants_study
+      COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+        "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants"
+        "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/navigation.toml|-o|study|-j|2|--no-progress|--set|experiment.runs=8|--set|experiment.episodes=100|--set|experiment.seed=7|--set|algorithm.abs_active.eval_every=20|--set|algorithm.abs_passive.eval_every=20|--set|domain.0.tasks={goal=[4,12,81,95,181],distance=[\"path\",\"manhattan\"]}|--set|algorithm.s2l_reuse.epsilon=[0.2,0.9]|--set|algorithm.s2l_reuse.transfer={from=\"s2l\",vary=[\"goal\"]}"
+        "-DEXPECT_EXIT=0" "-DFILES=study/study.json"
+        -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+    set_tests_properties(example.navigation_variants_study PROPERTIES
+      FIXTURES_SETUP navigation_variants_study)
+    add_test(NAME example.navigation_variants_claims
+      COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:rmdp_navigation_claims>"
+        "-DSTUDY=${navigation_variants}"
+        "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/navigation-variants-claims"
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/navigation/check_variants.cmake")
+    set_tests_properties(example.navigation_variants_claims PROPERTIES
+      FIXTURES_REQUIRED navigation_variants_study)
+    # The sensitivity study (sensitivity.toml: five readings x two action sets, ten variants) at the
+    # reduced scale of the tests, seed 7: the claims are decided for every variant, each gets its
+    # folder of outputs, and the side-by-side tables are written. docs.reproduction runs it at paper
+    # scale.
+    set(navigation_sensitivity "${CMAKE_CURRENT_BINARY_DIR}/navigation-sensitivity/study")
+    add_test(NAME example.navigation_sensitivity_study
+      COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp>"
+        "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-sensitivity"
+        "-DARGS=run|${CMAKE_CURRENT_SOURCE_DIR}/navigation/sensitivity.toml|-o|study|-j|2|--no-progress|--set|experiment.runs=4|--set|experiment.episodes=60|--set|experiment.seed=7|--set|algorithm.abs_active.eval_every=20|--set|algorithm.abs_passive.eval_every=20"
+        "-DEXPECT_EXIT=0" "-DFILES=study/study.json"
+        "-DSTDOUT_0=1000 run\\(s\\) finished now"
+        -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+    set_tests_properties(example.navigation_sensitivity_study PROPERTIES
+      FIXTURES_SETUP navigation_sensitivity_study)
+    set(sensitivity_files "claims/fragments.md|claims/variants.csv|claims/summary.json")
+    foreach(variant default explore_all=true ties=app ties=app,explore_all=true
+            distance=manhattan,ties=away distance=manhattan,ties=away,explore_all=true
+            distance=euclidean,ties=away distance=euclidean,ties=away,explore_all=true
+            step_cost=h1 step_cost=h1,explore_all=true)
+      string(APPEND sensitivity_files "|claims/${variant}/report.txt|claims/${variant}/summary.json")
+    endforeach()
+    add_test(NAME example.navigation_sensitivity_claims
+      COMMAND "${CMAKE_COMMAND}" "-DRMDP=$<TARGET_FILE:rmdp_navigation_claims>"
+        "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/navigation-sensitivity-claims"
+        "-DARGS=${navigation_sensitivity}|--no-plots|-o|claims"
+        "-DEXPECT_EXIT=0" "-DFILES=${sensitivity_files}"
+        "-DSTDOUT_0=V10 "
+        "-DSTDOUT_1=abstract-below-optimum"
+        -P "${PROJECT_SOURCE_DIR}/tests/5_applications/cli/run_cli.cmake")
+    set_tests_properties(example.navigation_sensitivity_claims PROPERTIES
+      FIXTURES_REQUIRED navigation_sensitivity_study)
+  endif()
   # Two parts that sweep epsilon with values that never agree leave no variant with all five
   # parts: refused, naming the tasks, before anything is written.
   add_test(NAME example.navigation_variants_disagree
@@ -192,8 +198,11 @@ if(RMDP_BUILD_TESTS)
   set_tests_properties(example.embedding example.transfer example.embedding_doc example.gridworld
     example.navigation_study example.navigation_report example.navigation_claims
     example.navigation_claims_not_reproduced example.navigation_claims_without_gnuplot
-    example.navigation_claims_missing_runs example.navigation_variants_study
-    example.navigation_variants_claims example.navigation_variants_disagree
+    example.navigation_claims_missing_runs example.navigation_variants_disagree
     example.navigation_variants_disagree_claims ${flag_tests}
     PROPERTIES TIMEOUT 120 LABELS example)
+  if(NOT RMDP_SANITIZE)
+    set_tests_properties(example.navigation_variants_study example.navigation_variants_claims
+      PROPERTIES TIMEOUT 120 LABELS example)
+  endif()
 endif()

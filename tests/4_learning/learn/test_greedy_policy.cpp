@@ -1,5 +1,7 @@
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "policy_sampling.hpp"
@@ -97,4 +99,29 @@ TEST_CASE("sample_argmax returns the scan's action and makes the scan's draws", 
   CHECK(nan_first_seen > 100);
   CHECK(wide_seen > 5000);
   CHECK(wide_unique_seen > 1000);
+}
+
+TEST_CASE("select_bit finds the k-th set bit", "[policy]") {
+  // Against clearing the lowest set bit k times, on every k of random words of every density, of
+  // single bits, and of the full and top-heavy words.
+  rmdp::Rng data(20261218);
+  std::vector<std::uint64_t> words{~std::uint64_t{0}, std::uint64_t{1} << 63, 0xFF00000000000000ULL,
+                                   0x8000000000000001ULL};
+  for (unsigned bit = 0; bit < 64; ++bit) words.push_back(std::uint64_t{1} << bit);
+  for (int i = 0; i < 3000; ++i) {
+    std::uint64_t x = data();
+    for (std::size_t thin = rmdp::uniform_index(data, 4); thin > 0; --thin) x &= data();
+    if (rmdp::uniform_index(data, 2) == 0) x |= data();
+    if (x != 0) words.push_back(x);
+  }
+  std::size_t checked = 0;
+  for (const std::uint64_t x : words) {
+    std::uint64_t rest = x;
+    for (std::size_t k = 0; rest != 0; ++k, rest &= rest - 1) {
+      INFO("x = " << x << ", k = " << k);
+      REQUIRE(detail::select_bit(x, k) == static_cast<unsigned>(std::countr_zero(rest)));
+      ++checked;
+    }
+  }
+  CHECK(checked > 60000);
 }

@@ -4,6 +4,7 @@
 // this one.
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
@@ -27,6 +28,30 @@ inline std::size_t count_bits(std::uint64_t x) {
   x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
   x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
   return static_cast<std::size_t>((x * 0x0101010101010101ULL) >> 56);
+}
+
+/// The place of the k-th set bit of x, counting from 0; k is less than the number of set bits.
+/// Broadword select, with no loop: the bytes' running counts of set bits give the byte, a table
+/// the bit within it (a loop clearing k lowest bits would take up to 63 dependent steps).
+inline unsigned select_bit(std::uint64_t x, std::size_t k) {
+  static constexpr auto in_byte = [] {
+    std::array<std::array<std::uint8_t, 8>, 256> table{};
+    for (unsigned byte = 0; byte < 256; ++byte)
+      for (unsigned bit = 0, seen = 0; bit < 8; ++bit)
+        if (byte >> bit & 1) table[byte][seen++] = static_cast<std::uint8_t>(bit);
+    return table;
+  }();
+  constexpr std::uint64_t ones = 0x0101010101010101ULL, highs = 0x8080808080808080ULL;
+  std::uint64_t c = x - ((x >> 1) & 0x5555555555555555ULL);
+  c = (c & 0x3333333333333333ULL) + ((c >> 2) & 0x3333333333333333ULL);
+  c = (c + (c >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
+  const std::uint64_t running = c * ones;  // byte i: the set bits of bytes 0..i (at most 64)
+  // A byte's high bit is set where its running count is at most k: 128 + k - count stays in the
+  // byte (count <= 64), and is at least 128 exactly then.
+  const std::uint64_t before = ((k * ones | highs) - running) & highs;
+  const unsigned byte = static_cast<unsigned>(((before >> 7) * ones) >> 56);
+  const std::size_t prior = static_cast<std::size_t>(((running << 8) >> (8 * byte)) & 0xFF);
+  return 8 * byte + in_byte[(x >> (8 * byte)) & 0xFF][k - prior];
 }
 
 /// sample_argmax's general path: a compare-and-branch-free scan (any number of actions).
@@ -56,43 +81,74 @@ inline __m128d argmax_pair(const double* values, const ActionId* a, std::size_t 
   return _mm_loadh_pd(_mm_load_sd(values + a[2 * j]), values + a[2 * j + 1]);
 }
 
-/// sample_argmax over more than 64 actions: the maximum by maxpd over pairs as below, then the
-/// tied actions as one 64-bit mask per block of 64 actions (the total is the sum of their
-/// popcounts, the first the lowest bit of the first non-empty block). Same result and draws as the
-/// scan; the rare tie break among several maxima walks the values as the scan does.
+/// The tied actions among a[64k .. 64k + 63] (block k = j0 / 32 of pairs j0 .. j0 + 31) as a
+/// bit mask: bit i for a[2 j0 + i] equal to the maximum. `last` holds an odd n's last action in
+/// both lanes; its second bit is never set. The shifts are by the pair's place, so the masks of
+/// the pairs are independent and only their OR is a chain.
+template <bool Contiguous>
+[[gnu::always_inline]] inline std::uint64_t tied_block(const double* values, const ActionId* a,
+                                                       std::size_t n, std::size_t j0, __m128d best2,
+                                                       __m128d last) {
+  const std::size_t full = n / 2, j1 = std::min(full, j0 + 32);
+  std::uint64_t tied = 0;
+  for (std::size_t j = j0; j < j1; ++j)
+    tied |= static_cast<std::uint64_t>(
+                _mm_movemask_pd(_mm_cmpeq_pd(argmax_pair<Contiguous>(values, a, j), best2)))
+            << (2 * (j - j0));
+  if ((n & 1) && full >= j0 && full < j0 + 32)
+    tied |= static_cast<std::uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(last, best2)) & 1)
+            << (2 * (full - j0));
+  return tied;
+}
+
+/// sample_argmax over more than 64 actions: the maximum by maxpd over pairs as below, in two
+/// independent chains (each lane of each starts from values[a[0]] and keeps its value when a pair
+/// is NaN, so NaN is handled as by the scan), then the tied actions as one 64-bit mask per block of
+/// 64 actions (the total is the sum of their popcounts, the first the lowest bit of the first
+/// non-empty block); a tie among several maxima takes the pick-th set bit of the masks
+/// (select_bit). Same result and draws as the scan.
 template <bool Contiguous>
 [[gnu::always_inline]] inline ActionId sample_argmax_wide(const double* values,
                                                           std::span<const ActionId> allowed,
                                                           Rng& rng) {
   const ActionId* a = allowed.data();
-  const std::size_t n = allowed.size(), full = n / 2;
-  __m128d m = _mm_set1_pd(values[a[0]]);
-  for (std::size_t j = 0; j < full; ++j) m = _mm_max_pd(argmax_pair<Contiguous>(values, a, j), m);
+  const std::size_t n = allowed.size(), full = n / 2, pairs = (n + 1) / 2;
+  __m128d m0 = _mm_set1_pd(values[a[0]]), m1 = m0;
+  std::size_t j = 0;
+  for (; j + 1 < full; j += 2) {
+    m0 = _mm_max_pd(argmax_pair<Contiguous>(values, a, j), m0);
+    m1 = _mm_max_pd(argmax_pair<Contiguous>(values, a, j + 1), m1);
+  }
+  if (j < full) m0 = _mm_max_pd(argmax_pair<Contiguous>(values, a, j), m0);
   const __m128d last = _mm_set1_pd(values[a[n - 1]]);  // odd n: the last action in both lanes
-  if (n & 1) m = _mm_max_pd(last, m);
+  if (n & 1) m1 = _mm_max_pd(last, m1);
+  const __m128d m = _mm_max_pd(m1, m0);
   const __m128d best = _mm_max_sd(_mm_unpackhi_pd(m, m), m);  // lane 0: max(m1, m0)
   const __m128d best2 = _mm_unpacklo_pd(best, best);
-  std::size_t ties = 0, first = 0;
+  // The masks of the first blocks are kept for the tie break; later ones are computed again.
+  constexpr std::size_t kept = 4;
+  std::uint64_t masks[kept];
+  std::size_t ties = 0, first = 0, first_block = 0;
   bool found = false;
-  for (std::size_t j0 = 0; j0 < (n + 1) / 2; j0 += 32) {
-    const std::size_t j1 = std::min((n + 1) / 2, j0 + 32);
-    std::uint64_t tied = 0;
-    for (std::size_t j = j1; j-- > j0;) {
-      const __m128d pair = j < full ? argmax_pair<Contiguous>(values, a, j) : last;
-      tied = tied << 2 | static_cast<std::uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(pair, best2)));
-    }
-    if (j1 == (n + 1) / 2 && (n & 1)) tied &= ~(std::uint64_t{2} << 2 * (j1 - 1 - j0));
+  for (std::size_t j0 = 0, k = 0; j0 < pairs; j0 += 32, ++k) {
+    const std::uint64_t tied = tied_block<Contiguous>(values, a, n, j0, best2, last);
+    if (k < kept) masks[k] = tied;
     ties += count_bits(tied);
     if (!found && tied != 0) {
       found = true;
       first = 2 * j0 + static_cast<std::size_t>(std::countr_zero(tied));
+      first_block = k;
     }
   }
   if (ties <= 1) return a[first];  // ties == 0 only if values[a[0]] is NaN: a[0], as the scan
-  const double top = _mm_cvtsd_f64(best);
   std::size_t pick = uniform_index(rng, ties);
-  for (std::size_t i = first;; ++i)
-    if (values[a[i]] == top && pick-- == 0) return a[i];
+  for (std::size_t k = first_block;; ++k) {
+    const std::uint64_t tied =
+        k < kept ? masks[k] : tied_block<Contiguous>(values, a, n, 32 * k, best2, last);
+    const std::size_t count = count_bits(tied);
+    if (pick < count) return a[64 * k + select_bit(tied, pick)];
+    pick -= count;
+  }
 }
 #endif
 }  // namespace detail
@@ -146,9 +202,8 @@ template <bool Contiguous>
     if (n < 64) tied &= (std::uint64_t{1} << n) - 1;
     if ((tied & (tied - 1)) == 0)
       return a[tied == 0 ? 0 : std::countr_zero(tied)];  // 0: NaN at a[0]
-    std::size_t pick = uniform_index(rng, static_cast<std::size_t>(std::popcount(tied)));
-    for (; pick > 0; --pick) tied &= tied - 1;
-    return a[std::countr_zero(tied)];
+    const std::size_t pick = uniform_index(rng, static_cast<std::size_t>(std::popcount(tied)));
+    return a[detail::select_bit(tied, pick)];
   }
   // More actions (every ground action allowed, say): the same with one tie mask per 64 actions.
   if (a[n - 1] - a[0] == n - 1) return detail::sample_argmax_wide<true>(values, allowed, rng);

@@ -56,7 +56,9 @@ class Rng {
   void twist() {
     const auto mix = [](result_type high, result_type low, result_type far) {
       const result_type y = (high & upper) | (low & lower);
-      return far ^ (y >> 1) ^ ((y & 1) ? matrix : 0);
+      // The matrix term by a mask, not a branch: y's low bit is random, so a branch on it
+      // mispredicted on every other word of the twist.
+      return far ^ (y >> 1) ^ (matrix & (0 - (y & 1)));
     };
     std::size_t k = 0;
     for (; k < n - m; ++k) state_[k] = mix(state_[k], state_[k + 1], state_[k + m]);

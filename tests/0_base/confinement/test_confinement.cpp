@@ -246,20 +246,20 @@ TEST_CASE("confined work beyond its memory limit ends with a memory-limit error"
   // The limit is RLIMIT_AS, which a sanitized child does not set: the hog would fill the machine's
   // memory until it ran out (two minutes here), which checks nothing of the limit.
   SUCCEED("not checked: the sanitizers' shadow memory needs an unlimited address space");
-#else
+  return;
+#endif
   Settings settings;
   settings.memory_limit_bytes = std::size_t{256} << 20;
   std::string message;
   const Failure f = failure_of(
       [] {
-        std::vector<std::vector<char> > hog;
+        std::vector<std::vector<char>> hog;
         for (;;) hog.emplace_back(16u << 20, 1);
         return std::string();
       },
       settings, message);
   CHECK(f == Failure::memory_limit);
   CHECK_THAT(message, Catch::Contains("the memory limit of 256 MiB"));
-#endif
 }
 
 TEST_CASE("the memory limit is a budget on top of the caller's address space", "[confinement]") {

@@ -76,3 +76,46 @@ TEST_CASE("derive_seed(m, k) is output k + 1 of SplitMix64 seeded with m", "[ran
   CHECK(rmdp::derive_seed(1234567, 2) == 9817491932198370423ULL);
   CHECK(rmdp::derive_seed(1, 0) == 10451216379200822465ULL);
 }
+
+TEST_CASE("peek shows the next draw, and take_if takes it or leaves it for the next", "[random]") {
+  // Against the plain generator over several twists of 312 words, taking a random half.
+  rmdp::Rng peeking(99), plain(99), coin(5);
+  std::size_t taken = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const bool take = (coin() & 1) != 0;
+    const std::uint64_t shown = peeking.peek();
+    REQUIRE(peeking.peek() == shown);  // peeking twice draws nothing
+    peeking.take_if(take);
+    if (take) {
+      REQUIRE(plain() == shown);
+      ++taken;
+    }
+    REQUIRE(peeking == plain);
+  }
+  CHECK(taken > 1300);
+  CHECK(peeking() == plain());
+}
+
+TEST_CASE("uniform_index_if draws as uniform_index when it takes, and nothing when not",
+          "[random]") {
+  // Ranges of every size up to 2^63, where Lemire's rejection takes further draws on about half
+  // of the calls.
+  rmdp::Rng conditional(2026), plain(2026), data(17);
+  std::size_t rejections = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const std::size_t n =
+        i % 4 == 0 ? (std::size_t{1} << 63) + 1 + (data() >> 2) : 1 + rmdp::uniform_index(data, 9);
+    const bool take = rmdp::uniform_index(data, 3) != 0;
+    const rmdp::Rng before = conditional;
+    const std::size_t got = rmdp::uniform_index_if(conditional, n, take);
+    REQUIRE(got < n);
+    if (take) {
+      rmdp::Rng once = before;
+      once();
+      rejections += conditional != once;
+      REQUIRE(got == rmdp::uniform_index(plain, n));
+    }
+    REQUIRE(conditional == plain);
+  }
+  CHECK(rejections > 500);
+}

@@ -34,23 +34,47 @@ class Rng {
 
   result_type operator()() {
     if (next_ >= n) twist();
-    result_type z = state_[next_++];
-    z ^= (z >> 29) & 0x5555555555555555ULL;
-    z ^= (z << 17) & 0x71d67fffeda60000ULL;
-    z ^= (z << 37) & 0xfff7eee000000000ULL;
-    return z ^ (z >> 43);
+    return temper(state_[next_++]);
   }
+
+  /// The draw operator() would return next, without taking it. With take_if, a computation that
+  /// needs the draw only in some cases (an exploration step, say) can compute with it before it
+  /// knows whether it takes it, and without a branch on which case it is in.
+  result_type peek() {
+    if (next_ >= n) twist();
+    return temper(state_[next_]);
+  }
+  /// Right after peek(): takes the peeked draw when `take` (the generator is then where
+  /// operator() would have left it), else leaves it to be drawn next.
+  void take_if(bool take) { next_ += static_cast<std::size_t>(take); }
 
   void discard(unsigned long long draws) {
     for (; draws != 0; --draws) (*this)();
   }
 
-  friend bool operator==(const Rng& a, const Rng& b) = default;
+  /// Whether both will draw the same numbers. (A generator whose words are used up equals the one
+  /// that has already twisted them, as peek() does.)
+  friend bool operator==(const Rng& a, const Rng& b) {
+    Rng x = a, y = b;
+    if (x.next_ >= n) x.twist();
+    if (y.next_ >= n) y.twist();
+    if (x.next_ != y.next_) return false;
+    for (std::size_t i = 0; i < n; ++i)
+      if (x.state_[i] != y.state_[i]) return false;
+    return true;
+  }
 
  private:
   static constexpr std::size_t n = 312, m = 156;
   static constexpr result_type upper = ~result_type{0} << 31, lower = ~upper;
   static constexpr result_type matrix = 0xb5026f5aa96619e9ULL;
+
+  static result_type temper(result_type z) {
+    z ^= (z >> 29) & 0x5555555555555555ULL;
+    z ^= (z << 17) & 0x71d67fffeda60000ULL;
+    z ^= (z << 37) & 0xfff7eee000000000ULL;
+    return z ^ (z >> 43);
+  }
 
   // All n words at once, as the standard's definition in its usual form (libstdc++'s too).
   void twist() {
@@ -86,6 +110,23 @@ inline std::size_t uniform_index(Rng& rng, std::size_t n) {
   detail::uint128 m = static_cast<detail::uint128>(rng()) * range;
   auto low = static_cast<std::uint64_t>(m);
   if (low < range) {
+    const std::uint64_t threshold = (0 - range) % range;
+    while (low < threshold) {
+      m = static_cast<detail::uint128>(rng()) * range;
+      low = static_cast<std::uint64_t>(m);
+    }
+  }
+  return static_cast<std::size_t>(m >> 64);
+}
+
+/// uniform_index(rng, n) when `take`, with the same draws; when not, no draw and an unspecified
+/// index in [0, n). No branch on `take` (Rng::peek, Rng::take_if), only on the rare rejection.
+inline std::size_t uniform_index_if(Rng& rng, std::size_t n, bool take) {
+  const std::uint64_t range = n;
+  detail::uint128 m = static_cast<detail::uint128>(rng.peek()) * range;
+  rng.take_if(take);
+  auto low = static_cast<std::uint64_t>(m);
+  if (low < range && take) [[unlikely]] {
     const std::uint64_t threshold = (0 - range) % range;
     while (low < threshold) {
       m = static_cast<detail::uint128>(rng()) * range;

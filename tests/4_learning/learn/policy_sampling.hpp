@@ -1,6 +1,6 @@
 #pragma once
-// Shared by the tests of the learn policies: a sampled policy against its own distribution, and a
-// small Q row with a tie and a best action outside A^s.
+// Shared by the tests of the learn policies: a sampled policy against its own distribution, a
+// small Q row with a tie and a best action outside A^s, and the greedy draw protocol as a scan.
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -45,6 +45,22 @@ inline learn::QFunction sample_q() {
   q(0, 3) = -2.0;
   q(0, 4) = 10.0;  // best, but not allowed below
   return q;
+}
+
+// The greedy draw protocol written as a plain compare-and-branch scan: the maximum (a value is
+// taken when it is greater than the best so far, so NaN after a[0] is skipped), then one
+// uniform_index over the tied actions when there are several; a[0] when nothing ties (NaN).
+inline ActionId scan_argmax(const double* values, const std::vector<ActionId>& allowed,
+                            rmdp::Rng& rng) {
+  double best = values[allowed[0]];
+  for (const ActionId a : allowed)
+    if (values[a] > best) best = values[a];
+  std::vector<ActionId> tied;
+  for (const ActionId a : allowed)
+    if (values[a] == best) tied.push_back(a);
+  if (tied.empty()) return allowed[0];
+  if (tied.size() == 1) return tied[0];
+  return tied[rmdp::uniform_index(rng, tied.size())];
 }
 
 }  // namespace rmdp::test

@@ -11,6 +11,7 @@ using namespace rmdp::learn;
 using rmdp::ActionId;
 using rmdp::test::check_sampling_matches_distribution;
 using rmdp::test::sample_q;
+using rmdp::test::scan_argmax;
 
 TEST_CASE("greedy picks the best allowed action and breaks ties uniformly", "[policy]") {
   const QFunction q = sample_q();
@@ -23,25 +24,6 @@ TEST_CASE("greedy picks the best allowed action and breaks ties uniformly", "[po
   rmdp::Rng rng(1);
   CHECK(greedy.sample(0, std::vector<ActionId>{0, 3, 4}, rng) == 4);
 }
-
-namespace {
-
-// The greedy draw protocol written as a plain compare-and-branch scan: the maximum (a value is
-// taken when it is greater than the best so far, so NaN after a[0] is skipped), then one
-// uniform_index over the tied actions when there are several; a[0] when nothing ties (NaN).
-ActionId scan_argmax(const double* values, const std::vector<ActionId>& allowed, rmdp::Rng& rng) {
-  double best = values[allowed[0]];
-  for (const ActionId a : allowed)
-    if (values[a] > best) best = values[a];
-  std::vector<ActionId> tied;
-  for (const ActionId a : allowed)
-    if (values[a] == best) tied.push_back(a);
-  if (tied.empty()) return allowed[0];
-  if (tied.size() == 1) return tied[0];
-  return tied[rmdp::uniform_index(rng, tied.size())];
-}
-
-}  // namespace
 
 TEST_CASE("sample_argmax returns the scan's action and makes the scan's draws", "[policy]") {
   // Random rows over a few values (ties are frequent), or of distinct values (a unique maximum),
@@ -124,4 +106,15 @@ TEST_CASE("select_bit finds the k-th set bit", "[policy]") {
     }
   }
   CHECK(checked > 60000);
+}
+
+TEST_CASE("select_bit_few finds the k-th set bit of a mask of four bits", "[policy]") {
+  std::size_t checked = 0;
+  for (std::uint64_t x = 1; x < 16; ++x)
+    for (std::size_t k = 0; k < static_cast<std::size_t>(std::popcount(x)); ++k) {
+      INFO("x = " << x << ", k = " << k);
+      REQUIRE(detail::select_bit_few(x, k) == detail::select_bit(x, k));
+      ++checked;
+    }
+  CHECK(checked == 32);
 }

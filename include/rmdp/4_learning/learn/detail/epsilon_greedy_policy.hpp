@@ -18,7 +18,14 @@ inline bool EpsilonGreedyPolicy::explores(Rng& rng) const {
 
 [[gnu::always_inline]] inline ActionId EpsilonGreedyPolicy::sample(
     StateId s, std::span<const ActionId> allowed, Rng& rng) const {
+#if defined(__SSE2__)
+  const bool explore = explores(rng);
+  if (allowed.size() <= 4) [[likely]]
+    return detail::sample_epsilon_greedy_few(greedy_.q().row(s), allowed, explore, rng);
+  if (explore) return allowed[uniform_index(rng, allowed.size())];
+#else
   if (explores(rng)) return allowed[uniform_index(rng, allowed.size())];
+#endif
   return greedy_.sample(s, allowed, rng);
 }
 

@@ -54,6 +54,15 @@ inline unsigned select_bit(std::uint64_t x, std::size_t k) {
   return 8 * byte + in_byte[(x >> (8 * byte)) & 0xFF][k - prior];
 }
 
+/// select_bit for a mask of at most four bits: the lowest set bit cleared k times, each time by
+/// subtracting 0 or 1 (no loop, whose length would be the random pick).
+inline unsigned select_bit_few(std::uint64_t x, std::size_t k) {
+  x &= x - static_cast<std::uint64_t>(k > 0);
+  x &= x - static_cast<std::uint64_t>(k > 1);
+  x &= x - static_cast<std::uint64_t>(k > 2);
+  return static_cast<unsigned>(std::countr_zero(x));
+}
+
 /// sample_argmax's general path: a compare-and-branch-free scan (any number of actions).
 inline ActionId sample_argmax_scan(const double* values, std::span<const ActionId> allowed,
                                    Rng& rng) {
@@ -73,6 +82,51 @@ inline ActionId sample_argmax_scan(const double* values, std::span<const ActionI
     if (values[a[i]] == best && pick-- == 0) return a[i];
 }
 #if defined(__SSE2__)
+/// The maximising actions among a[0 .. n) for 1 <= n <= 4, as a bit mask (bit i for a[i]), as the
+/// general path of sample_argmax computes them with two pairs and no loop, so that the size of A^s
+/// (which varies from state to state) is no branch: a missing action's lane repeats a[0], which
+/// leaves the maximum as it is (maxpd keeps m when a lane is not above it, and m starts at
+/// values[a[0]]), and its tie bit is masked off. 0 only when values[a[0]] is NaN.
+[[gnu::always_inline]] inline std::uint64_t tied_few(const double* values, const ActionId* a,
+                                                     std::size_t n) {
+  // The places are computed, not selected: a select between a[1] and a[0] would be compiled as a
+  // branch (a[1] may lie past A^s), one that mispredicts as often as the size changes.
+  const auto place = [n](std::size_t i) { return i & (0 - static_cast<std::size_t>(n > i)); };
+  const __m128d p0 = _mm_loadh_pd(_mm_load_sd(values + a[0]), values + a[place(1)]);
+  const __m128d p1 = _mm_loadh_pd(_mm_load_sd(values + a[place(2)]), values + a[place(3)]);
+  const __m128d m = _mm_max_pd(p1, _mm_max_pd(p0, _mm_set1_pd(values[a[0]])));
+  const __m128d best = _mm_max_sd(_mm_unpackhi_pd(m, m), m);
+  const __m128d best2 = _mm_unpacklo_pd(best, best);
+  const std::uint64_t tied = static_cast<std::uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(p1, best2)))
+                                 << 2 |
+                             static_cast<std::uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(p0, best2)));
+  return tied & ((std::uint64_t{1} << n) - 1);
+}
+
+/// EpsilonGreedyPolicy::sample over 1 <= n <= 4 actions once its coin has said whether it
+/// `explore`s: a[uniform_index(rng, n)] then, else sample_argmax's choice, with the same draws.
+/// Both choices are computed and the exploring index is drawn by uniform_index_if, so that no
+/// branch depends on the coin: on a small A^s a branch on it would mispredict on most of the
+/// exploring steps. (The index comes from the generator alone, so computing it costs no time on
+/// the chain from one step's action to the next.) The rare tie among greedy maxima still branches.
+[[gnu::always_inline]] inline ActionId sample_epsilon_greedy_few(const double* values,
+                                                                 std::span<const ActionId> allowed,
+                                                                 bool explore, Rng& rng) {
+  const ActionId* a = allowed.data();
+  const std::size_t n = allowed.size();
+  const std::size_t exploring = uniform_index_if(rng, n, explore);
+  // explore as a mask the compiler cannot see through: it would otherwise branch on it.
+  std::uint64_t exploring_mask = 0 - static_cast<std::uint64_t>(explore);
+  __asm__("" : "+r"(exploring_mask));
+  std::uint64_t tied = tied_few(values, a, n);
+  if (((tied & (tied - 1)) & ~exploring_mask) != 0) [[unlikely]] {  // several maxima, greedy
+    const std::size_t pick = uniform_index(rng, static_cast<std::size_t>(std::popcount(tied)));
+    tied = std::uint64_t{1} << select_bit_few(tied, pick);
+  }
+  const std::size_t greedy = tied == 0 ? 0 : static_cast<std::size_t>(std::countr_zero(tied));
+  return a[greedy ^ ((greedy ^ exploring) & exploring_mask)];
+}
+
 /// Q(s, a[2j]) and Q(s, a[2j + 1]) in one register: one unaligned load when A^s is a run of
 /// consecutive actions (`Contiguous`, e.g. every action allowed), else two gathered loads.
 template <bool Contiguous>
@@ -164,23 +218,10 @@ template <bool Contiguous>
   const ActionId* a = allowed.data();
   const std::size_t n = allowed.size();
   if (n <= 4) [[likely]] {
-    // Up to four actions, as the general path below with two pairs and no loop, so that the size
-    // of A^s (which varies from state to state) is no branch: a missing action's lane repeats
-    // a[0], which leaves the maximum as it is (maxpd keeps m when a lane is not above it, and m
-    // starts at values[a[0]]), and its tie bit is masked off.
-    const ActionId a1 = a[n > 1 ? 1 : 0], a2 = a[n > 2 ? 2 : 0], a3 = a[n > 3 ? 3 : 0];
-    const __m128d p0 = _mm_loadh_pd(_mm_load_sd(values + a[0]), values + a1);
-    const __m128d p1 = _mm_loadh_pd(_mm_load_sd(values + a2), values + a3);
-    const __m128d m = _mm_max_pd(p1, _mm_max_pd(p0, _mm_set1_pd(values[a[0]])));
-    const __m128d best = _mm_max_sd(_mm_unpackhi_pd(m, m), m);
-    const __m128d best2 = _mm_unpacklo_pd(best, best);
-    std::uint64_t tied = static_cast<std::uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(p1, best2))) << 2 |
-                         static_cast<std::uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(p0, best2)));
-    tied &= (std::uint64_t{1} << n) - 1;
+    std::uint64_t tied = detail::tied_few(values, a, n);
     if ((tied & (tied - 1)) == 0) return a[tied == 0 ? 0 : std::countr_zero(tied)];
-    std::size_t pick = uniform_index(rng, static_cast<std::size_t>(std::popcount(tied)));
-    for (; pick > 0; --pick) tied &= tied - 1;
-    return a[std::countr_zero(tied)];
+    const std::size_t pick = uniform_index(rng, static_cast<std::size_t>(std::popcount(tied)));
+    return a[detail::select_bit_few(tied, pick)];
   }
   if (n <= 64) [[likely]] {
     __m128d pairs[32];

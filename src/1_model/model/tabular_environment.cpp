@@ -20,6 +20,20 @@ void TabularEnvironment::set_horizon(std::size_t horizon) {
   horizon_ = horizon;
 }
 
+std::size_t TabularEnvironment::first_above(double u) const {
+  // std::upper_bound's answer by a search whose steps depend on the size alone, each halving the
+  // range with a select rather than a branch: the start state is random, so a branching search
+  // mispredicts about every other step, once per episode.
+  const double* cdf = initial_cdf_.data();
+  std::size_t base = 0, n = initial_cdf_.size();
+  while (n > 1) {
+    const std::size_t half = n / 2;
+    base += half & (0 - static_cast<std::size_t>(cdf[base + half - 1] <= u));
+    n -= half;
+  }
+  return base + static_cast<std::size_t>(cdf[base] <= u);
+}
+
 StateId TabularEnvironment::reset(std::uint64_t seed) {
   rng_.seed(seed);
   return reset();
@@ -30,10 +44,12 @@ StateId TabularEnvironment::reset() {
   const double u = uniform_real(rng_) * initial_cdf_.back();
   // The first state whose CDF exceeds u has b0 > 0. Should rounding put u at the total, take the
   // last state of positive probability instead.
-  auto it = std::upper_bound(initial_cdf_.begin(), initial_cdf_.end(), u);
-  if (it == initial_cdf_.end())
-    it = std::lower_bound(initial_cdf_.begin(), initial_cdf_.end(), initial_cdf_.back());
-  state_ = static_cast<StateId>(it - initial_cdf_.begin());
+  std::size_t first = first_above(u);
+  if (first == initial_cdf_.size())
+    first = static_cast<std::size_t>(
+        std::lower_bound(initial_cdf_.begin(), initial_cdf_.end(), initial_cdf_.back()) -
+        initial_cdf_.begin());
+  state_ = static_cast<StateId>(first);
   steps_ = 0;
   return state_;
 }

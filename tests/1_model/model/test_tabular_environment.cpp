@@ -129,7 +129,7 @@ namespace {
 // moves on w.p. 0.7 (stays w.p. 0.3); move(d_{i+1}) is a deterministic jump back to cell 0; the
 // goal keeps a self-loop (stored in A^s, hidden by the environment). With cells * (cells + 1) above
 // 2^22 the model has no dense (s, a) tables, so the environment takes the searching path.
-TabularRmdp make_ring(std::size_t cells) {
+TabularRmdp make_ring(std::size_t cells, std::vector<double> b0 = {}) {
   auto vocabulary = std::make_shared<Vocabulary>();
   const TypeId cell = vocabulary->add_type("cell");
   const TypeId direction = vocabulary->add_type("direction");
@@ -153,8 +153,10 @@ TabularRmdp make_ring(std::size_t cells) {
     if (i + 1 < cells) b.add_transition(s, static_cast<ActionId>(i + 1), 0, 1.0);
   }
   b.add_transition(static_cast<StateId>(cells), 0, static_cast<StateId>(cells), 1.0);
-  std::vector<double> b0(cells + 1, 0.0);
-  b0[0] = 1.0;
+  if (b0.empty()) {
+    b0.assign(cells + 1, 0.0);
+    b0[0] = 1.0;
+  }
   b.set_initial(b0);
   return b.build();
 }
@@ -290,4 +292,35 @@ TEST_CASE("draw_outcome draws the outcome step() enters, with the same draws", "
   env.reset();
   CHECK_THROWS_WITH(env.draw_outcome(0, 7), "action 7 is not allowed in state 0");
   CHECK_THROWS_WITH(env.draw_outcome(1, 0), "action 0 is not allowed in state 1");  // a goal
+}
+
+TEST_CASE("reset draws the state std::upper_bound finds in b0's CDF", "[environment]") {
+  // Rings of 1 to 60 cells with a random b0 (a third of the cells at 0, the goal too) against the
+  // definition: u = uniform_real * CDF total, the first state whose CDF exceeds u.
+  rmdp::Rng data(20261218);
+  std::size_t resets = 0;
+  for (std::size_t cells = 1; cells <= 60; ++cells) {
+    std::vector<double> b0(cells + 1, 0.0);
+    double total = 0.0;
+    for (std::size_t i = 0; i < cells; ++i)
+      if (i == 0 || rmdp::uniform_index(data, 3) != 0) total += b0[i] = uniform_real(data) + 0.01;
+    for (double& p : b0) p /= total;
+    const TabularRmdp m = make_ring(cells, b0);
+    std::vector<double> cdf(b0.size());
+    double sum = 0.0;
+    for (std::size_t i = 0; i < b0.size(); ++i) cdf[i] = (sum += b0[i]);
+    const std::uint64_t seed = data();
+    TabularEnvironment env(m, seed);
+    rmdp::Rng draws(seed);
+    for (int t = 0; t < 300; ++t) {
+      const double u = uniform_real(draws) * cdf.back();
+      const auto expected =
+          static_cast<StateId>(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin());
+      INFO(cells << " cells, reset " << t);
+      REQUIRE(env.reset() == expected);
+      REQUIRE(b0[expected] > 0.0);
+      ++resets;
+    }
+  }
+  CHECK(resets == 18000);
 }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -52,23 +53,22 @@ class TabularEnvironment {
     const std::span<const Outcome> outcomes = model_->step_outcomes(s, a);
     if (outcomes.size() == 1) [[likely]]
       return outcomes[0];
-    if (outcomes.size() <= 4 && !outcomes.empty()) {
-      // Two to four outcomes, with no branch on u: the same subtractions and comparisons as the
-      // walk, every one made and the first success kept (a stochastic step's outcome is not
-      // predictable, so a branch on it would mispredict).
+    const std::size_t last = outcomes.size() - 1;  // wraps for no outcome
+    if (last < 4) {
+      // Two to four outcomes, with no branch on u (a stochastic step's outcome is not predictable,
+      // so a branch on it would mispredict): bit i says that u, less the probabilities before
+      // outcome i, is below outcome i's (the walk's subtractions and comparisons, each made); the
+      // last outcome is the one the walk returns when no earlier one is hit.
       const Outcome* o = outcomes.data();
-      const std::size_t last = outcomes.size() - 1;
       double u = uniform_real(rng_);
-      std::size_t chosen = last;
-      bool found = false;
-      for (std::size_t i = 0; i < 4; ++i) {
+      unsigned hits = 1u << last;
+      for (std::size_t i = 0; i < 3; ++i) {
         const std::size_t k = i < last ? i : last;
-        const bool hit = !found && i <= last && u < o[k].probability;
-        chosen = hit ? i : chosen;
-        found = found || hit;
+        hits |= (static_cast<unsigned>(i < last) & static_cast<unsigned>(u < o[k].probability))
+                << i;
         u -= o[k].probability;
       }
-      return o[chosen];
+      return o[std::countr_zero(hits)];
     }
     return draw_outcome_walk(s, a, outcomes);
   }
@@ -88,6 +88,8 @@ class TabularEnvironment {
   const TabularRmdp& model() const { return *model_; }
 
  private:
+  /// The number of CDF entries of b0 at most u (std::upper_bound over initial_cdf_).
+  std::size_t first_above(double u) const;
   /// step() with several outcomes (one draw), or none (throws: a is not allowed).
   StepResult sample_step(ActionId a, std::span<const Outcome> outcomes);
   /// draw_outcome with more than four outcomes (the walk of sample_step), or none (throws).

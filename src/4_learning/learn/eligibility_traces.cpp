@@ -48,7 +48,7 @@ void free_table(void* p, std::size_t bytes) noexcept {
 }  // namespace detail
 
 ReplacingTraces::ReplacingTraces(std::size_t num_entries, double decay, double cutoff)
-    : decay_(decay), cutoff_(cutoff), last_visit_(num_entries, 0) {
+    : decay_(decay), cutoff_(cutoff), last_visit_(num_entries, Time{0}) {
   if (num_entries >= std::numeric_limits<std::uint32_t>::max() - sink_slots)
     throw std::invalid_argument("ReplacingTraces: too many (state, action) pairs");
   if (!(decay >= 0.0 && decay <= 1.0))
@@ -67,25 +67,26 @@ ReplacingTraces::ReplacingTraces(std::size_t num_entries, double decay, double c
     window_ = powers_.size();
   }
   sink_ = static_cast<std::uint32_t>(num_entries);
-  buffer_limit_ = window_ == unbounded ? unbounded : 2 * window_;
-  buffer_.reserve(window_ == unbounded ? 1024 : 2 * window_);
+  buffer_limit_ = window_ == unbounded ? unbounded : 2 * window_ + 1;
+  buffer_.reserve(window_ == unbounded ? 1024 : 2 * window_ + 1);
+  buffer_.push_back(Slot{0});  // the spare slot
 }
 
 void ReplacingTraces::clear() {
   active_from_ = time_;
   active_ = 0;
   buffer_start_ = time_;
-  buffer_.clear();
+  buffer_.resize(1);  // the spare slot alone
 }
 
 void ReplacingTraces::drop_expired() {
-  const std::size_t drop = buffer_.size() - (window_ - 1);
-  buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(drop));
+  const std::size_t drop = buffer_.size() - 1 - (window_ - 1);
+  buffer_.erase(buffer_.begin() + 1, buffer_.begin() + 1 + static_cast<std::ptrdiff_t>(drop));
   buffer_start_ += drop;
 }
 
 double ReplacingTraces::trace(std::size_t entry) const {
-  const std::uint64_t visited = last_visit_.at(entry);
+  const auto visited = static_cast<std::uint64_t>(last_visit_.at(entry));
   if (visited < active_from_) return 0.0;
   return powers_[static_cast<std::size_t>(time_ - 1 - visited)];
 }

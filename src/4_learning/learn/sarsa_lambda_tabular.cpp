@@ -38,8 +38,10 @@ EpisodeRecord SarsaLambda::run_episode(model::TabularEnvironment& env, Rng& rng)
     const StateId next = outcome.state;
     const double reward = outcome.reward;
     ++steps;
-    if (fetch_ahead) model.prefetch_steps(next);
-    prefetch(next);
+    if (fetch_ahead) {
+      model.prefetch_steps(next);
+      prefetch(next);
+    }
     ++record.steps;
     record.total_reward += reward;
     record.discounted_return += discount_power * reward;

@@ -61,6 +61,11 @@ class ReplacingTraces {
   /// Keeps only the last window_-1 slots of the buffer; amortised O(1) per visit.
   void drop_expired();
 
+  // The elements of the two arrays a visit writes have types of their own, so that the compiler
+  // knows those writes leave the counters below as they are (it would reload them after each).
+  enum class Time : std::uint64_t {};
+  enum class Slot : std::uint32_t {};
+
   double decay_;
   double cutoff_;
   std::size_t window_;
@@ -69,12 +74,14 @@ class ReplacingTraces {
   std::uint64_t time_ = 1;          // time of the next visit; times count visits over all episodes
   std::uint64_t active_from_ = 1;   // time of the oldest visit that still carries a trace
   std::size_t active_ = 0;          // time_ - active_from_ (superseded slots included)
-  std::uint64_t buffer_start_ = 1;  // time of buffer_[0]
+  std::uint64_t buffer_start_ = 1;  // time of buffer_[1]
   // Per pair, time of its last visit (0 = never); huge pages on a large table, since a step reads
   // it at a new state's row.
-  std::vector<std::uint64_t, detail::TableAllocator<std::uint64_t>> last_visit_;
-  std::vector<std::uint32_t> buffer_;  // entry visited at time buffer_start_ + i (or a sink)
-  std::vector<double> powers_;         // powers_[k] = decay^k by repeated multiplication
+  std::vector<Time, detail::TableAllocator<Time>> last_visit_;
+  // buffer_[1 + i]: the entry visited at time buffer_start_ + i (or a sink); buffer_[0] a spare
+  // slot that visit() writes when there is no earlier visit to redirect.
+  std::vector<Slot> buffer_;
+  std::vector<double> powers_;  // powers_[k] = decay^k by repeated multiplication
 };
 
 }  // namespace rmdp::learn

@@ -18,13 +18,16 @@ inline void ReplacingTraces::visit(std::size_t entry) {
   // to a sink chosen by the slot's time, so that a pair revisited step after step (an agent
   // pushing against a wall) does not chain every update through one memory cell. Times start at 1
   // and last_visit_ at 0, so one comparison with the oldest active time decides.
-  const std::uint64_t previous = last_visit_[entry];
-  if (previous >= active_from_)
-    buffer_[previous - buffer_start_] = sink_ + static_cast<std::uint32_t>(previous % sink_slots);
+  // Whether there is one is no branch: a good part of the visits on a small model revisit a pair,
+  // in no pattern a predictor learns. A first visit writes the spare slot 0 instead.
+  const auto previous = static_cast<std::uint64_t>(last_visit_[entry]);
+  const std::uint64_t superseded = 0 - static_cast<std::uint64_t>(previous >= active_from_);
+  buffer_[(1 + previous - buffer_start_) & superseded] =
+      static_cast<Slot>(sink_ + static_cast<std::uint32_t>(previous % sink_slots));
   if (buffer_.size() >= buffer_limit_) [[unlikely]]
     drop_expired();
-  buffer_.push_back(static_cast<std::uint32_t>(entry));
-  last_visit_[entry] = time_++;
+  buffer_.push_back(static_cast<Slot>(entry));
+  last_visit_[entry] = static_cast<Time>(time_++);
   if (active_ < window_) {
     ++active_;
     if (powers_.size() < active_) [[unlikely]]
@@ -38,7 +41,7 @@ inline void ReplacingTraces::add_to(double* values, double scale) const {
   // The buffer holds the visits oldest first and powers_[k] is the trace of age k: walk back from
   // one past the newest visit. (Written out here rather than through a helper: with one, GCC
   // stops inlining add_to at Sarsa(lambda)'s terminal update.)
-  const std::uint32_t* end = buffer_.data() + buffer_.size();
+  const Slot* end = buffer_.data() + buffer_.size();
   const double* power = powers_.data();
   std::size_t k = 0;
 #if defined(__SSE2__)
@@ -48,12 +51,15 @@ inline void ReplacingTraces::add_to(double* values, double scale) const {
   const __m128d scale2 = _mm_set1_pd(scale);
   for (; k + 2 <= active_; k += 2) {
     const __m128d increment = _mm_mul_pd(_mm_loadu_pd(power + k), scale2);
-    const std::uint32_t* at = end - k;
-    values[at[-1]] += _mm_cvtsd_f64(increment);
-    values[at[-2]] += _mm_cvtsd_f64(_mm_unpackhi_pd(increment, increment));
+    const Slot* at = end - k;
+    values[static_cast<std::uint32_t>(at[-1])] += _mm_cvtsd_f64(increment);
+    values[static_cast<std::uint32_t>(at[-2])] +=
+        _mm_cvtsd_f64(_mm_unpackhi_pd(increment, increment));
   }
 #endif
-  for (; k < active_; ++k) values[end[-1 - static_cast<std::ptrdiff_t>(k)]] += scale * power[k];
+  for (; k < active_; ++k)
+    values[static_cast<std::uint32_t>(end[-1 - static_cast<std::ptrdiff_t>(k)])] +=
+        scale * power[k];
 }
 
 }  // namespace rmdp::learn

@@ -67,21 +67,22 @@ ReplacingTraces::ReplacingTraces(std::size_t num_entries, double decay, double c
     window_ = powers_.size();
   }
   sink_ = static_cast<std::uint32_t>(num_entries);
-  buffer_limit_ = window_ == unbounded ? unbounded : 2 * window_ + 1;
-  buffer_.reserve(window_ == unbounded ? 1024 : 2 * window_ + 1);
-  buffer_.push_back(Slot{0});  // the spare slot
+  buffer_limit_ = window_ == unbounded ? unbounded : first_slot + 2 * window_;
+  buffer_.reserve(first_slot + (window_ == unbounded ? 1024 : 2 * window_));
+  buffer_.resize(first_slot);  // the spare slot
 }
 
 void ReplacingTraces::clear() {
   active_from_ = time_;
   active_ = 0;
   buffer_start_ = time_;
-  buffer_.resize(1);  // the spare slot alone
+  buffer_.resize(first_slot);  // the spare slot alone
 }
 
 void ReplacingTraces::drop_expired() {
-  const std::size_t drop = buffer_.size() - 1 - (window_ - 1);
-  buffer_.erase(buffer_.begin() + 1, buffer_.begin() + 1 + static_cast<std::ptrdiff_t>(drop));
+  const std::size_t drop = buffer_.size() - first_slot - (window_ - 1);
+  const auto first = buffer_.begin() + static_cast<std::ptrdiff_t>(first_slot);
+  buffer_.erase(first, first + static_cast<std::ptrdiff_t>(drop));
   buffer_start_ += drop;
 }
 

@@ -74,12 +74,13 @@ class ReplacingTraces {
   std::uint64_t time_ = 1;          // time of the next visit; times count visits over all episodes
   std::uint64_t active_from_ = 1;   // time of the oldest visit that still carries a trace
   std::size_t active_ = 0;          // time_ - active_from_ (superseded slots included)
-  std::uint64_t buffer_start_ = 1;  // time of buffer_[1]
+  std::uint64_t buffer_start_ = 1;  // time of buffer_[first_slot]
   // Per pair, time of its last visit (0 = never); huge pages on a large table, since a step reads
   // it at a new state's row.
   std::vector<Time, detail::TableAllocator<Time>> last_visit_;
-  // buffer_[1 + i]: the entry visited at time buffer_start_ + i (or a sink); buffer_[0] a spare
-  // slot that visit() writes when there is no earlier visit to redirect.
+  // buffer_[first_slot + i]: the entry visited at time buffer_start_ + i (or a sink); buffer_[0]
+  // a spare slot that visit() writes when there is no active earlier visit to redirect.
+  static constexpr std::size_t first_slot = 1;
   std::vector<Slot> buffer_;
   std::vector<double> powers_;  // powers_[k] = decay^k by repeated multiplication
 };

@@ -97,7 +97,8 @@ class SarsaLambda {
   EpisodeRecord run_episode(Env& env, Rng& rng);
   /// The same episode over a compiled model, with the same draws, the same Q and the same record
   /// as the template's, the environment's step written into the loop (TabularEnvironment's
-  /// draw_outcome) and the next state's model rows fetched while its action is chosen.
+  /// draw_outcome) and, on a table too large for the caches, the next state's model rows fetched
+  /// while its action is chosen.
   EpisodeRecord run_episode(model::TabularEnvironment& env, Rng& rng);
 
  private:

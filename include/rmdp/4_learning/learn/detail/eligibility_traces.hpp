@@ -19,10 +19,10 @@ inline void ReplacingTraces::visit(std::size_t entry) {
   // pushing against a wall) does not chain every update through one memory cell. Times start at 1
   // and last_visit_ at 0, so one comparison with the oldest active time decides.
   // Whether there is one is no branch: a good part of the visits on a small model revisit a pair,
-  // in no pattern a predictor learns. A first visit writes the spare slot 0 instead.
+  // in no pattern a predictor learns. Without one, the spare slot 0 is written instead.
   const auto previous = static_cast<std::uint64_t>(last_visit_[entry]);
   const std::uint64_t superseded = 0 - static_cast<std::uint64_t>(previous >= active_from_);
-  buffer_[(1 + previous - buffer_start_) & superseded] =
+  buffer_[(first_slot + previous - buffer_start_) & superseded] =
       static_cast<Slot>(sink_ + static_cast<std::uint32_t>(previous % sink_slots));
   if (buffer_.size() >= buffer_limit_) [[unlikely]]
     drop_expired();

@@ -102,20 +102,21 @@ inline double uniform_real(Rng& rng) {
 
 namespace detail {
 __extension__ typedef unsigned __int128 uint128;  // GCC/Clang; __extension__ keeps -Wpedantic quiet
+
+/// The rejection step of Lemire's multiply-and-reject, for a first product m = draw * range whose
+/// low half is below range: draws again while the low half is below (2^64 - range) mod range.
+inline uint128 redraw_if_biased(Rng& rng, uint128 m, std::uint64_t range) {
+  const std::uint64_t threshold = (0 - range) % range;
+  while (static_cast<std::uint64_t>(m) < threshold) m = static_cast<uint128>(rng()) * range;
+  return m;
+}
 }  // namespace detail
 
 /// Uniform integer in [0, n) for n >= 1, unbiased (Lemire's multiply-and-reject); usually one draw.
 inline std::size_t uniform_index(Rng& rng, std::size_t n) {
   const std::uint64_t range = n;
   detail::uint128 m = static_cast<detail::uint128>(rng()) * range;
-  auto low = static_cast<std::uint64_t>(m);
-  if (low < range) {
-    const std::uint64_t threshold = (0 - range) % range;
-    while (low < threshold) {
-      m = static_cast<detail::uint128>(rng()) * range;
-      low = static_cast<std::uint64_t>(m);
-    }
-  }
+  if (static_cast<std::uint64_t>(m) < range) m = detail::redraw_if_biased(rng, m, range);
   return static_cast<std::size_t>(m >> 64);
 }
 
@@ -125,14 +126,8 @@ inline std::size_t uniform_index_if(Rng& rng, std::size_t n, bool take) {
   const std::uint64_t range = n;
   detail::uint128 m = static_cast<detail::uint128>(rng.peek()) * range;
   rng.take_if(take);
-  auto low = static_cast<std::uint64_t>(m);
-  if (low < range && take) [[unlikely]] {
-    const std::uint64_t threshold = (0 - range) % range;
-    while (low < threshold) {
-      m = static_cast<detail::uint128>(rng()) * range;
-      low = static_cast<std::uint64_t>(m);
-    }
-  }
+  if (static_cast<std::uint64_t>(m) < range && take) [[unlikely]]
+    m = detail::redraw_if_biased(rng, m, range);
   return static_cast<std::size_t>(m >> 64);
 }
 

@@ -63,6 +63,12 @@ inline unsigned select_bit_few(std::uint64_t x, std::size_t k) {
   return static_cast<unsigned>(std::countr_zero(x));
 }
 
+/// The place of a uniformly chosen set bit of a tie mask of at most four bits, several set: one
+/// uniform_index over their number.
+inline unsigned pick_tied_few(std::uint64_t tied, Rng& rng) {
+  return select_bit_few(tied, uniform_index(rng, static_cast<std::size_t>(std::popcount(tied))));
+}
+
 /// sample_argmax's general path: a compare-and-branch-free scan (any number of actions).
 inline ActionId sample_argmax_scan(const double* values, std::span<const ActionId> allowed,
                                    Rng& rng) {
@@ -120,8 +126,7 @@ inline ActionId sample_argmax_scan(const double* values, std::span<const ActionI
   __asm__("" : "+r"(exploring_mask));
   std::uint64_t tied = tied_few(values, a, n);
   if (((tied & (tied - 1)) & ~exploring_mask) != 0) [[unlikely]] {  // several maxima, greedy
-    const std::size_t pick = uniform_index(rng, static_cast<std::size_t>(std::popcount(tied)));
-    tied = std::uint64_t{1} << select_bit_few(tied, pick);
+    tied = std::uint64_t{1} << pick_tied_few(tied, rng);
   }
   const std::size_t greedy = tied == 0 ? 0 : static_cast<std::size_t>(std::countr_zero(tied));
   return a[greedy ^ ((greedy ^ exploring) & exploring_mask)];
@@ -220,8 +225,7 @@ template <bool Contiguous>
   if (n <= 4) [[likely]] {
     std::uint64_t tied = detail::tied_few(values, a, n);
     if ((tied & (tied - 1)) == 0) return a[tied == 0 ? 0 : std::countr_zero(tied)];
-    const std::size_t pick = uniform_index(rng, static_cast<std::size_t>(std::popcount(tied)));
-    return a[detail::select_bit_few(tied, pick)];
+    return a[detail::pick_tied_few(tied, rng)];
   }
   if (n <= 64) [[likely]] {
     __m128d pairs[32];
